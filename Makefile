@@ -1,0 +1,109 @@
+# swimctl build. `make` builds bin; `make test` installs what is missing,
+# builds and runs every test (plain and under ASan+UBSan); `make demo` runs
+# the default scenario. Objects go under build/<variant>/.
+
+CC      ?= cc
+STD     := -std=c11 -D_DEFAULT_SOURCE
+WARN    := -Wall -Wextra -Werror -Wshadow -Wstrict-prototypes -Wmissing-prototypes
+OPT     ?= -O2 -g
+DEB_PKGS := pkg-config libinih-dev libcmocka-dev libnlopt-dev libcjson-dev
+
+# Evaluated when a recipe runs, i.e. after build/deps.stamp has installed
+# the packages pkg-config asks about.
+DEP_CFLAGS = $(shell pkg-config --cflags inih 2>/dev/null)
+DEP_LIBS   = $(shell pkg-config --libs inih 2>/dev/null) -lm
+TEST_CFLAGS = $(shell pkg-config --cflags cmocka 2>/dev/null)
+TEST_LIBS   = $(shell pkg-config --libs cmocka 2>/dev/null)
+
+INCLUDES := -Imodel -Iio -Icli
+
+MODEL_SRC := $(wildcard model/*.c)
+IO_SRC    := $(wildcard io/*.c)
+CLI_SRC   := $(wildcard cli/*.c)
+TEST_SRC  := $(wildcard tests/unit/test_*.c)
+TEST_SUPPORT := $(wildcard tests/unit/support_*.c)
+
+# Two variants: the release build and the sanitized build for tests.
+SAN_FLAGS := -fsanitize=address,undefined -fno-sanitize-recover=all -fno-omit-frame-pointer
+V_plain := build/plain
+V_san   := build/san
+
+objs = $(patsubst %.c,$(1)/%.o,$(2))
+
+.PHONY: all deps test unit-tests cli-tests demo clean help
+.DEFAULT_GOAL := all
+
+all: bin/swim
+
+help:
+	@echo "make          build bin/swim"
+	@echo "make demo     install missing packages, build, run the default scenario"
+	@echo "make test     install missing packages, build, run all tests (plain, ASan+UBSan)"
+	@echo "make clean    remove build outputs"
+
+deps: build/deps.stamp
+build/deps.stamp: scripts/ensure-deps.sh
+	@mkdir -p build
+	@sh scripts/ensure-deps.sh $(DEB_PKGS)
+	@touch $@
+
+# ---- objects -------------------------------------------------------------
+$(V_plain)/%.o: %.c | build/deps.stamp
+	@mkdir -p $(dir $@)
+	$(CC) $(STD) $(WARN) $(OPT) $(INCLUDES) $(DEP_CFLAGS) $(TEST_CFLAGS) -MMD -MP -c $< -o $@
+
+$(V_san)/%.o: %.c | build/deps.stamp
+	@mkdir -p $(dir $@)
+	$(CC) $(STD) $(WARN) -O1 -g $(SAN_FLAGS) $(INCLUDES) $(DEP_CFLAGS) $(TEST_CFLAGS) -MMD -MP -c $< -o $@
+
+LIB_SRC := $(MODEL_SRC) $(IO_SRC) $(filter-out cli/swim.c,$(CLI_SRC))
+
+$(V_plain)/libswim.a: $(call objs,$(V_plain),$(LIB_SRC))
+	@rm -f $@
+	ar rcs $@ $^
+$(V_san)/libswim.a: $(call objs,$(V_san),$(LIB_SRC))
+	@rm -f $@
+	ar rcs $@ $^
+
+bin/swim: $(V_plain)/cli/swim.o $(V_plain)/libswim.a
+	@mkdir -p bin
+	$(CC) $(OPT) -o $@ $^ $(DEP_LIBS)
+
+$(V_san)/bin/swim: $(V_san)/cli/swim.o $(V_san)/libswim.a
+	@mkdir -p $(dir $@)
+	$(CC) $(SAN_FLAGS) -o $@ $^ $(DEP_LIBS)
+
+# ---- tests ---------------------------------------------------------------
+TEST_NAMES := $(notdir $(basename $(TEST_SRC)))
+PLAIN_TESTS := $(addprefix $(V_plain)/tests/,$(TEST_NAMES))
+SAN_TESTS   := $(addprefix $(V_san)/tests/,$(TEST_NAMES))
+
+$(V_plain)/tests/%: $(V_plain)/tests/unit/%.o $(call objs,$(V_plain),$(TEST_SUPPORT)) $(V_plain)/libswim.a
+	@mkdir -p $(dir $@)
+	$(CC) $(OPT) -o $@ $^ $(DEP_LIBS) $(TEST_LIBS)
+$(V_san)/tests/%: $(V_san)/tests/unit/%.o $(call objs,$(V_san),$(TEST_SUPPORT)) $(V_san)/libswim.a
+	@mkdir -p $(dir $@)
+	$(CC) $(SAN_FLAGS) -o $@ $^ $(DEP_LIBS) $(TEST_LIBS)
+
+test: build/deps.stamp
+	@$(MAKE) --no-print-directory unit-tests cli-tests
+
+unit-tests: $(PLAIN_TESTS) $(SAN_TESTS)
+	@sh tests/run-unit.sh $(PLAIN_TESTS) $(SAN_TESTS)
+
+cli-tests: bin/swim $(V_san)/bin/swim
+	@sh tests/cli/run.sh bin/swim
+	@sh tests/cli/run.sh $(V_san)/bin/swim
+
+# ---- the default scenario ------------------------------------------------
+DEMO_OUT := out/demo
+demo: build/deps.stamp
+	@$(MAKE) --no-print-directory bin/swim
+	@mkdir -p $(DEMO_OUT)
+	./bin/swim simulate scenarios/paper_fig3.ini -o $(DEMO_OUT)/trajectory.csv --svg $(DEMO_OUT)/plot.svg
+	@echo "demo: trajectory in $(DEMO_OUT)/trajectory.csv, plot in $(DEMO_OUT)/plot.svg"
+
+clean:
+	rm -rf build bin out
+
+-include $(shell find build -name '*.d' 2>/dev/null)

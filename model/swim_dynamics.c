@@ -1,0 +1,75 @@
+#include "swim_dynamics.h"
+
+#include <math.h>
+
+void swim_rhs_ctx_dimensional(swim_rhs_ctx *x, const swim_coeffs *c,
+                              double current_x, double current_y)
+{
+    x->mode = -1.0;
+    x->current_x = current_x;
+    x->current_y = current_y;
+    x->lagged = c->flap_lag > 0;
+    x->inertia_ratio = c->inertia_ratio;
+    x->force = c->force_per_mass;
+    x->drag = c->drag_per_mass;
+    x->moment = c->moment_per_inertia;
+    x->sin_bp = c->sin_bp;
+    x->cos_bp = c->cos_bp;
+    x->flap_lag = c->flap_lag;
+}
+
+void swim_rhs_ctx_nondimensional(swim_rhs_ctx *x, const swim_coeffs_nd *c,
+                                 double current_x, double current_y)
+{
+    double v_unit = c->length * c->omega_ref;
+    x->mode = -1.0;
+    x->current_x = current_x / v_unit;
+    x->current_y = current_y / v_unit;
+    x->lagged = c->flap_lag > 0;
+    x->inertia_ratio = c->inertia_ratio;
+    x->force = c->c1;
+    x->drag = c->drag;
+    x->moment = c->c2;
+    x->sin_bp = c->sin_bp;
+    x->cos_bp = c->cos_bp;
+    x->flap_lag = c->flap_lag;
+}
+
+double swim_theta_dot(const swim_rhs_ctx *x, double t, const double *y)
+{
+    double phi, phi_dot;
+    swim_lobe_eval(&x->lobe, t, &phi, &phi_dot);
+    return y[SWIM_S_H] - x->inertia_ratio * phi_dot;
+}
+
+int swim_rhs(double t, const double *y, double *dydt, void *ctx)
+{
+    const swim_rhs_ctx *x = ctx;
+    double theta_dot = swim_theta_dot(x, t, y);
+    double q = x->mode * theta_dot * theta_dot;
+    double a_r, a_l;
+    if (x->lagged) {
+        a_r = y[SWIM_S_FLAP_R];
+        a_l = y[SWIM_S_FLAP_L];
+        double target_r = x->mode < 0 ? 1.0 : 0.0;
+        dydt[SWIM_S_FLAP_R] = (target_r - a_r) / x->flap_lag;
+        dydt[SWIM_S_FLAP_L] = ((1.0 - target_r) - a_l) / x->flap_lag;
+    } else {
+        a_r = x->mode < 0 ? 1.0 : 0.0;
+        a_l = 1.0 - a_r;
+    }
+    double fb_x = x->force * q * x->sin_bp * (a_r + a_l);
+    double fb_y = x->force * q * x->cos_bp * (a_l - a_r);
+    double c = cos(y[SWIM_S_THETA]), s = sin(y[SWIM_S_THETA]);
+    double ux = y[SWIM_S_VX] - x->current_x, uy = y[SWIM_S_VY] - x->current_y;
+    double drag = x->drag * sqrt(ux * ux + uy * uy);
+
+    dydt[SWIM_S_X] = y[SWIM_S_VX];
+    dydt[SWIM_S_Y] = y[SWIM_S_VY];
+    dydt[SWIM_S_THETA] = theta_dot;
+    dydt[SWIM_S_H] = -x->moment * q * (a_r + a_l);
+    dydt[SWIM_S_VX] = c * fb_x - s * fb_y - drag * ux;
+    dydt[SWIM_S_VY] = s * fb_x + c * fb_y - drag * uy;
+    dydt[SWIM_S_QTHETA] = y[SWIM_S_THETA];
+    return 0;
+}

@@ -1,0 +1,58 @@
+/* The servo input phi(t): eq. (10) of the paper. One gait cycle is a
+ * positive half-lobe at omega1 (duration pi/omega1) followed by a negative
+ * half-lobe at omega2 (duration pi/omega2). A gait is a sequence of
+ * segments, each repeating one (omega1, omega2) for a number of cycles. */
+#ifndef SWIM_GAIT_H
+#define SWIM_GAIT_H
+
+#include <stddef.h>
+#include "swim_status.h"
+
+#define SWIM_GAIT_MAX_SEGMENTS 256
+
+typedef struct {
+    double omega1, omega2;  /* rad/s */
+    int cycles;
+} swim_segment;
+
+typedef struct {
+    double amplitude;       /* A, rad */
+    int n_segments;
+    swim_segment segment[SWIM_GAIT_MAX_SEGMENTS];
+} swim_gait;
+
+/* One half-lobe: phi = sign A sin(omega (t - t_start)) on [t_start, t_end]. */
+typedef struct {
+    double t_start, t_end;
+    double omega;
+    double sign;            /* +1 first half, -1 second half */
+    double amplitude;
+} swim_lobe;
+
+double swim_gait_period(double omega1, double omega2);
+double swim_gait_duration(const swim_gait *g);
+long swim_gait_total_cycles(const swim_gait *g);
+
+/* Appends a segment; SWIM_ERR_INVALID when the table is full. */
+swim_status swim_gait_add(swim_gait *g, double omega1, double omega2, int cycles);
+
+/* Checks the frequencies and the servo rate limit A max(omega) <= max_rate;
+ * on failure *bad_segment is the index of the offending segment. */
+swim_status swim_gait_validate(const swim_gait *g, double max_rate,
+                               int *bad_segment, char *msg, size_t msg_size);
+
+/* The lobe `half` (0: positive, 1: negative) of a cycle starting at t0. */
+swim_lobe swim_lobe_make(double t0, double omega1, double omega2, int half,
+                         double amplitude);
+
+static inline double swim_lobe_phase(const swim_lobe *l, double t)
+{
+    return l->omega * (t - l->t_start);
+}
+
+void swim_lobe_eval(const swim_lobe *l, double t, double *phi, double *phi_dot);
+
+/* Integral of phi_dot^2 over one cycle (the effort figure): A^2 pi (w1+w2)/2. */
+double swim_gait_cycle_effort(double amplitude, double omega1, double omega2);
+
+#endif

@@ -1,0 +1,97 @@
+/* Robot and servo parameters, the `paper` preset, validation and the
+ * derived coefficients of the equations of motion (docs: README "Model"). */
+#ifndef SWIM_PARAMS_H
+#define SWIM_PARAMS_H
+
+#include <stddef.h>
+#include "swim_status.h"
+
+typedef struct {
+    double mass;            /* m, kg */
+    double flap_height;     /* b, m */
+    double flap_length;     /* L, m */
+    double radius;          /* R, m */
+    double water_density;   /* rho, kg/m^3 */
+    double wet_height;      /* h_wet, m */
+    double inertia_ratio;   /* I = I_in / (I_in + I_out) */
+    double inertia_total;   /* I_in + I_out, kg m^2 */
+    double flap_location;   /* beta, rad */
+    double flap_open;       /* psi, rad */
+    double lift_coeff;      /* c_L */
+    double drag_coeff;      /* c_D */
+    double flap_arm;        /* r_f, m */
+    double flap_open_time;  /* s; 0 = instant flaps */
+} swim_robot;
+
+typedef struct {
+    double amplitude;       /* A, rad */
+    double max_rate;        /* rad/s, |phi_dot| limit */
+} swim_servo;
+
+/* One scenario key of [robot] or [servo]: where it lives in the struct, the
+ * factor from the user's unit to SI, and the admissible range (in user
+ * units). Parsing and validation both read this table. */
+typedef struct {
+    const char *key;
+    size_t offset;
+    double to_si;
+    double min, max;
+    int min_open;           /* 1: the minimum itself is not allowed */
+    const char *meaning;
+} swim_param_desc;
+
+extern const swim_param_desc swim_robot_params[];
+extern const size_t swim_robot_param_count;
+extern const swim_param_desc swim_servo_params[];
+extern const size_t swim_servo_param_count;
+
+const swim_param_desc *swim_param_find(const swim_param_desc *table, size_t n,
+                                       const char *key);
+/* Checks one user-unit value against its descriptor; on failure writes why
+ * (without the key) into msg. */
+swim_status swim_param_check(const swim_param_desc *d, double user_value,
+                             char *msg, size_t msg_size);
+
+/* Presets by name ("paper"); SWIM_ERR_INVALID for an unknown name. */
+swim_status swim_robot_preset(const char *name, swim_robot *robot);
+void swim_servo_default(swim_servo *servo);
+
+/* Validates every field; on failure *bad_key names the scenario key. */
+swim_status swim_robot_validate(const swim_robot *r, const char **bad_key,
+                                char *msg, size_t msg_size);
+swim_status swim_servo_validate(const swim_servo *s, const char **bad_key,
+                                char *msg, size_t msg_size);
+
+/* Coefficients of the dimensional equations (model.md). */
+typedef struct {
+    double alpha_lift;      /* 1/2 rho c_L b L (R + L/2)^2 */
+    double alpha_drag;      /* 1/2 rho c_D pi R h_wet */
+    double force_per_mass;  /* alpha_L / m */
+    double drag_per_mass;   /* alpha_D / m */
+    double moment_per_inertia; /* alpha_L (R cos psi + r_f) / (I_in + I_out) */
+    double inertia_ratio;   /* I */
+    double sin_bp, cos_bp;  /* sin, cos (beta + psi) */
+    double flap_lag;        /* first-order lag time constant of a flap, s */
+} swim_coeffs;
+
+/* Coefficients of the non-dimensional form (time 1/omega, length L),
+ * computed from the paper's printed formulas for c1 and c2. */
+typedef struct {
+    double c1, c2;          /* paper (7)-(9) */
+    double drag;            /* alpha_D L / m */
+    double inertia_ratio;
+    double sin_bp, cos_bp;
+    double flap_lag;        /* flap lag in units of 1/omega_ref */
+    double length;          /* L, m: the length unit */
+    double omega_ref;       /* rad/s: the inverse time unit */
+} swim_coeffs_nd;
+
+void swim_coeffs_from_robot(const swim_robot *r, swim_coeffs *c);
+void swim_coeffs_nd_from_robot(const swim_robot *r, double omega_ref,
+                               swim_coeffs_nd *c);
+
+/* The flap's force follows a first-order lag that reaches 95 % of its
+ * final value after flap_open_time: lag = flap_open_time / 3. */
+double swim_flap_lag_from_open_time(double flap_open_time);
+
+#endif

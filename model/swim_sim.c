@@ -1,0 +1,316 @@
+#include "swim_sim.h"
+
+#include <math.h>
+#include <string.h>
+
+#define MAX_SWITCHES_PER_LOBE 64
+
+void swim_sim_settings_default(swim_sim_settings *s)
+{
+    s->rtol = 1e-8;
+    s->atol = 1e-10;
+    s->sample_dt = 0.01;
+    s->form = SWIM_FORM_DIMENSIONAL;
+    s->omega_ref = 5.0;
+    s->max_steps_per_cycle = 1000000;
+    s->current_x = 0.0;
+    s->current_y = 0.0;
+}
+
+swim_status swim_sim_init(swim_sim *sim, const swim_robot *robot,
+                          double amplitude, const swim_sim_settings *set,
+                          swim_pose start)
+{
+    memset(sim, 0, sizeof *sim);
+    sim->set = *set;
+    sim->robot = *robot;
+    sim->amplitude = amplitude;
+    if (!(set->rtol > 0 && set->atol > 0 && isfinite(set->rtol) &&
+          isfinite(set->atol)))
+        return SWIM_ERR_INVALID;
+    if (set->form == SWIM_FORM_NONDIMENSIONAL) {
+        if (!(set->omega_ref > 0 && isfinite(set->omega_ref)))
+            return SWIM_ERR_INVALID;
+        swim_coeffs_nd c;
+        swim_coeffs_nd_from_robot(robot, set->omega_ref, &c);
+        swim_rhs_ctx_nondimensional(&sim->rhs, &c, set->current_x,
+                                    set->current_y);
+        sim->t_unit = 1.0 / set->omega_ref;
+        sim->l_unit = robot->flap_length;
+    } else {
+        swim_coeffs c;
+        swim_coeffs_from_robot(robot, &c);
+        swim_rhs_ctx_dimensional(&sim->rhs, &c, set->current_x, set->current_y);
+        sim->t_unit = 1.0;
+        sim->l_unit = 1.0;
+    }
+    int n = sim->rhs.lagged ? SWIM_S_DIM_LAGGED : SWIM_S_DIM_INSTANT;
+    swim_ode_init(&sim->ode, n, swim_rhs, &sim->rhs, set->rtol, set->atol);
+    sim->y[SWIM_S_X] = start.x / sim->l_unit;
+    sim->y[SWIM_S_Y] = start.y / sim->l_unit;
+    sim->y[SWIM_S_THETA] = start.theta;
+    /* At rest: the lobe that starts the first cycle is set by swim_sim_cycle;
+     * until then phi = phi_dot = 0. */
+    sim->rhs.lobe = swim_lobe_make(0.0, 1.0, 1.0, 0, 0.0);
+    return SWIM_OK;
+}
+
+/* Converts an integration-unit state to SI. */
+static void to_si(const swim_sim *sim, const double *y, double *out)
+{
+    double v_unit = sim->l_unit / sim->t_unit;
+    for (int i = 0; i < SWIM_S_COUNT; i++)
+        out[i] = y[i];
+    out[SWIM_S_X] *= sim->l_unit;
+    out[SWIM_S_Y] *= sim->l_unit;
+    out[SWIM_S_H] /= sim->t_unit;
+    out[SWIM_S_VX] *= v_unit;
+    out[SWIM_S_VY] *= v_unit;
+    out[SWIM_S_QTHETA] *= sim->t_unit;
+}
+
+static int open_flap(const swim_sim *sim, const double *y)
+{
+    if (!sim->rhs.lagged)
+        return (int)sim->rhs.mode;
+    if (y[SWIM_S_FLAP_R] > 0.5)
+        return -1;
+    if (y[SWIM_S_FLAP_L] > 0.5)
+        return 1;
+    return 0;
+}
+
+static void make_sample(const swim_sim *sim, double t, const double *y,
+                        swim_sample *s)
+{
+    double si[SWIM_S_COUNT], phi, phi_dot;
+    to_si(sim, y, si);
+    swim_lobe_eval(&sim->rhs.lobe, t, &phi, &phi_dot);
+    s->t = t * sim->t_unit;
+    s->x = si[SWIM_S_X];
+    s->y = si[SWIM_S_Y];
+    s->theta = si[SWIM_S_THETA];
+    s->theta_dot = (y[SWIM_S_H] - sim->rhs.inertia_ratio * phi_dot) / sim->t_unit;
+    s->phi = phi;
+    s->phi_dot = phi_dot / sim->t_unit;
+    s->vx = si[SWIM_S_VX];
+    s->vy = si[SWIM_S_VY];
+    s->open_flap = open_flap(sim, y);
+}
+
+static double sample_time(const swim_sim *sim, long k)
+{
+    return (double)k * sim->set.sample_dt / sim->t_unit;
+}
+
+/* Emits the grid samples in [ode.t_prev, t_end) from the dense output. */
+static void emit_samples(swim_sim *sim, double t_end, const swim_observer *obs)
+{
+    if (!obs || !obs->on_sample || !(sim->set.sample_dt > 0))
+        return;
+    double y[SWIM_S_COUNT] = {0};
+    swim_sample s;
+    for (;;) {
+        double ts = sample_time(sim, sim->next_sample);
+        if (!(ts < t_end))
+            break;
+        swim_ode_dense(&sim->ode, ts, y);
+        make_sample(sim, ts, y, &s);
+        obs->on_sample(obs->user, &s);
+        sim->next_sample++;
+    }
+}
+
+/* s theta_dot on the dense output: positive while mode s holds. */
+static double switch_fn(const swim_sim *sim, double t)
+{
+    double phi, phi_dot;
+    swim_lobe_eval(&sim->rhs.lobe, t, &phi, &phi_dot);
+    double h = swim_ode_dense1(&sim->ode, SWIM_S_H, t);
+    return sim->rhs.mode * (h - sim->rhs.inertia_ratio * phi_dot);
+}
+
+/* Brackets [a, b] with g(a) > 0 >= g(b) down to round-off in t by the
+ * Anderson-Bjorck variant of regula falsi; returns b, on the new side. */
+static double locate_switch(const swim_sim *sim, double a, double ga, double b,
+                            double gb)
+{
+    for (int it = 0; it < 200; it++) {
+        double tol = 4 * 2.2e-16 * fmax(fabs(a), fabs(b)) + 1e-300;
+        if (b - a <= tol || gb == 0.0)
+            break;
+        double m = b - gb * (b - a) / (gb - ga);
+        if (!(m > a && m < b))
+            m = 0.5 * (a + b);
+        /* Keep the bracket shrinking on both sides. */
+        if (m - a < 1e-3 * (b - a) || b - m < 1e-3 * (b - a))
+            m = 0.5 * (a + b);
+        double gm = switch_fn(sim, m);
+        if (gm > 0) {
+            double f = 1.0 - gm / ga;
+            gb *= f > 0 ? f : 0.5;
+            a = m;
+            ga = gm;
+        } else {
+            b = m;
+            gb = gm;
+        }
+    }
+    return b;
+}
+
+/* The first sign change of the switch function over the last step, checked
+ * at four points so that two switches inside one step are not missed. */
+static int find_switch(const swim_sim *sim, double *t_switch)
+{
+    double a = sim->ode.t_prev, ga = switch_fn(sim, a);
+    if (!(ga > 0))
+        ga = 1e-300; /* restarted exactly on a switch */
+    for (int k = 1; k <= 4; k++) {
+        double b = k == 4 ? sim->ode.t : sim->ode.t_prev + 0.25 * k * sim->ode.h_prev;
+        double gb = switch_fn(sim, b);
+        if (gb < 0) {
+            *t_switch = locate_switch(sim, a, ga, b, gb);
+            return 1;
+        }
+        a = b;
+        ga = gb > 0 ? gb : 1e-300;
+    }
+    return 0;
+}
+
+static void set_mode_from_state(swim_sim *sim)
+{
+    double phi, phi_dot;
+    swim_lobe_eval(&sim->rhs.lobe, sim->t, &phi, &phi_dot);
+    double theta_dot = sim->y[SWIM_S_H] - sim->rhs.inertia_ratio * phi_dot;
+    if (theta_dot != 0.0)
+        sim->rhs.mode = theta_dot > 0 ? 1.0 : -1.0;
+    else /* the servo drives the outer body the other way */
+        sim->rhs.mode = phi_dot > 0 ? -1.0 : 1.0;
+}
+
+static void track_theta(swim_cycle *c, double theta)
+{
+    if (theta < c->theta_min)
+        c->theta_min = theta;
+    if (theta > c->theta_max)
+        c->theta_max = theta;
+}
+
+static swim_status swim_lobe_run(swim_sim *sim, const swim_lobe *lobe,
+                                 const swim_observer *obs, swim_cycle *c,
+                                 long *steps)
+{
+    swim_status st;
+    sim->rhs.lobe = *lobe;
+    set_mode_from_state(sim);
+    if ((st = swim_ode_restart(&sim->ode, sim->t, sim->y)) != SWIM_OK)
+        return st;
+    int switches = 0;
+    while (sim->ode.t < lobe->t_end) {
+        if (++*steps > sim->set.max_steps_per_cycle)
+            return SWIM_ERR_MAX_STEPS;
+        if ((st = swim_ode_step(&sim->ode, lobe->t_end)) != SWIM_OK)
+            return st;
+        double t_switch;
+        if (find_switch(sim, &t_switch)) {
+            if (++switches > MAX_SWITCHES_PER_LOBE)
+                return SWIM_ERR_CHATTER;
+            emit_samples(sim, t_switch, obs);
+            double y[SWIM_S_COUNT] = {0};
+            swim_ode_dense(&sim->ode, t_switch, y);
+            for (int i = 0; i < sim->ode.n; i++)
+                sim->y[i] = y[i];
+            sim->t = t_switch;
+            sim->rhs.mode = -sim->rhs.mode;
+            sim->counts.events++;
+            c->flap_switches++;
+            track_theta(c, sim->y[SWIM_S_THETA]);
+            if (t_switch >= lobe->t_end)
+                break;
+            if ((st = swim_ode_restart(&sim->ode, sim->t, sim->y)) != SWIM_OK)
+                return st;
+            continue;
+        }
+        emit_samples(sim, sim->ode.t, obs);
+        sim->t = sim->ode.t;
+        for (int i = 0; i < sim->ode.n; i++)
+            sim->y[i] = sim->ode.y[i];
+    }
+    sim->t = lobe->t_end;
+    track_theta(c, sim->y[SWIM_S_THETA]);
+    return SWIM_OK;
+}
+
+swim_status swim_sim_cycle(swim_sim *sim, double omega1, double omega2,
+                           const swim_observer *obs, swim_cycle *out)
+{
+    swim_cycle c;
+    swim_status st = SWIM_OK;
+    long steps = 0;
+    double w1 = omega1 * sim->t_unit, w2 = omega2 * sim->t_unit;
+    double t0 = sim->t;
+
+    memset(&c, 0, sizeof c);
+    c.index = sim->cycle_index;
+    c.omega1 = omega1;
+    c.omega2 = omega2;
+    sim->y[SWIM_S_QTHETA] = 0.0;
+    swim_sim_state_si(sim, c.state_start);
+    c.t_start = t0 * sim->t_unit;
+    c.theta_start = c.theta_min = c.theta_max = sim->y[SWIM_S_THETA];
+
+    for (int half = 0; half < 2 && st == SWIM_OK; half++) {
+        swim_lobe lobe = swim_lobe_make(t0, w1, w2, half, sim->amplitude);
+        st = swim_lobe_run(sim, &lobe, obs, &c, &steps);
+    }
+    sim->counts.ode = sim->ode.counts;
+    if (st != SWIM_OK)
+        return st;
+    swim_sim_state_si(sim, c.state_end);
+    c.t_end = sim->t * sim->t_unit;
+    c.theta_mean = sim->y[SWIM_S_QTHETA] / (sim->t - t0);
+    sim->cycle_index++;
+    sim->counts.cycles++;
+    if (obs && obs->on_cycle)
+        obs->on_cycle(obs->user, &c);
+    if (out)
+        *out = c;
+    return SWIM_OK;
+}
+
+swim_status swim_sim_gait(swim_sim *sim, const swim_gait *gait,
+                          const swim_observer *obs)
+{
+    for (int i = 0; i < gait->n_segments; i++) {
+        const swim_segment *seg = &gait->segment[i];
+        for (int k = 0; k < seg->cycles; k++) {
+            swim_status st = swim_sim_cycle(sim, seg->omega1, seg->omega2, obs,
+                                            NULL);
+            if (st != SWIM_OK)
+                return st;
+        }
+    }
+    if (obs && obs->on_sample) {
+        swim_sample s;
+        swim_sim_sample_now(sim, &s);
+        obs->on_sample(obs->user, &s);
+    }
+    return SWIM_OK;
+}
+
+void swim_sim_state_si(const swim_sim *sim, double *state)
+{
+    to_si(sim, sim->y, state);
+}
+
+double swim_sim_time(const swim_sim *sim)
+{
+    return sim->t * sim->t_unit;
+}
+
+void swim_sim_sample_now(const swim_sim *sim, swim_sample *s)
+{
+    make_sample(sim, sim->t, sim->y, s);
+}

@@ -1,0 +1,91 @@
+/* The simulation driver: runs the full model cycle by cycle through a gait.
+ *
+ * Every half-lobe of phi is integrated as its own interval, so the
+ * integrator lands exactly on each breakpoint (where phi_dot jumps) and
+ * restarts there; the flap switch theta_dot = 0 is located on the dense
+ * output and the flap mode flips at the located time. Samples on a fixed
+ * time grid come from the dense output, never from extra steps. */
+#ifndef SWIM_SIM_H
+#define SWIM_SIM_H
+
+#include "swim_dynamics.h"
+#include "swim_ode.h"
+
+typedef enum { SWIM_FORM_DIMENSIONAL = 0, SWIM_FORM_NONDIMENSIONAL } swim_form;
+
+typedef struct {
+    double rtol, atol;      /* integrator tolerances, see swim_ode.h */
+    double sample_dt;       /* s between output samples; <= 0: none */
+    swim_form form;
+    double omega_ref;       /* rad/s, time unit of the non-dimensional form */
+    long max_steps_per_cycle;
+    double current_x, current_y; /* uniform water current, m/s */
+} swim_sim_settings;
+
+void swim_sim_settings_default(swim_sim_settings *s);
+
+typedef struct {
+    double x, y, theta;     /* m, m, rad */
+} swim_pose;
+
+/* One output row (SI units), the columns of the trajectory CSV. */
+typedef struct {
+    double t, x, y, theta, theta_dot, phi, phi_dot, vx, vy;
+    int open_flap;          /* -1 right, +1 left, 0 none */
+} swim_sample;
+
+/* One gait cycle as swum (SI units). */
+typedef struct {
+    long index;
+    double omega1, omega2;
+    double t_start, t_end;
+    double theta_start, theta_mean, theta_min, theta_max;
+    double state_start[SWIM_S_COUNT], state_end[SWIM_S_COUNT];
+    int flap_switches;
+} swim_cycle;
+
+typedef struct {
+    void (*on_sample)(void *user, const swim_sample *s);
+    void (*on_cycle)(void *user, const swim_cycle *c);
+    void *user;
+} swim_observer;
+
+typedef struct {
+    swim_ode_counts ode;
+    long events;            /* located flap switches */
+    long cycles;
+} swim_sim_counts;
+
+typedef struct {
+    swim_sim_settings set;
+    swim_robot robot;
+    double amplitude;
+    swim_rhs_ctx rhs;
+    swim_ode ode;
+    double t_unit, l_unit;  /* SI value of one integration time / length unit */
+    double t;               /* integration time */
+    double y[SWIM_S_COUNT]; /* integration units */
+    long cycle_index;
+    long next_sample;
+    swim_sim_counts counts;
+} swim_sim;
+
+/* Starts at rest at the pose (model.md: both bodies still, h = 0). */
+swim_status swim_sim_init(swim_sim *sim, const swim_robot *robot,
+                          double amplitude, const swim_sim_settings *set,
+                          swim_pose start);
+
+/* Swims one cycle of (omega1, omega2) from the current state. */
+swim_status swim_sim_cycle(swim_sim *sim, double omega1, double omega2,
+                           const swim_observer *obs, swim_cycle *out);
+
+/* Swims the whole gait and emits the final sample (the last CSV row). */
+swim_status swim_sim_gait(swim_sim *sim, const swim_gait *gait,
+                          const swim_observer *obs);
+
+/* The current state (SI units) and a sample of it. */
+void swim_sim_state_si(const swim_sim *sim, double *state);
+double swim_sim_time(const swim_sim *sim);
+void swim_sim_sample_now(const swim_sim *sim, swim_sample *s);
+
+#endif
