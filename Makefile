@@ -6,6 +6,7 @@ CC      ?= cc
 STD     := -std=c11 -D_DEFAULT_SOURCE
 WARN    := -Wall -Wextra -Werror -Wshadow -Wstrict-prototypes -Wmissing-prototypes
 OPT     ?= -O2 -g
+OMP     := -fopenmp
 DEB_PKGS := pkg-config libinih-dev libcmocka-dev libnlopt-dev libcjson-dev
 
 # Evaluated when a recipe runs, i.e. after build/deps.stamp has installed
@@ -50,11 +51,11 @@ build/deps.stamp: scripts/ensure-deps.sh
 # ---- objects -------------------------------------------------------------
 $(V_plain)/%.o: %.c | build/deps.stamp
 	@mkdir -p $(dir $@)
-	$(CC) $(STD) $(WARN) $(OPT) $(INCLUDES) $(DEP_CFLAGS) $(TEST_CFLAGS) -MMD -MP -c $< -o $@
+	$(CC) $(STD) $(WARN) $(OPT) $(OMP) $(INCLUDES) $(DEP_CFLAGS) $(TEST_CFLAGS) -MMD -MP -c $< -o $@
 
 $(V_san)/%.o: %.c | build/deps.stamp
 	@mkdir -p $(dir $@)
-	$(CC) $(STD) $(WARN) -O1 -g $(SAN_FLAGS) $(INCLUDES) $(DEP_CFLAGS) $(TEST_CFLAGS) -MMD -MP -c $< -o $@
+	$(CC) $(STD) $(WARN) -O1 -g $(OMP) $(SAN_FLAGS) $(INCLUDES) $(DEP_CFLAGS) $(TEST_CFLAGS) -MMD -MP -c $< -o $@
 
 LIB_SRC := $(MODEL_SRC) $(IO_SRC) $(filter-out cli/swim.c,$(CLI_SRC))
 
@@ -67,11 +68,11 @@ $(V_san)/libswim.a: $(call objs,$(V_san),$(LIB_SRC))
 
 bin/swim: $(V_plain)/cli/swim.o $(V_plain)/libswim.a
 	@mkdir -p bin
-	$(CC) $(OPT) -o $@ $^ $(DEP_LIBS)
+	$(CC) $(OPT) $(OMP) -o $@ $^ $(DEP_LIBS)
 
 $(V_san)/bin/swim: $(V_san)/cli/swim.o $(V_san)/libswim.a
 	@mkdir -p $(dir $@)
-	$(CC) $(SAN_FLAGS) -o $@ $^ $(DEP_LIBS)
+	$(CC) $(OMP) $(SAN_FLAGS) -o $@ $^ $(DEP_LIBS)
 
 # ---- tests ---------------------------------------------------------------
 TEST_NAMES := $(notdir $(basename $(TEST_SRC)))
@@ -80,10 +81,10 @@ SAN_TESTS   := $(addprefix $(V_san)/tests/,$(TEST_NAMES))
 
 $(V_plain)/tests/%: $(V_plain)/tests/unit/%.o $(call objs,$(V_plain),$(TEST_SUPPORT)) $(V_plain)/libswim.a
 	@mkdir -p $(dir $@)
-	$(CC) $(OPT) -o $@ $^ $(DEP_LIBS) $(TEST_LIBS)
+	$(CC) $(OPT) $(OMP) -o $@ $^ $(DEP_LIBS) $(TEST_LIBS)
 $(V_san)/tests/%: $(V_san)/tests/unit/%.o $(call objs,$(V_san),$(TEST_SUPPORT)) $(V_san)/libswim.a
 	@mkdir -p $(dir $@)
-	$(CC) $(SAN_FLAGS) -o $@ $^ $(DEP_LIBS) $(TEST_LIBS)
+	$(CC) $(OMP) $(SAN_FLAGS) -o $@ $^ $(DEP_LIBS) $(TEST_LIBS)
 
 test: build/deps.stamp
 	@$(MAKE) --no-print-directory unit-tests cli-tests

@@ -1,0 +1,37 @@
+/* What every subcommand shares: exit codes, error lines, scenario loading
+ * with -s overrides, and the atomic output files. */
+#ifndef SWIM_CLI_COMMON_H
+#define SWIM_CLI_COMMON_H
+
+#include "swim_outfile.h"
+#include "swim_scenario.h"
+
+enum { SWIM_EXIT_OK = 0, SWIM_EXIT_RUN = 1, SWIM_EXIT_USAGE = 2 };
+
+#define SWIM_CLI_MAX_OVERRIDES 256
+
+typedef struct {
+    const char *scenario;
+    const char *overrides[SWIM_CLI_MAX_OVERRIDES];
+    int n_overrides;
+} swim_cli_input;
+
+/* Prints "swim CMD: message" on stderr; returns the exit code given. */
+int swim_cli_error(const char *cmd, int code, const char *fmt, ...)
+    __attribute__((format(printf, 3, 4)));
+
+/* Adds a -s override; returns 0 when there are too many. */
+int swim_cli_add_override(swim_cli_input *in, const char *assignment);
+
+/* Loads the scenario with its overrides; on failure prints the error line
+ * and returns SWIM_EXIT_USAGE, else SWIM_EXIT_OK. */
+int swim_cli_load(const char *cmd, const swim_cli_input *in, swim_scenario *sc);
+
+/* Human-readable integration failure with the time it happened. */
+int swim_cli_run_failed(const char *cmd, swim_status st, double t);
+
+typedef int (*swim_cli_command)(int argc, char **argv);
+int swim_cmd_simulate(int argc, char **argv);
+int swim_cmd_sweep(int argc, char **argv);
+
+#endif

@@ -1,0 +1,170 @@
+/* swim simulate: the full model, open loop, through the scenario's gait. */
+#include <getopt.h>
+#include <math.h>
+#include <stdio.h>
+#include <stdlib.h>
+#include <time.h>
+
+#include "cli_common.h"
+#include "swim_csv.h"
+#include "swim_plot.h"
+
+static const char *const help =
+    "usage: swim simulate SCENARIO [-s section.key=value]... [-o trajectory.csv]\n"
+    "                     [--svg plot.svg]\n\n"
+    "Runs the full model from rest through the scenario's [gait] and writes the\n"
+    "trajectory CSV (t,x,y,theta,theta_dot,phi,phi_dot,vx,vy,open_flap; SI units,\n"
+    "radians; one row per [sim] sample_dt and a last row at the final time).\n\n"
+    "  -s, --set S.K=V   override a scenario key (repeatable)\n"
+    "  -o, --output F    write the CSV to F (default: standard output)\n"
+    "      --svg F       write a plot: path with heading arrows, x, y, theta, phi(t)\n"
+    "  -h, --help        this text\n\n"
+    "A summary goes to standard error. Outputs are written whole or not at all.\n";
+
+/* Where the run's samples and cycles go: the CSV, the plot's trace, and
+ * the last two cycles for the summary. */
+typedef struct {
+    FILE *csv;
+    swim_trace *trace;
+    swim_cycle last, prev;
+    long cycles;
+} sink;
+
+static void on_sample(void *user, const swim_sample *s)
+{
+    sink *k = user;
+    swim_csv_trajectory_row(k->csv, s);
+    swim_trace_add(k->trace, s);
+}
+
+static void on_cycle(void *user, const swim_cycle *c)
+{
+    sink *k = user;
+    k->prev = k->last;
+    k->last = *c;
+    k->cycles++;
+}
+
+static double wall_seconds(void)
+{
+    struct timespec ts;
+    clock_gettime(CLOCK_MONOTONIC, &ts);
+    return ts.tv_sec + 1e-9 * ts.tv_nsec;
+}
+
+static void summary(const swim_sim *sim, const swim_cycle *last,
+                    const swim_cycle *prev, double wall)
+{
+    double st[SWIM_S_COUNT];
+    swim_sim_state_si(sim, st);
+    fprintf(stderr,
+            "simulated %ld cycles, %.4g s: x = %.6g m, y = %.6g m, theta = %.4f deg\n",
+            sim->counts.cycles, swim_sim_time(sim), st[SWIM_S_X], st[SWIM_S_Y],
+            st[SWIM_S_THETA] * 180 / M_PI);
+    if (prev)
+        fprintf(stderr, "last cycle: mean heading %.4f deg, change %.4f deg/cycle\n",
+                last->theta_mean * 180 / M_PI,
+                (last->theta_mean - prev->theta_mean) * 180 / M_PI);
+    fprintf(stderr,
+            "integrator: %ld steps (%ld rejected), %ld rhs evaluations, %ld flap "
+            "switches, %.3f s wall\n",
+            sim->counts.ode.steps, sim->counts.ode.rejected,
+            sim->counts.ode.rhs_evals, sim->counts.events, wall);
+}
+
+int swim_cmd_simulate(int argc, char **argv)
+{
+    static const struct option opts[] = {
+        {"set", required_argument, 0, 's'},
+        {"output", required_argument, 0, 'o'},
+        {"svg", required_argument, 0, 'g'},
+        {"help", no_argument, 0, 'h'},
+        {0, 0, 0, 0},
+    };
+    const char *cmd = "simulate";
+    swim_cli_input in = {0};
+    const char *out_path = NULL, *svg_path = NULL;
+    int c;
+    opterr = 0;
+    optind = 1;
+    while ((c = getopt_long(argc, argv, "s:o:h", opts, NULL)) != -1) {
+        switch (c) {
+        case 's':
+            if (!swim_cli_add_override(&in, optarg))
+                return swim_cli_error(cmd, SWIM_EXIT_USAGE, "too many -s overrides");
+            break;
+        case 'o': out_path = optarg; break;
+        case 'g': svg_path = optarg; break;
+        case 'h': fputs(help, stdout); return SWIM_EXIT_OK;
+        default:
+            return swim_cli_error(cmd, SWIM_EXIT_USAGE,
+                                  "bad option '%s' (see swim simulate --help)",
+                                  argv[optind - 1]);
+        }
+    }
+    if (optind != argc - 1)
+        return swim_cli_error(cmd, SWIM_EXIT_USAGE,
+                              "expected one SCENARIO file (see swim simulate --help)");
+    in.scenario = argv[optind];
+
+    swim_scenario sc;
+    int rc = swim_cli_load(cmd, &in, &sc);
+    if (rc != SWIM_EXIT_OK)
+        return rc;
+
+    swim_error err;
+    swim_outfile csv_out = {0};
+    FILE *csv = stdout;
+    if (out_path) {
+        if (swim_outfile_open(&csv_out, out_path, &err) != SWIM_OK)
+            return swim_cli_error(cmd, SWIM_EXIT_USAGE, "%s", err.msg);
+        csv = csv_out.f;
+    }
+    swim_trace *trace = malloc(sizeof *trace);
+    if (!trace) {
+        swim_outfile_abort(&csv_out);
+        return swim_cli_error(cmd, SWIM_EXIT_RUN, "out of memory");
+    }
+    swim_trace_init(trace);
+    swim_csv_trajectory_header(csv);
+
+    sink k = {.csv = csv, .trace = trace};
+    swim_observer obs = {on_sample, on_cycle, &k};
+    swim_sim sim;
+    double t_wall = wall_seconds();
+    swim_status st = swim_sim_init(&sim, &sc.robot, sc.servo.amplitude, &sc.sim,
+                                   sc.initial);
+    if (st == SWIM_OK)
+        st = swim_sim_gait(&sim, &sc.gait, &obs);
+    t_wall = wall_seconds() - t_wall;
+    if (st != SWIM_OK) {
+        swim_outfile_abort(&csv_out);
+        free(trace);
+        return swim_cli_run_failed(cmd, st, swim_sim_time(&sim));
+    }
+    rc = SWIM_EXIT_OK;
+    if (svg_path) {
+        swim_outfile svg;
+        if (swim_outfile_open(&svg, svg_path, &err) != SWIM_OK) {
+            rc = swim_cli_error(cmd, SWIM_EXIT_USAGE, "%s", err.msg);
+        } else {
+            char title[400];
+            snprintf(title, sizeof title, "swim simulate %s", sc.path);
+            swim_plot_trajectory(svg.f, trace, title);
+            if (swim_outfile_commit(&svg, &err) != SWIM_OK)
+                rc = swim_cli_error(cmd, SWIM_EXIT_RUN, "%s", err.msg);
+        }
+    }
+    free(trace);
+    if (out_path) {
+        if (rc != SWIM_EXIT_OK)
+            swim_outfile_abort(&csv_out);
+        else if (swim_outfile_commit(&csv_out, &err) != SWIM_OK)
+            return swim_cli_error(cmd, SWIM_EXIT_RUN, "%s", err.msg);
+    } else if (fflush(stdout) != 0) {
+        return swim_cli_error(cmd, SWIM_EXIT_RUN, "writing standard output failed");
+    }
+    if (rc == SWIM_EXIT_OK)
+        summary(&sim, &k.last, k.cycles > 1 ? &k.prev : NULL, t_wall);
+    return rc;
+}

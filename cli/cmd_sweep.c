@@ -1,0 +1,260 @@
+/* swim sweep: one scenario key over a range, one row of gait figures per
+ * value (the paper's Fig. 4). Points run in parallel (OpenMP). */
+#include <getopt.h>
+#include <math.h>
+#include <stdio.h>
+#include <stdlib.h>
+#include <string.h>
+
+#include "cli_common.h"
+#include "swim_plot.h"
+
+static const char *const help =
+    "usage: swim sweep SCENARIO -p section.key --from A --to B --steps N\n"
+    "                  [-s section.key=value]... [-o sweep.csv] [--svg plot.svg]\n\n"
+    "Runs the scenario's gait once for each of N evenly spaced values of the\n"
+    "key (A and B included) and writes one CSV row per value:\n"
+    "  value                     the swept key, in the key's own unit\n"
+    "  mean_forward_speed        m/s along the cycle-mean heading, second half of the run\n"
+    "  max_forward_speed         m/s, largest body-forward (body +y) velocity, same window\n"
+    "  theta_amplitude           rad, half the peak-to-peak rocking of theta, last cycle\n"
+    "  heading_change_per_cycle  rad, change of the cycle-mean heading, last cycle\n"
+    "  period                    s, of the last cycle\n\n"
+    "  -p, --param S.K   the key to sweep (any scenario key)\n"
+    "      --from A, --to B, --steps N   the values (N >= 2, or 1 with A = B)\n"
+    "  -s, --set S.K=V   override a scenario key (repeatable)\n"
+    "  -o, --output F    CSV file (default: standard output)\n"
+    "      --svg F       plot every column against the value\n"
+    "  -h, --help        this text\n\n"
+    "Every value is checked before any is run; the gait needs at least 2 cycles.\n";
+
+typedef struct {
+    long steady_from;       /* first cycle of the measuring window */
+    double t0, x0, y0;
+    double heading_sum;
+    long steady_cycles;
+    double max_forward;
+    swim_cycle last, prev;
+} figures;
+
+static void on_cycle(void *user, const swim_cycle *c)
+{
+    figures *f = user;
+    f->prev = f->last;
+    f->last = *c;
+    if (c->index == f->steady_from) {
+        f->t0 = c->t_start;
+        f->x0 = c->state_start[SWIM_S_X];
+        f->y0 = c->state_start[SWIM_S_Y];
+    }
+    if (c->index >= f->steady_from) {
+        f->heading_sum += c->theta_mean;
+        f->steady_cycles++;
+    }
+}
+
+static void on_sample(void *user, const swim_sample *s)
+{
+    figures *f = user;
+    if (f->last.index + 1 < f->steady_from)
+        return;
+    double v = -sin(s->theta) * s->vx + cos(s->theta) * s->vy;
+    if (v > f->max_forward)
+        f->max_forward = v;
+}
+
+typedef struct {
+    double value;
+    double row[5];
+    swim_status status;
+    double t_fail;
+} point;
+
+static void run_point(const swim_scenario *sc, point *p)
+{
+    long n = swim_gait_total_cycles(&sc->gait);
+    figures f;
+    memset(&f, 0, sizeof f);
+    f.steady_from = n - (n / 2 > 1 ? n / 2 : 1);
+    f.last.index = -1;
+    f.max_forward = -INFINITY;
+    swim_observer obs = {on_sample, on_cycle, &f};
+    swim_sim sim;
+    p->status = swim_sim_init(&sim, &sc->robot, sc->servo.amplitude, &sc->sim,
+                              sc->initial);
+    if (p->status == SWIM_OK)
+        p->status = swim_sim_gait(&sim, &sc->gait, &obs);
+    p->t_fail = swim_sim_time(&sim);
+    if (p->status != SWIM_OK)
+        return;
+    double hm = f.heading_sum / f.steady_cycles;
+    double dx = f.last.state_end[SWIM_S_X] - f.x0;
+    double dy = f.last.state_end[SWIM_S_Y] - f.y0;
+    p->row[0] = (-sin(hm) * dx + cos(hm) * dy) / (f.last.t_end - f.t0);
+    p->row[1] = f.max_forward;
+    p->row[2] = 0.5 * (f.last.theta_max - f.last.theta_min);
+    p->row[3] = f.last.theta_mean - f.prev.theta_mean;
+    p->row[4] = f.last.t_end - f.last.t_start;
+}
+
+static const char *const columns[] = {
+    "mean_forward_speed", "max_forward_speed", "theta_amplitude",
+    "heading_change_per_cycle", "period",
+};
+
+static int write_csv(FILE *f, const point *pts, int n)
+{
+    fputs("value", f);
+    for (int j = 0; j < 5; j++)
+        fprintf(f, ",%s", columns[j]);
+    fputc('\n', f);
+    for (int i = 0; i < n; i++) {
+        fprintf(f, "%.10g", pts[i].value);
+        for (int j = 0; j < 5; j++)
+            fprintf(f, ",%.10g", pts[i].row[j]);
+        fputc('\n', f);
+    }
+    return ferror(f) ? -1 : 0;
+}
+
+static int write_svg(const char *cmd, const char *path, const char *param,
+                     const point *pts, int n)
+{
+    swim_error err;
+    swim_outfile of;
+    if (swim_outfile_open(&of, path, &err) != SWIM_OK)
+        return swim_cli_error(cmd, SWIM_EXIT_USAGE, "%s", err.msg);
+    double *buf = malloc(sizeof(double) * n * 6);
+    if (!buf) {
+        swim_outfile_abort(&of);
+        return swim_cli_error(cmd, SWIM_EXIT_RUN, "out of memory");
+    }
+    const double *series[5];
+    for (int i = 0; i < n; i++) {
+        buf[i] = pts[i].value;
+        for (int j = 0; j < 5; j++)
+            buf[(j + 1) * n + i] = pts[i].row[j];
+    }
+    for (int j = 0; j < 5; j++)
+        series[j] = buf + (j + 1) * n;
+    static const char *const labels[] = {
+        "mean fwd speed (m/s)", "max fwd speed (m/s)", "theta ampl. (rad)",
+        "heading chg (rad/cyc)", "period (s)",
+    };
+    char title[300];
+    snprintf(title, sizeof title, "swim sweep %s", param);
+    swim_plot_sweep(of.f, title, param, buf, n, series, labels, 5);
+    free(buf);
+    if (swim_outfile_commit(&of, &err) != SWIM_OK)
+        return swim_cli_error(cmd, SWIM_EXIT_RUN, "%s", err.msg);
+    return SWIM_EXIT_OK;
+}
+
+int swim_cmd_sweep(int argc, char **argv)
+{
+    static const struct option opts[] = {
+        {"set", required_argument, 0, 's'},   {"param", required_argument, 0, 'p'},
+        {"from", required_argument, 0, 'f'},  {"to", required_argument, 0, 't'},
+        {"steps", required_argument, 0, 'n'}, {"output", required_argument, 0, 'o'},
+        {"svg", required_argument, 0, 'g'},   {"help", no_argument, 0, 'h'},
+        {0, 0, 0, 0},
+    };
+    const char *cmd = "sweep";
+    swim_cli_input in = {0};
+    const char *param = NULL, *out_path = NULL, *svg_path = NULL;
+    const char *from_s = NULL, *to_s = NULL, *steps_s = NULL;
+    int c;
+    opterr = 0;
+    optind = 1;
+    while ((c = getopt_long(argc, argv, "s:p:o:h", opts, NULL)) != -1) {
+        switch (c) {
+        case 's':
+            if (!swim_cli_add_override(&in, optarg))
+                return swim_cli_error(cmd, SWIM_EXIT_USAGE, "too many -s overrides");
+            break;
+        case 'p': param = optarg; break;
+        case 'f': from_s = optarg; break;
+        case 't': to_s = optarg; break;
+        case 'n': steps_s = optarg; break;
+        case 'o': out_path = optarg; break;
+        case 'g': svg_path = optarg; break;
+        case 'h': fputs(help, stdout); return SWIM_EXIT_OK;
+        default:
+            return swim_cli_error(cmd, SWIM_EXIT_USAGE,
+                                  "bad option '%s' (see swim sweep --help)",
+                                  argv[optind - 1]);
+        }
+    }
+    if (optind != argc - 1)
+        return swim_cli_error(cmd, SWIM_EXIT_USAGE,
+                              "expected one SCENARIO file (see swim sweep --help)");
+    in.scenario = argv[optind];
+    double a, b;
+    long n;
+    if (!param || !strchr(param, '.') || strchr(param, '='))
+        return swim_cli_error(cmd, SWIM_EXIT_USAGE, "-p section.key is required");
+    if (!from_s || !swim_parse_double(from_s, &a))
+        return swim_cli_error(cmd, SWIM_EXIT_USAGE, "--from needs a finite number");
+    if (!to_s || !swim_parse_double(to_s, &b))
+        return swim_cli_error(cmd, SWIM_EXIT_USAGE, "--to needs a finite number");
+    if (!steps_s || !swim_parse_int(steps_s, 1, 10000, &n))
+        return swim_cli_error(cmd, SWIM_EXIT_USAGE, "--steps needs a whole number in 1..10000");
+    if (n == 1 && a != b)
+        return swim_cli_error(cmd, SWIM_EXIT_USAGE, "--steps 1 needs --from = --to");
+
+    point *pts = calloc((size_t)n, sizeof *pts);
+    swim_scenario *sc = malloc(sizeof *sc * (size_t)n);
+    char(*assign)[300] = malloc(sizeof *assign * (size_t)n);
+    int rc = SWIM_EXIT_OK;
+    if (!pts || !sc || !assign || in.n_overrides >= SWIM_CLI_MAX_OVERRIDES) {
+        rc = swim_cli_error(cmd, SWIM_EXIT_RUN, "out of memory");
+        goto done;
+    }
+    /* Every value is loaded (and so checked) before any is run. */
+    for (long i = 0; i < n && rc == SWIM_EXIT_OK; i++) {
+        pts[i].value = n == 1 ? a : a + (b - a) * (double)i / (double)(n - 1);
+        snprintf(assign[i], sizeof assign[i], "%s=%.17g", param, pts[i].value);
+        swim_cli_input one = in;
+        one.overrides[one.n_overrides++] = assign[i];
+        rc = swim_cli_load(cmd, &one, &sc[i]);
+        if (rc == SWIM_EXIT_OK && swim_gait_total_cycles(&sc[i].gait) < 2)
+            rc = swim_cli_error(cmd, SWIM_EXIT_USAGE,
+                                "%s: the gait needs at least 2 cycles", in.scenario);
+    }
+    if (rc != SWIM_EXIT_OK)
+        goto done;
+#pragma omp parallel for schedule(dynamic)
+    for (long i = 0; i < n; i++)
+        run_point(&sc[i], &pts[i]);
+    for (long i = 0; i < n; i++)
+        if (pts[i].status != SWIM_OK) {
+            rc = swim_cli_error(cmd, SWIM_EXIT_RUN,
+                                "%s = %g: integration failed at t = %.6g s: %s",
+                                param, pts[i].value, pts[i].t_fail,
+                                swim_status_string(pts[i].status));
+            goto done;
+        }
+    swim_error err;
+    if (out_path) {
+        swim_outfile of;
+        if (swim_outfile_open(&of, out_path, &err) != SWIM_OK) {
+            rc = swim_cli_error(cmd, SWIM_EXIT_USAGE, "%s", err.msg);
+            goto done;
+        }
+        write_csv(of.f, pts, (int)n);
+        if (swim_outfile_commit(&of, &err) != SWIM_OK) {
+            rc = swim_cli_error(cmd, SWIM_EXIT_RUN, "%s", err.msg);
+            goto done;
+        }
+    } else if (write_csv(stdout, pts, (int)n) != 0 || fflush(stdout) != 0) {
+        rc = swim_cli_error(cmd, SWIM_EXIT_RUN, "writing standard output failed");
+        goto done;
+    }
+    if (svg_path)
+        rc = write_svg(cmd, svg_path, param, pts, (int)n);
+done:
+    free(pts);
+    free(sc);
+    free(assign);
+    return rc;
+}

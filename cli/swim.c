@@ -1,0 +1,43 @@
+/* swim: the swimctl command line, git style (swim COMMAND ...). */
+#include <stdio.h>
+#include <string.h>
+
+#include "cli_common.h"
+
+typedef struct {
+    const char *name;
+    swim_cli_command run;
+    const char *summary;
+} command;
+
+static const command commands[] = {
+    {"simulate", swim_cmd_simulate, "run the full model open loop through a gait"},
+    {"sweep", swim_cmd_sweep, "vary one scenario key and tabulate gait figures"},
+};
+
+static void usage(FILE *f)
+{
+    fputs("usage: swim COMMAND [ARGS]   (swim COMMAND --help for each)\n\n"
+          "commands:\n", f);
+    for (size_t i = 0; i < sizeof commands / sizeof commands[0]; i++)
+        fprintf(f, "  %-10s %s\n", commands[i].name, commands[i].summary);
+    fputs("\nexit codes: 0 success, 1 the run failed, 2 bad usage or input\n", f);
+}
+
+int main(int argc, char **argv)
+{
+    if (argc < 2) {
+        usage(stderr);
+        return SWIM_EXIT_USAGE;
+    }
+    if (strcmp(argv[1], "--help") == 0 || strcmp(argv[1], "-h") == 0 ||
+        strcmp(argv[1], "help") == 0) {
+        usage(stdout);
+        return SWIM_EXIT_OK;
+    }
+    for (size_t i = 0; i < sizeof commands / sizeof commands[0]; i++)
+        if (strcmp(argv[1], commands[i].name) == 0)
+            return commands[i].run(argc - 1, argv + 1);
+    fprintf(stderr, "swim: unknown command '%s' (see swim --help)\n", argv[1]);
+    return SWIM_EXIT_USAGE;
+}

@@ -1,0 +1,11 @@
+/* The trajectory CSV of `simulate` and `run` (README "Trajectory CSV"). */
+#ifndef SWIM_CSV_H
+#define SWIM_CSV_H
+
+#include <stdio.h>
+#include "swim_sim.h"
+
+void swim_csv_trajectory_header(FILE *f);
+void swim_csv_trajectory_row(FILE *f, const swim_sample *s);
+
+#endif

@@ -1,0 +1,378 @@
+#include "swim_scenario.h"
+
+#include <errno.h>
+#include <stdarg.h>
+#include <math.h>
+#include <stdio.h>
+#include <stdlib.h>
+#include <string.h>
+
+#define DEG (M_PI / 180.0)
+
+int swim_parse_double(const char *s, double *out)
+{
+    char *end;
+    while (*s == ' ' || *s == '\t')
+        s++;
+    if (*s == '\0')
+        return 0;
+    errno = 0;
+    double v = strtod(s, &end);
+    while (*end == ' ' || *end == '\t')
+        end++;
+    if (*end != '\0' || end == s || !isfinite(v) || errno == ERANGE)
+        return 0;
+    *out = v;
+    return 1;
+}
+
+int swim_parse_int(const char *s, long min, long max, long *out)
+{
+    char *end;
+    while (*s == ' ' || *s == '\t')
+        s++;
+    if (*s == '\0')
+        return 0;
+    errno = 0;
+    long v = strtol(s, &end, 10);
+    while (*end == ' ' || *end == '\t')
+        end++;
+    if (*end != '\0' || end == s || errno == ERANGE || v < min || v > max)
+        return 0;
+    *out = v;
+    return 1;
+}
+
+int swim_scenario_key_repeatable(const char *section, const char *key)
+{
+    return strcmp(section, "gait") == 0 && strcmp(key, "segment") == 0;
+}
+
+/* ---- per-section interpretation ---------------------------------------- */
+
+typedef struct {
+    swim_scenario *sc;
+    const swim_ini *ini;
+    swim_error *err;
+    int gait_plain_keys;    /* omega1/omega2/cycles given */
+    int gait_segments;      /* segment lines given */
+    double omega1, omega2;
+    long cycles;
+    int flap_arm_given;
+} interp;
+
+__attribute__((format(printf, 3, 4)))
+static swim_status bad(interp *in, const swim_ini_entry *e, const char *fmt, ...)
+{
+    va_list ap;
+    va_start(ap, fmt);
+    swim_error_vset(in->err, e->origin, e->section, e->key, fmt, ap);
+    va_end(ap);
+    return SWIM_ERR_INVALID;
+}
+
+static swim_status number(interp *in, const swim_ini_entry *e, double *v)
+{
+    if (!swim_parse_double(e->value, v))
+        return bad(in, e, "'%s' is not a finite number", e->value);
+    return SWIM_OK;
+}
+
+/* A key of a swim_param_desc table: parse, range-check, store in SI. */
+static swim_status described(interp *in, const swim_ini_entry *e,
+                             const swim_param_desc *d, void *obj)
+{
+    double v;
+    swim_status st = number(in, e, &v);
+    if (st != SWIM_OK)
+        return st;
+    char why[256];
+    if (swim_param_check(d, v, why, sizeof why) != SWIM_OK)
+        return bad(in, e, "%s", why);
+    *(double *)((char *)obj + d->offset) = v * d->to_si;
+    return SWIM_OK;
+}
+
+static swim_status unknown_key(interp *in, const swim_ini_entry *e,
+                               const char *known)
+{
+    return bad(in, e, "unknown key (known: %s)", known);
+}
+
+static void list_keys(const swim_param_desc *t, size_t n, const char *extra,
+                      char *buf, size_t size)
+{
+    size_t k = (size_t)snprintf(buf, size, "%s", extra);
+    for (size_t i = 0; i < n && k < size; i++)
+        k += (size_t)snprintf(buf + k, size - k, "%s%s", k ? ", " : "", t[i].key);
+}
+
+static swim_status robot_key(interp *in, const swim_ini_entry *e)
+{
+    if (strcmp(e->key, "preset") == 0)
+        return SWIM_OK; /* applied first, see apply_preset */
+    const swim_param_desc *d =
+        swim_param_find(swim_robot_params, swim_robot_param_count, e->key);
+    if (d && strcmp(e->key, "flap_arm") == 0)
+        in->flap_arm_given = 1;
+    if (d)
+        return described(in, e, d, &in->sc->robot);
+    char known[600];
+    list_keys(swim_robot_params, swim_robot_param_count, "preset", known,
+              sizeof known);
+    return unknown_key(in, e, known);
+}
+
+static swim_status servo_key(interp *in, const swim_ini_entry *e)
+{
+    const swim_param_desc *d =
+        swim_param_find(swim_servo_params, swim_servo_param_count, e->key);
+    if (d)
+        return described(in, e, d, &in->sc->servo);
+    char known[200];
+    list_keys(swim_servo_params, swim_servo_param_count, "", known, sizeof known);
+    return unknown_key(in, e, known);
+}
+
+static swim_status omega(interp *in, const swim_ini_entry *e, double *w)
+{
+    swim_status st = number(in, e, w);
+    if (st == SWIM_OK && !(*w > 0 && *w <= 1000))
+        return bad(in, e, "%s rad/s is out of range: need > 0 and <= 1000",
+                   e->value);
+    return st;
+}
+
+static swim_status gait_key(interp *in, const swim_ini_entry *e)
+{
+    swim_status st = SWIM_OK;
+    if (strcmp(e->key, "omega1") == 0) {
+        in->gait_plain_keys = 1;
+        return omega(in, e, &in->omega1);
+    }
+    if (strcmp(e->key, "omega2") == 0) {
+        in->gait_plain_keys = 1;
+        return omega(in, e, &in->omega2);
+    }
+    if (strcmp(e->key, "cycles") == 0) {
+        in->gait_plain_keys = 1;
+        if (!swim_parse_int(e->value, 1, 1000000, &in->cycles))
+            return bad(in, e, "'%s' is not a whole number in 1..1000000", e->value);
+        return SWIM_OK;
+    }
+    if (strcmp(e->key, "segment") == 0) {
+        char w1[64], w2[64], n[64], extra[2];
+        if (sscanf(e->value, "%63s %63s %63s %1s", w1, w2, n, extra) != 3)
+            return bad(in, e, "'%s' is not 'omega1 omega2 cycles'", e->value);
+        double a, b;
+        long c;
+        if (!swim_parse_double(w1, &a) || !swim_parse_double(w2, &b) ||
+            !(a > 0 && a <= 1000 && b > 0 && b <= 1000))
+            return bad(in, e, "'%s': omegas must be numbers in (0, 1000] rad/s",
+                       e->value);
+        if (!swim_parse_int(n, 1, 1000000, &c))
+            return bad(in, e, "'%s': cycles must be a whole number in 1..1000000",
+                       e->value);
+        if (swim_gait_add(&in->sc->gait, a, b, (int)c) != SWIM_OK)
+            return bad(in, e, "more than %d segments", SWIM_GAIT_MAX_SEGMENTS);
+        in->gait_segments++;
+        return st;
+    }
+    return unknown_key(in, e, "omega1, omega2, cycles, segment");
+}
+
+static swim_status sim_key(interp *in, const swim_ini_entry *e)
+{
+    swim_sim_settings *s = &in->sc->sim;
+    double v;
+    swim_status st;
+    if (strcmp(e->key, "form") == 0) {
+        if (strcmp(e->value, "dimensional") == 0)
+            s->form = SWIM_FORM_DIMENSIONAL;
+        else if (strcmp(e->value, "nondimensional") == 0)
+            s->form = SWIM_FORM_NONDIMENSIONAL;
+        else
+            return bad(in, e, "'%s' is not dimensional or nondimensional",
+                       e->value);
+        return SWIM_OK;
+    }
+    double *target = NULL, lo = 0, hi = 0;
+    if (strcmp(e->key, "rtol") == 0)
+        target = &s->rtol, lo = 1e-14, hi = 0.1;
+    else if (strcmp(e->key, "atol") == 0)
+        target = &s->atol, lo = 1e-16, hi = 0.1;
+    else if (strcmp(e->key, "sample_dt") == 0)
+        target = &s->sample_dt, lo = 1e-5, hi = 1e4;
+    else
+        return unknown_key(in, e, "rtol, atol, sample_dt, form");
+    if ((st = number(in, e, &v)) != SWIM_OK)
+        return st;
+    if (!(v >= lo && v <= hi))
+        return bad(in, e, "%g is out of range: need %g..%g", v, lo, hi);
+    *target = v;
+    return SWIM_OK;
+}
+
+static swim_status initial_key(interp *in, const swim_ini_entry *e)
+{
+    swim_pose *p = &in->sc->initial;
+    double v;
+    double *target;
+    double scale = 1.0, limit = 1e6;
+    if (strcmp(e->key, "x") == 0)
+        target = &p->x;
+    else if (strcmp(e->key, "y") == 0)
+        target = &p->y;
+    else if (strcmp(e->key, "heading_deg") == 0)
+        target = &p->theta, scale = DEG, limit = 3600;
+    else
+        return unknown_key(in, e, "x, y, heading_deg");
+    swim_status st = number(in, e, &v);
+    if (st != SWIM_OK)
+        return st;
+    if (fabs(v) > limit)
+        return bad(in, e, "|%g| exceeds %g", v, limit);
+    *target = v * scale;
+    return SWIM_OK;
+}
+
+typedef struct {
+    const char *name;
+    swim_status (*apply)(interp *, const swim_ini_entry *);
+} section_def;
+
+static const section_def sections[] = {
+    {"robot", robot_key},   {"servo", servo_key},     {"gait", gait_key},
+    {"sim", sim_key},       {"initial", initial_key},
+};
+
+static const char *origin_of(const swim_ini *ini, const char *section,
+                             const char *key)
+{
+    const char *o = ini->file;
+    for (size_t i = 0; i < ini->count; i++)
+        if (strcmp(ini->entry[i].section, section) == 0 &&
+            strcmp(ini->entry[i].key, key) == 0)
+            o = ini->entry[i].origin;
+    return o;
+}
+
+static swim_status apply_preset(interp *in)
+{
+    const char *name = "paper";
+    const swim_ini_entry *pe = NULL;
+    for (size_t i = 0; i < in->ini->count; i++) {
+        const swim_ini_entry *e = &in->ini->entry[i];
+        if (strcmp(e->section, "robot") == 0 && strcmp(e->key, "preset") == 0)
+            pe = e, name = e->value;
+    }
+    if (swim_robot_preset(name, &in->sc->robot) != SWIM_OK)
+        return bad(in, pe, "unknown preset '%s' (known: paper)", name);
+    snprintf(in->sc->preset, sizeof in->sc->preset, "%s", name);
+    return SWIM_OK;
+}
+
+static swim_status check_duplicates(interp *in)
+{
+    const swim_ini *ini = in->ini;
+    for (size_t i = 0; i < ini->count; i++) {
+        const swim_ini_entry *e = &ini->entry[i];
+        if (swim_scenario_key_repeatable(e->section, e->key))
+            continue;
+        for (size_t j = 0; j < i; j++)
+            if (strcmp(ini->entry[j].section, e->section) == 0 &&
+                strcmp(ini->entry[j].key, e->key) == 0)
+                return bad(in, e, "duplicate key (first given at %s)",
+                           ini->entry[j].origin);
+    }
+    return SWIM_OK;
+}
+
+static swim_status finish(interp *in)
+{
+    swim_scenario *sc = in->sc;
+    const char *bad_key;
+    char why[300];
+    /* The lift acts mid-flap (Sec. III): r_f follows L unless given. */
+    if (!in->flap_arm_given)
+        sc->robot.flap_arm = 0.5 * sc->robot.flap_length;
+    if (swim_robot_validate(&sc->robot, &bad_key, why, sizeof why) != SWIM_OK) {
+        swim_error_set(in->err, origin_of(in->ini, "robot", bad_key), "robot",
+                       bad_key, "%s", why);
+        return SWIM_ERR_INVALID;
+    }
+    if (swim_servo_validate(&sc->servo, &bad_key, why, sizeof why) != SWIM_OK) {
+        swim_error_set(in->err, origin_of(in->ini, "servo", bad_key), "servo",
+                       bad_key, "%s", why);
+        return SWIM_ERR_INVALID;
+    }
+    sc->gait.amplitude = sc->servo.amplitude;
+    if (!in->gait_segments)
+        swim_gait_add(&sc->gait, in->omega1, in->omega2, (int)in->cycles);
+    int seg;
+    if (swim_gait_validate(&sc->gait, sc->servo.max_rate, &seg, why,
+                           sizeof why) != SWIM_OK) {
+        /* name the line of the offending segment, or of omega1 */
+        const char *key = in->gait_segments ? "segment" : "omega1";
+        const char *where = origin_of(in->ini, "gait", key);
+        int k = 0;
+        for (size_t i = 0; in->gait_segments && i < in->ini->count; i++) {
+            const swim_ini_entry *e = &in->ini->entry[i];
+            if (strcmp(e->section, "gait") == 0 && strcmp(e->key, "segment") == 0 &&
+                k++ == seg)
+                where = e->origin;
+        }
+        swim_error_set(in->err, where, "gait", key, "%s", why);
+        return SWIM_ERR_INVALID;
+    }
+    sc->sim.omega_ref = sc->gait.segment[0].omega1;
+    return SWIM_OK;
+}
+
+swim_status swim_scenario_from_ini(const swim_ini *ini, swim_scenario *sc,
+                                   swim_error *err)
+{
+    memset(sc, 0, sizeof *sc);
+    snprintf(sc->path, sizeof sc->path, "%s", ini->file);
+    swim_servo_default(&sc->servo);
+    swim_sim_settings_default(&sc->sim);
+    interp in = {sc, ini, err, 0, 0, 5.0, 5.0, 20, 0};
+    swim_status st;
+    if ((st = check_duplicates(&in)) != SWIM_OK || (st = apply_preset(&in)) != SWIM_OK)
+        return st;
+    for (size_t i = 0; i < ini->count; i++) {
+        const swim_ini_entry *e = &ini->entry[i];
+        const section_def *def = NULL;
+        for (size_t k = 0; k < sizeof sections / sizeof sections[0]; k++)
+            if (strcmp(sections[k].name, e->section) == 0)
+                def = &sections[k];
+        if (!def) {
+            swim_error_set(err, e->origin, e->section, NULL,
+                           "unknown section (known: robot, servo, gait, sim, "
+                           "initial)");
+            return SWIM_ERR_INVALID;
+        }
+        if ((st = def->apply(&in, e)) != SWIM_OK)
+            return st;
+        if (in.gait_plain_keys && in.gait_segments)
+            return bad(&in, e, "%s",
+                       "give either omega1/omega2/cycles or segment lines, not both");
+    }
+    return finish(&in);
+}
+
+swim_status swim_scenario_load(const char *path, const char *const *overrides,
+                               int n_overrides, swim_scenario *sc,
+                               swim_error *err)
+{
+    swim_ini ini;
+    swim_ini_init(&ini);
+    swim_status st = swim_ini_read_file(&ini, path, err);
+    for (int i = 0; st == SWIM_OK && i < n_overrides; i++)
+        st = swim_ini_override(&ini, overrides[i], swim_scenario_key_repeatable,
+                               err);
+    if (st == SWIM_OK)
+        st = swim_scenario_from_ini(&ini, sc, err);
+    swim_ini_free(&ini);
+    return st;
+}

@@ -1,0 +1,37 @@
+/* A scenario: the typed contents of a scenario file after overrides, with
+ * every value checked. Sections and keys: README "Scenario files". */
+#ifndef SWIM_SCENARIO_H
+#define SWIM_SCENARIO_H
+
+#include "swim_ini.h"
+#include "swim_sim.h"
+
+typedef struct {
+    char path[256];
+    char preset[32];
+    swim_robot robot;
+    swim_servo servo;
+    swim_gait gait;
+    swim_sim_settings sim;
+    swim_pose initial;
+} swim_scenario;
+
+/* Reads path, applies the overrides ("section.key=value") in order, checks
+ * everything. On failure err holds one line naming file:line (or the -s
+ * override), section and key. */
+swim_status swim_scenario_load(const char *path, const char *const *overrides,
+                               int n_overrides, swim_scenario *sc,
+                               swim_error *err);
+
+/* The same from entries already read (tests, fuzzing). */
+swim_status swim_scenario_from_ini(const swim_ini *ini, swim_scenario *sc,
+                                   swim_error *err);
+
+/* Keys that may appear more than once (gait.segment). */
+int swim_scenario_key_repeatable(const char *section, const char *key);
+
+/* Strict number parsing: the whole string, finite. */
+int swim_parse_double(const char *s, double *out);
+int swim_parse_int(const char *s, long min, long max, long *out);
+
+#endif

@@ -1,0 +1,48 @@
+/* A small SVG plotter: panels with axes and "nice" ticks, polylines,
+ * arrows, markers and text. SVG is plain text; a drawing library (cairo)
+ * would add a large dependency for lines and labels. */
+#ifndef SWIM_SVG_H
+#define SWIM_SVG_H
+
+#include <stdio.h>
+
+typedef struct {
+    FILE *f;
+} swim_svg;
+
+typedef struct {
+    double px, py, pw, ph;          /* panel rectangle in pixels */
+    double xmin, xmax, ymin, ymax;  /* data range */
+} swim_svg_axes;
+
+void swim_svg_begin(swim_svg *s, FILE *f, double width, double height,
+                    const char *title);
+void swim_svg_end(swim_svg *s);
+
+/* Draws frame, grid, ticks and labels; with equal_aspect the data ranges
+ * are widened so one unit has the same length on both axes. */
+swim_svg_axes swim_svg_panel(swim_svg *s, double px, double py, double pw,
+                             double ph, double xmin, double xmax, double ymin,
+                             double ymax, const char *xlabel,
+                             const char *ylabel, int equal_aspect);
+
+/* Points (x[i*stride], y[i*stride]), i < n. */
+void swim_svg_polyline(swim_svg *s, const swim_svg_axes *a, const double *x,
+                       const double *y, int n, int stride, const char *color,
+                       double width, const char *dash);
+void swim_svg_arrow(swim_svg *s, const swim_svg_axes *a, double x, double y,
+                    double angle, double length_px, const char *color);
+void swim_svg_marker(swim_svg *s, const swim_svg_axes *a, double x, double y,
+                     double radius_px, const char *color, int filled);
+void swim_svg_circle_data(swim_svg *s, const swim_svg_axes *a, double x,
+                          double y, double radius, const char *color);
+void swim_svg_text(swim_svg *s, double px, double py, const char *anchor,
+                   double size, const char *color, const char *text);
+/* A legend entry: a short line and its label, at pixel (px, py). */
+void swim_svg_legend(swim_svg *s, double px, double py, const char *color,
+                     const char *dash, const char *label);
+
+/* Min/max over strided data, widened a little, never empty. */
+void swim_svg_range(const double *v, int n, int stride, double *lo, double *hi);
+
+#endif
