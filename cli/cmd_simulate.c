@@ -129,7 +129,7 @@ int swim_cmd_simulate(int argc, char **argv)
     swim_csv_trajectory_header(csv);
 
     sink k = {.csv = csv, .trace = trace};
-    swim_observer obs = {on_sample, on_cycle, &k};
+    swim_observer obs = {.on_sample = on_sample, .on_cycle = on_cycle, .user = &k};
     swim_sim sim;
     double t_wall = wall_seconds();
     swim_status st = swim_sim_init(&sim, &sc.robot, sc.servo.amplitude, &sc.sim,

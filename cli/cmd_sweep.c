@@ -78,7 +78,7 @@ static void run_point(const swim_scenario *sc, point *p)
     f.steady_from = n - (n / 2 > 1 ? n / 2 : 1);
     f.last.index = -1;
     f.max_forward = -INFINITY;
-    swim_observer obs = {on_sample, on_cycle, &f};
+    swim_observer obs = {.on_sample = on_sample, .on_cycle = on_cycle, .user = &f};
     swim_sim sim;
     p->status = swim_sim_init(&sim, &sc->robot, sc->servo.amplitude, &sc->sim,
                               sc->initial);

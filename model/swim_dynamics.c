@@ -46,20 +46,13 @@ int swim_rhs(double t, const double *y, double *dydt, void *ctx)
 {
     const swim_rhs_ctx *x = ctx;
     double theta_dot = swim_theta_dot(x, t, y);
-    double q = x->mode * theta_dot * theta_dot;
-    double a_r, a_l;
+    double a = 1.0;
     if (x->lagged) {
-        a_r = y[SWIM_S_FLAP_R];
-        a_l = y[SWIM_S_FLAP_L];
-        double target_r = x->mode < 0 ? 1.0 : 0.0;
-        dydt[SWIM_S_FLAP_R] = (target_r - a_r) / x->flap_lag;
-        dydt[SWIM_S_FLAP_L] = ((1.0 - target_r) - a_l) / x->flap_lag;
-    } else {
-        a_r = x->mode < 0 ? 1.0 : 0.0;
-        a_l = 1.0 - a_r;
+        a = y[SWIM_S_FLAP];
+        dydt[SWIM_S_FLAP] = (1.0 - a) / x->flap_lag;
     }
-    double fb_x = x->force * q * x->sin_bp * (a_r + a_l);
-    double fb_y = x->force * q * x->cos_bp * (a_l - a_r);
+    double push = x->force * a * theta_dot * theta_dot;
+    double fb_x = push * x->mode * x->sin_bp, fb_y = push * x->cos_bp;
     double c = cos(y[SWIM_S_THETA]), s = sin(y[SWIM_S_THETA]);
     double ux = y[SWIM_S_VX] - x->current_x, uy = y[SWIM_S_VY] - x->current_y;
     double drag = x->drag * sqrt(ux * ux + uy * uy);
@@ -67,7 +60,7 @@ int swim_rhs(double t, const double *y, double *dydt, void *ctx)
     dydt[SWIM_S_X] = y[SWIM_S_VX];
     dydt[SWIM_S_Y] = y[SWIM_S_VY];
     dydt[SWIM_S_THETA] = theta_dot;
-    dydt[SWIM_S_H] = -x->moment * q * (a_r + a_l);
+    dydt[SWIM_S_H] = -x->moment * a * x->mode * theta_dot * theta_dot;
     dydt[SWIM_S_VX] = c * fb_x - s * fb_y - drag * ux;
     dydt[SWIM_S_VY] = s * fb_x + c * fb_y - drag * uy;
     dydt[SWIM_S_QTHETA] = y[SWIM_S_THETA];

@@ -6,16 +6,20 @@
  * frequency) never appears, and h is continuous across every breakpoint.
  *
  * With flap mode s = +1 (left flap open, theta_dot > 0) or -1 (right flap,
- * theta_dot < 0), q = s theta_dot^2 and activations a_R, a_L in [0, 1]:
+ * theta_dot < 0) and the open flap's activation a in [0, 1]:
  *
- *   dV/dt = (alpha_L/m) R(theta) q [ sin(b+p) (a_R + a_L), cos(b+p) (a_L - a_R) ]
+ *   dV/dt = (alpha_L/m) a theta_dot^2 R(theta) [ s sin(b+p), cos(b+p) ]
  *           - (alpha_D/m) |V - Vc| (V - Vc)
- *   dh/dt = -(alpha_L (R cos psi + r_f) / (I_in + I_out)) q (a_R + a_L)
+ *   dh/dt = -(alpha_L (R cos psi + r_f) / (I_in + I_out)) a s theta_dot^2
  *
- * Instant flaps: a = 1 for the flap that s opens, 0 for the other, which is
- * exactly model.md's equations. With flap_open_time > 0 each activation
- * follows da/dt = (target - a) / lag (see swim_params.h). Within a mode the
- * right-hand side is smooth in the state: the event theta_dot = 0 switches s.
+ * Instant flaps: a = 1, exactly model.md's equations. With
+ * flap_open_time > 0 the flap that a switch opens starts closed (a = 0)
+ * and opens as a first-order lag, da/dt = (1 - a) / lag, while the flap
+ * that closes is shut at once by the flow that now pushes it against the
+ * body. (A law that also closed it slowly would keep the total activation
+ * at 1 and so leave the moment, and the turning, unchanged.) Within a mode
+ * the right-hand side is smooth: the event theta_dot = 0 switches s and
+ * resets a.
  */
 #ifndef SWIM_DYNAMICS_H
 #define SWIM_DYNAMICS_H
@@ -29,12 +33,11 @@ enum {
     SWIM_S_H,               /* theta_dot + I phi_dot */
     SWIM_S_VX, SWIM_S_VY,   /* world velocity */
     SWIM_S_QTHETA,          /* integral of theta since the cycle start */
-    SWIM_S_FLAP_R,          /* flap activations (lagged flaps only) */
-    SWIM_S_FLAP_L,
+    SWIM_S_FLAP,            /* open flap's activation (lagged flaps only) */
     SWIM_S_COUNT
 };
 #define SWIM_S_DIM_INSTANT 7
-#define SWIM_S_DIM_LAGGED 9
+#define SWIM_S_DIM_LAGGED 8
 
 /* What the right-hand side needs besides the state: the lobe of phi in
  * force, the flap mode, the water current. Both forms share it; in the
@@ -43,7 +46,7 @@ typedef struct {
     swim_lobe lobe;
     double mode;            /* s: +1 or -1 */
     double current_x, current_y;
-    int lagged;             /* flap activations are states */
+    int lagged;             /* the flap activation is a state */
     double inertia_ratio;
     double force, drag, moment;      /* per-unit-mass / per-inertia factors */
     double sin_bp, cos_bp;

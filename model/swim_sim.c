@@ -71,13 +71,10 @@ static void to_si(const swim_sim *sim, const double *y, double *out)
 
 static int open_flap(const swim_sim *sim, const double *y)
 {
-    if (!sim->rhs.lagged)
-        return (int)sim->rhs.mode;
-    if (y[SWIM_S_FLAP_R] > 0.5)
-        return -1;
-    if (y[SWIM_S_FLAP_L] > 0.5)
-        return 1;
-    return 0;
+    /* a lagged flap counts as open from half its full force on */
+    if (sim->rhs.lagged && !(y[SWIM_S_FLAP] >= 0.5))
+        return 0;
+    return (int)sim->rhs.mode;
 }
 
 static void make_sample(const swim_sim *sim, double t, const double *y,
@@ -179,15 +176,25 @@ static int find_switch(const swim_sim *sim, double *t_switch)
     return 0;
 }
 
+/* A switch opens the other flap, which starts closed. */
+static void switch_flap(swim_sim *sim, double mode)
+{
+    if (mode != sim->rhs.mode)
+        sim->y[SWIM_S_FLAP] = 0.0;
+    sim->rhs.mode = mode;
+}
+
+/* At a lobe start theta_dot may have jumped through zero (the impulse of
+ * phi_ddot), so the mode is read off the state. */
 static void set_mode_from_state(swim_sim *sim)
 {
     double phi, phi_dot;
     swim_lobe_eval(&sim->rhs.lobe, sim->t, &phi, &phi_dot);
     double theta_dot = sim->y[SWIM_S_H] - sim->rhs.inertia_ratio * phi_dot;
     if (theta_dot != 0.0)
-        sim->rhs.mode = theta_dot > 0 ? 1.0 : -1.0;
+        switch_flap(sim, theta_dot > 0 ? 1.0 : -1.0);
     else /* the servo drives the outer body the other way */
-        sim->rhs.mode = phi_dot > 0 ? -1.0 : 1.0;
+        switch_flap(sim, phi_dot > 0 ? -1.0 : 1.0);
 }
 
 static void track_theta(swim_cycle *c, double theta)
@@ -223,10 +230,16 @@ static swim_status swim_lobe_run(swim_sim *sim, const swim_lobe *lobe,
             for (int i = 0; i < sim->ode.n; i++)
                 sim->y[i] = y[i];
             sim->t = t_switch;
-            sim->rhs.mode = -sim->rhs.mode;
+            switch_flap(sim, -sim->rhs.mode);
             sim->counts.events++;
             c->flap_switches++;
             track_theta(c, sim->y[SWIM_S_THETA]);
+            if (obs && obs->on_switch) {
+                double si[SWIM_S_COUNT];
+                to_si(sim, sim->y, si);
+                obs->on_switch(obs->user, t_switch * sim->t_unit, si,
+                               (int)sim->rhs.mode);
+            }
             if (t_switch >= lobe->t_end)
                 break;
             if ((st = swim_ode_restart(&sim->ode, sim->t, sim->y)) != SWIM_OK)

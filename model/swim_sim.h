@@ -44,10 +44,13 @@ typedef struct {
     int flap_switches;
 } swim_cycle;
 
+/* Any callback may be NULL. on_switch sees each located flap switch: the
+ * time (s) and the state there (SI units), with the flap that now opens. */
 typedef struct {
     void (*on_sample)(void *user, const swim_sample *s);
     void (*on_cycle)(void *user, const swim_cycle *c);
     void *user;
+    void (*on_switch)(void *user, double t, const double *state, int open_flap);
 } swim_observer;
 
 typedef struct {

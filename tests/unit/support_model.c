@@ -1,0 +1,29 @@
+#include "support.h"
+
+void test_setup_paper(swim_robot *r, swim_sim_settings *s, double rtol)
+{
+    swim_robot_preset("paper", r);
+    swim_sim_settings_default(s);
+    s->rtol = rtol;
+    s->atol = rtol * 1e-2;
+    s->sample_dt = 0;
+}
+
+swim_status test_swim(const swim_robot *r, double amplitude,
+                      const swim_sim_settings *s, double w1, double w2, int n,
+                      swim_cycle *last, swim_cycle *prev)
+{
+    swim_sim sim;
+    swim_pose p = {0, 0, 0};
+    swim_cycle c = {0}, b = {0};
+    swim_status st = swim_sim_init(&sim, r, amplitude, s, p);
+    for (int k = 0; k < n && st == SWIM_OK; k++) {
+        b = c;
+        st = swim_sim_cycle(&sim, w1, w2, NULL, &c);
+    }
+    if (last)
+        *last = c;
+    if (prev)
+        *prev = b;
+    return st;
+}
