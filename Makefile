@@ -31,7 +31,8 @@ V_san   := build/san
 
 objs = $(patsubst %.c,$(1)/%.o,$(2))
 
-.PHONY: all deps test unit-tests cli-tests demo clean help
+.SECONDARY:
+.PHONY: all deps test unit-tests cli-tests demo figures clean help
 .DEFAULT_GOAL := all
 
 all: bin/swim
@@ -48,31 +49,34 @@ build/deps.stamp: scripts/ensure-deps.sh
 	@sh scripts/ensure-deps.sh $(DEB_PKGS)
 	@touch $@
 
-# ---- objects -------------------------------------------------------------
+# ---- objects (make V=1 shows the commands) -------------------------------
+Q := $(if $(V),,@)
 $(V_plain)/%.o: %.c | build/deps.stamp
 	@mkdir -p $(dir $@)
-	$(CC) $(STD) $(WARN) $(OPT) $(OMP) $(INCLUDES) $(DEP_CFLAGS) $(TEST_CFLAGS) -MMD -MP -c $< -o $@
+	@$(if $(V),true,echo "  CC      $<")
+	$(Q)$(CC) $(STD) $(WARN) $(OPT) $(OMP) $(INCLUDES) $(DEP_CFLAGS) $(TEST_CFLAGS) -MMD -MP -c $< -o $@
 
 $(V_san)/%.o: %.c | build/deps.stamp
 	@mkdir -p $(dir $@)
-	$(CC) $(STD) $(WARN) -O1 -g $(OMP) $(SAN_FLAGS) $(INCLUDES) $(DEP_CFLAGS) $(TEST_CFLAGS) -MMD -MP -c $< -o $@
+	@$(if $(V),true,echo "  CC san  $<")
+	$(Q)$(CC) $(STD) $(WARN) -O1 -g $(OMP) $(SAN_FLAGS) $(INCLUDES) $(DEP_CFLAGS) $(TEST_CFLAGS) -MMD -MP -c $< -o $@
 
 LIB_SRC := $(MODEL_SRC) $(IO_SRC) $(filter-out cli/swim.c,$(CLI_SRC))
 
 $(V_plain)/libswim.a: $(call objs,$(V_plain),$(LIB_SRC))
 	@rm -f $@
-	ar rcs $@ $^
+	$(Q)ar rcs $@ $^
 $(V_san)/libswim.a: $(call objs,$(V_san),$(LIB_SRC))
 	@rm -f $@
-	ar rcs $@ $^
+	$(Q)ar rcs $@ $^
 
 bin/swim: $(V_plain)/cli/swim.o $(V_plain)/libswim.a
 	@mkdir -p bin
-	$(CC) $(OPT) $(OMP) -o $@ $^ $(DEP_LIBS)
+	$(Q)$(CC) $(OPT) $(OMP) -o $@ $^ $(DEP_LIBS)
 
 $(V_san)/bin/swim: $(V_san)/cli/swim.o $(V_san)/libswim.a
 	@mkdir -p $(dir $@)
-	$(CC) $(OMP) $(SAN_FLAGS) -o $@ $^ $(DEP_LIBS)
+	$(Q)$(CC) $(OMP) $(SAN_FLAGS) -o $@ $^ $(DEP_LIBS)
 
 # ---- tests ---------------------------------------------------------------
 TEST_NAMES := $(notdir $(basename $(TEST_SRC)))
@@ -81,10 +85,10 @@ SAN_TESTS   := $(addprefix $(V_san)/tests/,$(TEST_NAMES))
 
 $(V_plain)/tests/%: $(V_plain)/tests/unit/%.o $(call objs,$(V_plain),$(TEST_SUPPORT)) $(V_plain)/libswim.a
 	@mkdir -p $(dir $@)
-	$(CC) $(OPT) $(OMP) -o $@ $^ $(DEP_LIBS) $(TEST_LIBS)
+	$(Q)$(CC) $(OPT) $(OMP) -o $@ $^ $(DEP_LIBS) $(TEST_LIBS)
 $(V_san)/tests/%: $(V_san)/tests/unit/%.o $(call objs,$(V_san),$(TEST_SUPPORT)) $(V_san)/libswim.a
 	@mkdir -p $(dir $@)
-	$(CC) $(OMP) $(SAN_FLAGS) -o $@ $^ $(DEP_LIBS) $(TEST_LIBS)
+	$(Q)$(CC) $(OMP) $(SAN_FLAGS) -o $@ $^ $(DEP_LIBS) $(TEST_LIBS)
 
 test: build/deps.stamp
 	@$(MAKE) --no-print-directory unit-tests cli-tests
@@ -108,3 +112,7 @@ clean:
 	rm -rf build bin out
 
 -include $(shell find build -name '*.d' 2>/dev/null)
+
+# ---- the paper's figures, as quoted in the README ------------------------
+figures: bin/swim
+	@sh scripts/paper-figures.sh out/figures

@@ -61,10 +61,19 @@ static void summary(const swim_sim *sim, const swim_cycle *last,
             "simulated %ld cycles, %.4g s: x = %.6g m, y = %.6g m, theta = %.4f deg\n",
             sim->counts.cycles, swim_sim_time(sim), st[SWIM_S_X], st[SWIM_S_Y],
             st[SWIM_S_THETA] * 180 / M_PI);
-    if (prev)
-        fprintf(stderr, "last cycle: mean heading %.4f deg, change %.4f deg/cycle\n",
-                last->theta_mean * 180 / M_PI,
-                (last->theta_mean - prev->theta_mean) * 180 / M_PI);
+    if (prev) {
+        double turn = last->theta_mean - prev->theta_mean;
+        double dx = last->state_end[SWIM_S_X] - last->state_start[SWIM_S_X];
+        double dy = last->state_end[SWIM_S_Y] - last->state_start[SWIM_S_Y];
+        double d = sqrt(dx * dx + dy * dy);
+        fprintf(stderr,
+                "last cycle: mean heading %.4f deg, change %.4f deg/cycle, "
+                "displacement %.4g m",
+                last->theta_mean * 180 / M_PI, turn * 180 / M_PI, d);
+        if (fabs(turn) > 1e-3) /* straight gaits have no radius to speak of */
+            fprintf(stderr, " (turn radius %.4g m)", d / fabs(turn));
+        fputc('\n', stderr);
+    }
     fprintf(stderr,
             "integrator: %ld steps (%ld rejected), %ld rhs evaluations, %ld flap "
             "switches, %.3f s wall\n",

@@ -16,7 +16,8 @@ static const char *const help =
     "key (A and B included) and writes one CSV row per value:\n"
     "  value                     the swept key, in the key's own unit\n"
     "  mean_forward_speed        m/s along the cycle-mean heading, second half of the run\n"
-    "  max_forward_speed         m/s, largest body-forward (body +y) velocity, same window\n"
+    "  max_forward_speed         m/s, largest velocity along the previous cycle's mean\n"
+    "                            heading, same window\n"
     "  theta_amplitude           rad, half the peak-to-peak rocking of theta, last cycle\n"
     "  heading_change_per_cycle  rad, change of the cycle-mean heading, last cycle\n"
     "  period                    s, of the last cycle\n\n"
@@ -58,7 +59,10 @@ static void on_sample(void *user, const swim_sample *s)
     figures *f = user;
     if (f->last.index + 1 < f->steady_from)
         return;
-    double v = -sin(s->theta) * s->vx + cos(s->theta) * s->vy;
+    /* forward = along the mean heading of the cycle before (a turning gait
+     * moves it by one cycle's change, a straight one not at all) */
+    double h = f->last.theta_mean;
+    double v = -sin(h) * s->vx + cos(h) * s->vy;
     if (v > f->max_forward)
         f->max_forward = v;
 }

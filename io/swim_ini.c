@@ -98,6 +98,7 @@ typedef struct {
     swim_ini *ini;
     swim_error *err;
     swim_status status;
+    int err_line;           /* line of the handler's error */
 } reader_state;
 
 static char *read_line(char *buf, int size, void *stream)
@@ -151,12 +152,13 @@ static int on_entry(void *user, const char *section, const char *key,
                     const char *value)
 {
     reader_state *r = user;
-    char where[300];
+    char where[SWIM_ORIGIN_MAX];
     snprintf(where, sizeof where, "%s:%d", r->name, r->line);
     if (*section == '\0') {
         swim_error_set(r->err, where, NULL, NULL,
                        "key '%s' before any [section]", key);
         r->status = SWIM_ERR_INVALID;
+        r->err_line = r->line;
         return 0;
     }
     r->status = append(r->ini, section, key, value, where, 0);
@@ -169,8 +171,15 @@ static swim_status parse(swim_ini *ini, reader_state *r)
 {
     snprintf(ini->file, sizeof ini->file, "%s", r->name);
     int bad_line = ini_parse_stream(read_line, r, on_entry, r);
-    char where[300];
+    char where[SWIM_ORIGIN_MAX];
     snprintf(where, sizeof where, "%s:%d", r->name, r->line);
+    /* inih goes on after a malformed line: report whichever came first */
+    if (bad_line != 0 && (r->status == SWIM_OK || bad_line < r->err_line)) {
+        snprintf(where, sizeof where, "%s:%d", r->name, bad_line);
+        swim_error_set(r->err, where, NULL, NULL,
+                       "malformed line (expected [section] or key = value)");
+        return SWIM_ERR_INVALID;
+    }
     if (r->status != SWIM_OK)
         return r->status;
     if (r->too_long) {
@@ -180,12 +189,6 @@ static swim_status parse(swim_ini *ini, reader_state *r)
     }
     if (r->has_nul) {
         swim_error_set(r->err, where, NULL, NULL, "NUL byte in the file");
-        return SWIM_ERR_INVALID;
-    }
-    if (bad_line != 0) {
-        snprintf(where, sizeof where, "%s:%d", r->name, bad_line);
-        swim_error_set(r->err, where, NULL, NULL,
-                       "malformed line (expected [section] or key = value)");
         return SWIM_ERR_INVALID;
     }
     return SWIM_OK;
@@ -198,7 +201,7 @@ swim_status swim_ini_read_file(swim_ini *ini, const char *path, swim_error *err)
         swim_error_set(err, path, NULL, NULL, "cannot open: %s", strerror(errno));
         return SWIM_ERR_IO;
     }
-    reader_state r = {path, f, NULL, 0, 0, 0, ini, err, SWIM_OK};
+    reader_state r = {path, f, NULL, 0, 0, 0, ini, err, SWIM_OK, 0};
     swim_status st = parse(ini, &r);
     if (st == SWIM_OK && ferror(f)) {
         swim_error_set(err, path, NULL, NULL, "read error");
@@ -211,7 +214,7 @@ swim_status swim_ini_read_file(swim_ini *ini, const char *path, swim_error *err)
 swim_status swim_ini_read_string(swim_ini *ini, const char *name,
                                  const char *text, swim_error *err)
 {
-    reader_state r = {name, NULL, text, 0, 0, 0, ini, err, SWIM_OK};
+    reader_state r = {name, NULL, text, 0, 0, 0, ini, err, SWIM_OK, 0};
     return parse(ini, &r);
 }
 
@@ -249,7 +252,7 @@ swim_status swim_ini_override(swim_ini *ini, const char *assignment,
     trim(section);
     trim(key);
     trim(value);
-    char origin[300];
+    char origin[SWIM_ORIGIN_MAX];
     snprintf(origin, sizeof origin, "-s %s.%s", section, key);
     if (!*section || !*key) {
         swim_error_set(err, "-s", NULL, NULL,

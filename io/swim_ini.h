@@ -10,7 +10,8 @@
 #include "swim_status.h"
 
 #define SWIM_INI_MAX_LINE 512
-#define SWIM_ERR_MSG 768
+#define SWIM_ERR_MSG 1536
+#define SWIM_ORIGIN_MAX (SWIM_INI_MAX_LINE + 300)
 
 typedef struct {
     char msg[SWIM_ERR_MSG];
@@ -26,7 +27,7 @@ void swim_error_vset(swim_error *e, const char *where, const char *section,
 
 typedef struct {
     char *section, *key, *value;
-    char origin[300];       /* "file:line" or "-s section.key" */
+    char origin[SWIM_ORIGIN_MAX]; /* "file:line" or "-s section.key" */
     int from_override;
 } swim_ini_entry;
 

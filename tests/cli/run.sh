@@ -1,0 +1,88 @@
+#!/bin/sh
+# Command-line contract of bin/swim: exit codes, one-line errors that name
+# file:line and key, outputs written whole or not at all, CSV columns.
+# Usage: tests/cli/run.sh path/to/swim
+set -u
+SWIM=$1
+T=$(mktemp -d)
+trap 'rm -rf "$T"' EXIT
+passed=0 failed=0
+
+ok() { passed=$((passed + 1)); }
+bad() { failed=$((failed + 1)); echo "FAIL: $*" >&2; }
+
+# expect CODE CMD...: runs CMD, checks the exit code; stderr in $T/err
+expect() {
+    want=$1; shift
+    "$@" >"$T/out" 2>"$T/err"
+    got=$?
+    if [ "$got" -eq "$want" ]; then ok; else bad "exit $got, want $want: $*"; cat "$T/err" >&2; fi
+}
+# one_line_error TEXT: stderr is exactly one line and contains TEXT
+one_line_error() {
+    if [ "$(wc -l <"$T/err")" -eq 1 ] && grep -qF -- "$1" "$T/err"; then ok
+    else bad "stderr should be one line with '$1':"; cat "$T/err" >&2; fi
+}
+
+expect 0 "$SWIM" --help
+expect 2 "$SWIM"
+expect 2 "$SWIM" fly
+one_line_error "unknown command 'fly'"
+expect 0 "$SWIM" simulate --help
+grep -q "usage: swim simulate" "$T/out" && ok || bad "simulate --help text"
+expect 0 "$SWIM" sweep --help
+
+# A good run: the documented columns, one row per sample and the final time.
+expect 0 "$SWIM" simulate scenarios/paper_fig3.ini -s gait.cycles=2 -o "$T/t.csv" --svg "$T/t.svg"
+[ "$(head -1 "$T/t.csv")" = "t,x,y,theta,theta_dot,phi,phi_dot,vx,vy,open_flap" ] && ok || bad "CSV header"
+# 2 cycles at 5 rad/s = 2.513 s: samples 0, 0.01, ..., 2.51 and the final row
+[ "$(wc -l <"$T/t.csv")" -eq 254 ] && ok || bad "CSV rows: $(wc -l <"$T/t.csv")"
+tail -1 "$T/t.csv" | grep -q '^2.513274123,' && ok || bad "last row is the final time"
+head -c 5 "$T/t.svg" | grep -q '<?xml' && tail -1 "$T/t.svg" | grep -q '</svg>' && ok || bad "SVG"
+ls "$T" | grep -q tmp && bad "temporary files left behind" || ok
+
+# The non-dimensional form gives the same final row.
+expect 0 "$SWIM" simulate scenarios/paper_fig3.ini -s gait.cycles=2 -s sim.form=nondimensional -o "$T/n.csv"
+if paste -d, "$T/t.csv" "$T/n.csv" | tail -1 | awk -F, '{for (i = 1; i < 10; i++) if ((d = $i - $(i + 10)) > 1e-7 || d < -1e-7) exit 1}'
+then ok; else bad "forms disagree"; fi
+
+# Bad input: exit 2, one line naming file:line and key, nothing written,
+# an existing output left as it was.
+printf '[robot]\nmass = -1\n' >"$T/bad.ini"
+echo keep >"$T/keep.csv"
+expect 2 "$SWIM" simulate "$T/bad.ini" -o "$T/keep.csv" --svg "$T/no.svg"
+one_line_error "bad.ini:2: [robot] mass: -1 is out of range"
+[ "$(cat "$T/keep.csv")" = keep ] && [ ! -e "$T/no.svg" ] && ok || bad "output touched on bad input"
+printf '[robot]\nmass = nan\n' >"$T/nan.ini"
+expect 2 "$SWIM" simulate "$T/nan.ini" -o "$T/x.csv"
+one_line_error "nan.ini:2: [robot] mass: 'nan' is not a finite number"
+printf '[robot]\nmass = 1\n[wind]\nspeed = 3\n' >"$T/sec.ini"
+expect 2 "$SWIM" simulate "$T/sec.ini"
+one_line_error "sec.ini:4: [wind]: unknown section"
+expect 2 "$SWIM" simulate scenarios/paper_fig3.ini -s robot.mas=1
+one_line_error "-s robot.mas: [robot] mas: unknown key"
+expect 2 "$SWIM" simulate scenarios/paper_fig3.ini -s gait.omega1=9
+one_line_error "[gait] omega1: servo rate"
+expect 2 "$SWIM" simulate "$T/missing.ini"
+one_line_error "missing.ini: cannot open"
+expect 2 "$SWIM" simulate scenarios/paper_fig3.ini --frobnicate
+one_line_error "bad option '--frobnicate'"
+expect 2 "$SWIM" simulate
+expect 2 "$SWIM" simulate scenarios/paper_fig3.ini -o "$T/no/such/dir/t.csv"
+one_line_error "cannot create"
+
+# Sweep: forward speed grows with the inertia ratio (Fig. 4a).
+expect 0 "$SWIM" sweep scenarios/paper_fig4.ini -s gait.cycles=4 -p robot.inertia_ratio --from 0.4 --to 1 --steps 3 -o "$T/s.csv" --svg "$T/s.svg"
+[ "$(head -1 "$T/s.csv")" = "value,mean_forward_speed,max_forward_speed,theta_amplitude,heading_change_per_cycle,period" ] && ok || bad "sweep header"
+[ "$(wc -l <"$T/s.csv")" -eq 4 ] && ok || bad "sweep rows"
+awk -F, 'NR > 2 && $2 <= prev { exit 1 } NR > 1 { prev = $2 }' "$T/s.csv" && ok || bad "speed should grow with I"
+expect 2 "$SWIM" sweep scenarios/paper_fig4.ini -p robot.inertia_ratio --from 0.5 --to 1.5 --steps 3 -o "$T/s2.csv"
+one_line_error "-s robot.inertia_ratio: [robot] inertia_ratio: 1.5 is out of range"
+[ ! -e "$T/s2.csv" ] && ok || bad "sweep wrote output on bad input"
+expect 2 "$SWIM" sweep scenarios/paper_fig4.ini -p robot.mass --from 1 --to 2
+one_line_error "--steps needs a whole number"
+expect 2 "$SWIM" sweep scenarios/paper_fig4.ini -p robot.mass --from 1 --to 2 --steps 2 -s gait.cycles=1
+one_line_error "the gait needs at least 2 cycles"
+
+echo "cli tests ($SWIM): $passed passed, $failed failed"
+[ "$failed" -eq 0 ]

@@ -1,0 +1,214 @@
+/* Scenario parsing: values land in SI units, defaults fill the rest, and
+ * every bad input gets one message naming file:line, section and key. */
+#include "support.h"
+
+#include <string.h>
+
+#include "swim_scenario.h"
+
+static swim_status load(const char *text, const char *const *ov, int n_ov,
+                        swim_scenario *sc, swim_error *err)
+{
+    swim_ini ini;
+    swim_ini_init(&ini);
+    swim_status st = swim_ini_read_string(&ini, "t.ini", text, err);
+    for (int i = 0; st == SWIM_OK && i < n_ov; i++)
+        st = swim_ini_override(&ini, ov[i], swim_scenario_key_repeatable, err);
+    if (st == SWIM_OK)
+        st = swim_scenario_from_ini(&ini, sc, err);
+    swim_ini_free(&ini);
+    return st;
+}
+
+static void values_arrive_in_si_units(void **state)
+{
+    (void)state;
+    static swim_scenario sc;
+    swim_error err;
+    const char *text = "[robot]\npreset = paper\nmass = 1.5 ; kg\n"
+                       "flap_open_deg = 30\n[servo]\namplitude_deg = 40\n"
+                       "[gait]\nsegment = 5 5 3\nsegment = 6 2.5 4\n"
+                       "[sim]\nrtol = 1e-9\nform = nondimensional\n"
+                       "[initial]\nx = 1\ny = -2\nheading_deg = 90\n";
+    assert_int_equal(load(text, NULL, 0, &sc, &err), SWIM_OK);
+    assert_near(sc.robot.mass, 1.5, 0);
+    assert_near(sc.robot.flap_open, 30 * DEG, 1e-15);
+    assert_near(sc.servo.amplitude, 40 * DEG, 1e-15);
+    assert_int_equal(sc.gait.n_segments, 2);
+    assert_near(sc.gait.segment[1].omega2, 2.5, 0);
+    assert_int_equal(sc.gait.segment[1].cycles, 4);
+    assert_near(sc.gait.amplitude, 40 * DEG, 1e-15);
+    assert_near(sc.sim.rtol, 1e-9, 0);
+    assert_int_equal(sc.sim.form, SWIM_FORM_NONDIMENSIONAL);
+    assert_near(sc.sim.omega_ref, 5.0, 0);
+    assert_near(sc.initial.theta, M_PI / 2, 1e-15);
+    assert_near(sc.initial.y, -2, 0);
+}
+
+static void empty_file_is_the_paper_preset(void **state)
+{
+    (void)state;
+    static swim_scenario sc;
+    swim_error err;
+    swim_robot paper;
+    swim_robot_preset("paper", &paper);
+    assert_int_equal(load("", NULL, 0, &sc, &err), SWIM_OK);
+    assert_memory_equal(&sc.robot, &paper, sizeof paper);
+    assert_int_equal(sc.gait.n_segments, 1);
+    assert_near(sc.gait.segment[0].omega1, 5.0, 0);
+    assert_int_equal(sc.gait.segment[0].cycles, 20);
+    assert_near(sc.servo.max_rate, 5.8, 0);
+
+    /* flap_arm follows flap_length unless given */
+    assert_int_equal(load("[robot]\nflap_length = 0.5\n", NULL, 0, &sc, &err), SWIM_OK);
+    assert_near(sc.robot.flap_arm, 0.25, 1e-15);
+    assert_int_equal(load("[robot]\nflap_length = 0.5\nflap_arm = 0.1\n", NULL, 0,
+                          &sc, &err), SWIM_OK);
+    assert_near(sc.robot.flap_arm, 0.1, 0);
+}
+
+typedef struct {
+    const char *text;
+    const char *message; /* the error must start with this */
+} bad_case;
+
+static const bad_case bad_cases[] = {
+    {"[robot]\nmass = -1\n", "t.ini:2: [robot] mass: -1 is out of range"},
+    {"[robot]\nmass = 0\n", "t.ini:2: [robot] mass: 0 is out of range"},
+    {"[robot]\n\nmass = nan\n", "t.ini:3: [robot] mass: 'nan' is not a finite number"},
+    {"[robot]\nradius = inf\n", "t.ini:2: [robot] radius: 'inf' is not a finite number"},
+    {"[robot]\nradius = 1e999\n", "t.ini:2: [robot] radius: '1e999' is not a finite number"},
+    {"[robot]\nradius = 0.08m\n", "t.ini:2: [robot] radius: '0.08m' is not a finite number"},
+    {"[robot]\nradius =\n", "t.ini:2: [robot] radius: '' is not a finite number"},
+    {"[robot]\nradius = 1e9\n", "t.ini:2: [robot] radius: 1e+09 is out of range"},
+    {"[robot]\ninertia_ratio = 0\n", "t.ini:2: [robot] inertia_ratio: 0 is out of range"},
+    {"[robot]\ninertia_ratio = 1.01\n", "t.ini:2: [robot] inertia_ratio: 1.01 is out of range"},
+    {"[robot]\nflap_location_deg = 95\n", "t.ini:2: [robot] flap_location_deg: 95 is out of range"},
+    {"[robot]\nflap_location_deg = 60\nflap_open_deg = 40\n",
+     "t.ini:3: [robot] flap_open_deg: flap_location_deg + flap_open_deg must not exceed 90"},
+    {"[robot]\nlift_coeff = -0.1\n", "t.ini:2: [robot] lift_coeff: -0.1 is out of range"},
+    {"[robot]\nflap_open_time = -1\n", "t.ini:2: [robot] flap_open_time: -1 is out of range"},
+    {"[robot]\npreset = lab\n", "t.ini:2: [robot] preset: unknown preset 'lab'"},
+    {"[robot]\nmasss = 1\n", "t.ini:2: [robot] masss: unknown key (known: preset, mass,"},
+    {"[robto]\nmass = 1\n", "t.ini:2: [robto]: unknown section"},
+    {"[robot]\nmass = 1\nmass = 2\n", "t.ini:3: [robot] mass: duplicate key (first given at t.ini:2)"},
+    {"[robot]\nmass 1.0\n", "t.ini:2: malformed line"},
+    {"[robot\nmass = 1\n", "t.ini:1: malformed line"},
+    {"mass = 1\n", "t.ini:1: key 'mass' before any [section]"},
+    {"[servo]\namplitude_deg = 0\n", "t.ini:2: [servo] amplitude_deg: 0 is out of range"},
+    {"[servo]\nmax_rate = -5\n", "t.ini:2: [servo] max_rate: -5 is out of range"},
+    {"[gait]\nomega1 = 8\n", "t.ini:2: [gait] omega1: servo rate A*max(omega1, omega2)"},
+    {"[gait]\nomega1 = 0\n", "t.ini:2: [gait] omega1: 0 rad/s is out of range"},
+    {"[gait]\ncycles = 2.5\n", "t.ini:2: [gait] cycles: '2.5' is not a whole number"},
+    {"[gait]\ncycles = 0\n", "t.ini:2: [gait] cycles: '0' is not a whole number"},
+    {"[gait]\nsegment = 5 5\n", "t.ini:2: [gait] segment: '5 5' is not 'omega1 omega2 cycles'"},
+    {"[gait]\nsegment = 5 5 2 1\n", "t.ini:2: [gait] segment: '5 5 2 1' is not"},
+    {"[gait]\nsegment = 5 x 2\n", "t.ini:2: [gait] segment: '5 x 2': omegas must be numbers"},
+    {"[gait]\nsegment = 5 5 2\nsegment = 9 5 2\n", "t.ini:3: [gait] segment: servo rate"},
+    {"[gait]\nsegment = 5 5 2\nomega1 = 5\n",
+     "t.ini:3: [gait] omega1: give either omega1/omega2/cycles or segment lines"},
+    {"[sim]\nrtol = 0\n", "t.ini:2: [sim] rtol: 0 is out of range"},
+    {"[sim]\nform = both\n", "t.ini:2: [sim] form: 'both' is not dimensional or nondimensional"},
+    {"[sim]\nstep = 1\n", "t.ini:2: [sim] step: unknown key (known: rtol, atol, sample_dt, form)"},
+    {"[initial]\nheading_deg = nan\n", "t.ini:2: [initial] heading_deg: 'nan' is not a finite number"},
+    {"[initial]\nz = 1\n", "t.ini:2: [initial] z: unknown key"},
+};
+
+static void bad_input_names_file_line_and_key(void **state)
+{
+    (void)state;
+    static swim_scenario sc;
+    for (size_t i = 0; i < sizeof bad_cases / sizeof bad_cases[0]; i++) {
+        swim_error err = {{0}};
+        swim_status st = load(bad_cases[i].text, NULL, 0, &sc, &err);
+        if (st == SWIM_OK)
+            fail_msg("accepted: %s", bad_cases[i].text);
+        if (strncmp(err.msg, bad_cases[i].message, strlen(bad_cases[i].message)) != 0)
+            fail_msg("case %zu: got '%s', want '%s...'", i, err.msg,
+                     bad_cases[i].message);
+        assert_null(strchr(err.msg, '\n')); /* one line */
+    }
+}
+
+static void overlong_line_is_refused(void **state)
+{
+    (void)state;
+    static swim_scenario sc;
+    char text[2000];
+    strcpy(text, "[robot]\n; ");
+    memset(text + 10, 'x', 1500);
+    strcpy(text + 1510, "\nmass = 1\n");
+    swim_error err;
+    assert_int_equal(load(text, NULL, 0, &sc, &err), SWIM_ERR_INVALID);
+    assert_string_equal(err.msg, "t.ini:2: line longer than 510 characters");
+}
+
+static void indented_keys_are_keys(void **state)
+{
+    (void)state;
+    static swim_scenario sc;
+    swim_error err;
+    assert_int_equal(load("[robot]\n  mass = 2\n\tradius = 0.1\n", NULL, 0, &sc, &err),
+                     SWIM_OK);
+    assert_near(sc.robot.mass, 2, 0);
+    assert_near(sc.robot.radius, 0.1, 0);
+}
+
+static void overrides_replace_and_name_themselves(void **state)
+{
+    (void)state;
+    static swim_scenario sc;
+    swim_error err;
+    const char *text = "[robot]\nmass = 2\n[gait]\nsegment = 5 5 3\nsegment = 4 4 2\n";
+    const char *ov1[] = {"robot.mass=3", "gait.segment = 6 3 1", "gait.segment=5 5 1"};
+    assert_int_equal(load(text, ov1, 3, &sc, &err), SWIM_OK);
+    assert_near(sc.robot.mass, 3, 0);
+    assert_int_equal(sc.gait.n_segments, 2);
+    assert_near(sc.gait.segment[0].omega1, 6, 0);
+    assert_near(sc.gait.segment[1].omega1, 5, 0);
+
+    const char *ov2[] = {"robot.mass=-3"};
+    assert_int_equal(load(text, ov2, 1, &sc, &err), SWIM_ERR_INVALID);
+    assert_string_equal(err.msg,
+                        "-s robot.mass: [robot] mass: -3 is out of range: need > 0 "
+                        "and <= 10000 (total mass m, kg)");
+    const char *ov3[] = {"robot.colour=red"};
+    assert_int_equal(load(text, ov3, 1, &sc, &err), SWIM_ERR_INVALID);
+    assert_true(strncmp(err.msg, "-s robot.colour: [robot] colour: unknown key", 44) == 0);
+    const char *ov4[] = {"robotmass=1"};
+    assert_int_equal(load(text, ov4, 1, &sc, &err), SWIM_ERR_INVALID);
+    assert_string_equal(err.msg, "-s: 'robotmass=1' is not of the form section.key=value");
+    /* an override may also fix what the file gets wrong */
+    const char *ov5[] = {"robot.mass=1"};
+    assert_int_equal(load("[robot]\nmass = -2\n", ov5, 1, &sc, &err), SWIM_OK);
+}
+
+static void number_parsing_is_strict(void **state)
+{
+    (void)state;
+    double v;
+    long n;
+    assert_true(swim_parse_double(" 1.5e-3 ", &v) && v == 1.5e-3);
+    assert_false(swim_parse_double("1.5.3", &v));
+    assert_false(swim_parse_double("-inf", &v));
+    assert_false(swim_parse_double("NaN", &v));
+    assert_false(swim_parse_double("", &v));
+    assert_true(swim_parse_int("12", 1, 20, &n) && n == 12);
+    assert_false(swim_parse_int("21", 1, 20, &n));
+    assert_false(swim_parse_int("99999999999999999999", 1, 20, &n));
+    assert_false(swim_parse_int("3x", 1, 20, &n));
+}
+
+int main(void)
+{
+    const struct CMUnitTest tests[] = {
+        cmocka_unit_test(values_arrive_in_si_units),
+        cmocka_unit_test(empty_file_is_the_paper_preset),
+        cmocka_unit_test(bad_input_names_file_line_and_key),
+        cmocka_unit_test(overlong_line_is_refused),
+        cmocka_unit_test(indented_keys_are_keys),
+        cmocka_unit_test(overrides_replace_and_name_themselves),
+        cmocka_unit_test(number_parsing_is_strict),
+    };
+    return cmocka_run_group_tests(tests, NULL, NULL);
+}
