@@ -33,5 +33,6 @@ int swim_cli_run_failed(const char *cmd, swim_status st, double t);
 typedef int (*swim_cli_command)(int argc, char **argv);
 int swim_cmd_simulate(int argc, char **argv);
 int swim_cmd_sweep(int argc, char **argv);
+int swim_cmd_identify(int argc, char **argv);
 
 #endif

@@ -59,6 +59,7 @@ typedef struct {
     double omega1, omega2;
     long cycles;
     int flap_arm_given;
+    int omega_max_given;
 } interp;
 
 __attribute__((format(printf, 3, 4)))
@@ -236,6 +237,58 @@ static swim_status initial_key(interp *in, const swim_ini_entry *e)
     return SWIM_OK;
 }
 
+static swim_status map_key(interp *in, const swim_ini_entry *e)
+{
+    swim_scenario *sc = in->sc;
+    double v;
+    long n;
+    swim_status st;
+    if (strcmp(e->key, "method") == 0) {
+        if (!swim_steady_method_parse(e->value, &sc->steady.method))
+            return bad(in, e, "'%s' is not broyden, newton or forward", e->value);
+        return SWIM_OK;
+    }
+    if (strcmp(e->key, "points") == 0) {
+        if (!swim_parse_int(e->value, 4, 201, &n))
+            return bad(in, e, "'%s' is not a whole number in 4..201", e->value);
+        sc->map_grid.points = (int)n;
+        return SWIM_OK;
+    }
+    if (strcmp(e->key, "h0_points") == 0) {
+        if (!swim_parse_int(e->value, 4, SWIM_MAP_MAX_H0, &n))
+            return bad(in, e, "'%s' is not a whole number in 4..%d", e->value,
+                       SWIM_MAP_MAX_H0);
+        sc->map_grid.h0_points = (int)n;
+        return SWIM_OK;
+    }
+    if (strcmp(e->key, "max_cycles") == 0) {
+        if (!swim_parse_int(e->value, 1, 100000, &n))
+            return bad(in, e, "'%s' is not a whole number in 1..100000", e->value);
+        sc->steady.max_cycles = (int)n;
+        return SWIM_OK;
+    }
+    double *target = NULL, lo = 0, hi = 0;
+    if (strcmp(e->key, "omega_min") == 0)
+        target = &sc->map_grid.omega_min, lo = 0.05, hi = 1000;
+    else if (strcmp(e->key, "omega_max") == 0)
+        target = &sc->map_grid.omega_max, lo = 0.05, hi = 1000, in->omega_max_given = 1;
+    else if (strcmp(e->key, "residual") == 0)
+        target = &sc->steady.residual, lo = 1e-13, hi = 1e-2;
+    else if (strcmp(e->key, "rtol") == 0)
+        target = &sc->steady.sim.rtol, lo = 1e-14, hi = 1e-3;
+    else if (strcmp(e->key, "atol") == 0)
+        target = &sc->steady.sim.atol, lo = 1e-16, hi = 1e-3;
+    else
+        return unknown_key(in, e, "omega_min, omega_max, points, h0_points, method, "
+                                  "residual, rtol, atol, max_cycles");
+    if ((st = number(in, e, &v)) != SWIM_OK)
+        return st;
+    if (!(v >= lo && v <= hi))
+        return bad(in, e, "%g is out of range: need %g..%g", v, lo, hi);
+    *target = v;
+    return SWIM_OK;
+}
+
 typedef struct {
     const char *name;
     swim_status (*apply)(interp *, const swim_ini_entry *);
@@ -243,7 +296,7 @@ typedef struct {
 
 static const section_def sections[] = {
     {"robot", robot_key},   {"servo", servo_key},     {"gait", gait_key},
-    {"sim", sim_key},       {"initial", initial_key},
+    {"sim", sim_key},       {"initial", initial_key},     {"map", map_key},
 };
 
 static const char *origin_of(const swim_ini *ini, const char *section,
@@ -326,6 +379,19 @@ static swim_status finish(interp *in)
         return SWIM_ERR_INVALID;
     }
     sc->sim.omega_ref = sc->gait.segment[0].omega1;
+
+    /* The map spans the servo's whole range unless told otherwise. */
+    swim_map_grid *g = &sc->map_grid;
+    if (!in->omega_max_given)
+        g->omega_max = sc->servo.max_rate / sc->servo.amplitude;
+    if (!(g->omega_max > g->omega_min)) {
+        swim_error_set(in->err, origin_of(in->ini, "map", in->omega_max_given ?
+                                          "omega_max" : "omega_min"),
+                       "map", in->omega_max_given ? "omega_max" : "omega_min",
+                       "omega_min %g must be below omega_max %g", g->omega_min,
+                       g->omega_max);
+        return SWIM_ERR_INVALID;
+    }
     return SWIM_OK;
 }
 
@@ -336,7 +402,11 @@ swim_status swim_scenario_from_ini(const swim_ini *ini, swim_scenario *sc,
     snprintf(sc->path, sizeof sc->path, "%s", ini->file);
     swim_servo_default(&sc->servo);
     swim_sim_settings_default(&sc->sim);
-    interp in = {sc, ini, err, 0, 0, 5.0, 5.0, 20, 0};
+    swim_steady_settings_default(&sc->steady);
+    sc->map_grid.omega_min = 1.0;
+    sc->map_grid.points = 41;
+    sc->map_grid.h0_points = 9;
+    interp in = {sc, ini, err, 0, 0, 5.0, 5.0, 20, 0, 0};
     swim_status st;
     if ((st = check_duplicates(&in)) != SWIM_OK || (st = apply_preset(&in)) != SWIM_OK)
         return st;
@@ -349,7 +419,7 @@ swim_status swim_scenario_from_ini(const swim_ini *ini, swim_scenario *sc,
         if (!def) {
             swim_error_set(err, e->origin, e->section, NULL,
                            "unknown section (known: robot, servo, gait, sim, "
-                           "initial)");
+                           "initial, map)");
             return SWIM_ERR_INVALID;
         }
         if ((st = def->apply(&in, e)) != SWIM_OK)

@@ -4,7 +4,7 @@
 #define SWIM_SCENARIO_H
 
 #include "swim_ini.h"
-#include "swim_sim.h"
+#include "swim_map.h"
 
 typedef struct {
     char path[256];
@@ -14,6 +14,8 @@ typedef struct {
     swim_gait gait;
     swim_sim_settings sim;
     swim_pose initial;
+    swim_map_grid map_grid;         /* [map] */
+    swim_steady_settings steady;    /* [map] solver settings */
 } swim_scenario;
 
 /* Reads path, applies the overrides ("section.key=value") in order, checks

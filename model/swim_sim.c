@@ -318,6 +318,19 @@ void swim_sim_state_si(const swim_sim *sim, double *state)
     to_si(sim, sim->y, state);
 }
 
+void swim_sim_set_state_si(swim_sim *sim, const double *state)
+{
+    double v_unit = sim->l_unit / sim->t_unit;
+    for (int i = 0; i < SWIM_S_COUNT; i++)
+        sim->y[i] = state[i];
+    sim->y[SWIM_S_X] /= sim->l_unit;
+    sim->y[SWIM_S_Y] /= sim->l_unit;
+    sim->y[SWIM_S_H] *= sim->t_unit;
+    sim->y[SWIM_S_VX] /= v_unit;
+    sim->y[SWIM_S_VY] /= v_unit;
+    sim->y[SWIM_S_QTHETA] /= sim->t_unit;
+}
+
 double swim_sim_time(const swim_sim *sim)
 {
     return sim->t * sim->t_unit;

@@ -86,8 +86,10 @@ swim_status swim_sim_cycle(swim_sim *sim, double omega1, double omega2,
 swim_status swim_sim_gait(swim_sim *sim, const swim_gait *gait,
                           const swim_observer *obs);
 
-/* The current state (SI units) and a sample of it. */
+/* The current state (SI units) and a sample of it; set_state_si replaces
+ * the state (for instance with a periodic steady state). */
 void swim_sim_state_si(const swim_sim *sim, double *state);
+void swim_sim_set_state_si(swim_sim *sim, const double *state);
 double swim_sim_time(const swim_sim *sim);
 void swim_sim_sample_now(const swim_sim *sim, swim_sample *s);
 

@@ -1,0 +1,35 @@
+/* The cycle-averaged map as a CSV file.
+ *
+ *   # swimctl cycle-averaged map, format 1
+ *   # robot.mass = 1.03            every parameter the map was made from
+ *   ...
+ *   omega1,omega2,period,dtheta,dforward,dlateral,speed,offset,rocking,
+ *   peak_rate,effort,residual,cycles,converged,h0,u0,v0,a0
+ *   (points^2 rows, omega1 slow, SI units and radians)
+ *   # checksum fnv1a64 = 0123456789abcdef
+ *
+ * The checksum covers every byte before its line: a truncated or edited
+ * file is refused, and so is a map made with other robot or servo
+ * parameters than the scenario's, or one with a point that did not
+ * converge. */
+#ifndef SWIM_MAP_IO_H
+#define SWIM_MAP_IO_H
+
+#include "swim_ini.h"
+#include "swim_map.h"
+
+/* Written whole or not at all (temporary file, then rename). */
+swim_status swim_map_write(const char *path, const swim_map *map, swim_error *err);
+
+/* Loads and checks against the robot and servo the caller will use
+ * (either may be NULL to skip that check); the interpolant is ready. */
+swim_status swim_map_load(const char *path, const swim_robot *robot,
+                          const swim_servo *servo, swim_map *map,
+                          swim_error *err);
+
+/* The same from text in memory (tests, fuzzing); name is used in messages. */
+swim_status swim_map_parse(const char *name, const char *text, size_t size,
+                           const swim_robot *robot, const swim_servo *servo,
+                           swim_map *map, swim_error *err);
+
+#endif

@@ -1,0 +1,138 @@
+#include "swim_spline2d.h"
+
+#include <math.h>
+#include <stdlib.h>
+#include <string.h>
+
+/* Slopes of the cubic spline through n equally spaced values v[k*stride]:
+ * m[k-1] + 4 m[k] + m[k+1] = 3 (v[k+1] - v[k-1]) / h inside, end slopes
+ * clamped to third-order one-sided differences. Thomas algorithm. */
+static void spline_slopes(const double *v, int n, long stride, double h,
+                          double *m, long mstride, double *work)
+{
+    double *c = work, *d = work + n;
+#define V(k) v[(long)(k) * stride]
+    double m0 = (-11 * V(0) + 18 * V(1) - 9 * V(2) + 2 * V(3)) / (6 * h);
+    double mn = (11 * V(n - 1) - 18 * V(n - 2) + 9 * V(n - 3) - 2 * V(n - 4)) / (6 * h);
+    /* unknowns m[1..n-2] */
+    int k, u = n - 2;
+    for (k = 0; k < u; k++) {
+        double rhs = 3 * (V(k + 2) - V(k)) / h;
+        if (k == 0)
+            rhs -= m0;
+        if (k == u - 1)
+            rhs -= mn;
+        double denom = 4 - (k ? c[k - 1] : 0);
+        c[k] = 1 / denom;
+        d[k] = (rhs - (k ? d[k - 1] : 0)) / denom;
+    }
+    m[0] = m0;
+    m[(long)(n - 1) * mstride] = mn;
+    double next = 0;
+    for (k = u - 1; k >= 0; k--) {
+        next = d[k] - (k < u - 1 ? c[k] * next : 0);
+        m[(long)(k + 1) * mstride] = next;
+    }
+#undef V
+}
+
+swim_status swim_spline2d_init(swim_spline2d *s, int nx, int ny, double x0,
+                               double x1, double y0, double y1,
+                               const double *values)
+{
+    memset(s, 0, sizeof *s);
+    if (nx < 4 || ny < 4 || !(x1 > x0) || !(y1 > y0))
+        return SWIM_ERR_INVALID;
+    size_t n = (size_t)nx * ny;
+    s->nx = nx;
+    s->ny = ny;
+    s->x0 = x0;
+    s->y0 = y0;
+    s->hx = (x1 - x0) / (nx - 1);
+    s->hy = (y1 - y0) / (ny - 1);
+    s->f = malloc(4 * n * sizeof(double));
+    double *work = malloc(2 * (size_t)(nx > ny ? nx : ny) * sizeof(double));
+    if (!s->f || !work) {
+        free(s->f);
+        free(work);
+        s->f = NULL;
+        return SWIM_ERR_NOMEM;
+    }
+    s->fx = s->f + n;
+    s->fy = s->fx + n;
+    s->fxy = s->fy + n;
+    memcpy(s->f, values, n * sizeof(double));
+    for (int j = 0; j < ny; j++) /* along x: column j */
+        spline_slopes(s->f + j, nx, ny, s->hx, s->fx + j, ny, work);
+    for (int i = 0; i < nx; i++) { /* along y: row i */
+        spline_slopes(s->f + (long)i * ny, ny, 1, s->hy, s->fy + (long)i * ny, 1, work);
+        spline_slopes(s->fx + (long)i * ny, ny, 1, s->hy, s->fxy + (long)i * ny, 1, work);
+    }
+    free(work);
+    return SWIM_OK;
+}
+
+void swim_spline2d_free(swim_spline2d *s)
+{
+    free(s->f);
+    memset(s, 0, sizeof *s);
+}
+
+/* Cubic Hermite basis on [0, 1] and its derivative. */
+static void hermite(double t, double b[4], double db[4])
+{
+    double t2 = t * t, t3 = t2 * t;
+    b[0] = 2 * t3 - 3 * t2 + 1;
+    b[1] = t3 - 2 * t2 + t;
+    b[2] = -2 * t3 + 3 * t2;
+    b[3] = t3 - t2;
+    db[0] = 6 * t2 - 6 * t;
+    db[1] = 3 * t2 - 4 * t + 1;
+    db[2] = -6 * t2 + 6 * t;
+    db[3] = 3 * t2 - 2 * t;
+}
+
+static void locate(double x, double x0, double h, int n, int *cell, double *t)
+{
+    double u = (x - x0) / h;
+    if (!(u > 0))
+        u = 0;
+    if (u > n - 1)
+        u = n - 1;
+    int c = (int)u;
+    if (c > n - 2)
+        c = n - 2;
+    *cell = c;
+    *t = u - c;
+}
+
+double swim_spline2d_eval(const swim_spline2d *s, double x, double y,
+                          double *dfdx, double *dfdy)
+{
+    int i, j;
+    double tx, ty, bx[4], dbx[4], by[4], dby[4];
+    locate(x, s->x0, s->hx, s->nx, &i, &tx);
+    locate(y, s->y0, s->hy, s->ny, &j, &ty);
+    hermite(tx, bx, dbx);
+    hermite(ty, by, dby);
+    double v = 0, vx = 0, vy = 0;
+    for (int a = 0; a < 2; a++) {
+        for (int b = 0; b < 2; b++) {
+            long k = (long)(i + a) * s->ny + (j + b);
+            /* x basis: value weight bx[2a], slope weight bx[2a+1] * hx */
+            double wx = bx[2 * a], sx = bx[2 * a + 1] * s->hx;
+            double dwx = dbx[2 * a], dsx = dbx[2 * a + 1] * s->hx;
+            double wy = by[2 * b], sy = by[2 * b + 1] * s->hy;
+            double dwy = dby[2 * b], dsy = dby[2 * b + 1] * s->hy;
+            double f = s->f[k], fx = s->fx[k], fy = s->fy[k], fxy = s->fxy[k];
+            v += wx * wy * f + sx * wy * fx + wx * sy * fy + sx * sy * fxy;
+            vx += dwx * wy * f + dsx * wy * fx + dwx * sy * fy + dsx * sy * fxy;
+            vy += wx * dwy * f + sx * dwy * fx + wx * dsy * fy + sx * dsy * fxy;
+        }
+    }
+    if (dfdx)
+        *dfdx = vx / s->hx;
+    if (dfdy)
+        *dfdy = vy / s->hy;
+    return v;
+}

@@ -1,0 +1,29 @@
+/* Bicubic spline on a uniform grid, with its gradient.
+ *
+ * The slopes f_x, f_y and the twist f_xy at the nodes come from 1-D cubic
+ * splines along each grid line (C2 inside, end slopes from third-order
+ * one-sided differences), then each cell is a bicubic Hermite patch: the
+ * surface passes through every node exactly, is C1 everywhere, and its
+ * error is O(h^4) for smooth data. */
+#ifndef SWIM_SPLINE2D_H
+#define SWIM_SPLINE2D_H
+
+#include "swim_status.h"
+
+typedef struct {
+    int nx, ny;             /* nodes along x (slow index) and y */
+    double x0, hx, y0, hy;
+    double *f, *fx, *fy, *fxy;  /* nx * ny each, index i * ny + j */
+} swim_spline2d;
+
+/* values: nx * ny, index i * ny + j; nx, ny >= 4. */
+swim_status swim_spline2d_init(swim_spline2d *s, int nx, int ny, double x0,
+                               double x1, double y0, double y1,
+                               const double *values);
+void swim_spline2d_free(swim_spline2d *s);
+
+/* Value and (if not NULL) partial derivatives at (x, y), clamped to the grid. */
+double swim_spline2d_eval(const swim_spline2d *s, double x, double y,
+                          double *dfdx, double *dfdy);
+
+#endif

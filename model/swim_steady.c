@@ -1,0 +1,329 @@
+#include "swim_steady.h"
+
+#include <math.h>
+#include <string.h>
+
+const char *swim_steady_method_name(swim_steady_method m)
+{
+    switch (m) {
+    case SWIM_STEADY_BROYDEN: return "broyden";
+    case SWIM_STEADY_NEWTON: return "newton";
+    case SWIM_STEADY_FORWARD: return "forward";
+    }
+    return "?";
+}
+
+int swim_steady_method_parse(const char *name, swim_steady_method *m)
+{
+    for (int k = 0; k < 3; k++)
+        if (strcmp(name, swim_steady_method_name((swim_steady_method)k)) == 0) {
+            *m = (swim_steady_method)k;
+            return 1;
+        }
+    return 0;
+}
+
+void swim_steady_settings_default(swim_steady_settings *s)
+{
+    s->method = SWIM_STEADY_BROYDEN;
+    s->residual = 1e-9;
+    s->max_iterations = 20;
+    s->max_cycles = 400;
+    swim_sim_settings_default(&s->sim);
+    /* P(z) must be smooth well below the residual asked for. */
+    s->sim.rtol = 1e-11;
+    s->sim.atol = 1e-13;
+    s->sim.sample_dt = 0;
+}
+
+int swim_steady_dim(const swim_robot *robot)
+{
+    return robot->flap_open_time > 0 ? 4 : 3;
+}
+
+void swim_steady_memory_init(swim_steady_memory *m, int n)
+{
+    memset(m, 0, sizeof *m);
+    m->n = n;
+}
+
+void swim_steady_rest(int n, double *z)
+{
+    for (int i = 0; i < n; i++)
+        z[i] = 0.0;
+}
+
+swim_status swim_steady_strobe(const swim_robot *robot, double amplitude,
+                               const swim_sim_settings *set, double omega1,
+                               double omega2, const double *z, double *z_next,
+                               swim_cycle *cyc)
+{
+    swim_sim sim;
+    swim_pose origin = {0, 0, 0};
+    swim_status st = swim_sim_init(&sim, robot, amplitude, set, origin);
+    if (st != SWIM_OK)
+        return st;
+    double s[SWIM_S_COUNT] = {0};
+    s[SWIM_S_H] = z[0];
+    s[SWIM_S_VX] = z[1]; /* theta = 0: body frame = world frame */
+    s[SWIM_S_VY] = z[2];
+    if (swim_steady_dim(robot) > 3)
+        s[SWIM_S_FLAP] = z[3];
+    swim_sim_set_state_si(&sim, s);
+    swim_cycle c;
+    if ((st = swim_sim_cycle(&sim, omega1, omega2, NULL, &c)) != SWIM_OK)
+        return st;
+    const double *e = c.state_end;
+    double ct = cos(e[SWIM_S_THETA]), sn = sin(e[SWIM_S_THETA]);
+    z_next[0] = e[SWIM_S_H];
+    z_next[1] = ct * e[SWIM_S_VX] + sn * e[SWIM_S_VY];
+    z_next[2] = -sn * e[SWIM_S_VX] + ct * e[SWIM_S_VY];
+    if (swim_steady_dim(robot) > 3)
+        z_next[3] = e[SWIM_S_FLAP];
+    if (cyc)
+        *cyc = c;
+    return SWIM_OK;
+}
+
+static double max_abs_diff(const double *a, const double *b, int n)
+{
+    double m = 0;
+    for (int i = 0; i < n; i++)
+        m = fmax(m, fabs(a[i] - b[i]));
+    return m;
+}
+
+/* Solves (I - B) x = r by Gaussian elimination with partial pivoting;
+ * returns 0 when singular. */
+static int solve_shifted(int n, double B[SWIM_Z_MAX][SWIM_Z_MAX],
+                         const double *r, double *x)
+{
+    double M[SWIM_Z_MAX][SWIM_Z_MAX + 1];
+    for (int i = 0; i < n; i++) {
+        for (int j = 0; j < n; j++)
+            M[i][j] = (i == j) - B[i][j];
+        M[i][n] = r[i];
+    }
+    for (int k = 0; k < n; k++) {
+        int p = k;
+        for (int i = k + 1; i < n; i++)
+            if (fabs(M[i][k]) > fabs(M[p][k]))
+                p = i;
+        if (!(fabs(M[p][k]) > 1e-12))
+            return 0;
+        for (int j = 0; j <= n; j++) {
+            double t = M[k][j];
+            M[k][j] = M[p][j];
+            M[p][j] = t;
+        }
+        for (int i = k + 1; i < n; i++) {
+            double f = M[i][k] / M[k][k];
+            for (int j = k; j <= n; j++)
+                M[i][j] -= f * M[k][j];
+        }
+    }
+    for (int i = n - 1; i >= 0; i--) {
+        double s = M[i][n];
+        for (int j = i + 1; j < n; j++)
+            s -= M[i][j] * x[j];
+        x[i] = s / M[i][i];
+    }
+    for (int i = 0; i < n; i++)
+        if (!isfinite(x[i]))
+            return 0;
+    return 1;
+}
+
+/* The solver's running state: the best point so far and its image. */
+typedef struct {
+    const swim_robot *robot;
+    double amplitude;
+    const swim_steady_settings *set;
+    double w1, w2;
+    int n, cycles;
+    double z[SWIM_Z_MAX], pz[SWIM_Z_MAX], residual;
+    swim_cycle cycle;       /* the cycle that started at z */
+} solver;
+
+static swim_status evaluate(solver *s, const double *z, double *pz,
+                            swim_cycle *c)
+{
+    s->cycles++;
+    return swim_steady_strobe(s->robot, s->amplitude, &s->set->sim, s->w1,
+                              s->w2, z, pz, c);
+}
+
+/* Simulates the cycle from z and makes z the current point. */
+static swim_status accept(solver *s, const double *z_in)
+{
+    double z[SWIM_Z_MAX] = {0}, pz[SWIM_Z_MAX] = {0};
+    memcpy(z, z_in, sizeof(double) * s->n); /* z_in may be s->pz */
+    swim_cycle c;
+    swim_status st = evaluate(s, z, pz, &c);
+    if (st != SWIM_OK)
+        return st;
+    memcpy(s->z, z, sizeof s->z);
+    memcpy(s->pz, pz, sizeof s->pz);
+    s->residual = max_abs_diff(pz, z, s->n);
+    s->cycle = c;
+    return SWIM_OK;
+}
+
+static int done(const solver *s)
+{
+    return s->residual <= s->set->residual || s->cycles >= s->set->max_cycles;
+}
+
+/* Quasi-Newton on G(z) = P(z) - z with B ~ P'(z): z+ = z + (I - B)^-1 G(z).
+ * B = 0 is forward iteration; the rank-one update learns P' from each step.
+ * A step that does not reduce the residual is kept as data for B but the
+ * iteration falls back to a forward step from the better point. */
+static swim_status broyden(solver *s, swim_steady_memory *mem)
+{
+    int n = s->n;
+    for (int it = 0; it < s->set->max_iterations && !done(s); it++) {
+        double r[SWIM_Z_MAX] = {0}, dz[SWIM_Z_MAX] = {0}, z1[SWIM_Z_MAX] = {0},
+               pz1[SWIM_Z_MAX] = {0};
+        for (int i = 0; i < n; i++)
+            r[i] = s->pz[i] - s->z[i];
+        if (!solve_shifted(n, mem->jacobian, r, dz)) {
+            swim_steady_memory_init(mem, n);
+            memcpy(dz, r, sizeof dz);
+        }
+        for (int i = 0; i < n; i++)
+            z1[i] = s->z[i] + dz[i];
+        swim_cycle c;
+        swim_status st = evaluate(s, z1, pz1, &c);
+        if (st != SWIM_OK)
+            return st;
+        /* B += (y - B s) s^T / (s^T s), y = P(z1) - P(z) */
+        double ss = 0;
+        for (int i = 0; i < n; i++)
+            ss += dz[i] * dz[i];
+        if (ss > 0) {
+            for (int i = 0; i < n; i++) {
+                double bs = 0;
+                for (int j = 0; j < n; j++)
+                    bs += mem->jacobian[i][j] * dz[j];
+                double y = pz1[i] - s->pz[i];
+                for (int j = 0; j < n; j++)
+                    mem->jacobian[i][j] += (y - bs) * dz[j] / ss;
+            }
+        }
+        double res1 = max_abs_diff(pz1, z1, n);
+        if (res1 < s->residual) {
+            memcpy(s->z, z1, sizeof s->z);
+            memcpy(s->pz, pz1, sizeof s->pz);
+            s->residual = res1;
+            s->cycle = c;
+        } else {
+            swim_steady_memory_init(mem, n);
+        }
+    }
+    return SWIM_OK;
+}
+
+/* Newton shooting: P' by forward differences (n cycles), then a full step. */
+static swim_status newton(solver *s)
+{
+    int n = s->n;
+    for (int it = 0; it < s->set->max_iterations && !done(s); it++) {
+        swim_steady_memory m;
+        swim_steady_memory_init(&m, n);
+        for (int j = 0; j < n; j++) {
+            double zp[SWIM_Z_MAX], pzp[SWIM_Z_MAX] = {0};
+            memcpy(zp, s->z, sizeof zp);
+            double d = 1e-6 * fmax(1.0, fabs(zp[j]));
+            zp[j] += d;
+            swim_status st = evaluate(s, zp, pzp, NULL);
+            if (st != SWIM_OK)
+                return st;
+            for (int i = 0; i < n; i++)
+                m.jacobian[i][j] = (pzp[i] - s->pz[i]) / d;
+        }
+        double r[SWIM_Z_MAX] = {0}, dz[SWIM_Z_MAX] = {0}, z1[SWIM_Z_MAX] = {0};
+        for (int i = 0; i < n; i++)
+            r[i] = s->pz[i] - s->z[i];
+        if (!solve_shifted(n, m.jacobian, r, dz))
+            memcpy(dz, r, sizeof dz);
+        for (int i = 0; i < n; i++)
+            z1[i] = s->z[i] + dz[i];
+        double prev = s->residual;
+        solver keep = *s;
+        swim_status st = accept(s, z1);
+        if (st != SWIM_OK)
+            return st;
+        if (!(s->residual < prev)) { /* keep the better point, stop Newton */
+            int spent = s->cycles;
+            *s = keep;
+            s->cycles = spent;
+            break;
+        }
+    }
+    return SWIM_OK;
+}
+
+static swim_status forward(solver *s)
+{
+    while (!done(s)) {
+        swim_status st = accept(s, s->pz);
+        if (st != SWIM_OK)
+            return st;
+    }
+    return SWIM_OK;
+}
+
+swim_status swim_steady_solve(const swim_robot *robot, double amplitude,
+                              const swim_steady_settings *set, double omega1,
+                              double omega2, const double *z0,
+                              swim_steady_memory *memory,
+                              swim_steady_cycle *out)
+{
+    solver s;
+    memset(&s, 0, sizeof s);
+    s.robot = robot;
+    s.amplitude = amplitude;
+    s.set = set;
+    s.w1 = omega1;
+    s.w2 = omega2;
+    s.n = swim_steady_dim(robot);
+    swim_steady_memory local;
+    if (!memory || memory->n != s.n) {
+        swim_steady_memory_init(&local, s.n);
+        if (memory)
+            *memory = local;
+    }
+    swim_steady_memory *mem = memory ? memory : &local;
+
+    swim_status st = accept(&s, z0);
+    if (st == SWIM_OK && set->method == SWIM_STEADY_BROYDEN)
+        st = broyden(&s, mem);
+    else if (st == SWIM_OK && set->method == SWIM_STEADY_NEWTON)
+        st = newton(&s);
+    if (st == SWIM_OK)
+        st = forward(&s); /* the fallback; a no-op once converged */
+    if (st != SWIM_OK)
+        return st;
+
+    const swim_cycle *c = &s.cycle;
+    memset(out, 0, sizeof *out);
+    out->omega1 = omega1;
+    out->omega2 = omega2;
+    out->period = c->t_end - c->t_start;
+    out->dtheta = c->state_end[SWIM_S_THETA] - c->state_start[SWIM_S_THETA];
+    out->offset = c->theta_mean - c->theta_start;
+    double hm = c->theta_mean;
+    double dx = c->state_end[SWIM_S_X] - c->state_start[SWIM_S_X];
+    double dy = c->state_end[SWIM_S_Y] - c->state_start[SWIM_S_Y];
+    out->dforward = -sin(hm) * dx + cos(hm) * dy;
+    out->dlateral = cos(hm) * dx + sin(hm) * dy;
+    out->speed = sqrt(dx * dx + dy * dy) / out->period;
+    out->rocking = 0.5 * (c->theta_max - c->theta_min);
+    out->peak_rate = fabs(amplitude) * fmax(omega1, omega2);
+    out->effort = swim_gait_cycle_effort(amplitude, omega1, omega2);
+    out->residual = s.residual;
+    out->cycles = s.cycles;
+    out->converged = s.residual <= set->residual;
+    memcpy(out->z, s.z, sizeof out->z);
+    return SWIM_OK;
+}
