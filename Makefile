@@ -32,7 +32,7 @@ V_san   := build/san
 objs = $(patsubst %.c,$(1)/%.o,$(2))
 
 .SECONDARY:
-.PHONY: all deps test unit-tests cli-tests demo figures clean help
+.PHONY: all deps test unit-tests cli-tests demo figures bench clean help
 .DEFAULT_GOAL := all
 
 all: bin/swim
@@ -41,6 +41,8 @@ help:
 	@echo "make          build bin/swim"
 	@echo "make demo     install missing packages, build, run the default scenario"
 	@echo "make test     install missing packages, build, run all tests (plain, ASan+UBSan)"
+	@echo "make figures  reproduce the paper's figures into out/figures"
+	@echo "make bench    benchmarks (figures only, never a pass/fail)"
 	@echo "make clean    remove build outputs"
 
 deps: build/deps.stamp
@@ -116,3 +118,14 @@ clean:
 # ---- the paper's figures, as quoted in the README ------------------------
 figures: bin/swim
 	@sh scripts/paper-figures.sh out/figures
+
+# ---- benchmarks: figures, never a pass/fail on time ------------------------
+BENCH_SRC := $(wildcard bench/bench_*.c)
+BENCH_BINS := $(patsubst bench/%.c,$(V_plain)/bench/%,$(BENCH_SRC))
+$(V_plain)/bench/%: $(V_plain)/bench/%.o $(V_plain)/libswim.a
+	@mkdir -p $(dir $@)
+	$(Q)$(CC) $(OPT) $(OMP) -o $@ $^ $(DEP_LIBS)
+
+bench: build/deps.stamp
+	@$(MAKE) --no-print-directory $(BENCH_BINS)
+	@for b in $(BENCH_BINS); do echo "== $$b"; $$b; echo; done

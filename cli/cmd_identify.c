@@ -37,11 +37,11 @@ static double wall(void)
     return ts.tv_sec + 1e-9 * ts.tv_nsec;
 }
 
-static void progress_bar(void *user, int done, int total)
+static void progress_bar(void *user, const char *stage, int done, int total)
 {
     (void)user;
     int width = 40, filled = (int)((long)width * done / total);
-    fprintf(stderr, "\ridentify [%.*s%*s] %d/%d", filled,
+    fprintf(stderr, "\r%-10s [%.*s%*s] %d/%d", stage, filled,
             "########################################", width - filled, "", done,
             total);
     if (done == total)
@@ -52,18 +52,22 @@ static int validate(const char *cmd, const swim_map *map, const swim_scenario *s
                     int cycles, unsigned long seed)
 {
     fprintf(stderr, "one-cycle-ahead prediction against the full model "
-                    "(%d cycles a sequence, from the third):\n", cycles);
-    printf("sequence,cycles,heading_rms_deg,heading_max_deg,position_rms_m,position_max_m\n");
-    for (int k = 0; k < SWIM_SEQ_COUNT; k++) {
-        swim_prediction_error e;
-        swim_status st = swim_map_check_sequence(map, &sc->sim, (swim_sequence_kind)k,
-                                                 cycles, seed + k, &e);
-        if (st != SWIM_OK)
-            return swim_cli_run_failed(cmd, st, 0);
-        printf("%s,%d,%.4f,%.4f,%.5f,%.5f\n", swim_sequence_names[k], e.cycles,
-               e.heading_rms * 180 / M_PI, e.heading_max * 180 / M_PI,
-               e.position_rms, e.position_max);
-    }
+                    "(%d cycles a sequence, from the third); predictor 'map' is the\n"
+                    "one the controller uses, 'steady' the steady cycles alone:\n", cycles);
+    printf("sequence,predictor,cycles,heading_rms_deg,heading_max_deg,position_rms_m,"
+           "position_max_m\n");
+    for (int k = 0; k < SWIM_SEQ_COUNT; k++)
+        for (int steady = 0; steady < 2; steady++) {
+            swim_prediction_error e;
+            swim_status st =
+                (steady ? swim_map_check_sequence_steady : swim_map_check_sequence)(
+                    map, &sc->sim, (swim_sequence_kind)k, cycles, seed + k, &e);
+            if (st != SWIM_OK)
+                return swim_cli_run_failed(cmd, st, 0);
+            printf("%s,%s,%d,%.4f,%.4f,%.5f,%.5f\n", swim_sequence_names[k],
+                   steady ? "steady" : "map", e.cycles, e.heading_rms * 180 / M_PI,
+                   e.heading_max * 180 / M_PI, e.position_rms, e.position_max);
+        }
     return SWIM_EXIT_OK;
 }
 

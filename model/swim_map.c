@@ -139,14 +139,13 @@ typedef struct {
     int done;
 } build_ctx;
 
-static void tick(build_ctx *b)
+static void tick(build_ctx *b, const char *stage)
 {
-    int d;
 #pragma omp critical(swim_map_progress)
     {
-        d = ++b->done;
+        int d = ++b->done;
         if (b->progress)
-            b->progress(b->user, d, b->map->n * b->map->n);
+            b->progress(b->user, stage, d, b->map->n * b->map->n);
     }
 }
 
@@ -173,7 +172,7 @@ static swim_status solve_line(build_ctx *b, int first, int stride, int is_row,
             return st;
         if (snapshots)
             snapshots[k] = *mem;
-        tick(b);
+        tick(b, "steady");
     }
     return SWIM_OK;
 }
@@ -220,12 +219,13 @@ static swim_status build_transients(build_ctx *b)
                 t[SWIM_TR_DFORWARD] = -sin(hm) * dx + cos(hm) * dy;
                 t[SWIM_TR_DLATERAL] = cos(hm) * dx + sin(hm) * dy;
             }
+            tick(b, "transients");
         }
     }
     return status;
 }
 
-swim_status swim_map_build(swim_map *map, const swim_robot *robot,
+swim_status swim_map_identify_steady(swim_map *map, const swim_robot *robot,
                            double amplitude, double max_rate,
                            const swim_map_grid *grid,
                            const swim_steady_settings *steady,
@@ -256,7 +256,7 @@ swim_status swim_map_build(swim_map *map, const swim_robot *robot,
                            &map->point[0]);
     row_mem[0] = column_mem;
     if (st == SWIM_OK) {
-        tick(&b);
+        tick(&b, "steady");
         st = solve_line(&b, 0, n, 0, 0, &column_mem, row_mem);
     }
     if (st != SWIM_OK) {
@@ -281,13 +281,34 @@ swim_status swim_map_build(swim_map *map, const swim_robot *robot,
         swim_map_free(map);
         return row_status;
     }
-    st = build_transients(&b);
+    return SWIM_OK;
+}
+
+swim_status swim_map_identify_transients(swim_map *map, swim_map_progress progress,
+                                         void *user)
+{
+    build_ctx b = {map, progress, user, 0};
+    return build_transients(&b);
+}
+
+swim_status swim_map_build(swim_map *map, const swim_robot *robot,
+                           double amplitude, double max_rate,
+                           const swim_map_grid *grid,
+                           const swim_steady_settings *steady,
+                           swim_map_progress progress, void *user)
+{
+    swim_status st = swim_map_identify_steady(map, robot, amplitude, max_rate,
+                                              grid, steady, progress, user);
+    if (st != SWIM_OK)
+        return st;
+    st = swim_map_identify_transients(map, progress, user);
     if (st == SWIM_OK)
         st = swim_map_prepare(map);
     if (st != SWIM_OK)
         swim_map_free(map);
     return st;
 }
+
 
 static double clamp(double v, double lo, double hi)
 {

@@ -76,9 +76,10 @@ typedef struct {
     int interpolant_ready;
 } swim_map;
 
-/* Progress: called (possibly from several threads, serialised) after each
- * point with the count done so far. */
-typedef void (*swim_map_progress)(void *user, int done, int total);
+/* Progress: called (from several threads, serialised) after each point of
+ * a stage ("steady", "transients") with the count done so far. */
+typedef void (*swim_map_progress)(void *user, const char *stage, int done,
+                                  int total);
 
 double swim_map_node(const swim_map_grid *g, int k);
 double swim_map_h0_node(const swim_map *m, int k);
@@ -95,6 +96,16 @@ swim_status swim_map_build(swim_map *map, const swim_robot *robot,
                            const swim_map_grid *grid,
                            const swim_steady_settings *steady,
                            swim_map_progress progress, void *user);
+
+/* The two stages of swim_map_build: the steady states (allocates the map;
+ * frees it on failure) and the transient table; then swim_map_prepare. */
+swim_status swim_map_identify_steady(swim_map *map, const swim_robot *robot,
+                                     double amplitude, double max_rate,
+                                     const swim_map_grid *grid,
+                                     const swim_steady_settings *steady,
+                                     swim_map_progress progress, void *user);
+swim_status swim_map_identify_transients(swim_map *map, swim_map_progress progress,
+                                         void *user);
 
 /* For a map filled by other means (a file): allocates the points and the
  * transient table (grid->points, grid->h0_points). */

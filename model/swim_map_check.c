@@ -48,10 +48,25 @@ static void next_gait(const swim_map *m, swim_sequence_kind kind, swim_rng *r,
     }
 }
 
-swim_status swim_map_check_sequence(const swim_map *map,
-                                    const swim_sim_settings *set,
-                                    swim_sequence_kind kind, int cycles,
-                                    uint64_t seed, swim_prediction_error *out)
+/* The steady map's one-cycle prediction of the cycle-mean heading and end
+ * position, from the measured cycle before. */
+static void predict_steady(const swim_map *m, double pw1, double pw2, double w1,
+                           double w2, const swim_cycle *prev, double *hm,
+                           double *x, double *y)
+{
+    double start = prev->theta_mean -
+                   swim_map_eval(m, SWIM_MAP_OFFSET, pw1, pw2, NULL, NULL) +
+                   swim_map_eval(m, SWIM_MAP_DTHETA, pw1, pw2, NULL, NULL);
+    *hm = start + swim_map_eval(m, SWIM_MAP_OFFSET, w1, w2, NULL, NULL);
+    double f = swim_map_eval(m, SWIM_MAP_DFORWARD, w1, w2, NULL, NULL);
+    double l = swim_map_eval(m, SWIM_MAP_DLATERAL, w1, w2, NULL, NULL);
+    *x = prev->state_end[SWIM_S_X] - sin(*hm) * f + cos(*hm) * l;
+    *y = prev->state_end[SWIM_S_Y] + cos(*hm) * f + sin(*hm) * l;
+}
+
+static swim_status check(const swim_map *map, const swim_sim_settings *set,
+                         swim_sequence_kind kind, int cycles, uint64_t seed,
+                         int steady_only, swim_prediction_error *out)
 {
     swim_rng rng;
     swim_rng_seed(&rng, seed);
@@ -62,8 +77,8 @@ swim_status swim_map_check_sequence(const swim_map *map,
     swim_status st = swim_sim_init(&sim, &map->robot, map->amplitude, &s, origin);
     if (st != SWIM_OK)
         return st;
-    double w1 = 0, w2 = 0;
-    swim_cycle c;
+    double w1 = 0, w2 = 0, pw1 = 0, pw2 = 0;
+    swim_cycle c, prev = {0};
     swim_map_start start;
     swim_map_start_rest(0, 0, 0, &start);
     double sh = 0, sp = 0;
@@ -73,13 +88,16 @@ swim_status swim_map_check_sequence(const swim_map *map,
         next_gait(map, kind, &rng, k, &w1, &w2);
         if ((st = swim_sim_cycle(&sim, w1, w2, NULL, &c)) != SWIM_OK)
             return st;
-        double hm;
+        double hm, px, py;
         swim_map_start pred;
         swim_map_step(map, &start, w1, w2, &hm, &pred);
+        px = pred.x;
+        py = pred.y;
+        if (steady_only)
+            predict_steady(map, pw1, pw2, w1, w2, &prev, &hm, &px, &py);
         if (k >= 2) {
             double eh = fabs(wrap(c.theta_mean - hm));
-            double ep = hypot(c.state_end[SWIM_S_X] - pred.x,
-                              c.state_end[SWIM_S_Y] - pred.y);
+            double ep = hypot(c.state_end[SWIM_S_X] - px, c.state_end[SWIM_S_Y] - py);
             sh += eh * eh;
             sp += ep * ep;
             out->heading_max = fmax(out->heading_max, eh);
@@ -89,8 +107,28 @@ swim_status swim_map_check_sequence(const swim_map *map,
         /* the controller's view: correct with what was measured */
         swim_map_correct(map, start.h0, w1, w2, c.theta_mean,
                          c.state_end[SWIM_S_X], c.state_end[SWIM_S_Y], &start);
+        prev = c;
+        pw1 = w1;
+        pw2 = w2;
     }
     out->heading_rms = out->cycles ? sqrt(sh / out->cycles) : 0;
     out->position_rms = out->cycles ? sqrt(sp / out->cycles) : 0;
     return SWIM_OK;
+}
+
+swim_status swim_map_check_sequence(const swim_map *map,
+                                    const swim_sim_settings *set,
+                                    swim_sequence_kind kind, int cycles,
+                                    uint64_t seed, swim_prediction_error *out)
+{
+    return check(map, set, kind, cycles, seed, 0, out);
+}
+
+swim_status swim_map_check_sequence_steady(const swim_map *map,
+                                           const swim_sim_settings *set,
+                                           swim_sequence_kind kind, int cycles,
+                                           uint64_t seed,
+                                           swim_prediction_error *out)
+{
+    return check(map, set, kind, cycles, seed, 1, out);
 }

@@ -31,4 +31,13 @@ swim_status swim_map_check_sequence(const swim_map *map,
                                     swim_sequence_kind kind, int cycles,
                                     uint64_t seed, swim_prediction_error *out);
 
+/* The same with the steady cycles alone (no transient table): each cycle
+ * predicted as a steady cycle of its gait, the offsets of the cycle before
+ * and this one exchanged. For comparison: this is what the table fixes. */
+swim_status swim_map_check_sequence_steady(const swim_map *map,
+                                           const swim_sim_settings *sim,
+                                           swim_sequence_kind kind, int cycles,
+                                           uint64_t seed,
+                                           swim_prediction_error *out);
+
 #endif

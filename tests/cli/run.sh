@@ -84,5 +84,24 @@ one_line_error "--steps needs a whole number"
 expect 2 "$SWIM" sweep scenarios/paper_fig4.ini -p robot.mass --from 1 --to 2 --steps 2 -s gait.cycles=1
 one_line_error "the gait needs at least 2 cycles"
 
+# Identify: a small map, loaded back for validation; refused under other
+# parameters and when edited; no half map on bad input.
+expect 0 "$SWIM" identify scenarios/paper_fig3.ini -s map.points=6 -s map.h0_points=4 -o "$T/map.csv"
+head -1 "$T/map.csv" | grep -q '^# swimctl cycle-averaged map' && ok || bad "map header"
+grep -q '^omega1,omega2,period,dtheta,dforward,dlateral,speed,' "$T/map.csv" && ok || bad "map columns"
+[ "$(grep -vc '^#' "$T/map.csv")" -eq 37 ] && ok || bad "map rows"
+expect 0 "$SWIM" identify scenarios/paper_fig3.ini -s map.points=6 -s map.h0_points=4 --map "$T/map.csv" --validate --cycles 12
+grep -q '^jumps,map,10,' "$T/out" && grep -q '^jumps,steady,10,' "$T/out" && ok || bad "validation table"
+expect 2 "$SWIM" identify scenarios/paper_fig3.ini -s robot.mass=2 --map "$T/map.csv" --validate
+one_line_error "map.csv:2: the map was made with robot.mass = 1.03 but the scenario has 2"
+sed 's/^1,1,/1,1.5,/' "$T/map.csv" >"$T/edited.csv"
+expect 2 "$SWIM" identify scenarios/paper_fig3.ini --map "$T/edited.csv" --validate
+one_line_error "checksum mismatch"
+expect 2 "$SWIM" identify scenarios/paper_fig3.ini -s map.points=2 -o "$T/map2.csv"
+one_line_error "-s map.points: [map] points"
+[ ! -e "$T/map2.csv" ] && ok || bad "identify wrote a map on bad input"
+expect 2 "$SWIM" identify scenarios/paper_fig3.ini
+one_line_error "-o map.csv is required"
+
 echo "cli tests ($SWIM): $passed passed, $failed failed"
 [ "$failed" -eq 0 ]

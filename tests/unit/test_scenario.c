@@ -42,6 +42,9 @@ static void values_arrive_in_si_units(void **state)
     assert_int_equal(sc.sim.form, SWIM_FORM_NONDIMENSIONAL);
     assert_near(sc.sim.omega_ref, 5.0, 0);
     assert_near(sc.initial.theta, M_PI / 2, 1e-15);
+    /* the map spans the servo's range unless told otherwise */
+    assert_near(sc.map_grid.omega_max, 5.8 / (40 * DEG), 1e-12);
+    assert_int_equal(sc.map_grid.points, 41);
     assert_near(sc.initial.y, -2, 0);
 }
 
@@ -112,6 +115,12 @@ static const bad_case bad_cases[] = {
     {"[sim]\nstep = 1\n", "t.ini:2: [sim] step: unknown key (known: rtol, atol, sample_dt, form)"},
     {"[initial]\nheading_deg = nan\n", "t.ini:2: [initial] heading_deg: 'nan' is not a finite number"},
     {"[initial]\nz = 1\n", "t.ini:2: [initial] z: unknown key"},
+    {"[map]\npoints = 3\n", "t.ini:2: [map] points: '3' is not a whole number in 4..201"},
+    {"[map]\nh0_points = 40\n", "t.ini:2: [map] h0_points: '40' is not a whole number in 4..33"},
+    {"[map]\nmethod = secant\n", "t.ini:2: [map] method: 'secant' is not broyden, newton or forward"},
+    {"[map]\nomega_min = 3\nomega_max = 2\n", "t.ini:3: [map] omega_max: omega_min 3 must be below omega_max 2"},
+    {"[map]\nomega_min = 9\n", "t.ini:2: [map] omega_min: omega_min 9 must be below omega_max 7.38"},
+    {"[map]\nresidual = 0\n", "t.ini:2: [map] residual: 0 is out of range"},
 };
 
 static void bad_input_names_file_line_and_key(void **state)
