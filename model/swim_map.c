@@ -445,11 +445,16 @@ static void hermite_weights(double t, double w[4], double dw[4])
     dw[3] = 0.5 * (3 * t2 - 2 * t);
 }
 
-double swim_map_transient(const swim_map *map, swim_transient_field f,
-                          double omega1, double omega2, double h0,
-                          double *d1, double *d2, double *dh)
+/* Where h0 falls among the table's nodes: the four nodes used (clamped at
+ * the ends, where a missing node is mirrored linearly) and the weights. */
+typedef struct {
+    int node[4];
+    double w[4], dw[4];     /* dw already per unit of h0 */
+    int mirror_low, mirror_high;
+} h0_weights;
+
+static void h0_locate(const swim_map *map, double h0, h0_weights *hw)
 {
-    double lo = map->grid.omega_min, hi = map->grid.omega_max;
     int m = map->grid.h0_points;
     double step = (map->h0_max - map->h0_min) / (m - 1);
     double u = (h0 - map->h0_min) / step;
@@ -460,40 +465,72 @@ double swim_map_transient(const swim_map *map, swim_transient_field f,
     int k = (int)u;
     if (k > m - 2)
         k = m - 2;
-    double w[4], dw[4];
-    hermite_weights(u - k, w, dw);
-    /* end cells: mirror the missing node linearly (p[-1] = 2 p0 - p1) */
-    double v = 0, g1 = 0, g2 = 0, gh = 0;
-    double pv[4], p1[4], p2[4];
+    hermite_weights(u - k, hw->w, hw->dw);
     for (int q = 0; q < 4; q++) {
         int node = k - 1 + q;
-        int a = node < 0 ? 0 : node > m - 1 ? m - 1 : node;
-        pv[q] = swim_spline2d_eval(&map->tr[f][a], fmin(hi, fmax(lo, omega1)),
-                                   fmin(hi, fmax(lo, omega2)), &p1[q], &p2[q]);
+        hw->node[q] = node < 0 ? 0 : node > m - 1 ? m - 1 : node;
+        hw->dw[q] /= step;
     }
-    if (k == 0) {
-        pv[0] = 2 * pv[1] - pv[2];
-        p1[0] = 2 * p1[1] - p1[2];
-        p2[0] = 2 * p2[1] - p2[2];
+    hw->mirror_low = k == 0;
+    hw->mirror_high = k == m - 2;
+    /* p[-1] = 2 p0 - p1 and p[m] = 2 p[m-1] - p[m-2], folded into the weights */
+    if (hw->mirror_low) {
+        hw->w[1] += 2 * hw->w[0], hw->w[2] -= hw->w[0], hw->w[0] = 0;
+        hw->dw[1] += 2 * hw->dw[0], hw->dw[2] -= hw->dw[0], hw->dw[0] = 0;
     }
-    if (k == m - 2) {
-        pv[3] = 2 * pv[2] - pv[1];
-        p1[3] = 2 * p1[2] - p1[1];
-        p2[3] = 2 * p2[2] - p2[1];
+    if (hw->mirror_high) {
+        hw->w[2] += 2 * hw->w[3], hw->w[1] -= hw->w[3], hw->w[3] = 0;
+        hw->dw[2] += 2 * hw->dw[3], hw->dw[1] -= hw->dw[3], hw->dw[3] = 0;
     }
-    for (int q = 0; q < 4; q++) {
-        v += w[q] * pv[q];
-        g1 += w[q] * p1[q];
-        g2 += w[q] * p2[q];
-        gh += dw[q] * pv[q];
+}
+
+void swim_map_transient_all(const swim_map *map, double omega1, double omega2,
+                            double h0, double v[SWIM_TR_NFIELDS],
+                            double d1[SWIM_TR_NFIELDS], double d2[SWIM_TR_NFIELDS],
+                            double dh[SWIM_TR_NFIELDS])
+{
+    double lo = map->grid.omega_min, hi = map->grid.omega_max;
+    swim_spline2d_at at;
+    swim_spline2d_locate(&map->tr[0][0], fmin(hi, fmax(lo, omega1)),
+                         fmin(hi, fmax(lo, omega2)), &at);
+    h0_weights hw;
+    h0_locate(map, h0, &hw);
+    for (int f = 0; f < SWIM_TR_NFIELDS; f++) {
+        double val = 0, g1 = 0, g2 = 0, gh = 0;
+        for (int q = 0; q < 4; q++) {
+            if (hw.w[q] == 0 && hw.dw[q] == 0)
+                continue;
+            double p1, p2;
+            double p = swim_spline2d_apply(&map->tr[f][hw.node[q]], &at, &p1, &p2);
+            val += hw.w[q] * p;
+            g1 += hw.w[q] * p1;
+            g2 += hw.w[q] * p2;
+            gh += hw.dw[q] * p;
+        }
+        v[f] = val;
+        if (d1)
+            d1[f] = g1;
+        if (d2)
+            d2[f] = g2;
+        if (dh)
+            dh[f] = gh;
     }
+}
+
+double swim_map_transient(const swim_map *map, swim_transient_field f,
+                          double omega1, double omega2, double h0,
+                          double *d1, double *d2, double *dh)
+{
+    double v[SWIM_TR_NFIELDS], g1[SWIM_TR_NFIELDS], g2[SWIM_TR_NFIELDS],
+        gh[SWIM_TR_NFIELDS];
+    swim_map_transient_all(map, omega1, omega2, h0, v, g1, g2, gh);
     if (d1)
-        *d1 = g1;
+        *d1 = g1[f];
     if (d2)
-        *d2 = g2;
+        *d2 = g2[f];
     if (dh)
-        *dh = gh / step;
-    return v;
+        *dh = gh[f];
+    return v[f];
 }
 
 void swim_map_start_rest(double x, double y, double heading, swim_map_start *s)
@@ -504,25 +541,20 @@ void swim_map_start_rest(double x, double y, double heading, swim_map_start *s)
     s->y = y;
 }
 
-static void displace(const swim_map *map, double h0, double w1, double w2,
-                     double hm, double *x, double *y)
-{
-    double f = swim_map_transient(map, SWIM_TR_DFORWARD, w1, w2, h0, NULL, NULL, NULL);
-    double l = swim_map_transient(map, SWIM_TR_DLATERAL, w1, w2, h0, NULL, NULL, NULL);
-    *x += -sin(hm) * f + cos(hm) * l;
-    *y += cos(hm) * f + sin(hm) * l;
-}
-
+/* One cycle from `now` on the table: the cycle-mean heading and the start
+ * of the next cycle. */
 void swim_map_step(const swim_map *map, const swim_map_start *now, double w1,
                    double w2, double *heading_mean, swim_map_start *next)
 {
-    double h0 = now->h0;
-    double hm = now->theta_start +
-                swim_map_transient(map, SWIM_TR_OFFSET, w1, w2, h0, NULL, NULL, NULL);
-    swim_map_start s = *now;
-    s.theta_start += swim_map_transient(map, SWIM_TR_DTHETA, w1, w2, h0, NULL, NULL, NULL);
-    s.h0 = swim_map_transient(map, SWIM_TR_HEND, w1, w2, h0, NULL, NULL, NULL);
-    displace(map, h0, w1, w2, hm, &s.x, &s.y);
+    double v[SWIM_TR_NFIELDS];
+    swim_map_transient_all(map, w1, w2, now->h0, v, NULL, NULL, NULL);
+    double hm = now->theta_start + v[SWIM_TR_OFFSET];
+    double f = v[SWIM_TR_DFORWARD], l = v[SWIM_TR_DLATERAL];
+    swim_map_start s;
+    s.theta_start = now->theta_start + v[SWIM_TR_DTHETA];
+    s.h0 = v[SWIM_TR_HEND];
+    s.x = now->x - sin(hm) * f + cos(hm) * l;
+    s.y = now->y + cos(hm) * f + sin(hm) * l;
     *heading_mean = hm;
     *next = s;
 }
@@ -531,11 +563,10 @@ void swim_map_correct(const swim_map *map, double h0, double w1, double w2,
                       double heading_mean, double x, double y,
                       swim_map_start *next)
 {
-    next->theta_start =
-        heading_mean -
-        swim_map_transient(map, SWIM_TR_OFFSET, w1, w2, h0, NULL, NULL, NULL) +
-        swim_map_transient(map, SWIM_TR_DTHETA, w1, w2, h0, NULL, NULL, NULL);
-    next->h0 = swim_map_transient(map, SWIM_TR_HEND, w1, w2, h0, NULL, NULL, NULL);
+    double v[SWIM_TR_NFIELDS];
+    swim_map_transient_all(map, w1, w2, h0, v, NULL, NULL, NULL);
+    next->theta_start = heading_mean - v[SWIM_TR_OFFSET] + v[SWIM_TR_DTHETA];
+    next->h0 = v[SWIM_TR_HEND];
     next->x = x;
     next->y = y;
 }

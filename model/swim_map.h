@@ -138,6 +138,13 @@ double swim_map_transient(const swim_map *map, swim_transient_field f,
                           double omega1, double omega2, double h0,
                           double *d_omega1, double *d_omega2, double *d_h0);
 
+/* Every transient field at once (one grid lookup): values v and the
+ * gradients d1, d2 (gait) and dh (h0); gradient arrays may be NULL. */
+void swim_map_transient_all(const swim_map *map, double omega1, double omega2,
+                            double h0, double v[SWIM_TR_NFIELDS],
+                            double d1[SWIM_TR_NFIELDS], double d2[SWIM_TR_NFIELDS],
+                            double dh[SWIM_TR_NFIELDS]);
+
 /* What the predictor knows at a cycle start. */
 typedef struct {
     double theta_start;     /* theta at the cycle start */

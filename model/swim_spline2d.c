@@ -106,8 +106,8 @@ static void locate(double x, double x0, double h, int n, int *cell, double *t)
     *t = u - c;
 }
 
-double swim_spline2d_eval(const swim_spline2d *s, double x, double y,
-                          double *dfdx, double *dfdy)
+void swim_spline2d_locate(const swim_spline2d *s, double x, double y,
+                          swim_spline2d_at *at)
 {
     int i, j;
     double tx, ty, bx[4], dbx[4], by[4], dby[4];
@@ -115,24 +115,54 @@ double swim_spline2d_eval(const swim_spline2d *s, double x, double y,
     locate(y, s->y0, s->hy, s->ny, &j, &ty);
     hermite(tx, bx, dbx);
     hermite(ty, by, dby);
-    double v = 0, vx = 0, vy = 0;
-    for (int a = 0; a < 2; a++) {
+    at->k00 = (long)i * s->ny + j;
+    for (int a = 0; a < 2; a++)
         for (int b = 0; b < 2; b++) {
-            long k = (long)(i + a) * s->ny + (j + b);
+            int c = 2 * a + b;
             /* x basis: value weight bx[2a], slope weight bx[2a+1] * hx */
             double wx = bx[2 * a], sx = bx[2 * a + 1] * s->hx;
-            double dwx = dbx[2 * a], dsx = dbx[2 * a + 1] * s->hx;
+            double dwx = dbx[2 * a] / s->hx, dsx = dbx[2 * a + 1];
             double wy = by[2 * b], sy = by[2 * b + 1] * s->hy;
-            double dwy = dby[2 * b], dsy = dby[2 * b + 1] * s->hy;
-            double f = s->f[k], fx = s->fx[k], fy = s->fy[k], fxy = s->fxy[k];
-            v += wx * wy * f + sx * wy * fx + wx * sy * fy + sx * sy * fxy;
-            vx += dwx * wy * f + dsx * wy * fx + dwx * sy * fy + dsx * sy * fxy;
-            vy += wx * dwy * f + sx * dwy * fx + wx * dsy * fy + sx * dsy * fxy;
+            double dwy = dby[2 * b] / s->hy, dsy = dby[2 * b + 1];
+            at->wv[c][0] = wx * wy;
+            at->wv[c][1] = sx * wy;
+            at->wv[c][2] = wx * sy;
+            at->wv[c][3] = sx * sy;
+            at->wx[c][0] = dwx * wy;
+            at->wx[c][1] = dsx * wy;
+            at->wx[c][2] = dwx * sy;
+            at->wx[c][3] = dsx * sy;
+            at->wy[c][0] = wx * dwy;
+            at->wy[c][1] = sx * dwy;
+            at->wy[c][2] = wx * dsy;
+            at->wy[c][3] = sx * dsy;
+        }
+}
+
+double swim_spline2d_apply(const swim_spline2d *s, const swim_spline2d_at *at,
+                           double *dfdx, double *dfdy)
+{
+    double v = 0, vx = 0, vy = 0;
+    for (int c = 0; c < 4; c++) {
+        long k = at->k00 + (c >> 1) * s->ny + (c & 1);
+        double f[4] = {s->f[k], s->fx[k], s->fy[k], s->fxy[k]};
+        for (int q = 0; q < 4; q++) {
+            v += at->wv[c][q] * f[q];
+            vx += at->wx[c][q] * f[q];
+            vy += at->wy[c][q] * f[q];
         }
     }
     if (dfdx)
-        *dfdx = vx / s->hx;
+        *dfdx = vx;
     if (dfdy)
-        *dfdy = vy / s->hy;
+        *dfdy = vy;
     return v;
+}
+
+double swim_spline2d_eval(const swim_spline2d *s, double x, double y,
+                          double *dfdx, double *dfdy)
+{
+    swim_spline2d_at at;
+    swim_spline2d_locate(s, x, y, &at);
+    return swim_spline2d_apply(s, &at, dfdx, dfdy);
 }

@@ -22,6 +22,18 @@ swim_status swim_spline2d_init(swim_spline2d *s, int nx, int ny, double x0,
                                const double *values);
 void swim_spline2d_free(swim_spline2d *s);
 
+/* Where a point falls and its Hermite weights: shared by every spline on
+ * the same grid, so many fields at one point cost one lookup. */
+typedef struct {
+    long k00;               /* index of the cell's lower corner */
+    double wv[4][4], wx[4][4], wy[4][4]; /* value, d/dx, d/dy weights of f, fx, fy, fxy */
+} swim_spline2d_at;
+
+void swim_spline2d_locate(const swim_spline2d *s, double x, double y,
+                          swim_spline2d_at *at);
+double swim_spline2d_apply(const swim_spline2d *s, const swim_spline2d_at *at,
+                           double *dfdx, double *dfdy);
+
 /* Value and (if not NULL) partial derivatives at (x, y), clamped to the grid. */
 double swim_spline2d_eval(const swim_spline2d *s, double x, double y,
                           double *dfdx, double *dfdy);

@@ -1,0 +1,69 @@
+/* Waypoint following by line-of-sight guidance: geometry only.
+ *
+ * Leg i runs from waypoint i-1 (the start pose for i = 0) to waypoint i.
+ * The reference heading points at the spot `lookahead` metres down the leg
+ * from the robot's projection on it (Fossen's LOS), optionally with an
+ * integral of the cross-track error for a steady current (integral LOS).
+ * A leg is done when the robot is inside the acceptance radius of its
+ * waypoint or past the waypoint's finish line (the normal to the leg
+ * through it); after the last one the last leg's heading is held.
+ *
+ * Headings follow the model's convention: theta = 0 swims towards +y, and
+ * counter-clockwise is positive, so the direction (dx, dy) is
+ * theta = atan2(-dx, dy). */
+#ifndef SWIM_ROUTE_H
+#define SWIM_ROUTE_H
+
+#define SWIM_ROUTE_MAX 256
+
+typedef struct {
+    double x, y;
+} swim_point;
+
+typedef struct {
+    double acceptance_radius;   /* m */
+    double lookahead;           /* m, LOS lookahead distance */
+    double integral_gain;       /* 1/m; 0 = plain LOS */
+} swim_route_settings;
+
+typedef struct {
+    swim_route_settings set;
+    swim_point wp[SWIM_ROUTE_MAX + 1];  /* wp[0] = start, then the waypoints */
+    int n;                              /* waypoints, without the start */
+    int leg;                            /* 1..n: the leg ends at wp[leg]; n + 1 when done */
+    double integral;                    /* integral-LOS state, m */
+} swim_route;
+
+void swim_route_settings_default(swim_route_settings *s);
+
+/* 0 on success, -1 for too many or zero waypoints. */
+int swim_route_init(swim_route *r, const swim_route_settings *s, swim_point start,
+                    const swim_point *wp, int n);
+
+/* Advances past every leg whose waypoint the robot at p has reached;
+ * returns how many it passed. */
+int swim_route_update(swim_route *r, swim_point p);
+
+int swim_route_done(const swim_route *r);
+int swim_route_reached(const swim_route *r);     /* waypoints reached */
+int swim_route_target(const swim_route *r);      /* index of the waypoint aimed at, 0-based */
+
+/* The current leg (after the last: the last leg). */
+void swim_route_leg(const swim_route *r, swim_point *from, swim_point *to);
+
+/* Signed cross-track error (m, positive to the left of the leg) and the
+ * along-track position of p on the current leg. */
+void swim_route_errors(const swim_route *r, swim_point p, double *cross,
+                       double *along);
+
+/* The reference heading for a cycle starting at p. With integral LOS each
+ * call adds the cross-track error to the integral (once a cycle). */
+double swim_route_reference(swim_route *r, swim_point p);
+
+/* Total length of the legs, m. */
+double swim_route_length(const swim_route *r);
+
+double swim_heading_of(double dx, double dy);
+double swim_wrap_angle(double a);
+
+#endif
