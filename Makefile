@@ -11,12 +11,12 @@ DEB_PKGS := pkg-config libinih-dev libcmocka-dev libnlopt-dev libcjson-dev
 
 # Evaluated when a recipe runs, i.e. after build/deps.stamp has installed
 # the packages pkg-config asks about.
-DEP_CFLAGS = $(shell pkg-config --cflags inih 2>/dev/null)
-DEP_LIBS   = $(shell pkg-config --libs inih 2>/dev/null) -lm
+DEP_CFLAGS = $(shell pkg-config --cflags inih nlopt libcjson 2>/dev/null)
+DEP_LIBS   = $(shell pkg-config --libs inih nlopt libcjson 2>/dev/null) -lm
 TEST_CFLAGS = $(shell pkg-config --cflags cmocka 2>/dev/null)
 TEST_LIBS   = $(shell pkg-config --libs cmocka 2>/dev/null)
 
-INCLUDES := -Imodel -Iio -Icli
+INCLUDES := -Imodel -Iio -Icli -Ictrl -Iplanner
 
 MODEL_SRC := $(wildcard model/*.c)
 IO_SRC    := $(wildcard io/*.c)
@@ -63,7 +63,9 @@ $(V_san)/%.o: %.c | build/deps.stamp
 	@$(if $(V),true,echo "  CC san  $<")
 	$(Q)$(CC) $(STD) $(WARN) -O1 -g $(OMP) $(SAN_FLAGS) $(INCLUDES) $(DEP_CFLAGS) $(TEST_CFLAGS) -MMD -MP -c $< -o $@
 
-LIB_SRC := $(MODEL_SRC) $(IO_SRC) $(filter-out cli/swim.c,$(CLI_SRC))
+CTRL_SRC  := $(wildcard ctrl/*.c)
+PLANNER_SRC := $(wildcard planner/*.c)
+LIB_SRC := $(MODEL_SRC) $(CTRL_SRC) $(PLANNER_SRC) $(IO_SRC) $(filter-out cli/swim.c,$(CLI_SRC))
 
 $(V_plain)/libswim.a: $(call objs,$(V_plain),$(LIB_SRC))
 	@rm -f $@

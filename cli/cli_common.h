@@ -34,5 +34,6 @@ typedef int (*swim_cli_command)(int argc, char **argv);
 int swim_cmd_simulate(int argc, char **argv);
 int swim_cmd_sweep(int argc, char **argv);
 int swim_cmd_identify(int argc, char **argv);
+int swim_cmd_run(int argc, char **argv);
 
 #endif

@@ -14,6 +14,7 @@ static const command commands[] = {
     {"simulate", swim_cmd_simulate, "run the full model open loop through a gait"},
     {"sweep", swim_cmd_sweep, "vary one scenario key and tabulate gait figures"},
     {"identify", swim_cmd_identify, "the cycle-averaged map of every gait, from the full model"},
+    {"run", swim_cmd_run, "a waypoint scenario in closed loop against the full model"},
 };
 
 static void usage(FILE *f)

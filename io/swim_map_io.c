@@ -44,7 +44,8 @@ static void column_line(int h0_points, char *buf, size_t size)
                                   swim_transient_names[f], k);
 }
 
-static void write_body(FILE *f, const swim_map *m)
+/* Every parameter a map depends on, as its header lines. */
+static void write_params(FILE *f, const swim_map *m)
 {
     fprintf(f, "%s\n", FIRST_LINE);
     for (size_t i = 0; i < swim_robot_param_count; i++)
@@ -58,8 +59,13 @@ static void write_body(FILE *f, const swim_map *m)
                "# map.atol = %.17g\n# map.max_cycles = %d\n",
             swim_steady_method_name(m->steady.method), m->steady.residual,
             m->steady.sim.rtol, m->steady.sim.atol, m->steady.max_cycles);
-    fprintf(f, "# map.h0_points = %d\n# map.h0_min = %.17g\n# map.h0_max = %.17g\n",
-            m->grid.h0_points, m->h0_min, m->h0_max);
+    fprintf(f, "# map.h0_points = %d\n", m->grid.h0_points);
+}
+
+static void write_body(FILE *f, const swim_map *m)
+{
+    write_params(f, m);
+    fprintf(f, "# map.h0_min = %.17g\n# map.h0_max = %.17g\n", m->h0_min, m->h0_max);
     char cols[8192];
     column_line(m->grid.h0_points, cols, sizeof cols);
     fprintf(f, "%s\n", cols);
@@ -79,6 +85,29 @@ static void write_body(FILE *f, const swim_map *m)
         }
         fputc('\n', f);
     }
+}
+
+uint64_t swim_map_params_hash(const swim_robot *robot, double amplitude,
+                              double max_rate, const swim_map_grid *grid,
+                              const swim_steady_settings *steady)
+{
+    static swim_map zero;
+    swim_map m = zero;
+    m.robot = *robot;
+    m.amplitude = amplitude;
+    m.max_rate = max_rate;
+    m.grid = *grid;
+    m.steady = *steady;
+    char *buf = NULL;
+    size_t size = 0;
+    FILE *mem = open_memstream(&buf, &size);
+    if (!mem)
+        return 0;
+    write_params(mem, &m);
+    fclose(mem);
+    uint64_t h = buf ? fnv1a64(buf, size) : 0;
+    free(buf);
+    return h;
 }
 
 swim_status swim_map_write(const char *path, const swim_map *map, swim_error *err)

@@ -15,8 +15,15 @@
 #ifndef SWIM_MAP_IO_H
 #define SWIM_MAP_IO_H
 
+#include <stdint.h>
+
 #include "swim_ini.h"
 #include "swim_map.h"
+
+/* A hash of every parameter a map depends on: the key of a map cache. */
+uint64_t swim_map_params_hash(const swim_robot *robot, double amplitude,
+                              double max_rate, const swim_map_grid *grid,
+                              const swim_steady_settings *steady);
 
 /* Written whole or not at all (temporary file, then rename). */
 swim_status swim_map_write(const char *path, const swim_map *map, swim_error *err);

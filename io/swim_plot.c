@@ -86,3 +86,77 @@ void swim_plot_sweep(FILE *f, const char *title, const char *xlabel,
     }
     swim_svg_end(&s);
 }
+
+void swim_plot_run(FILE *f, const swim_run_plot *p, const char *title)
+{
+    const swim_trace *trace = p->trace;
+    int cap = trace->n + 1 + p->n_wp;
+    double *buf = malloc(sizeof(double) * (cap * 3 + 4 * (p->n_cycles + 1)));
+    if (!buf)
+        return;
+    double *x = buf, *y = x + cap, *th = y + cap, *deg = th + cap;
+    int n = swim_trace_column(trace, COL(x), x);
+    swim_trace_column(trace, COL(y), y);
+    swim_trace_column(trace, COL(theta), th);
+    /* the range covers the path and the waypoints */
+    for (int i = 0; i < p->n_wp; i++) {
+        x[n + i] = p->wp_x[i];
+        y[n + i] = p->wp_y[i];
+    }
+    swim_svg s;
+    swim_svg_begin(&s, f, 1100, 720, title);
+    double x0, x1, y0, y1;
+    swim_svg_range(x, n + p->n_wp, 1, &x0, &x1);
+    swim_svg_range(y, n + p->n_wp, 1, &y0, &y1);
+    swim_svg_axes a = swim_svg_panel(&s, 70, 50, 460, 610, x0, x1, y0, y1, "x (m)",
+                                     "y (m)", 1);
+    for (int i = 0; i < p->n_wp; i++) {
+        swim_svg_circle_data(&s, &a, p->wp_x[i], p->wp_y[i], p->acceptance_radius, "#888");
+        swim_svg_marker(&s, &a, p->wp_x[i], p->wp_y[i], 3.5, "#e08a00", 1);
+        char label[16];
+        snprintf(label, sizeof label, "%d", i + 1);
+        double px = a.px + (p->wp_x[i] - a.xmin) / (a.xmax - a.xmin) * a.pw;
+        double py = a.py + a.ph - (p->wp_y[i] - a.ymin) / (a.ymax - a.ymin) * a.ph;
+        swim_svg_text(&s, px + 6, py - 6, "start", 11, "#a05a00", label);
+    }
+    swim_svg_polyline(&s, &a, x, y, n, 1, "#1f5fbf", 1.4, NULL);
+    int every = n / 50 > 0 ? n / 50 : 1;
+    for (int i = 0; i < n; i += every)
+        swim_svg_arrow(&s, &a, x[i], y[i], th[i] + M_PI / 2, 14, "#c8322d");
+    if (n > 0) {
+        swim_svg_marker(&s, &a, x[0], y[0], 4, "#2a9d3a", 1);
+        swim_svg_marker(&s, &a, x[n - 1], y[n - 1], 4, "#222", 1);
+    }
+    swim_svg_legend(&s, 80, 700, "#1f5fbf", NULL, "path");
+    swim_svg_legend(&s, 150, 700, "#c8322d", NULL, "heading");
+    swim_svg_text(&s, 240, 704, "start", 11, "#e08a00", "waypoints (acceptance radius)");
+
+    int m = p->n_cycles;
+    if (m > 0) {
+        double *h = deg, *r = h + m, *u1 = r + m, *u2 = u1 + m;
+        for (int k = 0; k < m; k++) {
+            h[k] = p->heading[k] * 180 / M_PI;
+            /* the reference drawn on the heading's branch, so no wrap jumps */
+            r[k] = h[k] + remainder(p->reference[k] - p->heading[k], 2 * M_PI) * 180 / M_PI;
+            u1[k] = p->omega1[k];
+            u2[k] = p->omega2[k];
+        }
+        double t0 = 0, t1 = p->t[m - 1] > 0 ? p->t[m - 1] : 1, v0, v1, w0, w1;
+        swim_svg_range(h, 2 * m, 1, &v0, &v1);
+        swim_svg_axes b = swim_svg_panel(&s, 640, 50, 430, 270, t0, t1, v0, v1, "",
+                                         "cycle-mean heading (deg)", 0);
+        swim_svg_polyline(&s, &b, p->t, r, m, 1, "#888", 1.4, "5,3");
+        swim_svg_polyline(&s, &b, p->t, h, m, 1, "#c8322d", 1.4, NULL);
+        swim_svg_legend(&s, 650, 340, "#c8322d", NULL, "heading (true)");
+        swim_svg_legend(&s, 770, 340, "#888", "5,3", "reference");
+        swim_svg_range(u1, 2 * m, 1, &w0, &w1);
+        swim_svg_axes c = swim_svg_panel(&s, 640, 380, 430, 270, t0, t1, w0, w1,
+                                         "t (s)", "gait (rad/s)", 0);
+        swim_svg_polyline(&s, &c, p->t, u1, m, 1, "#1f5fbf", 1.4, NULL);
+        swim_svg_polyline(&s, &c, p->t, u2, m, 1, "#6a3d9a", 1.4, "4,2");
+        swim_svg_legend(&s, 650, 700, "#1f5fbf", NULL, "omega1");
+        swim_svg_legend(&s, 740, 700, "#6a3d9a", "4,2", "omega2");
+    }
+    swim_svg_end(&s);
+    free(buf);
+}

@@ -14,4 +14,18 @@ void swim_plot_sweep(FILE *f, const char *title, const char *xlabel,
                      const double *x, int n, const double *const *series,
                      const char *const *names, int m);
 
+/* A closed-loop run: the path with waypoints (acceptance circles) and
+ * heading arrows; heading and reference against time; omega1, omega2
+ * against time. Per-cycle arrays have n_cycles entries. */
+typedef struct {
+    const swim_trace *trace;
+    const double *wp_x, *wp_y;
+    int n_wp;
+    double acceptance_radius;
+    const double *t, *heading, *reference, *omega1, *omega2; /* per cycle */
+    int n_cycles;
+} swim_run_plot;
+
+void swim_plot_run(FILE *f, const swim_run_plot *p, const char *title);
+
 #endif

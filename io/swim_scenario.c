@@ -45,7 +45,8 @@ int swim_parse_int(const char *s, long min, long max, long *out)
 
 int swim_scenario_key_repeatable(const char *section, const char *key)
 {
-    return strcmp(section, "gait") == 0 && strcmp(key, "segment") == 0;
+    return (strcmp(section, "gait") == 0 && strcmp(key, "segment") == 0) ||
+           (strcmp(section, "waypoints") == 0 && strcmp(key, "wp") == 0);
 }
 
 /* ---- per-section interpretation ---------------------------------------- */
@@ -60,6 +61,11 @@ typedef struct {
     long cycles;
     int flap_arm_given;
     int omega_max_given;
+    /* [plant]: the keys it sets, in a robot of its own, merged at the end */
+    swim_robot plant_delta;
+    int plant_set[32];
+    int plant_flap_arm_given, plant_flap_length_given;
+    const swim_ini_entry *waypoint_line[SWIM_ROUTE_MAX];
 } interp;
 
 __attribute__((format(printf, 3, 4)))
@@ -237,6 +243,174 @@ static swim_status initial_key(interp *in, const swim_ini_entry *e)
     return SWIM_OK;
 }
 
+/* A number in [lo, hi] into *target. */
+static swim_status ranged(interp *in, const swim_ini_entry *e, double lo, double hi,
+                          double *target)
+{
+    double v;
+    swim_status st = number(in, e, &v);
+    if (st != SWIM_OK)
+        return st;
+    if (!(v >= lo && v <= hi))
+        return bad(in, e, "%g is out of range: need %g..%g", v, lo, hi);
+    *target = v;
+    return SWIM_OK;
+}
+
+static swim_status controller_key(interp *in, const swim_ini_entry *e)
+{
+    swim_scenario *sc = in->sc;
+    swim_mpc_settings *m = &sc->mpc;
+    long n;
+    const char *k = e->key;
+    if (strcmp(k, "kind") == 0) {
+        static const char *const kinds[] = {"open", "pid", "mpc", "table"};
+        for (int i = 0; i < 4; i++)
+            if (strcmp(e->value, kinds[i]) == 0) {
+                snprintf(sc->controller, sizeof sc->controller, "%s", kinds[i]);
+                return SWIM_OK;
+            }
+        return bad(in, e, "'%s' is not open, pid, mpc or table", e->value);
+    }
+    if (strcmp(k, "algorithm") == 0) {
+        char name[64];
+        snprintf(name, sizeof name, "%s", e->value);
+        nlopt_algorithm a = nlopt_algorithm_from_string(name);
+        if ((int)a < 0 || strcmp(nlopt_algorithm_to_string(a), name) != 0)
+            return bad(in, e, "'%s' is not an NLopt algorithm (for example LD_SLSQP, "
+                       "LN_BOBYQA, LN_COBYLA)", e->value);
+        m->algorithm = a;
+        return SWIM_OK;
+    }
+    if (strcmp(k, "horizon") == 0) {
+        if (!swim_parse_int(e->value, 1, SWIM_MPC_MAX_HORIZON, &n))
+            return bad(in, e, "'%s' is not a whole number in 1..%d", e->value,
+                       SWIM_MPC_MAX_HORIZON);
+        m->horizon = (int)n;
+        return SWIM_OK;
+    }
+    if (strcmp(k, "max_evals") == 0) {
+        if (!swim_parse_int(e->value, 1, 1000000, &n))
+            return bad(in, e, "'%s' is not a whole number in 1..1000000", e->value);
+        m->max_evals = (int)n;
+        return SWIM_OK;
+    }
+    if (strcmp(k, "table") == 0) {
+        if (strlen(e->value) >= sizeof sc->table_path || !*e->value)
+            return bad(in, e, "the path must be 1..%zu characters", sizeof sc->table_path - 1);
+        snprintf(sc->table_path, sizeof sc->table_path, "%s", e->value);
+        return SWIM_OK;
+    }
+    if (strcmp(k, "max_time_ms") == 0) {
+        double v;
+        swim_status st = ranged(in, e, 0.01, 60000, &v);
+        m->max_time = v * 1e-3;
+        return st;
+    }
+    struct { const char *key; double *target; double lo, hi; } nums[] = {
+        {"weight_heading", &m->w_heading, 0, 1e6}, {"weight_cross", &m->w_cross, 0, 1e6},
+        {"weight_cruise", &m->w_cruise, 0, 1e6},   {"weight_change", &m->w_change, 0, 1e6},
+        {"weight_effort", &m->w_effort, 0, 1e6},   {"weight_time", &m->w_time, 0, 1e6},
+        {"kp", &sc->pid.kp, 0, 100},
+        {"ki", &sc->pid.ki, 0, 100},               {"kd", &sc->pid.kd, 0, 100},
+    };
+    for (size_t i = 0; i < sizeof nums / sizeof nums[0]; i++)
+        if (strcmp(k, nums[i].key) == 0)
+            return ranged(in, e, nums[i].lo, nums[i].hi, nums[i].target);
+    return unknown_key(in, e, "kind, algorithm, horizon, weight_heading, weight_cross, "
+                              "weight_cruise, weight_change, weight_effort, weight_time, max_evals, "
+                              "max_time_ms, kp, ki, kd, table");
+}
+
+static swim_status waypoints_key(interp *in, const swim_ini_entry *e)
+{
+    swim_scenario *sc = in->sc;
+    if (strcmp(e->key, "wp") == 0) {
+        char a[64], b[64], extra[2];
+        double x, y;
+        if (sscanf(e->value, "%63s %63s %1s", a, b, extra) != 2 ||
+            !swim_parse_double(a, &x) || !swim_parse_double(b, &y))
+            return bad(in, e, "'%s' is not 'x y' (two finite numbers, m)", e->value);
+        if (fabs(x) > 1e5 || fabs(y) > 1e5)
+            return bad(in, e, "'%s' is farther than 1e5 m", e->value);
+        if (sc->n_waypoints >= SWIM_ROUTE_MAX)
+            return bad(in, e, "more than %d waypoints", SWIM_ROUTE_MAX);
+        sc->waypoint[sc->n_waypoints].x = x;
+        sc->waypoint[sc->n_waypoints].y = y;
+        sc->n_waypoints++;
+        in->waypoint_line[sc->n_waypoints - 1] = e;
+        return SWIM_OK;
+    }
+    if (strcmp(e->key, "acceptance_radius") == 0)
+        return ranged(in, e, 1e-3, 1e4, &sc->route.acceptance_radius);
+    if (strcmp(e->key, "lookahead") == 0)
+        return ranged(in, e, 1e-3, 1e4, &sc->route.lookahead);
+    if (strcmp(e->key, "integral_gain") == 0)
+        return ranged(in, e, 0, 100, &sc->route.integral_gain);
+    return unknown_key(in, e, "wp, acceptance_radius, lookahead, integral_gain");
+}
+
+static swim_status plant_key(interp *in, const swim_ini_entry *e)
+{
+    const swim_param_desc *d =
+        swim_param_find(swim_robot_params, swim_robot_param_count, e->key);
+    if (!d) {
+        char known[600];
+        list_keys(swim_robot_params, swim_robot_param_count, "", known, sizeof known);
+        return unknown_key(in, e, known);
+    }
+    if (strcmp(e->key, "flap_arm") == 0)
+        in->plant_flap_arm_given = 1;
+    if (strcmp(e->key, "flap_length") == 0)
+        in->plant_flap_length_given = 1;
+    in->sc->plant_differs = 1;
+    return described(in, e, d, &in->plant_delta);
+}
+
+static swim_status disturbance_key(interp *in, const swim_ini_entry *e)
+{
+    swim_scenario *sc = in->sc;
+    double v;
+    swim_status st;
+    if (strcmp(e->key, "current_x") == 0)
+        return ranged(in, e, -10, 10, &sc->sim.current_x);
+    if (strcmp(e->key, "current_y") == 0)
+        return ranged(in, e, -10, 10, &sc->sim.current_y);
+    if (strcmp(e->key, "heading_noise_deg") == 0) {
+        st = ranged(in, e, 0, 90, &v);
+        sc->heading_noise = v * DEG;
+        return st;
+    }
+    if (strcmp(e->key, "heading_bias_deg") == 0) {
+        st = ranged(in, e, -90, 90, &v);
+        sc->heading_bias = v * DEG;
+        return st;
+    }
+    if (strcmp(e->key, "seed") == 0) {
+        long n;
+        if (!swim_parse_int(e->value, 0, 2147483647L, &n))
+            return bad(in, e, "'%s' is not a whole number >= 0", e->value);
+        sc->seed = (unsigned long)n;
+        return SWIM_OK;
+    }
+    return unknown_key(in, e, "current_x, current_y, heading_noise_deg, "
+                              "heading_bias_deg, seed");
+}
+
+static swim_status run_key(interp *in, const swim_ini_entry *e)
+{
+    if (strcmp(e->key, "max_time") == 0)
+        return ranged(in, e, 1e-3, 1e6, &in->sc->max_time);
+    if (strcmp(e->key, "hold_cycles") == 0) {
+        long n;
+        if (!swim_parse_int(e->value, 0, 1000000, &n))
+            return bad(in, e, "'%s' is not a whole number in 0..1000000", e->value);
+        in->sc->hold_cycles = (int)n;
+        return SWIM_OK;
+    }
+    return unknown_key(in, e, "max_time, hold_cycles");
+}
+
 static swim_status map_key(interp *in, const swim_ini_entry *e)
 {
     swim_scenario *sc = in->sc;
@@ -297,6 +471,8 @@ typedef struct {
 static const section_def sections[] = {
     {"robot", robot_key},   {"servo", servo_key},     {"gait", gait_key},
     {"sim", sim_key},       {"initial", initial_key},     {"map", map_key},
+    {"controller", controller_key}, {"waypoints", waypoints_key},
+    {"plant", plant_key},   {"disturbance", disturbance_key}, {"run", run_key},
 };
 
 static const char *origin_of(const swim_ini *ini, const char *section,
@@ -380,6 +556,33 @@ static swim_status finish(interp *in)
     }
     sc->sim.omega_ref = sc->gait.segment[0].omega1;
 
+    /* The plant: the robot with [plant]'s keys. */
+    sc->plant = sc->robot;
+    for (size_t i = 0; i < swim_robot_param_count; i++)
+        if (in->plant_set[i]) {
+            size_t off = swim_robot_params[i].offset;
+            *(double *)((char *)&sc->plant + off) = *(double *)((char *)&in->plant_delta + off);
+        }
+    if (in->plant_flap_length_given && !in->plant_flap_arm_given && !in->flap_arm_given)
+        sc->plant.flap_arm = 0.5 * sc->plant.flap_length;
+    if (swim_robot_validate(&sc->plant, &bad_key, why, sizeof why) != SWIM_OK) {
+        swim_error_set(in->err, origin_of(in->ini, "plant", bad_key), "plant", bad_key,
+                       "%s", why);
+        return SWIM_ERR_INVALID;
+    }
+    /* A waypoint on the start (or on the one before) makes a leg of no
+     * length and no direction. */
+    for (int i = 0; i < sc->n_waypoints; i++) {
+        swim_point prev = i ? sc->waypoint[i - 1] : (swim_point){sc->initial.x, sc->initial.y};
+        if (hypot(sc->waypoint[i].x - prev.x, sc->waypoint[i].y - prev.y) < 1e-9) {
+            const swim_ini_entry *e = in->waypoint_line[i];
+            swim_error_set(in->err, e->origin, "waypoints", "wp",
+                           "waypoint %d is on the %s", i + 1,
+                           i ? "waypoint before it" : "start point");
+            return SWIM_ERR_INVALID;
+        }
+    }
+
     /* The map spans the servo's whole range unless told otherwise. */
     swim_map_grid *g = &sc->map_grid;
     if (!in->omega_max_given)
@@ -403,10 +606,21 @@ swim_status swim_scenario_from_ini(const swim_ini *ini, swim_scenario *sc,
     swim_servo_default(&sc->servo);
     swim_sim_settings_default(&sc->sim);
     swim_steady_settings_default(&sc->steady);
+    swim_mpc_settings_default(&sc->mpc);
+    swim_pid_gains_default(&sc->pid);
+    swim_route_settings_default(&sc->route);
+    snprintf(sc->controller, sizeof sc->controller, "mpc");
+    sc->max_time = 600;
     sc->map_grid.omega_min = 1.0;
     sc->map_grid.points = 41;
     sc->map_grid.h0_points = 9;
-    interp in = {sc, ini, err, 0, 0, 5.0, 5.0, 20, 0, 0};
+    static interp zero;
+    interp in = zero;
+    in.sc = sc;
+    in.ini = ini;
+    in.err = err;
+    in.omega1 = in.omega2 = 5.0;
+    in.cycles = 20;
     swim_status st;
     if ((st = check_duplicates(&in)) != SWIM_OK || (st = apply_preset(&in)) != SWIM_OK)
         return st;
@@ -419,8 +633,17 @@ swim_status swim_scenario_from_ini(const swim_ini *ini, swim_scenario *sc,
         if (!def) {
             swim_error_set(err, e->origin, e->section, NULL,
                            "unknown section (known: robot, servo, gait, sim, "
-                           "initial, map)");
+                           "initial, map, controller, waypoints, plant, "
+                           "disturbance, run)");
             return SWIM_ERR_INVALID;
+        }
+        if (strcmp(e->section, "gait") == 0)
+            sc->gait_given = 1;
+        if (strcmp(e->section, "plant") == 0 && strcmp(e->key, "preset") != 0) {
+            const swim_param_desc *d =
+                swim_param_find(swim_robot_params, swim_robot_param_count, e->key);
+            if (d)
+                in.plant_set[d - swim_robot_params] = 1;
         }
         if ((st = def->apply(&in, e)) != SWIM_OK)
             return st;

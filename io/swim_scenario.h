@@ -5,6 +5,9 @@
 
 #include "swim_ini.h"
 #include "swim_map.h"
+#include "swim_mpc.h"
+#include "swim_pid.h"
+#include "swim_route.h"
 
 typedef struct {
     char path[256];
@@ -16,6 +19,22 @@ typedef struct {
     swim_pose initial;
     swim_map_grid map_grid;         /* [map] */
     swim_steady_settings steady;    /* [map] solver settings */
+    int gait_given;                 /* the file has a [gait] section */
+
+    /* closed loop: [controller], [waypoints], [plant], [disturbance], [run] */
+    char controller[16];            /* open, pid, mpc, table */
+    swim_mpc_settings mpc;
+    swim_pid_gains pid;
+    char table_path[256];
+    swim_route_settings route;
+    swim_point waypoint[SWIM_ROUTE_MAX];
+    int n_waypoints;
+    swim_robot plant;               /* the simulated robot: [robot] + [plant] */
+    int plant_differs;
+    double heading_noise, heading_bias; /* rad */
+    unsigned long seed;
+    double max_time;                /* s */
+    int hold_cycles;
 } swim_scenario;
 
 /* Reads path, applies the overrides ("section.key=value") in order, checks

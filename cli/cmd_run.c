@@ -1,0 +1,341 @@
+/* swim run: a waypoint scenario in closed loop against the full model. */
+#include <errno.h>
+#include <getopt.h>
+#include <math.h>
+#include <stdio.h>
+#include <stdlib.h>
+#include <string.h>
+#include <sys/stat.h>
+#include <time.h>
+
+#include "cli_common.h"
+#include "map_cache.h"
+#include "swim_csv.h"
+#include "swim_loop.h"
+#include "swim_plot.h"
+#include "swim_route.h"
+#include "swim_summary.h"
+
+static const char *const help =
+    "usage: swim run SCENARIO [-s section.key=value]... [-d OUTDIR] [--map map.csv]\n\n"
+    "Swims the scenario's [waypoints] in closed loop against the full model with\n"
+    "the [controller] (kind = mpc, pid, open or table) and writes to OUTDIR\n"
+    "(default out/run):\n"
+    "  trajectory.csv  t,x,y,theta,theta_dot,phi,phi_dot,vx,vy,open_flap\n"
+    "  cycles.csv      k,t,x,y,heading_meas,heading_ref,heading_err,omega1,omega2,\n"
+    "                  wp_index,solve_us,status (one row a cycle)\n"
+    "  summary.json    heading error RMS and max, cross-track RMS, waypoints, time...\n"
+    "  plot.svg        path, waypoints, headings, reference and gaits\n\n"
+    "  -s, --set S.K=V   override a scenario key (repeatable)\n"
+    "  -d, --dir D       output folder (made if missing)\n"
+    "      --map F       the cycle-averaged map (default: identified for the\n"
+    "                    scenario and cached, see swim identify)\n"
+    "  -h, --help        this text\n\n"
+    "Exit 0 when the run ends (completed or not: see summary.json), 1 when the\n"
+    "model fails, 2 on bad input.\n";
+
+typedef struct {
+    swim_route route;
+} course_ctx;
+
+static int course_next(void *user, double x, double y, double *ref, swim_mpc_line *leg,
+                       int *target)
+{
+    course_ctx *c = user;
+    swim_point p = {x, y};
+    swim_route_update(&c->route, p);
+    swim_point a, b;
+    swim_route_leg(&c->route, &a, &b);
+    double len = hypot(b.x - a.x, b.y - a.y);
+    leg->ax = a.x;
+    leg->ay = a.y;
+    leg->ux = (b.x - a.x) / len;
+    leg->uy = (b.y - a.y) / len;
+    *target = swim_route_target(&c->route);
+    if (swim_route_done(&c->route))
+        return 1;
+    *ref = swim_route_reference(&c->route, p);
+    return 0;
+}
+
+typedef struct {
+    FILE *traj, *cycles;
+    swim_trace *trace;
+    double *t, *heading, *ref, *w1, *w2;
+    int n, cap, oom;
+} run_sink;
+
+static void on_sample(void *user, const swim_sample *s)
+{
+    run_sink *k = user;
+    swim_csv_trajectory_row(k->traj, s);
+    swim_trace_add(k->trace, s);
+}
+
+static void on_cycle(void *user, const swim_loop_cycle *c)
+{
+    run_sink *k = user;
+    fprintf(k->cycles, "%d,%.10g,%.10g,%.10g,%.10g,%.10g,%.10g,%.10g,%.10g,%d,%.1f,%s\n",
+            c->k, c->t, c->x, c->y, c->heading_meas, c->heading_ref, c->heading_err,
+            c->omega1, c->omega2, c->target, c->solve_us, c->status);
+    if (k->n == k->cap) {
+        int cap = k->cap ? 2 * k->cap : 256;
+        double *b = realloc(k->t, sizeof(double) * 5 * cap);
+        if (!b) {
+            k->oom = 1;
+            return;
+        }
+        /* keep five columns in one block: move them apart */
+        for (int j = 4; j >= 1; j--)
+            memmove(b + j * cap, b + j * k->cap, sizeof(double) * k->n);
+        k->t = b;
+        k->cap = cap;
+    }
+    k->heading = k->t + k->cap;
+    k->ref = k->t + 2 * k->cap;
+    k->w1 = k->t + 3 * k->cap;
+    k->w2 = k->t + 4 * k->cap;
+    k->t[k->n] = c->t;
+    k->heading[k->n] = c->heading_true;
+    k->ref[k->n] = c->heading_ref;
+    k->w1[k->n] = c->omega1;
+    k->w2[k->n] = c->omega2;
+    k->n++;
+}
+
+static double wall(void)
+{
+    struct timespec ts;
+    clock_gettime(CLOCK_MONOTONIC, &ts);
+    return ts.tv_sec + 1e-9 * ts.tv_nsec;
+}
+
+static int make_dir(const char *d)
+{
+    char buf[1024];
+    if (snprintf(buf, sizeof buf, "%s", d) >= (int)sizeof buf)
+        return -1;
+    for (char *p = buf + 1; *p; p++)
+        if (*p == '/') {
+            *p = '\0';
+            if (mkdir(buf, 0755) != 0 && errno != EEXIST)
+                return -1;
+            *p = '/';
+        }
+    return mkdir(buf, 0755) != 0 && errno != EEXIST ? -1 : 0;
+}
+
+/* Hook for the firmware table controller (kind = table); NULL until the
+ * table runtime is linked in. */
+int (*swim_cli_table_controller)(const char *cmd, const swim_scenario *sc,
+                                 swim_ctrl_external *out) = NULL;
+
+int swim_cmd_run(int argc, char **argv)
+{
+    static const struct option opts[] = {
+        {"set", required_argument, 0, 's'}, {"dir", required_argument, 0, 'd'},
+        {"map", required_argument, 0, 'm'}, {"help", no_argument, 0, 'h'},
+        {0, 0, 0, 0},
+    };
+    const char *cmd = "run";
+    swim_cli_input in = {0};
+    const char *dir = "out/run", *map_path = NULL;
+    int c;
+    opterr = 0;
+    optind = 1;
+    while ((c = getopt_long(argc, argv, "s:d:h", opts, NULL)) != -1) {
+        switch (c) {
+        case 's':
+            if (!swim_cli_add_override(&in, optarg))
+                return swim_cli_error(cmd, SWIM_EXIT_USAGE, "too many -s overrides");
+            break;
+        case 'd': dir = optarg; break;
+        case 'm': map_path = optarg; break;
+        case 'h': fputs(help, stdout); return SWIM_EXIT_OK;
+        default:
+            return swim_cli_error(cmd, SWIM_EXIT_USAGE, "bad option '%s' (see swim run --help)",
+                                  argv[optind - 1]);
+        }
+    }
+    if (optind != argc - 1)
+        return swim_cli_error(cmd, SWIM_EXIT_USAGE,
+                              "expected one SCENARIO file (see swim run --help)");
+    in.scenario = argv[optind];
+    swim_scenario *sc = malloc(sizeof *sc);
+    if (!sc)
+        return swim_cli_error(cmd, SWIM_EXIT_RUN, "out of memory");
+    int rc = swim_cli_load(cmd, &in, sc);
+    if (rc != SWIM_EXIT_OK) {
+        free(sc);
+        return rc;
+    }
+    if (sc->n_waypoints < 1) {
+        rc = swim_cli_error(cmd, SWIM_EXIT_USAGE,
+                            "%s: [waypoints] needs at least one 'wp = x y' line", sc->path);
+        free(sc);
+        return rc;
+    }
+    swim_ctrl_kind kind;
+    swim_ctrl_kind_parse(sc->controller, &kind);
+    swim_ctrl_external external = {0};
+    if (kind == SWIM_CTRL_TABLE) {
+        if (!swim_cli_table_controller) {
+            free(sc);
+            return swim_cli_error(cmd, SWIM_EXIT_USAGE, "controller kind 'table' is not available");
+        }
+        if ((rc = swim_cli_table_controller(cmd, sc, &external)) != SWIM_EXIT_OK) {
+            free(sc);
+            return rc;
+        }
+    }
+
+    swim_map map;
+    double t_wall = wall();
+    if ((rc = swim_cli_obtain_map(cmd, sc, map_path, &map)) != SWIM_EXIT_OK) {
+        free(sc);
+        return rc;
+    }
+    swim_turn_table table;
+    swim_status st = swim_turn_table_build(&table, &map);
+    if (st != SWIM_OK) {
+        swim_map_free(&map);
+        free(sc);
+        return swim_cli_run_failed(cmd, st, 0);
+    }
+
+    if (make_dir(dir) != 0) {
+        swim_map_free(&map);
+        free(sc);
+        return swim_cli_error(cmd, SWIM_EXIT_USAGE, "%s: cannot make the folder: %s", dir,
+                              strerror(errno));
+    }
+    char p_traj[1100], p_cyc[1100], p_sum[1100], p_svg[1100];
+    snprintf(p_traj, sizeof p_traj, "%s/trajectory.csv", dir);
+    snprintf(p_cyc, sizeof p_cyc, "%s/cycles.csv", dir);
+    snprintf(p_sum, sizeof p_sum, "%s/summary.json", dir);
+    snprintf(p_svg, sizeof p_svg, "%s/plot.svg", dir);
+    swim_error err;
+    swim_outfile f_traj, f_cyc;
+    if (swim_outfile_open(&f_traj, p_traj, &err) != SWIM_OK) {
+        swim_map_free(&map);
+        free(sc);
+        return swim_cli_error(cmd, SWIM_EXIT_USAGE, "%s", err.msg);
+    }
+    if (swim_outfile_open(&f_cyc, p_cyc, &err) != SWIM_OK) {
+        swim_outfile_abort(&f_traj);
+        swim_map_free(&map);
+        free(sc);
+        return swim_cli_error(cmd, SWIM_EXIT_USAGE, "%s", err.msg);
+    }
+    swim_csv_trajectory_header(f_traj.f);
+    fputs("k,t,x,y,heading_meas,heading_ref,heading_err,omega1,omega2,wp_index,solve_us,"
+          "status\n", f_cyc.f);
+
+    run_sink sink = {f_traj.f, f_cyc.f, malloc(sizeof(swim_trace)), NULL, NULL, NULL, NULL,
+                     NULL, 0, 0, 0};
+    if (!sink.trace) {
+        swim_outfile_abort(&f_traj);
+        swim_outfile_abort(&f_cyc);
+        swim_map_free(&map);
+        free(sc);
+        return swim_cli_error(cmd, SWIM_EXIT_RUN, "out of memory");
+    }
+    swim_trace_init(sink.trace);
+    course_ctx course_state;
+    swim_point start = {sc->initial.x, sc->initial.y};
+    swim_route_init(&course_state.route, &sc->route, start, sc->waypoint, sc->n_waypoints);
+    swim_course course = {course_next, &course_state};
+
+    swim_loop_settings ls;
+    memset(&ls, 0, sizeof ls);
+    ls.kind = kind;
+    ls.map = &map;
+    ls.table = &table;
+    ls.mpc = sc->mpc;
+    ls.pid = sc->pid;
+    ls.open_gait = sc->gait_given ? &sc->gait : NULL;
+    ls.external = external;
+    ls.plant = sc->plant;
+    ls.amplitude = sc->servo.amplitude;
+    ls.sim = sc->sim;
+    ls.start = sc->initial;
+    ls.heading_noise = sc->heading_noise;
+    ls.heading_bias = sc->heading_bias;
+    ls.seed = sc->seed;
+    ls.max_time = sc->max_time;
+    ls.hold_cycles = sc->hold_cycles;
+    ls.observer.on_sample = on_sample;
+    ls.observer.user = &sink;
+    ls.on_cycle = on_cycle;
+    ls.user = &sink;
+    swim_loop_result res;
+    st = swim_loop_run(&ls, &course, &res);
+    t_wall = wall() - t_wall;
+
+    /* Whatever happened, what was swum is written; the summary says how it ended. */
+    char failure[300] = {0};
+    if (st != SWIM_OK)
+        snprintf(failure, sizeof failure, "the model failed at t = %.6g s: %s", res.time,
+                 swim_status_string(st));
+    swim_run_summary sum = {0};
+    sum.scenario = sc->path;
+    sum.controller = swim_ctrl_kind_name(kind);
+    sum.algorithm = kind == SWIM_CTRL_MPC ? nlopt_algorithm_to_string(sc->mpc.algorithm) : NULL;
+    sum.error = st != SWIM_OK ? failure : NULL;
+    sum.heading_error_rms_deg = res.heading_rms * 180 / M_PI;
+    sum.heading_error_max_deg = res.heading_max * 180 / M_PI;
+    sum.heading_error_rms_settled_deg = res.heading_rms_settled * 180 / M_PI;
+    sum.crosstrack_rms_m = res.cross_rms;
+    sum.waypoints_reached = swim_route_reached(&course_state.route);
+    sum.waypoints_total = sc->n_waypoints;
+    sum.completed = res.completed && st == SWIM_OK;
+    sum.time_s = res.time;
+    sum.cycles = res.cycles;
+    sum.lower_bound_time_s = swim_route_length(&course_state.route) / table.top_speed;
+    sum.solve_us_median = res.solve_us_median;
+    sum.solve_us_max = res.solve_us_max;
+    sum.fallbacks = res.fallbacks;
+    sum.wall_s = t_wall;
+
+    rc = SWIM_EXIT_OK;
+    if (sink.oom)
+        rc = swim_cli_error(cmd, SWIM_EXIT_RUN, "out of memory recording the cycles");
+    if (swim_outfile_commit(&f_traj, &err) != SWIM_OK ||
+        swim_outfile_commit(&f_cyc, &err) != SWIM_OK)
+        rc = swim_cli_error(cmd, SWIM_EXIT_RUN, "%s", err.msg);
+    swim_outfile f_svg;
+    if (swim_outfile_open(&f_svg, p_svg, &err) == SWIM_OK) {
+        double wx[SWIM_ROUTE_MAX], wy[SWIM_ROUTE_MAX];
+        for (int i = 0; i < sc->n_waypoints; i++) {
+            wx[i] = sc->waypoint[i].x;
+            wy[i] = sc->waypoint[i].y;
+        }
+        swim_run_plot rp = {sink.trace, wx, wy, sc->n_waypoints, sc->route.acceptance_radius,
+                            sink.t, sink.heading, sink.ref, sink.w1, sink.w2, sink.n};
+        char title[400];
+        snprintf(title, sizeof title, "swim run %s (%s)", sc->path, sum.controller);
+        swim_plot_run(f_svg.f, &rp, title);
+        if (swim_outfile_commit(&f_svg, &err) != SWIM_OK)
+            rc = swim_cli_error(cmd, SWIM_EXIT_RUN, "%s", err.msg);
+    } else {
+        rc = swim_cli_error(cmd, SWIM_EXIT_RUN, "%s", err.msg);
+    }
+    if (swim_summary_write(p_sum, &sum, &err) != SWIM_OK)
+        rc = swim_cli_error(cmd, SWIM_EXIT_RUN, "%s", err.msg);
+    if (st != SWIM_OK)
+        rc = swim_cli_error(cmd, SWIM_EXIT_RUN, "%s (outputs so far in %s)", failure, dir);
+    else
+        fprintf(stderr,
+                "%s: %s, %d/%d waypoints in %.1f s (lower bound %.1f s), %d cycles; heading "
+                "error RMS %.2f deg (max %.1f), cross-track RMS %.3f m; solve median %.0f us, "
+                "%ld fallbacks; outputs in %s\n",
+                sc->path, sum.completed ? "completed" : "NOT completed", sum.waypoints_reached,
+                sum.waypoints_total, sum.time_s, sum.lower_bound_time_s, sum.cycles,
+                sum.heading_error_rms_deg, sum.heading_error_max_deg, sum.crosstrack_rms_m,
+                sum.solve_us_median, sum.fallbacks, dir);
+    free(sink.trace);
+    free(sink.t);
+    swim_map_free(&map);
+    free(sc);
+    return rc;
+}

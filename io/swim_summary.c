@@ -1,0 +1,51 @@
+#include "swim_summary.h"
+
+#include <cjson/cJSON.h>
+#include <stdlib.h>
+
+#include "swim_outfile.h"
+
+swim_status swim_summary_write(const char *path, const swim_run_summary *s,
+                               swim_error *err)
+{
+    cJSON *o = cJSON_CreateObject();
+    if (!o) {
+        swim_error_set(err, path, NULL, NULL, "out of memory");
+        return SWIM_ERR_NOMEM;
+    }
+    cJSON_AddStringToObject(o, "scenario", s->scenario);
+    cJSON_AddStringToObject(o, "controller", s->controller);
+    if (s->algorithm)
+        cJSON_AddStringToObject(o, "algorithm", s->algorithm);
+    cJSON_AddBoolToObject(o, "completed", s->completed);
+    if (s->error)
+        cJSON_AddStringToObject(o, "error", s->error);
+    cJSON_AddNumberToObject(o, "heading_error_rms_deg", s->heading_error_rms_deg);
+    cJSON_AddNumberToObject(o, "heading_error_max_deg", s->heading_error_max_deg);
+    cJSON_AddNumberToObject(o, "heading_error_rms_settled_deg", s->heading_error_rms_settled_deg);
+    cJSON_AddNumberToObject(o, "crosstrack_rms_m", s->crosstrack_rms_m);
+    cJSON_AddNumberToObject(o, "waypoints_reached", s->waypoints_reached);
+    cJSON_AddNumberToObject(o, "waypoints_total", s->waypoints_total);
+    cJSON_AddNumberToObject(o, "time_s", s->time_s);
+    cJSON_AddNumberToObject(o, "cycles", s->cycles);
+    cJSON_AddNumberToObject(o, "lower_bound_time_s", s->lower_bound_time_s);
+    cJSON_AddNumberToObject(o, "solve_us_median", s->solve_us_median);
+    cJSON_AddNumberToObject(o, "solve_us_max", s->solve_us_max);
+    cJSON_AddNumberToObject(o, "fallbacks", (double)s->fallbacks);
+    cJSON_AddNumberToObject(o, "wall_s", s->wall_s);
+    char *text = cJSON_Print(o);
+    cJSON_Delete(o);
+    if (!text) {
+        swim_error_set(err, path, NULL, NULL, "out of memory");
+        return SWIM_ERR_NOMEM;
+    }
+    swim_outfile of;
+    swim_status st = swim_outfile_open(&of, path, err);
+    if (st == SWIM_OK) {
+        fputs(text, of.f);
+        fputc('\n', of.f);
+        st = swim_outfile_commit(&of, err);
+    }
+    free(text);
+    return st;
+}

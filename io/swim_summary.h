@@ -1,0 +1,23 @@
+/* summary.json of `swim run`, written with cJSON (README "swim run"). */
+#ifndef SWIM_SUMMARY_H
+#define SWIM_SUMMARY_H
+
+#include "swim_ini.h"
+
+typedef struct {
+    const char *scenario, *controller, *algorithm, *error;  /* error: NULL if none */
+    double heading_error_rms_deg, heading_error_max_deg, heading_error_rms_settled_deg;
+    double crosstrack_rms_m;
+    int waypoints_reached, waypoints_total, completed;
+    double time_s;
+    int cycles;
+    double lower_bound_time_s;
+    double solve_us_median, solve_us_max;
+    long fallbacks;
+    double wall_s;
+} swim_run_summary;
+
+swim_status swim_summary_write(const char *path, const swim_run_summary *s,
+                               swim_error *err);
+
+#endif
