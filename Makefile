@@ -32,17 +32,18 @@ V_san   := build/san
 objs = $(patsubst %.c,$(1)/%.o,$(2))
 
 .SECONDARY:
-.PHONY: all deps test unit-tests cli-tests demo figures bench clean help
+.PHONY: all deps test unit-tests cli-tests demo figures bench compare clean help
 .DEFAULT_GOAL := all
 
 all: bin/swim
 
 help:
 	@echo "make          build bin/swim"
-	@echo "make demo     install missing packages, build, run the default scenario"
+	@echo "make demo     install missing packages, build, swim the square waypoint scenario"
 	@echo "make test     install missing packages, build, run all tests (plain, ASan+UBSan)"
 	@echo "make figures  reproduce the paper's figures into out/figures"
 	@echo "make bench    benchmarks (figures only, never a pass/fail)"
+	@echo "make compare  every closed-loop scenario with mpc, pid and open"
 	@echo "make clean    remove build outputs"
 
 deps: build/deps.stamp
@@ -108,9 +109,8 @@ cli-tests: bin/swim $(V_san)/bin/swim
 DEMO_OUT := out/demo
 demo: build/deps.stamp
 	@$(MAKE) --no-print-directory bin/swim
-	@mkdir -p $(DEMO_OUT)
-	./bin/swim simulate scenarios/paper_fig3.ini -o $(DEMO_OUT)/trajectory.csv --svg $(DEMO_OUT)/plot.svg
-	@echo "demo: trajectory in $(DEMO_OUT)/trajectory.csv, plot in $(DEMO_OUT)/plot.svg"
+	./bin/swim run scenarios/square.ini -d $(DEMO_OUT)
+	@echo "demo: outputs in $(DEMO_OUT)/ (trajectory.csv, cycles.csv, summary.json, plot.svg)"
 
 clean:
 	rm -rf build bin out
@@ -131,3 +131,7 @@ $(V_plain)/bench/%: $(V_plain)/bench/%.o $(V_plain)/libswim.a
 bench: build/deps.stamp
 	@$(MAKE) --no-print-directory $(BENCH_BINS)
 	@for b in $(BENCH_BINS); do echo "== $$b"; $$b; echo; done
+
+# ---- closed-loop comparison table of the README ----------------------------
+compare: bin/swim
+	@sh scripts/controller-table.sh out/compare

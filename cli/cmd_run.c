@@ -9,6 +9,7 @@
 #include <time.h>
 
 #include "cli_common.h"
+#include "course.h"
 #include "map_cache.h"
 #include "swim_csv.h"
 #include "swim_loop.h"
@@ -33,30 +34,6 @@ static const char *const help =
     "  -h, --help        this text\n\n"
     "Exit 0 when the run ends (completed or not: see summary.json), 1 when the\n"
     "model fails, 2 on bad input.\n";
-
-typedef struct {
-    swim_route route;
-} course_ctx;
-
-static int course_next(void *user, double x, double y, double *ref, swim_mpc_line *leg,
-                       int *target)
-{
-    course_ctx *c = user;
-    swim_point p = {x, y};
-    swim_route_update(&c->route, p);
-    swim_point a, b;
-    swim_route_leg(&c->route, &a, &b);
-    double len = hypot(b.x - a.x, b.y - a.y);
-    leg->ax = a.x;
-    leg->ay = a.y;
-    leg->ux = (b.x - a.x) / len;
-    leg->uy = (b.y - a.y) / len;
-    *target = swim_route_target(&c->route);
-    if (swim_route_done(&c->route))
-        return 1;
-    *ref = swim_route_reference(&c->route, p);
-    return 0;
-}
 
 typedef struct {
     FILE *traj, *cycles;
@@ -241,10 +218,10 @@ int swim_cmd_run(int argc, char **argv)
         return swim_cli_error(cmd, SWIM_EXIT_RUN, "out of memory");
     }
     swim_trace_init(sink.trace);
-    course_ctx course_state;
+    swim_route route;
     swim_point start = {sc->initial.x, sc->initial.y};
-    swim_route_init(&course_state.route, &sc->route, start, sc->waypoint, sc->n_waypoints);
-    swim_course course = {course_next, &course_state};
+    swim_route_init(&route, &sc->route, start, sc->waypoint, sc->n_waypoints);
+    swim_course course = {swim_course_from_route, &route};
 
     swim_loop_settings ls;
     memset(&ls, 0, sizeof ls);
@@ -286,12 +263,13 @@ int swim_cmd_run(int argc, char **argv)
     sum.heading_error_max_deg = res.heading_max * 180 / M_PI;
     sum.heading_error_rms_settled_deg = res.heading_rms_settled * 180 / M_PI;
     sum.crosstrack_rms_m = res.cross_rms;
-    sum.waypoints_reached = swim_route_reached(&course_state.route);
+    sum.waypoints_reached = swim_route_reached(&route);
     sum.waypoints_total = sc->n_waypoints;
+    sum.waypoint_miss_max_m = swim_route_worst_miss(&route);
     sum.completed = res.completed && st == SWIM_OK;
     sum.time_s = res.time;
     sum.cycles = res.cycles;
-    sum.lower_bound_time_s = swim_route_length(&course_state.route) / table.top_speed;
+    sum.lower_bound_time_s = swim_route_length(&route) / table.top_speed;
     sum.solve_us_median = res.solve_us_median;
     sum.solve_us_max = res.solve_us_max;
     sum.fallbacks = res.fallbacks;

@@ -33,7 +33,7 @@ void swim_mpc_settings_default(swim_mpc_settings *s)
     s->w_change = 0.0;
     s->w_effort = 0.0;
     s->w_time = 0.2;
-    s->algorithm = NLOPT_LD_SLSQP;
+    s->algorithm = NLOPT_LD_LBFGS; /* fastest of those measured, README */
     s->max_evals = 300;
     s->max_time = 0.05;
     s->xtol_rel = 1e-4;

@@ -9,6 +9,7 @@ typedef struct {
     double heading_error_rms_deg, heading_error_max_deg, heading_error_rms_settled_deg;
     double crosstrack_rms_m;
     int waypoints_reached, waypoints_total, completed;
+    double waypoint_miss_max_m;     /* worst closest approach of a reached waypoint */
     double time_s;
     int cycles;
     double lower_bound_time_s;

@@ -31,7 +31,17 @@ int swim_route_init(swim_route *r, const swim_route_settings *s, swim_point star
     r->n = n;
     r->leg = 1;
     r->integral = 0;
+    for (int i = 0; i < n; i++)
+        r->miss[i] = INFINITY;
     return 0;
+}
+
+double swim_route_worst_miss(const swim_route *r)
+{
+    double w = 0;
+    for (int i = 0; i < swim_route_reached(r); i++)
+        w = fmax(w, r->miss[i]);
+    return w;
 }
 
 int swim_route_done(const swim_route *r)
@@ -91,6 +101,7 @@ int swim_route_update(swim_route *r, swim_point p)
         swim_point a = r->wp[r->leg - 1], b = r->wp[r->leg];
         double dx = b.x - a.x, dy = b.y - a.y;
         double to_b = hypot(p.x - b.x, p.y - b.y);
+        r->miss[r->leg - 1] = fmin(r->miss[r->leg - 1], to_b);
         /* past the finish line: the projection beyond b */
         int past = (p.x - b.x) * dx + (p.y - b.y) * dy > 0;
         if (to_b > r->set.acceptance_radius && !past)

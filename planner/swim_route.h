@@ -32,6 +32,7 @@ typedef struct {
     int n;                              /* waypoints, without the start */
     int leg;                            /* 1..n: the leg ends at wp[leg]; n + 1 when done */
     double integral;                    /* integral-LOS state, m */
+    double miss[SWIM_ROUTE_MAX];        /* closest approach to each waypoint while aimed at */
 } swim_route;
 
 void swim_route_settings_default(swim_route_settings *s);
@@ -45,6 +46,9 @@ int swim_route_init(swim_route *r, const swim_route_settings *s, swim_point star
 int swim_route_update(swim_route *r, swim_point p);
 
 int swim_route_done(const swim_route *r);
+/* The largest closest approach over the waypoints reached so far, m: a
+ * waypoint can be passed by its finish line far from it. */
+double swim_route_worst_miss(const swim_route *r);
 int swim_route_reached(const swim_route *r);     /* waypoints reached */
 int swim_route_target(const swim_route *r);      /* index of the waypoint aimed at, 0-based */
 

@@ -103,5 +103,32 @@ one_line_error "-s map.points: [map] points"
 expect 2 "$SWIM" identify scenarios/paper_fig3.ini
 one_line_error "-o map.csv is required"
 
+# Run: a closed loop on a small map, every output, the summary's keys; the
+# map is cached under a hash of the parameters (here in $T/cache).
+export SWIM_CACHE_DIR="$T/cache"
+printf '[waypoints]\nwp = 0 0.3\n[map]\npoints = 8\nh0_points = 4\n[run]\nmax_time = 40\n' >"$T/short.ini"
+expect 0 "$SWIM" run "$T/short.ini" -d "$T/run"
+for f in trajectory.csv cycles.csv summary.json plot.svg; do [ -s "$T/run/$f" ] && ok || bad "run wrote no $f"; done
+[ "$(head -1 "$T/run/cycles.csv")" = "k,t,x,y,heading_meas,heading_ref,heading_err,omega1,omega2,wp_index,solve_us,status" ] && ok || bad "cycles header"
+for key in heading_error_rms_deg heading_error_max_deg crosstrack_rms_m waypoints_reached waypoints_total completed time_s cycles lower_bound_time_s solve_us_median solve_us_max fallbacks; do
+    grep -q "\"$key\":" "$T/run/summary.json" && ok || bad "summary has no $key"
+done
+grep -q '"completed":[[:space:]]*true' "$T/run/summary.json" && ok || bad "short run not completed"
+[ "$(ls "$T/cache" | grep -c '^map-.*\.csv$')" -eq 1 ] && ok || bad "map not cached"
+expect 0 "$SWIM" run "$T/short.ini" -d "$T/run2"
+grep -q identifying "$T/err" && bad "second run identified the map again" || ok
+# a run that hits max_time stops and says so
+expect 0 "$SWIM" run "$T/short.ini" -s run.max_time=3 -d "$T/run3"
+grep -q '"completed":[[:space:]]*false' "$T/run3/summary.json" && ok || bad "max_time run claims completion"
+printf '[waypoints]\nlookahead = 0.3\n' >"$T/nowp.ini"
+expect 2 "$SWIM" run "$T/nowp.ini" -d "$T/run4"
+one_line_error "[waypoints] needs at least one 'wp = x y' line"
+[ ! -e "$T/run4" ] && ok || bad "run made outputs on bad input"
+expect 2 "$SWIM" run "$T/short.ini" -s controller.kind=lqr -d "$T/run5"
+one_line_error "-s controller.kind: [controller] kind: 'lqr' is not open, pid, mpc or table"
+expect 2 "$SWIM" run "$T/short.ini" -s plant.mass=1.2 -s robot.mass=1.2 --map "$T/map.csv" -d "$T/run6"
+one_line_error "the map was made with robot.mass = 1.03 but the scenario has 1.2"
+unset SWIM_CACHE_DIR
+
 echo "cli tests ($SWIM): $passed passed, $failed failed"
 [ "$failed" -eq 0 ]

@@ -121,6 +121,25 @@ static const bad_case bad_cases[] = {
     {"[map]\nomega_min = 3\nomega_max = 2\n", "t.ini:3: [map] omega_max: omega_min 3 must be below omega_max 2"},
     {"[map]\nomega_min = 9\n", "t.ini:2: [map] omega_min: omega_min 9 must be below omega_max 7.38"},
     {"[map]\nresidual = 0\n", "t.ini:2: [map] residual: 0 is out of range"},
+    {"[waypoints]\nwp = 1\n", "t.ini:2: [waypoints] wp: '1' is not 'x y'"},
+    {"[waypoints]\nwp = 1 nan\n", "t.ini:2: [waypoints] wp: '1 nan' is not 'x y'"},
+    {"[waypoints]\nwp = 1 2 3\n", "t.ini:2: [waypoints] wp: '1 2 3' is not 'x y'"},
+    {"[waypoints]\nwp = 0 0\n", "t.ini:2: [waypoints] wp: waypoint 1 is on the start point"},
+    {"[waypoints]\nwp = 0 1\nwp = 0 1\n", "t.ini:3: [waypoints] wp: waypoint 2 is on the waypoint before it"},
+    {"[waypoints]\nacceptance_radius = -1\n", "t.ini:2: [waypoints] acceptance_radius: -1 is out of range"},
+    {"[waypoints]\nradius = 1\n", "t.ini:2: [waypoints] radius: unknown key"},
+    {"[controller]\nkind = lqr\n", "t.ini:2: [controller] kind: 'lqr' is not open, pid, mpc or table"},
+    {"[controller]\nalgorithm = LD_FOO\n", "t.ini:2: [controller] algorithm: 'LD_FOO' is not an NLopt algorithm"},
+    {"[controller]\nhorizon = 0\n", "t.ini:2: [controller] horizon: '0' is not a whole number in 1..20"},
+    {"[controller]\nweight_cross = -1\n", "t.ini:2: [controller] weight_cross: -1 is out of range"},
+    {"[controller]\nkp = inf\n", "t.ini:2: [controller] kp: 'inf' is not a finite number"},
+    {"[plant]\nlift_coeff = -1\n", "t.ini:2: [plant] lift_coeff: -1 is out of range"},
+    {"[plant]\ncolour = red\n", "t.ini:2: [plant] colour: unknown key"},
+    {"[disturbance]\ncurrent_x = 20\n", "t.ini:2: [disturbance] current_x: 20 is out of range"},
+    {"[disturbance]\nheading_noise_deg = -1\n", "t.ini:2: [disturbance] heading_noise_deg: -1 is out of range"},
+    {"[disturbance]\nseed = -3\n", "t.ini:2: [disturbance] seed: '-3' is not a whole number"},
+    {"[disturbance]\nwind = 1\n", "t.ini:2: [disturbance] wind: unknown key"},
+    {"[run]\nmax_time = 0\n", "t.ini:2: [run] max_time: 0 is out of range"},
 };
 
 static void bad_input_names_file_line_and_key(void **state)
@@ -192,6 +211,38 @@ static void overrides_replace_and_name_themselves(void **state)
     assert_int_equal(load("[robot]\nmass = -2\n", ov5, 1, &sc, &err), SWIM_OK);
 }
 
+static void closed_loop_sections(void **state)
+{
+    (void)state;
+    static swim_scenario sc;
+    swim_error err;
+    const char *text = "[waypoints]\nwp = 0 1\nwp = -1 1\nlookahead = 0.4\n"
+                       "[controller]\nkind = pid\nalgorithm = LN_BOBYQA\nhorizon = 4\n"
+                       "[plant]\nlift_coeff = 1.44\nflap_length = 0.1\n"
+                       "[disturbance]\ncurrent_x = 0.01\nheading_noise_deg = 2\n"
+                       "[run]\nmax_time = 50\n";
+    assert_int_equal(load(text, NULL, 0, &sc, &err), SWIM_OK);
+    assert_int_equal(sc.n_waypoints, 2);
+    assert_near(sc.waypoint[1].x, -1, 0);
+    assert_near(sc.route.lookahead, 0.4, 0);
+    assert_string_equal(sc.controller, "pid");
+    assert_int_equal(sc.mpc.algorithm, NLOPT_LN_BOBYQA);
+    assert_int_equal(sc.mpc.horizon, 4);
+    /* the plant differs only where [plant] says; its flap arm follows */
+    assert_near(sc.plant.lift_coeff, 1.44, 0);
+    assert_near(sc.robot.lift_coeff, 1.2, 0);
+    assert_near(sc.plant.flap_arm, 0.05, 1e-15);
+    assert_near(sc.robot.flap_arm, 0.045, 1e-15);
+    assert_near(sc.plant.mass, sc.robot.mass, 0);
+    assert_near(sc.sim.current_x, 0.01, 0);
+    assert_near(sc.heading_noise, 2 * DEG, 1e-15);
+    assert_near(sc.max_time, 50, 0);
+    /* waypoint overrides replace the file's list */
+    const char *ov[] = {"waypoints.wp=3 3"};
+    assert_int_equal(load(text, ov, 1, &sc, &err), SWIM_OK);
+    assert_int_equal(sc.n_waypoints, 1);
+}
+
 static void number_parsing_is_strict(void **state)
 {
     (void)state;
@@ -217,6 +268,7 @@ int main(void)
         cmocka_unit_test(overlong_line_is_refused),
         cmocka_unit_test(indented_keys_are_keys),
         cmocka_unit_test(overrides_replace_and_name_themselves),
+        cmocka_unit_test(closed_loop_sections),
         cmocka_unit_test(number_parsing_is_strict),
     };
     return cmocka_run_group_tests(tests, NULL, NULL);

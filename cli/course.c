@@ -1,0 +1,22 @@
+#include "course.h"
+
+#include <math.h>
+
+int swim_course_from_route(void *user, double x, double y, double *ref,
+                           swim_mpc_line *leg, int *target)
+{
+    swim_route *r = user;
+    swim_point p = {x, y}, a, b;
+    swim_route_update(r, p);
+    swim_route_leg(r, &a, &b);
+    double len = hypot(b.x - a.x, b.y - a.y);
+    leg->ax = a.x;
+    leg->ay = a.y;
+    leg->ux = (b.x - a.x) / len;
+    leg->uy = (b.y - a.y) / len;
+    *target = swim_route_target(r);
+    if (swim_route_done(r))
+        return 1;
+    *ref = swim_route_reference(r, p);
+    return 0;
+}

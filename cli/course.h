@@ -1,0 +1,13 @@
+/* The planner's route as the closed loop's course (swim_course): the glue
+ * between planner/ and ctrl/, which do not know each other. */
+#ifndef SWIM_COURSE_H
+#define SWIM_COURSE_H
+
+#include "swim_loop.h"
+#include "swim_route.h"
+
+/* The callback for swim_course.next; user is a swim_route. */
+int swim_course_from_route(void *route, double x, double y, double *heading_ref,
+                           swim_mpc_line *leg, int *target);
+
+#endif

@@ -1,0 +1,293 @@
+/* The planner's geometry, the MPC's choices in cases with a known answer,
+ * its gradient and its fallback, and short closed loops against the full
+ * model that assert the heading targets. */
+#include "support.h"
+
+#include <stdlib.h>
+#include <string.h>
+
+#include "course.h"
+#include "swim_loop.h"
+#include "swim_route.h"
+
+#define A45 (45 * DEG)
+
+static swim_map map;
+static swim_turn_table table;
+static swim_robot paper;
+
+static int setup(void **state)
+{
+    (void)state;
+    swim_robot_preset("paper", &paper);
+    swim_steady_settings s;
+    swim_steady_settings_default(&s);
+    swim_map_grid g = {1.0, 5.8 / A45, 21, 9};
+    if (swim_map_build(&map, &paper, A45, 5.8, &g, &s, NULL, NULL) != SWIM_OK)
+        return 1;
+    return swim_turn_table_build(&table, &map) != SWIM_OK;
+}
+
+static int teardown(void **state)
+{
+    (void)state;
+    swim_map_free(&map);
+    return 0;
+}
+
+/* ---- planner ------------------------------------------------------------ */
+
+static void headings_follow_the_model_convention(void **state)
+{
+    (void)state;
+    assert_near(swim_heading_of(0, 1), 0, 0);          /* +y */
+    assert_near(swim_heading_of(-1, 0), M_PI / 2, 1e-15); /* counter-clockwise: -x */
+    assert_near(swim_heading_of(1, 0), -M_PI / 2, 1e-15);
+    assert_near(fabs(swim_heading_of(0, -1)), M_PI, 1e-15);
+    assert_near(swim_wrap_angle(3 * M_PI / 2), -M_PI / 2, 1e-15);
+    assert_near(swim_wrap_angle(-190 * DEG), 170 * DEG, 1e-12);
+}
+
+static void line_of_sight_points_back_to_the_leg(void **state)
+{
+    (void)state;
+    swim_route r;
+    swim_route_settings s = {0.1, 0.4, 0};
+    swim_point start = {0, 0}, wp[2] = {{0, 2}, {-2, 2}};
+    assert_int_equal(swim_route_init(&r, &s, start, wp, 2), 0);
+    /* 0.1 m to the right of a leg along +y: turn left, atan(0.1 / 0.4) */
+    swim_point p = {0.1, 0.5};
+    double cross, along;
+    swim_route_errors(&r, p, &cross, &along);
+    assert_near(cross, -0.1, 1e-15);
+    assert_near(along, 0.5, 1e-15);
+    assert_near(swim_route_reference(&r, p), atan2(0.1, 0.4), 1e-15);
+    /* on the leg: straight along it */
+    swim_point on = {0, 1};
+    assert_near(swim_route_reference(&r, on), 0, 1e-15);
+    assert_near(swim_route_length(&r), 4, 1e-15);
+}
+
+static void legs_switch_on_radius_or_finish_line(void **state)
+{
+    (void)state;
+    swim_route r;
+    swim_route_settings s = {0.1, 0.3, 0};
+    swim_point start = {0, 0}, wp[3] = {{0, 1}, {1, 1}, {1, 0}};
+    swim_route_init(&r, &s, start, wp, 3);
+    swim_point far = {0.3, 0.8};
+    assert_int_equal(swim_route_update(&r, far), 0);
+    swim_point inside = {0.05, 0.95};
+    assert_int_equal(swim_route_update(&r, inside), 1);
+    assert_int_equal(swim_route_target(&r), 1);
+    /* past waypoint 2's finish line (x > 1) though 0.4 m from it */
+    swim_point past = {1.05, 1.4};
+    assert_int_equal(swim_route_update(&r, past), 1);
+    assert_int_equal(swim_route_reached(&r), 2);
+    assert_near(swim_route_worst_miss(&r), hypot(0.05, 1.4 - 1), 1e-12);
+    /* the last one, then the last leg's heading is held */
+    swim_point end = {1.0, 0.02};
+    assert_int_equal(swim_route_update(&r, end), 1);
+    assert_true(swim_route_done(&r));
+    swim_point off = {1.5, -0.5};
+    assert_near(fabs(swim_route_reference(&r, off)), M_PI, 1e-12); /* along -y */
+}
+
+/* A leg along -y: the reference lives at +-180 deg and must wrap. */
+static void reference_wraps_around_180(void **state)
+{
+    (void)state;
+    swim_route r;
+    swim_route_settings s = {0.1, 0.5, 0};
+    swim_point start = {0, 0}, wp[1] = {{0, -3}};
+    swim_route_init(&r, &s, start, wp, 1);
+    swim_point left = {0.1, -1}, right = {-0.1, -1}; /* travelling -y: +x is left */
+    double a = swim_route_reference(&r, left), b = swim_route_reference(&r, right);
+    assert_true(fabs(a) <= M_PI && fabs(b) <= M_PI);
+    /* left of the leg turns right (theta down), right of it turns left */
+    assert_near(swim_wrap_angle(a - M_PI), -atan2(0.1, 0.5), 1e-12);
+    assert_near(swim_wrap_angle(b - M_PI), atan2(0.1, 0.5), 1e-12);
+}
+
+static void bad_routes_are_refused(void **state)
+{
+    (void)state;
+    swim_route r;
+    swim_route_settings s;
+    swim_route_settings_default(&s);
+    swim_point start = {0, 0};
+    assert_int_equal(swim_route_init(&r, &s, start, NULL, 0), -1);
+}
+
+/* ---- MPC ---------------------------------------------------------------- */
+
+/* Runs the MPC against the map itself for `cycles` cycles along a leg. */
+static void mpc_on_the_map(swim_mpc *m, double ref, swim_mpc_line leg, int cycles,
+                           swim_mpc_decision *last)
+{
+    swim_map_start s;
+    swim_map_start_rest(leg.ax, leg.ay, ref, &s);
+    swim_mpc_reset(m, leg.ax, leg.ay, ref);
+    for (int k = 0; k < cycles; k++) {
+        assert_int_equal(swim_mpc_decide(m, ref, &leg, last), SWIM_OK);
+        double hm;
+        swim_map_step(&map, &s, last->omega1, last->omega2, &hm, &s);
+        swim_mpc_observe(m, hm, s.x, s.y);
+    }
+}
+
+static void no_error_swims_straight_and_fast(void **state)
+{
+    (void)state;
+    swim_mpc_settings set;
+    swim_mpc_settings_default(&set);
+    swim_mpc *m = swim_mpc_new(&map, &table, &set);
+    assert_non_null(m);
+    swim_mpc_line leg = {0, 0, 0, 1};
+    swim_mpc_decision d;
+    mpc_on_the_map(m, 0, leg, 12, &d);
+    assert_false(d.fallback);
+    assert_near(d.omega1, d.omega2, 0.05);            /* symmetric */
+    assert_near(0.5 * (d.omega1 + d.omega2), table.cruise, 0.2);
+    swim_mpc_free(m);
+}
+
+static void large_errors_turn_hardest_the_right_way(void **state)
+{
+    (void)state;
+    swim_mpc_settings set;
+    swim_mpc_settings_default(&set);
+    double lo = map.grid.omega_min, hi = map.grid.omega_max;
+    for (int side = -1; side <= 1; side += 2) {
+        swim_mpc *m = swim_mpc_new(&map, &table, &set);
+        swim_mpc_line straight = {0, 0, 0, 1};
+        swim_mpc_decision d;
+        mpc_on_the_map(m, 0, straight, 8, &d); /* cruising along +y */
+        /* then a new leg 143 deg to the left (side +1) or right: the
+         * strongest turn */
+        swim_mpc_line leg = {0, 0.4, -sin(side * 2.5), cos(side * 2.5)};
+        assert_int_equal(swim_mpc_decide(m, side * 2.5, &leg, &d), SWIM_OK);
+        assert_false(d.fallback);
+        if (side > 0) { /* left = counter-clockwise: the slow lobe first */
+            assert_near(d.omega1, lo, 0.05);
+            assert_near(d.omega2, hi, 0.05);
+        } else {
+            assert_near(d.omega1, hi, 0.05);
+            assert_near(d.omega2, lo, 0.05);
+        }
+        swim_mpc_free(m);
+    }
+}
+
+static void gradient_matches_differences(void **state)
+{
+    (void)state;
+    swim_mpc_settings set;
+    swim_mpc_settings_default(&set);
+    set.w_change = 0.3;
+    set.w_effort = 0.2;
+    swim_mpc *m = swim_mpc_new(&map, &table, &set);
+    swim_mpc_reset(m, 0.1, -0.2, 0.3);
+    swim_mpc_line leg = {0, 0, 0.6, 0.8};
+    double u[12], g[12];
+    for (int q = 0; q < 12; q++)
+        u[q] = 1.5 + 5.0 * fmod(0.37 * (q + 1) * (q + 3), 1.0);
+    swim_mpc_cost(m, 0.9, &leg, u, g);
+    for (int q = 0; q < 12; q++) {
+        double e = 1e-6, keep = u[q];
+        u[q] = keep + e;
+        double jp = swim_mpc_cost(m, 0.9, &leg, u, NULL);
+        u[q] = keep - e;
+        double jm = swim_mpc_cost(m, 0.9, &leg, u, NULL);
+        u[q] = keep;
+        assert_near(g[q], (jp - jm) / (2 * e), 1e-5 * fmax(1, fabs(g[q])));
+    }
+    swim_mpc_free(m);
+}
+
+static void a_failing_solver_falls_back_and_is_counted(void **state)
+{
+    (void)state;
+    swim_mpc_settings set;
+    swim_mpc_settings_default(&set);
+    set.force_stop_after = 1;
+    swim_mpc *m = swim_mpc_new(&map, &table, &set);
+    swim_mpc_reset(m, 0, 0, 0);
+    swim_mpc_line leg = {0, 0, 0, 1};
+    swim_mpc_decision d;
+    for (int k = 0; k < 3; k++) {
+        assert_int_equal(swim_mpc_decide(m, 1.0, &leg, &d), SWIM_OK);
+        assert_true(d.fallback);
+        assert_int_equal(d.result, NLOPT_FORCED_STOP);
+        assert_true(swim_map_admissible(&map, d.omega1, d.omega2));
+    }
+    assert_int_equal(swim_mpc_fallbacks(m), 3);
+    /* the baseline turns left for a left error */
+    assert_true(d.omega2 > d.omega1);
+    swim_mpc_free(m);
+}
+
+/* ---- closed loop against the full model ---------------------------------- */
+
+static swim_loop_result hold(swim_ctrl_kind kind, double noise_deg)
+{
+    swim_route route;
+    swim_route_settings rs = {0.1, 0.5, 0};
+    swim_point start = {0, 0}, wp[1] = {{0, 1.5}};
+    swim_route_init(&route, &rs, start, wp, 1);
+    swim_course course = {swim_course_from_route, &route};
+    swim_loop_settings s;
+    memset(&s, 0, sizeof s);
+    s.kind = kind;
+    s.map = &map;
+    s.table = &table;
+    swim_mpc_settings_default(&s.mpc);
+    swim_pid_gains_default(&s.pid);
+    s.plant = paper;
+    s.amplitude = A45;
+    swim_sim_settings_default(&s.sim);
+    s.sim.sample_dt = 0;
+    s.heading_noise = noise_deg * DEG;
+    s.seed = 11;
+    s.max_time = 100;
+    swim_loop_result r;
+    assert_int_equal(swim_loop_run(&s, &course, &r), SWIM_OK);
+    return r;
+}
+
+/* The issue's straight-hold target (1 deg RMS after 5 cycles) with margin,
+ * MPC at least as good as PID, both with and without a noisy sensor; open
+ * loop keeps the start-up offset. */
+static void closed_loop_holds_heading(void **state)
+{
+    (void)state;
+    swim_loop_result mpc = hold(SWIM_CTRL_MPC, 0), pid = hold(SWIM_CTRL_PID, 0),
+                     open = hold(SWIM_CTRL_OPEN, 0);
+    assert_true(mpc.completed && pid.completed);
+    assert_true(mpc.heading_rms_settled < 0.8 * DEG);
+    assert_true(mpc.heading_rms <= pid.heading_rms);
+    assert_true(open.heading_rms_settled > 5 * DEG);
+    assert_int_equal(mpc.fallbacks, 0);
+    assert_true(mpc.solve_us_median > 0);
+    swim_loop_result mn = hold(SWIM_CTRL_MPC, 2), pn = hold(SWIM_CTRL_PID, 2);
+    assert_true(mn.completed);
+    assert_true(mn.heading_rms <= pn.heading_rms);
+    assert_true(mn.heading_rms < 3 * DEG);
+}
+
+int main(void)
+{
+    const struct CMUnitTest tests[] = {
+        cmocka_unit_test(headings_follow_the_model_convention),
+        cmocka_unit_test(line_of_sight_points_back_to_the_leg),
+        cmocka_unit_test(legs_switch_on_radius_or_finish_line),
+        cmocka_unit_test(reference_wraps_around_180),
+        cmocka_unit_test(bad_routes_are_refused),
+        cmocka_unit_test(no_error_swims_straight_and_fast),
+        cmocka_unit_test(large_errors_turn_hardest_the_right_way),
+        cmocka_unit_test(gradient_matches_differences),
+        cmocka_unit_test(a_failing_solver_falls_back_and_is_counted),
+        cmocka_unit_test(closed_loop_holds_heading),
+    };
+    return cmocka_run_group_tests(tests, setup, teardown);
+}
