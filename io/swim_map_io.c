@@ -1,37 +1,19 @@
 #include "swim_map_io.h"
 
-#include <errno.h>
-#include <inttypes.h>
 #include <math.h>
 #include <stdarg.h>
 #include <stdio.h>
 #include <stdlib.h>
 #include <string.h>
 
-#include "swim_outfile.h"
+#include "swim_checked.h"
 #include "swim_scenario.h"
 
 #define FIRST_LINE "# swimctl cycle-averaged map, format 1"
-#define CHECKSUM_PREFIX "# checksum fnv1a64 = "
 #define COLUMNS "omega1,omega2,period,dtheta,dforward,dlateral,speed,offset," \
                 "rocking,peak_rate,effort,residual,cycles,converged,h0,u0,v0,a0"
 #define NCOLS 18 /* then SWIM_TR_NFIELDS per h0 node */
-#define MAX_MAP_BYTES (256L << 20)
-
-static uint64_t fnv1a64(const char *p, size_t n)
-{
-    uint64_t h = 14695981039346656037ULL;
-    for (size_t i = 0; i < n; i++) {
-        h ^= (unsigned char)p[i];
-        h *= 1099511628211ULL;
-    }
-    return h;
-}
-
-static double user_value(const void *obj, const swim_param_desc *d)
-{
-    return *(const double *)((const char *)obj + d->offset) / d->to_si;
-}
+#define MAX_HEADER 64
 
 /* The column line: the fixed columns, then field_h<k> for every transient
  * field at every h0 node k. */
@@ -40,19 +22,14 @@ static void column_line(int h0_points, char *buf, size_t size)
     size_t n = (size_t)snprintf(buf, size, "%s", COLUMNS);
     for (int k = 0; k < h0_points && n < size; k++)
         for (int f = 0; f < SWIM_TR_NFIELDS && n < size; f++)
-            n += (size_t)snprintf(buf + n, size - n, ",%s_h%d",
-                                  swim_transient_names[f], k);
+            n += (size_t)snprintf(buf + n, size - n, ",%s_h%d", swim_transient_names[f], k);
 }
 
 /* Every parameter a map depends on, as its header lines. */
 static void write_params(FILE *f, const swim_map *m)
 {
     fprintf(f, "%s\n", FIRST_LINE);
-    for (size_t i = 0; i < swim_robot_param_count; i++)
-        fprintf(f, "# robot.%s = %.17g\n", swim_robot_params[i].key,
-                user_value(&m->robot, &swim_robot_params[i]));
-    fprintf(f, "# servo.amplitude_deg = %.17g\n", m->amplitude * 180 / M_PI);
-    fprintf(f, "# servo.max_rate = %.17g\n", m->max_rate);
+    swim_params_write(f, &m->robot, m->amplitude, m->max_rate);
     fprintf(f, "# map.omega_min = %.17g\n# map.omega_max = %.17g\n# map.points = %d\n",
             m->grid.omega_min, m->grid.omega_max, m->grid.points);
     fprintf(f, "# map.method = %s\n# map.residual = %.17g\n# map.rtol = %.17g\n"
@@ -73,10 +50,9 @@ static void write_body(FILE *f, const swim_map *m)
         const swim_steady_cycle *c = &m->point[k];
         fprintf(f, "%.17g,%.17g,%.17g,%.17g,%.17g,%.17g,%.17g,%.17g,%.17g,"
                    "%.17g,%.17g,%.3g,%d,%d,%.17g,%.17g,%.17g,%.17g",
-                c->omega1, c->omega2, c->period, c->dtheta, c->dforward,
-                c->dlateral, c->speed, c->offset, c->rocking, c->peak_rate,
-                c->effort, c->residual, c->cycles, c->converged, c->z[0],
-                c->z[1], c->z[2], c->z[3]);
+                c->omega1, c->omega2, c->period, c->dtheta, c->dforward, c->dlateral,
+                c->speed, c->offset, c->rocking, c->peak_rate, c->effort, c->residual,
+                c->cycles, c->converged, c->z[0], c->z[1], c->z[2], c->z[3]);
         int i = k / m->n, j = k % m->n;
         for (int h = 0; h < m->grid.h0_points; h++) {
             const double *t = swim_map_transient_at(m, i, j, h);
@@ -87,9 +63,24 @@ static void write_body(FILE *f, const swim_map *m)
     }
 }
 
-uint64_t swim_map_params_hash(const swim_robot *robot, double amplitude,
-                              double max_rate, const swim_map_grid *grid,
-                              const swim_steady_settings *steady)
+/* Runs a writer into memory; NULL on failure. */
+static char *to_memory(void (*writer)(FILE *, const swim_map *), const swim_map *m,
+                       size_t *size)
+{
+    char *buf = NULL;
+    FILE *mem = open_memstream(&buf, size);
+    if (!mem)
+        return NULL;
+    writer(mem, m);
+    if (fclose(mem) != 0) {
+        free(buf);
+        return NULL;
+    }
+    return buf;
+}
+
+uint64_t swim_map_params_hash(const swim_robot *robot, double amplitude, double max_rate,
+                              const swim_map_grid *grid, const swim_steady_settings *steady)
 {
     static swim_map zero;
     swim_map m = zero;
@@ -98,40 +89,31 @@ uint64_t swim_map_params_hash(const swim_robot *robot, double amplitude,
     m.max_rate = max_rate;
     m.grid = *grid;
     m.steady = *steady;
-    char *buf = NULL;
-    size_t size = 0;
-    FILE *mem = open_memstream(&buf, &size);
-    if (!mem)
-        return 0;
-    write_params(mem, &m);
-    fclose(mem);
-    uint64_t h = buf ? fnv1a64(buf, size) : 0;
+    size_t size;
+    char *buf = to_memory(write_params, &m, &size);
+    uint64_t h = buf ? swim_fnv1a64(buf, size) : 0;
+    free(buf);
+    return h;
+}
+
+uint64_t swim_map_checksum(const swim_map *map)
+{
+    size_t size;
+    char *buf = to_memory(write_body, map, &size);
+    uint64_t h = buf ? swim_fnv1a64(buf, size) : 0;
     free(buf);
     return h;
 }
 
 swim_status swim_map_write(const char *path, const swim_map *map, swim_error *err)
 {
-    char *buf = NULL;
-    size_t size = 0;
-    FILE *mem = open_memstream(&buf, &size);
-    if (!mem) {
+    size_t size;
+    char *buf = to_memory(write_body, map, &size);
+    if (!buf) {
         swim_error_set(err, path, NULL, NULL, "out of memory");
         return SWIM_ERR_NOMEM;
     }
-    write_body(mem, map);
-    if (fclose(mem) != 0 || !buf) {
-        free(buf);
-        swim_error_set(err, path, NULL, NULL, "out of memory");
-        return SWIM_ERR_NOMEM;
-    }
-    swim_outfile of;
-    swim_status st = swim_outfile_open(&of, path, err);
-    if (st == SWIM_OK) {
-        fwrite(buf, 1, size, of.f);
-        fprintf(of.f, "%s%016" PRIx64 "\n", CHECKSUM_PREFIX, fnv1a64(buf, size));
-        st = swim_outfile_commit(&of, err);
-    }
+    swim_status st = swim_checked_write(path, buf, size, err);
     free(buf);
     return st;
 }
@@ -141,90 +123,25 @@ swim_status swim_map_write(const char *path, const swim_map *map, swim_error *er
 typedef struct {
     const char *name;
     swim_error *err;
-    char where[SWIM_ORIGIN_MAX];
 } reader;
 
 __attribute__((format(printf, 3, 4)))
 static swim_status fail_at(reader *r, int line, const char *fmt, ...)
 {
+    char where[SWIM_ORIGIN_MAX];
     if (line > 0)
-        snprintf(r->where, sizeof r->where, "%s:%d", r->name, line);
+        snprintf(where, sizeof where, "%s:%d", r->name, line);
     else
-        snprintf(r->where, sizeof r->where, "%s", r->name);
+        snprintf(where, sizeof where, "%s", r->name);
     va_list ap;
     va_start(ap, fmt);
-    swim_error_vset(r->err, r->where, NULL, NULL, fmt, ap);
+    swim_error_vset(r->err, where, NULL, NULL, fmt, ap);
     va_end(ap);
     return SWIM_ERR_INVALID;
 }
 
-/* Header values: "# section.key = value" lines, by name. */
-typedef struct {
-    char key[64];
-    char value[128];
-    int line;
-} header_kv;
-
-static const header_kv *header_find(const header_kv *h, int n, const char *key)
-{
-    for (int i = 0; i < n; i++)
-        if (strcmp(h[i].key, key) == 0)
-            return &h[i];
-    return NULL;
-}
-
-static swim_status header_number(reader *r, const header_kv *h, int nh,
-                                 const char *key, double *v)
-{
-    const header_kv *kv = header_find(h, nh, key);
-    if (!kv)
-        return fail_at(r, 0, "not a complete map: the header has no %s", key);
-    if (!swim_parse_double(kv->value, v))
-        return fail_at(r, kv->line, "%s is not a number ('%s')", key, kv->value);
-    return SWIM_OK;
-}
-
-/* A parameter of the map against the one the caller will use. */
-static swim_status same_param(reader *r, const header_kv *h, int nh,
-                              const char *key, double want)
-{
-    double got;
-    swim_status st = header_number(r, h, nh, key, &got);
-    if (st != SWIM_OK)
-        return st;
-    if (fabs(got - want) > 1e-12 * fmax(fabs(got), fabs(want))) {
-        char a[200], b[64];
-        snprintf(a, sizeof a, "%s = %.10g", key, got);
-        snprintf(b, sizeof b, "%.10g", want);
-        const header_kv *kv = header_find(h, nh, key);
-        return fail_at(r, kv->line,
-                       "the map was made with %s but the scenario has %s: "
-                       "identify a map for these parameters", a, b);
-    }
-    return SWIM_OK;
-}
-
-static swim_status check_params(reader *r, const header_kv *h, int nh,
-                                const swim_robot *robot, const swim_servo *servo)
-{
-    char key[96];
-    swim_status st;
-    for (size_t i = 0; robot && i < swim_robot_param_count; i++) {
-        snprintf(key, sizeof key, "robot.%s", swim_robot_params[i].key);
-        if ((st = same_param(r, h, nh, key, user_value(robot, &swim_robot_params[i]))) != SWIM_OK)
-            return st;
-    }
-    if (servo) {
-        if ((st = same_param(r, h, nh, "servo.amplitude_deg",
-                             servo->amplitude * 180 / M_PI)) != SWIM_OK ||
-            (st = same_param(r, h, nh, "servo.max_rate", servo->max_rate)) != SWIM_OK)
-            return st;
-    }
-    return SWIM_OK;
-}
-
 /* Fills the map's parameters from the header (every robot key is there). */
-static swim_status read_params(reader *r, const header_kv *h, int nh, swim_map *m)
+static swim_status read_params(reader *r, const swim_header_kv *h, int nh, swim_map *m)
 {
     char key[96];
     swim_status st;
@@ -232,7 +149,7 @@ static swim_status read_params(reader *r, const header_kv *h, int nh, swim_map *
     for (size_t i = 0; i < swim_robot_param_count; i++) {
         const swim_param_desc *d = &swim_robot_params[i];
         snprintf(key, sizeof key, "robot.%s", d->key);
-        if ((st = header_number(r, h, nh, key, &v)) != SWIM_OK)
+        if ((st = swim_header_number(r->name, h, nh, key, &v, r->err)) != SWIM_OK)
             return st;
         *(double *)((char *)&m->robot + d->offset) = v * d->to_si;
     }
@@ -240,22 +157,20 @@ static swim_status read_params(reader *r, const header_kv *h, int nh, swim_map *
     char why[300];
     if (swim_robot_validate(&m->robot, &bad_key, why, sizeof why) != SWIM_OK) {
         snprintf(key, sizeof key, "robot.%s", bad_key);
-        return fail_at(r, header_find(h, nh, key)->line, "%s: %s", key, why);
+        return fail_at(r, swim_header_find(h, nh, key)->line, "%s: %s", key, why);
     }
     double amp, lo, hi, pts, h0p;
-    if ((st = header_number(r, h, nh, "map.h0_points", &h0p)) != SWIM_OK ||
-        (st = header_number(r, h, nh, "map.h0_min", &m->h0_min)) != SWIM_OK ||
-        (st = header_number(r, h, nh, "map.h0_max", &m->h0_max)) != SWIM_OK ||
-        (st = header_number(r, h, nh, "servo.amplitude_deg", &amp)) != SWIM_OK ||
-        (st = header_number(r, h, nh, "servo.max_rate", &m->max_rate)) != SWIM_OK ||
-        (st = header_number(r, h, nh, "map.omega_min", &lo)) != SWIM_OK ||
-        (st = header_number(r, h, nh, "map.omega_max", &hi)) != SWIM_OK ||
-        (st = header_number(r, h, nh, "map.points", &pts)) != SWIM_OK ||
-        (st = header_number(r, h, nh, "map.residual", &m->steady.residual)) != SWIM_OK)
-        return st;
-    if (!(amp > 0 && amp < 180 && m->max_rate > 0 && lo > 0 && hi > lo &&
-          pts >= 4 && pts <= 1000 && pts == floor(pts) && h0p >= 4 &&
-          h0p <= SWIM_MAP_MAX_H0 && h0p == floor(h0p) && m->h0_max > m->h0_min))
+    const char *keys[] = {"map.h0_points", "map.h0_min", "map.h0_max", "servo.amplitude_deg",
+                          "servo.max_rate", "map.omega_min", "map.omega_max", "map.points",
+                          "map.residual"};
+    double *dst[] = {&h0p, &m->h0_min, &m->h0_max, &amp, &m->max_rate, &lo, &hi, &pts,
+                     &m->steady.residual};
+    for (int k = 0; k < 9; k++)
+        if ((st = swim_header_number(r->name, h, nh, keys[k], dst[k], r->err)) != SWIM_OK)
+            return st;
+    if (!(amp > 0 && amp < 180 && m->max_rate > 0 && lo > 0 && hi > lo && pts >= 4 &&
+          pts <= 1000 && pts == floor(pts) && h0p >= 4 && h0p <= SWIM_MAP_MAX_H0 &&
+          h0p == floor(h0p) && m->h0_max > m->h0_min))
         return fail_at(r, 0, "the header's servo or grid parameters are out of range");
     m->amplitude = amp * M_PI / 180;
     m->grid.omega_min = lo;
@@ -306,37 +221,22 @@ static swim_status parse_row(reader *r, int line, char *text, swim_steady_cycle 
         return fail_at(r, line, "converged must be 0 or 1");
     if (!c->converged)
         return fail_at(r, line, "the point omega1 = %g, omega2 = %g did not converge: "
-                       "identify the map again (more [map] max_cycles)",
-                       v[0], v[1]);
+                       "identify the map again (more [map] max_cycles)", v[0], v[1]);
     return SWIM_OK;
 }
 
 swim_status swim_map_parse(const char *name, const char *text, size_t size,
-                           const swim_robot *robot, const swim_servo *servo,
-                           swim_map *map, swim_error *err)
+                           const swim_robot *robot, const swim_servo *servo, swim_map *map,
+                           swim_error *err)
 {
-    reader r = {name, err, {0}};
+    reader r = {name, err};
     memset(map, 0, sizeof *map);
-    if (size == 0 || text[size - 1] != '\n')
-        return fail_at(&r, 0, "truncated: the file does not end with a checksum line");
-    /* the last line is the checksum of everything before it */
-    size_t last = size - 1;
-    while (last > 0 && text[last - 1] != '\n')
-        last--;
-    size_t plen = strlen(CHECKSUM_PREFIX);
-    if (size - last < plen || strncmp(text + last, CHECKSUM_PREFIX, plen) != 0)
-        return fail_at(&r, 0, "truncated or not a swimctl map: no checksum line at "
-                       "the end");
-    char want[32];
-    snprintf(want, sizeof want, "%016" PRIx64, fnv1a64(text, last));
-    if (size - last - plen - 1 != 16 || strncmp(text + last + plen, want, 16) != 0)
-        return fail_at(&r, 0, "checksum mismatch: the map was edited or damaged "
-                       "(identify it again)");
-    if (memchr(text, '\0', last))
-        return fail_at(&r, 0, "NUL byte in the file");
-
+    size_t last;
+    swim_status st = swim_checked_verify(name, text, size, &last, err);
+    if (st != SWIM_OK)
+        return st;
     char *copy = malloc(last + 1);
-    header_kv *h = calloc(64, sizeof *h);
+    swim_header_kv *h = calloc(MAX_HEADER, sizeof *h);
     if (!copy || !h) {
         free(copy);
         free(h);
@@ -344,7 +244,6 @@ swim_status swim_map_parse(const char *name, const char *text, size_t size,
     }
     memcpy(copy, text, last);
     copy[last] = '\0';
-    swim_status st = SWIM_OK;
     int nh = 0, line = 0, rows = 0, columns_seen = 0;
     char cols[8192];
     char *save = NULL;
@@ -357,20 +256,16 @@ swim_status swim_map_parse(const char *name, const char *text, size_t size,
             continue;
         }
         if (!columns_seen && ln[0] == '#') {
-            char k[64], v[128];
-            if (nh == 64 || sscanf(ln, "# %63s = %127s", k, v) != 2)
+            if (nh == MAX_HEADER || !swim_header_parse(ln, &h[nh]))
                 st = fail_at(&r, line, "malformed header line");
-            else {
-                snprintf(h[nh].key, sizeof h[nh].key, "%s", k);
-                snprintf(h[nh].value, sizeof h[nh].value, "%s", v);
+            else
                 h[nh++].line = line;
-            }
             continue;
         }
         if (!columns_seen) {
             columns_seen = 1;
             if ((st = read_params(&r, h, nh, map)) != SWIM_OK ||
-                (st = check_params(&r, h, nh, robot, servo)) != SWIM_OK)
+                (st = swim_params_check(name, "map", h, nh, robot, servo, err)) != SWIM_OK)
                 continue;
             column_line(map->grid.h0_points, cols, sizeof cols);
             if (strcmp(ln, cols) != 0) {
@@ -397,8 +292,7 @@ swim_status swim_map_parse(const char *name, const char *text, size_t size,
         }
         swim_steady_cycle *c = &map->point[rows];
         double *tr = swim_map_transient_at(map, rows / n, rows % n, 0);
-        if ((st = parse_row(&r, line, ln, c, tr,
-                            map->grid.h0_points * SWIM_TR_NFIELDS)) != SWIM_OK)
+        if ((st = parse_row(&r, line, ln, c, tr, map->grid.h0_points * SWIM_TR_NFIELDS)) != SWIM_OK)
             break;
         double w1 = swim_map_node(&map->grid, rows / n), w2 = swim_map_node(&map->grid, rows % n);
         if (fabs(c->omega1 - w1) > 1e-9 * w1 || fabs(c->omega2 - w2) > 1e-9 * w2)
@@ -417,40 +311,15 @@ swim_status swim_map_parse(const char *name, const char *text, size_t size,
     return st;
 }
 
-swim_status swim_map_load(const char *path, const swim_robot *robot,
-                          const swim_servo *servo, swim_map *map, swim_error *err)
+swim_status swim_map_load(const char *path, const swim_robot *robot, const swim_servo *servo,
+                          swim_map *map, swim_error *err)
 {
-    FILE *f = fopen(path, "rb");
-    if (!f) {
-        swim_error_set(err, path, NULL, NULL, "cannot open: %s", strerror(errno));
-        return SWIM_ERR_IO;
-    }
-    char *buf = NULL;
-    size_t size = 0, cap = 0;
-    swim_status st = SWIM_OK;
-    for (;;) {
-        if (size == cap) {
-            cap = cap ? 2 * cap : 1 << 16;
-            char *nb = cap <= (size_t)MAX_MAP_BYTES ? realloc(buf, cap) : NULL;
-            if (!nb) {
-                swim_error_set(err, path, NULL, NULL, "too large for a map");
-                st = SWIM_ERR_INVALID;
-                break;
-            }
-            buf = nb;
-        }
-        size_t got = fread(buf + size, 1, cap - size, f);
-        size += got;
-        if (got == 0)
-            break;
-    }
-    if (st == SWIM_OK && ferror(f)) {
-        swim_error_set(err, path, NULL, NULL, "read error");
-        st = SWIM_ERR_IO;
-    }
-    fclose(f);
-    if (st == SWIM_OK)
-        st = swim_map_parse(path, buf ? buf : "", size, robot, servo, map, err);
-    free(buf);
+    char *text;
+    size_t size;
+    swim_status st = swim_read_file(path, &text, &size, err);
+    if (st != SWIM_OK)
+        return st;
+    st = swim_map_parse(path, text, size, robot, servo, map, err);
+    free(text);
     return st;
 }

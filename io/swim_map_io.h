@@ -25,6 +25,9 @@ uint64_t swim_map_params_hash(const swim_robot *robot, double amplitude,
                               double max_rate, const swim_map_grid *grid,
                               const swim_steady_settings *steady);
 
+/* The checksum the file of this map has (firmware tables record it). */
+uint64_t swim_map_checksum(const swim_map *map);
+
 /* Written whole or not at all (temporary file, then rename). */
 swim_status swim_map_write(const char *path, const swim_map *map, swim_error *err);
 

@@ -1,0 +1,105 @@
+/* swimctl firmware runtime: freestanding C99, no malloc, no stdio, no libm.
+ *
+ * Fixed point: angles are q15 fractions of pi (int16_t, 32768 = pi, so a
+ * difference of two angles wraps around by itself); gait frequencies are
+ * q15 fractions of SWIM_FW_OMEGA_SCALE rad/s. The servo is updated at
+ * SWIM_FW_TICK_HZ.
+ *
+ *   swim_fw_lookup_q15 / _f   the exported table: heading error -> gait,
+ *                             linear interpolation, wrap-around at +-pi
+ *   swim_fw_gen_*             phi(t) of eq. (10) from a 32-bit phase
+ *                             accumulator: integer time, so no drift over
+ *                             hours; a new gait starts at a cycle boundary
+ *   swim_fw_mean_*            the cycle-mean heading from heading samples
+ *   swim_fw_tick              all of it, once per servo update
+ *
+ * Tables live in flash (PROGMEM on AVR): SWIM_FW_ROM and the read macros. */
+#ifndef SWIM_FW_H
+#define SWIM_FW_H
+
+#include <stdint.h>
+
+#ifdef __AVR__
+#include <avr/pgmspace.h>
+#define SWIM_FW_ROM PROGMEM
+#define SWIM_FW_READ16(p) ((int16_t)pgm_read_word(p))
+#define SWIM_FW_READF(p) pgm_read_float(p)
+#else
+#define SWIM_FW_ROM
+#define SWIM_FW_READ16(p) (*(p))
+#define SWIM_FW_READF(p) (*(p))
+#endif
+
+#ifndef SWIM_FW_TICK_HZ
+#define SWIM_FW_TICK_HZ 50
+#endif
+#define SWIM_FW_OMEGA_SCALE 8.0 /* rad/s of q15 1.0 (swim_fw_increment assumes 8 and 50 Hz) */
+#define SWIM_FW_SINE_N 128
+
+extern const int16_t swim_fw_sine[SWIM_FW_SINE_N + 1] SWIM_FW_ROM;
+
+/* The table: n decisions at heading errors -pi + 2 pi k / (n - 1). */
+typedef struct {
+    uint16_t n;
+    const int16_t *omega1, *omega2;     /* q15 of SWIM_FW_OMEGA_SCALE */
+} swim_fw_table_q15;
+
+typedef struct {
+    uint16_t n;
+    const float *omega1, *omega2;       /* rad/s */
+} swim_fw_table_f;
+
+void swim_fw_lookup_q15(const swim_fw_table_q15 *t, int16_t error, int16_t *omega1,
+                        int16_t *omega2);
+void swim_fw_lookup_f(const swim_fw_table_f *t, float error, float *omega1, float *omega2);
+
+/* sin(pi * phase / 2^32) in q15, for phase in [0, 2^32): a half wave. */
+int16_t swim_fw_half_sine(uint32_t phase);
+
+typedef struct {
+    uint32_t phase;         /* position in the current lobe, 2^32 = the whole lobe */
+    uint32_t inc[2];        /* per tick, lobe 0 (omega1) and 1 (omega2) */
+    uint32_t next_inc[2];   /* the gait to start at the next cycle boundary */
+    int16_t amplitude;      /* A, q15 of pi */
+    uint8_t lobe;
+    uint8_t pending;
+} swim_fw_gen;
+
+/* The phase increment per tick of a lobe at omega (q15). */
+uint32_t swim_fw_increment(int16_t omega);
+void swim_fw_gen_init(swim_fw_gen *g, int16_t amplitude, int16_t omega1, int16_t omega2);
+/* The gait for the cycle after this one. */
+void swim_fw_gen_set(swim_fw_gen *g, int16_t omega1, int16_t omega2);
+/* Advances one tick; returns phi (q15 of pi); *cycle_end = 1 on the tick
+ * that crossed a cycle boundary (the new gait then runs). */
+int16_t swim_fw_gen_tick(swim_fw_gen *g, uint8_t *cycle_end);
+
+typedef struct {
+    int16_t first;          /* first sample: the sum is of differences to it */
+    int32_t sum;
+    uint16_t count;
+} swim_fw_mean;
+
+void swim_fw_mean_reset(swim_fw_mean *m);
+void swim_fw_mean_add(swim_fw_mean *m, int16_t heading);
+/* The mean of the samples since the reset (q15 of pi). */
+int16_t swim_fw_mean_value(const swim_fw_mean *m);
+
+typedef struct {
+    const swim_fw_table_q15 *table;
+    swim_fw_gen gen;
+    swim_fw_mean mean;
+    int16_t reference;      /* wanted heading, q15 of pi */
+    int16_t last_mean, last_error;
+    uint8_t started;
+} swim_fw;
+
+void swim_fw_init(swim_fw *fw, const swim_fw_table_q15 *table, int16_t amplitude,
+                  int16_t reference);
+void swim_fw_set_reference(swim_fw *fw, int16_t reference);
+/* One servo update with the heading just sampled: returns phi. At a cycle
+ * boundary the cycle's mean heading gives the error and the table the
+ * gait of the cycle that starts. */
+int16_t swim_fw_tick(swim_fw *fw, int16_t heading);
+
+#endif

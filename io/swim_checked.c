@@ -1,0 +1,193 @@
+#include "swim_checked.h"
+
+#include <errno.h>
+#include <inttypes.h>
+#include <math.h>
+#include <stdlib.h>
+#include <string.h>
+
+#include "swim_outfile.h"
+#include "swim_scenario.h"
+
+#define CHECKSUM_PREFIX "# checksum fnv1a64 = "
+#define MAX_FILE_BYTES (256L << 20)
+
+uint64_t swim_fnv1a64(const char *p, size_t n)
+{
+    uint64_t h = 14695981039346656037ULL;
+    for (size_t i = 0; i < n; i++) {
+        h ^= (unsigned char)p[i];
+        h *= 1099511628211ULL;
+    }
+    return h;
+}
+
+swim_status swim_checked_write(const char *path, const char *text, size_t size,
+                               swim_error *err)
+{
+    swim_outfile of;
+    swim_status st = swim_outfile_open(&of, path, err);
+    if (st != SWIM_OK)
+        return st;
+    fwrite(text, 1, size, of.f);
+    fprintf(of.f, "%s%016" PRIx64 "\n", CHECKSUM_PREFIX, swim_fnv1a64(text, size));
+    return swim_outfile_commit(&of, err);
+}
+
+swim_status swim_checked_verify(const char *name, const char *text, size_t size,
+                                size_t *body, swim_error *err)
+{
+    if (size == 0 || text[size - 1] != '\n') {
+        swim_error_set(err, name, NULL, NULL,
+                       "truncated: the file does not end with a checksum line");
+        return SWIM_ERR_INVALID;
+    }
+    size_t last = size - 1;
+    while (last > 0 && text[last - 1] != '\n')
+        last--;
+    size_t plen = strlen(CHECKSUM_PREFIX);
+    if (size - last < plen || strncmp(text + last, CHECKSUM_PREFIX, plen) != 0) {
+        swim_error_set(err, name, NULL, NULL,
+                       "truncated or not a swimctl file: no checksum line at the end");
+        return SWIM_ERR_INVALID;
+    }
+    char want[32];
+    snprintf(want, sizeof want, "%016" PRIx64, swim_fnv1a64(text, last));
+    if (size - last - plen - 1 != 16 || strncmp(text + last + plen, want, 16) != 0) {
+        swim_error_set(err, name, NULL, NULL,
+                       "checksum mismatch: the file was edited or damaged (make it again)");
+        return SWIM_ERR_INVALID;
+    }
+    if (memchr(text, '\0', last)) {
+        swim_error_set(err, name, NULL, NULL, "NUL byte in the file");
+        return SWIM_ERR_INVALID;
+    }
+    *body = last;
+    return SWIM_OK;
+}
+
+swim_status swim_read_file(const char *path, char **text, size_t *size, swim_error *err)
+{
+    FILE *f = fopen(path, "rb");
+    if (!f) {
+        swim_error_set(err, path, NULL, NULL, "cannot open: %s", strerror(errno));
+        return SWIM_ERR_IO;
+    }
+    char *buf = NULL;
+    size_t n = 0, cap = 0;
+    swim_status st = SWIM_OK;
+    for (;;) {
+        if (n + 1 >= cap) {
+            cap = cap ? 2 * cap : 1 << 16;
+            char *nb = cap <= (size_t)MAX_FILE_BYTES ? realloc(buf, cap) : NULL;
+            if (!nb) {
+                swim_error_set(err, path, NULL, NULL, "too large");
+                st = SWIM_ERR_INVALID;
+                break;
+            }
+            buf = nb;
+        }
+        size_t got = fread(buf + n, 1, cap - n - 1, f);
+        n += got;
+        if (got == 0)
+            break;
+    }
+    if (st == SWIM_OK && ferror(f)) {
+        swim_error_set(err, path, NULL, NULL, "read error");
+        st = SWIM_ERR_IO;
+    }
+    fclose(f);
+    if (st != SWIM_OK) {
+        free(buf);
+        return st;
+    }
+    buf[n] = '\0';
+    *text = buf;
+    *size = n;
+    return SWIM_OK;
+}
+
+int swim_header_parse(const char *line, swim_header_kv *kv)
+{
+    char k[64], v[128], extra[2];
+    if (sscanf(line, "# %63s = %127s %1s", k, v, extra) != 2)
+        return 0;
+    snprintf(kv->key, sizeof kv->key, "%s", k);
+    snprintf(kv->value, sizeof kv->value, "%s", v);
+    return 1;
+}
+
+static double user_value(const void *obj, const swim_param_desc *d)
+{
+    return *(const double *)((const char *)obj + d->offset) / d->to_si;
+}
+
+void swim_params_write(FILE *f, const swim_robot *robot, double amplitude, double max_rate)
+{
+    for (size_t i = 0; i < swim_robot_param_count; i++)
+        fprintf(f, "# robot.%s = %.17g\n", swim_robot_params[i].key,
+                user_value(robot, &swim_robot_params[i]));
+    fprintf(f, "# servo.amplitude_deg = %.17g\n", amplitude * 180 / M_PI);
+    fprintf(f, "# servo.max_rate = %.17g\n", max_rate);
+}
+
+const swim_header_kv *swim_header_find(const swim_header_kv *kv, int n, const char *key)
+{
+    for (int i = 0; i < n; i++)
+        if (strcmp(kv[i].key, key) == 0)
+            return &kv[i];
+    return NULL;
+}
+
+swim_status swim_header_number(const char *name, const swim_header_kv *kv, int n,
+                               const char *key, double *v, swim_error *err)
+{
+    const swim_header_kv *h = swim_header_find(kv, n, key);
+    if (!h) {
+        swim_error_set(err, name, NULL, NULL, "not a complete file: the header has no %s", key);
+        return SWIM_ERR_INVALID;
+    }
+    if (!swim_parse_double(h->value, v)) {
+        char where[SWIM_ORIGIN_MAX];
+        snprintf(where, sizeof where, "%s:%d", name, h->line);
+        swim_error_set(err, where, NULL, NULL, "%s is not a number ('%s')", key, h->value);
+        return SWIM_ERR_INVALID;
+    }
+    return SWIM_OK;
+}
+
+static swim_status same(const char *name, const char *what, const swim_header_kv *kv, int n,
+                        const char *key, double want, swim_error *err)
+{
+    double got;
+    swim_status st = swim_header_number(name, kv, n, key, &got, err);
+    if (st != SWIM_OK)
+        return st;
+    if (fabs(got - want) > 1e-12 * fmax(fabs(got), fabs(want))) {
+        char where[SWIM_ORIGIN_MAX];
+        snprintf(where, sizeof where, "%s:%d", name, swim_header_find(kv, n, key)->line);
+        swim_error_set(err, where, NULL, NULL,
+                       "the %s was made with %s = %.10g but the scenario has %.10g: "
+                       "make it again for these parameters", what, key, got, want);
+        return SWIM_ERR_INVALID;
+    }
+    return SWIM_OK;
+}
+
+swim_status swim_params_check(const char *name, const char *what, const swim_header_kv *kv,
+                              int n, const swim_robot *robot, const swim_servo *servo,
+                              swim_error *err)
+{
+    char key[96];
+    swim_status st;
+    for (size_t i = 0; robot && i < swim_robot_param_count; i++) {
+        snprintf(key, sizeof key, "robot.%s", swim_robot_params[i].key);
+        if ((st = same(name, what, kv, n, key, user_value(robot, &swim_robot_params[i]), err)) != SWIM_OK)
+            return st;
+    }
+    if (servo &&
+        ((st = same(name, what, kv, n, "servo.amplitude_deg", servo->amplitude * 180 / M_PI, err)) != SWIM_OK ||
+         (st = same(name, what, kv, n, "servo.max_rate", servo->max_rate, err)) != SWIM_OK))
+        return st;
+    return SWIM_OK;
+}

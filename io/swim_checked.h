@@ -1,0 +1,53 @@
+/* Files that must arrive whole and unedited (maps, controller tables): a
+ * last line "# checksum fnv1a64 = <16 hex digits>" over every byte before
+ * it, and "# key = value" header lines that record the parameters the
+ * file was made from, checked against the caller's on load. */
+#ifndef SWIM_CHECKED_H
+#define SWIM_CHECKED_H
+
+#include <stdint.h>
+#include <stdio.h>
+
+#include "swim_ini.h"
+#include "swim_params.h"
+
+uint64_t swim_fnv1a64(const char *p, size_t n);
+
+/* Writes text and its checksum line to path, whole or not at all. */
+swim_status swim_checked_write(const char *path, const char *text, size_t size,
+                               swim_error *err);
+
+/* Checks the last line; *body is the length before it. */
+swim_status swim_checked_verify(const char *name, const char *text, size_t size,
+                                size_t *body, swim_error *err);
+
+/* Reads a whole file (at most 256 MiB) into a NUL-terminated buffer. */
+swim_status swim_read_file(const char *path, char **text, size_t *size, swim_error *err);
+
+typedef struct {
+    char key[64];
+    char value[128];
+    int line;
+} swim_header_kv;
+
+/* Parses "# key = value"; 0 when the line is not of that form. */
+int swim_header_parse(const char *line, swim_header_kv *kv);
+
+/* "# robot.<key> = v" for every robot key (user units) and the servo's
+ * amplitude and rate limit. */
+void swim_params_write(FILE *f, const swim_robot *robot, double amplitude,
+                       double max_rate);
+
+/* Compares those lines with the caller's robot and servo (either NULL to
+ * skip); the error names the line and both values. what: "map", "table". */
+swim_status swim_params_check(const char *name, const char *what, const swim_header_kv *kv,
+                              int n, const swim_robot *robot, const swim_servo *servo,
+                              swim_error *err);
+
+/* The value of key as a number; SWIM_ERR_INVALID (with err) if missing or
+ * not a number. */
+swim_status swim_header_number(const char *name, const swim_header_kv *kv, int n,
+                               const char *key, double *v, swim_error *err);
+const swim_header_kv *swim_header_find(const swim_header_kv *kv, int n, const char *key);
+
+#endif
