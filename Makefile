@@ -7,7 +7,10 @@ STD     := -std=c11 -D_DEFAULT_SOURCE
 WARN    := -Wall -Wextra -Werror -Wshadow -Wstrict-prototypes -Wmissing-prototypes
 OPT     ?= -O2 -g
 OMP     := -fopenmp
-DEB_PKGS := pkg-config libinih-dev libcmocka-dev libnlopt-dev libcjson-dev
+DEB_PKGS := pkg-config libinih-dev libcmocka-dev libnlopt-dev libcjson-dev \
+            gcc-avr avr-libc binutils-avr simavr
+# only for `make firmware`: the Cortex-M4 build
+FW_PKGS  := gcc-arm-none-eabi libnewlib-arm-none-eabi
 
 # Evaluated when a recipe runs, i.e. after build/deps.stamp has installed
 # the packages pkg-config asks about.
@@ -16,7 +19,7 @@ DEP_LIBS   = $(shell pkg-config --libs inih nlopt libcjson 2>/dev/null) -lm
 TEST_CFLAGS = $(shell pkg-config --cflags cmocka 2>/dev/null)
 TEST_LIBS   = $(shell pkg-config --libs cmocka 2>/dev/null)
 
-INCLUDES := -Imodel -Iio -Icli -Ictrl -Iplanner
+INCLUDES := -Imodel -Iio -Icli -Ictrl -Iplanner -Ifirmware
 
 MODEL_SRC := $(wildcard model/*.c)
 IO_SRC    := $(wildcard io/*.c)
@@ -32,7 +35,7 @@ V_san   := build/san
 objs = $(patsubst %.c,$(1)/%.o,$(2))
 
 .SECONDARY:
-.PHONY: all deps test unit-tests cli-tests demo figures bench compare clean help
+.PHONY: all deps test unit-tests cli-tests firmware-tests firmware demo figures bench compare clean help
 .DEFAULT_GOAL := all
 
 all: bin/swim
@@ -66,7 +69,8 @@ $(V_san)/%.o: %.c | build/deps.stamp
 
 CTRL_SRC  := $(wildcard ctrl/*.c)
 PLANNER_SRC := $(wildcard planner/*.c)
-LIB_SRC := $(MODEL_SRC) $(CTRL_SRC) $(PLANNER_SRC) $(IO_SRC) $(filter-out cli/swim.c,$(CLI_SRC))
+FIRMWARE_SRC := firmware/swim_fw.c firmware/swim_fw_sine.c
+LIB_SRC := $(MODEL_SRC) $(CTRL_SRC) $(PLANNER_SRC) $(FIRMWARE_SRC) $(IO_SRC) $(filter-out cli/swim.c,$(CLI_SRC))
 
 $(V_plain)/libswim.a: $(call objs,$(V_plain),$(LIB_SRC))
 	@rm -f $@
@@ -96,7 +100,10 @@ $(V_san)/tests/%: $(V_san)/tests/unit/%.o $(call objs,$(V_san),$(TEST_SUPPORT)) 
 	$(Q)$(CC) $(OMP) $(SAN_FLAGS) -o $@ $^ $(DEP_LIBS) $(TEST_LIBS)
 
 test: build/deps.stamp
-	@$(MAKE) --no-print-directory unit-tests cli-tests
+	@$(MAKE) --no-print-directory unit-tests cli-tests firmware-tests
+
+firmware-tests: bin/swim
+	@sh tests/firmware/run.sh bin/swim build/firmware-test
 
 unit-tests: $(PLAIN_TESTS) $(SAN_TESTS)
 	@sh tests/run-unit.sh $(PLAIN_TESTS) $(SAN_TESTS)
@@ -135,3 +142,39 @@ bench: build/deps.stamp
 # ---- closed-loop comparison table of the README ----------------------------
 compare: bin/swim
 	@sh scripts/controller-table.sh out/compare
+
+# ---- firmware for the boards ----------------------------------------------
+# The table comes from the square scenario's map (identified if missing).
+FW_OUT := build/firmware
+FW_SRC := firmware/swim_fw.c firmware/swim_fw_sine.c
+AVR_FLAGS := -std=c99 -mmcu=atmega328p -Os -Wall -Wextra -Werror -ffunction-sections -fdata-sections
+ARM_FLAGS := -std=c99 -mcpu=cortex-m4 -mthumb -mfloat-abi=hard -mfpu=fpv4-sp-d16 -Os -Wall \
+             -Wextra -Werror -ffreestanding -ffunction-sections -fdata-sections
+
+build/fw-deps.stamp: scripts/ensure-deps.sh
+	@mkdir -p build
+	@sh scripts/ensure-deps.sh $(FW_PKGS)
+	@touch $@
+
+firmware: build/deps.stamp build/fw-deps.stamp bin/swim
+	@mkdir -p $(FW_OUT)
+	@[ -f $(FW_OUT)/map.csv ] || ./bin/swim identify scenarios/square.ini -o $(FW_OUT)/map.csv
+	./bin/swim export scenarios/square.ini --map $(FW_OUT)/map.csv -o $(FW_OUT)/swim_table.h
+	avr-gcc $(AVR_FLAGS) -Wl,--gc-sections -Ifirmware -I$(FW_OUT) $(FW_SRC) \
+	    firmware/examples/uno_main.c -o $(FW_OUT)/swim_uno.elf
+	avr-objcopy -O ihex -R .eeprom $(FW_OUT)/swim_uno.elf $(FW_OUT)/swim_uno.hex
+	@echo "== ATmega328P (Arduino Uno): the whole example program (runtime, table, startup, ADC, servo)"
+	@avr-size -C --mcu=atmega328p $(FW_OUT)/swim_uno.elf | grep -E "Program|Data"
+	@avr-gcc $(AVR_FLAGS) -Wl,--gc-sections -Ifirmware -I$(FW_OUT) -DWITH_RUNTIME $(FW_SRC) \
+	    firmware/examples/size_probe.c -o $(FW_OUT)/probe_with.elf
+	@avr-gcc $(AVR_FLAGS) -Wl,--gc-sections -Ifirmware -I$(FW_OUT) firmware/examples/size_probe.c \
+	    -o $(FW_OUT)/probe_without.elf
+	@set -- $$(avr-size $(FW_OUT)/probe_with.elf | tail -1) $$(avr-size $(FW_OUT)/probe_without.elf | tail -1); \
+	    echo "== ATmega328P: runtime + table alone: $$(($$1 + $$2 - $$7 - $$8)) bytes of flash (budget 4096),"\
+	    "$$(($$2 + $$3 - $$8 - $$9)) bytes of static RAM (budget 256)"
+	@for f in $(FW_SRC); do arm-none-eabi-gcc $(ARM_FLAGS) -Ifirmware -I$(FW_OUT) -c $$f \
+	    -o $(FW_OUT)/$$(basename $$f .c).arm.o || exit 1; done
+	@printf '#include "swim_table.h"\nconst swim_fw_table_q15 swim_table = SWIM_TABLE_INIT;\n' > $(FW_OUT)/table.c
+	@arm-none-eabi-gcc $(ARM_FLAGS) -Ifirmware -I$(FW_OUT) -c $(FW_OUT)/table.c -o $(FW_OUT)/table.arm.o
+	@echo "== Cortex-M4 (arm-none-eabi-gcc -Os): runtime and table objects (text = flash, data + bss = RAM)"
+	@arm-none-eabi-size -t $(FW_OUT)/*.arm.o

@@ -35,5 +35,6 @@ int swim_cmd_simulate(int argc, char **argv);
 int swim_cmd_sweep(int argc, char **argv);
 int swim_cmd_identify(int argc, char **argv);
 int swim_cmd_run(int argc, char **argv);
+int swim_cmd_export(int argc, char **argv);
 
 #endif

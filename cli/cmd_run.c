@@ -11,6 +11,7 @@
 #include "cli_common.h"
 #include "course.h"
 #include "map_cache.h"
+#include "table_controller.h"
 #include "swim_csv.h"
 #include "swim_loop.h"
 #include "swim_plot.h"
@@ -102,11 +103,6 @@ static int make_dir(const char *d)
     return mkdir(buf, 0755) != 0 && errno != EEXIST ? -1 : 0;
 }
 
-/* Hook for the firmware table controller (kind = table); NULL until the
- * table runtime is linked in. */
-int (*swim_cli_table_controller)(const char *cmd, const swim_scenario *sc,
-                                 swim_ctrl_external *out) = NULL;
-
 int swim_cmd_run(int argc, char **argv)
 {
     static const struct option opts[] = {
@@ -156,10 +152,6 @@ int swim_cmd_run(int argc, char **argv)
     swim_ctrl_kind_parse(sc->controller, &kind);
     swim_ctrl_external external = {0};
     if (kind == SWIM_CTRL_TABLE) {
-        if (!swim_cli_table_controller) {
-            free(sc);
-            return swim_cli_error(cmd, SWIM_EXIT_USAGE, "controller kind 'table' is not available");
-        }
         if ((rc = swim_cli_table_controller(cmd, sc, &external)) != SWIM_EXIT_OK) {
             free(sc);
             return rc;
@@ -169,6 +161,7 @@ int swim_cmd_run(int argc, char **argv)
     swim_map map;
     double t_wall = wall();
     if ((rc = swim_cli_obtain_map(cmd, sc, map_path, &map)) != SWIM_EXIT_OK) {
+        swim_cli_table_controller_free(&external);
         free(sc);
         return rc;
     }
@@ -176,12 +169,14 @@ int swim_cmd_run(int argc, char **argv)
     swim_status st = swim_turn_table_build(&table, &map);
     if (st != SWIM_OK) {
         swim_map_free(&map);
+        swim_cli_table_controller_free(&external);
         free(sc);
         return swim_cli_run_failed(cmd, st, 0);
     }
 
     if (make_dir(dir) != 0) {
         swim_map_free(&map);
+        swim_cli_table_controller_free(&external);
         free(sc);
         return swim_cli_error(cmd, SWIM_EXIT_USAGE, "%s: cannot make the folder: %s", dir,
                               strerror(errno));
@@ -195,12 +190,14 @@ int swim_cmd_run(int argc, char **argv)
     swim_outfile f_traj, f_cyc;
     if (swim_outfile_open(&f_traj, p_traj, &err) != SWIM_OK) {
         swim_map_free(&map);
+        swim_cli_table_controller_free(&external);
         free(sc);
         return swim_cli_error(cmd, SWIM_EXIT_USAGE, "%s", err.msg);
     }
     if (swim_outfile_open(&f_cyc, p_cyc, &err) != SWIM_OK) {
         swim_outfile_abort(&f_traj);
         swim_map_free(&map);
+        swim_cli_table_controller_free(&external);
         free(sc);
         return swim_cli_error(cmd, SWIM_EXIT_USAGE, "%s", err.msg);
     }
@@ -214,6 +211,7 @@ int swim_cmd_run(int argc, char **argv)
         swim_outfile_abort(&f_traj);
         swim_outfile_abort(&f_cyc);
         swim_map_free(&map);
+        swim_cli_table_controller_free(&external);
         free(sc);
         return swim_cli_error(cmd, SWIM_EXIT_RUN, "out of memory");
     }
@@ -314,6 +312,7 @@ int swim_cmd_run(int argc, char **argv)
     free(sink.trace);
     free(sink.t);
     swim_map_free(&map);
+    swim_cli_table_controller_free(&external);
     free(sc);
     return rc;
 }

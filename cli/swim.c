@@ -15,6 +15,7 @@ static const command commands[] = {
     {"sweep", swim_cmd_sweep, "vary one scenario key and tabulate gait figures"},
     {"identify", swim_cmd_identify, "the cycle-averaged map of every gait, from the full model"},
     {"run", swim_cmd_run, "a waypoint scenario in closed loop against the full model"},
+    {"export", swim_cmd_export, "the controller table for the firmware (C header and CSV)"},
 };
 
 static void usage(FILE *f)

@@ -98,6 +98,15 @@ void swim_mpc_observe(swim_mpc *m, double heading_mean, double x, double y)
                      &m->start);
 }
 
+void swim_mpc_set_state(swim_mpc *m, const swim_map_start *start, double prev1, double prev2)
+{
+    m->start = *start;
+    m->prev1 = prev1;
+    m->prev2 = prev2;
+    m->have_prev = 1;
+    m->have_warm = 0;
+}
+
 long swim_mpc_fallbacks(const swim_mpc *m)
 {
     return m->fallbacks;

@@ -66,6 +66,9 @@ void swim_mpc_free(swim_mpc *m);
 void swim_mpc_reset(swim_mpc *m, double x, double y, double heading);
 /* What was measured of the cycle just swum (with the gait last decided). */
 void swim_mpc_observe(swim_mpc *m, double heading_mean, double x, double y);
+/* Puts the MPC at a given cycle start, the gait before it being
+ * (prev1, prev2): for tabulating its decisions. */
+void swim_mpc_set_state(swim_mpc *m, const swim_map_start *start, double prev1, double prev2);
 /* Decides the next cycle's gait. */
 swim_status swim_mpc_decide(swim_mpc *m, double heading_ref, const swim_mpc_line *leg,
                             swim_mpc_decision *out);

@@ -1,21 +1,50 @@
 #include "swim_fw.h"
 
-/* int is 16 bits on AVR: every product below is widened explicitly. */
+/* int is 16 bits on AVR: every product below is widened explicitly. No
+ * 64-bit arithmetic either: it would pull a kilobyte of libgcc into the
+ * board's flash and cost thousands of cycles a lookup. */
 
-void swim_fw_lookup_q15(const swim_fw_table_q15 *t, int16_t error, int16_t *omega1,
-                        int16_t *omega2)
+/* a + (b - a) f / 2^16 for q15 values (|b - a| < 2^15) and f <= 2^16 */
+static int32_t lerp16(int32_t a, int32_t b, int32_t f)
 {
-    /* position (error + pi) / (2 pi) * (n - 1), as 16.16 fixed point */
-    uint32_t u = (uint32_t)((int32_t)error + 32768) * (uint32_t)(t->n - 1);
-    uint16_t i = (uint16_t)(u >> 16);
-    int32_t f = (int32_t)(u & 0xFFFFu);
-    int32_t a1 = SWIM_FW_READ16(&t->omega1[i]), b1 = SWIM_FW_READ16(&t->omega1[i + 1]);
-    int32_t a2 = SWIM_FW_READ16(&t->omega2[i]), b2 = SWIM_FW_READ16(&t->omega2[i + 1]);
-    *omega1 = (int16_t)(a1 + (((b1 - a1) * f) >> 16));
-    *omega2 = (int16_t)(a2 + (((b2 - a2) * f) >> 16));
+    if (f >= 65536)
+        return b;
+    return a + (((b - a) * f) >> 16);
 }
 
-void swim_fw_lookup_f(const swim_fw_table_f *t, float error, float *omega1, float *omega2)
+/* The bilinear value of one array between rows r0 and r1 (a small
+ * function called twice: smaller than two inlined copies on the board). */
+#if defined(__GNUC__)
+__attribute__((noinline))
+#endif
+static int16_t bilinear(const int16_t *a, uint16_t r0, uint16_t r1, int32_t fe, int32_t fa)
+{
+    int32_t lo = lerp16(SWIM_FW_READ16(&a[r0]), SWIM_FW_READ16(&a[r0 + 1]), fe);
+    int32_t hi = lerp16(SWIM_FW_READ16(&a[r1]), SWIM_FW_READ16(&a[r1 + 1]), fe);
+    return (int16_t)lerp16(lo, hi, fa);
+}
+
+void swim_fw_lookup_q15(const swim_fw_table_q15 *t, int16_t error, int16_t asym,
+                        int16_t *omega1, int16_t *omega2)
+{
+    /* along the error: (error + pi) / (2 pi) * (n - 1), as 16.16 fixed point */
+    uint32_t u = (uint32_t)((int32_t)error + 32768) * (uint32_t)(t->n - 1);
+    uint16_t i = (uint16_t)(u >> 16);
+    int32_t fe = (int32_t)(u & 0xFFFFu);
+    uint16_t j = 0;
+    int32_t fa = 0;
+    if (t->m > 1) { /* the asymmetry axis spans the q15 range: shifts only */
+        uint16_t ua = (uint16_t)((int32_t)asym + 32768);
+        j = (uint16_t)(ua >> t->a_shift);
+        fa = (int32_t)(((uint32_t)ua << (16 - t->a_shift)) & 0xFFFFu);
+    }
+    uint16_t r0 = (uint16_t)(j * t->n + i), r1 = t->m > 1 ? (uint16_t)(r0 + t->n) : r0;
+    *omega1 = bilinear(t->omega1, r0, r1, fe, fa);
+    *omega2 = bilinear(t->omega2, r0, r1, fe, fa);
+}
+
+void swim_fw_lookup_f(const swim_fw_table_f *t, float error, float asym, float *omega1,
+                      float *omega2)
 {
     const float pi = 3.14159265358979f;
     while (error > pi)
@@ -26,11 +55,31 @@ void swim_fw_lookup_f(const swim_fw_table_f *t, float error, float *omega1, floa
     uint16_t i = (uint16_t)u;
     if (i > t->n - 2)
         i = (uint16_t)(t->n - 2);
-    float f = u - (float)i;
-    float a1 = SWIM_FW_READF(&t->omega1[i]), b1 = SWIM_FW_READF(&t->omega1[i + 1]);
-    float a2 = SWIM_FW_READF(&t->omega2[i]), b2 = SWIM_FW_READF(&t->omega2[i + 1]);
-    *omega1 = a1 + (b1 - a1) * f;
-    *omega2 = a2 + (b2 - a2) * f;
+    float fe = u - (float)i, fa = 0;
+    uint16_t j = 0;
+    if (t->m > 1) {
+        const float scale = (float)SWIM_FW_OMEGA_SCALE;
+        float v = (asym + scale) / (2 * scale) * (float)(t->m - 1);
+        if (v < 0)
+            v = 0;
+        if (v > (float)(t->m - 1))
+            v = (float)(t->m - 1);
+        j = (uint16_t)v;
+        if (j > t->m - 2)
+            j = (uint16_t)(t->m - 2);
+        fa = v - (float)j;
+    }
+    uint16_t r0 = (uint16_t)(j * t->n + i), r1 = t->m > 1 ? (uint16_t)(r0 + t->n) : r0;
+    const float *w[2] = {t->omega1, t->omega2};
+    float out[2];
+    for (int q = 0; q < 2; q++) {
+        float a = SWIM_FW_READF(&w[q][r0]), b = SWIM_FW_READF(&w[q][r0 + 1]);
+        float c = SWIM_FW_READF(&w[q][r1]), d = SWIM_FW_READF(&w[q][r1 + 1]);
+        float lo = a + (b - a) * fe, hi = c + (d - c) * fe;
+        out[q] = lo + (hi - lo) * fa;
+    }
+    *omega1 = out[0];
+    *omega2 = out[1];
 }
 
 int16_t swim_fw_half_sine(uint32_t phase)
@@ -52,10 +101,33 @@ uint32_t swim_fw_increment(int16_t omega)
 #if SWIM_FW_TICK_HZ != 50
 #error "swim_fw_increment's constant is for 50 Hz: recompute it"
 #endif
-    const uint64_t k = 437481776ULL;
+    const uint32_t k_hi = 6675u, k_lo = 28976u; /* 437481776 = 6675 * 2^16 + 28976 */
     if (omega < 1)
         omega = 1;
-    return (uint32_t)(((uint64_t)(uint16_t)omega * k) >> 16);
+    uint32_t q = (uint16_t)omega;
+    return q * k_hi + ((q * k_lo) >> 16);
+}
+
+/* The phase `over` into a lobe that runs at inc_old, re-expressed at
+ * inc_new: the same time past the boundary. The time, over / inc_old of a
+ * tick, comes out of a 17-step shift-and-subtract division (32-bit only:
+ * over < inc_old < 2^28) rounded to 16 bits, so there is no bias to add up
+ * over hours; then it is scaled by inc_new in two 16-bit halves. */
+static uint32_t rescale(uint32_t over, uint32_t inc_old, uint32_t inc_new)
+{
+    uint32_t r = over, t = 0;
+    for (uint8_t k = 0; k < 17; k++) {
+        r <<= 1;
+        t <<= 1;
+        if (r >= inc_old) {
+            r -= inc_old;
+            t |= 1;
+        }
+    }
+    t = (t + 1) >> 1; /* round the 17th bit */
+    if (t > 65535u)
+        t = 65535u;
+    return t * (inc_new >> 16) + ((t * (inc_new & 0xFFFFu) + 32768u) >> 16);
 }
 
 void swim_fw_gen_init(swim_fw_gen *g, int16_t amplitude, int16_t omega1, int16_t omega2)
@@ -93,7 +165,7 @@ int16_t swim_fw_gen_tick(swim_fw_gen *g, uint8_t *cycle_end)
         }
         g->lobe ^= 1;
         /* the time past the boundary, at the new lobe's rate */
-        g->phase = (uint32_t)(((uint64_t)over * g->inc[g->lobe]) / old);
+        g->phase = rescale(over, old, g->inc[g->lobe]);
     }
     int32_t s = swim_fw_half_sine(g->phase);
     int32_t phi = ((int32_t)g->amplitude * s) >> 15;
@@ -132,6 +204,7 @@ void swim_fw_init(swim_fw *fw, const swim_fw_table_q15 *table, int16_t amplitude
     fw->started = 0;
     fw->last_mean = 0;
     fw->last_error = 0;
+    fw->omega1 = fw->omega2 = 16384;
     swim_fw_mean_reset(&fw->mean);
     swim_fw_gen_init(&fw->gen, amplitude, 16384, 16384);
 }
@@ -144,10 +217,12 @@ void swim_fw_set_reference(swim_fw *fw, int16_t reference)
 int16_t swim_fw_tick(swim_fw *fw, int16_t heading)
 {
     int16_t w1, w2;
-    if (!fw->started) { /* the first cycle: from the heading now */
+    if (!fw->started) { /* the first cycle: from the heading now, at rest */
         fw->started = 1;
         fw->last_error = (int16_t)(uint16_t)((uint16_t)fw->reference - (uint16_t)heading);
-        swim_fw_lookup_q15(fw->table, fw->last_error, &w1, &w2);
+        swim_fw_lookup_q15(fw->table, fw->last_error, 0, &w1, &w2);
+        fw->omega1 = w1;
+        fw->omega2 = w2;
         swim_fw_gen_init(&fw->gen, fw->gen.amplitude, w1, w2);
     }
     swim_fw_mean_add(&fw->mean, heading);
@@ -157,7 +232,10 @@ int16_t swim_fw_tick(swim_fw *fw, int16_t heading)
         fw->last_mean = swim_fw_mean_value(&fw->mean);
         swim_fw_mean_reset(&fw->mean);
         fw->last_error = (int16_t)(uint16_t)((uint16_t)fw->reference - (uint16_t)fw->last_mean);
-        swim_fw_lookup_q15(fw->table, fw->last_error, &w1, &w2);
+        int16_t asym = (int16_t)(fw->omega1 - fw->omega2);
+        swim_fw_lookup_q15(fw->table, fw->last_error, asym, &w1, &w2);
+        fw->omega1 = w1;
+        fw->omega2 = w2;
         /* the boundary has just passed: the new gait runs from this tick
          * on, its first lobe's phase rescaled to the new rate */
         uint32_t old = fw->gen.inc[0];
@@ -165,7 +243,7 @@ int16_t swim_fw_tick(swim_fw *fw, int16_t heading)
         fw->gen.inc[0] = fw->gen.next_inc[0];
         fw->gen.inc[1] = fw->gen.next_inc[1];
         fw->gen.pending = 0;
-        fw->gen.phase = (uint32_t)(((uint64_t)fw->gen.phase * fw->gen.inc[0]) / old);
+        fw->gen.phase = rescale(fw->gen.phase, old, fw->gen.inc[0]);
         int32_t s = swim_fw_half_sine(fw->gen.phase);
         phi = (int16_t)(((int32_t)fw->gen.amplitude * s) >> 15);
     }

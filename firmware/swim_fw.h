@@ -5,8 +5,9 @@
  * q15 fractions of SWIM_FW_OMEGA_SCALE rad/s. The servo is updated at
  * SWIM_FW_TICK_HZ.
  *
- *   swim_fw_lookup_q15 / _f   the exported table: heading error -> gait,
- *                             linear interpolation, wrap-around at +-pi
+ *   swim_fw_lookup_q15 / _f   the exported table: (heading error, asymmetry
+ *                             omega1 - omega2 of the last gait) -> gait,
+ *                             bilinear, wrap-around at +-pi
  *   swim_fw_gen_*             phi(t) of eq. (10) from a 32-bit phase
  *                             accumulator: integer time, so no drift over
  *                             hours; a new gait starts at a cycle boundary
@@ -38,20 +39,26 @@
 
 extern const int16_t swim_fw_sine[SWIM_FW_SINE_N + 1] SWIM_FW_ROM;
 
-/* The table: n decisions at heading errors -pi + 2 pi k / (n - 1). */
+/* The table: decisions at heading errors e_i = -pi + 2 pi i / (n - 1) and
+ * asymmetries a_j = -S + 2 S j / (m - 1) of the last gait (S =
+ * SWIM_FW_OMEGA_SCALE: the whole q15 range), at index j * n + i. m - 1 is
+ * a power of two, 2^(16 - a_shift), so that the lookup needs no division;
+ * m = 1: the error alone. */
 typedef struct {
-    uint16_t n;
+    uint16_t n, m;
+    uint8_t a_shift;                    /* log2(65536 / (m - 1)) */
     const int16_t *omega1, *omega2;     /* q15 of SWIM_FW_OMEGA_SCALE */
 } swim_fw_table_q15;
 
 typedef struct {
-    uint16_t n;
+    uint16_t n, m;
     const float *omega1, *omega2;       /* rad/s */
 } swim_fw_table_f;
 
-void swim_fw_lookup_q15(const swim_fw_table_q15 *t, int16_t error, int16_t *omega1,
-                        int16_t *omega2);
-void swim_fw_lookup_f(const swim_fw_table_f *t, float error, float *omega1, float *omega2);
+void swim_fw_lookup_q15(const swim_fw_table_q15 *t, int16_t error, int16_t asym,
+                        int16_t *omega1, int16_t *omega2);
+void swim_fw_lookup_f(const swim_fw_table_f *t, float error, float asym, float *omega1,
+                      float *omega2);
 
 /* sin(pi * phase / 2^32) in q15, for phase in [0, 2^32): a half wave. */
 int16_t swim_fw_half_sine(uint32_t phase);
@@ -91,6 +98,7 @@ typedef struct {
     swim_fw_mean mean;
     int16_t reference;      /* wanted heading, q15 of pi */
     int16_t last_mean, last_error;
+    int16_t omega1, omega2; /* the gait running */
     uint8_t started;
 } swim_fw;
 

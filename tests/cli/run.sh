@@ -128,6 +128,41 @@ expect 2 "$SWIM" run "$T/short.ini" -s controller.kind=lqr -d "$T/run5"
 one_line_error "-s controller.kind: [controller] kind: 'lqr' is not open, pid, mpc or table"
 expect 2 "$SWIM" run "$T/short.ini" -s plant.mass=1.2 -s robot.mass=1.2 --map "$T/map.csv" -d "$T/run6"
 one_line_error "the map was made with robot.mass = 1.03 but the scenario has 1.2"
+
+# Export: the table for the firmware, its CSV twin, and kind = table
+# against the MPC on the square (heading error RMS within 1.25x).
+printf '[map]\npoints = 15\nh0_points = 6\n' >"$T/fw.ini"
+expect 0 "$SWIM" identify "$T/fw.ini" -o "$T/fwmap.csv"
+expect 0 "$SWIM" export "$T/fw.ini" --map "$T/fwmap.csv" -o "$T/tab.h"
+grep -q '^#define SWIM_TABLE_N 33$' "$T/tab.h" && grep -q '^#define SWIM_TABLE_M 9$' "$T/tab.h" && ok || bad "table header"
+grep -q '^heading_error,asymmetry,omega1,omega2,omega1_q15,omega2_q15$' "$T/tab.csv" && ok || bad "table csv"
+cc -std=c99 -Wall -Wextra -Werror -pedantic -Ifirmware -I"$T" -fsyntax-only -x c - <<EOC && ok || bad "the header does not compile as C99"
+#include "tab.h"
+static const swim_fw_table_q15 t = SWIM_TABLE_INIT;
+int main(void) { return t.n == 33 ? 0 : 1; }
+EOC
+for kind in mpc table; do
+    expect 0 "$SWIM" run scenarios/square.ini --map "$T/fwmap.csv" -s map.points=15 -s map.h0_points=6 \
+        -s controller.kind=$kind -s controller.table="$T/tab.h" -d "$T/sq-$kind"
+done
+rms() { sed -n 's/.*"heading_error_rms_deg":[[:space:]]*\([^,]*\),*/\1/p' "$1"; }
+grep -q '"waypoints_reached":[[:space:]]*4' "$T/sq-table/summary.json" && ok || bad "table missed waypoints"
+awk -v t="$(rms "$T/sq-table/summary.json")" -v m="$(rms "$T/sq-mpc/summary.json")" 'BEGIN { exit !(t <= 1.25 * m) }' && ok || bad "table heading error above 1.25x the MPC's"
+expect 0 "$SWIM" run scenarios/hold.ini --map "$T/fwmap.csv" -s controller.kind=table -s controller.table="$T/tab.csv" -d "$T/hold-csv"
+expect 2 "$SWIM" export "$T/fw.ini" -s robot.mass=2 --map "$T/fwmap.csv" -o "$T/tab2.h"
+one_line_error "the map was made with robot.mass = 1.03 but the scenario has 2"
+[ ! -e "$T/tab2.h" ] && ok || bad "export wrote a table on bad input"
+expect 2 "$SWIM" export "$T/fw.ini" --map "$T/fwmap.csv" -o "$T/tab3.h" --asymmetries 4
+one_line_error "--asymmetries needs 1 or 2^k + 1"
+expect 2 "$SWIM" export "$T/fw.ini" --map "$T/fwmap.csv" -o "$T/tab.txt"
+one_line_error "-o needs a header name ending in .h"
+expect 2 "$SWIM" run scenarios/hold.ini --map "$T/fwmap.csv" -s controller.kind=table -d "$T/x"
+one_line_error "kind = table needs table = path/to/swim_table.h"
+expect 2 "$SWIM" run scenarios/hold.ini --map "$T/fwmap.csv" -s robot.mass=2 -s controller.kind=table -s controller.table="$T/tab.h" -d "$T/x"
+one_line_error "the table was made with robot.mass = 1.03 but the scenario has 2"
+sed 's/^\(    [ 0-9]*\)[0-9],/\10,/' "$T/tab.h" >"$T/edited.h"
+expect 2 "$SWIM" run scenarios/hold.ini --map "$T/fwmap.csv" -s controller.kind=table -s controller.table="$T/edited.h" -d "$T/x"
+one_line_error "checksum mismatch"
 unset SWIM_CACHE_DIR
 
 echo "cli tests ($SWIM): $passed passed, $failed failed"

@@ -1,0 +1,269 @@
+/* The firmware runtime on the host: the exported table against the MPC at
+ * its nodes, wrap-around, the phase accumulator over an hour, gait changes
+ * only at cycle boundaries, phi against eq. (10), the cycle-mean estimator,
+ * and table files (refused when edited or made for another robot). */
+#include "support.h"
+
+#include <stdio.h>
+#include <stdlib.h>
+#include <string.h>
+#include <unistd.h>
+
+#include "swim_fw.h"
+#include "swim_table_gen.h"
+#include "swim_table_io.h"
+
+#define A45 (45 * DEG)
+
+static swim_map map;
+static swim_turn_table turns;
+static swim_robot paper;
+static swim_servo servo;
+static swim_table *table;       /* 9 errors x 5 asymmetries */
+static swim_table_loaded *loaded;
+static swim_fw_table_q15 fwt;
+static char header[64];
+
+static int setup(void **state)
+{
+    (void)state;
+    swim_robot_preset("paper", &paper);
+    swim_servo_default(&servo);
+    swim_steady_settings s;
+    swim_steady_settings_default(&s);
+    swim_map_grid g = {1.0, 5.8 / A45, 15, 6};
+    if (swim_map_build(&map, &paper, A45, 5.8, &g, &s, NULL, NULL) != SWIM_OK ||
+        swim_turn_table_build(&turns, &map) != SWIM_OK)
+        return 1;
+    swim_mpc_settings m;
+    swim_mpc_settings_default(&m);
+    table = malloc(sizeof *table);
+    loaded = malloc(sizeof *loaded);
+    if (swim_table_generate(&map, &turns, &m, 9, 5, table) != SWIM_OK)
+        return 1;
+    snprintf(header, sizeof header, "/tmp/swim_table_test_%d.h", (int)getpid());
+    swim_table_meta meta = {SWIM_TABLE_Q15, "test", "map", 1, &paper, A45, 5.8, "mpc"};
+    swim_error err;
+    if (swim_table_write_header(header, table, &meta, &err) != SWIM_OK ||
+        swim_table_load(header, &paper, &servo, loaded, &err) != SWIM_OK)
+        return 1;
+    fwt = (swim_fw_table_q15){9, 5, (uint8_t)swim_table_shift(5), loaded->q1, loaded->q2};
+    return 0;
+}
+
+static int teardown(void **state)
+{
+    (void)state;
+    unlink(header);
+    free(table);
+    free(loaded);
+    swim_map_free(&map);
+    return 0;
+}
+
+/* At every node the board's lookup returns the MPC's decision, up to the
+ * q15 quantisation (half an LSB: 1.2e-4 rad/s), computed here afresh. */
+static void lookup_at_nodes_is_the_mpc_decision(void **state)
+{
+    (void)state;
+    swim_mpc_settings set;
+    swim_mpc_settings_default(&set);
+    const double lsb = SWIM_FW_OMEGA_SCALE / 32768;
+    for (int j = 0; j < 5; j++) {
+        double a = -8.0 + 4.0 * j, p1, p2;
+        swim_table_prev_gait(&turns, map.grid.omega_min, a, &p1, &p2);
+        double h0 = 0, v[SWIM_TR_NFIELDS];
+        for (int it = 0; it < 50; it++)
+            h0 = swim_map_transient(&map, SWIM_TR_HEND, p1, p2, h0, NULL, NULL, NULL);
+        swim_map_transient_all(&map, p1, p2, h0, v, NULL, NULL, NULL);
+        swim_map_start s = {v[SWIM_TR_DTHETA] - v[SWIM_TR_OFFSET], v[SWIM_TR_HEND], 0, 0};
+        for (int i = 1; i < 8; i++) {
+            double e = -M_PI + 2 * M_PI * i / 8;
+            swim_mpc *m = swim_mpc_new(&map, &turns, &set);
+            swim_mpc_set_state(m, &s, p1, p2);
+            swim_mpc_line leg = {0, 0, -sin(e), cos(e)};
+            swim_mpc_decision d;
+            swim_mpc_decide(m, e, &leg, &d);
+            swim_mpc_free(m);
+            int16_t w1, w2;
+            /* +8 rad/s is one past int16: the last row is met from just below */
+            int32_t aq = -32768 + 16384 * j;
+            double tol = aq > 32767 ? 2.5 * lsb : 0.5 * lsb + 1e-12;
+            swim_fw_lookup_q15(&fwt, (int16_t)(-32768 + 8192 * i), (int16_t)(aq > 32767 ? 32767 : aq),
+                               &w1, &w2);
+            assert_near(w1 * lsb, d.omega1, tol);
+            assert_near(w2 * lsb, d.omega2, tol);
+        }
+    }
+}
+
+static void lookup_interpolates_and_wraps(void **state)
+{
+    (void)state;
+    int16_t a1, a2, b1, b2, m1, m2;
+    /* halfway between two error nodes: the mean of the two */
+    swim_fw_lookup_q15(&fwt, 8192, 0, &a1, &a2);
+    swim_fw_lookup_q15(&fwt, 16384, 0, &b1, &b2);
+    swim_fw_lookup_q15(&fwt, 12288, 0, &m1, &m2);
+    assert_true(abs(m1 - (a1 + b1) / 2) <= 1 && abs(m2 - (a2 + b2) / 2) <= 1);
+    /* +-pi: the first entry at -32768, the last one approached from below */
+    swim_fw_lookup_q15(&fwt, -32768, 0, &a1, &a2);
+    assert_int_equal(a1, loaded->q1[2 * 9 + 0]);
+    swim_fw_lookup_q15(&fwt, 32767, 0, &b1, &b2);
+    assert_true(abs(b1 - loaded->q1[2 * 9 + 8]) <= 1);
+    /* both ends turn the way of their neighbours: left for e -> +pi */
+    assert_true(b2 > b1);
+    assert_true(a1 > a2);
+    /* angles are int16: 169 deg one way is -30 deg the other */
+    int16_t ref = 30000, heading = -30000;
+    int16_t e = (int16_t)(uint16_t)((uint16_t)ref - (uint16_t)heading);
+    assert_int_equal(e, -5536);
+    /* the float table agrees with the q15 one within its quantisation */
+    swim_fw_table_f ft = {9, 5, loaded->f1, loaded->f2};
+    float f1, f2;
+    swim_fw_lookup_f(&ft, (float)(0.3 * M_PI), 1.5f, &f1, &f2);
+    swim_fw_lookup_q15(&fwt, (int16_t)(0.3 * 32768), (int16_t)(1.5 / 8 * 32768), &a1, &a2);
+    assert_near(f1, a1 / 4096.0, 2e-3);
+    assert_near(f2, a2 / 4096.0, 2e-3);
+}
+
+/* An hour at 50 Hz: every cycle boundary within a tick of k T. */
+static void phase_accumulator_does_not_drift(void **state)
+{
+    (void)state;
+    int16_t w1 = swim_table_omega_q15(6.1), w2 = swim_table_omega_q15(2.3);
+    double T = M_PI / (w1 / 4096.0) + M_PI / (w2 / 4096.0);
+    swim_fw_gen g;
+    swim_fw_gen_init(&g, 8192, w1, w2);
+    long cycles = 0;
+    double worst = 0;
+    for (long t = 1; t <= 3600L * SWIM_FW_TICK_HZ; t++) {
+        uint8_t end;
+        swim_fw_gen_tick(&g, &end);
+        if (end) {
+            cycles++;
+            worst = fmax(worst, fabs(t - cycles * T * SWIM_FW_TICK_HZ));
+        }
+    }
+    assert_near(cycles, 3600 / T, 1.0);
+    assert_true(worst <= 1.0);
+}
+
+/* A gait set mid-cycle starts at the next boundary, not before. */
+static void gait_changes_only_at_cycle_boundaries(void **state)
+{
+    (void)state;
+    swim_fw_gen g;
+    swim_fw_gen_init(&g, 8192, swim_table_omega_q15(5), swim_table_omega_q15(5));
+    uint32_t inc0 = g.inc[0];
+    uint8_t end = 0;
+    for (int t = 0; t < 20; t++)
+        swim_fw_gen_tick(&g, &end);
+    swim_fw_gen_set(&g, swim_table_omega_q15(7), swim_table_omega_q15(2));
+    int ticks = 0;
+    do {
+        assert_int_equal(g.inc[0], inc0);
+        swim_fw_gen_tick(&g, &end);
+        ticks++;
+    } while (!end);
+    assert_true(g.inc[0] == swim_fw_increment(swim_table_omega_q15(7)));
+    assert_true(ticks < 63); /* one cycle at 5 rad/s is 63 ticks */
+}
+
+/* phi against A sin(omega t) of eq. (10), sampled at the ticks. */
+static void phi_follows_eq_10(void **state)
+{
+    (void)state;
+    double w1 = 6.0, w2 = 3.0, A = 0.25 * M_PI; /* 8192 = pi / 4 */
+    swim_fw_gen g;
+    swim_fw_gen_init(&g, 8192, swim_table_omega_q15(w1), swim_table_omega_q15(w2));
+    double T = M_PI / w1 + M_PI / w2, worst = 0;
+    for (int t = 1; t < 400; t++) {
+        uint8_t end;
+        double phi = swim_fw_gen_tick(&g, &end) * M_PI / 32768;
+        double tc = fmod((double)t / SWIM_FW_TICK_HZ, T);
+        double want = tc < M_PI / w1 ? A * sin(w1 * tc) : -A * sin(w2 * (tc - M_PI / w1));
+        worst = fmax(worst, fabs(phi - want));
+    }
+    /* q15 and the quantised frequencies (a few 1e-4 rad/s) over 8 s */
+    assert_true(worst < 3e-3);
+}
+
+static void cycle_mean_heading(void **state)
+{
+    (void)state;
+    swim_fw_mean m;
+    swim_fw_mean_reset(&m);
+    for (int k = 0; k < 50; k++)
+        swim_fw_mean_add(&m, 1234);
+    assert_int_equal(swim_fw_mean_value(&m), 1234);
+    /* a ramp: its middle */
+    swim_fw_mean_reset(&m);
+    for (int k = 0; k <= 100; k++)
+        swim_fw_mean_add(&m, (int16_t)(-5000 + 100 * k));
+    assert_int_equal(swim_fw_mean_value(&m), 0);
+    /* samples on both sides of +-pi average to +-pi, not to 0 */
+    swim_fw_mean_reset(&m);
+    for (int k = 0; k < 40; k++)
+        swim_fw_mean_add(&m, (int16_t)(k % 2 ? 32700 : -32700));
+    int16_t v = swim_fw_mean_value(&m);
+    assert_true(v > 32600 || v < -32600);
+}
+
+static void table_files_refuse_edits_and_other_robots(void **state)
+{
+    (void)state;
+    swim_error err;
+    swim_table_loaded *t = malloc(sizeof *t);
+    swim_robot heavy = paper;
+    heavy.mass = 1.5;
+    assert_int_equal(swim_table_load(header, &heavy, &servo, t, &err), SWIM_ERR_INVALID);
+    assert_non_null(strstr(err.msg, "the table was made with robot.mass = 1.03 but the "
+                                    "scenario has 1.5"));
+    /* one value edited */
+    FILE *f = fopen(header, "rb");
+    char *text = calloc(1, 200000);
+    size_t n = fread(text, 1, 199999, f);
+    fclose(f);
+    char *p = strstr(text, "swim_table_omega2[");
+    p = strchr(p, '{') + 1;
+    while (*p == ' ' || *p == '\n')
+        p++;
+    while (p[1] >= '0' && p[1] <= '9')
+        p++; /* the last digit of the first value: one less (or more) */
+    *p = *p > '0' ? (char)(*p - 1) : '1';
+    char edited[80];
+    snprintf(edited, sizeof edited, "%s.edited.h", header);
+    f = fopen(edited, "wb");
+    fwrite(text, 1, n, f);
+    fclose(f);
+    assert_int_equal(swim_table_load(edited, &paper, &servo, t, &err), SWIM_ERR_INVALID);
+    assert_non_null(strstr(err.msg, "checksum mismatch"));
+    unlink(edited);
+    /* the CSV twin loads to the same values */
+    char csv[80];
+    snprintf(csv, sizeof csv, "%s.csv", header);
+    swim_table_meta meta = {SWIM_TABLE_Q15, "test", "map", 1, &paper, A45, 5.8, "mpc"};
+    assert_int_equal(swim_table_write_csv(csv, table, &meta, &err), SWIM_OK);
+    assert_int_equal(swim_table_load(csv, &paper, &servo, t, &err), SWIM_OK);
+    assert_int_equal(t->n * t->m, 45);
+    assert_memory_equal(t->q1, loaded->q1, 45 * sizeof(int16_t));
+    assert_memory_equal(t->q2, loaded->q2, 45 * sizeof(int16_t));
+    unlink(csv);
+    free(text);
+    free(t);
+}
+
+int main(void)
+{
+    const struct CMUnitTest tests[] = {
+        cmocka_unit_test(lookup_at_nodes_is_the_mpc_decision),
+        cmocka_unit_test(lookup_interpolates_and_wraps),
+        cmocka_unit_test(phase_accumulator_does_not_drift),
+        cmocka_unit_test(gait_changes_only_at_cycle_boundaries),
+        cmocka_unit_test(phi_follows_eq_10),
+        cmocka_unit_test(cycle_mean_heading),
+        cmocka_unit_test(table_files_refuse_edits_and_other_robots),
+    };
+    return cmocka_run_group_tests(tests, setup, teardown);
+}
