@@ -65,7 +65,8 @@ swim_mpc *swim_mpc_new(const swim_map *map, const swim_turn_table *table,
     nlopt_set_upper_bounds1(m->opt, m->hi);
     nlopt_set_min_objective(m->opt, objective, m);
     nlopt_set_maxeval(m->opt, s->max_evals);
-    nlopt_set_maxtime(m->opt, s->max_time);
+    if (s->max_time > 0)
+        nlopt_set_maxtime(m->opt, s->max_time);
     nlopt_set_xtol_rel(m->opt, s->xtol_rel);
     nlopt_set_ftol_rel(m->opt, 1e-9);
     nlopt_set_initial_step1(m->opt, 0.25 * (m->hi - m->lo));
@@ -251,8 +252,13 @@ swim_status swim_mpc_decide(swim_mpc *m, double ref, const swim_mpc_line *leg,
         m->warm[n - 1] = u[n - 1];
         m->have_warm = 1;
     } else {
-        /* baseline: turn by the error in one cycle through the map's inverse */
-        double hm_next = m->start.theta_start; /* roughly the heading to come */
+        /* baseline: turn by the error in one cycle through the map's inverse,
+         * the error taken from the cycle-mean heading a straight cycle would
+         * have from here */
+        double c = m->table->cruise;
+        double hm_next = m->start.theta_start +
+                         swim_map_transient(m->map, SWIM_TR_OFFSET, c, c, m->start.h0, NULL,
+                                            NULL, NULL);
         double e = remainder(ref - hm_next, 2 * M_PI);
         swim_turn_table_gait(m->table, e, &out->omega1, &out->omega2);
         out->fallback = 1;

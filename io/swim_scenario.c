@@ -203,6 +203,13 @@ static swim_status sim_key(interp *in, const swim_ini_entry *e)
                        e->value);
         return SWIM_OK;
     }
+    if (strcmp(e->key, "max_steps") == 0) {
+        long n;
+        if (!swim_parse_int(e->value, 1, 100000000L, &n))
+            return bad(in, e, "'%s' is not a whole number in 1..100000000", e->value);
+        s->max_steps_per_cycle = n;
+        return SWIM_OK;
+    }
     double *target = NULL, lo = 0, hi = 0;
     if (strcmp(e->key, "rtol") == 0)
         target = &s->rtol, lo = 1e-14, hi = 0.1;
@@ -211,7 +218,7 @@ static swim_status sim_key(interp *in, const swim_ini_entry *e)
     else if (strcmp(e->key, "sample_dt") == 0)
         target = &s->sample_dt, lo = 1e-5, hi = 1e4;
     else
-        return unknown_key(in, e, "rtol, atol, sample_dt, form");
+        return unknown_key(in, e, "rtol, atol, sample_dt, form, max_steps");
     if ((st = number(in, e, &v)) != SWIM_OK)
         return st;
     if (!(v >= lo && v <= hi))
@@ -279,6 +286,11 @@ static swim_status controller_key(interp *in, const swim_ini_entry *e)
         if ((int)a < 0 || strcmp(nlopt_algorithm_to_string(a), name) != 0)
             return bad(in, e, "'%s' is not an NLopt algorithm (for example LD_SLSQP, "
                        "LN_BOBYQA, LN_COBYLA)", e->value);
+        /* these need a subsidiary optimiser, which swim does not set up (and
+         * NLopt 2.7 crashes without one) */
+        if (strstr(name, "AUGLAG") || strstr(name, "MLSL"))
+            return bad(in, e, "'%s' needs a subsidiary optimizer; use a local one such as "
+                       "LD_LBFGS, LD_SLSQP, LD_MMA, LN_BOBYQA or LN_COBYLA", e->value);
         m->algorithm = a;
         return SWIM_OK;
     }
@@ -301,9 +313,9 @@ static swim_status controller_key(interp *in, const swim_ini_entry *e)
         snprintf(sc->table_path, sizeof sc->table_path, "%s", e->value);
         return SWIM_OK;
     }
-    if (strcmp(k, "max_time_ms") == 0) {
+    if (strcmp(k, "max_time_ms") == 0) { /* 0: no time limit (reproducible runs) */
         double v;
-        swim_status st = ranged(in, e, 0.01, 60000, &v);
+        swim_status st = ranged(in, e, 0, 60000, &v);
         m->max_time = v * 1e-3;
         return st;
     }

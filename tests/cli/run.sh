@@ -120,6 +120,15 @@ grep -q identifying "$T/err" && bad "second run identified the map again" || ok
 # a run that hits max_time stops and says so
 expect 0 "$SWIM" run "$T/short.ini" -s run.max_time=3 -d "$T/run3"
 grep -q '"completed":[[:space:]]*false' "$T/run3/summary.json" && ok || bad "max_time run claims completion"
+# the model failing inside a run: a clear line, exit 1, outputs kept, the
+# summary incomplete with the error
+expect 1 "$SWIM" run "$T/short.ini" -s sim.max_steps=40 -d "$T/runfail"
+one_line_error "the model failed at t = "
+grep -q '"completed":[[:space:]]*false' "$T/runfail/summary.json" && grep -q '"error":' "$T/runfail/summary.json" && ok || bad "failed run summary"
+[ "$(wc -l <"$T/runfail/trajectory.csv")" -gt 2 ] && ok || bad "failed run lost its trajectory"
+expect 1 "$SWIM" simulate scenarios/paper_fig3.ini -s sim.max_steps=40 -o "$T/simfail.csv"
+one_line_error "integration failed at t = "
+[ ! -e "$T/simfail.csv" ] && ok || bad "failed simulate left a CSV"
 printf '[waypoints]\nlookahead = 0.3\n' >"$T/nowp.ini"
 expect 2 "$SWIM" run "$T/nowp.ini" -d "$T/run4"
 one_line_error "[waypoints] needs at least one 'wp = x y' line"

@@ -229,7 +229,7 @@ static void a_failing_solver_falls_back_and_is_counted(void **state)
 
 /* ---- closed loop against the full model ---------------------------------- */
 
-static swim_loop_result hold(swim_ctrl_kind kind, double noise_deg)
+static swim_loop_result hold_with(swim_ctrl_kind kind, double noise_deg, int force_stop)
 {
     swim_route route;
     swim_route_settings rs = {0.1, 0.5, 0};
@@ -242,6 +242,7 @@ static swim_loop_result hold(swim_ctrl_kind kind, double noise_deg)
     s.map = &map;
     s.table = &table;
     swim_mpc_settings_default(&s.mpc);
+    s.mpc.force_stop_after = force_stop;
     swim_pid_gains_default(&s.pid);
     s.plant = paper;
     s.amplitude = A45;
@@ -253,6 +254,22 @@ static swim_loop_result hold(swim_ctrl_kind kind, double noise_deg)
     swim_loop_result r;
     assert_int_equal(swim_loop_run(&s, &course, &r), SWIM_OK);
     return r;
+}
+
+static swim_loop_result hold(swim_ctrl_kind kind, double noise_deg)
+{
+    return hold_with(kind, noise_deg, 0);
+}
+
+/* NLopt failing every cycle: every decision falls back to the baseline,
+ * each is counted, and the course is still swum. */
+static void solver_failing_every_cycle_falls_back(void **state)
+{
+    (void)state;
+    swim_loop_result r = hold_with(SWIM_CTRL_MPC, 0, 1);
+    assert_true(r.completed);
+    assert_int_equal(r.fallbacks, r.cycles);
+    assert_true(r.heading_rms < 5 * DEG);
 }
 
 /* The issue's straight-hold target (1 deg RMS after 5 cycles) with margin,
@@ -288,6 +305,7 @@ int main(void)
         cmocka_unit_test(gradient_matches_differences),
         cmocka_unit_test(a_failing_solver_falls_back_and_is_counted),
         cmocka_unit_test(closed_loop_holds_heading),
+        cmocka_unit_test(solver_failing_every_cycle_falls_back),
     };
     return cmocka_run_group_tests(tests, setup, teardown);
 }
