@@ -35,7 +35,7 @@ V_san   := build/san
 objs = $(patsubst %.c,$(1)/%.o,$(2))
 
 .SECONDARY:
-.PHONY: all deps test unit-tests cli-tests firmware-tests firmware demo figures bench compare clean help
+.PHONY: all deps test unit-tests cli-tests firmware-tests regression-tests regress-update firmware demo figures bench compare clean help
 .DEFAULT_GOAL := all
 
 all: bin/swim
@@ -100,7 +100,15 @@ $(V_san)/tests/%: $(V_san)/tests/unit/%.o $(call objs,$(V_san),$(TEST_SUPPORT)) 
 	$(Q)$(CC) $(OMP) $(SAN_FLAGS) -o $@ $^ $(DEP_LIBS) $(TEST_LIBS)
 
 test: build/deps.stamp
-	@$(MAKE) --no-print-directory unit-tests cli-tests firmware-tests
+	@$(MAKE) --no-print-directory unit-tests cli-tests firmware-tests regression-tests
+
+regression-tests: bin/swim
+	@sh tests/regression/run.sh bin/swim
+
+# Rewrite the regression baseline: only after a change meant to move the
+# figures (README "Regression tests").
+regress-update: bin/swim
+	@sh tests/regression/run.sh bin/swim update
 
 firmware-tests: bin/swim
 	@sh tests/firmware/run.sh bin/swim build/firmware-test

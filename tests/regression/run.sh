@@ -1,0 +1,89 @@
+#!/bin/sh
+# Regression tests on heading error: every scenario in scenarios/, the
+# closed-loop ones with mpc, pid and the exported table, the open-loop
+# (paper) ones with simulate, against tests/regression/baseline.csv.
+#   tests/regression/run.sh SWIM          compare (exit 1 on a regression)
+#   tests/regression/run.sh SWIM update   rewrite the baseline
+# Tolerances (a change beyond them is a regression; better is reported):
+#   waypoints_reached   never fewer
+#   heading RMS         +max(2 %, 0.02 deg)    heading max  +max(5 %, 0.2 deg)
+#   cross-track RMS     +max(5 %, 0.5 mm)      time         +max(2 %, 0.5 s)
+#   open loop           final x, y, theta within 1e-6 (m, rad)
+# Runs are deterministic: NLopt's time budget is off (max_time_ms = 0), the
+# map's identification does not depend on the thread count.
+set -u
+SWIM=$1
+MODE=${2:-compare}
+D=build/regression
+BASE=tests/regression/baseline.csv
+mkdir -p "$D"
+export SWIM_CACHE_DIR="$D/cache"
+RESULTS="$D/results.csv"
+echo "scenario,kind,waypoints_reached,heading_error_rms_deg,heading_error_max_deg,crosstrack_rms_m,time_s" >"$RESULTS.tmp"
+
+field() { sed -n "s/.*\"$2\":[[:space:]]*\([^,]*\),*/\1/p" "$1" | head -1; }
+
+# the table for kind = table, from the paper preset's map
+"$SWIM" run scenarios/hold.ini -s run.max_time=1 -d "$D/warm" >/dev/null 2>&1
+MAP=$(ls "$D"/cache/map-*.csv 2>/dev/null | head -1)
+"$SWIM" export scenarios/hold.ini --map "$MAP" -o "$D/table.h" 2>"$D/export.log" ||
+    { echo "regression: could not export the table" >&2; cat "$D/export.log" >&2; exit 1; }
+
+for f in scenarios/*.ini; do
+    s=$(basename "$f" .ini)
+    if grep -q '^\[waypoints\]' "$f"; then
+        for k in mpc pid table; do
+            out="$D/$s-$k"
+            "$SWIM" run "$f" -s controller.kind=$k -s controller.table="$D/table.h" \
+                -s controller.max_time_ms=0 -d "$out" >"$out.log" 2>&1 ||
+                { echo "regression: $s $k failed:" >&2; tail -1 "$out.log" >&2; }
+            j="$out/summary.json"
+            echo "$s,$k,$(field "$j" waypoints_reached),$(field "$j" heading_error_rms_deg),$(field "$j" heading_error_max_deg),$(field "$j" crosstrack_rms_m),$(field "$j" time_s)" >>"$RESULTS.tmp"
+        done
+    else
+        "$SWIM" simulate "$f" -o "$D/$s.csv" >"$D/$s.log" 2>&1 ||
+            { echo "regression: simulate $s failed" >&2; tail -1 "$D/$s.log" >&2; }
+        tail -1 "$D/$s.csv" | awk -F, -v s="$s" '{ printf "%s,simulate,0,%s,%s,%s,%s\n", s, $2, $3, $4, $1 }' >>"$RESULTS.tmp"
+    fi
+done
+mv "$RESULTS.tmp" "$RESULTS"
+
+if [ "$MODE" = update ]; then
+    cp "$RESULTS" "$BASE"
+    echo "regression: baseline rewritten ($(($(wc -l <"$BASE") - 1)) rows) in $BASE"
+    exit 0
+fi
+if [ ! -f "$BASE" ]; then
+    echo "regression: no baseline $BASE (make regress-update)" >&2
+    exit 1
+fi
+
+# For simulate rows the columns hold x, y, theta, t.
+awk -F, '
+    function worse(now, was, rel, abs_) { d = now - was; lim = rel * (was < 0 ? -was : was); if (lim < abs_) lim = abs_; return d > lim }
+    function moved(now, was) { d = now - was; return d > 1e-6 || d < -1e-6 }
+    function head() { if (!shown++) { print "what got worse:"; print "| scenario | metric | baseline | now | change |"; print "|---|---|---|---|---|" } }
+    NR == FNR { if (FNR > 1) base[$1 "," $2] = $0; next }
+    FNR == 1 { next }
+    {
+        key = $1 "," $2; total++
+        if (!(key in base)) { head(); printf "| %s | %s | new, not in the baseline | | |\n", $1, $2; next }
+        split(base[key], b, ","); bad = 0
+        if ($2 == "simulate") {
+            if (moved($4, b[4]) || moved($5, b[5]) || moved($6, b[6])) {
+                head(); printf "| %s | open-loop final pose | %s, %s, %s | %s, %s, %s | moved |\n", $1, b[4], b[5], b[6], $4, $5, $6; bad = 1 }
+        } else {
+            if ($3 < b[3]) { head(); printf "| %s | %s waypoints_reached | %s | %s | %d |\n", $1, $2, b[3], $3, $3 - b[3]; bad = 1 }
+            if (worse($4, b[4], 0.02, 0.02)) { head(); printf "| %s | %s heading_error_rms_deg | %s | %s | %+.3f |\n", $1, $2, b[4], $4, $4 - b[4]; bad = 1 }
+            if (worse($5, b[5], 0.05, 0.2)) { head(); printf "| %s | %s heading_error_max_deg | %s | %s | %+.3f |\n", $1, $2, b[5], $5, $5 - b[5]; bad = 1 }
+            if (worse($6, b[6], 0.05, 0.0005)) { head(); printf "| %s | %s crosstrack_rms_m | %s | %s | %+.5f |\n", $1, $2, b[6], $6, $6 - b[6]; bad = 1 }
+            if (worse($7, b[7], 0.02, 0.5)) { head(); printf "| %s | %s time_s | %s | %s | %+.2f |\n", $1, $2, b[7], $7, $7 - b[7]; bad = 1 }
+            if (!bad && ($4 < b[4] - 1e-9 || $6 < b[6] - 1e-12 || $7 < b[7] - 1e-9)) better++
+        }
+        failed += bad
+    }
+    END {
+        if (better) printf "regression: %d rows improved on the baseline (make regress-update to keep them)\n", better
+        printf "regression: %d passed, %d failed\n", total - failed, failed
+        exit failed > 0
+    }' "$BASE" "$RESULTS"
