@@ -16,6 +16,8 @@ static const command commands[] = {
     {"identify", swim_cmd_identify, "the cycle-averaged map of every gait, from the full model"},
     {"run", swim_cmd_run, "a waypoint scenario in closed loop against the full model"},
     {"export", swim_cmd_export, "the controller table for the firmware (C header and CSV)"},
+    {"campaign", swim_cmd_campaign, "robustness over randomised variants, every controller"},
+    {"campaign-merge", swim_cmd_campaign_merge, "join the shards of a campaign"},
 };
 
 static void usage(FILE *f)
@@ -23,7 +25,7 @@ static void usage(FILE *f)
     fputs("usage: swim COMMAND [ARGS]   (swim COMMAND --help for each)\n\n"
           "commands:\n", f);
     for (size_t i = 0; i < sizeof commands / sizeof commands[0]; i++)
-        fprintf(f, "  %-10s %s\n", commands[i].name, commands[i].summary);
+        fprintf(f, "  %-15s %s\n", commands[i].name, commands[i].summary);
     fputs("\nexit codes: 0 success, 1 the run failed, 2 bad usage or input\n", f);
 }
 

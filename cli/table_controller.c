@@ -65,6 +65,26 @@ int swim_cli_table_controller(const char *cmd, const swim_scenario *sc, swim_ctr
     return SWIM_EXIT_OK;
 }
 
+swim_status swim_table_controller_from(const swim_table *t, swim_ctrl_external *out)
+{
+    table_state *s = malloc(sizeof *s);
+    if (!s)
+        return SWIM_ERR_NOMEM;
+    s->t.type = SWIM_TABLE_Q15;
+    s->t.n = t->n;
+    s->t.m = t->m;
+    for (int k = 0; k < t->n * t->m; k++) {
+        s->t.q1[k] = swim_table_omega_q15(t->omega1[k]);
+        s->t.q2[k] = swim_table_omega_q15(t->omega2[k]);
+    }
+    s->q = (swim_fw_table_q15){(uint16_t)t->n, (uint16_t)t->m, (uint8_t)swim_table_shift(t->m),
+                               s->t.q1, s->t.q2};
+    s->started = 0;
+    out->user = s;
+    out->decide = decide;
+    return SWIM_OK;
+}
+
 void swim_cli_table_controller_free(swim_ctrl_external *c)
 {
     free(c->user);

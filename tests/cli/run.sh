@@ -172,6 +172,25 @@ one_line_error "the table was made with robot.mass = 1.03 but the scenario has 2
 sed 's/^\(    [ 0-9]*\)[0-9],/\10,/' "$T/tab.h" >"$T/edited.h"
 expect 2 "$SWIM" run scenarios/hold.ini --map "$T/fwmap.csv" -s controller.kind=table -s controller.table="$T/edited.h" -d "$T/x"
 one_line_error "checksum mismatch"
+
+# Campaign: rows per variant and kind, shards that merge to the whole,
+# refusals of missing and doubled shards.
+expect 0 "$SWIM" campaign "$T/fw.ini" -n 4 --seed 9 --map "$T/fwmap.csv" -o "$T/camp.csv"
+[ "$(grep -v '^#' "$T/camp.csv" | head -1)" = "variant,kind,seed,completed,waypoints_reached,waypoints_total,heading_error_rms_deg,time_s,lower_bound_time_s" ] && ok || bad "campaign columns"
+[ "$(grep -vc '^#' "$T/camp.csv")" -eq 17 ] && ok || bad "campaign rows"
+grep -q '^| mpc | 4 |' "$T/out" && ok || bad "campaign summary"
+expect 0 "$SWIM" campaign "$T/fw.ini" -n 4 --seed 9 --map "$T/fwmap.csv" --shard 1/2 -o "$T/c1.csv"
+expect 0 "$SWIM" campaign "$T/fw.ini" -n 4 --seed 9 --map "$T/fwmap.csv" --shard 2/2 -o "$T/c2.csv"
+expect 0 "$SWIM" campaign-merge -o "$T/merged.csv" "$T/c2.csv" "$T/c1.csv"
+grep -v '^#' "$T/merged.csv" >"$T/merged.rows"
+grep -v '^#' "$T/camp.csv" >"$T/camp.rows"
+cmp -s "$T/merged.rows" "$T/camp.rows" && ok || bad "merged shards differ from the whole campaign"
+expect 2 "$SWIM" campaign-merge -o "$T/m2.csv" "$T/c1.csv"
+one_line_error "shards are missing"
+expect 2 "$SWIM" campaign-merge -o "$T/m3.csv" "$T/c1.csv" "$T/c1.csv" "$T/c2.csv"
+one_line_error "is in more than one shard"
+expect 2 "$SWIM" campaign "$T/fw.ini" -n 4 --shard 3/2 -o "$T/c3.csv"
+one_line_error "--shard needs K/M with 1 <= K <= M"
 unset SWIM_CACHE_DIR
 
 echo "cli tests ($SWIM): $passed passed, $failed failed"

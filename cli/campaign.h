@@ -1,0 +1,53 @@
+/* Robustness campaigns: randomised variants of a scenario, each swum by
+ * every controller kind. A variant depends only on the campaign's seed and
+ * its own index, so shards of a campaign run anywhere and merge. */
+#ifndef SWIM_CAMPAIGN_H
+#define SWIM_CAMPAIGN_H
+
+#include <stdio.h>
+
+#include "swim_loop.h"
+#include "swim_route.h"
+#include "swim_scenario.h"
+
+#define SWIM_CAMPAIGN_KINDS 4   /* mpc, pid, table, open */
+#define SWIM_VARIANT_MAX_WP 6
+
+typedef struct {
+    int index;
+    unsigned long seed;
+    swim_point wp[SWIM_VARIANT_MAX_WP];
+    int n_wp;
+    double current_x, current_y;        /* m/s */
+    double lift_scale, drag_scale, inertia_scale;
+    double flap_open_time;              /* s */
+    double heading_noise;               /* rad */
+} swim_variant;
+
+/* Draws variant `index`: 4 to 6 waypoints (legs 0.4 to 1.2 m, turns up to
+ * 150 deg), a current up to 30 % of top_speed in any direction, lift, drag
+ * and inertia of the plant scaled by 0.75 to 1.25, flaps opening in up to
+ * 0.2 s, heading noise up to 3 deg. */
+void swim_variant_draw(unsigned long campaign_seed, int index, swim_point start,
+                       double top_speed, swim_variant *v);
+
+typedef struct {
+    int variant;
+    const char *kind;
+    unsigned long seed;
+    int completed, waypoints_reached, waypoints_total;
+    double heading_error_rms_deg, time_s, lower_bound_time_s;
+} swim_campaign_row;
+
+extern const char *const swim_campaign_kinds[SWIM_CAMPAIGN_KINDS];
+#define SWIM_CAMPAIGN_COLUMNS "variant,kind,seed,completed,waypoints_reached,waypoints_total," \
+                              "heading_error_rms_deg,time_s,lower_bound_time_s"
+
+void swim_campaign_write_row(FILE *f, const swim_campaign_row *r);
+/* Parses a data line; 0 if malformed. kind is copied into kind_buf. */
+int swim_campaign_parse_row(const char *line, swim_campaign_row *r, char *kind_buf, size_t size);
+
+/* Success rate and percentiles per kind, as a Markdown table on f. */
+void swim_campaign_summary(FILE *f, const swim_campaign_row *rows, int n);
+
+#endif
