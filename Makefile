@@ -7,7 +7,8 @@ STD     := -std=c11 -D_DEFAULT_SOURCE
 WARN    := -Wall -Wextra -Werror -Wshadow -Wstrict-prototypes -Wmissing-prototypes
 OPT     ?= -O2 -g
 OMP     := -fopenmp
-DEB_PKGS := pkg-config libinih-dev libcmocka-dev libnlopt-dev libcjson-dev \
+DEB_PKGS := pkg-config libinih-dev libcmocka-dev libnlopt-dev libcjson-dev clang \
+            libclang-rt-14-dev libomp-dev valgrind \
             gcc-avr avr-libc binutils-avr simavr
 # only for `make firmware`: the Cortex-M4 build
 FW_PKGS  := gcc-arm-none-eabi libnewlib-arm-none-eabi
@@ -35,7 +36,8 @@ V_san   := build/san
 objs = $(patsubst %.c,$(1)/%.o,$(2))
 
 .SECONDARY:
-.PHONY: all deps test unit-tests cli-tests firmware-tests regression-tests regress-update firmware demo figures bench compare clean help
+.PHONY: all deps test unit-tests cli-tests firmware-tests regression-tests regress-update \
+        fuzz fuzz-short valgrind firmware demo figures bench compare clean help
 .DEFAULT_GOAL := all
 
 all: bin/swim
@@ -50,7 +52,7 @@ help:
 	@echo "make clean    remove build outputs"
 
 deps: build/deps.stamp
-build/deps.stamp: scripts/ensure-deps.sh
+build/deps.stamp: scripts/ensure-deps.sh Makefile
 	@mkdir -p build
 	@sh scripts/ensure-deps.sh $(DEB_PKGS)
 	@touch $@
@@ -100,7 +102,8 @@ $(V_san)/tests/%: $(V_san)/tests/unit/%.o $(call objs,$(V_san),$(TEST_SUPPORT)) 
 	$(Q)$(CC) $(OMP) $(SAN_FLAGS) -o $@ $^ $(DEP_LIBS) $(TEST_LIBS)
 
 test: build/deps.stamp
-	@$(MAKE) --no-print-directory unit-tests cli-tests firmware-tests regression-tests
+	@$(MAKE) --no-print-directory unit-tests cli-tests firmware-tests regression-tests \
+	    fuzz-short valgrind
 
 regression-tests: bin/swim
 	@sh tests/regression/run.sh bin/swim
@@ -159,7 +162,7 @@ AVR_FLAGS := -std=c99 -mmcu=atmega328p -Os -Wall -Wextra -Werror -ffunction-sect
 ARM_FLAGS := -std=c99 -mcpu=cortex-m4 -mthumb -mfloat-abi=hard -mfpu=fpv4-sp-d16 -Os -Wall \
              -Wextra -Werror -ffreestanding -ffunction-sections -fdata-sections
 
-build/fw-deps.stamp: scripts/ensure-deps.sh
+build/fw-deps.stamp: scripts/ensure-deps.sh Makefile
 	@mkdir -p build
 	@sh scripts/ensure-deps.sh $(FW_PKGS)
 	@touch $@
@@ -186,3 +189,41 @@ firmware: build/deps.stamp build/fw-deps.stamp bin/swim
 	@arm-none-eabi-gcc $(ARM_FLAGS) -Ifirmware -I$(FW_OUT) -c $(FW_OUT)/table.c -o $(FW_OUT)/table.arm.o
 	@echo "== Cortex-M4 (arm-none-eabi-gcc -Os): runtime and table objects (text = flash, data + bss = RAM)"
 	@arm-none-eabi-size -t $(FW_OUT)/*.arm.o
+
+# ---- hostile input: libFuzzer (clang) and valgrind ------------------------
+FUZZ_CC := clang
+FUZZ_FLAGS := -std=c11 -D_DEFAULT_SOURCE -g -O1 -fopenmp -fsanitize=fuzzer-no-link,address,undefined
+V_fuzz := build/fuzz
+FUZZ_LIB_SRC := $(MODEL_SRC) $(IO_SRC) $(CTRL_SRC) $(PLANNER_SRC) $(FIRMWARE_SRC)
+$(V_fuzz)/%.o: %.c | build/deps.stamp
+	@mkdir -p $(dir $@)
+	@$(if $(V),true,echo "  CC fuzz $<")
+	$(Q)$(FUZZ_CC) $(FUZZ_FLAGS) $(WARN) $(INCLUDES) $(DEP_CFLAGS) -c $< -o $@
+$(V_fuzz)/fuzz_%: $(V_fuzz)/tests/fuzz/fuzz_%.o $(call objs,$(V_fuzz),$(FUZZ_LIB_SRC))
+	$(Q)$(FUZZ_CC) -fopenmp -fsanitize=fuzzer,address,undefined -o $@ $^ $(DEP_LIBS)
+
+FUZZERS := $(V_fuzz)/fuzz_scenario $(V_fuzz)/fuzz_map
+FUZZ_TIME ?= 120
+# a fuzzer's run: its seed corpus copied to a working corpus it may grow
+define run_fuzzer
+	@mkdir -p $(V_fuzz)/corpus-$(1)
+	@cp -n tests/fuzz/corpus/$(1)/* $(V_fuzz)/corpus-$(1)/ 2>/dev/null || true
+	@$(V_fuzz)/fuzz_$(1) -max_total_time=$(2) -max_len=4096 -timeout=10 \
+	    -artifact_prefix=$(V_fuzz)/crash-$(1)- $(V_fuzz)/corpus-$(1) 2>$(V_fuzz)/$(1).log || \
+	    { tail -30 $(V_fuzz)/$(1).log; exit 1; }
+	@echo "fuzz $(1): $$(sed -n 's/^Done \([0-9]*\) runs.*/\1 runs/p' $(V_fuzz)/$(1).log), no crash"
+endef
+
+fuzz: build/deps.stamp
+	@$(MAKE) --no-print-directory $(FUZZERS)
+	$(call run_fuzzer,scenario,$(FUZZ_TIME))
+	$(call run_fuzzer,map,$(FUZZ_TIME))
+
+# the bounded run inside make test
+fuzz-short: build/deps.stamp
+	@$(MAKE) --no-print-directory $(FUZZERS)
+	$(call run_fuzzer,scenario,10)
+	$(call run_fuzzer,map,10)
+
+valgrind: bin/swim $(PLAIN_TESTS)
+	@sh tests/valgrind.sh bin/swim $(PLAIN_TESTS)
