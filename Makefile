@@ -20,7 +20,7 @@ DEP_LIBS   = $(shell pkg-config --libs inih nlopt libcjson 2>/dev/null) -lm
 TEST_CFLAGS = $(shell pkg-config --cflags cmocka 2>/dev/null)
 TEST_LIBS   = $(shell pkg-config --libs cmocka 2>/dev/null)
 
-INCLUDES := -Imodel -Iio -Icli -Ictrl -Iplanner -Ifirmware
+INCLUDES := -Imodel -Iio -Icli -Ictrl -Iplanner -Ifirmware -Ibench
 
 MODEL_SRC := $(wildcard model/*.c)
 IO_SRC    := $(wildcard io/*.c)
@@ -140,15 +140,25 @@ figures: bin/swim
 	@sh scripts/paper-figures.sh out/figures
 
 # ---- benchmarks: figures, never a pass/fail on time ------------------------
+# GSL and SUNDIALS are for the benchmarks against them only, never the product.
+BENCH_PKGS := libgsl-dev libsundials-dev
 BENCH_SRC := $(wildcard bench/bench_*.c)
 BENCH_BINS := $(patsubst bench/%.c,$(V_plain)/bench/%,$(BENCH_SRC))
-$(V_plain)/bench/%: $(V_plain)/bench/%.o $(V_plain)/libswim.a
+BENCH_SUPPORT := $(call objs,$(V_plain),bench/ode_problem.c bench/ode_gsl.c bench/ode_cvode.c)
+BENCH_LIBS = $(shell pkg-config --libs gsl 2>/dev/null) -lsundials_cvode -lsundials_nvecserial \
+             -lsundials_sunlinsoldense -lsundials_sunmatrixdense -lsundials_sunnonlinsolfixedpoint
+$(V_plain)/bench/%: $(V_plain)/bench/%.o $(BENCH_SUPPORT) $(V_plain)/libswim.a
 	@mkdir -p $(dir $@)
-	$(Q)$(CC) $(OPT) $(OMP) -o $@ $^ $(DEP_LIBS)
+	$(Q)$(CC) $(OPT) $(OMP) -o $@ $^ $(DEP_LIBS) $(BENCH_LIBS)
 
-bench: build/deps.stamp
-	@$(MAKE) --no-print-directory $(BENCH_BINS)
-	@for b in $(BENCH_BINS); do echo "== $$b"; $$b; echo; done
+build/bench-deps.stamp: scripts/ensure-deps.sh Makefile
+	@mkdir -p build
+	@sh scripts/ensure-deps.sh $(BENCH_PKGS)
+	@touch $@
+
+bench: build/deps.stamp build/bench-deps.stamp
+	@$(MAKE) --no-print-directory $(BENCH_BINS) bin/swim
+	@sh scripts/bench.sh $(BENCH_BINS)
 
 # ---- closed-loop comparison table of the README ----------------------------
 compare: bin/swim

@@ -1,39 +1,147 @@
-/* The MPC's cost: solve time per cycle on the square course in closed loop
- * against the full model, for several NLopt algorithms (horizon 6) and
- * horizons 1..10 (default algorithm), as a share of the cruise gait's
- * period; and what each does to the course. A benchmark, not a test. */
+/* The MPC's cost on the square course in closed loop against the full
+ * model: solve time per cycle for each NLopt algorithm (horizon 6) and for
+ * horizons 1..10 (default algorithm), as a share of the cruise period, and
+ * the optimality gap: at every cycle, the cost the algorithm reached
+ * against the best of a dense multistart search of the same cost (LD_LBFGS
+ * from 200 random starts and the usual ones), (J - J*) / J*. */
 #include <math.h>
 #include <stdio.h>
+#include <stdlib.h>
 #include <string.h>
+#include <time.h>
 
 #include "course.h"
 #include "swim_loop.h"
+#include "swim_rng.h"
 
 static swim_map map;
 static swim_turn_table table;
 
-static void run(nlopt_algorithm alg, int horizon, swim_loop_result *r)
+static double now_us(void)
+{
+    struct timespec ts;
+    clock_gettime(CLOCK_MONOTONIC, &ts);
+    return ts.tv_sec * 1e6 + ts.tv_nsec * 1e-3;
+}
+
+typedef struct {
+    swim_mpc *m;
+    double ref;
+    swim_mpc_line leg;
+} problem;
+
+static double cost(unsigned n, const double *u, double *g, void *data)
+{
+    (void)n;
+    problem *p = data;
+    return swim_mpc_cost(p->m, p->ref, &p->leg, u, g);
+}
+
+/* The best cost a dense multistart search finds for the MPC's problem now. */
+static double global_best(swim_mpc *m, int horizon, double ref, const swim_mpc_line *leg,
+                          swim_rng *rng)
+{
+    int n = 2 * horizon;
+    problem p = {m, ref, *leg};
+    nlopt_opt o = nlopt_create(NLOPT_LD_LBFGS, (unsigned)n);
+    double lo = map.grid.omega_min, hi = fmin(map.grid.omega_max, map.max_rate / map.amplitude);
+    nlopt_set_lower_bounds1(o, lo);
+    nlopt_set_upper_bounds1(o, hi);
+    nlopt_set_min_objective(o, cost, &p);
+    nlopt_set_xtol_rel(o, 1e-8);
+    nlopt_set_maxeval(o, 2000);
+    double best = INFINITY, u[2 * SWIM_MPC_MAX_HORIZON];
+    for (int s = 0; s < 203; s++) {
+        for (int q = 0; q < n; q++) {
+            if (s == 0)
+                u[q] = table.cruise;
+            else if (s == 1)
+                u[q] = q % 2 ? lo : hi;
+            else if (s == 2)
+                u[q] = q % 2 ? hi : lo;
+            else
+                u[q] = lo + (hi - lo) * swim_rng_uniform(rng);
+        }
+        double J;
+        if (nlopt_optimize(o, u, &J) > 0 && J < best)
+            best = J;
+    }
+    nlopt_destroy(o);
+    return best;
+}
+
+static int cmp(const void *a, const void *b)
+{
+    double x = *(const double *)a, y = *(const double *)b;
+    return (x > y) - (x < y);
+}
+
+typedef struct {
+    double median_us, max_us, gap_median, gap_max, heading_rms, cross_rms, time;
+    int cycles;
+} row;
+
+/* The square in closed loop with this MPC; the gap at every cycle if asked. */
+static void run(nlopt_algorithm alg, int horizon, int with_gap, row *out)
 {
     swim_route route;
     swim_route_settings rs = {0.1, 0.3, 0};
     swim_point start = {0, 0}, wp[4] = {{0, 1}, {-1, 1}, {-1, 0}, {0, 0}};
     swim_route_init(&route, &rs, start, wp, 4);
-    swim_course course = {swim_course_from_route, &route};
-    swim_loop_settings s;
-    memset(&s, 0, sizeof s);
-    s.kind = SWIM_CTRL_MPC;
-    s.map = &map;
-    s.table = &table;
-    swim_mpc_settings_default(&s.mpc);
-    s.mpc.algorithm = alg;
-    s.mpc.horizon = horizon;
-    swim_pid_gains_default(&s.pid);
-    swim_robot_preset("paper", &s.plant);
-    s.amplitude = M_PI / 4;
-    swim_sim_settings_default(&s.sim);
-    s.sim.sample_dt = 0;
-    s.max_time = 300;
-    swim_loop_run(&s, &course, r);
+    swim_mpc_settings set;
+    swim_mpc_settings_default(&set);
+    set.algorithm = alg;
+    set.horizon = horizon;
+    set.max_time = 0;
+    swim_mpc *m = swim_mpc_new(&map, &table, &set);
+    swim_robot rb;
+    swim_robot_preset("paper", &rb);
+    swim_sim_settings ss;
+    swim_sim_settings_default(&ss);
+    ss.sample_dt = 0;
+    swim_sim sim;
+    swim_pose o = {0, 0, 0};
+    swim_sim_init(&sim, &rb, M_PI / 4, &ss, o);
+    swim_mpc_reset(m, 0, 0, 0);
+    swim_rng rng;
+    swim_rng_seed(&rng, 5);
+    double us[400], gap[400], x = 0, y = 0, sh = 0, sc = 0;
+    int k = 0;
+    for (; k < 400 && swim_sim_time(&sim) < 300; k++) {
+        double ref;
+        swim_mpc_line leg;
+        int target;
+        if (swim_course_from_route(&route, x, y, &ref, &leg, &target))
+            break;
+        double best = with_gap ? global_best(m, horizon, ref, &leg, &rng) : NAN;
+        swim_mpc_decision d;
+        double t0 = now_us();
+        swim_mpc_decide(m, ref, &leg, &d);
+        us[k] = now_us() - t0;
+        gap[k] = with_gap ? (d.cost - best) / fmax(fabs(best), 1e-12) : 0;
+        if (gap[k] < 0)
+            gap[k] = 0; /* the MPC's own start beat the multistart */
+        swim_cycle c;
+        swim_sim_cycle(&sim, d.omega1, d.omega2, NULL, &c);
+        x = c.state_end[SWIM_S_X];
+        y = c.state_end[SWIM_S_Y];
+        double e = remainder(ref - c.theta_mean, 2 * M_PI);
+        double cr = -(x - leg.ax) * leg.uy + (y - leg.ay) * leg.ux;
+        sh += e * e;
+        sc += cr * cr;
+        swim_mpc_observe(m, c.theta_mean, x, y);
+    }
+    qsort(us, (size_t)k, sizeof(double), cmp);
+    qsort(gap, (size_t)k, sizeof(double), cmp);
+    out->median_us = us[k / 2];
+    out->max_us = us[k - 1];
+    out->gap_median = gap[k / 2];
+    out->gap_max = gap[k - 1];
+    out->heading_rms = sqrt(sh / k) * 180 / M_PI;
+    out->cross_rms = sqrt(sc / k);
+    out->time = swim_sim_time(&sim);
+    out->cycles = k;
+    swim_mpc_free(m);
 }
 
 int main(void)
@@ -46,22 +154,26 @@ int main(void)
     swim_map_build(&map, &rb, M_PI / 4, 5.8, &g, &st, NULL, NULL);
     swim_turn_table_build(&table, &map);
     double period_us = swim_gait_period(table.cruise, table.cruise) * 1e6;
-    printf("MPC on the square course (41 x 41 map); cruise period %.3f s\n\n", period_us * 1e-6);
+    printf("MPC on the square course (41 x 41 map, NLopt time budget off); cruise period "
+           "%.3f s\n\n", period_us * 1e-6);
     printf("| algorithm | horizon | solve median (us) | solve max (us) | median / period | "
-           "time (s) | heading RMS (deg) | cross-track RMS (m) | fallbacks |\n");
-    printf("|---|---|---|---|---|---|---|---|---|\n");
+           "gap median | gap max | time (s) | heading RMS (deg) | cross-track RMS (m) |\n");
+    printf("|---|---|---|---|---|---|---|---|---|---|\n");
     nlopt_algorithm algs[] = {NLOPT_LD_LBFGS, NLOPT_LD_MMA, NLOPT_LD_SLSQP, NLOPT_LN_BOBYQA,
                               NLOPT_LN_COBYLA, NLOPT_LN_SBPLX};
     for (size_t a = 0; a < sizeof algs / sizeof algs[0]; a++)
         for (int h = 1; h <= 10; h++) {
             if (h != 6 && algs[a] != NLOPT_LD_LBFGS)
                 continue;
-            swim_loop_result r;
-            run(algs[a], h, &r);
-            printf("| %s | %d | %.0f | %.0f | %.4f %% | %.1f | %.2f | %.4f | %ld |\n",
-                   nlopt_algorithm_to_string(algs[a]), h, r.solve_us_median, r.solve_us_max,
-                   100 * r.solve_us_median / period_us, r.time, r.heading_rms * 180 / M_PI,
-                   r.cross_rms, r.fallbacks);
+            row r;
+            run(algs[a], h, h == 6, &r);
+            printf("| %s | %d | %.0f | %.0f | %.4f %% | ", nlopt_algorithm_to_string(algs[a]), h,
+                   r.median_us, r.max_us, 100 * r.median_us / period_us);
+            if (h == 6)
+                printf("%.3f %% | %.2f %% | ", 100 * r.gap_median, 100 * r.gap_max);
+            else
+                printf("- | - | ");
+            printf("%.1f | %.2f | %.4f |\n", r.time, r.heading_rms, r.cross_rms);
         }
     swim_map_free(&map);
     return 0;

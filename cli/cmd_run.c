@@ -5,6 +5,7 @@
 #include <stdio.h>
 #include <stdlib.h>
 #include <string.h>
+#include <sys/resource.h>
 #include <sys/stat.h>
 #include <time.h>
 
@@ -272,6 +273,8 @@ int swim_cmd_run(int argc, char **argv)
     sum.solve_us_max = res.solve_us_max;
     sum.fallbacks = res.fallbacks;
     sum.wall_s = t_wall;
+    struct rusage ru;
+    sum.max_rss_kb = getrusage(RUSAGE_SELF, &ru) == 0 ? ru.ru_maxrss : -1;
 
     rc = SWIM_EXIT_OK;
     if (sink.oom)

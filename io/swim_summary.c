@@ -34,6 +34,7 @@ swim_status swim_summary_write(const char *path, const swim_run_summary *s,
     cJSON_AddNumberToObject(o, "solve_us_max", s->solve_us_max);
     cJSON_AddNumberToObject(o, "fallbacks", (double)s->fallbacks);
     cJSON_AddNumberToObject(o, "wall_s", s->wall_s);
+    cJSON_AddNumberToObject(o, "max_rss_kb", (double)s->max_rss_kb);
     char *text = cJSON_Print(o);
     cJSON_Delete(o);
     if (!text) {

@@ -16,6 +16,7 @@ typedef struct {
     double solve_us_median, solve_us_max;
     long fallbacks;
     double wall_s;
+    long max_rss_kb;        /* peak resident memory of the process */
 } swim_run_summary;
 
 swim_status swim_summary_write(const char *path, const swim_run_summary *s,

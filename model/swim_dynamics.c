@@ -37,8 +37,9 @@ void swim_rhs_ctx_nondimensional(swim_rhs_ctx *x, const swim_coeffs_nd *c,
 
 double swim_theta_dot(const swim_rhs_ctx *x, double t, const double *y)
 {
-    double phi, phi_dot;
-    swim_lobe_eval(&x->lobe, t, &phi, &phi_dot);
+    /* phi_dot only: one cosine, no sine (this is on every evaluation) */
+    const swim_lobe *l = &x->lobe;
+    double phi_dot = l->sign * l->amplitude * l->omega * cos(swim_lobe_phase(l, t));
     return y[SWIM_S_H] - x->inertia_ratio * phi_dot;
 }
 

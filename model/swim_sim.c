@@ -121,10 +121,9 @@ static void emit_samples(swim_sim *sim, double t_end, const swim_observer *obs)
 /* s theta_dot on the dense output: positive while mode s holds. */
 static double switch_fn(const swim_sim *sim, double t)
 {
-    double phi, phi_dot;
-    swim_lobe_eval(&sim->rhs.lobe, t, &phi, &phi_dot);
-    double h = swim_ode_dense1(&sim->ode, SWIM_S_H, t);
-    return sim->rhs.mode * (h - sim->rhs.inertia_ratio * phi_dot);
+    double y[SWIM_S_COUNT];
+    y[SWIM_S_H] = swim_ode_dense1(&sim->ode, SWIM_S_H, t);
+    return sim->rhs.mode * swim_theta_dot(&sim->rhs, t, y);
 }
 
 /* Brackets [a, b] with g(a) > 0 >= g(b) down to round-off in t by the
@@ -157,14 +156,15 @@ static double locate_switch(const swim_sim *sim, double a, double ga, double b,
 }
 
 /* The first sign change of the switch function over the last step, checked
- * at four points so that two switches inside one step are not missed. */
+ * at the middle and the end, so that two switches inside one step are not
+ * missed (steps are a small part of a lobe, so more would not find more). */
 static int find_switch(const swim_sim *sim, double *t_switch)
 {
     double a = sim->ode.t_prev, ga = switch_fn(sim, a);
     if (!(ga > 0))
         ga = 1e-300; /* restarted exactly on a switch */
-    for (int k = 1; k <= 4; k++) {
-        double b = k == 4 ? sim->ode.t : sim->ode.t_prev + 0.25 * k * sim->ode.h_prev;
+    for (int k = 1; k <= 2; k++) {
+        double b = k == 2 ? sim->ode.t : sim->ode.t_prev + 0.5 * sim->ode.h_prev;
         double gb = switch_fn(sim, b);
         if (gb < 0) {
             *t_switch = locate_switch(sim, a, ga, b, gb);

@@ -1,0 +1,122 @@
+/* Work-precision of the integrator on the full model (omega1 = 7,
+ * omega2 = 4 rad/s, 50 cycles from rest): ours against GSL odeiv2 (rkf45,
+ * rk8pd, msbdf) and SUNDIALS CVODE (Adams, BDF) over a ladder of
+ * tolerances; the error of the final state against a reference solved at
+ * 1e-13 by ours and by rk8pd, which must agree. Prints Markdown tables and
+ * the time ratio to the best other method at matched error levels. */
+#include <math.h>
+#include <stdio.h>
+#include <string.h>
+#include <time.h>
+
+#include "ode_problem.h"
+
+static double now(void)
+{
+    struct timespec ts;
+    clock_gettime(CLOCK_MONOTONIC, &ts);
+    return ts.tv_sec + 1e-9 * ts.tv_nsec;
+}
+
+enum { OURS, RKF45, RK8PD, MSBDF, ADAMS, BDF, NMETHODS };
+static const char *const names[NMETHODS] = {"ours (DOPRI5)", "GSL rkf45", "GSL rk8pd",
+                                            "GSL msbdf", "CVODE Adams", "CVODE BDF"};
+
+static int solve(int m, double rtol, double *y, bench_problem *p)
+{
+    bench_problem_init(p);
+    switch (m) {
+    case OURS: return bench_ours(rtol, y, p);
+    case RKF45: return bench_gsl("rkf45", rtol, y, p);
+    case RK8PD: return bench_gsl("rk8pd", rtol, y, p);
+    case MSBDF: return bench_gsl("msbdf", rtol, y, p);
+    case ADAMS: return bench_cvode(0, rtol, y, p);
+    default: return bench_cvode(1, rtol, y, p);
+    }
+}
+
+#define NTOL 10
+static bench_result res[NMETHODS][NTOL];
+
+/* log10 time at log10 error e, by linear interpolation on a method's
+ * curve (sorted by error); NAN outside it. */
+static double time_at(int m, double le)
+{
+    double best = NAN;
+    for (int i = 0; i < NTOL; i++)
+        for (int j = 0; j < NTOL; j++) {
+            bench_result *a = &res[m][i], *b = &res[m][j];
+            if (!a->ok || !b->ok || !(a->error > b->error))
+                continue;
+            double la = log10(a->error), lb = log10(b->error);
+            if (le > la || le < lb)
+                continue;
+            double f = (la - le) / (la - lb);
+            double lt = (1 - f) * log10(a->seconds) + f * log10(b->seconds);
+            if (isnan(best) || lt < best)
+                best = lt;
+        }
+    return best;
+}
+
+int main(void)
+{
+    double ref[BENCH_N], ref2[BENCH_N];
+    bench_problem p;
+    solve(OURS, 1e-13, ref, &p);
+    solve(RK8PD, 1e-13, ref2, &p);
+    double agree = bench_error(ref2, ref);
+    printf("Integrator work-precision: the full model, paper preset, omega1 = %.0f, omega2 = %.0f "
+           "rad/s, %d cycles from rest; atol = rtol / 100.\n", BENCH_W1, BENCH_W2, BENCH_CYCLES);
+    printf("Reference: ours and GSL rk8pd at rtol 1e-13 agree to %.1e (the error unit: max over "
+           "x, y / 0.1 m, theta / 1 rad, h / 1 rad/s, v / 0.05 m/s).\n\n", agree);
+    printf("| method | rtol | error | rhs evals | steps | events | time (ms) |\n|---|---|---|---|---|---|---|\n");
+    for (int m = 0; m < NMETHODS; m++)
+        for (int k = 0; k < NTOL; k++) {
+            double rtol = pow(10.0, -3 - k);
+            bench_result *r = &res[m][k];
+            double y[BENCH_N];
+            r->method = names[m];
+            r->rtol = rtol;
+            /* repeat until 50 ms have passed, for a stable time */
+            int reps = 0;
+            double t0 = now(), t1;
+            do {
+                r->ok = solve(m, rtol, y, &p) == 0;
+                reps++;
+                t1 = now();
+            } while (r->ok && t1 - t0 < 0.05 && reps < 1000);
+            r->seconds = (t1 - t0) / reps;
+            r->error = r->ok ? bench_error(y, ref) : NAN;
+            r->rhs_evals = p.rhs_evals;
+            r->steps = p.steps;
+            r->events = p.events;
+            if (r->ok)
+                printf("| %s | %.0e | %.2e | %ld | %ld | %ld | %.3f |\n", names[m], rtol, r->error,
+                       r->rhs_evals, r->steps, r->events, 1e3 * r->seconds);
+            else
+                printf("| %s | %.0e | failed | | | | |\n", names[m], rtol);
+        }
+    printf("\nAt matched error levels: time of ours over the best other method there\n\n"
+           "| error | ours (ms) | best other | its time (ms) | ratio |\n|---|---|---|---|---|\n");
+    double worst = 0;
+    for (int d = 2; d <= 10; d++) {
+        double le = -d;
+        double lo = time_at(OURS, le);
+        int bm = -1;
+        double lb = NAN;
+        for (int m = 1; m < NMETHODS; m++) {
+            double lt = time_at(m, le);
+            if (!isnan(lt) && (isnan(lb) || lt < lb))
+                lb = lt, bm = m;
+        }
+        if (isnan(lo) || bm < 0)
+            continue;
+        double ratio = pow(10.0, lo - lb);
+        worst = fmax(worst, ratio);
+        printf("| 1e-%d | %.3f | %s | %.3f | %.2f |\n", d, 1e3 * pow(10.0, lo), names[bm],
+               1e3 * pow(10.0, lb), ratio);
+    }
+    printf("\nworst ratio over the matched levels: %.2f (target 0.5)\n", worst);
+    return 0;
+}
