@@ -1,7 +1,9 @@
 #include "cli_common.h"
 
+#include <errno.h>
 #include <stdarg.h>
 #include <stdio.h>
+#include <sys/stat.h>
 
 int swim_cli_error(const char *cmd, int code, const char *fmt, ...)
 {
@@ -35,4 +37,35 @@ int swim_cli_run_failed(const char *cmd, swim_status st, double t)
 {
     return swim_cli_error(cmd, SWIM_EXIT_RUN, "integration failed at t = %.6g s: %s",
                           t, swim_status_string(st));
+}
+
+void swim_cli_progress(void *user, const char *stage, int done, int total)
+{
+    (void)user;
+    int width = 40, filled = (int)((long)width * done / total);
+    fprintf(stderr, "\r%-10s [%.*s%*s] %d/%d", stage, filled,
+            "########################################", width - filled, "", done, total);
+    if (done == total)
+        fputc('\n', stderr);
+}
+
+int swim_cli_make_dirs(const char *path)
+{
+    char buf[1024];
+    if (snprintf(buf, sizeof buf, "%s", path) >= (int)sizeof buf)
+        return -1;
+    for (char *p = buf + 1; *p; p++)
+        if (*p == '/') {
+            *p = '\0';
+            if (mkdir(buf, 0755) != 0 && errno != EEXIST)
+                return -1;
+            *p = '/';
+        }
+    return mkdir(buf, 0755) != 0 && errno != EEXIST ? -1 : 0;
+}
+
+int swim_cli_bad_option(const char *cmd, char **argv, int optind)
+{
+    return swim_cli_error(cmd, SWIM_EXIT_USAGE, "bad option '%s' (see swim %s --help)",
+                          argv[optind - 1], cmd);
 }

@@ -27,6 +27,16 @@ int swim_cli_add_override(swim_cli_input *in, const char *assignment);
  * and returns SWIM_EXIT_USAGE, else SWIM_EXIT_OK. */
 int swim_cli_load(const char *cmd, const swim_cli_input *in, swim_scenario *sc);
 
+/* A progress bar on stderr (callers pass it only when stderr is a
+ * terminal); its signature is swim_map_progress's. */
+void swim_cli_progress(void *user, const char *stage, int done, int total);
+
+/* mkdir -p; 0 on success. */
+int swim_cli_make_dirs(const char *path);
+
+/* "-s" and the error for an unknown option, shared by every command. */
+int swim_cli_bad_option(const char *cmd, char **argv, int optind);
+
 /* Human-readable integration failure with the time it happened. */
 int swim_cli_run_failed(const char *cmd, swim_status st, double t);
 

@@ -37,15 +37,6 @@ static const char *const help =
 
 #define FIRST "# swimctl campaign, format 1"
 
-static void progress_bar(int done, int total)
-{
-    int width = 40, filled = (int)((long)width * done / total);
-    fprintf(stderr, "\rcampaign   [%.*s%*s] %d/%d", filled,
-            "########################################", width - filled, "", done, total);
-    if (done == total)
-        fputc('\n', stderr);
-}
-
 typedef struct {
     const swim_scenario *sc;
     const swim_map *map;
@@ -168,8 +159,7 @@ int swim_cmd_campaign(int argc, char **argv)
         }
         case 'h': fputs(help, stdout); return SWIM_EXIT_OK;
         default:
-            return swim_cli_error(cmd, SWIM_EXIT_USAGE, "bad option '%s' (see swim campaign --help)",
-                                  argv[optind - 1]);
+            return swim_cli_bad_option(cmd, argv, optind);
         }
     }
     if (optind != argc - 1)
@@ -215,7 +205,7 @@ int swim_cmd_campaign(int argc, char **argv)
             {
                 done++;
                 if (tty)
-                    progress_bar(done, (int)mine);
+                    swim_cli_progress(NULL, "campaign", done, (int)mine);
             }
         }
         if (failed)
@@ -348,8 +338,7 @@ int swim_cmd_campaign_merge(int argc, char **argv)
         case 'o': out = optarg; break;
         case 'h': fputs(help, stdout); return SWIM_EXIT_OK;
         default:
-            return swim_cli_error(cmd, SWIM_EXIT_USAGE, "bad option '%s' (see swim campaign --help)",
-                                  argv[optind - 1]);
+            return swim_cli_bad_option(cmd, argv, optind);
         }
     }
     if (!out || optind >= argc)

@@ -66,8 +66,7 @@ int swim_cmd_export(int argc, char **argv)
             break;
         case 'h': fputs(help, stdout); return SWIM_EXIT_OK;
         default:
-            return swim_cli_error(cmd, SWIM_EXIT_USAGE, "bad option '%s' (see swim export --help)",
-                                  argv[optind - 1]);
+            return swim_cli_bad_option(cmd, argv, optind);
         }
     }
     if (optind != argc - 1)

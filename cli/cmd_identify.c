@@ -37,17 +37,6 @@ static double wall(void)
     return ts.tv_sec + 1e-9 * ts.tv_nsec;
 }
 
-static void progress_bar(void *user, const char *stage, int done, int total)
-{
-    (void)user;
-    int width = 40, filled = (int)((long)width * done / total);
-    fprintf(stderr, "\r%-10s [%.*s%*s] %d/%d", stage, filled,
-            "########################################", width - filled, "", done,
-            total);
-    if (done == total)
-        fputc('\n', stderr);
-}
-
 static int validate(const char *cmd, const swim_map *map, const swim_scenario *sc,
                     int cycles, unsigned long seed)
 {
@@ -106,9 +95,7 @@ int swim_cmd_identify(int argc, char **argv)
             break;
         case 'h': fputs(help, stdout); return SWIM_EXIT_OK;
         default:
-            return swim_cli_error(cmd, SWIM_EXIT_USAGE,
-                                  "bad option '%s' (see swim identify --help)",
-                                  argv[optind - 1]);
+            return swim_cli_bad_option(cmd, argv, optind);
         }
     }
     if (optind != argc - 1)
@@ -137,7 +124,7 @@ int swim_cmd_identify(int argc, char **argv)
     double t0 = wall();
     swim_status st = swim_map_build(&map, &sc.robot, sc.servo.amplitude, sc.servo.max_rate,
                                     &sc.map_grid, &sc.steady,
-                                    isatty(2) ? progress_bar : NULL, NULL);
+                                    isatty(2) ? swim_cli_progress : NULL, NULL);
     double t = wall() - t0;
     if (st != SWIM_OK)
         return swim_cli_run_failed(cmd, st, 0);

@@ -89,21 +89,6 @@ static double wall(void)
     return ts.tv_sec + 1e-9 * ts.tv_nsec;
 }
 
-static int make_dir(const char *d)
-{
-    char buf[1024];
-    if (snprintf(buf, sizeof buf, "%s", d) >= (int)sizeof buf)
-        return -1;
-    for (char *p = buf + 1; *p; p++)
-        if (*p == '/') {
-            *p = '\0';
-            if (mkdir(buf, 0755) != 0 && errno != EEXIST)
-                return -1;
-            *p = '/';
-        }
-    return mkdir(buf, 0755) != 0 && errno != EEXIST ? -1 : 0;
-}
-
 int swim_cmd_run(int argc, char **argv)
 {
     static const struct option opts[] = {
@@ -127,8 +112,7 @@ int swim_cmd_run(int argc, char **argv)
         case 'm': map_path = optarg; break;
         case 'h': fputs(help, stdout); return SWIM_EXIT_OK;
         default:
-            return swim_cli_error(cmd, SWIM_EXIT_USAGE, "bad option '%s' (see swim run --help)",
-                                  argv[optind - 1]);
+            return swim_cli_bad_option(cmd, argv, optind);
         }
     }
     if (optind != argc - 1)
@@ -175,7 +159,7 @@ int swim_cmd_run(int argc, char **argv)
         return swim_cli_run_failed(cmd, st, 0);
     }
 
-    if (make_dir(dir) != 0) {
+    if (swim_cli_make_dirs(dir) != 0) {
         swim_map_free(&map);
         swim_cli_table_controller_free(&external);
         free(sc);

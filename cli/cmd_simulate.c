@@ -106,9 +106,7 @@ int swim_cmd_simulate(int argc, char **argv)
         case 'g': svg_path = optarg; break;
         case 'h': fputs(help, stdout); return SWIM_EXIT_OK;
         default:
-            return swim_cli_error(cmd, SWIM_EXIT_USAGE,
-                                  "bad option '%s' (see swim simulate --help)",
-                                  argv[optind - 1]);
+            return swim_cli_bad_option(cmd, argv, optind);
         }
     }
     if (optind != argc - 1)

@@ -184,9 +184,7 @@ int swim_cmd_sweep(int argc, char **argv)
         case 'g': svg_path = optarg; break;
         case 'h': fputs(help, stdout); return SWIM_EXIT_OK;
         default:
-            return swim_cli_error(cmd, SWIM_EXIT_USAGE,
-                                  "bad option '%s' (see swim sweep --help)",
-                                  argv[optind - 1]);
+            return swim_cli_bad_option(cmd, argv, optind);
         }
     }
     if (optind != argc - 1)

@@ -11,22 +11,6 @@
 #include "cli_common.h"
 #include "swim_map_io.h"
 
-/* mkdir -p */
-static int make_dirs(const char *path)
-{
-    char buf[1024];
-    if (snprintf(buf, sizeof buf, "%s", path) >= (int)sizeof buf)
-        return -1;
-    for (char *p = buf + 1; *p; p++)
-        if (*p == '/') {
-            *p = '\0';
-            if (mkdir(buf, 0755) != 0 && errno != EEXIST)
-                return -1;
-            *p = '/';
-        }
-    return mkdir(buf, 0755) != 0 && errno != EEXIST ? -1 : 0;
-}
-
 static int cache_dir(char *out, size_t size)
 {
     const char *d = getenv("SWIM_CACHE_DIR");
@@ -39,16 +23,6 @@ static int cache_dir(char *out, size_t size)
     if (d && *d)
         return snprintf(out, size, "%s/.cache/swimctl", d) < (int)size ? 0 : -1;
     return snprintf(out, size, ".swimctl-cache") < (int)size ? 0 : -1;
-}
-
-static void progress_bar(void *user, const char *stage, int done, int total)
-{
-    (void)user;
-    int width = 40, filled = (int)((long)width * done / total);
-    fprintf(stderr, "\r%-10s [%.*s%*s] %d/%d", stage, filled,
-            "########################################", width - filled, "", done, total);
-    if (done == total)
-        fputc('\n', stderr);
 }
 
 int swim_cli_obtain_map(const char *cmd, const swim_scenario *sc, const char *map_path,
@@ -75,7 +49,7 @@ int swim_cli_obtain_map(const char *cmd, const swim_scenario *sc, const char *ma
             cmd, path);
     swim_status st = swim_map_build(map, &sc->robot, sc->servo.amplitude, sc->servo.max_rate,
                                     &sc->map_grid, &sc->steady,
-                                    isatty(2) ? progress_bar : NULL, NULL);
+                                    isatty(2) ? swim_cli_progress : NULL, NULL);
     if (st != SWIM_OK)
         return swim_cli_run_failed(cmd, st, 0);
     int total = map->n * map->n, conv = swim_map_converged_count(map);
@@ -85,7 +59,7 @@ int swim_cli_obtain_map(const char *cmd, const swim_scenario *sc, const char *ma
                               "%d map points did not converge within %d cycles ([map] max_cycles)",
                               total - conv, sc->steady.max_cycles);
     }
-    if (make_dirs(dir) != 0 || swim_map_write(path, map, &err) != SWIM_OK)
+    if (swim_cli_make_dirs(dir) != 0 || swim_map_write(path, map, &err) != SWIM_OK)
         fprintf(stderr, "swim %s: could not cache the map in %s (going on without)\n", cmd, dir);
     return SWIM_EXIT_OK;
 }

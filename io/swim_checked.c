@@ -3,6 +3,7 @@
 #include <errno.h>
 #include <inttypes.h>
 #include <math.h>
+#include <stdarg.h>
 #include <stdlib.h>
 #include <string.h>
 
@@ -20,6 +21,20 @@ uint64_t swim_fnv1a64(const char *p, size_t n)
         h *= 1099511628211ULL;
     }
     return h;
+}
+
+swim_status swim_error_at(swim_error *err, const char *name, int line, const char *fmt, ...)
+{
+    char where[SWIM_ORIGIN_MAX];
+    if (line > 0)
+        snprintf(where, sizeof where, "%s:%d", name, line);
+    else
+        snprintf(where, sizeof where, "%s", name);
+    va_list ap;
+    va_start(ap, fmt);
+    swim_error_vset(err, where, NULL, NULL, fmt, ap);
+    va_end(ap);
+    return SWIM_ERR_INVALID;
 }
 
 swim_status swim_checked_write(const char *path, const char *text, size_t size,

@@ -13,6 +13,11 @@
 
 uint64_t swim_fnv1a64(const char *p, size_t n);
 
+/* Sets err to "name:line: message" ("name: message" for line 0) and
+ * returns SWIM_ERR_INVALID. */
+swim_status swim_error_at(swim_error *err, const char *name, int line, const char *fmt, ...)
+    __attribute__((format(printf, 4, 5)));
+
 /* Writes text and its checksum line to path, whole or not at all. */
 swim_status swim_checked_write(const char *path, const char *text, size_t size,
                                swim_error *err);

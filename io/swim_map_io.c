@@ -1,7 +1,6 @@
 #include "swim_map_io.h"
 
 #include <math.h>
-#include <stdarg.h>
 #include <stdio.h>
 #include <stdlib.h>
 #include <string.h>
@@ -125,20 +124,7 @@ typedef struct {
     swim_error *err;
 } reader;
 
-__attribute__((format(printf, 3, 4)))
-static swim_status fail_at(reader *r, int line, const char *fmt, ...)
-{
-    char where[SWIM_ORIGIN_MAX];
-    if (line > 0)
-        snprintf(where, sizeof where, "%s:%d", r->name, line);
-    else
-        snprintf(where, sizeof where, "%s", r->name);
-    va_list ap;
-    va_start(ap, fmt);
-    swim_error_vset(r->err, where, NULL, NULL, fmt, ap);
-    va_end(ap);
-    return SWIM_ERR_INVALID;
-}
+#define fail_at(r, line, ...) swim_error_at((r)->err, (r)->name, line, __VA_ARGS__)
 
 /* Fills the map's parameters from the header (every robot key is there). */
 static swim_status read_params(reader *r, const swim_header_kv *h, int nh, swim_map *m)

@@ -1,7 +1,6 @@
 #include "swim_table_io.h"
 
 #include <math.h>
-#include <stdarg.h>
 #include <stdio.h>
 #include <stdlib.h>
 #include <string.h>
@@ -175,36 +174,22 @@ swim_status swim_table_write_csv(const char *path, const swim_table *t,
 
 /* ---- loading ------------------------------------------------------------ */
 
-__attribute__((format(printf, 4, 5)))
-static swim_status fail(swim_error *err, const char *name, int line, const char *fmt, ...)
-{
-    char where[SWIM_ORIGIN_MAX];
-    if (line > 0)
-        snprintf(where, sizeof where, "%s:%d", name, line);
-    else
-        snprintf(where, sizeof where, "%s", name);
-    va_list ap;
-    va_start(ap, fmt);
-    swim_error_vset(err, where, NULL, NULL, fmt, ap);
-    va_end(ap);
-    return SWIM_ERR_INVALID;
-}
 
 static swim_status check_values(const char *name, swim_table_loaded *t, const swim_servo *servo,
                                 swim_error *err)
 {
     if (t->n < 3 || t->m < 1 || (t->m > 1 && ((t->m - 1) & (t->m - 2)) != 0) ||
         (long)t->n * t->m > SWIM_TABLE_MAX)
-        return fail(err, name, 0, "the table needs 3 or more errors by 1 or 2^k + 1 "
+        return swim_error_at(err, name, 0, "the table needs 3 or more errors by 1 or 2^k + 1 "
                     "asymmetries, %d entries at most (has %d x %d)", SWIM_TABLE_MAX, t->n, t->m);
     double top = servo ? servo->max_rate / servo->amplitude : INFINITY;
     for (int k = 0; k < t->n * t->m; k++) {
         double w1 = t->type == SWIM_TABLE_Q15 ? swim_table_omega_of_q15(t->q1[k]) : t->f1[k];
         double w2 = t->type == SWIM_TABLE_Q15 ? swim_table_omega_of_q15(t->q2[k]) : t->f2[k];
         if (!(w1 > 0 && w2 > 0 && isfinite(w1) && isfinite(w2)))
-            return fail(err, name, 0, "entry %d is not a gait (%g, %g)", k, w1, w2);
+            return swim_error_at(err, name, 0, "entry %d is not a gait (%g, %g)", k, w1, w2);
         if (fmax(w1, w2) > top * (1 + 1e-9))
-            return fail(err, name, 0, "entry %d (%g, %g rad/s) exceeds the servo's limit of "
+            return swim_error_at(err, name, 0, "entry %d (%g, %g rad/s) exceeds the servo's limit of "
                         "%g rad/s", k, w1, w2, top);
     }
     return SWIM_OK;
@@ -225,12 +210,12 @@ static swim_status load_csv(const char *name, char *text, size_t size, const swi
         line++;
         if (line == 1) {
             if (strcmp(ln, CSV_FIRST) != 0)
-                return fail(err, name, 1, "not a swimctl controller table");
+                return swim_error_at(err, name, 1, "not a swimctl controller table");
             continue;
         }
         if (!columns && ln[0] == '#') {
             if (nh == MAX_HEADER || !swim_header_parse(ln, &h[nh]))
-                return fail(err, name, line, "malformed header line");
+                return swim_error_at(err, name, line, "malformed header line");
             h[nh++].line = line;
             continue;
         }
@@ -240,10 +225,10 @@ static swim_status load_csv(const char *name, char *text, size_t size, const swi
                 return st;
             const swim_header_kv *ty = swim_header_find(h, nh, "table.type");
             if (!ty || (strcmp(ty->value, "q15") && strcmp(ty->value, "float")))
-                return fail(err, name, 0, "the header has no table.type q15 or float");
+                return swim_error_at(err, name, 0, "the header has no table.type q15 or float");
             t->type = strcmp(ty->value, "q15") == 0 ? SWIM_TABLE_Q15 : SWIM_TABLE_FLOAT;
             if (strcmp(ln, "heading_error,asymmetry,omega1,omega2,omega1_q15,omega2_q15") != 0)
-                return fail(err, name, line, "expected the column line");
+                return swim_error_at(err, name, line, "expected the column line");
             continue;
         }
         double e, as, w1, w2;
@@ -251,9 +236,9 @@ static swim_status load_csv(const char *name, char *text, size_t size, const swi
         char extra;
         if (sscanf(ln, "%lf,%lf,%lf,%lf,%d,%d%c", &e, &as, &w1, &w2, &a, &b, &extra) != 6 ||
             !isfinite(e) || !isfinite(as) || !isfinite(w1) || !isfinite(w2))
-            return fail(err, name, line, "malformed row");
+            return swim_error_at(err, name, line, "malformed row");
         if (rows >= SWIM_TABLE_MAX)
-            return fail(err, name, line, "more than %d rows", SWIM_TABLE_MAX);
+            return swim_error_at(err, name, line, "more than %d rows", SWIM_TABLE_MAX);
         t->q1[rows] = (int16_t)a;
         t->q2[rows] = (int16_t)b;
         t->f1[rows] = (float)w1;
@@ -265,7 +250,7 @@ static swim_status load_csv(const char *name, char *text, size_t size, const swi
         (st = swim_header_number(name, h, nh, "table.asymmetries", &asy, err)) != SWIM_OK)
         return st;
     if (!(pts >= 3 && asy >= 1 && pts * asy == rows && pts == floor(pts) && asy == floor(asy)))
-        return fail(err, name, 0, "not a complete table: %d rows of %g x %g", rows, pts, asy);
+        return swim_error_at(err, name, 0, "not a complete table: %d rows of %g x %g", rows, pts, asy);
     t->n = (int)pts;
     t->m = (int)asy;
     return check_values(name, t, servo, err);
@@ -310,7 +295,7 @@ static swim_status load_header(const char *name, const char *text, const swim_ro
                                const swim_servo *servo, swim_table_loaded *t, swim_error *err)
 {
     if (!strstr(text, "Generated by swim export"))
-        return fail(err, name, 0, "not a header written by swim export");
+        return swim_error_at(err, name, 0, "not a header written by swim export");
     /* the parameters: " *   key = value" comment lines */
     swim_header_kv h[MAX_HEADER];
     int nh = 0, line = 0;
@@ -332,22 +317,22 @@ static swim_status load_header(const char *name, const char *text, const swim_ro
         return st;
     int q15 = strstr(text, "#define SWIM_TABLE_TYPE_Q15 1") != NULL;
     if (!q15 && !strstr(text, "#define SWIM_TABLE_TYPE_FLOAT 1"))
-        return fail(err, name, 0, "no SWIM_TABLE_TYPE_Q15 or SWIM_TABLE_TYPE_FLOAT");
+        return swim_error_at(err, name, 0, "no SWIM_TABLE_TYPE_Q15 or SWIM_TABLE_TYPE_FLOAT");
     t->type = q15 ? SWIM_TABLE_Q15 : SWIM_TABLE_FLOAT;
     const char *np = strstr(text, "#define SWIM_TABLE_N ");
     const char *mp = strstr(text, "#define SWIM_TABLE_M ");
     const char *cp = strstr(text, "#define SWIM_TABLE_CHECKSUM 0x");
     if (!np || !mp || !cp)
-        return fail(err, name, 0, "no SWIM_TABLE_N, SWIM_TABLE_M or SWIM_TABLE_CHECKSUM");
+        return swim_error_at(err, name, 0, "no SWIM_TABLE_N, SWIM_TABLE_M or SWIM_TABLE_CHECKSUM");
     int n = atoi(np + strlen("#define SWIM_TABLE_N "));
     int m = atoi(mp + strlen("#define SWIM_TABLE_M "));
     unsigned long long want = strtoull(cp + strlen("#define SWIM_TABLE_CHECKSUM 0x"), NULL, 16);
     if (n < 3 || m < 1 || (long)n * m > SWIM_TABLE_MAX)
-        return fail(err, name, 0, "SWIM_TABLE_N x SWIM_TABLE_M = %d x %d is out of range", n, m);
+        return swim_error_at(err, name, 0, "SWIM_TABLE_N x SWIM_TABLE_M = %d x %d is out of range", n, m);
     int n1 = header_array(text, "swim_table_omega1[", q15, t->q1, t->f1, SWIM_TABLE_MAX);
     int n2 = header_array(text, "swim_table_omega2[", q15, t->q2, t->f2, SWIM_TABLE_MAX);
     if (n1 != n * m || n2 != n * m)
-        return fail(err, name, 0, "the arrays do not hold SWIM_TABLE_N x SWIM_TABLE_M = %d values",
+        return swim_error_at(err, name, 0, "the arrays do not hold SWIM_TABLE_N x SWIM_TABLE_M = %d values",
                     n * m);
     t->n = n;
     t->m = m;
@@ -357,7 +342,7 @@ static swim_status load_header(const char *name, const char *text, const swim_ro
             t->f2[k] = (float)swim_table_omega_of_q15(t->q2[k]);
         }
     if (values_checksum(t->type, n * m, t->q1, t->q2, t->f1, t->f2) != want)
-        return fail(err, name, 0, "checksum mismatch: the table was edited (export it again)");
+        return swim_error_at(err, name, 0, "checksum mismatch: the table was edited (export it again)");
     return check_values(name, t, servo, err);
 }
 
