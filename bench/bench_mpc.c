@@ -111,7 +111,7 @@ static void run(nlopt_algorithm alg, int horizon, int with_gap, row *out)
         double ref;
         swim_mpc_line leg;
         int target;
-        if (swim_course_from_route(&route, x, y, &ref, &leg, &target))
+        if (swim_course_from_route(&route, x, y, NAN, &ref, &leg, &target))
             break;
         double best = with_gap ? global_best(m, horizon, ref, &leg, &rng) : NAN;
         swim_mpc_decision d;

@@ -127,9 +127,10 @@ int swim_cmd_run(int argc, char **argv)
         free(sc);
         return rc;
     }
-    if (sc->n_waypoints < 1) {
+    if (sc->n_waypoints < 1 && sc->plan.n < 1) {
         rc = swim_cli_error(cmd, SWIM_EXIT_USAGE,
-                            "%s: [waypoints] needs at least one 'wp = x y' line", sc->path);
+                            "%s: [waypoints] needs at least one 'wp = x y' line (or give a "
+                            "[plan] of steps)", sc->path);
         free(sc);
         return rc;
     }
@@ -201,10 +202,18 @@ int swim_cmd_run(int argc, char **argv)
         return swim_cli_error(cmd, SWIM_EXIT_RUN, "out of memory");
     }
     swim_trace_init(sink.trace);
+    /* the course: waypoints, or a plan of primitives */
     swim_route route;
     swim_point start = {sc->initial.x, sc->initial.y};
-    swim_route_init(&route, &sc->route, start, sc->waypoint, sc->n_waypoints);
-    swim_course course = {swim_course_from_route, &route};
+    int planned = sc->n_waypoints == 0;
+    swim_course course;
+    if (planned) {
+        swim_plan_start(&sc->plan, start, sc->initial.theta);
+        course = (swim_course){swim_course_from_plan, &sc->plan};
+    } else {
+        swim_route_init(&route, &sc->route, start, sc->waypoint, sc->n_waypoints);
+        course = (swim_course){swim_course_from_route, &route};
+    }
 
     swim_loop_settings ls;
     memset(&ls, 0, sizeof ls);
@@ -246,13 +255,19 @@ int swim_cmd_run(int argc, char **argv)
     sum.heading_error_max_deg = res.heading_max * 180 / M_PI;
     sum.heading_error_rms_settled_deg = res.heading_rms_settled * 180 / M_PI;
     sum.crosstrack_rms_m = res.cross_rms;
-    sum.waypoints_reached = swim_route_reached(&route);
+    sum.waypoints_reached = planned ? 0 : swim_route_reached(&route);
     sum.waypoints_total = sc->n_waypoints;
-    sum.waypoint_miss_max_m = swim_route_worst_miss(&route);
+    sum.waypoint_miss_max_m = planned ? 0 : swim_route_worst_miss(&route);
+    sum.plan_steps_done = planned ? swim_plan_steps_done(&sc->plan) : 0;
+    sum.plan_steps_total = sc->plan.n;
     sum.completed = res.completed && st == SWIM_OK;
     sum.time_s = res.time;
     sum.cycles = res.cycles;
-    sum.lower_bound_time_s = swim_route_length(&route) / table.top_speed;
+    /* waypoints: the legs at the top speed; a plan: its forward cycles at
+     * the cruise gait (turns take no time in this bound) */
+    sum.lower_bound_time_s = planned ? swim_plan_forward_cycles(&sc->plan) *
+                                           swim_gait_period(table.cruise, table.cruise)
+                                     : swim_route_length(&route) / table.top_speed;
     sum.solve_us_median = res.solve_us_median;
     sum.solve_us_max = res.solve_us_max;
     sum.fallbacks = res.fallbacks;
@@ -289,11 +304,13 @@ int swim_cmd_run(int argc, char **argv)
         rc = swim_cli_error(cmd, SWIM_EXIT_RUN, "%s (outputs so far in %s)", failure, dir);
     else
         fprintf(stderr,
-                "%s: %s, %d/%d waypoints in %.1f s (lower bound %.1f s), %d cycles; heading "
+                planned ? "%s: %s, %d/%d plan steps in %.1f s (lower bound %.1f s), %d cycles; heading "
+                        : "%s: %s, %d/%d waypoints in %.1f s (lower bound %.1f s), %d cycles; heading "
                 "error RMS %.2f deg (max %.1f), cross-track RMS %.3f m; solve median %.0f us, "
                 "%ld fallbacks; outputs in %s\n",
-                sc->path, sum.completed ? "completed" : "NOT completed", sum.waypoints_reached,
-                sum.waypoints_total, sum.time_s, sum.lower_bound_time_s, sum.cycles,
+                sc->path, sum.completed ? "completed" : "NOT completed",
+                planned ? sum.plan_steps_done : sum.waypoints_reached,
+                planned ? sum.plan_steps_total : sum.waypoints_total, sum.time_s, sum.lower_bound_time_s, sum.cycles,
                 sum.heading_error_rms_deg, sum.heading_error_max_deg, sum.crosstrack_rms_m,
                 sum.solve_us_median, sum.fallbacks, dir);
     free(sink.trace);

@@ -4,10 +4,13 @@
 #define SWIM_COURSE_H
 
 #include "swim_loop.h"
+#include "swim_plan.h"
 #include "swim_route.h"
 
-/* The callback for swim_course.next; user is a swim_route. */
-int swim_course_from_route(void *route, double x, double y, double *heading_ref,
-                           swim_mpc_line *leg, int *target);
+/* Callbacks for swim_course.next: user is a swim_route, or a swim_plan. */
+int swim_course_from_route(void *route, double x, double y, double heading,
+                           double *heading_ref, swim_mpc_line *leg, int *target);
+int swim_course_from_plan(void *plan, double x, double y, double heading,
+                          double *heading_ref, swim_mpc_line *leg, int *target);
 
 #endif

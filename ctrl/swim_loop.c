@@ -98,7 +98,7 @@ swim_status swim_loop_run(const swim_loop_settings *s, const swim_course *course
     for (int k = 0;; k++) {
         double ref;
         swim_mpc_line leg;
-        if (!done && course->next(course->user, x, y, &ref, &leg, &target)) {
+        if (!done && course->next(course->user, x, y, measured, &ref, &leg, &target)) {
             done = 1;
             out->completed = 1;
         }

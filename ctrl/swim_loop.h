@@ -34,10 +34,11 @@ typedef struct {
 } swim_ctrl_external;
 
 typedef struct {
-    /* At the start of a cycle at (x, y): 1 when the course is finished;
-     * otherwise the reference heading, the leg for cross-track errors and
-     * the index of the waypoint aimed at. */
-    int (*next)(void *user, double x, double y, double *heading_ref,
+    /* At the start of a cycle at (x, y), after a cycle whose measured mean
+     * heading was `heading` (NAN before the first): 1 when the course is
+     * finished; otherwise the reference heading, the line for cross-track
+     * errors and the index of the waypoint (or step) aimed at. */
+    int (*next)(void *user, double x, double y, double heading, double *heading_ref,
                 swim_mpc_line *leg, int *target);
     void *user;
 } swim_course;

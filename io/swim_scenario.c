@@ -46,7 +46,8 @@ int swim_parse_int(const char *s, long min, long max, long *out)
 int swim_scenario_key_repeatable(const char *section, const char *key)
 {
     return (strcmp(section, "gait") == 0 && strcmp(key, "segment") == 0) ||
-           (strcmp(section, "waypoints") == 0 && strcmp(key, "wp") == 0);
+           (strcmp(section, "waypoints") == 0 && strcmp(key, "wp") == 0) ||
+           (strcmp(section, "plan") == 0 && strcmp(key, "step") == 0);
 }
 
 /* ---- per-section interpretation ---------------------------------------- */
@@ -66,6 +67,7 @@ typedef struct {
     int plant_set[32];
     int plant_flap_arm_given, plant_flap_length_given;
     const swim_ini_entry *waypoint_line[SWIM_ROUTE_MAX];
+    const swim_ini_entry *plan_line;
 } interp;
 
 __attribute__((format(printf, 3, 4)))
@@ -362,6 +364,36 @@ static swim_status waypoints_key(interp *in, const swim_ini_entry *e)
     return unknown_key(in, e, "wp, acceptance_radius, lookahead, integral_gain");
 }
 
+static swim_status plan_key(interp *in, const swim_ini_entry *e)
+{
+    swim_plan *p = &in->sc->plan;
+    if (strcmp(e->key, "step") == 0) {
+        int rc = swim_plan_add(p, e->value);
+        if (rc == -2)
+            return bad(in, e, "more than %d steps", SWIM_PLAN_MAX);
+        if (rc != 0)
+            return bad(in, e, "'%s' is not 'forward N', 'turn DEG' or 'out_and_back N'",
+                       e->value);
+        if (!in->plan_line)
+            in->plan_line = e;
+        return SWIM_OK;
+    }
+    if (strcmp(e->key, "tolerance_deg") == 0) {
+        double v;
+        swim_status st = ranged(in, e, 0.1, 90, &v);
+        p->tolerance = v * DEG;
+        return st;
+    }
+    if (strcmp(e->key, "timeout") == 0) {
+        long n;
+        if (!swim_parse_int(e->value, 1, 10000, &n))
+            return bad(in, e, "'%s' is not a whole number in 1..10000", e->value);
+        p->timeout = (int)n;
+        return SWIM_OK;
+    }
+    return unknown_key(in, e, "step, tolerance_deg, timeout");
+}
+
 static swim_status plant_key(interp *in, const swim_ini_entry *e)
 {
     const swim_param_desc *d =
@@ -485,6 +517,7 @@ static const section_def sections[] = {
     {"sim", sim_key},       {"initial", initial_key},     {"map", map_key},
     {"controller", controller_key}, {"waypoints", waypoints_key},
     {"plant", plant_key},   {"disturbance", disturbance_key}, {"run", run_key},
+    {"plan", plan_key},
 };
 
 static const char *origin_of(const swim_ini *ini, const char *section,
@@ -582,6 +615,11 @@ static swim_status finish(interp *in)
                        "%s", why);
         return SWIM_ERR_INVALID;
     }
+    if (sc->n_waypoints > 0 && sc->plan.n > 0) {
+        swim_error_set(in->err, in->plan_line->origin, "plan", "step",
+                       "give [waypoints] or [plan], not both");
+        return SWIM_ERR_INVALID;
+    }
     /* A waypoint on the start (or on the one before) makes a leg of no
      * length and no direction. */
     for (int i = 0; i < sc->n_waypoints; i++) {
@@ -619,6 +657,7 @@ swim_status swim_scenario_from_ini(const swim_ini *ini, swim_scenario *sc,
     swim_sim_settings_default(&sc->sim);
     swim_steady_settings_default(&sc->steady);
     swim_mpc_settings_default(&sc->mpc);
+    swim_plan_init(&sc->plan);
     swim_pid_gains_default(&sc->pid);
     swim_route_settings_default(&sc->route);
     snprintf(sc->controller, sizeof sc->controller, "mpc");
@@ -645,7 +684,7 @@ swim_status swim_scenario_from_ini(const swim_ini *ini, swim_scenario *sc,
         if (!def) {
             swim_error_set(err, e->origin, e->section, NULL,
                            "unknown section (known: robot, servo, gait, sim, "
-                           "initial, map, controller, waypoints, plant, "
+                           "initial, map, controller, waypoints, plan, plant, "
                            "disturbance, run)");
             return SWIM_ERR_INVALID;
         }

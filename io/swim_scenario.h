@@ -7,6 +7,7 @@
 #include "swim_map.h"
 #include "swim_mpc.h"
 #include "swim_pid.h"
+#include "swim_plan.h"
 #include "swim_route.h"
 
 typedef struct {
@@ -29,6 +30,7 @@ typedef struct {
     swim_route_settings route;
     swim_point waypoint[SWIM_ROUTE_MAX];
     int n_waypoints;
+    swim_plan plan;                 /* [plan]: primitives instead of waypoints */
     swim_robot plant;               /* the simulated robot: [robot] + [plant] */
     int plant_differs;
     double heading_noise, heading_bias; /* rad */

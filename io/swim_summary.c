@@ -27,6 +27,10 @@ swim_status swim_summary_write(const char *path, const swim_run_summary *s,
     cJSON_AddNumberToObject(o, "waypoints_reached", s->waypoints_reached);
     cJSON_AddNumberToObject(o, "waypoints_total", s->waypoints_total);
     cJSON_AddNumberToObject(o, "waypoint_miss_max_m", s->waypoint_miss_max_m);
+    if (s->plan_steps_total > 0) {
+        cJSON_AddNumberToObject(o, "plan_steps_done", s->plan_steps_done);
+        cJSON_AddNumberToObject(o, "plan_steps_total", s->plan_steps_total);
+    }
     cJSON_AddNumberToObject(o, "time_s", s->time_s);
     cJSON_AddNumberToObject(o, "cycles", s->cycles);
     cJSON_AddNumberToObject(o, "lower_bound_time_s", s->lower_bound_time_s);

@@ -10,6 +10,7 @@ typedef struct {
     double crosstrack_rms_m;
     int waypoints_reached, waypoints_total, completed;
     double waypoint_miss_max_m;     /* worst closest approach of a reached waypoint */
+    int plan_steps_done, plan_steps_total;  /* a [plan] instead of waypoints */
     double time_s;
     int cycles;
     double lower_bound_time_s;

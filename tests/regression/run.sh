@@ -1,7 +1,8 @@
 #!/bin/sh
 # Regression tests on heading error: every scenario in scenarios/, the
-# closed-loop ones with mpc, pid and the exported table, the open-loop
-# (paper) ones with simulate, against tests/regression/baseline.csv.
+# closed-loop ones ([waypoints] or [plan]) with mpc, pid and the exported
+# table, the open-loop (paper) ones with simulate, against
+# tests/regression/baseline.csv.
 #   tests/regression/run.sh SWIM          compare (exit 1 on a regression)
 #   tests/regression/run.sh SWIM update   rewrite the baseline
 # Tolerances (a change beyond them is a regression; better is reported):
@@ -31,7 +32,7 @@ MAP=$(ls "$D"/cache/map-*.csv 2>/dev/null | head -1)
 
 for f in scenarios/*.ini; do
     s=$(basename "$f" .ini)
-    if grep -q '^\[waypoints\]' "$f"; then
+    if grep -q '^\[waypoints\]\|^\[plan\]' "$f"; then
         for k in mpc pid table; do
             out="$D/$s-$k"
             "$SWIM" run "$f" -s controller.kind=$k -s controller.table="$D/table.h" \

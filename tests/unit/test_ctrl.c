@@ -8,6 +8,7 @@
 
 #include "course.h"
 #include "swim_loop.h"
+#include "swim_plan.h"
 #include "swim_route.h"
 
 #define A45 (45 * DEG)
@@ -117,6 +118,64 @@ static void bad_routes_are_refused(void **state)
     swim_route_settings_default(&s);
     swim_point start = {0, 0};
     assert_int_equal(swim_route_init(&r, &s, start, NULL, 0), -1);
+}
+
+static void plan_steps_parse_and_expand(void **state)
+{
+    (void)state;
+    swim_plan p;
+    swim_plan_init(&p);
+    assert_int_equal(swim_plan_add(&p, "forward 3"), 0);
+    assert_int_equal(swim_plan_add(&p, "out_and_back 2"), 0);
+    assert_int_equal(swim_plan_add(&p, "turn -90"), 0);
+    assert_int_equal(p.n, 5); /* out_and_back: forward, turn by 180, forward */
+    assert_int_equal(p.step[2].kind, SWIM_STEP_TURN);
+    assert_true(p.step[2].relative);
+    assert_near(p.step[4].heading, -M_PI / 2, 1e-15);
+    assert_int_equal(swim_plan_forward_cycles(&p), 7);
+    assert_int_equal(swim_plan_add(&p, "forward 2.5"), -1);
+    assert_int_equal(swim_plan_add(&p, "jump 3"), -1);
+    assert_int_equal(swim_plan_add(&p, "turn"), -1);
+    assert_int_equal(swim_plan_add(&p, "forward 0"), -1);
+}
+
+static void plan_runs_step_by_step(void **state)
+{
+    (void)state;
+    swim_plan p;
+    swim_plan_init(&p);
+    swim_plan_add(&p, "forward 2");
+    swim_plan_add(&p, "turn 90");
+    swim_plan_add(&p, "forward 1");
+    swim_point at = {0, 0}, from;
+    double ref, ux, uy;
+    swim_plan_start(&p, at, 0.1);
+    /* forward: two cycles along the start heading, on the line from the start */
+    for (int k = 0; k < 2; k++) {
+        assert_int_equal(swim_plan_next(&p, at, 0.1, &ref, &from, &ux, &uy), 0);
+        assert_near(ref, 0.1, 0);
+        at.y += 0.05;
+        assert_near(from.y, 0, 0);
+    }
+    /* the turn: 90 deg until the measured heading is within 5 deg */
+    assert_int_equal(swim_plan_next(&p, at, 0.1, &ref, &from, &ux, &uy), 0);
+    assert_near(ref, M_PI / 2, 1e-15);
+    assert_near(ux, -1, 1e-15); /* +90 deg faces -x */
+    assert_int_equal(swim_plan_next(&p, at, 60 * DEG, &ref, &from, &ux, &uy), 0);
+    assert_int_equal(swim_plan_steps_done(&p), 1);
+    assert_int_equal(swim_plan_next(&p, at, 88 * DEG, &ref, &from, &ux, &uy), 0);
+    assert_int_equal(swim_plan_steps_done(&p), 2); /* now the last forward */
+    assert_int_equal(swim_plan_next(&p, at, 89 * DEG, &ref, &from, &ux, &uy), 1);
+    /* a turn that never settles ends at its timeout */
+    swim_plan q;
+    swim_plan_init(&q);
+    q.timeout = 4;
+    swim_plan_add(&q, "turn 180");
+    swim_plan_start(&q, at, 0);
+    int cycles = 0;
+    while (!swim_plan_next(&q, at, 0, &ref, &from, &ux, &uy))
+        cycles++;
+    assert_int_equal(cycles, 4);
 }
 
 /* ---- MPC ---------------------------------------------------------------- */
@@ -300,6 +359,8 @@ int main(void)
         cmocka_unit_test(legs_switch_on_radius_or_finish_line),
         cmocka_unit_test(reference_wraps_around_180),
         cmocka_unit_test(bad_routes_are_refused),
+        cmocka_unit_test(plan_steps_parse_and_expand),
+        cmocka_unit_test(plan_runs_step_by_step),
         cmocka_unit_test(no_error_swims_straight_and_fast),
         cmocka_unit_test(large_errors_turn_hardest_the_right_way),
         cmocka_unit_test(gradient_matches_differences),

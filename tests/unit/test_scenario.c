@@ -142,6 +142,9 @@ static const bad_case bad_cases[] = {
     {"[disturbance]\nseed = -3\n", "t.ini:2: [disturbance] seed: '-3' is not a whole number"},
     {"[disturbance]\nwind = 1\n", "t.ini:2: [disturbance] wind: unknown key"},
     {"[run]\nmax_time = 0\n", "t.ini:2: [run] max_time: 0 is out of range"},
+    {"[plan]\nstep = swim 3\n", "t.ini:2: [plan] step: 'swim 3' is not 'forward N', 'turn DEG' or 'out_and_back N'"},
+    {"[plan]\nstep = forward 2\n[waypoints]\nwp = 0 1\n", "t.ini:2: [plan] step: give [waypoints] or [plan], not both"},
+    {"[plan]\ntolerance_deg = 0\n", "t.ini:2: [plan] tolerance_deg: 0 is out of range"},
 };
 
 static void bad_input_names_file_line_and_key(void **state)
