@@ -110,5 +110,31 @@ int main(void)
     printf("\nWhole map with its transient table (%d h0 nodes, one cycle each): %.2f s\n",
            g.h0_points, wall() - t);
     swim_map_free(&m);
+
+    /* the interpolant against the full model at cell centres (every third
+     * cell of the finer grids) */
+    printf("\nInterpolant against the full model at cell centres (paper preset)\n\n"
+           "| grid | dtheta max error (deg/cycle) | dforward max error (m) | offset max error (deg) |\n"
+           "|---|---|---|---|\n");
+    int sizes[3] = {11, 21, 41};
+    for (int q = 0; q < 3; q++) {
+        swim_map_grid gq = {1.0, 5.8 / (M_PI / 4), sizes[q], 9};
+        swim_map_build(&m, &rb, M_PI / 4, 5.8, &gq, &s, NULL, NULL);
+        double e0 = 0, e1 = 0, e2 = 0, rest[SWIM_Z_MAX] = {0};
+        int every = sizes[q] > 20 ? 3 : 1;
+        for (int i = 0; i < sizes[q] - 1; i += every)
+            for (int j = 0; j < sizes[q] - 1; j += every) {
+                double w1 = 0.5 * (swim_map_node(&gq, i) + swim_map_node(&gq, i + 1));
+                double w2 = 0.5 * (swim_map_node(&gq, j) + swim_map_node(&gq, j + 1));
+                swim_steady_cycle c;
+                swim_steady_solve(&rb, M_PI / 4, &s, w1, w2, rest, NULL, &c);
+                e0 = fmax(e0, fabs(swim_map_eval(&m, SWIM_MAP_DTHETA, w1, w2, 0, 0) - c.dtheta));
+                e1 = fmax(e1, fabs(swim_map_eval(&m, SWIM_MAP_DFORWARD, w1, w2, 0, 0) - c.dforward));
+                e2 = fmax(e2, fabs(swim_map_eval(&m, SWIM_MAP_OFFSET, w1, w2, 0, 0) - c.offset));
+            }
+        printf("| %d x %d | %.4f | %.2e | %.4f |\n", sizes[q], sizes[q], e0 * 180 / M_PI, e1,
+               e2 * 180 / M_PI);
+        swim_map_free(&m);
+    }
     return 0;
 }
