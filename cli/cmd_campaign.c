@@ -59,6 +59,7 @@ static swim_status run_variant(const shared *sh, const swim_variant *v, swim_cam
         s.map = sh->map;
         s.table = sh->turns;
         s.mpc = sc->mpc;
+        s.mpc.max_time = 0; /* reproducible: no time budget (the evaluations bound it) */
         s.pid = sc->pid;
         s.plant = sc->plant;
         s.plant.lift_coeff *= v->lift_scale;

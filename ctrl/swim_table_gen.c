@@ -25,8 +25,12 @@ static double steady_h0(const swim_map *map, double w1, double w2)
 }
 
 swim_status swim_table_generate(const swim_map *map, const swim_turn_table *turns,
-                                const swim_mpc_settings *set, int n, int m, swim_table *out)
+                                const swim_mpc_settings *given, int n, int m, swim_table *out)
 {
+    /* no time budget: the same table on every machine, however loaded */
+    swim_mpc_settings settings = *given;
+    settings.max_time = 0;
+    const swim_mpc_settings *set = &settings;
     if (n < 3 || m < 1 || (m > 1 && ((m - 1) & (m - 2)) != 0) || (long)n * m > SWIM_TABLE_MAX)
         return SWIM_ERR_INVALID;
     double lo = map->grid.omega_min;

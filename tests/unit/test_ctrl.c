@@ -200,6 +200,7 @@ static void no_error_swims_straight_and_fast(void **state)
     (void)state;
     swim_mpc_settings set;
     swim_mpc_settings_default(&set);
+    set.max_time = 0; /* decisions independent of the machine's load */
     swim_mpc *m = swim_mpc_new(&map, &table, &set);
     assert_non_null(m);
     swim_mpc_line leg = {0, 0, 0, 1};
@@ -216,6 +217,7 @@ static void large_errors_turn_hardest_the_right_way(void **state)
     (void)state;
     swim_mpc_settings set;
     swim_mpc_settings_default(&set);
+    set.max_time = 0; /* decisions independent of the machine's load */
     double lo = map.grid.omega_min, hi = map.grid.omega_max;
     for (int side = -1; side <= 1; side += 2) {
         swim_mpc *m = swim_mpc_new(&map, &table, &set);
@@ -243,6 +245,7 @@ static void gradient_matches_differences(void **state)
     (void)state;
     swim_mpc_settings set;
     swim_mpc_settings_default(&set);
+    set.max_time = 0; /* decisions independent of the machine's load */
     set.w_change = 0.3;
     set.w_effort = 0.2;
     swim_mpc *m = swim_mpc_new(&map, &table, &set);
@@ -269,6 +272,7 @@ static void a_failing_solver_falls_back_and_is_counted(void **state)
     (void)state;
     swim_mpc_settings set;
     swim_mpc_settings_default(&set);
+    set.max_time = 0; /* decisions independent of the machine's load */
     set.force_stop_after = 1;
     swim_mpc *m = swim_mpc_new(&map, &table, &set);
     swim_mpc_reset(m, 0, 0, 0);
@@ -301,6 +305,7 @@ static swim_loop_result hold_with(swim_ctrl_kind kind, double noise_deg, int for
     s.map = &map;
     s.table = &table;
     swim_mpc_settings_default(&s.mpc);
+    s.mpc.max_time = 0; /* the same decisions under valgrind as without */
     s.mpc.force_stop_after = force_stop;
     swim_pid_gains_default(&s.pid);
     s.plant = paper;

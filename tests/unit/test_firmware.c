@@ -68,6 +68,7 @@ static void lookup_at_nodes_is_the_mpc_decision(void **state)
     (void)state;
     swim_mpc_settings set;
     swim_mpc_settings_default(&set);
+    set.max_time = 0; /* as the table generator: no time budget */
     const double lsb = SWIM_FW_OMEGA_SCALE / 32768;
     for (int j = 0; j < 5; j++) {
         double a = -8.0 + 4.0 * j, p1, p2;
