@@ -21,8 +21,9 @@
 
 static const char *const help =
     "usage: swim run SCENARIO [-s section.key=value]... [-d OUTDIR] [--map map.csv]\n\n"
-    "Swims the scenario's [waypoints] in closed loop against the full model with\n"
-    "the [controller] (kind = mpc, pid, open or table) and writes to OUTDIR\n"
+    "Swims the scenario's [waypoints] (or its [plan] of primitives: forward N,\n"
+    "turn DEG, out_and_back N) in closed loop against the full model with the\n"
+    "[controller] (kind = mpc, pid, open or table) and writes to OUTDIR\n"
     "(default out/run):\n"
     "  trajectory.csv  t,x,y,theta,theta_dot,phi,phi_dot,vx,vy,open_flap\n"
     "  cycles.csv      k,t,x,y,heading_meas,heading_ref,heading_err,omega1,omega2,\n"
