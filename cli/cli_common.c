@@ -1,6 +1,7 @@
 #include "cli_common.h"
 
 #include <errno.h>
+#include <getopt.h>
 #include <stdarg.h>
 #include <stdio.h>
 #include <sys/stat.h>
@@ -68,4 +69,19 @@ int swim_cli_bad_option(const char *cmd, char **argv, int optind)
 {
     return swim_cli_error(cmd, SWIM_EXIT_USAGE, "bad option '%s' (see swim %s --help)",
                           argv[optind - 1], cmd);
+}
+
+void swim_cli_getopt_start(void)
+{
+    opterr = 0;
+    optind = 1;
+}
+
+int swim_cli_take_scenario(const char *cmd, int argc, char **argv, swim_cli_input *in)
+{
+    if (optind != argc - 1)
+        return swim_cli_error(cmd, SWIM_EXIT_USAGE,
+                              "expected one SCENARIO file (see swim %s --help)", cmd);
+    in->scenario = argv[optind];
+    return SWIM_EXIT_OK;
 }

@@ -20,6 +20,13 @@ typedef struct {
 int swim_cli_error(const char *cmd, int code, const char *fmt, ...)
     __attribute__((format(printf, 3, 4)));
 
+/* Resets getopt for a command's own options (errors are ours to print). */
+void swim_cli_getopt_start(void);
+
+/* The one SCENARIO argument left after the options; prints the error and
+ * returns SWIM_EXIT_USAGE when there is not exactly one. */
+int swim_cli_take_scenario(const char *cmd, int argc, char **argv, swim_cli_input *in);
+
 /* Adds a -s override; returns 0 when there are too many. */
 int swim_cli_add_override(swim_cli_input *in, const char *assignment);
 

@@ -132,8 +132,7 @@ int swim_cmd_campaign(int argc, char **argv)
     const char *out = NULL, *map_path = NULL;
     long n = 0, seed = 1, shard_k = 1, shard_m = 1;
     int c;
-    opterr = 0;
-    optind = 1;
+    swim_cli_getopt_start();
     while ((c = getopt_long(argc, argv, "s:o:n:h", opts, NULL)) != -1) {
         switch (c) {
         case 's':
@@ -163,12 +162,10 @@ int swim_cmd_campaign(int argc, char **argv)
             return swim_cli_bad_option(cmd, argv, optind);
         }
     }
-    if (optind != argc - 1)
-        return swim_cli_error(cmd, SWIM_EXIT_USAGE,
-                              "expected one SCENARIO file (see swim campaign --help)");
+    if (swim_cli_take_scenario(cmd, argc, argv, &in) != SWIM_EXIT_OK)
+        return SWIM_EXIT_USAGE;
     if (n < 1 || !out)
         return swim_cli_error(cmd, SWIM_EXIT_USAGE, "-n N and -o campaign.csv are required");
-    in.scenario = argv[optind];
     swim_scenario *sc = malloc(sizeof *sc);
     swim_table *table = malloc(sizeof *table);
     if (!sc || !table) {
@@ -329,8 +326,7 @@ int swim_cmd_campaign_merge(int argc, char **argv)
 {
     const char *cmd = "campaign-merge", *out = NULL;
     int c;
-    opterr = 0;
-    optind = 1;
+    swim_cli_getopt_start();
     static const struct option opts[] = {
         {"output", required_argument, 0, 'o'}, {"help", no_argument, 0, 'h'}, {0, 0, 0, 0},
     };

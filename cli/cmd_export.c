@@ -42,8 +42,7 @@ int swim_cmd_export(int argc, char **argv)
     const char *map_path = NULL, *out = NULL, *type = "q15";
     long points = 33, asyms = 9;
     int c;
-    opterr = 0;
-    optind = 1;
+    swim_cli_getopt_start();
     while ((c = getopt_long(argc, argv, "s:o:h", opts, NULL)) != -1) {
         switch (c) {
         case 's':
@@ -69,9 +68,8 @@ int swim_cmd_export(int argc, char **argv)
             return swim_cli_bad_option(cmd, argv, optind);
         }
     }
-    if (optind != argc - 1)
-        return swim_cli_error(cmd, SWIM_EXIT_USAGE,
-                              "expected one SCENARIO file (see swim export --help)");
+    if (swim_cli_take_scenario(cmd, argc, argv, &in) != SWIM_EXIT_OK)
+        return SWIM_EXIT_USAGE;
     if (!map_path)
         return swim_cli_error(cmd, SWIM_EXIT_USAGE, "--map map.csv is required");
     if (points * asyms > SWIM_TABLE_MAX)
@@ -87,7 +85,6 @@ int swim_cmd_export(int argc, char **argv)
         ty = SWIM_TABLE_FLOAT;
     else
         return swim_cli_error(cmd, SWIM_EXIT_USAGE, "--type is q15 or float, not '%s'", type);
-    in.scenario = argv[optind];
 
     swim_scenario *sc = malloc(sizeof *sc);
     swim_table *t = malloc(sizeof *t);

@@ -74,8 +74,7 @@ int swim_cmd_identify(int argc, char **argv)
     int do_validate = 0;
     long cycles = 300, seed = 1;
     int c;
-    opterr = 0;
-    optind = 1;
+    swim_cli_getopt_start();
     while ((c = getopt_long(argc, argv, "s:o:h", opts, NULL)) != -1) {
         switch (c) {
         case 's':
@@ -98,14 +97,12 @@ int swim_cmd_identify(int argc, char **argv)
             return swim_cli_bad_option(cmd, argv, optind);
         }
     }
-    if (optind != argc - 1)
-        return swim_cli_error(cmd, SWIM_EXIT_USAGE,
-                              "expected one SCENARIO file (see swim identify --help)");
+    if (swim_cli_take_scenario(cmd, argc, argv, &in) != SWIM_EXIT_OK)
+        return SWIM_EXIT_USAGE;
     if (!out_path && !map_path)
         return swim_cli_error(cmd, SWIM_EXIT_USAGE, "-o map.csv is required");
     if (map_path && (out_path || !do_validate))
         return swim_cli_error(cmd, SWIM_EXIT_USAGE, "--map is for --validate, without -o");
-    in.scenario = argv[optind];
     swim_scenario sc;
     int rc = swim_cli_load(cmd, &in, &sc);
     if (rc != SWIM_EXIT_OK)

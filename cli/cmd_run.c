@@ -38,10 +38,13 @@ static const char *const help =
     "Exit 0 when the run ends (completed or not: see summary.json), 1 when the\n"
     "model fails, 2 on bad input.\n";
 
+/* The per-cycle columns the plot needs. */
+enum { COL_T, COL_HEADING, COL_REF, COL_W1, COL_W2, NCOL };
+
 typedef struct {
     FILE *traj, *cycles;
     swim_trace *trace;
-    double *t, *heading, *ref, *w1, *w2;
+    double *col[NCOL];
     int n, cap, oom;
 } run_sink;
 
@@ -60,26 +63,21 @@ static void on_cycle(void *user, const swim_loop_cycle *c)
             c->omega1, c->omega2, c->target, c->solve_us, c->status);
     if (k->n == k->cap) {
         int cap = k->cap ? 2 * k->cap : 256;
-        double *b = realloc(k->t, sizeof(double) * 5 * cap);
-        if (!b) {
-            k->oom = 1;
-            return;
+        for (int j = 0; j < NCOL; j++) {
+            double *grown = realloc(k->col[j], sizeof(double) * cap);
+            if (!grown) {
+                k->oom = 1;
+                return;
+            }
+            k->col[j] = grown;
         }
-        /* keep five columns in one block: move them apart */
-        for (int j = 4; j >= 1; j--)
-            memmove(b + j * cap, b + j * k->cap, sizeof(double) * k->n);
-        k->t = b;
         k->cap = cap;
     }
-    k->heading = k->t + k->cap;
-    k->ref = k->t + 2 * k->cap;
-    k->w1 = k->t + 3 * k->cap;
-    k->w2 = k->t + 4 * k->cap;
-    k->t[k->n] = c->t;
-    k->heading[k->n] = c->heading_true;
-    k->ref[k->n] = c->heading_ref;
-    k->w1[k->n] = c->omega1;
-    k->w2[k->n] = c->omega2;
+    k->col[COL_T][k->n] = c->t;
+    k->col[COL_HEADING][k->n] = c->heading_true;
+    k->col[COL_REF][k->n] = c->heading_ref;
+    k->col[COL_W1][k->n] = c->omega1;
+    k->col[COL_W2][k->n] = c->omega2;
     k->n++;
 }
 
@@ -88,6 +86,159 @@ static double wall(void)
     struct timespec ts;
     clock_gettime(CLOCK_MONOTONIC, &ts);
     return ts.tv_sec + 1e-9 * ts.tv_nsec;
+}
+
+/* Swims the course with the map and controller ready, writes every
+ * output and returns the exit code. */
+static int swim_and_write(const char *cmd, swim_scenario *sc, swim_ctrl_kind kind,
+                           const swim_ctrl_external *external, const swim_map *map,
+                           const swim_turn_table *table, const char *dir, double t_wall)
+{
+    if (swim_cli_make_dirs(dir) != 0) {
+        return swim_cli_error(cmd, SWIM_EXIT_USAGE, "%s: cannot make the folder: %s", dir,
+                              strerror(errno));
+    }
+    char p_traj[1100], p_cyc[1100], p_sum[1100], p_svg[1100];
+    snprintf(p_traj, sizeof p_traj, "%s/trajectory.csv", dir);
+    snprintf(p_cyc, sizeof p_cyc, "%s/cycles.csv", dir);
+    snprintf(p_sum, sizeof p_sum, "%s/summary.json", dir);
+    snprintf(p_svg, sizeof p_svg, "%s/plot.svg", dir);
+    swim_error err;
+    swim_outfile f_traj, f_cyc;
+    if (swim_outfile_open(&f_traj, p_traj, &err) != SWIM_OK) {
+        return swim_cli_error(cmd, SWIM_EXIT_USAGE, "%s", err.msg);
+    }
+    if (swim_outfile_open(&f_cyc, p_cyc, &err) != SWIM_OK) {
+        swim_outfile_abort(&f_traj);
+        return swim_cli_error(cmd, SWIM_EXIT_USAGE, "%s", err.msg);
+    }
+    swim_csv_trajectory_header(f_traj.f);
+    fputs("k,t,x,y,heading_meas,heading_ref,heading_err,omega1,omega2,wp_index,solve_us,"
+          "status\n", f_cyc.f);
+
+    run_sink sink = {f_traj.f, f_cyc.f, malloc(sizeof(swim_trace)), {NULL}, 0, 0, 0};
+    if (!sink.trace) {
+        swim_outfile_abort(&f_traj);
+        swim_outfile_abort(&f_cyc);
+        return swim_cli_error(cmd, SWIM_EXIT_RUN, "out of memory");
+    }
+    swim_trace_init(sink.trace);
+    /* the course: waypoints, or a plan of primitives */
+    swim_route route;
+    swim_point start = {sc->initial.x, sc->initial.y};
+    int planned = sc->n_waypoints == 0;
+    swim_course course;
+    if (planned) {
+        swim_plan_start(&sc->plan, start, sc->initial.theta);
+        course = (swim_course){swim_course_from_plan, &sc->plan};
+    } else {
+        swim_route_init(&route, &sc->route, start, sc->waypoint, sc->n_waypoints);
+        course = (swim_course){swim_course_from_route, &route};
+    }
+
+    swim_loop_settings ls;
+    memset(&ls, 0, sizeof ls);
+    ls.kind = kind;
+    ls.map = map;
+    ls.table = table;
+    ls.mpc = sc->mpc;
+    ls.pid = sc->pid;
+    ls.open_gait = sc->gait_given ? &sc->gait : NULL;
+    ls.external = *external;
+    ls.plant = sc->plant;
+    ls.amplitude = sc->servo.amplitude;
+    ls.sim = sc->sim;
+    ls.start = sc->initial;
+    ls.heading_noise = sc->heading_noise;
+    ls.heading_bias = sc->heading_bias;
+    ls.seed = sc->seed;
+    ls.max_time = sc->max_time;
+    ls.hold_cycles = sc->hold_cycles;
+    ls.observer.on_sample = on_sample;
+    ls.observer.user = &sink;
+    ls.on_cycle = on_cycle;
+    ls.user = &sink;
+    swim_loop_result res;
+    swim_status st = swim_loop_run(&ls, &course, &res);
+    t_wall = wall() - t_wall;
+
+    /* Whatever happened, what was swum is written; the summary says how it ended. */
+    char failure[300] = {0};
+    if (st != SWIM_OK)
+        snprintf(failure, sizeof failure, "the model failed at t = %.6g s: %s", res.time,
+                 swim_status_string(st));
+    swim_run_summary sum = {0};
+    sum.scenario = sc->path;
+    sum.controller = swim_ctrl_kind_name(kind);
+    sum.algorithm = kind == SWIM_CTRL_MPC ? nlopt_algorithm_to_string(sc->mpc.algorithm) : NULL;
+    sum.error = st != SWIM_OK ? failure : NULL;
+    sum.heading_error_rms_deg = res.heading_rms * 180 / M_PI;
+    sum.heading_error_max_deg = res.heading_max * 180 / M_PI;
+    sum.heading_error_rms_settled_deg = res.heading_rms_settled * 180 / M_PI;
+    sum.crosstrack_rms_m = res.cross_rms;
+    sum.waypoints_reached = planned ? 0 : swim_route_reached(&route);
+    sum.waypoints_total = sc->n_waypoints;
+    sum.waypoint_miss_max_m = planned ? 0 : swim_route_worst_miss(&route);
+    sum.plan_steps_done = planned ? swim_plan_steps_done(&sc->plan) : 0;
+    sum.plan_steps_total = sc->plan.n;
+    sum.completed = res.completed && st == SWIM_OK;
+    sum.time_s = res.time;
+    sum.cycles = res.cycles;
+    /* waypoints: the legs at the top speed; a plan: its forward cycles at
+     * the cruise gait (turns take no time in this bound) */
+    sum.lower_bound_time_s = planned ? swim_plan_forward_cycles(&sc->plan) *
+                                           swim_gait_period(table->cruise, table->cruise)
+                                     : swim_route_length(&route) / table->top_speed;
+    sum.solve_us_median = res.solve_us_median;
+    sum.solve_us_max = res.solve_us_max;
+    sum.fallbacks = res.fallbacks;
+    sum.wall_s = t_wall;
+    struct rusage ru;
+    sum.max_rss_kb = getrusage(RUSAGE_SELF, &ru) == 0 ? ru.ru_maxrss : -1;
+
+    int rc = SWIM_EXIT_OK;
+    if (sink.oom)
+        rc = swim_cli_error(cmd, SWIM_EXIT_RUN, "out of memory recording the cycles");
+    if (swim_outfile_commit(&f_traj, &err) != SWIM_OK ||
+        swim_outfile_commit(&f_cyc, &err) != SWIM_OK)
+        rc = swim_cli_error(cmd, SWIM_EXIT_RUN, "%s", err.msg);
+    swim_outfile f_svg;
+    if (swim_outfile_open(&f_svg, p_svg, &err) == SWIM_OK) {
+        double wx[SWIM_ROUTE_MAX], wy[SWIM_ROUTE_MAX];
+        for (int i = 0; i < sc->n_waypoints; i++) {
+            wx[i] = sc->waypoint[i].x;
+            wy[i] = sc->waypoint[i].y;
+        }
+        swim_run_plot rp = {sink.trace, wx, wy, sc->n_waypoints, sc->route.acceptance_radius,
+                            sink.col[COL_T], sink.col[COL_HEADING], sink.col[COL_REF],
+                            sink.col[COL_W1], sink.col[COL_W2], sink.n};
+        char title[400];
+        snprintf(title, sizeof title, "swim run %s (%s)", sc->path, sum.controller);
+        swim_plot_run(f_svg.f, &rp, title);
+        if (swim_outfile_commit(&f_svg, &err) != SWIM_OK)
+            rc = swim_cli_error(cmd, SWIM_EXIT_RUN, "%s", err.msg);
+    } else {
+        rc = swim_cli_error(cmd, SWIM_EXIT_RUN, "%s", err.msg);
+    }
+    if (swim_summary_write(p_sum, &sum, &err) != SWIM_OK)
+        rc = swim_cli_error(cmd, SWIM_EXIT_RUN, "%s", err.msg);
+    if (st != SWIM_OK)
+        rc = swim_cli_error(cmd, SWIM_EXIT_RUN, "%s (outputs so far in %s)", failure, dir);
+    else
+        fprintf(stderr,
+                "%s: %s, %d/%d %s in %.1f s (lower bound %.1f s), %d cycles; heading "
+                "error RMS %.2f deg (max %.1f), cross-track RMS %.3f m; solve median %.0f us, "
+                "%ld fallbacks; outputs in %s\n",
+                sc->path, sum.completed ? "completed" : "NOT completed",
+                planned ? sum.plan_steps_done : sum.waypoints_reached,
+                planned ? sum.plan_steps_total : sum.waypoints_total,
+                planned ? "plan steps" : "waypoints", sum.time_s, sum.lower_bound_time_s, sum.cycles,
+                sum.heading_error_rms_deg, sum.heading_error_max_deg, sum.crosstrack_rms_m,
+                sum.solve_us_median, sum.fallbacks, dir);
+    free(sink.trace);
+    for (int j = 0; j < NCOL; j++)
+        free(sink.col[j]);
+    return rc;
 }
 
 int swim_cmd_run(int argc, char **argv)
@@ -101,8 +252,7 @@ int swim_cmd_run(int argc, char **argv)
     swim_cli_input in = {0};
     const char *dir = "out/run", *map_path = NULL;
     int c;
-    opterr = 0;
-    optind = 1;
+    swim_cli_getopt_start();
     while ((c = getopt_long(argc, argv, "s:d:h", opts, NULL)) != -1) {
         switch (c) {
         case 's':
@@ -116,10 +266,8 @@ int swim_cmd_run(int argc, char **argv)
             return swim_cli_bad_option(cmd, argv, optind);
         }
     }
-    if (optind != argc - 1)
-        return swim_cli_error(cmd, SWIM_EXIT_USAGE,
-                              "expected one SCENARIO file (see swim run --help)");
-    in.scenario = argv[optind];
+    if (swim_cli_take_scenario(cmd, argc, argv, &in) != SWIM_EXIT_OK)
+        return SWIM_EXIT_USAGE;
     swim_scenario *sc = malloc(sizeof *sc);
     if (!sc)
         return swim_cli_error(cmd, SWIM_EXIT_RUN, "out of memory");
@@ -154,168 +302,8 @@ int swim_cmd_run(int argc, char **argv)
     }
     swim_turn_table table;
     swim_status st = swim_turn_table_build(&table, &map);
-    if (st != SWIM_OK) {
-        swim_map_free(&map);
-        swim_cli_table_controller_free(&external);
-        free(sc);
-        return swim_cli_run_failed(cmd, st, 0);
-    }
-
-    if (swim_cli_make_dirs(dir) != 0) {
-        swim_map_free(&map);
-        swim_cli_table_controller_free(&external);
-        free(sc);
-        return swim_cli_error(cmd, SWIM_EXIT_USAGE, "%s: cannot make the folder: %s", dir,
-                              strerror(errno));
-    }
-    char p_traj[1100], p_cyc[1100], p_sum[1100], p_svg[1100];
-    snprintf(p_traj, sizeof p_traj, "%s/trajectory.csv", dir);
-    snprintf(p_cyc, sizeof p_cyc, "%s/cycles.csv", dir);
-    snprintf(p_sum, sizeof p_sum, "%s/summary.json", dir);
-    snprintf(p_svg, sizeof p_svg, "%s/plot.svg", dir);
-    swim_error err;
-    swim_outfile f_traj, f_cyc;
-    if (swim_outfile_open(&f_traj, p_traj, &err) != SWIM_OK) {
-        swim_map_free(&map);
-        swim_cli_table_controller_free(&external);
-        free(sc);
-        return swim_cli_error(cmd, SWIM_EXIT_USAGE, "%s", err.msg);
-    }
-    if (swim_outfile_open(&f_cyc, p_cyc, &err) != SWIM_OK) {
-        swim_outfile_abort(&f_traj);
-        swim_map_free(&map);
-        swim_cli_table_controller_free(&external);
-        free(sc);
-        return swim_cli_error(cmd, SWIM_EXIT_USAGE, "%s", err.msg);
-    }
-    swim_csv_trajectory_header(f_traj.f);
-    fputs("k,t,x,y,heading_meas,heading_ref,heading_err,omega1,omega2,wp_index,solve_us,"
-          "status\n", f_cyc.f);
-
-    run_sink sink = {f_traj.f, f_cyc.f, malloc(sizeof(swim_trace)), NULL, NULL, NULL, NULL,
-                     NULL, 0, 0, 0};
-    if (!sink.trace) {
-        swim_outfile_abort(&f_traj);
-        swim_outfile_abort(&f_cyc);
-        swim_map_free(&map);
-        swim_cli_table_controller_free(&external);
-        free(sc);
-        return swim_cli_error(cmd, SWIM_EXIT_RUN, "out of memory");
-    }
-    swim_trace_init(sink.trace);
-    /* the course: waypoints, or a plan of primitives */
-    swim_route route;
-    swim_point start = {sc->initial.x, sc->initial.y};
-    int planned = sc->n_waypoints == 0;
-    swim_course course;
-    if (planned) {
-        swim_plan_start(&sc->plan, start, sc->initial.theta);
-        course = (swim_course){swim_course_from_plan, &sc->plan};
-    } else {
-        swim_route_init(&route, &sc->route, start, sc->waypoint, sc->n_waypoints);
-        course = (swim_course){swim_course_from_route, &route};
-    }
-
-    swim_loop_settings ls;
-    memset(&ls, 0, sizeof ls);
-    ls.kind = kind;
-    ls.map = &map;
-    ls.table = &table;
-    ls.mpc = sc->mpc;
-    ls.pid = sc->pid;
-    ls.open_gait = sc->gait_given ? &sc->gait : NULL;
-    ls.external = external;
-    ls.plant = sc->plant;
-    ls.amplitude = sc->servo.amplitude;
-    ls.sim = sc->sim;
-    ls.start = sc->initial;
-    ls.heading_noise = sc->heading_noise;
-    ls.heading_bias = sc->heading_bias;
-    ls.seed = sc->seed;
-    ls.max_time = sc->max_time;
-    ls.hold_cycles = sc->hold_cycles;
-    ls.observer.on_sample = on_sample;
-    ls.observer.user = &sink;
-    ls.on_cycle = on_cycle;
-    ls.user = &sink;
-    swim_loop_result res;
-    st = swim_loop_run(&ls, &course, &res);
-    t_wall = wall() - t_wall;
-
-    /* Whatever happened, what was swum is written; the summary says how it ended. */
-    char failure[300] = {0};
-    if (st != SWIM_OK)
-        snprintf(failure, sizeof failure, "the model failed at t = %.6g s: %s", res.time,
-                 swim_status_string(st));
-    swim_run_summary sum = {0};
-    sum.scenario = sc->path;
-    sum.controller = swim_ctrl_kind_name(kind);
-    sum.algorithm = kind == SWIM_CTRL_MPC ? nlopt_algorithm_to_string(sc->mpc.algorithm) : NULL;
-    sum.error = st != SWIM_OK ? failure : NULL;
-    sum.heading_error_rms_deg = res.heading_rms * 180 / M_PI;
-    sum.heading_error_max_deg = res.heading_max * 180 / M_PI;
-    sum.heading_error_rms_settled_deg = res.heading_rms_settled * 180 / M_PI;
-    sum.crosstrack_rms_m = res.cross_rms;
-    sum.waypoints_reached = planned ? 0 : swim_route_reached(&route);
-    sum.waypoints_total = sc->n_waypoints;
-    sum.waypoint_miss_max_m = planned ? 0 : swim_route_worst_miss(&route);
-    sum.plan_steps_done = planned ? swim_plan_steps_done(&sc->plan) : 0;
-    sum.plan_steps_total = sc->plan.n;
-    sum.completed = res.completed && st == SWIM_OK;
-    sum.time_s = res.time;
-    sum.cycles = res.cycles;
-    /* waypoints: the legs at the top speed; a plan: its forward cycles at
-     * the cruise gait (turns take no time in this bound) */
-    sum.lower_bound_time_s = planned ? swim_plan_forward_cycles(&sc->plan) *
-                                           swim_gait_period(table.cruise, table.cruise)
-                                     : swim_route_length(&route) / table.top_speed;
-    sum.solve_us_median = res.solve_us_median;
-    sum.solve_us_max = res.solve_us_max;
-    sum.fallbacks = res.fallbacks;
-    sum.wall_s = t_wall;
-    struct rusage ru;
-    sum.max_rss_kb = getrusage(RUSAGE_SELF, &ru) == 0 ? ru.ru_maxrss : -1;
-
-    rc = SWIM_EXIT_OK;
-    if (sink.oom)
-        rc = swim_cli_error(cmd, SWIM_EXIT_RUN, "out of memory recording the cycles");
-    if (swim_outfile_commit(&f_traj, &err) != SWIM_OK ||
-        swim_outfile_commit(&f_cyc, &err) != SWIM_OK)
-        rc = swim_cli_error(cmd, SWIM_EXIT_RUN, "%s", err.msg);
-    swim_outfile f_svg;
-    if (swim_outfile_open(&f_svg, p_svg, &err) == SWIM_OK) {
-        double wx[SWIM_ROUTE_MAX], wy[SWIM_ROUTE_MAX];
-        for (int i = 0; i < sc->n_waypoints; i++) {
-            wx[i] = sc->waypoint[i].x;
-            wy[i] = sc->waypoint[i].y;
-        }
-        swim_run_plot rp = {sink.trace, wx, wy, sc->n_waypoints, sc->route.acceptance_radius,
-                            sink.t, sink.heading, sink.ref, sink.w1, sink.w2, sink.n};
-        char title[400];
-        snprintf(title, sizeof title, "swim run %s (%s)", sc->path, sum.controller);
-        swim_plot_run(f_svg.f, &rp, title);
-        if (swim_outfile_commit(&f_svg, &err) != SWIM_OK)
-            rc = swim_cli_error(cmd, SWIM_EXIT_RUN, "%s", err.msg);
-    } else {
-        rc = swim_cli_error(cmd, SWIM_EXIT_RUN, "%s", err.msg);
-    }
-    if (swim_summary_write(p_sum, &sum, &err) != SWIM_OK)
-        rc = swim_cli_error(cmd, SWIM_EXIT_RUN, "%s", err.msg);
-    if (st != SWIM_OK)
-        rc = swim_cli_error(cmd, SWIM_EXIT_RUN, "%s (outputs so far in %s)", failure, dir);
-    else
-        fprintf(stderr,
-                planned ? "%s: %s, %d/%d plan steps in %.1f s (lower bound %.1f s), %d cycles; heading "
-                        : "%s: %s, %d/%d waypoints in %.1f s (lower bound %.1f s), %d cycles; heading "
-                "error RMS %.2f deg (max %.1f), cross-track RMS %.3f m; solve median %.0f us, "
-                "%ld fallbacks; outputs in %s\n",
-                sc->path, sum.completed ? "completed" : "NOT completed",
-                planned ? sum.plan_steps_done : sum.waypoints_reached,
-                planned ? sum.plan_steps_total : sum.waypoints_total, sum.time_s, sum.lower_bound_time_s, sum.cycles,
-                sum.heading_error_rms_deg, sum.heading_error_max_deg, sum.crosstrack_rms_m,
-                sum.solve_us_median, sum.fallbacks, dir);
-    free(sink.trace);
-    free(sink.t);
+    rc = st != SWIM_OK ? swim_cli_run_failed(cmd, st, 0)
+                       : swim_and_write(cmd, sc, kind, &external, &map, &table, dir, t_wall);
     swim_map_free(&map);
     swim_cli_table_controller_free(&external);
     free(sc);

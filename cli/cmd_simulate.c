@@ -94,8 +94,7 @@ int swim_cmd_simulate(int argc, char **argv)
     swim_cli_input in = {0};
     const char *out_path = NULL, *svg_path = NULL;
     int c;
-    opterr = 0;
-    optind = 1;
+    swim_cli_getopt_start();
     while ((c = getopt_long(argc, argv, "s:o:h", opts, NULL)) != -1) {
         switch (c) {
         case 's':
@@ -109,10 +108,8 @@ int swim_cmd_simulate(int argc, char **argv)
             return swim_cli_bad_option(cmd, argv, optind);
         }
     }
-    if (optind != argc - 1)
-        return swim_cli_error(cmd, SWIM_EXIT_USAGE,
-                              "expected one SCENARIO file (see swim simulate --help)");
-    in.scenario = argv[optind];
+    if (swim_cli_take_scenario(cmd, argc, argv, &in) != SWIM_EXIT_OK)
+        return SWIM_EXIT_USAGE;
 
     swim_scenario sc;
     int rc = swim_cli_load(cmd, &in, &sc);

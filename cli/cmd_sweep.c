@@ -168,8 +168,7 @@ int swim_cmd_sweep(int argc, char **argv)
     const char *param = NULL, *out_path = NULL, *svg_path = NULL;
     const char *from_s = NULL, *to_s = NULL, *steps_s = NULL;
     int c;
-    opterr = 0;
-    optind = 1;
+    swim_cli_getopt_start();
     while ((c = getopt_long(argc, argv, "s:p:o:h", opts, NULL)) != -1) {
         switch (c) {
         case 's':
@@ -187,10 +186,8 @@ int swim_cmd_sweep(int argc, char **argv)
             return swim_cli_bad_option(cmd, argv, optind);
         }
     }
-    if (optind != argc - 1)
-        return swim_cli_error(cmd, SWIM_EXIT_USAGE,
-                              "expected one SCENARIO file (see swim sweep --help)");
-    in.scenario = argv[optind];
+    if (swim_cli_take_scenario(cmd, argc, argv, &in) != SWIM_EXIT_OK)
+        return SWIM_EXIT_USAGE;
     double a, b;
     long n;
     if (!param || !strchr(param, '.') || strchr(param, '='))

@@ -127,6 +127,8 @@ double swim_mpc_cost(swim_mpc *m, double ref, const swim_mpc_line *leg,
     double cruise = m->table->cruise, c2 = cruise * cruise;
     double p1 = m->have_prev ? m->prev1 : cruise, p2 = m->have_prev ? m->prev2 : cruise;
     double J = 0;
+    /* d effort / d omega: the same for both omegas and every cycle */
+    double de = swim_gait_cycle_effort(m->map->amplitude, 1, 0) / m->effort_cruise;
     if (grad)
         memset(grad, 0, sizeof(double) * n);
     for (int k = 0; k < N; k++) {
@@ -166,13 +168,12 @@ double swim_mpc_cost(swim_mpc *m, double ref, const swim_mpc_line *leg,
                 dx[q] = dx1;
                 dy[q] = dy1;
             }
-            double de1 = swim_gait_cycle_effort(m->map->amplitude, 1, 0) / m->effort_cruise;
             double dp1 = -M_PI / (w1 * w1) / m->period_cruise;
             double dp2 = -M_PI / (w2 * w2) / m->period_cruise;
             grad[2 * k] += 2 * s->w_cruise * a1 / c2 + 2 * s->w_change * b1 / c2 +
-                           s->w_effort * de1 + s->w_time * dp1;
+                           s->w_effort * de + s->w_time * dp1;
             grad[2 * k + 1] += 2 * s->w_cruise * a2 / c2 + 2 * s->w_change * b2 / c2 +
-                               s->w_effort * de1 + s->w_time * dp2;
+                               s->w_effort * de + s->w_time * dp2;
             if (k > 0) { /* the change term also pulls on the cycle before */
                 grad[2 * k - 2] -= 2 * s->w_change * b1 / c2;
                 grad[2 * k - 1] -= 2 * s->w_change * b2 / c2;

@@ -25,15 +25,10 @@ swim_status swim_turn_table_build(swim_turn_table *t, const swim_map *map)
 
 void swim_turn_table_gait(const swim_turn_table *t, double turn, double *w1, double *w2)
 {
-    double u = (turn - t->turn_min) / (t->turn_max - t->turn_min) * (SWIM_TURN_TABLE_SIZE - 1);
-    if (!(u > 0))
-        u = 0;
-    if (u > SWIM_TURN_TABLE_SIZE - 1)
-        u = SWIM_TURN_TABLE_SIZE - 1;
-    int k = (int)u;
-    if (k > SWIM_TURN_TABLE_SIZE - 2)
-        k = SWIM_TURN_TABLE_SIZE - 2;
-    double f = u - k;
+    int k;
+    double f;
+    swim_grid_cell((turn - t->turn_min) / (t->turn_max - t->turn_min) * (SWIM_TURN_TABLE_SIZE - 1),
+                   SWIM_TURN_TABLE_SIZE, &k, &f);
     *w1 = (1 - f) * t->omega1[k] + f * t->omega1[k + 1];
     *w2 = (1 - f) * t->omega2[k] + f * t->omega2[k + 1];
 }

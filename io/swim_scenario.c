@@ -152,6 +152,23 @@ static swim_status omega(interp *in, const swim_ini_entry *e, double *w)
     return st;
 }
 
+/* A whole number in lo..hi into *out. */
+static swim_status whole(interp *in, const swim_ini_entry *e, long lo, long hi, long *out)
+{
+    if (!swim_parse_int(e->value, lo, hi, out))
+        return bad(in, e, "'%s' is not a whole number in %ld..%ld", e->value, lo, hi);
+    return SWIM_OK;
+}
+
+static swim_status whole_int(interp *in, const swim_ini_entry *e, long lo, long hi, int *out)
+{
+    long v;
+    swim_status st = whole(in, e, lo, hi, &v);
+    if (st == SWIM_OK)
+        *out = (int)v;
+    return st;
+}
+
 static swim_status gait_key(interp *in, const swim_ini_entry *e)
 {
     swim_status st = SWIM_OK;
@@ -165,9 +182,7 @@ static swim_status gait_key(interp *in, const swim_ini_entry *e)
     }
     if (strcmp(e->key, "cycles") == 0) {
         in->gait_plain_keys = 1;
-        if (!swim_parse_int(e->value, 1, 1000000, &in->cycles))
-            return bad(in, e, "'%s' is not a whole number in 1..1000000", e->value);
-        return SWIM_OK;
+        return whole(in, e, 1, 1000000, &in->cycles);
     }
     if (strcmp(e->key, "segment") == 0) {
         char w1[64], w2[64], n[64], extra[2];
@@ -206,11 +221,7 @@ static swim_status sim_key(interp *in, const swim_ini_entry *e)
         return SWIM_OK;
     }
     if (strcmp(e->key, "max_steps") == 0) {
-        long n;
-        if (!swim_parse_int(e->value, 1, 100000000L, &n))
-            return bad(in, e, "'%s' is not a whole number in 1..100000000", e->value);
-        s->max_steps_per_cycle = n;
-        return SWIM_OK;
+        return whole(in, e, 1, 100000000L, &s->max_steps_per_cycle);
     }
     double *target = NULL, lo = 0, hi = 0;
     if (strcmp(e->key, "rtol") == 0)
@@ -270,7 +281,6 @@ static swim_status controller_key(interp *in, const swim_ini_entry *e)
 {
     swim_scenario *sc = in->sc;
     swim_mpc_settings *m = &sc->mpc;
-    long n;
     const char *k = e->key;
     if (strcmp(k, "kind") == 0) {
         static const char *const kinds[] = {"open", "pid", "mpc", "table"};
@@ -297,17 +307,10 @@ static swim_status controller_key(interp *in, const swim_ini_entry *e)
         return SWIM_OK;
     }
     if (strcmp(k, "horizon") == 0) {
-        if (!swim_parse_int(e->value, 1, SWIM_MPC_MAX_HORIZON, &n))
-            return bad(in, e, "'%s' is not a whole number in 1..%d", e->value,
-                       SWIM_MPC_MAX_HORIZON);
-        m->horizon = (int)n;
-        return SWIM_OK;
+        return whole_int(in, e, 1, SWIM_MPC_MAX_HORIZON, &m->horizon);
     }
     if (strcmp(k, "max_evals") == 0) {
-        if (!swim_parse_int(e->value, 1, 1000000, &n))
-            return bad(in, e, "'%s' is not a whole number in 1..1000000", e->value);
-        m->max_evals = (int)n;
-        return SWIM_OK;
+        return whole_int(in, e, 1, 1000000, &m->max_evals);
     }
     if (strcmp(k, "table") == 0) {
         if (strlen(e->value) >= sizeof sc->table_path || !*e->value)
@@ -385,11 +388,7 @@ static swim_status plan_key(interp *in, const swim_ini_entry *e)
         return st;
     }
     if (strcmp(e->key, "timeout") == 0) {
-        long n;
-        if (!swim_parse_int(e->value, 1, 10000, &n))
-            return bad(in, e, "'%s' is not a whole number in 1..10000", e->value);
-        p->timeout = (int)n;
-        return SWIM_OK;
+        return whole_int(in, e, 1, 10000, &p->timeout);
     }
     return unknown_key(in, e, "step, tolerance_deg, timeout");
 }
@@ -432,10 +431,9 @@ static swim_status disturbance_key(interp *in, const swim_ini_entry *e)
     }
     if (strcmp(e->key, "seed") == 0) {
         long n;
-        if (!swim_parse_int(e->value, 0, 2147483647L, &n))
-            return bad(in, e, "'%s' is not a whole number >= 0", e->value);
+        st = whole(in, e, 0, 2147483647L, &n);
         sc->seed = (unsigned long)n;
-        return SWIM_OK;
+        return st;
     }
     return unknown_key(in, e, "current_x, current_y, heading_noise_deg, "
                               "heading_bias_deg, seed");
@@ -446,11 +444,7 @@ static swim_status run_key(interp *in, const swim_ini_entry *e)
     if (strcmp(e->key, "max_time") == 0)
         return ranged(in, e, 1e-3, 1e6, &in->sc->max_time);
     if (strcmp(e->key, "hold_cycles") == 0) {
-        long n;
-        if (!swim_parse_int(e->value, 0, 1000000, &n))
-            return bad(in, e, "'%s' is not a whole number in 0..1000000", e->value);
-        in->sc->hold_cycles = (int)n;
-        return SWIM_OK;
+        return whole_int(in, e, 0, 1000000, &in->sc->hold_cycles);
     }
     return unknown_key(in, e, "max_time, hold_cycles");
 }
@@ -459,7 +453,6 @@ static swim_status map_key(interp *in, const swim_ini_entry *e)
 {
     swim_scenario *sc = in->sc;
     double v;
-    long n;
     swim_status st;
     if (strcmp(e->key, "method") == 0) {
         if (!swim_steady_method_parse(e->value, &sc->steady.method))
@@ -467,23 +460,13 @@ static swim_status map_key(interp *in, const swim_ini_entry *e)
         return SWIM_OK;
     }
     if (strcmp(e->key, "points") == 0) {
-        if (!swim_parse_int(e->value, 4, 201, &n))
-            return bad(in, e, "'%s' is not a whole number in 4..201", e->value);
-        sc->map_grid.points = (int)n;
-        return SWIM_OK;
+        return whole_int(in, e, 4, 201, &sc->map_grid.points);
     }
     if (strcmp(e->key, "h0_points") == 0) {
-        if (!swim_parse_int(e->value, 4, SWIM_MAP_MAX_H0, &n))
-            return bad(in, e, "'%s' is not a whole number in 4..%d", e->value,
-                       SWIM_MAP_MAX_H0);
-        sc->map_grid.h0_points = (int)n;
-        return SWIM_OK;
+        return whole_int(in, e, 4, SWIM_MAP_MAX_H0, &sc->map_grid.h0_points);
     }
     if (strcmp(e->key, "max_cycles") == 0) {
-        if (!swim_parse_int(e->value, 1, 100000, &n))
-            return bad(in, e, "'%s' is not a whole number in 1..100000", e->value);
-        sc->steady.max_cycles = (int)n;
-        return SWIM_OK;
+        return whole_int(in, e, 1, 100000, &sc->steady.max_cycles);
     }
     double *target = NULL, lo = 0, hi = 0;
     if (strcmp(e->key, "omega_min") == 0)

@@ -450,35 +450,26 @@ static void hermite_weights(double t, double w[4], double dw[4])
 typedef struct {
     int node[4];
     double w[4], dw[4];     /* dw already per unit of h0 */
-    int mirror_low, mirror_high;
 } h0_weights;
 
 static void h0_locate(const swim_map *map, double h0, h0_weights *hw)
 {
     int m = map->grid.h0_points;
-    double step = (map->h0_max - map->h0_min) / (m - 1);
-    double u = (h0 - map->h0_min) / step;
-    if (!(u > 0))
-        u = 0;
-    if (u > m - 1)
-        u = m - 1;
-    int k = (int)u;
-    if (k > m - 2)
-        k = m - 2;
-    hermite_weights(u - k, hw->w, hw->dw);
+    double step = (map->h0_max - map->h0_min) / (m - 1), t;
+    int k;
+    swim_grid_cell((h0 - map->h0_min) / step, m, &k, &t);
+    hermite_weights(t, hw->w, hw->dw);
     for (int q = 0; q < 4; q++) {
         int node = k - 1 + q;
         hw->node[q] = node < 0 ? 0 : node > m - 1 ? m - 1 : node;
         hw->dw[q] /= step;
     }
-    hw->mirror_low = k == 0;
-    hw->mirror_high = k == m - 2;
     /* p[-1] = 2 p0 - p1 and p[m] = 2 p[m-1] - p[m-2], folded into the weights */
-    if (hw->mirror_low) {
+    if (k == 0) {
         hw->w[1] += 2 * hw->w[0], hw->w[2] -= hw->w[0], hw->w[0] = 0;
         hw->dw[1] += 2 * hw->dw[0], hw->dw[2] -= hw->dw[0], hw->dw[0] = 0;
     }
-    if (hw->mirror_high) {
+    if (k == m - 2) {
         hw->w[2] += 2 * hw->w[3], hw->w[1] -= hw->w[3], hw->w[3] = 0;
         hw->dw[2] += 2 * hw->dw[3], hw->dw[1] -= hw->dw[3], hw->dw[3] = 0;
     }

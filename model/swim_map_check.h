@@ -1,5 +1,6 @@
 /* How well the map predicts the full model one cycle ahead, gait changes
- * and their transients included (swim_map_predict against swim_sim). */
+ * and their transients included (swim_map_step and swim_map_correct
+ * against swim_sim). */
 #ifndef SWIM_MAP_CHECK_H
 #define SWIM_MAP_CHECK_H
 

@@ -92,9 +92,8 @@ static void hermite(double t, double b[4], double db[4])
     db[3] = 3 * t2 - 2 * t;
 }
 
-static void locate(double x, double x0, double h, int n, int *cell, double *t)
+void swim_grid_cell(double u, int n, int *cell, double *t)
 {
-    double u = (x - x0) / h;
     if (!(u > 0))
         u = 0;
     if (u > n - 1)
@@ -104,6 +103,11 @@ static void locate(double x, double x0, double h, int n, int *cell, double *t)
         c = n - 2;
     *cell = c;
     *t = u - c;
+}
+
+static void locate(double x, double x0, double h, int n, int *cell, double *t)
+{
+    swim_grid_cell((x - x0) / h, n, cell, t);
 }
 
 void swim_spline2d_locate(const swim_spline2d *s, double x, double y,

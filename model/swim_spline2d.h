@@ -16,6 +16,11 @@ typedef struct {
     double *f, *fx, *fy, *fxy;  /* nx * ny each, index i * ny + j */
 } swim_spline2d;
 
+/* The cell of u (in node units, clamped to [0, n - 1]) on a line of n >= 2
+ * nodes, and the fraction t in [0, 1] within it. Shared by every table
+ * interpolated on uniform nodes. */
+void swim_grid_cell(double u, int n, int *cell, double *t);
+
 /* values: nx * ny, index i * ny + j; nx, ny >= 4. */
 swim_status swim_spline2d_init(swim_spline2d *s, int nx, int ny, double x0,
                                double x1, double y0, double y1,

@@ -129,6 +129,12 @@ grep -q '"completed":[[:space:]]*false' "$T/runfail/summary.json" && grep -q '"e
 expect 1 "$SWIM" simulate scenarios/paper_fig3.ini -s sim.max_steps=40 -o "$T/simfail.csv"
 one_line_error "integration failed at t = "
 [ ! -e "$T/simfail.csv" ] && ok || bad "failed simulate left a CSV"
+# a [plan] instead of waypoints: its steps in the summary and the line
+printf '[plan]\nstep = forward 2\nstep = turn 90\n[map]\npoints = 8\nh0_points = 4\n' >"$T/plan.ini"
+expect 0 "$SWIM" run "$T/plan.ini" -d "$T/plan"
+grep -q '"plan_steps_done":[[:space:]]*2' "$T/plan/summary.json" && ok || bad "plan steps in the summary"
+one_line_error "2/2 plan steps in"
+grep -q "outputs in $T/plan" "$T/err" && ok || bad "plan run line cut short"
 printf '[waypoints]\nlookahead = 0.3\n' >"$T/nowp.ini"
 expect 2 "$SWIM" run "$T/nowp.ini" -d "$T/run4"
 one_line_error "[waypoints] needs at least one 'wp = x y' line"
