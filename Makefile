@@ -208,7 +208,7 @@ FUZZ_LIB_SRC := $(MODEL_SRC) $(IO_SRC) $(CTRL_SRC) $(PLANNER_SRC) $(FIRMWARE_SRC
 $(V_fuzz)/%.o: %.c | build/deps.stamp
 	@mkdir -p $(dir $@)
 	@$(if $(V),true,echo "  CC fuzz $<")
-	$(Q)$(FUZZ_CC) $(FUZZ_FLAGS) $(WARN) $(INCLUDES) $(DEP_CFLAGS) -c $< -o $@
+	$(Q)$(FUZZ_CC) $(FUZZ_FLAGS) $(WARN) $(INCLUDES) $(DEP_CFLAGS) -MMD -MP -c $< -o $@
 $(V_fuzz)/fuzz_%: $(V_fuzz)/tests/fuzz/fuzz_%.o $(call objs,$(V_fuzz),$(FUZZ_LIB_SRC))
 	$(Q)$(FUZZ_CC) -fopenmp -fsanitize=fuzzer,address,undefined -o $@ $^ $(DEP_LIBS)
 
