@@ -7,7 +7,7 @@ STD     := -std=c11 -D_DEFAULT_SOURCE
 WARN    := -Wall -Wextra -Werror -Wshadow -Wstrict-prototypes -Wmissing-prototypes
 OPT     ?= -O2 -g
 OMP     := -fopenmp
-DEB_PKGS := pkg-config libinih-dev libcmocka-dev libnlopt-dev libcjson-dev clang \
+DEB_PKGS := pkg-config libinih-dev libcmocka-dev libnlopt-dev libcjson-dev libgsl-dev clang \
             libclang-rt-14-dev libomp-dev valgrind \
             gcc-avr avr-libc binutils-avr simavr
 # only for `make firmware`: the Cortex-M4 build
@@ -15,8 +15,8 @@ FW_PKGS  := gcc-arm-none-eabi libnewlib-arm-none-eabi
 
 # Evaluated when a recipe runs, i.e. after build/deps.stamp has installed
 # the packages pkg-config asks about.
-DEP_CFLAGS = $(shell pkg-config --cflags inih nlopt libcjson 2>/dev/null)
-DEP_LIBS   = $(shell pkg-config --libs inih nlopt libcjson 2>/dev/null) -lm
+DEP_CFLAGS = $(shell pkg-config --cflags inih nlopt libcjson gsl 2>/dev/null)
+DEP_LIBS   = $(shell pkg-config --libs inih nlopt libcjson gsl 2>/dev/null) -lm
 TEST_CFLAGS = $(shell pkg-config --cflags cmocka 2>/dev/null)
 TEST_LIBS   = $(shell pkg-config --libs cmocka 2>/dev/null)
 
@@ -140,12 +140,13 @@ figures: bin/swim
 	@sh scripts/paper-figures.sh out/figures
 
 # ---- benchmarks: figures, never a pass/fail on time ------------------------
-# GSL and SUNDIALS are for the benchmarks against them only, never the product.
-BENCH_PKGS := libgsl-dev libsundials-dev
+# SUNDIALS is for the benchmarks against it only, never the product (GSL's
+# rk8pd is the product's default integrator; the benchmarks also run GSL's others).
+BENCH_PKGS := libsundials-dev
 BENCH_SRC := $(wildcard bench/bench_*.c)
 BENCH_BINS := $(patsubst bench/%.c,$(V_plain)/bench/%,$(BENCH_SRC))
 BENCH_SUPPORT := $(call objs,$(V_plain),bench/ode_problem.c bench/ode_gsl.c bench/ode_cvode.c)
-BENCH_LIBS = $(shell pkg-config --libs gsl 2>/dev/null) -lsundials_cvode -lsundials_nvecserial \
+BENCH_LIBS = -lsundials_cvode -lsundials_nvecserial \
              -lsundials_sunlinsoldense -lsundials_sunmatrixdense -lsundials_sunnonlinsolfixedpoint
 $(V_plain)/bench/%: $(V_plain)/bench/%.o $(BENCH_SUPPORT) $(V_plain)/libswim.a
 	@mkdir -p $(dir $@)

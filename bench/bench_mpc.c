@@ -142,6 +142,7 @@ static void run(nlopt_algorithm alg, int horizon, int with_gap, row *out)
     out->time = swim_sim_time(&sim);
     out->cycles = k;
     swim_mpc_free(m);
+    swim_sim_free(&sim);
 }
 
 int main(void)

@@ -1,9 +1,11 @@
 /* Work-precision of the integrator on the full model (omega1 = 7,
- * omega2 = 4 rad/s, 50 cycles from rest): ours against GSL odeiv2 (rkf45,
+ * omega2 = 4 rad/s, 50 cycles from rest): swimctl's driver with each of its
+ * methods (DOPRI5, ours; rk8pd, GSL's stepper) against GSL odeiv2 (rkf45,
  * rk8pd, msbdf) and SUNDIALS CVODE (Adams, BDF) over a ladder of
  * tolerances; the error of the final state against a reference solved at
- * 1e-13 by ours and by rk8pd, which must agree. Prints Markdown tables and
- * the time ratio to the best other method at matched error levels. */
+ * 1e-13 by our DOPRI5 and by GSL's own rk8pd driver, which must agree.
+ * Prints Markdown tables and the time ratios to the best library method at
+ * matched error levels. */
 #include <math.h>
 #include <stdio.h>
 #include <string.h>
@@ -18,15 +20,18 @@ static double now(void)
     return ts.tv_sec + 1e-9 * ts.tv_nsec;
 }
 
-enum { OURS, RKF45, RK8PD, MSBDF, ADAMS, BDF, NMETHODS };
-static const char *const names[NMETHODS] = {"ours (DOPRI5)", "GSL rkf45", "GSL rk8pd",
-                                            "GSL msbdf", "CVODE Adams", "CVODE BDF"};
+enum { OURS, OURS_DOPRI5, RKF45, RK8PD, MSBDF, ADAMS, BDF, NMETHODS };
+static const char *const names[NMETHODS] = {"swimctl rk8pd (GSL's stepper, our driver; default)",
+                                            "swimctl dopri5 (ours)",
+                                            "GSL rkf45", "GSL rk8pd", "GSL msbdf",
+                                            "CVODE Adams", "CVODE BDF"};
 
 static int solve(int m, double rtol, double *y, bench_problem *p)
 {
     bench_problem_init(p);
     switch (m) {
-    case OURS: return bench_ours(rtol, y, p);
+    case OURS: return bench_ours(SWIM_ODE_RK8PD, rtol, y, p);
+    case OURS_DOPRI5: return bench_ours(SWIM_ODE_DOPRI5, rtol, y, p);
     case RKF45: return bench_gsl("rkf45", rtol, y, p);
     case RK8PD: return bench_gsl("rk8pd", rtol, y, p);
     case MSBDF: return bench_gsl("msbdf", rtol, y, p);
@@ -63,12 +68,12 @@ int main(void)
 {
     double ref[BENCH_N], ref2[BENCH_N];
     bench_problem p;
-    solve(OURS, 1e-13, ref, &p);
+    solve(OURS_DOPRI5, 1e-13, ref, &p);
     solve(RK8PD, 1e-13, ref2, &p);
     double agree = bench_error(ref2, ref);
     printf("Integrator work-precision: the full model, paper preset, omega1 = %.0f, omega2 = %.0f "
            "rad/s, %d cycles from rest; atol = rtol / 100.\n", BENCH_W1, BENCH_W2, BENCH_CYCLES);
-    printf("Reference: ours and GSL rk8pd at rtol 1e-13 agree to %.1e (the error unit: max over "
+    printf("Reference: ours (DOPRI5) and GSL rk8pd at rtol 1e-13 agree to %.1e (the error unit: max over "
            "x, y / 0.1 m, theta / 1 rad, h / 1 rad/s, v / 0.05 m/s).\n\n", agree);
     printf("| method | rtol | error | rhs evals | steps | events | time (ms) |\n|---|---|---|---|---|---|---|\n");
     for (int m = 0; m < NMETHODS; m++)
@@ -97,26 +102,32 @@ int main(void)
             else
                 printf("| %s | %.0e | failed | | | | |\n", names[m], rtol);
         }
-    printf("\nAt matched error levels: time of ours over the best other method there\n\n"
-           "| error | ours (ms) | best other | its time (ms) | ratio |\n|---|---|---|---|---|\n");
-    double worst = 0;
+    printf("\nAt matched error levels: time of each of ours over the best library method there "
+           "(rkf45, rk8pd, msbdf, Adams, BDF)\n\n"
+           "| error | best library | its time (ms) | swimctl dopri5 (ms) | ratio | swimctl rk8pd "
+           "(ms) | ratio |\n|---|---|---|---|---|---|---|\n");
+    double worst[2] = {0, 0};
     for (int d = 2; d <= 10; d++) {
         double le = -d;
-        double lo = time_at(OURS, le);
         int bm = -1;
         double lb = NAN;
-        for (int m = 1; m < NMETHODS; m++) {
+        for (int m = RKF45; m < NMETHODS; m++) {
             double lt = time_at(m, le);
             if (!isnan(lt) && (isnan(lb) || lt < lb))
                 lb = lt, bm = m;
         }
-        if (isnan(lo) || bm < 0)
+        double lo[2] = {time_at(OURS_DOPRI5, le), time_at(OURS, le)};
+        if (bm < 0 || isnan(lo[0]) || isnan(lo[1]))
             continue;
-        double ratio = pow(10.0, lo - lb);
-        worst = fmax(worst, ratio);
-        printf("| 1e-%d | %.3f | %s | %.3f | %.2f |\n", d, 1e3 * pow(10.0, lo), names[bm],
-               1e3 * pow(10.0, lb), ratio);
+        printf("| 1e-%d | %s | %.3f", d, names[bm], 1e3 * pow(10.0, lb));
+        for (int k = 0; k < 2; k++) {
+            double ratio = pow(10.0, lo[k] - lb);
+            worst[k] = fmax(worst[k], ratio);
+            printf(" | %.3f | %.2f", 1e3 * pow(10.0, lo[k]), ratio);
+        }
+        printf(" |\n");
     }
-    printf("\nworst ratio over the matched levels: %.2f (target 0.5)\n", worst);
+    printf("\nworst ratio over the matched levels (target 0.5): swimctl dopri5 %.2f, swimctl "
+           "rk8pd (the default) %.2f\n", worst[0], worst[1]);
     return 0;
 }

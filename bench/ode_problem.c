@@ -50,23 +50,27 @@ double bench_error(const double *y, const double *ref)
     return e;
 }
 
-/* Ours: the project's driver, as swim simulate runs it. */
-int bench_ours(double rtol, double *y, bench_problem *p)
+/* Ours: the project's driver, as swim simulate runs it, with either
+ * integrator. */
+int bench_ours(swim_ode_method method, double rtol, double *y, bench_problem *p)
 {
     swim_robot r;
     swim_robot_preset("paper", &r);
     swim_sim_settings s;
     swim_sim_settings_default(&s);
+    s.method = method;
     s.rtol = rtol;
     s.atol = rtol * 1e-2;
     s.sample_dt = 0;
     swim_sim sim;
     swim_pose o = {0, 0, 0};
-    if (swim_sim_init(&sim, &r, M_PI / 4, &s, o) != SWIM_OK)
-        return -1;
-    for (int c = 0; c < BENCH_CYCLES; c++)
+    int rc = swim_sim_init(&sim, &r, M_PI / 4, &s, o) == SWIM_OK ? 0 : -1;
+    for (int c = 0; c < BENCH_CYCLES && rc == 0; c++)
         if (swim_sim_cycle(&sim, BENCH_W1, BENCH_W2, NULL, NULL) != SWIM_OK)
-            return -1;
+            rc = -1;
+    swim_sim_free(&sim);
+    if (rc)
+        return rc;
     swim_sim_state_si(&sim, y);
     p->rhs_evals = sim.counts.ode.rhs_evals;
     p->steps = sim.counts.ode.steps;

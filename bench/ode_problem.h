@@ -7,6 +7,7 @@
 #define BENCH_ODE_PROBLEM_H
 
 #include "swim_dynamics.h"
+#include "swim_ode.h"
 
 #define BENCH_W1 7.0
 #define BENCH_W2 4.0
@@ -43,7 +44,7 @@ typedef struct {
 
 /* The integrators compared: each fills y (the final state) and the counts;
  * returns 0 on success. */
-int bench_ours(double rtol, double *y, bench_problem *p);
+int bench_ours(swim_ode_method method, double rtol, double *y, bench_problem *p);
 int bench_gsl(const char *method, double rtol, double *y, bench_problem *p);
 int bench_cvode(int bdf, double rtol, double *y, bench_problem *p);
 

@@ -140,6 +140,7 @@ int swim_cmd_simulate(int argc, char **argv)
                                    sc.initial);
     if (st == SWIM_OK)
         st = swim_sim_gait(&sim, &sc.gait, &obs);
+    swim_sim_free(&sim); /* its counts and time stay readable */
     t_wall = wall_seconds() - t_wall;
     if (st != SWIM_OK) {
         swim_outfile_abort(&csv_out);

@@ -88,6 +88,7 @@ static void run_point(const swim_scenario *sc, point *p)
                               sc->initial);
     if (p->status == SWIM_OK)
         p->status = swim_sim_gait(&sim, &sc->gait, &obs);
+    swim_sim_free(&sim);
     p->t_fail = swim_sim_time(&sim);
     if (p->status != SWIM_OK)
         return;

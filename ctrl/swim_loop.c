@@ -65,14 +65,18 @@ swim_status swim_loop_run(const swim_loop_settings *s, const swim_course *course
     memset(out, 0, sizeof *out);
     swim_sim sim;
     swim_status st = swim_sim_init(&sim, &s->plant, s->amplitude, &s->sim, s->start);
-    if (st != SWIM_OK)
+    if (st != SWIM_OK) {
+        swim_sim_free(&sim);
         return st;
+    }
     swim_mpc *mpc = NULL;
     swim_pid pid;
     if (s->kind == SWIM_CTRL_MPC) {
         mpc = swim_mpc_new(s->map, s->table, &s->mpc);
-        if (!mpc)
+        if (!mpc) {
+            swim_sim_free(&sim);
             return SWIM_ERR_NOMEM;
+        }
         swim_mpc_reset(mpc, s->start.x, s->start.y, s->start.theta);
     }
     if (s->kind == SWIM_CTRL_PID)
@@ -84,6 +88,7 @@ swim_status swim_loop_run(const swim_loop_settings *s, const swim_course *course
     double *solve = malloc(sizeof(double) * cap);
     if (!solve) {
         swim_mpc_free(mpc);
+        swim_sim_free(&sim);
         return SWIM_ERR_NOMEM;
     }
     double x = s->start.x, y = s->start.y;
@@ -207,5 +212,6 @@ swim_status swim_loop_run(const swim_loop_settings *s, const swim_course *course
     }
     free(solve);
     swim_mpc_free(mpc);
+    swim_sim_free(&sim);
     return st;
 }

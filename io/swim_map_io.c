@@ -36,6 +36,7 @@ static void write_params(FILE *f, const swim_map *m)
             swim_steady_method_name(m->steady.method), m->steady.residual,
             m->steady.sim.rtol, m->steady.sim.atol, m->steady.max_cycles);
     fprintf(f, "# map.h0_points = %d\n", m->grid.h0_points);
+    fprintf(f, "# map.integrator = %s\n", swim_ode_method_name(m->steady.sim.method));
 }
 
 static void write_body(FILE *f, const swim_map *m)

@@ -205,6 +205,15 @@ static swim_status gait_key(interp *in, const swim_ini_entry *e)
     return unknown_key(in, e, "omega1, omega2, cycles, segment");
 }
 
+static swim_status integrator(interp *in, const swim_ini_entry *e, swim_ode_method *out)
+{
+    int m = swim_ode_method_parse(e->value);
+    if (m < 0)
+        return bad(in, e, "'%s' is not rk8pd or dopri5", e->value);
+    *out = (swim_ode_method)m;
+    return SWIM_OK;
+}
+
 static swim_status sim_key(interp *in, const swim_ini_entry *e)
 {
     swim_sim_settings *s = &in->sc->sim;
@@ -223,6 +232,8 @@ static swim_status sim_key(interp *in, const swim_ini_entry *e)
     if (strcmp(e->key, "max_steps") == 0) {
         return whole(in, e, 1, 100000000L, &s->max_steps_per_cycle);
     }
+    if (strcmp(e->key, "integrator") == 0)
+        return integrator(in, e, &s->method);
     double *target = NULL, lo = 0, hi = 0;
     if (strcmp(e->key, "rtol") == 0)
         target = &s->rtol, lo = 1e-14, hi = 0.1;
@@ -231,7 +242,7 @@ static swim_status sim_key(interp *in, const swim_ini_entry *e)
     else if (strcmp(e->key, "sample_dt") == 0)
         target = &s->sample_dt, lo = 1e-5, hi = 1e4;
     else
-        return unknown_key(in, e, "rtol, atol, sample_dt, form, max_steps");
+        return unknown_key(in, e, "integrator, rtol, atol, sample_dt, form, max_steps");
     if ((st = number(in, e, &v)) != SWIM_OK)
         return st;
     if (!(v >= lo && v <= hi))
@@ -462,6 +473,8 @@ static swim_status map_key(interp *in, const swim_ini_entry *e)
     if (strcmp(e->key, "points") == 0) {
         return whole_int(in, e, 4, 201, &sc->map_grid.points);
     }
+    if (strcmp(e->key, "integrator") == 0)
+        return integrator(in, e, &sc->steady.sim.method);
     if (strcmp(e->key, "h0_points") == 0) {
         return whole_int(in, e, 4, SWIM_MAP_MAX_H0, &sc->map_grid.h0_points);
     }
@@ -481,7 +494,7 @@ static swim_status map_key(interp *in, const swim_ini_entry *e)
         target = &sc->steady.sim.atol, lo = 1e-16, hi = 1e-3;
     else
         return unknown_key(in, e, "omega_min, omega_max, points, h0_points, method, "
-                                  "residual, rtol, atol, max_cycles");
+                                  "residual, integrator, rtol, atol, max_cycles");
     if ((st = number(in, e, &v)) != SWIM_OK)
         return st;
     if (!(v >= lo && v <= hi))

@@ -64,19 +64,13 @@ static void predict_steady(const swim_map *m, double pw1, double pw2, double w1,
     *y = prev->state_end[SWIM_S_Y] + cos(*hm) * f + sin(*hm) * l;
 }
 
-static swim_status check(const swim_map *map, const swim_sim_settings *set,
-                         swim_sequence_kind kind, int cycles, uint64_t seed,
-                         int steady_only, swim_prediction_error *out)
+static swim_status check_with(swim_sim *sim, const swim_map *map,
+                              swim_sequence_kind kind, int cycles, uint64_t seed,
+                              int steady_only, swim_prediction_error *out)
 {
+    swim_status st;
     swim_rng rng;
     swim_rng_seed(&rng, seed);
-    swim_sim sim;
-    swim_pose origin = {0, 0, 0};
-    swim_sim_settings s = *set;
-    s.sample_dt = 0;
-    swim_status st = swim_sim_init(&sim, &map->robot, map->amplitude, &s, origin);
-    if (st != SWIM_OK)
-        return st;
     double w1 = 0, w2 = 0, pw1 = 0, pw2 = 0;
     swim_cycle c, prev = {0};
     swim_map_start start;
@@ -86,7 +80,7 @@ static swim_status check(const swim_map *map, const swim_sim_settings *set,
     out->heading_max = out->position_max = 0;
     for (int k = 0; k < cycles; k++) {
         next_gait(map, kind, &rng, k, &w1, &w2);
-        if ((st = swim_sim_cycle(&sim, w1, w2, NULL, &c)) != SWIM_OK)
+        if ((st = swim_sim_cycle(sim, w1, w2, NULL, &c)) != SWIM_OK)
             return st;
         double hm, px, py;
         swim_map_start pred;
@@ -114,6 +108,21 @@ static swim_status check(const swim_map *map, const swim_sim_settings *set,
     out->heading_rms = out->cycles ? sqrt(sh / out->cycles) : 0;
     out->position_rms = out->cycles ? sqrt(sp / out->cycles) : 0;
     return SWIM_OK;
+}
+
+static swim_status check(const swim_map *map, const swim_sim_settings *set,
+                         swim_sequence_kind kind, int cycles, uint64_t seed,
+                         int steady_only, swim_prediction_error *out)
+{
+    swim_sim sim;
+    swim_pose origin = {0, 0, 0};
+    swim_sim_settings s = *set;
+    s.sample_dt = 0;
+    swim_status st = swim_sim_init(&sim, &map->robot, map->amplitude, &s, origin);
+    if (st == SWIM_OK)
+        st = check_with(&sim, map, kind, cycles, seed, steady_only, out);
+    swim_sim_free(&sim);
+    return st;
 }
 
 swim_status swim_map_check_sequence(const swim_map *map,

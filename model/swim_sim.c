@@ -7,6 +7,7 @@
 
 void swim_sim_settings_default(swim_sim_settings *s)
 {
+    s->method = SWIM_ODE_RK8PD;
     s->rtol = 1e-8;
     s->atol = 1e-10;
     s->sample_dt = 0.01;
@@ -45,7 +46,10 @@ swim_status swim_sim_init(swim_sim *sim, const swim_robot *robot,
         sim->l_unit = 1.0;
     }
     int n = sim->rhs.lagged ? SWIM_S_DIM_LAGGED : SWIM_S_DIM_INSTANT;
-    swim_ode_init(&sim->ode, n, swim_rhs, &sim->rhs, set->rtol, set->atol);
+    swim_status st = swim_ode_init(&sim->ode, set->method, n, swim_rhs, &sim->rhs,
+                                   set->rtol, set->atol);
+    if (st != SWIM_OK)
+        return st;
     sim->y[SWIM_S_X] = start.x / sim->l_unit;
     sim->y[SWIM_S_Y] = start.y / sim->l_unit;
     sim->y[SWIM_S_THETA] = start.theta;
@@ -53,6 +57,11 @@ swim_status swim_sim_init(swim_sim *sim, const swim_robot *robot,
      * until then phi = phi_dot = 0. */
     sim->rhs.lobe = swim_lobe_make(0.0, 1.0, 1.0, 0, 0.0);
     return SWIM_OK;
+}
+
+void swim_sim_free(swim_sim *sim)
+{
+    swim_ode_free(&sim->ode);
 }
 
 /* Converts an integration-unit state to SI. */
@@ -101,36 +110,52 @@ static double sample_time(const swim_sim *sim, long k)
 }
 
 /* Emits the grid samples in [ode.t_prev, t_end) from the dense output. */
-static void emit_samples(swim_sim *sim, double t_end, const swim_observer *obs)
+static swim_status emit_samples(swim_sim *sim, double t_end,
+                                const swim_observer *obs)
 {
     if (!obs || !obs->on_sample || !(sim->set.sample_dt > 0))
-        return;
+        return SWIM_OK;
     double y[SWIM_S_COUNT] = {0};
     swim_sample s;
     for (;;) {
         double ts = sample_time(sim, sim->next_sample);
         if (!(ts < t_end))
             break;
-        swim_ode_dense(&sim->ode, ts, y);
+        swim_status st = swim_ode_dense(&sim->ode, ts, y);
+        if (st != SWIM_OK)
+            return st;
         make_sample(sim, ts, y, &s);
         obs->on_sample(obs->user, &s);
         sim->next_sample++;
     }
+    return SWIM_OK;
 }
 
-/* s theta_dot on the dense output: positive while mode s holds. */
-static double switch_fn(const swim_sim *sim, double t)
+/* s theta_dot at t: positive while mode s holds. The quick form reads h off
+ * the interpolant each method gives for nothing (exact at the step's ends);
+ * the precise form asks for the method's full dense output. */
+static double switch_quick(const swim_sim *sim, double t)
 {
     double y[SWIM_S_COUNT];
     y[SWIM_S_H] = swim_ode_dense1(&sim->ode, SWIM_S_H, t);
     return sim->rhs.mode * swim_theta_dot(&sim->rhs, t, y);
 }
 
-/* Brackets [a, b] with g(a) > 0 >= g(b) down to round-off in t by the
- * Anderson-Bjorck variant of regula falsi; returns b, on the new side. */
-static double locate_switch(const swim_sim *sim, double a, double ga, double b,
-                            double gb)
+static swim_status switch_precise(swim_sim *sim, double t, double *g)
 {
+    double y[SWIM_S_COUNT] = {0};
+    swim_status st = swim_ode_dense(&sim->ode, t, y);
+    *g = sim->rhs.mode * swim_theta_dot(&sim->rhs, t, y);
+    return st;
+}
+
+/* Brackets [a, b] with g(a) > 0 >= g(b) down to round-off in t by the
+ * Anderson-Bjorck variant of regula falsi, on the precise dense output;
+ * *t_out is b, on the new side. */
+static swim_status locate_switch(swim_sim *sim, double a, double ga, double b,
+                                 double gb, double *t_out)
+{
+    swim_status st = SWIM_OK;
     for (int it = 0; it < 200; it++) {
         double tol = 4 * 2.2e-16 * fmax(fabs(a), fabs(b)) + 1e-300;
         if (b - a <= tol || gb == 0.0)
@@ -141,7 +166,9 @@ static double locate_switch(const swim_sim *sim, double a, double ga, double b,
         /* Keep the bracket shrinking on both sides. */
         if (m - a < 1e-3 * (b - a) || b - m < 1e-3 * (b - a))
             m = 0.5 * (a + b);
-        double gm = switch_fn(sim, m);
+        double gm;
+        if ((st = switch_precise(sim, m, &gm)) != SWIM_OK)
+            break;
         if (gm > 0) {
             double f = 1.0 - gm / ga;
             gb *= f > 0 ? f : 0.5;
@@ -152,28 +179,65 @@ static double locate_switch(const swim_sim *sim, double a, double ga, double b,
             gb = gm;
         }
     }
-    return b;
+    *t_out = b;
+    return st;
 }
 
 /* The first sign change of the switch function over the last step, checked
  * at the middle and the end, so that two switches inside one step are not
- * missed (steps are a small part of a lobe, so more would not find more). */
-static int find_switch(const swim_sim *sim, double *t_switch)
+ * missed (steps are a small part of a lobe, so more would not find more).
+ * A change at the middle seen on the quick form is confirmed on the
+ * precise one. */
+static swim_status find_switch(swim_sim *sim, int *found, double *t_switch)
 {
-    double a = sim->ode.t_prev, ga = switch_fn(sim, a);
+    double a = sim->ode.t_prev, ga = switch_quick(sim, a);
+    swim_status st = SWIM_OK;
+    *found = 0;
     if (!(ga > 0))
         ga = 1e-300; /* restarted exactly on a switch */
     for (int k = 1; k <= 2; k++) {
         double b = k == 2 ? sim->ode.t : sim->ode.t_prev + 0.5 * sim->ode.h_prev;
-        double gb = switch_fn(sim, b);
+        double gb = switch_quick(sim, b);
+        if (gb < 0 && k == 1 && (st = switch_precise(sim, b, &gb)) != SWIM_OK)
+            return st;
         if (gb < 0) {
-            *t_switch = locate_switch(sim, a, ga, b, gb);
-            return 1;
+            *found = 1;
+            return locate_switch(sim, a, ga, b, gb, t_switch);
         }
-        a = b;
-        ga = gb > 0 ? gb : 1e-300;
+        if (k == 1 && (st = switch_precise(sim, b, &gb)) != SWIM_OK)
+            return st;
+        if (gb > 0) {
+            a = b;
+            ga = gb;
+        }
     }
-    return 0;
+    return SWIM_OK;
+}
+
+/* Ends the step at the located switch. Where the dense output is less
+ * accurate than the step (RK8PD's Hermite interpolant), Newton's method on
+ * the state that stepping gives polishes the time: g' = s (h' - I phi_ddot),
+ * with h' ~ theta_dot^2 vanishing at the root, so -s I phi_ddot suffices. */
+static swim_status end_at_switch(swim_sim *sim, double *t_switch)
+{
+    swim_status st = swim_ode_truncate(&sim->ode, *t_switch);
+    double t_lo = sim->ode.truncated ? sim->ode.t_base : sim->ode.t_prev;
+    for (int it = 0; it < 4 && st == SWIM_OK; it++) {
+        double phi, phi_dot;
+        swim_lobe_eval(&sim->rhs.lobe, *t_switch, &phi, &phi_dot);
+        double w = sim->rhs.lobe.omega;
+        double g = sim->rhs.mode * swim_theta_dot(&sim->rhs, *t_switch, sim->ode.y);
+        double dg = sim->rhs.mode * sim->rhs.inertia_ratio * w * w * phi;
+        if (!(dg != 0.0))
+            break;
+        double t_new = *t_switch - g / dg;
+        if (!(fabs(t_new - *t_switch) > 1e-13 * fmax(1.0, fabs(*t_switch))) ||
+            !(t_new > t_lo && t_new <= sim->ode.t_reach))
+            break;
+        *t_switch = t_new;
+        st = swim_ode_truncate(&sim->ode, t_new);
+    }
+    return st;
 }
 
 /* A switch opens the other flap, which starts closed. */
@@ -221,14 +285,17 @@ static swim_status swim_lobe_run(swim_sim *sim, const swim_lobe *lobe,
         if ((st = swim_ode_step(&sim->ode, lobe->t_end)) != SWIM_OK)
             return st;
         double t_switch;
-        if (find_switch(sim, &t_switch)) {
+        int found;
+        if ((st = find_switch(sim, &found, &t_switch)) != SWIM_OK)
+            return st;
+        if (found) {
             if (++switches > MAX_SWITCHES_PER_LOBE)
                 return SWIM_ERR_CHATTER;
-            emit_samples(sim, t_switch, obs);
-            double y[SWIM_S_COUNT] = {0};
-            swim_ode_dense(&sim->ode, t_switch, y);
+            if ((st = end_at_switch(sim, &t_switch)) != SWIM_OK ||
+                (st = emit_samples(sim, t_switch, obs)) != SWIM_OK)
+                return st;
             for (int i = 0; i < sim->ode.n; i++)
-                sim->y[i] = y[i];
+                sim->y[i] = sim->ode.y[i];
             sim->t = t_switch;
             switch_flap(sim, -sim->rhs.mode);
             sim->counts.events++;
@@ -246,7 +313,8 @@ static swim_status swim_lobe_run(swim_sim *sim, const swim_lobe *lobe,
                 return st;
             continue;
         }
-        emit_samples(sim, sim->ode.t, obs);
+        if ((st = emit_samples(sim, sim->ode.t, obs)) != SWIM_OK)
+            return st;
         sim->t = sim->ode.t;
         for (int i = 0; i < sim->ode.n; i++)
             sim->y[i] = sim->ode.y[i];

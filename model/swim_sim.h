@@ -3,8 +3,9 @@
  * Every half-lobe of phi is integrated as its own interval, so the
  * integrator lands exactly on each breakpoint (where phi_dot jumps) and
  * restarts there; the flap switch theta_dot = 0 is located on the dense
- * output and the flap mode flips at the located time. Samples on a fixed
- * time grid come from the dense output, never from extra steps. */
+ * output, the step is cut there (swim_ode_truncate) and the flap mode flips
+ * at the located time. Samples on a fixed time grid come from the dense
+ * output, never from extra steps. */
 #ifndef SWIM_SIM_H
 #define SWIM_SIM_H
 
@@ -14,6 +15,7 @@
 typedef enum { SWIM_FORM_DIMENSIONAL = 0, SWIM_FORM_NONDIMENSIONAL } swim_form;
 
 typedef struct {
+    swim_ode_method method; /* integrator, see swim_ode.h */
     double rtol, atol;      /* integrator tolerances, see swim_ode.h */
     double sample_dt;       /* s between output samples; <= 0: none */
     swim_form form;
@@ -73,10 +75,13 @@ typedef struct {
     swim_sim_counts counts;
 } swim_sim;
 
-/* Starts at rest at the pose (model.md: both bodies still, h = 0). */
+/* Starts at rest at the pose (model.md: both bodies still, h = 0). The
+ * simulation holds the integrator's memory until swim_sim_free, which is
+ * also safe after a failed init. */
 swim_status swim_sim_init(swim_sim *sim, const swim_robot *robot,
                           double amplitude, const swim_sim_settings *set,
                           swim_pose start);
+void swim_sim_free(swim_sim *sim);
 
 /* Swims one cycle of (omega1, omega2) from the current state. */
 swim_status swim_sim_cycle(swim_sim *sim, double omega1, double omega2,

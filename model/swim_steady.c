@@ -61,8 +61,10 @@ swim_status swim_steady_strobe(const swim_robot *robot, double amplitude,
     swim_sim sim;
     swim_pose origin = {0, 0, 0};
     swim_status st = swim_sim_init(&sim, robot, amplitude, set, origin);
-    if (st != SWIM_OK)
+    if (st != SWIM_OK) {
+        swim_sim_free(&sim);
         return st;
+    }
     double s[SWIM_S_COUNT] = {0};
     s[SWIM_S_H] = z[0];
     s[SWIM_S_VX] = z[1]; /* theta = 0: body frame = world frame */
@@ -71,7 +73,9 @@ swim_status swim_steady_strobe(const swim_robot *robot, double amplitude,
         s[SWIM_S_FLAP] = z[3];
     swim_sim_set_state_si(&sim, s);
     swim_cycle c;
-    if ((st = swim_sim_cycle(&sim, omega1, omega2, NULL, &c)) != SWIM_OK)
+    st = swim_sim_cycle(&sim, omega1, omega2, NULL, &c);
+    swim_sim_free(&sim);
+    if (st != SWIM_OK)
         return st;
     const double *e = c.state_end;
     double ct = cos(e[SWIM_S_THETA]), sn = sin(e[SWIM_S_THETA]);

@@ -46,6 +46,14 @@ expect 0 "$SWIM" simulate scenarios/paper_fig3.ini -s gait.cycles=2 -s sim.form=
 if paste -d, "$T/t.csv" "$T/n.csv" | tail -1 | awk -F, '{for (i = 1; i < 10; i++) if ((d = $i - $(i + 10)) > 1e-7 || d < -1e-7) exit 1}'
 then ok; else bad "forms disagree"; fi
 
+# The other integrator gives the same final row too.
+expect 0 "$SWIM" simulate scenarios/paper_fig3.ini -s gait.cycles=2 -s sim.integrator=dopri5 -o "$T/d.csv"
+if paste -d, "$T/t.csv" "$T/d.csv" | tail -1 | awk -F, '{for (i = 1; i < 10; i++) if ((d = $i - $(i + 10)) > 1e-6 || d < -1e-6) exit 1}'
+then ok; else bad "integrators disagree"; fi
+printf '[sim]\nintegrator = rk4\n' >"$T/int.ini"
+expect 2 "$SWIM" simulate "$T/int.ini"
+one_line_error "int.ini:2: [sim] integrator: 'rk4' is not rk8pd or dopri5"
+
 # Bad input: exit 2, one line naming file:line and key, nothing written,
 # an existing output left as it was.
 printf '[robot]\nmass = -1\n' >"$T/bad.ini"
@@ -122,11 +130,11 @@ expect 0 "$SWIM" run "$T/short.ini" -s run.max_time=3 -d "$T/run3"
 grep -q '"completed":[[:space:]]*false' "$T/run3/summary.json" && ok || bad "max_time run claims completion"
 # the model failing inside a run: a clear line, exit 1, outputs kept, the
 # summary incomplete with the error
-expect 1 "$SWIM" run "$T/short.ini" -s sim.max_steps=40 -d "$T/runfail"
+expect 1 "$SWIM" run "$T/short.ini" -s sim.max_steps=8 -d "$T/runfail"
 one_line_error "the model failed at t = "
 grep -q '"completed":[[:space:]]*false' "$T/runfail/summary.json" && grep -q '"error":' "$T/runfail/summary.json" && ok || bad "failed run summary"
 [ "$(wc -l <"$T/runfail/trajectory.csv")" -gt 2 ] && ok || bad "failed run lost its trajectory"
-expect 1 "$SWIM" simulate scenarios/paper_fig3.ini -s sim.max_steps=40 -o "$T/simfail.csv"
+expect 1 "$SWIM" simulate scenarios/paper_fig3.ini -s sim.max_steps=8 -o "$T/simfail.csv"
 one_line_error "integration failed at t = "
 [ ! -e "$T/simfail.csv" ] && ok || bad "failed simulate left a CSV"
 # a [plan] instead of waypoints: its steps in the summary and the line

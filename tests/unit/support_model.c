@@ -21,6 +21,7 @@ swim_status test_swim(const swim_robot *r, double amplitude,
         b = c;
         st = swim_sim_cycle(&sim, w1, w2, NULL, &c);
     }
+    swim_sim_free(&sim);
     if (last)
         *last = c;
     if (prev)

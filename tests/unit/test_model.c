@@ -42,6 +42,7 @@ static record *run_recorded(const swim_robot *rb, double amp,
     swim_sim sim;
     assert_int_equal(swim_sim_init(&sim, rb, amp, set, start), SWIM_OK);
     assert_int_equal(swim_sim_gait(&sim, g, &obs), SWIM_OK);
+    swim_sim_free(&sim);
     return r;
 }
 
@@ -56,19 +57,22 @@ static swim_gait gait_of(double w1, double w2, int cycles, double amp)
 
 /* No fluid forces: angular momentum is conserved, theta = theta0 - I phi,
  * and nothing translates. Flap switches happen where phi_dot = 0, i.e. at
- * the middle of every lobe: an analytic event time. */
+ * the middle of every lobe: an analytic event time. Both methods; the
+ * samples test the dense output (RK8PD's own interpolant, swim_ode.h). */
 static void no_fluid_conserves_angular_momentum(void **state)
 {
     (void)state;
     double w[2][2] = {{5.0, 5.0}, {7.0, 3.0}};
-    for (int k = 0; k < 2; k++) {
+    for (int k = 0; k < 4; k++) {
         swim_robot rb;
         swim_sim_settings set;
         test_setup_paper(&rb, &set, 1e-12);
+        set.method = k < 2 ? SWIM_ODE_DOPRI5 : SWIM_ODE_RK8PD;
         rb.lift_coeff = rb.drag_coeff = 0;
         set.sample_dt = 0.013;
         swim_pose start = {0.1, -0.2, 0.3};
-        swim_gait g = gait_of(w[k][0], w[k][1], 4, A45);
+        const double *wk = w[k % 2];
+        swim_gait g = gait_of(wk[0], wk[1], 4, A45);
         record *r = run_recorded(&rb, A45, &set, &g, start);
         assert_true(r->n > 100);
         for (int i = 0; i < r->n; i++) {
@@ -78,12 +82,12 @@ static void no_fluid_conserves_angular_momentum(void **state)
             assert_true(s->x == 0.1 && s->y == -0.2 && s->vx == 0 && s->vy == 0);
         }
         /* switches at t0 + pi/(2 w1) and t0 + pi/w1 + pi/(2 w2) per cycle */
-        double T = M_PI / w[k][0] + M_PI / w[k][1];
+        double T = M_PI / wk[0] + M_PI / wk[1];
         assert_int_equal(r->n_switch, 8);
         for (int c = 0; c < 4; c++) {
-            assert_near(r->switch_t[2 * c], c * T + M_PI / (2 * w[k][0]), 1e-10);
+            assert_near(r->switch_t[2 * c], c * T + M_PI / (2 * wk[0]), 1e-10);
             assert_near(r->switch_t[2 * c + 1],
-                        c * T + M_PI / w[k][0] + M_PI / (2 * w[k][1]), 1e-10);
+                        c * T + M_PI / wk[0] + M_PI / (2 * wk[1]), 1e-10);
         }
         free(r);
     }
@@ -124,6 +128,7 @@ static void momentum_continuous_across_half_cycles(void **state)
                     left.theta_dot + I * left.phi_dot, 1e-9);
         r->n = 0;
     }
+    swim_sim_free(&sim);
     free(r);
 }
 
@@ -223,6 +228,39 @@ static void switch_times_converge(void **state)
         assert_near(loose->switch_t[i], tight->switch_t[i], 1e-7);
     free(tight);
     free(loose);
+}
+
+/* The two integrators are independent paths (DOPRI5 written here, GSL's
+ * rk8pd with its own dense output and event polish): on 20 cycles of a
+ * turning gait from rest, with lagged flaps too, they agree on the final
+ * state, on every switch time and on the cycle-mean heading. */
+static void integrators_agree(void **state)
+{
+    (void)state;
+    for (int lag = 0; lag < 2; lag++) {
+        swim_robot rb;
+        swim_sim_settings set;
+        test_setup_paper(&rb, &set, 1e-11);
+        rb.flap_open_time = lag ? 0.13 : 0.0;
+        swim_gait g = gait_of(7.0, 4.0, 20, A45);
+        swim_pose start = {0, 0, 0};
+        swim_cycle c[2];
+        record *r[2];
+        for (int m = 0; m < 2; m++) {
+            set.method = m ? SWIM_ODE_RK8PD : SWIM_ODE_DOPRI5;
+            r[m] = run_recorded(&rb, A45, &set, &g, start);
+            assert_int_equal(test_swim(&rb, A45, &set, 7.0, 4.0, 20, &c[m], NULL), SWIM_OK);
+        }
+        assert_int_equal(r[0]->n_switch, 40);
+        assert_int_equal(r[1]->n_switch, r[0]->n_switch);
+        for (int i = 0; i < r[0]->n_switch; i++)
+            assert_near(r[1]->switch_t[i], r[0]->switch_t[i], 1e-9);
+        for (int i = 0; i < SWIM_S_COUNT; i++)
+            assert_near(c[1].state_end[i], c[0].state_end[i], 1e-8);
+        assert_near(c[1].theta_mean, c[0].theta_mean, 1e-9);
+        free(r[0]);
+        free(r[1]);
+    }
 }
 
 /* model.md: symmetric gait, zero net heading change per cycle in the
@@ -330,6 +368,7 @@ int main(void)
         cmocka_unit_test(mirrored_input_mirrors_the_path),
         cmocka_unit_test(both_forms_agree),
         cmocka_unit_test(switch_times_converge),
+        cmocka_unit_test(integrators_agree),
         cmocka_unit_test(heading_change_signs),
         cmocka_unit_test(paper_reference_figures),
         cmocka_unit_test(startup_offset_persists),

@@ -28,7 +28,7 @@ static void values_arrive_in_si_units(void **state)
     const char *text = "[robot]\npreset = paper\nmass = 1.5 ; kg\n"
                        "flap_open_deg = 30\n[servo]\namplitude_deg = 40\n"
                        "[gait]\nsegment = 5 5 3\nsegment = 6 2.5 4\n"
-                       "[sim]\nrtol = 1e-9\nform = nondimensional\n"
+                       "[sim]\nrtol = 1e-9\nform = nondimensional\nintegrator = dopri5\n"
                        "[initial]\nx = 1\ny = -2\nheading_deg = 90\n";
     assert_int_equal(load(text, NULL, 0, &sc, &err), SWIM_OK);
     assert_near(sc.robot.mass, 1.5, 0);
@@ -40,6 +40,8 @@ static void values_arrive_in_si_units(void **state)
     assert_near(sc.gait.amplitude, 40 * DEG, 1e-15);
     assert_near(sc.sim.rtol, 1e-9, 0);
     assert_int_equal(sc.sim.form, SWIM_FORM_NONDIMENSIONAL);
+    assert_int_equal(sc.sim.method, SWIM_ODE_DOPRI5);
+    assert_int_equal(sc.steady.sim.method, SWIM_ODE_RK8PD); /* the default */
     assert_near(sc.sim.omega_ref, 5.0, 0);
     assert_near(sc.initial.theta, M_PI / 2, 1e-15);
     /* the map spans the servo's range unless told otherwise */
@@ -112,13 +114,15 @@ static const bad_case bad_cases[] = {
      "t.ini:3: [gait] omega1: give either omega1/omega2/cycles or segment lines"},
     {"[sim]\nrtol = 0\n", "t.ini:2: [sim] rtol: 0 is out of range"},
     {"[sim]\nform = both\n", "t.ini:2: [sim] form: 'both' is not dimensional or nondimensional"},
-    {"[sim]\nstep = 1\n", "t.ini:2: [sim] step: unknown key (known: rtol, atol, sample_dt, form, max_steps)"},
+    {"[sim]\nstep = 1\n", "t.ini:2: [sim] step: unknown key (known: integrator, rtol, atol, sample_dt, form, max_steps)"},
     {"[sim]\nmax_steps = 0\n", "t.ini:2: [sim] max_steps: '0' is not a whole number"},
     {"[initial]\nheading_deg = nan\n", "t.ini:2: [initial] heading_deg: 'nan' is not a finite number"},
     {"[initial]\nz = 1\n", "t.ini:2: [initial] z: unknown key"},
     {"[map]\npoints = 3\n", "t.ini:2: [map] points: '3' is not a whole number in 4..201"},
     {"[map]\nh0_points = 40\n", "t.ini:2: [map] h0_points: '40' is not a whole number in 4..33"},
     {"[map]\nmethod = secant\n", "t.ini:2: [map] method: 'secant' is not broyden, newton or forward"},
+    {"[map]\nintegrator = euler\n", "t.ini:2: [map] integrator: 'euler' is not rk8pd or dopri5"},
+    {"[sim]\nintegrator = RK8PD\n", "t.ini:2: [sim] integrator: 'RK8PD' is not rk8pd or dopri5"},
     {"[map]\nomega_min = 3\nomega_max = 2\n", "t.ini:3: [map] omega_max: omega_min 3 must be below omega_max 2"},
     {"[map]\nomega_min = 9\n", "t.ini:2: [map] omega_min: omega_min 9 must be below omega_max 7.38"},
     {"[map]\nresidual = 0\n", "t.ini:2: [map] residual: 0 is out of range"},
