@@ -176,6 +176,24 @@ swim_status swim_ode_dense(swim_ode *ode, double t, double *out)
     return SWIM_OK;
 }
 
+swim_status swim_ode_nudge(swim_ode *ode, double t_new)
+{
+    const int n = ode->n;
+    double dt = t_new - ode->t, f[SWIM_ODE_MAX_DIM], ym[SWIM_ODE_MAX_DIM];
+    swim_status st = swim_ode_eval(ode, ode->t, ode->y, f);
+    if (st != SWIM_OK)
+        return st;
+    for (int i = 0; i < n; i++)
+        ym[i] = ode->y[i] + 0.5 * dt * f[i];
+    if ((st = swim_ode_eval(ode, ode->t + 0.5 * dt, ym, f)) != SWIM_OK)
+        return st;
+    for (int i = 0; i < n; i++)
+        ode->y[i] += dt * f[i];
+    ode->t = t_new;
+    ode->f_valid = 0;
+    return SWIM_OK;
+}
+
 swim_status swim_ode_truncate(swim_ode *ode, double t_end)
 {
     double t_start = ode->truncated ? ode->t_base : ode->t_prev;

@@ -109,4 +109,10 @@ swim_status swim_ode_dense(swim_ode *ode, double t, double *out);
  * right-hand side is left to change. */
 swim_status swim_ode_truncate(swim_ode *ode, double t_end);
 
+/* Moves the state at ode->t to t_new (either side) with one explicit
+ * midpoint step, local error O(dt^3): for polishing an event time by a dt
+ * far below the step (two evaluations where a step again costs 13). Call
+ * swim_ode_restart before the next step. */
+swim_status swim_ode_nudge(swim_ode *ode, double t_new);
+
 #endif

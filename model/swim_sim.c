@@ -186,56 +186,57 @@ static swim_status locate_switch(swim_sim *sim, double a, double ga, double b,
 /* The first sign change of the switch function over the last step, checked
  * at the middle and the end, so that two switches inside one step are not
  * missed (steps are a small part of a lobe, so more would not find more).
- * A change at the middle seen on the quick form is confirmed on the
- * precise one. */
+ * The quick form finds the change (it is exact at the ends); the middle is
+ * read again on the precise form only when there is a change to bracket. */
 static swim_status find_switch(swim_sim *sim, int *found, double *t_switch)
 {
-    double a = sim->ode.t_prev, ga = switch_quick(sim, a);
-    swim_status st = SWIM_OK;
+    double a = sim->ode.t_prev, b = sim->ode.t, m = a + 0.5 * sim->ode.h_prev;
+    double ga = switch_quick(sim, a), gm = switch_quick(sim, m), gb = switch_quick(sim, b);
+    swim_status st;
     *found = 0;
     if (!(ga > 0))
         ga = 1e-300; /* restarted exactly on a switch */
-    for (int k = 1; k <= 2; k++) {
-        double b = k == 2 ? sim->ode.t : sim->ode.t_prev + 0.5 * sim->ode.h_prev;
-        double gb = switch_quick(sim, b);
-        if (gb < 0 && k == 1 && (st = switch_precise(sim, b, &gb)) != SWIM_OK)
-            return st;
-        if (gb < 0) {
-            *found = 1;
-            return locate_switch(sim, a, ga, b, gb, t_switch);
-        }
-        if (k == 1 && (st = switch_precise(sim, b, &gb)) != SWIM_OK)
-            return st;
-        if (gb > 0) {
-            a = b;
-            ga = gb;
-        }
+    if (!(gm < 0) && !(gb < 0))
+        return SWIM_OK;
+    if ((st = switch_precise(sim, m, &gm)) != SWIM_OK)
+        return st;
+    if (gm < 0) {
+        *found = 1;
+        return locate_switch(sim, a, ga, m, gm, t_switch);
     }
-    return SWIM_OK;
+    if (!(gb < 0))
+        return SWIM_OK; /* the quick form's dip at the middle was not there */
+    *found = 1;
+    return locate_switch(sim, m, gm > 0 ? gm : 1e-300, b, gb, t_switch);
 }
 
 /* Ends the step at the located switch. Where the dense output is less
- * accurate than the step (RK8PD's Hermite interpolant), Newton's method on
- * the state that stepping gives polishes the time: g' = s (h' - I phi_ddot),
- * with h' ~ theta_dot^2 vanishing at the root, so -s I phi_ddot suffices. */
+ * accurate than the step (RK8PD's interpolant), Newton's method on the state
+ * that stepping gives polishes the time: g' = s (h' - I phi_ddot), with
+ * h' ~ theta_dot^2 vanishing at the root, so -s I phi_ddot suffices. A small
+ * correction moves the state by a midpoint step (error O(dt^3), far below
+ * the tolerance for the dt the interpolant leaves); a large one, which a
+ * poor interpolant could ask for, cuts the step again. */
 static swim_status end_at_switch(swim_sim *sim, double *t_switch)
 {
-    swim_status st = swim_ode_truncate(&sim->ode, *t_switch);
-    double t_lo = sim->ode.truncated ? sim->ode.t_base : sim->ode.t_prev;
+    swim_ode *ode = &sim->ode;
+    swim_status st = swim_ode_truncate(ode, *t_switch);
+    double t_lo = ode->truncated ? ode->t_base : ode->t_prev;
     for (int it = 0; it < 4 && st == SWIM_OK; it++) {
         double phi, phi_dot;
         swim_lobe_eval(&sim->rhs.lobe, *t_switch, &phi, &phi_dot);
         double w = sim->rhs.lobe.omega;
-        double g = sim->rhs.mode * swim_theta_dot(&sim->rhs, *t_switch, sim->ode.y);
+        double g = sim->rhs.mode * swim_theta_dot(&sim->rhs, *t_switch, ode->y);
         double dg = sim->rhs.mode * sim->rhs.inertia_ratio * w * w * phi;
         if (!(dg != 0.0))
             break;
-        double t_new = *t_switch - g / dg;
-        if (!(fabs(t_new - *t_switch) > 1e-13 * fmax(1.0, fabs(*t_switch))) ||
-            !(t_new > t_lo && t_new <= sim->ode.t_reach))
+        double dt = -g / dg, t_new = *t_switch + dt;
+        if (!(fabs(dt) > 1e-13 * fmax(1.0, fabs(*t_switch))) ||
+            !(t_new > t_lo && t_new <= ode->t_reach))
             break;
         *t_switch = t_new;
-        st = swim_ode_truncate(&sim->ode, t_new);
+        st = fabs(dt) < 1e-4 * ode->h_prev ? swim_ode_nudge(ode, t_new)
+                                           : swim_ode_truncate(ode, t_new);
     }
     return st;
 }
