@@ -24,6 +24,7 @@ TMP=$(mktemp)
     echo "## The whole job: swim run"
     echo
     export SWIM_CACHE_DIR=build/bench/cache
+    rm -rf "$SWIM_CACHE_DIR" # so that the first run identifies the map
     bin/swim run scenarios/square.ini -d build/bench/first >/dev/null 2>&1
     bin/swim run scenarios/square.ini -d build/bench/second >/dev/null 2>&1
     for r in first second; do
