@@ -127,19 +127,19 @@ swim_status swim_ode_step_prologue(swim_ode *ode, double t_stop, double *span)
     return SWIM_OK;
 }
 
-double swim_ode_trial_step(const swim_ode *ode, double span, int *last)
+swim_status swim_ode_trial_step(const swim_ode *ode, double span, double *h, int *last)
 {
-    double h = ode->h;
-    if (ode->h_max > 0 && h > ode->h_max)
-        h = ode->h_max;
+    *h = ode->h;
+    if (ode->h_max > 0 && *h > ode->h_max)
+        *h = ode->h_max;
     *last = 0;
-    if (h >= span * 0.99) {
-        h = span;
+    if (*h >= span * 0.99) {
+        *h = span;
         *last = 1;
     }
-    if (h < 16 * DBL_EPSILON * fmax(fabs(ode->t), 1e-300) || h <= 0)
-        return 0.0;
-    return h;
+    if (*h < 16 * DBL_EPSILON * fmax(fabs(ode->t), 1e-300) || *h <= 0)
+        return SWIM_ERR_STEP_UNDERFLOW;
+    return SWIM_OK;
 }
 
 void swim_ode_accept(swim_ode *ode, double t, double h, double t_new,

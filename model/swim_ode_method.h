@@ -16,9 +16,10 @@ double swim_ode_norm(const swim_ode *ode, const double *v, const double *y0,
 /* Checks the request and makes f and the trial step ready; *span = t_stop - t. */
 swim_status swim_ode_step_prologue(swim_ode *ode, double t_stop, double *span);
 
-/* The trial step, landing on t_stop exactly (stretched by up to 1 % rather
- * than leave a sliver behind); *last says it lands. 0 below round-off. */
-double swim_ode_trial_step(const swim_ode *ode, double span, int *last);
+/* The trial step *h, landing on t_stop exactly (stretched by up to 1 %
+ * rather than leave a sliver behind); *last says it lands. Fails with
+ * SWIM_ERR_STEP_UNDERFLOW below round-off. */
+swim_status swim_ode_trial_step(const swim_ode *ode, double span, double *h, int *last);
 
 /* Bookkeeping of an accepted step from t to t_new of size h. */
 void swim_ode_accept(swim_ode *ode, double t, double h, double t_new,

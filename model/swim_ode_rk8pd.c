@@ -59,10 +59,9 @@ swim_status swim_rk8pd_step(swim_ode *ode, double t_stop)
 
     for (;;) {
         int last;
-        double h = swim_ode_trial_step(ode, span, &last);
-        double t = ode->t;
-        if (h == 0.0)
-            return SWIM_ERR_STEP_UNDERFLOW;
+        double h, t = ode->t;
+        if ((st = swim_ode_trial_step(ode, span, &h, &last)) != SWIM_OK)
+            return st;
         for (int i = 0; i < n; i++)
             y_new[i] = ode->y[i];
         int rc = gsl_odeiv2_step_apply(ode->engine, t, h, y_new, err, ode->f, f_new, &sys);
