@@ -75,9 +75,9 @@ static void summary(const swim_sim *sim, const swim_cycle *last,
         fputc('\n', stderr);
     }
     fprintf(stderr,
-            "integrator: %ld steps (%ld rejected), %ld rhs evaluations, %ld flap "
+            "integrator %s: %ld steps (%ld rejected), %ld rhs evaluations, %ld flap "
             "switches, %.3f s wall\n",
-            sim->counts.ode.steps, sim->counts.ode.rejected,
+            swim_ode_method_name(sim->set.method), sim->counts.ode.steps, sim->counts.ode.rejected,
             sim->counts.ode.rhs_evals, sim->counts.events, wall);
 }
 

@@ -48,6 +48,7 @@ then ok; else bad "forms disagree"; fi
 
 # The other integrator gives the same final row too.
 expect 0 "$SWIM" simulate scenarios/paper_fig3.ini -s gait.cycles=2 -s sim.integrator=dopri5 -o "$T/d.csv"
+grep -q '^integrator dopri5: [0-9]* steps' "$T/err" && ok || bad "the summary names the integrator"
 if paste -d, "$T/t.csv" "$T/d.csv" | tail -1 | awk -F, '{for (i = 1; i < 10; i++) if ((d = $i - $(i + 10)) > 1e-6 || d < -1e-6) exit 1}'
 then ok; else bad "integrators disagree"; fi
 printf '[sim]\nintegrator = rk4\n' >"$T/int.ini"
