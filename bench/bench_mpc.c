@@ -1,7 +1,7 @@
 /* The MPC's cost on the square course in closed loop against the full
  * model: solve time per cycle for each NLopt algorithm (horizon 6) and for
  * horizons 1..10 (default algorithm), as a share of the cruise period, and
- * the optimality gap: at every cycle, the cost the algorithm reached
+ * for each the optimality gap: at every cycle, the cost the algorithm reached
  * against the best of a dense multistart search of the same cost (LD_LBFGS
  * from 200 random starts and the usual ones), (J - J*) / J*. */
 #include <math.h>
@@ -167,14 +167,11 @@ int main(void)
             if (h != 6 && algs[a] != NLOPT_LD_LBFGS)
                 continue;
             row r;
-            run(algs[a], h, h == 6, &r);
-            printf("| %s | %d | %.0f | %.0f | %.4f %% | ", nlopt_algorithm_to_string(algs[a]), h,
-                   r.median_us, r.max_us, 100 * r.median_us / period_us);
-            if (h == 6)
-                printf("%.3f %% | %.2f %% | ", 100 * r.gap_median, 100 * r.gap_max);
-            else
-                printf("- | - | ");
-            printf("%.1f | %.2f | %.4f |\n", r.time, r.heading_rms, r.cross_rms);
+            run(algs[a], h, 1, &r);
+            printf("| %s | %d | %.0f | %.0f | %.4f %% | %.3f %% | %.2f %% | %.1f | %.2f | %.4f |\n",
+                   nlopt_algorithm_to_string(algs[a]), h, r.median_us, r.max_us,
+                   100 * r.median_us / period_us, 100 * r.gap_median, 100 * r.gap_max, r.time,
+                   r.heading_rms, r.cross_rms);
         }
     swim_map_free(&map);
     return 0;
