@@ -246,15 +246,16 @@ static int read_shard(const char *cmd, const char *path, campaign_id *id, swim_c
         return swim_cli_error(cmd, SWIM_EXIT_USAGE, "%s", err.msg);
     int line = 0, rc = SWIM_EXIT_OK, columns = 0;
     campaign_id mine = {{0}, -1, 0};
-    char *save = NULL;
-    for (char *ln = strtok_r(text, "\n", &save); ln && rc == SWIM_EXIT_OK;
-         ln = strtok_r(NULL, "\n", &save)) {
+    char *cursor = text;
+    for (char *ln; rc == SWIM_EXIT_OK && (ln = swim_next_line(&cursor));) {
         line++;
         if (line == 1) {
             if (strcmp(ln, FIRST) != 0)
                 rc = swim_cli_error(cmd, SWIM_EXIT_USAGE, "%s:1: not a swimctl campaign", path);
             continue;
         }
+        if (*ln == '\0')
+            continue;
         if (!columns && ln[0] == '#') {
             swim_header_kv kv;
             if (!swim_header_parse(ln, &kv))

@@ -122,6 +122,21 @@ swim_status swim_read_file(const char *path, char **text, size_t *size, swim_err
     return SWIM_OK;
 }
 
+char *swim_next_line(char **cursor)
+{
+    char *line = *cursor;
+    if (*line == '\0')
+        return NULL;
+    char *nl = strchr(line, '\n');
+    if (nl) {
+        *nl = '\0';
+        *cursor = nl + 1;
+    } else {
+        *cursor = line + strlen(line);
+    }
+    return line;
+}
+
 int swim_header_parse(const char *line, swim_header_kv *kv)
 {
     char k[64], v[128], extra[2];

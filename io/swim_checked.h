@@ -35,6 +35,12 @@ typedef struct {
     int line;
 } swim_header_kv;
 
+/* The next line of a NUL-terminated text at *cursor, cut at its newline
+ * (the text is written to); NULL at the end. Empty lines come back as "",
+ * so that a caller counting lines names the right one (strtok would skip
+ * them). */
+char *swim_next_line(char **cursor);
+
 /* Parses "# key = value"; 0 when the line is not of that form. */
 int swim_header_parse(const char *line, swim_header_kv *kv);
 

@@ -233,15 +233,16 @@ swim_status swim_map_parse(const char *name, const char *text, size_t size,
     copy[last] = '\0';
     int nh = 0, line = 0, rows = 0, columns_seen = 0;
     char cols[8192];
-    char *save = NULL;
-    for (char *ln = strtok_r(copy, "\n", &save); ln && st == SWIM_OK;
-         ln = strtok_r(NULL, "\n", &save)) {
+    char *cursor = copy;
+    for (char *ln; st == SWIM_OK && (ln = swim_next_line(&cursor));) {
         line++;
         if (line == 1) {
             if (strcmp(ln, FIRST_LINE) != 0)
                 st = fail_at(&r, 1, "not a swimctl map (first line '%.40s')", ln);
             continue;
         }
+        if (*ln == '\0')
+            continue;
         if (!columns_seen && ln[0] == '#') {
             if (nh == MAX_HEADER || !swim_header_parse(ln, &h[nh]))
                 st = fail_at(&r, line, "malformed header line");

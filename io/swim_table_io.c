@@ -205,14 +205,16 @@ static swim_status load_csv(const char *name, char *text, size_t size, const swi
     text[body] = '\0';
     swim_header_kv h[MAX_HEADER];
     int nh = 0, line = 0, rows = 0, columns = 0;
-    char *save = NULL;
-    for (char *ln = strtok_r(text, "\n", &save); ln; ln = strtok_r(NULL, "\n", &save)) {
+    char *cursor = text;
+    for (char *ln; (ln = swim_next_line(&cursor));) {
         line++;
         if (line == 1) {
             if (strcmp(ln, CSV_FIRST) != 0)
                 return swim_error_at(err, name, 1, "not a swimctl controller table");
             continue;
         }
+        if (*ln == '\0')
+            continue;
         if (!columns && ln[0] == '#') {
             if (nh == MAX_HEADER || !swim_header_parse(ln, &h[nh]))
                 return swim_error_at(err, name, line, "malformed header line");

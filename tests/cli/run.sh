@@ -202,6 +202,11 @@ grep -v '^#' "$T/camp.csv" >"$T/camp.rows"
 cmp -s "$T/merged.rows" "$T/camp.rows" && ok || bad "merged shards differ from the whole campaign"
 expect 2 "$SWIM" campaign-merge -o "$T/m2.csv" "$T/c1.csv"
 one_line_error "shards are missing"
+# a malformed row after a blank line is named by its own line number
+n=$(grep -n '^variant,' "$T/c1.csv" | cut -d: -f1)
+{ head -n "$n" "$T/c1.csv"; echo; echo 'not,a,row'; } >"$T/blank.csv"
+expect 2 "$SWIM" campaign-merge -o "$T/m4.csv" "$T/blank.csv" "$T/c2.csv"
+one_line_error "blank.csv:$((n + 2)): malformed row"
 expect 2 "$SWIM" campaign-merge -o "$T/m3.csv" "$T/c1.csv" "$T/c1.csv" "$T/c2.csv"
 one_line_error "is in more than one shard"
 expect 2 "$SWIM" campaign "$T/fw.ini" -n 4 --shard 3/2 -o "$T/c3.csv"
