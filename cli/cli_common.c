@@ -17,10 +17,12 @@ int swim_cli_error(const char *cmd, int code, const char *fmt, ...)
     return code;
 }
 
-int swim_cli_add_override(swim_cli_input *in, const char *assignment)
+int swim_cli_add_override(const char *cmd, swim_cli_input *in, const char *assignment)
 {
-    if (in->n_overrides >= SWIM_CLI_MAX_OVERRIDES)
+    if (in->n_overrides >= SWIM_CLI_MAX_OVERRIDES) {
+        swim_cli_error(cmd, SWIM_EXIT_USAGE, "too many -s overrides");
         return 0;
+    }
     in->overrides[in->n_overrides++] = assignment;
     return 1;
 }

@@ -27,8 +27,9 @@ void swim_cli_getopt_start(void);
  * returns SWIM_EXIT_USAGE when there is not exactly one. */
 int swim_cli_take_scenario(const char *cmd, int argc, char **argv, swim_cli_input *in);
 
-/* Adds a -s override; returns 0 when there are too many. */
-int swim_cli_add_override(swim_cli_input *in, const char *assignment);
+/* Adds a -s override; when there are too many, prints the error line and
+ * returns 0. */
+int swim_cli_add_override(const char *cmd, swim_cli_input *in, const char *assignment);
 
 /* Loads the scenario with its overrides; on failure prints the error line
  * and returns SWIM_EXIT_USAGE, else SWIM_EXIT_OK. */

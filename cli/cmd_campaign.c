@@ -136,8 +136,8 @@ int swim_cmd_campaign(int argc, char **argv)
     while ((c = getopt_long(argc, argv, "s:o:n:h", opts, NULL)) != -1) {
         switch (c) {
         case 's':
-            if (!swim_cli_add_override(&in, optarg))
-                return swim_cli_error(cmd, SWIM_EXIT_USAGE, "too many -s overrides");
+            if (!swim_cli_add_override(cmd, &in, optarg))
+                return SWIM_EXIT_USAGE;
             break;
         case 'o': out = optarg; break;
         case 'm': map_path = optarg; break;
