@@ -64,6 +64,28 @@ static double time_at(int m, double le)
     return best;
 }
 
+/* The right-hand side alone: ns per evaluation over a cycle's states,
+ * the floor under every method's time per evaluation. */
+static double rhs_ns(const double *y0)
+{
+    bench_problem p;
+    bench_problem_init(&p);
+    swim_lobe l = bench_lobe(0, 0.0);
+    bench_enter_lobe(&p, &l, 0.0, y0);
+    double f[BENCH_N], y[BENCH_N], sink = 0;
+    memcpy(y, y0, sizeof y);
+    const long n = 2000000;
+    double t0 = now();
+    for (long k = 0; k < n; k++) {
+        double t = l.t_start + (l.t_end - l.t_start) * (double)(k % 1000) / 1000;
+        y[SWIM_S_THETA] = y0[SWIM_S_THETA] + 1e-3 * (double)(k % 7);
+        swim_rhs(t, y, f, &p.rhs);
+        sink += f[SWIM_S_VX];
+    }
+    double ns = (now() - t0) / n * 1e9;
+    return isfinite(sink) ? ns : NAN;
+}
+
 int main(void)
 {
     double ref[BENCH_N], ref2[BENCH_N];
@@ -75,7 +97,10 @@ int main(void)
            "rad/s, %d cycles from rest; atol = rtol / 100.\n", BENCH_W1, BENCH_W2, BENCH_CYCLES);
     printf("Reference: ours (DOPRI5) and GSL rk8pd at rtol 1e-13 agree to %.1e (the error unit: max over "
            "x, y / 0.1 m, theta / 1 rad, h / 1 rad/s, v / 0.05 m/s).\n\n", agree);
-    printf("| method | rtol | error | rhs evals | steps | events | time (ms) |\n|---|---|---|---|---|---|---|\n");
+    printf("One right-hand side evaluation alone: %.0f ns (the same for every method).\n\n",
+           rhs_ns(ref));
+    printf("| method | rtol | error | rhs evals | steps | events | time (ms) | ns per evaluation |\n"
+           "|---|---|---|---|---|---|---|---|\n");
     for (int m = 0; m < NMETHODS; m++)
         for (int k = 0; k < NTOL; k++) {
             double rtol = pow(10.0, -3 - k);
@@ -97,10 +122,11 @@ int main(void)
             r->steps = p.steps;
             r->events = p.events;
             if (r->ok)
-                printf("| %s | %.0e | %.2e | %ld | %ld | %ld | %.3f |\n", names[m], rtol, r->error,
-                       r->rhs_evals, r->steps, r->events, 1e3 * r->seconds);
+                printf("| %s | %.0e | %.2e | %ld | %ld | %ld | %.3f | %.0f |\n", names[m], rtol,
+                       r->error, r->rhs_evals, r->steps, r->events, 1e3 * r->seconds,
+                       1e9 * r->seconds / (double)r->rhs_evals);
             else
-                printf("| %s | %.0e | failed | | | | |\n", names[m], rtol);
+                printf("| %s | %.0e | failed | | | | | |\n", names[m], rtol);
         }
     printf("\nAt matched error levels: time of each of ours over the best library method there "
            "(rkf45, rk8pd, msbdf, Adams, BDF)\n\n"
