@@ -20,8 +20,22 @@ DEP_LIBS   = $(shell pkg-config --libs inih nlopt libcjson gsl 2>/dev/null) -lm
 TEST_CFLAGS = $(shell pkg-config --cflags cmocka 2>/dev/null)
 TEST_LIBS   = $(shell pkg-config --libs cmocka 2>/dev/null)
 
-INCLUDES := -Imodel -Iio -Icli -Ictrl -Iplanner -Ifirmware -Ibench
+# The layers, enforced: each folder sees only the headers it may include
+# (README "Layout"). internal/ folders are private to their layer.
+INC_base     := -Ibase
+INC_model    := -Ibase -Imodel -Imodel/internal
+INC_planner  := -Ibase -Iplanner
+INC_ctrl     := -Ibase -Imodel -Ictrl -Ictrl/internal -Ifirmware
+INC_io       := -Ibase -Imodel -Ictrl -Iplanner -Iio -Ifirmware
+INC_firmware := -Ifirmware
+INC_ALL      := -Ibase -Imodel -Ictrl -Iplanner -Iio -Icli -Ifirmware
+INC_cli      := $(INC_ALL)
+INC_tests    := $(INC_ALL) -Imodel/internal -Ictrl/internal
+INC_bench    := $(INC_ALL) -Ibench
+# the include flags of a source file, by its top folder
+includes = $(INC_$(firstword $(subst /, ,$(1))))
 
+BASE_SRC  := $(wildcard base/*.c)
 MODEL_SRC := $(wildcard model/*.c)
 IO_SRC    := $(wildcard io/*.c)
 CLI_SRC   := $(wildcard cli/*.c)
@@ -36,7 +50,7 @@ V_san   := build/san
 objs = $(patsubst %.c,$(1)/%.o,$(2))
 
 .SECONDARY:
-.PHONY: all deps test unit-tests cli-tests firmware-tests regression-tests regress-update \
+.PHONY: all deps test unit-tests tsan-tests cli-tests firmware-tests regression-tests regress-update \
         fuzz fuzz-short valgrind firmware demo figures bench compare clean help
 .DEFAULT_GOAL := all
 
@@ -62,17 +76,17 @@ Q := $(if $(V),,@)
 $(V_plain)/%.o: %.c | build/deps.stamp
 	@mkdir -p $(dir $@)
 	@$(if $(V),true,echo "  CC      $<")
-	$(Q)$(CC) $(STD) $(WARN) $(OPT) $(OMP) $(INCLUDES) $(DEP_CFLAGS) $(TEST_CFLAGS) -MMD -MP -c $< -o $@
+	$(Q)$(CC) $(STD) $(WARN) $(OPT) $(OMP) $(call includes,$<) $(DEP_CFLAGS) $(TEST_CFLAGS) -MMD -MP -c $< -o $@
 
 $(V_san)/%.o: %.c | build/deps.stamp
 	@mkdir -p $(dir $@)
 	@$(if $(V),true,echo "  CC san  $<")
-	$(Q)$(CC) $(STD) $(WARN) -O1 -g $(OMP) $(SAN_FLAGS) $(INCLUDES) $(DEP_CFLAGS) $(TEST_CFLAGS) -MMD -MP -c $< -o $@
+	$(Q)$(CC) $(STD) $(WARN) -O1 -g $(OMP) $(SAN_FLAGS) $(call includes,$<) $(DEP_CFLAGS) $(TEST_CFLAGS) -MMD -MP -c $< -o $@
 
 CTRL_SRC  := $(wildcard ctrl/*.c)
 PLANNER_SRC := $(wildcard planner/*.c)
 FIRMWARE_SRC := firmware/swim_fw.c firmware/swim_fw_sine.c
-LIB_SRC := $(MODEL_SRC) $(CTRL_SRC) $(PLANNER_SRC) $(FIRMWARE_SRC) $(IO_SRC) $(filter-out cli/swim.c,$(CLI_SRC))
+LIB_SRC := $(BASE_SRC) $(MODEL_SRC) $(CTRL_SRC) $(PLANNER_SRC) $(FIRMWARE_SRC) $(IO_SRC) $(filter-out cli/swim.c,$(CLI_SRC))
 
 $(V_plain)/libswim.a: $(call objs,$(V_plain),$(LIB_SRC))
 	@rm -f $@
@@ -89,6 +103,22 @@ $(V_san)/bin/swim: $(V_san)/cli/swim.o $(V_san)/libswim.a
 	@mkdir -p $(dir $@)
 	$(Q)$(CC) $(OMP) $(SAN_FLAGS) -o $@ $^ $(DEP_LIBS)
 
+# ThreadSanitizer: clang with LLVM's OpenMP runtime, whose Archer tool tells
+# TSan about OpenMP's own synchronisation (libgomp would give false reports).
+V_tsan   := build/tsan
+TSAN_CC  := clang
+TSAN_FLAGS := -fsanitize=thread -fno-omit-frame-pointer
+ARCHER = $(firstword $(wildcard /usr/lib/llvm-*/lib/libarcher.so))
+TSAN_ENV = TSAN_OPTIONS='halt_on_error=1 ignore_noninstrumented_modules=1' \
+           OMP_TOOL_LIBRARIES=$(ARCHER) OMP_NUM_THREADS=2
+$(V_tsan)/%.o: %.c | build/deps.stamp
+	@mkdir -p $(dir $@)
+	@$(if $(V),true,echo "  CC tsan $<")
+	$(Q)$(TSAN_CC) $(STD) $(WARN) -O1 -g -fopenmp $(TSAN_FLAGS) $(call includes,$<) $(DEP_CFLAGS) $(TEST_CFLAGS) -MMD -MP -c $< -o $@
+$(V_tsan)/libswim.a: $(call objs,$(V_tsan),$(LIB_SRC))
+	@rm -f $@
+	$(Q)ar rcs $@ $^
+
 # ---- tests ---------------------------------------------------------------
 TEST_NAMES := $(notdir $(basename $(TEST_SRC)))
 PLAIN_TESTS := $(addprefix $(V_plain)/tests/,$(TEST_NAMES))
@@ -100,10 +130,26 @@ $(V_plain)/tests/%: $(V_plain)/tests/unit/%.o $(call objs,$(V_plain),$(TEST_SUPP
 $(V_san)/tests/%: $(V_san)/tests/unit/%.o $(call objs,$(V_san),$(TEST_SUPPORT)) $(V_san)/libswim.a
 	@mkdir -p $(dir $@)
 	$(Q)$(CC) $(OMP) $(SAN_FLAGS) -o $@ $^ $(DEP_LIBS) $(TEST_LIBS)
+$(V_tsan)/tests/%: $(V_tsan)/tests/unit/%.o $(call objs,$(V_tsan),$(TEST_SUPPORT)) $(V_tsan)/libswim.a
+	@mkdir -p $(dir $@)
+	$(Q)$(TSAN_CC) -fopenmp $(TSAN_FLAGS) -o $@ $^ $(DEP_LIBS) $(TEST_LIBS)
+$(V_tsan)/bin/swim: $(V_tsan)/cli/swim.o $(V_tsan)/libswim.a
+	@mkdir -p $(dir $@)
+	$(Q)$(TSAN_CC) -fopenmp $(TSAN_FLAGS) -o $@ $^ $(DEP_LIBS)
+TSAN_TESTS := $(addprefix $(V_tsan)/tests/,$(TEST_NAMES))
 
 test: build/deps.stamp
-	@$(MAKE) --no-print-directory unit-tests cli-tests firmware-tests regression-tests \
+	@$(MAKE) --no-print-directory unit-tests tsan-tests cli-tests firmware-tests regression-tests \
 	    fuzz-short valgrind
+
+# The unit tests and a map identification (OpenMP on 2 threads) under TSan.
+tsan-tests: $(TSAN_TESTS) $(V_tsan)/bin/swim
+	@[ -n "$(ARCHER)" ] || { echo "tsan-tests: LLVM's libarcher.so not found (libomp-dev)" >&2; exit 1; }
+	@$(TSAN_ENV) sh tests/run-unit.sh $(TSAN_TESTS)
+	@printf '[map]\npoints = 15\nh0_points = 5\n' >$(V_tsan)/identify.ini
+	@$(TSAN_ENV) $(V_tsan)/bin/swim identify $(V_tsan)/identify.ini -o $(V_tsan)/map.csv 2>$(V_tsan)/identify.log || \
+	    { cat $(V_tsan)/identify.log >&2; exit 1; }
+	@echo "tsan: unit tests and map identification on 2 threads, no data race"
 
 regression-tests: bin/swim
 	@sh tests/regression/run.sh bin/swim
@@ -205,11 +251,11 @@ firmware: build/deps.stamp build/fw-deps.stamp bin/swim
 FUZZ_CC := clang
 FUZZ_FLAGS := -std=c11 -D_DEFAULT_SOURCE -g -O1 -fopenmp -fsanitize=fuzzer-no-link,address,undefined
 V_fuzz := build/fuzz
-FUZZ_LIB_SRC := $(MODEL_SRC) $(IO_SRC) $(CTRL_SRC) $(PLANNER_SRC) $(FIRMWARE_SRC)
+FUZZ_LIB_SRC := $(BASE_SRC) $(MODEL_SRC) $(IO_SRC) $(CTRL_SRC) $(PLANNER_SRC) $(FIRMWARE_SRC)
 $(V_fuzz)/%.o: %.c | build/deps.stamp
 	@mkdir -p $(dir $@)
 	@$(if $(V),true,echo "  CC fuzz $<")
-	$(Q)$(FUZZ_CC) $(FUZZ_FLAGS) $(WARN) $(INCLUDES) $(DEP_CFLAGS) -MMD -MP -c $< -o $@
+	$(Q)$(FUZZ_CC) $(FUZZ_FLAGS) $(WARN) $(call includes,$<) $(DEP_CFLAGS) -MMD -MP -c $< -o $@
 $(V_fuzz)/fuzz_%: $(V_fuzz)/tests/fuzz/fuzz_%.o $(call objs,$(V_fuzz),$(FUZZ_LIB_SRC))
 	$(Q)$(FUZZ_CC) -fopenmp -fsanitize=fuzzer,address,undefined -o $@ $^ $(DEP_LIBS)
 

@@ -47,11 +47,17 @@ static void naive(const swim_robot *rb, const swim_map_grid *g,
     s.method = SWIM_STEADY_FORWARD;
     int n = g->points;
     double t = wall();
-#pragma omp parallel for schedule(dynamic)
-    for (int k = 0; k < n * n; k++) {
-        double rest[SWIM_Z_MAX] = {0};
-        swim_steady_solve(rb, M_PI / 4, &s, swim_map_node(g, k / n),
-                          swim_map_node(g, k % n), rest, NULL, &m.point[k]);
+#pragma omp parallel
+    {
+        swim_sim sim;
+        swim_steady_sim_init(&sim, rb, M_PI / 4, &s);
+#pragma omp for schedule(dynamic)
+        for (int k = 0; k < n * n; k++) {
+            double rest[SWIM_Z_MAX] = {0};
+            swim_steady_solve(&sim, &s, swim_map_node(g, k / n), swim_map_node(g, k % n), rest,
+                              NULL, &m.point[k]);
+        }
+        swim_sim_free(&sim);
     }
     summarise(&m, wall() - t, r);
     swim_map_free(&m);
@@ -117,6 +123,8 @@ int main(void)
            "| grid | dtheta max error (deg/cycle) | dforward max error (m) | offset max error (deg) |\n"
            "|---|---|---|---|\n");
     int sizes[3] = {11, 21, 41};
+    swim_sim sim;
+    swim_steady_sim_init(&sim, &rb, M_PI / 4, &s);
     for (int q = 0; q < 3; q++) {
         swim_map_grid gq = {1.0, 5.8 / (M_PI / 4), sizes[q], 9};
         swim_map_build(&m, &rb, M_PI / 4, 5.8, &gq, &s, NULL, NULL);
@@ -127,7 +135,7 @@ int main(void)
                 double w1 = 0.5 * (swim_map_node(&gq, i) + swim_map_node(&gq, i + 1));
                 double w2 = 0.5 * (swim_map_node(&gq, j) + swim_map_node(&gq, j + 1));
                 swim_steady_cycle c;
-                swim_steady_solve(&rb, M_PI / 4, &s, w1, w2, rest, NULL, &c);
+                swim_steady_solve(&sim, &s, w1, w2, rest, NULL, &c);
                 e0 = fmax(e0, fabs(swim_map_eval(&m, SWIM_MAP_DTHETA, w1, w2, 0, 0) - c.dtheta));
                 e1 = fmax(e1, fabs(swim_map_eval(&m, SWIM_MAP_DFORWARD, w1, w2, 0, 0) - c.dforward));
                 e2 = fmax(e2, fabs(swim_map_eval(&m, SWIM_MAP_OFFSET, w1, w2, 0, 0) - c.offset));
@@ -136,5 +144,6 @@ int main(void)
                e2 * 180 / M_PI);
         swim_map_free(&m);
     }
+    swim_sim_free(&sim);
     return 0;
 }

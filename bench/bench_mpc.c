@@ -27,7 +27,7 @@ static double now_us(void)
 typedef struct {
     swim_mpc *m;
     double ref;
-    swim_mpc_line leg;
+    swim_line leg;
 } problem;
 
 static double cost(unsigned n, const double *u, double *g, void *data)
@@ -38,7 +38,7 @@ static double cost(unsigned n, const double *u, double *g, void *data)
 }
 
 /* The best cost a dense multistart search finds for the MPC's problem now. */
-static double global_best(swim_mpc *m, int horizon, double ref, const swim_mpc_line *leg,
+static double global_best(swim_mpc *m, int horizon, double ref, const swim_line *leg,
                           swim_rng *rng)
 {
     int n = 2 * horizon;
@@ -93,7 +93,11 @@ static void run(nlopt_algorithm alg, int horizon, int with_gap, row *out)
     set.algorithm = alg;
     set.horizon = horizon;
     set.max_time = 0;
-    swim_mpc *m = swim_mpc_new(&map, &table, &set);
+    swim_mpc *m;
+    if (swim_mpc_new(&map, &table, &set, &m) != SWIM_OK) {
+        fprintf(stderr, "bench_mpc: %s refused\n", nlopt_algorithm_to_string(alg));
+        exit(1);
+    }
     swim_robot rb;
     swim_robot_preset("paper", &rb);
     swim_sim_settings ss;
@@ -109,7 +113,7 @@ static void run(nlopt_algorithm alg, int horizon, int with_gap, row *out)
     int k = 0;
     for (; k < 400 && swim_sim_time(&sim) < 300; k++) {
         double ref;
-        swim_mpc_line leg;
+        swim_line leg;
         int target;
         if (swim_course_from_route(&route, x, y, NAN, &ref, &leg, &target))
             break;
@@ -125,8 +129,8 @@ static void run(nlopt_algorithm alg, int horizon, int with_gap, row *out)
         swim_sim_cycle(&sim, d.omega1, d.omega2, NULL, &c);
         x = c.state_end[SWIM_S_X];
         y = c.state_end[SWIM_S_Y];
-        double e = remainder(ref - c.theta_mean, 2 * M_PI);
-        double cr = -(x - leg.ax) * leg.uy + (y - leg.ay) * leg.ux;
+        double e = swim_wrap_angle(ref - c.theta_mean);
+        double cr = swim_cross_track(&leg, x, y);
         sh += e * e;
         sc += cr * cr;
         swim_mpc_observe(m, c.theta_mean, x, y);

@@ -30,8 +30,8 @@ static int solve(int m, double rtol, double *y, bench_problem *p)
 {
     bench_problem_init(p);
     switch (m) {
-    case OURS: return bench_ours(SWIM_ODE_RK8PD, rtol, y, p);
-    case OURS_DOPRI5: return bench_ours(SWIM_ODE_DOPRI5, rtol, y, p);
+    case OURS: return bench_ours(swim_ode_rk8pd, rtol, y, p);
+    case OURS_DOPRI5: return bench_ours(swim_ode_dopri5, rtol, y, p);
     case RKF45: return bench_gsl("rkf45", rtol, y, p);
     case RK8PD: return bench_gsl("rk8pd", rtol, y, p);
     case MSBDF: return bench_gsl("msbdf", rtol, y, p);

@@ -1,3 +1,4 @@
+/* The benchmark's problem: the full model's right-hand side and our driver on it. */
 #include "ode_problem.h"
 
 #include <math.h>
@@ -52,13 +53,13 @@ double bench_error(const double *y, const double *ref)
 
 /* Ours: the project's driver, as swim simulate runs it, with either
  * integrator. */
-int bench_ours(swim_ode_method method, double rtol, double *y, bench_problem *p)
+int bench_ours(const swim_ode_type *method, double rtol, double *y, bench_problem *p)
 {
     swim_robot r;
     swim_robot_preset("paper", &r);
     swim_sim_settings s;
     swim_sim_settings_default(&s);
-    s.method = method;
+    s.integrator = method;
     s.rtol = rtol;
     s.atol = rtol * 1e-2;
     s.sample_dt = 0;

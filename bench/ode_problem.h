@@ -44,7 +44,7 @@ typedef struct {
 
 /* The integrators compared: each fills y (the final state) and the counts;
  * returns 0 on success. */
-int bench_ours(swim_ode_method method, double rtol, double *y, bench_problem *p);
+int bench_ours(const swim_ode_type *method, double rtol, double *y, bench_problem *p);
 int bench_gsl(const char *method, double rtol, double *y, bench_problem *p);
 int bench_cvode(int bdf, double rtol, double *y, bench_problem *p);
 

@@ -1,3 +1,4 @@
+/* Campaign variants drawn from a seed, their CSV rows and the summary table. */
 #include "campaign.h"
 
 #include <math.h>
@@ -30,8 +31,10 @@ void swim_variant_draw(unsigned long campaign_seed, int index, swim_point start,
         if (i > 0)
             heading += uniform(&r, -150, 150) * M_PI / 180;
         double len = uniform(&r, 0.4, 1.2);
-        p.x += -sin(heading) * len;
-        p.y += cos(heading) * len;
+        double ux, uy;
+        swim_heading_dir(heading, &ux, &uy);
+        p.x += ux * len;
+        p.y += uy * len;
         v->wp[i] = p;
     }
     double c = uniform(&r, 0, 0.3 * top_speed), dir = uniform(&r, -M_PI, M_PI);

@@ -1,3 +1,4 @@
+/* What every subcommand shares: errors, options, scenario loading, folders. */
 #include "cli_common.h"
 
 #include <errno.h>
@@ -67,10 +68,10 @@ int swim_cli_make_dirs(const char *path)
     return mkdir(buf, 0755) != 0 && errno != EEXIST ? -1 : 0;
 }
 
-int swim_cli_bad_option(const char *cmd, char **argv, int optind)
+int swim_cli_bad_option(const char *cmd, char **argv, int next)
 {
     return swim_cli_error(cmd, SWIM_EXIT_USAGE, "bad option '%s' (see swim %s --help)",
-                          argv[optind - 1], cmd);
+                          argv[next - 1], cmd);
 }
 
 void swim_cli_getopt_start(void)

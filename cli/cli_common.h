@@ -43,7 +43,7 @@ void swim_cli_progress(void *user, const char *stage, int done, int total);
 int swim_cli_make_dirs(const char *path);
 
 /* "-s" and the error for an unknown option, shared by every command. */
-int swim_cli_bad_option(const char *cmd, char **argv, int optind);
+int swim_cli_bad_option(const char *cmd, char **argv, int next);
 
 /* Human-readable integration failure with the time it happened. */
 int swim_cli_run_failed(const char *cmd, swim_status st, double t);

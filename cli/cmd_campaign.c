@@ -11,9 +11,9 @@
 #include "cli_common.h"
 #include "course.h"
 #include "map_cache.h"
+#include "run_setup.h"
 #include "swim_checked.h"
 #include "swim_table_gen.h"
-#include "table_controller.h"
 
 static const char *const help =
     "usage: swim campaign SCENARIO -n N [--seed S] -o campaign.csv [--shard K/M]\n"
@@ -41,8 +41,31 @@ typedef struct {
     const swim_scenario *sc;
     const swim_map *map;
     const swim_turn_table *turns;
-    const swim_table *table;
+    const swim_table_values *table;
 } shared;
+
+/* The loop of variant v: the scenario's, with the variant's plant, current
+ * and sensor, no samples and no time budget for the MPC. */
+static void variant_loop(const shared *sh, const swim_variant *v, double lower,
+                         swim_loop_config *cfg, swim_ctrl_config *cc)
+{
+    swim_cli_loop_config(sh->sc, cfg);
+    cfg->plant.lift_coeff *= v->lift_scale;
+    cfg->plant.drag_coeff *= v->drag_scale;
+    cfg->plant.inertia_total *= v->inertia_scale;
+    cfg->plant.flap_open_time = v->flap_open_time;
+    cfg->sim.sample_dt = 0;
+    cfg->sim.current_x = v->current_x;
+    cfg->sim.current_y = v->current_y;
+    cfg->set.heading_noise = v->heading_noise;
+    cfg->set.heading_bias = 0;
+    cfg->set.seed = (long)v->seed;
+    cfg->set.max_time = 3 * lower + 60;
+    cfg->set.hold_cycles = 0;
+    swim_cli_ctrl_config(sh->sc, sh->map, sh->turns, sh->table, cc);
+    cc->mpc.max_time = 0; /* reproducible: the evaluations bound it */
+    cc->schedule = NULL;  /* open: the cruise gait */
+}
 
 /* Swims variant v with every kind; rows[k] for kind k. */
 static swim_status run_variant(const shared *sh, const swim_variant *v, swim_campaign_row *rows)
@@ -53,40 +76,23 @@ static swim_status run_variant(const shared *sh, const swim_variant *v, swim_cam
         swim_point start = {sc->initial.x, sc->initial.y};
         swim_route_init(&route, &sc->route, start, v->wp, v->n_wp);
         swim_course course = {swim_course_from_route, &route};
-        swim_loop_settings s;
-        memset(&s, 0, sizeof s);
-        swim_ctrl_kind_parse(swim_campaign_kinds[k], &s.kind);
-        s.map = sh->map;
-        s.table = sh->turns;
-        s.mpc = sc->mpc;
-        s.mpc.max_time = 0; /* reproducible: no time budget (the evaluations bound it) */
-        s.pid = sc->pid;
-        s.plant = sc->plant;
-        s.plant.lift_coeff *= v->lift_scale;
-        s.plant.drag_coeff *= v->drag_scale;
-        s.plant.inertia_total *= v->inertia_scale;
-        s.plant.flap_open_time = v->flap_open_time;
-        s.amplitude = sc->servo.amplitude;
-        s.sim = sc->sim;
-        s.sim.sample_dt = 0;
-        s.sim.current_x = v->current_x;
-        s.sim.current_y = v->current_y;
-        s.start = sc->initial;
-        s.heading_noise = v->heading_noise;
-        s.seed = v->seed;
         double lower = swim_route_length(&route) / sh->turns->top_speed;
-        s.max_time = 3 * lower + 60;
-        if (s.kind == SWIM_CTRL_TABLE &&
-            swim_table_controller_from(sh->table, &s.external) != SWIM_OK)
-            return SWIM_ERR_NOMEM;
-        swim_loop_result r;
-        swim_status st = swim_loop_run(&s, &course, &r);
-        if (s.kind == SWIM_CTRL_TABLE)
-            swim_cli_table_controller_free(&s.external);
-        if (st != SWIM_OK && st != SWIM_ERR_NOMEM)
-            r.completed = 0; /* the plant failed: a failed variant, not a failed campaign */
-        else if (st == SWIM_ERR_NOMEM)
+        swim_loop_config cfg;
+        swim_ctrl_config cc;
+        variant_loop(sh, v, lower, &cfg, &cc);
+        swim_controller *ctrl;
+        char why[200];
+        swim_status st = swim_controller_new(swim_controller_type_find(swim_campaign_kinds[k]),
+                                             &cc, &ctrl, why, sizeof why);
+        if (st != SWIM_OK)
             return st;
+        swim_loop_result r;
+        st = swim_loop_run(&cfg, ctrl, &course, &r);
+        swim_controller_free(ctrl);
+        if (st == SWIM_ERR_NOMEM)
+            return st;
+        if (st != SWIM_OK)
+            r.completed = 0; /* the plant failed: a failed variant, not a failed campaign */
         swim_campaign_row *row = &rows[k];
         row->variant = v->index;
         row->kind = swim_campaign_kinds[k];
@@ -119,7 +125,24 @@ static int write_csv(const char *cmd, const char *path, const char *scenario, lo
     return SWIM_EXIT_OK;
 }
 
-int swim_cmd_campaign(int argc, char **argv)
+typedef struct {
+    swim_cli_input in;
+    const char *out, *map_path;
+    long n, seed, shard_k, shard_m;
+} campaign_args;
+
+static int parse_shard(const char *cmd, const char *text, campaign_args *a)
+{
+    char k[32], m[32], extra;
+    if (sscanf(text, "%31[0-9]/%31[0-9]%c", k, m, &extra) != 2 ||
+        !swim_parse_int(k, 1, 100000, &a->shard_k) || !swim_parse_int(m, 1, 100000, &a->shard_m) ||
+        a->shard_k > a->shard_m)
+        return swim_cli_error(cmd, SWIM_EXIT_USAGE, "--shard needs K/M with 1 <= K <= M");
+    return SWIM_EXIT_OK;
+}
+
+/* -1 after --help. */
+static int parse_options(const char *cmd, int argc, char **argv, campaign_args *a)
 {
     static const struct option opts[] = {
         {"set", required_argument, 0, 's'},   {"output", required_argument, 0, 'o'},
@@ -127,104 +150,135 @@ int swim_cmd_campaign(int argc, char **argv)
         {"map", required_argument, 0, 'm'},   {"help", no_argument, 0, 'h'},
         {0, 0, 0, 0},
     };
-    const char *cmd = "campaign";
-    swim_cli_input in = {0};
-    const char *out = NULL, *map_path = NULL;
-    long n = 0, seed = 1, shard_k = 1, shard_m = 1;
     int c;
     swim_cli_getopt_start();
     while ((c = getopt_long(argc, argv, "s:o:n:h", opts, NULL)) != -1) {
         switch (c) {
         case 's':
-            if (!swim_cli_add_override(cmd, &in, optarg))
+            if (!swim_cli_add_override(cmd, &a->in, optarg))
                 return SWIM_EXIT_USAGE;
             break;
-        case 'o': out = optarg; break;
-        case 'm': map_path = optarg; break;
+        case 'o': a->out = optarg; break;
+        case 'm': a->map_path = optarg; break;
         case 'n':
-            if (!swim_parse_int(optarg, 1, 1000000, &n))
+            if (!swim_parse_int(optarg, 1, 1000000, &a->n))
                 return swim_cli_error(cmd, SWIM_EXIT_USAGE, "-n needs a whole number in 1..1000000");
             break;
         case 'r':
-            if (!swim_parse_int(optarg, 0, 2147483647L, &seed))
+            if (!swim_parse_int(optarg, 0, 2147483647L, &a->seed))
                 return swim_cli_error(cmd, SWIM_EXIT_USAGE, "--seed needs a whole number >= 0");
             break;
-        case 'k': {
-            char a[32], b[32], extra;
-            if (sscanf(optarg, "%31[0-9]/%31[0-9]%c", a, b, &extra) != 2 ||
-                !swim_parse_int(a, 1, 100000, &shard_k) || !swim_parse_int(b, 1, 100000, &shard_m) ||
-                shard_k > shard_m)
-                return swim_cli_error(cmd, SWIM_EXIT_USAGE, "--shard needs K/M with 1 <= K <= M");
+        case 'k':
+            if (parse_shard(cmd, optarg, a) != SWIM_EXIT_OK)
+                return SWIM_EXIT_USAGE;
             break;
-        }
-        case 'h': fputs(help, stdout); return SWIM_EXIT_OK;
+        case 'h': fputs(help, stdout); return -1;
         default:
             return swim_cli_bad_option(cmd, argv, optind);
         }
     }
-    if (swim_cli_take_scenario(cmd, argc, argv, &in) != SWIM_EXIT_OK)
+    if (swim_cli_take_scenario(cmd, argc, argv, &a->in) != SWIM_EXIT_OK)
         return SWIM_EXIT_USAGE;
-    if (n < 1 || !out)
+    if (a->n < 1 || !a->out)
         return swim_cli_error(cmd, SWIM_EXIT_USAGE, "-n N and -o campaign.csv are required");
-    swim_scenario *sc = malloc(sizeof *sc);
-    swim_table *table = malloc(sizeof *table);
-    if (!sc || !table) {
-        free(sc);
-        free(table);
-        return swim_cli_error(cmd, SWIM_EXIT_RUN, "out of memory");
+    return SWIM_EXIT_OK;
+}
+
+/* The variants of this shard, in parallel; rows[j * kinds + k]. */
+static int run_variants(const char *cmd, const campaign_args *a, const shared *sh, long mine,
+                        swim_campaign_row *rows)
+{
+    swim_point start = {sh->sc->initial.x, sh->sc->initial.y};
+    int done = 0, failed = 0, tty = isatty(2);
+#pragma omp parallel for schedule(dynamic)
+    for (long j = 0; j < mine; j++) {
+        swim_variant v;
+        swim_variant_draw((unsigned long)a->seed, (int)(a->shard_k - 1 + j * a->shard_m), start,
+                          sh->turns->top_speed, &v);
+        if (run_variant(sh, &v, rows + j * SWIM_CAMPAIGN_KINDS) != SWIM_OK) {
+#pragma omp atomic
+            failed++;
+        }
+#pragma omp critical(swim_campaign_progress)
+        {
+            done++;
+            if (tty)
+                swim_cli_progress(NULL, "campaign", done, (int)mine);
+        }
     }
-    int rc = swim_cli_load(cmd, &in, sc);
+    if (failed)
+        return swim_cli_error(cmd, SWIM_EXIT_RUN, "out of memory in %d variants", failed);
+    return SWIM_EXIT_OK;
+}
+
+/* The table every variant's kind = table runs: the scenario's, quantised
+ * as swim export writes it. */
+static int campaign_table(const char *cmd, const swim_scenario *sc, const swim_map *map,
+                          const swim_turn_table *turns, swim_table_values *values)
+{
+    swim_table *t = malloc(sizeof *t);
+    int bad;
+    double bad_value, top = sc->servo.max_rate / sc->servo.amplitude;
+    int rc = t && swim_table_generate(map, turns, &sc->mpc, 33, 9, t) == SWIM_OK &&
+                     swim_table_quantise(t, SWIM_TABLE_Q15, map->grid.omega_min, top, values, &bad,
+                                         &bad_value) == SWIM_OK
+                 ? SWIM_EXIT_OK
+                 : swim_cli_error(cmd, SWIM_EXIT_RUN, "the controller table could not be made");
+    free(t);
+    return rc;
+}
+
+/* With the scenario loaded: the map, its inverse, the table, the variants. */
+static int run_campaign(const char *cmd, const campaign_args *a, const swim_scenario *sc,
+                        swim_table_values *values)
+{
     swim_map map;
-    int have_map = 0;
+    int rc = swim_cli_obtain_map(cmd, sc, a->map_path, &map);
+    if (rc != SWIM_EXIT_OK)
+        return rc;
     swim_turn_table turns;
-    if (rc == SWIM_EXIT_OK && (rc = swim_cli_obtain_map(cmd, sc, map_path, &map)) == SWIM_EXIT_OK)
-        have_map = 1;
-    if (rc == SWIM_EXIT_OK && (swim_turn_table_build(&turns, &map) != SWIM_OK ||
-                               swim_table_generate(&map, &turns, &sc->mpc, 33, 9, table) != SWIM_OK))
-        rc = swim_cli_error(cmd, SWIM_EXIT_RUN, "the map's inverse or the table could not be made");
-    long mine = (n - (shard_k - 1) + shard_m - 1) / shard_m; /* variants of this shard */
+    if (swim_turn_table_build(&turns, &map) != SWIM_OK)
+        rc = swim_cli_error(cmd, SWIM_EXIT_RUN, "the map's inverse could not be made");
+    if (rc == SWIM_EXIT_OK)
+        rc = campaign_table(cmd, sc, &map, &turns, values);
+    long mine = (a->n - (a->shard_k - 1) + a->shard_m - 1) / a->shard_m; /* variants of this shard */
     swim_campaign_row *rows = NULL;
     if (rc == SWIM_EXIT_OK && !(rows = calloc((size_t)mine * SWIM_CAMPAIGN_KINDS, sizeof *rows)))
         rc = swim_cli_error(cmd, SWIM_EXIT_RUN, "out of memory");
-    if (rc == SWIM_EXIT_OK) {
-        shared sh = {sc, &map, &turns, table};
-        swim_point start = {sc->initial.x, sc->initial.y};
-        int done = 0, failed = 0, tty = isatty(2);
-#pragma omp parallel for schedule(dynamic)
-        for (long j = 0; j < mine; j++) {
-            swim_variant v;
-            swim_variant_draw((unsigned long)seed, (int)(shard_k - 1 + j * shard_m), start,
-                              turns.top_speed, &v);
-            if (run_variant(&sh, &v, rows + j * SWIM_CAMPAIGN_KINDS) != SWIM_OK) {
-#pragma omp atomic
-                failed++;
-            }
-#pragma omp critical(swim_campaign_progress)
-            {
-                done++;
-                if (tty)
-                    swim_cli_progress(NULL, "campaign", done, (int)mine);
-            }
-        }
-        if (failed)
-            rc = swim_cli_error(cmd, SWIM_EXIT_RUN, "out of memory in %d variants", failed);
-    }
+    shared sh = {sc, &map, &turns, values};
+    if (rc == SWIM_EXIT_OK)
+        rc = run_variants(cmd, a, &sh, mine, rows);
     if (rc == SWIM_EXIT_OK) {
         char shard[64];
-        snprintf(shard, sizeof shard, "%ld/%ld", shard_k, shard_m);
-        rc = write_csv(cmd, out, sc->path, n, (unsigned long)seed, shard, rows,
+        snprintf(shard, sizeof shard, "%ld/%ld", a->shard_k, a->shard_m);
+        rc = write_csv(cmd, a->out, sc->path, a->n, (unsigned long)a->seed, shard, rows,
                        mine * SWIM_CAMPAIGN_KINDS);
     }
     if (rc == SWIM_EXIT_OK) {
         printf("campaign %s: %ld variants (shard %ld/%ld of %ld), seed %ld\n\n", sc->path, mine,
-               shard_k, shard_m, n, seed);
+               a->shard_k, a->shard_m, a->n, a->seed);
         swim_campaign_summary(stdout, rows, (int)(mine * SWIM_CAMPAIGN_KINDS));
     }
     free(rows);
-    if (have_map)
-        swim_map_free(&map);
+    swim_map_free(&map);
+    return rc;
+}
+
+int swim_cmd_campaign(int argc, char **argv)
+{
+    const char *cmd = "campaign";
+    campaign_args a = {.seed = 1, .shard_k = 1, .shard_m = 1};
+    int rc = parse_options(cmd, argc, argv, &a);
+    if (rc != SWIM_EXIT_OK)
+        return rc < 0 ? SWIM_EXIT_OK : rc;
+    swim_scenario *sc = malloc(sizeof *sc);
+    swim_table_values *values = malloc(sizeof *values);
+    if (!sc || !values)
+        rc = swim_cli_error(cmd, SWIM_EXIT_RUN, "out of memory");
+    if (rc == SWIM_EXIT_OK && (rc = swim_cli_load(cmd, &a.in, sc)) == SWIM_EXIT_OK)
+        rc = run_campaign(cmd, &a, sc, values);
     free(sc);
-    free(table);
+    free(values);
     return rc;
 }
 
@@ -236,6 +290,49 @@ typedef struct {
     unsigned long seed;
 } campaign_id;
 
+/* Room for one more row. */
+static int grow(const char *cmd, swim_campaign_row **rows, char (**kinds)[16], long count,
+                long *cap)
+{
+    if (count < *cap)
+        return SWIM_EXIT_OK;
+    long nc = *cap ? 2 * *cap : 1024;
+    swim_campaign_row *r = realloc(*rows, sizeof **rows * nc);
+    if (r)
+        *rows = r;
+    char(*k)[16] = realloc(*kinds, sizeof **kinds * nc);
+    if (k)
+        *kinds = k;
+    if (!r || !k)
+        return swim_cli_error(cmd, SWIM_EXIT_RUN, "out of memory");
+    *cap = nc;
+    return SWIM_EXIT_OK;
+}
+
+/* The campaign a shard's header names; another campaign's shard is refused. */
+static int shard_id(const char *cmd, const swim_checked_reader *cr, campaign_id *id,
+                    campaign_id *mine)
+{
+    *mine = (campaign_id){{0}, -1, 0};
+    const swim_header_kv *h;
+    if ((h = swim_header_find(cr->header, cr->n_header, "campaign.scenario")))
+        snprintf(mine->scenario, sizeof mine->scenario, "%s", h->value);
+    if ((h = swim_header_find(cr->header, cr->n_header, "campaign.variants")))
+        mine->variants = strtol(h->value, NULL, 10);
+    if ((h = swim_header_find(cr->header, cr->n_header, "campaign.seed")))
+        mine->seed = strtoul(h->value, NULL, 10);
+    if (strcmp(cr->columns, SWIM_CAMPAIGN_COLUMNS) != 0)
+        return swim_cli_error(cmd, SWIM_EXIT_USAGE, "%s:%d: expected the column line", cr->name,
+                              cr->columns_line);
+    if (id->variants < 0)
+        *id = *mine;
+    else if (strcmp(id->scenario, mine->scenario) || id->variants != mine->variants ||
+             id->seed != mine->seed)
+        return swim_cli_error(cmd, SWIM_EXIT_USAGE, "%s: another campaign (scenario, variants or "
+                              "seed differ from the first file)", cr->name);
+    return SWIM_EXIT_OK;
+}
+
 static int read_shard(const char *cmd, const char *path, campaign_id *id, swim_campaign_row **rows,
                       char (**kinds)[16], long *count, long *cap)
 {
@@ -244,64 +341,24 @@ static int read_shard(const char *cmd, const char *path, campaign_id *id, swim_c
     swim_error err;
     if (swim_read_file(path, &text, &size, &err) != SWIM_OK)
         return swim_cli_error(cmd, SWIM_EXIT_USAGE, "%s", err.msg);
-    int line = 0, rc = SWIM_EXIT_OK, columns = 0;
-    campaign_id mine = {{0}, -1, 0};
-    char *cursor = text;
-    for (char *ln; rc == SWIM_EXIT_OK && (ln = swim_next_line(&cursor));) {
-        line++;
-        if (line == 1) {
-            if (strcmp(ln, FIRST) != 0)
-                rc = swim_cli_error(cmd, SWIM_EXIT_USAGE, "%s:1: not a swimctl campaign", path);
-            continue;
-        }
-        if (*ln == '\0')
-            continue;
-        if (!columns && ln[0] == '#') {
-            swim_header_kv kv;
-            if (!swim_header_parse(ln, &kv))
-                rc = swim_cli_error(cmd, SWIM_EXIT_USAGE, "%s:%d: malformed header line", path, line);
-            else if (strcmp(kv.key, "campaign.scenario") == 0)
-                snprintf(mine.scenario, sizeof mine.scenario, "%s", kv.value);
-            else if (strcmp(kv.key, "campaign.variants") == 0)
-                mine.variants = strtol(kv.value, NULL, 10);
-            else if (strcmp(kv.key, "campaign.seed") == 0)
-                mine.seed = strtoul(kv.value, NULL, 10);
-            continue;
-        }
-        if (!columns) {
-            columns = 1;
-            if (strcmp(ln, SWIM_CAMPAIGN_COLUMNS) != 0)
-                rc = swim_cli_error(cmd, SWIM_EXIT_USAGE, "%s:%d: expected the column line", path, line);
-            else if (id->variants < 0)
-                *id = mine;
-            else if (strcmp(id->scenario, mine.scenario) || id->variants != mine.variants ||
-                     id->seed != mine.seed)
-                rc = swim_cli_error(cmd, SWIM_EXIT_USAGE, "%s: another campaign (scenario, "
-                                    "variants or seed differ from the first file)", path);
-            continue;
-        }
-        if (*count == *cap) {
-            long nc = *cap ? 2 * *cap : 1024;
-            swim_campaign_row *r = realloc(*rows, sizeof **rows * nc);
-            char(*k)[16] = realloc(*kinds, sizeof **kinds * nc);
-            if (r)
-                *rows = r;
-            if (k)
-                *kinds = k;
-            if (!r || !k) {
-                rc = swim_cli_error(cmd, SWIM_EXIT_RUN, "out of memory");
-                break;
-            }
-            *cap = nc;
-        }
+    swim_checked_reader cr;
+    int rc = SWIM_EXIT_OK, line;
+    campaign_id mine;
+    if (swim_checked_open(&cr, path, text, size, FIRST, "campaign", 0, &err) != SWIM_OK) {
+        free(text);
+        return swim_cli_error(cmd, SWIM_EXIT_USAGE, "%s", err.msg);
+    }
+    rc = shard_id(cmd, &cr, id, &mine);
+    for (char *ln; rc == SWIM_EXIT_OK && (ln = swim_checked_row(&cr, &line));) {
+        if ((rc = grow(cmd, rows, kinds, *count, cap)) != SWIM_EXIT_OK)
+            break;
         if (!swim_campaign_parse_row(ln, &(*rows)[*count], (*kinds)[*count], 16) ||
             (*rows)[*count].variant >= mine.variants)
             rc = swim_cli_error(cmd, SWIM_EXIT_USAGE, "%s:%d: malformed row", path, line);
         else
             (*count)++;
     }
-    if (rc == SWIM_EXIT_OK && !columns)
-        rc = swim_cli_error(cmd, SWIM_EXIT_USAGE, "%s: not a complete campaign file", path);
+    swim_checked_close(&cr);
     free(text);
     return rc;
 }

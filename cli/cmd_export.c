@@ -7,6 +7,7 @@
 
 #include "cli_common.h"
 #include "swim_map_io.h"
+#include "swim_table_gen.h"
 #include "swim_table_io.h"
 
 static const char *const help =
@@ -28,7 +29,26 @@ static const char *const help =
     "      --asymmetries M   1 or 2^k + 1 (N x M <= 1025)\n"
     "  -h, --help        this text\n";
 
-int swim_cmd_export(int argc, char **argv)
+typedef struct {
+    swim_cli_input in;
+    const char *map_path, *out;
+    swim_table_type type;
+    long points, asyms;
+} export_args;
+
+static int parse_type(const char *cmd, const char *text, swim_table_type *type)
+{
+    if (strcmp(text, "q15") == 0)
+        *type = SWIM_TABLE_Q15;
+    else if (strcmp(text, "float") == 0)
+        *type = SWIM_TABLE_FLOAT;
+    else
+        return swim_cli_error(cmd, SWIM_EXIT_USAGE, "--type is q15 or float, not '%s'", text);
+    return SWIM_EXIT_OK;
+}
+
+/* -1 after --help. */
+static int parse_options(const char *cmd, int argc, char **argv, export_args *a)
 {
     static const struct option opts[] = {
         {"set", required_argument, 0, 's'},  {"map", required_argument, 0, 'm'},
@@ -37,116 +57,114 @@ int swim_cmd_export(int argc, char **argv)
         {"help", no_argument, 0, 'h'},
         {0, 0, 0, 0},
     };
-    const char *cmd = "export";
-    swim_cli_input in = {0};
-    const char *map_path = NULL, *out = NULL, *type = "q15";
-    long points = 33, asyms = 9;
     int c;
     swim_cli_getopt_start();
     while ((c = getopt_long(argc, argv, "s:o:h", opts, NULL)) != -1) {
         switch (c) {
         case 's':
-            if (!swim_cli_add_override(cmd, &in, optarg))
+            if (!swim_cli_add_override(cmd, &a->in, optarg))
                 return SWIM_EXIT_USAGE;
             break;
-        case 'm': map_path = optarg; break;
-        case 'o': out = optarg; break;
-        case 't': type = optarg; break;
+        case 'm': a->map_path = optarg; break;
+        case 'o': a->out = optarg; break;
+        case 't':
+            if (parse_type(cmd, optarg, &a->type) != SWIM_EXIT_OK)
+                return SWIM_EXIT_USAGE;
+            break;
         case 'n':
-            if (!swim_parse_int(optarg, 3, SWIM_TABLE_MAX, &points))
+            if (!swim_parse_int(optarg, 3, SWIM_TABLE_MAX, &a->points))
                 return swim_cli_error(cmd, SWIM_EXIT_USAGE, "--points needs a whole number in 3..%d",
                                       SWIM_TABLE_MAX);
             break;
         case 'a':
-            if (!swim_parse_int(optarg, 1, SWIM_TABLE_MAX, &asyms) ||
-                (asyms > 1 && ((asyms - 1) & (asyms - 2)) != 0))
+            if (!swim_parse_int(optarg, 1, SWIM_TABLE_MAX, &a->asyms) ||
+                (a->asyms > 1 && ((a->asyms - 1) & (a->asyms - 2)) != 0))
                 return swim_cli_error(cmd, SWIM_EXIT_USAGE, "--asymmetries needs 1 or 2^k + 1 "
                                       "(3, 5, 9, 17, ...)");
             break;
-        case 'h': fputs(help, stdout); return SWIM_EXIT_OK;
+        case 'h': fputs(help, stdout); return -1;
         default:
             return swim_cli_bad_option(cmd, argv, optind);
         }
     }
-    if (swim_cli_take_scenario(cmd, argc, argv, &in) != SWIM_EXIT_OK)
+    if (swim_cli_take_scenario(cmd, argc, argv, &a->in) != SWIM_EXIT_OK)
         return SWIM_EXIT_USAGE;
-    if (!map_path)
+    if (!a->map_path)
         return swim_cli_error(cmd, SWIM_EXIT_USAGE, "--map map.csv is required");
-    if (points * asyms > SWIM_TABLE_MAX)
+    if (a->points * a->asyms > SWIM_TABLE_MAX)
         return swim_cli_error(cmd, SWIM_EXIT_USAGE, "--points x --asymmetries = %ld is more than %d",
-                              points * asyms, SWIM_TABLE_MAX);
-    size_t len = out ? strlen(out) : 0;
-    if (len < 3 || strcmp(out + len - 2, ".h") != 0 || len > 900)
+                              a->points * a->asyms, SWIM_TABLE_MAX);
+    size_t len = a->out ? strlen(a->out) : 0;
+    if (len < 3 || strcmp(a->out + len - 2, ".h") != 0 || len > 900)
         return swim_cli_error(cmd, SWIM_EXIT_USAGE, "-o needs a header name ending in .h");
-    swim_table_type ty;
-    if (strcmp(type, "q15") == 0)
-        ty = SWIM_TABLE_Q15;
-    else if (strcmp(type, "float") == 0)
-        ty = SWIM_TABLE_FLOAT;
-    else
-        return swim_cli_error(cmd, SWIM_EXIT_USAGE, "--type is q15 or float, not '%s'", type);
+    return SWIM_EXIT_OK;
+}
 
+/* The table of the scenario's MPC on the map, as the board stores it. */
+static int make_table(const char *cmd, const export_args *a, const swim_scenario *sc,
+                      const swim_map *map, swim_table *t, swim_table_values *v)
+{
+    swim_turn_table turns;
+    if (swim_turn_table_build(&turns, map) != SWIM_OK)
+        return swim_cli_error(cmd, SWIM_EXIT_RUN, "the map's inverse could not be built");
+    swim_status st = swim_table_generate(map, &turns, &sc->mpc, (int)a->points, (int)a->asyms, t);
+    if (st != SWIM_OK)
+        return swim_cli_run_failed(cmd, st, 0);
+    int bad;
+    double value, top = sc->servo.max_rate / sc->servo.amplitude;
+    if (swim_table_quantise(t, a->type, map->grid.omega_min, top, v, &bad, &value) != SWIM_OK)
+        return swim_cli_error(cmd, SWIM_EXIT_RUN,
+                              "entry %d (%g rad/s) leaves the servo's range %g..%g rad/s", bad,
+                              value, map->grid.omega_min, top);
+    return SWIM_EXIT_OK;
+}
+
+static int write_table(const char *cmd, const export_args *a, const swim_scenario *sc,
+                       const swim_map *map, const swim_table *t, const swim_table_values *v)
+{
+    char desc[300], csv[1000];
+    snprintf(desc, sizeof desc, "mpc %s, horizon %d, weights heading %g cross %g cruise %g "
+             "change %g effort %g time %g", nlopt_algorithm_to_string(sc->mpc.algorithm),
+             sc->mpc.horizon, sc->mpc.w_heading, sc->mpc.w_cross, sc->mpc.w_cruise,
+             sc->mpc.w_change, sc->mpc.w_effort, sc->mpc.w_time);
+    swim_table_meta meta = {sc->path, a->map_path, swim_map_checksum(map), &sc->robot,
+                            sc->servo.amplitude, sc->servo.max_rate, desc};
+    snprintf(csv, sizeof csv, "%.*s.csv", (int)(strlen(a->out) - 2), a->out);
+    swim_error err;
+    if (swim_table_write_header(a->out, v, &meta, &err) != SWIM_OK ||
+        swim_table_write_csv(csv, v, &meta, &err) != SWIM_OK)
+        return swim_cli_error(cmd, SWIM_EXIT_RUN, "%s", err.msg);
+    fprintf(stderr, "table of %d x %d points (%s, %ld MPC fallbacks) written to %s and %s\n",
+            t->n, t->m, a->type == SWIM_TABLE_Q15 ? "q15" : "float", t->fallbacks, a->out, csv);
+    return SWIM_EXIT_OK;
+}
+
+int swim_cmd_export(int argc, char **argv)
+{
+    const char *cmd = "export";
+    export_args a = {.type = SWIM_TABLE_Q15, .points = 33, .asyms = 9};
+    int rc = parse_options(cmd, argc, argv, &a);
+    if (rc != SWIM_EXIT_OK)
+        return rc < 0 ? SWIM_EXIT_OK : rc;
     swim_scenario *sc = malloc(sizeof *sc);
     swim_table *t = malloc(sizeof *t);
-    int rc = !sc || !t ? swim_cli_error(cmd, SWIM_EXIT_RUN, "out of memory") : SWIM_EXIT_OK;
+    swim_table_values *v = malloc(sizeof *v);
+    rc = !sc || !t || !v ? swim_cli_error(cmd, SWIM_EXIT_RUN, "out of memory") : SWIM_EXIT_OK;
     if (rc == SWIM_EXIT_OK)
-        rc = swim_cli_load(cmd, &in, sc);
+        rc = swim_cli_load(cmd, &a.in, sc);
     swim_map map;
     swim_error err;
-    int have_map = 0;
     if (rc == SWIM_EXIT_OK) {
-        if (swim_map_load(map_path, &sc->robot, &sc->servo, &map, &err) != SWIM_OK)
+        if (swim_map_load(a.map_path, &sc->robot, &sc->servo, &map, &err) != SWIM_OK) {
             rc = swim_cli_error(cmd, SWIM_EXIT_USAGE, "%s", err.msg);
-        else
-            have_map = 1;
-    }
-    swim_turn_table turns;
-    if (rc == SWIM_EXIT_OK && swim_turn_table_build(&turns, &map) != SWIM_OK)
-        rc = swim_cli_error(cmd, SWIM_EXIT_RUN, "the map's inverse could not be built");
-    if (rc == SWIM_EXIT_OK) {
-        swim_status st = swim_table_generate(&map, &turns, &sc->mpc, (int)points, (int)asyms, t);
-        if (st != SWIM_OK)
-            rc = swim_cli_run_failed(cmd, st, 0);
-    }
-    /* refuse a table that would leave the servo's limits once quantised */
-    double top = sc ? sc->servo.max_rate / sc->servo.amplitude : 0;
-    for (int k = 0; rc == SWIM_EXIT_OK && k < t->n * t->m; k++) {
-        double w[2] = {t->omega1[k], t->omega2[k]};
-        for (int i = 0; i < 2 && rc == SWIM_EXIT_OK; i++) {
-            double q = ty == SWIM_TABLE_Q15 ? swim_table_omega_of_q15(swim_table_omega_q15(w[i]))
-                                            : (float)w[i];
-            if (q > top * (1 + 1e-9)) /* rounding up past the limit: round down instead */
-                q = ty == SWIM_TABLE_Q15 ? swim_table_omega_of_q15((int16_t)(swim_table_omega_q15(w[i]) - 1))
-                                         : top;
-            if (q > top * (1 + 1e-9) || !(q >= map.grid.omega_min - 1e-3))
-                rc = swim_cli_error(cmd, SWIM_EXIT_RUN,
-                                    "entry %d (%g rad/s) leaves the servo's range %g..%g rad/s",
-                                    k, q, map.grid.omega_min, top);
-            if (i == 0)
-                t->omega1[k] = q;
-            else
-                t->omega2[k] = q;
+        } else {
+            if ((rc = make_table(cmd, &a, sc, &map, t, v)) == SWIM_EXIT_OK)
+                rc = write_table(cmd, &a, sc, &map, t, v);
+            swim_map_free(&map);
         }
     }
-    if (rc == SWIM_EXIT_OK) {
-        char desc[300], csv[1000];
-        snprintf(desc, sizeof desc, "mpc %s, horizon %d, weights heading %g cross %g cruise %g "
-                 "change %g effort %g time %g", nlopt_algorithm_to_string(sc->mpc.algorithm),
-                 sc->mpc.horizon, sc->mpc.w_heading, sc->mpc.w_cross, sc->mpc.w_cruise,
-                 sc->mpc.w_change, sc->mpc.w_effort, sc->mpc.w_time);
-        swim_table_meta meta = {ty, sc->path, map_path, swim_map_checksum(&map), &sc->robot,
-                                sc->servo.amplitude, sc->servo.max_rate, desc};
-        snprintf(csv, sizeof csv, "%.*s.csv", (int)(len - 2), out);
-        if (swim_table_write_header(out, t, &meta, &err) != SWIM_OK ||
-            swim_table_write_csv(csv, t, &meta, &err) != SWIM_OK)
-            rc = swim_cli_error(cmd, SWIM_EXIT_RUN, "%s", err.msg);
-        else
-            fprintf(stderr, "table of %d x %d points (%s, %ld MPC fallbacks) written to %s and %s\n",
-                    t->n, t->m, type, t->fallbacks, out, csv);
-    }
-    if (have_map)
-        swim_map_free(&map);
     free(sc);
     free(t);
+    free(v);
     return rc;
 }

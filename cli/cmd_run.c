@@ -6,24 +6,21 @@
 #include <stdlib.h>
 #include <string.h>
 #include <sys/resource.h>
-#include <sys/stat.h>
 #include <time.h>
 
 #include "cli_common.h"
 #include "course.h"
 #include "map_cache.h"
-#include "table_controller.h"
+#include "run_setup.h"
 #include "swim_csv.h"
-#include "swim_loop.h"
 #include "swim_plot.h"
-#include "swim_route.h"
 #include "swim_summary.h"
 
 static const char *const help =
     "usage: swim run SCENARIO [-s section.key=value]... [-d OUTDIR] [--map map.csv]\n\n"
     "Swims the scenario's [waypoints] (or its [plan] of primitives: forward N,\n"
     "turn DEG, out_and_back N) in closed loop against the full model with the\n"
-    "[controller] (kind = mpc, pid, open or table) and writes to OUTDIR\n"
+    "[controller] (kind = %s) and writes to OUTDIR\n"
     "(default out/run):\n"
     "  trajectory.csv  t,x,y,theta,theta_dot,phi,phi_dot,vx,vy,open_flap\n"
     "  cycles.csv      k,t,x,y,heading_meas,heading_ref,heading_err,omega1,omega2,\n"
@@ -88,34 +85,128 @@ static double wall(void)
     return ts.tv_sec + 1e-9 * ts.tv_nsec;
 }
 
-/* Swims the course with the map and controller ready, writes every
- * output and returns the exit code. */
-static int swim_and_write(const char *cmd, swim_scenario *sc, swim_ctrl_kind kind,
-                           const swim_ctrl_external *external, const swim_map *map,
-                           const swim_turn_table *table, const char *dir, double t_wall)
+/* The course: the waypoints, or a plan of primitives. */
+typedef struct {
+    swim_route route;
+    int planned;
+    swim_course course;
+} run_course;
+
+static void course_of(swim_scenario *sc, run_course *rc)
 {
-    if (swim_cli_make_dirs(dir) != 0) {
+    swim_point start = {sc->initial.x, sc->initial.y};
+    rc->planned = sc->n_waypoints == 0;
+    if (rc->planned) {
+        swim_plan_start(&sc->plan, start, sc->initial.theta);
+        rc->course = (swim_course){swim_course_from_plan, &sc->plan};
+    } else {
+        swim_route_init(&rc->route, &sc->route, start, sc->waypoint, sc->n_waypoints);
+        rc->course = (swim_course){swim_course_from_route, &rc->route};
+    }
+}
+
+/* What summary.json says of the run. */
+static void summarise(const swim_scenario *sc, const run_course *rc, const swim_controller *ctrl,
+                      const swim_turn_table *table, const swim_loop_result *res,
+                      const char *failure, double t_wall, swim_run_summary *sum)
+{
+    int planned = rc->planned;
+    *sum = (swim_run_summary){0};
+    sum->scenario = sc->path;
+    sum->controller = swim_controller_name(ctrl);
+    sum->algorithm = sc->controller == &swim_ctrl_mpc ? nlopt_algorithm_to_string(sc->mpc.algorithm)
+                                                      : NULL;
+    sum->error = failure[0] ? failure : NULL;
+    sum->heading_error_rms_deg = res->heading_rms * 180 / M_PI;
+    sum->heading_error_max_deg = res->heading_max * 180 / M_PI;
+    sum->heading_error_rms_settled_deg = res->heading_rms_settled * 180 / M_PI;
+    sum->crosstrack_rms_m = res->cross_rms;
+    sum->waypoints_reached = planned ? 0 : swim_route_reached(&rc->route);
+    sum->waypoints_total = sc->n_waypoints;
+    sum->waypoint_miss_max_m = planned ? 0 : swim_route_worst_miss(&rc->route);
+    sum->plan_steps_done = planned ? swim_plan_steps_done(&sc->plan) : 0;
+    sum->plan_steps_total = sc->plan.n;
+    sum->completed = res->completed && res->status == SWIM_OK;
+    sum->time_s = res->time;
+    sum->cycles = res->cycles;
+    /* waypoints: the legs at the top speed; a plan: its forward cycles at
+     * the cruise gait (turns take no time in this bound) */
+    sum->lower_bound_time_s = planned ? swim_plan_forward_cycles(&sc->plan) *
+                                            swim_gait_period(table->cruise, table->cruise)
+                                      : swim_route_length(&rc->route) / table->top_speed;
+    sum->solve_us_median = res->solve_us_median;
+    sum->solve_us_max = res->solve_us_max;
+    sum->fallbacks = res->fallbacks;
+    sum->wall_s = t_wall;
+    struct rusage ru;
+    sum->max_rss_kb = getrusage(RUSAGE_SELF, &ru) == 0 ? ru.ru_maxrss : -1;
+}
+
+static int write_plot(const char *cmd, const char *path, const swim_scenario *sc,
+                      const run_sink *sink, const char *controller)
+{
+    swim_error err;
+    swim_outfile f_svg;
+    if (swim_outfile_open(&f_svg, path, &err) != SWIM_OK)
+        return swim_cli_error(cmd, SWIM_EXIT_RUN, "%s", err.msg);
+    double wx[SWIM_ROUTE_MAX], wy[SWIM_ROUTE_MAX];
+    for (int i = 0; i < sc->n_waypoints; i++) {
+        wx[i] = sc->waypoint[i].x;
+        wy[i] = sc->waypoint[i].y;
+    }
+    swim_run_plot rp = {sink->trace, wx, wy, sc->n_waypoints, sc->route.acceptance_radius,
+                        sink->col[COL_T], sink->col[COL_HEADING], sink->col[COL_REF],
+                        sink->col[COL_W1], sink->col[COL_W2], sink->n};
+    char title[400];
+    snprintf(title, sizeof title, "swim run %s (%s)", sc->path, controller);
+    swim_plot_run(f_svg.f, &rp, title);
+    if (swim_outfile_commit(&f_svg, &err) != SWIM_OK)
+        return swim_cli_error(cmd, SWIM_EXIT_RUN, "%s", err.msg);
+    return SWIM_EXIT_OK;
+}
+
+static void say_done(const swim_run_summary *sum, int planned, const char *dir)
+{
+    fprintf(stderr,
+            "%s: %s, %d/%d %s in %.1f s (lower bound %.1f s), %d cycles; heading "
+            "error RMS %.2f deg (max %.1f), cross-track RMS %.3f m; solve median %.0f us, "
+            "%ld fallbacks; outputs in %s\n",
+            sum->scenario, sum->completed ? "completed" : "NOT completed",
+            planned ? sum->plan_steps_done : sum->waypoints_reached,
+            planned ? sum->plan_steps_total : sum->waypoints_total,
+            planned ? "plan steps" : "waypoints", sum->time_s, sum->lower_bound_time_s,
+            sum->cycles, sum->heading_error_rms_deg, sum->heading_error_max_deg,
+            sum->crosstrack_rms_m, sum->solve_us_median, sum->fallbacks, dir);
+}
+
+typedef struct {
+    char traj[1100], cycles[1100], summary[1100], svg[1100];
+} run_paths;
+
+/* Swims the course with the controller ready, writes every output and
+ * returns the exit code. */
+static int swim_and_write(const char *cmd, swim_scenario *sc, swim_controller *ctrl,
+                          const swim_turn_table *table, const char *dir, double t_wall)
+{
+    if (swim_cli_make_dirs(dir) != 0)
         return swim_cli_error(cmd, SWIM_EXIT_USAGE, "%s: cannot make the folder: %s", dir,
                               strerror(errno));
-    }
-    char p_traj[1100], p_cyc[1100], p_sum[1100], p_svg[1100];
-    snprintf(p_traj, sizeof p_traj, "%s/trajectory.csv", dir);
-    snprintf(p_cyc, sizeof p_cyc, "%s/cycles.csv", dir);
-    snprintf(p_sum, sizeof p_sum, "%s/summary.json", dir);
-    snprintf(p_svg, sizeof p_svg, "%s/plot.svg", dir);
+    run_paths p;
+    snprintf(p.traj, sizeof p.traj, "%s/trajectory.csv", dir);
+    snprintf(p.cycles, sizeof p.cycles, "%s/cycles.csv", dir);
+    snprintf(p.summary, sizeof p.summary, "%s/summary.json", dir);
+    snprintf(p.svg, sizeof p.svg, "%s/plot.svg", dir);
     swim_error err;
     swim_outfile f_traj, f_cyc;
-    if (swim_outfile_open(&f_traj, p_traj, &err) != SWIM_OK) {
+    if (swim_outfile_open(&f_traj, p.traj, &err) != SWIM_OK)
         return swim_cli_error(cmd, SWIM_EXIT_USAGE, "%s", err.msg);
-    }
-    if (swim_outfile_open(&f_cyc, p_cyc, &err) != SWIM_OK) {
+    if (swim_outfile_open(&f_cyc, p.cycles, &err) != SWIM_OK) {
         swim_outfile_abort(&f_traj);
         return swim_cli_error(cmd, SWIM_EXIT_USAGE, "%s", err.msg);
     }
     swim_csv_trajectory_header(f_traj.f);
     fputs("k,t,x,y,heading_meas,heading_ref,heading_err,omega1,omega2,wp_index,solve_us,"
           "status\n", f_cyc.f);
-
     run_sink sink = {f_traj.f, f_cyc.f, malloc(sizeof(swim_trace)), {NULL}, 0, 0, 0};
     if (!sink.trace) {
         swim_outfile_abort(&f_traj);
@@ -123,125 +214,46 @@ static int swim_and_write(const char *cmd, swim_scenario *sc, swim_ctrl_kind kin
         return swim_cli_error(cmd, SWIM_EXIT_RUN, "out of memory");
     }
     swim_trace_init(sink.trace);
-    /* the course: waypoints, or a plan of primitives */
-    swim_route route;
-    swim_point start = {sc->initial.x, sc->initial.y};
-    int planned = sc->n_waypoints == 0;
-    swim_course course;
-    if (planned) {
-        swim_plan_start(&sc->plan, start, sc->initial.theta);
-        course = (swim_course){swim_course_from_plan, &sc->plan};
-    } else {
-        swim_route_init(&route, &sc->route, start, sc->waypoint, sc->n_waypoints);
-        course = (swim_course){swim_course_from_route, &route};
-    }
-
-    swim_loop_settings ls;
-    memset(&ls, 0, sizeof ls);
-    ls.kind = kind;
-    ls.map = map;
-    ls.table = table;
-    ls.mpc = sc->mpc;
-    ls.pid = sc->pid;
-    ls.open_gait = sc->gait_given ? &sc->gait : NULL;
-    ls.external = *external;
-    ls.plant = sc->plant;
-    ls.amplitude = sc->servo.amplitude;
-    ls.sim = sc->sim;
-    ls.start = sc->initial;
-    ls.heading_noise = sc->heading_noise;
-    ls.heading_bias = sc->heading_bias;
-    ls.seed = sc->seed;
-    ls.max_time = sc->max_time;
-    ls.hold_cycles = sc->hold_cycles;
-    ls.observer.on_sample = on_sample;
-    ls.observer.user = &sink;
-    ls.on_cycle = on_cycle;
-    ls.user = &sink;
+    run_course rc;
+    course_of(sc, &rc);
+    swim_loop_config cfg;
+    swim_cli_loop_config(sc, &cfg);
+    cfg.observer = (swim_observer){.on_sample = on_sample, .user = &sink};
+    cfg.on_cycle = on_cycle;
+    cfg.user = &sink;
     swim_loop_result res;
-    swim_status st = swim_loop_run(&ls, &course, &res);
+    swim_status st = swim_loop_run(&cfg, ctrl, &rc.course, &res);
     t_wall = wall() - t_wall;
 
     /* Whatever happened, what was swum is written; the summary says how it ended. */
-    char failure[300] = {0};
+    char failure[300] = "";
     if (st != SWIM_OK)
         snprintf(failure, sizeof failure, "the model failed at t = %.6g s: %s", res.time,
                  swim_status_string(st));
-    swim_run_summary sum = {0};
-    sum.scenario = sc->path;
-    sum.controller = swim_ctrl_kind_name(kind);
-    sum.algorithm = kind == SWIM_CTRL_MPC ? nlopt_algorithm_to_string(sc->mpc.algorithm) : NULL;
-    sum.error = st != SWIM_OK ? failure : NULL;
-    sum.heading_error_rms_deg = res.heading_rms * 180 / M_PI;
-    sum.heading_error_max_deg = res.heading_max * 180 / M_PI;
-    sum.heading_error_rms_settled_deg = res.heading_rms_settled * 180 / M_PI;
-    sum.crosstrack_rms_m = res.cross_rms;
-    sum.waypoints_reached = planned ? 0 : swim_route_reached(&route);
-    sum.waypoints_total = sc->n_waypoints;
-    sum.waypoint_miss_max_m = planned ? 0 : swim_route_worst_miss(&route);
-    sum.plan_steps_done = planned ? swim_plan_steps_done(&sc->plan) : 0;
-    sum.plan_steps_total = sc->plan.n;
-    sum.completed = res.completed && st == SWIM_OK;
-    sum.time_s = res.time;
-    sum.cycles = res.cycles;
-    /* waypoints: the legs at the top speed; a plan: its forward cycles at
-     * the cruise gait (turns take no time in this bound) */
-    sum.lower_bound_time_s = planned ? swim_plan_forward_cycles(&sc->plan) *
-                                           swim_gait_period(table->cruise, table->cruise)
-                                     : swim_route_length(&route) / table->top_speed;
-    sum.solve_us_median = res.solve_us_median;
-    sum.solve_us_max = res.solve_us_max;
-    sum.fallbacks = res.fallbacks;
-    sum.wall_s = t_wall;
-    struct rusage ru;
-    sum.max_rss_kb = getrusage(RUSAGE_SELF, &ru) == 0 ? ru.ru_maxrss : -1;
-
-    int rc = SWIM_EXIT_OK;
+    swim_run_summary sum;
+    summarise(sc, &rc, ctrl, table, &res, failure, t_wall, &sum);
+    int rc_exit = SWIM_EXIT_OK;
     if (sink.oom)
-        rc = swim_cli_error(cmd, SWIM_EXIT_RUN, "out of memory recording the cycles");
+        rc_exit = swim_cli_error(cmd, SWIM_EXIT_RUN, "out of memory recording the cycles");
     if (swim_outfile_commit(&f_traj, &err) != SWIM_OK ||
         swim_outfile_commit(&f_cyc, &err) != SWIM_OK)
-        rc = swim_cli_error(cmd, SWIM_EXIT_RUN, "%s", err.msg);
-    swim_outfile f_svg;
-    if (swim_outfile_open(&f_svg, p_svg, &err) == SWIM_OK) {
-        double wx[SWIM_ROUTE_MAX], wy[SWIM_ROUTE_MAX];
-        for (int i = 0; i < sc->n_waypoints; i++) {
-            wx[i] = sc->waypoint[i].x;
-            wy[i] = sc->waypoint[i].y;
-        }
-        swim_run_plot rp = {sink.trace, wx, wy, sc->n_waypoints, sc->route.acceptance_radius,
-                            sink.col[COL_T], sink.col[COL_HEADING], sink.col[COL_REF],
-                            sink.col[COL_W1], sink.col[COL_W2], sink.n};
-        char title[400];
-        snprintf(title, sizeof title, "swim run %s (%s)", sc->path, sum.controller);
-        swim_plot_run(f_svg.f, &rp, title);
-        if (swim_outfile_commit(&f_svg, &err) != SWIM_OK)
-            rc = swim_cli_error(cmd, SWIM_EXIT_RUN, "%s", err.msg);
-    } else {
-        rc = swim_cli_error(cmd, SWIM_EXIT_RUN, "%s", err.msg);
-    }
-    if (swim_summary_write(p_sum, &sum, &err) != SWIM_OK)
-        rc = swim_cli_error(cmd, SWIM_EXIT_RUN, "%s", err.msg);
+        rc_exit = swim_cli_error(cmd, SWIM_EXIT_RUN, "%s", err.msg);
+    if (write_plot(cmd, p.svg, sc, &sink, sum.controller) != SWIM_EXIT_OK)
+        rc_exit = SWIM_EXIT_RUN;
+    if (swim_summary_write(p.summary, &sum, &err) != SWIM_OK)
+        rc_exit = swim_cli_error(cmd, SWIM_EXIT_RUN, "%s", err.msg);
     if (st != SWIM_OK)
-        rc = swim_cli_error(cmd, SWIM_EXIT_RUN, "%s (outputs so far in %s)", failure, dir);
+        rc_exit = swim_cli_error(cmd, SWIM_EXIT_RUN, "%s (outputs so far in %s)", failure, dir);
     else
-        fprintf(stderr,
-                "%s: %s, %d/%d %s in %.1f s (lower bound %.1f s), %d cycles; heading "
-                "error RMS %.2f deg (max %.1f), cross-track RMS %.3f m; solve median %.0f us, "
-                "%ld fallbacks; outputs in %s\n",
-                sc->path, sum.completed ? "completed" : "NOT completed",
-                planned ? sum.plan_steps_done : sum.waypoints_reached,
-                planned ? sum.plan_steps_total : sum.waypoints_total,
-                planned ? "plan steps" : "waypoints", sum.time_s, sum.lower_bound_time_s, sum.cycles,
-                sum.heading_error_rms_deg, sum.heading_error_max_deg, sum.crosstrack_rms_m,
-                sum.solve_us_median, sum.fallbacks, dir);
+        say_done(&sum, rc.planned, dir);
     free(sink.trace);
     for (int j = 0; j < NCOL; j++)
         free(sink.col[j]);
-    return rc;
+    return rc_exit;
 }
 
-int swim_cmd_run(int argc, char **argv)
+static int parse_options(int argc, char **argv, swim_cli_input *in, const char **dir,
+                         const char **map_path)
 {
     static const struct option opts[] = {
         {"set", required_argument, 0, 's'}, {"dir", required_argument, 0, 'd'},
@@ -249,63 +261,76 @@ int swim_cmd_run(int argc, char **argv)
         {0, 0, 0, 0},
     };
     const char *cmd = "run";
-    swim_cli_input in = {0};
-    const char *dir = "out/run", *map_path = NULL;
     int c;
     swim_cli_getopt_start();
     while ((c = getopt_long(argc, argv, "s:d:h", opts, NULL)) != -1) {
         switch (c) {
         case 's':
-            if (!swim_cli_add_override(cmd, &in, optarg))
+            if (!swim_cli_add_override(cmd, in, optarg))
                 return SWIM_EXIT_USAGE;
             break;
-        case 'd': dir = optarg; break;
-        case 'm': map_path = optarg; break;
-        case 'h': fputs(help, stdout); return SWIM_EXIT_OK;
+        case 'd': *dir = optarg; break;
+        case 'm': *map_path = optarg; break;
+        case 'h': {
+            char kinds[200];
+            swim_controller_type_names(kinds, sizeof kinds);
+            printf(help, kinds);
+            return -1;
+        }
         default:
             return swim_cli_bad_option(cmd, argv, optind);
         }
     }
-    if (swim_cli_take_scenario(cmd, argc, argv, &in) != SWIM_EXIT_OK)
-        return SWIM_EXIT_USAGE;
-    swim_scenario *sc = malloc(sizeof *sc);
-    if (!sc)
-        return swim_cli_error(cmd, SWIM_EXIT_RUN, "out of memory");
-    int rc = swim_cli_load(cmd, &in, sc);
-    if (rc != SWIM_EXIT_OK) {
-        free(sc);
-        return rc;
-    }
-    if (sc->n_waypoints < 1 && sc->plan.n < 1) {
-        rc = swim_cli_error(cmd, SWIM_EXIT_USAGE,
-                            "%s: [waypoints] needs at least one 'wp = x y' line (or give a "
-                            "[plan] of steps)", sc->path);
-        free(sc);
-        return rc;
-    }
-    swim_ctrl_kind kind;
-    swim_ctrl_kind_parse(sc->controller, &kind);
-    swim_ctrl_external external = {0};
-    if (kind == SWIM_CTRL_TABLE) {
-        if ((rc = swim_cli_table_controller(cmd, sc, &external)) != SWIM_EXIT_OK) {
-            free(sc);
-            return rc;
-        }
-    }
+    return swim_cli_take_scenario(cmd, argc, argv, in);
+}
 
+/* With the scenario loaded: the table, the map, the controller, the run. */
+static int run_scenario(const char *cmd, swim_scenario *sc, const char *dir, const char *map_path)
+{
+    swim_table_values *values;
+    int rc = swim_cli_load_table(cmd, sc, &values);
+    if (rc != SWIM_EXIT_OK)
+        return rc;
     swim_map map;
     double t_wall = wall();
     if ((rc = swim_cli_obtain_map(cmd, sc, map_path, &map)) != SWIM_EXIT_OK) {
-        swim_cli_table_controller_free(&external);
-        free(sc);
+        free(values);
         return rc;
     }
     swim_turn_table table;
     swim_status st = swim_turn_table_build(&table, &map);
-    rc = st != SWIM_OK ? swim_cli_run_failed(cmd, st, 0)
-                       : swim_and_write(cmd, sc, kind, &external, &map, &table, dir, t_wall);
+    swim_controller *ctrl = NULL;
+    swim_ctrl_config cc;
+    swim_cli_ctrl_config(sc, &map, &table, values, &cc);
+    if (st != SWIM_OK)
+        rc = swim_cli_run_failed(cmd, st, 0);
+    else if ((rc = swim_cli_controller(cmd, sc->controller, &cc, &ctrl)) == SWIM_EXIT_OK)
+        rc = swim_and_write(cmd, sc, ctrl, &table, dir, t_wall);
+    swim_controller_free(ctrl);
     swim_map_free(&map);
-    swim_cli_table_controller_free(&external);
+    free(values);
+    return rc;
+}
+
+int swim_cmd_run(int argc, char **argv)
+{
+    const char *cmd = "run";
+    swim_cli_input in = {0};
+    const char *dir = "out/run", *map_path = NULL;
+    int rc = parse_options(argc, argv, &in, &dir, &map_path);
+    if (rc != SWIM_EXIT_OK)
+        return rc < 0 ? SWIM_EXIT_OK : rc;
+    swim_scenario *sc = malloc(sizeof *sc);
+    if (!sc)
+        return swim_cli_error(cmd, SWIM_EXIT_RUN, "out of memory");
+    if ((rc = swim_cli_load(cmd, &in, sc)) == SWIM_EXIT_OK) {
+        if (sc->n_waypoints < 1 && sc->plan.n < 1)
+            rc = swim_cli_error(cmd, SWIM_EXIT_USAGE,
+                                "%s: [waypoints] needs at least one 'wp = x y' line (or give a "
+                                "[plan] of steps)", sc->path);
+        else
+            rc = run_scenario(cmd, sc, dir, map_path);
+    }
     free(sc);
     return rc;
 }

@@ -77,7 +77,7 @@ static void summary(const swim_sim *sim, const swim_cycle *last,
     fprintf(stderr,
             "integrator %s: %ld steps (%ld rejected), %ld rhs evaluations, %ld flap "
             "switches, %.3f s wall\n",
-            swim_ode_method_name(sim->set.method), sim->counts.ode.steps, sim->counts.ode.rejected,
+            swim_ode_type_name(sim->set.integrator), sim->counts.ode.steps, sim->counts.ode.rejected,
             sim->counts.ode.rhs_evals, sim->counts.events, wall);
 }
 

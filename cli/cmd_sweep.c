@@ -62,7 +62,8 @@ static void on_sample(void *user, const swim_sample *s)
     /* forward = along the mean heading of the cycle before (a turning gait
      * moves it by one cycle's change, a straight one not at all) */
     double h = f->last.theta_mean;
-    double v = -sin(h) * s->vx + cos(h) * s->vy;
+    double v, lateral;
+    swim_to_heading_frame(h, s->vx, s->vy, &v, &lateral);
     if (v > f->max_forward)
         f->max_forward = v;
 }
@@ -95,7 +96,9 @@ static void run_point(const swim_scenario *sc, point *p)
     double hm = f.heading_sum / f.steady_cycles;
     double dx = f.last.state_end[SWIM_S_X] - f.x0;
     double dy = f.last.state_end[SWIM_S_Y] - f.y0;
-    p->row[0] = (-sin(hm) * dx + cos(hm) * dy) / (f.last.t_end - f.t0);
+    double forward, lateral;
+    swim_to_heading_frame(hm, dx, dy, &forward, &lateral);
+    p->row[0] = forward / (f.last.t_end - f.t0);
     p->row[1] = f.max_forward;
     p->row[2] = 0.5 * (f.last.theta_max - f.last.theta_min);
     p->row[3] = f.last.theta_mean - f.prev.theta_mean;
@@ -155,7 +158,15 @@ static int write_svg(const char *cmd, const char *path, const char *param,
     return SWIM_EXIT_OK;
 }
 
-int swim_cmd_sweep(int argc, char **argv)
+typedef struct {
+    swim_cli_input in;
+    const char *param, *out_path, *svg_path;
+    double from, to;
+    long steps;
+} sweep_args;
+
+/* -1 after --help. */
+static int parse_options(const char *cmd, int argc, char **argv, sweep_args *a)
 {
     static const struct option opts[] = {
         {"set", required_argument, 0, 's'},   {"param", required_argument, 0, 'p'},
@@ -164,95 +175,107 @@ int swim_cmd_sweep(int argc, char **argv)
         {"svg", required_argument, 0, 'g'},   {"help", no_argument, 0, 'h'},
         {0, 0, 0, 0},
     };
-    const char *cmd = "sweep";
-    swim_cli_input in = {0};
-    const char *param = NULL, *out_path = NULL, *svg_path = NULL;
     const char *from_s = NULL, *to_s = NULL, *steps_s = NULL;
     int c;
     swim_cli_getopt_start();
     while ((c = getopt_long(argc, argv, "s:p:o:h", opts, NULL)) != -1) {
         switch (c) {
         case 's':
-            if (!swim_cli_add_override(cmd, &in, optarg))
+            if (!swim_cli_add_override(cmd, &a->in, optarg))
                 return SWIM_EXIT_USAGE;
             break;
-        case 'p': param = optarg; break;
+        case 'p': a->param = optarg; break;
         case 'f': from_s = optarg; break;
         case 't': to_s = optarg; break;
         case 'n': steps_s = optarg; break;
-        case 'o': out_path = optarg; break;
-        case 'g': svg_path = optarg; break;
-        case 'h': fputs(help, stdout); return SWIM_EXIT_OK;
+        case 'o': a->out_path = optarg; break;
+        case 'g': a->svg_path = optarg; break;
+        case 'h': fputs(help, stdout); return -1;
         default:
             return swim_cli_bad_option(cmd, argv, optind);
         }
     }
-    if (swim_cli_take_scenario(cmd, argc, argv, &in) != SWIM_EXIT_OK)
+    if (swim_cli_take_scenario(cmd, argc, argv, &a->in) != SWIM_EXIT_OK)
         return SWIM_EXIT_USAGE;
-    double a, b;
-    long n;
-    if (!param || !strchr(param, '.') || strchr(param, '='))
+    if (!a->param || !strchr(a->param, '.') || strchr(a->param, '='))
         return swim_cli_error(cmd, SWIM_EXIT_USAGE, "-p section.key is required");
-    if (!from_s || !swim_parse_double(from_s, &a))
+    if (!from_s || !swim_parse_double(from_s, &a->from))
         return swim_cli_error(cmd, SWIM_EXIT_USAGE, "--from needs a finite number");
-    if (!to_s || !swim_parse_double(to_s, &b))
+    if (!to_s || !swim_parse_double(to_s, &a->to))
         return swim_cli_error(cmd, SWIM_EXIT_USAGE, "--to needs a finite number");
-    if (!steps_s || !swim_parse_int(steps_s, 1, 10000, &n))
+    if (!steps_s || !swim_parse_int(steps_s, 1, 10000, &a->steps))
         return swim_cli_error(cmd, SWIM_EXIT_USAGE, "--steps needs a whole number in 1..10000");
-    if (n == 1 && a != b)
+    if (a->steps == 1 && a->from != a->to)
         return swim_cli_error(cmd, SWIM_EXIT_USAGE, "--steps 1 needs --from = --to");
+    if (a->in.n_overrides >= SWIM_CLI_MAX_OVERRIDES)
+        return swim_cli_error(cmd, SWIM_EXIT_USAGE, "too many -s overrides");
+    return SWIM_EXIT_OK;
+}
 
+/* Every value is loaded (and so checked) before any is run. */
+static int load_values(const char *cmd, const sweep_args *a, point *pts, swim_scenario *sc,
+                       char (*assign)[300])
+{
+    long n = a->steps;
+    for (long i = 0; i < n; i++) {
+        pts[i].value = n == 1 ? a->from : a->from + (a->to - a->from) * (double)i / (double)(n - 1);
+        snprintf(assign[i], sizeof assign[i], "%s=%.17g", a->param, pts[i].value);
+        swim_cli_input one = a->in;
+        one.overrides[one.n_overrides++] = assign[i];
+        int rc = swim_cli_load(cmd, &one, &sc[i]);
+        if (rc != SWIM_EXIT_OK)
+            return rc;
+        if (swim_gait_total_cycles(&sc[i].gait) < 2)
+            return swim_cli_error(cmd, SWIM_EXIT_USAGE, "%s: the gait needs at least 2 cycles",
+                                  a->in.scenario);
+    }
+    return SWIM_EXIT_OK;
+}
+
+static int write_outputs(const char *cmd, const sweep_args *a, const point *pts)
+{
+    swim_error err;
+    int n = (int)a->steps;
+    if (a->out_path) {
+        swim_outfile of;
+        if (swim_outfile_open(&of, a->out_path, &err) != SWIM_OK)
+            return swim_cli_error(cmd, SWIM_EXIT_USAGE, "%s", err.msg);
+        write_csv(of.f, pts, n);
+        if (swim_outfile_commit(&of, &err) != SWIM_OK)
+            return swim_cli_error(cmd, SWIM_EXIT_RUN, "%s", err.msg);
+    } else if (write_csv(stdout, pts, n) != 0 || fflush(stdout) != 0) {
+        return swim_cli_error(cmd, SWIM_EXIT_RUN, "writing standard output failed");
+    }
+    return a->svg_path ? write_svg(cmd, a->svg_path, a->param, pts, n) : SWIM_EXIT_OK;
+}
+
+int swim_cmd_sweep(int argc, char **argv)
+{
+    const char *cmd = "sweep";
+    sweep_args a = {0};
+    int rc = parse_options(cmd, argc, argv, &a);
+    if (rc != SWIM_EXIT_OK)
+        return rc < 0 ? SWIM_EXIT_OK : rc;
+    long n = a.steps;
     point *pts = calloc((size_t)n, sizeof *pts);
     swim_scenario *sc = malloc(sizeof *sc * (size_t)n);
     char(*assign)[300] = malloc(sizeof *assign * (size_t)n);
-    int rc = SWIM_EXIT_OK;
-    if (!pts || !sc || !assign || in.n_overrides >= SWIM_CLI_MAX_OVERRIDES) {
+    if (!pts || !sc || !assign)
         rc = swim_cli_error(cmd, SWIM_EXIT_RUN, "out of memory");
-        goto done;
-    }
-    /* Every value is loaded (and so checked) before any is run. */
-    for (long i = 0; i < n && rc == SWIM_EXIT_OK; i++) {
-        pts[i].value = n == 1 ? a : a + (b - a) * (double)i / (double)(n - 1);
-        snprintf(assign[i], sizeof assign[i], "%s=%.17g", param, pts[i].value);
-        swim_cli_input one = in;
-        one.overrides[one.n_overrides++] = assign[i];
-        rc = swim_cli_load(cmd, &one, &sc[i]);
-        if (rc == SWIM_EXIT_OK && swim_gait_total_cycles(&sc[i].gait) < 2)
-            rc = swim_cli_error(cmd, SWIM_EXIT_USAGE,
-                                "%s: the gait needs at least 2 cycles", in.scenario);
-    }
-    if (rc != SWIM_EXIT_OK)
-        goto done;
+    if (rc == SWIM_EXIT_OK)
+        rc = load_values(cmd, &a, pts, sc, assign);
+    if (rc == SWIM_EXIT_OK) {
 #pragma omp parallel for schedule(dynamic)
-    for (long i = 0; i < n; i++)
-        run_point(&sc[i], &pts[i]);
-    for (long i = 0; i < n; i++)
-        if (pts[i].status != SWIM_OK) {
-            rc = swim_cli_error(cmd, SWIM_EXIT_RUN,
-                                "%s = %g: integration failed at t = %.6g s: %s",
-                                param, pts[i].value, pts[i].t_fail,
-                                swim_status_string(pts[i].status));
-            goto done;
-        }
-    swim_error err;
-    if (out_path) {
-        swim_outfile of;
-        if (swim_outfile_open(&of, out_path, &err) != SWIM_OK) {
-            rc = swim_cli_error(cmd, SWIM_EXIT_USAGE, "%s", err.msg);
-            goto done;
-        }
-        write_csv(of.f, pts, (int)n);
-        if (swim_outfile_commit(&of, &err) != SWIM_OK) {
-            rc = swim_cli_error(cmd, SWIM_EXIT_RUN, "%s", err.msg);
-            goto done;
-        }
-    } else if (write_csv(stdout, pts, (int)n) != 0 || fflush(stdout) != 0) {
-        rc = swim_cli_error(cmd, SWIM_EXIT_RUN, "writing standard output failed");
-        goto done;
+        for (long i = 0; i < n; i++)
+            run_point(&sc[i], &pts[i]);
+        for (long i = 0; i < n && rc == SWIM_EXIT_OK; i++)
+            if (pts[i].status != SWIM_OK)
+                rc = swim_cli_error(cmd, SWIM_EXIT_RUN, "%s = %g: integration failed at t = %.6g s: %s",
+                                    a.param, pts[i].value, pts[i].t_fail,
+                                    swim_status_string(pts[i].status));
     }
-    if (svg_path)
-        rc = write_svg(cmd, svg_path, param, pts, (int)n);
-done:
+    if (rc == SWIM_EXIT_OK)
+        rc = write_outputs(cmd, &a, pts);
     free(pts);
     free(sc);
     free(assign);

@@ -1,9 +1,10 @@
+/* The planner's route or plan as the closed loop's course. */
 #include "course.h"
 
 #include <math.h>
 
 int swim_course_from_route(void *user, double x, double y, double heading, double *ref,
-                           swim_mpc_line *leg, int *target)
+                           swim_line *leg, int *target)
 {
     (void)heading;
     swim_route *r = user;
@@ -23,14 +24,14 @@ int swim_course_from_route(void *user, double x, double y, double heading, doubl
 }
 
 int swim_course_from_plan(void *user, double x, double y, double heading, double *ref,
-                          swim_mpc_line *leg, int *target)
+                          swim_line *leg, int *target)
 {
     swim_plan *p = user;
     swim_point at = {x, y}, from;
     double ux, uy;
     if (swim_plan_next(p, at, heading, ref, &from, &ux, &uy))
         return 1;
-    *leg = (swim_mpc_line){from.x, from.y, ux, uy};
+    *leg = (swim_line){from.x, from.y, ux, uy};
     *target = swim_plan_steps_done(p);
     return 0;
 }

@@ -1,3 +1,4 @@
+/* The map a run plans on: given, or identified once and cached under a hash. */
 #include "map_cache.h"
 
 #include <errno.h>

@@ -1,4 +1,5 @@
 /* swim: the swimctl command line, git style (swim COMMAND ...). */
+#include <gsl/gsl_errno.h>
 #include <stdio.h>
 #include <string.h>
 
@@ -31,6 +32,9 @@ static void usage(FILE *f)
 
 int main(int argc, char **argv)
 {
+    /* GSL's default handler aborts (on a failed allocation); the library
+     * reports statuses, and this program turns them into messages. */
+    gsl_set_error_handler_off();
     if (argc < 2) {
         usage(stderr);
         return SWIM_EXIT_USAGE;

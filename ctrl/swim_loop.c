@@ -1,27 +1,46 @@
+/* The closed loop: course, controller, one cycle of the full model, measurement. */
 #include "swim_loop.h"
 
 #include <math.h>
+#include <stdio.h>
 #include <stdlib.h>
 #include <string.h>
 #include <time.h>
 
 #include "swim_rng.h"
 
-static const char *const kind_names[] = {"open", "pid", "mpc", "table"};
+#define DEG (M_PI / 180)
 
-int swim_ctrl_kind_parse(const char *name, swim_ctrl_kind *k)
+void swim_loop_settings_default(swim_loop_settings *s)
 {
-    for (int i = 0; i < 4; i++)
-        if (strcmp(name, kind_names[i]) == 0) {
-            *k = (swim_ctrl_kind)i;
-            return 1;
-        }
-    return 0;
+    s->max_time = 600;
+    s->hold_cycles = 0;
+    s->heading_noise = 0;
+    s->heading_bias = 0;
+    s->seed = 0;
 }
 
-const char *swim_ctrl_kind_name(swim_ctrl_kind k)
+#define LOOP(f) offsetof(swim_loop_settings, f)
+static const swim_key run_keys[] = {
+    SWIM_KEY_R("max_time", LOOP(max_time), 1.0, 1e-3, 1e6, 0, "s of simulated time at most"),
+    SWIM_KEY_I("hold_cycles", LOOP(hold_cycles), 0, 1000000, "cycles swum after the course"),
+};
+const swim_key_table swim_run_keys = SWIM_KEY_TABLE(run_keys);
+
+static const swim_key sensor_keys[] = {
+    SWIM_KEY_R("heading_noise_deg", LOOP(heading_noise), DEG, 0, 90, 0,
+               "Gaussian noise on the measured heading, deg"),
+    SWIM_KEY_R("heading_bias_deg", LOOP(heading_bias), DEG, -90, 90, 0,
+               "bias of the measured heading, deg"),
+    SWIM_KEY_L("seed", LOOP(seed), 0, 2147483647L, "seed of the noise"),
+};
+const swim_key_table swim_sensor_keys = SWIM_KEY_TABLE(sensor_keys);
+
+swim_status swim_loop_settings_validate(const swim_loop_settings *s, const char **bad_key,
+                                        char *why, size_t size)
 {
-    return (unsigned)k < 4 ? kind_names[k] : "?";
+    swim_status st = swim_keys_validate(&swim_run_keys, s, bad_key, why, size);
+    return st == SWIM_OK ? swim_keys_validate(&swim_sensor_keys, s, bad_key, why, size) : st;
 }
 
 static double now_us(void)
@@ -37,181 +56,141 @@ static double gaussian(swim_rng *r)
     return sqrt(-2 * log(1 - u1)) * cos(2 * M_PI * u2);
 }
 
-/* The open-loop schedule: segment by segment, the last one repeated. */
-static void open_gait(const swim_gait *g, double cruise, int k, double *w1, double *w2)
-{
-    if (!g) {
-        *w1 = *w2 = cruise;
-        return;
-    }
-    int i = 0;
-    while (i < g->n_segments - 1 && k >= g->segment[i].cycles) {
-        k -= g->segment[i].cycles;
-        i++;
-    }
-    *w1 = g->segment[i].omega1;
-    *w2 = g->segment[i].omega2;
-}
-
 static int cmp_double(const void *a, const void *b)
 {
     double x = *(const double *)a, y = *(const double *)b;
     return (x > y) - (x < y);
 }
 
-swim_status swim_loop_run(const swim_loop_settings *s, const swim_course *course,
-                          swim_loop_result *out)
+/* What the loop sums up while it runs. */
+typedef struct {
+    double sum_h, sum_h_settled, sum_c;
+    int settled;
+    double *solve;
+    int n_solve, cap;
+} tally;
+
+static swim_status tally_solve(tally *t, double us)
 {
+    if (t->n_solve == t->cap) {
+        int cap = t->cap ? 2 * t->cap : 1024;
+        double *grown = realloc(t->solve, sizeof(double) * cap);
+        if (!grown)
+            return SWIM_ERR_NOMEM;
+        t->solve = grown;
+        t->cap = cap;
+    }
+    t->solve[t->n_solve++] = us;
+    return SWIM_OK;
+}
+
+/* A cycle of the course (not of the hold after it) counts in the figures. */
+static void tally_cycle(tally *t, const swim_loop_cycle *rec, swim_loop_result *out)
+{
+    double e = rec->heading_err;
+    t->sum_h += e * e;
+    out->heading_max = fmax(out->heading_max, fabs(e));
+    if (rec->k >= 5) {
+        t->sum_h_settled += e * e;
+        t->settled++;
+    }
+    t->sum_c += rec->cross * rec->cross;
+    out->cycles++;
+}
+
+static void tally_finish(tally *t, swim_loop_result *out)
+{
+    if (out->cycles) {
+        out->heading_rms = sqrt(t->sum_h / out->cycles);
+        out->cross_rms = sqrt(t->sum_c / out->cycles);
+    }
+    out->heading_rms_settled = t->settled ? sqrt(t->sum_h_settled / t->settled) : out->heading_rms;
+    if (t->n_solve) {
+        qsort(t->solve, (size_t)t->n_solve, sizeof(double), cmp_double);
+        int n = t->n_solve;
+        out->solve_us_median = n % 2 ? t->solve[n / 2] : 0.5 * (t->solve[n / 2 - 1] + t->solve[n / 2]);
+        out->solve_us_max = t->solve[n - 1];
+    }
+    free(t->solve);
+}
+
+/* The record of a cycle swum with goal g and decision d. */
+static void record(swim_loop_cycle *rec, int k, const swim_cycle *c, double measured,
+                   const swim_ctrl_goal *g, const swim_ctrl_decision *d, int target,
+                   double solve_us, int holding)
+{
+    rec->k = k;
+    rec->t = c->t_end;
+    rec->x = c->state_end[SWIM_S_X];
+    rec->y = c->state_end[SWIM_S_Y];
+    rec->heading_meas = measured;
+    rec->heading_ref = g->heading_ref;
+    rec->heading_true = c->theta_mean;
+    rec->heading_err = swim_wrap_angle(g->heading_ref - c->theta_mean);
+    rec->cross = swim_cross_track(&g->leg, rec->x, rec->y);
+    rec->omega1 = d->omega1;
+    rec->omega2 = d->omega2;
+    rec->target = target;
+    rec->solve_us = solve_us;
+    rec->status = holding ? "hold" : d->status;
+}
+
+swim_status swim_loop_run(const swim_loop_config *cfg, swim_controller *ctrl,
+                          const swim_course *course, swim_loop_result *out)
+{
+    const swim_loop_settings *s = &cfg->set;
     memset(out, 0, sizeof *out);
     swim_sim sim;
-    swim_status st = swim_sim_init(&sim, &s->plant, s->amplitude, &s->sim, s->start);
-    if (st != SWIM_OK) {
-        swim_sim_free(&sim);
-        return st;
-    }
-    swim_mpc *mpc = NULL;
-    swim_pid pid;
-    if (s->kind == SWIM_CTRL_MPC) {
-        mpc = swim_mpc_new(s->map, s->table, &s->mpc);
-        if (!mpc) {
-            swim_sim_free(&sim);
-            return SWIM_ERR_NOMEM;
-        }
-        swim_mpc_reset(mpc, s->start.x, s->start.y, s->start.theta);
-    }
-    if (s->kind == SWIM_CTRL_PID)
-        swim_pid_init(&pid, &s->pid, s->table);
+    swim_status st = swim_sim_init(&sim, &cfg->plant, cfg->amplitude, &cfg->sim, cfg->start);
     swim_rng rng;
-    swim_rng_seed(&rng, s->seed);
-
-    int cap = 1024, n_solve = 0;
-    double *solve = malloc(sizeof(double) * cap);
-    if (!solve) {
-        swim_mpc_free(mpc);
-        swim_sim_free(&sim);
-        return SWIM_ERR_NOMEM;
-    }
-    double x = s->start.x, y = s->start.y;
-    double measured = NAN;  /* no cycle swum yet */
-    double sum_h = 0, sum_h_settled = 0, sum_c = 0;
-    int settled = 0, hold_left = s->hold_cycles, done = 0;
-    double cruise = s->table ? s->table->cruise : 5.0;
-    double last_ref = s->start.theta;
-    swim_mpc_line last_leg = {x, y, -sin(s->start.theta), cos(s->start.theta)};
-    int target = 0;
-
-    for (int k = 0;; k++) {
-        double ref;
-        swim_mpc_line leg;
-        if (!done && course->next(course->user, x, y, measured, &ref, &leg, &target)) {
+    swim_rng_seed(&rng, (uint64_t)s->seed);
+    swim_controller_reset(ctrl, cfg->start);
+    tally t = {0};
+    double x = cfg->start.x, y = cfg->start.y, measured = NAN; /* no cycle swum yet */
+    int hold_left = s->hold_cycles, done = 0, target = 0;
+    swim_ctrl_goal goal = {cfg->start.theta, swim_line_along(x, y, cfg->start.theta)};
+    for (int k = 0; st == SWIM_OK; k++) {
+        swim_ctrl_goal next;
+        if (!done && course->next(course->user, x, y, measured, &next.heading_ref, &next.leg,
+                                  &target)) {
             done = 1;
             out->completed = 1;
         }
-        if (done) {
-            if (hold_left-- <= 0)
-                break;
-            ref = last_ref; /* hold the last leg's heading */
-            leg = last_leg;
-        }
-        last_ref = ref;
-        last_leg = leg;
+        if (done && hold_left-- <= 0)
+            break;
+        if (!done)
+            goal = next; /* when done, the last leg's heading is held */
         if (swim_sim_time(&sim) >= s->max_time)
             break;
-
-        double w1, w2, t0 = now_us(), solve_us = 0;
-        const char *status = kind_names[s->kind];
-        double error = isnan(measured) ? remainder(ref - s->start.theta, 2 * M_PI)
-                                       : remainder(ref - measured, 2 * M_PI);
-        switch (s->kind) {
-        case SWIM_CTRL_OPEN:
-            open_gait(s->open_gait, cruise, k, &w1, &w2);
+        swim_ctrl_decision d;
+        double t0 = now_us();
+        if ((st = swim_controller_decide(ctrl, &goal, &d)) != SWIM_OK)
             break;
-        case SWIM_CTRL_PID:
-            swim_pid_step(&pid, error, &w1, &w2);
+        double solve_us = now_us() - t0;
+        if ((st = tally_solve(&t, solve_us)) != SWIM_OK)
             break;
-        case SWIM_CTRL_TABLE:
-            s->external.decide(s->external.user, error, &w1, &w2);
-            break;
-        case SWIM_CTRL_MPC: {
-            if (!isnan(measured))
-                swim_mpc_observe(mpc, measured, x, y);
-            swim_mpc_decision d;
-            swim_mpc_decide(mpc, ref, &leg, &d);
-            w1 = d.omega1;
-            w2 = d.omega2;
-            status = d.fallback ? "fallback" : "ok";
-            break;
-        }
-        }
-        solve_us = now_us() - t0;
-        if (done)
-            status = "hold";
-        if (s->kind == SWIM_CTRL_MPC) {
-            if (n_solve == cap) {
-                double *grown = realloc(solve, sizeof(double) * cap * 2);
-                if (!grown) {
-                    st = SWIM_ERR_NOMEM;
-                    break;
-                }
-                solve = grown;
-                cap *= 2;
-            }
-            solve[n_solve++] = solve_us;
-        }
-
         swim_cycle c;
-        st = swim_sim_cycle(&sim, w1, w2, &s->observer, &c);
-        if (st != SWIM_OK)
+        if ((st = swim_sim_cycle(&sim, d.omega1, d.omega2, &cfg->observer, &c)) != SWIM_OK)
             break;
         x = c.state_end[SWIM_S_X];
         y = c.state_end[SWIM_S_Y];
         measured = c.theta_mean + s->heading_bias +
                    (s->heading_noise > 0 ? s->heading_noise * gaussian(&rng) : 0);
+        swim_ctrl_measurement m = {measured, x, y};
+        swim_controller_observe(ctrl, &m);
         swim_loop_cycle rec;
-        rec.k = k;
-        rec.t = c.t_end;
-        rec.x = x;
-        rec.y = y;
-        rec.heading_meas = measured;
-        rec.heading_ref = ref;
-        rec.heading_true = c.theta_mean;
-        rec.heading_err = remainder(ref - c.theta_mean, 2 * M_PI);
-        rec.cross = -(x - leg.ax) * leg.uy + (y - leg.ay) * leg.ux;
-        rec.omega1 = w1;
-        rec.omega2 = w2;
-        rec.target = target;
-        rec.solve_us = solve_us;
-        rec.status = status;
-        if (!done) {
-            double e = rec.heading_err;
-            sum_h += e * e;
-            out->heading_max = fmax(out->heading_max, fabs(e));
-            if (k >= 5) {
-                sum_h_settled += e * e;
-                settled++;
-            }
-            sum_c += rec.cross * rec.cross;
-            out->cycles++;
-        }
-        if (s->on_cycle)
-            s->on_cycle(s->user, &rec);
+        record(&rec, k, &c, measured, &goal, &d, target, solve_us, done);
+        if (!done)
+            tally_cycle(&t, &rec, out);
+        if (cfg->on_cycle)
+            cfg->on_cycle(cfg->user, &rec);
     }
     out->status = st;
     out->time = swim_sim_time(&sim);
-    out->fallbacks = mpc ? swim_mpc_fallbacks(mpc) : 0;
-    if (out->cycles) {
-        out->heading_rms = sqrt(sum_h / out->cycles);
-        out->cross_rms = sqrt(sum_c / out->cycles);
-    }
-    out->heading_rms_settled = settled ? sqrt(sum_h_settled / settled) : out->heading_rms;
-    if (n_solve) {
-        qsort(solve, (size_t)n_solve, sizeof(double), cmp_double);
-        out->solve_us_median = n_solve % 2 ? solve[n_solve / 2]
-                                           : 0.5 * (solve[n_solve / 2 - 1] + solve[n_solve / 2]);
-        out->solve_us_max = solve[n_solve - 1];
-    }
-    free(solve);
-    swim_mpc_free(mpc);
+    swim_ctrl_stats stats;
+    swim_controller_stats(ctrl, &stats);
+    out->fallbacks = stats.fallbacks;
+    tally_finish(&t, out);
     swim_sim_free(&sim);
     return st;
 }

@@ -1,10 +1,10 @@
 /* The closed loop against the full model, one gait cycle at a time:
  *
  *   reference <- the course, at the measured position
- *   gait      <- the controller, from the measured cycle-mean heading
+ *   gait      <- the controller (swim_controller), from what it observed
  *   plant     <- one cycle of the full model with that gait
  *   measure   <- the cycle's mean heading (+ bias + Gaussian noise) and
- *                the position at its end
+ *                the position at its end, given to the controller
  *
  * The course is a callback (the planner lives elsewhere); the plant may
  * differ from the robot the map was made from. Heading error is the
@@ -13,25 +13,23 @@
 #ifndef SWIM_LOOP_H
 #define SWIM_LOOP_H
 
-#include "swim_mpc.h"
-#include "swim_pid.h"
+#include "swim_controller.h"
 
-typedef enum {
-    SWIM_CTRL_OPEN = 0,     /* the scenario's gait (or the cruise gait), no feedback */
-    SWIM_CTRL_PID,
-    SWIM_CTRL_MPC,
-    SWIM_CTRL_TABLE,        /* the exported firmware table */
-} swim_ctrl_kind;
-
-int swim_ctrl_kind_parse(const char *name, swim_ctrl_kind *k);
-const char *swim_ctrl_kind_name(swim_ctrl_kind k);
-
-/* A controller decided by some other code (the firmware table): gets the
- * wrapped heading error of the measured cycle, returns the gait. */
+/* [run] and the sensor of [disturbance]. */
 typedef struct {
-    void *user;
-    void (*decide)(void *user, double heading_error, double *omega1, double *omega2);
-} swim_ctrl_external;
+    double max_time;                /* s */
+    int hold_cycles;                /* cycles swum on after the course is done */
+    double heading_noise, heading_bias; /* rad */
+    long seed;                      /* of the noise */
+} swim_loop_settings;
+
+void swim_loop_settings_default(swim_loop_settings *s);
+/* [run]: max_time, hold_cycles; [disturbance]: heading_noise_deg,
+ * heading_bias_deg, seed. */
+extern const swim_key_table swim_run_keys;
+extern const swim_key_table swim_sensor_keys;
+swim_status swim_loop_settings_validate(const swim_loop_settings *s, const char **bad_key,
+                                        char *why, size_t why_size);
 
 typedef struct {
     /* At the start of a cycle at (x, y), after a cycle whose measured mean
@@ -39,7 +37,7 @@ typedef struct {
      * finished; otherwise the reference heading, the line for cross-track
      * errors and the index of the waypoint (or step) aimed at. */
     int (*next)(void *user, double x, double y, double heading, double *heading_ref,
-                swim_mpc_line *leg, int *target);
+                swim_line *leg, int *target);
     void *user;
 } swim_course;
 
@@ -52,31 +50,20 @@ typedef struct {
     double omega1, omega2;
     int target;             /* waypoint index aimed at */
     double solve_us;
-    const char *status;     /* ok, fallback, open, pid, table, hold */
+    const char *status;     /* the controller's, or hold */
 } swim_loop_cycle;
 
+/* Everything about a run but the controller and the course. */
 typedef struct {
-    swim_ctrl_kind kind;
-    const swim_map *map;            /* pid, mpc (and the fallback) */
-    const swim_turn_table *table;
-    swim_mpc_settings mpc;
-    swim_pid_gains pid;
-    const swim_gait *open_gait;     /* open: the schedule; NULL: cruise */
-    swim_ctrl_external external;    /* table */
-
     swim_robot plant;
     double amplitude;
     swim_sim_settings sim;          /* tolerances, samples, current */
     swim_pose start;
-    double heading_noise, heading_bias;
-    unsigned long seed;
-    double max_time;
-    int hold_cycles;                /* cycles swum on after the course is done */
-
+    swim_loop_settings set;
     swim_observer observer;         /* trajectory samples (may be empty) */
     void (*on_cycle)(void *user, const swim_loop_cycle *c);
     void *user;
-} swim_loop_settings;
+} swim_loop_config;
 
 typedef struct {
     int cycles, completed;
@@ -88,7 +75,8 @@ typedef struct {
     swim_status status;             /* SWIM_OK, or why the plant failed */
 } swim_loop_result;
 
-swim_status swim_loop_run(const swim_loop_settings *s, const swim_course *course,
-                          swim_loop_result *out);
+/* Resets the controller to the start pose and swims the course. */
+swim_status swim_loop_run(const swim_loop_config *cfg, swim_controller *ctrl,
+                          const swim_course *course, swim_loop_result *out);
 
 #endif

@@ -1,8 +1,12 @@
+/* Model-predictive heading control on the cycle-averaged map, with NLopt. */
 #include "swim_mpc.h"
 
 #include <math.h>
+#include <stdio.h>
 #include <stdlib.h>
 #include <string.h>
+
+#include "swim_mpc_testing.h"
 
 struct swim_mpc {
     const swim_map *map;
@@ -20,8 +24,9 @@ struct swim_mpc {
     long fallbacks;
     /* the problem being solved */
     double ref;
-    swim_mpc_line leg;
+    swim_line leg;
     int evals;
+    int stop_after;                 /* test hook: force a stop after this many evaluations */
 };
 
 void swim_mpc_settings_default(swim_mpc_settings *s)
@@ -37,19 +42,95 @@ void swim_mpc_settings_default(swim_mpc_settings *s)
     s->max_evals = 300;
     s->max_time = 0.05;
     s->xtol_rel = 1e-4;
-    s->force_stop_after = 0;
+}
+
+/* NLopt's name of an algorithm; those that need a subsidiary optimizer
+ * (AUGLAG, MLSL) are refused: swim does not set one up, and NLopt 2.7
+ * crashes without one. */
+static int algorithm_parse(const char *name, void *field, char *why, size_t size)
+{
+    char copy[64];
+    snprintf(copy, sizeof copy, "%s", name);
+    nlopt_algorithm a = nlopt_algorithm_from_string(copy);
+    if ((int)a < 0 || strcmp(nlopt_algorithm_to_string(a), copy) != 0) {
+        snprintf(why, size, "'%s' is not an NLopt algorithm (for example LD_SLSQP, LN_BOBYQA, "
+                 "LN_COBYLA)", name);
+        return 0;
+    }
+    if (strstr(copy, "AUGLAG") || strstr(copy, "MLSL")) {
+        snprintf(why, size, "'%s' needs a subsidiary optimizer; use a local one such as "
+                 "LD_LBFGS, LD_SLSQP, LD_MMA, LN_BOBYQA or LN_COBYLA", name);
+        return 0;
+    }
+    *(nlopt_algorithm *)field = a;
+    return 1;
+}
+
+static const char *algorithm_name(const void *field)
+{
+    nlopt_algorithm a = *(const nlopt_algorithm *)field;
+    if ((int)a < 0 || a >= NLOPT_NUM_ALGORITHMS)
+        return NULL;
+    const char *name = nlopt_algorithm_to_string(a);
+    return strstr(name, "AUGLAG") || strstr(name, "MLSL") ? NULL : name;
+}
+
+#define MPC(f) offsetof(swim_mpc_settings, f)
+static const swim_key mpc_keys[] = {
+    SWIM_KEY_C("algorithm", MPC(algorithm), algorithm_parse, algorithm_name,
+               "an NLopt algorithm", "the NLopt algorithm"),
+    SWIM_KEY_I("horizon", MPC(horizon), 1, SWIM_MPC_MAX_HORIZON, "cycles predicted"),
+    SWIM_KEY_R("weight_heading", MPC(w_heading), 1.0, 0, 1e6, 0, "weight of the heading error"),
+    SWIM_KEY_R("weight_cross", MPC(w_cross), 1.0, 0, 1e6, 0, "weight of the cross-track error"),
+    SWIM_KEY_R("weight_cruise", MPC(w_cruise), 1.0, 0, 1e6, 0, "weight of leaving the cruise gait"),
+    SWIM_KEY_R("weight_change", MPC(w_change), 1.0, 0, 1e6, 0, "weight of gait changes"),
+    SWIM_KEY_R("weight_effort", MPC(w_effort), 1.0, 0, 1e6, 0, "weight of the servo effort"),
+    SWIM_KEY_R("weight_time", MPC(w_time), 1.0, 0, 1e6, 0, "weight of the cycle's period"),
+    SWIM_KEY_I("max_evals", MPC(max_evals), 1, 1000000, "NLopt evaluations per cycle"),
+    SWIM_KEY_R("max_time_ms", MPC(max_time), 1e-3, 0, 60000, 0,
+               "NLopt's time per cycle, ms (0: no limit)"),
+};
+const swim_key_table swim_mpc_keys = SWIM_KEY_TABLE(mpc_keys);
+
+swim_status swim_mpc_settings_validate(const swim_mpc_settings *s, const char **bad_key,
+                                       char *why, size_t size)
+{
+    swim_status st = swim_keys_validate(&swim_mpc_keys, s, bad_key, why, size);
+    if (st == SWIM_OK && !(s->xtol_rel > 0 && s->xtol_rel < 1)) {
+        *bad_key = "algorithm";
+        snprintf(why, size, "xtol_rel %g must be in (0, 1)", s->xtol_rel);
+        st = SWIM_ERR_INVALID;
+    }
+    return st;
 }
 
 static double objective(unsigned n, const double *u, double *grad, void *data);
 
-swim_mpc *swim_mpc_new(const swim_map *map, const swim_turn_table *table,
-                       const swim_mpc_settings *s)
+/* Sets NLopt up for the problem; SWIM_ERR_INVALID when it refuses a setting. */
+static swim_status configure(swim_mpc *m)
 {
-    if (s->horizon < 1 || s->horizon > SWIM_MPC_MAX_HORIZON)
-        return NULL;
+    const swim_mpc_settings *s = &m->set;
+    nlopt_opt o = m->opt;
+    int ok = nlopt_set_lower_bounds1(o, m->lo) > 0 && nlopt_set_upper_bounds1(o, m->hi) > 0 &&
+             nlopt_set_min_objective(o, objective, m) > 0 &&
+             nlopt_set_maxeval(o, s->max_evals) > 0 &&
+             (s->max_time <= 0 || nlopt_set_maxtime(o, s->max_time) > 0) &&
+             nlopt_set_xtol_rel(o, s->xtol_rel) > 0 && nlopt_set_ftol_rel(o, 1e-9) > 0 &&
+             nlopt_set_initial_step1(o, 0.25 * (m->hi - m->lo)) > 0;
+    return ok ? SWIM_OK : SWIM_ERR_INVALID;
+}
+
+swim_status swim_mpc_new(const swim_map *map, const swim_turn_table *table,
+                         const swim_mpc_settings *s, swim_mpc **out)
+{
+    const char *bad;
+    char why[200];
+    *out = NULL;
+    if (swim_mpc_settings_validate(s, &bad, why, sizeof why) != SWIM_OK)
+        return SWIM_ERR_INVALID;
     swim_mpc *m = calloc(1, sizeof *m);
     if (!m)
-        return NULL;
+        return SWIM_ERR_NOMEM;
     m->map = map;
     m->table = table;
     m->set = *s;
@@ -59,21 +140,22 @@ swim_mpc *swim_mpc_new(const swim_map *map, const swim_turn_table *table,
     m->opt = nlopt_create(s->algorithm, (unsigned)m->n);
     if (!m->opt) {
         free(m);
-        return NULL;
+        return SWIM_ERR_NOMEM;
     }
-    nlopt_set_lower_bounds1(m->opt, m->lo);
-    nlopt_set_upper_bounds1(m->opt, m->hi);
-    nlopt_set_min_objective(m->opt, objective, m);
-    nlopt_set_maxeval(m->opt, s->max_evals);
-    if (s->max_time > 0)
-        nlopt_set_maxtime(m->opt, s->max_time);
-    nlopt_set_xtol_rel(m->opt, s->xtol_rel);
-    nlopt_set_ftol_rel(m->opt, 1e-9);
-    nlopt_set_initial_step1(m->opt, 0.25 * (m->hi - m->lo));
+    if (configure(m) != SWIM_OK) {
+        swim_mpc_free(m);
+        return SWIM_ERR_INVALID;
+    }
     m->effort_cruise = swim_gait_cycle_effort(map->amplitude, table->cruise, table->cruise);
     m->period_cruise = swim_gait_period(table->cruise, table->cruise);
     swim_mpc_reset(m, 0, 0, 0);
-    return m;
+    *out = m;
+    return SWIM_OK;
+}
+
+void swim_mpc_testing_stop_after(swim_mpc *m, int evaluations)
+{
+    m->stop_after = evaluations;
 }
 
 void swim_mpc_free(swim_mpc *m)
@@ -116,7 +198,7 @@ long swim_mpc_fallbacks(const swim_mpc *m)
 /* The cost along the horizon, with its gradient by forward-mode
  * differentiation: d[.][v] is the derivative of a state with respect to
  * variable v; only variables of cycles up to k affect cycle k. */
-double swim_mpc_cost(swim_mpc *m, double ref, const swim_mpc_line *leg,
+double swim_mpc_cost(swim_mpc *m, double ref, const swim_line *leg,
                      const double *u, double *grad)
 {
     const swim_mpc_settings *s = &m->set;
@@ -140,8 +222,8 @@ double swim_mpc_cost(swim_mpc *m, double ref, const swim_mpc_line *leg,
         double f = v[SWIM_TR_DFORWARD], l = v[SWIM_TR_DLATERAL];
         double sn = sin(hm), cs = cos(hm);
         double x1 = x - sn * f + cs * l, y1 = y + cs * f + sn * l;
-        double e = remainder(hm - ref, 2 * M_PI);
-        double c = -(x1 - leg->ax) * leg->uy + (y1 - leg->ay) * leg->ux;
+        double e = swim_wrap_angle(hm - ref);
+        double c = swim_cross_track(leg, x1, y1);
         double a1 = w1 - cruise, a2 = w2 - cruise;
         double b1 = w1 - p1, b2 = w2 - p2;
         double eff = swim_gait_cycle_effort(m->map->amplitude, w1, w2) / m->effort_cruise;
@@ -194,7 +276,7 @@ static double objective(unsigned n, const double *u, double *grad, void *data)
     (void)n;
     swim_mpc *m = data;
     m->evals++;
-    if (m->set.force_stop_after > 0 && m->evals >= m->set.force_stop_after)
+    if (m->stop_after > 0 && m->evals >= m->stop_after)
         nlopt_force_stop(m->opt);
     return swim_mpc_cost(m, m->ref, &m->leg, u, grad);
 }
@@ -225,7 +307,7 @@ static void best_start(swim_mpc *m, double *u)
     }
 }
 
-swim_status swim_mpc_decide(swim_mpc *m, double ref, const swim_mpc_line *leg,
+swim_status swim_mpc_decide(swim_mpc *m, double ref, const swim_line *leg,
                             swim_mpc_decision *out)
 {
     int n = m->n;
@@ -260,7 +342,7 @@ swim_status swim_mpc_decide(swim_mpc *m, double ref, const swim_mpc_line *leg,
         double hm_next = m->start.theta_start +
                          swim_map_transient(m->map, SWIM_TR_OFFSET, c, c, m->start.h0, NULL,
                                             NULL, NULL);
-        double e = remainder(ref - hm_next, 2 * M_PI);
+        double e = swim_wrap_angle(ref - hm_next);
         swim_turn_table_gait(m->table, e, &out->omega1, &out->omega2);
         out->fallback = 1;
         out->cost = NAN;

@@ -26,6 +26,8 @@
 
 #include <nlopt.h>
 
+#include "swim_geom.h"
+#include "swim_keys.h"
 #include "swim_turn_table.h"
 
 #define SWIM_MPC_MAX_HORIZON 20
@@ -37,16 +39,15 @@ typedef struct {
     int max_evals;
     double max_time;        /* s per solve */
     double xtol_rel;
-    int force_stop_after;   /* tests of the fallback: stop NLopt after this many evaluations (0: never) */
 } swim_mpc_settings;
 
 void swim_mpc_settings_default(swim_mpc_settings *s);
 
-/* The straight line the cross-track error is measured from. */
-typedef struct {
-    double ax, ay;          /* a point on it */
-    double ux, uy;          /* unit direction */
-} swim_mpc_line;
+/* The MPC's keys of [controller]: algorithm, horizon, the weights,
+ * max_evals, max_time_ms. */
+extern const swim_key_table swim_mpc_keys;
+swim_status swim_mpc_settings_validate(const swim_mpc_settings *s, const char **bad_key,
+                                       char *why, size_t why_size);
 
 typedef struct {
     double omega1, omega2;
@@ -58,8 +59,10 @@ typedef struct {
 
 typedef struct swim_mpc swim_mpc;
 
-swim_mpc *swim_mpc_new(const swim_map *map, const swim_turn_table *table,
-                       const swim_mpc_settings *s);
+/* SWIM_ERR_INVALID for settings that swim_mpc_settings_validate refuses or
+ * NLopt does not take, SWIM_ERR_NOMEM when out of memory. */
+swim_status swim_mpc_new(const swim_map *map, const swim_turn_table *table,
+                         const swim_mpc_settings *s, swim_mpc **out);
 void swim_mpc_free(swim_mpc *m);
 
 /* At rest at the start pose. */
@@ -70,12 +73,12 @@ void swim_mpc_observe(swim_mpc *m, double heading_mean, double x, double y);
  * (prev1, prev2): for tabulating its decisions. */
 void swim_mpc_set_state(swim_mpc *m, const swim_map_start *start, double prev1, double prev2);
 /* Decides the next cycle's gait. */
-swim_status swim_mpc_decide(swim_mpc *m, double heading_ref, const swim_mpc_line *leg,
+swim_status swim_mpc_decide(swim_mpc *m, double heading_ref, const swim_line *leg,
                             swim_mpc_decision *out);
 
 /* The cost of a gait sequence u (2 * horizon values) from the current
  * start, and its gradient (may be NULL): for tests and benchmarks. */
-double swim_mpc_cost(swim_mpc *m, double heading_ref, const swim_mpc_line *leg,
+double swim_mpc_cost(swim_mpc *m, double heading_ref, const swim_line *leg,
                      const double *u, double *grad);
 long swim_mpc_fallbacks(const swim_mpc *m);
 

@@ -1,6 +1,21 @@
+/* The PID baseline: a wanted turn from the heading error, a gait from the map's inverse. */
 #include "swim_pid.h"
 
 #include <math.h>
+
+#define GAIN(f) offsetof(swim_pid_gains, f)
+static const swim_key pid_keys[] = {
+    SWIM_KEY_R("kp", GAIN(kp), 1.0, 0, 100, 0, "turn per cycle per rad of error"),
+    SWIM_KEY_R("ki", GAIN(ki), 1.0, 0, 100, 0, "turn per cycle per rad of summed error"),
+    SWIM_KEY_R("kd", GAIN(kd), 1.0, 0, 100, 0, "turn per cycle per rad of error change"),
+};
+const swim_key_table swim_pid_keys = SWIM_KEY_TABLE(pid_keys);
+
+swim_status swim_pid_gains_validate(const swim_pid_gains *g, const char **bad_key, char *why,
+                                    size_t size)
+{
+    return swim_keys_validate(&swim_pid_keys, g, bad_key, why, size);
+}
 
 void swim_pid_gains_default(swim_pid_gains *g)
 {

@@ -5,6 +5,7 @@
 #ifndef SWIM_PID_H
 #define SWIM_PID_H
 
+#include "swim_keys.h"
 #include "swim_turn_table.h"
 
 typedef struct {
@@ -19,6 +20,10 @@ typedef struct {
 } swim_pid;
 
 void swim_pid_gains_default(swim_pid_gains *g);
+/* The PID's keys of [controller]: kp, ki, kd. */
+extern const swim_key_table swim_pid_keys;
+swim_status swim_pid_gains_validate(const swim_pid_gains *g, const char **bad_key, char *why,
+                                    size_t why_size);
 void swim_pid_init(swim_pid *p, const swim_pid_gains *g, const swim_turn_table *t);
 /* error = wrap(reference - measured); returns the wanted turn. */
 double swim_pid_step(swim_pid *p, double error, double *omega1, double *omega2);

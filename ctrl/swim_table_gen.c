@@ -1,14 +1,13 @@
+/* The MPC's decisions tabulated over the table's nodes, for the firmware. */
 #include "swim_table_gen.h"
 
 #include <math.h>
 
-double swim_table_asym(const swim_table *t, int j)
-{
-    return t->m == 1 ? 0.0 : -t->asym_max + 2 * t->asym_max * j / (t->m - 1);
-}
+#define ASYM_MAX 8.0 /* SWIM_FW_OMEGA_SCALE: the q15 range */
 
-void swim_table_prev_gait(const swim_turn_table *turns, double lo, double a, double *w1,
-                          double *w2)
+/* The gait of asymmetry a with one lobe at the cruise gait's omega. */
+static void prev_gait(const swim_turn_table *turns, double lo, double a, double *w1,
+                      double *w2)
 {
     double hi = turns->cruise;
     *w1 = a >= 0 ? hi : fmax(lo, hi + a);
@@ -24,49 +23,51 @@ static double steady_h0(const swim_map *map, double w1, double w2)
     return h0;
 }
 
+void swim_table_situation_at(const swim_map *map, const swim_turn_table *turns, int n, int m,
+                             int i, int j, swim_table_situation *out)
+{
+    double a = m == 1 ? 0.0 : -ASYM_MAX + 2 * ASYM_MAX * j / (m - 1);
+    prev_gait(turns, map->grid.omega_min, a, &out->prev1, &out->prev2);
+    /* the cycle just swum: steady h0, cycle-mean heading 0 */
+    double h0p = steady_h0(map, out->prev1, out->prev2);
+    double v[SWIM_TR_NFIELDS];
+    swim_map_transient_all(map, out->prev1, out->prev2, h0p, v, NULL, NULL, NULL);
+    out->start = (swim_map_start){-v[SWIM_TR_OFFSET] + v[SWIM_TR_DTHETA], v[SWIM_TR_HEND], 0, 0};
+    out->error = -M_PI + 2 * M_PI * i / (n - 1);
+    out->asked = i == 0       ? -M_PI + 2 * M_PI / (n - 1)
+                 : i == n - 1 ? M_PI - 2 * M_PI / (n - 1)
+                              : out->error;
+}
+
 swim_status swim_table_generate(const swim_map *map, const swim_turn_table *turns,
                                 const swim_mpc_settings *given, int n, int m, swim_table *out)
 {
+    if (!swim_table_shape_ok(n, m))
+        return SWIM_ERR_INVALID;
     /* no time budget: the same table on every machine, however loaded */
     swim_mpc_settings settings = *given;
     settings.max_time = 0;
-    const swim_mpc_settings *set = &settings;
-    if (n < 3 || m < 1 || (m > 1 && ((m - 1) & (m - 2)) != 0) || (long)n * m > SWIM_TABLE_MAX)
-        return SWIM_ERR_INVALID;
-    double lo = map->grid.omega_min;
+    swim_mpc *mpc;
+    swim_status st = swim_mpc_new(map, turns, &settings, &mpc);
+    if (st != SWIM_OK)
+        return st;
     out->n = n;
     out->m = m;
-    out->asym_max = 8.0; /* SWIM_FW_OMEGA_SCALE: the q15 range */
+    out->asym_max = ASYM_MAX;
     out->fallbacks = 0;
-    for (int j = 0; j < m; j++) {
-        double p1, p2;
-        swim_table_prev_gait(turns, lo, swim_table_asym(out, j), &p1, &p2);
-        /* the cycle just swum: steady h0, cycle-mean heading 0 */
-        double h0p = steady_h0(map, p1, p2);
-        double v[SWIM_TR_NFIELDS];
-        swim_map_transient_all(map, p1, p2, h0p, v, NULL, NULL, NULL);
-        swim_map_start s = {-v[SWIM_TR_OFFSET] + v[SWIM_TR_DTHETA], v[SWIM_TR_HEND], 0, 0};
-        for (int i = 0; i < n; i++) {
-            swim_mpc *mpc = swim_mpc_new(map, turns, set);
-            if (!mpc)
-                return SWIM_ERR_NOMEM;
-            double e = -M_PI + 2 * M_PI * i / (n - 1);
-            /* at +-pi left and right are a tie: each end takes its
-             * neighbour's decision, so interpolation never blends the turns */
-            double asked = i == 0 ? -M_PI + 2 * M_PI / (n - 1)
-                         : i == n - 1 ? M_PI - 2 * M_PI / (n - 1) : e;
-            swim_mpc_set_state(mpc, &s, p1, p2);
-            swim_mpc_line leg = {0, 0, -sin(asked), cos(asked)};
+    for (int j = 0; j < m && st == SWIM_OK; j++)
+        for (int i = 0; i < n && st == SWIM_OK; i++) {
+            swim_table_situation s;
+            swim_table_situation_at(map, turns, n, m, i, j, &s);
+            swim_mpc_set_state(mpc, &s.start, s.prev1, s.prev2);
+            swim_line leg = swim_line_along(0, 0, s.asked);
             swim_mpc_decision d;
-            swim_status st = swim_mpc_decide(mpc, asked, &leg, &d);
-            swim_mpc_free(mpc);
-            if (st != SWIM_OK)
-                return st;
-            out->error[i] = e;
+            st = swim_mpc_decide(mpc, s.asked, &leg, &d);
+            out->error[i] = s.error;
             out->omega1[j * n + i] = d.omega1;
             out->omega2[j * n + i] = d.omega2;
             out->fallbacks += d.fallback;
         }
-    }
-    return SWIM_OK;
+    swim_mpc_free(mpc);
+    return st;
 }

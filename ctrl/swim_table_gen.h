@@ -16,28 +16,29 @@
  * Each entry is the MPC's decision in the situation the table meets: the
  * cycle just swum had cycle-mean heading 0 and the fastest gait of
  * asymmetry a (one lobe at the top speed), from its steady h0; the
- * reference is e, the leg through the robot along it. */
+ * reference is e, the leg through the robot along it. At +-pi left and
+ * right are a tie: each end takes its neighbour's decision, so that
+ * interpolation never blends a left turn with a right one. */
 #ifndef SWIM_TABLE_GEN_H
 #define SWIM_TABLE_GEN_H
 
 #include "swim_mpc.h"
+#include "swim_table_data.h"
 
-#define SWIM_TABLE_MAX 1025
-
+/* The situation node (i, j) of an n x m table stands for: the start the
+ * MPC decides from, the gait just swum, and the heading error it is asked
+ * for (the end nodes ask for their neighbours'). */
 typedef struct {
-    int n, m;                                   /* errors, asymmetries */
-    double asym_max;                            /* a spans -asym_max .. +asym_max, rad/s */
-    double error[SWIM_TABLE_MAX];               /* rad, the first axis */
-    double omega1[SWIM_TABLE_MAX], omega2[SWIM_TABLE_MAX];  /* rad/s, index j * n + i */
-    long fallbacks;                             /* MPC decisions that fell back */
-} swim_table;
+    swim_map_start start;
+    double prev1, prev2;
+    double error;           /* the node's own error */
+    double asked;           /* the error the MPC is asked to correct */
+} swim_table_situation;
 
-/* The asymmetry of node j and the gait of the cycle before that it stands for. */
-double swim_table_asym(const swim_table *t, int j);
-void swim_table_prev_gait(const swim_turn_table *turns, double lo, double a, double *w1,
-                          double *w2);
+void swim_table_situation_at(const swim_map *map, const swim_turn_table *turns, int n, int m,
+                             int i, int j, swim_table_situation *out);
 
-/* n >= 3, m = 1 or m - 1 a power of two, n * m <= SWIM_TABLE_MAX. */
+/* n x m must satisfy swim_table_shape_ok. */
 swim_status swim_table_generate(const swim_map *map, const swim_turn_table *turns,
                                 const swim_mpc_settings *mpc, int n, int m, swim_table *out);
 

@@ -1,3 +1,4 @@
+/* The map's inverse tabulated: the fastest gait for each heading change. */
 #include "swim_turn_table.h"
 
 #include <math.h>

@@ -1,3 +1,4 @@
+/* The board's runtime: table lookup, phi generator, cycle-mean heading, the tick. */
 #include "swim_fw.h"
 
 /* int is 16 bits on AVR: every product below is widened explicitly. No

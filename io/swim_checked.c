@@ -1,3 +1,4 @@
+/* Checked files: checksums, parameter headers and the line-by-line reader. */
 #include "swim_checked.h"
 
 #include <errno.h>
@@ -8,19 +9,23 @@
 #include <string.h>
 
 #include "swim_outfile.h"
-#include "swim_scenario.h"
+#include "swim_number.h"
 
 #define CHECKSUM_PREFIX "# checksum fnv1a64 = "
 #define MAX_FILE_BYTES (256L << 20)
 
-uint64_t swim_fnv1a64(const char *p, size_t n)
+uint64_t swim_fnv1a64_more(uint64_t h, const char *p, size_t n)
 {
-    uint64_t h = 14695981039346656037ULL;
     for (size_t i = 0; i < n; i++) {
         h ^= (unsigned char)p[i];
         h *= 1099511628211ULL;
     }
     return h;
+}
+
+uint64_t swim_fnv1a64(const char *p, size_t n)
+{
+    return swim_fnv1a64_more(SWIM_FNV1A64_INIT, p, n);
 }
 
 swim_status swim_error_at(swim_error *err, const char *name, int line, const char *fmt, ...)
@@ -137,6 +142,70 @@ char *swim_next_line(char **cursor)
     return line;
 }
 
+swim_status swim_checked_open(swim_checked_reader *r, const char *name, const char *text,
+                              size_t size, const char *first_line, const char *what,
+                              int checked, swim_error *err)
+{
+    memset(r, 0, sizeof *r);
+    r->name = name;
+    size_t body = size;
+    swim_status st = checked ? swim_checked_verify(name, text, size, &body, err) : SWIM_OK;
+    if (st != SWIM_OK)
+        return st;
+    if (!checked && memchr(text, '\0', size))
+        return swim_error_at(err, name, 0, "NUL byte in the file");
+    if (!(r->copy = malloc(body + 1)))
+        return swim_error_at(err, name, 0, "out of memory");
+    memcpy(r->copy, text, body);
+    r->copy[body] = '\0';
+    r->cursor = r->copy;
+    char *ln;
+    while ((ln = swim_next_line(&r->cursor))) {
+        r->line++;
+        if (r->line == 1) {
+            if (strcmp(ln, first_line) != 0)
+                st = swim_error_at(err, name, 1, "not a swimctl %s (first line '%.40s')",
+                                   what, ln);
+        } else if (*ln == '\0') {
+            continue;
+        } else if (ln[0] == '#') {
+            if (r->n_header == SWIM_HEADER_MAX || !swim_header_parse(ln, &r->header[r->n_header]))
+                st = swim_error_at(err, name, r->line, "malformed header line");
+            else
+                r->header[r->n_header++].line = r->line;
+        } else {
+            r->columns = ln;
+            r->columns_line = r->line;
+            return SWIM_OK;
+        }
+        if (st != SWIM_OK) {
+            swim_checked_close(r);
+            return st;
+        }
+    }
+    swim_checked_close(r);
+    return swim_error_at(err, name, r->line, "not a complete file: no column line");
+}
+
+char *swim_checked_row(swim_checked_reader *r, int *line)
+{
+    char *ln;
+    while ((ln = swim_next_line(&r->cursor))) {
+        r->line++;
+        if (*ln != '\0') {
+            *line = r->line;
+            return ln;
+        }
+    }
+    return NULL;
+}
+
+void swim_checked_close(swim_checked_reader *r)
+{
+    free(r->copy);
+    r->copy = NULL;
+}
+
 int swim_header_parse(const char *line, swim_header_kv *kv)
 {
     char k[64], v[128], extra[2];
@@ -147,16 +216,11 @@ int swim_header_parse(const char *line, swim_header_kv *kv)
     return 1;
 }
 
-static double user_value(const void *obj, const swim_param_desc *d)
-{
-    return *(const double *)((const char *)obj + d->offset) / d->to_si;
-}
-
 void swim_params_write(FILE *f, const swim_robot *robot, double amplitude, double max_rate)
 {
-    for (size_t i = 0; i < swim_robot_param_count; i++)
-        fprintf(f, "# robot.%s = %.17g\n", swim_robot_params[i].key,
-                user_value(robot, &swim_robot_params[i]));
+    for (size_t i = 0; i < swim_robot_keys.count; i++)
+        fprintf(f, "# robot.%s = %.17g\n", swim_robot_keys.key[i].key,
+                swim_key_get(&swim_robot_keys.key[i], robot));
     fprintf(f, "# servo.amplitude_deg = %.17g\n", amplitude * 180 / M_PI);
     fprintf(f, "# servo.max_rate = %.17g\n", max_rate);
 }
@@ -210,9 +274,10 @@ swim_status swim_params_check(const char *name, const char *what, const swim_hea
 {
     char key[96];
     swim_status st;
-    for (size_t i = 0; robot && i < swim_robot_param_count; i++) {
-        snprintf(key, sizeof key, "robot.%s", swim_robot_params[i].key);
-        if ((st = same(name, what, kv, n, key, user_value(robot, &swim_robot_params[i]), err)) != SWIM_OK)
+    for (size_t i = 0; robot && i < swim_robot_keys.count; i++) {
+        snprintf(key, sizeof key, "robot.%s", swim_robot_keys.key[i].key);
+        if ((st = same(name, what, kv, n, key, swim_key_get(&swim_robot_keys.key[i], robot),
+                       err)) != SWIM_OK)
             return st;
     }
     if (servo &&

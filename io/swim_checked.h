@@ -11,7 +11,13 @@
 #include "swim_ini.h"
 #include "swim_params.h"
 
+#define SWIM_HEADER_MAX 96
+
+/* FNV-1a, 64 bits: of a whole buffer, or continued over more bytes from h
+ * (start from SWIM_FNV1A64_INIT). */
+#define SWIM_FNV1A64_INIT 14695981039346656037ULL
 uint64_t swim_fnv1a64(const char *p, size_t n);
+uint64_t swim_fnv1a64_more(uint64_t h, const char *p, size_t n);
 
 /* Sets err to "name:line: message" ("name: message" for line 0) and
  * returns SWIM_ERR_INVALID. */
@@ -43,6 +49,35 @@ char *swim_next_line(char **cursor);
 
 /* Parses "# key = value"; 0 when the line is not of that form. */
 int swim_header_parse(const char *line, swim_header_kv *kv);
+
+/* A file of this layout, read line by line:
+ *
+ *   FIRST LINE                 (names the kind of file and its format)
+ *   # key = value              header lines, up to the column line
+ *   col1,col2,...              the column line
+ *   rows...                    (empty lines are skipped but counted)
+ *   # checksum fnv1a64 = ...   (only when the file is checked)
+ *
+ * swim_checked_open verifies the checksum (if asked), the first line (what
+ * names the kind of file in the error) and
+ * reads the header up to the column line; swim_checked_row gives the rows
+ * one by one with their line numbers. */
+typedef struct {
+    const char *name;
+    char *copy, *cursor;
+    int line;
+    swim_header_kv header[SWIM_HEADER_MAX];
+    int n_header;
+    const char *columns;    /* the column line */
+    int columns_line;
+} swim_checked_reader;
+
+swim_status swim_checked_open(swim_checked_reader *r, const char *name, const char *text,
+                              size_t size, const char *first_line, const char *what,
+                              int checked, swim_error *err);
+/* The next row and its line number; NULL at the end. */
+char *swim_checked_row(swim_checked_reader *r, int *line);
+void swim_checked_close(swim_checked_reader *r);
 
 /* "# robot.<key> = v" for every robot key (user units) and the servo's
  * amplitude and rate limit. */

@@ -1,3 +1,4 @@
+/* The trajectory CSV rows. */
 #include "swim_csv.h"
 
 void swim_csv_trajectory_header(FILE *f)

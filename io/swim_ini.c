@@ -1,3 +1,4 @@
+/* INI entries read with inih that remember file:line, and -s overrides. */
 #include "swim_ini.h"
 
 #include <ctype.h>

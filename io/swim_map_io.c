@@ -1,3 +1,4 @@
+/* Map files: written with every parameter and a checksum, loaded strictly. */
 #include "swim_map_io.h"
 
 #include <math.h>
@@ -6,13 +7,12 @@
 #include <string.h>
 
 #include "swim_checked.h"
-#include "swim_scenario.h"
+#include "swim_number.h"
 
 #define FIRST_LINE "# swimctl cycle-averaged map, format 1"
 #define COLUMNS "omega1,omega2,period,dtheta,dforward,dlateral,speed,offset," \
                 "rocking,peak_rate,effort,residual,cycles,converged,h0,u0,v0,a0"
 #define NCOLS 18 /* then SWIM_TR_NFIELDS per h0 node */
-#define MAX_HEADER 64
 
 /* The column line: the fixed columns, then field_h<k> for every transient
  * field at every h0 node k. */
@@ -36,7 +36,7 @@ static void write_params(FILE *f, const swim_map *m)
             swim_steady_method_name(m->steady.method), m->steady.residual,
             m->steady.sim.rtol, m->steady.sim.atol, m->steady.max_cycles);
     fprintf(f, "# map.h0_points = %d\n", m->grid.h0_points);
-    fprintf(f, "# map.integrator = %s\n", swim_ode_method_name(m->steady.sim.method));
+    fprintf(f, "# map.integrator = %s\n", swim_ode_type_name(m->steady.sim.integrator));
 }
 
 static void write_body(FILE *f, const swim_map *m)
@@ -133,8 +133,8 @@ static swim_status read_params(reader *r, const swim_header_kv *h, int nh, swim_
     char key[96];
     swim_status st;
     double v;
-    for (size_t i = 0; i < swim_robot_param_count; i++) {
-        const swim_param_desc *d = &swim_robot_params[i];
+    for (size_t i = 0; i < swim_robot_keys.count; i++) {
+        const swim_key *d = &swim_robot_keys.key[i];
         snprintf(key, sizeof key, "robot.%s", d->key);
         if ((st = swim_header_number(r->name, h, nh, key, &v, r->err)) != SWIM_OK)
             return st;
@@ -212,67 +212,45 @@ static swim_status parse_row(reader *r, int line, char *text, swim_steady_cycle 
     return SWIM_OK;
 }
 
+/* The header's parameters, checked against the caller's, and the storage
+ * for the rows. */
+static swim_status read_header(reader *r, const swim_checked_reader *cr, const swim_robot *robot,
+                               const swim_servo *servo, swim_map *map)
+{
+    swim_status st;
+    if ((st = read_params(r, cr->header, cr->n_header, map)) != SWIM_OK ||
+        (st = swim_params_check(r->name, "map", cr->header, cr->n_header, robot, servo,
+                                r->err)) != SWIM_OK)
+        return st;
+    char cols[8192];
+    column_line(map->grid.h0_points, cols, sizeof cols);
+    if (strcmp(cr->columns, cols) != 0)
+        return fail_at(r, cr->columns_line, "expected the column line '%.60s...'", cols);
+    swim_map tmp = *map;
+    if (swim_map_alloc(map, &tmp.grid) != SWIM_OK)
+        return fail_at(r, cr->columns_line, "out of memory");
+    map->robot = tmp.robot;
+    map->amplitude = tmp.amplitude;
+    map->max_rate = tmp.max_rate;
+    map->steady = tmp.steady;
+    map->h0_min = tmp.h0_min;
+    map->h0_max = tmp.h0_max;
+    return SWIM_OK;
+}
+
 swim_status swim_map_parse(const char *name, const char *text, size_t size,
                            const swim_robot *robot, const swim_servo *servo, swim_map *map,
                            swim_error *err)
 {
     reader r = {name, err};
     memset(map, 0, sizeof *map);
-    size_t last;
-    swim_status st = swim_checked_verify(name, text, size, &last, err);
+    swim_checked_reader cr;
+    swim_status st = swim_checked_open(&cr, name, text, size, FIRST_LINE, "map", 1, err);
     if (st != SWIM_OK)
         return st;
-    char *copy = malloc(last + 1);
-    swim_header_kv *h = calloc(MAX_HEADER, sizeof *h);
-    if (!copy || !h) {
-        free(copy);
-        free(h);
-        return fail_at(&r, 0, "out of memory");
-    }
-    memcpy(copy, text, last);
-    copy[last] = '\0';
-    int nh = 0, line = 0, rows = 0, columns_seen = 0;
-    char cols[8192];
-    char *cursor = copy;
-    for (char *ln; st == SWIM_OK && (ln = swim_next_line(&cursor));) {
-        line++;
-        if (line == 1) {
-            if (strcmp(ln, FIRST_LINE) != 0)
-                st = fail_at(&r, 1, "not a swimctl map (first line '%.40s')", ln);
-            continue;
-        }
-        if (*ln == '\0')
-            continue;
-        if (!columns_seen && ln[0] == '#') {
-            if (nh == MAX_HEADER || !swim_header_parse(ln, &h[nh]))
-                st = fail_at(&r, line, "malformed header line");
-            else
-                h[nh++].line = line;
-            continue;
-        }
-        if (!columns_seen) {
-            columns_seen = 1;
-            if ((st = read_params(&r, h, nh, map)) != SWIM_OK ||
-                (st = swim_params_check(name, "map", h, nh, robot, servo, err)) != SWIM_OK)
-                continue;
-            column_line(map->grid.h0_points, cols, sizeof cols);
-            if (strcmp(ln, cols) != 0) {
-                st = fail_at(&r, line, "expected the column line '%.60s...'", cols);
-                continue;
-            }
-            swim_map tmp = *map;
-            if (swim_map_alloc(map, &tmp.grid) != SWIM_OK) {
-                st = fail_at(&r, line, "out of memory");
-                continue;
-            }
-            map->robot = tmp.robot;
-            map->amplitude = tmp.amplitude;
-            map->max_rate = tmp.max_rate;
-            map->steady = tmp.steady;
-            map->h0_min = tmp.h0_min;
-            map->h0_max = tmp.h0_max;
-            continue;
-        }
+    st = read_header(&r, &cr, robot, servo, map);
+    int rows = 0, line = cr.columns_line;
+    for (char *ln; st == SWIM_OK && (ln = swim_checked_row(&cr, &line));) {
         int n = map->n;
         if (rows >= n * n) {
             st = fail_at(&r, line, "more than points^2 = %d rows", n * n);
@@ -287,13 +265,11 @@ swim_status swim_map_parse(const char *name, const char *text, size_t size,
             st = fail_at(&r, line, "the row is not at the grid node it should be");
         rows++;
     }
-    if (st == SWIM_OK && (!columns_seen || rows != map->n * map->n))
-        st = fail_at(&r, line, "not a complete map: %s",
-                     columns_seen ? "rows missing" : "no column line");
+    if (st == SWIM_OK && rows != map->n * map->n)
+        st = fail_at(&r, cr.line, "not a complete map: rows missing");
     if (st == SWIM_OK && (st = swim_map_prepare(map)) != SWIM_OK)
         st = fail_at(&r, 0, "cannot build the interpolant");
-    free(copy);
-    free(h);
+    swim_checked_close(&cr);
     if (st != SWIM_OK && map->point)
         swim_map_free(map);
     return st;

@@ -1,3 +1,4 @@
+/* Output files written to a temporary and renamed when complete. */
 #include "swim_outfile.h"
 
 #include <errno.h>

@@ -1,4 +1,7 @@
+/* The figures: trajectory, sweep and closed-loop run plots. */
 #include "swim_plot.h"
+
+#include "swim_geom.h"
 
 #include <math.h>
 #include <stddef.h>
@@ -137,7 +140,7 @@ void swim_plot_run(FILE *f, const swim_run_plot *p, const char *title)
         for (int k = 0; k < m; k++) {
             h[k] = p->heading[k] * 180 / M_PI;
             /* the reference drawn on the heading's branch, so no wrap jumps */
-            r[k] = h[k] + remainder(p->reference[k] - p->heading[k], 2 * M_PI) * 180 / M_PI;
+            r[k] = h[k] + swim_wrap_angle(p->reference[k] - p->heading[k]) * 180 / M_PI;
             u1[k] = p->omega1[k];
             u2[k] = p->omega2[k];
         }

@@ -1,12 +1,12 @@
 /* A scenario: the typed contents of a scenario file after overrides, with
- * every value checked. Sections and keys: README "Scenario files". */
+ * every value checked. Sections and keys: README "Scenario files"; each
+ * section's keys are the key tables of the settings structs they fill. */
 #ifndef SWIM_SCENARIO_H
 #define SWIM_SCENARIO_H
 
 #include "swim_ini.h"
-#include "swim_map.h"
-#include "swim_mpc.h"
-#include "swim_pid.h"
+#include "swim_loop.h"
+#include "swim_number.h"
 #include "swim_plan.h"
 #include "swim_route.h"
 
@@ -22,8 +22,8 @@ typedef struct {
     swim_steady_settings steady;    /* [map] solver settings */
     int gait_given;                 /* the file has a [gait] section */
 
-    /* closed loop: [controller], [waypoints], [plant], [disturbance], [run] */
-    char controller[16];            /* open, pid, mpc, table */
+    /* closed loop: [controller], [waypoints], [plan], [plant], [disturbance], [run] */
+    const swim_controller_type *controller;
     swim_mpc_settings mpc;
     swim_pid_gains pid;
     char table_path[256];
@@ -33,10 +33,7 @@ typedef struct {
     swim_plan plan;                 /* [plan]: primitives instead of waypoints */
     swim_robot plant;               /* the simulated robot: [robot] + [plant] */
     int plant_differs;
-    double heading_noise, heading_bias; /* rad */
-    unsigned long seed;
-    double max_time;                /* s */
-    int hold_cycles;
+    swim_loop_settings run;         /* [run], and the sensor of [disturbance] */
 } swim_scenario;
 
 /* Reads path, applies the overrides ("section.key=value") in order, checks
@@ -50,11 +47,7 @@ swim_status swim_scenario_load(const char *path, const char *const *overrides,
 swim_status swim_scenario_from_ini(const swim_ini *ini, swim_scenario *sc,
                                    swim_error *err);
 
-/* Keys that may appear more than once (gait.segment). */
+/* Keys that may appear more than once (gait.segment, waypoints.wp, plan.step). */
 int swim_scenario_key_repeatable(const char *section, const char *key);
-
-/* Strict number parsing: the whole string, finite. */
-int swim_parse_double(const char *s, double *out);
-int swim_parse_int(const char *s, long min, long max, long *out);
 
 #endif

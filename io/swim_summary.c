@@ -1,3 +1,4 @@
+/* summary.json of swim run, with cJSON. */
 #include "swim_summary.h"
 
 #include <cjson/cJSON.h>

@@ -1,3 +1,4 @@
+/* SVG primitives: axes, polylines, arrows, labels. */
 #include "swim_svg.h"
 
 #include <math.h>

@@ -10,13 +10,10 @@
 
 #include "swim_ini.h"
 #include "swim_params.h"
-#include "swim_table_gen.h"
-
-typedef enum { SWIM_TABLE_Q15 = 0, SWIM_TABLE_FLOAT } swim_table_type;
+#include "swim_table_data.h"
 
 /* What the file records besides the values. */
 typedef struct {
-    swim_table_type type;
     const char *scenario, *map_path;
     uint64_t map_checksum;
     const swim_robot *robot;
@@ -24,27 +21,14 @@ typedef struct {
     const char *controller;     /* one line describing the MPC settings */
 } swim_table_meta;
 
-/* q15 of SWIM_FW_OMEGA_SCALE, rounded, and the inverse. */
-int16_t swim_table_omega_q15(double omega);
-double swim_table_omega_of_q15(int16_t q);
-
-swim_status swim_table_write_header(const char *path, const swim_table *t,
+/* The values as swim_table_quantise made them (v->type says q15 or float). */
+swim_status swim_table_write_header(const char *path, const swim_table_values *v,
                                     const swim_table_meta *meta, swim_error *err);
-swim_status swim_table_write_csv(const char *path, const swim_table *t,
+swim_status swim_table_write_csv(const char *path, const swim_table_values *v,
                                  const swim_table_meta *meta, swim_error *err);
-
-/* A loaded table: values as stored (q15 quantised for q15 tables), n
- * errors by m asymmetries (over +-SWIM_FW_OMEGA_SCALE), index j * n + i. */
-int swim_table_shift(int m); /* the firmware's a_shift for m asymmetries */
-typedef struct {
-    swim_table_type type;
-    int n, m;
-    int16_t q1[SWIM_TABLE_MAX], q2[SWIM_TABLE_MAX];
-    float f1[SWIM_TABLE_MAX], f2[SWIM_TABLE_MAX];
-} swim_table_loaded;
 
 /* .h or .csv by the name's ending. */
 swim_status swim_table_load(const char *path, const swim_robot *robot, const swim_servo *servo,
-                            swim_table_loaded *out, swim_error *err);
+                            swim_table_values *out, swim_error *err);
 
 #endif

@@ -1,3 +1,4 @@
+/* A bounded, evenly thinned copy of a run's samples for plotting. */
 #include "swim_trace.h"
 
 #include <string.h>

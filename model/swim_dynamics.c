@@ -1,3 +1,4 @@
+/* The equations of motion: the right-hand side in both forms. */
 #include "swim_dynamics.h"
 
 #include <math.h>

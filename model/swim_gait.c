@@ -1,3 +1,4 @@
+/* The servo input phi(t) of eq. (10): lobes, segments, period, rate check. */
 #include "swim_gait.h"
 
 #include <math.h>

@@ -32,6 +32,15 @@ typedef struct {
     int h0_points;                  /* of the transient table, 4..33 */
 } swim_map_grid;
 
+/* omega 1 .. the servo's limit, 41 x 41 points, 9 h0 nodes. omega_max = 0
+ * stands for the servo's limit until swim_map_grid_for_servo sets it. */
+void swim_map_grid_default(swim_map_grid *g);
+void swim_map_grid_for_servo(swim_map_grid *g, const swim_servo *servo);
+/* The grid's keys of [map]: omega_min, omega_max, points, h0_points. */
+extern const swim_key_table swim_map_grid_keys;
+swim_status swim_map_grid_validate(const swim_map_grid *g, const char **bad_key, char *why,
+                                   size_t why_size);
+
 /* The interpolated quantities, in swim_steady_cycle's units. */
 typedef enum {
     SWIM_MAP_PERIOD = 0,

@@ -1,16 +1,13 @@
+/* The map's one-cycle-ahead predictions against the full model. */
 #include "swim_map_check.h"
 
 #include <math.h>
 #include <stdlib.h>
 
+#include "swim_geom.h"
 #include "swim_rng.h"
 
 const char *const swim_sequence_names[SWIM_SEQ_COUNT] = {"random", "small", "jumps"};
-
-static double wrap(double a)
-{
-    return remainder(a, 2 * M_PI);
-}
 
 /* The gait of cycle k of a sequence. */
 static void next_gait(const swim_map *m, swim_sequence_kind kind, swim_rng *r,
@@ -90,7 +87,7 @@ static swim_status check_with(swim_sim *sim, const swim_map *map,
         if (steady_only)
             predict_steady(map, pw1, pw2, w1, w2, &prev, &hm, &px, &py);
         if (k >= 2) {
-            double eh = fabs(wrap(c.theta_mean - hm));
+            double eh = fabs(swim_wrap_angle(c.theta_mean - hm));
             double ep = hypot(c.state_end[SWIM_S_X] - px, c.state_end[SWIM_S_Y] - py);
             sh += eh * eh;
             sp += ep * ep;

@@ -1,15 +1,16 @@
 /* Explicit Runge-Kutta integration with the caller owning breakpoints, on
- * fixed-size arrays, for systems of at most SWIM_ODE_MAX_DIM states. Two
- * methods behind one interface:
+ * fixed-size arrays, for systems of at most SWIM_ODE_MAX_DIM states.
  *
- *   SWIM_ODE_RK8PD   Prince-Dormand 8(7), GSL odeiv2's stepper (the default:
+ * The method is a type, as GSL's gsl_odeiv2_step_type: a table of its
+ * name, order and operations, with its own state private to its file.
+ *
+ *   swim_ode_rk8pd   Prince-Dormand 8(7), GSL odeiv2's stepper (the default:
  *                    make bench measures it 1.3-3x faster than DOPRI5 at
  *                    errors of 1e-6 and below). GSL gives no dense output,
- *                    so this module bootstraps one of degree 7 (four more
+ *                    so the method bootstraps one of degree 7 (four more
  *                    evaluations, only for steps asked for it), and
- *                    swim_ode_truncate takes the step again to end it at an
- *                    event.
- *   SWIM_ODE_DOPRI5  Dormand-Prince 5(4) with FSAL and Shampine's 4th-order
+ *                    truncating takes the step again to end it at an event.
+ *   swim_ode_dopri5  Dormand-Prince 5(4) with FSAL and Shampine's 4th-order
  *                    dense output, written here (faster at errors of 1e-4
  *                    and above).
  *
@@ -22,12 +23,15 @@
  * (in the units of each state). The global error grows with the number of
  * steps; tests measure it, they do not assume it.
  *
- * Both methods use this norm and advance the higher-order solution. Step-size
- * control is Hairer's PI controller (beta = 0.04 for DOPRI5, 0 for RK8PD);
- * the first step comes from Hairer's starting-step estimate. The caller owns breakpoints:
- * swim_ode_step never steps past t_stop and lands on it exactly. */
+ * Every method uses this norm and advances the higher-order solution.
+ * Step-size control is Hairer's PI controller (beta = 0.04 for DOPRI5, 0
+ * for RK8PD); the first step comes from Hairer's starting-step estimate.
+ * The caller owns breakpoints: swim_ode_step never steps past t_stop and
+ * lands on it exactly. */
 #ifndef SWIM_ODE_H
 #define SWIM_ODE_H
+
+#include <stddef.h>
 
 #include "swim_status.h"
 
@@ -42,16 +46,25 @@ typedef struct {
     long rhs_evals;      /* right-hand-side evaluations */
 } swim_ode_counts;
 
-typedef enum { SWIM_ODE_RK8PD = 0, SWIM_ODE_DOPRI5 } swim_ode_method;
+/* A method; its table is private (model/internal/swim_ode_method.h). */
+typedef struct swim_ode_type swim_ode_type;
 
-/* "rk8pd" / "dopri5"; swim_ode_method_parse returns -1 for other names. */
-const char *swim_ode_method_name(swim_ode_method m);
-int swim_ode_method_parse(const char *name);
+extern const swim_ode_type *const swim_ode_rk8pd;
+extern const swim_ode_type *const swim_ode_dopri5;
+
+/* Every method, NULL-terminated: the names a scenario may give. */
+extern const swim_ode_type *const swim_ode_types[];
+/* Their names as "a or b", for messages. */
+void swim_ode_type_names(char *buf, size_t size);
+
+const swim_ode_type *swim_ode_type_find(const char *name);   /* NULL if unknown */
+const char *swim_ode_type_name(const swim_ode_type *t);
+int swim_ode_type_order(const swim_ode_type *t);
 
 typedef struct {
+    const swim_ode_type *type;
+    void *state;         /* the method's own, allocated by swim_ode_init */
     int n;
-    swim_ode_method method;
-    void *engine;        /* RK8PD: the GSL stepper; NULL for DOPRI5 */
     swim_ode_rhs rhs;
     void *ctx;
     double rtol, atol;
@@ -63,26 +76,25 @@ typedef struct {
     int f_valid;
     double err_old;
 
-    /* Dense output over the last accepted step [t_prev, t]. DOPRI5: the
-     * continuous extension's coefficients. RK8PD: y and f at both ends in
-     * cont[0..3]; once have_poly is set, poly holds the bootstrapped
-     * interpolant less y(t_prev), in powers of (t - t_prev) / h_prev. */
+    /* The last accepted step is [t_prev, t_prev + h_prev]: the dense output
+     * covers it. It was taken from t_from to t_reach; a cut (truncate) ends
+     * it anywhere in (t_from, t_reach]. */
     double t_prev, h_prev;
-    double cont[5][SWIM_ODE_MAX_DIM];
-    double poly[8][SWIM_ODE_MAX_DIM];
-    int have_poly;
-    double t_reach;      /* end of the last step before any truncation */
-    int truncated;       /* RK8PD: the last step was taken again, from base */
-    double t_base, base[2][SWIM_ODE_MAX_DIM];   /* its start: y, f */
+    double t_from, t_reach;
 
     swim_ode_counts counts;
 } swim_ode;
 
-/* SWIM_ERR_NOMEM when RK8PD's stepper cannot be allocated. An initialised
- * integrator holds memory until swim_ode_free (safe to call twice). */
-swim_status swim_ode_init(swim_ode *ode, swim_ode_method method, int n,
-                          swim_ode_rhs rhs, void *ctx, double rtol, double atol);
+/* SWIM_ERR_INVALID for a bad dimension or no method, SWIM_ERR_NOMEM when
+ * the method's state cannot be allocated. An initialised integrator holds
+ * memory until swim_ode_free (safe to call twice, and after a failed init). */
+swim_status swim_ode_init(swim_ode *ode, const swim_ode_type *type, int n, swim_ode_rhs rhs,
+                          void *ctx, double rtol, double atol);
 void swim_ode_free(swim_ode *ode);
+
+/* Forgets the steps taken (step size, counts, dense output) but keeps the
+ * method's memory: the next use behaves as after swim_ode_init. */
+void swim_ode_reset(swim_ode *ode);
 
 /* Restarts at (t, y): the right-hand side may have changed (an event or a
  * breakpoint), so f is recomputed. The last step size is kept as a guess. */
@@ -97,17 +109,22 @@ swim_status swim_ode_step(swim_ode *ode, double t_stop);
  * cost (for RK8PD a cubic Hermite interpolant: good enough to locate an
  * event, whose state then comes from swim_ode_truncate). swim_ode_dense is
  * the whole state at the method's accuracy; for RK8PD its first call in a
- * step costs two right-hand-side evaluations. */
+ * step costs four right-hand-side evaluations. */
 double swim_ode_dense1(const swim_ode *ode, int i, double t);
 swim_status swim_ode_dense(swim_ode *ode, double t, double *out);
 
-/* Makes the last step end at t_end in (t_prev, t_reach]: ode->t = t_end and
- * ode->y the state there at the method's accuracy (DOPRI5 from the dense
- * output, RK8PD by stepping again from t_prev), with the dense output over
- * [t_prev, t_end]. It may be called again with another t_end in that range
- * (to refine an event). Call swim_ode_restart before the next step: the
- * right-hand side is left to change. */
+/* Makes the last step end at t_end in (t_from, t_reach]: ode->t = t_end
+ * and ode->y the state there at the method's accuracy (DOPRI5 from the
+ * dense output, RK8PD by stepping again from t_from), with the dense output
+ * over [t_prev, t_end]. It may be called again with another t_end in that
+ * range (to refine an event). Call swim_ode_restart before the next step:
+ * the right-hand side is left to change. */
 swim_status swim_ode_truncate(swim_ode *ode, double t_end);
+
+/* The last accepted step (the dense output's): its start and size; and the range
+ * a cut may end it in: (*from, *reach]. */
+void swim_ode_last_step(const swim_ode *ode, double *start, double *size);
+void swim_ode_cut_range(const swim_ode *ode, double *from, double *reach);
 
 /* Moves the state at ode->t to t_new (either side) with one explicit
  * midpoint step, local error O(dt^3): for polishing an event time by a dt

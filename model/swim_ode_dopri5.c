@@ -1,5 +1,7 @@
 /* Dormand-Prince 5(4), FSAL, with Shampine's 4th-order dense output. */
 #include <math.h>
+#include <stdlib.h>
+#include <string.h>
 
 #include "swim_ode_method.h"
 
@@ -25,11 +27,17 @@ static const double d1 = -12715105075.0 / 11282082432.0,
                     d6 = -1453857185.0 / 822651844.0,
                     d7 = 69997945.0 / 29380423.0;
 
+/* The continuous extension's coefficients over the last accepted step. */
+typedef struct {
+    double cont[5][SWIM_ODE_MAX_DIM];
+} dopri5_state;
+
 static const double safety = 0.9, fac_min = 0.2, fac_max = 10.0;
 static const double beta = 0.04, expo = 0.2 - 0.04 * 0.75;
 
-swim_status swim_dopri5_step(swim_ode *ode, double t_stop)
+static swim_status dopri5_step(swim_ode *ode, double t_stop)
 {
+    dopri5_state *ds = ode->state;
     const int n = ode->n;
     double *y = ode->y, *k1 = ode->f;
     double k2[SWIM_ODE_MAX_DIM], k3[SWIM_ODE_MAX_DIM], k4[SWIM_ODE_MAX_DIM],
@@ -90,11 +98,11 @@ swim_status swim_dopri5_step(swim_ode *ode, double t_stop)
             for (int i = 0; i < n; i++) {
                 double dy = y_new[i] - y[i];
                 double bspl = h * k1[i] - dy;
-                ode->cont[0][i] = y[i];
-                ode->cont[1][i] = dy;
-                ode->cont[2][i] = bspl;
-                ode->cont[3][i] = dy - h * k7[i] - bspl;
-                ode->cont[4][i] = h * (d1 * k1[i] + d3 * k3[i] + d4 * k4[i] +
+                ds->cont[0][i] = y[i];
+                ds->cont[1][i] = dy;
+                ds->cont[2][i] = bspl;
+                ds->cont[3][i] = dy - h * k7[i] - bspl;
+                ds->cont[4][i] = h * (d1 * k1[i] + d3 * k3[i] + d4 * k4[i] +
                                        d5 * k5[i] + d6 * k6[i] + d7 * k7[i]);
                 y[i] = y_new[i];
                 k1[i] = k7[i];
@@ -108,11 +116,49 @@ swim_status swim_dopri5_step(swim_ode *ode, double t_stop)
     }
 }
 
-double swim_dopri5_dense1(const swim_ode *ode, int i, double t)
+static double dopri5_dense1(const swim_ode *ode, int i, double t)
 {
+    const dopri5_state *ds = ode->state;
     double s = (t - ode->t_prev) / ode->h_prev, s1 = 1.0 - s;
-    return ode->cont[0][i] +
-           s * (ode->cont[1][i] +
-                s1 * (ode->cont[2][i] +
-                      s * (ode->cont[3][i] + s1 * ode->cont[4][i])));
+    return ds->cont[0][i] +
+           s * (ds->cont[1][i] +
+                s1 * (ds->cont[2][i] +
+                      s * (ds->cont[3][i] + s1 * ds->cont[4][i])));
 }
+
+static swim_status dopri5_dense(swim_ode *ode, double t, double *out)
+{
+    for (int i = 0; i < ode->n; i++)
+        out[i] = dopri5_dense1(ode, i, t);
+    return SWIM_OK;
+}
+
+/* The cut: the state read off the dense output, which stays valid over the
+ * whole step. */
+static swim_status dopri5_truncate(swim_ode *ode, double t_end)
+{
+    double y[SWIM_ODE_MAX_DIM];
+    for (int i = 0; i < ode->n; i++)
+        y[i] = dopri5_dense1(ode, i, t_end);
+    for (int i = 0; i < ode->n; i++)
+        ode->y[i] = y[i];
+    ode->t = t_end;
+    ode->f_valid = 0;
+    return SWIM_OK;
+}
+
+static swim_status dopri5_alloc(swim_ode *ode)
+{
+    ode->state = calloc(1, sizeof(dopri5_state));
+    return ode->state ? SWIM_OK : SWIM_ERR_NOMEM;
+}
+
+static void dopri5_free(swim_ode *ode)
+{
+    free(ode->state);
+}
+
+const swim_ode_type swim_ode_type_dopri5 = {
+    "dopri5", 5, dopri5_alloc, dopri5_step, dopri5_dense1, dopri5_dense,
+    dopri5_truncate, dopri5_free,
+};

@@ -4,33 +4,48 @@
 #include <gsl/gsl_errno.h>
 #include <gsl/gsl_odeiv2.h>
 #include <math.h>
+#include <stdlib.h>
 #include <threads.h>
 
 #include "swim_ode_method.h"
 
+/* GSL's stepper; y and f at both ends of the last step (cont[0..3]); once
+ * have_poly is set, poly holds the bootstrapped interpolant less y(t_prev),
+ * in powers of (t - t_prev) / h_prev; after a cut, the step's start (base). */
+typedef struct {
+    gsl_odeiv2_step *engine;
+    double cont[4][SWIM_ODE_MAX_DIM];
+    double poly[8][SWIM_ODE_MAX_DIM];
+    int have_poly;
+    int truncated;          /* the last step was taken again, from base */
+    double base[2][SWIM_ODE_MAX_DIM];   /* its start: y, f */
+} rk8pd_state;
+
 static const double safety = 0.9, fac_min = 1.0 / 3, fac_max = 6.0;
 
-static once_flag handler_once = ONCE_FLAG_INIT;
-
-/* GSL's default error handler aborts; this module reports statuses. */
-static void quiet_gsl(void)
+/* GSL's stepper raises an error (its handler: abort, unless the program
+ * turned it off) only when it cannot allocate; stepping returns statuses. */
+static swim_status rk8pd_alloc(swim_ode *ode)
 {
-    gsl_set_error_handler_off();
+    rk8pd_state *rs = calloc(1, sizeof *rs);
+    if (!rs)
+        return SWIM_ERR_NOMEM;
+    rs->engine = gsl_odeiv2_step_alloc(gsl_odeiv2_step_rk8pd, (size_t)ode->n);
+    if (!rs->engine) {
+        free(rs);
+        return SWIM_ERR_NOMEM;
+    }
+    ode->state = rs;
+    return SWIM_OK;
 }
 
-swim_status swim_rk8pd_alloc(swim_ode *ode)
+static void rk8pd_free(swim_ode *ode)
 {
-    call_once(&handler_once, quiet_gsl);
-    ode->engine = gsl_odeiv2_step_alloc(gsl_odeiv2_step_rk8pd, (size_t)ode->n);
-    return ode->engine ? SWIM_OK : SWIM_ERR_NOMEM;
+    rk8pd_state *rs = ode->state;
+    gsl_odeiv2_step_free(rs->engine);
+    free(rs);
 }
 
-void swim_rk8pd_free(swim_ode *ode)
-{
-    if (ode->engine)
-        gsl_odeiv2_step_free(ode->engine);
-    ode->engine = NULL;
-}
 
 /* Unchecked: a stage that is not finite makes the error estimate NaN,
  * which the step reports (a check per evaluation cost 8 % of the time). */
@@ -47,8 +62,9 @@ static double eighth_root(double e)
     return sqrt(sqrt(sqrt(e)));
 }
 
-swim_status swim_rk8pd_step(swim_ode *ode, double t_stop)
+static swim_status rk8pd_step(swim_ode *ode, double t_stop)
 {
+    rk8pd_state *rs = ode->state;
     const int n = ode->n;
     double span;
     swim_status st = swim_ode_step_prologue(ode, t_stop, &span);
@@ -64,7 +80,7 @@ swim_status swim_rk8pd_step(swim_ode *ode, double t_stop)
             return st;
         for (int i = 0; i < n; i++)
             y_new[i] = ode->y[i];
-        int rc = gsl_odeiv2_step_apply(ode->engine, t, h, y_new, err, ode->f, f_new, &sys);
+        int rc = gsl_odeiv2_step_apply(rs->engine, t, h, y_new, err, ode->f, f_new, &sys);
         if (rc == GSL_EBADFUNC)
             return SWIM_ERR_NONFINITE;
         if (rc != GSL_SUCCESS)
@@ -78,14 +94,15 @@ swim_status swim_rk8pd_step(swim_ode *ode, double t_stop)
             double fac = e > 0 ? fmin(1.0 / fac_min, fmax(1.0 / fac_max, eighth_root(e) / safety))
                                : 1.0 / fac_max;
             for (int i = 0; i < n; i++) {
-                ode->cont[0][i] = ode->y[i];
-                ode->cont[1][i] = ode->f[i];
-                ode->cont[2][i] = y_new[i];
-                ode->cont[3][i] = f_new[i];
+                rs->cont[0][i] = ode->y[i];
+                rs->cont[1][i] = ode->f[i];
+                rs->cont[2][i] = y_new[i];
+                rs->cont[3][i] = f_new[i];
                 ode->y[i] = y_new[i];
                 ode->f[i] = f_new[i];
             }
-            ode->have_poly = 0;
+            rs->have_poly = 0;
+            rs->truncated = 0;
             swim_ode_accept(ode, t, h, last ? t_stop : t + h, h / fac, last);
             return SWIM_OK;
         }
@@ -96,12 +113,13 @@ swim_status swim_rk8pd_step(swim_ode *ode, double t_stop)
 
 /* Both interpolants are written as y0 + (y1 - y0) * w + ..., so that a
  * component that does not change stays exactly constant. */
-double swim_rk8pd_dense1(const swim_ode *ode, int i, double t)
+static double rk8pd_dense1(const swim_ode *ode, int i, double t)
 {
+    const rk8pd_state *rs = ode->state;
     double h = ode->h_prev, s = (t - ode->t_prev) / h, s2 = s * s;
     double w = s2 * (3 - 2 * s), d0 = s * (1 - s) * (1 - s), d1 = s2 * (s - 1);
-    return ode->cont[0][i] + w * (ode->cont[2][i] - ode->cont[0][i]) +
-           h * (d0 * ode->cont[1][i] + d1 * ode->cont[3][i]);
+    return rs->cont[0][i] + w * (rs->cont[2][i] - rs->cont[0][i]) +
+           h * (d0 * rs->cont[1][i] + d1 * rs->cont[3][i]);
 }
 
 /* The dense output is a Hermite polynomial of degree 7 in s = (t - t_prev) /
@@ -196,6 +214,7 @@ static double horner(const double coef[][SWIM_ODE_MAX_DIM], int m, int i, double
 
 static swim_status fit_dense_output(swim_ode *ode)
 {
+    rk8pd_state *rs = ode->state;
     const int n = ode->n;
     const double h = ode->h_prev, d = 3e-7 * h;
     double cond[NCOND][SWIM_ODE_MAX_DIM], coef[NCOND][SWIM_ODE_MAX_DIM];
@@ -206,72 +225,79 @@ static swim_status fit_dense_output(swim_ode *ode)
      * has all-zero coefficients and stays exactly constant */
     for (int i = 0; i < n; i++) {
         cond[0][i] = 0.0;
-        cond[1][i] = ode->cont[2][i] - ode->cont[0][i];
-        cond[2][i] = h * ode->cont[1][i];
-        cond[3][i] = h * ode->cont[3][i];
-        y[i] = ode->cont[0][i] + d * ode->cont[1][i];
+        cond[1][i] = rs->cont[2][i] - rs->cont[0][i];
+        cond[2][i] = h * rs->cont[1][i];
+        cond[3][i] = h * rs->cont[3][i];
+        y[i] = rs->cont[0][i] + d * rs->cont[1][i];
     }
     if ((st = swim_ode_eval(ode, ode->t_prev + d, y, f)) != SWIM_OK)
         return st;
     for (int i = 0; i < n; i++) {
-        cond[4][i] = h * h * (f[i] - ode->cont[1][i]) / d;
-        y[i] = ode->cont[2][i] - d * ode->cont[3][i];
+        cond[4][i] = h * h * (f[i] - rs->cont[1][i]) / d;
+        y[i] = rs->cont[2][i] - d * rs->cont[3][i];
     }
     if ((st = swim_ode_eval(ode, ode->t_prev + h - d, y, f)) != SWIM_OK)
         return st;
     for (int i = 0; i < n; i++)
-        cond[5][i] = h * h * (ode->cont[3][i] - f[i]) / d;
+        cond[5][i] = h * h * (rs->cont[3][i] - f[i]) / d;
     for (int k = 0; k < 2; k++) {
         fit(k, cond, n, coef);
         for (int i = 0; i < n; i++)
-            y[i] = ode->cont[0][i] + horner(coef, 6 + k, i, boot_at[k]);
+            y[i] = rs->cont[0][i] + horner(coef, 6 + k, i, boot_at[k]);
         if ((st = swim_ode_eval(ode, ode->t_prev + boot_at[k] * h, y, f)) != SWIM_OK)
             return st;
         for (int i = 0; i < n; i++)
             cond[6 + k][i] = h * f[i];
     }
-    fit(2, cond, n, ode->poly);
-    ode->have_poly = 1;
+    fit(2, cond, n, rs->poly);
+    rs->have_poly = 1;
     return SWIM_OK;
 }
 
-swim_status swim_rk8pd_dense(swim_ode *ode, double t, double *out)
+static swim_status rk8pd_dense(swim_ode *ode, double t, double *out)
 {
+    rk8pd_state *rs = ode->state;
     swim_status st;
-    if (!ode->have_poly && (st = fit_dense_output(ode)) != SWIM_OK)
+    if (!rs->have_poly && (st = fit_dense_output(ode)) != SWIM_OK)
         return st;
     double s = (t - ode->t_prev) / ode->h_prev;
     for (int i = 0; i < ode->n; i++)
-        out[i] = ode->cont[0][i] + horner((const double(*)[SWIM_ODE_MAX_DIM])ode->poly,
+        out[i] = rs->cont[0][i] + horner((const double(*)[SWIM_ODE_MAX_DIM])rs->poly,
                                           NCOND, i, s);
     return SWIM_OK;
 }
 
-swim_status swim_rk8pd_truncate(swim_ode *ode, double t_end)
+static swim_status rk8pd_truncate(swim_ode *ode, double t_end)
 {
-    double h_keep = ode->h, t_reach = ode->t_reach;
-    if (!ode->truncated) {
-        ode->t_base = ode->t_prev;
+    rk8pd_state *rs = ode->state;
+    double h_keep = ode->h, t_from = ode->t_from, t_reach = ode->t_reach;
+    if (!rs->truncated) {
         for (int i = 0; i < ode->n; i++) {
-            ode->base[0][i] = ode->cont[0][i];
-            ode->base[1][i] = ode->cont[1][i];
+            rs->base[0][i] = rs->cont[0][i];
+            rs->base[1][i] = rs->cont[1][i];
         }
     }
-    ode->t = ode->t_base;
+    ode->t = t_from;
     for (int i = 0; i < ode->n; i++) {
-        ode->y[i] = ode->base[0][i];
-        ode->f[i] = ode->base[1][i];
+        ode->y[i] = rs->base[0][i];
+        ode->f[i] = rs->base[1][i];
     }
     ode->f_valid = 1;
-    ode->h = t_end - ode->t_base;
+    ode->h = t_end - t_from;
     while (ode->t < t_end) {
-        swim_status st = swim_rk8pd_step(ode, t_end);
+        swim_status st = rk8pd_step(ode, t_end);
         if (st != SWIM_OK)
             return st;
     }
     ode->h = h_keep;
+    ode->t_from = t_from;
     ode->t_reach = t_reach;
-    ode->truncated = 1;
+    rs->truncated = 1;
     ode->f_valid = 0;
     return SWIM_OK;
 }
+
+const swim_ode_type swim_ode_type_rk8pd = {
+    "rk8pd", 8, rk8pd_alloc, rk8pd_step, rk8pd_dense1, rk8pd_dense,
+    rk8pd_truncate, rk8pd_free,
+};

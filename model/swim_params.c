@@ -1,3 +1,5 @@
+/* Robot and servo parameters: their keys, the paper preset, validation and
+ * the coefficients of the equations of motion. */
 #include "swim_params.h"
 
 #include <math.h>
@@ -10,56 +12,29 @@
 
 /* Upper bounds are sanity limits, far beyond any robot of this kind: they
  * stop a typo (1e30) from reaching the integrator. */
-const swim_param_desc swim_robot_params[] = {
-    {"mass", R_FIELD(mass), 1.0, 0.0, 1e4, 1, "total mass m, kg"},
-    {"flap_height", R_FIELD(flap_height), 1.0, 0.0, 100.0, 1, "flap height b, m"},
-    {"flap_length", R_FIELD(flap_length), 1.0, 0.0, 100.0, 1, "flap length L, m"},
-    {"radius", R_FIELD(radius), 1.0, 0.0, 100.0, 1, "outer body radius R, m"},
-    {"water_density", R_FIELD(water_density), 1.0, 0.0, 1e5, 1, "water density rho, kg/m^3"},
-    {"wet_height", R_FIELD(wet_height), 1.0, 0.0, 100.0, 1, "wet height h_wet, m"},
-    {"inertia_ratio", R_FIELD(inertia_ratio), 1.0, 0.0, 1.0, 1, "I = I_in / (I_in + I_out)"},
-    {"inertia_total", R_FIELD(inertia_total), 1.0, 0.0, 1e4, 1, "I_in + I_out, kg m^2"},
-    {"flap_location_deg", R_FIELD(flap_location), DEG, 0.0, 90.0, 0, "flap location beta, deg"},
-    {"flap_open_deg", R_FIELD(flap_open), DEG, 0.0, 90.0, 0, "flap open angle psi, deg"},
-    {"lift_coeff", R_FIELD(lift_coeff), 1.0, 0.0, 100.0, 0, "flap lift coefficient c_L"},
-    {"drag_coeff", R_FIELD(drag_coeff), 1.0, 0.0, 100.0, 0, "body drag coefficient c_D"},
-    {"flap_arm", R_FIELD(flap_arm), 1.0, 0.0, 100.0, 0, "flap moment arm r_f, m"},
-    {"flap_open_time", R_FIELD(flap_open_time), 1.0, 0.0, 10.0, 0, "flap opening time, s (0 = instant)"},
+static const swim_key robot_keys[] = {
+    SWIM_KEY_R("mass", R_FIELD(mass), 1.0, 0.0, 1e4, 1, "total mass m, kg"),
+    SWIM_KEY_R("flap_height", R_FIELD(flap_height), 1.0, 0.0, 100.0, 1, "flap height b, m"),
+    SWIM_KEY_R("flap_length", R_FIELD(flap_length), 1.0, 0.0, 100.0, 1, "flap length L, m"),
+    SWIM_KEY_R("radius", R_FIELD(radius), 1.0, 0.0, 100.0, 1, "outer body radius R, m"),
+    SWIM_KEY_R("water_density", R_FIELD(water_density), 1.0, 0.0, 1e5, 1, "water density rho, kg/m^3"),
+    SWIM_KEY_R("wet_height", R_FIELD(wet_height), 1.0, 0.0, 100.0, 1, "wet height h_wet, m"),
+    SWIM_KEY_R("inertia_ratio", R_FIELD(inertia_ratio), 1.0, 0.0, 1.0, 1, "I = I_in / (I_in + I_out)"),
+    SWIM_KEY_R("inertia_total", R_FIELD(inertia_total), 1.0, 0.0, 1e4, 1, "I_in + I_out, kg m^2"),
+    SWIM_KEY_R("flap_location_deg", R_FIELD(flap_location), DEG, 0.0, 90.0, 0, "flap location beta, deg"),
+    SWIM_KEY_R("flap_open_deg", R_FIELD(flap_open), DEG, 0.0, 90.0, 0, "flap open angle psi, deg"),
+    SWIM_KEY_R("lift_coeff", R_FIELD(lift_coeff), 1.0, 0.0, 100.0, 0, "flap lift coefficient c_L"),
+    SWIM_KEY_R("drag_coeff", R_FIELD(drag_coeff), 1.0, 0.0, 100.0, 0, "body drag coefficient c_D"),
+    SWIM_KEY_R("flap_arm", R_FIELD(flap_arm), 1.0, 0.0, 100.0, 0, "flap moment arm r_f, m"),
+    SWIM_KEY_R("flap_open_time", R_FIELD(flap_open_time), 1.0, 0.0, 10.0, 0, "flap opening time, s (0 = instant)"),
 };
-const size_t swim_robot_param_count =
-    sizeof swim_robot_params / sizeof swim_robot_params[0];
+const swim_key_table swim_robot_keys = SWIM_KEY_TABLE(robot_keys);
 
-const swim_param_desc swim_servo_params[] = {
-    {"amplitude_deg", S_FIELD(amplitude), DEG, 0.0, 180.0, 1, "servo amplitude A, deg"},
-    {"max_rate", S_FIELD(max_rate), 1.0, 0.0, 1000.0, 1, "servo rate limit, rad/s"},
+static const swim_key servo_keys[] = {
+    SWIM_KEY_R("amplitude_deg", S_FIELD(amplitude), DEG, 0.0, 180.0, 1, "servo amplitude A, deg"),
+    SWIM_KEY_R("max_rate", S_FIELD(max_rate), 1.0, 0.0, 1000.0, 1, "servo rate limit, rad/s"),
 };
-const size_t swim_servo_param_count =
-    sizeof swim_servo_params / sizeof swim_servo_params[0];
-
-const swim_param_desc *swim_param_find(const swim_param_desc *table, size_t n,
-                                       const char *key)
-{
-    for (size_t i = 0; i < n; i++)
-        if (strcmp(table[i].key, key) == 0)
-            return &table[i];
-    return NULL;
-}
-
-swim_status swim_param_check(const swim_param_desc *d, double v, char *msg,
-                             size_t msg_size)
-{
-    if (!isfinite(v)) {
-        snprintf(msg, msg_size, "must be a finite number");
-        return SWIM_ERR_INVALID;
-    }
-    int low = d->min_open ? !(v > d->min) : !(v >= d->min);
-    if (low || v > d->max) {
-        snprintf(msg, msg_size, "%g is out of range: need %s%g and <= %g (%s)",
-                 v, d->min_open ? "> " : ">= ", d->min, d->max, d->meaning);
-        return SWIM_ERR_INVALID;
-    }
-    return SWIM_OK;
-}
+const swim_key_table swim_servo_keys = SWIM_KEY_TABLE(servo_keys);
 
 swim_status swim_robot_preset(const char *name, swim_robot *r)
 {
@@ -91,25 +66,10 @@ void swim_servo_default(swim_servo *s)
     s->max_rate = 5.8; /* HS-5645MG at 6 V: 0.18 s per 60 deg */
 }
 
-static swim_status check_table(const void *obj, const swim_param_desc *t,
-                               size_t n, const char **bad_key, char *msg,
-                               size_t msg_size)
-{
-    for (size_t i = 0; i < n; i++) {
-        double si = *(const double *)((const char *)obj + t[i].offset);
-        if (swim_param_check(&t[i], si / t[i].to_si, msg, msg_size) != SWIM_OK) {
-            *bad_key = t[i].key;
-            return SWIM_ERR_INVALID;
-        }
-    }
-    return SWIM_OK;
-}
-
 swim_status swim_robot_validate(const swim_robot *r, const char **bad_key,
                                 char *msg, size_t msg_size)
 {
-    swim_status st = check_table(r, swim_robot_params, swim_robot_param_count,
-                                 bad_key, msg, msg_size);
+    swim_status st = swim_keys_validate(&swim_robot_keys, r, bad_key, msg, msg_size);
     if (st != SWIM_OK)
         return st;
     if (r->flap_location + r->flap_open > M_PI / 2 + 1e-12) {
@@ -124,8 +84,7 @@ swim_status swim_robot_validate(const swim_robot *r, const char **bad_key,
 swim_status swim_servo_validate(const swim_servo *s, const char **bad_key,
                                 char *msg, size_t msg_size)
 {
-    return check_table(s, swim_servo_params, swim_servo_param_count, bad_key,
-                       msg, msg_size);
+    return swim_keys_validate(&swim_servo_keys, s, bad_key, msg, msg_size);
 }
 
 double swim_flap_lag_from_open_time(double flap_open_time)

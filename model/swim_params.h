@@ -4,7 +4,8 @@
 #define SWIM_PARAMS_H
 
 #include <stddef.h>
-#include "swim_status.h"
+
+#include "swim_keys.h"
 
 typedef struct {
     double mass;            /* m, kg */
@@ -28,29 +29,10 @@ typedef struct {
     double max_rate;        /* rad/s, |phi_dot| limit */
 } swim_servo;
 
-/* One scenario key of [robot] or [servo]: where it lives in the struct, the
- * factor from the user's unit to SI, and the admissible range (in user
- * units). Parsing and validation both read this table. */
-typedef struct {
-    const char *key;
-    size_t offset;
-    double to_si;
-    double min, max;
-    int min_open;           /* 1: the minimum itself is not allowed */
-    const char *meaning;
-} swim_param_desc;
-
-extern const swim_param_desc swim_robot_params[];
-extern const size_t swim_robot_param_count;
-extern const swim_param_desc swim_servo_params[];
-extern const size_t swim_servo_param_count;
-
-const swim_param_desc *swim_param_find(const swim_param_desc *table, size_t n,
-                                       const char *key);
-/* Checks one user-unit value against its descriptor; on failure writes why
- * (without the key) into msg. */
-swim_status swim_param_check(const swim_param_desc *d, double user_value,
-                             char *msg, size_t msg_size);
+/* The scenario keys of [robot] (and [plant]) and [servo], with units and
+ * admissible ranges: parsing, validation and file headers read these. */
+extern const swim_key_table swim_robot_keys;
+extern const swim_key_table swim_servo_keys;
 
 /* Presets by name ("paper"); SWIM_ERR_INVALID for an unknown name. */
 swim_status swim_robot_preset(const char *name, swim_robot *robot);

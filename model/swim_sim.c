@@ -1,13 +1,16 @@
+/* The simulation driver: lobes, breakpoints, flap-switch events, samples
+ * and per-cycle records. */
 #include "swim_sim.h"
 
 #include <math.h>
+#include <stdio.h>
 #include <string.h>
 
 #define MAX_SWITCHES_PER_LOBE 64
 
 void swim_sim_settings_default(swim_sim_settings *s)
 {
-    s->method = SWIM_ODE_RK8PD;
+    s->integrator = swim_ode_rk8pd;
     s->rtol = 1e-8;
     s->atol = 1e-10;
     s->sample_dt = 0.01;
@@ -16,6 +19,92 @@ void swim_sim_settings_default(swim_sim_settings *s)
     s->max_steps_per_cycle = 1000000;
     s->current_x = 0.0;
     s->current_y = 0.0;
+}
+
+/* Both bodies still at the pose, h = 0 (model.md). */
+static void at_rest(swim_sim *sim, swim_pose start)
+{
+    sim->y[SWIM_S_X] = start.x / sim->l_unit;
+    sim->y[SWIM_S_Y] = start.y / sim->l_unit;
+    sim->y[SWIM_S_THETA] = start.theta;
+    /* the lobe that starts the first cycle is set by swim_sim_cycle; until
+     * then phi = phi_dot = 0 */
+    sim->rhs.lobe = swim_lobe_make(0.0, 1.0, 1.0, 0, 0.0);
+}
+
+int swim_ode_type_parse(const char *name, void *field, char *why, size_t size)
+{
+    const swim_ode_type *t = swim_ode_type_find(name);
+    if (t) {
+        *(const swim_ode_type **)field = t;
+        return 1;
+    }
+    char names[100];
+    swim_ode_type_names(names, sizeof names);
+    snprintf(why, size, "'%s' is not %s", name, names);
+    return 0;
+}
+
+const char *swim_ode_type_field_name(const void *field)
+{
+    return swim_ode_type_name(*(const swim_ode_type *const *)field);
+}
+
+static const char *const form_names[] = {"dimensional", "nondimensional"};
+
+static int form_parse(const char *name, void *field, char *why, size_t size)
+{
+    (void)why;
+    (void)size;
+    for (int i = 0; i < 2; i++)
+        if (strcmp(name, form_names[i]) == 0) {
+            *(swim_form *)field = (swim_form)i;
+            return 1;
+        }
+    return 0;
+}
+
+static const char *form_name(const void *field)
+{
+    unsigned f = (unsigned)*(const swim_form *)field;
+    return f < 2 ? form_names[f] : NULL;
+}
+
+#define SIM(f) offsetof(swim_sim_settings, f)
+static const swim_key sim_keys[] = {
+    SWIM_KEY_C("integrator", SIM(integrator), swim_ode_type_parse, swim_ode_type_field_name,
+               "an integration method", "the integration method"),
+    SWIM_KEY_R("rtol", SIM(rtol), 1.0, 1e-14, 0.1, 0, "relative tolerance"),
+    SWIM_KEY_R("atol", SIM(atol), 1.0, 1e-16, 0.1, 0, "absolute tolerance"),
+    SWIM_KEY_R("sample_dt", SIM(sample_dt), 1.0, 1e-5, 1e4, 0, "s between output rows"),
+    SWIM_KEY_C("form", SIM(form), form_parse, form_name, "dimensional or nondimensional",
+               "the form of the equations"),
+    SWIM_KEY_L("max_steps", SIM(max_steps_per_cycle), 1, 100000000L,
+               "integrator steps a cycle"),
+};
+const swim_key_table swim_sim_keys = SWIM_KEY_TABLE(sim_keys);
+
+static const swim_key current_keys[] = {
+    SWIM_KEY_R("current_x", SIM(current_x), 1.0, -10, 10, 0, "water current along x, m/s"),
+    SWIM_KEY_R("current_y", SIM(current_y), 1.0, -10, 10, 0, "water current along y, m/s"),
+};
+const swim_key_table swim_current_keys = SWIM_KEY_TABLE(current_keys);
+
+#define POSE(f) offsetof(swim_pose, f)
+static const swim_key pose_keys[] = {
+    SWIM_KEY_R("x", POSE(x), 1.0, -1e6, 1e6, 0, "start x, m"),
+    SWIM_KEY_R("y", POSE(y), 1.0, -1e6, 1e6, 0, "start y, m"),
+    SWIM_KEY_R("heading_deg", POSE(theta), M_PI / 180, -3600, 3600, 0, "start heading, deg"),
+};
+const swim_key_table swim_pose_keys = SWIM_KEY_TABLE(pose_keys);
+
+swim_status swim_sim_settings_validate(const swim_sim_settings *s, const char **bad_key,
+                                       char *why, size_t size)
+{
+    swim_status st = swim_keys_validate(&swim_sim_keys, s, bad_key, why, size);
+    if (st == SWIM_OK)
+        st = swim_keys_validate(&swim_current_keys, s, bad_key, why, size);
+    return st;
 }
 
 swim_status swim_sim_init(swim_sim *sim, const swim_robot *robot,
@@ -46,17 +135,24 @@ swim_status swim_sim_init(swim_sim *sim, const swim_robot *robot,
         sim->l_unit = 1.0;
     }
     int n = sim->rhs.lagged ? SWIM_S_DIM_LAGGED : SWIM_S_DIM_INSTANT;
-    swim_status st = swim_ode_init(&sim->ode, set->method, n, swim_rhs, &sim->rhs,
+    swim_status st = swim_ode_init(&sim->ode, set->integrator, n, swim_rhs, &sim->rhs,
                                    set->rtol, set->atol);
     if (st != SWIM_OK)
         return st;
-    sim->y[SWIM_S_X] = start.x / sim->l_unit;
-    sim->y[SWIM_S_Y] = start.y / sim->l_unit;
-    sim->y[SWIM_S_THETA] = start.theta;
-    /* At rest: the lobe that starts the first cycle is set by swim_sim_cycle;
-     * until then phi = phi_dot = 0. */
-    sim->rhs.lobe = swim_lobe_make(0.0, 1.0, 1.0, 0, 0.0);
+    at_rest(sim, start);
     return SWIM_OK;
+}
+
+void swim_sim_reset(swim_sim *sim, swim_pose start)
+{
+    swim_ode_reset(&sim->ode);
+    sim->t = 0;
+    memset(sim->y, 0, sizeof sim->y);
+    sim->cycle_index = 0;
+    sim->next_sample = 0;
+    memset(&sim->counts, 0, sizeof sim->counts);
+    sim->rhs.mode = -1.0; /* as swim_rhs_ctx_* leave it */
+    at_rest(sim, start);
 }
 
 void swim_sim_free(swim_sim *sim)
@@ -190,7 +286,9 @@ static swim_status locate_switch(swim_sim *sim, double a, double ga, double b,
  * read again on the precise form only when there is a change to bracket. */
 static swim_status find_switch(swim_sim *sim, int *found, double *t_switch)
 {
-    double a = sim->ode.t_prev, b = sim->ode.t, m = a + 0.5 * sim->ode.h_prev;
+    double a, h;
+    swim_ode_last_step(&sim->ode, &a, &h);
+    double b = sim->ode.t, m = a + 0.5 * h;
     double ga = switch_quick(sim, a), gm = switch_quick(sim, m), gb = switch_quick(sim, b);
     swim_status st;
     *found = 0;
@@ -221,7 +319,8 @@ static swim_status end_at_switch(swim_sim *sim, double *t_switch)
 {
     swim_ode *ode = &sim->ode;
     swim_status st = swim_ode_truncate(ode, *t_switch);
-    double t_lo = ode->truncated ? ode->t_base : ode->t_prev;
+    double t_lo, t_reach, step0, step_size;
+    swim_ode_cut_range(ode, &t_lo, &t_reach);
     for (int it = 0; it < 4 && st == SWIM_OK; it++) {
         double phi, phi_dot;
         swim_lobe_eval(&sim->rhs.lobe, *t_switch, &phi, &phi_dot);
@@ -232,10 +331,11 @@ static swim_status end_at_switch(swim_sim *sim, double *t_switch)
             break;
         double dt = -g / dg, t_new = *t_switch + dt;
         if (!(fabs(dt) > 1e-13 * fmax(1.0, fabs(*t_switch))) ||
-            !(t_new > t_lo && t_new <= ode->t_reach))
+            !(t_new > t_lo && t_new <= t_reach))
             break;
         *t_switch = t_new;
-        st = fabs(dt) < 1e-4 * ode->h_prev ? swim_ode_nudge(ode, t_new)
+        swim_ode_last_step(ode, &step0, &step_size);
+        st = fabs(dt) < 1e-4 * step_size ? swim_ode_nudge(ode, t_new)
                                            : swim_ode_truncate(ode, t_new);
     }
     return st;

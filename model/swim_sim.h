@@ -10,12 +10,13 @@
 #define SWIM_SIM_H
 
 #include "swim_dynamics.h"
+#include "swim_keys.h"
 #include "swim_ode.h"
 
 typedef enum { SWIM_FORM_DIMENSIONAL = 0, SWIM_FORM_NONDIMENSIONAL } swim_form;
 
 typedef struct {
-    swim_ode_method method; /* integrator, see swim_ode.h */
+    const swim_ode_type *integrator; /* see swim_ode.h */
     double rtol, atol;      /* integrator tolerances, see swim_ode.h */
     double sample_dt;       /* s between output samples; <= 0: none */
     swim_form form;
@@ -26,9 +27,23 @@ typedef struct {
 
 void swim_sim_settings_default(swim_sim_settings *s);
 
+/* [sim] (integrator, rtol, atol, sample_dt, form, max_steps) and the water
+ * current of [disturbance] (current_x, current_y), onto swim_sim_settings. */
+extern const swim_key_table swim_sim_keys;
+extern const swim_key_table swim_current_keys;
+swim_status swim_sim_settings_validate(const swim_sim_settings *s, const char **bad_key,
+                                       char *why, size_t why_size);
+
+/* The integrator of a CHOICE key (also for [map] integrator). */
+int swim_ode_type_parse(const char *name, void *field, char *why, size_t why_size);
+const char *swim_ode_type_field_name(const void *field);
+
 typedef struct {
     double x, y, theta;     /* m, m, rad */
 } swim_pose;
+
+/* [initial]: x, y, heading_deg. */
+extern const swim_key_table swim_pose_keys;
 
 /* One output row (SI units), the columns of the trajectory CSV. */
 typedef struct {
@@ -82,6 +97,11 @@ swim_status swim_sim_init(swim_sim *sim, const swim_robot *robot,
                           double amplitude, const swim_sim_settings *set,
                           swim_pose start);
 void swim_sim_free(swim_sim *sim);
+
+/* Starts again at rest at the pose with the same robot and settings,
+ * keeping the integrator's memory: the run is the one a fresh
+ * swim_sim_init would give. */
+void swim_sim_reset(swim_sim *sim, swim_pose start);
 
 /* Swims one cycle of (omega1, omega2) from the current state. */
 swim_status swim_sim_cycle(swim_sim *sim, double omega1, double omega2,

@@ -1,3 +1,4 @@
+/* Bicubic interpolation with gradients on a uniform grid. */
 #include "swim_spline2d.h"
 
 #include <math.h>

@@ -1,8 +1,12 @@
+/* The periodic steady state of one gait: the stroboscopic map and its
+ * fixed point by Broyden, Newton or forward iteration. */
 #include "swim_steady.h"
 
 #include <math.h>
+#include <stdio.h>
 #include <string.h>
 
+#include "swim_geom.h"
 const char *swim_steady_method_name(swim_steady_method m)
 {
     switch (m) {
@@ -36,6 +40,44 @@ void swim_steady_settings_default(swim_steady_settings *s)
     s->sim.sample_dt = 0;
 }
 
+static int method_parse(const char *name, void *field, char *why, size_t size)
+{
+    (void)why;
+    (void)size;
+    return swim_steady_method_parse(name, field);
+}
+
+static const char *method_name(const void *field)
+{
+    unsigned m = (unsigned)*(const swim_steady_method *)field;
+    return m <= SWIM_STEADY_FORWARD ? swim_steady_method_name((swim_steady_method)m) : NULL;
+}
+
+#define STEADY(f) offsetof(swim_steady_settings, f)
+static const swim_key steady_keys[] = {
+    SWIM_KEY_C("method", STEADY(method), method_parse, method_name, "broyden, newton or forward",
+               "the steady-state solver"),
+    SWIM_KEY_R("residual", STEADY(residual), 1.0, 1e-13, 1e-2, 0, "max |P(z) - z|, SI units"),
+    SWIM_KEY_C("integrator", STEADY(sim.integrator), swim_ode_type_parse,
+               swim_ode_type_field_name, "an integration method", "the integrator while identifying"),
+    SWIM_KEY_R("rtol", STEADY(sim.rtol), 1.0, 1e-14, 1e-3, 0, "relative tolerance"),
+    SWIM_KEY_R("atol", STEADY(sim.atol), 1.0, 1e-16, 1e-3, 0, "absolute tolerance"),
+    SWIM_KEY_I("max_cycles", STEADY(max_cycles), 1, 100000, "cycles per map point"),
+};
+const swim_key_table swim_steady_keys = SWIM_KEY_TABLE(steady_keys);
+
+swim_status swim_steady_settings_validate(const swim_steady_settings *s, const char **bad_key,
+                                          char *why, size_t size)
+{
+    swim_status st = swim_keys_validate(&swim_steady_keys, s, bad_key, why, size);
+    if (st == SWIM_OK && s->max_iterations < 1) {
+        *bad_key = "method";
+        snprintf(why, size, "max_iterations %d must be 1 or more", s->max_iterations);
+        st = SWIM_ERR_INVALID;
+    }
+    return st;
+}
+
 int swim_steady_dim(const swim_robot *robot)
 {
     return robot->flap_open_time > 0 ? 4 : 3;
@@ -53,28 +95,30 @@ void swim_steady_rest(int n, double *z)
         z[i] = 0.0;
 }
 
-swim_status swim_steady_strobe(const swim_robot *robot, double amplitude,
-                               const swim_sim_settings *set, double omega1,
-                               double omega2, const double *z, double *z_next,
-                               swim_cycle *cyc)
+swim_status swim_steady_sim_init(swim_sim *sim, const swim_robot *robot, double amplitude,
+                                 const swim_steady_settings *set)
 {
-    swim_sim sim;
     swim_pose origin = {0, 0, 0};
-    swim_status st = swim_sim_init(&sim, robot, amplitude, set, origin);
-    if (st != SWIM_OK) {
-        swim_sim_free(&sim);
-        return st;
-    }
+    swim_sim_settings ss = set->sim;
+    ss.sample_dt = 0;
+    return swim_sim_init(sim, robot, amplitude, &ss, origin);
+}
+
+swim_status swim_steady_strobe(swim_sim *sim, double omega1, double omega2, const double *z,
+                               double *z_next, swim_cycle *cyc)
+{
+    swim_pose origin = {0, 0, 0};
+    swim_sim_reset(sim, origin);
+    int dim = swim_steady_dim(&sim->robot);
     double s[SWIM_S_COUNT] = {0};
     s[SWIM_S_H] = z[0];
     s[SWIM_S_VX] = z[1]; /* theta = 0: body frame = world frame */
     s[SWIM_S_VY] = z[2];
-    if (swim_steady_dim(robot) > 3)
+    if (dim > 3)
         s[SWIM_S_FLAP] = z[3];
-    swim_sim_set_state_si(&sim, s);
+    swim_sim_set_state_si(sim, s);
     swim_cycle c;
-    st = swim_sim_cycle(&sim, omega1, omega2, NULL, &c);
-    swim_sim_free(&sim);
+    swim_status st = swim_sim_cycle(sim, omega1, omega2, NULL, &c);
     if (st != SWIM_OK)
         return st;
     const double *e = c.state_end;
@@ -82,7 +126,7 @@ swim_status swim_steady_strobe(const swim_robot *robot, double amplitude,
     z_next[0] = e[SWIM_S_H];
     z_next[1] = ct * e[SWIM_S_VX] + sn * e[SWIM_S_VY];
     z_next[2] = -sn * e[SWIM_S_VX] + ct * e[SWIM_S_VY];
-    if (swim_steady_dim(robot) > 3)
+    if (dim > 3)
         z_next[3] = e[SWIM_S_FLAP];
     if (cyc)
         *cyc = c;
@@ -140,8 +184,7 @@ static int solve_shifted(int n, double B[SWIM_Z_MAX][SWIM_Z_MAX],
 
 /* The solver's running state: the best point so far and its image. */
 typedef struct {
-    const swim_robot *robot;
-    double amplitude;
+    swim_sim *sim;
     const swim_steady_settings *set;
     double w1, w2;
     int n, cycles;
@@ -153,8 +196,7 @@ static swim_status evaluate(solver *s, const double *z, double *pz,
                             swim_cycle *c)
 {
     s->cycles++;
-    return swim_steady_strobe(s->robot, s->amplitude, &s->set->sim, s->w1,
-                              s->w2, z, pz, c);
+    return swim_steady_strobe(s->sim, s->w1, s->w2, z, pz, c);
 }
 
 /* Simulates the cycle from z and makes z the current point. */
@@ -277,17 +319,16 @@ static swim_status forward(solver *s)
     return SWIM_OK;
 }
 
-swim_status swim_steady_solve(const swim_robot *robot, double amplitude,
-                              const swim_steady_settings *set, double omega1,
-                              double omega2, const double *z0,
-                              swim_steady_memory *memory,
+swim_status swim_steady_solve(swim_sim *sim, const swim_steady_settings *set, double omega1,
+                              double omega2, const double *z0, swim_steady_memory *memory,
                               swim_steady_cycle *out)
 {
     solver s;
     memset(&s, 0, sizeof s);
-    s.robot = robot;
-    s.amplitude = amplitude;
+    s.sim = sim;
     s.set = set;
+    const swim_robot *robot = &sim->robot;
+    double amplitude = sim->amplitude;
     s.w1 = omega1;
     s.w2 = omega2;
     s.n = swim_steady_dim(robot);
@@ -319,8 +360,7 @@ swim_status swim_steady_solve(const swim_robot *robot, double amplitude,
     double hm = c->theta_mean;
     double dx = c->state_end[SWIM_S_X] - c->state_start[SWIM_S_X];
     double dy = c->state_end[SWIM_S_Y] - c->state_start[SWIM_S_Y];
-    out->dforward = -sin(hm) * dx + cos(hm) * dy;
-    out->dlateral = cos(hm) * dx + sin(hm) * dy;
+    swim_to_heading_frame(hm, dx, dy, &out->dforward, &out->dlateral);
     out->speed = sqrt(dx * dx + dy * dy) / out->period;
     out->rocking = 0.5 * (c->theta_max - c->theta_min);
     out->peak_rate = fabs(amplitude) * fmax(omega1, omega2);

@@ -42,6 +42,12 @@ typedef struct {
 
 void swim_steady_settings_default(swim_steady_settings *s);
 
+/* The solver's keys of [map]: method, residual, integrator, rtol, atol,
+ * max_cycles. */
+extern const swim_key_table swim_steady_keys;
+swim_status swim_steady_settings_validate(const swim_steady_settings *s, const char **bad_key,
+                                          char *why, size_t why_size);
+
 /* Everything one steady cycle does (SI units, radians). */
 typedef struct {
     double omega1, omega2;
@@ -72,20 +78,24 @@ void swim_steady_memory_init(swim_steady_memory *m, int n);
 /* z at rest (the start of a run): h = 0, no velocity, flaps closed. */
 void swim_steady_rest(int n, double *z);
 
-/* One cycle of the stroboscopic map; cyc (may be NULL) gets the cycle. */
-swim_status swim_steady_strobe(const swim_robot *robot, double amplitude,
-                               const swim_sim_settings *sim, double omega1,
-                               double omega2, const double *z, double *z_next,
-                               swim_cycle *cyc);
+/* The simulator the solver swims with: the robot at the settings' sim
+ * tolerances (no samples). One serves every gait and every cycle: each
+ * strobe resets it (swim_sim_reset), so nothing is allocated per cycle.
+ * Free it with swim_sim_free. */
+swim_status swim_steady_sim_init(swim_sim *sim, const swim_robot *robot, double amplitude,
+                                 const swim_steady_settings *set);
+
+/* One cycle of the stroboscopic map on sim; cyc (may be NULL) gets the cycle. */
+swim_status swim_steady_strobe(swim_sim *sim, double omega1, double omega2, const double *z,
+                               double *z_next, swim_cycle *cyc);
 
 /* Finds the steady state from the guess z0. memory may be NULL (no carried
  * Jacobian) and is updated for the next gait. A point that does not
  * converge within max_cycles is returned with converged = 0 and its last
- * residual; SWIM_OK then still (it is a result, not a failure). */
-swim_status swim_steady_solve(const swim_robot *robot, double amplitude,
-                              const swim_steady_settings *set, double omega1,
-                              double omega2, const double *z0,
-                              swim_steady_memory *memory,
+ * residual; SWIM_OK then still (it is a result, not a failure). sim is
+ * swim_steady_sim_init's, for the robot and amplitude wanted. */
+swim_status swim_steady_solve(swim_sim *sim, const swim_steady_settings *set, double omega1,
+                              double omega2, const double *z0, swim_steady_memory *memory,
                               swim_steady_cycle *out);
 
 #endif

@@ -1,3 +1,4 @@
+/* Motion primitives: forward, turn in place, out-and-back, step by step. */
 #include "swim_plan.h"
 
 #include <math.h>
@@ -11,6 +12,14 @@ void swim_plan_init(swim_plan *p)
     p->tolerance = 5 * M_PI / 180;
     p->timeout = 20;
 }
+
+#define PLAN(f) offsetof(swim_plan, f)
+static const swim_key plan_keys[] = {
+    SWIM_KEY_R("tolerance_deg", PLAN(tolerance), M_PI / 180, 0.1, 90, 0,
+               "a turn is done within it, deg"),
+    SWIM_KEY_I("timeout", PLAN(timeout), 1, 10000, "cycles a turn may take"),
+};
+const swim_key_table swim_plan_keys = SWIM_KEY_TABLE(plan_keys);
 
 static int push(swim_plan *p, swim_step s)
 {
@@ -99,8 +108,7 @@ int swim_plan_next(swim_plan *p, swim_point at, double heading, double *referenc
     if (p->step[p->current].kind == SWIM_STEP_TURN)
         p->line_from = at;
     *line_from = p->line_from;
-    *ux = -sin(p->reference);
-    *uy = cos(p->reference);
+    swim_heading_dir(p->reference, ux, uy);
     return 0;
 }
 

@@ -43,6 +43,8 @@ typedef struct {
  * the plan is full. */
 int swim_plan_add(swim_plan *p, const char *text);
 void swim_plan_init(swim_plan *p);
+/* [plan]: tolerance_deg, timeout (the steps are parsed by swim_plan_add). */
+extern const swim_key_table swim_plan_keys;
 /* Starts at the start pose. */
 void swim_plan_start(swim_plan *p, swim_point start, double heading);
 /* At a cycle start: 1 when the plan is done, else the reference and the

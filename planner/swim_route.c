@@ -1,3 +1,4 @@
+/* Waypoints and line-of-sight guidance: legs, switching, the reference heading. */
 #include "swim_route.h"
 
 #include <math.h>
@@ -9,14 +10,20 @@ void swim_route_settings_default(swim_route_settings *s)
     s->integral_gain = 0.0;
 }
 
-double swim_heading_of(double dx, double dy)
-{
-    return atan2(-dx, dy);
-}
+#define ROUTE(f) offsetof(swim_route_settings, f)
+static const swim_key route_keys[] = {
+    SWIM_KEY_R("acceptance_radius", ROUTE(acceptance_radius), 1.0, 1e-3, 1e4, 0,
+               "a waypoint is reached within it, m"),
+    SWIM_KEY_R("lookahead", ROUTE(lookahead), 1.0, 1e-3, 1e4, 0, "line-of-sight lookahead, m"),
+    SWIM_KEY_R("integral_gain", ROUTE(integral_gain), 1.0, 0, 100, 0,
+               "integral line of sight, 1/m (0: plain LOS)"),
+};
+const swim_key_table swim_route_keys = SWIM_KEY_TABLE(route_keys);
 
-double swim_wrap_angle(double a)
+swim_status swim_route_settings_validate(const swim_route_settings *s, const char **bad_key,
+                                         char *why, size_t size)
 {
-    return remainder(a, 2 * M_PI);
+    return swim_keys_validate(&swim_route_keys, s, bad_key, why, size);
 }
 
 int swim_route_init(swim_route *r, const swim_route_settings *s, swim_point start,
@@ -89,9 +96,9 @@ void swim_route_errors(const swim_route *r, swim_point p, double *cross, double 
     swim_point a;
     double ux, uy, len;
     leg_frame(r, &a, &ux, &uy, &len);
-    double px = p.x - a.x, py = p.y - a.y;
-    *along = px * ux + py * uy;
-    *cross = -px * uy + py * ux; /* left of the direction of travel: + */
+    swim_line line = {a.x, a.y, ux, uy};
+    *along = (p.x - a.x) * ux + (p.y - a.y) * uy;
+    *cross = swim_cross_track(&line, p.x, p.y); /* left of the direction of travel: + */
 }
 
 int swim_route_update(swim_route *r, swim_point p)

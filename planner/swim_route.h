@@ -8,17 +8,14 @@
  * waypoint or past the waypoint's finish line (the normal to the leg
  * through it); after the last one the last leg's heading is held.
  *
- * Headings follow the model's convention: theta = 0 swims towards +y, and
- * counter-clockwise is positive, so the direction (dx, dy) is
- * theta = atan2(-dx, dy). */
+ * Headings follow the model's convention (base/swim_geom.h). */
 #ifndef SWIM_ROUTE_H
 #define SWIM_ROUTE_H
 
-#define SWIM_ROUTE_MAX 256
+#include "swim_geom.h"
+#include "swim_keys.h"
 
-typedef struct {
-    double x, y;
-} swim_point;
+#define SWIM_ROUTE_MAX 256
 
 typedef struct {
     double acceptance_radius;   /* m */
@@ -36,6 +33,10 @@ typedef struct {
 } swim_route;
 
 void swim_route_settings_default(swim_route_settings *s);
+/* [waypoints]: acceptance_radius, lookahead, integral_gain. */
+extern const swim_key_table swim_route_keys;
+swim_status swim_route_settings_validate(const swim_route_settings *s, const char **bad_key,
+                                         char *why, size_t why_size);
 
 /* 0 on success, -1 for too many or zero waypoints. */
 int swim_route_init(swim_route *r, const swim_route_settings *s, swim_point start,
@@ -66,8 +67,5 @@ double swim_route_reference(swim_route *r, swim_point p);
 
 /* Total length of the legs, m. */
 double swim_route_length(const swim_route *r);
-
-double swim_heading_of(double dx, double dy);
-double swim_wrap_angle(double a);
 
 #endif

@@ -171,7 +171,9 @@ for kind in mpc table; do
 done
 rms() { sed -n 's/.*"heading_error_rms_deg":[[:space:]]*\([^,]*\),*/\1/p' "$1"; }
 grep -q '"waypoints_reached":[[:space:]]*4' "$T/sq-table/summary.json" && ok || bad "table missed waypoints"
-awk -v t="$(rms "$T/sq-table/summary.json")" -v m="$(rms "$T/sq-mpc/summary.json")" 'BEGIN { exit !(t <= 1.25 * m) }' && ok || bad "table heading error above 1.25x the MPC's"
+# both figures must be there (and positive): empty ones would compare 0 <= 0
+awk -v t="$(rms "$T/sq-table/summary.json")" -v m="$(rms "$T/sq-mpc/summary.json")" \
+    'BEGIN { exit !(t + 0 > 0 && m + 0 > 0 && t <= 1.25 * m) }' && ok || bad "table heading error above 1.25x the MPC's (or missing)"
 expect 0 "$SWIM" run scenarios/hold.ini --map "$T/fwmap.csv" -s controller.kind=table -s controller.table="$T/tab.csv" -d "$T/hold-csv"
 expect 2 "$SWIM" export "$T/fw.ini" -s robot.mass=2 --map "$T/fwmap.csv" -o "$T/tab2.h"
 one_line_error "the map was made with robot.mass = 1.03 but the scenario has 2"

@@ -3,6 +3,7 @@
  * checksum line is made right, so that the parser behind it is fuzzed. An
  * error must be one non-empty line; a map that loads must be usable. */
 #include <inttypes.h>
+#include <math.h>
 #include <stdint.h>
 #include <stdio.h>
 #include <stdlib.h>
@@ -13,15 +14,30 @@
 
 int LLVMFuzzerTestOneInput(const uint8_t *data, size_t size);
 
+/* A map that loads is usable: its interpolant is exact at the nodes and
+ * the transient table at its h0 nodes, as the rows say. */
+static void check_usable(const swim_map *m)
+{
+    int n = m->n;
+    for (int k = 0; k < n * n; k += 1 + n * n / 16) {
+        const swim_steady_cycle *p = &m->point[k];
+        double v = swim_map_eval(m, SWIM_MAP_DTHETA, p->omega1, p->omega2, NULL, NULL);
+        if (!(fabs(v - p->dtheta) <= 1e-9 * (1 + fabs(p->dtheta))))
+            abort();
+        double h0 = swim_map_h0_node(m, 1);
+        double t = swim_map_transient(m, SWIM_TR_OFFSET, p->omega1, p->omega2, h0, NULL, NULL, NULL);
+        double want = swim_map_transient_at(m, k / n, k % n, 1)[SWIM_TR_OFFSET];
+        if (!(fabs(t - want) <= 1e-9 * (1 + fabs(want))))
+            abort();
+    }
+}
+
 static void one(const char *text, size_t size)
 {
     swim_map map;
     swim_error err = {{0}};
     if (swim_map_parse("fuzz.csv", text, size, NULL, NULL, &map, &err) == SWIM_OK) {
-        double v = swim_map_eval(&map, SWIM_MAP_DTHETA, 3.0, 4.0, NULL, NULL);
-        double t = swim_map_transient(&map, SWIM_TR_OFFSET, 3.0, 4.0, 0.2, NULL, NULL, NULL);
-        (void)v;
-        (void)t;
+        check_usable(&map);
         swim_map_free(&map);
     } else if (err.msg[0] == '\0' || strchr(err.msg, '\n')) {
         abort();

@@ -30,24 +30,39 @@ MAP=$(ls "$D"/cache/map-*.csv 2>/dev/null | head -1)
 "$SWIM" export scenarios/hold.ini --map "$MAP" -o "$D/table.h" 2>"$D/export.log" ||
     { echo "regression: could not export the table" >&2; cat "$D/export.log" >&2; exit 1; }
 
+# A run that fails writes no row: it is counted here and fails the suite
+# (the comparison below also names every baseline row without a result).
+failures=0
 for f in scenarios/*.ini; do
     s=$(basename "$f" .ini)
     if grep -q '^\[waypoints\]\|^\[plan\]' "$f"; then
         for k in mpc pid table; do
             out="$D/$s-$k"
-            "$SWIM" run "$f" -s controller.kind=$k -s controller.table="$D/table.h" \
-                -s controller.max_time_ms=0 -d "$out" >"$out.log" 2>&1 ||
-                { echo "regression: $s $k failed:" >&2; tail -1 "$out.log" >&2; }
-            j="$out/summary.json"
-            echo "$s,$k,$(field "$j" waypoints_reached),$(field "$j" heading_error_rms_deg),$(field "$j" heading_error_max_deg),$(field "$j" crosstrack_rms_m),$(field "$j" time_s)" >>"$RESULTS.tmp"
+            rm -rf "$out"
+            if "$SWIM" run "$f" -s controller.kind=$k -s controller.table="$D/table.h" \
+                -s controller.max_time_ms=0 -d "$out" >"$out.log" 2>&1; then
+                j="$out/summary.json"
+                echo "$s,$k,$(field "$j" waypoints_reached),$(field "$j" heading_error_rms_deg),$(field "$j" heading_error_max_deg),$(field "$j" crosstrack_rms_m),$(field "$j" time_s)" >>"$RESULTS.tmp"
+            else
+                echo "regression: $s $k failed:" >&2; tail -1 "$out.log" >&2
+                failures=$((failures + 1))
+            fi
         done
     else
-        "$SWIM" simulate "$f" -o "$D/$s.csv" >"$D/$s.log" 2>&1 ||
-            { echo "regression: simulate $s failed" >&2; tail -1 "$D/$s.log" >&2; }
-        tail -1 "$D/$s.csv" | awk -F, -v s="$s" '{ printf "%s,simulate,0,%s,%s,%s,%s\n", s, $2, $3, $4, $1 }' >>"$RESULTS.tmp"
+        rm -f "$D/$s.csv"
+        if "$SWIM" simulate "$f" -o "$D/$s.csv" >"$D/$s.log" 2>&1; then
+            tail -1 "$D/$s.csv" | awk -F, -v s="$s" '{ printf "%s,simulate,0,%s,%s,%s,%s\n", s, $2, $3, $4, $1 }' >>"$RESULTS.tmp"
+        else
+            echo "regression: simulate $s failed:" >&2; tail -1 "$D/$s.log" >&2
+            failures=$((failures + 1))
+        fi
     fi
 done
 mv "$RESULTS.tmp" "$RESULTS"
+if [ "$MODE" = update ] && [ "$failures" -gt 0 ]; then
+    echo "regression: $failures runs failed; the baseline is left as it was" >&2
+    exit 1
+fi
 
 if [ "$MODE" = update ]; then
     cp "$RESULTS" "$BASE"
@@ -67,7 +82,7 @@ awk -F, '
     NR == FNR { if (FNR > 1) base[$1 "," $2] = $0; next }
     FNR == 1 { next }
     {
-        key = $1 "," $2; total++
+        key = $1 "," $2; total++; seen[key] = 1
         if (!(key in base)) { head(); printf "| %s | %s | new, not in the baseline | | |\n", $1, $2; next }
         split(base[key], b, ","); bad = 0
         if ($2 == "simulate") {
@@ -84,7 +99,10 @@ awk -F, '
         failed += bad
     }
     END {
+        for (key in base) if (!(key in seen)) {
+            head(); split(key, k, ","); printf "| %s | %s | in the baseline, no result now | | |\n", k[1], k[2]; failed++; total++ }
         if (better) printf "regression: %d rows improved on the baseline (make regress-update to keep them)\n", better
         printf "regression: %d passed, %d failed\n", total - failed, failed
         exit failed > 0
-    }' "$BASE" "$RESULTS"
+    }' "$BASE" "$RESULTS" || exit 1
+[ "$failures" -eq 0 ] || { echo "regression: $failures runs failed" >&2; exit 1; }

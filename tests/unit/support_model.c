@@ -1,3 +1,4 @@
+/* Helpers the unit tests share: the paper robot and short runs. */
 #include "support.h"
 
 void test_setup_paper(swim_robot *r, swim_sim_settings *s, double rtol)

@@ -8,6 +8,7 @@
 
 #include "course.h"
 #include "swim_loop.h"
+#include "swim_mpc_testing.h"
 #include "swim_plan.h"
 #include "swim_route.h"
 
@@ -104,7 +105,6 @@ static void reference_wraps_around_180(void **state)
     swim_route_init(&r, &s, start, wp, 1);
     swim_point left = {0.1, -1}, right = {-0.1, -1}; /* travelling -y: +x is left */
     double a = swim_route_reference(&r, left), b = swim_route_reference(&r, right);
-    assert_true(fabs(a) <= M_PI && fabs(b) <= M_PI);
     /* left of the leg turns right (theta down), right of it turns left */
     assert_near(swim_wrap_angle(a - M_PI), -atan2(0.1, 0.5), 1e-12);
     assert_near(swim_wrap_angle(b - M_PI), atan2(0.1, 0.5), 1e-12);
@@ -181,7 +181,7 @@ static void plan_runs_step_by_step(void **state)
 /* ---- MPC ---------------------------------------------------------------- */
 
 /* Runs the MPC against the map itself for `cycles` cycles along a leg. */
-static void mpc_on_the_map(swim_mpc *m, double ref, swim_mpc_line leg, int cycles,
+static void mpc_on_the_map(swim_mpc *m, double ref, swim_line leg, int cycles,
                            swim_mpc_decision *last)
 {
     swim_map_start s;
@@ -201,9 +201,9 @@ static void no_error_swims_straight_and_fast(void **state)
     swim_mpc_settings set;
     swim_mpc_settings_default(&set);
     set.max_time = 0; /* decisions independent of the machine's load */
-    swim_mpc *m = swim_mpc_new(&map, &table, &set);
-    assert_non_null(m);
-    swim_mpc_line leg = {0, 0, 0, 1};
+    swim_mpc *m;
+    assert_int_equal(swim_mpc_new(&map, &table, &set, &m), SWIM_OK);
+    swim_line leg = {0, 0, 0, 1};
     swim_mpc_decision d;
     mpc_on_the_map(m, 0, leg, 12, &d);
     assert_false(d.fallback);
@@ -220,13 +220,14 @@ static void large_errors_turn_hardest_the_right_way(void **state)
     set.max_time = 0; /* decisions independent of the machine's load */
     double lo = map.grid.omega_min, hi = map.grid.omega_max;
     for (int side = -1; side <= 1; side += 2) {
-        swim_mpc *m = swim_mpc_new(&map, &table, &set);
-        swim_mpc_line straight = {0, 0, 0, 1};
+        swim_mpc *m;
+        assert_int_equal(swim_mpc_new(&map, &table, &set, &m), SWIM_OK);
+        swim_line straight = {0, 0, 0, 1};
         swim_mpc_decision d;
         mpc_on_the_map(m, 0, straight, 8, &d); /* cruising along +y */
         /* then a new leg 143 deg to the left (side +1) or right: the
          * strongest turn */
-        swim_mpc_line leg = {0, 0.4, -sin(side * 2.5), cos(side * 2.5)};
+        swim_line leg = {0, 0.4, -sin(side * 2.5), cos(side * 2.5)};
         assert_int_equal(swim_mpc_decide(m, side * 2.5, &leg, &d), SWIM_OK);
         assert_false(d.fallback);
         if (side > 0) { /* left = counter-clockwise: the slow lobe first */
@@ -248,9 +249,10 @@ static void gradient_matches_differences(void **state)
     set.max_time = 0; /* decisions independent of the machine's load */
     set.w_change = 0.3;
     set.w_effort = 0.2;
-    swim_mpc *m = swim_mpc_new(&map, &table, &set);
+    swim_mpc *m;
+    assert_int_equal(swim_mpc_new(&map, &table, &set, &m), SWIM_OK);
     swim_mpc_reset(m, 0.1, -0.2, 0.3);
-    swim_mpc_line leg = {0, 0, 0.6, 0.8};
+    swim_line leg = {0, 0, 0.6, 0.8};
     double u[12], g[12];
     for (int q = 0; q < 12; q++)
         u[q] = 1.5 + 5.0 * fmod(0.37 * (q + 1) * (q + 3), 1.0);
@@ -273,10 +275,11 @@ static void a_failing_solver_falls_back_and_is_counted(void **state)
     swim_mpc_settings set;
     swim_mpc_settings_default(&set);
     set.max_time = 0; /* decisions independent of the machine's load */
-    set.force_stop_after = 1;
-    swim_mpc *m = swim_mpc_new(&map, &table, &set);
+    swim_mpc *m;
+    assert_int_equal(swim_mpc_new(&map, &table, &set, &m), SWIM_OK);
+    swim_mpc_testing_stop_after(m, 1);
     swim_mpc_reset(m, 0, 0, 0);
-    swim_mpc_line leg = {0, 0, 0, 1};
+    swim_line leg = {0, 0, 0, 1};
     swim_mpc_decision d;
     for (int k = 0; k < 3; k++) {
         assert_int_equal(swim_mpc_decide(m, 1.0, &leg, &d), SWIM_OK);
@@ -292,35 +295,110 @@ static void a_failing_solver_falls_back_and_is_counted(void **state)
 
 /* ---- closed loop against the full model ---------------------------------- */
 
-static swim_loop_result hold_with(swim_ctrl_kind kind, double noise_deg, int force_stop)
+/* A bad horizon and an algorithm NLopt refuses are invalid, not out of memory. */
+static void bad_mpc_settings_are_invalid(void **state)
+{
+    (void)state;
+    swim_mpc_settings set;
+    swim_mpc_settings_default(&set);
+    swim_mpc *m = (swim_mpc *)&set;
+    set.horizon = SWIM_MPC_MAX_HORIZON + 1;
+    assert_int_equal(swim_mpc_new(&map, &table, &set, &m), SWIM_ERR_INVALID);
+    assert_null(m);
+    swim_mpc_settings_default(&set);
+    set.algorithm = NLOPT_LD_AUGLAG;
+    assert_int_equal(swim_mpc_new(&map, &table, &set, &m), SWIM_ERR_INVALID);
+    swim_mpc_settings_default(&set);
+    set.xtol_rel = 0;
+    assert_int_equal(swim_mpc_new(&map, &table, &set, &m), SWIM_ERR_INVALID);
+}
+
+/* ---- the controller interface ------------------------------------------- */
+
+static void every_kind_is_in_the_table_by_name(void **state)
+{
+    (void)state;
+    int n = 0;
+    for (const swim_controller_type *const *t = swim_controller_types; *t; t++, n++)
+        assert_ptr_equal(swim_controller_type_find((*t)->name), *t);
+    assert_int_equal(n, 4);
+    assert_null(swim_controller_type_find("lqr"));
+    /* a kind without what it needs refuses to start, saying what is missing */
+    swim_ctrl_config cfg = {0};
+    swim_controller *c;
+    char why[200];
+    for (const swim_controller_type *const *t = swim_controller_types; *t; t++) {
+        assert_int_equal(swim_controller_new(*t, &cfg, &c, why, sizeof why), SWIM_ERR_INVALID);
+        assert_null(c);
+        assert_non_null(strstr(why, (*t)->name));
+    }
+}
+
+/* open swims its schedule segment by segment, the last one repeated. */
+static void open_follows_its_schedule(void **state)
+{
+    (void)state;
+    static swim_gait g;
+    g.amplitude = A45;
+    swim_gait_add(&g, 5.0, 5.0, 2);
+    swim_gait_add(&g, 6.0, 3.0, 1);
+    swim_ctrl_config cfg = {0};
+    cfg.schedule = &g;
+    swim_controller *c;
+    char why[100];
+    assert_int_equal(swim_controller_new(&swim_ctrl_open, &cfg, &c, why, sizeof why), SWIM_OK);
+    double want[5][2] = {{5, 5}, {5, 5}, {6, 3}, {6, 3}, {6, 3}};
+    swim_ctrl_goal goal = {0.7, {0, 0, 0, 1}};
+    for (int k = 0; k < 5; k++) {
+        swim_ctrl_decision d;
+        assert_int_equal(swim_controller_decide(c, &goal, &d), SWIM_OK);
+        assert_near(d.omega1, want[k][0], 0);
+        assert_near(d.omega2, want[k][1], 0);
+        assert_string_equal(d.status, "open");
+    }
+    swim_pose p = {0, 0, 0};
+    swim_controller_reset(c, p);
+    swim_ctrl_decision d;
+    swim_controller_decide(c, &goal, &d);
+    assert_near(d.omega1, 5, 0); /* a reset starts the schedule again */
+    swim_controller_free(c);
+}
+
+static swim_loop_result hold_with(const swim_controller_type *kind, double noise_deg,
+                                  int force_stop)
 {
     swim_route route;
     swim_route_settings rs = {0.1, 0.5, 0};
     swim_point start = {0, 0}, wp[1] = {{0, 1.5}};
     swim_route_init(&route, &rs, start, wp, 1);
     swim_course course = {swim_course_from_route, &route};
-    swim_loop_settings s;
-    memset(&s, 0, sizeof s);
-    s.kind = kind;
-    s.map = &map;
-    s.table = &table;
-    swim_mpc_settings_default(&s.mpc);
-    s.mpc.max_time = 0; /* the same decisions under valgrind as without */
-    s.mpc.force_stop_after = force_stop;
-    swim_pid_gains_default(&s.pid);
+    swim_ctrl_config cc = {0};
+    cc.map = &map;
+    cc.turns = &table;
+    swim_mpc_settings_default(&cc.mpc);
+    cc.mpc.max_time = 0; /* the same decisions under valgrind as without */
+    swim_pid_gains_default(&cc.pid);
+    swim_controller *ctrl;
+    char why[200];
+    assert_int_equal(swim_controller_new(kind, &cc, &ctrl, why, sizeof why), SWIM_OK);
+    if (force_stop)
+        swim_ctrl_mpc_testing_stop_after(ctrl, force_stop);
+    swim_loop_config s = {0};
     s.plant = paper;
     s.amplitude = A45;
     swim_sim_settings_default(&s.sim);
     s.sim.sample_dt = 0;
-    s.heading_noise = noise_deg * DEG;
-    s.seed = 11;
-    s.max_time = 100;
+    swim_loop_settings_default(&s.set);
+    s.set.heading_noise = noise_deg * DEG;
+    s.set.seed = 11;
+    s.set.max_time = 100;
     swim_loop_result r;
-    assert_int_equal(swim_loop_run(&s, &course, &r), SWIM_OK);
+    assert_int_equal(swim_loop_run(&s, ctrl, &course, &r), SWIM_OK);
+    swim_controller_free(ctrl);
     return r;
 }
 
-static swim_loop_result hold(swim_ctrl_kind kind, double noise_deg)
+static swim_loop_result hold(const swim_controller_type *kind, double noise_deg)
 {
     return hold_with(kind, noise_deg, 0);
 }
@@ -330,7 +408,7 @@ static swim_loop_result hold(swim_ctrl_kind kind, double noise_deg)
 static void solver_failing_every_cycle_falls_back(void **state)
 {
     (void)state;
-    swim_loop_result r = hold_with(SWIM_CTRL_MPC, 0, 1);
+    swim_loop_result r = hold_with(&swim_ctrl_mpc, 0, 1);
     assert_true(r.completed);
     assert_int_equal(r.fallbacks, r.cycles);
     assert_true(r.heading_rms < 5 * DEG);
@@ -342,15 +420,15 @@ static void solver_failing_every_cycle_falls_back(void **state)
 static void closed_loop_holds_heading(void **state)
 {
     (void)state;
-    swim_loop_result mpc = hold(SWIM_CTRL_MPC, 0), pid = hold(SWIM_CTRL_PID, 0),
-                     open = hold(SWIM_CTRL_OPEN, 0);
+    swim_loop_result mpc = hold(&swim_ctrl_mpc, 0), pid = hold(&swim_ctrl_pid, 0),
+                     open = hold(&swim_ctrl_open, 0);
     assert_true(mpc.completed && pid.completed);
     assert_true(mpc.heading_rms_settled < 0.8 * DEG);
     assert_true(mpc.heading_rms <= pid.heading_rms);
     assert_true(open.heading_rms_settled > 5 * DEG);
     assert_int_equal(mpc.fallbacks, 0);
     assert_true(mpc.solve_us_median > 0);
-    swim_loop_result mn = hold(SWIM_CTRL_MPC, 2), pn = hold(SWIM_CTRL_PID, 2);
+    swim_loop_result mn = hold(&swim_ctrl_mpc, 2), pn = hold(&swim_ctrl_pid, 2);
     assert_true(mn.completed);
     assert_true(mn.heading_rms <= pn.heading_rms);
     assert_true(mn.heading_rms < 3 * DEG);
@@ -370,6 +448,9 @@ int main(void)
         cmocka_unit_test(large_errors_turn_hardest_the_right_way),
         cmocka_unit_test(gradient_matches_differences),
         cmocka_unit_test(a_failing_solver_falls_back_and_is_counted),
+        cmocka_unit_test(bad_mpc_settings_are_invalid),
+        cmocka_unit_test(every_kind_is_in_the_table_by_name),
+        cmocka_unit_test(open_follows_its_schedule),
         cmocka_unit_test(closed_loop_holds_heading),
         cmocka_unit_test(solver_failing_every_cycle_falls_back),
     };

@@ -20,7 +20,7 @@ static swim_turn_table turns;
 static swim_robot paper;
 static swim_servo servo;
 static swim_table *table;       /* 9 errors x 5 asymmetries */
-static swim_table_loaded *loaded;
+static swim_table_values *values, *loaded;
 static swim_fw_table_q15 fwt;
 static char header[64];
 
@@ -38,13 +38,18 @@ static int setup(void **state)
     swim_mpc_settings m;
     swim_mpc_settings_default(&m);
     table = malloc(sizeof *table);
+    values = malloc(sizeof *values);
     loaded = malloc(sizeof *loaded);
-    if (swim_table_generate(&map, &turns, &m, 9, 5, table) != SWIM_OK)
+    int bad;
+    double bad_value;
+    if (swim_table_generate(&map, &turns, &m, 9, 5, table) != SWIM_OK ||
+        swim_table_quantise(table, SWIM_TABLE_Q15, 1.0, 5.8 / A45, values, &bad, &bad_value) !=
+            SWIM_OK)
         return 1;
     snprintf(header, sizeof header, "/tmp/swim_table_test_%d.h", (int)getpid());
-    swim_table_meta meta = {SWIM_TABLE_Q15, "test", "map", 1, &paper, A45, 5.8, "mpc"};
+    swim_table_meta meta = {"test", "map", 1, &paper, A45, 5.8, "mpc"};
     swim_error err;
-    if (swim_table_write_header(header, table, &meta, &err) != SWIM_OK ||
+    if (swim_table_write_header(header, values, &meta, &err) != SWIM_OK ||
         swim_table_load(header, &paper, &servo, loaded, &err) != SWIM_OK)
         return 1;
     fwt = (swim_fw_table_q15){9, 5, (uint8_t)swim_table_shift(5), loaded->q1, loaded->q2};
@@ -56,46 +61,58 @@ static int teardown(void **state)
     (void)state;
     unlink(header);
     free(table);
+    free(values);
     free(loaded);
     swim_map_free(&map);
     return 0;
 }
 
 /* At every node the board's lookup returns the MPC's decision, up to the
- * q15 quantisation (half an LSB: 1.2e-4 rad/s), computed here afresh. */
+ * q15 quantisation (half an LSB: 1.2e-4 rad/s), the decision made afresh
+ * from the situation the generator gives the node; the end nodes take
+ * their neighbours' decisions, and none of them fell back. */
 static void lookup_at_nodes_is_the_mpc_decision(void **state)
 {
     (void)state;
     swim_mpc_settings set;
     swim_mpc_settings_default(&set);
     set.max_time = 0; /* as the table generator: no time budget */
+    swim_mpc *m;
+    assert_int_equal(swim_mpc_new(&map, &turns, &set, &m), SWIM_OK);
     const double lsb = SWIM_FW_OMEGA_SCALE / 32768;
-    for (int j = 0; j < 5; j++) {
-        double a = -8.0 + 4.0 * j, p1, p2;
-        swim_table_prev_gait(&turns, map.grid.omega_min, a, &p1, &p2);
-        double h0 = 0, v[SWIM_TR_NFIELDS];
-        for (int it = 0; it < 50; it++)
-            h0 = swim_map_transient(&map, SWIM_TR_HEND, p1, p2, h0, NULL, NULL, NULL);
-        swim_map_transient_all(&map, p1, p2, h0, v, NULL, NULL, NULL);
-        swim_map_start s = {v[SWIM_TR_DTHETA] - v[SWIM_TR_OFFSET], v[SWIM_TR_HEND], 0, 0};
-        for (int i = 1; i < 8; i++) {
-            double e = -M_PI + 2 * M_PI * i / 8;
-            swim_mpc *m = swim_mpc_new(&map, &turns, &set);
-            swim_mpc_set_state(m, &s, p1, p2);
-            swim_mpc_line leg = {0, 0, -sin(e), cos(e)};
+    for (int j = 0; j < 5; j++)
+        for (int i = 0; i < 9; i++) {
+            swim_table_situation s;
+            swim_table_situation_at(&map, &turns, 9, 5, i, j, &s);
+            assert_near(s.error, -M_PI + 2 * M_PI * i / 8, 1e-15);
+            assert_near(s.asked, i == 0 ? -0.75 * M_PI : i == 8 ? 0.75 * M_PI : s.error, 1e-15);
+            /* the cycle just swum: the node's asymmetry with one lobe at the
+             * cruise gait, steady, and of cycle-mean heading 0 */
+            double asym = -8.0 + 4.0 * j;
+            assert_near(fmax(s.prev1, s.prev2), turns.cruise, 1e-12);
+            assert_near(s.prev1 - s.prev2, fmax(-turns.cruise + map.grid.omega_min,
+                                                fmin(turns.cruise - map.grid.omega_min, asym)),
+                        1e-12);
+            double v[SWIM_TR_NFIELDS];
+            swim_map_transient_all(&map, s.prev1, s.prev2, s.start.h0, v, NULL, NULL, NULL);
+            assert_near(v[SWIM_TR_HEND], s.start.h0, 1e-9);
+            assert_near(s.start.theta_start - v[SWIM_TR_DTHETA] + v[SWIM_TR_OFFSET], 0, 1e-9);
+            swim_mpc_set_state(m, &s.start, s.prev1, s.prev2);
+            swim_line leg = swim_line_along(0, 0, s.asked);
             swim_mpc_decision d;
-            swim_mpc_decide(m, e, &leg, &d);
-            swim_mpc_free(m);
+            assert_int_equal(swim_mpc_decide(m, s.asked, &leg, &d), SWIM_OK);
+            assert_false(d.fallback);
             int16_t w1, w2;
-            /* +8 rad/s is one past int16: the last row is met from just below */
-            int32_t aq = -32768 + 16384 * j;
-            double tol = aq > 32767 ? 2.5 * lsb : 0.5 * lsb + 1e-12;
-            swim_fw_lookup_q15(&fwt, (int16_t)(-32768 + 8192 * i), (int16_t)(aq > 32767 ? 32767 : aq),
-                               &w1, &w2);
+            /* +8 rad/s is one past int16 (the last row is met from just
+             * below), and so is +pi (the last column) */
+            int32_t aq = -32768 + 16384 * j, eq = -32768 + 8192 * i;
+            double tol = (aq > 32767 ? 2.5 : 0.5) * lsb + (eq > 32767 ? lsb : 0) + 1e-12;
+            swim_fw_lookup_q15(&fwt, (int16_t)(eq > 32767 ? 32767 : eq),
+                               (int16_t)(aq > 32767 ? 32767 : aq), &w1, &w2);
             assert_near(w1 * lsb, d.omega1, tol);
             assert_near(w2 * lsb, d.omega2, tol);
         }
-    }
+    swim_mpc_free(m);
 }
 
 static void lookup_interpolates_and_wraps(void **state)
@@ -115,10 +132,18 @@ static void lookup_interpolates_and_wraps(void **state)
     /* both ends turn the way of their neighbours: left for e -> +pi */
     assert_true(b2 > b1);
     assert_true(a1 > a2);
-    /* angles are int16: 169 deg one way is -30 deg the other */
-    int16_t ref = 30000, heading = -30000;
-    int16_t e = (int16_t)(uint16_t)((uint16_t)ref - (uint16_t)heading);
-    assert_int_equal(e, -5536);
+    /* the runtime's error wraps as int16 angles do: a reference of 165 deg
+     * and a heading of -165 deg are 30 deg apart the short way (-5536) */
+    swim_fw fw;
+    swim_fw_init(&fw, &fwt, 8192, 30000);
+    swim_fw_tick(&fw, -30000);
+    assert_int_equal(fw.last_error, -5536);
+    swim_fw_set_reference(&fw, -30000);
+    int16_t heading = 30000;
+    for (int t = 0; t < 200; t++)
+        swim_fw_tick(&fw, heading);
+    assert_int_equal(fw.last_mean, 30000);
+    assert_int_equal(fw.last_error, 5536);
     /* the float table agrees with the q15 one within its quantisation */
     swim_fw_table_f ft = {9, 5, loaded->f1, loaded->f2};
     float f1, f2;
@@ -215,7 +240,7 @@ static void table_files_refuse_edits_and_other_robots(void **state)
 {
     (void)state;
     swim_error err;
-    swim_table_loaded *t = malloc(sizeof *t);
+    swim_table_values *t = malloc(sizeof *t);
     swim_robot heavy = paper;
     heavy.mass = 1.5;
     assert_int_equal(swim_table_load(header, &heavy, &servo, t, &err), SWIM_ERR_INVALID);
@@ -244,8 +269,8 @@ static void table_files_refuse_edits_and_other_robots(void **state)
     /* the CSV twin loads to the same values */
     char csv[80];
     snprintf(csv, sizeof csv, "%s.csv", header);
-    swim_table_meta meta = {SWIM_TABLE_Q15, "test", "map", 1, &paper, A45, 5.8, "mpc"};
-    assert_int_equal(swim_table_write_csv(csv, table, &meta, &err), SWIM_OK);
+    swim_table_meta meta = {"test", "map", 1, &paper, A45, 5.8, "mpc"};
+    assert_int_equal(swim_table_write_csv(csv, values, &meta, &err), SWIM_OK);
     assert_int_equal(swim_table_load(csv, &paper, &servo, t, &err), SWIM_OK);
     assert_int_equal(t->n * t->m, 45);
     assert_memory_equal(t->q1, loaded->q1, 45 * sizeof(int16_t));

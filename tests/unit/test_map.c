@@ -8,6 +8,9 @@
 #include <unistd.h>
 #include <string.h>
 
+#include <inttypes.h>
+
+#include "swim_checked.h"
 #include "swim_map_check.h"
 #include "swim_map_io.h"
 
@@ -16,6 +19,7 @@
 static swim_map paper_map; /* 21 x 21 over the servo's range, built once */
 static swim_robot paper;
 static swim_steady_settings steady;
+static swim_sim solver;     /* the steady solver's simulator, for the paper robot */
 
 static int build_paper_map(void **state)
 {
@@ -23,6 +27,8 @@ static int build_paper_map(void **state)
     swim_robot_preset("paper", &paper);
     swim_steady_settings_default(&steady);
     swim_map_grid g = {1.0, 5.8 / A45, 21, 9};
+    if (swim_steady_sim_init(&solver, &paper, A45, &steady) != SWIM_OK)
+        return 1;
     return swim_map_build(&paper_map, &paper, A45, 5.8, &g, &steady, NULL, NULL) != SWIM_OK;
 }
 
@@ -30,6 +36,7 @@ static int free_paper_map(void **state)
 {
     (void)state;
     swim_map_free(&paper_map);
+    swim_sim_free(&solver);
     return 0;
 }
 
@@ -125,7 +132,7 @@ static void solvers_agree_and_never_fake_convergence(void **state)
     for (int m = 0; m < 3; m++) {
         swim_steady_settings s = steady;
         s.method = (swim_steady_method)m;
-        assert_int_equal(swim_steady_solve(&paper, A45, &s, 6.5, 2.5, rest, NULL, &c[m]),
+        assert_int_equal(swim_steady_solve(&solver, &s, 6.5, 2.5, rest, NULL, &c[m]),
                          SWIM_OK);
         assert_true(c[m].converged && c[m].residual <= 1e-9);
     }
@@ -138,7 +145,7 @@ static void solvers_agree_and_never_fake_convergence(void **state)
     swim_steady_settings tight = steady;
     tight.max_cycles = 2;
     swim_steady_cycle u;
-    assert_int_equal(swim_steady_solve(&paper, A45, &tight, 6.5, 2.5, rest, NULL, &u),
+    assert_int_equal(swim_steady_solve(&solver, &tight, 6.5, 2.5, rest, NULL, &u),
                      SWIM_OK);
     assert_false(u.converged);
     assert_true(u.residual > 1e-9);
@@ -166,7 +173,8 @@ static void interpolant_is_exact_at_nodes_and_close_between(void **state)
             double w1 = 0.5 * (at(&paper_map, i, 0)->omega1 + at(&paper_map, i + 1, 0)->omega1);
             double w2 = 0.5 * (at(&paper_map, 0, j)->omega2 + at(&paper_map, 0, j + 1)->omega2);
             swim_steady_cycle c;
-            swim_steady_solve(&paper, A45, &steady, w1, w2, rest, NULL, &c);
+            assert_int_equal(swim_steady_solve(&solver, &steady, w1, w2, rest, NULL, &c),
+                             SWIM_OK);
             assert_near(swim_map_eval(&paper_map, SWIM_MAP_DTHETA, w1, w2, NULL, NULL),
                         c.dtheta, 0.25 * DEG);
             assert_near(swim_map_eval(&paper_map, SWIM_MAP_DFORWARD, w1, w2, NULL, NULL),
@@ -253,6 +261,50 @@ static char *slurp(const char *path, size_t *size)
     return buf;
 }
 
+/* Every field of every point and every transient value, bit for bit. */
+static void assert_same_map(const swim_map *a, const swim_map *b)
+{
+    assert_int_equal(a->n, b->n);
+    assert_int_equal(a->grid.h0_points, b->grid.h0_points);
+    assert_true(a->h0_min == b->h0_min && a->h0_max == b->h0_max);
+    assert_memory_equal(&a->robot, &b->robot, sizeof a->robot);
+    assert_true(a->amplitude == b->amplitude && a->max_rate == b->max_rate);
+    for (int k = 0; k < a->n * a->n; k++) {
+        const swim_steady_cycle *p = &a->point[k], *q = &b->point[k];
+        double x[] = {p->omega1, p->omega2, p->period, p->dtheta, p->dforward, p->dlateral,
+                      p->speed, p->offset, p->rocking, p->peak_rate, p->effort,
+                      p->z[0], p->z[1], p->z[2], p->z[3]};
+        double y[] = {q->omega1, q->omega2, q->period, q->dtheta, q->dforward, q->dlateral,
+                      q->speed, q->offset, q->rocking, q->peak_rate, q->effort,
+                      q->z[0], q->z[1], q->z[2], q->z[3]};
+        for (size_t f = 0; f < sizeof x / sizeof x[0]; f++)
+            if (x[f] != y[f])
+                fail_msg("point %d field %zu: %.17g vs %.17g", k, f, x[f], y[f]);
+        assert_near(q->residual, p->residual, 5e-3 * p->residual); /* written %.3g */
+        assert_int_equal(q->cycles, p->cycles);
+        assert_int_equal(q->converged, p->converged);
+    }
+    long nt = (long)a->n * a->n * a->grid.h0_points * SWIM_TR_NFIELDS;
+    assert_memory_equal(a->transient, b->transient, sizeof(double) * nt);
+}
+
+/* The file's body cut after `cut` bytes, with its checksum made right, so
+ * that the parser (not the checksum) has to see the cut. */
+static swim_status parse_cut(const char *text, size_t cut, swim_map *m, swim_error *err)
+{
+    swim_servo servo;
+    swim_servo_default(&servo);
+    char *buf = malloc(cut + 64);
+    memcpy(buf, text, cut);
+    if (cut > 0 && buf[cut - 1] != '\n')
+        buf[cut++] = '\n';
+    int n = snprintf(buf + cut, 64, "# checksum fnv1a64 = %016" PRIx64 "\n",
+                     swim_fnv1a64(buf, cut));
+    swim_status st = swim_map_parse("m.csv", buf, cut + (size_t)n, &paper, &servo, m, err);
+    free(buf);
+    return st;
+}
+
 static void map_files_round_trip_and_refuse_what_they_should(void **state)
 {
     (void)state;
@@ -265,11 +317,7 @@ static void map_files_round_trip_and_refuse_what_they_should(void **state)
     assert_int_equal(swim_map_write(path, &paper_map, &err), SWIM_OK);
     swim_map m;
     assert_int_equal(swim_map_load(path, &paper, &servo, &m, &err), SWIM_OK);
-    assert_int_equal(m.n, paper_map.n);
-    for (int k = 0; k < m.n * m.n; k++) {
-        assert_true(m.point[k].dtheta == paper_map.point[k].dtheta); /* %.17g */
-        assert_true(m.point[k].z[2] == paper_map.point[k].z[2]);
-    }
+    assert_same_map(&paper_map, &m);
     assert_true(swim_map_transient(&m, SWIM_TR_OFFSET, 3.3, 6.1, 0.5, 0, 0, 0) ==
                 swim_map_transient(&paper_map, SWIM_TR_OFFSET, 3.3, 6.1, 0.5, 0, 0, 0));
     swim_map_free(&m);
@@ -287,10 +335,33 @@ static void map_files_round_trip_and_refuse_what_they_should(void **state)
 
     size_t size;
     char *text = slurp(path, &size);
-    /* truncated anywhere */
+    /* truncated anywhere: the checksum refuses it */
     for (size_t cut = 1; cut < size; cut += size / 7)
         assert_int_equal(swim_map_parse("m.csv", text, cut, &paper, &servo, &m, &err),
                          SWIM_ERR_INVALID);
+    /* and with the checksum made right, the parser: in the header, in the
+     * rows, after the last row */
+    const char *rows = strstr(text, "\nomega1,omega2,") + 1;
+    const char *row1_end = strchr(strchr(rows, '\n') + 1, '\n');
+    size_t body = (size_t)(strstr(text, "# checksum") - text);
+    size_t cuts[] = {(size_t)(strstr(text, "# map.points") - text), (size_t)(rows - text) - 1,
+                     (size_t)(row1_end - text) - 60, body - 60};
+    const char *says[] = {"not a complete file", "not a complete file", "a row needs",
+                          "a row needs"};
+    for (int k = 0; k < 4; k++) {
+        assert_int_equal(parse_cut(text, cuts[k], &m, &err), SWIM_ERR_INVALID);
+        if (!strstr(err.msg, says[k]))
+            fail_msg("cut at %zu: '%s', want '%s'", cuts[k], err.msg, says[k]);
+    }
+    /* whole rows missing */
+    const char *last_row = text + body - 1;
+    while (last_row[-1] != '\n')
+        last_row--;
+    assert_int_equal(parse_cut(text, (size_t)(last_row - text), &m, &err), SWIM_ERR_INVALID);
+    assert_non_null(strstr(err.msg, "rows missing"));
+    /* the whole body parses: the cut is what it refused */
+    assert_int_equal(parse_cut(text, body, &m, &err), SWIM_OK);
+    swim_map_free(&m);
     /* a header edited to match other parameters */
     char *edit = strstr(text, "# robot.mass = 1.03");
     assert_non_null(edit);

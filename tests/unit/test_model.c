@@ -67,7 +67,7 @@ static void no_fluid_conserves_angular_momentum(void **state)
         swim_robot rb;
         swim_sim_settings set;
         test_setup_paper(&rb, &set, 1e-12);
-        set.method = k < 2 ? SWIM_ODE_DOPRI5 : SWIM_ODE_RK8PD;
+        set.integrator = k < 2 ? swim_ode_dopri5 : swim_ode_rk8pd;
         rb.lift_coeff = rb.drag_coeff = 0;
         set.sample_dt = 0.013;
         swim_pose start = {0.1, -0.2, 0.3};
@@ -247,7 +247,7 @@ static void integrators_agree(void **state)
         swim_cycle c[2];
         record *r[2];
         for (int m = 0; m < 2; m++) {
-            set.method = m ? SWIM_ODE_RK8PD : SWIM_ODE_DOPRI5;
+            set.integrator = m ? swim_ode_rk8pd : swim_ode_dopri5;
             r[m] = run_recorded(&rb, A45, &set, &g, start);
             assert_int_equal(test_swim(&rb, A45, &set, 7.0, 4.0, 20, &c[m], NULL), SWIM_OK);
         }
@@ -312,8 +312,8 @@ static void startup_offset_persists(void **state)
     swim_sim_settings set;
     test_setup_paper(&rb, &set, 1e-10);
     swim_cycle c5, c30;
-    test_swim(&rb, A45, &set, 5.0, 5.0, 5, &c5, NULL);
-    test_swim(&rb, A45, &set, 5.0, 5.0, 30, &c30, NULL);
+    assert_int_equal(test_swim(&rb, A45, &set, 5.0, 5.0, 5, &c5, NULL), SWIM_OK);
+    assert_int_equal(test_swim(&rb, A45, &set, 5.0, 5.0, 30, &c30, NULL), SWIM_OK);
     assert_true(fabs(c5.theta_mean) > 1 * DEG);
     assert_near(c30.theta_mean, c5.theta_mean, 1e-7);
 }
@@ -327,7 +327,7 @@ static void lagged_flaps_tend_to_instant(void **state)
     swim_sim_settings set;
     test_setup_paper(&rb, &set, 1e-10);
     swim_cycle inst, c, p;
-    test_swim(&rb, A45, &set, 7.0, 4.0, 3, &inst, NULL);
+    assert_int_equal(test_swim(&rb, A45, &set, 7.0, 4.0, 3, &inst, NULL), SWIM_OK);
     double gap[3];
     double tau[3] = {4e-3, 2e-3, 1e-3};
     for (int k = 0; k < 3; k++) {
@@ -342,9 +342,9 @@ static void lagged_flaps_tend_to_instant(void **state)
 
     swim_cycle ci, pi_;
     rb.flap_open_time = 0;
-    test_swim(&rb, A45, &set, 7.0, 4.0, 30, &ci, &pi_);
+    assert_int_equal(test_swim(&rb, A45, &set, 7.0, 4.0, 30, &ci, &pi_), SWIM_OK);
     rb.flap_open_time = 0.13;
-    test_swim(&rb, A45, &set, 7.0, 4.0, 30, &c, &p);
+    assert_int_equal(test_swim(&rb, A45, &set, 7.0, 4.0, 30, &c, &p), SWIM_OK);
     double turn_inst = ci.theta_mean - pi_.theta_mean;
     double turn_lag = c.theta_mean - p.theta_mean;
     /* a flap still opening gives less moment: the turn is weaker */
@@ -354,7 +354,7 @@ static void lagged_flaps_tend_to_instant(void **state)
      * same cycle in twice the time */
     swim_cycle c2, p2;
     rb.flap_open_time = 0.26;
-    test_swim(&rb, A45, &set, 3.5, 2.0, 30, &c2, &p2);
+    assert_int_equal(test_swim(&rb, A45, &set, 3.5, 2.0, 30, &c2, &p2), SWIM_OK);
     assert_near(c2.theta_mean - p2.theta_mean, turn_lag, 1e-8);
     assert_near(c2.state_end[SWIM_S_X], c.state_end[SWIM_S_X], 1e-8);
 }

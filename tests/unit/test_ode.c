@@ -6,7 +6,7 @@
 
 #include "swim_ode.h"
 
-static const swim_ode_method methods[2] = {SWIM_ODE_DOPRI5, SWIM_ODE_RK8PD};
+static const swim_ode_type *methods[2];
 
 /* Harmonic oscillator y0' = y1, y1' = -y0: y = (cos t, -sin t). */
 static int oscillator(double t, const double *y, double *f, void *ctx)
@@ -18,7 +18,7 @@ static int oscillator(double t, const double *y, double *f, void *ctx)
     return 0;
 }
 
-static void start(swim_ode *ode, swim_ode_method m, double rtol, double atol)
+static void start(swim_ode *ode, const swim_ode_type *m, double rtol, double atol)
 {
     double y0[2] = {1, 0};
     assert_int_equal(swim_ode_init(ode, m, 2, oscillator, NULL, rtol, atol), SWIM_OK);
@@ -27,7 +27,7 @@ static void start(swim_ode *ode, swim_ode_method m, double rtol, double atol)
 
 /* Global error at t = 4 of fixed steps h (huge tolerances + h_max), and the
  * worst error of the dense output at mid-step. */
-static double fixed_step_error(swim_ode_method m, double h, double *dense_err)
+static double fixed_step_error(const swim_ode_type *m, double h, double *dense_err)
 {
     swim_ode ode;
     start(&ode, m, 1e3, 1e3);
@@ -52,14 +52,14 @@ static void steps_converge_with_their_order(void **state)
     double d1, d2;
     /* DOPRI5: 5th-order steps, 4th-order continuous extension (its error
      * at mid-step falls by >= 2^4, more where the carried error leads) */
-    double e1 = fixed_step_error(SWIM_ODE_DOPRI5, 0.1, &d1);
-    double e2 = fixed_step_error(SWIM_ODE_DOPRI5, 0.05, &d2);
+    double e1 = fixed_step_error(swim_ode_dopri5, 0.1, &d1);
+    double e2 = fixed_step_error(swim_ode_dopri5, 0.05, &d2);
     assert_in_range((long)(log2(e1 / e2) * 10), 48, 53);
     assert_true(log2(d1 / d2) > 3.8);
     /* RK8PD: 8th-order steps; the bootstrapped dense output is 7th order
      * (its error falls by about 2^7; a quintic one would fall by 2^6) */
-    e1 = fixed_step_error(SWIM_ODE_RK8PD, 0.4, &d1);
-    e2 = fixed_step_error(SWIM_ODE_RK8PD, 0.2, &d2);
+    e1 = fixed_step_error(swim_ode_rk8pd, 0.4, &d1);
+    e2 = fixed_step_error(swim_ode_rk8pd, 0.2, &d2);
     assert_in_range((long)(log2(e1 / e2) * 10), 80, 95); /* 8.9 measured */
     assert_true(log2(d1 / d2) > 6.5);
     assert_true(d1 < 1e-7);
@@ -184,13 +184,46 @@ static void methods_have_names(void **state)
 {
     (void)state;
     for (int m = 0; m < 2; m++)
-        assert_int_equal(swim_ode_method_parse(swim_ode_method_name(methods[m])), methods[m]);
-    assert_int_equal(swim_ode_method_parse("rk45"), -1);
+        assert_ptr_equal(swim_ode_type_find(swim_ode_type_name(methods[m])), methods[m]);
+    assert_int_equal(swim_ode_type_order(swim_ode_rk8pd), 8);
+    assert_int_equal(swim_ode_type_order(swim_ode_dopri5), 5);
+    assert_null(swim_ode_type_find("rk45"));
     swim_ode ode;
-    assert_int_equal(swim_ode_init(&ode, SWIM_ODE_RK8PD, SWIM_ODE_MAX_DIM + 1, oscillator,
+    assert_int_equal(swim_ode_init(&ode, swim_ode_rk8pd, SWIM_ODE_MAX_DIM + 1, oscillator,
                                    NULL, 1e-8, 1e-8),
                      SWIM_ERR_INVALID);
     swim_ode_free(&ode);
+    assert_int_equal(swim_ode_init(&ode, NULL, 2, oscillator, NULL, 1e-8, 1e-8),
+                     SWIM_ERR_INVALID);
+    swim_ode_free(&ode);
+}
+
+/* A reset integrator takes the same steps as a fresh one, and keeps its
+ * memory (no allocation: the map's solver relies on this). */
+static void reset_replays_a_fresh_run(void **state)
+{
+    (void)state;
+    for (int m = 0; m < 2; m++) {
+        swim_ode a, b;
+        start(&a, methods[m], 1e-9, 1e-9);
+        start(&b, methods[m], 1e-9, 1e-9);
+        while (a.t < 3.0)
+            assert_int_equal(swim_ode_step(&a, 3.0), SWIM_OK);
+        void *memory = a.state;
+        swim_ode_reset(&a);
+        assert_ptr_equal(a.state, memory);
+        assert_int_equal(a.counts.steps, 0);
+        double y0[2] = {1, 0};
+        assert_int_equal(swim_ode_restart(&a, 0.0, y0), SWIM_OK);
+        while (b.t < 2.0) {
+            assert_int_equal(swim_ode_step(&a, 2.0), SWIM_OK);
+            assert_int_equal(swim_ode_step(&b, 2.0), SWIM_OK);
+            assert_true(a.t == b.t && a.y[0] == b.y[0] && a.y[1] == b.y[1]);
+        }
+        assert_true(a.counts.rhs_evals == b.counts.rhs_evals);
+        swim_ode_free(&a);
+        swim_ode_free(&b);
+    }
 }
 
 int main(void)
@@ -203,6 +236,9 @@ int main(void)
         cmocka_unit_test(singularity_fails_clearly),
         cmocka_unit_test(nonfinite_derivative_fails),
         cmocka_unit_test(methods_have_names),
+        cmocka_unit_test(reset_replays_a_fresh_run),
     };
+    methods[0] = swim_ode_dopri5;
+    methods[1] = swim_ode_rk8pd;
     return cmocka_run_group_tests(tests, NULL, NULL);
 }

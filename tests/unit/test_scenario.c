@@ -40,8 +40,8 @@ static void values_arrive_in_si_units(void **state)
     assert_near(sc.gait.amplitude, 40 * DEG, 1e-15);
     assert_near(sc.sim.rtol, 1e-9, 0);
     assert_int_equal(sc.sim.form, SWIM_FORM_NONDIMENSIONAL);
-    assert_int_equal(sc.sim.method, SWIM_ODE_DOPRI5);
-    assert_int_equal(sc.steady.sim.method, SWIM_ODE_RK8PD); /* the default */
+    assert_ptr_equal(sc.sim.integrator, swim_ode_dopri5);
+    assert_ptr_equal(sc.steady.sim.integrator, swim_ode_rk8pd); /* the default */
     assert_near(sc.sim.omega_ref, 5.0, 0);
     assert_near(sc.initial.theta, M_PI / 2, 1e-15);
     /* the map spans the servo's range unless told otherwise */
@@ -234,7 +234,7 @@ static void closed_loop_sections(void **state)
     assert_int_equal(sc.n_waypoints, 2);
     assert_near(sc.waypoint[1].x, -1, 0);
     assert_near(sc.route.lookahead, 0.4, 0);
-    assert_string_equal(sc.controller, "pid");
+    assert_ptr_equal(sc.controller, &swim_ctrl_pid);
     assert_int_equal(sc.mpc.algorithm, NLOPT_LN_BOBYQA);
     assert_int_equal(sc.mpc.horizon, 4);
     /* the plant differs only where [plant] says; its flap arm follows */
@@ -244,8 +244,8 @@ static void closed_loop_sections(void **state)
     assert_near(sc.robot.flap_arm, 0.045, 1e-15);
     assert_near(sc.plant.mass, sc.robot.mass, 0);
     assert_near(sc.sim.current_x, 0.01, 0);
-    assert_near(sc.heading_noise, 2 * DEG, 1e-15);
-    assert_near(sc.max_time, 50, 0);
+    assert_near(sc.run.heading_noise, 2 * DEG, 1e-15);
+    assert_near(sc.run.max_time, 50, 0);
     /* waypoint overrides replace the file's list */
     const char *ov[] = {"waypoints.wp=3 3"};
     assert_int_equal(load(text, ov, 1, &sc, &err), SWIM_OK);

@@ -1,3 +1,4 @@
+/* The status codes' messages. */
 #include "swim_status.h"
 
 const char *swim_status_string(swim_status s)

@@ -1,0 +1,71 @@
+/* Plane geometry in the model's convention, shared by every layer.
+ *
+ * Headings: theta = 0 swims towards world +Y and counter-clockwise is
+ * positive, so a heading's unit direction is (-sin theta, cos theta) and
+ * a direction (dx, dy) has the heading atan2(-dx, dy). A displacement
+ * "forward" runs along a heading; "lateral" runs to its right (the body's
+ * +x axis). Cross-track errors are positive to the left of a line. */
+#ifndef SWIM_GEOM_H
+#define SWIM_GEOM_H
+
+#include <math.h>
+
+typedef struct {
+    double x, y;
+} swim_point;
+
+/* A straight line: a point on it and its unit direction. */
+typedef struct {
+    double ax, ay;
+    double ux, uy;
+} swim_line;
+
+/* The angle in [-pi, pi]. */
+static inline double swim_wrap_angle(double a)
+{
+    return remainder(a, 2 * M_PI);
+}
+
+static inline double swim_heading_of(double dx, double dy)
+{
+    return atan2(-dx, dy);
+}
+
+static inline void swim_heading_dir(double heading, double *ux, double *uy)
+{
+    *ux = -sin(heading);
+    *uy = cos(heading);
+}
+
+/* The line through (x, y) along the heading. */
+static inline swim_line swim_line_along(double x, double y, double heading)
+{
+    swim_line l = {x, y, -sin(heading), cos(heading)};
+    return l;
+}
+
+/* Signed distance of (x, y) from the line, positive to its left. */
+static inline double swim_cross_track(const swim_line *l, double x, double y)
+{
+    return -(x - l->ax) * l->uy + (y - l->ay) * l->ux;
+}
+
+/* Forward and lateral parts of a displacement, in the frame of the heading. */
+static inline void swim_to_heading_frame(double heading, double dx, double dy, double *forward,
+                                         double *lateral)
+{
+    double s = sin(heading), c = cos(heading);
+    *forward = -s * dx + c * dy;
+    *lateral = c * dx + s * dy;
+}
+
+/* The world displacement of forward and lateral parts along the heading. */
+static inline void swim_from_heading_frame(double heading, double forward, double lateral,
+                                           double *dx, double *dy)
+{
+    double s = sin(heading), c = cos(heading);
+    *dx = -s * forward + c * lateral;
+    *dy = c * forward + s * lateral;
+}
+
+#endif

@@ -1,0 +1,114 @@
+/* Key tables: lookup, range checks and typed stores for settings structs. */
+#include "swim_keys.h"
+
+#include <math.h>
+#include <stdio.h>
+#include <string.h>
+
+const swim_key *swim_key_find(const swim_key_table *t, const char *key)
+{
+    for (size_t i = 0; i < t->count; i++)
+        if (strcmp(t->key[i].key, key) == 0)
+            return &t->key[i];
+    return NULL;
+}
+
+swim_status swim_key_check(const swim_key *k, double v, char *why, size_t size)
+{
+    if (!isfinite(v)) {
+        snprintf(why, size, "must be a finite number");
+        return SWIM_ERR_INVALID;
+    }
+    int low = k->min_open ? !(v > k->min) : !(v >= k->min);
+    if (low || v > k->max) {
+        snprintf(why, size, "%g is out of range: need %s%g and <= %g (%s)", v,
+                 k->min_open ? "> " : ">= ", k->min, k->max, k->meaning);
+        return SWIM_ERR_INVALID;
+    }
+    if ((k->kind == SWIM_KEY_INT || k->kind == SWIM_KEY_LONG) && v != floor(v)) {
+        snprintf(why, size, "%g is not a whole number (%s)", v, k->meaning);
+        return SWIM_ERR_INVALID;
+    }
+    return SWIM_OK;
+}
+
+swim_status swim_key_set(const swim_key *k, void *obj, double v, char *why, size_t size)
+{
+    if (k->kind == SWIM_KEY_CHOICE) {
+        snprintf(why, size, "is one of %s, not a number", k->choices);
+        return SWIM_ERR_INVALID;
+    }
+    swim_status st = swim_key_check(k, v, why, size);
+    if (st != SWIM_OK)
+        return st;
+    char *field = (char *)obj + k->offset;
+    if (k->kind == SWIM_KEY_REAL)
+        *(double *)field = v * k->to_si;
+    else if (k->kind == SWIM_KEY_INT)
+        *(int *)field = (int)v;
+    else
+        *(long *)field = (long)v;
+    return SWIM_OK;
+}
+
+swim_status swim_key_set_name(const swim_key *k, void *obj, const char *name, char *why,
+                              size_t size)
+{
+    why[0] = '\0';
+    if (k->kind != SWIM_KEY_CHOICE || !k->parse((name), (char *)obj + k->offset, why, size)) {
+        if (!why[0])
+            snprintf(why, size, "'%s' is not %s", name, k->choices);
+        return SWIM_ERR_INVALID;
+    }
+    return SWIM_OK;
+}
+
+double swim_key_get(const swim_key *k, const void *obj)
+{
+    const char *field = (const char *)obj + k->offset;
+    switch (k->kind) {
+    case SWIM_KEY_REAL: return *(const double *)field / k->to_si;
+    case SWIM_KEY_INT: return *(const int *)field;
+    case SWIM_KEY_LONG: return (double)*(const long *)field;
+    case SWIM_KEY_CHOICE: break;
+    }
+    return NAN;
+}
+
+swim_status swim_keys_validate(const swim_key_table *t, const void *obj, const char **bad_key,
+                               char *why, size_t size)
+{
+    for (size_t i = 0; i < t->count; i++) {
+        const swim_key *k = &t->key[i];
+        swim_status st = SWIM_OK;
+        if (k->kind == SWIM_KEY_CHOICE) {
+            if (!k->name((const char *)obj + k->offset)) {
+                snprintf(why, size, "is not set to one of %s", k->choices);
+                st = SWIM_ERR_INVALID;
+            }
+        } else {
+            st = swim_key_check(k, swim_key_get(k, obj), why, size);
+        }
+        if (st != SWIM_OK) {
+            *bad_key = k->key;
+            return st;
+        }
+    }
+    return SWIM_OK;
+}
+
+void swim_names_join(const char *const *names, int n, char *buf, size_t size)
+{
+    size_t k = 0;
+    buf[0] = '\0';
+    for (int i = 0; i < n && k < size; i++)
+        k += (size_t)snprintf(buf + k, size - k, "%s%s", i == 0 ? "" : i == n - 1 ? " or " : ", ",
+                              names[i]);
+}
+
+void swim_keys_list(const swim_key_table *t, char *buf, size_t size)
+{
+    size_t n = strlen(buf);
+    for (size_t i = 0; i < t->count && n < size; i++)
+        n += (size_t)snprintf(buf + n, size - n, "%s%s", n ? ", " : "", t->key[i].key);
+}

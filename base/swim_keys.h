@@ -1,0 +1,84 @@
+/* Key tables: how the scenario keys of one settings struct map onto its
+ * fields. Every settings struct (robot, servo, sim, map, mpc, ...) has a
+ * table of these beside it; the scenario reader only looks keys up in
+ * them, and the struct's _validate checks a filled struct against the same
+ * table, so a range is written once.
+ *
+ *   REAL    a double, the user's value times to_si, in [min, max] (user units)
+ *   INT     an int, a whole number in [min, max]
+ *   LONG    a long, likewise
+ *   CHOICE  a named value (an enum, a method table): parse() stores it,
+ *           name() reads it back, choices lists the names for messages
+ *
+ * Text is parsed elsewhere (io/): this module sees numbers and names. */
+#ifndef SWIM_KEYS_H
+#define SWIM_KEYS_H
+
+#include <stddef.h>
+
+#include "swim_status.h"
+
+typedef enum { SWIM_KEY_REAL = 0, SWIM_KEY_INT, SWIM_KEY_LONG, SWIM_KEY_CHOICE } swim_key_kind;
+
+typedef struct {
+    const char *key;
+    swim_key_kind kind;
+    size_t offset;
+    double to_si;           /* REAL: SI value of one user unit */
+    double min, max;        /* user units */
+    int min_open;           /* 1: the minimum itself is not allowed */
+    const char *meaning;
+    /* CHOICE: 1 when name is one of the choices (stored), else 0 (and why
+     * may say more than "not one of"); name() is NULL for an unset field */
+    int (*parse)(const char *name, void *field, char *why, size_t why_size);
+    const char *(*name)(const void *field);
+    const char *choices;    /* "rk8pd or dopri5" */
+} swim_key;
+
+/* Entries: offset is offsetof(struct, field); min_open 1 excludes min. */
+#define SWIM_KEY_R(key, offset, to_si, min, max, min_open, meaning)                      \
+    {key, SWIM_KEY_REAL, offset, to_si, min, max, min_open, meaning, NULL, NULL, NULL}
+#define SWIM_KEY_I(key, offset, min, max, meaning)                                       \
+    {key, SWIM_KEY_INT, offset, 1.0, min, max, 0, meaning, NULL, NULL, NULL}
+#define SWIM_KEY_L(key, offset, min, max, meaning)                                       \
+    {key, SWIM_KEY_LONG, offset, 1.0, min, max, 0, meaning, NULL, NULL, NULL}
+#define SWIM_KEY_C(key, offset, parse, name, choices, meaning)                           \
+    {key, SWIM_KEY_CHOICE, offset, 1.0, 0, 0, 0, meaning, parse, name, choices}
+
+/* A key table: the keys of one struct. */
+typedef struct {
+    const swim_key *key;
+    size_t count;
+} swim_key_table;
+
+#define SWIM_KEY_TABLE(array) {array, sizeof array / sizeof array[0]}
+
+const swim_key *swim_key_find(const swim_key_table *t, const char *key);
+
+/* Checks a number (user units) against the key's range and, for INT and
+ * LONG, that it is whole; on failure writes why (without the key). */
+swim_status swim_key_check(const swim_key *k, double user_value, char *why, size_t why_size);
+
+/* Checks and stores a number (REAL, INT, LONG) into the struct at obj. */
+swim_status swim_key_set(const swim_key *k, void *obj, double user_value, char *why,
+                         size_t why_size);
+
+/* Parses and stores a name (CHOICE). */
+swim_status swim_key_set_name(const swim_key *k, void *obj, const char *name, char *why,
+                              size_t why_size);
+
+/* A numeric field in user units; NAN for a CHOICE. */
+double swim_key_get(const swim_key *k, const void *obj);
+
+/* Every field of a filled struct against its table; on failure *bad_key
+ * names the key. */
+swim_status swim_keys_validate(const swim_key_table *t, const void *obj, const char **bad_key,
+                               char *why, size_t why_size);
+
+/* names[0..n) as "a, b or c" into buf. */
+void swim_names_join(const char *const *names, int n, char *buf, size_t size);
+
+/* "a, b, c" into buf (appended after what buf holds). */
+void swim_keys_list(const swim_key_table *t, char *buf, size_t size);
+
+#endif

@@ -1,0 +1,84 @@
+/* The controller table's values as the board stores them: q15 and float
+ * conversions and the one quantisation rule. */
+#include "swim_table_data.h"
+
+#include <math.h>
+
+#include "swim_fw.h"
+#include "swim_geom.h"
+
+double swim_table_asym(const swim_table *t, int j)
+{
+    return t->m == 1 ? 0.0 : -t->asym_max + 2 * t->asym_max * j / (t->m - 1);
+}
+
+int16_t swim_table_omega_q15(double omega)
+{
+    double q = round(omega / SWIM_FW_OMEGA_SCALE * 32768.0);
+    return (int16_t)(q > 32767 ? 32767 : q < -32768 ? -32768 : q);
+}
+
+double swim_table_omega_of_q15(int16_t q)
+{
+    return q / 32768.0 * SWIM_FW_OMEGA_SCALE;
+}
+
+int16_t swim_table_angle_q15(double angle)
+{
+    long q = lround(swim_wrap_angle(angle) / M_PI * 32768);
+    return (int16_t)(q >= 32768 ? q - 65536 : q);
+}
+
+int swim_table_shift(int m)
+{
+    int shift = 16;
+    while (m > 1 && (1 << (16 - shift)) < m - 1)
+        shift--;
+    return shift;
+}
+
+int swim_table_shape_ok(int n, int m)
+{
+    return n >= 3 && m >= 1 && (m == 1 || ((m - 1) & (m - 2)) == 0) &&
+           (long)n * m <= SWIM_TABLE_MAX;
+}
+
+double swim_table_stored(swim_table_type type, double omega, double top)
+{
+    const double limit = top * (1 + 1e-9);
+    if (type == SWIM_TABLE_Q15) {
+        int16_t q = swim_table_omega_q15(omega);
+        if (swim_table_omega_of_q15(q) > limit && q > -32768)
+            q--;
+        return swim_table_omega_of_q15(q);
+    }
+    float f = (float)omega;
+    while ((double)f > limit)
+        f = nextafterf(f, 0.0f);
+    return f;
+}
+
+swim_status swim_table_quantise(const swim_table *t, swim_table_type type, double omega_min,
+                                double top, swim_table_values *out, int *bad_entry,
+                                double *bad_value)
+{
+    swim_status st = SWIM_OK;
+    out->type = type;
+    out->n = t->n;
+    out->m = t->m;
+    for (int k = 0; k < t->n * t->m; k++) {
+        double w[2] = {swim_table_stored(type, t->omega1[k], top),
+                       swim_table_stored(type, t->omega2[k], top)};
+        for (int i = 0; i < 2; i++)
+            if (st == SWIM_OK && !(w[i] <= top * (1 + 1e-9) && w[i] >= omega_min - 1e-3)) {
+                st = SWIM_ERR_INVALID;
+                *bad_entry = k;
+                *bad_value = w[i];
+            }
+        out->q1[k] = swim_table_omega_q15(w[0]);
+        out->q2[k] = swim_table_omega_q15(w[1]);
+        out->f1[k] = (float)w[0];
+        out->f2[k] = (float)w[1];
+    }
+    return st;
+}

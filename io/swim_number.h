@@ -1,0 +1,10 @@
+/* Numbers in text, strictly: the whole string (blanks around it aside) and
+ * finite. Every reader of user text (scenarios, maps, tables, shards,
+ * options) parses with these. */
+#ifndef SWIM_NUMBER_H
+#define SWIM_NUMBER_H
+
+int swim_parse_double(const char *s, double *out);
+int swim_parse_int(const char *s, long min, long max, long *out);
+
+#endif
