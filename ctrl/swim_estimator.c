@@ -1,0 +1,291 @@
+/* The current, plant and sensor estimator (an EKF) and the tracker that feeds it. */
+#include "swim_estimator.h"
+
+#include <math.h>
+#include <stdio.h>
+#include <string.h>
+
+#include "swim_geom.h"
+
+#define DEG (M_PI / 180)
+
+void swim_estimator_settings_default(swim_estimator_settings *s)
+{
+    s->enabled = 1;
+    s->heading_sigma = 1.0 * DEG;
+    s->position_sigma = 0.005;
+    s->transient_sigma = 0.004;
+    s->current_sigma = 0.03;
+    s->turn_scale_sigma = 0.3;
+    s->turn_offset_sigma = 2.0 * DEG;
+    s->speed_scale_sigma = 0.3;
+    s->heading_bias_sigma = 5.0 * DEG;
+    s->memory_cycles = 1000;
+}
+
+static int bool_parse(const char *name, void *field, char *why, size_t size)
+{
+    (void)why;
+    (void)size;
+    int v = strcmp(name, "true") == 0 ? 1 : strcmp(name, "false") == 0 ? 0 : -1;
+    if (v >= 0)
+        *(int *)field = v;
+    return v >= 0;
+}
+
+static const char *bool_name(const void *field)
+{
+    int v = *(const int *)field;
+    return v == 1 ? "true" : v == 0 ? "false" : NULL;
+}
+
+#define EST(f) offsetof(swim_estimator_settings, f)
+static const swim_key estimator_keys[] = {
+    SWIM_KEY_C("enabled", EST(enabled), bool_parse, bool_name, "true or false",
+               "estimate the current, the plant and the sensor"),
+    SWIM_KEY_R("heading_sigma_deg", EST(heading_sigma), DEG, 0.01, 30, 0,
+               "noise of a measured cycle-mean heading, deg"),
+    SWIM_KEY_R("position_sigma", EST(position_sigma), 1.0, 1e-5, 1, 0,
+               "error of a predicted displacement, m"),
+    SWIM_KEY_R("transient_sigma", EST(transient_sigma), 1.0, 0, 1, 0,
+               "displacement error per rad/s of gait change, m"),
+    SWIM_KEY_R("current_sigma", EST(current_sigma), 1.0, 1e-5, 5, 0,
+               "prior uncertainty of the current, m/s"),
+    SWIM_KEY_R("turn_scale_sigma", EST(turn_scale_sigma), 1.0, 1e-5, 5, 0,
+               "prior uncertainty of the turn scale"),
+    SWIM_KEY_R("turn_offset_sigma_deg", EST(turn_offset_sigma), DEG, 1e-5, 90, 0,
+               "prior uncertainty of the turn offset, deg per cycle"),
+    SWIM_KEY_R("speed_scale_sigma", EST(speed_scale_sigma), 1.0, 1e-5, 5, 0,
+               "prior uncertainty of the speed scale"),
+    SWIM_KEY_R("heading_bias_sigma_deg", EST(heading_bias_sigma), DEG, 1e-5, 90, 0,
+               "prior uncertainty of the heading bias, deg"),
+    SWIM_KEY_R("memory_cycles", EST(memory_cycles), 1.0, 1, 1e6, 0,
+               "cycles over which the estimate forgets"),
+};
+const swim_key_table swim_estimator_keys = SWIM_KEY_TABLE(estimator_keys);
+
+swim_status swim_estimator_settings_validate(const swim_estimator_settings *s,
+                                             const char **bad_key, char *why, size_t size)
+{
+    return swim_keys_validate(&swim_estimator_keys, s, bad_key, why, size);
+}
+
+void swim_estimate_neutral(swim_estimate *e)
+{
+    memset(e, 0, sizeof *e);
+    e->turn_scale = 1;
+    e->speed_scale = 1;
+}
+
+static double prior_sigma(const swim_estimator_settings *s, int i)
+{
+    const double sig[SWIM_EST_N] = {s->current_sigma, s->current_sigma, s->turn_scale_sigma,
+                                    s->turn_offset_sigma, s->speed_scale_sigma,
+                                    s->heading_bias_sigma};
+    return sig[i];
+}
+
+void swim_estimator_init(swim_estimator *e, const swim_estimator_settings *s)
+{
+    memset(e, 0, sizeof *e);
+    e->set = *s;
+    e->x[SWIM_EST_TURN_SCALE] = 1;
+    e->x[SWIM_EST_SPEED_SCALE] = 1;
+    for (int i = 0; i < SWIM_EST_N; i++) {
+        double sg = prior_sigma(s, i);
+        e->P[i][i] = sg * sg;
+    }
+}
+
+/* Where an estimate may go: beyond these the map says nothing useful. */
+static void clamp_state(double *x)
+{
+    const double lo[SWIM_EST_N] = {-1, -1, 0.2, -0.5, 0.2, -0.8};
+    const double hi[SWIM_EST_N] = {1, 1, 5, 0.5, 5, 0.8};
+    for (int i = 0; i < SWIM_EST_N; i++)
+        x[i] = fmin(hi[i], fmax(lo[i], x[i]));
+}
+
+void swim_estimator_get(const swim_estimator *e, swim_estimate *out)
+{
+    out->current_x = e->x[SWIM_EST_CX];
+    out->current_y = e->x[SWIM_EST_CY];
+    out->turn_scale = e->x[SWIM_EST_TURN_SCALE];
+    out->turn_offset = e->x[SWIM_EST_TURN_OFFSET];
+    out->speed_scale = e->x[SWIM_EST_SPEED_SCALE];
+    out->heading_bias = e->x[SWIM_EST_HEADING_BIAS];
+    for (int i = 0; i < SWIM_EST_N; i++)
+        out->sigma[i] = sqrt(fmax(0, e->P[i][i]));
+    out->updates = e->updates;
+}
+
+/* Inverts the symmetric positive 3 x 3 matrix S; 0 when singular. */
+static int invert3(const double S[3][3], double inv[3][3])
+{
+    double a = S[0][0], b = S[0][1], c = S[0][2], d = S[1][1], f = S[1][2], g = S[2][2];
+    double A = d * g - f * f, B = c * f - b * g, C = b * f - c * d;
+    double det = a * A + b * B + c * C;
+    if (!(fabs(det) > 1e-300) || !isfinite(det))
+        return 0;
+    inv[0][0] = A / det;
+    inv[0][1] = inv[1][0] = B / det;
+    inv[0][2] = inv[2][0] = C / det;
+    inv[1][1] = (a * g - c * c) / det;
+    inv[1][2] = inv[2][1] = (b * c - a * f) / det;
+    inv[2][2] = (a * d - b * b) / det;
+    return 1;
+}
+
+/* The measurement model h(x), its Jacobian H, and turn: the derivative of
+ * the predicted displacement with respect to the measured heading. */
+static void model(const double *x, const swim_est_prediction *p, const swim_est_measurement *m,
+                  double h[3], double H[3][SWIM_EST_N], double turn[2])
+{
+    double hd = m->heading - x[SWIM_EST_HEADING_BIAS], ks = x[SWIM_EST_SPEED_SCALE];
+    double dx, dy, ddx, ddy;
+    swim_from_heading_frame(hd, p->forward, p->lateral, &dx, &dy);
+    /* d/d(heading) of the rotated displacement; the bias enters with a minus */
+    swim_from_heading_frame(hd + M_PI / 2, p->forward, p->lateral, &ddx, &ddy);
+    memset(H, 0, sizeof(double) * 3 * SWIM_EST_N);
+    h[0] = x[SWIM_EST_TURN_SCALE] * p->increment + x[SWIM_EST_TURN_OFFSET];
+    H[0][SWIM_EST_TURN_SCALE] = p->increment;
+    H[0][SWIM_EST_TURN_OFFSET] = 1;
+    h[1] = ks * dx + p->period * x[SWIM_EST_CX];
+    h[2] = ks * dy + p->period * x[SWIM_EST_CY];
+    H[1][SWIM_EST_CX] = H[2][SWIM_EST_CY] = p->period;
+    H[1][SWIM_EST_SPEED_SCALE] = dx;
+    H[2][SWIM_EST_SPEED_SCALE] = dy;
+    H[1][SWIM_EST_HEADING_BIAS] = -ks * ddx;
+    H[2][SWIM_EST_HEADING_BIAS] = -ks * ddy;
+    turn[0] = ks * ddx;
+    turn[1] = ks * ddy;
+}
+
+void swim_estimator_update(swim_estimator *e, const swim_est_prediction *p,
+                           const swim_est_measurement *m)
+{
+    const swim_estimator_settings *s = &e->set;
+    const int n = SWIM_EST_N;
+    /* the random walks: each variance grows by its prior over memory_cycles */
+    for (int i = 0; i < n; i++) {
+        double sg = prior_sigma(s, i);
+        e->P[i][i] += sg * sg / s->memory_cycles;
+    }
+    double h[3], H[3][SWIM_EST_N], turn[2];
+    model(e->x, p, m, h, H, turn);
+    double r[3] = {swim_wrap_angle(m->heading_change - h[0]), m->dx - h[1], m->dy - h[2]};
+    /* The measurement noise. The heading's noise enters twice: in the
+     * increment (this cycle's and the last one's) and in the rotation of
+     * the predicted displacement (this cycle's), which correlates them. */
+    double sp = s->position_sigma + s->transient_sigma * p->gait_change;
+    double sh2 = s->heading_sigma * s->heading_sigma;
+    double R[3][3] = {{2 * sh2, -sh2 * turn[0], -sh2 * turn[1]},
+                      {-sh2 * turn[0], sp * sp + sh2 * turn[0] * turn[0], sh2 * turn[0] * turn[1]},
+                      {-sh2 * turn[1], sh2 * turn[0] * turn[1], sp * sp + sh2 * turn[1] * turn[1]}};
+    double PHt[SWIM_EST_N][3], S[3][3], Si[3][3];
+    for (int i = 0; i < n; i++)
+        for (int j = 0; j < 3; j++) {
+            double v = 0;
+            for (int k = 0; k < n; k++)
+                v += e->P[i][k] * H[j][k];
+            PHt[i][j] = v;
+        }
+    /* Huber: an innovation beyond 4 sigma counts as one at 4 sigma (its
+     * noise scaled up by z / 4) */
+    for (int pass = 0; pass < 2; pass++) {
+        for (int a = 0; a < 3; a++)
+            for (int b = 0; b < 3; b++) {
+                double v = R[a][b];
+                for (int k = 0; k < n; k++)
+                    v += H[a][k] * PHt[k][b];
+                S[a][b] = v;
+            }
+        if (pass == 1)
+            break;
+        double w[3];
+        for (int a = 0; a < 3; a++) {
+            double z = fabs(r[a]) / sqrt(S[a][a]);
+            w[a] = z > 4 ? sqrt(z / 4) : 1;
+        }
+        for (int a = 0; a < 3; a++)
+            for (int b = 0; b < 3; b++)
+                R[a][b] *= w[a] * w[b];
+    }
+    if (!invert3(S, Si))
+        return;
+    double K[SWIM_EST_N][3];
+    for (int i = 0; i < n; i++)
+        for (int j = 0; j < 3; j++)
+            K[i][j] = PHt[i][0] * Si[0][j] + PHt[i][1] * Si[1][j] + PHt[i][2] * Si[2][j];
+    for (int i = 0; i < n; i++)
+        e->x[i] += K[i][0] * r[0] + K[i][1] * r[1] + K[i][2] * r[2];
+    clamp_state(e->x);
+    /* P = (I - K H) P, symmetrised */
+    double P[SWIM_EST_N][SWIM_EST_N];
+    for (int i = 0; i < n; i++)
+        for (int j = 0; j < n; j++)
+            P[i][j] = e->P[i][j] - (K[i][0] * PHt[j][0] + K[i][1] * PHt[j][1] + K[i][2] * PHt[j][2]);
+    for (int i = 0; i < n; i++)
+        for (int j = 0; j < n; j++)
+            e->P[i][j] = 0.5 * (P[i][j] + P[j][i]);
+    e->updates++;
+}
+
+/* ---- the tracker ------------------------------------------------------- */
+
+void swim_tracker_init(swim_tracker *t, const swim_map *map, const swim_estimator_settings *s)
+{
+    memset(t, 0, sizeof *t);
+    t->map = map;
+    swim_estimator_init(&t->filter, s);
+    swim_tracker_reset(t, 0, 0, 0);
+}
+
+void swim_tracker_reset(swim_tracker *t, double x, double y, double heading)
+{
+    swim_estimator_settings set = t->filter.set; /* init clears the filter, settings too */
+    swim_estimator_init(&t->filter, &set);
+    swim_estimate_neutral(&t->est);
+    swim_map_start_rest(x, y, heading, &t->start);
+    t->cycles = 0;
+    t->gait_change = 0;
+    t->heading = heading;
+    t->x = x;
+    t->y = y;
+}
+
+void swim_tracker_swim(swim_tracker *t, double omega1, double omega2)
+{
+    t->gait_change = t->cycles ? hypot(omega1 - t->prev1, omega2 - t->prev2) : 0;
+    t->prev1 = omega1;
+    t->prev2 = omega2;
+}
+
+void swim_tracker_observe(swim_tracker *t, double heading_mean, double x, double y)
+{
+    double v[SWIM_TR_NFIELDS];
+    swim_map_transient_all(t->map, t->prev1, t->prev2, t->start.h0, v, NULL, NULL, NULL);
+    /* From the second cycle on (the first starts from rest, where the map's
+     * displacement is far off): the map's change of cycle-mean heading from
+     * the cycle before is its dtheta - offset there plus the offset here. */
+    if (t->cycles >= 1 && t->filter.set.enabled) {
+        swim_est_prediction p = {t->base + v[SWIM_TR_OFFSET], v[SWIM_TR_DFORWARD],
+                                 v[SWIM_TR_DLATERAL], swim_gait_period(t->prev1, t->prev2),
+                                 t->gait_change};
+        swim_est_measurement m = {swim_wrap_angle(heading_mean - t->heading), heading_mean,
+                                  x - t->x, y - t->y};
+        swim_estimator_update(&t->filter, &p, &m);
+        swim_estimator_get(&t->filter, &t->est);
+    }
+    /* the next start, through the map with the estimates */
+    const swim_estimate *e = &t->est;
+    t->base = v[SWIM_TR_DTHETA] - v[SWIM_TR_OFFSET];
+    t->start.theta_start = heading_mean + e->turn_scale * t->base + e->turn_offset;
+    t->start.h0 = v[SWIM_TR_HEND];
+    t->start.x = x;
+    t->start.y = y;
+    t->heading = heading_mean;
+    t->x = x;
+    t->y = y;
+    t->cycles++;
+}

@@ -1,0 +1,130 @@
+/* Online estimation of how the water and the robot differ from the map
+ * (offset-free control).
+ *
+ * The map knows a robot in still water. Every cycle the tracker compares
+ * what was measured of the cycle just swum (its cycle-mean heading, the
+ * position at its end) with what the map predicted for the gait swum, and
+ * an extended Kalman filter estimates six slowly varying parameters:
+ *
+ *   current_x, current_y   the water current, m/s
+ *   turn_scale, turn_offset the plant's change of cycle-mean heading per
+ *                          cycle: turn_scale * the map's + turn_offset (rad)
+ *   speed_scale            the plant's displacement in the water: speed_scale
+ *                          * the map's
+ *   heading_bias           the heading sensor's bias, rad
+ *
+ * with the measurement model (per cycle k, gait swum u_k, period T_k)
+ *
+ *   psi_k - psi_(k-1) = turn_scale * delta_k + turn_offset
+ *   p_k - p_(k-1)     = speed_scale * R(psi_k - heading_bias) [f_k, l_k] + T_k c
+ *
+ * where delta_k is the map's change of cycle-mean heading (with its
+ * transient table), (f_k, l_k) its displacement along and across the
+ * cycle-mean heading, and c the current. A uniform current adds exactly
+ * c T_k: in the frame moving with the water the model is the still-water
+ * one. The parameters are random walks whose variance grows by their prior
+ * variance over memory_cycles a cycle, so old cycles are forgotten.
+ * Measurement noise: the heading sensor (twice, as an increment), and on
+ * positions a floor plus a term proportional to the change of gait,
+ * because the map does not model the body's velocity transient after a
+ * change (README, "Transients"). Innovations beyond 4 sigma are
+ * down-weighted (Huber), so a stray cycle cannot throw the estimate off.
+ *
+ * Heading bias and a current across the heading look alike on a straight
+ * line at one gait; turns and gait changes tell them apart, and until
+ * they do the filter shares the difference according to the priors (which
+ * predicts the straight line right either way). */
+#ifndef SWIM_ESTIMATOR_H
+#define SWIM_ESTIMATOR_H
+
+#include "swim_keys.h"
+#include "swim_map.h"
+
+typedef struct {
+    int enabled;
+    double heading_sigma;           /* rad, of one measured cycle-mean heading */
+    double position_sigma;          /* m, of a predicted displacement */
+    double transient_sigma;         /* m of displacement error per rad/s of gait change */
+    double current_sigma;           /* m/s: prior uncertainty (the estimate starts at 0) */
+    double turn_scale_sigma, turn_offset_sigma, speed_scale_sigma, heading_bias_sigma;
+    double memory_cycles;           /* the random walks' time scale */
+} swim_estimator_settings;
+
+void swim_estimator_settings_default(swim_estimator_settings *s);
+/* [estimator]: enabled, heading_sigma_deg, position_sigma, transient_sigma,
+ * current_sigma, turn_scale_sigma, turn_offset_sigma_deg, speed_scale_sigma,
+ * heading_bias_sigma_deg, memory_cycles. */
+extern const swim_key_table swim_estimator_keys;
+swim_status swim_estimator_settings_validate(const swim_estimator_settings *s,
+                                             const char **bad_key, char *why, size_t why_size);
+
+enum { SWIM_EST_CX = 0, SWIM_EST_CY, SWIM_EST_TURN_SCALE, SWIM_EST_TURN_OFFSET,
+       SWIM_EST_SPEED_SCALE, SWIM_EST_HEADING_BIAS, SWIM_EST_N };
+
+typedef struct {
+    double current_x, current_y;    /* m/s */
+    double turn_scale, turn_offset; /* -, rad per cycle */
+    double speed_scale;
+    double heading_bias;            /* rad */
+    double sigma[SWIM_EST_N];       /* their standard deviations */
+    long updates;                   /* cycles that informed it */
+} swim_estimate;
+
+/* The map taken as it is: no current, scales 1, offsets 0. */
+void swim_estimate_neutral(swim_estimate *e);
+
+/* The filter alone: its state and the last estimate. */
+typedef struct {
+    swim_estimator_settings set;
+    double x[SWIM_EST_N];
+    double P[SWIM_EST_N][SWIM_EST_N];
+    long updates;
+} swim_estimator;
+
+void swim_estimator_init(swim_estimator *e, const swim_estimator_settings *s);
+void swim_estimator_get(const swim_estimator *e, swim_estimate *out);
+
+/* What the map predicted of one cycle, and what was measured of it. */
+typedef struct {
+    double increment;       /* the map's change of cycle-mean heading from the cycle before */
+    double forward, lateral;/* the map's displacement in the frame of the cycle-mean heading */
+    double period;          /* s */
+    double gait_change;     /* rad/s: |gait - gait of the cycle before| */
+} swim_est_prediction;
+
+typedef struct {
+    double heading_change;  /* measured cycle-mean heading minus the one before, wrapped */
+    double heading;         /* measured cycle-mean heading */
+    double dx, dy;          /* measured displacement over the cycle */
+} swim_est_measurement;
+
+void swim_estimator_update(swim_estimator *e, const swim_est_prediction *p,
+                           const swim_est_measurement *m);
+
+/* ---- the tracker: the map's view of the robot, corrected every cycle ---- */
+
+/* What a controller on the map knows at a cycle start (in the frame of the
+ * measured heading): the map's start state, the estimates, and what the
+ * estimator needs of the cycle before. */
+typedef struct {
+    const swim_map *map;
+    swim_estimator filter;
+    swim_estimate est;      /* the estimate in use (neutral when disabled) */
+    swim_map_start start;   /* estimate at the next cycle start */
+    double prev1, prev2;    /* the gait of the cycle being swum */
+    double gait_change;     /* its distance from the gait before, rad/s */
+    int cycles;             /* cycles observed since the reset */
+    double base;            /* the map's dtheta - offset of the last cycle observed */
+    double heading, x, y;   /* the last measured mean heading and position */
+} swim_tracker;
+
+void swim_tracker_init(swim_tracker *t, const swim_map *map, const swim_estimator_settings *s);
+/* At rest at a pose, before the first cycle (estimates back to neutral). */
+void swim_tracker_reset(swim_tracker *t, double x, double y, double heading);
+/* The gait about to be swum from the current start. */
+void swim_tracker_swim(swim_tracker *t, double omega1, double omega2);
+/* What was measured of it: updates the estimate (from the second cycle on)
+ * and the next start. */
+void swim_tracker_observe(swim_tracker *t, double heading_mean, double x, double y);
+
+#endif

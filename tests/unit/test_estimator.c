@@ -1,0 +1,344 @@
+/* The estimator against the full model: a known current and a known turn
+ * scale are recovered, heading noise does not make it diverge, and the
+ * filter alone gives back what its measurement model was fed. */
+#include "support.h"
+
+#include <stdlib.h>
+
+#include "swim_estimator.h"
+#include "swim_rng.h"
+
+#define A45 (45 * DEG)
+
+static swim_map map;
+static swim_robot paper;
+
+static int setup(void **state)
+{
+    (void)state;
+    swim_robot_preset("paper", &paper);
+    swim_steady_settings s;
+    swim_steady_settings_default(&s);
+    swim_map_grid g = {1.0, 5.8 / A45, 21, 9};
+    return swim_map_build(&map, &paper, A45, 5.8, &g, &s, NULL, NULL) != SWIM_OK;
+}
+
+static int teardown(void **state)
+{
+    (void)state;
+    swim_map_free(&map);
+    return 0;
+}
+
+/* A gait sequence that turns both ways and changes its speed, as a course
+ * does: cruise for the first cycles, then turns of 2 rad/s of asymmetry
+ * held for about ten cycles each way. */
+static void gait_of(int k, double *w1, double *w2)
+{
+    double cruise = 5.0, a = k < 3 ? 0 : sin(0.3 * k) > 0 ? 2.0 : -2.0;
+    double s = k < 3 ? 0 : 0.6 * cos(0.4 * k);
+    *w1 = cruise + s + 0.5 * a;
+    *w2 = cruise + s - 0.5 * a;
+}
+
+static double gaussian(swim_rng *r)
+{
+    double u1 = swim_rng_uniform(r), u2 = swim_rng_uniform(r);
+    return sqrt(-2 * log(1 - u1)) * cos(2 * M_PI * u2);
+}
+
+/* What a run measures: the cycle-mean heading (times a sensor gain, plus
+ * Gaussian noise) and the position at the cycle's end. */
+typedef struct {
+    double current_x, current_y;
+    double heading_gain;
+    double noise; /* rad */
+    int cycles;
+} water;
+
+/* Swims the full model `w->cycles` cycles of gait_of with the tracker
+ * following; the tracker's estimate at the end. */
+static swim_estimate swim_and_estimate(const water *w, const swim_estimator_settings *es)
+{
+    swim_sim_settings ss;
+    swim_sim_settings_default(&ss);
+    ss.sample_dt = 0;
+    ss.current_x = w->current_x;
+    ss.current_y = w->current_y;
+    swim_sim sim;
+    swim_pose o = {0, 0, 0};
+    assert_int_equal(swim_sim_init(&sim, &paper, A45, &ss, o), SWIM_OK);
+    swim_tracker t;
+    swim_tracker_init(&t, &map, es);
+    swim_tracker_reset(&t, 0, 0, 0);
+    swim_rng rng;
+    swim_rng_seed(&rng, 3);
+    for (int k = 0; k < w->cycles; k++) {
+        double w1, w2;
+        gait_of(k, &w1, &w2);
+        swim_tracker_swim(&t, w1, w2);
+        swim_cycle c;
+        assert_int_equal(swim_sim_cycle(&sim, w1, w2, NULL, &c), SWIM_OK);
+        double heading = w->heading_gain * c.theta_mean + w->noise * gaussian(&rng);
+        swim_tracker_observe(&t, heading, c.state_end[SWIM_S_X], c.state_end[SWIM_S_Y]);
+        for (int i = 0; i < SWIM_EST_N; i++)
+            assert_true(isfinite(t.est.sigma[i]));
+    }
+    swim_sim_free(&sim);
+    return t.est;
+}
+
+/* A current of 0.02 m/s (a third of the cruise speed), from the first
+ * cycle: within 5 % after 15 cycles, each way and across. */
+static void a_constant_current_is_recovered(void **state)
+{
+    (void)state;
+    swim_estimator_settings es;
+    swim_estimator_settings_default(&es);
+    double dirs[] = {0, 0.5 * M_PI, M_PI, -2.2};
+    for (int i = 0; i < 4; i++) {
+        water w = {0.02 * cos(dirs[i]), 0.02 * sin(dirs[i]), 1.0, 0, 15};
+        swim_estimate e = swim_and_estimate(&w, &es);
+        double miss = hypot(e.current_x - w.current_x, e.current_y - w.current_y);
+        if (!(miss <= 0.05 * 0.02))
+            fail_msg("current (%.4f, %.4f): estimated (%.4f, %.4f), off by %.1f %%", w.current_x,
+                     w.current_y, e.current_x, e.current_y, 100 * miss / 0.02);
+    }
+}
+
+/* A robot that turns 1.1 or 0.8 times what the map says (seen through a
+ * heading sensor of that gain, which scales every heading increment and
+ * nothing else the map predicts): within 3 % after 15 cycles. */
+static void a_turn_scale_is_recovered(void **state)
+{
+    (void)state;
+    swim_estimator_settings es;
+    swim_estimator_settings_default(&es);
+    double gains[] = {1.1, 0.8};
+    for (int i = 0; i < 2; i++) {
+        water w = {0, 0, gains[i], 0, 15};
+        swim_estimate e = swim_and_estimate(&w, &es);
+        if (!(fabs(e.turn_scale - gains[i]) <= 0.03 * gains[i]))
+            fail_msg("turn scale %.2f: estimated %.4f", gains[i], e.turn_scale);
+    }
+}
+
+/* 5 deg of heading noise over 500 cycles in a current: the estimate stays
+ * near the truth, within three of its own standard deviations (the filter
+ * is consistent, not overconfident), and its spread stays bounded below
+ * the prior's (no divergence). */
+static void noise_does_not_make_it_diverge(void **state)
+{
+    (void)state;
+    swim_estimator_settings es;
+    swim_estimator_settings_default(&es);
+    es.heading_sigma = 5 * DEG; /* as a user with this sensor would set it */
+    water w = {0.01, -0.01, 1.0, 5 * DEG, 500};
+    swim_estimate e = swim_and_estimate(&w, &es);
+    const double truth[SWIM_EST_N] = {w.current_x, w.current_y, 1, 0, 1, 0};
+    const double got[SWIM_EST_N] = {e.current_x,   e.current_y,   e.turn_scale,
+                                    e.turn_offset, e.speed_scale, e.heading_bias};
+    const double prior[SWIM_EST_N] = {es.current_sigma,    es.current_sigma,
+                                      es.turn_scale_sigma, es.turn_offset_sigma,
+                                      es.speed_scale_sigma, es.heading_bias_sigma};
+    for (int i = 0; i < SWIM_EST_N; i++) {
+        if (!(fabs(got[i] - truth[i]) <= 3 * e.sigma[i] && e.sigma[i] < 0.5 * prior[i]))
+            fail_msg("parameter %d: %g (sigma %g) for %g", i, got[i], e.sigma[i], truth[i]);
+    }
+    assert_true(hypot(e.current_x - w.current_x, e.current_y - w.current_y) < 0.005);
+    assert_near(e.speed_scale, 1.0, 0.1);
+    assert_near(e.turn_scale, 1.0, 0.1);
+    assert_int_equal(e.updates, 499);
+}
+
+/* Feeds the filter its own measurement model with these parameters and no
+ * noise for cycles k0..k1-1, the heading swung through 90 deg and back. */
+static void feed(swim_estimator *f, const double *truth, int k0, int k1, double *psi)
+{
+    for (int k = k0; k < k1; k++) {
+        swim_est_prediction p = {sin(0.3 * k) > 0 ? 0.25 : -0.25, 0.08 + 0.02 * cos(0.3 * k),
+                                 0.01 * sin(1.3 * k), 1.2 + 0.1 * sin(0.5 * k),
+                                 0.5 * fabs(sin(0.7 * k))};
+        double inc = truth[SWIM_EST_TURN_SCALE] * p.increment + truth[SWIM_EST_TURN_OFFSET];
+        *psi += inc;
+        double a = *psi - truth[SWIM_EST_HEADING_BIAS], ks = truth[SWIM_EST_SPEED_SCALE];
+        swim_est_measurement m = {inc, *psi,
+                                  ks * (-sin(a) * p.forward + cos(a) * p.lateral) +
+                                      p.period * truth[SWIM_EST_CX],
+                                  ks * (cos(a) * p.forward + sin(a) * p.lateral) +
+                                      p.period * truth[SWIM_EST_CY]};
+        swim_estimator_update(f, &p, &m);
+    }
+}
+
+/* The filter alone converges to the parameters of its own model: the
+ * turns tell the heading bias from a current across. */
+static void the_filter_inverts_its_model(void **state)
+{
+    (void)state;
+    swim_estimator_settings es;
+    swim_estimator_settings_default(&es);
+    swim_estimator f;
+    swim_estimator_init(&f, &es);
+    const double truth[SWIM_EST_N] = {0.012, -0.007, 1.15, 0.01, 0.9, 4 * DEG};
+    double psi = 0;
+    feed(&f, truth, 0, 120, &psi);
+    swim_estimate e;
+    swim_estimator_get(&f, &e);
+    assert_near(e.current_x, truth[SWIM_EST_CX], 1e-4);
+    assert_near(e.current_y, truth[SWIM_EST_CY], 1e-4);
+    assert_near(e.turn_scale, truth[SWIM_EST_TURN_SCALE], 1e-3);
+    assert_near(e.turn_offset, truth[SWIM_EST_TURN_OFFSET], 1e-4);
+    assert_near(e.speed_scale, truth[SWIM_EST_SPEED_SCALE], 1e-3);
+    assert_near(e.heading_bias, truth[SWIM_EST_HEADING_BIAS], 0.1 * DEG);
+    assert_int_equal(e.updates, 120);
+}
+
+/* A current that turns round after 300 cycles: with the default memory
+ * the estimate follows within 30 more (to 5 % of the jump); a filter that
+ * hardly forgets (a memory of 1e6 cycles) is still most of the way off. */
+static void it_forgets_over_its_memory(void **state)
+{
+    (void)state;
+    swim_estimator_settings es;
+    swim_estimator_settings_default(&es);
+    double before[SWIM_EST_N] = {0.01, 0, 1, 0, 1, 0}, after[SWIM_EST_N] = {-0.01, 0, 1, 0, 1, 0};
+    double left[2];
+    for (int i = 0; i < 2; i++) {
+        es.memory_cycles = i == 0 ? 1000 : 1e6;
+        swim_estimator f;
+        swim_estimator_init(&f, &es);
+        double psi = 0;
+        feed(&f, before, 0, 300, &psi);
+        feed(&f, after, 300, 330, &psi);
+        swim_estimate e;
+        swim_estimator_get(&f, &e);
+        left[i] = fabs(e.current_x - after[SWIM_EST_CX]) / 0.02; /* of the jump */
+    }
+    assert_true(left[0] < 0.05);
+    assert_true(left[1] > 0.5);
+}
+
+/* 5 deg of heading noise and 2 mm on positions, the filter told so: over
+ * 300 runs of 40 cycles its errors match its own covariance (the mean of
+ * e' P^-1 e is about the number of parameters, 6; measured 6.6, the
+ * remainder from the increments' correlation from cycle to cycle, which
+ * the filter leaves out). Without the heading noise in the rotated
+ * displacement it is overconfident (27), without that noise's
+ * correlation with the increment's underconfident (5.0). */
+static void its_covariance_is_honest(void **state)
+{
+    (void)state;
+    swim_estimator_settings es;
+    swim_estimator_settings_default(&es);
+    es.heading_sigma = 5 * DEG;
+    es.position_sigma = 0.002;
+    es.transient_sigma = 0;
+    es.memory_cycles = 1e6;
+    const double truth[SWIM_EST_N] = {0.005, -0.003, 1.1, 0.01, 0.95, 2 * DEG};
+    swim_rng rng;
+    swim_rng_seed(&rng, 21);
+    double nees = 0;
+    const int runs = 300;
+    for (int run = 0; run < runs; run++) {
+        swim_estimator f;
+        swim_estimator_init(&f, &es);
+        double psi = 0, last = 0;
+        for (int k = 0; k < 40; k++) {
+            swim_est_prediction p = {sin(0.3 * k) > 0 ? 0.25 : -0.25, 0.08, 0.005, 1.2, 0};
+            psi += truth[SWIM_EST_TURN_SCALE] * p.increment + truth[SWIM_EST_TURN_OFFSET];
+            double seen = psi + es.heading_sigma * gaussian(&rng);
+            double a = psi - truth[SWIM_EST_HEADING_BIAS], ks = truth[SWIM_EST_SPEED_SCALE];
+            swim_est_measurement m = {
+                k ? seen - last : seen, seen,
+                ks * (-sin(a) * p.forward + cos(a) * p.lateral) + p.period * truth[SWIM_EST_CX] +
+                    es.position_sigma * gaussian(&rng),
+                ks * (cos(a) * p.forward + sin(a) * p.lateral) + p.period * truth[SWIM_EST_CY] +
+                    es.position_sigma * gaussian(&rng)};
+            last = seen;
+            if (k)
+                swim_estimator_update(&f, &p, &m);
+        }
+        /* e' P^-1 e by Cholesky */
+        double L[SWIM_EST_N][SWIM_EST_N] = {{0}}, e[SWIM_EST_N], z[SWIM_EST_N];
+        for (int i = 0; i < SWIM_EST_N; i++) {
+            e[i] = f.x[i] - truth[i];
+            for (int j = 0; j <= i; j++) {
+                double v = f.P[i][j];
+                for (int q = 0; q < j; q++)
+                    v -= L[i][q] * L[j][q];
+                L[i][j] = i == j ? sqrt(v) : v / L[j][j];
+            }
+        }
+        for (int i = 0; i < SWIM_EST_N; i++) {
+            z[i] = e[i];
+            for (int q = 0; q < i; q++)
+                z[i] -= L[i][q] * z[q];
+            z[i] /= L[i][i];
+            nees += z[i] * z[i] / runs;
+        }
+    }
+    if (!(nees > 5.5 && nees < 7.5))
+        fail_msg("mean normalised error %.2f, want about 6", nees);
+}
+
+/* One wild measurement (a heading 40 deg off) moves the estimate by far
+ * less than it would without the Huber weight. */
+static void a_stray_cycle_is_down_weighted(void **state)
+{
+    (void)state;
+    swim_estimator_settings es;
+    swim_estimator_settings_default(&es);
+    swim_estimator f;
+    swim_estimator_init(&f, &es);
+    swim_est_prediction p = {0.2, 0.08, 0, 1.2, 0};
+    swim_est_measurement good = {0.2, 0.2, -sin(0.2) * 0.08, cos(0.2) * 0.08};
+    for (int k = 0; k < 20; k++)
+        swim_estimator_update(&f, &p, &good);
+    swim_estimator before = f;
+    swim_est_measurement wild = good;
+    wild.heading_change += 40 * DEG;
+    wild.heading += 40 * DEG;
+    swim_estimator_update(&f, &p, &wild);
+    swim_estimate e, moved;
+    swim_estimator_get(&before, &e);
+    swim_estimator_get(&f, &moved);
+    /* a full-weight update would take most of 40 deg / 0.2 rad into the
+     * turn scale or offset; the down-weighted one moves it a few percent */
+    assert_true(fabs(moved.turn_scale - e.turn_scale) < 0.05);
+    assert_true(fabs(moved.turn_offset - e.turn_offset) < 1 * DEG);
+}
+
+static void settings_out_of_range_are_refused(void **state)
+{
+    (void)state;
+    swim_estimator_settings es;
+    const char *bad;
+    char why[200];
+    swim_estimator_settings_default(&es);
+    assert_int_equal(swim_estimator_settings_validate(&es, &bad, why, sizeof why), SWIM_OK);
+    es.heading_sigma = -1;
+    assert_int_equal(swim_estimator_settings_validate(&es, &bad, why, sizeof why),
+                     SWIM_ERR_INVALID);
+    assert_string_equal(bad, "heading_sigma_deg");
+    swim_estimator_settings_default(&es);
+    es.memory_cycles = NAN;
+    assert_int_equal(swim_estimator_settings_validate(&es, &bad, why, sizeof why),
+                     SWIM_ERR_INVALID);
+    assert_string_equal(bad, "memory_cycles");
+}
+
+int main(void)
+{
+    const struct CMUnitTest tests[] = {
+        cmocka_unit_test(a_constant_current_is_recovered),
+        cmocka_unit_test(a_turn_scale_is_recovered),
+        cmocka_unit_test(noise_does_not_make_it_diverge),
+        cmocka_unit_test(the_filter_inverts_its_model),
+        cmocka_unit_test(it_forgets_over_its_memory),
+        cmocka_unit_test(its_covariance_is_honest),
+        cmocka_unit_test(a_stray_cycle_is_down_weighted),
+        cmocka_unit_test(settings_out_of_range_are_refused),
+    };
+    return cmocka_run_group_tests(tests, setup, teardown);
+}
