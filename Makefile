@@ -24,13 +24,13 @@ TEST_LIBS   = $(shell pkg-config --libs cmocka 2>/dev/null)
 # (README "Layout"). internal/ folders are private to their layer.
 INC_base     := -Ibase
 INC_model    := -Ibase -Imodel -Imodel/internal
-INC_planner  := -Ibase -Iplanner
+INC_planner  := -Ibase -Iplanner -Iplanner/internal
 INC_ctrl     := -Ibase -Imodel -Ictrl -Ictrl/internal -Ifirmware
 INC_io       := -Ibase -Imodel -Ictrl -Iplanner -Iio -Ifirmware
 INC_firmware := -Ifirmware
 INC_ALL      := -Ibase -Imodel -Ictrl -Iplanner -Iio -Icli -Ifirmware
 INC_cli      := $(INC_ALL)
-INC_tests    := $(INC_ALL) -Imodel/internal -Ictrl/internal
+INC_tests    := $(INC_ALL) -Imodel/internal -Ictrl/internal -Iplanner/internal
 INC_bench    := $(INC_ALL) -Ibench
 # the include flags of a source file, by its top folder
 includes = $(INC_$(firstword $(subst /, ,$(1))))
@@ -62,7 +62,7 @@ help:
 	@echo "make test     install missing packages, build, run all tests (plain, ASan+UBSan)"
 	@echo "make figures  reproduce the paper's figures into out/figures"
 	@echo "make bench    benchmarks (figures only, never a pass/fail)"
-	@echo "make compare  every closed-loop scenario with mpc, pid and open"
+	@echo "make compare  the scenarios with mpc, pid and open; the courses with mpc (estimator on, off) and pid"
 	@echo "make clean    remove build outputs"
 
 deps: build/deps.stamp
@@ -207,9 +207,14 @@ bench: build/deps.stamp build/bench-deps.stamp
 	@$(MAKE) --no-print-directory $(BENCH_BINS) bin/swim
 	@sh scripts/bench.sh $(BENCH_BINS)
 
-# ---- closed-loop comparison table of the README ----------------------------
-compare: bin/swim
+# ---- closed-loop comparison tables of the README ----------------------------
+# the scenarios with mpc, pid and open; then every course with mpc, mpc
+# without the estimator and pid, NLopt's time budget off
+compare: build/deps.stamp
+	@$(MAKE) --no-print-directory bin/swim
 	@sh scripts/controller-table.sh out/compare
+	@echo
+	@sh scripts/course-table.sh out/courses
 
 # ---- firmware for the boards ----------------------------------------------
 # The table comes from the square scenario's map (identified if missing).

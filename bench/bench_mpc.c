@@ -1,7 +1,8 @@
 /* The MPC's cost on the square course in closed loop against the full
  * model: solve time per cycle for each NLopt algorithm (horizon 6) and for
- * horizons 1..10 (default algorithm), as a share of the cruise period, and
- * for each the optimality gap: at every cycle, the cost the algorithm reached
+ * horizons 1..10 (default algorithm), as a share of the cruise period, the
+ * estimator's update per cycle (and horizon 6 without it), and for each
+ * the optimality gap: at every cycle, the cost the algorithm reached
  * against the best of a dense multistart search of the same cost (LD_LBFGS
  * from 200 random starts and the usual ones), (J - J*) / J*. */
 #include <math.h>
@@ -26,23 +27,21 @@ static double now_us(void)
 
 typedef struct {
     swim_mpc *m;
-    double ref;
-    swim_line leg;
+    swim_goal goal;
 } problem;
 
 static double cost(unsigned n, const double *u, double *g, void *data)
 {
     (void)n;
     problem *p = data;
-    return swim_mpc_cost(p->m, p->ref, &p->leg, u, g);
+    return swim_mpc_cost(p->m, &p->goal, u, g);
 }
 
 /* The best cost a dense multistart search finds for the MPC's problem now. */
-static double global_best(swim_mpc *m, int horizon, double ref, const swim_line *leg,
-                          swim_rng *rng)
+static double global_best(swim_mpc *m, int horizon, const swim_goal *goal, swim_rng *rng)
 {
     int n = 2 * horizon;
-    problem p = {m, ref, *leg};
+    problem p = {m, *goal};
     nlopt_opt o = nlopt_create(NLOPT_LD_LBFGS, (unsigned)n);
     double lo = map.grid.omega_min, hi = fmin(map.grid.omega_max, map.max_rate / map.amplitude);
     nlopt_set_lower_bounds1(o, lo);
@@ -77,12 +76,12 @@ static int cmp(const void *a, const void *b)
 }
 
 typedef struct {
-    double median_us, max_us, gap_median, gap_max, heading_rms, cross_rms, time;
+    double median_us, max_us, est_us, gap_median, gap_max, heading_rms, cross_rms, time;
     int cycles;
 } row;
 
 /* The square in closed loop with this MPC; the gap at every cycle if asked. */
-static void run(nlopt_algorithm alg, int horizon, int with_gap, row *out)
+static void run(nlopt_algorithm alg, int horizon, int estimate, int with_gap, row *out)
 {
     swim_route route;
     swim_route_settings rs = {0.1, 0.3, 0};
@@ -93,8 +92,11 @@ static void run(nlopt_algorithm alg, int horizon, int with_gap, row *out)
     set.algorithm = alg;
     set.horizon = horizon;
     set.max_time = 0;
+    swim_estimator_settings es;
+    swim_estimator_settings_default(&es);
+    es.enabled = estimate;
     swim_mpc *m;
-    if (swim_mpc_new(&map, &table, &set, &m) != SWIM_OK) {
+    if (swim_mpc_new(&map, &table, &set, &es, &m) != SWIM_OK) {
         fprintf(stderr, "bench_mpc: %s refused\n", nlopt_algorithm_to_string(alg));
         exit(1);
     }
@@ -109,18 +111,17 @@ static void run(nlopt_algorithm alg, int horizon, int with_gap, row *out)
     swim_mpc_reset(m, 0, 0, 0);
     swim_rng rng;
     swim_rng_seed(&rng, 5);
-    double us[400], gap[400], x = 0, y = 0, sh = 0, sc = 0;
+    double us[400], est[400], gap[400], x = 0, y = 0, sh = 0, sc = 0;
     int k = 0;
     for (; k < 400 && swim_sim_time(&sim) < 300; k++) {
-        double ref;
-        swim_line leg;
+        swim_goal goal;
         int target;
-        if (swim_course_from_route(&route, x, y, NAN, &ref, &leg, &target))
+        if (swim_course_from_route(&route, x, y, NAN, &goal, &target))
             break;
-        double best = with_gap ? global_best(m, horizon, ref, &leg, &rng) : NAN;
+        double best = with_gap ? global_best(m, horizon, &goal, &rng) : NAN;
         swim_mpc_decision d;
         double t0 = now_us();
-        swim_mpc_decide(m, ref, &leg, &d);
+        swim_mpc_decide(m, &goal, &d);
         us[k] = now_us() - t0;
         gap[k] = with_gap ? (d.cost - best) / fmax(fabs(best), 1e-12) : 0;
         if (gap[k] < 0)
@@ -129,13 +130,17 @@ static void run(nlopt_algorithm alg, int horizon, int with_gap, row *out)
         swim_sim_cycle(&sim, d.omega1, d.omega2, NULL, &c);
         x = c.state_end[SWIM_S_X];
         y = c.state_end[SWIM_S_Y];
-        double e = swim_wrap_angle(ref - c.theta_mean);
-        double cr = swim_cross_track(&leg, x, y);
+        double e = swim_wrap_angle(goal.heading_ref - c.theta_mean);
+        double cr = swim_cross_track(&goal.leg, x, y);
         sh += e * e;
         sc += cr * cr;
+        t0 = now_us();
         swim_mpc_observe(m, c.theta_mean, x, y);
+        est[k] = now_us() - t0;
     }
     qsort(us, (size_t)k, sizeof(double), cmp);
+    qsort(est, (size_t)k, sizeof(double), cmp);
+    out->est_us = est[k / 2];
     qsort(gap, (size_t)k, sizeof(double), cmp);
     out->median_us = us[k / 2];
     out->max_us = us[k - 1];
@@ -161,22 +166,26 @@ int main(void)
     double period_us = swim_gait_period(table.cruise, table.cruise) * 1e6;
     printf("MPC on the square course (41 x 41 map, NLopt time budget off); cruise period "
            "%.3f s\n\n", period_us * 1e-6);
-    printf("| algorithm | horizon | solve median (us) | solve max (us) | median / period | "
-           "gap median | gap max | time (s) | heading RMS (deg) | cross-track RMS (m) |\n");
-    printf("|---|---|---|---|---|---|---|---|---|---|\n");
+    printf("| algorithm | horizon | estimator | solve median (us) | solve max (us) | "
+           "median / period | estimator update median (us) | gap median | gap max | time (s) | "
+           "heading RMS (deg) | cross-track RMS (m) |\n");
+    printf("|---|---|---|---|---|---|---|---|---|---|---|---|\n");
     nlopt_algorithm algs[] = {NLOPT_LD_LBFGS, NLOPT_LD_MMA, NLOPT_LD_SLSQP, NLOPT_LN_BOBYQA,
                               NLOPT_LN_COBYLA, NLOPT_LN_SBPLX};
     for (size_t a = 0; a < sizeof algs / sizeof algs[0]; a++)
-        for (int h = 1; h <= 10; h++) {
-            if (h != 6 && algs[a] != NLOPT_LD_LBFGS)
-                continue;
-            row r;
-            run(algs[a], h, 1, &r);
-            printf("| %s | %d | %.0f | %.0f | %.4f %% | %.3f %% | %.2f %% | %.1f | %.2f | %.4f |\n",
-                   nlopt_algorithm_to_string(algs[a]), h, r.median_us, r.max_us,
-                   100 * r.median_us / period_us, 100 * r.gap_median, 100 * r.gap_max, r.time,
-                   r.heading_rms, r.cross_rms);
-        }
+        for (int h = 1; h <= 10; h++)
+            for (int estimate = 1; estimate >= 0; estimate--) {
+                int first = a == 0 && h == 6;
+                if ((h != 6 && a != 0) || (!estimate && !first))
+                    continue;
+                row r;
+                run(algs[a], h, estimate, 1, &r);
+                printf("| %s | %d | %s | %.0f | %.0f | %.4f %% | %.1f | %.3f %% | %.2f %% | %.1f | "
+                       "%.2f | %.4f |\n",
+                       nlopt_algorithm_to_string(algs[a]), h, estimate ? "on" : "off",
+                       r.median_us, r.max_us, 100 * r.median_us / period_us, r.est_us,
+                       100 * r.gap_median, 100 * r.gap_max, r.time, r.heading_rms, r.cross_rms);
+            }
     swim_map_free(&map);
     return 0;
 }

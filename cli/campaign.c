@@ -49,28 +49,36 @@ void swim_variant_draw(unsigned long campaign_seed, int index, swim_point start,
 
 void swim_campaign_write_row(FILE *f, const swim_campaign_row *r)
 {
-    fprintf(f, "%d,%s,%lu,%d,%d,%d,%.10g,%.10g,%.10g\n", r->variant, r->kind, r->seed,
-            r->completed, r->waypoints_reached, r->waypoints_total, r->heading_error_rms_deg,
-            r->time_s, r->lower_bound_time_s);
+    fprintf(f, "%d,%s,%lu,%d,%s,%d,%d,%.10g,%.10g,%.10g,%.10g,%.10g\n", r->variant, r->kind,
+            r->seed, r->completed, r->stop_reason, r->waypoints_reached, r->waypoints_total,
+            r->heading_error_rms_deg, r->crosstrack_rms_m, r->time_s, r->nominal_time_s,
+            r->lower_bound_time_s);
 }
 
-int swim_campaign_parse_row(const char *line, swim_campaign_row *r, char *kind, size_t size)
+int swim_campaign_parse_row(const char *line, swim_campaign_row *r, swim_campaign_text *text)
 {
-    char k[16], extra;
-    if (sscanf(line, "%d,%15[a-z],%lu,%d,%d,%d,%lf,%lf,%lf%c", &r->variant, k, &r->seed,
-               &r->completed, &r->waypoints_reached, &r->waypoints_total,
-               &r->heading_error_rms_deg, &r->time_s, &r->lower_bound_time_s, &extra) != 9)
+    char k[16], stop[16], extra;
+    if (sscanf(line, "%d,%15[a-z],%lu,%d,%15[a-z_],%d,%d,%lf,%lf,%lf,%lf,%lf%c", &r->variant, k,
+               &r->seed, &r->completed, stop, &r->waypoints_reached, &r->waypoints_total,
+               &r->heading_error_rms_deg, &r->crosstrack_rms_m, &r->time_s, &r->nominal_time_s,
+               &r->lower_bound_time_s, &extra) != 12)
         return 0;
     if (r->variant < 0 || (r->completed != 0 && r->completed != 1) ||
         !isfinite(r->heading_error_rms_deg) || !isfinite(r->time_s))
         return 0;
-    int known = 0;
+    int known = 0, reason = -1;
     for (int i = 0; i < SWIM_CAMPAIGN_KINDS; i++)
         known |= strcmp(k, swim_campaign_kinds[i]) == 0;
-    if (!known)
+    for (int i = SWIM_STOP_COMPLETED; i <= SWIM_STOP_FAILED; i++)
+        if (strcmp(stop, swim_stop_reason_name((swim_stop_reason)i)) == 0)
+            reason = i;
+    /* completed exactly when the stop reason says so */
+    if (!known || reason < 0 || (reason == SWIM_STOP_COMPLETED) != r->completed)
         return 0;
-    snprintf(kind, size, "%s", k);
-    r->kind = kind;
+    snprintf(text->kind, sizeof text->kind, "%s", k);
+    snprintf(text->stop, sizeof text->stop, "%s", stop);
+    r->kind = text->kind;
+    r->stop_reason = text->stop;
     return 1;
 }
 
@@ -94,33 +102,39 @@ static double percentile(const double *sorted, int n, double p)
 void swim_campaign_summary(FILE *f, const swim_campaign_row *rows, int n)
 {
     double *h = malloc(sizeof(double) * (n + 1)), *c = malloc(sizeof(double) * (n + 1));
-    if (!h || !c) {
+    double *x = malloc(sizeof(double) * (n + 1));
+    if (!h || !c || !x) {
         free(h);
         free(c);
+        free(x);
         return;
     }
     fprintf(f, "| kind | variants | reached every waypoint | heading RMS p50 / p90 / p99 (deg) | "
-               "waypoints reached, mean | time / lower bound p50 / p90 (completed) |\n"
-               "|---|---|---|---|---|---|\n");
+               "cross-track RMS p50 / p90 (mm) | waypoints reached, mean | "
+               "time / nominal p50 / p90 (completed) |\n"
+               "|---|---|---|---|---|---|---|\n");
     for (int k = 0; k < SWIM_CAMPAIGN_KINDS; k++) {
         int m = 0, ok = 0, nc = 0;
         double reached = 0;
         for (int i = 0; i < n; i++) {
             if (strcmp(rows[i].kind, swim_campaign_kinds[k]) != 0)
                 continue;
+            x[m] = 1000 * rows[i].crosstrack_rms_m;
             h[m++] = rows[i].heading_error_rms_deg;
             ok += rows[i].completed;
             reached += rows[i].waypoints_total ? (double)rows[i].waypoints_reached / rows[i].waypoints_total : 0;
-            if (rows[i].completed && rows[i].lower_bound_time_s > 0)
-                c[nc++] = rows[i].time_s / rows[i].lower_bound_time_s;
+            if (rows[i].completed && rows[i].nominal_time_s > 0)
+                c[nc++] = rows[i].time_s / rows[i].nominal_time_s;
         }
         if (m == 0)
             continue;
         qsort(h, (size_t)m, sizeof(double), cmp_double);
+        qsort(x, (size_t)m, sizeof(double), cmp_double);
         qsort(c, (size_t)nc, sizeof(double), cmp_double);
-        fprintf(f, "| %s | %d | %.1f %% | %.2f / %.2f / %.2f | %.3f | ", swim_campaign_kinds[k], m,
-                100.0 * ok / m, percentile(h, m, 0.5), percentile(h, m, 0.9),
-                percentile(h, m, 0.99), reached / m);
+        fprintf(f, "| %s | %d | %.1f %% | %.2f / %.2f / %.2f | %.1f / %.1f | %.3f | ",
+                swim_campaign_kinds[k], m, 100.0 * ok / m, percentile(h, m, 0.5),
+                percentile(h, m, 0.9), percentile(h, m, 0.99), percentile(x, m, 0.5),
+                percentile(x, m, 0.9), reached / m);
         if (nc)
             fprintf(f, "%.2f / %.2f |\n", percentile(c, nc, 0.5), percentile(c, nc, 0.9));
         else
@@ -128,4 +142,5 @@ void swim_campaign_summary(FILE *f, const swim_campaign_row *rows, int n)
     }
     free(h);
     free(c);
+    free(x);
 }

@@ -35,17 +35,24 @@ typedef struct {
     int variant;
     const char *kind;
     unsigned long seed;
-    int completed, waypoints_reached, waypoints_total;
-    double heading_error_rms_deg, time_s, lower_bound_time_s;
+    int completed;
+    const char *stop_reason;
+    int waypoints_reached, waypoints_total;
+    double heading_error_rms_deg, crosstrack_rms_m, time_s, nominal_time_s, lower_bound_time_s;
 } swim_campaign_row;
 
 extern const char *const swim_campaign_kinds[SWIM_CAMPAIGN_KINDS];
-#define SWIM_CAMPAIGN_COLUMNS "variant,kind,seed,completed,waypoints_reached,waypoints_total," \
-                              "heading_error_rms_deg,time_s,lower_bound_time_s"
+#define SWIM_CAMPAIGN_COLUMNS "variant,kind,seed,completed,stop_reason,waypoints_reached," \
+                              "waypoints_total,heading_error_rms_deg,crosstrack_rms_m,time_s," \
+                              "nominal_time_s,lower_bound_time_s"
 
 void swim_campaign_write_row(FILE *f, const swim_campaign_row *r);
-/* Parses a data line; 0 if malformed. kind is copied into kind_buf. */
-int swim_campaign_parse_row(const char *line, swim_campaign_row *r, char *kind_buf, size_t size);
+/* Parses a data line; 0 if malformed. kind and stop reason are copied
+ * into text (kept for the row). */
+typedef struct {
+    char kind[16], stop[16];
+} swim_campaign_text;
+int swim_campaign_parse_row(const char *line, swim_campaign_row *r, swim_campaign_text *text);
 
 /* Success rate and percentiles per kind, as a Markdown table on f. */
 void swim_campaign_summary(FILE *f, const swim_campaign_row *rows, int n);

@@ -6,7 +6,8 @@
 #include "swim_outfile.h"
 #include "swim_scenario.h"
 
-enum { SWIM_EXIT_OK = 0, SWIM_EXIT_RUN = 1, SWIM_EXIT_USAGE = 2 };
+/* 3: swim run swam but did not complete the course (max_time, no_progress). */
+enum { SWIM_EXIT_OK = 0, SWIM_EXIT_RUN = 1, SWIM_EXIT_USAGE = 2, SWIM_EXIT_INCOMPLETE = 3 };
 
 #define SWIM_CLI_MAX_OVERRIDES 256
 

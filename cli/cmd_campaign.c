@@ -35,7 +35,7 @@ static const char *const help =
     "Shards run anywhere (a Slurm job array, GNU parallel) and join with\n"
     "swim campaign-merge, which checks that every variant is there once.\n";
 
-#define FIRST "# swimctl campaign, format 1"
+#define FIRST "# swimctl campaign, format 2"
 
 typedef struct {
     const swim_scenario *sc;
@@ -46,7 +46,7 @@ typedef struct {
 
 /* The loop of variant v: the scenario's, with the variant's plant, current
  * and sensor, no samples and no time budget for the MPC. */
-static void variant_loop(const shared *sh, const swim_variant *v, double lower,
+static void variant_loop(const shared *sh, const swim_variant *v, double nominal,
                          swim_loop_config *cfg, swim_ctrl_config *cc)
 {
     swim_cli_loop_config(sh->sc, cfg);
@@ -60,7 +60,7 @@ static void variant_loop(const shared *sh, const swim_variant *v, double lower,
     cfg->set.heading_noise = v->heading_noise;
     cfg->set.heading_bias = 0;
     cfg->set.seed = (long)v->seed;
-    cfg->set.max_time = 3 * lower + 60;
+    cfg->set.max_time = 3 * nominal + 60;
     cfg->set.hold_cycles = 0;
     swim_cli_ctrl_config(sh->sc, sh->map, sh->turns, sh->table, cc);
     cc->mpc.max_time = 0; /* reproducible: the evaluations bound it */
@@ -76,10 +76,15 @@ static swim_status run_variant(const shared *sh, const swim_variant *v, swim_cam
         swim_point start = {sc->initial.x, sc->initial.y};
         swim_route_init(&route, &sc->route, start, v->wp, v->n_wp);
         swim_course course = {swim_course_from_route, &route};
-        double lower = swim_route_length(&route) / sh->turns->top_speed;
+        double nominal = swim_route_length(&route) / sh->turns->top_speed;
         swim_loop_config cfg;
         swim_ctrl_config cc;
-        variant_loop(sh, v, lower, &cfg, &cc);
+        variant_loop(sh, v, nominal, &cfg, &cc);
+        double speed, lower;
+        swim_status sb = swim_steady_speed_bound(&cfg.plant, &sc->servo, &sc->steady, &speed);
+        if (sb != SWIM_OK)
+            return sb;
+        lower = swim_route_min_length(&route) / (speed + hypot(v->current_x, v->current_y));
         swim_controller *ctrl;
         char why[200];
         swim_status st = swim_controller_new(swim_controller_type_find(swim_campaign_kinds[k]),
@@ -97,11 +102,14 @@ static swim_status run_variant(const shared *sh, const swim_variant *v, swim_cam
         row->variant = v->index;
         row->kind = swim_campaign_kinds[k];
         row->seed = v->seed;
-        row->completed = r.completed;
+        row->completed = r.completed && st == SWIM_OK;
+        row->stop_reason = swim_stop_reason_name(st == SWIM_OK ? r.stop : SWIM_STOP_FAILED);
         row->waypoints_reached = swim_route_reached(&route);
         row->waypoints_total = v->n_wp;
         row->heading_error_rms_deg = r.heading_rms * 180 / M_PI;
+        row->crosstrack_rms_m = r.cross_rms;
         row->time_s = r.time;
+        row->nominal_time_s = nominal;
         row->lower_bound_time_s = lower;
     }
     return SWIM_OK;
@@ -291,7 +299,7 @@ typedef struct {
 } campaign_id;
 
 /* Room for one more row. */
-static int grow(const char *cmd, swim_campaign_row **rows, char (**kinds)[16], long count,
+static int grow(const char *cmd, swim_campaign_row **rows, swim_campaign_text **kinds, long count,
                 long *cap)
 {
     if (count < *cap)
@@ -300,7 +308,7 @@ static int grow(const char *cmd, swim_campaign_row **rows, char (**kinds)[16], l
     swim_campaign_row *r = realloc(*rows, sizeof **rows * nc);
     if (r)
         *rows = r;
-    char(*k)[16] = realloc(*kinds, sizeof **kinds * nc);
+    swim_campaign_text *k = realloc(*kinds, sizeof **kinds * nc);
     if (k)
         *kinds = k;
     if (!r || !k)
@@ -334,7 +342,7 @@ static int shard_id(const char *cmd, const swim_checked_reader *cr, campaign_id 
 }
 
 static int read_shard(const char *cmd, const char *path, campaign_id *id, swim_campaign_row **rows,
-                      char (**kinds)[16], long *count, long *cap)
+                      swim_campaign_text **kinds, long *count, long *cap)
 {
     char *text;
     size_t size;
@@ -352,7 +360,7 @@ static int read_shard(const char *cmd, const char *path, campaign_id *id, swim_c
     for (char *ln; rc == SWIM_EXIT_OK && (ln = swim_checked_row(&cr, &line));) {
         if ((rc = grow(cmd, rows, kinds, *count, cap)) != SWIM_EXIT_OK)
             break;
-        if (!swim_campaign_parse_row(ln, &(*rows)[*count], (*kinds)[*count], 16) ||
+        if (!swim_campaign_parse_row(ln, &(*rows)[*count], &(*kinds)[*count]) ||
             (*rows)[*count].variant >= mine.variants)
             rc = swim_cli_error(cmd, SWIM_EXIT_USAGE, "%s:%d: malformed row", path, line);
         else
@@ -400,15 +408,18 @@ int swim_cmd_campaign_merge(int argc, char **argv)
         return swim_cli_error(cmd, SWIM_EXIT_USAGE, "usage: swim campaign-merge -o OUT.csv SHARD.csv...");
     campaign_id id = {{0}, -1, 0};
     swim_campaign_row *rows = NULL;
-    char(*kinds)[16] = NULL;
+    swim_campaign_text *kinds = NULL;
     long count = 0, cap = 0;
     int rc = SWIM_EXIT_OK;
     for (int i = optind; i < argc && rc == SWIM_EXIT_OK; i++)
         rc = read_shard(cmd, argv[i], &id, &rows, &kinds, &count, &cap);
     if (rc == SWIM_EXIT_OK) {
-        /* rows point into kinds[], which the sort does not move */
-        for (long i = 0; i < count; i++)
-            rows[i].kind = kinds[i];
+        /* rows point into kinds[] (grown by realloc while reading), which
+         * the sort does not move */
+        for (long i = 0; i < count; i++) {
+            rows[i].kind = kinds[i].kind;
+            rows[i].stop_reason = kinds[i].stop;
+        }
         qsort(rows, (size_t)count, sizeof *rows, by_variant_kind);
         long want = id.variants * SWIM_CAMPAIGN_KINDS;
         for (long i = 1; i < count && rc == SWIM_EXIT_OK; i++)

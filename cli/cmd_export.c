@@ -6,12 +6,13 @@
 #include <string.h>
 
 #include "cli_common.h"
+#include "map_cache.h"
 #include "swim_map_io.h"
 #include "swim_table_gen.h"
 #include "swim_table_io.h"
 
 static const char *const help =
-    "usage: swim export SCENARIO --map map.csv -o swim_table.h [--type q15|float]\n"
+    "usage: swim export SCENARIO [--map map.csv] -o swim_table.h [--type q15|float]\n"
     "                   [--points N] [--asymmetries M] [-s section.key=value]...\n\n"
     "Tabulates the MPC's decision (omega1, omega2) with the scenario's\n"
     "[controller] settings over the heading error (N points from -180 to +180\n"
@@ -22,7 +23,8 @@ static const char *const help =
     "firmware runtime (firmware/swim_fw.h) and the same table as CSV beside it\n"
     "(swim_table.csv). q15 (default) is fixed point for boards without an FPU.\n\n"
     "  -s, --set S.K=V   override a scenario key (repeatable)\n"
-    "      --map F       the cycle-averaged map (must match the scenario)\n"
+    "      --map F       the cycle-averaged map (must match the scenario; default:\n"
+    "                    identified for the scenario and cached, as swim run does)\n"
     "  -o, --output F    the header (.h); the CSV takes the same name, .csv\n"
     "      --type T      q15 or float\n"
     "      --points N    errors, 3 or more\n"
@@ -89,8 +91,6 @@ static int parse_options(const char *cmd, int argc, char **argv, export_args *a)
     }
     if (swim_cli_take_scenario(cmd, argc, argv, &a->in) != SWIM_EXIT_OK)
         return SWIM_EXIT_USAGE;
-    if (!a->map_path)
-        return swim_cli_error(cmd, SWIM_EXIT_USAGE, "--map map.csv is required");
     if (a->points * a->asyms > SWIM_TABLE_MAX)
         return swim_cli_error(cmd, SWIM_EXIT_USAGE, "--points x --asymmetries = %ld is more than %d",
                               a->points * a->asyms, SWIM_TABLE_MAX);
@@ -127,7 +127,8 @@ static int write_table(const char *cmd, const export_args *a, const swim_scenari
              "change %g effort %g time %g", nlopt_algorithm_to_string(sc->mpc.algorithm),
              sc->mpc.horizon, sc->mpc.w_heading, sc->mpc.w_cross, sc->mpc.w_cruise,
              sc->mpc.w_change, sc->mpc.w_effort, sc->mpc.w_time);
-    swim_table_meta meta = {sc->path, a->map_path, swim_map_checksum(map), &sc->robot,
+    swim_table_meta meta = {sc->path, a->map_path ? a->map_path : "(the map cache)",
+                            swim_map_checksum(map), &sc->robot,
                             sc->servo.amplitude, sc->servo.max_rate, desc};
     snprintf(csv, sizeof csv, "%.*s.csv", (int)(strlen(a->out) - 2), a->out);
     swim_error err;
@@ -153,15 +154,10 @@ int swim_cmd_export(int argc, char **argv)
     if (rc == SWIM_EXIT_OK)
         rc = swim_cli_load(cmd, &a.in, sc);
     swim_map map;
-    swim_error err;
-    if (rc == SWIM_EXIT_OK) {
-        if (swim_map_load(a.map_path, &sc->robot, &sc->servo, &map, &err) != SWIM_OK) {
-            rc = swim_cli_error(cmd, SWIM_EXIT_USAGE, "%s", err.msg);
-        } else {
-            if ((rc = make_table(cmd, &a, sc, &map, t, v)) == SWIM_EXIT_OK)
-                rc = write_table(cmd, &a, sc, &map, t, v);
-            swim_map_free(&map);
-        }
+    if (rc == SWIM_EXIT_OK && (rc = swim_cli_obtain_map(cmd, sc, a.map_path, &map)) == SWIM_EXIT_OK) {
+        if ((rc = make_table(cmd, &a, sc, &map, t, v)) == SWIM_EXIT_OK)
+            rc = write_table(cmd, &a, sc, &map, t, v);
+        swim_map_free(&map);
     }
     free(sc);
     free(t);

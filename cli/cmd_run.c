@@ -24,16 +24,21 @@ static const char *const help =
     "(default out/run):\n"
     "  trajectory.csv  t,x,y,theta,theta_dot,phi,phi_dot,vx,vy,open_flap\n"
     "  cycles.csv      k,t,x,y,heading_meas,heading_ref,heading_err,omega1,omega2,\n"
-    "                  wp_index,solve_us,status (one row a cycle)\n"
-    "  summary.json    heading error RMS and max, cross-track RMS, waypoints, time...\n"
+    "                  wp_index,solve_us,status, and the estimator's est_current_x,\n"
+    "                  est_current_y,est_turn_scale,est_turn_offset_deg,\n"
+    "                  est_speed_scale,est_heading_bias_deg (one row a cycle)\n"
+    "  summary.json    stop_reason, heading error RMS and max, cross-track RMS,\n"
+    "                  waypoints, time, its nominal and lower bound, estimates...\n"
     "  plot.svg        path, waypoints, headings, reference and gaits\n\n"
     "  -s, --set S.K=V   override a scenario key (repeatable)\n"
     "  -d, --dir D       output folder (made if missing)\n"
     "      --map F       the cycle-averaged map (default: identified for the\n"
     "                    scenario and cached, see swim identify)\n"
     "  -h, --help        this text\n\n"
-    "Exit 0 when the run ends (completed or not: see summary.json), 1 when the\n"
-    "model fails, 2 on bad input.\n";
+    "Exit 0 when the course was completed, 3 when the run ended without\n"
+    "completing it (stop_reason max_time, or no_progress: no progress towards\n"
+    "the waypoint for [run] progress_window s), 1 when the model failed (the\n"
+    "outputs hold what was swum), 2 on bad input.\n";
 
 /* The per-cycle columns the plot needs. */
 enum { COL_T, COL_HEADING, COL_REF, COL_W1, COL_W2, NCOL };
@@ -55,9 +60,16 @@ static void on_sample(void *user, const swim_sample *s)
 static void on_cycle(void *user, const swim_loop_cycle *c)
 {
     run_sink *k = user;
-    fprintf(k->cycles, "%d,%.10g,%.10g,%.10g,%.10g,%.10g,%.10g,%.10g,%.10g,%d,%.1f,%s\n",
-            c->k, c->t, c->x, c->y, c->heading_meas, c->heading_ref, c->heading_err,
-            c->omega1, c->omega2, c->target, c->solve_us, c->status);
+    fprintf(k->cycles, "%d,%.10g,%.10g,%.10g,%.10g,%.10g,%.10g,%.10g,%.10g,%d,%.1f,%s", c->k,
+            c->t, c->x, c->y, c->heading_meas, c->heading_ref, c->heading_err, c->omega1,
+            c->omega2, c->target, c->solve_us, c->status);
+    const swim_estimate *e = &c->estimate;
+    if (c->estimating)
+        fprintf(k->cycles, ",%.6g,%.6g,%.6g,%.6g,%.6g,%.6g\n", e->current_x, e->current_y,
+                e->turn_scale, e->turn_offset * 180 / M_PI, e->speed_scale,
+                e->heading_bias * 180 / M_PI);
+    else
+        fputs(",,,,,,\n", k->cycles);
     if (k->n == k->cap) {
         int cap = k->cap ? 2 * k->cap : 256;
         for (int j = 0; j < NCOL; j++) {
@@ -107,11 +119,12 @@ static void course_of(swim_scenario *sc, run_course *rc)
 
 /* What summary.json says of the run. */
 static void summarise(const swim_scenario *sc, const run_course *rc, const swim_controller *ctrl,
-                      const swim_turn_table *table, const swim_loop_result *res,
+                      const double times[2], const swim_loop_result *res,
                       const char *failure, double t_wall, swim_run_summary *sum)
 {
     int planned = rc->planned;
     *sum = (swim_run_summary){0};
+    sum->stop_reason = swim_stop_reason_name(res->stop);
     sum->scenario = sc->path;
     sum->controller = swim_controller_name(ctrl);
     sum->algorithm = sc->controller == &swim_ctrl_mpc ? nlopt_algorithm_to_string(sc->mpc.algorithm)
@@ -129,14 +142,14 @@ static void summarise(const swim_scenario *sc, const run_course *rc, const swim_
     sum->completed = res->completed && res->status == SWIM_OK;
     sum->time_s = res->time;
     sum->cycles = res->cycles;
-    /* waypoints: the legs at the top speed; a plan: its forward cycles at
-     * the cruise gait (turns take no time in this bound) */
-    sum->lower_bound_time_s = planned ? swim_plan_forward_cycles(&sc->plan) *
-                                            swim_gait_period(table->cruise, table->cruise)
-                                      : swim_route_length(&rc->route) / table->top_speed;
+    sum->nominal_time_s = times[0];
+    sum->lower_bound_time_s = times[1];
     sum->solve_us_median = res->solve_us_median;
     sum->solve_us_max = res->solve_us_max;
     sum->fallbacks = res->fallbacks;
+    sum->rescued = res->stats.rescued;
+    sum->nlopt_results = sc->controller == &swim_ctrl_mpc ? res->stats.results : NULL;
+    sum->estimate = res->stats.estimating ? &res->stats.estimate : NULL;
     sum->wall_s = t_wall;
     struct rusage ru;
     sum->max_rss_kb = getrusage(RUSAGE_SELF, &ru) == 0 ? ru.ru_maxrss : -1;
@@ -165,17 +178,34 @@ static int write_plot(const char *cmd, const char *path, const swim_scenario *sc
     return SWIM_EXIT_OK;
 }
 
-static void say_done(const swim_run_summary *sum, int planned, const char *dir)
+/* Why a run that did not complete stopped, in a few words. */
+static void why_stopped(const swim_loop_result *res, const swim_loop_settings *set, char *buf,
+                        size_t size)
+{
+    size_t n = (size_t)snprintf(buf, size, "%s", swim_stop_reason_name(res->stop));
+    if (res->stop == SWIM_STOP_NO_PROGRESS)
+        n += (size_t)snprintf(buf + n, n < size ? size - n : 0,
+                              ": no progress towards waypoint %d for %.0f s, %.2f m from it",
+                              res->target + 1, res->stalled_s, res->distance);
+    else if (res->stop == SWIM_STOP_MAX_TIME)
+        n += (size_t)snprintf(buf + n, n < size ? size - n : 0, ": [run] max_time %g s reached",
+                              set->max_time);
+    if (res->stop == SWIM_STOP_NO_PROGRESS && res->stats.estimating && n < size)
+        snprintf(buf + n, size - n, " (estimated current %.3f m/s)",
+                 hypot(res->stats.estimate.current_x, res->stats.estimate.current_y));
+}
+
+static void say_done(const swim_run_summary *sum, const char *why, int planned, const char *dir)
 {
     fprintf(stderr,
-            "%s: %s, %d/%d %s in %.1f s (lower bound %.1f s), %d cycles; heading "
+            "%s: %s, %d/%d %s in %.1f s (nominal %.1f s, lower bound %.1f s), %d cycles; heading "
             "error RMS %.2f deg (max %.1f), cross-track RMS %.3f m; solve median %.0f us, "
             "%ld fallbacks; outputs in %s\n",
-            sum->scenario, sum->completed ? "completed" : "NOT completed",
+            sum->scenario, why,
             planned ? sum->plan_steps_done : sum->waypoints_reached,
             planned ? sum->plan_steps_total : sum->waypoints_total,
-            planned ? "plan steps" : "waypoints", sum->time_s, sum->lower_bound_time_s,
-            sum->cycles, sum->heading_error_rms_deg, sum->heading_error_max_deg,
+            planned ? "plan steps" : "waypoints", sum->time_s, sum->nominal_time_s,
+            sum->lower_bound_time_s, sum->cycles, sum->heading_error_rms_deg, sum->heading_error_max_deg,
             sum->crosstrack_rms_m, sum->solve_us_median, sum->fallbacks, dir);
 }
 
@@ -206,7 +236,8 @@ static int swim_and_write(const char *cmd, swim_scenario *sc, swim_controller *c
     }
     swim_csv_trajectory_header(f_traj.f);
     fputs("k,t,x,y,heading_meas,heading_ref,heading_err,omega1,omega2,wp_index,solve_us,"
-          "status\n", f_cyc.f);
+          "status,est_current_x,est_current_y,est_turn_scale,est_turn_offset_deg,"
+          "est_speed_scale,est_heading_bias_deg\n", f_cyc.f);
     run_sink sink = {f_traj.f, f_cyc.f, malloc(sizeof(swim_trace)), {NULL}, 0, 0, 0};
     if (!sink.trace) {
         swim_outfile_abort(&f_traj);
@@ -216,6 +247,15 @@ static int swim_and_write(const char *cmd, swim_scenario *sc, swim_controller *c
     swim_trace_init(sink.trace);
     run_course rc;
     course_of(sc, &rc);
+    double times[2];
+    swim_status tst = swim_cli_time_figures(sc, rc.planned ? NULL : &rc.route, table, &times[0],
+                                            &times[1]);
+    if (tst != SWIM_OK) {
+        swim_outfile_abort(&f_traj);
+        swim_outfile_abort(&f_cyc);
+        free(sink.trace);
+        return swim_cli_run_failed(cmd, tst, 0);
+    }
     swim_loop_config cfg;
     swim_cli_loop_config(sc, &cfg);
     cfg.observer = (swim_observer){.on_sample = on_sample, .user = &sink};
@@ -231,7 +271,7 @@ static int swim_and_write(const char *cmd, swim_scenario *sc, swim_controller *c
         snprintf(failure, sizeof failure, "the model failed at t = %.6g s: %s", res.time,
                  swim_status_string(st));
     swim_run_summary sum;
-    summarise(sc, &rc, ctrl, table, &res, failure, t_wall, &sum);
+    summarise(sc, &rc, ctrl, times, &res, failure, t_wall, &sum);
     int rc_exit = SWIM_EXIT_OK;
     if (sink.oom)
         rc_exit = swim_cli_error(cmd, SWIM_EXIT_RUN, "out of memory recording the cycles");
@@ -242,10 +282,14 @@ static int swim_and_write(const char *cmd, swim_scenario *sc, swim_controller *c
         rc_exit = SWIM_EXIT_RUN;
     if (swim_summary_write(p.summary, &sum, &err) != SWIM_OK)
         rc_exit = swim_cli_error(cmd, SWIM_EXIT_RUN, "%s", err.msg);
+    char why[300];
+    why_stopped(&res, &sc->run, why, sizeof why);
     if (st != SWIM_OK)
         rc_exit = swim_cli_error(cmd, SWIM_EXIT_RUN, "%s (outputs so far in %s)", failure, dir);
     else
-        say_done(&sum, rc.planned, dir);
+        say_done(&sum, why, rc.planned, dir);
+    if (rc_exit == SWIM_EXIT_OK && res.stop != SWIM_STOP_COMPLETED)
+        rc_exit = SWIM_EXIT_INCOMPLETE;
     free(sink.trace);
     for (int j = 0; j < NCOL; j++)
         free(sink.col[j]);

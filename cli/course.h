@@ -8,9 +8,9 @@
 #include "swim_route.h"
 
 /* Callbacks for swim_course.next: user is a swim_route, or a swim_plan. */
-int swim_course_from_route(void *route, double x, double y, double heading,
-                           double *heading_ref, swim_line *leg, int *target);
-int swim_course_from_plan(void *plan, double x, double y, double heading,
-                          double *heading_ref, swim_line *leg, int *target);
+int swim_course_from_route(void *route, double x, double y, double heading, swim_goal *goal,
+                           int *target);
+int swim_course_from_plan(void *plan, double x, double y, double heading, swim_goal *goal,
+                          int *target);
 
 #endif

@@ -1,6 +1,7 @@
 /* A scenario's closed loop: its configuration, its controller, its table. */
 #include "run_setup.h"
 
+#include <math.h>
 #include <stdlib.h>
 
 #include "cli_common.h"
@@ -24,6 +25,7 @@ void swim_cli_ctrl_config(const swim_scenario *sc, const swim_map *map,
     out->map = map;
     out->turns = turns;
     out->mpc = sc->mpc;
+    out->estimator = sc->estimator;
     out->pid = sc->pid;
     out->schedule = sc->gait_given ? &sc->gait : NULL;
     out->table = table;
@@ -48,6 +50,28 @@ int swim_cli_load_table(const char *cmd, const swim_scenario *sc, swim_table_val
     }
     *out = t;
     return SWIM_EXIT_OK;
+}
+
+swim_status swim_cli_time_figures(const swim_scenario *sc, const swim_route *route,
+                                  const swim_turn_table *turns, double *nominal, double *lower)
+{
+    double top = sc->servo.max_rate / sc->servo.amplitude;
+    if (!route) {
+        int forward = swim_plan_forward_cycles(&sc->plan), turns_n = sc->plan.n;
+        for (int i = 0; i < sc->plan.n; i++)
+            turns_n -= sc->plan.step[i].kind == SWIM_STEP_FORWARD;
+        /* every forward cycle and at least one cycle a turn */
+        *nominal = (forward + turns_n) * swim_gait_period(turns->cruise, turns->cruise);
+        *lower = (forward + turns_n) * swim_gait_period(top, top);
+        return SWIM_OK;
+    }
+    *nominal = swim_route_length(route) / turns->top_speed;
+    double speed;
+    swim_status st = swim_steady_speed_bound(&sc->plant, &sc->servo, &sc->steady, &speed);
+    if (st != SWIM_OK)
+        return st;
+    *lower = swim_route_min_length(route) / (speed + hypot(sc->sim.current_x, sc->sim.current_y));
+    return SWIM_OK;
 }
 
 int swim_cli_controller(const char *cmd, const swim_controller_type *type,

@@ -21,6 +21,16 @@ void swim_cli_ctrl_config(const swim_scenario *sc, const swim_map *map,
  * *out = NULL. Prints the error line and returns an exit code. */
 int swim_cli_load_table(const char *cmd, const swim_scenario *sc, swim_table_values **out);
 
+/* The time figures of a course: nominal (the polyline at the map's
+ * still-water top speed; a plan: its forward cycles and one cycle per
+ * turn at the cruise gait)
+ * and a true lower bound (the route's certified shortest path over the
+ * plant's speed bound plus the current's speed; a plan: its forward cycles
+ * and one cycle per turn, at the shortest period). route may be NULL for a
+ * plan. */
+swim_status swim_cli_time_figures(const swim_scenario *sc, const swim_route *route,
+                                  const swim_turn_table *turns, double *nominal, double *lower);
+
 /* The controller of kind type (the scenario's unless given); prints the
  * error line and returns an exit code. */
 int swim_cli_controller(const char *cmd, const swim_controller_type *type,

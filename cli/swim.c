@@ -27,7 +27,8 @@ static void usage(FILE *f)
           "commands:\n", f);
     for (size_t i = 0; i < sizeof commands / sizeof commands[0]; i++)
         fprintf(f, "  %-15s %s\n", commands[i].name, commands[i].summary);
-    fputs("\nexit codes: 0 success, 1 the run failed, 2 bad usage or input\n", f);
+    fputs("\nexit codes: 0 success, 1 the run failed, 2 bad usage or input, 3 the course was\n"
+          "not completed (swim run)\n", f);
 }
 
 int main(int argc, char **argv)

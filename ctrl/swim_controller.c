@@ -96,7 +96,7 @@ void swim_controller_observe(swim_controller *c, const swim_ctrl_measurement *m)
     c->type->observe(c->state, m);
 }
 
-swim_status swim_controller_decide(swim_controller *c, const swim_ctrl_goal *goal,
+swim_status swim_controller_decide(swim_controller *c, const swim_goal *goal,
                                    swim_ctrl_decision *out)
 {
     return c->type->decide(c->state, goal, out);

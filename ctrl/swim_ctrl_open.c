@@ -39,7 +39,7 @@ static void open_observe(void *state, const swim_ctrl_measurement *m)
 }
 
 /* Segment by segment, the last one repeated. */
-static swim_status open_decide(void *state, const swim_ctrl_goal *goal, swim_ctrl_decision *out)
+static swim_status open_decide(void *state, const swim_goal *goal, swim_ctrl_decision *out)
 {
     (void)goal;
     open_state *s = state;

@@ -42,7 +42,7 @@ static void pid_observe(void *state, const swim_ctrl_measurement *m)
     ((pid_state *)state)->heading = m->heading;
 }
 
-static swim_status pid_decide(void *state, const swim_ctrl_goal *goal, swim_ctrl_decision *out)
+static swim_status pid_decide(void *state, const swim_goal *goal, swim_ctrl_decision *out)
 {
     pid_state *s = state;
     swim_pid_step(&s->pid, swim_wrap_angle(goal->heading_ref - s->heading), &out->omega1,

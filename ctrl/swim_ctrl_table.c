@@ -48,7 +48,7 @@ static void table_observe(void *state, const swim_ctrl_measurement *m)
     ((table_state *)state)->heading = m->heading;
 }
 
-static swim_status table_decide(void *state, const swim_ctrl_goal *goal,
+static swim_status table_decide(void *state, const swim_goal *goal,
                                 swim_ctrl_decision *out)
 {
     table_state *s = state;

@@ -15,6 +15,8 @@ void swim_loop_settings_default(swim_loop_settings *s)
 {
     s->max_time = 600;
     s->hold_cycles = 0;
+    s->progress_window = 60;
+    s->progress_min = 0.05;
     s->heading_noise = 0;
     s->heading_bias = 0;
     s->seed = 0;
@@ -24,6 +26,10 @@ void swim_loop_settings_default(swim_loop_settings *s)
 static const swim_key run_keys[] = {
     SWIM_KEY_R("max_time", LOOP(max_time), 1.0, 1e-3, 1e6, 0, "s of simulated time at most"),
     SWIM_KEY_I("hold_cycles", LOOP(hold_cycles), 0, 1000000, "cycles swum after the course"),
+    SWIM_KEY_R("progress_window", LOOP(progress_window), 1.0, 0, 1e6, 0,
+               "s without progress towards the waypoint before the run stops (0: never)"),
+    SWIM_KEY_R("progress_min", LOOP(progress_min), 1.0, 0, 1e3, 0,
+               "m closer to the waypoint that count as progress"),
 };
 const swim_key_table swim_run_keys = SWIM_KEY_TABLE(run_keys);
 
@@ -41,6 +47,12 @@ swim_status swim_loop_settings_validate(const swim_loop_settings *s, const char 
 {
     swim_status st = swim_keys_validate(&swim_run_keys, s, bad_key, why, size);
     return st == SWIM_OK ? swim_keys_validate(&swim_sensor_keys, s, bad_key, why, size) : st;
+}
+
+const char *swim_stop_reason_name(swim_stop_reason r)
+{
+    static const char *const names[] = {"completed", "max_time", "no_progress", "failed"};
+    return (unsigned)r < 4 ? names[r] : "?";
 }
 
 static double now_us(void)
@@ -114,9 +126,31 @@ static void tally_finish(tally *t, swim_loop_result *out)
     free(t->solve);
 }
 
+/* Progress towards the waypoint aimed at: the closest it has come, and
+ * when it last came progress_min closer. */
+typedef struct {
+    int target;
+    double best, since;
+} progress;
+
+/* 1 when the run has made no progress for the window. */
+static int stalled(progress *p, const swim_loop_settings *s, const swim_goal *g, int target,
+                   double t, swim_loop_result *out)
+{
+    if (!(s->progress_window > 0) || !isfinite(g->distance))
+        return 0;
+    if (target != p->target || g->distance < p->best - s->progress_min) {
+        p->target = target;
+        p->best = g->distance;
+        p->since = t;
+    }
+    out->stalled_s = t - p->since;
+    return t - p->since > s->progress_window;
+}
+
 /* The record of a cycle swum with goal g and decision d. */
 static void record(swim_loop_cycle *rec, int k, const swim_cycle *c, double measured,
-                   const swim_ctrl_goal *g, const swim_ctrl_decision *d, int target,
+                   const swim_goal *g, const swim_ctrl_decision *d, int target,
                    double solve_us, int holding)
 {
     rec->k = k;
@@ -135,6 +169,19 @@ static void record(swim_loop_cycle *rec, int k, const swim_cycle *c, double meas
     rec->status = holding ? "hold" : d->status;
 }
 
+/* The course's next goal; *done when it has none (the last is held). */
+static void next_goal(const swim_course *course, double x, double y, double measured,
+                      swim_goal *goal, int *target, int *done)
+{
+    swim_goal next;
+    if (*done)
+        return;
+    if (course->next(course->user, x, y, measured, &next, target))
+        *done = 1;
+    else
+        *goal = next;
+}
+
 swim_status swim_loop_run(const swim_loop_config *cfg, swim_controller *ctrl,
                           const swim_course *course, swim_loop_result *out)
 {
@@ -146,22 +193,26 @@ swim_status swim_loop_run(const swim_loop_config *cfg, swim_controller *ctrl,
     swim_rng_seed(&rng, (uint64_t)s->seed);
     swim_controller_reset(ctrl, cfg->start);
     tally t = {0};
+    progress prog = {-1, INFINITY, 0};
     double x = cfg->start.x, y = cfg->start.y, measured = NAN; /* no cycle swum yet */
     int hold_left = s->hold_cycles, done = 0, target = 0;
-    swim_ctrl_goal goal = {cfg->start.theta, swim_line_along(x, y, cfg->start.theta)};
+    swim_goal goal = swim_goal_plain(cfg->start.theta, swim_line_along(x, y, cfg->start.theta));
+    out->stop = SWIM_STOP_MAX_TIME;
     for (int k = 0; st == SWIM_OK; k++) {
-        swim_ctrl_goal next;
-        if (!done && course->next(course->user, x, y, measured, &next.heading_ref, &next.leg,
-                                  &target)) {
-            done = 1;
+        int was_done = done;
+        next_goal(course, x, y, measured, &goal, &target, &done);
+        if (done && !was_done)
             out->completed = 1;
-        }
-        if (done && hold_left-- <= 0)
+        if (done && hold_left-- <= 0) {
+            out->stop = SWIM_STOP_COMPLETED;
             break;
-        if (!done)
-            goal = next; /* when done, the last leg's heading is held */
+        }
         if (swim_sim_time(&sim) >= s->max_time)
             break;
+        if (!done && stalled(&prog, s, &goal, target, swim_sim_time(&sim), out)) {
+            out->stop = SWIM_STOP_NO_PROGRESS;
+            break;
+        }
         swim_ctrl_decision d;
         double t0 = now_us();
         if ((st = swim_controller_decide(ctrl, &goal, &d)) != SWIM_OK)
@@ -180,16 +231,24 @@ swim_status swim_loop_run(const swim_loop_config *cfg, swim_controller *ctrl,
         swim_controller_observe(ctrl, &m);
         swim_loop_cycle rec;
         record(&rec, k, &c, measured, &goal, &d, target, solve_us, done);
+        swim_controller_stats(ctrl, &out->stats);
+        rec.estimating = out->stats.estimating;
+        rec.estimate = out->stats.estimate;
         if (!done)
             tally_cycle(&t, &rec, out);
         if (cfg->on_cycle)
             cfg->on_cycle(cfg->user, &rec);
     }
+    if (out->completed && out->stop == SWIM_STOP_MAX_TIME)
+        out->stop = SWIM_STOP_COMPLETED; /* max_time came during the hold */
+    if (st != SWIM_OK)
+        out->stop = SWIM_STOP_FAILED;
     out->status = st;
     out->time = swim_sim_time(&sim);
-    swim_ctrl_stats stats;
-    swim_controller_stats(ctrl, &stats);
-    out->fallbacks = stats.fallbacks;
+    out->target = target;
+    out->distance = done ? NAN : goal.distance;
+    swim_controller_stats(ctrl, &out->stats);
+    out->fallbacks = out->stats.fallbacks;
     tally_finish(&t, out);
     swim_sim_free(&sim);
     return st;

@@ -19,13 +19,16 @@
 typedef struct {
     double max_time;                /* s */
     int hold_cycles;                /* cycles swum on after the course is done */
+    double progress_window;         /* s without progress towards the waypoint aimed at
+                                     * before the run stops (0: never) */
+    double progress_min;            /* m: what counts as progress */
     double heading_noise, heading_bias; /* rad */
     long seed;                      /* of the noise */
 } swim_loop_settings;
 
 void swim_loop_settings_default(swim_loop_settings *s);
-/* [run]: max_time, hold_cycles; [disturbance]: heading_noise_deg,
- * heading_bias_deg, seed. */
+/* [run]: max_time, hold_cycles, progress_window, progress_min;
+ * [disturbance]: heading_noise_deg, heading_bias_deg, seed. */
 extern const swim_key_table swim_run_keys;
 extern const swim_key_table swim_sensor_keys;
 swim_status swim_loop_settings_validate(const swim_loop_settings *s, const char **bad_key,
@@ -34,12 +37,21 @@ swim_status swim_loop_settings_validate(const swim_loop_settings *s, const char 
 typedef struct {
     /* At the start of a cycle at (x, y), after a cycle whose measured mean
      * heading was `heading` (NAN before the first): 1 when the course is
-     * finished; otherwise the reference heading, the line for cross-track
-     * errors and the index of the waypoint (or step) aimed at. */
-    int (*next)(void *user, double x, double y, double heading, double *heading_ref,
-                swim_line *leg, int *target);
+     * finished; otherwise the goal of the cycle and the index of the
+     * waypoint (or step) aimed at. */
+    int (*next)(void *user, double x, double y, double heading, swim_goal *goal, int *target);
     void *user;
 } swim_course;
+
+/* How a run ended. */
+typedef enum {
+    SWIM_STOP_COMPLETED = 0,
+    SWIM_STOP_MAX_TIME,             /* [run] max_time */
+    SWIM_STOP_NO_PROGRESS,          /* no progress towards the waypoint for progress_window */
+    SWIM_STOP_FAILED,               /* the model failed */
+} swim_stop_reason;
+
+const char *swim_stop_reason_name(swim_stop_reason r);
 
 typedef struct {
     int k;
@@ -51,6 +63,8 @@ typedef struct {
     int target;             /* waypoint index aimed at */
     double solve_us;
     const char *status;     /* the controller's, or hold */
+    int estimating;         /* the controller estimates: estimate holds it */
+    swim_estimate estimate; /* after this cycle */
 } swim_loop_cycle;
 
 /* Everything about a run but the controller and the course. */
@@ -67,12 +81,17 @@ typedef struct {
 
 typedef struct {
     int cycles, completed;
+    swim_stop_reason stop;
     double time;
     long fallbacks;
+    swim_ctrl_stats stats;          /* the controller's, at the end */
     double heading_rms, heading_max, heading_rms_settled; /* rad; settled: from cycle 5 */
     double cross_rms;
     double solve_us_median, solve_us_max;
     swim_status status;             /* SWIM_OK, or why the plant failed */
+    int target;                     /* the waypoint (or step) aimed at when it stopped */
+    double distance;                /* how far from it, m (NAN: no waypoint) */
+    double stalled_s;               /* for no_progress: the time without progress */
 } swim_loop_result;
 
 /* Resets the controller to the start pose and swims the course. */

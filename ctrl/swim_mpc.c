@@ -6,28 +6,8 @@
 #include <stdlib.h>
 #include <string.h>
 
+#include "swim_mpc_private.h"
 #include "swim_mpc_testing.h"
-
-struct swim_mpc {
-    const swim_map *map;
-    const swim_turn_table *table;
-    swim_mpc_settings set;
-    nlopt_opt opt;
-    int n;                          /* 2 * horizon */
-    double lo, hi;                  /* bounds of every omega */
-    swim_map_start start;           /* estimate at the next cycle start */
-    double prev1, prev2;            /* the gait last applied */
-    int have_prev;
-    double warm[2 * SWIM_MPC_MAX_HORIZON];
-    int have_warm;
-    double effort_cruise, period_cruise;
-    long fallbacks;
-    /* the problem being solved */
-    double ref;
-    swim_line leg;
-    int evals;
-    int stop_after;                 /* test hook: force a stop after this many evaluations */
-};
 
 void swim_mpc_settings_default(swim_mpc_settings *s)
 {
@@ -38,6 +18,10 @@ void swim_mpc_settings_default(swim_mpc_settings *s)
     s->w_change = 0.0;
     s->w_effort = 0.0;
     s->w_time = 0.2;
+    s->cross_saturation = 0.3; /* the default LOS lookahead */
+    s->preview = 1;
+    s->starts = 3;
+    s->preview_max_turn = 135 * M_PI / 180;
     s->algorithm = NLOPT_LD_LBFGS; /* fastest of those measured, README */
     s->max_evals = 300;
     s->max_time = 0.05;
@@ -75,6 +59,22 @@ static const char *algorithm_name(const void *field)
     return strstr(name, "AUGLAG") || strstr(name, "MLSL") ? NULL : name;
 }
 
+static int bool_parse(const char *name, void *field, char *why, size_t size)
+{
+    (void)why;
+    (void)size;
+    int v = strcmp(name, "true") == 0 ? 1 : strcmp(name, "false") == 0 ? 0 : -1;
+    if (v >= 0)
+        *(int *)field = v;
+    return v >= 0;
+}
+
+static const char *bool_name(const void *field)
+{
+    int v = *(const int *)field;
+    return v == 1 ? "true" : v == 0 ? "false" : NULL;
+}
+
 #define MPC(f) offsetof(swim_mpc_settings, f)
 static const swim_key mpc_keys[] = {
     SWIM_KEY_C("algorithm", MPC(algorithm), algorithm_parse, algorithm_name,
@@ -86,6 +86,13 @@ static const swim_key mpc_keys[] = {
     SWIM_KEY_R("weight_change", MPC(w_change), 1.0, 0, 1e6, 0, "weight of gait changes"),
     SWIM_KEY_R("weight_effort", MPC(w_effort), 1.0, 0, 1e6, 0, "weight of the servo effort"),
     SWIM_KEY_R("weight_time", MPC(w_time), 1.0, 0, 1e6, 0, "weight of the cycle's period"),
+    SWIM_KEY_R("cross_saturation", MPC(cross_saturation), 1.0, 0, 1e4, 0,
+               "cross-track error the cost saturates at, m (0: plain c^2)"),
+    SWIM_KEY_C("preview", MPC(preview), bool_parse, bool_name, "true or false",
+               "pursue the legs ahead when the horizon reaches them"),
+    SWIM_KEY_R("preview_max_turn_deg", MPC(preview_max_turn), M_PI / 180, 0, 180, 0,
+               "the preview stops at a sharper turn between legs, deg"),
+    SWIM_KEY_I("starts", MPC(starts), 1, SWIM_MPC_MAX_STARTS, "starting sequences NLopt runs from"),
     SWIM_KEY_I("max_evals", MPC(max_evals), 1, 1000000, "NLopt evaluations per cycle"),
     SWIM_KEY_R("max_time_ms", MPC(max_time), 1e-3, 0, 60000, 0,
                "NLopt's time per cycle, ms (0: no limit)"),
@@ -121,12 +128,14 @@ static swim_status configure(swim_mpc *m)
 }
 
 swim_status swim_mpc_new(const swim_map *map, const swim_turn_table *table,
-                         const swim_mpc_settings *s, swim_mpc **out)
+                         const swim_mpc_settings *s, const swim_estimator_settings *est,
+                         swim_mpc **out)
 {
     const char *bad;
     char why[200];
     *out = NULL;
-    if (swim_mpc_settings_validate(s, &bad, why, sizeof why) != SWIM_OK)
+    if (swim_mpc_settings_validate(s, &bad, why, sizeof why) != SWIM_OK ||
+        (est && swim_estimator_settings_validate(est, &bad, why, sizeof why) != SWIM_OK))
         return SWIM_ERR_INVALID;
     swim_mpc *m = calloc(1, sizeof *m);
     if (!m)
@@ -146,6 +155,11 @@ swim_status swim_mpc_new(const swim_map *map, const swim_turn_table *table,
         swim_mpc_free(m);
         return SWIM_ERR_INVALID;
     }
+    swim_estimator_settings none;
+    swim_estimator_settings_default(&none);
+    none.enabled = 0;
+    m->estimating = est && est->enabled;
+    swim_tracker_init(&m->tracker, map, m->estimating ? est : &none);
     m->effort_cruise = swim_gait_cycle_effort(map->amplitude, table->cruise, table->cruise);
     m->period_cruise = swim_gait_period(table->cruise, table->cruise);
     swim_mpc_reset(m, 0, 0, 0);
@@ -158,6 +172,16 @@ void swim_mpc_testing_stop_after(swim_mpc *m, int evaluations)
     m->stop_after = evaluations;
 }
 
+void swim_mpc_testing_set_estimate(swim_mpc *m, const swim_estimate *e)
+{
+    m->tracker.est = *e;
+}
+
+void swim_mpc_testing_end_with(swim_mpc *m, nlopt_result r)
+{
+    m->end_with = r;
+}
+
 void swim_mpc_free(swim_mpc *m)
 {
     if (!m)
@@ -168,22 +192,20 @@ void swim_mpc_free(swim_mpc *m)
 
 void swim_mpc_reset(swim_mpc *m, double x, double y, double heading)
 {
-    swim_map_start_rest(x, y, heading, &m->start);
+    swim_tracker_reset(&m->tracker, x, y, heading);
     m->have_prev = 0;
     m->have_warm = 0;
 }
 
 void swim_mpc_observe(swim_mpc *m, double heading_mean, double x, double y)
 {
-    if (!m->have_prev)
-        return;
-    swim_map_correct(m->map, m->start.h0, m->prev1, m->prev2, heading_mean, x, y,
-                     &m->start);
+    if (m->have_prev)
+        swim_tracker_observe(&m->tracker, heading_mean, x, y);
 }
 
 void swim_mpc_set_state(swim_mpc *m, const swim_map_start *start, double prev1, double prev2)
 {
-    m->start = *start;
+    m->tracker.start = *start;
     m->prev1 = prev1;
     m->prev2 = prev2;
     m->have_prev = 1;
@@ -195,134 +217,168 @@ long swim_mpc_fallbacks(const swim_mpc *m)
     return m->fallbacks;
 }
 
-/* The cost along the horizon, with its gradient by forward-mode
- * differentiation: d[.][v] is the derivative of a state with respect to
- * variable v; only variables of cycles up to k affect cycle k. */
-double swim_mpc_cost(swim_mpc *m, double ref, const swim_line *leg,
-                     const double *u, double *grad)
+void swim_mpc_results(const swim_mpc *m, long results[SWIM_MPC_RESULT_SLOTS])
 {
-    const swim_mpc_settings *s = &m->set;
-    int n = m->n, N = s->horizon;
-    double th = m->start.theta_start, h0 = m->start.h0, x = m->start.x, y = m->start.y;
-    double dth[2 * SWIM_MPC_MAX_HORIZON] = {0}, dh0[2 * SWIM_MPC_MAX_HORIZON] = {0},
-           dx[2 * SWIM_MPC_MAX_HORIZON] = {0}, dy[2 * SWIM_MPC_MAX_HORIZON] = {0};
-    double cruise = m->table->cruise, c2 = cruise * cruise;
-    double p1 = m->have_prev ? m->prev1 : cruise, p2 = m->have_prev ? m->prev2 : cruise;
-    double J = 0;
-    /* d effort / d omega: the same for both omegas and every cycle */
-    double de = swim_gait_cycle_effort(m->map->amplitude, 1, 0) / m->effort_cruise;
-    if (grad)
-        memset(grad, 0, sizeof(double) * n);
-    for (int k = 0; k < N; k++) {
-        double w1 = u[2 * k], w2 = u[2 * k + 1];
-        double v[SWIM_TR_NFIELDS], g1[SWIM_TR_NFIELDS], g2[SWIM_TR_NFIELDS],
-            gh[SWIM_TR_NFIELDS];
-        swim_map_transient_all(m->map, w1, w2, h0, v, g1, g2, gh);
-        double hm = th + v[SWIM_TR_OFFSET];
-        double f = v[SWIM_TR_DFORWARD], l = v[SWIM_TR_DLATERAL];
-        double sn = sin(hm), cs = cos(hm);
-        double x1 = x - sn * f + cs * l, y1 = y + cs * f + sn * l;
-        double e = swim_wrap_angle(hm - ref);
-        double c = swim_cross_track(leg, x1, y1);
-        double a1 = w1 - cruise, a2 = w2 - cruise;
-        double b1 = w1 - p1, b2 = w2 - p2;
-        double eff = swim_gait_cycle_effort(m->map->amplitude, w1, w2) / m->effort_cruise;
-        double per = swim_gait_period(w1, w2) / m->period_cruise;
-        J += s->w_heading * e * e + s->w_cross * c * c +
-             s->w_cruise * (a1 * a1 + a2 * a2) / c2 + s->w_change * (b1 * b1 + b2 * b2) / c2 +
-             s->w_effort * eff + s->w_time * per;
-        if (grad) {
-            int last = 2 * k + 1;
-            for (int q = 0; q <= last; q++) {
-                double own1 = q == 2 * k, own2 = q == 2 * k + 1;
-                double dvar[SWIM_TR_NFIELDS];
-                for (int fi = 0; fi < SWIM_TR_NFIELDS; fi++)
-                    dvar[fi] = gh[fi] * dh0[q] + own1 * g1[fi] + own2 * g2[fi];
-                double dhm = dth[q] + dvar[SWIM_TR_OFFSET];
-                double df = dvar[SWIM_TR_DFORWARD], dl = dvar[SWIM_TR_DLATERAL];
-                double dx1 = dx[q] + (-cs * f - sn * l) * dhm - sn * df + cs * dl;
-                double dy1 = dy[q] + (-sn * f + cs * l) * dhm + cs * df + sn * dl;
-                double dc = -dx1 * leg->uy + dy1 * leg->ux;
-                grad[q] += 2 * s->w_heading * e * dhm + 2 * s->w_cross * c * dc;
-                /* the state at the next cycle start */
-                dth[q] += dvar[SWIM_TR_DTHETA];
-                dh0[q] = dvar[SWIM_TR_HEND];
-                dx[q] = dx1;
-                dy[q] = dy1;
-            }
-            double dp1 = -M_PI / (w1 * w1) / m->period_cruise;
-            double dp2 = -M_PI / (w2 * w2) / m->period_cruise;
-            grad[2 * k] += 2 * s->w_cruise * a1 / c2 + 2 * s->w_change * b1 / c2 +
-                           s->w_effort * de + s->w_time * dp1;
-            grad[2 * k + 1] += 2 * s->w_cruise * a2 / c2 + 2 * s->w_change * b2 / c2 +
-                               s->w_effort * de + s->w_time * dp2;
-            if (k > 0) { /* the change term also pulls on the cycle before */
-                grad[2 * k - 2] -= 2 * s->w_change * b1 / c2;
-                grad[2 * k - 1] -= 2 * s->w_change * b2 / c2;
-            }
-        }
-        th += v[SWIM_TR_DTHETA];
-        h0 = v[SWIM_TR_HEND];
-        x = x1;
-        y = y1;
-        p1 = w1;
-        p2 = w2;
-    }
-    return J;
+    memcpy(results, m->results, sizeof m->results);
 }
 
+const swim_estimate *swim_mpc_estimate(const swim_mpc *m)
+{
+    return &m->tracker.est;
+}
+
+int swim_mpc_estimating(const swim_mpc *m)
+{
+    return m->estimating;
+}
+
+/* NLopt's objective; it also keeps the best point evaluated, which is
+ * used when NLopt ends in failure. */
 static double objective(unsigned n, const double *u, double *grad, void *data)
 {
-    (void)n;
     swim_mpc *m = data;
     m->evals++;
     if (m->stop_after > 0 && m->evals >= m->stop_after)
         nlopt_force_stop(m->opt);
-    return swim_mpc_cost(m, m->ref, &m->leg, u, grad);
+    double J = swim_mpc_problem_cost(m, &m->prob, u, grad);
+    if (isfinite(J) && J < m->best_cost) {
+        m->best_cost = J;
+        memcpy(m->best_u, u, sizeof(double) * n);
+    }
+    return J;
 }
 
-/* Constant sequences worth starting from besides the warm start: cruise
- * and the strongest turn each way (the heading error wraps, so a local
- * method needs to start on the right side). */
-static void best_start(swim_mpc *m, double *u)
+/* The candidate starting sequence c of family f: 0 the warm start, 1
+ * cruise, 2 and 3 the strongest turn right and left for c + 1 cycles then
+ * cruise (c < horizon). The heading error wraps, so a local method must
+ * start on the right side of the turn; and a turn held over the whole
+ * horizon overshoots into a stationary point at the bounds, which a large
+ * error would otherwise settle in. Returns 0 when there is no such
+ * candidate. */
+static int candidate(const swim_mpc *m, int f, int c, double *u)
 {
-    int n = m->n;
-    double cand[4][2] = {
-        {m->table->cruise, m->table->cruise},
-        {m->hi, m->lo},
-        {m->lo, m->hi},
-        {0, 0},
-    };
-    double best = INFINITY, trial[2 * SWIM_MPC_MAX_HORIZON];
-    for (int c = 0; c < 4; c++) {
-        if (c == 3 && !m->have_warm)
-            continue;
-        for (int q = 0; q < n; q++)
-            trial[q] = c == 3 ? m->warm[q] : cand[c][q & 1];
-        double J = swim_mpc_cost(m, m->ref, &m->leg, trial, NULL);
-        if (J < best) {
-            best = J;
-            memcpy(u, trial, sizeof(double) * n);
+    int n = m->n, N = m->set.horizon;
+    if (f == 0) {
+        memcpy(u, m->warm, sizeof(double) * n);
+        return m->have_warm && c == 0;
+    }
+    if ((f == 1 && c > 0) || c >= N)
+        return 0;
+    double cruise = m->table->cruise;
+    for (int q = 0; q < n; q++) {
+        int k = q / 2, first = (q & 1) == 0;
+        u[q] = f == 1 || k > c ? cruise : (first != (f == 3) ? m->hi : m->lo);
+    }
+    return 1;
+}
+
+/* The best candidate of each family, then the best `want` of those by
+ * cost, best first (one a family: two starts of the same turn would find
+ * the same minimum); returns how many. */
+static int best_starts(swim_mpc *m, double u[][SWIM_MPC_N], int want)
+{
+    int n = m->n, have = 0;
+    double best[4] = {INFINITY, INFINITY, INFINITY, INFINITY}, trial[SWIM_MPC_N];
+    double seq[4][SWIM_MPC_N];
+    for (int f = 0; f < 4; f++)
+        for (int c = 0; candidate(m, f, c, trial) || (f == 0 && c == 0); c++) {
+            if (f == 0 && !m->have_warm)
+                break;
+            double J = swim_mpc_problem_cost(m, &m->prob, trial, NULL);
+            if (J < best[f]) {
+                best[f] = J;
+                memcpy(seq[f], trial, sizeof(double) * n);
+            }
+        }
+    for (int slot = 0; slot < want; slot++) {
+        int pick = -1;
+        for (int f = 0; f < 4; f++)
+            if (isfinite(best[f]) && (pick < 0 || best[f] < best[pick]))
+                pick = f;
+        if (pick < 0)
+            break;
+        memcpy(u[slot], seq[pick], sizeof(double) * n);
+        best[pick] = INFINITY;
+        have++;
+    }
+    return have;
+}
+
+static int admissible(const swim_mpc *m, const double *u, double J)
+{
+    int ok = isfinite(J);
+    for (int q = 0; ok && q < m->n; q++)
+        ok = isfinite(u[q]) && u[q] >= m->lo - 1e-9 && u[q] <= m->hi + 1e-9;
+    return ok;
+}
+
+/* The baseline: turn by the error in one cycle through the map's inverse,
+ * the error taken from the cycle-mean heading a straight cycle would have
+ * from here. */
+static void baseline(swim_mpc *m, swim_mpc_decision *out)
+{
+    const swim_estimate *e = &m->tracker.est;
+    double c = m->table->cruise;
+    double hm_next = m->tracker.start.theta_start - e->heading_bias +
+                     e->turn_scale * swim_map_transient(m->map, SWIM_TR_OFFSET, c, c,
+                                                        m->tracker.start.h0, NULL, NULL, NULL);
+    double err = swim_wrap_angle(m->prob.ref[0] - hm_next);
+    swim_turn_table_gait(m->table, err, &out->omega1, &out->omega2);
+    out->fallback = 1;
+    out->cost = NAN;
+    m->have_warm = 0;
+    m->fallbacks++;
+}
+
+/* NLopt from each start; the best result (and NLopt's ending for it). */
+static nlopt_result solve(swim_mpc *m, double starts[][SWIM_MPC_N], int count, double *u,
+                          double *J)
+{
+    nlopt_result best_r = NLOPT_FAILURE;
+    *J = INFINITY;
+    for (int i = 0; i < count; i++) {
+        double x[SWIM_MPC_N], f = NAN;
+        memcpy(x, starts[i], sizeof x);
+        nlopt_result r = nlopt_optimize(m->opt, x, &f);
+        if (m->end_with != 0)
+            r = m->end_with;
+        m->results[(r < -5 ? -5 : r > 6 ? 6 : r) + SWIM_MPC_RESULT_BASE]++;
+        if (r == NLOPT_FORCED_STOP)
+            return r; /* the caller's stop: no second start */
+        if (r > 0 && admissible(m, x, f) && f < *J) {
+            *J = f;
+            memcpy(u, x, sizeof x);
+            best_r = r;
+        } else if (!(*J < INFINITY)) {
+            best_r = r;
         }
     }
+    return best_r;
 }
 
-swim_status swim_mpc_decide(swim_mpc *m, double ref, const swim_line *leg,
-                            swim_mpc_decision *out)
+swim_status swim_mpc_decide(swim_mpc *m, const swim_goal *goal, swim_mpc_decision *out)
 {
     int n = m->n;
-    double u[2 * SWIM_MPC_MAX_HORIZON];
-    m->ref = ref;
-    m->leg = *leg;
+    double u[SWIM_MPC_N], starts[SWIM_MPC_MAX_STARTS][SWIM_MPC_N];
+    swim_mpc_problem_of(m, goal, &m->prob);
     m->evals = 0;
-    best_start(m, u);
-    double J = NAN;
-    nlopt_result r = nlopt_optimize(m->opt, u, &J);
-    int ok = r > 0 && isfinite(J);
-    for (int q = 0; ok && q < n; q++)
-        ok = isfinite(u[q]) && u[q] >= m->lo - 1e-9 && u[q] <= m->hi + 1e-9;
+    m->best_cost = INFINITY;
+    int count = best_starts(m, starts, m->set.starts);
+    double J;
+    nlopt_result r = solve(m, starts, count, u, &J);
     out->evals = m->evals;
     out->result = r;
+    out->rescued = 0;
+    int ok = r > 0;
+    /* a failure with a best point in hand: that point (not after a forced
+     * stop, which is the caller's, nor on bad arguments or memory) */
+    if (!ok && (r == NLOPT_FAILURE || r == NLOPT_ROUNDOFF_LIMITED) &&
+        admissible(m, m->best_u, m->best_cost)) {
+        memcpy(u, m->best_u, sizeof(double) * n);
+        J = m->best_cost;
+        ok = 1;
+        out->rescued = 1;
+    }
     if (ok) {
         out->omega1 = fmin(m->hi, fmax(m->lo, u[0]));
         out->omega2 = fmin(m->hi, fmax(m->lo, u[1]));
@@ -335,22 +391,11 @@ swim_status swim_mpc_decide(swim_mpc *m, double ref, const swim_line *leg,
         m->warm[n - 1] = u[n - 1];
         m->have_warm = 1;
     } else {
-        /* baseline: turn by the error in one cycle through the map's inverse,
-         * the error taken from the cycle-mean heading a straight cycle would
-         * have from here */
-        double c = m->table->cruise;
-        double hm_next = m->start.theta_start +
-                         swim_map_transient(m->map, SWIM_TR_OFFSET, c, c, m->start.h0, NULL,
-                                            NULL, NULL);
-        double e = swim_wrap_angle(ref - hm_next);
-        swim_turn_table_gait(m->table, e, &out->omega1, &out->omega2);
-        out->fallback = 1;
-        out->cost = NAN;
-        m->have_warm = 0;
-        m->fallbacks++;
+        baseline(m, out);
     }
     m->prev1 = out->omega1;
     m->prev2 = out->omega2;
     m->have_prev = 1;
+    swim_tracker_swim(&m->tracker, out->omega1, out->omega2);
     return SWIM_OK;
 }

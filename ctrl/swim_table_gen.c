@@ -48,7 +48,7 @@ swim_status swim_table_generate(const swim_map *map, const swim_turn_table *turn
     swim_mpc_settings settings = *given;
     settings.max_time = 0;
     swim_mpc *mpc;
-    swim_status st = swim_mpc_new(map, turns, &settings, &mpc);
+    swim_status st = swim_mpc_new(map, turns, &settings, NULL, &mpc);
     if (st != SWIM_OK)
         return st;
     out->n = n;
@@ -60,9 +60,9 @@ swim_status swim_table_generate(const swim_map *map, const swim_turn_table *turn
             swim_table_situation s;
             swim_table_situation_at(map, turns, n, m, i, j, &s);
             swim_mpc_set_state(mpc, &s.start, s.prev1, s.prev2);
-            swim_line leg = swim_line_along(0, 0, s.asked);
+            swim_goal goal = swim_goal_plain(s.asked, swim_line_along(0, 0, s.asked));
             swim_mpc_decision d;
-            st = swim_mpc_decide(mpc, s.asked, &leg, &d);
+            st = swim_mpc_decide(mpc, &goal, &d);
             out->error[i] = s.error;
             out->omega1[j * n + i] = d.omega1;
             out->omega2[j * n + i] = d.omega2;

@@ -208,6 +208,7 @@ static const section_def sections[] = {
     {"plant", plant_key, "", {{&swim_robot_keys, (size_t)-1}}},
     {"disturbance", NULL, "", {{&swim_current_keys, SC(sim)}, {&swim_sensor_keys, SC(run)}}},
     {"run", NULL, "", {{&swim_run_keys, SC(run)}}},
+    {"estimator", NULL, "", {{&swim_estimator_keys, SC(estimator)}}},
 };
 #define N_SECTIONS (sizeof sections / sizeof sections[0])
 
@@ -271,6 +272,7 @@ VALIDATOR(mpc_ok, swim_mpc_settings, swim_mpc_settings_validate)
 VALIDATOR(pid_ok, swim_pid_gains, swim_pid_gains_validate)
 VALIDATOR(route_ok, swim_route_settings, swim_route_settings_validate)
 VALIDATOR(loop_ok, swim_loop_settings, swim_loop_settings_validate)
+VALIDATOR(estimator_ok, swim_estimator_settings, swim_estimator_settings_validate)
 
 static swim_status check(interp *in, const char *section, validator v, const void *obj)
 {
@@ -375,7 +377,8 @@ static swim_status finish(interp *in)
         (st = check(in, "controller", mpc_ok, &sc->mpc)) != SWIM_OK ||
         (st = check(in, "controller", pid_ok, &sc->pid)) != SWIM_OK ||
         (st = check(in, "waypoints", route_ok, &sc->route)) != SWIM_OK ||
-        (st = check(in, "run", loop_ok, &sc->run)) != SWIM_OK)
+        (st = check(in, "run", loop_ok, &sc->run)) != SWIM_OK ||
+        (st = check(in, "estimator", estimator_ok, &sc->estimator)) != SWIM_OK)
         return st;
     return SWIM_OK;
 }
@@ -395,6 +398,7 @@ static void defaults(swim_scenario *sc, const char *file)
     swim_pid_gains_default(&sc->pid);
     swim_route_settings_default(&sc->route);
     swim_loop_settings_default(&sc->run);
+    swim_estimator_settings_default(&sc->estimator);
     sc->controller = &swim_ctrl_mpc;
 }
 

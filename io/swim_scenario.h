@@ -34,6 +34,7 @@ typedef struct {
     swim_robot plant;               /* the simulated robot: [robot] + [plant] */
     int plant_differs;
     swim_loop_settings run;         /* [run], and the sensor of [disturbance] */
+    swim_estimator_settings estimator; /* [estimator] */
 } swim_scenario;
 
 /* Reads path, applies the overrides ("section.key=value") in order, checks

@@ -2,10 +2,13 @@
 #ifndef SWIM_SUMMARY_H
 #define SWIM_SUMMARY_H
 
+#include "swim_estimator.h"
 #include "swim_ini.h"
+#include "swim_mpc.h"
 
 typedef struct {
     const char *scenario, *controller, *algorithm, *error;  /* error: NULL if none */
+    const char *stop_reason;        /* completed, max_time, no_progress, failed */
     double heading_error_rms_deg, heading_error_max_deg, heading_error_rms_settled_deg;
     double crosstrack_rms_m;
     int waypoints_reached, waypoints_total, completed;
@@ -13,9 +16,12 @@ typedef struct {
     int plan_steps_done, plan_steps_total;  /* a [plan] instead of waypoints */
     double time_s;
     int cycles;
-    double lower_bound_time_s;
+    double nominal_time_s;          /* the polyline at the map's still-water top speed */
+    double lower_bound_time_s;      /* no run can be faster (README) */
     double solve_us_median, solve_us_max;
-    long fallbacks;
+    long fallbacks, rescued;
+    const long *nlopt_results;      /* [SWIM_MPC_RESULT_SLOTS], or NULL (no NLopt) */
+    const swim_estimate *estimate;  /* the estimator's last, or NULL */
     double wall_s;
     long max_rss_kb;        /* peak resident memory of the process */
 } swim_run_summary;

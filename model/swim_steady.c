@@ -78,6 +78,21 @@ swim_status swim_steady_settings_validate(const swim_steady_settings *s, const c
     return st;
 }
 
+swim_status swim_steady_speed_bound(const swim_robot *robot, const swim_servo *servo,
+                                    const swim_steady_settings *set, double *speed)
+{
+    swim_sim sim;
+    swim_status st = swim_steady_sim_init(&sim, robot, servo->amplitude, set);
+    double top = servo->max_rate / servo->amplitude, rest[SWIM_Z_MAX] = {0};
+    swim_steady_cycle c;
+    if (st == SWIM_OK)
+        st = swim_steady_solve(&sim, set, top, top, rest, NULL, &c);
+    swim_sim_free(&sim);
+    if (st == SWIM_OK)
+        *speed = 1.05 * c.speed;
+    return st;
+}
+
 int swim_steady_dim(const swim_robot *robot)
 {
     return robot->flap_open_time > 0 ? 4 : 3;

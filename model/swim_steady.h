@@ -98,4 +98,11 @@ swim_status swim_steady_solve(swim_sim *sim, const swim_steady_settings *set, do
                               double omega2, const double *z0, swim_steady_memory *memory,
                               swim_steady_cycle *out);
 
+/* A bound on the robot's speed through the water, m/s: its steady speed at
+ * the fastest gait the servo allows (the top symmetric gait, which is the
+ * fastest on every map identified here), with a 5 % margin for the
+ * transients after a change of gait and the cycles in between nodes. */
+swim_status swim_steady_speed_bound(const swim_robot *robot, const swim_servo *servo,
+                                    const swim_steady_settings *set, double *speed);
+
 #endif

@@ -143,6 +143,27 @@ double swim_route_reference(swim_route *r, swim_point p)
     return swim_wrap_angle(leg_heading - atan2(e, lookahead));
 }
 
+void swim_route_goal(swim_route *r, swim_point p, swim_goal *goal)
+{
+    swim_point a, b;
+    swim_route_leg(r, &a, &b);
+    double len = hypot(b.x - a.x, b.y - a.y);
+    goal->heading_ref = swim_route_reference(r, p);
+    goal->leg = (swim_line){a.x, a.y, (b.x - a.x) / len, (b.y - a.y) / len};
+    goal->waypoint = b;
+    goal->accept_radius = r->set.acceptance_radius;
+    goal->distance = hypot(p.x - b.x, p.y - b.y);
+    goal->n_ahead = 0;
+    for (int leg = r->leg + 1; !swim_route_done(r) && leg <= r->n && goal->n_ahead < SWIM_GOAL_AHEAD;
+         leg++) {
+        swim_point from = r->wp[leg - 1], to = r->wp[leg];
+        double ln = hypot(to.x - from.x, to.y - from.y);
+        goal->ahead[goal->n_ahead] = (swim_line){from.x, from.y, (to.x - from.x) / ln,
+                                                 (to.y - from.y) / ln};
+        goal->ahead_length[goal->n_ahead++] = ln;
+    }
+}
+
 double swim_route_length(const swim_route *r)
 {
     double s = 0;

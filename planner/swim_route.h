@@ -13,6 +13,7 @@
 #define SWIM_ROUTE_H
 
 #include "swim_geom.h"
+#include "swim_goal.h"
 #include "swim_keys.h"
 
 #define SWIM_ROUTE_MAX 256
@@ -65,7 +66,17 @@ void swim_route_errors(const swim_route *r, swim_point p, double *cross,
  * call adds the cross-track error to the integral (once a cycle). */
 double swim_route_reference(swim_route *r, swim_point p);
 
+/* The goal of a cycle starting at p: the reference heading (as
+ * swim_route_reference, so once a cycle), the leg, the distance to its
+ * waypoint, and the legs after it (up to SWIM_GOAL_AHEAD). */
+void swim_route_goal(swim_route *r, swim_point p, swim_goal *goal);
+
 /* Total length of the legs, m. */
 double swim_route_length(const swim_route *r);
+
+/* A lower bound on the length of any path that completes the route (the
+ * switches are checked wherever the robot is, so a path may cut across
+ * finish lines): certified by duality, swim_route_bound.c. */
+double swim_route_min_length(const swim_route *r);
 
 #endif

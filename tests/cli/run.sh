@@ -24,6 +24,9 @@ one_line_error() {
     else bad "stderr should be one line with '$1':"; cat "$T/err" >&2; fi
 }
 
+# json_num KEY FILE: the number of "KEY": in a summary
+json_num() { sed -n "s/^[[:space:]]*\"$1\":[[:space:]]*\([-0-9.eE+]*\),*$/\1/p" "$2"; }
+
 expect 0 "$SWIM" --help
 expect 2 "$SWIM"
 expect 2 "$SWIM" fly
@@ -118,17 +121,41 @@ export SWIM_CACHE_DIR="$T/cache"
 printf '[waypoints]\nwp = 0 0.3\n[map]\npoints = 8\nh0_points = 4\n[run]\nmax_time = 40\n' >"$T/short.ini"
 expect 0 "$SWIM" run "$T/short.ini" -d "$T/run"
 for f in trajectory.csv cycles.csv summary.json plot.svg; do [ -s "$T/run/$f" ] && ok || bad "run wrote no $f"; done
-[ "$(head -1 "$T/run/cycles.csv")" = "k,t,x,y,heading_meas,heading_ref,heading_err,omega1,omega2,wp_index,solve_us,status" ] && ok || bad "cycles header"
-for key in heading_error_rms_deg heading_error_max_deg crosstrack_rms_m waypoints_reached waypoints_total completed time_s cycles lower_bound_time_s solve_us_median solve_us_max fallbacks; do
+[ "$(head -1 "$T/run/cycles.csv")" = "k,t,x,y,heading_meas,heading_ref,heading_err,omega1,omega2,wp_index,solve_us,status,est_current_x,est_current_y,est_turn_scale,est_turn_offset_deg,est_speed_scale,est_heading_bias_deg" ] && ok || bad "cycles header"
+for key in heading_error_rms_deg heading_error_max_deg crosstrack_rms_m waypoints_reached waypoints_total completed stop_reason time_s cycles nominal_time_s lower_bound_time_s solve_us_median solve_us_max fallbacks rescued nlopt_results estimate current_x turn_scale speed_scale sigma updates; do
     grep -q "\"$key\":" "$T/run/summary.json" && ok || bad "summary has no $key"
 done
 grep -q '"completed":[[:space:]]*true' "$T/run/summary.json" && ok || bad "short run not completed"
+grep -q '"stop_reason":[[:space:]]*"completed"' "$T/run/summary.json" && ok || bad "short run's stop_reason"
+grep -q ': completed, 1/1 waypoints' "$T/err" && ok || bad "stderr names the stop reason"
+# every cycle has the estimator's six columns, filled; empty without it
+awk -F, 'NR > 1 && (NF != 18 || $13 == "") {exit 1}' "$T/run/cycles.csv" && ok || bad "estimate columns"
+expect 0 "$SWIM" run "$T/short.ini" -s estimator.enabled=false -d "$T/runnoest"
+awk -F, 'NR > 1 && (NF != 18 || $13 != "" || $18 != "") {exit 1}' "$T/runnoest/cycles.csv" && ok || bad "estimate columns without the estimator"
+grep -q '"estimate"' "$T/runnoest/summary.json" && bad "summary has an estimate without the estimator" || ok
 [ "$(ls "$T/cache" | grep -c '^map-.*\.csv$')" -eq 1 ] && ok || bad "map not cached"
 expect 0 "$SWIM" run "$T/short.ini" -d "$T/run2"
 grep -q identifying "$T/err" && bad "second run identified the map again" || ok
-# a run that hits max_time stops and says so
-expect 0 "$SWIM" run "$T/short.ini" -s run.max_time=3 -d "$T/run3"
+# a run that hits max_time stops, says so and exits 3
+expect 3 "$SWIM" run "$T/short.ini" -s run.max_time=3 -d "$T/run3"
 grep -q '"completed":[[:space:]]*false' "$T/run3/summary.json" && ok || bad "max_time run claims completion"
+grep -q '"stop_reason":[[:space:]]*"max_time"' "$T/run3/summary.json" && ok || bad "max_time run's stop_reason"
+one_line_error ": max_time: [run] max_time 3 s reached, 0/1 waypoints"
+# against a current faster than the robot: no progress, said early, exit 3
+expect 3 "$SWIM" run "$T/short.ini" -s disturbance.current_y=-0.08 -s run.progress_window=20 -d "$T/runswept"
+grep -q '"stop_reason":[[:space:]]*"no_progress"' "$T/runswept/summary.json" && ok || bad "swept run's stop_reason"
+one_line_error ": no_progress: "
+awk -F, 'END {if ($2 > 25) exit 1}' "$T/runswept/cycles.csv" && ok || bad "no_progress said late"
+# a following current and a faster plant beat the nominal time, never the
+# lower bound
+printf '[waypoints]\nwp = 0 1\n[map]\npoints = 8\nh0_points = 4\n[plant]\ndrag_coeff = 0.6\nlift_coeff = 1.6\n[disturbance]\ncurrent_y = 0.03\n[run]\nmax_time = 40\n' >"$T/fast.ini"
+for kind in mpc pid; do
+    expect 0 "$SWIM" run "$T/fast.ini" -s controller.kind=$kind -d "$T/fast"
+    t=$(json_num time_s "$T/fast/summary.json"); lb=$(json_num lower_bound_time_s "$T/fast/summary.json")
+    nom=$(json_num nominal_time_s "$T/fast/summary.json")
+    awk -v t="$t" -v lb="$lb" -v n="$nom" 'BEGIN {exit !(lb > 0 && lb <= t && t < 0.7 * n)}' && ok ||
+        bad "$kind: time $t, lower bound $lb, nominal $nom"
+done
 # the model failing inside a run: a clear line, exit 1, outputs kept, the
 # summary incomplete with the error
 expect 1 "$SWIM" run "$T/short.ini" -s sim.max_steps=8 -d "$T/runfail"
@@ -193,7 +220,7 @@ one_line_error "checksum mismatch"
 # Campaign: rows per variant and kind, shards that merge to the whole,
 # refusals of missing and doubled shards.
 expect 0 "$SWIM" campaign "$T/fw.ini" -n 4 --seed 9 --map "$T/fwmap.csv" -o "$T/camp.csv"
-[ "$(grep -v '^#' "$T/camp.csv" | head -1)" = "variant,kind,seed,completed,waypoints_reached,waypoints_total,heading_error_rms_deg,time_s,lower_bound_time_s" ] && ok || bad "campaign columns"
+[ "$(grep -v '^#' "$T/camp.csv" | head -1)" = "variant,kind,seed,completed,stop_reason,waypoints_reached,waypoints_total,heading_error_rms_deg,crosstrack_rms_m,time_s,nominal_time_s,lower_bound_time_s" ] && ok || bad "campaign columns"
 [ "$(grep -vc '^#' "$T/camp.csv")" -eq 17 ] && ok || bad "campaign rows"
 grep -q '^| mpc | 4 |' "$T/out" && ok || bad "campaign summary"
 expect 0 "$SWIM" campaign "$T/fw.ini" -n 4 --seed 9 --map "$T/fwmap.csv" --shard 1/2 -o "$T/c1.csv"
@@ -209,6 +236,14 @@ n=$(grep -n '^variant,' "$T/c1.csv" | cut -d: -f1)
 { head -n "$n" "$T/c1.csv"; echo; echo 'not,a,row'; } >"$T/blank.csv"
 expect 2 "$SWIM" campaign-merge -o "$T/m4.csv" "$T/blank.csv" "$T/c2.csv"
 one_line_error "blank.csv:$((n + 2)): malformed row"
+# a stop reason that is not one, or that contradicts completed
+sed '0,/,1,completed,/s//,1,stalled,/' "$T/c1.csv" >"$T/stop.csv"
+expect 2 "$SWIM" campaign-merge -o "$T/m5.csv" "$T/stop.csv" "$T/c2.csv"
+one_line_error "malformed row"
+sed '0,/,1,completed,/s//,1,max_time,/' "$T/c1.csv" >"$T/stop2.csv"
+expect 2 "$SWIM" campaign-merge -o "$T/m5.csv" "$T/stop2.csv" "$T/c2.csv"
+one_line_error "malformed row"
+[ -e "$T/m5.csv" ] && bad "a refused merge wrote its output" || ok
 expect 2 "$SWIM" campaign-merge -o "$T/m3.csv" "$T/c1.csv" "$T/c1.csv" "$T/c2.csv"
 one_line_error "is in more than one shard"
 expect 2 "$SWIM" campaign "$T/fw.ini" -n 4 --shard 3/2 -o "$T/c3.csv"

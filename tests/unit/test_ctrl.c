@@ -10,7 +10,9 @@
 #include "swim_loop.h"
 #include "swim_mpc_testing.h"
 #include "swim_plan.h"
+#include "swim_rng.h"
 #include "swim_route.h"
+#include "swim_route_bound.h"
 
 #define A45 (45 * DEG)
 
@@ -120,6 +122,49 @@ static void bad_routes_are_refused(void **state)
     assert_int_equal(swim_route_init(&r, &s, start, NULL, 0), -1);
 }
 
+/* The shortest path through the routes' half-planes: analytic cases (a
+ * straight, a corner cut through both circles' half-planes at once, an
+ * out-and-back), tight and never above the truth; and never above the
+ * polyline, which completes any route. */
+static void min_length_is_a_certified_bound(void **state)
+{
+    (void)state;
+    swim_route_settings s = {0.1, 0.3, 0};
+    swim_point o = {0, 0};
+    struct {
+        swim_point wp[3];
+        int n;
+        double want;
+    } cases[] = {
+        {{{0, 2}}, 1, 1.9},
+        {{{0, 1}, {-1, 1}}, 2, M_SQRT2 * 0.9},
+        {{{0, 1}, {0, 0}}, 2, 0.9 + 0.8},
+    };
+    for (int c = 0; c < 3; c++) {
+        swim_route r;
+        assert_int_equal(swim_route_init(&r, &s, o, cases[c].wp, cases[c].n), 0);
+        double b = swim_route_min_length(&r);
+        assert_true(b <= cases[c].want + 1e-12);
+        assert_near(b, cases[c].want, 1e-3);
+        /* a solver stopped early: looser, still a bound */
+        for (int it = 1; it <= 30; it += 7)
+            assert_true(swim_route_min_length_iterations(&r, it) <= cases[c].want + 1e-12);
+    }
+    swim_rng rng;
+    swim_rng_seed(&rng, 4);
+    for (int t = 0; t < 50; t++) {
+        swim_point wp[6];
+        for (int i = 0; i < 6; i++)
+            wp[i] = (swim_point){4 * swim_rng_uniform(&rng) - 2, 4 * swim_rng_uniform(&rng) - 2};
+        swim_route r;
+        assert_int_equal(swim_route_init(&r, &s, o, wp, 6), 0);
+        double b = swim_route_min_length(&r);
+        assert_true(b > 0 && b <= swim_route_length(&r));
+        for (int it = 1; it <= 30; it += 7)
+            assert_true(swim_route_min_length_iterations(&r, it) <= b + 1e-3);
+    }
+}
+
 static void plan_steps_parse_and_expand(void **state)
 {
     (void)state;
@@ -180,6 +225,19 @@ static void plan_runs_step_by_step(void **state)
 
 /* ---- MPC ---------------------------------------------------------------- */
 
+static swim_mpc *new_mpc(const swim_mpc_settings *set, const swim_estimator_settings *est)
+{
+    swim_mpc *m;
+    assert_int_equal(swim_mpc_new(&map, &table, set, est, &m), SWIM_OK);
+    return m;
+}
+
+static void quiet_settings(swim_mpc_settings *set)
+{
+    swim_mpc_settings_default(set);
+    set->max_time = 0; /* decisions independent of the machine's load */
+}
+
 /* Runs the MPC against the map itself for `cycles` cycles along a leg. */
 static void mpc_on_the_map(swim_mpc *m, double ref, swim_line leg, int cycles,
                            swim_mpc_decision *last)
@@ -187,8 +245,9 @@ static void mpc_on_the_map(swim_mpc *m, double ref, swim_line leg, int cycles,
     swim_map_start s;
     swim_map_start_rest(leg.ax, leg.ay, ref, &s);
     swim_mpc_reset(m, leg.ax, leg.ay, ref);
+    swim_goal goal = swim_goal_plain(ref, leg);
     for (int k = 0; k < cycles; k++) {
-        assert_int_equal(swim_mpc_decide(m, ref, &leg, last), SWIM_OK);
+        assert_int_equal(swim_mpc_decide(m, &goal, last), SWIM_OK);
         double hm;
         swim_map_step(&map, &s, last->omega1, last->omega2, &hm, &s);
         swim_mpc_observe(m, hm, s.x, s.y);
@@ -199,10 +258,8 @@ static void no_error_swims_straight_and_fast(void **state)
 {
     (void)state;
     swim_mpc_settings set;
-    swim_mpc_settings_default(&set);
-    set.max_time = 0; /* decisions independent of the machine's load */
-    swim_mpc *m;
-    assert_int_equal(swim_mpc_new(&map, &table, &set, &m), SWIM_OK);
+    quiet_settings(&set);
+    swim_mpc *m = new_mpc(&set, NULL);
     swim_line leg = {0, 0, 0, 1};
     swim_mpc_decision d;
     mpc_on_the_map(m, 0, leg, 12, &d);
@@ -216,19 +273,17 @@ static void large_errors_turn_hardest_the_right_way(void **state)
 {
     (void)state;
     swim_mpc_settings set;
-    swim_mpc_settings_default(&set);
-    set.max_time = 0; /* decisions independent of the machine's load */
+    quiet_settings(&set);
     double lo = map.grid.omega_min, hi = map.grid.omega_max;
     for (int side = -1; side <= 1; side += 2) {
-        swim_mpc *m;
-        assert_int_equal(swim_mpc_new(&map, &table, &set, &m), SWIM_OK);
+        swim_mpc *m = new_mpc(&set, NULL);
         swim_line straight = {0, 0, 0, 1};
         swim_mpc_decision d;
         mpc_on_the_map(m, 0, straight, 8, &d); /* cruising along +y */
         /* then a new leg 143 deg to the left (side +1) or right: the
          * strongest turn */
-        swim_line leg = {0, 0.4, -sin(side * 2.5), cos(side * 2.5)};
-        assert_int_equal(swim_mpc_decide(m, side * 2.5, &leg, &d), SWIM_OK);
+        swim_goal goal = swim_goal_plain(side * 2.5, swim_line_along(0, 0.4, side * 2.5));
+        assert_int_equal(swim_mpc_decide(m, &goal, &d), SWIM_OK);
         assert_false(d.fallback);
         if (side > 0) { /* left = counter-clockwise: the slow lobe first */
             assert_near(d.omega1, lo, 0.05);
@@ -241,59 +296,199 @@ static void large_errors_turn_hardest_the_right_way(void **state)
     }
 }
 
+/* A goal with two legs ahead, the robot at (x, y) on the first, which
+ * ends at (0, 1) and turns left. */
+static swim_goal corner_goal(double x, double y)
+{
+    swim_goal g = swim_goal_plain(0.05, (swim_line){0, 0, 0, 1});
+    g.waypoint = (swim_point){0, 1};
+    g.accept_radius = 0.1;
+    g.distance = hypot(x - 0, y - 1);
+    g.n_ahead = 2;
+    g.ahead[0] = (swim_line){0, 1, -1, 0};
+    g.ahead_length[0] = 0.3;
+    g.ahead[1] = (swim_line){-0.3, 1, 0, -1};
+    g.ahead_length[1] = 1;
+    return g;
+}
+
+/* Exact for the interpolant: neutral and non-neutral estimates, the
+ * legs ahead, the cross-track cost quadratic and saturated. */
 static void gradient_matches_differences(void **state)
 {
     (void)state;
     swim_mpc_settings set;
-    swim_mpc_settings_default(&set);
-    set.max_time = 0; /* decisions independent of the machine's load */
+    quiet_settings(&set);
     set.w_change = 0.3;
     set.w_effort = 0.2;
-    swim_mpc *m;
-    assert_int_equal(swim_mpc_new(&map, &table, &set, &m), SWIM_OK);
-    swim_mpc_reset(m, 0.1, -0.2, 0.3);
-    swim_line leg = {0, 0, 0.6, 0.8};
-    double u[12], g[12];
-    for (int q = 0; q < 12; q++)
-        u[q] = 1.5 + 5.0 * fmod(0.37 * (q + 1) * (q + 3), 1.0);
-    swim_mpc_cost(m, 0.9, &leg, u, g);
-    for (int q = 0; q < 12; q++) {
-        double e = 1e-6, keep = u[q];
-        u[q] = keep + e;
-        double jp = swim_mpc_cost(m, 0.9, &leg, u, NULL);
-        u[q] = keep - e;
-        double jm = swim_mpc_cost(m, 0.9, &leg, u, NULL);
-        u[q] = keep;
-        assert_near(g[q], (jp - jm) / (2 * e), 1e-5 * fmax(1, fabs(g[q])));
+    swim_estimate est;
+    swim_estimate_neutral(&est);
+    for (int c = 0; c < 4; c++) {
+        set.cross_saturation = c == 1 ? 0 : 0.3;
+        swim_mpc *m = new_mpc(&set, NULL);
+        swim_mpc_reset(m, 0.1, 0.6, 0.3);
+        if (c >= 2) {
+            est = (swim_estimate){0.012, -0.02, 1.2, 0.02, 0.85, 0.07, {0}, 5};
+            swim_mpc_testing_set_estimate(m, &est);
+        }
+        swim_goal goal = c == 3 ? corner_goal(0.1, 0.6)
+                                : swim_goal_plain(0.9, (swim_line){0, 0, 0.6, 0.8});
+        double u[12], g[12];
+        for (int q = 0; q < 12; q++)
+            u[q] = 1.5 + 5.0 * fmod(0.37 * (q + 1) * (q + 3), 1.0);
+        swim_mpc_cost(m, &goal, u, g);
+        for (int q = 0; q < 12; q++) {
+            double e = 1e-6, keep = u[q];
+            u[q] = keep + e;
+            double jp = swim_mpc_cost(m, &goal, u, NULL);
+            u[q] = keep - e;
+            double jm = swim_mpc_cost(m, &goal, u, NULL);
+            u[q] = keep;
+            assert_near(g[q], (jp - jm) / (2 * e), 1e-5 * fmax(1, fabs(g[q])));
+        }
+        swim_mpc_free(m);
     }
-    swim_mpc_free(m);
+}
+
+/* No cross-track error can swamp the cost: far off the leg the cross-track
+ * term is at most w_cross d^2 a cycle (plain c^2 grows without bound). */
+static void cross_track_cost_is_bounded(void **state)
+{
+    (void)state;
+    swim_mpc_settings set;
+    quiet_settings(&set);
+    set.w_heading = set.w_cruise = set.w_time = 0;
+    double u[12], J[2][2];
+    for (int q = 0; q < 12; q++)
+        u[q] = table.cruise;
+    for (int sat = 0; sat < 2; sat++) {
+        set.cross_saturation = sat ? 0.3 : 0;
+        swim_mpc *m = new_mpc(&set, NULL);
+        for (int far = 0; far < 2; far++) {
+            swim_mpc_reset(m, far ? 100 : 10, 0, 0);
+            swim_goal goal = swim_goal_plain(0, (swim_line){0, 0, 0, 1});
+            J[sat][far] = swim_mpc_cost(m, &goal, u, NULL);
+        }
+        swim_mpc_free(m);
+    }
+    assert_near(J[0][1] / J[0][0], 100, 1); /* c^2: 10 times farther, 100 times the cost */
+    assert_true(J[1][1] <= 6 * set.w_cross * 0.09 * (1 + 1e-12));
+    assert_near(J[1][1], J[1][0], 1e-3 * J[1][0]);
 }
 
 static void a_failing_solver_falls_back_and_is_counted(void **state)
 {
     (void)state;
     swim_mpc_settings set;
-    swim_mpc_settings_default(&set);
-    set.max_time = 0; /* decisions independent of the machine's load */
-    swim_mpc *m;
-    assert_int_equal(swim_mpc_new(&map, &table, &set, &m), SWIM_OK);
+    quiet_settings(&set);
+    swim_mpc *m = new_mpc(&set, NULL);
     swim_mpc_testing_stop_after(m, 1);
     swim_mpc_reset(m, 0, 0, 0);
-    swim_line leg = {0, 0, 0, 1};
+    swim_goal goal = swim_goal_plain(1.0, (swim_line){0, 0, 0, 1});
     swim_mpc_decision d;
     for (int k = 0; k < 3; k++) {
-        assert_int_equal(swim_mpc_decide(m, 1.0, &leg, &d), SWIM_OK);
+        assert_int_equal(swim_mpc_decide(m, &goal, &d), SWIM_OK);
         assert_true(d.fallback);
         assert_int_equal(d.result, NLOPT_FORCED_STOP);
         assert_true(swim_map_admissible(&map, d.omega1, d.omega2));
     }
     assert_int_equal(swim_mpc_fallbacks(m), 3);
+    long r[SWIM_MPC_RESULT_SLOTS];
+    swim_mpc_results(m, r);
+    assert_int_equal(r[NLOPT_FORCED_STOP + SWIM_MPC_RESULT_BASE], 3);
     /* the baseline turns left for a left error */
     assert_true(d.omega2 > d.omega1);
     swim_mpc_free(m);
 }
 
-/* ---- closed loop against the full model ---------------------------------- */
+/* NLopt ending in FAILURE or ROUNDOFF_LIMITED: the best point it evaluated
+ * is used (not the baseline), and the ending is counted. */
+static void a_failure_with_a_best_point_uses_it(void **state)
+{
+    (void)state;
+    swim_mpc_settings set;
+    quiet_settings(&set);
+    swim_goal goal = swim_goal_plain(1.0, (swim_line){0, 0, 0, 1});
+    swim_mpc_decision ok, d;
+    swim_mpc *ref = new_mpc(&set, NULL);
+    assert_int_equal(swim_mpc_decide(ref, &goal, &ok), SWIM_OK);
+    nlopt_result ends[2] = {NLOPT_FAILURE, NLOPT_ROUNDOFF_LIMITED};
+    for (int i = 0; i < 2; i++) {
+        swim_mpc *m = new_mpc(&set, NULL);
+        swim_mpc_testing_end_with(m, ends[i]);
+        assert_int_equal(swim_mpc_decide(m, &goal, &d), SWIM_OK);
+        assert_false(d.fallback);
+        assert_true(d.rescued);
+        assert_int_equal(d.result, ends[i]);
+        /* the best point evaluated is where NLopt's runs ended */
+        assert_near(d.omega1, ok.omega1, 1e-6);
+        assert_near(d.omega2, ok.omega2, 1e-6);
+        long r[SWIM_MPC_RESULT_SLOTS];
+        swim_mpc_results(m, r);
+        assert_int_equal(r[ends[i] + SWIM_MPC_RESULT_BASE], set.starts);
+        assert_int_equal(swim_mpc_fallbacks(m), 0);
+        swim_mpc_free(m);
+    }
+    swim_mpc_free(ref);
+}
+
+/* Swims a hairpin on the map (up 1.2 m, 0.12 m across, back down), the
+ * route switching legs in its acceptance circles, and returns the worst
+ * distance from the return lane while the robot aims at its end. */
+static double hairpin_exit_miss(const swim_mpc_settings *set)
+{
+    swim_mpc *m = new_mpc(set, NULL);
+    swim_route_settings rs;
+    swim_route_settings_default(&rs);
+    rs.acceptance_radius = 0.1;
+    swim_point wp[] = {{0, 1.2}, {-0.12, 1.2}, {-0.12, 0}, {-0.24, 0}};
+    swim_route r;
+    assert_int_equal(swim_route_init(&r, &rs, (swim_point){0, 0}, wp, 4), 0);
+    swim_map_start s;
+    swim_map_start_rest(0, 0, 0, &s);
+    swim_mpc_reset(m, 0, 0, 0);
+    double worst = 0;
+    int on_lane = 0;
+    for (int k = 0; k < 100; k++) {
+        swim_point p = {s.x, s.y};
+        swim_route_update(&r, p);
+        if (swim_route_target(&r) >= 3)
+            break;
+        swim_goal goal;
+        swim_route_goal(&r, p, &goal);
+        swim_mpc_decision d;
+        assert_int_equal(swim_mpc_decide(m, &goal, &d), SWIM_OK);
+        double hm;
+        swim_map_step(&map, &s, d.omega1, d.omega2, &hm, &s);
+        swim_mpc_observe(m, hm, s.x, s.y);
+        if (swim_route_target(&r) == 2) {
+            worst = fmax(worst, fabs(s.x + 0.12));
+            on_lane++;
+        }
+    }
+    swim_mpc_free(m);
+    assert_true(on_lane > 15); /* it swam down the return lane */
+    return worst;
+}
+
+/* Leg preview: in a hairpin narrower than the turning circle, the MPC that
+ * sees the two legs ahead comes out of the turn on the return lane; the
+ * one that does not swings 2-3 cm past it. A preview limit below the
+ * corners' 90 deg is the same as no preview, decision for decision. */
+static void preview_turns_in_time(void **state)
+{
+    (void)state;
+    swim_mpc_settings set;
+    quiet_settings(&set);
+    double with = hairpin_exit_miss(&set);
+    set.preview_max_turn = 60 * DEG;
+    double limited = hairpin_exit_miss(&set);
+    set.preview = 0;
+    double without = hairpin_exit_miss(&set);
+    assert_true(with < 0.01);
+    assert_true(with < 0.5 * without);
+    assert_true(limited == without);
+}
 
 /* A bad horizon and an algorithm NLopt refuses are invalid, not out of memory. */
 static void bad_mpc_settings_are_invalid(void **state)
@@ -303,14 +498,19 @@ static void bad_mpc_settings_are_invalid(void **state)
     swim_mpc_settings_default(&set);
     swim_mpc *m = (swim_mpc *)&set;
     set.horizon = SWIM_MPC_MAX_HORIZON + 1;
-    assert_int_equal(swim_mpc_new(&map, &table, &set, &m), SWIM_ERR_INVALID);
+    assert_int_equal(swim_mpc_new(&map, &table, &set, NULL, &m), SWIM_ERR_INVALID);
     assert_null(m);
     swim_mpc_settings_default(&set);
     set.algorithm = NLOPT_LD_AUGLAG;
-    assert_int_equal(swim_mpc_new(&map, &table, &set, &m), SWIM_ERR_INVALID);
+    assert_int_equal(swim_mpc_new(&map, &table, &set, NULL, &m), SWIM_ERR_INVALID);
     swim_mpc_settings_default(&set);
     set.xtol_rel = 0;
-    assert_int_equal(swim_mpc_new(&map, &table, &set, &m), SWIM_ERR_INVALID);
+    assert_int_equal(swim_mpc_new(&map, &table, &set, NULL, &m), SWIM_ERR_INVALID);
+    swim_mpc_settings_default(&set);
+    swim_estimator_settings est;
+    swim_estimator_settings_default(&est);
+    est.memory_cycles = 0;
+    assert_int_equal(swim_mpc_new(&map, &table, &set, &est, &m), SWIM_ERR_INVALID);
 }
 
 /* ---- the controller interface ------------------------------------------- */
@@ -348,7 +548,7 @@ static void open_follows_its_schedule(void **state)
     char why[100];
     assert_int_equal(swim_controller_new(&swim_ctrl_open, &cfg, &c, why, sizeof why), SWIM_OK);
     double want[5][2] = {{5, 5}, {5, 5}, {6, 3}, {6, 3}, {6, 3}};
-    swim_ctrl_goal goal = {0.7, {0, 0, 0, 1}};
+    swim_goal goal = swim_goal_plain(0.7, (swim_line){0, 0, 0, 1});
     for (int k = 0; k < 5; k++) {
         swim_ctrl_decision d;
         assert_int_equal(swim_controller_decide(c, &goal, &d), SWIM_OK);
@@ -377,6 +577,7 @@ static swim_loop_result hold_with(const swim_controller_type *kind, double noise
     cc.turns = &table;
     swim_mpc_settings_default(&cc.mpc);
     cc.mpc.max_time = 0; /* the same decisions under valgrind as without */
+    swim_estimator_settings_default(&cc.estimator);
     swim_pid_gains_default(&cc.pid);
     swim_controller *ctrl;
     char why[200];
@@ -442,12 +643,16 @@ int main(void)
         cmocka_unit_test(legs_switch_on_radius_or_finish_line),
         cmocka_unit_test(reference_wraps_around_180),
         cmocka_unit_test(bad_routes_are_refused),
+        cmocka_unit_test(min_length_is_a_certified_bound),
         cmocka_unit_test(plan_steps_parse_and_expand),
         cmocka_unit_test(plan_runs_step_by_step),
         cmocka_unit_test(no_error_swims_straight_and_fast),
         cmocka_unit_test(large_errors_turn_hardest_the_right_way),
         cmocka_unit_test(gradient_matches_differences),
         cmocka_unit_test(a_failing_solver_falls_back_and_is_counted),
+        cmocka_unit_test(a_failure_with_a_best_point_uses_it),
+        cmocka_unit_test(cross_track_cost_is_bounded),
+        cmocka_unit_test(preview_turns_in_time),
         cmocka_unit_test(bad_mpc_settings_are_invalid),
         cmocka_unit_test(every_kind_is_in_the_table_by_name),
         cmocka_unit_test(open_follows_its_schedule),

@@ -78,7 +78,7 @@ static void lookup_at_nodes_is_the_mpc_decision(void **state)
     swim_mpc_settings_default(&set);
     set.max_time = 0; /* as the table generator: no time budget */
     swim_mpc *m;
-    assert_int_equal(swim_mpc_new(&map, &turns, &set, &m), SWIM_OK);
+    assert_int_equal(swim_mpc_new(&map, &turns, &set, NULL, &m), SWIM_OK);
     const double lsb = SWIM_FW_OMEGA_SCALE / 32768;
     for (int j = 0; j < 5; j++)
         for (int i = 0; i < 9; i++) {
@@ -98,9 +98,9 @@ static void lookup_at_nodes_is_the_mpc_decision(void **state)
             assert_near(v[SWIM_TR_HEND], s.start.h0, 1e-9);
             assert_near(s.start.theta_start - v[SWIM_TR_DTHETA] + v[SWIM_TR_OFFSET], 0, 1e-9);
             swim_mpc_set_state(m, &s.start, s.prev1, s.prev2);
-            swim_line leg = swim_line_along(0, 0, s.asked);
+            swim_goal goal = swim_goal_plain(s.asked, swim_line_along(0, 0, s.asked));
             swim_mpc_decision d;
-            assert_int_equal(swim_mpc_decide(m, s.asked, &leg, &d), SWIM_OK);
+            assert_int_equal(swim_mpc_decide(m, &goal, &d), SWIM_OK);
             assert_false(d.fallback);
             int16_t w1, w2;
             /* +8 rad/s is one past int16 (the last row is met from just
