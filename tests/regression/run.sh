@@ -6,7 +6,7 @@
 #   tests/regression/run.sh SWIM          compare (exit 1 on a regression)
 #   tests/regression/run.sh SWIM update   rewrite the baseline
 # Tolerances (a change beyond them is a regression; better is reported):
-#   waypoints_reached   never fewer
+#   waypoints_reached   never fewer         stop_reason   the same
 #   heading RMS         +max(2 %, 0.02 deg)    heading max  +max(5 %, 0.2 deg)
 #   cross-track RMS     +max(5 %, 0.5 mm)      time         +max(2 %, 0.5 s)
 #   open loop           final x, y, theta within 1e-6 (m, rad)
@@ -20,15 +20,10 @@ BASE=tests/regression/baseline.csv
 mkdir -p "$D"
 export SWIM_CACHE_DIR="$D/cache"
 RESULTS="$D/results.csv"
-echo "scenario,kind,waypoints_reached,heading_error_rms_deg,heading_error_max_deg,crosstrack_rms_m,time_s" >"$RESULTS.tmp"
+echo "scenario,kind,waypoints_reached,heading_error_rms_deg,heading_error_max_deg,crosstrack_rms_m,time_s,stop_reason" >"$RESULTS.tmp"
 
-field() { sed -n "s/.*\"$2\":[[:space:]]*\([^,]*\),*/\1/p" "$1" | head -1; }
+field() { sed -n "s/.*\"$2\":[[:space:]]*\"*\([^,\"]*\)\"*,*/\1/p" "$1" | head -1; }
 
-# the table for kind = table, from the paper preset's map
-"$SWIM" run scenarios/hold.ini -s run.max_time=1 -d "$D/warm" >/dev/null 2>&1
-MAP=$(ls "$D"/cache/map-*.csv 2>/dev/null | head -1)
-"$SWIM" export scenarios/hold.ini --map "$MAP" -o "$D/table.h" 2>"$D/export.log" ||
-    { echo "regression: could not export the table" >&2; cat "$D/export.log" >&2; exit 1; }
 
 # A run that fails writes no row: it is counted here and fails the suite
 # (the comparison below also names every baseline row without a result).
@@ -36,13 +31,21 @@ failures=0
 for f in scenarios/*.ini; do
     s=$(basename "$f" .ini)
     if grep -q '^\[waypoints\]\|^\[plan\]' "$f"; then
+        # kind = table runs the scenario's own table (its robot, its map)
+        if ! "$SWIM" export "$f" -o "$D/$s-table.h" 2>"$D/$s-export.log"; then
+            echo "regression: could not export the table of $s:" >&2; tail -1 "$D/$s-export.log" >&2
+            failures=$((failures + 1))
+        fi
         for k in mpc pid table; do
             out="$D/$s-$k"
             rm -rf "$out"
-            if "$SWIM" run "$f" -s controller.kind=$k -s controller.table="$D/table.h" \
-                -s controller.max_time_ms=0 -d "$out" >"$out.log" 2>&1; then
+            "$SWIM" run "$f" -s controller.kind=$k -s controller.table="$PWD/$D/$s-table.h" \
+                -s controller.max_time_ms=0 -d "$out" >"$out.log" 2>&1
+            code=$?
+            # 0: completed; 3: swum but not completed (current120 stops on purpose)
+            if [ "$code" -eq 0 ] || [ "$code" -eq 3 ]; then
                 j="$out/summary.json"
-                echo "$s,$k,$(field "$j" waypoints_reached),$(field "$j" heading_error_rms_deg),$(field "$j" heading_error_max_deg),$(field "$j" crosstrack_rms_m),$(field "$j" time_s)" >>"$RESULTS.tmp"
+                echo "$s,$k,$(field "$j" waypoints_reached),$(field "$j" heading_error_rms_deg),$(field "$j" heading_error_max_deg),$(field "$j" crosstrack_rms_m),$(field "$j" time_s),$(field "$j" stop_reason)" >>"$RESULTS.tmp"
             else
                 echo "regression: $s $k failed:" >&2; tail -1 "$out.log" >&2
                 failures=$((failures + 1))
@@ -51,7 +54,7 @@ for f in scenarios/*.ini; do
     else
         rm -f "$D/$s.csv"
         if "$SWIM" simulate "$f" -o "$D/$s.csv" >"$D/$s.log" 2>&1; then
-            tail -1 "$D/$s.csv" | awk -F, -v s="$s" '{ printf "%s,simulate,0,%s,%s,%s,%s\n", s, $2, $3, $4, $1 }' >>"$RESULTS.tmp"
+            tail -1 "$D/$s.csv" | awk -F, -v s="$s" '{ printf "%s,simulate,0,%s,%s,%s,%s,open_loop\n", s, $2, $3, $4, $1 }' >>"$RESULTS.tmp"
         else
             echo "regression: simulate $s failed:" >&2; tail -1 "$D/$s.log" >&2
             failures=$((failures + 1))
@@ -89,6 +92,7 @@ awk -F, '
             if (moved($4, b[4]) || moved($5, b[5]) || moved($6, b[6])) {
                 head(); printf "| %s | open-loop final pose | %s, %s, %s | %s, %s, %s | moved |\n", $1, b[4], b[5], b[6], $4, $5, $6; bad = 1 }
         } else {
+            if ($8 != b[8]) { head(); printf "| %s | %s stop_reason | %s | %s | |\n", $1, $2, b[8], $8; bad = 1 }
             if ($3 < b[3]) { head(); printf "| %s | %s waypoints_reached | %s | %s | %d |\n", $1, $2, b[3], $3, $3 - b[3]; bad = 1 }
             if (worse($4, b[4], 0.02, 0.02)) { head(); printf "| %s | %s heading_error_rms_deg | %s | %s | %+.3f |\n", $1, $2, b[4], $4, $4 - b[4]; bad = 1 }
             if (worse($5, b[5], 0.05, 0.2)) { head(); printf "| %s | %s heading_error_max_deg | %s | %s | %+.3f |\n", $1, $2, b[5], $5, $5 - b[5]; bad = 1 }
