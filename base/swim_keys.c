@@ -112,3 +112,19 @@ void swim_keys_list(const swim_key_table *t, char *buf, size_t size)
     for (size_t i = 0; i < t->count && n < size; i++)
         n += (size_t)snprintf(buf + n, size - n, "%s%s", n ? ", " : "", t->key[i].key);
 }
+
+int swim_key_bool_parse(const char *name, void *field, char *why, size_t why_size)
+{
+    (void)why;
+    (void)why_size;
+    int v = strcmp(name, "true") == 0 ? 1 : strcmp(name, "false") == 0 ? 0 : -1;
+    if (v >= 0)
+        *(int *)field = v;
+    return v >= 0;
+}
+
+const char *swim_key_bool_name(const void *field)
+{
+    int v = *(const int *)field;
+    return v == 1 ? "true" : v == 0 ? "false" : NULL;
+}

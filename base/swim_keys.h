@@ -8,7 +8,8 @@
  *   INT     an int, a whole number in [min, max]
  *   LONG    a long, likewise
  *   CHOICE  a named value (an enum, a method table): parse() stores it,
- *           name() reads it back, choices lists the names for messages
+ *           name() reads it back, choices lists the names for messages;
+ *           SWIM_KEY_B is the CHOICE of an int that is true or false
  *
  * Text is parsed elsewhere (io/): this module sees numbers and names. */
 #ifndef SWIM_KEYS_H
@@ -44,6 +45,11 @@ typedef struct {
     {key, SWIM_KEY_LONG, offset, 1.0, min, max, 0, meaning, NULL, NULL, NULL}
 #define SWIM_KEY_C(key, offset, parse, name, choices, meaning)                           \
     {key, SWIM_KEY_CHOICE, offset, 1.0, 0, 0, 0, meaning, parse, name, choices}
+
+#define SWIM_KEY_B(key, offset, meaning)                                                 \
+    SWIM_KEY_C(key, offset, swim_key_bool_parse, swim_key_bool_name, "true or false", meaning)
+int swim_key_bool_parse(const char *name, void *field, char *why, size_t why_size);
+const char *swim_key_bool_name(const void *field);
 
 /* A key table: the keys of one struct. */
 typedef struct {

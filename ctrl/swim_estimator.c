@@ -23,26 +23,9 @@ void swim_estimator_settings_default(swim_estimator_settings *s)
     s->memory_cycles = 1000;
 }
 
-static int bool_parse(const char *name, void *field, char *why, size_t size)
-{
-    (void)why;
-    (void)size;
-    int v = strcmp(name, "true") == 0 ? 1 : strcmp(name, "false") == 0 ? 0 : -1;
-    if (v >= 0)
-        *(int *)field = v;
-    return v >= 0;
-}
-
-static const char *bool_name(const void *field)
-{
-    int v = *(const int *)field;
-    return v == 1 ? "true" : v == 0 ? "false" : NULL;
-}
-
 #define EST(f) offsetof(swim_estimator_settings, f)
 static const swim_key estimator_keys[] = {
-    SWIM_KEY_C("enabled", EST(enabled), bool_parse, bool_name, "true or false",
-               "estimate the current, the plant and the sensor"),
+    SWIM_KEY_B("enabled", EST(enabled), "estimate the current, the plant and the sensor"),
     SWIM_KEY_R("heading_sigma_deg", EST(heading_sigma), DEG, 0.01, 30, 0,
                "noise of a measured cycle-mean heading, deg"),
     SWIM_KEY_R("position_sigma", EST(position_sigma), 1.0, 1e-5, 1, 0,

@@ -59,22 +59,6 @@ static const char *algorithm_name(const void *field)
     return strstr(name, "AUGLAG") || strstr(name, "MLSL") ? NULL : name;
 }
 
-static int bool_parse(const char *name, void *field, char *why, size_t size)
-{
-    (void)why;
-    (void)size;
-    int v = strcmp(name, "true") == 0 ? 1 : strcmp(name, "false") == 0 ? 0 : -1;
-    if (v >= 0)
-        *(int *)field = v;
-    return v >= 0;
-}
-
-static const char *bool_name(const void *field)
-{
-    int v = *(const int *)field;
-    return v == 1 ? "true" : v == 0 ? "false" : NULL;
-}
-
 #define MPC(f) offsetof(swim_mpc_settings, f)
 static const swim_key mpc_keys[] = {
     SWIM_KEY_C("algorithm", MPC(algorithm), algorithm_parse, algorithm_name,
@@ -88,8 +72,7 @@ static const swim_key mpc_keys[] = {
     SWIM_KEY_R("weight_time", MPC(w_time), 1.0, 0, 1e6, 0, "weight of the cycle's period"),
     SWIM_KEY_R("cross_saturation", MPC(cross_saturation), 1.0, 0, 1e4, 0,
                "cross-track error the cost saturates at, m (0: plain c^2)"),
-    SWIM_KEY_C("preview", MPC(preview), bool_parse, bool_name, "true or false",
-               "pursue the legs ahead when the horizon reaches them"),
+    SWIM_KEY_B("preview", MPC(preview), "pursue the legs ahead when the horizon reaches them"),
     SWIM_KEY_R("preview_max_turn_deg", MPC(preview_max_turn), M_PI / 180, 0, 180, 0,
                "the preview stops at a sharper turn between legs, deg"),
     SWIM_KEY_I("starts", MPC(starts), 1, SWIM_MPC_MAX_STARTS, "starting sequences NLopt runs from"),

@@ -10,6 +10,7 @@
 #include <stdint.h>
 #include <cmocka.h>
 
+#include "swim_map.h"
 #include "swim_sim.h"
 
 #define assert_near(a, b, tol)                                                  \
@@ -30,5 +31,9 @@ void test_setup_paper(swim_robot *r, swim_sim_settings *s, double rtol);
 swim_status test_swim(const swim_robot *r, double amplitude,
                       const swim_sim_settings *s, double w1, double w2, int n,
                       swim_cycle *last, swim_cycle *prev);
+
+/* The paper robot's map at A = 45 deg and the 5.8 rad/s servo, on a
+ * points x points grid with h0_points transient nodes (and the robot). */
+swim_status test_paper_map(swim_robot *paper, int points, int h0_points, swim_map *map);
 
 #endif

@@ -29,3 +29,13 @@ swim_status test_swim(const swim_robot *r, double amplitude,
         *prev = b;
     return st;
 }
+
+swim_status test_paper_map(swim_robot *paper, int points, int h0_points, swim_map *map)
+{
+    const double amplitude = 45 * DEG, max_rate = 5.8;
+    swim_robot_preset("paper", paper);
+    swim_steady_settings s;
+    swim_steady_settings_default(&s);
+    swim_map_grid g = {1.0, max_rate / amplitude, points, h0_points};
+    return swim_map_build(map, paper, amplitude, max_rate, &g, &s, NULL, NULL);
+}

@@ -23,11 +23,7 @@ static swim_robot paper;
 static int setup(void **state)
 {
     (void)state;
-    swim_robot_preset("paper", &paper);
-    swim_steady_settings s;
-    swim_steady_settings_default(&s);
-    swim_map_grid g = {1.0, 5.8 / A45, 21, 9};
-    if (swim_map_build(&map, &paper, A45, 5.8, &g, &s, NULL, NULL) != SWIM_OK)
+    if (test_paper_map(&paper, 21, 9, &map) != SWIM_OK)
         return 1;
     return swim_turn_table_build(&table, &map) != SWIM_OK;
 }

@@ -27,12 +27,8 @@ static char header[64];
 static int setup(void **state)
 {
     (void)state;
-    swim_robot_preset("paper", &paper);
     swim_servo_default(&servo);
-    swim_steady_settings s;
-    swim_steady_settings_default(&s);
-    swim_map_grid g = {1.0, 5.8 / A45, 15, 6};
-    if (swim_map_build(&map, &paper, A45, 5.8, &g, &s, NULL, NULL) != SWIM_OK ||
+    if (test_paper_map(&paper, 15, 6, &map) != SWIM_OK ||
         swim_turn_table_build(&turns, &map) != SWIM_OK)
         return 1;
     swim_mpc_settings m;
