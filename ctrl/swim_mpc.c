@@ -264,9 +264,7 @@ static int best_starts(swim_mpc *m, double u[][SWIM_MPC_N], int want)
     double best[4] = {INFINITY, INFINITY, INFINITY, INFINITY}, trial[SWIM_MPC_N];
     double seq[4][SWIM_MPC_N];
     for (int f = 0; f < 4; f++)
-        for (int c = 0; candidate(m, f, c, trial) || (f == 0 && c == 0); c++) {
-            if (f == 0 && !m->have_warm)
-                break;
+        for (int c = 0; candidate(m, f, c, trial); c++) {
             double J = swim_mpc_problem_cost(m, &m->prob, trial, NULL);
             if (J < best[f]) {
                 best[f] = J;
