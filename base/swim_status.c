@@ -12,6 +12,7 @@ const char *swim_status_string(swim_status s)
     case SWIM_ERR_CHATTER: return "flap switch chattering";
     case SWIM_ERR_IO: return "input/output error";
     case SWIM_ERR_NOMEM: return "out of memory";
+    case SWIM_ERR_STOPPED: return "stopped by its caller";
     }
     return "unknown status";
 }

@@ -11,7 +11,8 @@ typedef enum {
     SWIM_ERR_MAX_STEPS,      /* the step budget ran out */
     SWIM_ERR_CHATTER,        /* the flap switched too often inside one lobe */
     SWIM_ERR_IO,             /* a file could not be read or written */
-    SWIM_ERR_NOMEM
+    SWIM_ERR_NOMEM,
+    SWIM_ERR_STOPPED         /* a caller's callback asked to stop */
 } swim_status;
 
 const char *swim_status_string(swim_status s);

@@ -119,10 +119,28 @@ static int make_table(const char *cmd, const export_args *a, const swim_scenario
     return SWIM_EXIT_OK;
 }
 
-static int write_table(const char *cmd, const export_args *a, const swim_scenario *sc,
-                       const swim_map *map, const swim_table *t, const swim_table_values *v)
+/* The header and its CSV twin, opened before the work: both or neither. */
+static int open_outputs(const char *cmd, const export_args *a, swim_outfile *out)
 {
-    char desc[300], csv[1000];
+    char csv[SWIM_OUTFILE_PATH];
+    swim_error err;
+    if ((size_t)snprintf(csv, sizeof csv, "%.*s.csv", (int)(strlen(a->out) - 2), a->out) >=
+        sizeof csv)
+        return swim_cli_error(cmd, SWIM_EXIT_USAGE, "%s: path too long", a->out);
+    if (swim_outfile_open(&out[0], a->out, &err) != SWIM_OK)
+        return swim_cli_error(cmd, SWIM_EXIT_USAGE, "%s", err.msg);
+    if (swim_outfile_open(&out[1], csv, &err) != SWIM_OK) {
+        swim_outfile_abort(&out[0]);
+        return swim_cli_error(cmd, SWIM_EXIT_USAGE, "%s", err.msg);
+    }
+    return SWIM_EXIT_OK;
+}
+
+static int write_table(const char *cmd, const export_args *a, const swim_scenario *sc,
+                       const swim_map *map, const swim_table *t, const swim_table_values *v,
+                       swim_outfile *out)
+{
+    char desc[300], csv[SWIM_OUTFILE_PATH];
     snprintf(desc, sizeof desc, "mpc %s, horizon %d, weights heading %g cross %g cruise %g "
              "change %g effort %g time %g", nlopt_algorithm_to_string(sc->mpc.algorithm),
              sc->mpc.horizon, sc->mpc.w_heading, sc->mpc.w_cross, sc->mpc.w_cruise,
@@ -130,11 +148,17 @@ static int write_table(const char *cmd, const export_args *a, const swim_scenari
     swim_table_meta meta = {sc->path, a->map_path ? a->map_path : "(the map cache)",
                             swim_map_checksum(map), &sc->robot,
                             sc->servo.amplitude, sc->servo.max_rate, desc};
-    snprintf(csv, sizeof csv, "%.*s.csv", (int)(strlen(a->out) - 2), a->out);
+    snprintf(csv, sizeof csv, "%s", out[1].path);
     swim_error err;
-    if (swim_table_write_header(a->out, v, &meta, &err) != SWIM_OK ||
-        swim_table_write_csv(csv, v, &meta, &err) != SWIM_OK)
-        return swim_cli_error(cmd, SWIM_EXIT_RUN, "%s", err.msg);
+    swim_table_write_header(out[0].f, v, &meta);
+    swim_outfile *both[2] = {&out[0], &out[1]};
+    if (swim_table_write_csv(out[1].f, v, &meta) != SWIM_OK) {
+        swim_outfile_abort(&out[0]);
+        swim_outfile_abort(&out[1]);
+        return swim_cli_error(cmd, SWIM_EXIT_RUN, "out of memory");
+    }
+    if (swim_outfile_commit_all(both, 2, &err) != SWIM_OK)
+        return swim_cli_error(cmd, SWIM_EXIT_RUN, "%s (no output changed)", err.msg);
     fprintf(stderr, "table of %d x %d points (%s, %ld MPC fallbacks) written to %s and %s\n",
             t->n, t->m, a->type == SWIM_TABLE_Q15 ? "q15" : "float", t->fallbacks, a->out, csv);
     return SWIM_EXIT_OK;
@@ -153,11 +177,17 @@ int swim_cmd_export(int argc, char **argv)
     rc = !sc || !t || !v ? swim_cli_error(cmd, SWIM_EXIT_RUN, "out of memory") : SWIM_EXIT_OK;
     if (rc == SWIM_EXIT_OK)
         rc = swim_cli_load(cmd, &a.in, sc);
+    swim_outfile out[2];
+    int opened = rc == SWIM_EXIT_OK && (rc = open_outputs(cmd, &a, out)) == SWIM_EXIT_OK;
     swim_map map;
     if (rc == SWIM_EXIT_OK && (rc = swim_cli_obtain_map(cmd, sc, a.map_path, &map)) == SWIM_EXIT_OK) {
         if ((rc = make_table(cmd, &a, sc, &map, t, v)) == SWIM_EXIT_OK)
-            rc = write_table(cmd, &a, sc, &map, t, v);
+            rc = write_table(cmd, &a, sc, &map, t, v, out);
         swim_map_free(&map);
+    }
+    if (opened && rc != SWIM_EXIT_OK) {
+        swim_outfile_abort(&out[0]);
+        swim_outfile_abort(&out[1]);
     }
     free(sc);
     free(t);

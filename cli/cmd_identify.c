@@ -27,8 +27,8 @@ static const char *const help =
     "      --cycles N     cycles per validation sequence (default 300)\n"
     "      --seed S       seed of the random sequences (default 1)\n"
     "  -h, --help         this text\n\n"
-    "Exit 1 when a grid point did not converge (the map is written with the\n"
-    "point flagged, and loading it fails) or the model fails.\n";
+    "Exit 1 when a grid point did not converge (the map is not written: it\n"
+    "could not be loaded; an existing file stays as it was) or the model fails.\n";
 
 static double wall(void)
 {
@@ -118,13 +118,18 @@ int swim_cmd_identify(int argc, char **argv)
         swim_map_free(&map);
         return rc;
     }
+    swim_outfile out;
+    if (swim_outfile_open(&out, out_path, &err) != SWIM_OK)
+        return swim_cli_error(cmd, SWIM_EXIT_USAGE, "%s", err.msg);
     double t0 = wall();
     swim_status st = swim_map_build(&map, &sc.robot, sc.servo.amplitude, sc.servo.max_rate,
                                     &sc.map_grid, &sc.steady,
                                     isatty(2) ? swim_cli_progress : NULL, NULL);
     double t = wall() - t0;
-    if (st != SWIM_OK)
+    if (st != SWIM_OK) {
+        swim_outfile_abort(&out);
         return swim_cli_run_failed(cmd, st, 0);
+    }
     int n = map.n, total = n * n, conv = swim_map_converged_count(&map);
     long cyc = 0;
     int most = 0;
@@ -134,22 +139,27 @@ int swim_cmd_identify(int argc, char **argv)
         most = map.point[k].cycles > most ? map.point[k].cycles : most;
         worst = fmax(worst, map.point[k].residual);
     }
-    if (swim_map_write(out_path, &map, &err) != SWIM_OK) {
+    fprintf(stderr,
+            "map %dx%d (omega %.4g..%.4g rad/s), %s: %d/%d converged, %.2f cycles a "
+            "point (most %d), largest residual %.2g, %d h0 nodes, %.2f s\n",
+            n, n, sc.map_grid.omega_min, sc.map_grid.omega_max,
+            swim_steady_method_name(sc.steady.method), conv, total,
+            (double)cyc / total, most, worst, sc.map_grid.h0_points, t);
+    /* a map with unconverged points cannot be loaded: it replaces nothing */
+    if (conv < total) {
+        swim_outfile_abort(&out);
+        swim_map_free(&map);
+        return swim_cli_error(cmd, SWIM_EXIT_RUN,
+                              "%d points did not converge within %d cycles; %s not written",
+                              total - conv, sc.steady.max_cycles, out_path);
+    }
+    if (swim_map_write_to(&out, &map, &err) != SWIM_OK || swim_outfile_commit(&out, &err) != SWIM_OK) {
+        swim_outfile_abort(&out);
         swim_map_free(&map);
         return swim_cli_error(cmd, SWIM_EXIT_RUN, "%s", err.msg);
     }
-    fprintf(stderr,
-            "map %dx%d (omega %.4g..%.4g rad/s), %s: %d/%d converged, %.2f cycles a "
-            "point (most %d), largest residual %.2g, %d h0 nodes, %.2f s; written to %s\n",
-            n, n, sc.map_grid.omega_min, sc.map_grid.omega_max,
-            swim_steady_method_name(sc.steady.method), conv, total,
-            (double)cyc / total, most, worst, sc.map_grid.h0_points, t, out_path);
     rc = SWIM_EXIT_OK;
-    if (conv < total)
-        rc = swim_cli_error(cmd, SWIM_EXIT_RUN,
-                            "%d points did not converge within %d cycles (flagged in %s)",
-                            total - conv, sc.steady.max_cycles, out_path);
-    else if (do_validate)
+    if (do_validate)
         rc = validate(cmd, &map, &sc, (int)cycles, (unsigned long)seed);
     swim_map_free(&map);
     return rc;

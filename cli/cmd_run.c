@@ -44,39 +44,43 @@ static const char *const help =
 enum { COL_T, COL_HEADING, COL_REF, COL_W1, COL_W2, NCOL };
 
 typedef struct {
-    FILE *traj, *cycles;
+    swim_outfile *traj, *cycles;
     swim_trace *trace;
     double *col[NCOL];
     int n, cap, oom;
+    swim_error write_error; /* why the run was stopped, when a write failed */
 } run_sink;
 
 static void on_sample(void *user, const swim_sample *s)
 {
     run_sink *k = user;
-    swim_csv_trajectory_row(k->traj, s);
+    swim_csv_trajectory_row(k->traj->f, s);
     swim_trace_add(k->trace, s);
 }
 
-static void on_cycle(void *user, const swim_loop_cycle *c)
+/* A cycle's row; a failed write (a full disk, a size limit) stops the run. */
+static int on_cycle(void *user, const swim_loop_cycle *c)
 {
     run_sink *k = user;
-    fprintf(k->cycles, "%d,%.10g,%.10g,%.10g,%.10g,%.10g,%.10g,%.10g,%.10g,%d,%.1f,%s", c->k,
+    fprintf(k->cycles->f, "%d,%.10g,%.10g,%.10g,%.10g,%.10g,%.10g,%.10g,%.10g,%d,%.1f,%s", c->k,
             c->t, c->x, c->y, c->heading_meas, c->heading_ref, c->heading_err, c->omega1,
             c->omega2, c->target, c->solve_us, c->status);
     const swim_estimate *e = &c->estimate;
     if (c->estimating)
-        fprintf(k->cycles, ",%.6g,%.6g,%.6g,%.6g,%.6g,%.6g\n", e->current_x, e->current_y,
+        fprintf(k->cycles->f, ",%.6g,%.6g,%.6g,%.6g,%.6g,%.6g\n", e->current_x, e->current_y,
                 e->turn_scale, e->turn_offset * 180 / M_PI, e->speed_scale,
                 e->heading_bias * 180 / M_PI);
     else
-        fputs(",,,,,,\n", k->cycles);
+        fputs(",,,,,,\n", k->cycles->f);
+    if (!swim_outfile_ok(k->traj, &k->write_error) || !swim_outfile_ok(k->cycles, &k->write_error))
+        return 1;
     if (k->n == k->cap) {
         int cap = k->cap ? 2 * k->cap : 256;
         for (int j = 0; j < NCOL; j++) {
             double *grown = realloc(k->col[j], sizeof(double) * cap);
             if (!grown) {
                 k->oom = 1;
-                return;
+                return 0;
             }
             k->col[j] = grown;
         }
@@ -88,6 +92,7 @@ static void on_cycle(void *user, const swim_loop_cycle *c)
     k->col[COL_W1][k->n] = c->omega1;
     k->col[COL_W2][k->n] = c->omega2;
     k->n++;
+    return 0;
 }
 
 static double wall(void)
@@ -155,13 +160,9 @@ static void summarise(const swim_scenario *sc, const run_course *rc, const swim_
     sum->max_rss_kb = getrusage(RUSAGE_SELF, &ru) == 0 ? ru.ru_maxrss : -1;
 }
 
-static int write_plot(const char *cmd, const char *path, const swim_scenario *sc,
-                      const run_sink *sink, const char *controller)
+static void write_plot(FILE *f, const swim_scenario *sc, const run_sink *sink,
+                       const char *controller)
 {
-    swim_error err;
-    swim_outfile f_svg;
-    if (swim_outfile_open(&f_svg, path, &err) != SWIM_OK)
-        return swim_cli_error(cmd, SWIM_EXIT_RUN, "%s", err.msg);
     double wx[SWIM_ROUTE_MAX], wy[SWIM_ROUTE_MAX];
     for (int i = 0; i < sc->n_waypoints; i++) {
         wx[i] = sc->waypoint[i].x;
@@ -172,10 +173,7 @@ static int write_plot(const char *cmd, const char *path, const swim_scenario *sc
                         sink->col[COL_W1], sink->col[COL_W2], sink->n};
     char title[400];
     snprintf(title, sizeof title, "swim run %s (%s)", sc->path, controller);
-    swim_plot_run(f_svg.f, &rp, title);
-    if (swim_outfile_commit(&f_svg, &err) != SWIM_OK)
-        return swim_cli_error(cmd, SWIM_EXIT_RUN, "%s", err.msg);
-    return SWIM_EXIT_OK;
+    swim_plot_run(f, &rp, title);
 }
 
 /* Why a run that did not complete stopped, in a few words. */
@@ -209,39 +207,63 @@ static void say_done(const swim_run_summary *sum, const char *why, int planned, 
             sum->crosstrack_rms_m, sum->solve_us_median, sum->fallbacks, dir);
 }
 
-typedef struct {
-    char traj[1100], cycles[1100], summary[1100], svg[1100];
-} run_paths;
+enum { OUT_TRAJ, OUT_CYCLES, OUT_SUMMARY, OUT_PLOT, NOUT };
 
-/* Swims the course with the controller ready, writes every output and
- * returns the exit code. */
-static int swim_and_write(const char *cmd, swim_scenario *sc, swim_controller *ctrl,
-                          const swim_turn_table *table, const char *dir, double t_wall)
+/* Opens the run's four outputs in dir (made if missing), all or none. */
+static int open_outputs(const char *cmd, const char *dir, swim_outfile *out)
 {
+    static const char *const names[NOUT] = {"trajectory.csv", "cycles.csv", "summary.json",
+                                            "plot.svg"};
+    if (!*dir)
+        return swim_cli_error(cmd, SWIM_EXIT_USAGE, "-d needs a folder name");
     if (swim_cli_make_dirs(dir) != 0)
         return swim_cli_error(cmd, SWIM_EXIT_USAGE, "%s: cannot make the folder: %s", dir,
                               strerror(errno));
-    run_paths p;
-    snprintf(p.traj, sizeof p.traj, "%s/trajectory.csv", dir);
-    snprintf(p.cycles, sizeof p.cycles, "%s/cycles.csv", dir);
-    snprintf(p.summary, sizeof p.summary, "%s/summary.json", dir);
-    snprintf(p.svg, sizeof p.svg, "%s/plot.svg", dir);
-    swim_error err;
-    swim_outfile f_traj, f_cyc;
-    if (swim_outfile_open(&f_traj, p.traj, &err) != SWIM_OK)
-        return swim_cli_error(cmd, SWIM_EXIT_USAGE, "%s", err.msg);
-    if (swim_outfile_open(&f_cyc, p.cycles, &err) != SWIM_OK) {
-        swim_outfile_abort(&f_traj);
-        return swim_cli_error(cmd, SWIM_EXIT_USAGE, "%s", err.msg);
+    for (int i = 0; i < NOUT; i++) {
+        char path[SWIM_OUTFILE_PATH];
+        swim_error err;
+        if ((size_t)snprintf(path, sizeof path, "%s/%s", dir, names[i]) >= sizeof path ||
+            swim_outfile_open(&out[i], path, &err) != SWIM_OK) {
+            for (int j = 0; j < i; j++)
+                swim_outfile_abort(&out[j]);
+            if ((size_t)snprintf(path, sizeof path, "%s/%s", dir, names[i]) >= sizeof path)
+                return swim_cli_error(cmd, SWIM_EXIT_USAGE, "%s: path too long", dir);
+            return swim_cli_error(cmd, SWIM_EXIT_USAGE, "%s", err.msg);
+        }
     }
-    swim_csv_trajectory_header(f_traj.f);
+    return SWIM_EXIT_OK;
+}
+
+static void abort_outputs(swim_outfile *out)
+{
+    for (int i = 0; i < NOUT; i++)
+        swim_outfile_abort(&out[i]);
+}
+
+static void free_sink(run_sink *sink)
+{
+    free(sink->trace);
+    for (int j = 0; j < NCOL; j++)
+        free(sink->col[j]);
+}
+
+/* Swims the course with the controller ready, writes every output (all
+ * four committed together, or none) and returns the exit code. */
+static int swim_and_write(const char *cmd, swim_scenario *sc, swim_controller *ctrl,
+                          const swim_turn_table *table, const char *dir, double t_wall)
+{
+    swim_outfile out[NOUT];
+    int rc_exit = open_outputs(cmd, dir, out);
+    if (rc_exit != SWIM_EXIT_OK)
+        return rc_exit;
+    swim_csv_trajectory_header(out[OUT_TRAJ].f);
     fputs("k,t,x,y,heading_meas,heading_ref,heading_err,omega1,omega2,wp_index,solve_us,"
           "status,est_current_x,est_current_y,est_turn_scale,est_turn_offset_deg,"
-          "est_speed_scale,est_heading_bias_deg\n", f_cyc.f);
-    run_sink sink = {f_traj.f, f_cyc.f, malloc(sizeof(swim_trace)), {NULL}, 0, 0, 0};
+          "est_speed_scale,est_heading_bias_deg\n", out[OUT_CYCLES].f);
+    run_sink sink = {&out[OUT_TRAJ], &out[OUT_CYCLES], malloc(sizeof(swim_trace)), {NULL},
+                     0, 0, 0, {{0}}};
     if (!sink.trace) {
-        swim_outfile_abort(&f_traj);
-        swim_outfile_abort(&f_cyc);
+        abort_outputs(out);
         return swim_cli_error(cmd, SWIM_EXIT_RUN, "out of memory");
     }
     swim_trace_init(sink.trace);
@@ -251,9 +273,8 @@ static int swim_and_write(const char *cmd, swim_scenario *sc, swim_controller *c
     swim_status tst = swim_cli_time_figures(sc, rc.planned ? NULL : &rc.route, table, &times[0],
                                             &times[1]);
     if (tst != SWIM_OK) {
-        swim_outfile_abort(&f_traj);
-        swim_outfile_abort(&f_cyc);
-        free(sink.trace);
+        abort_outputs(out);
+        free_sink(&sink);
         return swim_cli_run_failed(cmd, tst, 0);
     }
     swim_loop_config cfg;
@@ -264,36 +285,37 @@ static int swim_and_write(const char *cmd, swim_scenario *sc, swim_controller *c
     swim_loop_result res;
     swim_status st = swim_loop_run(&cfg, ctrl, &rc.course, &res);
     t_wall = wall() - t_wall;
+    if (st == SWIM_ERR_STOPPED || sink.oom) { /* nothing half-written is kept */
+        abort_outputs(out);
+        free_sink(&sink);
+        return sink.oom ? swim_cli_error(cmd, SWIM_EXIT_RUN, "out of memory recording the cycles")
+                        : swim_cli_error(cmd, SWIM_EXIT_RUN, "%s", sink.write_error.msg);
+    }
 
-    /* Whatever happened, what was swum is written; the summary says how it ended. */
+    /* The model failing is an outcome of the run: what was swum is kept
+     * and the summary says how it ended. */
     char failure[300] = "";
     if (st != SWIM_OK)
         snprintf(failure, sizeof failure, "the model failed at t = %.6g s: %s", res.time,
                  swim_status_string(st));
     swim_run_summary sum;
     summarise(sc, &rc, ctrl, times, &res, failure, t_wall, &sum);
-    int rc_exit = SWIM_EXIT_OK;
-    if (sink.oom)
-        rc_exit = swim_cli_error(cmd, SWIM_EXIT_RUN, "out of memory recording the cycles");
-    if (swim_outfile_commit(&f_traj, &err) != SWIM_OK ||
-        swim_outfile_commit(&f_cyc, &err) != SWIM_OK)
-        rc_exit = swim_cli_error(cmd, SWIM_EXIT_RUN, "%s", err.msg);
-    if (write_plot(cmd, p.svg, sc, &sink, sum.controller) != SWIM_EXIT_OK)
-        rc_exit = SWIM_EXIT_RUN;
-    if (swim_summary_write(p.summary, &sum, &err) != SWIM_OK)
-        rc_exit = swim_cli_error(cmd, SWIM_EXIT_RUN, "%s", err.msg);
+    write_plot(out[OUT_PLOT].f, sc, &sink, sum.controller);
+    swim_error err;
+    swim_outfile *all[NOUT] = {&out[0], &out[1], &out[2], &out[3]};
+    if (swim_summary_write(out[OUT_SUMMARY].f, out[OUT_SUMMARY].path, &sum, &err) != SWIM_OK ||
+        swim_outfile_commit_all(all, NOUT, &err) != SWIM_OK) {
+        abort_outputs(out);
+        free_sink(&sink);
+        return swim_cli_error(cmd, SWIM_EXIT_RUN, "%s (no output changed)", err.msg);
+    }
+    free_sink(&sink);
     char why[300];
     why_stopped(&res, &sc->run, why, sizeof why);
     if (st != SWIM_OK)
-        rc_exit = swim_cli_error(cmd, SWIM_EXIT_RUN, "%s (outputs so far in %s)", failure, dir);
-    else
-        say_done(&sum, why, rc.planned, dir);
-    if (rc_exit == SWIM_EXIT_OK && res.stop != SWIM_STOP_COMPLETED)
-        rc_exit = SWIM_EXIT_INCOMPLETE;
-    free(sink.trace);
-    for (int j = 0; j < NCOL; j++)
-        free(sink.col[j]);
-    return rc_exit;
+        return swim_cli_error(cmd, SWIM_EXIT_RUN, "%s (outputs so far in %s)", failure, dir);
+    say_done(&sum, why, rc.planned, dir);
+    return res.stop == SWIM_STOP_COMPLETED ? SWIM_EXIT_OK : SWIM_EXIT_INCOMPLETE;
 }
 
 static int parse_options(int argc, char **argv, swim_cli_input *in, const char **dir,

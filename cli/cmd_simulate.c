@@ -24,25 +24,28 @@ static const char *const help =
 /* Where the run's samples and cycles go: the CSV, the plot's trace, and
  * the last two cycles for the summary. */
 typedef struct {
-    FILE *csv;
+    swim_outfile *csv;
     swim_trace *trace;
     swim_cycle last, prev;
     long cycles;
+    swim_error write_error;
 } sink;
 
 static void on_sample(void *user, const swim_sample *s)
 {
     sink *k = user;
-    swim_csv_trajectory_row(k->csv, s);
+    swim_csv_trajectory_row(k->csv->f, s);
     swim_trace_add(k->trace, s);
 }
 
-static void on_cycle(void *user, const swim_cycle *c)
+/* A failed write (a full disk, a size limit) stops the run. */
+static int on_cycle(void *user, const swim_cycle *c)
 {
     sink *k = user;
     k->prev = k->last;
     k->last = *c;
     k->cycles++;
+    return !swim_outfile_ok(k->csv, &k->write_error);
 }
 
 static double wall_seconds(void)
@@ -116,23 +119,35 @@ int swim_cmd_simulate(int argc, char **argv)
     if (rc != SWIM_EXIT_OK)
         return rc;
 
+    if (sc.n_waypoints > 0 && !sc.gait_given)
+        return swim_cli_error(cmd, SWIM_EXIT_USAGE,
+                              "%s has [waypoints] and no [gait]: simulate swims a gait open "
+                              "loop; use swim run for the waypoints",
+                              sc.path);
+    /* every output opened before the work: a bad path costs nothing */
     swim_error err;
-    swim_outfile csv_out = {0};
-    FILE *csv = stdout;
-    if (out_path) {
-        if (swim_outfile_open(&csv_out, out_path, &err) != SWIM_OK)
+    swim_outfile csv_out, svg;
+    int n_out = 1;
+    if (swim_outfile_open(&csv_out, out_path ? out_path : "-", &err) != SWIM_OK)
+        return swim_cli_error(cmd, SWIM_EXIT_USAGE, "%s", err.msg);
+    if (svg_path) {
+        if (swim_outfile_open(&svg, svg_path, &err) != SWIM_OK) {
+            swim_outfile_abort(&csv_out);
             return swim_cli_error(cmd, SWIM_EXIT_USAGE, "%s", err.msg);
-        csv = csv_out.f;
+        }
+        n_out = 2;
     }
+    swim_outfile *all[2] = {&csv_out, &svg};
     swim_trace *trace = malloc(sizeof *trace);
     if (!trace) {
-        swim_outfile_abort(&csv_out);
+        for (int i = 0; i < n_out; i++)
+            swim_outfile_abort(all[i]);
         return swim_cli_error(cmd, SWIM_EXIT_RUN, "out of memory");
     }
     swim_trace_init(trace);
-    swim_csv_trajectory_header(csv);
+    swim_csv_trajectory_header(csv_out.f);
 
-    sink k = {.csv = csv, .trace = trace};
+    sink k = {.csv = &csv_out, .trace = trace};
     swim_observer obs = {.on_sample = on_sample, .on_cycle = on_cycle, .user = &k};
     swim_sim sim;
     double t_wall = wall_seconds();
@@ -143,32 +158,22 @@ int swim_cmd_simulate(int argc, char **argv)
     swim_sim_free(&sim); /* its counts and time stay readable */
     t_wall = wall_seconds() - t_wall;
     if (st != SWIM_OK) {
-        swim_outfile_abort(&csv_out);
+        for (int i = 0; i < n_out; i++)
+            swim_outfile_abort(all[i]);
         free(trace);
+        if (st == SWIM_ERR_STOPPED)
+            return swim_cli_error(cmd, SWIM_EXIT_RUN, "%s", k.write_error.msg);
         return swim_cli_run_failed(cmd, st, swim_sim_time(&sim));
     }
-    rc = SWIM_EXIT_OK;
     if (svg_path) {
-        swim_outfile svg;
-        if (swim_outfile_open(&svg, svg_path, &err) != SWIM_OK) {
-            rc = swim_cli_error(cmd, SWIM_EXIT_USAGE, "%s", err.msg);
-        } else {
-            char title[400];
-            snprintf(title, sizeof title, "swim simulate %s", sc.path);
-            swim_plot_trajectory(svg.f, trace, title);
-            if (swim_outfile_commit(&svg, &err) != SWIM_OK)
-                rc = swim_cli_error(cmd, SWIM_EXIT_RUN, "%s", err.msg);
-        }
+        char title[400];
+        snprintf(title, sizeof title, "swim simulate %s", sc.path);
+        swim_plot_trajectory(svg.f, trace, title);
     }
     free(trace);
-    if (out_path) {
-        if (rc != SWIM_EXIT_OK)
-            swim_outfile_abort(&csv_out);
-        else if (swim_outfile_commit(&csv_out, &err) != SWIM_OK)
-            return swim_cli_error(cmd, SWIM_EXIT_RUN, "%s", err.msg);
-    } else if (fflush(stdout) != 0) {
-        return swim_cli_error(cmd, SWIM_EXIT_RUN, "writing standard output failed");
-    }
+    if (swim_outfile_commit_all(all, n_out, &err) != SWIM_OK)
+        return swim_cli_error(cmd, SWIM_EXIT_RUN, "%s (no output changed)", err.msg);
+    rc = SWIM_EXIT_OK;
     if (rc == SWIM_EXIT_OK)
         summary(&sim, &k.last, k.cycles > 1 ? &k.prev : NULL, t_wall);
     return rc;

@@ -38,7 +38,7 @@ typedef struct {
     swim_cycle last, prev;
 } figures;
 
-static void on_cycle(void *user, const swim_cycle *c)
+static int on_cycle(void *user, const swim_cycle *c)
 {
     figures *f = user;
     f->prev = f->last;
@@ -52,6 +52,7 @@ static void on_cycle(void *user, const swim_cycle *c)
         f->heading_sum += c->theta_mean;
         f->steady_cycles++;
     }
+    return 0;
 }
 
 static void on_sample(void *user, const swim_sample *s)
@@ -125,18 +126,11 @@ static int write_csv(FILE *f, const point *pts, int n)
     return ferror(f) ? -1 : 0;
 }
 
-static int write_svg(const char *cmd, const char *path, const char *param,
-                     const point *pts, int n)
+static int write_svg(FILE *f, const char *param, const point *pts, int n)
 {
-    swim_error err;
-    swim_outfile of;
-    if (swim_outfile_open(&of, path, &err) != SWIM_OK)
-        return swim_cli_error(cmd, SWIM_EXIT_USAGE, "%s", err.msg);
     double *buf = malloc(sizeof(double) * n * 6);
-    if (!buf) {
-        swim_outfile_abort(&of);
-        return swim_cli_error(cmd, SWIM_EXIT_RUN, "out of memory");
-    }
+    if (!buf)
+        return -1;
     const double *series[5];
     for (int i = 0; i < n; i++) {
         buf[i] = pts[i].value;
@@ -151,11 +145,9 @@ static int write_svg(const char *cmd, const char *path, const char *param,
     };
     char title[300];
     snprintf(title, sizeof title, "swim sweep %s", param);
-    swim_plot_sweep(of.f, title, param, buf, n, series, labels, 5);
+    swim_plot_sweep(f, title, param, buf, n, series, labels, 5);
     free(buf);
-    if (swim_outfile_commit(&of, &err) != SWIM_OK)
-        return swim_cli_error(cmd, SWIM_EXIT_RUN, "%s", err.msg);
-    return SWIM_EXIT_OK;
+    return 0;
 }
 
 typedef struct {
@@ -232,21 +224,40 @@ static int load_values(const char *cmd, const sweep_args *a, point *pts, swim_sc
     return SWIM_EXIT_OK;
 }
 
-static int write_outputs(const char *cmd, const sweep_args *a, const point *pts)
+/* The CSV (or standard output) and the plot, opened before the work. */
+static int open_outputs(const char *cmd, const sweep_args *a, swim_outfile *out, int *n_out)
+{
+    swim_error err;
+    *n_out = 0;
+    if (swim_outfile_open(&out[0], a->out_path ? a->out_path : "-", &err) != SWIM_OK)
+        return swim_cli_error(cmd, SWIM_EXIT_USAGE, "%s", err.msg);
+    *n_out = 1;
+    if (a->svg_path) {
+        if (swim_outfile_open(&out[1], a->svg_path, &err) != SWIM_OK) {
+            swim_outfile_abort(&out[0]);
+            *n_out = 0;
+            return swim_cli_error(cmd, SWIM_EXIT_USAGE, "%s", err.msg);
+        }
+        *n_out = 2;
+    }
+    return SWIM_EXIT_OK;
+}
+
+static int write_outputs(const char *cmd, const sweep_args *a, const point *pts,
+                         swim_outfile *out, int n_out)
 {
     swim_error err;
     int n = (int)a->steps;
-    if (a->out_path) {
-        swim_outfile of;
-        if (swim_outfile_open(&of, a->out_path, &err) != SWIM_OK)
-            return swim_cli_error(cmd, SWIM_EXIT_USAGE, "%s", err.msg);
-        write_csv(of.f, pts, n);
-        if (swim_outfile_commit(&of, &err) != SWIM_OK)
-            return swim_cli_error(cmd, SWIM_EXIT_RUN, "%s", err.msg);
-    } else if (write_csv(stdout, pts, n) != 0 || fflush(stdout) != 0) {
-        return swim_cli_error(cmd, SWIM_EXIT_RUN, "writing standard output failed");
+    swim_outfile *all[2] = {&out[0], &out[1]};
+    if (write_csv(out[0].f, pts, n) != 0 || (n_out > 1 && write_svg(out[1].f, a->param, pts, n) != 0)) {
+        for (int i = 0; i < n_out; i++)
+            swim_outfile_abort(all[i]);
+        return swim_cli_error(cmd, SWIM_EXIT_RUN, "%s: write failed (no output changed)",
+                              a->out_path ? a->out_path : "standard output");
     }
-    return a->svg_path ? write_svg(cmd, a->svg_path, a->param, pts, n) : SWIM_EXIT_OK;
+    if (swim_outfile_commit_all(all, n_out, &err) != SWIM_OK)
+        return swim_cli_error(cmd, SWIM_EXIT_RUN, "%s (no output changed)", err.msg);
+    return SWIM_EXIT_OK;
 }
 
 int swim_cmd_sweep(int argc, char **argv)
@@ -264,6 +275,10 @@ int swim_cmd_sweep(int argc, char **argv)
         rc = swim_cli_error(cmd, SWIM_EXIT_RUN, "out of memory");
     if (rc == SWIM_EXIT_OK)
         rc = load_values(cmd, &a, pts, sc, assign);
+    swim_outfile out[2];
+    int n_out = 0;
+    if (rc == SWIM_EXIT_OK)
+        rc = open_outputs(cmd, &a, out, &n_out);
     if (rc == SWIM_EXIT_OK) {
 #pragma omp parallel for schedule(dynamic)
         for (long i = 0; i < n; i++)
@@ -275,7 +290,10 @@ int swim_cmd_sweep(int argc, char **argv)
                                     swim_status_string(pts[i].status));
     }
     if (rc == SWIM_EXIT_OK)
-        rc = write_outputs(cmd, &a, pts);
+        rc = write_outputs(cmd, &a, pts, out, n_out);
+    else
+        for (int i = 0; i < n_out; i++)
+            swim_outfile_abort(&out[i]);
     free(pts);
     free(sc);
     free(assign);

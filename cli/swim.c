@@ -1,4 +1,5 @@
 /* swim: the swimctl command line, git style (swim COMMAND ...). */
+#include <errno.h>
 #include <gsl/gsl_errno.h>
 #include <stdio.h>
 #include <string.h>
@@ -31,11 +32,26 @@ static void usage(FILE *f)
           "not completed (swim run)\n", f);
 }
 
+/* Whatever went to standard output must have arrived (a full disk behind
+ * a redirection, a closed pipe): a command that wrote it fails if not. */
+static int finish(int rc)
+{
+    errno = 0;
+    int failed = fflush(stdout) != 0 || ferror(stdout);
+    if (failed && (rc == SWIM_EXIT_OK || rc == SWIM_EXIT_INCOMPLETE)) {
+        fprintf(stderr, "swim: writing standard output failed: %s\n",
+                strerror(errno ? errno : EIO));
+        return SWIM_EXIT_RUN;
+    }
+    return rc;
+}
+
 int main(int argc, char **argv)
 {
     /* GSL's default handler aborts (on a failed allocation); the library
      * reports statuses, and this program turns them into messages. */
     gsl_set_error_handler_off();
+    swim_outfile_guard();
     if (argc < 2) {
         usage(stderr);
         return SWIM_EXIT_USAGE;
@@ -47,7 +63,7 @@ int main(int argc, char **argv)
     }
     for (size_t i = 0; i < sizeof commands / sizeof commands[0]; i++)
         if (strcmp(argv[1], commands[i].name) == 0)
-            return commands[i].run(argc - 1, argv + 1);
+            return finish(commands[i].run(argc - 1, argv + 1));
     fprintf(stderr, "swim: unknown command '%s' (see swim --help)\n", argv[1]);
     return SWIM_EXIT_USAGE;
 }

@@ -236,8 +236,10 @@ swim_status swim_loop_run(const swim_loop_config *cfg, swim_controller *ctrl,
         rec.estimate = out->stats.estimate;
         if (!done)
             tally_cycle(&t, &rec, out);
-        if (cfg->on_cycle)
-            cfg->on_cycle(cfg->user, &rec);
+        if (cfg->on_cycle && cfg->on_cycle(cfg->user, &rec)) {
+            st = SWIM_ERR_STOPPED;
+            break;
+        }
     }
     if (out->completed && out->stop == SWIM_STOP_MAX_TIME)
         out->stop = SWIM_STOP_COMPLETED; /* max_time came during the hold */

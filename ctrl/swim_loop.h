@@ -75,7 +75,7 @@ typedef struct {
     swim_pose start;
     swim_loop_settings set;
     swim_observer observer;         /* trajectory samples (may be empty) */
-    void (*on_cycle)(void *user, const swim_loop_cycle *c);
+    int (*on_cycle)(void *user, const swim_loop_cycle *c); /* nonzero: stop (SWIM_ERR_STOPPED) */
     void *user;
 } swim_loop_config;
 

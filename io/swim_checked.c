@@ -42,6 +42,12 @@ swim_status swim_error_at(swim_error *err, const char *name, int line, const cha
     return SWIM_ERR_INVALID;
 }
 
+void swim_checked_write_to(FILE *f, const char *text, size_t size)
+{
+    fwrite(text, 1, size, f);
+    fprintf(f, "%s%016" PRIx64 "\n", CHECKSUM_PREFIX, swim_fnv1a64(text, size));
+}
+
 swim_status swim_checked_write(const char *path, const char *text, size_t size,
                                swim_error *err)
 {
@@ -49,8 +55,7 @@ swim_status swim_checked_write(const char *path, const char *text, size_t size,
     swim_status st = swim_outfile_open(&of, path, err);
     if (st != SWIM_OK)
         return st;
-    fwrite(text, 1, size, of.f);
-    fprintf(of.f, "%s%016" PRIx64 "\n", CHECKSUM_PREFIX, swim_fnv1a64(text, size));
+    swim_checked_write_to(of.f, text, size);
     return swim_outfile_commit(&of, err);
 }
 

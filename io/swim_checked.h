@@ -24,7 +24,9 @@ uint64_t swim_fnv1a64_more(uint64_t h, const char *p, size_t n);
 swim_status swim_error_at(swim_error *err, const char *name, int line, const char *fmt, ...)
     __attribute__((format(printf, 4, 5)));
 
-/* Writes text and its checksum line to path, whole or not at all. */
+/* Writes text and its checksum line to f. */
+void swim_checked_write_to(FILE *f, const char *text, size_t size);
+/* The same to path, whole or not at all. */
 swim_status swim_checked_write(const char *path, const char *text, size_t size,
                                swim_error *err);
 

@@ -105,17 +105,26 @@ uint64_t swim_map_checksum(const swim_map *map)
     return h;
 }
 
-swim_status swim_map_write(const char *path, const swim_map *map, swim_error *err)
+swim_status swim_map_write_to(swim_outfile *of, const swim_map *map, swim_error *err)
 {
     size_t size;
     char *buf = to_memory(write_body, map, &size);
     if (!buf) {
-        swim_error_set(err, path, NULL, NULL, "out of memory");
+        swim_error_set(err, of->path, NULL, NULL, "out of memory");
         return SWIM_ERR_NOMEM;
     }
-    swim_status st = swim_checked_write(path, buf, size, err);
+    swim_checked_write_to(of->f, buf, size);
     free(buf);
-    return st;
+    return SWIM_OK;
+}
+
+swim_status swim_map_write(const char *path, const swim_map *map, swim_error *err)
+{
+    swim_outfile of;
+    swim_status st = swim_outfile_open(&of, path, err);
+    if (st == SWIM_OK && (st = swim_map_write_to(&of, map, err)) != SWIM_OK)
+        swim_outfile_abort(&of);
+    return st == SWIM_OK ? swim_outfile_commit(&of, err) : st;
 }
 
 /* ---- loading ------------------------------------------------------------ */

@@ -19,6 +19,7 @@
 
 #include "swim_ini.h"
 #include "swim_map.h"
+#include "swim_outfile.h"
 
 /* A hash of every parameter a map depends on: the key of a map cache. */
 uint64_t swim_map_params_hash(const swim_robot *robot, double amplitude,
@@ -28,7 +29,9 @@ uint64_t swim_map_params_hash(const swim_robot *robot, double amplitude,
 /* The checksum the file of this map has (firmware tables record it). */
 uint64_t swim_map_checksum(const swim_map *map);
 
-/* Written whole or not at all (temporary file, then rename). */
+/* Into an output opened by the caller (committed with the command's others). */
+swim_status swim_map_write_to(swim_outfile *of, const swim_map *map, swim_error *err);
+/* To path, whole or not at all. */
 swim_status swim_map_write(const char *path, const swim_map *map, swim_error *err);
 
 /* Loads and checks against the robot and servo the caller will use

@@ -5,7 +5,6 @@
 #include <math.h>
 #include <stdlib.h>
 
-#include "swim_outfile.h"
 
 /* The estimate and, under "sigma", its standard deviations, in the units
  * of cycles.csv. */
@@ -28,7 +27,7 @@ static void add_estimate(cJSON *o, const swim_estimate *e)
     cJSON_AddNumberToObject(est, "updates", (double)e->updates);
 }
 
-swim_status swim_summary_write(const char *path, const swim_run_summary *s,
+swim_status swim_summary_write(FILE *f, const char *path, const swim_run_summary *s,
                                swim_error *err)
 {
     cJSON *o = cJSON_CreateObject();
@@ -80,13 +79,8 @@ swim_status swim_summary_write(const char *path, const swim_run_summary *s,
         swim_error_set(err, path, NULL, NULL, "out of memory");
         return SWIM_ERR_NOMEM;
     }
-    swim_outfile of;
-    swim_status st = swim_outfile_open(&of, path, err);
-    if (st == SWIM_OK) {
-        fputs(text, of.f);
-        fputc('\n', of.f);
-        st = swim_outfile_commit(&of, err);
-    }
+    fputs(text, f);
+    fputc('\n', f);
     free(text);
-    return st;
+    return SWIM_OK;
 }

@@ -2,6 +2,8 @@
 #ifndef SWIM_SUMMARY_H
 #define SWIM_SUMMARY_H
 
+#include <stdio.h>
+
 #include "swim_estimator.h"
 #include "swim_ini.h"
 #include "swim_mpc.h"
@@ -26,7 +28,9 @@ typedef struct {
     long max_rss_kb;        /* peak resident memory of the process */
 } swim_run_summary;
 
-swim_status swim_summary_write(const char *path, const swim_run_summary *s,
+/* The summary as JSON to f (an output of the run's, committed with the
+ * others); path names it in messages. */
+swim_status swim_summary_write(FILE *f, const char *path, const swim_run_summary *s,
                                swim_error *err);
 
 #endif

@@ -10,6 +10,8 @@
 
 #include "swim_ini.h"
 #include "swim_params.h"
+#include <stdio.h>
+
 #include "swim_table_data.h"
 
 /* What the file records besides the values. */
@@ -22,10 +24,9 @@ typedef struct {
 } swim_table_meta;
 
 /* The values as swim_table_quantise made them (v->type says q15 or float). */
-swim_status swim_table_write_header(const char *path, const swim_table_values *v,
-                                    const swim_table_meta *meta, swim_error *err);
-swim_status swim_table_write_csv(const char *path, const swim_table_values *v,
-                                 const swim_table_meta *meta, swim_error *err);
+void swim_table_write_header(FILE *f, const swim_table_values *v, const swim_table_meta *meta);
+swim_status swim_table_write_csv(FILE *f, const swim_table_values *v,
+                                 const swim_table_meta *meta);
 
 /* .h or .csv by the name's ending. */
 swim_status swim_table_load(const char *path, const swim_robot *robot, const swim_servo *servo,

@@ -455,10 +455,10 @@ swim_status swim_sim_cycle(swim_sim *sim, double omega1, double omega2,
     c.theta_mean = sim->y[SWIM_S_QTHETA] / (sim->t - t0);
     sim->cycle_index++;
     sim->counts.cycles++;
-    if (obs && obs->on_cycle)
-        obs->on_cycle(obs->user, &c);
     if (out)
         *out = c;
+    if (obs && obs->on_cycle && obs->on_cycle(obs->user, &c))
+        return SWIM_ERR_STOPPED;
     return SWIM_OK;
 }
 

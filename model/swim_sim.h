@@ -65,7 +65,7 @@ typedef struct {
  * time (s) and the state there (SI units), with the flap that now opens. */
 typedef struct {
     void (*on_sample)(void *user, const swim_sample *s);
-    void (*on_cycle)(void *user, const swim_cycle *c);
+    int (*on_cycle)(void *user, const swim_cycle *c); /* nonzero: stop (SWIM_ERR_STOPPED) */
     void *user;
     void (*on_switch)(void *user, double t, const double *state, int open_flap);
 } swim_observer;

@@ -11,6 +11,7 @@
 
 #include "swim_fw.h"
 #include "swim_table_gen.h"
+#include "swim_outfile.h"
 #include "swim_table_io.h"
 
 #define A45 (45 * DEG)
@@ -45,7 +46,11 @@ static int setup(void **state)
     snprintf(header, sizeof header, "/tmp/swim_table_test_%d.h", (int)getpid());
     swim_table_meta meta = {"test", "map", 1, &paper, A45, 5.8, "mpc"};
     swim_error err;
-    if (swim_table_write_header(header, values, &meta, &err) != SWIM_OK ||
+    swim_outfile of;
+    if (swim_outfile_open(&of, header, &err) != SWIM_OK)
+        return 1;
+    swim_table_write_header(of.f, values, &meta);
+    if (swim_outfile_commit(&of, &err) != SWIM_OK ||
         swim_table_load(header, &paper, &servo, loaded, &err) != SWIM_OK)
         return 1;
     fwt = (swim_fw_table_q15){9, 5, (uint8_t)swim_table_shift(5), loaded->q1, loaded->q2};
@@ -266,7 +271,10 @@ static void table_files_refuse_edits_and_other_robots(void **state)
     char csv[80];
     snprintf(csv, sizeof csv, "%s.csv", header);
     swim_table_meta meta = {"test", "map", 1, &paper, A45, 5.8, "mpc"};
-    assert_int_equal(swim_table_write_csv(csv, values, &meta, &err), SWIM_OK);
+    swim_outfile of;
+    assert_int_equal(swim_outfile_open(&of, csv, &err), SWIM_OK);
+    assert_int_equal(swim_table_write_csv(of.f, values, &meta), SWIM_OK);
+    assert_int_equal(swim_outfile_commit(&of, &err), SWIM_OK);
     assert_int_equal(swim_table_load(csv, &paper, &servo, t, &err), SWIM_OK);
     assert_int_equal(t->n * t->m, 45);
     assert_memory_equal(t->q1, loaded->q1, 45 * sizeof(int16_t));
