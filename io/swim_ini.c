@@ -48,7 +48,29 @@ void swim_ini_free(swim_ini *ini)
     for (size_t i = 0; i < ini->count; i++)
         entry_free(&ini->entry[i]);
     free(ini->entry);
+    free(ini->file);
     swim_ini_init(ini);
+}
+
+void swim_ini_place(const char *name, int line, char *buf, size_t size)
+{
+    char num[24] = "";
+    if (line > 0)
+        snprintf(num, sizeof num, ":%d", line);
+    size_t n = strlen(name), room = size - strlen(num) - 1;
+    if (n > room && room > 3) /* keep the name's end and the line */
+        snprintf(buf, size, "...%s%s", name + n - (room - 3), num);
+    else
+        snprintf(buf, size, "%.*s%s", (int)(room < n ? room : n), name, num);
+}
+
+void swim_ini_where(const swim_ini_entry *e, char *buf, size_t size)
+{
+    if (e->from_override)
+        snprintf(buf, size, "-s %.*s.%.*s", (int)(size / 2 - 4), e->section,
+                 (int)(size / 2 - 4), e->key);
+    else
+        swim_ini_place(e->file ? e->file : "?", e->line, buf, size);
 }
 
 static char *dup_str(const char *s)
@@ -61,8 +83,10 @@ static char *dup_str(const char *s)
 }
 
 static swim_status append(swim_ini *ini, const char *section, const char *key,
-                          const char *value, const char *origin, int override)
+                          const char *value, int line, int override)
 {
+    if (ini->count >= SWIM_INI_MAX_ENTRIES)
+        return SWIM_ERR_INVALID;
     if (ini->count == ini->capacity) {
         size_t cap = ini->capacity ? 2 * ini->capacity : 32;
         swim_ini_entry *e = realloc(ini->entry, cap * sizeof *e);
@@ -79,7 +103,8 @@ static swim_status append(swim_ini *ini, const char *section, const char *key,
         entry_free(e);
         return SWIM_ERR_NOMEM;
     }
-    snprintf(e->origin, sizeof e->origin, "%s", origin);
+    e->file = ini->file;
+    e->line = line;
     e->from_override = override;
     ini->count++;
     return SWIM_OK;
@@ -154,7 +179,7 @@ static int on_entry(void *user, const char *section, const char *key,
 {
     reader_state *r = user;
     char where[SWIM_ORIGIN_MAX];
-    snprintf(where, sizeof where, "%s:%d", r->name, r->line);
+    swim_ini_place(r->name, r->line, where, sizeof where);
     if (*section == '\0') {
         swim_error_set(r->err, where, NULL, NULL,
                        "key '%s' before any [section]", key);
@@ -162,21 +187,29 @@ static int on_entry(void *user, const char *section, const char *key,
         r->err_line = r->line;
         return 0;
     }
-    r->status = append(r->ini, section, key, value, where, 0);
+    r->status = append(r->ini, section, key, value, r->line, 0);
     if (r->status == SWIM_ERR_NOMEM)
         swim_error_set(r->err, where, NULL, NULL, "out of memory");
+    else if (r->status != SWIM_OK)
+        swim_error_set(r->err, where, NULL, NULL, "more than %d entries: this is no scenario",
+                       SWIM_INI_MAX_ENTRIES);
     return r->status == SWIM_OK;
 }
 
 static swim_status parse(swim_ini *ini, reader_state *r)
 {
-    snprintf(ini->file, sizeof ini->file, "%s", r->name);
+    free(ini->file);
+    ini->file = dup_str(r->name);
+    if (!ini->file) {
+        swim_error_set(r->err, "scenario", NULL, NULL, "out of memory");
+        return SWIM_ERR_NOMEM;
+    }
     int bad_line = ini_parse_stream(read_line, r, on_entry, r);
     char where[SWIM_ORIGIN_MAX];
-    snprintf(where, sizeof where, "%s:%d", r->name, r->line);
+    swim_ini_place(r->name, r->line, where, sizeof where);
     /* inih goes on after a malformed line: report whichever came first */
     if (bad_line != 0 && (r->status == SWIM_OK || bad_line < r->err_line)) {
-        snprintf(where, sizeof where, "%s:%d", r->name, bad_line);
+        swim_ini_place(r->name, bad_line, where, sizeof where);
         swim_error_set(r->err, where, NULL, NULL,
                        "malformed line (expected [section] or key = value)");
         return SWIM_ERR_INVALID;
@@ -197,18 +230,22 @@ static swim_status parse(swim_ini *ini, reader_state *r)
 
 swim_status swim_ini_read_file(swim_ini *ini, const char *path, swim_error *err)
 {
-    FILE *f = fopen(path, "rb");
+    int from_stdin = strcmp(path, "-") == 0;
+    FILE *f = from_stdin ? stdin : fopen(path, "rb");
+    char where[SWIM_ORIGIN_MAX];
+    swim_ini_place(path, 0, where, sizeof where);
     if (!f) {
-        swim_error_set(err, path, NULL, NULL, "cannot open: %s", strerror(errno));
+        swim_error_set(err, where, NULL, NULL, "cannot open: %s", strerror(errno));
         return SWIM_ERR_IO;
     }
     reader_state r = {path, f, NULL, 0, 0, 0, ini, err, SWIM_OK, 0};
     swim_status st = parse(ini, &r);
     if (st == SWIM_OK && ferror(f)) {
-        swim_error_set(err, path, NULL, NULL, "read error");
+        swim_error_set(err, where, NULL, NULL, "read error");
         st = SWIM_ERR_IO;
     }
-    fclose(f);
+    if (!from_stdin)
+        fclose(f);
     return st;
 }
 
@@ -253,8 +290,6 @@ swim_status swim_ini_override(swim_ini *ini, const char *assignment,
     trim(section);
     trim(key);
     trim(value);
-    char origin[SWIM_ORIGIN_MAX];
-    snprintf(origin, sizeof origin, "-s %s.%s", section, key);
     if (!*section || !*key) {
         swim_error_set(err, "-s", NULL, NULL,
                        "'%s' is not of the form section.key=value", assignment);
@@ -274,5 +309,10 @@ swim_status swim_ini_override(swim_ini *ini, const char *assignment,
         ini->entry[w++] = *e;
     }
     ini->count = w;
-    return append(ini, section, key, value, origin, 1);
+    swim_status st = append(ini, section, key, value, 0, 1);
+    if (st == SWIM_ERR_NOMEM)
+        swim_error_set(err, "-s", NULL, NULL, "out of memory");
+    else if (st != SWIM_OK)
+        swim_error_set(err, "-s", NULL, NULL, "more than %d entries", SWIM_INI_MAX_ENTRIES);
+    return st;
 }

@@ -10,8 +10,11 @@
 #include "swim_status.h"
 
 #define SWIM_INI_MAX_LINE 512
+#define SWIM_INI_MAX_ENTRIES 100000 /* more is no scenario: refused as it is read */
 #define SWIM_ERR_MSG 1536
-#define SWIM_ORIGIN_MAX (SWIM_INI_MAX_LINE + 300)
+/* "file:line" with the file name cut from the left to fit, or
+ * "-s section.key" */
+#define SWIM_ORIGIN_MAX 320
 
 typedef struct {
     char msg[SWIM_ERR_MSG];
@@ -27,21 +30,28 @@ void swim_error_vset(swim_error *e, const char *where, const char *section,
 
 typedef struct {
     char *section, *key, *value;
-    char origin[SWIM_ORIGIN_MAX]; /* "file:line" or "-s section.key" */
+    const char *file;       /* the swim_ini's file name */
+    int line;               /* in it; 0 for an override */
     int from_override;
 } swim_ini_entry;
 
 typedef struct {
     swim_ini_entry *entry;
     size_t count, capacity;
-    char file[256];         /* where the entries came from */
+    char *file;             /* where the entries came from ("-": standard input) */
 } swim_ini;
+
+/* Where an entry came from, for messages: "file:line" or "-s section.key". */
+void swim_ini_where(const swim_ini_entry *e, char *buf, size_t size);
+/* "name:line" (line 0: "name"), the name cut from the left to fit. */
+void swim_ini_place(const char *name, int line, char *buf, size_t size);
 
 void swim_ini_init(swim_ini *ini);
 void swim_ini_free(swim_ini *ini);
 
-/* Reads a whole file. Malformed lines, overlong lines, a missing file:
- * SWIM_ERR_INVALID (SWIM_ERR_IO for an unreadable file) and err says where. */
+/* Reads a whole file ("-": standard input). Malformed lines, overlong
+ * lines, too many entries, a missing file: SWIM_ERR_INVALID (SWIM_ERR_IO
+ * for an unreadable file) and err says where. */
 swim_status swim_ini_read_file(swim_ini *ini, const char *path, swim_error *err);
 /* The same for text in memory (tests, fuzzing); name is used in messages. */
 swim_status swim_ini_read_string(swim_ini *ini, const char *name,

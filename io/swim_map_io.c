@@ -190,7 +190,7 @@ static swim_status parse_row(reader *r, int line, char *text, swim_steady_cycle 
             *comma = '\0';
         double x;
         if (!swim_parse_double(p, &x))
-            return fail_at(r, line, "'%s' is not a finite number", p);
+            return fail_at(r, line, "'%s' is not a finite decimal number", p);
         if (k < NCOLS)
             v[k] = x;
         else

@@ -1,22 +1,64 @@
 /* Strict number parsing for user text. */
 #include "swim_number.h"
 
+#include <ctype.h>
 #include <errno.h>
 #include <math.h>
 #include <stdlib.h>
 
-int swim_parse_double(const char *s, double *out)
+/* The end of a decimal number at s ([+-] digits [. digits] [e [+-] digits],
+ * with a digit before or after the point), or NULL: no hex, inf or nan,
+ * one rule for every reader. */
+static const char *decimal_end(const char *s, int integer)
 {
-    char *end;
-    while (*s == ' ' || *s == '\t')
-        s++;
-    if (*s == '\0')
+    const char *p = s;
+    if (*p == '+' || *p == '-')
+        p++;
+    int digits = 0;
+    while (isdigit((unsigned char)*p))
+        p++, digits++;
+    if (!integer && *p == '.') {
+        p++;
+        while (isdigit((unsigned char)*p))
+            p++, digits++;
+    }
+    if (!digits)
+        return NULL;
+    if (!integer && (*p == 'e' || *p == 'E')) {
+        const char *q = p + 1;
+        if (*q == '+' || *q == '-')
+            q++;
+        if (!isdigit((unsigned char)*q))
+            return NULL;
+        while (isdigit((unsigned char)*q))
+            q++;
+        p = q;
+    }
+    return p;
+}
+
+/* s without the blanks around it; 0 if nothing but blanks or if the
+ * number does not end where the blanks begin. */
+static int whole(const char **s, int integer)
+{
+    while (**s == ' ' || **s == '\t')
+        (*s)++;
+    const char *end = decimal_end(*s, integer);
+    if (!end)
         return 0;
-    errno = 0;
-    double v = strtod(s, &end);
     while (*end == ' ' || *end == '\t')
         end++;
-    if (*end != '\0' || end == s || !isfinite(v) || errno == ERANGE)
+    return *end == '\0';
+}
+
+int swim_parse_double(const char *s, double *out)
+{
+    if (!whole(&s, 0))
+        return 0;
+    errno = 0;
+    double v = strtod(s, NULL);
+    /* an underflow is a small number, a fine value; an overflow is not one */
+    if (!isfinite(v))
         return 0;
     *out = v;
     return 1;
@@ -24,16 +66,11 @@ int swim_parse_double(const char *s, double *out)
 
 int swim_parse_int(const char *s, long min, long max, long *out)
 {
-    char *end;
-    while (*s == ' ' || *s == '\t')
-        s++;
-    if (*s == '\0')
+    if (!whole(&s, 1))
         return 0;
     errno = 0;
-    long v = strtol(s, &end, 10);
-    while (*end == ' ' || *end == '\t')
-        end++;
-    if (*end != '\0' || end == s || errno == ERANGE || v < min || v > max)
+    long v = strtol(s, NULL, 10);
+    if (errno == ERANGE || v < min || v > max)
         return 0;
     *out = v;
     return 1;

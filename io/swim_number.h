@@ -1,5 +1,6 @@
-/* Numbers in text, strictly: the whole string (blanks around it aside) and
- * finite. Every reader of user text (scenarios, maps, tables, shards,
+/* Numbers in text, strictly: the whole string (blanks around it aside) a
+ * decimal number (no hex, inf or nan) and finite; a number too small for a
+ * double is its rounded value (1e-310, 1e-400 = 0), one too large refused. Every reader of user text (scenarios, maps, tables, shards,
  * options) parses with these. */
 #ifndef SWIM_NUMBER_H
 #define SWIM_NUMBER_H

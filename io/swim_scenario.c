@@ -4,10 +4,13 @@
 #include "swim_scenario.h"
 
 #include <math.h>
+#include <stdint.h>
 #include <stdarg.h>
 #include <stdio.h>
 #include <stdlib.h>
 #include <string.h>
+
+#include "swim_checked.h"
 
 typedef struct {
     swim_scenario *sc;
@@ -27,9 +30,11 @@ typedef struct {
 __attribute__((format(printf, 3, 4)))
 static swim_status bad(interp *in, const swim_ini_entry *e, const char *fmt, ...)
 {
+    char where[SWIM_ORIGIN_MAX];
+    swim_ini_where(e, where, sizeof where);
     va_list ap;
     va_start(ap, fmt);
-    swim_error_vset(in->err, e->origin, e->section, e->key, fmt, ap);
+    swim_error_vset(in->err, where, e->section, e->key, fmt, ap);
     va_end(ap);
     return SWIM_ERR_INVALID;
 }
@@ -47,7 +52,7 @@ static swim_status set_key(interp *in, const swim_ini_entry *e, const swim_key *
     }
     if (k->kind == SWIM_KEY_REAL) {
         if (!swim_parse_double(e->value, &v))
-            return bad(in, e, "'%s' is not a finite number", e->value);
+            return bad(in, e, "'%s' is not a finite decimal number", e->value);
     } else {
         if (!swim_parse_int(e->value, (long)k->min, (long)k->max, &n))
             return bad(in, e, "'%s' is not a whole number in %ld..%ld", e->value, (long)k->min,
@@ -73,7 +78,7 @@ static swim_status robot_key(interp *in, const swim_ini_entry *e)
 static swim_status omega(interp *in, const swim_ini_entry *e, double *w)
 {
     if (!swim_parse_double(e->value, w))
-        return bad(in, e, "'%s' is not a finite number", e->value);
+        return bad(in, e, "'%s' is not a finite decimal number", e->value);
     if (!(*w > 0 && *w <= 1000))
         return bad(in, e, "%s rad/s is out of range: need > 0 and <= 1000", e->value);
     return SWIM_OK;
@@ -123,9 +128,15 @@ static swim_status controller_key(interp *in, const swim_ini_entry *e)
     swim_scenario *sc = in->sc;
     if (strcmp(e->key, "table") != 0)
         return NOT_MINE;
-    if (strlen(e->value) >= sizeof sc->table_path || !*e->value)
+    /* a path in the file is the file's: relative to its folder (one on the
+     * command line is relative to where the command runs) */
+    const char *slash = strrchr(sc->path, '/');
+    int dir = !e->from_override && e->value[0] != '/' && slash ? (int)(slash - sc->path) : -1;
+    int n = dir >= 0 ? snprintf(sc->table_path, sizeof sc->table_path, "%.*s/%s", dir, sc->path,
+                                e->value)
+                     : snprintf(sc->table_path, sizeof sc->table_path, "%s", e->value);
+    if (!*e->value || n < 0 || (size_t)n >= sizeof sc->table_path)
         return bad(in, e, "the path must be 1..%zu characters", sizeof sc->table_path - 1);
-    snprintf(sc->table_path, sizeof sc->table_path, "%s", e->value);
     return SWIM_OK;
 }
 
@@ -248,12 +259,57 @@ static const swim_ini_entry *last_entry(const swim_ini *ini, const char *section
     return found;
 }
 
+/* An error about [section] key at the line of e (the file if none). */
+static swim_status refuse_at(interp *in, const swim_ini_entry *e, const char *section,
+                             const char *key, const char *why)
+{
+    char where[SWIM_ORIGIN_MAX];
+    if (e)
+        swim_ini_where(e, where, sizeof where);
+    else
+        swim_ini_place(in->ini->file ? in->ini->file : "scenario", 0, where, sizeof where);
+    swim_error_set(in->err, where, section, key, "%s", why);
+    return SWIM_ERR_INVALID;
+}
+
 /* An error about [section] key at the line that gave it (the file if none). */
 static swim_status refuse(interp *in, const char *section, const char *key, const char *why)
 {
-    const swim_ini_entry *e = last_entry(in->ini, section, key);
-    swim_error_set(in->err, e ? e->origin : in->ini->file, section, key, "%s", why);
-    return SWIM_ERR_INVALID;
+    return refuse_at(in, last_entry(in->ini, section, key), section, key, why);
+}
+
+/* An error about a constraint between keys: named at the key given last
+ * (an override counts as after the file), the others with where they came
+ * from (or "default"). keys: n pairs of section, key. */
+static swim_status refuse_among(interp *in, const char *const (*keys)[2], int n, const char *why)
+{
+    const swim_ini_entry *at = NULL;
+    int which = 0;
+    for (int i = 0; i < n; i++) {
+        const swim_ini_entry *e = last_entry(in->ini, keys[i][0], keys[i][1]);
+        if (e && (!at || e > at)) {
+            at = e;
+            which = i;
+        }
+    }
+    char text[600];
+    size_t len = (size_t)snprintf(text, sizeof text, "%s (with", why);
+    for (int i = 0, first = 1; i < n && len < sizeof text; i++) {
+        if (i == which)
+            continue;
+        const swim_ini_entry *e = last_entry(in->ini, keys[i][0], keys[i][1]);
+        char where[SWIM_ORIGIN_MAX + 4] = "(default)";
+        if (e) {
+            memcpy(where, "at ", 4);
+            swim_ini_where(e, where + 3, sizeof where - 3);
+        }
+        len += (size_t)snprintf(text + len, sizeof text - len, "%s [%s] %s %s",
+                                first ? "" : ",", keys[i][0], keys[i][1], where);
+        first = 0;
+    }
+    if (len < sizeof text)
+        snprintf(text + len, sizeof text - len, ")");
+    return refuse_at(in, at, keys[which][0], keys[which][1], text);
 }
 
 typedef swim_status (*validator)(const void *obj, const char **bad_key, char *why, size_t size);
@@ -287,7 +343,15 @@ static swim_status check_robot(interp *in, const char *section, swim_robot *r)
     if (!last_entry(in->ini, "robot", "flap_arm") &&
         !(strcmp(section, "plant") == 0 && last_entry(in->ini, "plant", "flap_arm")))
         r->flap_arm = 0.5 * r->flap_length;
-    return check(in, section, robot_ok, r);
+    const char *key;
+    char why[300];
+    if (swim_robot_validate(r, &key, why, sizeof why) == SWIM_OK)
+        return SWIM_OK;
+    if (strcmp(key, "flap_open_deg") == 0 && r->flap_location + r->flap_open > M_PI / 2) {
+        const char *const pair[2][2] = {{section, "flap_location_deg"}, {section, "flap_open_deg"}};
+        return refuse_among(in, pair, 2, why);
+    }
+    return refuse(in, section, key, why);
 }
 
 static swim_status check_gait(interp *in)
@@ -302,16 +366,22 @@ static swim_status check_gait(interp *in)
         sc->sim.omega_ref = sc->gait.segment[0].omega1;
         return SWIM_OK;
     }
-    /* name the line of the offending segment, or of omega1 */
-    const char *key = in->gait_segments ? "segment" : "omega1";
-    const swim_ini_entry *where = last_entry(in->ini, "gait", key);
-    for (size_t i = 0, k = 0; in->gait_segments && i < in->ini->count; i++) {
-        const swim_ini_entry *e = &in->ini->entry[i];
-        if (strcmp(e->section, "gait") == 0 && strcmp(e->key, "segment") == 0 && (int)k++ == seg)
-            where = e;
+    /* a segment's line names itself; omega1 and omega2 are named with the
+     * servo keys they are measured against, at whichever came last */
+    if (in->gait_segments) {
+        const swim_ini_entry *where = last_entry(in->ini, "gait", "segment");
+        for (size_t i = 0, k = 0; i < in->ini->count; i++) {
+            const swim_ini_entry *e = &in->ini->entry[i];
+            if (strcmp(e->section, "gait") == 0 && strcmp(e->key, "segment") == 0 &&
+                (int)k++ == seg)
+                where = e;
+        }
+        return refuse_at(in, where, "gait", "segment", why);
     }
-    swim_error_set(in->err, where ? where->origin : in->ini->file, "gait", key, "%s", why);
-    return SWIM_ERR_INVALID;
+    const char *faster = in->omega2 > in->omega1 ? "omega2" : "omega1";
+    const char *const keys[3][2] = {{"gait", faster}, {"servo", "max_rate"},
+                                    {"servo", "amplitude_deg"}};
+    return refuse_among(in, keys, 3, why);
 }
 
 static swim_status check_plant(interp *in)
@@ -332,19 +402,17 @@ static swim_status check_course(interp *in)
 {
     swim_scenario *sc = in->sc;
     if (sc->n_waypoints > 0 && sc->plan.n > 0) {
-        swim_error_set(in->err, in->plan_line->origin, "plan", "step",
-                       "give [waypoints] or [plan], not both");
-        return SWIM_ERR_INVALID;
+        return refuse_at(in, in->plan_line, "plan", "step", "give [waypoints] or [plan], not both");
     }
     /* A waypoint on the start (or on the one before) makes a leg of no
      * length and no direction. */
     for (int i = 0; i < sc->n_waypoints; i++) {
         swim_point prev = i ? sc->waypoint[i - 1] : (swim_point){sc->initial.x, sc->initial.y};
         if (hypot(sc->waypoint[i].x - prev.x, sc->waypoint[i].y - prev.y) < 1e-9) {
-            swim_error_set(in->err, in->waypoint_line[i]->origin, "waypoints", "wp",
-                           "waypoint %d is on the %s", i + 1,
-                           i ? "waypoint before it" : "start point");
-            return SWIM_ERR_INVALID;
+            char why[100];
+            snprintf(why, sizeof why, "waypoint %d is on the %s", i + 1,
+                     i ? "waypoint before it" : "start point");
+            return refuse_at(in, in->waypoint_line[i], "waypoints", "wp", why);
         }
     }
     return SWIM_OK;
@@ -412,19 +480,45 @@ static swim_status apply_preset(interp *in)
     return SWIM_OK;
 }
 
+/* Every (section, key) but the repeatable ones at most once: an open
+ * addressing hash over the entries, so that a file of many keys is
+ * checked in linear time. */
 static swim_status check_duplicates(interp *in)
 {
     const swim_ini *ini = in->ini;
-    for (size_t i = 0; i < ini->count; i++) {
+    size_t cap = 64;
+    while (cap < 2 * ini->count)
+        cap *= 2;
+    long *slot = malloc(sizeof(long) * cap);
+    if (!slot) {
+        swim_error_set(in->err, ini->file ? ini->file : "scenario", NULL, NULL, "out of memory");
+        return SWIM_ERR_NOMEM;
+    }
+    for (size_t k = 0; k < cap; k++)
+        slot[k] = -1;
+    swim_status st = SWIM_OK;
+    for (size_t i = 0; i < ini->count && st == SWIM_OK; i++) {
         const swim_ini_entry *e = &ini->entry[i];
         if (swim_scenario_key_repeatable(e->section, e->key))
             continue;
-        for (size_t j = 0; j < i; j++)
-            if (strcmp(ini->entry[j].section, e->section) == 0 &&
-                strcmp(ini->entry[j].key, e->key) == 0)
-                return bad(in, e, "duplicate key (first given at %s)", ini->entry[j].origin);
+        uint64_t h = swim_fnv1a64(e->section, strlen(e->section) + 1);
+        h = swim_fnv1a64_more(h, e->key, strlen(e->key));
+        for (size_t k = (size_t)h & (cap - 1);; k = (k + 1) & (cap - 1)) {
+            if (slot[k] < 0) {
+                slot[k] = (long)i;
+                break;
+            }
+            const swim_ini_entry *f = &ini->entry[slot[k]];
+            if (strcmp(f->section, e->section) == 0 && strcmp(f->key, e->key) == 0) {
+                char first[SWIM_ORIGIN_MAX];
+                swim_ini_where(f, first, sizeof first);
+                st = bad(in, e, "duplicate key (first given at %s)", first);
+                break;
+            }
+        }
     }
-    return SWIM_OK;
+    free(slot);
+    return st;
 }
 
 static const section_def *find_section(const char *name)
@@ -437,7 +531,7 @@ static const section_def *find_section(const char *name)
 
 swim_status swim_scenario_from_ini(const swim_ini *ini, swim_scenario *sc, swim_error *err)
 {
-    defaults(sc, ini->file);
+    defaults(sc, ini->file ? ini->file : "");
     static interp zero;
     interp in = zero;
     in.sc = sc;
@@ -456,7 +550,9 @@ swim_status swim_scenario_from_ini(const swim_ini *ini, swim_scenario *sc, swim_
             for (size_t k = 0; k < N_SECTIONS; k++)
                 snprintf(known + strlen(known), sizeof known - strlen(known), "%s%s",
                          k ? ", " : "", sections[k].name);
-            swim_error_set(err, e->origin, e->section, NULL, "unknown section (known: %s)", known);
+            char where[SWIM_ORIGIN_MAX];
+            swim_ini_where(e, where, sizeof where);
+            swim_error_set(err, where, e->section, NULL, "unknown section (known: %s)", known);
             return SWIM_ERR_INVALID;
         }
         if ((st = apply_entry(&in, def, e)) != SWIM_OK)
@@ -468,6 +564,13 @@ swim_status swim_scenario_from_ini(const swim_ini *ini, swim_scenario *sc, swim_
 swim_status swim_scenario_load(const char *path, const char *const *overrides,
                                int n_overrides, swim_scenario *sc, swim_error *err)
 {
+    if (strlen(path) >= sizeof sc->path) {
+        char where[SWIM_ORIGIN_MAX];
+        swim_ini_place(path, 0, where, sizeof where);
+        swim_error_set(err, where, NULL, NULL, "path too long (at most %zu characters)",
+                       sizeof sc->path - 1);
+        return SWIM_ERR_INVALID;
+    }
     swim_ini ini;
     swim_ini_init(&ini);
     swim_status st = swim_ini_read_file(&ini, path, err);

@@ -11,7 +11,7 @@
 #include "swim_route.h"
 
 typedef struct {
-    char path[256];
+    char path[1024];
     char preset[32];
     swim_robot robot;
     swim_servo servo;
@@ -26,7 +26,7 @@ typedef struct {
     const swim_controller_type *controller;
     swim_mpc_settings mpc;
     swim_pid_gains pid;
-    char table_path[256];
+    char table_path[1024];          /* relative to the scenario's folder when the file gives it */
     swim_route_settings route;
     swim_point waypoint[SWIM_ROUTE_MAX];
     int n_waypoints;

@@ -2,6 +2,8 @@
  * every bad input gets one message naming file:line, section and key. */
 #include "support.h"
 
+#include <stdio.h>
+#include <stdlib.h>
 #include <string.h>
 
 #include "swim_scenario.h"
@@ -80,17 +82,29 @@ typedef struct {
 static const bad_case bad_cases[] = {
     {"[robot]\nmass = -1\n", "t.ini:2: [robot] mass: -1 is out of range"},
     {"[robot]\nmass = 0\n", "t.ini:2: [robot] mass: 0 is out of range"},
-    {"[robot]\n\nmass = nan\n", "t.ini:3: [robot] mass: 'nan' is not a finite number"},
-    {"[robot]\nradius = inf\n", "t.ini:2: [robot] radius: 'inf' is not a finite number"},
-    {"[robot]\nradius = 1e999\n", "t.ini:2: [robot] radius: '1e999' is not a finite number"},
-    {"[robot]\nradius = 0.08m\n", "t.ini:2: [robot] radius: '0.08m' is not a finite number"},
-    {"[robot]\nradius =\n", "t.ini:2: [robot] radius: '' is not a finite number"},
+    {"[robot]\n\nmass = nan\n", "t.ini:3: [robot] mass: 'nan' is not a finite decimal number"},
+    {"[robot]\nradius = inf\n", "t.ini:2: [robot] radius: 'inf' is not a finite decimal number"},
+    {"[robot]\nradius = 1e999\n", "t.ini:2: [robot] radius: '1e999' is not a finite decimal number"},
+    {"[robot]\nradius = 0.08m\n", "t.ini:2: [robot] radius: '0.08m' is not a finite decimal number"},
+    {"[robot]\nradius =\n", "t.ini:2: [robot] radius: '' is not a finite decimal number"},
     {"[robot]\nradius = 1e9\n", "t.ini:2: [robot] radius: 1e+09 is out of range"},
     {"[robot]\ninertia_ratio = 0\n", "t.ini:2: [robot] inertia_ratio: 0 is out of range"},
     {"[robot]\ninertia_ratio = 1.01\n", "t.ini:2: [robot] inertia_ratio: 1.01 is out of range"},
     {"[robot]\nflap_location_deg = 95\n", "t.ini:2: [robot] flap_location_deg: 95 is out of range"},
     {"[robot]\nflap_location_deg = 60\nflap_open_deg = 40\n",
-     "t.ini:3: [robot] flap_open_deg: flap_location_deg + flap_open_deg must not exceed 90"},
+     "t.ini:3: [robot] flap_open_deg: flap_location_deg + flap_open_deg must not exceed 90 "
+     "(with [robot] flap_location_deg at t.ini:2)"},
+    /* a constraint between keys is named at the key given last */
+    {"[robot]\nflap_open_deg = 40\nflap_location_deg = 60\n",
+     "t.ini:3: [robot] flap_location_deg: flap_location_deg + flap_open_deg must not exceed 90 "
+     "(with [robot] flap_open_deg at t.ini:2)"},
+    {"[gait]\nomega2 = 8\n", "t.ini:2: [gait] omega2: servo rate A*max(omega1, omega2)"},
+    {"[gait]\nomega1 = 7\n[servo]\nmax_rate = 5\n",
+     "t.ini:4: [servo] max_rate: servo rate A*max(omega1, omega2) = 5.498 rad/s exceeds max_rate "
+     "5 rad/s (omega <= 6.366 rad/s at this A) (with [gait] omega1 at t.ini:2, [servo] "
+     "amplitude_deg (default))"},
+    {"[robot]\nmass = 0x1p3\n", "t.ini:2: [robot] mass: '0x1p3' is not a finite decimal number"},
+    {"[map]\npoints = 0x10\n", "t.ini:2: [map] points: '0x10' is not a whole number"},
     {"[robot]\nlift_coeff = -0.1\n", "t.ini:2: [robot] lift_coeff: -0.1 is out of range"},
     {"[robot]\nflap_open_time = -1\n", "t.ini:2: [robot] flap_open_time: -1 is out of range"},
     {"[robot]\npreset = lab\n", "t.ini:2: [robot] preset: unknown preset 'lab'"},
@@ -116,7 +130,7 @@ static const bad_case bad_cases[] = {
     {"[sim]\nform = both\n", "t.ini:2: [sim] form: 'both' is not dimensional or nondimensional"},
     {"[sim]\nstep = 1\n", "t.ini:2: [sim] step: unknown key (known: integrator, rtol, atol, sample_dt, form, max_steps)"},
     {"[sim]\nmax_steps = 0\n", "t.ini:2: [sim] max_steps: '0' is not a whole number"},
-    {"[initial]\nheading_deg = nan\n", "t.ini:2: [initial] heading_deg: 'nan' is not a finite number"},
+    {"[initial]\nheading_deg = nan\n", "t.ini:2: [initial] heading_deg: 'nan' is not a finite decimal number"},
     {"[initial]\nz = 1\n", "t.ini:2: [initial] z: unknown key"},
     {"[map]\npoints = 3\n", "t.ini:2: [map] points: '3' is not a whole number in 4..201"},
     {"[map]\nh0_points = 40\n", "t.ini:2: [map] h0_points: '40' is not a whole number in 4..33"},
@@ -138,7 +152,7 @@ static const bad_case bad_cases[] = {
     {"[controller]\nalgorithm = LD_AUGLAG\n", "t.ini:2: [controller] algorithm: 'LD_AUGLAG' needs a subsidiary optimizer"},
     {"[controller]\nhorizon = 0\n", "t.ini:2: [controller] horizon: '0' is not a whole number in 1..20"},
     {"[controller]\nweight_cross = -1\n", "t.ini:2: [controller] weight_cross: -1 is out of range"},
-    {"[controller]\nkp = inf\n", "t.ini:2: [controller] kp: 'inf' is not a finite number"},
+    {"[controller]\nkp = inf\n", "t.ini:2: [controller] kp: 'inf' is not a finite decimal number"},
     {"[plant]\nlift_coeff = -1\n", "t.ini:2: [plant] lift_coeff: -1 is out of range"},
     {"[plant]\ncolour = red\n", "t.ini:2: [plant] colour: unknown key"},
     {"[disturbance]\ncurrent_x = 20\n", "t.ini:2: [disturbance] current_x: 20 is out of range"},
@@ -189,6 +203,54 @@ static void indented_keys_are_keys(void **state)
                      SWIM_OK);
     assert_near(sc.robot.mass, 2, 0);
     assert_near(sc.robot.radius, 0.1, 0);
+}
+
+/* A long path keeps the line number (the name is cut from the left); a
+ * path given in the file is the file's, one on the command line the
+ * command's; a key given many times is found at its second line fast. */
+static void paths_and_places(void **state)
+{
+    (void)state;
+    static swim_scenario sc;
+    swim_error err;
+    char name[900];
+    memset(name, 'd', sizeof name);
+    memcpy(name + sizeof name - 12, "/scene.ini", 11);
+    swim_ini ini;
+    swim_ini_init(&ini);
+    assert_int_equal(swim_ini_read_string(&ini, name, "[robot]\nmass = -1\n", &err), SWIM_OK);
+    assert_int_equal(swim_scenario_from_ini(&ini, &sc, &err), SWIM_ERR_INVALID);
+    assert_non_null(strstr(err.msg, "/scene.ini:2: [robot] mass: -1 is out of range"));
+    assert_true(strncmp(err.msg, "...", 3) == 0);
+    swim_ini_free(&ini);
+
+    swim_ini_init(&ini);
+    assert_int_equal(swim_ini_read_string(&ini, "lab/tank/run.ini",
+                                          "[controller]\ntable = tables/t.h\n", &err), SWIM_OK);
+    assert_int_equal(swim_scenario_from_ini(&ini, &sc, &err), SWIM_OK);
+    assert_string_equal(sc.table_path, "lab/tank/tables/t.h");
+    assert_int_equal(swim_ini_override(&ini, "controller.table=here.h",
+                                       swim_scenario_key_repeatable, &err), SWIM_OK);
+    assert_int_equal(swim_scenario_from_ini(&ini, &sc, &err), SWIM_OK);
+    assert_string_equal(sc.table_path, "here.h");
+    swim_ini_free(&ini);
+    assert_int_equal(load("[controller]\ntable = /abs/t.h\n", NULL, 0, &sc, &err), SWIM_OK);
+    assert_string_equal(sc.table_path, "/abs/t.h");
+
+    /* 60000 distinct keys and one repeated: the repeat found at its line */
+    size_t n = 60000, size = n * 16 + 64, len = 0;
+    char *text = malloc(size);
+    assert_non_null(text);
+    len += (size_t)snprintf(text + len, size - len, "[robot]\nmass = 1\n");
+    for (size_t i = 0; i < n; i++)
+        len += (size_t)snprintf(text + len, size - len, "k%zu = 1\n", i);
+    snprintf(text + len, size - len, "mass = 2\n");
+    assert_int_equal(load(text, NULL, 0, &sc, &err), SWIM_ERR_INVALID);
+    char want[80];
+    snprintf(want, sizeof want, "t.ini:%zu: [robot] mass: duplicate key (first given at t.ini:2)",
+             n + 3);
+    assert_string_equal(err.msg, want);
+    free(text);
 }
 
 static void overrides_replace_and_name_themselves(void **state)
@@ -266,6 +328,17 @@ static void number_parsing_is_strict(void **state)
     assert_false(swim_parse_int("21", 1, 20, &n));
     assert_false(swim_parse_int("99999999999999999999", 1, 20, &n));
     assert_false(swim_parse_int("3x", 1, 20, &n));
+    /* one rule for reals and whole numbers: decimal only */
+    assert_false(swim_parse_double("0x1p3", &v));
+    assert_false(swim_parse_int("0x10", 0, 100, &n));
+    assert_false(swim_parse_double("1e", &v));
+    assert_false(swim_parse_double(".", &v));
+    assert_true(swim_parse_double(".5", &v) && v == 0.5);
+    assert_true(swim_parse_double("-5.", &v) && v == -5.0);
+    /* too small for a double is a small number; too large is none */
+    assert_true(swim_parse_double("1e-310", &v) && v > 0 && v < 1e-300);
+    assert_true(swim_parse_double("1e-400", &v) && v == 0);
+    assert_false(swim_parse_double("1e400", &v));
 }
 
 int main(void)
@@ -277,6 +350,7 @@ int main(void)
         cmocka_unit_test(overlong_line_is_refused),
         cmocka_unit_test(indented_keys_are_keys),
         cmocka_unit_test(overrides_replace_and_name_themselves),
+        cmocka_unit_test(paths_and_places),
         cmocka_unit_test(closed_loop_sections),
         cmocka_unit_test(number_parsing_is_strict),
     };
