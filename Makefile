@@ -22,7 +22,7 @@ TEST_LIBS   = $(shell pkg-config --libs cmocka 2>/dev/null)
 
 # The layers, enforced: each folder sees only the headers it may include
 # (README "Layout"). internal/ folders are private to their layer.
-INC_base     := -Ibase
+INC_base     := -Ibase -Ibuild
 INC_model    := -Ibase -Imodel -Imodel/internal
 INC_planner  := -Ibase -Iplanner -Iplanner/internal
 INC_ctrl     := -Ibase -Imodel -Ictrl -Ictrl/internal -Ifirmware
@@ -48,6 +48,18 @@ V_plain := build/plain
 V_san   := build/san
 
 objs = $(patsubst %.c,$(1)/%.o,$(2))
+
+# The commit the program says it was built from (swim --version, file
+# headers); rewritten only when it changes, so only swim_version.c rebuilds.
+GIT_COMMIT := $(shell git rev-parse --short HEAD 2>/dev/null || echo unknown)$(shell \
+    git diff --quiet HEAD -- 2>/dev/null || echo -modified)
+build/commit.h: FORCE
+	@mkdir -p build
+	@echo '#define SWIM_GIT_COMMIT "$(GIT_COMMIT)"' >$@.new
+	@cmp -s $@.new $@ 2>/dev/null || mv $@.new $@
+	@rm -f $@.new
+FORCE:
+$(foreach v,plain san tsan fuzz,build/$(v)/base/swim_version.o): build/commit.h
 
 .SECONDARY:
 .PHONY: all deps test unit-tests tsan-tests cli-tests firmware-tests regression-tests regress-update \

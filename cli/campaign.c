@@ -2,9 +2,11 @@
 #include "campaign.h"
 
 #include <math.h>
+#include <stdio.h>
 #include <stdlib.h>
 #include <string.h>
 
+#include "swim_number.h"
 #include "swim_rng.h"
 
 const char *const swim_campaign_kinds[SWIM_CAMPAIGN_KINDS] = {"mpc", "pid", "table", "open"};
@@ -49,36 +51,73 @@ void swim_variant_draw(unsigned long campaign_seed, int index, swim_point start,
 
 void swim_campaign_write_row(FILE *f, const swim_campaign_row *r)
 {
-    fprintf(f, "%d,%s,%lu,%d,%s,%d,%d,%.10g,%.10g,%.10g,%.10g,%.10g\n", r->variant, r->kind,
-            r->seed, r->completed, r->stop_reason, r->waypoints_reached, r->waypoints_total,
-            r->heading_error_rms_deg, r->crosstrack_rms_m, r->time_s, r->nominal_time_s,
-            r->lower_bound_time_s);
+    fprintf(f, "%d,%s,%lu,%d,%s,%d,%d,%.10g,%.10g,%.10g,%.10g,%.10g\n", r->variant,
+            swim_campaign_kinds[r->kind], r->seed, r->completed, swim_stop_reason_name(r->stop),
+            r->waypoints_reached, r->waypoints_total, r->heading_error_rms_deg,
+            r->crosstrack_rms_m, r->time_s, r->nominal_time_s, r->lower_bound_time_s);
 }
 
-int swim_campaign_parse_row(const char *line, swim_campaign_row *r, swim_campaign_text *text)
+/* The comma-separated fields of line, in place; their count. */
+static int split(char *line, char **field, int max)
 {
-    char k[16], stop[16], extra;
-    if (sscanf(line, "%d,%15[a-z],%lu,%d,%15[a-z_],%d,%d,%lf,%lf,%lf,%lf,%lf%c", &r->variant, k,
-               &r->seed, &r->completed, stop, &r->waypoints_reached, &r->waypoints_total,
-               &r->heading_error_rms_deg, &r->crosstrack_rms_m, &r->time_s, &r->nominal_time_s,
-               &r->lower_bound_time_s, &extra) != 12)
+    int n = 0;
+    for (char *p = line; n < max;) {
+        field[n++] = p;
+        char *comma = strchr(p, ',');
+        if (!comma)
+            return n;
+        *comma = '\0';
+        p = comma + 1;
+    }
+    return max + 1; /* too many */
+}
+
+static int name_index(const char *name, const char *const *names, int n)
+{
+    for (int i = 0; i < n; i++)
+        if (strcmp(name, names[i]) == 0)
+            return i;
+    return -1;
+}
+
+int swim_campaign_parse_row(const char *line, swim_campaign_row *r, char *why, size_t why_size)
+{
+    char copy[512], *f[12];
+    if (strlen(line) >= sizeof copy || split(strcpy(copy, line), f, 12) != 12) {
+        snprintf(why, why_size, "a row needs 12 fields");
         return 0;
-    if (r->variant < 0 || (r->completed != 0 && r->completed != 1) ||
-        !isfinite(r->heading_error_rms_deg) || !isfinite(r->time_s))
+    }
+    const char *stops[SWIM_STOP_FAILED + 1];
+    for (int i = 0; i <= SWIM_STOP_FAILED; i++)
+        stops[i] = swim_stop_reason_name((swim_stop_reason)i);
+    long variant, seed, completed, reached, total;
+    double *fig[5] = {&r->heading_error_rms_deg, &r->crosstrack_rms_m, &r->time_s,
+                      &r->nominal_time_s, &r->lower_bound_time_s};
+    int ok = swim_parse_int(f[0], 0, 100000000, &variant) &&
+             swim_parse_int(f[2], 0, 0x7fffffffL, &seed) &&
+             swim_parse_int(f[3], 0, 1, &completed) &&
+             swim_parse_int(f[5], 0, SWIM_VARIANT_MAX_WP, &reached) &&
+             swim_parse_int(f[6], 1, SWIM_VARIANT_MAX_WP, &total);
+    for (int i = 0; ok && i < 5; i++)
+        ok = swim_parse_double(f[7 + i], fig[i]) && *fig[i] >= 0;
+    int kind = name_index(f[1], swim_campaign_kinds, SWIM_CAMPAIGN_KINDS);
+    int stop = name_index(f[4], stops, SWIM_STOP_FAILED + 1);
+    if (!ok || kind < 0 || stop < 0) {
+        snprintf(why, why_size, "a field is not what a campaign writes");
         return 0;
-    int known = 0, reason = -1;
-    for (int i = 0; i < SWIM_CAMPAIGN_KINDS; i++)
-        known |= strcmp(k, swim_campaign_kinds[i]) == 0;
-    for (int i = SWIM_STOP_COMPLETED; i <= SWIM_STOP_FAILED; i++)
-        if (strcmp(stop, swim_stop_reason_name((swim_stop_reason)i)) == 0)
-            reason = i;
-    /* completed exactly when the stop reason says so */
-    if (!known || reason < 0 || (reason == SWIM_STOP_COMPLETED) != r->completed)
+    }
+    if (reached > total || (stop == SWIM_STOP_COMPLETED) != (completed == 1) ||
+        (completed && reached != total) || r->heading_error_rms_deg > 180) {
+        snprintf(why, why_size, "the figures contradict each other");
         return 0;
-    snprintf(text->kind, sizeof text->kind, "%s", k);
-    snprintf(text->stop, sizeof text->stop, "%s", stop);
-    r->kind = text->kind;
-    r->stop_reason = text->stop;
+    }
+    r->variant = (int)variant;
+    r->kind = kind;
+    r->seed = (unsigned long)seed;
+    r->completed = (int)completed;
+    r->stop = (swim_stop_reason)stop;
+    r->waypoints_reached = (int)reached;
+    r->waypoints_total = (int)total;
     return 1;
 }
 
@@ -117,7 +156,7 @@ void swim_campaign_summary(FILE *f, const swim_campaign_row *rows, int n)
         int m = 0, ok = 0, nc = 0;
         double reached = 0;
         for (int i = 0; i < n; i++) {
-            if (strcmp(rows[i].kind, swim_campaign_kinds[k]) != 0)
+            if (rows[i].kind != k)
                 continue;
             x[m] = 1000 * rows[i].crosstrack_rms_m;
             h[m++] = rows[i].heading_error_rms_deg;

@@ -33,10 +33,10 @@ void swim_variant_draw(unsigned long campaign_seed, int index, swim_point start,
 
 typedef struct {
     int variant;
-    const char *kind;
+    int kind;                   /* index in swim_campaign_kinds */
     unsigned long seed;
     int completed;
-    const char *stop_reason;
+    swim_stop_reason stop;
     int waypoints_reached, waypoints_total;
     double heading_error_rms_deg, crosstrack_rms_m, time_s, nominal_time_s, lower_bound_time_s;
 } swim_campaign_row;
@@ -47,12 +47,11 @@ extern const char *const swim_campaign_kinds[SWIM_CAMPAIGN_KINDS];
                               "nominal_time_s,lower_bound_time_s"
 
 void swim_campaign_write_row(FILE *f, const swim_campaign_row *r);
-/* Parses a data line; 0 if malformed. kind and stop reason are copied
- * into text (kept for the row). */
-typedef struct {
-    char kind[16], stop[16];
-} swim_campaign_text;
-int swim_campaign_parse_row(const char *line, swim_campaign_row *r, swim_campaign_text *text);
+/* Parses a data line and checks it is a row a campaign writes (known kind
+ * and stop reason, completed exactly when the stop reason says so, 0 <=
+ * reached <= total <= SWIM_VARIANT_MAX_WP, figures finite and >= 0); 0 if
+ * not, with why saying what is wrong. */
+int swim_campaign_parse_row(const char *line, swim_campaign_row *r, char *why, size_t why_size);
 
 /* Success rate and percentiles per kind, as a Markdown table on f. */
 void swim_campaign_summary(FILE *f, const swim_campaign_row *rows, int n);

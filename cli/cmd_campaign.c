@@ -8,12 +8,15 @@
 #include <unistd.h>
 
 #include "campaign.h"
+#include "campaign_file.h"
 #include "cli_common.h"
 #include "course.h"
 #include "map_cache.h"
 #include "run_setup.h"
 #include "swim_checked.h"
+#include "swim_map_io.h"
 #include "swim_table_gen.h"
+#include "swim_version.h"
 
 static const char *const help =
     "usage: swim campaign SCENARIO -n N [--seed S] -o campaign.csv [--shard K/M]\n"
@@ -31,11 +34,13 @@ static const char *const help =
     "      --shard K/M run the variants i with i mod M = K - 1 only (K = 1..M)\n"
     "      --map F     the cycle-averaged map (default: identified and cached)\n"
     "  -o F            the CSV, written whole or not at all\n"
+    "  -q, --quiet     no progress on standard error\n"
     "  -h, --help      this text\n\n"
     "Shards run anywhere (a Slurm job array, GNU parallel) and join with\n"
-    "swim campaign-merge, which checks that every variant is there once.\n";
-
-#define FIRST "# swimctl campaign, format 2"
+    "swim campaign-merge, which checks that every shard belongs to the same\n"
+    "campaign (scenario text, overrides, map, version, seed and count, by the\n"
+    "fingerprint in each file's header and its checksum) and that every\n"
+    "variant is there once.\n";
 
 typedef struct {
     const swim_scenario *sc;
@@ -100,10 +105,10 @@ static swim_status run_variant(const shared *sh, const swim_variant *v, swim_cam
             r.completed = 0; /* the plant failed: a failed variant, not a failed campaign */
         swim_campaign_row *row = &rows[k];
         row->variant = v->index;
-        row->kind = swim_campaign_kinds[k];
+        row->kind = k;
         row->seed = v->seed;
         row->completed = r.completed && st == SWIM_OK;
-        row->stop_reason = swim_stop_reason_name(st == SWIM_OK ? r.stop : SWIM_STOP_FAILED);
+        row->stop = st == SWIM_OK ? r.stop : SWIM_STOP_FAILED;
         row->waypoints_reached = swim_route_reached(&route);
         row->waypoints_total = v->n_wp;
         row->heading_error_rms_deg = r.heading_rms * 180 / M_PI;
@@ -115,28 +120,11 @@ static swim_status run_variant(const shared *sh, const swim_variant *v, swim_cam
     return SWIM_OK;
 }
 
-static int write_csv(const char *cmd, const char *path, const char *scenario, long n,
-                     unsigned long seed, const char *shard, const swim_campaign_row *rows,
-                     long count)
-{
-    swim_error err;
-    swim_outfile of;
-    if (swim_outfile_open(&of, path, &err) != SWIM_OK)
-        return swim_cli_error(cmd, SWIM_EXIT_USAGE, "%s", err.msg);
-    fprintf(of.f, "%s\n# campaign.scenario = %s\n# campaign.variants = %ld\n"
-                  "# campaign.seed = %lu\n# campaign.shard = %s\n%s\n",
-            FIRST, scenario, n, seed, shard, SWIM_CAMPAIGN_COLUMNS);
-    for (long i = 0; i < count; i++)
-        swim_campaign_write_row(of.f, &rows[i]);
-    if (swim_outfile_commit(&of, &err) != SWIM_OK)
-        return swim_cli_error(cmd, SWIM_EXIT_RUN, "%s", err.msg);
-    return SWIM_EXIT_OK;
-}
-
 typedef struct {
     swim_cli_input in;
     const char *out, *map_path;
     long n, seed, shard_k, shard_m;
+    int quiet;
 } campaign_args;
 
 static int parse_shard(const char *cmd, const char *text, campaign_args *a)
@@ -156,11 +144,11 @@ static int parse_options(const char *cmd, int argc, char **argv, campaign_args *
         {"set", required_argument, 0, 's'},   {"output", required_argument, 0, 'o'},
         {"seed", required_argument, 0, 'r'},  {"shard", required_argument, 0, 'k'},
         {"map", required_argument, 0, 'm'},   {"help", no_argument, 0, 'h'},
-        {0, 0, 0, 0},
+        {"quiet", no_argument, 0, 'q'},       {0, 0, 0, 0},
     };
     int c;
     swim_cli_getopt_start();
-    while ((c = getopt_long(argc, argv, "s:o:n:h", opts, NULL)) != -1) {
+    while ((c = getopt_long(argc, argv, "s:o:n:qh", opts, NULL)) != -1) {
         switch (c) {
         case 's':
             if (!swim_cli_add_override(cmd, &a->in, optarg))
@@ -168,6 +156,7 @@ static int parse_options(const char *cmd, int argc, char **argv, campaign_args *
             break;
         case 'o': a->out = optarg; break;
         case 'm': a->map_path = optarg; break;
+        case 'q': a->quiet = 1; break;
         case 'n':
             if (!swim_parse_int(optarg, 1, 1000000, &a->n))
                 return swim_cli_error(cmd, SWIM_EXIT_USAGE, "-n needs a whole number in 1..1000000");
@@ -197,7 +186,7 @@ static int run_variants(const char *cmd, const campaign_args *a, const shared *s
                         swim_campaign_row *rows)
 {
     swim_point start = {sh->sc->initial.x, sh->sc->initial.y};
-    int done = 0, failed = 0, tty = isatty(2);
+    int done = 0, failed = 0, tty = isatty(2), step = mine >= 10 ? (int)(mine / 10) : 1;
 #pragma omp parallel for schedule(dynamic)
     for (long j = 0; j < mine; j++) {
         swim_variant v;
@@ -210,8 +199,11 @@ static int run_variants(const char *cmd, const campaign_args *a, const shared *s
 #pragma omp critical(swim_campaign_progress)
         {
             done++;
-            if (tty)
+            /* a bar on a terminal, a line every tenth into a log */
+            if (!a->quiet && tty)
                 swim_cli_progress(NULL, "campaign", done, (int)mine);
+            else if (!a->quiet && (done % step == 0 || done == mine))
+                fprintf(stderr, "swim campaign: %d/%ld variants swum\n", done, mine);
         }
     }
     if (failed)
@@ -237,30 +229,54 @@ static int campaign_table(const char *cmd, const swim_scenario *sc, const swim_m
 }
 
 /* With the scenario loaded: the map, its inverse, the table, the variants. */
+/* The campaign's identity: what makes its variants what they are. */
+static int campaign_identity(const char *cmd, const campaign_args *a, const swim_scenario *sc,
+                             const swim_map *map, swim_campaign_id *id)
+{
+    swim_error err;
+    memset(id, 0, sizeof *id);
+    snprintf(id->scenario, sizeof id->scenario, "%s", sc->path);
+    snprintf(id->version, sizeof id->version, "%s", swim_version());
+    id->variants = a->n;
+    id->seed = a->seed;
+    id->shard_k = a->shard_k;
+    id->shard_m = a->shard_m;
+    if (swim_campaign_config(a->in.scenario, a->in.overrides, a->in.n_overrides,
+                             swim_map_checksum(map), id->config, &err) != SWIM_OK)
+        return swim_cli_error(cmd, SWIM_EXIT_USAGE, "%s", err.msg);
+    return SWIM_EXIT_OK;
+}
+
+/* With the scenario loaded and the output open: the map, its inverse, the
+ * table, the variants. */
 static int run_campaign(const char *cmd, const campaign_args *a, const swim_scenario *sc,
-                        swim_table_values *values)
+                        swim_table_values *values, swim_outfile *out)
 {
     swim_map map;
     int rc = swim_cli_obtain_map(cmd, sc, a->map_path, &map);
     if (rc != SWIM_EXIT_OK)
         return rc;
     swim_turn_table turns;
-    if (swim_turn_table_build(&turns, &map) != SWIM_OK)
+    swim_campaign_id id;
+    if ((rc = campaign_identity(cmd, a, sc, &map, &id)) == SWIM_EXIT_OK &&
+        swim_turn_table_build(&turns, &map) != SWIM_OK)
         rc = swim_cli_error(cmd, SWIM_EXIT_RUN, "the map's inverse could not be made");
     if (rc == SWIM_EXIT_OK)
         rc = campaign_table(cmd, sc, &map, &turns, values);
-    long mine = (a->n - (a->shard_k - 1) + a->shard_m - 1) / a->shard_m; /* variants of this shard */
+    /* variants of this shard: i = K - 1, K - 1 + M, ... below N (none when K > N) */
+    long mine = a->shard_k > a->n ? 0 : (a->n - a->shard_k) / a->shard_m + 1;
     swim_campaign_row *rows = NULL;
-    if (rc == SWIM_EXIT_OK && !(rows = calloc((size_t)mine * SWIM_CAMPAIGN_KINDS, sizeof *rows)))
+    if (rc == SWIM_EXIT_OK && mine > 0 &&
+        !(rows = calloc((size_t)mine * SWIM_CAMPAIGN_KINDS, sizeof *rows)))
         rc = swim_cli_error(cmd, SWIM_EXIT_RUN, "out of memory");
     shared sh = {sc, &map, &turns, values};
-    if (rc == SWIM_EXIT_OK)
+    if (rc == SWIM_EXIT_OK && mine > 0)
         rc = run_variants(cmd, a, &sh, mine, rows);
+    swim_error err;
     if (rc == SWIM_EXIT_OK) {
-        char shard[64];
-        snprintf(shard, sizeof shard, "%ld/%ld", a->shard_k, a->shard_m);
-        rc = write_csv(cmd, a->out, sc->path, a->n, (unsigned long)a->seed, shard, rows,
-                       mine * SWIM_CAMPAIGN_KINDS);
+        swim_campaign_file_write(out->f, &id, rows, mine * SWIM_CAMPAIGN_KINDS);
+        if (swim_outfile_commit(out, &err) != SWIM_OK)
+            rc = swim_cli_error(cmd, SWIM_EXIT_RUN, "%s", err.msg);
     }
     if (rc == SWIM_EXIT_OK) {
         printf("campaign %s: %ld variants (shard %ld/%ld of %ld), seed %ld\n\n", sc->path, mine,
@@ -283,8 +299,14 @@ int swim_cmd_campaign(int argc, char **argv)
     swim_table_values *values = malloc(sizeof *values);
     if (!sc || !values)
         rc = swim_cli_error(cmd, SWIM_EXIT_RUN, "out of memory");
-    if (rc == SWIM_EXIT_OK && (rc = swim_cli_load(cmd, &a.in, sc)) == SWIM_EXIT_OK)
-        rc = run_campaign(cmd, &a, sc, values);
+    swim_outfile out;
+    swim_error err;
+    if (rc == SWIM_EXIT_OK && (rc = swim_cli_load(cmd, &a.in, sc)) == SWIM_EXIT_OK) {
+        if (swim_outfile_open(&out, a.out, &err) != SWIM_OK)
+            rc = swim_cli_error(cmd, SWIM_EXIT_USAGE, "%s", err.msg);
+        else if ((rc = run_campaign(cmd, &a, sc, values, &out)) != SWIM_EXIT_OK)
+            swim_outfile_abort(&out);
+    }
     free(sc);
     free(values);
     return rc;
@@ -292,91 +314,23 @@ int swim_cmd_campaign(int argc, char **argv)
 
 /* ---- merge -------------------------------------------------------------- */
 
-typedef struct {
-    char scenario[300];
-    long variants;
-    unsigned long seed;
-} campaign_id;
-
-/* Room for one more row. */
-static int grow(const char *cmd, swim_campaign_row **rows, swim_campaign_text **kinds, long count,
-                long *cap)
+/* The same campaign as the first file, and a shard not seen before. */
+static int same_campaign(const char *cmd, const char *path, const swim_campaign_id *first,
+                         const swim_campaign_id *id, unsigned char *seen)
 {
-    if (count < *cap)
-        return SWIM_EXIT_OK;
-    long nc = *cap ? 2 * *cap : 1024;
-    swim_campaign_row *r = realloc(*rows, sizeof **rows * nc);
-    if (r)
-        *rows = r;
-    swim_campaign_text *k = realloc(*kinds, sizeof **kinds * nc);
-    if (k)
-        *kinds = k;
-    if (!r || !k)
-        return swim_cli_error(cmd, SWIM_EXIT_RUN, "out of memory");
-    *cap = nc;
+    if (strcmp(first->scenario, id->scenario) || strcmp(first->config, id->config) ||
+        strcmp(first->version, id->version) || first->variants != id->variants ||
+        first->seed != id->seed || first->shard_m != id->shard_m)
+        return swim_cli_error(cmd, SWIM_EXIT_USAGE, "%s: another campaign (its scenario, "
+                              "overrides, map, version, seed, count or shard count differ from "
+                              "the first file's)", path);
+    if (id->shard_m == 0)
+        return swim_cli_error(cmd, SWIM_EXIT_USAGE, "%s: a merged campaign, not a shard", path);
+    if (seen[id->shard_k - 1])
+        return swim_cli_error(cmd, SWIM_EXIT_USAGE, "%s: shard %ld/%ld is given twice", path,
+                              id->shard_k, id->shard_m);
+    seen[id->shard_k - 1] = 1;
     return SWIM_EXIT_OK;
-}
-
-/* The campaign a shard's header names; another campaign's shard is refused. */
-static int shard_id(const char *cmd, const swim_checked_reader *cr, campaign_id *id,
-                    campaign_id *mine)
-{
-    *mine = (campaign_id){{0}, -1, 0};
-    const swim_header_kv *h;
-    if ((h = swim_header_find(cr->header, cr->n_header, "campaign.scenario")))
-        snprintf(mine->scenario, sizeof mine->scenario, "%s", h->value);
-    if ((h = swim_header_find(cr->header, cr->n_header, "campaign.variants")))
-        mine->variants = strtol(h->value, NULL, 10);
-    if ((h = swim_header_find(cr->header, cr->n_header, "campaign.seed")))
-        mine->seed = strtoul(h->value, NULL, 10);
-    if (strcmp(cr->columns, SWIM_CAMPAIGN_COLUMNS) != 0)
-        return swim_cli_error(cmd, SWIM_EXIT_USAGE, "%s:%d: expected the column line", cr->name,
-                              cr->columns_line);
-    if (id->variants < 0)
-        *id = *mine;
-    else if (strcmp(id->scenario, mine->scenario) || id->variants != mine->variants ||
-             id->seed != mine->seed)
-        return swim_cli_error(cmd, SWIM_EXIT_USAGE, "%s: another campaign (scenario, variants or "
-                              "seed differ from the first file)", cr->name);
-    return SWIM_EXIT_OK;
-}
-
-static int read_shard(const char *cmd, const char *path, campaign_id *id, swim_campaign_row **rows,
-                      swim_campaign_text **kinds, long *count, long *cap)
-{
-    char *text;
-    size_t size;
-    swim_error err;
-    if (swim_read_file(path, &text, &size, &err) != SWIM_OK)
-        return swim_cli_error(cmd, SWIM_EXIT_USAGE, "%s", err.msg);
-    swim_checked_reader cr;
-    int rc = SWIM_EXIT_OK, line;
-    campaign_id mine;
-    if (swim_checked_open(&cr, path, text, size, FIRST, "campaign", 0, &err) != SWIM_OK) {
-        free(text);
-        return swim_cli_error(cmd, SWIM_EXIT_USAGE, "%s", err.msg);
-    }
-    rc = shard_id(cmd, &cr, id, &mine);
-    for (char *ln; rc == SWIM_EXIT_OK && (ln = swim_checked_row(&cr, &line));) {
-        if ((rc = grow(cmd, rows, kinds, *count, cap)) != SWIM_EXIT_OK)
-            break;
-        if (!swim_campaign_parse_row(ln, &(*rows)[*count], &(*kinds)[*count]) ||
-            (*rows)[*count].variant >= mine.variants)
-            rc = swim_cli_error(cmd, SWIM_EXIT_USAGE, "%s:%d: malformed row", path, line);
-        else
-            (*count)++;
-    }
-    swim_checked_close(&cr);
-    free(text);
-    return rc;
-}
-
-static int kind_index(const char *k)
-{
-    for (int i = 0; i < SWIM_CAMPAIGN_KINDS; i++)
-        if (strcmp(k, swim_campaign_kinds[i]) == 0)
-            return i;
-    return SWIM_CAMPAIGN_KINDS;
 }
 
 /* The order a campaign writes: by variant, then kind as swim_campaign_kinds. */
@@ -385,12 +339,28 @@ static int by_variant_kind(const void *a, const void *b)
     const swim_campaign_row *x = a, *y = b;
     if (x->variant != y->variant)
         return x->variant < y->variant ? -1 : 1;
-    return kind_index(x->kind) - kind_index(y->kind);
+    return x->kind - y->kind;
+}
+
+/* Every variant once with every kind; rows sorted. */
+static int complete(const char *cmd, swim_campaign_row *rows, long count, long variants)
+{
+    if (count > 0)
+        qsort(rows, (size_t)count, sizeof *rows, by_variant_kind);
+    for (long i = 1; i < count; i++)
+        if (rows[i].variant == rows[i - 1].variant && rows[i].kind == rows[i - 1].kind)
+            return swim_cli_error(cmd, SWIM_EXIT_USAGE, "variant %d (%s) is in more than one shard",
+                                  rows[i].variant, swim_campaign_kinds[rows[i].kind]);
+    long want = variants * SWIM_CAMPAIGN_KINDS;
+    if (count != want)
+        return swim_cli_error(cmd, SWIM_EXIT_USAGE, "%ld of %ld rows: shards are missing", count,
+                              want);
+    return SWIM_EXIT_OK;
 }
 
 int swim_cmd_campaign_merge(int argc, char **argv)
 {
-    const char *cmd = "campaign-merge", *out = NULL;
+    const char *cmd = "campaign-merge", *out_path = NULL;
     int c;
     swim_cli_getopt_start();
     static const struct option opts[] = {
@@ -398,45 +368,52 @@ int swim_cmd_campaign_merge(int argc, char **argv)
     };
     while ((c = getopt_long(argc, argv, "o:h", opts, NULL)) != -1) {
         switch (c) {
-        case 'o': out = optarg; break;
+        case 'o': out_path = optarg; break;
         case 'h': fputs(help, stdout); return SWIM_EXIT_OK;
         default:
             return swim_cli_bad_option(cmd, argv, optind);
         }
     }
-    if (!out || optind >= argc)
+    if (!out_path || optind >= argc)
         return swim_cli_error(cmd, SWIM_EXIT_USAGE, "usage: swim campaign-merge -o OUT.csv SHARD.csv...");
-    campaign_id id = {{0}, -1, 0};
+    swim_outfile out;
+    swim_error err;
+    if (swim_outfile_open(&out, out_path, &err) != SWIM_OK)
+        return swim_cli_error(cmd, SWIM_EXIT_USAGE, "%s", err.msg);
+    swim_campaign_id first, id;
     swim_campaign_row *rows = NULL;
-    swim_campaign_text *kinds = NULL;
+    unsigned char *seen = NULL;
     long count = 0, cap = 0;
     int rc = SWIM_EXIT_OK;
-    for (int i = optind; i < argc && rc == SWIM_EXIT_OK; i++)
-        rc = read_shard(cmd, argv[i], &id, &rows, &kinds, &count, &cap);
-    if (rc == SWIM_EXIT_OK) {
-        /* rows point into kinds[] (grown by realloc while reading), which
-         * the sort does not move */
-        for (long i = 0; i < count; i++) {
-            rows[i].kind = kinds[i].kind;
-            rows[i].stop_reason = kinds[i].stop;
+    for (int i = optind; i < argc && rc == SWIM_EXIT_OK; i++) {
+        if (swim_campaign_file_read(argv[i], &id, &rows, &count, &cap, &err) != SWIM_OK) {
+            rc = swim_cli_error(cmd, SWIM_EXIT_USAGE, "%s", err.msg);
+            break;
         }
-        qsort(rows, (size_t)count, sizeof *rows, by_variant_kind);
-        long want = id.variants * SWIM_CAMPAIGN_KINDS;
-        for (long i = 1; i < count && rc == SWIM_EXIT_OK; i++)
-            if (rows[i].variant == rows[i - 1].variant && !strcmp(rows[i].kind, rows[i - 1].kind))
-                rc = swim_cli_error(cmd, SWIM_EXIT_USAGE, "variant %d (%s) is in more than one shard",
-                                    rows[i].variant, rows[i].kind);
-        if (rc == SWIM_EXIT_OK && count != want)
-            rc = swim_cli_error(cmd, SWIM_EXIT_USAGE, "%ld of %ld rows: shards are missing",
-                                count, want);
+        if (i == optind) {
+            first = id;
+            if (id.shard_m > 0 && !(seen = calloc((size_t)id.shard_m, 1)))
+                rc = swim_cli_error(cmd, SWIM_EXIT_RUN, "out of memory");
+        }
+        if (rc == SWIM_EXIT_OK)
+            rc = same_campaign(cmd, argv[i], &first, &id, seen);
     }
     if (rc == SWIM_EXIT_OK)
-        rc = write_csv(cmd, out, id.scenario, id.variants, id.seed, "all", rows, count);
+        rc = complete(cmd, rows, count, first.variants);
     if (rc == SWIM_EXIT_OK) {
-        printf("campaign %s: %ld variants, seed %lu (merged)\n\n", id.scenario, id.variants, id.seed);
+        first.shard_k = first.shard_m = 0;
+        swim_campaign_file_write(out.f, &first, rows, count);
+        if (swim_outfile_commit(&out, &err) != SWIM_OK)
+            rc = swim_cli_error(cmd, SWIM_EXIT_RUN, "%s", err.msg);
+    }
+    if (rc == SWIM_EXIT_OK) {
+        printf("campaign %s: %ld variants, seed %ld (merged)\n\n", first.scenario, first.variants,
+               first.seed);
         swim_campaign_summary(stdout, rows, (int)count);
+    } else {
+        swim_outfile_abort(&out);
     }
     free(rows);
-    free(kinds);
+    free(seen);
     return rc;
 }

@@ -171,7 +171,7 @@ static void write_plot(FILE *f, const swim_scenario *sc, const run_sink *sink,
     swim_run_plot rp = {sink->trace, wx, wy, sc->n_waypoints, sc->route.acceptance_radius,
                         sink->col[COL_T], sink->col[COL_HEADING], sink->col[COL_REF],
                         sink->col[COL_W1], sink->col[COL_W2], sink->n};
-    char title[400];
+    char title[1200];
     snprintf(title, sizeof title, "swim run %s (%s)", sc->path, controller);
     swim_plot_run(f, &rp, title);
 }

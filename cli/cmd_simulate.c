@@ -166,7 +166,7 @@ int swim_cmd_simulate(int argc, char **argv)
         return swim_cli_run_failed(cmd, st, swim_sim_time(&sim));
     }
     if (svg_path) {
-        char title[400];
+        char title[1200];
         snprintf(title, sizeof title, "swim simulate %s", sc.path);
         swim_plot_trajectory(svg.f, trace, title);
     }

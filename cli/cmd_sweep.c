@@ -143,7 +143,7 @@ static int write_svg(FILE *f, const char *param, const point *pts, int n)
         "mean fwd speed (m/s)", "max fwd speed (m/s)", "theta ampl. (rad)",
         "heading chg (rad/cyc)", "period (s)",
     };
-    char title[300];
+    char title[1200];
     snprintf(title, sizeof title, "swim sweep %s", param);
     swim_plot_sweep(f, title, param, buf, n, series, labels, 5);
     free(buf);

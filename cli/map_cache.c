@@ -41,8 +41,14 @@ int swim_cli_obtain_map(const char *cmd, const swim_scenario *sc, const char *ma
     uint64_t key = swim_map_params_hash(&sc->robot, sc->servo.amplitude, sc->servo.max_rate,
                                         &sc->map_grid, &sc->steady);
     snprintf(path, sizeof path, "%s/map-%016" PRIx64 ".csv", dir, key);
-    if (access(path, R_OK) == 0) {
-        if (swim_map_load(path, &sc->robot, &sc->servo, map, &err) == SWIM_OK)
+    /* an entry is used only if it is a regular file of exactly these
+     * parameters; one that is something else is left alone, and not
+     * written to (a FIFO would block) */
+    struct stat st_;
+    int exists = lstat(path, &st_) == 0, keep_out = exists && !S_ISREG(st_.st_mode);
+    if (exists) {
+        if (swim_map_load_exact(path, &sc->robot, &sc->servo, &sc->map_grid, &sc->steady, map,
+                                &err) == SWIM_OK)
             return SWIM_EXIT_OK;
         fprintf(stderr, "swim %s: cached map unusable (%s); identifying again\n", cmd, err.msg);
     }
@@ -60,7 +66,7 @@ int swim_cli_obtain_map(const char *cmd, const swim_scenario *sc, const char *ma
                               "%d map points did not converge within %d cycles ([map] max_cycles)",
                               total - conv, sc->steady.max_cycles);
     }
-    if (swim_cli_make_dirs(dir) != 0 || swim_map_write(path, map, &err) != SWIM_OK)
+    if (keep_out || swim_cli_make_dirs(dir) != 0 || swim_map_write(path, map, &err) != SWIM_OK)
         fprintf(stderr, "swim %s: could not cache the map in %s (going on without)\n", cmd, dir);
     return SWIM_EXIT_OK;
 }

@@ -174,8 +174,13 @@ swim_status swim_checked_open(swim_checked_reader *r, const char *name, const ch
         } else if (*ln == '\0') {
             continue;
         } else if (ln[0] == '#') {
-            if (r->n_header == SWIM_HEADER_MAX || !swim_header_parse(ln, &r->header[r->n_header]))
+            swim_header_kv *kv = &r->header[r->n_header];
+            const swim_header_kv *first;
+            if (r->n_header == SWIM_HEADER_MAX || !swim_header_parse(ln, kv))
                 st = swim_error_at(err, name, r->line, "malformed header line");
+            else if ((first = swim_header_find(r->header, r->n_header, kv->key)))
+                st = swim_error_at(err, name, r->line, "%s given twice (first at line %d)",
+                                   kv->key, first->line);
             else
                 r->header[r->n_header++].line = r->line;
         } else {
@@ -213,11 +218,30 @@ void swim_checked_close(swim_checked_reader *r)
 
 int swim_header_parse(const char *line, swim_header_kv *kv)
 {
-    char k[64], v[128], extra[2];
-    if (sscanf(line, "# %63s = %127s %1s", k, v, extra) != 2)
+    /* "# key = value": the key one word, the value the rest of the line
+     * (a path may hold blanks), neither cut short */
+    if (strncmp(line, "# ", 2) != 0)
         return 0;
-    snprintf(kv->key, sizeof kv->key, "%s", k);
-    snprintf(kv->value, sizeof kv->value, "%s", v);
+    const char *k = line + 2, *ke = k;
+    while (*ke && *ke != ' ' && *ke != '=')
+        ke++;
+    const char *eq = ke;
+    while (*eq == ' ')
+        eq++;
+    if (ke == k || *eq != '=' || (size_t)(ke - k) >= sizeof kv->key)
+        return 0;
+    const char *v = eq + 1;
+    while (*v == ' ')
+        v++;
+    size_t n = strlen(v);
+    while (n && (v[n - 1] == ' ' || v[n - 1] == '\r'))
+        n--;
+    if (n == 0 || n >= sizeof kv->value)
+        return 0;
+    memcpy(kv->key, k, (size_t)(ke - k));
+    kv->key[ke - k] = '\0';
+    memcpy(kv->value, v, n);
+    kv->value[n] = '\0';
     return 1;
 }
 

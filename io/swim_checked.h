@@ -39,7 +39,7 @@ swim_status swim_read_file(const char *path, char **text, size_t *size, swim_err
 
 typedef struct {
     char key[64];
-    char value[128];
+    char value[1024];       /* the rest of the line, blanks inside kept */
     int line;
 } swim_header_kv;
 

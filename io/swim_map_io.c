@@ -1,10 +1,14 @@
 /* Map files: written with every parameter and a checksum, loaded strictly. */
 #include "swim_map_io.h"
 
+#include <errno.h>
+#include <fcntl.h>
 #include <math.h>
 #include <stdio.h>
 #include <stdlib.h>
 #include <string.h>
+#include <sys/stat.h>
+#include <unistd.h>
 
 #include "swim_checked.h"
 #include "swim_number.h"
@@ -166,8 +170,19 @@ static swim_status read_params(reader *r, const swim_header_kv *h, int nh, swim_
             return st;
     if (!(amp > 0 && amp < 180 && m->max_rate > 0 && lo > 0 && hi > lo && pts >= 4 &&
           pts <= 1000 && pts == floor(pts) && h0p >= 4 && h0p <= SWIM_MAP_MAX_H0 &&
-          h0p == floor(h0p) && m->h0_max > m->h0_min))
+          h0p == floor(h0p) && m->h0_max > m->h0_min && m->steady.residual > 0))
         return fail_at(r, 0, "the header's servo or grid parameters are out of range");
+    if (hi > m->max_rate / (amp * M_PI / 180) * (1 + 1e-9))
+        return fail_at(r, swim_header_find(h, nh, "map.omega_max")->line,
+                       "map.omega_max %g is above the servo's limit max_rate / A = %g rad/s", hi,
+                       m->max_rate / (amp * M_PI / 180));
+    double max_cycles;
+    if ((st = swim_header_number(r->name, h, nh, "map.max_cycles", &max_cycles, r->err)) != SWIM_OK)
+        return st;
+    if (!(max_cycles >= 1 && max_cycles <= 1e6 && max_cycles == floor(max_cycles)))
+        return fail_at(r, swim_header_find(h, nh, "map.max_cycles")->line,
+                       "map.max_cycles is not a whole number in 1..1000000");
+    m->steady.max_cycles = (int)max_cycles;
     m->amplitude = amp * M_PI / 180;
     m->grid.omega_min = lo;
     m->grid.omega_max = hi;
@@ -218,6 +233,52 @@ static swim_status parse_row(reader *r, int line, char *text, swim_steady_cycle 
     if (!c->converged)
         return fail_at(r, line, "the point omega1 = %g, omega2 = %g did not converge: "
                        "identify the map again (more [map] max_cycles)", v[0], v[1]);
+    if (v[12] != floor(v[12]) || v[12] < 1 || v[12] > 1e6)
+        return fail_at(r, line, "cycles must be a whole number >= 1");
+    return SWIM_OK;
+}
+
+/* What a steady cycle of this gait is, whoever wrote the file: the period
+ * and the servo's figures follow from the gait, the speed from the
+ * displacement, the residual is within the map's tolerance, and the rest
+ * is within what any swimmer does (headings within half a turn, speeds
+ * below 10 m/s). A forged file with its checksum made right stops here. */
+static swim_status check_point(reader *r, int line, const swim_map *m, const swim_steady_cycle *c,
+                               const double *tr, int n_transient)
+{
+    const double rel = 1e-9, w1 = c->omega1, w2 = c->omega2;
+    double period = M_PI / w1 + M_PI / w2, dist = hypot(c->dforward, c->dlateral);
+    double effort = swim_gait_cycle_effort(m->amplitude, w1, w2);
+    if (!(fabs(c->period - period) <= rel * period))
+        return fail_at(r, line, "period %g is not pi/omega1 + pi/omega2 = %.17g", c->period, period);
+    if (!(fabs(c->peak_rate - m->amplitude * fmax(w1, w2)) <= rel * c->peak_rate))
+        return fail_at(r, line, "peak_rate %g is not A max(omega1, omega2)", c->peak_rate);
+    if (!(fabs(c->effort - effort) <= 1e-6 * effort))
+        return fail_at(r, line, "effort %g is not the gait's %g", c->effort, effort);
+    if (!(c->residual >= 0 && c->residual <= m->steady.residual * 1.01))
+        return fail_at(r, line, "residual %g is above the map's tolerance %g: not converged",
+                       c->residual, m->steady.residual);
+    if (c->cycles > m->steady.max_cycles)
+        return fail_at(r, line, "%d cycles, more than map.max_cycles %d", c->cycles,
+                       m->steady.max_cycles);
+    if (!(c->speed >= 0 && c->speed < 10 && fabs(c->speed * c->period - dist) <= 1e-6 * dist + 1e-15))
+        return fail_at(r, line, "speed %g is not |displacement| / period (or not a swimmer's)",
+                       c->speed);
+    if (!(fabs(c->dtheta) <= M_PI && fabs(c->offset) <= M_PI && c->rocking >= 0 &&
+          c->rocking <= M_PI))
+        return fail_at(r, line, "a heading figure is beyond half a turn");
+    for (int k = 0; k < 4; k++)
+        if (!(fabs(c->z[k]) <= 1e3))
+            return fail_at(r, line, "the steady state z%d = %g is not a swimmer's", k, c->z[k]);
+    for (int k = 0; k < n_transient; k++) {
+        int f = k % SWIM_TR_NFIELDS;
+        double bound = f == SWIM_TR_DFORWARD || f == SWIM_TR_DLATERAL ? 10 * period
+                       : f == SWIM_TR_HEND                           ? 1e3
+                                                                      : 2 * M_PI;
+        if (!(fabs(tr[k]) <= bound))
+            return fail_at(r, line, "transient %s = %g is not a swimmer's",
+                           swim_transient_names[f], tr[k]);
+    }
     return SWIM_OK;
 }
 
@@ -267,7 +328,9 @@ swim_status swim_map_parse(const char *name, const char *text, size_t size,
         }
         swim_steady_cycle *c = &map->point[rows];
         double *tr = swim_map_transient_at(map, rows / n, rows % n, 0);
-        if ((st = parse_row(&r, line, ln, c, tr, map->grid.h0_points * SWIM_TR_NFIELDS)) != SWIM_OK)
+        int nt = map->grid.h0_points * SWIM_TR_NFIELDS;
+        if ((st = parse_row(&r, line, ln, c, tr, nt)) != SWIM_OK ||
+            (st = check_point(&r, line, map, c, tr, nt)) != SWIM_OK)
             break;
         double w1 = swim_map_node(&map->grid, rows / n), w2 = swim_map_node(&map->grid, rows % n);
         if (fabs(c->omega1 - w1) > 1e-9 * w1 || fabs(c->omega2 - w2) > 1e-9 * w2)
@@ -281,6 +344,53 @@ swim_status swim_map_parse(const char *name, const char *text, size_t size,
     swim_checked_close(&cr);
     if (st != SWIM_OK && map->point)
         swim_map_free(map);
+    return st;
+}
+
+swim_status swim_map_load_exact(const char *path, const swim_robot *robot, const swim_servo *servo,
+                                const swim_map_grid *grid, const swim_steady_settings *steady,
+                                swim_map *map, swim_error *err)
+{
+    /* not a FIFO (it would block) nor a device: a regular file, checked on
+     * the open descriptor */
+    int fd = open(path, O_RDONLY | O_NONBLOCK | O_CLOEXEC);
+    struct stat st_;
+    if (fd < 0 || fstat(fd, &st_) != 0 || !S_ISREG(st_.st_mode)) {
+        swim_error_set(err, path, NULL, NULL, fd < 0 ? "cannot open: %s" : "not a regular file%s",
+                       fd < 0 ? strerror(errno) : "");
+        if (fd >= 0)
+            close(fd);
+        return SWIM_ERR_IO;
+    }
+    close(fd);
+    char *text;
+    size_t size;
+    swim_status st = swim_read_file(path, &text, &size, err);
+    if (st != SWIM_OK)
+        return st;
+    static swim_map zero;
+    swim_map want = zero;
+    want.robot = *robot;
+    want.amplitude = servo->amplitude;
+    want.max_rate = servo->max_rate;
+    want.grid = *grid;
+    want.steady = *steady;
+    size_t psize;
+    char *params = to_memory(write_params, &want, &psize);
+    st = params ? SWIM_OK : SWIM_ERR_NOMEM;
+    char *cursor = params, *ln;
+    while (st == SWIM_OK && (ln = swim_next_line(&cursor))) {
+        char needle[300];
+        snprintf(needle, sizeof needle, "\n%s\n", ln);
+        if (strncmp(ln, "# ", 2) == 0 && strcmp(ln, FIRST_LINE) != 0 && !strstr(text, needle)) {
+            swim_error_set(err, path, NULL, NULL, "made with other parameters (no '%s')", ln + 2);
+            st = SWIM_ERR_INVALID;
+        }
+    }
+    free(params);
+    if (st == SWIM_OK)
+        st = swim_map_parse(path, text, size, robot, servo, map, err);
+    free(text);
     return st;
 }
 

@@ -34,6 +34,14 @@ swim_status swim_map_write_to(swim_outfile *of, const swim_map *map, swim_error 
 /* To path, whole or not at all. */
 swim_status swim_map_write(const char *path, const swim_map *map, swim_error *err);
 
+/* Loads the map at path only if it is a regular file (never blocking on
+ * a FIFO) made with exactly these parameters (every header line a map of
+ * them would have): the map cache's entries. Anything else is an error
+ * that says what, and the file is left alone. */
+swim_status swim_map_load_exact(const char *path, const swim_robot *robot, const swim_servo *servo,
+                                const swim_map_grid *grid, const swim_steady_settings *steady,
+                                swim_map *map, swim_error *err);
+
 /* Loads and checks against the robot and servo the caller will use
  * (either may be NULL to skip that check); the interpolant is ready. */
 swim_status swim_map_load(const char *path, const swim_robot *robot,

@@ -159,24 +159,49 @@ static swim_status check_values(const char *name, swim_table_values *t, const sw
     return SWIM_OK;
 }
 
+/* The rows, each at the node it must be (in order), its q15 columns
+ * within int16 and agreeing with its omega columns; t->n and t->m known. */
 static swim_status csv_rows(swim_checked_reader *cr, swim_table_values *t, int *rows,
                            swim_error *err)
 {
     int line;
     *rows = 0;
     for (char *ln; (ln = swim_checked_row(cr, &line));) {
-        double e, as, w1, w2;
-        int a, b;
-        char extra;
-        if (sscanf(ln, "%lf,%lf,%lf,%lf,%d,%d%c", &e, &as, &w1, &w2, &a, &b, &extra) != 6 ||
-            !isfinite(e) || !isfinite(as) || !isfinite(w1) || !isfinite(w2))
+        char copy[256], *f[7];
+        int nf = 0;
+        if (strlen(ln) >= sizeof copy)
             return swim_error_at(err, cr->name, line, "malformed row");
-        if (*rows >= SWIM_TABLE_MAX)
-            return swim_error_at(err, cr->name, line, "more than %d rows", SWIM_TABLE_MAX);
-        t->q1[*rows] = (int16_t)a;
-        t->q2[*rows] = (int16_t)b;
-        t->f1[*rows] = (float)w1;
-        t->f2[*rows] = (float)w2;
+        strcpy(copy, ln);
+        for (char *p = copy; nf < 7 && p; nf++) {
+            f[nf] = p;
+            p = strchr(p, ',');
+            if (p)
+                *p++ = '\0';
+        }
+        double e, as, w1, w2;
+        long a, b;
+        if (nf != 6 || !swim_parse_double(f[0], &e) || !swim_parse_double(f[1], &as) ||
+            !swim_parse_double(f[2], &w1) || !swim_parse_double(f[3], &w2) ||
+            !swim_parse_int(f[4], -32768, 32767, &a) || !swim_parse_int(f[5], -32768, 32767, &b))
+            return swim_error_at(err, cr->name, line, "malformed row (six decimal numbers, the "
+                                 "last two within int16)");
+        int k = *rows;
+        if (k >= t->n * t->m)
+            return swim_error_at(err, cr->name, line, "more than the header's %d x %d rows", t->n,
+                                 t->m);
+        if (fabs(e - node_error(t, k)) > 1e-9 || fabs(as - node_asym(t, k)) > 1e-9)
+            return swim_error_at(err, cr->name, line, "the row is not at node %d (error %.6g, "
+                                 "asymmetry %.6g)", k, node_error(t, k), node_asym(t, k));
+        int q15 = t->type == SWIM_TABLE_Q15;
+        double v1 = q15 ? swim_table_omega_of_q15((int16_t)a) : w1;
+        double v2 = q15 ? swim_table_omega_of_q15((int16_t)b) : w2;
+        if (fabs(w1 - v1) > 1e-6 || fabs(w2 - v2) > 1e-6 ||
+            (!q15 && (a != swim_table_omega_q15(w1) || b != swim_table_omega_q15(w2))))
+            return swim_error_at(err, cr->name, line, "the omega and q15 columns disagree");
+        t->q1[k] = (int16_t)a;
+        t->q2[k] = (int16_t)b;
+        t->f1[k] = (float)w1;
+        t->f2[k] = (float)w2;
         (*rows)++;
     }
     return SWIM_OK;
@@ -197,16 +222,21 @@ static swim_status csv_table(swim_checked_reader *cr, const swim_robot *robot,
     t->type = strcmp(ty->value, "q15") == 0 ? SWIM_TABLE_Q15 : SWIM_TABLE_FLOAT;
     if (strcmp(cr->columns, "heading_error,asymmetry,omega1,omega2,omega1_q15,omega2_q15") != 0)
         return swim_error_at(err, name, cr->columns_line, "expected the column line");
-    if ((st = csv_rows(cr, t, &rows, err)) != SWIM_OK)
-        return st;
     double pts, asy;
     if ((st = swim_header_number(name, h, nh, "table.points", &pts, err)) != SWIM_OK ||
         (st = swim_header_number(name, h, nh, "table.asymmetries", &asy, err)) != SWIM_OK)
         return st;
-    if (!(pts >= 3 && asy >= 1 && pts * asy == rows && pts == floor(pts) && asy == floor(asy)))
-        return swim_error_at(err, name, 0, "not a complete table: %d rows of %g x %g", rows, pts, asy);
-    t->n = (int)pts;
-    t->m = (int)asy;
+    t->n = pts == floor(pts) && pts >= 3 && pts <= SWIM_TABLE_MAX ? (int)pts : 0;
+    t->m = asy == floor(asy) && asy >= 1 && asy <= SWIM_TABLE_MAX ? (int)asy : 0;
+    if (!swim_table_shape_ok(t->n, t->m))
+        return swim_error_at(err, name, 0, "table.points %g x table.asymmetries %g is no table "
+                             "(3 or more errors by 1 or 2^k + 1 asymmetries, %d entries at most)",
+                             pts, asy, SWIM_TABLE_MAX);
+    if ((st = csv_rows(cr, t, &rows, err)) != SWIM_OK)
+        return st;
+    if (rows != t->n * t->m)
+        return swim_error_at(err, name, 0, "not a complete table: %d rows of %d x %d", rows, t->n,
+                             t->m);
     return check_values(name, t, servo, err);
 }
 
@@ -224,7 +254,8 @@ static swim_status load_csv(const char *name, const char *text, size_t size,
     return st;
 }
 
-/* Reads the numbers of "static const T name[...] = { ... };". */
+/* Reads the numbers of "static const T name[...] = { ... };", each a
+ * decimal token as every reader takes them (a float may end in f). */
 static int header_array(const char *text, const char *name, int q15, int16_t *q, float *f,
                         int max)
 {
@@ -238,25 +269,45 @@ static int header_array(const char *text, const char *name, int q15, int16_t *q,
             p++;
         if (*p == '}')
             return n;
-        if (n == max)
+        size_t len = strcspn(p, " ,\n}");
+        char tok[64];
+        if (n == max || len == 0 || len >= sizeof tok)
             return -1;
-        char *end;
+        memcpy(tok, p, len);
+        tok[len] = '\0';
         if (q15) {
-            long v = strtol(p, &end, 10);
-            if (end == p || v < -32768 || v > 32767)
+            long v;
+            if (!swim_parse_int(tok, -32768, 32767, &v))
                 return -1;
             q[n] = (int16_t)v;
         } else {
-            double v = strtod(p, &end);
-            if (end == p || !isfinite(v))
+            double v;
+            if (tok[len - 1] == 'f')
+                tok[len - 1] = '\0';
+            if (!swim_parse_double(tok, &v) || fabs(v) > 3.4e38)
                 return -1;
             f[n] = (float)v;
-            if (*end == 'f')
-                end++;
         }
         n++;
-        p = end;
+        p += len;
     }
+}
+
+/* The whole number a "#define NAME value" line gives, strictly. */
+static int define_int(const char *text, const char *name, long *v)
+{
+    char pattern[64], tok[32];
+    snprintf(pattern, sizeof pattern, "\n#define %s ", name);
+    const char *p = strstr(text, pattern);
+    if (!p)
+        return 0;
+    p += strlen(pattern);
+    size_t len = strcspn(p, " \n");
+    if (len == 0 || len >= sizeof tok || strstr(p + len, pattern))
+        return 0; /* none, or defined twice */
+    memcpy(tok, p, len);
+    tok[len] = '\0';
+    return swim_parse_int(tok, 0, SWIM_TABLE_MAX, v);
 }
 
 static swim_status load_header(const char *name, const char *text, const swim_robot *robot,
@@ -273,8 +324,13 @@ static swim_status load_header(const char *name, const char *text, const swim_ro
         char buf[300];
         if (len < sizeof buf && strncmp(p, " *   ", 5) == 0) {
             snprintf(buf, sizeof buf, "# %.*s", (int)(len - 5), p + 5);
-            if (swim_header_parse(buf, &h[nh]))
+            if (swim_header_parse(buf, &h[nh])) {
+                const swim_header_kv *first = swim_header_find(h, nh, h[nh].key);
+                if (first)
+                    return swim_error_at(err, name, line + 1, "%s given twice (first at line %d)",
+                                         h[nh].key, first->line);
                 h[nh++].line = line + 1;
+            }
         }
         if (!eol)
             break;
@@ -287,16 +343,18 @@ static swim_status load_header(const char *name, const char *text, const swim_ro
     if (!q15 && !strstr(text, "#define SWIM_TABLE_TYPE_FLOAT 1"))
         return swim_error_at(err, name, 0, "no SWIM_TABLE_TYPE_Q15 or SWIM_TABLE_TYPE_FLOAT");
     t->type = q15 ? SWIM_TABLE_Q15 : SWIM_TABLE_FLOAT;
-    const char *np = strstr(text, "#define SWIM_TABLE_N ");
-    const char *mp = strstr(text, "#define SWIM_TABLE_M ");
     const char *cp = strstr(text, "#define SWIM_TABLE_CHECKSUM 0x");
-    if (!np || !mp || !cp)
-        return swim_error_at(err, name, 0, "no SWIM_TABLE_N, SWIM_TABLE_M or SWIM_TABLE_CHECKSUM");
-    int n = atoi(np + strlen("#define SWIM_TABLE_N "));
-    int m = atoi(mp + strlen("#define SWIM_TABLE_M "));
-    unsigned long long want = strtoull(cp + strlen("#define SWIM_TABLE_CHECKSUM 0x"), NULL, 16);
-    if (n < 3 || m < 1 || (long)n * m > SWIM_TABLE_MAX)
-        return swim_error_at(err, name, 0, "SWIM_TABLE_N x SWIM_TABLE_M = %d x %d is out of range", n, m);
+    long nl, ml;
+    if (!define_int(text, "SWIM_TABLE_N", &nl) || !define_int(text, "SWIM_TABLE_M", &ml) || !cp)
+        return swim_error_at(err, name, 0, "no single whole SWIM_TABLE_N, SWIM_TABLE_M or no "
+                             "SWIM_TABLE_CHECKSUM");
+    int n = (int)nl, m = (int)ml;
+    char *hex_end;
+    unsigned long long want = strtoull(cp + strlen("#define SWIM_TABLE_CHECKSUM 0x"), &hex_end, 16);
+    if (strncmp(hex_end, "ULL", 3) != 0)
+        return swim_error_at(err, name, 0, "SWIM_TABLE_CHECKSUM is malformed");
+    if (!swim_table_shape_ok(n, m))
+        return swim_error_at(err, name, 0, "SWIM_TABLE_N x SWIM_TABLE_M = %d x %d is no table", n, m);
     int n1 = header_array(text, "swim_table_omega1[", q15, t->q1, t->f1, SWIM_TABLE_MAX);
     int n2 = header_array(text, "swim_table_omega2[", q15, t->q2, t->f2, SWIM_TABLE_MAX);
     if (n1 != n * m || n2 != n * m)

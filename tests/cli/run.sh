@@ -202,6 +202,11 @@ grep -q '"waypoints_reached":[[:space:]]*4' "$T/sq-table/summary.json" && ok || 
 awk -v t="$(rms "$T/sq-table/summary.json")" -v m="$(rms "$T/sq-mpc/summary.json")" \
     'BEGIN { exit !(t + 0 > 0 && m + 0 > 0 && t <= 1.25 * m) }' && ok || bad "table heading error above 1.25x the MPC's (or missing)"
 expect 0 "$SWIM" run scenarios/hold.ini --map "$T/fwmap.csv" -s controller.kind=table -s controller.table="$T/tab.csv" -d "$T/hold-csv"
+# the product loads its own float table, both files of it
+expect 0 "$SWIM" export "$T/fw.ini" --map "$T/fwmap.csv" --type float -o "$T/tabf.h"
+for f in tabf.h tabf.csv; do
+    expect 0 "$SWIM" run scenarios/hold.ini --map "$T/fwmap.csv" -s controller.kind=table -s controller.table="$T/$f" -d "$T/hold-float"
+done
 expect 2 "$SWIM" export "$T/fw.ini" -s robot.mass=2 --map "$T/fwmap.csv" -o "$T/tab2.h"
 one_line_error "the map was made with robot.mass = 1.03 but the scenario has 2"
 [ ! -e "$T/tab2.h" ] && ok || bad "export wrote a table on bad input"
@@ -231,21 +236,33 @@ grep -v '^#' "$T/camp.csv" >"$T/camp.rows"
 cmp -s "$T/merged.rows" "$T/camp.rows" && ok || bad "merged shards differ from the whole campaign"
 expect 2 "$SWIM" campaign-merge -o "$T/m2.csv" "$T/c1.csv"
 one_line_error "shards are missing"
-# a malformed row after a blank line is named by its own line number
-n=$(grep -n '^variant,' "$T/c1.csv" | cut -d: -f1)
-{ head -n "$n" "$T/c1.csv"; echo; echo 'not,a,row'; } >"$T/blank.csv"
-expect 2 "$SWIM" campaign-merge -o "$T/m4.csv" "$T/blank.csv" "$T/c2.csv"
-one_line_error "blank.csv:$((n + 2)): malformed row"
-# a stop reason that is not one, or that contradicts completed
+# an edited shard (a row, a stop reason, the seed in the header) fails its
+# checksum; forged ones with the checksum made right are the unit tests'
 sed '0,/,1,completed,/s//,1,stalled,/' "$T/c1.csv" >"$T/stop.csv"
 expect 2 "$SWIM" campaign-merge -o "$T/m5.csv" "$T/stop.csv" "$T/c2.csv"
-one_line_error "malformed row"
-sed '0,/,1,completed,/s//,1,max_time,/' "$T/c1.csv" >"$T/stop2.csv"
-expect 2 "$SWIM" campaign-merge -o "$T/m5.csv" "$T/stop2.csv" "$T/c2.csv"
-one_line_error "malformed row"
+one_line_error "stop.csv: checksum mismatch"
+sed 's/^# campaign.seed = 9$/# campaign.seed = 8/' "$T/c1.csv" >"$T/seed.csv"
+expect 2 "$SWIM" campaign-merge -o "$T/m5.csv" "$T/seed.csv" "$T/c2.csv"
+one_line_error "seed.csv: checksum mismatch"
 [ -e "$T/m5.csv" ] && bad "a refused merge wrote its output" || ok
 expect 2 "$SWIM" campaign-merge -o "$T/m3.csv" "$T/c1.csv" "$T/c1.csv" "$T/c2.csv"
-one_line_error "is in more than one shard"
+one_line_error "c1.csv: shard 1/2 is given twice"
+# shards of campaigns that differ in an override, or the seed, do not merge
+expect 0 "$SWIM" campaign "$T/fw.ini" -n 4 --seed 9 --map "$T/fwmap.csv" --shard 2/2 -s waypoints.lookahead=0.4 -o "$T/c2o.csv"
+expect 2 "$SWIM" campaign-merge -o "$T/m6.csv" "$T/c1.csv" "$T/c2o.csv"
+one_line_error "c2o.csv: another campaign"
+expect 0 "$SWIM" campaign "$T/fw.ini" -n 4 --seed 8 --map "$T/fwmap.csv" --shard 2/2 -o "$T/c2s.csv"
+expect 2 "$SWIM" campaign-merge -o "$T/m6.csv" "$T/c1.csv" "$T/c2s.csv"
+one_line_error "c2s.csv: another campaign"
+# a shard with no variant of its own (K > N), and a scenario path with a blank
+mkdir -p "$T/with space"
+cp "$T/fw.ini" "$T/with space/fw.ini"
+for k in 1 2 3; do
+    expect 0 "$SWIM" campaign "$T/with space/fw.ini" -n 2 --seed 9 --map "$T/fwmap.csv" --shard $k/3 -q -o "$T/e$k.csv"
+done
+[ -s "$T/err" ] && bad "-q printed progress" || ok
+expect 0 "$SWIM" campaign-merge -o "$T/e.csv" "$T/e3.csv" "$T/e1.csv" "$T/e2.csv"
+grep -q '^# campaign.scenario = .*/with space/fw.ini$' "$T/e.csv" && ok || bad "scenario path with a blank"
 expect 2 "$SWIM" campaign "$T/fw.ini" -n 4 --shard 3/2 -o "$T/c3.csv"
 one_line_error "--shard needs K/M with 1 <= K <= M"
 unset SWIM_CACHE_DIR

@@ -9,6 +9,7 @@
 #include <string.h>
 #include <unistd.h>
 
+#include "swim_checked.h"
 #include "swim_fw.h"
 #include "swim_table_gen.h"
 #include "swim_outfile.h"
@@ -284,6 +285,111 @@ static void table_files_refuse_edits_and_other_robots(void **state)
     free(t);
 }
 
+/* text with `from` (its first occurrence) replaced by `to`, written to
+ * path with its checksum line made right. */
+static void write_forged(const char *path, const char *text, const char *from, const char *to)
+{
+    size_t body = (size_t)(strstr(text, "# checksum") - text);
+    char *buf = malloc(body + strlen(to) + 1);
+    const char *at = strstr(text, from);
+    assert_true(at && at < text + body);
+    size_t pre = (size_t)(at - text);
+    memcpy(buf, text, pre);
+    strcpy(buf + pre, to);
+    size_t n = pre + strlen(to);
+    memcpy(buf + n, at + strlen(from), body - pre - strlen(from));
+    n += body - pre - strlen(from);
+    swim_error err;
+    assert_int_equal(swim_checked_write(path, buf, n, &err), SWIM_OK);
+    free(buf);
+}
+
+/* Table files with their checksums made right but values no export can
+ * give are refused, for what is wrong. */
+static void forged_tables_are_refused(void **state)
+{
+    (void)state;
+    char csv[80], *text = NULL;
+    size_t size = 0;
+    snprintf(csv, sizeof csv, "%s.forged.csv", header);
+    swim_table_meta meta = {"test", "map", 1, &paper, A45, 5.8, "mpc"};
+    FILE *mem = open_memstream(&text, &size);
+    assert_int_equal(swim_table_write_csv(mem, values, &meta), SWIM_OK);
+    fclose(mem);
+    /* the first two rows, as written */
+    const char *r0 = strstr(text, "omega2_q15\n") + strlen("omega2_q15\n");
+    const char *r1 = strchr(r0, '\n') + 1, *r2 = strchr(r1, '\n') + 1;
+    char row0[200], row1[200], swapped[400], forged[200];
+    snprintf(row0, sizeof row0, "%.*s", (int)(r1 - r0), r0);
+    snprintf(row1, sizeof row1, "%.*s", (int)(r2 - r1), r1);
+    snprintf(swapped, sizeof swapped, "%s%s", row1, row0);
+    const char *end = strstr(text, "# checksum"), *lr = end - 1;
+    while (lr[-1] != '\n')
+        lr--;
+    char lastrow[200]; /* with the newline before it: a row's end may repeat */
+    snprintf(lastrow, sizeof lastrow, "\n%.*s", (int)(end - lr), lr);
+    char both[400];
+    snprintf(both, sizeof both, "%s%s", row0, row1);
+    /* row 0 with its omega1 column moved by 0.5 rad/s, the q15 ones kept */
+    const char *c2 = strchr(strchr(row0, ',') + 1, ',') + 1, *c3 = strchr(c2, ',');
+    snprintf(forged, sizeof forged, "%.*s%.9g%s", (int)(c2 - row0), row0, atof(c2) + 0.5, c3);
+    swim_table_values *t = malloc(sizeof *t);
+    swim_error err;
+    struct {
+        const char *from, *to, *says;
+    } cases[] = {
+        {both, swapped, "the row is not at node 0"},
+        {"# table.points = 9\n", "# table.points = 9\n# table.points = 9\n", "given twice"},
+        {"# table.points = 9\n", "# table.points = 5\n", "the row is not at node 1"},
+        {"# table.points = 9\n", "# table.points = 4294967305\n", "is no table"},
+        {row0, forged, "the omega and q15 columns disagree"},
+        {row0, "", "the row is not at node 0"},
+        {lastrow, "\n", "not a complete table: 44 rows of 9 x 5"},
+    };
+    for (size_t i = 0; i < sizeof cases / sizeof cases[0]; i++) {
+        write_forged(csv, text, cases[i].from, cases[i].to);
+        if (swim_table_load(csv, &paper, &servo, t, &err) == SWIM_OK)
+            fail_msg("case %zu accepted", i);
+        if (!strstr(err.msg, cases[i].says))
+            fail_msg("case %zu: '%s', want '%s'", i, err.msg, cases[i].says);
+    }
+    /* a q15 value beyond int16 in a row */
+    char *last = strrchr(row0, ',');
+    snprintf(forged, sizeof forged, "%.*s,70000\n", (int)(last - row0), row0);
+    write_forged(csv, text, row0, forged);
+    assert_int_equal(swim_table_load(csv, &paper, &servo, t, &err), SWIM_ERR_INVALID);
+    assert_non_null(strstr(err.msg, "within int16"));
+    /* the header file: its sizes parsed strictly, once each */
+    FILE *f = fopen(header, "rb");
+    char *h = calloc(1, 200000);
+    size_t hn = fread(h, 1, 199999, f);
+    fclose(f);
+    char edited[96];
+    snprintf(edited, sizeof edited, "%s.forged.h", header);
+    const char *from[] = {"#define SWIM_TABLE_N 9\n", "#define SWIM_TABLE_N 9\n"};
+    const char *to[] = {"#define SWIM_TABLE_N 4294967305\n",
+                        "#define SWIM_TABLE_N 9\n#define SWIM_TABLE_N 9\n"};
+    for (int i = 0; i < 2; i++) {
+        char *copy = malloc(hn + 100), *at = strstr(h, from[i]);
+        assert_non_null(at);
+        size_t pre = (size_t)(at - h);
+        memcpy(copy, h, pre);
+        strcpy(copy + pre, to[i]);
+        strcat(copy, at + strlen(from[i]));
+        f = fopen(edited, "wb");
+        fputs(copy, f);
+        fclose(f);
+        free(copy);
+        assert_int_equal(swim_table_load(edited, &paper, &servo, t, &err), SWIM_ERR_INVALID);
+        assert_non_null(strstr(err.msg, "no single whole SWIM_TABLE_N"));
+    }
+    unlink(edited);
+    unlink(csv);
+    free(h);
+    free(text);
+    free(t);
+}
+
 int main(void)
 {
     const struct CMUnitTest tests[] = {
@@ -294,6 +400,7 @@ int main(void)
         cmocka_unit_test(phi_follows_eq_10),
         cmocka_unit_test(cycle_mean_heading),
         cmocka_unit_test(table_files_refuse_edits_and_other_robots),
+        cmocka_unit_test(forged_tables_are_refused),
     };
     return cmocka_run_group_tests(tests, setup, teardown);
 }

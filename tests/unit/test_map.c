@@ -374,6 +374,102 @@ static void map_files_round_trip_and_refuse_what_they_should(void **state)
     close(fd);
 }
 
+/* The map's text with field `field` of its first row set to value (or a
+ * header line replaced), its checksum made right, parsed. */
+static swim_status parse_forged(const char *text, int field, const char *value,
+                                const char *old_line, const char *new_line, swim_map *m,
+                                swim_error *err)
+{
+    swim_servo servo;
+    swim_servo_default(&servo);
+    size_t body = (size_t)(strstr(text, "# checksum") - text);
+    char *buf = malloc(body + 4096);
+    char *out = buf;
+    const char *row = strstr(text, "\nomega1,omega2,");
+    row = strchr(row + 1, '\n') + 1; /* the first data row */
+    const char *hl = old_line ? strstr(text, old_line) : NULL;
+    for (const char *p = text; p < text + body;) {
+        if (p == hl) {
+            out += sprintf(out, "%s", new_line);
+            p += strlen(old_line);
+            continue;
+        }
+        if (p == row && field >= 0) {
+            for (int k = 0; k < field; k++) {
+                const char *c = strchr(p, ',');
+                memcpy(out, p, (size_t)(c - p + 1));
+                out += c - p + 1;
+                p = c + 1;
+            }
+            out += sprintf(out, "%s", value);
+            p += strcspn(p, ",\n");
+            continue;
+        }
+        *out++ = *p++;
+    }
+    size_t n = (size_t)(out - buf);
+    n += (size_t)sprintf(out, "# checksum fnv1a64 = %016" PRIx64 "\n", swim_fnv1a64(buf, n));
+    swim_status st = swim_map_parse("m.csv", buf, n, &paper, &servo, m, err);
+    free(buf);
+    return st;
+}
+
+/* A map with its checksum made right but values no identification can
+ * give is refused, at its line, for what is wrong. */
+static void forged_maps_are_refused(void **state)
+{
+    (void)state;
+    char path[] = "/tmp/swim_map_forged_XXXXXX";
+    int fd = mkstemp(path);
+    swim_error err;
+    assert_int_equal(swim_map_write(path, &paper_map, &err), SWIM_OK);
+    size_t size;
+    char *text = slurp(path, &size);
+    swim_map m;
+    /* unchanged, it parses: what the cases change is what is refused */
+    assert_int_equal(parse_forged(text, -1, NULL, NULL, NULL, &m, &err), SWIM_OK);
+    swim_map_free(&m);
+    struct {
+        int field;
+        const char *value, *says;
+    } cases[] = {
+        {2, "-1.5", "period -1.5 is not pi/omega1 + pi/omega2"},
+        {2, "0", "period 0 is not"},
+        {3, "1e300", "a heading figure is beyond half a turn"},
+        {6, "12", "speed 12 is not |displacement| / period"},
+        {9, "99", "peak_rate 99 is not A max(omega1, omega2)"},
+        {10, "0.001", "effort 0.001 is not the gait's"},
+        {11, "1000", "residual 1000 is above the map's tolerance"},
+        {12, "2.5", "cycles must be a whole number"},
+        {14, "1e9", "the steady state z0 = 1e+09 is not a swimmer's"},
+        {18, "1e308", "transient dtheta = 1e+308 is not a swimmer's"},
+        {21, "-1e308", "transient dforward = -1e+308 is not a swimmer's"},
+        {4, "0x1p-3", "is not a finite decimal number"},
+    };
+    for (size_t i = 0; i < sizeof cases / sizeof cases[0]; i++) {
+        swim_status st = parse_forged(text, cases[i].field, cases[i].value, NULL, NULL, &m, &err);
+        if (st == SWIM_OK) {
+            swim_map_free(&m);
+            fail_msg("case %zu (field %d = %s) accepted", i, cases[i].field, cases[i].value);
+        }
+        if (!strstr(err.msg, cases[i].says) || !strstr(err.msg, "m.csv:"))
+            fail_msg("case %zu: '%s', want '%s'", i, err.msg, cases[i].says);
+    }
+    /* the header: a key given twice, a grid beyond the servo's limit */
+    assert_int_equal(parse_forged(text, -1, NULL, "# map.points = 21\n",
+                                  "# map.points = 21\n# map.points = 21\n", &m, &err),
+                     SWIM_ERR_INVALID);
+    assert_non_null(strstr(err.msg, "map.points given twice"));
+    char line[80];
+    snprintf(line, sizeof line, "# map.omega_max = %.17g\n", paper_map.grid.omega_max);
+    assert_int_equal(parse_forged(text, -1, NULL, line, "# map.omega_max = 9\n", &m, &err),
+                     SWIM_ERR_INVALID);
+    assert_non_null(strstr(err.msg, "map.omega_max 9 is above the servo's limit"));
+    free(text);
+    unlink(path);
+    close(fd);
+}
+
 /* An unconverged point is written honestly and refused on load. */
 static void unconverged_maps_are_refused(void **state)
 {
@@ -407,6 +503,7 @@ int main(void)
         cmocka_unit_test(predictions_meet_the_heading_target),
         cmocka_unit_test(fastest_gait_for_a_turn),
         cmocka_unit_test(map_files_round_trip_and_refuse_what_they_should),
+        cmocka_unit_test(forged_maps_are_refused),
         cmocka_unit_test(unconverged_maps_are_refused),
     };
     return cmocka_run_group_tests(tests, build_paper_map, free_paper_map);

@@ -1,0 +1,11 @@
+/* The program's version and the commit it was built from, for --version
+ * and for the headers of every file it writes. */
+#ifndef SWIM_VERSION_H
+#define SWIM_VERSION_H
+
+#define SWIM_VERSION "0.4.0"
+
+/* "0.4.0 (commit 1a2b3c4)", or "(commit unknown)" outside a git checkout. */
+const char *swim_version(void);
+
+#endif

@@ -1,0 +1,194 @@
+/* Campaign files: a shard written and read back is the same; forged ones,
+ * their checksum made right, are refused at the line and for the reason
+ * that is wrong. */
+#include "support.h"
+
+#include <stdio.h>
+#include <stdlib.h>
+#include <string.h>
+#include <unistd.h>
+
+#include "campaign_file.h"
+#include "swim_checked.h"
+
+static char path[64];
+
+static swim_campaign_id an_id(void)
+{
+    swim_campaign_id id = {"lab/square tank.ini", "0123456789abcdef", "0.4.0 (commit test)",
+                           4, 9, 2, 2};
+    return id;
+}
+
+static swim_campaign_row a_row(int variant, int kind)
+{
+    swim_campaign_row r = {variant, kind, 77, 1, SWIM_STOP_COMPLETED, 5, 5,
+                           12.5, 0.02, 80.25, 69.1, 39.6};
+    return r;
+}
+
+static swim_status read_back(swim_campaign_id *id, swim_campaign_row **rows, long *count,
+                             swim_error *err)
+{
+    long cap = 0;
+    *rows = NULL;
+    *count = 0;
+    return swim_campaign_file_read(path, id, rows, count, &cap, err);
+}
+
+static void a_shard_round_trips(void **state)
+{
+    (void)state;
+    swim_campaign_id id = an_id(), got;
+    swim_campaign_row rows[8];
+    for (int i = 0; i < 8; i++)
+        rows[i] = a_row(1 + 2 * (i / 4), i % 4);
+    rows[5].completed = 0;
+    rows[5].stop = SWIM_STOP_NO_PROGRESS;
+    rows[5].waypoints_reached = 2;
+    FILE *f = fopen(path, "w");
+    assert_non_null(f);
+    swim_campaign_file_write(f, &id, rows, 8);
+    fclose(f);
+    swim_campaign_row *back;
+    long n;
+    swim_error err;
+    assert_int_equal(read_back(&got, &back, &n, &err), SWIM_OK);
+    assert_int_equal(n, 8);
+    assert_string_equal(got.scenario, id.scenario); /* a blank in the path */
+    assert_string_equal(got.config, id.config);
+    assert_string_equal(got.version, id.version);
+    assert_int_equal(got.variants, 4);
+    assert_int_equal(got.shard_k, 2);
+    assert_int_equal(got.shard_m, 2);
+    for (int i = 0; i < 8; i++) {
+        assert_int_equal(back[i].variant, rows[i].variant);
+        assert_int_equal(back[i].kind, rows[i].kind);
+        assert_int_equal(back[i].stop, rows[i].stop);
+        assert_int_equal(back[i].waypoints_reached, rows[i].waypoints_reached);
+        assert_near(back[i].time_s, rows[i].time_s, 1e-9);
+    }
+    free(back);
+}
+
+/* A file whose checksum is right around this text. */
+static void forge(const char *header, const char *row)
+{
+    char text[2048];
+    snprintf(text, sizeof text,
+             "# swimctl campaign, format 3\n%s%s\n%s\n", header,
+             SWIM_CAMPAIGN_COLUMNS, row);
+    swim_error err;
+    assert_int_equal(swim_checked_write(path, text, strlen(text), &err), SWIM_OK);
+}
+
+#define GOOD_HEADER                                                                         \
+    "# campaign.scenario = s.ini\n# campaign.config = 0123456789abcdef\n"                 \
+    "# campaign.version = v\n# campaign.variants = 4\n# campaign.seed = 9\n"              \
+    "# campaign.shard = 2/2\n"
+#define GOOD_ROW "1,mpc,77,1,completed,5,5,12.5,0.02,80.25,69.1,39.6"
+
+static void forged_shards_are_refused(void **state)
+{
+    (void)state;
+    struct {
+        const char *header, *row, *message;
+    } cases[] = {
+        {GOOD_HEADER, "1,mpc,77,1,completed,-5,99,12.5,0.02,80.25,69.1,39.6",
+         ":9: malformed row: a field is not what a campaign writes"},
+        {GOOD_HEADER, "1,mpc,77,1,completed,6,5,12.5,0.02,80.25,69.1,39.6",
+         ":9: malformed row: the figures contradict"},
+        {GOOD_HEADER, "1,mpc,77,0,completed,5,5,12.5,0.02,80.25,69.1,39.6",
+         ":9: malformed row: the figures contradict"},
+        {GOOD_HEADER, "1,lqr,77,1,completed,5,5,12.5,0.02,80.25,69.1,39.6",
+         ":9: malformed row: a field is not"},
+        {GOOD_HEADER, "1,mpc,77,1,completed,5,5,0x1p3,0.02,80.25,69.1,39.6",
+         ":9: malformed row: a field is not"},
+        {GOOD_HEADER, "1,mpc,77,1,completed,5,5,12.5,0.02,80.25,69.1",
+         ":9: malformed row: a row needs 12 fields"},
+        {GOOD_HEADER, "5,mpc,77,1,completed,5,5,12.5,0.02,80.25,69.1,39.6",
+         ":9: malformed row: variant 5 of a campaign of 4"},
+        {GOOD_HEADER, "2,mpc,77,1,completed,5,5,12.5,0.02,80.25,69.1,39.6",
+         ":9: malformed row: variant 2 is not of shard 2/2"},
+        {"# campaign.scenario = s.ini\n# campaign.config = 0123456789abcdef\n"
+         "# campaign.version = v\n# campaign.variants = 0\n# campaign.seed = 9\n"
+         "# campaign.shard = 2/2\n", GOOD_ROW, "campaign.variants '0' is not a whole number"},
+        {"# campaign.scenario = s.ini\n# campaign.config = 0123456789abcdef\n"
+         "# campaign.version = v\n# campaign.variants = 4611686018427387904\n"
+         "# campaign.seed = 9\n# campaign.shard = 2/2\n", GOOD_ROW,
+         "campaign.variants '4611686018427387904' is not"},
+        {"# campaign.scenario = s.ini\n# campaign.config = 0123456789abcdef\n"
+         "# campaign.version = v\n# campaign.variants = 4\n# campaign.seed = 9\n"
+         "# campaign.seed = 8\n# campaign.shard = 2/2\n", GOOD_ROW,
+         ":7: campaign.seed given twice (first at line 6)"},
+        {"# campaign.scenario = s.ini\n# campaign.config = xyz\n"
+         "# campaign.version = v\n# campaign.variants = 4\n# campaign.seed = 9\n"
+         "# campaign.shard = 2/2\n", GOOD_ROW, "scenario, config or version is malformed"},
+        {"# campaign.scenario = s.ini\n# campaign.config = 0123456789abcdef\n"
+         "# campaign.version = v\n# campaign.variants = 4\n# campaign.seed = 9\n"
+         "# campaign.shard = 3/2\n", GOOD_ROW, "campaign.shard '3/2' is not K/M"},
+        {"# campaign.scenario = s.ini\n# campaign.version = v\n# campaign.variants = 4\n"
+         "# campaign.seed = 9\n# campaign.shard = 2/2\n", GOOD_ROW, "the header has no campaign.config"},
+    };
+    for (size_t i = 0; i < sizeof cases / sizeof cases[0]; i++) {
+        forge(cases[i].header, cases[i].row);
+        swim_campaign_id id;
+        swim_campaign_row *rows;
+        long n;
+        swim_error err;
+        swim_status st = read_back(&id, &rows, &n, &err);
+        free(rows);
+        if (st == SWIM_OK)
+            fail_msg("case %zu accepted", i);
+        if (!strstr(err.msg, cases[i].message))
+            fail_msg("case %zu: '%s' lacks '%s'", i, err.msg, cases[i].message);
+        assert_null(strchr(err.msg, '\n'));
+    }
+}
+
+/* The fingerprint covers the scenario's text and every override. */
+static void the_config_sees_text_and_overrides(void **state)
+{
+    (void)state;
+    char a[17], b[17], c[17], d[17];
+    swim_error err;
+    FILE *f = fopen(path, "w");
+    fputs("[robot]\nmass = 1\n", f);
+    fclose(f);
+    const char *ov[] = {"robot.mass=2"};
+    assert_int_equal(swim_campaign_config(path, NULL, 0, 1, a, &err), SWIM_OK);
+    assert_int_equal(swim_campaign_config(path, ov, 1, 1, b, &err), SWIM_OK);
+    assert_int_equal(swim_campaign_config(path, NULL, 0, 2, c, &err), SWIM_OK);
+    f = fopen(path, "w");
+    fputs("[robot]\nmass = 1.1\n", f);
+    fclose(f);
+    assert_int_equal(swim_campaign_config(path, NULL, 0, 1, d, &err), SWIM_OK);
+    assert_string_not_equal(a, b);
+    assert_string_not_equal(a, c);
+    assert_string_not_equal(a, d);
+    assert_int_equal(swim_campaign_config("/no/such/file.ini", NULL, 0, 1, d, &err), SWIM_ERR_IO);
+}
+
+static int setup(void **state)
+{
+    (void)state;
+    snprintf(path, sizeof path, "/tmp/swim_campaign_test_%d.csv", (int)getpid());
+    return 0;
+}
+
+static int teardown(void **state)
+{
+    (void)state;
+    unlink(path);
+    return 0;
+}
+
+int main(void)
+{
+    const struct CMUnitTest tests[] = {
+        cmocka_unit_test(a_shard_round_trips),
+        cmocka_unit_test(forged_shards_are_refused),
+        cmocka_unit_test(the_config_sees_text_and_overrides),
+    };
+    return cmocka_run_group_tests(tests, setup, teardown);
+}
