@@ -62,7 +62,7 @@ FORCE:
 $(foreach v,plain san tsan fuzz,build/$(v)/base/swim_version.o): build/commit.h
 
 .SECONDARY:
-.PHONY: all deps test unit-tests tsan-tests cli-tests firmware-tests regression-tests regress-update \
+.PHONY: FORCE all deps test unit-tests tsan-tests cli-tests firmware-tests regression-tests regress-update \
         fuzz fuzz-short valgrind firmware demo figures bench compare clean help
 .DEFAULT_GOAL := all
 

@@ -5,6 +5,7 @@
 #include <string.h>
 
 #include "cli_common.h"
+#include "swim_version.h"
 
 typedef struct {
     const char *name;
@@ -24,7 +25,8 @@ static const command commands[] = {
 
 static void usage(FILE *f)
 {
-    fputs("usage: swim COMMAND [ARGS]   (swim COMMAND --help for each)\n\n"
+    fputs("usage: swim COMMAND [ARGS]   (swim COMMAND --help, or swim help COMMAND, for each)\n"
+          "       swim --version\n\n"
           "commands:\n", f);
     for (size_t i = 0; i < sizeof commands / sizeof commands[0]; i++)
         fprintf(f, "  %-15s %s\n", commands[i].name, commands[i].summary);
@@ -56,10 +58,24 @@ int main(int argc, char **argv)
         usage(stderr);
         return SWIM_EXIT_USAGE;
     }
+    if (strcmp(argv[1], "--version") == 0 || strcmp(argv[1], "-V") == 0) {
+        printf("swim %s\n", swim_version());
+        return finish(SWIM_EXIT_OK);
+    }
+    if (strcmp(argv[1], "help") == 0 && argc > 2) {
+        /* swim help COMMAND: that command's --help */
+        for (size_t i = 0; i < sizeof commands / sizeof commands[0]; i++)
+            if (strcmp(argv[2], commands[i].name) == 0) {
+                char *args[] = {argv[2], "--help", NULL};
+                return finish(commands[i].run(2, args));
+            }
+        fprintf(stderr, "swim: unknown command '%s' (see swim --help)\n", argv[2]);
+        return SWIM_EXIT_USAGE;
+    }
     if (strcmp(argv[1], "--help") == 0 || strcmp(argv[1], "-h") == 0 ||
         strcmp(argv[1], "help") == 0) {
         usage(stdout);
-        return SWIM_EXIT_OK;
+        return finish(SWIM_EXIT_OK);
     }
     for (size_t i = 0; i < sizeof commands / sizeof commands[0]; i++)
         if (strcmp(argv[1], commands[i].name) == 0)

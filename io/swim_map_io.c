@@ -12,6 +12,7 @@
 
 #include "swim_checked.h"
 #include "swim_number.h"
+#include "swim_version.h"
 
 #define FIRST_LINE "# swimctl cycle-averaged map, format 1"
 #define COLUMNS "omega1,omega2,period,dtheta,dforward,dlateral,speed,offset," \
@@ -47,6 +48,7 @@ static void write_body(FILE *f, const swim_map *m)
 {
     write_params(f, m);
     fprintf(f, "# map.h0_min = %.17g\n# map.h0_max = %.17g\n", m->h0_min, m->h0_max);
+    fprintf(f, "# swimctl.version = %s\n", swim_version());
     char cols[8192];
     column_line(m->grid.h0_points, cols, sizeof cols);
     fprintf(f, "%s\n", cols);

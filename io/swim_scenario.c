@@ -433,6 +433,31 @@ static swim_status check_map(interp *in)
     return refuse(in, "map", key, why);
 }
 
+/* The trajectory the scenario would write (about 160 bytes a row, a row
+ * every sample_dt over the gait, or over max_time for a course) within
+ * [sim] max_output_mb: a sample_dt of 1e-5 s over a long run is terabytes. */
+static swim_status check_output_size(interp *in)
+{
+    const swim_scenario *sc = in->sc;
+    double gait_s = 0, course_s = sc->n_waypoints > 0 || sc->plan.n > 0 ? sc->run.max_time : 0;
+    for (int i = 0; i < sc->gait.n_segments; i++)
+        gait_s += sc->gait.segment[i].cycles *
+                  swim_gait_period(sc->gait.segment[i].omega1, sc->gait.segment[i].omega2);
+    double seconds = fmax(gait_s, course_s), mb = seconds / sc->sim.sample_dt * 160 / 1e6;
+    if (!(sc->sim.sample_dt > 0) || mb <= sc->sim.max_output_mb)
+        return SWIM_OK;
+    char why[300];
+    snprintf(why, sizeof why, "a row every %g s over %.4g s of swimming is about %.3g MB of "
+             "trajectory, above [sim] max_output_mb = %g", sc->sim.sample_dt, seconds, mb,
+             sc->sim.max_output_mb);
+    const char *const keys[3][2] = {
+        {"sim", "sample_dt"},
+        {"sim", "max_output_mb"},
+        {course_s >= gait_s ? "run" : "gait",
+         course_s >= gait_s ? "max_time" : in->gait_segments ? "segment" : "cycles"}};
+    return refuse_among(in, keys, 3, why);
+}
+
 static swim_status finish(interp *in)
 {
     swim_scenario *sc = in->sc;
@@ -446,7 +471,8 @@ static swim_status finish(interp *in)
         (st = check(in, "controller", pid_ok, &sc->pid)) != SWIM_OK ||
         (st = check(in, "waypoints", route_ok, &sc->route)) != SWIM_OK ||
         (st = check(in, "run", loop_ok, &sc->run)) != SWIM_OK ||
-        (st = check(in, "estimator", estimator_ok, &sc->estimator)) != SWIM_OK)
+        (st = check(in, "estimator", estimator_ok, &sc->estimator)) != SWIM_OK ||
+        (st = check_output_size(in)) != SWIM_OK)
         return st;
     return SWIM_OK;
 }

@@ -5,6 +5,8 @@
 #include <math.h>
 #include <stdlib.h>
 
+#include "swim_version.h"
+
 
 /* The estimate and, under "sigma", its standard deviations, in the units
  * of cycles.csv. */
@@ -35,6 +37,7 @@ swim_status swim_summary_write(FILE *f, const char *path, const swim_run_summary
         swim_error_set(err, path, NULL, NULL, "out of memory");
         return SWIM_ERR_NOMEM;
     }
+    cJSON_AddStringToObject(o, "version", swim_version());
     cJSON_AddStringToObject(o, "scenario", s->scenario);
     cJSON_AddStringToObject(o, "controller", s->controller);
     if (s->algorithm)

@@ -19,6 +19,7 @@ void swim_sim_settings_default(swim_sim_settings *s)
     s->max_steps_per_cycle = 1000000;
     s->current_x = 0.0;
     s->current_y = 0.0;
+    s->max_output_mb = 2000;
 }
 
 /* Both bodies still at the pose, h = 0 (model.md). */
@@ -81,6 +82,8 @@ static const swim_key sim_keys[] = {
                "the form of the equations"),
     SWIM_KEY_L("max_steps", SIM(max_steps_per_cycle), 1, 100000000L,
                "integrator steps a cycle"),
+    SWIM_KEY_R("max_output_mb", SIM(max_output_mb), 1.0, 1, 1e7, 0,
+               "MB of trajectory a command may write (sample_dt over the swim's duration)"),
 };
 const swim_key_table swim_sim_keys = SWIM_KEY_TABLE(sim_keys);
 

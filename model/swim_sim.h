@@ -23,11 +23,12 @@ typedef struct {
     double omega_ref;       /* rad/s, time unit of the non-dimensional form */
     long max_steps_per_cycle;
     double current_x, current_y; /* uniform water current, m/s */
+    double max_output_mb;   /* the trajectory a command may write: refused above this */
 } swim_sim_settings;
 
 void swim_sim_settings_default(swim_sim_settings *s);
 
-/* [sim] (integrator, rtol, atol, sample_dt, form, max_steps) and the water
+/* [sim] (integrator, rtol, atol, sample_dt, form, max_steps, max_output_mb) and the water
  * current of [disturbance] (current_x, current_y), onto swim_sim_settings. */
 extern const swim_key_table swim_sim_keys;
 extern const swim_key_table swim_current_keys;

@@ -103,6 +103,12 @@ static const bad_case bad_cases[] = {
      "t.ini:4: [servo] max_rate: servo rate A*max(omega1, omega2) = 5.498 rad/s exceeds max_rate "
      "5 rad/s (omega <= 6.366 rad/s at this A) (with [gait] omega1 at t.ini:2, [servo] "
      "amplitude_deg (default))"},
+    {"[gait]\ncycles = 1000000\n[sim]\nsample_dt = 1e-5\n",
+     "t.ini:4: [sim] sample_dt: a row every 1e-05 s over 1.257e+06 s of swimming is about "
+     "2.01e+07 MB of trajectory, above [sim] max_output_mb = 2000 (with [sim] max_output_mb "
+     "(default), [gait] cycles at t.ini:2)"},
+    {"[waypoints]\nwp = 0 1\n[sim]\nsample_dt = 1e-5\n[run]\nmax_time = 2000\n",
+     "t.ini:6: [run] max_time: a row every 1e-05 s over 2000 s"},
     {"[robot]\nmass = 0x1p3\n", "t.ini:2: [robot] mass: '0x1p3' is not a finite decimal number"},
     {"[map]\npoints = 0x10\n", "t.ini:2: [map] points: '0x10' is not a whole number"},
     {"[robot]\nlift_coeff = -0.1\n", "t.ini:2: [robot] lift_coeff: -0.1 is out of range"},
@@ -128,7 +134,7 @@ static const bad_case bad_cases[] = {
      "t.ini:3: [gait] omega1: give either omega1/omega2/cycles or segment lines"},
     {"[sim]\nrtol = 0\n", "t.ini:2: [sim] rtol: 0 is out of range"},
     {"[sim]\nform = both\n", "t.ini:2: [sim] form: 'both' is not dimensional or nondimensional"},
-    {"[sim]\nstep = 1\n", "t.ini:2: [sim] step: unknown key (known: integrator, rtol, atol, sample_dt, form, max_steps)"},
+    {"[sim]\nstep = 1\n", "t.ini:2: [sim] step: unknown key (known: integrator, rtol, atol, sample_dt, form, max_steps, max_output_mb)"},
     {"[sim]\nmax_steps = 0\n", "t.ini:2: [sim] max_steps: '0' is not a whole number"},
     {"[initial]\nheading_deg = nan\n", "t.ini:2: [initial] heading_deg: 'nan' is not a finite decimal number"},
     {"[initial]\nz = 1\n", "t.ini:2: [initial] z: unknown key"},
