@@ -9,7 +9,7 @@ OPT     ?= -O2 -g
 OMP     := -fopenmp
 DEB_PKGS := pkg-config libinih-dev libcmocka-dev libnlopt-dev libcjson-dev libgsl-dev clang \
             libclang-rt-14-dev libomp-dev valgrind \
-            gcc-avr avr-libc binutils-avr simavr
+            gcc-avr avr-libc binutils-avr simavr parallel help2man
 # only for `make firmware`: the Cortex-M4 build
 FW_PKGS  := gcc-arm-none-eabi libnewlib-arm-none-eabi
 
@@ -62,20 +62,34 @@ FORCE:
 $(foreach v,plain san tsan fuzz,build/$(v)/base/swim_version.o): build/commit.h
 
 .SECONDARY:
-.PHONY: FORCE all deps test unit-tests tsan-tests cli-tests firmware-tests regression-tests regress-update \
+.PHONY: FORCE all deps install uninstall hostile-tests test unit-tests tsan-tests cli-tests firmware-tests regression-tests regress-update \
         fuzz fuzz-short valgrind firmware demo figures bench compare clean help
 .DEFAULT_GOAL := all
 
 all: bin/swim
 
 help:
-	@echo "make          build bin/swim"
-	@echo "make demo     install missing packages, build, swim the square waypoint scenario"
-	@echo "make test     install missing packages, build, run all tests (plain, ASan+UBSan)"
-	@echo "make figures  reproduce the paper's figures into out/figures"
-	@echo "make bench    benchmarks (figures only, never a pass/fail)"
-	@echo "make compare  the scenarios with mpc, pid and open; the courses with mpc (estimator on, off) and pid"
-	@echo "make clean    remove build outputs"
+	@echo "make all               build bin/swim (what make alone does)"
+	@echo "make demo              install missing packages, build, swim the square waypoint scenario"
+	@echo "make test              install missing packages, build, run every test below"
+	@echo "make unit-tests        the CMocka tests, plain and under ASan+UBSan"
+	@echo "make tsan-tests        the unit tests and a map identification under ThreadSanitizer"
+	@echo "make cli-tests         the command-line contract, against both builds"
+	@echo "make hostile-tests     devices, full disks, size limits, signals, forged files (root: more)"
+	@echo "make firmware-tests    the firmware on the ATmega328P in simavr"
+	@echo "make regression-tests  heading error against tests/regression/baseline.csv"
+	@echo "make regress-update    rewrite that baseline (only in a commit meant to move it)"
+	@echo "make fuzz-short        10 s of each libFuzzer harness"
+	@echo "make fuzz              FUZZ_TIME s (default 120) of each"
+	@echo "make valgrind          the unit tests and every command under memcheck"
+	@echo "make firmware          the Arduino Uno program and the Cortex-M4 objects, with their sizes"
+	@echo "make figures           reproduce the paper's figures into out/figures"
+	@echo "make bench             benchmarks (figures only, never a pass/fail)"
+	@echo "make compare           the scenarios with mpc, pid and open; the courses with mpc (estimator on, off) and pid"
+	@echo "make install PREFIX=P  bin/swim and its man page under P (default /usr/local)"
+	@echo "make uninstall PREFIX=P  remove them"
+	@echo "make deps              install the Debian packages the build needs, if missing"
+	@echo "make clean             remove build outputs"
 
 deps: build/deps.stamp
 build/deps.stamp: scripts/ensure-deps.sh Makefile
@@ -151,8 +165,8 @@ $(V_tsan)/bin/swim: $(V_tsan)/cli/swim.o $(V_tsan)/libswim.a
 TSAN_TESTS := $(addprefix $(V_tsan)/tests/,$(TEST_NAMES))
 
 test: build/deps.stamp
-	@$(MAKE) --no-print-directory unit-tests tsan-tests cli-tests firmware-tests regression-tests \
-	    fuzz-short valgrind
+	@$(MAKE) --no-print-directory unit-tests tsan-tests cli-tests hostile-tests firmware-tests \
+	    regression-tests fuzz-short valgrind
 
 # The unit tests and a map identification (OpenMP on 2 threads) under TSan.
 tsan-tests: $(TSAN_TESTS) $(V_tsan)/bin/swim
@@ -171,6 +185,9 @@ regression-tests: bin/swim
 regress-update: bin/swim
 	@sh tests/regression/run.sh bin/swim update
 
+hostile-tests: bin/swim
+	@sh tests/hostile/run.sh bin/swim
+
 firmware-tests: bin/swim
 	@sh tests/firmware/run.sh bin/swim build/firmware-test
 
@@ -180,6 +197,20 @@ unit-tests: $(PLAIN_TESTS) $(SAN_TESTS)
 cli-tests: bin/swim $(V_san)/bin/swim
 	@sh tests/cli/run.sh bin/swim
 	@sh tests/cli/run.sh $(V_san)/bin/swim
+	@sh tests/cli/cluster.sh bin/swim
+
+# ---- installation ---------------------------------------------------------
+# The man page is made from the help texts (help2man, among DEB_PKGS: the
+# tests make it too), so it says what the program says.
+PREFIX ?= /usr/local
+build/swim.1: bin/swim scripts/man-page.sh build/deps.stamp
+	@sh scripts/man-page.sh bin/swim $@
+install: bin/swim build/swim.1
+	install -d $(DESTDIR)$(PREFIX)/bin $(DESTDIR)$(PREFIX)/share/man/man1
+	install -m 755 bin/swim $(DESTDIR)$(PREFIX)/bin/swim
+	install -m 644 build/swim.1 $(DESTDIR)$(PREFIX)/share/man/man1/swim.1
+uninstall:
+	rm -f $(DESTDIR)$(PREFIX)/bin/swim $(DESTDIR)$(PREFIX)/share/man/man1/swim.1
 
 # ---- the default scenario ------------------------------------------------
 DEMO_OUT := out/demo
@@ -268,7 +299,8 @@ firmware: build/deps.stamp build/fw-deps.stamp bin/swim
 FUZZ_CC := clang
 FUZZ_FLAGS := -std=c11 -D_DEFAULT_SOURCE -g -O1 -fopenmp -fsanitize=fuzzer-no-link,address,undefined
 V_fuzz := build/fuzz
-FUZZ_LIB_SRC := $(BASE_SRC) $(MODEL_SRC) $(IO_SRC) $(CTRL_SRC) $(PLANNER_SRC) $(FIRMWARE_SRC)
+FUZZ_LIB_SRC := $(BASE_SRC) $(MODEL_SRC) $(IO_SRC) $(CTRL_SRC) $(PLANNER_SRC) $(FIRMWARE_SRC) \
+                cli/campaign.c cli/campaign_file.c
 $(V_fuzz)/%.o: %.c | build/deps.stamp
 	@mkdir -p $(dir $@)
 	@$(if $(V),true,echo "  CC fuzz $<")
@@ -276,7 +308,8 @@ $(V_fuzz)/%.o: %.c | build/deps.stamp
 $(V_fuzz)/fuzz_%: $(V_fuzz)/tests/fuzz/fuzz_%.o $(call objs,$(V_fuzz),$(FUZZ_LIB_SRC))
 	$(Q)$(FUZZ_CC) -fopenmp -fsanitize=fuzzer,address,undefined -o $@ $^ $(DEP_LIBS)
 
-FUZZERS := $(V_fuzz)/fuzz_scenario $(V_fuzz)/fuzz_map
+FUZZ_NAMES := scenario map table campaign
+FUZZERS := $(addprefix $(V_fuzz)/fuzz_,$(FUZZ_NAMES))
 FUZZ_TIME ?= 120
 # a fuzzer's run: its seed corpus copied to a working corpus it may grow
 define run_fuzzer
@@ -292,12 +325,16 @@ fuzz: build/deps.stamp
 	@$(MAKE) --no-print-directory $(FUZZERS)
 	$(call run_fuzzer,scenario,$(FUZZ_TIME))
 	$(call run_fuzzer,map,$(FUZZ_TIME))
+	$(call run_fuzzer,table,$(FUZZ_TIME))
+	$(call run_fuzzer,campaign,$(FUZZ_TIME))
 
 # the bounded run inside make test
 fuzz-short: build/deps.stamp
 	@$(MAKE) --no-print-directory $(FUZZERS)
 	$(call run_fuzzer,scenario,10)
 	$(call run_fuzzer,map,10)
+	$(call run_fuzzer,table,10)
+	$(call run_fuzzer,campaign,10)
 
 valgrind: bin/swim $(PLAIN_TESTS)
 	@sh tests/valgrind.sh bin/swim $(PLAIN_TESTS)

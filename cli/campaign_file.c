@@ -127,12 +127,19 @@ swim_status swim_campaign_file_read(const char *path, swim_campaign_id *id,
     swim_status st = swim_read_file(path, &text, &size, err);
     if (st != SWIM_OK)
         return st;
+    st = swim_campaign_file_parse(path, text, size, id, rows, count, cap, err);
+    free(text);
+    return st;
+}
+
+swim_status swim_campaign_file_parse(const char *path, const char *text, size_t size,
+                                     swim_campaign_id *id, swim_campaign_row **rows, long *count,
+                                     long *cap, swim_error *err)
+{
     swim_checked_reader cr;
-    st = swim_checked_open(&cr, path, text, size, FIRST, "campaign", 1, err);
-    if (st != SWIM_OK) {
-        free(text);
+    swim_status st = swim_checked_open(&cr, path, text, size, FIRST, "campaign", 1, err);
+    if (st != SWIM_OK)
         return st;
-    }
     st = read_id(&cr, id, err);
     int line;
     for (char *ln; st == SWIM_OK && (ln = swim_checked_row(&cr, &line));) {
@@ -154,6 +161,5 @@ swim_status swim_campaign_file_read(const char *path, swim_campaign_id *id,
             (*count)++;
     }
     swim_checked_close(&cr);
-    free(text);
     return st;
 }

@@ -39,5 +39,9 @@ void swim_campaign_file_write(FILE *f, const swim_campaign_id *id, const swim_ca
 swim_status swim_campaign_file_read(const char *path, swim_campaign_id *id,
                                     swim_campaign_row **rows, long *count, long *cap,
                                     swim_error *err);
+/* The same from text in memory (fuzzing); name is used in messages. */
+swim_status swim_campaign_file_parse(const char *name, const char *text, size_t size,
+                                     swim_campaign_id *id, swim_campaign_row **rows, long *count,
+                                     long *cap, swim_error *err);
 
 #endif

@@ -375,6 +375,20 @@ static swim_status load_header(const char *name, const char *text, const swim_ro
     return check_values(name, t, servo, err);
 }
 
+swim_status swim_table_parse(const char *name, const char *text, size_t size,
+                             const swim_robot *robot, const swim_servo *servo,
+                             swim_table_values *out, swim_error *err)
+{
+    memset(out, 0, sizeof *out);
+    size_t len = strlen(name);
+    if (len > 2 && strcmp(name + len - 2, ".h") == 0) {
+        if (memchr(text, '\0', size))
+            return swim_error_at(err, name, 0, "NUL byte in the file");
+        return load_header(name, text, robot, servo, out, err);
+    }
+    return load_csv(name, text, size, robot, servo, out, err);
+}
+
 swim_status swim_table_load(const char *path, const swim_robot *robot, const swim_servo *servo,
                             swim_table_values *out, swim_error *err)
 {
@@ -383,12 +397,7 @@ swim_status swim_table_load(const char *path, const swim_robot *robot, const swi
     swim_status st = swim_read_file(path, &text, &size, err);
     if (st != SWIM_OK)
         return st;
-    memset(out, 0, sizeof *out);
-    size_t len = strlen(path);
-    if (len > 2 && strcmp(path + len - 2, ".h") == 0)
-        st = load_header(path, text, robot, servo, out, err);
-    else
-        st = load_csv(path, text, size, robot, servo, out, err);
+    st = swim_table_parse(path, text, size, robot, servo, out, err);
     free(text);
     return st;
 }

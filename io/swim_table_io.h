@@ -29,6 +29,11 @@ swim_status swim_table_write_csv(FILE *f, const swim_table_values *v,
                                  const swim_table_meta *meta);
 
 /* .h or .csv by the name's ending. */
+/* The same from text in memory (NUL-terminated at size; tests, fuzzing):
+ * name's ending (.h or not) says which kind of file it is. */
+swim_status swim_table_parse(const char *name, const char *text, size_t size,
+                             const swim_robot *robot, const swim_servo *servo,
+                             swim_table_values *out, swim_error *err);
 swim_status swim_table_load(const char *path, const swim_robot *robot, const swim_servo *servo,
                             swim_table_values *out, swim_error *err);
 

@@ -261,11 +261,27 @@ for k in 1 2 3; do
     expect 0 "$SWIM" campaign "$T/with space/fw.ini" -n 2 --seed 9 --map "$T/fwmap.csv" --shard $k/3 -q -o "$T/e$k.csv"
 done
 [ -s "$T/err" ] && bad "-q printed progress" || ok
+expect 0 "$SWIM" campaign "$T/with space/fw.ini" -n 2 --seed 9 --map "$T/fwmap.csv" -o "$T/e.csv"
+grep -q "swim campaign: 2/2 variants swum" "$T/err" && ok || bad "campaign progress on standard error"
 expect 0 "$SWIM" campaign-merge -o "$T/e.csv" "$T/e3.csv" "$T/e1.csv" "$T/e2.csv"
 grep -q '^# campaign.scenario = .*/with space/fw.ini$' "$T/e.csv" && ok || bad "scenario path with a blank"
 expect 2 "$SWIM" campaign "$T/fw.ini" -n 4 --shard 3/2 -o "$T/c3.csv"
 one_line_error "--shard needs K/M with 1 <= K <= M"
 unset SWIM_CACHE_DIR
+
+# the man page, from the help texts: every command has its section
+if command -v help2man >/dev/null 2>&1; then
+    sh scripts/man-page.sh "$SWIM" "$T/swim.1" && ok || bad "man page"
+    for c in simulate sweep identify run export campaign campaign-merge; do
+        grep -q "^\\[COMMAND: $(echo $c | tr a-z A-Z)\\]\|COMMAND: $(echo $c | tr a-z A-Z)" "$T/swim.1" && ok ||
+            bad "man page lacks $c"
+    done
+fi
+# make help names every target the Makefile has
+make -s help >"$T/help.txt"
+for t in $(sed -n 's/^\([a-z][a-z-]*\):.*/\1/p' Makefile | grep -v '^help$'); do
+    grep -q "^make $t\( \|$\)" "$T/help.txt" && ok || bad "make help does not name $t"
+done
 
 echo "cli tests ($SWIM): $passed passed, $failed failed"
 [ "$failed" -eq 0 ]

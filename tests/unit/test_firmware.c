@@ -366,10 +366,14 @@ static void forged_tables_are_refused(void **state)
     fclose(f);
     char edited[96];
     snprintf(edited, sizeof edited, "%s.forged.h", header);
-    const char *from[] = {"#define SWIM_TABLE_N 9\n", "#define SWIM_TABLE_N 9\n"};
+    const char *from[] = {"#define SWIM_TABLE_N 9\n", "#define SWIM_TABLE_N 9\n",
+                          " *   robot.mass = 1.03\n"};
     const char *to[] = {"#define SWIM_TABLE_N 4294967305\n",
-                        "#define SWIM_TABLE_N 9\n#define SWIM_TABLE_N 9\n"};
-    for (int i = 0; i < 2; i++) {
+                        "#define SWIM_TABLE_N 9\n#define SWIM_TABLE_N 9\n",
+                        " *   robot.mass = 1.03\n *   robot.mass = 1.03\n"};
+    const char *says[] = {"no single whole SWIM_TABLE_N", "no single whole SWIM_TABLE_N",
+                          "robot.mass given twice"};
+    for (int i = 0; i < 3; i++) {
         char *copy = malloc(hn + 100), *at = strstr(h, from[i]);
         assert_non_null(at);
         size_t pre = (size_t)(at - h);
@@ -381,7 +385,8 @@ static void forged_tables_are_refused(void **state)
         fclose(f);
         free(copy);
         assert_int_equal(swim_table_load(edited, &paper, &servo, t, &err), SWIM_ERR_INVALID);
-        assert_non_null(strstr(err.msg, "no single whole SWIM_TABLE_N"));
+        if (!strstr(err.msg, says[i]))
+            fail_msg("case %d: '%s', want '%s'", i, err.msg, says[i]);
     }
     unlink(edited);
     unlink(csv);
