@@ -60,6 +60,55 @@ static int validate(const char *cmd, const swim_map *map, const swim_scenario *s
     return SWIM_EXIT_OK;
 }
 
+/* Identifies the map and writes it to out_path (opened first, so that a
+ * bad path costs nothing); the map stays in *map for validation. */
+static int identify_and_write(const char *cmd, const swim_scenario *sc, const char *out_path,
+                              swim_map *map)
+{
+    swim_error err;
+    swim_outfile out;
+    if (swim_outfile_open(&out, out_path, &err) != SWIM_OK)
+        return swim_cli_error(cmd, SWIM_EXIT_USAGE, "%s", err.msg);
+    double t0 = wall();
+    swim_status st = swim_map_build(map, &sc->robot, sc->servo.amplitude, sc->servo.max_rate,
+                                    &sc->map_grid, &sc->steady,
+                                    isatty(2) ? swim_cli_progress : NULL, NULL);
+    double t = wall() - t0;
+    if (st != SWIM_OK) {
+        swim_outfile_abort(&out);
+        return swim_cli_run_failed(cmd, st, 0);
+    }
+    int n = map->n, total = n * n, conv = swim_map_converged_count(map);
+    long cyc = 0;
+    int most = 0;
+    double worst = 0;
+    for (int k = 0; k < total; k++) {
+        cyc += map->point[k].cycles;
+        most = map->point[k].cycles > most ? map->point[k].cycles : most;
+        worst = fmax(worst, map->point[k].residual);
+    }
+    fprintf(stderr,
+            "map %dx%d (omega %.4g..%.4g rad/s), %s: %d/%d converged, %.2f cycles a "
+            "point (most %d), largest residual %.2g, %d h0 nodes, %.2f s\n",
+            n, n, sc->map_grid.omega_min, sc->map_grid.omega_max,
+            swim_steady_method_name(sc->steady.method), conv, total,
+            (double)cyc / total, most, worst, sc->map_grid.h0_points, t);
+    /* a map with unconverged points cannot be loaded: it replaces nothing */
+    if (conv < total) {
+        swim_outfile_abort(&out);
+        swim_map_free(map);
+        return swim_cli_error(cmd, SWIM_EXIT_RUN,
+                              "%d points did not converge within %d cycles; %s not written",
+                              total - conv, sc->steady.max_cycles, out_path);
+    }
+    if (swim_map_write_to(&out, map, &err) != SWIM_OK || swim_outfile_commit(&out, &err) != SWIM_OK) {
+        swim_outfile_abort(&out);
+        swim_map_free(map);
+        return swim_cli_error(cmd, SWIM_EXIT_RUN, "%s", err.msg);
+    }
+    return SWIM_EXIT_OK;
+}
+
 int swim_cmd_identify(int argc, char **argv)
 {
     static const struct option opts[] = {
@@ -118,46 +167,8 @@ int swim_cmd_identify(int argc, char **argv)
         swim_map_free(&map);
         return rc;
     }
-    swim_outfile out;
-    if (swim_outfile_open(&out, out_path, &err) != SWIM_OK)
-        return swim_cli_error(cmd, SWIM_EXIT_USAGE, "%s", err.msg);
-    double t0 = wall();
-    swim_status st = swim_map_build(&map, &sc.robot, sc.servo.amplitude, sc.servo.max_rate,
-                                    &sc.map_grid, &sc.steady,
-                                    isatty(2) ? swim_cli_progress : NULL, NULL);
-    double t = wall() - t0;
-    if (st != SWIM_OK) {
-        swim_outfile_abort(&out);
-        return swim_cli_run_failed(cmd, st, 0);
-    }
-    int n = map.n, total = n * n, conv = swim_map_converged_count(&map);
-    long cyc = 0;
-    int most = 0;
-    double worst = 0;
-    for (int k = 0; k < total; k++) {
-        cyc += map.point[k].cycles;
-        most = map.point[k].cycles > most ? map.point[k].cycles : most;
-        worst = fmax(worst, map.point[k].residual);
-    }
-    fprintf(stderr,
-            "map %dx%d (omega %.4g..%.4g rad/s), %s: %d/%d converged, %.2f cycles a "
-            "point (most %d), largest residual %.2g, %d h0 nodes, %.2f s\n",
-            n, n, sc.map_grid.omega_min, sc.map_grid.omega_max,
-            swim_steady_method_name(sc.steady.method), conv, total,
-            (double)cyc / total, most, worst, sc.map_grid.h0_points, t);
-    /* a map with unconverged points cannot be loaded: it replaces nothing */
-    if (conv < total) {
-        swim_outfile_abort(&out);
-        swim_map_free(&map);
-        return swim_cli_error(cmd, SWIM_EXIT_RUN,
-                              "%d points did not converge within %d cycles; %s not written",
-                              total - conv, sc.steady.max_cycles, out_path);
-    }
-    if (swim_map_write_to(&out, &map, &err) != SWIM_OK || swim_outfile_commit(&out, &err) != SWIM_OK) {
-        swim_outfile_abort(&out);
-        swim_map_free(&map);
-        return swim_cli_error(cmd, SWIM_EXIT_RUN, "%s", err.msg);
-    }
+    if ((rc = identify_and_write(cmd, &sc, out_path, &map)) != SWIM_EXIT_OK)
+        return rc;
     rc = SWIM_EXIT_OK;
     if (do_validate)
         rc = validate(cmd, &map, &sc, (int)cycles, (unsigned long)seed);
