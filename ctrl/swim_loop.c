@@ -62,92 +62,6 @@ static double now_us(void)
     return ts.tv_sec * 1e6 + ts.tv_nsec * 1e-3;
 }
 
-static double gaussian(swim_rng *r)
-{
-    double u1 = swim_rng_uniform(r), u2 = swim_rng_uniform(r);
-    return sqrt(-2 * log(1 - u1)) * cos(2 * M_PI * u2);
-}
-
-static int cmp_double(const void *a, const void *b)
-{
-    double x = *(const double *)a, y = *(const double *)b;
-    return (x > y) - (x < y);
-}
-
-/* What the loop sums up while it runs. */
-typedef struct {
-    double sum_h, sum_h_settled, sum_c;
-    int settled;
-    double *solve;
-    int n_solve, cap;
-} tally;
-
-static swim_status tally_solve(tally *t, double us)
-{
-    if (t->n_solve == t->cap) {
-        int cap = t->cap ? 2 * t->cap : 1024;
-        double *grown = realloc(t->solve, sizeof(double) * cap);
-        if (!grown)
-            return SWIM_ERR_NOMEM;
-        t->solve = grown;
-        t->cap = cap;
-    }
-    t->solve[t->n_solve++] = us;
-    return SWIM_OK;
-}
-
-/* A cycle of the course (not of the hold after it) counts in the figures. */
-static void tally_cycle(tally *t, const swim_loop_cycle *rec, swim_loop_result *out)
-{
-    double e = rec->heading_err;
-    t->sum_h += e * e;
-    out->heading_max = fmax(out->heading_max, fabs(e));
-    if (rec->k >= 5) {
-        t->sum_h_settled += e * e;
-        t->settled++;
-    }
-    t->sum_c += rec->cross * rec->cross;
-    out->cycles++;
-}
-
-static void tally_finish(tally *t, swim_loop_result *out)
-{
-    if (out->cycles) {
-        out->heading_rms = sqrt(t->sum_h / out->cycles);
-        out->cross_rms = sqrt(t->sum_c / out->cycles);
-    }
-    out->heading_rms_settled = t->settled ? sqrt(t->sum_h_settled / t->settled) : out->heading_rms;
-    if (t->n_solve) {
-        qsort(t->solve, (size_t)t->n_solve, sizeof(double), cmp_double);
-        int n = t->n_solve;
-        out->solve_us_median = n % 2 ? t->solve[n / 2] : 0.5 * (t->solve[n / 2 - 1] + t->solve[n / 2]);
-        out->solve_us_max = t->solve[n - 1];
-    }
-    free(t->solve);
-}
-
-/* Progress towards the waypoint aimed at: the closest it has come, and
- * when it last came progress_min closer. */
-typedef struct {
-    int target;
-    double best, since;
-} progress;
-
-/* 1 when the run has made no progress for the window. */
-static int stalled(progress *p, const swim_loop_settings *s, const swim_goal *g, int target,
-                   double t, swim_loop_result *out)
-{
-    if (!(s->progress_window > 0) || !isfinite(g->distance))
-        return 0;
-    if (target != p->target || g->distance < p->best - s->progress_min) {
-        p->target = target;
-        p->best = g->distance;
-        p->since = t;
-    }
-    out->stalled_s = t - p->since;
-    return t - p->since > s->progress_window;
-}
-
 /* The record of a cycle swum with goal g and decision d. */
 static void record(swim_loop_cycle *rec, int k, const swim_cycle *c, double measured,
                    const swim_goal *g, const swim_ctrl_decision *d, int target,
@@ -192,8 +106,8 @@ swim_status swim_loop_run(const swim_loop_config *cfg, swim_controller *ctrl,
     swim_rng rng;
     swim_rng_seed(&rng, (uint64_t)s->seed);
     swim_controller_reset(ctrl, cfg->start);
-    tally t = {0};
-    progress prog = {-1, INFINITY, 0};
+    swim_loop_tally t = {0};
+    swim_loop_progress prog = {-1, INFINITY, 0};
     double x = cfg->start.x, y = cfg->start.y, measured = NAN; /* no cycle swum yet */
     int hold_left = s->hold_cycles, done = 0, target = 0;
     swim_goal goal = swim_goal_plain(cfg->start.theta, swim_line_along(x, y, cfg->start.theta));
@@ -209,7 +123,7 @@ swim_status swim_loop_run(const swim_loop_config *cfg, swim_controller *ctrl,
         }
         if (swim_sim_time(&sim) >= s->max_time)
             break;
-        if (!done && stalled(&prog, s, &goal, target, swim_sim_time(&sim), out)) {
+        if (!done && swim_loop_stalled(&prog, s, &goal, target, swim_sim_time(&sim), out)) {
             out->stop = SWIM_STOP_NO_PROGRESS;
             break;
         }
@@ -218,7 +132,7 @@ swim_status swim_loop_run(const swim_loop_config *cfg, swim_controller *ctrl,
         if ((st = swim_controller_decide(ctrl, &goal, &d)) != SWIM_OK)
             break;
         double solve_us = now_us() - t0;
-        if ((st = tally_solve(&t, solve_us)) != SWIM_OK)
+        if ((st = swim_loop_tally_solve(&t, solve_us)) != SWIM_OK)
             break;
         swim_cycle c;
         if ((st = swim_sim_cycle(&sim, d.omega1, d.omega2, &cfg->observer, &c)) != SWIM_OK)
@@ -226,7 +140,7 @@ swim_status swim_loop_run(const swim_loop_config *cfg, swim_controller *ctrl,
         x = c.state_end[SWIM_S_X];
         y = c.state_end[SWIM_S_Y];
         measured = c.theta_mean + s->heading_bias +
-                   (s->heading_noise > 0 ? s->heading_noise * gaussian(&rng) : 0);
+                   (s->heading_noise > 0 ? s->heading_noise * swim_loop_gaussian(&rng) : 0);
         swim_ctrl_measurement m = {measured, x, y};
         swim_controller_observe(ctrl, &m);
         swim_loop_cycle rec;
@@ -235,7 +149,7 @@ swim_status swim_loop_run(const swim_loop_config *cfg, swim_controller *ctrl,
         rec.estimating = out->stats.estimating;
         rec.estimate = out->stats.estimate;
         if (!done)
-            tally_cycle(&t, &rec, out);
+            swim_loop_tally_cycle(&t, &rec, out);
         if (cfg->on_cycle && cfg->on_cycle(cfg->user, &rec)) {
             st = SWIM_ERR_STOPPED;
             break;
@@ -251,7 +165,7 @@ swim_status swim_loop_run(const swim_loop_config *cfg, swim_controller *ctrl,
     out->distance = done ? NAN : goal.distance;
     swim_controller_stats(ctrl, &out->stats);
     out->fallbacks = out->stats.fallbacks;
-    tally_finish(&t, out);
+    swim_loop_tally_finish(&t, out);
     swim_sim_free(&sim);
     return st;
 }

@@ -14,6 +14,7 @@
 #define SWIM_LOOP_H
 
 #include "swim_controller.h"
+#include "swim_rng.h"
 
 /* [run] and the sensor of [disturbance]. */
 typedef struct {
@@ -97,5 +98,34 @@ typedef struct {
 /* Resets the controller to the start pose and swims the course. */
 swim_status swim_loop_run(const swim_loop_config *cfg, swim_controller *ctrl,
                           const swim_course *course, swim_loop_result *out);
+
+/* ---- what any closed loop sums up (the cycle loop, the board in the loop) */
+
+typedef struct {
+    double sum_h, sum_h_settled, sum_c;
+    int settled;
+    double *solve;
+    int n_solve, cap;
+} swim_loop_tally;
+
+swim_status swim_loop_tally_solve(swim_loop_tally *t, double us);
+/* A cycle of the course (not of the hold after it) counts in the figures. */
+void swim_loop_tally_cycle(swim_loop_tally *t, const swim_loop_cycle *rec, swim_loop_result *out);
+/* The RMS figures and solve-time percentiles into out; frees t's memory. */
+void swim_loop_tally_finish(swim_loop_tally *t, swim_loop_result *out);
+
+/* Progress towards the waypoint aimed at: the closest it has come, and
+ * when it last came progress_min closer. Start with {-1, INFINITY, 0}. */
+typedef struct {
+    int target;
+    double best, since;
+} swim_loop_progress;
+
+/* 1 when the run has made no progress for [run] progress_window. */
+int swim_loop_stalled(swim_loop_progress *p, const swim_loop_settings *s, const swim_goal *g,
+                      int target, double t, swim_loop_result *out);
+
+/* A standard normal deviate (the sensor's noise). */
+double swim_loop_gaussian(swim_rng *r);
 
 #endif

@@ -40,7 +40,7 @@ double swim_theta_dot(const swim_rhs_ctx *x, double t, const double *y)
 {
     /* phi_dot only: one cosine, no sine (this is on every evaluation) */
     const swim_lobe *l = &x->lobe;
-    double phi_dot = l->sign * l->amplitude * l->omega * cos(swim_lobe_phase(l, t));
+    double phi_dot = l->ramp ? l->rate : l->sign * l->amplitude * l->omega * cos(swim_lobe_phase(l, t));
     return y[SWIM_S_H] - x->inertia_ratio * phi_dot;
 }
 

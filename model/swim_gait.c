@@ -85,11 +85,24 @@ swim_lobe swim_lobe_make(double t0, double omega1, double omega2, int half,
         l.sign = -1.0;
     }
     l.t_end = l.t_start + M_PI / l.omega;
+    l.ramp = 0;
+    l.phi0 = l.rate = 0;
+    return l;
+}
+
+swim_lobe swim_lobe_ramp(double t_start, double t_end, double phi0, double rate)
+{
+    swim_lobe l = {t_start, t_end, 0.0, 1.0, 0.0, 1, phi0, rate};
     return l;
 }
 
 void swim_lobe_eval(const swim_lobe *l, double t, double *phi, double *phi_dot)
 {
+    if (l->ramp) {
+        *phi = l->phi0 + l->rate * (t - l->t_start);
+        *phi_dot = l->rate;
+        return;
+    }
     double p = swim_lobe_phase(l, t);
     double a = l->sign * l->amplitude;
     *phi = a * sin(p);

@@ -21,12 +21,16 @@ typedef struct {
     swim_segment segment[SWIM_GAIT_MAX_SEGMENTS];
 } swim_gait;
 
-/* One half-lobe: phi = sign A sin(omega (t - t_start)) on [t_start, t_end]. */
+/* One piece of phi(t) on [t_start, t_end]: a half-lobe of eq. (10),
+ * phi = sign A sin(omega (t - t_start)), or (ramp) a servo's straight
+ * move, phi = phi0 + rate (t - t_start). */
 typedef struct {
     double t_start, t_end;
     double omega;
     double sign;            /* +1 first half, -1 second half */
     double amplitude;
+    int ramp;               /* 1: phi0 + rate (t - t_start) instead */
+    double phi0, rate;
 } swim_lobe;
 
 double swim_gait_period(double omega1, double omega2);
@@ -49,6 +53,9 @@ static inline double swim_lobe_phase(const swim_lobe *l, double t)
 {
     return l->omega * (t - l->t_start);
 }
+
+/* A servo's straight move from phi0 at rate over [t_start, t_end]. */
+swim_lobe swim_lobe_ramp(double t_start, double t_end, double phi0, double rate);
 
 void swim_lobe_eval(const swim_lobe *l, double t, double *phi, double *phi_dot);
 

@@ -465,6 +465,27 @@ swim_status swim_sim_cycle(swim_sim *sim, double omega1, double omega2,
     return SWIM_OK;
 }
 
+swim_status swim_sim_follow(swim_sim *sim, double t_end, double phi0, double rate,
+                            const swim_observer *obs)
+{
+    double te = t_end / sim->t_unit;
+    if (!(te > sim->t))
+        return SWIM_OK;
+    swim_cycle c;
+    memset(&c, 0, sizeof c);
+    c.theta_min = c.theta_max = sim->y[SWIM_S_THETA];
+    long steps = 0;
+    swim_lobe ramp = swim_lobe_ramp(sim->t, te, phi0, rate * sim->t_unit);
+    swim_status st = swim_lobe_run(sim, &ramp, obs, &c, &steps);
+    sim->counts.ode = sim->ode.counts;
+    return st;
+}
+
+double swim_sim_theta_integral(const swim_sim *sim)
+{
+    return sim->y[SWIM_S_QTHETA] * sim->t_unit;
+}
+
 swim_status swim_sim_gait(swim_sim *sim, const swim_gait *gait,
                           const swim_observer *obs)
 {

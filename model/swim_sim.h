@@ -108,6 +108,17 @@ void swim_sim_reset(swim_sim *sim, swim_pose start);
 swim_status swim_sim_cycle(swim_sim *sim, double omega1, double omega2,
                            const swim_observer *obs, swim_cycle *out);
 
+/* Swims phi(t) = phi0 + rate (t - now) until t_end (SI units): a servo's
+ * straight move, for a caller that drives phi itself (the board in the
+ * loop, sitl/). phi must be continuous from the last call (phi_dot may
+ * jump: the state carries h, so theta_dot jumps by exactly -I times it);
+ * the integral of theta is not reset (swim_sim_theta_integral). */
+swim_status swim_sim_follow(swim_sim *sim, double t_end, double phi0, double rate,
+                            const swim_observer *obs);
+/* The integral of theta from the start of the last swim_sim_cycle (or of
+ * the run, for swim_sim_follow), rad s. */
+double swim_sim_theta_integral(const swim_sim *sim);
+
 /* Swims the whole gait and emits the final sample (the last CSV row). */
 swim_status swim_sim_gait(swim_sim *sim, const swim_gait *gait,
                           const swim_observer *obs);

@@ -93,6 +93,75 @@ static void no_fluid_conserves_angular_momentum(void **state)
     }
 }
 
+/* A servo's moves (swim_sim_follow): without fluid forces theta = theta0
+ * - I phi through ramps of any rate, and the flap switches exactly where
+ * theta_dot = -I rate changes sign; with them, ramps that sample one
+ * cycle of eq. (10) converge to the cycle at second order. */
+static double follow_sine(int n, double *theta_end)
+{
+    swim_robot rb;
+    swim_sim_settings set;
+    test_setup_paper(&rb, &set, 1e-12);
+    swim_pose start = {0, 0, 0};
+    swim_sim sim;
+    assert_int_equal(swim_sim_init(&sim, &rb, A45, &set, start), SWIM_OK);
+    double T = 2 * M_PI / 5.0, phi = 0, dt = T / n;
+    for (int k = 0; k < n; k++) {
+        double next = A45 * sin(5.0 * (k + 1) * dt);
+        assert_int_equal(swim_sim_follow(&sim, (k + 1) * dt, phi, (next - phi) / dt, NULL), SWIM_OK);
+        phi = next;
+    }
+    double st[SWIM_S_COUNT];
+    swim_sim_state_si(&sim, st);
+    *theta_end = st[SWIM_S_THETA];
+    swim_sim_free(&sim);
+    return st[SWIM_S_Y];
+}
+
+static void servo_moves_follow_exactly(void **state)
+{
+    (void)state;
+    swim_robot rb;
+    swim_sim_settings set;
+    test_setup_paper(&rb, &set, 1e-12);
+    rb.lift_coeff = rb.drag_coeff = 0;
+    swim_pose start = {0, 0, 0.2};
+    swim_sim sim;
+    assert_int_equal(swim_sim_init(&sim, &rb, A45, &set, start), SWIM_OK);
+    const double t[] = {0.1, 0.25, 0.4, 0.7}, rate[] = {2.0, -3.0, 0.0, 1.5};
+    double phi = 0, t0 = 0;
+    for (int i = 0; i < 4; i++) {
+        assert_int_equal(swim_sim_follow(&sim, t[i], phi, rate[i], NULL), SWIM_OK);
+        phi += rate[i] * (t[i] - t0);
+        t0 = t[i];
+        double st[SWIM_S_COUNT];
+        swim_sim_state_si(&sim, st);
+        assert_near(st[SWIM_S_THETA], 0.2 - rb.inertia_ratio * phi, 1e-10);
+        assert_true(st[SWIM_S_X] == 0 && st[SWIM_S_Y] == 0);
+    }
+    /* the integral of theta over the moves, exactly */
+    double q = 0.2 * 0.7, p = 0, a = 0;
+    for (int i = 0; i < 4; i++) { /* integral of phi over each ramp */
+        double d = t[i] - a;
+        q -= rb.inertia_ratio * (p * d + 0.5 * rate[i] * d * d);
+        p += rate[i] * d;
+        a = t[i];
+    }
+    assert_near(swim_sim_theta_integral(&sim), q, 1e-10);
+    swim_sim_free(&sim);
+    /* ramps sampling a cycle: second order in the ramp's length */
+    swim_cycle exact;
+    test_setup_paper(&rb, &set, 1e-12);
+    assert_int_equal(test_swim(&rb, A45, &set, 5.0, 5.0, 1, &exact, NULL), SWIM_OK);
+    double th1, th2, th3;
+    double e1 = fabs(follow_sine(200, &th1) - exact.state_end[SWIM_S_Y]);
+    double e2 = fabs(follow_sine(400, &th2) - exact.state_end[SWIM_S_Y]);
+    double e3 = fabs(follow_sine(800, &th3) - exact.state_end[SWIM_S_Y]);
+    if (!(e1 / e2 > 3 && e1 / e2 < 5 && e2 / e3 > 3 && e2 / e3 < 5))
+        fail_msg("errors %.3g %.3g %.3g: not second order", e1, e2, e3);
+    assert_near(th3, exact.state_end[SWIM_S_THETA], 1e-4);
+}
+
 /* Across a jump of phi_dot, theta_dot jumps by -I times it (the impulse of
  * phi_ddot) and h = theta_dot + I phi_dot stays continuous. With w1 = 2 pi
  * and w2 = pi the boundaries 0.5 s and 1.5 s are exact multiples of the
@@ -364,6 +433,7 @@ int main(void)
     const struct CMUnitTest tests[] = {
         cmocka_unit_test(no_fluid_conserves_angular_momentum),
         cmocka_unit_test(momentum_continuous_across_half_cycles),
+        cmocka_unit_test(servo_moves_follow_exactly),
         cmocka_unit_test(scaling_the_gait_scales_time_only),
         cmocka_unit_test(mirrored_input_mirrors_the_path),
         cmocka_unit_test(both_forms_agree),
