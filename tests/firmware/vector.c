@@ -1,12 +1,14 @@
 /* One test vector through the fixed-point runtime, printed line by line:
- * table lookups over a spread of inputs, then 3000 ticks of the whole
- * loop on a synthetic heading. Built for the host and for the ATmega328P
+ * table lookups over a spread of inputs, 3000 ticks of the whole loop on a
+ * synthetic heading, and 400 host-link frames through a line that flips
+ * bits and drops bytes (the frames decoded and the decoder's counts). Built for the host and for the ATmega328P
  * (run in simavr); the two outputs must be the same bit for bit. On the
  * AVR it also prints the cycle count of one lookup (Timer1 at clock / 1),
  * which the comparison leaves out. */
 #include <stdint.h>
 
 #include "swim_fw.h"
+#include "swim_link.h"
 #include "swim_table.h"
 
 #ifdef __AVR__
@@ -57,6 +59,47 @@ static uint16_t next16(void)
 
 static const swim_fw_table_q15 table = SWIM_TABLE_INIT;
 
+/* The link: frames of every type, 1 byte in 16 damaged (flipped, or
+ * dropped), decoded as they come. */
+static void link_vector(void)
+{
+    swim_link_decoder dec;
+    swim_link_decoder_init(&dec);
+    for (int32_t k = 0; k < 400; k++) {
+        swim_link_frame f = {(uint8_t)(1 + k % 3), (uint8_t)k, (uint8_t)(k % 3 == 1 ? 0 : 2 + k % 9),
+                             {0}};
+        for (uint8_t i = 0; i < f.len; i++)
+            f.payload[i] = (uint8_t)next16();
+        uint8_t buf[SWIM_LINK_MAX_FRAME];
+        uint8_t n = swim_link_encode(&f, buf);
+        for (uint8_t i = 0; i < n; i++) {
+            uint16_t r = next16();
+            if (r % 16 == 0)
+                continue; /* lost */
+            swim_link_push(&dec, r % 16 == 1 ? (uint8_t)(buf[i] ^ (1u << (r >> 13))) : buf[i]);
+            swim_link_frame g;
+            while (swim_link_pop(&dec, &g)) {
+                text("K ");
+                number(g.type);
+                put(' ');
+                number(g.seq);
+                put(' ');
+                number(g.len);
+                put(' ');
+                number(g.len ? g.payload[0] : -1);
+                put('\n');
+            }
+        }
+    }
+    text("link ");
+    number(dec.accepted);
+    put(' ');
+    number(dec.rejected);
+    put(' ');
+    number(dec.repeats);
+    put('\n');
+}
+
 int main(void)
 {
 #ifdef __AVR__
@@ -103,6 +146,7 @@ int main(void)
             put('\n');
         }
     }
+    link_vector();
 #ifdef __AVR__
     uint16_t t0 = TCNT1;
     swim_fw_lookup_q15(&table, 12345, -3000, &w1, &w2);

@@ -1,0 +1,165 @@
+/* The host link's frames: a round trip, and every kind of damage a serial
+ * line does (a flipped bit, a lost byte, a frame cut short, noise between
+ * frames, a repeat) costs only the frame it hits. */
+#include "support.h"
+
+#include <string.h>
+
+#include "swim_link.h"
+#include "swim_rng.h"
+
+static swim_link_frame make(uint8_t type, uint8_t seq, int16_t a, int16_t b)
+{
+    swim_link_frame f = {type, seq, 4, {0}};
+    swim_link_put16(f.payload, (uint16_t)a);
+    swim_link_put16(f.payload + 2, (uint16_t)b);
+    return f;
+}
+
+/* Pushes n bytes and pops every frame they complete into got. */
+static int feed(swim_link_decoder *d, const uint8_t *bytes, int n, swim_link_frame *got, int max)
+{
+    int k = 0;
+    for (int i = 0; i < n; i++) {
+        swim_link_push(d, bytes[i]);
+        while (k < max && swim_link_pop(d, &got[k]))
+            k++;
+    }
+    return k;
+}
+
+static void frames_round_trip(void **state)
+{
+    (void)state;
+    /* CRC-16/CCITT-FALSE's check value */
+    assert_int_equal(swim_link_crc((const uint8_t *)"123456789", 9), 0x29B1);
+    swim_link_frame f = make(SWIM_LINK_CYCLE, 7, -12345, 32767), g;
+    uint8_t buf[SWIM_LINK_MAX_FRAME];
+    uint8_t n = swim_link_encode(&f, buf);
+    assert_int_equal(n, 10);
+    assert_int_equal(buf[0], SWIM_LINK_START);
+    swim_link_decoder d;
+    swim_link_decoder_init(&d);
+    assert_int_equal(feed(&d, buf, n - 1, &g, 1), 0); /* not before its last byte */
+    assert_int_equal(feed(&d, buf + n - 1, 1, &g, 1), 1);
+    assert_int_equal(g.type, f.type);
+    assert_int_equal(g.seq, 7);
+    assert_int_equal((int16_t)swim_link_get16(g.payload), -12345);
+    assert_int_equal((int16_t)swim_link_get16(g.payload + 2), 32767);
+    assert_int_equal(d.accepted, 1);
+}
+
+/* The example frames of firmware/README.md, byte for byte. */
+static void the_documented_frames_are_these_bytes(void **state)
+{
+    (void)state;
+    uint8_t b[SWIM_LINK_MAX_FRAME];
+    swim_link_frame ref = {SWIM_LINK_REF, 7, 2, {0}};
+    swim_link_put16(ref.payload, 5461); /* 30 deg */
+    const uint8_t ref_bytes[] = {0xA5, 0x01, 0x07, 0x02, 0x55, 0x15, 0x37, 0xCE};
+    assert_int_equal(swim_link_encode(&ref, b), sizeof ref_bytes);
+    assert_memory_equal(b, ref_bytes, sizeof ref_bytes);
+    swim_link_frame stop = {SWIM_LINK_STOP, 8, 0, {0}};
+    const uint8_t stop_bytes[] = {0xA5, 0x02, 0x08, 0x00, 0x2B, 0x55};
+    assert_int_equal(swim_link_encode(&stop, b), sizeof stop_bytes);
+    assert_memory_equal(b, stop_bytes, sizeof stop_bytes);
+    swim_link_frame cyc = {SWIM_LINK_CYCLE, 42, 10, {0}};
+    swim_link_put16(cyc.payload, 12);
+    swim_link_put16(cyc.payload + 2, (uint16_t)-910);  /* -5 deg */
+    swim_link_put16(cyc.payload + 4, 28672);           /* 7 rad/s */
+    swim_link_put16(cyc.payload + 6, 26624);           /* 6.5 rad/s */
+    swim_link_put16(cyc.payload + 8, 3);
+    const uint8_t cyc_bytes[] = {0xA5, 0x03, 0x2A, 0x0A, 0x0C, 0x00, 0x72, 0xFC,
+                                 0x00, 0x70, 0x00, 0x68, 0x03, 0x00, 0x49, 0x4E};
+    assert_int_equal(swim_link_encode(&cyc, b), sizeof cyc_bytes);
+    assert_memory_equal(b, cyc_bytes, sizeof cyc_bytes);
+}
+
+static void damage_costs_only_the_frame_it_hits(void **state)
+{
+    (void)state;
+    uint8_t stream[200];
+    int n = 0;
+    swim_link_frame sent[6];
+    for (int i = 0; i < 6; i++) {
+        sent[i] = make(SWIM_LINK_REF, (uint8_t)i, (int16_t)(1000 * i), (int16_t)-i);
+        n += swim_link_encode(&sent[i], stream + n);
+    }
+    /* frame 1: a bit flipped; frame 3: cut short after 5 bytes; noise
+     * (with a start byte in it) before frame 5; frame 4 sent twice */
+    uint8_t wire[300];
+    int w = 0, at = 0;
+    for (int i = 0; i < 6; i++) {
+        int len = 6 + sent[i].len;
+        if (i == 5) {
+            const uint8_t noise[] = {0x00, SWIM_LINK_START, 0x02, 0x09, 0xFF};
+            memcpy(wire + w, noise, sizeof noise);
+            w += (int)sizeof noise;
+        }
+        memcpy(wire + w, stream + at, (size_t)(i == 3 ? 5 : len));
+        if (i == 1)
+            wire[w + 5] ^= 0x10;
+        w += i == 3 ? 5 : len;
+        if (i == 4) {
+            memcpy(wire + w, stream + at, (size_t)len);
+            w += len;
+        }
+        at += len;
+    }
+    swim_link_decoder d;
+    swim_link_decoder_init(&d);
+    swim_link_frame got[10];
+    int k = feed(&d, wire, w, got, 10);
+    assert_int_equal(k, 4); /* 0, 2, 4, 5 */
+    const int want[] = {0, 2, 4, 5};
+    for (int i = 0; i < 4; i++) {
+        assert_int_equal(got[i].seq, want[i]);
+        assert_memory_equal(got[i].payload, sent[want[i]].payload, 4);
+    }
+    assert_int_equal(d.repeats, 1);
+    assert_true(d.rejected >= 2);
+}
+
+/* 1 % of the bytes corrupted over 5000 frames: most get through, and no
+ * frame that gets through differs from one that was sent. */
+static void a_noisy_line_never_delivers_a_wrong_frame(void **state)
+{
+    (void)state;
+    swim_rng rng;
+    swim_rng_seed(&rng, 8);
+    swim_link_decoder d;
+    swim_link_decoder_init(&d);
+    int delivered = 0;
+    for (int i = 0; i < 5000; i++) {
+        swim_link_frame f = make(SWIM_LINK_CYCLE, (uint8_t)i, (int16_t)i,
+                                 (int16_t)(uint16_t)(i * 31 ^ 0x5a5a));
+        uint8_t buf[SWIM_LINK_MAX_FRAME];
+        uint8_t n = swim_link_encode(&f, buf);
+        for (uint8_t j = 0; j < n; j++)
+            if (swim_rng_uniform(&rng) < 0.01)
+                buf[j] ^= (uint8_t)(1u << (swim_rng_next(&rng) % 8));
+        swim_link_frame got[4];
+        int k = feed(&d, buf, n, got, 4);
+        for (int j = 0; j < k; j++) {
+            /* exactly the frame it claims to be */
+            int src = swim_link_get16(got[j].payload);
+            assert_true(src <= i);
+            assert_int_equal(swim_link_get16(got[j].payload + 2), (uint16_t)(src * 31 ^ 0x5a5a));
+            assert_int_equal(got[j].seq, (uint8_t)src);
+            delivered++;
+        }
+    }
+    assert_true(delivered > 4400 && delivered <= 5000);
+    assert_int_equal(d.accepted, delivered);
+}
+
+int main(void)
+{
+    const struct CMUnitTest tests[] = {
+        cmocka_unit_test(frames_round_trip),
+        cmocka_unit_test(the_documented_frames_are_these_bytes),
+        cmocka_unit_test(damage_costs_only_the_frame_it_hits),
+        cmocka_unit_test(a_noisy_line_never_delivers_a_wrong_frame),
+    };
+    return cmocka_run_group_tests(tests, NULL, NULL);
+}
