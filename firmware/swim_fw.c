@@ -98,11 +98,15 @@ uint32_t swim_fw_increment(int16_t omega)
      * inc = q * 2^17 SCALE / (pi TICK_HZ). The constant, in 16.16 fixed
      * point, is an integer literal: AVR's double is a 32-bit float, and the
      * host and the board must compute the same increments bit for bit.
-     * round(2^17 * 8 / (50 pi) * 2^16) = 437481776. */
-#if SWIM_FW_TICK_HZ != 50
-#error "swim_fw_increment's constant is for 50 Hz: recompute it"
+     * round(2^17 * 8 / (50 pi) * 2^16) = 437481776 = 6675 * 2^16 + 28976;
+     * at 100 Hz, 218740888 = 3337 * 2^16 + 47256. */
+#if SWIM_FW_TICK_HZ == 50
+    const uint32_t k_hi = 6675u, k_lo = 28976u;
+#elif SWIM_FW_TICK_HZ == 100
+    const uint32_t k_hi = 3337u, k_lo = 47256u;
+#else
+#error "swim_fw_increment has constants for 50 and 100 Hz: compute this rate's"
 #endif
-    const uint32_t k_hi = 6675u, k_lo = 28976u; /* 437481776 = 6675 * 2^16 + 28976 */
     if (omega < 1)
         omega = 1;
     uint32_t q = (uint16_t)omega;
@@ -203,6 +207,7 @@ void swim_fw_init(swim_fw *fw, const swim_fw_table_q15 *table, int16_t amplitude
     fw->table = table;
     fw->reference = reference;
     fw->started = 0;
+    fw->cycles = 0;
     fw->last_mean = 0;
     fw->last_error = 0;
     fw->omega1 = fw->omega2 = 16384;
@@ -230,6 +235,7 @@ int16_t swim_fw_tick(swim_fw *fw, int16_t heading)
     uint8_t end;
     int16_t phi = swim_fw_gen_tick(&fw->gen, &end);
     if (end) {
+        fw->cycles++;
         fw->last_mean = swim_fw_mean_value(&fw->mean);
         swim_fw_mean_reset(&fw->mean);
         fw->last_error = (int16_t)(uint16_t)((uint16_t)fw->reference - (uint16_t)fw->last_mean);

@@ -34,7 +34,7 @@
 #ifndef SWIM_FW_TICK_HZ
 #define SWIM_FW_TICK_HZ 50
 #endif
-#define SWIM_FW_OMEGA_SCALE 8.0 /* rad/s of q15 1.0 (swim_fw_increment assumes 8 and 50 Hz) */
+#define SWIM_FW_OMEGA_SCALE 8.0 /* rad/s of q15 1.0 (swim_fw_increment assumes 8; 50 or 100 Hz) */
 #define SWIM_FW_SINE_N 128
 
 extern const int16_t swim_fw_sine[SWIM_FW_SINE_N + 1] SWIM_FW_ROM;
@@ -99,6 +99,7 @@ typedef struct {
     int16_t reference;      /* wanted heading, q15 of pi */
     int16_t last_mean, last_error;
     int16_t omega1, omega2; /* the gait running */
+    uint16_t cycles;        /* cycles ended (the host link reports each) */
     uint8_t started;
 } swim_fw;
 
