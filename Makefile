@@ -9,14 +9,14 @@ OPT     ?= -O2 -g
 OMP     := -fopenmp
 DEB_PKGS := pkg-config libinih-dev libcmocka-dev libnlopt-dev libcjson-dev libgsl-dev clang \
             libclang-rt-14-dev libomp-dev valgrind \
-            gcc-avr avr-libc binutils-avr simavr parallel help2man
+            gcc-avr avr-libc binutils-avr simavr libsimavr-dev libelf-dev parallel help2man
 # only for `make firmware`: the Cortex-M4 build
 FW_PKGS  := gcc-arm-none-eabi libnewlib-arm-none-eabi
 
 # Evaluated when a recipe runs, i.e. after build/deps.stamp has installed
 # the packages pkg-config asks about.
-DEP_CFLAGS = $(shell pkg-config --cflags inih nlopt libcjson gsl 2>/dev/null)
-DEP_LIBS   = $(shell pkg-config --libs inih nlopt libcjson gsl 2>/dev/null) -lm
+DEP_CFLAGS = $(shell pkg-config --cflags inih nlopt libcjson gsl simavr 2>/dev/null)
+DEP_LIBS   = $(shell pkg-config --libs inih nlopt libcjson gsl simavr 2>/dev/null) -lm
 TEST_CFLAGS = $(shell pkg-config --cflags cmocka 2>/dev/null)
 TEST_LIBS   = $(shell pkg-config --libs cmocka 2>/dev/null)
 
@@ -28,7 +28,8 @@ INC_planner  := -Ibase -Iplanner -Iplanner/internal
 INC_ctrl     := -Ibase -Imodel -Ictrl -Ictrl/internal -Ifirmware
 INC_io       := -Ibase -Imodel -Ictrl -Iplanner -Iio -Ifirmware
 INC_firmware := -Ifirmware
-INC_ALL      := -Ibase -Imodel -Ictrl -Iplanner -Iio -Icli -Ifirmware
+INC_sitl     := -Ibase -Imodel -Ictrl -Isitl -Ifirmware
+INC_ALL      := -Ibase -Imodel -Ictrl -Iplanner -Iio -Isitl -Icli -Ifirmware
 INC_cli      := $(INC_ALL)
 INC_tests    := $(INC_ALL) -Imodel/internal -Ictrl/internal -Iplanner/internal
 INC_bench    := $(INC_ALL) -Ibench
@@ -39,6 +40,7 @@ BASE_SRC  := $(wildcard base/*.c)
 MODEL_SRC := $(wildcard model/*.c)
 IO_SRC    := $(wildcard io/*.c)
 CLI_SRC   := $(wildcard cli/*.c)
+SITL_SRC  := $(wildcard sitl/*.c)
 TEST_SRC  := $(wildcard tests/unit/test_*.c)
 TEST_SUPPORT := $(wildcard tests/unit/support_*.c)
 
@@ -82,7 +84,7 @@ help:
 	@echo "make fuzz-short        10 s of each libFuzzer harness"
 	@echo "make fuzz              FUZZ_TIME s (default 120) of each"
 	@echo "make valgrind          the unit tests and every command under memcheck"
-	@echo "make firmware          the Arduino Uno program and the Cortex-M4 objects, with their sizes"
+	@echo "make firmware          the Arduino Uno program (SCENARIO=path.ini, TICK_HZ=100) and the Cortex-M4 objects, with their sizes"
 	@echo "make figures           reproduce the paper's figures into out/figures"
 	@echo "make bench             benchmarks (figures only, never a pass/fail)"
 	@echo "make compare           the scenarios with mpc, pid and open; the courses with mpc (estimator on, off) and pid"
@@ -111,8 +113,9 @@ $(V_san)/%.o: %.c | build/deps.stamp
 
 CTRL_SRC  := $(wildcard ctrl/*.c)
 PLANNER_SRC := $(wildcard planner/*.c)
-FIRMWARE_SRC := firmware/swim_fw.c firmware/swim_fw_sine.c
-LIB_SRC := $(BASE_SRC) $(MODEL_SRC) $(CTRL_SRC) $(PLANNER_SRC) $(FIRMWARE_SRC) $(IO_SRC) $(filter-out cli/swim.c,$(CLI_SRC))
+FIRMWARE_SRC := firmware/swim_fw.c firmware/swim_fw_sine.c firmware/swim_link.c
+LIB_SRC := $(BASE_SRC) $(MODEL_SRC) $(CTRL_SRC) $(PLANNER_SRC) $(FIRMWARE_SRC) $(IO_SRC) $(SITL_SRC) \
+           $(filter-out cli/swim.c,$(CLI_SRC))
 
 $(V_plain)/libswim.a: $(call objs,$(V_plain),$(LIB_SRC))
 	@rm -f $@
@@ -188,8 +191,8 @@ regress-update: bin/swim
 hostile-tests: bin/swim
 	@sh tests/hostile/run.sh bin/swim
 
-firmware-tests: bin/swim
-	@sh tests/firmware/run.sh bin/swim build/firmware-test
+firmware-tests: bin/swim $(V_san)/bin/swim
+	@SWIM_SAN=$(V_san)/bin/swim sh tests/firmware/run.sh bin/swim build/firmware-test
 
 unit-tests: $(PLAIN_TESTS) $(SAN_TESTS)
 	@sh tests/run-unit.sh $(PLAIN_TESTS) $(SAN_TESTS)
@@ -246,7 +249,7 @@ build/bench-deps.stamp: scripts/ensure-deps.sh Makefile
 	@sh scripts/ensure-deps.sh $(BENCH_PKGS)
 	@touch $@
 
-bench: build/deps.stamp build/bench-deps.stamp
+bench: build/deps.stamp build/bench-deps.stamp build/fw-deps.stamp
 	@$(MAKE) --no-print-directory $(BENCH_BINS) bin/swim
 	@sh scripts/bench.sh $(BENCH_BINS)
 
@@ -262,7 +265,7 @@ compare: build/deps.stamp
 # ---- firmware for the boards ----------------------------------------------
 # The table comes from the square scenario's map (identified if missing).
 FW_OUT := build/firmware
-FW_SRC := firmware/swim_fw.c firmware/swim_fw_sine.c
+FW_SRC := firmware/swim_fw.c firmware/swim_fw_sine.c firmware/swim_link.c
 AVR_FLAGS := -std=c99 -mmcu=atmega328p -Os -Wall -Wextra -Werror -ffunction-sections -fdata-sections
 ARM_FLAGS := -std=c99 -mcpu=cortex-m4 -mthumb -mfloat-abi=hard -mfpu=fpv4-sp-d16 -Os -Wall \
              -Wextra -Werror -ffreestanding -ffunction-sections -fdata-sections
@@ -272,15 +275,13 @@ build/fw-deps.stamp: scripts/ensure-deps.sh Makefile
 	@sh scripts/ensure-deps.sh $(FW_PKGS)
 	@touch $@
 
+# make firmware SCENARIO=path.ini [TICK_HZ=100]: the Uno program for that
+# scenario's robot
+SCENARIO ?= scenarios/square.ini
+TICK_HZ ?= 50
 firmware: build/deps.stamp build/fw-deps.stamp bin/swim
 	@mkdir -p $(FW_OUT)
-	@[ -f $(FW_OUT)/map.csv ] || ./bin/swim identify scenarios/square.ini -o $(FW_OUT)/map.csv
-	./bin/swim export scenarios/square.ini --map $(FW_OUT)/map.csv -o $(FW_OUT)/swim_table.h
-	avr-gcc $(AVR_FLAGS) -Wl,--gc-sections -Ifirmware -I$(FW_OUT) $(FW_SRC) \
-	    firmware/examples/uno_main.c -o $(FW_OUT)/swim_uno.elf
-	avr-objcopy -O ihex -R .eeprom $(FW_OUT)/swim_uno.elf $(FW_OUT)/swim_uno.hex
-	@echo "== ATmega328P (Arduino Uno): the whole example program (runtime, table, startup, ADC, servo)"
-	@avr-size -C --mcu=atmega328p $(FW_OUT)/swim_uno.elf | grep -E "Program|Data"
+	@AVR_FLAGS="$(AVR_FLAGS)" TICK_HZ=$(TICK_HZ) sh scripts/build-firmware.sh ./bin/swim $(SCENARIO) $(FW_OUT)
 	@avr-gcc $(AVR_FLAGS) -Wl,--gc-sections -Ifirmware -I$(FW_OUT) -DWITH_RUNTIME $(FW_SRC) \
 	    firmware/examples/size_probe.c -o $(FW_OUT)/probe_with.elf
 	@avr-gcc $(AVR_FLAGS) -Wl,--gc-sections -Ifirmware -I$(FW_OUT) firmware/examples/size_probe.c \

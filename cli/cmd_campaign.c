@@ -80,7 +80,7 @@ static swim_status run_variant(const shared *sh, const swim_variant *v, swim_cam
         swim_route route;
         swim_point start = {sc->initial.x, sc->initial.y};
         swim_route_init(&route, &sc->route, start, v->wp, v->n_wp);
-        swim_course course = {swim_course_from_route, &route};
+        swim_course course = {swim_course_from_route, &route, swim_course_peek_route};
         double nominal = swim_route_length(&route) / sh->turns->top_speed;
         swim_loop_config cfg;
         swim_ctrl_config cc;

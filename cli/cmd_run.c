@@ -14,6 +14,7 @@
 #include "run_setup.h"
 #include "swim_csv.h"
 #include "swim_plot.h"
+#include "swim_sitl.h"
 #include "swim_summary.h"
 
 static const char *const help =
@@ -30,6 +31,10 @@ static const char *const help =
     "  summary.json    stop_reason, heading error RMS and max, cross-track RMS,\n"
     "                  waypoints, time, its nominal and lower bound, estimates...\n"
     "  plot.svg        path, waypoints, headings, reference and gaits\n\n"
+    "kind = firmware runs [controller] firmware = PROGRAM.elf (make firmware)\n"
+    "on a simulated ATmega328P at 16 MHz (simavr): its ADC reads the heading,\n"
+    "its servo pulses drive phi, the host sends the course's reference over\n"
+    "its UART; summary.json adds the board's cycles, ticks, load and frames.\n\n"
     "  -s, --set S.K=V   override a scenario key (repeatable)\n"
     "  -d, --dir D       output folder (made if missing)\n"
     "      --map F       the cycle-averaged map (default: identified for the\n"
@@ -37,8 +42,8 @@ static const char *const help =
     "  -h, --help        this text\n\n"
     "Exit 0 when the course was completed, 3 when the run ended without\n"
     "completing it (stop_reason max_time, or no_progress: no progress towards\n"
-    "the waypoint for [run] progress_window s), 1 when the model failed (the\n"
-    "outputs hold what was swum), 2 on bad input.\n";
+    "the waypoint for [run] progress_window s), 1 when the model failed or the\n"
+    "board stopped (the outputs hold what was swum), 2 on bad input.\n";
 
 /* The per-cycle columns the plot needs. */
 enum { COL_T, COL_HEADING, COL_REF, COL_W1, COL_W2, NCOL };
@@ -102,6 +107,31 @@ static double wall(void)
     return ts.tv_sec + 1e-9 * ts.tv_nsec;
 }
 
+/* What swims the course: the host's controller in the cycle loop, or
+ * (ctrl NULL) the board's program in the loop (kind = firmware). */
+typedef struct {
+    swim_controller *ctrl;
+    const swim_scenario *sc;
+    swim_sitl_result board;
+} runner;
+
+static swim_status run_course_with(runner *r, const swim_loop_config *cfg,
+                                   const swim_course *course, swim_loop_result *res)
+{
+    if (r->ctrl)
+        return swim_loop_run(cfg, r->ctrl, course, res);
+    swim_sitl_config sc;
+    swim_sitl_config_default(&sc);
+    sc.elf = r->sc->firmware_path;
+    sc.loop = *cfg;
+    sc.max_rate = r->sc->servo.max_rate;
+    sc.link_corruption = r->sc->link_corruption;
+    sc.reference_interval = 1 / r->sc->reference_hz;
+    swim_status st = swim_sitl_run(&sc, course, &r->board);
+    *res = r->board.loop;
+    return st;
+}
+
 /* The course: the waypoints, or a plan of primitives. */
 typedef struct {
     swim_route route;
@@ -115,23 +145,24 @@ static void course_of(swim_scenario *sc, run_course *rc)
     rc->planned = sc->n_waypoints == 0;
     if (rc->planned) {
         swim_plan_start(&sc->plan, start, sc->initial.theta);
-        rc->course = (swim_course){swim_course_from_plan, &sc->plan};
+        rc->course = (swim_course){swim_course_from_plan, &sc->plan, swim_course_peek_plan};
     } else {
         swim_route_init(&rc->route, &sc->route, start, sc->waypoint, sc->n_waypoints);
-        rc->course = (swim_course){swim_course_from_route, &rc->route};
+        rc->course = (swim_course){swim_course_from_route, &rc->route, swim_course_peek_route};
     }
 }
 
 /* What summary.json says of the run. */
-static void summarise(const swim_scenario *sc, const run_course *rc, const swim_controller *ctrl,
+static void summarise(const swim_scenario *sc, const run_course *rc, const runner *run,
                       const double times[2], const swim_loop_result *res,
                       const char *failure, double t_wall, swim_run_summary *sum)
 {
+    const swim_controller *ctrl = run->ctrl;
     int planned = rc->planned;
     *sum = (swim_run_summary){0};
     sum->stop_reason = swim_stop_reason_name(res->stop);
     sum->scenario = sc->path;
-    sum->controller = swim_controller_name(ctrl);
+    sum->controller = ctrl ? swim_controller_name(ctrl) : swim_ctrl_firmware.name;
     sum->algorithm = sc->controller == &swim_ctrl_mpc ? nlopt_algorithm_to_string(sc->mpc.algorithm)
                                                       : NULL;
     sum->error = failure[0] ? failure : NULL;
@@ -156,6 +187,21 @@ static void summarise(const swim_scenario *sc, const run_course *rc, const swim_
     sum->nlopt_results = sc->controller == &swim_ctrl_mpc ? res->stats.results : NULL;
     sum->estimate = res->stats.estimating ? &res->stats.estimate : NULL;
     sum->wall_s = t_wall;
+    if (!ctrl) {
+        const swim_sitl_result *b = &run->board;
+        sum->firmware = 1;
+        sum->firmware_cycles = b->avr_cycles;
+        sum->firmware_ticks = b->ticks;
+        sum->firmware_pulses = b->pulses;
+        sum->firmware_mean_error_rms = b->mean_error_rms;
+        sum->firmware_max_tick_cycles = b->max_tick_cycles;
+        sum->firmware_tick_budget_cycles = b->tick_cycles;
+        sum->frames_sent = b->frames_sent;
+        sum->frames_received = b->frames_received;
+        sum->frames_rejected = b->frames_rejected;
+        sum->board_frames_rejected = b->board_rejected;
+        sum->wall_s = b->wall_s;
+    }
     struct rusage ru;
     sum->max_rss_kb = getrusage(RUSAGE_SELF, &ru) == 0 ? ru.ru_maxrss : -1;
 }
@@ -249,7 +295,7 @@ static void free_sink(run_sink *sink)
 
 /* Swims the course with the controller ready, writes every output (all
  * four committed together, or none) and returns the exit code. */
-static int swim_and_write(const char *cmd, swim_scenario *sc, swim_controller *ctrl,
+static int swim_and_write(const char *cmd, swim_scenario *sc, runner *run,
                           const swim_turn_table *table, const char *dir, double t_wall)
 {
     swim_outfile out[NOUT];
@@ -283,7 +329,7 @@ static int swim_and_write(const char *cmd, swim_scenario *sc, swim_controller *c
     cfg.on_cycle = on_cycle;
     cfg.user = &sink;
     swim_loop_result res;
-    swim_status st = swim_loop_run(&cfg, ctrl, &rc.course, &res);
+    swim_status st = run_course_with(run, &cfg, &rc.course, &res);
     t_wall = wall() - t_wall;
     if (st == SWIM_ERR_STOPPED || sink.oom) { /* nothing half-written is kept */
         abort_outputs(out);
@@ -295,11 +341,13 @@ static int swim_and_write(const char *cmd, swim_scenario *sc, swim_controller *c
     /* The model failing is an outcome of the run: what was swum is kept
      * and the summary says how it ended. */
     char failure[300] = "";
-    if (st != SWIM_OK)
+    if (st != SWIM_OK && !run->ctrl && run->board.failure[0])
+        snprintf(failure, sizeof failure, "%s", run->board.failure);
+    else if (st != SWIM_OK)
         snprintf(failure, sizeof failure, "the model failed at t = %.6g s: %s", res.time,
                  swim_status_string(st));
     swim_run_summary sum;
-    summarise(sc, &rc, ctrl, times, &res, failure, t_wall, &sum);
+    summarise(sc, &rc, run, times, &res, failure, t_wall, &sum);
     write_plot(out[OUT_PLOT].f, sc, &sink, sum.controller);
     swim_error err;
     swim_outfile *all[NOUT] = {&out[0], &out[1], &out[2], &out[3]};
@@ -353,6 +401,14 @@ static int parse_options(int argc, char **argv, swim_cli_input *in, const char *
 /* With the scenario loaded: the table, the map, the controller, the run. */
 static int run_scenario(const char *cmd, swim_scenario *sc, const char *dir, const char *map_path)
 {
+    int board = sc->controller == &swim_ctrl_firmware;
+    char why[1200];
+    if (board && !sc->firmware_path[0])
+        return swim_cli_error(cmd, SWIM_EXIT_USAGE, "%s: [controller] kind = firmware needs "
+                              "firmware = path/to/program.elf", sc->path);
+    if (board && swim_sitl_check_program(sc->firmware_path, why, sizeof why) != SWIM_OK)
+        return swim_cli_error(cmd, SWIM_EXIT_USAGE, "%s: [controller] firmware: %s", sc->path,
+                              why);
     swim_table_values *values;
     int rc = swim_cli_load_table(cmd, sc, &values);
     if (rc != SWIM_EXIT_OK)
@@ -365,14 +421,17 @@ static int run_scenario(const char *cmd, swim_scenario *sc, const char *dir, con
     }
     swim_turn_table table;
     swim_status st = swim_turn_table_build(&table, &map);
-    swim_controller *ctrl = NULL;
+    runner run;
+    memset(&run, 0, sizeof run);
+    run.sc = sc;
     swim_ctrl_config cc;
     swim_cli_ctrl_config(sc, &map, &table, values, &cc);
     if (st != SWIM_OK)
         rc = swim_cli_run_failed(cmd, st, 0);
-    else if ((rc = swim_cli_controller(cmd, sc->controller, &cc, &ctrl)) == SWIM_EXIT_OK)
-        rc = swim_and_write(cmd, sc, ctrl, &table, dir, t_wall);
-    swim_controller_free(ctrl);
+    else if (board || (rc = swim_cli_controller(cmd, sc->controller, &cc, &run.ctrl)) ==
+                          SWIM_EXIT_OK)
+        rc = swim_and_write(cmd, sc, &run, &table, dir, t_wall);
+    swim_controller_free(run.ctrl);
     swim_map_free(&map);
     free(values);
     return rc;

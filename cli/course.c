@@ -29,3 +29,17 @@ int swim_course_from_plan(void *user, double x, double y, double heading, swim_g
     *target = swim_plan_steps_done(p);
     return 0;
 }
+
+int swim_course_peek_route(const void *user, double x, double y, double heading,
+                           swim_goal *goal, int *target)
+{
+    swim_route copy = *(const swim_route *)user;
+    return swim_course_from_route(&copy, x, y, heading, goal, target);
+}
+
+int swim_course_peek_plan(const void *user, double x, double y, double heading, swim_goal *goal,
+                          int *target)
+{
+    swim_plan copy = *(const swim_plan *)user;
+    return swim_course_from_plan(&copy, x, y, heading, goal, target);
+}

@@ -12,5 +12,10 @@ int swim_course_from_route(void *route, double x, double y, double heading, swim
                            int *target);
 int swim_course_from_plan(void *plan, double x, double y, double heading, swim_goal *goal,
                           int *target);
+/* The same, for swim_course.peek: on a copy, the course itself untouched. */
+int swim_course_peek_route(const void *route, double x, double y, double heading,
+                           swim_goal *goal, int *target);
+int swim_course_peek_plan(const void *plan, double x, double y, double heading, swim_goal *goal,
+                          int *target);
 
 #endif

@@ -6,7 +6,7 @@
 #include <string.h>
 
 const swim_controller_type *const swim_controller_types[] = {
-    &swim_ctrl_open, &swim_ctrl_pid, &swim_ctrl_mpc, &swim_ctrl_table, NULL,
+    &swim_ctrl_open, &swim_ctrl_pid, &swim_ctrl_mpc, &swim_ctrl_table, &swim_ctrl_firmware, NULL,
 };
 
 struct swim_controller {

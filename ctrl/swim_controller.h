@@ -68,7 +68,8 @@ typedef struct swim_controller_type {
     void (*free)(void *state);
 } swim_controller_type;
 
-extern const swim_controller_type swim_ctrl_open, swim_ctrl_pid, swim_ctrl_mpc, swim_ctrl_table;
+extern const swim_controller_type swim_ctrl_open, swim_ctrl_pid, swim_ctrl_mpc, swim_ctrl_table,
+    swim_ctrl_firmware;
 
 /* Every kind, NULL-terminated: the one table of their names. */
 extern const swim_controller_type *const swim_controller_types[];

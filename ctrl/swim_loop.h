@@ -42,6 +42,11 @@ typedef struct {
      * waypoint (or step) aimed at. */
     int (*next)(void *user, double x, double y, double heading, swim_goal *goal, int *target);
     void *user;
+    /* Optional: what next would answer now, without moving the course on
+     * (no leg passed, no integral added): for a loop that streams the
+     * reference between cycle boundaries it does not see. */
+    int (*peek)(const void *user, double x, double y, double heading, swim_goal *goal,
+                int *target);
 } swim_course;
 
 /* How a run ended. */

@@ -123,20 +123,23 @@ static swim_status gait_key(interp *in, const swim_ini_entry *e)
     return st;
 }
 
+/* The paths of [controller]: table (kind = table) and firmware (kind =
+ * firmware). A path in the file is the file's: relative to its folder
+ * (one on the command line is relative to where the command runs). */
 static swim_status controller_key(interp *in, const swim_ini_entry *e)
 {
     swim_scenario *sc = in->sc;
-    if (strcmp(e->key, "table") != 0)
+    int table = strcmp(e->key, "table") == 0;
+    if (!table && strcmp(e->key, "firmware") != 0)
         return NOT_MINE;
-    /* a path in the file is the file's: relative to its folder (one on the
-     * command line is relative to where the command runs) */
+    char *out = table ? sc->table_path : sc->firmware_path;
+    size_t size = table ? sizeof sc->table_path : sizeof sc->firmware_path;
     const char *slash = strrchr(sc->path, '/');
     int dir = !e->from_override && e->value[0] != '/' && slash ? (int)(slash - sc->path) : -1;
-    int n = dir >= 0 ? snprintf(sc->table_path, sizeof sc->table_path, "%.*s/%s", dir, sc->path,
-                                e->value)
-                     : snprintf(sc->table_path, sizeof sc->table_path, "%s", e->value);
-    if (!*e->value || n < 0 || (size_t)n >= sizeof sc->table_path)
-        return bad(in, e, "the path must be 1..%zu characters", sizeof sc->table_path - 1);
+    int n = dir >= 0 ? snprintf(out, size, "%.*s/%s", dir, sc->path, e->value)
+                     : snprintf(out, size, "%s", e->value);
+    if (!*e->value || n < 0 || (size_t)n >= size)
+        return bad(in, e, "the path must be 1..%zu characters", size - 1);
     return SWIM_OK;
 }
 
@@ -189,6 +192,10 @@ static swim_status plant_key(interp *in, const swim_ini_entry *e)
 static const swim_key scenario_controller_keys[] = {
     SWIM_KEY_C("kind", offsetof(swim_scenario, controller), swim_controller_type_parse,
                swim_controller_type_field_name, "a controller kind", "the controller"),
+    SWIM_KEY_R("link_corruption", offsetof(swim_scenario, link_corruption), 1.0, 0, 0.5, 0,
+               "kind = firmware: share of the host link's bytes damaged, each way (a test)"),
+    SWIM_KEY_R("reference_hz", offsetof(swim_scenario, reference_hz), 1.0, 0.1, 50, 0,
+               "kind = firmware: how often the host sends the reference, Hz"),
 };
 static const swim_key_table controller_kind = SWIM_KEY_TABLE(scenario_controller_keys);
 
@@ -212,7 +219,7 @@ static const section_def sections[] = {
     {"sim", NULL, "", {{&swim_sim_keys, SC(sim)}}},
     {"initial", NULL, "", {{&swim_pose_keys, SC(initial)}}},
     {"map", NULL, "", {{&swim_map_grid_keys, SC(map_grid)}, {&swim_steady_keys, SC(steady)}}},
-    {"controller", controller_key, "table",
+    {"controller", controller_key, "table, firmware",
      {{&controller_kind, 0}, {&swim_mpc_keys, SC(mpc)}, {&swim_pid_keys, SC(pid)}}},
     {"waypoints", waypoints_key, "wp", {{&swim_route_keys, SC(route)}}},
     {"plan", plan_key, "step", {{&swim_plan_keys, SC(plan)}}},
@@ -493,6 +500,7 @@ static void defaults(swim_scenario *sc, const char *file)
     swim_route_settings_default(&sc->route);
     swim_loop_settings_default(&sc->run);
     swim_estimator_settings_default(&sc->estimator);
+    sc->reference_hz = 10;
     sc->controller = &swim_ctrl_mpc;
 }
 

@@ -27,6 +27,9 @@ typedef struct {
     swim_mpc_settings mpc;
     swim_pid_gains pid;
     char table_path[1024];          /* relative to the scenario's folder when the file gives it */
+    char firmware_path[1024];       /* kind = firmware: the ELF, likewise */
+    double link_corruption;         /* kind = firmware: share of the link's bytes damaged */
+    double reference_hz;            /* kind = firmware: the host's reference stream */
     swim_route_settings route;
     swim_point waypoint[SWIM_ROUTE_MAX];
     int n_waypoints;

@@ -74,6 +74,22 @@ swim_status swim_summary_write(FILE *f, const char *path, const swim_run_summary
     }
     if (s->estimate)
         add_estimate(o, s->estimate);
+    if (s->firmware) {
+        cJSON_AddNumberToObject(o, "firmware_cycles", (double)s->firmware_cycles);
+        cJSON_AddNumberToObject(o, "firmware_ticks", (double)s->firmware_ticks);
+        cJSON_AddNumberToObject(o, "firmware_pulses", (double)s->firmware_pulses);
+        cJSON_AddNumberToObject(o, "firmware_max_tick_cycles", (double)s->firmware_max_tick_cycles);
+        cJSON_AddNumberToObject(o, "firmware_tick_budget_cycles",
+                                (double)s->firmware_tick_budget_cycles);
+        cJSON_AddNumberToObject(o, "frames_sent", (double)s->frames_sent);
+        cJSON_AddNumberToObject(o, "frames_received", (double)s->frames_received);
+        cJSON_AddNumberToObject(o, "frames_rejected", (double)s->frames_rejected);
+        cJSON_AddNumberToObject(o, "board_frames_rejected", (double)s->board_frames_rejected);
+        cJSON_AddNumberToObject(o, "firmware_mean_error_rms_deg",
+                                s->firmware_mean_error_rms * 180 / M_PI);
+        if (s->wall_s > 0)
+            cJSON_AddNumberToObject(o, "realtime_factor", s->time_s / s->wall_s);
+    }
     cJSON_AddNumberToObject(o, "wall_s", s->wall_s);
     cJSON_AddNumberToObject(o, "max_rss_kb", (double)s->max_rss_kb);
     char *text = cJSON_Print(o);

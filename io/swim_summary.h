@@ -26,6 +26,13 @@ typedef struct {
     const swim_estimate *estimate;  /* the estimator's last, or NULL */
     double wall_s;
     long max_rss_kb;        /* peak resident memory of the process */
+    /* kind = firmware: what the board did */
+    int firmware;
+    unsigned long long firmware_cycles;
+    long firmware_ticks, firmware_pulses, frames_sent, frames_received, frames_rejected,
+        board_frames_rejected;
+    double firmware_mean_error_rms;     /* rad: the board's cycle means, as measured */
+    unsigned long firmware_max_tick_cycles, firmware_tick_budget_cycles;
 } swim_run_summary;
 
 /* The summary as JSON to f (an output of the run's, committed with the
