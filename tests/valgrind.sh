@@ -9,7 +9,7 @@ shift
 export OMP_NUM_THREADS=1
 T=$(mktemp -d)
 trap 'rm -rf "$T"' EXIT
-VG="valgrind -q --error-exitcode=99 --leak-check=full --errors-for-leak-kinds=definite,indirect"
+VG="valgrind -q --error-exitcode=99 --leak-check=full --errors-for-leak-kinds=definite,indirect --suppressions=tests/firmware/simavr.valgrind.supp"
 passed=0 failed=0
 check() {
     if $VG "$@" >"$T/out" 2>"$T/err"; then passed=$((passed + 1))
@@ -25,6 +25,10 @@ check "$SWIM" identify "$T/s.ini" -o "$T/map.csv" --validate --cycles 5
 check "$SWIM" run "$T/s.ini" --map "$T/map.csv" -d "$T/run"
 check "$SWIM" export "$T/s.ini" --map "$T/map.csv" -o "$T/tab.h" --points 9 --asymmetries 3
 check "$SWIM" run "$T/s.ini" --map "$T/map.csv" -s controller.kind=table -s controller.table="$T/tab.h" -d "$T/run2"
+sh scripts/build-firmware.sh "$SWIM" "$T/s.ini" "$T/uno" "$T/map.csv" >"$T/uno.log" 2>&1 ||
+    { echo "valgrind: the Uno program did not build" >&2; cat "$T/uno.log" >&2; }
+check "$SWIM" run "$T/s.ini" --map "$T/map.csv" -s controller.kind=firmware -s controller.firmware="$T/uno/swim_uno.elf" \
+    -s controller.link_corruption=0.01 -d "$T/run3"
 check "$SWIM" campaign "$T/s.ini" -n 1 --map "$T/map.csv" -o "$T/c.csv"
 echo "valgrind: $passed passed, $failed failed"
 [ "$failed" -eq 0 ]

@@ -219,6 +219,42 @@ static void plan_runs_step_by_step(void **state)
     assert_int_equal(cycles, 4);
 }
 
+/* A peek is what next would say now, and leaves the course as it was: the
+ * integral of integral LOS, the leg, a plan's step counters. */
+static void peeking_does_not_move_the_course(void **state)
+{
+    (void)state;
+    swim_route r;
+    swim_route_settings s = {0.1, 0.3, 0.5};
+    swim_point start = {0, 0}, wp[2] = {{0, 1}, {1, 1}};
+    swim_route_init(&r, &s, start, wp, 2);
+    swim_goal peeked, next;
+    int t_peek, t_next;
+    for (int k = 0; k < 5; k++) { /* left of the leg: the integral grows each cycle */
+        double x = -0.05, y = 0.2 * k + 0.1;
+        for (int i = 0; i < 3; i++)
+            assert_int_equal(swim_course_peek_route(&r, x, y, 0, &peeked, &t_peek), 0);
+        assert_int_equal(swim_course_from_route(&r, x, y, 0, &next, &t_next), 0);
+        assert_near(peeked.heading_ref, next.heading_ref, 0);
+        assert_int_equal(t_peek, t_next);
+    }
+    assert_near(r.integral, 5 * 0.05, 1e-15); /* five cycles' worth, not twenty */
+    /* at the waypoint, a peek sees the next leg but does not take it */
+    assert_int_equal(swim_course_peek_route(&r, 0, 1, 0, &peeked, &t_peek), 0);
+    assert_int_equal(t_peek, 1);
+    assert_int_equal(swim_route_target(&r), 0);
+    swim_plan p;
+    swim_plan_init(&p);
+    swim_plan_add(&p, "forward 2");
+    swim_plan_start(&p, start, 0);
+    for (int k = 0; k < 2; k++) {
+        assert_int_equal(swim_course_peek_plan(&p, 0, 0, 0, &peeked, &t_peek), 0);
+        assert_int_equal(swim_course_from_plan(&p, 0, 0, 0, &next, &t_next), 0);
+    }
+    assert_int_equal(swim_course_peek_plan(&p, 0, 0, 0, &peeked, &t_peek), 1);
+    assert_int_equal(swim_course_from_plan(&p, 0, 0, 0, &next, &t_next), 1);
+}
+
 /* ---- MPC ---------------------------------------------------------------- */
 
 static swim_mpc *new_mpc(const swim_mpc_settings *set, const swim_estimator_settings *est)
@@ -517,7 +553,7 @@ static void every_kind_is_in_the_table_by_name(void **state)
     int n = 0;
     for (const swim_controller_type *const *t = swim_controller_types; *t; t++, n++)
         assert_ptr_equal(swim_controller_type_find((*t)->name), *t);
-    assert_int_equal(n, 4);
+    assert_int_equal(n, 5);
     assert_null(swim_controller_type_find("lqr"));
     /* a kind without what it needs refuses to start, saying what is missing */
     swim_ctrl_config cfg = {0};
@@ -567,7 +603,7 @@ static swim_loop_result hold_with(const swim_controller_type *kind, double noise
     swim_route_settings rs = {0.1, 0.5, 0};
     swim_point start = {0, 0}, wp[1] = {{0, 1.5}};
     swim_route_init(&route, &rs, start, wp, 1);
-    swim_course course = {swim_course_from_route, &route};
+    swim_course course = {swim_course_from_route, &route, swim_course_peek_route};
     swim_ctrl_config cc = {0};
     cc.map = &map;
     cc.turns = &table;
@@ -642,6 +678,7 @@ int main(void)
         cmocka_unit_test(min_length_is_a_certified_bound),
         cmocka_unit_test(plan_steps_parse_and_expand),
         cmocka_unit_test(plan_runs_step_by_step),
+        cmocka_unit_test(peeking_does_not_move_the_course),
         cmocka_unit_test(no_error_swims_straight_and_fast),
         cmocka_unit_test(large_errors_turn_hardest_the_right_way),
         cmocka_unit_test(gradient_matches_differences),
