@@ -1,7 +1,8 @@
 #!/bin/sh
 # Regression tests on heading error: every scenario in scenarios/, the
-# closed-loop ones ([waypoints] or [plan]) with mpc, pid and the exported
-# table, the open-loop (paper) ones with simulate, against
+# closed-loop ones ([waypoints] or [plan]) with mpc, pid, the exported
+# table and the Uno program built with that table running in simavr
+# (kind = firmware), the open-loop (paper) ones with simulate, against
 # tests/regression/baseline.csv.
 #   tests/regression/run.sh SWIM          compare (exit 1 on a regression)
 #   tests/regression/run.sh SWIM update   rewrite the baseline
@@ -32,14 +33,18 @@ for f in scenarios/*.ini; do
     s=$(basename "$f" .ini)
     if grep -q '^\[waypoints\]\|^\[plan\]' "$f"; then
         # kind = table runs the scenario's own table (its robot, its map)
-        if ! "$SWIM" export "$f" -o "$D/$s-table.h" 2>"$D/$s-export.log"; then
-            echo "regression: could not export the table of $s:" >&2; tail -1 "$D/$s-export.log" >&2
+        # the table, and the Uno program built with it (scripts/build-firmware.sh)
+        if ! "$SWIM" export "$f" -o "$D/$s-table.h" 2>"$D/$s-export.log" ||
+           ! sh scripts/build-firmware.sh "$SWIM" "$f" "$D/$s-fw" >"$D/$s-fw.log" 2>&1; then
+            echo "regression: could not export the table of $s or build its firmware:" >&2
+            tail -1 "$D/$s-export.log" "$D/$s-fw.log" >&2
             failures=$((failures + 1))
         fi
-        for k in mpc pid table; do
+        for k in mpc pid table firmware; do
             out="$D/$s-$k"
             rm -rf "$out"
             "$SWIM" run "$f" -s controller.kind=$k -s controller.table="$PWD/$D/$s-table.h" \
+                -s controller.firmware="$PWD/$D/$s-fw/swim_uno.elf" \
                 -s controller.max_time_ms=0 -d "$out" >"$out.log" 2>&1
             code=$?
             # 0: completed; 3: swum but not completed (current120 stops on purpose)
