@@ -21,6 +21,10 @@ TMP=$(mktemp)
         "$b"
     done
     echo
+    echo "## The board in the loop (bench/sitl.sh)"
+    echo
+    sh bench/sitl.sh bin/swim
+    echo
     echo "## The whole job: swim run"
     echo
     export SWIM_CACHE_DIR=build/bench/cache
