@@ -140,7 +140,7 @@ swim_status swim_loop_run(const swim_loop_config *cfg, swim_controller *ctrl,
         x = c.state_end[SWIM_S_X];
         y = c.state_end[SWIM_S_Y];
         measured = c.theta_mean + s->heading_bias +
-                   (s->heading_noise > 0 ? s->heading_noise * swim_loop_gaussian(&rng) : 0);
+                   (s->heading_noise > 0 ? s->heading_noise * swim_rng_gaussian(&rng) : 0);
         swim_ctrl_measurement m = {measured, x, y};
         swim_controller_observe(ctrl, &m);
         swim_loop_cycle rec;

@@ -130,7 +130,5 @@ typedef struct {
 int swim_loop_stalled(swim_loop_progress *p, const swim_loop_settings *s, const swim_goal *g,
                       int target, double t, swim_loop_result *out);
 
-/* A standard normal deviate (the sensor's noise). */
-double swim_loop_gaussian(swim_rng *r);
 
 #endif

@@ -5,12 +5,6 @@
 
 #include "swim_loop.h"
 
-double swim_loop_gaussian(swim_rng *r)
-{
-    double u1 = swim_rng_uniform(r), u2 = swim_rng_uniform(r);
-    return sqrt(-2 * log(1 - u1)) * cos(2 * M_PI * u2);
-}
-
 static int cmp_double(const void *a, const void *b)
 {
     double x = *(const double *)a, y = *(const double *)b;

@@ -3,6 +3,7 @@
 #ifndef SWIM_RNG_H
 #define SWIM_RNG_H
 
+#include <math.h>
 #include <stdint.h>
 
 typedef struct {
@@ -26,6 +27,13 @@ static inline uint64_t swim_rng_next(swim_rng *r)
 static inline double swim_rng_uniform(swim_rng *r)
 {
     return (double)(swim_rng_next(r) >> 11) * 0x1.0p-53;
+}
+
+/* Standard normal (Box-Muller, one of the pair). */
+static inline double swim_rng_gaussian(swim_rng *r)
+{
+    double u1 = swim_rng_uniform(r), u2 = swim_rng_uniform(r);
+    return sqrt(-2 * log(1 - u1)) * cos(2 * M_PI * u2);
 }
 
 #endif

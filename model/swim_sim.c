@@ -203,16 +203,25 @@ static void make_sample(const swim_sim *sim, double t, const double *y,
     s->open_flap = open_flap(sim, y);
 }
 
+void swim_sim_sample_at(swim_sim *sim, const double *t, long n)
+{
+    sim->sample_t = t;
+    sim->n_sample_t = t ? n : 0;
+}
+
+/* The k-th sample time in integration units; INFINITY past the last. */
 static double sample_time(const swim_sim *sim, long k)
 {
+    if (sim->sample_t)
+        return k < sim->n_sample_t ? sim->sample_t[k] / sim->t_unit : INFINITY;
     return (double)k * sim->set.sample_dt / sim->t_unit;
 }
 
-/* Emits the grid samples in [ode.t_prev, t_end) from the dense output. */
+/* Emits the samples in [ode.t_prev, t_end) from the dense output. */
 static swim_status emit_samples(swim_sim *sim, double t_end,
                                 const swim_observer *obs)
 {
-    if (!obs || !obs->on_sample || !(sim->set.sample_dt > 0))
+    if (!obs || !obs->on_sample || !(sim->sample_t || sim->set.sample_dt > 0))
         return SWIM_OK;
     double y[SWIM_S_COUNT] = {0};
     swim_sample s;

@@ -88,6 +88,8 @@ typedef struct {
     double y[SWIM_S_COUNT]; /* integration units */
     long cycle_index;
     long next_sample;
+    const double *sample_t; /* swim_sim_sample_at: SI times, or NULL for the grid */
+    long n_sample_t;
     swim_sim_counts counts;
 } swim_sim;
 
@@ -103,6 +105,13 @@ void swim_sim_free(swim_sim *sim);
  * keeping the integrator's memory: the run is the one a fresh
  * swim_sim_init would give. */
 void swim_sim_reset(swim_sim *sim, swim_pose start);
+
+/* Samples at the n given times (SI, increasing; the caller keeps them)
+ * instead of on the sample_dt grid, from the dense output as the grid's
+ * are: a track's irregular instants (swim fit). NULL returns to the grid.
+ * A time at the very end of the gait comes from swim_sim_gait's last
+ * sample. Kept by swim_sim_reset. */
+void swim_sim_sample_at(swim_sim *sim, const double *t, long n);
 
 /* Swims one cycle of (omega1, omega2) from the current state. */
 swim_status swim_sim_cycle(swim_sim *sim, double omega1, double omega2,

@@ -183,7 +183,7 @@ static void draw_sensor_error(sitl *s)
 {
     const swim_loop_settings *set = &s->cfg->loop.set;
     s->sensor_error = set->heading_bias +
-                      (set->heading_noise > 0 ? set->heading_noise * swim_loop_gaussian(&s->rng) : 0);
+                      (set->heading_noise > 0 ? set->heading_noise * swim_rng_gaussian(&s->rng) : 0);
 }
 
 static uint8_t damaged(sitl *s, uint8_t byte)

@@ -37,12 +37,6 @@ static void gait_of(int k, double *w1, double *w2)
     *w2 = cruise + s - 0.5 * a;
 }
 
-static double gaussian(swim_rng *r)
-{
-    double u1 = swim_rng_uniform(r), u2 = swim_rng_uniform(r);
-    return sqrt(-2 * log(1 - u1)) * cos(2 * M_PI * u2);
-}
-
 /* What a run measures: the cycle-mean heading (times a sensor gain, plus
  * Gaussian noise) and the position at the cycle's end. */
 typedef struct {
@@ -75,7 +69,7 @@ static swim_estimate swim_and_estimate(const water *w, const swim_estimator_sett
         swim_tracker_swim(&t, w1, w2);
         swim_cycle c;
         assert_int_equal(swim_sim_cycle(&sim, w1, w2, NULL, &c), SWIM_OK);
-        double heading = w->heading_gain * c.theta_mean + w->noise * gaussian(&rng);
+        double heading = w->heading_gain * c.theta_mean + w->noise * swim_rng_gaussian(&rng);
         swim_tracker_observe(&t, heading, c.state_end[SWIM_S_X], c.state_end[SWIM_S_Y]);
         for (int i = 0; i < SWIM_EST_N; i++)
             assert_true(isfinite(t.est.sigma[i]));
@@ -243,14 +237,14 @@ static void its_covariance_is_honest(void **state)
         for (int k = 0; k < 40; k++) {
             swim_est_prediction p = {sin(0.3 * k) > 0 ? 0.25 : -0.25, 0.08, 0.005, 1.2, 0};
             psi += truth[SWIM_EST_TURN_SCALE] * p.increment + truth[SWIM_EST_TURN_OFFSET];
-            double seen = psi + es.heading_sigma * gaussian(&rng);
+            double seen = psi + es.heading_sigma * swim_rng_gaussian(&rng);
             double a = psi - truth[SWIM_EST_HEADING_BIAS], ks = truth[SWIM_EST_SPEED_SCALE];
             swim_est_measurement m = {
                 k ? seen - last : seen, seen,
                 ks * (-sin(a) * p.forward + cos(a) * p.lateral) + p.period * truth[SWIM_EST_CX] +
-                    es.position_sigma * gaussian(&rng),
+                    es.position_sigma * swim_rng_gaussian(&rng),
                 ks * (cos(a) * p.forward + sin(a) * p.lateral) + p.period * truth[SWIM_EST_CY] +
-                    es.position_sigma * gaussian(&rng)};
+                    es.position_sigma * swim_rng_gaussian(&rng)};
             last = seen;
             if (k)
                 swim_estimator_update(&f, &p, &m);
