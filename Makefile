@@ -26,13 +26,14 @@ INC_base     := -Ibase -Ibuild
 INC_model    := -Ibase -Imodel -Imodel/internal
 INC_planner  := -Ibase -Iplanner -Iplanner/internal
 INC_ctrl     := -Ibase -Imodel -Ictrl -Ictrl/internal -Ifirmware
-INC_io       := -Ibase -Imodel -Ictrl -Iplanner -Iio -Ifirmware
+INC_io       := -Ibase -Imodel -Ictrl -Iplanner -Ifit -Iio -Ifirmware
+INC_fit      := -Ibase -Imodel -Ifit -Ifit/internal
 INC_firmware := -Ifirmware
 INC_sitl     := -Ibase -Imodel -Ictrl -Isitl -Ifirmware
-INC_ALL      := -Ibase -Imodel -Ictrl -Iplanner -Iio -Isitl -Icli -Ifirmware
+INC_ALL      := -Ibase -Imodel -Ictrl -Iplanner -Ifit -Iio -Isitl -Icli -Ifirmware
 INC_cli      := $(INC_ALL)
-INC_tests    := $(INC_ALL) -Imodel/internal -Ictrl/internal -Iplanner/internal
-INC_bench    := $(INC_ALL) -Ibench
+INC_tests    := $(INC_ALL) -Imodel/internal -Ictrl/internal -Iplanner/internal -Ifit/internal
+INC_bench    := $(INC_ALL) -Ibench -Ifit/internal
 # the include flags of a source file, by its top folder
 includes = $(INC_$(firstword $(subst /, ,$(1))))
 
@@ -41,6 +42,7 @@ MODEL_SRC := $(wildcard model/*.c)
 IO_SRC    := $(wildcard io/*.c)
 CLI_SRC   := $(wildcard cli/*.c)
 SITL_SRC  := $(wildcard sitl/*.c)
+FIT_SRC   := $(wildcard fit/*.c)
 TEST_SRC  := $(wildcard tests/unit/test_*.c)
 TEST_SUPPORT := $(wildcard tests/unit/support_*.c)
 
@@ -114,7 +116,7 @@ $(V_san)/%.o: %.c | build/deps.stamp
 CTRL_SRC  := $(wildcard ctrl/*.c)
 PLANNER_SRC := $(wildcard planner/*.c)
 FIRMWARE_SRC := firmware/swim_fw.c firmware/swim_fw_sine.c firmware/swim_link.c
-LIB_SRC := $(BASE_SRC) $(MODEL_SRC) $(CTRL_SRC) $(PLANNER_SRC) $(FIRMWARE_SRC) $(IO_SRC) $(SITL_SRC) \
+LIB_SRC := $(BASE_SRC) $(MODEL_SRC) $(CTRL_SRC) $(PLANNER_SRC) $(FIT_SRC) $(FIRMWARE_SRC) $(IO_SRC) $(SITL_SRC) \
            $(filter-out cli/swim.c,$(CLI_SRC))
 
 $(V_plain)/libswim.a: $(call objs,$(V_plain),$(LIB_SRC))
@@ -127,6 +129,11 @@ $(V_san)/libswim.a: $(call objs,$(V_san),$(LIB_SRC))
 bin/swim: $(V_plain)/cli/swim.o $(V_plain)/libswim.a
 	@mkdir -p bin
 	$(Q)$(CC) $(OPT) $(OMP) -o $@ $^ $(DEP_LIBS)
+
+# the stand-in tracker that makes the fit example's data (scripts/make-fit-example.sh)
+bin/tracker: scripts/tracker.c model/swim_rng.h | build/deps.stamp
+	@mkdir -p bin
+	$(Q)$(CC) $(STD) $(WARN) $(OPT) -Imodel -o $@ scripts/tracker.c -lm
 
 $(V_san)/bin/swim: $(V_san)/cli/swim.o $(V_san)/libswim.a
 	@mkdir -p $(dir $@)
@@ -197,9 +204,11 @@ firmware-tests: bin/swim $(V_san)/bin/swim
 unit-tests: $(PLAIN_TESTS) $(SAN_TESTS)
 	@sh tests/run-unit.sh $(PLAIN_TESTS) $(SAN_TESTS)
 
-cli-tests: bin/swim $(V_san)/bin/swim
+cli-tests: bin/swim $(V_san)/bin/swim bin/tracker
 	@sh tests/cli/run.sh bin/swim
 	@sh tests/cli/run.sh $(V_san)/bin/swim
+	@sh tests/cli/fit.sh bin/swim bin/tracker road
+	@sh tests/cli/fit.sh $(V_san)/bin/swim bin/tracker
 	@sh tests/cli/cluster.sh bin/swim
 
 # ---- installation ---------------------------------------------------------
@@ -300,7 +309,7 @@ firmware: build/deps.stamp build/fw-deps.stamp bin/swim
 FUZZ_CC := clang
 FUZZ_FLAGS := -std=c11 -D_DEFAULT_SOURCE -g -O1 -fopenmp -fsanitize=fuzzer-no-link,address,undefined
 V_fuzz := build/fuzz
-FUZZ_LIB_SRC := $(BASE_SRC) $(MODEL_SRC) $(IO_SRC) $(CTRL_SRC) $(PLANNER_SRC) $(FIRMWARE_SRC) \
+FUZZ_LIB_SRC := $(BASE_SRC) $(MODEL_SRC) $(IO_SRC) $(CTRL_SRC) $(PLANNER_SRC) $(FIT_SRC) $(FIRMWARE_SRC) \
                 cli/campaign.c cli/campaign_file.c
 $(V_fuzz)/%.o: %.c | build/deps.stamp
 	@mkdir -p $(dir $@)
@@ -309,7 +318,7 @@ $(V_fuzz)/%.o: %.c | build/deps.stamp
 $(V_fuzz)/fuzz_%: $(V_fuzz)/tests/fuzz/fuzz_%.o $(call objs,$(V_fuzz),$(FUZZ_LIB_SRC))
 	$(Q)$(FUZZ_CC) -fopenmp -fsanitize=fuzzer,address,undefined -o $@ $^ $(DEP_LIBS)
 
-FUZZ_NAMES := scenario map table campaign
+FUZZ_NAMES := scenario map table campaign track
 FUZZERS := $(addprefix $(V_fuzz)/fuzz_,$(FUZZ_NAMES))
 FUZZ_TIME ?= 120
 # a fuzzer's run: its seed corpus copied to a working corpus it may grow
@@ -328,6 +337,7 @@ fuzz: build/deps.stamp
 	$(call run_fuzzer,map,$(FUZZ_TIME))
 	$(call run_fuzzer,table,$(FUZZ_TIME))
 	$(call run_fuzzer,campaign,$(FUZZ_TIME))
+	$(call run_fuzzer,track,$(FUZZ_TIME))
 
 # the bounded run inside make test
 fuzz-short: build/deps.stamp
@@ -336,6 +346,7 @@ fuzz-short: build/deps.stamp
 	$(call run_fuzzer,map,10)
 	$(call run_fuzzer,table,10)
 	$(call run_fuzzer,campaign,10)
+	$(call run_fuzzer,track,10)
 
 valgrind: bin/swim $(PLAIN_TESTS)
 	@sh tests/valgrind.sh bin/swim $(PLAIN_TESTS)

@@ -1,0 +1,292 @@
+/* swim_fit_run: starts, continuation stages and GSL's trust-region
+ * Levenberg-Marquardt; the statistics at the best optimum. */
+#include <gsl/gsl_blas.h>
+#include <gsl/gsl_errno.h>
+#include <gsl/gsl_multifit_nlinear.h>
+#include <math.h>
+#include <stddef.h>
+#include <stdio.h>
+#include <stdlib.h>
+#include <string.h>
+
+#include "swim_fit_problem.h"
+#include "swim_rng.h"
+
+void swim_fit_settings_default(swim_fit_settings *s)
+{
+    memset(s, 0, sizeof *s);
+    s->position_sigma = 0.002;
+    s->heading_sigma = M_PI / 180;
+    s->starts = 4;
+    s->stages = 3;
+    s->max_iterations = 100;
+    /* central differences: truncation ~ h^2, the integrator's noise
+     * ~ rtol / h; both near 1e-8 here (README "Calibration") */
+    s->fd_step = 1e-4;
+    s->seed = 1;
+    swim_sim_settings_default(&s->sim);
+    s->sim.rtol = 1e-10;
+    s->sim.atol = 1e-12;
+}
+
+#define F(f) offsetof(swim_fit_settings, f)
+static const swim_key fit_keys[] = {
+    SWIM_KEY_R("position_sigma", F(position_sigma), 1.0, 0.0, 1.0, 1,
+               "the tracker's position noise, m (weights the least squares)"),
+    SWIM_KEY_R("heading_sigma_deg", F(heading_sigma), M_PI / 180, 0.0, 90.0, 1,
+               "the tracker's heading noise, deg"),
+    SWIM_KEY_I("starts", F(starts), 1, 64, "starts: the given values, then others around them"),
+    SWIM_KEY_I("stages", F(stages), 1, 20,
+               "continuation: fits on 1/stages, 2/stages, ... of each track"),
+    SWIM_KEY_I("max_iterations", F(max_iterations), 1, 100000,
+               "Levenberg-Marquardt iterations per stage"),
+    SWIM_KEY_L("seed", F(seed), 0, 2147483647, "seed of the other starts"),
+    SWIM_KEY_R("fd_step", F(fd_step), 1.0, 1e-8, 0.1, 0,
+               "finite-difference step in the logistic coordinate"),
+};
+const swim_key_table swim_fit_keys = SWIM_KEY_TABLE(fit_keys);
+
+swim_status swim_fit_settings_validate(const swim_fit_settings *s, const char **bad_key,
+                                       char *why, size_t why_size)
+{
+    return swim_keys_validate(&swim_fit_keys, s, bad_key, why, why_size);
+}
+
+void swim_fit_result_free(swim_fit_result *r)
+{
+    free(r->exp_rms_position_m);
+    free(r->exp_rms_heading_deg);
+    r->exp_rms_position_m = r->exp_rms_heading_deg = NULL;
+}
+
+/* ---- GSL's callbacks --------------------------------------------------- */
+
+typedef struct {
+    swim_fit_problem *p;
+    swim_fit_progress progress;
+    void *user;
+    int start, stage;
+} solve_ctx;
+
+static int f_cb(const gsl_vector *u, void *params, gsl_vector *f)
+{
+    solve_ctx *c = params;
+    swim_fit_residuals(c->p, u->data, f->data, NULL);
+    return GSL_SUCCESS;
+}
+
+static int df_cb(const gsl_vector *u, void *params, gsl_matrix *J)
+{
+    solve_ctx *c = params;
+    swim_fit_jacobian(c->p, u->data, J);
+    return GSL_SUCCESS;
+}
+
+static void iteration_cb(const size_t iter, void *params, const gsl_multifit_nlinear_workspace *w)
+{
+    solve_ctx *c = params;
+    double chi = gsl_blas_dnrm2(gsl_multifit_nlinear_residual(w));
+    if (c->progress)
+        c->progress(c->user, c->start, c->p->set->starts, c->stage, c->p->set->stages, (int)iter,
+                    chi * chi);
+}
+
+/* One start: each stage from the last one's optimum. u in, optimum out. */
+static int solve_start(solve_ctx *c, gsl_multifit_nlinear_workspace *w, gsl_multifit_nlinear_fdf *fdf,
+                       double *u, int *iterations)
+{
+    const swim_fit_settings *set = c->p->set;
+    size_t m = (size_t)set->n_free;
+    gsl_vector_view uv = gsl_vector_view_array(u, m);
+    int status = GSL_SUCCESS;
+    for (int s = 1; s <= set->stages; s++) {
+        c->stage = s;
+        c->p->limit_fraction = (double)s / set->stages;
+        gsl_multifit_nlinear_init(&uv.vector, fdf, w);
+        int info;
+        status = gsl_multifit_nlinear_driver((size_t)set->max_iterations, 1e-9, 1e-10, 0.0,
+                                             iteration_cb, c, &info, w);
+        memcpy(u, gsl_multifit_nlinear_position(w)->data, m * sizeof *u);
+        *iterations += (int)gsl_multifit_nlinear_niter(w);
+    }
+    return status;
+}
+
+static double chi2_at(swim_fit_problem *p, const double *u, double *res, int *failed)
+{
+    p->limit_fraction = 1.0;
+    swim_fit_residuals(p, u, res, failed);
+    double s = 0;
+    for (size_t i = 0; i < p->n_res; i++)
+        s += res[i] * res[i];
+    return s;
+}
+
+/* ---- checks before the work -------------------------------------------- */
+
+static swim_status check_start(const swim_fit_problem *p, const swim_robot *robot, double *u,
+                               long *n_obs, char *msg, size_t size)
+{
+    const swim_fit_settings *set = p->set;
+    for (int j = 0; j < set->n_free; j++) {
+        double v = swim_key_get(set->key[j], robot);
+        if (!(v > set->lo[j] && v < set->hi[j])) {
+            snprintf(msg, size, "the start value %g of %s is not inside its bound (%g, %g)", v,
+                     set->key[j]->key, set->lo[j], set->hi[j]);
+            return SWIM_ERR_INVALID;
+        }
+        u[j] = swim_fit_coordinate(p, j, v);
+    }
+    *n_obs = 0;
+    for (int e = 0; e < p->n_exp; e++)
+        for (long k = 0; k < p->exp[e].track.n; k++) {
+            const swim_track_point *pt = &p->exp[e].track.point[k];
+            *n_obs += pt->has_x + pt->has_y + pt->has_theta;
+        }
+    if (*n_obs <= set->n_free) {
+        snprintf(msg, size, "%ld measured values for %d free keys: the fit needs more values than keys",
+                 *n_obs, set->n_free);
+        return SWIM_ERR_INVALID;
+    }
+    return SWIM_OK;
+}
+
+static void note_bounds(const swim_fit_problem *p, swim_fit_result *r)
+{
+    for (int j = 0; j < p->set->n_free; j++) {
+        /* pinned: the optimum lies beyond, where the logistic cannot go,
+         * so the fit crept a thousand times closer to the bound than it
+         * started (the bound may be far from every value, as the keys'
+         * default ranges are) */
+        double lo = p->set->lo[j], hi = p->set->hi[j], v = r->value[j], v0 = r->initial[j];
+        if (v - lo < 1e-3 * (v0 - lo) || hi - v < 1e-3 * (hi - v0)) {
+            if (r->n_warnings < SWIM_FIT_MAX_WARNINGS)
+                snprintf(r->warning[r->n_warnings++], sizeof r->warning[0],
+                         "%s ended at its bound (%g, %g): widen the bound or check the data",
+                         p->set->key[j]->key, lo, hi);
+        }
+    }
+}
+
+/* ---- the run ----------------------------------------------------------- */
+
+typedef struct {
+    gsl_multifit_nlinear_workspace *w;
+    gsl_matrix *J;
+    double *res;
+} buffers;
+
+static void free_buffers(buffers *b)
+{
+    if (b->w)
+        gsl_multifit_nlinear_free(b->w);
+    gsl_matrix_free(b->J);
+    free(b->res);
+}
+
+static swim_status alloc_buffers(buffers *b, size_t n, size_t m)
+{
+    memset(b, 0, sizeof *b);
+    gsl_multifit_nlinear_parameters fp = gsl_multifit_nlinear_default_parameters();
+    fp.trs = gsl_multifit_nlinear_trs_lm;
+    fp.scale = gsl_multifit_nlinear_scale_more;
+    b->w = gsl_multifit_nlinear_alloc(gsl_multifit_nlinear_trust, &fp, n, m);
+    b->J = gsl_matrix_alloc(n, m);
+    b->res = malloc(sizeof(double) * n);
+    if (!b->w || !b->J || !b->res) {
+        free_buffers(b);
+        return SWIM_ERR_NOMEM;
+    }
+    return SWIM_OK;
+}
+
+/* Tries every start; the best optimum in best, its chi-square returned. */
+static double best_of_starts(solve_ctx *c, buffers *b, const double *u0, double *best,
+                             swim_fit_result *res, int *status)
+{
+    const swim_fit_settings *set = c->p->set;
+    size_t m = (size_t)set->n_free;
+    gsl_multifit_nlinear_fdf fdf = {f_cb, df_cb, NULL, c->p->n_res, m, c, 0, 0, 0};
+    swim_rng rng;
+    swim_rng_seed(&rng, set->seed);
+    double best_chi2 = INFINITY;
+    for (int s = 0; s < set->starts; s++) {
+        double u[SWIM_FIT_MAX_FREE];
+        /* the given start, then within a logistic unit of it: about a
+         * factor e for a value small against its bound */
+        for (size_t j = 0; j < m; j++)
+            u[j] = u0[j] + (s ? 2 * swim_rng_uniform(&rng) - 1 : 0);
+        c->start = s + 1;
+        int st = solve_start(c, b->w, &fdf, u, &res->iterations);
+        int failed;
+        double chi2 = chi2_at(c->p, u, b->res, &failed);
+        /* a start that met the tolerances wins a tie (within what the
+         * integrator resolves) against one that ran out of iterations */
+        double tie = 1e-6 * (1 + best_chi2);
+        int better = st == GSL_SUCCESS && *status != GSL_SUCCESS ? chi2 < best_chi2 + tie
+                     : st != GSL_SUCCESS && *status == GSL_SUCCESS ? chi2 < best_chi2 - tie
+                                                                   : chi2 < best_chi2;
+        if (!failed && better) {
+            best_chi2 = chi2;
+            memcpy(best, u, m * sizeof *u);
+            res->best_start = s + 1;
+            *status = st;
+        }
+    }
+    return best_chi2;
+}
+
+swim_status swim_fit_run(const swim_robot *robot, double amplitude, const swim_fit_settings *set,
+                         const swim_fit_experiment *exp, int n_exp,
+                         swim_fit_progress progress, void *user, swim_fit_result *res,
+                         char *msg, size_t msg_size)
+{
+    memset(res, 0, sizeof *res);
+    swim_fit_problem p;
+    swim_status st = swim_fit_problem_init(&p, robot, amplitude, set, exp, n_exp);
+    if (st != SWIM_OK)
+        return st;
+    double u0[SWIM_FIT_MAX_FREE], u[SWIM_FIT_MAX_FREE];
+    buffers b = {0};
+    res->exp_rms_position_m = calloc((size_t)n_exp, sizeof(double));
+    res->exp_rms_heading_deg = calloc((size_t)n_exp, sizeof(double));
+    if (!res->exp_rms_position_m || !res->exp_rms_heading_deg)
+        st = SWIM_ERR_NOMEM;
+    if (st == SWIM_OK)
+        st = check_start(&p, robot, u0, &res->n_obs, msg, msg_size);
+    if (st == SWIM_OK)
+        st = alloc_buffers(&b, p.n_res, (size_t)set->n_free);
+    int failed = 0;
+    if (st == SWIM_OK) {
+        chi2_at(&p, u0, b.res, &failed);
+        if (failed) {
+            snprintf(msg, msg_size, "the model cannot swim every experiment with the start robot");
+            st = SWIM_ERR_INVALID;
+        }
+    }
+    if (st == SWIM_OK) {
+        solve_ctx c = {&p, progress, user, 0, 0};
+        int status = GSL_FAILURE;
+        best_of_starts(&c, &b, u0, u, res, &status);
+        res->converged = status == GSL_SUCCESS;
+        chi2_at(&p, u, b.res, &failed);
+        swim_fit_jacobian(&p, u, b.J);
+        st = swim_fit_statistics(&p, u, b.J, b.res, res);
+        swim_fit_robot_at(&p, u, &res->robot);
+        for (int j = 0; j < set->n_free; j++) {
+            res->value[j] = swim_fit_value(&p, j, u[j]);
+            res->initial[j] = swim_fit_value(&p, j, u0[j]);
+        }
+        note_bounds(&p, res);
+        if (!res->converged && res->n_warnings < SWIM_FIT_MAX_WARNINGS)
+            snprintf(res->warning[res->n_warnings++], sizeof res->warning[0],
+                     "the best start stopped at max_iterations = %d without meeting the tolerances",
+                     set->max_iterations);
+    }
+    res->evaluations = p.evaluations;
+    res->simulations = p.simulations;
+    res->failed_simulations = p.failed;
+    free_buffers(&b);
+    swim_fit_problem_free(&p);
+    return st;
+}
