@@ -31,6 +31,16 @@ void swim_error_vset(swim_error *e, const char *where, const char *section,
         snprintf(e->msg, sizeof e->msg, "%s: %s", where, body);
 }
 
+int swim_ini_path(const swim_ini_entry *e, const char *value, char *out, size_t size)
+{
+    const char *file = e->file ? e->file : "";
+    const char *slash = strrchr(file, '/');
+    int dir = !e->from_override && value[0] != '/' && slash ? (int)(slash - file) : -1;
+    int n = dir >= 0 ? snprintf(out, size, "%.*s/%s", dir, file, value)
+                     : snprintf(out, size, "%s", value);
+    return !*value || n < 0 || (size_t)n >= size ? -1 : 0;
+}
+
 void swim_ini_init(swim_ini *ini)
 {
     memset(ini, 0, sizeof *ini);

@@ -46,6 +46,12 @@ void swim_ini_where(const swim_ini_entry *e, char *buf, size_t size);
 /* "name:line" (line 0: "name"), the name cut from the left to fit. */
 void swim_ini_place(const char *name, int line, char *buf, size_t size);
 
+/* A path the entry gives (value: all of it or one of its words): relative
+ * to the folder of the file that gives it, as it stands when absolute or
+ * given by -s (relative to where the command runs). 0 on success; -1 when
+ * empty or longer than size - 1. */
+int swim_ini_path(const swim_ini_entry *e, const char *value, char *out, size_t size);
+
 void swim_ini_init(swim_ini *ini);
 void swim_ini_free(swim_ini *ini);
 

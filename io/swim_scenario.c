@@ -39,29 +39,40 @@ static swim_status bad(interp *in, const swim_ini_entry *e, const char *fmt, ...
     return SWIM_ERR_INVALID;
 }
 
-/* The entry's value into the struct at obj, as the key's table says. */
-static swim_status set_key(interp *in, const swim_ini_entry *e, const swim_key *k, void *obj)
+swim_status swim_scenario_set_entry(const swim_ini_entry *e, const swim_key *k, void *obj,
+                                    swim_error *err)
 {
-    char why[300];
+    char why[300], where[SWIM_ORIGIN_MAX];
     double v;
     long n;
+    swim_status st = SWIM_OK;
     if (k->kind == SWIM_KEY_CHOICE) {
-        if (swim_key_set_name(k, obj, e->value, why, sizeof why) != SWIM_OK)
-            return bad(in, e, "%s", why);
-        return SWIM_OK;
-    }
-    if (k->kind == SWIM_KEY_REAL) {
-        if (!swim_parse_double(e->value, &v))
-            return bad(in, e, "'%s' is not a finite decimal number", e->value);
+        st = swim_key_set_name(k, obj, e->value, why, sizeof why);
+    } else if (k->kind == SWIM_KEY_REAL) {
+        if (!swim_parse_double(e->value, &v)) {
+            snprintf(why, sizeof why, "'%s' is not a finite decimal number", e->value);
+            st = SWIM_ERR_INVALID;
+        }
+    } else if (!swim_parse_int(e->value, (long)k->min, (long)k->max, &n)) {
+        snprintf(why, sizeof why, "'%s' is not a whole number in %ld..%ld", e->value,
+                 (long)k->min, (long)k->max);
+        st = SWIM_ERR_INVALID;
     } else {
-        if (!swim_parse_int(e->value, (long)k->min, (long)k->max, &n))
-            return bad(in, e, "'%s' is not a whole number in %ld..%ld", e->value, (long)k->min,
-                       (long)k->max);
         v = (double)n;
     }
-    if (swim_key_set(k, obj, v, why, sizeof why) != SWIM_OK)
-        return bad(in, e, "%s", why);
+    if (st == SWIM_OK && k->kind != SWIM_KEY_CHOICE)
+        st = swim_key_set(k, obj, v, why, sizeof why);
+    if (st != SWIM_OK) {
+        swim_ini_where(e, where, sizeof where);
+        swim_error_set(err, where, e->section, e->key, "%s", why);
+        return SWIM_ERR_INVALID;
+    }
     return SWIM_OK;
+}
+
+static swim_status set_key(interp *in, const swim_ini_entry *e, const swim_key *k, void *obj)
+{
+    return swim_scenario_set_entry(e, k, obj, in->err);
 }
 
 /* ---- keys no table holds ---------------------------------------------- */
@@ -134,11 +145,7 @@ static swim_status controller_key(interp *in, const swim_ini_entry *e)
         return NOT_MINE;
     char *out = table ? sc->table_path : sc->firmware_path;
     size_t size = table ? sizeof sc->table_path : sizeof sc->firmware_path;
-    const char *slash = strrchr(sc->path, '/');
-    int dir = !e->from_override && e->value[0] != '/' && slash ? (int)(slash - sc->path) : -1;
-    int n = dir >= 0 ? snprintf(out, size, "%.*s/%s", dir, sc->path, e->value)
-                     : snprintf(out, size, "%s", e->value);
-    if (!*e->value || n < 0 || (size_t)n >= size)
+    if (swim_ini_path(e, e->value, out, size) != 0)
         return bad(in, e, "the path must be 1..%zu characters", size - 1);
     return SWIM_OK;
 }

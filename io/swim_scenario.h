@@ -51,6 +51,11 @@ swim_status swim_scenario_load(const char *path, const char *const *overrides,
 swim_status swim_scenario_from_ini(const swim_ini *ini, swim_scenario *sc,
                                    swim_error *err);
 
+/* One entry's value into the struct at obj as its key's table says
+ * (every reader of INI files with key tables); err names file:line. */
+swim_status swim_scenario_set_entry(const swim_ini_entry *e, const swim_key *k, void *obj,
+                                    swim_error *err);
+
 /* Keys that may appear more than once (gait.segment, waypoints.wp, plan.step). */
 int swim_scenario_key_repeatable(const char *section, const char *key);
 

@@ -1,10 +1,10 @@
 /* summary.json of swim run, with cJSON. */
 #include "swim_summary.h"
 
-#include <cjson/cJSON.h>
 #include <math.h>
 #include <stdlib.h>
 
+#include "swim_json.h"
 #include "swim_version.h"
 
 
@@ -92,14 +92,5 @@ swim_status swim_summary_write(FILE *f, const char *path, const swim_run_summary
     }
     cJSON_AddNumberToObject(o, "wall_s", s->wall_s);
     cJSON_AddNumberToObject(o, "max_rss_kb", (double)s->max_rss_kb);
-    char *text = cJSON_Print(o);
-    cJSON_Delete(o);
-    if (!text) {
-        swim_error_set(err, path, NULL, NULL, "out of memory");
-        return SWIM_ERR_NOMEM;
-    }
-    fputs(text, f);
-    fputc('\n', f);
-    free(text);
-    return SWIM_OK;
+    return swim_json_emit(f, o, path, err);
 }

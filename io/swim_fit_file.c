@@ -1,0 +1,376 @@
+/* Reading FIT.ini and its experiments. The robot, servo and integrator
+ * keys are a scenario's, read by the scenario reader together with each
+ * experiment's entries, so that its gait is checked against FIT.ini's
+ * servo and every error names the line that gave the value. */
+#include "swim_fit_file.h"
+
+#include <stdarg.h>
+#include <stdio.h>
+#include <stdlib.h>
+#include <string.h>
+
+#include "swim_scenario.h"
+#include "swim_track_io.h"
+
+typedef struct {
+    swim_fit_config *cfg;
+    const swim_ini *ini;
+    swim_error *err;
+    swim_ini own;                   /* [robot], [servo], [sim] entries, borrowed */
+    const swim_ini_entry *free_line;
+    const swim_ini_entry *bound_line[SWIM_FIT_MAX_FREE];
+    const swim_ini_entry *exp_line[SWIM_FIT_MAX_EXPERIMENTS];
+    swim_scenario *sc;
+} reader;
+
+__attribute__((format(printf, 3, 4)))
+static swim_status bad(reader *r, const swim_ini_entry *e, const char *fmt, ...)
+{
+    char where[SWIM_ORIGIN_MAX];
+    if (e)
+        swim_ini_where(e, where, sizeof where);
+    else
+        swim_ini_place(r->ini->file ? r->ini->file : "fit file", 0, where, sizeof where);
+    va_list ap;
+    va_start(ap, fmt);
+    swim_error_vset(r->err, where, e ? e->section : "fit", e ? e->key : NULL, fmt, ap);
+    va_end(ap);
+    return SWIM_ERR_INVALID;
+}
+
+int swim_fit_key_repeatable(const char *section, const char *key)
+{
+    return strcmp(section, "fit") == 0 &&
+           (strcmp(key, "experiment") == 0 || strcmp(key, "bound") == 0);
+}
+
+/* ---- [fit] ------------------------------------------------------------- */
+
+static swim_status free_keys(reader *r, const swim_ini_entry *e)
+{
+    swim_fit_settings *set = &r->cfg->set;
+    char copy[SWIM_INI_MAX_LINE + 1], *save = NULL;
+    snprintf(copy, sizeof copy, "%s", e->value);
+    set->n_free = 0;
+    for (char *tok = strtok_r(copy, " \t", &save); tok; tok = strtok_r(NULL, " \t", &save)) {
+        const swim_key *k = swim_key_find(&swim_robot_keys, tok);
+        if (!k || k->kind != SWIM_KEY_REAL) {
+            char known[600] = "";
+            swim_keys_list(&swim_robot_keys, known, sizeof known);
+            return bad(r, e, "'%s' is not a numeric robot key (known: %s)", tok, known);
+        }
+        for (int j = 0; j < set->n_free; j++)
+            if (set->key[j] == k)
+                return bad(r, e, "%s named twice", tok);
+        if (set->n_free == SWIM_FIT_MAX_FREE)
+            return bad(r, e, "more than %d keys", SWIM_FIT_MAX_FREE);
+        set->key[set->n_free] = k;
+        set->lo[set->n_free] = k->min;
+        set->hi[set->n_free] = k->max;
+        set->n_free++;
+    }
+    if (set->n_free == 0)
+        return bad(r, e, "names no key");
+    r->free_line = e;
+    return SWIM_OK;
+}
+
+static swim_status bound_key(reader *r, const swim_ini_entry *e)
+{
+    swim_fit_settings *set = &r->cfg->set;
+    char key[64], a[64], b[64], extra[2];
+    double lo, hi;
+    if (sscanf(e->value, "%63s %63s %63s %1s", key, a, b, extra) != 3 ||
+        !swim_parse_double(a, &lo) || !swim_parse_double(b, &hi))
+        return bad(r, e, "'%s' is not 'KEY LO HI' (a robot key and two finite numbers)",
+                   e->value);
+    int j = 0;
+    while (j < set->n_free && strcmp(set->key[j]->key, key) != 0)
+        j++;
+    if (j == set->n_free)
+        return bad(r, e, "%s is not a free key (give it in [fit] free)", key);
+    const swim_key *k = set->key[j];
+    if (r->bound_line[j]) {
+        char first[SWIM_ORIGIN_MAX];
+        swim_ini_where(r->bound_line[j], first, sizeof first);
+        return bad(r, e, "a bound for %s is given twice (first at %s)", key, first);
+    }
+    if (!(lo < hi))
+        return bad(r, e, "LO %g is not below HI %g", lo, hi);
+    if (lo < k->min || hi > k->max)
+        return bad(r, e, "(%g, %g) reaches outside the range of %s, %g..%g", lo, hi, key, k->min,
+                   k->max);
+    set->lo[j] = lo;
+    set->hi[j] = hi;
+    r->bound_line[j] = e;
+    r->cfg->bound_given[j] = 1;
+    return SWIM_OK;
+}
+
+static swim_status experiment_key(reader *r, const swim_ini_entry *e)
+{
+    swim_fit_config *cfg = r->cfg;
+    char a[SWIM_FIT_PATH], b[SWIM_FIT_PATH], extra[2];
+    if (strlen(e->value) >= sizeof a ||
+        sscanf(e->value, "%1023s %1023s %1s", a, b, extra) != 2)
+        return bad(r, e, "'%s' is not 'SCENARIO.ini DATA.csv' (two paths without blanks)",
+                   e->value);
+    if (cfg->n_exp == SWIM_FIT_MAX_EXPERIMENTS)
+        return bad(r, e, "more than %d experiments", SWIM_FIT_MAX_EXPERIMENTS);
+    int i = cfg->n_exp;
+    if (swim_ini_path(e, a, cfg->scenario[i], sizeof cfg->scenario[i]) != 0 ||
+        swim_ini_path(e, b, cfg->data[i], sizeof cfg->data[i]) != 0)
+        return bad(r, e, "a path is longer than %d characters", SWIM_FIT_PATH - 1);
+    r->exp_line[i] = e;
+    cfg->n_exp++;
+    return SWIM_OK;
+}
+
+/* Every [fit] entry but the bounds (read once the free keys are known). */
+static swim_status fit_entry(reader *r, const swim_ini_entry *e, const swim_ini_entry **seen)
+{
+    static const char *const once[] = {"free"};
+    if (!swim_fit_key_repeatable(e->section, e->key)) {
+        /* a numeric key's slot is its row in the table, free's the last */
+        const swim_key *k = swim_key_find(&swim_fit_keys, e->key);
+        size_t slot = k ? (size_t)(k - swim_fit_keys.key) : swim_fit_keys.count;
+        if (!k && strcmp(e->key, once[0]) != 0) {
+            char known[400] = "free, bound, experiment, ";
+            swim_keys_list(&swim_fit_keys, known, sizeof known);
+            return bad(r, e, "unknown key (known: %s)", known);
+        }
+        if (seen[slot]) {
+            char first[SWIM_ORIGIN_MAX];
+            swim_ini_where(seen[slot], first, sizeof first);
+            return bad(r, e, "duplicate key (first given at %s)", first);
+        }
+        seen[slot] = e;
+        return k ? swim_scenario_set_entry(e, k, &r->cfg->set, r->err) : free_keys(r, e);
+    }
+    return strcmp(e->key, "experiment") == 0 ? experiment_key(r, e) : SWIM_OK;
+}
+
+/* ---- the file ---------------------------------------------------------- */
+
+static swim_status sort_entries(reader *r)
+{
+    const swim_ini *ini = r->ini;
+    r->own.entry = malloc(sizeof *r->own.entry * (ini->count ? ini->count : 1));
+    if (!r->own.entry)
+        return bad(r, NULL, "out of memory");
+    r->own.file = ini->file;
+    const swim_ini_entry *seen[16] = {0};
+    for (size_t i = 0; i < ini->count; i++) {
+        const swim_ini_entry *e = &ini->entry[i];
+        swim_status st = SWIM_OK;
+        if (strcmp(e->section, "robot") == 0 || strcmp(e->section, "servo") == 0 ||
+            strcmp(e->section, "sim") == 0)
+            r->own.entry[r->own.count++] = *e;
+        else if (strcmp(e->section, "fit") == 0)
+            st = fit_entry(r, e, seen);
+        else {
+            char where[SWIM_ORIGIN_MAX];
+            swim_ini_where(e, where, sizeof where);
+            swim_error_set(r->err, where, e->section, NULL,
+                           "unknown section (known: robot, servo, sim, fit; the gait, start "
+                           "pose and current are each experiment's)");
+            st = SWIM_ERR_INVALID;
+        }
+        if (st != SWIM_OK)
+            return st;
+    }
+    for (size_t i = 0; i < ini->count; i++)
+        if (strcmp(ini->entry[i].section, "fit") == 0 && strcmp(ini->entry[i].key, "bound") == 0) {
+            swim_status st = bound_key(r, &ini->entry[i]);
+            if (st != SWIM_OK)
+                return st;
+        }
+    return SWIM_OK;
+}
+
+static void default_free(swim_fit_settings *set)
+{
+    static const char *const keys[] = {"lift_coeff", "drag_coeff", "inertia_total"};
+    set->n_free = 3;
+    for (int j = 0; j < 3; j++) {
+        set->key[j] = swim_key_find(&swim_robot_keys, keys[j]);
+        set->lo[j] = set->key[j]->min;
+        set->hi[j] = set->key[j]->max;
+    }
+}
+
+/* An experiment's scenario says what was swum: its gait, start pose and
+ * current. Anything else belongs to FIT.ini or has no meaning here. */
+static swim_status check_experiment_entries(reader *r, const swim_ini *x)
+{
+    for (size_t i = 0; i < x->count; i++) {
+        const swim_ini_entry *e = &x->entry[i];
+        const char *s = e->section;
+        if (strcmp(s, "gait") == 0 || strcmp(s, "initial") == 0)
+            continue;
+        if (strcmp(s, "disturbance") == 0 &&
+            (strcmp(e->key, "current_x") == 0 || strcmp(e->key, "current_y") == 0))
+            continue;
+        const char *why =
+            strcmp(s, "robot") == 0 || strcmp(s, "servo") == 0 || strcmp(s, "plant") == 0
+                ? "the robot is the fit file's: an experiment gives only [gait], [initial] "
+                  "and [disturbance] current_x, current_y"
+            : strcmp(s, "sim") == 0 ? "the integrator is the fit file's [sim]"
+            : strcmp(s, "disturbance") == 0
+                ? "only current_x and current_y have a meaning in an experiment (the tracker's "
+                  "noise is [fit] position_sigma, heading_sigma_deg)"
+                : "has no meaning in an experiment (it gives [gait], [initial] and "
+                  "[disturbance] current_x, current_y)";
+        char where[SWIM_ORIGIN_MAX];
+        swim_ini_where(e, where, sizeof where);
+        swim_error_set(r->err, where, s, strcmp(s, "robot") == 0 || strcmp(s, "servo") == 0 ||
+                                                 strcmp(s, "plant") == 0 || strcmp(s, "sim") == 0
+                                             ? NULL
+                                             : e->key,
+                       "%s", why);
+        return SWIM_ERR_INVALID;
+    }
+    return SWIM_OK;
+}
+
+/* FIT.ini's robot, servo and integrator entries with the experiment's,
+ * through the scenario reader. */
+static swim_status load_experiment(reader *r, int i)
+{
+    swim_fit_config *cfg = r->cfg;
+    swim_ini x;
+    swim_ini_init(&x);
+    swim_status st = swim_ini_read_file(&x, cfg->scenario[i], r->err);
+    if (st == SWIM_ERR_IO) {
+        char why[SWIM_ERR_MSG];
+        snprintf(why, sizeof why, "%s", r->err->msg);
+        st = bad(r, r->exp_line[i], "%s", why);
+    }
+    if (st == SWIM_OK)
+        st = check_experiment_entries(r, &x);
+    swim_ini merged = {0};
+    if (st == SWIM_OK) {
+        merged.entry = malloc(sizeof *merged.entry * (r->own.count + x.count + 1));
+        if (!merged.entry)
+            st = bad(r, r->exp_line[i], "out of memory");
+    }
+    if (st == SWIM_OK) {
+        memcpy(merged.entry, r->own.entry, sizeof *merged.entry * r->own.count);
+        memcpy(merged.entry + r->own.count, x.entry, sizeof *x.entry * x.count);
+        merged.count = r->own.count + x.count;
+        merged.file = x.file;
+        st = swim_scenario_from_ini(&merged, r->sc, r->err);
+    }
+    if (st == SWIM_OK && !r->sc->gait_given)
+        st = bad(r, r->exp_line[i], "%s has no [gait]: an experiment says what the servo did",
+                 cfg->scenario[i]);
+    if (st == SWIM_OK) {
+        swim_fit_experiment *ex = &cfg->exp[i];
+        ex->name = cfg->scenario[i];
+        ex->gait = r->sc->gait;
+        ex->start = r->sc->initial;
+        ex->current_x = r->sc->sim.current_x;
+        ex->current_y = r->sc->sim.current_y;
+        st = swim_track_read(cfg->data[i], swim_gait_duration(&ex->gait), cfg->scenario[i],
+                             &ex->track, r->err);
+        if (st == SWIM_ERR_IO) {
+            char why[SWIM_ERR_MSG];
+            snprintf(why, sizeof why, "%s", r->err->msg);
+            st = bad(r, r->exp_line[i], "%s", why);
+        }
+    }
+    free(merged.entry);
+    swim_ini_free(&x);
+    return st;
+}
+
+static int own_key_given(const reader *r, const char *section, const char *key)
+{
+    for (size_t i = 0; i < r->own.count; i++)
+        if (strcmp(r->own.entry[i].section, section) == 0 && strcmp(r->own.entry[i].key, key) == 0)
+            return 1;
+    return 0;
+}
+
+/* The start robot and integrator, once the experiments have been read. */
+static swim_status take_robot(reader *r)
+{
+    swim_fit_config *cfg = r->cfg;
+    cfg->robot = r->sc->robot;
+    cfg->servo = r->sc->servo;
+    swim_fit_settings *set = &cfg->set;
+    double rtol = set->sim.rtol, atol = set->sim.atol;
+    set->sim = r->sc->sim;
+    set->sim.current_x = set->sim.current_y = 0; /* each experiment's own */
+    /* finite differences need a tighter integrator than a swim does */
+    if (!own_key_given(r, "sim", "rtol"))
+        set->sim.rtol = rtol;
+    if (!own_key_given(r, "sim", "atol"))
+        set->sim.atol = atol;
+    for (int j = 0; j < set->n_free; j++) {
+        double v = swim_key_get(set->key[j], &cfg->robot);
+        if (!(v > set->lo[j] && v < set->hi[j]))
+            return bad(r, r->bound_line[j] ? r->bound_line[j] : r->free_line,
+                       "the start value %g of %s is not inside its bound (%g, %g): give [robot] "
+                       "%s inside it, or a [fit] bound = %s LO HI around it",
+                       v, set->key[j]->key, set->lo[j], set->hi[j], set->key[j]->key,
+                       set->key[j]->key);
+    }
+    return SWIM_OK;
+}
+
+static swim_status read_all(reader *r)
+{
+    swim_fit_config *cfg = r->cfg;
+    swim_status st = sort_entries(r);
+    if (st != SWIM_OK)
+        return st;
+    if (cfg->set.n_free == 0)
+        default_free(&cfg->set);
+    const char *bad_key;
+    char why[300];
+    if (swim_fit_settings_validate(&cfg->set, &bad_key, why, sizeof why) != SWIM_OK)
+        return bad(r, NULL, "%s: %s", bad_key, why);
+    if (cfg->n_exp == 0)
+        return bad(r, NULL, "no experiment: give at least one 'experiment = SCENARIO.ini DATA.csv'");
+    if (!(r->sc = malloc(sizeof *r->sc)))
+        return bad(r, NULL, "out of memory");
+    for (int i = 0; i < cfg->n_exp && st == SWIM_OK; i++)
+        st = load_experiment(r, i);
+    return st == SWIM_OK ? take_robot(r) : st;
+}
+
+swim_status swim_fit_config_load(const char *path, const char *const *overrides, int n_overrides,
+                                 swim_fit_config *cfg, swim_error *err)
+{
+    memset(cfg, 0, sizeof *cfg);
+    swim_fit_settings_default(&cfg->set);
+    if (strlen(path) >= sizeof cfg->path) {
+        char where[SWIM_ORIGIN_MAX];
+        swim_ini_place(path, 0, where, sizeof where);
+        swim_error_set(err, where, NULL, NULL, "path too long (at most %zu characters)",
+                       sizeof cfg->path - 1);
+        return SWIM_ERR_INVALID;
+    }
+    snprintf(cfg->path, sizeof cfg->path, "%s", path);
+    swim_ini ini;
+    swim_ini_init(&ini);
+    swim_status st = swim_ini_read_file(&ini, path, err);
+    for (int i = 0; st == SWIM_OK && i < n_overrides; i++)
+        st = swim_ini_override(&ini, overrides[i], swim_fit_key_repeatable, err);
+    reader r = {cfg, &ini, err, {0}, NULL, {0}, {0}, NULL};
+    if (st == SWIM_OK)
+        st = read_all(&r);
+    free(r.own.entry);
+    free(r.sc);
+    swim_ini_free(&ini);
+    if (st != SWIM_OK)
+        swim_fit_config_free(cfg);
+    return st;
+}
+
+void swim_fit_config_free(swim_fit_config *cfg)
+{
+    for (int i = 0; i < SWIM_FIT_MAX_EXPERIMENTS; i++)
+        swim_track_free(&cfg->exp[i].track);
+}
