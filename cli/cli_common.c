@@ -5,6 +5,7 @@
 #include <getopt.h>
 #include <stdarg.h>
 #include <stdio.h>
+#include <string.h>
 #include <sys/stat.h>
 
 int swim_cli_error(const char *cmd, int code, const char *fmt, ...)
@@ -53,6 +54,34 @@ void swim_cli_progress(void *user, const char *stage, int done, int total)
         fputc('\n', stderr);
 }
 
+int swim_cli_open_outputs(const char *cmd, const char *dir, const char *const *names, int n,
+                          swim_outfile *out)
+{
+    if (!*dir)
+        return swim_cli_error(cmd, SWIM_EXIT_USAGE, "-d needs a folder name");
+    if (swim_cli_make_dirs(dir) != 0)
+        return swim_cli_error(cmd, SWIM_EXIT_USAGE, "%s: cannot make the folder: %s", dir,
+                              strerror(errno));
+    for (int i = 0; i < n; i++) {
+        char path[SWIM_OUTFILE_PATH];
+        swim_error err;
+        int too_long = (size_t)snprintf(path, sizeof path, "%s/%s", dir, names[i]) >= sizeof path;
+        if (too_long || swim_outfile_open(&out[i], path, &err) != SWIM_OK) {
+            swim_cli_abort_outputs(out, i);
+            if (too_long)
+                return swim_cli_error(cmd, SWIM_EXIT_USAGE, "%s: path too long", dir);
+            return swim_cli_error(cmd, SWIM_EXIT_USAGE, "%s", err.msg);
+        }
+    }
+    return SWIM_EXIT_OK;
+}
+
+void swim_cli_abort_outputs(swim_outfile *out, int n)
+{
+    for (int i = 0; i < n; i++)
+        swim_outfile_abort(&out[i]);
+}
+
 int swim_cli_make_dirs(const char *path)
 {
     char buf[1024];
@@ -84,7 +113,8 @@ int swim_cli_take_scenario(const char *cmd, int argc, char **argv, swim_cli_inpu
 {
     if (optind != argc - 1)
         return swim_cli_error(cmd, SWIM_EXIT_USAGE,
-                              "expected one SCENARIO file (see swim %s --help)", cmd);
+                              "expected one %s file (see swim %s --help)",
+                              strcmp(cmd, "fit") == 0 ? "FIT.ini" : "SCENARIO", cmd);
     in->scenario = argv[optind];
     return SWIM_EXIT_OK;
 }

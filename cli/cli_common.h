@@ -40,6 +40,12 @@ int swim_cli_load(const char *cmd, const swim_cli_input *in, swim_scenario *sc);
  * terminal); its signature is swim_map_progress's. */
 void swim_cli_progress(void *user, const char *stage, int done, int total);
 
+/* Opens the outputs names[0..n) in dir (made if missing), all or none;
+ * prints the error and returns SWIM_EXIT_USAGE when one cannot be. */
+int swim_cli_open_outputs(const char *cmd, const char *dir, const char *const *names, int n,
+                          swim_outfile *out);
+void swim_cli_abort_outputs(swim_outfile *out, int n);
+
 /* mkdir -p; 0 on success. */
 int swim_cli_make_dirs(const char *path);
 
@@ -57,5 +63,6 @@ int swim_cmd_run(int argc, char **argv);
 int swim_cmd_export(int argc, char **argv);
 int swim_cmd_campaign(int argc, char **argv);
 int swim_cmd_campaign_merge(int argc, char **argv);
+int swim_cmd_fit(int argc, char **argv);
 
 #endif

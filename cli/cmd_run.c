@@ -254,36 +254,12 @@ static void say_done(const swim_run_summary *sum, const char *why, int planned, 
 }
 
 enum { OUT_TRAJ, OUT_CYCLES, OUT_SUMMARY, OUT_PLOT, NOUT };
-
-/* Opens the run's four outputs in dir (made if missing), all or none. */
-static int open_outputs(const char *cmd, const char *dir, swim_outfile *out)
-{
-    static const char *const names[NOUT] = {"trajectory.csv", "cycles.csv", "summary.json",
+static const char *const out_names[NOUT] = {"trajectory.csv", "cycles.csv", "summary.json",
                                             "plot.svg"};
-    if (!*dir)
-        return swim_cli_error(cmd, SWIM_EXIT_USAGE, "-d needs a folder name");
-    if (swim_cli_make_dirs(dir) != 0)
-        return swim_cli_error(cmd, SWIM_EXIT_USAGE, "%s: cannot make the folder: %s", dir,
-                              strerror(errno));
-    for (int i = 0; i < NOUT; i++) {
-        char path[SWIM_OUTFILE_PATH];
-        swim_error err;
-        if ((size_t)snprintf(path, sizeof path, "%s/%s", dir, names[i]) >= sizeof path ||
-            swim_outfile_open(&out[i], path, &err) != SWIM_OK) {
-            for (int j = 0; j < i; j++)
-                swim_outfile_abort(&out[j]);
-            if ((size_t)snprintf(path, sizeof path, "%s/%s", dir, names[i]) >= sizeof path)
-                return swim_cli_error(cmd, SWIM_EXIT_USAGE, "%s: path too long", dir);
-            return swim_cli_error(cmd, SWIM_EXIT_USAGE, "%s", err.msg);
-        }
-    }
-    return SWIM_EXIT_OK;
-}
 
 static void abort_outputs(swim_outfile *out)
 {
-    for (int i = 0; i < NOUT; i++)
-        swim_outfile_abort(&out[i]);
+    swim_cli_abort_outputs(out, NOUT);
 }
 
 static void free_sink(run_sink *sink)
@@ -299,7 +275,7 @@ static int swim_and_write(const char *cmd, swim_scenario *sc, runner *run,
                           const swim_turn_table *table, const char *dir, double t_wall)
 {
     swim_outfile out[NOUT];
-    int rc_exit = open_outputs(cmd, dir, out);
+    int rc_exit = swim_cli_open_outputs(cmd, dir, out_names, NOUT, out);
     if (rc_exit != SWIM_EXIT_OK)
         return rc_exit;
     swim_csv_trajectory_header(out[OUT_TRAJ].f);

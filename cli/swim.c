@@ -21,6 +21,7 @@ static const command commands[] = {
     {"export", swim_cmd_export, "the controller table for the firmware (C header and CSV)"},
     {"campaign", swim_cmd_campaign, "robustness over randomised variants, every controller"},
     {"campaign-merge", swim_cmd_campaign_merge, "join the shards of a campaign"},
+    {"fit", swim_cmd_fit, "calibrate robot keys from tracked experiments"},
 };
 
 static void usage(FILE *f)

@@ -30,5 +30,6 @@ sh scripts/build-firmware.sh "$SWIM" "$T/s.ini" "$T/uno" "$T/map.csv" >"$T/uno.l
 check "$SWIM" run "$T/s.ini" --map "$T/map.csv" -s controller.kind=firmware -s controller.firmware="$T/uno/swim_uno.elf" \
     -s controller.link_corruption=0.01 -d "$T/run3"
 check "$SWIM" campaign "$T/s.ini" -n 1 --map "$T/map.csv" -o "$T/c.csv"
+check "$SWIM" fit scenarios/fit/fit.ini -s fit.starts=1 -s fit.stages=1 -s 'fit.free=lift_coeff drag_coeff' -d "$T/fit"
 echo "valgrind: $passed passed, $failed failed"
 [ "$failed" -eq 0 ]

@@ -4,25 +4,7 @@
 # Usage: tests/cli/run.sh path/to/swim
 set -u
 SWIM=$1
-T=$(mktemp -d)
-trap 'rm -rf "$T"' EXIT
-passed=0 failed=0
-
-ok() { passed=$((passed + 1)); }
-bad() { failed=$((failed + 1)); echo "FAIL: $*" >&2; }
-
-# expect CODE CMD...: runs CMD, checks the exit code; stderr in $T/err
-expect() {
-    want=$1; shift
-    "$@" >"$T/out" 2>"$T/err"
-    got=$?
-    if [ "$got" -eq "$want" ]; then ok; else bad "exit $got, want $want: $*"; cat "$T/err" >&2; fi
-}
-# one_line_error TEXT: stderr is exactly one line and contains TEXT
-one_line_error() {
-    if [ "$(wc -l <"$T/err")" -eq 1 ] && grep -qF -- "$1" "$T/err"; then ok
-    else bad "stderr should be one line with '$1':"; cat "$T/err" >&2; fi
-}
+. tests/cli/lib.sh
 
 # json_num KEY FILE: the number of "KEY": in a summary
 json_num() { sed -n "s/^[[:space:]]*\"$1\":[[:space:]]*\([-0-9.eE+]*\),*$/\1/p" "$2"; }
