@@ -200,13 +200,15 @@ static swim_status alloc_buffers(buffers *b, size_t n, size_t m)
     return SWIM_OK;
 }
 
-/* Tries every start; the best optimum in best, its chi-square returned. */
+/* Tries every start; the best optimum in best and its residuals (the
+ * driver's at its last, whole-track stage) in b->res; its chi-square
+ * returned. */
 static double best_of_starts(solve_ctx *c, buffers *b, const double *u0, double *best,
                              swim_fit_result *res, int *status)
 {
     const swim_fit_settings *set = c->p->set;
-    size_t m = (size_t)set->n_free;
-    gsl_multifit_nlinear_fdf fdf = {f_cb, df_cb, NULL, c->p->n_res, m, c, 0, 0, 0};
+    size_t m = (size_t)set->n_free, n = c->p->n_res;
+    gsl_multifit_nlinear_fdf fdf = {f_cb, df_cb, NULL, n, m, c, 0, 0, 0};
     swim_rng rng;
     swim_rng_seed(&rng, set->seed);
     double best_chi2 = INFINITY;
@@ -218,17 +220,19 @@ static double best_of_starts(solve_ctx *c, buffers *b, const double *u0, double 
             u[j] = u0[j] + (s ? 2 * swim_rng_uniform(&rng) - 1 : 0);
         c->start = s + 1;
         int st = solve_start(c, b->w, &fdf, u, &res->iterations);
-        int failed;
-        double chi2 = chi2_at(c->p, u, b->res, &failed);
+        const gsl_vector *f = gsl_multifit_nlinear_residual(b->w);
+        double chi = gsl_blas_dnrm2(f), chi2 = chi * chi;
         /* a start that met the tolerances wins a tie (within what the
          * integrator resolves) against one that ran out of iterations */
         double tie = 1e-6 * (1 + best_chi2);
         int better = st == GSL_SUCCESS && *status != GSL_SUCCESS ? chi2 < best_chi2 + tie
                      : st != GSL_SUCCESS && *status == GSL_SUCCESS ? chi2 < best_chi2 - tie
                                                                    : chi2 < best_chi2;
-        if (!failed && better) {
+        /* a point the model could not swim has residuals of 1e6 each */
+        if (isfinite(chi2) && chi2 < (double)n * SWIM_FIT_FAILED_RESIDUAL && better) {
             best_chi2 = chi2;
             memcpy(best, u, m * sizeof *u);
+            memcpy(b->res, f->data, n * sizeof *b->res);
             res->best_start = s + 1;
             *status = st;
         }
@@ -269,7 +273,7 @@ swim_status swim_fit_run(const swim_robot *robot, double amplitude, const swim_f
         int status = GSL_FAILURE;
         best_of_starts(&c, &b, u0, u, res, &status);
         res->converged = status == GSL_SUCCESS;
-        chi2_at(&p, u, b.res, &failed);
+        p.limit_fraction = 1.0;
         swim_fit_jacobian(&p, u, b.J);
         st = swim_fit_statistics(&p, u, b.J, b.res, res);
         swim_fit_robot_at(&p, u, &res->robot);

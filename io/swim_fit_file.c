@@ -129,12 +129,11 @@ static swim_status experiment_key(reader *r, const swim_ini_entry *e)
 /* Every [fit] entry but the bounds (read once the free keys are known). */
 static swim_status fit_entry(reader *r, const swim_ini_entry *e, const swim_ini_entry **seen)
 {
-    static const char *const once[] = {"free"};
     if (!swim_fit_key_repeatable(e->section, e->key)) {
         /* a numeric key's slot is its row in the table, free's the last */
         const swim_key *k = swim_key_find(&swim_fit_keys, e->key);
         size_t slot = k ? (size_t)(k - swim_fit_keys.key) : swim_fit_keys.count;
-        if (!k && strcmp(e->key, once[0]) != 0) {
+        if (!k && strcmp(e->key, "free") != 0) {
             char known[400] = "free, bound, experiment, ";
             swim_keys_list(&swim_fit_keys, known, sizeof known);
             return bad(r, e, "unknown key (known: %s)", known);
@@ -211,11 +210,13 @@ static swim_status check_experiment_entries(reader *r, const swim_ini *x)
         if (strcmp(s, "disturbance") == 0 &&
             (strcmp(e->key, "current_x") == 0 || strcmp(e->key, "current_y") == 0))
             continue;
+        /* a whole section that belongs to FIT.ini is named without a key */
+        int robot = strcmp(s, "robot") == 0 || strcmp(s, "servo") == 0 || strcmp(s, "plant") == 0;
+        int sim = strcmp(s, "sim") == 0;
         const char *why =
-            strcmp(s, "robot") == 0 || strcmp(s, "servo") == 0 || strcmp(s, "plant") == 0
-                ? "the robot is the fit file's: an experiment gives only [gait], [initial] "
-                  "and [disturbance] current_x, current_y"
-            : strcmp(s, "sim") == 0 ? "the integrator is the fit file's [sim]"
+            robot ? "the robot is the fit file's: an experiment gives only [gait], [initial] "
+                    "and [disturbance] current_x, current_y"
+            : sim ? "the integrator is the fit file's [sim]"
             : strcmp(s, "disturbance") == 0
                 ? "only current_x and current_y have a meaning in an experiment (the tracker's "
                   "noise is [fit] position_sigma, heading_sigma_deg)"
@@ -223,11 +224,7 @@ static swim_status check_experiment_entries(reader *r, const swim_ini *x)
                   "[disturbance] current_x, current_y)";
         char where[SWIM_ORIGIN_MAX];
         swim_ini_where(e, where, sizeof where);
-        swim_error_set(r->err, where, s, strcmp(s, "robot") == 0 || strcmp(s, "servo") == 0 ||
-                                                 strcmp(s, "plant") == 0 || strcmp(s, "sim") == 0
-                                             ? NULL
-                                             : e->key,
-                       "%s", why);
+        swim_error_set(r->err, where, s, robot || sim ? NULL : e->key, "%s", why);
         return SWIM_ERR_INVALID;
     }
     return SWIM_OK;
