@@ -35,7 +35,9 @@ swim_status swim_key_check(const swim_key *k, double v, char *why, size_t size)
 swim_status swim_key_set(const swim_key *k, void *obj, double v, char *why, size_t size)
 {
     if (k->kind == SWIM_KEY_CHOICE) {
-        snprintf(why, size, "is one of %s, not a number", k->choices);
+        char choices[400];
+        swim_key_choices(k, choices, sizeof choices);
+        snprintf(why, size, "is one of %s, not a number", choices);
         return SWIM_ERR_INVALID;
     }
     swim_status st = swim_key_check(k, v, why, size);
@@ -51,16 +53,63 @@ swim_status swim_key_set(const swim_key *k, void *obj, double v, char *why, size
     return SWIM_OK;
 }
 
+/* A named CHOICE: the entry, or its index, into the field. */
+static int set_named(const swim_key *k, void *field, const char *name, char *why, size_t size)
+{
+    const void *e = swim_names_parse(k->names, name, why, size);
+    if (!e)
+        return 0;
+    if (k->as_index) {
+        int i = (int)swim_names_index_of(k->names, e);
+        memcpy(field, &i, sizeof i);
+    } else {
+        memcpy(field, &e, sizeof e);
+    }
+    return 1;
+}
+
 swim_status swim_key_set_name(const swim_key *k, void *obj, const char *name, char *why,
                               size_t size)
 {
     why[0] = '\0';
-    if (k->kind != SWIM_KEY_CHOICE || !k->parse((name), (char *)obj + k->offset, why, size)) {
-        if (!why[0])
-            snprintf(why, size, "'%s' is not %s", name, k->choices);
+    void *field = (char *)obj + k->offset;
+    int ok = k->kind == SWIM_KEY_CHOICE &&
+             (k->names ? set_named(k, field, name, why, size) : k->parse(name, field, why, size));
+    if (!ok) {
+        if (!why[0]) {
+            char choices[400];
+            swim_key_choices(k, choices, sizeof choices);
+            snprintf(why, size, "'%s' is not %s", name, choices);
+        }
         return SWIM_ERR_INVALID;
     }
     return SWIM_OK;
+}
+
+const char *swim_key_get_name(const swim_key *k, const void *obj)
+{
+    const void *field = (const char *)obj + k->offset;
+    if (k->kind != SWIM_KEY_CHOICE)
+        return NULL;
+    if (!k->names)
+        return k->name(field);
+    if (k->as_index) {
+        int i;
+        memcpy(&i, field, sizeof i);
+        return i >= 0 && (size_t)i < k->names->count ? swim_names_name(k->names, (size_t)i) : NULL;
+    }
+    const void *e;
+    memcpy(&e, field, sizeof e);
+    long i = swim_names_index_of(k->names, e);
+    return i < 0 ? NULL : swim_names_name(k->names, (size_t)i);
+}
+
+void swim_key_choices(const swim_key *k, char *buf, size_t size)
+{
+    if (k->names)
+        swim_names_list(k->names, buf, size);
+    else
+        snprintf(buf, size, "%s", k->choices ? k->choices : "");
 }
 
 double swim_key_get(const swim_key *k, const void *obj)
@@ -82,8 +131,10 @@ swim_status swim_keys_validate(const swim_key_table *t, const void *obj, const c
         const swim_key *k = &t->key[i];
         swim_status st = SWIM_OK;
         if (k->kind == SWIM_KEY_CHOICE) {
-            if (!k->name((const char *)obj + k->offset)) {
-                snprintf(why, size, "is not set to one of %s", k->choices);
+            if (!swim_key_get_name(k, obj)) {
+                char choices[400];
+                swim_key_choices(k, choices, sizeof choices);
+                snprintf(why, size, "is not set to one of %s", choices);
                 st = SWIM_ERR_INVALID;
             }
         } else {
@@ -95,15 +146,6 @@ swim_status swim_keys_validate(const swim_key_table *t, const void *obj, const c
         }
     }
     return SWIM_OK;
-}
-
-void swim_names_join(const char *const *names, int n, char *buf, size_t size)
-{
-    size_t k = 0;
-    buf[0] = '\0';
-    for (int i = 0; i < n && k < size; i++)
-        k += (size_t)snprintf(buf + k, size - k, "%s%s", i == 0 ? "" : i == n - 1 ? " or " : ", ",
-                              names[i]);
 }
 
 void swim_keys_list(const swim_key_table *t, char *buf, size_t size)

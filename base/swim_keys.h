@@ -7,8 +7,10 @@
  *   REAL    a double, the user's value times to_si, in [min, max] (user units)
  *   INT     an int, a whole number in [min, max]
  *   LONG    a long, likewise
- *   CHOICE  a named value (an enum, a method table): parse() stores it,
- *           name() reads it back, choices lists the names for messages;
+ *   CHOICE  a named value: an entry of a name table (SWIM_KEY_N: the
+ *           field points at the entry; SWIM_KEY_E: the field is an enum,
+ *           the entry's index), or one that parse() stores and name()
+ *           reads back (SWIM_KEY_C; choices lists the names for messages);
  *           SWIM_KEY_B is the CHOICE of an int that is true or false
  *
  * Text is parsed elsewhere (io/): this module sees numbers and names. */
@@ -17,6 +19,7 @@
 
 #include <stddef.h>
 
+#include "swim_names.h"
 #include "swim_status.h"
 
 typedef enum { SWIM_KEY_REAL = 0, SWIM_KEY_INT, SWIM_KEY_LONG, SWIM_KEY_CHOICE } swim_key_kind;
@@ -34,17 +37,23 @@ typedef struct {
     int (*parse)(const char *name, void *field, char *why, size_t why_size);
     const char *(*name)(const void *field);
     const char *choices;    /* "rk8pd or dopri5" */
+    const swim_names *names;    /* SWIM_KEY_N, SWIM_KEY_E: the table of the choices */
+    int as_index;               /* SWIM_KEY_E: the field is an int (an enum), the index */
 } swim_key;
 
 /* Entries: offset is offsetof(struct, field); min_open 1 excludes min. */
 #define SWIM_KEY_R(key, offset, to_si, min, max, min_open, meaning)                      \
-    {key, SWIM_KEY_REAL, offset, to_si, min, max, min_open, meaning, NULL, NULL, NULL}
+    {key, SWIM_KEY_REAL, offset, to_si, min, max, min_open, meaning, NULL, NULL, NULL, NULL, 0}
 #define SWIM_KEY_I(key, offset, min, max, meaning)                                       \
-    {key, SWIM_KEY_INT, offset, 1.0, min, max, 0, meaning, NULL, NULL, NULL}
+    {key, SWIM_KEY_INT, offset, 1.0, min, max, 0, meaning, NULL, NULL, NULL, NULL, 0}
 #define SWIM_KEY_L(key, offset, min, max, meaning)                                       \
-    {key, SWIM_KEY_LONG, offset, 1.0, min, max, 0, meaning, NULL, NULL, NULL}
+    {key, SWIM_KEY_LONG, offset, 1.0, min, max, 0, meaning, NULL, NULL, NULL, NULL, 0}
 #define SWIM_KEY_C(key, offset, parse, name, choices, meaning)                           \
-    {key, SWIM_KEY_CHOICE, offset, 1.0, 0, 0, 0, meaning, parse, name, choices}
+    {key, SWIM_KEY_CHOICE, offset, 1.0, 0, 0, 0, meaning, parse, name, choices, NULL, 0}
+#define SWIM_KEY_N(key, offset, names, meaning)                                          \
+    {key, SWIM_KEY_CHOICE, offset, 1.0, 0, 0, 0, meaning, NULL, NULL, NULL, names, 0}
+#define SWIM_KEY_E(key, offset, names, meaning)                                          \
+    {key, SWIM_KEY_CHOICE, offset, 1.0, 0, 0, 0, meaning, NULL, NULL, NULL, names, 1}
 
 #define SWIM_KEY_B(key, offset, meaning)                                                 \
     SWIM_KEY_C(key, offset, swim_key_bool_parse, swim_key_bool_name, "true or false", meaning)
@@ -76,13 +85,14 @@ swim_status swim_key_set_name(const swim_key *k, void *obj, const char *name, ch
 /* A numeric field in user units; NAN for a CHOICE. */
 double swim_key_get(const swim_key *k, const void *obj);
 
+/* A CHOICE field's name (NULL when unset); its choices as "a, b or c". */
+const char *swim_key_get_name(const swim_key *k, const void *obj);
+void swim_key_choices(const swim_key *k, char *buf, size_t size);
+
 /* Every field of a filled struct against its table; on failure *bad_key
  * names the key. */
 swim_status swim_keys_validate(const swim_key_table *t, const void *obj, const char **bad_key,
                                char *why, size_t why_size);
-
-/* names[0..n) as "a, b or c" into buf. */
-void swim_names_join(const char *const *names, int n, char *buf, size_t size);
 
 /* "a, b, c" into buf (appended after what buf holds). */
 void swim_keys_list(const swim_key_table *t, char *buf, size_t size);

@@ -9,7 +9,14 @@
 #include "swim_number.h"
 #include "swim_rng.h"
 
-const char *const swim_campaign_kinds[SWIM_CAMPAIGN_KINDS] = {"mpc", "pid", "table", "open"};
+static const swim_controller_type *const kinds[SWIM_CAMPAIGN_KINDS + 1] = {
+    &swim_ctrl_mpc, &swim_ctrl_pid, &swim_ctrl_table, &swim_ctrl_open, NULL};
+const swim_names swim_campaign_kinds = SWIM_NAMES_OF_POINTERS(kinds);
+
+const swim_controller_type *swim_campaign_kind(int k)
+{
+    return kinds[k];
+}
 
 static double uniform(swim_rng *r, double lo, double hi)
 {
@@ -52,7 +59,7 @@ void swim_variant_draw(unsigned long campaign_seed, int index, swim_point start,
 void swim_campaign_write_row(FILE *f, const swim_campaign_row *r)
 {
     fprintf(f, "%d,%s,%lu,%d,%s,%d,%d,%.10g,%.10g,%.10g,%.10g,%.10g\n", r->variant,
-            swim_campaign_kinds[r->kind], r->seed, r->completed, swim_stop_reason_name(r->stop),
+            kinds[r->kind]->name, r->seed, r->completed, swim_stop_reason_name(r->stop),
             r->waypoints_reached, r->waypoints_total, r->heading_error_rms_deg,
             r->crosstrack_rms_m, r->time_s, r->nominal_time_s, r->lower_bound_time_s);
 }
@@ -72,14 +79,6 @@ static int split(char *line, char **field, int max)
     return max + 1; /* too many */
 }
 
-static int name_index(const char *name, const char *const *names, int n)
-{
-    for (int i = 0; i < n; i++)
-        if (strcmp(name, names[i]) == 0)
-            return i;
-    return -1;
-}
-
 int swim_campaign_parse_row(const char *line, swim_campaign_row *r, char *why, size_t why_size)
 {
     char copy[512], *f[12];
@@ -87,9 +86,6 @@ int swim_campaign_parse_row(const char *line, swim_campaign_row *r, char *why, s
         snprintf(why, why_size, "a row needs 12 fields");
         return 0;
     }
-    const char *stops[SWIM_STOP_FAILED + 1];
-    for (int i = 0; i <= SWIM_STOP_FAILED; i++)
-        stops[i] = swim_stop_reason_name((swim_stop_reason)i);
     long variant, seed, completed, reached, total;
     double *fig[5] = {&r->heading_error_rms_deg, &r->crosstrack_rms_m, &r->time_s,
                       &r->nominal_time_s, &r->lower_bound_time_s};
@@ -100,8 +96,8 @@ int swim_campaign_parse_row(const char *line, swim_campaign_row *r, char *why, s
              swim_parse_int(f[6], 1, SWIM_VARIANT_MAX_WP, &total);
     for (int i = 0; ok && i < 5; i++)
         ok = swim_parse_double(f[7 + i], fig[i]) && *fig[i] >= 0;
-    int kind = name_index(f[1], swim_campaign_kinds, SWIM_CAMPAIGN_KINDS);
-    int stop = name_index(f[4], stops, SWIM_STOP_FAILED + 1);
+    long kind = swim_names_index(&swim_campaign_kinds, f[1]);
+    long stop = swim_names_index(&swim_stop_reasons, f[4]);
     if (!ok || kind < 0 || stop < 0) {
         snprintf(why, why_size, "a field is not what a campaign writes");
         return 0;
@@ -112,7 +108,7 @@ int swim_campaign_parse_row(const char *line, swim_campaign_row *r, char *why, s
         return 0;
     }
     r->variant = (int)variant;
-    r->kind = kind;
+    r->kind = (int)kind;
     r->seed = (unsigned long)seed;
     r->completed = (int)completed;
     r->stop = (swim_stop_reason)stop;
@@ -171,7 +167,7 @@ void swim_campaign_summary(FILE *f, const swim_campaign_row *rows, int n)
         qsort(x, (size_t)m, sizeof(double), cmp_double);
         qsort(c, (size_t)nc, sizeof(double), cmp_double);
         fprintf(f, "| %s | %d | %.1f %% | %.2f / %.2f / %.2f | %.1f / %.1f | %.3f | ",
-                swim_campaign_kinds[k], m, 100.0 * ok / m, percentile(h, m, 0.5),
+                kinds[k]->name, m, 100.0 * ok / m, percentile(h, m, 0.5),
                 percentile(h, m, 0.9), percentile(h, m, 0.99), percentile(x, m, 0.5),
                 percentile(x, m, 0.9), reached / m);
         if (nc)

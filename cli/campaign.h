@@ -41,7 +41,10 @@ typedef struct {
     double heading_error_rms_deg, crosstrack_rms_m, time_s, nominal_time_s, lower_bound_time_s;
 } swim_campaign_row;
 
-extern const char *const swim_campaign_kinds[SWIM_CAMPAIGN_KINDS];
+/* The kinds a campaign swims, in the order of its rows: a name table of
+ * controller types. */
+extern const swim_names swim_campaign_kinds;
+const swim_controller_type *swim_campaign_kind(int k);
 #define SWIM_CAMPAIGN_COLUMNS "variant,kind,seed,completed,stop_reason,waypoints_reached," \
                               "waypoints_total,heading_error_rms_deg,crosstrack_rms_m,time_s," \
                               "nominal_time_s,lower_bound_time_s"

@@ -92,7 +92,7 @@ static swim_status run_variant(const shared *sh, const swim_variant *v, swim_cam
         lower = swim_route_min_length(&route) / (speed + hypot(v->current_x, v->current_y));
         swim_controller *ctrl;
         char why[200];
-        swim_status st = swim_controller_new(swim_controller_type_find(swim_campaign_kinds[k]),
+        swim_status st = swim_controller_new(swim_campaign_kind(k),
                                              &cc, &ctrl, why, sizeof why);
         if (st != SWIM_OK)
             return st;
@@ -350,7 +350,7 @@ static int complete(const char *cmd, swim_campaign_row *rows, long count, long v
     for (long i = 1; i < count; i++)
         if (rows[i].variant == rows[i - 1].variant && rows[i].kind == rows[i - 1].kind)
             return swim_cli_error(cmd, SWIM_EXIT_USAGE, "variant %d (%s) is in more than one shard",
-                                  rows[i].variant, swim_campaign_kinds[rows[i].kind]);
+                                  rows[i].variant, swim_campaign_kind(rows[i].kind)->name);
     long want = variants * SWIM_CAMPAIGN_KINDS;
     if (count != want)
         return swim_cli_error(cmd, SWIM_EXIT_USAGE, "%ld of %ld rows: shards are missing", count,

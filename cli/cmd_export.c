@@ -40,12 +40,13 @@ typedef struct {
 
 static int parse_type(const char *cmd, const char *text, swim_table_type *type)
 {
-    if (strcmp(text, "q15") == 0)
-        *type = SWIM_TABLE_Q15;
-    else if (strcmp(text, "float") == 0)
-        *type = SWIM_TABLE_FLOAT;
-    else
-        return swim_cli_error(cmd, SWIM_EXIT_USAGE, "--type is q15 or float, not '%s'", text);
+    long k = swim_names_index(&swim_table_types, text);
+    if (k < 0) {
+        char names[40];
+        swim_names_list(&swim_table_types, names, sizeof names);
+        return swim_cli_error(cmd, SWIM_EXIT_USAGE, "--type is %s, not '%s'", names, text);
+    }
+    *type = (swim_table_type)k;
     return SWIM_EXIT_OK;
 }
 
@@ -160,7 +161,7 @@ static int write_table(const char *cmd, const export_args *a, const swim_scenari
     if (swim_outfile_commit_all(both, 2, &err) != SWIM_OK)
         return swim_cli_error(cmd, SWIM_EXIT_RUN, "%s (no output changed)", err.msg);
     fprintf(stderr, "table of %d x %d points (%s, %ld MPC fallbacks) written to %s and %s\n",
-            t->n, t->m, a->type == SWIM_TABLE_Q15 ? "q15" : "float", t->fallbacks, a->out, csv);
+            t->n, t->m, swim_table_type_name(a->type), t->fallbacks, a->out, csv);
     return SWIM_EXIT_OK;
 }
 

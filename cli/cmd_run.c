@@ -363,7 +363,7 @@ static int parse_options(int argc, char **argv, swim_cli_input *in, const char *
         case 'm': *map_path = optarg; break;
         case 'h': {
             char kinds[200];
-            swim_controller_type_names(kinds, sizeof kinds);
+            swim_names_list(&swim_controller_names, kinds, sizeof kinds);
             printf(help, kinds);
             return -1;
         }

@@ -8,6 +8,7 @@
 const swim_controller_type *const swim_controller_types[] = {
     &swim_ctrl_open, &swim_ctrl_pid, &swim_ctrl_mpc, &swim_ctrl_table, &swim_ctrl_firmware, NULL,
 };
+const swim_names swim_controller_names = SWIM_NAMES_OF_POINTERS(swim_controller_types);
 
 struct swim_controller {
     const swim_controller_type *type;
@@ -16,40 +17,7 @@ struct swim_controller {
 
 const swim_controller_type *swim_controller_type_find(const char *name)
 {
-    for (int i = 0; swim_controller_types[i]; i++)
-        if (strcmp(name, swim_controller_types[i]->name) == 0)
-            return swim_controller_types[i];
-    return NULL;
-}
-
-void swim_controller_type_names(char *buf, size_t size)
-{
-    const char *names[16];
-    int n = 0;
-    while (n < 16 && swim_controller_types[n]) {
-        names[n] = swim_controller_types[n]->name;
-        n++;
-    }
-    swim_names_join(names, n, buf, size);
-}
-
-int swim_controller_type_parse(const char *name, void *field, char *why, size_t size)
-{
-    const swim_controller_type *t = swim_controller_type_find(name);
-    if (t) {
-        *(const swim_controller_type **)field = t;
-        return 1;
-    }
-    char names[200];
-    swim_controller_type_names(names, sizeof names);
-    snprintf(why, size, "'%s' is not %s", name, names);
-    return 0;
-}
-
-const char *swim_controller_type_field_name(const void *field)
-{
-    const swim_controller_type *t = *(const swim_controller_type *const *)field;
-    return t ? t->name : NULL;
+    return swim_names_find(&swim_controller_names, name);
 }
 
 swim_status swim_controller_new(const swim_controller_type *type, const swim_ctrl_config *cfg,

@@ -71,15 +71,10 @@ typedef struct swim_controller_type {
 extern const swim_controller_type swim_ctrl_open, swim_ctrl_pid, swim_ctrl_mpc, swim_ctrl_table,
     swim_ctrl_firmware;
 
-/* Every kind, NULL-terminated: the one table of their names. */
+/* Every kind, NULL-terminated, and the same as a name table. */
 extern const swim_controller_type *const swim_controller_types[];
+extern const swim_names swim_controller_names;
 const swim_controller_type *swim_controller_type_find(const char *name);
-/* The names as "a, b or c", for messages and help texts. */
-void swim_controller_type_names(char *buf, size_t size);
-
-/* [controller] kind as a CHOICE key: the field is a const swim_controller_type *. */
-int swim_controller_type_parse(const char *name, void *field, char *why, size_t why_size);
-const char *swim_controller_type_field_name(const void *field);
 
 typedef struct swim_controller swim_controller;
 

@@ -49,10 +49,14 @@ swim_status swim_loop_settings_validate(const swim_loop_settings *s, const char 
     return st == SWIM_OK ? swim_keys_validate(&swim_sensor_keys, s, bad_key, why, size) : st;
 }
 
+static const struct {
+    const char *name;
+} stop_names[] = {{"completed"}, {"max_time"}, {"no_progress"}, {"failed"}};
+const swim_names swim_stop_reasons = SWIM_NAMES(stop_names);
+
 const char *swim_stop_reason_name(swim_stop_reason r)
 {
-    static const char *const names[] = {"completed", "max_time", "no_progress", "failed"};
-    return (unsigned)r < 4 ? names[r] : "?";
+    return (size_t)r < swim_stop_reasons.count ? swim_names_name(&swim_stop_reasons, r) : "?";
 }
 
 static double now_us(void)

@@ -57,6 +57,8 @@ typedef enum {
     SWIM_STOP_FAILED,               /* the model failed */
 } swim_stop_reason;
 
+/* The reasons by name, in the enum's order. */
+extern const swim_names swim_stop_reasons;
 const char *swim_stop_reason_name(swim_stop_reason r);
 
 typedef struct {

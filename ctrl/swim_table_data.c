@@ -7,6 +7,16 @@
 #include "swim_fw.h"
 #include "swim_geom.h"
 
+static const struct {
+    const char *name;
+} type_names[] = {{"q15"}, {"float"}};
+const swim_names swim_table_types = SWIM_NAMES(type_names);
+
+const char *swim_table_type_name(swim_table_type t)
+{
+    return (size_t)t < swim_table_types.count ? swim_names_name(&swim_table_types, t) : "?";
+}
+
 double swim_table_asym(const swim_table *t, int j)
 {
     return t->m == 1 ? 0.0 : -t->asym_max + 2 * t->asym_max * j / (t->m - 1);

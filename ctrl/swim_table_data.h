@@ -8,6 +8,8 @@
 
 #include <stdint.h>
 
+#include "swim_names.h"
+
 #include "swim_status.h"
 
 #define SWIM_TABLE_MAX 1025
@@ -24,6 +26,9 @@ typedef struct {
 double swim_table_asym(const swim_table *t, int j);
 
 typedef enum { SWIM_TABLE_Q15 = 0, SWIM_TABLE_FLOAT } swim_table_type;
+/* The types by name ("q15", "float"), in the enum's order. */
+extern const swim_names swim_table_types;
+const char *swim_table_type_name(swim_table_type t);
 
 /* The values as stored: n errors by m asymmetries (over
  * +-SWIM_FW_OMEGA_SCALE), index j * n + i; both forms are filled (for a

@@ -158,14 +158,20 @@ static swim_status sort_entries(reader *r)
     if (!r->own.entry)
         return bad(r, NULL, "out of memory");
     r->own.file = ini->file;
+    /* robot, servo and sim are the scenario reader's; fit is the fit's own */
+    static const struct {
+        const char *name;
+        int fit;
+    } fit_sections[] = {{"robot", 0}, {"servo", 0}, {"sim", 0}, {"fit", 1}};
+    static const swim_names known = SWIM_NAMES(fit_sections);
     const swim_ini_entry *seen[16] = {0};
     for (size_t i = 0; i < ini->count; i++) {
         const swim_ini_entry *e = &ini->entry[i];
         swim_status st = SWIM_OK;
-        if (strcmp(e->section, "robot") == 0 || strcmp(e->section, "servo") == 0 ||
-            strcmp(e->section, "sim") == 0)
+        long which = swim_names_index(&known, e->section);
+        if (which >= 0 && !fit_sections[which].fit)
             r->own.entry[r->own.count++] = *e;
-        else if (strcmp(e->section, "fit") == 0)
+        else if (which >= 0)
             st = fit_entry(r, e, seen);
         else {
             char where[SWIM_ORIGIN_MAX];
@@ -198,33 +204,46 @@ static void default_free(swim_fit_settings *set)
     }
 }
 
+/* What an experiment's sections may hold: its gait, start pose and
+ * current; a section that belongs to FIT.ini is named whole (no key). */
+static const struct {
+    const char *name;
+    int whole;              /* refused as a section */
+    const char *why;        /* NULL: allowed */
+} experiment_sections[] = {
+    {"gait", 0, NULL},
+    {"initial", 0, NULL},
+    {"disturbance", 0, "only current_x and current_y have a meaning in an experiment (the "
+                       "tracker's noise is [fit] position_sigma, heading_sigma_deg)"},
+    {"robot", 1, "the robot is the fit file's: an experiment gives only [gait], [initial] and "
+                 "[disturbance] current_x, current_y"},
+    {"servo", 1, "the robot is the fit file's: an experiment gives only [gait], [initial] and "
+                 "[disturbance] current_x, current_y"},
+    {"plant", 1, "the robot is the fit file's: an experiment gives only [gait], [initial] and "
+                 "[disturbance] current_x, current_y"},
+    {"sim", 1, "the integrator is the fit file's [sim]"},
+};
+static const swim_names experiment_section_names = SWIM_NAMES(experiment_sections);
+
 /* An experiment's scenario says what was swum: its gait, start pose and
  * current. Anything else belongs to FIT.ini or has no meaning here. */
 static swim_status check_experiment_entries(reader *r, const swim_ini *x)
 {
     for (size_t i = 0; i < x->count; i++) {
         const swim_ini_entry *e = &x->entry[i];
-        const char *s = e->section;
-        if (strcmp(s, "gait") == 0 || strcmp(s, "initial") == 0)
+        long k = swim_names_index(&experiment_section_names, e->section);
+        if (k >= 0 && !experiment_sections[k].why)
             continue;
-        if (strcmp(s, "disturbance") == 0 &&
+        if (k >= 0 && !experiment_sections[k].whole &&
             (strcmp(e->key, "current_x") == 0 || strcmp(e->key, "current_y") == 0))
             continue;
-        /* a whole section that belongs to FIT.ini is named without a key */
-        int robot = strcmp(s, "robot") == 0 || strcmp(s, "servo") == 0 || strcmp(s, "plant") == 0;
-        int sim = strcmp(s, "sim") == 0;
-        const char *why =
-            robot ? "the robot is the fit file's: an experiment gives only [gait], [initial] "
-                    "and [disturbance] current_x, current_y"
-            : sim ? "the integrator is the fit file's [sim]"
-            : strcmp(s, "disturbance") == 0
-                ? "only current_x and current_y have a meaning in an experiment (the tracker's "
-                  "noise is [fit] position_sigma, heading_sigma_deg)"
-                : "has no meaning in an experiment (it gives [gait], [initial] and "
-                  "[disturbance] current_x, current_y)";
+        int whole = k >= 0 && experiment_sections[k].whole;
+        const char *why = k >= 0 ? experiment_sections[k].why
+                                 : "has no meaning in an experiment (it gives [gait], [initial] "
+                                   "and [disturbance] current_x, current_y)";
         char where[SWIM_ORIGIN_MAX];
         swim_ini_where(e, where, sizeof where);
-        swim_error_set(r->err, where, s, robot || sim ? NULL : e->key, "%s", why);
+        swim_error_set(r->err, where, e->section, whole ? NULL : e->key, "%s", why);
         return SWIM_ERR_INVALID;
     }
     return SWIM_OK;

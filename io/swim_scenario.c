@@ -77,13 +77,11 @@ static swim_status set_key(interp *in, const swim_ini_entry *e, const swim_key *
 
 /* ---- keys no table holds ---------------------------------------------- */
 
-/* Each returns SWIM_OK, an error, or SWIM_ERR_IO for "not mine". */
-#define NOT_MINE SWIM_ERR_IO
-
-static swim_status robot_key(interp *in, const swim_ini_entry *e)
+static swim_status preset_key(interp *in, const swim_ini_entry *e)
 {
     (void)in;
-    return strcmp(e->key, "preset") == 0 ? SWIM_OK : NOT_MINE; /* applied first */
+    (void)e;
+    return SWIM_OK; /* applied before every other key */
 }
 
 static swim_status omega(interp *in, const swim_ini_entry *e, double *w)
@@ -95,8 +93,37 @@ static swim_status omega(interp *in, const swim_ini_entry *e, double *w)
     return SWIM_OK;
 }
 
+/* omega1, omega2 and cycles are one segment; segment lines a sequence. */
+static swim_status gait_plain(interp *in, const swim_ini_entry *e, swim_status st)
+{
+    in->sc->gait_given = 1;
+    if (st == SWIM_OK)
+        in->gait_plain_keys = 1;
+    if (st == SWIM_OK && in->gait_segments)
+        return bad(in, e, "give either omega1/omega2/cycles or segment lines, not both");
+    return st;
+}
+
+static swim_status gait_omega1(interp *in, const swim_ini_entry *e)
+{
+    return gait_plain(in, e, omega(in, e, &in->omega1));
+}
+
+static swim_status gait_omega2(interp *in, const swim_ini_entry *e)
+{
+    return gait_plain(in, e, omega(in, e, &in->omega2));
+}
+
+static swim_status gait_cycles(interp *in, const swim_ini_entry *e)
+{
+    if (!swim_parse_int(e->value, 1, 1000000, &in->cycles))
+        return gait_plain(in, e, bad(in, e, "'%s' is not a whole number in 1..1000000", e->value));
+    return gait_plain(in, e, SWIM_OK);
+}
+
 static swim_status gait_segment(interp *in, const swim_ini_entry *e)
 {
+    in->sc->gait_given = 1;
     char w1[64], w2[64], n[64], extra[2];
     if (sscanf(e->value, "%63s %63s %63s %1s", w1, w2, n, extra) != 3)
         return bad(in, e, "'%s' is not 'omega1 omega2 cycles'", e->value);
@@ -110,51 +137,33 @@ static swim_status gait_segment(interp *in, const swim_ini_entry *e)
     if (swim_gait_add(&in->sc->gait, a, b, (int)c) != SWIM_OK)
         return bad(in, e, "more than %d segments", SWIM_GAIT_MAX_SEGMENTS);
     in->gait_segments++;
+    if (in->gait_plain_keys)
+        return bad(in, e, "give either omega1/omega2/cycles or segment lines, not both");
     return SWIM_OK;
 }
 
-static swim_status gait_key(interp *in, const swim_ini_entry *e)
+/* A path in the file is the file's: relative to its folder (one on the
+ * command line is relative to where the command runs). */
+static swim_status path_key(interp *in, const swim_ini_entry *e, char *out, size_t size)
 {
-    swim_status st = NOT_MINE;
-    in->sc->gait_given = 1;
-    if (strcmp(e->key, "segment") == 0)
-        st = gait_segment(in, e);
-    else if (strcmp(e->key, "omega1") == 0)
-        st = omega(in, e, &in->omega1);
-    else if (strcmp(e->key, "omega2") == 0)
-        st = omega(in, e, &in->omega2);
-    else if (strcmp(e->key, "cycles") == 0 && !swim_parse_int(e->value, 1, 1000000, &in->cycles))
-        st = bad(in, e, "'%s' is not a whole number in 1..1000000", e->value);
-    else if (strcmp(e->key, "cycles") == 0)
-        st = SWIM_OK;
-    if (st == SWIM_OK && strcmp(e->key, "segment") != 0)
-        in->gait_plain_keys = 1;
-    if (st == SWIM_OK && in->gait_plain_keys && in->gait_segments)
-        return bad(in, e, "give either omega1/omega2/cycles or segment lines, not both");
-    return st;
-}
-
-/* The paths of [controller]: table (kind = table) and firmware (kind =
- * firmware). A path in the file is the file's: relative to its folder
- * (one on the command line is relative to where the command runs). */
-static swim_status controller_key(interp *in, const swim_ini_entry *e)
-{
-    swim_scenario *sc = in->sc;
-    int table = strcmp(e->key, "table") == 0;
-    if (!table && strcmp(e->key, "firmware") != 0)
-        return NOT_MINE;
-    char *out = table ? sc->table_path : sc->firmware_path;
-    size_t size = table ? sizeof sc->table_path : sizeof sc->firmware_path;
     if (swim_ini_path(e, e->value, out, size) != 0)
         return bad(in, e, "the path must be 1..%zu characters", size - 1);
     return SWIM_OK;
 }
 
-static swim_status waypoints_key(interp *in, const swim_ini_entry *e)
+static swim_status table_key(interp *in, const swim_ini_entry *e)
+{
+    return path_key(in, e, in->sc->table_path, sizeof in->sc->table_path);
+}
+
+static swim_status firmware_key(interp *in, const swim_ini_entry *e)
+{
+    return path_key(in, e, in->sc->firmware_path, sizeof in->sc->firmware_path);
+}
+
+static swim_status waypoint_key(interp *in, const swim_ini_entry *e)
 {
     swim_scenario *sc = in->sc;
-    if (strcmp(e->key, "wp") != 0)
-        return NOT_MINE;
     char a[64], b[64], extra[2];
     double x, y;
     if (sscanf(e->value, "%63s %63s %1s", a, b, extra) != 2 || !swim_parse_double(a, &x) ||
@@ -169,36 +178,60 @@ static swim_status waypoints_key(interp *in, const swim_ini_entry *e)
     return SWIM_OK;
 }
 
-static swim_status plan_key(interp *in, const swim_ini_entry *e)
+/* "forward N", "turn DEG" or "out_and_back N": the word from the
+ * planner's table of primitives, the number by the one rule for numbers. */
+static swim_status step_key(interp *in, const swim_ini_entry *e)
 {
-    if (strcmp(e->key, "step") != 0)
-        return NOT_MINE;
-    int rc = swim_plan_add(&in->sc->plan, e->value);
-    if (rc == -2)
+    char word[32], arg[64], extra[2], names[100];
+    if (sscanf(e->value, "%31s %63s %1s", word, arg, extra) != 2) {
+        swim_names_list(&swim_plan_primitives, names, sizeof names);
+        return bad(in, e, "'%s' is not a primitive (%s) and its argument", e->value, names);
+    }
+    char why[200];
+    const swim_primitive_def *d = swim_names_parse(&swim_plan_primitives, word, why, sizeof why);
+    if (!d)
+        return bad(in, e, "%s", why);
+    double v = 0;
+    long n = 0;
+    int ok = d->whole ? swim_parse_int(arg, (long)d->min, (long)d->max, &n)
+                      : swim_parse_double(arg, &v) && v >= d->min && v <= d->max;
+    if (!ok)
+        return bad(in, e, "'%s': %s takes %s", e->value, d->name, d->argument);
+    if (in->sc->plan.n + d->steps > SWIM_PLAN_MAX)
         return bad(in, e, "more than %d steps", SWIM_PLAN_MAX);
-    if (rc != 0)
-        return bad(in, e, "'%s' is not 'forward N', 'turn DEG' or 'out_and_back N'", e->value);
+    if (swim_plan_add(&in->sc->plan, d->primitive, d->whole ? (double)n : v) != SWIM_OK)
+        return bad(in, e, "'%s' is not a step the planner takes", e->value);
     if (!in->plan_line)
         in->plan_line = e;
     return SWIM_OK;
 }
 
 /* [plant]: robot keys into a robot of their own, remembered as set. */
-static swim_status plant_key(interp *in, const swim_ini_entry *e)
+static void *plant_target(interp *in, const swim_key *k)
 {
-    const swim_key *k = swim_key_find(&swim_robot_keys, e->key);
-    if (!k)
-        return NOT_MINE;
     in->plant_set[k - swim_robot_keys.key] = 1;
     in->sc->plant_differs = 1;
-    return set_key(in, e, k, &in->plant_delta);
+    return &in->plant_delta;
 }
 
 /* ---- the sections ------------------------------------------------------ */
 
+typedef struct {
+    const char *name;
+    swim_status (*set)(interp *, const swim_ini_entry *);
+} custom_key;
+
+static const custom_key robot_custom[] = {{"preset", preset_key}};
+static const custom_key gait_custom[] = {
+    {"omega1", gait_omega1}, {"omega2", gait_omega2}, {"cycles", gait_cycles},
+    {"segment", gait_segment}};
+static const custom_key controller_custom[] = {{"table", table_key}, {"firmware", firmware_key}};
+static const custom_key waypoints_custom[] = {{"wp", waypoint_key}};
+static const custom_key plan_custom[] = {{"step", step_key}};
+
 static const swim_key scenario_controller_keys[] = {
-    SWIM_KEY_C("kind", offsetof(swim_scenario, controller), swim_controller_type_parse,
-               swim_controller_type_field_name, "a controller kind", "the controller"),
+    SWIM_KEY_N("kind", offsetof(swim_scenario, controller), &swim_controller_names,
+               "the controller"),
     SWIM_KEY_R("link_corruption", offsetof(swim_scenario, link_corruption), 1.0, 0, 0.5, 0,
                "kind = firmware: share of the host link's bytes damaged, each way (a test)"),
     SWIM_KEY_R("reference_hz", offsetof(swim_scenario, reference_hz), 1.0, 0.1, 50, 0,
@@ -206,49 +239,56 @@ static const swim_key scenario_controller_keys[] = {
 };
 static const swim_key_table controller_kind = SWIM_KEY_TABLE(scenario_controller_keys);
 
+/* A key table and the struct it fills: at offset in swim_scenario, or the
+ * one target() gives. */
 typedef struct {
     const swim_key_table *keys;
-    size_t offset;          /* of the struct it fills, in swim_scenario */
+    size_t offset;
+    void *(*target)(interp *, const swim_key *);
 } binding;
 
 #define SC(f) offsetof(swim_scenario, f)
+#define CUSTOM(array) {array, sizeof array[0], sizeof array / sizeof array[0], 0}
 typedef struct {
     const char *name;
-    swim_status (*custom)(interp *, const swim_ini_entry *);   /* may be NULL */
-    const char *custom_keys;                                    /* listed first */
+    swim_names custom;      /* keys of custom_key, listed first */
     binding bind[3];
 } section_def;
 
-static const section_def sections[] = {
-    {"robot", robot_key, "preset", {{&swim_robot_keys, SC(robot)}}},
-    {"servo", NULL, "", {{&swim_servo_keys, SC(servo)}}},
-    {"gait", gait_key, "omega1, omega2, cycles, segment", {{0}}},
-    {"sim", NULL, "", {{&swim_sim_keys, SC(sim)}}},
-    {"initial", NULL, "", {{&swim_pose_keys, SC(initial)}}},
-    {"map", NULL, "", {{&swim_map_grid_keys, SC(map_grid)}, {&swim_steady_keys, SC(steady)}}},
-    {"controller", controller_key, "table, firmware",
-     {{&controller_kind, 0}, {&swim_mpc_keys, SC(mpc)}, {&swim_pid_keys, SC(pid)}}},
-    {"waypoints", waypoints_key, "wp", {{&swim_route_keys, SC(route)}}},
-    {"plan", plan_key, "step", {{&swim_plan_keys, SC(plan)}}},
-    {"plant", plant_key, "", {{&swim_robot_keys, (size_t)-1}}},
-    {"disturbance", NULL, "", {{&swim_current_keys, SC(sim)}, {&swim_sensor_keys, SC(run)}}},
-    {"run", NULL, "", {{&swim_run_keys, SC(run)}}},
-    {"estimator", NULL, "", {{&swim_estimator_keys, SC(estimator)}}},
+static const section_def section_defs[] = {
+    {"robot", CUSTOM(robot_custom), {{&swim_robot_keys, SC(robot), NULL}}},
+    {"servo", {0}, {{&swim_servo_keys, SC(servo), NULL}}},
+    {"gait", CUSTOM(gait_custom), {{0}}},
+    {"sim", {0}, {{&swim_sim_keys, SC(sim), NULL}}},
+    {"initial", {0}, {{&swim_pose_keys, SC(initial), NULL}}},
+    {"map", {0}, {{&swim_map_grid_keys, SC(map_grid), NULL}, {&swim_steady_keys, SC(steady), NULL}}},
+    {"controller", CUSTOM(controller_custom),
+     {{&controller_kind, 0, NULL}, {&swim_mpc_keys, SC(mpc), NULL}, {&swim_pid_keys, SC(pid), NULL}}},
+    {"waypoints", CUSTOM(waypoints_custom), {{&swim_route_keys, SC(route), NULL}}},
+    {"plan", CUSTOM(plan_custom), {{&swim_plan_keys, SC(plan), NULL}}},
+    {"plant", {0}, {{&swim_robot_keys, 0, plant_target}}},
+    {"disturbance", {0},
+     {{&swim_current_keys, SC(sim), NULL}, {&swim_sensor_keys, SC(run), NULL}}},
+    {"run", {0}, {{&swim_run_keys, SC(run), NULL}}},
+    {"estimator", {0}, {{&swim_estimator_keys, SC(estimator), NULL}}},
 };
-#define N_SECTIONS (sizeof sections / sizeof sections[0])
+static const swim_names sections = SWIM_NAMES(section_defs);
 
 static swim_status apply_entry(interp *in, const section_def *d, const swim_ini_entry *e)
 {
-    swim_status st = d->custom ? d->custom(in, e) : NOT_MINE;
-    if (st != NOT_MINE)
-        return st;
+    const custom_key *c = d->custom.count ? swim_names_find(&d->custom, e->key) : NULL;
+    if (c)
+        return c->set(in, e);
     for (int b = 0; b < 3 && d->bind[b].keys; b++) {
-        const swim_key *k = swim_key_find(d->bind[b].keys, e->key);
-        if (k && d->bind[b].offset != (size_t)-1)
-            return set_key(in, e, k, (char *)in->sc + d->bind[b].offset);
+        const binding *bd = &d->bind[b];
+        const swim_key *k = swim_key_find(bd->keys, e->key);
+        if (k)
+            return set_key(in, e, k, bd->target ? bd->target(in, k) : (char *)in->sc + bd->offset);
     }
-    char known[800];
-    snprintf(known, sizeof known, "%s", d->custom_keys);
+    char known[800] = "";
+    for (size_t i = 0; i < d->custom.count; i++)
+        snprintf(known + strlen(known), sizeof known - strlen(known), "%s%s", i ? ", " : "",
+                 swim_names_name(&d->custom, i));
     for (int b = 0; b < 3 && d->bind[b].keys; b++)
         swim_keys_list(d->bind[b].keys, known, sizeof known);
     return bad(in, e, "unknown key (known: %s)", known);
@@ -562,14 +602,6 @@ static swim_status check_duplicates(interp *in)
     return st;
 }
 
-static const section_def *find_section(const char *name)
-{
-    for (size_t k = 0; k < N_SECTIONS; k++)
-        if (strcmp(sections[k].name, name) == 0)
-            return &sections[k];
-    return NULL;
-}
-
 swim_status swim_scenario_from_ini(const swim_ini *ini, swim_scenario *sc, swim_error *err)
 {
     defaults(sc, ini->file ? ini->file : "");
@@ -585,12 +617,12 @@ swim_status swim_scenario_from_ini(const swim_ini *ini, swim_scenario *sc, swim_
         return st;
     for (size_t i = 0; i < ini->count; i++) {
         const swim_ini_entry *e = &ini->entry[i];
-        const section_def *def = find_section(e->section);
+        const section_def *def = swim_names_find(&sections, e->section);
         if (!def) {
             char known[200] = "";
-            for (size_t k = 0; k < N_SECTIONS; k++)
+            for (size_t k = 0; k < sections.count; k++)
                 snprintf(known + strlen(known), sizeof known - strlen(known), "%s%s",
-                         k ? ", " : "", sections[k].name);
+                         k ? ", " : "", swim_names_name(&sections, k));
             char where[SWIM_ORIGIN_MAX];
             swim_ini_where(e, where, sizeof where);
             swim_error_set(err, where, e->section, NULL, "unknown section (known: %s)", known);

@@ -124,7 +124,7 @@ swim_status swim_table_write_csv(FILE *out, const swim_table_values *t,
     swim_params_write(f, m->robot, m->amplitude, m->max_rate);
     fprintf(f, "# table.type = %s\n# table.points = %d\n# table.asymmetries = %d\n"
                "# table.map_checksum = %016llx\n# swimctl.version = %s\n",
-            q15 ? "q15" : "float", t->n, t->m, (unsigned long long)m->map_checksum,
+            swim_table_type_name(v->type), t->n, t->m, (unsigned long long)m->map_checksum,
             swim_version());
     fprintf(f, "heading_error,asymmetry,omega1,omega2,omega1_q15,omega2_q15\n");
     for (int k = 0; k < t->n * t->m; k++)
@@ -220,9 +220,10 @@ static swim_status csv_table(swim_checked_reader *cr, const swim_robot *robot,
     if (st != SWIM_OK)
         return st;
     const swim_header_kv *ty = swim_header_find(h, nh, "table.type");
-    if (!ty || (strcmp(ty->value, "q15") && strcmp(ty->value, "float")))
+    long type = ty ? swim_names_index(&swim_table_types, ty->value) : -1;
+    if (type < 0)
         return swim_error_at(err, name, 0, "the header has no table.type q15 or float");
-    t->type = strcmp(ty->value, "q15") == 0 ? SWIM_TABLE_Q15 : SWIM_TABLE_FLOAT;
+    t->type = (swim_table_type)type;
     if (strcmp(cr->columns, "heading_error,asymmetry,omega1,omega2,omega1_q15,omega2_q15") != 0)
         return swim_error_at(err, name, cr->columns_line, "expected the column line");
     double pts, asy;

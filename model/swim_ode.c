@@ -10,24 +10,11 @@
 const swim_ode_type *const swim_ode_rk8pd = &swim_ode_type_rk8pd;
 const swim_ode_type *const swim_ode_dopri5 = &swim_ode_type_dopri5;
 const swim_ode_type *const swim_ode_types[] = {&swim_ode_type_rk8pd, &swim_ode_type_dopri5, NULL};
+const swim_names swim_ode_names = SWIM_NAMES_OF_POINTERS(swim_ode_types);
 
 const swim_ode_type *swim_ode_type_find(const char *name)
 {
-    for (int i = 0; swim_ode_types[i]; i++)
-        if (strcmp(name, swim_ode_types[i]->name) == 0)
-            return swim_ode_types[i];
-    return NULL;
-}
-
-void swim_ode_type_names(char *buf, size_t size)
-{
-    const char *names[8];
-    int n = 0;
-    while (n < 8 && swim_ode_types[n]) {
-        names[n] = swim_ode_types[n]->name;
-        n++;
-    }
-    swim_names_join(names, n, buf, size);
+    return swim_names_find(&swim_ode_names, name);
 }
 
 const char *swim_ode_type_name(const swim_ode_type *t)

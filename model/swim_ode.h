@@ -33,6 +33,7 @@
 
 #include <stddef.h>
 
+#include "swim_names.h"
 #include "swim_status.h"
 
 #define SWIM_ODE_MAX_DIM 10
@@ -52,10 +53,10 @@ typedef struct swim_ode_type swim_ode_type;
 extern const swim_ode_type *const swim_ode_rk8pd;
 extern const swim_ode_type *const swim_ode_dopri5;
 
-/* Every method, NULL-terminated: the names a scenario may give. */
+/* Every method, NULL-terminated: the names a scenario may give, also as a
+ * name table. */
 extern const swim_ode_type *const swim_ode_types[];
-/* Their names as "a or b", for messages. */
-void swim_ode_type_names(char *buf, size_t size);
+extern const swim_names swim_ode_names;
 
 const swim_ode_type *swim_ode_type_find(const char *name);   /* NULL if unknown */
 const char *swim_ode_type_name(const swim_ode_type *t);

@@ -33,53 +33,18 @@ static void at_rest(swim_sim *sim, swim_pose start)
     sim->rhs.lobe = swim_lobe_make(0.0, 1.0, 1.0, 0, 0.0);
 }
 
-int swim_ode_type_parse(const char *name, void *field, char *why, size_t size)
-{
-    const swim_ode_type *t = swim_ode_type_find(name);
-    if (t) {
-        *(const swim_ode_type **)field = t;
-        return 1;
-    }
-    char names[100];
-    swim_ode_type_names(names, sizeof names);
-    snprintf(why, size, "'%s' is not %s", name, names);
-    return 0;
-}
-
-const char *swim_ode_type_field_name(const void *field)
-{
-    return swim_ode_type_name(*(const swim_ode_type *const *)field);
-}
-
-static const char *const form_names[] = {"dimensional", "nondimensional"};
-
-static int form_parse(const char *name, void *field, char *why, size_t size)
-{
-    (void)why;
-    (void)size;
-    for (int i = 0; i < 2; i++)
-        if (strcmp(name, form_names[i]) == 0) {
-            *(swim_form *)field = (swim_form)i;
-            return 1;
-        }
-    return 0;
-}
-
-static const char *form_name(const void *field)
-{
-    unsigned f = (unsigned)*(const swim_form *)field;
-    return f < 2 ? form_names[f] : NULL;
-}
+static const struct {
+    const char *name;
+} form_names[] = {{"dimensional"}, {"nondimensional"}};
+static const swim_names forms = SWIM_NAMES(form_names);
 
 #define SIM(f) offsetof(swim_sim_settings, f)
 static const swim_key sim_keys[] = {
-    SWIM_KEY_C("integrator", SIM(integrator), swim_ode_type_parse, swim_ode_type_field_name,
-               "an integration method", "the integration method"),
+    SWIM_KEY_N("integrator", SIM(integrator), &swim_ode_names, "the integration method"),
     SWIM_KEY_R("rtol", SIM(rtol), 1.0, 1e-14, 0.1, 0, "relative tolerance"),
     SWIM_KEY_R("atol", SIM(atol), 1.0, 1e-16, 0.1, 0, "absolute tolerance"),
     SWIM_KEY_R("sample_dt", SIM(sample_dt), 1.0, 1e-5, 1e4, 0, "s between output rows"),
-    SWIM_KEY_C("form", SIM(form), form_parse, form_name, "dimensional or nondimensional",
-               "the form of the equations"),
+    SWIM_KEY_E("form", SIM(form), &forms, "the form of the equations"),
     SWIM_KEY_L("max_steps", SIM(max_steps_per_cycle), 1, 100000000L,
                "integrator steps a cycle"),
     SWIM_KEY_R("max_output_mb", SIM(max_output_mb), 1.0, 1, 1e7, 0,

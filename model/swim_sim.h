@@ -35,10 +35,6 @@ extern const swim_key_table swim_current_keys;
 swim_status swim_sim_settings_validate(const swim_sim_settings *s, const char **bad_key,
                                        char *why, size_t why_size);
 
-/* The integrator of a CHOICE key (also for [map] integrator). */
-int swim_ode_type_parse(const char *name, void *field, char *why, size_t why_size);
-const char *swim_ode_type_field_name(const void *field);
-
 typedef struct {
     double x, y, theta;     /* m, m, rad */
 } swim_pose;

@@ -7,24 +7,15 @@
 #include <string.h>
 
 #include "swim_geom.h"
+/* In the order of swim_steady_method. */
+static const struct {
+    const char *name;
+} method_names[] = {{"broyden"}, {"newton"}, {"forward"}};
+const swim_names swim_steady_methods = SWIM_NAMES(method_names);
+
 const char *swim_steady_method_name(swim_steady_method m)
 {
-    switch (m) {
-    case SWIM_STEADY_BROYDEN: return "broyden";
-    case SWIM_STEADY_NEWTON: return "newton";
-    case SWIM_STEADY_FORWARD: return "forward";
-    }
-    return "?";
-}
-
-int swim_steady_method_parse(const char *name, swim_steady_method *m)
-{
-    for (int k = 0; k < 3; k++)
-        if (strcmp(name, swim_steady_method_name((swim_steady_method)k)) == 0) {
-            *m = (swim_steady_method)k;
-            return 1;
-        }
-    return 0;
+    return (size_t)m < swim_steady_methods.count ? swim_names_name(&swim_steady_methods, m) : "?";
 }
 
 void swim_steady_settings_default(swim_steady_settings *s)
@@ -40,26 +31,12 @@ void swim_steady_settings_default(swim_steady_settings *s)
     s->sim.sample_dt = 0;
 }
 
-static int method_parse(const char *name, void *field, char *why, size_t size)
-{
-    (void)why;
-    (void)size;
-    return swim_steady_method_parse(name, field);
-}
-
-static const char *method_name(const void *field)
-{
-    unsigned m = (unsigned)*(const swim_steady_method *)field;
-    return m <= SWIM_STEADY_FORWARD ? swim_steady_method_name((swim_steady_method)m) : NULL;
-}
-
 #define STEADY(f) offsetof(swim_steady_settings, f)
 static const swim_key steady_keys[] = {
-    SWIM_KEY_C("method", STEADY(method), method_parse, method_name, "broyden, newton or forward",
-               "the steady-state solver"),
+    SWIM_KEY_E("method", STEADY(method), &swim_steady_methods, "the steady-state solver"),
     SWIM_KEY_R("residual", STEADY(residual), 1.0, 1e-13, 1e-2, 0, "max |P(z) - z|, SI units"),
-    SWIM_KEY_C("integrator", STEADY(sim.integrator), swim_ode_type_parse,
-               swim_ode_type_field_name, "an integration method", "the integrator while identifying"),
+    SWIM_KEY_N("integrator", STEADY(sim.integrator), &swim_ode_names,
+               "the integrator while identifying"),
     SWIM_KEY_R("rtol", STEADY(sim.rtol), 1.0, 1e-14, 1e-3, 0, "relative tolerance"),
     SWIM_KEY_R("atol", STEADY(sim.atol), 1.0, 1e-16, 1e-3, 0, "absolute tolerance"),
     SWIM_KEY_I("max_cycles", STEADY(max_cycles), 1, 100000, "cycles per map point"),

@@ -29,8 +29,9 @@ typedef enum {
     SWIM_STEADY_FORWARD,
 } swim_steady_method;
 
+/* The methods by name, in the enum's order. */
+extern const swim_names swim_steady_methods;
 const char *swim_steady_method_name(swim_steady_method m);
-int swim_steady_method_parse(const char *name, swim_steady_method *m);
 
 typedef struct {
     swim_steady_method method;

@@ -2,8 +2,6 @@
 #include "swim_plan.h"
 
 #include <math.h>
-#include <stdio.h>
-#include <stdlib.h>
 #include <string.h>
 
 void swim_plan_init(swim_plan *p)
@@ -21,47 +19,34 @@ static const swim_key plan_keys[] = {
 };
 const swim_key_table swim_plan_keys = SWIM_KEY_TABLE(plan_keys);
 
-static int push(swim_plan *p, swim_step s)
-{
-    if (p->n >= SWIM_PLAN_MAX)
-        return -2;
-    p->step[p->n++] = s;
-    return 0;
-}
+static const swim_primitive_def primitive_defs[] = {
+    {"forward", SWIM_PLAN_FORWARD, 1, 1, 100000, 1, "N (cycles, 1..100000)"},
+    {"turn", SWIM_PLAN_TURN, 0, -3600, 3600, 1, "DEG (an absolute heading, -3600..3600)"},
+    {"out_and_back", SWIM_PLAN_OUT_AND_BACK, 1, 1, 100000, 3, "N (cycles, 1..100000)"},
+};
+const swim_names swim_plan_primitives = SWIM_NAMES(primitive_defs);
 
-int swim_plan_add(swim_plan *p, const char *text)
+swim_status swim_plan_add(swim_plan *p, swim_primitive what, double v)
 {
-    char word[32], arg[64], extra[2];
-    if (sscanf(text, "%31s %63s %1s", word, arg, extra) != 2)
-        return -1;
-    char *end;
-    double v = strtod(arg, &end);
-    if (*end != '\0' || !isfinite(v))
-        return -1;
-    swim_step s = {0};
-    if (strcmp(word, "forward") == 0 || strcmp(word, "out_and_back") == 0) {
-        if (v != floor(v) || v < 1 || v > 100000)
-            return -1;
-        s.kind = SWIM_STEP_FORWARD;
-        s.cycles = (int)v;
-        if (strcmp(word, "forward") == 0)
-            return push(p, s);
-        swim_step turn = {SWIM_STEP_TURN, 0, M_PI, 1};
-        int rc = push(p, s);
-        if (rc == 0)
-            rc = push(p, turn);
-        if (rc == 0)
-            rc = push(p, s);
-        return rc;
+    if ((unsigned)what >= sizeof primitive_defs / sizeof primitive_defs[0])
+        return SWIM_ERR_INVALID;
+    const swim_primitive_def *d = &primitive_defs[what];
+    if (!(v >= d->min && v <= d->max) || (d->whole && v != floor(v)) ||
+        p->n + d->steps > SWIM_PLAN_MAX)
+        return SWIM_ERR_INVALID;
+    swim_step forward = {SWIM_STEP_FORWARD, (int)v, 0, 0};
+    swim_step about = {SWIM_STEP_TURN, 0, M_PI, 1};
+    swim_step turn = {SWIM_STEP_TURN, 0, v * M_PI / 180, 0};
+    if (what == SWIM_PLAN_TURN) {
+        p->step[p->n++] = turn;
+    } else {
+        p->step[p->n++] = forward;
+        if (what == SWIM_PLAN_OUT_AND_BACK) {
+            p->step[p->n++] = about;
+            p->step[p->n++] = forward;
+        }
     }
-    if (strcmp(word, "turn") == 0) {
-        if (fabs(v) > 3600)
-            return -1;
-        s.kind = SWIM_STEP_TURN;
-        s.heading = v * M_PI / 180;
-        return push(p, s);
-    }
-    return -1;
+    return SWIM_OK;
 }
 
 void swim_plan_start(swim_plan *p, swim_point start, double heading)

@@ -38,10 +38,22 @@ typedef struct {
     swim_point line_from;
 } swim_plan;
 
-/* Parses "forward N", "turn H", "out_and_back N" (H in deg); appends the
- * steps (out_and_back makes three). 0 on success, -1 on a bad text, -2 when
- * the plan is full. */
-int swim_plan_add(swim_plan *p, const char *text);
+/* The primitives a [plan] step names, each with its argument: a whole
+ * number of cycles or a heading in degrees. */
+typedef enum { SWIM_PLAN_FORWARD = 0, SWIM_PLAN_TURN, SWIM_PLAN_OUT_AND_BACK } swim_primitive;
+typedef struct {
+    const char *name;       /* as a step gives it */
+    swim_primitive primitive;
+    int whole;              /* the argument is a whole number */
+    double min, max;        /* its range */
+    int steps;              /* the steps it makes */
+    const char *argument;   /* what the argument is, for messages */
+} swim_primitive_def;
+extern const swim_names swim_plan_primitives;
+
+/* Appends a primitive's steps (out_and_back makes three); SWIM_ERR_INVALID
+ * when the argument is outside its range or the plan has no room. */
+swim_status swim_plan_add(swim_plan *p, swim_primitive what, double argument);
 void swim_plan_init(swim_plan *p);
 /* [plan]: tolerance_deg, timeout (the steps are parsed by swim_plan_add). */
 extern const swim_key_table swim_plan_keys;

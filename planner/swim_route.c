@@ -26,11 +26,11 @@ swim_status swim_route_settings_validate(const swim_route_settings *s, const cha
     return swim_keys_validate(&swim_route_keys, s, bad_key, why, size);
 }
 
-int swim_route_init(swim_route *r, const swim_route_settings *s, swim_point start,
-                    const swim_point *wp, int n)
+swim_status swim_route_init(swim_route *r, const swim_route_settings *s, swim_point start,
+                            const swim_point *wp, int n)
 {
     if (n < 1 || n > SWIM_ROUTE_MAX)
-        return -1;
+        return SWIM_ERR_INVALID;
     r->set = *s;
     r->wp[0] = start;
     for (int i = 0; i < n; i++)
@@ -40,7 +40,7 @@ int swim_route_init(swim_route *r, const swim_route_settings *s, swim_point star
     r->integral = 0;
     for (int i = 0; i < n; i++)
         r->miss[i] = INFINITY;
-    return 0;
+    return SWIM_OK;
 }
 
 double swim_route_worst_miss(const swim_route *r)

@@ -39,9 +39,9 @@ extern const swim_key_table swim_route_keys;
 swim_status swim_route_settings_validate(const swim_route_settings *s, const char **bad_key,
                                          char *why, size_t why_size);
 
-/* 0 on success, -1 for too many or zero waypoints. */
-int swim_route_init(swim_route *r, const swim_route_settings *s, swim_point start,
-                    const swim_point *wp, int n);
+/* SWIM_ERR_INVALID for too many or zero waypoints. */
+swim_status swim_route_init(swim_route *r, const swim_route_settings *s, swim_point start,
+                            const swim_point *wp, int n);
 
 /* Advances past every leg whose waypoint the robot at p has reached;
  * returns how many it passed. */

@@ -54,7 +54,7 @@ static void line_of_sight_points_back_to_the_leg(void **state)
     swim_route r;
     swim_route_settings s = {0.1, 0.4, 0};
     swim_point start = {0, 0}, wp[2] = {{0, 2}, {-2, 2}};
-    assert_int_equal(swim_route_init(&r, &s, start, wp, 2), 0);
+    assert_int_equal(swim_route_init(&r, &s, start, wp, 2), SWIM_OK);
     /* 0.1 m to the right of a leg along +y: turn left, atan(0.1 / 0.4) */
     swim_point p = {0.1, 0.5};
     double cross, along;
@@ -115,7 +115,7 @@ static void bad_routes_are_refused(void **state)
     swim_route_settings s;
     swim_route_settings_default(&s);
     swim_point start = {0, 0};
-    assert_int_equal(swim_route_init(&r, &s, start, NULL, 0), -1);
+    assert_int_equal(swim_route_init(&r, &s, start, NULL, 0), SWIM_ERR_INVALID);
 }
 
 /* The shortest path through the routes' half-planes: analytic cases (a
@@ -138,7 +138,7 @@ static void min_length_is_a_certified_bound(void **state)
     };
     for (int c = 0; c < 3; c++) {
         swim_route r;
-        assert_int_equal(swim_route_init(&r, &s, o, cases[c].wp, cases[c].n), 0);
+        assert_int_equal(swim_route_init(&r, &s, o, cases[c].wp, cases[c].n), SWIM_OK);
         double b = swim_route_min_length(&r);
         assert_true(b <= cases[c].want + 1e-12);
         assert_near(b, cases[c].want, 1e-3);
@@ -153,7 +153,7 @@ static void min_length_is_a_certified_bound(void **state)
         for (int i = 0; i < 6; i++)
             wp[i] = (swim_point){4 * swim_rng_uniform(&rng) - 2, 4 * swim_rng_uniform(&rng) - 2};
         swim_route r;
-        assert_int_equal(swim_route_init(&r, &s, o, wp, 6), 0);
+        assert_int_equal(swim_route_init(&r, &s, o, wp, 6), SWIM_OK);
         double b = swim_route_min_length(&r);
         assert_true(b > 0 && b <= swim_route_length(&r));
         for (int it = 1; it <= 30; it += 7)
@@ -166,18 +166,31 @@ static void plan_steps_parse_and_expand(void **state)
     (void)state;
     swim_plan p;
     swim_plan_init(&p);
-    assert_int_equal(swim_plan_add(&p, "forward 3"), 0);
-    assert_int_equal(swim_plan_add(&p, "out_and_back 2"), 0);
-    assert_int_equal(swim_plan_add(&p, "turn -90"), 0);
+    assert_int_equal(swim_plan_add(&p, SWIM_PLAN_FORWARD, 3), SWIM_OK);
+    assert_int_equal(swim_plan_add(&p, SWIM_PLAN_OUT_AND_BACK, 2), SWIM_OK);
+    assert_int_equal(swim_plan_add(&p, SWIM_PLAN_TURN, -90), SWIM_OK);
     assert_int_equal(p.n, 5); /* out_and_back: forward, turn by 180, forward */
     assert_int_equal(p.step[2].kind, SWIM_STEP_TURN);
     assert_true(p.step[2].relative);
     assert_near(p.step[4].heading, -M_PI / 2, 1e-15);
     assert_int_equal(swim_plan_forward_cycles(&p), 7);
-    assert_int_equal(swim_plan_add(&p, "forward 2.5"), -1);
-    assert_int_equal(swim_plan_add(&p, "jump 3"), -1);
-    assert_int_equal(swim_plan_add(&p, "turn"), -1);
-    assert_int_equal(swim_plan_add(&p, "forward 0"), -1);
+    assert_int_equal(swim_plan_add(&p, SWIM_PLAN_FORWARD, 2.5), SWIM_ERR_INVALID);
+    assert_int_equal(swim_plan_add(&p, (swim_primitive)7, 3), SWIM_ERR_INVALID);
+    assert_int_equal(swim_plan_add(&p, SWIM_PLAN_TURN, NAN), SWIM_ERR_INVALID);
+    assert_int_equal(swim_plan_add(&p, SWIM_PLAN_TURN, 3600.5), SWIM_ERR_INVALID);
+    assert_int_equal(swim_plan_add(&p, SWIM_PLAN_FORWARD, 0), SWIM_ERR_INVALID);
+    assert_int_equal(p.n, 5); /* nothing added by a refusal */
+    /* the primitives by name, as a [plan] step names them */
+    const swim_primitive_def *d = swim_names_find(&swim_plan_primitives, "out_and_back");
+    assert_non_null(d);
+    assert_int_equal(d->primitive, SWIM_PLAN_OUT_AND_BACK);
+    assert_int_equal(d->steps, 3);
+    assert_null(swim_names_find(&swim_plan_primitives, "jump"));
+    /* a full plan takes nothing more, not even one of three steps */
+    while (p.n < SWIM_PLAN_MAX - 2)
+        assert_int_equal(swim_plan_add(&p, SWIM_PLAN_FORWARD, 1), SWIM_OK);
+    assert_int_equal(swim_plan_add(&p, SWIM_PLAN_OUT_AND_BACK, 1), SWIM_ERR_INVALID);
+    assert_int_equal(p.n, SWIM_PLAN_MAX - 2);
 }
 
 static void plan_runs_step_by_step(void **state)
@@ -185,9 +198,9 @@ static void plan_runs_step_by_step(void **state)
     (void)state;
     swim_plan p;
     swim_plan_init(&p);
-    swim_plan_add(&p, "forward 2");
-    swim_plan_add(&p, "turn 90");
-    swim_plan_add(&p, "forward 1");
+    swim_plan_add(&p, SWIM_PLAN_FORWARD, 2);
+    swim_plan_add(&p, SWIM_PLAN_TURN, 90);
+    swim_plan_add(&p, SWIM_PLAN_FORWARD, 1);
     swim_point at = {0, 0}, from;
     double ref, ux, uy;
     swim_plan_start(&p, at, 0.1);
@@ -211,7 +224,7 @@ static void plan_runs_step_by_step(void **state)
     swim_plan q;
     swim_plan_init(&q);
     q.timeout = 4;
-    swim_plan_add(&q, "turn 180");
+    swim_plan_add(&q, SWIM_PLAN_TURN, 180);
     swim_plan_start(&q, at, 0);
     int cycles = 0;
     while (!swim_plan_next(&q, at, 0, &ref, &from, &ux, &uy))
@@ -245,7 +258,7 @@ static void peeking_does_not_move_the_course(void **state)
     assert_int_equal(swim_route_target(&r), 0);
     swim_plan p;
     swim_plan_init(&p);
-    swim_plan_add(&p, "forward 2");
+    swim_plan_add(&p, SWIM_PLAN_FORWARD, 2);
     swim_plan_start(&p, start, 0);
     for (int k = 0; k < 2; k++) {
         assert_int_equal(swim_course_peek_plan(&p, 0, 0, 0, &peeked, &t_peek), 0);
@@ -475,7 +488,7 @@ static double hairpin_exit_miss(const swim_mpc_settings *set)
     rs.acceptance_radius = 0.1;
     swim_point wp[] = {{0, 1.2}, {-0.12, 1.2}, {-0.12, 0}, {-0.24, 0}};
     swim_route r;
-    assert_int_equal(swim_route_init(&r, &rs, (swim_point){0, 0}, wp, 4), 0);
+    assert_int_equal(swim_route_init(&r, &rs, (swim_point){0, 0}, wp, 4), SWIM_OK);
     swim_map_start s;
     swim_map_start_rest(0, 0, 0, &s);
     swim_mpc_reset(m, 0, 0, 0);

@@ -169,7 +169,13 @@ static const bad_case bad_cases[] = {
     {"[disturbance]\nseed = -3\n", "t.ini:2: [disturbance] seed: '-3' is not a whole number"},
     {"[disturbance]\nwind = 1\n", "t.ini:2: [disturbance] wind: unknown key"},
     {"[run]\nmax_time = 0\n", "t.ini:2: [run] max_time: 0 is out of range"},
-    {"[plan]\nstep = swim 3\n", "t.ini:2: [plan] step: 'swim 3' is not 'forward N', 'turn DEG' or 'out_and_back N'"},
+    {"[plan]\nstep = swim 3\n", "t.ini:2: [plan] step: 'swim' is not forward, turn or out_and_back"},
+    {"[plan]\nstep = forward\n", "t.ini:2: [plan] step: 'forward' is not a primitive (forward, turn or out_and_back) and its argument"},
+    /* one rule for every number a user writes: no hex in a step either */
+    {"[plan]\nstep = forward 0x10\n", "t.ini:2: [plan] step: 'forward 0x10': forward takes N (cycles, 1..100000)"},
+    {"[plan]\nstep = turn 0x5a\n", "t.ini:2: [plan] step: 'turn 0x5a': turn takes DEG"},
+    {"[plan]\nstep = forward 2.5\n", "t.ini:2: [plan] step: 'forward 2.5': forward takes N"},
+    {"[plan]\nstep = out_and_back 0\n", "t.ini:2: [plan] step: 'out_and_back 0': out_and_back takes N"},
     {"[plan]\nstep = forward 2\n[waypoints]\nwp = 0 1\n", "t.ini:2: [plan] step: give [waypoints] or [plan], not both"},
     {"[plan]\ntolerance_deg = 0\n", "t.ini:2: [plan] tolerance_deg: 0 is out of range"},
 };
@@ -350,6 +356,40 @@ static void number_parsing_is_strict(void **state)
     assert_false(swim_parse_double("1e400", &v));
 }
 
+/* The one name-table helper, on a table of structs and on a
+ * NULL-terminated table of pointers to them. */
+typedef struct {
+    const char *name;
+    int value;
+} named_int;
+static const named_int named[] = {{"one", 1}, {"two", 2}, {"three", 3}};
+static const named_int *const named_ptrs[] = {&named[2], &named[0], NULL};
+
+static void name_tables_find_list_and_parse(void **state)
+{
+    (void)state;
+    const swim_names a = SWIM_NAMES(named), b = SWIM_NAMES_OF_POINTERS(named_ptrs);
+    assert_int_equal(a.count, 3);
+    assert_int_equal(b.count, 2);
+    const named_int *e = swim_names_find(&a, "two");
+    assert_ptr_equal(e, &named[1]);
+    assert_int_equal(swim_names_index(&a, "three"), 2);
+    assert_int_equal(swim_names_index(&a, "Two"), -1); /* exact, case included */
+    assert_ptr_equal(swim_names_find(&b, "one"), &named[0]);
+    assert_int_equal(swim_names_index(&b, "one"), 1);
+    assert_null(swim_names_find(&b, "two")); /* in the array, not in the table */
+    assert_int_equal(swim_names_index_of(&b, &named[2]), 0);
+    assert_int_equal(swim_names_index_of(&b, &named[1]), -1);
+    char buf[64], why[100];
+    swim_names_list(&a, buf, sizeof buf);
+    assert_string_equal(buf, "one, two or three");
+    swim_names_list(&b, buf, sizeof buf);
+    assert_string_equal(buf, "three or one");
+    assert_null(swim_names_parse(&b, "four", why, sizeof why));
+    assert_string_equal(why, "'four' is not three or one");
+    assert_ptr_equal(swim_names_parse(&a, "one", why, sizeof why), &named[0]);
+}
+
 int main(void)
 {
     const struct CMUnitTest tests[] = {
@@ -362,6 +402,7 @@ int main(void)
         cmocka_unit_test(paths_and_places),
         cmocka_unit_test(closed_loop_sections),
         cmocka_unit_test(number_parsing_is_strict),
+        cmocka_unit_test(name_tables_find_list_and_parse),
     };
     return cmocka_run_group_tests(tests, NULL, NULL);
 }
