@@ -1,6 +1,5 @@
 /* swim: the swimctl command line, git style (swim COMMAND ...). */
 #include <errno.h>
-#include <gsl/gsl_errno.h>
 #include <stdio.h>
 #include <string.h>
 
@@ -51,9 +50,6 @@ static int finish(int rc)
 
 int main(int argc, char **argv)
 {
-    /* GSL's default handler aborts (on a failed allocation); the library
-     * reports statuses, and this program turns them into messages. */
-    gsl_set_error_handler_off();
     swim_outfile_guard();
     if (argc < 2) {
         usage(stderr);

@@ -10,6 +10,7 @@
 #include <string.h>
 
 #include "swim_fit_problem.h"
+#include "swim_gsl.h"
 #include "swim_rng.h"
 
 void swim_fit_settings_default(swim_fit_settings *s)
@@ -240,10 +241,9 @@ static double best_of_starts(solve_ctx *c, buffers *b, const double *u0, double 
     return best_chi2;
 }
 
-swim_status swim_fit_run(const swim_robot *robot, double amplitude, const swim_fit_settings *set,
-                         const swim_fit_experiment *exp, int n_exp,
-                         swim_fit_progress progress, void *user, swim_fit_result *res,
-                         char *msg, size_t msg_size)
+static swim_status fit_run(const swim_robot *robot, double amplitude, const swim_fit_settings *set,
+                           const swim_fit_experiment *exp, int n_exp, swim_fit_progress progress,
+                           void *user, swim_fit_result *res, char *msg, size_t msg_size)
 {
     memset(res, 0, sizeof *res);
     swim_fit_problem p;
@@ -292,5 +292,18 @@ swim_status swim_fit_run(const swim_robot *robot, double amplitude, const swim_f
     res->failed_simulations = p.failed;
     free_buffers(&b);
     swim_fit_problem_free(&p);
+    return st;
+}
+
+/* The whole fit (its threads included) runs with GSL's handler off. */
+swim_status swim_fit_run(const swim_robot *robot, double amplitude, const swim_fit_settings *set,
+                         const swim_fit_experiment *exp, int n_exp,
+                         swim_fit_progress progress, void *user, swim_fit_result *res,
+                         char *msg, size_t msg_size)
+{
+    swim_gsl_enter();
+    swim_status st = fit_run(robot, amplitude, set, exp, n_exp, progress, user, res, msg,
+                             msg_size);
+    swim_gsl_leave();
     return st;
 }

@@ -3,6 +3,8 @@
  * O(h^7), four more evaluations paid only by steps asked for it). */
 #include <gsl/gsl_errno.h>
 #include <gsl/gsl_odeiv2.h>
+
+#include "swim_gsl.h"
 #include <math.h>
 #include <stdlib.h>
 #include <threads.h>
@@ -23,14 +25,16 @@ typedef struct {
 
 static const double safety = 0.9, fac_min = 1.0 / 3, fac_max = 6.0;
 
-/* GSL's stepper raises an error (its handler: abort, unless the program
- * turned it off) only when it cannot allocate; stepping returns statuses. */
+/* GSL's stepper raises an error only when it cannot allocate (stepping
+ * returns statuses): the allocation runs with GSL's handler off. */
 static swim_status rk8pd_alloc(swim_ode *ode)
 {
     rk8pd_state *rs = calloc(1, sizeof *rs);
     if (!rs)
         return SWIM_ERR_NOMEM;
+    swim_gsl_enter();
     rs->engine = gsl_odeiv2_step_alloc(gsl_odeiv2_step_rk8pd, (size_t)ode->n);
+    swim_gsl_leave();
     if (!rs->engine) {
         free(rs);
         return SWIM_ERR_NOMEM;

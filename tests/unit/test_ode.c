@@ -4,6 +4,10 @@
  * event, and clear failures. */
 #include "support.h"
 
+#include <gsl/gsl_errno.h>
+#include <gsl/gsl_vector.h>
+
+#include "swim_gsl.h"
 #include "swim_ode.h"
 
 static const swim_ode_type *methods[2];
@@ -226,6 +230,46 @@ static void reset_replays_a_fresh_run(void **state)
     }
 }
 
+/* GSL's handler is the caller's outside the library's calls and off
+ * inside them, nested or not: GSL's errors come back as statuses there. */
+static int handler_calls;
+
+static void counting_handler(const char *reason, const char *file, int line, int gsl_errno)
+{
+    (void)reason;
+    (void)file;
+    (void)line;
+    (void)gsl_errno;
+    handler_calls++;
+}
+
+/* An error GSL reports to its handler: a vector of stride 0. */
+static gsl_vector *bad_vector(gsl_block *b)
+{
+    return gsl_vector_alloc_from_block(b, 0, 1, 0);
+}
+
+static void gsl_handler_is_the_callers(void **state)
+{
+    (void)state;
+    gsl_block *b = gsl_block_alloc(2);
+    gsl_error_handler_t *before = gsl_set_error_handler(counting_handler);
+    handler_calls = 0;
+    swim_gsl_enter();
+    swim_gsl_enter();
+    assert_null(bad_vector(b));
+    swim_gsl_leave();
+    assert_null(bad_vector(b)); /* still inside the outer call */
+    assert_int_equal(handler_calls, 0);
+    swim_gsl_leave();
+    assert_ptr_equal(gsl_set_error_handler(counting_handler), counting_handler);
+    assert_null(bad_vector(b));
+    assert_int_equal(handler_calls, 1);
+    swim_gsl_leave(); /* an unmatched leave changes nothing */
+    assert_ptr_equal(gsl_set_error_handler(before), counting_handler);
+    gsl_block_free(b);
+}
+
 int main(void)
 {
     const struct CMUnitTest tests[] = {
@@ -237,6 +281,7 @@ int main(void)
         cmocka_unit_test(nonfinite_derivative_fails),
         cmocka_unit_test(methods_have_names),
         cmocka_unit_test(reset_replays_a_fresh_run),
+        cmocka_unit_test(gsl_handler_is_the_callers),
     };
     methods[0] = swim_ode_dopri5;
     methods[1] = swim_ode_rk8pd;
