@@ -396,15 +396,3 @@ swim_status swim_map_load_exact(const char *path, const swim_robot *robot, const
     return st;
 }
 
-swim_status swim_map_load(const char *path, const swim_robot *robot, const swim_servo *servo,
-                          swim_map *map, swim_error *err)
-{
-    char *text;
-    size_t size;
-    swim_status st = swim_read_file(path, &text, &size, err);
-    if (st != SWIM_OK)
-        return st;
-    st = swim_map_parse(path, text, size, robot, servo, map, err);
-    free(text);
-    return st;
-}

@@ -75,3 +75,19 @@ int swim_parse_int(const char *s, long min, long max, long *out)
     *out = v;
     return 1;
 }
+
+int swim_parse_hex64(const char *s, uint64_t *out)
+{
+    uint64_t v = 0;
+    for (int i = 0; i < 16; i++) {
+        int c = (unsigned char)s[i], d = isdigit(c) ? c - '0'
+                                          : c >= 'a' && c <= 'f' ? c - 'a' + 10
+                                          : c >= 'A' && c <= 'F' ? c - 'A' + 10
+                                                                   : -1;
+        if (d < 0)
+            return 0;
+        v = v << 4 | (uint64_t)d;
+    }
+    *out = v;
+    return 1;
+}

@@ -5,7 +5,12 @@
 #ifndef SWIM_NUMBER_H
 #define SWIM_NUMBER_H
 
+#include <stdint.h>
+
 int swim_parse_double(const char *s, double *out);
 int swim_parse_int(const char *s, long min, long max, long *out);
+/* Exactly 16 hexadecimal digits at s (a checksum a file carries; what
+ * follows is the caller's to check); 1 and *out, or 0. */
+int swim_parse_hex64(const char *s, uint64_t *out);
 
 #endif

@@ -353,9 +353,9 @@ static swim_status load_header(const char *name, const char *text, const swim_ro
         return swim_error_at(err, name, 0, "no single whole SWIM_TABLE_N, SWIM_TABLE_M or no "
                              "SWIM_TABLE_CHECKSUM");
     int n = (int)nl, m = (int)ml;
-    char *hex_end;
-    unsigned long long want = strtoull(cp + strlen("#define SWIM_TABLE_CHECKSUM 0x"), &hex_end, 16);
-    if (strncmp(hex_end, "ULL", 3) != 0)
+    const char *hex = cp + strlen("#define SWIM_TABLE_CHECKSUM 0x");
+    uint64_t want;
+    if (!swim_parse_hex64(hex, &want) || strncmp(hex + 16, "ULL", 3) != 0)
         return swim_error_at(err, name, 0, "SWIM_TABLE_CHECKSUM is malformed");
     if (!swim_table_shape_ok(n, m))
         return swim_error_at(err, name, 0, "SWIM_TABLE_N x SWIM_TABLE_M = %d x %d is no table", n, m);
@@ -390,15 +390,3 @@ swim_status swim_table_parse(const char *name, const char *text, size_t size,
     return load_csv(name, text, size, robot, servo, out, err);
 }
 
-swim_status swim_table_load(const char *path, const swim_robot *robot, const swim_servo *servo,
-                            swim_table_values *out, swim_error *err)
-{
-    char *text;
-    size_t size;
-    swim_status st = swim_read_file(path, &text, &size, err);
-    if (st != SWIM_OK)
-        return st;
-    st = swim_table_parse(path, text, size, robot, servo, out, err);
-    free(text);
-    return st;
-}
