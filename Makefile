@@ -29,8 +29,9 @@ INC_ctrl     := -Ibase -Imodel -Ictrl -Ictrl/internal -Ifirmware
 INC_io       := -Ibase -Imodel -Ictrl -Iplanner -Ifit -Iio -Ifirmware
 INC_fit      := -Ibase -Imodel -Ifit -Ifit/internal
 INC_firmware := -Ifirmware
-INC_sitl     := -Ibase -Imodel -Ictrl -Isitl -Ifirmware
-INC_ALL      := -Ibase -Imodel -Ictrl -Iplanner -Ifit -Iio -Isitl -Icli -Ifirmware
+INC_sitl     := -Ibase -Imodel -Ictrl -Isitl -Isitl/internal -Ifirmware
+INC_run      := -Ibase -Imodel -Ictrl -Iplanner -Ifit -Iio -Isitl -Irun -Ifirmware
+INC_ALL      := -Ibase -Imodel -Ictrl -Iplanner -Ifit -Iio -Isitl -Irun -Icli -Ifirmware
 INC_cli      := $(INC_ALL)
 INC_tests    := $(INC_ALL) -Imodel/internal -Ictrl/internal -Iplanner/internal -Ifit/internal
 INC_bench    := $(INC_ALL) -Ibench -Ifit/internal
@@ -42,6 +43,7 @@ MODEL_SRC := $(wildcard model/*.c)
 IO_SRC    := $(wildcard io/*.c)
 CLI_SRC   := $(wildcard cli/*.c)
 SITL_SRC  := $(wildcard sitl/*.c)
+RUN_SRC   := $(wildcard run/*.c)
 FIT_SRC   := $(wildcard fit/*.c)
 TEST_SRC  := $(wildcard tests/unit/test_*.c)
 TEST_SUPPORT := $(wildcard tests/unit/support_*.c)
@@ -117,7 +119,7 @@ CTRL_SRC  := $(wildcard ctrl/*.c)
 PLANNER_SRC := $(wildcard planner/*.c)
 FIRMWARE_SRC := firmware/swim_fw.c firmware/swim_fw_sine.c firmware/swim_link.c
 LIB_SRC := $(BASE_SRC) $(MODEL_SRC) $(CTRL_SRC) $(PLANNER_SRC) $(FIT_SRC) $(FIRMWARE_SRC) $(IO_SRC) $(SITL_SRC) \
-           $(filter-out cli/swim.c,$(CLI_SRC))
+           $(RUN_SRC) $(filter-out cli/swim.c,$(CLI_SRC))
 
 $(V_plain)/libswim.a: $(call objs,$(V_plain),$(LIB_SRC))
 	@rm -f $@
@@ -310,7 +312,7 @@ FUZZ_CC := clang
 FUZZ_FLAGS := -std=c11 -D_DEFAULT_SOURCE -g -O1 -fopenmp -fsanitize=fuzzer-no-link,address,undefined
 V_fuzz := build/fuzz
 FUZZ_LIB_SRC := $(BASE_SRC) $(MODEL_SRC) $(IO_SRC) $(CTRL_SRC) $(PLANNER_SRC) $(FIT_SRC) $(FIRMWARE_SRC) \
-                cli/campaign.c cli/campaign_file.c
+                run/swim_campaign.c run/swim_campaign_file.c
 $(V_fuzz)/%.o: %.c | build/deps.stamp
 	@mkdir -p $(dir $@)
 	@$(if $(V),true,echo "  CC fuzz $<")

@@ -11,7 +11,7 @@
 #include <string.h>
 #include <time.h>
 
-#include "course.h"
+#include "swim_course.h"
 #include "swim_loop.h"
 #include "swim_rng.h"
 
@@ -96,7 +96,8 @@ static void run(nlopt_algorithm alg, int horizon, int estimate, int with_gap, ro
     swim_estimator_settings_default(&es);
     es.enabled = estimate;
     swim_mpc *m;
-    if (swim_mpc_new(&map, &table, &set, &es, &m) != SWIM_OK) {
+    char why[300];
+    if (swim_mpc_new(&map, &table, &set, &es, &m, why, sizeof why) != SWIM_OK) {
         fprintf(stderr, "bench_mpc: %s refused\n", nlopt_algorithm_to_string(alg));
         exit(1);
     }

@@ -6,7 +6,9 @@
 #include <stdarg.h>
 #include <stdio.h>
 #include <string.h>
-#include <sys/stat.h>
+#include <unistd.h>
+
+#include "swim_map_cache.h"
 
 int swim_cli_error(const char *cmd, int code, const char *fmt, ...)
 {
@@ -38,6 +40,26 @@ int swim_cli_load(const char *cmd, const swim_cli_input *in, swim_scenario *sc)
     return SWIM_EXIT_OK;
 }
 
+static void say_note(void *user, const char *text)
+{
+    fprintf(stderr, "swim %s: %s\n", (const char *)user, text);
+}
+
+int swim_cli_obtain_map(const char *cmd, const swim_scenario *sc, const char *map_path,
+                        swim_map *map)
+{
+    swim_map_cache_hooks hooks = {say_note, isatty(2) ? swim_cli_progress : NULL, (void *)cmd};
+    swim_error err;
+    swim_status st = swim_map_obtain(sc, map_path, &hooks, map, &err);
+    if (st == SWIM_OK)
+        return SWIM_EXIT_OK;
+    if (st == SWIM_ERR_INVALID)
+        return swim_cli_error(cmd, SWIM_EXIT_USAGE, "%s", err.msg);
+    if (st == SWIM_ERR_STEP_UNDERFLOW || st == SWIM_ERR_NONFINITE || st == SWIM_ERR_CHATTER)
+        return swim_cli_run_failed(cmd, st, 0);
+    return swim_cli_error(cmd, SWIM_EXIT_RUN, "%s", err.msg);
+}
+
 int swim_cli_run_failed(const char *cmd, swim_status st, double t)
 {
     return swim_cli_error(cmd, SWIM_EXIT_RUN, "integration failed at t = %.6g s: %s",
@@ -59,7 +81,7 @@ int swim_cli_open_outputs(const char *cmd, const char *dir, const char *const *n
 {
     if (!*dir)
         return swim_cli_error(cmd, SWIM_EXIT_USAGE, "-d needs a folder name");
-    if (swim_cli_make_dirs(dir) != 0)
+    if (swim_make_dirs(dir) != 0)
         return swim_cli_error(cmd, SWIM_EXIT_USAGE, "%s: cannot make the folder: %s", dir,
                               strerror(errno));
     for (int i = 0; i < n; i++) {
@@ -82,31 +104,46 @@ void swim_cli_abort_outputs(swim_outfile *out, int n)
         swim_outfile_abort(&out[i]);
 }
 
-int swim_cli_make_dirs(const char *path)
-{
-    char buf[1024];
-    if (snprintf(buf, sizeof buf, "%s", path) >= (int)sizeof buf)
-        return -1;
-    for (char *p = buf + 1; *p; p++)
-        if (*p == '/') {
-            *p = '\0';
-            if (mkdir(buf, 0755) != 0 && errno != EEXIST)
-                return -1;
-            *p = '/';
-        }
-    return mkdir(buf, 0755) != 0 && errno != EEXIST ? -1 : 0;
-}
-
 int swim_cli_bad_option(const char *cmd, char **argv, int next)
 {
     return swim_cli_error(cmd, SWIM_EXIT_USAGE, "bad option '%s' (see swim %s --help)",
                           argv[next - 1], cmd);
 }
 
-void swim_cli_getopt_start(void)
+/* The text option opt of the list, or NULL. */
+static const swim_cli_text *text_option(const swim_cli_text *texts, int opt)
 {
-    opterr = 0;
+    for (; texts && texts->opt; texts++)
+        if (texts->opt == opt)
+            return texts;
+    return NULL;
+}
+
+int swim_cli_parse(const char *cmd, int argc, char **argv, const char *shortopts,
+                   const struct option *longopts, const char *help, const swim_cli_text *texts,
+                   swim_cli_option_fn own, void *user, swim_cli_input *in)
+{
+    int c;
+    opterr = 0; /* errors are ours to print */
     optind = 1;
+    while ((c = getopt_long(argc, argv, shortopts, longopts, NULL)) != -1) {
+        int rc = SWIM_EXIT_OK;
+        const swim_cli_text *t = text_option(texts, c);
+        if (t)
+            *t->value = optarg;
+        else if (c == 's' && in)
+            rc = swim_cli_add_override(cmd, in, optarg) ? SWIM_EXIT_OK : SWIM_EXIT_USAGE;
+        else if (c == 'h') {
+            fputs(help, stdout);
+            return -1;
+        } else if (c == '?' || c == ':' || !own)
+            return swim_cli_bad_option(cmd, argv, optind);
+        else
+            rc = own(user, c, optarg);
+        if (rc != SWIM_EXIT_OK)
+            return rc;
+    }
+    return in ? swim_cli_take_scenario(cmd, argc, argv, in) : SWIM_EXIT_OK;
 }
 
 int swim_cli_take_scenario(const char *cmd, int argc, char **argv, swim_cli_input *in)

@@ -21,8 +21,28 @@ typedef struct {
 int swim_cli_error(const char *cmd, int code, const char *fmt, ...)
     __attribute__((format(printf, 3, 4)));
 
-/* Resets getopt for a command's own options (errors are ours to print). */
-void swim_cli_getopt_start(void);
+struct option;
+
+/* One of a command's own options: stores what it means in user, or prints
+ * the error line and returns an exit code. */
+typedef int (*swim_cli_option_fn)(void *user, int opt, const char *arg);
+
+/* An option whose argument is kept as it is (a path); a list of them ends
+ * with opt 0. */
+typedef struct {
+    int opt;
+    const char **value;
+} swim_cli_text;
+
+/* A command's options with getopt_long (longopts: the command's table):
+ * -s/--set into in's overrides, -h/--help prints help and returns -1, an
+ * unknown option is refused (exit 2), those in texts keep their argument,
+ * the command's others go to own (may be NULL); then, when in is given,
+ * the one SCENARIO argument into it. SWIM_EXIT_OK, -1 after --help, or an
+ * exit code. */
+int swim_cli_parse(const char *cmd, int argc, char **argv, const char *shortopts,
+                   const struct option *longopts, const char *help, const swim_cli_text *texts,
+                   swim_cli_option_fn own, void *user, swim_cli_input *in);
 
 /* The one SCENARIO argument left after the options; prints the error and
  * returns SWIM_EXIT_USAGE when there is not exactly one. */
@@ -46,11 +66,15 @@ int swim_cli_open_outputs(const char *cmd, const char *dir, const char *const *n
                           swim_outfile *out);
 void swim_cli_abort_outputs(swim_outfile *out, int n);
 
-/* mkdir -p; 0 on success. */
-int swim_cli_make_dirs(const char *path);
 
 /* "-s" and the error for an unknown option, shared by every command. */
 int swim_cli_bad_option(const char *cmd, char **argv, int next);
+
+/* The map of the scenario (swim_map_obtain: given, cached, or identified),
+ * its notes and progress on stderr; prints the error line and returns an
+ * exit code. */
+int swim_cli_obtain_map(const char *cmd, const swim_scenario *sc, const char *map_path,
+                        swim_map *map);
 
 /* Human-readable integration failure with the time it happened. */
 int swim_cli_run_failed(const char *cmd, swim_status st, double t);

@@ -7,12 +7,12 @@
 #include <string.h>
 #include <unistd.h>
 
-#include "campaign.h"
-#include "campaign_file.h"
+#include "swim_campaign.h"
+#include "swim_campaign_file.h"
 #include "cli_common.h"
-#include "course.h"
-#include "map_cache.h"
-#include "run_setup.h"
+#include "swim_course.h"
+#include "swim_map_cache.h"
+#include "swim_run_setup.h"
 #include "swim_checked.h"
 #include "swim_map_io.h"
 #include "swim_table_gen.h"
@@ -43,84 +43,6 @@ static const char *const help =
     "variant is there once.\n";
 
 typedef struct {
-    const swim_scenario *sc;
-    const swim_map *map;
-    const swim_turn_table *turns;
-    const swim_table_values *table;
-} shared;
-
-/* The loop of variant v: the scenario's, with the variant's plant, current
- * and sensor, no samples and no time budget for the MPC. */
-static void variant_loop(const shared *sh, const swim_variant *v, double nominal,
-                         swim_loop_config *cfg, swim_ctrl_config *cc)
-{
-    swim_cli_loop_config(sh->sc, cfg);
-    cfg->plant.lift_coeff *= v->lift_scale;
-    cfg->plant.drag_coeff *= v->drag_scale;
-    cfg->plant.inertia_total *= v->inertia_scale;
-    cfg->plant.flap_open_time = v->flap_open_time;
-    cfg->sim.sample_dt = 0;
-    cfg->sim.current_x = v->current_x;
-    cfg->sim.current_y = v->current_y;
-    cfg->set.heading_noise = v->heading_noise;
-    cfg->set.heading_bias = 0;
-    cfg->set.seed = (long)v->seed;
-    cfg->set.max_time = 3 * nominal + 60;
-    cfg->set.hold_cycles = 0;
-    swim_cli_ctrl_config(sh->sc, sh->map, sh->turns, sh->table, cc);
-    cc->mpc.max_time = 0; /* reproducible: the evaluations bound it */
-    cc->schedule = NULL;  /* open: the cruise gait */
-}
-
-/* Swims variant v with every kind; rows[k] for kind k. */
-static swim_status run_variant(const shared *sh, const swim_variant *v, swim_campaign_row *rows)
-{
-    const swim_scenario *sc = sh->sc;
-    for (int k = 0; k < SWIM_CAMPAIGN_KINDS; k++) {
-        swim_route route;
-        swim_point start = {sc->initial.x, sc->initial.y};
-        swim_route_init(&route, &sc->route, start, v->wp, v->n_wp);
-        swim_course course = {swim_course_from_route, &route, swim_course_peek_route};
-        double nominal = swim_route_length(&route) / sh->turns->top_speed;
-        swim_loop_config cfg;
-        swim_ctrl_config cc;
-        variant_loop(sh, v, nominal, &cfg, &cc);
-        double speed, lower;
-        swim_status sb = swim_steady_speed_bound(&cfg.plant, &sc->servo, &sc->steady, &speed);
-        if (sb != SWIM_OK)
-            return sb;
-        lower = swim_route_min_length(&route) / (speed + hypot(v->current_x, v->current_y));
-        swim_controller *ctrl;
-        char why[200];
-        swim_status st = swim_controller_new(swim_campaign_kind(k),
-                                             &cc, &ctrl, why, sizeof why);
-        if (st != SWIM_OK)
-            return st;
-        swim_loop_result r;
-        st = swim_loop_run(&cfg, ctrl, &course, &r);
-        swim_controller_free(ctrl);
-        if (st == SWIM_ERR_NOMEM)
-            return st;
-        if (st != SWIM_OK)
-            r.completed = 0; /* the plant failed: a failed variant, not a failed campaign */
-        swim_campaign_row *row = &rows[k];
-        row->variant = v->index;
-        row->kind = k;
-        row->seed = v->seed;
-        row->completed = r.completed && st == SWIM_OK;
-        row->stop = st == SWIM_OK ? r.stop : SWIM_STOP_FAILED;
-        row->waypoints_reached = swim_route_reached(&route);
-        row->waypoints_total = v->n_wp;
-        row->heading_error_rms_deg = r.heading_rms * 180 / M_PI;
-        row->crosstrack_rms_m = r.cross_rms;
-        row->time_s = r.time;
-        row->nominal_time_s = nominal;
-        row->lower_bound_time_s = lower;
-    }
-    return SWIM_OK;
-}
-
-typedef struct {
     swim_cli_input in;
     const char *out, *map_path;
     long n, seed, shard_k, shard_m;
@@ -137,6 +59,26 @@ static int parse_shard(const char *cmd, const char *text, campaign_args *a)
     return SWIM_EXIT_OK;
 }
 
+static int campaign_option(void *user, int opt, const char *arg)
+{
+    campaign_args *a = user;
+    const char *cmd = "campaign";
+    switch (opt) {
+    case 'q': a->quiet = 1; break;
+    case 'n':
+        if (!swim_parse_int(arg, 1, 1000000, &a->n))
+            return swim_cli_error(cmd, SWIM_EXIT_USAGE, "-n needs a whole number in 1..1000000");
+        break;
+    case 'r':
+        if (!swim_parse_int(arg, 0, 2147483647L, &a->seed))
+            return swim_cli_error(cmd, SWIM_EXIT_USAGE, "--seed needs a whole number >= 0");
+        break;
+    default: /* 'k' */
+        return parse_shard(cmd, arg, a);
+    }
+    return SWIM_EXIT_OK;
+}
+
 /* -1 after --help. */
 static int parse_options(const char *cmd, int argc, char **argv, campaign_args *a)
 {
@@ -146,43 +88,18 @@ static int parse_options(const char *cmd, int argc, char **argv, campaign_args *
         {"map", required_argument, 0, 'm'},   {"help", no_argument, 0, 'h'},
         {"quiet", no_argument, 0, 'q'},       {0, 0, 0, 0},
     };
-    int c;
-    swim_cli_getopt_start();
-    while ((c = getopt_long(argc, argv, "s:o:n:qh", opts, NULL)) != -1) {
-        switch (c) {
-        case 's':
-            if (!swim_cli_add_override(cmd, &a->in, optarg))
-                return SWIM_EXIT_USAGE;
-            break;
-        case 'o': a->out = optarg; break;
-        case 'm': a->map_path = optarg; break;
-        case 'q': a->quiet = 1; break;
-        case 'n':
-            if (!swim_parse_int(optarg, 1, 1000000, &a->n))
-                return swim_cli_error(cmd, SWIM_EXIT_USAGE, "-n needs a whole number in 1..1000000");
-            break;
-        case 'r':
-            if (!swim_parse_int(optarg, 0, 2147483647L, &a->seed))
-                return swim_cli_error(cmd, SWIM_EXIT_USAGE, "--seed needs a whole number >= 0");
-            break;
-        case 'k':
-            if (parse_shard(cmd, optarg, a) != SWIM_EXIT_OK)
-                return SWIM_EXIT_USAGE;
-            break;
-        case 'h': fputs(help, stdout); return -1;
-        default:
-            return swim_cli_bad_option(cmd, argv, optind);
-        }
-    }
-    if (swim_cli_take_scenario(cmd, argc, argv, &a->in) != SWIM_EXIT_OK)
-        return SWIM_EXIT_USAGE;
+    const swim_cli_text texts[] = {{'o', &a->out}, {'m', &a->map_path}, {0, NULL}};
+    int rc = swim_cli_parse(cmd, argc, argv, "s:o:n:qh", opts, help, texts, campaign_option, a,
+                            &a->in);
+    if (rc != SWIM_EXIT_OK)
+        return rc;
     if (a->n < 1 || !a->out)
         return swim_cli_error(cmd, SWIM_EXIT_USAGE, "-n N and -o campaign.csv are required");
     return SWIM_EXIT_OK;
 }
 
 /* The variants of this shard, in parallel; rows[j * kinds + k]. */
-static int run_variants(const char *cmd, const campaign_args *a, const shared *sh, long mine,
+static int run_variants(const char *cmd, const campaign_args *a, const swim_campaign_parts *sh, long mine,
                         swim_campaign_row *rows)
 {
     swim_point start = {sh->sc->initial.x, sh->sc->initial.y};
@@ -192,7 +109,7 @@ static int run_variants(const char *cmd, const campaign_args *a, const shared *s
         swim_variant v;
         swim_variant_draw((unsigned long)a->seed, (int)(a->shard_k - 1 + j * a->shard_m), start,
                           sh->turns->top_speed, &v);
-        if (run_variant(sh, &v, rows + j * SWIM_CAMPAIGN_KINDS) != SWIM_OK) {
+        if (swim_campaign_swim(sh, &v, rows + j * SWIM_CAMPAIGN_KINDS) != SWIM_OK) {
 #pragma omp atomic
             failed++;
         }
@@ -219,7 +136,7 @@ static int campaign_table(const char *cmd, const swim_scenario *sc, const swim_m
     swim_table *t = malloc(sizeof *t);
     int bad;
     double bad_value, top = sc->servo.max_rate / sc->servo.amplitude;
-    int rc = t && swim_table_generate(map, turns, &sc->mpc, 33, 9, t) == SWIM_OK &&
+    int rc = t && swim_table_generate(map, turns, &swim_scenario_mpc(sc)->mpc, 33, 9, t) == SWIM_OK &&
                      swim_table_quantise(t, SWIM_TABLE_Q15, map->grid.omega_min, top, values, &bad,
                                          &bad_value) == SWIM_OK
                  ? SWIM_EXIT_OK
@@ -269,7 +186,7 @@ static int run_campaign(const char *cmd, const campaign_args *a, const swim_scen
     if (rc == SWIM_EXIT_OK && mine > 0 &&
         !(rows = calloc((size_t)mine * SWIM_CAMPAIGN_KINDS, sizeof *rows)))
         rc = swim_cli_error(cmd, SWIM_EXIT_RUN, "out of memory");
-    shared sh = {sc, &map, &turns, values};
+    swim_campaign_parts sh = {sc, &map, &turns, values};
     if (rc == SWIM_EXIT_OK && mine > 0)
         rc = run_variants(cmd, a, &sh, mine, rows);
     swim_error err;
@@ -361,19 +278,13 @@ static int complete(const char *cmd, swim_campaign_row *rows, long count, long v
 int swim_cmd_campaign_merge(int argc, char **argv)
 {
     const char *cmd = "campaign-merge", *out_path = NULL;
-    int c;
-    swim_cli_getopt_start();
     static const struct option opts[] = {
         {"output", required_argument, 0, 'o'}, {"help", no_argument, 0, 'h'}, {0, 0, 0, 0},
     };
-    while ((c = getopt_long(argc, argv, "o:h", opts, NULL)) != -1) {
-        switch (c) {
-        case 'o': out_path = optarg; break;
-        case 'h': fputs(help, stdout); return SWIM_EXIT_OK;
-        default:
-            return swim_cli_bad_option(cmd, argv, optind);
-        }
-    }
+    const swim_cli_text texts[] = {{'o', &out_path}, {0, NULL}};
+    int rc = swim_cli_parse(cmd, argc, argv, "o:h", opts, help, texts, NULL, NULL, NULL);
+    if (rc != SWIM_EXIT_OK)
+        return rc < 0 ? SWIM_EXIT_OK : rc;
     if (!out_path || optind >= argc)
         return swim_cli_error(cmd, SWIM_EXIT_USAGE, "usage: swim campaign-merge -o OUT.csv SHARD.csv...");
     swim_outfile out;
@@ -384,7 +295,7 @@ int swim_cmd_campaign_merge(int argc, char **argv)
     swim_campaign_row *rows = NULL;
     unsigned char *seen = NULL;
     long count = 0, cap = 0;
-    int rc = SWIM_EXIT_OK;
+    rc = SWIM_EXIT_OK;
     for (int i = optind; i < argc && rc == SWIM_EXIT_OK; i++) {
         if (swim_campaign_file_read(argv[i], &id, &rows, &count, &cap, &err) != SWIM_OK) {
             rc = swim_cli_error(cmd, SWIM_EXIT_USAGE, "%s", err.msg);

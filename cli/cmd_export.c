@@ -6,7 +6,7 @@
 #include <string.h>
 
 #include "cli_common.h"
-#include "map_cache.h"
+#include "swim_map_cache.h"
 #include "swim_map_io.h"
 #include "swim_table_gen.h"
 #include "swim_table_io.h"
@@ -50,6 +50,26 @@ static int parse_type(const char *cmd, const char *text, swim_table_type *type)
     return SWIM_EXIT_OK;
 }
 
+static int export_option(void *user, int opt, const char *arg)
+{
+    export_args *a = user;
+    const char *cmd = "export";
+    switch (opt) {
+    case 't': return parse_type(cmd, arg, &a->type);
+    case 'n':
+        if (!swim_parse_int(arg, 3, SWIM_TABLE_MAX, &a->points))
+            return swim_cli_error(cmd, SWIM_EXIT_USAGE, "--points needs a whole number in 3..%d",
+                                  SWIM_TABLE_MAX);
+        break;
+    default: /* 'a' */
+        if (!swim_parse_int(arg, 1, SWIM_TABLE_MAX, &a->asyms) ||
+            (a->asyms > 1 && ((a->asyms - 1) & (a->asyms - 2)) != 0))
+            return swim_cli_error(cmd, SWIM_EXIT_USAGE, "--asymmetries needs 1 or 2^k + 1 "
+                                  "(3, 5, 9, 17, ...)");
+    }
+    return SWIM_EXIT_OK;
+}
+
 /* -1 after --help. */
 static int parse_options(const char *cmd, int argc, char **argv, export_args *a)
 {
@@ -60,38 +80,11 @@ static int parse_options(const char *cmd, int argc, char **argv, export_args *a)
         {"help", no_argument, 0, 'h'},
         {0, 0, 0, 0},
     };
-    int c;
-    swim_cli_getopt_start();
-    while ((c = getopt_long(argc, argv, "s:o:h", opts, NULL)) != -1) {
-        switch (c) {
-        case 's':
-            if (!swim_cli_add_override(cmd, &a->in, optarg))
-                return SWIM_EXIT_USAGE;
-            break;
-        case 'm': a->map_path = optarg; break;
-        case 'o': a->out = optarg; break;
-        case 't':
-            if (parse_type(cmd, optarg, &a->type) != SWIM_EXIT_OK)
-                return SWIM_EXIT_USAGE;
-            break;
-        case 'n':
-            if (!swim_parse_int(optarg, 3, SWIM_TABLE_MAX, &a->points))
-                return swim_cli_error(cmd, SWIM_EXIT_USAGE, "--points needs a whole number in 3..%d",
-                                      SWIM_TABLE_MAX);
-            break;
-        case 'a':
-            if (!swim_parse_int(optarg, 1, SWIM_TABLE_MAX, &a->asyms) ||
-                (a->asyms > 1 && ((a->asyms - 1) & (a->asyms - 2)) != 0))
-                return swim_cli_error(cmd, SWIM_EXIT_USAGE, "--asymmetries needs 1 or 2^k + 1 "
-                                      "(3, 5, 9, 17, ...)");
-            break;
-        case 'h': fputs(help, stdout); return -1;
-        default:
-            return swim_cli_bad_option(cmd, argv, optind);
-        }
-    }
-    if (swim_cli_take_scenario(cmd, argc, argv, &a->in) != SWIM_EXIT_OK)
-        return SWIM_EXIT_USAGE;
+    const swim_cli_text texts[] = {{'m', &a->map_path}, {'o', &a->out}, {0, NULL}};
+    int rc = swim_cli_parse(cmd, argc, argv, "s:o:h", opts, help, texts, export_option, a,
+                            &a->in);
+    if (rc != SWIM_EXIT_OK)
+        return rc;
     if (a->points * a->asyms > SWIM_TABLE_MAX)
         return swim_cli_error(cmd, SWIM_EXIT_USAGE, "--points x --asymmetries = %ld is more than %d",
                               a->points * a->asyms, SWIM_TABLE_MAX);
@@ -108,7 +101,8 @@ static int make_table(const char *cmd, const export_args *a, const swim_scenario
     swim_turn_table turns;
     if (swim_turn_table_build(&turns, map) != SWIM_OK)
         return swim_cli_error(cmd, SWIM_EXIT_RUN, "the map's inverse could not be built");
-    swim_status st = swim_table_generate(map, &turns, &sc->mpc, (int)a->points, (int)a->asyms, t);
+    swim_status st = swim_table_generate(map, &turns, &swim_scenario_mpc(sc)->mpc, (int)a->points,
+                                         (int)a->asyms, t);
     if (st != SWIM_OK)
         return swim_cli_run_failed(cmd, st, 0);
     int bad;
@@ -142,10 +136,11 @@ static int write_table(const char *cmd, const export_args *a, const swim_scenari
                        swim_outfile *out)
 {
     char desc[300], csv[SWIM_OUTFILE_PATH];
+    const swim_mpc_settings *m = &swim_scenario_mpc(sc)->mpc;
     snprintf(desc, sizeof desc, "mpc %s, horizon %d, weights heading %g cross %g cruise %g "
-             "change %g effort %g time %g", nlopt_algorithm_to_string(sc->mpc.algorithm),
-             sc->mpc.horizon, sc->mpc.w_heading, sc->mpc.w_cross, sc->mpc.w_cruise,
-             sc->mpc.w_change, sc->mpc.w_effort, sc->mpc.w_time);
+             "change %g effort %g time %g", nlopt_algorithm_to_string(m->algorithm),
+             m->horizon, m->w_heading, m->w_cross, m->w_cruise, m->w_change, m->w_effort,
+             m->w_time);
     swim_table_meta meta = {sc->path, a->map_path ? a->map_path : "(the map cache)",
                             swim_map_checksum(map), &sc->robot,
                             sc->servo.amplitude, sc->servo.max_rate, desc};

@@ -152,20 +152,8 @@ static int parse_options(int argc, char **argv, swim_cli_input *in, const char *
         {"help", no_argument, 0, 'h'},
         {0, 0, 0, 0},
     };
-    int c;
-    swim_cli_getopt_start();
-    while ((c = getopt_long(argc, argv, "s:d:h", opts, NULL)) != -1) {
-        switch (c) {
-        case 's':
-            if (!swim_cli_add_override("fit", in, optarg))
-                return SWIM_EXIT_USAGE;
-            break;
-        case 'd': *dir = optarg; break;
-        case 'h': fputs(help, stdout); return -1;
-        default: return swim_cli_bad_option("fit", argv, optind);
-        }
-    }
-    return swim_cli_take_scenario("fit", argc, argv, in);
+    const swim_cli_text texts[] = {{'d', dir}, {0, NULL}};
+    return swim_cli_parse("fit", argc, argv, "s:d:h", opts, help, texts, NULL, NULL, in);
 }
 
 int swim_cmd_fit(int argc, char **argv)

@@ -109,6 +109,29 @@ static int identify_and_write(const char *cmd, const swim_scenario *sc, const ch
     return SWIM_EXIT_OK;
 }
 
+typedef struct {
+    const char *out_path, *map_path;
+    int validate;
+    long cycles, seed;
+} identify_args;
+
+static int identify_option(void *user, int opt, const char *arg)
+{
+    identify_args *a = user;
+    const char *cmd = "identify";
+    switch (opt) {
+    case 'v': a->validate = 1; break;
+    case 'c':
+        if (!swim_parse_int(arg, 3, 1000000, &a->cycles))
+            return swim_cli_error(cmd, SWIM_EXIT_USAGE, "--cycles needs a whole number in 3..1000000");
+        break;
+    default: /* 'r' */
+        if (!swim_parse_int(arg, 0, 2147483647L, &a->seed))
+            return swim_cli_error(cmd, SWIM_EXIT_USAGE, "--seed needs a whole number >= 0");
+    }
+    return SWIM_EXIT_OK;
+}
+
 int swim_cmd_identify(int argc, char **argv)
 {
     static const struct option opts[] = {
@@ -119,59 +142,32 @@ int swim_cmd_identify(int argc, char **argv)
     };
     const char *cmd = "identify";
     swim_cli_input in = {0};
-    const char *out_path = NULL, *map_path = NULL;
-    int do_validate = 0;
-    long cycles = 300, seed = 1;
-    int c;
-    swim_cli_getopt_start();
-    while ((c = getopt_long(argc, argv, "s:o:h", opts, NULL)) != -1) {
-        switch (c) {
-        case 's':
-            if (!swim_cli_add_override(cmd, &in, optarg))
-                return SWIM_EXIT_USAGE;
-            break;
-        case 'o': out_path = optarg; break;
-        case 'm': map_path = optarg; break;
-        case 'v': do_validate = 1; break;
-        case 'c':
-            if (!swim_parse_int(optarg, 3, 1000000, &cycles))
-                return swim_cli_error(cmd, SWIM_EXIT_USAGE, "--cycles needs a whole number in 3..1000000");
-            break;
-        case 'r':
-            if (!swim_parse_int(optarg, 0, 2147483647L, &seed))
-                return swim_cli_error(cmd, SWIM_EXIT_USAGE, "--seed needs a whole number >= 0");
-            break;
-        case 'h': fputs(help, stdout); return SWIM_EXIT_OK;
-        default:
-            return swim_cli_bad_option(cmd, argv, optind);
-        }
-    }
-    if (swim_cli_take_scenario(cmd, argc, argv, &in) != SWIM_EXIT_OK)
-        return SWIM_EXIT_USAGE;
-    if (!out_path && !map_path)
+    identify_args a = {NULL, NULL, 0, 300, 1};
+    const swim_cli_text texts[] = {{'o', &a.out_path}, {'m', &a.map_path}, {0, NULL}};
+    int rc = swim_cli_parse(cmd, argc, argv, "s:o:h", opts, help, texts, identify_option, &a, &in);
+    if (rc != SWIM_EXIT_OK)
+        return rc < 0 ? SWIM_EXIT_OK : rc;
+    if (!a.out_path && !a.map_path)
         return swim_cli_error(cmd, SWIM_EXIT_USAGE, "-o map.csv is required");
-    if (map_path && (out_path || !do_validate))
+    if (a.map_path && (a.out_path || !a.validate))
         return swim_cli_error(cmd, SWIM_EXIT_USAGE, "--map is for --validate, without -o");
     swim_scenario sc;
-    int rc = swim_cli_load(cmd, &in, &sc);
-    if (rc != SWIM_EXIT_OK)
+    if ((rc = swim_cli_load(cmd, &in, &sc)) != SWIM_EXIT_OK)
         return rc;
-
     swim_map map;
     swim_error err;
-    if (map_path) {
-        swim_status st = swim_map_load(map_path, &sc.robot, &sc.servo, &map, &err);
+    if (a.map_path) {
+        swim_status st = swim_map_load(a.map_path, &sc.robot, &sc.servo, &map, &err);
         if (st != SWIM_OK)
             return swim_cli_error(cmd, SWIM_EXIT_USAGE, "%s", err.msg);
-        rc = validate(cmd, &map, &sc, (int)cycles, (unsigned long)seed);
+        rc = validate(cmd, &map, &sc, (int)a.cycles, (unsigned long)a.seed);
         swim_map_free(&map);
         return rc;
     }
-    if ((rc = identify_and_write(cmd, &sc, out_path, &map)) != SWIM_EXIT_OK)
+    if ((rc = identify_and_write(cmd, &sc, a.out_path, &map)) != SWIM_EXIT_OK)
         return rc;
-    rc = SWIM_EXIT_OK;
-    if (do_validate)
-        rc = validate(cmd, &map, &sc, (int)cycles, (unsigned long)seed);
+    if (a.validate)
+        rc = validate(cmd, &map, &sc, (int)a.cycles, (unsigned long)a.seed);
     swim_map_free(&map);
     return rc;
 }

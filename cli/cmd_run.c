@@ -9,12 +9,12 @@
 #include <time.h>
 
 #include "cli_common.h"
-#include "course.h"
-#include "map_cache.h"
-#include "run_setup.h"
+#include "swim_course.h"
+#include "swim_map_cache.h"
+#include "swim_run_setup.h"
 #include "swim_csv.h"
 #include "swim_plot.h"
-#include "swim_sitl.h"
+#include "swim_runner.h"
 #include "swim_summary.h"
 
 static const char *const help =
@@ -107,31 +107,6 @@ static double wall(void)
     return ts.tv_sec + 1e-9 * ts.tv_nsec;
 }
 
-/* What swims the course: the host's controller in the cycle loop, or
- * (ctrl NULL) the board's program in the loop (kind = firmware). */
-typedef struct {
-    swim_controller *ctrl;
-    const swim_scenario *sc;
-    swim_sitl_result board;
-} runner;
-
-static swim_status run_course_with(runner *r, const swim_loop_config *cfg,
-                                   const swim_course *course, swim_loop_result *res)
-{
-    if (r->ctrl)
-        return swim_loop_run(cfg, r->ctrl, course, res);
-    swim_sitl_config sc;
-    swim_sitl_config_default(&sc);
-    sc.elf = r->sc->firmware_path;
-    sc.loop = *cfg;
-    sc.max_rate = r->sc->servo.max_rate;
-    sc.link_corruption = r->sc->link_corruption;
-    sc.reference_interval = 1 / r->sc->reference_hz;
-    swim_status st = swim_sitl_run(&sc, course, &r->board);
-    *res = r->board.loop;
-    return st;
-}
-
 /* The course: the waypoints, or a plan of primitives. */
 typedef struct {
     swim_route route;
@@ -152,20 +127,23 @@ static void course_of(swim_scenario *sc, run_course *rc)
     }
 }
 
+/* What the controller and the plant say of themselves. */
+typedef struct {
+    swim_report controller, plant;
+} run_reports;
+
 /* What summary.json says of the run. */
-static void summarise(const swim_scenario *sc, const run_course *rc, const runner *run,
+static void summarise(const swim_scenario *sc, const run_course *rc, const swim_runner *run,
                       const double times[2], const swim_loop_result *res,
-                      const char *failure, double t_wall, swim_run_summary *sum)
+                      const run_reports *rep, double t_wall, swim_run_summary *sum)
 {
-    const swim_controller *ctrl = run->ctrl;
     int planned = rc->planned;
     *sum = (swim_run_summary){0};
     sum->stop_reason = swim_stop_reason_name(res->stop);
     sum->scenario = sc->path;
-    sum->controller = ctrl ? swim_controller_name(ctrl) : swim_ctrl_firmware.name;
-    sum->algorithm = sc->controller == &swim_ctrl_mpc ? nlopt_algorithm_to_string(sc->mpc.algorithm)
-                                                      : NULL;
-    sum->error = failure[0] ? failure : NULL;
+    sum->controller = sc->kind->name;
+    sum->plant = swim_plant_type_of(run->plant)->name;
+    sum->error = res->failure[0] ? res->failure : NULL;
     sum->heading_error_rms_deg = res->heading_rms * 180 / M_PI;
     sum->heading_error_max_deg = res->heading_max * 180 / M_PI;
     sum->heading_error_rms_settled_deg = res->heading_rms_settled * 180 / M_PI;
@@ -180,28 +158,9 @@ static void summarise(const swim_scenario *sc, const run_course *rc, const runne
     sum->cycles = res->cycles;
     sum->nominal_time_s = times[0];
     sum->lower_bound_time_s = times[1];
-    sum->solve_us_median = res->solve_us_median;
-    sum->solve_us_max = res->solve_us_max;
-    sum->fallbacks = res->fallbacks;
-    sum->rescued = res->stats.rescued;
-    sum->nlopt_results = sc->controller == &swim_ctrl_mpc ? res->stats.results : NULL;
-    sum->estimate = res->stats.estimating ? &res->stats.estimate : NULL;
+    sum->controller_report = run->ctrl ? &rep->controller : NULL;
+    sum->plant_report = &rep->plant;
     sum->wall_s = t_wall;
-    if (!ctrl) {
-        const swim_sitl_result *b = &run->board;
-        sum->firmware = 1;
-        sum->firmware_cycles = b->avr_cycles;
-        sum->firmware_ticks = b->ticks;
-        sum->firmware_pulses = b->pulses;
-        sum->firmware_mean_error_rms = b->mean_error_rms;
-        sum->firmware_max_tick_cycles = b->max_tick_cycles;
-        sum->firmware_tick_budget_cycles = b->tick_cycles;
-        sum->frames_sent = b->frames_sent;
-        sum->frames_received = b->frames_received;
-        sum->frames_rejected = b->frames_rejected;
-        sum->board_frames_rejected = b->board_rejected;
-        sum->wall_s = b->wall_s;
-    }
     struct rusage ru;
     sum->max_rss_kb = getrusage(RUSAGE_SELF, &ru) == 0 ? ru.ru_maxrss : -1;
 }
@@ -223,8 +182,8 @@ static void write_plot(FILE *f, const swim_scenario *sc, const run_sink *sink,
 }
 
 /* Why a run that did not complete stopped, in a few words. */
-static void why_stopped(const swim_loop_result *res, const swim_loop_settings *set, char *buf,
-                        size_t size)
+static void why_stopped(const swim_loop_result *res, const swim_loop_settings *set,
+                        const swim_controller *ctrl, char *buf, size_t size)
 {
     size_t n = (size_t)snprintf(buf, size, "%s", swim_stop_reason_name(res->stop));
     if (res->stop == SWIM_STOP_NO_PROGRESS)
@@ -234,33 +193,34 @@ static void why_stopped(const swim_loop_result *res, const swim_loop_settings *s
     else if (res->stop == SWIM_STOP_MAX_TIME)
         n += (size_t)snprintf(buf + n, n < size ? size - n : 0, ": [run] max_time %g s reached",
                               set->max_time);
-    if (res->stop == SWIM_STOP_NO_PROGRESS && res->stats.estimating && n < size)
+    swim_estimate e;
+    if (res->stop == SWIM_STOP_NO_PROGRESS && ctrl && swim_controller_estimate(ctrl, &e) &&
+        n < size)
         snprintf(buf + n, size - n, " (estimated current %.3f m/s)",
-                 hypot(res->stats.estimate.current_x, res->stats.estimate.current_y));
+                 hypot(e.current_x, e.current_y));
 }
 
 static void say_done(const swim_run_summary *sum, const char *why, int planned, const char *dir)
 {
+    char solve[120] = "";
+    const swim_report *r = sum->controller_report;
+    if (r && swim_report_get(r, "solve_us_median", -1) >= 0)
+        snprintf(solve, sizeof solve, "; solve median %.0f us, %.0f fallbacks",
+                 swim_report_get(r, "solve_us_median", 0), swim_report_get(r, "fallbacks", 0));
     fprintf(stderr,
             "%s: %s, %d/%d %s in %.1f s (nominal %.1f s, lower bound %.1f s), %d cycles; heading "
-            "error RMS %.2f deg (max %.1f), cross-track RMS %.3f m; solve median %.0f us, "
-            "%ld fallbacks; outputs in %s\n",
+            "error RMS %.2f deg (max %.1f), cross-track RMS %.3f m%s; outputs in %s\n",
             sum->scenario, why,
             planned ? sum->plan_steps_done : sum->waypoints_reached,
             planned ? sum->plan_steps_total : sum->waypoints_total,
             planned ? "plan steps" : "waypoints", sum->time_s, sum->nominal_time_s,
             sum->lower_bound_time_s, sum->cycles, sum->heading_error_rms_deg, sum->heading_error_max_deg,
-            sum->crosstrack_rms_m, sum->solve_us_median, sum->fallbacks, dir);
+            sum->crosstrack_rms_m, solve, dir);
 }
 
 enum { OUT_TRAJ, OUT_CYCLES, OUT_SUMMARY, OUT_PLOT, NOUT };
 static const char *const out_names[NOUT] = {"trajectory.csv", "cycles.csv", "summary.json",
                                             "plot.svg"};
-
-static void abort_outputs(swim_outfile *out)
-{
-    swim_cli_abort_outputs(out, NOUT);
-}
 
 static void free_sink(run_sink *sink)
 {
@@ -269,145 +229,137 @@ static void free_sink(run_sink *sink)
         free(sink->col[j]);
 }
 
-/* Swims the course with the controller ready, writes every output (all
- * four committed together, or none) and returns the exit code. */
-static int swim_and_write(const char *cmd, swim_scenario *sc, runner *run,
-                          const swim_turn_table *table, const char *dir, double t_wall)
+/* The summary and the plot, then all four outputs committed together (or
+ * none); the exit code. */
+static int write_and_commit(const char *cmd, const swim_scenario *sc, const run_course *rc,
+                            const swim_runner *run, const double times[2],
+                            const swim_loop_result *res, double t_wall, swim_outfile *out,
+                            run_sink *sink, const char *dir)
+{
+    run_reports rep;
+    swim_report_init(&rep.controller);
+    swim_report_init(&rep.plant);
+    if (run->ctrl)
+        swim_controller_report(run->ctrl, &rep.controller);
+    swim_plant_report(run->plant, &rep.plant);
+    swim_run_summary sum;
+    summarise(sc, rc, run, times, res, &rep, t_wall, &sum);
+    write_plot(out[OUT_PLOT].f, sc, sink, sum.controller);
+    swim_error err;
+    swim_outfile *all[NOUT] = {&out[0], &out[1], &out[2], &out[3]};
+    if (swim_summary_write(out[OUT_SUMMARY].f, out[OUT_SUMMARY].path, &sum, &err) != SWIM_OK ||
+        swim_outfile_commit_all(all, NOUT, &err) != SWIM_OK) {
+        swim_cli_abort_outputs(out, NOUT);
+        return swim_cli_error(cmd, SWIM_EXIT_RUN, "%s (no output changed)", err.msg);
+    }
+    if (res->status != SWIM_OK)
+        return swim_cli_error(cmd, SWIM_EXIT_RUN, "%s (outputs so far in %s)", sum.error, dir);
+    char why[300];
+    why_stopped(res, &sc->run, run->ctrl, why, sizeof why);
+    say_done(&sum, why, rc->planned, dir);
+    return res->stop == SWIM_STOP_COMPLETED ? SWIM_EXIT_OK : SWIM_EXIT_INCOMPLETE;
+}
+
+/* Swims the course with the runner ready, writes every output and returns
+ * the exit code. */
+static int swim_and_write(const char *cmd, swim_scenario *sc, const swim_runner *run,
+                          run_sink *sink, const swim_turn_table *table, const char *dir,
+                          double t_wall)
 {
     swim_outfile out[NOUT];
     int rc_exit = swim_cli_open_outputs(cmd, dir, out_names, NOUT, out);
     if (rc_exit != SWIM_EXIT_OK)
         return rc_exit;
+    sink->traj = &out[OUT_TRAJ];
+    sink->cycles = &out[OUT_CYCLES];
     swim_csv_trajectory_header(out[OUT_TRAJ].f);
     fputs("k,t,x,y,heading_meas,heading_ref,heading_err,omega1,omega2,wp_index,solve_us,"
           "status,est_current_x,est_current_y,est_turn_scale,est_turn_offset_deg,"
           "est_speed_scale,est_heading_bias_deg\n", out[OUT_CYCLES].f);
-    run_sink sink = {&out[OUT_TRAJ], &out[OUT_CYCLES], malloc(sizeof(swim_trace)), {NULL},
-                     0, 0, 0, {{0}}};
-    if (!sink.trace) {
-        abort_outputs(out);
-        return swim_cli_error(cmd, SWIM_EXIT_RUN, "out of memory");
-    }
-    swim_trace_init(sink.trace);
     run_course rc;
     course_of(sc, &rc);
     double times[2];
-    swim_status tst = swim_cli_time_figures(sc, rc.planned ? NULL : &rc.route, table, &times[0],
+    swim_status tst = swim_run_time_figures(sc, rc.planned ? NULL : &rc.route, table, &times[0],
                                             &times[1]);
     if (tst != SWIM_OK) {
-        abort_outputs(out);
-        free_sink(&sink);
+        swim_cli_abort_outputs(out, NOUT);
         return swim_cli_run_failed(cmd, tst, 0);
     }
     swim_loop_config cfg;
-    swim_cli_loop_config(sc, &cfg);
-    cfg.observer = (swim_observer){.on_sample = on_sample, .user = &sink};
+    swim_run_loop_config(sc, &cfg);
     cfg.on_cycle = on_cycle;
-    cfg.user = &sink;
+    cfg.user = sink;
     swim_loop_result res;
-    swim_status st = run_course_with(run, &cfg, &rc.course, &res);
+    swim_status st = swim_loop_run(&cfg, run->plant, run->ctrl, &rc.course, &res);
     t_wall = wall() - t_wall;
-    if (st == SWIM_ERR_STOPPED || sink.oom) { /* nothing half-written is kept */
-        abort_outputs(out);
-        free_sink(&sink);
-        return sink.oom ? swim_cli_error(cmd, SWIM_EXIT_RUN, "out of memory recording the cycles")
-                        : swim_cli_error(cmd, SWIM_EXIT_RUN, "%s", sink.write_error.msg);
+    if (st == SWIM_ERR_STOPPED || sink->oom) { /* nothing half-written is kept */
+        swim_cli_abort_outputs(out, NOUT);
+        return sink->oom ? swim_cli_error(cmd, SWIM_EXIT_RUN, "out of memory recording the cycles")
+                         : swim_cli_error(cmd, SWIM_EXIT_RUN, "%s", sink->write_error.msg);
     }
-
     /* The model failing is an outcome of the run: what was swum is kept
      * and the summary says how it ended. */
-    char failure[300] = "";
-    if (st != SWIM_OK && !run->ctrl && run->board.failure[0])
-        snprintf(failure, sizeof failure, "%s", run->board.failure);
-    else if (st != SWIM_OK)
-        snprintf(failure, sizeof failure, "the model failed at t = %.6g s: %s", res.time,
+    if (st != SWIM_OK && !res.failure[0])
+        snprintf(res.failure, sizeof res.failure, "the model failed at t = %.6g s: %s", res.time,
                  swim_status_string(st));
-    swim_run_summary sum;
-    summarise(sc, &rc, run, times, &res, failure, t_wall, &sum);
-    write_plot(out[OUT_PLOT].f, sc, &sink, sum.controller);
-    swim_error err;
-    swim_outfile *all[NOUT] = {&out[0], &out[1], &out[2], &out[3]};
-    if (swim_summary_write(out[OUT_SUMMARY].f, out[OUT_SUMMARY].path, &sum, &err) != SWIM_OK ||
-        swim_outfile_commit_all(all, NOUT, &err) != SWIM_OK) {
-        abort_outputs(out);
-        free_sink(&sink);
-        return swim_cli_error(cmd, SWIM_EXIT_RUN, "%s (no output changed)", err.msg);
-    }
-    free_sink(&sink);
-    char why[300];
-    why_stopped(&res, &sc->run, why, sizeof why);
-    if (st != SWIM_OK)
-        return swim_cli_error(cmd, SWIM_EXIT_RUN, "%s (outputs so far in %s)", failure, dir);
-    say_done(&sum, why, rc.planned, dir);
-    return res.stop == SWIM_STOP_COMPLETED ? SWIM_EXIT_OK : SWIM_EXIT_INCOMPLETE;
+    return write_and_commit(cmd, sc, &rc, run, times, &res, t_wall, out, sink, dir);
 }
 
-static int parse_options(int argc, char **argv, swim_cli_input *in, const char **dir,
-                         const char **map_path)
+typedef struct {
+    const char *dir, *map_path;
+} run_args;
+
+static int parse_options(int argc, char **argv, swim_cli_input *in, run_args *a)
 {
     static const struct option opts[] = {
         {"set", required_argument, 0, 's'}, {"dir", required_argument, 0, 'd'},
         {"map", required_argument, 0, 'm'}, {"help", no_argument, 0, 'h'},
         {0, 0, 0, 0},
     };
-    const char *cmd = "run";
-    int c;
-    swim_cli_getopt_start();
-    while ((c = getopt_long(argc, argv, "s:d:h", opts, NULL)) != -1) {
-        switch (c) {
-        case 's':
-            if (!swim_cli_add_override(cmd, in, optarg))
-                return SWIM_EXIT_USAGE;
-            break;
-        case 'd': *dir = optarg; break;
-        case 'm': *map_path = optarg; break;
-        case 'h': {
-            char kinds[200];
-            swim_names_list(&swim_controller_names, kinds, sizeof kinds);
-            printf(help, kinds);
-            return -1;
-        }
-        default:
-            return swim_cli_bad_option(cmd, argv, optind);
-        }
-    }
-    return swim_cli_take_scenario(cmd, argc, argv, in);
+    char kinds[200], text[4096];
+    swim_names_list(&swim_run_kinds, kinds, sizeof kinds);
+    snprintf(text, sizeof text, help, kinds);
+    const swim_cli_text texts[] = {{'d', &a->dir}, {'m', &a->map_path}, {0, NULL}};
+    return swim_cli_parse("run", argc, argv, "s:d:h", opts, text, texts, NULL, NULL, in);
 }
 
-/* With the scenario loaded: the table, the map, the controller, the run. */
+/* With the scenario loaded: the table, the map, the runner (plant and
+ * controller, each checked before any output), the run. */
 static int run_scenario(const char *cmd, swim_scenario *sc, const char *dir, const char *map_path)
 {
-    int board = sc->controller == &swim_ctrl_firmware;
-    char why[1200];
-    if (board && !sc->firmware_path[0])
-        return swim_cli_error(cmd, SWIM_EXIT_USAGE, "%s: [controller] kind = firmware needs "
-                              "firmware = path/to/program.elf", sc->path);
-    if (board && swim_sitl_check_program(sc->firmware_path, why, sizeof why) != SWIM_OK)
-        return swim_cli_error(cmd, SWIM_EXIT_USAGE, "%s: [controller] firmware: %s", sc->path,
-                              why);
+    swim_error err;
     swim_table_values *values;
-    int rc = swim_cli_load_table(cmd, sc, &values);
-    if (rc != SWIM_EXIT_OK)
-        return rc;
+    swim_status st = swim_run_load_table(sc, &values, &err);
+    if (st != SWIM_OK)
+        return swim_cli_error(cmd, st == SWIM_ERR_NOMEM ? SWIM_EXIT_RUN : SWIM_EXIT_USAGE, "%s",
+                              err.msg);
     swim_map map;
     double t_wall = wall();
-    if ((rc = swim_cli_obtain_map(cmd, sc, map_path, &map)) != SWIM_EXIT_OK) {
+    int rc = swim_cli_obtain_map(cmd, sc, map_path, &map);
+    if (rc != SWIM_EXIT_OK) {
         free(values);
         return rc;
     }
     swim_turn_table table;
-    swim_status st = swim_turn_table_build(&table, &map);
-    runner run;
-    memset(&run, 0, sizeof run);
-    run.sc = sc;
-    swim_ctrl_config cc;
-    swim_cli_ctrl_config(sc, &map, &table, values, &cc);
-    if (st != SWIM_OK)
+    run_sink sink = {NULL, NULL, malloc(sizeof(swim_trace)), {NULL}, 0, 0, 0, {{0}}};
+    if ((st = swim_turn_table_build(&table, &map)) != SWIM_OK)
         rc = swim_cli_run_failed(cmd, st, 0);
-    else if (board || (rc = swim_cli_controller(cmd, sc->controller, &cc, &run.ctrl)) ==
-                          SWIM_EXIT_OK)
-        rc = swim_and_write(cmd, sc, &run, &table, dir, t_wall);
-    swim_controller_free(run.ctrl);
+    else if (!sink.trace)
+        rc = swim_cli_error(cmd, SWIM_EXIT_RUN, "out of memory");
+    if (rc == SWIM_EXIT_OK) {
+        swim_trace_init(sink.trace);
+        swim_ctrl_config cc;
+        swim_run_ctrl_config(sc, &map, &table, values, &cc);
+        swim_observer obs = {.on_sample = on_sample, .user = &sink};
+        swim_runner run;
+        if ((st = swim_runner_make(sc, &cc, &obs, &run, &err)) != SWIM_OK)
+            rc = swim_cli_error(cmd, st == SWIM_ERR_NOMEM ? SWIM_EXIT_RUN : SWIM_EXIT_USAGE, "%s",
+                                err.msg);
+        else
+            rc = swim_and_write(cmd, sc, &run, &sink, &table, dir, t_wall);
+        swim_runner_free(&run);
+    }
+    free_sink(&sink);
     swim_map_free(&map);
     free(values);
     return rc;
@@ -417,8 +369,8 @@ int swim_cmd_run(int argc, char **argv)
 {
     const char *cmd = "run";
     swim_cli_input in = {0};
-    const char *dir = "out/run", *map_path = NULL;
-    int rc = parse_options(argc, argv, &in, &dir, &map_path);
+    run_args a = {"out/run", NULL};
+    int rc = parse_options(argc, argv, &in, &a);
     if (rc != SWIM_EXIT_OK)
         return rc < 0 ? SWIM_EXIT_OK : rc;
     swim_scenario *sc = malloc(sizeof *sc);
@@ -430,7 +382,7 @@ int swim_cmd_run(int argc, char **argv)
                                 "%s: [waypoints] needs at least one 'wp = x y' line (or give a "
                                 "[plan] of steps)", sc->path);
         else
-            rc = run_scenario(cmd, sc, dir, map_path);
+            rc = run_scenario(cmd, sc, a.dir, a.map_path);
     }
     free(sc);
     return rc;

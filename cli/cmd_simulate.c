@@ -84,6 +84,61 @@ static void summary(const swim_sim *sim, const swim_cycle *last,
             sim->counts.ode.rhs_evals, sim->counts.events, wall);
 }
 
+typedef struct {
+    const char *out_path, *svg_path;
+} simulate_args;
+
+/* Every output opened before the work (a bad path costs nothing): the CSV
+ * and, if asked, the plot; their count. */
+static int open_outputs(const char *cmd, const simulate_args *a, swim_outfile *all[2], int *n)
+{
+    swim_error err;
+    *n = 1;
+    if (swim_outfile_open(all[0], a->out_path ? a->out_path : "-", &err) != SWIM_OK)
+        return swim_cli_error(cmd, SWIM_EXIT_USAGE, "%s", err.msg);
+    if (a->svg_path) {
+        if (swim_outfile_open(all[1], a->svg_path, &err) != SWIM_OK) {
+            swim_outfile_abort(all[0]);
+            return swim_cli_error(cmd, SWIM_EXIT_USAGE, "%s", err.msg);
+        }
+        *n = 2;
+    }
+    return SWIM_EXIT_OK;
+}
+
+/* The gait swum into the outputs, committed together; the exit code. */
+static int swim_gait_into(const char *cmd, const swim_scenario *sc, const simulate_args *a,
+                          swim_outfile *all[2], int n_out, swim_trace *trace)
+{
+    swim_csv_trajectory_header(all[0]->f);
+    sink k = {.csv = all[0], .trace = trace};
+    swim_observer obs = {.on_sample = on_sample, .on_cycle = on_cycle, .user = &k};
+    swim_sim sim;
+    double t_wall = wall_seconds();
+    swim_status st = swim_sim_init(&sim, &sc->robot, sc->servo.amplitude, &sc->sim, sc->initial);
+    if (st == SWIM_OK)
+        st = swim_sim_gait(&sim, &sc->gait, &obs);
+    swim_sim_free(&sim); /* its counts and time stay readable */
+    t_wall = wall_seconds() - t_wall;
+    if (st != SWIM_OK) {
+        for (int i = 0; i < n_out; i++)
+            swim_outfile_abort(all[i]);
+        if (st == SWIM_ERR_STOPPED)
+            return swim_cli_error(cmd, SWIM_EXIT_RUN, "%s", k.write_error.msg);
+        return swim_cli_run_failed(cmd, st, swim_sim_time(&sim));
+    }
+    if (a->svg_path) {
+        char title[1200];
+        snprintf(title, sizeof title, "swim simulate %s", sc->path);
+        swim_plot_trajectory(all[1]->f, trace, title);
+    }
+    swim_error err;
+    if (swim_outfile_commit_all(all, n_out, &err) != SWIM_OK)
+        return swim_cli_error(cmd, SWIM_EXIT_RUN, "%s (no output changed)", err.msg);
+    summary(&sim, &k.last, k.cycles > 1 ? &k.prev : NULL, t_wall);
+    return SWIM_EXIT_OK;
+}
+
 int swim_cmd_simulate(int argc, char **argv)
 {
     static const struct option opts[] = {
@@ -95,49 +150,24 @@ int swim_cmd_simulate(int argc, char **argv)
     };
     const char *cmd = "simulate";
     swim_cli_input in = {0};
-    const char *out_path = NULL, *svg_path = NULL;
-    int c;
-    swim_cli_getopt_start();
-    while ((c = getopt_long(argc, argv, "s:o:h", opts, NULL)) != -1) {
-        switch (c) {
-        case 's':
-            if (!swim_cli_add_override(cmd, &in, optarg))
-                return SWIM_EXIT_USAGE;
-            break;
-        case 'o': out_path = optarg; break;
-        case 'g': svg_path = optarg; break;
-        case 'h': fputs(help, stdout); return SWIM_EXIT_OK;
-        default:
-            return swim_cli_bad_option(cmd, argv, optind);
-        }
-    }
-    if (swim_cli_take_scenario(cmd, argc, argv, &in) != SWIM_EXIT_OK)
-        return SWIM_EXIT_USAGE;
-
-    swim_scenario sc;
-    int rc = swim_cli_load(cmd, &in, &sc);
+    simulate_args a = {NULL, NULL};
+    const swim_cli_text texts[] = {{'o', &a.out_path}, {'g', &a.svg_path}, {0, NULL}};
+    int rc = swim_cli_parse(cmd, argc, argv, "s:o:h", opts, help, texts, NULL, NULL, &in);
     if (rc != SWIM_EXIT_OK)
+        return rc < 0 ? SWIM_EXIT_OK : rc;
+    swim_scenario sc;
+    if ((rc = swim_cli_load(cmd, &in, &sc)) != SWIM_EXIT_OK)
         return rc;
-
     if (sc.n_waypoints > 0 && !sc.gait_given)
         return swim_cli_error(cmd, SWIM_EXIT_USAGE,
                               "%s has [waypoints] and no [gait]: simulate swims a gait open "
                               "loop; use swim run for the waypoints",
                               sc.path);
-    /* every output opened before the work: a bad path costs nothing */
-    swim_error err;
     swim_outfile csv_out, svg;
-    int n_out = 1;
-    if (swim_outfile_open(&csv_out, out_path ? out_path : "-", &err) != SWIM_OK)
-        return swim_cli_error(cmd, SWIM_EXIT_USAGE, "%s", err.msg);
-    if (svg_path) {
-        if (swim_outfile_open(&svg, svg_path, &err) != SWIM_OK) {
-            swim_outfile_abort(&csv_out);
-            return swim_cli_error(cmd, SWIM_EXIT_USAGE, "%s", err.msg);
-        }
-        n_out = 2;
-    }
     swim_outfile *all[2] = {&csv_out, &svg};
+    int n_out;
+    if ((rc = open_outputs(cmd, &a, all, &n_out)) != SWIM_EXIT_OK)
+        return rc;
     swim_trace *trace = malloc(sizeof *trace);
     if (!trace) {
         for (int i = 0; i < n_out; i++)
@@ -145,36 +175,7 @@ int swim_cmd_simulate(int argc, char **argv)
         return swim_cli_error(cmd, SWIM_EXIT_RUN, "out of memory");
     }
     swim_trace_init(trace);
-    swim_csv_trajectory_header(csv_out.f);
-
-    sink k = {.csv = &csv_out, .trace = trace};
-    swim_observer obs = {.on_sample = on_sample, .on_cycle = on_cycle, .user = &k};
-    swim_sim sim;
-    double t_wall = wall_seconds();
-    swim_status st = swim_sim_init(&sim, &sc.robot, sc.servo.amplitude, &sc.sim,
-                                   sc.initial);
-    if (st == SWIM_OK)
-        st = swim_sim_gait(&sim, &sc.gait, &obs);
-    swim_sim_free(&sim); /* its counts and time stay readable */
-    t_wall = wall_seconds() - t_wall;
-    if (st != SWIM_OK) {
-        for (int i = 0; i < n_out; i++)
-            swim_outfile_abort(all[i]);
-        free(trace);
-        if (st == SWIM_ERR_STOPPED)
-            return swim_cli_error(cmd, SWIM_EXIT_RUN, "%s", k.write_error.msg);
-        return swim_cli_run_failed(cmd, st, swim_sim_time(&sim));
-    }
-    if (svg_path) {
-        char title[1200];
-        snprintf(title, sizeof title, "swim simulate %s", sc.path);
-        swim_plot_trajectory(svg.f, trace, title);
-    }
+    rc = swim_gait_into(cmd, &sc, &a, all, n_out, trace);
     free(trace);
-    if (swim_outfile_commit_all(all, n_out, &err) != SWIM_OK)
-        return swim_cli_error(cmd, SWIM_EXIT_RUN, "%s (no output changed)", err.msg);
-    rc = SWIM_EXIT_OK;
-    if (rc == SWIM_EXIT_OK)
-        summary(&sim, &k.last, k.cycles > 1 ? &k.prev : NULL, t_wall);
     return rc;
 }

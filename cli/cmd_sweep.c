@@ -167,28 +167,14 @@ static int parse_options(const char *cmd, int argc, char **argv, sweep_args *a)
         {"svg", required_argument, 0, 'g'},   {"help", no_argument, 0, 'h'},
         {0, 0, 0, 0},
     };
+    /* the numbers are checked once all are in */
     const char *from_s = NULL, *to_s = NULL, *steps_s = NULL;
-    int c;
-    swim_cli_getopt_start();
-    while ((c = getopt_long(argc, argv, "s:p:o:h", opts, NULL)) != -1) {
-        switch (c) {
-        case 's':
-            if (!swim_cli_add_override(cmd, &a->in, optarg))
-                return SWIM_EXIT_USAGE;
-            break;
-        case 'p': a->param = optarg; break;
-        case 'f': from_s = optarg; break;
-        case 't': to_s = optarg; break;
-        case 'n': steps_s = optarg; break;
-        case 'o': a->out_path = optarg; break;
-        case 'g': a->svg_path = optarg; break;
-        case 'h': fputs(help, stdout); return -1;
-        default:
-            return swim_cli_bad_option(cmd, argv, optind);
-        }
-    }
-    if (swim_cli_take_scenario(cmd, argc, argv, &a->in) != SWIM_EXIT_OK)
-        return SWIM_EXIT_USAGE;
+    const swim_cli_text texts[] = {{'p', &a->param},    {'f', &from_s},       {'t', &to_s},
+                                   {'n', &steps_s},     {'o', &a->out_path},  {'g', &a->svg_path},
+                                   {0, NULL}};
+    int rc = swim_cli_parse(cmd, argc, argv, "s:p:o:h", opts, help, texts, NULL, NULL, &a->in);
+    if (rc != SWIM_EXIT_OK)
+        return rc;
     if (!a->param || !strchr(a->param, '.') || strchr(a->param, '='))
         return swim_cli_error(cmd, SWIM_EXIT_USAGE, "-p section.key is required");
     if (!from_s || !swim_parse_double(from_s, &a->from))

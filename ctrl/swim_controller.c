@@ -1,36 +1,93 @@
-/* The controller interface: the table of kinds and the dispatch to them. */
+/* The controller interface: the table of kinds, their settings, and the
+ * dispatch to them (with the solve times of the kinds that solve). */
 #include "swim_controller.h"
 
+#include <math.h>
 #include <stdio.h>
 #include <stdlib.h>
 #include <string.h>
+#include <time.h>
 
-const swim_controller_type *const swim_controller_types[] = {
-    &swim_ctrl_open, &swim_ctrl_pid, &swim_ctrl_mpc, &swim_ctrl_table, &swim_ctrl_firmware, NULL,
+const swim_controller_type *const swim_controller_types[SWIM_CTRL_KINDS + 1] = {
+    &swim_ctrl_open, &swim_ctrl_pid, &swim_ctrl_mpc, &swim_ctrl_table, NULL,
 };
 const swim_names swim_controller_names = SWIM_NAMES_OF_POINTERS(swim_controller_types);
-
-struct swim_controller {
-    const swim_controller_type *type;
-    void *state;
-};
 
 const swim_controller_type *swim_controller_type_find(const char *name)
 {
     return swim_names_find(&swim_controller_names, name);
 }
 
+/* ---- settings ------------------------------------------------------------ */
+
+static int kind_index(const swim_controller_type *type)
+{
+    return (int)swim_names_index_of(&swim_controller_names, type);
+}
+
+void *swim_ctrl_settings_of(swim_ctrl_settings *s, const swim_controller_type *type)
+{
+    int k = kind_index(type);
+    return k < 0 || type->settings_size == 0 ? NULL : s->slot[k];
+}
+
+const void *swim_ctrl_settings_get(const swim_ctrl_settings *s, const swim_controller_type *type)
+{
+    return swim_ctrl_settings_of((swim_ctrl_settings *)s, type);
+}
+
+void swim_ctrl_settings_default(swim_ctrl_settings *s)
+{
+    memset(s, 0, sizeof *s);
+    for (int k = 0; k < SWIM_CTRL_KINDS; k++)
+        if (swim_controller_types[k]->settings_size)
+            swim_controller_types[k]->settings_default(s->slot[k]);
+}
+
+swim_status swim_ctrl_settings_validate(const swim_controller_type *type, const void *settings,
+                                        const char **section, const char **bad_key, char *why,
+                                        size_t size)
+{
+    for (int i = 0; i < type->n_parts; i++) {
+        const swim_settings_part *p = &type->parts[i];
+        if (p->validate((const char *)settings + p->offset, bad_key, why, size) != SWIM_OK) {
+            *section = p->section;
+            return SWIM_ERR_INVALID;
+        }
+    }
+    return SWIM_OK;
+}
+
+/* ---- the controller ------------------------------------------------------ */
+
+struct swim_controller {
+    const swim_controller_type *type;
+    void *state;
+    double *solve;          /* solve times, us, of a kind that solves */
+    int n_solve, cap;
+};
+
 swim_status swim_controller_new(const swim_controller_type *type, const swim_ctrl_config *cfg,
-                                swim_controller **out, char *why, size_t size)
+                                const void *settings, swim_controller **out, char *why,
+                                size_t size)
 {
     *out = NULL;
     swim_controller *c = calloc(1, sizeof *c);
-    if (!c) {
+    unsigned char *own = NULL;
+    if (c && !settings && type->settings_size) { /* the kind's defaults */
+        own = malloc(type->settings_size);
+        if (own)
+            type->settings_default(own);
+        settings = own;
+    }
+    if (!c || (type->settings_size && !settings)) {
+        free(c);
         snprintf(why, size, "out of memory");
         return SWIM_ERR_NOMEM;
     }
     c->type = type;
-    swim_status st = type->alloc(cfg, &c->state, why, size);
+    swim_status st = type->alloc(cfg, settings, &c->state, why, size);
+    free(own);
     if (st != SWIM_OK) {
         free(c);
         return st;
@@ -46,7 +103,13 @@ void swim_controller_free(swim_controller *c)
     if (!c)
         return;
     c->type->free(c->state);
+    free(c->solve);
     free(c);
+}
+
+const swim_controller_type *swim_controller_type_of(const swim_controller *c)
+{
+    return c->type;
 }
 
 const char *swim_controller_name(const swim_controller *c)
@@ -57,6 +120,7 @@ const char *swim_controller_name(const swim_controller *c)
 void swim_controller_reset(swim_controller *c, swim_pose start)
 {
     c->type->reset(c->state, start);
+    c->n_solve = 0;
 }
 
 void swim_controller_observe(swim_controller *c, const swim_ctrl_measurement *m)
@@ -64,20 +128,68 @@ void swim_controller_observe(swim_controller *c, const swim_ctrl_measurement *m)
     c->type->observe(c->state, m);
 }
 
+static double now_us(void)
+{
+    struct timespec ts;
+    clock_gettime(CLOCK_MONOTONIC, &ts);
+    return ts.tv_sec * 1e6 + ts.tv_nsec * 1e-3;
+}
+
+static swim_status keep_solve(swim_controller *c, double us)
+{
+    if (c->n_solve == c->cap) {
+        int cap = c->cap ? 2 * c->cap : 1024;
+        double *grown = realloc(c->solve, sizeof(double) * (size_t)cap);
+        if (!grown)
+            return SWIM_ERR_NOMEM;
+        c->solve = grown;
+        c->cap = cap;
+    }
+    c->solve[c->n_solve++] = us;
+    return SWIM_OK;
+}
+
 swim_status swim_controller_decide(swim_controller *c, const swim_goal *goal,
                                    swim_ctrl_decision *out)
 {
-    return c->type->decide(c->state, goal, out);
+    double t0 = now_us();
+    swim_status st = c->type->decide(c->state, goal, out);
+    out->solve_us = now_us() - t0;
+    if (st == SWIM_OK && c->type->solves)
+        st = keep_solve(c, out->solve_us);
+    return st;
+}
+
+int swim_controller_estimate(const swim_controller *c, swim_estimate *out)
+{
+    return c->type->estimate ? c->type->estimate(c->state, out) : 0;
+}
+
+static int cmp_double(const void *a, const void *b)
+{
+    double x = *(const double *)a, y = *(const double *)b;
+    return (x > y) - (x < y);
+}
+
+void swim_controller_report(const swim_controller *c, swim_report *r)
+{
+    if (c->type->solves && c->n_solve) {
+        int n = c->n_solve;
+        double *t = malloc(sizeof(double) * (size_t)n);
+        if (t) {
+            memcpy(t, c->solve, sizeof(double) * (size_t)n);
+            qsort(t, (size_t)n, sizeof(double), cmp_double);
+            swim_report_number(r, "solve_us_median",
+                               n % 2 ? t[n / 2] : 0.5 * (t[n / 2 - 1] + t[n / 2]));
+            swim_report_number(r, "solve_us_max", t[n - 1]);
+            free(t);
+        }
+    }
+    if (c->type->report)
+        c->type->report(c->state, r);
 }
 
 void *swim_controller_state(const swim_controller *c, const swim_controller_type *type)
 {
     return c->type == type ? c->state : NULL;
-}
-
-void swim_controller_stats(const swim_controller *c, swim_ctrl_stats *out)
-{
-    memset(out, 0, sizeof *out);
-    if (c->type->stats)
-        c->type->stats(c->state, out);
 }

@@ -1,17 +1,24 @@
 /* A controller of the closed loop, as NLopt's handle and GSL's step types
- * are made: a type (its name and operations, one table per kind) and the
- * kind's own state behind a pointer. The loop knows only this interface.
+ * are made: a type (its name, its settings and its operations, one table
+ * per kind) and the kind's own state behind a pointer. The loop knows only
+ * this interface.
  *
- *   reset    at rest at the start pose, before the first cycle
- *   observe  what was measured of the cycle just swum: its cycle-mean
- *            heading (with the sensor's noise and bias) and the position at
- *            its end
- *   decide   the gait of the next cycle, for the course's goal
- *            (base/swim_goal.h: the reference heading, the leg the
- *            cross-track error is measured from, the waypoint and the legs
- *            ahead)
- *   stats    what the kind counts (fallbacks, NLopt's results) and, for a
- *            kind that estimates, its estimate
+ *   settings  each kind owns its settings: their size, their defaults,
+ *             and the key tables that fill them, each with its section
+ *             and its _validate (the scenario reader binds them)
+ *   reset     at rest at the start pose, before the first cycle
+ *   observe   what was measured of the cycle just swum: its cycle-mean
+ *             heading (with the sensor's noise and bias) and the position
+ *             at its end
+ *   decide    the gait of the next cycle, for the course's goal
+ *             (base/swim_goal.h: the reference heading, the leg the
+ *             cross-track error is measured from, the waypoint and the
+ *             legs ahead)
+ *   estimate  for a kind that estimates the water and the plant: its
+ *             estimate now
+ *   report    what the kind says of itself in the run's summary (NLopt's
+ *             results, fallbacks); a kind that solves an optimisation each
+ *             cycle also gets its solve times reported
  *
  * The kinds are the table swim_controller_types: open, pid, mpc, table.
  * A new kind is one new file (its swim_controller_type) and one row there;
@@ -19,11 +26,15 @@
 #ifndef SWIM_CONTROLLER_H
 #define SWIM_CONTROLLER_H
 
+#include <stdalign.h>
+#include <stddef.h>
+
 #include "swim_estimator.h"
 #include "swim_geom.h"
 #include "swim_goal.h"
 #include "swim_mpc.h"
 #include "swim_pid.h"
+#include "swim_report.h"
 #include "swim_table_data.h"
 
 typedef struct {
@@ -34,61 +45,104 @@ typedef struct {
 typedef struct {
     double omega1, omega2;  /* rad/s */
     const char *status;     /* cycles.csv: ok, fallback, open, pid, table */
+    double solve_us;        /* how long the decision took (swim_controller_decide) */
 } swim_ctrl_decision;
 
-typedef struct {
-    long fallbacks;         /* decisions that fell back to a baseline */
-    long rescued;           /* NLopt failed, its best point was used */
-    long results[SWIM_MPC_RESULT_SLOTS]; /* how NLopt ended: results[r + SWIM_MPC_RESULT_BASE] */
-    int estimating;         /* the kind estimates the water and the plant: */
-    swim_estimate estimate; /* its estimate now */
-} swim_ctrl_stats;
-
-/* What the kinds are made from; each reads what it needs (and refuses to
+/* What every kind is made from; each reads what it needs (and refuses to
  * start without it). Pointers are borrowed: they must outlive the
  * controller. */
 typedef struct {
     const swim_map *map;                /* pid, mpc */
     const swim_turn_table *turns;       /* open (its cruise gait), pid, mpc */
-    swim_mpc_settings mpc;
-    swim_estimator_settings estimator;
-    swim_pid_gains pid;
     const swim_gait *schedule;          /* open: segments in order, the last repeated; NULL: cruise */
     const swim_table_values *table;     /* table */
 } swim_ctrl_config;
 
+/* One key table of a kind's settings: the section its keys are in, the
+ * struct they fill (at offset in the kind's settings) and its check. */
+typedef struct {
+    const char *section;
+    const swim_key_table *keys;
+    size_t offset;
+    swim_status (*validate)(const void *part, const char **bad_key, char *why, size_t why_size);
+} swim_settings_part;
+
+#define SWIM_CTRL_MAX_PARTS 2
+
 typedef struct swim_controller_type {
     const char *name;
-    /* Makes the state; on failure why says what is missing or wrong. */
-    swim_status (*alloc)(const swim_ctrl_config *cfg, void **state, char *why, size_t why_size);
+    size_t settings_size;                       /* 0: the kind has no settings */
+    void (*settings_default)(void *settings);   /* NULL when settings_size is 0 */
+    swim_settings_part parts[SWIM_CTRL_MAX_PARTS];
+    int n_parts;
+    int solves;             /* it optimises each cycle: its solve times are reported */
+    /* Makes the state from the shared parts and the kind's settings (as
+     * settings_default fills them, or a scenario's); on failure why says
+     * what is missing or wrong. */
+    swim_status (*alloc)(const swim_ctrl_config *cfg, const void *settings, void **state,
+                         char *why, size_t why_size);
     void (*reset)(void *state, swim_pose start);
     void (*observe)(void *state, const swim_ctrl_measurement *m);
     swim_status (*decide)(void *state, const swim_goal *goal, swim_ctrl_decision *out);
-    void (*stats)(const void *state, swim_ctrl_stats *out);
+    int (*estimate)(const void *state, swim_estimate *out);    /* NULL: it does not estimate */
+    void (*report)(const void *state, swim_report *r);         /* NULL: nothing to say */
     void (*free)(void *state);
 } swim_controller_type;
 
-extern const swim_controller_type swim_ctrl_open, swim_ctrl_pid, swim_ctrl_mpc, swim_ctrl_table,
-    swim_ctrl_firmware;
+extern const swim_controller_type swim_ctrl_open, swim_ctrl_pid, swim_ctrl_mpc, swim_ctrl_table;
 
+/* kind = mpc's settings: the MPC's ([controller]) and its estimator's
+ * ([estimator]). kind = pid's are its swim_pid_gains ([controller]). */
+typedef struct {
+    swim_mpc_settings mpc;
+    swim_estimator_settings estimator;
+} swim_ctrl_mpc_settings;
+
+#define SWIM_CTRL_KINDS 4
 /* Every kind, NULL-terminated, and the same as a name table. */
-extern const swim_controller_type *const swim_controller_types[];
+extern const swim_controller_type *const swim_controller_types[SWIM_CTRL_KINDS + 1];
 extern const swim_names swim_controller_names;
 const swim_controller_type *swim_controller_type_find(const char *name);
 
+/* Every kind's settings, each in a slot of its own: what a scenario gives
+ * every kind (a scenario's keys may be swum with any kind). */
+#define SWIM_CTRL_SETTINGS_MAX 512
+typedef struct {
+    alignas(max_align_t) unsigned char slot[SWIM_CTRL_KINDS][SWIM_CTRL_SETTINGS_MAX];
+} swim_ctrl_settings;
+
+/* Every kind's defaults. */
+void swim_ctrl_settings_default(swim_ctrl_settings *s);
+/* The kind's slot (its settings struct). */
+void *swim_ctrl_settings_of(swim_ctrl_settings *s, const swim_controller_type *type);
+const void *swim_ctrl_settings_get(const swim_ctrl_settings *s, const swim_controller_type *type);
+/* Every part of the kind's settings against its check; on failure the
+ * part's section and the key. */
+swim_status swim_ctrl_settings_validate(const swim_controller_type *type, const void *settings,
+                                        const char **section, const char **bad_key, char *why,
+                                        size_t why_size);
+
 typedef struct swim_controller swim_controller;
 
-/* A controller of the type, reset at the origin; *out is NULL on failure. */
+/* A controller of the type, reset at the origin; settings NULL: the
+ * kind's defaults. *out is NULL on failure. */
 swim_status swim_controller_new(const swim_controller_type *type, const swim_ctrl_config *cfg,
-                                swim_controller **out, char *why, size_t why_size);
+                                const void *settings, swim_controller **out, char *why,
+                                size_t why_size);
 void swim_controller_free(swim_controller *c);
 
+const swim_controller_type *swim_controller_type_of(const swim_controller *c);
 const char *swim_controller_name(const swim_controller *c);
 void swim_controller_reset(swim_controller *c, swim_pose start);
 void swim_controller_observe(swim_controller *c, const swim_ctrl_measurement *m);
+/* The decision, timed (out->solve_us); a kind that solves keeps the times. */
 swim_status swim_controller_decide(swim_controller *c, const swim_goal *goal,
                                    swim_ctrl_decision *out);
-void swim_controller_stats(const swim_controller *c, swim_ctrl_stats *out);
+/* 1 and *out when the kind estimates; else 0. */
+int swim_controller_estimate(const swim_controller *c, swim_estimate *out);
+/* The kind's figures (and, for a kind that solves, solve_us_median and
+ * solve_us_max) appended to r. */
+void swim_controller_report(const swim_controller *c, swim_report *r);
 /* The kind's own state, when the controller is of that type (else NULL):
  * for code that knows the kind (its tests, its tools). */
 void *swim_controller_state(const swim_controller *c, const swim_controller_type *type);

@@ -1,4 +1,6 @@
-/* [controller] kind = mpc: the model-predictive controller (swim_mpc). */
+/* [controller] kind = mpc: the model-predictive controller (swim_mpc) with
+ * its estimator. */
+#include <math.h>
 #include <stdio.h>
 #include <stdlib.h>
 
@@ -10,23 +12,38 @@ typedef struct {
     long rescued;
 } mpc_state;
 
-static swim_status mpc_alloc(const swim_ctrl_config *cfg, void **state, char *why, size_t size)
+static void mpc_settings_default(void *settings)
 {
-    const char *bad;
+    swim_ctrl_mpc_settings *s = settings;
+    swim_mpc_settings_default(&s->mpc);
+    swim_estimator_settings_default(&s->estimator);
+}
+
+static swim_status mpc_validate(const void *s, const char **bad_key, char *why, size_t size)
+{
+    return swim_mpc_settings_validate(s, bad_key, why, size);
+}
+
+static swim_status estimator_validate(const void *s, const char **bad_key, char *why,
+                                      size_t size)
+{
+    return swim_estimator_settings_validate(s, bad_key, why, size);
+}
+
+static swim_status mpc_alloc(const swim_ctrl_config *cfg, const void *settings, void **state,
+                             char *why, size_t size)
+{
+    const swim_ctrl_mpc_settings *set = settings;
     if (!cfg->map || !cfg->turns) {
         snprintf(why, size, "kind = mpc needs the map and its inverse");
         return SWIM_ERR_INVALID;
     }
-    if (swim_mpc_settings_validate(&cfg->mpc, &bad, why, size) != SWIM_OK ||
-        swim_estimator_settings_validate(&cfg->estimator, &bad, why, size) != SWIM_OK)
-        return SWIM_ERR_INVALID;
     mpc_state *s = calloc(1, sizeof *s);
     if (!s)
         return SWIM_ERR_NOMEM;
-    swim_status st = swim_mpc_new(cfg->map, cfg->turns, &cfg->mpc, &cfg->estimator, &s->mpc);
+    swim_status st = swim_mpc_new(cfg->map, cfg->turns, &set->mpc, &set->estimator, &s->mpc, why,
+                                  size);
     if (st != SWIM_OK) {
-        snprintf(why, size, "%s", st == SWIM_ERR_NOMEM ? "out of memory"
-                                                      : "NLopt refused the MPC's settings");
         free(s);
         return st;
     }
@@ -59,14 +76,50 @@ static swim_status mpc_decide(void *state, const swim_goal *goal, swim_ctrl_deci
     return st;
 }
 
-static void mpc_stats(const void *state, swim_ctrl_stats *out)
+static int mpc_estimate(const void *state, swim_estimate *out)
 {
     const mpc_state *s = state;
-    out->fallbacks = swim_mpc_fallbacks(s->mpc);
-    out->rescued = s->rescued;
-    swim_mpc_results(s->mpc, out->results);
-    out->estimating = swim_mpc_estimating(s->mpc);
-    out->estimate = *swim_mpc_estimate(s->mpc);
+    *out = *swim_mpc_estimate(s->mpc);
+    return swim_mpc_estimating(s->mpc);
+}
+
+/* The estimate and, under "sigma", its standard deviations, in the units
+ * of cycles.csv. */
+static void report_estimate(swim_report *r, const swim_estimate *e)
+{
+    static const char *const names[SWIM_EST_N] = {"current_x",       "current_y",
+                                                  "turn_scale",      "turn_offset_deg",
+                                                  "speed_scale",     "heading_bias_deg"};
+    const double deg = 180 / M_PI, scale[SWIM_EST_N] = {1, 1, 1, deg, 1, deg};
+    const double value[SWIM_EST_N] = {e->current_x,   e->current_y,   e->turn_scale,
+                                      e->turn_offset, e->speed_scale, e->heading_bias};
+    swim_report_begin(r, "estimate");
+    for (int i = 0; i < SWIM_EST_N; i++)
+        swim_report_number(r, names[i], value[i] * scale[i]);
+    swim_report_begin(r, "sigma");
+    for (int i = 0; i < SWIM_EST_N; i++)
+        swim_report_number(r, names[i], e->sigma[i] * scale[i]);
+    swim_report_end(r);
+    swim_report_number(r, "updates", (double)e->updates);
+    swim_report_end(r);
+}
+
+static void mpc_report(const void *state, swim_report *r)
+{
+    const mpc_state *s = state;
+    swim_report_text(r, "algorithm", nlopt_algorithm_to_string(swim_mpc_settings_of(s->mpc)->algorithm));
+    swim_report_number(r, "fallbacks", (double)swim_mpc_fallbacks(s->mpc));
+    swim_report_number(r, "rescued", (double)s->rescued);
+    long results[SWIM_MPC_RESULT_SLOTS];
+    swim_mpc_results(s->mpc, results);
+    swim_report_begin(r, "nlopt_results");
+    for (int k = 0; k < SWIM_MPC_RESULT_SLOTS; k++)
+        if (results[k])
+            swim_report_number(r, nlopt_result_to_string((nlopt_result)(k - SWIM_MPC_RESULT_BASE)),
+                               (double)results[k]);
+    swim_report_end(r);
+    if (swim_mpc_estimating(s->mpc))
+        report_estimate(r, swim_mpc_estimate(s->mpc));
 }
 
 static void mpc_free(void *state)
@@ -85,5 +138,19 @@ void swim_ctrl_mpc_testing_stop_after(swim_controller *c, int evaluations)
 }
 
 const swim_controller_type swim_ctrl_mpc = {
-    "mpc", mpc_alloc, mpc_reset, mpc_observe, mpc_decide, mpc_stats, mpc_free,
+    .name = "mpc",
+    .settings_size = sizeof(swim_ctrl_mpc_settings),
+    .settings_default = mpc_settings_default,
+    .parts = {{"controller", &swim_mpc_keys, offsetof(swim_ctrl_mpc_settings, mpc), mpc_validate},
+              {"estimator", &swim_estimator_keys, offsetof(swim_ctrl_mpc_settings, estimator),
+               estimator_validate}},
+    .n_parts = 2,
+    .solves = 1,
+    .alloc = mpc_alloc,
+    .reset = mpc_reset,
+    .observe = mpc_observe,
+    .decide = mpc_decide,
+    .estimate = mpc_estimate,
+    .report = mpc_report,
+    .free = mpc_free,
 };

@@ -11,8 +11,10 @@ typedef struct {
     int cycle;
 } open_state;
 
-static swim_status open_alloc(const swim_ctrl_config *cfg, void **state, char *why, size_t size)
+static swim_status open_alloc(const swim_ctrl_config *cfg, const void *settings, void **state,
+                              char *why, size_t size)
 {
+    (void)settings;
     if (!cfg->schedule && !cfg->turns) {
         snprintf(why, size, "kind = open needs a [gait] schedule or the map's cruise gait");
         return SWIM_ERR_INVALID;
@@ -61,5 +63,10 @@ static swim_status open_decide(void *state, const swim_goal *goal, swim_ctrl_dec
 }
 
 const swim_controller_type swim_ctrl_open = {
-    "open", open_alloc, open_reset, open_observe, open_decide, NULL, free,
+    .name = "open",
+    .alloc = open_alloc,
+    .reset = open_reset,
+    .observe = open_observe,
+    .decide = open_decide,
+    .free = free,
 };

@@ -12,19 +12,30 @@ typedef struct {
     double heading;         /* the last measured (at first: the start's) */
 } pid_state;
 
-static swim_status pid_alloc(const swim_ctrl_config *cfg, void **state, char *why, size_t size)
+static void gains_default(void *settings)
+{
+    swim_pid_gains_default(settings);
+}
+
+static swim_status gains_validate(const void *g, const char **bad_key, char *why, size_t size)
+{
+    return swim_pid_gains_validate(g, bad_key, why, size);
+}
+
+static swim_status pid_alloc(const swim_ctrl_config *cfg, const void *settings, void **state,
+                             char *why, size_t size)
 {
     const char *bad;
     if (!cfg->turns) {
         snprintf(why, size, "kind = pid needs the map's inverse (a turn table)");
         return SWIM_ERR_INVALID;
     }
-    if (swim_pid_gains_validate(&cfg->pid, &bad, why, size) != SWIM_OK)
+    if (swim_pid_gains_validate(settings, &bad, why, size) != SWIM_OK)
         return SWIM_ERR_INVALID;
     pid_state *s = calloc(1, sizeof *s);
     if (!s)
         return SWIM_ERR_NOMEM;
-    s->gains = cfg->pid;
+    s->gains = *(const swim_pid_gains *)settings;
     s->turns = cfg->turns;
     *state = s;
     return SWIM_OK;
@@ -52,5 +63,14 @@ static swim_status pid_decide(void *state, const swim_goal *goal, swim_ctrl_deci
 }
 
 const swim_controller_type swim_ctrl_pid = {
-    "pid", pid_alloc, pid_reset, pid_observe, pid_decide, NULL, free,
+    .name = "pid",
+    .settings_size = sizeof(swim_pid_gains),
+    .settings_default = gains_default,
+    .parts = {{"controller", &swim_pid_keys, 0, gains_validate}},
+    .n_parts = 1,
+    .alloc = pid_alloc,
+    .reset = pid_reset,
+    .observe = pid_observe,
+    .decide = pid_decide,
+    .free = free,
 };

@@ -17,9 +17,10 @@ typedef struct {
     double heading;
 } table_state;
 
-static swim_status table_alloc(const swim_ctrl_config *cfg, void **state, char *why,
-                               size_t size)
+static swim_status table_alloc(const swim_ctrl_config *cfg, const void *settings, void **state,
+                               char *why, size_t size)
 {
+    (void)settings;
     const swim_table_values *t = cfg->table;
     if (!t || !swim_table_shape_ok(t->n, t->m)) {
         snprintf(why, size, "kind = table needs a controller table");
@@ -75,5 +76,10 @@ static swim_status table_decide(void *state, const swim_goal *goal,
 }
 
 const swim_controller_type swim_ctrl_table = {
-    "table", table_alloc, table_reset, table_observe, table_decide, NULL, free,
+    .name = "table",
+    .alloc = table_alloc,
+    .reset = table_reset,
+    .observe = table_observe,
+    .decide = table_decide,
+    .free = free,
 };

@@ -5,7 +5,6 @@
 #include <stdio.h>
 #include <stdlib.h>
 #include <string.h>
-#include <time.h>
 
 #include "swim_rng.h"
 
@@ -49,127 +48,173 @@ swim_status swim_loop_settings_validate(const swim_loop_settings *s, const char 
     return st == SWIM_OK ? swim_keys_validate(&swim_sensor_keys, s, bad_key, why, size) : st;
 }
 
-static const struct {
-    const char *name;
-} stop_names[] = {{"completed"}, {"max_time"}, {"no_progress"}, {"failed"}};
-const swim_names swim_stop_reasons = SWIM_NAMES(stop_names);
+/* The run in progress. */
+typedef struct {
+    const swim_loop_config *cfg;
+    swim_plant *plant;
+    swim_controller *ctrl;          /* NULL: the plant decides */
+    const swim_course *course;
+    swim_loop_result *out;
+    swim_rng rng;                   /* the sensor's noise */
+    swim_loop_tally tally;
+    swim_loop_progress progress;
+    swim_plant_guide guide;
+    double x, y, measured;          /* measured: NAN before the first cycle */
+    double last_heading;            /* for the guide: the start's, then the measured */
+    int hold_left, done, target;
+    swim_goal goal;
+} loop;
 
-const char *swim_stop_reason_name(swim_stop_reason r)
+/* The guide a streaming plant asks: the course's peek from where the robot
+ * is now, with the last measured heading. */
+static int guide_reference(void *user, double x, double y, double *heading_ref)
 {
-    return (size_t)r < swim_stop_reasons.count ? swim_names_name(&swim_stop_reasons, r) : "?";
+    const loop *L = user;
+    swim_goal g;
+    int target;
+    if (L->done || !L->course->peek ||
+        L->course->peek(L->course->user, x, y, L->last_heading, &g, &target))
+        return 0;
+    *heading_ref = g.heading_ref;
+    return 1;
 }
 
-static double now_us(void)
-{
-    struct timespec ts;
-    clock_gettime(CLOCK_MONOTONIC, &ts);
-    return ts.tv_sec * 1e6 + ts.tv_nsec * 1e-3;
-}
-
-/* The record of a cycle swum with goal g and decision d. */
-static void record(swim_loop_cycle *rec, int k, const swim_cycle *c, double measured,
-                   const swim_goal *g, const swim_ctrl_decision *d, int target,
-                   double solve_us, int holding)
-{
-    rec->k = k;
-    rec->t = c->t_end;
-    rec->x = c->state_end[SWIM_S_X];
-    rec->y = c->state_end[SWIM_S_Y];
-    rec->heading_meas = measured;
-    rec->heading_ref = g->heading_ref;
-    rec->heading_true = c->theta_mean;
-    rec->heading_err = swim_wrap_angle(g->heading_ref - c->theta_mean);
-    rec->cross = swim_cross_track(&g->leg, rec->x, rec->y);
-    rec->omega1 = d->omega1;
-    rec->omega2 = d->omega2;
-    rec->target = target;
-    rec->solve_us = solve_us;
-    rec->status = holding ? "hold" : d->status;
-}
-
-/* The course's next goal; *done when it has none (the last is held). */
-static void next_goal(const swim_course *course, double x, double y, double measured,
-                      swim_goal *goal, int *target, int *done)
+/* The course's next goal; done when it has none (the last is held). */
+static void next_goal(loop *L)
 {
     swim_goal next;
-    if (*done)
+    if (L->done)
         return;
-    if (course->next(course->user, x, y, measured, &next, target))
-        *done = 1;
+    if (L->course->next(L->course->user, L->x, L->y, L->measured, &next, &L->target))
+        L->done = 1;
     else
-        *goal = next;
+        L->goal = next;
 }
 
-swim_status swim_loop_run(const swim_loop_config *cfg, swim_controller *ctrl,
+/* The record of a cycle swum with the loop's goal. */
+static void record(const loop *L, int k, const swim_plant_cycle *c, const swim_ctrl_decision *d,
+                   swim_loop_cycle *rec)
+{
+    rec->k = k;
+    rec->t = c->t;
+    rec->x = c->x;
+    rec->y = c->y;
+    rec->heading_meas = c->heading_meas;
+    rec->heading_ref = c->heading_ref;
+    rec->heading_true = c->heading_true;
+    rec->heading_err = swim_wrap_angle(c->heading_ref - c->heading_true);
+    rec->cross = swim_cross_track(&L->goal.leg, c->x, c->y);
+    rec->omega1 = c->omega1;
+    rec->omega2 = c->omega2;
+    rec->target = L->target;
+    rec->solve_us = L->ctrl ? d->solve_us : 0;
+    rec->status = L->done ? "hold" : L->ctrl ? d->status : c->status;
+    rec->estimating = L->ctrl && swim_controller_estimate(L->ctrl, &rec->estimate);
+    if (!rec->estimating)
+        swim_estimate_neutral(&rec->estimate);
+}
+
+/* One cycle: the decision (the controller's, or the plant's own), the
+ * plant's cycle with the sensor's error of this cycle, the measurement
+ * given back, the tallies and the row. */
+static swim_status one_cycle(loop *L, int k)
+{
+    const swim_loop_settings *s = &L->cfg->set;
+    swim_plant_command cmd = {0};
+    cmd.heading_ref = L->goal.heading_ref;
+    cmd.sensor_bias = s->heading_bias;
+    cmd.sensor_noise = s->heading_noise > 0 ? s->heading_noise * swim_rng_gaussian(&L->rng) : 0;
+    cmd.guide = &L->guide;
+    swim_ctrl_decision d = {0};
+    swim_status st;
+    if (L->ctrl) {
+        if ((st = swim_controller_decide(L->ctrl, &L->goal, &d)) != SWIM_OK)
+            return st;
+        cmd.omega1 = d.omega1;
+        cmd.omega2 = d.omega2;
+    }
+    swim_plant_cycle c;
+    if ((st = swim_plant_advance(L->plant, &cmd, &c)) != SWIM_OK)
+        return st;
+    L->x = c.x;
+    L->y = c.y;
+    L->measured = L->last_heading = c.heading_meas;
+    if (L->ctrl) {
+        swim_ctrl_measurement m = {c.heading_meas, c.x, c.y};
+        swim_controller_observe(L->ctrl, &m);
+    }
+    swim_loop_cycle rec;
+    record(L, k, &c, &d, &rec);
+    if (!L->done)
+        swim_loop_tally_cycle(&L->tally, &rec, L->out);
+    if (L->cfg->on_cycle && L->cfg->on_cycle(L->cfg->user, &rec))
+        return SWIM_ERR_STOPPED;
+    return SWIM_OK;
+}
+
+/* How it ended, the plant stopped, the figures. */
+static void finish(loop *L, swim_status st)
+{
+    swim_loop_result *out = L->out;
+    if (out->completed && out->stop == SWIM_STOP_MAX_TIME)
+        out->stop = SWIM_STOP_COMPLETED; /* max_time came during the hold */
+    if (st != SWIM_OK) {
+        swim_stop_reason reason;
+        const char *why = swim_plant_failure(L->plant, &reason);
+        out->stop = st == SWIM_ERR_STOPPED ? SWIM_STOP_FAILED : reason;
+        if (why && st != SWIM_ERR_STOPPED)
+            snprintf(out->failure, sizeof out->failure, "%s", why);
+    }
+    out->status = st;
+    out->time = swim_plant_time(L->plant);
+    out->target = L->target;
+    out->distance = L->done ? NAN : L->goal.distance;
+    swim_plant_stop(L->plant);
+    swim_loop_tally_finish(&L->tally, out);
+}
+
+swim_status swim_loop_run(const swim_loop_config *cfg, swim_plant *plant, swim_controller *ctrl,
                           const swim_course *course, swim_loop_result *out)
 {
     const swim_loop_settings *s = &cfg->set;
     memset(out, 0, sizeof *out);
-    swim_sim sim;
-    swim_status st = swim_sim_init(&sim, &cfg->plant, cfg->amplitude, &cfg->sim, cfg->start);
-    swim_rng rng;
-    swim_rng_seed(&rng, (uint64_t)s->seed);
-    swim_controller_reset(ctrl, cfg->start);
-    swim_loop_tally t = {0};
-    swim_loop_progress prog = {-1, INFINITY, 0};
-    double x = cfg->start.x, y = cfg->start.y, measured = NAN; /* no cycle swum yet */
-    int hold_left = s->hold_cycles, done = 0, target = 0;
-    swim_goal goal = swim_goal_plain(cfg->start.theta, swim_line_along(x, y, cfg->start.theta));
+    loop L = {.cfg = cfg, .plant = plant, .ctrl = ctrl, .course = course, .out = out};
+    L.progress = (swim_loop_progress){-1, INFINITY, 0};
+    L.guide = (swim_plant_guide){guide_reference, &L};
+    L.x = cfg->start.x;
+    L.y = cfg->start.y;
+    L.measured = NAN; /* no cycle swum yet */
+    L.last_heading = cfg->start.theta;
+    L.hold_left = s->hold_cycles;
+    L.goal = swim_goal_plain(cfg->start.theta, swim_line_along(L.x, L.y, cfg->start.theta));
+    swim_rng_seed(&L.rng, (uint64_t)s->seed);
+    if (ctrl)
+        swim_controller_reset(ctrl, cfg->start);
+    swim_status st = (ctrl != NULL) == !swim_plant_type_of(plant)->decides
+                         ? swim_plant_start(plant, cfg->start)
+                         : SWIM_ERR_INVALID;
     out->stop = SWIM_STOP_MAX_TIME;
     for (int k = 0; st == SWIM_OK; k++) {
-        int was_done = done;
-        next_goal(course, x, y, measured, &goal, &target, &done);
-        if (done && !was_done)
+        int was_done = L.done;
+        next_goal(&L);
+        if (L.done && !was_done)
             out->completed = 1;
-        if (done && hold_left-- <= 0) {
+        if (L.done && L.hold_left-- <= 0) {
             out->stop = SWIM_STOP_COMPLETED;
             break;
         }
-        if (swim_sim_time(&sim) >= s->max_time)
+        double t = swim_plant_time(plant);
+        if (t >= s->max_time)
             break;
-        if (!done && swim_loop_stalled(&prog, s, &goal, target, swim_sim_time(&sim), out)) {
+        /* the board loop this loop replaced first looked at progress after
+         * the first cycle (kept for the regression baseline, for now) */
+        int look = !(k == 0 && swim_plant_type_of(plant)->decides);
+        if (!L.done && look && swim_loop_stalled(&L.progress, s, &L.goal, L.target, t, out)) {
             out->stop = SWIM_STOP_NO_PROGRESS;
             break;
         }
-        swim_ctrl_decision d;
-        double t0 = now_us();
-        if ((st = swim_controller_decide(ctrl, &goal, &d)) != SWIM_OK)
-            break;
-        double solve_us = now_us() - t0;
-        if ((st = swim_loop_tally_solve(&t, solve_us)) != SWIM_OK)
-            break;
-        swim_cycle c;
-        if ((st = swim_sim_cycle(&sim, d.omega1, d.omega2, &cfg->observer, &c)) != SWIM_OK)
-            break;
-        x = c.state_end[SWIM_S_X];
-        y = c.state_end[SWIM_S_Y];
-        measured = c.theta_mean + s->heading_bias +
-                   (s->heading_noise > 0 ? s->heading_noise * swim_rng_gaussian(&rng) : 0);
-        swim_ctrl_measurement m = {measured, x, y};
-        swim_controller_observe(ctrl, &m);
-        swim_loop_cycle rec;
-        record(&rec, k, &c, measured, &goal, &d, target, solve_us, done);
-        swim_controller_stats(ctrl, &out->stats);
-        rec.estimating = out->stats.estimating;
-        rec.estimate = out->stats.estimate;
-        if (!done)
-            swim_loop_tally_cycle(&t, &rec, out);
-        if (cfg->on_cycle && cfg->on_cycle(cfg->user, &rec)) {
-            st = SWIM_ERR_STOPPED;
-            break;
-        }
+        st = one_cycle(&L, k);
     }
-    if (out->completed && out->stop == SWIM_STOP_MAX_TIME)
-        out->stop = SWIM_STOP_COMPLETED; /* max_time came during the hold */
-    if (st != SWIM_OK)
-        out->stop = SWIM_STOP_FAILED;
-    out->status = st;
-    out->time = swim_sim_time(&sim);
-    out->target = target;
-    out->distance = done ? NAN : goal.distance;
-    swim_controller_stats(ctrl, &out->stats);
-    out->fallbacks = out->stats.fallbacks;
-    swim_loop_tally_finish(&t, out);
-    swim_sim_free(&sim);
+    finish(&L, st);
     return st;
 }

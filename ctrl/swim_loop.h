@@ -1,19 +1,24 @@
-/* The closed loop against the full model, one gait cycle at a time:
+/* The closed loop, one gait cycle at a time, on any plant (swim_plant.h):
  *
- *   reference <- the course, at the measured position
- *   gait      <- the controller (swim_controller), from what it observed
- *   plant     <- one cycle of the full model with that gait
- *   measure   <- the cycle's mean heading (+ bias + Gaussian noise) and
+ *   goal      <- the course, at the measured position
+ *   decision  <- the controller (swim_controller), from what it observed;
+ *                or, on a plant that decides (the board), the plant's own
+ *                program on the course's reference, which the plant may
+ *                stream as the robot moves (the course's peek)
+ *   plant     <- advances to the next cycle boundary
+ *   measure   <- the cycle's mean heading (the sensor's bias and noise are
+ *                the loop's: it draws them and the plant applies them) and
  *                the position at its end, given to the controller
  *
- * The course is a callback (the planner lives elsewhere); the plant may
- * differ from the robot the map was made from. Heading error is the
- * wrapped difference between the reference and the TRUE cycle-mean
- * heading of the cycle swum. */
+ * and every cycle the progress check, the stop reason, the tallies and the
+ * row for the outputs. The course is a callback (the planner lives
+ * elsewhere). Heading error is the wrapped difference between the
+ * reference and the TRUE cycle-mean heading of the cycle swum. */
 #ifndef SWIM_LOOP_H
 #define SWIM_LOOP_H
 
 #include "swim_controller.h"
+#include "swim_plant.h"
 #include "swim_rng.h"
 
 /* [run] and the sensor of [disturbance]. */
@@ -43,23 +48,11 @@ typedef struct {
     int (*next)(void *user, double x, double y, double heading, swim_goal *goal, int *target);
     void *user;
     /* Optional: what next would answer now, without moving the course on
-     * (no leg passed, no integral added): for a loop that streams the
-     * reference between cycle boundaries it does not see. */
+     * (no leg passed, no integral added): for a plant that streams the
+     * reference between cycle boundaries the loop does not see. */
     int (*peek)(const void *user, double x, double y, double heading, swim_goal *goal,
                 int *target);
 } swim_course;
-
-/* How a run ended. */
-typedef enum {
-    SWIM_STOP_COMPLETED = 0,
-    SWIM_STOP_MAX_TIME,             /* [run] max_time */
-    SWIM_STOP_NO_PROGRESS,          /* no progress towards the waypoint for progress_window */
-    SWIM_STOP_FAILED,               /* the model failed */
-} swim_stop_reason;
-
-/* The reasons by name, in the enum's order. */
-extern const swim_names swim_stop_reasons;
-const char *swim_stop_reason_name(swim_stop_reason r);
 
 typedef struct {
     int k;
@@ -70,19 +63,15 @@ typedef struct {
     double omega1, omega2;
     int target;             /* waypoint index aimed at */
     double solve_us;
-    const char *status;     /* the controller's, or hold */
+    const char *status;     /* the controller's (or the plant's), or hold */
     int estimating;         /* the controller estimates: estimate holds it */
     swim_estimate estimate; /* after this cycle */
 } swim_loop_cycle;
 
-/* Everything about a run but the controller and the course. */
+/* Everything about a run but the plant, the controller and the course. */
 typedef struct {
-    swim_robot plant;
-    double amplitude;
-    swim_sim_settings sim;          /* tolerances, samples, current */
     swim_pose start;
     swim_loop_settings set;
-    swim_observer observer;         /* trajectory samples (may be empty) */
     int (*on_cycle)(void *user, const swim_loop_cycle *c); /* nonzero: stop (SWIM_ERR_STOPPED) */
     void *user;
 } swim_loop_config;
@@ -91,35 +80,31 @@ typedef struct {
     int cycles, completed;
     swim_stop_reason stop;
     double time;
-    long fallbacks;
-    swim_ctrl_stats stats;          /* the controller's, at the end */
     double heading_rms, heading_max, heading_rms_settled; /* rad; settled: from cycle 5 */
     double cross_rms;
-    double solve_us_median, solve_us_max;
     swim_status status;             /* SWIM_OK, or why the plant failed */
+    char failure[300];              /* the plant's account of a failure ("" when none) */
     int target;                     /* the waypoint (or step) aimed at when it stopped */
     double distance;                /* how far from it, m (NAN: no waypoint) */
     double stalled_s;               /* for no_progress: the time without progress */
 } swim_loop_result;
 
-/* Resets the controller to the start pose and swims the course. */
-swim_status swim_loop_run(const swim_loop_config *cfg, swim_controller *ctrl,
+/* Starts the plant and (ctrl not NULL) the controller at the start pose
+ * and swims the course. ctrl is NULL exactly when the plant decides. */
+swim_status swim_loop_run(const swim_loop_config *cfg, swim_plant *plant, swim_controller *ctrl,
                           const swim_course *course, swim_loop_result *out);
 
-/* ---- what any closed loop sums up (the cycle loop, the board in the loop) */
+/* ---- what the loop sums up ---------------------------------------------- */
 
 typedef struct {
     double sum_h, sum_h_settled, sum_c;
     int settled;
-    double *solve;
-    int n_solve, cap;
 } swim_loop_tally;
 
-swim_status swim_loop_tally_solve(swim_loop_tally *t, double us);
 /* A cycle of the course (not of the hold after it) counts in the figures. */
 void swim_loop_tally_cycle(swim_loop_tally *t, const swim_loop_cycle *rec, swim_loop_result *out);
-/* The RMS figures and solve-time percentiles into out; frees t's memory. */
-void swim_loop_tally_finish(swim_loop_tally *t, swim_loop_result *out);
+/* The RMS figures into out. */
+void swim_loop_tally_finish(const swim_loop_tally *t, swim_loop_result *out);
 
 /* Progress towards the waypoint aimed at: the closest it has come, and
  * when it last came progress_min closer. Start with {-1, INFINITY, 0}. */
@@ -131,6 +116,5 @@ typedef struct {
 /* 1 when the run has made no progress for [run] progress_window. */
 int swim_loop_stalled(swim_loop_progress *p, const swim_loop_settings *s, const swim_goal *g,
                       int target, double t, swim_loop_result *out);
-
 
 #endif

@@ -112,17 +112,24 @@ static swim_status configure(swim_mpc *m)
 
 swim_status swim_mpc_new(const swim_map *map, const swim_turn_table *table,
                          const swim_mpc_settings *s, const swim_estimator_settings *est,
-                         swim_mpc **out)
+                         swim_mpc **out, char *why, size_t size)
 {
     const char *bad;
-    char why[200];
+    char what[200];
     *out = NULL;
-    if (swim_mpc_settings_validate(s, &bad, why, sizeof why) != SWIM_OK ||
-        (est && swim_estimator_settings_validate(est, &bad, why, sizeof why) != SWIM_OK))
+    if (swim_mpc_settings_validate(s, &bad, what, sizeof what) != SWIM_OK) {
+        snprintf(why, size, "[controller] %s: %s", bad, what);
         return SWIM_ERR_INVALID;
+    }
+    if (est && swim_estimator_settings_validate(est, &bad, what, sizeof what) != SWIM_OK) {
+        snprintf(why, size, "[estimator] %s: %s", bad, what);
+        return SWIM_ERR_INVALID;
+    }
     swim_mpc *m = calloc(1, sizeof *m);
-    if (!m)
+    if (!m) {
+        snprintf(why, size, "out of memory");
         return SWIM_ERR_NOMEM;
+    }
     m->map = map;
     m->table = table;
     m->set = *s;
@@ -132,10 +139,13 @@ swim_status swim_mpc_new(const swim_map *map, const swim_turn_table *table,
     m->opt = nlopt_create(s->algorithm, (unsigned)m->n);
     if (!m->opt) {
         free(m);
+        snprintf(why, size, "out of memory");
         return SWIM_ERR_NOMEM;
     }
     if (configure(m) != SWIM_OK) {
         swim_mpc_free(m);
+        snprintf(why, size, "NLopt refused the MPC's settings ([controller] algorithm %s)",
+                 nlopt_algorithm_to_string(s->algorithm));
         return SWIM_ERR_INVALID;
     }
     swim_estimator_settings none;
@@ -148,6 +158,11 @@ swim_status swim_mpc_new(const swim_map *map, const swim_turn_table *table,
     swim_mpc_reset(m, 0, 0, 0);
     *out = m;
     return SWIM_OK;
+}
+
+const swim_mpc_settings *swim_mpc_settings_of(const swim_mpc *m)
+{
+    return &m->set;
 }
 
 void swim_mpc_testing_stop_after(swim_mpc *m, int evaluations)

@@ -85,11 +85,13 @@ typedef struct {
 typedef struct swim_mpc swim_mpc;
 
 /* SWIM_ERR_INVALID for settings that the _validate functions refuse or
- * NLopt does not take, SWIM_ERR_NOMEM when out of memory. est may be NULL
- * (no estimation). */
+ * NLopt does not take, SWIM_ERR_NOMEM when out of memory; why says which
+ * (the key and what is wrong with it). est may be NULL (no estimation). */
 swim_status swim_mpc_new(const swim_map *map, const swim_turn_table *table,
                          const swim_mpc_settings *s, const swim_estimator_settings *est,
-                         swim_mpc **out);
+                         swim_mpc **out, char *why, size_t why_size);
+/* The settings it runs with. */
+const swim_mpc_settings *swim_mpc_settings_of(const swim_mpc *m);
 void swim_mpc_free(swim_mpc *m);
 
 /* At rest at the start pose. */

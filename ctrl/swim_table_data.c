@@ -33,6 +33,11 @@ double swim_table_omega_of_q15(int16_t q)
     return q / 32768.0 * SWIM_FW_OMEGA_SCALE;
 }
 
+double swim_table_angle_of_q15(int16_t q)
+{
+    return q / 32768.0 * M_PI;
+}
+
 int16_t swim_table_angle_q15(double angle)
 {
     long q = lround(swim_wrap_angle(angle) / M_PI * 32768);

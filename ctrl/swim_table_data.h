@@ -44,8 +44,9 @@ typedef struct {
 /* q15 of SWIM_FW_OMEGA_SCALE rad/s, rounded (saturating), and back. */
 int16_t swim_table_omega_q15(double omega);
 double swim_table_omega_of_q15(int16_t q);
-/* An angle in q15 of pi, wrapped as the board's int16 angles wrap. */
+/* An angle in q15 of pi, wrapped as the board's int16 angles wrap, and back. */
 int16_t swim_table_angle_q15(double angle);
+double swim_table_angle_of_q15(int16_t q);
 /* The firmware's a_shift for m asymmetries. */
 int swim_table_shift(int m);
 /* n >= 3, m = 1 or m - 1 a power of two, n * m <= SWIM_TABLE_MAX. */

@@ -48,7 +48,8 @@ swim_status swim_table_generate(const swim_map *map, const swim_turn_table *turn
     swim_mpc_settings settings = *given;
     settings.max_time = 0;
     swim_mpc *mpc;
-    swim_status st = swim_mpc_new(map, turns, &settings, NULL, &mpc);
+    char why[300];
+    swim_status st = swim_mpc_new(map, turns, &settings, NULL, &mpc, why, sizeof why);
     if (st != SWIM_OK)
         return st;
     out->n = n;

@@ -47,4 +47,7 @@ swim_status swim_outfile_commit_all(swim_outfile *const *of, int n, swim_error *
 /* Drops the output: the temporary is removed (a no-op for a closed one). */
 void swim_outfile_abort(swim_outfile *of);
 
+/* mkdir -p (mode 0755); 0 on success, else -1 and errno. */
+int swim_make_dirs(const char *path);
+
 #endif

@@ -229,9 +229,26 @@ static const custom_key controller_custom[] = {{"table", table_key}, {"firmware"
 static const custom_key waypoints_custom[] = {{"wp", waypoint_key}};
 static const custom_key plan_custom[] = {{"step", step_key}};
 
+static const swim_run_kind run_kinds[] = {
+    {"open", &swim_ctrl_open, "model"},   {"pid", &swim_ctrl_pid, "model"},
+    {"mpc", &swim_ctrl_mpc, "model"},     {"table", &swim_ctrl_table, "model"},
+    {"firmware", NULL, "board"},
+};
+const swim_names swim_run_kinds = SWIM_NAMES(run_kinds);
+
+const void *swim_scenario_ctrl_settings(const swim_scenario *sc, const swim_controller_type *t)
+{
+    return swim_ctrl_settings_get(&sc->ctrl, t);
+}
+
+const swim_ctrl_mpc_settings *swim_scenario_mpc(const swim_scenario *sc)
+{
+    return swim_scenario_ctrl_settings(sc, &swim_ctrl_mpc);
+}
+
 static const swim_key scenario_controller_keys[] = {
-    SWIM_KEY_N("kind", offsetof(swim_scenario, controller), &swim_controller_names,
-               "the controller"),
+    SWIM_KEY_N("kind", offsetof(swim_scenario, kind), &swim_run_kinds,
+               "the controller (firmware: the board's program decides)"),
     SWIM_KEY_R("link_corruption", offsetof(swim_scenario, link_corruption), 1.0, 0, 0.5, 0,
                "kind = firmware: share of the host link's bytes damaged, each way (a test)"),
     SWIM_KEY_R("reference_hz", offsetof(swim_scenario, reference_hz), 1.0, 0.1, 50, 0,
@@ -253,26 +270,63 @@ typedef struct {
     const char *name;
     swim_names custom;      /* keys of custom_key, listed first */
     binding bind[3];
+    int kinds;              /* the controller kinds' settings have keys here too */
 } section_def;
 
 static const section_def section_defs[] = {
-    {"robot", CUSTOM(robot_custom), {{&swim_robot_keys, SC(robot), NULL}}},
-    {"servo", {0}, {{&swim_servo_keys, SC(servo), NULL}}},
-    {"gait", CUSTOM(gait_custom), {{0}}},
-    {"sim", {0}, {{&swim_sim_keys, SC(sim), NULL}}},
-    {"initial", {0}, {{&swim_pose_keys, SC(initial), NULL}}},
-    {"map", {0}, {{&swim_map_grid_keys, SC(map_grid), NULL}, {&swim_steady_keys, SC(steady), NULL}}},
-    {"controller", CUSTOM(controller_custom),
-     {{&controller_kind, 0, NULL}, {&swim_mpc_keys, SC(mpc), NULL}, {&swim_pid_keys, SC(pid), NULL}}},
-    {"waypoints", CUSTOM(waypoints_custom), {{&swim_route_keys, SC(route), NULL}}},
-    {"plan", CUSTOM(plan_custom), {{&swim_plan_keys, SC(plan), NULL}}},
-    {"plant", {0}, {{&swim_robot_keys, 0, plant_target}}},
+    {"robot", CUSTOM(robot_custom), {{&swim_robot_keys, SC(robot), NULL}}, 0},
+    {"servo", {0}, {{&swim_servo_keys, SC(servo), NULL}}, 0},
+    {"gait", CUSTOM(gait_custom), {{0}}, 0},
+    {"sim", {0}, {{&swim_sim_keys, SC(sim), NULL}}, 0},
+    {"initial", {0}, {{&swim_pose_keys, SC(initial), NULL}}, 0},
+    {"map", {0}, {{&swim_map_grid_keys, SC(map_grid), NULL}, {&swim_steady_keys, SC(steady), NULL}}, 0},
+    {"controller", CUSTOM(controller_custom), {{&controller_kind, 0, NULL}}, 1},
+    {"waypoints", CUSTOM(waypoints_custom), {{&swim_route_keys, SC(route), NULL}}, 0},
+    {"plan", CUSTOM(plan_custom), {{&swim_plan_keys, SC(plan), NULL}}, 0},
+    {"plant", {0}, {{&swim_robot_keys, 0, plant_target}}, 0},
     {"disturbance", {0},
-     {{&swim_current_keys, SC(sim), NULL}, {&swim_sensor_keys, SC(run), NULL}}},
-    {"run", {0}, {{&swim_run_keys, SC(run), NULL}}},
-    {"estimator", {0}, {{&swim_estimator_keys, SC(estimator), NULL}}},
+     {{&swim_current_keys, SC(sim), NULL}, {&swim_sensor_keys, SC(run), NULL}}, 0},
+    {"run", {0}, {{&swim_run_keys, SC(run), NULL}}, 0},
+    {"estimator", {0}, {{0}}, 1},
 };
 static const swim_names sections = SWIM_NAMES(section_defs);
+
+/* A key of the controller kinds' settings in this section: set in every
+ * kind that has it (each kind owns its settings). 0 when none has it. */
+static int kinds_key(interp *in, const swim_ini_entry *e, swim_status *st)
+{
+    int found = 0;
+    for (int k = 0; k < SWIM_CTRL_KINDS && *st == SWIM_OK; k++) {
+        const swim_controller_type *t = swim_controller_types[k];
+        for (int p = 0; p < t->n_parts && *st == SWIM_OK; p++) {
+            const swim_settings_part *part = &t->parts[p];
+            const swim_key *key = strcmp(part->section, e->section) == 0
+                                      ? swim_key_find(part->keys, e->key)
+                                      : NULL;
+            if (key) {
+                char *obj = (char *)swim_ctrl_settings_of(&in->sc->ctrl, t) + part->offset;
+                *st = set_key(in, e, key, obj);
+                found = 1;
+            }
+        }
+    }
+    return found;
+}
+
+/* The keys a section knows, for the message about one it does not. */
+static void known_keys(const section_def *d, char *known, size_t size)
+{
+    known[0] = '\0';
+    for (size_t i = 0; i < d->custom.count; i++)
+        snprintf(known + strlen(known), size - strlen(known), "%s%s", i ? ", " : "",
+                 swim_names_name(&d->custom, i));
+    for (int b = 0; b < 3 && d->bind[b].keys; b++)
+        swim_keys_list(d->bind[b].keys, known, size);
+    for (int k = 0; d->kinds && k < SWIM_CTRL_KINDS; k++)
+        for (int p = 0; p < swim_controller_types[k]->n_parts; p++)
+            if (strcmp(swim_controller_types[k]->parts[p].section, d->name) == 0)
+                swim_keys_list(swim_controller_types[k]->parts[p].keys, known, size);
+}
 
 static swim_status apply_entry(interp *in, const section_def *d, const swim_ini_entry *e)
 {
@@ -285,12 +339,11 @@ static swim_status apply_entry(interp *in, const section_def *d, const swim_ini_
         if (k)
             return set_key(in, e, k, bd->target ? bd->target(in, k) : (char *)in->sc + bd->offset);
     }
-    char known[800] = "";
-    for (size_t i = 0; i < d->custom.count; i++)
-        snprintf(known + strlen(known), sizeof known - strlen(known), "%s%s", i ? ", " : "",
-                 swim_names_name(&d->custom, i));
-    for (int b = 0; b < 3 && d->bind[b].keys; b++)
-        swim_keys_list(d->bind[b].keys, known, sizeof known);
+    swim_status st = SWIM_OK;
+    if (d->kinds && kinds_key(in, e, &st))
+        return st;
+    char known[800];
+    known_keys(d, known, sizeof known);
     return bad(in, e, "unknown key (known: %s)", known);
 }
 
@@ -378,17 +431,30 @@ VALIDATOR(robot_ok, swim_robot, swim_robot_validate)
 VALIDATOR(servo_ok, swim_servo, swim_servo_validate)
 VALIDATOR(sim_ok, swim_sim_settings, swim_sim_settings_validate)
 VALIDATOR(steady_ok, swim_steady_settings, swim_steady_settings_validate)
-VALIDATOR(mpc_ok, swim_mpc_settings, swim_mpc_settings_validate)
-VALIDATOR(pid_ok, swim_pid_gains, swim_pid_gains_validate)
 VALIDATOR(route_ok, swim_route_settings, swim_route_settings_validate)
 VALIDATOR(loop_ok, swim_loop_settings, swim_loop_settings_validate)
-VALIDATOR(estimator_ok, swim_estimator_settings, swim_estimator_settings_validate)
 
 static swim_status check(interp *in, const char *section, validator v, const void *obj)
 {
     const char *key;
     char why[300];
     return v(obj, &key, why, sizeof why) == SWIM_OK ? SWIM_OK : refuse(in, section, key, why);
+}
+
+/* Every controller kind's settings, named at the section of their part. */
+static swim_status check_kinds(interp *in)
+{
+    for (int k = 0; k < SWIM_CTRL_KINDS; k++) {
+        const swim_controller_type *t = swim_controller_types[k];
+        const char *section, *key;
+        char why[300];
+        if (t->settings_size &&
+            swim_ctrl_settings_validate(t, swim_ctrl_settings_get(&in->sc->ctrl, t), &section,
+                                        &key, why, sizeof why) != SWIM_OK)
+            return refuse(in, section, key, why);
+    }
+    in->sc->controller = in->sc->kind->controller;
+    return SWIM_OK;
 }
 
 static swim_status check_robot(interp *in, const char *section, swim_robot *r)
@@ -521,11 +587,9 @@ static swim_status finish(interp *in)
         (st = check_gait(in)) != SWIM_OK || (st = check_plant(in)) != SWIM_OK ||
         (st = check_course(in)) != SWIM_OK || (st = check_map(in)) != SWIM_OK ||
         (st = check(in, "sim", sim_ok, &sc->sim)) != SWIM_OK ||
-        (st = check(in, "controller", mpc_ok, &sc->mpc)) != SWIM_OK ||
-        (st = check(in, "controller", pid_ok, &sc->pid)) != SWIM_OK ||
+        (st = check_kinds(in)) != SWIM_OK ||
         (st = check(in, "waypoints", route_ok, &sc->route)) != SWIM_OK ||
         (st = check(in, "run", loop_ok, &sc->run)) != SWIM_OK ||
-        (st = check(in, "estimator", estimator_ok, &sc->estimator)) != SWIM_OK ||
         (st = check_output_size(in)) != SWIM_OK)
         return st;
     return SWIM_OK;
@@ -541,13 +605,12 @@ static void defaults(swim_scenario *sc, const char *file)
     swim_sim_settings_default(&sc->sim);
     swim_steady_settings_default(&sc->steady);
     swim_map_grid_default(&sc->map_grid);
-    swim_mpc_settings_default(&sc->mpc);
+    swim_ctrl_settings_default(&sc->ctrl);
     swim_plan_init(&sc->plan);
-    swim_pid_gains_default(&sc->pid);
     swim_route_settings_default(&sc->route);
     swim_loop_settings_default(&sc->run);
-    swim_estimator_settings_default(&sc->estimator);
     sc->reference_hz = 10;
+    sc->kind = swim_names_find(&swim_run_kinds, "mpc");
     sc->controller = &swim_ctrl_mpc;
 }
 

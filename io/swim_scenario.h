@@ -10,6 +10,15 @@
 #include "swim_plan.h"
 #include "swim_route.h"
 
+/* What [controller] kind names: a controller on the full model, or a
+ * plant whose own program decides (firmware: the board in the loop). */
+typedef struct {
+    const char *name;
+    const swim_controller_type *controller;     /* NULL: the plant decides */
+    const char *plant;                          /* "model" or "board" */
+} swim_run_kind;
+extern const swim_names swim_run_kinds;
+
 typedef struct {
     char path[1024];
     char preset[32];
@@ -23,9 +32,9 @@ typedef struct {
     int gait_given;                 /* the file has a [gait] section */
 
     /* closed loop: [controller], [waypoints], [plan], [plant], [disturbance], [run] */
-    const swim_controller_type *controller;
-    swim_mpc_settings mpc;
-    swim_pid_gains pid;
+    const swim_run_kind *kind;
+    const swim_controller_type *controller;     /* kind's; NULL when the board decides */
+    swim_ctrl_settings ctrl;                    /* every kind's, [controller] and [estimator] */
     char table_path[1024];          /* relative to the scenario's folder when the file gives it */
     char firmware_path[1024];       /* kind = firmware: the ELF, likewise */
     double link_corruption;         /* kind = firmware: share of the link's bytes damaged */
@@ -37,8 +46,12 @@ typedef struct {
     swim_robot plant;               /* the simulated robot: [robot] + [plant] */
     int plant_differs;
     swim_loop_settings run;         /* [run], and the sensor of [disturbance] */
-    swim_estimator_settings estimator; /* [estimator] */
 } swim_scenario;
+
+/* The settings of a controller kind, as the scenario gives them. */
+const void *swim_scenario_ctrl_settings(const swim_scenario *sc, const swim_controller_type *t);
+/* kind = mpc's (export tabulates its decisions whatever the kind). */
+const swim_ctrl_mpc_settings *swim_scenario_mpc(const swim_scenario *sc);
 
 /* Reads path, applies the overrides ("section.key=value") in order, checks
  * everything. On failure err holds one line naming file:line (or the -s

@@ -1,15 +1,17 @@
-/* summary.json of `swim run`, written with cJSON (README "swim run"). */
+/* summary.json of `swim run`, written with cJSON (README "swim run"): the
+ * loop's figures, then what the controller kind and the plant report of
+ * themselves (swim_report.h). */
 #ifndef SWIM_SUMMARY_H
 #define SWIM_SUMMARY_H
 
 #include <stdio.h>
 
-#include "swim_estimator.h"
 #include "swim_ini.h"
-#include "swim_mpc.h"
+#include "swim_report.h"
 
 typedef struct {
-    const char *scenario, *controller, *algorithm, *error;  /* error: NULL if none */
+    const char *scenario, *controller, *error;  /* error: NULL if none */
+    const char *plant;              /* model, board */
     const char *stop_reason;        /* completed, max_time, no_progress, failed */
     double heading_error_rms_deg, heading_error_max_deg, heading_error_rms_settled_deg;
     double crosstrack_rms_m;
@@ -20,20 +22,14 @@ typedef struct {
     int cycles;
     double nominal_time_s;          /* the polyline at the map's still-water top speed */
     double lower_bound_time_s;      /* no run can be faster (README) */
-    double solve_us_median, solve_us_max;
-    long fallbacks, rescued;
-    const long *nlopt_results;      /* [SWIM_MPC_RESULT_SLOTS], or NULL (no NLopt) */
-    const swim_estimate *estimate;  /* the estimator's last, or NULL */
+    const swim_report *controller_report;   /* may be NULL */
+    const swim_report *plant_report;        /* may be NULL */
     double wall_s;
     long max_rss_kb;        /* peak resident memory of the process */
-    /* kind = firmware: what the board did */
-    int firmware;
-    unsigned long long firmware_cycles;
-    long firmware_ticks, firmware_pulses, frames_sent, frames_received, frames_rejected,
-        board_frames_rejected;
-    double firmware_mean_error_rms;     /* rad: the board's cycle means, as measured */
-    unsigned long firmware_max_tick_cycles, firmware_tick_budget_cycles;
 } swim_run_summary;
+
+/* A report's figures into the JSON object o (groups as objects). */
+void swim_summary_add_report(void *cjson_object, const swim_report *r);
 
 /* The summary as JSON to f (an output of the run's, committed with the
  * others); path names it in messages. */

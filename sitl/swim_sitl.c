@@ -1,8 +1,7 @@
-/* The board in the loop: simavr, the servo, the sensor and the link
- * around the full model. */
+/* The board in the loop as a plant: simavr, the sensor and the link
+ * around the full model, advanced from one reported cycle to the next. */
 #include "swim_sitl.h"
 
-#include <errno.h>
 #include <math.h>
 #include <stdio.h>
 #include <stdlib.h>
@@ -12,17 +11,17 @@
 #include <avr_adc.h>
 #include <avr_timer.h>
 #include <avr_uart.h>
-#include <sim_avr.h>
-#include <sim_elf.h>
 
-#include "swim_fw.h"
+#include "swim_avr.h"
 #include "swim_geom.h"
 #include "swim_link.h"
+#include "swim_rng.h"
+#include "swim_servo_model.h"
+#include "swim_table_data.h"
 
 #define AVR_HZ 16000000.0
 #define TIMER1_PRESCALE 8.0
 #define OCR1AL_ADDR 0x88    /* the ATmega328P's OCR1A, low byte then high */
-#define TINY 1e-9           /* s: shorter moves are not integrated (1/16 of a cycle) */
 
 void swim_sitl_config_default(swim_sitl_config *c)
 {
@@ -37,128 +36,189 @@ void swim_sitl_config_default(swim_sitl_config *c)
     c->frame_silence = 15.0;
 }
 
+/* The cycle the board reported last, until the loop takes it. */
 typedef struct {
-    const swim_sitl_config *cfg;
-    const swim_course *course;
-    swim_sitl_result *out;
+    int ready;
+    swim_plant_cycle cycle;
+} reported;
+
+typedef struct {
+    swim_sitl_config cfg;
     avr_t *avr;
     elf_firmware_t fw;
+    avr_logger_p logger;        /* simavr's, restored when the board is freed */
     swim_sim sim;
-    swim_status st;             /* the model's, or IO for a silent board */
-    int done;                   /* the run has ended */
-    /* the servo */
-    double t_plant;             /* s: the plant is swum up to here */
-    double phi, target;         /* rad: the servo now, and its command */
-    double speed;               /* rad/s: its speed towards the command */
-    double period;              /* s: between the last two pulses */
-    double fall_at;             /* s: when the current pulse ends, < 0: none pending */
-    double fall_target;
-    double fall_width;          /* s: of the current pulse */
+    int sim_ready;
+    swim_status st;             /* the model's */
+    swim_servo_model servo;
     double last_pulse;          /* s: the last pulse the servo took */
-    double last_period;         /* s: the last period's start */
+    long ticks, pulses;
     /* the sensor and the link */
     avr_irq_t *adc0, *uart_in;
-    swim_rng rng;
+    swim_rng damage;
     double sensor_error;        /* rad: bias + this cycle's noise */
     swim_link_decoder rx;
     uint8_t seq;
     double last_frame;
+    long frames_sent, frames_received, frames_rejected, board_rejected;
     /* the cycles the board reports */
-    int k, target_wp, finished, hold_left;
-    double cycle_t0, cycle_q0, last_measured;
-    swim_goal goal;
-    swim_loop_tally tally;
-    swim_loop_progress progress;
+    const swim_plant_guide *guide;
+    int started, stopping;
+    long k, polls;
+    double cycle_t0, cycle_q0;
+    reported pending;
     /* load: the cycles the CPU ran (not slept) in the current tick */
-    unsigned long busy;
+    unsigned long busy, max_tick_cycles;
     /* the reference: sent every few ticks from where the robot is, so that
      * the board has a fresh one at its cycle boundary */
     double ref_sent, cycle_ref;
     double ref_time;            /* s: when the last one was sent */
     double err_sum, err_sq;     /* of the board's cycle means */
     long err_n;
-} sitl;
+    double wall0, wall;         /* s of the wall's clock: at the start, and spent */
+    char failure[200];
+} board;
 
-static double now(const sitl *s)
+static double now(const board *b)
 {
-    return (double)s->avr->cycle / AVR_HZ;
+    return (double)b->avr->cycle / AVR_HZ;
 }
 
-/* Swims the plant to t, the servo moving to its command at its rate and
- * holding there; a pulse that ends on the way changes the command. */
-static void advance(sitl *s, double t)
+static double wall_clock(void)
 {
-    while (s->st == SWIM_OK && s->t_plant < t) {
-        double until = t;
-        if (s->fall_at >= 0 && s->fall_at <= t)
-            until = fmax(s->fall_at, s->t_plant);
-        double gap = s->target - s->phi, rate = s->speed;
-        double reach = s->t_plant + fabs(gap) / rate, end = fmin(until, reach);
-        double r = gap > 0 ? rate : -rate;
-        if (end > s->t_plant + TINY) {
-            s->st = swim_sim_follow(&s->sim, end, s->phi, r, &s->cfg->loop.observer);
-            s->phi = end >= reach ? s->target : s->phi + r * (end - s->t_plant);
-            s->t_plant = end;
-        } else if (end >= reach) { /* there already, to round-off */
-            s->phi = s->target;
-        }
-        if (s->st == SWIM_OK && until > s->t_plant + TINY) { /* on the command: hold */
-            s->st = swim_sim_follow(&s->sim, until, s->phi, 0, &s->cfg->loop.observer);
-            s->t_plant = until;
-        } else if (until > s->t_plant) {
-            s->t_plant = until; /* a sliver below the integrator's resolution */
-        }
-        if (s->fall_at >= 0 && s->fall_at <= s->t_plant) {
-            /* the servo goes to the new command so as to be there when the
-             * longest next pulse would end, at its rate limit at most: a
-             * servo in steady motion never stops between two pulses (a
-             * stop would reverse the outer body, and flip the flaps, on a
-             * robot whose inner body carries most of the inertia) */
-            s->target = s->fall_target;
-            double to_next = s->period + s->cfg->max_us * 1e-6 - s->fall_width;
-            s->speed = fmin(fabs(s->target - s->phi) / to_next, s->cfg->max_rate);
-            if (!(s->speed > 0))
-                s->speed = s->cfg->max_rate;
-            s->fall_at = -1;
-        }
+    struct timespec ts;
+    clock_gettime(CLOCK_MONOTONIC, &ts);
+    return (double)ts.tv_sec + 1e-9 * (double)ts.tv_nsec;
+}
+
+/* Swims the plant to t (the servo moving as the model says). */
+static void advance_plant(board *b, double t)
+{
+    if (b->st == SWIM_OK)
+        b->st = swim_servo_model_advance(&b->servo, &b->sim, t, &b->cfg.model.observer);
+}
+
+/* ---- the link ------------------------------------------------------------ */
+
+static uint8_t damaged(board *b, uint8_t byte)
+{
+    if (b->cfg.link_corruption > 0 && swim_rng_uniform(&b->damage) < b->cfg.link_corruption)
+        return (uint8_t)(byte ^ (1u << (swim_rng_next(&b->damage) % 8)));
+    return byte;
+}
+
+static void send(board *b, uint8_t type, const uint8_t *payload, uint8_t len)
+{
+    swim_link_frame f = {type, b->seq++, len, {0}};
+    if (len)
+        memcpy(f.payload, payload, len);
+    uint8_t bytes[SWIM_LINK_MAX_FRAME];
+    uint8_t n = swim_link_encode(&f, bytes);
+    for (uint8_t i = 0; i < n; i++)
+        avr_raise_irq(b->uart_in, damaged(b, bytes[i]));
+    b->frames_sent++;
+}
+
+static void send_reference(board *b, double ref)
+{
+    uint8_t p[2];
+    swim_link_put16(p, (uint16_t)swim_table_angle_q15(ref));
+    send(b, SWIM_LINK_REF, p, 2);
+    b->ref_sent = ref;
+    b->ref_time = now(b);
+}
+
+/* The reference from where the robot is now, as the course would give it
+ * at a cycle starting here (the course itself moves on only at the cycle
+ * boundaries the board reports); without one, the last one again. */
+static void refresh_reference(board *b)
+{
+    double st[SWIM_S_COUNT], ref;
+    swim_sim_state_si(&b->sim, st);
+    const swim_plant_guide *g = b->guide;
+    if (g && g->reference(g->user, st[SWIM_S_X], st[SWIM_S_Y], &ref))
+        send_reference(b, ref);
+    else
+        send_reference(b, b->ref_sent);
+}
+
+/* A cycle ended: what it was, for the loop; the board's measurement error
+ * against the true mean over the same cycle. */
+static void on_cycle_frame(board *b, const swim_link_frame *f)
+{
+    double t = now(b);
+    advance_plant(b, t);
+    double st[SWIM_S_COUNT];
+    swim_sim_state_si(&b->sim, st);
+    double q = swim_sim_theta_integral(&b->sim);
+    double mean = t > b->cycle_t0 ? (q - b->cycle_q0) / (t - b->cycle_t0) : st[SWIM_S_THETA];
+    double measured = swim_table_angle_of_q15((int16_t)swim_link_get16(f->payload + 2));
+    if (++b->k > 1) { /* the first cycle's mean starts before the board's */
+        double e = swim_wrap_angle(measured - b->sensor_error - mean);
+        b->err_sum += e;
+        b->err_sq += e * e;
+        b->err_n++;
     }
+    swim_plant_cycle *c = &b->pending.cycle;
+    c->t = t;
+    c->x = st[SWIM_S_X];
+    c->y = st[SWIM_S_Y];
+    c->heading_meas = measured;
+    /* the cycle was decided on the reference the board had at its start */
+    c->heading_ref = b->cycle_ref;
+    c->heading_true = mean;
+    c->omega1 = swim_table_omega_of_q15((int16_t)swim_link_get16(f->payload + 4));
+    c->omega2 = swim_table_omega_of_q15((int16_t)swim_link_get16(f->payload + 6));
+    c->status = "firmware";
+    b->pending.ready = 1;
+    b->cycle_ref = b->ref_sent;
+    b->board_rejected = swim_link_get16(f->payload + 8);
+    b->cycle_t0 = t;
+    b->cycle_q0 = q;
 }
 
-/* ---- the board's pins ------------------------------------------------- */
+/* The frames received so far, up to a cycle's end (the rest wait). */
+static void take_frames(board *b)
+{
+    swim_link_frame f;
+    while (!b->pending.ready && !b->stopping && swim_link_pop(&b->rx, &f)) {
+        b->last_frame = now(b);
+        b->frames_received++;
+        if (f.type == SWIM_LINK_CYCLE && f.len >= 10)
+            on_cycle_frame(b, &f);
+    }
+    b->frames_rejected = b->rx.rejected;
+}
 
-static void refresh_reference(sitl *s);
+/* ---- the board's pins ---------------------------------------------------- */
 
 /* OC1A rises at each period's start: the pulse of this period has the
  * width OCR1A holds now, and ends that many timer counts later. */
 static void on_oc1a(struct avr_irq_t *irq, uint32_t value, void *param)
 {
     (void)irq;
-    sitl *s = param;
+    board *b = param;
     if (!(value & 1))
         return;
-    double t = now(s);
-    advance(s, t);
+    double t = now(b);
+    advance_plant(b, t);
     /* OCR1A as the timer takes it at the bottom, from the register itself */
-    unsigned ocr = s->avr->data[OCR1AL_ADDR] | (unsigned)s->avr->data[OCR1AL_ADDR + 1] << 8;
+    unsigned ocr = b->avr->data[OCR1AL_ADDR] | (unsigned)b->avr->data[OCR1AL_ADDR + 1] << 8;
     double us = ocr * TIMER1_PRESCALE / AVR_HZ * 1e6;
-    if (s->last_period > 0 && t - s->last_period < 0.1)
-        s->period = t - s->last_period;
-    s->last_period = t;
-    if (us >= s->cfg->min_us && us <= s->cfg->max_us) {
-        s->fall_at = t + us * 1e-6;
-        s->fall_width = us * 1e-6;
-        s->fall_target = (us - s->cfg->centre_us) / s->cfg->us_per_pi * M_PI;
-        s->last_pulse = t;
-        s->out->pulses++;
+    swim_servo_model_period(&b->servo, t);
+    if (us >= b->cfg.min_us && us <= b->cfg.max_us) {
+        swim_servo_model_pulse(&b->servo, t, us * 1e-6,
+                               (us - b->cfg.centre_us) / b->cfg.us_per_pi * M_PI);
+        b->last_pulse = t;
+        b->pulses++;
     }
-    s->out->ticks++;
-    if (s->busy > s->out->max_tick_cycles)
-        s->out->max_tick_cycles = s->busy;
-    s->busy = 0;
+    b->ticks++;
+    if (b->busy > b->max_tick_cycles)
+        b->max_tick_cycles = b->busy;
+    b->busy = 0;
     /* the first pulse says the program runs and listens: the stream starts */
-    if (!s->done && (s->out->ticks == 1 ||
-                     t - s->ref_time >= s->cfg->reference_interval - 1e-6))
-        refresh_reference(s);
+    if (!b->stopping && (b->ticks == 1 || t - b->ref_time >= b->cfg.reference_interval - 1e-6))
+        refresh_reference(b);
 }
 
 /* The firmware starts a conversion: A0 reads the heading now. */
@@ -166,179 +226,24 @@ static void on_adc_start(struct avr_irq_t *irq, uint32_t value, void *param)
 {
     (void)irq;
     (void)value;
-    sitl *s = param;
-    advance(s, now(s));
+    board *b = param;
+    advance_plant(b, now(b));
     double st[SWIM_S_COUNT];
-    swim_sim_state_si(&s->sim, st);
-    double seen = st[SWIM_S_THETA] + s->sensor_error;
+    swim_sim_state_si(&b->sim, st);
+    double seen = st[SWIM_S_THETA] + b->sensor_error;
     /* the code a real ATmega328P converts, floor(1024 Vin / Vref), given
      * to simavr (which scales by 1023) as the middle of that code's step */
     double code = floor(512 + swim_wrap_angle(seen) / M_PI * 512);
     code = fmin(fmax(code, 0), 1023);
-    avr_raise_irq(s->adc0, (uint32_t)lround((code + 0.5) * 5000.0 / 1023.0)); /* mV */
-}
-
-/* The sensor's error over the board's next cycle. */
-static void draw_sensor_error(sitl *s)
-{
-    const swim_loop_settings *set = &s->cfg->loop.set;
-    s->sensor_error = set->heading_bias +
-                      (set->heading_noise > 0 ? set->heading_noise * swim_rng_gaussian(&s->rng) : 0);
-}
-
-static uint8_t damaged(sitl *s, uint8_t byte)
-{
-    if (s->cfg->link_corruption > 0 && swim_rng_uniform(&s->rng) < s->cfg->link_corruption)
-        return (uint8_t)(byte ^ (1u << (swim_rng_next(&s->rng) % 8)));
-    return byte;
-}
-
-static void send(sitl *s, uint8_t type, const uint8_t *payload, uint8_t len)
-{
-    swim_link_frame f = {type, s->seq++, len, {0}};
-    if (len)
-        memcpy(f.payload, payload, len);
-    uint8_t b[SWIM_LINK_MAX_FRAME];
-    uint8_t n = swim_link_encode(&f, b);
-    for (uint8_t i = 0; i < n; i++)
-        avr_raise_irq(s->uart_in, damaged(s, b[i]));
-    s->out->frames_sent++;
-}
-
-static void send_reference(sitl *s, double ref)
-{
-    uint8_t p[2];
-    int16_t q = (int16_t)lround(swim_wrap_angle(ref) / M_PI * 32768.0);
-    swim_link_put16(p, (uint16_t)q);
-    send(s, SWIM_LINK_REF, p, 2);
-    s->ref_sent = ref;
-    s->ref_time = now(s);
-}
-
-/* ---- the cycles the board reports --------------------------------------- */
-
-static double q15_rad(int16_t q)
-{
-    return q / 32768.0 * M_PI;
-}
-
-static double q15_omega(int16_t q)
-{
-    return q / 32768.0 * SWIM_FW_OMEGA_SCALE;
-}
-
-/* The course's next goal from where the robot is; 1 once it is done. */
-static int next_goal(sitl *s, double x, double y, double heading)
-{
-    swim_goal g;
-    if (s->finished)
-        return 1;
-    if (s->course->next(s->course->user, x, y, heading, &g, &s->target_wp)) {
-        s->finished = 1;
-        s->out->loop.completed = 1;
-        return 1;
-    }
-    s->goal = g;
-    return 0;
-}
-
-/* The reference from where the robot is now, as the course would give it
- * at a cycle starting here (the course itself moves on only at the cycle
- * boundaries the board reports); without a peek, the last one again. */
-static void refresh_reference(sitl *s)
-{
-    double st[SWIM_S_COUNT];
-    swim_sim_state_si(&s->sim, st);
-    swim_goal g;
-    int target;
-    if (!s->finished && s->course->peek &&
-        !s->course->peek(s->course->user, st[SWIM_S_X], st[SWIM_S_Y], s->last_measured, &g,
-                         &target))
-        send_reference(s, g.heading_ref);
-    else
-        send_reference(s, s->ref_sent);
-}
-
-static void end_run(sitl *s, swim_stop_reason why)
-{
-    s->out->loop.stop = why;
-    s->done = 1;
-}
-
-/* A cycle ended: the row of the cycle just swum, the checks of every
- * loop, and the reference of the next cycle. */
-static void on_cycle_frame(sitl *s, const swim_link_frame *f)
-{
-    double t = now(s);
-    advance(s, t);
-    double st[SWIM_S_COUNT];
-    swim_sim_state_si(&s->sim, st);
-    double q = swim_sim_theta_integral(&s->sim);
-    double mean = t > s->cycle_t0 ? (q - s->cycle_q0) / (t - s->cycle_t0) : st[SWIM_S_THETA];
-    double measured = q15_rad((int16_t)swim_link_get16(f->payload + 2));
-    int holding = s->finished;
-    swim_loop_cycle rec;
-    memset(&rec, 0, sizeof rec);
-    rec.k = s->k++;
-    rec.t = t;
-    rec.x = st[SWIM_S_X];
-    rec.y = st[SWIM_S_Y];
-    rec.heading_meas = measured;
-    if (s->k > 1) { /* the first cycle's mean starts before the board's */
-        double e = swim_wrap_angle(measured - s->sensor_error - mean);
-        s->err_sum += e;
-        s->err_sq += e * e;
-        s->err_n++;
-    }
-    /* the cycle was decided on the reference the board had at its start */
-    rec.heading_ref = s->cycle_ref;
-    rec.heading_true = mean;
-    rec.heading_err = swim_wrap_angle(s->cycle_ref - mean);
-    rec.cross = swim_cross_track(&s->goal.leg, rec.x, rec.y);
-    s->cycle_ref = s->ref_sent;
-    s->last_measured = measured;
-    rec.omega1 = q15_omega((int16_t)swim_link_get16(f->payload + 4));
-    rec.omega2 = q15_omega((int16_t)swim_link_get16(f->payload + 6));
-    rec.target = s->target_wp;
-    rec.status = holding ? "hold" : "firmware";
-    s->out->board_rejected = swim_link_get16(f->payload + 8);
-    s->cycle_t0 = t;
-    s->cycle_q0 = q;
-    draw_sensor_error(s);
-    if (!holding)
-        swim_loop_tally_cycle(&s->tally, &rec, &s->out->loop);
-    if (s->cfg->loop.on_cycle && s->cfg->loop.on_cycle(s->cfg->loop.user, &rec)) {
-        s->st = SWIM_ERR_STOPPED;
-        end_run(s, SWIM_STOP_FAILED);
-        return;
-    }
-    const swim_loop_settings *set = &s->cfg->loop.set;
-    if (next_goal(s, rec.x, rec.y, measured) && s->hold_left-- <= 0) {
-        send(s, SWIM_LINK_STOP, NULL, 0);
-        end_run(s, SWIM_STOP_COMPLETED);
-    } else if (t >= set->max_time) {
-        end_run(s, SWIM_STOP_MAX_TIME);
-    } else if (!s->finished &&
-               swim_loop_stalled(&s->progress, set, &s->goal, s->target_wp, t, &s->out->loop)) {
-        end_run(s, SWIM_STOP_NO_PROGRESS);
-    } else {
-        send_reference(s, s->goal.heading_ref);
-    }
+    avr_raise_irq(b->adc0, (uint32_t)lround((code + 0.5) * 5000.0 / 1023.0)); /* mV */
 }
 
 static void on_uart_byte(struct avr_irq_t *irq, uint32_t value, void *param)
 {
     (void)irq;
-    sitl *s = param;
-    swim_link_push(&s->rx, damaged(s, (uint8_t)value));
-    swim_link_frame f;
-    while (!s->done && swim_link_pop(&s->rx, &f)) {
-        s->last_frame = now(s);
-        s->out->frames_received++;
-        if (f.type == SWIM_LINK_CYCLE && f.len >= 10)
-            on_cycle_frame(s, &f);
-    }
-    s->out->frames_rejected = s->rx.rejected;
+    board *b = param;
+    swim_link_push(&b->rx, damaged(b, (uint8_t)value));
+    take_frames(b);
 }
 
 static void no_sleep(avr_t *avr, avr_cycle_count_t cycles)
@@ -347,7 +252,7 @@ static void no_sleep(avr_t *avr, avr_cycle_count_t cycles)
     (void)cycles; /* simulated time, not the wall's */
 }
 
-static void quiet(avr_t *avr, const int level, const char *format, va_list ap)
+void swim_sitl_quiet(avr_t *avr, const int level, const char *format, va_list ap)
 {
     (void)avr;
     (void)level;
@@ -355,182 +260,197 @@ static void quiet(avr_t *avr, const int level, const char *format, va_list ap)
     (void)ap;
 }
 
-/* ---- the run ---------------------------------------------------------------- */
-
-#define ATMEGA328P_FLASH 32768u
-#define EM_AVR_MACHINE 83
-
-/* The ELF header's fields that say what the file is, read by hand: simavr's
- * loader takes any file and would run an empty flash. */
-swim_status swim_sitl_check_program(const char *path, char *why, size_t why_size)
+void swim_sitl_free_firmware(elf_firmware_t *fw)
 {
-    FILE *f = fopen(path, "rb");
-    if (!f) {
-        snprintf(why, why_size, "%s: %s", path, strerror(errno));
+    free(fw->flash);
+    free(fw->eeprom);
+    free(fw->fuse);
+    free(fw->lockbits);
+    for (uint32_t i = 0; fw->symbol && i < fw->symbolcount; i++)
+        free(fw->symbol[i]);
+    free(fw->symbol);
+    memset(fw, 0, sizeof *fw);
+}
+
+/* ---- the run ------------------------------------------------------------- */
+
+static swim_status load_board(board *b)
+{
+    if (elf_read_firmware(b->cfg.elf, &b->fw) != 0 ||
+        !(b->avr = avr_make_mcu_by_name("atmega328p")) || avr_init(b->avr) != 0) {
+        snprintf(b->failure, sizeof b->failure, "%s: not a program simavr can load", b->cfg.elf);
         return SWIM_ERR_IO;
     }
-    unsigned char h[52];
-    size_t got = fread(h, 1, sizeof h, f);
-    fclose(f);
-    if (got < sizeof h || memcmp(h, "\177ELF", 4) != 0) {
-        snprintf(why, why_size, "%s: not an ELF file (build the program with make firmware)",
-                 path);
-        return SWIM_ERR_INVALID;
-    }
-    unsigned machine = h[18] | (unsigned)h[19] << 8, type = h[16] | (unsigned)h[17] << 8;
-    if (h[4] != 1 || h[5] != 1 || machine != EM_AVR_MACHINE || type != 2) {
-        snprintf(why, why_size, "%s: an ELF file, but not an AVR program (class %u, machine %u, "
-                 "type %u; the ATmega328P's is class 1, machine 83, type 2)", path, h[4],
-                 machine, type);
-        return SWIM_ERR_INVALID;
-    }
-    elf_firmware_t fw;
-    memset(&fw, 0, sizeof fw);
-    avr_global_logger_set(quiet);
-    int bad = elf_read_firmware(path, &fw) != 0;
-    uint32_t size = fw.flashsize;
-    free(fw.flash);
-    free(fw.eeprom);
-    free(fw.fuse);
-    free(fw.lockbits);
-    for (uint32_t i = 0; fw.symbol && i < fw.symbolcount; i++)
-        free(fw.symbol[i]);
-    free(fw.symbol);
-    if (bad || size == 0 || size > ATMEGA328P_FLASH) {
-        snprintf(why, why_size, "%s: an AVR program with %u bytes of flash (the ATmega328P has "
-                 "1 to %u)", path, (unsigned)size, ATMEGA328P_FLASH);
-        return SWIM_ERR_INVALID;
-    }
+    avr_load_firmware(b->avr, &b->fw);
+    b->avr->frequency = (uint32_t)AVR_HZ;
+    b->avr->vcc = b->avr->avcc = b->avr->aref = 5000;
+    b->avr->sleep = no_sleep;
+    uint32_t flags = 0;
+    avr_ioctl(b->avr, AVR_IOCTL_UART_GET_FLAGS('0'), &flags);
+    flags &= ~(uint32_t)AVR_UART_FLAG_STDIO;
+    avr_ioctl(b->avr, AVR_IOCTL_UART_SET_FLAGS('0'), &flags);
+    avr_irq_register_notify(avr_io_getirq(b->avr, AVR_IOCTL_TIMER_GETIRQ('1'),
+                                          TIMER_IRQ_OUT_COMP + 0),
+                            on_oc1a, b);
+    b->adc0 = avr_io_getirq(b->avr, AVR_IOCTL_ADC_GETIRQ, ADC_IRQ_ADC0);
+    avr_irq_register_notify(avr_io_getirq(b->avr, AVR_IOCTL_ADC_GETIRQ, ADC_IRQ_OUT_TRIGGER),
+                            on_adc_start, b);
+    b->uart_in = avr_io_getirq(b->avr, AVR_IOCTL_UART_GETIRQ('0'), UART_IRQ_INPUT);
+    avr_irq_register_notify(avr_io_getirq(b->avr, AVR_IOCTL_UART_GETIRQ('0'), UART_IRQ_OUTPUT),
+                            on_uart_byte, b);
     return SWIM_OK;
 }
 
-static swim_status load_board(sitl *s)
+static swim_status board_start(void *state, swim_pose start)
 {
-    avr_global_logger_set(quiet);
-    if (elf_read_firmware(s->cfg->elf, &s->fw) != 0 ||
-        !(s->avr = avr_make_mcu_by_name("atmega328p")) || avr_init(s->avr) != 0) {
-        snprintf(s->out->failure, sizeof s->out->failure, "%s: not a program simavr can load",
-                 s->cfg->elf);
-        return SWIM_ERR_IO;
-    }
-    avr_load_firmware(s->avr, &s->fw);
-    s->avr->frequency = (uint32_t)AVR_HZ;
-    s->avr->vcc = s->avr->avcc = s->avr->aref = 5000;
-    s->avr->sleep = no_sleep;
-    uint32_t flags = 0;
-    avr_ioctl(s->avr, AVR_IOCTL_UART_GET_FLAGS('0'), &flags);
-    flags &= ~(uint32_t)AVR_UART_FLAG_STDIO;
-    avr_ioctl(s->avr, AVR_IOCTL_UART_SET_FLAGS('0'), &flags);
-    avr_irq_register_notify(avr_io_getirq(s->avr, AVR_IOCTL_TIMER_GETIRQ('1'),
-                                          TIMER_IRQ_OUT_COMP + 0),
-                            on_oc1a, s);
-    s->adc0 = avr_io_getirq(s->avr, AVR_IOCTL_ADC_GETIRQ, ADC_IRQ_ADC0);
-    avr_irq_register_notify(avr_io_getirq(s->avr, AVR_IOCTL_ADC_GETIRQ, ADC_IRQ_OUT_TRIGGER),
-                            on_adc_start, s);
-    s->uart_in = avr_io_getirq(s->avr, AVR_IOCTL_UART_GETIRQ('0'), UART_IRQ_INPUT);
-    avr_irq_register_notify(avr_io_getirq(s->avr, AVR_IOCTL_UART_GETIRQ('0'), UART_IRQ_OUTPUT),
-                            on_uart_byte, s);
-    return SWIM_OK;
+    board *b = state;
+    b->wall0 = wall_clock();
+    swim_status st = swim_sim_init(&b->sim, &b->cfg.model.robot, b->cfg.model.amplitude,
+                                   &b->cfg.model.sim, start);
+    b->sim_ready = 1; /* swim_sim_free is safe after a failed init */
+    b->st = st;
+    return st == SWIM_OK ? load_board(b) : st;
 }
 
 /* A board that stops pulsing or talking ends the run, not a hang. */
-static int silent(sitl *s, double t)
+static int silent(board *b, double t)
 {
     const char *what = NULL;
-    if (t - s->last_pulse > s->cfg->silence)
+    if (t - b->last_pulse > b->cfg.silence)
         what = "no servo pulse";
-    else if (t - s->last_frame > s->cfg->frame_silence)
+    else if (t - b->last_frame > b->cfg.frame_silence)
         what = "no frame on the link";
     if (!what)
         return 0;
-    snprintf(s->out->failure, sizeof s->out->failure, "the board has stopped: %s for %.3g s at "
-             "t = %.2f s", what, t - (what[3] == 's' ? s->last_pulse : s->last_frame), t);
+    snprintf(b->failure, sizeof b->failure, "the board has stopped: %s for %.3g s at "
+             "t = %.2f s", what, t - (what[3] == 's' ? b->last_pulse : b->last_frame), t);
     return 1;
 }
 
-swim_status swim_sitl_run(const swim_sitl_config *cfg, const swim_course *course,
-                          swim_sitl_result *out)
+/* Runs the board until it reports a cycle; SWIM_ERR_IO when it crashes,
+ * halts or goes silent (failure says which), or the model's status. */
+static swim_status run_board(board *b)
 {
-    static sitl zero;
-    sitl *s = malloc(sizeof *s);
-    if (!s)
-        return SWIM_ERR_NOMEM;
-    *s = zero;
-    memset(out, 0, sizeof *out);
-    s->cfg = cfg;
-    s->course = course;
-    s->out = out;
-    s->fall_at = -1;
-    s->period = 0.02;
-    s->speed = cfg->max_rate;
-    s->hold_left = cfg->loop.set.hold_cycles;
-    s->progress = (swim_loop_progress){-1, INFINITY, 0};
-    out->loop.stop = SWIM_STOP_FAILED;
-    swim_rng_seed(&s->rng, (uint64_t)cfg->loop.set.seed);
-    swim_link_decoder_init(&s->rx);
-    draw_sensor_error(s);
-    struct timespec w0, w1;
-    clock_gettime(CLOCK_MONOTONIC, &w0);
-    swim_status st = swim_sim_init(&s->sim, &cfg->loop.plant, cfg->loop.amplitude, &cfg->loop.sim,
-                                   cfg->loop.start);
-    s->st = st;
-    if (st == SWIM_OK && (st = load_board(s)) == SWIM_OK) {
-        next_goal(s, cfg->loop.start.x, cfg->loop.start.y, cfg->loop.start.theta);
-        s->last_measured = cfg->loop.start.theta;
-        s->ref_sent = s->cycle_ref = s->goal.heading_ref;
-        long n = 0;
-        while (!s->done && s->st == SWIM_OK) {
-            int running = s->avr->state == cpu_Running;
-            avr_cycle_count_t c0 = s->avr->cycle;
-            int state = avr_run(s->avr);
-            /* a call that ran the SLEEP instruction also skipped the sleep */
-            if (running)
-                s->busy += state == cpu_Running ? (unsigned long)(s->avr->cycle - c0) : 1;
-            if (state == cpu_Done || state == cpu_Crashed) {
-                snprintf(out->failure, sizeof out->failure, "the program %s at t = %.2f s",
-                         state == cpu_Crashed ? "crashed (an invalid instruction or address)"
-                                              : "halted the board (it slept with interrupts off)",
-                         now(s));
-                st = SWIM_ERR_IO;
-                break;
-            }
-            if (++n % 4096 == 0 && silent(s, now(s))) {
-                st = SWIM_ERR_IO;
-                break;
-            }
+    while (!b->pending.ready && b->st == SWIM_OK) {
+        int running = b->avr->state == cpu_Running;
+        avr_cycle_count_t c0 = b->avr->cycle;
+        int state = avr_run(b->avr);
+        /* a call that ran the SLEEP instruction also skipped the sleep */
+        if (running)
+            b->busy += state == cpu_Running ? (unsigned long)(b->avr->cycle - c0) : 1;
+        if (state == cpu_Done || state == cpu_Crashed) {
+            snprintf(b->failure, sizeof b->failure, "the program %s at t = %.2f s",
+                     state == cpu_Crashed ? "crashed (an invalid instruction or address)"
+                                          : "halted the board (it slept with interrupts off)",
+                     now(b));
+            return SWIM_ERR_IO;
         }
-        if (st == SWIM_OK)
-            st = s->st;
-        if (st == SWIM_ERR_STOPPED || (st != SWIM_OK && st != SWIM_ERR_IO))
-            out->loop.stop = SWIM_STOP_FAILED;
-        out->avr_cycles = s->avr->cycle;
-        out->tick_cycles = (unsigned long)lround(s->period * AVR_HZ);
+        if (++b->polls % 4096 == 0 && silent(b, now(b)))
+            return SWIM_ERR_IO;
     }
+    return b->st;
+}
+
+static swim_status board_advance(void *state, const swim_plant_command *cmd,
+                                 swim_plant_cycle *out)
+{
+    board *b = state;
+    b->sensor_error = cmd->sensor_bias + cmd->sensor_noise;
+    b->guide = cmd->guide;
+    if (!b->started) { /* the stream starts at the board's first pulse */
+        b->started = 1;
+        b->ref_sent = b->cycle_ref = cmd->heading_ref;
+    } else {
+        send_reference(b, cmd->heading_ref);
+    }
+    take_frames(b); /* a cycle reported with the last one */
+    swim_status st = run_board(b);
+    b->wall = wall_clock() - b->wall0;
     if (st != SWIM_OK)
-        out->loop.stop = SWIM_STOP_FAILED;
-    out->loop.status = st;
-    out->loop.time = s->t_plant;
-    out->loop.target = s->target_wp;
-    out->loop.distance = s->finished ? NAN : s->goal.distance;
-    swim_loop_tally_finish(&s->tally, &out->loop);
-    if (s->err_n) {
-        out->mean_error_bias = s->err_sum / (double)s->err_n;
-        out->mean_error_rms = sqrt(s->err_sq / (double)s->err_n);
+        return st;
+    *out = b->pending.cycle;
+    b->pending.ready = 0;
+    return SWIM_OK;
+}
+
+static double board_time(const void *state)
+{
+    return ((const board *)state)->servo.t;
+}
+
+static void board_stop(void *state)
+{
+    board *b = state;
+    if (b->avr && !b->stopping)
+        send(b, SWIM_LINK_STOP, NULL, 0);
+    b->stopping = 1;
+}
+
+static void board_report(const void *state, swim_report *r)
+{
+    const board *b = state;
+    swim_report_number(r, "firmware_cycles", b->avr ? (double)b->avr->cycle : 0);
+    swim_report_number(r, "firmware_ticks", (double)b->ticks);
+    swim_report_number(r, "firmware_pulses", (double)b->pulses);
+    swim_report_number(r, "firmware_max_tick_cycles", (double)b->max_tick_cycles);
+    swim_report_number(r, "firmware_tick_budget_cycles", (double)lround(b->servo.period * AVR_HZ));
+    swim_report_number(r, "frames_sent", (double)b->frames_sent);
+    swim_report_number(r, "frames_received", (double)b->frames_received);
+    swim_report_number(r, "frames_rejected", (double)b->frames_rejected);
+    swim_report_number(r, "board_frames_rejected", (double)b->board_rejected);
+    double rms = b->err_n ? sqrt(b->err_sq / (double)b->err_n) : 0;
+    swim_report_number(r, "firmware_mean_error_rms_deg", rms * 180 / M_PI);
+    if (b->wall > 0)
+        swim_report_number(r, "realtime_factor", b->servo.t / b->wall);
+}
+
+static const char *board_failure(const void *state, swim_stop_reason *reason)
+{
+    const board *b = state;
+    *reason = SWIM_STOP_FAILED;
+    return b->failure[0] ? b->failure : NULL;
+}
+
+static void board_free(void *state)
+{
+    board *b = state;
+    if (!b)
+        return;
+    if (b->avr) {
+        avr_terminate(b->avr);
+        free(b->avr);
     }
-    clock_gettime(CLOCK_MONOTONIC, &w1);
-    out->wall_s = (double)(w1.tv_sec - w0.tv_sec) + 1e-9 * (double)(w1.tv_nsec - w0.tv_nsec);
-    if (s->avr) {
-        avr_terminate(s->avr);
-        free(s->avr);
-    }
-    free(s->fw.flash);
-    free(s->fw.eeprom);
-    free(s->fw.fuse);
-    free(s->fw.lockbits);
-    for (uint32_t i = 0; s->fw.symbol && i < s->fw.symbolcount; i++)
-        free(s->fw.symbol[i]);
-    free(s->fw.symbol);
-    swim_sim_free(&s->sim);
-    free(s);
-    return st;
+    swim_sitl_free_firmware(&b->fw);
+    if (b->sim_ready)
+        swim_sim_free(&b->sim);
+    avr_global_logger_set(b->logger);
+    free(b);
+}
+
+const swim_plant_type swim_plant_board = {
+    .name = "board",
+    .decides = 1,
+    .start = board_start,
+    .advance = board_advance,
+    .time = board_time,
+    .stop = board_stop,
+    .report = board_report,
+    .failure = board_failure,
+    .free = board_free,
+};
+
+swim_status swim_sitl_new(const swim_sitl_config *cfg, swim_plant **out)
+{
+    void *state;
+    swim_status st = swim_plant_create(&swim_plant_board, sizeof(board), out, &state);
+    if (st != SWIM_OK)
+        return st;
+    board *b = state;
+    b->cfg = *cfg;
+    b->logger = avr_global_logger_get();
+    avr_global_logger_set(swim_sitl_quiet);
+    swim_servo_model_init(&b->servo, cfg->max_rate, cfg->max_us * 1e-6);
+    swim_rng_seed(&b->damage, (uint64_t)cfg->seed ^ 0x6c696e6b64616d61ULL);
+    swim_link_decoder_init(&b->rx);
+    return SWIM_OK;
 }

@@ -9,7 +9,7 @@
 #include <stdlib.h>
 #include <string.h>
 
-#include "campaign_file.h"
+#include "swim_campaign_file.h"
 #include "swim_checked.h"
 
 int LLVMFuzzerTestOneInput(const uint8_t *data, size_t size);

@@ -8,7 +8,7 @@
 #include <string.h>
 #include <unistd.h>
 
-#include "campaign_file.h"
+#include "swim_campaign_file.h"
 #include "swim_checked.h"
 
 static char path[64];

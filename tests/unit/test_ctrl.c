@@ -6,7 +6,7 @@
 #include <stdlib.h>
 #include <string.h>
 
-#include "course.h"
+#include "swim_course.h"
 #include "swim_loop.h"
 #include "swim_mpc_testing.h"
 #include "swim_plan.h"
@@ -273,7 +273,8 @@ static void peeking_does_not_move_the_course(void **state)
 static swim_mpc *new_mpc(const swim_mpc_settings *set, const swim_estimator_settings *est)
 {
     swim_mpc *m;
-    assert_int_equal(swim_mpc_new(&map, &table, set, est, &m), SWIM_OK);
+    char why[300];
+    assert_int_equal(swim_mpc_new(&map, &table, set, est, &m, why, sizeof why), SWIM_OK);
     return m;
 }
 
@@ -542,20 +543,28 @@ static void bad_mpc_settings_are_invalid(void **state)
     swim_mpc_settings set;
     swim_mpc_settings_default(&set);
     swim_mpc *m = (swim_mpc *)&set;
+    char why[300];
     set.horizon = SWIM_MPC_MAX_HORIZON + 1;
-    assert_int_equal(swim_mpc_new(&map, &table, &set, NULL, &m), SWIM_ERR_INVALID);
+    assert_int_equal(swim_mpc_new(&map, &table, &set, NULL, &m, why, sizeof why),
+                     SWIM_ERR_INVALID);
     assert_null(m);
+    assert_non_null(strstr(why, "[controller] horizon")); /* the reason, with its key */
     swim_mpc_settings_default(&set);
     set.algorithm = NLOPT_LD_AUGLAG;
-    assert_int_equal(swim_mpc_new(&map, &table, &set, NULL, &m), SWIM_ERR_INVALID);
+    assert_int_equal(swim_mpc_new(&map, &table, &set, NULL, &m, why, sizeof why),
+                     SWIM_ERR_INVALID);
+    assert_non_null(strstr(why, "[controller] algorithm"));
     swim_mpc_settings_default(&set);
     set.xtol_rel = 0;
-    assert_int_equal(swim_mpc_new(&map, &table, &set, NULL, &m), SWIM_ERR_INVALID);
+    assert_int_equal(swim_mpc_new(&map, &table, &set, NULL, &m, why, sizeof why),
+                     SWIM_ERR_INVALID);
     swim_mpc_settings_default(&set);
     swim_estimator_settings est;
     swim_estimator_settings_default(&est);
     est.memory_cycles = 0;
-    assert_int_equal(swim_mpc_new(&map, &table, &set, &est, &m), SWIM_ERR_INVALID);
+    assert_int_equal(swim_mpc_new(&map, &table, &set, &est, &m, why, sizeof why),
+                     SWIM_ERR_INVALID);
+    assert_non_null(strstr(why, "[estimator] memory_cycles"));
 }
 
 /* ---- the controller interface ------------------------------------------- */
@@ -566,17 +575,62 @@ static void every_kind_is_in_the_table_by_name(void **state)
     int n = 0;
     for (const swim_controller_type *const *t = swim_controller_types; *t; t++, n++)
         assert_ptr_equal(swim_controller_type_find((*t)->name), *t);
-    assert_int_equal(n, 5);
+    assert_int_equal(n, SWIM_CTRL_KINDS);
+    assert_int_equal(swim_controller_names.count, SWIM_CTRL_KINDS);
     assert_null(swim_controller_type_find("lqr"));
+    assert_null(swim_controller_type_find("firmware")); /* a plant that decides, not a kind */
     /* a kind without what it needs refuses to start, saying what is missing */
     swim_ctrl_config cfg = {0};
     swim_controller *c;
     char why[200];
     for (const swim_controller_type *const *t = swim_controller_types; *t; t++) {
-        assert_int_equal(swim_controller_new(*t, &cfg, &c, why, sizeof why), SWIM_ERR_INVALID);
+        assert_int_equal(swim_controller_new(*t, &cfg, NULL, &c, why, sizeof why),
+                         SWIM_ERR_INVALID);
         assert_null(c);
         assert_non_null(strstr(why, (*t)->name));
     }
+}
+
+/* Each kind owns its settings: their defaults pass their own checks, every
+ * part names its section, and a bad value is blamed on its section and
+ * key; the slots of a swim_ctrl_settings hold each kind's defaults. */
+static void kinds_own_their_settings(void **state)
+{
+    (void)state;
+    swim_ctrl_settings all;
+    swim_ctrl_settings_default(&all);
+    for (const swim_controller_type *const *t = swim_controller_types; *t; t++) {
+        assert_true((*t)->settings_size <= SWIM_CTRL_SETTINGS_MAX);
+        const char *section, *key;
+        char why[200];
+        void *s = swim_ctrl_settings_of(&all, *t);
+        assert_true(((*t)->settings_size == 0) == (s == NULL));
+        if (s)
+            assert_int_equal(swim_ctrl_settings_validate(*t, s, &section, &key, why, sizeof why),
+                             SWIM_OK);
+    }
+    assert_int_equal(swim_ctrl_mpc.n_parts, 2);
+    assert_string_equal(swim_ctrl_mpc.parts[1].section, "estimator");
+    assert_true(swim_ctrl_mpc.solves && !swim_ctrl_pid.solves);
+    swim_ctrl_mpc_settings *m = swim_ctrl_settings_of(&all, &swim_ctrl_mpc);
+    swim_mpc_settings d;
+    swim_mpc_settings_default(&d);
+    assert_int_equal(m->mpc.horizon, d.horizon);
+    assert_true(m->estimator.enabled);
+    const char *section, *key;
+    char why[200];
+    m->estimator.memory_cycles = 0;
+    assert_int_equal(swim_ctrl_settings_validate(&swim_ctrl_mpc, m, &section, &key, why,
+                                                 sizeof why), SWIM_ERR_INVALID);
+    assert_string_equal(section, "estimator");
+    assert_string_equal(key, "memory_cycles");
+    swim_pid_gains *g = swim_ctrl_settings_of(&all, &swim_ctrl_pid);
+    assert_near(g->kp, 0.7, 0);
+    g->kd = -1;
+    assert_int_equal(swim_ctrl_settings_validate(&swim_ctrl_pid, g, &section, &key, why,
+                                                 sizeof why), SWIM_ERR_INVALID);
+    assert_string_equal(section, "controller");
+    assert_string_equal(key, "kd");
 }
 
 /* open swims its schedule segment by segment, the last one repeated. */
@@ -591,7 +645,8 @@ static void open_follows_its_schedule(void **state)
     cfg.schedule = &g;
     swim_controller *c;
     char why[100];
-    assert_int_equal(swim_controller_new(&swim_ctrl_open, &cfg, &c, why, sizeof why), SWIM_OK);
+    assert_int_equal(swim_controller_new(&swim_ctrl_open, &cfg, NULL, &c, why, sizeof why),
+                     SWIM_OK);
     double want[5][2] = {{5, 5}, {5, 5}, {6, 3}, {6, 3}, {6, 3}};
     swim_goal goal = swim_goal_plain(0.7, (swim_line){0, 0, 0, 1});
     for (int k = 0; k < 5; k++) {
@@ -609,8 +664,197 @@ static void open_follows_its_schedule(void **state)
     swim_controller_free(c);
 }
 
+/* ---- the loop on a scripted plant ---------------------------------------- */
+
+/* A plant that swims known cycles: cycle k ends at (-c_k, y_k) on the leg
+ * from (0, 0) to (0, 1) (cross-track c_k, positive to the left of +y) with
+ * a true mean heading e_k off the reference it was given, and fails when
+ * told to. A plant that decides asks the guide where the reference stands. */
+typedef struct {
+    int k, n_fail;          /* n_fail: the advance that fails (0: none) */
+    double c[16], e[16], y[16];
+    double t;
+    double guided[16];      /* what the guide said at each cycle (deciding) */
+    int stopped, started;
+} script;
+
+static swim_status script_start(void *state, swim_pose p)
+{
+    (void)p;
+    script *s = state;
+    s->started++;
+    s->k = 0;
+    s->t = 0;
+    return SWIM_OK;
+}
+
+static swim_status script_advance(void *state, const swim_plant_command *cmd,
+                                  swim_plant_cycle *out)
+{
+    script *s = state;
+    if (s->n_fail && s->k + 1 == s->n_fail)
+        return SWIM_ERR_IO;
+    int k = s->k++;
+    s->t += 2;
+    double ref = cmd->heading_ref;
+    if (cmd->guide)
+        cmd->guide->reference(cmd->guide->user, -s->c[k], s->y[k], &s->guided[k]);
+    *out = (swim_plant_cycle){s->t, -s->c[k], s->y[k], ref - s->e[k] + cmd->sensor_bias,
+                              ref - s->e[k], ref, 4, 4, "scripted"};
+    return SWIM_OK;
+}
+
+static double script_time(const void *state)
+{
+    return ((const script *)state)->t;
+}
+
+static void script_stop(void *state)
+{
+    ((script *)state)->stopped++;
+}
+
+static const char *script_failure(const void *state, swim_stop_reason *reason)
+{
+    (void)state;
+    *reason = SWIM_STOP_NO_PROGRESS; /* any reason of the plant's own */
+    return "the script ran out";
+}
+
+static void script_free(void *state)
+{
+    (void)state;
+}
+
+static const swim_plant_type scripted = {"scripted", 0, script_start, script_advance,
+                                         script_time, script_stop, NULL, script_failure,
+                                         script_free};
+static const swim_plant_type scripted_deciding = {"scripted", 1, script_start, script_advance,
+                                                  script_time, script_stop, NULL,
+                                                  script_failure, script_free};
+
+typedef struct {
+    int rows;
+    double err[16], cross[16];
+    const char *status[16];
+} rows_seen;
+
+static int keep_row(void *user, const swim_loop_cycle *c)
+{
+    rows_seen *r = user;
+    r->err[r->rows] = c->heading_err;
+    r->cross[r->rows] = c->cross;
+    r->status[r->rows++] = c->status;
+    return 0;
+}
+
+static swim_status swim_script(script *s, const swim_plant_type *type, int with_ctrl,
+                               int hold, rows_seen *rows, swim_loop_result *r)
+{
+    swim_route route;
+    swim_route_settings rs = {0.05, 0.3, 0};
+    swim_point start = {0, 0}, wp[1] = {{0, 1}};
+    swim_route_init(&route, &rs, start, wp, 1);
+    swim_course course = {swim_course_from_route, &route, swim_course_peek_route};
+    swim_plant *plant = swim_plant_make(type, s);
+    swim_controller *ctrl = NULL;
+    static swim_gait g;
+    swim_ctrl_config cc = {0};
+    cc.schedule = &g;
+    swim_gait_add(&g, 4, 4, 1);
+    char why[100];
+    if (with_ctrl)
+        assert_int_equal(swim_controller_new(&swim_ctrl_open, &cc, NULL, &ctrl, why, sizeof why),
+                         SWIM_OK);
+    swim_loop_config cfg = {0};
+    swim_loop_settings_default(&cfg.set);
+    cfg.set.hold_cycles = hold;
+    cfg.set.heading_bias = 0.01;
+    cfg.on_cycle = keep_row;
+    cfg.user = rows;
+    swim_status st = swim_loop_run(&cfg, plant, ctrl, &course, r);
+    swim_controller_free(ctrl);
+    swim_plant_free(plant);
+    return st;
+}
+
+/* The tallies on known cycles: heading RMS and max over the course's
+ * cycles, the settled RMS from cycle 5, the cross-track RMS over the same
+ * cycles (hold cycles counted in none), and the course completed. */
+static void loop_tallies_known_cycles(void **state)
+{
+    (void)state;
+    script s = {0};
+    const int n = 8; /* the last one reaches the waypoint */
+    double sh = 0, sh5 = 0, sc = 0, mx = 0;
+    for (int k = 0; k < n + 2; k++) {
+        s.e[k] = 0.01 * (k + 1) * (k % 2 ? -1 : 1);
+        s.c[k] = 0.002 * (k - 3);
+        s.y[k] = k < n ? (k + 1.0) / n : 1.2 + 0.1 * k;
+        if (k < n) {
+            sh += s.e[k] * s.e[k];
+            sc += s.c[k] * s.c[k];
+            sh5 += k >= 5 ? s.e[k] * s.e[k] : 0;
+            mx = fmax(mx, fabs(s.e[k]));
+        }
+    }
+    rows_seen rows = {0};
+    swim_loop_result r;
+    assert_int_equal(swim_script(&s, &scripted, 1, 2, &rows, &r), SWIM_OK);
+    assert_int_equal(r.stop, SWIM_STOP_COMPLETED);
+    assert_true(r.completed);
+    assert_int_equal(r.cycles, n);
+    assert_int_equal(rows.rows, n + 2); /* the hold's rows are written, not tallied */
+    assert_string_equal(rows.status[n], "hold");
+    assert_string_equal(rows.status[0], "open");
+    assert_near(r.heading_rms, sqrt(sh / n), 1e-15);
+    assert_near(r.heading_rms_settled, sqrt(sh5 / (n - 5)), 1e-15);
+    assert_near(r.heading_max, mx, 1e-15);
+    assert_near(r.cross_rms, sqrt(sc / n), 1e-15);
+    for (int k = 0; k < n; k++) {
+        assert_near(rows.err[k], s.e[k], 1e-12);
+        assert_near(rows.cross[k], s.c[k], 1e-12);
+    }
+    assert_near(r.time, 2.0 * (n + 2), 0);
+    assert_int_equal(s.started, 1);
+    assert_int_equal(s.stopped, 1);
+}
+
+/* A plant that fails ends the run with its own account and reason; a
+ * plant that decides runs without a controller (and its guide gives the
+ * course's reference where the robot is), never with one. */
+static void loop_plants_fail_and_decide(void **state)
+{
+    (void)state;
+    script s = {0};
+    for (int k = 0; k < 16; k++) {
+        s.y[k] = 0.1 * (k + 1);
+        s.c[k] = 0.01;
+    }
+    s.n_fail = 3;
+    rows_seen rows = {0};
+    swim_loop_result r;
+    assert_int_equal(swim_script(&s, &scripted, 1, 0, &rows, &r), SWIM_ERR_IO);
+    assert_int_equal(r.stop, SWIM_STOP_NO_PROGRESS);
+    assert_string_equal(r.failure, "the script ran out");
+    assert_int_equal(r.cycles, 2);
+    assert_int_equal(s.stopped, 1);
+    script d = s;
+    d.n_fail = 0;
+    d.stopped = 0;
+    memset(&rows, 0, sizeof rows);
+    assert_int_equal(swim_script(&d, &scripted_deciding, 0, 0, &rows, &r), SWIM_OK);
+    assert_string_equal(rows.status[0], "scripted");
+    assert_true(r.completed);
+    /* at (-0.01, y) the LOS reference turns back to the leg: atan(0.01/0.3) */
+    assert_near(d.guided[0], -atan2(0.01, 0.3), 1e-12);
+    memset(&rows, 0, sizeof rows);
+    assert_int_equal(swim_script(&d, &scripted_deciding, 1, 0, &rows, &r), SWIM_ERR_INVALID);
+    assert_int_equal(rows.rows, 0);
+}
+
 static swim_loop_result hold_with(const swim_controller_type *kind, double noise_deg,
-                                  int force_stop)
+                                  int force_stop, swim_report *report)
 {
     swim_route route;
     swim_route_settings rs = {0.1, 0.5, 0};
@@ -620,33 +864,41 @@ static swim_loop_result hold_with(const swim_controller_type *kind, double noise
     swim_ctrl_config cc = {0};
     cc.map = &map;
     cc.turns = &table;
-    swim_mpc_settings_default(&cc.mpc);
-    cc.mpc.max_time = 0; /* the same decisions under valgrind as without */
-    swim_estimator_settings_default(&cc.estimator);
-    swim_pid_gains_default(&cc.pid);
+    swim_ctrl_settings all;
+    swim_ctrl_settings_default(&all);
+    swim_ctrl_mpc_settings *m = swim_ctrl_settings_of(&all, &swim_ctrl_mpc);
+    m->mpc.max_time = 0; /* the same decisions under valgrind as without */
     swim_controller *ctrl;
     char why[200];
-    assert_int_equal(swim_controller_new(kind, &cc, &ctrl, why, sizeof why), SWIM_OK);
+    assert_int_equal(swim_controller_new(kind, &cc, swim_ctrl_settings_get(&all, kind), &ctrl, why,
+                                         sizeof why), SWIM_OK);
     if (force_stop)
         swim_ctrl_mpc_testing_stop_after(ctrl, force_stop);
+    swim_model_config mc = {0};
+    mc.robot = paper;
+    mc.amplitude = A45;
+    swim_sim_settings_default(&mc.sim);
+    mc.sim.sample_dt = 0;
+    swim_plant *plant;
+    assert_int_equal(swim_plant_model_new(&mc, &plant), SWIM_OK);
     swim_loop_config s = {0};
-    s.plant = paper;
-    s.amplitude = A45;
-    swim_sim_settings_default(&s.sim);
-    s.sim.sample_dt = 0;
     swim_loop_settings_default(&s.set);
     s.set.heading_noise = noise_deg * DEG;
     s.set.seed = 11;
     s.set.max_time = 100;
     swim_loop_result r;
-    assert_int_equal(swim_loop_run(&s, ctrl, &course, &r), SWIM_OK);
+    assert_int_equal(swim_loop_run(&s, plant, ctrl, &course, &r), SWIM_OK);
+    swim_report_init(report);
+    swim_controller_report(ctrl, report);
+    swim_plant_free(plant);
     swim_controller_free(ctrl);
     return r;
 }
 
-static swim_loop_result hold(const swim_controller_type *kind, double noise_deg)
+static swim_loop_result hold(const swim_controller_type *kind, double noise_deg,
+                             swim_report *report)
 {
-    return hold_with(kind, noise_deg, 0);
+    return hold_with(kind, noise_deg, 0, report);
 }
 
 /* NLopt failing every cycle: every decision falls back to the baseline,
@@ -654,27 +906,45 @@ static swim_loop_result hold(const swim_controller_type *kind, double noise_deg)
 static void solver_failing_every_cycle_falls_back(void **state)
 {
     (void)state;
-    swim_loop_result r = hold_with(&swim_ctrl_mpc, 0, 1);
+    swim_report rep;
+    swim_loop_result r = hold_with(&swim_ctrl_mpc, 0, 1, &rep);
     assert_true(r.completed);
-    assert_int_equal(r.fallbacks, r.cycles);
+    assert_int_equal(swim_report_get(&rep, "fallbacks", -1), r.cycles);
     assert_true(r.heading_rms < 5 * DEG);
 }
 
 /* The issue's straight-hold target (1 deg RMS after 5 cycles) with margin,
  * MPC at least as good as PID, both with and without a noisy sensor; open
- * loop keeps the start-up offset. */
+ * loop keeps the start-up offset. The MPC reports its solve times (a
+ * median between 1 us and its whole NLopt budget's worth) and NLopt's
+ * results, one a cycle and start; the PID reports nothing of the kind. */
 static void closed_loop_holds_heading(void **state)
 {
     (void)state;
-    swim_loop_result mpc = hold(&swim_ctrl_mpc, 0), pid = hold(&swim_ctrl_pid, 0),
-                     open = hold(&swim_ctrl_open, 0);
+    swim_report rm, rp, ro;
+    swim_loop_result mpc = hold(&swim_ctrl_mpc, 0, &rm), pid = hold(&swim_ctrl_pid, 0, &rp),
+                     open = hold(&swim_ctrl_open, 0, &ro);
     assert_true(mpc.completed && pid.completed);
     assert_true(mpc.heading_rms_settled < 0.8 * DEG);
     assert_true(mpc.heading_rms <= pid.heading_rms);
     assert_true(open.heading_rms_settled > 5 * DEG);
-    assert_int_equal(mpc.fallbacks, 0);
-    assert_true(mpc.solve_us_median > 0);
-    swim_loop_result mn = hold(&swim_ctrl_mpc, 2), pn = hold(&swim_ctrl_pid, 2);
+    assert_int_equal(swim_report_get(&rm, "fallbacks", -1), 0);
+    double median = swim_report_get(&rm, "solve_us_median", -1);
+    assert_true(median >= 1 && median < 1e6);
+    assert_true(swim_report_get(&rm, "solve_us_max", -1) >= median);
+    assert_int_equal(rp.n, 0); /* no solve median of 0 us, no fallbacks */
+    assert_int_equal(ro.n, 0);
+    long results = 0;
+    for (int i = 0, in = 0; i < rm.n; i++) { /* the numbers of the group nlopt_results */
+        if (rm.fig[i].kind == SWIM_FIG_BEGIN)
+            in = strcmp(rm.fig[i].name, "nlopt_results") == 0;
+        else if (rm.fig[i].kind == SWIM_FIG_END)
+            in = 0;
+        else if (in)
+            results += (long)rm.fig[i].number;
+    }
+    assert_true(results >= mpc.cycles); /* NLopt ran every cycle, from each start */
+    swim_loop_result mn = hold(&swim_ctrl_mpc, 2, &rm), pn = hold(&swim_ctrl_pid, 2, &rp);
     assert_true(mn.completed);
     assert_true(mn.heading_rms <= pn.heading_rms);
     assert_true(mn.heading_rms < 3 * DEG);
@@ -701,6 +971,9 @@ int main(void)
         cmocka_unit_test(preview_turns_in_time),
         cmocka_unit_test(bad_mpc_settings_are_invalid),
         cmocka_unit_test(every_kind_is_in_the_table_by_name),
+        cmocka_unit_test(kinds_own_their_settings),
+        cmocka_unit_test(loop_tallies_known_cycles),
+        cmocka_unit_test(loop_plants_fail_and_decide),
         cmocka_unit_test(open_follows_its_schedule),
         cmocka_unit_test(closed_loop_holds_heading),
         cmocka_unit_test(solver_failing_every_cycle_falls_back),

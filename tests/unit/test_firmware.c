@@ -9,7 +9,10 @@
 #include <string.h>
 #include <unistd.h>
 
+#include <sim_avr.h>
+
 #include "swim_checked.h"
+#include "swim_sitl.h"
 #include "swim_fw.h"
 #include "swim_table_gen.h"
 #include "swim_outfile.h"
@@ -80,7 +83,8 @@ static void lookup_at_nodes_is_the_mpc_decision(void **state)
     swim_mpc_settings_default(&set);
     set.max_time = 0; /* as the table generator: no time budget */
     swim_mpc *m;
-    assert_int_equal(swim_mpc_new(&map, &turns, &set, NULL, &m), SWIM_OK);
+    char why[300];
+    assert_int_equal(swim_mpc_new(&map, &turns, &set, NULL, &m, why, sizeof why), SWIM_OK);
     const double lsb = SWIM_FW_OMEGA_SCALE / 32768;
     for (int j = 0; j < 5; j++)
         for (int i = 0; i < 9; i++) {
@@ -395,6 +399,36 @@ static void forged_tables_are_refused(void **state)
     free(t);
 }
 
+/* simavr's global logger is the caller's again once the library is done
+ * with a board, or with checking a program. */
+static void quiet_logger(avr_t *avr, const int level, const char *format, va_list ap)
+{
+    (void)avr;
+    (void)level;
+    (void)format;
+    (void)ap;
+}
+
+static void simavr_logger_is_restored(void **state)
+{
+    (void)state;
+    avr_logger_p before = avr_global_logger_get();
+    avr_global_logger_set(quiet_logger);
+    swim_sitl_config c;
+    swim_sitl_config_default(&c);
+    c.elf = "/nonexistent.elf";
+    swim_plant *p;
+    assert_int_equal(swim_sitl_new(&c, &p), SWIM_OK);
+    assert_ptr_not_equal(avr_global_logger_get(), quiet_logger); /* the board's own */
+    swim_plant_free(p);
+    assert_ptr_equal(avr_global_logger_get(), quiet_logger);
+    char why[300];
+    assert_int_equal(swim_sitl_check_program("/proc/self/exe", why, sizeof why), SWIM_ERR_INVALID);
+    assert_non_null(strstr(why, "not an AVR program"));
+    assert_ptr_equal(avr_global_logger_get(), quiet_logger);
+    avr_global_logger_set(before);
+}
+
 int main(void)
 {
     const struct CMUnitTest tests[] = {
@@ -406,6 +440,7 @@ int main(void)
         cmocka_unit_test(cycle_mean_heading),
         cmocka_unit_test(table_files_refuse_edits_and_other_robots),
         cmocka_unit_test(forged_tables_are_refused),
+        cmocka_unit_test(simavr_logger_is_restored),
     };
     return cmocka_run_group_tests(tests, setup, teardown);
 }

@@ -154,6 +154,9 @@ static const bad_case bad_cases[] = {
     {"[waypoints]\nacceptance_radius = -1\n", "t.ini:2: [waypoints] acceptance_radius: -1 is out of range"},
     {"[waypoints]\nradius = 1\n", "t.ini:2: [waypoints] radius: unknown key"},
     {"[controller]\nkind = lqr\n", "t.ini:2: [controller] kind: 'lqr' is not open, pid, mpc, table or firmware"},
+    {"[controller]\nkp = 1\nhorizen = 3\n", "t.ini:3: [controller] horizen: unknown key (known: table, firmware, kind, link_corruption, reference_hz, kp, ki, kd, algorithm, horizon,"},
+    {"[estimator]\nmemory_cycles = 0\n", "t.ini:2: [estimator] memory_cycles: 0 is out of range"},
+    {"[estimator]\nmemory = 3\n", "t.ini:2: [estimator] memory: unknown key (known: enabled, heading_sigma_deg,"},
     {"[controller]\nlink_corruption = 0.6\n", "t.ini:2: [controller] link_corruption: 0.6 is out of range"},
     {"[controller]\nreference_hz = 0\n", "t.ini:2: [controller] reference_hz: 0 is out of range"},
     {"[controller]\nfirmware =\n", "t.ini:2: [controller] firmware:"},
@@ -303,7 +306,8 @@ static void closed_loop_sections(void **state)
     static swim_scenario sc;
     swim_error err;
     const char *text = "[waypoints]\nwp = 0 1\nwp = -1 1\nlookahead = 0.4\n"
-                       "[controller]\nkind = pid\nalgorithm = LN_BOBYQA\nhorizon = 4\n"
+                       "[controller]\nkind = pid\nalgorithm = LN_BOBYQA\nhorizon = 4\nkd = 0.3\n"
+                       "[estimator]\nmemory_cycles = 50\n"
                        "[plant]\nlift_coeff = 1.44\nflap_length = 0.1\n"
                        "[disturbance]\ncurrent_x = 0.01\nheading_noise_deg = 2\n"
                        "[run]\nmax_time = 50\n";
@@ -312,8 +316,22 @@ static void closed_loop_sections(void **state)
     assert_near(sc.waypoint[1].x, -1, 0);
     assert_near(sc.route.lookahead, 0.4, 0);
     assert_ptr_equal(sc.controller, &swim_ctrl_pid);
-    assert_int_equal(sc.mpc.algorithm, NLOPT_LN_BOBYQA);
-    assert_int_equal(sc.mpc.horizon, 4);
+    assert_string_equal(sc.kind->name, "pid");
+    assert_string_equal(sc.kind->plant, "model");
+    /* every kind's keys are kept, whichever kind swims: each in its kind */
+    const swim_ctrl_mpc_settings *m = swim_scenario_mpc(&sc);
+    assert_int_equal(m->mpc.algorithm, NLOPT_LN_BOBYQA);
+    assert_int_equal(m->mpc.horizon, 4);
+    assert_near(m->estimator.memory_cycles, 50, 0);
+    const swim_pid_gains *g = swim_scenario_ctrl_settings(&sc, &swim_ctrl_pid);
+    assert_near(g->kd, 0.3, 0);
+    assert_near(g->kp, 0.7, 0);
+    /* firmware: the board decides, no controller of the host's */
+    const char *fw[] = {"controller.kind=firmware"};
+    assert_int_equal(load(text, fw, 1, &sc, &err), SWIM_OK);
+    assert_null(sc.controller);
+    assert_string_equal(sc.kind->plant, "board");
+    assert_int_equal(load(text, NULL, 0, &sc, &err), SWIM_OK);
     /* the plant differs only where [plant] says; its flap arm follows */
     assert_near(sc.plant.lift_coeff, 1.44, 0);
     assert_near(sc.robot.lift_coeff, 1.2, 0);

@@ -8,7 +8,7 @@
 
 #include <stdio.h>
 
-#include "campaign.h"
+#include "swim_campaign.h"
 #include "swim_ini.h"
 
 #define SWIM_CAMPAIGN_MAX_VARIANTS 1000000L

@@ -6,6 +6,7 @@
 
 #include <stdio.h>
 
+#include "swim_controller.h"
 #include "swim_loop.h"
 #include "swim_route.h"
 #include "swim_scenario.h"
@@ -58,5 +59,21 @@ int swim_campaign_parse_row(const char *line, swim_campaign_row *r, char *why, s
 
 /* Success rate and percentiles per kind, as a Markdown table on f. */
 void swim_campaign_summary(FILE *f, const swim_campaign_row *rows, int n);
+
+/* What every variant of a campaign swims with: the scenario, its map and
+ * inverse, and the table kind = table runs. */
+typedef struct {
+    const swim_scenario *sc;
+    const swim_map *map;
+    const swim_turn_table *turns;
+    const swim_table_values *table;
+} swim_campaign_parts;
+
+/* Swims the variant with every kind (on the full model, with the
+ * variant's plant, current and sensor, no samples and no time budget for
+ * the MPC): rows[k] for kind k. SWIM_ERR_NOMEM, or a kind refusing to
+ * start; a plant that fails is a failed row, not a failed campaign. */
+swim_status swim_campaign_swim(const swim_campaign_parts *p, const swim_variant *v,
+                               swim_campaign_row rows[SWIM_CAMPAIGN_KINDS]);
 
 #endif

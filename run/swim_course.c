@@ -1,5 +1,5 @@
 /* The planner's route or plan as the closed loop's course. */
-#include "course.h"
+#include "swim_course.h"
 
 #include <math.h>
 

@@ -1,5 +1,5 @@
 /* Campaign files: identity header, rows, checksum. */
-#include "campaign_file.h"
+#include "swim_campaign_file.h"
 
 #include <inttypes.h>
 #include <stdlib.h>

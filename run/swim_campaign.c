@@ -1,5 +1,5 @@
 /* Campaign variants drawn from a seed, their CSV rows and the summary table. */
-#include "campaign.h"
+#include "swim_campaign.h"
 
 #include <math.h>
 #include <stdio.h>

@@ -1,0 +1,122 @@
+/* A plant of the closed loop: what the loop's decisions act on and what
+ * it measures, one gait cycle at a time. As GSL's step types make the
+ * stepper the part that varies, the plant is a type (its name and
+ * operations) and its own state:
+ *
+ *   start    at rest at the start pose (before the first cycle)
+ *   advance  to the next cycle boundary: under the gait it is given, or
+ *            (a plant whose own program decides: decides = 1) under the
+ *            course's reference, which it may stream as the robot moves;
+ *            out: the cycle as swum and measured
+ *   time     s, its clock now
+ *   stop     the robot stops (the course ended or the run was stopped)
+ *   report   its part of the run's summary
+ *   failure  why advance failed, and the stop reason that says so
+ *
+ * The rows: the simulated robot (the full model, swim_plant_model_new in
+ * ctrl/), the simulated board (the Uno program in simavr on the full
+ * model, sitl/), the live robot (a serial link and a tracker, drive/).
+ * Each is made by its own constructor, from a configuration of its own,
+ * and used only through this table. docs/architecture.md walks through
+ * adding one. */
+#ifndef SWIM_PLANT_H
+#define SWIM_PLANT_H
+
+#include "swim_report.h"
+#include "swim_sim.h"
+
+/* How a run ended (the loop's stop reasons; a plant's failures have their
+ * own). */
+typedef enum {
+    SWIM_STOP_COMPLETED = 0,
+    SWIM_STOP_MAX_TIME,             /* [run] max_time */
+    SWIM_STOP_NO_PROGRESS,          /* no progress towards the waypoint for progress_window */
+    SWIM_STOP_FAILED,               /* the model, or a plant, failed */
+} swim_stop_reason;
+
+/* The reasons by name, in the enum's order. */
+extern const swim_names swim_stop_reasons;
+const char *swim_stop_reason_name(swim_stop_reason r);
+
+/* Where the course's reference stands for a robot at (x, y) now, for a
+ * plant that streams it between cycle boundaries: 1 and *heading_ref, or
+ * 0 when the course has nothing new to say (the last one holds). */
+typedef struct {
+    int (*reference)(void *user, double x, double y, double *heading_ref);
+    void *user;
+} swim_plant_guide;
+
+/* What the loop asks of the next cycle. */
+typedef struct {
+    double omega1, omega2;      /* the gait (a plant that does not decide) */
+    double heading_ref;         /* the course's reference at the cycle's start */
+    double sensor_bias;         /* rad: the heading sensor's error over the cycle: its bias */
+    double sensor_noise;        /* and this cycle's Gaussian draw (in simulation) */
+    const swim_plant_guide *guide;
+} swim_plant_command;
+
+/* The cycle as swum and measured. */
+typedef struct {
+    double t;                   /* s, at its end */
+    double x, y;                /* m, the position at its end */
+    double heading_meas;        /* rad: its measured cycle-mean heading */
+    double heading_true;        /* rad: the true one (NAN when no one knows it) */
+    double heading_ref;         /* the reference it was decided on */
+    double omega1, omega2;      /* the gait swum */
+    const char *status;         /* a plant that decides: its word for the cycle */
+} swim_plant_cycle;
+
+typedef struct swim_plant_type {
+    const char *name;
+    int decides;            /* its own program decides each gait from the reference */
+    swim_status (*start)(void *state, swim_pose start);
+    swim_status (*advance)(void *state, const swim_plant_command *cmd, swim_plant_cycle *out);
+    double (*time)(const void *state);
+    void (*stop)(void *state);
+    void (*report)(const void *state, swim_report *r);      /* may be NULL */
+    const char *(*failure)(const void *state, swim_stop_reason *reason); /* NULL: none known */
+    void (*free)(void *state);
+} swim_plant_type;
+
+typedef struct swim_plant swim_plant;
+
+/* A plant of the type around a state its constructor made (and that
+ * swim_plant_free frees); NULL when out of memory (the state is freed). */
+swim_plant *swim_plant_make(const swim_plant_type *type, void *state);
+/* A plant of the type with a zeroed state of state_size bytes, for its
+ * constructor to fill (*state); SWIM_ERR_NOMEM. */
+swim_status swim_plant_create(const swim_plant_type *type, size_t state_size, swim_plant **out,
+                              void **state);
+void swim_plant_free(swim_plant *p);
+
+const swim_plant_type *swim_plant_type_of(const swim_plant *p);
+swim_status swim_plant_start(swim_plant *p, swim_pose start);
+swim_status swim_plant_advance(swim_plant *p, const swim_plant_command *cmd,
+                               swim_plant_cycle *out);
+double swim_plant_time(const swim_plant *p);
+void swim_plant_stop(swim_plant *p);
+void swim_plant_report(const swim_plant *p, swim_report *r);
+/* Why the last advance failed, with its stop reason (failed unless the
+ * plant says better); NULL when the plant knows no more than the status. */
+const char *swim_plant_failure(const swim_plant *p, swim_stop_reason *reason);
+/* The plant's own state, when it is of that type (else NULL). */
+void *swim_plant_state(const swim_plant *p, const swim_plant_type *type);
+
+/* ---- the simulated robot ------------------------------------------------ */
+
+/* The full model as a plant: the robot it simulates (which may differ from
+ * the map's), the servo amplitude, the integrator, the current, and the
+ * trajectory samples it emits. */
+typedef struct {
+    swim_robot robot;
+    double amplitude;
+    swim_sim_settings sim;
+    swim_observer observer;
+} swim_model_config;
+
+extern const swim_plant_type swim_plant_model;
+
+/* SWIM_ERR_NOMEM, or the model's own refusal of its parameters. */
+swim_status swim_plant_model_new(const swim_model_config *cfg, swim_plant **out);
+
+#endif
