@@ -206,10 +206,7 @@ swim_status swim_loop_run(const swim_loop_config *cfg, swim_plant *plant, swim_c
         double t = swim_plant_time(plant);
         if (t >= s->max_time)
             break;
-        /* the board loop this loop replaced first looked at progress after
-         * the first cycle (kept for the regression baseline, for now) */
-        int look = !(k == 0 && swim_plant_type_of(plant)->decides);
-        if (!L.done && look && swim_loop_stalled(&L.progress, s, &L.goal, L.target, t, out)) {
+        if (!L.done && swim_loop_stalled(&L.progress, s, &L.goal, L.target, t, out)) {
             out->stop = SWIM_STOP_NO_PROGRESS;
             break;
         }
