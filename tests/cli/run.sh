@@ -107,6 +107,13 @@ for f in trajectory.csv cycles.csv summary.json plot.svg; do [ -s "$T/run/$f" ] 
 for key in heading_error_rms_deg heading_error_max_deg crosstrack_rms_m waypoints_reached waypoints_total completed stop_reason time_s cycles nominal_time_s lower_bound_time_s solve_us_median solve_us_max fallbacks rescued nlopt_results estimate current_x turn_scale speed_scale sigma updates; do
     grep -q "\"$key\":" "$T/run/summary.json" && ok || bad "summary has no $key"
 done
+# a kind that does not solve reports no solve times, no NLopt and no estimate
+expect 0 "$SWIM" run "$T/short.ini" -s controller.kind=pid -d "$T/runpid"
+for key in solve_us_median solve_us_max fallbacks nlopt_results estimate algorithm; do
+    grep -q "\"$key\":" "$T/runpid/summary.json" && bad "a pid summary has $key" || ok
+done
+grep -q '"plant":[[:space:]]*"model"' "$T/runpid/summary.json" && ok || bad "summary names no plant"
+grep -q 'solve median' "$T/err" && bad "the pid run's line speaks of solve times" || ok
 grep -q '"completed":[[:space:]]*true' "$T/run/summary.json" && ok || bad "short run not completed"
 grep -q '"stop_reason":[[:space:]]*"completed"' "$T/run/summary.json" && ok || bad "short run's stop_reason"
 grep -q ': completed, 1/1 waypoints' "$T/err" && ok || bad "stderr names the stop reason"
@@ -245,10 +252,15 @@ one_line_error "c2s.csv: another campaign"
 # a shard with no variant of its own (K > N), and a scenario path with a blank
 mkdir -p "$T/with space"
 cp "$T/fw.ini" "$T/with space/fw.ini"
+quiet_ok=1
 for k in 1 2 3; do
     expect 0 "$SWIM" campaign "$T/with space/fw.ini" -n 2 --seed 9 --map "$T/fwmap.csv" --shard $k/3 -q -o "$T/e$k.csv"
+    [ -s "$T/err" ] && quiet_ok=0
 done
-[ -s "$T/err" ] && bad "-q printed progress" || ok
+# shard 1 has a variant: the same shard without -q does say it swam it
+[ "$quiet_ok" -eq 1 ] && ok || bad "-q printed progress"
+expect 0 "$SWIM" campaign "$T/with space/fw.ini" -n 2 --seed 9 --map "$T/fwmap.csv" --shard 1/3 -o "$T/e1v.csv"
+grep -q "swim campaign: 1/1 variants swum" "$T/err" && ok || bad "shard 1/3 without -q said nothing"
 expect 0 "$SWIM" campaign "$T/with space/fw.ini" -n 2 --seed 9 --map "$T/fwmap.csv" -o "$T/e.csv"
 grep -q "swim campaign: 2/2 variants swum" "$T/err" && ok || bad "campaign progress on standard error"
 expect 0 "$SWIM" campaign-merge -o "$T/e.csv" "$T/e3.csv" "$T/e1.csv" "$T/e2.csv"

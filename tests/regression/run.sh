@@ -93,6 +93,12 @@ awk -F, '
         key = $1 "," $2; total++; seen[key] = 1
         if (!(key in base)) { head(); printf "| %s | %s | new, not in the baseline | | |\n", $1, $2; next }
         split(base[key], b, ","); bad = 0
+        # a figure the run did not give is a failure, never a 0 (which would read as better)
+        for (i = 3; i <= 7; i++)
+            if ($i !~ /^-?[0-9]+(\.[0-9]*)?([eE][-+]?[0-9]+)?$/) {
+                head(); printf "| %s | %s | column %d missing or not a number: \"%s\" | | |\n", $1, $2, i, $i; bad = 1 }
+        if (NF != 8 || $8 == "") { head(); printf "| %s | %s | no stop reason | | |\n", $1, $2; bad = 1 }
+        if (bad) { failed++; next }
         if ($2 == "simulate") {
             if (moved($4, b[4]) || moved($5, b[5]) || moved($6, b[6])) {
                 head(); printf "| %s | open-loop final pose | %s, %s, %s | %s, %s, %s | moved |\n", $1, b[4], b[5], b[6], $4, $5, $6; bad = 1 }

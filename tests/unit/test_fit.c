@@ -268,7 +268,7 @@ static void missing_cells_are_left_out(void **state)
 
 /* The starts are different points: each begins at its own cost. */
 typedef struct {
-    double first[8];
+    double first[8], last[8];   /* each start's first cost, and its last at the last stage */
     int seen[8];
 } start_costs;
 
@@ -276,12 +276,13 @@ static void note_start(void *user, int start, int starts, int stage, int stages,
                        double chi2)
 {
     (void)starts;
-    (void)stages;
     start_costs *c = user;
     if (stage == 1 && start < 8 && !c->seen[start] && iteration <= 1) {
         c->first[start] = chi2;
         c->seen[start] = 1;
     }
+    if (stage == stages && start < 8)
+        c->last[start] = chi2;
 }
 
 static void the_starts_differ(void **state)
@@ -292,7 +293,8 @@ static void the_starts_differ(void **state)
     free_keys(&c.set, four, 4);
     c.set.starts = 3;
     c.set.stages = 1;
-    start_costs sc = {{0}, {0}};
+    c.set.max_iterations = 2; /* so that the starts end at different costs */
+    start_costs sc = {{0}, {0}, {0}};
     swim_fit_result r;
     char msg[300];
     assert_int_equal(swim_fit_run(&c.start, A45, &c.set, c.exp, 2, note_start, &sc, &r, msg, sizeof msg),
@@ -301,7 +303,12 @@ static void the_starts_differ(void **state)
         assert_true(sc.seen[s]);
     assert_true(sc.first[1] != sc.first[2] && sc.first[2] != sc.first[3] &&
                 sc.first[1] != sc.first[3]);
+    /* the best start is the one that ended lowest, and the result is its */
+    assert_true(sc.last[1] != sc.last[2] || sc.last[2] != sc.last[3]);
     assert_true(r.best_start >= 1 && r.best_start <= 3);
+    for (int s = 1; s <= 3; s++) /* a tie within 1e-6 may go to one that converged */
+        assert_true(sc.last[r.best_start] <= sc.last[s] + 1e-6 * (1 + sc.last[s]));
+    assert_near(r.chi2, sc.last[r.best_start], 1e-9 * r.chi2);
     swim_fit_result_free(&r);
     free_case(&c);
 }
