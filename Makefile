@@ -212,6 +212,7 @@ cli-tests: bin/swim $(V_san)/bin/swim bin/tracker
 	@sh tests/cli/fit.sh bin/swim bin/tracker road
 	@sh tests/cli/fit.sh $(V_san)/bin/swim bin/tracker
 	@sh tests/cli/cluster.sh bin/swim
+	@sh tests/docs.sh build/docs
 
 # ---- installation ---------------------------------------------------------
 # The man page is made from the help texts (help2man, among DEB_PKGS: the
