@@ -8,6 +8,7 @@
 
 #include "swim_checked.h"
 #include "swim_fw.h"
+#include "swim_fingerprint.h"
 #include "swim_outfile.h"
 #include "swim_number.h"
 #include "swim_version.h"
@@ -26,6 +27,11 @@ static uint64_t values_checksum(swim_table_type type, int n, const int16_t *q1,
         h = swim_fnv1a64_more(h, buf, (size_t)len);
     }
     return h;
+}
+
+uint64_t swim_table_values_checksum(const swim_table_values *v)
+{
+    return values_checksum(v->type, v->n * v->m, v->q1, v->q2, v->f1, v->f2);
 }
 
 /* The error and asymmetry of entry k, as the generator set the nodes. */
@@ -89,8 +95,19 @@ void swim_table_write_header(FILE *f, const swim_table_values *t, const swim_tab
     fprintf(f, "#define SWIM_TABLE_AMPLITUDE_Q15 %d /* A / pi */\n",
             (int)lround(m->amplitude / M_PI * 32768));
     fprintf(f, "#define SWIM_TABLE_MAP_CHECKSUM 0x%016llxULL\n", (unsigned long long)m->map_checksum);
-    fprintf(f, "#define SWIM_TABLE_CHECKSUM 0x%016llxULL /* fnv1a64 of the values */\n\n",
-            (unsigned long long)values_checksum(v->type, v->n * v->m, v->q1, v->q2, v->f1, v->f2));
+    fprintf(f, "#define SWIM_TABLE_CHECKSUM 0x%016llxULL /* fnv1a64 of the values */\n",
+            (unsigned long long)swim_table_values_checksum(v));
+    uint64_t id = swim_identity_make(swim_fingerprint_robot(m->robot, m->amplitude, m->max_rate),
+                                     swim_fingerprint_table(v));
+    uint8_t bytes[8];
+    swim_identity_to_bytes(id, bytes);
+    fprintf(f, "/* what a program with this table was made for: robot and servo (high 32\n"
+               " * bits), table (low 32); the board says it in its HELLO */\n"
+               "#define SWIM_TABLE_IDENTITY 0x%016llxULL\n#define SWIM_TABLE_IDENTITY_BYTES {",
+            (unsigned long long)id);
+    for (int i = 0; i < 8; i++)
+        fprintf(f, "%s0x%02x", i ? ", " : "", bytes[i]);
+    fprintf(f, "}\n\n");
     int total = t->n * t->m;
     for (int which = 0; which < 2; which++) {
         fprintf(f, "static const %s swim_table_omega%d[SWIM_TABLE_N * SWIM_TABLE_M] SWIM_FW_ROM = {\n",
