@@ -15,8 +15,8 @@ FW_PKGS  := gcc-arm-none-eabi libnewlib-arm-none-eabi
 
 # Evaluated when a recipe runs, i.e. after build/deps.stamp has installed
 # the packages pkg-config asks about.
-DEP_CFLAGS = $(shell pkg-config --cflags inih nlopt libcjson gsl simavr 2>/dev/null)
-DEP_LIBS   = $(shell pkg-config --libs inih nlopt libcjson gsl simavr 2>/dev/null) -lm
+DEP_CFLAGS = $(shell pkg-config --cflags inih nlopt libcjson gsl simavr libelf 2>/dev/null)
+DEP_LIBS   = $(shell pkg-config --libs inih nlopt libcjson gsl simavr libelf 2>/dev/null) -lm
 TEST_CFLAGS = $(shell pkg-config --cflags cmocka 2>/dev/null)
 TEST_LIBS   = $(shell pkg-config --libs cmocka 2>/dev/null)
 
@@ -26,7 +26,7 @@ INC_base     := -Ibase -Ibuild
 INC_model    := -Ibase -Imodel -Imodel/internal
 INC_planner  := -Ibase -Iplanner -Iplanner/internal
 INC_ctrl     := -Ibase -Imodel -Ictrl -Ictrl/internal -Ifirmware
-INC_io       := -Ibase -Imodel -Ictrl -Iplanner -Ifit -Iio -Ifirmware
+INC_io       := -Ibase -Imodel -Ictrl -Iplanner -Ifit -Iio -Isitl -Ifirmware
 INC_fit      := -Ibase -Imodel -Ifit -Ifit/internal
 INC_firmware := -Ifirmware
 INC_sitl     := -Ibase -Imodel -Ictrl -Isitl -Isitl/internal -Ifirmware
@@ -313,7 +313,7 @@ FUZZ_CC := clang
 FUZZ_FLAGS := -std=c11 -D_DEFAULT_SOURCE -g -O1 -fopenmp -fsanitize=fuzzer-no-link,address,undefined
 V_fuzz := build/fuzz
 FUZZ_LIB_SRC := $(BASE_SRC) $(MODEL_SRC) $(IO_SRC) $(CTRL_SRC) $(PLANNER_SRC) $(FIT_SRC) $(FIRMWARE_SRC) \
-                run/swim_campaign.c run/swim_campaign_file.c
+                sitl/swim_faults.c run/swim_campaign.c run/swim_campaign_file.c
 $(V_fuzz)/%.o: %.c | build/deps.stamp
 	@mkdir -p $(dir $@)
 	@$(if $(V),true,echo "  CC fuzz $<")

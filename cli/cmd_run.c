@@ -15,6 +15,7 @@
 #include "swim_csv.h"
 #include "swim_plot.h"
 #include "swim_runner.h"
+#include "swim_sitl.h"
 #include "swim_summary.h"
 
 static const char *const help =
@@ -33,8 +34,14 @@ static const char *const help =
     "  plot.svg        path, waypoints, headings, reference and gaits\n\n"
     "kind = firmware runs [controller] firmware = PROGRAM.elf (make firmware)\n"
     "on a simulated ATmega328P at 16 MHz (simavr): its ADC reads the heading,\n"
-    "its servo pulses drive phi, the host sends the course's reference over\n"
-    "its UART; summary.json adds the board's cycles, ticks, load and frames.\n\n"
+    "its servo pulses drive phi, the host speaks link v2 with it over its\n"
+    "UART (HELLO, the course's reference, its cycles, STOP and ACK). A\n"
+    "program for another chip, robot or table is refused (exit 2). Board\n"
+    "faults end the run with their stop_reason (link_lost, servo_out_of_range,\n"
+    "servo_mismatch, sensor_fault, failed); a restart or a lossy link is a\n"
+    "warning; [faults] injects them at set times. summary.json adds the\n"
+    "board's cycles, ticks, load, link_health and warnings; the plot a row\n"
+    "for the board.\n\n"
     "  -s, --set S.K=V   override a scenario key (repeatable)\n"
     "  -d, --dir D       output folder (made if missing)\n"
     "      --map F       the cycle-averaged map (default: identified for the\n"
@@ -43,18 +50,29 @@ static const char *const help =
     "Exit 0 when the course was completed, 3 when the run ended without\n"
     "completing it (stop_reason max_time, or no_progress: no progress towards\n"
     "the waypoint for [run] progress_window s), 1 when the model failed or the\n"
-    "board stopped (the outputs hold what was swum), 2 on bad input.\n";
+    "board failed (the outputs hold what was swum), 2 on bad input.\n";
 
 /* The per-cycle columns the plot needs. */
-enum { COL_T, COL_HEADING, COL_REF, COL_W1, COL_W2, NCOL };
+enum { COL_T, COL_HEADING, COL_REF, COL_W1, COL_W2, COL_MEAS, NCOL };
 
 typedef struct {
     swim_outfile *traj, *cycles;
     swim_trace *trace;
+    swim_board_trace *board;    /* what a board did, for its row of the plot */
     double *col[NCOL];
     int n, cap, oom;
     swim_error write_error; /* why the run was stopped, when a write failed */
 } run_sink;
+
+/* A plant's warning is a line on stderr as it comes; the rest is plotted. */
+static void on_event(void *user, const swim_plant_event *e)
+{
+    run_sink *k = user;
+    if (e->kind == SWIM_EVENT_WARNING)
+        fprintf(stderr, "swim run: warning: %s\n", e->text);
+    else
+        swim_board_trace_add(k->board, e);
+}
 
 static void on_sample(void *user, const swim_sample *s)
 {
@@ -67,9 +85,11 @@ static void on_sample(void *user, const swim_sample *s)
 static int on_cycle(void *user, const swim_loop_cycle *c)
 {
     run_sink *k = user;
-    fprintf(k->cycles->f, "%d,%.10g,%.10g,%.10g,%.10g,%.10g,%.10g,%.10g,%.10g,%d,%.1f,%s", c->k,
-            c->t, c->x, c->y, c->heading_meas, c->heading_ref, c->heading_err, c->omega1,
-            c->omega2, c->target, c->solve_us, c->status);
+    fprintf(k->cycles->f, "%d,%.10g,%.10g,%.10g,", c->k, c->t, c->x, c->y);
+    if (isfinite(c->heading_meas)) /* a board's report lost: nothing measured */
+        fprintf(k->cycles->f, "%.10g", c->heading_meas);
+    fprintf(k->cycles->f, ",%.10g,%.10g,%.10g,%.10g,%d,%.1f,%s", c->heading_ref, c->heading_err,
+            c->omega1, c->omega2, c->target, c->solve_us, c->status);
     const swim_estimate *e = &c->estimate;
     if (c->estimating)
         fprintf(k->cycles->f, ",%.6g,%.6g,%.6g,%.6g,%.6g,%.6g\n", e->current_x, e->current_y,
@@ -96,6 +116,7 @@ static int on_cycle(void *user, const swim_loop_cycle *c)
     k->col[COL_REF][k->n] = c->heading_ref;
     k->col[COL_W1][k->n] = c->omega1;
     k->col[COL_W2][k->n] = c->omega2;
+    k->col[COL_MEAS][k->n] = c->heading_meas;
     k->n++;
     return 0;
 }
@@ -120,10 +141,11 @@ static void course_of(swim_scenario *sc, run_course *rc)
     rc->planned = sc->n_waypoints == 0;
     if (rc->planned) {
         swim_plan_start(&sc->plan, start, sc->initial.theta);
-        rc->course = (swim_course){swim_course_from_plan, &sc->plan, swim_course_peek_plan};
+        rc->course = (swim_course){swim_course_from_plan, &sc->plan, swim_course_peek_plan, NULL};
     } else {
         swim_route_init(&rc->route, &sc->route, start, sc->waypoint, sc->n_waypoints);
-        rc->course = (swim_course){swim_course_from_route, &rc->route, swim_course_peek_route};
+        rc->course = (swim_course){swim_course_from_route, &rc->route, swim_course_peek_route,
+                                    swim_course_pass_route};
     }
 }
 
@@ -173,9 +195,13 @@ static void write_plot(FILE *f, const swim_scenario *sc, const run_sink *sink,
         wx[i] = sc->waypoint[i].x;
         wy[i] = sc->waypoint[i].y;
     }
-    swim_run_plot rp = {sink->trace, wx, wy, sc->n_waypoints, sc->route.acceptance_radius,
-                        sink->col[COL_T], sink->col[COL_HEADING], sink->col[COL_REF],
-                        sink->col[COL_W1], sink->col[COL_W2], sink->n};
+    swim_run_plot rp = {sink->trace,         wx,
+                        wy,                  sc->n_waypoints,
+                        sc->route.acceptance_radius,
+                        sink->col[COL_T],    sink->col[COL_HEADING],
+                        sink->col[COL_REF],  sink->col[COL_W1],
+                        sink->col[COL_W2],   sink->col[COL_MEAS],
+                        sink->n,             sink->board};
     char title[1200];
     snprintf(title, sizeof title, "swim run %s (%s)", sc->path, controller);
     swim_plot_run(f, &rp, title);
@@ -225,6 +251,7 @@ static const char *const out_names[NOUT] = {"trajectory.csv", "cycles.csv", "sum
 static void free_sink(run_sink *sink)
 {
     free(sink->trace);
+    free(sink->board);
     for (int j = 0; j < NCOL; j++)
         free(sink->col[j]);
 }
@@ -325,6 +352,18 @@ static int parse_options(int argc, char **argv, swim_cli_input *in, run_args *a)
 
 /* With the scenario loaded: the table, the map, the runner (plant and
  * controller, each checked before any output), the run. */
+/* One scenario is run under every kind (campaigns, the regression): the
+ * board's faults are not refused elsewhere, but said to be unused. */
+static void warn_unused_faults(const char *cmd, const swim_scenario *sc, const swim_runner *run)
+{
+    if (swim_plant_type_of(run->plant) == &swim_plant_board)
+        return;
+    if (swim_faults_any(&sc->faults) || sc->link_corruption > 0)
+        fprintf(stderr, "swim %s: warning: [faults] and link_corruption act on the board in the "
+                "loop only (kind = firmware); kind = %s swims without them\n", cmd,
+                sc->kind->name);
+}
+
 static int run_scenario(const char *cmd, swim_scenario *sc, const char *dir, const char *map_path)
 {
     swim_error err;
@@ -341,22 +380,26 @@ static int run_scenario(const char *cmd, swim_scenario *sc, const char *dir, con
         return rc;
     }
     swim_turn_table table;
-    run_sink sink = {NULL, NULL, malloc(sizeof(swim_trace)), {NULL}, 0, 0, 0, {{0}}};
+    run_sink sink = {NULL, NULL, malloc(sizeof(swim_trace)), malloc(sizeof(swim_board_trace)),
+                     {NULL}, 0, 0, 0, {{0}}};
     if ((st = swim_turn_table_build(&table, &map)) != SWIM_OK)
         rc = swim_cli_run_failed(cmd, st, 0);
-    else if (!sink.trace)
+    else if (!sink.trace || !sink.board)
         rc = swim_cli_error(cmd, SWIM_EXIT_RUN, "out of memory");
     if (rc == SWIM_EXIT_OK) {
         swim_trace_init(sink.trace);
+        swim_board_trace_init(sink.board);
         swim_ctrl_config cc;
         swim_run_ctrl_config(sc, &map, &table, values, &cc);
-        swim_observer obs = {.on_sample = on_sample, .user = &sink};
+        swim_runner_hooks hooks = {{.on_sample = on_sample, .user = &sink}, {on_event, &sink}};
         swim_runner run;
-        if ((st = swim_runner_make(sc, &cc, &obs, &run, &err)) != SWIM_OK)
+        if ((st = swim_runner_make(sc, &cc, &hooks, &run, &err)) != SWIM_OK)
             rc = swim_cli_error(cmd, st == SWIM_ERR_NOMEM ? SWIM_EXIT_RUN : SWIM_EXIT_USAGE, "%s",
                                 err.msg);
-        else
+        else {
+            warn_unused_faults(cmd, sc, &run);
             rc = swim_and_write(cmd, sc, &run, &sink, &table, dir, t_wall);
+        }
         swim_runner_free(&run);
     }
     free_sink(&sink);

@@ -65,13 +65,16 @@ typedef struct {
     swim_goal goal;
 } loop;
 
-/* The guide a streaming plant asks: the course's peek from where the robot
- * is now, with the last measured heading. */
+/* The guide a streaming plant asks: the legs the robot has reached passed,
+ * then the course's peek from where the robot is now, with the last
+ * measured heading. */
 static int guide_reference(void *user, double x, double y, double *heading_ref)
 {
     const loop *L = user;
     swim_goal g;
     int target;
+    if (!L->done && L->course->pass)
+        L->course->pass(L->course->user, x, y);
     if (L->done || !L->course->peek ||
         L->course->peek(L->course->user, x, y, L->last_heading, &g, &target))
         return 0;
@@ -96,6 +99,7 @@ static void record(const loop *L, int k, const swim_plant_cycle *c, const swim_c
                    swim_loop_cycle *rec)
 {
     rec->k = k;
+    rec->weight = c->cycles > 0 ? c->cycles : 1;
     rec->t = c->t;
     rec->x = c->x;
     rec->y = c->y;
@@ -138,7 +142,9 @@ static swim_status one_cycle(loop *L, int k)
         return st;
     L->x = c.x;
     L->y = c.y;
-    L->measured = L->last_heading = c.heading_meas;
+    L->measured = c.heading_meas; /* NAN: its report was lost */
+    if (isfinite(c.heading_meas))
+        L->last_heading = c.heading_meas;
     if (L->ctrl) {
         swim_ctrl_measurement m = {c.heading_meas, c.x, c.y};
         swim_controller_observe(L->ctrl, &m);

@@ -52,10 +52,15 @@ typedef struct {
      * reference between cycle boundaries the loop does not see. */
     int (*peek)(const void *user, double x, double y, double heading, swim_goal *goal,
                 int *target);
+    /* Optional: the waypoints the robot has reached at (x, y) passed, and
+     * nothing else moved on: a streaming plant's course keeps what the
+     * robot did between the cycle boundaries the loop sees. */
+    void (*pass)(void *user, double x, double y);
 } swim_course;
 
 typedef struct {
     int k;
+    int weight;             /* the plant's cycles it stands for (a report lost counts) */
     double t;               /* s, at the cycle's end */
     double x, y;            /* m, at the cycle's end */
     double heading_meas, heading_ref, heading_err, heading_true;

@@ -5,15 +5,15 @@
 
 void swim_loop_tally_cycle(swim_loop_tally *t, const swim_loop_cycle *rec, swim_loop_result *out)
 {
-    double e = rec->heading_err;
-    t->sum_h += e * e;
+    double e = rec->heading_err, w = rec->weight;
+    t->sum_h += w * e * e;
     out->heading_max = fmax(out->heading_max, fabs(e));
     if (rec->k >= 5) {
-        t->sum_h_settled += e * e;
-        t->settled++;
+        t->sum_h_settled += w * e * e;
+        t->settled += rec->weight;
     }
-    t->sum_c += rec->cross * rec->cross;
-    out->cycles++;
+    t->sum_c += w * rec->cross * rec->cross;
+    out->cycles += rec->weight;
 }
 
 void swim_loop_tally_finish(const swim_loop_tally *t, swim_loop_result *out)

@@ -32,6 +32,12 @@ typedef enum {
     SWIM_STOP_MAX_TIME,             /* [run] max_time */
     SWIM_STOP_NO_PROGRESS,          /* no progress towards the waypoint for progress_window */
     SWIM_STOP_FAILED,               /* the model, or a plant, failed */
+    SWIM_STOP_LINK_LOST,            /* a board: nothing (new) from it, or it lost the host */
+    SWIM_STOP_SERVO_MISMATCH,       /* a board: the servo does not do the gait it reports */
+    SWIM_STOP_SERVO_OUT_OF_RANGE,   /* a board: a pulse outside its calibrated range */
+    SWIM_STOP_SENSOR_FAULT,         /* a board: its heading does not see the robot move */
+    SWIM_STOP_TRACKER_LOST,         /* a live robot: the tracker fell silent */
+    SWIM_STOP_OUT_OF_BOUNDS,        /* a live robot: outside the tank's geofence */
 } swim_stop_reason;
 
 /* The reasons by name, in the enum's order. */
@@ -57,6 +63,8 @@ typedef struct {
 
 /* The cycle as swum and measured. */
 typedef struct {
+    int cycles;                 /* the plant's cycles it stands for: 1, or more when the
+                                 * plant lost the reports of some (they count, each) */
     double t;                   /* s, at its end */
     double x, y;                /* m, the position at its end */
     double heading_meas;        /* rad: its measured cycle-mean heading */
@@ -101,6 +109,29 @@ void swim_plant_report(const swim_plant *p, swim_report *r);
 const char *swim_plant_failure(const swim_plant *p, swim_stop_reason *reason);
 /* The plant's own state, when it is of that type (else NULL). */
 void *swim_plant_state(const swim_plant *p, const swim_plant_type *type);
+
+/* What a plant tells of itself as it runs, for the messages and the plot:
+ * a warning (a line for the user: the run goes on), a servo pulse and the
+ * phi it commands, the busiest tick of a cycle, a frame rejected or lost. */
+typedef enum {
+    SWIM_EVENT_WARNING = 0,
+    SWIM_EVENT_PULSE,           /* value: width, us; value2: phi commanded, rad */
+    SWIM_EVENT_LOAD,            /* value: the busiest tick of the cycle, share of a tick */
+    SWIM_EVENT_FRAME_REJECTED,
+    SWIM_EVENT_FRAME_LOST,
+} swim_plant_event_kind;
+
+typedef struct {
+    swim_plant_event_kind kind;
+    double t;                   /* s */
+    double value, value2;
+    const char *text;           /* a warning's */
+} swim_plant_event;
+
+typedef struct {
+    void (*on_event)(void *user, const swim_plant_event *e);    /* may be NULL */
+    void *user;
+} swim_plant_events;
 
 /* ---- the simulated robot ------------------------------------------------ */
 

@@ -34,6 +34,7 @@ static swim_status model_advance(void *state, const swim_plant_command *cmd,
     swim_status st = swim_sim_cycle(&m->sim, cmd->omega1, cmd->omega2, &m->cfg.observer, &c);
     if (st != SWIM_OK)
         return st;
+    out->cycles = 1;
     out->t = c.t_end;
     out->x = c.state_end[SWIM_S_X];
     out->y = c.state_end[SWIM_S_Y];

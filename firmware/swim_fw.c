@@ -118,6 +118,9 @@ uint32_t swim_fw_increment(int16_t omega)
  * tick, comes out of a 17-step shift-and-subtract division (32-bit only:
  * over < inc_old < 2^28) rounded to 16 bits, so there is no bias to add up
  * over hours; then it is scaled by inc_new in two 16-bit halves. */
+#if defined(__GNUC__)
+__attribute__((noinline)) /* called twice: once in flash */
+#endif
 static uint32_t rescale(uint32_t over, uint32_t inc_old, uint32_t inc_new)
 {
     uint32_t r = over, t = 0;
@@ -182,13 +185,19 @@ void swim_fw_mean_reset(swim_fw_mean *m)
     m->first = 0;
     m->sum = 0;
     m->count = 0;
+    m->low = m->high = 0;
 }
 
 void swim_fw_mean_add(swim_fw_mean *m, int16_t heading)
 {
     if (m->count == 0)
         m->first = heading;
-    m->sum += (int16_t)(uint16_t)((uint16_t)heading - (uint16_t)m->first);
+    int16_t d = (int16_t)(uint16_t)((uint16_t)heading - (uint16_t)m->first);
+    m->sum += d;
+    if (d < m->low)
+        m->low = d;
+    if (d > m->high)
+        m->high = d;
     if (m->count < 0xFFFFu)
         m->count++;
 }
@@ -201,35 +210,101 @@ int16_t swim_fw_mean_value(const swim_fw_mean *m)
     return (int16_t)(uint16_t)((uint16_t)m->first + (uint16_t)(int16_t)d);
 }
 
-void swim_fw_init(swim_fw *fw, const swim_fw_table_q15 *table, int16_t amplitude,
-                  int16_t reference)
+int16_t swim_fw_mean_low(const swim_fw_mean *m)
 {
-    fw->table = table;
-    fw->reference = reference;
-    fw->started = 0;
-    fw->cycles = 0;
-    fw->last_mean = 0;
-    fw->last_error = 0;
-    fw->omega1 = fw->omega2 = 16384;
-    swim_fw_mean_reset(&fw->mean);
+    return (int16_t)(uint16_t)((uint16_t)m->first + (uint16_t)m->low);
+}
+
+int16_t swim_fw_mean_high(const swim_fw_mean *m)
+{
+    return (int16_t)(uint16_t)((uint16_t)m->first + (uint16_t)m->high);
+}
+
+void swim_fw_init(swim_fw *fw, const swim_fw_table_q15 *table, int16_t amplitude,
+                  int16_t reference, uint8_t autostart)
+{
+    *fw = (swim_fw){.table = table, .reference = reference}; /* the rest zero */
+    fw->omega1 = fw->omega2 = fw->next1 = fw->next2 = 16384;
+    fw->mode = fw->wanted = autostart ? SWIM_FW_REFERENCE : SWIM_FW_IDLE;
     swim_fw_gen_init(&fw->gen, amplitude, 16384, 16384);
 }
 
 void swim_fw_set_reference(swim_fw *fw, int16_t reference)
 {
     fw->reference = reference;
+    fw->wanted = SWIM_FW_REFERENCE;
+    if (fw->mode == SWIM_FW_IDLE)
+        fw->mode = SWIM_FW_REFERENCE;
+}
+
+void swim_fw_set_gait(swim_fw *fw, int16_t omega1, int16_t omega2)
+{
+    fw->next1 = omega1;
+    fw->next2 = omega2;
+    fw->pending = 1;
+    fw->wanted = SWIM_FW_GAIT;
+    if (fw->mode == SWIM_FW_IDLE)
+        fw->mode = SWIM_FW_GAIT;
+}
+
+void swim_fw_stop(swim_fw *fw)
+{
+    fw->mode = fw->wanted = SWIM_FW_IDLE;
+    fw->started = 0;
+    fw->pending = 0;
+    swim_fw_mean_reset(&fw->mean);
+}
+
+uint8_t swim_fw_mode(const swim_fw *fw)
+{
+    return fw->mode;
+}
+
+/* The gait of the cycle that starts, in the mode it starts in: the host's
+ * (the last one again, counted late, when none came), or the table's on
+ * the error to the reference after a cycle of asymmetry asym. */
+static void next_gait(swim_fw *fw, int16_t heading, int16_t asym, int16_t *w1, int16_t *w2)
+{
+    fw->mode = fw->wanted;
+    if (fw->mode == SWIM_FW_GAIT) {
+        if (!fw->pending)
+            fw->late++;
+        *w1 = fw->pending ? fw->next1 : fw->omega1;
+        *w2 = fw->pending ? fw->next2 : fw->omega2;
+        fw->pending = 0;
+        return;
+    }
+    fw->last_error = (int16_t)(uint16_t)((uint16_t)fw->reference - (uint16_t)heading);
+    swim_fw_lookup_q15(fw->table, fw->last_error, asym, w1, w2);
+}
+
+/* The cycle that starts now: its gait, from this tick on, the phase into
+ * its first lobe rescaled to the new rate; phi there. */
+static int16_t begin_cycle(swim_fw *fw, int16_t heading, int16_t asym)
+{
+    int16_t w1, w2;
+    next_gait(fw, heading, asym, &w1, &w2);
+    fw->omega1 = w1;
+    fw->omega2 = w2;
+    swim_fw_gen *g = &fw->gen;
+    uint32_t old = g->inc[0];
+    g->inc[0] = swim_fw_increment(w1);
+    g->inc[1] = swim_fw_increment(w2);
+    g->pending = 0;
+    g->phase = rescale(g->phase, old, g->inc[0]);
+    int32_t s = swim_fw_half_sine(g->phase);
+    return (int16_t)(((int32_t)g->amplitude * s) >> 15);
 }
 
 int16_t swim_fw_tick(swim_fw *fw, int16_t heading)
 {
-    int16_t w1, w2;
+    if (fw->mode == SWIM_FW_IDLE)
+        return 0;
     if (!fw->started) { /* the first cycle: from the heading now, at rest */
         fw->started = 1;
-        fw->last_error = (int16_t)(uint16_t)((uint16_t)fw->reference - (uint16_t)heading);
-        swim_fw_lookup_q15(fw->table, fw->last_error, 0, &w1, &w2);
-        fw->omega1 = w1;
-        fw->omega2 = w2;
-        swim_fw_gen_init(&fw->gen, fw->gen.amplitude, w1, w2);
+        fw->gen.phase = 0;
+        fw->gen.lobe = 0;
+        begin_cycle(fw, heading, 0);
     }
     swim_fw_mean_add(&fw->mean, heading);
     uint8_t end;
@@ -237,22 +312,10 @@ int16_t swim_fw_tick(swim_fw *fw, int16_t heading)
     if (end) {
         fw->cycles++;
         fw->last_mean = swim_fw_mean_value(&fw->mean);
+        fw->last_low = swim_fw_mean_low(&fw->mean);
+        fw->last_high = swim_fw_mean_high(&fw->mean);
         swim_fw_mean_reset(&fw->mean);
-        fw->last_error = (int16_t)(uint16_t)((uint16_t)fw->reference - (uint16_t)fw->last_mean);
-        int16_t asym = (int16_t)(fw->omega1 - fw->omega2);
-        swim_fw_lookup_q15(fw->table, fw->last_error, asym, &w1, &w2);
-        fw->omega1 = w1;
-        fw->omega2 = w2;
-        /* the boundary has just passed: the new gait runs from this tick
-         * on, its first lobe's phase rescaled to the new rate */
-        uint32_t old = fw->gen.inc[0];
-        swim_fw_gen_set(&fw->gen, w1, w2);
-        fw->gen.inc[0] = fw->gen.next_inc[0];
-        fw->gen.inc[1] = fw->gen.next_inc[1];
-        fw->gen.pending = 0;
-        fw->gen.phase = rescale(fw->gen.phase, old, fw->gen.inc[0]);
-        int32_t s = swim_fw_half_sine(fw->gen.phase);
-        phi = (int16_t)(((int32_t)fw->gen.amplitude * s) >> 15);
+        phi = begin_cycle(fw, fw->last_mean, (int16_t)(fw->omega1 - fw->omega2));
     }
     return phi;
 }

@@ -11,8 +11,12 @@
  *   swim_fw_gen_*             phi(t) of eq. (10) from a 32-bit phase
  *                             accumulator: integer time, so no drift over
  *                             hours; a new gait starts at a cycle boundary
- *   swim_fw_mean_*            the cycle-mean heading from heading samples
- *   swim_fw_tick              all of it, once per servo update
+ *   swim_fw_mean_*            the cycle-mean heading from heading samples,
+ *                             and their least and greatest
+ *   swim_fw_tick              all of it, once per servo update, in the
+ *                             board's mode: idle (centred), reference (the
+ *                             table decides each cycle from the reference)
+ *                             or gait (the host sends each cycle's gait)
  *
  * Tables live in flash (PROGMEM on AVR): SWIM_FW_ROM and the read macros. */
 #ifndef SWIM_FW_H
@@ -85,12 +89,18 @@ typedef struct {
     int16_t first;          /* first sample: the sum is of differences to it */
     int32_t sum;
     uint16_t count;
+    int16_t low, high;      /* the least and greatest difference to it */
 } swim_fw_mean;
 
 void swim_fw_mean_reset(swim_fw_mean *m);
 void swim_fw_mean_add(swim_fw_mean *m, int16_t heading);
-/* The mean of the samples since the reset (q15 of pi). */
+/* The mean of the samples since the reset (q15 of pi); their least and
+ * greatest (as the differences wrap, so a range across +-pi is right). */
 int16_t swim_fw_mean_value(const swim_fw_mean *m);
+int16_t swim_fw_mean_low(const swim_fw_mean *m);
+int16_t swim_fw_mean_high(const swim_fw_mean *m);
+
+enum { SWIM_FW_IDLE = 0, SWIM_FW_REFERENCE = 1, SWIM_FW_GAIT = 2 };
 
 typedef struct {
     const swim_fw_table_q15 *table;
@@ -98,17 +108,34 @@ typedef struct {
     swim_fw_mean mean;
     int16_t reference;      /* wanted heading, q15 of pi */
     int16_t last_mean, last_error;
+    int16_t last_low, last_high;   /* the last cycle's least and greatest sample */
     int16_t omega1, omega2; /* the gait running */
+    int16_t next1, next2;   /* gait mode: the gait of the next cycle, if one came */
     uint16_t cycles;        /* cycles ended (the host link reports each) */
-    uint8_t started;
+    uint8_t started;        /* a cycle is running */
+    uint8_t mode, wanted;   /* SWIM_FW_*: the running cycle's, and the next one's */
+    uint8_t pending;        /* gait mode: next1, next2 came since the last boundary */
+    uint8_t late;           /* gait mode: cycles that began without a new gait (mod 256) */
 } swim_fw;
 
+/* Idle (centred) until told a reference or a gait, or, when autostart, in
+ * reference mode on this reference. */
 void swim_fw_init(swim_fw *fw, const swim_fw_table_q15 *table, int16_t amplitude,
-                  int16_t reference);
+                  int16_t reference, uint8_t autostart);
+/* Reference mode from the next cycle boundary (at once when idle). */
 void swim_fw_set_reference(swim_fw *fw, int16_t reference);
-/* One servo update with the heading just sampled: returns phi. At a cycle
- * boundary the cycle's mean heading gives the error and the table the
- * gait of the cycle that starts. */
+/* Gait mode: this gait for the cycle that starts at the next boundary (at
+ * once when idle). */
+void swim_fw_set_gait(swim_fw *fw, int16_t omega1, int16_t omega2);
+/* Idle: centred at once, the cycle abandoned. */
+void swim_fw_stop(swim_fw *fw);
+/* The mode of the cycle running (SWIM_FW_IDLE when none). */
+uint8_t swim_fw_mode(const swim_fw *fw);
+/* One servo update with the heading just sampled: returns phi (0 when
+ * idle). At a cycle boundary the cycle's mean heading gives the error and
+ * the table the gait of the cycle that starts (reference mode), or the
+ * host's gait starts (gait mode: the last one again, counted late, when
+ * none came). */
 int16_t swim_fw_tick(swim_fw *fw, int16_t heading);
 
 #endif

@@ -1,4 +1,5 @@
-/* The host link's frames: CRC, encoder, in-place decoder with resync. */
+/* The host link's frames: CRC, encoder, in-place decoder with resync,
+ * and the payloads' byte layouts. */
 #include "swim_link.h"
 
 uint16_t swim_link_crc(const uint8_t *p, uint8_t n)
@@ -32,6 +33,12 @@ void swim_link_decoder_init(swim_link_decoder *d)
     uint8_t *p = (uint8_t *)d;
     for (unsigned i = 0; i < sizeof *d; i++)
         p[i] = 0;
+}
+
+void swim_link_forget(swim_link_decoder *d)
+{
+    for (uint8_t t = 0; t < SWIM_LINK_TYPES; t++)
+        d->have_seq[t] = 0;
 }
 
 void swim_link_push(swim_link_decoder *d, uint8_t byte)
@@ -87,7 +94,9 @@ uint8_t swim_link_pop(swim_link_decoder *d, swim_link_frame *out)
         }
         drop(d, (uint8_t)(6 + len));
         uint8_t type = body[0], seq = body[1];
-        if (d->have_seq[type] && d->last_seq[type] == seq) {
+        /* a HELLO is never a repeat: a board that restarts begins its seq
+         * again with one */
+        if (type != SWIM_LINK_HELLO && d->have_seq[type] && d->last_seq[type] == seq) {
             d->repeats++;
             continue;
         }
@@ -112,4 +121,80 @@ void swim_link_put16(uint8_t *p, uint16_t v)
 uint16_t swim_link_get16(const uint8_t *p)
 {
     return (uint16_t)(p[0] | (uint16_t)p[1] << 8);
+}
+
+/* ---- the payloads ------------------------------------------------------- */
+
+uint8_t swim_link_pack_hello(const swim_link_hello *h, uint8_t *p)
+{
+    p[0] = h->version;
+    p[1] = h->reset_cause;
+    p[2] = h->tick_hz;
+    p[3] = h->flags;
+    swim_link_put16(p + 4, h->centre_us);
+    swim_link_put16(p + 6, h->us_per_pi);
+    swim_link_put16(p + 8, h->min_us);
+    swim_link_put16(p + 10, h->max_us);
+    swim_link_put16(p + 12, h->link_timeout_ms);
+    for (uint8_t i = 0; i < 8; i++)
+        p[14 + i] = h->identity[i];
+    return SWIM_LINK_HELLO_LEN;
+}
+
+uint8_t swim_link_unpack_hello(const swim_link_frame *f, swim_link_hello *h)
+{
+    const uint8_t *p = f->payload;
+    if (f->type != SWIM_LINK_HELLO || f->len < SWIM_LINK_HELLO_LEN)
+        return 0;
+    h->version = p[0];
+    h->reset_cause = p[1];
+    h->tick_hz = p[2];
+    h->flags = p[3];
+    h->centre_us = swim_link_get16(p + 4);
+    h->us_per_pi = swim_link_get16(p + 6);
+    h->min_us = swim_link_get16(p + 8);
+    h->max_us = swim_link_get16(p + 10);
+    h->link_timeout_ms = swim_link_get16(p + 12);
+    for (uint8_t i = 0; i < 8; i++)
+        h->identity[i] = p[14 + i];
+    return 1;
+}
+
+uint8_t swim_link_pack_cycle(const swim_link_cycle *c, uint8_t *p)
+{
+    const uint16_t v[10] = {c->cycle,
+                            (uint16_t)c->mean,
+                            (uint16_t)c->low,
+                            (uint16_t)c->high,
+                            (uint16_t)c->omega1,
+                            (uint16_t)c->omega2,
+                            c->accepted,
+                            c->rejected,
+                            c->repeats,
+                            c->overruns};
+    for (uint8_t i = 0; i < 10; i++)
+        swim_link_put16(p + 2 * i, v[i]);
+    p[20] = c->late;
+    p[21] = c->mode;
+    return SWIM_LINK_CYCLE_LEN;
+}
+
+uint8_t swim_link_unpack_cycle(const swim_link_frame *f, swim_link_cycle *c)
+{
+    const uint8_t *p = f->payload;
+    if (f->type != SWIM_LINK_CYCLE || f->len < SWIM_LINK_CYCLE_LEN)
+        return 0;
+    c->cycle = swim_link_get16(p);
+    c->mean = (int16_t)swim_link_get16(p + 2);
+    c->low = (int16_t)swim_link_get16(p + 4);
+    c->high = (int16_t)swim_link_get16(p + 6);
+    c->omega1 = (int16_t)swim_link_get16(p + 8);
+    c->omega2 = (int16_t)swim_link_get16(p + 10);
+    c->accepted = swim_link_get16(p + 12);
+    c->rejected = swim_link_get16(p + 14);
+    c->repeats = swim_link_get16(p + 16);
+    c->overruns = swim_link_get16(p + 18);
+    c->late = p[20];
+    c->mode = p[21];
+    return 1;
 }

@@ -1,35 +1,44 @@
-/* The host link: small frames over a serial line, one encoder and decoder
- * for both ends (freestanding C99: the board and the host compile this
- * same file). firmware/README.md documents the bytes.
+/* The host link, version 2: small frames over a serial line, one encoder
+ * and decoder for both ends (freestanding C99: the board and the host
+ * compile this same file). firmware/README.md documents the bytes.
  *
  *   0xA5  type  seq  len  payload[len]  crc_hi  crc_lo
  *
  * crc: CRC-16/CCITT-FALSE (poly 0x1021, init 0xFFFF) over type, seq, len
  * and the payload. seq counts the frames a sender has sent (mod 256); a
  * frame with the seq of the last one accepted of its type is a repeat and
- * is dropped. The decoder keeps the bytes received in a ring (pushed one
- * at a time, from an interrupt on the board) and parses frames in place:
- * a frame that fails its check (a corrupted byte, a truncated frame
- * followed by the next one) is rejected and counted, and the search goes
- * on from the byte after its start byte, so that a damaged frame costs
- * only itself. */
+ * is dropped (counted), but for a HELLO, which a board that restarts sends
+ * first, its seq begun again. The decoder keeps the bytes received in a ring
+ * (pushed one at a time, from an interrupt on the board) and parses frames
+ * in place: a frame that fails its check (a corrupted byte, a truncated
+ * frame followed by the next one) is rejected and counted, and the search
+ * goes on from the byte after its start byte, so that a damaged frame
+ * costs only itself.
+ *
+ * The payloads are little-endian; angles are q15 fractions of pi, gait
+ * frequencies q15 fractions of 8 rad/s (SWIM_FW_OMEGA_SCALE). Each has a
+ * struct and a pack/unpack pair here, so both ends read the same bytes the
+ * same way. */
 #ifndef SWIM_LINK_H
 #define SWIM_LINK_H
 
 #include <stdint.h>
 
+#define SWIM_LINK_VERSION 2
 #define SWIM_LINK_START 0xA5
-#define SWIM_LINK_MAX_PAYLOAD 12
+#define SWIM_LINK_MAX_PAYLOAD 24
 #define SWIM_LINK_MAX_FRAME (SWIM_LINK_MAX_PAYLOAD + 6)
 
 enum {
-    SWIM_LINK_REF = 1,   /* host -> board: int16 reference heading (q15 of pi) */
-    SWIM_LINK_STOP = 2,  /* host -> board: centre the servo and stop */
-    SWIM_LINK_CYCLE = 3, /* board -> host, at the end of each cycle: uint16 cycle,
-                            int16 its mean heading (q15 of pi), int16 omega1, int16
-                            omega2 it swam (q15 of SWIM_FW_OMEGA_SCALE), uint16 frames
-                            the board has rejected */
-    SWIM_LINK_TYPES = 4
+    SWIM_LINK_REF = 1,   /* host -> board: int16 reference heading; the board's table decides */
+    SWIM_LINK_STOP = 2,  /* host -> board: centre the servo and stop; answered by ACK */
+    SWIM_LINK_CYCLE = 3, /* board -> host, at the end of each cycle: swim_link_cycle */
+    SWIM_LINK_HELLO = 4, /* board -> host at boot and when asked: swim_link_hello;
+                            host -> board, empty: the asking */
+    SWIM_LINK_GAIT = 5,  /* host -> board: int16 omega1, omega2 of the cycle that starts at
+                            the next boundary (the host decides) */
+    SWIM_LINK_ACK = 6,   /* board -> host: uint8 type, uint8 seq of the frame it acknowledges */
+    SWIM_LINK_TYPES = 7
 };
 
 typedef struct {
@@ -41,7 +50,7 @@ uint16_t swim_link_crc(const uint8_t *p, uint8_t n);
 /* The frame's bytes into out (SWIM_LINK_MAX_FRAME at least); their count. */
 uint8_t swim_link_encode(const swim_link_frame *f, uint8_t *out);
 
-#define SWIM_LINK_RING 32 /* a power of two above SWIM_LINK_MAX_FRAME */
+#define SWIM_LINK_RING 64 /* a power of two above twice SWIM_LINK_MAX_FRAME */
 
 typedef struct {
     volatile uint8_t ring[SWIM_LINK_RING];
@@ -52,6 +61,9 @@ typedef struct {
 } swim_link_decoder;
 
 void swim_link_decoder_init(swim_link_decoder *d);
+/* Forgets the last seq of every type (the sender restarted: its seq began
+ * again), keeping the bytes and the counts. */
+void swim_link_forget(swim_link_decoder *d);
 /* One byte received (an interrupt may call it); dropped and counted when
  * the ring is full. */
 void swim_link_push(swim_link_decoder *d, uint8_t byte);
@@ -62,5 +74,54 @@ uint8_t swim_link_pop(swim_link_decoder *d, swim_link_frame *out);
 /* Little-endian 16-bit fields of a payload. */
 void swim_link_put16(uint8_t *p, uint16_t v);
 uint16_t swim_link_get16(const uint8_t *p);
+
+/* ---- the payloads ------------------------------------------------------- */
+
+/* Why the board last started, as its MCUSR said (bits may combine). */
+enum {
+    SWIM_LINK_RESET_POWER = 1,      /* power-on */
+    SWIM_LINK_RESET_EXTERNAL = 2,   /* the reset pin: a button, or the USB port opening */
+    SWIM_LINK_RESET_BROWNOUT = 4,   /* the supply sagged (a servo drawing it down) */
+    SWIM_LINK_RESET_WATCHDOG = 8    /* the program stopped resetting the watchdog */
+};
+
+/* HELLO flags */
+enum {
+    SWIM_LINK_HELLO_AUTOSTART = 1,  /* swims by itself after power-up, without a host */
+    SWIM_LINK_HELLO_ANSWER = 2      /* answers the host's asking (not a boot) */
+};
+
+typedef struct {
+    uint8_t version;        /* SWIM_LINK_VERSION */
+    uint8_t reset_cause;    /* SWIM_LINK_RESET_* */
+    uint8_t tick_hz;        /* servo updates a second */
+    uint8_t flags;          /* SWIM_LINK_HELLO_* */
+    uint16_t centre_us, us_per_pi;  /* the servo's calibration: pulse at phi = 0, and per pi */
+    uint16_t min_us, max_us;        /* the pulses it clamps to */
+    uint16_t link_timeout_ms;       /* without a valid frame for this long it stops */
+    uint8_t identity[8];    /* the table's fingerprint and its robot's (README) */
+} swim_link_hello;
+
+#define SWIM_LINK_HELLO_LEN 22
+
+/* The board's modes, in a CYCLE. */
+enum { SWIM_LINK_MODE_IDLE = 0, SWIM_LINK_MODE_REFERENCE = 1, SWIM_LINK_MODE_GAIT = 2 };
+
+typedef struct {
+    uint16_t cycle;         /* cycles ended since boot */
+    int16_t mean;           /* the cycle's mean heading */
+    int16_t low, high;      /* its samples' least and greatest, as differences wrap */
+    int16_t omega1, omega2; /* the gait it swam */
+    uint16_t accepted, rejected, repeats, overruns; /* its decoder's counts so far */
+    uint8_t late;           /* cycles that began with no new GAIT in gait mode (mod 256) */
+    uint8_t mode;           /* SWIM_LINK_MODE_* of the cycle */
+} swim_link_cycle;
+
+#define SWIM_LINK_CYCLE_LEN 22
+
+uint8_t swim_link_pack_hello(const swim_link_hello *h, uint8_t *payload);
+uint8_t swim_link_unpack_hello(const swim_link_frame *f, swim_link_hello *h); /* 0: too short */
+uint8_t swim_link_pack_cycle(const swim_link_cycle *c, uint8_t *payload);
+uint8_t swim_link_unpack_cycle(const swim_link_frame *f, swim_link_cycle *c);
 
 #endif

@@ -90,10 +90,70 @@ void swim_plot_sweep(FILE *f, const char *title, const char *xlabel,
     swim_svg_end(&s);
 }
 
+/* A series of the board's into x and y (scaled); its count. */
+static int board_series(const swim_board_series *s, double scale, double *x, double *y)
+{
+    for (int i = 0; i < s->n; i++) {
+        x[i] = s->p[i].t;
+        y[i] = s->p[i].v * scale;
+    }
+    return s->n;
+}
+
+/* Events as short marks up from the panel's time axis. */
+static void event_marks(swim_svg *s, const swim_svg_axes *a, const swim_board_series *e,
+                        double height, const char *color)
+{
+    for (int i = 0; i < e->n; i++) {
+        double x[2] = {e->p[i].t, e->p[i].t};
+        double y[2] = {a->ymin, a->ymin + height * (a->ymax - a->ymin)};
+        swim_svg_polyline(s, a, x, y, 2, 1, color, 1.0, NULL);
+    }
+}
+
+/* The board's row: phi commanded with frames rejected and lost, its
+ * measured heading beside the true one, and its load. */
+static void board_row(swim_svg *s, const swim_run_plot *p, double t1, double *x, double *y)
+{
+    const swim_board_trace *b = p->board;
+    int n = board_series(&b->phi, 180 / M_PI, x, y);
+    double v0, v1;
+    swim_svg_range(y, n, 1, &v0, &v1);
+    swim_svg_axes a = swim_svg_panel(s, 70, 760, 460, 250, 0, t1, v0, v1, "t (s)",
+                                     "phi commanded by the pulses (deg)", 0);
+    swim_svg_polyline(s, &a, x, y, n, 1, "#6a3d9a", 1.0, NULL);
+    event_marks(s, &a, &b->rejected, 0.06, "#c8322d");
+    event_marks(s, &a, &b->lost, 0.12, "#222");
+    swim_svg_legend(s, 80, 1050, "#6a3d9a", NULL, "phi (pulses)");
+    swim_svg_legend(s, 200, 1050, "#c8322d", NULL, "frame rejected");
+    swim_svg_legend(s, 330, 1050, "#222", NULL, "frame lost");
+    int m = p->n_cycles;
+    for (int k = 0; k < m; k++) {
+        y[k] = p->heading[k] * 180 / M_PI;
+        y[m + k] = y[k] + swim_wrap_angle(p->measured[k] - p->heading[k]) * 180 / M_PI;
+    }
+    swim_svg_range(y, 2 * m, 1, &v0, &v1);
+    swim_svg_axes h = swim_svg_panel(s, 640, 760, 430, 110, 0, t1, v0, v1, "",
+                                     "heading (deg)", 0);
+    swim_svg_polyline(s, &h, p->t, y, m, 1, "#c8322d", 1.2, NULL);
+    swim_svg_polyline(s, &h, p->t, y + m, m, 1, "#1f5fbf", 1.0, "3,2");
+    swim_svg_legend(s, 650, 890, "#c8322d", NULL, "true cycle mean");
+    swim_svg_legend(s, 790, 890, "#1f5fbf", "3,2", "the board's");
+    n = board_series(&b->load, 100, x, y);
+    swim_svg_range(y, n, 1, &v0, &v1);
+    swim_svg_axes l = swim_svg_panel(s, 640, 920, 430, 90, 0, t1, 0, v1 > 1 ? v1 : 1, "t (s)",
+                                     "busiest tick (% of a tick)", 0);
+    swim_svg_polyline(s, &l, x, y, n, 1, "#2a9d3a", 1.2, NULL);
+}
+
 void swim_plot_run(FILE *f, const swim_run_plot *p, const char *title)
 {
     const swim_trace *trace = p->trace;
     int cap = trace->n + 1 + p->n_wp;
+    if (cap < 2 * SWIM_BOARD_TRACE_CAP)
+        cap = 2 * SWIM_BOARD_TRACE_CAP; /* room for a board's series too */
+    if (cap < 2 * p->n_cycles + 2)
+        cap = 2 * p->n_cycles + 2;
     double *buf = malloc(sizeof(double) * (cap * 3 + 4 * (p->n_cycles + 1)));
     if (!buf)
         return;
@@ -106,8 +166,9 @@ void swim_plot_run(FILE *f, const swim_run_plot *p, const char *title)
         x[n + i] = p->wp_x[i];
         y[n + i] = p->wp_y[i];
     }
+    int board = p->board && p->board->any && p->measured;
     swim_svg s;
-    swim_svg_begin(&s, f, 1100, 720, title);
+    swim_svg_begin(&s, f, 1100, board ? 1080 : 720, title);
     double x0, x1, y0, y1;
     swim_svg_range(x, n + p->n_wp, 1, &x0, &x1);
     swim_svg_range(y, n + p->n_wp, 1, &y0, &y1);
@@ -159,6 +220,8 @@ void swim_plot_run(FILE *f, const swim_run_plot *p, const char *title)
         swim_svg_polyline(&s, &c, p->t, u2, m, 1, "#6a3d9a", 1.4, "4,2");
         swim_svg_legend(&s, 650, 700, "#1f5fbf", NULL, "omega1");
         swim_svg_legend(&s, 740, 700, "#6a3d9a", "4,2", "omega2");
+        if (board)
+            board_row(&s, p, t1, x, th);
     }
     swim_svg_end(&s);
     free(buf);

@@ -5,6 +5,8 @@
 #define SWIM_PLOT_H
 
 #include <stdio.h>
+
+#include "swim_board_trace.h"
 #include "swim_trace.h"
 
 void swim_plot_trajectory(FILE *f, const swim_trace *trace, const char *title);
@@ -16,14 +18,19 @@ void swim_plot_sweep(FILE *f, const char *title, const char *xlabel,
 
 /* A closed-loop run: the path with waypoints (acceptance circles) and
  * heading arrows; heading and reference against time; omega1, omega2
- * against time. Per-cycle arrays have n_cycles entries. */
+ * against time. Per-cycle arrays have n_cycles entries. A board's run
+ * (board not NULL) adds a row: the phi its pulses commanded with the
+ * frames rejected and lost marked on the time axis, its measured cycle
+ * means beside the true ones, and each cycle's busiest tick. */
 typedef struct {
     const swim_trace *trace;
     const double *wp_x, *wp_y;
     int n_wp;
     double acceptance_radius;
     const double *t, *heading, *reference, *omega1, *omega2; /* per cycle */
+    const double *measured;                 /* per cycle: the heading measured */
     int n_cycles;
+    const swim_board_trace *board;          /* may be NULL */
 } swim_run_plot;
 
 void swim_plot_run(FILE *f, const swim_run_plot *p, const char *title);

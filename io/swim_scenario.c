@@ -206,6 +206,35 @@ static swim_status step_key(interp *in, const swim_ini_entry *e)
     return SWIM_OK;
 }
 
+/* "T" or "T DURATION" (seconds): when a fault begins, and how long it
+ * lasts (need_span: a duration must be given; else without one, for good). */
+static swim_status fault_window(interp *in, const swim_ini_entry *e, double *at, double *span,
+                                int need_span)
+{
+    char a[64], b[64], extra[2];
+    int n = sscanf(e->value, "%63s %63s %1s", a, b, extra);
+    double t, d = INFINITY;
+    if ((n != 1 && n != 2) || (need_span && n != 2) || !swim_parse_double(a, &t) ||
+        (n == 2 && !swim_parse_double(b, &d)) || !(t >= 0 && t <= 1e6) || !(d > 0))
+        return bad(in, e, "'%s' is not 'T%s' (s, T in 0..1e6, DURATION > 0)", e->value,
+                   need_span ? " DURATION" : " [DURATION]");
+    *at = t;
+    *span = d;
+    return SWIM_OK;
+}
+
+static swim_status link_cut_at_key(interp *in, const swim_ini_entry *e)
+{
+    swim_faults *f = &in->sc->faults;
+    return fault_window(in, e, &f->link_cut_at, &f->link_cut_for, 0);
+}
+
+static swim_status link_burst_at_key(interp *in, const swim_ini_entry *e)
+{
+    swim_faults *f = &in->sc->faults;
+    return fault_window(in, e, &f->link_burst_at, &f->link_burst_for, 1);
+}
+
 /* [plant]: robot keys into a robot of their own, remembered as set. */
 static void *plant_target(interp *in, const swim_key *k)
 {
@@ -228,6 +257,8 @@ static const custom_key gait_custom[] = {
 static const custom_key controller_custom[] = {{"table", table_key}, {"firmware", firmware_key}};
 static const custom_key waypoints_custom[] = {{"wp", waypoint_key}};
 static const custom_key plan_custom[] = {{"step", step_key}};
+static const custom_key faults_custom[] = {{"link_cut_at", link_cut_at_key},
+                                           {"link_burst_at", link_burst_at_key}};
 
 static const swim_run_kind run_kinds[] = {
     {"open", &swim_ctrl_open, "model"},   {"pid", &swim_ctrl_pid, "model"},
@@ -288,6 +319,7 @@ static const section_def section_defs[] = {
      {{&swim_current_keys, SC(sim), NULL}, {&swim_sensor_keys, SC(run), NULL}}, 0},
     {"run", {0}, {{&swim_run_keys, SC(run), NULL}}, 0},
     {"estimator", {0}, {{0}}, 1},
+    {"faults", CUSTOM(faults_custom), {{&swim_faults_keys, SC(faults), NULL}}, 0},
 };
 static const swim_names sections = SWIM_NAMES(section_defs);
 
@@ -433,6 +465,7 @@ VALIDATOR(sim_ok, swim_sim_settings, swim_sim_settings_validate)
 VALIDATOR(steady_ok, swim_steady_settings, swim_steady_settings_validate)
 VALIDATOR(route_ok, swim_route_settings, swim_route_settings_validate)
 VALIDATOR(loop_ok, swim_loop_settings, swim_loop_settings_validate)
+VALIDATOR(faults_ok, swim_faults, swim_faults_validate)
 
 static swim_status check(interp *in, const char *section, validator v, const void *obj)
 {
@@ -590,6 +623,7 @@ static swim_status finish(interp *in)
         (st = check_kinds(in)) != SWIM_OK ||
         (st = check(in, "waypoints", route_ok, &sc->route)) != SWIM_OK ||
         (st = check(in, "run", loop_ok, &sc->run)) != SWIM_OK ||
+        (st = check(in, "faults", faults_ok, &sc->faults)) != SWIM_OK ||
         (st = check_output_size(in)) != SWIM_OK)
         return st;
     return SWIM_OK;
@@ -609,6 +643,7 @@ static void defaults(swim_scenario *sc, const char *file)
     swim_plan_init(&sc->plan);
     swim_route_settings_default(&sc->route);
     swim_loop_settings_default(&sc->run);
+    swim_faults_default(&sc->faults);
     sc->reference_hz = 10;
     sc->kind = swim_names_find(&swim_run_kinds, "mpc");
     sc->controller = &swim_ctrl_mpc;

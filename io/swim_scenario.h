@@ -4,6 +4,7 @@
 #ifndef SWIM_SCENARIO_H
 #define SWIM_SCENARIO_H
 
+#include "swim_faults.h"
 #include "swim_ini.h"
 #include "swim_loop.h"
 #include "swim_number.h"
@@ -46,6 +47,7 @@ typedef struct {
     swim_robot plant;               /* the simulated robot: [robot] + [plant] */
     int plant_differs;
     swim_loop_settings run;         /* [run], and the sensor of [disturbance] */
+    swim_faults faults;             /* [faults]: what happens to the board in the loop */
 } swim_scenario;
 
 /* The settings of a controller kind, as the scenario gives them. */

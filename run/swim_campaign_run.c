@@ -53,7 +53,8 @@ static swim_status swim_kind(const swim_campaign_parts *p, const swim_variant *v
     swim_status st = swim_route_init(&route, &sc->route, start, v->wp, v->n_wp);
     if (st != SWIM_OK)
         return st;
-    swim_course course = {swim_course_from_route, &route, swim_course_peek_route};
+    swim_course course = {swim_course_from_route, &route, swim_course_peek_route,
+                          swim_course_pass_route};
     double nominal = swim_route_length(&route) / p->turns->top_speed, speed;
     swim_loop_config cfg;
     swim_model_config model;

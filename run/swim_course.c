@@ -43,3 +43,9 @@ int swim_course_peek_plan(const void *user, double x, double y, double heading, 
     swim_plan copy = *(const swim_plan *)user;
     return swim_course_from_plan(&copy, x, y, heading, goal, target);
 }
+
+void swim_course_pass_route(void *user, double x, double y)
+{
+    swim_point p = {x, y};
+    swim_route_update(user, p);
+}

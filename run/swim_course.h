@@ -17,5 +17,7 @@ int swim_course_peek_route(const void *route, double x, double y, double heading
                            swim_goal *goal, int *target);
 int swim_course_peek_plan(const void *plan, double x, double y, double heading, swim_goal *goal,
                           int *target);
+/* For swim_course.pass: the route's waypoints reached at (x, y) passed. */
+void swim_course_pass_route(void *route, double x, double y);
 
 #endif

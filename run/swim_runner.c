@@ -2,50 +2,114 @@
 #include "swim_runner.h"
 
 #include <stdio.h>
+#include <stdlib.h>
 #include <string.h>
 
+#include "swim_fingerprint.h"
 #include "swim_run_setup.h"
 #include "swim_sitl.h"
+#include "swim_table_io.h"
 
-static swim_status make_model(const swim_scenario *sc, const swim_observer *obs,
-                              swim_plant **out, swim_error *err)
+static swim_status make_model(const swim_scenario *sc, const swim_ctrl_config *cc,
+                              const swim_runner_hooks *hooks, swim_plant **out, swim_error *err)
 {
+    (void)cc;
     swim_model_config m;
     swim_run_model_config(sc, &m);
-    if (obs)
-        m.observer = *obs;
+    if (hooks)
+        m.observer = hooks->samples;
     swim_status st = swim_plant_model_new(&m, out);
     if (st != SWIM_OK)
         swim_error_set(err, sc->path, NULL, NULL, "out of memory");
     return st;
 }
 
-/* kind = firmware: the program, checked to be one for the board. */
-static swim_status make_board(const swim_scenario *sc, const swim_observer *obs,
-                              swim_plant **out, swim_error *err)
+swim_status swim_runner_identity(const swim_scenario *sc, uint64_t *identity, int *check_table,
+                                 swim_error *err)
+{
+    uint32_t table = 0;
+    *check_table = sc->table_path[0] != 0;
+    if (*check_table) {
+        swim_table_values *v = malloc(sizeof *v);
+        swim_status st = v ? swim_table_load(sc->table_path, &sc->robot, &sc->servo, v, err)
+                           : SWIM_ERR_NOMEM;
+        if (st == SWIM_OK)
+            table = swim_fingerprint_table(v);
+        free(v);
+        if (st != SWIM_OK)
+            return st == SWIM_ERR_NOMEM ? st : SWIM_ERR_INVALID;
+    }
+    *identity = swim_identity_make(
+        swim_fingerprint_robot(&sc->robot, sc->servo.amplitude, sc->servo.max_rate), table);
+    return SWIM_OK;
+}
+
+/* The program: one for the ATmega328P, with the scenario's identity. */
+static swim_status check_board_program(const swim_scenario *sc, uint64_t *identity,
+                                       int *check_table, swim_error *err)
 {
     char why[1200];
+    swim_program prog;
     if (!sc->firmware_path[0]) {
         swim_error_set(err, sc->path, NULL, NULL,
                        "[controller] kind = firmware needs firmware = path/to/program.elf");
         return SWIM_ERR_INVALID;
     }
-    if (swim_sitl_check_program(sc->firmware_path, why, sizeof why) != SWIM_OK) {
+    if (swim_sitl_check_program(sc->firmware_path, &prog, why, sizeof why) != SWIM_OK) {
         swim_error_set(err, sc->path, "controller", "firmware", "%s", why);
         return SWIM_ERR_INVALID;
     }
+    if (!prog.has_identity) {
+        swim_error_set(err, sc->path, "controller", "firmware", "%s keeps no swim_identity: "
+                       "not a program make firmware builds (link v2)", sc->firmware_path);
+        return SWIM_ERR_INVALID;
+    }
+    swim_status st = swim_runner_identity(sc, identity, check_table, err);
+    if (st != SWIM_OK)
+        return st;
+    int robot_ok = swim_identity_robot_part(prog.identity) == swim_identity_robot_part(*identity);
+    int table_ok = swim_identity_table_part(prog.identity) == swim_identity_table_part(*identity);
+    if (!robot_ok || (*check_table && !table_ok)) {
+        char was[64], want[64];
+        swim_identity_text(prog.identity, was, sizeof was);
+        if (*check_table)
+            swim_identity_text(*identity, want, sizeof want);
+        else /* no table named: only the robot part is the scenario's */
+            snprintf(want, sizeof want, "robot %08x",
+                     (unsigned)swim_identity_robot_part(*identity));
+        swim_error_set(err, sc->path, "controller", "firmware", "%s was made for another %s "
+                       "(it is %s; the scenario's is %s): build it for this scenario with "
+                       "make firmware SCENARIO=%s", sc->firmware_path,
+                       robot_ok ? "table" : "robot", was, want, sc->path);
+        return SWIM_ERR_INVALID;
+    }
+    return SWIM_OK;
+}
+
+/* kind = firmware: the program, checked to be one for the board and for
+ * this scenario's robot (and table, when it names one). */
+static swim_status make_board(const swim_scenario *sc, const swim_ctrl_config *cc,
+                              const swim_runner_hooks *hooks, swim_plant **out, swim_error *err)
+{
     swim_sitl_config c;
     swim_sitl_config_default(&c);
+    swim_status st = check_board_program(sc, &c.identity, &c.check_table, err);
+    if (st != SWIM_OK)
+        return st;
+    c.check_robot = 1;
     c.elf = sc->firmware_path;
     swim_run_model_config(sc, &c.model);
-    if (obs)
-        c.model.observer = *obs;
+    if (hooks) {
+        c.model.observer = hooks->samples;
+        c.events = hooks->events;
+    }
     c.max_rate = sc->servo.max_rate;
     c.link_corruption = sc->link_corruption;
     c.reference_interval = 1 / sc->reference_hz;
     c.seed = sc->run.seed;
-    swim_status st = swim_sitl_new(&c, out);
-    if (st != SWIM_OK)
+    c.faults = sc->faults;
+    c.map = cc->map;
+    if ((st = swim_sitl_new(&c, out)) != SWIM_OK)
         swim_error_set(err, sc->path, NULL, NULL, "out of memory");
     return st;
 }
@@ -54,7 +118,7 @@ static const swim_plant_maker makers[] = {{"model", make_model}, {"board", make_
 const swim_names swim_plant_makers = SWIM_NAMES(makers);
 
 swim_status swim_runner_make(const swim_scenario *sc, const swim_ctrl_config *cc,
-                             const swim_observer *obs, swim_runner *out, swim_error *err)
+                             const swim_runner_hooks *hooks, swim_runner *out, swim_error *err)
 {
     *out = (swim_runner){NULL, NULL};
     const swim_plant_maker *m = swim_names_find(&swim_plant_makers, sc->kind->plant);
@@ -73,7 +137,7 @@ swim_status swim_runner_make(const swim_scenario *sc, const swim_ctrl_config *cc
             return st;
         }
     }
-    swim_status st = m->make(sc, obs, &out->plant, err);
+    swim_status st = m->make(sc, cc, hooks, &out->plant, err);
     if (st != SWIM_OK)
         swim_runner_free(out);
     return st;

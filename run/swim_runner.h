@@ -12,20 +12,32 @@ typedef struct {
     swim_controller *ctrl;      /* NULL: the plant decides */
 } swim_runner;
 
-/* A row of the plant table: its name and how a scenario makes it. */
+/* What a run's outputs want to hear of its plant (both may be empty). */
+typedef struct {
+    swim_observer samples;      /* the trajectory */
+    swim_plant_events events;   /* warnings, pulses, frames lost, load */
+} swim_runner_hooks;
+
+/* A row of the plant table: its name and how a scenario makes it (cc:
+ * the controller's shared parts, the map among them). */
 typedef struct {
     const char *name;
-    swim_status (*make)(const swim_scenario *sc, const swim_observer *obs, swim_plant **out,
-                        swim_error *err);
+    swim_status (*make)(const swim_scenario *sc, const swim_ctrl_config *cc,
+                        const swim_runner_hooks *hooks, swim_plant **out, swim_error *err);
 } swim_plant_maker;
 extern const swim_names swim_plant_makers;
 
-/* The scenario's runner; obs: the trajectory samples (may be NULL), cc:
- * the controller's shared parts. SWIM_ERR_INVALID with one line in err
- * for what cannot be (a missing or bad firmware, settings a kind
- * refuses), SWIM_ERR_NOMEM. */
+/* The scenario's runner; hooks may be NULL, cc: the controller's shared
+ * parts. SWIM_ERR_INVALID with one line in err for what cannot be (a
+ * missing firmware, a program for another chip, robot or table, settings a
+ * kind refuses), SWIM_ERR_NOMEM. */
 swim_status swim_runner_make(const swim_scenario *sc, const swim_ctrl_config *cc,
-                             const swim_observer *obs, swim_runner *out, swim_error *err);
+                             const swim_runner_hooks *hooks, swim_runner *out, swim_error *err);
+
+/* The identity a board program for the scenario must have: its robot and
+ * servo, and (check_table) the table [controller] table names, if any. */
+swim_status swim_runner_identity(const swim_scenario *sc, uint64_t *identity, int *check_table,
+                                 swim_error *err);
 void swim_runner_free(swim_runner *r);
 
 #endif

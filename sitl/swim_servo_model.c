@@ -16,6 +16,7 @@ void swim_servo_model_init(swim_servo_model *s, double max_rate, double max_widt
     s->last_period = 0;
     s->fall_at = -1;
     s->fall_target = s->fall_width = 0;
+    s->stuck = 0;
 }
 
 void swim_servo_model_period(swim_servo_model *s, double t)
@@ -36,7 +37,7 @@ void swim_servo_model_pulse(swim_servo_model *s, double t, double width, double 
  * when the longest next pulse would end, at its rate limit at most. */
 static void take_command(swim_servo_model *s)
 {
-    s->target = s->fall_target;
+    s->target = s->stuck ? s->phi : s->fall_target;
     double to_next = s->period + s->max_width - s->fall_width;
     s->speed = fmin(fabs(s->target - s->phi) / to_next, s->max_rate);
     if (!(s->speed > 0))

@@ -21,6 +21,7 @@ typedef struct {
     double fall_at;         /* s: when the current pulse ends, < 0: none pending */
     double fall_target;
     double fall_width;      /* s: of the current pulse */
+    int stuck;              /* it stays where it is, whatever it is told (a fault) */
 } swim_servo_model;
 
 /* Centred and still at t = 0, pulses every 20 ms until told otherwise. */

@@ -9,7 +9,7 @@ volatile int16_t sink, src;
 int main(void)
 {
 #ifdef WITH_RUNTIME
-    swim_fw_init(&fw, &table, SWIM_TABLE_AMPLITUDE_Q15, src);
+    swim_fw_init(&fw, &table, SWIM_TABLE_AMPLITUDE_Q15, src, 1);
     for (;;)
         sink = swim_fw_tick(&fw, src);
 #else

@@ -7,37 +7,77 @@
  * Heading sensor: an analog compass (or any sensor with a heading voltage)
  * on A0, 0..5 V for -180..+180 deg. Replace read_heading() for an IMU.
  *
- * Host link (firmware/swim_link.h) on the UART, 57600 baud 8N1: a REF
- * frame sets the reference heading. The board waits up to 1 s for the
- * first, servo centred, then swims; without one it holds its heading at
- * power-up. STOP centres the servo and stops; at the
- * end of every gait cycle the board sends a CYCLE frame (the cycle's
- * number, its mean heading, the gait it swam, the frames it rejected). The same bytes go over USB (the Uno's serial
- * port), a radio module, or simavr's UART in swim run's kind = firmware.
+ * Host link v2 (firmware/swim_link.h) on the UART, 57600 baud 8N1. At every
+ * boot the board says HELLO (why it started, its servo calibration, its
+ * identity) and waits, servo centred, until the host speaks: a REF frame
+ * and the table steers to that heading, a GAIT frame and it swims the
+ * host's gait from the next cycle boundary; at the end of every cycle it
+ * sends a CYCLE frame. It fails safe: STOP centres the servo (and is
+ * acknowledged); without a valid frame for SWIM_FW_LINK_TIMEOUT_MS it
+ * centres the servo and stops, until the next REF or GAIT; the watchdog
+ * restarts a program that stops ticking; pulses never leave the servo's
+ * calibrated range. Built with -DSWIM_FW_AUTOSTART=1 it swims by itself
+ * after power-up (holding its power-up heading) for a robot without a
+ * host; the link timeout then applies once a host has spoken.
  *
  * Build: make firmware (avr-gcc -mmcu=atmega328p -Os), then flash with
  * avrdude -p m328p -c arduino -P /dev/ttyACM0 -U flash:w:swim_uno.hex */
 #include <avr/interrupt.h>
 #include <avr/io.h>
+#include <avr/pgmspace.h>
 #include <avr/sleep.h>
+#include <avr/wdt.h>
 
 #include "swim_fw.h"
 #include "swim_link.h"
 #include "swim_table.h"
 
-/* Servo pulse: 1500 us centre, SERVO_US_PER_PI us per pi rad of phi
- * (2000: 1000 us per 90 deg; calibrate for the servo at hand). */
+/* Servo pulse: SERVO_CENTRE_US for phi = 0, SERVO_US_PER_PI us per pi rad
+ * of phi (2000: 1000 us per 90 deg; calibrate for the servo at hand), and
+ * never more than the gait's amplitude and SERVO_MARGIN_US either way. */
+#ifndef SERVO_CENTRE_US
 #define SERVO_CENTRE_US 1500
+#endif
+#ifndef SERVO_US_PER_PI
 #define SERVO_US_PER_PI 2000L
+#endif
+#ifndef SERVO_MARGIN_US
+#define SERVO_MARGIN_US 50
+#endif
+#define SERVO_SPAN_US \
+    ((int16_t)(((int32_t)SWIM_TABLE_AMPLITUDE_Q15 * SERVO_US_PER_PI) >> 15) + SERVO_MARGIN_US)
+#define SERVO_MIN_US (SERVO_CENTRE_US - SERVO_SPAN_US)
+#define SERVO_MAX_US (SERVO_CENTRE_US + SERVO_SPAN_US)
+#ifndef SWIM_FW_LINK_TIMEOUT_MS
+#define SWIM_FW_LINK_TIMEOUT_MS 2000
+#endif
+#ifndef SWIM_FW_AUTOSTART
+#define SWIM_FW_AUTOSTART 0
+#endif
+#define LINK_TIMEOUT_TICKS ((uint16_t)((uint32_t)SWIM_FW_LINK_TIMEOUT_MS * SWIM_FW_TICK_HZ / 1000))
 #define UBRR_57600 34 /* with U2X at 16 MHz: 57143 baud, 0.8 % off */
-#define TX_RING 32
-#define HOST_WAIT_TICKS SWIM_FW_TICK_HZ /* 1 s for a first reference, then the power-up heading */
+#define TX_RING 64
+
+/* What this program was made for (swim_identity.h): the host reads it
+ * from this symbol in the ELF, and from the HELLO. */
+const uint8_t swim_identity[8] PROGMEM = SWIM_TABLE_IDENTITY_BYTES;
 
 static const swim_fw_table_q15 table = SWIM_TABLE_INIT;
 static swim_fw fw;
 static swim_link_decoder rx;
 static volatile uint8_t tick;
 static volatile uint8_t tx_ring[TX_RING], tx_head, tx_tail;
+
+/* MCUSR as the board started, kept before anything clears it; the
+ * watchdog is off until main turns it on (a reset left it running). */
+uint8_t reset_flags __attribute__((section(".noinit")));
+void save_reset_flags(void) __attribute__((naked, used, section(".init3")));
+void save_reset_flags(void)
+{
+    reset_flags = MCUSR;
+    MCUSR = 0;
+    wdt_disable();
+}
 
 ISR(TIMER1_OVF_vect)
 {
@@ -60,12 +100,14 @@ ISR(USART_UDRE_vect)
 }
 
 /* Queues a frame for the UART (dropped whole if the ring has no room). */
-static void send(swim_link_frame *f)
+static void send(uint8_t type, const uint8_t *payload, uint8_t len)
 {
     static uint8_t seq;
+    swim_link_frame f = {type, seq++, len, {0}};
+    for (uint8_t i = 0; i < len; i++)
+        f.payload[i] = payload[i];
     uint8_t b[SWIM_LINK_MAX_FRAME];
-    f->seq = seq++;
-    uint8_t n = swim_link_encode(f, b);
+    uint8_t n = swim_link_encode(&f, b);
     uint8_t room = (uint8_t)((tx_head - tx_tail - 1) & (TX_RING - 1));
     if (room < n)
         return;
@@ -74,6 +116,21 @@ static void send(swim_link_frame *f)
         tx_tail = (uint8_t)((tx_tail + 1) & (TX_RING - 1));
     }
     UCSR0B |= (uint8_t)(1 << UDRIE0);
+}
+
+/* answer: 1 when the host asked (0: at boot) */
+static void say_hello(uint8_t answer)
+{
+    uint8_t flags = (uint8_t)((SWIM_FW_AUTOSTART ? SWIM_LINK_HELLO_AUTOSTART : 0) |
+                              (answer ? SWIM_LINK_HELLO_ANSWER : 0));
+    swim_link_hello h = {SWIM_LINK_VERSION, (uint8_t)(reset_flags & 0x0F), SWIM_FW_TICK_HZ,
+                         flags, SERVO_CENTRE_US,
+                         SERVO_US_PER_PI, SERVO_MIN_US, SERVO_MAX_US, SWIM_FW_LINK_TIMEOUT_MS,
+                         {0}};
+    for (uint8_t i = 0; i < 8; i++)
+        h.identity[i] = pgm_read_byte(&swim_identity[i]);
+    uint8_t p[SWIM_LINK_MAX_PAYLOAD];
+    send(SWIM_LINK_HELLO, p, swim_link_pack_hello(&h, p));
 }
 
 /* q15 of pi from the ADC: code k stands for [k, k + 1) of 1024 steps,
@@ -89,9 +146,12 @@ static int16_t read_heading(void)
 
 static void servo_pulse(int16_t phi)
 {
-    /* Timer1 counts at 2 MHz: 2 counts a microsecond */
     int32_t us = SERVO_CENTRE_US + (((int32_t)phi * SERVO_US_PER_PI) >> 15);
-    OCR1A = (uint16_t)(2 * us);
+    if (us < SERVO_MIN_US)
+        us = SERVO_MIN_US;
+    if (us > SERVO_MAX_US)
+        us = SERVO_MAX_US;
+    OCR1A = (uint16_t)(2 * us); /* Timer1 counts at 2 MHz: 2 counts a microsecond */
 }
 
 /* Sleeps until the next tick; an interrupt between the test and the
@@ -111,16 +171,31 @@ static void wait_tick(void)
     sei();
 }
 
-/* The cycle that ended: its number, its mean heading, the gait it swam. */
-static void report_cycle(int16_t omega1, int16_t omega2)
+/* The cycle that ended: what it measured, the gait and mode it swam in. */
+static void report_cycle(int16_t omega1, int16_t omega2, uint8_t mode)
 {
-    swim_link_frame f = {SWIM_LINK_CYCLE, 0, 10, {0}};
-    swim_link_put16(f.payload, fw.cycles);
-    swim_link_put16(f.payload + 2, (uint16_t)fw.last_mean);
-    swim_link_put16(f.payload + 4, (uint16_t)omega1);
-    swim_link_put16(f.payload + 6, (uint16_t)omega2);
-    swim_link_put16(f.payload + 8, rx.rejected);
-    send(&f);
+    swim_link_cycle c = {fw.cycles,   fw.last_mean, fw.last_low,  fw.last_high,
+                         omega1,      omega2,       rx.accepted,  rx.rejected,
+                         rx.repeats,  rx.overruns,  fw.late,      mode};
+    uint8_t p[SWIM_LINK_MAX_PAYLOAD];
+    send(SWIM_LINK_CYCLE, p, swim_link_pack_cycle(&c, p));
+}
+
+/* A frame from the host (any frame it accepts is the host speaking). */
+static void take(const swim_link_frame *f)
+{
+    if (f->type == SWIM_LINK_REF && f->len >= 2) {
+        swim_fw_set_reference(&fw, (int16_t)swim_link_get16(f->payload));
+    } else if (f->type == SWIM_LINK_GAIT && f->len >= 4) {
+        swim_fw_set_gait(&fw, (int16_t)swim_link_get16(f->payload),
+                         (int16_t)swim_link_get16(f->payload + 2));
+    } else if (f->type == SWIM_LINK_STOP) {
+        uint8_t ack[2] = {SWIM_LINK_STOP, f->seq};
+        swim_fw_stop(&fw);
+        send(SWIM_LINK_ACK, ack, 2);
+    } else if (f->type == SWIM_LINK_HELLO) {
+        say_hello(1);
+    }
 }
 
 int main(void)
@@ -138,35 +213,31 @@ int main(void)
     UCSR0B = (uint8_t)((1 << RXEN0) | (1 << TXEN0) | (1 << RXCIE0));
     UCSR0C = (uint8_t)(3 << UCSZ00);                /* 8N1 */
     swim_link_decoder_init(&rx);
-    swim_fw_init(&fw, &table, SWIM_TABLE_AMPLITUDE_Q15, read_heading());
+    swim_fw_init(&fw, &table, SWIM_TABLE_AMPLITUDE_Q15, read_heading(), SWIM_FW_AUTOSTART);
     set_sleep_mode(SLEEP_MODE_IDLE);
+    wdt_enable(WDTO_120MS); /* six ticks at 50 Hz */
     sei();
-    uint8_t stopped = 0, waiting = HOST_WAIT_TICKS;
+    say_hello(0);
+    uint8_t heard = 0;      /* the host has spoken: its silence now counts */
+    uint16_t quiet = 0;     /* ticks since its last valid frame */
     uint16_t reported = 0;
     for (;;) {
         wait_tick();
+        wdt_reset();
         swim_link_frame f;
         while (swim_link_pop(&rx, &f)) {
-            if (f.type == SWIM_LINK_REF && f.len >= 2) {
-                swim_fw_set_reference(&fw, (int16_t)swim_link_get16(f.payload));
-                waiting = 0;
-            } else if (f.type == SWIM_LINK_STOP) {
-                stopped = 1;
-            }
+            take(&f);
+            heard = 1;
+            quiet = 0;
         }
-        /* a host that streams the reference is heard before the first
-         * stroke, so that the first cycle already swims its course */
-        if (stopped || waiting) {
-            if (waiting)
-                waiting--;
-            servo_pulse(0);
-            continue;
-        }
+        if (heard && quiet < LINK_TIMEOUT_TICKS && ++quiet == LINK_TIMEOUT_TICKS)
+            swim_fw_stop(&fw); /* the link is dead: centred until the host speaks again */
         int16_t w1 = fw.omega1, w2 = fw.omega2; /* the gait of the cycle running */
+        uint8_t mode = swim_fw_mode(&fw);
         servo_pulse(swim_fw_tick(&fw, read_heading()));
         if (fw.cycles != reported) {
             reported = fw.cycles;
-            report_cycle(w1, w2);
+            report_cycle(w1, w2, mode);
         }
     }
 }

@@ -164,6 +164,10 @@ printf '[waypoints]\nlookahead = 0.3\n' >"$T/nowp.ini"
 expect 2 "$SWIM" run "$T/nowp.ini" -d "$T/run4"
 one_line_error "[waypoints] needs at least one 'wp = x y' line"
 [ ! -e "$T/run4" ] && ok || bad "run made outputs on bad input"
+# [faults] under another kind: the run goes on, and says they were not used
+expect 0 "$SWIM" run "$T/plan.ini" -s faults.board_reset_at=3 -d "$T/plan-faults"
+grep -q "^swim run: warning: \[faults\] and link_corruption act on the board in the loop only (kind = firmware); kind = mpc swims without them$" "$T/err" &&
+    ok || bad "faults under kind = mpc not said unused: $(head -1 "$T/err")"
 expect 2 "$SWIM" run "$T/short.ini" -s controller.kind=lqr -d "$T/run5"
 one_line_error "-s controller.kind: [controller] kind: 'lqr' is not open, pid, mpc, table or firmware"
 expect 2 "$SWIM" run "$T/short.ini" -s controller.kind=firmware -d "$T/run5"

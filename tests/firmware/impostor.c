@@ -1,21 +1,46 @@
 /* Programs that are not the controller, for the board-in-the-loop tests:
- * each must end the run in its own way, never hang it.
+ * each must end the run in its own way, never hang it, and be named for
+ * what it does wrong. All but SILENT and END say HELLO (with the table's
+ * identity, so that the host lets them run) and pulse at 50 Hz.
  *
- *   CENTRE  pulses and talks like the real program (a CYCLE frame every
- *           43 ticks with the mean heading it read) but always centres
- *           the servo: the robot cannot make progress, which shows the
- *           ELF, not the host, is in the loop;
- *   MUTE    pulses, centred, and never sends a frame;
- *   SILENT  spins without starting Timer1: no pulse at all;
- *   END     halts: sleeps with interrupts off, as a program does that has
- *           given up (returning from main would spin, as SILENT). */
+ *   CENTRE    centres the servo but reports cycles of a 4 rad/s gait:
+ *             the host sees no cycle in its pulses (servo_mismatch)
+ *   MUTE      pulses, centred, and never sends a byte (link_lost)
+ *   SILENT    spins without starting Timer1: no pulse (failed)
+ *   END       halts: sleeps with interrupts off (failed)
+ *   STALE     swims a 4 rad/s gait and reports every cycle with the same
+ *             seq: every report after the first is a repeat (link_lost)
+ *   WIDE      pulses 500 us, outside its calibrated range (servo_out_of_range)
+ *   LIAR      declares the servo's whole range, 500..2500 us, and pulses
+ *             600 us: in it, but phi = -81 deg against the gait's 45
+ *             (servo_out_of_range)
+ *   HARDOVER  swims, then holds the servo hard over while it goes on
+ *             reporting the gait (servo_mismatch)
+ *   WATCHDOG  swims, then hangs without resetting the watchdog: the
+ *             watchdog restarts it, it says so, and swims on (a warning)
+ *   FLOOD     swims, with garbage between its frames (a warning) */
 #include <avr/interrupt.h>
 #include <avr/io.h>
+#include <avr/pgmspace.h>
 #include <avr/sleep.h>
+#include <avr/wdt.h>
 
+#include "swim_fw.h"
 #include "swim_link.h"
+#include "swim_table.h"
 
 #define UBRR_57600 34
+#define OMEGA_Q15 16384 /* 4 rad/s */
+
+const uint8_t swim_identity[8] PROGMEM = SWIM_TABLE_IDENTITY_BYTES;
+uint8_t reset_flags __attribute__((section(".noinit")));
+void save_reset_flags(void) __attribute__((naked, used, section(".init3")));
+void save_reset_flags(void)
+{
+    reset_flags = MCUSR;
+    MCUSR = 0;
+    wdt_disable();
+}
 
 #if !defined(END) && !defined(SILENT)
 static volatile uint8_t tick;
@@ -65,6 +90,46 @@ static void put(uint8_t b)
         ;
     UDR0 = b;
 }
+
+static uint8_t seq;
+
+static void send(uint8_t type, const uint8_t *payload, uint8_t len)
+{
+    swim_link_frame f = {type, seq, len, {0}};
+#ifndef STALE
+    seq++;
+#endif
+    for (uint8_t i = 0; i < len; i++)
+        f.payload[i] = payload[i];
+    uint8_t b[SWIM_LINK_MAX_FRAME];
+    uint8_t n = swim_link_encode(&f, b);
+    for (uint8_t i = 0; i < n; i++)
+        put(b[i]);
+}
+
+__attribute__((unused)) static void hello(void)
+{
+#ifdef LIAR
+    swim_link_hello h = {SWIM_LINK_VERSION, (uint8_t)(reset_flags & 0x0F), 50, 0, 1500, 2000,
+                         500, 2500, 2000, {0}};
+#else
+    swim_link_hello h = {SWIM_LINK_VERSION, (uint8_t)(reset_flags & 0x0F), 50, 0, 1500, 2000,
+                         950, 2050, 2000, {0}};
+#endif
+    for (uint8_t i = 0; i < 8; i++)
+        h.identity[i] = pgm_read_byte(&swim_identity[i]);
+    uint8_t p[SWIM_LINK_MAX_PAYLOAD];
+    send(SWIM_LINK_HELLO, p, swim_link_pack_hello(&h, p));
+}
+
+__attribute__((unused)) static void report(uint16_t cycle, int16_t mean, int16_t low,
+                                           int16_t high)
+{
+    swim_link_cycle c = {cycle, mean, low, high, OMEGA_Q15, OMEGA_Q15, 0, 0, 0, 0, 0,
+                         SWIM_LINK_MODE_REFERENCE};
+    uint8_t p[SWIM_LINK_MAX_PAYLOAD];
+    send(SWIM_LINK_CYCLE, p, swim_link_pack_cycle(&c, p));
+}
 #endif
 
 int main(void)
@@ -86,32 +151,55 @@ int main(void)
     UCSR0B = (uint8_t)((1 << RXEN0) | (1 << TXEN0));
     UCSR0C = (uint8_t)(3 << UCSZ00);
     start_timer();
+#ifdef WATCHDOG
+    wdt_enable(WDTO_120MS);
+#endif
     sei();
-    uint16_t cycles = 0;
-    uint8_t n = 0, seq = 0;
-    int32_t sum = 0;
+#ifndef MUTE
+    hello();
+#endif
+    swim_fw_gen gen;
+    swim_fw_gen_init(&gen, 8192, OMEGA_Q15, OMEGA_Q15); /* 45 deg at 4 rad/s */
+    swim_fw_mean mean;
+    swim_fw_mean_reset(&mean);
+    __attribute__((unused)) uint16_t cycles = 0;
+    uint32_t ticks = 0;
     for (;;) {
         wait_tick();
-        sum += read_heading();
-        if (++n < 43)
-            continue;
-#if defined(CENTRE)
-        swim_link_frame f = {SWIM_LINK_CYCLE, seq++, 10, {0}};
-        swim_link_put16(f.payload, ++cycles);
-        swim_link_put16(f.payload + 2, (uint16_t)(int16_t)(sum / n));
-        swim_link_put16(f.payload + 4, 16384); /* 4 rad/s, as if it swam */
-        swim_link_put16(f.payload + 6, 16384);
-        uint8_t b[SWIM_LINK_MAX_FRAME];
-        uint8_t len = swim_link_encode(&f, b);
-        for (uint8_t i = 0; i < len; i++)
-            put(b[i]);
-#else
-        (void)cycles;
-        (void)seq;
-        (void)put;
+        ticks++;
+#ifdef WATCHDOG
+        if (ticks < 300 || (reset_flags & SWIM_LINK_RESET_WATCHDOG))
+            wdt_reset(); /* then, once, it hangs: the watchdog restarts it */
 #endif
-        n = 0;
-        sum = 0;
+        swim_fw_mean_add(&mean, read_heading());
+        uint8_t end;
+        int16_t phi = swim_fw_gen_tick(&gen, &end);
+#if defined(CENTRE) || defined(MUTE)
+        phi = 0;
+        end = ticks % 43 == 0;
+#elif defined(HARDOVER)
+        if (ticks > 400)
+            phi = 8192; /* hard over, at +45 deg, for good */
+#endif
+        int32_t us = 1500 + (((int32_t)phi * 2000L) >> 15);
+#ifdef WIDE
+        us = 500;
+#elif defined(LIAR)
+        if (ticks > 100)
+            us = 600;
+#endif
+        OCR1A = (uint16_t)(2 * us);
+#ifdef FLOOD
+        for (uint8_t i = 0; i < 6; i++)
+            put((uint8_t)(ticks * 37 + i * 101)); /* no frame: noise on the line */
+#endif
+        if (end) {
+#ifndef MUTE
+            report(++cycles, swim_fw_mean_value(&mean), swim_fw_mean_low(&mean),
+                   swim_fw_mean_high(&mean));
+#endif
+            swim_fw_mean_reset(&mean);
+        }
     }
 #endif
 }

@@ -61,9 +61,10 @@ if [ -f "$j" ]; then
     # both ends saw damaged frames and went on
     [ "$(field "$j" frames_rejected)" -gt 0 ] && [ "$(field "$j" board_frames_rejected)" -gt 0 ] && ok ||
         bad "no frame was rejected with 1 % of the bytes damaged"
-    # every tick within the 50 Hz budget; the ELF ran (as many ticks as 50 Hz gives)
+    # the busiest tick within 10 % of the 50 Hz tick (320000 cycles); the ELF
+    # ran (as many ticks as 50 Hz gives)
     awk -v c="$(field "$j" firmware_max_tick_cycles)" -v n="$(field "$j" firmware_ticks)" -v t="$(field "$j" time_s)" \
-        'BEGIN { exit !(c > 0 && c < 320000 && n > 49 * t && n < 51 * t + 2) }' && ok ||
+        'BEGIN { exit !(c > 0 && c < 32000 && n > 49 * t && n < 51 * t + 2) }' && ok ||
         bad "ticks or load out of range: $(field "$j" firmware_ticks) ticks, $(field "$j" firmware_max_tick_cycles) cycles"
     awk -v f="$(field "$j" heading_error_rms_deg)" -v t="$(field "$D/sq-table/summary.json" heading_error_rms_deg)" \
         'BEGIN { exit !(f <= 1.15 * t) }' && ok || bad "the board steers worse than 1.15 x its table"
@@ -80,31 +81,115 @@ if [ -n "${SWIM_SAN:-}" ]; then
         { bad "the square under the sanitizers failed or swam otherwise:"; tail -3 "$D/sq-fw-san.log" >&2; }
 fi
 
-# programs that are not the controller: each run ends, none hangs
-for m in CENTRE MUTE SILENT END; do
-    avr-gcc -std=c99 -mmcu=atmega328p -Os -Wall -Wextra -Werror -D$m -Ifirmware tests/firmware/impostor.c \
-        firmware/swim_link.c -o "$D/impostor-$m.elf" || bad "impostor $m did not build"
+# programs that are not the controller: each run ends, none hangs, and
+# each is named for what it does wrong
+for m in CENTRE MUTE SILENT END STALE WIDE LIAR HARDOVER WATCHDOG FLOOD; do
+    avr-gcc -std=c99 -mmcu=atmega328p -Os -Wall -Wextra -Werror -D$m -Ifirmware -I"$D/uno" \
+        tests/firmware/impostor.c firmware/swim_fw.c firmware/swim_fw_sine.c firmware/swim_link.c \
+        -o "$D/impostor-$m.elf" || bad "impostor $m did not build"
 done
-impostor() { # mode, expected exit code, expected stop reason, words of the last line
-    rm -rf "$D/imp-$1"
+impostor() { # mode, expected exit code, expected stop reason, words of the last line, [-s ...]
+    m=$1 code_want=$2 reason=$3 words=$4
+    shift 4
+    rm -rf "$D/imp-$m"
     timeout 120 "$SWIM" run scenarios/square.ini -s controller.kind=firmware \
-        -s controller.firmware="$PWD/$D/impostor-$1.elf" -d "$D/imp-$1" >"$D/imp-$1.log" 2>&1
+        -s controller.firmware="$PWD/$D/impostor-$m.elf" "$@" -d "$D/imp-$m" >"$D/imp-$m.log" 2>&1
     code=$?
-    if [ "$code" -eq "$2" ] && [ "$(field "$D/imp-$1/summary.json" stop_reason)" = "$3" ] &&
-       tail -1 "$D/imp-$1.log" | grep -q "$4"; then ok
-    else bad "impostor $1: exit $code, $(field "$D/imp-$1/summary.json" stop_reason): $(tail -1 "$D/imp-$1.log")"; fi
+    if [ "$code" -eq "$code_want" ] && [ "$(field "$D/imp-$m/summary.json" stop_reason)" = "$reason" ] &&
+       tail -1 "$D/imp-$m.log" | grep -q "$words"; then ok
+    else bad "impostor $m: exit $code, $(field "$D/imp-$m/summary.json" stop_reason): $(tail -1 "$D/imp-$m.log")"; fi
 }
-impostor CENTRE 3 no_progress "no progress"
-impostor MUTE 1 failed "the board has stopped: no frame on the link"
+impostor CENTRE 1 servo_mismatch "pulses show 0"
+impostor MUTE 1 link_lost "no byte from the board for 3"
 impostor SILENT 1 failed "the board has stopped: no servo pulse"
 impostor END 1 failed "the program halted the board"
-# not a program for the board: refused before anything is written
-rm -rf "$D/imp-host"
-"$SWIM" run scenarios/square.ini -s controller.kind=firmware -s controller.firmware="$D/vector_host" \
-    -d "$D/imp-host" >"$D/imp-host.log" 2>&1
-code=$?
-[ "$code" -eq 2 ] && [ ! -e "$D/imp-host" ] && grep -q "not an AVR program" "$D/imp-host.log" && ok ||
-    bad "a host program as firmware: exit $code, $(tail -1 "$D/imp-host.log")"
+impostor STALE 1 link_lost "repeats (it sends the same seq again and again)"
+impostor WIDE 1 servo_out_of_range "a servo pulse of 500 us"
+impostor LIAR 1 servo_out_of_range "a servo pulse of 600 us at t = 2.0[0-9] s commands phi = -81.0 deg"
+impostor HARDOVER 1 servo_mismatch "the servo does not do the gait"
+# restarted by its watchdog: said once, the run goes on (to no progress, for it cannot steer)
+impostor WATCHDOG 3 no_progress "no progress" -s run.progress_window=15
+grep -q "warning: the board restarted at t = 6.[0-9]* s (the watchdog); the run goes on" "$D/imp-WATCHDOG.log" &&
+    [ "$(field "$D/imp-WATCHDOG/summary.json" board_restarts)" = 1 ] && ok ||
+    bad "the watchdog's restart was not told: $(grep warning "$D/imp-WATCHDOG.log")"
+# garbage between its frames: told on stderr, not only in summary.json
+impostor FLOOD 3 no_progress "no progress" -s run.progress_window=15
+grep -q "warning: the host rejected .* of the frames it found" "$D/imp-FLOOD.log" && ok ||
+    bad "the flood was not told: $(grep warning "$D/imp-FLOOD.log")"
+# the HARDOVER board is caught within 3 cycles of holding the servo (tick 400: 8 s)
+awk -v t="$(field "$D/imp-HARDOVER/summary.json" time_s)" 'BEGIN { exit !(t > 8 && t < 8 + 3 * 1.6 + 0.5) }' &&
+    ok || bad "HARDOVER caught late: t = $(field "$D/imp-HARDOVER/summary.json" time_s)"
+
+# what cannot be the scenario's board is refused before anything is written
+refused() { # what, program, words, [-s ...]
+    what=$1 elf=$2 words=$3
+    shift 3
+    rm -rf "$D/ref-$what"
+    "$SWIM" run scenarios/square.ini -s controller.kind=firmware -s controller.firmware="$elf" "$@" \
+        -d "$D/ref-$what" >"$D/ref-$what.log" 2>&1
+    code=$?
+    [ "$code" -eq 2 ] && [ ! -e "$D/ref-$what" ] && [ "$(wc -l <"$D/ref-$what.log")" -eq 1 ] &&
+        grep -q "$words" "$D/ref-$what.log" && ok ||
+        bad "$what: exit $code, $(tail -1 "$D/ref-$what.log")"
+}
+refused host "$D/vector_host" "not an AVR program"
+printf 'int main(void) { for (;;) ; }\n' >"$D/chip.c"
+for mcu in atmega2560 attiny85 atmega168; do
+    avr-gcc -mmcu=$mcu -Os "$D/chip.c" -o "$D/chip-$mcu.elf" || bad "$mcu program did not build"
+done
+refused atmega2560 "$D/chip-atmega2560.elf" "architecture avr6, not the ATmega328P's avr5"
+refused attiny85 "$D/chip-attiny85.elf" "architecture avr25"
+refused atmega168 "$D/chip-atmega168.elf" "built for the atmega168, not the ATmega328P"
+avr-gcc -mmcu=atmega328p -Os "$D/chip.c" -o "$D/chip-noid.elf"
+refused noid "$D/chip-noid.elf" "keeps no swim_identity"
+# a program for another robot, or with another table, names both identities
+sh scripts/build-firmware.sh "$SWIM" scenarios/light_drag.ini "$D/other" >"$D/other.log" 2>&1 ||
+    bad "the other robot's program did not build"
+refused robot "$PWD/$D/other/swim_uno.elf" "was made for another robot (it is robot [0-9a-f]*, table [0-9a-f]*; the scenario's is robot [0-9a-f]*)"
+"$SWIM" export scenarios/square.ini --points 17 -o "$D/other-table.h" >"$D/other-table.log" 2>&1 ||
+    bad "the other table did not export"
+refused table "$ELF" "was made for another table (it is robot [0-9a-f]*, table [0-9a-f]*; the scenario's is robot [0-9a-f]*, table [0-9a-f]*)" -s controller.table="$PWD/$D/other-table.h"
+
+# [faults]: what a tank does to a robot, at set times
+faulted() { # name, expected exit, reason, then -s ...
+    n=$1 code_want=$2 reason=$3
+    shift 3
+    rm -rf "$D/f-$n"
+    timeout 120 "$SWIM" run scenarios/square.ini -s controller.kind=firmware -s controller.firmware="$ELF" \
+        -s controller.table="$PWD/$D/uno/swim_table.h" "$@" -d "$D/f-$n" >"$D/f-$n.log" 2>&1
+    code=$?
+    [ "$code" -eq "$code_want" ] && [ "$(field "$D/f-$n/summary.json" stop_reason)" = "$reason" ] && ok ||
+        bad "fault $n: exit $code, $(field "$D/f-$n/summary.json" stop_reason): $(tail -1 "$D/f-$n.log")"
+}
+faulted cut-short 0 completed -s "faults.link_cut_at=30 1.5"
+faulted burst 0 completed -s "faults.link_burst_at=30 1"
+faulted cut-to-board 1 link_lost -s faults.link_cut_at=30 -s faults.link_cut=to_board
+# centred within link_timeout (2 s) and one tick of the cut
+awk -v t="$(field "$D/f-cut-to-board/summary.json" servo_centred_s)" 'BEGIN { exit !(t >= 31.9 && t <= 32.02) }' &&
+    ok || bad "the board centred its servo at $(field "$D/f-cut-to-board/summary.json" servo_centred_s) s after a cut at 30 s"
+faulted cut-to-host 1 link_lost -s faults.link_cut_at=30 -s faults.link_cut=to_host
+faulted reset 0 completed -s faults.board_reset_at=30
+grep -q "warning: the board restarted at t = 30.[0-9]* s (its reset pin); the run goes on" "$D/f-reset.log" && ok ||
+    bad "the reset was not told: $(grep warning "$D/f-reset.log")"
+faulted servo 1 servo_mismatch -s faults.servo_stuck_at=30
+faulted sensor 1 sensor_fault -s faults.sensor_stuck_at=30
+# within 3 cycles of the stuck servo and 5 of the stuck sensor (at most 1.6 s each here)
+awk -v a="$(field "$D/f-servo/summary.json" time_s)" -v b="$(field "$D/f-sensor/summary.json" time_s)" \
+    'BEGIN { exit !(a < 30 + 3 * 1.6 + 0.5 && b < 30 + 5 * 1.6 + 0.5) }' && ok ||
+    bad "stuck servo caught at $(field "$D/f-servo/summary.json" time_s) s, stuck sensor at $(field "$D/f-sensor/summary.json" time_s) s (both from 30 s)"
+
+# a damaged link: 1, 2 and 5 % of the bytes, 10 seeds each, every run completes
+for c in 0.01 0.02 0.05; do
+    done_ok=0
+    for seed in 1 2 3 4 5 6 7 8 9 10; do
+        rm -rf "$D/c"
+        timeout 120 "$SWIM" run scenarios/square.ini -s controller.kind=firmware -s controller.firmware="$ELF" \
+            -s controller.link_corruption=$c -s disturbance.seed=$seed -s controller.max_time_ms=0 \
+            -d "$D/c" >"$D/c.log" 2>&1 && done_ok=$((done_ok + 1))
+    done
+    [ "$done_ok" -eq 10 ] && ok || bad "with $c of the link's bytes damaged $done_ok of 10 seeds completed"
+done
+grep -q "warning: the link lost" "$D/c.log" && ok || bad "5 % damage was not told: $(grep warning "$D/c.log")"
 
 echo "firmware tests: $passed passed, $failed failed"
 [ "$failed" -eq 0 ]

@@ -60,14 +60,17 @@ static uint16_t next16(void)
 static const swim_fw_table_q15 table = SWIM_TABLE_INIT;
 
 /* The link: frames of every type, 1 byte in 16 damaged (flipped, or
- * dropped), decoded as they come. */
+ * dropped), decoded as they come; the sender restarting now and then. */
 static void link_vector(void)
 {
     swim_link_decoder dec;
     swim_link_decoder_init(&dec);
     for (int32_t k = 0; k < 400; k++) {
-        swim_link_frame f = {(uint8_t)(1 + k % 3), (uint8_t)k, (uint8_t)(k % 3 == 1 ? 0 : 2 + k % 9),
+        uint8_t type = (uint8_t)(1 + k % (SWIM_LINK_TYPES - 1));
+        swim_link_frame f = {type, (uint8_t)(k % 50), (uint8_t)(type == SWIM_LINK_STOP ? 0 : 2 + k % 23),
                              {0}};
+        if (k % 50 == 0)
+            swim_link_forget(&dec); /* its seq begins again */
         for (uint8_t i = 0; i < f.len; i++)
             f.payload[i] = (uint8_t)next16();
         uint8_t buf[SWIM_LINK_MAX_FRAME];
@@ -97,7 +100,96 @@ static void link_vector(void)
     number(dec.rejected);
     put(' ');
     number(dec.repeats);
+    put(' ');
+    number(dec.overruns);
     put('\n');
+}
+
+static void frame_bytes(const swim_link_frame *f)
+{
+    uint8_t buf[SWIM_LINK_MAX_FRAME];
+    uint8_t n = swim_link_encode(f, buf);
+    text("B");
+    for (uint8_t i = 0; i < n; i++) {
+        put(' ');
+        number(buf[i]);
+    }
+    put('\n');
+}
+
+/* The payloads: packed, encoded, and unpacked back. */
+static void payload_vector(void)
+{
+    swim_link_hello h = {SWIM_LINK_VERSION, SWIM_LINK_RESET_WATCHDOG, 50, SWIM_LINK_HELLO_ANSWER,
+                         1500, 2000, 950, 2050, 2000, {1, 2, 3, 4, 250, 251, 252, 253}}, h2;
+    swim_link_frame f = {SWIM_LINK_HELLO, 9, 0, {0}};
+    f.len = swim_link_pack_hello(&h, f.payload);
+    frame_bytes(&f);
+    swim_link_unpack_hello(&f, &h2);
+    text("H ");
+    number(h2.reset_cause);
+    put(' ');
+    number(h2.max_us);
+    put(' ');
+    number(h2.identity[7]);
+    put('\n');
+    swim_link_cycle c = {65535, -32768, -200, 32767, 29491, 4096, 1, 2, 3, 4, 5, SWIM_LINK_MODE_GAIT}, c2;
+    f.type = SWIM_LINK_CYCLE;
+    f.len = swim_link_pack_cycle(&c, f.payload);
+    frame_bytes(&f);
+    swim_link_unpack_cycle(&f, &c2);
+    text("C ");
+    number(c2.cycle);
+    put(' ');
+    number(c2.mean);
+    put(' ');
+    number(c2.high);
+    put(' ');
+    number(c2.overruns);
+    put(' ');
+    number(c2.mode);
+    put('\n');
+}
+
+/* The runtime through its modes: idle, the table on a reference, the
+ * host's gaits (one late), a stop, and a reference again. */
+static void mode_vector(void)
+{
+    swim_fw fw;
+    swim_fw_init(&fw, &table, SWIM_TABLE_AMPLITUDE_Q15, 0, 0);
+    int16_t heading = 3000;
+    for (int32_t k = 0; k < 900; k++) {
+        if (k == 10)
+            swim_fw_set_reference(&fw, -4000);
+        if (k == 200 || k == 260 || k == 420)
+            swim_fw_set_gait(&fw, (int16_t)(20000 + k), (int16_t)(15000 - k));
+        if (k == 600)
+            swim_fw_stop(&fw);
+        if (k == 650)
+            swim_fw_set_reference(&fw, 12000);
+        heading = (int16_t)(heading + (int16_t)(next16() % 200) - 100);
+        uint16_t before = fw.cycles;
+        int16_t phi = swim_fw_tick(&fw, heading);
+        if (k % 11 == 0 || fw.cycles != before) {
+            text("M ");
+            number(k);
+            put(' ');
+            number(swim_fw_mode(&fw));
+            put(' ');
+            number(phi);
+            put(' ');
+            number(fw.cycles);
+            put(' ');
+            number(fw.last_low);
+            put(' ');
+            number(fw.last_high);
+            put(' ');
+            number(fw.omega1);
+            put(' ');
+            number(fw.late);
+            put('\n');
+        }
+    }
 }
 
 int main(void)
@@ -123,7 +215,7 @@ int main(void)
         put('\n');
     }
     swim_fw fw;
-    swim_fw_init(&fw, &table, SWIM_TABLE_AMPLITUDE_Q15, 1000);
+    swim_fw_init(&fw, &table, SWIM_TABLE_AMPLITUDE_Q15, 1000, 1);
     int16_t heading = -2000;
     for (int32_t k = 0; k < 3000; k++) {
         /* a heading that drifts and wobbles, through +-pi */
@@ -147,6 +239,8 @@ int main(void)
         }
     }
     link_vector();
+    payload_vector();
+    mode_vector();
 #ifdef __AVR__
     uint16_t t0 = TCNT1;
     swim_fw_lookup_q15(&table, 12345, -3000, &w1, &w2);

@@ -7,6 +7,7 @@
 #include <string.h>
 
 #include "swim_course.h"
+#include "swim_board_watch.h"
 #include "swim_loop.h"
 #include "swim_mpc_testing.h"
 #include "swim_plan.h"
@@ -673,6 +674,7 @@ static void open_follows_its_schedule(void **state)
 typedef struct {
     int k, n_fail;          /* n_fail: the advance that fails (0: none) */
     double c[16], e[16], y[16];
+    int w[16];              /* the cycles each report stands for (0: 1) */
     double t;
     double guided[16];      /* what the guide said at each cycle (deciding) */
     int stopped, started;
@@ -699,8 +701,9 @@ static swim_status script_advance(void *state, const swim_plant_command *cmd,
     double ref = cmd->heading_ref;
     if (cmd->guide)
         cmd->guide->reference(cmd->guide->user, -s->c[k], s->y[k], &s->guided[k]);
-    *out = (swim_plant_cycle){s->t, -s->c[k], s->y[k], ref - s->e[k] + cmd->sensor_bias,
-                              ref - s->e[k], ref, 4, 4, "scripted"};
+    *out = (swim_plant_cycle){s->w[k] ? s->w[k] : 1, s->t, -s->c[k], s->y[k],
+                              ref - s->e[k] + cmd->sensor_bias, ref - s->e[k], ref, 4, 4,
+                              "scripted"};
     return SWIM_OK;
 }
 
@@ -755,7 +758,8 @@ static swim_status swim_script(script *s, const swim_plant_type *type, int with_
     swim_route_settings rs = {0.05, 0.3, 0};
     swim_point start = {0, 0}, wp[1] = {{0, 1}};
     swim_route_init(&route, &rs, start, wp, 1);
-    swim_course course = {swim_course_from_route, &route, swim_course_peek_route};
+    swim_course course = {swim_course_from_route, &route, swim_course_peek_route,
+                          swim_course_pass_route};
     swim_plant *plant = swim_plant_make(type, s);
     swim_controller *ctrl = NULL;
     static swim_gait g;
@@ -818,6 +822,14 @@ static void loop_tallies_known_cycles(void **state)
     assert_near(r.time, 2.0 * (n + 2), 0);
     assert_int_equal(s.started, 1);
     assert_int_equal(s.stopped, 1);
+    /* a report that stands for three cycles (two reports lost) counts three times */
+    script s3 = s;
+    s3.w[2] = 3;
+    memset(&rows, 0, sizeof rows);
+    assert_int_equal(swim_script(&s3, &scripted, 1, 0, &rows, &r), SWIM_OK);
+    assert_int_equal(r.cycles, n + 2);
+    assert_near(r.heading_rms, sqrt((sh + 2 * s.e[2] * s.e[2]) / (n + 2)), 1e-15);
+    assert_near(r.cross_rms, sqrt((sc + 2 * s.c[2] * s.c[2]) / (n + 2)), 1e-15);
 }
 
 /* A plant that fails ends the run with its own account and reason; a
@@ -860,7 +872,8 @@ static swim_loop_result hold_with(const swim_controller_type *kind, double noise
     swim_route_settings rs = {0.1, 0.5, 0};
     swim_point start = {0, 0}, wp[1] = {{0, 1.5}};
     swim_route_init(&route, &rs, start, wp, 1);
-    swim_course course = {swim_course_from_route, &route, swim_course_peek_route};
+    swim_course course = {swim_course_from_route, &route, swim_course_peek_route,
+                          swim_course_pass_route};
     swim_ctrl_config cc = {0};
     cc.map = &map;
     cc.turns = &table;
@@ -950,6 +963,95 @@ static void closed_loop_holds_heading(void **state)
     assert_true(mn.heading_rms < 3 * DEG);
 }
 
+/* The watch over a board: a servo that does not rock the robot as the
+ * reported gait does (the map's rocking), or pulses that do not sweep the
+ * gait's range, three cycles in a row; a sensor that does not see the
+ * robot's rocking, five in a row; an idle board is not judged, and a good
+ * cycle starts the count again. */
+static void the_watch_names_servo_and_sensor(void **state)
+{
+    (void)state;
+    swim_watch_settings ws;
+    swim_watch_settings_default(&ws, &map, A45);
+    swim_board_watch w;
+    swim_watch_init(&w, &ws);
+    double cruise = table.cruise, rock = swim_map_eval(&map, SWIM_MAP_ROCKING, cruise, cruise,
+                                                        NULL, NULL);
+    swim_watch_cycle good = {1, cruise, cruise, 2 * rock, 2 * rock, 2 * A45};
+    swim_watch_cycle still = good, blind = good, idle = good;
+    still.seen_range = 0.3 * rock; /* rocks at 15 % of the gait's rocking */
+    blind.board_range = 0;
+    idle.swimming = 0;
+    idle.seen_range = 0;
+    char why[400];
+    for (int k = 0; k < 10; k++)
+        assert_int_equal(swim_watch_cycle_seen(&w, &good, why, sizeof why), SWIM_STOP_COMPLETED);
+    assert_int_equal(swim_watch_cycle_seen(&w, &still, why, sizeof why), SWIM_STOP_COMPLETED);
+    assert_int_equal(swim_watch_cycle_seen(&w, &still, why, sizeof why), SWIM_STOP_COMPLETED);
+    assert_int_equal(swim_watch_cycle_seen(&w, &good, why, sizeof why), SWIM_STOP_COMPLETED);
+    assert_int_equal(swim_watch_cycle_seen(&w, &still, why, sizeof why), SWIM_STOP_COMPLETED);
+    assert_int_equal(swim_watch_cycle_seen(&w, &idle, why, sizeof why), SWIM_STOP_COMPLETED);
+    for (int k = 0; k < 2; k++)
+        assert_int_equal(swim_watch_cycle_seen(&w, &still, why, sizeof why), SWIM_STOP_COMPLETED);
+    assert_int_equal(swim_watch_cycle_seen(&w, &still, why, sizeof why), SWIM_STOP_SERVO_MISMATCH);
+    assert_non_null(strstr(why, "3 cycles in a row"));
+    /* pulses that do not sweep the gait (no view of the robot at all) */
+    swim_watch_init(&w, &ws);
+    swim_watch_cycle held = good;
+    held.seen_range = NAN;
+    held.command_range = 0.2 * A45;
+    for (int k = 0; k < 2; k++)
+        assert_int_equal(swim_watch_cycle_seen(&w, &held, why, sizeof why), SWIM_STOP_COMPLETED);
+    assert_int_equal(swim_watch_cycle_seen(&w, &held, why, sizeof why), SWIM_STOP_SERVO_MISMATCH);
+    assert_non_null(strstr(why, "pulses command phi"));
+    /* a blind sensor, five cycles */
+    swim_watch_init(&w, &ws);
+    for (int k = 0; k < 4; k++)
+        assert_int_equal(swim_watch_cycle_seen(&w, &blind, why, sizeof why), SWIM_STOP_COMPLETED);
+    assert_int_equal(swim_watch_cycle_seen(&w, &blind, why, sizeof why), SWIM_STOP_SENSOR_FAULT);
+    assert_non_null(strstr(why, "5 cycles in a row"));
+    /* the strongest turn, swum by the full model: its rocking is the map's
+     * less the turn the map's range holds (no fault), and a servo that
+     * does a third of it is one */
+    swim_sim sim;
+    swim_sim_settings ss;
+    swim_sim_settings_default(&ss);
+    ss.sample_dt = 0;
+    assert_int_equal(swim_sim_init(&sim, &paper, A45, &ss, (swim_pose){0, 0, 0}), SWIM_OK);
+    double fast = map.grid.omega_max, slow = 2.1;
+    swim_watch_init(&w, &ws);
+    for (int k = 0; k < 12; k++) {
+        swim_cycle c;
+        assert_int_equal(swim_sim_cycle(&sim, fast, slow, NULL, &c), SWIM_OK);
+        double end = c.state_end[SWIM_S_THETA];
+        swim_watch_cycle turn = {1, fast, slow, 0, 0, 2 * A45};
+        turn.seen_range = c.theta_max - c.theta_min - fabs(end - c.theta_start);
+        turn.board_range = turn.seen_range;
+        if (k >= 4) /* steady (from rest the first cycles rock otherwise) */
+            assert_int_equal(swim_watch_cycle_seen(&w, &turn, why, sizeof why),
+                             SWIM_STOP_COMPLETED);
+        if (k == 11) {
+            turn.seen_range /= 3;
+            assert_int_equal(swim_watch_cycle_seen(&w, &turn, why, sizeof why),
+                             SWIM_STOP_COMPLETED);
+            assert_int_equal(swim_watch_cycle_seen(&w, &turn, why, sizeof why),
+                             SWIM_STOP_COMPLETED);
+            assert_int_equal(swim_watch_cycle_seen(&w, &turn, why, sizeof why),
+                             SWIM_STOP_SERVO_MISMATCH);
+        }
+    }
+    swim_sim_free(&sim);
+    /* a robot that hardly rocks (a light turn of a small range) is no sensor fault */
+    swim_watch_init(&w, &ws);
+    swim_watch_cycle calm = good;
+    calm.seen_range = 3 * M_PI / 180;
+    calm.board_range = 0;
+    ws.map = NULL; /* and without the map the servo is not judged on rocking */
+    swim_watch_init(&w, &ws);
+    for (int k = 0; k < 10; k++)
+        assert_int_equal(swim_watch_cycle_seen(&w, &calm, why, sizeof why), SWIM_STOP_COMPLETED);
+}
+
 int main(void)
 {
     const struct CMUnitTest tests[] = {
@@ -974,6 +1076,7 @@ int main(void)
         cmocka_unit_test(kinds_own_their_settings),
         cmocka_unit_test(loop_tallies_known_cycles),
         cmocka_unit_test(loop_plants_fail_and_decide),
+        cmocka_unit_test(the_watch_names_servo_and_sensor),
         cmocka_unit_test(open_follows_its_schedule),
         cmocka_unit_test(closed_loop_holds_heading),
         cmocka_unit_test(solver_failing_every_cycle_falls_back),

@@ -12,6 +12,7 @@
 #include <sim_avr.h>
 
 #include "swim_checked.h"
+#include "swim_fingerprint.h"
 #include "swim_sitl.h"
 #include "swim_fw.h"
 #include "swim_table_gen.h"
@@ -141,7 +142,7 @@ static void lookup_interpolates_and_wraps(void **state)
     /* the runtime's error wraps as int16 angles do: a reference of 165 deg
      * and a heading of -165 deg are 30 deg apart the short way (-5536) */
     swim_fw fw;
-    swim_fw_init(&fw, &fwt, 8192, 30000);
+    swim_fw_init(&fw, &fwt, 8192, 30000, 1);
     swim_fw_tick(&fw, -30000);
     assert_int_equal(fw.last_error, -5536);
     swim_fw_set_reference(&fw, -30000);
@@ -157,6 +158,64 @@ static void lookup_interpolates_and_wraps(void **state)
     swim_fw_lookup_q15(&fwt, (int16_t)(0.3 * 32768), (int16_t)(1.5 / 8 * 32768), &a1, &a2);
     assert_near(f1, a1 / 4096.0, 2e-3);
     assert_near(f2, a2 / 4096.0, 2e-3);
+}
+
+/* The board's modes: idle (centred, no cycle) until told; the table on a
+ * reference from rest; the host's gait from the next boundary, the last
+ * one again (counted late) when none came; stopped at once. */
+static void the_board_swims_only_when_told(void **state)
+{
+    (void)state;
+    swim_fw fw;
+    swim_fw_init(&fw, &fwt, 8192, 0, 0);
+    for (int t = 0; t < 200; t++)
+        assert_int_equal(swim_fw_tick(&fw, 1000), 0);
+    assert_int_equal(fw.cycles, 0);
+    assert_int_equal(swim_fw_mode(&fw), SWIM_FW_IDLE);
+    swim_fw_set_reference(&fw, 0);
+    assert_int_equal(swim_fw_mode(&fw), SWIM_FW_REFERENCE);
+    int16_t first = swim_fw_tick(&fw, 0);
+    assert_true(first > 0 && first < 8192 / 4); /* from rest: the positive lobe's start */
+    while (fw.cycles < 2)
+        swim_fw_tick(&fw, 0);
+    int16_t w1 = swim_table_omega_q15(5.0), w2 = swim_table_omega_q15(3.0);
+    swim_fw_set_gait(&fw, w1, w2);
+    assert_int_equal(swim_fw_mode(&fw), SWIM_FW_REFERENCE); /* until the boundary */
+    while (fw.cycles < 3)
+        swim_fw_tick(&fw, 0);
+    assert_int_equal(swim_fw_mode(&fw), SWIM_FW_GAIT);
+    assert_int_equal(fw.omega1, w1);
+    assert_int_equal(fw.omega2, w2);
+    assert_int_equal(fw.late, 0);
+    while (fw.cycles < 4) /* no new gait: the same again, late */
+        swim_fw_tick(&fw, 0);
+    assert_int_equal(fw.omega1, w1);
+    assert_int_equal(fw.late, 1);
+    swim_fw_stop(&fw);
+    assert_int_equal(swim_fw_tick(&fw, 0), 0);
+    assert_int_equal(swim_fw_mode(&fw), SWIM_FW_IDLE);
+    uint16_t c = fw.cycles;
+    for (int t = 0; t < 200; t++)
+        assert_int_equal(swim_fw_tick(&fw, 0), 0);
+    assert_int_equal(fw.cycles, c);
+    /* autostart: the table steers from power-up */
+    swim_fw_init(&fw, &fwt, 8192, 0, 1);
+    assert_int_equal(swim_fw_mode(&fw), SWIM_FW_REFERENCE);
+    assert_true(swim_fw_tick(&fw, 0) > 0);
+}
+
+/* The cycle mean's least and greatest sample, across +-pi as the
+ * differences wrap. */
+static void cycle_range_wraps(void **state)
+{
+    (void)state;
+    swim_fw_mean m;
+    swim_fw_mean_reset(&m);
+    const int16_t samples[] = {32000, -32000, 31000, -31500, 30500};
+    for (int i = 0; i < 5; i++)
+        swim_fw_mean_add(&m, samples[i]);
+    assert_int_equal(swim_fw_mean_low(&m), 30500);
+    assert_int_equal(swim_fw_mean_high(&m), -31500); /* 30500 .. -31500 the short way */
 }
 
 /* An hour at 50 Hz: every cycle boundary within a tick of k T. */
@@ -399,6 +458,42 @@ static void forged_tables_are_refused(void **state)
     free(t);
 }
 
+/* What a program was made for: the header's identity is the robot's
+ * fingerprint over the table's; another robot, or another table, changes
+ * its part only; the bytes a board keeps give it back. */
+static void identities_name_robot_and_table(void **state)
+{
+    (void)state;
+    char *text;
+    size_t size;
+    swim_error err;
+    assert_int_equal(swim_read_file(header, &text, &size, &err), SWIM_OK);
+    const char *d = strstr(text, "#define SWIM_TABLE_IDENTITY 0x");
+    assert_non_null(d);
+    unsigned long long id = strtoull(d + strlen("#define SWIM_TABLE_IDENTITY 0x"), NULL, 16);
+    uint32_t robot = swim_fingerprint_robot(&paper, A45, 5.8), tab = swim_fingerprint_table(loaded);
+    assert_true(robot != 0 && tab != 0);
+    assert_true(id == swim_identity_make(robot, tab));
+    uint8_t bytes[8];
+    swim_identity_to_bytes(id, bytes);
+    char list[80];
+    snprintf(list, sizeof list, "{0x%02x, 0x%02x, 0x%02x, 0x%02x, 0x%02x, 0x%02x, 0x%02x, 0x%02x}",
+             bytes[0], bytes[1], bytes[2], bytes[3], bytes[4], bytes[5], bytes[6], bytes[7]);
+    assert_non_null(strstr(text, list)); /* SWIM_TABLE_IDENTITY_BYTES, least significant first */
+    assert_true(swim_identity_from_bytes(bytes) == id);
+    free(text);
+    swim_robot heavy = paper;
+    heavy.mass *= 1.01;
+    assert_true(swim_fingerprint_robot(&heavy, A45, 5.8) != robot);
+    assert_true(swim_fingerprint_robot(&paper, A45, 5.7) != robot); /* the servo counts too */
+    swim_table_values other = *loaded;
+    other.q1[3]++;
+    assert_true(swim_fingerprint_table(&other) != tab);
+    char words[64];
+    swim_identity_text(swim_identity_make(0x1a2b3c4d, 0x5e6f7a8b), words, sizeof words);
+    assert_string_equal(words, "robot 1a2b3c4d, table 5e6f7a8b");
+}
+
 /* simavr's global logger is the caller's again once the library is done
  * with a board, or with checking a program. */
 static void quiet_logger(avr_t *avr, const int level, const char *format, va_list ap)
@@ -423,7 +518,9 @@ static void simavr_logger_is_restored(void **state)
     swim_plant_free(p);
     assert_ptr_equal(avr_global_logger_get(), quiet_logger);
     char why[300];
-    assert_int_equal(swim_sitl_check_program("/proc/self/exe", why, sizeof why), SWIM_ERR_INVALID);
+    swim_program prog;
+    assert_int_equal(swim_sitl_check_program("/proc/self/exe", &prog, why, sizeof why),
+                     SWIM_ERR_INVALID);
     assert_non_null(strstr(why, "not an AVR program"));
     assert_ptr_equal(avr_global_logger_get(), quiet_logger);
     avr_global_logger_set(before);
@@ -441,6 +538,9 @@ int main(void)
         cmocka_unit_test(table_files_refuse_edits_and_other_robots),
         cmocka_unit_test(forged_tables_are_refused),
         cmocka_unit_test(simavr_logger_is_restored),
+        cmocka_unit_test(the_board_swims_only_when_told),
+        cmocka_unit_test(cycle_range_wraps),
+        cmocka_unit_test(identities_name_robot_and_table),
     };
     return cmocka_run_group_tests(tests, setup, teardown);
 }

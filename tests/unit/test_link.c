@@ -63,16 +63,91 @@ static void the_documented_frames_are_these_bytes(void **state)
     const uint8_t stop_bytes[] = {0xA5, 0x02, 0x08, 0x00, 0x2B, 0x55};
     assert_int_equal(swim_link_encode(&stop, b), sizeof stop_bytes);
     assert_memory_equal(b, stop_bytes, sizeof stop_bytes);
-    swim_link_frame cyc = {SWIM_LINK_CYCLE, 42, 10, {0}};
-    swim_link_put16(cyc.payload, 12);
-    swim_link_put16(cyc.payload + 2, (uint16_t)-910);  /* -5 deg */
-    swim_link_put16(cyc.payload + 4, 28672);           /* 7 rad/s */
-    swim_link_put16(cyc.payload + 6, 26624);           /* 6.5 rad/s */
-    swim_link_put16(cyc.payload + 8, 3);
-    const uint8_t cyc_bytes[] = {0xA5, 0x03, 0x2A, 0x0A, 0x0C, 0x00, 0x72, 0xFC,
-                                 0x00, 0x70, 0x00, 0x68, 0x03, 0x00, 0x49, 0x4E};
+    swim_link_frame gait = {SWIM_LINK_GAIT, 9, 4, {0}};
+    swim_link_put16(gait.payload, 28672);      /* 7 rad/s */
+    swim_link_put16(gait.payload + 2, 26624);  /* 6.5 rad/s */
+    const uint8_t gait_bytes[] = {0xA5, 0x05, 0x09, 0x04, 0x00, 0x70, 0x00, 0x68, 0x7C, 0x2B};
+    assert_int_equal(swim_link_encode(&gait, b), sizeof gait_bytes);
+    assert_memory_equal(b, gait_bytes, sizeof gait_bytes);
+    swim_link_frame ask = {SWIM_LINK_HELLO, 10, 0, {0}};
+    const uint8_t ask_bytes[] = {0xA5, 0x04, 0x0A, 0x00, 0xFF, 0x97};
+    assert_int_equal(swim_link_encode(&ask, b), sizeof ask_bytes);
+    assert_memory_equal(b, ask_bytes, sizeof ask_bytes);
+    swim_link_hello h = {2, SWIM_LINK_RESET_POWER, 50, 0, 1500, 2000, 950, 2050, 2000,
+                         {0x5e, 0xc2, 0xb1, 0xf2, 0x3c, 0x19, 0x3c, 0xa7}};
+    swim_link_frame hello = {SWIM_LINK_HELLO, 0, 0, {0}};
+    hello.len = swim_link_pack_hello(&h, hello.payload);
+    const uint8_t hello_bytes[] = {0xA5, 0x04, 0x00, 0x16, 0x02, 0x01, 0x32, 0x00, 0xDC, 0x05,
+                                   0xD0, 0x07, 0xB6, 0x03, 0x02, 0x08, 0xD0, 0x07, 0x5E, 0xC2,
+                                   0xB1, 0xF2, 0x3C, 0x19, 0x3C, 0xA7, 0x27, 0xE4};
+    assert_int_equal(swim_link_encode(&hello, b), sizeof hello_bytes);
+    assert_memory_equal(b, hello_bytes, sizeof hello_bytes);
+    swim_link_cycle c = {12, -910, -4551, 2730, 28672, 26624, 120, 3, 0, 0, 0,
+                         SWIM_LINK_MODE_REFERENCE};
+    swim_link_frame cyc = {SWIM_LINK_CYCLE, 42, 0, {0}};
+    cyc.len = swim_link_pack_cycle(&c, cyc.payload);
+    const uint8_t cyc_bytes[] = {0xA5, 0x03, 0x2A, 0x16, 0x0C, 0x00, 0x72, 0xFC, 0x39, 0xEE,
+                                 0xAA, 0x0A, 0x00, 0x70, 0x00, 0x68, 0x78, 0x00, 0x03, 0x00,
+                                 0x00, 0x00, 0x00, 0x00, 0x00, 0x01, 0x7B, 0x04};
     assert_int_equal(swim_link_encode(&cyc, b), sizeof cyc_bytes);
     assert_memory_equal(b, cyc_bytes, sizeof cyc_bytes);
+    swim_link_frame ack = {SWIM_LINK_ACK, 43, 2, {SWIM_LINK_STOP, 8}};
+    const uint8_t ack_bytes[] = {0xA5, 0x06, 0x2B, 0x02, 0x02, 0x08, 0x7C, 0xD2};
+    assert_int_equal(swim_link_encode(&ack, b), sizeof ack_bytes);
+    assert_memory_equal(b, ack_bytes, sizeof ack_bytes);
+}
+
+/* The payloads come back as they were packed; one too short is refused. */
+static void payloads_round_trip(void **state)
+{
+    (void)state;
+    swim_link_hello h = {2, SWIM_LINK_RESET_BROWNOUT | SWIM_LINK_RESET_EXTERNAL, 100,
+                         SWIM_LINK_HELLO_AUTOSTART, 1520, 1980, 1000, 2040, 1500,
+                         {1, 2, 3, 4, 5, 6, 7, 255}}, h2;
+    swim_link_frame f = {SWIM_LINK_HELLO, 1, 0, {0}};
+    f.len = swim_link_pack_hello(&h, f.payload);
+    assert_int_equal(f.len, SWIM_LINK_HELLO_LEN);
+    assert_true(f.len <= SWIM_LINK_MAX_PAYLOAD);
+    assert_int_equal(swim_link_unpack_hello(&f, &h2), 1);
+    assert_memory_equal(&h, &h2, sizeof h);
+    f.len--;
+    assert_int_equal(swim_link_unpack_hello(&f, &h2), 0);
+    swim_link_cycle c = {65535, -32768, -1, 32767, 1, -2, 65535, 4, 5, 6, 255,
+                         SWIM_LINK_MODE_GAIT}, c2;
+    f.type = SWIM_LINK_CYCLE;
+    f.len = swim_link_pack_cycle(&c, f.payload);
+    assert_int_equal(f.len, SWIM_LINK_CYCLE_LEN);
+    assert_int_equal(swim_link_unpack_cycle(&f, &c2), 1);
+    assert_memory_equal(&c, &c2, sizeof c);
+    f.type = SWIM_LINK_HELLO; /* not a CYCLE */
+    assert_int_equal(swim_link_unpack_cycle(&f, &c2), 0);
+}
+
+/* A board that restarts sends HELLO with seq 0 and begins again: the HELLO
+ * is never a repeat, and once the host forgets, its frames are new. */
+static void a_restarted_sender_is_heard(void **state)
+{
+    (void)state;
+    swim_link_decoder d;
+    swim_link_decoder_init(&d);
+    uint8_t b[SWIM_LINK_MAX_FRAME];
+    swim_link_frame got[4];
+    swim_link_frame hello = {SWIM_LINK_HELLO, 0, 0, {0}};
+    swim_link_frame cyc = make(SWIM_LINK_CYCLE, 1, 5, 6);
+    uint8_t nh = swim_link_encode(&hello, b);
+    assert_int_equal(feed(&d, b, nh, got, 4), 1);
+    uint8_t cb[SWIM_LINK_MAX_FRAME];
+    uint8_t nc = swim_link_encode(&cyc, cb);
+    assert_int_equal(feed(&d, cb, nc, got, 4), 1);
+    assert_int_equal(feed(&d, cb, nc, got, 4), 0); /* the same seq: a repeat */
+    for (int boot = 1; boot < 3; boot++) { /* it restarts: HELLO, seq 0 again */
+        assert_int_equal(feed(&d, b, nh, got, 4), 1);
+        assert_int_equal(got[0].type, SWIM_LINK_HELLO);
+        assert_int_equal(feed(&d, cb, nc, got, 4), 0); /* still a repeat to the filter */
+        swim_link_forget(&d);
+        assert_int_equal(feed(&d, cb, nc, got, 4), 1); /* heard, once forgotten */
+    }
+    assert_int_equal(d.accepted, 6);
 }
 
 static void damage_costs_only_the_frame_it_hits(void **state)
@@ -158,6 +233,8 @@ int main(void)
     const struct CMUnitTest tests[] = {
         cmocka_unit_test(frames_round_trip),
         cmocka_unit_test(the_documented_frames_are_these_bytes),
+        cmocka_unit_test(payloads_round_trip),
+        cmocka_unit_test(a_restarted_sender_is_heard),
         cmocka_unit_test(damage_costs_only_the_frame_it_hits),
         cmocka_unit_test(a_noisy_line_never_delivers_a_wrong_frame),
     };

@@ -2,6 +2,7 @@
  * every bad input gets one message naming file:line, section and key. */
 #include "support.h"
 
+#include <math.h>
 #include <stdio.h>
 #include <stdlib.h>
 #include <string.h>
@@ -181,6 +182,14 @@ static const bad_case bad_cases[] = {
     {"[plan]\nstep = out_and_back 0\n", "t.ini:2: [plan] step: 'out_and_back 0': out_and_back takes N"},
     {"[plan]\nstep = forward 2\n[waypoints]\nwp = 0 1\n", "t.ini:2: [plan] step: give [waypoints] or [plan], not both"},
     {"[plan]\ntolerance_deg = 0\n", "t.ini:2: [plan] tolerance_deg: 0 is out of range"},
+    {"[faults]\nlink_cut_at = -1\n", "t.ini:2: [faults] link_cut_at: '-1' is not 'T [DURATION]'"},
+    {"[faults]\nlink_cut_at = 3 0\n", "t.ini:2: [faults] link_cut_at: '3 0' is not 'T [DURATION]'"},
+    {"[faults]\nlink_cut_at = 3 1 2\n", "t.ini:2: [faults] link_cut_at: '3 1 2' is not"},
+    {"[faults]\nlink_burst_at = 3\n", "t.ini:2: [faults] link_burst_at: '3' is not 'T DURATION'"},
+    {"[faults]\nlink_cut = sideways\n", "t.ini:2: [faults] link_cut: 'sideways' is not both, to_board or to_host"},
+    {"[faults]\nservo_stuck_at = nan\n", "t.ini:2: [faults] servo_stuck_at: 'nan' is not a finite decimal number"},
+    {"[faults]\nboard_reset_at = -2\n", "t.ini:2: [faults] board_reset_at: -2 is out of range"},
+    {"[faults]\nmeteor_at = 3\n", "t.ini:2: [faults] meteor_at: unknown key (known: link_cut_at, link_burst_at, link_cut, board_reset_at,"},
 };
 
 static void bad_input_names_file_line_and_key(void **state)
@@ -326,6 +335,20 @@ static void closed_loop_sections(void **state)
     const swim_pid_gains *g = swim_scenario_ctrl_settings(&sc, &swim_ctrl_pid);
     assert_near(g->kd, 0.3, 0);
     assert_near(g->kp, 0.7, 0);
+    /* [faults]: a cut for good or for a while, a burst, a way */
+    const char *faults = "[faults]\nlink_cut_at = 12\nlink_burst_at = 3 0.5\nlink_cut = to_host\n"
+                         "sensor_stuck_at = 40\n";
+    assert_int_equal(load(faults, NULL, 0, &sc, &err), SWIM_OK);
+    assert_near(sc.faults.link_cut_at, 12, 0);
+    assert_true(isinf(sc.faults.link_cut_for));
+    assert_near(sc.faults.link_burst_for, 0.5, 0);
+    assert_int_equal(sc.faults.link_cut, SWIM_CUT_TO_HOST);
+    assert_near(sc.faults.sensor_stuck_at, 40, 0);
+    assert_true(sc.faults.servo_stuck_at < 0); /* never */
+    const char *cut2[] = {"faults.link_cut_at=12 2.5"};
+    assert_int_equal(load(faults, cut2, 1, &sc, &err), SWIM_OK);
+    assert_near(sc.faults.link_cut_for, 2.5, 0);
+    assert_true(swim_faults_during(13, 12, 2.5) && !swim_faults_during(14.5, 12, 2.5));
     /* firmware: the board decides, no controller of the host's */
     const char *fw[] = {"controller.kind=firmware"};
     assert_int_equal(load(text, fw, 1, &sc, &err), SWIM_OK);

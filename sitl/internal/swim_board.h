@@ -1,0 +1,118 @@
+/* The board plant's state and what its files share: the plant and its
+ * run (swim_sitl.c), the host's end of the link (swim_board_link.c), the
+ * board's pins and the faults done to them (swim_board_pins.c). */
+#ifndef SWIM_BOARD_H
+#define SWIM_BOARD_H
+
+#include "swim_avr.h"
+#include "swim_link.h"
+#include "swim_rng.h"
+#include "swim_servo_model.h"
+#include "swim_sitl.h"
+
+#define SWIM_AVR_HZ 16000000.0
+#define SWIM_BOARD_WARNINGS 6
+
+typedef struct {
+    swim_sitl_config cfg;
+    avr_t *avr;
+    elf_firmware_t fw;
+    avr_logger_p logger;            /* simavr's, put back when the board is freed */
+    swim_sim sim;
+    int sim_ready;
+    swim_status st;                 /* the model's, or SWIM_ERR_IO for a fault */
+    swim_servo_model servo;
+    /* the pins */
+    avr_irq_t *adc0, *uart_in;
+    double last_pulse;              /* s: the last pulse the servo took */
+    long ticks, pulses;
+    double centre_us, us_per_pi, min_us, max_us; /* the calibration in use */
+    double sensor_error;            /* rad: bias + this cycle's noise */
+    int sensor_stuck, reset_done;
+    uint32_t adc_mv, stuck_mv;      /* the last reading, and the one it is stuck at */
+    double centred_since;           /* s: the pulses have been centred since (< 0: not) */
+    double cmd_low, cmd_high;       /* the phi the pulses commanded over the cycle */
+    double true_low, true_high;     /* the robot's theta over the cycle */
+    double theta0;                  /* and at its start */
+    double seen_range, command_range, busiest; /* of the cycle that ended, for the watch */
+    unsigned long busy, max_tick_cycles, cycle_busiest;
+    /* the link */
+    swim_rng damage;
+    swim_link_decoder rx;
+    uint8_t seq;                    /* the host's next */
+    int have_board_seq;
+    uint8_t board_seq;              /* the board's last accepted, for its gaps */
+    double last_byte, last_new, last_ask;
+    long frames_sent, frames_received, frames_lost, cycles_lost, rejected_seen;
+    swim_link_hello hello;
+    int hellos, restarts;
+    swim_link_cycle report;         /* the board's last CYCLE */
+    int have_report, fresh;         /* fresh: not yet matched to a cycle */
+    long board_accepted, board_rejected, board_repeats, board_overruns; /* before its last boot */
+    /* the run */
+    const swim_plant_guide *guide;
+    int streaming, stopping, stop_acked;
+    double streaming_at;
+    double stop_acked_at, servo_centred_at;
+    long k, polls;
+    /* the board's cycles, as its pulses show them: a cycle begins where
+     * the phi they command turns positive after its negative lobe */
+    int last_sign;                  /* of the last phi commanded off centre */
+    double lobe_t0, lobe_len[2];    /* s: the lobe's start; the last two lobes' lengths */
+    double cycle_t0, cycle_q0;      /* the cycle's start and theta's integral there (t0 < 0:
+                                     * no cycle running) */
+    long pulse_cycles;              /* cycles ended, as the pulses show, since the board booted */
+    int boundary;                   /* a cycle has ended: its truth is in cycle */
+    double boundary_at;
+    swim_plant_cycle cycle;
+    swim_board_watch watch;
+    double ref_sent, cycle_ref, ref_time;
+    double err_sq;                  /* of the board's cycle means against the true ones */
+    long err_n;
+    double wall0, wall;
+    swim_stop_reason reason;        /* of the fault that ended the run */
+    char failure[400];
+    char warning[SWIM_BOARD_WARNINGS][300];
+    int n_warnings;
+} swim_board;
+
+double swim_board_now(const swim_board *b);
+/* The model swum to t under the servo. */
+void swim_board_advance_plant(swim_board *b, double t);
+/* A fault that ends the run: its reason and line. */
+void swim_board_fail(swim_board *b, swim_stop_reason reason, const char *fmt, ...)
+    __attribute__((format(printf, 3, 4)));
+/* A warning: kept for the report and told as an event. */
+void swim_board_warn(swim_board *b, const char *fmt, ...) __attribute__((format(printf, 2, 3)));
+void swim_board_event(swim_board *b, swim_plant_event_kind kind, double value, double value2);
+
+/* ---- the link (swim_board_link.c) ---------------------------------------- */
+
+void swim_board_send(swim_board *b, uint8_t type, const uint8_t *payload, uint8_t len);
+void swim_board_send_reference(swim_board *b, double ref);
+/* The reference from where the robot is now (the guide's), or the last. */
+void swim_board_refresh_reference(swim_board *b);
+/* A byte the board sent, through the link's faults. */
+void swim_board_uart_byte(struct avr_irq_t *irq, uint32_t value, void *param);
+/* The frames waiting in the ring. */
+void swim_board_take_frames(swim_board *b);
+/* The board's report of the cycle that ended (the pulses' cycle count),
+ * and what the host saw of it, into b->cycle; a report lost: the cycle
+ * stands as the pulses and the truth show it. */
+void swim_board_match_report(swim_board *b);
+/* A byte damaged as the link and its faults damage it, or -1: lost. */
+int swim_board_through_link(swim_board *b, uint8_t byte, int to_board);
+/* The link's health into r, and its warning when it lost more than 5 %. */
+void swim_board_link_report(const swim_board *b, swim_report *r);
+void swim_board_link_verdict(swim_board *b);
+
+/* ---- the pins and the faults (swim_board_pins.c) ------------------------- */
+
+void swim_board_on_oc1a(struct avr_irq_t *irq, uint32_t value, void *param);
+/* A cycle ended at t: its truth into b->cycle. */
+void swim_board_end_cycle(swim_board *b, double t);
+void swim_board_on_adc(struct avr_irq_t *irq, uint32_t value, void *param);
+/* The faults due by now. */
+void swim_board_faults(swim_board *b, double t);
+
+#endif

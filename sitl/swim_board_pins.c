@@ -1,0 +1,161 @@
+/* The board's pins: Timer1's pulses (to the servo model, checked against
+ * the calibration), the ADC (the heading the sensor gives), and the
+ * faults done to them at their times. */
+#include <math.h>
+
+#include "swim_board.h"
+#include "swim_geom.h"
+
+#define TIMER1_PRESCALE 8.0
+#define OCR1AL_ADDR 0x88    /* the ATmega328P's OCR1A, low byte then high */
+
+void swim_board_end_cycle(swim_board *b, double t)
+{
+    swim_board_advance_plant(b, t);
+    double st[SWIM_S_COUNT];
+    swim_sim_state_si(&b->sim, st);
+    double q = swim_sim_theta_integral(&b->sim);
+    double mean = t > b->cycle_t0 ? (q - b->cycle_q0) / (t - b->cycle_t0) : st[SWIM_S_THETA];
+    /* rocking is theta's range less its net change (a turn, or the slow
+     * spin of a body whose servo stopped, is no rocking) */
+    b->seen_range = fmax(0, b->true_high - b->true_low - fabs(st[SWIM_S_THETA] - b->theta0));
+    b->command_range = b->cmd_high >= b->cmd_low ? b->cmd_high - b->cmd_low : NAN;
+    double budget = b->servo.period * SWIM_AVR_HZ;
+    b->busiest = budget > 0 ? b->cycle_busiest / budget : 0;
+    b->cycle = (swim_plant_cycle){1, t, st[SWIM_S_X], st[SWIM_S_Y], NAN, mean, b->cycle_ref,
+                                  M_PI / b->lobe_len[0], M_PI / b->lobe_len[1], "lost"};
+    b->boundary = 1;
+    b->boundary_at = t;
+    b->pulse_cycles++;
+    b->cycle_ref = b->ref_sent; /* the next was decided on the reference the board had */
+    b->cycle_t0 = t;
+    b->cycle_q0 = q;
+    b->true_low = b->true_high = b->theta0 = st[SWIM_S_THETA];
+    b->cmd_low = INFINITY;
+    b->cmd_high = -INFINITY;
+    b->cycle_busiest = 0;
+}
+
+/* The lobes of the phi commanded: a positive one after a negative one
+ * begins a cycle (and ends the one before); one after a centred stretch
+ * begins one from rest. */
+static void follow_lobes(swim_board *b, double t, double phi)
+{
+    int sign = phi > 0 ? 1 : phi < 0 ? -1 : 0;
+    if (sign == 0) {
+        if (b->centred_since >= 0 && t - b->centred_since > 0.05)
+            b->last_sign = 0; /* idle: a cycle running is abandoned */
+        return;
+    }
+    if (sign > 0 && b->last_sign <= 0) {
+        if (b->last_sign < 0) {
+            b->lobe_len[1] = t - b->lobe_t0;
+            if (b->cycle_t0 >= 0)
+                swim_board_end_cycle(b, t);
+        }
+        if (b->last_sign == 0 || b->cycle_t0 < 0) { /* from rest */
+            swim_board_advance_plant(b, t);
+            b->cycle_t0 = t;
+            b->cycle_q0 = swim_sim_theta_integral(&b->sim);
+        }
+        b->lobe_t0 = t;
+    } else if (sign < 0 && b->last_sign > 0) {
+        b->lobe_len[0] = t - b->lobe_t0;
+        b->lobe_t0 = t;
+    }
+    b->last_sign = sign;
+}
+
+/* The pulse of this period: its command to the servo, in range or a fault. */
+static void take_pulse(swim_board *b, double t, double us)
+{
+    if (!(us >= b->min_us - 0.5 && us <= b->max_us + 0.5)) {
+        swim_board_fail(b, SWIM_STOP_SERVO_OUT_OF_RANGE, "a servo pulse of %.0f us at t = %.2f "
+                        "s, outside the servo's calibrated %.0f..%.0f us", us, t, b->min_us,
+                        b->max_us);
+        return;
+    }
+    double phi = (us - b->centre_us) / b->us_per_pi * M_PI;
+    double limit = b->cfg.model.amplitude + b->cfg.phi_margin;
+    if (fabs(phi) > limit) { /* a range the board declares is no licence */
+        swim_board_fail(b, SWIM_STOP_SERVO_OUT_OF_RANGE, "a servo pulse of %.0f us at t = %.2f "
+                        "s commands phi = %.1f deg, beyond the gait's %.1f deg and %.0f more",
+                        us, t, phi * 180 / M_PI, b->cfg.model.amplitude * 180 / M_PI,
+                        b->cfg.phi_margin * 180 / M_PI);
+        return;
+    }
+    swim_servo_model_pulse(&b->servo, t, us * 1e-6, phi);
+    b->last_pulse = t;
+    b->pulses++;
+    b->cmd_low = fmin(b->cmd_low, phi);
+    b->cmd_high = fmax(b->cmd_high, phi);
+    int centred = fabs(us - b->centre_us) < 1;
+    if (!centred)
+        b->centred_since = -1;
+    else if (b->centred_since < 0)
+        b->centred_since = t;
+    follow_lobes(b, t, centred ? 0 : phi);
+    swim_board_event(b, SWIM_EVENT_PULSE, us, phi);
+}
+
+/* OC1A rises at each period's start: the pulse of this period has the
+ * width OCR1A holds now, and ends that many timer counts later. */
+void swim_board_on_oc1a(struct avr_irq_t *irq, uint32_t value, void *param)
+{
+    (void)irq;
+    swim_board *b = param;
+    if (!(value & 1))
+        return;
+    double t = swim_board_now(b);
+    swim_board_advance_plant(b, t);
+    /* OCR1A as the timer takes it at the bottom, from the register itself */
+    unsigned ocr = b->avr->data[OCR1AL_ADDR] | (unsigned)b->avr->data[OCR1AL_ADDR + 1] << 8;
+    swim_servo_model_period(&b->servo, t);
+    take_pulse(b, t, ocr * TIMER1_PRESCALE / SWIM_AVR_HZ * 1e6);
+    b->ticks++;
+    if (b->busy > b->max_tick_cycles)
+        b->max_tick_cycles = b->busy;
+    if (b->busy > b->cycle_busiest)
+        b->cycle_busiest = b->busy;
+    b->busy = 0;
+    if (b->streaming && !b->stopping &&
+        t - b->ref_time >= b->cfg.reference_interval - 1e-6)
+        swim_board_refresh_reference(b);
+}
+
+/* The firmware starts a conversion: A0 reads the heading now (or what a
+ * stuck sensor read). */
+void swim_board_on_adc(struct avr_irq_t *irq, uint32_t value, void *param)
+{
+    (void)irq;
+    (void)value;
+    swim_board *b = param;
+    swim_board_advance_plant(b, swim_board_now(b));
+    double st[SWIM_S_COUNT];
+    swim_sim_state_si(&b->sim, st);
+    b->true_low = fmin(b->true_low, st[SWIM_S_THETA]);
+    b->true_high = fmax(b->true_high, st[SWIM_S_THETA]);
+    double seen = st[SWIM_S_THETA] + b->sensor_error;
+    /* the code a real ATmega328P converts, floor(1024 Vin / Vref), given
+     * to simavr (which scales by 1023) as the middle of that code's step */
+    double code = floor(512 + swim_wrap_angle(seen) / M_PI * 512);
+    code = fmin(fmax(code, 0), 1023);
+    b->adc_mv = (uint32_t)lround((code + 0.5) * 5000.0 / 1023.0);
+    avr_raise_irq(b->adc0, b->sensor_stuck ? b->stuck_mv : b->adc_mv);
+}
+
+void swim_board_faults(swim_board *b, double t)
+{
+    const swim_faults *f = &b->cfg.faults;
+    if (f->board_reset_at >= 0 && t >= f->board_reset_at && !b->reset_done) {
+        b->reset_done = 1;
+        avr_reset(b->avr); /* the reset pin: the program starts again, its RAM lost */
+        avr_regbit_set(b->avr, b->avr->reset_flags.extrf);
+    }
+    if (f->servo_stuck_at >= 0 && t >= f->servo_stuck_at)
+        b->servo.stuck = 1;
+    if (f->sensor_stuck_at >= 0 && t >= f->sensor_stuck_at && !b->sensor_stuck) {
+        b->sensor_stuck = 1;
+        b->stuck_mv = b->adc_mv;
+    }
+}

@@ -1,0 +1,67 @@
+/* [faults]: failure injection's settings. */
+#include "swim_faults.h"
+
+#include <math.h>
+#include <stdio.h>
+
+void swim_faults_default(swim_faults *f)
+{
+    f->link_cut_at = f->board_reset_at = f->servo_stuck_at = f->sensor_stuck_at = -1;
+    f->link_burst_at = -1;
+    f->link_cut_for = INFINITY;
+    f->link_burst_for = 0;
+    f->link_cut = SWIM_CUT_BOTH;
+}
+
+static const struct {
+    const char *name;
+} cut_names[] = {{"both"}, {"to_board"}, {"to_host"}};
+const swim_names swim_cuts = SWIM_NAMES(cut_names);
+
+#define F(f) offsetof(swim_faults, f)
+static const swim_key fault_keys[] = {
+    SWIM_KEY_E("link_cut", F(link_cut), &swim_cuts, "which way link_cut_at cuts the link"),
+    SWIM_KEY_R("board_reset_at", F(board_reset_at), 1.0, 0, 1e6, 0,
+               "s: the board's reset pin is pulled"),
+    SWIM_KEY_R("servo_stuck_at", F(servo_stuck_at), 1.0, 0, 1e6, 0,
+               "s: the servo stops where it is"),
+    SWIM_KEY_R("sensor_stuck_at", F(sensor_stuck_at), 1.0, 0, 1e6, 0,
+               "s: the heading sensor reads what it read then"),
+};
+const swim_key_table swim_faults_keys = SWIM_KEY_TABLE(fault_keys);
+
+swim_status swim_faults_validate(const swim_faults *f, const char **bad_key, char *why,
+                                 size_t size)
+{
+    const struct {
+        const char *key;
+        double at, span;
+    } windows[] = {{"link_cut_at", f->link_cut_at, f->link_cut_for},
+                   {"link_burst_at", f->link_burst_at, f->link_burst_for},
+                   {"board_reset_at", f->board_reset_at, 1},
+                   {"servo_stuck_at", f->servo_stuck_at, 1},
+                   {"sensor_stuck_at", f->sensor_stuck_at, 1}};
+    for (size_t i = 0; i < sizeof windows / sizeof windows[0]; i++)
+        if (windows[i].at >= 0 && !(windows[i].at <= 1e6 && windows[i].span > 0)) {
+            *bad_key = windows[i].key;
+            snprintf(why, size, "needs a time in 0..1e6 s and a duration > 0");
+            return SWIM_ERR_INVALID;
+        }
+    if (swim_key_get_name(&fault_keys[0], f) == NULL) {
+        *bad_key = "link_cut";
+        snprintf(why, size, "is not both, to_board or to_host");
+        return SWIM_ERR_INVALID;
+    }
+    return SWIM_OK;
+}
+
+int swim_faults_any(const swim_faults *f)
+{
+    return f->link_cut_at >= 0 || f->link_burst_at >= 0 || f->board_reset_at >= 0 ||
+           f->servo_stuck_at >= 0 || f->sensor_stuck_at >= 0;
+}
+
+int swim_faults_during(double t, double at, double span)
+{
+    return at >= 0 && t >= at && t < at + span;
+}
