@@ -1,14 +1,13 @@
-/* The host's end of the board's link: frames sent and received through
- * the link's damage and faults, the board's HELLO (identity, calibration,
- * restarts), its cycles (lost ones counted), the STOP's acknowledgement,
- * and the link's health. */
+/* The board's link: the host's end of it (ctrl/swim_host_link.c) on the
+ * board's UART, through the link's damage and faults; the board's side of
+ * what the host hears (calibration, restarts, cycles matched with the
+ * pulses, the watch). */
 #include <math.h>
 #include <stdio.h>
 #include <string.h>
 
 #include "swim_board.h"
 #include "swim_geom.h"
-#include "swim_identity.h"
 #include "swim_table_data.h"
 
 int swim_board_through_link(swim_board *b, uint8_t byte, int to_board)
@@ -25,26 +24,19 @@ int swim_board_through_link(swim_board *b, uint8_t byte, int to_board)
     return byte;
 }
 
-void swim_board_send(swim_board *b, uint8_t type, const uint8_t *payload, uint8_t len)
+static void to_board(void *user, const uint8_t *bytes, size_t n)
 {
-    swim_link_frame f = {type, b->seq++, len, {0}};
-    if (len)
-        memcpy(f.payload, payload, len);
-    uint8_t bytes[SWIM_LINK_MAX_FRAME];
-    uint8_t n = swim_link_encode(&f, bytes);
-    for (uint8_t i = 0; i < n; i++) {
+    swim_board *b = user;
+    for (size_t i = 0; i < n; i++) {
         int byte = swim_board_through_link(b, bytes[i], 1);
         if (byte >= 0)
             avr_raise_irq(b->uart_in, (uint32_t)byte);
     }
-    b->frames_sent++;
 }
 
 void swim_board_send_reference(swim_board *b, double ref)
 {
-    uint8_t p[2];
-    swim_link_put16(p, (uint16_t)swim_table_angle_q15(ref));
-    swim_board_send(b, SWIM_LINK_REF, p, 2);
+    swim_host_link_send_reference(&b->link, ref);
     b->ref_sent = ref;
     b->ref_time = swim_board_now(b);
 }
@@ -60,68 +52,27 @@ void swim_board_refresh_reference(swim_board *b)
         swim_board_send_reference(b, b->ref_sent);
 }
 
-static const char *cause_name(uint8_t cause)
+/* Every HELLO: the servo calibration the pulses are read with. */
+static void on_hello(void *user, const swim_link_hello *h)
 {
-    return cause & SWIM_LINK_RESET_WATCHDOG   ? "the watchdog"
-           : cause & SWIM_LINK_RESET_BROWNOUT ? "a brown-out"
-           : cause & SWIM_LINK_RESET_EXTERNAL ? "its reset pin"
-           : cause & SWIM_LINK_RESET_POWER    ? "power-on"
-                                              : "an unknown cause";
+    swim_board *b = user;
+    b->centre_us = h->centre_us;
+    b->us_per_pi = h->us_per_pi;
+    b->min_us = h->min_us;
+    b->max_us = h->max_us;
 }
 
-/* Its identity against the one asked for, in the parts asked. */
-static void check_identity(swim_board *b, uint64_t said)
+/* A restart: the board counts its cycles from 0 again, and the cycle it
+ * was swimming is lost; the course goes to it again. */
+static void on_restart(void *user)
 {
-    const swim_sitl_config *c = &b->cfg;
-    int robot = swim_identity_robot_part(said) == swim_identity_robot_part(c->identity);
-    int table = swim_identity_table_part(said) == swim_identity_table_part(c->identity);
-    if ((c->check_robot && !robot) || (c->check_table && !table)) {
-        char was[64], want[64];
-        swim_identity_text(said, was, sizeof was);
-        swim_identity_text(c->identity, want, sizeof want);
-        swim_board_fail(b, SWIM_STOP_FAILED, "the board says it was made for %s; the "
-                        "scenario's is %s", was, want);
-    }
-}
-
-/* A HELLO: the board's calibration and identity; after the first, unasked,
- * a restart: the run goes on with the repeat filter and the reference new. */
-static void on_hello(swim_board *b, const swim_link_frame *f)
-{
-    swim_link_hello h;
-    if (!swim_link_unpack_hello(f, &h))
-        return;
-    if (h.version != SWIM_LINK_VERSION) {
-        swim_board_fail(b, SWIM_STOP_FAILED, "the board speaks link v%u, the host v%u",
-                        h.version, SWIM_LINK_VERSION);
-        return;
-    }
-    check_identity(b, swim_identity_from_bytes(h.identity));
-    b->centre_us = h.centre_us;
-    b->us_per_pi = h.us_per_pi;
-    b->min_us = h.min_us;
-    b->max_us = h.max_us;
-    b->hello = h;
-    if (b->hellos++ && !(h.flags & SWIM_LINK_HELLO_ANSWER)) {
-        b->restarts++;
-        swim_board_warn(b, "the board restarted at t = %.2f s (%s); the run goes on",
-                        swim_board_now(b), cause_name(h.reset_cause));
-        if (b->have_report) { /* its counts begin again */
-            b->board_accepted += b->report.accepted;
-            b->board_rejected += b->report.rejected;
-            b->board_repeats += b->report.repeats;
-            b->board_overruns += b->report.overruns;
-            b->have_report = 0;
-        }
-        swim_link_forget(&b->rx);
-        b->have_board_seq = 0;
-        b->pulse_cycles = 0; /* its count of cycles begins again, its cycle is lost */
-        b->cycle_t0 = -1;
-        b->last_sign = 0;
-        b->fresh = 0;
-        if (b->streaming)
-            swim_board_send_reference(b, b->ref_sent);
-    }
+    swim_board *b = user;
+    b->pulse_cycles = 0;
+    b->cycle_t0 = -1;
+    b->last_sign = 0;
+    b->fresh = 0;
+    if (b->streaming)
+        swim_board_send_reference(b, b->ref_sent);
 }
 
 /* The watch on a cycle the board reported, against what the host saw. */
@@ -156,18 +107,18 @@ void swim_board_match_report(swim_board *b)
         }
         watch_cycle(b, r);
     } else {
-        b->cycles_lost++;
-        swim_board_event(b, SWIM_EVENT_FRAME_LOST, 0, 0);
+        swim_host_link_cycle_lost(&b->link);
     }
     swim_board_event(b, SWIM_EVENT_LOAD, b->busiest, 0);
 }
 
 /* A CYCLE: kept to be matched with the cycle the pulses show; a board
  * that reports cycles its pulses do not show does not swim what it says. */
-static void on_cycle(swim_board *b, const swim_link_cycle *c)
+static void on_cycle(void *user, const swim_link_cycle *c)
 {
+    swim_board *b = user;
     b->report = *c;
-    b->have_report = b->fresh = 1;
+    b->fresh = 1;
     if ((uint16_t)(c->cycle - (uint16_t)b->pulse_cycles) > 2 &&
         (uint16_t)(c->cycle - (uint16_t)b->pulse_cycles) < 1000)
         swim_board_fail(b, SWIM_STOP_SERVO_MISMATCH, "the board reports its cycle %u where its "
@@ -175,38 +126,36 @@ static void on_cycle(swim_board *b, const swim_link_cycle *c)
                         "%.2f s)", (unsigned)c->cycle, b->pulse_cycles, swim_board_now(b));
 }
 
-/* The board's seq, for the frames to the host it lost on the way. */
-static void count_lost(swim_board *b, uint8_t seq)
+static void on_fail(void *user, swim_stop_reason reason, const char *text)
 {
-    if (b->have_board_seq) {
-        unsigned gap = (uint8_t)(seq - b->board_seq - 1);
-        b->frames_lost += gap < 128 ? gap : 0;
-        for (unsigned i = 0; i < gap && i < 128; i++)
-            swim_board_event(b, SWIM_EVENT_FRAME_LOST, 0, 0);
-    }
-    b->have_board_seq = 1;
-    b->board_seq = seq;
+    swim_board_fail(user, reason, "%s", text);
 }
 
-void swim_board_take_frames(swim_board *b)
+static void on_warn(void *user, const char *text)
 {
-    swim_link_frame f;
-    while (swim_link_pop(&b->rx, &f)) {
-        b->last_new = swim_board_now(b);
-        b->frames_received++;
-        if (f.type == SWIM_LINK_HELLO) /* a restart begins its seq again */
-            on_hello(b, &f);
-        count_lost(b, f.seq);
-        swim_link_cycle c;
-        if (f.type == SWIM_LINK_CYCLE && swim_link_unpack_cycle(&f, &c))
-            on_cycle(b, &c);
-        else if (f.type == SWIM_LINK_ACK && f.len >= 2 && f.payload[0] == SWIM_LINK_STOP) {
-            b->stop_acked = 1;
-            b->stop_acked_at = swim_board_now(b);
-        }
-    }
-    for (; b->rejected_seen < b->rx.rejected; b->rejected_seen++)
-        swim_board_event(b, SWIM_EVENT_FRAME_REJECTED, 0, 0);
+    swim_board_warn(user, "%s", text);
+}
+
+static void on_event(void *user, swim_plant_event_kind kind)
+{
+    swim_board_event(user, kind, 0, 0);
+}
+
+void swim_board_link_init(swim_board *b)
+{
+    const swim_sitl_config *c = &b->cfg;
+    swim_host_link_settings s;
+    swim_host_link_settings_default(&s);
+    s.identity = c->identity;
+    s.check_robot = c->check_robot;
+    s.check_table = c->check_table;
+    s.hello_wait = c->hello_wait;
+    s.link_silence = c->link_silence;
+    s.frame_silence = c->frame_silence;
+    s.ask_after = c->ask_after;
+    swim_host_link_hooks h = {to_board, on_hello, on_restart, on_cycle,
+                              on_fail,  on_warn,  on_event,   b};
+    swim_host_link_init(&b->link, &s, &h, 0);
 }
 
 void swim_board_uart_byte(struct avr_irq_t *irq, uint32_t value, void *param)
@@ -214,73 +163,6 @@ void swim_board_uart_byte(struct avr_irq_t *irq, uint32_t value, void *param)
     (void)irq;
     swim_board *b = param;
     int byte = swim_board_through_link(b, (uint8_t)value, 0);
-    if (byte < 0)
-        return;
-    b->last_byte = swim_board_now(b);
-    swim_link_push(&b->rx, (uint8_t)byte);
-    swim_board_take_frames(b);
-}
-
-/* ---- the link's health ----------------------------------------------------- */
-
-typedef struct {
-    double to_host, to_board;       /* shares lost */
-} health;
-
-static health link_health(const swim_board *b)
-{
-    health h = {0, 0};
-    /* a frame damaged on the way is a gap in the board's seq, as a lost one */
-    long seen = b->frames_received + b->frames_lost;
-    if (seen > 0)
-        h.to_host = (double)b->frames_lost / (double)seen;
-    long accepted = b->board_accepted + (b->have_report ? b->report.accepted : 0);
-    if ((b->have_report || b->board_accepted) && b->frames_sent > 0)
-        h.to_board = fmax(0, 1 - (double)accepted / (double)b->frames_sent);
-    return h;
-}
-
-void swim_board_link_report(const swim_board *b, swim_report *r)
-{
-    health h = link_health(b);
-    swim_report_number(r, "frames_sent", (double)b->frames_sent);
-    swim_report_number(r, "frames_received", (double)b->frames_received);
-    swim_report_number(r, "frames_rejected", (double)b->rx.rejected);
-    long rejected = b->board_rejected + (b->have_report ? b->report.rejected : 0);
-    swim_report_number(r, "board_frames_rejected", (double)rejected);
-    swim_report_begin(r, "link_health");
-    swim_report_begin(r, "to_host");
-    swim_report_number(r, "received", (double)b->frames_received);
-    swim_report_number(r, "rejected", (double)b->rx.rejected);
-    swim_report_number(r, "repeats", (double)b->rx.repeats);
-    swim_report_number(r, "lost", (double)b->frames_lost);
-    swim_report_number(r, "cycles_lost", (double)b->cycles_lost);
-    swim_report_number(r, "loss", h.to_host);
-    swim_report_end(r);
-    swim_report_begin(r, "to_board");
-    swim_report_number(r, "sent", (double)b->frames_sent);
-    int now = b->have_report;
-    swim_report_number(r, "accepted", (double)(b->board_accepted + (now ? b->report.accepted : 0)));
-    swim_report_number(r, "rejected", (double)rejected);
-    swim_report_number(r, "repeats", (double)(b->board_repeats + (now ? b->report.repeats : 0)));
-    swim_report_number(r, "overruns", (double)(b->board_overruns + (now ? b->report.overruns : 0)));
-    swim_report_number(r, "late_gaits", now ? b->report.late : 0);
-    swim_report_number(r, "loss", h.to_board);
-    swim_report_end(r);
-    swim_report_end(r);
-}
-
-void swim_board_link_verdict(swim_board *b)
-{
-    health h = link_health(b);
-    long found = b->frames_received + (long)b->rx.rejected;
-    double rejected = found ? (double)b->rx.rejected / (double)found : 0;
-    if (h.to_host > 0.05 || h.to_board > 0.05)
-        swim_board_warn(b, "the link lost %.0f %% of the frames to the host and %.0f %% of those "
-                        "to the board (link_health in summary.json): check its cable or radio",
-                        100 * h.to_host, 100 * h.to_board);
-    if (rejected > 0.05)
-        swim_board_warn(b, "the host rejected %u of the frames it found (%.0f %%): the board "
-                        "sends what is not a frame, or the line is noisy (link_health in "
-                        "summary.json)", (unsigned)b->rx.rejected, 100 * rejected);
+    if (byte >= 0)
+        swim_host_link_receive(&b->link, swim_board_now(b), (uint8_t)byte);
 }

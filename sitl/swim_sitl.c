@@ -155,36 +155,22 @@ static swim_status board_start(void *state, swim_pose start)
     return st == SWIM_OK ? load_board(b) : st;
 }
 
-/* A board that stops pulsing, or a link that stops carrying, ends the
- * run, not a hang; a board that has not said HELLO, or has been quiet, is
- * asked for one. */
+/* A board that stops pulsing, or swims no cycle, or a link that stops
+ * carrying, ends the run, not a hang; a board that has not said HELLO, or
+ * has been quiet, is asked for one. */
 static void watch_link(swim_board *b, double t)
 {
     const swim_sitl_config *c = &b->cfg;
-    if (t - b->last_pulse > c->silence) {
+    double since = fmax(b->boundary_at, b->streaming_at);
+    if (t - b->last_pulse > c->silence)
         swim_board_fail(b, SWIM_STOP_FAILED, "the board has stopped: no servo pulse for %.3g s "
                         "at t = %.2f s", t - b->last_pulse, t);
-    } else if (!b->hellos && t > c->hello_wait) {
-        swim_board_fail(b, SWIM_STOP_LINK_LOST, "the board said no HELLO in %.3g s (a program "
-                        "that does not speak link v2?)", c->hello_wait);
-    } else if (t - b->last_byte > c->link_silence) {
-        swim_board_fail(b, SWIM_STOP_LINK_LOST, "no byte from the board for %.3g s at t = %.2f s "
-                        "(the link is cut, or the board lost the host and stopped)",
-                        t - b->last_byte, t);
-    } else if (t - fmax(b->boundary_at, b->streaming_at) > c->frame_silence) {
+    else if (b->link.hellos && t - b->link.last_byte <= c->link_silence &&
+             t - since > c->frame_silence)
         swim_board_fail(b, SWIM_STOP_FAILED, "the board swims no cycle: its pulses have shown "
-                        "none for %.3g s at t = %.2f s", t - fmax(b->boundary_at, b->streaming_at),
-                        t);
-    } else if (t - b->last_new > c->frame_silence) {
-        swim_board_fail(b, SWIM_STOP_LINK_LOST, "no new frame from the board for %.3g s at t = "
-                        "%.2f s: %ld rejected, %u repeats%s", t - b->last_new, t,
-                        b->rejected_seen, (unsigned)b->rx.repeats,
-                        b->rx.repeats ? " (it sends the same seq again and again)" : "");
-    } else if (!b->stopping && (!b->hellos || t - b->last_new > c->ask_after) &&
-               t - b->last_ask > c->ask_after) {
-        b->last_ask = t;
-        swim_board_send(b, SWIM_LINK_HELLO, NULL, 0);
-    }
+                        "none for %.3g s at t = %.2f s", t - since, t);
+    else
+        swim_host_link_watch(&b->link, t, !b->stopping);
 }
 
 typedef enum { UNTIL_PULSE, UNTIL_CYCLE, UNTIL_REPORT, UNTIL_ACK, UNTIL_CENTRED } run_until;
@@ -200,7 +186,7 @@ static swim_status run_board(swim_board *b, run_until until, double t_end)
         int reported = b->fresh && b->report.cycle == (uint16_t)b->pulse_cycles;
         if ((until == UNTIL_PULSE && b->pulses) || (until == UNTIL_CYCLE && b->boundary) ||
             (until == UNTIL_REPORT && (reported || late)) ||
-            (until == UNTIL_ACK && (b->stop_acked || late)) ||
+            (until == UNTIL_ACK && (b->link.stop_acked || late)) ||
             (until == UNTIL_CENTRED && (b->centred_since >= 0 || late)))
             return SWIM_OK;
         int running = b->avr->state == cpu_Running;
@@ -268,14 +254,14 @@ static void board_stop(void *state)
         return;
     b->stopping = 1;
     double t0 = swim_board_now(b), t_end = t0 + b->cfg.stop_wait;
-    while (!b->stop_acked && b->st == SWIM_OK && swim_board_now(b) < t_end) {
-        swim_board_send(b, SWIM_LINK_STOP, NULL, 0);
+    while (!b->link.stop_acked && b->st == SWIM_OK && swim_board_now(b) < t_end) {
+        swim_host_link_send(&b->link, SWIM_LINK_STOP, NULL, 0);
         run_board(b, UNTIL_ACK, fmin(swim_board_now(b) + 0.1, t_end));
     }
-    if (b->stop_acked && b->st == SWIM_OK) /* and the pulse that centres the servo */
+    if (b->link.stop_acked && b->st == SWIM_OK) /* and the pulse that centres the servo */
         run_board(b, UNTIL_CENTRED, swim_board_now(b) + 0.1);
     b->servo_centred_at = b->centred_since;
-    swim_board_link_verdict(b);
+    swim_host_link_verdict(&b->link);
 }
 
 static void board_report(const void *state, swim_report *r)
@@ -290,11 +276,11 @@ static void board_report(const void *state, swim_report *r)
     swim_report_number(r, "firmware_max_tick_load", budget > 0 ? b->max_tick_cycles / budget : 0);
     double rms = b->err_n ? sqrt(b->err_sq / (double)b->err_n) : 0;
     swim_report_number(r, "firmware_mean_error_rms_deg", rms * 180 / M_PI);
-    swim_board_link_report(b, r);
-    swim_report_number(r, "board_restarts", b->restarts);
-    swim_report_number(r, "stop_acknowledged", b->stop_acked);
-    if (b->stop_acked)
-        swim_report_number(r, "stop_acknowledged_s", b->stop_acked_at);
+    swim_host_link_report(&b->link, r);
+    swim_report_number(r, "board_restarts", b->link.restarts);
+    swim_report_number(r, "stop_acknowledged", b->link.stop_acked);
+    if (b->link.stop_acked)
+        swim_report_number(r, "stop_acknowledged_s", b->link.stop_acked_at);
     if (b->servo_centred_at >= 0)
         swim_report_number(r, "servo_centred_s", b->servo_centred_at);
     if (b->n_warnings) {
@@ -355,7 +341,7 @@ swim_status swim_sitl_new(const swim_sitl_config *cfg, swim_plant **out)
     avr_global_logger_set(swim_sitl_quiet);
     swim_servo_model_init(&b->servo, cfg->max_rate, cfg->max_us * 1e-6);
     swim_rng_seed(&b->damage, (uint64_t)cfg->seed ^ 0x6c696e6b64616d61ULL);
-    swim_link_decoder_init(&b->rx);
+    swim_board_link_init(b);
     b->centre_us = cfg->centre_us;
     b->us_per_pi = cfg->us_per_pi;
     b->min_us = cfg->min_us;

@@ -5,6 +5,7 @@
 #define SWIM_BOARD_H
 
 #include "swim_avr.h"
+#include "swim_host_link.h"
 #include "swim_link.h"
 #include "swim_rng.h"
 #include "swim_servo_model.h"
@@ -36,24 +37,16 @@ typedef struct {
     double theta0;                  /* and at its start */
     double seen_range, command_range, busiest; /* of the cycle that ended, for the watch */
     unsigned long busy, max_tick_cycles, cycle_busiest;
-    /* the link */
+    /* the link: the host's end of it, and what the board's bytes go through */
     swim_rng damage;
-    swim_link_decoder rx;
-    uint8_t seq;                    /* the host's next */
-    int have_board_seq;
-    uint8_t board_seq;              /* the board's last accepted, for its gaps */
-    double last_byte, last_new, last_ask;
-    long frames_sent, frames_received, frames_lost, cycles_lost, rejected_seen;
-    swim_link_hello hello;
-    int hellos, restarts;
-    swim_link_cycle report;         /* the board's last CYCLE */
-    int have_report, fresh;         /* fresh: not yet matched to a cycle */
-    long board_accepted, board_rejected, board_repeats, board_overruns; /* before its last boot */
+    swim_host_link link;
+    swim_link_cycle report;         /* the board's last CYCLE, until matched */
+    int fresh;                      /* not yet matched to a cycle */
     /* the run */
     const swim_plant_guide *guide;
-    int streaming, stopping, stop_acked;
+    int streaming, stopping;
     double streaming_at;
-    double stop_acked_at, servo_centred_at;
+    double servo_centred_at;
     long k, polls;
     /* the board's cycles, as its pulses show them: a cycle begins where
      * the phi they command turns positive after its negative lobe */
@@ -88,23 +81,19 @@ void swim_board_event(swim_board *b, swim_plant_event_kind kind, double value, d
 
 /* ---- the link (swim_board_link.c) ---------------------------------------- */
 
-void swim_board_send(swim_board *b, uint8_t type, const uint8_t *payload, uint8_t len);
+/* The host's end, its hooks the board's. */
+void swim_board_link_init(swim_board *b);
 void swim_board_send_reference(swim_board *b, double ref);
 /* The reference from where the robot is now (the guide's), or the last. */
 void swim_board_refresh_reference(swim_board *b);
 /* A byte the board sent, through the link's faults. */
 void swim_board_uart_byte(struct avr_irq_t *irq, uint32_t value, void *param);
-/* The frames waiting in the ring. */
-void swim_board_take_frames(swim_board *b);
 /* The board's report of the cycle that ended (the pulses' cycle count),
  * and what the host saw of it, into b->cycle; a report lost: the cycle
  * stands as the pulses and the truth show it. */
 void swim_board_match_report(swim_board *b);
 /* A byte damaged as the link and its faults damage it, or -1: lost. */
 int swim_board_through_link(swim_board *b, uint8_t byte, int to_board);
-/* The link's health into r, and its warning when it lost more than 5 %. */
-void swim_board_link_report(const swim_board *b, swim_report *r);
-void swim_board_link_verdict(swim_board *b);
 
 /* ---- the pins and the faults (swim_board_pins.c) ------------------------- */
 
