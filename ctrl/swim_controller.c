@@ -149,15 +149,38 @@ static swim_status keep_solve(swim_controller *c, double us)
     return SWIM_OK;
 }
 
-swim_status swim_controller_decide(swim_controller *c, const swim_goal *goal,
-                                   swim_ctrl_decision *out)
+/* The decision of the next cycle (pending NULL) or of the one after the
+ * pending gait, timed. */
+static swim_status timed_decide(swim_controller *c, const swim_goal *goal, const double *pending,
+                                swim_ctrl_decision *out)
 {
     double t0 = now_us();
-    swim_status st = c->type->decide(c->state, goal, out);
+    swim_status st = pending && c->type->decide_after
+                         ? c->type->decide_after(c->state, goal, pending[0], pending[1], out)
+                         : c->type->decide(c->state, goal, out);
     out->solve_us = now_us() - t0;
     if (st == SWIM_OK && c->type->solves)
         st = keep_solve(c, out->solve_us);
     return st;
+}
+
+swim_status swim_controller_decide(swim_controller *c, const swim_goal *goal,
+                                   swim_ctrl_decision *out)
+{
+    return timed_decide(c, goal, NULL, out);
+}
+
+swim_status swim_controller_decide_after(swim_controller *c, const swim_goal *goal,
+                                         double pending1, double pending2,
+                                         swim_ctrl_decision *out)
+{
+    const double pending[2] = {pending1, pending2};
+    return timed_decide(c, goal, pending, out);
+}
+
+int swim_controller_decides_ahead(const swim_controller *c)
+{
+    return c->type->decide_after != NULL;
 }
 
 int swim_controller_estimate(const swim_controller *c, swim_estimate *out)

@@ -14,6 +14,11 @@
  *             (base/swim_goal.h: the reference heading, the leg the
  *             cross-track error is measured from, the waypoint and the
  *             legs ahead)
+ *   decide_after  (optional) the gait of the cycle after the next, the
+ *             next being committed to already: for a live robot, whose
+ *             next cycle has begun when the last one's measurement
+ *             arrives. A kind without it decides from what it last
+ *             observed, a cycle late
  *   estimate  for a kind that estimates the water and the plant: its
  *             estimate now
  *   report    what the kind says of itself in the run's summary (NLopt's
@@ -84,6 +89,8 @@ typedef struct swim_controller_type {
     void (*reset)(void *state, swim_pose start);
     void (*observe)(void *state, const swim_ctrl_measurement *m);
     swim_status (*decide)(void *state, const swim_goal *goal, swim_ctrl_decision *out);
+    swim_status (*decide_after)(void *state, const swim_goal *goal, double pending1,
+                                double pending2, swim_ctrl_decision *out); /* may be NULL */
     int (*estimate)(const void *state, swim_estimate *out);    /* NULL: it does not estimate */
     void (*report)(const void *state, swim_report *r);         /* NULL: nothing to say */
     void (*free)(void *state);
@@ -138,6 +145,13 @@ void swim_controller_observe(swim_controller *c, const swim_ctrl_measurement *m)
 /* The decision, timed (out->solve_us); a kind that solves keeps the times. */
 swim_status swim_controller_decide(swim_controller *c, const swim_goal *goal,
                                    swim_ctrl_decision *out);
+/* The gait of the cycle after a pending one (decide_after; a kind without
+ * it: decide), timed as decide. */
+swim_status swim_controller_decide_after(swim_controller *c, const swim_goal *goal,
+                                         double pending1, double pending2,
+                                         swim_ctrl_decision *out);
+/* The kind decides a cycle ahead of a pending one (it has decide_after). */
+int swim_controller_decides_ahead(const swim_controller *c);
 /* 1 and *out when the kind estimates; else 0. */
 int swim_controller_estimate(const swim_controller *c, swim_estimate *out);
 /* The kind's figures (and, for a kind that solves, solve_us_median and

@@ -64,16 +64,30 @@ static void mpc_observe(void *state, const swim_ctrl_measurement *m)
     swim_mpc_observe(s->mpc, m->heading, m->x, m->y);
 }
 
+/* The MPC's decision as the loop takes it. */
+static swim_status taken(mpc_state *s, swim_status st, const swim_mpc_decision *d,
+                         swim_ctrl_decision *out)
+{
+    out->omega1 = d->omega1;
+    out->omega2 = d->omega2;
+    out->status = d->fallback ? "fallback" : d->rescued ? "rescued" : "ok";
+    s->rescued += d->rescued;
+    return st;
+}
+
 static swim_status mpc_decide(void *state, const swim_goal *goal, swim_ctrl_decision *out)
 {
     mpc_state *s = state;
     swim_mpc_decision d;
-    swim_status st = swim_mpc_decide(s->mpc, goal, &d);
-    out->omega1 = d.omega1;
-    out->omega2 = d.omega2;
-    out->status = d.fallback ? "fallback" : d.rescued ? "rescued" : "ok";
-    s->rescued += d.rescued;
-    return st;
+    return taken(s, swim_mpc_decide(s->mpc, goal, &d), &d, out);
+}
+
+static swim_status mpc_decide_after(void *state, const swim_goal *goal, double pending1,
+                                    double pending2, swim_ctrl_decision *out)
+{
+    mpc_state *s = state;
+    swim_mpc_decision d;
+    return taken(s, swim_mpc_decide_after(s->mpc, goal, pending1, pending2, &d), &d, out);
 }
 
 static int mpc_estimate(const void *state, swim_estimate *out)
@@ -150,6 +164,7 @@ const swim_controller_type swim_ctrl_mpc = {
     .reset = mpc_reset,
     .observe = mpc_observe,
     .decide = mpc_decide,
+    .decide_after = mpc_decide_after,
     .estimate = mpc_estimate,
     .report = mpc_report,
     .free = mpc_free,

@@ -63,6 +63,8 @@ typedef struct {
     double last_heading;            /* for the guide: the start's, then the measured */
     int hold_left, done, target;
     swim_goal goal;
+    double pending[2];              /* a plant with a lead: the gait committed to */
+    int have_pending;
 } loop;
 
 /* The guide a streaming plant asks: the legs the robot has reached passed,
@@ -131,7 +133,22 @@ static swim_status one_cycle(loop *L, int k)
     cmd.guide = &L->guide;
     swim_ctrl_decision d = {0};
     swim_status st;
-    if (L->ctrl) {
+    if (L->ctrl && swim_plant_type_of(L->plant)->lead) {
+        if (!L->have_pending) { /* the first cycle: the robot is at rest, idle */
+            if ((st = swim_controller_decide(L->ctrl, &L->goal, &d)) != SWIM_OK)
+                return st;
+            L->pending[0] = d.omega1;
+            L->pending[1] = d.omega2;
+            L->have_pending = 1;
+        }
+        cmd.omega1 = L->pending[0];
+        cmd.omega2 = L->pending[1];
+        if ((st = swim_controller_decide_after(L->ctrl, &L->goal, cmd.omega1, cmd.omega2,
+                                               &d)) != SWIM_OK)
+            return st;
+        cmd.next1 = L->pending[0] = d.omega1;
+        cmd.next2 = L->pending[1] = d.omega2;
+    } else if (L->ctrl) {
         if ((st = swim_controller_decide(L->ctrl, &L->goal, &d)) != SWIM_OK)
             return st;
         cmd.omega1 = d.omega1;

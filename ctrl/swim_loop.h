@@ -4,7 +4,9 @@
  *   decision  <- the controller (swim_controller), from what it observed;
  *                or, on a plant that decides (the board), the plant's own
  *                program on the course's reference, which the plant may
- *                stream as the robot moves (the course's peek)
+ *                stream as the robot moves (the course's peek); on a plant
+ *                with a lead (a live robot), the gait of the cycle after
+ *                the one committed to, which the plant is given with it
  *   plant     <- advances to the next cycle boundary
  *   measure   <- the cycle's mean heading (the sensor's bias and noise are
  *                the loop's: it draws them and the plant applies them) and

@@ -315,9 +315,9 @@ static void baseline(swim_mpc *m, swim_mpc_decision *out)
 {
     const swim_estimate *e = &m->tracker.est;
     double c = m->table->cruise;
-    double hm_next = m->tracker.start.theta_start - e->heading_bias +
-                     e->turn_scale * swim_map_transient(m->map, SWIM_TR_OFFSET, c, c,
-                                                        m->tracker.start.h0, NULL, NULL, NULL);
+    double hm_next = m->prob.th - e->heading_bias +
+                     e->turn_scale * swim_map_transient(m->map, SWIM_TR_OFFSET, c, c, m->prob.h0,
+                                                        NULL, NULL, NULL);
     double err = swim_wrap_angle(m->prob.ref[0] - hm_next);
     swim_turn_table_gait(m->table, err, &out->omega1, &out->omega2);
     out->fallback = 1;
@@ -352,11 +352,14 @@ static nlopt_result solve(swim_mpc *m, double starts[][SWIM_MPC_N], int count, d
     return best_r;
 }
 
-swim_status swim_mpc_decide(swim_mpc *m, const swim_goal *goal, swim_mpc_decision *out)
+/* The decision of the horizon that begins after the pending gait (NULL:
+ * at the next cycle). */
+static void decide(swim_mpc *m, const swim_goal *goal, const double *pending,
+                   swim_mpc_decision *out)
 {
     int n = m->n;
     double u[SWIM_MPC_N], starts[SWIM_MPC_MAX_STARTS][SWIM_MPC_N];
-    swim_mpc_problem_of(m, goal, &m->prob);
+    swim_mpc_problem_of(m, goal, pending, &m->prob);
     m->evals = 0;
     m->best_cost = INFINITY;
     int count = best_starts(m, starts, m->set.starts);
@@ -392,6 +395,21 @@ swim_status swim_mpc_decide(swim_mpc *m, const swim_goal *goal, swim_mpc_decisio
     m->prev1 = out->omega1;
     m->prev2 = out->omega2;
     m->have_prev = 1;
+}
+
+swim_status swim_mpc_decide(swim_mpc *m, const swim_goal *goal, swim_mpc_decision *out)
+{
+    decide(m, goal, NULL, out);
     swim_tracker_swim(&m->tracker, out->omega1, out->omega2);
+    return SWIM_OK;
+}
+
+swim_status swim_mpc_decide_after(swim_mpc *m, const swim_goal *goal, double pending1,
+                                  double pending2, swim_mpc_decision *out)
+{
+    const double pending[2] = {pending1, pending2};
+    decide(m, goal, pending, out);
+    /* the cycle observed next is the pending one */
+    swim_tracker_swim(&m->tracker, pending1, pending2);
     return SWIM_OK;
 }

@@ -103,6 +103,13 @@ void swim_mpc_observe(swim_mpc *m, double heading_mean, double x, double y);
 void swim_mpc_set_state(swim_mpc *m, const swim_map_start *start, double prev1, double prev2);
 /* Decides the next cycle's gait. */
 swim_status swim_mpc_decide(swim_mpc *m, const swim_goal *goal, swim_mpc_decision *out);
+/* Decides the gait of the cycle after the next, the next being committed
+ * to (pending1, pending2): a robot whose next cycle has begun by the time
+ * the last one's measurement arrives. The horizon starts after the
+ * pending cycle, predicted on the map with the estimates; the next
+ * observation is of the pending cycle. */
+swim_status swim_mpc_decide_after(swim_mpc *m, const swim_goal *goal, double pending1,
+                                  double pending2, swim_mpc_decision *out);
 
 /* The cost of a gait sequence u (2 * horizon values) from the current
  * start, and its gradient (may be NULL): for tests and benchmarks. */

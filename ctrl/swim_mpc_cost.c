@@ -34,7 +34,13 @@ static double over_ground(const swim_estimate *e, const swim_line *l, double v)
     return v + e->current_x * l->ux + e->current_y * l->uy;
 }
 
-void swim_mpc_problem_of(const swim_mpc *m, const swim_goal *goal, swim_mpc_problem *p)
+typedef struct path_state path_state;
+static void predict_cycle(const swim_mpc *m, const swim_mpc_problem *p, const double *u, int k,
+                          path_state *ps, double *J, double *grad);
+static void start_after(const swim_mpc *m, swim_mpc_problem *p, const double *pending);
+
+void swim_mpc_problem_of(const swim_mpc *m, const swim_goal *goal, const double *pending,
+                         swim_mpc_problem *p)
 {
     const swim_estimate *e = &m->tracker.est;
     double v = e->speed_scale * m->table->top_speed, period = m->period_cruise;
@@ -49,11 +55,20 @@ void swim_mpc_problem_of(const swim_mpc *m, const swim_goal *goal, swim_mpc_prob
         p->ref[j] = with_crab(swim_heading_of(b->ux, b->uy), e, v);
         legs = j + 1;
     }
-    const swim_map_start *at = &m->tracker.start;
-    double along = (goal->waypoint.x - at->x) * goal->leg.ux +
-                   (goal->waypoint.y - at->y) * goal->leg.uy;
-    double left = fmax(0, fmin(goal->distance - goal->accept_radius, along));
+    start_after(m, p, pending);
+    double dx = goal->waypoint.x - p->x, dy = goal->waypoint.y - p->y;
+    double along = dx * goal->leg.ux + dy * goal->leg.uy;
+    double distance = pending ? hypot(dx, dy) : goal->distance;
+    double left = fmin(distance - goal->accept_radius, along);
     int leg = 0;
+    /* after a pending cycle the robot may start the horizon where the
+     * course will have switched (within the circle, or past the line): the
+     * next leg then, as the course will say at that boundary */
+    if (pending && legs > 1 && left <= 0) {
+        leg = 1;
+        left = fmax(0, goal->ahead_length[0] - goal->accept_radius);
+    }
+    left = fmax(0, left);
     double reached = 0; /* distance swum by the start of cycle k */
     for (int k = 0; k < m->set.horizon; k++) {
         double speed = over_ground(e, &p->line[leg], v);
@@ -81,10 +96,10 @@ static double saturated(double c, double d, double *slope)
 
 /* The predicted state at a cycle start and its derivatives with respect
  * to every variable (only those of earlier cycles are nonzero). */
-typedef struct {
+struct path_state {
     double th, h0, x, y;    /* theta at the start (measured frame), h, position */
     double dth[SWIM_MPC_N], dh0[SWIM_MPC_N], dx[SWIM_MPC_N], dy[SWIM_MPC_N];
-} path_state;
+};
 
 /* The terms of cycle k that do not depend on the prediction: leaving the
  * cruise gait, changing gait, effort, time (and their gradient). */
@@ -162,10 +177,11 @@ static void predict_cycle(const swim_mpc *m, const swim_mpc_problem *p, const do
     ps->y = y1;
 }
 
-double swim_mpc_problem_cost(const swim_mpc *m, const swim_mpc_problem *p, const double *u,
-                             double *grad)
+/* The horizon's start: the tracker's next start, or that start swum on
+ * through the pending cycle (on the map, with the estimates, as every
+ * cycle of the horizon is), the gait before the horizon the pending one. */
+static void start_after(const swim_mpc *m, swim_mpc_problem *p, const double *pending)
 {
-    int n = m->n, N = m->set.horizon;
     path_state ps;
     memset(&ps, 0, sizeof ps);
     ps.th = m->tracker.start.theta_start;
@@ -173,7 +189,32 @@ double swim_mpc_problem_cost(const swim_mpc *m, const swim_mpc_problem *p, const
     ps.x = m->tracker.start.x;
     ps.y = m->tracker.start.y;
     double cruise = m->table->cruise;
-    double p1 = m->have_prev ? m->prev1 : cruise, p2 = m->have_prev ? m->prev2 : cruise;
+    p->p1 = m->have_prev ? m->prev1 : cruise;
+    p->p2 = m->have_prev ? m->prev2 : cruise;
+    if (pending) {
+        double unused = 0;
+        p->leg_of[0] = 0; /* its cost is nobody's: only the state moves on */
+        predict_cycle(m, p, pending, 0, &ps, &unused, NULL);
+        p->p1 = pending[0];
+        p->p2 = pending[1];
+    }
+    p->th = ps.th;
+    p->h0 = ps.h0;
+    p->x = ps.x;
+    p->y = ps.y;
+}
+
+double swim_mpc_problem_cost(const swim_mpc *m, const swim_mpc_problem *p, const double *u,
+                             double *grad)
+{
+    int n = m->n, N = m->set.horizon;
+    path_state ps;
+    memset(&ps, 0, sizeof ps);
+    ps.th = p->th;
+    ps.h0 = p->h0;
+    ps.x = p->x;
+    ps.y = p->y;
+    double p1 = p->p1, p2 = p->p2;
     double J = 0;
     if (grad)
         memset(grad, 0, sizeof(double) * n);
@@ -189,6 +230,6 @@ double swim_mpc_problem_cost(const swim_mpc *m, const swim_mpc_problem *p, const
 double swim_mpc_cost(swim_mpc *m, const swim_goal *goal, const double *u, double *grad)
 {
     swim_mpc_problem p;
-    swim_mpc_problem_of(m, goal, &p);
+    swim_mpc_problem_of(m, goal, NULL, &p);
     return swim_mpc_problem_cost(m, &p, u, grad);
 }

@@ -55,6 +55,7 @@ typedef struct {
 /* What the loop asks of the next cycle. */
 typedef struct {
     double omega1, omega2;      /* the gait (a plant that does not decide) */
+    double next1, next2;        /* a plant with a lead: the gait of the cycle after */
     double heading_ref;         /* the course's reference at the cycle's start */
     double sensor_bias;         /* rad: the heading sensor's error over the cycle: its bias */
     double sensor_noise;        /* and this cycle's Gaussian draw (in simulation) */
@@ -84,6 +85,9 @@ typedef struct swim_plant_type {
     void (*report)(const void *state, swim_report *r);      /* may be NULL */
     const char *(*failure)(const void *state, swim_stop_reason *reason); /* NULL: none known */
     void (*free)(void *state);
+    int lead;               /* 1: a gait must be given a cycle ahead (a live robot: its next
+                             * cycle has begun when the last one's end is known), so the loop
+                             * gives the committed gait and decides the one after */
 } swim_plant_type;
 
 typedef struct swim_plant swim_plant;
@@ -143,9 +147,10 @@ typedef struct {
     double amplitude;
     swim_sim_settings sim;
     swim_observer observer;
+    int ahead;                  /* decided a cycle ahead, as a live robot is (lead 1) */
 } swim_model_config;
 
-extern const swim_plant_type swim_plant_model;
+extern const swim_plant_type swim_plant_model, swim_plant_model_ahead;
 
 /* SWIM_ERR_NOMEM, or the model's own refusal of its parameters. */
 swim_status swim_plant_model_new(const swim_model_config *cfg, swim_plant **out);

@@ -74,10 +74,23 @@ const swim_plant_type swim_plant_model = {
     .free = model_free,
 };
 
+/* The same robot, as a live robot's loop drives it: each gait decided a
+ * cycle ahead (it swims the committed gait the loop gives it). */
+const swim_plant_type swim_plant_model_ahead = {
+    .name = "model_ahead",
+    .lead = 1,
+    .start = model_start,
+    .advance = model_advance,
+    .time = model_time,
+    .stop = model_stop,
+    .free = model_free,
+};
+
 swim_status swim_plant_model_new(const swim_model_config *cfg, swim_plant **out)
 {
     void *state;
-    swim_status st = swim_plant_create(&swim_plant_model, sizeof(model_plant), out, &state);
+    swim_status st = swim_plant_create(cfg->ahead ? &swim_plant_model_ahead : &swim_plant_model,
+                                       sizeof(model_plant), out, &state);
     if (st == SWIM_OK)
         ((model_plant *)state)->cfg = *cfg;
     return st;

@@ -14,6 +14,10 @@ typedef struct {
     double ref[1 + SWIM_GOAL_AHEAD];
     swim_line line[1 + SWIM_GOAL_AHEAD];
     int leg_of[SWIM_MPC_MAX_HORIZON];
+    /* where the horizon starts: the next cycle's start, or the start after
+     * a pending cycle (a gait already committed to) predicted on the map */
+    double th, h0, x, y;
+    double p1, p2;          /* the gait before the horizon */
 } swim_mpc_problem;
 
 struct swim_mpc {
@@ -40,8 +44,10 @@ struct swim_mpc {
     nlopt_result end_with;          /* test hook: the result every run ends with (0: its own) */
 };
 
-/* Sets up the problem of a goal: references with the crab, lines, preview. */
-void swim_mpc_problem_of(const swim_mpc *m, const swim_goal *goal, swim_mpc_problem *p);
+/* Sets up the problem of a goal: references with the crab, lines, preview;
+ * the horizon after the pending gait (pending NULL: none). */
+void swim_mpc_problem_of(const swim_mpc *m, const swim_goal *goal, const double *pending,
+                         swim_mpc_problem *p);
 double swim_mpc_problem_cost(const swim_mpc *m, const swim_mpc_problem *p, const double *u,
                              double *grad);
 

@@ -731,10 +731,10 @@ static void script_free(void *state)
 
 static const swim_plant_type scripted = {"scripted", 0, script_start, script_advance,
                                          script_time, script_stop, NULL, script_failure,
-                                         script_free};
+                                         script_free, 0};
 static const swim_plant_type scripted_deciding = {"scripted", 1, script_start, script_advance,
                                                   script_time, script_stop, NULL,
-                                                  script_failure, script_free};
+                                                  script_failure, script_free, 0};
 
 typedef struct {
     int rows;
@@ -914,6 +914,87 @@ static swim_loop_result hold(const swim_controller_type *kind, double noise_deg,
     return hold_with(kind, noise_deg, 0, report);
 }
 
+/* The square of scenarios/square.ini with the MPC, on the model as swim
+ * run swims it or decided a cycle ahead as a live robot is; the gaits the
+ * ahead plant swam, cycle by cycle, into swum (NULL: not kept). */
+typedef struct {
+    double omega[200][2];
+    int n;
+} swum_gaits;
+
+static int keep_gait(void *user, const swim_loop_cycle *c)
+{
+    swum_gaits *g = user;
+    if (g && g->n < 200) {
+        g->omega[g->n][0] = c->omega1;
+        g->omega[g->n][1] = c->omega2;
+        g->n++;
+    }
+    return 0;
+}
+
+static swim_loop_result square_with(int ahead, swum_gaits *gaits)
+{
+    swim_route route;
+    swim_route_settings rs = {0.1, 0.3, 0};
+    swim_point start = {0, 0}, wp[4] = {{0, 1}, {-1, 1}, {-1, 0}, {0, 0}};
+    swim_route_init(&route, &rs, start, wp, 4);
+    swim_course course = {swim_course_from_route, &route, swim_course_peek_route,
+                          swim_course_pass_route};
+    swim_ctrl_config cc = {0};
+    cc.map = &map;
+    cc.turns = &table;
+    swim_ctrl_mpc_settings m;
+    swim_ctrl_mpc.settings_default(&m);
+    m.mpc.max_time = 0;
+    swim_controller *ctrl;
+    char why[200];
+    assert_int_equal(swim_controller_new(&swim_ctrl_mpc, &cc, &m, &ctrl, why, sizeof why),
+                     SWIM_OK);
+    swim_model_config mc = {0};
+    mc.robot = paper;
+    mc.amplitude = A45;
+    mc.ahead = ahead;
+    swim_sim_settings_default(&mc.sim);
+    mc.sim.sample_dt = 0;
+    swim_plant *plant;
+    assert_int_equal(swim_plant_model_new(&mc, &plant), SWIM_OK);
+    assert_int_equal(swim_plant_type_of(plant)->lead, ahead);
+    swim_loop_config s = {0};
+    swim_loop_settings_default(&s.set);
+    s.set.max_time = 300;
+    s.on_cycle = keep_gait;
+    s.user = gaits;
+    swim_loop_result r;
+    assert_int_equal(swim_loop_run(&s, plant, ctrl, &course, &r), SWIM_OK);
+    assert_int_equal(swim_route_reached(&route), 4);
+    swim_plant_free(plant);
+    swim_controller_free(ctrl);
+    return r;
+}
+
+/* A robot whose next cycle has begun when the last one's measurement
+ * arrives is decided a cycle ahead: the MPC starts its horizon after the
+ * committed cycle, predicted on the map, and takes the leg the course
+ * will have switched to. It swims the square within 1.4 times the
+ * cross-track error of a decision each cycle (measured: 1.30; without the
+ * switch taken a cycle early, 2.5), and 1.2 times its heading error
+ * (1.09; without, 1.8). */
+static void a_robot_decided_a_cycle_ahead_swims_the_square(void **state)
+{
+    (void)state;
+    swum_gaits g = {0};
+    swim_loop_result now = square_with(0, NULL), ahead = square_with(1, &g);
+    assert_true(now.completed && ahead.completed);
+    assert_true(ahead.cross_rms <= 1.4 * now.cross_rms);
+    assert_true(ahead.heading_rms <= 1.2 * now.heading_rms);
+    /* the model swam the gait given a cycle before: at least one turn */
+    int turns = 0;
+    for (int k = 0; k < g.n; k++)
+        turns += fabs(g.omega[k][0] - g.omega[k][1]) > 1;
+    assert_true(turns >= 3);
+}
+
 /* NLopt failing every cycle: every decision falls back to the baseline,
  * each is counted, and the course is still swum. */
 static void solver_failing_every_cycle_falls_back(void **state)
@@ -1056,6 +1137,7 @@ int main(void)
 {
     const struct CMUnitTest tests[] = {
         cmocka_unit_test(headings_follow_the_model_convention),
+        cmocka_unit_test(a_robot_decided_a_cycle_ahead_swims_the_square),
         cmocka_unit_test(line_of_sight_points_back_to_the_leg),
         cmocka_unit_test(legs_switch_on_radius_or_finish_line),
         cmocka_unit_test(reference_wraps_around_180),
