@@ -9,14 +9,15 @@ OPT     ?= -O2 -g
 OMP     := -fopenmp
 DEB_PKGS := pkg-config libinih-dev libcmocka-dev libnlopt-dev libcjson-dev libgsl-dev clang \
             libclang-rt-14-dev libomp-dev valgrind \
-            gcc-avr avr-libc binutils-avr simavr libsimavr-dev libelf-dev parallel help2man
+            gcc-avr avr-libc binutils-avr simavr libsimavr-dev libelf-dev libserialport-dev parallel \
+            help2man
 # only for `make firmware`: the Cortex-M4 build
 FW_PKGS  := gcc-arm-none-eabi libnewlib-arm-none-eabi
 
 # Evaluated when a recipe runs, i.e. after build/deps.stamp has installed
 # the packages pkg-config asks about.
-DEP_CFLAGS = $(shell pkg-config --cflags inih nlopt libcjson gsl simavr libelf 2>/dev/null)
-DEP_LIBS   = $(shell pkg-config --libs inih nlopt libcjson gsl simavr libelf 2>/dev/null) -lm
+DEP_CFLAGS = $(shell pkg-config --cflags inih nlopt libcjson gsl simavr libelf libserialport 2>/dev/null)
+DEP_LIBS   = $(shell pkg-config --libs inih nlopt libcjson gsl simavr libelf libserialport 2>/dev/null) -lm
 TEST_CFLAGS = $(shell pkg-config --cflags cmocka 2>/dev/null)
 TEST_LIBS   = $(shell pkg-config --libs cmocka 2>/dev/null)
 
@@ -26,12 +27,13 @@ INC_base     := -Ibase -Ibuild
 INC_model    := -Ibase -Imodel -Imodel/internal
 INC_planner  := -Ibase -Iplanner -Iplanner/internal
 INC_ctrl     := -Ibase -Imodel -Ictrl -Ictrl/internal -Ifirmware
-INC_io       := -Ibase -Imodel -Ictrl -Iplanner -Ifit -Iio -Isitl -Ifirmware
+INC_io       := -Ibase -Imodel -Ictrl -Iplanner -Ifit -Iio -Isitl -Idrive -Ifirmware
 INC_fit      := -Ibase -Imodel -Ifit -Ifit/internal
 INC_firmware := -Ifirmware
 INC_sitl     := -Ibase -Imodel -Ictrl -Isitl -Isitl/internal -Ifirmware
-INC_run      := -Ibase -Imodel -Ictrl -Iplanner -Ifit -Iio -Isitl -Irun -Ifirmware
-INC_ALL      := -Ibase -Imodel -Ictrl -Iplanner -Ifit -Iio -Isitl -Irun -Icli -Ifirmware
+INC_drive    := -Ibase -Imodel -Ictrl -Idrive -Idrive/internal -Ifirmware
+INC_run      := -Ibase -Imodel -Ictrl -Iplanner -Ifit -Iio -Isitl -Idrive -Irun -Ifirmware
+INC_ALL      := -Ibase -Imodel -Ictrl -Iplanner -Ifit -Iio -Isitl -Idrive -Irun -Icli -Ifirmware
 INC_cli      := $(INC_ALL)
 INC_tests    := $(INC_ALL) -Imodel/internal -Ictrl/internal -Iplanner/internal -Ifit/internal
 INC_bench    := $(INC_ALL) -Ibench -Ifit/internal
@@ -43,6 +45,7 @@ MODEL_SRC := $(wildcard model/*.c)
 IO_SRC    := $(wildcard io/*.c)
 CLI_SRC   := $(wildcard cli/*.c)
 SITL_SRC  := $(wildcard sitl/*.c)
+DRIVE_SRC := $(wildcard drive/*.c)
 RUN_SRC   := $(wildcard run/*.c)
 FIT_SRC   := $(wildcard fit/*.c)
 TEST_SRC  := $(wildcard tests/unit/test_*.c)
@@ -119,6 +122,7 @@ CTRL_SRC  := $(wildcard ctrl/*.c)
 PLANNER_SRC := $(wildcard planner/*.c)
 FIRMWARE_SRC := firmware/swim_fw.c firmware/swim_fw_sine.c firmware/swim_link.c
 LIB_SRC := $(BASE_SRC) $(MODEL_SRC) $(CTRL_SRC) $(PLANNER_SRC) $(FIT_SRC) $(FIRMWARE_SRC) $(IO_SRC) $(SITL_SRC) \
+           $(DRIVE_SRC) \
            $(RUN_SRC) $(filter-out cli/swim.c,$(CLI_SRC))
 
 $(V_plain)/libswim.a: $(call objs,$(V_plain),$(LIB_SRC))
@@ -315,7 +319,8 @@ FUZZ_CC := clang
 FUZZ_FLAGS := -std=c11 -D_DEFAULT_SOURCE -g -O1 -fopenmp -fsanitize=fuzzer-no-link,address,undefined
 V_fuzz := build/fuzz
 FUZZ_LIB_SRC := $(BASE_SRC) $(MODEL_SRC) $(IO_SRC) $(CTRL_SRC) $(PLANNER_SRC) $(FIT_SRC) $(FIRMWARE_SRC) \
-                sitl/swim_faults.c run/swim_campaign.c run/swim_campaign_file.c
+                sitl/swim_faults.c sitl/swim_tank_settings.c drive/swim_drive_settings.c \
+                run/swim_campaign.c run/swim_campaign_file.c
 $(V_fuzz)/%.o: %.c | build/deps.stamp
 	@mkdir -p $(dir $@)
 	@$(if $(V),true,echo "  CC fuzz $<")

@@ -38,6 +38,7 @@ typedef enum {
     SWIM_STOP_SENSOR_FAULT,         /* a board: its heading does not see the robot move */
     SWIM_STOP_TRACKER_LOST,         /* a live robot: the tracker fell silent */
     SWIM_STOP_OUT_OF_BOUNDS,        /* a live robot: outside the tank's geofence */
+    SWIM_STOP_INTERRUPTED,          /* a live robot: the user stopped it (a signal) */
 } swim_stop_reason;
 
 /* The reasons by name, in the enum's order. */

@@ -235,6 +235,26 @@ static swim_status link_burst_at_key(interp *in, const swim_ini_entry *e)
     return fault_window(in, e, &f->link_burst_at, &f->link_burst_for, 1);
 }
 
+static swim_status port_key(interp *in, const swim_ini_entry *e)
+{
+    return path_key(in, e, in->sc->link.port, sizeof in->sc->link.port);
+}
+
+/* udp://HOST:PORT, - or a path (the file's, as every path in it) */
+static swim_status source_key(interp *in, const swim_ini_entry *e)
+{
+    char why[300], path[SWIM_PATH_MAX];
+    const char *text = e->value;
+    if (strncmp(text, "udp://", 6) != 0 && strcmp(text, "-") != 0) {
+        if (swim_ini_path(e, e->value, path, sizeof path) != 0)
+            return bad(in, e, "the path must be 1..%zu characters", sizeof path - 1);
+        text = path;
+    }
+    if (!swim_tracker_source_parse(text, &in->sc->tracker, why, sizeof why))
+        return bad(in, e, "%s", why);
+    return SWIM_OK;
+}
+
 /* [plant]: robot keys into a robot of their own, remembered as set. */
 static void *plant_target(interp *in, const swim_key *k)
 {
@@ -259,6 +279,8 @@ static const custom_key waypoints_custom[] = {{"wp", waypoint_key}};
 static const custom_key plan_custom[] = {{"step", step_key}};
 static const custom_key faults_custom[] = {{"link_cut_at", link_cut_at_key},
                                            {"link_burst_at", link_burst_at_key}};
+static const custom_key link_custom[] = {{"port", port_key}};
+static const custom_key tracker_custom[] = {{"source", source_key}};
 
 static const swim_run_kind run_kinds[] = {
     {"open", &swim_ctrl_open, "model"},   {"pid", &swim_ctrl_pid, "model"},
@@ -320,6 +342,12 @@ static const section_def section_defs[] = {
     {"run", {0}, {{&swim_run_keys, SC(run), NULL}}, 0},
     {"estimator", {0}, {{0}}, 1},
     {"faults", CUSTOM(faults_custom), {{&swim_faults_keys, SC(faults), NULL}}, 0},
+    {"link", CUSTOM(link_custom), {{&swim_link_keys, SC(link), NULL}}, 0},
+    {"drive", {0}, {{&swim_drive_keys, SC(drive), NULL}}, 0},
+    {"tracker", CUSTOM(tracker_custom),
+     {{&swim_tracker_keys, SC(tracker), NULL}, {&swim_tank_tracker_keys, SC(tank_tracker), NULL}},
+     0},
+    {"tank", {0}, {{&swim_tank_keys, SC(tank), NULL}}, 0},
 };
 static const swim_names sections = SWIM_NAMES(section_defs);
 
@@ -466,6 +494,11 @@ VALIDATOR(steady_ok, swim_steady_settings, swim_steady_settings_validate)
 VALIDATOR(route_ok, swim_route_settings, swim_route_settings_validate)
 VALIDATOR(loop_ok, swim_loop_settings, swim_loop_settings_validate)
 VALIDATOR(faults_ok, swim_faults, swim_faults_validate)
+VALIDATOR(link_ok, swim_link_settings, swim_link_settings_validate)
+VALIDATOR(drive_ok, swim_drive_settings, swim_drive_settings_validate)
+VALIDATOR(tracker_ok, swim_tracker_settings, swim_tracker_settings_validate)
+VALIDATOR(tank_tracker_ok, swim_tank_tracker, swim_tank_tracker_validate)
+VALIDATOR(tank_ok, swim_tank_settings, swim_tank_settings_validate)
 
 static swim_status check(interp *in, const char *section, validator v, const void *obj)
 {
@@ -624,6 +657,11 @@ static swim_status finish(interp *in)
         (st = check(in, "waypoints", route_ok, &sc->route)) != SWIM_OK ||
         (st = check(in, "run", loop_ok, &sc->run)) != SWIM_OK ||
         (st = check(in, "faults", faults_ok, &sc->faults)) != SWIM_OK ||
+        (st = check(in, "link", link_ok, &sc->link)) != SWIM_OK ||
+        (st = check(in, "drive", drive_ok, &sc->drive)) != SWIM_OK ||
+        (st = check(in, "tracker", tracker_ok, &sc->tracker)) != SWIM_OK ||
+        (st = check(in, "tracker", tank_tracker_ok, &sc->tank_tracker)) != SWIM_OK ||
+        (st = check(in, "tank", tank_ok, &sc->tank)) != SWIM_OK ||
         (st = check_output_size(in)) != SWIM_OK)
         return st;
     return SWIM_OK;
@@ -644,6 +682,11 @@ static void defaults(swim_scenario *sc, const char *file)
     swim_route_settings_default(&sc->route);
     swim_loop_settings_default(&sc->run);
     swim_faults_default(&sc->faults);
+    swim_link_settings_default(&sc->link);
+    swim_drive_settings_default(&sc->drive);
+    swim_tracker_settings_default(&sc->tracker);
+    swim_tank_tracker_default(&sc->tank_tracker);
+    swim_tank_settings_default(&sc->tank);
     sc->reference_hz = 10;
     sc->kind = swim_names_find(&swim_run_kinds, "mpc");
     sc->controller = &swim_ctrl_mpc;

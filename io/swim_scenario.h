@@ -4,12 +4,14 @@
 #ifndef SWIM_SCENARIO_H
 #define SWIM_SCENARIO_H
 
+#include "swim_drive_settings.h"
 #include "swim_faults.h"
 #include "swim_ini.h"
 #include "swim_loop.h"
 #include "swim_number.h"
 #include "swim_plan.h"
 #include "swim_route.h"
+#include "swim_tank_settings.h"
 
 /* What [controller] kind names: a controller on the full model, or a
  * plant whose own program decides (firmware: the board in the loop). */
@@ -48,6 +50,13 @@ typedef struct {
     int plant_differs;
     swim_loop_settings run;         /* [run], and the sensor of [disturbance] */
     swim_faults faults;             /* [faults]: what happens to the board in the loop */
+
+    /* a live robot (swim drive) and the virtual tank (swim tank) */
+    swim_link_settings link;        /* [link] */
+    swim_drive_settings drive;      /* [drive] */
+    swim_tracker_settings tracker;  /* [tracker]: the drive's */
+    swim_tank_tracker tank_tracker; /* [tracker]: the virtual tank's */
+    swim_tank_settings tank;        /* [tank]: the geofence */
 } swim_scenario;
 
 /* The settings of a controller kind, as the scenario gives them. */

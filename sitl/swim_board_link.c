@@ -158,11 +158,9 @@ void swim_board_link_init(swim_board *b)
     swim_host_link_init(&b->link, &s, &h, 0);
 }
 
-void swim_board_uart_byte(struct avr_irq_t *irq, uint32_t value, void *param)
+void swim_board_to_host(swim_board *b, uint8_t value)
 {
-    (void)irq;
-    swim_board *b = param;
-    int byte = swim_board_through_link(b, (uint8_t)value, 0);
+    int byte = swim_board_through_link(b, value, 0);
     if (byte >= 0)
         swim_host_link_receive(&b->link, swim_board_now(b), (uint8_t)byte);
 }

@@ -14,8 +14,10 @@
 #define SWIM_AVR_HZ 16000000.0
 #define SWIM_BOARD_WARNINGS 6
 
-typedef struct {
+typedef struct swim_board swim_board;
+struct swim_board {
     swim_sitl_config cfg;
+    void (*uart_out)(swim_board *b, uint8_t byte);  /* where the board's UART goes */
     avr_t *avr;
     elf_firmware_t fw;
     avr_logger_p logger;            /* simavr's, put back when the board is freed */
@@ -67,8 +69,21 @@ typedef struct {
     char failure[400];
     char warning[SWIM_BOARD_WARNINGS][300];
     int n_warnings;
-} swim_board;
+};
 
+/* ---- the core (swim_board_core.c) ----------------------------------------- */
+
+/* The fields from the configuration; the UART's bytes to uart_out. */
+void swim_board_init(swim_board *b, const swim_sitl_config *cfg,
+                     void (*uart_out)(swim_board *b, uint8_t byte));
+/* The model at rest at start, the program loaded: the board powered. */
+swim_status swim_board_power(swim_board *b, swim_pose start);
+/* One step of the AVR (and the faults due): SWIM_ERR_IO when it crashed,
+ * halted, or a fault ended the run. */
+swim_status swim_board_step(swim_board *b);
+/* simavr's parts freed, its logger put back (b itself is the caller's). */
+void swim_board_release(swim_board *b);
+double swim_board_wall_clock(void);
 double swim_board_now(const swim_board *b);
 /* The model swum to t under the servo. */
 void swim_board_advance_plant(swim_board *b, double t);
@@ -86,8 +101,8 @@ void swim_board_link_init(swim_board *b);
 void swim_board_send_reference(swim_board *b, double ref);
 /* The reference from where the robot is now (the guide's), or the last. */
 void swim_board_refresh_reference(swim_board *b);
-/* A byte the board sent, through the link's faults. */
-void swim_board_uart_byte(struct avr_irq_t *irq, uint32_t value, void *param);
+/* A byte the board sent, through the link's faults, to the host's end. */
+void swim_board_to_host(swim_board *b, uint8_t byte);
 /* The board's report of the cycle that ended (the pulses' cycle count),
  * and what the host saw of it, into b->cycle; a report lost: the cycle
  * stands as the pulses and the truth show it. */

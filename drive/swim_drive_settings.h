@@ -1,0 +1,85 @@
+/* What swim drive is told of a live robot: its serial link ([link]), how
+ * the host drives it ([drive]), where its poses come from ([tracker]) and
+ * the tank it must stay in ([tank]). The two keys that are not numbers or
+ * names, [link] port and [tracker] source, are the scenario reader's. */
+#ifndef SWIM_DRIVE_SETTINGS_H
+#define SWIM_DRIVE_SETTINGS_H
+
+#include "swim_keys.h"
+
+#define SWIM_PATH_MAX 1024
+
+/* [link] */
+typedef struct {
+    char port[SWIM_PATH_MAX];   /* the serial device ("" until given) */
+    long baud;                  /* 57600 */
+    double hello_wait;          /* s for the board's HELLO after the port opens: 5 */
+} swim_link_settings;
+
+typedef enum { SWIM_DRIVE_GAIT = 0, SWIM_DRIVE_REFERENCE } swim_drive_mode;
+typedef enum { SWIM_HEADING_BOARD = 0, SWIM_HEADING_TRACKER } swim_heading_source;
+
+/* [drive] */
+typedef struct {
+    swim_drive_mode mode;       /* gait: the host's controller sends GAIT every cycle;
+                                 * reference: the host's LOS sends REF, the board's table
+                                 * steers */
+    double time_scale;          /* the clock runs this many times the wall's (a virtual
+                                 * tank run faster than real time): 1 */
+    swim_heading_source heading; /* the cycle-mean heading the loop measures: the board's
+                                  * (its compass) or the tracker's theta */
+    double stop_wait;           /* s STOP is repeated for, until acknowledged: 1 */
+} swim_drive_settings;
+
+typedef enum { SWIM_SOURCE_NONE = 0, SWIM_SOURCE_UDP, SWIM_SOURCE_PATH, SWIM_SOURCE_STDIN } swim_source_kind;
+typedef enum { SWIM_UNITS_M = 0, SWIM_UNITS_MM } swim_length_units;
+typedef enum { SWIM_CLOCK_UNIX = 0, SWIM_CLOCK_TRACKER } swim_tracker_clock;
+
+/* [tracker] as the drive reads it */
+typedef struct {
+    swim_source_kind kind;      /* source: udp://HOST:PORT, a path (a FIFO, or a file to
+                                 * replay), or - (standard input) */
+    char host[64];
+    int port;
+    char path[SWIM_PATH_MAX];
+    swim_length_units units;    /* of x and y: m or mm */
+    double origin_x, origin_y;  /* m: the tracker's origin in the tank's frame */
+    double rotation;            /* rad: from the tank's x axis to the tracker's */
+    double timeout;             /* s without a pose before the robot is stopped: 0.5 */
+    swim_tracker_clock clock;   /* t is Unix time (age measured), or the tracker's own */
+} swim_tracker_settings;
+
+/* [tank]: the geofence (infinite by default) */
+typedef struct {
+    double x_min, x_max, y_min, y_max;      /* m */
+} swim_tank_settings;
+
+void swim_link_settings_default(swim_link_settings *s);
+void swim_drive_settings_default(swim_drive_settings *s);
+void swim_tracker_settings_default(swim_tracker_settings *s);
+void swim_tank_settings_default(swim_tank_settings *s);
+
+extern const swim_key_table swim_link_keys;     /* baud, hello_wait */
+extern const swim_key_table swim_drive_keys;    /* mode, time_scale, heading, stop_wait */
+extern const swim_key_table swim_tracker_keys;  /* units, origin_x, origin_y, rotation_deg,
+                                                 * timeout, clock */
+extern const swim_key_table swim_tank_keys;     /* x_min, x_max, y_min, y_max */
+extern const swim_names swim_drive_modes, swim_heading_sources;
+
+swim_status swim_link_settings_validate(const swim_link_settings *s, const char **bad_key,
+                                        char *why, size_t why_size);
+swim_status swim_drive_settings_validate(const swim_drive_settings *s, const char **bad_key,
+                                         char *why, size_t why_size);
+swim_status swim_tracker_settings_validate(const swim_tracker_settings *s, const char **bad_key,
+                                           char *why, size_t why_size);
+swim_status swim_tank_settings_validate(const swim_tank_settings *s, const char **bad_key,
+                                        char *why, size_t why_size);
+
+/* [tracker] source's text: "udp://HOST:PORT" (an IPv4 address and a port
+ * in 1..65535), "-", or a path (kept as given); 0 and why when malformed. */
+int swim_tracker_source_parse(const char *text, swim_tracker_settings *s, char *why,
+                              size_t why_size);
+/* The source as a user gave it, for messages. */
+void swim_tracker_source_text(const swim_tracker_settings *s, char *buf, size_t size);
+
+#endif

@@ -1,0 +1,77 @@
+/* The tracker's poses, live: one per datagram or line, "t,x,y[,theta]" in
+ * the columns and units of swim fit's DATA.csv (s, m, rad; a header line
+ * and '#' comments are skipped), from
+ *
+ *   udp://HOST:PORT   datagrams to that address (one or more lines each)
+ *   a FIFO, or -      lines as they come (standard input: a pipe)
+ *   a regular file    (or - redirected from one) replayed: each pose when
+ *                     its t comes round, from the first
+ *
+ * put onto the tank's frame ([tracker] units, origin_x, origin_y,
+ * rotation_deg) and onto the drive's clock: with clock = unix t is Unix
+ * time (a bridge stamps each pose with time.time()) and a pose's age (its
+ * latency) is measured; with clock = tracker t is the tracker's own, set
+ * onto the drive's clock by the freshest pose seen (ages are then above
+ * that pose's). Lines that are not poses are counted, the first kept. */
+#ifndef SWIM_POSE_FEED_H
+#define SWIM_POSE_FEED_H
+
+#include "swim_clock.h"
+#include "swim_drive_settings.h"
+#include "swim_status.h"
+
+typedef struct {
+    double t;               /* s on the drive's clock: when it was captured */
+    double arrived;         /* and when it arrived */
+    double x, y;            /* m, in the tank's frame */
+    double theta;           /* rad, likewise; NAN when the tracker gives none */
+} swim_pose_sample;
+
+typedef struct swim_pose_feed swim_pose_feed;
+
+/* Every pose as it arrives (for the drive's logs). */
+typedef struct {
+    void (*on_pose)(void *user, const swim_pose_sample *p);
+    void *user;
+} swim_pose_hooks;
+
+swim_status swim_pose_feed_open(const swim_tracker_settings *s, const swim_clock *clock,
+                                const swim_pose_hooks *hooks, swim_pose_feed **out, char *why,
+                                size_t why_size);
+void swim_pose_feed_close(swim_pose_feed *f);
+
+/* The descriptor to poll (-1 for a replay: it has none), and for a replay
+ * the clock time its next pose is due (INFINITY when none is). */
+int swim_pose_feed_fd(const swim_pose_feed *f);
+double swim_pose_feed_due(const swim_pose_feed *f);
+/* Takes what has arrived (or come due) by now: 1 when the source has
+ * ended (a replay's last line, an error), else 0. */
+int swim_pose_feed_take(swim_pose_feed *f, double now);
+
+/* The last pose (NULL before the first). */
+const swim_pose_sample *swim_pose_feed_last(const swim_pose_feed *f);
+/* The position at time t, interpolated between the poses around it, or
+ * the last one's moved on at its speed when t is after it (by at most
+ * reach s); 0 when no pose serves. */
+int swim_pose_feed_position(const swim_pose_feed *f, double t, double reach, double *x,
+                            double *y);
+/* The time-weighted mean of theta over [t0, t1] (unwrapped); 0 when the
+ * tracker gives no theta or no pose falls there. */
+int swim_pose_feed_mean_heading(const swim_pose_feed *f, double t0, double t1, double *mean);
+
+typedef struct {
+    long poses, bad_lines;
+    double rate_hz;             /* poses a second since the first */
+    int age_known;              /* clock = unix: ages are latencies */
+    double age_mean, age_p50, age_p95, age_max;     /* s */
+    double longest_gap;         /* s between two poses */
+    char first_bad[160];        /* the first line that was not a pose */
+} swim_pose_stats;
+
+void swim_pose_feed_stats(const swim_pose_feed *f, swim_pose_stats *out);
+
+/* One line: 1 and v[0..*n) (t, x, y and theta when given), 0 for a line
+ * to skip (empty, a comment, the header), -1 for one that is not a pose. */
+int swim_pose_line_parse(const char *line, double v[4], int *n);
+
+#endif

@@ -1,0 +1,68 @@
+/* The live robot, a plant of the closed loop (swim_plant.h): its board on
+ * a serial port (link v2: ctrl/swim_host_link.h) and its poses from a
+ * tracker (swim_pose_feed.h), on the drive's clock (wall time, or a
+ * multiple of it for a virtual tank run faster).
+ *
+ *   gait mode       (swim_plant_robot, lead 1) the host's controller
+ *                   decides: the loop gives the gait of the cycle running
+ *                   and the one after, sent as GAIT before the board's
+ *                   next boundary (a GAIT that comes after it is a
+ *                   deadline miss: the board swims the last gait again);
+ *   reference mode  (swim_plant_robot_board, decides) the board's table
+ *                   steers to the REF the host streams from the course at
+ *                   the robot's tracked position.
+ *
+ * A cycle ends when the board reports it (its CYCLE frame); the position
+ * at that boundary comes from the poses around it, the cycle-mean heading
+ * from the board's report or the tracker's theta ([drive] heading).
+ * Safety: no pose for [tracker] timeout ends the run tracker_lost; a pose
+ * outside [tank] out_of_bounds; a signal (the caller's flag) interrupted;
+ * a dead link link_lost; each with STOP sent, repeated until the board
+ * acknowledges it or [drive] stop_wait has passed. */
+#ifndef SWIM_ROBOT_H
+#define SWIM_ROBOT_H
+
+#include <signal.h>
+
+#include "swim_drive_settings.h"
+#include "swim_host_link.h"
+#include "swim_map.h"
+#include "swim_plant.h"
+#include "swim_pose_feed.h"
+
+typedef struct {
+    swim_link_settings link;
+    swim_drive_settings drive;
+    swim_tracker_settings tracker;
+    swim_tank_settings tank;
+    swim_host_link_settings host;       /* the identity asked for, the link's timeouts */
+    double reference_interval;          /* reference mode: s between two REF frames */
+    double start_heading;               /* rad: the start's, when the tracker gives no theta */
+    const volatile sig_atomic_t *interrupted; /* nonzero: the user stopped it (may be NULL) */
+    swim_plant_events events;           /* warnings */
+    swim_observer samples;              /* the trajectory, one sample a pose */
+    swim_pose_hooks poses;              /* every pose, as the tracker gave it onto the tank */
+} swim_robot_config;
+
+extern const swim_plant_type swim_plant_robot, swim_plant_robot_board;
+
+/* What connecting found, for --dry-run and the summary. */
+typedef struct {
+    swim_link_hello hello;
+    const char *backend, *backend_why, *description;
+    swim_pose start;                    /* where the tracker has the robot, at rest */
+    int start_has_theta;
+} swim_robot_found;
+
+/* Opens the port and the tracker, waits for the board's HELLO (its
+ * identity checked) and the tracker's first pose. SWIM_ERR_INVALID and
+ * why for a board made for another robot (or table), SWIM_ERR_IO for a
+ * port that does not open, a board that says nothing, a silent tracker;
+ * *out is the plant, unstarted, with found filled. */
+swim_status swim_robot_connect(const swim_robot_config *cfg, swim_plant **out,
+                               swim_robot_found *found, char *why, size_t why_size);
+
+/* --dry-run: the tracker's rate and latency over listen s (nothing moves). */
+void swim_robot_listen(swim_plant *robot, double listen, swim_pose_stats *out);
+
+#endif

@@ -1,0 +1,201 @@
+/* The board's core: simavr's ATmega328P with the program loaded, its pins
+ * on the full model (swim_board_pins.c), run a step at a time; where its
+ * UART goes is its owner's (the plant's host link, or the virtual tank's
+ * pseudo-terminal). */
+#include "swim_board.h"
+
+#include <math.h>
+#include <stdarg.h>
+#include <stdio.h>
+#include <stdlib.h>
+#include <string.h>
+#include <time.h>
+
+#include <avr_adc.h>
+#include <avr_timer.h>
+#include <avr_uart.h>
+
+double swim_board_now(const swim_board *b)
+{
+    return (double)b->avr->cycle / SWIM_AVR_HZ;
+}
+
+double swim_board_wall_clock(void)
+{
+    struct timespec ts;
+    clock_gettime(CLOCK_MONOTONIC, &ts);
+    return (double)ts.tv_sec + 1e-9 * (double)ts.tv_nsec;
+}
+
+void swim_board_advance_plant(swim_board *b, double t)
+{
+    if (b->st == SWIM_OK)
+        b->st = swim_servo_model_advance(&b->servo, &b->sim, t, &b->cfg.model.observer);
+}
+
+void swim_board_fail(swim_board *b, swim_stop_reason reason, const char *fmt, ...)
+{
+    if (b->failure[0])
+        return; /* the first fault is the one that ended the run */
+    va_list ap;
+    va_start(ap, fmt);
+    vsnprintf(b->failure, sizeof b->failure, fmt, ap);
+    va_end(ap);
+    b->reason = reason;
+    if (b->st == SWIM_OK)
+        b->st = SWIM_ERR_IO;
+}
+
+void swim_board_event(swim_board *b, swim_plant_event_kind kind, double value, double value2)
+{
+    const swim_plant_events *e = &b->cfg.events;
+    if (e->on_event) {
+        swim_plant_event ev = {kind, b->avr ? swim_board_now(b) : 0, value, value2, NULL};
+        e->on_event(e->user, &ev);
+    }
+}
+
+void swim_board_warn(swim_board *b, const char *fmt, ...)
+{
+    char text[300];
+    va_list ap;
+    va_start(ap, fmt);
+    vsnprintf(text, sizeof text, fmt, ap);
+    va_end(ap);
+    if (b->n_warnings < SWIM_BOARD_WARNINGS)
+        snprintf(b->warning[b->n_warnings++], sizeof b->warning[0], "%s", text);
+    const swim_plant_events *e = &b->cfg.events;
+    if (e->on_event) {
+        swim_plant_event ev = {SWIM_EVENT_WARNING, swim_board_now(b), 0, 0, text};
+        e->on_event(e->user, &ev);
+    }
+}
+
+static void no_sleep(avr_t *avr, avr_cycle_count_t cycles)
+{
+    (void)avr;
+    (void)cycles; /* simulated time, not the wall's */
+}
+
+void swim_sitl_quiet(avr_t *avr, const int level, const char *format, va_list ap)
+{
+    (void)avr;
+    (void)level;
+    (void)format;
+    (void)ap;
+}
+
+void swim_sitl_free_firmware(elf_firmware_t *fw)
+{
+    free(fw->flash);
+    free(fw->eeprom);
+    free(fw->fuse);
+    free(fw->lockbits);
+    for (uint32_t i = 0; fw->symbol && i < fw->symbolcount; i++)
+        free(fw->symbol[i]);
+    free(fw->symbol);
+    memset(fw, 0, sizeof *fw);
+}
+
+/* A byte the board sent: where its UART goes (the host's end of the
+ * link, or the virtual tank's pseudo-terminal). */
+static void uart_byte(struct avr_irq_t *irq, uint32_t value, void *param)
+{
+    (void)irq;
+    swim_board *b = param;
+    b->uart_out(b, (uint8_t)value);
+}
+
+static swim_status load_board(swim_board *b)
+{
+    if (elf_read_firmware(b->cfg.elf, &b->fw) != 0 ||
+        !(b->avr = avr_make_mcu_by_name("atmega328p")) || avr_init(b->avr) != 0) {
+        snprintf(b->failure, sizeof b->failure, "%s: not a program simavr can load", b->cfg.elf);
+        return SWIM_ERR_IO;
+    }
+    avr_load_firmware(b->avr, &b->fw);
+    b->avr->frequency = (uint32_t)SWIM_AVR_HZ;
+    b->avr->vcc = b->avr->avcc = b->avr->aref = 5000;
+    b->avr->sleep = no_sleep;
+    uint32_t flags = 0;
+    avr_ioctl(b->avr, AVR_IOCTL_UART_GET_FLAGS('0'), &flags);
+    flags &= ~(uint32_t)AVR_UART_FLAG_STDIO;
+    avr_ioctl(b->avr, AVR_IOCTL_UART_SET_FLAGS('0'), &flags);
+    avr_irq_register_notify(avr_io_getirq(b->avr, AVR_IOCTL_TIMER_GETIRQ('1'),
+                                          TIMER_IRQ_OUT_COMP + 0),
+                            swim_board_on_oc1a, b);
+    b->adc0 = avr_io_getirq(b->avr, AVR_IOCTL_ADC_GETIRQ, ADC_IRQ_ADC0);
+    avr_irq_register_notify(avr_io_getirq(b->avr, AVR_IOCTL_ADC_GETIRQ, ADC_IRQ_OUT_TRIGGER),
+                            swim_board_on_adc, b);
+    b->uart_in = avr_io_getirq(b->avr, AVR_IOCTL_UART_GETIRQ('0'), UART_IRQ_INPUT);
+    avr_irq_register_notify(avr_io_getirq(b->avr, AVR_IOCTL_UART_GETIRQ('0'), UART_IRQ_OUTPUT),
+                            uart_byte, b);
+    return SWIM_OK;
+}
+
+swim_status swim_board_power(swim_board *b, swim_pose start)
+{
+    swim_status st = swim_sim_init(&b->sim, &b->cfg.model.robot, b->cfg.model.amplitude,
+                                   &b->cfg.model.sim, start);
+    b->sim_ready = 1; /* swim_sim_free is safe after a failed init */
+    b->st = st;
+    b->true_low = b->true_high = b->theta0 = start.theta;
+    return st == SWIM_OK ? load_board(b) : st;
+}
+
+swim_status swim_board_step(swim_board *b)
+{
+    int running = b->avr->state == cpu_Running;
+    avr_cycle_count_t c0 = b->avr->cycle;
+    int state = avr_run(b->avr);
+    /* a call that ran the SLEEP instruction also skipped the sleep */
+    if (running)
+        b->busy += state == cpu_Running ? (unsigned long)(b->avr->cycle - c0) : 1;
+    if (state == cpu_Done || state == cpu_Crashed) {
+        swim_board_fail(b, SWIM_STOP_FAILED, "the program %s at t = %.2f s",
+                        state == cpu_Crashed ? "crashed (an invalid instruction or address)"
+                                             : "halted the board (it slept with interrupts off)",
+                        swim_board_now(b));
+        return SWIM_ERR_IO;
+    }
+    if (++b->polls % 1024 == 0)
+        swim_board_faults(b, swim_board_now(b));
+    return b->st;
+}
+
+void swim_board_init(swim_board *b, const swim_sitl_config *cfg,
+                     void (*uart_out)(swim_board *b, uint8_t byte))
+{
+    b->cfg = *cfg;
+    b->uart_out = uart_out;
+    b->logger = avr_global_logger_get();
+    avr_global_logger_set(swim_sitl_quiet);
+    swim_servo_model_init(&b->servo, cfg->max_rate, cfg->max_us * 1e-6);
+    swim_rng_seed(&b->damage, (uint64_t)cfg->seed ^ 0x6c696e6b64616d61ULL);
+    b->centre_us = cfg->centre_us;
+    b->us_per_pi = cfg->us_per_pi;
+    b->min_us = cfg->min_us;
+    b->max_us = cfg->max_us;
+    b->centred_since = b->servo_centred_at = b->cycle_t0 = -1;
+    b->lobe_len[0] = b->lobe_len[1] = 1; /* until the first lobes are measured */
+    b->cmd_low = INFINITY;
+    b->cmd_high = -INFINITY;
+    swim_watch_settings ws;
+    swim_watch_settings_default(&ws, cfg->map, cfg->model.amplitude);
+    swim_watch_init(&b->watch, &ws);
+}
+
+void swim_board_release(swim_board *b)
+{
+    if (b->avr) {
+        avr_terminate(b->avr);
+        free(b->avr);
+        b->avr = NULL;
+    }
+    swim_sitl_free_firmware(&b->fw);
+    if (b->sim_ready)
+        swim_sim_free(&b->sim);
+    b->sim_ready = 0;
+    avr_global_logger_set(b->logger);
+}
+
