@@ -1,0 +1,254 @@
+/* What swim run and swim drive write of a closed loop. */
+#include "run_outputs.h"
+
+#include <math.h>
+#include <stdio.h>
+#include <stdlib.h>
+#include <sys/resource.h>
+#include <time.h>
+
+#include "swim_csv.h"
+#include "swim_plot.h"
+#include "swim_summary.h"
+
+const char *const swim_run_out_names[SWIM_NOUT] = {"trajectory.csv", "cycles.csv",
+                                                   "summary.json", "plot.svg"};
+
+double swim_cli_wall(void)
+{
+    struct timespec ts;
+    clock_gettime(CLOCK_MONOTONIC, &ts);
+    return ts.tv_sec + 1e-9 * ts.tv_nsec;
+}
+
+int swim_run_sink_make(swim_run_sink *k, const char *cmd, int tracked)
+{
+    *k = (swim_run_sink){0};
+    k->cmd = cmd;
+    k->tracked = tracked;
+    k->trace = malloc(sizeof(swim_trace));
+    k->board = malloc(sizeof(swim_board_trace));
+    if (!k->trace || !k->board)
+        return 0;
+    swim_trace_init(k->trace);
+    swim_board_trace_init(k->board);
+    return 1;
+}
+
+void swim_run_sink_free(swim_run_sink *k)
+{
+    free(k->trace);
+    free(k->board);
+    for (int j = 0; j < SWIM_NCOL; j++)
+        free(k->col[j]);
+}
+
+void swim_run_sink_begin(swim_run_sink *k, swim_outfile *out)
+{
+    k->traj = &out[SWIM_OUT_TRAJ];
+    k->cycles = &out[SWIM_OUT_CYCLES];
+    swim_csv_trajectory_header(k->traj->f);
+    fputs("k,t,x,y,heading_meas,heading_ref,heading_err,omega1,omega2,wp_index,solve_us,"
+          "status,est_current_x,est_current_y,est_turn_scale,est_turn_offset_deg,"
+          "est_speed_scale,est_heading_bias_deg\n", k->cycles->f);
+}
+
+/* A plant's warning is a line on stderr as it comes; the rest is plotted. */
+void swim_run_sink_event(void *user, const swim_plant_event *e)
+{
+    swim_run_sink *k = user;
+    if (e->kind == SWIM_EVENT_WARNING)
+        fprintf(stderr, "swim %s: warning: %s\n", k->cmd, e->text);
+    else
+        swim_board_trace_add(k->board, e);
+}
+
+void swim_run_sink_sample(void *user, const swim_sample *s)
+{
+    swim_run_sink *k = user;
+    if (k->tracked)
+        swim_csv_tracked_row(k->traj->f, s);
+    else
+        swim_csv_trajectory_row(k->traj->f, s);
+    swim_trace_add(k->trace, s);
+}
+
+/* A cycle's row; a failed write (a full disk, a size limit) stops the run. */
+int swim_run_sink_cycle(void *user, const swim_loop_cycle *c)
+{
+    swim_run_sink *k = user;
+    fprintf(k->cycles->f, "%d,%.10g,%.10g,%.10g,", c->k, c->t, c->x, c->y);
+    if (isfinite(c->heading_meas)) /* a board's report lost: nothing measured */
+        fprintf(k->cycles->f, "%.10g", c->heading_meas);
+    fprintf(k->cycles->f, ",%.10g,%.10g,%.10g,%.10g,%d,%.1f,%s", c->heading_ref, c->heading_err,
+            c->omega1, c->omega2, c->target, c->solve_us, c->status);
+    const swim_estimate *e = &c->estimate;
+    if (c->estimating)
+        fprintf(k->cycles->f, ",%.6g,%.6g,%.6g,%.6g,%.6g,%.6g\n", e->current_x, e->current_y,
+                e->turn_scale, e->turn_offset * 180 / M_PI, e->speed_scale,
+                e->heading_bias * 180 / M_PI);
+    else
+        fputs(",,,,,,\n", k->cycles->f);
+    if (!swim_outfile_ok(k->traj, &k->write_error) || !swim_outfile_ok(k->cycles, &k->write_error))
+        return 1;
+    if (k->n == k->cap) {
+        int cap = k->cap ? 2 * k->cap : 256;
+        for (int j = 0; j < SWIM_NCOL; j++) {
+            double *grown = realloc(k->col[j], sizeof(double) * cap);
+            if (!grown) {
+                k->oom = 1;
+                return 0;
+            }
+            k->col[j] = grown;
+        }
+        k->cap = cap;
+    }
+    k->col[SWIM_COL_T][k->n] = c->t;
+    k->col[SWIM_COL_HEADING][k->n] = c->heading_true;
+    k->col[SWIM_COL_REF][k->n] = c->heading_ref;
+    k->col[SWIM_COL_W1][k->n] = c->omega1;
+    k->col[SWIM_COL_W2][k->n] = c->omega2;
+    k->col[SWIM_COL_MEAS][k->n] = c->heading_meas;
+    k->n++;
+    return 0;
+}
+
+
+void swim_run_course_of(swim_scenario *sc, swim_run_course *rc)
+{
+    swim_point start = {sc->initial.x, sc->initial.y};
+    rc->planned = sc->n_waypoints == 0;
+    if (rc->planned) {
+        swim_plan_start(&sc->plan, start, sc->initial.theta);
+        rc->course = (swim_course){swim_course_from_plan, &sc->plan, swim_course_peek_plan, NULL};
+    } else {
+        swim_route_init(&rc->route, &sc->route, start, sc->waypoint, sc->n_waypoints);
+        rc->course = (swim_course){swim_course_from_route, &rc->route, swim_course_peek_route,
+                                    swim_course_pass_route};
+    }
+}
+
+/* What the controller and the plant say of themselves. */
+typedef struct {
+    swim_report controller, plant;
+} run_reports;
+
+/* What summary.json says of the run. */
+static void summarise(const swim_scenario *sc, const swim_run_course *rc, const swim_runner *run,
+                      const double times[2], const swim_loop_result *res,
+                      const run_reports *rep, double t_wall, swim_run_summary *sum)
+{
+    int planned = rc->planned;
+    *sum = (swim_run_summary){0};
+    sum->stop_reason = swim_stop_reason_name(res->stop);
+    sum->scenario = sc->path;
+    sum->controller = sc->kind->name;
+    sum->plant = swim_plant_type_of(run->plant)->name;
+    sum->error = res->failure[0] ? res->failure : NULL;
+    sum->heading_error_rms_deg = res->heading_rms * 180 / M_PI;
+    sum->heading_error_max_deg = res->heading_max * 180 / M_PI;
+    sum->heading_error_rms_settled_deg = res->heading_rms_settled * 180 / M_PI;
+    sum->crosstrack_rms_m = res->cross_rms;
+    sum->waypoints_reached = planned ? 0 : swim_route_reached(&rc->route);
+    sum->waypoints_total = sc->n_waypoints;
+    sum->waypoint_miss_max_m = planned ? 0 : swim_route_worst_miss(&rc->route);
+    sum->plan_steps_done = planned ? swim_plan_steps_done(&sc->plan) : 0;
+    sum->plan_steps_total = sc->plan.n;
+    sum->completed = res->completed && res->status == SWIM_OK;
+    sum->time_s = res->time;
+    sum->cycles = res->cycles;
+    sum->nominal_time_s = times[0];
+    sum->lower_bound_time_s = times[1];
+    sum->controller_report = run->ctrl ? &rep->controller : NULL;
+    sum->plant_report = &rep->plant;
+    sum->wall_s = t_wall;
+    struct rusage ru;
+    sum->max_rss_kb = getrusage(RUSAGE_SELF, &ru) == 0 ? ru.ru_maxrss : -1;
+}
+
+static void write_plot(FILE *f, const swim_scenario *sc, const swim_run_sink *sink,
+                       const char *controller)
+{
+    double wx[SWIM_ROUTE_MAX], wy[SWIM_ROUTE_MAX];
+    for (int i = 0; i < sc->n_waypoints; i++) {
+        wx[i] = sc->waypoint[i].x;
+        wy[i] = sc->waypoint[i].y;
+    }
+    swim_run_plot rp = {sink->trace,         wx,
+                        wy,                  sc->n_waypoints,
+                        sc->route.acceptance_radius,
+                        sink->col[SWIM_COL_T],    sink->col[SWIM_COL_HEADING],
+                        sink->col[SWIM_COL_REF],  sink->col[SWIM_COL_W1],
+                        sink->col[SWIM_COL_W2],   sink->col[SWIM_COL_MEAS],
+                        sink->n,             sink->board};
+    char title[1200];
+    snprintf(title, sizeof title, "swim %s %s (%s)", sink->cmd, sc->path, controller);
+    swim_plot_run(f, &rp, title);
+}
+
+/* Why a run that did not complete stopped, in a few words. */
+static void why_stopped(const swim_loop_result *res, const swim_loop_settings *set,
+                        const swim_controller *ctrl, char *buf, size_t size)
+{
+    size_t n = (size_t)snprintf(buf, size, "%s", swim_stop_reason_name(res->stop));
+    if (res->stop == SWIM_STOP_NO_PROGRESS)
+        n += (size_t)snprintf(buf + n, n < size ? size - n : 0,
+                              ": no progress towards waypoint %d for %.0f s, %.2f m from it",
+                              res->target + 1, res->stalled_s, res->distance);
+    else if (res->stop == SWIM_STOP_MAX_TIME)
+        n += (size_t)snprintf(buf + n, n < size ? size - n : 0, ": [run] max_time %g s reached",
+                              set->max_time);
+    swim_estimate e;
+    if (res->stop == SWIM_STOP_NO_PROGRESS && ctrl && swim_controller_estimate(ctrl, &e) &&
+        n < size)
+        snprintf(buf + n, size - n, " (estimated current %.3f m/s)",
+                 hypot(e.current_x, e.current_y));
+}
+
+static void say_done(const swim_run_summary *sum, const char *why, int planned, const char *dir)
+{
+    char solve[120] = "";
+    const swim_report *r = sum->controller_report;
+    if (r && swim_report_get(r, "solve_us_median", -1) >= 0)
+        snprintf(solve, sizeof solve, "; solve median %.0f us, %.0f fallbacks",
+                 swim_report_get(r, "solve_us_median", 0), swim_report_get(r, "fallbacks", 0));
+    fprintf(stderr,
+            "%s: %s, %d/%d %s in %.1f s (nominal %.1f s, lower bound %.1f s), %d cycles; heading "
+            "error RMS %.2f deg (max %.1f), cross-track RMS %.3f m%s; outputs in %s\n",
+            sum->scenario, why,
+            planned ? sum->plan_steps_done : sum->waypoints_reached,
+            planned ? sum->plan_steps_total : sum->waypoints_total,
+            planned ? "plan steps" : "waypoints", sum->time_s, sum->nominal_time_s,
+            sum->lower_bound_time_s, sum->cycles, sum->heading_error_rms_deg, sum->heading_error_max_deg,
+            sum->crosstrack_rms_m, solve, dir);
+}
+
+int swim_run_outputs_finish(const swim_run_end *e)
+{
+    run_reports rep;
+    swim_report_init(&rep.controller);
+    swim_report_init(&rep.plant);
+    if (e->run->ctrl)
+        swim_controller_report(e->run->ctrl, &rep.controller);
+    swim_plant_report(e->run->plant, &rep.plant);
+    swim_run_summary sum;
+    summarise(e->sc, e->rc, e->run, e->times, e->res, &rep, e->t_wall, &sum);
+    write_plot(e->out[SWIM_OUT_PLOT].f, e->sc, e->sink, sum.controller);
+    swim_error err;
+    swim_outfile *all[16];
+    for (int i = 0; i < e->n_out && i < 16; i++)
+        all[i] = &e->out[i];
+    if (swim_summary_write(e->out[SWIM_OUT_SUMMARY].f, e->out[SWIM_OUT_SUMMARY].path, &sum,
+                           &err) != SWIM_OK ||
+        swim_outfile_commit_all(all, e->n_out, &err) != SWIM_OK) {
+        swim_cli_abort_outputs(e->out, e->n_out);
+        return swim_cli_error(e->cmd, SWIM_EXIT_RUN, "%s (no output changed)", err.msg);
+    }
+    if (e->res->status != SWIM_OK)
+        return swim_cli_error(e->cmd, SWIM_EXIT_RUN, "%s (outputs so far in %s)", sum.error,
+                              e->dir);
+    char why[300];
+    why_stopped(e->res, &e->sc->run, e->run->ctrl, why, sizeof why);
+    say_done(&sum, why, e->rc->planned, e->dir);
+    return e->res->stop == SWIM_STOP_COMPLETED ? SWIM_EXIT_OK : SWIM_EXIT_INCOMPLETE;
+}

@@ -1,0 +1,397 @@
+/* The virtual tank: a pseudo-terminal, the board in simavr on the full
+ * model, a tracker on UDP, all on one clock speed times the wall's. */
+#define _XOPEN_SOURCE 700 /* posix_openpt */
+#include "swim_tank.h"
+
+#include <arpa/inet.h>
+#include <errno.h>
+#include <fcntl.h>
+#include <math.h>
+#include <netinet/in.h>
+#include <poll.h>
+#include <stdio.h>
+#include <stdlib.h>
+#include <string.h>
+#include <sys/inotify.h>
+#include <sys/socket.h>
+#include <sys/stat.h>
+#include <termios.h>
+#include <time.h>
+#include <unistd.h>
+
+#include "swim_board.h"
+#include "swim_geom.h"
+#include "swim_link.h"
+
+#define POSE_QUEUE 4096 /* poses in flight: 10 s of latency at 400 Hz */
+
+static const struct {
+    const char *name;
+} end_names[] = {{"stop_received"}, {"drive_gone"}, {"max_time"}, {"interrupted"}, {"failed"}};
+const swim_names swim_tank_ends = SWIM_NAMES(end_names);
+
+typedef struct {
+    double send_at;         /* tank time */
+    char line[96];
+} queued_pose;
+
+typedef struct {
+    const swim_tank_config *cfg;
+    swim_tank_result *out;
+    swim_board *b;
+    int master, watch, sock;
+    struct sockaddr_in to;
+    char slave[128];
+    double mono0, unix0;
+    double boot_at;         /* tank time the board starts (INFINITY: not yet) */
+    int booted;
+    double t_boot;          /* tank time of board time 0 */
+    swim_rng rng;
+    double next_sample;
+    queued_pose queue[POSE_QUEUE];
+    long q_head, q_tail;
+    swim_link_decoder sniff;/* what the drive sends, for its STOP */
+    int drive_gone;
+    double centred_since;   /* tank time the servo has been centred since, after STOP */
+} tank;
+
+void swim_tank_config_default(swim_tank_config *c)
+{
+    memset(c, 0, sizeof *c);
+    swim_sitl_config_default(&c->board);
+    swim_tank_tracker_default(&c->tracker);
+    c->speed = 1;
+    c->max_time = 600;
+    c->boot_delay = 0.5;
+}
+
+static double mono(void)
+{
+    struct timespec ts;
+    clock_gettime(CLOCK_MONOTONIC, &ts);
+    return (double)ts.tv_sec + 1e-9 * (double)ts.tv_nsec;
+}
+
+static double tank_now(const tank *k)
+{
+    return (mono() - k->mono0) * k->cfg->speed;
+}
+
+/* The Unix time of a tank time (the wall's, unscaled). */
+static double unix_of(const tank *k, double t)
+{
+    return k->unix0 + t / k->cfg->speed;
+}
+
+/* ---- the port ------------------------------------------------------------- */
+
+/* The pseudo-terminal in raw mode (no echo of what the board says back to
+ * it), its symlink made by a rename (an existing symlink replaced), and a
+ * watch on its opening. */
+static swim_status make_port(tank *k, char *why, size_t size)
+{
+    const char *path = k->cfg->link_path;
+    struct stat st;
+    if (lstat(path, &st) == 0 && !S_ISLNK(st.st_mode)) {
+        snprintf(why, size, "--link %s: something that is not a symlink is there (refused: only "
+                 "a symlink is replaced)", path);
+        return SWIM_ERR_INVALID;
+    }
+    k->master = posix_openpt(O_RDWR | O_NOCTTY | O_NONBLOCK | O_CLOEXEC);
+    struct termios t;
+    if (k->master < 0 || grantpt(k->master) != 0 || unlockpt(k->master) != 0 ||
+        tcgetattr(k->master, &t) != 0) {
+        snprintf(why, size, "no pseudo-terminal: %s", strerror(errno));
+        return SWIM_ERR_IO;
+    }
+    cfmakeraw(&t);
+    tcsetattr(k->master, TCSANOW, &t);
+    snprintf(k->slave, sizeof k->slave, "%s", ptsname(k->master));
+    char tmp[1100];
+    snprintf(tmp, sizeof tmp, "%s.tmp%ld", path, (long)getpid());
+    unlink(tmp);
+    if (symlink(k->slave, tmp) != 0 || rename(tmp, path) != 0) {
+        snprintf(why, size, "--link %s: %s", path, strerror(errno));
+        unlink(tmp);
+        return SWIM_ERR_IO;
+    }
+    k->watch = inotify_init1(IN_NONBLOCK | IN_CLOEXEC);
+    if (k->watch < 0 || inotify_add_watch(k->watch, k->slave, IN_OPEN | IN_CLOSE) < 0) {
+        snprintf(why, size, "cannot watch %s for the drive's opening: %s", k->slave,
+                 strerror(errno));
+        return SWIM_ERR_IO;
+    }
+    return SWIM_OK;
+}
+
+/* The port opened (the board is reset, as an Uno's DTR does, and starts
+ * after its bootloader) or closed (the drive has gone). */
+static void port_events(tank *k, double now)
+{
+    char buf[4096] __attribute__((aligned(__alignof__(struct inotify_event))));
+    ssize_t n;
+    while ((n = read(k->watch, buf, sizeof buf)) > 0)
+        for (char *p = buf; p < buf + n;) {
+            const struct inotify_event *e = (const void *)p;
+            if (e->mask & IN_OPEN) {
+                k->out->port_opens++;
+                k->boot_at = now + k->cfg->boot_delay;
+                k->drive_gone = 0;
+            }
+            if (e->mask & IN_CLOSE)
+                k->drive_gone = 1;
+            p += sizeof *e + e->len;
+        }
+}
+
+/* The board's bytes to the drive (dropped, as on a wire, when nobody
+ * reads and the pseudo-terminal is full). */
+static void to_drive(swim_board *b, uint8_t byte)
+{
+    tank *k = b->owner;
+    if (write(k->master, &byte, 1) < 0 && errno != EAGAIN)
+        k->drive_gone = 1;
+}
+
+/* The drive's bytes to the board (none reach an unpowered one), and its
+ * STOP noted. */
+static void from_drive(tank *k, double now)
+{
+    uint8_t buf[256];
+    ssize_t n;
+    while ((n = read(k->master, buf, sizeof buf)) > 0)
+        for (ssize_t i = 0; i < n; i++) {
+            if (!k->booted)
+                continue;
+            avr_raise_irq(k->b->uart_in, buf[i]);
+            swim_link_push(&k->sniff, buf[i]);
+            swim_link_frame f;
+            while (swim_link_pop(&k->sniff, &f))
+                if (f.type == SWIM_LINK_STOP && k->out->stop_received_s < 0) {
+                    k->out->stop_received_s = now;
+                    k->out->stop_received_unix = unix_of(k, now);
+                }
+        }
+}
+
+/* ---- the board ------------------------------------------------------------ */
+
+/* Powered at the first opening; reset (its reset pin) at a later one. */
+static swim_status boot(tank *k, double now)
+{
+    k->boot_at = INFINITY;
+    k->out->board_boots++;
+    if (!k->booted) {
+        k->booted = 1;
+        k->t_boot = now;
+        return swim_board_power(k->b, k->cfg->start);
+    }
+    avr_reset(k->b->avr);
+    avr_regbit_set(k->b->avr, k->b->avr->reset_flags.extrf);
+    return SWIM_OK;
+}
+
+/* A true cycle the board's pulses ended: told, and the sensor's error of
+ * the next drawn. */
+static void cycle_ended(tank *k)
+{
+    swim_board *b = k->b;
+    b->boundary = 0;
+    swim_plant_cycle c = b->cycle;
+    c.t += k->t_boot;
+    k->out->cycles++;
+    if (k->cfg->on_cycle)
+        k->cfg->on_cycle(k->cfg->user, &c);
+    b->sensor_error = k->cfg->sensor_bias + k->cfg->sensor_noise * swim_rng_gaussian(&k->rng);
+}
+
+/* The board run up to the tank's now. */
+static swim_status run_board(tank *k, double now)
+{
+    swim_board *b = k->b;
+    double until = now - k->t_boot;
+    while (b->st == SWIM_OK && swim_board_now(b) < until) {
+        if (swim_board_step(b) != SWIM_OK)
+            break;
+        if (b->boundary)
+            cycle_ended(k);
+    }
+    if (b->pulses && k->out->first_pulse_s < 0)
+        k->out->first_pulse_s = k->t_boot + b->last_pulse;
+    return b->st;
+}
+
+/* ---- the tracker ---------------------------------------------------------- */
+
+/* The model's pose at tank time t (at rest before the board starts). */
+static void true_pose(tank *k, double t, double *x, double *y, double *theta)
+{
+    if (!k->booted) {
+        *x = k->cfg->start.x;
+        *y = k->cfg->start.y;
+        *theta = k->cfg->start.theta;
+        return;
+    }
+    swim_board_advance_plant(k->b, fmax(t - k->t_boot, k->b->servo.t));
+    double st[SWIM_S_COUNT];
+    swim_sim_state_si(&k->b->sim, st);
+    *x = st[SWIM_S_X];
+    *y = st[SWIM_S_Y];
+    *theta = swim_wrap_angle(st[SWIM_S_THETA]);
+}
+
+/* Each pose due by now: captured, noised, dropped or queued for its
+ * latency; those whose time has come sent. */
+static void tracker(tank *k, double now)
+{
+    const swim_tank_tracker *s = &k->cfg->tracker;
+    for (; k->next_sample <= now; k->next_sample += 1 / s->rate_hz) {
+        double t = k->next_sample, x, y, th;
+        if (s->lost_at >= 0 && t >= s->lost_at) {
+            if (k->out->tracker_lost_s < 0)
+                k->out->tracker_lost_s = s->lost_at;
+            continue;
+        }
+        true_pose(k, t, &x, &y, &th);
+        x += s->noise * swim_rng_gaussian(&k->rng);
+        y += s->noise * swim_rng_gaussian(&k->rng);
+        th = swim_wrap_angle(th + s->noise_deg * swim_rng_gaussian(&k->rng));
+        if (swim_rng_uniform(&k->rng) < s->drop || k->q_tail - k->q_head >= POSE_QUEUE) {
+            k->out->poses_dropped++;
+            continue;
+        }
+        queued_pose *q = &k->queue[k->q_tail++ % POSE_QUEUE];
+        q->send_at = t + s->latency;
+        if (s->send_theta)
+            snprintf(q->line, sizeof q->line, "%.6f,%.6f,%.6f,%.6f\n", unix_of(k, t), x, y, th);
+        else
+            snprintf(q->line, sizeof q->line, "%.6f,%.6f,%.6f\n", unix_of(k, t), x, y);
+    }
+    for (; k->q_head < k->q_tail && k->queue[k->q_head % POSE_QUEUE].send_at <= now; k->q_head++) {
+        const char *line = k->queue[k->q_head % POSE_QUEUE].line;
+        sendto(k->sock, line, strlen(line), 0, (const struct sockaddr *)&k->to, sizeof k->to);
+        k->out->poses_sent++;
+    }
+}
+
+static swim_status open_socket(tank *k, char *why, size_t size)
+{
+    k->sock = socket(AF_INET, SOCK_DGRAM | SOCK_NONBLOCK | SOCK_CLOEXEC, 0);
+    k->to.sin_family = AF_INET;
+    k->to.sin_port = htons((uint16_t)k->cfg->port);
+    if (k->sock < 0 || inet_pton(AF_INET, k->cfg->host, &k->to.sin_addr) != 1) {
+        snprintf(why, size, "--tracker udp://%s:%d: %s", k->cfg->host, k->cfg->port,
+                 k->sock < 0 ? strerror(errno) : "not an IPv4 address");
+        return SWIM_ERR_INVALID;
+    }
+    return SWIM_OK;
+}
+
+/* ---- the run -------------------------------------------------------------- */
+
+/* 1 when the tank is done: out->end says why. */
+static int finished(tank *k, double now)
+{
+    swim_tank_result *o = k->out;
+    swim_board *b = k->b;
+    int centred = k->booted && b->centred_since >= 0;
+    if (centred && o->stop_received_s >= 0 && o->servo_centred_s < 0) {
+        o->servo_centred_s = k->t_boot + fmax(b->centred_since, o->stop_received_s - k->t_boot);
+        o->servo_centred_unix = unix_of(k, o->servo_centred_s);
+    }
+    if (k->booted && b->st != SWIM_OK) {
+        o->end = SWIM_TANK_FAILED;
+        snprintf(o->failure, sizeof o->failure, "%s", b->failure[0] ? b->failure : "the model "
+                 "failed");
+    } else if (o->servo_centred_s >= 0 && now > o->servo_centred_s + 0.3) {
+        o->end = SWIM_TANK_STOP_RECEIVED; /* a moment more for its ACK to go */
+    } else if (k->drive_gone && (!k->booted || (centred && now - k->t_boot -
+                                                                b->centred_since > 0.5))) {
+        o->end = SWIM_TANK_DRIVE_GONE;
+    } else if (now >= k->cfg->max_time) {
+        o->end = SWIM_TANK_MAX_TIME;
+    } else if (k->cfg->interrupted && *k->cfg->interrupted) {
+        o->end = SWIM_TANK_INTERRUPTED;
+    } else {
+        return 0;
+    }
+    return 1;
+}
+
+/* Sleeps until something is due (a pose, a boot) or the drive speaks. */
+static void wait_for(tank *k, double now)
+{
+    double wake = fmin(now + 0.002 * k->cfg->speed, k->next_sample);
+    if (k->q_head < k->q_tail)
+        wake = fmin(wake, k->queue[k->q_head % POSE_QUEUE].send_at);
+    wake = fmin(wake, k->boot_at);
+    struct pollfd p[2] = {{k->master, POLLIN, 0}, {k->watch, POLLIN, 0}};
+    double span = fmax(0, wake - now) / k->cfg->speed;
+    poll(p, 2, (int)ceil(span * 1000));
+}
+
+static void run(tank *k)
+{
+    k->mono0 = mono();
+    struct timespec ts;
+    clock_gettime(CLOCK_REALTIME, &ts);
+    k->unix0 = (double)ts.tv_sec + 1e-9 * (double)ts.tv_nsec;
+    for (;;) {
+        double now = tank_now(k);
+        port_events(k, now);
+        if (now >= k->boot_at && boot(k, now) != SWIM_OK && k->b->st == SWIM_OK)
+            k->b->st = SWIM_ERR_IO; /* its failure says why */
+        from_drive(k, now);
+        if (k->booted)
+            run_board(k, now);
+        tracker(k, now);
+        if (finished(k, now)) {
+            k->out->time = now;
+            return;
+        }
+        wait_for(k, now);
+    }
+}
+
+swim_status swim_tank_run(const swim_tank_config *c, swim_tank_result *out, char *why,
+                          size_t size)
+{
+    memset(out, 0, sizeof *out);
+    out->first_pulse_s = out->stop_received_s = out->servo_centred_s = out->tracker_lost_s = -1;
+    tank *k = calloc(1, sizeof *k);
+    swim_board *b = calloc(1, sizeof *b);
+    if (!k || !b) {
+        free(k);
+        free(b);
+        return SWIM_ERR_NOMEM;
+    }
+    k->cfg = c;
+    k->out = out;
+    k->b = b;
+    k->master = k->watch = k->sock = -1;
+    k->boot_at = INFINITY;
+    swim_rng_seed(&k->rng, (uint64_t)c->seed ^ 0x74616e6b00000000ULL);
+    swim_link_decoder_init(&k->sniff);
+    swim_board_init(b, &c->board, to_drive);
+    b->owner = k;
+    b->sensor_error = c->sensor_bias + c->sensor_noise * swim_rng_gaussian(&k->rng);
+    swim_status st = make_port(k, why, size);
+    if (st == SWIM_OK)
+        st = open_socket(k, why, size);
+    if (st == SWIM_OK)
+        run(k);
+    out->ticks = b->ticks;
+    out->max_tick_cycles = (long)b->max_tick_cycles;
+    if (k->master >= 0)
+        unlink(c->link_path);
+    swim_board_release(b);
+    if (k->master >= 0)
+        close(k->master);
+    if (k->watch >= 0)
+        close(k->watch);
+    if (k->sock >= 0)
+        close(k->sock);
+    free(b);
+    free(k);
+    return st;
+}
