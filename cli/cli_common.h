@@ -88,5 +88,7 @@ int swim_cmd_export(int argc, char **argv);
 int swim_cmd_campaign(int argc, char **argv);
 int swim_cmd_campaign_merge(int argc, char **argv);
 int swim_cmd_fit(int argc, char **argv);
+int swim_cmd_drive(int argc, char **argv);
+int swim_cmd_tank(int argc, char **argv);
 
 #endif

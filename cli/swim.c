@@ -21,6 +21,8 @@ static const command commands[] = {
     {"campaign", swim_cmd_campaign, "robustness over randomised variants, every controller"},
     {"campaign-merge", swim_cmd_campaign_merge, "join the shards of a campaign"},
     {"fit", swim_cmd_fit, "calibrate robot keys from tracked experiments"},
+    {"drive", swim_cmd_drive, "swim a real robot: its serial port and a tracker's poses"},
+    {"tank", swim_cmd_tank, "a virtual tank to test swim drive: the board in simavr on a pty"},
 };
 
 static void usage(FILE *f)

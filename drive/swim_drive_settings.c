@@ -22,6 +22,7 @@ void swim_drive_settings_default(swim_drive_settings *s)
     s->time_scale = 1;
     s->heading = SWIM_HEADING_BOARD;
     s->stop_wait = 1;
+    s->decide = SWIM_DECIDE_AUTO;
 }
 
 void swim_tracker_settings_default(swim_tracker_settings *s)
@@ -42,10 +43,12 @@ void swim_tank_settings_default(swim_tank_settings *s)
 static const struct {
     const char *name;
 } mode_names[] = {{"gait"}, {"reference"}}, heading_names[] = {{"board"}, {"tracker"}},
-  unit_names[] = {{"m"}, {"mm"}}, clock_names[] = {{"unix"}, {"tracker"}};
+  unit_names[] = {{"m"}, {"mm"}}, clock_names[] = {{"unix"}, {"tracker"}},
+  decide_names[] = {{"auto"}, {"at_start"}, {"ahead"}};
 const swim_names swim_drive_modes = SWIM_NAMES(mode_names);
 const swim_names swim_heading_sources = SWIM_NAMES(heading_names);
 static const swim_names units = SWIM_NAMES(unit_names), clocks = SWIM_NAMES(clock_names);
+const swim_names swim_decide_timings = SWIM_NAMES(decide_names);
 
 #define L(f) offsetof(swim_link_settings, f)
 static const swim_key link_keys[] = {
@@ -65,6 +68,9 @@ static const swim_key drive_keys[] = {
                "the cycle-mean heading measured: the board's or the tracker's"),
     SWIM_KEY_R("stop_wait", D(stop_wait), 1.0, 0.1, 10, 0,
                "s STOP is repeated for, until the board acknowledges it"),
+    SWIM_KEY_E("decide", D(decide), &swim_decide_timings,
+               "gait mode: at_start, each gait as its cycle begins; ahead, a cycle ahead; auto: "
+               "by the tracker's latency"),
 };
 const swim_key_table swim_drive_keys = SWIM_KEY_TABLE(drive_keys);
 

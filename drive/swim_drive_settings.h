@@ -18,6 +18,7 @@ typedef struct {
 
 typedef enum { SWIM_DRIVE_GAIT = 0, SWIM_DRIVE_REFERENCE } swim_drive_mode;
 typedef enum { SWIM_HEADING_BOARD = 0, SWIM_HEADING_TRACKER } swim_heading_source;
+typedef enum { SWIM_DECIDE_AUTO = 0, SWIM_DECIDE_AT_START, SWIM_DECIDE_AHEAD } swim_decide_timing;
 
 /* [drive] */
 typedef struct {
@@ -29,6 +30,11 @@ typedef struct {
     swim_heading_source heading; /* the cycle-mean heading the loop measures: the board's
                                   * (its compass) or the tracker's theta */
     double stop_wait;           /* s STOP is repeated for, until acknowledged: 1 */
+    swim_decide_timing decide;  /* gait mode: at_start, each cycle's gait right after the
+                                 * board reports the one before (it takes it in the cycle's
+                                 * first grace ticks); ahead, a cycle ahead (a link or tracker
+                                 * too slow for that); auto: at_start unless the tracker's
+                                 * poses are older than half the grace */
 } swim_drive_settings;
 
 typedef enum { SWIM_SOURCE_NONE = 0, SWIM_SOURCE_UDP, SWIM_SOURCE_PATH, SWIM_SOURCE_STDIN } swim_source_kind;
@@ -60,11 +66,12 @@ void swim_tracker_settings_default(swim_tracker_settings *s);
 void swim_tank_settings_default(swim_tank_settings *s);
 
 extern const swim_key_table swim_link_keys;     /* baud, hello_wait */
-extern const swim_key_table swim_drive_keys;    /* mode, time_scale, heading, stop_wait */
+extern const swim_key_table swim_drive_keys;    /* mode, time_scale, heading, stop_wait,
+                                                 * decide */
 extern const swim_key_table swim_tracker_keys;  /* units, origin_x, origin_y, rotation_deg,
                                                  * timeout, clock */
 extern const swim_key_table swim_tank_keys;     /* x_min, x_max, y_min, y_max */
-extern const swim_names swim_drive_modes, swim_heading_sources;
+extern const swim_names swim_drive_modes, swim_heading_sources, swim_decide_timings;
 
 swim_status swim_link_settings_validate(const swim_link_settings *s, const char **bad_key,
                                         char *why, size_t why_size);

@@ -10,6 +10,8 @@
 #include "swim_robot_state.h"
 #include "swim_table_data.h"
 
+static void robot_free(void *state);
+
 static double cpu_seconds(const struct rusage *u)
 {
     return (double)u->ru_utime.tv_sec + 1e-6 * (double)u->ru_utime.tv_usec +
@@ -38,8 +40,11 @@ static swim_status connect_all(swim_live_robot *r, char *why, size_t size)
     if ((st = swim_pose_feed_open(&c->tracker, &r->clock, &hooks, &r->feed, why, size)) != SWIM_OK)
         return st;
     swim_robot_link_init(r);
+    /* a board just reset is silent through its bootloader: hello_wait */
+    r->link.set.link_silence = fmax(c->host.link_silence, c->link.hello_wait + 1);
     double t = swim_clock_now(&r->clock);
     swim_robot_pump(r, has_hello, t + c->link.hello_wait);
+    r->link.set.link_silence = c->host.link_silence;
     if (r->st == SWIM_OK && !has_hello(r)) {
         snprintf(why, size, "%s: the board said no HELLO in %g s ([link] hello_wait): is it "
                  "running a program make firmware built, at %ld baud?", c->link.port,
@@ -64,35 +69,70 @@ static swim_status connect_all(swim_live_robot *r, char *why, size_t size)
     return SWIM_OK;
 }
 
+/* Gait mode's timing: at_start needs the pose of each boundary within
+ * half the board's grace; auto listens to the tracker for a second and
+ * goes a cycle ahead when its poses are older than that. */
+static swim_decide_timing choose_timing(swim_live_robot *r)
+{
+    const swim_drive_settings *d = &r->cfg.drive;
+    if (d->decide != SWIM_DECIDE_AUTO)
+        return d->decide;
+    const swim_link_hello *h = &r->link.hello;
+    double half_grace = h->tick_hz ? 0.5 * h->grace_ticks / h->tick_hz : 0;
+    swim_robot_pump(r, NULL, swim_clock_now(&r->clock) + 1.0 * d->time_scale);
+    swim_pose_stats s;
+    swim_pose_feed_stats(r->feed, &s);
+    if (s.age_known)
+        snprintf(r->timing_why, sizeof r->timing_why, "the tracker's poses are %.3f s old "
+                 "(median), %s half the board's grace (%.3f s)", s.age_p50,
+                 s.age_p50 > half_grace ? "over" : "within", half_grace);
+    else
+        snprintf(r->timing_why, sizeof r->timing_why, "the tracker's latency is unknown "
+                 "([tracker] clock = tracker)");
+    return s.age_known && s.age_p50 > half_grace ? SWIM_DECIDE_AHEAD : SWIM_DECIDE_AT_START;
+}
+
+static const swim_plant_type *type_of(const swim_drive_settings *d)
+{
+    return d->mode == SWIM_DRIVE_REFERENCE ? &swim_plant_robot_board
+           : d->decide == SWIM_DECIDE_AHEAD ? &swim_plant_robot_ahead
+                                            : &swim_plant_robot;
+}
+
 swim_status swim_robot_connect(const swim_robot_config *cfg, swim_plant **out,
                                swim_robot_found *found, char *why, size_t size)
 {
-    const swim_plant_type *type =
-        cfg->drive.mode == SWIM_DRIVE_GAIT ? &swim_plant_robot : &swim_plant_robot_board;
-    void *state;
-    swim_status st = swim_plant_create(type, sizeof(swim_live_robot), out, &state);
-    if (st != SWIM_OK)
-        return st;
-    swim_live_robot *r = state;
+    *out = NULL;
+    swim_live_robot *r = calloc(1, sizeof *r);
+    if (!r)
+        return SWIM_ERR_NOMEM;
     r->cfg = *cfg;
     swim_clock_start(&r->clock, cfg->drive.time_scale);
     r->wall0 = swim_clock_unix_now();
     getrusage(RUSAGE_SELF, &r->ru0);
-    if ((st = connect_all(r, why, size)) != SWIM_OK) {
-        swim_plant_free(*out);
-        *out = NULL;
+    swim_status st = connect_all(r, why, size);
+    if (st != SWIM_OK) {
+        robot_free(r);
         return st;
     }
+    if (cfg->drive.mode == SWIM_DRIVE_GAIT)
+        r->cfg.drive.decide = choose_timing(r);
     swim_robot_found *f = &r->found;
     f->hello = r->link.hello;
     f->backend = swim_serial_backend(r->port);
     f->backend_why = swim_serial_why(r->port);
     f->description = swim_serial_description(r->port);
+    f->decide = r->cfg.drive.decide;
+    f->decide_why = r->timing_why;
+    swim_identity_text(swim_identity_from_bytes(r->link.hello.identity), r->board_id,
+                       sizeof r->board_id);
     const swim_pose_sample *p = swim_pose_feed_last(r->feed);
     f->start_has_theta = !isnan(p->theta);
     f->start = (swim_pose){p->x, p->y, f->start_has_theta ? swim_wrap_angle(p->theta)
                                                             : cfg->start_heading};
     *found = *f;
+    if (!(*out = swim_plant_make(type_of(&r->cfg.drive), r)))
+        return SWIM_ERR_NOMEM;
     return SWIM_OK;
 }
 
@@ -124,19 +164,11 @@ static int pose_after_report(const swim_live_robot *r)
     return p && p->t >= r->report_at;
 }
 
-/* Gait mode: the gait of the cycle after the running one, before the
- * board's next boundary (the first: the running one too, which starts the
- * board at once). */
-static void send_gaits(swim_live_robot *r, const swim_plant_command *cmd)
+/* A deadline's margin, s: how long before the board's deadline a frame
+ * sent now arrives. */
+static void keep_margin(swim_live_robot *r, double deadline)
 {
-    double now = swim_clock_now(&r->clock);
-    if (!r->sent_next)
-        swim_host_link_send_gait(&r->link, cmd->omega1, cmd->omega2);
-    swim_host_link_send_gait(&r->link, cmd->next1, cmd->next2);
-    r->next1 = cmd->next1;
-    r->next2 = cmd->next2;
-    r->sent_next = 1;
-    double margin = r->boundary + swim_gait_period(cmd->omega1, cmd->omega2) - now;
+    double margin = deadline - swim_clock_now(&r->clock);
     if (margin < 0)
         r->deadline_misses++;
     if (r->n_margin == r->cap_margin) {
@@ -150,14 +182,58 @@ static void send_gaits(swim_live_robot *r, const swim_plant_command *cmd)
     r->margin[r->n_margin++] = margin;
 }
 
+/* The s a frame of n bytes takes on the wire. */
+static double on_wire(const swim_live_robot *r, int n)
+{
+    return n * 10.0 / (double)r->cfg.link.baud;
+}
+
+/* Gait mode, at each cycle's start: its gait, which the board takes in
+ * the cycle's first grace ticks (the first starts an idle board). */
+static void send_gait_now(swim_live_robot *r, const swim_plant_command *cmd)
+{
+    uint8_t p[5];
+    swim_link_put16(p, (uint16_t)swim_table_omega_q15(cmd->omega1));
+    swim_link_put16(p + 2, (uint16_t)swim_table_omega_q15(cmd->omega2));
+    p[4] = SWIM_LINK_GAIT_NOW;
+    swim_host_link_send(&r->link, SWIM_LINK_GAIT, p, 5);
+    r->next1 = cmd->omega1;
+    r->next2 = cmd->omega2;
+    double grace = r->link.hello.tick_hz ? (double)r->link.hello.grace_ticks / r->link.hello.tick_hz
+                                         : 0;
+    if (r->sent_next) /* the first starts the board whenever it comes */
+        keep_margin(r, r->boundary + grace - on_wire(r, 11));
+    r->sent_next = 1;
+}
+
+/* Gait mode, a cycle ahead: the gait of the cycle after the running one,
+ * before the board's next boundary (the first: the running one too, which
+ * starts the board at once). */
+static void send_gaits_ahead(swim_live_robot *r, const swim_plant_command *cmd)
+{
+    if (!r->sent_next)
+        swim_host_link_send_gait(&r->link, cmd->omega1, cmd->omega2);
+    swim_host_link_send_gait(&r->link, cmd->next1, cmd->next2);
+    r->next1 = cmd->next1;
+    r->next2 = cmd->next2;
+    r->sent_next = 1;
+    keep_margin(r, r->boundary + swim_gait_period(cmd->omega1, cmd->omega2) - on_wire(r, 10));
+}
+
 /* The cycle the board reported, measured: the position at its boundary
  * from the poses around it, its mean heading. */
 static void measure(swim_live_robot *r, const swim_plant_command *cmd, swim_plant_cycle *out)
 {
     const swim_tracker_settings *k = &r->cfg.tracker;
+    /* the pose at the boundary, waited for; at_start, no longer than half
+     * the grace, so that the decision still makes it */
     double period = swim_gait_period(swim_table_omega_of_q15(r->report.omega1),
                                      swim_table_omega_of_q15(r->report.omega2));
-    swim_robot_pump(r, pose_after_report, r->report_at + fmin(k->timeout, 0.5 * period));
+    double wait = fmin(k->timeout, 0.5 * period);
+    if (r->cfg.drive.mode == SWIM_DRIVE_GAIT && r->cfg.drive.decide == SWIM_DECIDE_AT_START &&
+        r->link.hello.tick_hz)
+        wait = fmin(wait, 0.5 * r->link.hello.grace_ticks / r->link.hello.tick_hz);
+    swim_robot_pump(r, pose_after_report, r->report_at + wait);
     double x, y, heading = swim_table_angle_of_q15(r->report.mean), mean;
     const swim_pose_sample *last = swim_pose_feed_last(r->feed);
     if (!swim_pose_feed_position(r->feed, r->report_at, k->timeout, &x, &y)) {
@@ -182,10 +258,12 @@ static swim_status robot_advance(void *state, const swim_plant_command *cmd,
 {
     swim_live_robot *r = state;
     r->guide = cmd->guide;
-    if (r->cfg.drive.mode == SWIM_DRIVE_GAIT)
-        send_gaits(r, cmd);
-    else
+    if (r->cfg.drive.mode == SWIM_DRIVE_REFERENCE)
         swim_robot_send_reference(r, cmd->heading_ref);
+    else if (r->cfg.drive.decide == SWIM_DECIDE_AHEAD)
+        send_gaits_ahead(r, cmd);
+    else
+        send_gait_now(r, cmd);
     swim_status st = swim_robot_pump(r, reported, INFINITY);
     if (st == SWIM_OK)
         measure(r, cmd, out);
@@ -275,12 +353,16 @@ static void report_tracker(const swim_live_robot *r, swim_report *rep)
 static void robot_report(const void *state, swim_report *rep)
 {
     const swim_live_robot *r = state;
-    char id[64];
     swim_report_text(rep, "mode", swim_names_name(&swim_drive_modes, r->cfg.drive.mode));
+    if (r->cfg.drive.mode == SWIM_DRIVE_GAIT) {
+        swim_report_text(rep, "decide", swim_names_name(&swim_decide_timings,
+                                                        r->cfg.drive.decide));
+        if (r->timing_why[0])
+            swim_report_text(rep, "decide_why", r->timing_why);
+    }
     swim_report_text(rep, "port", r->cfg.link.port);
     swim_report_text(rep, "port_opened_with", r->found.backend ? r->found.backend : "");
-    swim_identity_text(swim_identity_from_bytes(r->link.hello.identity), id, sizeof id);
-    swim_report_text(rep, "board_identity", id);
+    swim_report_text(rep, "board_identity", r->board_id);
     swim_report_number(rep, "board_tick_hz", r->link.hello.tick_hz);
     swim_host_link_report(&r->link, rep);
     swim_report_number(rep, "board_restarts", r->link.restarts);
@@ -322,6 +404,17 @@ static void robot_free(void *state)
 
 const swim_plant_type swim_plant_robot = {
     .name = "robot",
+    .start = robot_start,
+    .advance = robot_advance,
+    .time = robot_time,
+    .stop = robot_stop,
+    .report = robot_report,
+    .failure = robot_failure,
+    .free = robot_free,
+};
+
+const swim_plant_type swim_plant_robot_ahead = {
+    .name = "robot_ahead",
     .start = robot_start,
     .advance = robot_advance,
     .time = robot_time,

@@ -3,11 +3,17 @@
  * tracker (swim_pose_feed.h), on the drive's clock (wall time, or a
  * multiple of it for a virtual tank run faster).
  *
- *   gait mode       (swim_plant_robot, lead 1) the host's controller
- *                   decides: the loop gives the gait of the cycle running
- *                   and the one after, sent as GAIT before the board's
- *                   next boundary (a GAIT that comes after it is a
- *                   deadline miss: the board swims the last gait again);
+ *   gait mode       the host's controller decides. At each cycle's start
+ *                   (swim_plant_robot): as soon as the board has reported
+ *                   the cycle before and the tracker has the robot at that
+ *                   boundary, the gait of the cycle that has begun, as
+ *                   GAIT now, which the board takes in the cycle's first
+ *                   grace ticks (its HELLO says how many); a cycle ahead
+ *                   (swim_plant_robot_ahead, lead 1, for a link or tracker
+ *                   too slow for that): the gait of the cycle after the
+ *                   running one, before the board's next boundary. A GAIT
+ *                   that comes too late is a deadline miss: the board
+ *                   swims the last gait again;
  *   reference mode  (swim_plant_robot_board, decides) the board's table
  *                   steers to the REF the host streams from the course at
  *                   the robot's tracked position.
@@ -44,7 +50,7 @@ typedef struct {
     swim_pose_hooks poses;              /* every pose, as the tracker gave it onto the tank */
 } swim_robot_config;
 
-extern const swim_plant_type swim_plant_robot, swim_plant_robot_board;
+extern const swim_plant_type swim_plant_robot, swim_plant_robot_ahead, swim_plant_robot_board;
 
 /* What connecting found, for --dry-run and the summary. */
 typedef struct {
@@ -52,6 +58,8 @@ typedef struct {
     const char *backend, *backend_why, *description;
     swim_pose start;                    /* where the tracker has the robot, at rest */
     int start_has_theta;
+    swim_decide_timing decide;          /* gait mode: at_start or ahead, as chosen */
+    const char *decide_why;             /* why, when decide = auto chose ("" otherwise) */
 } swim_robot_found;
 
 /* Opens the port and the tracker, waits for the board's HELLO (its

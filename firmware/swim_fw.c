@@ -210,23 +210,14 @@ int16_t swim_fw_mean_value(const swim_fw_mean *m)
     return (int16_t)(uint16_t)((uint16_t)m->first + (uint16_t)(int16_t)d);
 }
 
-int16_t swim_fw_mean_low(const swim_fw_mean *m)
-{
-    return (int16_t)(uint16_t)((uint16_t)m->first + (uint16_t)m->low);
-}
-
-int16_t swim_fw_mean_high(const swim_fw_mean *m)
-{
-    return (int16_t)(uint16_t)((uint16_t)m->first + (uint16_t)m->high);
-}
-
 void swim_fw_init(swim_fw *fw, const swim_fw_table_q15 *table, int16_t amplitude,
                   int16_t reference, uint8_t autostart)
 {
     *fw = (swim_fw){.table = table, .reference = reference}; /* the rest zero */
     fw->omega1 = fw->omega2 = fw->next1 = fw->next2 = 16384;
     fw->mode = fw->wanted = autostart ? SWIM_FW_REFERENCE : SWIM_FW_IDLE;
-    swim_fw_gen_init(&fw->gen, amplitude, 16384, 16384);
+    fw->gen.amplitude = amplitude; /* the rates come with the first cycle (begin_cycle) */
+    fw->gen.inc[0] = fw->gen.inc[1] = 1; /* phase 0 rescaled from them stays 0 */
 }
 
 void swim_fw_set_reference(swim_fw *fw, int16_t reference)
@@ -239,19 +230,41 @@ void swim_fw_set_reference(swim_fw *fw, int16_t reference)
 
 void swim_fw_set_gait(swim_fw *fw, int16_t omega1, int16_t omega2)
 {
+    fw->wanted = SWIM_FW_GAIT;
+    if (fw->mode == SWIM_FW_IDLE) { /* the first cycle's, at once: a second is the next's */
+        fw->mode = SWIM_FW_GAIT;
+        fw->omega1 = omega1;
+        fw->omega2 = omega2;
+        fw->start_given = 1;
+        fw->pending = 0;
+        return;
+    }
     fw->next1 = omega1;
     fw->next2 = omega2;
     fw->pending = 1;
-    fw->wanted = SWIM_FW_GAIT;
-    if (fw->mode == SWIM_FW_IDLE)
-        fw->mode = SWIM_FW_GAIT;
+}
+
+uint8_t swim_fw_set_gait_now(swim_fw *fw, int16_t omega1, int16_t omega2)
+{
+    if (fw->mode != SWIM_FW_GAIT || !fw->started || fw->cycle_ticks > SWIM_FW_GRACE_TICKS) {
+        uint8_t idle = fw->mode == SWIM_FW_IDLE;
+        swim_fw_set_gait(fw, omega1, omega2);
+        return idle;
+    }
+    fw->omega1 = omega1;
+    fw->omega2 = omega2;
+    fw->gen.inc[0] = swim_fw_increment(omega1);
+    fw->gen.inc[1] = swim_fw_increment(omega2);
+    fw->late -= fw->awaiting;
+    fw->awaiting = 0;
+    return 1;
 }
 
 void swim_fw_stop(swim_fw *fw)
 {
     fw->mode = fw->wanted = SWIM_FW_IDLE;
     fw->started = 0;
-    fw->pending = 0;
+    fw->pending = fw->start_given = fw->awaiting = 0;
     swim_fw_mean_reset(&fw->mean);
 }
 
@@ -266,9 +279,15 @@ uint8_t swim_fw_mode(const swim_fw *fw)
 static void next_gait(swim_fw *fw, int16_t heading, int16_t asym, int16_t *w1, int16_t *w2)
 {
     fw->mode = fw->wanted;
+    if (fw->start_given) { /* the host's first gait, given while idle */
+        fw->start_given = 0;
+        *w1 = fw->omega1;
+        *w2 = fw->omega2;
+        return;
+    }
     if (fw->mode == SWIM_FW_GAIT) {
-        if (!fw->pending)
-            fw->late++;
+        fw->awaiting = !fw->pending;
+        fw->late += fw->awaiting; /* until a GAIT for the cycle comes in its grace */
         *w1 = fw->pending ? fw->next1 : fw->omega1;
         *w2 = fw->pending ? fw->next2 : fw->omega2;
         fw->pending = 0;
@@ -283,6 +302,7 @@ static void next_gait(swim_fw *fw, int16_t heading, int16_t asym, int16_t *w1, i
 static int16_t begin_cycle(swim_fw *fw, int16_t heading, int16_t asym)
 {
     int16_t w1, w2;
+    fw->cycle_ticks = 0;
     next_gait(fw, heading, asym, &w1, &w2);
     fw->omega1 = w1;
     fw->omega2 = w2;
@@ -307,6 +327,8 @@ int16_t swim_fw_tick(swim_fw *fw, int16_t heading)
         begin_cycle(fw, heading, 0);
     }
     swim_fw_mean_add(&fw->mean, heading);
+    if (fw->cycle_ticks < 255)
+        fw->cycle_ticks++;
     uint8_t end;
     int16_t phi = swim_fw_gen_tick(&fw->gen, &end);
     if (end) {

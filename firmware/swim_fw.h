@@ -38,6 +38,12 @@
 #ifndef SWIM_FW_TICK_HZ
 #define SWIM_FW_TICK_HZ 50
 #endif
+
+/* Gait mode: a GAIT for the cycle running is taken in its first ticks,
+ * 100 ms (the host decides as soon as the cycle before has ended). */
+#ifndef SWIM_FW_GRACE_TICKS
+#define SWIM_FW_GRACE_TICKS (SWIM_FW_TICK_HZ / 10)
+#endif
 #define SWIM_FW_OMEGA_SCALE 8.0 /* rad/s of q15 1.0 (swim_fw_increment assumes 8; 50 or 100 Hz) */
 #define SWIM_FW_SINE_N 128
 
@@ -97,8 +103,14 @@ void swim_fw_mean_add(swim_fw_mean *m, int16_t heading);
 /* The mean of the samples since the reset (q15 of pi); their least and
  * greatest (as the differences wrap, so a range across +-pi is right). */
 int16_t swim_fw_mean_value(const swim_fw_mean *m);
-int16_t swim_fw_mean_low(const swim_fw_mean *m);
-int16_t swim_fw_mean_high(const swim_fw_mean *m);
+static inline int16_t swim_fw_mean_low(const swim_fw_mean *m)
+{
+    return (int16_t)(uint16_t)((uint16_t)m->first + (uint16_t)m->low);
+}
+static inline int16_t swim_fw_mean_high(const swim_fw_mean *m)
+{
+    return (int16_t)(uint16_t)((uint16_t)m->first + (uint16_t)m->high);
+}
 
 enum { SWIM_FW_IDLE = 0, SWIM_FW_REFERENCE = 1, SWIM_FW_GAIT = 2 };
 
@@ -115,7 +127,11 @@ typedef struct {
     uint8_t started;        /* a cycle is running */
     uint8_t mode, wanted;   /* SWIM_FW_*: the running cycle's, and the next one's */
     uint8_t pending;        /* gait mode: next1, next2 came since the last boundary */
-    uint8_t late;           /* gait mode: cycles that began without a new gait (mod 256) */
+    uint8_t start_given;    /* gait mode from idle: omega1, omega2 are the first cycle's */
+    uint8_t cycle_ticks;    /* ticks of the cycle running (saturates) */
+    uint8_t awaiting;       /* gait mode: the cycle began with no gait; one may still come */
+    uint8_t late;           /* gait mode: cycles that began with no gait and got none in
+                             * their grace (mod 256) */
 } swim_fw;
 
 /* Idle (centred) until told a reference or a gait, or, when autostart, in
@@ -124,9 +140,15 @@ void swim_fw_init(swim_fw *fw, const swim_fw_table_q15 *table, int16_t amplitude
                   int16_t reference, uint8_t autostart);
 /* Reference mode from the next cycle boundary (at once when idle). */
 void swim_fw_set_reference(swim_fw *fw, int16_t reference);
-/* Gait mode: this gait for the cycle that starts at the next boundary (at
- * once when idle). */
+/* Gait mode: this gait for the cycle that starts at the next boundary;
+ * when idle, for a first cycle that starts at once (a second GAIT before
+ * that start is the next cycle's). */
 void swim_fw_set_gait(swim_fw *fw, int16_t omega1, int16_t omega2);
+/* Gait mode: this gait for the cycle running, if it is in its first
+ * SWIM_FW_GRACE_TICKS (its lobes go on at the new rates from where they
+ * are: phi stays continuous); later, the next cycle's; when idle, the
+ * first cycle's, at once. 1 when the running (or first) cycle took it. */
+uint8_t swim_fw_set_gait_now(swim_fw *fw, int16_t omega1, int16_t omega2);
 /* Idle: centred at once, the cycle abandoned. */
 void swim_fw_stop(swim_fw *fw);
 /* The mode of the cycle running (SWIM_FW_IDLE when none). */
@@ -134,8 +156,9 @@ uint8_t swim_fw_mode(const swim_fw *fw);
 /* One servo update with the heading just sampled: returns phi (0 when
  * idle). At a cycle boundary the cycle's mean heading gives the error and
  * the table the gait of the cycle that starts (reference mode), or the
- * host's gait starts (gait mode: the last one again, counted late, when
- * none came). */
+ * host's gait starts (gait mode: the last one again when none came, which
+ * a GAIT for the running cycle may still replace; counted late when none
+ * has by the grace's end). */
 int16_t swim_fw_tick(swim_fw *fw, int16_t heading);
 
 #endif

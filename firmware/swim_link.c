@@ -138,6 +138,7 @@ uint8_t swim_link_pack_hello(const swim_link_hello *h, uint8_t *p)
     swim_link_put16(p + 12, h->link_timeout_ms);
     for (uint8_t i = 0; i < 8; i++)
         p[14 + i] = h->identity[i];
+    p[22] = h->grace_ticks;
     return SWIM_LINK_HELLO_LEN;
 }
 
@@ -157,6 +158,7 @@ uint8_t swim_link_unpack_hello(const swim_link_frame *f, swim_link_hello *h)
     h->link_timeout_ms = swim_link_get16(p + 12);
     for (uint8_t i = 0; i < 8; i++)
         h->identity[i] = p[14 + i];
+    h->grace_ticks = p[22];
     return 1;
 }
 

@@ -35,8 +35,10 @@ enum {
     SWIM_LINK_CYCLE = 3, /* board -> host, at the end of each cycle: swim_link_cycle */
     SWIM_LINK_HELLO = 4, /* board -> host at boot and when asked: swim_link_hello;
                             host -> board, empty: the asking */
-    SWIM_LINK_GAIT = 5,  /* host -> board: int16 omega1, omega2 of the cycle that starts at
-                            the next boundary (the host decides) */
+    SWIM_LINK_GAIT = 5,  /* host -> board: int16 omega1, omega2, and uint8 when (optional):
+                            SWIM_LINK_GAIT_NEXT (or none), the cycle that starts at the next
+                            boundary; SWIM_LINK_GAIT_NOW, the cycle running, if it is in its
+                            first grace_ticks (else the next) */
     SWIM_LINK_ACK = 6,   /* board -> host: uint8 type, uint8 seq of the frame it acknowledges */
     SWIM_LINK_TYPES = 7
 };
@@ -100,9 +102,13 @@ typedef struct {
     uint16_t min_us, max_us;        /* the pulses it clamps to */
     uint16_t link_timeout_ms;       /* without a valid frame for this long it stops */
     uint8_t identity[8];    /* the table's fingerprint and its robot's (README) */
+    uint8_t grace_ticks;    /* ticks into a cycle a GAIT for it (NOW) is still taken */
 } swim_link_hello;
 
-#define SWIM_LINK_HELLO_LEN 22
+#define SWIM_LINK_HELLO_LEN 23
+
+/* A GAIT's when. */
+enum { SWIM_LINK_GAIT_NEXT = 0, SWIM_LINK_GAIT_NOW = 1 };
 
 /* The board's modes, in a CYCLE. */
 enum { SWIM_LINK_MODE_IDLE = 0, SWIM_LINK_MODE_REFERENCE = 1, SWIM_LINK_MODE_GAIT = 2 };

@@ -67,3 +67,16 @@ swim_status swim_summary_write(FILE *f, const char *path, const swim_run_summary
     cJSON_AddNumberToObject(o, "max_rss_kb", (double)s->max_rss_kb);
     return swim_json_emit(f, o, path, err);
 }
+
+swim_status swim_summary_write_report(FILE *f, const char *path, const swim_report *r,
+                                      swim_error *err)
+{
+    cJSON *o = cJSON_CreateObject();
+    if (!o) {
+        swim_error_set(err, path, NULL, NULL, "out of memory");
+        return SWIM_ERR_NOMEM;
+    }
+    cJSON_AddStringToObject(o, "version", swim_version());
+    swim_summary_add_report(o, r);
+    return swim_json_emit(f, o, path, err);
+}

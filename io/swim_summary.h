@@ -31,6 +31,11 @@ typedef struct {
 /* A report's figures into the JSON object o (groups as objects). */
 void swim_summary_add_report(void *cjson_object, const swim_report *r);
 
+/* A report alone as a JSON object to f, with the version first (the
+ * virtual tank's summary). */
+swim_status swim_summary_write_report(FILE *f, const char *path, const swim_report *r,
+                                      swim_error *err);
+
 /* The summary as JSON to f (an output of the run's, committed with the
  * others); path names it in messages. */
 swim_status swim_summary_write(FILE *f, const char *path, const swim_run_summary *s,

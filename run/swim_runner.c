@@ -86,29 +86,34 @@ static swim_status check_board_program(const swim_scenario *sc, uint64_t *identi
     return SWIM_OK;
 }
 
+void swim_run_board_config(const swim_scenario *sc, const swim_map *map, swim_sitl_config *c)
+{
+    swim_sitl_config_default(c);
+    c->elf = sc->firmware_path;
+    swim_run_model_config(sc, &c->model);
+    c->max_rate = sc->servo.max_rate;
+    c->link_corruption = sc->link_corruption;
+    c->reference_interval = 1 / sc->reference_hz;
+    c->seed = sc->run.seed;
+    c->faults = sc->faults;
+    c->map = map;
+}
+
 /* kind = firmware: the program, checked to be one for the board and for
  * this scenario's robot (and table, when it names one). */
 static swim_status make_board(const swim_scenario *sc, const swim_ctrl_config *cc,
                               const swim_runner_hooks *hooks, swim_plant **out, swim_error *err)
 {
     swim_sitl_config c;
-    swim_sitl_config_default(&c);
+    swim_run_board_config(sc, cc->map, &c);
     swim_status st = check_board_program(sc, &c.identity, &c.check_table, err);
     if (st != SWIM_OK)
         return st;
     c.check_robot = 1;
-    c.elf = sc->firmware_path;
-    swim_run_model_config(sc, &c.model);
     if (hooks) {
         c.model.observer = hooks->samples;
         c.events = hooks->events;
     }
-    c.max_rate = sc->servo.max_rate;
-    c.link_corruption = sc->link_corruption;
-    c.reference_interval = 1 / sc->reference_hz;
-    c.seed = sc->run.seed;
-    c.faults = sc->faults;
-    c.map = cc->map;
     if ((st = swim_sitl_new(&c, out)) != SWIM_OK)
         swim_error_set(err, sc->path, NULL, NULL, "out of memory");
     return st;

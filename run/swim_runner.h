@@ -6,6 +6,7 @@
 #define SWIM_RUNNER_H
 
 #include "swim_scenario.h"
+#include "swim_sitl.h"
 
 typedef struct {
     swim_plant *plant;
@@ -39,5 +40,10 @@ swim_status swim_runner_make(const swim_scenario *sc, const swim_ctrl_config *cc
 swim_status swim_runner_identity(const swim_scenario *sc, uint64_t *identity, int *check_table,
                                  swim_error *err);
 void swim_runner_free(swim_runner *r);
+
+/* The board in the loop's configuration from the scenario (the program,
+ * the plant it moves, the servo, the link's damage, the faults; map: the
+ * watch's, may be NULL), no identity asked, no hooks. */
+void swim_run_board_config(const swim_scenario *sc, const swim_map *map, swim_sitl_config *c);
 
 #endif

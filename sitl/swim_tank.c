@@ -1,6 +1,6 @@
 /* The virtual tank: a pseudo-terminal, the board in simavr on the full
  * model, a tracker on UDP, all on one clock speed times the wall's. */
-#define _XOPEN_SOURCE 700 /* posix_openpt */
+#define _GNU_SOURCE /* posix_openpt, ppoll */
 #include "swim_tank.h"
 
 #include <arpa/inet.h>
@@ -318,16 +318,19 @@ static int finished(tank *k, double now)
     return 1;
 }
 
-/* Sleeps until something is due (a pose, a boot) or the drive speaks. */
+/* Sleeps until something is due (a pose, a boot) or the drive speaks; at
+ * most 0.5 ms of the wall, so that the board's bytes go out within that
+ * of their time (at --speed 10, 5 ms of the tank's). */
 static void wait_for(tank *k, double now)
 {
-    double wake = fmin(now + 0.002 * k->cfg->speed, k->next_sample);
+    double wake = fmin(now + 0.0005 * k->cfg->speed, k->next_sample);
     if (k->q_head < k->q_tail)
         wake = fmin(wake, k->queue[k->q_head % POSE_QUEUE].send_at);
     wake = fmin(wake, k->boot_at);
     struct pollfd p[2] = {{k->master, POLLIN, 0}, {k->watch, POLLIN, 0}};
     double span = fmax(0, wake - now) / k->cfg->speed;
-    poll(p, 2, (int)ceil(span * 1000));
+    struct timespec ts = {(time_t)span, (long)((span - floor(span)) * 1e9)};
+    ppoll(p, 2, &ts, NULL);
 }
 
 static void run(tank *k)

@@ -19,6 +19,8 @@ typedef struct {
     swim_pose_feed *feed;
     swim_host_link link;
     swim_robot_found found;
+    char board_id[64];              /* its identity as text, for the report */
+    char timing_why[200];           /* why gait mode decides as it does (decide = auto) */
     double t0;                      /* the clock when the swim started */
     int swimming, stopping;
     const swim_plant_guide *guide;

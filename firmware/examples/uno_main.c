@@ -126,7 +126,7 @@ static void say_hello(uint8_t answer)
     swim_link_hello h = {SWIM_LINK_VERSION, (uint8_t)(reset_flags & 0x0F), SWIM_FW_TICK_HZ,
                          flags, SERVO_CENTRE_US,
                          SERVO_US_PER_PI, SERVO_MIN_US, SERVO_MAX_US, SWIM_FW_LINK_TIMEOUT_MS,
-                         {0}};
+                         {0}, SWIM_FW_GRACE_TICKS};
     for (uint8_t i = 0; i < 8; i++)
         h.identity[i] = pgm_read_byte(&swim_identity[i]);
     uint8_t p[SWIM_LINK_MAX_PAYLOAD];
@@ -174,9 +174,11 @@ static void wait_tick(void)
 /* The cycle that ended: what it measured, the gait and mode it swam in. */
 static void report_cycle(int16_t omega1, int16_t omega2, uint8_t mode)
 {
+    /* the cycle just begun, still in its grace, is not late yet */
+    uint8_t late = (uint8_t)(fw.late - fw.awaiting);
     swim_link_cycle c = {fw.cycles,   fw.last_mean, fw.last_low,  fw.last_high,
                          omega1,      omega2,       rx.accepted,  rx.rejected,
-                         rx.repeats,  rx.overruns,  fw.late,      mode};
+                         rx.repeats,  rx.overruns,  late,         mode};
     uint8_t p[SWIM_LINK_MAX_PAYLOAD];
     send(SWIM_LINK_CYCLE, p, swim_link_pack_cycle(&c, p));
 }
@@ -187,8 +189,12 @@ static void take(const swim_link_frame *f)
     if (f->type == SWIM_LINK_REF && f->len >= 2) {
         swim_fw_set_reference(&fw, (int16_t)swim_link_get16(f->payload));
     } else if (f->type == SWIM_LINK_GAIT && f->len >= 4) {
-        swim_fw_set_gait(&fw, (int16_t)swim_link_get16(f->payload),
-                         (int16_t)swim_link_get16(f->payload + 2));
+        int16_t w1 = (int16_t)swim_link_get16(f->payload);
+        int16_t w2 = (int16_t)swim_link_get16(f->payload + 2);
+        if (f->len >= 5 && f->payload[4] == SWIM_LINK_GAIT_NOW)
+            swim_fw_set_gait_now(&fw, w1, w2);
+        else
+            swim_fw_set_gait(&fw, w1, w2);
     } else if (f->type == SWIM_LINK_STOP) {
         uint8_t ack[2] = {SWIM_LINK_STOP, f->seq};
         swim_fw_stop(&fw);

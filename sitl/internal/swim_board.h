@@ -18,6 +18,7 @@ typedef struct swim_board swim_board;
 struct swim_board {
     swim_sitl_config cfg;
     void (*uart_out)(swim_board *b, uint8_t byte);  /* where the board's UART goes */
+    void *owner;                    /* uart_out's (the virtual tank) */
     avr_t *avr;
     elf_firmware_t fw;
     avr_logger_p logger;            /* simavr's, put back when the board is freed */

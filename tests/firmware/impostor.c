@@ -111,10 +111,10 @@ __attribute__((unused)) static void hello(void)
 {
 #ifdef LIAR
     swim_link_hello h = {SWIM_LINK_VERSION, (uint8_t)(reset_flags & 0x0F), 50, 0, 1500, 2000,
-                         500, 2500, 2000, {0}};
+                         500, 2500, 2000, {0}, 5};
 #else
     swim_link_hello h = {SWIM_LINK_VERSION, (uint8_t)(reset_flags & 0x0F), 50, 0, 1500, 2000,
-                         950, 2050, 2000, {0}};
+                         950, 2050, 2000, {0}, 5};
 #endif
     for (uint8_t i = 0; i < 8; i++)
         h.identity[i] = pgm_read_byte(&swim_identity[i]);

@@ -121,7 +121,7 @@ static void frame_bytes(const swim_link_frame *f)
 static void payload_vector(void)
 {
     swim_link_hello h = {SWIM_LINK_VERSION, SWIM_LINK_RESET_WATCHDOG, 50, SWIM_LINK_HELLO_ANSWER,
-                         1500, 2000, 950, 2050, 2000, {1, 2, 3, 4, 250, 251, 252, 253}}, h2;
+                         1500, 2000, 950, 2050, 2000, {1, 2, 3, 4, 250, 251, 252, 253}, 7}, h2;
     swim_link_frame f = {SWIM_LINK_HELLO, 9, 0, {0}};
     f.len = swim_link_pack_hello(&h, f.payload);
     frame_bytes(&f);
@@ -132,6 +132,7 @@ static void payload_vector(void)
     number(h2.max_us);
     put(' ');
     number(h2.identity[7]);
+    number(h2.grace_ticks);
     put('\n');
     swim_link_cycle c = {65535, -32768, -200, 32767, 29491, 4096, 1, 2, 3, 4, 5, SWIM_LINK_MODE_GAIT}, c2;
     f.type = SWIM_LINK_CYCLE;
@@ -163,7 +164,13 @@ static void mode_vector(void)
             swim_fw_set_reference(&fw, -4000);
         if (k == 200 || k == 260 || k == 420)
             swim_fw_set_gait(&fw, (int16_t)(20000 + k), (int16_t)(15000 - k));
+        if (k == 480 || k == 520 || k == 545) /* for the cycle running: in its grace or not */
+            swim_fw_set_gait_now(&fw, (int16_t)(18000 + k), (int16_t)(9000 + k));
         if (k == 600)
+            swim_fw_stop(&fw);
+        if (k == 601)
+            swim_fw_set_gait_now(&fw, 16000, 16000); /* idle: at once */
+        if (k == 640)
             swim_fw_stop(&fw);
         if (k == 650)
             swim_fw_set_reference(&fw, 12000);

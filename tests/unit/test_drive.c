@@ -350,7 +350,7 @@ static void board_says(swim_host_link *l, double t, uint8_t type, uint8_t seq,
 
 static uint8_t hello_of(uint64_t id, uint8_t cause, uint8_t flags, uint8_t *p)
 {
-    swim_link_hello h = {SWIM_LINK_VERSION, cause, 50, flags, 1500, 2000, 950, 2050, 2000, {0}};
+    swim_link_hello h = {SWIM_LINK_VERSION, cause, 50, flags, 1500, 2000, 950, 2050, 2000, {0}, 5};
     swim_identity_to_bytes(id, h.identity);
     return swim_link_pack_hello(&h, p);
 }

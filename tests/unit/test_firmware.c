@@ -198,10 +198,65 @@ static void the_board_swims_only_when_told(void **state)
     for (int t = 0; t < 200; t++)
         assert_int_equal(swim_fw_tick(&fw, 0), 0);
     assert_int_equal(fw.cycles, c);
+    /* from idle, the host's first two gaits: the first at once, the second at
+     * the first boundary (as swim drive sends them, before the board ticks) */
+    int16_t v1 = swim_table_omega_q15(6.0), v2 = swim_table_omega_q15(4.0);
+    swim_fw_set_gait(&fw, w1, w2);
+    swim_fw_set_gait(&fw, v1, v2);
+    swim_fw_tick(&fw, 0);
+    assert_int_equal(fw.omega1, w1);
+    assert_int_equal(fw.omega2, w2);
+    uint8_t late = fw.late;
+    while (fw.cycles < c + 1)
+        swim_fw_tick(&fw, 0);
+    assert_int_equal(fw.omega1, v1);
+    assert_int_equal(fw.omega2, v2);
+    assert_int_equal(fw.late, late); /* neither was late */
     /* autostart: the table steers from power-up */
     swim_fw_init(&fw, &fwt, 8192, 0, 1);
     assert_int_equal(swim_fw_mode(&fw), SWIM_FW_REFERENCE);
     assert_true(swim_fw_tick(&fw, 0) > 0);
+}
+
+/* A GAIT for the cycle running (the host decides right after the board's
+ * report): taken in the cycle's first SWIM_FW_GRACE_TICKS with phi
+ * continuous and the cycle not counted late; after them, the next
+ * cycle's, and the cycle late. */
+static void a_gait_for_the_running_cycle_within_its_grace(void **state)
+{
+    (void)state;
+    swim_fw fw;
+    swim_fw_init(&fw, &fwt, 8192, 0, 0);
+    int16_t w = swim_table_omega_q15(7.0), v = swim_table_omega_q15(3.0),
+            x = swim_table_omega_q15(5.0);
+    assert_int_equal(swim_fw_set_gait_now(&fw, w, w), 1); /* idle: the first cycle, at once */
+    while (fw.cycles < 1)
+        swim_fw_tick(&fw, 0);
+    assert_int_equal(fw.late, 1); /* it began with no gait of its own, yet */
+    int16_t a = swim_fw_tick(&fw, 0), b = swim_fw_tick(&fw, 0);
+    assert_int_equal(swim_fw_set_gait_now(&fw, v, v), 1);
+    assert_int_equal(fw.late, 0);
+    assert_int_equal(fw.omega1, v);
+    int16_t c = swim_fw_tick(&fw, 0);
+    /* continuous: the step after the switch is the slower rate's, less than the one before */
+    assert_true(c - b > 0 && c - b < b - a);
+    int ticks = 3;
+    while (fw.cycles < 2) {
+        swim_fw_tick(&fw, 0);
+        ticks++;
+    }
+    /* 2 ticks at 7 rad/s, the rest at 3: 2 pi / 3 s of 50 Hz ticks, less what the fast ones saved */
+    double expect = 2 * M_PI / 3.0 * 50 - 2 * (7.0 / 3.0 - 1);
+    assert_true(fabs(ticks - expect) <= 2);
+    for (int k = 0; k <= SWIM_FW_GRACE_TICKS; k++)
+        swim_fw_tick(&fw, 0);
+    assert_int_equal(swim_fw_set_gait_now(&fw, x, x), 0); /* too late for this one */
+    assert_int_equal(fw.omega1, v);
+    assert_int_equal(fw.late, 1);
+    while (fw.cycles < 3)
+        swim_fw_tick(&fw, 0);
+    assert_int_equal(fw.omega1, x); /* the next cycle's */
+    assert_int_equal(fw.late, 1);
 }
 
 /* The cycle mean's least and greatest sample, across +-pi as the
@@ -539,6 +594,7 @@ int main(void)
         cmocka_unit_test(forged_tables_are_refused),
         cmocka_unit_test(simavr_logger_is_restored),
         cmocka_unit_test(the_board_swims_only_when_told),
+        cmocka_unit_test(a_gait_for_the_running_cycle_within_its_grace),
         cmocka_unit_test(cycle_range_wraps),
         cmocka_unit_test(identities_name_robot_and_table),
     };

@@ -69,17 +69,21 @@ static void the_documented_frames_are_these_bytes(void **state)
     const uint8_t gait_bytes[] = {0xA5, 0x05, 0x09, 0x04, 0x00, 0x70, 0x00, 0x68, 0x7C, 0x2B};
     assert_int_equal(swim_link_encode(&gait, b), sizeof gait_bytes);
     assert_memory_equal(b, gait_bytes, sizeof gait_bytes);
+    swim_link_frame now = {SWIM_LINK_GAIT, 9, 5, {0x00, 0x70, 0x00, 0x68, SWIM_LINK_GAIT_NOW}};
+    const uint8_t now_bytes[] = {0xA5, 0x05, 0x09, 0x05, 0x00, 0x70, 0x00, 0x68, 0x01, 0xC1, 0x9A};
+    assert_int_equal(swim_link_encode(&now, b), sizeof now_bytes);
+    assert_memory_equal(b, now_bytes, sizeof now_bytes);
     swim_link_frame ask = {SWIM_LINK_HELLO, 10, 0, {0}};
     const uint8_t ask_bytes[] = {0xA5, 0x04, 0x0A, 0x00, 0xFF, 0x97};
     assert_int_equal(swim_link_encode(&ask, b), sizeof ask_bytes);
     assert_memory_equal(b, ask_bytes, sizeof ask_bytes);
     swim_link_hello h = {2, SWIM_LINK_RESET_POWER, 50, 0, 1500, 2000, 950, 2050, 2000,
-                         {0x5e, 0xc2, 0xb1, 0xf2, 0x3c, 0x19, 0x3c, 0xa7}};
+                         {0x5e, 0xc2, 0xb1, 0xf2, 0x3c, 0x19, 0x3c, 0xa7}, 5};
     swim_link_frame hello = {SWIM_LINK_HELLO, 0, 0, {0}};
     hello.len = swim_link_pack_hello(&h, hello.payload);
-    const uint8_t hello_bytes[] = {0xA5, 0x04, 0x00, 0x16, 0x02, 0x01, 0x32, 0x00, 0xDC, 0x05,
+    const uint8_t hello_bytes[] = {0xA5, 0x04, 0x00, 0x17, 0x02, 0x01, 0x32, 0x00, 0xDC, 0x05,
                                    0xD0, 0x07, 0xB6, 0x03, 0x02, 0x08, 0xD0, 0x07, 0x5E, 0xC2,
-                                   0xB1, 0xF2, 0x3C, 0x19, 0x3C, 0xA7, 0x27, 0xE4};
+                                   0xB1, 0xF2, 0x3C, 0x19, 0x3C, 0xA7, 0x05, 0xD7, 0x23};
     assert_int_equal(swim_link_encode(&hello, b), sizeof hello_bytes);
     assert_memory_equal(b, hello_bytes, sizeof hello_bytes);
     swim_link_cycle c = {12, -910, -4551, 2730, 28672, 26624, 120, 3, 0, 0, 0,
@@ -103,7 +107,7 @@ static void payloads_round_trip(void **state)
     (void)state;
     swim_link_hello h = {2, SWIM_LINK_RESET_BROWNOUT | SWIM_LINK_RESET_EXTERNAL, 100,
                          SWIM_LINK_HELLO_AUTOSTART, 1520, 1980, 1000, 2040, 1500,
-                         {1, 2, 3, 4, 5, 6, 7, 255}}, h2;
+                         {1, 2, 3, 4, 5, 6, 7, 255}, 10}, h2;
     swim_link_frame f = {SWIM_LINK_HELLO, 1, 0, {0}};
     f.len = swim_link_pack_hello(&h, f.payload);
     assert_int_equal(f.len, SWIM_LINK_HELLO_LEN);

@@ -1,0 +1,226 @@
+/* swim tank: a virtual tank for swim drive, with its truth. */
+#include <getopt.h>
+#include <math.h>
+#include <signal.h>
+#include <stdio.h>
+#include <stdlib.h>
+#include <string.h>
+
+#include "cli_common.h"
+#include "swim_course.h"
+#include "swim_live.h"
+#include "swim_summary.h"
+
+static const char *const help =
+    "usage: swim tank SCENARIO --link PATH --tracker udp://127.0.0.1:PORT [--speed N]\n"
+    "                 [-s section.key=value]... [-d OUTDIR]\n\n"
+    "A virtual tank for testing swim drive without hardware: it makes a\n"
+    "pseudo-terminal and a symlink to it at PATH (point the drive's [link] port\n"
+    "there), runs the scenario's Uno program ([controller] firmware, the ELF a\n"
+    "user flashes) in simavr with its UART on that terminal, moves the full\n"
+    "model (the scenario's plant, current and heading sensor) by the board's\n"
+    "pulses, and sends the robot's poses over UDP to the tracker address as\n"
+    "t,x,y,theta lines stamped with the Unix time of their capture, at\n"
+    "[tracker] rate_hz with its noise (m), noise_deg, latency (s) and drop\n"
+    "(share), falling silent at lost_at (s). Like an Uno on USB, the board\n"
+    "resets when the drive opens the port and starts 0.5 s later.\n\n"
+    "It ends when the board has received STOP and centred its servo (or when\n"
+    "the drive has gone and the board has stopped by itself, at [run]\n"
+    "max_time, or on SIGINT) and writes OUTDIR/summary.json (default out/tank)\n"
+    "with the truth: how it ended, crosstrack_rms_m, heading_error_rms_deg and\n"
+    "time_s from the true positions, waypoints_reached, stop_received_s and\n"
+    "servo_centred_s (tank time, and as Unix times), the poses sent and\n"
+    "dropped.\n\n"
+    "      --link PATH       the symlink to make (an existing symlink is replaced)\n"
+    "      --tracker URL     udp://HOST:PORT: where the drive's [tracker] source listens\n"
+    "      --speed N         run N times faster than real time (default 1; give the\n"
+    "                        drive -s drive.time_scale=N too)\n"
+    "  -s, --set S.K=V       override a scenario key (repeatable)\n"
+    "  -d, --dir D           output folder (made if missing)\n"
+    "  -h, --help            this text\n\n"
+    "Exit 0 when the board received STOP, 3 when the tank ended otherwise, 1\n"
+    "when the program or the model failed, 2 on bad input.\n";
+
+typedef struct {
+    const char *link, *tracker, *dir, *speed;
+} tank_args;
+
+static volatile sig_atomic_t interrupted;
+
+static void on_signal(int sig)
+{
+    (void)sig;
+    interrupted = 1;
+}
+
+/* The truth of each cycle against the course, as the drive's loop sees
+ * it: the leg of the cycle's start, its reference heading. */
+typedef struct {
+    swim_route route;
+    swim_course course;
+    swim_goal goal;
+    int done, n;
+    double sum_c, sum_h, first_t, last_t;
+} truth;
+
+static void true_cycle(void *user, const swim_plant_cycle *c)
+{
+    truth *t = user;
+    if (t->done)
+        return;
+    double cross = swim_cross_track(&t->goal.leg, c->x, c->y);
+    double err = swim_wrap_angle(t->goal.heading_ref - c->heading_true);
+    t->sum_c += cross * cross;
+    t->sum_h += err * err;
+    t->n++;
+    t->last_t = c->t;
+    int target;
+    if (t->course.next(t->course.user, c->x, c->y, c->heading_true, &t->goal, &target))
+        t->done = 1;
+}
+
+static int parse(int argc, char **argv, swim_cli_input *in, tank_args *a)
+{
+    static const struct option opts[] = {
+        {"set", required_argument, 0, 's'},     {"dir", required_argument, 0, 'd'},
+        {"link", required_argument, 0, 'l'},    {"tracker", required_argument, 0, 't'},
+        {"speed", required_argument, 0, 'v'},   {"help", no_argument, 0, 'h'},
+        {0, 0, 0, 0},
+    };
+    const swim_cli_text texts[] = {
+        {'d', &a->dir}, {'l', &a->link}, {'t', &a->tracker}, {'v', &a->speed}, {0, NULL}};
+    return swim_cli_parse("tank", argc, argv, "s:d:h", opts, help, texts, NULL, NULL, in);
+}
+
+/* The options into the tank's configuration. */
+static int configure(const char *cmd, const swim_scenario *sc, const tank_args *a,
+                     swim_tank_config *c)
+{
+    swim_error err;
+    if (!a->link || !a->tracker)
+        return swim_cli_error(cmd, SWIM_EXIT_USAGE, "--link PATH and --tracker udp://HOST:PORT "
+                              "are both needed (see swim tank --help)");
+    swim_tracker_settings ts;
+    char why[300];
+    swim_tracker_settings_default(&ts);
+    if (!swim_tracker_source_parse(a->tracker, &ts, why, sizeof why) ||
+        ts.kind != SWIM_SOURCE_UDP)
+        return swim_cli_error(cmd, SWIM_EXIT_USAGE, "--tracker: %s",
+                              ts.kind == SWIM_SOURCE_UDP || !why[0] ? why
+                                                                     : "must be udp://HOST:PORT");
+    double speed = 1;
+    if (a->speed && (!swim_parse_double(a->speed, &speed) || !(speed >= 0.1 && speed <= 1000)))
+        return swim_cli_error(cmd, SWIM_EXIT_USAGE, "--speed: '%s' is not a number in 0.1..1000",
+                              a->speed);
+    if (swim_run_tank_config(sc, c, &err) != SWIM_OK)
+        return swim_cli_error(cmd, SWIM_EXIT_USAGE, "%s", err.msg);
+    c->link_path = a->link;
+    snprintf(c->host, sizeof c->host, "%s", ts.host);
+    c->port = ts.port;
+    c->speed = speed;
+    c->interrupted = &interrupted;
+    return SWIM_EXIT_OK;
+}
+
+static void summarise(const swim_scenario *sc, const swim_tank_config *c,
+                      const swim_tank_result *r, const truth *t, swim_report *rep)
+{
+    swim_report_init(rep);
+    swim_report_text(rep, "scenario", sc->path);
+    swim_report_text(rep, "ended", swim_names_name(&swim_tank_ends, r->end));
+    if (r->failure[0])
+        swim_report_text(rep, "error", r->failure);
+    swim_report_number(rep, "speed", c->speed);
+    swim_report_number(rep, "crosstrack_rms_m", t->n ? sqrt(t->sum_c / t->n) : 0);
+    swim_report_number(rep, "heading_error_rms_deg", t->n ? sqrt(t->sum_h / t->n) * 180 / M_PI
+                                                          : 0);
+    swim_report_number(rep, "waypoints_reached", swim_route_reached(&t->route));
+    swim_report_number(rep, "waypoints_total", sc->n_waypoints);
+    swim_report_number(rep, "cycles", (double)t->n);
+    swim_report_number(rep, "time_s", r->first_pulse_s >= 0 ? t->last_t - r->first_pulse_s : 0);
+    swim_report_number(rep, "first_pulse_s", r->first_pulse_s);
+    swim_report_number(rep, "stop_received_s", r->stop_received_s);
+    swim_report_number(rep, "servo_centred_s", r->servo_centred_s);
+    if (r->stop_received_s >= 0)
+        swim_report_number(rep, "stop_received_unix_s", r->stop_received_unix);
+    if (r->servo_centred_s >= 0)
+        swim_report_number(rep, "servo_centred_unix_s", r->servo_centred_unix);
+    swim_report_number(rep, "tracker_lost_s", r->tracker_lost_s);
+    swim_report_number(rep, "poses_sent", (double)r->poses_sent);
+    swim_report_number(rep, "poses_dropped", (double)r->poses_dropped);
+    swim_report_number(rep, "port_opens", (double)r->port_opens);
+    swim_report_number(rep, "board_boots", (double)r->board_boots);
+    swim_report_number(rep, "firmware_ticks", (double)r->ticks);
+    swim_report_number(rep, "firmware_max_tick_cycles", (double)r->max_tick_cycles);
+    swim_report_number(rep, "time_ended_s", r->time);
+}
+
+static int run_tank(const char *cmd, swim_scenario *sc, const tank_args *a)
+{
+    swim_tank_config c;
+    int rc = configure(cmd, sc, a, &c);
+    if (rc != SWIM_EXIT_OK)
+        return rc;
+    static const char *const names[] = {"summary.json"};
+    swim_outfile out;
+    if ((rc = swim_cli_open_outputs(cmd, a->dir, names, 1, &out)) != SWIM_EXIT_OK)
+        return rc;
+    truth t = {0};
+    swim_point start = {sc->initial.x, sc->initial.y};
+    t.done = 1; /* a [plan] has no legs to measure the truth against */
+    if (sc->n_waypoints > 0 &&
+        swim_route_init(&t.route, &sc->route, start, sc->waypoint, sc->n_waypoints) == SWIM_OK) {
+        t.course = (swim_course){swim_course_from_route, &t.route, swim_course_peek_route,
+                                 swim_course_pass_route};
+        int target;
+        t.done = t.course.next(t.course.user, start.x, start.y, sc->initial.theta, &t.goal,
+                               &target);
+    }
+    c.on_cycle = true_cycle;
+    c.user = &t;
+    struct sigaction sa = {0};
+    sa.sa_handler = on_signal;
+    sigaction(SIGINT, &sa, NULL);
+    sigaction(SIGTERM, &sa, NULL);
+    fprintf(stderr, "swim %s: the board's port is %s; poses go to udp://%s:%d; %g x real time; "
+            "waiting for the drive to open the port\n", cmd, c.link_path, c.host, c.port, c.speed);
+    swim_tank_result r;
+    char why[600];
+    swim_status st = swim_tank_run(&c, &r, why, sizeof why);
+    if (st != SWIM_OK) {
+        swim_outfile_abort(&out);
+        return swim_cli_error(cmd, st == SWIM_ERR_INVALID ? SWIM_EXIT_USAGE : SWIM_EXIT_RUN,
+                              "%s", why);
+    }
+    swim_report rep;
+    summarise(sc, &c, &r, &t, &rep);
+    swim_error err;
+    if (swim_summary_write_report(out.f, out.path, &rep, &err) != SWIM_OK ||
+        swim_outfile_commit(&out, &err) != SWIM_OK)
+        return swim_cli_error(cmd, SWIM_EXIT_RUN, "%s (no output changed)", err.msg);
+    fprintf(stderr, "swim %s: %s at t = %.2f s; stop received at %.2f s, servo centred at %.2f "
+            "s; true cross-track RMS %.3f m over %d cycles, %d/%d waypoints; outputs in %s\n",
+            cmd, swim_names_name(&swim_tank_ends, r.end), r.time, r.stop_received_s,
+            r.servo_centred_s, swim_report_get(&rep, "crosstrack_rms_m", 0), t.n,
+            swim_route_reached(&t.route), sc->n_waypoints, a->dir);
+    if (r.end == SWIM_TANK_FAILED)
+        return swim_cli_error(cmd, SWIM_EXIT_RUN, "%s", r.failure);
+    return r.end == SWIM_TANK_STOP_RECEIVED ? SWIM_EXIT_OK : SWIM_EXIT_INCOMPLETE;
+}
+
+int swim_cmd_tank(int argc, char **argv)
+{
+    const char *cmd = "tank";
+    swim_cli_input in = {0};
+    tank_args a = {NULL, NULL, "out/tank", NULL};
+    int rc = parse(argc, argv, &in, &a);
+    if (rc != SWIM_EXIT_OK)
+        return rc < 0 ? SWIM_EXIT_OK : rc;
+    swim_scenario *sc = malloc(sizeof *sc);
+    if (!sc)
+        return swim_cli_error(cmd, SWIM_EXIT_RUN, "out of memory");
+    if ((rc = swim_cli_load(cmd, &in, sc)) == SWIM_EXIT_OK)
+        rc = run_tank(cmd, sc, &a);
+    free(sc);
+    return rc;
+}
