@@ -71,7 +71,7 @@ FORCE:
 $(foreach v,plain san tsan fuzz,build/$(v)/base/swim_version.o): build/commit.h
 
 .SECONDARY:
-.PHONY: FORCE all deps install uninstall hostile-tests test unit-tests tsan-tests cli-tests firmware-tests regression-tests regress-update \
+.PHONY: FORCE all deps install uninstall hostile-tests test unit-tests tsan-tests cli-tests firmware-tests drive-tests regression-tests regress-update \
         fuzz fuzz-short valgrind firmware demo figures bench compare clean help
 .DEFAULT_GOAL := all
 
@@ -86,6 +86,7 @@ help:
 	@echo "make cli-tests         the command-line contract, against both builds"
 	@echo "make hostile-tests     devices, full disks, size limits, signals, forged files (root: more)"
 	@echo "make firmware-tests    the firmware on the ATmega328P in simavr"
+	@echo "make drive-tests       swim drive against swim tank (a pseudo-terminal, UDP on 127.0.0.1)"
 	@echo "make regression-tests  heading error against tests/regression/baseline.csv"
 	@echo "make regress-update    rewrite that baseline (only in a commit meant to move it)"
 	@echo "make fuzz-short        10 s of each libFuzzer harness"
@@ -184,7 +185,7 @@ TSAN_TESTS := $(addprefix $(V_tsan)/tests/,$(TEST_NAMES))
 TEST_JOBS ?= 2
 test: build/deps.stamp
 	@$(MAKE) --no-print-directory -j$(TEST_JOBS) --output-sync=target unit-tests tsan-tests \
-	    cli-tests hostile-tests firmware-tests regression-tests fuzz-short valgrind
+	    cli-tests hostile-tests firmware-tests drive-tests regression-tests fuzz-short valgrind
 
 # The unit tests and a map identification (OpenMP on 2 threads) under TSan.
 tsan-tests: $(TSAN_TESTS) $(V_tsan)/bin/swim
@@ -208,6 +209,10 @@ hostile-tests: bin/swim
 
 firmware-tests: bin/swim $(V_san)/bin/swim
 	@SWIM_SAN=$(V_san)/bin/swim sh tests/firmware/run.sh bin/swim build/firmware-test
+
+# swim drive against swim tank: two processes, a pseudo-terminal, UDP on 127.0.0.1
+drive-tests: bin/swim $(V_san)/bin/swim
+	@SWIM_SAN=$(V_san)/bin/swim sh tests/drive/run.sh bin/swim build/drive-test
 
 unit-tests: $(PLAIN_TESTS) $(SAN_TESTS)
 	@sh tests/run-unit.sh $(PLAIN_TESTS) $(SAN_TESTS)

@@ -102,6 +102,8 @@ typedef struct {
     double (*gait)[2];          /* each cycle's, as the board reported it */
     long n_gait, cap_gait, lost;
     double end_t;               /* the last cycle's end */
+    double start_t;             /* the first cycle's start (its end less its period) */
+    double gait_s;              /* the gaits' periods, summed */
     int oom;
 } drive_log;
 
@@ -151,6 +153,10 @@ static int log_cycle(void *user, const swim_loop_cycle *c)
     }
     d->lost += c->weight - 1;
     d->end_t = c->t;
+    double period = swim_gait_period(c->omega1, c->omega2);
+    if (c->k == 0)
+        d->start_t = c->t - period;
+    d->gait_s += c->weight * period;
     if (!d->quiet) {
         fprintf(stderr, "swim drive: cycle %d at %.1f s: waypoint %d, heading error %.1f deg, "
                 "cross-track %.3f m, gait (%.2f, %.2f) rad/s", c->k + 1, c->t, c->target + 1,
@@ -163,13 +169,17 @@ static int log_cycle(void *user, const swim_loop_cycle *c)
     return 0;
 }
 
-/* DATA.csv: the poses from the swim's start to its last cycle's end. */
+/* DATA.csv: the poses from the first cycle's start to the gaits' end, t
+ * from that start (as swim fit swims the experiment). */
 static void write_track(FILE *f, const drive_log *d)
 {
-    fputs("# swim drive: the tracker's poses in the tank's frame, t from the first GAIT "
-          "(the board's first cycle starts within a tick of it)\nt,x,y,theta\n", f);
-    for (long i = 0; i < d->n_pose && d->pose[i][0] <= d->end_t; i++) {
-        fprintf(f, "%.6f,%.6f,%.6f,", d->pose[i][0], d->pose[i][1], d->pose[i][2]);
+    fputs("# swim drive: the tracker's poses in the tank's frame, t from the start of the "
+          "board's first cycle\nt,x,y,theta\n", f);
+    for (long i = 0; i < d->n_pose; i++) {
+        double t = d->pose[i][0] - d->start_t;
+        if (t < 0 || t > d->gait_s)
+            continue;
+        fprintf(f, "%.6f,%.6f,%.6f,", t, d->pose[i][1], d->pose[i][2]);
         if (isfinite(d->pose[i][3]))
             fprintf(f, "%.6f", d->pose[i][3]);
         fputc('\n', f);
@@ -178,11 +188,29 @@ static void write_track(FILE *f, const drive_log *d)
 
 /* The experiment: from rest at the tracked start, each run of equal gaits
  * one segment. */
+/* Cycles whose gait the board began with the one before (gait mode,
+ * decided as each cycle starts): their first lobes mix the two. */
+static long mixed_cycles(const swim_scenario *sc, const swim_robot_found *found,
+                         const drive_log *d)
+{
+    long mixed = 0;
+    if (sc->drive.mode == SWIM_DRIVE_GAIT && found->decide == SWIM_DECIDE_AT_START)
+        for (long i = 1; i < d->n_gait; i++)
+            mixed += d->gait[i][0] != d->gait[i - 1][0];
+    return mixed;
+}
+
 static void write_experiment(FILE *f, const swim_scenario *sc, const swim_robot_found *found,
                              const drive_log *d)
 {
     fprintf(f, "; swim drive %s: the gaits the board reported, cycle by cycle, from rest at the\n"
             "; pose the tracker gave (track.csv beside this file is its DATA.csv)\n", sc->path);
+    long mixed = mixed_cycles(sc, found, d);
+    if (mixed)
+        fprintf(f, "; %ld cycles began with the gait before theirs, which came a tick or two\n"
+                "; into them (decide = at_start): their first lobes mix the two, so swim fit\n"
+                "; sees them only roughly; drive with decide = ahead for an exact record\n",
+                mixed);
     if (d->lost)
         fprintf(f, "; %ld cycles' reports were lost: each has the gait reported after it\n",
                 d->lost);
@@ -211,10 +239,13 @@ static void say_found(const char *cmd, const swim_scenario *sc, const swim_robot
 {
     char id[64];
     swim_identity_text(swim_identity_from_bytes(f->hello.identity), id, sizeof id);
-    fprintf(stderr, "swim %s: the board on %s (%s, opened with %s: %s) speaks link v%u, ticks at "
+    char desc[300] = "";
+    if (strcmp(f->description, sc->link.port) != 0)
+        snprintf(desc, sizeof desc, "%s, ", f->description);
+    fprintf(stderr, "swim %s: the board on %s (%sopened with %s: %s) speaks link v%u, ticks at "
             "%u Hz, started by %s; servo %u us at centre, %u us per pi, %u..%u us; it stops "
             "%u ms after the host falls silent; made for %s\n", cmd, sc->link.port,
-            f->description, f->backend, f->backend_why, f->hello.version, f->hello.tick_hz,
+            desc, f->backend, f->backend_why, f->hello.version, f->hello.tick_hz,
             swim_host_link_cause(f->hello.reset_cause), f->hello.centre_us, f->hello.us_per_pi,
             f->hello.min_us, f->hello.max_us, f->hello.link_timeout_ms, id);
 }
@@ -224,7 +255,7 @@ static int dry_run(const char *cmd, const swim_scenario *sc, swim_plant *robot,
 {
     say_found(cmd, sc, f);
     swim_pose_stats s;
-    swim_robot_listen(robot, 2 * sc->drive.time_scale, &s);
+    swim_robot_listen(robot, 2, &s);
     char src[1100];
     swim_tracker_source_text(&sc->tracker, src, sizeof src);
     fprintf(stderr, "swim %s: the tracker (%s): %.1f poses a second, %ld lines that are not "
@@ -281,6 +312,11 @@ static int swim_and_write(const char *cmd, swim_scenario *sc, const drive_args *
     }
     write_track(out[OUT_TRACK].f, log);
     write_experiment(out[OUT_EXPERIMENT].f, sc, found, log);
+    long mixed = mixed_cycles(sc, found, log);
+    if (mixed && !a->quiet)
+        fprintf(stderr, "swim %s: note: experiment.ini: %ld of %ld cycles changed gait a tick or "
+                "two after they began (decide = at_start); for a swim fit experiment, drive "
+                "with -s drive.decide=ahead\n", cmd, mixed, log->n_gait);
     rc = swim_run_outputs_finish(&end);
     return res.stop == SWIM_STOP_INTERRUPTED ? 128 + (int)stop_signal : rc;
 }
@@ -304,7 +340,7 @@ static int drive(const char *cmd, swim_scenario *sc, const drive_args *a)
     swim_turn_table table;
     swim_runner run = {NULL, NULL};
     swim_run_sink sink;
-    drive_log log = {&sink, a->quiet, NULL, 0, 0, NULL, 0, 0, 0, 0, 0};
+    drive_log log = {&sink, a->quiet, NULL, 0, 0, NULL, 0, 0, 0, 0, 0, 0, 0};
     swim_status st;
     if (!swim_run_sink_make(&sink, cmd, 1)) {
         rc = swim_cli_error(cmd, SWIM_EXIT_RUN, "out of memory");

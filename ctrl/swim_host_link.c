@@ -175,6 +175,7 @@ void swim_host_link_receive(swim_host_link *l, double t, uint8_t byte)
         if (f.type == SWIM_LINK_CYCLE && swim_link_unpack_cycle(&f, &c)) {
             l->report = c;
             l->have_report = 1;
+            l->sent_at_report = l->frames_sent;
             if (l->hooks.cycle)
                 l->hooks.cycle(l->hooks.user, &c);
         } else if (f.type == SWIM_LINK_ACK && f.len >= 2 && f.payload[0] == SWIM_LINK_STOP &&
@@ -231,9 +232,11 @@ void swim_host_link_loss(const swim_host_link *l, double *to_host, double *to_bo
     long seen = l->frames_received + l->frames_lost;
     if (seen > 0)
         *to_host = (double)l->frames_lost / (double)seen;
+    /* against what was sent by the board's last report (what came after,
+     * the last cycle's gait and the STOP, its counts cannot have seen) */
     long accepted = swim_host_link_board_accepted(l);
-    if ((l->have_report || l->board_accepted) && l->frames_sent > 0)
-        *to_board = fmax(0, 1 - (double)accepted / (double)l->frames_sent);
+    if ((l->have_report || l->board_accepted) && l->sent_at_report > 0)
+        *to_board = fmax(0, 1 - (double)accepted / (double)l->sent_at_report);
 }
 
 void swim_host_link_report(const swim_host_link *l, swim_report *r)

@@ -57,6 +57,8 @@ typedef struct {
     uint8_t board_seq;              /* the board's last accepted, for its gaps */
     double last_byte, last_new, last_ask;
     long frames_sent, frames_received, frames_lost, cycles_lost, rejected_seen;
+    long sent_at_report;            /* frames sent when the board's last CYCLE came: what its
+                                     * counts can have seen */
     swim_link_hello hello;          /* the last */
     int hellos, restarts;
     swim_link_cycle report;         /* the board's last CYCLE */

@@ -53,7 +53,7 @@ static swim_status connect_all(swim_live_robot *r, char *why, size_t size)
     }
     if (r->st == SWIM_OK) {
         t = swim_clock_now(&r->clock);
-        swim_robot_pump(r, has_pose, t + c->tracker.timeout + 2 * c->drive.time_scale);
+        swim_robot_pump(r, has_pose, t + c->tracker.timeout + 2);
     }
     if (r->st != SWIM_OK) {
         snprintf(why, size, "%s", r->failure);
@@ -63,7 +63,7 @@ static swim_status connect_all(swim_live_robot *r, char *why, size_t size)
         char src[SWIM_PATH_MAX + 32];
         swim_tracker_source_text(&c->tracker, src, sizeof src);
         snprintf(why, size, "no pose from the tracker (%s) in %g s: is it sending t,x,y[,theta] "
-                 "lines there?", src, c->tracker.timeout + 2 * c->drive.time_scale);
+                 "lines there?", src, c->tracker.timeout + 2);
         return SWIM_ERR_IO;
     }
     return SWIM_OK;
@@ -79,7 +79,7 @@ static swim_decide_timing choose_timing(swim_live_robot *r)
         return d->decide;
     const swim_link_hello *h = &r->link.hello;
     double half_grace = h->tick_hz ? 0.5 * h->grace_ticks / h->tick_hz : 0;
-    swim_robot_pump(r, NULL, swim_clock_now(&r->clock) + 1.0 * d->time_scale);
+    swim_robot_pump(r, NULL, swim_clock_now(&r->clock) + 1.0);
     swim_pose_stats s;
     swim_pose_feed_stats(r->feed, &s);
     if (s.age_known)

@@ -179,7 +179,12 @@ swim_status swim_robot_pump(swim_live_robot *r, int (*done)(const swim_live_robo
         if (r->st != SWIM_OK && !r->stopping)
             return r->st;
         stream_reference(r, now);
-        double wake = fmin(until, now + 0.05 * r->clock.scale);
+        /* awake for what is due: the tracker's silence, a replay's pose, a
+         * reference, and the link's watch every 0.1 s */
+        double wake = fmin(until, now + 0.1);
+        const swim_pose_sample *last = swim_pose_feed_last(r->feed);
+        if (last && !r->stopping)
+            wake = fmin(wake, fmax(now, last->arrived + r->cfg.tracker.timeout) + 1e-3);
         wake = fmin(wake, swim_pose_feed_due(r->feed));
         if (r->cfg.drive.mode == SWIM_DRIVE_REFERENCE && r->swimming && !r->stopping)
             wake = fmin(wake, r->ref_time + r->cfg.reference_interval);

@@ -253,7 +253,7 @@ uint8_t swim_fw_set_gait_now(swim_fw *fw, int16_t omega1, int16_t omega2)
     }
     fw->omega1 = omega1;
     fw->omega2 = omega2;
-    fw->gen.inc[0] = swim_fw_increment(omega1);
+    fw->gen.inc[0] = swim_fw_increment(omega1); /* from the phase it is at: phi goes on */
     fw->gen.inc[1] = swim_fw_increment(omega2);
     fw->late -= fw->awaiting;
     fw->awaiting = 0;

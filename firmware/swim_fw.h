@@ -145,9 +145,11 @@ void swim_fw_set_reference(swim_fw *fw, int16_t reference);
  * that start is the next cycle's). */
 void swim_fw_set_gait(swim_fw *fw, int16_t omega1, int16_t omega2);
 /* Gait mode: this gait for the cycle running, if it is in its first
- * SWIM_FW_GRACE_TICKS (its lobes go on at the new rates from where they
- * are: phi stays continuous); later, the next cycle's; when idle, the
- * first cycle's, at once. 1 when the running (or first) cycle took it. */
+ * SWIM_FW_GRACE_TICKS: its lobes go on at the new rates from the phase
+ * they are at, so that phi stays continuous (the first lobe is swum a
+ * tick or two at the old rate: its length is between the two gaits');
+ * later, the next cycle's; when idle, the first cycle's, at once. 1 when
+ * the running (or first) cycle took it. */
 uint8_t swim_fw_set_gait_now(swim_fw *fw, int16_t omega1, int16_t omega2);
 /* Idle: centred at once, the cycle abandoned. */
 void swim_fw_stop(swim_fw *fw);

@@ -75,6 +75,10 @@ swim_status swim_run_tank_config(const swim_scenario *sc, swim_tank_config *c, s
     swim_run_board_config(sc, NULL, &c->board);
     c->board.link_corruption = 0; /* the tank's link is the pseudo-terminal itself */
     c->tracker = sc->tank_tracker;
+    c->frame_scale = sc->tracker.units == SWIM_UNITS_MM ? 1e-3 : 1;
+    c->frame_origin_x = sc->tracker.origin_x;
+    c->frame_origin_y = sc->tracker.origin_y;
+    c->frame_rotation = sc->tracker.rotation;
     c->max_time = sc->run.max_time;
     c->sensor_bias = sc->run.heading_bias;
     c->sensor_noise = sc->run.heading_noise;

@@ -61,6 +61,7 @@ void swim_tank_config_default(swim_tank_config *c)
     swim_sitl_config_default(&c->board);
     swim_tank_tracker_default(&c->tracker);
     c->speed = 1;
+    c->frame_scale = 1;
     c->max_time = 600;
     c->boot_delay = 0.5;
 }
@@ -181,10 +182,13 @@ static swim_status boot(tank *k, double now)
 {
     k->boot_at = INFINITY;
     k->out->board_boots++;
-    if (!k->booted) {
+    if (!k->booted) { /* on USB, powered already: the port's opening pulls its reset pin */
         k->booted = 1;
         k->t_boot = now;
-        return swim_board_power(k->b, k->cfg->start);
+        swim_status st = swim_board_power(k->b, k->cfg->start);
+        if (st == SWIM_OK)
+            avr_regbit_set(k->b->avr, k->b->avr->reset_flags.extrf);
+        return st;
     }
     avr_reset(k->b->avr);
     avr_regbit_set(k->b->avr, k->b->avr->reset_flags.extrf);
@@ -240,6 +244,16 @@ static void true_pose(tank *k, double t, double *x, double *y, double *theta)
     *theta = swim_wrap_angle(st[SWIM_S_THETA]);
 }
 
+/* A pose in the tank's frame into the tracker's. */
+static void to_tracker_frame(const swim_tank_config *c, double *x, double *y, double *th)
+{
+    double dx = *x - c->frame_origin_x, dy = *y - c->frame_origin_y;
+    double cs = cos(c->frame_rotation), sn = sin(c->frame_rotation);
+    *x = (cs * dx + sn * dy) / c->frame_scale;
+    *y = (-sn * dx + cs * dy) / c->frame_scale;
+    *th = swim_wrap_angle(*th - c->frame_rotation);
+}
+
 /* Each pose due by now: captured, noised, dropped or queued for its
  * latency; those whose time has come sent. */
 static void tracker(tank *k, double now)
@@ -256,6 +270,7 @@ static void tracker(tank *k, double now)
         x += s->noise * swim_rng_gaussian(&k->rng);
         y += s->noise * swim_rng_gaussian(&k->rng);
         th = swim_wrap_angle(th + s->noise_deg * swim_rng_gaussian(&k->rng));
+        to_tracker_frame(k->cfg, &x, &y, &th);
         if (swim_rng_uniform(&k->rng) < s->drop || k->q_tail - k->q_head >= POSE_QUEUE) {
             k->out->poses_dropped++;
             continue;

@@ -24,6 +24,10 @@
 typedef struct {
     swim_sitl_config board;         /* the program, the model it moves, the servo */
     swim_tank_tracker tracker;      /* its poses */
+    /* the tracker's own frame, which its poses are given in: the tank's
+     * frame is origin + R(rotation) (scale x): the drive's [tracker] keys */
+    double frame_scale;             /* m of one tracker unit: 1, or 1e-3 for mm */
+    double frame_origin_x, frame_origin_y, frame_rotation;
     const char *link_path;          /* the symlink made to the pseudo-terminal */
     char host[64];
     int port;                       /* where the poses go: udp://host:port */

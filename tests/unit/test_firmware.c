@@ -220,7 +220,7 @@ static void the_board_swims_only_when_told(void **state)
 
 /* A GAIT for the cycle running (the host decides right after the board's
  * report): taken in the cycle's first SWIM_FW_GRACE_TICKS with phi
- * continuous and the cycle not counted late; after them, the next
+ * continuous, and the cycle not counted late; after them, the next
  * cycle's, and the cycle late. */
 static void a_gait_for_the_running_cycle_within_its_grace(void **state)
 {
@@ -238,16 +238,16 @@ static void a_gait_for_the_running_cycle_within_its_grace(void **state)
     assert_int_equal(fw.late, 0);
     assert_int_equal(fw.omega1, v);
     int16_t c = swim_fw_tick(&fw, 0);
-    /* continuous: the step after the switch is the slower rate's, less than the one before */
-    assert_true(c - b > 0 && c - b < b - a);
+    /* phi goes on from where it is, more slowly */
+    assert_true(a > 0 && b > a && c > b && c - b < b - a);
     int ticks = 3;
     while (fw.cycles < 2) {
         swim_fw_tick(&fw, 0);
         ticks++;
     }
-    /* 2 ticks at 7 rad/s, the rest at 3: 2 pi / 3 s of 50 Hz ticks, less what the fast ones saved */
-    double expect = 2 * M_PI / 3.0 * 50 - 2 * (7.0 / 3.0 - 1);
-    assert_true(fabs(ticks - expect) <= 2);
+    /* 2 ticks at 7 rad/s, the rest at 3: the period at 3 (104.7 ticks of
+     * 50 Hz) less what the 2 fast ticks saved */
+    assert_true(fabs(ticks - (2 * M_PI / 3.0 * 50 - 2 * (7.0 / 3.0 - 1))) <= 1.5);
     for (int k = 0; k <= SWIM_FW_GRACE_TICKS; k++)
         swim_fw_tick(&fw, 0);
     assert_int_equal(swim_fw_set_gait_now(&fw, x, x), 0); /* too late for this one */

@@ -113,7 +113,18 @@ static void payloads_round_trip(void **state)
     assert_int_equal(f.len, SWIM_LINK_HELLO_LEN);
     assert_true(f.len <= SWIM_LINK_MAX_PAYLOAD);
     assert_int_equal(swim_link_unpack_hello(&f, &h2), 1);
-    assert_memory_equal(&h, &h2, sizeof h);
+    /* field by field (the struct has padding) */
+    assert_int_equal(h2.version, h.version);
+    assert_int_equal(h2.reset_cause, h.reset_cause);
+    assert_int_equal(h2.tick_hz, h.tick_hz);
+    assert_int_equal(h2.flags, h.flags);
+    assert_int_equal(h2.centre_us, h.centre_us);
+    assert_int_equal(h2.us_per_pi, h.us_per_pi);
+    assert_int_equal(h2.min_us, h.min_us);
+    assert_int_equal(h2.max_us, h.max_us);
+    assert_int_equal(h2.link_timeout_ms, h.link_timeout_ms);
+    assert_memory_equal(h2.identity, h.identity, 8);
+    assert_int_equal(h2.grace_ticks, h.grace_ticks);
     f.len--;
     assert_int_equal(swim_link_unpack_hello(&f, &h2), 0);
     swim_link_cycle c = {65535, -32768, -1, 32767, 1, -2, 65535, 4, 5, 6, 255,
