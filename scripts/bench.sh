@@ -25,6 +25,10 @@ TMP=$(mktemp)
     echo
     sh bench/sitl.sh bin/swim
     echo
+    echo "## swim drive on the virtual tank (bench/drive.sh)"
+    echo
+    sh bench/drive.sh bin/swim
+    echo
     echo "## The whole job: swim run"
     echo
     export SWIM_CACHE_DIR=build/bench/cache
