@@ -33,7 +33,8 @@ static void usage(FILE *f)
     for (size_t i = 0; i < sizeof commands / sizeof commands[0]; i++)
         fprintf(f, "  %-15s %s\n", commands[i].name, commands[i].summary);
     fputs("\nexit codes: 0 success, 1 the run failed, 2 bad usage or input, 3 the course was\n"
-          "not completed (swim run)\n", f);
+          "not completed (swim run, swim drive, swim tank), 130 and 143 after SIGINT and\n"
+          "SIGTERM (swim drive: the robot stopped first)\n", f);
 }
 
 /* Whatever went to standard output must have arrived (a full disk behind
