@@ -54,8 +54,11 @@ pair() {
     bound="timeout 300"
     [ -n "${SIGNAL_AFTER:-}" ] && bound=""
     # shellcheck disable=SC2086
+    # (the tracker's timeout is 0.2 wall s at 10 x, not 0.05, so that a busy
+    # machine's pause is not a lost tracker; the loss test sets its own)
     $bound "${DRIVE:-$SWIM}" drive $SQ -s link.port="$out/link" \
         -s tracker.source=udp://127.0.0.1:$PORT -s drive.time_scale="$speed" -d "$out/drive" \
+        -s tracker.timeout="${TRACKER_TIMEOUT:-2}" \
         $dargs >"$out/drive.out" 2>"$out/drive.err" &
     drive_pid=$!
     if [ -n "${SIGNAL_AFTER:-}" ]; then
@@ -132,7 +135,7 @@ awk -v c="$(field crosstrack_rms_m "$t")" -v f="$fw_cross" -v w="$(field waypoin
     bad "reference mode truth: cross-track $(field crosstrack_rms_m "$t") (kind = firmware $fw_cross)"
 
 # the tracker falls silent at 20 s: STOP within its timeout and 0.1 s
-pair lost 10 -- -s tracker.lost_at=20
+TRACKER_TIMEOUT=0.5 pair lost 10 -- -s tracker.lost_at=20
 s="$D/lost/drive/summary.json" t="$D/lost/tank/summary.json"
 [ "$code" -eq 1 ] && [ "$(field stop_reason "$s")" = tracker_lost ] &&
     grep -q "no pose from the tracker for 0.5" "$D/lost/drive.err" && ok ||
