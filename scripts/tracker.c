@@ -6,7 +6,10 @@
  * (splitmix64, Box-Muller).
  *
  *   tracker [--seed N] [--position-sigma M] [--heading-sigma-deg D]
- *           [--drop P] [--missing P] [--no-theta] [--wrap] < traj.csv > data.csv */
+ *           [--drop P] [--missing P] [--no-theta] [--wrap] [--clock-behind S]
+ *           < traj.csv > data.csv
+ * --clock-behind S stamps each pose S seconds early (a tracker whose clock
+ * runs S behind the servo's; negative: ahead); a stamp below 0 is dropped. */
 #include <math.h>
 #include <stdio.h>
 #include <stdlib.h>
@@ -16,13 +19,13 @@
 
 typedef struct {
     unsigned long long seed;
-    double position_sigma, heading_sigma, drop, missing;
+    double position_sigma, heading_sigma, drop, missing, clock_behind;
     int theta, wrap;
 } options;
 
 static int parse(int argc, char **argv, options *o)
 {
-    *o = (options){1, 0.002, M_PI / 180, 0, 0, 1, 0};
+    *o = (options){1, 0.002, M_PI / 180, 0, 0, 0, 1, 0};
     for (int i = 1; i < argc; i++) {
         const char *a = argv[i];
         char *end = NULL;
@@ -42,6 +45,8 @@ static int parse(int argc, char **argv, options *o)
             o->drop = v, i++;
         else if (has_value && strcmp(a, "--missing") == 0 && v >= 0 && v < 1)
             o->missing = v, i++;
+        else if (has_value && strcmp(a, "--clock-behind") == 0 && fabs(v) < 10)
+            o->clock_behind = v, i++;
         else {
             fprintf(stderr, "tracker: bad argument '%s' (see the comment in scripts/tracker.c)\n",
                     a);
@@ -73,8 +78,11 @@ int main(int argc, char **argv)
         return 2;
     }
     printf("# tracked: seed %llu, position noise %g m, heading noise %g deg, dropped %g, "
-           "missing %g\n",
+           "missing %g",
            o.seed, o.position_sigma, o.heading_sigma * 180 / M_PI, o.drop, o.missing);
+    if (o.clock_behind != 0)
+        printf(", clock %g s behind", o.clock_behind);
+    putchar('\n');
     printf(o.theta ? "t,x,y,theta\n" : "t,x,y\n");
     while (fgets(line, sizeof line, stdin)) {
         double t, x, y, th;
@@ -87,12 +95,15 @@ int main(int argc, char **argv)
         double nx = o.position_sigma * swim_rng_gaussian(&rng);
         double ny = o.position_sigma * swim_rng_gaussian(&rng);
         double nh = o.heading_sigma * swim_rng_gaussian(&rng);
-        if (swim_rng_uniform(&rng) < o.drop && t > 0)
+        if ((swim_rng_uniform(&rng) < o.drop && t > 0) || t - o.clock_behind < 0)
             continue;
         double h = th + nh;
         if (o.wrap)
             h = h - 2 * M_PI * ceil((h - M_PI) / (2 * M_PI));
-        printf("%.*s,", (int)strcspn(line, ","), line); /* the instant as simulate wrote it */
+        if (o.clock_behind != 0)
+            printf("%.10g,", t - o.clock_behind);
+        else
+            printf("%.*s,", (int)strcspn(line, ","), line); /* the instant as simulate wrote it */
         cell(&rng, &o, x + nx, ",");
         cell(&rng, &o, y + ny, o.theta ? "," : "\n");
         if (o.theta)
