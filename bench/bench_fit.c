@@ -74,7 +74,7 @@ static void make(bench_case *c, unsigned long seed)
         x->track.n = n;
         for (long k = 0; k < n; k++)
             x->track.point[k].t = k / 30.0;
-        if (swim_fit_predict(&c->truth, A45, &c->set.sim, x, s) != SWIM_OK)
+        if (swim_fit_predict(&c->truth, A45, &c->set.sim, x, 0, s) != SWIM_OK)
             exit(1);
         for (long k = 0; k < n; k++) {
             swim_track_point *p = &x->track.point[k];

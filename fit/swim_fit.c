@@ -44,6 +44,9 @@ static const swim_key fit_keys[] = {
     SWIM_KEY_L("seed", F(seed), 0, 2147483647, "seed of the other starts"),
     SWIM_KEY_R("fd_step", F(fd_step), 1.0, 1e-8, 0.1, 0,
                "finite-difference step in the logistic coordinate"),
+    SWIM_KEY_R("time_offset", F(time_offset), 1.0, -5.0, 5.0, 0,
+               "s: the pose stamped t was taken at gait time t + time_offset (a tracker's clock "
+               "behind the servo's: > 0); the start value when free"),
 };
 const swim_key_table swim_fit_keys = SWIM_KEY_TABLE(fit_keys);
 
@@ -53,11 +56,35 @@ swim_status swim_fit_settings_validate(const swim_fit_settings *s, const char **
     return swim_keys_validate(&swim_fit_keys, s, bad_key, why, why_size);
 }
 
+void swim_fit_set_offset(swim_fit_settings *s, int j, int e, double lo, double hi)
+{
+    s->key[j] = NULL;
+    s->offset_of[j] = e;
+    if (e < 0)
+        snprintf(s->offset_name[j], sizeof s->offset_name[j], "time_offset");
+    else
+        snprintf(s->offset_name[j], sizeof s->offset_name[j], "time_offset_%d", e + 1);
+    s->lo[j] = lo;
+    s->hi[j] = hi;
+}
+
+double swim_fit_result_offset(const swim_fit_settings *s, const swim_fit_result *r, int e)
+{
+    double d = s->time_offset;
+    for (int j = 0; j < s->n_free; j++)
+        if (!s->key[j] && (s->offset_of[j] < 0 || s->offset_of[j] == e))
+            d = r->value[j];
+    return d;
+}
+
 void swim_fit_result_free(swim_fit_result *r)
 {
     free(r->exp_rms_position_m);
     free(r->exp_rms_heading_deg);
+    free(r->exp_position);
+    free(r->exp_heading);
     r->exp_rms_position_m = r->exp_rms_heading_deg = NULL;
+    r->exp_position = r->exp_heading = NULL;
 }
 
 /* ---- GSL's callbacks --------------------------------------------------- */
@@ -130,10 +157,14 @@ static swim_status check_start(const swim_fit_problem *p, const swim_robot *robo
 {
     const swim_fit_settings *set = p->set;
     for (int j = 0; j < set->n_free; j++) {
-        double v = swim_key_get(set->key[j], robot);
+        double v = set->key[j] ? swim_key_get(set->key[j], robot) : set->time_offset;
+        if (!set->key[j] && set->offset_of[j] >= p->n_exp) {
+            snprintf(msg, size, "%s: there are %d experiments", swim_fit_name(set, j), p->n_exp);
+            return SWIM_ERR_INVALID;
+        }
         if (!(v > set->lo[j] && v < set->hi[j])) {
             snprintf(msg, size, "the start value %g of %s is not inside its bound (%g, %g)", v,
-                     set->key[j]->key, set->lo[j], set->hi[j]);
+                     swim_fit_name(set, j), set->lo[j], set->hi[j]);
             return SWIM_ERR_INVALID;
         }
         u[j] = swim_fit_coordinate(p, j, v);
@@ -152,21 +183,26 @@ static swim_status check_start(const swim_fit_problem *p, const swim_robot *robo
     return SWIM_OK;
 }
 
-static void note_bounds(const swim_fit_problem *p, swim_fit_result *r)
+/* A tracker resolves a micrometre and a thousandth of a degree at best:
+ * weights beyond that overflow the chi-square or make its every step
+ * noise. The fit cannot be done with them. */
+#define MIN_POSITION_SIGMA 1e-6
+#define MIN_HEADING_SIGMA (1e-3 * M_PI / 180)
+
+swim_status swim_fit_check_sigmas(const swim_fit_settings *set, char *msg, size_t size)
 {
-    for (int j = 0; j < p->set->n_free; j++) {
-        /* pinned: the optimum lies beyond, where the logistic cannot go,
-         * so the fit crept a thousand times closer to the bound than it
-         * started (the bound may be far from every value, as the keys'
-         * default ranges are) */
-        double lo = p->set->lo[j], hi = p->set->hi[j], v = r->value[j], v0 = r->initial[j];
-        if (v - lo < 1e-3 * (v0 - lo) || hi - v < 1e-3 * (hi - v0)) {
-            if (r->n_warnings < SWIM_FIT_MAX_WARNINGS)
-                snprintf(r->warning[r->n_warnings++], sizeof r->warning[0],
-                         "%s ended at its bound (%g, %g): widen the bound or check the data",
-                         p->set->key[j]->key, lo, hi);
-        }
+    if (set->position_sigma < MIN_POSITION_SIGMA) {
+        snprintf(msg, size, "the fit cannot be done: position_sigma %g m is below what a tracker "
+                            "resolves (%g m)", set->position_sigma, MIN_POSITION_SIGMA);
+        return SWIM_ERR_NONFINITE;
     }
+    if (set->heading_sigma < MIN_HEADING_SIGMA) {
+        snprintf(msg, size, "the fit cannot be done: heading_sigma_deg %g is below what a tracker "
+                            "resolves (%g deg)", set->heading_sigma * 180 / M_PI,
+                 MIN_HEADING_SIGMA * 180 / M_PI);
+        return SWIM_ERR_NONFINITE;
+    }
+    return SWIM_OK;
 }
 
 /* ---- the run ----------------------------------------------------------- */
@@ -254,34 +290,54 @@ static swim_status fit_run(const swim_robot *robot, double amplitude, const swim
     buffers b = {0};
     res->exp_rms_position_m = calloc((size_t)n_exp, sizeof(double));
     res->exp_rms_heading_deg = calloc((size_t)n_exp, sizeof(double));
-    if (!res->exp_rms_position_m || !res->exp_rms_heading_deg)
+    res->exp_position = calloc((size_t)n_exp, sizeof *res->exp_position);
+    res->exp_heading = calloc((size_t)n_exp, sizeof *res->exp_heading);
+    if (!res->exp_rms_position_m || !res->exp_rms_heading_deg || !res->exp_position ||
+        !res->exp_heading)
         st = SWIM_ERR_NOMEM;
+    if (st == SWIM_OK)
+        st = swim_fit_check_sigmas(set, msg, msg_size);
     if (st == SWIM_OK)
         st = check_start(&p, robot, u0, &res->n_obs, msg, msg_size);
     if (st == SWIM_OK)
         st = alloc_buffers(&b, p.n_res, (size_t)set->n_free);
     int failed = 0;
     if (st == SWIM_OK) {
-        chi2_at(&p, u0, b.res, &failed);
+        double chi2 = chi2_at(&p, u0, b.res, &failed);
         if (failed) {
             snprintf(msg, msg_size, "the model cannot swim every experiment with the start robot");
             st = SWIM_ERR_INVALID;
+        } else if (!isfinite(chi2)) {
+            snprintf(msg, msg_size,
+                     "the fit did not happen: the chi-square of the start robot is not finite "
+                     "(position_sigma %g m, heading_sigma_deg %g: are they what the tracker "
+                     "resolves, and the positions in m?)",
+                     set->position_sigma, set->heading_sigma * 180 / M_PI);
+            st = SWIM_ERR_NONFINITE;
         }
     }
     if (st == SWIM_OK) {
         solve_ctx c = {&p, progress, user, 0, 0};
         int status = GSL_FAILURE;
-        best_of_starts(&c, &b, u0, u, res, &status);
+        double chi2 = best_of_starts(&c, &b, u0, u, res, &status);
+        if (!res->best_start || !isfinite(chi2)) {
+            snprintf(msg, msg_size,
+                     "the fit did not happen: no start gave a finite chi-square (%s); are the "
+                     "sigmas what the tracker resolves, and the positions in m?",
+                     isfinite(chi2) ? "every one failed" : "it overflows");
+            st = SWIM_ERR_NONFINITE;
+        }
         res->converged = status == GSL_SUCCESS;
+    }
+    if (st == SWIM_OK) {
         p.limit_fraction = 1.0;
         swim_fit_jacobian(&p, u, b.J);
-        st = swim_fit_statistics(&p, u, b.J, b.res, res);
         swim_fit_robot_at(&p, u, &res->robot);
         for (int j = 0; j < set->n_free; j++) {
             res->value[j] = swim_fit_value(&p, j, u[j]);
             res->initial[j] = swim_fit_value(&p, j, u0[j]);
         }
-        note_bounds(&p, res);
+        st = swim_fit_statistics(&p, u, b.J, b.res, res);
         if (!res->converged && res->n_warnings < SWIM_FIT_MAX_WARNINGS)
             snprintf(res->warning[res->n_warnings++], sizeof res->warning[0],
                      "the best start stopped at max_iterations = %d without meeting the tolerances",

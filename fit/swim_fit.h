@@ -16,7 +16,7 @@
 #include "swim_sim.h"
 
 #define SWIM_FIT_MAX_FREE 14
-#define SWIM_FIT_MAX_WARNINGS 8
+#define SWIM_FIT_MAX_WARNINGS 24
 
 /* One tracked sample (SI, rad); a missing cell has its flag 0. */
 typedef struct {
@@ -30,6 +30,12 @@ typedef struct {
 } swim_track;
 
 void swim_track_free(swim_track *t);
+
+/* The median speed over the track's spans of a second or more, m/s (NAN
+ * for a track shorter than that): a robot of this kind swims centimetres
+ * a second, so metres a second are positions in mm or cm read as m. */
+double swim_track_typical_speed(const swim_track *t);
+#define SWIM_TRACK_SPEED_LIMIT 1.0
 
 /* How far past the gait's end an instant may lie and still be its end: a
  * time printed with 10 digits is that close. */
@@ -50,7 +56,12 @@ typedef struct {
 
 typedef struct {
     int n_free;
-    const swim_key *key[SWIM_FIT_MAX_FREE];     /* robot keys */
+    /* a robot key, or NULL for a tracker's time offset: the pose stamped t
+     * was taken at gait time t + offset (a clock behind the servo's: > 0) */
+    const swim_key *key[SWIM_FIT_MAX_FREE];
+    int offset_of[SWIM_FIT_MAX_FREE];           /* a time offset's experiment; -1: every one */
+    char offset_name[SWIM_FIT_MAX_FREE][24];    /* time_offset, time_offset_2, ... */
+    double time_offset;         /* s: every experiment's offset, or the free ones' start */
     double lo[SWIM_FIT_MAX_FREE], hi[SWIM_FIT_MAX_FREE]; /* user units */
     double position_sigma;      /* m */
     double heading_sigma;       /* rad */
@@ -64,6 +75,16 @@ typedef struct {
 
 void swim_fit_settings_default(swim_fit_settings *s);
 
+/* Free key j's name: the robot key's, or its time offset's. */
+static inline const char *swim_fit_name(const swim_fit_settings *s, int j)
+{
+    return s->key[j] ? s->key[j]->key : s->offset_name[j];
+}
+
+/* Makes free key j a time offset of experiment e (-1: of every one),
+ * named time_offset or time_offset_<e + 1>, within (lo, hi) s. */
+void swim_fit_set_offset(swim_fit_settings *s, int j, int e, double lo, double hi);
+
 /* The numeric keys of [fit] (position_sigma, heading_sigma_deg, starts,
  * stages, max_iterations, seed, fd_step) onto swim_fit_settings; free,
  * bound and experiment are read by io/. */
@@ -71,20 +92,43 @@ extern const swim_key_table swim_fit_keys;
 swim_status swim_fit_settings_validate(const swim_fit_settings *s, const char **bad_key,
                                        char *why, size_t why_size);
 
+/* SWIM_ERR_NONFINITE (msg says which) for sigmas below what a tracker
+ * resolves: weights that overflow the chi-square. */
+swim_status swim_fit_check_sigmas(const swim_fit_settings *s, char *msg, size_t msg_size);
+
 /* Progress: the start and stage being solved, its iteration and cost (chi-square). */
 typedef void (*swim_fit_progress)(void *user, int start, int starts, int stage, int stages,
                                   int iteration, double chi2);
+
+/* How a key's covariance was found: estimated with the others, or held
+ * where the fit left it (a key at its bound, a key the data do not see):
+ * held keys have no stderr or correlation and do not enter the others'. */
+enum { SWIM_FIT_ESTIMATED, SWIM_FIT_AT_BOUND, SWIM_FIT_UNSEEN };
+
+/* One experiment's position or heading residuals at the optimum. */
+typedef struct {
+    long n;                     /* values */
+    double chi2;                /* their share of the chi-square */
+    double lag1;                /* lag-1 autocorrelation, NAN for fewer than 20 pairs */
+} swim_fit_channel;
 
 typedef struct {
     double value[SWIM_FIT_MAX_FREE];    /* user units */
     double initial[SWIM_FIT_MAX_FREE];
     double stderr_[SWIM_FIT_MAX_FREE];  /* NAN when not determined */
     double correlation[SWIM_FIT_MAX_FREE][SWIM_FIT_MAX_FREE];
+    int held[SWIM_FIT_MAX_FREE];        /* SWIM_FIT_ESTIMATED, _AT_BOUND, _UNSEEN */
+    /* J^T J in user units of the estimated keys (0 in a held key's row and
+     * column): the information the data hold, before the chi-square scale */
+    double information[SWIM_FIT_MAX_FREE][SWIM_FIT_MAX_FREE];
     double singular_ratio;      /* smallest / largest singular value of the scaled Jacobian */
     double chi2, chi2_reduced;
+    long dof;                   /* values less estimated keys */
+    double p_value;             /* P(chi-square >= chi2) for dof degrees of freedom */
     long n_obs;                 /* present cells: x, y, theta */
     double rms_position_m, rms_heading_deg; /* over every experiment; NAN without data */
     double *exp_rms_position_m, *exp_rms_heading_deg; /* per experiment (allocated) */
+    swim_fit_channel *exp_position, *exp_heading;      /* per experiment (allocated) */
     long evaluations;           /* residual vectors computed */
     long simulations;           /* experiment runs, the Jacobian's included */
     long failed_simulations;    /* trial points the model could not swim (counted as a bad step) */
@@ -101,16 +145,47 @@ void swim_fit_result_free(swim_fit_result *r);
 /* Fits the free keys of robot (the start values; the others stay fixed)
  * to the experiments. SWIM_ERR_INVALID when a start value is not strictly
  * inside its bound or there are no more observations than free keys
- * (msg says which); SWIM_ERR_NOMEM; SWIM_ERR_MODEL when the model cannot
- * swim the start robot. */
+ * (msg says which) or the model cannot swim the start robot; SWIM_ERR_NOMEM;
+ * SWIM_ERR_NONFINITE when the fit did not happen (sigmas below what a
+ * tracker resolves, a chi-square that is not finite, no start accepted:
+ * msg says which). */
 swim_status swim_fit_run(const swim_robot *robot, double amplitude, const swim_fit_settings *set,
                          const swim_fit_experiment *exp, int n_exp,
                          swim_fit_progress progress, void *user, swim_fit_result *res,
                          char *msg, size_t msg_size);
 
-/* The model's samples at the track's instants for a robot (out: exp->track.n). */
+/* A candidate experiment of swim fit --suggest: a gait swum from rest at
+ * the origin in still water, tracked as the data were. */
+typedef struct {
+    double omega1, omega2;      /* rad/s */
+    int cycles;
+    double duration_s;
+    double det_ratio;           /* det of the covariance with it over without it */
+    double stderr_shrink;       /* det_ratio^(1 / (2 keys)): the errors' geometric mean shrink */
+    double stderr_[SWIM_FIT_MAX_FREE]; /* each key's stderr with it (NAN: held) */
+} swim_fit_candidate;
+
+/* How many candidates swim_fit_suggest writes at most. */
+int swim_fit_suggest_count(void);
+
+/* Ranks the menu of candidates (three gait frequencies of the servo's
+ * range on each half-cycle, so symmetric and turning gaits both ways, at
+ * 6, 12 and 24 cycles) by det_ratio, smallest (most shrinking) first, for
+ * the fit r of the experiments; out holds swim_fit_suggest_count().
+ * SWIM_ERR_INVALID (msg says why) when the fit estimated no key or its
+ * information is singular. */
+swim_status swim_fit_suggest(const swim_robot *fitted, const swim_servo *servo,
+                             const swim_fit_settings *set, const swim_fit_experiment *exp,
+                             int n_exp, const swim_fit_result *r, swim_fit_candidate *out,
+                             int *n_out, char *msg, size_t msg_size);
+
+/* The model's samples at the track's instants for a robot, the track
+ * stamped offset s from the gait's clock (out: exp->track.n). */
 swim_status swim_fit_predict(const swim_robot *robot, double amplitude,
                              const swim_sim_settings *sim, const swim_fit_experiment *exp,
-                             swim_sample *out);
+                             double offset, swim_sample *out);
+
+/* Experiment e's time offset in a result (the fixed one when none is free). */
+double swim_fit_result_offset(const swim_fit_settings *s, const swim_fit_result *r, int e);
 
 #endif

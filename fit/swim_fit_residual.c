@@ -7,13 +7,6 @@
 #include "swim_fit_problem.h"
 #include "swim_geom.h"
 
-void swim_track_free(swim_track *t)
-{
-    free(t->point);
-    t->point = NULL;
-    t->n = 0;
-}
-
 swim_status swim_fit_problem_init(swim_fit_problem *p, const swim_robot *base, double amplitude,
                                   const swim_fit_settings *set, const swim_fit_experiment *exp,
                                   int n_exp)
@@ -81,8 +74,33 @@ void swim_fit_robot_at(const swim_fit_problem *p, const double *u, swim_robot *r
     *r = *p->base;
     for (int j = 0; j < p->set->n_free; j++) {
         const swim_key *k = p->set->key[j];
-        *(double *)((char *)r + k->offset) = swim_fit_value(p, j, u[j]) * k->to_si;
+        if (k)
+            *(double *)((char *)r + k->offset) = swim_fit_value(p, j, u[j]) * k->to_si;
     }
+}
+
+double swim_fit_offset_at(const swim_fit_problem *p, const double *u, int e)
+{
+    double d = p->set->time_offset;
+    for (int j = 0; j < p->set->n_free; j++)
+        if (!p->set->key[j] && (p->set->offset_of[j] < 0 || p->set->offset_of[j] == e))
+            d = swim_fit_value(p, j, u[j]);
+    return d;
+}
+
+/* The gait instants of a track stamped by a clock offset from the servo's;
+ * those before the start or after the end are the robot at rest or at its
+ * last sample (non-decreasing, as swim_sim_sample_at needs). NULL when
+ * out of memory. */
+static double *offset_times(const swim_fit_experiment *x, double offset)
+{
+    double end = swim_gait_duration(&x->gait);
+    double *t = malloc(sizeof(double) * (size_t)(x->track.n > 0 ? x->track.n : 1));
+    for (long k = 0; t && k < x->track.n; k++) {
+        double v = x->track.point[k].t + offset;
+        t[k] = v < 0 ? 0 : v > end ? end : v;
+    }
+    return t;
 }
 
 /* Runs an experiment for robot r and hands each track instant's sample to
@@ -92,6 +110,7 @@ typedef void (*sample_sink)(void *user, long k, const swim_sample *s);
 
 typedef struct {
     const swim_track *track;
+    const double *times;        /* the track's instants on the gait's clock */
     double limit;
     long next;
     sample_sink at;
@@ -102,8 +121,7 @@ static void match(void *user, const swim_sample *s)
 {
     matcher *m = user;
     /* swim_sim_gait's last sample stands for instants at the very end */
-    while (m->next < m->track->n &&
-           m->track->point[m->next].t <= s->t + swim_track_end_slack(s->t)) {
+    while (m->next < m->track->n && m->times[m->next] <= s->t + swim_track_end_slack(s->t)) {
         m->at(m->user, m->next, s);
         m->next++;
     }
@@ -133,7 +151,7 @@ static swim_status swim_along_track(const swim_robot *r, double amplitude,
             own[k] = x->track.point[k].t;
         times = own;
     }
-    matcher m = {&x->track, limit, 0, at, user};
+    matcher m = {&x->track, times, limit, 0, at, user};
     swim_sim sim;
     swim_status st = swim_sim_init(&sim, r, amplitude, &set, x->start);
     if (st == SWIM_OK) {
@@ -172,10 +190,11 @@ static void fail_all(double *res, size_t n)
         res[i] = SWIM_FIT_FAILED_RESIDUAL;
 }
 
-/* One experiment's residuals (3 per sample) for robot r; nonzero when the
- * model could not swim it. */
-static int experiment_residuals(const swim_fit_problem *p, const swim_robot *r, int e,
-                                double *res)
+/* One experiment's residuals (3 per sample) for robot r, its track
+ * stamped offset s from the gait's clock; nonzero when the model could not
+ * swim it. */
+static int experiment_residuals(const swim_fit_problem *p, const swim_robot *r, double offset,
+                                int e, double *res)
 {
     const swim_fit_experiment *x = &p->exp[e];
     size_t n = 3 * (size_t)x->track.n;
@@ -190,8 +209,13 @@ static int experiment_residuals(const swim_fit_problem *p, const swim_robot *r, 
     double limit = p->limit_fraction * end + swim_track_end_slack(end);
     weigher w = {p->set, &x->track, limit, res};
     long matched;
-    swim_status st = swim_along_track(r, p->amplitude, &p->set->sim, x, p->times[e], limit,
-                                      weigh, &w, &matched);
+    double *shifted = offset != 0 ? offset_times(x, offset) : NULL;
+    swim_status st = offset != 0 && !shifted
+                         ? SWIM_ERR_NOMEM
+                         : swim_along_track(r, p->amplitude, &p->set->sim, x,
+                                            shifted ? shifted : p->times[e], limit, weigh, &w,
+                                            &matched);
+    free(shifted);
     int bad = st != SWIM_OK;
     for (size_t i = 0; i < n && !bad; i++)
         bad = !isfinite(res[i]);
@@ -207,7 +231,7 @@ void swim_fit_residuals(swim_fit_problem *p, const double *u, double *res, int *
     int bad = 0;
 #pragma omp parallel for schedule(dynamic) reduction(+ : bad)
     for (int e = 0; e < p->n_exp; e++)
-        bad += experiment_residuals(p, &r, e, res + p->offset[e]);
+        bad += experiment_residuals(p, &r, swim_fit_offset_at(p, u, e), e, res + p->offset[e]);
     if (bad)
         fail_all(res, p->n_res);
     p->evaluations++;
@@ -222,24 +246,29 @@ void swim_fit_residuals(swim_fit_problem *p, const double *u, double *res, int *
 static int jacobian_block(const swim_fit_problem *p, const double *u, int e, int j, double *plus,
                           double *minus, gsl_matrix *J)
 {
+    size_t n = 3 * (size_t)p->exp[e].track.n;
+    if (!p->set->key[j] && p->set->offset_of[j] >= 0 && p->set->offset_of[j] != e) {
+        for (size_t i = 0; i < n; i++) /* another experiment's clock */
+            gsl_matrix_set(J, p->offset[e] + i, (size_t)j, 0.0);
+        return 0;
+    }
     double h = p->set->fd_step;
     double up[SWIM_FIT_MAX_FREE];
     memcpy(up, u, sizeof(double) * (size_t)p->set->n_free);
     swim_robot r;
     up[j] = u[j] + h;
     swim_fit_robot_at(p, up, &r);
-    int bad_plus = experiment_residuals(p, &r, e, plus);
+    int bad_plus = experiment_residuals(p, &r, swim_fit_offset_at(p, up, e), e, plus);
     up[j] = u[j] - h;
     swim_fit_robot_at(p, up, &r);
-    int bad_minus = experiment_residuals(p, &r, e, minus);
+    int bad_minus = experiment_residuals(p, &r, swim_fit_offset_at(p, up, e), e, minus);
     double *centre = NULL;
     if (bad_plus != bad_minus) {
         /* one side only: against the point itself */
         centre = bad_plus ? plus : minus;
         swim_fit_robot_at(p, u, &r);
-        experiment_residuals(p, &r, e, centre);
+        experiment_residuals(p, &r, swim_fit_offset_at(p, u, e), e, centre);
     }
-    size_t n = 3 * (size_t)p->exp[e].track.n;
     for (size_t i = 0; i < n; i++) {
         double d = 0;
         if (!bad_plus && !bad_minus)
@@ -276,7 +305,8 @@ void swim_fit_jacobian(swim_fit_problem *p, const double *u, gsl_matrix *J)
             }
             int b = jacobian_block(p, u, e, j, buf, buf + most, J);
             bad += b;
-            runs += 2 + (b == 1);
+            runs += p->set->key[j] || p->set->offset_of[j] < 0 || p->set->offset_of[j] == e
+                        ? 2 + (b == 1) : 0;
         }
         free(buf);
     }
@@ -291,11 +321,15 @@ static void keep(void *user, long k, const swim_sample *s)
 
 swim_status swim_fit_predict(const swim_robot *robot, double amplitude,
                              const swim_sim_settings *sim_set, const swim_fit_experiment *exp,
-                             swim_sample *out)
+                             double offset, swim_sample *out)
 {
-    long matched;
-    swim_status st = swim_along_track(robot, amplitude, sim_set, exp, NULL, INFINITY, keep, out,
+    long matched = 0;
+    double *shifted = offset != 0 ? offset_times(exp, offset) : NULL;
+    if (offset != 0 && !shifted)
+        return SWIM_ERR_NOMEM;
+    swim_status st = swim_along_track(robot, amplitude, sim_set, exp, shifted, INFINITY, keep, out,
                                       &matched);
+    free(shifted);
     if (st == SWIM_OK && matched < exp->track.n)
         st = SWIM_ERR_INVALID; /* a track longer than its gait */
     return st;

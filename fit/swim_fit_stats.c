@@ -1,10 +1,14 @@
-/* At the optimum: covariance (J^T W J)^-1 scaled by the reduced
- * chi-square, from the SVD of the Jacobian with its columns scaled to unit
- * length (so that the rank check does not depend on the keys' units), the
- * correlations, and the keys a nearly rank-deficient Jacobian cannot tell
- * apart. */
+/* At the optimum: which keys are held (at a bound, or unseen), the
+ * covariance of the others, (J^T W J)^-1 scaled by the reduced chi-square,
+ * from the SVD of their Jacobian with its columns scaled to unit length (so
+ * that the rank check does not depend on the keys' units), the
+ * correlations, and the fit's own checks: the rank, weak keys, the
+ * chi-square against its distribution and residuals correlated in time
+ * (README "Calibration"). */
+#include <gsl/gsl_cdf.h>
 #include <gsl/gsl_linalg.h>
 #include <math.h>
+#include <stdarg.h>
 #include <stdio.h>
 #include <string.h>
 
@@ -12,15 +16,64 @@
 
 /* Below this ratio of the smallest to the largest singular value the data
  * see some combination of keys about a thousand times less than the best
- * seen one: its estimate is noise (README "Calibration"). */
+ * seen one: its estimate is noise. */
 #define RANK_RATIO 1e-3
 /* a key takes part in the unseen combination above this share of it */
 #define NULL_SHARE 0.25
+/* a key known to worse than this share of its value is weakly seen */
+#define WEAK_SHARE 0.25
+/* the chi-square test's level: a fit this unlikely does not fit */
+#define MISFIT_P 1e-3
+/* residuals this correlated from one sample to the next are not noise;
+ * below MIN_PAIRS pairs the estimate is itself noise */
+#define LAG1_LIMIT 0.5
+#define MIN_PAIRS 20
+/* residuals far below their sigma (an exact track) say nothing of it */
+#define LAG1_MIN_CHI2 0.01
 
-static void warn(swim_fit_result *r, const char *text)
+__attribute__((format(printf, 2, 3)))
+static void warn(swim_fit_result *r, const char *fmt, ...)
 {
-    if (r->n_warnings < SWIM_FIT_MAX_WARNINGS)
-        snprintf(r->warning[r->n_warnings++], sizeof r->warning[0], "%s", text);
+    if (r->n_warnings >= SWIM_FIT_MAX_WARNINGS)
+        return;
+    va_list ap;
+    va_start(ap, fmt);
+    vsnprintf(r->warning[r->n_warnings++], sizeof r->warning[0], fmt, ap);
+    va_end(ap);
+}
+
+/* ---- the residuals ----------------------------------------------------- */
+
+typedef struct {
+    double sum2, lag, lag_norm;
+    long n, pairs;
+} channel_sums;
+
+/* One residual of a channel (nothing when missing); prev is the last
+ * sample's, for the lag-1 sum. */
+static void add_value(channel_sums *c, double r, int present, double *prev, int *has_prev)
+{
+    if (!present) {
+        *has_prev = 0;
+        return;
+    }
+    c->sum2 += r * r;
+    c->n++;
+    if (*has_prev) {
+        c->lag += r * *prev;
+        c->lag_norm += 0.5 * (r * r + *prev * *prev);
+        c->pairs++;
+    }
+    *prev = r;
+    *has_prev = 1;
+}
+
+static swim_fit_channel channel_of(const channel_sums *c)
+{
+    swim_fit_channel ch = {c->n, c->sum2, NAN};
+    if (c->pairs >= MIN_PAIRS && c->lag_norm > 0)
+        ch.lag1 = c->lag / c->lag_norm;
+    return ch;
 }
 
 static void residual_rms(const swim_fit_problem *p, const double *res, swim_fit_result *r)
@@ -33,6 +86,9 @@ static void residual_rms(const swim_fit_problem *p, const double *res, swim_fit_
         const double *q = res + p->offset[e];
         double sp = 0, sh = 0;
         long np = 0, nh = 0;
+        channel_sums pos = {0}, head = {0};
+        double prev[3] = {0};
+        int has_prev[3] = {0};
         for (long k = 0; k < tr->n; k++) {
             const swim_track_point *pt = &tr->point[k];
             double dx = q[3 * k] * p->set->position_sigma, dy = q[3 * k + 1] * p->set->position_sigma;
@@ -45,10 +101,15 @@ static void residual_rms(const swim_fit_problem *p, const double *res, swim_fit_
                 sh += dh * dh;
                 nh++;
             }
+            add_value(&pos, q[3 * k], pt->has_x, &prev[0], &has_prev[0]);
+            add_value(&pos, q[3 * k + 1], pt->has_y, &prev[1], &has_prev[1]);
+            add_value(&head, q[3 * k + 2], pt->has_theta, &prev[2], &has_prev[2]);
             r->n_obs += pt->has_x + pt->has_y + pt->has_theta;
         }
         r->exp_rms_position_m[e] = np ? sqrt(sp / np) : NAN;
         r->exp_rms_heading_deg[e] = nh ? sqrt(sh / nh) * 180 / M_PI : NAN;
+        r->exp_position[e] = channel_of(&pos);
+        r->exp_heading[e] = channel_of(&head);
         sp_all += sp;
         sh_all += sh;
         np_all += np;
@@ -61,91 +122,253 @@ static void residual_rms(const swim_fit_problem *p, const double *res, swim_fit_
         r->chi2 += res[i] * res[i];
 }
 
-/* Names the keys that take part in the combination of V's column c. */
-static void name_unseen(const swim_fit_problem *p, const gsl_matrix *V, size_t c, double ratio,
-                        swim_fit_result *r)
+/* ---- held keys ----------------------------------------------------------- */
+
+/* A key the fit pushed onto its bound: the optimum lies beyond, where the
+ * logistic cannot go, so the fit crept a thousand times closer to the
+ * bound than it started (the bound may be far from every value, as the
+ * keys' default ranges are). */
+static int at_bound(const swim_fit_settings *set, int j, double v, double v0)
+{
+    double lo = set->lo[j], hi = set->hi[j];
+    return v - lo < 1e-3 * (v0 - lo) || hi - v < 1e-3 * (hi - v0);
+}
+
+/* ---- the checks ---------------------------------------------------------- */
+
+/* Names the keys that take part in the combination of V's column c
+ * (V's rows are the estimated keys, in order). */
+static void name_unseen(const swim_fit_problem *p, const int *active, size_t ma,
+                        const gsl_matrix *V, size_t c, double ratio, swim_fit_result *r)
 {
     char keys[300] = "";
     int n = 0;
-    for (int j = 0; j < p->set->n_free; j++)
-        if (fabs(gsl_matrix_get(V, (size_t)j, c)) > NULL_SHARE) {
+    for (size_t i = 0; i < ma; i++)
+        if (fabs(gsl_matrix_get(V, i, c)) > NULL_SHARE) {
             snprintf(keys + strlen(keys), sizeof keys - strlen(keys), "%s%s", n ? " + " : "",
-                     p->set->key[j]->key);
+                     swim_fit_name(p->set, active[i]));
             n++;
         }
-    char text[512];
-    snprintf(text, sizeof text,
-             "nearly rank-deficient: the data see %s almost only in one combination "
-             "(singular value ratio %.2g): hold all but one of them fixed",
-             keys, ratio);
-    warn(r, text);
+    warn(r, "nearly rank-deficient: the data see %s almost only in one combination "
+            "(singular value ratio %.2g): hold all but one of them fixed",
+         keys, ratio);
+}
+
+/* A key known to worse than a quarter of its value (a time offset: of
+ * its bound's half-width, its value being near zero). */
+static void check_weak(const swim_fit_problem *p, swim_fit_result *r)
+{
+    const swim_fit_settings *set = p->set;
+    for (int j = 0; j < set->n_free; j++) {
+        if (r->held[j] != SWIM_FIT_ESTIMATED || !isfinite(r->stderr_[j]))
+            continue;
+        double scale = set->key[j] ? fabs(r->value[j]) : 0.5 * (set->hi[j] - set->lo[j]);
+        if (r->stderr_[j] > WEAK_SHARE * scale)
+            warn(r, "the data determine %s only weakly: %.4g +- %.3g (%.0f %% of %s): swim a "
+                    "longer or a turning experiment (swim fit --suggest ranks them), or hold it "
+                    "fixed",
+                 swim_fit_name(set, j), r->value[j], r->stderr_[j],
+                 100 * r->stderr_[j] / scale, set->key[j] ? "its value" : "its bound's half-width");
+    }
+}
+
+/* The experiment and channel that misfit most: the largest chi-square
+ * per value. */
+static void worst_channel(const swim_fit_problem *p, const swim_fit_result *r, int *exp,
+                          int *heading)
+{
+    double most = -1;
+    *exp = 0;
+    *heading = 0;
+    for (int e = 0; e < p->n_exp; e++)
+        for (int h = 0; h < 2; h++) {
+            const swim_fit_channel *c = h ? &r->exp_heading[e] : &r->exp_position[e];
+            if (c->n > 0 && c->chi2 / (double)c->n > most) {
+                most = c->chi2 / (double)c->n;
+                *exp = e;
+                *heading = h;
+            }
+        }
+}
+
+static void check_goodness(const swim_fit_problem *p, swim_fit_result *r)
+{
+    if (r->dof > 0 && r->p_value < MISFIT_P) {
+        int e, h;
+        worst_channel(p, r, &e, &h);
+        const swim_fit_channel *c = h ? &r->exp_heading[e] : &r->exp_position[e];
+        int white = isfinite(c->lag1) && c->lag1 < 0.2, pinned = -1;
+        for (int j = 0; j < p->set->n_free && pinned < 0; j++)
+            if (r->held[j] == SWIM_FIT_AT_BOUND)
+                pinned = j;
+        char cause[200];
+        if (pinned >= 0)
+            snprintf(cause, sizeof cause, "%s, held at its bound, may be why",
+                     swim_fit_name(p->set, pinned));
+        else
+            snprintf(cause, sizeof cause, "%s",
+                     white ? "its residuals are white: is the tracker's sigma understated ([fit] "
+                             "position_sigma, heading_sigma_deg)?"
+                           : "an understated sigma, a tracker's clock offset (free time_offset) "
+                             "or a model error (README \"Calibration\")");
+        warn(r, "the model does not explain the data: chi-square %.6g for %ld degrees of freedom "
+                "(reduced %.3g, p = %.2g); worst: %s's %s, %.3g x its sigma RMS; %s",
+             r->chi2, r->dof, r->chi2_reduced, r->p_value, p->exp[e].name,
+             h ? "heading" : "positions", sqrt(c->chi2 / (double)c->n), cause);
+    }
+    /* one line for every correlated channel */
+    char list[400] = "";
+    int n = 0;
+    for (int e = 0; e < p->n_exp; e++)
+        for (int h = 0; h < 2; h++) {
+            const swim_fit_channel *c = h ? &r->exp_heading[e] : &r->exp_position[e];
+            size_t used = strlen(list);
+            if (isfinite(c->lag1) && c->lag1 > LAG1_LIMIT &&
+                c->chi2 > LAG1_MIN_CHI2 * (double)c->n && used < sizeof list - 1) {
+                snprintf(list + used, sizeof list - used, "%s%s's %s %.2f", n ? ", " : "",
+                         p->exp[e].name, h ? "heading" : "positions", c->lag1);
+                n++;
+            }
+        }
+    if (n)
+        warn(r, "the residuals are correlated in time (lag-1 autocorrelation: %s): a model or "
+                "clock error (free time_offset), or a tracker that smooths its poses, not white "
+                "noise",
+             list);
+}
+
+/* ---- the covariance ---------------------------------------------------- */
+
+typedef struct {
+    gsl_matrix *A, *V;
+    gsl_vector *S, *work;
+} svd_buffers;
+
+static void svd_free(svd_buffers *b)
+{
+    gsl_matrix_free(b->A);
+    gsl_matrix_free(b->V);
+    gsl_vector_free(b->S);
+    gsl_vector_free(b->work);
+}
+
+static int svd_alloc(svd_buffers *b, size_t n, size_t m)
+{
+    b->A = gsl_matrix_alloc(n, m);
+    b->V = gsl_matrix_alloc(m, m);
+    b->S = gsl_vector_alloc(m);
+    b->work = gsl_vector_alloc(m);
+    if (!b->A || !b->V || !b->S || !b->work) {
+        svd_free(b);
+        return 0;
+    }
+    return 1;
+}
+
+/* The covariance of the estimated keys from the SVD of their scaled
+ * columns; a key in a direction of zero singular value has none. */
+static void covariance(const int *active, size_t ma, const double *scale, const svd_buffers *b, swim_fit_result *r)
+{
+    double cov[SWIM_FIT_MAX_FREE][SWIM_FIT_MAX_FREE];
+    int undetermined[SWIM_FIT_MAX_FREE] = {0};
+    for (size_t k = 0; k < ma; k++)
+        if (!(gsl_vector_get(b->S, k) > 0))
+            for (size_t i = 0; i < ma; i++)
+                undetermined[i] |= fabs(gsl_matrix_get(b->V, i, k)) > 1e-12;
+    for (size_t i = 0; i < ma; i++)
+        for (size_t j = 0; j < ma; j++) {
+            double c = 0;
+            for (size_t k = 0; k < ma; k++) {
+                double s = gsl_vector_get(b->S, k);
+                if (s > 0)
+                    c += gsl_matrix_get(b->V, i, k) * gsl_matrix_get(b->V, j, k) / (s * s);
+            }
+            cov[i][j] = c;
+        }
+    for (size_t i = 0; i < ma; i++) {
+        int a = active[i];
+        double var = cov[i][i] * r->chi2_reduced / (scale[a] * scale[a]);
+        r->stderr_[a] = !undetermined[i] && isfinite(var) ? sqrt(var) : NAN;
+        for (size_t j = 0; j < ma; j++) {
+            int bj = active[j];
+            r->correlation[a][bj] = i == j ? 1.0
+                                    : undetermined[i] || undetermined[j]
+                                        ? NAN
+                                        : cov[i][j] / sqrt(cov[i][i] * cov[j][j]);
+        }
+    }
 }
 
 swim_status swim_fit_statistics(const swim_fit_problem *p, const double *u, const gsl_matrix *J,
                                 const double *res, swim_fit_result *r)
 {
-    size_t n = J->size1, m = (size_t)p->set->n_free;
+    const swim_fit_settings *set = p->set;
+    size_t n = J->size1, m = (size_t)set->n_free;
     residual_rms(p, res, r);
-    long dof = r->n_obs - (long)m;
-    r->chi2_reduced = dof > 0 ? r->chi2 / (double)dof : NAN;
-    gsl_matrix *A = gsl_matrix_alloc(n, m);
-    gsl_matrix *V = gsl_matrix_alloc(m, m);
-    gsl_vector *S = gsl_vector_alloc(m), *work = gsl_vector_alloc(m);
-    if (!A || !V || !S || !work) {
-        gsl_matrix_free(A);
-        gsl_matrix_free(V);
-        gsl_vector_free(S);
-        gsl_vector_free(work);
-        return SWIM_ERR_NOMEM;
-    }
-    /* columns in the keys' own units, then scaled to unit length */
+    /* the columns in the keys' own units, their lengths, J^T J */
     double scale[SWIM_FIT_MAX_FREE];
     for (size_t j = 0; j < m; j++) {
         double slope = swim_fit_slope(p, (int)j, u[j]), norm = 0;
-        for (size_t i = 0; i < n; i++) {
+        for (size_t i = 0; i < n && slope > 0; i++) {
             double a = gsl_matrix_get(J, i, j) / slope;
-            gsl_matrix_set(A, i, j, a);
             norm += a * a;
         }
         scale[j] = sqrt(norm);
-        for (size_t i = 0; i < n && scale[j] > 0; i++)
-            gsl_matrix_set(A, i, j, gsl_matrix_get(A, i, j) / scale[j]);
+        if (at_bound(set, (int)j, r->value[j], r->initial[j]))
+            r->held[j] = SWIM_FIT_AT_BOUND;
+        else if (!(scale[j] > 0) || !isfinite(scale[j]))
+            r->held[j] = SWIM_FIT_UNSEEN;
+        else
+            r->held[j] = SWIM_FIT_ESTIMATED;
+        r->stderr_[j] = NAN;
+        for (size_t i = 0; i < m; i++)
+            r->correlation[j][i] = r->correlation[i][j] = i == j ? 1.0 : NAN;
     }
-    gsl_linalg_SV_decomp(A, V, S, work);
-    double smax = gsl_vector_get(S, 0), smin = gsl_vector_get(S, m - 1);
-    r->singular_ratio = smax > 0 ? smin / smax : 0;
-    for (size_t i = 0; i < m; i++)
-        for (size_t j = 0; j < m; j++) {
-            double c = 0;
-            for (size_t k = 0; k < m; k++) {
-                double s = gsl_vector_get(S, k);
-                c += s > 0 ? gsl_matrix_get(V, i, k) * gsl_matrix_get(V, j, k) / (s * s) : INFINITY;
+    int active[SWIM_FIT_MAX_FREE];
+    size_t ma = 0;
+    for (size_t j = 0; j < m; j++) {
+        if (r->held[j] == SWIM_FIT_AT_BOUND)
+            warn(r, "%s ended at its bound (%g, %g): widen the bound or check the data; it is "
+                    "held there for the others' errors",
+                 swim_fit_name(set, (int)j), set->lo[j], set->hi[j]);
+        else if (r->held[j] == SWIM_FIT_UNSEEN)
+            warn(r, "the data do not see %s at all: hold it fixed", swim_fit_name(set, (int)j));
+        else
+            active[ma++] = (int)j;
+    }
+    memset(r->information, 0, sizeof r->information);
+    r->dof = r->n_obs - (long)ma;
+    r->chi2_reduced = r->dof > 0 ? r->chi2 / (double)r->dof : NAN;
+    r->p_value = r->dof > 0 ? gsl_cdf_chisq_Q(r->chi2, (double)r->dof) : NAN;
+    r->singular_ratio = ma ? 1.0 : 0.0;
+    if (ma > 0) {
+        svd_buffers b;
+        if (!svd_alloc(&b, n, ma))
+            return SWIM_ERR_NOMEM;
+        for (size_t c = 0; c < ma; c++) {
+            int a = active[c];
+            double slope = swim_fit_slope(p, a, u[a]);
+            for (size_t i = 0; i < n; i++)
+                gsl_matrix_set(b.A, i, c, gsl_matrix_get(J, i, (size_t)a) / slope / scale[a]);
+        }
+        for (size_t c = 0; c < ma; c++)
+            for (size_t d = 0; d < ma; d++) {
+                double s = 0;
+                for (size_t i = 0; i < n; i++)
+                    s += gsl_matrix_get(b.A, i, c) * gsl_matrix_get(b.A, i, d);
+                r->information[active[c]][active[d]] = s * scale[active[c]] * scale[active[d]];
             }
-            r->correlation[i][j] = c; /* the scaled covariance, for now */
-        }
-    for (size_t j = 0; j < m; j++) {
-        double var = r->correlation[j][j] * r->chi2_reduced / (scale[j] * scale[j]);
-        r->stderr_[j] = scale[j] > 0 && isfinite(var) ? sqrt(var) : NAN;
+        gsl_linalg_SV_decomp(b.A, b.V, b.S, b.work);
+        double smax = gsl_vector_get(b.S, 0), smin = gsl_vector_get(b.S, ma - 1);
+        r->singular_ratio = smax > 0 ? smin / smax : 0;
+        covariance(active, ma, scale, &b, r);
+        for (size_t c = 0; c < ma; c++)
+            if (!(gsl_vector_get(b.S, c) > RANK_RATIO * smax))
+                name_unseen(p, active, ma, b.V, c, smax > 0 ? gsl_vector_get(b.S, c) / smax : 0,
+                            r);
+        svd_free(&b);
     }
-    for (size_t i = 0; i < m; i++)
-        for (size_t j = 0; j < m; j++)
-            if (i != j)
-                r->correlation[i][j] /= sqrt(r->correlation[i][i] * r->correlation[j][j]);
-    for (size_t j = 0; j < m; j++) {
-        r->correlation[j][j] = 1.0;
-        if (!(scale[j] > 0)) {
-            char text[512];
-            snprintf(text, sizeof text, "the data do not see %s at all: hold it fixed",
-                     p->set->key[j]->key);
-            warn(r, text);
-        }
-    }
-    for (size_t c = 0; c < m; c++)
-        if (!(gsl_vector_get(S, c) > RANK_RATIO * smax))
-            name_unseen(p, V, c, smax > 0 ? gsl_vector_get(S, c) / smax : 0, r);
-    gsl_matrix_free(A);
-    gsl_matrix_free(V);
-    gsl_vector_free(S);
-    gsl_vector_free(work);
+    check_weak(p, r);
+    check_goodness(p, r);
     return SWIM_OK;
 }

@@ -18,6 +18,8 @@ typedef struct {
     swim_error *err;
     swim_ini own;                   /* [robot], [servo], [sim] entries, borrowed */
     const swim_ini_entry *free_line;
+    int offset_slot;                /* the time offset's free key, -1: none */
+    int offset_each;                /* time_offset_each: one per experiment */
     const swim_ini_entry *bound_line[SWIM_FIT_MAX_FREE];
     const swim_ini_entry *exp_line[SWIM_FIT_MAX_EXPERIMENTS];
     swim_scenario *sc;
@@ -53,11 +55,24 @@ static swim_status free_keys(reader *r, const swim_ini_entry *e)
     snprintf(copy, sizeof copy, "%s", e->value);
     set->n_free = 0;
     for (char *tok = strtok_r(copy, " \t", &save); tok; tok = strtok_r(NULL, " \t", &save)) {
+        if (strcmp(tok, "time_offset") == 0 || strcmp(tok, "time_offset_each") == 0) {
+            if (r->offset_slot >= 0)
+                return bad(r, e, "time_offset and time_offset_each: name one (a clock for all "
+                                 "experiments, or one for each)");
+            if (set->n_free == SWIM_FIT_MAX_FREE)
+                return bad(r, e, "more than %d keys", SWIM_FIT_MAX_FREE);
+            r->offset_slot = set->n_free;
+            r->offset_each = tok[11] != '\0';
+            swim_fit_set_offset(set, set->n_free++, -1, -SWIM_FIT_OFFSET_BOUND,
+                                SWIM_FIT_OFFSET_BOUND);
+            continue;
+        }
         const swim_key *k = swim_key_find(&swim_robot_keys, tok);
         if (!k || k->kind != SWIM_KEY_REAL) {
             char known[600] = "";
             swim_keys_list(&swim_robot_keys, known, sizeof known);
-            return bad(r, e, "'%s' is not a numeric robot key (known: %s)", tok, known);
+            return bad(r, e, "'%s' is not a numeric robot key nor time_offset, time_offset_each "
+                             "(known: %s)", tok, known);
         }
         for (int j = 0; j < set->n_free; j++)
             if (set->key[j] == k)
@@ -84,26 +99,32 @@ static swim_status bound_key(reader *r, const swim_ini_entry *e)
         !swim_parse_double(a, &lo) || !swim_parse_double(b, &hi))
         return bad(r, e, "'%s' is not 'KEY LO HI' (a robot key and two finite numbers)",
                    e->value);
-    int j = 0;
-    while (j < set->n_free && strcmp(set->key[j]->key, key) != 0)
-        j++;
-    if (j == set->n_free)
-        return bad(r, e, "%s is not a free key (give it in [fit] free)", key);
-    const swim_key *k = set->key[j];
-    if (r->bound_line[j]) {
-        char first[SWIM_ORIGIN_MAX];
-        swim_ini_where(r->bound_line[j], first, sizeof first);
-        return bad(r, e, "a bound for %s is given twice (first at %s)", key, first);
-    }
+    /* time_offset bounds every experiment's offset when each has one */
+    int all_offsets = r->offset_each && strcmp(key, "time_offset") == 0, found = 0;
     if (!(lo < hi))
         return bad(r, e, "LO %g is not below HI %g", lo, hi);
-    if (lo < k->min || hi > k->max)
-        return bad(r, e, "(%g, %g) reaches outside the range of %s, %g..%g", lo, hi, key, k->min,
-                   k->max);
-    set->lo[j] = lo;
-    set->hi[j] = hi;
-    r->bound_line[j] = e;
-    r->cfg->bound_given[j] = 1;
+    for (int j = 0; j < set->n_free; j++) {
+        if (all_offsets ? set->key[j] != NULL : strcmp(swim_fit_name(set, j), key) != 0)
+            continue;
+        const swim_key *k = set->key[j];
+        if (r->bound_line[j]) {
+            char first[SWIM_ORIGIN_MAX];
+            swim_ini_where(r->bound_line[j], first, sizeof first);
+            return bad(r, e, "a bound for %s is given twice (first at %s)", swim_fit_name(set, j),
+                       first);
+        }
+        double min = k ? k->min : -SWIM_FIT_OFFSET_MAX, max = k ? k->max : SWIM_FIT_OFFSET_MAX;
+        if (lo < min || hi > max)
+            return bad(r, e, "(%g, %g) reaches outside the range of %s, %g..%g", lo, hi, key,
+                       min, max);
+        set->lo[j] = lo;
+        set->hi[j] = hi;
+        r->bound_line[j] = e;
+        r->cfg->bound_given[j] = 1;
+        found = 1;
+    }
+    if (!found)
+        return bad(r, e, "%s is not a free key (give it in [fit] free)", key);
     return SWIM_OK;
 }
 
@@ -149,6 +170,30 @@ static swim_status fit_entry(reader *r, const swim_ini_entry *e, const swim_ini_
     return strcmp(e->key, "experiment") == 0 ? experiment_key(r, e) : SWIM_OK;
 }
 
+/* time_offset_each: the free key named so becomes one offset per
+ * experiment, once they are all counted. */
+static swim_status one_offset_each(reader *r)
+{
+    swim_fit_settings *set = &r->cfg->set;
+    int n_exp = r->cfg->n_exp, slot = r->offset_slot;
+    if (n_exp == 0)
+        return SWIM_OK; /* read_all says there is none */
+    if (set->n_free - 1 + n_exp > SWIM_FIT_MAX_FREE)
+        return bad(r, r->free_line, "time_offset_each for %d experiments makes more than %d free "
+                                    "keys", n_exp, SWIM_FIT_MAX_FREE);
+    for (int j = set->n_free - 1; j > slot; j--) { /* make room after the slot */
+        set->key[j + n_exp - 1] = set->key[j];
+        set->offset_of[j + n_exp - 1] = set->offset_of[j];
+        memcpy(set->offset_name[j + n_exp - 1], set->offset_name[j], sizeof set->offset_name[j]);
+        set->lo[j + n_exp - 1] = set->lo[j];
+        set->hi[j + n_exp - 1] = set->hi[j];
+    }
+    for (int e = 0; e < n_exp; e++)
+        swim_fit_set_offset(set, slot + e, e, -SWIM_FIT_OFFSET_BOUND, SWIM_FIT_OFFSET_BOUND);
+    set->n_free += n_exp - 1;
+    return SWIM_OK;
+}
+
 /* ---- the file ---------------------------------------------------------- */
 
 static swim_status sort_entries(reader *r)
@@ -181,6 +226,11 @@ static swim_status sort_entries(reader *r)
                            "pose and current are each experiment's)");
             st = SWIM_ERR_INVALID;
         }
+        if (st != SWIM_OK)
+            return st;
+    }
+    if (r->offset_each) {
+        swim_status st = one_offset_each(r);
         if (st != SWIM_OK)
             return st;
     }
@@ -294,6 +344,12 @@ static swim_status load_experiment(reader *r, int i)
             snprintf(why, sizeof why, "%s", r->err->msg);
             st = bad(r, r->exp_line[i], "%s", why);
         }
+        double v = st == SWIM_OK ? swim_track_typical_speed(&ex->track) : NAN;
+        if (v > SWIM_TRACK_SPEED_LIMIT)
+            st = bad(r, r->exp_line[i],
+                     "%s: the robot would swim %.3g m/s (over a second, in the median): are the "
+                     "positions in mm or cm? DATA.csv holds metres",
+                     cfg->data[i], v);
     }
     free(merged.entry);
     swim_ini_free(&x);
@@ -324,13 +380,14 @@ static swim_status take_robot(reader *r)
     if (!own_key_given(r, "sim", "atol"))
         set->sim.atol = atol;
     for (int j = 0; j < set->n_free; j++) {
-        double v = swim_key_get(set->key[j], &cfg->robot);
+        double v = set->key[j] ? swim_key_get(set->key[j], &cfg->robot) : set->time_offset;
+        const char *name = swim_fit_name(set, j);
         if (!(v > set->lo[j] && v < set->hi[j]))
             return bad(r, r->bound_line[j] ? r->bound_line[j] : r->free_line,
-                       "the start value %g of %s is not inside its bound (%g, %g): give [robot] "
-                       "%s inside it, or a [fit] bound = %s LO HI around it",
-                       v, set->key[j]->key, set->lo[j], set->hi[j], set->key[j]->key,
-                       set->key[j]->key);
+                       "the start value %g of %s is not inside its bound (%g, %g): give %s %s "
+                       "inside it, or a [fit] bound = %s LO HI around it",
+                       v, name, set->lo[j], set->hi[j], set->key[j] ? "[robot]" : "[fit]",
+                       set->key[j] ? name : "time_offset", set->key[j] ? name : "time_offset");
     }
     return SWIM_OK;
 }
@@ -374,7 +431,7 @@ swim_status swim_fit_config_load(const char *path, const char *const *overrides,
     swim_status st = swim_ini_read_file(&ini, path, err);
     for (int i = 0; st == SWIM_OK && i < n_overrides; i++)
         st = swim_ini_override(&ini, overrides[i], swim_fit_key_repeatable, err);
-    reader r = {cfg, &ini, err, {0}, NULL, {0}, {0}, NULL};
+    reader r = {cfg, &ini, err, {0}, NULL, -1, 0, {0}, {0}, NULL};
     if (st == SWIM_OK)
         st = read_all(&r);
     free(r.own.entry);

@@ -10,6 +10,9 @@
 
 #define SWIM_FIT_MAX_EXPERIMENTS 64
 #define SWIM_FIT_PATH 1024
+/* a free time offset's default bound, and the widest one, s */
+#define SWIM_FIT_OFFSET_BOUND 0.5
+#define SWIM_FIT_OFFSET_MAX 5.0
 
 typedef struct {
     char path[SWIM_FIT_PATH];

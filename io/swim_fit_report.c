@@ -23,8 +23,15 @@ void swim_fit_write_robot(FILE *f, const swim_fit_config *cfg, const swim_fit_re
                "; scenario, or give the fitted keys as overrides:\n;  ",
             swim_version(), cfg->path);
     for (int j = 0; j < cfg->set.n_free; j++)
-        fprintf(f, " -s robot.%s=%.10g", cfg->set.key[j]->key, r->value[j]);
-    fputs("\n[robot]\n", f);
+        if (cfg->set.key[j])
+            fprintf(f, " -s robot.%s=%.10g", cfg->set.key[j]->key, r->value[j]);
+    fputc('\n', f);
+    for (int j = 0; j < cfg->set.n_free; j++)
+        if (!cfg->set.key[j]) /* the tracker's, not the robot's */
+            fprintf(f, "; the tracker's clock: %s = %.6g s +- %.3g (the pose stamped t was taken "
+                       "at gait time t + %s)\n",
+                    cfg->set.offset_name[j], r->value[j], r->stderr_[j], cfg->set.offset_name[j]);
+    fputs("[robot]\n", f);
     for (size_t i = 0; i < swim_robot_keys.count; i++) {
         const swim_key *k = &swim_robot_keys.key[i];
         int j = free_index(cfg, k);
@@ -57,9 +64,11 @@ static void add_parameters(cJSON *o, const swim_fit_config *cfg, const swim_fit_
 {
     cJSON *params = cJSON_AddObjectToObject(o, "parameters");
     for (int j = 0; params && j < cfg->set.n_free; j++) {
-        cJSON *p = cJSON_AddObjectToObject(params, cfg->set.key[j]->key);
+        cJSON *p = cJSON_AddObjectToObject(params, swim_fit_name(&cfg->set, j));
         if (!p)
             return;
+        static const char *const held[] = {"estimated", "at_bound", "unseen"};
+        cJSON_AddStringToObject(p, "status", held[r->held[j]]);
         cJSON_AddNumberToObject(p, "value", r->value[j]);
         if (isfinite(r->stderr_[j]))
             cJSON_AddNumberToObject(p, "stderr", r->stderr_[j]);
@@ -71,15 +80,35 @@ static void add_parameters(cJSON *o, const swim_fit_config *cfg, const swim_fit_
     }
     cJSON *corr = cJSON_AddObjectToObject(o, "correlation");
     for (int i = 0; corr && i < cfg->set.n_free; i++) {
-        cJSON *row = cJSON_AddObjectToObject(corr, cfg->set.key[i]->key);
+        cJSON *row = cJSON_AddObjectToObject(corr, swim_fit_name(&cfg->set, i));
         for (int j = 0; row && j < cfg->set.n_free; j++) {
             double c = r->correlation[i][j];
             if (isfinite(c))
-                cJSON_AddNumberToObject(row, cfg->set.key[j]->key, c);
+                cJSON_AddNumberToObject(row, swim_fit_name(&cfg->set, j), c);
             else
-                cJSON_AddNullToObject(row, cfg->set.key[j]->key);
+                cJSON_AddNullToObject(row, swim_fit_name(&cfg->set, j));
         }
     }
+}
+
+static void add_number_or_null(cJSON *o, const char *name, double v)
+{
+    if (isfinite(v))
+        cJSON_AddNumberToObject(o, name, v);
+    else
+        cJSON_AddNullToObject(o, name);
+}
+
+/* One experiment's channel: its values, its share of the chi-square and
+ * the residuals' lag-1 autocorrelation. */
+static void add_channel(cJSON *x, const char *name, const swim_fit_channel *c)
+{
+    cJSON *o = cJSON_AddObjectToObject(x, name);
+    if (!o)
+        return;
+    cJSON_AddNumberToObject(o, "values", (double)c->n);
+    cJSON_AddNumberToObject(o, "chi2", c->chi2);
+    add_number_or_null(o, "lag1_autocorrelation", c->lag1);
 }
 
 static void add_residuals(cJSON *o, const swim_fit_config *cfg, const swim_fit_result *r)
@@ -96,6 +125,8 @@ static void add_residuals(cJSON *o, const swim_fit_config *cfg, const swim_fit_r
         cJSON_AddStringToObject(x, "scenario", cfg->scenario[e]);
         cJSON_AddStringToObject(x, "data", cfg->data[e]);
         cJSON_AddNumberToObject(x, "samples", (double)cfg->exp[e].track.n);
+        add_channel(x, "position", &r->exp_position[e]);
+        add_channel(x, "heading", &r->exp_heading[e]);
         cJSON_AddItemToArray(per, x);
     }
 }
@@ -113,7 +144,9 @@ swim_status swim_fit_write_json(FILE *f, const char *path, const swim_fit_config
     add_parameters(o, cfg, r);
     add_residuals(o, cfg, r);
     cJSON_AddNumberToObject(o, "chi2", r->chi2);
-    cJSON_AddNumberToObject(o, "chi2_reduced", r->chi2_reduced);
+    add_number_or_null(o, "chi2_reduced", r->chi2_reduced);
+    cJSON_AddNumberToObject(o, "degrees_of_freedom", (double)r->dof);
+    add_number_or_null(o, "p_value", r->p_value);
     cJSON_AddNumberToObject(o, "observations", (double)r->n_obs);
     cJSON_AddNumberToObject(o, "singular_value_ratio", r->singular_ratio);
     cJSON_AddNumberToObject(o, "evaluations", (double)r->evaluations);

@@ -175,6 +175,27 @@ void swim_svg_text(swim_svg *s, double px, double py, const char *anchor,
     fputs("</text>\n", s->f);
 }
 
+void swim_svg_band(swim_svg *s, const swim_svg_axes *a, double y_lo, double y_hi,
+                   const char *color, double opacity)
+{
+    double top = fmax(fmin(y_hi, a->ymax), a->ymin), bottom = fmin(fmax(y_lo, a->ymin), a->ymax);
+    if (!(top > bottom))
+        return;
+    double Y0 = map_y(a, top), Y1 = map_y(a, bottom);
+    fprintf(s->f, "<rect x=\"%.1f\" y=\"%.1f\" width=\"%.1f\" height=\"%.1f\" fill=\"%s\" "
+                  "fill-opacity=\"%.2f\" stroke=\"none\"/>\n",
+            a->px, Y0, a->pw, Y1 - Y0, color, opacity);
+}
+
+void swim_svg_legend_box(swim_svg *s, double px, double py, const char *color, double opacity,
+                         const char *label)
+{
+    fprintf(s->f, "<rect x=\"%.1f\" y=\"%.1f\" width=\"18\" height=\"9\" fill=\"%s\" "
+                  "fill-opacity=\"%.2f\"/>\n",
+            px, py - 4.5, color, opacity);
+    swim_svg_text(s, px + 22, py + 4, "start", 11, "#222", label);
+}
+
 void swim_svg_legend(swim_svg *s, double px, double py, const char *color,
                      const char *dash, const char *label)
 {

@@ -38,6 +38,13 @@ void swim_svg_circle_data(swim_svg *s, const swim_svg_axes *a, double x,
                           double y, double radius, const char *color);
 void swim_svg_text(swim_svg *s, double px, double py, const char *anchor,
                    double size, const char *color, const char *text);
+/* A band across the panel between y_lo and y_hi (data units), filled
+ * with color at opacity, clipped to the panel. */
+void swim_svg_band(swim_svg *s, const swim_svg_axes *a, double y_lo, double y_hi,
+                   const char *color, double opacity);
+/* A legend entry for a band: a small filled box and its label. */
+void swim_svg_legend_box(swim_svg *s, double px, double py, const char *color, double opacity,
+                         const char *label);
 /* A legend entry: a short line and its label, at pixel (px, py). */
 void swim_svg_legend(swim_svg *s, double px, double py, const char *color,
                      const char *dash, const char *label);

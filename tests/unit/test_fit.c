@@ -41,7 +41,7 @@ static void track(swim_fit_experiment *e, const swim_robot *truth, const swim_fi
         e->track.point[k].t = k / rate;
     swim_sample *s = malloc(sizeof *s * (size_t)n);
     assert_non_null(s);
-    assert_int_equal(swim_fit_predict(truth, A45, &set->sim, e, s), SWIM_OK);
+    assert_int_equal(swim_fit_predict(truth, A45, &set->sim, e, 0, s), SWIM_OK);
     for (long k = 0; k < n; k++) {
         swim_track_point *p = &e->track.point[k];
         p->x = s[k].x + pos_sigma * swim_rng_gaussian(rng);
@@ -145,11 +145,11 @@ static void samples_at_instants_are_the_grids(void **state)
     swim_track_point pts[2] = {{.t = 1.0, .has_x = 1}, {.t = swim_gait_duration(&g), .has_x = 1}};
     e.track = (swim_track){pts, 2};
     swim_sample out[2];
-    assert_int_equal(swim_fit_predict(&r, A45, &s, &e, out), SWIM_OK);
+    assert_int_equal(swim_fit_predict(&r, A45, &s, &e, 0, out), SWIM_OK);
     assert_near(out[1].t, swim_gait_duration(&g), 1e-12);
     assert_near(out[1].x, grid[sinks[0].n - 1].x, 1e-15);
     pts[1].t += 1e-3; /* past the end: not every instant is swum */
-    assert_int_equal(swim_fit_predict(&r, A45, &s, &e, out), SWIM_ERR_INVALID);
+    assert_int_equal(swim_fit_predict(&r, A45, &s, &e, 0, out), SWIM_ERR_INVALID);
 }
 
 static const char *const four[] = {"lift_coeff", "drag_coeff", "inertia_total", "inertia_ratio"};

@@ -1,0 +1,51 @@
+/* A tracker's samples: freeing them, and how fast they say the robot swam. */
+#include <math.h>
+#include <stdlib.h>
+
+#include "swim_fit.h"
+
+void swim_track_free(swim_track *t)
+{
+    free(t->point);
+    t->point = NULL;
+    t->n = 0;
+}
+
+static int by_value(const void *a, const void *b)
+{
+    double x = *(const double *)a, y = *(const double *)b;
+    return (x > y) - (x < y);
+}
+
+/* The median of the speeds over spans of at least a second (the noise of
+ * a few samples, a dropped frame, do not count), from the samples with
+ * both x and y. */
+double swim_track_typical_speed(const swim_track *t)
+{
+    long n = 0;
+    double *speed = malloc(sizeof(double) * (size_t)(t->n > 0 ? t->n : 1));
+    if (!speed)
+        return NAN;
+    long from = -1;
+    for (long k = 0; k < t->n; k++) {
+        const swim_track_point *p = &t->point[k];
+        if (!p->has_x || !p->has_y)
+            continue;
+        if (from < 0) {
+            from = k;
+            continue;
+        }
+        const swim_track_point *q = &t->point[from];
+        if (p->t - q->t >= 1.0) {
+            speed[n++] = hypot(p->x - q->x, p->y - q->y) / (p->t - q->t);
+            from = k;
+        }
+    }
+    double m = NAN;
+    if (n > 0) {
+        qsort(speed, (size_t)n, sizeof *speed, by_value);
+        m = n % 2 ? speed[n / 2] : 0.5 * (speed[n / 2 - 1] + speed[n / 2]);
+    }
+    free(speed);
+    return m;
+}
