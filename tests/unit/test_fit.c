@@ -1,6 +1,8 @@
 /* The fit: samples at a track's instants, exact recovery without noise,
  * recovery within its standard errors with noise, the Jacobian against
- * the residuals, the rank check, and refusals. */
+ * the residuals, the rank check, refusals, and the checks of a fit one can
+ * trust: a key held at its bound, a misfit named, a clock offset found, a
+ * suggested experiment's errors foretold, a track's speed. */
 #include <stdlib.h>
 #include <string.h>
 
@@ -460,6 +462,215 @@ static void impossible_fits_are_refused(void **state)
     free_case(&c);
 }
 
+static int warned(const swim_fit_result *r, const char *text)
+{
+    for (int i = 0; i < r->n_warnings; i++)
+        if (strstr(r->warning[i], text))
+            return 1;
+    return 0;
+}
+
+/* The truth (lift 1.45) outside lift's bound: lift is held there, the
+ * others keep finite errors and correlations, and the pinned column raises
+ * no rank or unseen warning. */
+static void a_key_at_its_bound_is_held(void **state)
+{
+    (void)state;
+    case_t c;
+    make_case(&c, 5, 0.002, DEG, 1, 23);
+    free_keys(&c.set, four, 4);
+    c.set.hi[0] = 1.3;
+    swim_fit_result r;
+    char msg[300];
+    assert_int_equal(swim_fit_run(&c.start, A45, &c.set, c.exp, 2, NULL, NULL, &r, msg, sizeof msg),
+                     SWIM_OK);
+    assert_int_equal(r.held[0], SWIM_FIT_AT_BOUND);
+    assert_true(isnan(r.stderr_[0]) && isnan(r.correlation[0][1]));
+    assert_true(warned(&r, "lift_coeff ended at its bound"));
+    assert_false(warned(&r, "rank-deficient") || warned(&r, "do not see"));
+    for (int j = 1; j < 4; j++) {
+        assert_int_equal(r.held[j], SWIM_FIT_ESTIMATED);
+        assert_true(isfinite(r.stderr_[j]) && r.stderr_[j] > 0);
+        for (int i = 1; i < 4; i++)
+            assert_true(isfinite(r.correlation[i][j]) && fabs(r.correlation[i][j]) <= 1 + 1e-12);
+    }
+    assert_true(r.information[0][0] == 0 && r.information[1][1] > 0);
+    assert_int_equal(r.dof, r.n_obs - 3);
+    swim_fit_result_free(&r);
+    free_case(&c);
+}
+
+/* Weights that understate the noise by 5: the chi-square test fails,
+ * names a channel and calls its residuals white; the right weights pass it. */
+static void a_misfit_is_named(void **state)
+{
+    (void)state;
+    case_t c;
+    make_case(&c, 4, 0.002, DEG, 1, 29);
+    const char *two[] = {"lift_coeff", "drag_coeff"};
+    free_keys(&c.set, two, 2);
+    c.start = c.truth; /* only these two to find: no model error */
+    c.start.lift_coeff = 1.3;
+    c.start.drag_coeff = 1.0;
+    swim_fit_result r;
+    char msg[300];
+    assert_int_equal(swim_fit_run(&c.start, A45, &c.set, c.exp, 2, NULL, NULL, &r, msg, sizeof msg),
+                     SWIM_OK);
+    assert_true(r.p_value > 1e-3 && r.p_value <= 1);
+    assert_int_equal(r.n_warnings, 0);
+    for (int e = 0; e < 2; e++) /* white noise: lag-1 near 0 (1 / sqrt(n) ~ 0.04) */
+        assert_true(fabs(r.exp_position[e].lag1) < 0.15 && fabs(r.exp_heading[e].lag1) < 0.15);
+    swim_fit_result_free(&r);
+    c.set.position_sigma /= 5;
+    c.set.heading_sigma /= 5;
+    assert_int_equal(swim_fit_run(&c.start, A45, &c.set, c.exp, 2, NULL, NULL, &r, msg, sizeof msg),
+                     SWIM_OK);
+    assert_true(r.p_value < 1e-3);
+    assert_near(r.chi2_reduced, 25, 4);
+    assert_true(warned(&r, "the model does not explain the data") && warned(&r, "white"));
+    assert_false(warned(&r, "correlated in time"));
+    swim_fit_result_free(&r);
+    free_case(&c);
+}
+
+/* A tracker whose clock runs d behind: the pose stamped t is the robot at
+ * t + d. Made without the fit's offset code (the truth sampled at t + d,
+ * then restamped). Not freed, the fit misfits in correlated residuals;
+ * free, it finds d and the robot. */
+static void a_clock_offset_is_found(void **state)
+{
+    (void)state;
+    const double d = 0.05;
+    case_t c;
+    make_case(&c, 5, 0.002, DEG, 1, 31);
+    swim_rng rng;
+    swim_rng_seed(&rng, 5);
+    for (int e = 0; e < 2; e++) {
+        swim_fit_experiment *x = &c.exp[e];
+        for (long k = 0; k < x->track.n; k++)
+            x->track.point[k].t += d;
+        while (x->track.n > 0 && x->track.point[x->track.n - 1].t > swim_gait_duration(&x->gait))
+            x->track.n--;
+        swim_sample *smp = malloc(sizeof *smp * (size_t)x->track.n);
+        assert_non_null(smp);
+        assert_int_equal(swim_fit_predict(&c.truth, A45, &c.set.sim, x, 0, smp), SWIM_OK);
+        for (long k = 0; k < x->track.n; k++) {
+            swim_track_point *pt = &x->track.point[k];
+            pt->t -= d;
+            pt->x = smp[k].x + 0.002 * swim_rng_gaussian(&rng);
+            pt->y = smp[k].y + 0.002 * swim_rng_gaussian(&rng);
+            pt->theta = smp[k].theta + DEG * swim_rng_gaussian(&rng);
+        }
+        free(smp);
+    }
+    const char *two[] = {"lift_coeff", "drag_coeff"};
+    free_keys(&c.set, two, 2);
+    c.start = c.truth; /* only these two to find: the clock is the one error */
+    c.start.lift_coeff = 1.3;
+    c.start.drag_coeff = 1.0;
+    swim_fit_result r;
+    char msg[300];
+    assert_int_equal(swim_fit_run(&c.start, A45, &c.set, c.exp, 2, NULL, NULL, &r, msg, sizeof msg),
+                     SWIM_OK);
+    assert_true(warned(&r, "the model does not explain the data"));
+    assert_true(warned(&r, "correlated in time"));
+    swim_fit_result_free(&r);
+    c.set.n_free = 3;
+    swim_fit_set_offset(&c.set, 2, -1, -0.5, 0.5);
+    assert_string_equal(swim_fit_name(&c.set, 2), "time_offset");
+    assert_int_equal(swim_fit_run(&c.start, A45, &c.set, c.exp, 2, NULL, NULL, &r, msg, sizeof msg),
+                     SWIM_OK);
+    assert_near(r.value[2], d, 0.005);
+    assert_true(fabs(r.value[2] - d) < 3.5 * r.stderr_[2]);
+    assert_near(r.value[0] / 1.45, 1.0, 0.03);
+    assert_near(swim_fit_result_offset(&c.set, &r, 1), r.value[2], 0);
+    assert_int_equal(r.n_warnings, 0);
+    swim_fit_result_free(&r);
+    /* one for each: the same clock twice */
+    c.set.n_free = 4;
+    swim_fit_set_offset(&c.set, 2, 0, -0.5, 0.5);
+    swim_fit_set_offset(&c.set, 3, 1, -0.5, 0.5);
+    assert_string_equal(swim_fit_name(&c.set, 3), "time_offset_2");
+    assert_int_equal(swim_fit_run(&c.start, A45, &c.set, c.exp, 2, NULL, NULL, &r, msg, sizeof msg),
+                     SWIM_OK);
+    assert_near(r.value[2], d, 0.005);
+    assert_near(r.value[3], d, 0.005);
+    assert_near(swim_fit_result_offset(&c.set, &r, 1), r.value[3], 0);
+    swim_fit_result_free(&r);
+    free_case(&c);
+}
+
+/* --suggest's prediction against the fact: the best candidate, swum by
+ * the truth with the tracker's noise and fitted with the others, gives
+ * each key the stderr the design said. */
+static void a_suggestion_predicts_its_errors(void **state)
+{
+    (void)state;
+    case_t c;
+    make_case(&c, 4, 0.002, DEG, 1, 37);
+    free_keys(&c.set, four, 4);
+    swim_fit_result r;
+    char msg[300];
+    assert_int_equal(swim_fit_run(&c.start, A45, &c.set, c.exp, 2, NULL, NULL, &r, msg, sizeof msg),
+                     SWIM_OK);
+    swim_servo servo;
+    swim_servo_default(&servo);
+    int n = 0, most = swim_fit_suggest_count();
+    swim_fit_candidate *cand = malloc(sizeof *cand * (size_t)most);
+    assert_non_null(cand);
+    assert_int_equal(swim_fit_suggest(&r.robot, &servo, &c.set, c.exp, 2, &r, cand, &n, msg,
+                                      sizeof msg),
+                     SWIM_OK);
+    assert_int_equal(n, most);
+    for (int i = 1; i < n; i++)
+        assert_true(cand[i - 1].det_ratio <= cand[i].det_ratio);
+    assert_true(cand[0].det_ratio > 0 && cand[0].det_ratio < 1);
+    /* the fact: the third experiment, the robot fitted to all three */
+    swim_fit_experiment all[3];
+    memcpy(all, c.exp, sizeof c.exp);
+    memset(&all[2], 0, sizeof all[2]);
+    all[2].name = "candidate";
+    all[2].gait.amplitude = A45;
+    swim_gait_add(&all[2].gait, cand[0].omega1, cand[0].omega2, cand[0].cycles);
+    swim_rng rng;
+    swim_rng_seed(&rng, 41);
+    /* tracked as the data were: 15 Hz, the same channels */
+    track(&all[2], &c.truth, &c.set, 15, 0.002, DEG, 1, &rng);
+    swim_fit_result r3;
+    assert_int_equal(swim_fit_run(&c.start, A45, &c.set, all, 3, NULL, NULL, &r3, msg, sizeof msg),
+                     SWIM_OK);
+    for (int j = 0; j < 4; j++) {
+        double ratio = r3.stderr_[j] / cand[0].stderr_[j];
+        assert_true(ratio > 0.8 && ratio < 1.3);
+        assert_true(r3.stderr_[j] < r.stderr_[j]);
+    }
+    swim_track_free(&all[2].track);
+    swim_fit_result_free(&r3);
+    swim_fit_result_free(&r);
+    free(cand);
+    free_case(&c);
+}
+
+/* The median speed over spans of a second: a straight line at 5 cm/s in
+ * m, and the same in mm, a thousand times more. */
+static void a_tracks_speed_is_its_median(void **state)
+{
+    (void)state;
+    enum { N = 301 };
+    swim_track_point pts[N];
+    for (int k = 0; k < N; k++)
+        pts[k] = (swim_track_point){.t = k / 30.0, .x = 0.05 * k / 30.0, .y = 0.001 * (k % 2),
+                                    .has_x = 1, .has_y = 1};
+    pts[150].has_y = 0; /* a missing cell is passed over */
+    swim_track t = {pts, N};
+    assert_near(swim_track_typical_speed(&t), 0.05, 0.002);
+    for (int k = 0; k < N; k++)
+        pts[k].x *= 1000, pts[k].y *= 1000;
+    assert_near(swim_track_typical_speed(&t), 50, 2);
+    t.n = 20; /* under a second */
+    assert_true(isnan(swim_track_typical_speed(&t)));
+}
+
 /* The logistic coordinate maps a bound's inside onto the line and back. */
 static void the_coordinate_round_trips(void **state)
 {
@@ -500,6 +711,11 @@ int main(void)
         cmocka_unit_test(the_jacobian_predicts_the_residuals),
         cmocka_unit_test(a_ratio_only_seen_is_named),
         cmocka_unit_test(impossible_fits_are_refused),
+        cmocka_unit_test(a_key_at_its_bound_is_held),
+        cmocka_unit_test(a_misfit_is_named),
+        cmocka_unit_test(a_clock_offset_is_found),
+        cmocka_unit_test(a_suggestion_predicts_its_errors),
+        cmocka_unit_test(a_tracks_speed_is_its_median),
         cmocka_unit_test(the_coordinate_round_trips),
     };
     return cmocka_run_group_tests(tests, NULL, NULL);
