@@ -8,7 +8,11 @@
  *     2 J^T r, from the same start;
  *  3. the standard errors' coverage over 20 seeds: how often the truth lies
  *     within 1 and 2 standard errors (about 68 % and 95 % if they are
- *     honest), the worst error against 3 %, and the time of each fit. */
+ *     honest), the worst error against 3 %, the time of each fit, and how
+ *     many of these matched fits warn (none should);
+ *  4. the checks over 10 seeds: a tracker's clock 0.05 s behind, fitted
+ *     without and with time_offset; the sigma stated 5 x too small; the
+ *     truth outside lift's bound. */
 #include <math.h>
 #include <nlopt.h>
 #include <stdio.h>
@@ -41,7 +45,16 @@ typedef struct {
     swim_fit_experiment exp[N_EXP];
 } bench_case;
 
+/* The tracks of a robot whose tracker's clock runs clock_behind s behind
+ * the servo's (the pose stamped t is the robot at t + clock_behind). */
+static void make_clock(bench_case *c, unsigned long seed, double clock_behind);
+
 static void make(bench_case *c, unsigned long seed)
+{
+    make_clock(c, seed, 0);
+}
+
+static void make_clock(bench_case *c, unsigned long seed, double clock_behind)
 {
     memset(c, 0, sizeof *c);
     swim_robot_preset("paper", &c->start);
@@ -66,18 +79,19 @@ static void make(bench_case *c, unsigned long seed)
     for (int e = 0; e < N_EXP; e++) {
         swim_fit_experiment *x = &c->exp[e];
         x->gait.amplitude = A45;
-        long n = (long)floor(swim_gait_duration(&x->gait) * 30) + 1;
+        long n = (long)floor((swim_gait_duration(&x->gait) - clock_behind) * 30) + 1;
         x->track.point = calloc((size_t)n, sizeof *x->track.point);
         swim_sample *s = malloc(sizeof *s * (size_t)n);
         if (!x->track.point || !s)
             exit(1);
         x->track.n = n;
         for (long k = 0; k < n; k++)
-            x->track.point[k].t = k / 30.0;
+            x->track.point[k].t = k / 30.0 + clock_behind;
         if (swim_fit_predict(&c->truth, A45, &c->set.sim, x, 0, s) != SWIM_OK)
             exit(1);
         for (long k = 0; k < n; k++) {
             swim_track_point *p = &x->track.point[k];
+            p->t -= clock_behind;
             p->x = s[k].x + 0.002 * swim_rng_gaussian(&rng);
             p->y = s[k].y + 0.002 * swim_rng_gaussian(&rng);
             p->theta = s[k].theta + DEG * swim_rng_gaussian(&rng);
@@ -222,6 +236,7 @@ static void coverage(void)
     enum { SEEDS = 20 };
     int in1[N_FREE] = {0}, in2[N_FREE] = {0};
     double worst[N_FREE] = {0}, t_max = 0, t_sum = 0;
+    int warned = 0;
     for (unsigned long seed = 1; seed <= SEEDS; seed++) {
         bench_case c;
         make(&c, 1000 + seed);
@@ -241,6 +256,7 @@ static void coverage(void)
             if (d / truth_value[j] > worst[j])
                 worst[j] = d / truth_value[j];
         }
+        warned += r.n_warnings > 0;
         swim_fit_result_free(&r);
         release(&c);
     }
@@ -256,6 +272,76 @@ static void coverage(void)
     printf("\nAll keys: %.0f %% within 1 standard error, %.0f %% within 2 (honest errors: 68 %%, "
            "95 %%). Each fit of the three experiments: %.2f s on average, %.2f s at most.\n",
            100.0 * all1 / (N_FREE * SEEDS), 100.0 * all2 / (N_FREE * SEEDS), t_sum / SEEDS, t_max);
+    printf("Fits that warned: %d of %d (the chi-square test alone should, about once in a "
+           "thousand).\n", warned, SEEDS);
+}
+
+static int has_warning(const swim_fit_result *r, const char *text)
+{
+    for (int i = 0; i < r->n_warnings; i++)
+        if (strstr(r->warning[i], text))
+            return 1;
+    return 0;
+}
+
+/* 4. the checks: each case over SEEDS seeds, the worst lift error and how
+ * many fits gave the warning the case needs, and any other */
+static void checks(void)
+{
+    enum { SEEDS = 10 };
+    static const struct {
+        const char *what, *needs, *also; /* the warning it needs, and one that is true too */
+        double clock, sigma_scale, lift_hi;
+        int free_offset;
+    } cases[] = {
+        {"clock 0.05 s behind, time_offset fixed at 0", "does not explain", "correlated in time",
+         0.05, 1, 0, 0},
+        {"clock 0.05 s behind, time_offset free", NULL, NULL, 0.05, 1, 0, 1},
+        {"sigma stated 5 x too small", "residuals are white", NULL, 0, 0.2, 0, 0},
+        {"truth outside lift's bound (0, 1.3)", "ended at its bound", "does not explain", 0, 1,
+         1.3, 0},
+    };
+    puts("| case | worst lift error | worst offset error | fits with the warning it needs | "
+         "fits with a false warning |");
+    puts("|---|---|---|---|---|");
+    for (size_t k = 0; k < sizeof cases / sizeof cases[0]; k++) {
+        double worst = 0, worst_offset = 0;
+        int needed = 0, other = 0;
+        for (unsigned long seed = 1; seed <= SEEDS; seed++) {
+            bench_case c;
+            make_clock(&c, 2000 + seed, cases[k].clock);
+            c.set.position_sigma *= cases[k].sigma_scale;
+            c.set.heading_sigma *= cases[k].sigma_scale;
+            if (cases[k].lift_hi > 0)
+                c.set.hi[0] = cases[k].lift_hi;
+            if (cases[k].free_offset)
+                swim_fit_set_offset(&c.set, c.set.n_free++, -1, -0.5, 0.5);
+            swim_fit_result r;
+            char msg[300];
+            if (swim_fit_run(&c.start, A45, &c.set, c.exp, N_EXP, NULL, NULL, &r, msg,
+                             sizeof msg) != SWIM_OK)
+                exit(1);
+            double e = fabs(r.value[0] / truth_value[0] - 1);
+            worst = e > worst ? e : worst;
+            if (cases[k].free_offset) {
+                double eo = fabs(r.value[N_FREE] - cases[k].clock);
+                worst_offset = eo > worst_offset ? eo : worst_offset;
+            }
+            int need = cases[k].needs && has_warning(&r, cases[k].needs);
+            needed += need;
+            other += r.n_warnings > need + (cases[k].also && has_warning(&r, cases[k].also));
+            swim_fit_result_free(&r);
+            release(&c);
+        }
+        char offset[40] = "-";
+        if (cases[k].free_offset)
+            snprintf(offset, sizeof offset, "%.1f ms", 1000 * worst_offset);
+        printf("| %s | %.1f %% | %s | %s%d/%d | %d/%d |\n", cases[k].what, 100 * worst, offset,
+               cases[k].needs ? "" : "(none needed) ", cases[k].needs ? needed : 0, SEEDS, other,
+               SEEDS);
+    }
+    puts("\n(A clock offset's residuals are correlated in time, and the truth outside a bound "
+         "misfits: those warnings are true ones.)");
 }
 
 int main(void)
@@ -269,5 +355,7 @@ int main(void)
     release(&c);
     puts("\n### Standard errors over 20 seeds\n");
     coverage();
+    puts("\n### The checks: a clock offset, an understated sigma, a bound\n");
+    checks();
     return 0;
 }
