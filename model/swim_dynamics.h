@@ -42,10 +42,19 @@ enum {
 /* What the right-hand side needs besides the state: the lobe of phi in
  * force, the flap mode, the water current. Both forms share it; in the
  * non-dimensional form times, lengths and velocities are scaled. */
+/* The part of the current that varies in space or time (swim_water.h), in
+ * integration units: NULL in the context for the uniform, steady current. */
+typedef struct {
+    double gradient[4];     /* dux/dx, dux/dy, duy/dx, duy/dy */
+    const struct swim_gust *gust; /* NULL: none */
+    double t_unit, v_unit;  /* the gust's nodes are SI */
+} swim_flow;
+
 typedef struct {
     swim_lobe lobe;
     double mode;            /* s: +1 or -1 */
-    double current_x, current_y;
+    double current_x, current_y; /* the uniform part (its value now, when it steps) */
+    const swim_flow *flow;
     int lagged;             /* the flap activation is a state */
     double inertia_ratio;
     double force, drag, moment;      /* per-unit-mass / per-inertia factors */

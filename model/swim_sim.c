@@ -20,6 +20,7 @@ void swim_sim_settings_default(swim_sim_settings *s)
     s->current_x = 0.0;
     s->current_y = 0.0;
     s->max_output_mb = 2000;
+    memset(&s->water, 0, sizeof s->water);
 }
 
 /* Both bodies still at the pose, h = 0 (model.md). */
@@ -75,6 +76,67 @@ swim_status swim_sim_settings_validate(const swim_sim_settings *s, const char **
     return st;
 }
 
+/* The uniform part from the start: the steady current, or the last
+ * change at or before t = 0; next_change the first one after. */
+static void set_uniform_at_start(swim_sim *sim)
+{
+    const swim_water *w = &sim->set.water;
+    double ux = sim->set.current_x, uy = sim->set.current_y, v_unit = sim->l_unit / sim->t_unit;
+    sim->next_change = 0;
+    while (sim->next_change < w->n_changes && w->change[sim->next_change].t <= 0) {
+        ux = w->change[sim->next_change].vx;
+        uy = w->change[sim->next_change].vy;
+        sim->next_change++;
+    }
+    sim->rhs.current_x = ux / v_unit;
+    sim->rhs.current_y = uy / v_unit;
+}
+
+/* The next change, reached: its current from now on. */
+static void take_change(swim_sim *sim)
+{
+    const swim_current_change *c = &sim->set.water.change[sim->next_change++];
+    double v_unit = sim->l_unit / sim->t_unit;
+    sim->rhs.current_x = c->vx / v_unit;
+    sim->rhs.current_y = c->vy / v_unit;
+}
+
+/* A water that varies gets its flow (the gradient, the gust) and its
+ * uniform part at t = 0; a steady one keeps the context's constant. */
+static swim_status init_water(swim_sim *sim)
+{
+    const swim_water *w = &sim->set.water;
+    if (!swim_water_varies(w))
+        return SWIM_OK;
+    sim->flow.t_unit = sim->t_unit;
+    sim->flow.v_unit = sim->l_unit / sim->t_unit;
+    for (int i = 0; i < 4; i++)
+        sim->flow.gradient[i] = w->gradient[i] * sim->t_unit;
+    swim_status st = swim_gust_init(&sim->gust, w);
+    if (st != SWIM_OK)
+        return st;
+    sim->flow.gust = sim->gust.n ? &sim->gust : NULL;
+    sim->rhs.flow = &sim->flow;
+    set_uniform_at_start(sim);
+    return SWIM_OK;
+}
+
+void swim_sim_current_at(const swim_sim *sim, double x, double y, double *cx, double *cy)
+{
+    const swim_water *w = &sim->set.water;
+    double t = sim->t * sim->t_unit, v_unit = sim->l_unit / sim->t_unit;
+    *cx = sim->rhs.current_x * v_unit; /* the uniform part in force now */
+    *cy = sim->rhs.current_y * v_unit;
+    *cx += w->gradient[0] * x + w->gradient[1] * y;
+    *cy += w->gradient[2] * x + w->gradient[3] * y;
+    if (sim->flow.gust) {
+        double gx, gy;
+        swim_gust_at(&sim->gust, t, &gx, &gy);
+        *cx += gx;
+        *cy += gy;
+    }
+}
+
 swim_status swim_sim_init(swim_sim *sim, const swim_robot *robot,
                           double amplitude, const swim_sim_settings *set,
                           swim_pose start)
@@ -105,6 +167,8 @@ swim_status swim_sim_init(swim_sim *sim, const swim_robot *robot,
     int n = sim->rhs.lagged ? SWIM_S_DIM_LAGGED : SWIM_S_DIM_INSTANT;
     swim_status st = swim_ode_init(&sim->ode, set->integrator, n, swim_rhs, &sim->rhs,
                                    set->rtol, set->atol);
+    if (st == SWIM_OK)
+        st = init_water(sim);
     if (st != SWIM_OK)
         return st;
     at_rest(sim, start);
@@ -120,12 +184,21 @@ void swim_sim_reset(swim_sim *sim, swim_pose start)
     sim->next_sample = 0;
     memset(&sim->counts, 0, sizeof sim->counts);
     sim->rhs.mode = -1.0; /* as swim_rhs_ctx_* leave it */
+    if (sim->rhs.flow) {
+        /* the same water again: the gust from its first draw */
+        swim_gust_free(&sim->gust);
+        if (swim_gust_init(&sim->gust, &sim->set.water) != SWIM_OK)
+            memset(&sim->gust, 0, sizeof sim->gust); /* no memory: no gust, said by cover */
+        sim->flow.gust = sim->gust.n ? &sim->gust : NULL;
+        set_uniform_at_start(sim);
+    }
     at_rest(sim, start);
 }
 
 void swim_sim_free(swim_sim *sim)
 {
     swim_ode_free(&sim->ode);
+    swim_gust_free(&sim->gust);
 }
 
 /* Converts an integration-unit state to SI. */
@@ -354,13 +427,35 @@ static swim_status swim_lobe_run(swim_sim *sim, const swim_lobe *lobe,
     swim_status st;
     sim->rhs.lobe = *lobe;
     set_mode_from_state(sim);
+    if (sim->rhs.flow && sim->gust.n &&
+        (st = swim_gust_cover(&sim->gust, lobe->t_end * sim->t_unit + 1.0)) != SWIM_OK)
+        return st;
+    /* a change due at this very instant (a lobe's start) takes effect now */
+    while (sim->next_change < sim->set.water.n_changes &&
+           sim->set.water.change[sim->next_change].t / sim->t_unit <= sim->t)
+        take_change(sim);
     if ((st = swim_ode_restart(&sim->ode, sim->t, sim->y)) != SWIM_OK)
         return st;
     int switches = 0;
     while (sim->ode.t < lobe->t_end) {
         if (++*steps > sim->set.max_steps_per_cycle)
             return SWIM_ERR_MAX_STEPS;
-        if ((st = swim_ode_step(&sim->ode, lobe->t_end)) != SWIM_OK)
+        /* a step of the current is a breakpoint: stop there, restart */
+        double t_stop = lobe->t_end;
+        int at_change = 0;
+        if (sim->next_change < sim->set.water.n_changes &&
+            sim->set.water.change[sim->next_change].t / sim->t_unit <= sim->t) {
+            take_change(sim); /* reached at a flap switch */
+            if ((st = swim_ode_restart(&sim->ode, sim->t, sim->y)) != SWIM_OK)
+                return st;
+            continue;
+        }
+        if (sim->next_change < sim->set.water.n_changes) {
+            double tc = sim->set.water.change[sim->next_change].t / sim->t_unit;
+            at_change = tc < t_stop;
+            t_stop = at_change ? tc : t_stop;
+        }
+        if ((st = swim_ode_step(&sim->ode, t_stop)) != SWIM_OK)
             return st;
         double t_switch;
         int found;
@@ -396,6 +491,11 @@ static swim_status swim_lobe_run(swim_sim *sim, const swim_lobe *lobe,
         sim->t = sim->ode.t;
         for (int i = 0; i < sim->ode.n; i++)
             sim->y[i] = sim->ode.y[i];
+        if (at_change && sim->t >= t_stop) {
+            take_change(sim);
+            if ((st = swim_ode_restart(&sim->ode, sim->t, sim->y)) != SWIM_OK)
+                return st;
+        }
     }
     sim->t = lobe->t_end;
     track_theta(c, sim->y[SWIM_S_THETA]);

@@ -12,6 +12,7 @@
 #include "swim_dynamics.h"
 #include "swim_keys.h"
 #include "swim_ode.h"
+#include "swim_water.h"
 
 typedef enum { SWIM_FORM_DIMENSIONAL = 0, SWIM_FORM_NONDIMENSIONAL } swim_form;
 
@@ -24,6 +25,7 @@ typedef struct {
     long max_steps_per_cycle;
     double current_x, current_y; /* uniform water current, m/s */
     double max_output_mb;   /* the trajectory a command may write: refused above this */
+    swim_water water;       /* what varies of it: steps, a gradient, a gust */
 } swim_sim_settings;
 
 void swim_sim_settings_default(swim_sim_settings *s);
@@ -87,6 +89,9 @@ typedef struct {
     const double *sample_t; /* swim_sim_sample_at: SI times, or NULL for the grid */
     long n_sample_t;
     swim_sim_counts counts;
+    swim_flow flow;         /* the varying current, when the water varies */
+    swim_gust gust;
+    int next_change;        /* the water's next step of the current */
 } swim_sim;
 
 /* Starts at rest at the pose (model.md: both bodies still, h = 0). The
@@ -134,5 +139,7 @@ void swim_sim_state_si(const swim_sim *sim, double *state);
 void swim_sim_set_state_si(swim_sim *sim, const double *state);
 double swim_sim_time(const swim_sim *sim);
 void swim_sim_sample_now(const swim_sim *sim, swim_sample *s);
+/* The water's current at (x, y) m now (swim_water.h), m/s. */
+void swim_sim_current_at(const swim_sim *sim, double x, double y, double *cx, double *cy);
 
 #endif

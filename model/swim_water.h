@@ -1,0 +1,71 @@
+/* The water the robot swims in: the current where and when it is.
+ *
+ *   current(x, y, t) = U(t) + G (x, y) + g(t)
+ *
+ * U(t) the uniform part: (current_x, current_y) until the first change,
+ * then each change's (vx, vy) from its time on (steps: the integrator
+ * stops at each and restarts, as at a breakpoint of the gait); G the
+ * gradient [dux/dx dux/dy; duy/dx duy/dy] (1/s: a shear, a strain, a
+ * vortex about the origin); g(t) a gust, an Ornstein-Uhlenbeck process of
+ * sigma m/s per axis and correlation time tau, drawn (seeded) on a grid of
+ * tau / 10 and a Catmull-Rom spline through its nodes, so that the
+ * right-hand side stays continuous with its slope and the integrator's
+ * error control holds.
+ *
+ * The current moves the robot through its drag, as a uniform current does
+ * (the drag acts on the velocity through the water at the robot's centre);
+ * a shear's torque on the body is not modelled. */
+#ifndef SWIM_WATER_H
+#define SWIM_WATER_H
+
+#include <stddef.h>
+
+#include "swim_rng.h"
+#include "swim_status.h"
+
+#define SWIM_WATER_MAX_CHANGES 32
+
+typedef struct {
+    double t;               /* s */
+    double vx, vy;          /* m/s: the uniform part from t on */
+} swim_current_change;
+
+/* What varies; all zero: the uniform, steady current of current_x, current_y. */
+typedef struct {
+    int n_changes;
+    swim_current_change change[SWIM_WATER_MAX_CHANGES]; /* in increasing t */
+    double gradient[4];     /* dux/dx, dux/dy, duy/dx, duy/dy, 1/s */
+    double gust_sigma;      /* m/s per axis */
+    double gust_tau;        /* s */
+    unsigned long long seed;/* of the gust */
+} swim_water;
+
+/* 1 when the water varies in time or space (else the constant current). */
+int swim_water_varies(const swim_water *w);
+
+/* The uniform part at t (s) after the steady (cx, cy). */
+void swim_water_uniform(const swim_water *w, double cx, double cy, double t, double *ux,
+                        double *uy);
+
+/* The gust's nodes, drawn as far as they are needed. */
+typedef struct swim_gust {
+    double dt;              /* s between nodes */
+    double *gx, *gy;        /* m/s */
+    long n, cap;
+    swim_rng rng;           /* kept here, so that the draws go on where they stopped */
+    double decay, kick;     /* exp(-dt / tau), sigma sqrt(1 - decay^2) */
+} swim_gust;
+
+/* No gust when sigma is 0. */
+swim_status swim_gust_init(swim_gust *g, const swim_water *w);
+void swim_gust_free(swim_gust *g);
+/* Draws the nodes up to t_end (s); SWIM_ERR_NOMEM. */
+swim_status swim_gust_cover(swim_gust *g, double t_end);
+/* The gust at t (s) within what is covered (the last node beyond it). */
+void swim_gust_at(const swim_gust *g, double t, double *gx, double *gy);
+
+/* A change to add in time order; SWIM_ERR_INVALID when the table is
+ * full or t is not after the last change's. */
+swim_status swim_water_add_change(swim_water *w, double t, double vx, double vy);
+
+#endif
