@@ -50,7 +50,8 @@ void swim_run_sink_begin(swim_run_sink *k, swim_outfile *out)
     swim_csv_trajectory_header(k->traj->f);
     fputs("k,t,x,y,heading_meas,heading_ref,heading_err,omega1,omega2,wp_index,solve_us,"
           "status,est_current_x,est_current_y,est_turn_scale,est_turn_offset_deg,"
-          "est_speed_scale,est_heading_bias_deg\n", k->cycles->f);
+          "est_speed_scale,est_heading_bias_deg,x_meas,y_meas,current_x,current_y\n",
+          k->cycles->f);
 }
 
 /* A plant's warning is a line on stderr as it comes; the rest is plotted. */
@@ -84,11 +85,19 @@ int swim_run_sink_cycle(void *user, const swim_loop_cycle *c)
             c->omega1, c->omega2, c->target, c->solve_us, c->status);
     const swim_estimate *e = &c->estimate;
     if (c->estimating)
-        fprintf(k->cycles->f, ",%.6g,%.6g,%.6g,%.6g,%.6g,%.6g\n", e->current_x, e->current_y,
+        fprintf(k->cycles->f, ",%.6g,%.6g,%.6g,%.6g,%.6g,%.6g", e->current_x, e->current_y,
                 e->turn_scale, e->turn_offset * 180 / M_PI, e->speed_scale,
                 e->heading_bias * 180 / M_PI);
     else
-        fputs(",,,,,,\n", k->cycles->f);
+        fputs(",,,,,,", k->cycles->f);
+    /* the tracker's pose and the true current: empty when there is none */
+    const double tail[4] = {c->x_meas, c->y_meas, c->current_x, c->current_y};
+    for (int i = 0; i < 4; i++)
+        if (isfinite(tail[i]))
+            fprintf(k->cycles->f, ",%.10g", tail[i]);
+        else
+            fputc(',', k->cycles->f);
+    fputc('\n', k->cycles->f);
     if (!swim_outfile_ok(k->traj, &k->write_error) || !swim_outfile_ok(k->cycles, &k->write_error))
         return 1;
     if (k->n == k->cap) {
@@ -109,6 +118,10 @@ int swim_run_sink_cycle(void *user, const swim_loop_cycle *c)
     k->col[SWIM_COL_W1][k->n] = c->omega1;
     k->col[SWIM_COL_W2][k->n] = c->omega2;
     k->col[SWIM_COL_MEAS][k->n] = c->heading_meas;
+    k->col[SWIM_COL_X][k->n] = c->x;
+    k->col[SWIM_COL_Y][k->n] = c->y;
+    k->col[SWIM_COL_CX][k->n] = c->current_x;
+    k->col[SWIM_COL_CY][k->n] = c->current_y;
     k->n++;
     return 0;
 }
@@ -123,6 +136,9 @@ void swim_run_course_of(swim_scenario *sc, swim_run_course *rc)
         rc->course = (swim_course){swim_course_from_plan, &sc->plan, swim_course_peek_plan, NULL};
     } else {
         swim_route_init(&rc->route, &sc->route, start, sc->waypoint, sc->n_waypoints);
+        /* the MPC's estimator learns the current: no integral beside it */
+        swim_route_hold_integral(&rc->route,
+                                 swim_ctrl_compensates_current(&sc->ctrl, sc->controller));
         rc->course = (swim_course){swim_course_from_route, &rc->route, swim_course_peek_route,
                                     swim_course_pass_route};
     }
@@ -174,13 +190,23 @@ static void write_plot(FILE *f, const swim_scenario *sc, const swim_run_sink *si
         wx[i] = sc->waypoint[i].x;
         wy[i] = sc->waypoint[i].y;
     }
-    swim_run_plot rp = {sink->trace,         wx,
-                        wy,                  sc->n_waypoints,
-                        sc->route.acceptance_radius,
-                        sink->col[SWIM_COL_T],    sink->col[SWIM_COL_HEADING],
-                        sink->col[SWIM_COL_REF],  sink->col[SWIM_COL_W1],
-                        sink->col[SWIM_COL_W2],   sink->col[SWIM_COL_MEAS],
-                        sink->n,             sink->board};
+    swim_run_plot rp = {.trace = sink->trace,
+                        .wp_x = wx,
+                        .wp_y = wy,
+                        .n_wp = sc->n_waypoints,
+                        .acceptance_radius = sc->route.acceptance_radius,
+                        .t = sink->col[SWIM_COL_T],
+                        .heading = sink->col[SWIM_COL_HEADING],
+                        .reference = sink->col[SWIM_COL_REF],
+                        .omega1 = sink->col[SWIM_COL_W1],
+                        .omega2 = sink->col[SWIM_COL_W2],
+                        .measured = sink->col[SWIM_COL_MEAS],
+                        .x = sink->col[SWIM_COL_X],
+                        .y = sink->col[SWIM_COL_Y],
+                        .current_x = sink->col[SWIM_COL_CX],
+                        .current_y = sink->col[SWIM_COL_CY],
+                        .n_cycles = sink->n,
+                        .board = sink->board};
     char title[1200];
     snprintf(title, sizeof title, "swim %s %s (%s)", sink->cmd, sc->path, controller);
     swim_plot_run(f, &rp, title);

@@ -19,6 +19,9 @@ void swim_loop_settings_default(swim_loop_settings *s)
     s->heading_noise = 0;
     s->heading_bias = 0;
     s->seed = 0;
+    s->position_noise = 0;
+    s->position_latency = 0;
+    s->position_drop = 0;
 }
 
 #define LOOP(f) offsetof(swim_loop_settings, f)
@@ -38,6 +41,12 @@ static const swim_key sensor_keys[] = {
     SWIM_KEY_R("heading_bias_deg", LOOP(heading_bias), DEG, -90, 90, 0,
                "bias of the measured heading, deg"),
     SWIM_KEY_L("seed", LOOP(seed), 0, 2147483647L, "seed of the noise"),
+    SWIM_KEY_R("position_noise", LOOP(position_noise), 1.0, 0, 1, 0,
+               "the tracker's Gaussian noise on each position axis, m"),
+    SWIM_KEY_R("position_latency", LOOP(position_latency), 1.0, 0, 1, 0,
+               "s: how old the tracker's pose is when the controller gets it"),
+    SWIM_KEY_R("position_drop", LOOP(position_drop), 1.0, 0, 0.9, 0,
+               "the share of the cycles whose pose the tracker loses"),
 };
 const swim_key_table swim_sensor_keys = SWIM_KEY_TABLE(sensor_keys);
 
@@ -56,10 +65,13 @@ typedef struct {
     const swim_course *course;
     swim_loop_result *out;
     swim_rng rng;                   /* the sensor's noise */
+    swim_rng tracker_rng;           /* the tracker's (its own: the heading's draws stay) */
     swim_loop_tally tally;
     swim_loop_progress progress;
     swim_plant_guide guide;
     double x, y, measured;          /* measured: NAN before the first cycle */
+    double x_meas, y_meas;          /* the tracker's pose of the last cycle (NAN: lost) */
+    double x_end, y_end, t_end;     /* the true end of the last cycle */
     double last_heading;            /* for the guide: the start's, then the measured */
     int hold_left, done, target;
     swim_goal goal;
@@ -105,6 +117,10 @@ static void record(const loop *L, int k, const swim_plant_cycle *c, const swim_c
     rec->t = c->t;
     rec->x = c->x;
     rec->y = c->y;
+    rec->x_meas = L->x_meas;
+    rec->y_meas = L->y_meas;
+    rec->current_x = c->current_x;
+    rec->current_y = c->current_y;
     rec->heading_meas = c->heading_meas;
     rec->heading_ref = c->heading_ref;
     rec->heading_true = c->heading_true;
@@ -120,6 +136,36 @@ static void record(const loop *L, int k, const swim_plant_cycle *c, const swim_c
         swim_estimate_neutral(&rec->estimate);
 }
 
+/* What the tracker gives of the cycle's end: the position pose_age before
+ * it (the plant's, or its end when it cannot say), with the tracker's
+ * noise, or nothing when the pose is lost; the guidance keeps the last
+ * pose it was given. */
+static void track(loop *L, const swim_plant_cycle *c)
+{
+    const swim_loop_settings *s = &L->cfg->set;
+    double x = c->x_seen, y = c->y_seen;
+    if (!isfinite(x) || !isfinite(y)) {
+        /* the plant cannot say: on the line from the cycle before's end */
+        double f = s->position_latency > 0 && c->t > L->t_end ? s->position_latency / (c->t - L->t_end) : 0;
+        f = f > 1 ? 1 : f;
+        x = c->x - f * (c->x - L->x_end);
+        y = c->y - f * (c->y - L->y_end);
+    }
+    L->x_end = c->x;
+    L->y_end = c->y;
+    L->t_end = c->t;
+    if (s->position_noise > 0) {
+        x += s->position_noise * swim_rng_gaussian(&L->tracker_rng);
+        y += s->position_noise * swim_rng_gaussian(&L->tracker_rng);
+    }
+    if (s->position_drop > 0 && swim_rng_uniform(&L->tracker_rng) < s->position_drop) {
+        L->x_meas = L->y_meas = NAN;
+        return;
+    }
+    L->x = L->x_meas = x;
+    L->y = L->y_meas = y;
+}
+
 /* One cycle: the decision (the controller's, or the plant's own), the
  * plant's cycle with the sensor's error of this cycle, the measurement
  * given back, the tallies and the row. */
@@ -131,6 +177,7 @@ static swim_status one_cycle(loop *L, int k)
     cmd.sensor_bias = s->heading_bias;
     cmd.sensor_noise = s->heading_noise > 0 ? s->heading_noise * swim_rng_gaussian(&L->rng) : 0;
     cmd.guide = &L->guide;
+    cmd.pose_age = s->position_latency;
     swim_ctrl_decision d = {0};
     swim_status st;
     if (L->ctrl && swim_plant_type_of(L->plant)->lead) {
@@ -155,15 +202,15 @@ static swim_status one_cycle(loop *L, int k)
         cmd.omega2 = d.omega2;
     }
     swim_plant_cycle c;
+    c.x_seen = c.y_seen = c.current_x = c.current_y = NAN;
     if ((st = swim_plant_advance(L->plant, &cmd, &c)) != SWIM_OK)
         return st;
-    L->x = c.x;
-    L->y = c.y;
+    track(L, &c);
     L->measured = c.heading_meas; /* NAN: its report was lost */
     if (isfinite(c.heading_meas))
         L->last_heading = c.heading_meas;
     if (L->ctrl) {
-        swim_ctrl_measurement m = {c.heading_meas, c.x, c.y};
+        swim_ctrl_measurement m = {c.heading_meas, L->x_meas, L->y_meas};
         swim_controller_observe(L->ctrl, &m);
     }
     swim_loop_cycle rec;
@@ -204,13 +251,14 @@ swim_status swim_loop_run(const swim_loop_config *cfg, swim_plant *plant, swim_c
     loop L = {.cfg = cfg, .plant = plant, .ctrl = ctrl, .course = course, .out = out};
     L.progress = (swim_loop_progress){-1, INFINITY, 0};
     L.guide = (swim_plant_guide){guide_reference, &L};
-    L.x = cfg->start.x;
-    L.y = cfg->start.y;
+    L.x = L.x_end = cfg->start.x;
+    L.y = L.y_end = cfg->start.y;
     L.measured = NAN; /* no cycle swum yet */
     L.last_heading = cfg->start.theta;
     L.hold_left = s->hold_cycles;
     L.goal = swim_goal_plain(cfg->start.theta, swim_line_along(L.x, L.y, cfg->start.theta));
     swim_rng_seed(&L.rng, (uint64_t)s->seed);
+    swim_rng_seed(&L.tracker_rng, (uint64_t)s->seed ^ 0xbb67ae8584caa73bULL);
     if (ctrl)
         swim_controller_reset(ctrl, cfg->start);
     swim_status st = (ctrl != NULL) == !swim_plant_type_of(plant)->decides

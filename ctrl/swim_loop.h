@@ -32,11 +32,16 @@ typedef struct {
     double progress_min;            /* m: what counts as progress */
     double heading_noise, heading_bias; /* rad */
     long seed;                      /* of the noise */
+    /* the tracker that gives the position: its noise per axis (m), the
+     * age of the pose when the controller gets it (s), the share of the
+     * cycles whose pose is lost */
+    double position_noise, position_latency, position_drop;
 } swim_loop_settings;
 
 void swim_loop_settings_default(swim_loop_settings *s);
 /* [run]: max_time, hold_cycles, progress_window, progress_min;
- * [disturbance]: heading_noise_deg, heading_bias_deg, seed. */
+ * [disturbance]: heading_noise_deg, heading_bias_deg, seed, position_noise,
+ * position_latency, position_drop. */
 extern const swim_key_table swim_run_keys;
 extern const swim_key_table swim_sensor_keys;
 swim_status swim_loop_settings_validate(const swim_loop_settings *s, const char **bad_key,
@@ -64,7 +69,9 @@ typedef struct {
     int k;
     int weight;             /* the plant's cycles it stands for (a report lost counts) */
     double t;               /* s, at the cycle's end */
-    double x, y;            /* m, at the cycle's end */
+    double x, y;            /* m, at the cycle's end (the truth) */
+    double x_meas, y_meas;  /* m: what the tracker gave (NAN: the pose was lost) */
+    double current_x, current_y; /* m/s: the true current at the robot (NAN: unknown) */
     double heading_meas, heading_ref, heading_err, heading_true;
     double cross;           /* cross-track error at the end, m */
     double omega1, omega2;

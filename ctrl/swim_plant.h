@@ -60,6 +60,8 @@ typedef struct {
     double heading_ref;         /* the course's reference at the cycle's start */
     double sensor_bias;         /* rad: the heading sensor's error over the cycle: its bias */
     double sensor_noise;        /* and this cycle's Gaussian draw (in simulation) */
+    double pose_age;            /* s: the tracker's latency (in simulation): x_seen, y_seen
+                                 * are the position this long before the cycle's end */
     const swim_plant_guide *guide;
 } swim_plant_command;
 
@@ -69,6 +71,9 @@ typedef struct {
                                  * plant lost the reports of some (they count, each) */
     double t;                   /* s, at its end */
     double x, y;                /* m, the position at its end */
+    double x_seen, y_seen;      /* m, where the robot was pose_age before its end (NAN:
+                                 * the plant cannot say; then x, y) */
+    double current_x, current_y;/* m/s, the true current at its end (NAN: not known) */
     double heading_meas;        /* rad: its measured cycle-mean heading */
     double heading_true;        /* rad: the true one (NAN when no one knows it) */
     double heading_ref;         /* the reference it was decided on */

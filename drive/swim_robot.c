@@ -244,10 +244,13 @@ static void measure(swim_live_robot *r, const swim_plant_command *cmd, swim_plan
         swim_pose_feed_mean_heading(r->feed, r->boundary, r->report_at, &mean))
         heading = mean;
     int weight = (uint16_t)(r->report.cycle - r->expect) + 1;
-    *out = (swim_plant_cycle){weight, r->report_at - r->t0, x, y, heading, heading,
-                              cmd->heading_ref, swim_table_omega_of_q15(r->report.omega1),
-                              swim_table_omega_of_q15(r->report.omega2),
-                              r->cfg.drive.mode == SWIM_DRIVE_GAIT ? "robot" : "board"};
+    *out = (swim_plant_cycle){.cycles = weight, .t = r->report_at - r->t0, .x = x, .y = y,
+                              .x_seen = NAN, .y_seen = NAN, .current_x = NAN, .current_y = NAN,
+                              .heading_meas = heading, .heading_true = heading,
+                              .heading_ref = cmd->heading_ref,
+                              .omega1 = swim_table_omega_of_q15(r->report.omega1),
+                              .omega2 = swim_table_omega_of_q15(r->report.omega2),
+                              .status = r->cfg.drive.mode == SWIM_DRIVE_GAIT ? "robot" : "board"};
     r->expect = (uint16_t)(r->report.cycle + 1);
     r->boundary = r->report_at;
     r->fresh = 0;

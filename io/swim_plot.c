@@ -146,6 +146,27 @@ static void board_row(swim_svg *s, const swim_run_plot *p, double t1, double *x,
     swim_svg_polyline(s, &l, x, y, n, 1, "#2a9d3a", 1.2, NULL);
 }
 
+#define CURRENT_COLOR "#138a8a"
+#define CURRENT_PX_PER_MPS 600.0
+
+/* The current at about twenty cycles' ends, where and when the robot met
+ * it; 1 when any was drawn. */
+static int current_arrows(swim_svg *s, const swim_svg_axes *a, const swim_run_plot *p)
+{
+    if (!p->x || !p->y || !p->current_x || !p->current_y || p->n_cycles == 0)
+        return 0;
+    int every = p->n_cycles / 20 > 0 ? p->n_cycles / 20 : 1, drawn = 0;
+    for (int k = 0; k < p->n_cycles; k += every) {
+        double cx = p->current_x[k], cy = p->current_y[k], c = hypot(cx, cy);
+        if (!isfinite(c) || !(c > 0))
+            continue;
+        swim_svg_arrow(s, a, p->x[k], p->y[k], atan2(cy, cx),
+                       fmin(60, fmax(4, CURRENT_PX_PER_MPS * c)), CURRENT_COLOR);
+        drawn = 1;
+    }
+    return drawn;
+}
+
 void swim_plot_run(FILE *f, const swim_run_plot *p, const char *title)
 {
     const swim_trace *trace = p->trace;
@@ -194,6 +215,8 @@ void swim_plot_run(FILE *f, const swim_run_plot *p, const char *title)
     swim_svg_legend(&s, 80, 700, "#1f5fbf", NULL, "path");
     swim_svg_legend(&s, 150, 700, "#c8322d", NULL, "heading");
     swim_svg_text(&s, 240, 704, "start", 11, "#e08a00", "waypoints (acceptance radius)");
+    if (current_arrows(&s, &a, p))
+        swim_svg_legend(&s, 430, 700, CURRENT_COLOR, NULL, "current (0.01 m/s: 6 px)");
 
     int m = p->n_cycles;
     if (m > 0) {

@@ -16,8 +16,8 @@ void swim_plot_sweep(FILE *f, const char *title, const char *xlabel,
                      const double *x, int n, const double *const *series,
                      const char *const *names, int m);
 
-/* A closed-loop run: the path with waypoints (acceptance circles) and
- * heading arrows; heading and reference against time; omega1, omega2
+/* A closed-loop run: the path with waypoints (acceptance circles),
+ * heading arrows and the current where the robot met it; heading and reference against time; omega1, omega2
  * against time. Per-cycle arrays have n_cycles entries. A board's run
  * (board not NULL) adds a row: the phi its pulses commanded with the
  * frames rejected and lost marked on the time axis, its measured cycle
@@ -29,6 +29,8 @@ typedef struct {
     double acceptance_radius;
     const double *t, *heading, *reference, *omega1, *omega2; /* per cycle */
     const double *measured;                 /* per cycle: the heading measured */
+    const double *x, *y, *current_x, *current_y; /* per cycle, at its end: the water's
+                                             * current drawn on the path (may be NULL) */
     int n_cycles;
     const swim_board_trace *board;          /* may be NULL */
 } swim_run_plot;

@@ -223,6 +223,59 @@ static swim_status fault_window(interp *in, const swim_ini_entry *e, double *at,
     return SWIM_OK;
 }
 
+/* ---- [disturbance]: the water that changes ------------------------------ */
+
+/* n finite numbers from the value into v; 0 when it holds other than n. */
+static int numbers(const char *value, double *v, int n)
+{
+    char copy[SWIM_INI_MAX_LINE + 1], *save = NULL;
+    snprintf(copy, sizeof copy, "%s", value);
+    int k = 0;
+    for (char *tok = strtok_r(copy, " \t", &save); tok; tok = strtok_r(NULL, " \t", &save)) {
+        if (k == n || !swim_parse_double(tok, &v[k]))
+            return 0;
+        k++;
+    }
+    return k == n;
+}
+
+static swim_status current_change_key(interp *in, const swim_ini_entry *e)
+{
+    double v[3];
+    swim_water *w = &in->sc->sim.water;
+    if (!numbers(e->value, v, 3) || !(v[0] >= 0 && v[0] <= 1e6) || fabs(v[1]) > 10 ||
+        fabs(v[2]) > 10)
+        return bad(in, e, "'%s' is not 'T VX VY' (s in 0..1e6, then m/s within +-10)", e->value);
+    if (w->n_changes == SWIM_WATER_MAX_CHANGES)
+        return bad(in, e, "more than %d changes", SWIM_WATER_MAX_CHANGES);
+    if (swim_water_add_change(w, v[0], v[1], v[2]) != SWIM_OK)
+        return bad(in, e, "T = %g s is not after the change before (at %g s): give them in "
+                          "time order", v[0], w->change[w->n_changes - 1].t);
+    return SWIM_OK;
+}
+
+static swim_status current_gradient_key(interp *in, const swim_ini_entry *e)
+{
+    double v[4];
+    if (!numbers(e->value, v, 4) || fabs(v[0]) > 10 || fabs(v[1]) > 10 || fabs(v[2]) > 10 ||
+        fabs(v[3]) > 10)
+        return bad(in, e, "'%s' is not 'DUX_DX DUX_DY DUY_DX DUY_DY' (four numbers within "
+                          "+-10 1/s)", e->value);
+    memcpy(in->sc->sim.water.gradient, v, sizeof v);
+    return SWIM_OK;
+}
+
+static swim_status current_turbulence_key(interp *in, const swim_ini_entry *e)
+{
+    double v[2];
+    if (!numbers(e->value, v, 2) || !(v[0] >= 0 && v[0] <= 1) || !(v[1] > 0 && v[1] <= 1e4))
+        return bad(in, e, "'%s' is not 'SIGMA TAU' (m/s in 0..1, then s in (0, 1e4])",
+                   e->value);
+    in->sc->sim.water.gust_sigma = v[0];
+    in->sc->sim.water.gust_tau = v[1];
+    return SWIM_OK;
+}
+
 static swim_status link_cut_at_key(interp *in, const swim_ini_entry *e)
 {
     swim_faults *f = &in->sc->faults;
@@ -280,6 +333,9 @@ static const custom_key plan_custom[] = {{"step", step_key}};
 static const custom_key faults_custom[] = {{"link_cut_at", link_cut_at_key},
                                            {"link_burst_at", link_burst_at_key}};
 static const custom_key link_custom[] = {{"port", port_key}};
+static const custom_key disturbance_custom[] = {{"current_change", current_change_key},
+                                                {"current_gradient", current_gradient_key},
+                                                {"current_turbulence", current_turbulence_key}};
 static const custom_key tracker_custom[] = {{"source", source_key}};
 
 static const swim_run_kind run_kinds[] = {
@@ -337,7 +393,7 @@ static const section_def section_defs[] = {
     {"waypoints", CUSTOM(waypoints_custom), {{&swim_route_keys, SC(route), NULL}}, 0},
     {"plan", CUSTOM(plan_custom), {{&swim_plan_keys, SC(plan), NULL}}, 0},
     {"plant", {0}, {{&swim_robot_keys, 0, plant_target}}, 0},
-    {"disturbance", {0},
+    {"disturbance", CUSTOM(disturbance_custom),
      {{&swim_current_keys, SC(sim), NULL}, {&swim_sensor_keys, SC(run), NULL}}, 0},
     {"run", {0}, {{&swim_run_keys, SC(run), NULL}}, 0},
     {"estimator", {0}, {{0}}, 1},
@@ -411,6 +467,7 @@ int swim_scenario_key_repeatable(const char *section, const char *key)
 {
     return (strcmp(section, "gait") == 0 && strcmp(key, "segment") == 0) ||
            (strcmp(section, "waypoints") == 0 && strcmp(key, "wp") == 0) ||
+           (strcmp(section, "disturbance") == 0 && strcmp(key, "current_change") == 0) ||
            (strcmp(section, "plan") == 0 && strcmp(key, "step") == 0);
 }
 
@@ -648,6 +705,7 @@ static swim_status finish(interp *in)
 {
     swim_scenario *sc = in->sc;
     swim_status st;
+    sc->sim.water.seed = (unsigned long long)sc->run.seed; /* the gust's, with the sensor's */
     if ((st = check_robot(in, "robot", &sc->robot)) != SWIM_OK ||
         (st = check(in, "servo", servo_ok, &sc->servo)) != SWIM_OK ||
         (st = check_gait(in)) != SWIM_OK || (st = check_plant(in)) != SWIM_OK ||

@@ -22,8 +22,13 @@ void swim_board_end_cycle(swim_board *b, double t)
     b->command_range = b->cmd_high >= b->cmd_low ? b->cmd_high - b->cmd_low : NAN;
     double budget = b->servo.period * SWIM_AVR_HZ;
     b->busiest = budget > 0 ? b->cycle_busiest / budget : 0;
-    b->cycle = (swim_plant_cycle){1, t, st[SWIM_S_X], st[SWIM_S_Y], NAN, mean, b->cycle_ref,
-                                  M_PI / b->lobe_len[0], M_PI / b->lobe_len[1], "lost"};
+    double cx, cy;
+    swim_sim_current_at(&b->sim, st[SWIM_S_X], st[SWIM_S_Y], &cx, &cy);
+    b->cycle = (swim_plant_cycle){.cycles = 1, .t = t, .x = st[SWIM_S_X], .y = st[SWIM_S_Y],
+                                  .x_seen = NAN, .y_seen = NAN, .current_x = cx, .current_y = cy,
+                                  .heading_meas = NAN, .heading_true = mean,
+                                  .heading_ref = b->cycle_ref, .omega1 = M_PI / b->lobe_len[0],
+                                  .omega2 = M_PI / b->lobe_len[1], .status = "lost"};
     b->boundary = 1;
     b->boundary_at = t;
     b->pulse_cycles++;

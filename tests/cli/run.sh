@@ -103,7 +103,7 @@ export SWIM_CACHE_DIR="$T/cache"
 printf '[waypoints]\nwp = 0 0.3\n[map]\npoints = 8\nh0_points = 4\n[run]\nmax_time = 40\n' >"$T/short.ini"
 expect 0 "$SWIM" run "$T/short.ini" -d "$T/run"
 for f in trajectory.csv cycles.csv summary.json plot.svg; do [ -s "$T/run/$f" ] && ok || bad "run wrote no $f"; done
-[ "$(head -1 "$T/run/cycles.csv")" = "k,t,x,y,heading_meas,heading_ref,heading_err,omega1,omega2,wp_index,solve_us,status,est_current_x,est_current_y,est_turn_scale,est_turn_offset_deg,est_speed_scale,est_heading_bias_deg" ] && ok || bad "cycles header"
+[ "$(head -1 "$T/run/cycles.csv")" = "k,t,x,y,heading_meas,heading_ref,heading_err,omega1,omega2,wp_index,solve_us,status,est_current_x,est_current_y,est_turn_scale,est_turn_offset_deg,est_speed_scale,est_heading_bias_deg,x_meas,y_meas,current_x,current_y" ] && ok || bad "cycles header"
 for key in heading_error_rms_deg heading_error_max_deg crosstrack_rms_m waypoints_reached waypoints_total completed stop_reason time_s cycles nominal_time_s lower_bound_time_s solve_us_median solve_us_max fallbacks rescued nlopt_results estimate current_x turn_scale speed_scale sigma updates; do
     grep -q "\"$key\":" "$T/run/summary.json" && ok || bad "summary has no $key"
 done
@@ -224,7 +224,7 @@ one_line_error "checksum mismatch"
 # Campaign: rows per variant and kind, shards that merge to the whole,
 # refusals of missing and doubled shards.
 expect 0 "$SWIM" campaign "$T/fw.ini" -n 4 --seed 9 --map "$T/fwmap.csv" -o "$T/camp.csv"
-[ "$(grep -v '^#' "$T/camp.csv" | head -1)" = "variant,kind,seed,completed,stop_reason,waypoints_reached,waypoints_total,heading_error_rms_deg,crosstrack_rms_m,time_s,nominal_time_s,lower_bound_time_s" ] && ok || bad "campaign columns"
+[ "$(grep -v '^#' "$T/camp.csv" | head -1)" = "variant,kind,seed,completed,stop_reason,waypoints_reached,waypoints_total,heading_error_rms_deg,crosstrack_rms_m,time_s,nominal_time_s,lower_bound_time_s,current_error_mps" ] && ok || bad "campaign columns"
 [ "$(grep -vc '^#' "$T/camp.csv")" -eq 17 ] && ok || bad "campaign rows"
 grep -q '^| mpc | 4 |' "$T/out" && ok || bad "campaign summary"
 expect 0 "$SWIM" campaign "$T/fw.ini" -n 4 --seed 9 --map "$T/fwmap.csv" --shard 1/2 -o "$T/c1.csv"

@@ -375,7 +375,7 @@ static void gradient_matches_differences(void **state)
         swim_mpc *m = new_mpc(&set, NULL);
         swim_mpc_reset(m, 0.1, 0.6, 0.3);
         if (c >= 2) {
-            est = (swim_estimate){0.012, -0.02, 1.2, 0.02, 0.85, 0.07, {0}, 5};
+            est = (swim_estimate){0.012, -0.02, 1.2, 0.02, 0.85, 0.07, {0}, 5, 0};
             swim_mpc_testing_set_estimate(m, &est);
         }
         swim_goal goal = c == 3 ? corner_goal(0.1, 0.6)
@@ -701,9 +701,11 @@ static swim_status script_advance(void *state, const swim_plant_command *cmd,
     double ref = cmd->heading_ref;
     if (cmd->guide)
         cmd->guide->reference(cmd->guide->user, -s->c[k], s->y[k], &s->guided[k]);
-    *out = (swim_plant_cycle){s->w[k] ? s->w[k] : 1, s->t, -s->c[k], s->y[k],
-                              ref - s->e[k] + cmd->sensor_bias, ref - s->e[k], ref, 4, 4,
-                              "scripted"};
+    *out = (swim_plant_cycle){.cycles = s->w[k] ? s->w[k] : 1, .t = s->t, .x = -s->c[k],
+                              .y = s->y[k], .x_seen = NAN, .y_seen = NAN, .current_x = NAN,
+                              .current_y = NAN, .heading_meas = ref - s->e[k] + cmd->sensor_bias,
+                              .heading_true = ref - s->e[k], .heading_ref = ref, .omega1 = 4,
+                              .omega2 = 4, .status = "scripted"};
     return SWIM_OK;
 }
 
