@@ -8,6 +8,10 @@
 #include "swim_geom.h"
 
 #define DEG (M_PI / 180)
+/* cycles after a detected change in which only the water is learnt */
+#define CHANGE_CYCLES 12
+/* the CUSUM counts what a cycle's d2 (mean 2) has beyond this */
+#define CUSUM_SLACK 3
 
 void swim_estimator_settings_default(swim_estimator_settings *s)
 {
@@ -21,6 +25,8 @@ void swim_estimator_settings_default(swim_estimator_settings *s)
     s->speed_scale_sigma = 0.3;
     s->heading_bias_sigma = 5.0 * DEG;
     s->memory_cycles = 1000;
+    s->change_detect = 1;
+    s->change_threshold = 6;
 }
 
 #define EST(f) offsetof(swim_estimator_settings, f)
@@ -44,6 +50,10 @@ static const swim_key estimator_keys[] = {
                "prior uncertainty of the heading bias, deg"),
     SWIM_KEY_R("memory_cycles", EST(memory_cycles), 1.0, 1, 1e6, 0,
                "cycles over which the estimate forgets"),
+    SWIM_KEY_B("change_detect", EST(change_detect),
+               "detect a change of the current and learn the new one at once"),
+    SWIM_KEY_R("change_threshold", EST(change_threshold), 1.0, 1, 1e4, 0,
+               "the change detector's threshold (CUSUM of squared innovations)"),
 };
 const swim_key_table swim_estimator_keys = SWIM_KEY_TABLE(estimator_keys);
 
@@ -100,6 +110,7 @@ void swim_estimator_get(const swim_estimator *e, swim_estimate *out)
     for (int i = 0; i < SWIM_EST_N; i++)
         out->sigma[i] = sqrt(fmax(0, e->P[i][i]));
     out->updates = e->updates;
+    out->changes = e->changes;
 }
 
 /* Inverts the symmetric positive 3 x 3 matrix S; 0 when singular. */
@@ -144,6 +155,33 @@ static void model(const double *x, const swim_est_prediction *p, const swim_est_
     turn[1] = ks * ddy;
 }
 
+void swim_estimator_predict_displacement(const swim_estimator *e, const swim_est_prediction *p,
+                                         double heading, double *dx, double *dy)
+{
+    swim_est_measurement m = {0, heading, 0, 0, 1};
+    double h[3], H[3][SWIM_EST_N], turn[2];
+    model(e->x, p, &m, h, H, turn);
+    *dx = h[1];
+    *dy = h[2];
+}
+
+/* The CUSUM of the position innovation's squared Mahalanobis length d2
+ * (chi-square of 2 degrees of freedom: mean 2), less a slack of 2: 1 when
+ * it passes the threshold (and it starts again). */
+static int change_detected(swim_estimator *e, const double r[3], const double S[3][3])
+{
+    double det = S[1][1] * S[2][2] - S[1][2] * S[2][1];
+    if (!(det > 0))
+        return 0;
+    double d2 = (S[2][2] * r[1] * r[1] - 2 * S[1][2] * r[1] * r[2] + S[1][1] * r[2] * r[2]) / det;
+    e->cusum = fmax(0, e->cusum + d2 - CUSUM_SLACK);
+    if (e->cusum < e->set.change_threshold)
+        return 0;
+    e->cusum = 0;
+    e->changes++;
+    return 1;
+}
+
 void swim_estimator_update(swim_estimator *e, const swim_est_prediction *p,
                            const swim_est_measurement *m)
 {
@@ -165,14 +203,39 @@ void swim_estimator_update(swim_estimator *e, const swim_est_prediction *p,
     double R[3][3] = {{2 * sh2, -sh2 * turn[0], -sh2 * turn[1]},
                       {-sh2 * turn[0], sp * sp + sh2 * turn[0] * turn[0], sh2 * turn[0] * turn[1]},
                       {-sh2 * turn[1], sh2 * turn[0] * turn[1], sp * sp + sh2 * turn[1] * turn[1]}};
+    if (!m->has_position) {
+        /* the pose was lost: the position rows say nothing */
+        r[1] = r[2] = 0;
+        R[0][1] = R[0][2] = R[1][0] = R[2][0] = R[1][2] = R[2][1] = 0;
+        R[1][1] = R[2][2] = 1e12;
+    }
     double PHt[SWIM_EST_N][3], S[3][3], Si[3][3];
-    for (int i = 0; i < n; i++)
-        for (int j = 0; j < 3; j++) {
-            double v = 0;
-            for (int k = 0; k < n; k++)
-                v += e->P[i][k] * H[j][k];
-            PHt[i][j] = v;
-        }
+    for (int again = 0; again < 2; again++) {
+        for (int i = 0; i < n; i++)
+            for (int j = 0; j < 3; j++) {
+                double v = 0;
+                for (int k = 0; k < n; k++)
+                    v += e->P[i][k] * H[j][k];
+                PHt[i][j] = v;
+            }
+        for (int a = 0; a < 3; a++)
+            for (int b = 0; b < 3; b++) {
+                double v = R[a][b];
+                for (int k = 0; k < n; k++)
+                    v += H[a][k] * PHt[k][b];
+                S[a][b] = v;
+            }
+        /* a change of the current: its uncertainty back to the prior, and
+         * this cycle's innovation is the first of the new current */
+        if (again || !s->change_detect || !m->has_position || !change_detected(e, r, S))
+            break;
+        double c2 = s->current_sigma * s->current_sigma;
+        for (int i = 0; i < n; i++) /* no correlation with the old current */
+            e->P[SWIM_EST_CX][i] = e->P[i][SWIM_EST_CX] = e->P[SWIM_EST_CY][i] =
+                e->P[i][SWIM_EST_CY] = 0;
+        e->P[SWIM_EST_CX][SWIM_EST_CX] = e->P[SWIM_EST_CY][SWIM_EST_CY] = c2;
+        e->current_only = CHANGE_CYCLES;
+    }
     /* Huber: an innovation beyond 4 sigma counts as one at 4 sigma (its
      * noise scaled up by z / 4) */
     for (int pass = 0; pass < 2; pass++) {
@@ -196,10 +259,18 @@ void swim_estimator_update(swim_estimator *e, const swim_est_prediction *p,
     }
     if (!invert3(S, Si))
         return;
+    /* after a change: the speed scale and the bias held (their rows of K
+     * zero, their covariance kept) */
+    int held[SWIM_EST_N] = {0};
+    if (e->current_only > 0) {
+        e->current_only--;
+        held[SWIM_EST_SPEED_SCALE] = held[SWIM_EST_HEADING_BIAS] = 1;
+    }
     double K[SWIM_EST_N][3];
     for (int i = 0; i < n; i++)
         for (int j = 0; j < 3; j++)
-            K[i][j] = PHt[i][0] * Si[0][j] + PHt[i][1] * Si[1][j] + PHt[i][2] * Si[2][j];
+            K[i][j] = held[i] ? 0
+                              : PHt[i][0] * Si[0][j] + PHt[i][1] * Si[1][j] + PHt[i][2] * Si[2][j];
     for (int i = 0; i < n; i++)
         e->x[i] += K[i][0] * r[0] + K[i][1] * r[1] + K[i][2] * r[2];
     clamp_state(e->x);
@@ -207,7 +278,9 @@ void swim_estimator_update(swim_estimator *e, const swim_est_prediction *p,
     double P[SWIM_EST_N][SWIM_EST_N];
     for (int i = 0; i < n; i++)
         for (int j = 0; j < n; j++)
-            P[i][j] = e->P[i][j] - (K[i][0] * PHt[j][0] + K[i][1] * PHt[j][1] + K[i][2] * PHt[j][2]);
+            P[i][j] = held[i] || held[j] ? e->P[i][j]
+                                         : e->P[i][j] - (K[i][0] * PHt[j][0] + K[i][1] * PHt[j][1] +
+                                                         K[i][2] * PHt[j][2]);
     for (int i = 0; i < n; i++)
         for (int j = 0; j < n; j++)
             e->P[i][j] = 0.5 * (P[i][j] + P[j][i]);
@@ -251,12 +324,20 @@ void swim_tracker_observe(swim_tracker *t, double heading_mean, double x, double
     /* From the second cycle on (the first starts from rest, where the map's
      * displacement is far off): the map's change of cycle-mean heading from
      * the cycle before is its dtheta - offset there plus the offset here. */
+    swim_est_prediction p = {t->base + v[SWIM_TR_OFFSET], v[SWIM_TR_DFORWARD],
+                             v[SWIM_TR_DLATERAL], swim_gait_period(t->prev1, t->prev2),
+                             t->gait_change};
+    int seen = isfinite(x) && isfinite(y);
+    if (!seen) {
+        /* the tracker lost the pose: where the estimates say the robot is */
+        double dx, dy;
+        swim_estimator_predict_displacement(&t->filter, &p, heading_mean, &dx, &dy);
+        x = t->x + dx;
+        y = t->y + dy;
+    }
     if (t->cycles >= 1 && t->filter.set.enabled) {
-        swim_est_prediction p = {t->base + v[SWIM_TR_OFFSET], v[SWIM_TR_DFORWARD],
-                                 v[SWIM_TR_DLATERAL], swim_gait_period(t->prev1, t->prev2),
-                                 t->gait_change};
         swim_est_measurement m = {swim_wrap_angle(heading_mean - t->heading), heading_mean,
-                                  x - t->x, y - t->y};
+                                  x - t->x, y - t->y, seen};
         swim_estimator_update(&t->filter, &p, &m);
         swim_estimator_get(&t->filter, &t->est);
     }

@@ -30,6 +30,13 @@
  * change (README, "Transients"). Innovations beyond 4 sigma are
  * down-weighted (Huber), so a stray cycle cannot throw the estimate off.
  *
+ * A current that changes (a pump switched, a jet entered) is a run of
+ * innovations too large for the random walk: a CUSUM of their squared
+ * Mahalanobis length detects it and opens the current's uncertainty to its
+ * prior again, so that the next cycles learn the new current at once
+ * while a steady current keeps its long memory. A cycle whose pose the
+ * tracker lost updates the heading parameters only.
+ *
  * Heading bias and a current across the heading look alike on a straight
  * line at one gait; turns and gait changes tell them apart, and until
  * they do the filter shares the difference according to the priors (which
@@ -48,12 +55,17 @@ typedef struct {
     double current_sigma;           /* m/s: prior uncertainty (the estimate starts at 0) */
     double turn_scale_sigma, turn_offset_sigma, speed_scale_sigma, heading_bias_sigma;
     double memory_cycles;           /* the random walks' time scale */
+    /* the change detector: a CUSUM of the position innovations' squared
+     * Mahalanobis length (less its mean, 2, and a slack); beyond the
+     * threshold the current's uncertainty is opened to its prior again */
+    int change_detect;
+    double change_threshold;
 } swim_estimator_settings;
 
 void swim_estimator_settings_default(swim_estimator_settings *s);
 /* [estimator]: enabled, heading_sigma_deg, position_sigma, transient_sigma,
  * current_sigma, turn_scale_sigma, turn_offset_sigma_deg, speed_scale_sigma,
- * heading_bias_sigma_deg, memory_cycles. */
+ * heading_bias_sigma_deg, memory_cycles, change_detect, change_threshold. */
 extern const swim_key_table swim_estimator_keys;
 swim_status swim_estimator_settings_validate(const swim_estimator_settings *s,
                                              const char **bad_key, char *why, size_t why_size);
@@ -68,6 +80,7 @@ typedef struct {
     double heading_bias;            /* rad */
     double sigma[SWIM_EST_N];       /* their standard deviations */
     long updates;                   /* cycles that informed it */
+    long changes;                   /* changes of the current the detector saw */
 } swim_estimate;
 
 /* The map taken as it is: no current, scales 1, offsets 0. */
@@ -79,6 +92,9 @@ typedef struct {
     double x[SWIM_EST_N];
     double P[SWIM_EST_N][SWIM_EST_N];
     long updates;
+    double cusum;                   /* the change detector's statistic */
+    long changes;                   /* changes it detected */
+    int current_only;               /* cycles left in which only the current is learnt */
 } swim_estimator;
 
 void swim_estimator_init(swim_estimator *e, const swim_estimator_settings *s);
@@ -96,7 +112,12 @@ typedef struct {
     double heading_change;  /* measured cycle-mean heading minus the one before, wrapped */
     double heading;         /* measured cycle-mean heading */
     double dx, dy;          /* measured displacement over the cycle */
+    int has_position;       /* 0: the tracker lost the pose (dx, dy say nothing) */
 } swim_est_measurement;
+
+/* What the filter predicts of a cycle's displacement with its estimates. */
+void swim_estimator_predict_displacement(const swim_estimator *e, const swim_est_prediction *p,
+                                         double heading, double *dx, double *dy);
 
 void swim_estimator_update(swim_estimator *e, const swim_est_prediction *p,
                            const swim_est_measurement *m);

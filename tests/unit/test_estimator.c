@@ -156,7 +156,8 @@ static void feed(swim_estimator *f, const double *truth, int k0, int k1, double 
                                   ks * (-sin(a) * p.forward + cos(a) * p.lateral) +
                                       p.period * truth[SWIM_EST_CX],
                                   ks * (cos(a) * p.forward + sin(a) * p.lateral) +
-                                      p.period * truth[SWIM_EST_CY]};
+                                      p.period * truth[SWIM_EST_CY],
+                                  1};
         swim_estimator_update(f, &p, &m);
     }
 }
@@ -184,29 +185,38 @@ static void the_filter_inverts_its_model(void **state)
     assert_int_equal(e.updates, 120);
 }
 
-/* A current that turns round after 300 cycles: with the default memory
- * the estimate follows within 30 more (to 5 % of the jump); a filter that
- * hardly forgets (a memory of 1e6 cycles) is still most of the way off. */
+/* A current that turns round after 300 cycles. Without the change
+ * detector, with the default memory the estimate follows within 30 more
+ * (to 5 % of the jump), and a filter that hardly forgets (a memory of 1e6
+ * cycles) is still most of the way off; with the detector that filter
+ * follows within 8 cycles, having seen one change and no other. */
 static void it_forgets_over_its_memory(void **state)
 {
     (void)state;
     swim_estimator_settings es;
     swim_estimator_settings_default(&es);
     double before[SWIM_EST_N] = {0.01, 0, 1, 0, 1, 0}, after[SWIM_EST_N] = {-0.01, 0, 1, 0, 1, 0};
-    double left[2];
-    for (int i = 0; i < 2; i++) {
+    double left[3];
+    long changes[3];
+    for (int i = 0; i < 3; i++) {
         es.memory_cycles = i == 0 ? 1000 : 1e6;
+        es.change_detect = i == 2;
         swim_estimator f;
         swim_estimator_init(&f, &es);
         double psi = 0;
         feed(&f, before, 0, 300, &psi);
-        feed(&f, after, 300, 330, &psi);
+        changes[i] = f.changes;
+        feed(&f, after, 300, i == 2 ? 308 : 330, &psi);
         swim_estimate e;
         swim_estimator_get(&f, &e);
         left[i] = fabs(e.current_x - after[SWIM_EST_CX]) / 0.02; /* of the jump */
+        changes[i] = e.changes - changes[i];
     }
     assert_true(left[0] < 0.05);
     assert_true(left[1] > 0.5);
+    assert_true(left[2] < 0.05);
+    assert_int_equal(changes[2], 1);
+    assert_int_equal(changes[0] + changes[1], 0);
 }
 
 /* 5 deg of heading noise and 2 mm on positions, the filter told so: over
@@ -244,7 +254,8 @@ static void its_covariance_is_honest(void **state)
                 ks * (-sin(a) * p.forward + cos(a) * p.lateral) + p.period * truth[SWIM_EST_CX] +
                     es.position_sigma * swim_rng_gaussian(&rng),
                 ks * (cos(a) * p.forward + sin(a) * p.lateral) + p.period * truth[SWIM_EST_CY] +
-                    es.position_sigma * swim_rng_gaussian(&rng)};
+                    es.position_sigma * swim_rng_gaussian(&rng),
+                1};
             last = seen;
             if (k)
                 swim_estimator_update(&f, &p, &m);
@@ -282,7 +293,7 @@ static void a_stray_cycle_is_down_weighted(void **state)
     swim_estimator f;
     swim_estimator_init(&f, &es);
     swim_est_prediction p = {0.2, 0.08, 0, 1.2, 0};
-    swim_est_measurement good = {0.2, 0.2, -sin(0.2) * 0.08, cos(0.2) * 0.08};
+    swim_est_measurement good = {0.2, 0.2, -sin(0.2) * 0.08, cos(0.2) * 0.08, 1};
     for (int k = 0; k < 20; k++)
         swim_estimator_update(&f, &p, &good);
     swim_estimator before = f;
