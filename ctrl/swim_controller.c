@@ -216,3 +216,10 @@ void *swim_controller_state(const swim_controller *c, const swim_controller_type
 {
     return c->type == type ? c->state : NULL;
 }
+
+int swim_ctrl_compensates_current(const swim_ctrl_settings *s, const swim_controller_type *type)
+{
+    const swim_ctrl_mpc_settings *m = type == &swim_ctrl_mpc ? swim_ctrl_settings_get(s, type)
+                                                              : NULL;
+    return m && m->estimator.enabled;
+}

@@ -123,6 +123,10 @@ void swim_ctrl_settings_default(swim_ctrl_settings *s);
 /* The kind's slot (its settings struct). */
 void *swim_ctrl_settings_of(swim_ctrl_settings *s, const swim_controller_type *type);
 const void *swim_ctrl_settings_get(const swim_ctrl_settings *s, const swim_controller_type *type);
+/* 1 when a controller of the type, with these settings, learns the
+ * current and compensates it itself (the MPC with its estimator on): the
+ * guidance then holds its integral (swim_route_hold_integral). */
+int swim_ctrl_compensates_current(const swim_ctrl_settings *s, const swim_controller_type *type);
 /* Every part of the kind's settings against its check; on failure the
  * part's section and the key. */
 swim_status swim_ctrl_settings_validate(const swim_controller_type *type, const void *settings,

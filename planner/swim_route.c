@@ -38,6 +38,7 @@ swim_status swim_route_init(swim_route *r, const swim_route_settings *s, swim_po
     r->n = n;
     r->leg = 1;
     r->integral = 0;
+    r->integral_held = 0;
     for (int i = 0; i < n; i++)
         r->miss[i] = INFINITY;
     return SWIM_OK;
@@ -101,6 +102,13 @@ void swim_route_errors(const swim_route *r, swim_point p, double *cross, double 
     *cross = swim_cross_track(&line, p.x, p.y); /* left of the direction of travel: + */
 }
 
+void swim_route_hold_integral(swim_route *r, int held)
+{
+    r->integral_held = held;
+    if (held)
+        r->integral = 0;
+}
+
 int swim_route_update(swim_route *r, swim_point p)
 {
     int passed = 0;
@@ -132,7 +140,7 @@ double swim_route_reference(swim_route *r, swim_point p)
     swim_route_errors(r, p, &cross, &along);
     double lookahead = r->set.lookahead;
     double e = cross + r->set.integral_gain * r->integral;
-    if (r->set.integral_gain > 0) {
+    if (r->set.integral_gain > 0 && !r->integral_held) {
         /* anti-windup: the integral alone never asks for more than 45 deg */
         r->integral += cross;
         double cap = lookahead / r->set.integral_gain;

@@ -30,6 +30,7 @@ typedef struct {
     int n;                              /* waypoints, without the start */
     int leg;                            /* 1..n: the leg ends at wp[leg]; n + 1 when done */
     double integral;                    /* integral-LOS state, m */
+    int integral_held;                  /* 1: the integral stays 0 (swim_route_hold_integral) */
     double miss[SWIM_ROUTE_MAX];        /* closest approach to each waypoint while aimed at */
 } swim_route;
 
@@ -42,6 +43,11 @@ swim_status swim_route_settings_validate(const swim_route_settings *s, const cha
 /* SWIM_ERR_INVALID for too many or zero waypoints. */
 swim_status swim_route_init(swim_route *r, const swim_route_settings *s, swim_point start,
                             const swim_point *wp, int n);
+
+/* Holds the integral at 0 for a controller that compensates the current
+ * itself (the MPC with its estimator): the two would compensate one
+ * current twice, the integral winding up while the estimate is learnt. */
+void swim_route_hold_integral(swim_route *r, int held);
 
 /* Advances past every leg whose waypoint the robot at p has reached;
  * returns how many it passed. */
