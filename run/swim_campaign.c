@@ -23,6 +23,45 @@ static double uniform(swim_rng *r, double lo, double hi)
     return lo + (hi - lo) * swim_rng_uniform(r);
 }
 
+/* The water's changes, from the variant's second stream. */
+static void draw_water(unsigned long campaign_seed, int index, double top_speed, swim_variant *v)
+{
+    swim_rng r;
+    swim_rng_seed(&r, ((uint64_t)campaign_seed * 0x9e3779b97f4a7c15ULL + (uint64_t)index + 1) ^
+                          0x3c6ef372fe94f82bULL);
+    swim_rng_next(&r);
+    swim_water *w = &v->water;
+    memset(w, 0, sizeof *w);
+    w->seed = v->seed;
+    double u = swim_rng_uniform(&r);
+    if (u < 0.25)
+        return; /* steady */
+    int step = u < 0.45 || u >= 0.9, gust = u >= 0.7;
+    if (step) {
+        double c = uniform(&r, 0, 0.3 * top_speed), dir = uniform(&r, -M_PI, M_PI);
+        swim_water_add_change(w, uniform(&r, 10, 60), c * cos(dir), c * sin(dir));
+    }
+    if (u >= 0.45 && u < 0.7) {
+        double g = uniform(&r, -0.02, 0.02);
+        if (swim_rng_uniform(&r) < 0.5) { /* a vortex */
+            w->gradient[1] = -g;
+            w->gradient[2] = g;
+        } else { /* a shear: the current along a direction grows across it */
+            double dir = uniform(&r, -M_PI, M_PI), cx = cos(dir), cy = sin(dir);
+            /* u = g (n . p) d, d the flow's direction, n its normal */
+            double nx = -cy, ny = cx;
+            w->gradient[0] = g * cx * nx;
+            w->gradient[1] = g * cx * ny;
+            w->gradient[2] = g * cy * nx;
+            w->gradient[3] = g * cy * ny;
+        }
+    }
+    if (gust) {
+        w->gust_sigma = uniform(&r, 0, 0.1 * top_speed);
+        w->gust_tau = uniform(&r, 3, 15);
+    }
+}
+
 void swim_variant_draw(unsigned long campaign_seed, int index, swim_point start,
                        double top_speed, swim_variant *v)
 {
@@ -54,14 +93,18 @@ void swim_variant_draw(unsigned long campaign_seed, int index, swim_point start,
     v->inertia_scale = uniform(&r, 0.75, 1.25);
     v->flap_open_time = uniform(&r, 0, 0.2);
     v->heading_noise = uniform(&r, 0, 3) * M_PI / 180;
+    draw_water(campaign_seed, index, top_speed, v);
 }
 
 void swim_campaign_write_row(FILE *f, const swim_campaign_row *r)
 {
-    fprintf(f, "%d,%s,%lu,%d,%s,%d,%d,%.10g,%.10g,%.10g,%.10g,%.10g\n", r->variant,
+    fprintf(f, "%d,%s,%lu,%d,%s,%d,%d,%.10g,%.10g,%.10g,%.10g,%.10g,", r->variant,
             kinds[r->kind]->name, r->seed, r->completed, swim_stop_reason_name(r->stop),
             r->waypoints_reached, r->waypoints_total, r->heading_error_rms_deg,
             r->crosstrack_rms_m, r->time_s, r->nominal_time_s, r->lower_bound_time_s);
+    if (isfinite(r->current_error_mps))
+        fprintf(f, "%.10g", r->current_error_mps);
+    fputc('\n', f);
 }
 
 /* The comma-separated fields of line, in place; their count. */
@@ -81,9 +124,9 @@ static int split(char *line, char **field, int max)
 
 int swim_campaign_parse_row(const char *line, swim_campaign_row *r, char *why, size_t why_size)
 {
-    char copy[512], *f[12];
-    if (strlen(line) >= sizeof copy || split(strcpy(copy, line), f, 12) != 12) {
-        snprintf(why, why_size, "a row needs 12 fields");
+    char copy[512], *f[13];
+    if (strlen(line) >= sizeof copy || split(strcpy(copy, line), f, 13) != 13) {
+        snprintf(why, why_size, "a row needs 13 fields");
         return 0;
     }
     long variant, seed, completed, reached, total;
@@ -96,6 +139,9 @@ int swim_campaign_parse_row(const char *line, swim_campaign_row *r, char *why, s
              swim_parse_int(f[6], 1, SWIM_VARIANT_MAX_WP, &total);
     for (int i = 0; ok && i < 5; i++)
         ok = swim_parse_double(f[7 + i], fig[i]) && *fig[i] >= 0;
+    r->current_error_mps = NAN; /* empty: the kind does not estimate */
+    if (ok && f[12][0])
+        ok = swim_parse_double(f[12], &r->current_error_mps) && r->current_error_mps >= 0;
     long kind = swim_names_index(&swim_campaign_kinds, f[1]);
     long stop = swim_names_index(&swim_stop_reasons, f[4]);
     if (!ok || kind < 0 || stop < 0) {
@@ -137,19 +183,20 @@ static double percentile(const double *sorted, int n, double p)
 void swim_campaign_summary(FILE *f, const swim_campaign_row *rows, int n)
 {
     double *h = malloc(sizeof(double) * (n + 1)), *c = malloc(sizeof(double) * (n + 1));
-    double *x = malloc(sizeof(double) * (n + 1));
-    if (!h || !c || !x) {
+    double *x = malloc(sizeof(double) * (n + 1)), *e = malloc(sizeof(double) * (n + 1));
+    if (!h || !c || !x || !e) {
         free(h);
         free(c);
         free(x);
+        free(e);
         return;
     }
     fprintf(f, "| kind | variants | reached every waypoint | heading RMS p50 / p90 / p99 (deg) | "
                "cross-track RMS p50 / p90 (mm) | waypoints reached, mean | "
-               "time / nominal p50 / p90 (completed) |\n"
-               "|---|---|---|---|---|---|---|\n");
+               "time / nominal p50 / p90 (completed) | current error p50 / p90 (mm/s) |\n"
+               "|---|---|---|---|---|---|---|---|\n");
     for (int k = 0; k < SWIM_CAMPAIGN_KINDS; k++) {
-        int m = 0, ok = 0, nc = 0;
+        int m = 0, ok = 0, nc = 0, ne = 0;
         double reached = 0;
         for (int i = 0; i < n; i++) {
             if (rows[i].kind != k)
@@ -160,22 +207,30 @@ void swim_campaign_summary(FILE *f, const swim_campaign_row *rows, int n)
             reached += rows[i].waypoints_total ? (double)rows[i].waypoints_reached / rows[i].waypoints_total : 0;
             if (rows[i].completed && rows[i].nominal_time_s > 0)
                 c[nc++] = rows[i].time_s / rows[i].nominal_time_s;
+            if (isfinite(rows[i].current_error_mps))
+                e[ne++] = 1000 * rows[i].current_error_mps;
         }
         if (m == 0)
             continue;
         qsort(h, (size_t)m, sizeof(double), cmp_double);
         qsort(x, (size_t)m, sizeof(double), cmp_double);
         qsort(c, (size_t)nc, sizeof(double), cmp_double);
+        qsort(e, (size_t)ne, sizeof(double), cmp_double);
         fprintf(f, "| %s | %d | %.1f %% | %.2f / %.2f / %.2f | %.1f / %.1f | %.3f | ",
                 kinds[k]->name, m, 100.0 * ok / m, percentile(h, m, 0.5),
                 percentile(h, m, 0.9), percentile(h, m, 0.99), percentile(x, m, 0.5),
                 percentile(x, m, 0.9), reached / m);
         if (nc)
-            fprintf(f, "%.2f / %.2f |\n", percentile(c, nc, 0.5), percentile(c, nc, 0.9));
+            fprintf(f, "%.2f / %.2f | ", percentile(c, nc, 0.5), percentile(c, nc, 0.9));
+        else
+            fprintf(f, "- | ");
+        if (ne)
+            fprintf(f, "%.1f / %.1f |\n", percentile(e, ne, 0.5), percentile(e, ne, 0.9));
         else
             fprintf(f, "- |\n");
     }
     free(h);
     free(c);
     free(x);
+    free(e);
 }

@@ -23,12 +23,17 @@ typedef struct {
     double lift_scale, drag_scale, inertia_scale;
     double flap_open_time;              /* s */
     double heading_noise;               /* rad */
+    swim_water water;                   /* how the current changes */
 } swim_variant;
 
 /* Draws variant `index`: 4 to 6 waypoints (legs 0.4 to 1.2 m, turns up to
  * 150 deg), a current up to 30 % of top_speed in any direction, lift, drag
  * and inertia of the plant scaled by 0.75 to 1.25, flaps opening in up to
- * 0.2 s, heading noise up to 3 deg. */
+ * 0.2 s, heading noise up to 3 deg; and, from a stream of its own (so the
+ * rest is what it always was), water that changes: steady in a quarter of
+ * the variants, else a step at 10 to 60 s to another current up to 30 %
+ * of top_speed, a gradient (a shear or a vortex of up to 0.02 1/s), a gust
+ * (up to 10 % of top_speed, 3 to 15 s), or a step and a gust. */
 void swim_variant_draw(unsigned long campaign_seed, int index, swim_point start,
                        double top_speed, swim_variant *v);
 
@@ -40,6 +45,8 @@ typedef struct {
     swim_stop_reason stop;
     int waypoints_reached, waypoints_total;
     double heading_error_rms_deg, crosstrack_rms_m, time_s, nominal_time_s, lower_bound_time_s;
+    double current_error_mps;   /* the estimator's current error, median over the run's
+                                 * cycles (NAN: the kind does not estimate) */
 } swim_campaign_row;
 
 /* The kinds a campaign swims, in the order of its rows: a name table of
@@ -48,13 +55,13 @@ extern const swim_names swim_campaign_kinds;
 const swim_controller_type *swim_campaign_kind(int k);
 #define SWIM_CAMPAIGN_COLUMNS "variant,kind,seed,completed,stop_reason,waypoints_reached," \
                               "waypoints_total,heading_error_rms_deg,crosstrack_rms_m,time_s," \
-                              "nominal_time_s,lower_bound_time_s"
+                              "nominal_time_s,lower_bound_time_s,current_error_mps"
 
 void swim_campaign_write_row(FILE *f, const swim_campaign_row *r);
 /* Parses a data line and checks it is a row a campaign writes (known kind
  * and stop reason, completed exactly when the stop reason says so, 0 <=
- * reached <= total <= SWIM_VARIANT_MAX_WP, figures finite and >= 0); 0 if
- * not, with why saying what is wrong. */
+ * reached <= total <= SWIM_VARIANT_MAX_WP, figures finite and >= 0, the
+ * current error empty or so); 0 if not, with why saying what is wrong. */
 int swim_campaign_parse_row(const char *line, swim_campaign_row *r, char *why, size_t why_size);
 
 /* Success rate and percentiles per kind, as a Markdown table on f. */

@@ -9,7 +9,7 @@
 #include "swim_number.h"
 #include "swim_version.h"
 
-#define FIRST "# swimctl campaign, format 3"
+#define FIRST "# swimctl campaign, format 4" /* 4: the current error column */
 
 swim_status swim_campaign_config(const char *scenario, const char *const *overrides,
                                  int n_overrides, unsigned long long map_checksum,

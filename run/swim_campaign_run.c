@@ -1,5 +1,6 @@
 /* A campaign's variant, swum with every kind on the full model. */
 #include <math.h>
+#include <stdlib.h>
 #include <string.h>
 
 #include "swim_campaign.h"
@@ -20,6 +21,7 @@ static void variant_setup(const swim_scenario *sc, const swim_variant *v, double
     model->sim.sample_dt = 0;
     model->sim.current_x = v->current_x;
     model->sim.current_y = v->current_y;
+    model->sim.water = v->water;
     cfg->set.heading_noise = v->heading_noise;
     cfg->set.heading_bias = 0;
     cfg->set.seed = (long)v->seed;
@@ -43,6 +45,44 @@ static swim_status variant_controller(const swim_campaign_parts *p, int k,
     return swim_controller_new(t, &cc, settings, out, why, sizeof why);
 }
 
+/* The estimator's current error over a run, cycle by cycle. */
+typedef struct {
+    double *err;
+    int n, cap;
+} current_errors;
+
+static int note_current(void *user, const swim_loop_cycle *c)
+{
+    current_errors *e = user;
+    if (!c->estimating || !isfinite(c->current_x) || !isfinite(c->current_y))
+        return 0;
+    if (e->n == e->cap) {
+        int cap = e->cap ? 2 * e->cap : 256;
+        double *grown = realloc(e->err, sizeof(double) * (size_t)cap);
+        if (!grown)
+            return 0; /* the figure from the cycles so far */
+        e->err = grown;
+        e->cap = cap;
+    }
+    e->err[e->n++] = hypot(c->estimate.current_x - c->current_x,
+                           c->estimate.current_y - c->current_y);
+    return 0;
+}
+
+static int by_value(const void *a, const void *b)
+{
+    double x = *(const double *)a, y = *(const double *)b;
+    return (x > y) - (x < y);
+}
+
+static double median_of(current_errors *e)
+{
+    if (e->n == 0)
+        return NAN;
+    qsort(e->err, (size_t)e->n, sizeof(double), by_value);
+    return e->n % 2 ? e->err[e->n / 2] : 0.5 * (e->err[e->n / 2 - 1] + e->err[e->n / 2]);
+}
+
 /* Variant v with kind k into row. */
 static swim_status swim_kind(const swim_campaign_parts *p, const swim_variant *v, int k,
                              swim_campaign_row *row)
@@ -53,6 +93,7 @@ static swim_status swim_kind(const swim_campaign_parts *p, const swim_variant *v
     swim_status st = swim_route_init(&route, &sc->route, start, v->wp, v->n_wp);
     if (st != SWIM_OK)
         return st;
+    swim_route_hold_integral(&route, swim_ctrl_compensates_current(&sc->ctrl, swim_campaign_kind(k)));
     swim_course course = {swim_course_from_route, &route, swim_course_peek_route,
                           swim_course_pass_route};
     double nominal = swim_route_length(&route) / p->turns->top_speed, speed;
@@ -69,8 +110,13 @@ static swim_status swim_kind(const swim_campaign_parts *p, const swim_variant *v
         swim_controller_free(ctrl);
         return st;
     }
+    current_errors errors = {0};
+    cfg.on_cycle = note_current;
+    cfg.user = &errors;
     swim_loop_result r;
     st = swim_loop_run(&cfg, plant, ctrl, &course, &r);
+    row->current_error_mps = median_of(&errors);
+    free(errors.err);
     swim_plant_free(plant);
     swim_controller_free(ctrl);
     if (st == SWIM_ERR_NOMEM)

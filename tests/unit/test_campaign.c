@@ -23,7 +23,7 @@ static swim_campaign_id an_id(void)
 static swim_campaign_row a_row(int variant, int kind)
 {
     swim_campaign_row r = {variant, kind, 77, 1, SWIM_STOP_COMPLETED, 5, 5,
-                           12.5, 0.02, 80.25, 69.1, 39.6};
+                           12.5, 0.02, 80.25, 69.1, 39.6, kind == 0 ? 0.003 : NAN};
     return r;
 }
 
@@ -76,7 +76,7 @@ static void forge(const char *header, const char *row)
 {
     char text[2048];
     snprintf(text, sizeof text,
-             "# swimctl campaign, format 3\n%s%s\n%s\n", header,
+             "# swimctl campaign, format 4\n%s%s\n%s\n", header,
              SWIM_CAMPAIGN_COLUMNS, row);
     swim_error err;
     assert_int_equal(swim_checked_write(path, text, strlen(text), &err), SWIM_OK);
@@ -86,7 +86,7 @@ static void forge(const char *header, const char *row)
     "# campaign.scenario = s.ini\n# campaign.config = 0123456789abcdef\n"                 \
     "# campaign.version = v\n# campaign.variants = 4\n# campaign.seed = 9\n"              \
     "# campaign.shard = 2/2\n"
-#define GOOD_ROW "1,mpc,77,1,completed,5,5,12.5,0.02,80.25,69.1,39.6"
+#define GOOD_ROW "1,mpc,77,1,completed,5,5,12.5,0.02,80.25,69.1,39.6,"
 
 static void forged_shards_are_refused(void **state)
 {
@@ -94,21 +94,21 @@ static void forged_shards_are_refused(void **state)
     struct {
         const char *header, *row, *message;
     } cases[] = {
-        {GOOD_HEADER, "1,mpc,77,1,completed,-5,99,12.5,0.02,80.25,69.1,39.6",
+        {GOOD_HEADER, "1,mpc,77,1,completed,-5,99,12.5,0.02,80.25,69.1,39.6,",
          ":9: malformed row: a field is not what a campaign writes"},
-        {GOOD_HEADER, "1,mpc,77,1,completed,6,5,12.5,0.02,80.25,69.1,39.6",
+        {GOOD_HEADER, "1,mpc,77,1,completed,6,5,12.5,0.02,80.25,69.1,39.6,",
          ":9: malformed row: the figures contradict"},
-        {GOOD_HEADER, "1,mpc,77,0,completed,5,5,12.5,0.02,80.25,69.1,39.6",
+        {GOOD_HEADER, "1,mpc,77,0,completed,5,5,12.5,0.02,80.25,69.1,39.6,",
          ":9: malformed row: the figures contradict"},
-        {GOOD_HEADER, "1,lqr,77,1,completed,5,5,12.5,0.02,80.25,69.1,39.6",
+        {GOOD_HEADER, "1,lqr,77,1,completed,5,5,12.5,0.02,80.25,69.1,39.6,",
          ":9: malformed row: a field is not"},
-        {GOOD_HEADER, "1,mpc,77,1,completed,5,5,0x1p3,0.02,80.25,69.1,39.6",
+        {GOOD_HEADER, "1,mpc,77,1,completed,5,5,0x1p3,0.02,80.25,69.1,39.6,",
          ":9: malformed row: a field is not"},
         {GOOD_HEADER, "1,mpc,77,1,completed,5,5,12.5,0.02,80.25,69.1",
-         ":9: malformed row: a row needs 12 fields"},
-        {GOOD_HEADER, "5,mpc,77,1,completed,5,5,12.5,0.02,80.25,69.1,39.6",
+         ":9: malformed row: a row needs 13 fields"},
+        {GOOD_HEADER, "5,mpc,77,1,completed,5,5,12.5,0.02,80.25,69.1,39.6,",
          ":9: malformed row: variant 5 of a campaign of 4"},
-        {GOOD_HEADER, "2,mpc,77,1,completed,5,5,12.5,0.02,80.25,69.1,39.6",
+        {GOOD_HEADER, "2,mpc,77,1,completed,5,5,12.5,0.02,80.25,69.1,39.6,",
          ":9: malformed row: variant 2 is not of shard 2/2"},
         {"# campaign.scenario = s.ini\n# campaign.config = 0123456789abcdef\n"
          "# campaign.version = v\n# campaign.variants = 0\n# campaign.seed = 9\n"
