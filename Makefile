@@ -222,6 +222,7 @@ cli-tests: bin/swim $(V_san)/bin/swim bin/tracker
 	@sh tests/cli/run.sh $(V_san)/bin/swim
 	@sh tests/cli/fit.sh bin/swim bin/tracker road
 	@sh tests/cli/fit.sh $(V_san)/bin/swim bin/tracker
+	@sh tests/cli/water.sh bin/swim
 	@sh tests/cli/cluster.sh bin/swim
 	@sh tests/docs.sh build/docs
 

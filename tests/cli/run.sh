@@ -227,6 +227,11 @@ expect 0 "$SWIM" campaign "$T/fw.ini" -n 4 --seed 9 --map "$T/fwmap.csv" -o "$T/
 [ "$(grep -v '^#' "$T/camp.csv" | head -1)" = "variant,kind,seed,completed,stop_reason,waypoints_reached,waypoints_total,heading_error_rms_deg,crosstrack_rms_m,time_s,nominal_time_s,lower_bound_time_s,current_error_mps" ] && ok || bad "campaign columns"
 [ "$(grep -vc '^#' "$T/camp.csv")" -eq 17 ] && ok || bad "campaign rows"
 grep -q '^| mpc | 4 |' "$T/out" && ok || bad "campaign summary"
+# the estimator's current error: a figure for the MPC, none for PID
+grep -q 'current error p50 / p90 (mm/s) |$' "$T/out" && grep '^| mpc | 4 |' "$T/out" | grep -q '| [0-9.]* / [0-9.]* |$' &&
+    grep '^| pid | 4 |' "$T/out" | grep -q '| - |$' && ok || bad "campaign summary: the current error"
+awk -F, '!/^#/ && $2 == "mpc" && $13 == "" { bad = 1 } !/^#/ && $2 == "pid" && $13 != "" { bad = 1 } END { exit bad }' \
+    "$T/camp.csv" && ok || bad "campaign rows: the current error"
 expect 0 "$SWIM" campaign "$T/fw.ini" -n 4 --seed 9 --map "$T/fwmap.csv" --shard 1/2 -o "$T/c1.csv"
 expect 0 "$SWIM" campaign "$T/fw.ini" -n 4 --seed 9 --map "$T/fwmap.csv" --shard 2/2 -o "$T/c2.csv"
 expect 0 "$SWIM" campaign-merge -o "$T/merged.csv" "$T/c2.csv" "$T/c1.csv"

@@ -183,12 +183,52 @@ static int teardown(void **state)
     return 0;
 }
 
+/* The variants' water: over 400 of them, steady in about a quarter,
+ * a step in about 30 % (at 10 to 60 s, to at most 30 % of the top
+ * speed), a gradient in a quarter (at most 0.02 1/s), a gust in 30 %; the
+ * same index draws the same water. */
+static void variants_draw_water_that_changes(void **state)
+{
+    (void)state;
+    const double top = 0.06;
+    int steady = 0, step = 0, gradient = 0, gust = 0;
+    for (int i = 0; i < 400; i++) {
+        swim_variant v, again;
+        swim_variant_draw(9, i, (swim_point){0, 0}, top, &v);
+        swim_variant_draw(9, i, (swim_point){0, 0}, top, &again);
+        assert_true(memcmp(&v.water, &again.water, sizeof v.water) == 0);
+        const swim_water *w = &v.water;
+        int g = 0;
+        for (int j = 0; j < 4; j++) {
+            g |= w->gradient[j] != 0;
+            assert_true(fabs(w->gradient[j]) <= 0.02);
+        }
+        steady += !swim_water_varies(w);
+        step += w->n_changes > 0;
+        gradient += g;
+        gust += w->gust_sigma > 0;
+        if (w->n_changes) {
+            assert_int_equal(w->n_changes, 1);
+            assert_true(w->change[0].t >= 10 && w->change[0].t <= 60);
+            assert_true(hypot(w->change[0].vx, w->change[0].vy) <= 0.3 * top + 1e-12);
+        }
+        if (w->gust_sigma > 0)
+            assert_true(w->gust_sigma <= 0.1 * top && w->gust_tau >= 3 && w->gust_tau <= 15);
+        assert_true(w->seed == v.seed);
+    }
+    assert_true(steady > 70 && steady < 130);
+    assert_true(step > 90 && step < 150);
+    assert_true(gradient > 70 && gradient < 130);
+    assert_true(gust > 90 && gust < 150);
+}
+
 int main(void)
 {
     const struct CMUnitTest tests[] = {
         cmocka_unit_test(a_shard_round_trips),
         cmocka_unit_test(forged_shards_are_refused),
         cmocka_unit_test(the_config_sees_text_and_overrides),
+        cmocka_unit_test(variants_draw_water_that_changes),
     };
     return cmocka_run_group_tests(tests, setup, teardown);
 }

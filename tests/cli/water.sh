@@ -1,0 +1,104 @@
+#!/bin/sh
+# Water that changes and a tracker as real as it, through swim run: the
+# true current in cycles.csv steps when the scenario says, the tracker's
+# noise, latency and lost poses are what the keys say, the estimator
+# follows a step, the integral of integral LOS is held beside the MPC's
+# estimator, and bad [disturbance] values are refused (exit 2, one line
+# naming file:line and key).
+# Usage: tests/cli/water.sh path/to/swim
+set -u
+SWIM=$1
+. tests/cli/lib.sh
+export SWIM_CACHE_DIR=${SWIM_CACHE_DIR:-build/cache}
+
+# col FILE NAME: the column's number in a CSV header
+col() { head -1 "$1" | tr ',' '\n' | grep -nx "$2" | cut -d: -f1; }
+# same A B: two cycles.csv alike but for solve_us (a wall-clock time)
+same() {
+    for f in "$1" "$2"; do
+        awk -F, -v s="$(col "$f" solve_us)" 'BEGIN { OFS = "," } { $s = ""; print }' "$f" >"$f.cmp"
+    done
+    cmp -s "$1.cmp" "$2.cmp"
+}
+
+# ---- the step: the truth in cycles.csv, the estimate following it --------
+expect 0 "$SWIM" run scenarios/current_step.ini -d "$T/step"
+C="$T/step/cycles.csv"
+t=$(col "$C" t) cx=$(col "$C" current_x) cy=$(col "$C" current_y)
+ex=$(col "$C" est_current_x) ey=$(col "$C" est_current_y)
+awk -F, -v t="$t" -v cx="$cx" -v cy="$cy" 'NR > 1 {
+        if ($t < 30 && ($cx != 0 || $cy != -0.01445)) bad = 1
+        if ($t >= 30.5 && ($cx != 0.02 || $cy != 0)) bad = 1 }
+    END { exit bad }' "$C" && ok || bad "the true current does not step at 30 s"
+# from 20 s after the step, the estimate within 6 mm/s in the median
+awk -F, -v t="$t" -v cx="$cx" -v cy="$cy" -v ex="$ex" -v ey="$ey" 'NR > 1 && $t >= 50 {
+        print sqrt(($ex - $cx) ^ 2 + ($ey - $cy) ^ 2) }' "$C" | sort -g |
+    awk '{ v[NR] = $1 } END { exit !(NR > 20 && v[int((NR + 1) / 2)] < 0.006) }' && ok ||
+    bad "the estimate does not follow the step"
+
+# ---- the tracker: noise, latency and lost poses as the keys say ---------
+# noise only: |measured - true| is Rayleigh, median 1.177 sigma (5 mm)
+expect 0 "$SWIM" run scenarios/square.ini -s disturbance.position_noise=0.005 -d "$T/noise"
+C="$T/noise/cycles.csv"
+x=$(col "$C" x) y=$(col "$C" y) mx=$(col "$C" x_meas) my=$(col "$C" y_meas)
+awk -F, -v x="$x" -v y="$y" -v mx="$mx" -v my="$my" 'NR > 1 { print sqrt(($mx - $x) ^ 2 + ($my - $y) ^ 2) }' "$C" |
+    sort -g | awk '{ v[NR] = $1 } END { m = v[int((NR + 1) / 2)]; exit !(NR > 50 && m > 0.0045 && m < 0.0075) }' &&
+    ok || bad "position_noise = 5 mm: the measured poses are not 5 mm off"
+# latency only: the pose 0.1 s old, a robot at about 6 cm/s: about 6 mm behind
+expect 0 "$SWIM" run scenarios/square.ini -s disturbance.position_latency=0.1 -d "$T/late"
+C="$T/late/cycles.csv"
+awk -F, -v x="$x" -v y="$y" -v mx="$mx" -v my="$my" 'NR > 1 { print sqrt(($mx - $x) ^ 2 + ($my - $y) ^ 2) }' "$C" |
+    sort -g | awk '{ v[NR] = $1 } END { m = v[int((NR + 1) / 2)]; exit !(m > 0.002 && m < 0.012) }' &&
+    ok || bad "position_latency = 0.1 s: the poses are not a tenth of a second old"
+# a lost pose is an empty cell, about one cycle in five
+expect 0 "$SWIM" run scenarios/square.ini -s disturbance.position_drop=0.2 -d "$T/drop"
+awk -F, -v mx="$mx" 'NR > 1 { n++; if ($mx == "") lost++ } END { exit !(lost > 0.1 * n && lost < 0.3 * n) }' \
+    "$T/drop/cycles.csv" && ok || bad "position_drop = 0.2: the lost poses"
+grep -q '"stop_reason":[[:space:]]*"completed"' "$T/drop/summary.json" && ok || bad "the square with lost poses"
+# none of it: the poses are the truth
+expect 0 "$SWIM" run scenarios/square.ini -d "$T/clean"
+awk -F, -v x="$x" -v y="$y" -v mx="$mx" -v my="$my" 'NR > 1 && ($mx != $x || $my != $y) { bad = 1 } END { exit bad }' \
+    "$T/clean/cycles.csv" && ok || bad "without a tracker's keys the poses are the truth"
+
+# ---- integral LOS beside the MPC's estimator: held, so no double compensation
+expect 0 "$SWIM" run scenarios/current25.ini -d "$T/int"
+expect 0 "$SWIM" run scenarios/current25.ini -s waypoints.integral_gain=0 -d "$T/noint"
+same "$T/int/cycles.csv" "$T/noint/cycles.csv" && ok || bad "the MPC's integral LOS is not held"
+# ... but PID, which does not learn the current, keeps it
+expect 0 "$SWIM" run scenarios/current25.ini -s controller.kind=pid -d "$T/pint"
+expect 0 "$SWIM" run scenarios/current25.ini -s controller.kind=pid -s waypoints.integral_gain=0 -d "$T/pnoint"
+same "$T/pint/cycles.csv" "$T/pnoint/cycles.csv" && bad "PID lost its integral" || ok
+
+# ---- the gust and the gradient: seeded, reproducible; the plot draws the current
+expect 0 "$SWIM" run scenarios/current_gust.ini -d "$T/g1"
+expect 0 "$SWIM" run scenarios/current_gust.ini -d "$T/g2"
+same "$T/g1/cycles.csv" "$T/g2/cycles.csv" && ok || bad "the gust is not reproducible"
+expect 0 "$SWIM" run scenarios/current_gust.ini -s disturbance.seed=8 -d "$T/g3"
+same "$T/g1/cycles.csv" "$T/g3/cycles.csv" && bad "another seed, the same gust" || ok
+grep -q '>current (0.01 m/s: 6 px)<' "$T/g1/plot.svg" && ok || bad "plot.svg does not draw the current"
+grep -q '>current (' "$T/clean/plot.svg" && bad "a course in still water draws a current" || ok
+
+# ---- bad [disturbance] values: exit 2, one line naming file:line and key
+mkdir -p "$T/bad"
+refuse() { # TEXT LINES...: a scenario of the lines after the square's waypoints
+    text=$1; shift
+    { printf '[waypoints]\nwp = 0 1\n[disturbance]\n'; printf '%s\n' "$@"; } >"$T/bad/w.ini"
+    expect 2 "$SWIM" run "$T/bad/w.ini" -d "$T/bad/out"
+    one_line_error "$text"
+    [ ! -e "$T/bad/out" ] && ok || bad "a refused scenario wrote outputs"
+}
+refuse "w.ini:4: [disturbance] current_change: '5 0.1' is not 'T VX VY'" "current_change = 5 0.1"
+refuse "w.ini:5: [disturbance] current_change: T = 5 s is not after the change before (at 10 s)" \
+    "current_change = 10 0.01 0" "current_change = 5 0 0"
+refuse "w.ini:4: [disturbance] current_change: '-1 0 0' is not 'T VX VY'" "current_change = -1 0 0"
+refuse "w.ini:4: [disturbance] current_gradient: '0 0.1 0' is not 'DUX_DX DUX_DY DUY_DX DUY_DY'" \
+    "current_gradient = 0 0.1 0"
+refuse "w.ini:4: [disturbance] current_gradient: '0 nan 0 0' is not" "current_gradient = 0 nan 0 0"
+refuse "w.ini:4: [disturbance] current_turbulence: '0.01 0' is not 'SIGMA TAU'" "current_turbulence = 0.01 0"
+refuse "w.ini:5: [disturbance] current_gradient: duplicate key" "current_gradient = 0 0 0 0" \
+    "current_gradient = 0 0 0 0"
+refuse "w.ini:4: [disturbance] position_drop: 1.5 is out of range" "position_drop = 1.5"
+refuse "w.ini:4: [disturbance] position_noise: -0.01 is out of range" "position_noise = -0.01"
+
+echo "water tests ($SWIM): $passed passed, $failed failed"
+[ "$failed" -eq 0 ]
