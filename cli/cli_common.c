@@ -5,19 +5,42 @@
 #include <getopt.h>
 #include <stdarg.h>
 #include <stdio.h>
+#include <libgen.h>
+#include <limits.h>
+#include <stdlib.h>
 #include <string.h>
+#include <sys/stat.h>
 #include <unistd.h>
 
 #include "swim_map_cache.h"
 
+/* Text from a user's file or argument on the terminal: a control byte
+ * (ESC, BEL, a newline in a -s value) shown as an escape, never sent, so
+ * the message stays one line and the terminal untouched. */
+void swim_cli_put_safe(FILE *f, const char *text)
+{
+    for (const unsigned char *p = (const unsigned char *)text; *p; p++) {
+        if (*p == '\n')
+            fputs("\\n", f);
+        else if (*p == '\t')
+            fputs("\\t", f);
+        else if (*p < 0x20 || *p == 0x7f)
+            fprintf(f, "\\x%02x", *p);
+        else
+            fputc(*p, f);
+    }
+}
+
 int swim_cli_error(const char *cmd, int code, const char *fmt, ...)
 {
+    char text[4096];
     va_list ap;
     va_start(ap, fmt);
-    fprintf(stderr, "swim %s: ", cmd);
-    vfprintf(stderr, fmt, ap);
-    fputc('\n', stderr);
+    vsnprintf(text, sizeof text, fmt, ap);
     va_end(ap);
+    fprintf(stderr, "swim %s: ", cmd);
+    swim_cli_put_safe(stderr, text);
+    fputc('\n', stderr);
     return code;
 }
 
@@ -154,4 +177,31 @@ int swim_cli_take_scenario(const char *cmd, int argc, char **argv, swim_cli_inpu
                               strcmp(cmd, "fit") == 0 ? "FIT.ini" : "SCENARIO", cmd);
     in->scenario = argv[optind];
     return SWIM_EXIT_OK;
+}
+
+/* The folder of path made absolute (realpath), with the last part after it. */
+static int canonical(const char *path, char *out, size_t size)
+{
+    char copy[PATH_MAX], base_copy[PATH_MAX], dir[PATH_MAX];
+    if (strlen(path) >= sizeof copy)
+        return 0;
+    strcpy(copy, path);
+    strcpy(base_copy, path);
+    if (!realpath(dirname(copy), dir))
+        return 0;
+    return (size_t)snprintf(out, size, "%s/%s", dir, basename(base_copy)) < size;
+}
+
+int swim_cli_same_file(const char *a, const char *b)
+{
+    int sa = strcmp(a, "-") == 0, sb = strcmp(b, "-") == 0;
+    if (sa || sb)
+        return sa && sb;
+    struct stat x, y;
+    if (stat(a, &x) == 0 && stat(b, &y) == 0)
+        return x.st_dev == y.st_dev && x.st_ino == y.st_ino;
+    char ca[PATH_MAX + 256], cb[PATH_MAX + 256];
+    if (canonical(a, ca, sizeof ca) && canonical(b, cb, sizeof cb))
+        return strcmp(ca, cb) == 0;
+    return strcmp(a, b) == 0;
 }

@@ -3,6 +3,8 @@
 #ifndef SWIM_CLI_COMMON_H
 #define SWIM_CLI_COMMON_H
 
+#include <stdio.h>
+
 #include "swim_outfile.h"
 #include "swim_scenario.h"
 
@@ -17,7 +19,15 @@ typedef struct {
     int n_overrides;
 } swim_cli_input;
 
-/* Prints "swim CMD: message" on stderr; returns the exit code given. */
+/* Writes text with its control bytes as escapes (\n, \t, \xHH). */
+void swim_cli_put_safe(FILE *f, const char *text);
+
+/* 1 when a and b name the same file (the same inode, or the same path in
+ * the same folder for files not there yet; "-" is standard output). */
+int swim_cli_same_file(const char *a, const char *b);
+
+/* Prints "swim CMD: message" on stderr (control bytes escaped: one line,
+ * whatever a user's file held); returns the exit code given. */
 int swim_cli_error(const char *cmd, int code, const char *fmt, ...)
     __attribute__((format(printf, 3, 4)));
 

@@ -54,6 +54,7 @@ static int finish(int rc)
 int main(int argc, char **argv)
 {
     swim_outfile_guard();
+    swim_outfile_guard_stdio();
     if (argc < 2) {
         usage(stderr);
         return SWIM_EXIT_USAGE;

@@ -181,6 +181,25 @@ static char *read_line(char *buf, int size, void *stream)
         skip++;
     if (skip)
         memmove(buf, buf + skip, n - skip + 1);
+    /* inih drops what follows a section header on its line: the keys meant
+     * there would take their defaults, so it is refused */
+    if (buf[0] == '[') {
+        const char *close = strchr(buf, ']');
+        const char *rest = close ? close + 1 : "";
+        while (*rest == ' ' || *rest == '\t' || *rest == '\r' || *rest == '\n')
+            rest++;
+        if (close && *rest && *rest != ';' && *rest != '#') {
+            char where[SWIM_ORIGIN_MAX];
+            swim_ini_place(r->name, r->line, where, sizeof where);
+            int len = (int)strcspn(rest, "\r\n");
+            swim_error_set(r->err, where, NULL, NULL,
+                           "text after the section header ('%.*s'): give each key on a line "
+                           "of its own", len > 40 ? 40 : len, rest);
+            r->status = SWIM_ERR_INVALID;
+            r->err_line = r->line;
+            return NULL;
+        }
+    }
     return buf;
 }
 

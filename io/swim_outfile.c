@@ -156,11 +156,34 @@ static mode_t new_file_mode(void)
     return 0666 & ~mask;
 }
 
+/* The process began with descriptor 1 closed (swim_outfile_guard_stdio). */
+static int stdout_closed;
+
+void swim_outfile_guard_stdio(void)
+{
+    for (int fd = 0; fd <= 2; fd++)
+        if (fcntl(fd, F_GETFD) < 0 && errno == EBADF) {
+            /* held by /dev/null, so that no file opened later takes it */
+            int held = open("/dev/null", fd == 0 ? O_RDONLY : O_WRONLY);
+            if (held >= 0 && held != fd) {
+                dup2(held, fd);
+                close(held);
+            }
+            if (fd == 1)
+                stdout_closed = 1;
+        }
+}
+
 static swim_status open_in_place(swim_outfile *of, const char *path, swim_error *err)
 {
     of->in_place = 1;
     if (strcmp(path, "-") == 0) {
         snprintf(of->path, sizeof of->path, "standard output");
+        if (stdout_closed) {
+            swim_error_set(err, "standard output", NULL, NULL,
+                           "is closed: give the output a file with -o");
+            return SWIM_ERR_IO;
+        }
         of->f = stdout;
         return SWIM_OK;
     }
@@ -300,6 +323,13 @@ swim_status swim_outfile_commit_all(swim_outfile *const *of, int n, swim_error *
     for (int i = 0; i < n; i++)
         if (!close_output(of[i], ok ? err : &later))
             ok = 0; /* the first failure's message stays */
+    /* what the command printed on standard output is part of its result:
+     * when that failed, no file is replaced either */
+    if (ok && (fflush(stdout) != 0 || ferror(stdout))) {
+        swim_error_set(err, "standard output", NULL, NULL, "write failed: %s (no output changed)",
+                       strerror(errno ? errno : EIO));
+        ok = 0;
+    }
     for (int i = 0; i < n && ok; i++)
         ok = rename_output(of[i], err);
     for (int i = 0; i < n; i++)
@@ -322,8 +352,10 @@ void swim_outfile_abort(swim_outfile *of)
 int swim_make_dirs(const char *path)
 {
     char buf[1024];
-    if (snprintf(buf, sizeof buf, "%s", path) >= (int)sizeof buf)
+    if (snprintf(buf, sizeof buf, "%s", path) >= (int)sizeof buf) {
+        errno = ENAMETOOLONG; /* not a stale errno ("Success") in the message */
         return -1;
+    }
     for (char *p = buf + 1; *p; p++)
         if (*p == '/') {
             *p = '\0';

@@ -50,4 +50,9 @@ void swim_outfile_abort(swim_outfile *of);
 /* mkdir -p (mode 0755); 0 on success, else -1 and errno. */
 int swim_make_dirs(const char *path);
 
+/* At the start of a program: a standard descriptor that is closed is held
+ * by /dev/null (no output file may take it), and standard output closed
+ * makes "-" an output that cannot be opened. */
+void swim_outfile_guard_stdio(void);
+
 #endif

@@ -153,11 +153,13 @@ static swim_status path_key(interp *in, const swim_ini_entry *e, char *out, size
 
 static swim_status table_key(interp *in, const swim_ini_entry *e)
 {
+    swim_ini_where(e, in->sc->table_where, sizeof in->sc->table_where);
     return path_key(in, e, in->sc->table_path, sizeof in->sc->table_path);
 }
 
 static swim_status firmware_key(interp *in, const swim_ini_entry *e)
 {
+    swim_ini_where(e, in->sc->firmware_where, sizeof in->sc->firmware_where);
     return path_key(in, e, in->sc->firmware_path, sizeof in->sc->firmware_path);
 }
 
@@ -731,6 +733,8 @@ static void defaults(swim_scenario *sc, const char *file)
 {
     memset(sc, 0, sizeof *sc);
     snprintf(sc->path, sizeof sc->path, "%s", file);
+    snprintf(sc->table_where, sizeof sc->table_where, "%s", file);
+    snprintf(sc->firmware_where, sizeof sc->firmware_where, "%s", file);
     swim_servo_default(&sc->servo);
     swim_sim_settings_default(&sc->sim);
     swim_steady_settings_default(&sc->steady);

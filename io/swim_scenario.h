@@ -40,6 +40,9 @@ typedef struct {
     swim_ctrl_settings ctrl;                    /* every kind's, [controller] and [estimator] */
     char table_path[1024];          /* relative to the scenario's folder when the file gives it */
     char firmware_path[1024];       /* kind = firmware: the ELF, likewise */
+    /* where the scenario named them ("file:line" or "-s controller.table"),
+     * for an error about the file they name; the scenario's path if unnamed */
+    char table_where[SWIM_ORIGIN_MAX], firmware_where[SWIM_ORIGIN_MAX];
     double link_corruption;         /* kind = firmware: share of the link's bytes damaged */
     double reference_hz;            /* kind = firmware: the host's reference stream */
     swim_route_settings route;

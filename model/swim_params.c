@@ -26,7 +26,7 @@ static const swim_key robot_keys[] = {
     SWIM_KEY_R("lift_coeff", R_FIELD(lift_coeff), 1.0, 0.0, 100.0, 0, "flap lift coefficient c_L"),
     SWIM_KEY_R("drag_coeff", R_FIELD(drag_coeff), 1.0, 0.0, 100.0, 0, "body drag coefficient c_D"),
     SWIM_KEY_R("flap_arm", R_FIELD(flap_arm), 1.0, 0.0, 100.0, 0, "flap moment arm r_f, m"),
-    SWIM_KEY_R("flap_open_time", R_FIELD(flap_open_time), 1.0, 0.0, 10.0, 0, "flap opening time, s (0 = instant)"),
+    SWIM_KEY_R("flap_open_time", R_FIELD(flap_open_time), 1.0, 0.0, 10.0, 0, "flap opening time, s (0, or under 1e-4: instant)"),
 };
 const swim_key_table swim_robot_keys = SWIM_KEY_TABLE(robot_keys);
 
@@ -89,7 +89,10 @@ swim_status swim_servo_validate(const swim_servo *s, const char **bad_key,
 
 double swim_flap_lag_from_open_time(double flap_open_time)
 {
-    return flap_open_time / 3.0;
+    /* a flap that opens within a tenth of a millisecond opens at once: a
+     * lag so short (a denormal, say) would only make the equations stiff
+     * past what the integrator can step */
+    return flap_open_time >= SWIM_FLAP_OPEN_INSTANT ? flap_open_time / 3.0 : 0.0;
 }
 
 void swim_coeffs_from_robot(const swim_robot *r, swim_coeffs *c)

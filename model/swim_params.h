@@ -73,7 +73,9 @@ void swim_coeffs_nd_from_robot(const swim_robot *r, double omega_ref,
                                swim_coeffs_nd *c);
 
 /* The flap's force follows a first-order lag that reaches 95 % of its
- * final value after flap_open_time: lag = flap_open_time / 3. */
+ * final value after flap_open_time: lag = flap_open_time / 3; under
+ * SWIM_FLAP_OPEN_INSTANT the flaps are instant (lag 0). */
+#define SWIM_FLAP_OPEN_INSTANT 1e-4
 double swim_flap_lag_from_open_time(double flap_open_time);
 
 #endif

@@ -69,7 +69,7 @@ swim_status swim_run_tank_config(const swim_scenario *sc, swim_tank_config *c, s
     char why[1200];
     swim_program prog;
     if (swim_sitl_check_program(sc->firmware_path, &prog, why, sizeof why) != SWIM_OK) {
-        swim_error_set(err, sc->path, "controller", "firmware", "%s", why);
+        swim_error_set(err, sc->firmware_where, "controller", "firmware", "%s", why);
         return SWIM_ERR_INVALID;
     }
     swim_run_board_config(sc, NULL, &c->board);

@@ -32,6 +32,13 @@ void swim_run_ctrl_config(const swim_scenario *sc, const swim_map *map,
     out->table = table;
 }
 
+void swim_run_blame(swim_error *err, const char *where, const char *key)
+{
+    char why[SWIM_ERR_MSG];
+    snprintf(why, sizeof why, "%s", err->msg);
+    swim_error_set(err, where, "controller", key, "%s", why);
+}
+
 swim_status swim_run_load_table(const swim_scenario *sc, swim_table_values **out,
                                 swim_error *err)
 {
@@ -50,6 +57,8 @@ swim_status swim_run_load_table(const swim_scenario *sc, swim_table_values **out
     }
     swim_status st = swim_table_load(sc->table_path, &sc->robot, &sc->servo, t, err);
     if (st != SWIM_OK) {
+        if (st != SWIM_ERR_NOMEM)
+            swim_run_blame(err, sc->table_where, "table");
         free(t);
         return st == SWIM_ERR_NOMEM ? st : SWIM_ERR_INVALID;
     }

@@ -24,6 +24,10 @@ void swim_run_ctrl_config(const swim_scenario *sc, const swim_map *map,
 /* For kind = table: loads [controller] table (checked against the
  * scenario's robot and servo) into a new *out (free it); for other kinds
  * *out = NULL. SWIM_ERR_INVALID for a missing key or a bad file. */
+/* An error about a file the scenario names (its table, its firmware) said
+ * where the scenario named it: "scen.ini:7: [controller] table: ...". */
+void swim_run_blame(swim_error *err, const char *where, const char *key);
+
 swim_status swim_run_load_table(const swim_scenario *sc, swim_table_values **out,
                                 swim_error *err);
 

@@ -35,6 +35,8 @@ swim_status swim_runner_identity(const swim_scenario *sc, uint64_t *identity, in
                            : SWIM_ERR_NOMEM;
         if (st == SWIM_OK)
             table = swim_fingerprint_table(v);
+        else if (st != SWIM_ERR_NOMEM)
+            swim_run_blame(err, sc->table_where, "table");
         free(v);
         if (st != SWIM_OK)
             return st == SWIM_ERR_NOMEM ? st : SWIM_ERR_INVALID;
@@ -56,11 +58,11 @@ static swim_status check_board_program(const swim_scenario *sc, uint64_t *identi
         return SWIM_ERR_INVALID;
     }
     if (swim_sitl_check_program(sc->firmware_path, &prog, why, sizeof why) != SWIM_OK) {
-        swim_error_set(err, sc->path, "controller", "firmware", "%s", why);
+        swim_error_set(err, sc->firmware_where, "controller", "firmware", "%s", why);
         return SWIM_ERR_INVALID;
     }
     if (!prog.has_identity) {
-        swim_error_set(err, sc->path, "controller", "firmware", "%s keeps no swim_identity: "
+        swim_error_set(err, sc->firmware_where, "controller", "firmware", "%s keeps no swim_identity: "
                        "not a program make firmware builds (link v2)", sc->firmware_path);
         return SWIM_ERR_INVALID;
     }
@@ -77,7 +79,7 @@ static swim_status check_board_program(const swim_scenario *sc, uint64_t *identi
         else /* no table named: only the robot part is the scenario's */
             snprintf(want, sizeof want, "robot %08x",
                      (unsigned)swim_identity_robot_part(*identity));
-        swim_error_set(err, sc->path, "controller", "firmware", "%s was made for another %s "
+        swim_error_set(err, sc->firmware_where, "controller", "firmware", "%s was made for another %s "
                        "(it is %s; the scenario's is %s): build it for this scenario with "
                        "make firmware SCENARIO=%s", sc->firmware_path,
                        robot_ok ? "table" : "robot", was, want, sc->path);

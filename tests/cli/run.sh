@@ -118,9 +118,9 @@ grep -q '"completed":[[:space:]]*true' "$T/run/summary.json" && ok || bad "short
 grep -q '"stop_reason":[[:space:]]*"completed"' "$T/run/summary.json" && ok || bad "short run's stop_reason"
 grep -q ': completed, 1/1 waypoints' "$T/err" && ok || bad "stderr names the stop reason"
 # every cycle has the estimator's six columns, filled; empty without it
-awk -F, 'NR > 1 && (NF != 18 || $13 == "") {exit 1}' "$T/run/cycles.csv" && ok || bad "estimate columns"
+awk -F, 'NR > 1 && (NF != 22 || $13 == "") {exit 1}' "$T/run/cycles.csv" && ok || bad "estimate columns"
 expect 0 "$SWIM" run "$T/short.ini" -s estimator.enabled=false -d "$T/runnoest"
-awk -F, 'NR > 1 && (NF != 18 || $13 != "" || $18 != "") {exit 1}' "$T/runnoest/cycles.csv" && ok || bad "estimate columns without the estimator"
+awk -F, 'NR > 1 && (NF != 22 || $13 != "" || $18 != "") {exit 1}' "$T/runnoest/cycles.csv" && ok || bad "estimate columns without the estimator"
 grep -q '"estimate"' "$T/runnoest/summary.json" && bad "summary has an estimate without the estimator" || ok
 [ "$(ls "$T/cache" | grep -c '^map-.*\.csv$')" -eq 1 ] && ok || bad "map not cached"
 expect 0 "$SWIM" run "$T/short.ini" -d "$T/run2"

@@ -200,6 +200,67 @@ grep -q '^# swimctl.version = ' good-map.csv && ok || bad "the map has no versio
 expect 2 "$SWIM" simulate s.ini
 one_line "s.ini has [waypoints] and no [gait]"
 
+# ---- input read exactly --------------------------------------------------------
+# a file the scenario names (a table, a firmware), missing or bad: the
+# scenario's file:line and key, then the file's own account
+printf '[waypoints]\nwp = 0 0.6\n[controller]\nkind = table\ntable = nothere.h\n' >named.ini
+expect 2 "$SWIM" run named.ini -d named
+one_line "named.ini:5: [controller] table: nothere.h: cannot open"
+echo junk >junk.h
+expect 2 "$SWIM" run named.ini -s controller.table=junk.h -d named
+one_line "-s controller.table: [controller] table: junk.h: not a header written by swim export"
+printf '[waypoints]\nwp = 0 0.6\n[map]\npoints = 8\nh0_points = 4\n[controller]\nkind = firmware\nfirmware = gone.elf\n' >namedfw.ini
+expect 2 "$SWIM" run namedfw.ini -d named
+one_line "namedfw.ini:8: [controller] firmware: gone.elf: No such file"
+[ ! -e named ] && ok || bad "a refused scenario made its folder"
+# text after a section header on its line: refused, not its keys dropped
+printf '[robot] mass = 2\n[gait]\ncycles = 1\n' >header.ini
+expect 2 "$SWIM" simulate header.ini -o header.csv
+one_line "header.ini:1: text after the section header ('mass = 2'): give each key on a line of its own"
+printf '[robot] ; a comment is fine\n[gait]  # so is this\ncycles = 1\n' >comment.ini
+expect 0 "$SWIM" simulate comment.ini -o comment.csv
+# control bytes from a file, a newline in a -s value: escaped, one line
+printf '[robot]\nmass = \033[31mred\007\n' >ctl.ini
+expect 2 "$SWIM" simulate ctl.ini -o ctl.csv
+one_line "ctl.ini:2: [robot] mass: '\\x1b[31mred\\x07' is not a finite decimal number"
+grep -q "$(printf '\033')" err && bad "an ESC byte reached the terminal" || ok
+expect 2 "$SWIM" simulate comment.ini -s "$(printf 'gait.cycles=1\n2')" -o nl.csv
+one_line "[gait] cycles: '1\\n2' is not a whole number"
+# the same path for two outputs: refused before any work
+expect 2 "$SWIM" simulate comment.ini -o both.csv --svg both.csv
+one_line "-o and --svg name the same file (both.csv)"
+expect 2 "$SWIM" simulate comment.ini -o ./both.csv --svg "$T/both.csv"
+one_line "-o and --svg name the same file"
+[ ! -e both.csv ] && ok || bad "a refused command wrote"
+# standard output closed: the CSV meant for it refused, no other output taken
+echo keep >kept.svg
+cp kept.svg kept.before
+"$SWIM" simulate comment.ini --svg kept.svg >&- 2>err
+[ $? -eq 2 ] && grep -q "standard output: is closed" err && ok || bad "stdout closed: $(cat err)"
+same kept.svg kept.before "standard output closed"
+# standard output failing: no file replaced, whether the CSV went there
+# (simulate) or the command printed beside its files (fit --suggest)
+if [ -w /dev/full ]; then
+    "$SWIM" simulate comment.ini --svg kept.svg >/dev/full 2>err
+    [ $? -ne 0 ] && ok || bad "a CSV into /dev/full succeeded"
+    same kept.svg kept.before "the CSV's standard output failing"
+    mkdir -p fit && echo keep >fit/robot.ini && cp fit/robot.ini fit.before
+    "$SWIM" fit "$SC/fit/fit.ini" -s fit.starts=1 -s fit.stages=1 --suggest -d fit >/dev/full 2>err
+    [ $? -ne 0 ] && grep -q "standard output: write failed" err && ok || bad "fit --suggest into /dev/full: $(tail -1 err)"
+    same fit/robot.ini fit.before "fit's standard output failing"
+else
+    skip "no /dev/full"
+fi
+# an over-long folder: its own reason, not a stale errno
+expect 2 "$SWIM" run s.ini -d "$(printf '%0300d/%0300d/%0300d/%0300d' 1 2 3 4)"
+grep -q "File name too long" err && ! grep -q "Success" err && ok || bad "over-long path: $(cat err)"
+# a denormal flap_open_time inside its range: instant flaps, not a failed integration
+printf '[robot]\nflap_open_time = 1e-310\n[gait]\ncycles = 3\n' >denormal.ini
+printf '[robot]\nflap_open_time = 0\n[gait]\ncycles = 3\n' >instant.ini
+expect 0 "$SWIM" simulate denormal.ini -o denormal.csv
+expect 0 "$SWIM" simulate instant.ini -o instant.csv
+cmp -s denormal.csv instant.csv && ok || bad "a denormal flap_open_time is not instant flaps"
+
 no_temporaries "the end"
 echo "hostile tests ($SWIM): $passed passed, $failed failed${skipped:+ (skipped:${skipped#;})}"
 [ "$failed" -eq 0 ]
