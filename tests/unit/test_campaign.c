@@ -15,7 +15,7 @@ static char path[64];
 
 static swim_campaign_id an_id(void)
 {
-    swim_campaign_id id = {"lab/square tank.ini", "0123456789abcdef", "0.4.0 (commit test)",
+    swim_campaign_id id = {"lab/square tank.ini", "0123456789abcdef", "0.5.0 (commit test)",
                            4, 9, 2, 2};
     return id;
 }
