@@ -104,6 +104,9 @@ int swim_cli_open_outputs(const char *cmd, const char *dir, const char *const *n
 {
     if (!*dir)
         return swim_cli_error(cmd, SWIM_EXIT_USAGE, "-d needs a folder name");
+    if (strcmp(dir, "-") == 0)
+        return swim_cli_error(cmd, SWIM_EXIT_USAGE, "-d - is no folder: the outputs are files, "
+                              "give -d a folder's name");
     if (swim_make_dirs(dir) != 0)
         return swim_cli_error(cmd, SWIM_EXIT_USAGE, "%s: cannot make the folder: %s", dir,
                               strerror(errno));

@@ -20,13 +20,14 @@
 
 static const char *const help =
     "usage: swim campaign SCENARIO -n N [--seed S] -o campaign.csv [--shard K/M]\n"
-    "                     [--map map.csv] [-s section.key=value]...\n"
-    "       swim campaign-merge -o campaign.csv SHARD.csv...\n\n"
+    "                     [--map map.csv] [-s section.key=value]...\n\n"
     "Runs N randomised variants of the scenario (4 to 6 random waypoints, a\n"
     "current up to 30 % of the top speed, the plant's lift, drag and inertia\n"
     "scaled by 0.75 to 1.25, flaps opening in up to 0.2 s, heading noise up to\n"
-    "3 deg) with each controller kind (mpc, pid, table, open), in parallel on\n"
-    "all cores, and prints the success rate and percentiles for each kind.\n"
+    "3 deg, and in three variants of four water that changes: a step of the\n"
+    "current, a shear or a vortex, a gust) with each controller kind (mpc,\n"
+    "pid, table, open), in parallel on all cores, and prints the success rate\n"
+    "and percentiles for each kind (the MPC's estimator's current error too).\n"
     "campaign.csv has one row per variant and kind:\n"
     "  " SWIM_CAMPAIGN_COLUMNS "\n\n"
     "  -n N            variants (1..1000000)\n"
@@ -37,10 +38,19 @@ static const char *const help =
     "  -q, --quiet     no progress on standard error\n"
     "  -h, --help      this text\n\n"
     "Shards run anywhere (a Slurm job array, GNU parallel) and join with\n"
-    "swim campaign-merge, which checks that every shard belongs to the same\n"
-    "campaign (scenario text, overrides, map, version, seed and count, by the\n"
-    "fingerprint in each file's header and its checksum) and that every\n"
-    "variant is there once.\n";
+    "swim campaign-merge.\n";
+
+static const char *const merge_help =
+    "usage: swim campaign-merge -o campaign.csv SHARD.csv...\n\n"
+    "Joins the shards of a campaign (swim campaign --shard K/M) into one file,\n"
+    "as the whole campaign run at once would have written it, and prints its\n"
+    "summary. Every shard must belong to the same campaign (scenario text,\n"
+    "overrides, map, version, seed and count, by the fingerprint in each\n"
+    "file's header and its checksum; the field that differs is named), every\n"
+    "shard 1..M must be given once (the missing ones are named) and every\n"
+    "variant be there once.\n\n"
+    "  -o F            the merged CSV, written whole or not at all\n"
+    "  -h, --help      this text\n";
 
 typedef struct {
     swim_cli_input in;
@@ -235,12 +245,29 @@ int swim_cmd_campaign(int argc, char **argv)
 static int same_campaign(const char *cmd, const char *path, const swim_campaign_id *first,
                          const swim_campaign_id *id, unsigned char *seen)
 {
-    if (strcmp(first->scenario, id->scenario) || strcmp(first->config, id->config) ||
-        strcmp(first->version, id->version) || first->variants != id->variants ||
-        first->seed != id->seed || first->shard_m != id->shard_m)
-        return swim_cli_error(cmd, SWIM_EXIT_USAGE, "%s: another campaign (its scenario, "
-                              "overrides, map, version, seed, count or shard count differ from "
-                              "the first file's)", path);
+    char a[1100], b[1100];
+    const char *what = NULL;
+    if (strcmp(first->scenario, id->scenario))
+        what = "campaign.scenario", snprintf(a, sizeof a, "%s", id->scenario),
+        snprintf(b, sizeof b, "%s", first->scenario);
+    else if (strcmp(first->config, id->config))
+        what = "campaign.config (the scenario's text, the overrides or the map)",
+        snprintf(a, sizeof a, "%s", id->config), snprintf(b, sizeof b, "%s", first->config);
+    else if (strcmp(first->version, id->version))
+        what = "campaign.version", snprintf(a, sizeof a, "%s", id->version),
+        snprintf(b, sizeof b, "%s", first->version);
+    else if (first->variants != id->variants)
+        what = "campaign.variants", snprintf(a, sizeof a, "%ld", id->variants),
+        snprintf(b, sizeof b, "%ld", first->variants);
+    else if (first->seed != id->seed)
+        what = "campaign.seed", snprintf(a, sizeof a, "%ld", id->seed),
+        snprintf(b, sizeof b, "%ld", first->seed);
+    else if (first->shard_m != id->shard_m)
+        what = "the shard count", snprintf(a, sizeof a, "%ld", id->shard_m),
+        snprintf(b, sizeof b, "%ld", first->shard_m);
+    if (what)
+        return swim_cli_error(cmd, SWIM_EXIT_USAGE, "%s: another campaign: its %s is %s, the "
+                              "first file's %s", path, what, a, b);
     if (id->shard_m == 0)
         return swim_cli_error(cmd, SWIM_EXIT_USAGE, "%s: a merged campaign, not a shard", path);
     if (seen[id->shard_k - 1])
@@ -275,6 +302,16 @@ static int complete(const char *cmd, swim_campaign_row *rows, long count, long v
     return SWIM_EXIT_OK;
 }
 
+/* The shards of m not given, as "2, 5/6". */
+static void missing_shards(const unsigned char *seen, long m, char *out, size_t size)
+{
+    out[0] = '\0';
+    for (long k = 0; k < m; k++)
+        if (!seen[k] && strlen(out) + 24 < size)
+            snprintf(out + strlen(out), size - strlen(out), "%s%ld", out[0] ? ", " : "", k + 1);
+    snprintf(out + strlen(out), size - strlen(out), "/%ld", m);
+}
+
 int swim_cmd_campaign_merge(int argc, char **argv)
 {
     const char *cmd = "campaign-merge", *out_path = NULL;
@@ -282,7 +319,7 @@ int swim_cmd_campaign_merge(int argc, char **argv)
         {"output", required_argument, 0, 'o'}, {"help", no_argument, 0, 'h'}, {0, 0, 0, 0},
     };
     const swim_cli_text texts[] = {{'o', &out_path}, {0, NULL}};
-    int rc = swim_cli_parse(cmd, argc, argv, "o:h", opts, help, texts, NULL, NULL, NULL);
+    int rc = swim_cli_parse(cmd, argc, argv, "o:h", opts, merge_help, texts, NULL, NULL, NULL);
     if (rc != SWIM_EXIT_OK)
         return rc < 0 ? SWIM_EXIT_OK : rc;
     if (!out_path || optind >= argc)
@@ -308,6 +345,18 @@ int swim_cmd_campaign_merge(int argc, char **argv)
         }
         if (rc == SWIM_EXIT_OK)
             rc = same_campaign(cmd, argv[i], &first, &id, seen);
+    }
+    if (rc == SWIM_EXIT_OK && seen) {
+        long given = 0;
+        for (long k = 0; k < first.shard_m; k++)
+            given += seen[k];
+        if (given < first.shard_m) {
+            char which[400];
+            missing_shards(seen, first.shard_m, which, sizeof which);
+            rc = swim_cli_error(cmd, SWIM_EXIT_USAGE, "shard %s %s missing (%ld of %ld given)",
+                                which, first.shard_m - given > 1 ? "are" : "is", given,
+                                first.shard_m);
+        }
     }
     if (rc == SWIM_EXIT_OK)
         rc = complete(cmd, rows, count, first.variants);

@@ -233,7 +233,18 @@ swim_status swim_outfile_open(swim_outfile *of, const char *path, swim_error *er
     snprintf(of->tmp, sizeof of->tmp, "%s.tmp.XXXXXX", of->path);
     int fd = make_temporary(of);
     if (fd < 0) {
-        swim_error_set(err, path, NULL, NULL, "cannot create: %s", strerror(errno));
+        int e = errno;
+        char dir[PATH_MAX];
+        snprintf(dir, sizeof dir, "%s", of->path);
+        char *slash = strrchr(dir, '/');
+        if (slash)
+            *slash = '\0';
+        struct stat ds;
+        if (e == ENOENT && stat(slash ? (*dir ? dir : "/") : ".", &ds) != 0)
+            swim_error_set(err, path, NULL, NULL, "cannot create: the folder %s does not exist",
+                           slash ? (*dir ? dir : "/") : ".");
+        else
+            swim_error_set(err, path, NULL, NULL, "cannot create: %s", strerror(e));
         of->tmp[0] = '\0';
         return SWIM_ERR_IO;
     }

@@ -239,7 +239,7 @@ grep -v '^#' "$T/merged.csv" >"$T/merged.rows"
 grep -v '^#' "$T/camp.csv" >"$T/camp.rows"
 cmp -s "$T/merged.rows" "$T/camp.rows" && ok || bad "merged shards differ from the whole campaign"
 expect 2 "$SWIM" campaign-merge -o "$T/m2.csv" "$T/c1.csv"
-one_line_error "shards are missing"
+one_line_error "shard 2/2 is missing (1 of 2 given)"
 # an edited shard (a row, a stop reason, the seed in the header) fails its
 # checksum; forged ones with the checksum made right are the unit tests'
 sed '0,/,1,completed,/s//,1,stalled,/' "$T/c1.csv" >"$T/stop.csv"
@@ -254,10 +254,10 @@ one_line_error "c1.csv: shard 1/2 is given twice"
 # shards of campaigns that differ in an override, or the seed, do not merge
 expect 0 "$SWIM" campaign "$T/fw.ini" -n 4 --seed 9 --map "$T/fwmap.csv" --shard 2/2 -s waypoints.lookahead=0.4 -o "$T/c2o.csv"
 expect 2 "$SWIM" campaign-merge -o "$T/m6.csv" "$T/c1.csv" "$T/c2o.csv"
-one_line_error "c2o.csv: another campaign"
+one_line_error "c2o.csv: another campaign: its campaign.config (the scenario's text, the overrides or the map) is"
 expect 0 "$SWIM" campaign "$T/fw.ini" -n 4 --seed 8 --map "$T/fwmap.csv" --shard 2/2 -o "$T/c2s.csv"
 expect 2 "$SWIM" campaign-merge -o "$T/m6.csv" "$T/c1.csv" "$T/c2s.csv"
-one_line_error "c2s.csv: another campaign"
+one_line_error "c2s.csv: another campaign: its campaign.seed is 8, the first file's 9"
 # a shard with no variant of its own (K > N), and a scenario path with a blank
 mkdir -p "$T/with space"
 cp "$T/fw.ini" "$T/with space/fw.ini"

@@ -254,6 +254,12 @@ fi
 # an over-long folder: its own reason, not a stale errno
 expect 2 "$SWIM" run s.ini -d "$(printf '%0300d/%0300d/%0300d/%0300d' 1 2 3 4)"
 grep -q "File name too long" err && ! grep -q "Success" err && ok || bad "over-long path: $(cat err)"
+# paths: -d - is no folder (none named '-' made); a missing folder named as such
+expect 2 "$SWIM" run s.ini -d -
+one_line "-d - is no folder"
+[ ! -e ./- ] && ok || bad "-d - made a folder named -"
+expect 2 "$SWIM" simulate comment.ini -o nowhere/deeper/x.csv
+one_line "nowhere/deeper/x.csv: cannot create: the folder nowhere/deeper does not exist"
 # a denormal flap_open_time inside its range: instant flaps, not a failed integration
 printf '[robot]\nflap_open_time = 1e-310\n[gait]\ncycles = 3\n' >denormal.ini
 printf '[robot]\nflap_open_time = 0\n[gait]\ncycles = 3\n' >instant.ini
