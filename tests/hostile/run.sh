@@ -76,7 +76,7 @@ expect 2 "$SWIM" run long.ini -d run2
 one_line "run2/plot.svg: cannot write: it is a directory"
 for f in trajectory.csv cycles.csv summary.json; do same "run2/$f" "$f.run2" "a directory in the way"; done
 expect 2 "$SWIM" identify s.ini -o nodir/map.csv
-one_line "nodir/map.csv: cannot create: No such file or directory"
+one_line "nodir/map.csv: cannot create: the folder nodir does not exist"
 expect 2 "$SWIM" export s.ini -o nodir/t.h
 one_line "nodir/t.h: cannot create"
 expect 2 "$SWIM" run s.ini -d ""
