@@ -224,7 +224,7 @@ cli-tests: bin/swim $(V_san)/bin/swim bin/tracker
 	@sh tests/cli/fit.sh $(V_san)/bin/swim bin/tracker
 	@sh tests/cli/water.sh bin/swim
 	@sh tests/cli/cluster.sh bin/swim
-	@sh tests/docs.sh build/docs
+	@sh tests/docs.sh build/docs bin/swim
 
 # ---- installation ---------------------------------------------------------
 # The man page is made from the help texts (help2man, among DEB_PKGS: the

@@ -19,6 +19,9 @@ typedef struct {
     int n_overrides;
 } swim_cli_input;
 
+/* swim help keys [SECTION] [--markdown]: the scenario's keys. */
+int swim_help_keys(int argc, char **argv);
+
 /* Writes text with its control bytes as escapes (\n, \t, \xHH). */
 void swim_cli_put_safe(FILE *f, const char *text);
 

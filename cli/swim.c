@@ -27,7 +27,8 @@ static const command commands[] = {
 
 static void usage(FILE *f)
 {
-    fputs("usage: swim COMMAND [ARGS]   (swim COMMAND --help, or swim help COMMAND, for each)\n"
+    fputs("usage: swim COMMAND [ARGS]   (swim COMMAND --help, or swim help COMMAND, for each;\n"
+          "                             swim help keys [SECTION] for the scenario's keys)\n"
           "       swim --version\n\n"
           "commands:\n", f);
     for (size_t i = 0; i < sizeof commands / sizeof commands[0]; i++)
@@ -63,6 +64,9 @@ int main(int argc, char **argv)
         printf("swim %s\n", swim_version());
         return finish(SWIM_EXIT_OK);
     }
+    if (strcmp(argv[1], "help") == 0 && argc > 2 &&
+        (strcmp(argv[2], "keys") == 0 || strcmp(argv[2], "scenario") == 0))
+        return swim_help_keys(argc - 3, argv + 3);
     if (strcmp(argv[1], "help") == 0 && argc > 2) {
         /* swim help COMMAND: that command's --help */
         for (size_t i = 0; i < sizeof commands / sizeof commands[0]; i++)

@@ -323,22 +323,48 @@ static void *plant_target(interp *in, const swim_key *k)
 typedef struct {
     const char *name;
     swim_status (*set)(interp *, const swim_ini_entry *);
+    const char *form, *fallback, *meaning; /* for the key reference */
 } custom_key;
 
-static const custom_key robot_custom[] = {{"preset", preset_key}};
+/* the gait without omega1, omega2 or cycles: for the reader and the reference */
+#define GAIT_OMEGA 5
+#define GAIT_CYCLES 20
+#define STR_(x) #x
+#define STR(x) STR_(x)
+
+static const custom_key robot_custom[] = {
+    {"preset", preset_key, "name", "paper", "the preset the other robot keys start from (paper)"}};
 static const custom_key gait_custom[] = {
-    {"omega1", gait_omega1}, {"omega2", gait_omega2}, {"cycles", gait_cycles},
-    {"segment", gait_segment}};
-static const custom_key controller_custom[] = {{"table", table_key}, {"firmware", firmware_key}};
-static const custom_key waypoints_custom[] = {{"wp", waypoint_key}};
-static const custom_key plan_custom[] = {{"step", step_key}};
-static const custom_key faults_custom[] = {{"link_cut_at", link_cut_at_key},
-                                           {"link_burst_at", link_burst_at_key}};
-static const custom_key link_custom[] = {{"port", port_key}};
-static const custom_key disturbance_custom[] = {{"current_change", current_change_key},
-                                                {"current_gradient", current_gradient_key},
-                                                {"current_turbulence", current_turbulence_key}};
-static const custom_key tracker_custom[] = {{"source", source_key}};
+    {"omega1", gait_omega1, "real", STR(GAIT_OMEGA), "rad/s: the first half-lobe's frequency (0, 1000]"},
+    {"omega2", gait_omega2, "real", STR(GAIT_OMEGA), "rad/s: the second half-lobe's frequency (0, 1000]"},
+    {"cycles", gait_cycles, "int", STR(GAIT_CYCLES), "cycles of (omega1, omega2)"},
+    {"segment", gait_segment, "W1 W2 N", "",
+     "repeatable, instead of omega1/omega2/cycles: N cycles of (W1, W2) rad/s, in order"}};
+static const custom_key controller_custom[] = {
+    {"table", table_key, "path", "", "kind = table (and a firmware's identity): swim export's header"},
+    {"firmware", firmware_key, "path", "", "kind = firmware: the Uno program (make firmware)"}};
+static const custom_key waypoints_custom[] = {
+    {"wp", waypoint_key, "X Y", "", "repeatable, in order: a waypoint, m"}};
+static const custom_key plan_custom[] = {
+    {"step", step_key, "WORD N", "",
+     "repeatable, instead of waypoints: forward N (cycles), turn DEG, out_and_back N"}};
+static const custom_key faults_custom[] = {
+    {"link_cut_at", link_cut_at_key, "T [DURATION]", "",
+     "kind = firmware: the link cut at T s for DURATION s (for good without one)"},
+    {"link_burst_at", link_burst_at_key, "T DURATION", "",
+     "kind = firmware: every byte of the link damaged from T s for DURATION s"}};
+static const custom_key link_custom[] = {
+    {"port", port_key, "path", "", "swim drive: the serial device (/dev/ttyACM0) or pseudo-terminal"}};
+static const custom_key disturbance_custom[] = {
+    {"current_change", current_change_key, "T VX VY", "",
+     "repeatable, in time order: from T s on the uniform current is (VX, VY) m/s"},
+    {"current_gradient", current_gradient_key, "DUX_DX DUX_DY DUY_DX DUY_DY", "0 0 0 0",
+     "1/s: the current at (x, y) is the uniform one plus G (x, y)"},
+    {"current_turbulence", current_turbulence_key, "SIGMA TAU", "",
+     "an Ornstein-Uhlenbeck gust of SIGMA m/s per axis, correlation time TAU s"}};
+static const custom_key tracker_custom[] = {
+    {"source", source_key, "udp://127.0.0.1:PORT, a path or -", "",
+     "swim drive: where the tracker's poses come from"}};
 
 static const swim_run_kind run_kinds[] = {
     {"open", &swim_ctrl_open, "model"},   {"pid", &swim_ctrl_pid, "model"},
@@ -463,6 +489,118 @@ static swim_status apply_entry(interp *in, const section_def *d, const swim_ini_
     char known[800];
     known_keys(d, known, sizeof known);
     return bad(in, e, "unknown key (known: %s)", known);
+}
+
+/* ---- the key reference ------------------------------------------------- */
+
+static void defaults(swim_scenario *sc, const char *file);
+
+/* The unit a meaning ends with ("water current along x, m/s"), or "". */
+static void unit_of(const char *key, const char *meaning, char *out, size_t size)
+{
+    const char *comma = meaning ? strrchr(meaning, ',') : NULL;
+    size_t lead = meaning ? strcspn(meaning, ": ") : 0;
+    size_t klen = strlen(key);
+    out[0] = '\0';
+    if (comma && comma[1] == ' ' && strlen(comma + 2) <= 10 && !strchr(comma + 2, ' '))
+        snprintf(out, size, "%s", comma + 2);
+    else if (meaning && lead > 0 && lead <= 8 && meaning[lead] == ':')
+        snprintf(out, size, "%.*s", (int)lead, meaning); /* "s: how old ..." */
+    else if (klen > 4 && strcmp(key + klen - 4, "_deg") == 0)
+        snprintf(out, size, "deg");
+}
+
+/* One table key's entry, its default read from obj (NULL: "as [robot]"). */
+static void doc_of(const char *section, const swim_key *k, const void *obj, swim_key_doc *d)
+{
+    memset(d, 0, sizeof *d);
+    d->section = section;
+    d->key = k->key;
+    d->meaning = k->meaning ? k->meaning : "";
+    unit_of(k->key, k->meaning, d->unit, sizeof d->unit);
+    if (k->kind == SWIM_KEY_CHOICE) {
+        swim_key_choices(k, d->type, sizeof d->type);
+        const char *name = obj ? swim_key_get_name(k, obj) : NULL;
+        snprintf(d->fallback, sizeof d->fallback, "%s", obj ? (name ? name : "") : "as [robot]");
+        return;
+    }
+    snprintf(d->type, sizeof d->type, "%s", k->kind == SWIM_KEY_REAL ? "real" : "int");
+    snprintf(d->range, sizeof d->range, k->kind == SWIM_KEY_REAL ? "%s%.10g, %.10g]" : "%s%.0f, %.0f]",
+             k->min_open ? "(" : "[", k->min, k->max);
+    char why[200];
+    double v = obj ? swim_key_get(k, obj) : NAN;
+    if (obj && !isfinite(v))
+        snprintf(d->fallback, sizeof d->fallback, "none"); /* never, nowhere: unset */
+    else if (obj && swim_key_check(k, v, why, sizeof why) != SWIM_OK)
+        snprintf(d->fallback, sizeof d->fallback, "auto"); /* set from other keys when unset */
+    else if (obj)
+        snprintf(d->fallback, sizeof d->fallback, k->kind == SWIM_KEY_REAL ? "%.10g" : "%.0f", v);
+    else
+        snprintf(d->fallback, sizeof d->fallback, "as [robot]");
+}
+
+static int already(const swim_key_doc *d, int n, const char *section, const char *key)
+{
+    for (int i = 0; i < n; i++)
+        if (strcmp(d[i].section, section) == 0 && strcmp(d[i].key, key) == 0)
+            return 1;
+    return 0;
+}
+
+int swim_scenario_key_docs(const char *section, swim_key_doc *out, int max)
+{
+    swim_scenario *sc = malloc(sizeof *sc);
+    if (!sc)
+        return -1;
+    defaults(sc, "");
+    swim_robot_preset("paper", &sc->robot); /* what [robot] starts from */
+    int n = 0;
+    for (size_t i = 0; i < sizeof section_defs / sizeof section_defs[0]; i++) {
+        const section_def *d = &section_defs[i];
+        if (section && strcmp(section, d->name) != 0)
+            continue;
+        for (size_t c = 0; c < d->custom.count && n < max; c++) {
+            const custom_key *k = swim_names_at(&d->custom, c);
+            swim_key_doc *o = &out[n++];
+            memset(o, 0, sizeof *o);
+            o->section = d->name;
+            o->key = k->name;
+            snprintf(o->type, sizeof o->type, "%s", k->form);
+            snprintf(o->fallback, sizeof o->fallback, "%s", k->fallback);
+            o->meaning = k->meaning;
+        }
+        for (int b = 0; b < 3 && d->bind[b].keys; b++) {
+            const binding *bd = &d->bind[b];
+            const void *obj = bd->target ? NULL : (const char *)sc + bd->offset;
+            for (size_t k = 0; k < bd->keys->count && n < max; k++)
+                if (!already(out, n, d->name, bd->keys->key[k].key))
+                    doc_of(d->name, &bd->keys->key[k], obj, &out[n++]);
+        }
+        for (int t = 0; d->kinds && t < SWIM_CTRL_KINDS; t++) {
+            const swim_controller_type *type = swim_controller_types[t];
+            for (int p = 0; p < type->n_parts; p++) {
+                const swim_settings_part *part = &type->parts[p];
+                if (strcmp(part->section, d->name) != 0)
+                    continue;
+                const char *obj = (const char *)swim_ctrl_settings_of(&sc->ctrl, type) + part->offset;
+                for (size_t k = 0; k < part->keys->count && n < max; k++)
+                    if (!already(out, n, d->name, part->keys->key[k].key)) {
+                        doc_of(d->name, &part->keys->key[k], obj, &out[n]);
+                        out[n++].kind = type->name;
+                    }
+            }
+        }
+    }
+    free(sc);
+    return n;
+}
+
+int swim_scenario_section_known(const char *section)
+{
+    for (size_t i = 0; i < sizeof section_defs / sizeof section_defs[0]; i++)
+        if (strcmp(section, section_defs[i].name) == 0)
+            return 1;
+    return 0;
 }
 
 int swim_scenario_key_repeatable(const char *section, const char *key)
@@ -813,8 +951,8 @@ swim_status swim_scenario_from_ini(const swim_ini *ini, swim_scenario *sc, swim_
     in.sc = sc;
     in.ini = ini;
     in.err = err;
-    in.omega1 = in.omega2 = 5.0;
-    in.cycles = 20;
+    in.omega1 = in.omega2 = GAIT_OMEGA;
+    in.cycles = GAIT_CYCLES;
     swim_status st;
     if ((st = check_duplicates(&in)) != SWIM_OK || (st = apply_preset(&in)) != SWIM_OK)
         return st;

@@ -86,4 +86,22 @@ swim_status swim_scenario_set_entry(const swim_ini_entry *e, const swim_key *k, 
 /* Keys that may appear more than once (gait.segment, waypoints.wp, plan.step). */
 int swim_scenario_key_repeatable(const char *section, const char *key);
 
+/* One key of the reference (swim help keys, docs/scenario-keys.md, the
+ * man page): made from the key tables themselves, so it cannot drift. */
+typedef struct {
+    const char *section, *key;
+    char type[160];         /* real, int, "a, b or c", or a form such as "X Y" */
+    char unit[16];          /* the unit the meaning ends with, or "" */
+    char range[64];         /* "[0, 10]", "(0, 1]", or "" */
+    char fallback[96];      /* the default, "" when none, "as [robot]" for [plant] */
+    const char *meaning;
+    const char *kind;       /* the controller kind whose key it is, or NULL */
+} swim_key_doc;
+
+/* Every key a scenario may hold (of one section, or all for NULL), in the
+ * sections' order, at most max; the count, or -1 out of memory. */
+int swim_scenario_key_docs(const char *section, swim_key_doc *out, int max);
+/* 1 when a scenario may have the section. */
+int swim_scenario_section_known(const char *section);
+
 #endif

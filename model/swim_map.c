@@ -46,7 +46,7 @@ void swim_map_grid_for_servo(swim_map_grid *g, const swim_servo *servo)
 #define GRID(f) offsetof(swim_map_grid, f)
 static const swim_key grid_keys[] = {
     SWIM_KEY_R("omega_min", GRID(omega_min), 1.0, 0.05, 1000, 0, "lower end of both gait axes, rad/s"),
-    SWIM_KEY_R("omega_max", GRID(omega_max), 1.0, 0.05, 1000, 0, "upper end of both gait axes, rad/s"),
+    SWIM_KEY_R("omega_max", GRID(omega_max), 1.0, 0.05, 1000, 0, "upper end of both gait axes (auto: the servo's max_rate / amplitude), rad/s"),
     SWIM_KEY_I("points", GRID(points), 4, 201, "nodes per axis"),
     SWIM_KEY_I("h0_points", GRID(h0_points), 4, SWIM_MAP_MAX_H0, "nodes of the transient table"),
 };

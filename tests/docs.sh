@@ -2,9 +2,12 @@
 # The C examples of docs/architecture.md that are whole files (those with
 # an #include; the others are fragments) compile against the headers they
 # name, with the project's warnings, so that the walk-throughs stay true.
-# Usage: tests/docs.sh OUTDIR
+# docs/scenario-keys.md is what swim help keys --markdown prints, and the
+# man page has its sections.
+# Usage: tests/docs.sh OUTDIR [SWIM]
 set -u
 D=$1
+SWIM=${2:-}
 mkdir -p "$D"
 awk -v d="$D" '/^```c$/ { n++; f = d "/example" n ".c"; printf "" > f; on = 1; next }
                /^```$/ { on = 0 } on { print >> f }' docs/architecture.md
@@ -21,5 +24,23 @@ for f in "$D"/example*.c; do
     fi
 done
 [ "$passed" -ge 2 ] || { echo "FAIL: fewer than two examples found" >&2; failed=$((failed + 1)); }
-echo "docs tests: $passed whole examples compile, $failed failed"
+if [ -n "$SWIM" ]; then
+    if "$SWIM" help keys --markdown | cmp -s - docs/scenario-keys.md; then
+        passed=$((passed + 1))
+    else
+        failed=$((failed + 1))
+        echo "FAIL: docs/scenario-keys.md is not what swim help keys --markdown prints (regenerate it:" >&2
+        echo "      $SWIM help keys --markdown >docs/scenario-keys.md)" >&2
+    fi
+    if command -v help2man >/dev/null 2>&1 && sh scripts/man-page.sh "$SWIM" "$D/swim.1"; then
+        for s in KEYS ENVIRONMENT FILES "EXIT STATUS" "SEE ALSO"; do
+            if grep -q "^\.SH \"*$s\"*$" "$D/swim.1"; then passed=$((passed + 1)); else
+                failed=$((failed + 1)); echo "FAIL: the man page has no $s section" >&2; fi
+        done
+        [ "$(grep -c '^\.SH "*COMMAND: CAMPAIGN' "$D/swim.1")" -eq 2 ] &&
+            ! grep -A3 'COMMAND: CAMPAIGN-MERGE' "$D/swim.1" | grep -q 'SCENARIO -n N' &&
+            passed=$((passed + 1)) || { failed=$((failed + 1)); echo "FAIL: CAMPAIGN-MERGE repeats CAMPAIGN" >&2; }
+    fi
+fi
+echo "docs tests: $passed passed (the examples compile, the key reference and the man page), $failed failed"
 [ "$failed" -eq 0 ]

@@ -431,6 +431,57 @@ static void name_tables_find_list_and_parse(void **state)
     assert_ptr_equal(swim_names_parse(&a, "one", why, sizeof why), &named[0]);
 }
 
+/* The key reference against the reader: every key it lists with a
+ * default is a key the reader takes, its default a value the reader
+ * accepts and stores unchanged (the reference is made from the same key
+ * tables; this is the other path, the one a user's file takes). */
+static void the_key_reference_is_what_the_reader_reads(void **state)
+{
+    (void)state;
+    enum { MAX = 600 };
+    swim_key_doc *docs = malloc(sizeof *docs * MAX);
+    assert_non_null(docs);
+    int n = swim_scenario_key_docs(NULL, docs, MAX);
+    assert_true(n > 100 && n < MAX);
+    swim_scenario *sc = malloc(sizeof *sc), *plain = malloc(sizeof *plain);
+    assert_non_null(sc);
+    assert_non_null(plain);
+    const char *base = "[waypoints]\nwp = 0 1\n";
+    swim_error err;
+    assert_int_equal(load(base, NULL, 0, plain, &err), SWIM_OK);
+    int tried = 0;
+    for (int i = 0; i < n; i++) {
+        const swim_key_doc *d = &docs[i];
+        assert_true(swim_scenario_section_known(d->section));
+        assert_non_null(d->meaning);
+        if (!d->fallback[0] || strcmp(d->fallback, "as [robot]") == 0 ||
+            strcmp(d->fallback, "auto") == 0 || strcmp(d->fallback, "none") == 0)
+            continue;
+        char ov[300];
+        snprintf(ov, sizeof ov, "%s.%s=%s", d->section, d->key, d->fallback);
+        const char *ovs[1] = {ov};
+        swim_status st = load(base, ovs, 1, sc, &err);
+        if (st != SWIM_OK)
+            fail_msg("%s: %s", ov, err.msg);
+        tried++;
+    }
+    assert_true(tried > 100);
+    /* a key the reference does not list is one the reader refuses */
+    const char *ovs[1] = {"disturbance.current_z=1"};
+    assert_int_equal(load(base, ovs, 1, sc, &err), SWIM_ERR_INVALID);
+    for (int i = 0; i < n; i++)
+        assert_false(strcmp(docs[i].section, "disturbance") == 0 &&
+                     strcmp(docs[i].key, "current_z") == 0);
+    /* one section alone */
+    int m = swim_scenario_key_docs("disturbance", docs, MAX);
+    assert_true(m >= 11);
+    for (int i = 0; i < m; i++)
+        assert_string_equal(docs[i].section, "disturbance");
+    free(docs);
+    free(sc);
+    free(plain);
+}
+
 int main(void)
 {
     const struct CMUnitTest tests[] = {
@@ -444,6 +495,7 @@ int main(void)
         cmocka_unit_test(closed_loop_sections),
         cmocka_unit_test(number_parsing_is_strict),
         cmocka_unit_test(name_tables_find_list_and_parse),
+        cmocka_unit_test(the_key_reference_is_what_the_reader_reads),
     };
     return cmocka_run_group_tests(tests, NULL, NULL);
 }
