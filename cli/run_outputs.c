@@ -4,10 +4,12 @@
 #include <math.h>
 #include <stdio.h>
 #include <stdlib.h>
+#include <string.h>
 #include <sys/resource.h>
 #include <time.h>
 
 #include "swim_csv.h"
+#include "swim_geom.h"
 #include "swim_plot.h"
 #include "swim_summary.h"
 
@@ -48,10 +50,7 @@ void swim_run_sink_begin(swim_run_sink *k, swim_outfile *out)
     k->traj = &out[SWIM_OUT_TRAJ];
     k->cycles = &out[SWIM_OUT_CYCLES];
     swim_csv_trajectory_header(k->traj->f);
-    fputs("k,t,x,y,heading_meas,heading_ref,heading_err,omega1,omega2,wp_index,solve_us,"
-          "status,est_current_x,est_current_y,est_turn_scale,est_turn_offset_deg,"
-          "est_speed_scale,est_heading_bias_deg,x_meas,y_meas,current_x,current_y\n",
-          k->cycles->f);
+    fputs(SWIM_CYCLES_COLUMNS "\n", k->cycles->f);
 }
 
 /* A plant's warning is a line on stderr as it comes; the rest is plotted. */
@@ -74,30 +73,64 @@ void swim_run_sink_sample(void *user, const swim_sample *s)
     swim_trace_add(k->trace, s);
 }
 
-/* A cycle's row; a failed write (a full disk, a size limit) stops the run. */
+/* A number, or an empty cell for one not known. */
+static void num(FILE *f, const char *fmt, double v)
+{
+    fputc(',', f);
+    if (isfinite(v))
+        fprintf(f, fmt, v);
+}
+
+/* The course over ground from the cycle before's end to this one's, its
+ * error from the reference and the crab angle, summed (the course's
+ * cycles, not the hold after it). */
+static void course_over_ground(swim_run_sink *k, const swim_loop_cycle *c)
+{
+    double dx = c->x - k->last_x, dy = c->y - k->last_y;
+    if (k->have_last && strcmp(c->status, "hold") != 0 && hypot(dx, dy) > 1e-6 &&
+        isfinite(c->heading_true)) {
+        double course = swim_heading_of(dx, dy);
+        double e = swim_wrap_angle(c->heading_ref - course);
+        k->course_sum2 += e * e;
+        k->crab_sum += swim_wrap_angle(c->heading_true - course);
+        k->course_n++;
+    }
+    k->last_x = c->x;
+    k->last_y = c->y;
+    k->have_last = 1;
+}
+
+/* A cycle's row, every angle in degrees, the headings on the true one's
+ * branch (so that ref - meas is the error as it looks), the errors
+ * wrapped to +-180; a failed write (a full disk, a size limit) stops the
+ * run. */
 int swim_run_sink_cycle(void *user, const swim_loop_cycle *c)
 {
     swim_run_sink *k = user;
-    fprintf(k->cycles->f, "%d,%.10g,%.10g,%.10g,", c->k, c->t, c->x, c->y);
-    if (isfinite(c->heading_meas)) /* a board's report lost: nothing measured */
-        fprintf(k->cycles->f, "%.10g", c->heading_meas);
-    fprintf(k->cycles->f, ",%.10g,%.10g,%.10g,%.10g,%d,%.1f,%s", c->heading_ref, c->heading_err,
-            c->omega1, c->omega2, c->target, c->solve_us, c->status);
+    FILE *f = k->cycles->f;
+    const double deg = 180 / M_PI;
+    double branch = isfinite(c->heading_true) ? c->heading_true : c->heading_meas;
+    fprintf(f, "%d,%.10g,%.10g,%.10g", c->k, c->t, c->x, c->y);
+    num(f, "%.8g", c->heading_true * deg);
+    num(f, "%.8g", (branch + swim_wrap_angle(c->heading_meas - branch)) * deg);
+    num(f, "%.8g", (branch + swim_wrap_angle(c->heading_ref - branch)) * deg);
+    num(f, "%.8g", c->heading_err * deg);
+    num(f, "%.8g", c->cross);
+    fprintf(f, ",%.10g,%.10g,%d,%.1f,%s", c->omega1, c->omega2, c->target, c->solve_us,
+            c->status);
     const swim_estimate *e = &c->estimate;
     if (c->estimating)
-        fprintf(k->cycles->f, ",%.6g,%.6g,%.6g,%.6g,%.6g,%.6g", e->current_x, e->current_y,
-                e->turn_scale, e->turn_offset * 180 / M_PI, e->speed_scale,
-                e->heading_bias * 180 / M_PI);
+        fprintf(f, ",%.6g,%.6g,%.6g,%.6g,%.6g,%.6g", e->current_x, e->current_y, e->turn_scale,
+                e->turn_offset * deg, e->speed_scale, e->heading_bias * deg);
     else
-        fputs(",,,,,,", k->cycles->f);
+        fputs(",,,,,,", f);
     /* the tracker's pose and the true current: empty when there is none */
-    const double tail[4] = {c->x_meas, c->y_meas, c->current_x, c->current_y};
-    for (int i = 0; i < 4; i++)
-        if (isfinite(tail[i]))
-            fprintf(k->cycles->f, ",%.10g", tail[i]);
-        else
-            fputc(',', k->cycles->f);
-    fputc('\n', k->cycles->f);
+    num(f, "%.10g", c->x_meas);
+    num(f, "%.10g", c->y_meas);
+    num(f, "%.10g", c->current_x);
+    num(f, "%.10g", c->current_y);
+    fputc('\n', f);
+    course_over_ground(k, c);
     if (!swim_outfile_ok(k->traj, &k->write_error) || !swim_outfile_ok(k->cycles, &k->write_error))
         return 1;
     if (k->n == k->cap) {
@@ -231,22 +264,39 @@ static void why_stopped(const swim_loop_result *res, const swim_loop_settings *s
                  hypot(e.current_x, e.current_y));
 }
 
+/* The one line: what the controller aims at first (the track: its
+ * cross-track and course error, and the crab angle it holds for them; a
+ * plan's steps: the heading), the heading error after; solve times only
+ * from a kind that solves; a board's speed and load. */
 static void say_done(const swim_run_summary *sum, const char *why, int planned, const char *dir)
 {
-    char solve[120] = "";
-    const swim_report *r = sum->controller_report;
-    if (r && swim_report_get(r, "solve_us_median", -1) >= 0)
+    char aim[300], solve[120] = "", board[160] = "";
+    const swim_report *r = sum->controller_report, *p = sum->plant_report;
+    if (!planned && isfinite(sum->course_error_rms_deg))
+        snprintf(aim, sizeof aim,
+                 "cross-track RMS %.3f m, course error RMS %.1f deg (crab angle %.1f deg); "
+                 "heading error RMS %.1f deg (max %.1f)",
+                 sum->crosstrack_rms_m, sum->course_error_rms_deg, sum->crab_angle_mean_deg,
+                 sum->heading_error_rms_deg, sum->heading_error_max_deg);
+    else
+        snprintf(aim, sizeof aim, "heading error RMS %.2f deg (max %.1f), cross-track RMS %.3f m",
+                 sum->heading_error_rms_deg, sum->heading_error_max_deg, sum->crosstrack_rms_m);
+    if (r && swim_report_get(r, "solve_us_median", -1) > 0)
         snprintf(solve, sizeof solve, "; solve median %.0f us, %.0f fallbacks",
                  swim_report_get(r, "solve_us_median", 0), swim_report_get(r, "fallbacks", 0));
+    if (p && swim_report_get(p, "realtime_factor", -1) > 0)
+        snprintf(board, sizeof board, "; the board at %.0f x real time, its busiest tick %.1f %% "
+                                      "of its period",
+                 swim_report_get(p, "realtime_factor", 0),
+                 100 * swim_report_get(p, "firmware_max_tick_load", 0));
     fprintf(stderr,
-            "%s: %s, %d/%d %s in %.1f s (nominal %.1f s, lower bound %.1f s), %d cycles; heading "
-            "error RMS %.2f deg (max %.1f), cross-track RMS %.3f m%s; outputs in %s\n",
+            "%s: %s, %d/%d %s in %.1f s (nominal %.1f s, lower bound %.1f s), %d cycles; %s%s%s; "
+            "outputs in %s\n",
             sum->scenario, why,
             planned ? sum->plan_steps_done : sum->waypoints_reached,
             planned ? sum->plan_steps_total : sum->waypoints_total,
             planned ? "plan steps" : "waypoints", sum->time_s, sum->nominal_time_s,
-            sum->lower_bound_time_s, sum->cycles, sum->heading_error_rms_deg, sum->heading_error_max_deg,
-            sum->crosstrack_rms_m, solve, dir);
+            sum->lower_bound_time_s, sum->cycles, aim, solve, board, dir);
 }
 
 int swim_run_outputs_finish(const swim_run_end *e)
@@ -259,6 +309,9 @@ int swim_run_outputs_finish(const swim_run_end *e)
     swim_plant_report(e->run->plant, &rep.plant);
     swim_run_summary sum;
     summarise(e->sc, e->rc, e->run, e->times, e->res, &rep, e->t_wall, &sum);
+    const swim_run_sink *k = e->sink;
+    sum.course_error_rms_deg = k->course_n ? sqrt(k->course_sum2 / k->course_n) * 180 / M_PI : NAN;
+    sum.crab_angle_mean_deg = k->course_n ? k->crab_sum / k->course_n * 180 / M_PI : NAN;
     write_plot(e->out[SWIM_OUT_PLOT].f, e->sc, e->sink, sum.controller);
     swim_error err;
     swim_outfile *all[16];

@@ -15,6 +15,13 @@
 enum { SWIM_COL_T, SWIM_COL_HEADING, SWIM_COL_REF, SWIM_COL_W1, SWIM_COL_W2, SWIM_COL_MEAS,
        SWIM_COL_X, SWIM_COL_Y, SWIM_COL_CX, SWIM_COL_CY, SWIM_NCOL };
 
+/* cycles.csv's columns: the unit in each name (docs/outputs.md). */
+#define SWIM_CYCLES_COLUMNS                                                                   \
+    "k,t_s,x_m,y_m,heading_true_deg,heading_meas_deg,heading_ref_deg,heading_err_deg,"       \
+    "cross_track_m,omega1_rad_s,omega2_rad_s,wp_index,solve_us,status,est_current_x_m_s,"    \
+    "est_current_y_m_s,est_turn_scale,est_turn_offset_deg,est_speed_scale,"                  \
+    "est_heading_bias_deg,x_meas_m,y_meas_m,current_x_m_s,current_y_m_s"
+
 /* The four outputs every closed loop writes, first among a command's. */
 enum { SWIM_OUT_TRAJ, SWIM_OUT_CYCLES, SWIM_OUT_SUMMARY, SWIM_OUT_PLOT, SWIM_NOUT };
 extern const char *const swim_run_out_names[SWIM_NOUT];
@@ -27,6 +34,10 @@ typedef struct {
     swim_board_trace *board;    /* what a board did, for its row of the plot */
     double *col[SWIM_NCOL];
     int n, cap, oom;
+    /* the course over ground, cycle to cycle: its error from the reference
+     * and the crab angle (the heading less the course), summed */
+    double course_sum2, crab_sum, last_x, last_y;
+    int course_n, have_last;
     swim_error write_error;     /* why the run was stopped, when a write failed */
 } swim_run_sink;
 

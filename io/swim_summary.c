@@ -48,6 +48,10 @@ swim_status swim_summary_write(FILE *f, const char *path, const swim_run_summary
     cJSON_AddNumberToObject(o, "heading_error_max_deg", s->heading_error_max_deg);
     cJSON_AddNumberToObject(o, "heading_error_rms_settled_deg", s->heading_error_rms_settled_deg);
     cJSON_AddNumberToObject(o, "crosstrack_rms_m", s->crosstrack_rms_m);
+    if (isfinite(s->course_error_rms_deg)) {
+        cJSON_AddNumberToObject(o, "course_error_rms_deg", s->course_error_rms_deg);
+        cJSON_AddNumberToObject(o, "crab_angle_mean_deg", s->crab_angle_mean_deg);
+    }
     cJSON_AddNumberToObject(o, "waypoints_reached", s->waypoints_reached);
     cJSON_AddNumberToObject(o, "waypoints_total", s->waypoints_total);
     cJSON_AddNumberToObject(o, "waypoint_miss_max_m", s->waypoint_miss_max_m);

@@ -15,6 +15,8 @@ typedef struct {
     const char *stop_reason;        /* completed, max_time, no_progress, failed */
     double heading_error_rms_deg, heading_error_max_deg, heading_error_rms_settled_deg;
     double crosstrack_rms_m;
+    double course_error_rms_deg;    /* the course over ground from the reference (NAN: none) */
+    double crab_angle_mean_deg;     /* the heading less the course over ground, mean */
     int waypoints_reached, waypoints_total, completed;
     double waypoint_miss_max_m;     /* worst closest approach of a reached waypoint */
     int plan_steps_done, plan_steps_total;  /* a [plan] instead of waypoints */

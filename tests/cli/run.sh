@@ -103,7 +103,11 @@ export SWIM_CACHE_DIR="$T/cache"
 printf '[waypoints]\nwp = 0 0.3\n[map]\npoints = 8\nh0_points = 4\n[run]\nmax_time = 40\n' >"$T/short.ini"
 expect 0 "$SWIM" run "$T/short.ini" -d "$T/run"
 for f in trajectory.csv cycles.csv summary.json plot.svg; do [ -s "$T/run/$f" ] && ok || bad "run wrote no $f"; done
-[ "$(head -1 "$T/run/cycles.csv")" = "k,t,x,y,heading_meas,heading_ref,heading_err,omega1,omega2,wp_index,solve_us,status,est_current_x,est_current_y,est_turn_scale,est_turn_offset_deg,est_speed_scale,est_heading_bias_deg,x_meas,y_meas,current_x,current_y" ] && ok || bad "cycles header"
+[ "$(head -1 "$T/run/cycles.csv")" = "k,t_s,x_m,y_m,heading_true_deg,heading_meas_deg,heading_ref_deg,heading_err_deg,cross_track_m,omega1_rad_s,omega2_rad_s,wp_index,solve_us,status,est_current_x_m_s,est_current_y_m_s,est_turn_scale,est_turn_offset_deg,est_speed_scale,est_heading_bias_deg,x_meas_m,y_meas_m,current_x_m_s,current_y_m_s" ] && ok || bad "cycles header"
+# one angle convention: degrees, ref - meas is the error as it looks, errors within +-180
+awk -F, 'NR > 1 { d = $7 - $6; e = $8; if (d > 180 || d < -180 || e > 180 || e < -180) bad = 1
+        if (($7 - $5) - e > 1e-6 || ($7 - $5) - e < -1e-6) bad = 1 } END { exit bad }' "$T/run/cycles.csv" &&
+    ok || bad "cycles.csv: the headings are not on one branch in degrees"
 for key in heading_error_rms_deg heading_error_max_deg crosstrack_rms_m waypoints_reached waypoints_total completed stop_reason time_s cycles nominal_time_s lower_bound_time_s solve_us_median solve_us_max fallbacks rescued nlopt_results estimate current_x turn_scale speed_scale sigma updates; do
     grep -q "\"$key\":" "$T/run/summary.json" && ok || bad "summary has no $key"
 done
@@ -118,9 +122,9 @@ grep -q '"completed":[[:space:]]*true' "$T/run/summary.json" && ok || bad "short
 grep -q '"stop_reason":[[:space:]]*"completed"' "$T/run/summary.json" && ok || bad "short run's stop_reason"
 grep -q ': completed, 1/1 waypoints' "$T/err" && ok || bad "stderr names the stop reason"
 # every cycle has the estimator's six columns, filled; empty without it
-awk -F, 'NR > 1 && (NF != 22 || $13 == "") {exit 1}' "$T/run/cycles.csv" && ok || bad "estimate columns"
+awk -F, 'NR > 1 && (NF != 24 || $15 == "") {exit 1}' "$T/run/cycles.csv" && ok || bad "estimate columns"
 expect 0 "$SWIM" run "$T/short.ini" -s estimator.enabled=false -d "$T/runnoest"
-awk -F, 'NR > 1 && (NF != 22 || $13 != "" || $18 != "") {exit 1}' "$T/runnoest/cycles.csv" && ok || bad "estimate columns without the estimator"
+awk -F, 'NR > 1 && (NF != 24 || $15 != "" || $20 != "") {exit 1}' "$T/runnoest/cycles.csv" && ok || bad "estimate columns without the estimator"
 grep -q '"estimate"' "$T/runnoest/summary.json" && bad "summary has an estimate without the estimator" || ok
 [ "$(ls "$T/cache" | grep -c '^map-.*\.csv$')" -eq 1 ] && ok || bad "map not cached"
 expect 0 "$SWIM" run "$T/short.ini" -d "$T/run2"

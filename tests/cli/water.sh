@@ -24,8 +24,8 @@ same() {
 # ---- the step: the truth in cycles.csv, the estimate following it --------
 expect 0 "$SWIM" run scenarios/current_step.ini -d "$T/step"
 C="$T/step/cycles.csv"
-t=$(col "$C" t) cx=$(col "$C" current_x) cy=$(col "$C" current_y)
-ex=$(col "$C" est_current_x) ey=$(col "$C" est_current_y)
+t=$(col "$C" t_s) cx=$(col "$C" current_x_m_s) cy=$(col "$C" current_y_m_s)
+ex=$(col "$C" est_current_x_m_s) ey=$(col "$C" est_current_y_m_s)
 awk -F, -v t="$t" -v cx="$cx" -v cy="$cy" 'NR > 1 {
         if ($t < 30 && ($cx != 0 || $cy != -0.01445)) bad = 1
         if ($t >= 30.5 && ($cx != 0.02 || $cy != 0)) bad = 1 }
@@ -40,7 +40,7 @@ awk -F, -v t="$t" -v cx="$cx" -v cy="$cy" -v ex="$ex" -v ey="$ey" 'NR > 1 && $t 
 # noise only: |measured - true| is Rayleigh, median 1.177 sigma (5 mm)
 expect 0 "$SWIM" run scenarios/square.ini -s disturbance.position_noise=0.005 -d "$T/noise"
 C="$T/noise/cycles.csv"
-x=$(col "$C" x) y=$(col "$C" y) mx=$(col "$C" x_meas) my=$(col "$C" y_meas)
+x=$(col "$C" x_m) y=$(col "$C" y_m) mx=$(col "$C" x_meas_m) my=$(col "$C" y_meas_m)
 awk -F, -v x="$x" -v y="$y" -v mx="$mx" -v my="$my" 'NR > 1 { print sqrt(($mx - $x) ^ 2 + ($my - $y) ^ 2) }' "$C" |
     sort -g | awk '{ v[NR] = $1 } END { m = v[int((NR + 1) / 2)]; exit !(NR > 50 && m > 0.0045 && m < 0.0075) }' &&
     ok || bad "position_noise = 5 mm: the measured poses are not 5 mm off"
