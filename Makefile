@@ -200,7 +200,7 @@ regression-tests: bin/swim
 	@sh tests/regression/run.sh bin/swim
 
 # Rewrite the regression baseline: only after a change meant to move the
-# figures (README "Regression tests").
+# figures (tests/README.md).
 regress-update: bin/swim
 	@sh tests/regression/run.sh bin/swim update
 

@@ -27,7 +27,7 @@
  * Measurement noise: the heading sensor (twice, as an increment), and on
  * positions a floor plus a term proportional to the change of gait,
  * because the map does not model the body's velocity transient after a
- * change (README, "Transients"). Innovations beyond 4 sigma are
+ * change (docs/simulation.md, "Transients"). Innovations beyond 4 sigma are
  * down-weighted (Huber), so a stray cycle cannot throw the estimate off.
  *
  * A current that changes (a pump switched, a jet entered) is a run of

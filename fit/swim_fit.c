@@ -22,7 +22,7 @@ void swim_fit_settings_default(swim_fit_settings *s)
     s->stages = 3;
     s->max_iterations = 100;
     /* central differences: truncation ~ h^2, the integrator's noise
-     * ~ rtol / h; both near 1e-8 here (README "Calibration") */
+     * ~ rtol / h; both near 1e-8 here (docs/calibration.md) */
     s->fd_step = 1e-4;
     s->seed = 1;
     swim_sim_settings_default(&s->sim);

@@ -4,7 +4,7 @@
  * at the track's own instants (dense output), against the track: GSL's
  * trust-region Levenberg-Marquardt (gsl_multifit_nlinear) on parameters
  * mapped into their bounds by a logistic, with central finite differences
- * for the Jacobian (README "Calibration"). Local minima: several starts,
+ * for the Jacobian (docs/calibration.md). Local minima: several starts,
  * each by continuation over the tracks' length. At the optimum: standard
  * errors from the Jacobian, the correlation matrix and a warning naming
  * the keys when the Jacobian is nearly rank-deficient. */

@@ -4,7 +4,7 @@
  * that the rank check does not depend on the keys' units), the
  * correlations, and the fit's own checks: the rank, weak keys, the
  * chi-square against its distribution and residuals correlated in time
- * (README "Calibration"). */
+ * (docs/calibration.md). */
 #include <gsl/gsl_cdf.h>
 #include <gsl/gsl_linalg.h>
 #include <math.h>

@@ -1,4 +1,4 @@
-/* The trajectory CSV of `simulate` and `run` (README "Trajectory CSV"). */
+/* The trajectory CSV of `simulate` and `run` (docs/outputs.md). */
 #ifndef SWIM_CSV_H
 #define SWIM_CSV_H
 

@@ -1,7 +1,7 @@
 /* FIT.ini: the start robot ([robot], [servo]), the integrator ([sim]) and
  * [fit]: the free keys, their bounds, the experiments (a scenario giving
  * the gait, the start pose and the current; a tracker's CSV) and the
- * weights (README "Calibration"). */
+ * weights (docs/calibration.md). */
 #ifndef SWIM_FIT_FILE_H
 #define SWIM_FIT_FILE_H
 

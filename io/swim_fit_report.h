@@ -1,5 +1,5 @@
 /* What swim fit writes: robot.ini (every robot key, the fitted ones at
- * their estimates) and fit.json (README "Calibration"). */
+ * their estimates) and fit.json (docs/calibration.md). */
 #ifndef SWIM_FIT_REPORT_H
 #define SWIM_FIT_REPORT_H
 

@@ -1,5 +1,5 @@
 /* A scenario: the typed contents of a scenario file after overrides, with
- * every value checked. Sections and keys: README "Scenario files"; each
+ * every value checked. Sections and keys: docs/scenarios.md; each
  * section's keys are the key tables of the settings structs they fill. */
 #ifndef SWIM_SCENARIO_H
 #define SWIM_SCENARIO_H

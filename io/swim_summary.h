@@ -1,4 +1,4 @@
-/* summary.json of `swim run`, written with cJSON (README "swim run"): the
+/* summary.json of `swim run`, written with cJSON (docs/closed-loop.md): the
  * loop's figures, then what the controller kind and the plant report of
  * themselves (swim_report.h). */
 #ifndef SWIM_SUMMARY_H

@@ -1,4 +1,4 @@
-/* DATA.csv: what a tracker saw of one experiment (README "Calibration"):
+/* DATA.csv: what a tracker saw of one experiment (docs/calibration.md):
  * a header naming t, x, y and optionally theta in any order, then one row
  * per sample; t in s from the start of the gait, strictly increasing; an
  * empty cell is a missing sample; lines starting with '#' are comments. */

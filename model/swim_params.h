@@ -1,5 +1,5 @@
 /* Robot and servo parameters, the `paper` preset, validation and the
- * derived coefficients of the equations of motion (docs: README "Model"). */
+ * derived coefficients of the equations of motion (docs: docs/simulation.md "Model"). */
 #ifndef SWIM_PARAMS_H
 #define SWIM_PARAMS_H
 

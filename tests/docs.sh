@@ -24,6 +24,21 @@ for f in "$D"/example*.c; do
     fi
 done
 [ "$passed" -ge 2 ] || { echo "FAIL: fewer than two examples found" >&2; failed=$((failed + 1)); }
+# the README is a newcomer's first hour (at most 200 lines), and every link
+# of the documentation stays inside the repository and leads somewhere
+if [ "$(wc -l <README.md)" -le 200 ]; then passed=$((passed + 1)); else
+    failed=$((failed + 1)); echo "FAIL: README.md has $(wc -l <README.md) lines (200 at most)" >&2; fi
+for md in README.md CHANGELOG.md docs/*.md tests/README.md bench/README.md firmware/README.md; do
+    dir=$(dirname "$md")
+    for target in $(grep -o '](\([^)]*\))' "$md" | sed 's/^](//; s/)$//; s/#.*//'); do
+        case $target in
+        *://*) failed=$((failed + 1)); echo "FAIL: $md links outside the repository: $target" >&2 ;;
+        "") ;;
+        *) if [ -e "$dir/$target" ]; then passed=$((passed + 1)); else
+               failed=$((failed + 1)); echo "FAIL: $md links to $target, which is not there" >&2; fi ;;
+        esac
+    done
+done
 if [ -n "$SWIM" ]; then
     if "$SWIM" help keys --markdown | cmp -s - docs/scenario-keys.md; then
         passed=$((passed + 1))

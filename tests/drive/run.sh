@@ -93,7 +93,7 @@ s="$D/gait/drive/summary.json" t="$D/gait/tank/summary.json"
 gait_cross=$(field crosstrack_rms_m "$t")
 # the truth: every waypoint, swum as long as swim run swims it, the cross-track
 # a few times swim run's at most (measured 1.1 to 1.3 x; a cycle's waypoint
-# switch early or late makes it bimodal, README "Swimming a real robot")
+# switch early or late makes it bimodal, docs/driving.md)
 awk -v c="$gait_cross" -v m="$mpc_cross" -v tt="$(field time_s "$t")" -v tm="$mpc_time" \
     -v w="$(field waypoints_reached "$t")" -v n="$(field cycles "$t")" -v nd="$(field cycles "$s")" \
     'BEGIN { exit !(w == 4 && c > 0 && c <= 3 * m && tt > 0.9 * tm && tt < 1.15 * tm && n == nd) }' &&
