@@ -20,7 +20,7 @@
 
 static const char *const help =
     "usage: swim campaign SCENARIO -n N [--seed S] -o campaign.csv [--shard K/M]\n"
-    "                     [--map map.csv] [-s section.key=value]...\n\n"
+    "                     [--map map.csv] [--svg plot.svg] [-s section.key=value]...\n\n"
     "Runs N randomised variants of the scenario (4 to 6 random waypoints, a\n"
     "current up to 30 % of the top speed, the plant's lift, drag and inertia\n"
     "scaled by 0.75 to 1.25, flaps opening in up to 0.2 s, heading noise up to\n"
@@ -35,13 +35,15 @@ static const char *const help =
     "      --shard K/M run the variants i with i mod M = K - 1 only (K = 1..M)\n"
     "      --map F     the cycle-averaged map (default: identified and cached)\n"
     "  -o F            the CSV, written whole or not at all\n"
+    "      --svg F     a plot: every variant's cross-track RMS and time over the\n"
+    "                  nominal, per kind (median, 10 to 90 %), committed with the CSV\n"
     "  -q, --quiet     no progress on standard error\n"
     "  -h, --help      this text\n\n"
     "Shards run anywhere (a Slurm job array, GNU parallel) and join with\n"
     "swim campaign-merge.\n";
 
 static const char *const merge_help =
-    "usage: swim campaign-merge -o campaign.csv SHARD.csv...\n\n"
+    "usage: swim campaign-merge -o campaign.csv [--svg plot.svg] SHARD.csv...\n\n"
     "Joins the shards of a campaign (swim campaign --shard K/M) into one file,\n"
     "as the whole campaign run at once would have written it, and prints its\n"
     "summary. Every shard must belong to the same campaign (scenario text,\n"
@@ -50,11 +52,12 @@ static const char *const merge_help =
     "shard 1..M must be given once (the missing ones are named) and every\n"
     "variant be there once.\n\n"
     "  -o F            the merged CSV, written whole or not at all\n"
+    "      --svg F     the distributions of cross-track and time per kind\n"
     "  -h, --help      this text\n";
 
 typedef struct {
     swim_cli_input in;
-    const char *out, *map_path;
+    const char *out, *map_path, *svg;
     long n, seed, shard_k, shard_m;
     int quiet;
 } campaign_args;
@@ -96,15 +99,20 @@ static int parse_options(const char *cmd, int argc, char **argv, campaign_args *
         {"set", required_argument, 0, 's'},   {"output", required_argument, 0, 'o'},
         {"seed", required_argument, 0, 'r'},  {"shard", required_argument, 0, 'k'},
         {"map", required_argument, 0, 'm'},   {"help", no_argument, 0, 'h'},
-        {"quiet", no_argument, 0, 'q'},       {0, 0, 0, 0},
+        {"quiet", no_argument, 0, 'q'},       {"svg", required_argument, 0, 'g'},
+        {0, 0, 0, 0},
     };
-    const swim_cli_text texts[] = {{'o', &a->out}, {'m', &a->map_path}, {0, NULL}};
+    const swim_cli_text texts[] = {{'o', &a->out}, {'m', &a->map_path}, {'g', &a->svg},
+                                   {0, NULL}};
     int rc = swim_cli_parse(cmd, argc, argv, "s:o:n:qh", opts, help, texts, campaign_option, a,
                             &a->in);
     if (rc != SWIM_EXIT_OK)
         return rc;
     if (a->n < 1 || !a->out)
         return swim_cli_error(cmd, SWIM_EXIT_USAGE, "-n N and -o campaign.csv are required");
+    if (a->svg && swim_cli_same_file(a->out, a->svg))
+        return swim_cli_error(cmd, SWIM_EXIT_USAGE, "-o and --svg name the same file (%s): one "
+                              "of them would be lost", a->svg);
     return SWIM_EXIT_OK;
 }
 
@@ -174,10 +182,26 @@ static int campaign_identity(const char *cmd, const campaign_args *a, const swim
     return SWIM_EXIT_OK;
 }
 
+/* The CSV, and the plot when asked, committed together. */
+static int commit_with_plot(const char *cmd, swim_outfile *out, swim_outfile *svg,
+                            const swim_campaign_row *rows, long n, const char *scenario)
+{
+    swim_error err;
+    char title[1200];
+    snprintf(title, sizeof title, "swim campaign %s: %ld variants", scenario,
+             n / SWIM_CAMPAIGN_KINDS);
+    if (svg && swim_campaign_plot(svg->f, rows, (int)n, title) != SWIM_OK)
+        return swim_cli_error(cmd, SWIM_EXIT_RUN, "out of memory drawing %s", svg->path);
+    swim_outfile *all[2] = {out, svg};
+    if (swim_outfile_commit_all(all, svg ? 2 : 1, &err) != SWIM_OK)
+        return swim_cli_error(cmd, SWIM_EXIT_RUN, "%s", err.msg);
+    return SWIM_EXIT_OK;
+}
+
 /* With the scenario loaded and the output open: the map, its inverse, the
  * table, the variants. */
 static int run_campaign(const char *cmd, const campaign_args *a, const swim_scenario *sc,
-                        swim_table_values *values, swim_outfile *out)
+                        swim_table_values *values, swim_outfile *out, swim_outfile *svg)
 {
     swim_map map;
     int rc = swim_cli_obtain_map(cmd, sc, a->map_path, &map);
@@ -199,11 +223,9 @@ static int run_campaign(const char *cmd, const campaign_args *a, const swim_scen
     swim_campaign_parts sh = {sc, &map, &turns, values};
     if (rc == SWIM_EXIT_OK && mine > 0)
         rc = run_variants(cmd, a, &sh, mine, rows);
-    swim_error err;
     if (rc == SWIM_EXIT_OK) {
         swim_campaign_file_write(out->f, &id, rows, mine * SWIM_CAMPAIGN_KINDS);
-        if (swim_outfile_commit(out, &err) != SWIM_OK)
-            rc = swim_cli_error(cmd, SWIM_EXIT_RUN, "%s", err.msg);
+        rc = commit_with_plot(cmd, out, svg, rows, mine * SWIM_CAMPAIGN_KINDS, sc->path);
     }
     if (rc == SWIM_EXIT_OK) {
         printf("campaign %s: %ld variants (shard %ld/%ld of %ld), seed %ld\n\n", sc->path, mine,
@@ -226,13 +248,20 @@ int swim_cmd_campaign(int argc, char **argv)
     swim_table_values *values = malloc(sizeof *values);
     if (!sc || !values)
         rc = swim_cli_error(cmd, SWIM_EXIT_RUN, "out of memory");
-    swim_outfile out;
+    swim_outfile out, svg;
     swim_error err;
     if (rc == SWIM_EXIT_OK && (rc = swim_cli_load(cmd, &a.in, sc)) == SWIM_EXIT_OK) {
         if (swim_outfile_open(&out, a.out, &err) != SWIM_OK)
             rc = swim_cli_error(cmd, SWIM_EXIT_USAGE, "%s", err.msg);
-        else if ((rc = run_campaign(cmd, &a, sc, values, &out)) != SWIM_EXIT_OK)
+        else if (a.svg && swim_outfile_open(&svg, a.svg, &err) != SWIM_OK) {
             swim_outfile_abort(&out);
+            rc = swim_cli_error(cmd, SWIM_EXIT_USAGE, "%s", err.msg);
+        } else if ((rc = run_campaign(cmd, &a, sc, values, &out, a.svg ? &svg : NULL)) !=
+                   SWIM_EXIT_OK) {
+            swim_outfile_abort(&out);
+            if (a.svg)
+                swim_outfile_abort(&svg);
+        }
     }
     free(sc);
     free(values);
@@ -314,20 +343,28 @@ static void missing_shards(const unsigned char *seen, long m, char *out, size_t 
 
 int swim_cmd_campaign_merge(int argc, char **argv)
 {
-    const char *cmd = "campaign-merge", *out_path = NULL;
+    const char *cmd = "campaign-merge", *out_path = NULL, *svg_path = NULL;
     static const struct option opts[] = {
-        {"output", required_argument, 0, 'o'}, {"help", no_argument, 0, 'h'}, {0, 0, 0, 0},
+        {"output", required_argument, 0, 'o'}, {"svg", required_argument, 0, 'g'},
+        {"help", no_argument, 0, 'h'}, {0, 0, 0, 0},
     };
-    const swim_cli_text texts[] = {{'o', &out_path}, {0, NULL}};
-    int rc = swim_cli_parse(cmd, argc, argv, "o:h", opts, merge_help, texts, NULL, NULL, NULL);
+    const swim_cli_text texts[] = {{'o', &out_path}, {'g', &svg_path}, {0, NULL}};
+    int rc = swim_cli_parse(cmd, argc, argv, "o:g:h", opts, merge_help, texts, NULL, NULL, NULL);
     if (rc != SWIM_EXIT_OK)
         return rc < 0 ? SWIM_EXIT_OK : rc;
     if (!out_path || optind >= argc)
         return swim_cli_error(cmd, SWIM_EXIT_USAGE, "usage: swim campaign-merge -o OUT.csv SHARD.csv...");
-    swim_outfile out;
+    if (svg_path && swim_cli_same_file(out_path, svg_path))
+        return swim_cli_error(cmd, SWIM_EXIT_USAGE, "-o and --svg name the same file (%s): one "
+                              "of them would be lost", svg_path);
+    swim_outfile out, svg;
     swim_error err;
     if (swim_outfile_open(&out, out_path, &err) != SWIM_OK)
         return swim_cli_error(cmd, SWIM_EXIT_USAGE, "%s", err.msg);
+    if (svg_path && swim_outfile_open(&svg, svg_path, &err) != SWIM_OK) {
+        swim_outfile_abort(&out);
+        return swim_cli_error(cmd, SWIM_EXIT_USAGE, "%s", err.msg);
+    }
     swim_campaign_id first, id;
     swim_campaign_row *rows = NULL;
     unsigned char *seen = NULL;
@@ -363,8 +400,7 @@ int swim_cmd_campaign_merge(int argc, char **argv)
     if (rc == SWIM_EXIT_OK) {
         first.shard_k = first.shard_m = 0;
         swim_campaign_file_write(out.f, &first, rows, count);
-        if (swim_outfile_commit(&out, &err) != SWIM_OK)
-            rc = swim_cli_error(cmd, SWIM_EXIT_RUN, "%s", err.msg);
+        rc = commit_with_plot(cmd, &out, svg_path ? &svg : NULL, rows, count, first.scenario);
     }
     if (rc == SWIM_EXIT_OK) {
         printf("campaign %s: %ld variants, seed %ld (merged)\n\n", first.scenario, first.variants,
@@ -372,6 +408,8 @@ int swim_cmd_campaign_merge(int argc, char **argv)
         swim_campaign_summary(stdout, rows, (int)count);
     } else {
         swim_outfile_abort(&out);
+        if (svg_path)
+            swim_outfile_abort(&svg);
     }
     free(rows);
     free(seen);

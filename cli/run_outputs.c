@@ -155,6 +155,7 @@ int swim_run_sink_cycle(void *user, const swim_loop_cycle *c)
     k->col[SWIM_COL_Y][k->n] = c->y;
     k->col[SWIM_COL_CX][k->n] = c->current_x;
     k->col[SWIM_COL_CY][k->n] = c->current_y;
+    k->col[SWIM_COL_CROSS][k->n] = c->cross;
     k->n++;
     return 0;
 }
@@ -238,6 +239,7 @@ static void write_plot(FILE *f, const swim_scenario *sc, const swim_run_sink *si
                         .y = sink->col[SWIM_COL_Y],
                         .current_x = sink->col[SWIM_COL_CX],
                         .current_y = sink->col[SWIM_COL_CY],
+                        .cross = sink->col[SWIM_COL_CROSS],
                         .n_cycles = sink->n,
                         .board = sink->board};
     char title[1200];

@@ -16,8 +16,10 @@ void swim_plot_sweep(FILE *f, const char *title, const char *xlabel,
                      const double *x, int n, const double *const *series,
                      const char *const *names, int m);
 
-/* A closed-loop run: the path with waypoints (acceptance circles),
- * heading arrows and the current where the robot met it; heading and reference against time; omega1, omega2
+/* A closed-loop run: the path with waypoints (acceptance circles), the
+ * cycle-mean heading's arrows and the current where the robot met it, its
+ * start and end; heading and reference, the heading error and the
+ * cross-track against time; heading and reference against time; omega1, omega2
  * against time. Per-cycle arrays have n_cycles entries. A board's run
  * (board not NULL) adds a row: the phi its pulses commanded with the
  * frames rejected and lost marked on the time axis, its measured cycle
@@ -31,6 +33,7 @@ typedef struct {
     const double *measured;                 /* per cycle: the heading measured */
     const double *x, *y, *current_x, *current_y; /* per cycle, at its end: the water's
                                              * current drawn on the path (may be NULL) */
+    const double *cross;                    /* per cycle: the cross-track error, m (may be NULL) */
     int n_cycles;
     const swim_board_trace *board;          /* may be NULL */
 } swim_run_plot;

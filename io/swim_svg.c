@@ -98,7 +98,8 @@ swim_svg_axes swim_svg_panel(swim_svg *s, double px, double py, double pw,
         fprintf(f, "<line x1=\"%.1f\" y1=\"%.1f\" x2=\"%.1f\" y2=\"%.1f\" "
                    "stroke=\"#ddd\"/>\n", X, py, X, py + ph);
         snprintf(buf, sizeof buf, "%g", fabs(t) < 1e-9 * step ? 0.0 : t);
-        swim_svg_text(s, X, py + ph + 14, "middle", 11, "#333", buf);
+        if (xlabel) /* NULL: categories, labelled by the caller */
+            swim_svg_text(s, X, py + ph + 14, "middle", 11, "#333", buf);
     }
     step = nice_step(a.ymax - a.ymin, 5);
     for (double t = ceil(a.ymin / step) * step; t <= a.ymax + 1e-9 * step; t += step) {
@@ -108,7 +109,8 @@ swim_svg_axes swim_svg_panel(swim_svg *s, double px, double py, double pw,
         snprintf(buf, sizeof buf, "%g", fabs(t) < 1e-9 * step ? 0.0 : t);
         swim_svg_text(s, px - 4, Y + 4, "end", 11, "#333", buf);
     }
-    swim_svg_text(s, px + pw / 2, py + ph + 30, "middle", 12, "#222", xlabel);
+    if (xlabel)
+        swim_svg_text(s, px + pw / 2, py + ph + 30, "middle", 12, "#222", xlabel);
     fprintf(f, "<text x=\"%.1f\" y=\"%.1f\" font-size=\"12\" fill=\"#222\" "
                "text-anchor=\"middle\" transform=\"rotate(-90 %.1f %.1f)\">",
             px - 46, py + ph / 2, px - 46, py + ph / 2);
@@ -193,6 +195,25 @@ void swim_svg_legend_box(swim_svg *s, double px, double py, const char *color, d
     fprintf(s->f, "<rect x=\"%.1f\" y=\"%.1f\" width=\"18\" height=\"9\" fill=\"%s\" "
                   "fill-opacity=\"%.2f\"/>\n",
             px, py - 4.5, color, opacity);
+    swim_svg_text(s, px + 22, py + 4, "start", 11, "#222", label);
+}
+
+void swim_svg_label(swim_svg *s, double px, double py, double size, const char *color,
+                    const char *text)
+{
+    /* a white outline under the glyphs: readable over a path */
+    fprintf(s->f, "<text x=\"%.1f\" y=\"%.1f\" font-size=\"%g\" fill=\"%s\" stroke=\"#fff\" "
+                  "stroke-width=\"3\" paint-order=\"stroke\" font-weight=\"bold\">",
+            px, py, size, color);
+    put_escaped(s->f, text);
+    fputs("</text>\n", s->f);
+}
+
+void swim_svg_legend_marker(swim_svg *s, double px, double py, const char *color,
+                            const char *label)
+{
+    fprintf(s->f, "<circle cx=\"%.1f\" cy=\"%.1f\" r=\"4\" fill=\"%s\"/>\n", px + 9, py,
+            color);
     swim_svg_text(s, px + 22, py + 4, "start", 11, "#222", label);
 }
 

@@ -20,7 +20,8 @@ void swim_svg_begin(swim_svg *s, FILE *f, double width, double height,
 void swim_svg_end(swim_svg *s);
 
 /* Draws frame, grid, ticks and labels; with equal_aspect the data ranges
- * are widened so one unit has the same length on both axes. */
+ * are widened so one unit has the same length on both axes. xlabel NULL:
+ * no x tick labels (categories the caller names). */
 swim_svg_axes swim_svg_panel(swim_svg *s, double px, double py, double pw,
                              double ph, double xmin, double xmax, double ymin,
                              double ymax, const char *xlabel,
@@ -45,6 +46,12 @@ void swim_svg_band(swim_svg *s, const swim_svg_axes *a, double y_lo, double y_hi
 /* A legend entry for a band: a small filled box and its label. */
 void swim_svg_legend_box(swim_svg *s, double px, double py, const char *color, double opacity,
                          const char *label);
+/* Text with a white outline, readable over lines (a waypoint's number). */
+void swim_svg_label(swim_svg *s, double px, double py, double size, const char *color,
+                    const char *text);
+/* A legend entry for a dot. */
+void swim_svg_legend_marker(swim_svg *s, double px, double py, const char *color,
+                            const char *label);
 /* A legend entry: a short line and its label, at pixel (px, py). */
 void swim_svg_legend(swim_svg *s, double px, double py, const char *color,
                      const char *dash, const char *label);

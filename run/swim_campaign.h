@@ -64,6 +64,10 @@ void swim_campaign_write_row(FILE *f, const swim_campaign_row *r);
  * current error empty or so); 0 if not, with why saying what is wrong. */
 int swim_campaign_parse_row(const char *line, swim_campaign_row *r, char *why, size_t why_size);
 
+/* The distributions of cross-track and time per kind, as SVG on f
+ * (SWIM_ERR_NOMEM). */
+swim_status swim_campaign_plot(FILE *f, const swim_campaign_row *rows, int n, const char *title);
+
 /* Success rate and percentiles per kind, as a Markdown table on f. */
 void swim_campaign_summary(FILE *f, const swim_campaign_row *rows, int n);
 

@@ -103,6 +103,11 @@ export SWIM_CACHE_DIR="$T/cache"
 printf '[waypoints]\nwp = 0 0.3\n[map]\npoints = 8\nh0_points = 4\n[run]\nmax_time = 40\n' >"$T/short.ini"
 expect 0 "$SWIM" run "$T/short.ini" -d "$T/run"
 for f in trajectory.csv cycles.csv summary.json plot.svg; do [ -s "$T/run/$f" ] && ok || bad "run wrote no $f"; done
+# the plot an engineer wants: heading error and cross-track against time, a legend for every mark
+for label in '>heading error: reference - heading<' '>cross-track (mm)<' '>start<' '>end<' '>cycle-mean heading<' \
+    '>waypoint (circle: acceptance radius)<'; do
+    grep -q "$label" "$T/run/plot.svg" && ok || bad "plot.svg lacks $label"
+done
 [ "$(head -1 "$T/run/cycles.csv")" = "k,t_s,x_m,y_m,heading_true_deg,heading_meas_deg,heading_ref_deg,heading_err_deg,cross_track_m,omega1_rad_s,omega2_rad_s,wp_index,solve_us,status,est_current_x_m_s,est_current_y_m_s,est_turn_scale,est_turn_offset_deg,est_speed_scale,est_heading_bias_deg,x_meas_m,y_meas_m,current_x_m_s,current_y_m_s" ] && ok || bad "cycles header"
 # one angle convention: degrees, ref - meas is the error as it looks, errors within +-180
 awk -F, 'NR > 1 { d = $7 - $6; e = $8; if (d > 180 || d < -180 || e > 180 || e < -180) bad = 1
@@ -236,6 +241,12 @@ grep -q 'current error p50 / p90 (mm/s) |$' "$T/out" && grep '^| mpc | 4 |' "$T/
     grep '^| pid | 4 |' "$T/out" | grep -q '| - |$' && ok || bad "campaign summary: the current error"
 awk -F, '!/^#/ && $2 == "mpc" && $13 == "" { bad = 1 } !/^#/ && $2 == "pid" && $13 != "" { bad = 1 } END { exit bad }' \
     "$T/camp.csv" && ok || bad "campaign rows: the current error"
+# a campaign's plot: the distributions per kind, committed with the CSV
+expect 0 "$SWIM" campaign "$T/fw.ini" -n 4 --seed 9 --map "$T/fwmap.csv" -q -o "$T/campp.csv" --svg "$T/campp.svg"
+grep -q '>cross-track RMS (mm), every variant<' "$T/campp.svg" && grep -q '>pid<' "$T/campp.svg" &&
+    tail -1 "$T/campp.svg" | grep -q '</svg>' && ok || bad "campaign --svg"
+expect 2 "$SWIM" campaign "$T/fw.ini" -n 4 -o "$T/same.csv" --svg "$T/same.csv"
+one_line_error "-o and --svg name the same file"
 expect 0 "$SWIM" campaign "$T/fw.ini" -n 4 --seed 9 --map "$T/fwmap.csv" --shard 1/2 -o "$T/c1.csv"
 expect 0 "$SWIM" campaign "$T/fw.ini" -n 4 --seed 9 --map "$T/fwmap.csv" --shard 2/2 -o "$T/c2.csv"
 expect 0 "$SWIM" campaign-merge -o "$T/merged.csv" "$T/c2.csv" "$T/c1.csv"
