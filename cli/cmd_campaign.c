@@ -20,7 +20,8 @@
 
 static const char *const help =
     "usage: swim campaign SCENARIO -n N [--seed S] -o campaign.csv [--shard K/M]\n"
-    "                     [--map map.csv] [--svg plot.svg] [-s section.key=value]...\n\n"
+    "                     [--map map.csv] [--svg plot.svg] [-s section.key=value]...\n"
+    "       swim campaign SCENARIO --variant I [--seed S] -o variant.ini [-s ...]\n\n"
     "Runs N randomised variants of the scenario (4 to 6 random waypoints, a\n"
     "current up to 30 % of the top speed, the plant's lift, drag and inertia\n"
     "scaled by 0.75 to 1.25, flaps opening in up to 0.2 s, heading noise up to\n"
@@ -37,6 +38,9 @@ static const char *const help =
     "  -o F            the CSV, written whole or not at all\n"
     "      --svg F     a plot: every variant's cross-track RMS and time over the\n"
     "                  nominal, per kind (median, 10 to 90 %), committed with the CSV\n"
+    "      --variant I write variant I of the campaign (its seed) as a scenario into\n"
+    "                  -o, which swim run swims as the campaign did (-s\n"
+    "                  controller.kind=mpc, pid or open)\n"
     "  -q, --quiet     no progress on standard error\n"
     "  -h, --help      this text\n\n"
     "Shards run anywhere (a Slurm job array, GNU parallel) and join with\n"
@@ -59,6 +63,7 @@ typedef struct {
     swim_cli_input in;
     const char *out, *map_path, *svg;
     long n, seed, shard_k, shard_m;
+    long variant;           /* --variant I: that variant as a scenario into -o; -1: none */
     int quiet;
 } campaign_args;
 
@@ -86,6 +91,10 @@ static int campaign_option(void *user, int opt, const char *arg)
         if (!swim_parse_int(arg, 0, 2147483647L, &a->seed))
             return swim_cli_error(cmd, SWIM_EXIT_USAGE, "--seed needs a whole number >= 0");
         break;
+    case 'V':
+        if (!swim_parse_int(arg, 0, 999999, &a->variant))
+            return swim_cli_error(cmd, SWIM_EXIT_USAGE, "--variant needs a whole number in 0..999999");
+        break;
     default: /* 'k' */
         return parse_shard(cmd, arg, a);
     }
@@ -100,7 +109,7 @@ static int parse_options(const char *cmd, int argc, char **argv, campaign_args *
         {"seed", required_argument, 0, 'r'},  {"shard", required_argument, 0, 'k'},
         {"map", required_argument, 0, 'm'},   {"help", no_argument, 0, 'h'},
         {"quiet", no_argument, 0, 'q'},       {"svg", required_argument, 0, 'g'},
-        {0, 0, 0, 0},
+        {"variant", required_argument, 0, 'V'}, {0, 0, 0, 0},
     };
     const swim_cli_text texts[] = {{'o', &a->out}, {'m', &a->map_path}, {'g', &a->svg},
                                    {0, NULL}};
@@ -108,6 +117,16 @@ static int parse_options(const char *cmd, int argc, char **argv, campaign_args *
                             &a->in);
     if (rc != SWIM_EXIT_OK)
         return rc;
+    if (a->variant >= 0) {
+        if (!a->out)
+            return swim_cli_error(cmd, SWIM_EXIT_USAGE, "--variant I needs -o variant.ini");
+        if (strcmp(a->in.scenario, "-") == 0)
+            return swim_cli_error(cmd, SWIM_EXIT_USAGE, "--variant needs the scenario as a file "
+                                  "(its text is copied), not standard input");
+        if (a->svg)
+            return swim_cli_error(cmd, SWIM_EXIT_USAGE, "--variant writes a scenario, no plot");
+        return SWIM_EXIT_OK;
+    }
     if (a->n < 1 || !a->out)
         return swim_cli_error(cmd, SWIM_EXIT_USAGE, "-n N and -o campaign.csv are required");
     if (a->svg && swim_cli_same_file(a->out, a->svg))
@@ -237,10 +256,54 @@ static int run_campaign(const char *cmd, const campaign_args *a, const swim_scen
     return rc;
 }
 
+/* --variant I: the variant as a scenario (the map gives the top speed its
+ * draw and its time limit take). */
+static int write_variant(const char *cmd, const campaign_args *a, const swim_scenario *sc)
+{
+    swim_map map;
+    int rc = swim_cli_obtain_map(cmd, sc, a->map_path, &map);
+    if (rc != SWIM_EXIT_OK)
+        return rc;
+    swim_turn_table turns;
+    char *text = NULL;
+    size_t size;
+    swim_error err;
+    swim_outfile out;
+    if (swim_turn_table_build(&turns, &map) != SWIM_OK)
+        rc = swim_cli_error(cmd, SWIM_EXIT_RUN, "the map's inverse could not be made");
+    else if (swim_read_file(a->in.scenario, &text, &size, &err) != SWIM_OK)
+        rc = swim_cli_error(cmd, SWIM_EXIT_USAGE, "%s", err.msg);
+    else if (swim_outfile_open(&out, a->out, &err) != SWIM_OK)
+        rc = swim_cli_error(cmd, SWIM_EXIT_USAGE, "%s", err.msg);
+    if (rc == SWIM_EXIT_OK) {
+        swim_point start = {sc->initial.x, sc->initial.y};
+        swim_variant v;
+        swim_variant_draw((unsigned long)a->seed, (int)a->variant, start, turns.top_speed, &v);
+        swim_route route;
+        double nominal = 0;
+        if (swim_route_init(&route, &sc->route, start, v.wp, v.n_wp) == SWIM_OK)
+            nominal = swim_route_length(&route) / turns.top_speed;
+        char origin[1400];
+        snprintf(origin, sizeof origin, "variant %ld of the campaign of %s, seed %ld (%s)",
+                 a->variant, sc->path, a->seed, swim_version());
+        swim_variant_write_scenario(out.f, text, a->in.overrides, a->in.n_overrides, sc, &v,
+                                    nominal, origin);
+        if (swim_outfile_commit(&out, &err) != SWIM_OK)
+            rc = swim_cli_error(cmd, SWIM_EXIT_RUN, "%s", err.msg);
+        else
+            fprintf(stderr, "swim campaign: variant %ld written to %s (swim run %s -s "
+                            "controller.kind=pid swims it as the campaign did)\n",
+                    a->variant, a->out, a->out);
+    }
+    free(text);
+    swim_map_free(&map);
+    return rc;
+}
+
 int swim_cmd_campaign(int argc, char **argv)
 {
     const char *cmd = "campaign";
-    campaign_args a = {.seed = 1, .shard_k = 1, .shard_m = 1};
+    campaign_args a = {.seed = 1, .shard_k = 1, .shard_m = 1, .variant = -1};
     int rc = parse_options(cmd, argc, argv, &a);
     if (rc != SWIM_EXIT_OK)
         return rc < 0 ? SWIM_EXIT_OK : rc;
@@ -250,7 +313,10 @@ int swim_cmd_campaign(int argc, char **argv)
         rc = swim_cli_error(cmd, SWIM_EXIT_RUN, "out of memory");
     swim_outfile out, svg;
     swim_error err;
-    if (rc == SWIM_EXIT_OK && (rc = swim_cli_load(cmd, &a.in, sc)) == SWIM_EXIT_OK) {
+    if (rc == SWIM_EXIT_OK && (rc = swim_cli_load(cmd, &a.in, sc)) == SWIM_EXIT_OK &&
+        a.variant >= 0) {
+        rc = write_variant(cmd, &a, sc);
+    } else if (rc == SWIM_EXIT_OK) {
         if (swim_outfile_open(&out, a.out, &err) != SWIM_OK)
             rc = swim_cli_error(cmd, SWIM_EXIT_USAGE, "%s", err.msg);
         else if (a.svg && swim_outfile_open(&svg, a.svg, &err) != SWIM_OK) {

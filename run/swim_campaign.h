@@ -64,6 +64,14 @@ void swim_campaign_write_row(FILE *f, const swim_campaign_row *r);
  * current error empty or so); 0 if not, with why saying what is wrong. */
 int swim_campaign_parse_row(const char *line, swim_campaign_row *r, char *why, size_t why_size);
 
+/* Variant v as a scenario swim run swims as the campaign did: the
+ * campaign's scenario text less the lines the variant replaces, the
+ * campaign's overrides, then the variant's waypoints, plant, water,
+ * sensor and time limit (nominal: its course at the top speed). */
+void swim_variant_write_scenario(FILE *f, const char *scenario_text, const char *const *overrides,
+                                 int n_overrides, const swim_scenario *sc, const swim_variant *v,
+                                 double nominal, const char *origin);
+
 /* The distributions of cross-track and time per kind, as SVG on f
  * (SWIM_ERR_NOMEM). */
 swim_status swim_campaign_plot(FILE *f, const swim_campaign_row *rows, int n, const char *title);

@@ -247,6 +247,18 @@ grep -q '>cross-track RMS (mm), every variant<' "$T/campp.svg" && grep -q '>pid<
     tail -1 "$T/campp.svg" | grep -q '</svg>' && ok || bad "campaign --svg"
 expect 2 "$SWIM" campaign "$T/fw.ini" -n 4 -o "$T/same.csv" --svg "$T/same.csv"
 one_line_error "-o and --svg name the same file"
+# a variant written out as a scenario: swim run swims it as the campaign did
+expect 0 "$SWIM" campaign "$T/fw.ini" --variant 1 --seed 9 --map "$T/fwmap.csv" -o "$T/v1.ini"
+for k in mpc pid; do
+    expect 0 "$SWIM" run "$T/v1.ini" -s controller.kind=$k --map "$T/fwmap.csv" -d "$T/v1-$k"
+    row=$(grep "^1,$k," "$T/camp.csv")
+    awk -F, -v c="$(json_num crosstrack_rms_m "$T/v1-$k/summary.json")" -v t="$(json_num time_s "$T/v1-$k/summary.json")" \
+        -v row="$row" 'BEGIN { split(row, r, ","); d = c - r[9]; e = t - r[10]
+            exit !(row != "" && d < 1e-9 && d > -1e-9 && e < 1e-6 && e > -1e-6) }' && ok ||
+        bad "variant 1 with $k: swim run $(json_num crosstrack_rms_m "$T/v1-$k/summary.json") m, the campaign's row: $row"
+done
+expect 2 "$SWIM" campaign "$T/fw.ini" --variant 1
+one_line_error "--variant I needs -o variant.ini"
 expect 0 "$SWIM" campaign "$T/fw.ini" -n 4 --seed 9 --map "$T/fwmap.csv" --shard 1/2 -o "$T/c1.csv"
 expect 0 "$SWIM" campaign "$T/fw.ini" -n 4 --seed 9 --map "$T/fwmap.csv" --shard 2/2 -o "$T/c2.csv"
 expect 0 "$SWIM" campaign-merge -o "$T/merged.csv" "$T/c2.csv" "$T/c1.csv"
