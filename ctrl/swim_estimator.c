@@ -165,6 +165,19 @@ void swim_estimator_predict_displacement(const swim_estimator *e, const swim_est
     *dy = h[2];
 }
 
+/* S = R + H P H^T, with PHt = P H^T. */
+static void innovation_cov(const double R[3][3], const double H[3][SWIM_EST_N],
+                           const double PHt[SWIM_EST_N][3], double S[3][3])
+{
+    for (int a = 0; a < 3; a++)
+        for (int b = 0; b < 3; b++) {
+            double v = R[a][b];
+            for (int k = 0; k < SWIM_EST_N; k++)
+                v += H[a][k] * PHt[k][b];
+            S[a][b] = v;
+        }
+}
+
 /* The CUSUM of the position innovation's squared Mahalanobis length d2
  * (chi-square of 2 degrees of freedom: mean 2), less a slack of 2: 1 when
  * it passes the threshold (and it starts again). */
@@ -218,13 +231,7 @@ void swim_estimator_update(swim_estimator *e, const swim_est_prediction *p,
                     v += e->P[i][k] * H[j][k];
                 PHt[i][j] = v;
             }
-        for (int a = 0; a < 3; a++)
-            for (int b = 0; b < 3; b++) {
-                double v = R[a][b];
-                for (int k = 0; k < n; k++)
-                    v += H[a][k] * PHt[k][b];
-                S[a][b] = v;
-            }
+        innovation_cov(R, H, PHt, S);
         /* a change of the current: its uncertainty back to the prior, and
          * this cycle's innovation is the first of the new current */
         if (again || !s->change_detect || !m->has_position || !change_detected(e, r, S))
@@ -239,13 +246,7 @@ void swim_estimator_update(swim_estimator *e, const swim_est_prediction *p,
     /* Huber: an innovation beyond 4 sigma counts as one at 4 sigma (its
      * noise scaled up by z / 4) */
     for (int pass = 0; pass < 2; pass++) {
-        for (int a = 0; a < 3; a++)
-            for (int b = 0; b < 3; b++) {
-                double v = R[a][b];
-                for (int k = 0; k < n; k++)
-                    v += H[a][k] * PHt[k][b];
-                S[a][b] = v;
-            }
+        innovation_cov(R, H, PHt, S);
         if (pass == 1)
             break;
         double w[3];
@@ -274,13 +275,38 @@ void swim_estimator_update(swim_estimator *e, const swim_est_prediction *p,
     for (int i = 0; i < n; i++)
         e->x[i] += K[i][0] * r[0] + K[i][1] * r[1] + K[i][2] * r[2];
     clamp_state(e->x);
-    /* P = (I - K H) P, symmetrised */
     double P[SWIM_EST_N][SWIM_EST_N];
-    for (int i = 0; i < n; i++)
-        for (int j = 0; j < n; j++)
-            P[i][j] = held[i] || held[j] ? e->P[i][j]
-                                         : e->P[i][j] - (K[i][0] * PHt[j][0] + K[i][1] * PHt[j][1] +
-                                                         K[i][2] * PHt[j][2]);
+    if (!held[SWIM_EST_SPEED_SCALE]) {
+        /* P = (I - K H) P, symmetrised: the optimal gain's update */
+        for (int i = 0; i < n; i++)
+            for (int j = 0; j < n; j++)
+                P[i][j] = e->P[i][j] -
+                          (K[i][0] * PHt[j][0] + K[i][1] * PHt[j][1] + K[i][2] * PHt[j][2]);
+    } else {
+        /* a gain with held rows is not the optimal one: Joseph's form,
+         * (I - K H) P (I - K H)^T + K R K^T, stays the covariance it is */
+        double A[SWIM_EST_N][SWIM_EST_N], AP[SWIM_EST_N][SWIM_EST_N];
+        for (int i = 0; i < n; i++)
+            for (int j = 0; j < n; j++)
+                A[i][j] = (i == j) - (K[i][0] * H[0][j] + K[i][1] * H[1][j] + K[i][2] * H[2][j]);
+        for (int i = 0; i < n; i++)
+            for (int j = 0; j < n; j++) {
+                double v = 0;
+                for (int k = 0; k < n; k++)
+                    v += A[i][k] * e->P[k][j];
+                AP[i][j] = v;
+            }
+        for (int i = 0; i < n; i++)
+            for (int j = 0; j < n; j++) {
+                double v = 0;
+                for (int k = 0; k < n; k++)
+                    v += AP[i][k] * A[j][k];
+                for (int a = 0; a < 3; a++)
+                    for (int b = 0; b < 3; b++)
+                        v += K[i][a] * R[a][b] * K[j][b];
+                P[i][j] = v;
+            }
+    }
     for (int i = 0; i < n; i++)
         for (int j = 0; j < n; j++)
             e->P[i][j] = 0.5 * (P[i][j] + P[j][i]);
