@@ -181,11 +181,12 @@ $(V_tsan)/bin/swim: $(V_tsan)/cli/swim.o $(V_tsan)/libswim.a
 	$(Q)$(TSAN_CC) -fopenmp $(TSAN_FLAGS) -o $@ $^ $(DEP_LIBS)
 TSAN_TESTS := $(addprefix $(V_tsan)/tests/,$(TEST_NAMES))
 
-# Two at a time (the machine's cores), each suite's lines kept together.
+# Two at a time (the machine's cores), each suite's lines kept together;
+# valgrind, the longest, first, so that the others fill the other core.
 TEST_JOBS ?= 2
 test: build/deps.stamp
-	@$(MAKE) --no-print-directory -j$(TEST_JOBS) --output-sync=target unit-tests tsan-tests \
-	    cli-tests hostile-tests firmware-tests drive-tests regression-tests fuzz-short valgrind
+	@$(MAKE) --no-print-directory -j$(TEST_JOBS) --output-sync=target valgrind unit-tests \
+	    tsan-tests cli-tests hostile-tests firmware-tests drive-tests regression-tests fuzz-short
 
 # The unit tests and a map identification (OpenMP on 2 threads) under TSan.
 tsan-tests: $(TSAN_TESTS) $(V_tsan)/bin/swim

@@ -210,7 +210,7 @@ static void check_goodness(const swim_fit_problem *p, swim_fit_result *r)
                      white ? "its residuals are white: is the tracker's sigma understated ([fit] "
                              "position_sigma, heading_sigma_deg)?"
                            : "an understated sigma, a tracker's clock offset (free time_offset) "
-                             "or a model error (README \"Calibration\")");
+                             "or a model error (docs/calibration.md)");
         warn(r, "the model does not explain the data: chi-square %.6g for %ld degrees of freedom "
                 "(reduced %.3g, p = %.2g); worst: %s's %s, %.3g x its sigma RMS; %s",
              r->chi2, r->dof, r->chi2_reduced, r->p_value, p->exp[e].name,

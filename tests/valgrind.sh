@@ -7,6 +7,7 @@ set -u
 SWIM=$1
 shift
 export OMP_NUM_THREADS=1
+export SWIM_UNDER_VALGRIND=1 # the longest statistical unit tests skip themselves
 T=$(mktemp -d)
 trap 'rm -rf "$T"' EXIT
 VG="valgrind -q --error-exitcode=99 --leak-check=full --errors-for-leak-kinds=definite,indirect --suppressions=tests/firmware/simavr.valgrind.supp"
@@ -30,6 +31,7 @@ sh scripts/build-firmware.sh "$SWIM" "$T/s.ini" "$T/uno" "$T/map.csv" >"$T/uno.l
 check "$SWIM" run "$T/s.ini" --map "$T/map.csv" -s controller.kind=firmware -s controller.firmware="$T/uno/swim_uno.elf" \
     -s controller.link_corruption=0.01 -d "$T/run3"
 check "$SWIM" campaign "$T/s.ini" -n 1 --map "$T/map.csv" -o "$T/c.csv"
-check "$SWIM" fit scenarios/fit/fit.ini -s fit.starts=1 -s fit.stages=1 -s 'fit.free=lift_coeff drag_coeff' -d "$T/fit"
+check "$SWIM" fit scenarios/fit/fit.ini -s fit.starts=1 -s fit.stages=1 -s 'fit.free=lift_coeff drag_coeff time_offset' \
+    -s fit.bound='lift_coeff 0.5 1.3' -d "$T/fit"
 echo "valgrind: $passed passed, $failed failed"
 [ "$failed" -eq 0 ]

@@ -58,6 +58,11 @@ if [ -f "$j" ]; then
          "$(field "$j" realtime_factor) x real time, busiest tick $(field "$j" firmware_max_tick_cycles) AVR cycles;" \
          "frames sent $(field "$j" frames_sent), rejected by the host $(field "$j" frames_rejected), by the board $(field "$j" board_frames_rejected)"
     [ "$(field "$j" stop_reason)" = completed ] && ok || bad "the square did not complete"
+    # the line says how fast the board ran and how busy it was, and no
+    # solve time (the board does not solve): the table's line neither
+    grep -q "the board at [0-9]* x real time, its busiest tick [0-9.]* % of its period" "$D/sq-fw.log" &&
+        ! grep -q "solve median" "$D/sq-fw.log" && ! grep -q "solve median" "$D/sq-table.log" && ok ||
+        bad "the board run's line: $(tail -1 "$D/sq-fw.log")"
     # both ends saw damaged frames and went on
     [ "$(field "$j" frames_rejected)" -gt 0 ] && [ "$(field "$j" board_frames_rejected)" -gt 0 ] && ok ||
         bad "no frame was rejected with 1 % of the bytes damaged"

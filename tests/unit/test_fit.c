@@ -462,6 +462,16 @@ static void impossible_fits_are_refused(void **state)
     free_case(&c);
 }
 
+/* Under valgrind (tests/valgrind.sh) the statistical tests below, a dozen
+ * fits each, are skipped: they take minutes there, run plain, under ASan
+ * and UBSan and under TSan, and the fit's code paths are valgrind's too
+ * through the tests above and tests/valgrind.sh's swim fit. */
+static void skip_under_valgrind(void)
+{
+    if (getenv("SWIM_UNDER_VALGRIND"))
+        skip();
+}
+
 static int warned(const swim_fit_result *r, const char *text)
 {
     for (int i = 0; i < r->n_warnings; i++)
@@ -476,6 +486,7 @@ static int warned(const swim_fit_result *r, const char *text)
 static void a_key_at_its_bound_is_held(void **state)
 {
     (void)state;
+    skip_under_valgrind();
     case_t c;
     make_case(&c, 5, 0.002, DEG, 1, 23);
     free_keys(&c.set, four, 4);
@@ -505,6 +516,7 @@ static void a_key_at_its_bound_is_held(void **state)
 static void a_misfit_is_named(void **state)
 {
     (void)state;
+    skip_under_valgrind();
     case_t c;
     make_case(&c, 4, 0.002, DEG, 1, 29);
     const char *two[] = {"lift_coeff", "drag_coeff"};
@@ -540,6 +552,7 @@ static void a_misfit_is_named(void **state)
 static void a_clock_offset_is_found(void **state)
 {
     (void)state;
+    skip_under_valgrind();
     const double d = 0.05;
     case_t c;
     make_case(&c, 5, 0.002, DEG, 1, 31);
@@ -606,6 +619,7 @@ static void a_clock_offset_is_found(void **state)
 static void a_suggestion_predicts_its_errors(void **state)
 {
     (void)state;
+    skip_under_valgrind();
     case_t c;
     make_case(&c, 4, 0.002, DEG, 1, 37);
     free_keys(&c.set, four, 4);
