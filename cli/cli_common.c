@@ -195,7 +195,7 @@ static int canonical(const char *path, char *out, size_t size)
     return (size_t)snprintf(out, size, "%s/%s", dir, basename(base_copy)) < size;
 }
 
-int swim_cli_same_file(const char *a, const char *b)
+static int same_file(const char *a, const char *b)
 {
     int sa = strcmp(a, "-") == 0, sb = strcmp(b, "-") == 0;
     if (sa || sb)
@@ -207,4 +207,12 @@ int swim_cli_same_file(const char *a, const char *b)
     if (canonical(a, ca, sizeof ca) && canonical(b, cb, sizeof cb))
         return strcmp(ca, cb) == 0;
     return strcmp(a, b) == 0;
+}
+
+int swim_cli_distinct_outputs(const char *cmd, const char *out, const char *svg)
+{
+    if (svg && same_file(out, svg))
+        return swim_cli_error(cmd, SWIM_EXIT_USAGE, "-o and --svg name the same file (%s): one "
+                              "of them would be lost", svg);
+    return SWIM_EXIT_OK;
 }

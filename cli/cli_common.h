@@ -25,9 +25,11 @@ int swim_help_keys(int argc, char **argv);
 /* Writes text with its control bytes as escapes (\n, \t, \xHH). */
 void swim_cli_put_safe(FILE *f, const char *text);
 
-/* 1 when a and b name the same file (the same inode, or the same path in
- * the same folder for files not there yet; "-" is standard output). */
-int swim_cli_same_file(const char *a, const char *b);
+/* -o and --svg (svg may be NULL): SWIM_EXIT_OK, or the error line and
+ * SWIM_EXIT_USAGE when they name one file (the same inode, or the same
+ * path in the same folder for files not there yet; "-" is standard
+ * output), so that one would be lost. */
+int swim_cli_distinct_outputs(const char *cmd, const char *out, const char *svg);
 
 /* Prints "swim CMD: message" on stderr (control bytes escaped: one line,
  * whatever a user's file held); returns the exit code given. */

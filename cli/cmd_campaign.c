@@ -129,10 +129,7 @@ static int parse_options(const char *cmd, int argc, char **argv, campaign_args *
     }
     if (a->n < 1 || !a->out)
         return swim_cli_error(cmd, SWIM_EXIT_USAGE, "-n N and -o campaign.csv are required");
-    if (a->svg && swim_cli_same_file(a->out, a->svg))
-        return swim_cli_error(cmd, SWIM_EXIT_USAGE, "-o and --svg name the same file (%s): one "
-                              "of them would be lost", a->svg);
-    return SWIM_EXIT_OK;
+    return swim_cli_distinct_outputs(cmd, a->out, a->svg);
 }
 
 /* The variants of this shard, in parallel; rows[j * kinds + k]. */
@@ -420,9 +417,8 @@ int swim_cmd_campaign_merge(int argc, char **argv)
         return rc < 0 ? SWIM_EXIT_OK : rc;
     if (!out_path || optind >= argc)
         return swim_cli_error(cmd, SWIM_EXIT_USAGE, "usage: swim campaign-merge -o OUT.csv SHARD.csv...");
-    if (svg_path && swim_cli_same_file(out_path, svg_path))
-        return swim_cli_error(cmd, SWIM_EXIT_USAGE, "-o and --svg name the same file (%s): one "
-                              "of them would be lost", svg_path);
+    if ((rc = swim_cli_distinct_outputs(cmd, out_path, svg_path)) != SWIM_EXIT_OK)
+        return rc;
     swim_outfile out, svg;
     swim_error err;
     if (swim_outfile_open(&out, out_path, &err) != SWIM_OK)

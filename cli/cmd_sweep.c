@@ -215,9 +215,9 @@ static int open_outputs(const char *cmd, const sweep_args *a, swim_outfile *out,
 {
     swim_error err;
     *n_out = 0;
-    if (a->svg_path && swim_cli_same_file(a->out_path ? a->out_path : "-", a->svg_path))
-        return swim_cli_error(cmd, SWIM_EXIT_USAGE, "-o and --svg name the same file (%s): "
-                              "one of them would be lost", a->svg_path);
+    int rc = swim_cli_distinct_outputs(cmd, a->out_path ? a->out_path : "-", a->svg_path);
+    if (rc != SWIM_EXIT_OK)
+        return rc;
     if (swim_outfile_open(&out[0], a->out_path ? a->out_path : "-", &err) != SWIM_OK)
         return swim_cli_error(cmd, SWIM_EXIT_USAGE, "%s", err.msg);
     *n_out = 1;

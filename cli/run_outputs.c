@@ -4,7 +4,6 @@
 #include <math.h>
 #include <stdio.h>
 #include <stdlib.h>
-#include <string.h>
 #include <sys/resource.h>
 #include <time.h>
 
@@ -81,25 +80,6 @@ static void num(FILE *f, const char *fmt, double v)
         fprintf(f, fmt, v);
 }
 
-/* The course over ground from the cycle before's end to this one's, its
- * error from the reference and the crab angle, summed (the course's
- * cycles, not the hold after it). */
-static void course_over_ground(swim_run_sink *k, const swim_loop_cycle *c)
-{
-    double dx = c->x - k->last_x, dy = c->y - k->last_y;
-    if (k->have_last && strcmp(c->status, "hold") != 0 && hypot(dx, dy) > 1e-6 &&
-        isfinite(c->heading_true)) {
-        double course = swim_heading_of(dx, dy);
-        double e = swim_wrap_angle(c->heading_ref - course);
-        k->course_sum2 += e * e;
-        k->crab_sum += swim_wrap_angle(c->heading_true - course);
-        k->course_n++;
-    }
-    k->last_x = c->x;
-    k->last_y = c->y;
-    k->have_last = 1;
-}
-
 /* A cycle's row, every angle in degrees, the headings on the true one's
  * branch (so that ref - meas is the error as it looks), the errors
  * wrapped to +-180; a failed write (a full disk, a size limit) stops the
@@ -130,7 +110,6 @@ int swim_run_sink_cycle(void *user, const swim_loop_cycle *c)
     num(f, "%.10g", c->current_x);
     num(f, "%.10g", c->current_y);
     fputc('\n', f);
-    course_over_ground(k, c);
     if (!swim_outfile_ok(k->traj, &k->write_error) || !swim_outfile_ok(k->cycles, &k->write_error))
         return 1;
     if (k->n == k->cap) {
@@ -199,6 +178,8 @@ static void summarise(const swim_scenario *sc, const swim_run_course *rc, const 
     sum->heading_error_max_deg = res->heading_max * 180 / M_PI;
     sum->heading_error_rms_settled_deg = res->heading_rms_settled * 180 / M_PI;
     sum->crosstrack_rms_m = res->cross_rms;
+    sum->course_error_rms_deg = res->course_rms * 180 / M_PI;
+    sum->crab_angle_mean_deg = res->crab_mean * 180 / M_PI;
     sum->waypoints_reached = planned ? 0 : swim_route_reached(&rc->route);
     sum->waypoints_total = sc->n_waypoints;
     sum->waypoint_miss_max_m = planned ? 0 : swim_route_worst_miss(&rc->route);
@@ -311,9 +292,6 @@ int swim_run_outputs_finish(const swim_run_end *e)
     swim_plant_report(e->run->plant, &rep.plant);
     swim_run_summary sum;
     summarise(e->sc, e->rc, e->run, e->times, e->res, &rep, e->t_wall, &sum);
-    const swim_run_sink *k = e->sink;
-    sum.course_error_rms_deg = k->course_n ? sqrt(k->course_sum2 / k->course_n) * 180 / M_PI : NAN;
-    sum.crab_angle_mean_deg = k->course_n ? k->crab_sum / k->course_n * 180 / M_PI : NAN;
     write_plot(e->out[SWIM_OUT_PLOT].f, e->sc, e->sink, sum.controller);
     swim_error err;
     swim_outfile *all[16];

@@ -34,10 +34,6 @@ typedef struct {
     swim_board_trace *board;    /* what a board did, for its row of the plot */
     double *col[SWIM_NCOL];
     int n, cap, oom;
-    /* the course over ground, cycle to cycle: its error from the reference
-     * and the crab angle (the heading less the course), summed */
-    double course_sum2, crab_sum, last_x, last_y;
-    int course_n, have_last;
     swim_error write_error;     /* why the run was stopped, when a write failed */
 } swim_run_sink;
 

@@ -96,6 +96,8 @@ typedef struct {
     double time;
     double heading_rms, heading_max, heading_rms_settled; /* rad; settled: from cycle 5 */
     double cross_rms;
+    double course_rms, crab_mean;   /* rad: the course over ground, cycle to cycle, from the
+                                     * reference; the heading less it (NAN: no course) */
     swim_status status;             /* SWIM_OK, or why the plant failed */
     char failure[300];              /* the plant's account of a failure ("" when none) */
     int target;                     /* the waypoint (or step) aimed at when it stopped */
@@ -113,6 +115,8 @@ swim_status swim_loop_run(const swim_loop_config *cfg, swim_plant *plant, swim_c
 typedef struct {
     double sum_h, sum_h_settled, sum_c;
     int settled;
+    double sum_course, sum_crab, course_w, last_x, last_y;
+    int have_last;
 } swim_loop_tally;
 
 /* A cycle of the course (not of the hold after it) counts in the figures. */

@@ -1,6 +1,7 @@
 /* The figures the closed loop sums up, and its progress check. */
 #include <math.h>
 
+#include "swim_geom.h"
 #include "swim_loop.h"
 
 void swim_loop_tally_cycle(swim_loop_tally *t, const swim_loop_cycle *rec, swim_loop_result *out)
@@ -14,6 +15,18 @@ void swim_loop_tally_cycle(swim_loop_tally *t, const swim_loop_cycle *rec, swim_
     }
     t->sum_c += w * rec->cross * rec->cross;
     out->cycles += rec->weight;
+    /* the course over ground from the cycle before's end: its error from
+     * the reference, and the crab angle a controller holds for it */
+    double dx = rec->x - t->last_x, dy = rec->y - t->last_y;
+    if (t->have_last && hypot(dx, dy) > 1e-6 && isfinite(rec->heading_true)) {
+        double course = swim_heading_of(dx, dy), ec = swim_wrap_angle(rec->heading_ref - course);
+        t->sum_course += w * ec * ec;
+        t->sum_crab += w * swim_wrap_angle(rec->heading_true - course);
+        t->course_w += w;
+    }
+    t->last_x = rec->x;
+    t->last_y = rec->y;
+    t->have_last = 1;
 }
 
 void swim_loop_tally_finish(const swim_loop_tally *t, swim_loop_result *out)
@@ -23,6 +36,8 @@ void swim_loop_tally_finish(const swim_loop_tally *t, swim_loop_result *out)
         out->cross_rms = sqrt(t->sum_c / out->cycles);
     }
     out->heading_rms_settled = t->settled ? sqrt(t->sum_h_settled / t->settled) : out->heading_rms;
+    out->course_rms = t->course_w > 0 ? sqrt(t->sum_course / t->course_w) : NAN;
+    out->crab_mean = t->course_w > 0 ? t->sum_crab / t->course_w : NAN;
 }
 
 int swim_loop_stalled(swim_loop_progress *p, const swim_loop_settings *s, const swim_goal *g,

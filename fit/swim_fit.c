@@ -68,12 +68,12 @@ void swim_fit_set_offset(swim_fit_settings *s, int j, int e, double lo, double h
     s->hi[j] = hi;
 }
 
-double swim_fit_result_offset(const swim_fit_settings *s, const swim_fit_result *r, int e)
+double swim_fit_offset_with(const swim_fit_settings *s, const double *values, int e)
 {
     double d = s->time_offset;
     for (int j = 0; j < s->n_free; j++)
-        if (!s->key[j] && (s->offset_of[j] < 0 || s->offset_of[j] == e))
-            d = r->value[j];
+        if (swim_fit_offset_of(s, j, e))
+            d = values[j];
     return d;
 }
 
@@ -319,12 +319,11 @@ static swim_status fit_run(const swim_robot *robot, double amplitude, const swim
     if (st == SWIM_OK) {
         solve_ctx c = {&p, progress, user, 0, 0};
         int status = GSL_FAILURE;
-        double chi2 = best_of_starts(&c, &b, u0, u, res, &status);
-        if (!res->best_start || !isfinite(chi2)) {
+        best_of_starts(&c, &b, u0, u, res, &status);
+        if (!res->best_start) {
             snprintf(msg, msg_size,
-                     "the fit did not happen: no start gave a finite chi-square (%s); are the "
-                     "sigmas what the tracker resolves, and the positions in m?",
-                     isfinite(chi2) ? "every one failed" : "it overflows");
+                     "the fit did not happen: no start gave a finite chi-square; are the sigmas "
+                     "what the tracker resolves, and the positions in m?");
             st = SWIM_ERR_NONFINITE;
         }
         res->converged = status == GSL_SUCCESS;

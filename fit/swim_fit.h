@@ -85,6 +85,16 @@ static inline const char *swim_fit_name(const swim_fit_settings *s, int j)
  * named time_offset or time_offset_<e + 1>, within (lo, hi) s. */
 void swim_fit_set_offset(swim_fit_settings *s, int j, int e, double lo, double hi);
 
+/* 1 when free key j is a time offset that experiment e's clock takes. */
+static inline int swim_fit_offset_of(const swim_fit_settings *s, int j, int e)
+{
+    return !s->key[j] && (s->offset_of[j] < 0 || s->offset_of[j] == e);
+}
+
+/* Experiment e's time offset with the free keys at values (user units):
+ * the free offset it takes, or the fixed one. */
+double swim_fit_offset_with(const swim_fit_settings *s, const double *values, int e);
+
 /* The numeric keys of [fit] (position_sigma, heading_sigma_deg, starts,
  * stages, max_iterations, seed, fd_step) onto swim_fit_settings; free,
  * bound and experiment are read by io/. */
@@ -186,6 +196,10 @@ swim_status swim_fit_predict(const swim_robot *robot, double amplitude,
                              double offset, swim_sample *out);
 
 /* Experiment e's time offset in a result (the fixed one when none is free). */
-double swim_fit_result_offset(const swim_fit_settings *s, const swim_fit_result *r, int e);
+static inline double swim_fit_result_offset(const swim_fit_settings *s, const swim_fit_result *r,
+                                            int e)
+{
+    return swim_fit_offset_with(s, r->value, e);
+}
 
 #endif

@@ -81,11 +81,10 @@ void swim_fit_robot_at(const swim_fit_problem *p, const double *u, swim_robot *r
 
 double swim_fit_offset_at(const swim_fit_problem *p, const double *u, int e)
 {
-    double d = p->set->time_offset;
+    double v[SWIM_FIT_MAX_FREE];
     for (int j = 0; j < p->set->n_free; j++)
-        if (!p->set->key[j] && (p->set->offset_of[j] < 0 || p->set->offset_of[j] == e))
-            d = swim_fit_value(p, j, u[j]);
-    return d;
+        v[j] = swim_fit_offset_of(p->set, j, e) ? swim_fit_value(p, j, u[j]) : 0;
+    return swim_fit_offset_with(p->set, v, e);
 }
 
 /* The gait instants of a track stamped by a clock offset from the servo's;
@@ -247,7 +246,7 @@ static int jacobian_block(const swim_fit_problem *p, const double *u, int e, int
                           double *minus, gsl_matrix *J)
 {
     size_t n = 3 * (size_t)p->exp[e].track.n;
-    if (!p->set->key[j] && p->set->offset_of[j] >= 0 && p->set->offset_of[j] != e) {
+    if (!p->set->key[j] && !swim_fit_offset_of(p->set, j, e)) {
         for (size_t i = 0; i < n; i++) /* another experiment's clock */
             gsl_matrix_set(J, p->offset[e] + i, (size_t)j, 0.0);
         return 0;
@@ -305,8 +304,7 @@ void swim_fit_jacobian(swim_fit_problem *p, const double *u, gsl_matrix *J)
             }
             int b = jacobian_block(p, u, e, j, buf, buf + most, J);
             bad += b;
-            runs += p->set->key[j] || p->set->offset_of[j] < 0 || p->set->offset_of[j] == e
-                        ? 2 + (b == 1) : 0;
+            runs += p->set->key[j] || swim_fit_offset_of(p->set, j, e) ? 2 + (b == 1) : 0;
         }
         free(buf);
     }

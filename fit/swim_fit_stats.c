@@ -351,14 +351,17 @@ swim_status swim_fit_statistics(const swim_fit_problem *p, const double *u, cons
             for (size_t i = 0; i < n; i++)
                 gsl_matrix_set(b.A, i, c, gsl_matrix_get(J, i, (size_t)a) / slope / scale[a]);
         }
+        gsl_linalg_SV_decomp(b.A, b.V, b.S, b.work);
+        /* J^T J from the decomposition, A^T A = V S^2 V^T, in the keys' units */
         for (size_t c = 0; c < ma; c++)
             for (size_t d = 0; d < ma; d++) {
                 double s = 0;
-                for (size_t i = 0; i < n; i++)
-                    s += gsl_matrix_get(b.A, i, c) * gsl_matrix_get(b.A, i, d);
+                for (size_t k = 0; k < ma; k++) {
+                    double sk = gsl_vector_get(b.S, k);
+                    s += gsl_matrix_get(b.V, c, k) * sk * sk * gsl_matrix_get(b.V, d, k);
+                }
                 r->information[active[c]][active[d]] = s * scale[active[c]] * scale[active[d]];
             }
-        gsl_linalg_SV_decomp(b.A, b.V, b.S, b.work);
         double smax = gsl_vector_get(b.S, 0), smin = gsl_vector_get(b.S, ma - 1);
         r->singular_ratio = smax > 0 ? smin / smax : 0;
         covariance(active, ma, scale, &b, r);

@@ -91,6 +91,7 @@ typedef struct {
     int ma;
     double rate_dt;
     int theta;
+    double log_det_now;                 /* of the data's information, the ratios' base */
 } design;
 
 /* The candidates of one gait: its Jacobian over the longest length, each
@@ -118,10 +119,9 @@ static swim_status score_gait(const design *d, const swim_robot *fitted, double 
     /* the track is the fitted robot's own swim, so that each residual is
      * near zero and a heading's difference never wraps */
     swim_sample *own = malloc(sizeof *own * (size_t)n);
-    double offset = d->set->time_offset;
-    for (int j = 0; j < d->set->n_free; j++)
-        if (!d->set->key[j] && d->set->offset_of[j] < 0)
-            offset = d->r->value[j];
+    /* the candidate is experiment 0 of its own problem: the shared offset,
+     * no other experiment's (swim_fit_suggest moved those off it) */
+    double offset = swim_fit_result_offset(d->set, d->r, 0);
     swim_status st = own ? swim_fit_predict(fitted, amplitude, &d->set->sim, &x, offset, own)
                          : SWIM_ERR_NOMEM;
     for (long k = 0; st == SWIM_OK && k < n; k++) {
@@ -147,6 +147,11 @@ static swim_status score_gait(const design *d, const swim_robot *fitted, double 
         for (int j = 0; j < d->set->n_free; j++)
             slope[j] = swim_fit_slope(&p, j, u[j]);
         double period = swim_gait_period(w1, w2);
+        /* the information grows row by row; each length takes it where its
+         * rows end, a prefix of the next length's */
+        double F[SWIM_FIT_MAX_FREE][SWIM_FIT_MAX_FREE];
+        memcpy(F, d->r->information, sizeof F);
+        size_t i = 0, rows = 3 * (size_t)n;
         for (int L = 0; L < N_LENGTHS && st == SWIM_OK; L++) {
             swim_fit_candidate *c = &out[L];
             memset(c, 0, sizeof *c);
@@ -154,24 +159,18 @@ static swim_status score_gait(const design *d, const swim_robot *fitted, double 
             c->omega2 = w2;
             c->cycles = lengths[L];
             c->duration_s = lengths[L] * period;
-            double F[SWIM_FIT_MAX_FREE][SWIM_FIT_MAX_FREE];
-            memcpy(F, d->r->information, sizeof F);
-            size_t rows = 3 * (size_t)n;
-            for (size_t i = 0; i < rows; i++) {
-                if (x.track.point[i / 3].t > c->duration_s + swim_track_end_slack(c->duration_s))
-                    break;
+            for (; i < rows && x.track.point[i / 3].t <=
+                                   c->duration_s + swim_track_end_slack(c->duration_s); i++)
                 for (int a = 0; a < d->ma; a++)
                     for (int b = 0; b < d->ma; b++) {
                         int ja = d->active[a], jb = d->active[b];
                         F[ja][jb] += gsl_matrix_get(J, i, (size_t)ja) / slope[ja] *
                                      gsl_matrix_get(J, i, (size_t)jb) / slope[jb];
                     }
-            }
             double inv[SWIM_FIT_MAX_FREE][SWIM_FIT_MAX_FREE];
-            double now = log_det(d->r->information, d->active, d->ma, NULL);
             double then = log_det(F, d->active, d->ma, inv);
-            c->det_ratio = exp(now - then);
-            c->stderr_shrink = exp((now - then) / (2.0 * d->ma));
+            c->det_ratio = exp(d->log_det_now - then);
+            c->stderr_shrink = exp((d->log_det_now - then) / (2.0 * d->ma));
             for (int j = 0; j < d->set->n_free; j++)
                 c->stderr_[j] = NAN;
             for (int a = 0; a < d->ma; a++)
@@ -211,7 +210,8 @@ swim_status swim_fit_suggest(const swim_robot *fitted, const swim_servo *servo,
         snprintf(msg, msg_size, "no key was estimated: nothing to design for");
         return SWIM_ERR_INVALID;
     }
-    if (!isfinite(log_det(r->information, active, ma, NULL))) {
+    double now = log_det(r->information, active, ma, NULL);
+    if (!isfinite(now)) {
         snprintf(msg, msg_size, "the fit's information is singular (a rank-deficient fit): "
                                 "hold the keys its warning names, then ask again");
         return SWIM_ERR_INVALID;
@@ -222,7 +222,7 @@ swim_status swim_fit_suggest(const swim_robot *fitted, const swim_servo *servo,
     for (int j = 0; j < s.n_free; j++)
         if (!s.key[j] && s.offset_of[j] >= 0)
             s.offset_of[j] = n_exp + 1;
-    design d = {&s, r, active, ma, 0, 0};
+    design d = {&s, r, active, ma, 0, 0, now};
     d.rate_dt = median_interval(exp, n_exp, &d.theta);
     double wmax = servo->max_rate / servo->amplitude;
     swim_status st = SWIM_OK;

@@ -3,8 +3,6 @@
 
 #include <math.h>
 
-#include "swim_water.h"
-
 void swim_rhs_ctx_dimensional(swim_rhs_ctx *x, const swim_coeffs *c,
                               double current_x, double current_y)
 {
@@ -59,17 +57,8 @@ int swim_rhs(double t, const double *y, double *dydt, void *ctx)
     double fb_x = push * x->mode * x->sin_bp, fb_y = push * x->cos_bp;
     double c = cos(y[SWIM_S_THETA]), s = sin(y[SWIM_S_THETA]);
     double cx = x->current_x, cy = x->current_y;
-    if (x->flow) {
-        const swim_flow *f = x->flow;
-        cx += f->gradient[0] * y[SWIM_S_X] + f->gradient[1] * y[SWIM_S_Y];
-        cy += f->gradient[2] * y[SWIM_S_X] + f->gradient[3] * y[SWIM_S_Y];
-        if (f->gust) {
-            double gx, gy;
-            swim_gust_at(f->gust, t * f->t_unit, &gx, &gy);
-            cx += gx / f->v_unit;
-            cy += gy / f->v_unit;
-        }
-    }
+    if (x->flow)
+        swim_flow_add(x->flow, t, y[SWIM_S_X], y[SWIM_S_Y], &cx, &cy);
     double ux = y[SWIM_S_VX] - cx, uy = y[SWIM_S_VY] - cy;
     double drag = x->drag * sqrt(ux * ux + uy * uy);
 

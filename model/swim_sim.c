@@ -123,18 +123,13 @@ static swim_status init_water(swim_sim *sim)
 
 void swim_sim_current_at(const swim_sim *sim, double x, double y, double *cx, double *cy)
 {
-    const swim_water *w = &sim->set.water;
-    double t = sim->t * sim->t_unit, v_unit = sim->l_unit / sim->t_unit;
-    *cx = sim->rhs.current_x * v_unit; /* the uniform part in force now */
-    *cy = sim->rhs.current_y * v_unit;
-    *cx += w->gradient[0] * x + w->gradient[1] * y;
-    *cy += w->gradient[2] * x + w->gradient[3] * y;
-    if (sim->flow.gust) {
-        double gx, gy;
-        swim_gust_at(&sim->gust, t, &gx, &gy);
-        *cx += gx;
-        *cy += gy;
-    }
+    /* what the right-hand side sees: the uniform part in force now and
+     * the flow's, in integration units */
+    double ux = sim->rhs.current_x, uy = sim->rhs.current_y, v_unit = sim->l_unit / sim->t_unit;
+    if (sim->rhs.flow)
+        swim_flow_add(sim->rhs.flow, sim->t, x / sim->l_unit, y / sim->l_unit, &ux, &uy);
+    *cx = ux * v_unit;
+    *cy = uy * v_unit;
 }
 
 swim_status swim_sim_init(swim_sim *sim, const swim_robot *robot,
@@ -430,30 +425,25 @@ static swim_status swim_lobe_run(swim_sim *sim, const swim_lobe *lobe,
     if (sim->rhs.flow && sim->gust.n &&
         (st = swim_gust_cover(&sim->gust, lobe->t_end * sim->t_unit + 1.0)) != SWIM_OK)
         return st;
-    /* a change due at this very instant (a lobe's start) takes effect now */
-    while (sim->next_change < sim->set.water.n_changes &&
-           sim->set.water.change[sim->next_change].t / sim->t_unit <= sim->t)
-        take_change(sim);
     if ((st = swim_ode_restart(&sim->ode, sim->t, sim->y)) != SWIM_OK)
         return st;
     int switches = 0;
     while (sim->ode.t < lobe->t_end) {
         if (++*steps > sim->set.max_steps_per_cycle)
             return SWIM_ERR_MAX_STEPS;
-        /* a step of the current is a breakpoint: stop there, restart */
+        /* a step of the current is a breakpoint: the integrator stops at
+         * it, and once there (by a step, a flap switch or a lobe's start)
+         * the new current holds from a restart */
         double t_stop = lobe->t_end;
-        int at_change = 0;
-        if (sim->next_change < sim->set.water.n_changes &&
-            sim->set.water.change[sim->next_change].t / sim->t_unit <= sim->t) {
-            take_change(sim); /* reached at a flap switch */
-            if ((st = swim_ode_restart(&sim->ode, sim->t, sim->y)) != SWIM_OK)
-                return st;
-            continue;
-        }
         if (sim->next_change < sim->set.water.n_changes) {
             double tc = sim->set.water.change[sim->next_change].t / sim->t_unit;
-            at_change = tc < t_stop;
-            t_stop = at_change ? tc : t_stop;
+            if (tc <= sim->t) {
+                take_change(sim);
+                if ((st = swim_ode_restart(&sim->ode, sim->t, sim->y)) != SWIM_OK)
+                    return st;
+                continue;
+            }
+            t_stop = fmin(tc, t_stop);
         }
         if ((st = swim_ode_step(&sim->ode, t_stop)) != SWIM_OK)
             return st;
@@ -491,11 +481,6 @@ static swim_status swim_lobe_run(swim_sim *sim, const swim_lobe *lobe,
         sim->t = sim->ode.t;
         for (int i = 0; i < sim->ode.n; i++)
             sim->y[i] = sim->ode.y[i];
-        if (at_change && sim->t >= t_stop) {
-            take_change(sim);
-            if ((st = swim_ode_restart(&sim->ode, sim->t, sim->y)) != SWIM_OK)
-                return st;
-        }
     }
     sim->t = lobe->t_end;
     track_theta(c, sim->y[SWIM_S_THETA]);

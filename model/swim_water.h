@@ -48,7 +48,7 @@ void swim_water_uniform(const swim_water *w, double cx, double cy, double t, dou
                         double *uy);
 
 /* The gust's nodes, drawn as far as they are needed. */
-typedef struct swim_gust {
+typedef struct {
     double dt;              /* s between nodes */
     double *gx, *gy;        /* m/s */
     long n, cap;

@@ -466,6 +466,23 @@ static void impossible_fits_are_refused(void **state)
  * fits each, are skipped: they take minutes there, run plain, under ASan
  * and UBSan and under TSan, and the fit's code paths are valgrind's too
  * through the tests above and tests/valgrind.sh's swim fit. */
+/* A fit of the case's two experiments that must succeed. */
+static void fit_ok(case_t *c, swim_fit_result *r)
+{
+    char msg[300];
+    assert_int_equal(swim_fit_run(&c->start, A45, &c->set, c->exp, 2, NULL, NULL, r, msg,
+                                  sizeof msg),
+                     SWIM_OK);
+}
+
+/* Only lift and drag to find: every other key at the truth. */
+static void start_at_truth_but_lift_and_drag(case_t *c)
+{
+    c->start = c->truth;
+    c->start.lift_coeff = 1.3;
+    c->start.drag_coeff = 1.0;
+}
+
 static void skip_under_valgrind(void)
 {
     if (getenv("SWIM_UNDER_VALGRIND"))
@@ -492,9 +509,7 @@ static void a_key_at_its_bound_is_held(void **state)
     free_keys(&c.set, four, 4);
     c.set.hi[0] = 1.3;
     swim_fit_result r;
-    char msg[300];
-    assert_int_equal(swim_fit_run(&c.start, A45, &c.set, c.exp, 2, NULL, NULL, &r, msg, sizeof msg),
-                     SWIM_OK);
+    fit_ok(&c, &r);
     assert_int_equal(r.held[0], SWIM_FIT_AT_BOUND);
     assert_true(isnan(r.stderr_[0]) && isnan(r.correlation[0][1]));
     assert_true(warned(&r, "lift_coeff ended at its bound"));
@@ -521,13 +536,9 @@ static void a_misfit_is_named(void **state)
     make_case(&c, 4, 0.002, DEG, 1, 29);
     const char *two[] = {"lift_coeff", "drag_coeff"};
     free_keys(&c.set, two, 2);
-    c.start = c.truth; /* only these two to find: no model error */
-    c.start.lift_coeff = 1.3;
-    c.start.drag_coeff = 1.0;
+    start_at_truth_but_lift_and_drag(&c); /* no model error */
     swim_fit_result r;
-    char msg[300];
-    assert_int_equal(swim_fit_run(&c.start, A45, &c.set, c.exp, 2, NULL, NULL, &r, msg, sizeof msg),
-                     SWIM_OK);
+    fit_ok(&c, &r);
     assert_true(r.p_value > 1e-3 && r.p_value <= 1);
     assert_int_equal(r.n_warnings, 0);
     for (int e = 0; e < 2; e++) /* white noise: lag-1 near 0 (1 / sqrt(n) ~ 0.04) */
@@ -535,8 +546,7 @@ static void a_misfit_is_named(void **state)
     swim_fit_result_free(&r);
     c.set.position_sigma /= 5;
     c.set.heading_sigma /= 5;
-    assert_int_equal(swim_fit_run(&c.start, A45, &c.set, c.exp, 2, NULL, NULL, &r, msg, sizeof msg),
-                     SWIM_OK);
+    fit_ok(&c, &r);
     assert_true(r.p_value < 1e-3);
     assert_near(r.chi2_reduced, 25, 4);
     assert_true(warned(&r, "the model does not explain the data") && warned(&r, "white"));
@@ -578,21 +588,16 @@ static void a_clock_offset_is_found(void **state)
     }
     const char *two[] = {"lift_coeff", "drag_coeff"};
     free_keys(&c.set, two, 2);
-    c.start = c.truth; /* only these two to find: the clock is the one error */
-    c.start.lift_coeff = 1.3;
-    c.start.drag_coeff = 1.0;
+    start_at_truth_but_lift_and_drag(&c); /* the clock is the one error */
     swim_fit_result r;
-    char msg[300];
-    assert_int_equal(swim_fit_run(&c.start, A45, &c.set, c.exp, 2, NULL, NULL, &r, msg, sizeof msg),
-                     SWIM_OK);
+    fit_ok(&c, &r);
     assert_true(warned(&r, "the model does not explain the data"));
     assert_true(warned(&r, "correlated in time"));
     swim_fit_result_free(&r);
     c.set.n_free = 3;
     swim_fit_set_offset(&c.set, 2, -1, -0.5, 0.5);
     assert_string_equal(swim_fit_name(&c.set, 2), "time_offset");
-    assert_int_equal(swim_fit_run(&c.start, A45, &c.set, c.exp, 2, NULL, NULL, &r, msg, sizeof msg),
-                     SWIM_OK);
+    fit_ok(&c, &r);
     assert_near(r.value[2], d, 0.005);
     assert_true(fabs(r.value[2] - d) < 3.5 * r.stderr_[2]);
     assert_near(r.value[0] / 1.45, 1.0, 0.03);
@@ -604,8 +609,7 @@ static void a_clock_offset_is_found(void **state)
     swim_fit_set_offset(&c.set, 2, 0, -0.5, 0.5);
     swim_fit_set_offset(&c.set, 3, 1, -0.5, 0.5);
     assert_string_equal(swim_fit_name(&c.set, 3), "time_offset_2");
-    assert_int_equal(swim_fit_run(&c.start, A45, &c.set, c.exp, 2, NULL, NULL, &r, msg, sizeof msg),
-                     SWIM_OK);
+    fit_ok(&c, &r);
     assert_near(r.value[2], d, 0.005);
     assert_near(r.value[3], d, 0.005);
     assert_near(swim_fit_result_offset(&c.set, &r, 1), r.value[3], 0);
@@ -625,8 +629,7 @@ static void a_suggestion_predicts_its_errors(void **state)
     free_keys(&c.set, four, 4);
     swim_fit_result r;
     char msg[300];
-    assert_int_equal(swim_fit_run(&c.start, A45, &c.set, c.exp, 2, NULL, NULL, &r, msg, sizeof msg),
-                     SWIM_OK);
+    fit_ok(&c, &r);
     swim_servo servo;
     swim_servo_default(&servo);
     int n = 0, most = swim_fit_suggest_count();
@@ -655,6 +658,8 @@ static void a_suggestion_predicts_its_errors(void **state)
                      SWIM_OK);
     for (int j = 0; j < 4; j++) {
         double ratio = r3.stderr_[j] / cand[0].stderr_[j];
+        print_message("%s: stderr %.4g with the suggested run, %.4g foretold (%.3f x)\n",
+                      c.set.key[j]->key, r3.stderr_[j], cand[0].stderr_[j], ratio);
         assert_true(ratio > 0.8 && ratio < 1.3);
         assert_true(r3.stderr_[j] < r.stderr_[j]);
     }
