@@ -124,6 +124,40 @@ int swim_cli_open_outputs(const char *cmd, const char *dir, const char *const *n
     return SWIM_EXIT_OK;
 }
 
+int swim_cli_check_outputs(const char *cmd, const char *dir, const char *const *names, int n)
+{
+    struct stat st;
+    char up[1024];
+    if (!*dir || strcmp(dir, "-") == 0)
+        return swim_cli_open_outputs(cmd, dir, names, 0, NULL); /* its message */
+    if (snprintf(up, sizeof up, "%s", dir) >= (int)sizeof up)
+        return swim_cli_error(cmd, SWIM_EXIT_USAGE, "%s: path too long", dir);
+    /* the nearest part of the path that is there */
+    while (stat(up, &st) != 0) {
+        if (errno != ENOENT)
+            return swim_cli_error(cmd, SWIM_EXIT_USAGE, "-d %s: %s: %s", dir, up,
+                                  strerror(errno));
+        char *slash = strrchr(up, '/');
+        if (!slash)
+            snprintf(up, sizeof up, ".");
+        else if (slash == up)
+            up[1] = '\0';
+        else
+            *slash = '\0';
+    }
+    if (!S_ISDIR(st.st_mode))
+        return swim_cli_error(cmd, SWIM_EXIT_USAGE, "-d %s: %s is not a folder", dir, up);
+    if (access(up, W_OK | X_OK) != 0)
+        return swim_cli_error(cmd, SWIM_EXIT_USAGE, "-d %s: %s: %s", dir, up, strerror(errno));
+    for (int i = 0; i < n && strcmp(up, dir) == 0; i++) {
+        char path[SWIM_OUTFILE_PATH];
+        snprintf(path, sizeof path, "%s/%s", dir, names[i]);
+        if (stat(path, &st) == 0 && S_ISDIR(st.st_mode))
+            return swim_cli_error(cmd, SWIM_EXIT_USAGE, "%s is a folder, not a file", path);
+    }
+    return SWIM_EXIT_OK;
+}
+
 void swim_cli_abort_outputs(swim_outfile *out, int n)
 {
     for (int i = 0; i < n; i++)

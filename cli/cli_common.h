@@ -80,6 +80,10 @@ void swim_cli_progress(void *user, const char *stage, int done, int total);
 int swim_cli_open_outputs(const char *cmd, const char *dir, const char *const *names, int n,
                           swim_outfile *out);
 void swim_cli_abort_outputs(swim_outfile *out, int n);
+/* Whether those outputs could be opened, changing nothing (no folder made):
+ * dir a folder, or missing below a folder that takes new entries; no name
+ * in it a folder. Prints the error and returns SWIM_EXIT_USAGE when not. */
+int swim_cli_check_outputs(const char *cmd, const char *dir, const char *const *names, int n);
 
 
 /* "-s" and the error for an unknown option, shared by every command. */

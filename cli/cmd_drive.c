@@ -22,19 +22,29 @@ static const char *const help =
     "as swim fit's DATA.csv; [tracker] units m or mm, origin_x, origin_y and\n"
     "rotation_deg put its frame onto the tank's; clock unix: t is Unix time, so\n"
     "each pose's age is measured).\n\n"
-    "It waits for the board's HELLO (the Uno resets when the port opens) and\n"
-    "refuses one made for another robot (exit 2). [drive] mode = gait (the\n"
-    "default): the host's controller ([controller] kind, mpc with its\n"
-    "estimator) decides every gait a cycle ahead and sends it as GAIT;\n"
-    "mode = reference: the host's line of sight sends REF and the board's table\n"
+    "Before it opens the port it checks the outputs, the fence ([tank] x_min,\n"
+    "x_max, y_min, y_max: needed to move the robot), the tracker's port (one\n"
+    "another program listens on is refused) and the program's identity when\n"
+    "[controller] firmware names it. It waits for the board's HELLO (the Uno\n"
+    "resets when the port opens) and refuses one made for another robot or\n"
+    "link version (exit 2). [drive] mode = gait (the default): the host's\n"
+    "controller ([controller] kind, mpc with its estimator) decides every gait\n"
+    "and sends it as GAIT, as each cycle starts or a cycle ahead ([drive]\n"
+    "decide: auto, the default, chooses by the tracker's latency); mode =\n"
+    "reference: the host's line of sight sends REF and the board's table\n"
     "steers, as kind = firmware in swim run. Every cycle a line on stderr\n"
-    "(waypoint, heading error, cross-track, the estimate) unless -q.\n\n"
-    "Safety: SIGINT or SIGTERM, no pose for [tracker] timeout (0.5 s), a pose\n"
-    "outside the [tank] x_min..x_max, y_min..y_max fence, or a dead link send\n"
-    "STOP, repeated until the board acknowledges it, and end the run\n"
-    "(stop_reason interrupted, tracker_lost, out_of_bounds, link_lost). A GAIT\n"
-    "that misses the board's cycle boundary is a deadline miss\n"
-    "(deadline_misses and the margin's quantiles in summary.json).\n\n"
+    "(waypoint, heading error, cross-track, the estimate) unless -q. The\n"
+    "simulation's keys ([disturbance], [plant], [faults], the tank's [tracker]\n"
+    "keys) do nothing here: a warning names those the scenario gives.\n\n"
+    "Safety: SIGINT, SIGTERM, SIGHUP or SIGQUIT, no pose for [tracker] timeout\n"
+    "(0.5 s), poses faster than [tracker] max_speed or a theta faster than\n"
+    "max_turn_rate_deg, a pose outside the fence, a dead link, a board that\n"
+    "swims no cycle or says it stopped, or the cycle still running 2 s after\n"
+    "[run] max_time send STOP, repeated until the board acknowledges it, and\n"
+    "end the run (stop_reason interrupted, tracker_lost, tracker_implausible,\n"
+    "out_of_bounds, link_lost, max_time); so does a crash. deadline_misses in\n"
+    "summary.json counts the cycles the board swam without a gait of their\n"
+    "own (its own count); the margins are the host's view.\n\n"
     "Writes to OUTDIR (default out/drive) what swim run writes (the trajectory\n"
     "from the tracker), and track.csv (DATA.csv) and experiment.ini (the gaits\n"
     "the board reported, from rest at the tracked start): a swim fit\n"
@@ -48,8 +58,10 @@ static const char *const help =
     "  -h, --help        this text\n\n"
     "Exit 0 when the course was completed, 3 when not (max_time, no_progress),\n"
     "1 when the robot was stopped for a fault (the outputs hold what was swum),\n"
-    "130 after SIGINT and 143 after SIGTERM (the same), 2 on bad input or a\n"
-    "board made for another robot.\n";
+    "128 + the signal after one (130 SIGINT, 143 SIGTERM, 129 SIGHUP, 131\n"
+    "SIGQUIT; the same), 2 on bad input or a refusal (a board made for another\n"
+    "robot or link version, no fence, a tracker's port in use, stamps that\n"
+    "cannot be the clock [tracker] clock says).\n";
 
 typedef struct {
     const char *dir, *map_path;
@@ -57,7 +69,9 @@ typedef struct {
 } drive_args;
 
 static volatile sig_atomic_t stop_signal;
-static struct sigaction old_int, old_term;
+static const int stop_signals[] = {SIGINT, SIGTERM, SIGHUP, SIGQUIT};
+#define N_STOP_SIGNALS (sizeof stop_signals / sizeof stop_signals[0])
+static struct sigaction old_action[N_STOP_SIGNALS];
 
 /* The first signal stops the robot (the run ends with STOP and its
  * outputs); a second is the outputs' own handler's (nothing half-written
@@ -65,8 +79,21 @@ static struct sigaction old_int, old_term;
 static void on_signal(int sig)
 {
     stop_signal = sig;
-    sigaction(SIGINT, &old_int, NULL);
-    sigaction(SIGTERM, &old_term, NULL);
+    for (size_t i = 0; i < N_STOP_SIGNALS; i++)
+        sigaction(stop_signals[i], &old_action[i], NULL);
+}
+
+/* A closed terminal (SIGHUP) or a dropped ssh session stops the robot as
+ * SIGINT does; a reader gone (SIGPIPE) is a write error, not the end; a
+ * crash writes STOP to the port on its way down. */
+static void guard_signals(void)
+{
+    struct sigaction sa = {0};
+    sa.sa_handler = on_signal;
+    for (size_t i = 0; i < N_STOP_SIGNALS; i++)
+        sigaction(stop_signals[i], &sa, &old_action[i]);
+    signal(SIGPIPE, SIG_IGN);
+    swim_robot_guard_crashes();
 }
 
 static int own_option(void *user, int opt, const char *arg)
@@ -267,6 +294,17 @@ static int dry_run(const char *cmd, const swim_scenario *sc, swim_plant *robot,
         fprintf(stderr, "latency unknown ([tracker] clock = tracker)");
     fprintf(stderr, "; the robot at (%.3f, %.3f) m, heading %s%.1f deg\n", f->start.x,
             f->start.y, f->start_has_theta ? "" : "([initial]) ", f->start.theta * 180 / M_PI);
+    const swim_tank_settings *k = &sc->tank;
+    if (!isfinite(k->x_min) || !isfinite(k->x_max) || !isfinite(k->y_min) || !isfinite(k->y_max))
+        fprintf(stderr, "swim %s: no fence: a swim would be refused until [tank] x_min, x_max, "
+                "y_min and y_max give one\n", cmd);
+    else
+        fprintf(stderr, "swim %s: the fence x in [%g, %g], y in [%g, %g] m: the robot is %s it\n",
+                cmd, k->x_min, k->x_max, k->y_min, k->y_max,
+                f->start.x >= k->x_min && f->start.x <= k->x_max && f->start.y >= k->y_min &&
+                        f->start.y <= k->y_max
+                    ? "inside"
+                    : "OUTSIDE (a swim would stop at once)");
     fprintf(stderr, "swim %s: dry run: nothing was moved\n", cmd);
     return SWIM_EXIT_OK;
 }
@@ -297,7 +335,6 @@ static int swim_and_write(const char *cmd, swim_scenario *sc, const drive_args *
     swim_loop_config cfg;
     swim_run_loop_config(sc, &cfg);
     cfg.start = found->start;
-    cfg.set.heading_noise = cfg.set.heading_bias = 0; /* the robot's sensor is its own */
     cfg.on_cycle = log_cycle;
     cfg.user = log;
     swim_loop_result res;
@@ -317,25 +354,86 @@ static int swim_and_write(const char *cmd, swim_scenario *sc, const drive_args *
         fprintf(stderr, "swim %s: note: experiment.ini: %ld of %ld cycles changed gait a tick or "
                 "two after they began (decide = at_start); for a swim fit experiment, drive "
                 "with -s drive.decide=ahead\n", cmd, mixed, log->n_gait);
-    rc = swim_run_outputs_finish(&end);
-    return res.stop == SWIM_STOP_INTERRUPTED ? 128 + (int)stop_signal : rc;
+    return swim_run_outputs_finish(&end);
 }
 
-/* With the scenario loaded: the robot's parts, the map, the controller,
- * the board and the tracker found, then the swim (or the dry run). */
+/* What the simulation adds, which a drive does nothing with: the keys the
+ * scenario gives of it, named once. */
+static void warn_simulation_keys(const char *cmd, const swim_scenario *sc)
+{
+    static const struct {
+        const char *section;
+        const swim_key_table *keys;
+        const char *key;
+    } sim[] = {{"disturbance", NULL, NULL}, {"plant", NULL, NULL}, {"faults", NULL, NULL},
+               {"tracker", &swim_tank_tracker_keys, NULL}, {"controller", NULL, "link_corruption"}};
+    char all[1200] = "", some[600];
+    for (size_t i = 0; i < sizeof sim / sizeof sim[0]; i++)
+        if (swim_scenario_given(sc, sim[i].section, sim[i].keys, sim[i].key, some, sizeof some))
+            snprintf(all + strlen(all), sizeof all - strlen(all), "%s[%s] %s", all[0] ? "; " : "",
+                     sim[i].section, some);
+    if (all[0])
+        fprintf(stderr, "swim %s: warning: %s: the simulation's (swim run, swim tank); a real "
+                "robot swims without them\n", cmd, all);
+}
+
+/* What can be checked before the port is opened (the Uno resets then):
+ * the course, the fence, the outputs, the program's identity. */
+static int check_before(const char *cmd, const swim_scenario *sc, const drive_args *a)
+{
+    static const char *const names[N_OUT] = {"trajectory.csv", "cycles.csv", "summary.json",
+                                             "plot.svg",       "track.csv",  "experiment.ini"};
+    if (a->dry_run)
+        return SWIM_EXIT_OK;
+    if (sc->n_waypoints < 1 && sc->plan.n < 1)
+        return swim_cli_error(cmd, SWIM_EXIT_USAGE, "%s: [waypoints] needs at least one 'wp = "
+                              "x y' line (or give a [plan] of steps)", sc->path);
+    const swim_tank_settings *k = &sc->tank;
+    if (!isfinite(k->x_min) || !isfinite(k->x_max) || !isfinite(k->y_min) ||
+        !isfinite(k->y_max))
+        return swim_cli_error(cmd, SWIM_EXIT_USAGE, "%s: [tank] x_min, x_max, y_min and y_max "
+                              "are needed to move the robot: the fence it must stay in, m in "
+                              "the tank's frame (--dry-run works without one)", sc->path);
+    if (sc->initial.x < k->x_min || sc->initial.x > k->x_max || sc->initial.y < k->y_min ||
+        sc->initial.y > k->y_max)
+        fprintf(stderr, "swim %s: note: [initial] (%.3f, %.3f) m is outside the fence; the "
+                "drive starts where the tracker has the robot\n", cmd, sc->initial.x,
+                sc->initial.y);
+    int rc = swim_cli_check_outputs(cmd, a->dir, names, N_OUT);
+    if (rc != SWIM_EXIT_OK)
+        return rc;
+    swim_error err;
+    if (sc->firmware_path[0] && swim_run_check_program(sc, &err) != SWIM_OK)
+        return swim_cli_error(cmd, SWIM_EXIT_USAGE, "%s", err.msg);
+    return SWIM_EXIT_OK;
+}
+
+/* Why the robot could not be connected: a signal's exit, a refusal's, or
+ * a fault's. */
+static int connect_failed(const char *cmd, swim_status st, const char *why)
+{
+    if (stop_signal)
+        return swim_cli_error(cmd, 128 + (int)stop_signal, "%s", why);
+    return swim_cli_error(cmd, st == SWIM_ERR_INVALID ? SWIM_EXIT_USAGE : SWIM_EXIT_RUN, "%s",
+                          why);
+}
+
+/* With the scenario loaded: what can be checked first, the robot's parts,
+ * the map, the controller, the board and the tracker found, then the swim
+ * (or the dry run). */
 static int drive(const char *cmd, swim_scenario *sc, const drive_args *a)
 {
     swim_error err;
     swim_robot_config rcfg;
     if (swim_run_robot_config(sc, &rcfg, &err) != SWIM_OK)
         return swim_cli_error(cmd, SWIM_EXIT_USAGE, "%s", err.msg);
-    if (!a->dry_run && sc->n_waypoints < 1 && sc->plan.n < 1)
-        return swim_cli_error(cmd, SWIM_EXIT_USAGE, "%s: [waypoints] needs at least one 'wp = "
-                              "x y' line (or give a [plan] of steps)", sc->path);
+    int rc = check_before(cmd, sc, a);
+    if (rc != SWIM_EXIT_OK)
+        return rc;
+    warn_simulation_keys(cmd, sc);
     double t_wall = swim_cli_wall();
     swim_map map;
-    int rc = swim_cli_obtain_map(cmd, sc, a->map_path, &map);
-    if (rc != SWIM_EXIT_OK)
+    if ((rc = swim_cli_obtain_map(cmd, sc, a->map_path, &map)) != SWIM_EXIT_OK)
         return rc;
     swim_turn_table table;
     swim_runner run = {NULL, NULL};
@@ -356,12 +454,12 @@ static int drive(const char *cmd, swim_scenario *sc, const drive_args *a)
         rcfg.samples = (swim_observer){.on_sample = keep_sample, .user = &log};
         rcfg.events = (swim_plant_events){swim_run_sink_event, &sink};
         rcfg.interrupted = &stop_signal;
+        rcfg.longest_cycle = 2 * M_PI / map.grid.omega_min;
         swim_robot_found found;
         char why[600];
         st = swim_robot_connect(&rcfg, &run.plant, &found, why, sizeof why);
         if (st != SWIM_OK)
-            rc = swim_cli_error(cmd, st == SWIM_ERR_INVALID ? SWIM_EXIT_USAGE : SWIM_EXIT_RUN,
-                                "%s", why);
+            rc = connect_failed(cmd, st, why);
         else if (a->dry_run)
             rc = dry_run(cmd, sc, run.plant, &found);
         else {
@@ -376,6 +474,8 @@ static int drive(const char *cmd, swim_scenario *sc, const drive_args *a)
     swim_run_sink_free(&sink);
     free_log(&log);
     swim_map_free(&map);
+    if (stop_signal && rc != 128 + (int)stop_signal)
+        rc = 128 + (int)stop_signal; /* a signal ended it, whatever else did */
     return rc;
 }
 
@@ -390,10 +490,7 @@ int swim_cmd_drive(int argc, char **argv)
     swim_scenario *sc = malloc(sizeof *sc);
     if (!sc)
         return swim_cli_error(cmd, SWIM_EXIT_RUN, "out of memory");
-    struct sigaction sa = {0};
-    sa.sa_handler = on_signal;
-    sigaction(SIGINT, &sa, &old_int);
-    sigaction(SIGTERM, &sa, &old_term);
+    guard_signals();
     if ((rc = swim_cli_load(cmd, &in, sc)) == SWIM_EXIT_OK)
         rc = drive(cmd, sc, &a);
     free(sc);

@@ -112,7 +112,12 @@ static int parse_options(int argc, char **argv, swim_cli_input *in, run_args *a)
  * board's faults are not refused elsewhere, but said to be unused. */
 static void warn_unused_faults(const char *cmd, const swim_scenario *sc, const swim_runner *run)
 {
-    if (swim_plant_type_of(run->plant) == &swim_plant_board)
+    char keys[600];
+    if (swim_scenario_given(sc, "tracker", &swim_tank_tracker_keys, NULL, keys, sizeof keys))
+        fprintf(stderr, "swim %s: warning: [tracker] %s: the virtual tank's (swim tank); swim "
+                "run's tracker is [disturbance] position_noise, position_latency and "
+                "position_drop\n", cmd, keys);
+    if (swim_plant_type_of(swim_plant_base(run->plant)) == &swim_plant_board)
         return;
     if (swim_faults_any(&sc->faults) || sc->link_corruption > 0)
         fprintf(stderr, "swim %s: warning: [faults] and link_corruption act on the board in the "

@@ -13,7 +13,7 @@
 
 static const char *const help =
     "usage: swim tank SCENARIO --link PATH --tracker udp://127.0.0.1:PORT [--speed N]\n"
-    "                 [-s section.key=value]... [-d OUTDIR]\n\n"
+    "                 [--once] [-s section.key=value]... [-d OUTDIR]\n\n"
     "A virtual tank for testing swim drive without hardware: it makes a\n"
     "pseudo-terminal and a symlink to it at PATH (point the drive's [link] port\n"
     "there), runs the scenario's Uno program ([controller] firmware, the ELF a\n"
@@ -22,27 +22,37 @@ static const char *const help =
     "pulses, and sends the robot's poses over UDP to the tracker address as\n"
     "t,x,y,theta lines stamped with the Unix time of their capture, at\n"
     "[tracker] rate_hz with its noise (m), noise_deg, latency (s) and drop\n"
-    "(share), falling silent at lost_at (s). Like an Uno on USB, the board\n"
-    "resets when the drive opens the port and starts 0.5 s later.\n\n"
-    "It ends when the board has received STOP and centred its servo (or when\n"
-    "the drive has gone and the board has stopped by itself, at [run]\n"
-    "max_time, or on SIGINT) and writes OUTDIR/summary.json (default out/tank)\n"
-    "with the truth: how it ended, crosstrack_rms_m, heading_error_rms_deg and\n"
-    "time_s from the true positions, waypoints_reached, stop_received_s and\n"
-    "servo_centred_s (tank time, and as Unix times), the poses sent and\n"
-    "dropped.\n\n"
+    "(share), falling silent at lost_at (s). The link between them goes\n"
+    "through [faults]: link_cut_at, link_burst_at, link_delay, acks_lost (board\n"
+    "times, from its start). It refuses a program made for another robot\n"
+    "(exit 2, with the command that builds the right one).\n\n"
+    "It serves one drive after another until SIGINT or SIGTERM (--once: the\n"
+    "first only). Each opening of the port is a session: the robot at rest at\n"
+    "[initial], the board reset (as an Uno on USB is) and started 0.5 s later,\n"
+    "the session's clock from the opening. A session ends when the board has\n"
+    "received STOP and centred its servo, when the drive has gone and the\n"
+    "board has stopped by itself, or at [run] max_time; then OUTDIR/summary.json\n"
+    "(default out/tank) is written with its truth: how it ended,\n"
+    "crosstrack_rms_m, heading_error_rms_deg and time_s from the true\n"
+    "positions, waypoints_reached, stop_received_s and servo_centred_s\n"
+    "(session time, and as Unix times; null: never), the STOPs received, the\n"
+    "poses sent and dropped.\n\n"
     "      --link PATH       the symlink to make (an existing symlink is replaced)\n"
     "      --tracker URL     udp://HOST:PORT: where the drive's [tracker] source listens\n"
     "      --speed N         run N times faster than real time (default 1; give the\n"
     "                        drive -s drive.time_scale=N too)\n"
+    "      --once            end with the first session\n"
     "  -s, --set S.K=V       override a scenario key (repeatable)\n"
     "  -d, --dir D           output folder (made if missing)\n"
     "  -h, --help            this text\n\n"
-    "Exit 0 when the board received STOP, 3 when the tank ended otherwise, 1\n"
-    "when the program or the model failed, 2 on bad input.\n";
+    "Exit 0 when the tank ended with no session under way (--once: when its\n"
+    "session's board received STOP), 3 when a session was cut short by the\n"
+    "signal (--once: ended otherwise), 1 when the program or the model failed,\n"
+    "2 on bad input or a refusal.\n";
 
 typedef struct {
     const char *link, *tracker, *dir, *speed;
+    int once;
 } tank_args;
 
 static volatile sig_atomic_t interrupted;
@@ -63,9 +73,19 @@ typedef struct {
     double sum_c, sum_h, first_t, last_t;
 } truth;
 
+/* The tank's run: its parts, the truth of each session, its summary. */
+typedef struct {
+    const char *cmd;
+    const swim_scenario *sc;
+    const tank_args *a;
+    swim_tank_config c;
+    truth t;
+    int failed;                     /* a summary could not be written */
+} tank_run;
+
 static void true_cycle(void *user, const swim_plant_cycle *c)
 {
-    truth *t = user;
+    truth *t = &((tank_run *)user)->t;
     if (t->done)
         return;
     double cross = swim_cross_track(&t->goal.leg, c->x, c->y);
@@ -79,17 +99,25 @@ static void true_cycle(void *user, const swim_plant_cycle *c)
         t->done = 1;
 }
 
+static int own_option(void *user, int opt, const char *arg)
+{
+    (void)arg;
+    if (opt == 'o')
+        ((tank_args *)user)->once = 1;
+    return SWIM_EXIT_OK;
+}
+
 static int parse(int argc, char **argv, swim_cli_input *in, tank_args *a)
 {
     static const struct option opts[] = {
         {"set", required_argument, 0, 's'},     {"dir", required_argument, 0, 'd'},
         {"link", required_argument, 0, 'l'},    {"tracker", required_argument, 0, 't'},
-        {"speed", required_argument, 0, 'v'},   {"help", no_argument, 0, 'h'},
-        {0, 0, 0, 0},
+        {"speed", required_argument, 0, 'v'},   {"once", no_argument, 0, 'o'},
+        {"help", no_argument, 0, 'h'},          {0, 0, 0, 0},
     };
     const swim_cli_text texts[] = {
         {'d', &a->dir}, {'l', &a->link}, {'t', &a->tracker}, {'v', &a->speed}, {0, NULL}};
-    return swim_cli_parse("tank", argc, argv, "s:d:h", opts, help, texts, NULL, NULL, in);
+    return swim_cli_parse("tank", argc, argv, "s:d:h", opts, help, texts, own_option, a, in);
 }
 
 /* The options into the tank's configuration. */
@@ -127,6 +155,7 @@ static void summarise(const swim_scenario *sc, const swim_tank_config *c,
 {
     swim_report_init(rep);
     swim_report_text(rep, "scenario", sc->path);
+    swim_report_number(rep, "session", r->session);
     swim_report_text(rep, "ended", swim_names_name(&swim_tank_ends, r->end));
     if (r->failure[0])
         swim_report_text(rep, "error", r->failure);
@@ -137,14 +166,13 @@ static void summarise(const swim_scenario *sc, const swim_tank_config *c,
     swim_report_number(rep, "waypoints_reached", swim_route_reached(&t->route));
     swim_report_number(rep, "waypoints_total", sc->n_waypoints);
     swim_report_number(rep, "cycles", (double)t->n);
-    swim_report_number(rep, "time_s", r->first_pulse_s >= 0 ? t->last_t - r->first_pulse_s : 0);
+    swim_report_number(rep, "time_s", t->n ? t->last_t - r->first_pulse_s : 0);
     swim_report_number(rep, "first_pulse_s", r->first_pulse_s);
     swim_report_number(rep, "stop_received_s", r->stop_received_s);
     swim_report_number(rep, "servo_centred_s", r->servo_centred_s);
-    if (r->stop_received_s >= 0)
-        swim_report_number(rep, "stop_received_unix_s", r->stop_received_unix);
-    if (r->servo_centred_s >= 0)
-        swim_report_number(rep, "servo_centred_unix_s", r->servo_centred_unix);
+    swim_report_number(rep, "stop_received_unix_s", r->stop_received_unix);
+    swim_report_number(rep, "servo_centred_unix_s", r->servo_centred_unix);
+    swim_report_number(rep, "stops_received", (double)r->stops_received);
     swim_report_number(rep, "tracker_lost_s", r->tracker_lost_s);
     swim_report_number(rep, "poses_sent", (double)r->poses_sent);
     swim_report_number(rep, "poses_dropped", (double)r->poses_dropped);
@@ -155,64 +183,120 @@ static void summarise(const swim_scenario *sc, const swim_tank_config *c,
     swim_report_number(rep, "time_ended_s", r->time);
 }
 
-static int run_tank(const char *cmd, swim_scenario *sc, const tank_args *a)
+/* A time, or "never". */
+static const char *when(double t, char *buf, size_t size)
 {
-    swim_tank_config c;
-    int rc = configure(cmd, sc, a, &c);
-    if (rc != SWIM_EXIT_OK)
-        return rc;
+    if (isnan(t))
+        snprintf(buf, size, "never");
+    else
+        snprintf(buf, size, "at %.2f s", t);
+    return buf;
+}
+
+static void say_ready(void *user)
+{
+    tank_run *k = user;
+    fprintf(stderr, "swim %s: the board's port is %s; poses go to udp://%s:%d; %g x real time; "
+            "waiting for a drive to open the port\n", k->cmd, k->c.link_path, k->c.host,
+            k->c.port, k->c.speed);
+}
+
+/* A session begins: its truth from the course's start. */
+static void new_session(void *user)
+{
+    tank_run *k = user;
+    const swim_scenario *sc = k->sc;
+    truth *t = &k->t;
+    memset(t, 0, sizeof *t);
+    swim_point start = {sc->initial.x, sc->initial.y};
+    t->done = 1; /* a [plan] has no legs to measure the truth against */
+    if (sc->n_waypoints > 0 &&
+        swim_route_init(&t->route, &sc->route, start, sc->waypoint, sc->n_waypoints) == SWIM_OK) {
+        t->course = (swim_course){swim_course_from_route, &t->route, swim_course_peek_route,
+                                  swim_course_pass_route};
+        int target;
+        t->done = t->course.next(t->course.user, start.x, start.y, sc->initial.theta, &t->goal,
+                                 &target);
+    }
+}
+
+/* A session ended: its summary written (replacing the last), its line. */
+static void session_done(void *user, const swim_tank_result *r)
+{
+    tank_run *k = user;
     static const char *const names[] = {"summary.json"};
     swim_outfile out;
-    if ((rc = swim_cli_open_outputs(cmd, a->dir, names, 1, &out)) != SWIM_EXIT_OK)
-        return rc;
-    truth t = {0};
-    swim_point start = {sc->initial.x, sc->initial.y};
-    t.done = 1; /* a [plan] has no legs to measure the truth against */
-    if (sc->n_waypoints > 0 &&
-        swim_route_init(&t.route, &sc->route, start, sc->waypoint, sc->n_waypoints) == SWIM_OK) {
-        t.course = (swim_course){swim_course_from_route, &t.route, swim_course_peek_route,
-                                 swim_course_pass_route};
-        int target;
-        t.done = t.course.next(t.course.user, start.x, start.y, sc->initial.theta, &t.goal,
-                               &target);
+    if (swim_cli_open_outputs(k->cmd, k->a->dir, names, 1, &out) != SWIM_EXIT_OK) {
+        k->failed = 1;
+        return;
     }
-    c.on_cycle = true_cycle;
-    c.user = &t;
+    swim_report rep;
+    summarise(k->sc, &k->c, r, &k->t, &rep);
+    swim_error err;
+    if (swim_summary_write_report(out.f, out.path, &rep, &err) != SWIM_OK ||
+        swim_outfile_commit(&out, &err) != SWIM_OK) {
+        swim_cli_error(k->cmd, SWIM_EXIT_RUN, "%s (no output changed)", err.msg);
+        k->failed = 1;
+        return;
+    }
+    char stop[40], centred[40];
+    fprintf(stderr, "swim %s: session %d %s at t = %.2f s; stop received %s, servo centred %s; "
+            "true cross-track RMS %.3f m over %d cycles, %d/%d waypoints; outputs in %s\n",
+            k->cmd, r->session, swim_names_name(&swim_tank_ends, r->end), r->time,
+            when(r->stop_received_s, stop, sizeof stop),
+            when(r->servo_centred_s, centred, sizeof centred),
+            swim_report_get(&rep, "crosstrack_rms_m", 0), k->t.n, swim_route_reached(&k->t.route),
+            k->sc->n_waypoints, k->a->dir);
+}
+
+static int run_tank(const char *cmd, swim_scenario *sc, const tank_args *a)
+{
+    tank_run *k = calloc(1, sizeof *k);
+    if (!k)
+        return swim_cli_error(cmd, SWIM_EXIT_RUN, "out of memory");
+    k->cmd = cmd;
+    k->sc = sc;
+    k->a = a;
+    static const char *const names[] = {"summary.json"};
+    int rc = configure(cmd, sc, a, &k->c);
+    if (rc == SWIM_EXIT_OK)
+        rc = swim_cli_check_outputs(cmd, a->dir, names, 1);
+    if (rc != SWIM_EXIT_OK) {
+        free(k);
+        return rc;
+    }
+    k->c.once = a->once;
+    k->c.on_ready = say_ready;
+    k->c.on_session = new_session;
+    k->c.on_cycle = true_cycle;
+    k->c.user = k;
     struct sigaction sa = {0};
     sa.sa_handler = on_signal;
     sigaction(SIGINT, &sa, NULL);
     sigaction(SIGTERM, &sa, NULL);
-    fprintf(stderr, "swim %s: the board's port is %s; poses go to udp://%s:%d; %g x real time; "
-            "waiting for the drive to open the port\n", cmd, c.link_path, c.host, c.port, c.speed);
+    sigaction(SIGHUP, &sa, NULL);
     swim_tank_result r;
     char why[600];
-    swim_status st = swim_tank_run(&c, &r, why, sizeof why);
-    if (st != SWIM_OK) {
-        swim_outfile_abort(&out);
-        return swim_cli_error(cmd, st == SWIM_ERR_INVALID ? SWIM_EXIT_USAGE : SWIM_EXIT_RUN,
-                              "%s", why);
-    }
-    swim_report rep;
-    summarise(sc, &c, &r, &t, &rep);
-    swim_error err;
-    if (swim_summary_write_report(out.f, out.path, &rep, &err) != SWIM_OK ||
-        swim_outfile_commit(&out, &err) != SWIM_OK)
-        return swim_cli_error(cmd, SWIM_EXIT_RUN, "%s (no output changed)", err.msg);
-    fprintf(stderr, "swim %s: %s at t = %.2f s; stop received at %.2f s, servo centred at %.2f "
-            "s; true cross-track RMS %.3f m over %d cycles, %d/%d waypoints; outputs in %s\n",
-            cmd, swim_names_name(&swim_tank_ends, r.end), r.time, r.stop_received_s,
-            r.servo_centred_s, swim_report_get(&rep, "crosstrack_rms_m", 0), t.n,
-            swim_route_reached(&t.route), sc->n_waypoints, a->dir);
-    if (r.end == SWIM_TANK_FAILED)
-        return swim_cli_error(cmd, SWIM_EXIT_RUN, "%s", r.failure);
-    return r.end == SWIM_TANK_STOP_RECEIVED ? SWIM_EXIT_OK : SWIM_EXIT_INCOMPLETE;
+    swim_status st = swim_tank_run(&k->c, &r, session_done, why, sizeof why);
+    if (st != SWIM_OK)
+        rc = swim_cli_error(cmd, st == SWIM_ERR_INVALID ? SWIM_EXIT_USAGE : SWIM_EXIT_RUN, "%s",
+                            why);
+    else if (k->failed)
+        rc = SWIM_EXIT_RUN;
+    else if (r.session && r.end == SWIM_TANK_FAILED)
+        rc = swim_cli_error(cmd, SWIM_EXIT_RUN, "%s", r.failure);
+    else if (a->once ? r.session && r.end != SWIM_TANK_STOP_RECEIVED
+                     : r.session && r.end == SWIM_TANK_INTERRUPTED)
+        rc = SWIM_EXIT_INCOMPLETE;
+    free(k);
+    return rc;
 }
 
 int swim_cmd_tank(int argc, char **argv)
 {
     const char *cmd = "tank";
     swim_cli_input in = {0};
-    tank_args a = {NULL, NULL, "out/tank", NULL};
+    tank_args a = {NULL, NULL, "out/tank", NULL, 0};
     int rc = parse(argc, argv, &in, &a);
     if (rc != SWIM_EXIT_OK)
         return rc < 0 ? SWIM_EXIT_OK : rc;

@@ -172,7 +172,7 @@ static void summarise(const swim_scenario *sc, const swim_run_course *rc, const 
     sum->stop_reason = swim_stop_reason_name(res->stop);
     sum->scenario = sc->path;
     sum->controller = sc->kind->name;
-    sum->plant = swim_plant_type_of(run->plant)->name;
+    sum->plant = swim_plant_type_of(swim_plant_base(run->plant))->name;
     sum->error = res->failure[0] ? res->failure : NULL;
     sum->heading_error_rms_deg = res->heading_rms * 180 / M_PI;
     sum->heading_error_max_deg = res->heading_max * 180 / M_PI;

@@ -26,7 +26,7 @@ void swim_host_link_init(swim_host_link *l, const swim_host_link_settings *s,
     l->set = *s;
     l->hooks = *h;
     swim_link_decoder_init(&l->rx);
-    l->last_byte = l->last_new = t0;
+    l->last_byte = l->last_new = l->last_heard = l->last_progress = t0;
     l->last_ask = t0;
 }
 
@@ -85,6 +85,15 @@ void swim_host_link_send_gait(swim_host_link *l, double omega1, double omega2)
     swim_host_link_send(l, SWIM_LINK_GAIT, p, 4);
 }
 
+void swim_host_link_send_gait_now(swim_host_link *l, double omega1, double omega2)
+{
+    uint8_t p[5];
+    swim_link_put16(p, (uint16_t)swim_table_omega_q15(omega1));
+    swim_link_put16(p + 2, (uint16_t)swim_table_omega_q15(omega2));
+    p[4] = SWIM_LINK_GAIT_NOW;
+    swim_host_link_send(l, SWIM_LINK_GAIT, p, 5);
+}
+
 const char *swim_host_link_cause(uint8_t cause)
 {
     return cause & SWIM_LINK_RESET_WATCHDOG   ? "the watchdog"
@@ -108,28 +117,46 @@ static void check_identity(swim_host_link *l, uint64_t said)
         else
             snprintf(want, sizeof want, "robot %08x",
                      (unsigned)swim_identity_robot_part(s->identity));
+        l->refused = 1;
         fail(l, SWIM_STOP_FAILED, "the board says it was made for %s; the scenario's is %s", was,
              want);
     }
 }
 
+/* A HELLO of another version, or of another length: a program this host
+ * cannot speak to (a refusal). 1 when refused. */
+static int refuse_version(swim_host_link *l, const swim_link_frame *f)
+{
+    if (f->len >= 1 && f->payload[0] != SWIM_LINK_VERSION) {
+        l->refused = 1;
+        fail(l, SWIM_STOP_FAILED, "the board speaks link v%u, the host v%u: flash it with a "
+             "program this swimctl builds (make firmware)", f->payload[0], SWIM_LINK_VERSION);
+        return 1;
+    }
+    if (f->len < SWIM_LINK_HELLO_LEN) {
+        l->refused = 1;
+        fail(l, SWIM_STOP_FAILED, "the board's HELLO has %u bytes where link v%u's has %u: a "
+             "program for another version of the link (flash one make firmware builds)",
+             f->len, SWIM_LINK_VERSION, SWIM_LINK_HELLO_LEN);
+        return 1;
+    }
+    return 0;
+}
+
 /* A HELLO: the board's calibration and identity; after the first, unasked,
- * a restart: its counts carried over, its seqs forgotten, the owner told. */
+ * a restart: its counts carried over, its seqs forgotten, the owner told.
+ * The frames sent before a boot are not the board's to count. */
 static void on_hello(swim_host_link *l, double t, const swim_link_frame *f)
 {
     swim_link_hello h;
-    if (!swim_link_unpack_hello(f, &h))
+    if (refuse_version(l, f) || !swim_link_unpack_hello(f, &h))
         return;
-    if (h.version != SWIM_LINK_VERSION) {
-        fail(l, SWIM_STOP_FAILED, "the board speaks link v%u, the host v%u", h.version,
-             SWIM_LINK_VERSION);
-        return;
-    }
     check_identity(l, swim_identity_from_bytes(h.identity));
     l->hello = h;
     if (l->hooks.hello)
         l->hooks.hello(l->hooks.user, &h);
-    if (l->hellos++ && !(h.flags & SWIM_LINK_HELLO_ANSWER)) {
+    int boot = !(h.flags & SWIM_LINK_HELLO_ANSWER);
+    if (l->hellos++ && boot) {
         l->restarts++;
         warn(l, "the board restarted at t = %.2f s (%s); the run goes on", t,
              swim_host_link_cause(h.reset_cause));
@@ -138,6 +165,7 @@ static void on_hello(swim_host_link *l, double t, const swim_link_frame *f)
             l->board_rejected += l->report.rejected;
             l->board_repeats += l->report.repeats;
             l->board_overruns += l->report.overruns;
+            l->sent_counted += l->sent_at_report - l->sent_at_boot;
             l->have_report = 0;
         }
         swim_link_forget(&l->rx);
@@ -145,6 +173,8 @@ static void on_hello(swim_host_link *l, double t, const swim_link_frame *f)
         if (l->hooks.restarted)
             l->hooks.restarted(l->hooks.user);
     }
+    if (boot)
+        l->sent_at_boot = l->frames_sent;
 }
 
 /* The board's seq, for the frames to the host it lost on the way. */
@@ -160,32 +190,53 @@ static void count_lost(swim_host_link *l, uint8_t seq)
     l->board_seq = seq;
 }
 
+/* A CYCLE: the owner's, and the board's late count (mod 256 on the
+ * link) added up since the host began. */
+static void on_cycle(swim_host_link *l, double t, const swim_link_cycle *c)
+{
+    l->late += l->have_report ? (uint8_t)(c->late - l->report.late) : c->late;
+    l->report = *c;
+    l->have_report = 1;
+    l->sent_at_report = l->frames_sent;
+    l->last_progress = t;
+    if (l->hooks.cycle)
+        l->hooks.cycle(l->hooks.user, c);
+}
+
 void swim_host_link_receive(swim_host_link *l, double t, uint8_t byte)
 {
     l->last_byte = t;
     swim_link_push(&l->rx, byte);
     swim_link_frame f;
     while (swim_link_pop(&l->rx, &f)) {
-        l->last_new = t;
+        l->last_heard = t;
+        /* a HELLO the host asked for says the board is there, not that
+         * it does anything */
+        if (!(f.type == SWIM_LINK_HELLO && f.len > 3 && (f.payload[3] & SWIM_LINK_HELLO_ANSWER)))
+            l->last_new = t;
         l->frames_received++;
         if (f.type == SWIM_LINK_HELLO) /* a restart begins its seq again */
             on_hello(l, t, &f);
         count_lost(l, f.seq);
         swim_link_cycle c;
+        swim_link_status st;
         if (f.type == SWIM_LINK_CYCLE && swim_link_unpack_cycle(&f, &c)) {
-            l->report = c;
-            l->have_report = 1;
-            l->sent_at_report = l->frames_sent;
-            if (l->hooks.cycle)
-                l->hooks.cycle(l->hooks.user, &c);
+            on_cycle(l, t, &c);
+        } else if (f.type == SWIM_LINK_STATUS && swim_link_unpack_status(&f, &st)) {
+            l->status = st;
+            l->have_status = 1;
+            if (l->hooks.status)
+                l->hooks.status(l->hooks.user, &st);
         } else if (f.type == SWIM_LINK_ACK && f.len >= 2 && f.payload[0] == SWIM_LINK_STOP &&
                    !l->stop_acked) {
             l->stop_acked = 1;
             l->stop_acked_at = t;
         }
     }
-    for (; l->rejected_seen < l->rx.rejected; l->rejected_seen++)
+    for (; l->rejected_seen < l->rx.rejected; l->rejected_seen++) {
+        l->last_progress = t; /* it may have been a CYCLE */
         event(l, SWIM_EVENT_FRAME_REJECTED);
+    }
 }
 
 void swim_host_link_watch(swim_host_link *l, double t, int asking)
@@ -202,7 +253,7 @@ void swim_host_link_watch(swim_host_link *l, double t, int asking)
              "rejected, %u repeats%s", t - l->last_new, t, l->rejected_seen,
              (unsigned)l->rx.repeats,
              l->rx.repeats ? " (it sends the same seq again and again)" : "");
-    } else if (asking && (!l->hellos || t - l->last_new > s->ask_after) &&
+    } else if (asking && (!l->hellos || t - l->last_heard > s->ask_after) &&
                t - l->last_ask > s->ask_after) {
         l->last_ask = t;
         swim_host_link_send(l, SWIM_LINK_HELLO, NULL, 0);
@@ -222,7 +273,14 @@ long swim_host_link_board_accepted(const swim_host_link *l)
 
 long swim_host_link_board_late(const swim_host_link *l)
 {
-    return l->have_report ? l->report.late : 0;
+    return l->late;
+}
+
+const char *swim_host_link_idle_why(uint8_t why)
+{
+    return why == SWIM_LINK_IDLE_STOP      ? "a STOP"
+           : why == SWIM_LINK_IDLE_TIMEOUT ? "its link timeout: no frame from the host in control"
+                                           : "nothing told since it started";
 }
 
 void swim_host_link_loss(const swim_host_link *l, double *to_host, double *to_board)
@@ -235,8 +293,9 @@ void swim_host_link_loss(const swim_host_link *l, double *to_host, double *to_bo
     /* against what was sent by the board's last report (what came after,
      * the last cycle's gait and the STOP, its counts cannot have seen) */
     long accepted = swim_host_link_board_accepted(l);
-    if ((l->have_report || l->board_accepted) && l->sent_at_report > 0)
-        *to_board = fmax(0, 1 - (double)accepted / (double)l->sent_at_report);
+    long counted = l->sent_counted + (l->have_report ? l->sent_at_report - l->sent_at_boot : 0);
+    if (counted > 0)
+        *to_board = fmax(0, 1 - (double)accepted / (double)counted);
 }
 
 void swim_host_link_report(const swim_host_link *l, swim_report *r)

@@ -1,14 +1,18 @@
-/* The host's end of a board's link v2 (firmware/swim_link.h), on any
+/* The host's end of a board's link v3 (firmware/swim_link.h), on any
  * transport: the board in the loop (sitl/) and a live robot's serial port
- * (drive/) each hold one. It sends the host's frames, each with its seq,
- * and makes sense of the bytes the board sends:
+ * (drive/) each hold one, inside their session (swim_board_session.h). It
+ * sends the host's frames, each with a seq of its own (a repeat too), and
+ * makes sense of the bytes the board sends:
  *
  *   HELLO   the board's version, calibration and identity, checked
- *           against the one asked for; after the first, a HELLO the host
- *           did not ask for is a restart: a warning naming its cause, the
- *           board's seqs forgotten, its counts carried over, and the owner
- *           told (it sends its course again);
+ *           against the one asked for (another version, a HELLO of
+ *           another length or another identity is a refusal); after the
+ *           first, a HELLO the host did not ask for is a restart: a
+ *           warning naming its cause, the board's seqs forgotten, its
+ *           counts carried over, and the owner told (it sends its course
+ *           again); a HELLO it asked for is not progress;
  *   CYCLE   the board's report of a cycle, for the owner;
+ *   STATUS  an idle board saying so, and why (a STOP, its link timeout);
  *   ACK     the STOP acknowledged.
  *
  * It counts what was lost on the way (gaps in the board's seq), rejected
@@ -33,6 +37,7 @@ typedef struct {
     void (*fail)(void *user, swim_stop_reason reason, const char *text);
     void (*warn)(void *user, const char *text);
     void (*event)(void *user, swim_plant_event_kind kind);      /* lost, rejected (may be NULL) */
+    void (*status)(void *user, const swim_link_status *s);      /* an idle board (may be NULL) */
     void *user;
 } swim_host_link_hooks;
 
@@ -56,9 +61,13 @@ typedef struct {
     int have_board_seq;
     uint8_t board_seq;              /* the board's last accepted, for its gaps */
     double last_byte, last_new, last_ask;
+    double last_heard;              /* the last valid frame, a HELLO answer too (for asking) */
+    double last_progress;           /* the last CYCLE, or a damaged frame that may have been one */
     long frames_sent, frames_received, frames_lost, cycles_lost, rejected_seen;
     long sent_at_report;            /* frames sent when the board's last CYCLE came: what its
                                      * counts can have seen */
+    long sent_at_boot;              /* and when it last booted (before, it could not hear them) */
+    long sent_counted;              /* what the boots before the last could have seen */
     swim_link_hello hello;          /* the last */
     int hellos, restarts;
     swim_link_cycle report;         /* the board's last CYCLE */
@@ -66,6 +75,12 @@ typedef struct {
     long board_accepted, board_rejected, board_repeats, board_overruns; /* before its last boot */
     int stop_acked;
     double stop_acked_at;
+    int refused;                    /* the failure is the board's program: another version or
+                                     * identity (a refusal, exit 2, not a fault) */
+    swim_link_status status;        /* the last STATUS, when have_status */
+    int have_status;
+    long late;                      /* cycles the board swam without a gait of their own, since
+                                     * the host began (its uint8 counts added up) */
 } swim_host_link;
 
 /* Its clock starts at t0 (a silent board is measured from there). */
@@ -76,6 +91,8 @@ void swim_host_link_receive(swim_host_link *l, double t, uint8_t byte);
 void swim_host_link_send(swim_host_link *l, uint8_t type, const uint8_t *payload, uint8_t len);
 void swim_host_link_send_reference(swim_host_link *l, double heading_ref);
 void swim_host_link_send_gait(swim_host_link *l, double omega1, double omega2);
+/* The gait of the cycle running (GAIT's when NOW). */
+void swim_host_link_send_gait_now(swim_host_link *l, double omega1, double omega2);
 /* At t: no HELLO in hello_wait, no byte for link_silence or no new frame
  * for frame_silence fails (link_lost); while asking, a board quiet for
  * ask_after (or that has not said HELLO) is asked for one. */
@@ -92,6 +109,8 @@ void swim_host_link_verdict(swim_host_link *l);
 /* The board's counts since the host began (its boots added up). */
 long swim_host_link_board_accepted(const swim_host_link *l);
 long swim_host_link_board_late(const swim_host_link *l);
+/* Why an idle board says it is idle, in words. */
+const char *swim_host_link_idle_why(uint8_t why);
 /* Why a board started, in words ("the watchdog"). */
 const char *swim_host_link_cause(uint8_t reset_cause);
 

@@ -6,9 +6,6 @@
 #include <stdlib.h>
 #include <string.h>
 
-#include "swim_rng.h"
-
-#define DEG (M_PI / 180)
 
 void swim_loop_settings_default(swim_loop_settings *s)
 {
@@ -16,12 +13,6 @@ void swim_loop_settings_default(swim_loop_settings *s)
     s->hold_cycles = 0;
     s->progress_window = 60;
     s->progress_min = 0.05;
-    s->heading_noise = 0;
-    s->heading_bias = 0;
-    s->seed = 0;
-    s->position_noise = 0;
-    s->position_latency = 0;
-    s->position_drop = 0;
 }
 
 #define LOOP(f) offsetof(swim_loop_settings, f)
@@ -35,26 +26,10 @@ static const swim_key run_keys[] = {
 };
 const swim_key_table swim_run_keys = SWIM_KEY_TABLE(run_keys);
 
-static const swim_key sensor_keys[] = {
-    SWIM_KEY_R("heading_noise_deg", LOOP(heading_noise), DEG, 0, 90, 0,
-               "Gaussian noise on the measured heading, deg"),
-    SWIM_KEY_R("heading_bias_deg", LOOP(heading_bias), DEG, -90, 90, 0,
-               "bias of the measured heading, deg"),
-    SWIM_KEY_L("seed", LOOP(seed), 0, 2147483647L, "seed of the noise"),
-    SWIM_KEY_R("position_noise", LOOP(position_noise), 1.0, 0, 1, 0,
-               "the tracker's Gaussian noise on each position axis, m"),
-    SWIM_KEY_R("position_latency", LOOP(position_latency), 1.0, 0, 1, 0,
-               "s: how old the tracker's pose is when the controller gets it"),
-    SWIM_KEY_R("position_drop", LOOP(position_drop), 1.0, 0, 0.9, 0,
-               "the share of the cycles whose pose the tracker loses"),
-};
-const swim_key_table swim_sensor_keys = SWIM_KEY_TABLE(sensor_keys);
-
 swim_status swim_loop_settings_validate(const swim_loop_settings *s, const char **bad_key,
                                         char *why, size_t size)
 {
-    swim_status st = swim_keys_validate(&swim_run_keys, s, bad_key, why, size);
-    return st == SWIM_OK ? swim_keys_validate(&swim_sensor_keys, s, bad_key, why, size) : st;
+    return swim_keys_validate(&swim_run_keys, s, bad_key, why, size);
 }
 
 /* The run in progress. */
@@ -64,14 +39,11 @@ typedef struct {
     swim_controller *ctrl;          /* NULL: the plant decides */
     const swim_course *course;
     swim_loop_result *out;
-    swim_rng rng;                   /* the sensor's noise */
-    swim_rng tracker_rng;           /* the tracker's (its own: the heading's draws stay) */
     swim_loop_tally tally;
     swim_loop_progress progress;
     swim_plant_guide guide;
     double x, y, measured;          /* measured: NAN before the first cycle */
     double x_meas, y_meas;          /* the tracker's pose of the last cycle (NAN: lost) */
-    double x_end, y_end, t_end;     /* the true end of the last cycle */
     double last_heading;            /* for the guide: the start's, then the measured */
     int hold_left, done, target;
     swim_goal goal;
@@ -136,48 +108,25 @@ static void record(const loop *L, int k, const swim_plant_cycle *c, const swim_c
         swim_estimate_neutral(&rec->estimate);
 }
 
-/* What the tracker gives of the cycle's end: the position pose_age before
- * it (the plant's, or its end when it cannot say), with the tracker's
- * noise, or nothing when the pose is lost; the guidance keeps the last
- * pose it was given. */
+/* What the plant measured of the cycle's end; a pose lost leaves the
+ * guidance on the last one it was given. */
 static void track(loop *L, const swim_plant_cycle *c)
 {
-    const swim_loop_settings *s = &L->cfg->set;
-    double x = c->x_seen, y = c->y_seen;
-    if (!isfinite(x) || !isfinite(y)) {
-        /* the plant cannot say: on the line from the cycle before's end */
-        double f = s->position_latency > 0 && c->t > L->t_end ? s->position_latency / (c->t - L->t_end) : 0;
-        f = f > 1 ? 1 : f;
-        x = c->x - f * (c->x - L->x_end);
-        y = c->y - f * (c->y - L->y_end);
+    L->x_meas = c->x_meas;
+    L->y_meas = c->y_meas;
+    if (isfinite(c->x_meas) && isfinite(c->y_meas)) {
+        L->x = c->x_meas;
+        L->y = c->y_meas;
     }
-    L->x_end = c->x;
-    L->y_end = c->y;
-    L->t_end = c->t;
-    if (s->position_noise > 0) {
-        x += s->position_noise * swim_rng_gaussian(&L->tracker_rng);
-        y += s->position_noise * swim_rng_gaussian(&L->tracker_rng);
-    }
-    if (s->position_drop > 0 && swim_rng_uniform(&L->tracker_rng) < s->position_drop) {
-        L->x_meas = L->y_meas = NAN;
-        return;
-    }
-    L->x = L->x_meas = x;
-    L->y = L->y_meas = y;
 }
 
 /* One cycle: the decision (the controller's, or the plant's own), the
- * plant's cycle with the sensor's error of this cycle, the measurement
- * given back, the tallies and the row. */
+ * plant's cycle, the measurement given back, the tallies and the row. */
 static swim_status one_cycle(loop *L, int k)
 {
-    const swim_loop_settings *s = &L->cfg->set;
     swim_plant_command cmd = {0};
     cmd.heading_ref = L->goal.heading_ref;
-    cmd.sensor_bias = s->heading_bias;
-    cmd.sensor_noise = s->heading_noise > 0 ? s->heading_noise * swim_rng_gaussian(&L->rng) : 0;
     cmd.guide = &L->guide;
-    cmd.pose_age = s->position_latency;
     swim_ctrl_decision d = {0};
     swim_status st;
     if (L->ctrl && swim_plant_type_of(L->plant)->lead) {
@@ -203,6 +152,7 @@ static swim_status one_cycle(loop *L, int k)
     }
     swim_plant_cycle c;
     c.x_seen = c.y_seen = c.current_x = c.current_y = NAN;
+    c.x_meas = c.y_meas = NAN;
     if ((st = swim_plant_advance(L->plant, &cmd, &c)) != SWIM_OK)
         return st;
     track(L, &c);
@@ -234,6 +184,10 @@ static void finish(loop *L, swim_status st)
         out->stop = st == SWIM_ERR_STOPPED ? SWIM_STOP_FAILED : reason;
         if (why && st != SWIM_ERR_STOPPED)
             snprintf(out->failure, sizeof out->failure, "%s", why);
+        /* a plant that stops a cycle at max_time (a live robot) ends the
+         * run as max_time does, not as a fault */
+        if (st != SWIM_ERR_STOPPED && reason == SWIM_STOP_MAX_TIME)
+            st = SWIM_OK;
     }
     out->status = st;
     out->time = swim_plant_time(L->plant);
@@ -251,14 +205,12 @@ swim_status swim_loop_run(const swim_loop_config *cfg, swim_plant *plant, swim_c
     loop L = {.cfg = cfg, .plant = plant, .ctrl = ctrl, .course = course, .out = out};
     L.progress = (swim_loop_progress){-1, INFINITY, 0};
     L.guide = (swim_plant_guide){guide_reference, &L};
-    L.x = L.x_end = cfg->start.x;
-    L.y = L.y_end = cfg->start.y;
+    L.x = cfg->start.x;
+    L.y = cfg->start.y;
     L.measured = NAN; /* no cycle swum yet */
     L.last_heading = cfg->start.theta;
     L.hold_left = s->hold_cycles;
     L.goal = swim_goal_plain(cfg->start.theta, swim_line_along(L.x, L.y, cfg->start.theta));
-    swim_rng_seed(&L.rng, (uint64_t)s->seed);
-    swim_rng_seed(&L.tracker_rng, (uint64_t)s->seed ^ 0xbb67ae8584caa73bULL);
     if (ctrl)
         swim_controller_reset(ctrl, cfg->start);
     swim_status st = (ctrl != NULL) == !swim_plant_type_of(plant)->decides

@@ -8,9 +8,10 @@
  *                with a lead (a live robot), the gait of the cycle after
  *                the one committed to, which the plant is given with it
  *   plant     <- advances to the next cycle boundary
- *   measure   <- the cycle's mean heading (the sensor's bias and noise are
- *                the loop's: it draws them and the plant applies them) and
- *                the position at its end, given to the controller
+ *   measure   <- the cycle's mean heading and the position at its end, as
+ *                the plant measured them (a simulated plant's sensors are
+ *                a plant around it, swim_plant_sensed.h: nothing the loop
+ *                does is simulated), given to the controller
  *
  * and every cycle the progress check, the stop reason, the tallies and the
  * row for the outputs. The course is a callback (the planner lives
@@ -21,29 +22,19 @@
 
 #include "swim_controller.h"
 #include "swim_plant.h"
-#include "swim_rng.h"
 
-/* [run] and the sensor of [disturbance]. */
+/* [run] */
 typedef struct {
     double max_time;                /* s */
     int hold_cycles;                /* cycles swum on after the course is done */
     double progress_window;         /* s without progress towards the waypoint aimed at
                                      * before the run stops (0: never) */
     double progress_min;            /* m: what counts as progress */
-    double heading_noise, heading_bias; /* rad */
-    long seed;                      /* of the noise */
-    /* the tracker that gives the position: its noise per axis (m), the
-     * age of the pose when the controller gets it (s), the share of the
-     * cycles whose pose is lost */
-    double position_noise, position_latency, position_drop;
 } swim_loop_settings;
 
 void swim_loop_settings_default(swim_loop_settings *s);
-/* [run]: max_time, hold_cycles, progress_window, progress_min;
- * [disturbance]: heading_noise_deg, heading_bias_deg, seed, position_noise,
- * position_latency, position_drop. */
+/* [run]: max_time, hold_cycles, progress_window, progress_min. */
 extern const swim_key_table swim_run_keys;
-extern const swim_key_table swim_sensor_keys;
 swim_status swim_loop_settings_validate(const swim_loop_settings *s, const char **bad_key,
                                         char *why, size_t why_size);
 

@@ -13,7 +13,7 @@ static const struct {
 } stop_names[] = {{"completed"},      {"max_time"},     {"no_progress"},
                   {"failed"},         {"link_lost"},    {"servo_mismatch"},
                   {"servo_out_of_range"}, {"sensor_fault"}, {"tracker_lost"},
-                  {"out_of_bounds"},  {"interrupted"}};
+                  {"out_of_bounds"},  {"interrupted"}, {"tracker_implausible"}};
 const swim_names swim_stop_reasons = SWIM_NAMES(stop_names);
 
 const char *swim_stop_reason_name(swim_stop_reason r)
@@ -93,4 +93,11 @@ const char *swim_plant_failure(const swim_plant *p, swim_stop_reason *reason)
 void *swim_plant_state(const swim_plant *p, const swim_plant_type *type)
 {
     return p->type == type ? p->state : NULL;
+}
+
+const swim_plant *swim_plant_base(const swim_plant *p)
+{
+    while (p->type->inner)
+        p = p->type->inner(p->state);
+    return p;
 }

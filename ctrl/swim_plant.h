@@ -39,6 +39,7 @@ typedef enum {
     SWIM_STOP_TRACKER_LOST,         /* a live robot: the tracker fell silent */
     SWIM_STOP_OUT_OF_BOUNDS,        /* a live robot: outside the tank's geofence */
     SWIM_STOP_INTERRUPTED,          /* a live robot: the user stopped it (a signal) */
+    SWIM_STOP_TRACKER_IMPLAUSIBLE,  /* a live robot: poses it cannot have swum (units, a jump) */
 } swim_stop_reason;
 
 /* The reasons by name, in the enum's order. */
@@ -73,6 +74,8 @@ typedef struct {
     double x, y;                /* m, the position at its end */
     double x_seen, y_seen;      /* m, where the robot was pose_age before its end (NAN:
                                  * the plant cannot say; then x, y) */
+    double x_meas, y_meas;      /* m, the position measured at its end: the tracker's (NAN:
+                                 * its pose was lost), or x, y */
     double current_x, current_y;/* m/s, the true current at its end (NAN: not known) */
     double heading_meas;        /* rad: its measured cycle-mean heading */
     double heading_true;        /* rad: the true one (NAN when no one knows it) */
@@ -94,6 +97,8 @@ typedef struct swim_plant_type {
     int lead;               /* 1: a gait must be given a cycle ahead (a live robot: its next
                              * cycle has begun when the last one's end is known), so the loop
                              * gives the committed gait and decides the one after */
+    /* a plant around another (the simulated sensors): the one inside (may be NULL) */
+    const struct swim_plant *(*inner)(const void *state);
 } swim_plant_type;
 
 typedef struct swim_plant swim_plant;
@@ -119,6 +124,8 @@ void swim_plant_report(const swim_plant *p, swim_report *r);
 const char *swim_plant_failure(const swim_plant *p, swim_stop_reason *reason);
 /* The plant's own state, when it is of that type (else NULL). */
 void *swim_plant_state(const swim_plant *p, const swim_plant_type *type);
+/* The plant at the heart of p: p, or the one inside a plant around another. */
+const swim_plant *swim_plant_base(const swim_plant *p);
 
 /* What a plant tells of itself as it runs, for the messages and the plot:
  * a warning (a line for the user: the run goes on), a servo pulse and the

@@ -92,6 +92,8 @@ static swim_status model_advance(void *state, const swim_plant_command *cmd,
     out->x = c.state_end[SWIM_S_X];
     out->y = c.state_end[SWIM_S_Y];
     out->x_seen = out->y_seen = NAN;
+    out->x_meas = out->x;
+    out->y_meas = out->y;
     if (delayed && !position_at(m, c.t_end - cmd->pose_age, &out->x_seen, &out->y_seen))
         out->x_seen = out->y_seen = NAN;
     swim_sim_current_at(&m->sim, out->x, out->y, &out->current_x, &out->current_y);

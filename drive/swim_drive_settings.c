@@ -32,6 +32,8 @@ void swim_tracker_settings_default(swim_tracker_settings *s)
     s->units = SWIM_UNITS_M;
     s->timeout = 0.5;
     s->clock = SWIM_CLOCK_UNIX;
+    s->max_speed = 0.5;
+    s->max_turn_rate = 600 * DEG;
 }
 
 void swim_tank_settings_default(swim_tank_settings *s)
@@ -86,6 +88,10 @@ static const swim_key tracker_keys[] = {
                "s without a pose before the robot is stopped"),
     SWIM_KEY_E("clock", T(clock), &clocks,
                "unix: t is Unix time, so a pose's age is measured; tracker: its own clock"),
+    SWIM_KEY_R("max_speed", T(max_speed), 1.0, 0.01, 100, 0,
+               "m/s: poses that move the robot faster (over 0.5 s) stop it, tracker_implausible"),
+    SWIM_KEY_R("max_turn_rate_deg", T(max_turn_rate), DEG, 1, 1e5, 0,
+               "deg/s: a theta that turns faster (over 0.1 s) stops it, tracker_implausible"),
 };
 const swim_key_table swim_tracker_keys = SWIM_KEY_TABLE(tracker_keys);
 

@@ -53,6 +53,10 @@ typedef struct {
     double rotation;            /* rad: from the tank's x axis to the tracker's */
     double timeout;             /* s without a pose before the robot is stopped: 0.5 */
     swim_tracker_clock clock;   /* t is Unix time (age measured), or the tracker's own */
+    double max_speed;           /* m/s: poses that move the robot faster cannot be right: 0.5
+                                 * (its top speed is 0.06) */
+    double max_turn_rate;       /* rad/s: and a theta that turns faster: 600 deg/s (the body's
+                                 * rocking peaks near 200) */
 } swim_tracker_settings;
 
 /* [tank]: the geofence (infinite by default) */
@@ -69,7 +73,8 @@ extern const swim_key_table swim_link_keys;     /* baud, hello_wait */
 extern const swim_key_table swim_drive_keys;    /* mode, time_scale, heading, stop_wait,
                                                  * decide */
 extern const swim_key_table swim_tracker_keys;  /* units, origin_x, origin_y, rotation_deg,
-                                                 * timeout, clock */
+                                                 * timeout, clock, max_speed,
+                                                 * max_turn_rate_deg */
 extern const swim_key_table swim_tank_keys;     /* x_min, x_max, y_min, y_max */
 extern const swim_names swim_drive_modes, swim_heading_sources, swim_decide_timings;
 

@@ -42,10 +42,10 @@ struct swim_pose_feed {
     double offset;              /* clock = tracker: drive time less tracker time */
     int have_offset;
     double theta_prev;          /* for unwrapping */
-    long bad_lines;
+    long bad_lines, out_of_order;
     char first_bad[160];
     long ages[AGE_BINS];
-    double age_sum, age_max, longest_gap, first_t;
+    double age_sum, age_max, age_min, longest_gap, first_t;
 };
 
 int swim_pose_line_parse(const char *line, double v[4], int *n)
@@ -111,14 +111,17 @@ static void keep(swim_pose_feed *f, const double v[4], int n, double now, double
         f->theta_prev = p.theta;
     }
     const swim_pose_sample *last = swim_pose_feed_last(f);
-    if (last && !(p.t > last->t))
+    if (last && !(p.t > last->t)) { /* a datagram overtaken by a newer one */
+        f->out_of_order++;
         return;
+    }
     if (last)
         f->longest_gap = fmax(f->longest_gap, p.t - last->t);
     else
         f->first_t = p.t;
     f->ring[f->count % RING] = p;
     f->count++;
+    f->age_min = f->count > 1 ? fmin(f->age_min, now - capture) : now - capture;
     double age = fmax(0, now - capture);
     f->ages[age < 10 ? (long)(age * 1000) : AGE_BINS - 1]++;
     f->age_sum += age;
@@ -190,17 +193,19 @@ static void datagram(swim_pose_feed *f, char *buf, size_t n, double now)
 
 static swim_status open_udp(swim_pose_feed *f, char *why, size_t size)
 {
+    /* no SO_REUSEADDR: a second drive on the same tracker port is refused,
+     * not handed half of the poses */
     f->fd = socket(AF_INET, SOCK_DGRAM | SOCK_NONBLOCK | SOCK_CLOEXEC, 0);
-    int one = 1;
     struct sockaddr_in a = {0};
     a.sin_family = AF_INET;
     a.sin_port = htons((uint16_t)f->set.port);
     inet_pton(AF_INET, f->set.host, &a.sin_addr);
-    if (f->fd < 0 || setsockopt(f->fd, SOL_SOCKET, SO_REUSEADDR, &one, sizeof one) != 0 ||
-        bind(f->fd, (struct sockaddr *)&a, sizeof a) != 0) {
-        snprintf(why, size, "[tracker] source udp://%s:%d: cannot listen there: %s",
-                 f->set.host, f->set.port, strerror(errno));
-        return SWIM_ERR_IO;
+    if (f->fd < 0 || bind(f->fd, (struct sockaddr *)&a, sizeof a) != 0) {
+        int in_use = errno == EADDRINUSE;
+        snprintf(why, size, "[tracker] source udp://%s:%d: cannot listen there: %s%s",
+                 f->set.host, f->set.port, strerror(errno),
+                 in_use ? " (another swim drive, or the tracker's own program, has it)" : "");
+        return in_use ? SWIM_ERR_INVALID : SWIM_ERR_IO;
     }
     f->kind = LIVE_UDP;
     f->own_fd = 1;
@@ -485,11 +490,39 @@ static double age_quantile(const swim_pose_feed *f, double q)
     return 0;
 }
 
+const char *swim_pose_feed_first_bad(const swim_pose_feed *f)
+{
+    return f->first_bad;
+}
+
+/* The newest pose kept at least window before the last (NULL: none). */
+static const swim_pose_sample *before_last(const swim_pose_feed *f, double window)
+{
+    const swim_pose_sample *last = swim_pose_feed_last(f);
+    long k = last ? first_at_or_after(f, last->t - window) : 0;
+    if (!last || k == 0)
+        return NULL;
+    return at(f, k - 1);
+}
+
+int swim_pose_feed_motion(const swim_pose_feed *f, double window, double turn_window,
+                          double *speed, double *turn_rate)
+{
+    const swim_pose_sample *last = swim_pose_feed_last(f);
+    const swim_pose_sample *a = before_last(f, window), *b = before_last(f, turn_window);
+    *speed = a ? hypot(last->x - a->x, last->y - a->y) / (last->t - a->t) : 0;
+    *turn_rate = b && !isnan(b->theta) && !isnan(last->theta)
+                     ? fabs(last->theta - b->theta) / (last->t - b->t)
+                     : 0;
+    return a != NULL || b != NULL;
+}
+
 void swim_pose_feed_stats(const swim_pose_feed *f, swim_pose_stats *out)
 {
     memset(out, 0, sizeof *out);
     out->poses = f->count;
     out->bad_lines = f->bad_lines;
+    out->out_of_order = f->out_of_order;
     snprintf(out->first_bad, sizeof out->first_bad, "%s", f->first_bad);
     const swim_pose_sample *last = swim_pose_feed_last(f);
     if (last && f->count > 1 && last->t > f->first_t)
@@ -500,6 +533,7 @@ void swim_pose_feed_stats(const swim_pose_feed *f, swim_pose_stats *out)
         out->age_p50 = age_quantile(f, 0.5);
         out->age_p95 = age_quantile(f, 0.95);
         out->age_max = f->age_max;
+        out->age_min = f->age_min;
     }
     out->longest_gap = f->longest_gap;
 }

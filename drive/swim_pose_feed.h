@@ -61,14 +61,24 @@ int swim_pose_feed_mean_heading(const swim_pose_feed *f, double t0, double t1, d
 
 typedef struct {
     long poses, bad_lines;
+    long out_of_order;          /* poses not after the one before (dropped) */
     double rate_hz;             /* poses a second since the first */
     int age_known;              /* clock = unix: ages are latencies */
     double age_mean, age_p50, age_p95, age_max;     /* s */
+    double age_min;             /* s, unclamped: below 0, a stamp from the future */
     double longest_gap;         /* s between two poses */
     char first_bad[160];        /* the first line that was not a pose */
 } swim_pose_stats;
 
 void swim_pose_feed_stats(const swim_pose_feed *f, swim_pose_stats *out);
+/* The first line that was not a pose ("" when none), kept by the feed. */
+const char *swim_pose_feed_first_bad(const swim_pose_feed *f);
+/* How fast the last pose says the robot moves: its speed (m/s) from the
+ * newest pose at least window s before it, and its turn rate (rad/s, of
+ * theta unwrapped) from the newest at least turn_window before; 0 when
+ * the feed has no pose so far back. */
+int swim_pose_feed_motion(const swim_pose_feed *f, double window, double turn_window,
+                          double *speed, double *turn_rate);
 
 /* One line: 1 and v[0..*n) (t, x, y and theta when given), 0 for a line
  * to skip (empty, a comment, the header), -1 for one that is not a pose. */

@@ -1,9 +1,11 @@
-/* The live robot as a plant: connecting (port, HELLO, the first pose),
- * each cycle in gait or reference mode, STOP, and its report. */
+/* The live robot as a plant: connecting (the tracker, the port, HELLO, the
+ * first pose), each cycle in gait or reference mode, STOP, and its report. */
 #include <math.h>
+#include <signal.h>
 #include <stdio.h>
 #include <stdlib.h>
 #include <string.h>
+#include <unistd.h>
 
 #include "swim_geom.h"
 #include "swim_identity.h"
@@ -11,6 +13,40 @@
 #include "swim_table_data.h"
 
 static void robot_free(void *state);
+static void robot_stop(void *state);
+
+/* ---- a crash stops the robot ------------------------------------------------ */
+
+/* The port of the robot connected now, and three STOPs for it, each with a
+ * seq of its own, encoded ahead: a signal handler may only write(). */
+static volatile sig_atomic_t crash_fd = -1;
+static uint8_t crash_stops[3 * 6];
+
+static void arm_crash_stop(int fd, uint8_t seq)
+{
+    for (int i = 0; i < 3; i++) {
+        swim_link_frame f = {SWIM_LINK_STOP, (uint8_t)(seq + i), 0, {0}};
+        swim_link_encode(&f, crash_stops + 6 * i);
+    }
+    crash_fd = fd;
+}
+
+static void on_crash(int sig)
+{
+    if (crash_fd >= 0 && write(crash_fd, crash_stops, sizeof crash_stops) < 0)
+        crash_fd = -1; /* nothing more to do: the board stops by its link timeout */
+    signal(sig, SIG_DFL);
+    raise(sig);
+}
+
+void swim_robot_guard_crashes(void)
+{
+    static const int sigs[] = {SIGABRT, SIGSEGV, SIGBUS, SIGFPE, SIGILL};
+    for (size_t i = 0; i < sizeof sigs / sizeof sigs[0]; i++)
+        signal(sigs[i], on_crash);
+}
+
+/* ---- connecting ------------------------------------------------------------- */
 
 static double cpu_seconds(const struct rusage *u)
 {
@@ -20,7 +56,7 @@ static double cpu_seconds(const struct rusage *u)
 
 static int has_hello(const swim_live_robot *r)
 {
-    return r->link.hellos > 0;
+    return r->session.link.hellos > 0;
 }
 
 static int has_pose(const swim_live_robot *r)
@@ -28,36 +64,62 @@ static int has_pose(const swim_live_robot *r)
     return swim_pose_feed_last(r->feed) != NULL;
 }
 
-/* The port, the board's HELLO (its identity checked by the link), the
- * tracker's first pose. */
+/* Stamps that cannot be Unix time: a latency of more than 2 s, or a pose
+ * taken more than 0.5 s in the future of the host's clock. */
+static swim_status check_clock(const swim_live_robot *r, char *why, size_t size)
+{
+    const swim_tracker_settings *k = &r->cfg.tracker;
+    swim_pose_stats s;
+    swim_pose_feed_stats(r->feed, &s);
+    if (k->clock != SWIM_CLOCK_UNIX || !s.age_known)
+        return SWIM_OK;
+    double scale = r->cfg.drive.time_scale, late = s.age_max / scale, early = -s.age_min / scale;
+    if (late > 2)
+        snprintf(why, size, "the tracker's stamps are %.4g s behind the host's Unix time: they "
+                 "are not Unix time (a tracker's own clock, since it started?); set [tracker] "
+                 "clock = tracker, or stamp each pose with time.time() in its bridge", late);
+    else if (early > 0.5)
+        snprintf(why, size, "the tracker's stamps are %.4g s ahead of the host's Unix time: "
+                 "stamps in ms, or two clocks apart (is NTP running on both?); set [tracker] "
+                 "clock = tracker to take them as the tracker's own", early);
+    else
+        return SWIM_OK;
+    return SWIM_ERR_INVALID;
+}
+
+/* The tracker first (its port, refused when in use, before the board
+ * resets), the port, the board's HELLO (its version and identity checked
+ * by the session), the tracker's first pose and its clock. */
 static swim_status connect_all(swim_live_robot *r, char *why, size_t size)
 {
     const swim_robot_config *c = &r->cfg;
-    swim_status st = swim_serial_open(c->link.port, c->link.baud, &r->port, why, size);
+    swim_pose_hooks hooks = {swim_robot_on_pose, r};
+    swim_status st = swim_pose_feed_open(&c->tracker, &r->clock, &hooks, &r->feed, why, size);
     if (st != SWIM_OK)
         return st;
-    swim_pose_hooks hooks = {swim_robot_on_pose, r};
-    if ((st = swim_pose_feed_open(&c->tracker, &r->clock, &hooks, &r->feed, why, size)) != SWIM_OK)
+    if ((st = swim_serial_open(c->link.port, c->link.baud, &r->port, why, size)) != SWIM_OK)
         return st;
-    swim_robot_link_init(r);
+    swim_robot_session_init(r);
+    arm_crash_stop(swim_serial_fd(r->port), 0xE0);
     /* a board just reset is silent through its bootloader: hello_wait */
-    r->link.set.link_silence = fmax(c->host.link_silence, c->link.hello_wait + 1);
+    swim_host_link *l = &r->session.link;
+    l->set.link_silence = fmax(c->host.link_silence, c->link.hello_wait + 1);
     double t = swim_clock_now(&r->clock);
     swim_robot_pump(r, has_hello, t + c->link.hello_wait);
-    r->link.set.link_silence = c->host.link_silence;
-    if (r->st == SWIM_OK && !has_hello(r)) {
+    l->set.link_silence = c->host.link_silence;
+    if (r->out.st == SWIM_OK && !has_hello(r)) {
         snprintf(why, size, "%s: the board said no HELLO in %g s ([link] hello_wait): is it "
                  "running a program make firmware built, at %ld baud?", c->link.port,
                  c->link.hello_wait, c->link.baud);
         return SWIM_ERR_IO;
     }
-    if (r->st == SWIM_OK) {
+    if (r->out.st == SWIM_OK) {
         t = swim_clock_now(&r->clock);
         swim_robot_pump(r, has_pose, t + c->tracker.timeout + 2);
     }
-    if (r->st != SWIM_OK) {
-        snprintf(why, size, "%s", r->failure);
-        return r->reason == SWIM_STOP_FAILED && has_hello(r) ? SWIM_ERR_INVALID : SWIM_ERR_IO;
+    if (r->out.st != SWIM_OK) {
+        snprintf(why, size, "%s", r->out.failure);
+        return r->out.refused ? SWIM_ERR_INVALID : SWIM_ERR_IO;
     }
     if (!has_pose(r)) {
         char src[SWIM_PATH_MAX + 32];
@@ -66,7 +128,7 @@ static swim_status connect_all(swim_live_robot *r, char *why, size_t size)
                  "lines there?", src, c->tracker.timeout + 2);
         return SWIM_ERR_IO;
     }
-    return SWIM_OK;
+    return check_clock(r, why, size);
 }
 
 /* Gait mode's timing: at_start needs the pose of each boundary within
@@ -77,7 +139,7 @@ static swim_decide_timing choose_timing(swim_live_robot *r)
     const swim_drive_settings *d = &r->cfg.drive;
     if (d->decide != SWIM_DECIDE_AUTO)
         return d->decide;
-    const swim_link_hello *h = &r->link.hello;
+    const swim_link_hello *h = &r->session.link.hello;
     double half_grace = h->tick_hz ? 0.5 * h->grace_ticks / h->tick_hz : 0;
     swim_robot_pump(r, NULL, swim_clock_now(&r->clock) + 1.0);
     swim_pose_stats s;
@@ -99,6 +161,13 @@ static const swim_plant_type *type_of(const swim_drive_settings *d)
                                             : &swim_plant_robot;
 }
 
+/* A robot that connected but will not swim: freed (which stops it). */
+static swim_status give_up(swim_live_robot *r, swim_status st)
+{
+    robot_free(r);
+    return st;
+}
+
 swim_status swim_robot_connect(const swim_robot_config *cfg, swim_plant **out,
                                swim_robot_found *found, char *why, size_t size)
 {
@@ -111,20 +180,22 @@ swim_status swim_robot_connect(const swim_robot_config *cfg, swim_plant **out,
     r->wall0 = swim_clock_unix_now();
     getrusage(RUSAGE_SELF, &r->ru0);
     swim_status st = connect_all(r, why, size);
-    if (st != SWIM_OK) {
-        robot_free(r);
-        return st;
-    }
+    if (st != SWIM_OK)
+        return give_up(r, st);
     if (cfg->drive.mode == SWIM_DRIVE_GAIT)
         r->cfg.drive.decide = choose_timing(r);
+    if (r->out.st != SWIM_OK) {
+        snprintf(why, size, "%s", r->out.failure);
+        return give_up(r, SWIM_ERR_IO);
+    }
     swim_robot_found *f = &r->found;
-    f->hello = r->link.hello;
+    f->hello = r->session.link.hello;
     f->backend = swim_serial_backend(r->port);
     f->backend_why = swim_serial_why(r->port);
     f->description = swim_serial_description(r->port);
     f->decide = r->cfg.drive.decide;
     f->decide_why = r->timing_why;
-    swim_identity_text(swim_identity_from_bytes(r->link.hello.identity), r->board_id,
+    swim_identity_text(swim_identity_from_bytes(r->session.link.hello.identity), r->board_id,
                        sizeof r->board_id);
     const swim_pose_sample *p = swim_pose_feed_last(r->feed);
     f->start_has_theta = !isnan(p->theta);
@@ -143,14 +214,28 @@ void swim_robot_listen(swim_plant *plant, double listen, swim_pose_stats *out)
     swim_pose_feed_stats(r->feed, out);
 }
 
+/* ---- swimming --------------------------------------------------------------- */
+
+/* The swim begins where the tracker has the robot now: inside the fence,
+ * or nothing is sent but STOP. */
 static swim_status robot_start(void *state, swim_pose start)
 {
     (void)start; /* where the tracker has it */
     swim_live_robot *r = state;
-    r->t0 = r->boundary = swim_clock_now(&r->clock);
-    r->swimming = 1;
+    double now = swim_clock_now(&r->clock);
+    const swim_pose_sample *p = swim_pose_feed_last(r->feed);
+    r->t0 = r->boundary = now;
     r->expect = 1;
-    return r->st;
+    r->late_at_start = swim_host_link_board_late(&r->session.link);
+    if (r->out.st == SWIM_OK && p && !swim_robot_in_fence(r, p->x, p->y)) {
+        const swim_tank_settings *k = &r->cfg.tank;
+        swim_robot_fail(r, SWIM_STOP_OUT_OF_BOUNDS, "the robot at (%.3f, %.3f) m is outside the "
+                        "tank's fence, x in [%g, %g], y in [%g, %g] m ([tank]): nothing was "
+                        "moved", p->x, p->y, k->x_min, k->x_max, k->y_min, k->y_max);
+    }
+    if (r->out.st == SWIM_OK)
+        swim_board_session_take_control(&r->session, now);
+    return r->out.st;
 }
 
 static int reported(const swim_live_robot *r)
@@ -164,13 +249,11 @@ static int pose_after_report(const swim_live_robot *r)
     return p && p->t >= r->report_at;
 }
 
-/* A deadline's margin, s: how long before the board's deadline a frame
- * sent now arrives. */
+/* A deadline's margin as the host sees it, s: how long before the board's
+ * deadline a frame sent now arrives, the link's own latency not known. */
 static void keep_margin(swim_live_robot *r, double deadline)
 {
     double margin = deadline - swim_clock_now(&r->clock);
-    if (margin < 0)
-        r->deadline_misses++;
     if (r->n_margin == r->cap_margin) {
         long cap = r->cap_margin ? 2 * r->cap_margin : 256;
         double *m = realloc(r->margin, sizeof(double) * (size_t)cap);
@@ -192,18 +275,13 @@ static double on_wire(const swim_live_robot *r, int n)
  * the cycle's first grace ticks (the first starts an idle board). */
 static void send_gait_now(swim_live_robot *r, const swim_plant_command *cmd)
 {
-    uint8_t p[5];
-    swim_link_put16(p, (uint16_t)swim_table_omega_q15(cmd->omega1));
-    swim_link_put16(p + 2, (uint16_t)swim_table_omega_q15(cmd->omega2));
-    p[4] = SWIM_LINK_GAIT_NOW;
-    swim_host_link_send(&r->link, SWIM_LINK_GAIT, p, 5);
-    r->next1 = cmd->omega1;
-    r->next2 = cmd->omega2;
-    double grace = r->link.hello.tick_hz ? (double)r->link.hello.grace_ticks / r->link.hello.tick_hz
-                                         : 0;
-    if (r->sent_next) /* the first starts the board whenever it comes */
+    int first = !r->session.gaits_sent;
+    swim_board_session_send_gait(&r->session, swim_clock_now(&r->clock), cmd->omega1,
+                                 cmd->omega2, 1);
+    const swim_link_hello *h = &r->session.link.hello;
+    double grace = h->tick_hz ? (double)h->grace_ticks / h->tick_hz : 0;
+    if (!first) /* the first starts the board whenever it comes */
         keep_margin(r, r->boundary + grace - on_wire(r, 11));
-    r->sent_next = 1;
 }
 
 /* Gait mode, a cycle ahead: the gait of the cycle after the running one,
@@ -211,12 +289,10 @@ static void send_gait_now(swim_live_robot *r, const swim_plant_command *cmd)
  * starts the board at once). */
 static void send_gaits_ahead(swim_live_robot *r, const swim_plant_command *cmd)
 {
-    if (!r->sent_next)
-        swim_host_link_send_gait(&r->link, cmd->omega1, cmd->omega2);
-    swim_host_link_send_gait(&r->link, cmd->next1, cmd->next2);
-    r->next1 = cmd->next1;
-    r->next2 = cmd->next2;
-    r->sent_next = 1;
+    double now = swim_clock_now(&r->clock);
+    if (!r->session.gaits_sent)
+        swim_board_session_send_gait(&r->session, now, cmd->omega1, cmd->omega2, 0);
+    swim_board_session_send_gait(&r->session, now, cmd->next1, cmd->next2, 0);
     keep_margin(r, r->boundary + swim_gait_period(cmd->omega1, cmd->omega2) - on_wire(r, 10));
 }
 
@@ -230,9 +306,10 @@ static void measure(swim_live_robot *r, const swim_plant_command *cmd, swim_plan
     double period = swim_gait_period(swim_table_omega_of_q15(r->report.omega1),
                                      swim_table_omega_of_q15(r->report.omega2));
     double wait = fmin(k->timeout, 0.5 * period);
+    const swim_link_hello *h = &r->session.link.hello;
     if (r->cfg.drive.mode == SWIM_DRIVE_GAIT && r->cfg.drive.decide == SWIM_DECIDE_AT_START &&
-        r->link.hello.tick_hz)
-        wait = fmin(wait, 0.5 * r->link.hello.grace_ticks / r->link.hello.tick_hz);
+        h->tick_hz)
+        wait = fmin(wait, 0.5 * h->grace_ticks / h->tick_hz);
     swim_robot_pump(r, pose_after_report, r->report_at + wait);
     double x, y, heading = swim_table_angle_of_q15(r->report.mean), mean;
     const swim_pose_sample *last = swim_pose_feed_last(r->feed);
@@ -245,7 +322,8 @@ static void measure(swim_live_robot *r, const swim_plant_command *cmd, swim_plan
         heading = mean;
     int weight = (uint16_t)(r->report.cycle - r->expect) + 1;
     *out = (swim_plant_cycle){.cycles = weight, .t = r->report_at - r->t0, .x = x, .y = y,
-                              .x_seen = NAN, .y_seen = NAN, .current_x = NAN, .current_y = NAN,
+                              .x_seen = NAN, .y_seen = NAN, .x_meas = x, .y_meas = y,
+                              .current_x = NAN, .current_y = NAN,
                               .heading_meas = heading, .heading_true = heading,
                               .heading_ref = cmd->heading_ref,
                               .omega1 = swim_table_omega_of_q15(r->report.omega1),
@@ -256,56 +334,63 @@ static void measure(swim_live_robot *r, const swim_plant_command *cmd, swim_plan
     r->fresh = 0;
 }
 
+/* The cycle's course sent; its report awaited, but not past max_time and
+ * 2 s (a cycle still running then is cut: the run ends as at max_time). */
 static swim_status robot_advance(void *state, const swim_plant_command *cmd,
                                  swim_plant_cycle *out)
 {
     swim_live_robot *r = state;
     r->guide = cmd->guide;
+    double now = swim_clock_now(&r->clock);
     if (r->cfg.drive.mode == SWIM_DRIVE_REFERENCE)
-        swim_robot_send_reference(r, cmd->heading_ref);
+        swim_board_session_send_reference(&r->session, now, cmd->heading_ref);
     else if (r->cfg.drive.decide == SWIM_DECIDE_AHEAD)
         send_gaits_ahead(r, cmd);
     else
         send_gait_now(r, cmd);
-    swim_status st = swim_robot_pump(r, reported, INFINITY);
-    if (st == SWIM_OK)
+    double cut = r->t0 + r->cfg.max_time + 2;
+    swim_status st = swim_robot_pump(r, reported, cut);
+    if (st == SWIM_OK && !reported(r))
+        swim_robot_fail(r, SWIM_STOP_MAX_TIME, "the cycle running at [run] max_time (%g s) was "
+                        "cut 2 s later: the robot is stopped", r->cfg.max_time);
+    else if (st == SWIM_OK)
         measure(r, cmd, out);
-    return r->st;
+    return r->out.st;
 }
 
 static double robot_time(const void *state)
 {
     const swim_live_robot *r = state;
-    return r->swimming ? swim_clock_now(&r->clock) - r->t0 : 0;
+    return r->session.swimming ? swim_clock_now(&r->clock) - r->t0 : 0;
 }
 
-static int acknowledged(const swim_live_robot *r)
+static int stop_over(const swim_live_robot *r)
 {
-    return r->link.stop_acked;
+    return swim_board_session_stop_over(&r->session, swim_clock_now(&r->clock));
 }
 
 /* STOP, repeated until the board acknowledges it, for stop_wait at most. */
+static void stop_quietly(swim_live_robot *r)
+{
+    swim_board_session_stop_begin(&r->session, swim_clock_now(&r->clock));
+    swim_robot_pump(r, stop_over, INFINITY);
+}
+
+/* The end of a swim: STOP, and what the link says of itself. */
 static void robot_stop(void *state)
 {
     swim_live_robot *r = state;
-    if (!r->port || r->stopping)
+    if (!r->port || r->session.stopping)
         return;
-    r->stopping = 1;
-    double t_end = swim_clock_now(&r->clock) + r->cfg.drive.stop_wait;
-    while (!r->link.stop_acked && swim_clock_now(&r->clock) < t_end) {
-        swim_host_link_send(&r->link, SWIM_LINK_STOP, NULL, 0);
-        swim_robot_pump(r, acknowledged, fmin(swim_clock_now(&r->clock) + 0.1, t_end));
-    }
-    if (!r->link.stop_acked)
-        swim_robot_warn(r, "the board did not acknowledge STOP in %g s: check that the robot "
-                        "has stopped (it stops by itself %u ms after the host's last frame)",
-                        r->cfg.drive.stop_wait, (unsigned)r->link.hello.link_timeout_ms);
-    swim_host_link_verdict(&r->link);
+    stop_quietly(r);
+    swim_board_session_stop_finish(&r->session);
     struct rusage ru;
     getrusage(RUSAGE_SELF, &ru);
     r->wall = swim_clock_unix_now() - r->wall0;
     r->cpu_share = r->wall > 0 ? (cpu_seconds(&ru) - cpu_seconds(&r->ru0)) / r->wall : 0;
 }
+
+/* ---- the report ------------------------------------------------------------- */
 
 static int cmp_double(const void *a, const void *b)
 {
@@ -313,10 +398,13 @@ static int cmp_double(const void *a, const void *b)
     return (x > y) - (x < y);
 }
 
-/* The deadline margins' least and quantiles, s of the drive's clock. */
+/* The board's deadlines: the cycles it swam without a gait of their own
+ * (its count, exact), and the margins the host saw (quantiles, s of the
+ * drive's clock). */
 static void report_margins(const swim_live_robot *r, swim_report *rep)
 {
-    swim_report_number(rep, "deadline_misses", (double)r->deadline_misses);
+    long misses = swim_host_link_board_late(&r->session.link) - r->late_at_start;
+    swim_report_number(rep, "deadline_misses", (double)misses);
     if (!r->n_margin)
         return;
     double *m = malloc(sizeof(double) * (size_t)r->n_margin);
@@ -341,8 +429,9 @@ static void report_tracker(const swim_live_robot *r, swim_report *rep)
     swim_report_number(rep, "poses", (double)s.poses);
     swim_report_number(rep, "rate_hz", s.rate_hz);
     swim_report_number(rep, "bad_lines", (double)s.bad_lines);
-    if (s.bad_lines)
-        swim_report_text(rep, "first_bad_line", s.first_bad);
+    if (s.bad_lines) /* the feed's own copy: it outlives the report */
+        swim_report_text(rep, "first_bad_line", swim_pose_feed_first_bad(r->feed));
+    swim_report_number(rep, "out_of_order", (double)s.out_of_order);
     swim_report_number(rep, "longest_gap_s", s.longest_gap);
     if (s.age_known) {
         swim_report_number(rep, "latency_mean_s", s.age_mean);
@@ -366,39 +455,34 @@ static void robot_report(const void *state, swim_report *rep)
     swim_report_text(rep, "port", r->cfg.link.port);
     swim_report_text(rep, "port_opened_with", r->found.backend ? r->found.backend : "");
     swim_report_text(rep, "board_identity", r->board_id);
-    swim_report_number(rep, "board_tick_hz", r->link.hello.tick_hz);
-    swim_host_link_report(&r->link, rep);
-    swim_report_number(rep, "board_restarts", r->link.restarts);
-    swim_report_number(rep, "stop_acknowledged", r->link.stop_acked);
-    if (r->link.stop_acked)
-        swim_report_number(rep, "stop_acknowledged_s", r->link.stop_acked_at - r->t0);
+    swim_report_number(rep, "board_tick_hz", r->session.link.hello.tick_hz);
+    swim_board_session_report(&r->session, r->t0, rep);
     report_margins(r, rep);
     report_tracker(r, rep);
     swim_report_number(rep, "time_scale", r->cfg.drive.time_scale);
     swim_report_number(rep, "cpu_share", r->cpu_share);
     if (r->interrupted_unix > 0)
         swim_report_number(rep, "interrupted_unix_s", r->interrupted_unix);
-    if (r->n_warnings) {
-        static const char *const keys[SWIM_ROBOT_WARNINGS] = {"1", "2", "3", "4", "5", "6"};
-        swim_report_begin(rep, "warnings");
-        for (int i = 0; i < r->n_warnings; i++)
-            swim_report_text(rep, keys[i], r->warning[i]);
-        swim_report_end(rep);
-    }
+    swim_outcome_report_warnings(&r->out, rep);
 }
 
 static const char *robot_failure(const void *state, swim_stop_reason *reason)
 {
-    const swim_live_robot *r = state;
-    *reason = r->failure[0] ? r->reason : SWIM_STOP_FAILED;
-    return r->failure[0] ? r->failure : NULL;
+    return swim_outcome_failure(&((const swim_live_robot *)state)->out, reason);
 }
 
+/* A robot freed without its STOP (a path that ended early, a dry run, a
+ * refusal) is stopped: a board that said anything may be swimming. */
 static void robot_free(void *state)
 {
     swim_live_robot *r = state;
     if (!r)
         return;
+    if (r->port && !r->session.stopping && r->session.swimming)
+        robot_stop(r);
+    else if (r->port && !r->session.stopping && r->session.link.frames_received)
+        stop_quietly(r);
+    crash_fd = -1;
     swim_serial_close(r->port);
     swim_pose_feed_close(r->feed);
     free(r->margin);

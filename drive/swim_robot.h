@@ -21,10 +21,16 @@
  * A cycle ends when the board reports it (its CYCLE frame); the position
  * at that boundary comes from the poses around it, the cycle-mean heading
  * from the board's report or the tracker's theta ([drive] heading).
- * Safety: no pose for [tracker] timeout ends the run tracker_lost; a pose
- * outside [tank] out_of_bounds; a signal (the caller's flag) interrupted;
- * a dead link link_lost; each with STOP sent, repeated until the board
- * acknowledges it or [drive] stop_wait has passed. */
+ * Safety (the host's session, swim_board_session.h, and the robot's own):
+ * no pose for [tracker] timeout ends the run tracker_lost; poses the robot
+ * cannot have swum (too fast, a theta that spins) tracker_implausible; a
+ * pose outside [tank] out_of_bounds (a start outside it moves nothing); a
+ * signal (the caller's flag) interrupted; a dead link, a board that
+ * swims no cycle or says it stopped, link_lost; a cycle still running 2 s
+ * after [run] max_time is cut there (max_time). Each ends with STOP,
+ * repeated until the board acknowledges it or [drive] stop_wait has
+ * passed; so does freeing a robot that was not stopped, and a crash of
+ * the process once swim_robot_guard_crashes has been called. */
 #ifndef SWIM_ROBOT_H
 #define SWIM_ROBOT_H
 
@@ -43,6 +49,8 @@ typedef struct {
     swim_tank_settings tank;
     swim_host_link_settings host;       /* the identity asked for, the link's timeouts */
     double reference_interval;          /* reference mode: s between two REF frames */
+    double longest_cycle;               /* reference mode: s of the table's slowest cycle */
+    double max_time;                    /* s: [run] max_time */
     double start_heading;               /* rad: the start's, when the tracker gives no theta */
     const volatile sig_atomic_t *interrupted; /* nonzero: the user stopped it (may be NULL) */
     swim_plant_events events;           /* warnings */
@@ -62,15 +70,23 @@ typedef struct {
     const char *decide_why;             /* why, when decide = auto chose ("" otherwise) */
 } swim_robot_found;
 
-/* Opens the port and the tracker, waits for the board's HELLO (its
- * identity checked) and the tracker's first pose. SWIM_ERR_INVALID and
- * why for a board made for another robot (or table), SWIM_ERR_IO for a
- * port that does not open, a board that says nothing, a silent tracker;
- * *out is the plant, unstarted, with found filled. */
+/* Opens the tracker (a port another program listens on is refused before
+ * the board is touched), then the serial port, waits for the board's
+ * HELLO (its version and identity checked) and the tracker's first pose
+ * (its stamps checked against the host's clock when they are Unix time).
+ * SWIM_ERR_INVALID and why for what is the user's to fix (a board made
+ * for another robot, table or link version, a tracker's port in use, a
+ * clock that cannot be Unix time), SWIM_ERR_IO for a port that does not
+ * open, a board that says nothing, a silent tracker, or a signal; *out is
+ * the plant, unstarted, with found filled. */
 swim_status swim_robot_connect(const swim_robot_config *cfg, swim_plant **out,
                                swim_robot_found *found, char *why, size_t why_size);
 
 /* --dry-run: the tracker's rate and latency over listen s (nothing moves). */
 void swim_robot_listen(swim_plant *robot, double listen, swim_pose_stats *out);
+
+/* From now on a crash of the process (SIGABRT, SIGSEGV, SIGBUS, SIGFPE,
+ * SIGILL) writes STOP to the connected robot's port before it dies. */
+void swim_robot_guard_crashes(void);
 
 #endif

@@ -1,6 +1,6 @@
 /* The live robot's I/O: the port and the tracker polled together, the
- * link's hooks, the reference streamed, and the safety checks that stop
- * the robot (a signal, a silent tracker, the fence, a dead link). */
+ * session's hooks, and the safety checks that stop the robot (a signal,
+ * a silent tracker, poses that cannot be right, the fence, a dead link). */
 #include <math.h>
 #include <poll.h>
 #include <stdarg.h>
@@ -11,39 +11,26 @@
 
 void swim_robot_fail(swim_live_robot *r, swim_stop_reason reason, const char *fmt, ...)
 {
-    if (r->failure[0])
-        return; /* the first fault is the one that ended the run */
-    va_list ap;
-    va_start(ap, fmt);
-    vsnprintf(r->failure, sizeof r->failure, fmt, ap);
-    va_end(ap);
-    r->reason = reason;
-    if (r->st == SWIM_OK)
-        r->st = SWIM_ERR_IO;
-}
-
-void swim_robot_warn(swim_live_robot *r, const char *fmt, ...)
-{
-    char text[300];
+    char text[400];
     va_list ap;
     va_start(ap, fmt);
     vsnprintf(text, sizeof text, fmt, ap);
     va_end(ap);
-    if (r->n_warnings < SWIM_ROBOT_WARNINGS)
-        snprintf(r->warning[r->n_warnings++], sizeof r->warning[0], "%s", text);
-    const swim_plant_events *e = &r->cfg.events;
-    if (e->on_event) {
-        swim_plant_event ev = {SWIM_EVENT_WARNING, swim_clock_now(&r->clock) - r->t0, 0, 0, text};
-        e->on_event(e->user, &ev);
-    }
+    swim_outcome_fail(&r->out, reason, "%s", text);
 }
 
 static void to_board(void *user, const uint8_t *bytes, size_t n)
 {
     swim_live_robot *r = user;
-    if (swim_serial_write(r->port, bytes, n, 200) != SWIM_OK && !r->stopping)
+    if (swim_serial_write(r->port, bytes, n, 200) != SWIM_OK && !r->session.stopping)
         swim_robot_fail(r, SWIM_STOP_LINK_LOST, "the serial port takes no more bytes (the "
                         "cable, or the board's USB?)");
+}
+
+static double event_time(void *user)
+{
+    const swim_live_robot *r = user;
+    return swim_clock_now(&r->clock) - r->t0;
 }
 
 static void on_cycle(void *user, const swim_link_cycle *c)
@@ -56,55 +43,81 @@ static void on_cycle(void *user, const swim_link_cycle *c)
     r->report_at = swim_clock_now(&r->clock) - frame;
 }
 
-/* A restart: the board is idle and counts from 0; it is told again. */
+/* A restart: the board is idle and counts from 0 (the session tells it
+ * its course again). */
 static void on_restart(void *user)
 {
     swim_live_robot *r = user;
     r->expect = 1;
     r->fresh = 0;
     r->boundary = swim_clock_now(&r->clock);
-    if (!r->swimming || r->stopping)
-        return;
-    if (r->cfg.drive.mode == SWIM_DRIVE_GAIT && r->sent_next)
-        swim_host_link_send_gait(&r->link, r->next1, r->next2);
-    else if (r->cfg.drive.mode == SWIM_DRIVE_REFERENCE)
-        swim_robot_send_reference(r, r->ref_sent);
 }
 
-static void on_fail(void *user, swim_stop_reason reason, const char *text)
+static void on_event(void *user, const swim_plant_event *e)
 {
-    swim_robot_fail(user, reason, "%s", text);
+    const swim_plant_events *ev = &((swim_live_robot *)user)->cfg.events;
+    if (ev->on_event && e->kind == SWIM_EVENT_WARNING)
+        ev->on_event(ev->user, e);
 }
 
-static void on_warn(void *user, const char *text)
+void swim_robot_session_init(swim_live_robot *r)
 {
-    swim_robot_warn(user, "%s", text);
+    const swim_robot_config *c = &r->cfg;
+    swim_board_session_settings s;
+    swim_board_session_settings_default(&s);
+    s.link = c->host;
+    s.reference = c->drive.mode == SWIM_DRIVE_REFERENCE;
+    s.reference_interval = c->reference_interval;
+    s.stop_wait = c->drive.stop_wait;
+    if (c->longest_cycle > 0)
+        s.longest_cycle = c->longest_cycle;
+    /* a clock run faster than the wall makes the wall's pauses longer */
+    s.cycle_margin = fmax(1.0, 0.3 * c->drive.time_scale);
+    swim_board_session_hooks h = {to_board, event_time, NULL, on_restart, on_cycle, on_event, r};
+    swim_board_session_init(&r->session, &s, &h, &r->out, swim_clock_now(&r->clock));
 }
 
-void swim_robot_link_init(swim_live_robot *r)
+int swim_robot_in_fence(const swim_live_robot *r, double x, double y)
 {
-    swim_host_link_hooks h = {to_board, NULL, on_restart, on_cycle, on_fail, on_warn, NULL, r};
-    swim_host_link_init(&r->link, &r->cfg.host, &h, swim_clock_now(&r->clock));
+    const swim_tank_settings *k = &r->cfg.tank;
+    return x >= k->x_min && x <= k->x_max && y >= k->y_min && y <= k->y_max;
 }
 
-void swim_robot_send_reference(swim_live_robot *r, double ref)
+/* Poses the robot cannot have swum: faster than [tracker] max_speed over
+ * half a second (a tracker in mm read as m, a marker that jumped), or a
+ * theta that turns faster than max_turn_rate_deg (degrees read as
+ * radians). */
+static void check_plausible(swim_live_robot *r)
 {
-    swim_host_link_send_reference(&r->link, ref);
-    r->ref_sent = ref;
-    r->ref_time = swim_clock_now(&r->clock);
+    const swim_tracker_settings *k = &r->cfg.tracker;
+    double speed, turn;
+    swim_pose_feed_motion(r->feed, 0.5, 0.1, &speed, &turn);
+    if (speed > k->max_speed)
+        swim_robot_fail(r, SWIM_STOP_TRACKER_IMPLAUSIBLE, "the tracker's poses move the robot at "
+                        "%.3g m/s (at most %g, [tracker] max_speed; it swims 0.06): a tracker in "
+                        "mm read as m ([tracker] units = mm), or a marker that jumped; the robot "
+                        "is stopped", speed, k->max_speed);
+    else if (turn > k->max_turn_rate)
+        swim_robot_fail(r, SWIM_STOP_TRACKER_IMPLAUSIBLE, "the tracker's theta turns at %.0f "
+                        "deg/s (at most %.0f, [tracker] max_turn_rate_deg): theta in degrees "
+                        "read as radians (it must be in rad), or a marker that jumped; the robot "
+                        "is stopped", turn * 180 / M_PI, k->max_turn_rate * 180 / M_PI);
 }
 
 void swim_robot_on_pose(void *user, const swim_pose_sample *p)
 {
     swim_live_robot *r = user;
-    const swim_tank_settings *k = &r->cfg.tank;
-    if (r->swimming && !r->stopping &&
-        !(p->x >= k->x_min && p->x <= k->x_max && p->y >= k->y_min && p->y <= k->y_max))
+    int swimming = r->session.swimming && !r->session.stopping;
+    if (!r->session.stopping)
+        check_plausible(r);
+    if (swimming && !swim_robot_in_fence(r, p->x, p->y)) {
+        const swim_tank_settings *k = &r->cfg.tank;
         swim_robot_fail(r, SWIM_STOP_OUT_OF_BOUNDS, "the robot at (%.3f, %.3f) m is outside the "
                         "tank's fence, x in [%g, %g], y in [%g, %g] m ([tank])", p->x, p->y,
                         k->x_min, k->x_max, k->y_min, k->y_max);
+    }
     const swim_observer *o = &r->cfg.samples;
-    if (r->swimming && o->on_sample) {
+    if (r->session.swimming && o->on_sample) {
         swim_sample s = {p->t - r->t0, p->x, p->y, p->theta, NAN, NAN, NAN, NAN, NAN, 0};
         o->on_sample(o->user, &s);
     }
@@ -119,29 +132,14 @@ static void check_safety(swim_live_robot *r, double now)
     if (r->cfg.interrupted && *r->cfg.interrupted) {
         r->interrupted_unix = swim_clock_unix_now();
         swim_robot_fail(r, SWIM_STOP_INTERRUPTED, "interrupted at t = %.2f s: the robot is "
-                        "stopped", now - r->t0);
+                        "stopped", r->session.swimming ? now - r->t0 : 0);
     } else if (last && now - last->arrived > r->cfg.tracker.timeout) {
         swim_robot_fail(r, SWIM_STOP_TRACKER_LOST, "no pose from the tracker for %.2f s at t = "
                         "%.2f s ([tracker] timeout %g s): the robot is stopped",
                         now - last->arrived, now - r->t0, r->cfg.tracker.timeout);
     } else {
-        swim_host_link_watch(&r->link, now, 1);
+        swim_board_session_watch(&r->session, now, 1);
     }
-}
-
-/* Reference mode: the course's reference where the tracker has the robot
- * now, every reference_interval. */
-static void stream_reference(swim_live_robot *r, double now)
-{
-    const swim_pose_sample *p = swim_pose_feed_last(r->feed);
-    double ref;
-    if (r->cfg.drive.mode != SWIM_DRIVE_REFERENCE || !r->swimming || r->stopping || !p ||
-        now - r->ref_time < r->cfg.reference_interval)
-        return;
-    if (r->guide && r->guide->reference(r->guide->user, p->x, p->y, &ref))
-        swim_robot_send_reference(r, ref);
-    else
-        swim_robot_send_reference(r, r->ref_sent);
 }
 
 /* Waits for the port or the tracker, until the clock reaches wake. */
@@ -157,7 +155,7 @@ static void wait_io(swim_live_robot *r, double now, double wake)
     while ((n = swim_serial_read(r->port, buf, sizeof buf)) > 0) {
         double t = swim_clock_now(&r->clock);
         for (long i = 0; i < n; i++)
-            swim_host_link_receive(&r->link, t, buf[i]);
+            swim_board_session_receive(&r->session, t, buf[i]);
     }
     if (n < 0)
         swim_robot_fail(r, SWIM_STOP_LINK_LOST, "the serial port %s closed (the cable, or the "
@@ -168,26 +166,27 @@ static void wait_io(swim_live_robot *r, double now, double wake)
 
 swim_status swim_robot_pump(swim_live_robot *r, int (*done)(const swim_live_robot *r), double until)
 {
+    swim_board_session *s = &r->session;
     for (;;) {
-        if (r->st != SWIM_OK && !r->stopping)
-            return r->st;
+        if (r->out.st != SWIM_OK && !s->stopping)
+            return r->out.st;
         double now = swim_clock_now(&r->clock);
         if ((done && done(r)) || now >= until)
-            return r->stopping ? SWIM_OK : r->st;
-        if (!r->stopping)
+            return s->stopping ? SWIM_OK : r->out.st;
+        if (!s->stopping)
             check_safety(r, now);
-        if (r->st != SWIM_OK && !r->stopping)
-            return r->st;
-        stream_reference(r, now);
-        /* awake for what is due: the tracker's silence, a replay's pose, a
-         * reference, and the link's watch every 0.1 s */
-        double wake = fmin(until, now + 0.1);
+        if (r->out.st != SWIM_OK && !s->stopping)
+            return r->out.st;
         const swim_pose_sample *last = swim_pose_feed_last(r->feed);
-        if (last && !r->stopping)
+        swim_board_session_stream(s, now, r->guide, last ? last->x : NAN, last ? last->y : NAN);
+        swim_board_session_stop_tick(s, now);
+        /* awake for what is due: the tracker's silence, a replay's pose, the
+         * session's frames, and the watch every 0.1 s */
+        double wake = fmin(until, now + 0.1);
+        if (last && !s->stopping)
             wake = fmin(wake, fmax(now, last->arrived + r->cfg.tracker.timeout) + 1e-3);
         wake = fmin(wake, swim_pose_feed_due(r->feed));
-        if (r->cfg.drive.mode == SWIM_DRIVE_REFERENCE && r->swimming && !r->stopping)
-            wake = fmin(wake, r->ref_time + r->cfg.reference_interval);
+        wake = fmin(wake, swim_board_session_due(s));
         wait_io(r, now, wake);
     }
 }

@@ -200,3 +200,21 @@ uint8_t swim_link_unpack_cycle(const swim_link_frame *f, swim_link_cycle *c)
     c->mode = p[21];
     return 1;
 }
+
+uint8_t swim_link_pack_status(const swim_link_status *s, uint8_t *p)
+{
+    p[0] = s->mode;
+    p[1] = s->why;
+    swim_link_put16(p + 2, s->cycles);
+    return SWIM_LINK_STATUS_LEN;
+}
+
+uint8_t swim_link_unpack_status(const swim_link_frame *f, swim_link_status *s)
+{
+    if (f->type != SWIM_LINK_STATUS || f->len < SWIM_LINK_STATUS_LEN)
+        return 0;
+    s->mode = f->payload[0];
+    s->why = f->payload[1];
+    s->cycles = swim_link_get16(f->payload + 2);
+    return 1;
+}

@@ -1,4 +1,4 @@
-/* The host link, version 2: small frames over a serial line, one encoder
+/* The host link, version 3: small frames over a serial line, one encoder
  * and decoder for both ends (freestanding C99: the board and the host
  * compile this same file). firmware/README.md documents the bytes.
  *
@@ -24,7 +24,7 @@
 
 #include <stdint.h>
 
-#define SWIM_LINK_VERSION 2
+#define SWIM_LINK_VERSION 3
 #define SWIM_LINK_START 0xA5
 #define SWIM_LINK_MAX_PAYLOAD 24
 #define SWIM_LINK_MAX_FRAME (SWIM_LINK_MAX_PAYLOAD + 6)
@@ -40,7 +40,11 @@ enum {
                             boundary; SWIM_LINK_GAIT_NOW, the cycle running, if it is in its
                             first grace_ticks (else the next) */
     SWIM_LINK_ACK = 6,   /* board -> host: uint8 type, uint8 seq of the frame it acknowledges */
-    SWIM_LINK_TYPES = 7
+    SWIM_LINK_STATUS = 7,/* board -> host while it is idle (as it stops, then every second):
+                            swim_link_status, so that a host tells "stopped" from "dead" */
+    SWIM_LINK_KEEP = 8,  /* host -> board, empty: the host is in control; like GAIT and REF it
+                            holds off the board's link timeout (nothing else does) */
+    SWIM_LINK_TYPES = 9
 };
 
 typedef struct {
@@ -125,9 +129,26 @@ typedef struct {
 
 #define SWIM_LINK_CYCLE_LEN 22
 
+/* Why an idle board is idle, in a STATUS. */
+enum {
+    SWIM_LINK_IDLE_BOOT = 0,        /* not told anything since it started */
+    SWIM_LINK_IDLE_STOP = 1,        /* a STOP */
+    SWIM_LINK_IDLE_TIMEOUT = 2      /* its link timeout: the host in control fell silent */
+};
+
+typedef struct {
+    uint8_t mode;           /* SWIM_LINK_MODE_IDLE */
+    uint8_t why;            /* SWIM_LINK_IDLE_* */
+    uint16_t cycles;        /* cycles ended since boot */
+} swim_link_status;
+
+#define SWIM_LINK_STATUS_LEN 4
+
 uint8_t swim_link_pack_hello(const swim_link_hello *h, uint8_t *payload);
 uint8_t swim_link_unpack_hello(const swim_link_frame *f, swim_link_hello *h); /* 0: too short */
 uint8_t swim_link_pack_cycle(const swim_link_cycle *c, uint8_t *payload);
 uint8_t swim_link_unpack_cycle(const swim_link_frame *f, swim_link_cycle *c);
+uint8_t swim_link_pack_status(const swim_link_status *s, uint8_t *payload);
+uint8_t swim_link_unpack_status(const swim_link_frame *f, swim_link_status *s);
 
 #endif

@@ -422,7 +422,7 @@ static const section_def section_defs[] = {
     {"plan", CUSTOM(plan_custom), {{&swim_plan_keys, SC(plan), NULL}}, 0},
     {"plant", {0}, {{&swim_robot_keys, 0, plant_target}}, 0},
     {"disturbance", CUSTOM(disturbance_custom),
-     {{&swim_current_keys, SC(sim), NULL}, {&swim_sensor_keys, SC(run), NULL}}, 0},
+     {{&swim_current_keys, SC(sim), NULL}, {&swim_sensor_keys, SC(sensor), NULL}}, 0},
     {"run", {0}, {{&swim_run_keys, SC(run), NULL}}, 0},
     {"estimator", {0}, {{0}}, 1},
     {"faults", CUSTOM(faults_custom), {{&swim_faults_keys, SC(faults), NULL}}, 0},
@@ -690,6 +690,7 @@ VALIDATOR(sim_ok, swim_sim_settings, swim_sim_settings_validate)
 VALIDATOR(steady_ok, swim_steady_settings, swim_steady_settings_validate)
 VALIDATOR(route_ok, swim_route_settings, swim_route_settings_validate)
 VALIDATOR(loop_ok, swim_loop_settings, swim_loop_settings_validate)
+VALIDATOR(sensor_ok, swim_sensor_settings, swim_sensor_settings_validate)
 VALIDATOR(faults_ok, swim_faults, swim_faults_validate)
 VALIDATOR(link_ok, swim_link_settings, swim_link_settings_validate)
 VALIDATOR(drive_ok, swim_drive_settings, swim_drive_settings_validate)
@@ -845,7 +846,7 @@ static swim_status finish(interp *in)
 {
     swim_scenario *sc = in->sc;
     swim_status st;
-    sc->sim.water.seed = (unsigned long long)sc->run.seed; /* the gust's, with the sensor's */
+    sc->sim.water.seed = (unsigned long long)sc->sensor.seed; /* the gust's, with the sensor's */
     if ((st = check_robot(in, "robot", &sc->robot)) != SWIM_OK ||
         (st = check(in, "servo", servo_ok, &sc->servo)) != SWIM_OK ||
         (st = check_gait(in)) != SWIM_OK || (st = check_plant(in)) != SWIM_OK ||
@@ -854,6 +855,7 @@ static swim_status finish(interp *in)
         (st = check_kinds(in)) != SWIM_OK ||
         (st = check(in, "waypoints", route_ok, &sc->route)) != SWIM_OK ||
         (st = check(in, "run", loop_ok, &sc->run)) != SWIM_OK ||
+        (st = check(in, "disturbance", sensor_ok, &sc->sensor)) != SWIM_OK ||
         (st = check(in, "faults", faults_ok, &sc->faults)) != SWIM_OK ||
         (st = check(in, "link", link_ok, &sc->link)) != SWIM_OK ||
         (st = check(in, "drive", drive_ok, &sc->drive)) != SWIM_OK ||
@@ -881,6 +883,7 @@ static void defaults(swim_scenario *sc, const char *file)
     swim_plan_init(&sc->plan);
     swim_route_settings_default(&sc->route);
     swim_loop_settings_default(&sc->run);
+    swim_sensor_settings_default(&sc->sensor);
     swim_faults_default(&sc->faults);
     swim_link_settings_default(&sc->link);
     swim_drive_settings_default(&sc->drive);
@@ -943,6 +946,19 @@ static swim_status check_duplicates(interp *in)
     return st;
 }
 
+/* The keys given, each once, for what a command does not use. */
+static void note_given(swim_scenario *sc, const swim_ini_entry *e)
+{
+    char g[sizeof sc->given[0]];
+    if (snprintf(g, sizeof g, "%s.%s", e->section, e->key) >= (int)sizeof g)
+        return;
+    for (int i = 0; i < sc->n_given; i++)
+        if (strcmp(sc->given[i], g) == 0)
+            return;
+    if (sc->n_given < SWIM_SCENARIO_GIVEN)
+        snprintf(sc->given[sc->n_given++], sizeof sc->given[0], "%s", g);
+}
+
 swim_status swim_scenario_from_ini(const swim_ini *ini, swim_scenario *sc, swim_error *err)
 {
     defaults(sc, ini->file ? ini->file : "");
@@ -971,8 +987,26 @@ swim_status swim_scenario_from_ini(const swim_ini *ini, swim_scenario *sc, swim_
         }
         if ((st = apply_entry(&in, def, e)) != SWIM_OK)
             return st;
+        note_given(sc, e);
     }
     return finish(&in);
+}
+
+int swim_scenario_given(const swim_scenario *sc, const char *section,
+                        const swim_key_table *keys, const char *key, char *buf, size_t size)
+{
+    int n = 0;
+    size_t len = strlen(section);
+    buf[0] = '\0';
+    for (int i = 0; i < sc->n_given; i++) {
+        const char *g = sc->given[i];
+        if (strncmp(g, section, len) != 0 || g[len] != '.' ||
+            (keys && !swim_key_find(keys, g + len + 1)) || (key && strcmp(key, g + len + 1)))
+            continue;
+        size_t used = strlen(buf);
+        snprintf(buf + used, size - used, "%s%s", n++ ? ", " : "", g + len + 1);
+    }
+    return n;
 }
 
 swim_status swim_scenario_load(const char *path, const char *const *overrides,

@@ -10,6 +10,7 @@
 #include "swim_loop.h"
 #include "swim_number.h"
 #include "swim_plan.h"
+#include "swim_plant_sensed.h"
 #include "swim_route.h"
 #include "swim_tank_settings.h"
 
@@ -21,6 +22,8 @@ typedef struct {
     const char *plant;                          /* "model" or "board" */
 } swim_run_kind;
 extern const swim_names swim_run_kinds;
+
+#define SWIM_SCENARIO_GIVEN 160
 
 typedef struct {
     char path[1024];
@@ -51,7 +54,8 @@ typedef struct {
     swim_plan plan;                 /* [plan]: primitives instead of waypoints */
     swim_robot plant;               /* the simulated robot: [robot] + [plant] */
     int plant_differs;
-    swim_loop_settings run;         /* [run], and the sensor of [disturbance] */
+    swim_loop_settings run;         /* [run] */
+    swim_sensor_settings sensor;    /* the simulated sensors of [disturbance] */
     swim_faults faults;             /* [faults]: what happens to the board in the loop */
 
     /* a live robot (swim drive) and the virtual tank (swim tank) */
@@ -60,7 +64,16 @@ typedef struct {
     swim_tracker_settings tracker;  /* [tracker]: the drive's */
     swim_tank_tracker tank_tracker; /* [tracker]: the virtual tank's */
     swim_tank_settings tank;        /* [tank]: the geofence */
+
+    /* the keys the file and the overrides gave, "section.key", each once */
+    char given[SWIM_SCENARIO_GIVEN][48];
+    int n_given;
 } swim_scenario;
+
+/* The keys the scenario gives in section (only those of the table keys,
+ * or only key, when not NULL), listed in buf ("a, b"); their count. */
+int swim_scenario_given(const swim_scenario *sc, const char *section,
+                        const swim_key_table *keys, const char *key, char *buf, size_t size);
 
 /* The settings of a controller kind, as the scenario gives them. */
 const void *swim_scenario_ctrl_settings(const swim_scenario *sc, const swim_controller_type *t);

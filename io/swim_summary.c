@@ -15,8 +15,10 @@ void swim_summary_add_report(void *cjson_object, const swim_report *r)
     for (int i = 0; i < r->n; i++) {
         const swim_figure *f = &r->fig[i];
         cJSON *o = stack[depth];
-        if (f->kind == SWIM_FIG_NUMBER)
-            cJSON_AddNumberToObject(o, f->name, isfinite(f->number) ? f->number : 0);
+        if (f->kind == SWIM_FIG_NUMBER && isfinite(f->number))
+            cJSON_AddNumberToObject(o, f->name, f->number);
+        else if (f->kind == SWIM_FIG_NUMBER) /* never, or not known */
+            cJSON_AddNullToObject(o, f->name);
         else if (f->kind == SWIM_FIG_TEXT)
             cJSON_AddStringToObject(o, f->name, f->text);
         else if (f->kind == SWIM_FIG_BEGIN) {

@@ -10,7 +10,8 @@
 /* The loop and robot of variant v: the scenario's, with the variant's
  * plant, current and sensor, no samples. */
 static void variant_setup(const swim_scenario *sc, const swim_variant *v, double nominal,
-                          swim_loop_config *cfg, swim_model_config *model)
+                          swim_loop_config *cfg, swim_model_config *model,
+                          swim_sensor_settings *sensor)
 {
     swim_run_loop_config(sc, cfg);
     swim_run_model_config(sc, model);
@@ -22,9 +23,10 @@ static void variant_setup(const swim_scenario *sc, const swim_variant *v, double
     model->sim.current_x = v->current_x;
     model->sim.current_y = v->current_y;
     model->sim.water = v->water;
-    cfg->set.heading_noise = v->heading_noise;
-    cfg->set.heading_bias = 0;
-    cfg->set.seed = (long)v->seed;
+    *sensor = sc->sensor;
+    sensor->heading_noise = v->heading_noise;
+    sensor->heading_bias = 0;
+    sensor->seed = (long)v->seed;
     cfg->set.max_time = 3 * nominal + 60;
     cfg->set.hold_cycles = 0;
 }
@@ -99,14 +101,16 @@ static swim_status swim_kind(const swim_campaign_parts *p, const swim_variant *v
     double nominal = swim_route_length(&route) / p->turns->top_speed, speed;
     swim_loop_config cfg;
     swim_model_config model;
-    variant_setup(sc, v, nominal, &cfg, &model);
+    swim_sensor_settings sensor;
+    variant_setup(sc, v, nominal, &cfg, &model, &sensor);
     if ((st = swim_steady_speed_bound(&model.robot, &sc->servo, &sc->steady, &speed)) != SWIM_OK)
         return st;
     swim_controller *ctrl;
     if ((st = variant_controller(p, k, &ctrl)) != SWIM_OK)
         return st;
-    swim_plant *plant;
-    if ((st = swim_plant_model_new(&model, &plant)) != SWIM_OK) {
+    swim_plant *model_plant, *plant;
+    if ((st = swim_plant_model_new(&model, &model_plant)) != SWIM_OK ||
+        (st = swim_plant_sensed_new(model_plant, &sensor, &plant)) != SWIM_OK) {
         swim_controller_free(ctrl);
         return st;
     }

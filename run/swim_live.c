@@ -32,6 +32,7 @@ swim_status swim_run_robot_config(const swim_scenario *sc, swim_robot_config *c,
     c->host.check_robot = 1;
     c->host.check_table = check_table;
     c->reference_interval = 1 / sc->reference_hz;
+    c->max_time = sc->run.max_time;
     c->start_heading = sc->initial.theta;
     return SWIM_OK;
 }
@@ -66,12 +67,8 @@ swim_status swim_run_tank_config(const swim_scenario *sc, swim_tank_config *c, s
                        "the tank runs (make firmware)");
         return SWIM_ERR_INVALID;
     }
-    char why[1200];
-    swim_program prog;
-    if (swim_sitl_check_program(sc->firmware_path, &prog, why, sizeof why) != SWIM_OK) {
-        swim_error_set(err, sc->firmware_where, "controller", "firmware", "%s", why);
+    if (swim_run_check_program(sc, err) != SWIM_OK)
         return SWIM_ERR_INVALID;
-    }
     swim_run_board_config(sc, NULL, &c->board);
     c->board.link_corruption = 0; /* the tank's link is the pseudo-terminal itself */
     c->tracker = sc->tank_tracker;
@@ -80,9 +77,9 @@ swim_status swim_run_tank_config(const swim_scenario *sc, swim_tank_config *c, s
     c->frame_origin_y = sc->tracker.origin_y;
     c->frame_rotation = sc->tracker.rotation;
     c->max_time = sc->run.max_time;
-    c->sensor_bias = sc->run.heading_bias;
-    c->sensor_noise = sc->run.heading_noise;
-    c->seed = sc->run.seed;
+    c->sensor_bias = sc->sensor.heading_bias;
+    c->sensor_noise = sc->sensor.heading_noise;
+    c->seed = sc->sensor.seed;
     c->start = sc->initial;
     return SWIM_OK;
 }

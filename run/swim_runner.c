@@ -6,9 +6,13 @@
 #include <string.h>
 
 #include "swim_fingerprint.h"
+#include "swim_link.h"
 #include "swim_run_setup.h"
 #include "swim_sitl.h"
 #include "swim_table_io.h"
+
+static swim_status check_board_program(const swim_scenario *sc, uint64_t *identity,
+                                       int *check_table, swim_error *err);
 
 static swim_status make_model(const swim_scenario *sc, const swim_ctrl_config *cc,
                               const swim_runner_hooks *hooks, swim_plant **out, swim_error *err)
@@ -46,6 +50,13 @@ swim_status swim_runner_identity(const swim_scenario *sc, uint64_t *identity, in
     return SWIM_OK;
 }
 
+swim_status swim_run_check_program(const swim_scenario *sc, swim_error *err)
+{
+    uint64_t identity;
+    int check_table;
+    return check_board_program(sc, &identity, &check_table, err);
+}
+
 /* The program: one for the ATmega328P, with the scenario's identity. */
 static swim_status check_board_program(const swim_scenario *sc, uint64_t *identity,
                                        int *check_table, swim_error *err)
@@ -64,6 +75,15 @@ static swim_status check_board_program(const swim_scenario *sc, uint64_t *identi
     if (!prog.has_identity) {
         swim_error_set(err, sc->firmware_where, "controller", "firmware", "%s keeps no swim_identity: "
                        "not a program make firmware builds (link v2)", sc->firmware_path);
+        return SWIM_ERR_INVALID;
+    }
+    if (prog.link_version != SWIM_LINK_VERSION) {
+        char was[64] = "v2 or older (it keeps no swim_link_version)";
+        if (prog.link_version)
+            snprintf(was, sizeof was, "v%d", prog.link_version);
+        swim_error_set(err, sc->firmware_where, "controller", "firmware", "%s speaks link %s; "
+                       "this swimctl speaks v%d: build it again with make firmware SCENARIO=%s",
+                       sc->firmware_path, was, SWIM_LINK_VERSION, sc->path);
         return SWIM_ERR_INVALID;
     }
     swim_status st = swim_runner_identity(sc, identity, check_table, err);
@@ -96,7 +116,7 @@ void swim_run_board_config(const swim_scenario *sc, const swim_map *map, swim_si
     c->max_rate = sc->servo.max_rate;
     c->link_corruption = sc->link_corruption;
     c->reference_interval = 1 / sc->reference_hz;
-    c->seed = sc->run.seed;
+    c->seed = sc->sensor.seed;
     c->faults = sc->faults;
     c->map = map;
 }
@@ -144,7 +164,11 @@ swim_status swim_runner_make(const swim_scenario *sc, const swim_ctrl_config *cc
             return st;
         }
     }
-    swim_status st = m->make(sc, cc, hooks, &out->plant, err);
+    swim_plant *plant;
+    swim_status st = m->make(sc, cc, hooks, &plant, err);
+    /* what a real robot's sensors would add, around the simulated one */
+    if (st == SWIM_OK && (st = swim_plant_sensed_new(plant, &sc->sensor, &out->plant)) != SWIM_OK)
+        swim_error_set(err, sc->path, NULL, NULL, "out of memory");
     if (st != SWIM_OK)
         swim_runner_free(out);
     return st;

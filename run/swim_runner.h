@@ -1,5 +1,6 @@
 /* What swims a scenario's course: its plant (the full model, or the board
- * in the loop) and, unless the plant decides, the controller of its kind.
+ * in the loop, seen through the simulated sensors of [disturbance]) and,
+ * unless the plant decides, the controller of its kind.
  * The plants are a name table (the run kind's plant names it), each made
  * from the scenario by a row of its own, which checks what it loads. */
 #ifndef SWIM_RUNNER_H
@@ -40,6 +41,11 @@ swim_status swim_runner_make(const swim_scenario *sc, const swim_ctrl_config *cc
 swim_status swim_runner_identity(const swim_scenario *sc, uint64_t *identity, int *check_table,
                                  swim_error *err);
 void swim_runner_free(swim_runner *r);
+/* The program [controller] firmware names: one for the ATmega328P made
+ * for the scenario's robot (and table, when it names one); SWIM_ERR_INVALID
+ * and the line that says what it is instead (and how to build the right
+ * one). */
+swim_status swim_run_check_program(const swim_scenario *sc, swim_error *err);
 
 /* The board in the loop's configuration from the scenario (the program,
  * the plant it moves, the servo, the link's damage, the faults; map: the

@@ -5,7 +5,6 @@
 #include "swim_board.h"
 
 #include <math.h>
-#include <stdarg.h>
 #include <stdio.h>
 #include <stdlib.h>
 #include <string.h>
@@ -29,21 +28,8 @@ double swim_board_wall_clock(void)
 
 void swim_board_advance_plant(swim_board *b, double t)
 {
-    if (b->st == SWIM_OK)
-        b->st = swim_servo_model_advance(&b->servo, &b->sim, t, &b->cfg.model.observer);
-}
-
-void swim_board_fail(swim_board *b, swim_stop_reason reason, const char *fmt, ...)
-{
-    if (b->failure[0])
-        return; /* the first fault is the one that ended the run */
-    va_list ap;
-    va_start(ap, fmt);
-    vsnprintf(b->failure, sizeof b->failure, fmt, ap);
-    va_end(ap);
-    b->reason = reason;
-    if (b->st == SWIM_OK)
-        b->st = SWIM_ERR_IO;
+    if (b->out.st == SWIM_OK)
+        b->out.st = swim_servo_model_advance(&b->servo, &b->sim, t, &b->cfg.model.observer);
 }
 
 void swim_board_event(swim_board *b, swim_plant_event_kind kind, double value, double value2)
@@ -51,22 +37,6 @@ void swim_board_event(swim_board *b, swim_plant_event_kind kind, double value, d
     const swim_plant_events *e = &b->cfg.events;
     if (e->on_event) {
         swim_plant_event ev = {kind, b->avr ? swim_board_now(b) : 0, value, value2, NULL};
-        e->on_event(e->user, &ev);
-    }
-}
-
-void swim_board_warn(swim_board *b, const char *fmt, ...)
-{
-    char text[300];
-    va_list ap;
-    va_start(ap, fmt);
-    vsnprintf(text, sizeof text, fmt, ap);
-    va_end(ap);
-    if (b->n_warnings < SWIM_BOARD_WARNINGS)
-        snprintf(b->warning[b->n_warnings++], sizeof b->warning[0], "%s", text);
-    const swim_plant_events *e = &b->cfg.events;
-    if (e->on_event) {
-        swim_plant_event ev = {SWIM_EVENT_WARNING, swim_board_now(b), 0, 0, text};
         e->on_event(e->user, &ev);
     }
 }
@@ -103,14 +73,15 @@ static void uart_byte(struct avr_irq_t *irq, uint32_t value, void *param)
 {
     (void)irq;
     swim_board *b = param;
-    b->uart_out(b, (uint8_t)value);
+    swim_board_link_out(b, (uint8_t)value);
 }
 
 static swim_status load_board(swim_board *b)
 {
     if (elf_read_firmware(b->cfg.elf, &b->fw) != 0 ||
         !(b->avr = avr_make_mcu_by_name("atmega328p")) || avr_init(b->avr) != 0) {
-        snprintf(b->failure, sizeof b->failure, "%s: not a program simavr can load", b->cfg.elf);
+        snprintf(b->out.failure, sizeof b->out.failure, "%s: not a program simavr can load",
+                 b->cfg.elf);
         return SWIM_ERR_IO;
     }
     avr_load_firmware(b->avr, &b->fw);
@@ -138,7 +109,7 @@ swim_status swim_board_power(swim_board *b, swim_pose start)
     swim_status st = swim_sim_init(&b->sim, &b->cfg.model.robot, b->cfg.model.amplitude,
                                    &b->cfg.model.sim, start);
     b->sim_ready = 1; /* swim_sim_free is safe after a failed init */
-    b->st = st;
+    b->out.st = st;
     b->true_low = b->true_high = b->theta0 = start.theta;
     return st == SWIM_OK ? load_board(b) : st;
 }
@@ -152,7 +123,7 @@ swim_status swim_board_step(swim_board *b)
     if (running)
         b->busy += state == cpu_Running ? (unsigned long)(b->avr->cycle - c0) : 1;
     if (state == cpu_Done || state == cpu_Crashed) {
-        swim_board_fail(b, SWIM_STOP_FAILED, "the program %s at t = %.2f s",
+        swim_outcome_fail(&b->out, SWIM_STOP_FAILED, "the program %s at t = %.2f s",
                         state == cpu_Crashed ? "crashed (an invalid instruction or address)"
                                              : "halted the board (it slept with interrupts off)",
                         swim_board_now(b));
@@ -160,7 +131,9 @@ swim_status swim_board_step(swim_board *b)
     }
     if (++b->polls % 1024 == 0)
         swim_board_faults(b, swim_board_now(b));
-    return b->st;
+    if (b->to_board.head != b->to_board.tail || b->to_host.head != b->to_host.tail)
+        swim_board_link_flush(b); /* a slow link's bytes, at their time */
+    return b->out.st;
 }
 
 void swim_board_init(swim_board *b, const swim_sitl_config *cfg,
@@ -172,6 +145,8 @@ void swim_board_init(swim_board *b, const swim_sitl_config *cfg,
     avr_global_logger_set(swim_sitl_quiet);
     swim_servo_model_init(&b->servo, cfg->max_rate, cfg->max_us * 1e-6);
     swim_rng_seed(&b->damage, (uint64_t)cfg->seed ^ 0x6c696e6b64616d61ULL);
+    swim_link_pipe_init(&b->to_board, cfg->faults.link_delay, 0);
+    swim_link_pipe_init(&b->to_host, cfg->faults.link_delay, cfg->faults.acks_lost);
     b->centre_us = cfg->centre_us;
     b->us_per_pi = cfg->us_per_pi;
     b->min_us = cfg->min_us;

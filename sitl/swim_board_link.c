@@ -1,4 +1,4 @@
-/* The board's link: the host's end of it (ctrl/swim_host_link.c) on the
+/* The board's link: the host's session (ctrl/swim_board_session.c) on the
  * board's UART, through the link's damage and faults; the board's side of
  * what the host hears (calibration, restarts, cycles matched with the
  * pulses, the watch). */
@@ -24,32 +24,48 @@ int swim_board_through_link(swim_board *b, uint8_t byte, int to_board)
     return byte;
 }
 
+void swim_board_link_flush(swim_board *b)
+{
+    double t = swim_board_now(b);
+    uint8_t byte;
+    while (swim_link_pipe_pop(&b->to_board, t, &byte))
+        avr_raise_irq(b->uart_in, byte);
+    while (swim_link_pipe_pop(&b->to_host, t, &byte))
+        b->uart_out(b, byte);
+}
+
+void swim_board_link_in(swim_board *b, uint8_t value)
+{
+    int byte = swim_board_through_link(b, value, 1);
+    if (byte >= 0)
+        swim_link_pipe_push(&b->to_board, (uint8_t)byte, swim_board_now(b));
+    swim_board_link_flush(b);
+}
+
+void swim_board_link_out(swim_board *b, uint8_t value)
+{
+    int byte = swim_board_through_link(b, value, 0);
+    if (byte >= 0)
+        swim_link_pipe_push(&b->to_host, (uint8_t)byte, swim_board_now(b));
+    swim_board_link_flush(b);
+}
+
 static void to_board(void *user, const uint8_t *bytes, size_t n)
 {
-    swim_board *b = user;
-    for (size_t i = 0; i < n; i++) {
-        int byte = swim_board_through_link(b, bytes[i], 1);
-        if (byte >= 0)
-            avr_raise_irq(b->uart_in, (uint32_t)byte);
-    }
+    for (size_t i = 0; i < n; i++)
+        swim_board_link_in(user, bytes[i]);
 }
 
-void swim_board_send_reference(swim_board *b, double ref)
+static double board_time(void *user)
 {
-    swim_host_link_send_reference(&b->link, ref);
-    b->ref_sent = ref;
-    b->ref_time = swim_board_now(b);
+    return swim_board_now(user);
 }
 
-void swim_board_refresh_reference(swim_board *b)
+void swim_board_stream(swim_board *b, double t)
 {
-    double st[SWIM_S_COUNT], ref;
+    double st[SWIM_S_COUNT];
     swim_sim_state_si(&b->sim, st);
-    const swim_plant_guide *g = b->guide;
-    if (g && g->reference(g->user, st[SWIM_S_X], st[SWIM_S_Y], &ref))
-        swim_board_send_reference(b, ref);
-    else
-        swim_board_send_reference(b, b->ref_sent);
+    swim_board_session_stream(&b->session, t, b->guide, st[SWIM_S_X], st[SWIM_S_Y]);
 }
 
 /* Every HELLO: the servo calibration the pulses are read with. */
@@ -63,7 +79,7 @@ static void on_hello(void *user, const swim_link_hello *h)
 }
 
 /* A restart: the board counts its cycles from 0 again, and the cycle it
- * was swimming is lost; the course goes to it again. */
+ * was swimming is lost (the session sends the course to it again). */
 static void on_restart(void *user)
 {
     swim_board *b = user;
@@ -71,8 +87,6 @@ static void on_restart(void *user)
     b->cycle_t0 = -1;
     b->last_sign = 0;
     b->fresh = 0;
-    if (b->streaming)
-        swim_board_send_reference(b, b->ref_sent);
 }
 
 /* The watch on a cycle the board reported, against what the host saw. */
@@ -87,7 +101,7 @@ static void watch_cycle(swim_board *b, const swim_link_cycle *c)
     char why[400];
     swim_stop_reason r = swim_watch_cycle_seen(&b->watch, &w, why, sizeof why);
     if (r != SWIM_STOP_COMPLETED)
-        swim_board_fail(b, r, "%s (at t = %.2f s)", why, swim_board_now(b));
+        swim_outcome_fail(&b->out, r, "%s (at t = %.2f s)", why, swim_board_now(b));
 }
 
 void swim_board_match_report(swim_board *b)
@@ -107,7 +121,7 @@ void swim_board_match_report(swim_board *b)
         }
         watch_cycle(b, r);
     } else {
-        swim_host_link_cycle_lost(&b->link);
+        swim_host_link_cycle_lost(&b->session.link);
     }
     swim_board_event(b, SWIM_EVENT_LOAD, b->busiest, 0);
 }
@@ -121,46 +135,42 @@ static void on_cycle(void *user, const swim_link_cycle *c)
     b->fresh = 1;
     if ((uint16_t)(c->cycle - (uint16_t)b->pulse_cycles) > 2 &&
         (uint16_t)(c->cycle - (uint16_t)b->pulse_cycles) < 1000)
-        swim_board_fail(b, SWIM_STOP_SERVO_MISMATCH, "the board reports its cycle %u where its "
-                        "pulses show %ld: the servo does not do the gait it reports (at t = "
-                        "%.2f s)", (unsigned)c->cycle, b->pulse_cycles, swim_board_now(b));
+        swim_outcome_fail(&b->out, SWIM_STOP_SERVO_MISMATCH, "the board reports its cycle %u "
+                          "where its pulses show %ld: the servo does not do the gait it "
+                          "reports (at t = %.2f s)", (unsigned)c->cycle, b->pulse_cycles,
+                          swim_board_now(b));
 }
 
-static void on_fail(void *user, swim_stop_reason reason, const char *text)
+static void on_event(void *user, const swim_plant_event *e)
 {
-    swim_board_fail(user, reason, "%s", text);
-}
-
-static void on_warn(void *user, const char *text)
-{
-    swim_board_warn(user, "%s", text);
-}
-
-static void on_event(void *user, swim_plant_event_kind kind)
-{
-    swim_board_event(user, kind, 0, 0);
+    const swim_plant_events *ev = &((swim_board *)user)->cfg.events;
+    if (ev->on_event)
+        ev->on_event(ev->user, e);
 }
 
 void swim_board_link_init(swim_board *b)
 {
     const swim_sitl_config *c = &b->cfg;
-    swim_host_link_settings s;
-    swim_host_link_settings_default(&s);
-    s.identity = c->identity;
-    s.check_robot = c->check_robot;
-    s.check_table = c->check_table;
-    s.hello_wait = c->hello_wait;
-    s.link_silence = c->link_silence;
-    s.frame_silence = c->frame_silence;
-    s.ask_after = c->ask_after;
-    swim_host_link_hooks h = {to_board, on_hello, on_restart, on_cycle,
-                              on_fail,  on_warn,  on_event,   b};
-    swim_host_link_init(&b->link, &s, &h, 0);
+    swim_board_session_settings s;
+    swim_board_session_settings_default(&s);
+    s.link.identity = c->identity;
+    s.link.check_robot = c->check_robot;
+    s.link.check_table = c->check_table;
+    s.link.hello_wait = c->hello_wait;
+    s.link.link_silence = c->link_silence;
+    s.link.frame_silence = c->frame_silence;
+    s.link.ask_after = c->ask_after;
+    s.reference = 1;
+    s.reference_interval = c->reference_interval;
+    s.stop_wait = c->stop_wait;
+    if (c->map && c->map->grid.omega_min > 0)
+        s.longest_cycle = 2 * M_PI / c->map->grid.omega_min;
+    swim_board_session_hooks h = {to_board, board_time, on_hello, on_restart, on_cycle,
+                                  on_event, b};
+    swim_board_session_init(&b->session, &s, &h, &b->out, 0);
 }
 
-void swim_board_to_host(swim_board *b, uint8_t value)
+void swim_board_to_host(swim_board *b, uint8_t byte)
 {
-    int byte = swim_board_through_link(b, value, 0);
-    if (byte >= 0)
-        swim_host_link_receive(&b->link, swim_board_now(b), (uint8_t)byte);
+    swim_board_session_receive(&b->session, swim_board_now(b), byte);
 }

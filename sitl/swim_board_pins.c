@@ -25,14 +25,15 @@ void swim_board_end_cycle(swim_board *b, double t)
     double cx, cy;
     swim_sim_current_at(&b->sim, st[SWIM_S_X], st[SWIM_S_Y], &cx, &cy);
     b->cycle = (swim_plant_cycle){.cycles = 1, .t = t, .x = st[SWIM_S_X], .y = st[SWIM_S_Y],
-                                  .x_seen = NAN, .y_seen = NAN, .current_x = cx, .current_y = cy,
+                                  .x_seen = NAN, .y_seen = NAN, .x_meas = st[SWIM_S_X],
+                                  .y_meas = st[SWIM_S_Y], .current_x = cx, .current_y = cy,
                                   .heading_meas = NAN, .heading_true = mean,
                                   .heading_ref = b->cycle_ref, .omega1 = M_PI / b->lobe_len[0],
                                   .omega2 = M_PI / b->lobe_len[1], .status = "lost"};
     b->boundary = 1;
     b->boundary_at = t;
     b->pulse_cycles++;
-    b->cycle_ref = b->ref_sent; /* the next was decided on the reference the board had */
+    b->cycle_ref = b->session.ref_sent; /* the next was decided on the reference it had */
     b->cycle_t0 = t;
     b->cycle_q0 = q;
     b->true_low = b->true_high = b->theta0 = st[SWIM_S_THETA];
@@ -75,7 +76,7 @@ static void follow_lobes(swim_board *b, double t, double phi)
 static void take_pulse(swim_board *b, double t, double us)
 {
     if (!(us >= b->min_us - 0.5 && us <= b->max_us + 0.5)) {
-        swim_board_fail(b, SWIM_STOP_SERVO_OUT_OF_RANGE, "a servo pulse of %.0f us at t = %.2f "
+        swim_outcome_fail(&b->out, SWIM_STOP_SERVO_OUT_OF_RANGE, "a servo pulse of %.0f us at t = %.2f "
                         "s, outside the servo's calibrated %.0f..%.0f us", us, t, b->min_us,
                         b->max_us);
         return;
@@ -83,7 +84,7 @@ static void take_pulse(swim_board *b, double t, double us)
     double phi = (us - b->centre_us) / b->us_per_pi * M_PI;
     double limit = b->cfg.model.amplitude + b->cfg.phi_margin;
     if (fabs(phi) > limit) { /* a range the board declares is no licence */
-        swim_board_fail(b, SWIM_STOP_SERVO_OUT_OF_RANGE, "a servo pulse of %.0f us at t = %.2f "
+        swim_outcome_fail(&b->out, SWIM_STOP_SERVO_OUT_OF_RANGE, "a servo pulse of %.0f us at t = %.2f "
                         "s commands phi = %.1f deg, beyond the gait's %.1f deg and %.0f more",
                         us, t, phi * 180 / M_PI, b->cfg.model.amplitude * 180 / M_PI,
                         b->cfg.phi_margin * 180 / M_PI);
@@ -123,9 +124,7 @@ void swim_board_on_oc1a(struct avr_irq_t *irq, uint32_t value, void *param)
     if (b->busy > b->cycle_busiest)
         b->cycle_busiest = b->busy;
     b->busy = 0;
-    if (b->streaming && !b->stopping &&
-        t - b->ref_time >= b->cfg.reference_interval - 1e-6)
-        swim_board_refresh_reference(b);
+    swim_board_stream(b, t);
 }
 
 /* The firmware starts a conversion: A0 reads the heading now (or what a

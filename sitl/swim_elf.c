@@ -42,8 +42,10 @@ static void read_notes(Elf_Scn *scn, swim_program *p)
                         sizeof p->device);
 }
 
-/* swim_identity: 8 bytes in the section its symbol is in. */
-static void read_identity(Elf *e, Elf_Scn *symtab, const GElf_Shdr *sh, swim_program *p)
+/* The bytes of a symbol of size n in the section it is in; NULL when the
+ * program has none of that name and size. */
+static const unsigned char *symbol_bytes(Elf *e, Elf_Scn *symtab, const GElf_Shdr *sh,
+                                         const char *want, size_t n_want)
 {
     Elf_Data *data = elf_getdata(symtab, NULL);
     size_t n = sh->sh_entsize ? sh->sh_size / sh->sh_entsize : 0;
@@ -51,21 +53,32 @@ static void read_identity(Elf *e, Elf_Scn *symtab, const GElf_Shdr *sh, swim_pro
         GElf_Sym sym;
         const char *name;
         if (!gelf_getsym(data, (int)i, &sym) ||
-            !(name = elf_strptr(e, sh->sh_link, sym.st_name)) ||
-            strcmp(name, "swim_identity") != 0 || sym.st_size != 8)
+            !(name = elf_strptr(e, sh->sh_link, sym.st_name)) || strcmp(name, want) != 0 ||
+            sym.st_size != n_want)
             continue;
         Elf_Scn *in = elf_getscn(e, sym.st_shndx);
         GElf_Shdr ish;
         Elf_Data *idata = in && gelf_getshdr(in, &ish) ? elf_getdata(in, NULL) : NULL;
         if (!idata || !idata->d_buf || sym.st_value < ish.sh_addr ||
-            sym.st_value - ish.sh_addr + 8 > idata->d_size)
-            return;
-        const unsigned char *b = (const unsigned char *)idata->d_buf + (sym.st_value - ish.sh_addr);
+            sym.st_value - ish.sh_addr + n_want > idata->d_size)
+            return NULL;
+        return (const unsigned char *)idata->d_buf + (sym.st_value - ish.sh_addr);
+    }
+    return NULL;
+}
+
+/* swim_identity (8 bytes) and swim_link_version (1), where it keeps them. */
+static void read_identity(Elf *e, Elf_Scn *symtab, const GElf_Shdr *sh, swim_program *p)
+{
+    const unsigned char *b = symbol_bytes(e, symtab, sh, "swim_identity", 8);
+    if (b) {
         p->identity = 0;
         for (int k = 7; k >= 0; k--)
             p->identity = p->identity << 8 | b[k];
         p->has_identity = 1;
     }
+    if ((b = symbol_bytes(e, symtab, sh, "swim_link_version", 1)))
+        p->link_version = b[0];
 }
 
 /* The header's machine and architecture, the device note, the identity. */

@@ -16,6 +16,8 @@ typedef struct {
     uint32_t flash;         /* bytes of flash it fills */
     int has_identity;       /* it keeps swim_identity (a make firmware program) */
     uint64_t identity;      /* that identity (swim_identity.h) */
+    int link_version;       /* the link it speaks (swim_link_version), 0: it says none (v2
+                             * or older) */
 } swim_program;
 
 /* SWIM_OK when path is a program for the ATmega328P: an AVR ELF

@@ -11,6 +11,8 @@ void swim_faults_default(swim_faults *f)
     f->link_cut_for = INFINITY;
     f->link_burst_for = 0;
     f->link_cut = SWIM_CUT_BOTH;
+    f->link_delay = 0;
+    f->acks_lost = 0;
 }
 
 static const struct {
@@ -27,6 +29,10 @@ static const swim_key fault_keys[] = {
                "s: the servo stops where it is"),
     SWIM_KEY_R("sensor_stuck_at", F(sensor_stuck_at), 1.0, 0, 1e6, 0,
                "s: the heading sensor reads what it read then"),
+    SWIM_KEY_R("link_delay", F(link_delay), 1.0, 0, 1, 0,
+               "s every byte of the link takes, each way (a slow radio)"),
+    SWIM_KEY_I("acks_lost", F(acks_lost), 0, 1000,
+               "the board's first ACKs of STOP lost on their way to the host"),
 };
 const swim_key_table swim_faults_keys = SWIM_KEY_TABLE(fault_keys);
 
@@ -58,7 +64,8 @@ swim_status swim_faults_validate(const swim_faults *f, const char **bad_key, cha
 int swim_faults_any(const swim_faults *f)
 {
     return f->link_cut_at >= 0 || f->link_burst_at >= 0 || f->board_reset_at >= 0 ||
-           f->servo_stuck_at >= 0 || f->sensor_stuck_at >= 0;
+           f->servo_stuck_at >= 0 || f->sensor_stuck_at >= 0 || f->link_delay > 0 ||
+           f->acks_lost > 0;
 }
 
 int swim_faults_during(double t, double at, double span)

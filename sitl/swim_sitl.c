@@ -42,16 +42,16 @@ static swim_status board_start(void *state, swim_pose start)
 static void watch_link(swim_board *b, double t)
 {
     const swim_sitl_config *c = &b->cfg;
+    const swim_host_link *l = &b->session.link;
     double since = fmax(b->boundary_at, b->streaming_at);
     if (t - b->last_pulse > c->silence)
-        swim_board_fail(b, SWIM_STOP_FAILED, "the board has stopped: no servo pulse for %.3g s "
-                        "at t = %.2f s", t - b->last_pulse, t);
-    else if (b->link.hellos && t - b->link.last_byte <= c->link_silence &&
-             t - since > c->frame_silence)
-        swim_board_fail(b, SWIM_STOP_FAILED, "the board swims no cycle: its pulses have shown "
-                        "none for %.3g s at t = %.2f s", t - since, t);
+        swim_outcome_fail(&b->out, SWIM_STOP_FAILED, "the board has stopped: no servo pulse for "
+                          "%.3g s at t = %.2f s", t - b->last_pulse, t);
+    else if (l->hellos && t - l->last_byte <= c->link_silence && t - since > c->frame_silence)
+        swim_outcome_fail(&b->out, SWIM_STOP_FAILED, "the board swims no cycle: its pulses have "
+                          "shown none for %.3g s at t = %.2f s", t - since, t);
     else
-        swim_host_link_watch(&b->link, t, !b->stopping);
+        swim_board_session_watch(&b->session, t, !b->session.stopping);
 }
 
 typedef enum { UNTIL_PULSE, UNTIL_CYCLE, UNTIL_REPORT, UNTIL_ACK, UNTIL_CENTRED } run_until;
@@ -61,17 +61,17 @@ typedef enum { UNTIL_PULSE, UNTIL_CYCLE, UNTIL_REPORT, UNTIL_ACK, UNTIL_CENTRED 
 static swim_status run_board(swim_board *b, run_until until, double t_end)
 {
     for (;;) {
-        if (b->st != SWIM_OK)
-            return b->st;
+        if (b->out.st != SWIM_OK)
+            return b->out.st;
         int late = swim_board_now(b) >= t_end;
         int reported = b->fresh && b->report.cycle == (uint16_t)b->pulse_cycles;
         if ((until == UNTIL_PULSE && b->pulses) || (until == UNTIL_CYCLE && b->boundary) ||
             (until == UNTIL_REPORT && (reported || late)) ||
-            (until == UNTIL_ACK && (b->link.stop_acked || late)) ||
+            (until == UNTIL_ACK && (b->session.link.stop_acked || late)) ||
             (until == UNTIL_CENTRED && (b->centred_since >= 0 || late)))
             return SWIM_OK;
         if (swim_board_step(b) != SWIM_OK)
-            return b->st;
+            return b->out.st;
         if (b->polls % 1024 == 0 && (until == UNTIL_PULSE || until == UNTIL_CYCLE))
             watch_link(b, swim_board_now(b));
     }
@@ -84,14 +84,15 @@ static swim_status board_advance(void *state, const swim_plant_command *cmd,
     b->sensor_error = cmd->sensor_bias + cmd->sensor_noise;
     b->guide = cmd->guide;
     swim_status st = SWIM_OK;
-    if (!b->streaming) { /* the first pulse says the program runs: the stream starts */
+    if (!b->session.swimming) { /* the first pulse says the program runs: the stream starts */
         st = run_board(b, UNTIL_PULSE, 0);
-        b->streaming = st == SWIM_OK;
         b->streaming_at = swim_board_now(b);
+        if (st == SWIM_OK)
+            swim_board_session_take_control(&b->session, b->streaming_at);
         b->cycle_ref = cmd->heading_ref;
     }
     if (st == SWIM_OK) {
-        swim_board_send_reference(b, cmd->heading_ref);
+        swim_board_session_send_reference(&b->session, swim_board_now(b), cmd->heading_ref);
         st = run_board(b, UNTIL_CYCLE, 0);
     }
     /* its report comes before the pulses show the cycle's end, as a rule:
@@ -101,7 +102,7 @@ static swim_status board_advance(void *state, const swim_plant_command *cmd,
     if (st == SWIM_OK)
         swim_board_match_report(b);
     b->wall = swim_board_wall_clock() - b->wall0;
-    if (st != SWIM_OK || (st = b->st) != SWIM_OK)
+    if (st != SWIM_OK || (st = b->out.st) != SWIM_OK)
         return st;
     *out = b->cycle;
     b->boundary = 0;
@@ -117,18 +118,18 @@ static double board_time(const void *state)
 static void board_stop(void *state)
 {
     swim_board *b = state;
-    if (!b->avr || b->stopping)
+    swim_board_session *s = &b->session;
+    if (!b->avr || s->stopping)
         return;
-    b->stopping = 1;
-    double t0 = swim_board_now(b), t_end = t0 + b->cfg.stop_wait;
-    while (!b->link.stop_acked && b->st == SWIM_OK && swim_board_now(b) < t_end) {
-        swim_host_link_send(&b->link, SWIM_LINK_STOP, NULL, 0);
-        run_board(b, UNTIL_ACK, fmin(swim_board_now(b) + 0.1, t_end));
+    swim_board_session_stop_begin(s, swim_board_now(b));
+    while (!swim_board_session_stop_over(s, swim_board_now(b)) && b->out.st == SWIM_OK) {
+        swim_board_session_stop_tick(s, swim_board_now(b));
+        run_board(b, UNTIL_ACK, fmin(s->stop_next, s->stop_end));
     }
-    if (b->link.stop_acked && b->st == SWIM_OK) /* and the pulse that centres the servo */
+    if (s->link.stop_acked && b->out.st == SWIM_OK) /* and the pulse that centres the servo */
         run_board(b, UNTIL_CENTRED, swim_board_now(b) + 0.1);
     b->servo_centred_at = b->centred_since;
-    swim_host_link_verdict(&b->link);
+    swim_board_session_stop_finish(s);
 }
 
 static void board_report(const void *state, swim_report *r)
@@ -143,29 +144,17 @@ static void board_report(const void *state, swim_report *r)
     swim_report_number(r, "firmware_max_tick_load", budget > 0 ? b->max_tick_cycles / budget : 0);
     double rms = b->err_n ? sqrt(b->err_sq / (double)b->err_n) : 0;
     swim_report_number(r, "firmware_mean_error_rms_deg", rms * 180 / M_PI);
-    swim_host_link_report(&b->link, r);
-    swim_report_number(r, "board_restarts", b->link.restarts);
-    swim_report_number(r, "stop_acknowledged", b->link.stop_acked);
-    if (b->link.stop_acked)
-        swim_report_number(r, "stop_acknowledged_s", b->link.stop_acked_at);
+    swim_board_session_report(&b->session, 0, r);
     if (b->servo_centred_at >= 0)
         swim_report_number(r, "servo_centred_s", b->servo_centred_at);
-    if (b->n_warnings) {
-        swim_report_begin(r, "warnings");
-        static const char *const keys[SWIM_BOARD_WARNINGS] = {"1", "2", "3", "4", "5", "6"};
-        for (int i = 0; i < b->n_warnings; i++)
-            swim_report_text(r, keys[i], b->warning[i]);
-        swim_report_end(r);
-    }
+    swim_outcome_report_warnings(&b->out, r);
     if (b->wall > 0)
         swim_report_number(r, "realtime_factor", b->servo.t / b->wall);
 }
 
 static const char *board_failure(const void *state, swim_stop_reason *reason)
 {
-    const swim_board *b = state;
-    *reason = b->failure[0] ? b->reason : SWIM_STOP_FAILED;
-    return b->failure[0] ? b->failure : NULL;
+    return swim_outcome_failure(&((const swim_board *)state)->out, reason);
 }
 
 static void board_free(void *state)

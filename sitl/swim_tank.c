@@ -35,16 +35,22 @@ typedef struct {
     char line[96];
 } queued_pose;
 
+/* The tank's clock runs from its start; a session's from the opening of
+ * the port that began it (sess0, on the tank's clock). */
 typedef struct {
     const swim_tank_config *cfg;
     swim_tank_result *out;
+    void (*done)(void *user, const swim_tank_result *r);
     swim_board *b;
     int master, watch, sock;
     struct sockaddr_in to;
     char slave[128];
     double mono0, unix0;
+    int active;             /* a session is running */
+    int sessions;
+    double sess0;           /* tank time of the session's start */
     double boot_at;         /* tank time the board starts (INFINITY: not yet) */
-    int booted;
+    int booted, powered;
     double t_boot;          /* tank time of board time 0 */
     swim_rng rng;
     double next_sample;
@@ -52,7 +58,6 @@ typedef struct {
     long q_head, q_tail;
     swim_link_decoder sniff;/* what the drive sends, for its STOP */
     int drive_gone;
-    double centred_since;   /* tank time the servo has been centred since, after STOP */
 } tank;
 
 void swim_tank_config_default(swim_tank_config *c)
@@ -112,9 +117,12 @@ static swim_status make_port(tank *k, char *why, size_t size)
     snprintf(tmp, sizeof tmp, "%s.tmp%ld", path, (long)getpid());
     unlink(tmp);
     if (symlink(k->slave, tmp) != 0 || rename(tmp, path) != 0) {
-        snprintf(why, size, "--link %s: %s", path, strerror(errno));
+        int e = errno;
+        snprintf(why, size, "--link %s: %s%s", path, strerror(e),
+                 e == ENOENT ? " (its folder is not there)" : "");
         unlink(tmp);
-        return SWIM_ERR_IO;
+        return e == ENOENT || e == EACCES || e == ENOTDIR || e == EROFS ? SWIM_ERR_INVALID
+                                                                        : SWIM_ERR_IO;
     }
     k->watch = inotify_init1(IN_NONBLOCK | IN_CLOEXEC);
     if (k->watch < 0 || inotify_add_watch(k->watch, k->slave, IN_OPEN | IN_CLOSE) < 0) {
@@ -125,8 +133,23 @@ static swim_status make_port(tank *k, char *why, size_t size)
     return SWIM_OK;
 }
 
-/* The port opened (the board is reset, as an Uno's DTR does, and starts
- * after its bootloader) or closed (the drive has gone). */
+/* The symlink removed, if it is still the one the tank made (another
+ * tank's live link, made since, is left alone). */
+static void remove_port(const tank *k)
+{
+    char target[sizeof k->slave];
+    ssize_t n = readlink(k->cfg->link_path, target, sizeof target - 1);
+    if (n > 0) {
+        target[n] = '\0';
+        if (strcmp(target, k->slave) == 0)
+            unlink(k->cfg->link_path);
+    }
+}
+
+static void begin_session(tank *k, double now);
+
+/* The port opened (a session begins, or the board is reset, as an Uno's
+ * DTR does, and starts after its bootloader) or closed (the drive has gone). */
 static void port_events(tank *k, double now)
 {
     char buf[4096] __attribute__((aligned(__alignof__(struct inotify_event))));
@@ -135,6 +158,8 @@ static void port_events(tank *k, double now)
         for (char *p = buf; p < buf + n;) {
             const struct inotify_event *e = (const void *)p;
             if (e->mask & IN_OPEN) {
+                if (!k->active)
+                    begin_session(k, now);
                 k->out->port_opens++;
                 k->boot_at = now + k->cfg->boot_delay;
                 k->drive_gone = 0;
@@ -145,8 +170,8 @@ static void port_events(tank *k, double now)
         }
 }
 
-/* The board's bytes to the drive (dropped, as on a wire, when nobody
- * reads and the pseudo-terminal is full). */
+/* The board's bytes, past the link's faults, to the drive (dropped, as on
+ * a wire, when nobody reads and the pseudo-terminal is full). */
 static void to_drive(swim_board *b, uint8_t byte)
 {
     tank *k = b->owner;
@@ -154,8 +179,8 @@ static void to_drive(swim_board *b, uint8_t byte)
         k->drive_gone = 1;
 }
 
-/* The drive's bytes to the board (none reach an unpowered one), and its
- * STOP noted. */
+/* The drive's bytes to the board, through the link's faults (none reach an
+ * unpowered one), and its STOP noted. */
 static void from_drive(tank *k, double now)
 {
     uint8_t buf[256];
@@ -164,26 +189,55 @@ static void from_drive(tank *k, double now)
         for (ssize_t i = 0; i < n; i++) {
             if (!k->booted)
                 continue;
-            avr_raise_irq(k->b->uart_in, buf[i]);
+            swim_board_link_in(k->b, buf[i]);
             swim_link_push(&k->sniff, buf[i]);
             swim_link_frame f;
-            while (swim_link_pop(&k->sniff, &f))
-                if (f.type == SWIM_LINK_STOP && k->out->stop_received_s < 0) {
-                    k->out->stop_received_s = now;
+            while (swim_link_pop(&k->sniff, &f)) {
+                if (f.type != SWIM_LINK_STOP)
+                    continue;
+                k->out->stops_received++;
+                if (isnan(k->out->stop_received_s)) {
+                    k->out->stop_received_s = now - k->sess0;
                     k->out->stop_received_unix = unix_of(k, now);
                 }
+            }
         }
 }
 
-/* ---- the board ------------------------------------------------------------ */
+/* ---- the board and the sessions ---------------------------------------------- */
 
-/* Powered at the first opening; reset (its reset pin) at a later one. */
+/* A session's world: the robot at rest at its start, the board unpowered
+ * until the port's opening has reset it, its results blank. */
+static void begin_session(tank *k, double now)
+{
+    swim_tank_result *o = k->out;
+    if (k->powered)
+        swim_board_release(k->b);
+    else
+        avr_global_logger_set(k->b->logger); /* what the board's init will keep */
+    memset(k->b, 0, sizeof *k->b);
+    swim_board_init(k->b, &k->cfg->board, to_drive);
+    k->b->owner = k;
+    k->b->sensor_error = k->cfg->sensor_bias + k->cfg->sensor_noise * swim_rng_gaussian(&k->rng);
+    k->powered = k->booted = 0;
+    swim_link_decoder_init(&k->sniff);
+    memset(o, 0, sizeof *o);
+    o->session = ++k->sessions;
+    o->first_pulse_s = o->stop_received_s = o->servo_centred_s = o->tracker_lost_s = NAN;
+    o->stop_received_unix = o->servo_centred_unix = NAN;
+    k->sess0 = now;
+    k->active = 1;
+    if (k->cfg->on_session)
+        k->cfg->on_session(k->cfg->user);
+}
+
+/* Powered at the session's first opening; reset (its reset pin) at a later one. */
 static swim_status boot(tank *k, double now)
 {
     k->boot_at = INFINITY;
     k->out->board_boots++;
     if (!k->booted) { /* on USB, powered already: the port's opening pulls its reset pin */
-        k->booted = 1;
+        k->booted = k->powered = 1;
         k->t_boot = now;
         swim_status st = swim_board_power(k->b, k->cfg->start);
         if (st == SWIM_OK)
@@ -195,16 +249,16 @@ static swim_status boot(tank *k, double now)
     return SWIM_OK;
 }
 
-/* A true cycle the board's pulses ended: told, and the sensor's error of
- * the next drawn. */
+/* A true cycle the board's pulses ended: told (on the session's clock),
+ * and the sensor's error of the next drawn. */
 static void cycle_ended(tank *k)
 {
     swim_board *b = k->b;
     b->boundary = 0;
     swim_plant_cycle c = b->cycle;
-    c.t += k->t_boot;
+    c.t += k->t_boot - k->sess0;
     k->out->cycles++;
-    if (k->cfg->on_cycle)
+    if (k->cfg->on_cycle && k->active)
         k->cfg->on_cycle(k->cfg->user, &c);
     b->sensor_error = k->cfg->sensor_bias + k->cfg->sensor_noise * swim_rng_gaussian(&k->rng);
 }
@@ -214,15 +268,16 @@ static swim_status run_board(tank *k, double now)
 {
     swim_board *b = k->b;
     double until = now - k->t_boot;
-    while (b->st == SWIM_OK && swim_board_now(b) < until) {
+    while (b->out.st == SWIM_OK && swim_board_now(b) < until) {
         if (swim_board_step(b) != SWIM_OK)
             break;
         if (b->boundary)
             cycle_ended(k);
     }
-    if (b->pulses && k->out->first_pulse_s < 0)
-        k->out->first_pulse_s = k->t_boot + b->last_pulse;
-    return b->st;
+    swim_board_link_flush(b);
+    if (b->pulses && isnan(k->out->first_pulse_s))
+        k->out->first_pulse_s = k->t_boot + b->last_pulse - k->sess0;
+    return b->out.st;
 }
 
 /* ---- the tracker ---------------------------------------------------------- */
@@ -255,14 +310,15 @@ static void to_tracker_frame(const swim_tank_config *c, double *x, double *y, do
 }
 
 /* Each pose due by now: captured, noised, dropped or queued for its
- * latency; those whose time has come sent. */
+ * latency; those whose time has come sent. The tracker falls silent at
+ * the session's lost_at. */
 static void tracker(tank *k, double now)
 {
     const swim_tank_tracker *s = &k->cfg->tracker;
     for (; k->next_sample <= now; k->next_sample += 1 / s->rate_hz) {
         double t = k->next_sample, x, y, th;
-        if (s->lost_at >= 0 && t >= s->lost_at) {
-            if (k->out->tracker_lost_s < 0)
+        if (k->active && s->lost_at >= 0 && t - k->sess0 >= s->lost_at) {
+            if (isnan(k->out->tracker_lost_s))
                 k->out->tracker_lost_s = s->lost_at;
             continue;
         }
@@ -304,38 +360,43 @@ static swim_status open_socket(tank *k, char *why, size_t size)
 
 /* ---- the run -------------------------------------------------------------- */
 
-/* 1 when the tank is done: out->end says why. */
-static int finished(tank *k, double now)
+/* 1 when the session is done: out->end says why. */
+static int session_over(tank *k, double now)
 {
     swim_tank_result *o = k->out;
     swim_board *b = k->b;
+    double t = now - k->sess0;
     int centred = k->booted && b->centred_since >= 0;
-    if (centred && o->stop_received_s >= 0 && o->servo_centred_s < 0) {
-        o->servo_centred_s = k->t_boot + fmax(b->centred_since, o->stop_received_s - k->t_boot);
-        o->servo_centred_unix = unix_of(k, o->servo_centred_s);
+    if (centred && !isnan(o->stop_received_s) && isnan(o->servo_centred_s)) {
+        double at = k->t_boot + fmax(b->centred_since, o->stop_received_s + k->sess0 - k->t_boot);
+        o->servo_centred_s = at - k->sess0;
+        o->servo_centred_unix = unix_of(k, at);
     }
-    if (k->booted && b->st != SWIM_OK) {
+    if (k->booted && b->out.st != SWIM_OK) {
         o->end = SWIM_TANK_FAILED;
-        snprintf(o->failure, sizeof o->failure, "%s", b->failure[0] ? b->failure : "the model "
-                 "failed");
-    } else if (o->servo_centred_s >= 0 && now > o->servo_centred_s + 0.3) {
+        snprintf(o->failure, sizeof o->failure, "%s", b->out.failure[0] ? b->out.failure
+                                                                         : "the model failed");
+    } else if (!isnan(o->servo_centred_s) && (t > o->servo_centred_s + 0.3 || k->drive_gone)) {
         o->end = SWIM_TANK_STOP_RECEIVED; /* a moment more for its ACK to go */
     } else if (k->drive_gone && (!k->booted || (centred && now - k->t_boot -
                                                                 b->centred_since > 0.5))) {
         o->end = SWIM_TANK_DRIVE_GONE;
-    } else if (now >= k->cfg->max_time) {
+    } else if (t >= k->cfg->max_time) {
         o->end = SWIM_TANK_MAX_TIME;
     } else if (k->cfg->interrupted && *k->cfg->interrupted) {
         o->end = SWIM_TANK_INTERRUPTED;
     } else {
         return 0;
     }
+    o->time = t;
+    o->ticks = b->ticks;
+    o->max_tick_cycles = (long)b->max_tick_cycles;
     return 1;
 }
 
-/* Sleeps until something is due (a pose, a boot) or the drive speaks; at
- * most 0.5 ms of the wall, so that the board's bytes go out within that
- * of their time (at --speed 10, 5 ms of the tank's). */
+/* Sleeps until something is due (a pose, a boot, a slow link's byte) or
+ * the drive speaks; at most 0.5 ms of the wall, so that the board's bytes
+ * go out within that of their time (at --speed 10, 5 ms of the tank's). */
 static void wait_for(tank *k, double now)
 {
     double wake = fmin(now + 0.0005 * k->cfg->speed, k->next_sample);
@@ -357,25 +418,30 @@ static void run(tank *k)
     for (;;) {
         double now = tank_now(k);
         port_events(k, now);
-        if (now >= k->boot_at && boot(k, now) != SWIM_OK && k->b->st == SWIM_OK)
-            k->b->st = SWIM_ERR_IO; /* its failure says why */
+        if (now >= k->boot_at && boot(k, now) != SWIM_OK && k->b->out.st == SWIM_OK)
+            k->b->out.st = SWIM_ERR_IO; /* its failure says why */
         from_drive(k, now);
         if (k->booted)
             run_board(k, now);
         tracker(k, now);
-        if (finished(k, now)) {
-            k->out->time = now;
-            return;
+        if (k->active && session_over(k, now)) {
+            k->active = 0;
+            if (k->done)
+                k->done(k->cfg->user, k->out);
+            if (k->cfg->once || k->out->end == SWIM_TANK_INTERRUPTED)
+                return;
         }
+        if (!k->active && k->cfg->interrupted && *k->cfg->interrupted)
+            return;
         wait_for(k, now);
     }
 }
 
-swim_status swim_tank_run(const swim_tank_config *c, swim_tank_result *out, char *why,
+swim_status swim_tank_run(const swim_tank_config *c, swim_tank_result *out,
+                          void (*done)(void *user, const swim_tank_result *r), char *why,
                           size_t size)
 {
     memset(out, 0, sizeof *out);
-    out->first_pulse_s = out->stop_received_s = out->servo_centred_s = out->tracker_lost_s = -1;
     tank *k = calloc(1, sizeof *k);
     swim_board *b = calloc(1, sizeof *b);
     if (!k || !b) {
@@ -385,24 +451,27 @@ swim_status swim_tank_run(const swim_tank_config *c, swim_tank_result *out, char
     }
     k->cfg = c;
     k->out = out;
+    k->done = done;
     k->b = b;
     k->master = k->watch = k->sock = -1;
     k->boot_at = INFINITY;
     swim_rng_seed(&k->rng, (uint64_t)c->seed ^ 0x74616e6b00000000ULL);
-    swim_link_decoder_init(&k->sniff);
-    swim_board_init(b, &c->board, to_drive);
+    swim_board_init(b, &c->board, to_drive); /* the robot at rest until a session */
     b->owner = k;
-    b->sensor_error = c->sensor_bias + c->sensor_noise * swim_rng_gaussian(&k->rng);
     swim_status st = make_port(k, why, size);
     if (st == SWIM_OK)
         st = open_socket(k, why, size);
-    if (st == SWIM_OK)
+    if (st == SWIM_OK) {
+        if (c->on_ready)
+            c->on_ready(c->user);
         run(k);
-    out->ticks = b->ticks;
-    out->max_tick_cycles = (long)b->max_tick_cycles;
+    }
     if (k->master >= 0)
-        unlink(c->link_path);
-    swim_board_release(b);
+        remove_port(k);
+    if (k->powered)
+        swim_board_release(b);
+    else
+        avr_global_logger_set(b->logger);
     if (k->master >= 0)
         close(k->master);
     if (k->watch >= 0)

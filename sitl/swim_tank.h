@@ -1,18 +1,20 @@
 /* The virtual tank: the robot a swim drive meets when there is no robot.
  * The Uno program (the ELF a user flashes) runs in simavr with its UART
  * on a pseudo-terminal (a symlink to it where the drive's [link] port
- * points), its pulses move the full model (the scenario's plant, current
+ * points), through the link's [faults] (a cut, a burst, a slow radio, lost
+ * ACKs), its pulses move the full model (the scenario's plant, current
  * and heading sensor), and a tracker sends the model's poses over UDP at
  * its rate, with its noise, latency and drops, stamped with the Unix time
  * of their capture. All of it runs speed times faster than real time
  * (the drive's [drive] time_scale must say the same).
  *
- * Like an Uno on USB, the board is powered (reset) when the port is
- * opened and starts boot_delay later, its bootloader's time; it says
- * HELLO then. The tank listens to what the drive sends: it ends when the
- * board has received STOP and centred its servo, when the drive has gone
- * and the board has stopped by itself, at max_time, or on a signal.
- * Times are the tank's: s since it started, at speed times the wall. */
+ * It serves one drive after another (once: only the first). Each opening
+ * of the port begins a session: the robot at rest at its start, the board
+ * powered (reset, as an Uno's DTR does) and started boot_delay later, its
+ * bootloader's time; it says HELLO then. A session ends when the board has
+ * received STOP and centred its servo, when the drive has gone and the
+ * board has stopped by itself, at max_time, or on a signal. Times are the
+ * session's: s since the drive opened the port, at speed times the wall. */
 #ifndef SWIM_TANK_H
 #define SWIM_TANK_H
 
@@ -37,6 +39,9 @@ typedef struct {
     double sensor_bias, sensor_noise; /* rad: the board's heading sensor, the noise per cycle */
     long seed;
     swim_pose start;
+    int once;                       /* end with the first session */
+    void (*on_ready)(void *user);   /* the port and the tracker are there (may be NULL) */
+    void (*on_session)(void *user); /* a session begins (may be NULL) */
     void (*on_cycle)(void *user, const swim_plant_cycle *c);   /* each true cycle (may be NULL) */
     void *user;
     const volatile sig_atomic_t *interrupted;   /* nonzero: end now (may be NULL) */
@@ -51,15 +56,17 @@ typedef enum {
 } swim_tank_end;
 extern const swim_names swim_tank_ends;
 
+/* A session; "never" is NAN. */
 typedef struct {
+    int session;                    /* 1, 2, ... */
     swim_tank_end end;
     char failure[400];
-    double time;                    /* s, the tank's clock when it ended */
-    double first_pulse_s;           /* the board's first pulse (< 0: none) */
-    double stop_received_s, servo_centred_s;    /* < 0: never */
+    double time;                    /* s, the session's clock when it ended */
+    double first_pulse_s;           /* the board's first pulse */
+    double stop_received_s, servo_centred_s;
     double stop_received_unix, servo_centred_unix;
-    double tracker_lost_s;          /* [tracker] lost_at, when it came (< 0: never) */
-    long poses_sent, poses_dropped, cycles, port_opens, board_boots;
+    double tracker_lost_s;          /* [tracker] lost_at, when it came */
+    long poses_sent, poses_dropped, cycles, port_opens, board_boots, stops_received;
     long ticks, max_tick_cycles;
 } swim_tank_result;
 
@@ -67,11 +74,14 @@ typedef struct {
 void swim_tank_config_default(swim_tank_config *c);
 
 /* Makes the pseudo-terminal and its symlink (an existing symlink is
- * replaced, anything else there is refused), runs the tank, removes the
- * symlink. SWIM_ERR_INVALID / SWIM_ERR_IO and why when it cannot begin
- * (the path taken, no pseudo-terminal, no socket); otherwise SWIM_OK with
- * how it ended in out. */
-swim_status swim_tank_run(const swim_tank_config *c, swim_tank_result *out, char *why,
+ * replaced, anything else there is refused), serves the sessions, each
+ * told to done as it ends (its result, and the user), and removes the
+ * symlink if it is still the one it made. SWIM_ERR_INVALID / SWIM_ERR_IO
+ * and why when it cannot begin (the path taken or in a folder that is not
+ * there, no pseudo-terminal, no socket); otherwise SWIM_OK, and out holds
+ * the last session (session 0: none began). */
+swim_status swim_tank_run(const swim_tank_config *c, swim_tank_result *out,
+                          void (*done)(void *user, const swim_tank_result *r), char *why,
                           size_t why_size);
 
 #endif

@@ -1,47 +1,39 @@
 /* The live robot's state, shared by its files: the plant and its
- * connection (swim_live_robot.c), and its I/O, safety and measurements
+ * connection (swim_robot.c), and its I/O, safety and measurements
  * (swim_robot_io.c). */
 #ifndef SWIM_ROBOT_STATE_H
 #define SWIM_ROBOT_STATE_H
 
 #include <sys/resource.h>
 
+#include "swim_board_session.h"
 #include "swim_clock.h"
 #include "swim_robot.h"
 #include "swim_serial.h"
-
-#define SWIM_ROBOT_WARNINGS 6
 
 typedef struct {
     swim_robot_config cfg;
     swim_clock clock;
     swim_serial *port;
     swim_pose_feed *feed;
-    swim_host_link link;
+    swim_board_session session;     /* the host's, on the port */
+    swim_plant_outcome out;         /* the first fault, the warnings */
     swim_robot_found found;
     char board_id[64];              /* its identity as text, for the report */
     char timing_why[200];           /* why gait mode decides as it does (decide = auto) */
     double t0;                      /* the clock when the swim started */
-    int swimming, stopping;
     const swim_plant_guide *guide;
-    double ref_sent, ref_time;
     /* the board's cycles */
     swim_link_cycle report;         /* its last CYCLE, and when its cycle ended */
     int fresh;
     double report_at;
     uint16_t expect;                /* the count of the cycle awaited */
     double boundary;                /* the clock at the last boundary (the start, first) */
-    double next1, next2;            /* gait mode: the gait sent for the next boundary */
-    int sent_next;
-    /* the deadlines of gait mode */
+    long late_at_start;             /* the board's late count when the swim began */
+    /* the deadlines of gait mode, as the host sees them */
     double *margin;
-    long n_margin, cap_margin, deadline_misses;
+    long n_margin, cap_margin;
     /* how it ended */
-    swim_status st;
-    swim_stop_reason reason;
-    char failure[400];
-    char warning[SWIM_ROBOT_WARNINGS][300];
-    int n_warnings;
     double interrupted_unix, wall0;
     struct rusage ru0;
     double cpu_share, wall;
@@ -51,15 +43,16 @@ typedef struct {
 
 void swim_robot_fail(swim_live_robot *r, swim_stop_reason reason, const char *fmt, ...)
     __attribute__((format(printf, 3, 4)));
-void swim_robot_warn(swim_live_robot *r, const char *fmt, ...) __attribute__((format(printf, 2, 3)));
-/* The host's end of the link on the port, its hooks the robot's. */
-void swim_robot_link_init(swim_live_robot *r);
+/* The host's session on the port, its hooks the robot's. */
+void swim_robot_session_init(swim_live_robot *r);
 /* Runs the port and the tracker until done(r), or the clock reaches
  * until; SWIM_ERR_IO when a fault ends the run (while stopping, only the
  * port and the tracker are served). */
 swim_status swim_robot_pump(swim_live_robot *r, int (*done)(const swim_live_robot *r), double until);
-void swim_robot_send_reference(swim_live_robot *r, double ref);
-/* The pose hook the feed calls: the fence, the trajectory, the user's. */
+/* The pose hook the feed calls: what cannot be right, the fence, the
+ * trajectory, the user's. */
 void swim_robot_on_pose(void *user, const swim_pose_sample *p);
+/* 1 when (x, y) is inside the [tank] fence. */
+int swim_robot_in_fence(const swim_live_robot *r, double x, double y);
 
 #endif

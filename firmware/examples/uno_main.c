@@ -7,14 +7,16 @@
  * Heading sensor: an analog compass (or any sensor with a heading voltage)
  * on A0, 0..5 V for -180..+180 deg. Replace read_heading() for an IMU.
  *
- * Host link v2 (firmware/swim_link.h) on the UART, 57600 baud 8N1. At every
+ * Host link v3 (firmware/swim_link.h) on the UART, 57600 baud 8N1. At every
  * boot the board says HELLO (why it started, its servo calibration, its
  * identity) and waits, servo centred, until the host speaks: a REF frame
  * and the table steers to that heading, a GAIT frame and it swims the
  * host's gait from the next cycle boundary; at the end of every cycle it
- * sends a CYCLE frame. It fails safe: STOP centres the servo (and is
- * acknowledged); without a valid frame for SWIM_FW_LINK_TIMEOUT_MS it
- * centres the servo and stops, until the next REF or GAIT; the watchdog
+ * sends a CYCLE frame, and while idle a STATUS every second. It fails
+ * safe: STOP centres the servo (and is acknowledged); without a frame of
+ * the host in control (GAIT, REF, KEEP; a HELLO asked is not one) for
+ * SWIM_FW_LINK_TIMEOUT_MS it centres the servo and stops, until the next
+ * REF or GAIT, and says why in a STATUS; the watchdog
  * restarts a program that stops ticking; pulses never leave the servo's
  * calibrated range. Built with -DSWIM_FW_AUTOSTART=1 it swims by itself
  * after power-up (holding its power-up heading) for a robot without a
@@ -61,6 +63,8 @@
 /* What this program was made for (swim_identity.h): the host reads it
  * from this symbol in the ELF, and from the HELLO. */
 const uint8_t swim_identity[8] PROGMEM = SWIM_TABLE_IDENTITY_BYTES;
+/* and the link it speaks, so that a host can refuse another before it runs */
+const uint8_t swim_link_version PROGMEM = SWIM_LINK_VERSION;
 
 static const swim_fw_table_q15 table = SWIM_TABLE_INIT;
 static swim_fw fw;
@@ -123,7 +127,8 @@ static void say_hello(uint8_t answer)
 {
     uint8_t flags = (uint8_t)((SWIM_FW_AUTOSTART ? SWIM_LINK_HELLO_AUTOSTART : 0) |
                               (answer ? SWIM_LINK_HELLO_ANSWER : 0));
-    swim_link_hello h = {SWIM_LINK_VERSION, (uint8_t)(reset_flags & 0x0F), SWIM_FW_TICK_HZ,
+    swim_link_hello h = {pgm_read_byte(&swim_link_version), (uint8_t)(reset_flags & 0x0F),
+                         SWIM_FW_TICK_HZ,
                          flags, SERVO_CENTRE_US,
                          SERVO_US_PER_PI, SERVO_MIN_US, SERVO_MAX_US, SWIM_FW_LINK_TIMEOUT_MS,
                          {0}, SWIM_FW_GRACE_TICKS};
@@ -183,8 +188,19 @@ static void report_cycle(int16_t omega1, int16_t omega2, uint8_t mode)
     send(SWIM_LINK_CYCLE, p, swim_link_pack_cycle(&c, p));
 }
 
-/* A frame from the host (any frame it accepts is the host speaking). */
-static void take(const swim_link_frame *f)
+/* An idle board says so (as it stops, then every second), so that a
+ * host tells a stopped board from a dead one. */
+static void report_status(uint8_t why)
+{
+    swim_link_status st = {SWIM_LINK_MODE_IDLE, why, fw.cycles};
+    uint8_t p[SWIM_LINK_MAX_PAYLOAD];
+    send(SWIM_LINK_STATUS, p, swim_link_pack_status(&st, p));
+}
+
+/* A frame from the host; 1 when it is the host in control speaking (GAIT,
+ * REF, KEEP, STOP): only those hold off the link timeout, so that a host
+ * that only asks for HELLO cannot keep a robot swimming. */
+static uint8_t take(const swim_link_frame *f, uint8_t *idle_why)
 {
     if (f->type == SWIM_LINK_REF && f->len >= 2) {
         swim_fw_set_reference(&fw, (int16_t)swim_link_get16(f->payload));
@@ -199,9 +215,15 @@ static void take(const swim_link_frame *f)
         uint8_t ack[2] = {SWIM_LINK_STOP, f->seq};
         swim_fw_stop(&fw);
         send(SWIM_LINK_ACK, ack, 2);
+        *idle_why = SWIM_LINK_IDLE_STOP;
+        report_status(SWIM_LINK_IDLE_STOP);
     } else if (f->type == SWIM_LINK_HELLO) {
         say_hello(1);
+        return 0;
+    } else if (f->type != SWIM_LINK_KEEP) {
+        return 0;
     }
+    return 1;
 }
 
 int main(void)
@@ -224,26 +246,37 @@ int main(void)
     wdt_enable(WDTO_120MS); /* six ticks at 50 Hz */
     sei();
     say_hello(0);
-    uint8_t heard = 0;      /* the host has spoken: its silence now counts */
-    uint16_t quiet = 0;     /* ticks since its last valid frame */
+    uint8_t heard = 0;      /* the host has taken control: its silence now counts */
+    uint16_t quiet = 0;     /* ticks since its last frame in control */
     uint16_t reported = 0;
+    uint8_t idle_why = SWIM_LINK_IDLE_BOOT, idle_ticks = 0;
     for (;;) {
         wait_tick();
         wdt_reset();
         swim_link_frame f;
-        while (swim_link_pop(&rx, &f)) {
-            take(&f);
-            heard = 1;
-            quiet = 0;
-        }
-        if (heard && quiet < LINK_TIMEOUT_TICKS && ++quiet == LINK_TIMEOUT_TICKS)
+        while (swim_link_pop(&rx, &f))
+            if (take(&f, &idle_why)) {
+                heard = 1;
+                quiet = 0;
+            }
+        if (heard && quiet < LINK_TIMEOUT_TICKS && ++quiet == LINK_TIMEOUT_TICKS &&
+            swim_fw_mode(&fw) != SWIM_FW_IDLE) {
             swim_fw_stop(&fw); /* the link is dead: centred until the host speaks again */
+            idle_why = SWIM_LINK_IDLE_TIMEOUT;
+            report_status(idle_why);
+        }
         int16_t w1 = fw.omega1, w2 = fw.omega2; /* the gait of the cycle running */
         uint8_t mode = swim_fw_mode(&fw);
         servo_pulse(swim_fw_tick(&fw, read_heading()));
         if (fw.cycles != reported) {
             reported = fw.cycles;
             report_cycle(w1, w2, mode);
+        }
+        /* idle: said every second */
+        idle_ticks = mode == SWIM_FW_IDLE ? (uint8_t)(idle_ticks + 1) : 0;
+        if (idle_ticks >= SWIM_FW_TICK_HZ) {
+            idle_ticks = 0;
+            report_status(idle_why);
         }
     }
 }

@@ -5,26 +5,28 @@
 #define SWIM_BOARD_H
 
 #include "swim_avr.h"
-#include "swim_host_link.h"
+#include "swim_board_session.h"
 #include "swim_link.h"
+#include "swim_link_pipe.h"
 #include "swim_rng.h"
 #include "swim_servo_model.h"
 #include "swim_sitl.h"
 
 #define SWIM_AVR_HZ 16000000.0
-#define SWIM_BOARD_WARNINGS 6
 
 typedef struct swim_board swim_board;
 struct swim_board {
     swim_sitl_config cfg;
-    void (*uart_out)(swim_board *b, uint8_t byte);  /* where the board's UART goes */
+    void (*uart_out)(swim_board *b, uint8_t byte);  /* where the board's UART goes, past the
+                                                     * link's faults */
     void *owner;                    /* uart_out's (the virtual tank) */
     avr_t *avr;
     elf_firmware_t fw;
     avr_logger_p logger;            /* simavr's, put back when the board is freed */
     swim_sim sim;
     int sim_ready;
-    swim_status st;                 /* the model's, or SWIM_ERR_IO for a fault */
+    swim_plant_outcome out;         /* the first fault (the model's status, or SWIM_ERR_IO for a
+                                     * fault and its line), the warnings */
     swim_servo_model servo;
     /* the pins */
     avr_irq_t *adc0, *uart_in;
@@ -40,15 +42,15 @@ struct swim_board {
     double theta0;                  /* and at its start */
     double seen_range, command_range, busiest; /* of the cycle that ended, for the watch */
     unsigned long busy, max_tick_cycles, cycle_busiest;
-    /* the link: the host's end of it, and what the board's bytes go through */
+    /* the link: the host's session on it, and what the bytes go through */
     swim_rng damage;
-    swim_host_link link;
+    swim_link_pipe to_board, to_host;
+    swim_board_session session;
     swim_link_cycle report;         /* the board's last CYCLE, until matched */
     int fresh;                      /* not yet matched to a cycle */
     /* the run */
     const swim_plant_guide *guide;
-    int streaming, stopping;
-    double streaming_at;
+    double streaming_at;            /* the session took control then */
     double servo_centred_at;
     long k, polls;
     /* the board's cycles, as its pulses show them: a cycle begins where
@@ -62,14 +64,10 @@ struct swim_board {
     double boundary_at;
     swim_plant_cycle cycle;
     swim_board_watch watch;
-    double ref_sent, cycle_ref, ref_time;
+    double cycle_ref;               /* the reference the running cycle was decided on */
     double err_sq;                  /* of the board's cycle means against the true ones */
     long err_n;
     double wall0, wall;
-    swim_stop_reason reason;        /* of the fault that ended the run */
-    char failure[400];
-    char warning[SWIM_BOARD_WARNINGS][300];
-    int n_warnings;
 };
 
 /* ---- the core (swim_board_core.c) ----------------------------------------- */
@@ -88,22 +86,23 @@ double swim_board_wall_clock(void);
 double swim_board_now(const swim_board *b);
 /* The model swum to t under the servo. */
 void swim_board_advance_plant(swim_board *b, double t);
-/* A fault that ends the run: its reason and line. */
-void swim_board_fail(swim_board *b, swim_stop_reason reason, const char *fmt, ...)
-    __attribute__((format(printf, 3, 4)));
-/* A warning: kept for the report and told as an event. */
-void swim_board_warn(swim_board *b, const char *fmt, ...) __attribute__((format(printf, 2, 3)));
 void swim_board_event(swim_board *b, swim_plant_event_kind kind, double value, double value2);
 
 /* ---- the link (swim_board_link.c) ---------------------------------------- */
 
-/* The host's end, its hooks the board's. */
+/* The host's session, its hooks the board's. */
 void swim_board_link_init(swim_board *b);
-void swim_board_send_reference(swim_board *b, double ref);
-/* The reference from where the robot is now (the guide's), or the last. */
-void swim_board_refresh_reference(swim_board *b);
-/* A byte the board sent, through the link's faults, to the host's end. */
+/* What the session's control needs at a pulse: the reference from where
+ * the robot is now (the guide's), or the last, when one is due. */
+void swim_board_stream(swim_board *b, double t);
+/* A byte the board sent, at the host's end (the plant's uart_out). */
 void swim_board_to_host(swim_board *b, uint8_t byte);
+/* A byte on its way to the board, and one the board sent on its way out
+ * (to uart_out), through the link's faults now. */
+void swim_board_link_in(swim_board *b, uint8_t byte);
+void swim_board_link_out(swim_board *b, uint8_t byte);
+/* The bytes whose time has come, delivered (a slow link's). */
+void swim_board_link_flush(swim_board *b);
 /* The board's report of the cycle that ended (the pulses' cycle count),
  * and what the host saw of it, into b->cycle; a report lost: the cycle
  * stands as the pulses and the truth show it. */

@@ -58,7 +58,7 @@ pair() {
     # machine's pause is not a lost tracker; the loss test sets its own)
     $bound "${DRIVE:-$SWIM}" drive $SQ -s link.port="$out/link" \
         -s tracker.source=udp://127.0.0.1:$PORT -s drive.time_scale="$speed" -d "$out/drive" \
-        -s tracker.timeout="${TRACKER_TIMEOUT:-2}" \
+        -s tracker.timeout="${TRACKER_TIMEOUT:-2}" $TANK_FENCE \
         $dargs >"$out/drive.out" 2>"$out/drive.err" &
     drive_pid=$!
     if [ -n "${SIGNAL_AFTER:-}" ]; then
@@ -71,6 +71,7 @@ pair() {
     tank_code=$?
 }
 TANK_ELF=$ELF
+TANK_FENCE="-s tank.x_min=-3 -s tank.x_max=3 -s tank.y_min=-3 -s tank.y_max=3"
 
 # what swim run does with the same course: the MPC, and the board's table
 "$SWIM" run $SQ -d "$D/run-mpc" >"$D/run-mpc.log" 2>&1 && ok || bad "swim run (mpc) failed"

@@ -18,7 +18,14 @@
  *             reporting the gait (servo_mismatch)
  *   WATCHDOG  swims, then hangs without resetting the watchdog: the
  *             watchdog restarts it, it says so, and swims on (a warning)
- *   FLOOD     swims, with garbage between its frames (a warning) */
+ *   FLOOD     swims, with garbage between its frames (a warning)
+ *   HELLOONLY pulses, centred, and answers every HELLO asked, but never
+ *             reports a cycle (link_lost: an answer is no progress)
+ *   OLDLINK   says it speaks link v3 in its ELF, but its HELLO is v2's
+ *             (refused when it says so)
+ *   SHORTHELLO a HELLO of 22 bytes, as link v2's first version (refused)
+ *   OLDELF    keeps swim_link_version 2 (an old build: refused before it
+ *             runs) */
 #include <avr/interrupt.h>
 #include <avr/io.h>
 #include <avr/pgmspace.h>
@@ -33,6 +40,11 @@
 #define OMEGA_Q15 16384 /* 4 rad/s */
 
 const uint8_t swim_identity[8] PROGMEM = SWIM_TABLE_IDENTITY_BYTES;
+#ifdef OLDELF
+const uint8_t swim_link_version PROGMEM = 2;
+#else
+const uint8_t swim_link_version PROGMEM = SWIM_LINK_VERSION;
+#endif
 uint8_t reset_flags __attribute__((section(".noinit")));
 void save_reset_flags(void) __attribute__((naked, used, section(".init3")));
 void save_reset_flags(void)
@@ -107,19 +119,37 @@ static void send(uint8_t type, const uint8_t *payload, uint8_t len)
         put(b[i]);
 }
 
-__attribute__((unused)) static void hello(void)
+__attribute__((unused)) static void hello(uint8_t flags)
 {
 #ifdef LIAR
-    swim_link_hello h = {SWIM_LINK_VERSION, (uint8_t)(reset_flags & 0x0F), 50, 0, 1500, 2000,
-                         500, 2500, 2000, {0}, 5};
+    swim_link_hello h = {pgm_read_byte(&swim_link_version), (uint8_t)(reset_flags & 0x0F), 50,
+                         flags, 1500, 2000, 500, 2500, 2000, {0}, 5};
 #else
-    swim_link_hello h = {SWIM_LINK_VERSION, (uint8_t)(reset_flags & 0x0F), 50, 0, 1500, 2000,
-                         950, 2050, 2000, {0}, 5};
+    swim_link_hello h = {pgm_read_byte(&swim_link_version), (uint8_t)(reset_flags & 0x0F), 50,
+                         flags, 1500, 2000, 950, 2050, 2000, {0}, 5};
+#endif
+#ifdef OLDLINK
+    h.version = 2;
 #endif
     for (uint8_t i = 0; i < 8; i++)
         h.identity[i] = pgm_read_byte(&swim_identity[i]);
     uint8_t p[SWIM_LINK_MAX_PAYLOAD];
-    send(SWIM_LINK_HELLO, p, swim_link_pack_hello(&h, p));
+    uint8_t n = swim_link_pack_hello(&h, p);
+#ifdef SHORTHELLO
+    n = SWIM_LINK_HELLO_LEN - 1;
+#endif
+    send(SWIM_LINK_HELLO, p, n);
+}
+
+/* The HELLOs the host asks for, answered (the rest ignored). */
+__attribute__((unused)) static void answer_asks(swim_link_decoder *rx)
+{
+    while (UCSR0A & (1 << RXC0))
+        swim_link_push(rx, UDR0);
+    swim_link_frame f;
+    while (swim_link_pop(rx, &f))
+        if (f.type == SWIM_LINK_HELLO)
+            hello(SWIM_LINK_HELLO_ANSWER);
 }
 
 __attribute__((unused)) static void report(uint16_t cycle, int16_t mean, int16_t low,
@@ -151,12 +181,14 @@ int main(void)
     UCSR0B = (uint8_t)((1 << RXEN0) | (1 << TXEN0));
     UCSR0C = (uint8_t)(3 << UCSZ00);
     start_timer();
+    static swim_link_decoder rx;
+    swim_link_decoder_init(&rx);
 #ifdef WATCHDOG
     wdt_enable(WDTO_120MS);
 #endif
     sei();
 #ifndef MUTE
-    hello();
+    hello(0);
 #endif
     swim_fw_gen gen;
     swim_fw_gen_init(&gen, 8192, OMEGA_Q15, OMEGA_Q15); /* 45 deg at 4 rad/s */
@@ -174,7 +206,11 @@ int main(void)
         swim_fw_mean_add(&mean, read_heading());
         uint8_t end;
         int16_t phi = swim_fw_gen_tick(&gen, &end);
-#if defined(CENTRE) || defined(MUTE)
+#if defined(HELLOONLY)
+        answer_asks(&rx);
+        phi = 0;
+        end = 0;
+#elif defined(CENTRE) || defined(MUTE)
         phi = 0;
         end = ticks % 43 == 0;
 #elif defined(HARDOVER)

@@ -88,7 +88,7 @@ fi
 
 # programs that are not the controller: each run ends, none hangs, and
 # each is named for what it does wrong
-for m in CENTRE MUTE SILENT END STALE WIDE LIAR HARDOVER WATCHDOG FLOOD; do
+for m in CENTRE MUTE SILENT END STALE WIDE LIAR HARDOVER WATCHDOG FLOOD HELLOONLY OLDLINK SHORTHELLO OLDELF; do
     avr-gcc -std=c99 -mmcu=atmega328p -Os -Wall -Wextra -Werror -D$m -Ifirmware -I"$D/uno" \
         tests/firmware/impostor.c firmware/swim_fw.c firmware/swim_fw_sine.c firmware/swim_link.c \
         -o "$D/impostor-$m.elf" || bad "impostor $m did not build"
@@ -109,6 +109,13 @@ impostor MUTE 1 link_lost "no byte from the board for 3"
 impostor SILENT 1 failed "the board has stopped: no servo pulse"
 impostor END 1 failed "the program halted the board"
 impostor STALE 1 link_lost "repeats (it sends the same seq again and again)"
+# it answers every HELLO asked and reports no cycle: no progress, link_lost
+# within its table's slowest cycle (2 pi s) and 1 s, not the 30 s silence
+impostor HELLOONLY 1 link_lost "no cycle reported by the board for"
+awk -v t="$(field "$D/imp-HELLOONLY/summary.json" time_s)" 'BEGIN { exit !(t > 6.8 && t < 7.8) }' &&
+    ok || bad "HELLOONLY caught at t = $(field "$D/imp-HELLOONLY/summary.json" time_s) s"
+impostor OLDLINK 1 failed "the board speaks link v2, the host v3"
+impostor SHORTHELLO 1 failed "HELLO has 22 bytes where link v3's has 23"
 impostor WIDE 1 servo_out_of_range "a servo pulse of 500 us"
 impostor LIAR 1 servo_out_of_range "a servo pulse of 600 us at t = 2.0[0-9] s commands phi = -81.0 deg"
 impostor HARDOVER 1 servo_mismatch "the servo does not do the gait"
@@ -147,6 +154,7 @@ refused attiny85 "$D/chip-attiny85.elf" "architecture avr25"
 refused atmega168 "$D/chip-atmega168.elf" "built for the atmega168, not the ATmega328P"
 avr-gcc -mmcu=atmega328p -Os "$D/chip.c" -o "$D/chip-noid.elf"
 refused noid "$D/chip-noid.elf" "keeps no swim_identity"
+refused oldelf "$PWD/$D/impostor-OLDELF.elf" "speaks link v2; this swimctl speaks v3: build it again with make firmware SCENARIO=scenarios/square.ini"
 # a program for another robot, or with another table, names both identities
 sh scripts/build-firmware.sh "$SWIM" scenarios/light_drag.ini "$D/other" >"$D/other.log" 2>&1 ||
     bad "the other robot's program did not build"

@@ -11,6 +11,7 @@
 #include "swim_loop.h"
 #include "swim_mpc_testing.h"
 #include "swim_plan.h"
+#include "swim_plant_sensed.h"
 #include "swim_rng.h"
 #include "swim_route.h"
 #include "swim_route_bound.h"
@@ -702,7 +703,8 @@ static swim_status script_advance(void *state, const swim_plant_command *cmd,
     if (cmd->guide)
         cmd->guide->reference(cmd->guide->user, -s->c[k], s->y[k], &s->guided[k]);
     *out = (swim_plant_cycle){.cycles = s->w[k] ? s->w[k] : 1, .t = s->t, .x = -s->c[k],
-                              .y = s->y[k], .x_seen = NAN, .y_seen = NAN, .current_x = NAN,
+                              .y = s->y[k], .x_seen = NAN, .y_seen = NAN, .x_meas = -s->c[k],
+                              .y_meas = s->y[k], .current_x = NAN,
                               .current_y = NAN, .heading_meas = ref - s->e[k] + cmd->sensor_bias,
                               .heading_true = ref - s->e[k], .heading_ref = ref, .omega1 = 4,
                               .omega2 = 4, .status = "scripted"};
@@ -733,10 +735,10 @@ static void script_free(void *state)
 
 static const swim_plant_type scripted = {"scripted", 0, script_start, script_advance,
                                          script_time, script_stop, NULL, script_failure,
-                                         script_free, 0};
+                                         script_free, 0, NULL};
 static const swim_plant_type scripted_deciding = {"scripted", 1, script_start, script_advance,
                                                   script_time, script_stop, NULL,
-                                                  script_failure, script_free, 0};
+                                                  script_failure, script_free, 0, NULL};
 
 typedef struct {
     int rows;
@@ -762,7 +764,12 @@ static swim_status swim_script(script *s, const swim_plant_type *type, int with_
     swim_route_init(&route, &rs, start, wp, 1);
     swim_course course = {swim_course_from_route, &route, swim_course_peek_route,
                           swim_course_pass_route};
-    swim_plant *plant = swim_plant_make(type, s);
+    /* a heading sensor with a bias, around it */
+    swim_sensor_settings sensor;
+    swim_sensor_settings_default(&sensor);
+    sensor.heading_bias = 0.01;
+    swim_plant *plant;
+    assert_int_equal(swim_plant_sensed_new(swim_plant_make(type, s), &sensor, &plant), SWIM_OK);
     swim_controller *ctrl = NULL;
     static swim_gait g;
     swim_ctrl_config cc = {0};
@@ -775,7 +782,6 @@ static swim_status swim_script(script *s, const swim_plant_type *type, int with_
     swim_loop_config cfg = {0};
     swim_loop_settings_default(&cfg.set);
     cfg.set.hold_cycles = hold;
-    cfg.set.heading_bias = 0.01;
     cfg.on_cycle = keep_row;
     cfg.user = rows;
     swim_status st = swim_loop_run(&cfg, plant, ctrl, &course, r);
@@ -894,12 +900,15 @@ static swim_loop_result hold_with(const swim_controller_type *kind, double noise
     mc.amplitude = A45;
     swim_sim_settings_default(&mc.sim);
     mc.sim.sample_dt = 0;
-    swim_plant *plant;
-    assert_int_equal(swim_plant_model_new(&mc, &plant), SWIM_OK);
+    swim_plant *model, *plant;
+    swim_sensor_settings sensor;
+    swim_sensor_settings_default(&sensor);
+    sensor.heading_noise = noise_deg * DEG;
+    sensor.seed = 11;
+    assert_int_equal(swim_plant_model_new(&mc, &model), SWIM_OK);
+    assert_int_equal(swim_plant_sensed_new(model, &sensor, &plant), SWIM_OK);
     swim_loop_config s = {0};
     swim_loop_settings_default(&s.set);
-    s.set.heading_noise = noise_deg * DEG;
-    s.set.seed = 11;
     s.set.max_time = 100;
     swim_loop_result r;
     assert_int_equal(swim_loop_run(&s, plant, ctrl, &course, &r), SWIM_OK);

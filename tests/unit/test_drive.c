@@ -233,9 +233,50 @@ static void udp_poses_carry_their_age(void **state)
     a.sin_port = htons((uint16_t)port);
     a.sin_addr.s_addr = htonl(INADDR_LOOPBACK);
     assert_int_equal(bind(holder, (struct sockaddr *)&a, sizeof a), 0);
-    assert_int_equal(swim_pose_feed_open(&s, &clock, NULL, &f, why, sizeof why), SWIM_ERR_IO);
-    assert_non_null(strstr(why, "cannot listen there"));
+    assert_int_equal(swim_pose_feed_open(&s, &clock, NULL, &f, why, sizeof why),
+                     SWIM_ERR_INVALID);
+    assert_non_null(strstr(why, "cannot listen there: Address already in use (another swim "
+                                "drive"));
     close(holder);
+}
+
+/* Datagrams that arrive out of order (a radio, a busy bridge): the pose
+ * older than the last is counted and dropped, so the robot is never
+ * placed back where it was. */
+static void backward_poses_are_dropped(void **state)
+{
+    (void)state;
+    swim_tracker_settings s;
+    swim_tracker_settings_default(&s);
+    char src[64], why[300];
+    int port = free_port();
+    snprintf(src, sizeof src, "udp://127.0.0.1:%d", port);
+    assert_int_equal(swim_tracker_source_parse(src, &s, why, sizeof why), 1);
+    s.clock = SWIM_CLOCK_TRACKER;
+    swim_clock clock;
+    swim_clock_start(&clock, 1);
+    swim_pose_feed *f;
+    assert_int_equal(swim_pose_feed_open(&s, &clock, NULL, &f, why, sizeof why), SWIM_OK);
+    send_to(port, "10.0,0.10,0.5");
+    send_to(port, "10.2,0.30,0.5");
+    send_to(port, "10.1,0.20,0.5"); /* overtaken on the way */
+    send_to(port, "10.3,0.40,0.5");
+    struct pollfd p = {swim_pose_feed_fd(f), POLLIN, 0};
+    swim_pose_stats st = {0};
+    for (int k = 0; k < 50 && st.poses + st.out_of_order < 4; k++) { /* bounded: 5 s */
+        poll(&p, 1, 100);
+        swim_pose_feed_take(f, swim_clock_now(&clock));
+        swim_pose_feed_stats(f, &st);
+    }
+    assert_int_equal(st.poses, 3);
+    assert_int_equal(st.out_of_order, 1);
+    double x, y;
+    const swim_pose_sample *last = swim_pose_feed_last(f);
+    assert_near(last->x, 0.40, 1e-12);
+    /* between the poses kept: the line from 0.30 to 0.40, not back to 0.20 */
+    assert_int_equal(swim_pose_feed_position(f, last->t - 0.05, 0, &x, &y), 1);
+    assert_near(x, 0.35, 1e-9);
+    swim_pose_feed_close(f);
 }
 
 /* The serial port on a pseudo-terminal: termios (libserialport cannot
@@ -363,7 +404,7 @@ static void the_host_link_makes_sense_of_a_board(void **state)
     (void)state;
     script sc = {0};
     swim_host_link_hooks h = {s_write, s_hello, s_restarted, s_cycle, s_fail, s_warn, s_event,
-                              &sc};
+                              NULL, &sc};
     swim_host_link_settings set;
     swim_host_link_settings_default(&set);
     uint64_t id = swim_identity_make(0x11223344u, 0x55667788u);
@@ -430,6 +471,7 @@ int main(void)
         cmocka_unit_test(a_replay_lands_on_the_tanks_frame),
         cmocka_unit_test(the_mean_heading_crosses_180),
         cmocka_unit_test(udp_poses_carry_their_age),
+        cmocka_unit_test(backward_poses_are_dropped),
         cmocka_unit_test(a_pseudo_terminal_is_a_serial_port),
         cmocka_unit_test(the_host_link_makes_sense_of_a_board),
     };

@@ -362,7 +362,7 @@ static void closed_loop_sections(void **state)
     assert_near(sc.robot.flap_arm, 0.045, 1e-15);
     assert_near(sc.plant.mass, sc.robot.mass, 0);
     assert_near(sc.sim.current_x, 0.01, 0);
-    assert_near(sc.run.heading_noise, 2 * DEG, 1e-15);
+    assert_near(sc.sensor.heading_noise, 2 * DEG, 1e-15);
     assert_near(sc.run.max_time, 50, 0);
     /* waypoint overrides replace the file's list */
     const char *ov[] = {"waypoints.wp=3 3"};
