@@ -31,7 +31,7 @@ static const char *const help =
     "[initial], the board reset (as an Uno on USB is) and started 0.5 s later,\n"
     "the session's clock from the opening. A session ends when the board has\n"
     "received STOP and centred its servo, when the drive has gone and the\n"
-    "board has stopped by itself, or at [run] max_time; then OUTDIR/summary.json\n"
+    "board has stopped by itself, or 60 s after [run] max_time; then OUTDIR/summary.json\n"
     "(default out/tank) is written with its truth: how it ended,\n"
     "crosstrack_rms_m, heading_error_rms_deg and time_s from the true\n"
     "positions, waypoints_reached, stop_received_s and servo_centred_s\n"

@@ -80,13 +80,20 @@ int swim_pose_line_parse(const char *line, double v[4], int *n)
     return 1;
 }
 
+/* The first line that was not a pose, kept as text (a byte that is not
+ * printable ASCII as \xHH: a tracker's line may hold anything). */
 static void note_bad(swim_pose_feed *f, const char *line)
 {
-    if (!f->bad_lines++) {
-        snprintf(f->first_bad, sizeof f->first_bad, "%.120s", line);
-        size_t n = strcspn(f->first_bad, "\r\n");
-        f->first_bad[n] = '\0';
-    }
+    if (f->bad_lines++)
+        return;
+    size_t n = 0, size = sizeof f->first_bad;
+    const unsigned char *p = (const unsigned char *)line;
+    for (int k = 0; p[k] && p[k] != '\r' && p[k] != '\n' && k < 120 && n + 5 < size; k++)
+        if (p[k] >= 0x20 && p[k] < 0x7f)
+            f->first_bad[n++] = (char)p[k];
+        else
+            n += (size_t)snprintf(f->first_bad + n, size - n, "\\x%02x", p[k]);
+    f->first_bad[n] = '\0';
 }
 
 static long kept(const swim_pose_feed *f);

@@ -248,6 +248,10 @@ uint8_t swim_fw_set_gait_now(swim_fw *fw, int16_t omega1, int16_t omega2)
 {
     if (fw->mode != SWIM_FW_GAIT || !fw->started || fw->cycle_ticks > SWIM_FW_GRACE_TICKS) {
         uint8_t idle = fw->mode == SWIM_FW_IDLE;
+        /* the gait of a cycle past its grace: late (once: a cycle that began
+         * without one is counted already) */
+        if (fw->mode == SWIM_FW_GAIT && fw->started && !fw->awaiting)
+            fw->late++;
         swim_fw_set_gait(fw, omega1, omega2);
         return idle;
     }

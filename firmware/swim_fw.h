@@ -148,8 +148,9 @@ void swim_fw_set_gait(swim_fw *fw, int16_t omega1, int16_t omega2);
  * SWIM_FW_GRACE_TICKS: its lobes go on at the new rates from the phase
  * they are at, so that phi stays continuous (the first lobe is swum a
  * tick or two at the old rate: its length is between the two gaits');
- * later, the next cycle's; when idle, the first cycle's, at once. 1 when
- * the running (or first) cycle took it. */
+ * later, the next cycle's, and the running one counted late (once); when
+ * idle, the first cycle's, at once. 1 when the running (or first) cycle
+ * took it. */
 uint8_t swim_fw_set_gait_now(swim_fw *fw, int16_t omega1, int16_t omega2);
 /* Idle: centred at once, the cycle abandoned. */
 void swim_fw_stop(swim_fw *fw);

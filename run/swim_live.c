@@ -76,7 +76,8 @@ swim_status swim_run_tank_config(const swim_scenario *sc, swim_tank_config *c, s
     c->frame_origin_x = sc->tracker.origin_x;
     c->frame_origin_y = sc->tracker.origin_y;
     c->frame_rotation = sc->tracker.rotation;
-    c->max_time = sc->run.max_time;
+    /* the drive's max_time counts from its swim, after the connection */
+    c->max_time = sc->run.max_time + 60;
     c->sensor_bias = sc->sensor.heading_bias;
     c->sensor_noise = sc->sensor.heading_noise;
     c->seed = sc->sensor.seed;

@@ -28,8 +28,11 @@ void swim_board_link_flush(swim_board *b)
 {
     double t = swim_board_now(b);
     uint8_t byte;
-    while (swim_link_pipe_pop(&b->to_board, t, &byte))
+    while (swim_link_pipe_pop(&b->to_board, t, &byte)) {
         avr_raise_irq(b->uart_in, byte);
+        if (b->heard)
+            b->heard(b, byte);
+    }
     while (swim_link_pipe_pop(&b->to_host, t, &byte))
         b->uart_out(b, byte);
 }

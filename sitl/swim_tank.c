@@ -180,28 +180,33 @@ static void to_drive(swim_board *b, uint8_t byte)
 }
 
 /* The drive's bytes to the board, through the link's faults (none reach an
- * unpowered one), and its STOP noted. */
-static void from_drive(tank *k, double now)
+ * unpowered one). */
+static void from_drive(tank *k)
 {
     uint8_t buf[256];
     ssize_t n;
     while ((n = read(k->master, buf, sizeof buf)) > 0)
-        for (ssize_t i = 0; i < n; i++) {
-            if (!k->booted)
-                continue;
-            swim_board_link_in(k->b, buf[i]);
-            swim_link_push(&k->sniff, buf[i]);
-            swim_link_frame f;
-            while (swim_link_pop(&k->sniff, &f)) {
-                if (f.type != SWIM_LINK_STOP)
-                    continue;
-                k->out->stops_received++;
-                if (isnan(k->out->stop_received_s)) {
-                    k->out->stop_received_s = now - k->sess0;
-                    k->out->stop_received_unix = unix_of(k, now);
-                }
-            }
+        for (ssize_t i = 0; i < n; i++)
+            if (k->booted)
+                swim_board_link_in(k->b, buf[i]);
+}
+
+/* A byte the board's UART took: its STOPs noted (those that reached it). */
+static void board_heard(swim_board *b, uint8_t byte)
+{
+    tank *k = b->owner;
+    swim_link_push(&k->sniff, byte);
+    swim_link_frame f;
+    while (swim_link_pop(&k->sniff, &f)) {
+        if (f.type != SWIM_LINK_STOP)
+            continue;
+        double now = k->t_boot + swim_board_now(b);
+        k->out->stops_received++;
+        if (isnan(k->out->stop_received_s)) {
+            k->out->stop_received_s = now - k->sess0;
+            k->out->stop_received_unix = unix_of(k, now);
         }
+    }
 }
 
 /* ---- the board and the sessions ---------------------------------------------- */
@@ -218,6 +223,7 @@ static void begin_session(tank *k, double now)
     memset(k->b, 0, sizeof *k->b);
     swim_board_init(k->b, &k->cfg->board, to_drive);
     k->b->owner = k;
+    k->b->heard = board_heard;
     k->b->sensor_error = k->cfg->sensor_bias + k->cfg->sensor_noise * swim_rng_gaussian(&k->rng);
     k->powered = k->booted = 0;
     swim_link_decoder_init(&k->sniff);
@@ -420,7 +426,7 @@ static void run(tank *k)
         port_events(k, now);
         if (now >= k->boot_at && boot(k, now) != SWIM_OK && k->b->out.st == SWIM_OK)
             k->b->out.st = SWIM_ERR_IO; /* its failure says why */
-        from_drive(k, now);
+        from_drive(k);
         if (k->booted)
             run_board(k, now);
         tracker(k, now);

@@ -20,6 +20,8 @@ struct swim_board {
     void (*uart_out)(swim_board *b, uint8_t byte);  /* where the board's UART goes, past the
                                                      * link's faults */
     void *owner;                    /* uart_out's (the virtual tank) */
+    void (*heard)(swim_board *b, uint8_t byte);     /* each byte the board's UART takes, past
+                                                     * the link's faults (may be NULL) */
     avr_t *avr;
     elf_firmware_t fw;
     avr_logger_p logger;            /* simavr's, put back when the board is freed */

@@ -221,7 +221,7 @@ static void the_board_swims_only_when_told(void **state)
 /* A GAIT for the cycle running (the host decides right after the board's
  * report): taken in the cycle's first SWIM_FW_GRACE_TICKS with phi
  * continuous, and the cycle not counted late; after them, the next
- * cycle's, and the cycle late. */
+ * cycle's, and the cycle late (once). */
 static void a_gait_for_the_running_cycle_within_its_grace(void **state)
 {
     (void)state;
@@ -257,6 +257,12 @@ static void a_gait_for_the_running_cycle_within_its_grace(void **state)
         swim_fw_tick(&fw, 0);
     assert_int_equal(fw.omega1, x); /* the next cycle's */
     assert_int_equal(fw.late, 1);
+    /* this cycle began with a gait (the late one); its own, past its grace,
+     * is late too: a host always a tick too slow is late every cycle */
+    for (int k = 0; k <= SWIM_FW_GRACE_TICKS; k++)
+        swim_fw_tick(&fw, 0);
+    assert_int_equal(swim_fw_set_gait_now(&fw, w, w), 0);
+    assert_int_equal(fw.late, 2);
 }
 
 /* The cycle mean's least and greatest sample, across +-pi as the
