@@ -6,7 +6,9 @@
 # makes single runs bimodal); reference mode (the board's table) over
 # swim run's kind = firmware; a slow, lossy tracker (30 % of the poses
 # dropped, 150 ms late) over the clean runs; and one run at 1 x real time
-# for the deadlines and the drive's share of a core.
+# for the deadlines (the cycles the board swam without a gait of their own,
+# its own count, and the margins the host saw) and the drive's share of a
+# core: the wall-clock figures the tests do not assert.
 # Usage: bench/drive.sh [SWIM] [RUNS]
 set -u
 SWIM=${1:-bin/swim}
@@ -34,12 +36,13 @@ one() {
     done
     # shellcheck disable=SC2086
     timeout 900 "$SWIM" tank "$scen" -s controller.firmware="$ELF" --link "$out/link" \
-        --tracker udp://127.0.0.1:$port --speed "$speed" -d "$out/tank" $targs \
+        --tracker udp://127.0.0.1:$port --speed "$speed" -d "$out/tank" --once $targs \
         >/dev/null 2>"$out/tank.err" &
     for i in $(seq 100); do [ -L "$out/link" ] && break; sleep 0.05; done
     # shellcheck disable=SC2086
     timeout 900 "$SWIM" drive "$scen" -q -s link.port="$out/link" \
         -s tracker.source=udp://127.0.0.1:$port -s drive.time_scale="$speed" -d "$out/drive" \
+        -s tank.x_min=-5 -s tank.x_max=5 -s tank.y_min=-5 -s tank.y_max=5 \
         $dargs >/dev/null 2>"$out/drive.err"
     wait
     field crosstrack_rms_m "$out/tank/summary.json"

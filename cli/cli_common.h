@@ -109,5 +109,6 @@ int swim_cmd_campaign_merge(int argc, char **argv);
 int swim_cmd_fit(int argc, char **argv);
 int swim_cmd_drive(int argc, char **argv);
 int swim_cmd_tank(int argc, char **argv);
+int swim_cmd_identity(int argc, char **argv);
 
 #endif

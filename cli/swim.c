@@ -23,6 +23,7 @@ static const command commands[] = {
     {"fit", swim_cmd_fit, "calibrate robot keys from tracked experiments"},
     {"drive", swim_cmd_drive, "swim a real robot: its serial port and a tracker's poses"},
     {"tank", swim_cmd_tank, "a virtual tank to test swim drive: the board in simavr on a pty"},
+    {"identity", swim_cmd_identity, "what a board program for the scenario must say it was made for"},
 };
 
 static void usage(FILE *f)
@@ -33,9 +34,10 @@ static void usage(FILE *f)
           "commands:\n", f);
     for (size_t i = 0; i < sizeof commands / sizeof commands[0]; i++)
         fprintf(f, "  %-15s %s\n", commands[i].name, commands[i].summary);
-    fputs("\nexit codes: 0 success, 1 the run failed, 2 bad usage or input, 3 the course was\n"
-          "not completed (swim run, swim drive, swim tank), 130 and 143 after SIGINT and\n"
-          "SIGTERM (swim drive: the robot stopped first)\n", f);
+    fputs("\nexit codes: 0 success, 1 the run failed, 2 bad usage or input (or a refusal),\n"
+          "3 the course was not completed (swim run, swim drive, swim tank), 128 + the\n"
+          "signal after SIGINT, SIGTERM, SIGHUP or SIGQUIT (swim drive: the robot\n"
+          "stopped first)\n", f);
 }
 
 /* Whatever went to standard output must have arrived (a full disk behind

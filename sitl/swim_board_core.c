@@ -145,8 +145,8 @@ void swim_board_init(swim_board *b, const swim_sitl_config *cfg,
     avr_global_logger_set(swim_sitl_quiet);
     swim_servo_model_init(&b->servo, cfg->max_rate, cfg->max_us * 1e-6);
     swim_rng_seed(&b->damage, (uint64_t)cfg->seed ^ 0x6c696e6b64616d61ULL);
-    swim_link_pipe_init(&b->to_board, cfg->faults.link_delay, 0);
-    swim_link_pipe_init(&b->to_host, cfg->faults.link_delay, cfg->faults.acks_lost);
+    swim_link_pipe_init(&b->to_board, cfg->faults.link_delay, 0, cfg->faults.control_lost_at);
+    swim_link_pipe_init(&b->to_host, cfg->faults.link_delay, cfg->faults.acks_lost, -1);
     b->centre_us = cfg->centre_us;
     b->us_per_pi = cfg->us_per_pi;
     b->min_us = cfg->min_us;

@@ -13,6 +13,7 @@ void swim_faults_default(swim_faults *f)
     f->link_cut = SWIM_CUT_BOTH;
     f->link_delay = 0;
     f->acks_lost = 0;
+    f->control_lost_at = -1;
 }
 
 static const struct {
@@ -33,6 +34,8 @@ static const swim_key fault_keys[] = {
                "s every byte of the link takes, each way (a slow radio)"),
     SWIM_KEY_I("acks_lost", F(acks_lost), 0, 1000,
                "the board's first ACKs of STOP lost on their way to the host"),
+    SWIM_KEY_R("control_lost_at", F(control_lost_at), 1.0, 0, 1e6, 0,
+               "s: the host's GAIT, REF and KEEP lost from then on (its HELLO asks pass)"),
 };
 const swim_key_table swim_faults_keys = SWIM_KEY_TABLE(fault_keys);
 
@@ -46,7 +49,8 @@ swim_status swim_faults_validate(const swim_faults *f, const char **bad_key, cha
                    {"link_burst_at", f->link_burst_at, f->link_burst_for},
                    {"board_reset_at", f->board_reset_at, 1},
                    {"servo_stuck_at", f->servo_stuck_at, 1},
-                   {"sensor_stuck_at", f->sensor_stuck_at, 1}};
+                   {"sensor_stuck_at", f->sensor_stuck_at, 1},
+                   {"control_lost_at", f->control_lost_at, 1}};
     for (size_t i = 0; i < sizeof windows / sizeof windows[0]; i++)
         if (windows[i].at >= 0 && !(windows[i].at <= 1e6 && windows[i].span > 0)) {
             *bad_key = windows[i].key;
@@ -65,7 +69,7 @@ int swim_faults_any(const swim_faults *f)
 {
     return f->link_cut_at >= 0 || f->link_burst_at >= 0 || f->board_reset_at >= 0 ||
            f->servo_stuck_at >= 0 || f->sensor_stuck_at >= 0 || f->link_delay > 0 ||
-           f->acks_lost > 0;
+           f->acks_lost > 0 || f->control_lost_at >= 0;
 }
 
 int swim_faults_during(double t, double at, double span)

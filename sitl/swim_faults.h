@@ -16,13 +16,15 @@ typedef struct {
     double sensor_stuck_at;             /* the heading sensor reads what it read then */
     double link_burst_at, link_burst_for; /* every byte both ways damaged */
     double link_delay;                  /* s every byte takes each way (a radio's latency) */
+    double control_lost_at;             /* the host's GAIT, REF and KEEP lost from then on (its
+                                         * HELLO asks and STOPs pass) */
     int acks_lost;                      /* the board's first ACKs lost on the way to the host */
 } swim_faults;
 
 /* None. */
 void swim_faults_default(swim_faults *f);
 /* [faults]: link_cut, board_reset_at, servo_stuck_at, sensor_stuck_at,
- * link_delay, acks_lost (the
+ * link_delay, acks_lost, control_lost_at (the
  * keys of two numbers, link_cut_at T [DURATION] and link_burst_at T
  * DURATION, are the scenario reader's). */
 extern const swim_key_table swim_faults_keys;

@@ -3,10 +3,12 @@
 
 #include <math.h>
 
-void swim_link_pipe_init(swim_link_pipe *p, double delay, int acks_to_lose)
+void swim_link_pipe_init(swim_link_pipe *p, double delay, int acks_to_lose,
+                         double control_lost_at)
 {
     p->delay = delay;
     p->acks_to_lose = acks_to_lose;
+    p->control_lost_at = control_lost_at;
     p->head = p->tail = 0;
     p->n_frame = 0;
     p->dropped = 0;
@@ -30,22 +32,27 @@ static void release(swim_link_pipe *p, double t)
     p->n_frame = 0;
 }
 
-/* A whole frame held: an ACK among the first acks_to_lose is lost. */
+/* A whole frame held: an ACK among the first acks_to_lose is lost, and a
+ * frame of control once control is lost. */
 static void frame_done(swim_link_pipe *p, double t)
 {
-    uint8_t len = p->frame[3];
+    uint8_t len = p->frame[3], type = p->frame[1];
     uint16_t crc = (uint16_t)(p->frame[4 + len] << 8 | p->frame[5 + len]);
-    if (p->frame[1] == SWIM_LINK_ACK && crc == swim_link_crc(p->frame + 1, (uint8_t)(3 + len))) {
+    int whole = crc == swim_link_crc(p->frame + 1, (uint8_t)(3 + len));
+    int control = type == SWIM_LINK_GAIT || type == SWIM_LINK_REF || type == SWIM_LINK_KEEP;
+    if (whole && type == SWIM_LINK_ACK && p->acks_to_lose > 0) {
         p->acks_to_lose--;
         p->n_frame = 0;
-        return;
+    } else if (whole && control && p->control_lost_at >= 0 && t >= p->control_lost_at) {
+        p->n_frame = 0;
+    } else {
+        release(p, t);
     }
-    release(p, t);
 }
 
 void swim_link_pipe_push(swim_link_pipe *p, uint8_t byte, double t)
 {
-    if (p->acks_to_lose <= 0 && p->n_frame == 0) {
+    if (p->acks_to_lose <= 0 && p->control_lost_at < 0 && p->n_frame == 0) {
         enqueue(p, byte, t);
         return;
     }

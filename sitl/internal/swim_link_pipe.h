@@ -1,7 +1,10 @@
 /* One way of a simulated board's link, after its damage ([faults],
- * link_corruption): the bytes late by link_delay (a slow radio), and whole
- * ACK frames lost (acks_lost, on the way to the host), so that the host's
- * STOP must be repeated. With neither, a byte goes through at once. */
+ * link_corruption): the bytes late by link_delay (a slow radio), whole ACK
+ * frames lost (acks_lost, on the way to the host), so that the host's STOP
+ * must be repeated, and from control_lost_at on the host's frames of
+ * control lost (GAIT, REF, KEEP; its HELLO asks and STOPs pass: a host
+ * whose loop has died while its link still asks). With none, a byte goes
+ * through at once. */
 #ifndef SWIM_LINK_PIPE_H
 #define SWIM_LINK_PIPE_H
 
@@ -14,6 +17,7 @@
 typedef struct {
     double delay;               /* s */
     int acks_to_lose;
+    double control_lost_at;     /* s (< 0: never) */
     struct {
         uint8_t byte;
         double at;              /* when it arrives */
@@ -25,7 +29,8 @@ typedef struct {
     long dropped;               /* bytes that found the pipe full */
 } swim_link_pipe;
 
-void swim_link_pipe_init(swim_link_pipe *p, double delay, int acks_to_lose);
+void swim_link_pipe_init(swim_link_pipe *p, double delay, int acks_to_lose,
+                         double control_lost_at);
 /* A byte sent at t. */
 void swim_link_pipe_push(swim_link_pipe *p, uint8_t byte, double t);
 /* The next byte arrived by t: 1 and *byte, or 0. */

@@ -440,6 +440,11 @@ if [ -n "${SWIM_SAN:-}" ]; then
         bad "the sanitized drive: exit $code, $(grep -m1 'runtime error\|Sanitizer' "$D/san/drive.err")"
 fi
 
+# swim run names the virtual tank's [tracker] keys it does not use
+"$SWIM" run $CO -s tracker.noise=0.01 -s tracker.latency=0.1 -d "$D/runwarn" >/dev/null 2>"$D/runwarn.err"
+grep -q "warning: \[tracker\] noise, latency: the virtual tank's (swim tank); swim run's tracker is \[disturbance\]" \
+    "$D/runwarn.err" && ok || bad "swim run and the tank's tracker keys: $(cat "$D/runwarn.err")"
+
 # bad input: one line, exit 2, nothing written
 timeout 30 "$SWIM" drive $SQ -s tracker.source=udp://127.0.0.1:9 -d "$D/bad1" >/dev/null 2>"$D/bad1.err"
 [ $? -eq 2 ] && [ "$(wc -l <"$D/bad1.err")" -eq 1 ] && grep -q "\[link\] port: is not given" "$D/bad1.err" &&

@@ -181,6 +181,13 @@ faulted cut-to-board 1 link_lost -s faults.link_cut_at=30 -s faults.link_cut=to_
 awk -v t="$(field "$D/f-cut-to-board/summary.json" servo_centred_s)" 'BEGIN { exit !(t >= 31.9 && t <= 32.02) }' &&
     ok || bad "the board centred its servo at $(field "$D/f-cut-to-board/summary.json" servo_centred_s) s after a cut at 30 s"
 faulted cut-to-host 1 link_lost -s faults.link_cut_at=30 -s faults.link_cut=to_host
+# a host whose loop has died and whose link still asks for HELLO: the asks
+# do not hold the board's timeout off; it stops 2 s after the last REF and
+# says so (the run ends link_lost, not 30 s of swimming open loop)
+faulted control-lost 1 link_lost -s faults.control_lost_at=30
+awk -v t="$(field "$D/f-control-lost/summary.json" servo_centred_s)" 'BEGIN { exit !(t >= 31.9 && t <= 32.1) }' &&
+    grep -q "the board says it stopped by itself (its link timeout" "$D/f-control-lost.log" && ok ||
+    bad "a host that only asks: centred at $(field "$D/f-control-lost/summary.json" servo_centred_s) s: $(tail -1 "$D/f-control-lost.log")"
 faulted reset 0 completed -s faults.board_reset_at=30
 grep -q "warning: the board restarted at t = 30.[0-9]* s (its reset pin); the run goes on" "$D/f-reset.log" && ok ||
     bad "the reset was not told: $(grep warning "$D/f-reset.log")"

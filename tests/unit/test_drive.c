@@ -107,6 +107,47 @@ static void a_replay_lands_on_the_tanks_frame(void **state)
     unlink(path);
 }
 
+/* How fast the poses say the robot moves: the speed over the last half
+ * second (a robot at 0.05 m/s, noise of 5 mm, and a marker that jumps
+ * 0.3 m), the turn rate over the last 0.1 s (a rocking of 3 deg at
+ * 1 Hz, and the same in degrees read as radians). */
+static void the_poses_say_how_fast_it_moves(void **state)
+{
+    (void)state;
+    char path[] = "/tmp/swim-test-motionXXXXXX";
+    int fd = mkstemp(path);
+    assert_true(fd >= 0);
+    FILE *out = fdopen(fd, "w");
+    for (int k = 0; k <= 90; k++) { /* 3 s at 30 Hz */
+        double t = k / 30.0, wobble = 0.005 * (k % 2 ? 1 : -1);
+        double th = 3 * DEG * sin(2 * M_PI * t);
+        fprintf(out, "%.6f,%.6f,%.6f,%.9f\n", t, 0.05 * t + wobble, 0.0, k < 60 ? th : th / DEG);
+    }
+    fprintf(out, "3.0333,0.45,0,0\n"); /* the marker jumps */
+    fclose(out);
+    swim_tracker_settings s;
+    swim_tracker_settings_default(&s);
+    char why[300];
+    assert_int_equal(swim_tracker_source_parse(path, &s, why, sizeof why), 1);
+    swim_clock clock;
+    swim_clock_start(&clock, 1);
+    swim_pose_feed *f;
+    assert_int_equal(swim_pose_feed_open(&s, &clock, NULL, &f, why, sizeof why), SWIM_OK);
+    double speed, turn;
+    swim_pose_feed_take(f, 1.0);
+    assert_int_equal(swim_pose_feed_motion(f, 0.5, 0.1, &speed, &turn), 1);
+    assert_true(speed > 0.03 && speed < 0.07);   /* 0.05, and the noise's 10 mm / 0.5 s at most */
+    assert_true(turn < 2 * M_PI * 3 * DEG * 1.1); /* the rocking's peak rate, 0.33 rad/s */
+    swim_pose_feed_take(f, 2.95);
+    swim_pose_feed_motion(f, 0.5, 0.1, &speed, &turn);
+    assert_true(turn > 5); /* degrees as radians: tens of rad/s */
+    swim_pose_feed_take(f, 3.04);
+    swim_pose_feed_motion(f, 0.5, 0.1, &speed, &turn);
+    assert_true(speed > 0.5); /* 0.3 m in half a second */
+    swim_pose_feed_close(f);
+    unlink(path);
+}
+
 /* A cycle's mean heading from a theta that crosses +-180 deg: the mean of
  * the unwrapped angle, wrapped once. */
 static void the_mean_heading_crosses_180(void **state)
@@ -470,6 +511,7 @@ int main(void)
         cmocka_unit_test(the_line_format_is_datas),
         cmocka_unit_test(a_replay_lands_on_the_tanks_frame),
         cmocka_unit_test(the_mean_heading_crosses_180),
+        cmocka_unit_test(the_poses_say_how_fast_it_moves),
         cmocka_unit_test(udp_poses_carry_their_age),
         cmocka_unit_test(backward_poses_are_dropped),
         cmocka_unit_test(a_pseudo_terminal_is_a_serial_port),

@@ -77,13 +77,13 @@ static void the_documented_frames_are_these_bytes(void **state)
     const uint8_t ask_bytes[] = {0xA5, 0x04, 0x0A, 0x00, 0xFF, 0x97};
     assert_int_equal(swim_link_encode(&ask, b), sizeof ask_bytes);
     assert_memory_equal(b, ask_bytes, sizeof ask_bytes);
-    swim_link_hello h = {2, SWIM_LINK_RESET_POWER, 50, 0, 1500, 2000, 950, 2050, 2000,
+    swim_link_hello h = {3, SWIM_LINK_RESET_POWER, 50, 0, 1500, 2000, 950, 2050, 2000,
                          {0x5e, 0xc2, 0xb1, 0xf2, 0x3c, 0x19, 0x3c, 0xa7}, 5};
     swim_link_frame hello = {SWIM_LINK_HELLO, 0, 0, {0}};
     hello.len = swim_link_pack_hello(&h, hello.payload);
-    const uint8_t hello_bytes[] = {0xA5, 0x04, 0x00, 0x17, 0x02, 0x01, 0x32, 0x00, 0xDC, 0x05,
+    const uint8_t hello_bytes[] = {0xA5, 0x04, 0x00, 0x17, 0x03, 0x01, 0x32, 0x00, 0xDC, 0x05,
                                    0xD0, 0x07, 0xB6, 0x03, 0x02, 0x08, 0xD0, 0x07, 0x5E, 0xC2,
-                                   0xB1, 0xF2, 0x3C, 0x19, 0x3C, 0xA7, 0x05, 0xD7, 0x23};
+                                   0xB1, 0xF2, 0x3C, 0x19, 0x3C, 0xA7, 0x05, 0xB2, 0x28};
     assert_int_equal(swim_link_encode(&hello, b), sizeof hello_bytes);
     assert_memory_equal(b, hello_bytes, sizeof hello_bytes);
     swim_link_cycle c = {12, -910, -4551, 2730, 28672, 26624, 120, 3, 0, 0, 0,
@@ -99,6 +99,16 @@ static void the_documented_frames_are_these_bytes(void **state)
     const uint8_t ack_bytes[] = {0xA5, 0x06, 0x2B, 0x02, 0x02, 0x08, 0x7C, 0xD2};
     assert_int_equal(swim_link_encode(&ack, b), sizeof ack_bytes);
     assert_memory_equal(b, ack_bytes, sizeof ack_bytes);
+    swim_link_status st = {SWIM_LINK_MODE_IDLE, SWIM_LINK_IDLE_TIMEOUT, 12};
+    swim_link_frame status = {SWIM_LINK_STATUS, 44, 0, {0}};
+    status.len = swim_link_pack_status(&st, status.payload);
+    const uint8_t status_bytes[] = {0xA5, 0x07, 0x2C, 0x04, 0x00, 0x02, 0x0C, 0x00, 0x74, 0x6A};
+    assert_int_equal(swim_link_encode(&status, b), sizeof status_bytes);
+    assert_memory_equal(b, status_bytes, sizeof status_bytes);
+    swim_link_frame keep = {SWIM_LINK_KEEP, 11, 0, {0}};
+    const uint8_t keep_bytes[] = {0xA5, 0x08, 0x0B, 0x00, 0xB9, 0xC7};
+    assert_int_equal(swim_link_encode(&keep, b), sizeof keep_bytes);
+    assert_memory_equal(b, keep_bytes, sizeof keep_bytes);
 }
 
 /* The payloads come back as they were packed; one too short is refused. */
@@ -136,6 +146,16 @@ static void payloads_round_trip(void **state)
     assert_memory_equal(&c, &c2, sizeof c);
     f.type = SWIM_LINK_HELLO; /* not a CYCLE */
     assert_int_equal(swim_link_unpack_cycle(&f, &c2), 0);
+    swim_link_status s = {SWIM_LINK_MODE_IDLE, SWIM_LINK_IDLE_STOP, 65534}, s2;
+    f.type = SWIM_LINK_STATUS;
+    f.len = swim_link_pack_status(&s, f.payload);
+    assert_int_equal(f.len, SWIM_LINK_STATUS_LEN);
+    assert_int_equal(swim_link_unpack_status(&f, &s2), 1);
+    assert_int_equal(s2.mode, s.mode);
+    assert_int_equal(s2.why, s.why);
+    assert_int_equal(s2.cycles, s.cycles);
+    f.len--;
+    assert_int_equal(swim_link_unpack_status(&f, &s2), 0);
 }
 
 /* A board that restarts sends HELLO with seq 0 and begins again: the HELLO
