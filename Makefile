@@ -24,16 +24,17 @@ TEST_LIBS   = $(shell pkg-config --libs cmocka 2>/dev/null)
 # The layers, enforced: each folder sees only the headers it may include
 # (README "Layout"). internal/ folders are private to their layer.
 INC_base     := -Ibase -Ibuild
-INC_model    := -Ibase -Imodel -Imodel/internal
-INC_planner  := -Ibase -Iplanner -Iplanner/internal
-INC_ctrl     := -Ibase -Imodel -Ictrl -Ictrl/internal -Ifirmware
-INC_io       := -Ibase -Imodel -Ictrl -Iplanner -Ifit -Iio -Isitl -Idrive -Ifirmware
-INC_fit      := -Ibase -Imodel -Ifit -Ifit/internal
+INC_format   := -Ibase -Iformat
+INC_model    := -Ibase -Iformat -Imodel -Imodel/internal
+INC_planner  := -Ibase -Iformat -Iplanner -Iplanner/internal
+INC_ctrl     := -Ibase -Iformat -Imodel -Ictrl -Ictrl/internal -Ifirmware
+INC_io       := -Ibase -Iformat -Imodel -Ictrl -Iplanner -Ifit -Iio -Isitl -Idrive -Ifirmware
+INC_fit      := -Ibase -Iformat -Imodel -Ifit -Ifit/internal
 INC_firmware := -Ifirmware
-INC_sitl     := -Ibase -Imodel -Ictrl -Isitl -Isitl/internal -Ifirmware
-INC_drive    := -Ibase -Imodel -Ictrl -Idrive -Idrive/internal -Ifirmware
-INC_run      := -Ibase -Imodel -Ictrl -Iplanner -Ifit -Iio -Isitl -Idrive -Irun -Ifirmware
-INC_ALL      := -Ibase -Imodel -Ictrl -Iplanner -Ifit -Iio -Isitl -Idrive -Irun -Icli -Ifirmware
+INC_sitl     := -Ibase -Iformat -Imodel -Ictrl -Isitl -Isitl/internal -Ifirmware
+INC_drive    := -Ibase -Iformat -Imodel -Ictrl -Idrive -Idrive/internal -Ifirmware
+INC_run      := -Ibase -Iformat -Imodel -Ictrl -Iplanner -Ifit -Iio -Isitl -Idrive -Irun -Ifirmware
+INC_ALL      := -Ibase -Iformat -Imodel -Ictrl -Iplanner -Ifit -Iio -Isitl -Idrive -Irun -Icli -Ifirmware
 INC_cli      := $(INC_ALL)
 INC_tests    := $(INC_ALL) -Imodel/internal -Ictrl/internal -Iplanner/internal -Ifit/internal
 INC_bench    := $(INC_ALL) -Ibench -Ifit/internal
@@ -41,6 +42,7 @@ INC_bench    := $(INC_ALL) -Ibench -Ifit/internal
 includes = $(INC_$(firstword $(subst /, ,$(1))))
 
 BASE_SRC  := $(wildcard base/*.c)
+FORMAT_SRC := $(wildcard format/*.c)
 MODEL_SRC := $(wildcard model/*.c)
 IO_SRC    := $(wildcard io/*.c)
 CLI_SRC   := $(wildcard cli/*.c)
@@ -122,7 +124,7 @@ $(V_san)/%.o: %.c | build/deps.stamp
 CTRL_SRC  := $(wildcard ctrl/*.c)
 PLANNER_SRC := $(wildcard planner/*.c)
 FIRMWARE_SRC := firmware/swim_fw.c firmware/swim_fw_sine.c firmware/swim_link.c
-LIB_SRC := $(BASE_SRC) $(MODEL_SRC) $(CTRL_SRC) $(PLANNER_SRC) $(FIT_SRC) $(FIRMWARE_SRC) $(IO_SRC) $(SITL_SRC) \
+LIB_SRC := $(BASE_SRC) $(FORMAT_SRC) $(MODEL_SRC) $(CTRL_SRC) $(PLANNER_SRC) $(FIT_SRC) $(FIRMWARE_SRC) $(IO_SRC) $(SITL_SRC) \
            $(DRIVE_SRC) \
            $(RUN_SRC) $(filter-out cli/swim.c,$(CLI_SRC))
 
@@ -325,7 +327,7 @@ firmware: build/deps.stamp build/fw-deps.stamp bin/swim
 FUZZ_CC := clang
 FUZZ_FLAGS := -std=c11 -D_DEFAULT_SOURCE -g -O1 -fopenmp -fsanitize=fuzzer-no-link,address,undefined
 V_fuzz := build/fuzz
-FUZZ_LIB_SRC := $(BASE_SRC) $(MODEL_SRC) $(IO_SRC) $(CTRL_SRC) $(PLANNER_SRC) $(FIT_SRC) $(FIRMWARE_SRC) \
+FUZZ_LIB_SRC := $(BASE_SRC) $(FORMAT_SRC) $(MODEL_SRC) $(IO_SRC) $(CTRL_SRC) $(PLANNER_SRC) $(FIT_SRC) $(FIRMWARE_SRC) \
                 sitl/swim_faults.c sitl/swim_tank_settings.c drive/swim_drive_settings.c \
                 run/swim_campaign.c run/swim_campaign_file.c
 $(V_fuzz)/%.o: %.c | build/deps.stamp

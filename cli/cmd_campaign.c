@@ -69,10 +69,7 @@ typedef struct {
 
 static int parse_shard(const char *cmd, const char *text, campaign_args *a)
 {
-    char k[32], m[32], extra;
-    if (sscanf(text, "%31[0-9]/%31[0-9]%c", k, m, &extra) != 2 ||
-        !swim_parse_int(k, 1, 100000, &a->shard_k) || !swim_parse_int(m, 1, 100000, &a->shard_m) ||
-        a->shard_k > a->shard_m)
+    if (!swim_campaign_shard_parse(text, &a->shard_k, &a->shard_m))
         return swim_cli_error(cmd, SWIM_EXIT_USAGE, "--shard needs K/M with 1 <= K <= M");
     return SWIM_EXIT_OK;
 }

@@ -7,6 +7,7 @@
 
 #include "cli_common.h"
 #include "swim_checked.h"
+#include "swim_params_file.h"
 #include "swim_identity.h"
 #include "swim_runner.h"
 

@@ -7,6 +7,8 @@
 #include <stdlib.h>
 #include <string.h>
 
+#include "swim_number.h"
+
 #define DEG (M_PI / 180)
 
 void swim_link_settings_default(swim_link_settings *s)
@@ -165,10 +167,9 @@ int swim_tracker_source_parse(const char *text, swim_tracker_settings *s, char *
         const char *hp = text + 6, *colon = strrchr(hp, ':');
         char host[64];
         struct in_addr a;
-        char *end;
-        long port = colon ? strtol(colon + 1, &end, 10) : 0;
-        if (!colon || (size_t)(colon - hp) >= sizeof host || colon[1] == '\0' || *end != '\0' ||
-            port < 1 || port > 65535) {
+        long port = 0;
+        if (!colon || (size_t)(colon - hp) >= sizeof host ||
+            !swim_parse_int(colon + 1, 1, 65535, &port)) {
             snprintf(why, size, "'%s' is not udp://HOST:PORT (an IPv4 address, a port in "
                      "1..65535)", text);
             return 0;

@@ -15,6 +15,7 @@
 #include <unistd.h>
 
 #include "swim_geom.h"
+#include "swim_number.h"
 
 #define RING 8192               /* poses kept: minutes at a tracker's rates */
 #define AGE_BINS 10001          /* 1 ms bins of the age, up to 10 s */
@@ -55,25 +56,13 @@ int swim_pose_line_parse(const char *line, double v[4], int *n)
     if (*line == '\0' || *line == '#' || *line == '\r' || *line == '\n' ||
         strncmp(line, "t,", 2) == 0) /* nothing, a comment, the header */
         return 0;
-    int k = 0;
-    const char *p = line;
-    for (;;) {
-        char *end;
-        errno = 0;
-        double x = strtod(p, &end);
-        if (end == p || errno == ERANGE || !isfinite(x) || k == 4)
-            return -1;
-        v[k++] = x;
-        while (*end == ' ' || *end == '\t')
-            end++;
-        if (*end == ',') {
-            p = end + 1;
-            continue;
-        }
-        if (*end != '\0' && *end != '\r' && *end != '\n')
-            return -1;
-        break;
-    }
+    char copy[LINE_MAX_LEN];
+    size_t len = strcspn(line, "\r\n");
+    if (len >= sizeof copy)
+        return -1;
+    memcpy(copy, line, len);
+    copy[len] = '\0';
+    int k = swim_parse_doubles(copy, ',', v, 4);
     if (k < 3)
         return -1;
     *n = k;

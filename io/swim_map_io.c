@@ -11,6 +11,7 @@
 #include <unistd.h>
 
 #include "swim_checked.h"
+#include "swim_params_file.h"
 #include "swim_number.h"
 #include "swim_version.h"
 

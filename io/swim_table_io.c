@@ -7,6 +7,7 @@
 #include <string.h>
 
 #include "swim_checked.h"
+#include "swim_params_file.h"
 #include "swim_fw.h"
 #include "swim_fingerprint.h"
 #include "swim_outfile.h"

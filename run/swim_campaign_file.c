@@ -93,16 +93,16 @@ static swim_status read_id(const swim_checked_reader *cr, swim_campaign_id *id, 
                              va, SWIM_CAMPAIGN_MAX_VARIANTS);
     if (!swim_parse_int(se, 0, 0x7fffffffL, &id->seed))
         return swim_error_at(err, cr->name, 0, "campaign.seed '%s' is not a whole number >= 0", se);
-    if (strcmp(sh, "all") != 0) {
-        char k[32], m[32], extra;
-        if (sscanf(sh, "%31[0-9]/%31[0-9]%c", k, m, &extra) != 2 ||
-            !swim_parse_int(k, 1, 100000, &id->shard_k) || !swim_parse_int(m, 1, 100000, &id->shard_m) ||
-            id->shard_k > id->shard_m)
-            return swim_error_at(err, cr->name, 0, "campaign.shard '%s' is not K/M or all", sh);
-    }
+    if (strcmp(sh, "all") != 0 && !swim_campaign_shard_parse(sh, &id->shard_k, &id->shard_m))
+        return swim_error_at(err, cr->name, 0, "campaign.shard '%s' is not K/M or all", sh);
     if (strcmp(cr->columns, SWIM_CAMPAIGN_COLUMNS) != 0)
         return swim_error_at(err, cr->name, cr->columns_line, "expected the column line");
     return SWIM_OK;
+}
+
+int swim_campaign_shard_parse(const char *text, long *k, long *m)
+{
+    return swim_parse_int_pair(text, '/', 1, 100000, k, m) && *k <= *m;
 }
 
 static swim_status grow(swim_campaign_row **rows, long count, long *cap)

@@ -22,6 +22,9 @@ typedef struct {
     long shard_k, shard_m;  /* 0, 0: a merged file */
 } swim_campaign_id;
 
+/* A shard "K/M" (1 <= K <= M <= 100000): 1 and *k, *m, or 0. */
+int swim_campaign_shard_parse(const char *text, long *k, long *m);
+
 /* The identity's fingerprint: the scenario's text (standard input counts
  * as unknown text), the overrides in order, the map's checksum and the
  * version. */

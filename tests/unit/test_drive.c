@@ -37,7 +37,7 @@ static void the_line_format_is_datas(void **state)
     assert_int_equal(swim_pose_line_parse("# a comment", v, &n), 0);
     assert_int_equal(swim_pose_line_parse("", v, &n), 0);
     const char *bad[] = {"1,2", "1,2,3,4,5", "1,2,x", "nan,1,2", "1,2,inf", "1;2;3", "1,2,3 4",
-                         "1,,3", "time,x,y", "1e999,0,0"};
+                         "1,,3", "time,x,y", "1e999,0,0", "0x10,0,0", "1,2,3,"};
     for (size_t i = 0; i < sizeof bad / sizeof bad[0]; i++)
         assert_int_equal(swim_pose_line_parse(bad[i], v, &n), -1);
 }

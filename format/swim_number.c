@@ -5,6 +5,7 @@
 #include <errno.h>
 #include <math.h>
 #include <stdlib.h>
+#include <string.h>
 
 /* The end of a decimal number at s ([+-] digits [. digits] [e [+-] digits],
  * with a digit before or after the point), or NULL: no hex, inf or nan,
@@ -90,4 +91,52 @@ int swim_parse_hex64(const char *s, uint64_t *out)
     }
     *out = v;
     return 1;
+}
+
+/* The field of s from p to the next sep (or blank run), copied to buf;
+ * the position after it, or NULL at the end. */
+static const char *field(const char *p, char sep, char *buf, size_t size, int *overlong)
+{
+    size_t n = 0;
+    if (sep == ' ')
+        while (*p == ' ' || *p == '\t')
+            p++;
+    while (*p && !(sep == ' ' ? *p == ' ' || *p == '\t' : *p == sep)) {
+        if (n + 1 < size)
+            buf[n++] = *p;
+        else
+            *overlong = 1;
+        p++;
+    }
+    buf[n] = '\0';
+    if (sep == ' ')
+        while (*p == ' ' || *p == '\t')
+            p++;
+    return *p ? (sep == ' ' ? p : p + 1) : NULL;
+}
+
+int swim_parse_doubles(const char *s, char sep, double *out, int max)
+{
+    char buf[128];
+    int n = 0, overlong = 0;
+    for (const char *p = s; p;) {
+        p = field(p, sep, buf, sizeof buf, &overlong);
+        if (sep == ' ' && !buf[0] && !p && n > 0)
+            break; /* trailing blanks */
+        if (n == max || overlong || !swim_parse_double(buf, &out[n]))
+            return -1;
+        n++;
+    }
+    return n;
+}
+
+int swim_parse_int_pair(const char *s, char sep, long min, long max, long *a, long *b)
+{
+    const char *at = strchr(s, sep);
+    char first[32];
+    if (!at || (size_t)(at - s) >= sizeof first)
+        return 0;
+    memcpy(first, s, (size_t)(at - s));
+    first[at - s] = '\0';
+    return swim_parse_int(first, min, max, a) && swim_parse_int(at + 1, min, max, b);
 }

@@ -9,6 +9,12 @@
 
 int swim_parse_double(const char *s, double *out);
 int swim_parse_int(const char *s, long min, long max, long *out);
+/* Up to max numbers separated by sep (',') or by blanks (sep ' '), each by
+ * swim_parse_double's rule; their count, or -1 when a field is not one or
+ * there are more than max. */
+int swim_parse_doubles(const char *s, char sep, double *out, int max);
+/* Two whole numbers in min..max separated by sep ("3/8"); 1 and *a, *b. */
+int swim_parse_int_pair(const char *s, char sep, long min, long max, long *a, long *b);
 /* Exactly 16 hexadecimal digits at s (a checksum a file carries; what
  * follows is the caller's to check); 1 and *out, or 0. */
 int swim_parse_hex64(const char *s, uint64_t *out);

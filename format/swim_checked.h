@@ -9,7 +9,6 @@
 #include <stdio.h>
 
 #include "swim_ini.h"
-#include "swim_params.h"
 
 #define SWIM_HEADER_MAX 96
 
@@ -80,17 +79,6 @@ swim_status swim_checked_open(swim_checked_reader *r, const char *name, const ch
 /* The next row and its line number; NULL at the end. */
 char *swim_checked_row(swim_checked_reader *r, int *line);
 void swim_checked_close(swim_checked_reader *r);
-
-/* "# robot.<key> = v" for every robot key (user units) and the servo's
- * amplitude and rate limit. */
-void swim_params_write(FILE *f, const swim_robot *robot, double amplitude,
-                       double max_rate);
-
-/* Compares those lines with the caller's robot and servo (either NULL to
- * skip); the error names the line and both values. what: "map", "table". */
-swim_status swim_params_check(const char *name, const char *what, const swim_header_kv *kv,
-                              int n, const swim_robot *robot, const swim_servo *servo,
-                              swim_error *err);
 
 /* The value of key as a number; SWIM_ERR_INVALID (with err) if missing or
  * not a number. */
