@@ -28,15 +28,16 @@ INC_format   := -Ibase -Iformat
 INC_model    := -Ibase -Iformat -Imodel -Imodel/internal
 INC_planner  := -Ibase -Iformat -Iplanner -Iplanner/internal
 INC_ctrl     := -Ibase -Iformat -Imodel -Ictrl -Ictrl/internal -Ifirmware
-INC_io       := -Ibase -Iformat -Imodel -Ictrl -Iplanner -Ifit -Iio -Isitl -Idrive -Ifirmware
+INC_io       := -Ibase -Iformat -Imodel -Ictrl -Ifit -Iio -Ifirmware
 INC_fit      := -Ibase -Iformat -Imodel -Ifit -Ifit/internal
 INC_firmware := -Ifirmware
 INC_sitl     := -Ibase -Iformat -Imodel -Ictrl -Isitl -Isitl/internal -Ifirmware
 INC_drive    := -Ibase -Iformat -Imodel -Ictrl -Idrive -Idrive/internal -Ifirmware
-INC_run      := -Ibase -Iformat -Imodel -Ictrl -Iplanner -Ifit -Iio -Isitl -Idrive -Irun -Ifirmware
+INC_run      := -Ibase -Iformat -Imodel -Ictrl -Iplanner -Ifit -Iio -Isitl -Idrive -Irun -Irun/internal -Ifirmware
 INC_ALL      := -Ibase -Iformat -Imodel -Ictrl -Iplanner -Ifit -Iio -Isitl -Idrive -Irun -Icli -Ifirmware
 INC_cli      := $(INC_ALL)
-INC_tests    := $(INC_ALL) -Imodel/internal -Ictrl/internal -Iplanner/internal -Ifit/internal
+INC_tests    := $(INC_ALL) -Imodel/internal -Ictrl/internal -Iplanner/internal -Ifit/internal \
+                -Irun/internal
 INC_bench    := $(INC_ALL) -Ibench -Ifit/internal
 # the include flags of a source file, by its top folder
 includes = $(INC_$(firstword $(subst /, ,$(1))))
@@ -329,7 +330,8 @@ FUZZ_FLAGS := -std=c11 -D_DEFAULT_SOURCE -g -O1 -fopenmp -fsanitize=fuzzer-no-li
 V_fuzz := build/fuzz
 FUZZ_LIB_SRC := $(BASE_SRC) $(FORMAT_SRC) $(MODEL_SRC) $(IO_SRC) $(CTRL_SRC) $(PLANNER_SRC) $(FIT_SRC) $(FIRMWARE_SRC) \
                 sitl/swim_faults.c sitl/swim_tank_settings.c drive/swim_drive_settings.c \
-                run/swim_campaign.c run/swim_campaign_file.c
+                run/swim_campaign.c run/swim_campaign_file.c run/swim_scenario.c \
+                run/swim_scenario_checks.c run/swim_key_docs.c
 $(V_fuzz)/%.o: %.c | build/deps.stamp
 	@mkdir -p $(dir $@)
 	@$(if $(V),true,echo "  CC fuzz $<")

@@ -21,8 +21,12 @@ swim_status swim_key_check(const swim_key *k, double v, char *why, size_t size)
     }
     int low = k->min_open ? !(v > k->min) : !(v >= k->min);
     if (low || v > k->max) {
-        snprintf(why, size, "%g is out of range: need %s%g and <= %g (%s)", v,
-                 k->min_open ? "> " : ">= ", k->min, k->max, k->meaning);
+        /* the unit after the range, when the number has one */
+        int unit = k->unit && *k->unit && strcmp(k->unit, "1") && strcmp(k->unit, "share") &&
+                   strcmp(k->unit, "count");
+        snprintf(why, size, "%g is out of range: need %s%g and <= %g%s%s (%s)", v,
+                 k->min_open ? "> " : ">= ", k->min, k->max, unit ? " " : "",
+                 unit ? k->unit : "", k->meaning);
         return SWIM_ERR_INVALID;
     }
     if ((k->kind == SWIM_KEY_INT || k->kind == SWIM_KEY_LONG) && v != floor(v)) {

@@ -31,6 +31,8 @@ typedef struct {
     double to_si;           /* REAL: SI value of one user unit */
     double min, max;        /* user units */
     int min_open;           /* 1: the minimum itself is not allowed */
+    const char *unit;       /* REAL, INT, LONG: the user's unit ("s", "m/s", "deg"; "1" a
+                             * pure number, "share" of 0..1, "count", "cycles") */
     const char *meaning;
     /* CHOICE: 1 when name is one of the choices (stored), else 0 (and why
      * may say more than "not one of"); name() is NULL for an unset field */
@@ -41,19 +43,21 @@ typedef struct {
     int as_index;               /* SWIM_KEY_E: the field is an int (an enum), the index */
 } swim_key;
 
-/* Entries: offset is offsetof(struct, field); min_open 1 excludes min. */
-#define SWIM_KEY_R(key, offset, to_si, min, max, min_open, meaning)                      \
-    {key, SWIM_KEY_REAL, offset, to_si, min, max, min_open, meaning, NULL, NULL, NULL, NULL, 0}
-#define SWIM_KEY_I(key, offset, min, max, meaning)                                       \
-    {key, SWIM_KEY_INT, offset, 1.0, min, max, 0, meaning, NULL, NULL, NULL, NULL, 0}
-#define SWIM_KEY_L(key, offset, min, max, meaning)                                       \
-    {key, SWIM_KEY_LONG, offset, 1.0, min, max, 0, meaning, NULL, NULL, NULL, NULL, 0}
+/* Entries: offset is offsetof(struct, field); min_open 1 excludes min;
+ * unit the user's (the value given times to_si is SI). */
+#define SWIM_KEY_R(key, offset, to_si, min, max, min_open, unit, meaning)                \
+    {key, SWIM_KEY_REAL, offset, to_si, min, max, min_open, unit, meaning, NULL, NULL, NULL,  \
+     NULL, 0}
+#define SWIM_KEY_I(key, offset, min, max, unit, meaning)                                 \
+    {key, SWIM_KEY_INT, offset, 1.0, min, max, 0, unit, meaning, NULL, NULL, NULL, NULL, 0}
+#define SWIM_KEY_L(key, offset, min, max, unit, meaning)                                 \
+    {key, SWIM_KEY_LONG, offset, 1.0, min, max, 0, unit, meaning, NULL, NULL, NULL, NULL, 0}
 #define SWIM_KEY_C(key, offset, parse, name, choices, meaning)                           \
-    {key, SWIM_KEY_CHOICE, offset, 1.0, 0, 0, 0, meaning, parse, name, choices, NULL, 0}
+    {key, SWIM_KEY_CHOICE, offset, 1.0, 0, 0, 0, NULL, meaning, parse, name, choices, NULL, 0}
 #define SWIM_KEY_N(key, offset, names, meaning)                                          \
-    {key, SWIM_KEY_CHOICE, offset, 1.0, 0, 0, 0, meaning, NULL, NULL, NULL, names, 0}
+    {key, SWIM_KEY_CHOICE, offset, 1.0, 0, 0, 0, NULL, meaning, NULL, NULL, NULL, names, 0}
 #define SWIM_KEY_E(key, offset, names, meaning)                                          \
-    {key, SWIM_KEY_CHOICE, offset, 1.0, 0, 0, 0, meaning, NULL, NULL, NULL, names, 1}
+    {key, SWIM_KEY_CHOICE, offset, 1.0, 0, 0, 0, NULL, meaning, NULL, NULL, NULL, names, 1}
 
 #define SWIM_KEY_B(key, offset, meaning)                                                 \
     SWIM_KEY_C(key, offset, swim_key_bool_parse, swim_key_bool_name, "true or false", meaning)

@@ -275,7 +275,7 @@ static int write_variant(const char *cmd, const campaign_args *a, const swim_sce
         swim_variant_draw((unsigned long)a->seed, (int)a->variant, start, turns.top_speed, &v);
         swim_route route;
         double nominal = 0;
-        if (swim_route_init(&route, &sc->route, start, v.wp, v.n_wp) == SWIM_OK)
+        if (swim_route_init(&route, &sc->waypoints.settings, start, v.wp, v.n_wp) == SWIM_OK)
             nominal = swim_route_length(&route) / turns.top_speed;
         char origin[1400];
         snprintf(origin, sizeof origin, "variant %ld of the campaign of %s, seed %ld (%s)",

@@ -385,7 +385,7 @@ static int check_before(const char *cmd, const swim_scenario *sc, const drive_ar
                                              "plot.svg",       "track.csv",  "experiment.ini"};
     if (a->dry_run)
         return SWIM_EXIT_OK;
-    if (sc->n_waypoints < 1 && sc->plan.n < 1)
+    if (sc->waypoints.n < 1 && sc->plan.n < 1)
         return swim_cli_error(cmd, SWIM_EXIT_USAGE, "%s: [waypoints] needs at least one 'wp = "
                               "x y' line (or give a [plan] of steps)", sc->path);
     const swim_tank_settings *k = &sc->tank;

@@ -72,8 +72,8 @@ int swim_help_keys(int argc, char **argv)
         puts("# Scenario keys\n\n"
              "Every key a scenario may hold, section by section, made by `swim help keys\n"
              "--markdown` from the key tables themselves (`make test` checks that this\n"
-             "file is what the program says). Numbers are in the unit the key's name or\n"
-             "its meaning gives; a range in brackets includes its end, in parentheses\n"
+             "file is what the program says). A number is in the unit its unit column\n"
+             "names; a range in brackets includes its end, in parentheses\n"
              "excludes it. A key may be given on the command line as `-s section.key=value`.");
     else
         puts("Every key a scenario may hold (section, then: key, type, unit, range, default,\n"

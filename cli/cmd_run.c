@@ -119,7 +119,7 @@ static void warn_unused_faults(const char *cmd, const swim_scenario *sc, const s
                 "position_drop\n", cmd, keys);
     if (swim_plant_type_of(swim_plant_base(run->plant)) == &swim_plant_board)
         return;
-    if (swim_faults_any(&sc->faults) || sc->link_corruption > 0)
+    if (swim_faults_any(&sc->faults) || sc->damage.link_corruption > 0)
         fprintf(stderr, "swim %s: warning: [faults] and link_corruption act on the board in the "
                 "loop only (kind = firmware); kind = %s swims without them\n", cmd,
                 sc->kind->name);
@@ -179,7 +179,7 @@ int swim_cmd_run(int argc, char **argv)
     if (!sc)
         return swim_cli_error(cmd, SWIM_EXIT_RUN, "out of memory");
     if ((rc = swim_cli_load(cmd, &in, sc)) == SWIM_EXIT_OK) {
-        if (sc->n_waypoints < 1 && sc->plan.n < 1)
+        if (sc->waypoints.n < 1 && sc->plan.n < 1)
             rc = swim_cli_error(cmd, SWIM_EXIT_USAGE,
                                 "%s: [waypoints] needs at least one 'wp = x y' line (or give a "
                                 "[plan] of steps)", sc->path);

@@ -161,7 +161,7 @@ int swim_cmd_simulate(int argc, char **argv)
     swim_scenario sc;
     if ((rc = swim_cli_load(cmd, &in, &sc)) != SWIM_EXIT_OK)
         return rc;
-    if (sc.n_waypoints > 0 && !sc.gait_given)
+    if (sc.waypoints.n > 0 && !sc.gait_given)
         return swim_cli_error(cmd, SWIM_EXIT_USAGE,
                               "%s has [waypoints] and no [gait]: simulate swims a gait open "
                               "loop; use swim run for the waypoints",

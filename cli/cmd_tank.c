@@ -164,7 +164,7 @@ static void summarise(const swim_scenario *sc, const swim_tank_config *c,
     swim_report_number(rep, "heading_error_rms_deg", t->n ? sqrt(t->sum_h / t->n) * 180 / M_PI
                                                           : 0);
     swim_report_number(rep, "waypoints_reached", swim_route_reached(&t->route));
-    swim_report_number(rep, "waypoints_total", sc->n_waypoints);
+    swim_report_number(rep, "waypoints_total", sc->waypoints.n);
     swim_report_number(rep, "cycles", (double)t->n);
     swim_report_number(rep, "time_s", t->n ? t->last_t - r->first_pulse_s : 0);
     swim_report_number(rep, "first_pulse_s", r->first_pulse_s);
@@ -210,8 +210,8 @@ static void new_session(void *user)
     memset(t, 0, sizeof *t);
     swim_point start = {sc->initial.x, sc->initial.y};
     t->done = 1; /* a [plan] has no legs to measure the truth against */
-    if (sc->n_waypoints > 0 &&
-        swim_route_init(&t->route, &sc->route, start, sc->waypoint, sc->n_waypoints) == SWIM_OK) {
+    if (sc->waypoints.n > 0 &&
+        swim_route_init(&t->route, &sc->waypoints.settings, start, sc->waypoints.point, sc->waypoints.n) == SWIM_OK) {
         t->course = (swim_course){swim_course_from_route, &t->route, swim_course_peek_route,
                                   swim_course_pass_route};
         int target;
@@ -246,7 +246,7 @@ static void session_done(void *user, const swim_tank_result *r)
             when(r->stop_received_s, stop, sizeof stop),
             when(r->servo_centred_s, centred, sizeof centred),
             swim_report_get(&rep, "crosstrack_rms_m", 0), k->t.n, swim_route_reached(&k->t.route),
-            k->sc->n_waypoints, k->a->dir);
+            k->sc->waypoints.n, k->a->dir);
 }
 
 static int run_tank(const char *cmd, swim_scenario *sc, const tank_args *a)

@@ -143,12 +143,12 @@ int swim_run_sink_cycle(void *user, const swim_loop_cycle *c)
 void swim_run_course_of(swim_scenario *sc, swim_run_course *rc)
 {
     swim_point start = {sc->initial.x, sc->initial.y};
-    rc->planned = sc->n_waypoints == 0;
+    rc->planned = sc->waypoints.n == 0;
     if (rc->planned) {
         swim_plan_start(&sc->plan, start, sc->initial.theta);
         rc->course = (swim_course){swim_course_from_plan, &sc->plan, swim_course_peek_plan, NULL};
     } else {
-        swim_route_init(&rc->route, &sc->route, start, sc->waypoint, sc->n_waypoints);
+        swim_route_init(&rc->route, &sc->waypoints.settings, start, sc->waypoints.point, sc->waypoints.n);
         /* the MPC's estimator learns the current: no integral beside it */
         swim_route_hold_integral(&rc->route,
                                  swim_ctrl_compensates_current(&sc->ctrl, sc->controller));
@@ -181,7 +181,7 @@ static void summarise(const swim_scenario *sc, const swim_run_course *rc, const 
     sum->course_error_rms_deg = res->course_rms * 180 / M_PI;
     sum->crab_angle_mean_deg = res->crab_mean * 180 / M_PI;
     sum->waypoints_reached = planned ? 0 : swim_route_reached(&rc->route);
-    sum->waypoints_total = sc->n_waypoints;
+    sum->waypoints_total = sc->waypoints.n;
     sum->waypoint_miss_max_m = planned ? 0 : swim_route_worst_miss(&rc->route);
     sum->plan_steps_done = planned ? swim_plan_steps_done(&sc->plan) : 0;
     sum->plan_steps_total = sc->plan.n;
@@ -201,15 +201,15 @@ static void write_plot(FILE *f, const swim_scenario *sc, const swim_run_sink *si
                        const char *controller)
 {
     double wx[SWIM_ROUTE_MAX], wy[SWIM_ROUTE_MAX];
-    for (int i = 0; i < sc->n_waypoints; i++) {
-        wx[i] = sc->waypoint[i].x;
-        wy[i] = sc->waypoint[i].y;
+    for (int i = 0; i < sc->waypoints.n; i++) {
+        wx[i] = sc->waypoints.point[i].x;
+        wy[i] = sc->waypoints.point[i].y;
     }
     swim_run_plot rp = {.trace = sink->trace,
                         .wp_x = wx,
                         .wp_y = wy,
-                        .n_wp = sc->n_waypoints,
-                        .acceptance_radius = sc->route.acceptance_radius,
+                        .n_wp = sc->waypoints.n,
+                        .acceptance_radius = sc->waypoints.settings.acceptance_radius,
                         .t = sink->col[SWIM_COL_T],
                         .heading = sink->col[SWIM_COL_HEADING],
                         .reference = sink->col[SWIM_COL_REF],

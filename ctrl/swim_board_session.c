@@ -19,6 +19,26 @@ void swim_board_session_settings_default(swim_board_session_settings *s)
     s->status_grace = 0.5;
 }
 
+static void host_defaults(void *obj)
+{
+    ((swim_host_settings *)obj)->reference_hz = 10;
+}
+
+static const swim_key host_keys[] = {
+    SWIM_KEY_R("reference_hz", offsetof(swim_host_settings, reference_hz), 1.0, 0.1, 50, 0, "Hz",
+               "kind = firmware, or [drive] mode = reference: how often the host sends the "
+               "reference"),
+};
+static const swim_key_table host_key_table = SWIM_KEY_TABLE(host_keys);
+
+static swim_status host_ok(const void *obj, const char **bad_key, char *why, size_t size)
+{
+    return swim_keys_validate(&host_key_table, obj, bad_key, why, size);
+}
+
+const swim_section_part swim_host_part = {"controller", &host_key_table, NULL, 0, host_defaults,
+                                          host_ok};
+
 static void tell(swim_board_session *s, swim_plant_event_kind kind, const char *text)
 {
     const swim_board_session_hooks *h = &s->hooks;

@@ -41,6 +41,13 @@ typedef struct {
                                      * one sent before the board heard it: 0.5 */
 } swim_board_session_settings;
 
+/* What a scenario says of the host's session: [controller] reference_hz
+ * (the board in the loop and a live robot's reference mode). */
+typedef struct {
+    double reference_hz;            /* REFs a second: 10 */
+} swim_host_settings;
+extern const swim_section_part swim_host_part;
+
 /* The link's defaults; gait mode, 0.1 s, 0.5 s, 1 s, 0.1 s, 2 pi s, 1 s, 0.5 s. */
 void swim_board_session_settings_default(swim_board_session_settings *s);
 

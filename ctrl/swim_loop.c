@@ -17,12 +17,12 @@ void swim_loop_settings_default(swim_loop_settings *s)
 
 #define LOOP(f) offsetof(swim_loop_settings, f)
 static const swim_key run_keys[] = {
-    SWIM_KEY_R("max_time", LOOP(max_time), 1.0, 1e-3, 1e6, 0, "s of simulated time at most"),
-    SWIM_KEY_I("hold_cycles", LOOP(hold_cycles), 0, 1000000, "cycles swum after the course"),
+    SWIM_KEY_R("max_time", LOOP(max_time), 1.0, 1e-3, 1e6, 0, "s", "s of simulated time at most"),
+    SWIM_KEY_I("hold_cycles", LOOP(hold_cycles), 0, 1000000, "cycles", "cycles swum after the course"),
     SWIM_KEY_R("progress_window", LOOP(progress_window), 1.0, 0, 1e6, 0,
-               "s without progress towards the waypoint before the run stops (0: never)"),
+               "s", "s without progress towards the waypoint before the run stops (0: never)"),
     SWIM_KEY_R("progress_min", LOOP(progress_min), 1.0, 0, 1e3, 0,
-               "m closer to the waypoint that count as progress"),
+               "m", "m closer to the waypoint that count as progress"),
 };
 const swim_key_table swim_run_keys = SWIM_KEY_TABLE(run_keys);
 
@@ -31,6 +31,18 @@ swim_status swim_loop_settings_validate(const swim_loop_settings *s, const char 
 {
     return swim_keys_validate(&swim_run_keys, s, bad_key, why, size);
 }
+
+static void run_defaults(void *obj)
+{
+    swim_loop_settings_default(obj);
+}
+
+static swim_status run_ok(const void *obj, const char **bad_key, char *why, size_t size)
+{
+    return swim_loop_settings_validate(obj, bad_key, why, size);
+}
+
+const swim_section_part swim_run_part = {"run", &swim_run_keys, NULL, 0, run_defaults, run_ok};
 
 /* The run in progress. */
 typedef struct {

@@ -5,9 +5,9 @@
 
 #define GAIN(f) offsetof(swim_pid_gains, f)
 static const swim_key pid_keys[] = {
-    SWIM_KEY_R("kp", GAIN(kp), 1.0, 0, 100, 0, "turn per cycle per rad of error"),
-    SWIM_KEY_R("ki", GAIN(ki), 1.0, 0, 100, 0, "turn per cycle per rad of summed error"),
-    SWIM_KEY_R("kd", GAIN(kd), 1.0, 0, 100, 0, "turn per cycle per rad of error change"),
+    SWIM_KEY_R("kp", GAIN(kp), 1.0, 0, 100, 0, "1", "turn per cycle per rad of error"),
+    SWIM_KEY_R("ki", GAIN(ki), 1.0, 0, 100, 0, "1", "turn per cycle per rad of summed error"),
+    SWIM_KEY_R("kd", GAIN(kd), 1.0, 0, 100, 0, "1", "turn per cycle per rad of error change"),
 };
 const swim_key_table swim_pid_keys = SWIM_KEY_TABLE(pid_keys);
 

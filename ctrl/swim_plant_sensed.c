@@ -16,16 +16,16 @@ void swim_sensor_settings_default(swim_sensor_settings *s)
 #define S(f) offsetof(swim_sensor_settings, f)
 static const swim_key keys[] = {
     SWIM_KEY_R("heading_noise_deg", S(heading_noise), DEG, 0, 90, 0,
-               "Gaussian noise on the measured heading, deg"),
+               "deg", "Gaussian noise on the measured heading"),
     SWIM_KEY_R("heading_bias_deg", S(heading_bias), DEG, -90, 90, 0,
-               "bias of the measured heading, deg"),
-    SWIM_KEY_L("seed", S(seed), 0, 2147483647L, "seed of the noise"),
+               "deg", "bias of the measured heading"),
+    SWIM_KEY_L("seed", S(seed), 0, 2147483647L, "1", "seed of the noise"),
     SWIM_KEY_R("position_noise", S(position_noise), 1.0, 0, 1, 0,
-               "the tracker's Gaussian noise on each position axis, m"),
+               "m", "the tracker's Gaussian noise on each position axis"),
     SWIM_KEY_R("position_latency", S(position_latency), 1.0, 0, 1, 0,
-               "s: how old the tracker's pose is when the controller gets it"),
+               "s", "how old the tracker's pose is when the controller gets it"),
     SWIM_KEY_R("position_drop", S(position_drop), 1.0, 0, 0.9, 0,
-               "the share of the cycles whose pose the tracker loses"),
+               "share", "the share of the cycles whose pose the tracker loses"),
 };
 const swim_key_table swim_sensor_keys = SWIM_KEY_TABLE(keys);
 
@@ -34,6 +34,19 @@ swim_status swim_sensor_settings_validate(const swim_sensor_settings *s, const c
 {
     return swim_keys_validate(&swim_sensor_keys, s, bad_key, why, size);
 }
+
+static void sensor_defaults(void *obj)
+{
+    swim_sensor_settings_default(obj);
+}
+
+static swim_status sensor_ok(const void *obj, const char **bad_key, char *why, size_t size)
+{
+    return swim_sensor_settings_validate(obj, bad_key, why, size);
+}
+
+const swim_section_part swim_sensor_part = {"disturbance", &swim_sensor_keys, NULL, 0,
+                                            sensor_defaults, sensor_ok};
 
 typedef struct {
     swim_plant *inner;

@@ -36,6 +36,8 @@ void swim_sensor_settings_default(swim_sensor_settings *s);
 extern const swim_key_table swim_sensor_keys;
 swim_status swim_sensor_settings_validate(const swim_sensor_settings *s, const char **bad_key,
                                           char *why, size_t why_size);
+/* The scenario's part of [disturbance]: the sensors. */
+extern const swim_section_part swim_sensor_part;
 
 /* The plant inner seen through the sensors s; the new plant owns inner
  * (freed with it, also when this fails: SWIM_ERR_NOMEM). It decides, and

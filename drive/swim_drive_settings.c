@@ -56,9 +56,9 @@ const swim_names swim_decide_timings = SWIM_NAMES(decide_names);
 
 #define L(f) offsetof(swim_link_settings, f)
 static const swim_key link_keys[] = {
-    SWIM_KEY_L("baud", L(baud), 1200, 2000000, "the serial port's baud rate"),
+    SWIM_KEY_L("baud", L(baud), 1200, 2000000, "bit/s", "the serial port's baud rate"),
     SWIM_KEY_R("hello_wait", L(hello_wait), 1.0, 0.1, 120, 0,
-               "s for the board's HELLO after the port opens (the Uno resets then)"),
+               "s", "s for the board's HELLO after the port opens (the Uno resets then)"),
 };
 const swim_key_table swim_link_keys = SWIM_KEY_TABLE(link_keys);
 
@@ -67,11 +67,11 @@ static const swim_key drive_keys[] = {
     SWIM_KEY_E("mode", D(mode), &swim_drive_modes,
                "gait: the host's controller sends each gait; reference: the board's table steers"),
     SWIM_KEY_R("time_scale", D(time_scale), 1.0, 0.01, 1000, 0,
-               "the clock runs this many times the wall's (a virtual tank's --speed)"),
+               "1", "the clock runs this many times the wall's (a virtual tank's --speed)"),
     SWIM_KEY_E("heading", D(heading), &swim_heading_sources,
                "the cycle-mean heading measured: the board's or the tracker's"),
     SWIM_KEY_R("stop_wait", D(stop_wait), 1.0, 0.1, 10, 0,
-               "s STOP is repeated for, until the board acknowledges it"),
+               "s", "s STOP is repeated for, until the board acknowledges it"),
     SWIM_KEY_E("decide", D(decide), &swim_decide_timings,
                "gait mode: at_start, each gait as its cycle begins; ahead, a cycle ahead; auto: "
                "by the tracker's latency"),
@@ -82,27 +82,27 @@ const swim_key_table swim_drive_keys = SWIM_KEY_TABLE(drive_keys);
 static const swim_key tracker_keys[] = {
     SWIM_KEY_E("units", T(units), &units, "the unit of the tracker's x and y"),
     SWIM_KEY_R("origin_x", T(origin_x), 1.0, -1e5, 1e5, 0,
-               "m: the tracker's origin in the tank's frame, x"),
-    SWIM_KEY_R("origin_y", T(origin_y), 1.0, -1e5, 1e5, 0, "m: and y"),
+               "m", "the tracker's origin in the tank's frame, x"),
+    SWIM_KEY_R("origin_y", T(origin_y), 1.0, -1e5, 1e5, 0, "m", "and y"),
     SWIM_KEY_R("rotation_deg", T(rotation), DEG, -360, 360, 0,
-               "deg from the tank's x axis to the tracker's"),
+               "deg", "deg from the tank's x axis to the tracker's"),
     SWIM_KEY_R("timeout", T(timeout), 1.0, 0.01, 60, 0,
-               "s without a pose before the robot is stopped"),
+               "s", "s without a pose before the robot is stopped"),
     SWIM_KEY_E("clock", T(clock), &clocks,
                "unix: t is Unix time, so a pose's age is measured; tracker: its own clock"),
     SWIM_KEY_R("max_speed", T(max_speed), 1.0, 0.01, 100, 0,
-               "m/s: poses that move the robot faster (over 0.5 s) stop it, tracker_implausible"),
+               "m/s", "poses that move the robot faster (over 0.5 s) stop it, tracker_implausible"),
     SWIM_KEY_R("max_turn_rate_deg", T(max_turn_rate), DEG, 1, 1e5, 0,
-               "deg/s: a theta that turns faster (over 0.1 s) stops it, tracker_implausible"),
+               "deg/s", "a theta that turns faster (over 0.1 s) stops it, tracker_implausible"),
 };
 const swim_key_table swim_tracker_keys = SWIM_KEY_TABLE(tracker_keys);
 
 #define K(f) offsetof(swim_tank_settings, f)
 static const swim_key tank_keys[] = {
-    SWIM_KEY_R("x_min", K(x_min), 1.0, -1e5, 1e5, 0, "m: the geofence's least x"),
-    SWIM_KEY_R("x_max", K(x_max), 1.0, -1e5, 1e5, 0, "m: its greatest x"),
-    SWIM_KEY_R("y_min", K(y_min), 1.0, -1e5, 1e5, 0, "m: its least y"),
-    SWIM_KEY_R("y_max", K(y_max), 1.0, -1e5, 1e5, 0, "m: its greatest y"),
+    SWIM_KEY_R("x_min", K(x_min), 1.0, -1e5, 1e5, 0, "m", "the geofence's least x"),
+    SWIM_KEY_R("x_max", K(x_max), 1.0, -1e5, 1e5, 0, "m", "its greatest x"),
+    SWIM_KEY_R("y_min", K(y_min), 1.0, -1e5, 1e5, 0, "m", "its least y"),
+    SWIM_KEY_R("y_max", K(y_max), 1.0, -1e5, 1e5, 0, "m", "its greatest y"),
 };
 const swim_key_table swim_tank_keys = SWIM_KEY_TABLE(tank_keys);
 
@@ -209,3 +209,63 @@ void swim_tracker_source_text(const swim_tracker_settings *s, char *buf, size_t 
     default: snprintf(buf, size, "(none)"); break;
     }
 }
+
+/* ---- the scenario's parts ------------------------------------------------- */
+
+#define PART_CHECKS(name, type, defaults_fn, validate_fn)                                 \
+    static void name##_defaults(void *obj)                                                \
+    {                                                                                     \
+        defaults_fn((type *)obj);                                                         \
+    }                                                                                     \
+    static swim_status name##_ok(const void *obj, const char **bad_key, char *why,        \
+                                 size_t size)                                             \
+    {                                                                                     \
+        return validate_fn((const type *)obj, bad_key, why, size);                        \
+    }
+PART_CHECKS(link, swim_link_settings, swim_link_settings_default, swim_link_settings_validate)
+PART_CHECKS(drive, swim_drive_settings, swim_drive_settings_default, swim_drive_settings_validate)
+PART_CHECKS(tracker, swim_tracker_settings, swim_tracker_settings_default,
+            swim_tracker_settings_validate)
+PART_CHECKS(tank, swim_tank_settings, swim_tank_settings_default, swim_tank_settings_validate)
+
+/* A path in a scenario is the scenario's: relative to its folder. */
+static swim_status port_key(void *obj, const swim_ini_entry *e, char *why, size_t size)
+{
+    swim_link_settings *l = obj;
+    if (swim_ini_path(e, e->value, l->port, sizeof l->port) == 0)
+        return SWIM_OK;
+    snprintf(why, size, "the path must be 1..%zu characters", sizeof l->port - 1);
+    return SWIM_ERR_INVALID;
+}
+
+/* udp://HOST:PORT, - or a path (the file's, as every path in it) */
+static swim_status source_key(void *obj, const swim_ini_entry *e, char *why, size_t size)
+{
+    char path[SWIM_PATH_MAX];
+    const char *text = e->value;
+    if (strncmp(text, "udp://", 6) != 0 && strcmp(text, "-") != 0) {
+        if (swim_ini_path(e, e->value, path, sizeof path) != 0) {
+            snprintf(why, size, "the path must be 1..%zu characters", sizeof path - 1);
+            return SWIM_ERR_INVALID;
+        }
+        text = path;
+    }
+    return swim_tracker_source_parse(text, obj, why, size) ? SWIM_OK : SWIM_ERR_INVALID;
+}
+
+static const swim_custom_key link_custom[] = {
+    {"port", port_key, "path", "", "", "swim drive: the serial device (/dev/ttyACM0) or "
+     "pseudo-terminal", 0}};
+static const swim_custom_key tracker_custom[] = {
+    {"source", source_key, "udp://127.0.0.1:PORT, a path or -", "", "",
+     "swim drive: where the tracker's poses come from", 0}};
+
+const swim_section_part swim_link_part = {"link", &swim_link_keys, SWIM_CUSTOM_KEYS(link_custom),
+                                          link_defaults, link_ok};
+const swim_section_part swim_drive_part = {"drive", &swim_drive_keys, NULL, 0, drive_defaults,
+                                           drive_ok};
+const swim_section_part swim_tracker_part = {"tracker", &swim_tracker_keys,
+                                             SWIM_CUSTOM_KEYS(tracker_custom), tracker_defaults,
+                                             tracker_ok};
+const swim_section_part swim_tank_part = {"tank", &swim_tank_keys, NULL, 0, tank_defaults,
+                                          tank_ok};

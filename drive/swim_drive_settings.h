@@ -1,11 +1,12 @@
 /* What swim drive is told of a live robot: its serial link ([link]), how
  * the host drives it ([drive]), where its poses come from ([tracker]) and
- * the tank it must stay in ([tank]). The two keys that are not numbers or
- * names, [link] port and [tracker] source, are the scenario reader's. */
+ * the tank it must stay in ([tank]), with the scenario's parts that fill
+ * them. */
 #ifndef SWIM_DRIVE_SETTINGS_H
 #define SWIM_DRIVE_SETTINGS_H
 
 #include "swim_keys.h"
+#include "swim_section.h"
 
 #define SWIM_PATH_MAX 1024
 
@@ -93,5 +94,10 @@ int swim_tracker_source_parse(const char *text, swim_tracker_settings *s, char *
                               size_t why_size);
 /* The source as a user gave it, for messages. */
 void swim_tracker_source_text(const swim_tracker_settings *s, char *buf, size_t size);
+
+/* The scenario's parts: [link] (its keys and port), [drive], [tracker] (the
+ * drive's keys and source) and [tank]. */
+extern const swim_section_part swim_link_part, swim_drive_part, swim_tracker_part,
+    swim_tank_part;
 
 #endif

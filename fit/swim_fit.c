@@ -33,19 +33,19 @@ void swim_fit_settings_default(swim_fit_settings *s)
 #define F(f) offsetof(swim_fit_settings, f)
 static const swim_key fit_keys[] = {
     SWIM_KEY_R("position_sigma", F(position_sigma), 1.0, 0.0, 1.0, 1,
-               "the tracker's position noise, m (weights the least squares)"),
+               "m", "the tracker's position noise, m (weights the least squares)"),
     SWIM_KEY_R("heading_sigma_deg", F(heading_sigma), M_PI / 180, 0.0, 90.0, 1,
-               "the tracker's heading noise, deg"),
-    SWIM_KEY_I("starts", F(starts), 1, 64, "starts: the given values, then others around them"),
+               "deg", "the tracker's heading noise"),
+    SWIM_KEY_I("starts", F(starts), 1, 64, "count", "starts: the given values, then others around them"),
     SWIM_KEY_I("stages", F(stages), 1, 20,
-               "continuation: fits on 1/stages, 2/stages, ... of each track"),
+               "count", "continuation: fits on 1/stages, 2/stages, ... of each track"),
     SWIM_KEY_I("max_iterations", F(max_iterations), 1, 100000,
-               "Levenberg-Marquardt iterations per stage"),
-    SWIM_KEY_L("seed", F(seed), 0, 2147483647, "seed of the other starts"),
+               "count", "Levenberg-Marquardt iterations per stage"),
+    SWIM_KEY_L("seed", F(seed), 0, 2147483647, "1", "seed of the other starts"),
     SWIM_KEY_R("fd_step", F(fd_step), 1.0, 1e-8, 0.1, 0,
-               "finite-difference step in the logistic coordinate"),
+               "1", "finite-difference step in the logistic coordinate"),
     SWIM_KEY_R("time_offset", F(time_offset), 1.0, -5.0, 5.0, 0,
-               "s: the pose stamped t was taken at gait time t + time_offset (a tracker's clock "
+               "s", "s: the pose stamped t was taken at gait time t + time_offset (a tracker's clock "
                "behind the servo's: > 0); the start value when free"),
 };
 const swim_key_table swim_fit_keys = SWIM_KEY_TABLE(fit_keys);

@@ -6,6 +6,7 @@
 #define SWIM_GAIT_H
 
 #include <stddef.h>
+#include "swim_section.h"
 #include "swim_status.h"
 
 #define SWIM_GAIT_MAX_SEGMENTS 256
@@ -39,6 +40,25 @@ long swim_gait_total_cycles(const swim_gait *g);
 
 /* Appends a segment; SWIM_ERR_INVALID when the table is full. */
 swim_status swim_gait_add(swim_gait *g, double omega1, double omega2, int cycles);
+
+/* [gait] as a scenario gives it: omega1, omega2 and cycles (one segment,
+ * 5, 5 and 20 when not given), or segment lines (a sequence); finished
+ * into the gait once read. */
+#define SWIM_GAIT_OMEGA 5
+#define SWIM_GAIT_CYCLES 20
+typedef struct {
+    swim_gait gait;         /* the segment lines, or (finished) the plain keys' one */
+    double omega1, omega2;  /* rad/s */
+    long cycles;
+    int plain, segments;    /* which were given */
+    int given;              /* any key of [gait] */
+} swim_gait_keys;
+
+void swim_gait_keys_default(swim_gait_keys *k);
+/* The gait of the keys given, of amplitude A (rad). */
+void swim_gait_keys_finish(swim_gait_keys *k, double amplitude);
+/* The scenario's part of [gait] (onto swim_gait_keys). */
+extern const swim_section_part swim_gait_part;
 
 /* Checks the frequencies and the servo rate limit A max(omega) <= max_rate;
  * on failure *bad_segment is the index of the offending segment. */

@@ -45,10 +45,10 @@ void swim_map_grid_for_servo(swim_map_grid *g, const swim_servo *servo)
 
 #define GRID(f) offsetof(swim_map_grid, f)
 static const swim_key grid_keys[] = {
-    SWIM_KEY_R("omega_min", GRID(omega_min), 1.0, 0.05, 1000, 0, "lower end of both gait axes, rad/s"),
-    SWIM_KEY_R("omega_max", GRID(omega_max), 1.0, 0.05, 1000, 0, "upper end of both gait axes (auto: the servo's max_rate / amplitude), rad/s"),
-    SWIM_KEY_I("points", GRID(points), 4, 201, "nodes per axis"),
-    SWIM_KEY_I("h0_points", GRID(h0_points), 4, SWIM_MAP_MAX_H0, "nodes of the transient table"),
+    SWIM_KEY_R("omega_min", GRID(omega_min), 1.0, 0.05, 1000, 0, "rad/s", "lower end of both gait axes"),
+    SWIM_KEY_R("omega_max", GRID(omega_max), 1.0, 0.05, 1000, 0, "rad/s", "upper end of both gait axes (auto: the servo's max_rate / amplitude)"),
+    SWIM_KEY_I("points", GRID(points), 4, 201, "count", "nodes per axis"),
+    SWIM_KEY_I("h0_points", GRID(h0_points), 4, SWIM_MAP_MAX_H0, "count", "nodes of the transient table"),
 };
 const swim_key_table swim_map_grid_keys = SWIM_KEY_TABLE(grid_keys);
 
@@ -64,6 +64,15 @@ swim_status swim_map_grid_validate(const swim_map_grid *g, const char **bad_key,
     }
     return st;
 }
+
+static void grid_defaults(void *obj)
+{
+    swim_map_grid_default(obj);
+}
+
+/* (checked against the servo by the reader: swim_map_grid_for_servo) */
+const swim_section_part swim_map_grid_part = {"map", &swim_map_grid_keys, NULL, 0,
+                                              grid_defaults, NULL};
 
 double swim_map_h0_node(const swim_map *m, int k)
 {

@@ -40,6 +40,8 @@ void swim_map_grid_for_servo(swim_map_grid *g, const swim_servo *servo);
 extern const swim_key_table swim_map_grid_keys;
 swim_status swim_map_grid_validate(const swim_map_grid *g, const char **bad_key, char *why,
                                    size_t why_size);
+/* The scenario's part of [map]: the grid (validated once the servo is known). */
+extern const swim_section_part swim_map_grid_part;
 
 /* The interpolated quantities, in swim_steady_cycle's units. */
 typedef enum {

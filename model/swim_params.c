@@ -13,26 +13,26 @@
 /* Upper bounds are sanity limits, far beyond any robot of this kind: they
  * stop a typo (1e30) from reaching the integrator. */
 static const swim_key robot_keys[] = {
-    SWIM_KEY_R("mass", R_FIELD(mass), 1.0, 0.0, 1e4, 1, "total mass m, kg"),
-    SWIM_KEY_R("flap_height", R_FIELD(flap_height), 1.0, 0.0, 100.0, 1, "flap height b, m"),
-    SWIM_KEY_R("flap_length", R_FIELD(flap_length), 1.0, 0.0, 100.0, 1, "flap length L, m"),
-    SWIM_KEY_R("radius", R_FIELD(radius), 1.0, 0.0, 100.0, 1, "outer body radius R, m"),
-    SWIM_KEY_R("water_density", R_FIELD(water_density), 1.0, 0.0, 1e5, 1, "water density rho, kg/m^3"),
-    SWIM_KEY_R("wet_height", R_FIELD(wet_height), 1.0, 0.0, 100.0, 1, "wet height h_wet, m"),
-    SWIM_KEY_R("inertia_ratio", R_FIELD(inertia_ratio), 1.0, 0.0, 1.0, 1, "I = I_in / (I_in + I_out)"),
-    SWIM_KEY_R("inertia_total", R_FIELD(inertia_total), 1.0, 0.0, 1e4, 1, "I_in + I_out, kg m^2"),
-    SWIM_KEY_R("flap_location_deg", R_FIELD(flap_location), DEG, 0.0, 90.0, 0, "flap location beta, deg"),
-    SWIM_KEY_R("flap_open_deg", R_FIELD(flap_open), DEG, 0.0, 90.0, 0, "flap open angle psi, deg"),
-    SWIM_KEY_R("lift_coeff", R_FIELD(lift_coeff), 1.0, 0.0, 100.0, 0, "flap lift coefficient c_L"),
-    SWIM_KEY_R("drag_coeff", R_FIELD(drag_coeff), 1.0, 0.0, 100.0, 0, "body drag coefficient c_D"),
-    SWIM_KEY_R("flap_arm", R_FIELD(flap_arm), 1.0, 0.0, 100.0, 0, "flap moment arm r_f, m"),
-    SWIM_KEY_R("flap_open_time", R_FIELD(flap_open_time), 1.0, 0.0, 10.0, 0, "flap opening time, s (0, or under 1e-4: instant)"),
+    SWIM_KEY_R("mass", R_FIELD(mass), 1.0, 0.0, 1e4, 1, "kg", "total mass m"),
+    SWIM_KEY_R("flap_height", R_FIELD(flap_height), 1.0, 0.0, 100.0, 1, "m", "flap height b"),
+    SWIM_KEY_R("flap_length", R_FIELD(flap_length), 1.0, 0.0, 100.0, 1, "m", "flap length L"),
+    SWIM_KEY_R("radius", R_FIELD(radius), 1.0, 0.0, 100.0, 1, "m", "outer body radius R"),
+    SWIM_KEY_R("water_density", R_FIELD(water_density), 1.0, 0.0, 1e5, 1, "kg/m^3", "water density rho"),
+    SWIM_KEY_R("wet_height", R_FIELD(wet_height), 1.0, 0.0, 100.0, 1, "m", "wet height h_wet"),
+    SWIM_KEY_R("inertia_ratio", R_FIELD(inertia_ratio), 1.0, 0.0, 1.0, 1, "1", "I = I_in / (I_in + I_out)"),
+    SWIM_KEY_R("inertia_total", R_FIELD(inertia_total), 1.0, 0.0, 1e4, 1, "kg m^2", "I_in + I_out"),
+    SWIM_KEY_R("flap_location_deg", R_FIELD(flap_location), DEG, 0.0, 90.0, 0, "deg", "flap location beta"),
+    SWIM_KEY_R("flap_open_deg", R_FIELD(flap_open), DEG, 0.0, 90.0, 0, "deg", "flap open angle psi"),
+    SWIM_KEY_R("lift_coeff", R_FIELD(lift_coeff), 1.0, 0.0, 100.0, 0, "1", "flap lift coefficient c_L"),
+    SWIM_KEY_R("drag_coeff", R_FIELD(drag_coeff), 1.0, 0.0, 100.0, 0, "1", "body drag coefficient c_D"),
+    SWIM_KEY_R("flap_arm", R_FIELD(flap_arm), 1.0, 0.0, 100.0, 0, "m", "flap moment arm r_f"),
+    SWIM_KEY_R("flap_open_time", R_FIELD(flap_open_time), 1.0, 0.0, 10.0, 0, "s", "flap opening time, s (0, or under 1e-4: instant)"),
 };
 const swim_key_table swim_robot_keys = SWIM_KEY_TABLE(robot_keys);
 
 static const swim_key servo_keys[] = {
-    SWIM_KEY_R("amplitude_deg", S_FIELD(amplitude), DEG, 0.0, 180.0, 1, "servo amplitude A, deg"),
-    SWIM_KEY_R("max_rate", S_FIELD(max_rate), 1.0, 0.0, 1000.0, 1, "servo rate limit, rad/s"),
+    SWIM_KEY_R("amplitude_deg", S_FIELD(amplitude), DEG, 0.0, 180.0, 1, "deg", "servo amplitude A"),
+    SWIM_KEY_R("max_rate", S_FIELD(max_rate), 1.0, 0.0, 1000.0, 1, "rad/s", "servo rate limit"),
 };
 const swim_key_table swim_servo_keys = SWIM_KEY_TABLE(servo_keys);
 
@@ -86,6 +86,42 @@ swim_status swim_servo_validate(const swim_servo *s, const char **bad_key,
 {
     return swim_keys_validate(&swim_servo_keys, s, bad_key, msg, msg_size);
 }
+
+/* The preset is the reader's to apply before the robot's other keys
+ * (swim_robot_preset); as an entry, it is only checked. */
+static swim_status preset_key(void *obj, const swim_ini_entry *e, char *why, size_t size)
+{
+    swim_robot r;
+    (void)obj;
+    if (swim_robot_preset(e->value, &r) == SWIM_OK)
+        return SWIM_OK;
+    snprintf(why, size, "unknown preset '%s' (known: paper)", e->value);
+    return SWIM_ERR_INVALID;
+}
+
+static const swim_custom_key robot_custom[] = {
+    {"preset", preset_key, "name", "", "paper",
+     "the preset the other robot keys start from (paper)", 0}};
+
+static swim_status robot_ok(const void *obj, const char **bad_key, char *why, size_t size)
+{
+    return swim_robot_validate(obj, bad_key, why, size);
+}
+
+static swim_status servo_ok(const void *obj, const char **bad_key, char *why, size_t size)
+{
+    return swim_servo_validate(obj, bad_key, why, size);
+}
+
+static void servo_defaults(void *obj)
+{
+    swim_servo_default(obj);
+}
+
+const swim_section_part swim_robot_part = {"robot", &swim_robot_keys,
+                                           SWIM_CUSTOM_KEYS(robot_custom), NULL, robot_ok};
+const swim_section_part swim_servo_part = {"servo", &swim_servo_keys, NULL, 0, servo_defaults,
+                                           servo_ok};
 
 double swim_flap_lag_from_open_time(double flap_open_time)
 {

@@ -6,6 +6,7 @@
 #include <stddef.h>
 
 #include "swim_keys.h"
+#include "swim_section.h"
 
 typedef struct {
     double mass;            /* m, kg */
@@ -43,6 +44,10 @@ swim_status swim_robot_validate(const swim_robot *r, const char **bad_key,
                                 char *msg, size_t msg_size);
 swim_status swim_servo_validate(const swim_servo *s, const char **bad_key,
                                 char *msg, size_t msg_size);
+
+/* The scenario's parts: [robot] (its keys and preset, which the reader
+ * applies before them) and [servo]. */
+extern const swim_section_part swim_robot_part, swim_servo_part;
 
 /* Coefficients of the dimensional equations (model.md). */
 typedef struct {

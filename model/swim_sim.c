@@ -8,21 +8,6 @@
 
 #define MAX_SWITCHES_PER_LOBE 64
 
-void swim_sim_settings_default(swim_sim_settings *s)
-{
-    s->integrator = swim_ode_rk8pd;
-    s->rtol = 1e-8;
-    s->atol = 1e-10;
-    s->sample_dt = 0.01;
-    s->form = SWIM_FORM_DIMENSIONAL;
-    s->omega_ref = 5.0;
-    s->max_steps_per_cycle = 1000000;
-    s->current_x = 0.0;
-    s->current_y = 0.0;
-    s->max_output_mb = 2000;
-    memset(&s->water, 0, sizeof s->water);
-}
-
 /* Both bodies still at the pose, h = 0 (model.md). */
 static void at_rest(swim_sim *sim, swim_pose start)
 {
@@ -32,48 +17,6 @@ static void at_rest(swim_sim *sim, swim_pose start)
     /* the lobe that starts the first cycle is set by swim_sim_cycle; until
      * then phi = phi_dot = 0 */
     sim->rhs.lobe = swim_lobe_make(0.0, 1.0, 1.0, 0, 0.0);
-}
-
-static const struct {
-    const char *name;
-} form_names[] = {{"dimensional"}, {"nondimensional"}};
-static const swim_names forms = SWIM_NAMES(form_names);
-
-#define SIM(f) offsetof(swim_sim_settings, f)
-static const swim_key sim_keys[] = {
-    SWIM_KEY_N("integrator", SIM(integrator), &swim_ode_names, "the integration method"),
-    SWIM_KEY_R("rtol", SIM(rtol), 1.0, 1e-14, 0.1, 0, "relative tolerance"),
-    SWIM_KEY_R("atol", SIM(atol), 1.0, 1e-16, 0.1, 0, "absolute tolerance"),
-    SWIM_KEY_R("sample_dt", SIM(sample_dt), 1.0, 1e-5, 1e4, 0, "s between output rows"),
-    SWIM_KEY_E("form", SIM(form), &forms, "the form of the equations"),
-    SWIM_KEY_L("max_steps", SIM(max_steps_per_cycle), 1, 100000000L,
-               "integrator steps a cycle"),
-    SWIM_KEY_R("max_output_mb", SIM(max_output_mb), 1.0, 1, 1e7, 0,
-               "MB of trajectory a command may write (sample_dt over the swim's duration)"),
-};
-const swim_key_table swim_sim_keys = SWIM_KEY_TABLE(sim_keys);
-
-static const swim_key current_keys[] = {
-    SWIM_KEY_R("current_x", SIM(current_x), 1.0, -10, 10, 0, "water current along x, m/s"),
-    SWIM_KEY_R("current_y", SIM(current_y), 1.0, -10, 10, 0, "water current along y, m/s"),
-};
-const swim_key_table swim_current_keys = SWIM_KEY_TABLE(current_keys);
-
-#define POSE(f) offsetof(swim_pose, f)
-static const swim_key pose_keys[] = {
-    SWIM_KEY_R("x", POSE(x), 1.0, -1e6, 1e6, 0, "start x, m"),
-    SWIM_KEY_R("y", POSE(y), 1.0, -1e6, 1e6, 0, "start y, m"),
-    SWIM_KEY_R("heading_deg", POSE(theta), M_PI / 180, -3600, 3600, 0, "start heading, deg"),
-};
-const swim_key_table swim_pose_keys = SWIM_KEY_TABLE(pose_keys);
-
-swim_status swim_sim_settings_validate(const swim_sim_settings *s, const char **bad_key,
-                                       char *why, size_t size)
-{
-    swim_status st = swim_keys_validate(&swim_sim_keys, s, bad_key, why, size);
-    if (st == SWIM_OK)
-        st = swim_keys_validate(&swim_current_keys, s, bad_key, why, size);
-    return st;
 }
 
 /* The uniform part from the start: the steady current, or the last
@@ -415,7 +358,7 @@ static void track_theta(swim_cycle *c, double theta)
         c->theta_max = theta;
 }
 
-static swim_status swim_lobe_run(swim_sim *sim, const swim_lobe *lobe,
+static swim_status lobe_run(swim_sim *sim, const swim_lobe *lobe,
                                  const swim_observer *obs, swim_cycle *c,
                                  long *steps)
 {
@@ -507,7 +450,7 @@ swim_status swim_sim_cycle(swim_sim *sim, double omega1, double omega2,
 
     for (int half = 0; half < 2 && st == SWIM_OK; half++) {
         swim_lobe lobe = swim_lobe_make(t0, w1, w2, half, sim->amplitude);
-        st = swim_lobe_run(sim, &lobe, obs, &c, &steps);
+        st = lobe_run(sim, &lobe, obs, &c, &steps);
     }
     sim->counts.ode = sim->ode.counts;
     if (st != SWIM_OK)
@@ -535,7 +478,7 @@ swim_status swim_sim_follow(swim_sim *sim, double t_end, double phi0, double rat
     c.theta_min = c.theta_max = sim->y[SWIM_S_THETA];
     long steps = 0;
     swim_lobe ramp = swim_lobe_ramp(sim->t, te, phi0, rate * sim->t_unit);
-    swim_status st = swim_lobe_run(sim, &ramp, obs, &c, &steps);
+    swim_status st = lobe_run(sim, &ramp, obs, &c, &steps);
     sim->counts.ode = sim->ode.counts;
     return st;
 }

@@ -11,6 +11,7 @@
 
 #include "swim_dynamics.h"
 #include "swim_keys.h"
+#include "swim_section.h"
 #include "swim_ode.h"
 #include "swim_water.h"
 
@@ -43,6 +44,11 @@ typedef struct {
 
 /* [initial]: x, y, heading_deg. */
 extern const swim_key_table swim_pose_keys;
+
+/* The scenario's parts (swim_sim_settings.c): [sim] and the current of
+ * [disturbance] (its uniform keys, current_change, current_gradient,
+ * current_turbulence) onto swim_sim_settings, [initial] onto a swim_pose. */
+extern const swim_section_part swim_sim_part, swim_current_part, swim_initial_part;
 
 /* One output row (SI units), the columns of the trajectory CSV. */
 typedef struct {

@@ -34,12 +34,12 @@ void swim_steady_settings_default(swim_steady_settings *s)
 #define STEADY(f) offsetof(swim_steady_settings, f)
 static const swim_key steady_keys[] = {
     SWIM_KEY_E("method", STEADY(method), &swim_steady_methods, "the steady-state solver"),
-    SWIM_KEY_R("residual", STEADY(residual), 1.0, 1e-13, 1e-2, 0, "max |P(z) - z|, SI units"),
+    SWIM_KEY_R("residual", STEADY(residual), 1.0, 1e-13, 1e-2, 0, "SI", "max |P(z) - z|, SI units"),
     SWIM_KEY_N("integrator", STEADY(sim.integrator), &swim_ode_names,
                "the integrator while identifying"),
-    SWIM_KEY_R("rtol", STEADY(sim.rtol), 1.0, 1e-14, 1e-3, 0, "relative tolerance"),
-    SWIM_KEY_R("atol", STEADY(sim.atol), 1.0, 1e-16, 1e-3, 0, "absolute tolerance"),
-    SWIM_KEY_I("max_cycles", STEADY(max_cycles), 1, 100000, "cycles per map point"),
+    SWIM_KEY_R("rtol", STEADY(sim.rtol), 1.0, 1e-14, 1e-3, 0, "1", "relative tolerance"),
+    SWIM_KEY_R("atol", STEADY(sim.atol), 1.0, 1e-16, 1e-3, 0, "1", "absolute tolerance"),
+    SWIM_KEY_I("max_cycles", STEADY(max_cycles), 1, 100000, "cycles", "cycles per map point"),
 };
 const swim_key_table swim_steady_keys = SWIM_KEY_TABLE(steady_keys);
 
@@ -54,6 +54,19 @@ swim_status swim_steady_settings_validate(const swim_steady_settings *s, const c
     }
     return st;
 }
+
+static void steady_defaults(void *obj)
+{
+    swim_steady_settings_default(obj);
+}
+
+static swim_status steady_ok(const void *obj, const char **bad_key, char *why, size_t size)
+{
+    return swim_steady_settings_validate(obj, bad_key, why, size);
+}
+
+const swim_section_part swim_steady_part = {"map", &swim_steady_keys, NULL, 0, steady_defaults,
+                                            steady_ok};
 
 swim_status swim_steady_speed_bound(const swim_robot *robot, const swim_servo *servo,
                                     const swim_steady_settings *set, double *speed)

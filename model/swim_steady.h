@@ -46,6 +46,8 @@ void swim_steady_settings_default(swim_steady_settings *s);
 /* The solver's keys of [map]: method, residual, integrator, rtol, atol,
  * max_cycles. */
 extern const swim_key_table swim_steady_keys;
+/* The scenario's part of [map]: the solver's settings. */
+extern const swim_section_part swim_steady_part;
 swim_status swim_steady_settings_validate(const swim_steady_settings *s, const char **bad_key,
                                           char *why, size_t why_size);
 

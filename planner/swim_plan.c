@@ -2,7 +2,10 @@
 #include "swim_plan.h"
 
 #include <math.h>
+#include <stdio.h>
 #include <string.h>
+
+#include "swim_number.h"
 
 void swim_plan_init(swim_plan *p)
 {
@@ -14,8 +17,8 @@ void swim_plan_init(swim_plan *p)
 #define PLAN(f) offsetof(swim_plan, f)
 static const swim_key plan_keys[] = {
     SWIM_KEY_R("tolerance_deg", PLAN(tolerance), M_PI / 180, 0.1, 90, 0,
-               "a turn is done within it, deg"),
-    SWIM_KEY_I("timeout", PLAN(timeout), 1, 10000, "cycles a turn may take"),
+               "deg", "a turn is done within it"),
+    SWIM_KEY_I("timeout", PLAN(timeout), 1, 10000, "cycles", "cycles a turn may take"),
 };
 const swim_key_table swim_plan_keys = SWIM_KEY_TABLE(plan_keys);
 
@@ -110,3 +113,55 @@ int swim_plan_forward_cycles(const swim_plan *p)
             c += p->step[i].cycles;
     return c;
 }
+
+/* ---- [plan] ------------------------------------------------------------- */
+
+static void plan_default(void *obj)
+{
+    swim_plan_init(obj);
+}
+
+static swim_status plan_ok(const void *obj, const char **bad_key, char *why, size_t size)
+{
+    return swim_keys_validate(&swim_plan_keys, obj, bad_key, why, size);
+}
+
+/* "forward N", "turn DEG" or "out_and_back N": the word from the table of
+ * primitives, the number by the one rule for numbers. */
+static swim_status step_key(void *obj, const swim_ini_entry *e, char *why, size_t size)
+{
+    swim_plan *p = obj;
+    char word[32], arg[64], extra[2], names[100];
+    if (sscanf(e->value, "%31s %63s %1s", word, arg, extra) != 2) {
+        swim_names_list(&swim_plan_primitives, names, sizeof names);
+        snprintf(why, size, "'%s' is not a primitive (%s) and its argument", e->value, names);
+        return SWIM_ERR_INVALID;
+    }
+    const swim_primitive_def *d = swim_names_parse(&swim_plan_primitives, word, why, size);
+    if (!d)
+        return SWIM_ERR_INVALID;
+    double v = 0;
+    long n = 0;
+    int ok = d->whole ? swim_parse_int(arg, (long)d->min, (long)d->max, &n)
+                      : swim_parse_double(arg, &v) && v >= d->min && v <= d->max;
+    if (!ok) {
+        snprintf(why, size, "'%s': %s takes %s", e->value, d->name, d->argument);
+        return SWIM_ERR_INVALID;
+    }
+    if (p->n + d->steps > SWIM_PLAN_MAX) {
+        snprintf(why, size, "more than %d steps", SWIM_PLAN_MAX);
+        return SWIM_ERR_INVALID;
+    }
+    if (swim_plan_add(p, d->primitive, d->whole ? (double)n : v) != SWIM_OK) {
+        snprintf(why, size, "'%s' is not a step the planner takes", e->value);
+        return SWIM_ERR_INVALID;
+    }
+    return SWIM_OK;
+}
+
+static const swim_custom_key plan_custom[] = {
+    {"step", step_key, "WORD N", "cycles, deg", "",
+     "repeatable, instead of waypoints: forward N (cycles), turn DEG, out_and_back N", 1}};
+
+const swim_section_part swim_plan_part = {"plan", &swim_plan_keys, SWIM_CUSTOM_KEYS(plan_custom),
+                                          plan_default, plan_ok};

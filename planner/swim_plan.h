@@ -57,6 +57,8 @@ swim_status swim_plan_add(swim_plan *p, swim_primitive what, double argument);
 void swim_plan_init(swim_plan *p);
 /* [plan]: tolerance_deg, timeout (the steps are parsed by swim_plan_add). */
 extern const swim_key_table swim_plan_keys;
+/* The scenario's part of [plan]: its keys and the step lines. */
+extern const swim_section_part swim_plan_part;
 /* Starts at the start pose. */
 void swim_plan_start(swim_plan *p, swim_point start, double heading);
 /* At a cycle start: 1 when the plan is done, else the reference and the

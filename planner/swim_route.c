@@ -2,6 +2,9 @@
 #include "swim_route.h"
 
 #include <math.h>
+#include <stdio.h>
+
+#include "swim_number.h"
 
 void swim_route_settings_default(swim_route_settings *s)
 {
@@ -13,10 +16,10 @@ void swim_route_settings_default(swim_route_settings *s)
 #define ROUTE(f) offsetof(swim_route_settings, f)
 static const swim_key route_keys[] = {
     SWIM_KEY_R("acceptance_radius", ROUTE(acceptance_radius), 1.0, 1e-3, 1e4, 0,
-               "a waypoint is reached within it, m"),
-    SWIM_KEY_R("lookahead", ROUTE(lookahead), 1.0, 1e-3, 1e4, 0, "line-of-sight lookahead, m"),
+               "m", "a waypoint is reached within it"),
+    SWIM_KEY_R("lookahead", ROUTE(lookahead), 1.0, 1e-3, 1e4, 0, "m", "line-of-sight lookahead"),
     SWIM_KEY_R("integral_gain", ROUTE(integral_gain), 1.0, 0, 100, 0,
-               "integral line of sight, 1/m (0: plain LOS)"),
+               "1/m", "integral line of sight, 1/m (0: plain LOS)"),
 };
 const swim_key_table swim_route_keys = SWIM_KEY_TABLE(route_keys);
 
@@ -179,3 +182,47 @@ double swim_route_length(const swim_route *r)
         s += hypot(r->wp[i].x - r->wp[i - 1].x, r->wp[i].y - r->wp[i - 1].y);
     return s;
 }
+
+/* ---- [waypoints] -------------------------------------------------------- */
+
+static void waypoints_default(void *obj)
+{
+    swim_waypoints *w = obj;
+    swim_route_settings_default(&w->settings);
+    w->n = 0;
+}
+
+static swim_status waypoints_ok(const void *obj, const char **bad_key, char *why, size_t size)
+{
+    return swim_route_settings_validate(&((const swim_waypoints *)obj)->settings, bad_key, why,
+                                        size);
+}
+
+static swim_status wp_key(void *obj, const swim_ini_entry *e, char *why, size_t size)
+{
+    swim_waypoints *w = obj;
+    double v[2];
+    if (swim_parse_doubles(e->value, ' ', v, 2) != 2) {
+        snprintf(why, size, "'%s' is not 'x y' (two finite numbers, m)", e->value);
+        return SWIM_ERR_INVALID;
+    }
+    if (fabs(v[0]) > 1e5 || fabs(v[1]) > 1e5) {
+        snprintf(why, size, "'%s' is farther than 1e5 m", e->value);
+        return SWIM_ERR_INVALID;
+    }
+    if (w->n >= SWIM_ROUTE_MAX) {
+        snprintf(why, size, "more than %d waypoints", SWIM_ROUTE_MAX);
+        return SWIM_ERR_INVALID;
+    }
+    w->point[w->n++] = (swim_point){v[0], v[1]};
+    return SWIM_OK;
+}
+
+static const swim_custom_key waypoint_custom[] = {
+    {"wp", wp_key, "X Y", "m", "", "repeatable, in order: a waypoint", 1}};
+
+/* the route's keys serve: its settings are the first field */
+_Static_assert(offsetof(swim_waypoints, settings) == 0, "the route keys' offsets");
+const swim_section_part swim_waypoints_part = {"waypoints", &swim_route_keys,
+                                               SWIM_CUSTOM_KEYS(waypoint_custom),
+                                               waypoints_default, waypoints_ok};

@@ -15,6 +15,7 @@
 #include "swim_geom.h"
 #include "swim_goal.h"
 #include "swim_keys.h"
+#include "swim_section.h"
 
 #define SWIM_ROUTE_MAX 256
 
@@ -39,6 +40,15 @@ void swim_route_settings_default(swim_route_settings *s);
 extern const swim_key_table swim_route_keys;
 swim_status swim_route_settings_validate(const swim_route_settings *s, const char **bad_key,
                                          char *why, size_t why_size);
+
+/* [waypoints] as a scenario gives them: the route's settings and the
+ * waypoints, in order (the scenario's part: wp = X Y, repeatable). */
+typedef struct {
+    swim_route_settings settings;
+    swim_point point[SWIM_ROUTE_MAX];
+    int n;
+} swim_waypoints;
+extern const swim_section_part swim_waypoints_part;
 
 /* SWIM_ERR_INVALID for too many or zero waypoints. */
 swim_status swim_route_init(swim_route *r, const swim_route_settings *s, swim_point start,

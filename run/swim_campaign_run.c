@@ -92,7 +92,7 @@ static swim_status swim_kind(const swim_campaign_parts *p, const swim_variant *v
     const swim_scenario *sc = p->sc;
     swim_route route;
     swim_point start = {sc->initial.x, sc->initial.y};
-    swim_status st = swim_route_init(&route, &sc->route, start, v->wp, v->n_wp);
+    swim_status st = swim_route_init(&route, &sc->waypoints.settings, start, v->wp, v->n_wp);
     if (st != SWIM_OK)
         return st;
     swim_route_hold_integral(&route, swim_ctrl_compensates_current(&sc->ctrl, swim_campaign_kind(k)));

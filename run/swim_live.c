@@ -31,7 +31,7 @@ swim_status swim_run_robot_config(const swim_scenario *sc, swim_robot_config *c,
         return st;
     c->host.check_robot = 1;
     c->host.check_table = check_table;
-    c->reference_interval = 1 / sc->reference_hz;
+    c->reference_interval = 1 / sc->host.reference_hz;
     c->max_time = sc->run.max_time;
     c->start_heading = sc->initial.theta;
     return SWIM_OK;

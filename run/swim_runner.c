@@ -114,8 +114,8 @@ void swim_run_board_config(const swim_scenario *sc, const swim_map *map, swim_si
     c->elf = sc->firmware_path;
     swim_run_model_config(sc, &c->model);
     c->max_rate = sc->servo.max_rate;
-    c->link_corruption = sc->link_corruption;
-    c->reference_interval = 1 / sc->reference_hz;
+    c->link_corruption = sc->damage.link_corruption;
+    c->reference_interval = 1 / sc->host.reference_hz;
     c->seed = sc->sensor.seed;
     c->faults = sc->faults;
     c->map = map;

@@ -4,6 +4,7 @@
 #define SWIM_FAULTS_H
 
 #include "swim_keys.h"
+#include "swim_section.h"
 
 typedef enum { SWIM_CUT_BOTH = 0, SWIM_CUT_TO_BOARD, SWIM_CUT_TO_HOST } swim_cut;
 
@@ -35,5 +36,14 @@ swim_status swim_faults_validate(const swim_faults *f, const char **bad_key, cha
 int swim_faults_any(const swim_faults *f);
 /* Is t inside the window that starts at `at` and lasts `span`? */
 int swim_faults_during(double t, double at, double span);
+
+/* The board in the loop's link damaged at random ([controller]). */
+typedef struct {
+    double link_corruption;             /* share of the bytes damaged, each way */
+} swim_link_damage;
+
+/* The scenario's parts: [faults] (its keys, link_cut_at, link_burst_at) and
+ * [controller] link_corruption. */
+extern const swim_section_part swim_faults_part, swim_link_damage_part;
 
 #endif

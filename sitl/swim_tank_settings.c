@@ -17,15 +17,31 @@ void swim_tank_tracker_default(swim_tank_tracker *s)
 
 #define P(f) offsetof(swim_tank_tracker, f)
 static const swim_key keys[] = {
-    SWIM_KEY_R("rate_hz", P(rate_hz), 1.0, 1, 1000, 0, "the virtual tank's poses a second"),
-    SWIM_KEY_R("noise", P(noise), 1.0, 0, 1, 0, "m: Gaussian noise on its x and y"),
-    SWIM_KEY_R("noise_deg", P(noise_deg), M_PI / 180, 0, 90, 0, "deg: on its theta"),
-    SWIM_KEY_R("latency", P(latency), 1.0, 0, 10, 0, "s from a pose's capture to its datagram"),
-    SWIM_KEY_R("drop", P(drop), 1.0, 0, 0.99, 0, "share of its poses never sent"),
-    SWIM_KEY_R("lost_at", P(lost_at), 1.0, 0, 1e6, 0, "s: it sends nothing from then on"),
+    SWIM_KEY_R("rate_hz", P(rate_hz), 1.0, 1, 1000, 0, "Hz", "the virtual tank's poses a second"),
+    SWIM_KEY_R("noise", P(noise), 1.0, 0, 1, 0, "m", "Gaussian noise on its x and y"),
+    SWIM_KEY_R("noise_deg", P(noise_deg), M_PI / 180, 0, 90, 0, "deg", "on its theta"),
+    SWIM_KEY_R("latency", P(latency), 1.0, 0, 10, 0, "s", "s from a pose's capture to its datagram"),
+    SWIM_KEY_R("drop", P(drop), 1.0, 0, 0.99, 0, "share", "share of its poses never sent"),
+    SWIM_KEY_R("lost_at", P(lost_at), 1.0, 0, 1e6, 0, "s", "it sends nothing from then on"),
     SWIM_KEY_B("send_theta", P(send_theta), "its lines carry theta (t,x,y,theta)"),
 };
 const swim_key_table swim_tank_tracker_keys = SWIM_KEY_TABLE(keys);
+
+static swim_status tank_tracker_ok(const void *obj, const char **bad_key, char *why,
+                                   size_t size);
+static void tank_tracker_defaults(void *obj)
+{
+    swim_tank_tracker_default(obj);
+}
+
+const swim_section_part swim_tank_tracker_part = {"tracker", &swim_tank_tracker_keys, NULL, 0,
+                                                  tank_tracker_defaults, tank_tracker_ok};
+
+static swim_status tank_tracker_ok(const void *obj, const char **bad_key, char *why,
+                                   size_t size)
+{
+    return swim_tank_tracker_validate(obj, bad_key, why, size);
+}
 
 swim_status swim_tank_tracker_validate(const swim_tank_tracker *s, const char **bad_key,
                                        char *why, size_t size)

@@ -5,6 +5,7 @@
 #define SWIM_TANK_SETTINGS_H
 
 #include "swim_keys.h"
+#include "swim_section.h"
 
 typedef struct {
     double rate_hz;             /* poses a second: 30 */
@@ -21,5 +22,7 @@ void swim_tank_tracker_default(swim_tank_tracker *s);
 extern const swim_key_table swim_tank_tracker_keys;
 swim_status swim_tank_tracker_validate(const swim_tank_tracker *s, const char **bad_key,
                                        char *why, size_t why_size);
+/* The scenario's part of [tracker]: the virtual tank's keys. */
+extern const swim_section_part swim_tank_tracker_part;
 
 #endif

@@ -14,7 +14,7 @@ awk -v d="$D" '/^```c$/ { n++; f = d "/example" n ".c"; printf "" > f; on = 1; n
 passed=0 failed=0
 for f in "$D"/example*.c; do
     grep -q '^#include' "$f" || continue
-    if cc -std=c11 -D_DEFAULT_SOURCE -Wall -Wextra -Werror -Ibase -Imodel -Ictrl -Ifirmware \
+    if cc -std=c11 -D_DEFAULT_SOURCE -Wall -Wextra -Werror -Ibase -Iformat -Imodel -Ictrl -Ifirmware \
         $(pkg-config --cflags nlopt gsl) -c "$f" -o "$f.o" 2>"$f.log"; then
         passed=$((passed + 1))
     else

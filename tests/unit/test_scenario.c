@@ -297,7 +297,7 @@ static void overrides_replace_and_name_themselves(void **state)
     assert_int_equal(load(text, ov2, 1, &sc, &err), SWIM_ERR_INVALID);
     assert_string_equal(err.msg,
                         "-s robot.mass: [robot] mass: -3 is out of range: need > 0 "
-                        "and <= 10000 (total mass m, kg)");
+                        "and <= 10000 kg (total mass m)");
     const char *ov3[] = {"robot.colour=red"};
     assert_int_equal(load(text, ov3, 1, &sc, &err), SWIM_ERR_INVALID);
     assert_true(strncmp(err.msg, "-s robot.colour: [robot] colour: unknown key", 44) == 0);
@@ -321,9 +321,9 @@ static void closed_loop_sections(void **state)
                        "[disturbance]\ncurrent_x = 0.01\nheading_noise_deg = 2\n"
                        "[run]\nmax_time = 50\n";
     assert_int_equal(load(text, NULL, 0, &sc, &err), SWIM_OK);
-    assert_int_equal(sc.n_waypoints, 2);
-    assert_near(sc.waypoint[1].x, -1, 0);
-    assert_near(sc.route.lookahead, 0.4, 0);
+    assert_int_equal(sc.waypoints.n, 2);
+    assert_near(sc.waypoints.point[1].x, -1, 0);
+    assert_near(sc.waypoints.settings.lookahead, 0.4, 0);
     assert_ptr_equal(sc.controller, &swim_ctrl_pid);
     assert_string_equal(sc.kind->name, "pid");
     assert_string_equal(sc.kind->plant, "model");
@@ -367,7 +367,7 @@ static void closed_loop_sections(void **state)
     /* waypoint overrides replace the file's list */
     const char *ov[] = {"waypoints.wp=3 3"};
     assert_int_equal(load(text, ov, 1, &sc, &err), SWIM_OK);
-    assert_int_equal(sc.n_waypoints, 1);
+    assert_int_equal(sc.waypoints.n, 1);
 }
 
 static void number_parsing_is_strict(void **state)

@@ -1,9 +1,20 @@
-/* A scenario: the typed contents of a scenario file after overrides, with
- * every value checked. Sections and keys: docs/scenarios.md; each
- * section's keys are the key tables of the settings structs they fill. */
+/* A scenario: the typed contents of a scenario file after overrides, every
+ * value checked, assembled from the parts' own sections (swim_section.h):
+ * each part exports the keys of the settings it owns (the model [robot],
+ * [servo], [gait], [sim], [initial], [map] and the water of
+ * [disturbance]; the planner [waypoints] and [plan]; the controller kinds
+ * their keys of [controller] and [estimator]; the loop [run], the sensors
+ * the rest of [disturbance], the host's session [controller] reference_hz;
+ * the board [faults] and link_corruption; the drive [link], [drive],
+ * [tracker] and [tank]; the virtual tank its [tracker] keys), and the
+ * reader hands each entry to them. What no one part can check (a gait
+ * against the servo, a map against it, a course's waypoints against its
+ * start, the trajectory's size) is checked here, named at the key given
+ * last. docs/scenarios.md; `swim help keys` lists every key. */
 #ifndef SWIM_SCENARIO_H
 #define SWIM_SCENARIO_H
 
+#include "swim_board_session.h"
 #include "swim_drive_settings.h"
 #include "swim_faults.h"
 #include "swim_ini.h"
@@ -12,6 +23,7 @@
 #include "swim_plan.h"
 #include "swim_plant_sensed.h"
 #include "swim_route.h"
+#include "swim_section.h"
 #include "swim_tank_settings.h"
 
 /* What [controller] kind names: a controller on the full model, or a
@@ -30,12 +42,13 @@ typedef struct {
     char preset[32];
     swim_robot robot;
     swim_servo servo;
-    swim_gait gait;
-    swim_sim_settings sim;
+    swim_gait_keys gait_keys;       /* [gait] as given */
+    swim_gait gait;                 /* and the gait it makes */
+    int gait_given;                 /* the file has a [gait] section */
+    swim_sim_settings sim;          /* [sim], and the water of [disturbance] */
     swim_pose initial;
     swim_map_grid map_grid;         /* [map] */
     swim_steady_settings steady;    /* [map] solver settings */
-    int gait_given;                 /* the file has a [gait] section */
 
     /* closed loop: [controller], [waypoints], [plan], [plant], [disturbance], [run] */
     const swim_run_kind *kind;
@@ -46,12 +59,11 @@ typedef struct {
     /* where the scenario named them ("file:line" or "-s controller.table"),
      * for an error about the file they name; the scenario's path if unnamed */
     char table_where[SWIM_ORIGIN_MAX], firmware_where[SWIM_ORIGIN_MAX];
-    double link_corruption;         /* kind = firmware: share of the link's bytes damaged */
-    double reference_hz;            /* kind = firmware: the host's reference stream */
-    swim_route_settings route;
-    swim_point waypoint[SWIM_ROUTE_MAX];
-    int n_waypoints;
+    swim_link_damage damage;        /* kind = firmware: the link's bytes damaged */
+    swim_host_settings host;        /* the host's reference stream */
+    swim_waypoints waypoints;       /* [waypoints] */
     swim_plan plan;                 /* [plan]: primitives instead of waypoints */
+    swim_robot plant_keys;          /* [plant] as given (the keys it names over [robot]) */
     swim_robot plant;               /* the simulated robot: [robot] + [plant] */
     int plant_differs;
     swim_loop_settings run;         /* [run] */
@@ -91,25 +103,9 @@ swim_status swim_scenario_load(const char *path, const char *const *overrides,
 swim_status swim_scenario_from_ini(const swim_ini *ini, swim_scenario *sc,
                                    swim_error *err);
 
-/* One entry's value into the struct at obj as its key's table says
- * (every reader of INI files with key tables); err names file:line. */
-swim_status swim_scenario_set_entry(const swim_ini_entry *e, const swim_key *k, void *obj,
-                                    swim_error *err);
-
-/* Keys that may appear more than once (gait.segment, waypoints.wp, plan.step). */
+/* Keys that may appear more than once (gait.segment, waypoints.wp, plan.step,
+ * disturbance.current_change: the parts say). */
 int swim_scenario_key_repeatable(const char *section, const char *key);
-
-/* One key of the reference (swim help keys, docs/scenario-keys.md, the
- * man page): made from the key tables themselves, so it cannot drift. */
-typedef struct {
-    const char *section, *key;
-    char type[160];         /* real, int, "a, b or c", or a form such as "X Y" */
-    char unit[16];          /* the unit the meaning ends with, or "" */
-    char range[64];         /* "[0, 10]", "(0, 1]", or "" */
-    char fallback[96];      /* the default, "" when none, "as [robot]" for [plant] */
-    const char *meaning;
-    const char *kind;       /* the controller kind whose key it is, or NULL */
-} swim_key_doc;
 
 /* Every key a scenario may hold (of one section, or all for NULL), in the
  * sections' order, at most max; the count, or -1 out of memory. */

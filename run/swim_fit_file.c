@@ -165,7 +165,7 @@ static swim_status fit_entry(reader *r, const swim_ini_entry *e, const swim_ini_
             return bad(r, e, "duplicate key (first given at %s)", first);
         }
         seen[slot] = e;
-        return k ? swim_scenario_set_entry(e, k, &r->cfg->set, r->err) : free_keys(r, e);
+        return k ? swim_section_set_key(e, k, &r->cfg->set, r->err) : free_keys(r, e);
     }
     return strcmp(e->key, "experiment") == 0 ? experiment_key(r, e) : SWIM_OK;
 }

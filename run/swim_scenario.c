@@ -1,0 +1,354 @@
+/* Scenario files: the parts' sections, each entry handed to the part that
+ * knows its key, the presets first; the checks across parts are
+ * swim_scenario_checks.c's, the key reference swim_key_docs.c's. */
+#include "swim_scenario.h"
+
+#include <stdint.h>
+#include <stdio.h>
+#include <stdlib.h>
+#include <string.h>
+
+#include "swim_checked.h"
+#include "swim_scenario_parts.h"
+
+/* ---- the scenario's own keys of [controller] ------------------------------ */
+
+static const swim_run_kind run_kinds[] = {
+    {"open", &swim_ctrl_open, "model"},   {"pid", &swim_ctrl_pid, "model"},
+    {"mpc", &swim_ctrl_mpc, "model"},     {"table", &swim_ctrl_table, "model"},
+    {"firmware", NULL, "board"},
+};
+const swim_names swim_run_kinds = SWIM_NAMES(run_kinds);
+
+/* A path in the file is the file's: relative to its folder (one on the
+ * command line is relative to where the command runs); where it was named,
+ * for an error about the file it names. */
+static swim_status path_key(const swim_ini_entry *e, char *out, size_t size, char *where,
+                            char *why, size_t why_size)
+{
+    swim_ini_where(e, where, SWIM_ORIGIN_MAX);
+    if (swim_ini_path(e, e->value, out, size) == 0)
+        return SWIM_OK;
+    snprintf(why, why_size, "the path must be 1..%zu characters", size - 1);
+    return SWIM_ERR_INVALID;
+}
+
+static swim_status table_key(void *obj, const swim_ini_entry *e, char *why, size_t size)
+{
+    swim_scenario *sc = obj;
+    return path_key(e, sc->table_path, sizeof sc->table_path, sc->table_where, why, size);
+}
+
+static swim_status firmware_key(void *obj, const swim_ini_entry *e, char *why, size_t size)
+{
+    swim_scenario *sc = obj;
+    return path_key(e, sc->firmware_path, sizeof sc->firmware_path, sc->firmware_where, why,
+                    size);
+}
+
+static const swim_custom_key controller_custom[] = {
+    {"table", table_key, "path", "", "",
+     "kind = table (and a firmware's identity): swim export's header", 0},
+    {"firmware", firmware_key, "path", "", "", "kind = firmware: the Uno program (make firmware)",
+     0}};
+static const swim_key controller_keys[] = {
+    SWIM_KEY_N("kind", offsetof(swim_scenario, kind), &swim_run_kinds,
+               "the controller (firmware: the board's program decides)"),
+};
+static const swim_key_table controller_key_table = SWIM_KEY_TABLE(controller_keys);
+static const swim_section_part controller_part = {"controller", &controller_key_table,
+                                                  SWIM_CUSTOM_KEYS(controller_custom), NULL,
+                                                  NULL};
+
+/* [plant]: the robot's keys, over [robot]'s (merged by the checks) */
+static const swim_section_part plant_part = {"plant", &swim_robot_keys, NULL, 0, NULL, NULL};
+
+/* ---- the parts and the sections -------------------------------------------- */
+
+#define SC(f) offsetof(swim_scenario, f)
+const swim_bound_part swim_scenario_parts[] = {
+    {&swim_robot_part, SC(robot), 0},          {&swim_servo_part, SC(servo), 0},
+    {&swim_gait_part, SC(gait_keys), 0},       {&swim_sim_part, SC(sim), 0},
+    {&swim_initial_part, SC(initial), 0},      {&swim_map_grid_part, SC(map_grid), 0},
+    {&swim_steady_part, SC(steady), 0},        {&controller_part, 0, 0},
+    {&swim_link_damage_part, SC(damage), 0},   {&swim_host_part, SC(host), 0},
+    {&swim_waypoints_part, SC(waypoints), 0},  {&swim_plan_part, SC(plan), 0},
+    {&plant_part, SC(plant_keys), 1},          {&swim_current_part, SC(sim), 0},
+    {&swim_sensor_part, SC(sensor), 0},        {&swim_run_part, SC(run), 0},
+    {&swim_faults_part, SC(faults), 0},        {&swim_link_part, SC(link), 0},
+    {&swim_drive_part, SC(drive), 0},          {&swim_tracker_part, SC(tracker), 0},
+    {&swim_tank_tracker_part, SC(tank_tracker), 0}, {&swim_tank_part, SC(tank), 0},
+};
+const size_t swim_scenario_n_parts = sizeof swim_scenario_parts / sizeof swim_scenario_parts[0];
+
+const swim_scenario_section swim_scenario_sections[] = {
+    {"robot", 0},    {"servo", 0},     {"gait", 0},        {"sim", 0},       {"initial", 0},
+    {"map", 0},      {"controller", 1}, {"waypoints", 0},  {"plan", 0},      {"plant", 0},
+    {"disturbance", 0}, {"run", 0},    {"estimator", 1},   {"faults", 0},    {"link", 0},
+    {"drive", 0},    {"tracker", 0},   {"tank", 0},
+};
+const size_t swim_scenario_n_sections =
+    sizeof swim_scenario_sections / sizeof swim_scenario_sections[0];
+
+static void *part_obj(swim_scenario *sc, const swim_bound_part *b)
+{
+    return (char *)sc + b->offset;
+}
+
+void swim_scenario_defaults(swim_scenario *sc, const char *file)
+{
+    memset(sc, 0, sizeof *sc);
+    snprintf(sc->path, sizeof sc->path, "%s", file);
+    snprintf(sc->table_where, sizeof sc->table_where, "%s", file);
+    snprintf(sc->firmware_where, sizeof sc->firmware_where, "%s", file);
+    for (size_t i = 0; i < swim_scenario_n_parts; i++)
+        if (swim_scenario_parts[i].part->defaults)
+            swim_scenario_parts[i].part->defaults(part_obj(sc, &swim_scenario_parts[i]));
+    swim_ctrl_settings_default(&sc->ctrl);
+    sc->kind = swim_names_find(&swim_run_kinds, "mpc");
+    sc->controller = &swim_ctrl_mpc;
+}
+
+const void *swim_scenario_ctrl_settings(const swim_scenario *sc, const swim_controller_type *t)
+{
+    return swim_ctrl_settings_get(&sc->ctrl, t);
+}
+
+const swim_ctrl_mpc_settings *swim_scenario_mpc(const swim_scenario *sc)
+{
+    return swim_scenario_ctrl_settings(sc, &swim_ctrl_mpc);
+}
+
+int swim_scenario_section_known(const char *section)
+{
+    for (size_t i = 0; i < swim_scenario_n_sections; i++)
+        if (strcmp(section, swim_scenario_sections[i].name) == 0)
+            return 1;
+    return 0;
+}
+
+int swim_scenario_key_repeatable(const char *section, const char *key)
+{
+    const swim_key *k;
+    const swim_custom_key *c;
+    for (size_t i = 0; i < swim_scenario_n_parts; i++) {
+        const swim_section_part *p = swim_scenario_parts[i].part;
+        if (strcmp(p->section, section) == 0 && swim_section_find(p, key, &k, &c))
+            return c && c->repeatable;
+    }
+    return 0;
+}
+
+/* ---- reading ----------------------------------------------------------------- */
+
+static swim_status bad_at(swim_error *err, const swim_ini_entry *e, const char *why)
+{
+    char where[SWIM_ORIGIN_MAX];
+    swim_ini_where(e, where, sizeof where);
+    swim_error_set(err, where, e->section, e->key, "%s", why);
+    return SWIM_ERR_INVALID;
+}
+
+/* A key of the controller kinds' settings in this section: set in every
+ * kind that has it (each kind owns its settings). 0 when none has it. */
+static int kinds_key(swim_scenario *sc, const swim_ini_entry *e, swim_error *err,
+                     swim_status *st)
+{
+    int found = 0;
+    for (int k = 0; k < SWIM_CTRL_KINDS && *st == SWIM_OK; k++) {
+        const swim_controller_type *t = swim_controller_types[k];
+        for (int p = 0; p < t->n_parts && *st == SWIM_OK; p++) {
+            const swim_settings_part *part = &t->parts[p];
+            const swim_key *key = strcmp(part->section, e->section) == 0
+                                      ? swim_key_find(part->keys, e->key)
+                                      : NULL;
+            if (key) {
+                char *obj = (char *)swim_ctrl_settings_of(&sc->ctrl, t) + part->offset;
+                *st = swim_section_set_key(e, key, obj, err);
+                found = 1;
+            }
+        }
+    }
+    return found;
+}
+
+/* The keys a section knows, for the message about one it does not. */
+static void known_keys(const swim_scenario_section *s, char *known, size_t size)
+{
+    known[0] = '\0';
+    for (size_t i = 0; i < swim_scenario_n_parts; i++)
+        if (strcmp(swim_scenario_parts[i].part->section, s->name) == 0)
+            swim_section_list(swim_scenario_parts[i].part, known, size);
+    for (int k = 0; s->kinds && k < SWIM_CTRL_KINDS; k++)
+        for (int p = 0; p < swim_controller_types[k]->n_parts; p++)
+            if (strcmp(swim_controller_types[k]->parts[p].section, s->name) == 0)
+                swim_keys_list(swim_controller_types[k]->parts[p].keys, known, size);
+}
+
+/* An entry to the first part that knows its key, or the kinds'. */
+static swim_status apply_entry(swim_scenario *sc, const swim_scenario_section *s,
+                               const swim_ini_entry *e, swim_error *err)
+{
+    for (size_t i = 0; i < swim_scenario_n_parts; i++) {
+        const swim_bound_part *b = &swim_scenario_parts[i];
+        int r = swim_section_apply(b->part, part_obj(sc, b), e, err);
+        if (r)
+            return r > 0 ? SWIM_OK : SWIM_ERR_INVALID;
+    }
+    swim_status st = SWIM_OK;
+    if (s->kinds && kinds_key(sc, e, err, &st))
+        return st;
+    char known[800], why[900];
+    known_keys(s, known, sizeof known);
+    snprintf(why, sizeof why, "unknown key (known: %s)", known);
+    return bad_at(err, e, why);
+}
+
+static const swim_ini_entry *last_entry(const swim_ini *ini, const char *section,
+                                        const char *key)
+{
+    const swim_ini_entry *found = NULL;
+    for (size_t i = 0; i < ini->count; i++)
+        if (strcmp(ini->entry[i].section, section) == 0 && strcmp(ini->entry[i].key, key) == 0)
+            found = &ini->entry[i];
+    return found;
+}
+
+/* [robot] preset, before any robot key: the keys given are over it. */
+static swim_status apply_preset(swim_scenario *sc, const swim_ini *ini, swim_error *err)
+{
+    const swim_ini_entry *pe = last_entry(ini, "robot", "preset");
+    const char *name = pe ? pe->value : "paper";
+    if (swim_robot_preset(name, &sc->robot) != SWIM_OK) {
+        char why[100];
+        snprintf(why, sizeof why, "unknown preset '%s' (known: paper)", name);
+        return bad_at(err, pe, why);
+    }
+    snprintf(sc->preset, sizeof sc->preset, "%s", name);
+    return SWIM_OK;
+}
+
+/* Every (section, key) but the repeatable ones at most once: an open
+ * addressing hash over the entries, so that a file of many keys is
+ * checked in linear time. */
+static swim_status check_duplicates(const swim_ini *ini, swim_error *err)
+{
+    size_t cap = 64;
+    while (cap < 2 * ini->count)
+        cap *= 2;
+    long *slot = malloc(sizeof(long) * cap);
+    if (!slot) {
+        swim_error_set(err, ini->file ? ini->file : "scenario", NULL, NULL, "out of memory");
+        return SWIM_ERR_NOMEM;
+    }
+    for (size_t k = 0; k < cap; k++)
+        slot[k] = -1;
+    swim_status st = SWIM_OK;
+    for (size_t i = 0; i < ini->count && st == SWIM_OK; i++) {
+        const swim_ini_entry *e = &ini->entry[i];
+        if (swim_scenario_key_repeatable(e->section, e->key))
+            continue;
+        uint64_t h = swim_fnv1a64(e->section, strlen(e->section) + 1);
+        h = swim_fnv1a64_more(h, e->key, strlen(e->key));
+        for (size_t k = (size_t)h & (cap - 1);; k = (k + 1) & (cap - 1)) {
+            if (slot[k] < 0) {
+                slot[k] = (long)i;
+                break;
+            }
+            const swim_ini_entry *f = &ini->entry[slot[k]];
+            if (strcmp(f->section, e->section) == 0 && strcmp(f->key, e->key) == 0) {
+                char first[SWIM_ORIGIN_MAX], why[SWIM_ORIGIN_MAX + 40];
+                swim_ini_where(f, first, sizeof first);
+                snprintf(why, sizeof why, "duplicate key (first given at %s)", first);
+                st = bad_at(err, e, why);
+                break;
+            }
+        }
+    }
+    free(slot);
+    return st;
+}
+
+/* The keys given, each once, for what a command does not use. */
+static void note_given(swim_scenario *sc, const swim_ini_entry *e)
+{
+    char g[sizeof sc->given[0]];
+    if (snprintf(g, sizeof g, "%s.%s", e->section, e->key) >= (int)sizeof g)
+        return;
+    for (int i = 0; i < sc->n_given; i++)
+        if (strcmp(sc->given[i], g) == 0)
+            return;
+    if (sc->n_given < SWIM_SCENARIO_GIVEN)
+        snprintf(sc->given[sc->n_given++], sizeof sc->given[0], "%s", g);
+}
+
+static const swim_scenario_section *section_of(const char *name)
+{
+    for (size_t i = 0; i < swim_scenario_n_sections; i++)
+        if (strcmp(name, swim_scenario_sections[i].name) == 0)
+            return &swim_scenario_sections[i];
+    return NULL;
+}
+
+swim_status swim_scenario_from_ini(const swim_ini *ini, swim_scenario *sc, swim_error *err)
+{
+    swim_scenario_defaults(sc, ini->file ? ini->file : "");
+    swim_status st;
+    if ((st = check_duplicates(ini, err)) != SWIM_OK || (st = apply_preset(sc, ini, err)) != SWIM_OK)
+        return st;
+    for (size_t i = 0; i < ini->count; i++) {
+        const swim_ini_entry *e = &ini->entry[i];
+        const swim_scenario_section *s = section_of(e->section);
+        if (!s) {
+            char known[200] = "", where[SWIM_ORIGIN_MAX];
+            for (size_t k = 0; k < swim_scenario_n_sections; k++)
+                snprintf(known + strlen(known), sizeof known - strlen(known), "%s%s",
+                         k ? ", " : "", swim_scenario_sections[k].name);
+            swim_ini_where(e, where, sizeof where);
+            swim_error_set(err, where, e->section, NULL, "unknown section (known: %s)", known);
+            return SWIM_ERR_INVALID;
+        }
+        if ((st = apply_entry(sc, s, e, err)) != SWIM_OK)
+            return st;
+        note_given(sc, e);
+    }
+    return swim_scenario_check(sc, ini, err);
+}
+
+int swim_scenario_given(const swim_scenario *sc, const char *section,
+                        const swim_key_table *keys, const char *key, char *buf, size_t size)
+{
+    int n = 0;
+    size_t len = strlen(section);
+    buf[0] = '\0';
+    for (int i = 0; i < sc->n_given; i++) {
+        const char *g = sc->given[i];
+        if (strncmp(g, section, len) != 0 || g[len] != '.' ||
+            (keys && !swim_key_find(keys, g + len + 1)) || (key && strcmp(key, g + len + 1)))
+            continue;
+        size_t used = strlen(buf);
+        snprintf(buf + used, size - used, "%s%s", n++ ? ", " : "", g + len + 1);
+    }
+    return n;
+}
+
+swim_status swim_scenario_load(const char *path, const char *const *overrides,
+                               int n_overrides, swim_scenario *sc, swim_error *err)
+{
+    if (strlen(path) >= sizeof sc->path) {
+        char where[SWIM_ORIGIN_MAX];
+        swim_ini_place(path, 0, where, sizeof where);
+        swim_error_set(err, where, NULL, NULL, "path too long (at most %zu characters)",
+                       sizeof sc->path - 1);
+        return SWIM_ERR_INVALID;
+    }
+    swim_ini ini;
+    swim_ini_init(&ini);
+    swim_status st = swim_ini_read_file(&ini, path, err);
+    for (int i = 0; st == SWIM_OK && i < n_overrides; i++)
+        st = swim_ini_override(&ini, overrides[i], swim_scenario_key_repeatable, err);
+    if (st == SWIM_OK)
+        st = swim_scenario_from_ini(&ini, sc, err);
+    swim_ini_free(&ini);
+    return st;
+}
