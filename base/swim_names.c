@@ -37,15 +37,6 @@ long swim_names_index_of(const swim_names *t, const void *entry)
     return -1;
 }
 
-void swim_names_join(const char *const *names, int n, char *buf, size_t size)
-{
-    size_t k = 0;
-    buf[0] = '\0';
-    for (int i = 0; i < n && k < size; i++)
-        k += (size_t)snprintf(buf + k, size - k, "%s%s", i == 0 ? "" : i == n - 1 ? " or " : ", ",
-                              names[i]);
-}
-
 void swim_names_list(const swim_names *t, char *buf, size_t size)
 {
     size_t k = 0;

@@ -34,7 +34,4 @@ void swim_names_list(const swim_names *t, char *buf, size_t size);
 /* The entry called name; NULL with why = "'name' is not a, b or c". */
 const void *swim_names_parse(const swim_names *t, const char *name, char *why, size_t size);
 
-/* names[0..n) as "a, b or c" into buf. */
-void swim_names_join(const char *const *names, int n, char *buf, size_t size);
-
 #endif

@@ -13,6 +13,7 @@
 
 #include "swim_course.h"
 #include "swim_loop.h"
+#include "swim_quantile.h"
 #include "swim_rng.h"
 
 static swim_map map;
@@ -67,12 +68,6 @@ static double global_best(swim_mpc *m, int horizon, const swim_goal *goal, swim_
     }
     nlopt_destroy(o);
     return best;
-}
-
-static int cmp(const void *a, const void *b)
-{
-    double x = *(const double *)a, y = *(const double *)b;
-    return (x > y) - (x < y);
 }
 
 typedef struct {
@@ -139,13 +134,13 @@ static void run(nlopt_algorithm alg, int horizon, int estimate, int with_gap, ro
         swim_mpc_observe(m, c.theta_mean, x, y);
         est[k] = now_us() - t0;
     }
-    qsort(us, (size_t)k, sizeof(double), cmp);
-    qsort(est, (size_t)k, sizeof(double), cmp);
-    out->est_us = est[k / 2];
-    qsort(gap, (size_t)k, sizeof(double), cmp);
-    out->median_us = us[k / 2];
+    swim_sort_doubles(us, k);
+    swim_sort_doubles(est, k);
+    out->est_us = swim_quantile_sorted(est, k, 0.5);
+    swim_sort_doubles(gap, k);
+    out->median_us = swim_quantile_sorted(us, k, 0.5);
     out->max_us = us[k - 1];
-    out->gap_median = gap[k / 2];
+    out->gap_median = swim_quantile_sorted(gap, k, 0.5);
     out->gap_max = gap[k - 1];
     out->heading_rms = sqrt(sh / k) * 180 / M_PI;
     out->cross_rms = sqrt(sc / k);

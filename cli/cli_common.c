@@ -102,66 +102,23 @@ void swim_cli_progress(void *user, const char *stage, int done, int total)
 int swim_cli_open_outputs(const char *cmd, const char *dir, const char *const *names, int n,
                           swim_outfile *out)
 {
-    if (!*dir)
-        return swim_cli_error(cmd, SWIM_EXIT_USAGE, "-d needs a folder name");
-    if (strcmp(dir, "-") == 0)
-        return swim_cli_error(cmd, SWIM_EXIT_USAGE, "-d - is no folder: the outputs are files, "
-                              "give -d a folder's name");
-    if (swim_make_dirs(dir) != 0)
-        return swim_cli_error(cmd, SWIM_EXIT_USAGE, "%s: cannot make the folder: %s", dir,
-                              strerror(errno));
-    for (int i = 0; i < n; i++) {
-        char path[SWIM_OUTFILE_PATH];
-        swim_error err;
-        int too_long = (size_t)snprintf(path, sizeof path, "%s/%s", dir, names[i]) >= sizeof path;
-        if (too_long || swim_outfile_open(&out[i], path, &err) != SWIM_OK) {
-            swim_cli_abort_outputs(out, i);
-            if (too_long)
-                return swim_cli_error(cmd, SWIM_EXIT_USAGE, "%s: path too long", dir);
-            return swim_cli_error(cmd, SWIM_EXIT_USAGE, "%s", err.msg);
-        }
-    }
+    swim_error err;
+    if (swim_outfiles_open(dir, names, n, out, &err) != SWIM_OK)
+        return swim_cli_error(cmd, SWIM_EXIT_USAGE, "%s", err.msg);
     return SWIM_EXIT_OK;
 }
 
 int swim_cli_check_outputs(const char *cmd, const char *dir, const char *const *names, int n)
 {
-    struct stat st;
-    char up[1024];
-    if (!*dir || strcmp(dir, "-") == 0)
-        return swim_cli_open_outputs(cmd, dir, names, 0, NULL); /* its message */
-    if (snprintf(up, sizeof up, "%s", dir) >= (int)sizeof up)
-        return swim_cli_error(cmd, SWIM_EXIT_USAGE, "%s: path too long", dir);
-    /* the nearest part of the path that is there */
-    while (stat(up, &st) != 0) {
-        if (errno != ENOENT)
-            return swim_cli_error(cmd, SWIM_EXIT_USAGE, "-d %s: %s: %s", dir, up,
-                                  strerror(errno));
-        char *slash = strrchr(up, '/');
-        if (!slash)
-            snprintf(up, sizeof up, ".");
-        else if (slash == up)
-            up[1] = '\0';
-        else
-            *slash = '\0';
-    }
-    if (!S_ISDIR(st.st_mode))
-        return swim_cli_error(cmd, SWIM_EXIT_USAGE, "-d %s: %s is not a folder", dir, up);
-    if (access(up, W_OK | X_OK) != 0)
-        return swim_cli_error(cmd, SWIM_EXIT_USAGE, "-d %s: %s: %s", dir, up, strerror(errno));
-    for (int i = 0; i < n && strcmp(up, dir) == 0; i++) {
-        char path[SWIM_OUTFILE_PATH];
-        snprintf(path, sizeof path, "%s/%s", dir, names[i]);
-        if (stat(path, &st) == 0 && S_ISDIR(st.st_mode))
-            return swim_cli_error(cmd, SWIM_EXIT_USAGE, "%s is a folder, not a file", path);
-    }
+    swim_error err;
+    if (swim_outfiles_check(dir, names, n, &err) != SWIM_OK)
+        return swim_cli_error(cmd, SWIM_EXIT_USAGE, "%s", err.msg);
     return SWIM_EXIT_OK;
 }
 
 void swim_cli_abort_outputs(swim_outfile *out, int n)
 {
-    for (int i = 0; i < n; i++)
-        swim_outfile_abort(&out[i]);
+    swim_outfiles_abort(out, n);
 }
 
 int swim_cli_bad_option(const char *cmd, char **argv, int next)

@@ -93,7 +93,7 @@ static void guard_signals(void)
     for (size_t i = 0; i < N_STOP_SIGNALS; i++)
         sigaction(stop_signals[i], &sa, &old_action[i]);
     signal(SIGPIPE, SIG_IGN);
-    swim_robot_guard_crashes();
+    swim_live_guard_crashes();
 }
 
 static int own_option(void *user, int opt, const char *arg)
@@ -217,7 +217,7 @@ static void write_track(FILE *f, const drive_log *d)
  * one segment. */
 /* Cycles whose gait the board began with the one before (gait mode,
  * decided as each cycle starts): their first lobes mix the two. */
-static long mixed_cycles(const swim_scenario *sc, const swim_robot_found *found,
+static long mixed_cycles(const swim_scenario *sc, const swim_live_found *found,
                          const drive_log *d)
 {
     long mixed = 0;
@@ -227,7 +227,7 @@ static long mixed_cycles(const swim_scenario *sc, const swim_robot_found *found,
     return mixed;
 }
 
-static void write_experiment(FILE *f, const swim_scenario *sc, const swim_robot_found *found,
+static void write_experiment(FILE *f, const swim_scenario *sc, const swim_live_found *found,
                              const drive_log *d)
 {
     fprintf(f, "; swim drive %s: the gaits the board reported, cycle by cycle, from rest at the\n"
@@ -262,7 +262,7 @@ static void free_log(drive_log *d)
 
 enum { OUT_TRACK = SWIM_NOUT, OUT_EXPERIMENT, N_OUT };
 
-static void say_found(const char *cmd, const swim_scenario *sc, const swim_robot_found *f)
+static void say_found(const char *cmd, const swim_scenario *sc, const swim_live_found *f)
 {
     char id[64];
     swim_identity_text(swim_identity_from_bytes(f->hello.identity), id, sizeof id);
@@ -278,11 +278,11 @@ static void say_found(const char *cmd, const swim_scenario *sc, const swim_robot
 }
 
 static int dry_run(const char *cmd, const swim_scenario *sc, swim_plant *robot,
-                   const swim_robot_found *f)
+                   const swim_live_found *f)
 {
     say_found(cmd, sc, f);
     swim_pose_stats s;
-    swim_robot_listen(robot, 2, &s);
+    swim_live_listen(robot, 2, &s);
     char src[1100];
     swim_tracker_source_text(&sc->tracker, src, sizeof src);
     fprintf(stderr, "swim %s: the tracker (%s): %.1f poses a second, %ld lines that are not "
@@ -311,7 +311,7 @@ static int dry_run(const char *cmd, const swim_scenario *sc, swim_plant *robot,
 
 /* The swim and its outputs (all written, or none); the exit code. */
 static int swim_and_write(const char *cmd, swim_scenario *sc, const drive_args *a,
-                          const swim_runner *run, const swim_robot_found *found,
+                          const swim_runner *run, const swim_live_found *found,
                           const swim_turn_table *table, drive_log *log, double t_wall)
 {
     static const char *const names[N_OUT] = {"trajectory.csv", "cycles.csv", "summary.json",
@@ -424,8 +424,8 @@ static int connect_failed(const char *cmd, swim_status st, const char *why)
 static int drive(const char *cmd, swim_scenario *sc, const drive_args *a)
 {
     swim_error err;
-    swim_robot_config rcfg;
-    if (swim_run_robot_config(sc, &rcfg, &err) != SWIM_OK)
+    swim_live_config rcfg;
+    if (swim_run_live_config(sc, &rcfg, &err) != SWIM_OK)
         return swim_cli_error(cmd, SWIM_EXIT_USAGE, "%s", err.msg);
     int rc = check_before(cmd, sc, a);
     if (rc != SWIM_EXIT_OK)
@@ -455,9 +455,9 @@ static int drive(const char *cmd, swim_scenario *sc, const drive_args *a)
         rcfg.events = (swim_plant_events){swim_run_sink_event, &sink};
         rcfg.interrupted = &stop_signal;
         rcfg.longest_cycle = 2 * M_PI / map.grid.omega_min;
-        swim_robot_found found;
+        swim_live_found found;
         char why[600];
-        st = swim_robot_connect(&rcfg, &run.plant, &found, why, sizeof why);
+        st = swim_live_connect(&rcfg, &run.plant, &found, why, sizeof why);
         if (st != SWIM_OK)
             rc = connect_failed(cmd, st, why);
         else if (a->dry_run)

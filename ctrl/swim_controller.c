@@ -8,6 +8,8 @@
 #include <string.h>
 #include <time.h>
 
+#include "swim_quantile.h"
+
 const swim_controller_type *const swim_controller_types[SWIM_CTRL_KINDS + 1] = {
     &swim_ctrl_open, &swim_ctrl_pid, &swim_ctrl_mpc, &swim_ctrl_table, NULL,
 };
@@ -107,16 +109,6 @@ void swim_controller_free(swim_controller *c)
     free(c);
 }
 
-const swim_controller_type *swim_controller_type_of(const swim_controller *c)
-{
-    return c->type;
-}
-
-const char *swim_controller_name(const swim_controller *c)
-{
-    return c->type->name;
-}
-
 void swim_controller_reset(swim_controller *c, swim_pose start)
 {
     c->type->reset(c->state, start);
@@ -178,20 +170,9 @@ swim_status swim_controller_decide_after(swim_controller *c, const swim_goal *go
     return timed_decide(c, goal, pending, out);
 }
 
-int swim_controller_decides_ahead(const swim_controller *c)
-{
-    return c->type->decide_after != NULL;
-}
-
 int swim_controller_estimate(const swim_controller *c, swim_estimate *out)
 {
     return c->type->estimate ? c->type->estimate(c->state, out) : 0;
-}
-
-static int cmp_double(const void *a, const void *b)
-{
-    double x = *(const double *)a, y = *(const double *)b;
-    return (x > y) - (x < y);
 }
 
 void swim_controller_report(const swim_controller *c, swim_report *r)
@@ -201,9 +182,8 @@ void swim_controller_report(const swim_controller *c, swim_report *r)
         double *t = malloc(sizeof(double) * (size_t)n);
         if (t) {
             memcpy(t, c->solve, sizeof(double) * (size_t)n);
-            qsort(t, (size_t)n, sizeof(double), cmp_double);
-            swim_report_number(r, "solve_us_median",
-                               n % 2 ? t[n / 2] : 0.5 * (t[n / 2 - 1] + t[n / 2]));
+            swim_sort_doubles(t, n);
+            swim_report_number(r, "solve_us_median", swim_quantile_sorted(t, n, 0.5));
             swim_report_number(r, "solve_us_max", t[n - 1]);
             free(t);
         }

@@ -142,8 +142,6 @@ swim_status swim_controller_new(const swim_controller_type *type, const swim_ctr
                                 size_t why_size);
 void swim_controller_free(swim_controller *c);
 
-const swim_controller_type *swim_controller_type_of(const swim_controller *c);
-const char *swim_controller_name(const swim_controller *c);
 void swim_controller_reset(swim_controller *c, swim_pose start);
 void swim_controller_observe(swim_controller *c, const swim_ctrl_measurement *m);
 /* The decision, timed (out->solve_us); a kind that solves keeps the times. */
@@ -154,8 +152,6 @@ swim_status swim_controller_decide(swim_controller *c, const swim_goal *goal,
 swim_status swim_controller_decide_after(swim_controller *c, const swim_goal *goal,
                                          double pending1, double pending2,
                                          swim_ctrl_decision *out);
-/* The kind decides a cycle ahead of a pending one (it has decide_after). */
-int swim_controller_decides_ahead(const swim_controller *c);
 /* 1 and *out when the kind estimates; else 0. */
 int swim_controller_estimate(const swim_controller *c, swim_estimate *out);
 /* The kind's figures (and, for a kind that solves, solve_us_median and

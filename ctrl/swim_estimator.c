@@ -1,4 +1,4 @@
-/* The current, plant and sensor estimator (an EKF) and the tracker that feeds it. */
+/* The current, plant and sensor estimator (an EKF) and the belief that feeds it. */
 #include "swim_estimator.h"
 
 #include <math.h>
@@ -195,6 +195,98 @@ static int change_detected(swim_estimator *e, const double r[3], const double S[
     return 1;
 }
 
+/* The measurement noise. The heading's noise enters twice: in the
+ * increment (this cycle's and the last one's) and in the rotation of the
+ * predicted displacement (this cycle's), which correlates them. A lost
+ * pose: the position rows say nothing (their residuals r zeroed). */
+static void measurement_noise(const swim_estimator_settings *s, const swim_est_prediction *p,
+                              const swim_est_measurement *m, const double turn[2], double r[3],
+                              double R[3][3])
+{
+    double sp = s->position_sigma + s->transient_sigma * p->gait_change;
+    double sh2 = s->heading_sigma * s->heading_sigma;
+    double noise[3][3] = {
+        {2 * sh2, -sh2 * turn[0], -sh2 * turn[1]},
+        {-sh2 * turn[0], sp * sp + sh2 * turn[0] * turn[0], sh2 * turn[0] * turn[1]},
+        {-sh2 * turn[1], sh2 * turn[0] * turn[1], sp * sp + sh2 * turn[1] * turn[1]}};
+    memcpy(R, noise, sizeof noise);
+    if (!m->has_position) {
+        r[1] = r[2] = 0;
+        R[0][1] = R[0][2] = R[1][0] = R[2][0] = R[1][2] = R[2][1] = 0;
+        R[1][1] = R[2][2] = 1e12;
+    }
+}
+
+/* P H^T and the innovation's covariance S; on a change of the current its
+ * uncertainty back to the prior first, and this cycle's innovation the
+ * first of the new current. */
+static void innovation(swim_estimator *e, const swim_est_measurement *m, const double r[3],
+                       double R[3][3], double H[3][SWIM_EST_N], double PHt[SWIM_EST_N][3],
+                       double S[3][3])
+{
+    const swim_estimator_settings *s = &e->set;
+    const int n = SWIM_EST_N;
+    for (int again = 0; again < 2; again++) {
+        for (int i = 0; i < n; i++)
+            for (int j = 0; j < 3; j++) {
+                double v = 0;
+                for (int k = 0; k < n; k++)
+                    v += e->P[i][k] * H[j][k];
+                PHt[i][j] = v;
+            }
+        innovation_cov(R, H, PHt, S);
+        if (again || !s->change_detect || !m->has_position || !change_detected(e, r, S))
+            break;
+        double c2 = s->current_sigma * s->current_sigma;
+        for (int i = 0; i < n; i++) /* no correlation with the old current */
+            e->P[SWIM_EST_CX][i] = e->P[i][SWIM_EST_CX] = e->P[SWIM_EST_CY][i] =
+                e->P[i][SWIM_EST_CY] = 0;
+        e->P[SWIM_EST_CX][SWIM_EST_CX] = e->P[SWIM_EST_CY][SWIM_EST_CY] = c2;
+        e->current_only = CHANGE_CYCLES;
+    }
+    /* Huber: an innovation beyond 4 sigma counts as one at 4 sigma (its
+     * noise scaled up by z / 4) */
+    double w[3];
+    for (int a = 0; a < 3; a++) {
+        double z = fabs(r[a]) / sqrt(S[a][a]);
+        w[a] = z > 4 ? sqrt(z / 4) : 1;
+    }
+    for (int a = 0; a < 3; a++)
+        for (int b = 0; b < 3; b++)
+            R[a][b] *= w[a] * w[b];
+    innovation_cov(R, H, PHt, S);
+}
+
+/* A gain with held rows is not the optimal one: Joseph's form,
+ * (I - K H) P (I - K H)^T + K R K^T, stays the covariance it is. */
+static void joseph_update(const swim_estimator *e, double K[SWIM_EST_N][3],
+                          double H[3][SWIM_EST_N], double R[3][3],
+                          double P[SWIM_EST_N][SWIM_EST_N])
+{
+    const int n = SWIM_EST_N;
+    double A[SWIM_EST_N][SWIM_EST_N], AP[SWIM_EST_N][SWIM_EST_N];
+    for (int i = 0; i < n; i++)
+        for (int j = 0; j < n; j++)
+            A[i][j] = (i == j) - (K[i][0] * H[0][j] + K[i][1] * H[1][j] + K[i][2] * H[2][j]);
+    for (int i = 0; i < n; i++)
+        for (int j = 0; j < n; j++) {
+            double v = 0;
+            for (int k = 0; k < n; k++)
+                v += A[i][k] * e->P[k][j];
+            AP[i][j] = v;
+        }
+    for (int i = 0; i < n; i++)
+        for (int j = 0; j < n; j++) {
+            double v = 0;
+            for (int k = 0; k < n; k++)
+                v += AP[i][k] * A[j][k];
+            for (int a = 0; a < 3; a++)
+                for (int b = 0; b < 3; b++)
+                    v += K[i][a] * R[a][b] * K[j][b];
+            P[i][j] = v;
+        }
+}
+
 void swim_estimator_update(swim_estimator *e, const swim_est_prediction *p,
                            const swim_est_measurement *m)
 {
@@ -208,56 +300,9 @@ void swim_estimator_update(swim_estimator *e, const swim_est_prediction *p,
     double h[3], H[3][SWIM_EST_N], turn[2];
     model(e->x, p, m, h, H, turn);
     double r[3] = {swim_wrap_angle(m->heading_change - h[0]), m->dx - h[1], m->dy - h[2]};
-    /* The measurement noise. The heading's noise enters twice: in the
-     * increment (this cycle's and the last one's) and in the rotation of
-     * the predicted displacement (this cycle's), which correlates them. */
-    double sp = s->position_sigma + s->transient_sigma * p->gait_change;
-    double sh2 = s->heading_sigma * s->heading_sigma;
-    double R[3][3] = {{2 * sh2, -sh2 * turn[0], -sh2 * turn[1]},
-                      {-sh2 * turn[0], sp * sp + sh2 * turn[0] * turn[0], sh2 * turn[0] * turn[1]},
-                      {-sh2 * turn[1], sh2 * turn[0] * turn[1], sp * sp + sh2 * turn[1] * turn[1]}};
-    if (!m->has_position) {
-        /* the pose was lost: the position rows say nothing */
-        r[1] = r[2] = 0;
-        R[0][1] = R[0][2] = R[1][0] = R[2][0] = R[1][2] = R[2][1] = 0;
-        R[1][1] = R[2][2] = 1e12;
-    }
-    double PHt[SWIM_EST_N][3], S[3][3], Si[3][3];
-    for (int again = 0; again < 2; again++) {
-        for (int i = 0; i < n; i++)
-            for (int j = 0; j < 3; j++) {
-                double v = 0;
-                for (int k = 0; k < n; k++)
-                    v += e->P[i][k] * H[j][k];
-                PHt[i][j] = v;
-            }
-        innovation_cov(R, H, PHt, S);
-        /* a change of the current: its uncertainty back to the prior, and
-         * this cycle's innovation is the first of the new current */
-        if (again || !s->change_detect || !m->has_position || !change_detected(e, r, S))
-            break;
-        double c2 = s->current_sigma * s->current_sigma;
-        for (int i = 0; i < n; i++) /* no correlation with the old current */
-            e->P[SWIM_EST_CX][i] = e->P[i][SWIM_EST_CX] = e->P[SWIM_EST_CY][i] =
-                e->P[i][SWIM_EST_CY] = 0;
-        e->P[SWIM_EST_CX][SWIM_EST_CX] = e->P[SWIM_EST_CY][SWIM_EST_CY] = c2;
-        e->current_only = CHANGE_CYCLES;
-    }
-    /* Huber: an innovation beyond 4 sigma counts as one at 4 sigma (its
-     * noise scaled up by z / 4) */
-    for (int pass = 0; pass < 2; pass++) {
-        innovation_cov(R, H, PHt, S);
-        if (pass == 1)
-            break;
-        double w[3];
-        for (int a = 0; a < 3; a++) {
-            double z = fabs(r[a]) / sqrt(S[a][a]);
-            w[a] = z > 4 ? sqrt(z / 4) : 1;
-        }
-        for (int a = 0; a < 3; a++)
-            for (int b = 0; b < 3; b++)
-                R[a][b] *= w[a] * w[b];
-    }
+    double R[3][3], PHt[SWIM_EST_N][3], S[3][3], Si[3][3];
+    measurement_noise(s, p, m, turn, r, R);
+    innovation(e, m, r, R, H, PHt, S);
     if (!invert3(S, Si))
         return;
     /* after a change: the speed scale and the bias held (their rows of K
@@ -276,54 +321,30 @@ void swim_estimator_update(swim_estimator *e, const swim_est_prediction *p,
         e->x[i] += K[i][0] * r[0] + K[i][1] * r[1] + K[i][2] * r[2];
     clamp_state(e->x);
     double P[SWIM_EST_N][SWIM_EST_N];
-    if (!held[SWIM_EST_SPEED_SCALE]) {
-        /* P = (I - K H) P, symmetrised: the optimal gain's update */
+    if (held[SWIM_EST_SPEED_SCALE])
+        joseph_update(e, K, H, R, P);
+    else /* P = (I - K H) P, symmetrised: the optimal gain's update */
         for (int i = 0; i < n; i++)
             for (int j = 0; j < n; j++)
                 P[i][j] = e->P[i][j] -
                           (K[i][0] * PHt[j][0] + K[i][1] * PHt[j][1] + K[i][2] * PHt[j][2]);
-    } else {
-        /* a gain with held rows is not the optimal one: Joseph's form,
-         * (I - K H) P (I - K H)^T + K R K^T, stays the covariance it is */
-        double A[SWIM_EST_N][SWIM_EST_N], AP[SWIM_EST_N][SWIM_EST_N];
-        for (int i = 0; i < n; i++)
-            for (int j = 0; j < n; j++)
-                A[i][j] = (i == j) - (K[i][0] * H[0][j] + K[i][1] * H[1][j] + K[i][2] * H[2][j]);
-        for (int i = 0; i < n; i++)
-            for (int j = 0; j < n; j++) {
-                double v = 0;
-                for (int k = 0; k < n; k++)
-                    v += A[i][k] * e->P[k][j];
-                AP[i][j] = v;
-            }
-        for (int i = 0; i < n; i++)
-            for (int j = 0; j < n; j++) {
-                double v = 0;
-                for (int k = 0; k < n; k++)
-                    v += AP[i][k] * A[j][k];
-                for (int a = 0; a < 3; a++)
-                    for (int b = 0; b < 3; b++)
-                        v += K[i][a] * R[a][b] * K[j][b];
-                P[i][j] = v;
-            }
-    }
     for (int i = 0; i < n; i++)
         for (int j = 0; j < n; j++)
             e->P[i][j] = 0.5 * (P[i][j] + P[j][i]);
     e->updates++;
 }
 
-/* ---- the tracker ------------------------------------------------------- */
+/* ---- the belief -------------------------------------------------------- */
 
-void swim_tracker_init(swim_tracker *t, const swim_map *map, const swim_estimator_settings *s)
+void swim_belief_init(swim_belief *t, const swim_map *map, const swim_estimator_settings *s)
 {
     memset(t, 0, sizeof *t);
     t->map = map;
     swim_estimator_init(&t->filter, s);
-    swim_tracker_reset(t, 0, 0, 0);
+    swim_belief_reset(t, 0, 0, 0);
 }
 
-void swim_tracker_reset(swim_tracker *t, double x, double y, double heading)
+void swim_belief_reset(swim_belief *t, double x, double y, double heading)
 {
     swim_estimator_settings set = t->filter.set; /* init clears the filter, settings too */
     swim_estimator_init(&t->filter, &set);
@@ -336,14 +357,14 @@ void swim_tracker_reset(swim_tracker *t, double x, double y, double heading)
     t->y = y;
 }
 
-void swim_tracker_swim(swim_tracker *t, double omega1, double omega2)
+void swim_belief_swim(swim_belief *t, double omega1, double omega2)
 {
     t->gait_change = t->cycles ? hypot(omega1 - t->prev1, omega2 - t->prev2) : 0;
     t->prev1 = omega1;
     t->prev2 = omega2;
 }
 
-void swim_tracker_observe(swim_tracker *t, double heading_mean, double x, double y)
+void swim_belief_observe(swim_belief *t, double heading_mean, double x, double y)
 {
     double v[SWIM_TR_NFIELDS];
     swim_map_transient_all(t->map, t->prev1, t->prev2, t->start.h0, v, NULL, NULL, NULL);

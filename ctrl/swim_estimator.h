@@ -1,7 +1,7 @@
 /* Online estimation of how the water and the robot differ from the map
  * (offset-free control).
  *
- * The map knows a robot in still water. Every cycle the tracker compares
+ * The map knows a robot in still water. Every cycle the belief (swim_belief) compares
  * what was measured of the cycle just swum (its cycle-mean heading, the
  * position at its end) with what the map predicted for the gait swum, and
  * an extended Kalman filter estimates six slowly varying parameters:
@@ -122,7 +122,7 @@ void swim_estimator_predict_displacement(const swim_estimator *e, const swim_est
 void swim_estimator_update(swim_estimator *e, const swim_est_prediction *p,
                            const swim_est_measurement *m);
 
-/* ---- the tracker: the map's view of the robot, corrected every cycle ---- */
+/* ---- the belief: the map's view of the robot, corrected every cycle ---- */
 
 /* What a controller on the map knows at a cycle start (in the frame of the
  * measured heading): the map's start state, the estimates, and what the
@@ -137,15 +137,15 @@ typedef struct {
     int cycles;             /* cycles observed since the reset */
     double base;            /* the map's dtheta - offset of the last cycle observed */
     double heading, x, y;   /* the last measured mean heading and position */
-} swim_tracker;
+} swim_belief;
 
-void swim_tracker_init(swim_tracker *t, const swim_map *map, const swim_estimator_settings *s);
+void swim_belief_init(swim_belief *t, const swim_map *map, const swim_estimator_settings *s);
 /* At rest at a pose, before the first cycle (estimates back to neutral). */
-void swim_tracker_reset(swim_tracker *t, double x, double y, double heading);
+void swim_belief_reset(swim_belief *t, double x, double y, double heading);
 /* The gait about to be swum from the current start. */
-void swim_tracker_swim(swim_tracker *t, double omega1, double omega2);
+void swim_belief_swim(swim_belief *t, double omega1, double omega2);
 /* What was measured of it: updates the estimate (from the second cycle on)
  * and the next start. */
-void swim_tracker_observe(swim_tracker *t, double heading_mean, double x, double y);
+void swim_belief_observe(swim_belief *t, double heading_mean, double x, double y);
 
 #endif

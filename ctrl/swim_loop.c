@@ -1,4 +1,4 @@
-/* The closed loop: course, controller, one cycle of the full model, measurement. */
+/* The closed loop: course, controller, one cycle of the plant, its measurement. */
 #include "swim_loop.h"
 
 #include <math.h>

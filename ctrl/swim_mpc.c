@@ -152,7 +152,7 @@ swim_status swim_mpc_new(const swim_map *map, const swim_turn_table *table,
     swim_estimator_settings_default(&none);
     none.enabled = 0;
     m->estimating = est && est->enabled;
-    swim_tracker_init(&m->tracker, map, m->estimating ? est : &none);
+    swim_belief_init(&m->belief, map, m->estimating ? est : &none);
     m->effort_cruise = swim_gait_cycle_effort(map->amplitude, table->cruise, table->cruise);
     m->period_cruise = swim_gait_period(table->cruise, table->cruise);
     swim_mpc_reset(m, 0, 0, 0);
@@ -172,7 +172,7 @@ void swim_mpc_testing_stop_after(swim_mpc *m, int evaluations)
 
 void swim_mpc_testing_set_estimate(swim_mpc *m, const swim_estimate *e)
 {
-    m->tracker.est = *e;
+    m->belief.est = *e;
 }
 
 void swim_mpc_testing_end_with(swim_mpc *m, nlopt_result r)
@@ -190,7 +190,7 @@ void swim_mpc_free(swim_mpc *m)
 
 void swim_mpc_reset(swim_mpc *m, double x, double y, double heading)
 {
-    swim_tracker_reset(&m->tracker, x, y, heading);
+    swim_belief_reset(&m->belief, x, y, heading);
     m->have_prev = 0;
     m->have_warm = 0;
 }
@@ -198,12 +198,12 @@ void swim_mpc_reset(swim_mpc *m, double x, double y, double heading)
 void swim_mpc_observe(swim_mpc *m, double heading_mean, double x, double y)
 {
     if (m->have_prev)
-        swim_tracker_observe(&m->tracker, heading_mean, x, y);
+        swim_belief_observe(&m->belief, heading_mean, x, y);
 }
 
 void swim_mpc_set_state(swim_mpc *m, const swim_map_start *start, double prev1, double prev2)
 {
-    m->tracker.start = *start;
+    m->belief.start = *start;
     m->prev1 = prev1;
     m->prev2 = prev2;
     m->have_prev = 1;
@@ -222,7 +222,7 @@ void swim_mpc_results(const swim_mpc *m, long results[SWIM_MPC_RESULT_SLOTS])
 
 const swim_estimate *swim_mpc_estimate(const swim_mpc *m)
 {
-    return &m->tracker.est;
+    return &m->belief.est;
 }
 
 int swim_mpc_estimating(const swim_mpc *m)
@@ -313,7 +313,7 @@ static int admissible(const swim_mpc *m, const double *u, double J)
  * from here. */
 static void baseline(swim_mpc *m, swim_mpc_decision *out)
 {
-    const swim_estimate *e = &m->tracker.est;
+    const swim_estimate *e = &m->belief.est;
     double c = m->table->cruise;
     double hm_next = m->prob.th - e->heading_bias +
                      e->turn_scale * swim_map_transient(m->map, SWIM_TR_OFFSET, c, c, m->prob.h0,
@@ -400,7 +400,7 @@ static void decide(swim_mpc *m, const swim_goal *goal, const double *pending,
 swim_status swim_mpc_decide(swim_mpc *m, const swim_goal *goal, swim_mpc_decision *out)
 {
     decide(m, goal, NULL, out);
-    swim_tracker_swim(&m->tracker, out->omega1, out->omega2);
+    swim_belief_swim(&m->belief, out->omega1, out->omega2);
     return SWIM_OK;
 }
 
@@ -410,6 +410,6 @@ swim_status swim_mpc_decide_after(swim_mpc *m, const swim_goal *goal, double pen
     const double pending[2] = {pending1, pending2};
     decide(m, goal, pending, out);
     /* the cycle observed next is the pending one */
-    swim_tracker_swim(&m->tracker, pending1, pending2);
+    swim_belief_swim(&m->belief, pending1, pending2);
     return SWIM_OK;
 }

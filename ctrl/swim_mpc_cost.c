@@ -42,7 +42,7 @@ static void start_after(const swim_mpc *m, swim_mpc_problem *p, const double *pe
 void swim_mpc_problem_of(const swim_mpc *m, const swim_goal *goal, const double *pending,
                          swim_mpc_problem *p)
 {
-    const swim_estimate *e = &m->tracker.est;
+    const swim_estimate *e = &m->belief.est;
     double v = e->speed_scale * m->table->top_speed, period = m->period_cruise;
     p->ref[0] = with_crab(goal->heading_ref, e, v);
     p->line[0] = goal->leg;
@@ -137,7 +137,7 @@ static void predict_cycle(const swim_mpc *m, const swim_mpc_problem *p, const do
                           path_state *ps, double *J, double *grad)
 {
     const swim_mpc_settings *s = &m->set;
-    const swim_estimate *e = &m->tracker.est;
+    const swim_estimate *e = &m->belief.est;
     double w1 = u[2 * k], w2 = u[2 * k + 1];
     double v[SWIM_TR_NFIELDS], g1[SWIM_TR_NFIELDS], g2[SWIM_TR_NFIELDS], gh[SWIM_TR_NFIELDS];
     swim_map_transient_all(m->map, w1, w2, ps->h0, v, grad ? g1 : NULL, grad ? g2 : NULL,
@@ -177,17 +177,17 @@ static void predict_cycle(const swim_mpc *m, const swim_mpc_problem *p, const do
     ps->y = y1;
 }
 
-/* The horizon's start: the tracker's next start, or that start swum on
+/* The horizon's start: the belief's next start, or that start swum on
  * through the pending cycle (on the map, with the estimates, as every
  * cycle of the horizon is), the gait before the horizon the pending one. */
 static void start_after(const swim_mpc *m, swim_mpc_problem *p, const double *pending)
 {
     path_state ps;
     memset(&ps, 0, sizeof ps);
-    ps.th = m->tracker.start.theta_start;
-    ps.h0 = m->tracker.start.h0;
-    ps.x = m->tracker.start.x;
-    ps.y = m->tracker.start.y;
+    ps.th = m->belief.start.theta_start;
+    ps.h0 = m->belief.start.h0;
+    ps.x = m->belief.start.x;
+    ps.y = m->belief.start.y;
     double cruise = m->table->cruise;
     p->p1 = m->have_prev ? m->prev1 : cruise;
     p->p2 = m->have_prev ? m->prev2 : cruise;

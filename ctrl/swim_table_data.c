@@ -17,9 +17,14 @@ const char *swim_table_type_name(swim_table_type t)
     return (size_t)t < swim_table_types.count ? swim_names_name(&swim_table_types, t) : "?";
 }
 
-double swim_table_asym(const swim_table *t, int j)
+double swim_table_node_error(int i, int n)
 {
-    return t->m == 1 ? 0.0 : -t->asym_max + 2 * t->asym_max * j / (t->m - 1);
+    return -M_PI + 2 * M_PI * i / (n - 1);
+}
+
+double swim_table_node_asym(int j, int m)
+{
+    return m == 1 ? 0.0 : -SWIM_FW_OMEGA_SCALE + 2 * SWIM_FW_OMEGA_SCALE * j / (m - 1);
 }
 
 int16_t swim_table_omega_q15(double omega)

@@ -16,14 +16,16 @@
 
 typedef struct {
     int n, m;                                   /* errors, asymmetries */
-    double asym_max;                            /* a spans -asym_max .. +asym_max, rad/s */
     double error[SWIM_TABLE_MAX];               /* rad, the first axis */
     double omega1[SWIM_TABLE_MAX], omega2[SWIM_TABLE_MAX];  /* rad/s, index j * n + i */
     long fallbacks;                             /* MPC decisions that fell back */
 } swim_table;
 
-/* The asymmetry of node j. */
-double swim_table_asym(const swim_table *t, int j);
+/* The table's nodes, one grid for the generator, the files and the
+ * firmware's lookup: error i of n spans -pi..pi (rad), asymmetry j of m
+ * spans -SWIM_FW_OMEGA_SCALE..+SWIM_FW_OMEGA_SCALE (rad/s; 0 when m = 1). */
+double swim_table_node_error(int i, int n);
+double swim_table_node_asym(int j, int m);
 
 typedef enum { SWIM_TABLE_Q15 = 0, SWIM_TABLE_FLOAT } swim_table_type;
 /* The types by name ("q15", "float"), in the enum's order. */

@@ -3,8 +3,6 @@
 
 #include <math.h>
 
-#define ASYM_MAX 8.0 /* SWIM_FW_OMEGA_SCALE: the q15 range */
-
 /* The gait of asymmetry a with one lobe at the cruise gait's omega. */
 static void prev_gait(const swim_turn_table *turns, double lo, double a, double *w1,
                       double *w2)
@@ -26,14 +24,14 @@ static double steady_h0(const swim_map *map, double w1, double w2)
 void swim_table_situation_at(const swim_map *map, const swim_turn_table *turns, int n, int m,
                              int i, int j, swim_table_situation *out)
 {
-    double a = m == 1 ? 0.0 : -ASYM_MAX + 2 * ASYM_MAX * j / (m - 1);
+    double a = swim_table_node_asym(j, m);
     prev_gait(turns, map->grid.omega_min, a, &out->prev1, &out->prev2);
     /* the cycle just swum: steady h0, cycle-mean heading 0 */
     double h0p = steady_h0(map, out->prev1, out->prev2);
     double v[SWIM_TR_NFIELDS];
     swim_map_transient_all(map, out->prev1, out->prev2, h0p, v, NULL, NULL, NULL);
     out->start = (swim_map_start){-v[SWIM_TR_OFFSET] + v[SWIM_TR_DTHETA], v[SWIM_TR_HEND], 0, 0};
-    out->error = -M_PI + 2 * M_PI * i / (n - 1);
+    out->error = swim_table_node_error(i, n);
     out->asked = i == 0       ? -M_PI + 2 * M_PI / (n - 1)
                  : i == n - 1 ? M_PI - 2 * M_PI / (n - 1)
                               : out->error;
@@ -54,7 +52,6 @@ swim_status swim_table_generate(const swim_map *map, const swim_turn_table *turn
         return st;
     out->n = n;
     out->m = m;
-    out->asym_max = ASYM_MAX;
     out->fallbacks = 0;
     for (int j = 0; j < m && st == SWIM_OK; j++)
         for (int i = 0; i < n && st == SWIM_OK; i++) {

@@ -16,6 +16,7 @@
 
 #include "swim_geom.h"
 #include "swim_number.h"
+#include "swim_quantile.h"
 
 #define RING 8192               /* poses kept: minutes at a tracker's rates */
 #define AGE_BINS 10001          /* 1 ms bins of the age, up to 10 s */
@@ -476,14 +477,21 @@ int swim_pose_feed_mean_heading(const swim_pose_feed *f, double t0, double t1, d
     return 1;
 }
 
-/* The age below which a share q of the poses arrived. */
+/* The i-th smallest age, to its millisecond bin's middle. */
+static double age_nth(const void *user, long i)
+{
+    const swim_pose_feed *f = user;
+    long seen = 0;
+    for (long b = 0; b < AGE_BINS; b++)
+        if ((seen += f->ages[b]) > i)
+            return (b + 0.5) * 1e-3;
+    return (AGE_BINS - 0.5) * 1e-3;
+}
+
+/* The ages' q-quantile (swim_quantile.h's), from their bins. */
 static double age_quantile(const swim_pose_feed *f, double q)
 {
-    long want = (long)ceil(q * (double)f->count), seen = 0;
-    for (long b = 0; b < AGE_BINS; b++)
-        if ((seen += f->ages[b]) >= want && want > 0)
-            return (b + 0.5) * 1e-3;
-    return 0;
+    return swim_quantile_nth(age_nth, f, f->count, q);
 }
 
 const char *swim_pose_feed_first_bad(const swim_pose_feed *f)

@@ -11,17 +11,12 @@
 
 #include "swim_fit_problem.h"
 #include "swim_gsl.h"
+#include "swim_quantile.h"
 
 static const double omega_share[] = {0.4, 0.65, 0.95}; /* of the servo's fastest gait */
 static const int lengths[] = {6, 12, 24};                /* cycles, each a prefix of the last */
 #define N_SHARES ((int)(sizeof omega_share / sizeof omega_share[0]))
 #define N_LENGTHS ((int)(sizeof lengths / sizeof lengths[0]))
-
-static int by_time(const void *a, const void *b)
-{
-    double x = *(const double *)a, y = *(const double *)b;
-    return (x > y) - (x < y);
-}
 
 /* The data's median sampling interval and whether any track has theta. */
 static double median_interval(const swim_fit_experiment *exp, int n_exp, int *theta)
@@ -41,8 +36,9 @@ static double median_interval(const swim_fit_experiment *exp, int n_exp, int *th
                 dt[k++] = exp[e].track.point[i].t - exp[e].track.point[i - 1].t;
         }
     if (k > 0) {
-        qsort(dt, (size_t)k, sizeof *dt, by_time);
-        m = dt[k / 2] > 0 ? dt[k / 2] : m;
+        swim_sort_doubles(dt, k);
+        double median = swim_quantile_sorted(dt, k, 0.5);
+        m = median > 0 ? median : m;
     }
     free(dt);
     return m;
@@ -94,24 +90,24 @@ typedef struct {
     double log_det_now;                 /* of the data's information, the ratios' base */
 } design;
 
-/* The candidates of one gait: its Jacobian over the longest length, each
- * length's rows a prefix of it. */
-static swim_status score_gait(const design *d, const swim_robot *fitted, double amplitude,
-                              double w1, double w2, swim_fit_candidate *out)
+/* The candidate experiment of one gait at its longest length, tracked at
+ * the data's rate. */
+static swim_status score_gait_track(const design *d, const swim_robot *fitted,
+                                    double amplitude, double w1, double w2,
+                                    swim_fit_experiment *x)
 {
-    swim_fit_experiment x;
-    memset(&x, 0, sizeof x);
-    x.name = "candidate";
-    x.gait.amplitude = amplitude;
-    swim_gait_add(&x.gait, w1, w2, lengths[N_LENGTHS - 1]);
-    double end = swim_gait_duration(&x.gait);
+    memset(x, 0, sizeof *x);
+    x->name = "candidate";
+    x->gait.amplitude = amplitude;
+    swim_gait_add(&x->gait, w1, w2, lengths[N_LENGTHS - 1]);
+    double end = swim_gait_duration(&x->gait);
     long n = (long)floor(end / d->rate_dt) + 1;
-    x.track.point = calloc((size_t)n, sizeof *x.track.point);
-    if (!x.track.point)
+    x->track.point = calloc((size_t)n, sizeof *x->track.point);
+    if (!x->track.point)
         return SWIM_ERR_NOMEM;
-    x.track.n = n;
+    x->track.n = n;
     for (long k = 0; k < n; k++) {
-        swim_track_point *p = &x.track.point[k];
+        swim_track_point *p = &x->track.point[k];
         p->t = fmin(k * d->rate_dt, end);
         p->has_x = p->has_y = 1;
         p->has_theta = (unsigned char)d->theta;
@@ -122,14 +118,61 @@ static swim_status score_gait(const design *d, const swim_robot *fitted, double 
     /* the candidate is experiment 0 of its own problem: the shared offset,
      * no other experiment's (swim_fit_suggest moved those off it) */
     double offset = swim_fit_result_offset(d->set, d->r, 0);
-    swim_status st = own ? swim_fit_predict(fitted, amplitude, &d->set->sim, &x, offset, own)
+    swim_status st = own ? swim_fit_predict(fitted, amplitude, &d->set->sim, x, offset, own)
                          : SWIM_ERR_NOMEM;
     for (long k = 0; st == SWIM_OK && k < n; k++) {
-        x.track.point[k].x = own[k].x;
-        x.track.point[k].y = own[k].y;
-        x.track.point[k].theta = own[k].theta;
+        x->track.point[k].x = own[k].x;
+        x->track.point[k].y = own[k].y;
+        x->track.point[k].theta = own[k].theta;
     }
     free(own);
+    return st;
+}
+
+/* Each length's candidate from the candidate's Jacobian J (its rows in
+ * time order): the information grows row by row, each length taking it
+ * where its rows end, a prefix of the next length's. */
+static void score_lengths(const design *d, const swim_fit_experiment *x, const gsl_matrix *J,
+                          const double slope[SWIM_FIT_MAX_FREE], double w1, double w2,
+                          swim_fit_candidate *out)
+{
+    double period = swim_gait_period(w1, w2);
+    double F[SWIM_FIT_MAX_FREE][SWIM_FIT_MAX_FREE];
+    memcpy(F, d->r->information, sizeof F);
+    size_t i = 0, rows = 3 * (size_t)x->track.n;
+    for (int L = 0; L < N_LENGTHS; L++) {
+        swim_fit_candidate *c = &out[L];
+        memset(c, 0, sizeof *c);
+        c->omega1 = w1;
+        c->omega2 = w2;
+        c->cycles = lengths[L];
+        c->duration_s = lengths[L] * period;
+        for (; i < rows && x->track.point[i / 3].t <=
+                               c->duration_s + swim_track_end_slack(c->duration_s); i++)
+            for (int a = 0; a < d->ma; a++)
+                for (int b = 0; b < d->ma; b++) {
+                    int ja = d->active[a], jb = d->active[b];
+                    F[ja][jb] += gsl_matrix_get(J, i, (size_t)ja) / slope[ja] *
+                                 gsl_matrix_get(J, i, (size_t)jb) / slope[jb];
+                }
+        double inv[SWIM_FIT_MAX_FREE][SWIM_FIT_MAX_FREE];
+        double then = log_det(F, d->active, d->ma, inv);
+        c->det_ratio = exp(d->log_det_now - then);
+        c->stderr_shrink = exp((d->log_det_now - then) / (2.0 * d->ma));
+        for (int j = 0; j < d->set->n_free; j++)
+            c->stderr_[j] = NAN;
+        for (int a = 0; a < d->ma; a++)
+            c->stderr_[d->active[a]] = sqrt(inv[a][a] * d->r->chi2_reduced);
+    }
+}
+
+/* The candidates of one gait: its Jacobian over the longest length, each
+ * length's rows a prefix of it. */
+static swim_status score_gait(const design *d, const swim_robot *fitted, double amplitude,
+                              double w1, double w2, swim_fit_candidate *out)
+{
+    swim_fit_experiment x;
+    swim_status st = score_gait_track(d, fitted, amplitude, w1, w2, &x);
     swim_fit_problem p = {0};
     if (st == SWIM_OK)
         st = swim_fit_problem_init(&p, fitted, amplitude, d->set, &x, 1);
@@ -137,45 +180,16 @@ static swim_status score_gait(const design *d, const swim_robot *fitted, double 
     if (st == SWIM_OK && !J)
         st = SWIM_ERR_NOMEM;
     if (st == SWIM_OK) {
-        double u[SWIM_FIT_MAX_FREE];
+        double u[SWIM_FIT_MAX_FREE], slope[SWIM_FIT_MAX_FREE];
         for (int j = 0; j < d->set->n_free; j++)
             u[j] = swim_fit_coordinate(&p, j, d->r->value[j]);
         swim_fit_jacobian(&p, u, J);
         if (p.failed)
             st = SWIM_ERR_NONFINITE;
-        double slope[SWIM_FIT_MAX_FREE];
         for (int j = 0; j < d->set->n_free; j++)
             slope[j] = swim_fit_slope(&p, j, u[j]);
-        double period = swim_gait_period(w1, w2);
-        /* the information grows row by row; each length takes it where its
-         * rows end, a prefix of the next length's */
-        double F[SWIM_FIT_MAX_FREE][SWIM_FIT_MAX_FREE];
-        memcpy(F, d->r->information, sizeof F);
-        size_t i = 0, rows = 3 * (size_t)n;
-        for (int L = 0; L < N_LENGTHS && st == SWIM_OK; L++) {
-            swim_fit_candidate *c = &out[L];
-            memset(c, 0, sizeof *c);
-            c->omega1 = w1;
-            c->omega2 = w2;
-            c->cycles = lengths[L];
-            c->duration_s = lengths[L] * period;
-            for (; i < rows && x.track.point[i / 3].t <=
-                                   c->duration_s + swim_track_end_slack(c->duration_s); i++)
-                for (int a = 0; a < d->ma; a++)
-                    for (int b = 0; b < d->ma; b++) {
-                        int ja = d->active[a], jb = d->active[b];
-                        F[ja][jb] += gsl_matrix_get(J, i, (size_t)ja) / slope[ja] *
-                                     gsl_matrix_get(J, i, (size_t)jb) / slope[jb];
-                    }
-            double inv[SWIM_FIT_MAX_FREE][SWIM_FIT_MAX_FREE];
-            double then = log_det(F, d->active, d->ma, inv);
-            c->det_ratio = exp(d->log_det_now - then);
-            c->stderr_shrink = exp((d->log_det_now - then) / (2.0 * d->ma));
-            for (int j = 0; j < d->set->n_free; j++)
-                c->stderr_[j] = NAN;
-            for (int a = 0; a < d->ma; a++)
-                c->stderr_[d->active[a]] = sqrt(inv[a][a] * d->r->chi2_reduced);
-        }
+        if (st == SWIM_OK)
+            score_lengths(d, &x, J, slope, w1, w2, out);
     }
     gsl_matrix_free(J);
     swim_fit_problem_free(&p);

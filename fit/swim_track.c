@@ -3,18 +3,13 @@
 #include <stdlib.h>
 
 #include "swim_fit.h"
+#include "swim_quantile.h"
 
 void swim_track_free(swim_track *t)
 {
     free(t->point);
     t->point = NULL;
     t->n = 0;
-}
-
-static int by_value(const void *a, const void *b)
-{
-    double x = *(const double *)a, y = *(const double *)b;
-    return (x > y) - (x < y);
 }
 
 /* The median of the speeds over spans of at least a second (the noise of
@@ -41,11 +36,8 @@ double swim_track_typical_speed(const swim_track *t)
             from = k;
         }
     }
-    double m = NAN;
-    if (n > 0) {
-        qsort(speed, (size_t)n, sizeof *speed, by_value);
-        m = n % 2 ? speed[n / 2] : 0.5 * (speed[n / 2 - 1] + speed[n / 2]);
-    }
+    swim_sort_doubles(speed, n);
+    double m = swim_quantile_sorted(speed, n, 0.5);
     free(speed);
     return m;
 }

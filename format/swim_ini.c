@@ -31,6 +31,14 @@ void swim_error_vset(swim_error *e, const char *where, const char *section,
         snprintf(e->msg, sizeof e->msg, "%s: %s", where, body);
 }
 
+void swim_error_text(swim_error *e, const char *fmt, ...)
+{
+    va_list ap;
+    va_start(ap, fmt);
+    vsnprintf(e->msg, sizeof e->msg, fmt, ap);
+    va_end(ap);
+}
+
 int swim_ini_path(const swim_ini_entry *e, const char *value, char *out, size_t size)
 {
     const char *file = e->file ? e->file : "";

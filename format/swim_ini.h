@@ -27,6 +27,8 @@ void swim_error_set(swim_error *e, const char *where, const char *section,
 void swim_error_vset(swim_error *e, const char *where, const char *section,
                      const char *key, const char *fmt, va_list ap)
     __attribute__((format(printf, 5, 0)));
+/* A message that names no file:line (a folder, a run's end). */
+void swim_error_text(swim_error *e, const char *fmt, ...) __attribute__((format(printf, 2, 3)));
 
 typedef struct {
     char *section, *key, *value;

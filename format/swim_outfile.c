@@ -376,3 +376,88 @@ int swim_make_dirs(const char *path)
         }
     return mkdir(buf, 0755) != 0 && errno != EEXIST ? -1 : 0;
 }
+
+/* ---- a command's set of outputs in one folder ------------------------------ */
+
+static swim_status folder_refused(const char *dir, swim_error *err)
+{
+    if (!*dir)
+        swim_error_text(err, "-d needs a folder name");
+    else if (strcmp(dir, "-") == 0)
+        swim_error_text(err, "-d - is no folder: the outputs are files, give -d a folder's name");
+    else
+        return SWIM_OK;
+    return SWIM_ERR_INVALID;
+}
+
+swim_status swim_outfiles_open(const char *dir, const char *const *names, int n,
+                               swim_outfile *out, swim_error *err)
+{
+    if (folder_refused(dir, err) != SWIM_OK)
+        return SWIM_ERR_INVALID;
+    if (swim_make_dirs(dir) != 0) {
+        swim_error_text(err, "%s: cannot make the folder: %s", dir, strerror(errno));
+        return SWIM_ERR_INVALID;
+    }
+    for (int i = 0; i < n; i++) {
+        char path[SWIM_OUTFILE_PATH];
+        int too_long = (size_t)snprintf(path, sizeof path, "%s/%s", dir, names[i]) >= sizeof path;
+        if (too_long || swim_outfile_open(&out[i], path, err) != SWIM_OK) {
+            swim_outfiles_abort(out, i);
+            if (too_long)
+                swim_error_text(err, "%s: path too long", dir);
+            return SWIM_ERR_INVALID;
+        }
+    }
+    return SWIM_OK;
+}
+
+swim_status swim_outfiles_check(const char *dir, const char *const *names, int n,
+                                swim_error *err)
+{
+    struct stat st;
+    char up[1024];
+    if (folder_refused(dir, err) != SWIM_OK)
+        return SWIM_ERR_INVALID;
+    if (snprintf(up, sizeof up, "%s", dir) >= (int)sizeof up) {
+        swim_error_text(err, "%s: path too long", dir);
+        return SWIM_ERR_INVALID;
+    }
+    /* the nearest part of the path that is there */
+    while (stat(up, &st) != 0) {
+        if (errno != ENOENT) {
+            swim_error_text(err, "-d %s: %s: %s", dir, up, strerror(errno));
+            return SWIM_ERR_INVALID;
+        }
+        char *slash = strrchr(up, '/');
+        if (!slash)
+            snprintf(up, sizeof up, ".");
+        else if (slash == up)
+            up[1] = '\0';
+        else
+            *slash = '\0';
+    }
+    if (!S_ISDIR(st.st_mode)) {
+        swim_error_text(err, "-d %s: %s is not a folder", dir, up);
+        return SWIM_ERR_INVALID;
+    }
+    if (access(up, W_OK | X_OK) != 0) {
+        swim_error_text(err, "-d %s: %s: %s", dir, up, strerror(errno));
+        return SWIM_ERR_INVALID;
+    }
+    for (int i = 0; i < n && strcmp(up, dir) == 0; i++) {
+        char path[SWIM_OUTFILE_PATH];
+        snprintf(path, sizeof path, "%s/%s", dir, names[i]);
+        if (stat(path, &st) == 0 && S_ISDIR(st.st_mode)) {
+            swim_error_text(err, "%s is a folder, not a file", path);
+            return SWIM_ERR_INVALID;
+        }
+    }
+    return SWIM_OK;
+}
+
+void swim_outfiles_abort(swim_outfile *out, int n)
+{
+    for (int i = 0; i < n; i++)
+        swim_outfile_abort(&out[i]);
+}

@@ -47,6 +47,17 @@ swim_status swim_outfile_commit_all(swim_outfile *const *of, int n, swim_error *
 /* Drops the output: the temporary is removed (a no-op for a closed one). */
 void swim_outfile_abort(swim_outfile *of);
 
+/* A command's outputs: names[0..n) in the folder dir (made if missing),
+ * all opened or none (SWIM_ERR_INVALID and err's line). */
+swim_status swim_outfiles_open(const char *dir, const char *const *names, int n,
+                               swim_outfile *out, swim_error *err);
+/* Whether they could be opened, changing nothing (no folder made): dir a
+ * folder, or missing below a folder that takes new entries; no name in it
+ * a folder. SWIM_ERR_INVALID and err's line when not. */
+swim_status swim_outfiles_check(const char *dir, const char *const *names, int n,
+                                swim_error *err);
+void swim_outfiles_abort(swim_outfile *out, int n);
+
 /* mkdir -p (mode 0755); 0 on success, else -1 and errno. */
 int swim_make_dirs(const char *path);
 

@@ -35,16 +35,15 @@ uint64_t swim_table_values_checksum(const swim_table_values *v)
     return values_checksum(v->type, v->n * v->m, v->q1, v->q2, v->f1, v->f2);
 }
 
-/* The error and asymmetry of entry k, as the generator set the nodes. */
+/* The error and asymmetry of entry k. */
 static double node_error(const swim_table_values *v, int k)
 {
-    return -M_PI + 2 * M_PI * (k % v->n) / (v->n - 1);
+    return swim_table_node_error(k % v->n, v->n);
 }
 
 static double node_asym(const swim_table_values *v, int k)
 {
-    int j = k / v->n;
-    return v->m == 1 ? 0.0 : -SWIM_FW_OMEGA_SCALE + 2 * SWIM_FW_OMEGA_SCALE * j / (v->m - 1);
+    return swim_table_node_asym(k / v->n, v->m);
 }
 
 static void write_params_comment(FILE *f, const swim_table_meta *m, const char *prefix)

@@ -11,17 +11,6 @@ int swim_water_varies(const swim_water *w)
            w->gradient[1] != 0 || w->gradient[2] != 0 || w->gradient[3] != 0;
 }
 
-void swim_water_uniform(const swim_water *w, double cx, double cy, double t, double *ux,
-                        double *uy)
-{
-    *ux = cx;
-    *uy = cy;
-    for (int i = 0; i < w->n_changes && w->change[i].t <= t; i++) {
-        *ux = w->change[i].vx;
-        *uy = w->change[i].vy;
-    }
-}
-
 swim_status swim_water_add_change(swim_water *w, double t, double vx, double vy)
 {
     if (w->n_changes == SWIM_WATER_MAX_CHANGES ||

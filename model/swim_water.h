@@ -43,10 +43,6 @@ typedef struct {
 /* 1 when the water varies in time or space (else the constant current). */
 int swim_water_varies(const swim_water *w);
 
-/* The uniform part at t (s) after the steady (cx, cy). */
-void swim_water_uniform(const swim_water *w, double cx, double cy, double t, double *ux,
-                        double *uy);
-
 /* The gust's nodes, drawn as far as they are needed. */
 typedef struct {
     double dt;              /* s between nodes */

@@ -7,6 +7,7 @@
 #include <string.h>
 
 #include "swim_number.h"
+#include "swim_quantile.h"
 #include "swim_rng.h"
 
 static const swim_controller_type *const kinds[SWIM_CAMPAIGN_KINDS + 1] = {
@@ -163,21 +164,9 @@ int swim_campaign_parse_row(const char *line, swim_campaign_row *r, char *why, s
     return 1;
 }
 
-static int cmp_double(const void *a, const void *b)
-{
-    double x = *(const double *)a, y = *(const double *)b;
-    return (x > y) - (x < y);
-}
-
 static double percentile(const double *sorted, int n, double p)
 {
-    if (n == 0)
-        return NAN;
-    double k = p * (n - 1);
-    int i = (int)k;
-    if (i >= n - 1)
-        return sorted[n - 1];
-    return sorted[i] + (k - i) * (sorted[i + 1] - sorted[i]);
+    return swim_quantile_sorted(sorted, n, p);
 }
 
 void swim_campaign_summary(FILE *f, const swim_campaign_row *rows, int n)
@@ -212,10 +201,10 @@ void swim_campaign_summary(FILE *f, const swim_campaign_row *rows, int n)
         }
         if (m == 0)
             continue;
-        qsort(h, (size_t)m, sizeof(double), cmp_double);
-        qsort(x, (size_t)m, sizeof(double), cmp_double);
-        qsort(c, (size_t)nc, sizeof(double), cmp_double);
-        qsort(e, (size_t)ne, sizeof(double), cmp_double);
+        swim_sort_doubles(h, m);
+        swim_sort_doubles(x, m);
+        swim_sort_doubles(c, nc);
+        swim_sort_doubles(e, ne);
         fprintf(f, "| %s | %d | %.1f %% | %.2f / %.2f / %.2f | %.1f / %.1f | %.3f | ",
                 kinds[k]->name, m, 100.0 * ok / m, percentile(h, m, 0.5),
                 percentile(h, m, 0.9), percentile(h, m, 0.99), percentile(x, m, 0.5),

@@ -7,6 +7,7 @@
 #include <stdlib.h>
 
 #include "swim_campaign.h"
+#include "swim_quantile.h"
 #include "swim_svg.h"
 
 static const char *const colors[SWIM_CAMPAIGN_KINDS] = {"#1f5fbf", "#2a9d3a", "#e08a00",
@@ -14,17 +15,9 @@ static const char *const colors[SWIM_CAMPAIGN_KINDS] = {"#1f5fbf", "#2a9d3a", "#
 /* the kinds drawn: the closed loops (the open loop is the last kind) */
 #define DRAWN (SWIM_CAMPAIGN_KINDS - 1)
 
-static int by_value(const void *a, const void *b)
-{
-    double x = *(const double *)a, y = *(const double *)b;
-    return (x > y) - (x < y);
-}
-
 static double at(const double *sorted, int n, double p)
 {
-    double k = p * (n - 1);
-    int i = (int)k;
-    return i >= n - 1 ? sorted[n - 1] : sorted[i] + (k - i) * (sorted[i + 1] - sorted[i]);
+    return swim_quantile_sorted(sorted, n, p);
 }
 
 /* One panel: column k holds kind k's values (n[k] of them, sorted here). */
@@ -45,7 +38,7 @@ static void panel(swim_svg *s, double px, double py, double *v[SWIM_CAMPAIGN_KIN
     for (int k = 0; k < DRAWN; k++) {
         if (n[k] == 0)
             continue;
-        qsort(v[k], (size_t)n[k], sizeof(double), by_value);
+        swim_sort_doubles(v[k], n[k]);
         for (int i = 0; i < n[k]; i++) {
             /* spread across the column by rank, so equal values do not hide */
             double x = k + 0.3 * ((i + 0.5) / n[k] - 0.5);

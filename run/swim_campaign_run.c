@@ -5,6 +5,7 @@
 
 #include "swim_campaign.h"
 #include "swim_course.h"
+#include "swim_quantile.h"
 #include "swim_run_setup.h"
 
 /* The loop and robot of variant v: the scenario's, with the variant's
@@ -71,18 +72,10 @@ static int note_current(void *user, const swim_loop_cycle *c)
     return 0;
 }
 
-static int by_value(const void *a, const void *b)
-{
-    double x = *(const double *)a, y = *(const double *)b;
-    return (x > y) - (x < y);
-}
-
 static double median_of(current_errors *e)
 {
-    if (e->n == 0)
-        return NAN;
-    qsort(e->err, (size_t)e->n, sizeof(double), by_value);
-    return e->n % 2 ? e->err[e->n / 2] : 0.5 * (e->err[e->n / 2 - 1] + e->err[e->n / 2]);
+    swim_sort_doubles(e->err, e->n);
+    return swim_quantile_sorted(e->err, e->n, 0.5);
 }
 
 /* Variant v with kind k into row. */

@@ -6,7 +6,7 @@
 
 #include "swim_elf.h"
 
-swim_status swim_run_robot_config(const swim_scenario *sc, swim_robot_config *c,
+swim_status swim_run_live_config(const swim_scenario *sc, swim_live_config *c,
                                   swim_error *err)
 {
     memset(c, 0, sizeof *c);

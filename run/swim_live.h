@@ -3,7 +3,7 @@
 #ifndef SWIM_LIVE_H
 #define SWIM_LIVE_H
 
-#include "swim_robot.h"
+#include "swim_live_robot.h"
 #include "swim_runner.h"
 #include "swim_tank.h"
 
@@ -12,7 +12,7 @@
  * [controller] table names one), the reference stream, the start heading
  * ([initial], for a tracker without theta). SWIM_ERR_INVALID and err for
  * what is missing ([link] port, [tracker] source) or wrong (a table). */
-swim_status swim_run_robot_config(const swim_scenario *sc, swim_robot_config *c,
+swim_status swim_run_live_config(const swim_scenario *sc, swim_live_config *c,
                                   swim_error *err);
 
 /* The controller of gait mode: the scenario's kind, which must be the

@@ -167,6 +167,101 @@ static int current_arrows(swim_svg *s, const swim_svg_axes *a, const swim_run_pl
     return drawn;
 }
 
+/* The left panel: the waypoints, the path (x, y: n points), the
+ * cycle-mean headings, the start and end, the current. */
+static void path_panel(swim_svg *s, const swim_run_plot *p, double *x, double *y, int n)
+{
+    double x0, x1, y0, y1;
+    swim_svg_range(x, n + p->n_wp, 1, &x0, &x1);
+    swim_svg_range(y, n + p->n_wp, 1, &y0, &y1);
+    swim_svg_axes a = swim_svg_panel(s, 70, 50, 460, 610, x0, x1, y0, y1, "x (m)",
+                                     "y (m)", 1);
+    for (int i = 0; i < p->n_wp; i++) {
+        swim_svg_circle_data(s, &a, p->wp_x[i], p->wp_y[i], p->acceptance_radius, "#888");
+        swim_svg_marker(s, &a, p->wp_x[i], p->wp_y[i], 3.5, "#e08a00", 1);
+    }
+    swim_svg_polyline(s, &a, x, y, n, 1, "#1f5fbf", 1.4, NULL);
+    /* the cycle-mean heading at the cycles' ends: the way the robot points
+     * over a cycle, not its rocking */
+    int m = p->n_cycles;
+    if (p->x && p->y && m > 0) {
+        int every = m / 40 > 0 ? m / 40 : 1;
+        for (int k = 0; k < m; k += every)
+            if (isfinite(p->heading[k]))
+                swim_svg_arrow(s, &a, p->x[k], p->y[k], p->heading[k] + M_PI / 2, 14, "#c8322d");
+    }
+    if (n > 0) {
+        swim_svg_marker(s, &a, x[0], y[0], 4, "#2a9d3a", 1);
+        swim_svg_marker(s, &a, x[n - 1], y[n - 1], 4, "#222", 1);
+    }
+    /* the waypoints' numbers last, over the path */
+    for (int i = 0; i < p->n_wp; i++) {
+        char label[16];
+        snprintf(label, sizeof label, "%d", i + 1);
+        double px = a.px + (p->wp_x[i] - a.xmin) / (a.xmax - a.xmin) * a.pw;
+        double py = a.py + a.ph - (p->wp_y[i] - a.ymin) / (a.ymax - a.ymin) * a.ph;
+        swim_svg_label(s, px + 7, py - 7, 12, "#a05a00", label);
+    }
+    swim_svg_legend(s, 70, 708, "#1f5fbf", NULL, "path");
+    swim_svg_legend(s, 140, 708, "#c8322d", NULL, "cycle-mean heading");
+    swim_svg_legend_marker(s, 290, 708, "#2a9d3a", "start");
+    swim_svg_legend_marker(s, 350, 708, "#222", "end");
+    if (p->n_wp > 0)
+        swim_svg_legend_marker(s, 70, 726, "#e08a00", "waypoint (circle: acceptance radius)");
+    if (current_arrows(s, &a, p))
+        swim_svg_legend(s, 300, 726, CURRENT_COLOR, NULL, "current (0.01 m/s: 6 px)");
+}
+
+/* The right panels over the cycles (m > 0): heading and reference, the
+ * error and the cross-track, the gait; deg: room for 4 m values. The end
+ * of the time axis into *t_end. */
+static void cycle_panels(swim_svg *s, const swim_run_plot *p, double *deg, double *t_end)
+{
+    int m = p->n_cycles;
+    double *h = deg, *r = h + m, *u1 = r + m, *u2 = u1 + m;
+    double *err = malloc(sizeof(double) * 2 * (size_t)m), *cr = err ? err + m : NULL;
+    for (int k = 0; k < m; k++) {
+        h[k] = p->heading[k] * 180 / M_PI;
+        /* the reference drawn on the heading's branch, so no wrap jumps */
+        r[k] = h[k] + swim_wrap_angle(p->reference[k] - p->heading[k]) * 180 / M_PI;
+        u1[k] = p->omega1[k];
+        u2[k] = p->omega2[k];
+        if (err) {
+            err[k] = r[k] - h[k];
+            cr[k] = p->cross ? 1000 * p->cross[k] : 0;
+        }
+    }
+    double t0 = 0, t1 = p->t[m - 1] > 0 ? p->t[m - 1] : 1, v0, v1, w0, w1;
+    swim_svg_range(h, 2 * m, 1, &v0, &v1);
+    swim_svg_axes b = swim_svg_panel(s, 640, 60, 430, 130, t0, t1, v0, v1, "",
+                                     "heading (deg)", 0);
+    swim_svg_polyline(s, &b, p->t, r, m, 1, "#888", 1.4, "5,3");
+    swim_svg_polyline(s, &b, p->t, h, m, 1, "#c8322d", 1.4, NULL);
+    swim_svg_legend(s, 650, 52, "#c8322d", NULL, "cycle-mean heading (true)");
+    swim_svg_legend(s, 830, 52, "#888", "5,3", "reference");
+    if (err) {
+        swim_svg_range(err, m, 1, &v0, &v1);
+        swim_svg_axes e = swim_svg_panel(s, 640, 235, 430, 95, t0, t1, v0, v1, "",
+                                         "error (deg)", 0);
+        swim_svg_polyline(s, &e, p->t, err, m, 1, "#c8322d", 1.2, NULL);
+        swim_svg_range(cr, m, 1, &v0, &v1);
+        swim_svg_axes c = swim_svg_panel(s, 640, 375, 430, 95, t0, t1, v0, v1, "",
+                                         "cross-track (mm)", 0);
+        swim_svg_polyline(s, &c, p->t, cr, m, 1, "#2a9d3a", 1.2, NULL);
+        swim_svg_legend(s, 650, 227, "#c8322d", NULL, "heading error: reference - heading");
+        swim_svg_legend(s, 650, 367, "#2a9d3a", NULL, "cross-track (left of the leg: +)");
+    }
+    swim_svg_range(u1, 2 * m, 1, &w0, &w1);
+    swim_svg_axes c = swim_svg_panel(s, 640, 515, 430, 145, t0, t1, w0, w1,
+                                     "t (s)", "gait (rad/s)", 0);
+    swim_svg_polyline(s, &c, p->t, u1, m, 1, "#1f5fbf", 1.4, NULL);
+    swim_svg_polyline(s, &c, p->t, u2, m, 1, "#6a3d9a", 1.4, "4,2");
+    swim_svg_legend(s, 650, 507, "#1f5fbf", NULL, "omega1");
+    swim_svg_legend(s, 740, 507, "#6a3d9a", "4,2", "omega2");
+    free(err);
+    *t_end = t1;
+}
+
 void swim_plot_run(FILE *f, const swim_run_plot *p, const char *title)
 {
     const swim_trace *trace = p->trace;
@@ -190,88 +285,10 @@ void swim_plot_run(FILE *f, const swim_run_plot *p, const char *title)
     int board = p->board && p->board->any && p->measured;
     swim_svg s;
     swim_svg_begin(&s, f, 1100, board ? 1100 : 740, title);
-    double x0, x1, y0, y1;
-    swim_svg_range(x, n + p->n_wp, 1, &x0, &x1);
-    swim_svg_range(y, n + p->n_wp, 1, &y0, &y1);
-    swim_svg_axes a = swim_svg_panel(&s, 70, 50, 460, 610, x0, x1, y0, y1, "x (m)",
-                                     "y (m)", 1);
-    for (int i = 0; i < p->n_wp; i++) {
-        swim_svg_circle_data(&s, &a, p->wp_x[i], p->wp_y[i], p->acceptance_radius, "#888");
-        swim_svg_marker(&s, &a, p->wp_x[i], p->wp_y[i], 3.5, "#e08a00", 1);
-    }
-    swim_svg_polyline(&s, &a, x, y, n, 1, "#1f5fbf", 1.4, NULL);
-    /* the cycle-mean heading at the cycles' ends: the way the robot points
-     * over a cycle, not its rocking */
-    int m = p->n_cycles;
-    if (p->x && p->y && m > 0) {
-        int every = m / 40 > 0 ? m / 40 : 1;
-        for (int k = 0; k < m; k += every)
-            if (isfinite(p->heading[k]))
-                swim_svg_arrow(&s, &a, p->x[k], p->y[k], p->heading[k] + M_PI / 2, 14, "#c8322d");
-    }
-    if (n > 0) {
-        swim_svg_marker(&s, &a, x[0], y[0], 4, "#2a9d3a", 1);
-        swim_svg_marker(&s, &a, x[n - 1], y[n - 1], 4, "#222", 1);
-    }
-    /* the waypoints' numbers last, over the path */
-    for (int i = 0; i < p->n_wp; i++) {
-        char label[16];
-        snprintf(label, sizeof label, "%d", i + 1);
-        double px = a.px + (p->wp_x[i] - a.xmin) / (a.xmax - a.xmin) * a.pw;
-        double py = a.py + a.ph - (p->wp_y[i] - a.ymin) / (a.ymax - a.ymin) * a.ph;
-        swim_svg_label(&s, px + 7, py - 7, 12, "#a05a00", label);
-    }
-    swim_svg_legend(&s, 70, 708, "#1f5fbf", NULL, "path");
-    swim_svg_legend(&s, 140, 708, "#c8322d", NULL, "cycle-mean heading");
-    swim_svg_legend_marker(&s, 290, 708, "#2a9d3a", "start");
-    swim_svg_legend_marker(&s, 350, 708, "#222", "end");
-    if (p->n_wp > 0)
-        swim_svg_legend_marker(&s, 70, 726, "#e08a00", "waypoint (circle: acceptance radius)");
-    if (current_arrows(&s, &a, p))
-        swim_svg_legend(&s, 300, 726, CURRENT_COLOR, NULL, "current (0.01 m/s: 6 px)");
-
-    if (m > 0) {
-        double *h = deg, *r = h + m, *u1 = r + m, *u2 = u1 + m;
-        double *err = malloc(sizeof(double) * 2 * (size_t)m), *cr = err ? err + m : NULL;
-        for (int k = 0; k < m; k++) {
-            h[k] = p->heading[k] * 180 / M_PI;
-            /* the reference drawn on the heading's branch, so no wrap jumps */
-            r[k] = h[k] + swim_wrap_angle(p->reference[k] - p->heading[k]) * 180 / M_PI;
-            u1[k] = p->omega1[k];
-            u2[k] = p->omega2[k];
-            if (err) {
-                err[k] = r[k] - h[k];
-                cr[k] = p->cross ? 1000 * p->cross[k] : 0;
-            }
-        }
-        double t0 = 0, t1 = p->t[m - 1] > 0 ? p->t[m - 1] : 1, v0, v1, w0, w1;
-        swim_svg_range(h, 2 * m, 1, &v0, &v1);
-        swim_svg_axes b = swim_svg_panel(&s, 640, 60, 430, 130, t0, t1, v0, v1, "",
-                                         "heading (deg)", 0);
-        swim_svg_polyline(&s, &b, p->t, r, m, 1, "#888", 1.4, "5,3");
-        swim_svg_polyline(&s, &b, p->t, h, m, 1, "#c8322d", 1.4, NULL);
-        swim_svg_legend(&s, 650, 52, "#c8322d", NULL, "cycle-mean heading (true)");
-        swim_svg_legend(&s, 830, 52, "#888", "5,3", "reference");
-        if (err) {
-            swim_svg_range(err, m, 1, &v0, &v1);
-            swim_svg_axes e = swim_svg_panel(&s, 640, 235, 430, 95, t0, t1, v0, v1, "",
-                                             "error (deg)", 0);
-            swim_svg_polyline(&s, &e, p->t, err, m, 1, "#c8322d", 1.2, NULL);
-            swim_svg_range(cr, m, 1, &v0, &v1);
-            swim_svg_axes c = swim_svg_panel(&s, 640, 375, 430, 95, t0, t1, v0, v1, "",
-                                             "cross-track (mm)", 0);
-            swim_svg_polyline(&s, &c, p->t, cr, m, 1, "#2a9d3a", 1.2, NULL);
-            swim_svg_legend(&s, 650, 227, "#c8322d", NULL, "heading error: reference - heading");
-            swim_svg_legend(&s, 650, 367, "#2a9d3a", NULL, "cross-track (left of the leg: +)");
-        }
-        swim_svg_range(u1, 2 * m, 1, &w0, &w1);
-        swim_svg_axes c = swim_svg_panel(&s, 640, 515, 430, 145, t0, t1, w0, w1,
-                                         "t (s)", "gait (rad/s)", 0);
-        swim_svg_polyline(&s, &c, p->t, u1, m, 1, "#1f5fbf", 1.4, NULL);
-        swim_svg_polyline(&s, &c, p->t, u2, m, 1, "#6a3d9a", 1.4, "4,2");
-        swim_svg_legend(&s, 650, 507, "#1f5fbf", NULL, "omega1");
-        swim_svg_legend(&s, 740, 507, "#6a3d9a", "4,2", "omega2");
-        free(err);
+    path_panel(&s, p, x, y, n);
+    if (p->n_cycles > 0) {
+        double t1;
+        cycle_panels(&s, p, deg, &t1);
         if (board)
             board_row(&s, p, t1, x, th);
     }

@@ -30,7 +30,7 @@ void swim_board_end_cycle(swim_board *b, double t)
                                   .heading_meas = NAN, .heading_true = mean,
                                   .heading_ref = b->cycle_ref, .omega1 = M_PI / b->lobe_len[0],
                                   .omega2 = M_PI / b->lobe_len[1], .status = "lost"};
-    b->boundary = 1;
+    b->cycle_ended = 1;
     b->boundary_at = t;
     b->pulse_cycles++;
     b->cycle_ref = b->session.ref_sent; /* the next was decided on the reference it had */

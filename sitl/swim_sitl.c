@@ -65,7 +65,7 @@ static swim_status run_board(swim_board *b, run_until until, double t_end)
             return b->out.st;
         int late = swim_board_now(b) >= t_end;
         int reported = b->fresh && b->report.cycle == (uint16_t)b->pulse_cycles;
-        if ((until == UNTIL_PULSE && b->pulses) || (until == UNTIL_CYCLE && b->boundary) ||
+        if ((until == UNTIL_PULSE && b->pulses) || (until == UNTIL_CYCLE && b->cycle_ended) ||
             (until == UNTIL_REPORT && (reported || late)) ||
             (until == UNTIL_ACK && (b->session.link.stop_acked || late)) ||
             (until == UNTIL_CENTRED && (b->centred_since >= 0 || late)))
@@ -105,7 +105,7 @@ static swim_status board_advance(void *state, const swim_plant_command *cmd,
     if (st != SWIM_OK || (st = b->out.st) != SWIM_OK)
         return st;
     *out = b->cycle;
-    b->boundary = 0;
+    b->cycle_ended = 0;
     return SWIM_OK;
 }
 

@@ -260,7 +260,7 @@ static swim_status boot(tank *k, double now)
 static void cycle_ended(tank *k)
 {
     swim_board *b = k->b;
-    b->boundary = 0;
+    b->cycle_ended = 0;
     swim_plant_cycle c = b->cycle;
     c.t += k->t_boot - k->sess0;
     k->out->cycles++;
@@ -277,7 +277,7 @@ static swim_status run_board(tank *k, double now)
     while (b->out.st == SWIM_OK && swim_board_now(b) < until) {
         if (swim_board_step(b) != SWIM_OK)
             break;
-        if (b->boundary)
+        if (b->cycle_ended)
             cycle_ended(k);
     }
     swim_board_link_flush(b);

@@ -27,7 +27,7 @@ struct swim_mpc {
     nlopt_opt opt;
     int n;                          /* 2 * horizon */
     double lo, hi;                  /* bounds of every omega */
-    swim_tracker tracker;           /* the start of the next cycle, the estimates */
+    swim_belief belief;            /* the start of the next cycle, the estimates */
     int estimating;
     int have_prev;                  /* a gait was swum (or set) before the next cycle */
     double prev1, prev2;

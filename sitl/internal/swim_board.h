@@ -62,7 +62,7 @@ struct swim_board {
     double cycle_t0, cycle_q0;      /* the cycle's start and theta's integral there (t0 < 0:
                                      * no cycle running) */
     long pulse_cycles;              /* cycles ended, as the pulses show, since the board booted */
-    int boundary;                   /* a cycle has ended: its truth is in cycle */
+    int cycle_ended;                /* a cycle has ended: its truth is in cycle */
     double boundary_at;
     swim_plant_cycle cycle;
     swim_board_watch watch;

@@ -58,19 +58,19 @@ static swim_estimate swim_and_estimate(const water *w, const swim_estimator_sett
     swim_sim sim;
     swim_pose o = {0, 0, 0};
     assert_int_equal(swim_sim_init(&sim, &paper, A45, &ss, o), SWIM_OK);
-    swim_tracker t;
-    swim_tracker_init(&t, &map, es);
-    swim_tracker_reset(&t, 0, 0, 0);
+    swim_belief t;
+    swim_belief_init(&t, &map, es);
+    swim_belief_reset(&t, 0, 0, 0);
     swim_rng rng;
     swim_rng_seed(&rng, 3);
     for (int k = 0; k < w->cycles; k++) {
         double w1, w2;
         gait_of(k, &w1, &w2);
-        swim_tracker_swim(&t, w1, w2);
+        swim_belief_swim(&t, w1, w2);
         swim_cycle c;
         assert_int_equal(swim_sim_cycle(&sim, w1, w2, NULL, &c), SWIM_OK);
         double heading = w->heading_gain * c.theta_mean + w->noise * swim_rng_gaussian(&rng);
-        swim_tracker_observe(&t, heading, c.state_end[SWIM_S_X], c.state_end[SWIM_S_Y]);
+        swim_belief_observe(&t, heading, c.state_end[SWIM_S_X], c.state_end[SWIM_S_Y]);
         for (int i = 0; i < SWIM_EST_N; i++)
             assert_true(isfinite(t.est.sigma[i]));
     }

@@ -9,7 +9,8 @@
 
 #include "swim_geom.h"
 #include "swim_identity.h"
-#include "swim_robot_state.h"
+#include "swim_live_robot_state.h"
+#include "swim_quantile.h"
 #include "swim_table_data.h"
 
 static void robot_free(void *state);
@@ -39,7 +40,7 @@ static void on_crash(int sig)
     raise(sig);
 }
 
-void swim_robot_guard_crashes(void)
+void swim_live_guard_crashes(void)
 {
     static const int sigs[] = {SIGABRT, SIGSEGV, SIGBUS, SIGFPE, SIGILL};
     for (size_t i = 0; i < sizeof sigs / sizeof sigs[0]; i++)
@@ -92,20 +93,20 @@ static swim_status check_clock(const swim_live_robot *r, char *why, size_t size)
  * by the session), the tracker's first pose and its clock. */
 static swim_status connect_all(swim_live_robot *r, char *why, size_t size)
 {
-    const swim_robot_config *c = &r->cfg;
-    swim_pose_hooks hooks = {swim_robot_on_pose, r};
+    const swim_live_config *c = &r->cfg;
+    swim_pose_hooks hooks = {swim_live_on_pose, r};
     swim_status st = swim_pose_feed_open(&c->tracker, &r->clock, &hooks, &r->feed, why, size);
     if (st != SWIM_OK)
         return st;
     if ((st = swim_serial_open(c->link.port, c->link.baud, &r->port, why, size)) != SWIM_OK)
         return st;
-    swim_robot_session_init(r);
+    swim_live_session_init(r);
     arm_crash_stop(swim_serial_fd(r->port), 0xE0);
     /* a board just reset is silent through its bootloader: hello_wait */
     swim_host_link *l = &r->session.link;
     l->set.link_silence = fmax(c->host.link_silence, c->link.hello_wait + 1);
     double t = swim_clock_now(&r->clock);
-    swim_robot_pump(r, has_hello, t + c->link.hello_wait);
+    swim_live_pump(r, has_hello, t + c->link.hello_wait);
     l->set.link_silence = c->host.link_silence;
     if (r->out.st == SWIM_OK && !has_hello(r)) {
         snprintf(why, size, "%s: the board said no HELLO in %g s ([link] hello_wait): is it "
@@ -115,7 +116,7 @@ static swim_status connect_all(swim_live_robot *r, char *why, size_t size)
     }
     if (r->out.st == SWIM_OK) {
         t = swim_clock_now(&r->clock);
-        swim_robot_pump(r, has_pose, t + c->tracker.timeout + 2);
+        swim_live_pump(r, has_pose, t + c->tracker.timeout + 2);
     }
     if (r->out.st != SWIM_OK) {
         snprintf(why, size, "%s", r->out.failure);
@@ -141,7 +142,7 @@ static swim_decide_timing choose_timing(swim_live_robot *r)
         return d->decide;
     const swim_link_hello *h = &r->session.link.hello;
     double half_grace = h->tick_hz ? 0.5 * h->grace_ticks / h->tick_hz : 0;
-    swim_robot_pump(r, NULL, swim_clock_now(&r->clock) + 1.0);
+    swim_live_pump(r, NULL, swim_clock_now(&r->clock) + 1.0);
     swim_pose_stats s;
     swim_pose_feed_stats(r->feed, &s);
     if (s.age_known)
@@ -156,9 +157,9 @@ static swim_decide_timing choose_timing(swim_live_robot *r)
 
 static const swim_plant_type *type_of(const swim_drive_settings *d)
 {
-    return d->mode == SWIM_DRIVE_REFERENCE ? &swim_plant_robot_board
-           : d->decide == SWIM_DECIDE_AHEAD ? &swim_plant_robot_ahead
-                                            : &swim_plant_robot;
+    return d->mode == SWIM_DRIVE_REFERENCE ? &swim_plant_live_board
+           : d->decide == SWIM_DECIDE_AHEAD ? &swim_plant_live_ahead
+                                            : &swim_plant_live;
 }
 
 /* A robot that connected but will not swim: freed (which stops it). */
@@ -168,8 +169,8 @@ static swim_status give_up(swim_live_robot *r, swim_status st)
     return st;
 }
 
-swim_status swim_robot_connect(const swim_robot_config *cfg, swim_plant **out,
-                               swim_robot_found *found, char *why, size_t size)
+swim_status swim_live_connect(const swim_live_config *cfg, swim_plant **out,
+                               swim_live_found *found, char *why, size_t size)
 {
     *out = NULL;
     swim_live_robot *r = calloc(1, sizeof *r);
@@ -188,7 +189,7 @@ swim_status swim_robot_connect(const swim_robot_config *cfg, swim_plant **out,
         snprintf(why, size, "%s", r->out.failure);
         return give_up(r, SWIM_ERR_IO);
     }
-    swim_robot_found *f = &r->found;
+    swim_live_found *f = &r->found;
     f->hello = r->session.link.hello;
     f->backend = swim_serial_backend(r->port);
     f->backend_why = swim_serial_why(r->port);
@@ -207,10 +208,10 @@ swim_status swim_robot_connect(const swim_robot_config *cfg, swim_plant **out,
     return SWIM_OK;
 }
 
-void swim_robot_listen(swim_plant *plant, double listen, swim_pose_stats *out)
+void swim_live_listen(swim_plant *plant, double listen, swim_pose_stats *out)
 {
     swim_live_robot *r = swim_plant_state(plant, swim_plant_type_of(plant));
-    swim_robot_pump(r, NULL, swim_clock_now(&r->clock) + listen);
+    swim_live_pump(r, NULL, swim_clock_now(&r->clock) + listen);
     swim_pose_feed_stats(r->feed, out);
 }
 
@@ -224,12 +225,12 @@ static swim_status robot_start(void *state, swim_pose start)
     swim_live_robot *r = state;
     double now = swim_clock_now(&r->clock);
     const swim_pose_sample *p = swim_pose_feed_last(r->feed);
-    r->t0 = r->boundary = now;
+    r->t0 = r->last_boundary = now;
     r->expect = 1;
     r->late_at_start = swim_host_link_board_late(&r->session.link);
-    if (r->out.st == SWIM_OK && p && !swim_robot_in_fence(r, p->x, p->y)) {
+    if (r->out.st == SWIM_OK && p && !swim_live_in_fence(r, p->x, p->y)) {
         const swim_tank_settings *k = &r->cfg.tank;
-        swim_robot_fail(r, SWIM_STOP_OUT_OF_BOUNDS, "the robot at (%.3f, %.3f) m is outside the "
+        swim_live_fail(r, SWIM_STOP_OUT_OF_BOUNDS, "the robot at (%.3f, %.3f) m is outside the "
                         "tank's fence, x in [%g, %g], y in [%g, %g] m ([tank]): nothing was "
                         "moved", p->x, p->y, k->x_min, k->x_max, k->y_min, k->y_max);
     }
@@ -281,7 +282,7 @@ static void send_gait_now(swim_live_robot *r, const swim_plant_command *cmd)
     const swim_link_hello *h = &r->session.link.hello;
     double grace = h->tick_hz ? (double)h->grace_ticks / h->tick_hz : 0;
     if (!first) /* the first starts the board whenever it comes */
-        keep_margin(r, r->boundary + grace - on_wire(r, 11));
+        keep_margin(r, r->last_boundary + grace - on_wire(r, 11));
 }
 
 /* Gait mode, a cycle ahead: the gait of the cycle after the running one,
@@ -293,7 +294,7 @@ static void send_gaits_ahead(swim_live_robot *r, const swim_plant_command *cmd)
     if (!r->session.gaits_sent)
         swim_board_session_send_gait(&r->session, now, cmd->omega1, cmd->omega2, 0);
     swim_board_session_send_gait(&r->session, now, cmd->next1, cmd->next2, 0);
-    keep_margin(r, r->boundary + swim_gait_period(cmd->omega1, cmd->omega2) - on_wire(r, 10));
+    keep_margin(r, r->last_boundary + swim_gait_period(cmd->omega1, cmd->omega2) - on_wire(r, 10));
 }
 
 /* The cycle the board reported, measured: the position at its boundary
@@ -310,7 +311,7 @@ static void measure(swim_live_robot *r, const swim_plant_command *cmd, swim_plan
     if (r->cfg.drive.mode == SWIM_DRIVE_GAIT && r->cfg.drive.decide == SWIM_DECIDE_AT_START &&
         h->tick_hz)
         wait = fmin(wait, 0.5 * h->grace_ticks / h->tick_hz);
-    swim_robot_pump(r, pose_after_report, r->report_at + wait);
+    swim_live_pump(r, pose_after_report, r->report_at + wait);
     double x, y, heading = swim_table_angle_of_q15(r->report.mean), mean;
     const swim_pose_sample *last = swim_pose_feed_last(r->feed);
     if (!swim_pose_feed_position(r->feed, r->report_at, k->timeout, &x, &y)) {
@@ -318,7 +319,7 @@ static void measure(swim_live_robot *r, const swim_plant_command *cmd, swim_plan
         y = last->y;
     }
     if (r->cfg.drive.heading == SWIM_HEADING_TRACKER &&
-        swim_pose_feed_mean_heading(r->feed, r->boundary, r->report_at, &mean))
+        swim_pose_feed_mean_heading(r->feed, r->last_boundary, r->report_at, &mean))
         heading = mean;
     int weight = (uint16_t)(r->report.cycle - r->expect) + 1;
     *out = (swim_plant_cycle){.cycles = weight, .t = r->report_at - r->t0, .x = x, .y = y,
@@ -330,7 +331,7 @@ static void measure(swim_live_robot *r, const swim_plant_command *cmd, swim_plan
                               .omega2 = swim_table_omega_of_q15(r->report.omega2),
                               .status = r->cfg.drive.mode == SWIM_DRIVE_GAIT ? "robot" : "board"};
     r->expect = (uint16_t)(r->report.cycle + 1);
-    r->boundary = r->report_at;
+    r->last_boundary = r->report_at;
     r->fresh = 0;
 }
 
@@ -349,9 +350,9 @@ static swim_status robot_advance(void *state, const swim_plant_command *cmd,
     else
         send_gait_now(r, cmd);
     double cut = r->t0 + r->cfg.max_time + 2;
-    swim_status st = swim_robot_pump(r, reported, cut);
+    swim_status st = swim_live_pump(r, reported, cut);
     if (st == SWIM_OK && !reported(r))
-        swim_robot_fail(r, SWIM_STOP_MAX_TIME, "the cycle running at [run] max_time (%g s) was "
+        swim_live_fail(r, SWIM_STOP_MAX_TIME, "the cycle running at [run] max_time (%g s) was "
                         "cut 2 s later: the robot is stopped", r->cfg.max_time);
     else if (st == SWIM_OK)
         measure(r, cmd, out);
@@ -373,7 +374,7 @@ static int stop_over(const swim_live_robot *r)
 static void stop_quietly(swim_live_robot *r)
 {
     swim_board_session_stop_begin(&r->session, swim_clock_now(&r->clock));
-    swim_robot_pump(r, stop_over, INFINITY);
+    swim_live_pump(r, stop_over, INFINITY);
 }
 
 /* The end of a swim: STOP, and what the link says of itself. */
@@ -392,12 +393,6 @@ static void robot_stop(void *state)
 
 /* ---- the report ------------------------------------------------------------- */
 
-static int cmp_double(const void *a, const void *b)
-{
-    double x = *(const double *)a, y = *(const double *)b;
-    return (x > y) - (x < y);
-}
-
 /* The board's deadlines: the cycles it swam without a gait of their own
  * (its count, exact), and the margins the host saw (quantiles, s of the
  * drive's clock). */
@@ -411,12 +406,12 @@ static void report_margins(const swim_live_robot *r, swim_report *rep)
     if (!m)
         return;
     memcpy(m, r->margin, sizeof(double) * (size_t)r->n_margin);
-    qsort(m, (size_t)r->n_margin, sizeof(double), cmp_double);
     long n = r->n_margin;
+    swim_sort_doubles(m, n);
     swim_report_begin(rep, "deadline_margin_s");
     swim_report_number(rep, "min", m[0]);
-    swim_report_number(rep, "p05", m[(long)floor(0.05 * (double)(n - 1))]);
-    swim_report_number(rep, "p50", m[(long)floor(0.5 * (double)(n - 1))]);
+    swim_report_number(rep, "p05", swim_quantile_sorted(m, n, 0.05));
+    swim_report_number(rep, "p50", swim_quantile_sorted(m, n, 0.5));
     swim_report_end(rep);
     free(m);
 }
@@ -489,7 +484,7 @@ static void robot_free(void *state)
     free(r);
 }
 
-const swim_plant_type swim_plant_robot = {
+const swim_plant_type swim_plant_live = {
     .name = "robot",
     .start = robot_start,
     .advance = robot_advance,
@@ -500,7 +495,7 @@ const swim_plant_type swim_plant_robot = {
     .free = robot_free,
 };
 
-const swim_plant_type swim_plant_robot_ahead = {
+const swim_plant_type swim_plant_live_ahead = {
     .name = "robot_ahead",
     .start = robot_start,
     .advance = robot_advance,
@@ -512,7 +507,7 @@ const swim_plant_type swim_plant_robot_ahead = {
     .lead = 1,
 };
 
-const swim_plant_type swim_plant_robot_board = {
+const swim_plant_type swim_plant_live_board = {
     .name = "robot_board",
     .decides = 1,
     .start = robot_start,

@@ -1,24 +1,24 @@
 /* The live robot's state, shared by its files: the plant and its
- * connection (swim_robot.c), and its I/O, safety and measurements
- * (swim_robot_io.c). */
-#ifndef SWIM_ROBOT_STATE_H
-#define SWIM_ROBOT_STATE_H
+ * connection (swim_live_robot.c), and its I/O, safety and measurements
+ * (swim_live_robot_io.c). */
+#ifndef SWIM_LIVE_ROBOT_STATE_H
+#define SWIM_LIVE_ROBOT_STATE_H
 
 #include <sys/resource.h>
 
 #include "swim_board_session.h"
 #include "swim_clock.h"
-#include "swim_robot.h"
+#include "swim_live_robot.h"
 #include "swim_serial.h"
 
 typedef struct {
-    swim_robot_config cfg;
+    swim_live_config cfg;
     swim_clock clock;
     swim_serial *port;
     swim_pose_feed *feed;
     swim_board_session session;     /* the host's, on the port */
     swim_plant_outcome out;         /* the first fault, the warnings */
-    swim_robot_found found;
+    swim_live_found found;
     char board_id[64];              /* its identity as text, for the report */
     char timing_why[200];           /* why gait mode decides as it does (decide = auto) */
     double t0;                      /* the clock when the swim started */
@@ -28,7 +28,7 @@ typedef struct {
     int fresh;
     double report_at;
     uint16_t expect;                /* the count of the cycle awaited */
-    double boundary;                /* the clock at the last boundary (the start, first) */
+    double last_boundary;           /* the clock at the last boundary (the start, first) */
     long late_at_start;             /* the board's late count when the swim began */
     /* the deadlines of gait mode, as the host sees them */
     double *margin;
@@ -39,20 +39,20 @@ typedef struct {
     double cpu_share, wall;
 } swim_live_robot;
 
-/* ---- swim_robot_io.c ----------------------------------------------------- */
+/* ---- swim_live_robot_io.c ----------------------------------------------------- */
 
-void swim_robot_fail(swim_live_robot *r, swim_stop_reason reason, const char *fmt, ...)
+void swim_live_fail(swim_live_robot *r, swim_stop_reason reason, const char *fmt, ...)
     __attribute__((format(printf, 3, 4)));
 /* The host's session on the port, its hooks the robot's. */
-void swim_robot_session_init(swim_live_robot *r);
+void swim_live_session_init(swim_live_robot *r);
 /* Runs the port and the tracker until done(r), or the clock reaches
  * until; SWIM_ERR_IO when a fault ends the run (while stopping, only the
  * port and the tracker are served). */
-swim_status swim_robot_pump(swim_live_robot *r, int (*done)(const swim_live_robot *r), double until);
+swim_status swim_live_pump(swim_live_robot *r, int (*done)(const swim_live_robot *r), double until);
 /* The pose hook the feed calls: what cannot be right, the fence, the
  * trajectory, the user's. */
-void swim_robot_on_pose(void *user, const swim_pose_sample *p);
+void swim_live_on_pose(void *user, const swim_pose_sample *p);
 /* 1 when (x, y) is inside the [tank] fence. */
-int swim_robot_in_fence(const swim_live_robot *r, double x, double y);
+int swim_live_in_fence(const swim_live_robot *r, double x, double y);
 
 #endif

@@ -4,17 +4,17 @@
  * multiple of it for a virtual tank run faster).
  *
  *   gait mode       the host's controller decides. At each cycle's start
- *                   (swim_plant_robot): as soon as the board has reported
+ *                   (swim_plant_live): as soon as the board has reported
  *                   the cycle before and the tracker has the robot at that
  *                   boundary, the gait of the cycle that has begun, as
  *                   GAIT now, which the board takes in the cycle's first
  *                   grace ticks (its HELLO says how many); a cycle ahead
- *                   (swim_plant_robot_ahead, lead 1, for a link or tracker
+ *                   (swim_plant_live_ahead, lead 1, for a link or tracker
  *                   too slow for that): the gait of the cycle after the
  *                   running one, before the board's next boundary. A GAIT
  *                   that comes too late is a deadline miss: the board
  *                   swims the last gait again;
- *   reference mode  (swim_plant_robot_board, decides) the board's table
+ *   reference mode  (swim_plant_live_board, decides) the board's table
  *                   steers to the REF the host streams from the course at
  *                   the robot's tracked position.
  *
@@ -30,9 +30,9 @@
  * after [run] max_time is cut there (max_time). Each ends with STOP,
  * repeated until the board acknowledges it or [drive] stop_wait has
  * passed; so does freeing a robot that was not stopped, and a crash of
- * the process once swim_robot_guard_crashes has been called. */
-#ifndef SWIM_ROBOT_H
-#define SWIM_ROBOT_H
+ * the process once swim_live_guard_crashes has been called. */
+#ifndef SWIM_LIVE_ROBOT_H
+#define SWIM_LIVE_ROBOT_H
 
 #include <signal.h>
 
@@ -56,9 +56,9 @@ typedef struct {
     swim_plant_events events;           /* warnings */
     swim_observer samples;              /* the trajectory, one sample a pose */
     swim_pose_hooks poses;              /* every pose, as the tracker gave it onto the tank */
-} swim_robot_config;
+} swim_live_config;
 
-extern const swim_plant_type swim_plant_robot, swim_plant_robot_ahead, swim_plant_robot_board;
+extern const swim_plant_type swim_plant_live, swim_plant_live_ahead, swim_plant_live_board;
 
 /* What connecting found, for --dry-run and the summary. */
 typedef struct {
@@ -68,7 +68,7 @@ typedef struct {
     int start_has_theta;
     swim_decide_timing decide;          /* gait mode: at_start or ahead, as chosen */
     const char *decide_why;             /* why, when decide = auto chose ("" otherwise) */
-} swim_robot_found;
+} swim_live_found;
 
 /* Opens the tracker (a port another program listens on is refused before
  * the board is touched), then the serial port, waits for the board's
@@ -79,14 +79,14 @@ typedef struct {
  * clock that cannot be Unix time), SWIM_ERR_IO for a port that does not
  * open, a board that says nothing, a silent tracker, or a signal; *out is
  * the plant, unstarted, with found filled. */
-swim_status swim_robot_connect(const swim_robot_config *cfg, swim_plant **out,
-                               swim_robot_found *found, char *why, size_t why_size);
+swim_status swim_live_connect(const swim_live_config *cfg, swim_plant **out,
+                               swim_live_found *found, char *why, size_t why_size);
 
 /* --dry-run: the tracker's rate and latency over listen s (nothing moves). */
-void swim_robot_listen(swim_plant *robot, double listen, swim_pose_stats *out);
+void swim_live_listen(swim_plant *robot, double listen, swim_pose_stats *out);
 
 /* From now on a crash of the process (SIGABRT, SIGSEGV, SIGBUS, SIGFPE,
  * SIGILL) writes STOP to the connected robot's port before it dies. */
-void swim_robot_guard_crashes(void);
+void swim_live_guard_crashes(void);
 
 #endif

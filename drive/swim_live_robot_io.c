@@ -7,9 +7,9 @@
 #include <stdio.h>
 #include <string.h>
 
-#include "swim_robot_state.h"
+#include "swim_live_robot_state.h"
 
-void swim_robot_fail(swim_live_robot *r, swim_stop_reason reason, const char *fmt, ...)
+void swim_live_fail(swim_live_robot *r, swim_stop_reason reason, const char *fmt, ...)
 {
     char text[400];
     va_list ap;
@@ -23,7 +23,7 @@ static void to_board(void *user, const uint8_t *bytes, size_t n)
 {
     swim_live_robot *r = user;
     if (swim_serial_write(r->port, bytes, n, 200) != SWIM_OK && !r->session.stopping)
-        swim_robot_fail(r, SWIM_STOP_LINK_LOST, "the serial port takes no more bytes (the "
+        swim_live_fail(r, SWIM_STOP_LINK_LOST, "the serial port takes no more bytes (the "
                         "cable, or the board's USB?)");
 }
 
@@ -50,7 +50,7 @@ static void on_restart(void *user)
     swim_live_robot *r = user;
     r->expect = 1;
     r->fresh = 0;
-    r->boundary = swim_clock_now(&r->clock);
+    r->last_boundary = swim_clock_now(&r->clock);
 }
 
 static void on_event(void *user, const swim_plant_event *e)
@@ -60,9 +60,9 @@ static void on_event(void *user, const swim_plant_event *e)
         ev->on_event(ev->user, e);
 }
 
-void swim_robot_session_init(swim_live_robot *r)
+void swim_live_session_init(swim_live_robot *r)
 {
-    const swim_robot_config *c = &r->cfg;
+    const swim_live_config *c = &r->cfg;
     swim_board_session_settings s;
     swim_board_session_settings_default(&s);
     s.link = c->host;
@@ -77,7 +77,7 @@ void swim_robot_session_init(swim_live_robot *r)
     swim_board_session_init(&r->session, &s, &h, &r->out, swim_clock_now(&r->clock));
 }
 
-int swim_robot_in_fence(const swim_live_robot *r, double x, double y)
+int swim_live_in_fence(const swim_live_robot *r, double x, double y)
 {
     const swim_tank_settings *k = &r->cfg.tank;
     return x >= k->x_min && x <= k->x_max && y >= k->y_min && y <= k->y_max;
@@ -93,26 +93,26 @@ static void check_plausible(swim_live_robot *r)
     double speed, turn;
     swim_pose_feed_motion(r->feed, 0.5, 0.1, &speed, &turn);
     if (speed > k->max_speed)
-        swim_robot_fail(r, SWIM_STOP_TRACKER_IMPLAUSIBLE, "the tracker's poses move the robot at "
+        swim_live_fail(r, SWIM_STOP_TRACKER_IMPLAUSIBLE, "the tracker's poses move the robot at "
                         "%.3g m/s (at most %g, [tracker] max_speed; it swims 0.06): a tracker in "
                         "mm read as m ([tracker] units = mm), or a marker that jumped; the robot "
                         "is stopped", speed, k->max_speed);
     else if (turn > k->max_turn_rate)
-        swim_robot_fail(r, SWIM_STOP_TRACKER_IMPLAUSIBLE, "the tracker's theta turns at %.0f "
+        swim_live_fail(r, SWIM_STOP_TRACKER_IMPLAUSIBLE, "the tracker's theta turns at %.0f "
                         "deg/s (at most %.0f, [tracker] max_turn_rate_deg): theta in degrees "
                         "read as radians (it must be in rad), or a marker that jumped; the robot "
                         "is stopped", turn * 180 / M_PI, k->max_turn_rate * 180 / M_PI);
 }
 
-void swim_robot_on_pose(void *user, const swim_pose_sample *p)
+void swim_live_on_pose(void *user, const swim_pose_sample *p)
 {
     swim_live_robot *r = user;
     int swimming = r->session.swimming && !r->session.stopping;
     if (!r->session.stopping)
         check_plausible(r);
-    if (swimming && !swim_robot_in_fence(r, p->x, p->y)) {
+    if (swimming && !swim_live_in_fence(r, p->x, p->y)) {
         const swim_tank_settings *k = &r->cfg.tank;
-        swim_robot_fail(r, SWIM_STOP_OUT_OF_BOUNDS, "the robot at (%.3f, %.3f) m is outside the "
+        swim_live_fail(r, SWIM_STOP_OUT_OF_BOUNDS, "the robot at (%.3f, %.3f) m is outside the "
                         "tank's fence, x in [%g, %g], y in [%g, %g] m ([tank])", p->x, p->y,
                         k->x_min, k->x_max, k->y_min, k->y_max);
     }
@@ -131,10 +131,10 @@ static void check_safety(swim_live_robot *r, double now)
     const swim_pose_sample *last = swim_pose_feed_last(r->feed);
     if (r->cfg.interrupted && *r->cfg.interrupted) {
         r->interrupted_unix = swim_clock_unix_now();
-        swim_robot_fail(r, SWIM_STOP_INTERRUPTED, "interrupted at t = %.2f s: the robot is "
+        swim_live_fail(r, SWIM_STOP_INTERRUPTED, "interrupted at t = %.2f s: the robot is "
                         "stopped", r->session.swimming ? now - r->t0 : 0);
     } else if (last && now - last->arrived > r->cfg.tracker.timeout) {
-        swim_robot_fail(r, SWIM_STOP_TRACKER_LOST, "no pose from the tracker for %.2f s at t = "
+        swim_live_fail(r, SWIM_STOP_TRACKER_LOST, "no pose from the tracker for %.2f s at t = "
                         "%.2f s ([tracker] timeout %g s): the robot is stopped",
                         now - last->arrived, now - r->t0, r->cfg.tracker.timeout);
     } else {
@@ -158,13 +158,13 @@ static void wait_io(swim_live_robot *r, double now, double wake)
             swim_board_session_receive(&r->session, t, buf[i]);
     }
     if (n < 0)
-        swim_robot_fail(r, SWIM_STOP_LINK_LOST, "the serial port %s closed (the cable, or the "
+        swim_live_fail(r, SWIM_STOP_LINK_LOST, "the serial port %s closed (the cable, or the "
                         "board's USB)", r->cfg.link.port);
     /* a source that ended falls silent: the tracker's timeout says so */
     swim_pose_feed_take(r->feed, swim_clock_now(&r->clock));
 }
 
-swim_status swim_robot_pump(swim_live_robot *r, int (*done)(const swim_live_robot *r), double until)
+swim_status swim_live_pump(swim_live_robot *r, int (*done)(const swim_live_robot *r), double until)
 {
     swim_board_session *s = &r->session;
     for (;;) {
