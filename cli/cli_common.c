@@ -83,6 +83,34 @@ int swim_cli_obtain_map(const char *cmd, const swim_scenario *sc, const char *ma
     return swim_cli_error(cmd, SWIM_EXIT_RUN, "%s", err.msg);
 }
 
+static void say(void *user, swim_say_kind kind, const char *text)
+{
+    if (kind == SWIM_SAY_DONE)
+        fprintf(stderr, "%s\n", text);
+    else
+        fprintf(stderr, "swim %s: %s%s\n", (const char *)user,
+                kind == SWIM_SAY_WARNING ? "warning: " : "", text);
+}
+
+swim_voice swim_cli_voice(const char *cmd)
+{
+    return (swim_voice){say, isatty(2) ? swim_cli_progress : NULL, (void *)cmd};
+}
+
+int swim_cli_session_exit(const char *cmd, swim_session_end end, const swim_session *s)
+{
+    switch (end) {
+    case SWIM_SESSION_OK:
+        return SWIM_EXIT_OK;
+    case SWIM_SESSION_INCOMPLETE:
+        return SWIM_EXIT_INCOMPLETE;
+    case SWIM_SESSION_REFUSED:
+        return swim_cli_error(cmd, SWIM_EXIT_USAGE, "%s", swim_session_why(s));
+    default:
+        return swim_cli_error(cmd, SWIM_EXIT_RUN, "%s", swim_session_why(s));
+    }
+}
+
 int swim_cli_run_failed(const char *cmd, swim_status st, double t)
 {
     return swim_cli_error(cmd, SWIM_EXIT_RUN, "integration failed at t = %.6g s: %s",

@@ -7,6 +7,7 @@
 
 #include "swim_outfile.h"
 #include "swim_scenario.h"
+#include "swim_session.h"
 
 /* 3: swim run swam but did not complete the course (max_time, no_progress). */
 enum { SWIM_EXIT_OK = 0, SWIM_EXIT_RUN = 1, SWIM_EXIT_USAGE = 2, SWIM_EXIT_INCOMPLETE = 3 };
@@ -94,6 +95,15 @@ int swim_cli_bad_option(const char *cmd, char **argv, int next);
  * exit code. */
 int swim_cli_obtain_map(const char *cmd, const swim_scenario *sc, const char *map_path,
                         swim_map *map);
+
+/* What a run says, printed for command cmd: notes and a drive's lines a
+ * cycle as "swim CMD: text", warnings as "swim CMD: warning: text", the
+ * run's last line as it is, the map's progress as a bar on a terminal. */
+swim_voice swim_cli_voice(const char *cmd);
+
+/* A session's end as the command's exit code (0 completed, 3 not, 1
+ * failed, 2 refused), with its error line for the last three but 3. */
+int swim_cli_session_exit(const char *cmd, swim_session_end end, const swim_session *s);
 
 /* Human-readable integration failure with the time it happened. */
 int swim_cli_run_failed(const char *cmd, swim_status st, double t);

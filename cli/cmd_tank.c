@@ -7,9 +7,9 @@
 #include <string.h>
 
 #include "cli_common.h"
-#include "swim_course.h"
 #include "swim_live.h"
 #include "swim_summary.h"
+#include "swim_tank_truth.h"
 
 static const char *const help =
     "usage: swim tank SCENARIO --link PATH --tracker udp://127.0.0.1:PORT [--speed N]\n"
@@ -63,41 +63,15 @@ static void on_signal(int sig)
     interrupted = 1;
 }
 
-/* The truth of each cycle against the course, as the drive's loop sees
- * it: the leg of the cycle's start, its reference heading. */
-typedef struct {
-    swim_route route;
-    swim_course course;
-    swim_goal goal;
-    int done, n;
-    double sum_c, sum_h, first_t, last_t;
-} truth;
-
-/* The tank's run: its parts, the truth of each session, its summary. */
+/* The tank's run: its parts, the truth of each session. */
 typedef struct {
     const char *cmd;
     const swim_scenario *sc;
     const tank_args *a;
     swim_tank_config c;
-    truth t;
+    swim_tank_truth t;
     int failed;                     /* a summary could not be written */
 } tank_run;
-
-static void true_cycle(void *user, const swim_plant_cycle *c)
-{
-    truth *t = &((tank_run *)user)->t;
-    if (t->done)
-        return;
-    double cross = swim_cross_track(&t->goal.leg, c->x, c->y);
-    double err = swim_wrap_angle(t->goal.heading_ref - c->heading_true);
-    t->sum_c += cross * cross;
-    t->sum_h += err * err;
-    t->n++;
-    t->last_t = c->t;
-    int target;
-    if (t->course.next(t->course.user, c->x, c->y, c->heading_true, &t->goal, &target))
-        t->done = 1;
-}
 
 static int own_option(void *user, int opt, const char *arg)
 {
@@ -150,39 +124,6 @@ static int configure(const char *cmd, const swim_scenario *sc, const tank_args *
     return SWIM_EXIT_OK;
 }
 
-static void summarise(const swim_scenario *sc, const swim_tank_config *c,
-                      const swim_tank_result *r, const truth *t, swim_report *rep)
-{
-    swim_report_init(rep);
-    swim_report_text(rep, "scenario", sc->path);
-    swim_report_number(rep, "session", r->session);
-    swim_report_text(rep, "ended", swim_names_name(&swim_tank_ends, r->end));
-    if (r->failure[0])
-        swim_report_text(rep, "error", r->failure);
-    swim_report_number(rep, "speed", c->speed);
-    swim_report_number(rep, "crosstrack_rms_m", t->n ? sqrt(t->sum_c / t->n) : 0);
-    swim_report_number(rep, "heading_error_rms_deg", t->n ? sqrt(t->sum_h / t->n) * 180 / M_PI
-                                                          : 0);
-    swim_report_number(rep, "waypoints_reached", swim_route_reached(&t->route));
-    swim_report_number(rep, "waypoints_total", sc->waypoints.n);
-    swim_report_number(rep, "cycles", (double)t->n);
-    swim_report_number(rep, "time_s", t->n ? t->last_t - r->first_pulse_s : 0);
-    swim_report_number(rep, "first_pulse_s", r->first_pulse_s);
-    swim_report_number(rep, "stop_received_s", r->stop_received_s);
-    swim_report_number(rep, "servo_centred_s", r->servo_centred_s);
-    swim_report_number(rep, "stop_received_unix_s", r->stop_received_unix);
-    swim_report_number(rep, "servo_centred_unix_s", r->servo_centred_unix);
-    swim_report_number(rep, "stops_received", (double)r->stops_received);
-    swim_report_number(rep, "tracker_lost_s", r->tracker_lost_s);
-    swim_report_number(rep, "poses_sent", (double)r->poses_sent);
-    swim_report_number(rep, "poses_dropped", (double)r->poses_dropped);
-    swim_report_number(rep, "port_opens", (double)r->port_opens);
-    swim_report_number(rep, "board_boots", (double)r->board_boots);
-    swim_report_number(rep, "firmware_ticks", (double)r->ticks);
-    swim_report_number(rep, "firmware_max_tick_cycles", (double)r->max_tick_cycles);
-    swim_report_number(rep, "time_ended_s", r->time);
-}
-
 /* A time, or "never". */
 static const char *when(double t, char *buf, size_t size)
 {
@@ -201,23 +142,16 @@ static void say_ready(void *user)
             k->c.port, k->c.speed);
 }
 
+static void true_cycle(void *user, const swim_plant_cycle *c)
+{
+    swim_tank_truth_cycle(&((tank_run *)user)->t, c);
+}
+
 /* A session begins: its truth from the course's start. */
 static void new_session(void *user)
 {
     tank_run *k = user;
-    const swim_scenario *sc = k->sc;
-    truth *t = &k->t;
-    memset(t, 0, sizeof *t);
-    swim_point start = {sc->initial.x, sc->initial.y};
-    t->done = 1; /* a [plan] has no legs to measure the truth against */
-    if (sc->waypoints.n > 0 &&
-        swim_route_init(&t->route, &sc->waypoints.settings, start, sc->waypoints.point, sc->waypoints.n) == SWIM_OK) {
-        t->course = (swim_course){swim_course_from_route, &t->route, swim_course_peek_route,
-                                  swim_course_pass_route};
-        int target;
-        t->done = t->course.next(t->course.user, start.x, start.y, sc->initial.theta, &t->goal,
-                                 &target);
-    }
+    swim_tank_truth_begin(&k->t, k->sc);
 }
 
 /* A session ended: its summary written (replacing the last), its line. */
@@ -231,7 +165,7 @@ static void session_done(void *user, const swim_tank_result *r)
         return;
     }
     swim_report rep;
-    summarise(k->sc, &k->c, r, &k->t, &rep);
+    swim_tank_truth_report(&k->t, &k->c, r, &rep);
     swim_error err;
     if (swim_summary_write_report(out.f, out.path, &rep, &err) != SWIM_OK ||
         swim_outfile_commit(&out, &err) != SWIM_OK) {
@@ -245,7 +179,8 @@ static void session_done(void *user, const swim_tank_result *r)
             k->cmd, r->session, swim_names_name(&swim_tank_ends, r->end), r->time,
             when(r->stop_received_s, stop, sizeof stop),
             when(r->servo_centred_s, centred, sizeof centred),
-            swim_report_get(&rep, "crosstrack_rms_m", 0), k->t.n, swim_route_reached(&k->t.route),
+            swim_report_get(&rep, "crosstrack_rms_m", 0), k->t.res.cycles,
+            swim_route_reached(&k->t.route),
             k->sc->waypoints.n, k->a->dir);
 }
 

@@ -208,6 +208,15 @@ swim_status swim_live_connect(const swim_live_config *cfg, swim_plant **out,
     return SWIM_OK;
 }
 
+const swim_live_found *swim_live_found_of(const swim_plant *plant)
+{
+    const swim_plant_type *t = swim_plant_type_of(plant);
+    if (t != &swim_plant_live && t != &swim_plant_live_ahead && t != &swim_plant_live_board)
+        return NULL;
+    const swim_live_robot *r = swim_plant_state(plant, t);
+    return &r->found;
+}
+
 void swim_live_listen(swim_plant *plant, double listen, swim_pose_stats *out)
 {
     swim_live_robot *r = swim_plant_state(plant, swim_plant_type_of(plant));

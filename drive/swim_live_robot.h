@@ -82,6 +82,10 @@ typedef struct {
 swim_status swim_live_connect(const swim_live_config *cfg, swim_plant **out,
                                swim_live_found *found, char *why, size_t why_size);
 
+/* What connecting found, for a plant swim_live_connect made (NULL for
+ * any other plant). */
+const swim_live_found *swim_live_found_of(const swim_plant *plant);
+
 /* --dry-run: the tracker's rate and latency over listen s (nothing moves). */
 void swim_live_listen(swim_plant *robot, double listen, swim_pose_stats *out);
 

@@ -4,48 +4,43 @@
 #include <string.h>
 
 #include "swim_campaign.h"
-#include "swim_course.h"
 #include "swim_quantile.h"
-#include "swim_run_setup.h"
+#include "swim_session.h"
 
-/* The loop and robot of variant v: the scenario's, with the variant's
- * plant, current and sensor, no samples. */
-static void variant_setup(const swim_scenario *sc, const swim_variant *v, double nominal,
-                          swim_loop_config *cfg, swim_model_config *model,
-                          swim_sensor_settings *sensor)
+/* Variant v with kind k as a scenario of its own: the campaign's, with the
+ * variant's waypoints, plant, water, sensor and time limit (three times
+ * its course at the top speed, and a minute), no gait schedule, no hold,
+ * and the MPC without its time budget (reproducible: its evaluations
+ * bound it). */
+static swim_status variant_scenario(const swim_campaign_parts *p, const swim_variant *v, int k,
+                                    swim_scenario *vs)
 {
-    swim_run_loop_config(sc, cfg);
-    swim_run_model_config(sc, model);
-    model->robot.lift_coeff *= v->lift_scale;
-    model->robot.drag_coeff *= v->drag_scale;
-    model->robot.inertia_total *= v->inertia_scale;
-    model->robot.flap_open_time = v->flap_open_time;
-    model->sim.sample_dt = 0;
-    model->sim.current_x = v->current_x;
-    model->sim.current_y = v->current_y;
-    model->sim.water = v->water;
-    *sensor = sc->sensor;
-    sensor->heading_noise = v->heading_noise;
-    sensor->heading_bias = 0;
-    sensor->seed = (long)v->seed;
-    cfg->set.max_time = 3 * nominal + 60;
-    cfg->set.hold_cycles = 0;
-}
-
-/* Kind k's controller: the scenario's settings, the MPC without its time
- * budget (reproducible: the evaluations bound it), open on the cruise gait. */
-static swim_status variant_controller(const swim_campaign_parts *p, int k,
-                                      swim_controller **out)
-{
+    *vs = *p->sc;
     const swim_controller_type *t = swim_campaign_kind(k);
-    swim_ctrl_config cc;
-    swim_run_ctrl_config(p->sc, p->map, p->turns, p->table, &cc);
-    cc.schedule = NULL;
-    swim_ctrl_mpc_settings mpc = *swim_scenario_mpc(p->sc);
-    mpc.mpc.max_time = 0;
-    const void *settings = t == &swim_ctrl_mpc ? &mpc : swim_scenario_ctrl_settings(p->sc, t);
-    char why[300];
-    return swim_controller_new(t, &cc, settings, out, why, sizeof why);
+    vs->kind = swim_names_find(&swim_run_kinds, t->name);
+    vs->controller = t;
+    vs->gait_given = 0;
+    swim_ctrl_mpc_settings *mpc = swim_ctrl_settings_of(&vs->ctrl, &swim_ctrl_mpc);
+    mpc->mpc.max_time = 0;
+    memcpy(vs->waypoints.point, v->wp, sizeof v->wp[0] * (size_t)v->n_wp);
+    vs->waypoints.n = v->n_wp;
+    vs->plant.lift_coeff *= v->lift_scale;
+    vs->plant.drag_coeff *= v->drag_scale;
+    vs->plant.inertia_total *= v->inertia_scale;
+    vs->plant.flap_open_time = v->flap_open_time;
+    vs->sim.sample_dt = 0;
+    vs->sim.current_x = v->current_x;
+    vs->sim.current_y = v->current_y;
+    vs->sim.water = v->water;
+    vs->sensor.heading_noise = v->heading_noise;
+    vs->sensor.heading_bias = 0;
+    vs->sensor.seed = (long)v->seed;
+    swim_route route;
+    swim_point start = {vs->initial.x, vs->initial.y};
+    swim_status st = swim_route_init(&route, &vs->waypoints.settings, start, v->wp, v->n_wp);
+    vs->run.max_time = 3 * (swim_route_length(&route) / p->turns->top_speed) + 60;
+    vs->run.hold_cycles = 0;
+    return vs->kind ? st : SWIM_ERR_INVALID;
 }
 
 /* The estimator's current error over a run, cycle by cycle. */
@@ -78,60 +73,45 @@ static double median_of(current_errors *e)
     return swim_quantile_sorted(e->err, e->n, 0.5);
 }
 
-/* Variant v with kind k into row. */
+/* Variant v with kind k into row: a session on the variant's scenario,
+ * with the campaign's parts and no outputs. */
 static swim_status swim_kind(const swim_campaign_parts *p, const swim_variant *v, int k,
                              swim_campaign_row *row)
 {
-    const swim_scenario *sc = p->sc;
-    swim_route route;
-    swim_point start = {sc->initial.x, sc->initial.y};
-    swim_status st = swim_route_init(&route, &sc->waypoints.settings, start, v->wp, v->n_wp);
-    if (st != SWIM_OK)
-        return st;
-    swim_route_hold_integral(&route, swim_ctrl_compensates_current(&sc->ctrl, swim_campaign_kind(k)));
-    swim_course course = {swim_course_from_route, &route, swim_course_peek_route,
-                          swim_course_pass_route};
-    double nominal = swim_route_length(&route) / p->turns->top_speed, speed;
-    swim_loop_config cfg;
-    swim_model_config model;
-    swim_sensor_settings sensor;
-    variant_setup(sc, v, nominal, &cfg, &model, &sensor);
-    if ((st = swim_steady_speed_bound(&model.robot, &sc->servo, &sc->steady, &speed)) != SWIM_OK)
-        return st;
-    swim_controller *ctrl;
-    if ((st = variant_controller(p, k, &ctrl)) != SWIM_OK)
-        return st;
-    swim_plant *model_plant, *plant;
-    if ((st = swim_plant_model_new(&model, &model_plant)) != SWIM_OK ||
-        (st = swim_plant_sensed_new(model_plant, &sensor, &plant)) != SWIM_OK) {
-        swim_controller_free(ctrl);
-        return st;
-    }
+    swim_scenario *vs = malloc(sizeof *vs);
+    if (!vs)
+        return SWIM_ERR_NOMEM;
+    swim_status st = variant_scenario(p, v, k, vs);
     current_errors errors = {0};
-    cfg.on_cycle = note_current;
-    cfg.user = &errors;
-    swim_loop_result r;
-    st = swim_loop_run(&cfg, plant, ctrl, &course, &r);
-    row->current_error_mps = median_of(&errors);
+    swim_session_parts given = {p->map, p->turns, p->table};
+    swim_session_options o = {.given = &given, .on_cycle = note_current, .user = &errors};
+    swim_session *s = NULL;
+    swim_session_end end = SWIM_SESSION_ERROR;
+    if (st == SWIM_OK && (end = swim_session_open(vs, &o, &s)) == SWIM_SESSION_OK)
+        end = swim_session_swim(s);
+    const swim_session_result *r = s ? swim_session_result_of(s) : NULL;
+    if (st == SWIM_OK && (end == SWIM_SESSION_REFUSED || end == SWIM_SESSION_ERROR))
+        st = end == SWIM_SESSION_REFUSED ? SWIM_ERR_INVALID : SWIM_ERR_NOMEM;
+    if (st == SWIM_OK) {
+        swim_status loop = r->loop.status;
+        row->current_error_mps = median_of(&errors);
+        row->variant = v->index;
+        row->kind = k;
+        row->seed = v->seed;
+        row->completed = r->loop.completed && loop == SWIM_OK;
+        row->stop = loop == SWIM_OK ? r->loop.stop : SWIM_STOP_FAILED;
+        row->waypoints_reached = r->waypoints_reached;
+        row->waypoints_total = v->n_wp;
+        row->heading_error_rms_deg = r->loop.heading_rms * 180 / M_PI;
+        row->crosstrack_rms_m = r->loop.cross_rms;
+        row->time_s = r->loop.time;
+        row->nominal_time_s = r->nominal_time;
+        row->lower_bound_time_s = r->lower_bound_time;
+    }
     free(errors.err);
-    swim_plant_free(plant);
-    swim_controller_free(ctrl);
-    if (st == SWIM_ERR_NOMEM)
-        return st;
-    row->variant = v->index;
-    row->kind = k;
-    row->seed = v->seed;
-    row->completed = r.completed && st == SWIM_OK;
-    row->stop = st == SWIM_OK ? r.stop : SWIM_STOP_FAILED;
-    row->waypoints_reached = swim_route_reached(&route);
-    row->waypoints_total = v->n_wp;
-    row->heading_error_rms_deg = r.heading_rms * 180 / M_PI;
-    row->crosstrack_rms_m = r.cross_rms;
-    row->time_s = r.time;
-    row->nominal_time_s = nominal;
-    row->lower_bound_time_s =
-        swim_route_min_length(&route) / (speed + hypot(v->current_x, v->current_y));
-    return SWIM_OK;
+    swim_session_free(s);
+    free(vs);
+    return st;
 }
 
 swim_status swim_campaign_swim(const swim_campaign_parts *p, const swim_variant *v,

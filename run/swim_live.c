@@ -1,61 +1,76 @@
-/* A live robot's and a virtual tank's parts from a scenario. */
+/* A live robot's checks before its port opens, and a virtual tank's parts. */
 #include "swim_live.h"
 
+#include <math.h>
 #include <stdio.h>
 #include <string.h>
 
 #include "swim_elf.h"
+#include "swim_outfile.h"
 
-swim_status swim_run_live_config(const swim_scenario *sc, swim_live_config *c,
-                                  swim_error *err)
+/* What the simulation adds, which a drive does nothing with: the keys the
+ * scenario gives of it, named once. */
+static void warn_simulation_keys(const swim_scenario *sc, const swim_voice *voice)
 {
-    memset(c, 0, sizeof *c);
-    if (!sc->link.port[0]) {
-        swim_error_set(err, sc->path, "link", "port", "is not given: the robot's serial port "
-                       "(/dev/ttyACM0, or a virtual tank's --link)");
-        return SWIM_ERR_INVALID;
-    }
-    if (sc->tracker.kind == SWIM_SOURCE_NONE) {
-        swim_error_set(err, sc->path, "tracker", "source", "is not given: udp://HOST:PORT, a "
-                       "FIFO, a file to replay or -");
-        return SWIM_ERR_INVALID;
-    }
-    c->link = sc->link;
-    c->drive = sc->drive;
-    c->tracker = sc->tracker;
-    c->tank = sc->tank;
-    swim_host_link_settings_default(&c->host);
-    int check_table = 0;
-    swim_status st = swim_runner_identity(sc, &c->host.identity, &check_table, err);
-    if (st != SWIM_OK)
-        return st;
-    c->host.check_robot = 1;
-    c->host.check_table = check_table;
-    c->reference_interval = 1 / sc->host.reference_hz;
-    c->max_time = sc->run.max_time;
-    c->start_heading = sc->initial.theta;
-    return SWIM_OK;
+    static const struct {
+        const char *section;
+        const swim_key_table *keys;
+        const char *key;
+    } sim[] = {{"disturbance", NULL, NULL}, {"plant", NULL, NULL}, {"faults", NULL, NULL},
+               {"tracker", &swim_tank_tracker_keys, NULL}, {"controller", NULL, "link_corruption"}};
+    char all[1200] = "", some[600];
+    for (size_t i = 0; i < sizeof sim / sizeof sim[0]; i++)
+        if (swim_scenario_given(sc, sim[i].section, sim[i].keys, sim[i].key, some, sizeof some))
+            snprintf(all + strlen(all), sizeof all - strlen(all), "%s[%s] %s", all[0] ? "; " : "",
+                     sim[i].section, some);
+    if (all[0])
+        swim_voice_say(voice, SWIM_SAY_WARNING, "%s: the simulation's (swim run, swim tank); a "
+                       "real robot swims without them", all);
 }
 
-swim_status swim_run_drive_controller(const swim_scenario *sc, const swim_ctrl_config *cc,
-                                      swim_controller **out, swim_error *err)
+static int fenced(const swim_tank_settings *k)
 {
-    *out = NULL;
-    if (sc->drive.mode == SWIM_DRIVE_REFERENCE)
-        return SWIM_OK;
-    if (!sc->controller) {
-        swim_error_set(err, sc->path, "controller", "kind", "[drive] mode = gait is the host's "
-                       "controller (kind = mpc, pid, open or table); kind = firmware, the "
-                       "board's table, is [drive] mode = reference");
+    return isfinite(k->x_min) && isfinite(k->x_max) && isfinite(k->y_min) && isfinite(k->y_max);
+}
+
+/* The course, the fence, the outputs, the program's identity. */
+static swim_status check_before(const swim_scenario *sc, const char *dir,
+                                const char *const *names, int n, const swim_voice *voice,
+                                swim_error *err)
+{
+    if (sc->waypoints.n < 1 && sc->plan.n < 1) {
+        swim_error_text(err, "%s: [waypoints] needs at least one 'wp = x y' line (or give a "
+                        "[plan] of steps)", sc->path);
         return SWIM_ERR_INVALID;
     }
-    char why[600];
-    swim_status st = swim_controller_new(sc->controller, cc,
-                                         swim_scenario_ctrl_settings(sc, sc->controller), out,
-                                         why, sizeof why);
-    if (st != SWIM_OK)
-        swim_error_set(err, sc->path, NULL, NULL, "[controller] kind = %s: %s",
-                       sc->controller->name, why);
+    const swim_tank_settings *k = &sc->tank;
+    if (!fenced(k)) {
+        swim_error_text(err, "%s: [tank] x_min, x_max, y_min and y_max are needed to move the "
+                        "robot: the fence it must stay in, m in the tank's frame (--dry-run "
+                        "works without one)", sc->path);
+        return SWIM_ERR_INVALID;
+    }
+    if (sc->initial.x < k->x_min || sc->initial.x > k->x_max || sc->initial.y < k->y_min ||
+        sc->initial.y > k->y_max)
+        swim_voice_say(voice, SWIM_SAY_NOTE, "note: [initial] (%.3f, %.3f) m is outside the "
+                       "fence; the drive starts where the tracker has the robot", sc->initial.x,
+                       sc->initial.y);
+    swim_status st = swim_outfiles_check(dir, names, n, err);
+    if (st == SWIM_OK && sc->firmware_path[0])
+        st = swim_run_check_program(sc, err);
+    return st == SWIM_OK ? SWIM_OK : SWIM_ERR_INVALID;
+}
+
+swim_status swim_run_live_preflight(const swim_scenario *sc, int dry_run, const char *dir,
+                                    const char *const *names, int n, const swim_voice *voice,
+                                    swim_error *err)
+{
+    swim_live_config c;
+    swim_status st = swim_run_live_config(sc, &c, err);
+    if (st == SWIM_OK && !dry_run)
+        st = check_before(sc, dir, names, n, voice, err);
+    if (st == SWIM_OK)
+        warn_simulation_keys(sc, voice);
     return st;
 }
 

@@ -1,24 +1,22 @@
-/* From a scenario to a live robot's parts (swim drive) and to the virtual
- * tank's (swim tank): the one place both take them from. */
+/* A live robot's checks before its port is opened (swim drive) and the
+ * virtual tank's parts (swim tank), from a scenario. */
 #ifndef SWIM_LIVE_H
 #define SWIM_LIVE_H
 
-#include "swim_live_robot.h"
 #include "swim_runner.h"
 #include "swim_tank.h"
+#include "swim_voice.h"
 
-/* The robot: [link], [drive], [tracker], [tank], the identity its board
- * must have (the scenario's robot and servo, and its table when
- * [controller] table names one), the reference stream, the start heading
- * ([initial], for a tracker without theta). SWIM_ERR_INVALID and err for
- * what is missing ([link] port, [tracker] source) or wrong (a table). */
-swim_status swim_run_live_config(const swim_scenario *sc, swim_live_config *c,
-                                  swim_error *err);
-
-/* The controller of gait mode: the scenario's kind, which must be the
- * host's (kind = firmware is mode = reference). NULL in reference mode. */
-swim_status swim_run_drive_controller(const swim_scenario *sc, const swim_ctrl_config *cc,
-                                      swim_controller **out, swim_error *err);
+/* What can be checked before the port is opened (the Uno resets then):
+ * the robot's configuration (swim_run_live_config), and unless dry_run
+ * the course, the fence ([tank]: needed to move the robot), the outputs
+ * names[0..n) in dir, the program's identity when [controller] firmware
+ * names it. [initial] outside the fence is a note, the simulation's keys
+ * the scenario gives a warning (through voice). SWIM_ERR_INVALID and err
+ * for a refusal, SWIM_ERR_NOMEM. */
+swim_status swim_run_live_preflight(const swim_scenario *sc, int dry_run, const char *dir,
+                                    const char *const *names, int n, const swim_voice *voice,
+                                    swim_error *err);
 
 /* The tank: the board (the program, the plant it moves, the servo, the
  * faults), its tracker, [run] max_time, the sensor of [disturbance], the

@@ -1,6 +1,7 @@
 /* The plants by name, and a scenario's plant and controller. */
 #include "swim_runner.h"
 
+#include <math.h>
 #include <stdio.h>
 #include <stdlib.h>
 #include <string.h>
@@ -141,33 +142,128 @@ static swim_status make_board(const swim_scenario *sc, const swim_ctrl_config *c
     return st;
 }
 
-static const swim_plant_maker makers[] = {{"model", make_model}, {"board", make_board}};
+swim_status swim_run_live_config(const swim_scenario *sc, swim_live_config *c,
+                                 swim_error *err)
+{
+    memset(c, 0, sizeof *c);
+    if (!sc->link.port[0]) {
+        swim_error_set(err, sc->path, "link", "port", "is not given: the robot's serial port "
+                       "(/dev/ttyACM0, or a virtual tank's --link)");
+        return SWIM_ERR_INVALID;
+    }
+    if (sc->tracker.kind == SWIM_SOURCE_NONE) {
+        swim_error_set(err, sc->path, "tracker", "source", "is not given: udp://HOST:PORT, a "
+                       "FIFO, a file to replay or -");
+        return SWIM_ERR_INVALID;
+    }
+    c->link = sc->link;
+    c->drive = sc->drive;
+    c->tracker = sc->tracker;
+    c->tank = sc->tank;
+    swim_host_link_settings_default(&c->host);
+    int check_table = 0;
+    swim_status st = swim_runner_identity(sc, &c->host.identity, &check_table, err);
+    if (st != SWIM_OK)
+        return st;
+    c->host.check_robot = 1;
+    c->host.check_table = check_table;
+    c->reference_interval = 1 / sc->host.reference_hz;
+    c->max_time = sc->run.max_time;
+    c->start_heading = sc->initial.theta;
+    return SWIM_OK;
+}
+
+/* A live robot: the tracker and the board on its port found and checked
+ * (swim_live_connect); the user's flag stops it. */
+static swim_status make_robot(const swim_scenario *sc, const swim_ctrl_config *cc,
+                              const swim_runner_hooks *hooks, swim_plant **out, swim_error *err)
+{
+    swim_live_config c;
+    swim_status st = swim_run_live_config(sc, &c, err);
+    if (st != SWIM_OK)
+        return st;
+    if (hooks) {
+        c.samples = hooks->samples;
+        c.events = hooks->events;
+        c.interrupted = hooks->interrupted;
+    }
+    c.longest_cycle = 2 * M_PI / cc->map->grid.omega_min;
+    swim_live_found found;
+    char why[600];
+    if ((st = swim_live_connect(&c, out, &found, why, sizeof why)) != SWIM_OK)
+        swim_error_text(err, "%s", st == SWIM_ERR_NOMEM ? "out of memory" : why);
+    return st;
+}
+
+/* The controller of a live robot's gait mode: the scenario's kind, which
+ * must be the host's (kind = firmware is mode = reference); none in
+ * reference mode, where the board's table steers. */
+static swim_status robot_controller(const swim_scenario *sc, const swim_ctrl_config *cc,
+                                    swim_controller **out, swim_error *err);
+
+static const swim_plant_maker makers[] = {
+    {"model", make_model, NULL, 1},
+    {"board", make_board, NULL, 1},
+    {"robot", make_robot, robot_controller, 0},
+};
 const swim_names swim_plant_makers = SWIM_NAMES(makers);
 
-swim_status swim_runner_make(const swim_scenario *sc, const swim_ctrl_config *cc,
-                             const swim_runner_hooks *hooks, swim_runner *out, swim_error *err)
+const swim_plant_maker *swim_runner_maker(const swim_scenario *sc, const char *plant)
+{
+    return swim_names_find(&swim_plant_makers, plant ? plant : sc->kind->plant);
+}
+
+/* The run kind's controller, none when the plant decides. */
+static swim_status kind_controller(const swim_scenario *sc, const swim_ctrl_config *cc,
+                                   swim_controller **out, swim_error *err)
+{
+    *out = NULL;
+    if (!sc->controller)
+        return SWIM_OK;
+    char why[600];
+    swim_status st = swim_controller_new(sc->controller, cc,
+                                         swim_scenario_ctrl_settings(sc, sc->controller), out,
+                                         why, sizeof why);
+    if (st != SWIM_OK)
+        swim_error_set(err, sc->path, NULL, NULL, "[controller] kind = %s: %s",
+                       sc->controller->name, why);
+    return st;
+}
+
+static swim_status robot_controller(const swim_scenario *sc, const swim_ctrl_config *cc,
+                                    swim_controller **out, swim_error *err)
+{
+    *out = NULL;
+    if (sc->drive.mode == SWIM_DRIVE_REFERENCE)
+        return SWIM_OK;
+    if (!sc->controller) {
+        swim_error_set(err, sc->path, "controller", "kind", "[drive] mode = gait is the host's "
+                       "controller (kind = mpc, pid, open or table); kind = firmware, the "
+                       "board's table, is [drive] mode = reference");
+        return SWIM_ERR_INVALID;
+    }
+    return kind_controller(sc, cc, out, err);
+}
+
+swim_status swim_runner_make(const swim_scenario *sc, const swim_plant_maker *m,
+                             const swim_ctrl_config *cc, const swim_runner_hooks *hooks,
+                             swim_runner *out, swim_error *err)
 {
     *out = (swim_runner){NULL, NULL};
-    const swim_plant_maker *m = swim_names_find(&swim_plant_makers, sc->kind->plant);
     if (!m) {
         swim_error_set(err, sc->path, "controller", "kind", "no plant '%s'", sc->kind->plant);
         return SWIM_ERR_INVALID;
     }
-    if (sc->controller) {
-        char why[600];
-        swim_status st = swim_controller_new(sc->controller, cc,
-                                             swim_scenario_ctrl_settings(sc, sc->controller),
-                                             &out->ctrl, why, sizeof why);
-        if (st != SWIM_OK) {
-            swim_error_set(err, sc->path, NULL, NULL, "[controller] kind = %s: %s",
-                           sc->controller->name, why);
-            return st;
-        }
-    }
+    swim_status st = (m->controller ? m->controller : kind_controller)(sc, cc, &out->ctrl, err);
+    if (st != SWIM_OK)
+        return st;
     swim_plant *plant;
-    swim_status st = m->make(sc, cc, hooks, &plant, err);
+    st = m->make(sc, cc, hooks, &plant, err);
+    if (st == SWIM_OK && !m->simulated)
+        out->plant = plant;
     /* what a real robot's sensors would add, around the simulated one */
-    if (st == SWIM_OK && (st = swim_plant_sensed_new(plant, &sc->sensor, &out->plant)) != SWIM_OK)
+    else if (st == SWIM_OK &&
+             (st = swim_plant_sensed_new(plant, &sc->sensor, &out->plant)) != SWIM_OK)
         swim_error_set(err, sc->path, NULL, NULL, "out of memory");
     if (st != SWIM_OK)
         swim_runner_free(out);
