@@ -1,45 +1,62 @@
 /* The board's pins: Timer1's pulses (to the servo model, checked against
- * the calibration), the ADC (the heading the sensor gives), and the
- * faults done to them at their times. */
+ * the calibration), the ADC (the heading the sensor gives), the cycles the
+ * pulses show, and the faults done to them at their times. */
 #include <math.h>
 
-#include "swim_board.h"
+#include "swim_board_state.h"
 #include "swim_geom.h"
 
 #define TIMER1_PRESCALE 8.0
 #define OCR1AL_ADDR 0x88    /* the ATmega328P's OCR1A, low byte then high */
 
-void swim_board_end_cycle(swim_board *b, double t)
+void swim_board_swim_to(swim_board *b, double t)
 {
-    swim_board_advance_plant(b, t);
+    if (b->out->st == SWIM_OK)
+        b->out->st = swim_servo_model_advance(&b->servo, &b->sim, t, &b->cfg.model.observer);
+}
+
+void swim_board_emit(swim_board *b, swim_plant_event_kind kind, double value, double value2)
+{
+    const swim_plant_events *e = &b->cfg.events;
+    if (e->on_event) {
+        swim_plant_event ev = {kind, b->avr ? swim_board_time(b) : 0, value, value2, NULL};
+        e->on_event(e->user, &ev);
+    }
+}
+
+/* A cycle ended at t: its truth to the listener. */
+static void end_cycle(swim_board *b, double t)
+{
+    swim_board_swim_to(b, t);
     double st[SWIM_S_COUNT];
     swim_sim_state_si(&b->sim, st);
     double q = swim_sim_theta_integral(&b->sim);
     double mean = t > b->cycle_t0 ? (q - b->cycle_q0) / (t - b->cycle_t0) : st[SWIM_S_THETA];
     /* rocking is theta's range less its net change (a turn, or the slow
      * spin of a body whose servo stopped, is no rocking) */
-    b->seen_range = fmax(0, b->true_high - b->true_low - fabs(st[SWIM_S_THETA] - b->theta0));
-    b->command_range = b->cmd_high >= b->cmd_low ? b->cmd_high - b->cmd_low : NAN;
-    double budget = b->servo.period * SWIM_AVR_HZ;
-    b->busiest = budget > 0 ? b->cycle_busiest / budget : 0;
+    swim_board_cycle c;
+    c.seen_range = fmax(0, b->true_high - b->true_low - fabs(st[SWIM_S_THETA] - b->theta0));
+    c.command_range = b->cmd_high >= b->cmd_low ? b->cmd_high - b->cmd_low : NAN;
+    double budget = b->servo.period * SWIM_BOARD_HZ;
+    c.busiest = budget > 0 ? b->cycle_busiest / budget : 0;
     double cx, cy;
     swim_sim_current_at(&b->sim, st[SWIM_S_X], st[SWIM_S_Y], &cx, &cy);
-    b->cycle = (swim_plant_cycle){.cycles = 1, .t = t, .x = st[SWIM_S_X], .y = st[SWIM_S_Y],
-                                  .x_seen = NAN, .y_seen = NAN, .x_meas = st[SWIM_S_X],
-                                  .y_meas = st[SWIM_S_Y], .current_x = cx, .current_y = cy,
-                                  .heading_meas = NAN, .heading_true = mean,
-                                  .heading_ref = b->cycle_ref, .omega1 = M_PI / b->lobe_len[0],
-                                  .omega2 = M_PI / b->lobe_len[1], .status = "lost"};
-    b->cycle_ended = 1;
+    c.truth = (swim_plant_cycle){.cycles = 1, .t = t, .x = st[SWIM_S_X], .y = st[SWIM_S_Y],
+                                 .x_seen = NAN, .y_seen = NAN, .x_meas = st[SWIM_S_X],
+                                 .y_meas = st[SWIM_S_Y], .current_x = cx, .current_y = cy,
+                                 .heading_meas = NAN, .heading_true = mean, .heading_ref = NAN,
+                                 .omega1 = M_PI / b->lobe_len[0],
+                                 .omega2 = M_PI / b->lobe_len[1], .status = "lost"};
     b->boundary_at = t;
     b->pulse_cycles++;
-    b->cycle_ref = b->session.ref_sent; /* the next was decided on the reference it had */
     b->cycle_t0 = t;
     b->cycle_q0 = q;
     b->true_low = b->true_high = b->theta0 = st[SWIM_S_THETA];
     b->cmd_low = INFINITY;
     b->cmd_high = -INFINITY;
     b->cycle_busiest = 0;
+    if (b->listener.cycle_end)
+        b->listener.cycle_end(b->listener.user, &c);
 }
 
 /* The lobes of the phi commanded: a positive one after a negative one
@@ -57,10 +74,10 @@ static void follow_lobes(swim_board *b, double t, double phi)
         if (b->last_sign < 0) {
             b->lobe_len[1] = t - b->lobe_t0;
             if (b->cycle_t0 >= 0)
-                swim_board_end_cycle(b, t);
+                end_cycle(b, t);
         }
         if (b->last_sign == 0 || b->cycle_t0 < 0) { /* from rest */
-            swim_board_advance_plant(b, t);
+            swim_board_swim_to(b, t);
             b->cycle_t0 = t;
             b->cycle_q0 = swim_sim_theta_integral(&b->sim);
         }
@@ -76,7 +93,7 @@ static void follow_lobes(swim_board *b, double t, double phi)
 static void take_pulse(swim_board *b, double t, double us)
 {
     if (!(us >= b->min_us - 0.5 && us <= b->max_us + 0.5)) {
-        swim_outcome_fail(&b->out, SWIM_STOP_SERVO_OUT_OF_RANGE, "a servo pulse of %.0f us at t = %.2f "
+        swim_outcome_fail(b->out, SWIM_STOP_SERVO_OUT_OF_RANGE, "a servo pulse of %.0f us at t = %.2f "
                         "s, outside the servo's calibrated %.0f..%.0f us", us, t, b->min_us,
                         b->max_us);
         return;
@@ -84,7 +101,7 @@ static void take_pulse(swim_board *b, double t, double us)
     double phi = (us - b->centre_us) / b->us_per_pi * M_PI;
     double limit = b->cfg.model.amplitude + b->cfg.phi_margin;
     if (fabs(phi) > limit) { /* a range the board declares is no licence */
-        swim_outcome_fail(&b->out, SWIM_STOP_SERVO_OUT_OF_RANGE, "a servo pulse of %.0f us at t = %.2f "
+        swim_outcome_fail(b->out, SWIM_STOP_SERVO_OUT_OF_RANGE, "a servo pulse of %.0f us at t = %.2f "
                         "s commands phi = %.1f deg, beyond the gait's %.1f deg and %.0f more",
                         us, t, phi * 180 / M_PI, b->cfg.model.amplitude * 180 / M_PI,
                         b->cfg.phi_margin * 180 / M_PI);
@@ -101,7 +118,7 @@ static void take_pulse(swim_board *b, double t, double us)
     else if (b->centred_since < 0)
         b->centred_since = t;
     follow_lobes(b, t, centred ? 0 : phi);
-    swim_board_event(b, SWIM_EVENT_PULSE, us, phi);
+    swim_board_emit(b, SWIM_EVENT_PULSE, us, phi);
 }
 
 /* OC1A rises at each period's start: the pulse of this period has the
@@ -112,19 +129,20 @@ void swim_board_on_oc1a(struct avr_irq_t *irq, uint32_t value, void *param)
     swim_board *b = param;
     if (!(value & 1))
         return;
-    double t = swim_board_now(b);
-    swim_board_advance_plant(b, t);
+    double t = swim_board_time(b);
+    swim_board_swim_to(b, t);
     /* OCR1A as the timer takes it at the bottom, from the register itself */
     unsigned ocr = b->avr->data[OCR1AL_ADDR] | (unsigned)b->avr->data[OCR1AL_ADDR + 1] << 8;
     swim_servo_model_period(&b->servo, t);
-    take_pulse(b, t, ocr * TIMER1_PRESCALE / SWIM_AVR_HZ * 1e6);
+    take_pulse(b, t, ocr * TIMER1_PRESCALE / SWIM_BOARD_HZ * 1e6);
     b->ticks++;
     if (b->busy > b->max_tick_cycles)
         b->max_tick_cycles = b->busy;
     if (b->busy > b->cycle_busiest)
         b->cycle_busiest = b->busy;
     b->busy = 0;
-    swim_board_stream(b, t);
+    if (b->listener.pulse)
+        b->listener.pulse(b->listener.user, t);
 }
 
 /* The firmware starts a conversion: A0 reads the heading now (or what a
@@ -134,7 +152,7 @@ void swim_board_on_adc(struct avr_irq_t *irq, uint32_t value, void *param)
     (void)irq;
     (void)value;
     swim_board *b = param;
-    swim_board_advance_plant(b, swim_board_now(b));
+    swim_board_swim_to(b, swim_board_time(b));
     double st[SWIM_S_COUNT];
     swim_sim_state_si(&b->sim, st);
     b->true_low = fmin(b->true_low, st[SWIM_S_THETA]);

@@ -1,14 +1,35 @@
-/* The board in the loop as a plant: simavr, the sensor and the link
- * around the full model, advanced from one reported cycle to the next. */
-#include "swim_board.h"
+/* The board in the loop as a plant: the board's core (simavr, its pins on
+ * the full model, its wire) and the host's end of the wire, advanced from
+ * one reported cycle to the next. */
+#include "swim_sitl.h"
 
 #include <math.h>
-#include <stdarg.h>
 #include <stdio.h>
 #include <stdlib.h>
 #include <string.h>
 #include <time.h>
 
+#include "swim_board_host.h"
+
+typedef struct {
+    swim_sitl_config cfg;
+    swim_plant_outcome out;         /* the first fault (the model's status, or SWIM_ERR_IO for a
+                                     * fault and its line), the warnings */
+    swim_board *board;
+    swim_board_host host;
+    double sensor_error;            /* rad: bias + this cycle's noise */
+    double streaming_at;            /* the session took control then */
+    double servo_centred_at;
+    long polls;
+    double wall0, wall;
+} board_plant;
+
+static double wall_clock(void)
+{
+    struct timespec ts;
+    clock_gettime(CLOCK_MONOTONIC, &ts);
+    return (double)ts.tv_sec + 1e-9 * (double)ts.tv_nsec;
+}
 
 void swim_sitl_config_default(swim_sitl_config *c)
 {
@@ -31,139 +52,161 @@ void swim_sitl_config_default(swim_sitl_config *c)
 
 static swim_status board_start(void *state, swim_pose start)
 {
-    swim_board *b = state;
-    b->wall0 = swim_board_wall_clock();
-    return swim_board_power(b, start);
+    board_plant *p = state;
+    p->wall0 = wall_clock();
+    return swim_board_power(p->board, start, 0);
 }
 
 /* A board that stops pulsing, or swims no cycle, or a link that stops
  * carrying, ends the run, not a hang; a board that has not said HELLO, or
  * has been quiet, is asked for one. */
-static void watch_link(swim_board *b, double t)
+static void watch_link(board_plant *p, double t)
 {
-    const swim_sitl_config *c = &b->cfg;
-    const swim_host_link *l = &b->session.link;
-    double since = fmax(b->boundary_at, b->streaming_at);
-    if (t - b->last_pulse > c->silence)
-        swim_outcome_fail(&b->out, SWIM_STOP_FAILED, "the board has stopped: no servo pulse for "
-                          "%.3g s at t = %.2f s", t - b->last_pulse, t);
+    const swim_sitl_config *c = &p->cfg;
+    swim_board_session *s = &p->host.session;
+    const swim_host_link *l = &s->link;
+    swim_board_figures f = swim_board_figures_of(p->board);
+    double since = fmax(f.boundary_at, p->streaming_at);
+    if (t - f.last_pulse > c->silence)
+        swim_outcome_fail(&p->out, SWIM_STOP_FAILED, "the board has stopped: no servo pulse for "
+                          "%.3g s at t = %.2f s", t - f.last_pulse, t);
     else if (l->hellos && t - l->last_byte <= c->link_silence && t - since > c->frame_silence)
-        swim_outcome_fail(&b->out, SWIM_STOP_FAILED, "the board swims no cycle: its pulses have "
+        swim_outcome_fail(&p->out, SWIM_STOP_FAILED, "the board swims no cycle: its pulses have "
                           "shown none for %.3g s at t = %.2f s", t - since, t);
     else
-        swim_board_session_watch(&b->session, t, !b->session.stopping);
+        swim_board_session_watch(s, t, !s->stopping);
 }
 
 typedef enum { UNTIL_PULSE, UNTIL_CYCLE, UNTIL_REPORT, UNTIL_ACK, UNTIL_CENTRED } run_until;
 
 /* Runs the board until what is awaited comes (or, for an ACK, until t_end);
  * SWIM_ERR_IO when it crashes, halts or a fault ends the run. */
-static swim_status run_board(swim_board *b, run_until until, double t_end)
+static int awaited_came(const board_plant *p, run_until until, double t_end)
+{
+    const swim_board_host *h = &p->host;
+    swim_board_figures f = swim_board_figures_of(p->board);
+    int late = f.now >= t_end;
+    switch (until) {
+    case UNTIL_PULSE:
+        return f.pulses > 0;
+    case UNTIL_CYCLE:
+        return h->cycle_ended;
+    case UNTIL_REPORT:
+        return swim_board_host_reported(h) || late;
+    case UNTIL_ACK:
+        return h->session.link.stop_acked || late;
+    default:
+        return f.centred_since >= 0 || late;
+    }
+}
+
+static swim_status run_board(board_plant *p, run_until until, double t_end)
 {
     for (;;) {
-        if (b->out.st != SWIM_OK)
-            return b->out.st;
-        int late = swim_board_now(b) >= t_end;
-        int reported = b->fresh && b->report.cycle == (uint16_t)b->pulse_cycles;
-        if ((until == UNTIL_PULSE && b->pulses) || (until == UNTIL_CYCLE && b->cycle_ended) ||
-            (until == UNTIL_REPORT && (reported || late)) ||
-            (until == UNTIL_ACK && (b->session.link.stop_acked || late)) ||
-            (until == UNTIL_CENTRED && (b->centred_since >= 0 || late)))
+        if (p->out.st != SWIM_OK)
+            return p->out.st;
+        if (awaited_came(p, until, t_end))
             return SWIM_OK;
-        if (swim_board_step(b) != SWIM_OK)
-            return b->out.st;
-        if (b->polls % 1024 == 0 && (until == UNTIL_PULSE || until == UNTIL_CYCLE))
-            watch_link(b, swim_board_now(b));
+        if (swim_board_step(p->board) != SWIM_OK)
+            return p->out.st;
+        if (++p->polls % 1024 == 0 && (until == UNTIL_PULSE || until == UNTIL_CYCLE))
+            watch_link(p, swim_board_now(p->board));
     }
 }
 
 static swim_status board_advance(void *state, const swim_plant_command *cmd,
                                  swim_plant_cycle *out)
 {
-    swim_board *b = state;
-    b->sensor_error = cmd->sensor_bias + cmd->sensor_noise;
-    b->guide = cmd->guide;
+    board_plant *p = state;
+    swim_board_host *h = &p->host;
+    p->sensor_error = cmd->sensor_bias + cmd->sensor_noise;
+    swim_board_set_sensor_error(p->board, p->sensor_error);
+    h->guide = cmd->guide;
     swim_status st = SWIM_OK;
-    if (!b->session.swimming) { /* the first pulse says the program runs: the stream starts */
-        st = run_board(b, UNTIL_PULSE, 0);
-        b->streaming_at = swim_board_now(b);
+    if (!h->session.swimming) { /* the first pulse says the program runs: the stream starts */
+        st = run_board(p, UNTIL_PULSE, 0);
+        p->streaming_at = swim_board_now(p->board);
         if (st == SWIM_OK)
-            swim_board_session_take_control(&b->session, b->streaming_at);
-        b->cycle_ref = cmd->heading_ref;
+            swim_board_session_take_control(&h->session, p->streaming_at);
+        h->cycle_ref = cmd->heading_ref;
     }
     if (st == SWIM_OK) {
-        swim_board_session_send_reference(&b->session, swim_board_now(b), cmd->heading_ref);
-        st = run_board(b, UNTIL_CYCLE, 0);
+        swim_board_session_send_reference(&h->session, swim_board_now(p->board),
+                                          cmd->heading_ref);
+        st = run_board(p, UNTIL_CYCLE, 0);
     }
     /* its report comes before the pulses show the cycle's end, as a rule:
      * a little longer is waited for, then the cycle stands as it was seen */
+    swim_board_figures f = swim_board_figures_of(p->board);
     if (st == SWIM_OK)
-        st = run_board(b, UNTIL_REPORT, b->boundary_at + 2.5 * b->servo.period);
+        st = run_board(p, UNTIL_REPORT, f.boundary_at + 2.5 * f.servo_period);
+    swim_plant_cycle c = {0};
     if (st == SWIM_OK)
-        swim_board_match_report(b);
-    b->wall = swim_board_wall_clock() - b->wall0;
-    if (st != SWIM_OK || (st = b->out.st) != SWIM_OK)
+        c = swim_board_host_take(h, p->sensor_error);
+    p->wall = wall_clock() - p->wall0;
+    if (st != SWIM_OK || (st = p->out.st) != SWIM_OK)
         return st;
-    *out = b->cycle;
-    b->cycle_ended = 0;
+    *out = c;
     return SWIM_OK;
 }
 
 static double board_time(const void *state)
 {
-    return ((const swim_board *)state)->servo.t;
+    return swim_board_figures_of(((const board_plant *)state)->board).servo_t;
 }
 
 /* STOP, repeated until the board acknowledges it, for stop_wait at most. */
 static void board_stop(void *state)
 {
-    swim_board *b = state;
-    swim_board_session *s = &b->session;
-    if (!b->avr || s->stopping)
+    board_plant *p = state;
+    swim_board_session *s = &p->host.session;
+    if (!swim_board_figures_of(p->board).powered || s->stopping)
         return;
+    swim_board *b = p->board;
     swim_board_session_stop_begin(s, swim_board_now(b));
-    while (!swim_board_session_stop_over(s, swim_board_now(b)) && b->out.st == SWIM_OK) {
+    while (!swim_board_session_stop_over(s, swim_board_now(b)) && p->out.st == SWIM_OK) {
         swim_board_session_stop_tick(s, swim_board_now(b));
-        run_board(b, UNTIL_ACK, fmin(s->stop_next, s->stop_end));
+        run_board(p, UNTIL_ACK, fmin(s->stop_next, s->stop_end));
     }
-    if (s->link.stop_acked && b->out.st == SWIM_OK) /* and the pulse that centres the servo */
-        run_board(b, UNTIL_CENTRED, swim_board_now(b) + 0.1);
-    b->servo_centred_at = b->centred_since;
+    if (s->link.stop_acked && p->out.st == SWIM_OK) /* and the pulse that centres the servo */
+        run_board(p, UNTIL_CENTRED, swim_board_now(b) + 0.1);
+    p->servo_centred_at = swim_board_figures_of(b).centred_since;
     swim_board_session_stop_finish(s);
 }
 
 static void board_report(const void *state, swim_report *r)
 {
-    const swim_board *b = state;
-    swim_report_number(r, "firmware_cycles", b->avr ? (double)b->avr->cycle : 0);
-    swim_report_number(r, "firmware_ticks", (double)b->ticks);
-    swim_report_number(r, "firmware_pulses", (double)b->pulses);
-    swim_report_number(r, "firmware_max_tick_cycles", (double)b->max_tick_cycles);
-    double budget = (double)lround(b->servo.period * SWIM_AVR_HZ);
+    const board_plant *p = state;
+    swim_board_figures f = swim_board_figures_of(p->board);
+    swim_report_number(r, "firmware_cycles", (double)f.avr_cycles);
+    swim_report_number(r, "firmware_ticks", (double)f.ticks);
+    swim_report_number(r, "firmware_pulses", (double)f.pulses);
+    swim_report_number(r, "firmware_max_tick_cycles", (double)f.max_tick_cycles);
+    double budget = (double)lround(f.servo_period * SWIM_BOARD_HZ);
     swim_report_number(r, "firmware_tick_budget_cycles", budget);
-    swim_report_number(r, "firmware_max_tick_load", budget > 0 ? b->max_tick_cycles / budget : 0);
-    double rms = b->err_n ? sqrt(b->err_sq / (double)b->err_n) : 0;
-    swim_report_number(r, "firmware_mean_error_rms_deg", rms * 180 / M_PI);
-    swim_board_session_report(&b->session, 0, r);
-    if (b->servo_centred_at >= 0)
-        swim_report_number(r, "servo_centred_s", b->servo_centred_at);
-    swim_outcome_report_warnings(&b->out, r);
-    if (b->wall > 0)
-        swim_report_number(r, "realtime_factor", b->servo.t / b->wall);
+    swim_report_number(r, "firmware_max_tick_load", budget > 0 ? f.max_tick_cycles / budget : 0);
+    swim_report_number(r, "firmware_mean_error_rms_deg",
+                       swim_board_host_mean_error(&p->host) * 180 / M_PI);
+    swim_board_session_report(&p->host.session, 0, r);
+    if (p->servo_centred_at >= 0)
+        swim_report_number(r, "servo_centred_s", p->servo_centred_at);
+    swim_outcome_report_warnings(&p->out, r);
+    if (p->wall > 0)
+        swim_report_number(r, "realtime_factor", f.servo_t / p->wall);
 }
 
 static const char *board_failure(const void *state, swim_stop_reason *reason)
 {
-    return swim_outcome_failure(&((const swim_board *)state)->out, reason);
+    return swim_outcome_failure(&((const board_plant *)state)->out, reason);
 }
 
 static void board_free(void *state)
 {
-    swim_board *b = state;
-    if (!b)
+    board_plant *p = state;
+    if (!p)
         return;
-    swim_board_release(b);
-    free(b);
+    swim_board_free(p->board);
+    free(p);
 }
 
 const swim_plant_type swim_plant_board = {
@@ -181,11 +224,19 @@ const swim_plant_type swim_plant_board = {
 swim_status swim_sitl_new(const swim_sitl_config *cfg, swim_plant **out)
 {
     void *state;
-    swim_status st = swim_plant_create(&swim_plant_board, sizeof(swim_board), out, &state);
+    swim_status st = swim_plant_create(&swim_plant_board, sizeof(board_plant), out, &state);
     if (st != SWIM_OK)
         return st;
-    swim_board *b = state;
-    swim_board_init(b, cfg, swim_board_to_host);
-    swim_board_link_init(b);
+    board_plant *p = state;
+    p->cfg = *cfg;
+    p->servo_centred_at = -1;
+    swim_board_host_init(&p->host, &p->cfg, &p->out);
+    swim_board_listener l = swim_board_host_listener(&p->host);
+    if (!(p->board = swim_board_new(&p->cfg, &p->out, &l))) {
+        swim_plant_free(*out);
+        *out = NULL;
+        return SWIM_ERR_NOMEM;
+    }
+    swim_board_host_attach(&p->host, p->board);
     return SWIM_OK;
 }

@@ -41,7 +41,10 @@ typedef struct {
     const swim_tank_config *cfg;
     swim_tank_result *out;
     void (*done)(void *user, const swim_tank_result *r);
-    swim_board *b;
+    swim_board *b;          /* the session's (NULL before the first) */
+    swim_plant_outcome board_out; /* its first fault */
+    swim_board_cycle ended; /* the last cycle its pulses ended */
+    int cycle_ended;        /* and not yet told */
     int master, watch, sock;
     struct sockaddr_in to;
     char slave[128];
@@ -50,7 +53,7 @@ typedef struct {
     int sessions;
     double sess0;           /* tank time of the session's start */
     double boot_at;         /* tank time the board starts (INFINITY: not yet) */
-    int booted, powered;
+    int booted;
     double t_boot;          /* tank time of board time 0 */
     swim_rng rng;
     double next_sample;
@@ -172,9 +175,9 @@ static void port_events(tank *k, double now)
 
 /* The board's bytes, past the link's faults, to the drive (dropped, as on
  * a wire, when nobody reads and the pseudo-terminal is full). */
-static void to_drive(swim_board *b, uint8_t byte)
+static void to_drive(void *user, uint8_t byte)
 {
-    tank *k = b->owner;
+    tank *k = user;
     if (write(k->master, &byte, 1) < 0 && errno != EAGAIN)
         k->drive_gone = 1;
 }
@@ -188,19 +191,19 @@ static void from_drive(tank *k)
     while ((n = read(k->master, buf, sizeof buf)) > 0)
         for (ssize_t i = 0; i < n; i++)
             if (k->booted)
-                swim_board_link_in(k->b, buf[i]);
+                swim_board_send(k->b, buf[i]);
 }
 
 /* A byte the board's UART took: its STOPs noted (those that reached it). */
-static void board_heard(swim_board *b, uint8_t byte)
+static void board_heard(void *user, uint8_t byte)
 {
-    tank *k = b->owner;
+    tank *k = user;
     swim_link_push(&k->sniff, byte);
     swim_link_frame f;
     while (swim_link_pop(&k->sniff, &f)) {
         if (f.type != SWIM_LINK_STOP)
             continue;
-        double now = k->t_boot + swim_board_now(b);
+        double now = k->t_boot + swim_board_now(k->b);
         k->out->stops_received++;
         if (isnan(k->out->stop_received_s)) {
             k->out->stop_received_s = now - k->sess0;
@@ -213,19 +216,26 @@ static void board_heard(swim_board *b, uint8_t byte)
 
 /* A session's world: the robot at rest at its start, the board unpowered
  * until the port's opening has reset it, its results blank. */
+static void cycle_end(void *user, const swim_board_cycle *c)
+{
+    tank *k = user;
+    k->ended = *c;
+    k->cycle_ended = 1;
+}
+
 static void begin_session(tank *k, double now)
 {
     swim_tank_result *o = k->out;
-    if (k->powered)
-        swim_board_release(k->b);
+    swim_board_free(k->b);
+    memset(&k->board_out, 0, sizeof k->board_out);
+    swim_board_listener l = {to_drive, board_heard, NULL, cycle_end, k};
+    k->b = swim_board_new(&k->cfg->board, &k->board_out, &l);
+    if (!k->b)
+        swim_outcome_fail(&k->board_out, SWIM_STOP_FAILED, "out of memory for the board");
     else
-        avr_global_logger_set(k->b->logger); /* what the board's init will keep */
-    memset(k->b, 0, sizeof *k->b);
-    swim_board_init(k->b, &k->cfg->board, to_drive);
-    k->b->owner = k;
-    k->b->heard = board_heard;
-    k->b->sensor_error = k->cfg->sensor_bias + k->cfg->sensor_noise * swim_rng_gaussian(&k->rng);
-    k->powered = k->booted = 0;
+        swim_board_set_sensor_error(k->b, k->cfg->sensor_bias +
+                                              k->cfg->sensor_noise * swim_rng_gaussian(&k->rng));
+    k->booted = k->cycle_ended = 0;
     swim_link_decoder_init(&k->sniff);
     memset(o, 0, sizeof *o);
     o->session = ++k->sessions;
@@ -242,16 +252,14 @@ static swim_status boot(tank *k, double now)
 {
     k->boot_at = INFINITY;
     k->out->board_boots++;
+    if (!k->b)
+        return SWIM_ERR_NOMEM;
     if (!k->booted) { /* on USB, powered already: the port's opening pulls its reset pin */
-        k->booted = k->powered = 1;
+        k->booted = 1;
         k->t_boot = now;
-        swim_status st = swim_board_power(k->b, k->cfg->start);
-        if (st == SWIM_OK)
-            avr_regbit_set(k->b->avr, k->b->avr->reset_flags.extrf);
-        return st;
+        return swim_board_power(k->b, k->cfg->start, 1);
     }
-    avr_reset(k->b->avr);
-    avr_regbit_set(k->b->avr, k->b->avr->reset_flags.extrf);
+    swim_board_reset(k->b);
     return SWIM_OK;
 }
 
@@ -259,14 +267,14 @@ static swim_status boot(tank *k, double now)
  * and the sensor's error of the next drawn. */
 static void cycle_ended(tank *k)
 {
-    swim_board *b = k->b;
-    b->cycle_ended = 0;
-    swim_plant_cycle c = b->cycle;
+    k->cycle_ended = 0;
+    swim_plant_cycle c = k->ended.truth;
     c.t += k->t_boot - k->sess0;
     k->out->cycles++;
     if (k->cfg->on_cycle && k->active)
         k->cfg->on_cycle(k->cfg->user, &c);
-    b->sensor_error = k->cfg->sensor_bias + k->cfg->sensor_noise * swim_rng_gaussian(&k->rng);
+    swim_board_set_sensor_error(k->b, k->cfg->sensor_bias +
+                                          k->cfg->sensor_noise * swim_rng_gaussian(&k->rng));
 }
 
 /* The board run up to the tank's now. */
@@ -274,16 +282,17 @@ static swim_status run_board(tank *k, double now)
 {
     swim_board *b = k->b;
     double until = now - k->t_boot;
-    while (b->out.st == SWIM_OK && swim_board_now(b) < until) {
+    while (k->board_out.st == SWIM_OK && swim_board_now(b) < until) {
         if (swim_board_step(b) != SWIM_OK)
             break;
-        if (b->cycle_ended)
+        if (k->cycle_ended)
             cycle_ended(k);
     }
-    swim_board_link_flush(b);
-    if (b->pulses && isnan(k->out->first_pulse_s))
-        k->out->first_pulse_s = k->t_boot + b->last_pulse - k->sess0;
-    return b->out.st;
+    swim_board_flush(b);
+    swim_board_figures f = swim_board_figures_of(b);
+    if (f.pulses && isnan(k->out->first_pulse_s))
+        k->out->first_pulse_s = k->t_boot + f.last_pulse - k->sess0;
+    return k->board_out.st;
 }
 
 /* ---- the tracker ---------------------------------------------------------- */
@@ -297,12 +306,9 @@ static void true_pose(tank *k, double t, double *x, double *y, double *theta)
         *theta = k->cfg->start.theta;
         return;
     }
-    swim_board_advance_plant(k->b, fmax(t - k->t_boot, k->b->servo.t));
-    double st[SWIM_S_COUNT];
-    swim_sim_state_si(&k->b->sim, st);
-    *x = st[SWIM_S_X];
-    *y = st[SWIM_S_Y];
-    *theta = swim_wrap_angle(st[SWIM_S_THETA]);
+    swim_board_advance_plant(k->b, fmax(t - k->t_boot, swim_board_figures_of(k->b).servo_t));
+    swim_board_pose(k->b, x, y, theta);
+    *theta = swim_wrap_angle(*theta);
 }
 
 /* A pose in the tank's frame into the tracker's. */
@@ -370,22 +376,23 @@ static swim_status open_socket(tank *k, char *why, size_t size)
 static int session_over(tank *k, double now)
 {
     swim_tank_result *o = k->out;
-    swim_board *b = k->b;
+    swim_board_figures f = k->b ? swim_board_figures_of(k->b) : (swim_board_figures){0};
+    const swim_plant_outcome *fault = &k->board_out;
     double t = now - k->sess0;
-    int centred = k->booted && b->centred_since >= 0;
+    int centred = k->booted && f.centred_since >= 0;
     if (centred && !isnan(o->stop_received_s) && isnan(o->servo_centred_s)) {
-        double at = k->t_boot + fmax(b->centred_since, o->stop_received_s + k->sess0 - k->t_boot);
+        double at = k->t_boot + fmax(f.centred_since, o->stop_received_s + k->sess0 - k->t_boot);
         o->servo_centred_s = at - k->sess0;
         o->servo_centred_unix = unix_of(k, at);
     }
-    if (k->booted && b->out.st != SWIM_OK) {
+    if ((k->booted || !k->b) && fault->st != SWIM_OK) {
         o->end = SWIM_TANK_FAILED;
-        snprintf(o->failure, sizeof o->failure, "%s", b->out.failure[0] ? b->out.failure
+        snprintf(o->failure, sizeof o->failure, "%s", fault->failure[0] ? fault->failure
                                                                          : "the model failed");
     } else if (!isnan(o->servo_centred_s) && (t > o->servo_centred_s + 0.3 || k->drive_gone)) {
         o->end = SWIM_TANK_STOP_RECEIVED; /* a moment more for its ACK to go */
     } else if (k->drive_gone && (!k->booted || (centred && now - k->t_boot -
-                                                                b->centred_since > 0.5))) {
+                                                                f.centred_since > 0.5))) {
         o->end = SWIM_TANK_DRIVE_GONE;
     } else if (t >= k->cfg->max_time) {
         o->end = SWIM_TANK_MAX_TIME;
@@ -395,8 +402,8 @@ static int session_over(tank *k, double now)
         return 0;
     }
     o->time = t;
-    o->ticks = b->ticks;
-    o->max_tick_cycles = (long)b->max_tick_cycles;
+    o->ticks = f.ticks;
+    o->max_tick_cycles = (long)f.max_tick_cycles;
     return 1;
 }
 
@@ -424,8 +431,8 @@ static void run(tank *k)
     for (;;) {
         double now = tank_now(k);
         port_events(k, now);
-        if (now >= k->boot_at && boot(k, now) != SWIM_OK && k->b->out.st == SWIM_OK)
-            k->b->out.st = SWIM_ERR_IO; /* its failure says why */
+        if (now >= k->boot_at && boot(k, now) != SWIM_OK && k->board_out.st == SWIM_OK)
+            k->board_out.st = SWIM_ERR_IO; /* its failure says why */
         from_drive(k);
         if (k->booted)
             run_board(k, now);
@@ -449,21 +456,14 @@ swim_status swim_tank_run(const swim_tank_config *c, swim_tank_result *out,
 {
     memset(out, 0, sizeof *out);
     tank *k = calloc(1, sizeof *k);
-    swim_board *b = calloc(1, sizeof *b);
-    if (!k || !b) {
-        free(k);
-        free(b);
+    if (!k)
         return SWIM_ERR_NOMEM;
-    }
     k->cfg = c;
     k->out = out;
     k->done = done;
-    k->b = b;
     k->master = k->watch = k->sock = -1;
     k->boot_at = INFINITY;
     swim_rng_seed(&k->rng, (uint64_t)c->seed ^ 0x74616e6b00000000ULL);
-    swim_board_init(b, &c->board, to_drive); /* the robot at rest until a session */
-    b->owner = k;
     swim_status st = make_port(k, why, size);
     if (st == SWIM_OK)
         st = open_socket(k, why, size);
@@ -474,17 +474,13 @@ swim_status swim_tank_run(const swim_tank_config *c, swim_tank_result *out,
     }
     if (k->master >= 0)
         remove_port(k);
-    if (k->powered)
-        swim_board_release(b);
-    else
-        avr_global_logger_set(b->logger);
+    swim_board_free(k->b);
     if (k->master >= 0)
         close(k->master);
     if (k->watch >= 0)
         close(k->watch);
     if (k->sock >= 0)
         close(k->sock);
-    free(b);
     free(k);
     return st;
 }
