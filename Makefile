@@ -41,6 +41,9 @@ INC_tests    := $(INC_ALL) -Imodel/internal -Ictrl/internal -Iplanner/internal -
 INC_bench    := $(INC_ALL) -Ibench -Ifit/internal
 # the include flags of a source file, by its top folder
 includes = $(INC_$(firstword $(subst /, ,$(1))))
+# a folder's include path, for tests/layers.sh (the folders it may use)
+include-path-%:
+	@echo $(INC_$*)
 
 BASE_SRC  := $(wildcard base/*.c)
 FORMAT_SRC := $(wildcard format/*.c)
@@ -229,6 +232,7 @@ cli-tests: bin/swim $(V_san)/bin/swim bin/tracker
 	@sh tests/cli/water.sh bin/swim
 	@sh tests/cli/cluster.sh bin/swim
 	@sh tests/docs.sh build/docs bin/swim
+	@sh tests/layers.sh $(V_plain)
 
 # ---- installation ---------------------------------------------------------
 # The man page is made from the help texts (help2man, among DEB_PKGS: the
@@ -331,7 +335,7 @@ V_fuzz := build/fuzz
 FUZZ_LIB_SRC := $(BASE_SRC) $(FORMAT_SRC) $(MODEL_SRC) $(IO_SRC) $(CTRL_SRC) $(PLANNER_SRC) $(FIT_SRC) $(FIRMWARE_SRC) \
                 sitl/swim_faults.c sitl/swim_tank_settings.c drive/swim_drive_settings.c \
                 run/swim_campaign.c run/swim_campaign_file.c run/swim_scenario.c \
-                run/swim_scenario_checks.c run/swim_key_docs.c
+                run/swim_scenario_checks.c run/swim_scenario_parts.c run/swim_key_docs.c
 $(V_fuzz)/%.o: %.c | build/deps.stamp
 	@mkdir -p $(dir $@)
 	@$(if $(V),true,echo "  CC fuzz $<")

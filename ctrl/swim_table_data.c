@@ -3,7 +3,9 @@
 #include "swim_table_data.h"
 
 #include <math.h>
+#include <stdio.h>
 
+#include "swim_checked.h"
 #include "swim_fw.h"
 #include "swim_geom.h"
 
@@ -25,6 +27,19 @@ double swim_table_node_error(int i, int n)
 double swim_table_node_asym(int j, int m)
 {
     return m == 1 ? 0.0 : -SWIM_FW_OMEGA_SCALE + 2 * SWIM_FW_OMEGA_SCALE * j / (m - 1);
+}
+
+uint64_t swim_table_values_checksum(const swim_table_values *v)
+{
+    char buf[64];
+    uint64_t h = SWIM_FNV1A64_INIT;
+    for (int k = 0; k < v->n * v->m; k++) {
+        int len = v->type == SWIM_TABLE_Q15
+                      ? snprintf(buf, sizeof buf, "%d,%d;", v->q1[k], v->q2[k])
+                      : snprintf(buf, sizeof buf, "%.9g,%.9g;", v->f1[k], v->f2[k]);
+        h = swim_fnv1a64_more(h, buf, (size_t)len);
+    }
+    return h;
 }
 
 int16_t swim_table_omega_q15(double omega)

@@ -43,6 +43,10 @@ typedef struct {
     float f1[SWIM_TABLE_MAX], f2[SWIM_TABLE_MAX];
 } swim_table_values;
 
+/* The values' checksum, over their text as the header prints them (the
+ * header's SWIM_TABLE_CHECKSUM, and a table's fingerprint). */
+uint64_t swim_table_values_checksum(const swim_table_values *v);
+
 /* q15 of SWIM_FW_OMEGA_SCALE rad/s, rounded (saturating), and back. */
 int16_t swim_table_omega_q15(double omega);
 double swim_table_omega_of_q15(int16_t q);

@@ -68,15 +68,6 @@ void swim_fit_set_offset(swim_fit_settings *s, int j, int e, double lo, double h
     s->hi[j] = hi;
 }
 
-double swim_fit_offset_with(const swim_fit_settings *s, const double *values, int e)
-{
-    double d = s->time_offset;
-    for (int j = 0; j < s->n_free; j++)
-        if (swim_fit_offset_of(s, j, e))
-            d = values[j];
-    return d;
-}
-
 void swim_fit_result_free(swim_fit_result *r)
 {
     free(r->exp_rms_position_m);

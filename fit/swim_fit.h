@@ -93,7 +93,15 @@ static inline int swim_fit_offset_of(const swim_fit_settings *s, int j, int e)
 
 /* Experiment e's time offset with the free keys at values (user units):
  * the free offset it takes, or the fixed one. */
-double swim_fit_offset_with(const swim_fit_settings *s, const double *values, int e);
+static inline double swim_fit_offset_with(const swim_fit_settings *s, const double *values,
+                                          int e)
+{
+    double d = s->time_offset;
+    for (int j = 0; j < s->n_free; j++)
+        if (swim_fit_offset_of(s, j, e))
+            d = values[j];
+    return d;
+}
 
 /* The numeric keys of [fit] (position_sigma, heading_sigma_deg, starts,
  * stages, max_iterations, seed, fd_step) onto swim_fit_settings; free,

@@ -6,7 +6,6 @@
 
 #include "swim_checked.h"
 #include "swim_params_file.h"
-#include "swim_table_io.h"
 
 static uint32_t fold(uint64_t h)
 {

@@ -16,25 +16,6 @@
 
 #define CSV_FIRST "# swimctl controller table, format 1"
 
-/* The values' checksum, over their text as the header prints them. */
-static uint64_t values_checksum(swim_table_type type, int n, const int16_t *q1,
-                                const int16_t *q2, const float *f1, const float *f2)
-{
-    char buf[64];
-    uint64_t h = SWIM_FNV1A64_INIT;
-    for (int k = 0; k < n; k++) {
-        int len = type == SWIM_TABLE_Q15 ? snprintf(buf, sizeof buf, "%d,%d;", q1[k], q2[k])
-                                         : snprintf(buf, sizeof buf, "%.9g,%.9g;", f1[k], f2[k]);
-        h = swim_fnv1a64_more(h, buf, (size_t)len);
-    }
-    return h;
-}
-
-uint64_t swim_table_values_checksum(const swim_table_values *v)
-{
-    return values_checksum(v->type, v->n * v->m, v->q1, v->q2, v->f1, v->f2);
-}
-
 /* The error and asymmetry of entry k. */
 static double node_error(const swim_table_values *v, int k)
 {
@@ -388,7 +369,7 @@ static swim_status load_header(const char *name, const char *text, const swim_ro
             t->f1[k] = (float)swim_table_omega_of_q15(t->q1[k]);
             t->f2[k] = (float)swim_table_omega_of_q15(t->q2[k]);
         }
-    if (values_checksum(t->type, n * m, t->q1, t->q2, t->f1, t->f2) != want)
+    if (swim_table_values_checksum(t) != want)
         return swim_error_at(err, name, 0, "checksum mismatch: the table was edited (export it again)");
     return check_values(name, t, servo, err);
 }

@@ -23,10 +23,6 @@ typedef struct {
     const char *controller;     /* one line describing the MPC settings */
 } swim_table_meta;
 
-/* The values' checksum, over their text as the header prints them (the
- * header's SWIM_TABLE_CHECKSUM). */
-uint64_t swim_table_values_checksum(const swim_table_values *v);
-
 /* The values as swim_table_quantise made them (v->type says q15 or float).
  * The header also carries the program's identity (swim_identity.h). */
 void swim_table_write_header(FILE *f, const swim_table_values *v, const swim_table_meta *meta);

@@ -15,6 +15,12 @@ typedef struct {
 extern const swim_bound_part swim_scenario_parts[];
 extern const size_t swim_scenario_n_parts;
 
+/* The part's struct in sc. */
+static inline void *swim_scenario_part_obj(swim_scenario *sc, const swim_bound_part *b)
+{
+    return (char *)sc + b->offset;
+}
+
 /* The sections in the reference's order; kinds: the controller kinds have
  * keys there too. */
 typedef struct {
