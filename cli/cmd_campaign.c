@@ -15,7 +15,6 @@
 #include "swim_run_setup.h"
 #include "swim_checked.h"
 #include "swim_map_io.h"
-#include "swim_table_gen.h"
 #include "swim_version.h"
 
 static const char *const help =
@@ -129,51 +128,27 @@ static int parse_options(const char *cmd, int argc, char **argv, campaign_args *
     return swim_cli_distinct_outputs(cmd, a->out, a->svg);
 }
 
-/* The variants of this shard, in parallel; rows[j * kinds + k]. */
-static int run_variants(const char *cmd, const campaign_args *a, const swim_campaign_parts *sh, long mine,
-                        swim_campaign_row *rows)
+/* A bar on a terminal, a line every tenth into a log. */
+static void say_progress(void *user, long done, long count)
 {
-    swim_point start = {sh->sc->initial.x, sh->sc->initial.y};
-    int done = 0, failed = 0, tty = isatty(2), step = mine >= 10 ? (int)(mine / 10) : 1;
-#pragma omp parallel for schedule(dynamic)
-    for (long j = 0; j < mine; j++) {
-        swim_variant v;
-        swim_variant_draw((unsigned long)a->seed, (int)(a->shard_k - 1 + j * a->shard_m), start,
-                          sh->turns->top_speed, &v);
-        if (swim_campaign_swim(sh, &v, rows + j * SWIM_CAMPAIGN_KINDS) != SWIM_OK) {
-#pragma omp atomic
-            failed++;
-        }
-#pragma omp critical(swim_campaign_progress)
-        {
-            done++;
-            /* a bar on a terminal, a line every tenth into a log */
-            if (!a->quiet && tty)
-                swim_cli_progress(NULL, "campaign", done, (int)mine);
-            else if (!a->quiet && (done % step == 0 || done == mine))
-                fprintf(stderr, "swim campaign: %d/%ld variants swum\n", done, mine);
-        }
-    }
-    if (failed)
-        return swim_cli_error(cmd, SWIM_EXIT_RUN, "out of memory in %d variants", failed);
-    return SWIM_EXIT_OK;
+    if (((const campaign_args *)user)->quiet)
+        return;
+    long step = count >= 10 ? count / 10 : 1;
+    if (isatty(2))
+        swim_cli_progress(NULL, "campaign", (int)done, (int)count);
+    else if (done % step == 0 || done == count)
+        fprintf(stderr, "swim campaign: %ld/%ld variants swum\n", done, count);
 }
 
-/* The table every variant's kind = table runs: the scenario's, quantised
- * as swim export writes it. */
-static int campaign_table(const char *cmd, const swim_scenario *sc, const swim_map *map,
-                          const swim_turn_table *turns, swim_table_values *values)
+/* The variants of this shard; rows[j * kinds + k]. */
+static int run_variants(const char *cmd, const campaign_args *a, const swim_campaign_parts *sh,
+                        long mine, swim_campaign_row *rows)
 {
-    swim_table *t = malloc(sizeof *t);
-    int bad;
-    double bad_value, top = sc->servo.max_rate / sc->servo.amplitude;
-    int rc = t && swim_table_generate(map, turns, &swim_scenario_mpc(sc)->mpc, 33, 9, t) == SWIM_OK &&
-                     swim_table_quantise(t, SWIM_TABLE_Q15, map->grid.omega_min, top, values, &bad,
-                                         &bad_value) == SWIM_OK
-                 ? SWIM_EXIT_OK
-                 : swim_cli_error(cmd, SWIM_EXIT_RUN, "the controller table could not be made");
-    free(t);
-    return rc;
+    long failed = swim_campaign_swim_shard(sh, (unsigned long)a->seed, a->shard_k - 1,
+                                           a->shard_m, mine, rows, say_progress, (void *)a);
+    if (failed)
+        return swim_cli_error(cmd, SWIM_EXIT_RUN, "out of memory in %ld variants", failed);
+    return SWIM_EXIT_OK;
 }
 
 /* With the scenario loaded: the map, its inverse, the table, the variants. */
@@ -225,8 +200,8 @@ static int run_campaign(const char *cmd, const campaign_args *a, const swim_scen
     if ((rc = campaign_identity(cmd, a, sc, &map, &id)) == SWIM_EXIT_OK &&
         swim_turn_table_build(&turns, &map) != SWIM_OK)
         rc = swim_cli_error(cmd, SWIM_EXIT_RUN, "the map's inverse could not be made");
-    if (rc == SWIM_EXIT_OK)
-        rc = campaign_table(cmd, sc, &map, &turns, values);
+    if (rc == SWIM_EXIT_OK && swim_campaign_table(sc, &map, &turns, values) != SWIM_OK)
+        rc = swim_cli_error(cmd, SWIM_EXIT_RUN, "the controller table could not be made");
     /* variants of this shard: i = K - 1, K - 1 + M, ... below N (none when K > N) */
     long mine = a->shard_k > a->n ? 0 : (a->n - a->shard_k) / a->shard_m + 1;
     swim_campaign_row *rows = NULL;

@@ -95,4 +95,18 @@ typedef struct {
 swim_status swim_campaign_swim(const swim_campaign_parts *p, const swim_variant *v,
                                swim_campaign_row rows[SWIM_CAMPAIGN_KINDS]);
 
+/* The count variants first, first + step, ... of the campaign of seed,
+ * each with every kind (swim_campaign_swim), in parallel on all cores:
+ * rows[j * SWIM_CAMPAIGN_KINDS + k]. progress (may be NULL) hears each
+ * one done, one at a time. The number that could not be swum. */
+long swim_campaign_swim_shard(const swim_campaign_parts *p, unsigned long seed, long first,
+                              long step, long count, swim_campaign_row *rows,
+                              void (*progress)(void *user, long done, long count), void *user);
+
+/* The table every variant's kind = table runs: the scenario's MPC
+ * tabulated on the map (33 errors by 9 asymmetries) and quantised to q15
+ * as swim export writes it. */
+swim_status swim_campaign_table(const swim_scenario *sc, const swim_map *map,
+                                const swim_turn_table *turns, swim_table_values *values);
+
 #endif

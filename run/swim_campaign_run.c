@@ -6,6 +6,7 @@
 #include "swim_campaign.h"
 #include "swim_quantile.h"
 #include "swim_session.h"
+#include "swim_table_gen.h"
 
 /* Variant v with kind k as a scenario of its own: the campaign's, with the
  * variant's waypoints, plant, water, sensor and time limit (three times
@@ -111,6 +112,45 @@ static swim_status swim_kind(const swim_campaign_parts *p, const swim_variant *v
     free(errors.err);
     swim_session_free(s);
     free(vs);
+    return st;
+}
+
+long swim_campaign_swim_shard(const swim_campaign_parts *p, unsigned long seed, long first,
+                              long step, long count, swim_campaign_row *rows,
+                              void (*progress)(void *user, long done, long count), void *user)
+{
+    swim_point start = {p->sc->initial.x, p->sc->initial.y};
+    long done = 0, failed = 0;
+#pragma omp parallel for schedule(dynamic)
+    for (long j = 0; j < count; j++) {
+        swim_variant v;
+        swim_variant_draw(seed, (int)(first + j * step), start, p->turns->top_speed, &v);
+        if (swim_campaign_swim(p, &v, rows + j * SWIM_CAMPAIGN_KINDS) != SWIM_OK) {
+#pragma omp atomic
+            failed++;
+        }
+#pragma omp critical(swim_campaign_progress)
+        {
+            done++;
+            if (progress)
+                progress(user, done, count);
+        }
+    }
+    return failed;
+}
+
+swim_status swim_campaign_table(const swim_scenario *sc, const swim_map *map,
+                                const swim_turn_table *turns, swim_table_values *values)
+{
+    swim_table *t = malloc(sizeof *t);
+    int bad;
+    double bad_value, top = sc->servo.max_rate / sc->servo.amplitude;
+    swim_status st = t ? swim_table_generate(map, turns, &swim_scenario_mpc(sc)->mpc, 33, 9, t)
+                       : SWIM_ERR_NOMEM;
+    if (st == SWIM_OK)
+        st = swim_table_quantise(t, SWIM_TABLE_Q15, map->grid.omega_min, top, values, &bad,
+                                 &bad_value);
+    free(t);
     return st;
 }
 

@@ -160,6 +160,14 @@ timeout 300 "$SWIM" fit "$D/ahead/FIT.ini" -d "$D/ahead/fit" >"$D/ahead/fit.log"
         'BEGIN { exit !(l > 1.0 && l < 1.4) }' && ok ||
     bad "swim fit on the drive's logs: $(tail -1 "$D/ahead/fit.log")"
 
+# kind = table in gait mode: the host swims the very table the board holds
+# (its identity checked against the board's), and decides each gait by it
+pair table -s controller.kind=table -s controller.table="$D/uno/swim_table.h"
+s=$(s_of table)
+[ "$code" -eq 0 ] && [ "$(field stop_reason "$s")" = completed ] &&
+    [ "$(field controller "$s")" = table ] && [ "$(field mode "$s")" = gait ] && ok ||
+    bad "kind = table in gait mode: exit $code, $(tail -1 "$D/table/drive.err")"
+
 # reference mode: the board's table steers to the host's line of sight
 # (bounded, not the target: bench/drive.sh measures the median, 1.07 x)
 TANK_SC=$SQ DRIVE_SC=$SQ pair reference $FENCE -s drive.mode=reference
