@@ -71,7 +71,7 @@ static const swim_key mpc_keys[] = {
     SWIM_KEY_R("weight_effort", MPC(w_effort), 1.0, 0, 1e6, 0, "1", "weight of the servo effort"),
     SWIM_KEY_R("weight_time", MPC(w_time), 1.0, 0, 1e6, 0, "1/s", "weight of the cycle's period"),
     SWIM_KEY_R("cross_saturation", MPC(cross_saturation), 1.0, 0, 1e4, 0,
-               "m", "cross-track error the cost saturates at, m (0: plain c^2)"),
+               "m", "cross-track error the cost saturates at (0: plain c^2)"),
     SWIM_KEY_B("preview", MPC(preview), "pursue the legs ahead when the horizon reaches them"),
     SWIM_KEY_R("preview_max_turn_deg", MPC(preview_max_turn), M_PI / 180, 0, 180, 0,
                "deg", "the preview stops at a sharper turn between legs"),
@@ -79,19 +79,15 @@ static const swim_key mpc_keys[] = {
     SWIM_KEY_I("max_evals", MPC(max_evals), 1, 1000000, "count", "NLopt evaluations per cycle"),
     SWIM_KEY_R("max_time_ms", MPC(max_time), 1e-3, 0, 60000, 0,
                "ms", "NLopt's time per cycle (0: no limit)"),
+    SWIM_KEY_R("xtol_rel", MPC(xtol_rel), 1.0, 0, 0.5, 1, "1",
+               "NLopt stops when a step changes the gaits by less than this share"),
 };
 const swim_key_table swim_mpc_keys = SWIM_KEY_TABLE(mpc_keys);
 
 swim_status swim_mpc_settings_validate(const swim_mpc_settings *s, const char **bad_key,
                                        char *why, size_t size)
 {
-    swim_status st = swim_keys_validate(&swim_mpc_keys, s, bad_key, why, size);
-    if (st == SWIM_OK && !(s->xtol_rel > 0 && s->xtol_rel < 1)) {
-        *bad_key = "algorithm";
-        snprintf(why, size, "xtol_rel %g must be in (0, 1)", s->xtol_rel);
-        st = SWIM_ERR_INVALID;
-    }
-    return st;
+    return swim_keys_validate(&swim_mpc_keys, s, bad_key, why, size);
 }
 
 static double objective(unsigned n, const double *u, double *grad, void *data);

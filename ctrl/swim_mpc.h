@@ -67,8 +67,7 @@ typedef struct {
 
 void swim_mpc_settings_default(swim_mpc_settings *s);
 
-/* The MPC's keys of [controller]: algorithm, horizon, the weights,
- * cross_saturation, preview, max_evals, max_time_ms. */
+/* The MPC's keys of [controller] (swim help keys controller lists them). */
 extern const swim_key_table swim_mpc_keys;
 swim_status swim_mpc_settings_validate(const swim_mpc_settings *s, const char **bad_key,
                                        char *why, size_t why_size);

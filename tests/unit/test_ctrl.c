@@ -560,6 +560,7 @@ static void bad_mpc_settings_are_invalid(void **state)
     set.xtol_rel = 0;
     assert_int_equal(swim_mpc_new(&map, &table, &set, NULL, &m, why, sizeof why),
                      SWIM_ERR_INVALID);
+    assert_non_null(strstr(why, "[controller] xtol_rel"));
     swim_mpc_settings_default(&set);
     swim_estimator_settings est;
     swim_estimator_settings_default(&est);

@@ -90,6 +90,7 @@ static const bad_case bad_cases[] = {
     {"[robot]\nradius =\n", "t.ini:2: [robot] radius: '' is not a finite decimal number"},
     {"[robot]\nradius = 1e9\n", "t.ini:2: [robot] radius: 1e+09 is out of range"},
     {"[robot]\ninertia_ratio = 0\n", "t.ini:2: [robot] inertia_ratio: 0 is out of range"},
+    {"[controller]\nxtol_rel = 0.9\n", "t.ini:2: [controller] xtol_rel: 0.9 is out of range"},
     {"[robot]\ninertia_ratio = 1.01\n", "t.ini:2: [robot] inertia_ratio: 1.01 is out of range"},
     {"[robot]\nflap_location_deg = 95\n", "t.ini:2: [robot] flap_location_deg: 95 is out of range"},
     {"[robot]\nflap_location_deg = 60\nflap_open_deg = 40\n",
