@@ -63,6 +63,19 @@ int swim_cli_load(const char *cmd, const swim_cli_input *in, swim_scenario *sc)
     return SWIM_EXIT_OK;
 }
 
+int swim_cli_on_scenario(const char *cmd, const swim_cli_input *in,
+                         int (*fn)(const char *cmd, swim_scenario *sc, void *user), void *user)
+{
+    swim_scenario *sc = malloc(sizeof *sc);
+    if (!sc)
+        return swim_cli_error(cmd, SWIM_EXIT_RUN, "out of memory");
+    int rc = swim_cli_load(cmd, in, sc);
+    if (rc == SWIM_EXIT_OK)
+        rc = fn(cmd, sc, user);
+    free(sc);
+    return rc;
+}
+
 static void say_note(void *user, const char *text)
 {
     fprintf(stderr, "swim %s: %s\n", (const char *)user, text);

@@ -68,6 +68,12 @@ int swim_cli_take_scenario(const char *cmd, int argc, char **argv, swim_cli_inpu
  * returns 0. */
 int swim_cli_add_override(const char *cmd, swim_cli_input *in, const char *assignment);
 
+/* A command on its scenario: loaded with its overrides into a scenario of
+ * its own (freed after), then fn(cmd, scenario, user); fn's exit code, or
+ * the loading's (its error line printed). */
+int swim_cli_on_scenario(const char *cmd, const swim_cli_input *in,
+                         int (*fn)(const char *cmd, swim_scenario *sc, void *user), void *user);
+
 /* Loads the scenario with its overrides; on failure prints the error line
  * and returns SWIM_EXIT_USAGE, else SWIM_EXIT_OK. */
 int swim_cli_load(const char *cmd, const swim_cli_input *in, swim_scenario *sc);

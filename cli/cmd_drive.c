@@ -168,8 +168,9 @@ static int dry_run(const char *cmd, const swim_scenario *sc, swim_plant *robot,
 /* With the scenario loaded: the session's parts (what can be checked
  * before the port opens first, the robot found and checked last), then
  * the swim or the dry run. */
-static int drive(const char *cmd, swim_scenario *sc, const drive_args *a)
+static int drive(const char *cmd, swim_scenario *sc, void *user)
 {
+    const drive_args *a = user;
     swim_session_options o = {.cmd = cmd, .plant = "robot", .dir = a->dir,
                               .map_path = a->map_path, .dry_run = a->dry_run, .quiet = a->quiet,
                               .interrupted = &stop_signal, .voice = swim_cli_voice(cmd)};
@@ -202,12 +203,6 @@ int swim_cmd_drive(int argc, char **argv)
     int rc = parse(argc, argv, &in, &a);
     if (rc != SWIM_EXIT_OK)
         return rc < 0 ? SWIM_EXIT_OK : rc;
-    swim_scenario *sc = malloc(sizeof *sc);
-    if (!sc)
-        return swim_cli_error(cmd, SWIM_EXIT_RUN, "out of memory");
     guard_signals();
-    if ((rc = swim_cli_load(cmd, &in, sc)) == SWIM_EXIT_OK)
-        rc = drive(cmd, sc, &a);
-    free(sc);
-    return rc;
+    return swim_cli_on_scenario(cmd, &in, drive, &a);
 }

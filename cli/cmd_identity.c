@@ -35,8 +35,9 @@ static int own_option(void *user, int opt, const char *arg)
     return SWIM_EXIT_OK;
 }
 
-static int say_identity(const char *cmd, const swim_scenario *sc, int text)
+static int say_identity(const char *cmd, swim_scenario *sc, void *user)
 {
+    int text = *(const int *)user;
     uint64_t id;
     int check_table;
     swim_error err;
@@ -76,11 +77,5 @@ int swim_cmd_identity(int argc, char **argv)
     int rc = swim_cli_parse(cmd, argc, argv, "s:h", opts, help, NULL, own_option, &text, &in);
     if (rc != SWIM_EXIT_OK)
         return rc < 0 ? SWIM_EXIT_OK : rc;
-    swim_scenario *sc = malloc(sizeof *sc);
-    if (!sc)
-        return swim_cli_error(cmd, SWIM_EXIT_RUN, "out of memory");
-    if ((rc = swim_cli_load(cmd, &in, sc)) == SWIM_EXIT_OK)
-        rc = say_identity(cmd, sc, text);
-    free(sc);
-    return rc;
+    return swim_cli_on_scenario(cmd, &in, say_identity, &text);
 }

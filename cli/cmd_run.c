@@ -60,8 +60,9 @@ static int parse_options(int argc, char **argv, swim_cli_input *in, run_args *a)
 }
 
 /* With the scenario loaded: the session's parts, then the swim. */
-static int run_scenario(const char *cmd, swim_scenario *sc, const run_args *a)
+static int run_scenario(const char *cmd, swim_scenario *sc, void *user)
 {
+    const run_args *a = user;
     swim_session_options o = {.cmd = cmd, .dir = a->dir, .map_path = a->map_path,
                               .voice = swim_cli_voice(cmd)};
     swim_session *s;
@@ -81,11 +82,5 @@ int swim_cmd_run(int argc, char **argv)
     int rc = parse_options(argc, argv, &in, &a);
     if (rc != SWIM_EXIT_OK)
         return rc < 0 ? SWIM_EXIT_OK : rc;
-    swim_scenario *sc = malloc(sizeof *sc);
-    if (!sc)
-        return swim_cli_error(cmd, SWIM_EXIT_RUN, "out of memory");
-    if ((rc = swim_cli_load(cmd, &in, sc)) == SWIM_EXIT_OK)
-        rc = run_scenario(cmd, sc, &a);
-    free(sc);
-    return rc;
+    return swim_cli_on_scenario(cmd, &in, run_scenario, &a);
 }

@@ -184,8 +184,9 @@ static void session_done(void *user, const swim_tank_result *r)
             k->sc->waypoints.n, k->a->dir);
 }
 
-static int run_tank(const char *cmd, swim_scenario *sc, const tank_args *a)
+static int run_tank(const char *cmd, swim_scenario *sc, void *user)
 {
+    const tank_args *a = user;
     tank_run *k = calloc(1, sizeof *k);
     if (!k)
         return swim_cli_error(cmd, SWIM_EXIT_RUN, "out of memory");
@@ -235,11 +236,5 @@ int swim_cmd_tank(int argc, char **argv)
     int rc = parse(argc, argv, &in, &a);
     if (rc != SWIM_EXIT_OK)
         return rc < 0 ? SWIM_EXIT_OK : rc;
-    swim_scenario *sc = malloc(sizeof *sc);
-    if (!sc)
-        return swim_cli_error(cmd, SWIM_EXIT_RUN, "out of memory");
-    if ((rc = swim_cli_load(cmd, &in, sc)) == SWIM_EXIT_OK)
-        rc = run_tank(cmd, sc, &a);
-    free(sc);
-    return rc;
+    return swim_cli_on_scenario(cmd, &in, run_tank, &a);
 }

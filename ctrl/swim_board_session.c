@@ -31,13 +31,8 @@ static const swim_key host_keys[] = {
 };
 static const swim_key_table host_key_table = SWIM_KEY_TABLE(host_keys);
 
-static swim_status host_ok(const void *obj, const char **bad_key, char *why, size_t size)
-{
-    return swim_keys_validate(&host_key_table, obj, bad_key, why, size);
-}
-
 const swim_section_part swim_host_part = {"controller", &host_key_table, NULL, 0, host_defaults,
-                                          host_ok};
+                                          NULL};
 
 static void tell(swim_board_session *s, swim_plant_event_kind kind, const char *text)
 {

@@ -26,23 +26,9 @@ static const swim_key run_keys[] = {
 };
 const swim_key_table swim_run_keys = SWIM_KEY_TABLE(run_keys);
 
-swim_status swim_loop_settings_validate(const swim_loop_settings *s, const char **bad_key,
-                                        char *why, size_t size)
-{
-    return swim_keys_validate(&swim_run_keys, s, bad_key, why, size);
-}
-
-static void run_defaults(void *obj)
-{
-    swim_loop_settings_default(obj);
-}
-
-static swim_status run_ok(const void *obj, const char **bad_key, char *why, size_t size)
-{
-    return swim_loop_settings_validate(obj, bad_key, why, size);
-}
-
-const swim_section_part swim_run_part = {"run", &swim_run_keys, NULL, 0, run_defaults, run_ok};
+SWIM_SECTION_DEFAULTS(run, swim_loop_settings_default)
+/* the key table's ranges are its checks */
+const swim_section_part swim_run_part = {"run", &swim_run_keys, NULL, 0, run_defaults, NULL};
 
 /* The run in progress. */
 typedef struct {

@@ -33,12 +33,10 @@ typedef struct {
 } swim_loop_settings;
 
 void swim_loop_settings_default(swim_loop_settings *s);
-/* [run]: max_time, hold_cycles, progress_window, progress_min; the
- * scenario's part of [run]. */
+/* [run]: max_time, hold_cycles, progress_window, progress_min, checked by
+ * their ranges; the scenario's part of [run]. */
 extern const swim_key_table swim_run_keys;
 extern const swim_section_part swim_run_part;
-swim_status swim_loop_settings_validate(const swim_loop_settings *s, const char **bad_key,
-                                        char *why, size_t why_size);
 
 typedef struct {
     /* At the start of a cycle at (x, y), after a cycle whose measured mean

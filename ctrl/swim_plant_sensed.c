@@ -29,24 +29,10 @@ static const swim_key keys[] = {
 };
 const swim_key_table swim_sensor_keys = SWIM_KEY_TABLE(keys);
 
-swim_status swim_sensor_settings_validate(const swim_sensor_settings *s, const char **bad_key,
-                                          char *why, size_t size)
-{
-    return swim_keys_validate(&swim_sensor_keys, s, bad_key, why, size);
-}
-
-static void sensor_defaults(void *obj)
-{
-    swim_sensor_settings_default(obj);
-}
-
-static swim_status sensor_ok(const void *obj, const char **bad_key, char *why, size_t size)
-{
-    return swim_sensor_settings_validate(obj, bad_key, why, size);
-}
-
+SWIM_SECTION_DEFAULTS(sensor, swim_sensor_settings_default)
+/* the key table's ranges are its checks */
 const swim_section_part swim_sensor_part = {"disturbance", &swim_sensor_keys, NULL, 0,
-                                            sensor_defaults, sensor_ok};
+                                            sensor_defaults, NULL};
 
 typedef struct {
     swim_plant *inner;

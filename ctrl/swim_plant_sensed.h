@@ -32,10 +32,8 @@ typedef struct {
 
 void swim_sensor_settings_default(swim_sensor_settings *s);
 /* [disturbance]: heading_noise_deg, heading_bias_deg, seed, position_noise,
- * position_latency, position_drop. */
+ * position_latency, position_drop, checked by their ranges. */
 extern const swim_key_table swim_sensor_keys;
-swim_status swim_sensor_settings_validate(const swim_sensor_settings *s, const char **bad_key,
-                                          char *why, size_t why_size);
 /* The scenario's part of [disturbance]: the sensors. */
 extern const swim_section_part swim_sensor_part;
 

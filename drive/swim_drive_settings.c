@@ -212,21 +212,14 @@ void swim_tracker_source_text(const swim_tracker_settings *s, char *buf, size_t 
 
 /* ---- the scenario's parts ------------------------------------------------- */
 
-#define PART_CHECKS(name, type, defaults_fn, validate_fn)                                 \
-    static void name##_defaults(void *obj)                                                \
-    {                                                                                     \
-        defaults_fn((type *)obj);                                                         \
-    }                                                                                     \
-    static swim_status name##_ok(const void *obj, const char **bad_key, char *why,        \
-                                 size_t size)                                             \
-    {                                                                                     \
-        return validate_fn((const type *)obj, bad_key, why, size);                        \
-    }
-PART_CHECKS(link, swim_link_settings, swim_link_settings_default, swim_link_settings_validate)
-PART_CHECKS(drive, swim_drive_settings, swim_drive_settings_default, swim_drive_settings_validate)
-PART_CHECKS(tracker, swim_tracker_settings, swim_tracker_settings_default,
-            swim_tracker_settings_validate)
-PART_CHECKS(tank, swim_tank_settings, swim_tank_settings_default, swim_tank_settings_validate)
+SWIM_SECTION_DEFAULTS(link, swim_link_settings_default)
+SWIM_SECTION_VALIDATE(link, swim_link_settings_validate)
+SWIM_SECTION_DEFAULTS(drive, swim_drive_settings_default)
+SWIM_SECTION_VALIDATE(drive, swim_drive_settings_validate)
+SWIM_SECTION_DEFAULTS(tracker, swim_tracker_settings_default)
+SWIM_SECTION_VALIDATE(tracker, swim_tracker_settings_validate)
+SWIM_SECTION_DEFAULTS(tank, swim_tank_settings_default)
+SWIM_SECTION_VALIDATE(tank, swim_tank_settings_validate)
 
 /* A path in a scenario is the scenario's: relative to its folder. */
 static swim_status port_key(void *obj, const swim_ini_entry *e, char *why, size_t size)

@@ -493,37 +493,15 @@ static void robot_free(void *state)
     free(r);
 }
 
-const swim_plant_type swim_plant_live = {
-    .name = "robot",
-    .start = robot_start,
-    .advance = robot_advance,
-    .time = robot_time,
-    .stop = robot_stop,
-    .report = robot_report,
-    .failure = robot_failure,
-    .free = robot_free,
-};
-
-const swim_plant_type swim_plant_live_ahead = {
-    .name = "robot_ahead",
-    .start = robot_start,
-    .advance = robot_advance,
-    .time = robot_time,
-    .stop = robot_stop,
-    .report = robot_report,
-    .failure = robot_failure,
-    .free = robot_free,
-    .lead = 1,
-};
-
-const swim_plant_type swim_plant_live_board = {
-    .name = "robot_board",
-    .decides = 1,
-    .start = robot_start,
-    .advance = robot_advance,
-    .time = robot_time,
-    .stop = robot_stop,
-    .report = robot_report,
-    .failure = robot_failure,
-    .free = robot_free,
-};
+/* The three modes are one robot: they differ in who decides and how far
+ * ahead. */
+#define LIVE_TYPE(type_name, board_decides, cycles_ahead)                                    \
+    {                                                                                        \
+        .name = type_name, .decides = board_decides, .lead = cycles_ahead,                   \
+        .start = robot_start, .advance = robot_advance, .time = robot_time,                  \
+        .stop = robot_stop, .report = robot_report, .failure = robot_failure,                \
+        .free = robot_free,                                                                  \
+    }
+const swim_plant_type swim_plant_live = LIVE_TYPE("robot", 0, 0);
+const swim_plant_type swim_plant_live_ahead = LIVE_TYPE("robot_ahead", 0, 1);
+const swim_plant_type swim_plant_live_board = LIVE_TYPE("robot_board", 1, 0);

@@ -31,6 +31,15 @@ void swim_error_vset(swim_error *e, const char *where, const char *section,
         snprintf(e->msg, sizeof e->msg, "%s: %s", where, body);
 }
 
+const swim_ini_entry *swim_ini_last(const swim_ini *ini, const char *section, const char *key)
+{
+    const swim_ini_entry *found = NULL;
+    for (size_t i = 0; i < ini->count; i++)
+        if (strcmp(ini->entry[i].section, section) == 0 && strcmp(ini->entry[i].key, key) == 0)
+            found = &ini->entry[i];
+    return found;
+}
+
 void swim_error_text(swim_error *e, const char *fmt, ...)
 {
     va_list ap;

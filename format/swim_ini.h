@@ -43,6 +43,9 @@ typedef struct {
     char *file;             /* where the entries came from ("-": standard input) */
 } swim_ini;
 
+/* The last entry of section.key (the one that counts), NULL when none. */
+const swim_ini_entry *swim_ini_last(const swim_ini *ini, const char *section, const char *key);
+
 /* Where an entry came from, for messages: "file:line" or "-s section.key". */
 void swim_ini_where(const swim_ini_entry *e, char *buf, size_t size);
 /* "name:line" (line 0: "name"), the name cut from the left to fit. */

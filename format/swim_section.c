@@ -71,6 +71,14 @@ int swim_section_apply(const swim_section_part *p, void *obj, const swim_ini_ent
     return -1;
 }
 
+swim_status swim_section_validate(const swim_section_part *p, const void *obj,
+                                  const char **bad_key, char *why, size_t why_size)
+{
+    if (p->validate)
+        return p->validate(obj, bad_key, why, why_size);
+    return p->keys ? swim_keys_validate(p->keys, obj, bad_key, why, why_size) : SWIM_OK;
+}
+
 void swim_section_list(const swim_section_part *p, char *buf, size_t size)
 {
     for (size_t i = 0; i < p->n_custom; i++) {

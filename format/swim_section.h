@@ -38,10 +38,30 @@ typedef struct {
     size_t n_custom;
     void (*defaults)(void *obj);        /* may be NULL: the reader's struct has them */
     swim_status (*validate)(const void *obj, const char **bad_key, char *why,
-                            size_t why_size);   /* may be NULL */
+                            size_t why_size);   /* NULL: its key table's ranges */
 } swim_section_part;
 
 #define SWIM_CUSTOM_KEYS(array) array, sizeof array / sizeof array[0]
+
+/* A part's callbacks from its struct's own functions: name##_defaults
+ * calls fn(struct), name##_ok fn(struct, bad_key, why, size). */
+#define SWIM_SECTION_DEFAULTS(name, fn)                                                       \
+    static void name##_defaults(void *obj)                                                    \
+    {                                                                                         \
+        fn(obj);                                                                              \
+    }
+#define SWIM_SECTION_VALIDATE(name, fn)                                                       \
+    static swim_status name##_ok(const void *obj, const char **bad_key, char *why,            \
+                                 size_t size)                                                 \
+    {                                                                                         \
+        return fn(obj, bad_key, why, size);                                                   \
+    }
+
+/* The part's checks of a filled struct: its validate, or its key table's
+ * ranges when it has none (SWIM_OK, or SWIM_ERR_INVALID with bad_key and
+ * why). */
+swim_status swim_section_validate(const swim_section_part *p, const void *obj,
+                                  const char **bad_key, char *why, size_t why_size);
 
 /* The key of the part called key: its table's (*table_key) or a custom one
  * (*custom); 0 when the part has none of that name. */

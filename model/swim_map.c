@@ -65,10 +65,7 @@ swim_status swim_map_grid_validate(const swim_map_grid *g, const char **bad_key,
     return st;
 }
 
-static void grid_defaults(void *obj)
-{
-    swim_map_grid_default(obj);
-}
+SWIM_SECTION_DEFAULTS(grid, swim_map_grid_default)
 
 /* (checked against the servo by the reader: swim_map_grid_for_servo) */
 const swim_section_part swim_map_grid_part = {"map", &swim_map_grid_keys, NULL, 0,

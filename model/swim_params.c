@@ -103,20 +103,11 @@ static const swim_custom_key robot_custom[] = {
     {"preset", preset_key, "name", "", "paper",
      "the preset the other robot keys start from (paper)", 0}};
 
-static swim_status robot_ok(const void *obj, const char **bad_key, char *why, size_t size)
-{
-    return swim_robot_validate(obj, bad_key, why, size);
-}
+SWIM_SECTION_VALIDATE(robot, swim_robot_validate)
 
-static swim_status servo_ok(const void *obj, const char **bad_key, char *why, size_t size)
-{
-    return swim_servo_validate(obj, bad_key, why, size);
-}
+SWIM_SECTION_VALIDATE(servo, swim_servo_validate)
 
-static void servo_defaults(void *obj)
-{
-    swim_servo_default(obj);
-}
+SWIM_SECTION_DEFAULTS(servo, swim_servo_default)
 
 const swim_section_part swim_robot_part = {"robot", &swim_robot_keys,
                                            SWIM_CUSTOM_KEYS(robot_custom), NULL, robot_ok};

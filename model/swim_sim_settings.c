@@ -67,25 +67,12 @@ swim_status swim_sim_settings_validate(const swim_sim_settings *s, const char **
     return st;
 }
 
-static swim_status sim_ok(const void *obj, const char **bad_key, char *why, size_t size)
-{
-    return swim_keys_validate(&swim_sim_keys, obj, bad_key, why, size);
-}
+SWIM_SECTION_DEFAULTS(sim, swim_sim_settings_default)
 
-static void sim_defaults(void *obj)
-{
-    swim_sim_settings_default(obj);
-}
-
-const swim_section_part swim_sim_part = {"sim", &swim_sim_keys, NULL, 0, sim_defaults, sim_ok};
-
-static swim_status pose_ok(const void *obj, const char **bad_key, char *why, size_t size)
-{
-    return swim_keys_validate(&swim_pose_keys, obj, bad_key, why, size);
-}
+const swim_section_part swim_sim_part = {"sim", &swim_sim_keys, NULL, 0, sim_defaults, NULL};
 
 const swim_section_part swim_initial_part = {"initial", &swim_pose_keys, NULL, 0, NULL,
-                                             pose_ok};
+                                             NULL};
 
 /* ---- [disturbance]: the water that changes ------------------------------ */
 
@@ -151,10 +138,5 @@ static const swim_custom_key water_keys[] = {
      "an Ornstein-Uhlenbeck gust of SIGMA m/s per axis, correlation time TAU s", 0},
 };
 
-static swim_status current_ok(const void *obj, const char **bad_key, char *why, size_t size)
-{
-    return swim_keys_validate(&swim_current_keys, obj, bad_key, why, size);
-}
-
 const swim_section_part swim_current_part = {"disturbance", &swim_current_keys,
-                                             SWIM_CUSTOM_KEYS(water_keys), NULL, current_ok};
+                                             SWIM_CUSTOM_KEYS(water_keys), NULL, NULL};

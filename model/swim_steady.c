@@ -55,15 +55,9 @@ swim_status swim_steady_settings_validate(const swim_steady_settings *s, const c
     return st;
 }
 
-static void steady_defaults(void *obj)
-{
-    swim_steady_settings_default(obj);
-}
+SWIM_SECTION_DEFAULTS(steady, swim_steady_settings_default)
 
-static swim_status steady_ok(const void *obj, const char **bad_key, char *why, size_t size)
-{
-    return swim_steady_settings_validate(obj, bad_key, why, size);
-}
+SWIM_SECTION_VALIDATE(steady, swim_steady_settings_validate)
 
 const swim_section_part swim_steady_part = {"map", &swim_steady_keys, NULL, 0, steady_defaults,
                                             steady_ok};

@@ -121,11 +121,6 @@ static void plan_default(void *obj)
     swim_plan_init(obj);
 }
 
-static swim_status plan_ok(const void *obj, const char **bad_key, char *why, size_t size)
-{
-    return swim_keys_validate(&swim_plan_keys, obj, bad_key, why, size);
-}
-
 /* "forward N", "turn DEG" or "out_and_back N": the word from the table of
  * primitives, the number by the one rule for numbers. */
 static swim_status step_key(void *obj, const swim_ini_entry *e, char *why, size_t size)
@@ -164,4 +159,4 @@ static const swim_custom_key plan_custom[] = {
      "repeatable, instead of waypoints: forward N (cycles), turn DEG, out_and_back N", 1}};
 
 const swim_section_part swim_plan_part = {"plan", &swim_plan_keys, SWIM_CUSTOM_KEYS(plan_custom),
-                                          plan_default, plan_ok};
+                                          plan_default, NULL};

@@ -356,14 +356,6 @@ static swim_status load_experiment(reader *r, int i)
     return st;
 }
 
-static int own_key_given(const reader *r, const char *section, const char *key)
-{
-    for (size_t i = 0; i < r->own.count; i++)
-        if (strcmp(r->own.entry[i].section, section) == 0 && strcmp(r->own.entry[i].key, key) == 0)
-            return 1;
-    return 0;
-}
-
 /* The start robot and integrator, once the experiments have been read. */
 static swim_status take_robot(reader *r)
 {
@@ -375,9 +367,9 @@ static swim_status take_robot(reader *r)
     set->sim = r->sc->sim;
     set->sim.current_x = set->sim.current_y = 0; /* each experiment's own */
     /* finite differences need a tighter integrator than a swim does */
-    if (!own_key_given(r, "sim", "rtol"))
+    if (!swim_ini_last(&r->own, "sim", "rtol"))
         set->sim.rtol = rtol;
-    if (!own_key_given(r, "sim", "atol"))
+    if (!swim_ini_last(&r->own, "sim", "atol"))
         set->sim.atol = atol;
     for (int j = 0; j < set->n_free; j++) {
         double v = set->key[j] ? swim_key_get(set->key[j], &cfg->robot) : set->time_offset;

@@ -107,20 +107,10 @@ static swim_status apply_entry(swim_scenario *sc, const swim_scenario_section *s
     return bad_at(err, e, why);
 }
 
-static const swim_ini_entry *last_entry(const swim_ini *ini, const char *section,
-                                        const char *key)
-{
-    const swim_ini_entry *found = NULL;
-    for (size_t i = 0; i < ini->count; i++)
-        if (strcmp(ini->entry[i].section, section) == 0 && strcmp(ini->entry[i].key, key) == 0)
-            found = &ini->entry[i];
-    return found;
-}
-
 /* [robot] preset, before any robot key: the keys given are over it. */
 static swim_status apply_preset(swim_scenario *sc, const swim_ini *ini, swim_error *err)
 {
-    const swim_ini_entry *pe = last_entry(ini, "robot", "preset");
+    const swim_ini_entry *pe = swim_ini_last(ini, "robot", "preset");
     const char *name = pe ? pe->value : "paper";
     if (swim_robot_preset(name, &sc->robot) != SWIM_OK) {
         char why[100];

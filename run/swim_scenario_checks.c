@@ -15,16 +15,6 @@ typedef struct {
     swim_error *err;
 } checks;
 
-static const swim_ini_entry *last_entry(const swim_ini *ini, const char *section,
-                                        const char *key)
-{
-    const swim_ini_entry *found = NULL;
-    for (size_t i = 0; i < ini->count; i++)
-        if (strcmp(ini->entry[i].section, section) == 0 && strcmp(ini->entry[i].key, key) == 0)
-            found = &ini->entry[i];
-    return found;
-}
-
 /* The n-th entry (from 0) of a repeatable key, or the last when fewer. */
 static const swim_ini_entry *nth_entry(const swim_ini *ini, const char *section,
                                        const char *key, int n)
@@ -55,7 +45,7 @@ static swim_status refuse_at(checks *c, const swim_ini_entry *e, const char *sec
 /* An error about [section] key at the line that gave it (the file if none). */
 static swim_status refuse(checks *c, const char *section, const char *key, const char *why)
 {
-    return refuse_at(c, last_entry(c->ini, section, key), section, key, why);
+    return refuse_at(c, swim_ini_last(c->ini, section, key), section, key, why);
 }
 
 /* An error about a constraint between keys: named at the key given last
@@ -66,7 +56,7 @@ static swim_status refuse_among(checks *c, const char *const (*keys)[2], int n, 
     const swim_ini_entry *at = NULL;
     int which = 0;
     for (int i = 0; i < n; i++) {
-        const swim_ini_entry *e = last_entry(c->ini, keys[i][0], keys[i][1]);
+        const swim_ini_entry *e = swim_ini_last(c->ini, keys[i][0], keys[i][1]);
         if (e && (!at || e > at)) {
             at = e;
             which = i;
@@ -77,7 +67,7 @@ static swim_status refuse_among(checks *c, const char *const (*keys)[2], int n, 
     for (int i = 0, first = 1; i < n && len < sizeof text; i++) {
         if (i == which)
             continue;
-        const swim_ini_entry *e = last_entry(c->ini, keys[i][0], keys[i][1]);
+        const swim_ini_entry *e = swim_ini_last(c->ini, keys[i][0], keys[i][1]);
         char where[SWIM_ORIGIN_MAX + 4] = "(default)";
         if (e) {
             memcpy(where, "at ", 4);
@@ -97,7 +87,7 @@ static swim_status check_part(checks *c, const swim_section_part *p, const void 
 {
     const char *key;
     char why[300];
-    if (!p->validate || p->validate(obj, &key, why, sizeof why) == SWIM_OK)
+    if (swim_section_validate(p, obj, &key, why, sizeof why) == SWIM_OK)
         return SWIM_OK;
     return refuse(c, p->section, key, why);
 }
@@ -105,8 +95,8 @@ static swim_status check_part(checks *c, const swim_section_part *p, const void 
 static swim_status check_robot(checks *c, const char *section, swim_robot *r)
 {
     /* The lift acts mid-flap (Sec. III): r_f follows L unless given. */
-    if (!last_entry(c->ini, "robot", "flap_arm") &&
-        !(strcmp(section, "plant") == 0 && last_entry(c->ini, "plant", "flap_arm")))
+    if (!swim_ini_last(c->ini, "robot", "flap_arm") &&
+        !(strcmp(section, "plant") == 0 && swim_ini_last(c->ini, "plant", "flap_arm")))
         r->flap_arm = 0.5 * r->flap_length;
     const char *key;
     char why[300];
@@ -148,12 +138,12 @@ static swim_status check_plant(checks *c)
     swim_scenario *sc = c->sc;
     sc->plant = sc->robot;
     for (size_t i = 0; i < swim_robot_keys.count; i++)
-        if (last_entry(c->ini, "plant", swim_robot_keys.key[i].key)) {
+        if (swim_ini_last(c->ini, "plant", swim_robot_keys.key[i].key)) {
             size_t off = swim_robot_keys.key[i].offset;
             *(double *)((char *)&sc->plant + off) = *(double *)((char *)&sc->plant_keys + off);
             sc->plant_differs = 1;
         }
-    if (!last_entry(c->ini, "plant", "flap_length")) {
+    if (!swim_ini_last(c->ini, "plant", "flap_length")) {
         const char *key;
         char why[300];
         if (swim_robot_validate(&sc->plant, &key, why, sizeof why) == SWIM_OK)
@@ -194,7 +184,7 @@ static swim_status check_map(checks *c)
     if (swim_map_grid_validate(g, &key, why, sizeof why) == SWIM_OK)
         return SWIM_OK;
     /* omega_min against the servo's limit: the key given is omega_min */
-    if (strcmp(key, "omega_max") == 0 && !last_entry(c->ini, "map", "omega_max"))
+    if (strcmp(key, "omega_max") == 0 && !swim_ini_last(c->ini, "map", "omega_max"))
         key = "omega_min";
     return refuse(c, "map", key, why);
 }

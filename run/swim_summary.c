@@ -30,15 +30,23 @@ void swim_summary_add_report(void *cjson_object, const swim_report *r)
     }
 }
 
+/* A summary's object, its version first (NULL and err: out of memory). */
+static cJSON *summary_object(const char *path, swim_error *err)
+{
+    cJSON *o = cJSON_CreateObject();
+    if (!o)
+        swim_error_set(err, path, NULL, NULL, "out of memory");
+    else
+        cJSON_AddStringToObject(o, "version", swim_version());
+    return o;
+}
+
 swim_status swim_summary_write(FILE *f, const char *path, const swim_run_summary *s,
                                swim_error *err)
 {
-    cJSON *o = cJSON_CreateObject();
-    if (!o) {
-        swim_error_set(err, path, NULL, NULL, "out of memory");
+    cJSON *o = summary_object(path, err);
+    if (!o)
         return SWIM_ERR_NOMEM;
-    }
-    cJSON_AddStringToObject(o, "version", swim_version());
     cJSON_AddStringToObject(o, "scenario", s->scenario);
     cJSON_AddStringToObject(o, "controller", s->controller);
     cJSON_AddStringToObject(o, "plant", s->plant);
@@ -77,12 +85,9 @@ swim_status swim_summary_write(FILE *f, const char *path, const swim_run_summary
 swim_status swim_summary_write_report(FILE *f, const char *path, const swim_report *r,
                                       swim_error *err)
 {
-    cJSON *o = cJSON_CreateObject();
-    if (!o) {
-        swim_error_set(err, path, NULL, NULL, "out of memory");
+    cJSON *o = summary_object(path, err);
+    if (!o)
         return SWIM_ERR_NOMEM;
-    }
-    cJSON_AddStringToObject(o, "version", swim_version());
     swim_summary_add_report(o, r);
     return swim_json_emit(f, o, path, err);
 }

@@ -81,15 +81,9 @@ int swim_faults_during(double t, double at, double span)
 
 /* ---- the scenario's parts ------------------------------------------------- */
 
-static void faults_defaults(void *obj)
-{
-    swim_faults_default(obj);
-}
+SWIM_SECTION_DEFAULTS(faults, swim_faults_default)
 
-static swim_status faults_ok(const void *obj, const char **bad_key, char *why, size_t size)
-{
-    return swim_faults_validate(obj, bad_key, why, size);
-}
+SWIM_SECTION_VALIDATE(faults, swim_faults_validate)
 
 /* "T" or "T DURATION" (seconds): when a fault begins, and how long it
  * lasts (need_span: a duration must be given; else without one, for good). */
@@ -138,10 +132,5 @@ static const swim_key damage_keys[] = {
 };
 static const swim_key_table damage_key_table = SWIM_KEY_TABLE(damage_keys);
 
-static swim_status damage_ok(const void *obj, const char **bad_key, char *why, size_t size)
-{
-    return swim_keys_validate(&damage_key_table, obj, bad_key, why, size);
-}
-
 const swim_section_part swim_link_damage_part = {"controller", &damage_key_table, NULL, 0, NULL,
-                                                 damage_ok};
+                                                 NULL};

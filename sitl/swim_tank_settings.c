@@ -27,22 +27,6 @@ static const swim_key keys[] = {
 };
 const swim_key_table swim_tank_tracker_keys = SWIM_KEY_TABLE(keys);
 
-static swim_status tank_tracker_ok(const void *obj, const char **bad_key, char *why,
-                                   size_t size);
-static void tank_tracker_defaults(void *obj)
-{
-    swim_tank_tracker_default(obj);
-}
-
-const swim_section_part swim_tank_tracker_part = {"tracker", &swim_tank_tracker_keys, NULL, 0,
-                                                  tank_tracker_defaults, tank_tracker_ok};
-
-static swim_status tank_tracker_ok(const void *obj, const char **bad_key, char *why,
-                                   size_t size)
-{
-    return swim_tank_tracker_validate(obj, bad_key, why, size);
-}
-
 swim_status swim_tank_tracker_validate(const swim_tank_tracker *s, const char **bad_key,
                                        char *why, size_t size)
 {
@@ -53,3 +37,8 @@ swim_status swim_tank_tracker_validate(const swim_tank_tracker *s, const char **
     }
     return swim_keys_validate(&swim_tank_tracker_keys, s, bad_key, why, size);
 }
+
+SWIM_SECTION_DEFAULTS(tank_tracker, swim_tank_tracker_default)
+SWIM_SECTION_VALIDATE(tank_tracker, swim_tank_tracker_validate)
+const swim_section_part swim_tank_tracker_part = {"tracker", &swim_tank_tracker_keys, NULL, 0,
+                                                  tank_tracker_defaults, tank_tracker_ok};
