@@ -31,10 +31,11 @@ INC_ctrl     := -Ibase -Iformat -Imodel -Ictrl -Ictrl/internal -Ifirmware
 INC_io       := -Ibase -Iformat -Imodel -Ictrl -Ifit -Iio -Ifirmware
 INC_fit      := -Ibase -Iformat -Imodel -Ifit -Ifit/internal
 INC_firmware := -Ifirmware
-INC_sitl     := -Ibase -Iformat -Imodel -Ictrl -Isitl -Isitl/internal -Ifirmware
-INC_drive    := -Ibase -Iformat -Imodel -Ictrl -Idrive -Idrive/internal -Ifirmware
-INC_run      := -Ibase -Iformat -Imodel -Ictrl -Iplanner -Ifit -Iio -Isitl -Idrive -Irun -Irun/internal -Ifirmware
-INC_ALL      := -Ibase -Iformat -Imodel -Ictrl -Iplanner -Ifit -Iio -Isitl -Idrive -Irun -Icli -Ifirmware
+INC_host     := -Ibase -Iformat -Imodel -Ictrl -Ihost -Ifirmware
+INC_sitl     := -Ibase -Iformat -Imodel -Ictrl -Ihost -Isitl -Isitl/internal -Ifirmware
+INC_drive    := -Ibase -Iformat -Imodel -Ictrl -Ihost -Idrive -Idrive/internal -Ifirmware
+INC_run      := -Ibase -Iformat -Imodel -Ictrl -Ihost -Iplanner -Ifit -Iio -Isitl -Idrive -Irun -Irun/internal -Ifirmware
+INC_ALL      := -Ibase -Iformat -Imodel -Ictrl -Ihost -Iplanner -Ifit -Iio -Isitl -Idrive -Irun -Icli -Ifirmware
 INC_cli      := $(INC_ALL)
 INC_tests    := $(INC_ALL) -Imodel/internal -Ictrl/internal -Iplanner/internal -Ifit/internal \
                 -Irun/internal
@@ -126,9 +127,10 @@ $(V_san)/%.o: %.c | build/deps.stamp
 	$(Q)$(CC) $(STD) $(WARN) -O1 -g $(OMP) $(SAN_FLAGS) $(call includes,$<) $(DEP_CFLAGS) $(TEST_CFLAGS) -MMD -MP -c $< -o $@
 
 CTRL_SRC  := $(wildcard ctrl/*.c)
+HOST_SRC  := $(wildcard host/*.c)
 PLANNER_SRC := $(wildcard planner/*.c)
 FIRMWARE_SRC := firmware/swim_fw.c firmware/swim_fw_sine.c firmware/swim_link.c
-LIB_SRC := $(BASE_SRC) $(FORMAT_SRC) $(MODEL_SRC) $(CTRL_SRC) $(PLANNER_SRC) $(FIT_SRC) $(FIRMWARE_SRC) $(IO_SRC) $(SITL_SRC) \
+LIB_SRC := $(BASE_SRC) $(FORMAT_SRC) $(MODEL_SRC) $(CTRL_SRC) $(HOST_SRC) $(PLANNER_SRC) $(FIT_SRC) $(FIRMWARE_SRC) $(IO_SRC) $(SITL_SRC) \
            $(DRIVE_SRC) \
            $(RUN_SRC) $(filter-out cli/swim.c,$(CLI_SRC))
 
@@ -332,7 +334,7 @@ firmware: build/deps.stamp build/fw-deps.stamp bin/swim
 FUZZ_CC := clang
 FUZZ_FLAGS := -std=c11 -D_DEFAULT_SOURCE -g -O1 -fopenmp -fsanitize=fuzzer-no-link,address,undefined
 V_fuzz := build/fuzz
-FUZZ_LIB_SRC := $(BASE_SRC) $(FORMAT_SRC) $(MODEL_SRC) $(IO_SRC) $(CTRL_SRC) $(PLANNER_SRC) $(FIT_SRC) $(FIRMWARE_SRC) \
+FUZZ_LIB_SRC := $(BASE_SRC) $(FORMAT_SRC) $(MODEL_SRC) $(IO_SRC) $(CTRL_SRC) $(HOST_SRC) $(PLANNER_SRC) $(FIT_SRC) $(FIRMWARE_SRC) \
                 sitl/swim_faults.c sitl/swim_tank_settings.c drive/swim_drive_settings.c \
                 run/swim_campaign.c run/swim_campaign_file.c run/swim_scenario.c \
                 run/swim_scenario_checks.c run/swim_scenario_parts.c run/swim_key_docs.c

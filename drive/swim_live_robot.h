@@ -1,5 +1,5 @@
 /* The live robot, a plant of the closed loop (swim_plant.h): its board on
- * a serial port (link v2: ctrl/swim_host_link.h) and its poses from a
+ * a serial port (link v3: host/swim_host_link.h) and its poses from a
  * tracker (swim_pose_feed.h), on the drive's clock (wall time, or a
  * multiple of it for a virtual tank run faster).
  *

@@ -1,6 +1,6 @@
 /* The host's end of the board in the loop's wire, a listener of the
  * board's core (swim_board.h): the host's one session
- * (ctrl/swim_board_session.h) on the bytes that come out, the servo
+ * (host/swim_board_session.h) on the bytes that come out, the servo
  * calibration each HELLO gives the core, every cycle the core's pulses
  * end matched with the board's report of it, and the watch on what the
  * board says it swims against what its pins show. */

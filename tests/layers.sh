@@ -7,7 +7,7 @@
 # Usage: tests/layers.sh [OBJDIR]   (default build/plain, made by make)
 set -u
 O=${1:-build/plain}
-FOLDERS="base format model planner ctrl firmware fit io sitl drive run cli"
+FOLDERS="base format model planner ctrl host firmware fit io sitl drive run cli"
 tmp=$(mktemp -d)
 trap 'rm -rf "$tmp"' EXIT
 passed=0 failed=0

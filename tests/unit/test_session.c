@@ -1,4 +1,4 @@
-/* The host's session with a board (ctrl/swim_board_session.c), on a fake
+/* The host's session with a board (host/swim_board_session.c), on a fake
  * clock and a scripted board: the safety rules every drive and every
  * board in the loop rests on, each with the failure it guards against. */
 #include "support.h"
