@@ -13,7 +13,8 @@
  *           reads back (SWIM_KEY_C; choices lists the names for messages);
  *           SWIM_KEY_B is the CHOICE of an int that is true or false
  *
- * Text is parsed elsewhere (io/): this module sees numbers and names. */
+ * Text is parsed elsewhere (format/swim_number.h, format/swim_section.h):
+ * this module sees numbers and names. */
 #ifndef SWIM_KEYS_H
 #define SWIM_KEYS_H
 

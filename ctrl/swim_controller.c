@@ -17,8 +17,9 @@ swim_status swim_ctrl_settings_validate(const swim_controller_type *type, const 
 {
     for (int i = 0; i < type->n_parts; i++) {
         const swim_settings_part *p = &type->parts[i];
-        if (p->validate((const char *)settings + p->offset, bad_key, why, size) != SWIM_OK) {
-            *section = p->section;
+        if (swim_section_validate(p->part, (const char *)settings + p->offset, bad_key, why,
+                                  size) != SWIM_OK) {
+            *section = p->part->section;
             return SWIM_ERR_INVALID;
         }
     }

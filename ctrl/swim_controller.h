@@ -63,13 +63,12 @@ typedef struct {
     const swim_table_values *table;     /* table */
 } swim_ctrl_config;
 
-/* One key table of a kind's settings: the section its keys are in, the
- * struct they fill (at offset in the kind's settings) and its check. */
+/* One section part of a kind's settings (swim_section.h: its section, its
+ * keys, its checks), bound to the struct it fills at offset in the kind's
+ * settings. */
 typedef struct {
-    const char *section;
-    const swim_key_table *keys;
+    const swim_section_part *part;
     size_t offset;
-    swim_status (*validate)(const void *part, const char **bad_key, char *why, size_t why_size);
 } swim_settings_part;
 
 #define SWIM_CTRL_MAX_PARTS 2

@@ -19,17 +19,6 @@ static void mpc_settings_default(void *settings)
     swim_estimator_settings_default(&s->estimator);
 }
 
-static swim_status mpc_validate(const void *s, const char **bad_key, char *why, size_t size)
-{
-    return swim_mpc_settings_validate(s, bad_key, why, size);
-}
-
-static swim_status estimator_validate(const void *s, const char **bad_key, char *why,
-                                      size_t size)
-{
-    return swim_estimator_settings_validate(s, bad_key, why, size);
-}
-
 static swim_status mpc_alloc(const swim_ctrl_config *cfg, const void *settings, void **state,
                              char *why, size_t size)
 {
@@ -156,9 +145,8 @@ const swim_controller_type swim_ctrl_mpc = {
     .name = "mpc",
     .settings_size = sizeof(swim_ctrl_mpc_settings),
     .settings_default = mpc_settings_default,
-    .parts = {{"controller", &swim_mpc_keys, offsetof(swim_ctrl_mpc_settings, mpc), mpc_validate},
-              {"estimator", &swim_estimator_keys, offsetof(swim_ctrl_mpc_settings, estimator),
-               estimator_validate}},
+    .parts = {{&swim_mpc_part, offsetof(swim_ctrl_mpc_settings, mpc)},
+              {&swim_estimator_part, offsetof(swim_ctrl_mpc_settings, estimator)}},
     .n_parts = 2,
     .solves = 1,
     .alloc = mpc_alloc,

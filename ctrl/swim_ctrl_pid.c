@@ -17,11 +17,6 @@ static void gains_default(void *settings)
     swim_pid_gains_default(settings);
 }
 
-static swim_status gains_validate(const void *g, const char **bad_key, char *why, size_t size)
-{
-    return swim_pid_gains_validate(g, bad_key, why, size);
-}
-
 static swim_status pid_alloc(const swim_ctrl_config *cfg, const void *settings, void **state,
                              char *why, size_t size)
 {
@@ -66,7 +61,7 @@ const swim_controller_type swim_ctrl_pid = {
     .name = "pid",
     .settings_size = sizeof(swim_pid_gains),
     .settings_default = gains_default,
-    .parts = {{"controller", &swim_pid_keys, 0, gains_validate}},
+    .parts = {{&swim_pid_part, 0}},
     .n_parts = 1,
     .alloc = pid_alloc,
     .reset = pid_reset,

@@ -63,6 +63,10 @@ swim_status swim_estimator_settings_validate(const swim_estimator_settings *s,
     return swim_keys_validate(&swim_estimator_keys, s, bad_key, why, size);
 }
 
+SWIM_SECTION_VALIDATE(estimator, swim_estimator_settings_validate)
+const swim_section_part swim_estimator_part = {"estimator", &swim_estimator_keys, NULL, 0, NULL,
+                                               estimator_ok};
+
 void swim_estimate_neutral(swim_estimate *e)
 {
     memset(e, 0, sizeof *e);

@@ -45,6 +45,7 @@
 #define SWIM_ESTIMATOR_H
 
 #include "swim_keys.h"
+#include "swim_section.h"
 #include "swim_map.h"
 
 typedef struct {
@@ -67,6 +68,8 @@ void swim_estimator_settings_default(swim_estimator_settings *s);
  * current_sigma, turn_scale_sigma, turn_offset_sigma_deg, speed_scale_sigma,
  * heading_bias_sigma_deg, memory_cycles, change_detect, change_threshold. */
 extern const swim_key_table swim_estimator_keys;
+/* Its section part, [estimator] (a kind's settings part). */
+extern const swim_section_part swim_estimator_part;
 swim_status swim_estimator_settings_validate(const swim_estimator_settings *s,
                                              const char **bad_key, char *why, size_t why_size);
 

@@ -90,6 +90,9 @@ swim_status swim_mpc_settings_validate(const swim_mpc_settings *s, const char **
     return swim_keys_validate(&swim_mpc_keys, s, bad_key, why, size);
 }
 
+SWIM_SECTION_VALIDATE(mpc, swim_mpc_settings_validate)
+const swim_section_part swim_mpc_part = {"controller", &swim_mpc_keys, NULL, 0, NULL, mpc_ok};
+
 static double objective(unsigned n, const double *u, double *grad, void *data);
 
 /* Sets NLopt up for the problem; SWIM_ERR_INVALID when it refuses a setting. */

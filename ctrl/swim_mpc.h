@@ -44,6 +44,7 @@
 #include "swim_geom.h"
 #include "swim_goal.h"
 #include "swim_keys.h"
+#include "swim_section.h"
 #include "swim_turn_table.h"
 
 #define SWIM_MPC_MAX_HORIZON 20
@@ -69,6 +70,8 @@ void swim_mpc_settings_default(swim_mpc_settings *s);
 
 /* The MPC's keys of [controller] (swim help keys controller lists them). */
 extern const swim_key_table swim_mpc_keys;
+/* Its section part (a kind's settings part). */
+extern const swim_section_part swim_mpc_part;
 swim_status swim_mpc_settings_validate(const swim_mpc_settings *s, const char **bad_key,
                                        char *why, size_t why_size);
 

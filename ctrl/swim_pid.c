@@ -17,6 +17,9 @@ swim_status swim_pid_gains_validate(const swim_pid_gains *g, const char **bad_ke
     return swim_keys_validate(&swim_pid_keys, g, bad_key, why, size);
 }
 
+SWIM_SECTION_VALIDATE(gains, swim_pid_gains_validate)
+const swim_section_part swim_pid_part = {"controller", &swim_pid_keys, NULL, 0, NULL, gains_ok};
+
 void swim_pid_gains_default(swim_pid_gains *g)
 {
     g->kp = 0.7;

@@ -6,6 +6,7 @@
 #define SWIM_PID_H
 
 #include "swim_keys.h"
+#include "swim_section.h"
 #include "swim_turn_table.h"
 
 typedef struct {
@@ -22,6 +23,8 @@ typedef struct {
 void swim_pid_gains_default(swim_pid_gains *g);
 /* The PID's keys of [controller]: kp, ki, kd. */
 extern const swim_key_table swim_pid_keys;
+/* Its section part: [controller] kp, ki, kd (a kind's settings part). */
+extern const swim_section_part swim_pid_part;
 swim_status swim_pid_gains_validate(const swim_pid_gains *g, const char **bad_key, char *why,
                                     size_t why_size);
 void swim_pid_init(swim_pid *p, const swim_pid_gains *g, const swim_turn_table *t);

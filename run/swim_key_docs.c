@@ -37,11 +37,11 @@ static int kind_docs(const char *section, const swim_scenario *sc, swim_key_doc 
     for (int t = 0; t < SWIM_CTRL_KINDS; t++) {
         const swim_controller_type *type = swim_controller_types[t];
         for (int p = 0; p < type->n_parts; p++) {
-            const swim_settings_part *part = &type->parts[p];
+            const swim_section_part *part = type->parts[p].part;
             if (strcmp(part->section, section) != 0)
                 continue;
             const char *obj = (const char *)swim_ctrl_settings_of((swim_ctrl_settings *)&sc->ctrl,
-                                                                  type) + part->offset;
+                                                                  type) + type->parts[p].offset;
             for (size_t k = 0; k < part->keys->count && n < max; k++)
                 if (!already(out, n, section, part->keys->key[k].key)) {
                     swim_section_doc_key(section, &part->keys->key[k], obj, &out[n]);

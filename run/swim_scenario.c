@@ -62,14 +62,13 @@ static int kinds_key(swim_scenario *sc, const swim_ini_entry *e, swim_error *err
         const swim_controller_type *t = swim_controller_types[k];
         for (int p = 0; p < t->n_parts && *st == SWIM_OK; p++) {
             const swim_settings_part *part = &t->parts[p];
-            const swim_key *key = strcmp(part->section, e->section) == 0
-                                      ? swim_key_find(part->keys, e->key)
-                                      : NULL;
-            if (key) {
-                char *obj = (char *)swim_ctrl_settings_of(&sc->ctrl, t) + part->offset;
-                *st = swim_section_set_key(e, key, obj, err);
-                found = 1;
-            }
+            if (strcmp(part->part->section, e->section) != 0)
+                continue;
+            char *obj = (char *)swim_ctrl_settings_of(&sc->ctrl, t) + part->offset;
+            int r = swim_section_apply(part->part, obj, e, err);
+            if (r < 0)
+                *st = SWIM_ERR_INVALID;
+            found |= r != 0;
         }
     }
     return found;
@@ -84,8 +83,8 @@ static void known_keys(const swim_scenario_section *s, char *known, size_t size)
             swim_section_list(swim_scenario_parts[i].part, known, size);
     for (int k = 0; s->kinds && k < SWIM_CTRL_KINDS; k++)
         for (int p = 0; p < swim_controller_types[k]->n_parts; p++)
-            if (strcmp(swim_controller_types[k]->parts[p].section, s->name) == 0)
-                swim_keys_list(swim_controller_types[k]->parts[p].keys, known, size);
+            if (strcmp(swim_controller_types[k]->parts[p].part->section, s->name) == 0)
+                swim_section_list(swim_controller_types[k]->parts[p].part, known, size);
 }
 
 /* An entry to the first part that knows its key, or the kinds'. */

@@ -12,10 +12,13 @@ mkdir -p "$D"
 awk -v d="$D" '/^```c$/ { n++; f = d "/example" n ".c"; printf "" > f; on = 1; next }
                /^```$/ { on = 0 } on { print >> f }' docs/architecture.md
 passed=0 failed=0
+# every layer's headers, as cli/ sees them
+INC=$(make -s --no-print-directory include-path-cli)
 for f in "$D"/example*.c; do
     grep -q '^#include' "$f" || continue
-    if cc -std=c11 -D_DEFAULT_SOURCE -Wall -Wextra -Werror -Ibase -Iformat -Imodel -Ictrl -Ifirmware \
-        $(pkg-config --cflags nlopt gsl) -c "$f" -o "$f.o" 2>"$f.log"; then
+    # shellcheck disable=SC2086
+    if cc -std=c11 -D_DEFAULT_SOURCE -Wall -Wextra -Werror $INC \
+        $(pkg-config --cflags nlopt gsl simavr libelf) -c "$f" -o "$f.o" 2>"$f.log"; then
         passed=$((passed + 1))
     else
         failed=$((failed + 1))

@@ -613,7 +613,7 @@ static void kinds_own_their_settings(void **state)
                              SWIM_OK);
     }
     assert_int_equal(swim_ctrl_mpc.n_parts, 2);
-    assert_string_equal(swim_ctrl_mpc.parts[1].section, "estimator");
+    assert_string_equal(swim_ctrl_mpc.parts[1].part->section, "estimator");
     assert_true(swim_ctrl_mpc.solves && !swim_ctrl_pid.solves);
     swim_ctrl_mpc_settings *m = swim_ctrl_settings_of(&all, &swim_ctrl_mpc);
     swim_mpc_settings d;

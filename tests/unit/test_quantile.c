@@ -1,9 +1,14 @@
 /* The one quantile (base/swim_quantile.h): the sample quantile of type 7,
  * checked against the values R's quantile() and numpy's percentile() give,
- * at its ends, on a histogram as on the values themselves, and in order. */
+ * against GSL's gsl_stats_quantile_from_sorted_data (the same definition,
+ * another code), at its ends, on a histogram as on the values themselves,
+ * and in order. */
 #include "support.h"
 
 #include <stdlib.h>
+
+#include <gsl/gsl_sort.h>
+#include <gsl/gsl_statistics_double.h>
 
 #include "swim_quantile.h"
 #include "swim_rng.h"
@@ -77,12 +82,32 @@ static void a_histogram_and_its_values_agree(void **state)
     }
 }
 
+static void gsl_agrees(void **state)
+{
+    (void)state;
+    swim_rng rng;
+    swim_rng_seed(&rng, 5);
+    for (int n = 1; n <= 64; n++) {
+        double v[64], w[64];
+        for (int i = 0; i < n; i++)
+            v[i] = w[i] = swim_rng_gaussian(&rng) * 3 + (i % 4 == 0 ? 1e3 : 0);
+        swim_sort_doubles(v, n);
+        gsl_sort(w, 1, (size_t)n);
+        for (int i = 0; i < n; i++)
+            assert_near(v[i], w[i], 0);
+        for (double p = 0; p <= 1; p += 0.0625)
+            assert_near(swim_quantile_sorted(v, n, p),
+                        gsl_stats_quantile_from_sorted_data(w, 1, (size_t)n, p), 1e-12);
+    }
+}
+
 int main(void)
 {
     const struct CMUnitTest tests[] = {
         cmocka_unit_test(type_seven_as_r_gives_it),
         cmocka_unit_test(the_ends_are_the_least_and_the_greatest),
         cmocka_unit_test(a_histogram_and_its_values_agree),
+        cmocka_unit_test(gsl_agrees),
     };
     return cmocka_run_group_tests(tests, NULL, NULL);
 }
