@@ -146,9 +146,10 @@ bin/swim: $(V_plain)/cli/swim.o $(V_plain)/libswim.a
 	$(Q)$(CC) $(OPT) $(OMP) -o $@ $^ $(DEP_LIBS)
 
 # the stand-in tracker that makes the fit example's data (scripts/make-fit-example.sh)
-bin/tracker: scripts/tracker.c model/swim_rng.h | build/deps.stamp
+bin/tracker: scripts/tracker.c model/swim_rng.h format/swim_number.c | build/deps.stamp
 	@mkdir -p bin
-	$(Q)$(CC) $(STD) $(WARN) $(OPT) -Imodel -o $@ scripts/tracker.c -lm
+	$(Q)$(CC) $(STD) $(WARN) $(OPT) -Ibase -Iformat -Imodel -o $@ scripts/tracker.c \
+	    format/swim_number.c -lm
 
 $(V_san)/bin/swim: $(V_san)/cli/swim.o $(V_san)/libswim.a
 	@mkdir -p $(dir $@)

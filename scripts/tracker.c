@@ -15,6 +15,7 @@
 #include <stdlib.h>
 #include <string.h>
 
+#include "swim_number.h"
 #include "swim_rng.h"
 
 typedef struct {
@@ -28,9 +29,8 @@ static int parse(int argc, char **argv, options *o)
     *o = (options){1, 0.002, M_PI / 180, 0, 0, 0, 1, 0};
     for (int i = 1; i < argc; i++) {
         const char *a = argv[i];
-        char *end = NULL;
-        double v = i + 1 < argc ? strtod(argv[i + 1], &end) : 0;
-        int has_value = end && *end == '\0' && end != argv[i + 1];
+        double v = 0; /* by the one rule for numbers */
+        int has_value = i + 1 < argc && swim_parse_double(argv[i + 1], &v);
         if (strcmp(a, "--no-theta") == 0)
             o->theta = 0;
         else if (strcmp(a, "--wrap") == 0)
