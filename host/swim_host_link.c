@@ -244,7 +244,7 @@ void swim_host_link_watch(swim_host_link *l, double t, int asking)
     const swim_host_link_settings *s = &l->set;
     if (!l->hellos && t > s->hello_wait) {
         fail(l, SWIM_STOP_LINK_LOST, "the board said no HELLO in %.3g s (a program that does not "
-             "speak link v2?)", s->hello_wait);
+             "speak swimctl's link?)", s->hello_wait);
     } else if (t - l->last_byte > s->link_silence) {
         fail(l, SWIM_STOP_LINK_LOST, "no byte from the board for %.3g s at t = %.2f s (the link "
              "is cut, or the board lost the host and stopped)", t - l->last_byte, t);

@@ -75,7 +75,7 @@ static swim_status check_board_program(const swim_scenario *sc, uint64_t *identi
     }
     if (!prog.has_identity) {
         swim_error_set(err, sc->firmware_where, "controller", "firmware", "%s keeps no swim_identity: "
-                       "not a program make firmware builds (link v2)", sc->firmware_path);
+                       "not a program make firmware builds", sc->firmware_path);
         return SWIM_ERR_INVALID;
     }
     if (prog.link_version != SWIM_LINK_VERSION) {
