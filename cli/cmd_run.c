@@ -23,7 +23,7 @@ static const char *const help =
     "  plot.svg        path, waypoints, headings, reference and gaits\n\n"
     "kind = firmware runs [controller] firmware = PROGRAM.elf (make firmware)\n"
     "on a simulated ATmega328P at 16 MHz (simavr): its ADC reads the heading,\n"
-    "its servo pulses drive phi, the host speaks link v3 with it over its\n"
+    "its servo pulses drive phi, the host speaks link v4 with it over its\n"
     "UART (HELLO, the course's reference, its cycles, STOP and ACK). A\n"
     "program for another chip, robot or table is refused (exit 2). Board\n"
     "faults end the run with their stop_reason (link_lost, servo_out_of_range,\n"

@@ -101,3 +101,10 @@ const swim_plant *swim_plant_base(const swim_plant *p)
         p = p->type->inner(p->state);
     return p;
 }
+
+const struct swim_servo_record *swim_plant_record(const swim_plant *p, double *epoch)
+{
+    p = swim_plant_base(p);
+    *epoch = 0;
+    return p->type->record ? p->type->record(p->state, epoch) : NULL;
+}

@@ -99,6 +99,9 @@ typedef struct swim_plant_type {
                              * gives the committed gait and decides the one after */
     /* a plant around another (the simulated sensors): the one inside (may be NULL) */
     const struct swim_plant *(*inner)(const void *state);
+    /* a board's: what it told its servo (host/swim_servo_record.h), and the
+     * time on the record's clock of the loop's t = 0 (may be NULL) */
+    const struct swim_servo_record *(*record)(const void *state, double *epoch);
 } swim_plant_type;
 
 typedef struct swim_plant swim_plant;
@@ -126,6 +129,9 @@ const char *swim_plant_failure(const swim_plant *p, swim_stop_reason *reason);
 void *swim_plant_state(const swim_plant *p, const swim_plant_type *type);
 /* The plant at the heart of p: p, or the one inside a plant around another. */
 const swim_plant *swim_plant_base(const swim_plant *p);
+/* A board's record of its servo, and the loop's t = 0 on its clock
+ * (*epoch); NULL for a plant without a board. */
+const struct swim_servo_record *swim_plant_record(const swim_plant *p, double *epoch);
 
 /* What a plant tells of itself as it runs, for the messages and the plot:
  * a warning (a line for the user: the run goes on), a servo pulse and the

@@ -169,6 +169,8 @@ static swim_status give_up(swim_live_robot *r, swim_status st)
     return st;
 }
 
+#define START_WINDOW 1.0 /* s of poses at rest that give the start */
+
 swim_status swim_live_connect(const swim_live_config *cfg, swim_plant **out,
                                swim_live_found *found, char *why, size_t size)
 {
@@ -185,6 +187,10 @@ swim_status swim_live_connect(const swim_live_config *cfg, swim_plant **out,
         return give_up(r, st);
     if (cfg->drive.mode == SWIM_DRIVE_GAIT)
         r->cfg.drive.decide = choose_timing(r);
+    /* the start: a second of poses at rest, their noise averaged away
+     * (choosing the timing listened for one already) */
+    if (r->out.st == SWIM_OK && cfg->drive.decide != SWIM_DECIDE_AUTO)
+        swim_live_pump(r, NULL, swim_clock_now(&r->clock) + START_WINDOW);
     if (r->out.st != SWIM_OK) {
         snprintf(why, size, "%s", r->out.failure);
         return give_up(r, SWIM_ERR_IO);
@@ -198,7 +204,9 @@ swim_status swim_live_connect(const swim_live_config *cfg, swim_plant **out,
     f->decide_why = r->timing_why;
     swim_identity_text(swim_identity_from_bytes(r->session.link.hello.identity), r->board_id,
                        sizeof r->board_id);
-    const swim_pose_sample *p = swim_pose_feed_last(r->feed);
+    swim_pose_sample rest;
+    swim_pose_feed_rest(r->feed, START_WINDOW, &rest);
+    const swim_pose_sample *p = &rest;
     f->start_has_theta = !isnan(p->theta);
     f->start = (swim_pose){p->x, p->y, f->start_has_theta ? swim_wrap_angle(p->theta)
                                                             : cfg->start_heading};
@@ -215,6 +223,15 @@ const swim_live_found *swim_live_found_of(const swim_plant *plant)
         return NULL;
     const swim_live_robot *r = swim_plant_state(plant, t);
     return &r->found;
+}
+
+int swim_live_pose_stats(const swim_plant *plant, swim_pose_stats *out)
+{
+    if (!swim_live_found_of(plant))
+        return 0;
+    const swim_live_robot *r = swim_plant_state(plant, swim_plant_type_of(plant));
+    swim_pose_feed_stats(r->feed, out);
+    return 1;
 }
 
 void swim_live_listen(swim_plant *plant, double listen, swim_pose_stats *out)
@@ -489,8 +506,16 @@ static void robot_free(void *state)
     crash_fd = -1;
     swim_serial_close(r->port);
     swim_pose_feed_close(r->feed);
+    swim_board_session_free(&r->session);
     free(r->margin);
     free(r);
+}
+
+static const struct swim_servo_record *robot_record(const void *state, double *epoch)
+{
+    const swim_live_robot *r = state;
+    *epoch = r->t0; /* the session's times are the clock's; the loop's count from t0 */
+    return &r->session.record;
 }
 
 /* The three modes are one robot: they differ in who decides and how far
@@ -500,7 +525,7 @@ static void robot_free(void *state)
         .name = type_name, .decides = board_decides, .lead = cycles_ahead,                   \
         .start = robot_start, .advance = robot_advance, .time = robot_time,                  \
         .stop = robot_stop, .report = robot_report, .failure = robot_failure,                \
-        .free = robot_free,                                                                  \
+        .free = robot_free, .record = robot_record,                                          \
     }
 const swim_plant_type swim_plant_live = LIVE_TYPE("robot", 0, 0);
 const swim_plant_type swim_plant_live_ahead = LIVE_TYPE("robot_ahead", 0, 1);

@@ -1,5 +1,5 @@
 /* The live robot, a plant of the closed loop (swim_plant.h): its board on
- * a serial port (link v3: host/swim_host_link.h) and its poses from a
+ * a serial port (link v4: host/swim_host_link.h) and its poses from a
  * tracker (swim_pose_feed.h), on the drive's clock (wall time, or a
  * multiple of it for a virtual tank run faster).
  *
@@ -85,6 +85,10 @@ swim_status swim_live_connect(const swim_live_config *cfg, swim_plant **out,
 /* What connecting found, for a plant swim_live_connect made (NULL for
  * any other plant). */
 const swim_live_found *swim_live_found_of(const swim_plant *plant);
+
+/* The tracker's figures so far, for a plant swim_live_connect made (0
+ * for any other plant). */
+int swim_live_pose_stats(const swim_plant *plant, swim_pose_stats *out);
 
 /* --dry-run: the tracker's rate and latency over listen s (nothing moves). */
 void swim_live_listen(swim_plant *robot, double listen, swim_pose_stats *out);

@@ -39,7 +39,7 @@ static void on_cycle(void *user, const swim_link_cycle *c)
     r->report = *c;
     r->fresh = 1;
     /* its cycle ended as the frame began: a frame's 10 bits a byte before */
-    double frame = (SWIM_LINK_CYCLE_LEN + 6) * 10.0 / (double)r->cfg.link.baud;
+    double frame = (swim_link_cycle_len(c) + 6) * 10.0 / (double)r->cfg.link.baud;
     r->report_at = swim_clock_now(&r->clock) - frame;
 }
 
@@ -69,6 +69,7 @@ void swim_live_session_init(swim_live_robot *r)
     s.reference = c->drive.mode == SWIM_DRIVE_REFERENCE;
     s.reference_interval = c->reference_interval;
     s.stop_wait = c->drive.stop_wait;
+    s.baud = c->link.baud;
     if (c->longest_cycle > 0)
         s.longest_cycle = c->longest_cycle;
     /* a clock run faster than the wall makes the wall's pauses longer */
@@ -118,7 +119,7 @@ void swim_live_on_pose(void *user, const swim_pose_sample *p)
     }
     const swim_observer *o = &r->cfg.samples;
     if (r->session.swimming && o->on_sample) {
-        swim_sample s = {p->t - r->t0, p->x, p->y, p->theta, NAN, NAN, NAN, NAN, NAN, 0};
+        swim_sample s = {p->t - r->t0, p->x, p->y, p->theta, NAN, p->phi, NAN, NAN, NAN, 0};
         o->on_sample(o->user, &s);
     }
     if (r->cfg.poses.on_pose)

@@ -50,7 +50,7 @@ struct swim_pose_feed {
     double age_sum, age_max, age_min, longest_gap, first_t;
 };
 
-int swim_pose_line_parse(const char *line, double v[4], int *n)
+int swim_pose_line_parse(const char *line, double v[5], int *n)
 {
     while (*line == ' ' || *line == '\t')
         line++;
@@ -63,7 +63,7 @@ int swim_pose_line_parse(const char *line, double v[4], int *n)
         return -1;
     memcpy(copy, line, len);
     copy[len] = '\0';
-    int k = swim_parse_doubles(copy, ',', v, 4);
+    int k = swim_parse_doubles(copy, ',', v, 5);
     if (k < 3)
         return -1;
     *n = k;
@@ -91,7 +91,7 @@ static swim_pose_sample *at_mut(swim_pose_feed *f, long k);
 
 /* A pose as the tracker gave it, onto the tank's frame and the drive's
  * clock, kept (one whose time is not after the last one's is dropped). */
-static void keep(swim_pose_feed *f, const double v[4], int n, double now, double capture)
+static void keep(swim_pose_feed *f, const double v[5], int n, double now, double capture)
 {
     const swim_tracker_settings *s = &f->set;
     double scale = s->units == SWIM_UNITS_MM ? 1e-3 : 1.0, c = cos(s->rotation),
@@ -107,6 +107,7 @@ static void keep(swim_pose_feed *f, const double v[4], int n, double now, double
         p.theta = f->count ? f->theta_prev + swim_wrap_angle(th - f->theta_prev) : th;
         f->theta_prev = p.theta;
     }
+    p.phi = n >= 5 ? v[4] : NAN; /* the bodies' angle to each other: no frame turns it */
     const swim_pose_sample *last = swim_pose_feed_last(f);
     if (last && !(p.t > last->t)) { /* a datagram overtaken by a newer one */
         f->out_of_order++;
@@ -130,7 +131,7 @@ static void keep(swim_pose_feed *f, const double v[4], int n, double now, double
 /* A live line at now: its t onto the drive's clock. */
 static void live_line(swim_pose_feed *f, const char *line, double now)
 {
-    double v[4];
+    double v[5];
     int n, r = swim_pose_line_parse(line, v, &n);
     if (r < 0)
         note_bad(f, line);
@@ -218,7 +219,7 @@ static swim_status read_replay(swim_pose_feed *f, FILE *in, const char *name, ch
     long cap = 0, lineno = 0;
     while (fgets(line, sizeof line, in)) {
         lineno++;
-        double v[4];
+        double v[5];
         int n, r = swim_pose_line_parse(line, v, &n);
         if (r < 0 || (!strchr(line, '\n') && !feof(in))) {
             snprintf(why, size, "%s:%ld: not a pose 't,x,y[,theta]': %.80s", name, lineno, line);
@@ -475,6 +476,29 @@ int swim_pose_feed_mean_heading(const swim_pose_feed *f, double t0, double t1, d
         return 0;
     *mean = swim_wrap_angle(area / span);
     return 1;
+}
+
+void swim_pose_feed_rest(const swim_pose_feed *f, double window, swim_pose_sample *out)
+{
+    long n = kept(f);
+    const swim_pose_sample *last = at(f, n - 1);
+    *out = *last;
+    double sx = 0, sy = 0, st = 0;
+    long m = 0, mt = 0;
+    for (long k = n - 1; k >= 0 && at(f, k)->t >= last->t - window; k--) {
+        const swim_pose_sample *p = at(f, k);
+        sx += p->x;
+        sy += p->y;
+        m++;
+        if (!isnan(p->theta) && !isnan(last->theta)) {
+            st += swim_wrap_angle(p->theta - last->theta);
+            mt++;
+        }
+    }
+    out->x = sx / (double)m;
+    out->y = sy / (double)m;
+    if (mt)
+        out->theta = swim_wrap_angle(last->theta + st / (double)mt);
 }
 
 /* The i-th smallest age, to its millisecond bin's middle. */

@@ -1,4 +1,4 @@
-/* The tracker's poses, live: one per datagram or line, "t,x,y[,theta]" in
+/* The tracker's poses, live: one per datagram or line, "t,x,y[,theta[,phi]]" in
  * the columns and units of swim fit's DATA.csv (s, m, rad; a header line
  * and '#' comments are skipped), from
  *
@@ -25,6 +25,7 @@ typedef struct {
     double arrived;         /* and when it arrived */
     double x, y;            /* m, in the tank's frame */
     double theta;           /* rad, likewise; NAN when the tracker gives none */
+    double phi;             /* rad: the inner body to the outer; NAN when it gives none */
 } swim_pose_sample;
 
 typedef struct swim_pose_feed swim_pose_feed;
@@ -55,6 +56,10 @@ const swim_pose_sample *swim_pose_feed_last(const swim_pose_feed *f);
  * reach s); 0 when no pose serves. */
 int swim_pose_feed_position(const swim_pose_feed *f, double t, double reach, double *x,
                             double *y);
+/* A robot at rest where the poses of the last window s (the last one's
+ * time less window, on) have it in the mean: the tracker's noise averaged
+ * away (a start heading 1 deg off is 17 mm off a metre on). Needs a pose. */
+void swim_pose_feed_rest(const swim_pose_feed *f, double window, swim_pose_sample *out);
 /* The time-weighted mean of theta over [t0, t1] (unwrapped); 0 when the
  * tracker gives no theta or no pose falls there. */
 int swim_pose_feed_mean_heading(const swim_pose_feed *f, double t0, double t1, double *mean);
@@ -80,8 +85,9 @@ const char *swim_pose_feed_first_bad(const swim_pose_feed *f);
 int swim_pose_feed_motion(const swim_pose_feed *f, double window, double turn_window,
                           double *speed, double *turn_rate);
 
-/* One line: 1 and v[0..*n) (t, x, y and theta when given), 0 for a line
- * to skip (empty, a comment, the header), -1 for one that is not a pose. */
-int swim_pose_line_parse(const char *line, double v[4], int *n);
+/* One line: 1 and v[0..*n) (t, x, y, and theta and phi when given), 0 for
+ * a line to skip (empty, a comment, the header), -1 for one that is not a
+ * pose. */
+int swim_pose_line_parse(const char *line, double v[5], int *n);
 
 #endif

@@ -257,6 +257,7 @@ uint8_t swim_fw_set_gait_now(swim_fw *fw, int16_t omega1, int16_t omega2)
     }
     fw->omega1 = omega1;
     fw->omega2 = omega2;
+    fw->switched = fw->cycle_ticks;
     fw->gen.inc[0] = swim_fw_increment(omega1); /* from the phase it is at: phi goes on */
     fw->gen.inc[1] = swim_fw_increment(omega2);
     fw->late -= fw->awaiting;
@@ -308,8 +309,9 @@ static int16_t begin_cycle(swim_fw *fw, int16_t heading, int16_t asym)
     int16_t w1, w2;
     fw->cycle_ticks = 0;
     next_gait(fw, heading, asym, &w1, &w2);
-    fw->omega1 = w1;
-    fw->omega2 = w2;
+    fw->omega1 = fw->begun1 = w1;
+    fw->omega2 = fw->begun2 = w2;
+    fw->switched = 0;
     swim_fw_gen *g = &fw->gen;
     uint32_t old = g->inc[0];
     g->inc[0] = swim_fw_increment(w1);

@@ -122,6 +122,8 @@ typedef struct {
     int16_t last_mean, last_error;
     int16_t last_low, last_high;   /* the last cycle's least and greatest sample */
     int16_t omega1, omega2; /* the gait running */
+    int16_t begun1, begun2; /* the gait the cycle running began with */
+    uint8_t switched;       /* its tick from which omega1, omega2 ran instead (0: none) */
     int16_t next1, next2;   /* gait mode: the gait of the next cycle, if one came */
     uint16_t cycles;        /* cycles ended (the host link reports each) */
     uint8_t started;        /* a cycle is running */

@@ -139,6 +139,7 @@ uint8_t swim_link_pack_hello(const swim_link_hello *h, uint8_t *p)
     for (uint8_t i = 0; i < 8; i++)
         p[14 + i] = h->identity[i];
     p[22] = h->grace_ticks;
+    swim_link_put16(p + 23, (uint16_t)h->amplitude);
     return SWIM_LINK_HELLO_LEN;
 }
 
@@ -159,6 +160,7 @@ uint8_t swim_link_unpack_hello(const swim_link_frame *f, swim_link_hello *h)
     for (uint8_t i = 0; i < 8; i++)
         h->identity[i] = p[14 + i];
     h->grace_ticks = p[22];
+    h->amplitude = (int16_t)swim_link_get16(p + 23);
     return 1;
 }
 
@@ -178,7 +180,14 @@ uint8_t swim_link_pack_cycle(const swim_link_cycle *c, uint8_t *p)
         swim_link_put16(p + 2 * i, v[i]);
     p[20] = c->late;
     p[21] = c->mode;
-    return SWIM_LINK_CYCLE_LEN;
+    p[22] = c->switched;
+    p[23] = c->missed;
+    uint8_t len = swim_link_cycle_len(c);
+    if (len > SWIM_LINK_CYCLE_LEN) {
+        swim_link_put16(p + 24, (uint16_t)c->begun1);
+        swim_link_put16(p + 26, (uint16_t)c->begun2);
+    }
+    return len;
 }
 
 uint8_t swim_link_unpack_cycle(const swim_link_frame *f, swim_link_cycle *c)
@@ -198,6 +207,11 @@ uint8_t swim_link_unpack_cycle(const swim_link_frame *f, swim_link_cycle *c)
     c->overruns = swim_link_get16(p + 18);
     c->late = p[20];
     c->mode = p[21];
+    c->switched = p[22];
+    c->missed = p[23];
+    int full = f->len >= SWIM_LINK_CYCLE_MAX_LEN;
+    c->begun1 = full ? (int16_t)swim_link_get16(p + 24) : c->omega1;
+    c->begun2 = full ? (int16_t)swim_link_get16(p + 26) : c->omega2;
     return 1;
 }
 

@@ -1,4 +1,4 @@
-/* The host link, version 3: small frames over a serial line, one encoder
+/* The host link, version 4: small frames over a serial line, one encoder
  * and decoder for both ends (freestanding C99: the board and the host
  * compile this same file). firmware/README.md documents the bytes.
  *
@@ -24,9 +24,9 @@
 
 #include <stdint.h>
 
-#define SWIM_LINK_VERSION 3
+#define SWIM_LINK_VERSION 4
 #define SWIM_LINK_START 0xA5
-#define SWIM_LINK_MAX_PAYLOAD 24
+#define SWIM_LINK_MAX_PAYLOAD 28
 #define SWIM_LINK_MAX_FRAME (SWIM_LINK_MAX_PAYLOAD + 6)
 
 enum {
@@ -56,7 +56,7 @@ uint16_t swim_link_crc(const uint8_t *p, uint8_t n);
 /* The frame's bytes into out (SWIM_LINK_MAX_FRAME at least); their count. */
 uint8_t swim_link_encode(const swim_link_frame *f, uint8_t *out);
 
-#define SWIM_LINK_RING 64 /* a power of two above twice SWIM_LINK_MAX_FRAME */
+#define SWIM_LINK_RING 128 /* a power of two above twice SWIM_LINK_MAX_FRAME */
 
 typedef struct {
     volatile uint8_t ring[SWIM_LINK_RING];
@@ -107,9 +107,11 @@ typedef struct {
     uint16_t link_timeout_ms;       /* without a valid frame for this long it stops */
     uint8_t identity[8];    /* the table's fingerprint and its robot's (README) */
     uint8_t grace_ticks;    /* ticks into a cycle a GAIT for it (NOW) is still taken */
+    int16_t amplitude;      /* the gait's A, q15 of pi: with the CYCLEs, the host replays
+                             * every pulse (swim_servo_record.h) */
 } swim_link_hello;
 
-#define SWIM_LINK_HELLO_LEN 23
+#define SWIM_LINK_HELLO_LEN 25
 
 /* A GAIT's when. */
 enum { SWIM_LINK_GAIT_NEXT = 0, SWIM_LINK_GAIT_NOW = 1 };
@@ -125,9 +127,24 @@ typedef struct {
     uint16_t accepted, rejected, repeats, overruns; /* its decoder's counts so far */
     uint8_t late;           /* cycles that began with no new GAIT in gait mode (mod 256) */
     uint8_t mode;           /* SWIM_LINK_MODE_* of the cycle */
+    /* what the servo was told: the tick of the cycle from which it swam
+     * omega1, omega2 (a GAIT NOW in its grace; 0 when it began with them)
+     * and the gait it began with, so that the host replays its pulses with
+     * the board's own generator */
+    uint8_t switched;
+    uint8_t missed;         /* timer periods whose pulse was not updated in time (mod 256) */
+    int16_t begun1, begun2; /* sent only when they are not omega1, omega2 */
 } swim_link_cycle;
 
-#define SWIM_LINK_CYCLE_LEN 22
+#define SWIM_LINK_CYCLE_LEN 24      /* the least: a cycle that began with its own gait */
+#define SWIM_LINK_CYCLE_MAX_LEN 28  /* one that did not: begun1, begun2 follow */
+
+/* The payload's length for this cycle. */
+static inline uint8_t swim_link_cycle_len(const swim_link_cycle *c)
+{
+    return c->begun1 == c->omega1 && c->begun2 == c->omega2 ? SWIM_LINK_CYCLE_LEN
+                                                             : SWIM_LINK_CYCLE_MAX_LEN;
+}
 
 /* Why an idle board is idle, in a STATUS. */
 enum {

@@ -17,6 +17,7 @@ void swim_board_session_settings_default(swim_board_session_settings *s)
     s->longest_cycle = 2 * M_PI; /* two lobes at 1 rad/s, the map's slowest */
     s->cycle_margin = 1.0;
     s->status_grace = 0.5;
+    s->baud = 57600;
 }
 
 static void host_defaults(void *obj)
@@ -70,6 +71,7 @@ static void to_board(void *user, const uint8_t *bytes, size_t n)
 static void on_hello(void *user, const swim_link_hello *h)
 {
     swim_board_session *s = user;
+    swim_servo_record_hello(&s->record, h);
     if (s->hooks.hello)
         s->hooks.hello(s->hooks.user, h);
 }
@@ -93,6 +95,11 @@ static void on_restart(void *user)
 static void on_cycle(void *user, const swim_link_cycle *c)
 {
     swim_board_session *s = user;
+    if (s->swimming) {
+        unsigned long frame = swim_link_cycle_len(c) + 6u;
+        double first = s->n_bytes >= frame ? s->byte_t[(s->n_bytes - frame) % 64] : s->rx_t;
+        swim_servo_record_cycle(&s->record, c, first, s->rx_t);
+    }
     if (s->hooks.cycle)
         s->hooks.cycle(s->hooks.user, c);
 }
@@ -127,10 +134,18 @@ void swim_board_session_init(swim_board_session *s, const swim_board_session_set
     swim_host_link_hooks h = {to_board, on_hello, on_restart, on_cycle, on_fail,
                               on_warn,  on_event, NULL,       s};
     swim_host_link_init(&s->link, &set->link, &h, t0);
+    swim_servo_record_init(&s->record, set->baud);
+}
+
+void swim_board_session_free(swim_board_session *s)
+{
+    swim_servo_record_free(&s->record);
 }
 
 void swim_board_session_receive(swim_board_session *s, double t, uint8_t byte)
 {
+    s->rx_t = t;
+    s->byte_t[s->n_bytes++ % 64] = t;
     swim_host_link_receive(&s->link, t, byte);
 }
 

@@ -26,6 +26,7 @@
 
 #include "swim_host_link.h"
 #include "swim_plant_outcome.h"
+#include "swim_servo_record.h"
 
 typedef struct {
     swim_host_link_settings link;   /* the identity asked for, the link's timeouts */
@@ -39,6 +40,7 @@ typedef struct {
     double cycle_margin;            /* s beyond it before a missing CYCLE is link_lost: 1 */
     double status_grace;            /* s after control is taken in which an idle STATUS is
                                      * one sent before the board heard it: 0.5 */
+    double baud;                    /* the link's (the record's frames take time): 57600 */
 } swim_board_session_settings;
 
 /* What a scenario says of the host's session: [controller] reference_hz
@@ -76,12 +78,18 @@ typedef struct {
     double periods[2];              /* and the periods of the last two gaits sent */
     int gaits_sent;
     double stop_end, stop_next;
+    double rx_t;                    /* the time of the byte being taken */
+    double byte_t[64];              /* and of the ones before it (a frame's first, for the
+                                     * record's clock) */
+    unsigned long n_bytes;
+    swim_servo_record record;       /* what the board told its servo */
 } swim_board_session;
 
 /* Its clock starts at t0 (a silent board is measured from there). */
 void swim_board_session_init(swim_board_session *s, const swim_board_session_settings *set,
                              const swim_board_session_hooks *hooks, swim_plant_outcome *out,
                              double t0);
+void swim_board_session_free(swim_board_session *s);
 /* One byte the board sent, at t. */
 void swim_board_session_receive(swim_board_session *s, double t, uint8_t byte);
 

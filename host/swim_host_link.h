@@ -1,4 +1,4 @@
-/* The host's end of a board's link v3 (firmware/swim_link.h), on any
+/* The host's end of a board's link v4 (firmware/swim_link.h), on any
  * transport: the board in the loop (sitl/) and a live robot's serial port
  * (drive/) each hold one, inside their session (swim_board_session.h). It
  * sends the host's frames, each with a seq of its own (a repeat too), and

@@ -15,7 +15,8 @@
 
 static const char *const out_names[SWIM_OUT_MAX] = {"trajectory.csv", "cycles.csv",
                                                     "summary.json",   "plot.svg",
-                                                    "track.csv",      "experiment.ini"};
+                                                    "track.csv",      "experiment.ini",
+                                                    "servo.csv"};
 
 static double wall_clock(void)
 {
@@ -143,17 +144,18 @@ static swim_session_end make_runner(swim_session *s)
     swim_run_ctrl_config(s->sc, s->map, s->turns, s->table, &s->cc);
     swim_runner_hooks hooks = {{0}, {0}, s->o.interrupted};
     if (s->have_sink) {
-        swim_drive_log_init(&s->log, &s->sink, s->o.quiet ? NULL : &s->o.voice);
-        hooks.samples = s->live ? (swim_observer){.on_sample = swim_drive_log_sample,
-                                                  .user = &s->log}
-                                : (swim_observer){.on_sample = swim_run_sink_sample,
-                                                  .user = &s->sink};
+        swim_drive_log_init(&s->log, &s->sink, s->o.quiet || !s->live ? NULL : &s->o.voice);
+        hooks.samples = (swim_observer){.on_sample = swim_drive_log_sample, .user = &s->log};
         hooks.events = (swim_plant_events){swim_run_sink_event, &s->sink};
     }
     swim_error err;
     swim_status st = swim_runner_make(s->sc, s->maker, &s->cc, &hooks, &s->run, &err);
     if (st != SWIM_OK)
         return failed_with(s, st, &err);
+    double epoch;
+    s->recorded = s->have_sink && swim_plant_record(s->run.plant, &epoch) != NULL;
+    s->log.keep = s->recorded;
+    s->log.keep_phi = s->live;
     if (!s->live)
         warn_unused_faults(s);
     return SWIM_SESSION_OK;
@@ -203,7 +205,7 @@ static int session_cycle(void *user, const swim_loop_cycle *c)
     swim_session *s = user;
     int stop = 0;
     if (s->have_sink)
-        stop = s->live ? swim_drive_log_cycle(&s->log, c) : swim_run_sink_cycle(&s->sink, c);
+        stop = swim_drive_log_cycle(&s->log, c);
     if (!stop && s->o.on_cycle)
         stop = s->o.on_cycle(s->o.user, c);
     return stop;
@@ -219,18 +221,44 @@ static swim_session_end end_of(const swim_loop_result *r)
     return r->completed ? SWIM_SESSION_OK : SWIM_SESSION_INCOMPLETE;
 }
 
-/* A live robot's experiment for swim fit, beside the outputs. */
+/* A board's experiment for swim fit, beside the outputs: its pulses
+ * replayed from its record when they can be. */
 static void write_experiment(swim_session *s)
 {
     const swim_live_found *found = swim_session_found(s);
-    swim_drive_log_write_track(s->out[SWIM_OUT_TRACK].f, &s->log);
-    swim_drive_log_write_experiment(s->out[SWIM_OUT_EXPERIMENT].f, s->sc, found, &s->log);
-    long mixed = swim_drive_log_mixed(s->sc, found, &s->log);
-    if (mixed && !s->o.quiet)
+    swim_experiment_facts x = {s->live ? "swim drive" : "swim run",
+                               found ? found->start : s->sc->initial, NULL, 0, NAN,
+                               found ? swim_drive_log_mixed(s->sc, found, &s->log) : 0};
+    swim_pose_stats ps;
+    if (swim_live_pose_stats(s->run.plant, &ps) && ps.age_known)
+        x.latency = ps.age_p50;
+    else if (!s->live)
+        x.latency = 0; /* the model's own samples */
+    swim_servo_replay replay;
+    const swim_servo_record *rec = swim_plant_record(s->run.plant, &x.epoch);
+    swim_status st = swim_servo_record_replay(rec, &replay);
+    if (st == SWIM_OK)
+        x.replay = &replay;
+    swim_drive_log_write_track(s->out[SWIM_OUT_TRACK].f, &s->log, &x);
+    swim_drive_log_write_experiment(s->out[SWIM_OUT_EXPERIMENT].f, s->sc, &s->log, &x);
+    if (x.replay)
+        swim_drive_log_write_servo(s->out[SWIM_OUT_SERVO].f, &replay);
+    else
+        fprintf(s->out[SWIM_OUT_SERVO].f, "# no record of the servo: %s\nt,width_us,phi\n",
+                st == SWIM_ERR_NOMEM ? "out of memory"
+                : rec->n == 0 ? "the board reported no cycle"
+                              : "the board ticks at a rate this swimctl cannot replay");
+    if (!s->o.quiet && x.replay && (replay.lost || replay.missed))
+        swim_voice_say(&s->o.voice, SWIM_SAY_NOTE, "note: experiment.ini: %ld cycles' reports "
+                       "lost and %ld pulses late: swim fit swims those cycles only roughly",
+                       replay.lost, replay.missed);
+    else if (!s->o.quiet && !x.replay && x.guessed_mixed)
         swim_voice_say(&s->o.voice, SWIM_SAY_NOTE, "note: experiment.ini: %ld of %ld cycles "
                        "changed gait a tick or two after they began (decide = at_start); for a "
-                       "swim fit experiment, drive with -s drive.decide=ahead", mixed,
+                       "swim fit experiment, drive with -s drive.decide=ahead", x.guessed_mixed,
                        s->log.n_gait);
+    if (x.replay)
+        swim_servo_replay_free(&replay);
 }
 
 /* The outputs open and the course laid from the start (a live robot's:
@@ -239,7 +267,7 @@ static swim_session_end lay_course(swim_session *s)
 {
     swim_scenario *sc = s->sc;
     swim_error err;
-    s->n_out = !s->o.dir ? 0 : s->live ? SWIM_OUT_MAX : SWIM_OUT_TRACK;
+    s->n_out = !s->o.dir ? 0 : s->recorded ? SWIM_OUT_MAX : SWIM_OUT_TRACK;
     if (s->n_out && swim_outfiles_open(s->o.dir, out_names, s->n_out, s->out, &err) != SWIM_OK) {
         s->n_out = 0;
         return ended(s, SWIM_SESSION_REFUSED, "%s", err.msg);
@@ -290,7 +318,7 @@ swim_session_end swim_session_swim(swim_session *s)
     if (st != SWIM_OK && !res->failure[0])
         snprintf(res->failure, sizeof res->failure, "the model failed at t = %.6g s: %s",
                  res->time, swim_status_string(st));
-    if (s->live)
+    if (s->recorded)
         write_experiment(s);
     return swim_session_finish(s, wall_clock() - s->wall0);
 }

@@ -88,6 +88,8 @@ double swim_board_now(const swim_board *b);
 /* The model swum to t under the servo, and where it is. */
 void swim_board_advance_plant(swim_board *b, double t);
 void swim_board_pose(const swim_board *b, double *x, double *y, double *theta);
+/* The inner body's angle to the outer now (the servo's), rad. */
+double swim_board_phi(const swim_board *b);
 swim_board_figures swim_board_figures_of(const swim_board *b);
 /* An event of the plant's (cfg's events) at board time now. */
 void swim_board_event(swim_board *b, swim_plant_event_kind kind, double value, double value2);

@@ -120,7 +120,8 @@ swim_board *swim_board_new(const swim_sitl_config *cfg, swim_plant_outcome *out,
     b->listener = *listener;
     b->logger = avr_global_logger_get();
     avr_global_logger_set(swim_sitl_quiet);
-    swim_servo_model_init(&b->servo, cfg->max_rate, cfg->max_us * 1e-6);
+    double rate = cfg->faults.servo_max_rate > 0 ? cfg->faults.servo_max_rate : cfg->max_rate;
+    swim_servo_model_init(&b->servo, rate, cfg->max_us * 1e-6);
     swim_rng_seed(&b->damage, (uint64_t)cfg->seed ^ 0x6c696e6b64616d61ULL);
     swim_link_pipe_init(&b->to_board, cfg->faults.link_delay, 0, cfg->faults.control_lost_at);
     swim_link_pipe_init(&b->to_host, cfg->faults.link_delay, cfg->faults.acks_lost, -1);
@@ -200,6 +201,11 @@ void swim_board_pose(const swim_board *b, double *x, double *y, double *theta)
     *x = st[SWIM_S_X];
     *y = st[SWIM_S_Y];
     *theta = st[SWIM_S_THETA];
+}
+
+double swim_board_phi(const swim_board *b)
+{
+    return b->servo.phi;
 }
 
 swim_board_figures swim_board_figures_of(const swim_board *b)

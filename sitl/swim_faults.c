@@ -38,6 +38,9 @@ static const swim_key fault_keys[] = {
                "count", "the board's first ACKs of STOP lost on their way to the host"),
     SWIM_KEY_R("control_lost_at", F(control_lost_at), 1.0, 0, 1e6, 0,
                "s", "the host's GAIT, REF and KEEP lost from then on (its HELLO asks pass)"),
+    SWIM_KEY_R("servo_max_rate", F(servo_max_rate), 1.0, 0, 1000, 0,
+               "rad/s", "the servo's true rate limit, slower than [servo] max_rate says (a weak "
+               "servo, a sagging battery; 0: as it says)"),
 };
 const swim_key_table swim_faults_keys = SWIM_KEY_TABLE(fault_keys);
 
@@ -71,7 +74,7 @@ int swim_faults_any(const swim_faults *f)
 {
     return f->link_cut_at >= 0 || f->link_burst_at >= 0 || f->board_reset_at >= 0 ||
            f->servo_stuck_at >= 0 || f->sensor_stuck_at >= 0 || f->link_delay > 0 ||
-           f->acks_lost > 0 || f->control_lost_at >= 0;
+           f->acks_lost > 0 || f->control_lost_at >= 0 || f->servo_max_rate > 0;
 }
 
 int swim_faults_during(double t, double at, double span)

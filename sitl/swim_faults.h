@@ -20,6 +20,8 @@ typedef struct {
     double control_lost_at;             /* the host's GAIT, REF and KEEP lost from then on (its
                                          * HELLO asks and STOPs pass) */
     int acks_lost;                      /* the board's first ACKs lost on the way to the host */
+    double servo_max_rate;              /* rad/s: the servo's true rate limit, when it is slower
+                                         * than [servo] max_rate says (0: as it says) */
 } swim_faults;
 
 /* None. */

@@ -38,7 +38,7 @@ void swim_sitl_config_default(swim_sitl_config *c)
     c->centre_us = 1500;
     c->us_per_pi = 2000;
     c->min_us = 500;
-    c->max_us = 2500;
+    c->max_us = SWIM_SERVO_MAX_WIDTH * 1e6;
     c->phi_margin = 10 * M_PI / 180;
     c->reference_interval = 0.1;
     c->silence = 1.0;
@@ -206,7 +206,14 @@ static void board_free(void *state)
     if (!p)
         return;
     swim_board_free(p->board);
+    swim_board_session_free(&p->host.session);
     free(p);
+}
+
+static const struct swim_servo_record *board_record(const void *state, double *epoch)
+{
+    *epoch = 0; /* the session's clock is the board's, which the model's is */
+    return &((const board_plant *)state)->host.session.record;
 }
 
 const swim_plant_type swim_plant_board = {
@@ -219,6 +226,7 @@ const swim_plant_type swim_plant_board = {
     .report = board_report,
     .failure = board_failure,
     .free = board_free,
+    .record = board_record,
 };
 
 swim_status swim_sitl_new(const swim_sitl_config *cfg, swim_plant **out)

@@ -17,7 +17,7 @@
  *            (swim_servo_model.h). A width outside the declared range, or
  *            one that commands phi beyond the amplitude and phi_margin, is
  *            a fault (servo_out_of_range);
- *   link     link v3 (firmware/swim_link.h): the HELLO and its identity,
+ *   link     link v4 (firmware/swim_link.h): the HELLO and its identity,
  *            each cycle's reference heading over the UART, refreshed from
  *            the course where the robot is now every reference_interval,
  *            the cycle the board reports, STOP and its ACK; with

@@ -298,17 +298,19 @@ static swim_status run_board(tank *k, double now)
 /* ---- the tracker ---------------------------------------------------------- */
 
 /* The model's pose at tank time t (at rest before the board starts). */
-static void true_pose(tank *k, double t, double *x, double *y, double *theta)
+static void true_pose(tank *k, double t, double *x, double *y, double *theta, double *phi)
 {
     if (!k->booted) {
         *x = k->cfg->start.x;
         *y = k->cfg->start.y;
         *theta = k->cfg->start.theta;
+        *phi = 0;
         return;
     }
     swim_board_advance_plant(k->b, fmax(t - k->t_boot, swim_board_figures_of(k->b).servo_t));
     swim_board_pose(k->b, x, y, theta);
     *theta = swim_wrap_angle(*theta);
+    *phi = swim_board_phi(k->b);
 }
 
 /* A pose in the tank's frame into the tracker's. */
@@ -328,13 +330,13 @@ static void tracker(tank *k, double now)
 {
     const swim_tank_tracker *s = &k->cfg->tracker;
     for (; k->next_sample <= now; k->next_sample += 1 / s->rate_hz) {
-        double t = k->next_sample, x, y, th;
+        double t = k->next_sample, x, y, th, phi;
         if (k->active && s->lost_at >= 0 && t - k->sess0 >= s->lost_at) {
             if (isnan(k->out->tracker_lost_s))
                 k->out->tracker_lost_s = s->lost_at;
             continue;
         }
-        true_pose(k, t, &x, &y, &th);
+        true_pose(k, t, &x, &y, &th, &phi);
         x += s->noise * swim_rng_gaussian(&k->rng);
         y += s->noise * swim_rng_gaussian(&k->rng);
         th = swim_wrap_angle(th + s->noise_deg * swim_rng_gaussian(&k->rng));
@@ -345,7 +347,10 @@ static void tracker(tank *k, double now)
         }
         queued_pose *q = &k->queue[k->q_tail++ % POSE_QUEUE];
         q->send_at = t + s->latency;
-        if (s->send_theta)
+        if (s->send_theta && s->send_phi) /* phi is relative: no frame turns it */
+            snprintf(q->line, sizeof q->line, "%.6f,%.6f,%.6f,%.6f,%.6f\n", unix_of(k, t), x, y, th,
+                     phi + s->noise_phi_deg * swim_rng_gaussian(&k->rng));
+        else if (s->send_theta)
             snprintf(q->line, sizeof q->line, "%.6f,%.6f,%.6f,%.6f\n", unix_of(k, t), x, y, th);
         else
             snprintf(q->line, sizeof q->line, "%.6f,%.6f,%.6f\n", unix_of(k, t), x, y);
@@ -434,8 +439,10 @@ static void run(tank *k)
         if (now >= k->boot_at && boot(k, now) != SWIM_OK && k->board_out.st == SWIM_OK)
             k->board_out.st = SWIM_ERR_IO; /* its failure says why */
         from_drive(k);
+        /* no further than the next pose: the tracker sees the robot at its
+         * instant, not a slice of a tick later (phi moves 5 rad/s) */
         if (k->booted)
-            run_board(k, now);
+            run_board(k, fmin(now, k->next_sample));
         tracker(k, now);
         if (k->active && session_over(k, now)) {
             k->active = 0;

@@ -24,6 +24,8 @@ static const swim_key keys[] = {
     SWIM_KEY_R("drop", P(drop), 1.0, 0, 0.99, 0, "share", "share of its poses never sent"),
     SWIM_KEY_R("lost_at", P(lost_at), 1.0, 0, 1e6, 0, "s", "it sends nothing from then on"),
     SWIM_KEY_B("send_theta", P(send_theta), "its lines carry theta (t,x,y,theta)"),
+    SWIM_KEY_B("phi", P(send_phi), "and phi, the inner body to the outer (t,x,y,theta,phi)"),
+    SWIM_KEY_R("noise_phi_deg", P(noise_phi_deg), M_PI / 180, 0, 90, 0, "deg", "on its phi"),
 };
 const swim_key_table swim_tank_tracker_keys = SWIM_KEY_TABLE(keys);
 

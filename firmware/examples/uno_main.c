@@ -7,7 +7,7 @@
  * Heading sensor: an analog compass (or any sensor with a heading voltage)
  * on A0, 0..5 V for -180..+180 deg. Replace read_heading() for an IMU.
  *
- * Host link v3 (firmware/swim_link.h) on the UART, 57600 baud 8N1. At every
+ * Host link v4 (firmware/swim_link.h) on the UART, 57600 baud 8N1. At every
  * boot the board says HELLO (why it started, its servo calibration, its
  * identity) and waits, servo centred, until the host speaks: a REF frame
  * and the table steers to that heading, a GAIT frame and it swims the
@@ -70,6 +70,7 @@ static const swim_fw_table_q15 table = SWIM_TABLE_INIT;
 static swim_fw fw;
 static swim_link_decoder rx;
 static volatile uint8_t tick;
+static volatile uint8_t missed; /* periods whose tick was still pending: their pulse repeated */
 static volatile uint8_t tx_ring[TX_RING], tx_head, tx_tail;
 
 /* MCUSR as the board started, kept before anything clears it; the
@@ -85,6 +86,7 @@ void save_reset_flags(void)
 
 ISR(TIMER1_OVF_vect)
 {
+    missed += tick; /* the last period's tick not yet taken: OCR1A was not updated in time */
     tick = 1;
 }
 
@@ -131,7 +133,7 @@ static void say_hello(uint8_t answer)
                          SWIM_FW_TICK_HZ,
                          flags, SERVO_CENTRE_US,
                          SERVO_US_PER_PI, SERVO_MIN_US, SERVO_MAX_US, SWIM_FW_LINK_TIMEOUT_MS,
-                         {0}, SWIM_FW_GRACE_TICKS};
+                         {0}, SWIM_FW_GRACE_TICKS, SWIM_TABLE_AMPLITUDE_Q15};
     for (uint8_t i = 0; i < 8; i++)
         h.identity[i] = pgm_read_byte(&swim_identity[i]);
     uint8_t p[SWIM_LINK_MAX_PAYLOAD];
@@ -176,14 +178,22 @@ static void wait_tick(void)
     sei();
 }
 
+/* What the cycle running has told the servo, kept before its last tick
+ * begins the next one. */
+typedef struct {
+    int16_t omega1, omega2, begun1, begun2;
+    uint8_t switched, mode;
+} cycle_gait;
+
 /* The cycle that ended: what it measured, the gait and mode it swam in. */
-static void report_cycle(int16_t omega1, int16_t omega2, uint8_t mode)
+static void report_cycle(const cycle_gait *g)
 {
     /* the cycle just begun, still in its grace, is not late yet */
     uint8_t late = (uint8_t)(fw.late - fw.awaiting);
     swim_link_cycle c = {fw.cycles,   fw.last_mean, fw.last_low,  fw.last_high,
-                         omega1,      omega2,       rx.accepted,  rx.rejected,
-                         rx.repeats,  rx.overruns,  late,         mode};
+                         g->omega1,   g->omega2,    rx.accepted,  rx.rejected,
+                         rx.repeats,  rx.overruns,  late,         g->mode,
+                         g->switched, missed,       g->begun1,    g->begun2};
     uint8_t p[SWIM_LINK_MAX_PAYLOAD];
     send(SWIM_LINK_CYCLE, p, swim_link_pack_cycle(&c, p));
 }
@@ -265,12 +275,12 @@ int main(void)
             idle_why = SWIM_LINK_IDLE_TIMEOUT;
             report_status(idle_why);
         }
-        int16_t w1 = fw.omega1, w2 = fw.omega2; /* the gait of the cycle running */
         uint8_t mode = swim_fw_mode(&fw);
+        cycle_gait g = {fw.omega1, fw.omega2, fw.begun1, fw.begun2, fw.switched, mode};
         servo_pulse(swim_fw_tick(&fw, read_heading()));
         if (fw.cycles != reported) {
             reported = fw.cycles;
-            report_cycle(w1, w2, mode);
+            report_cycle(&g);
         }
         /* idle: said every second */
         idle_ticks = mode == SWIM_FW_IDLE ? (uint8_t)(idle_ticks + 1) : 0;

@@ -9,9 +9,10 @@
 #include "swim_run_sink.h"
 #include "swim_session.h"
 
-/* The outputs every closed loop writes, and a live robot's two more. */
+/* The outputs every closed loop writes, and a board's three more (a live
+ * robot's, the board in the loop's): swim fit's experiment. */
 enum { SWIM_OUT_TRAJ, SWIM_OUT_CYCLES, SWIM_OUT_SUMMARY, SWIM_OUT_PLOT, SWIM_OUT_TRACK,
-       SWIM_OUT_EXPERIMENT, SWIM_OUT_MAX };
+       SWIM_OUT_EXPERIMENT, SWIM_OUT_SERVO, SWIM_OUT_MAX };
 
 /* The course: the waypoints, or a plan of primitives, from [initial]. */
 typedef struct {
@@ -25,6 +26,7 @@ struct swim_session {
     swim_session_options o;
     const swim_plant_maker *maker;
     int live;                           /* the plant is a live robot */
+    int recorded;                       /* it has a board, whose record is an experiment */
     /* the parts, made here or given */
     swim_table_values *own_table;
     swim_map own_map;

@@ -240,10 +240,10 @@ TANK_SC=scenarios/light_drag.ini TANK_ELF=$OTHER KILL_TANK=1 pair other
         "$D/other/drive.err" && ok || bad "another robot's board: exit $code, $(tail -1 "$D/other/drive.err")"
 # boards of another link version: refused (exit 2), named
 TANK_ELF=$D/impostor-OLDLINK.elf KILL_TANK=1 pair oldlink
-[ "$code" -eq 2 ] && grep -q "the board speaks link v2, the host v3" "$D/oldlink/drive.err" && ok ||
+[ "$code" -eq 2 ] && grep -q "the board speaks link v2, the host v4" "$D/oldlink/drive.err" && ok ||
     bad "a v2 board: exit $code, $(tail -1 "$D/oldlink/drive.err")"
 TANK_ELF=$D/impostor-SHORTHELLO.elf KILL_TANK=1 pair shorthello
-[ "$code" -eq 2 ] && grep -q "HELLO has 22 bytes where link v3's has 23" "$D/shorthello/drive.err" && ok ||
+[ "$code" -eq 2 ] && grep -q "HELLO has 24 bytes where link v4's has 25" "$D/shorthello/drive.err" && ok ||
     bad "a 22-byte HELLO: exit $code, $(tail -1 "$D/shorthello/drive.err")"
 # a board that answers HELLO and swims no cycle: link_lost long before max_time
 TANK_ELF=$D/impostor-HELLOONLY.elf KILL_TANK=1 pair helloonly
@@ -371,7 +371,7 @@ wait $tank_pid
 # a dry run without a fence says so; nothing moves
 DRIVE_SC=$SQ pair dry --dry-run
 [ "$code" -eq 0 ] && [ ! -e "$D/dry/drive" ] &&
-    grep -q "speaks link v3, ticks at 50 Hz, started by its reset pin" "$D/dry/drive.err" &&
+    grep -q "speaks link v4, ticks at 50 Hz, started by its reset pin" "$D/dry/drive.err" &&
     grep -q "no fence: a swim would be refused" "$D/dry/drive.err" &&
     grep -q "dry run: nothing was moved" "$D/dry/drive.err" && [ "$(field cycles "$(t_of dry)")" = 0 ] && ok ||
     bad "dry run: exit $code: $(cat "$D/dry/drive.err")"

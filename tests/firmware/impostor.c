@@ -21,9 +21,9 @@
  *   FLOOD     swims, with garbage between its frames (a warning)
  *   HELLOONLY pulses, centred, and answers every HELLO asked, but never
  *             reports a cycle (link_lost: an answer is no progress)
- *   OLDLINK   says it speaks link v3 in its ELF, but its HELLO is v2's
+ *   OLDLINK   says it speaks link v4 in its ELF, but its HELLO is v2's
  *             (refused when it says so)
- *   SHORTHELLO a HELLO of 22 bytes, as link v2's first version (refused)
+ *   SHORTHELLO a HELLO one byte short of its version's (refused)
  *   OLDELF    keeps swim_link_version 2 (an old build: refused before it
  *             runs) */
 #include <avr/interrupt.h>
@@ -123,10 +123,10 @@ __attribute__((unused)) static void hello(uint8_t flags)
 {
 #ifdef LIAR
     swim_link_hello h = {pgm_read_byte(&swim_link_version), (uint8_t)(reset_flags & 0x0F), 50,
-                         flags, 1500, 2000, 500, 2500, 2000, {0}, 5};
+                         flags, 1500, 2000, 500, 2500, 2000, {0}, 5, 5461};
 #else
     swim_link_hello h = {pgm_read_byte(&swim_link_version), (uint8_t)(reset_flags & 0x0F), 50,
-                         flags, 1500, 2000, 950, 2050, 2000, {0}, 5};
+                         flags, 1500, 2000, 950, 2050, 2000, {0}, 5, 5461};
 #endif
 #ifdef OLDLINK
     h.version = 2;
@@ -156,7 +156,7 @@ __attribute__((unused)) static void report(uint16_t cycle, int16_t mean, int16_t
                                            int16_t high)
 {
     swim_link_cycle c = {cycle, mean, low, high, OMEGA_Q15, OMEGA_Q15, 0, 0, 0, 0, 0,
-                         SWIM_LINK_MODE_REFERENCE};
+                         SWIM_LINK_MODE_REFERENCE, 0, 0, OMEGA_Q15, OMEGA_Q15};
     uint8_t p[SWIM_LINK_MAX_PAYLOAD];
     send(SWIM_LINK_CYCLE, p, swim_link_pack_cycle(&c, p));
 }

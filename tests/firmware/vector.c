@@ -121,7 +121,7 @@ static void frame_bytes(const swim_link_frame *f)
 static void payload_vector(void)
 {
     swim_link_hello h = {SWIM_LINK_VERSION, SWIM_LINK_RESET_WATCHDOG, 50, SWIM_LINK_HELLO_ANSWER,
-                         1500, 2000, 950, 2050, 2000, {1, 2, 3, 4, 250, 251, 252, 253}, 7}, h2;
+                         1500, 2000, 950, 2050, 2000, {1, 2, 3, 4, 250, 251, 252, 253}, 7, -5461}, h2;
     swim_link_frame f = {SWIM_LINK_HELLO, 9, 0, {0}};
     f.len = swim_link_pack_hello(&h, f.payload);
     frame_bytes(&f);
@@ -133,8 +133,11 @@ static void payload_vector(void)
     put(' ');
     number(h2.identity[7]);
     number(h2.grace_ticks);
+    put(' ');
+    number(h2.amplitude);
     put('\n');
-    swim_link_cycle c = {65535, -32768, -200, 32767, 29491, 4096, 1, 2, 3, 4, 5, SWIM_LINK_MODE_GAIT}, c2;
+    swim_link_cycle c = {65535, -32768, -200, 32767, 29491, 4096, 1, 2, 3, 4, 5, SWIM_LINK_MODE_GAIT,
+                         9, 250, -29491, 4097}, c2;
     f.type = SWIM_LINK_CYCLE;
     f.len = swim_link_pack_cycle(&c, f.payload);
     frame_bytes(&f);
@@ -149,6 +152,11 @@ static void payload_vector(void)
     number(c2.overruns);
     put(' ');
     number(c2.mode);
+    put(' ');
+    number(c2.begun1);
+    put(' ');
+    number(c2.switched);
+    number(c2.missed);
     put('\n');
 }
 

@@ -736,10 +736,10 @@ static void script_free(void *state)
 
 static const swim_plant_type scripted = {"scripted", 0, script_start, script_advance,
                                          script_time, script_stop, NULL, script_failure,
-                                         script_free, 0, NULL};
+                                         script_free, 0, NULL, NULL};
 static const swim_plant_type scripted_deciding = {"scripted", 1, script_start, script_advance,
                                                   script_time, script_stop, NULL,
-                                                  script_failure, script_free, 0, NULL};
+                                                  script_failure, script_free, 0, NULL, NULL};
 
 typedef struct {
     int rows;

@@ -24,7 +24,7 @@
 static void the_line_format_is_datas(void **state)
 {
     (void)state;
-    double v[4];
+    double v[5];
     int n = 0;
     assert_int_equal(swim_pose_line_parse("1.5,0.25,-3", v, &n), 1);
     assert_int_equal(n, 3);
@@ -33,10 +33,13 @@ static void the_line_format_is_datas(void **state)
     assert_int_equal(swim_pose_line_parse("2, 1e-3 ,4,3.14\r\n", v, &n), 1);
     assert_int_equal(n, 4);
     assert_near(v[3], 3.14, 0);
+    assert_int_equal(swim_pose_line_parse("2,1,4,3.14,-0.5", v, &n), 1); /* and phi */
+    assert_int_equal(n, 5);
+    assert_near(v[4], -0.5, 0);
     assert_int_equal(swim_pose_line_parse("t,x,y,theta", v, &n), 0);
     assert_int_equal(swim_pose_line_parse("# a comment", v, &n), 0);
     assert_int_equal(swim_pose_line_parse("", v, &n), 0);
-    const char *bad[] = {"1,2", "1,2,3,4,5", "1,2,x", "nan,1,2", "1,2,inf", "1;2;3", "1,2,3 4",
+    const char *bad[] = {"1,2", "1,2,3,4,5,6", "1,2,x", "nan,1,2", "1,2,inf", "1;2;3", "1,2,3 4",
                          "1,,3", "time,x,y", "1e999,0,0", "0x10,0,0", "1,2,3,"};
     for (size_t i = 0; i < sizeof bad / sizeof bad[0]; i++)
         assert_int_equal(swim_pose_line_parse(bad[i], v, &n), -1);
@@ -432,7 +435,8 @@ static void board_says(swim_host_link *l, double t, uint8_t type, uint8_t seq,
 
 static uint8_t hello_of(uint64_t id, uint8_t cause, uint8_t flags, uint8_t *p)
 {
-    swim_link_hello h = {SWIM_LINK_VERSION, cause, 50, flags, 1500, 2000, 950, 2050, 2000, {0}, 5};
+    swim_link_hello h = {SWIM_LINK_VERSION, cause, 50, flags, 1500, 2000, 950, 2050, 2000, {0}, 5,
+                         5461};
     swim_identity_to_bytes(id, h.identity);
     return swim_link_pack_hello(&h, p);
 }
@@ -463,7 +467,8 @@ static void the_host_link_makes_sense_of_a_board(void **state)
                          SWIM_LINK_HELLO_ANSWER, p);
     board_says(&l, 0.2, SWIM_LINK_HELLO, 0, p, n); /* its table differs: not asked */
     assert_int_equal(sc.fails, 0);
-    swim_link_cycle c = {1, 0, -10, 10, 16384, 16384, 3, 0, 0, 0, 0, SWIM_LINK_MODE_GAIT};
+    swim_link_cycle c = {1, 0, -10, 10, 16384, 16384, 3, 0, 0, 0, 0, SWIM_LINK_MODE_GAIT,
+                         0, 0, 16384, 16384};
     n = swim_link_pack_cycle(&c, p);
     board_says(&l, 1.0, SWIM_LINK_CYCLE, 1, p, n);
     c.cycle = 3;

@@ -77,22 +77,24 @@ static void the_documented_frames_are_these_bytes(void **state)
     const uint8_t ask_bytes[] = {0xA5, 0x04, 0x0A, 0x00, 0xFF, 0x97};
     assert_int_equal(swim_link_encode(&ask, b), sizeof ask_bytes);
     assert_memory_equal(b, ask_bytes, sizeof ask_bytes);
-    swim_link_hello h = {3, SWIM_LINK_RESET_POWER, 50, 0, 1500, 2000, 950, 2050, 2000,
-                         {0x5e, 0xc2, 0xb1, 0xf2, 0x3c, 0x19, 0x3c, 0xa7}, 5};
+    swim_link_hello h = {4, SWIM_LINK_RESET_POWER, 50, 0, 1500, 2000, 950, 2050, 2000,
+                         {0x5e, 0xc2, 0xb1, 0xf2, 0x3c, 0x19, 0x3c, 0xa7}, 5, 5461};
     swim_link_frame hello = {SWIM_LINK_HELLO, 0, 0, {0}};
     hello.len = swim_link_pack_hello(&h, hello.payload);
-    const uint8_t hello_bytes[] = {0xA5, 0x04, 0x00, 0x17, 0x03, 0x01, 0x32, 0x00, 0xDC, 0x05,
+    const uint8_t hello_bytes[] = {0xA5, 0x04, 0x00, 0x19, 0x04, 0x01, 0x32, 0x00, 0xDC, 0x05,
                                    0xD0, 0x07, 0xB6, 0x03, 0x02, 0x08, 0xD0, 0x07, 0x5E, 0xC2,
-                                   0xB1, 0xF2, 0x3C, 0x19, 0x3C, 0xA7, 0x05, 0xB2, 0x28};
+                                   0xB1, 0xF2, 0x3C, 0x19, 0x3C, 0xA7, 0x05, 0x55, 0x15, 0x4C,
+                                   0x7E};
     assert_int_equal(swim_link_encode(&hello, b), sizeof hello_bytes);
     assert_memory_equal(b, hello_bytes, sizeof hello_bytes);
     swim_link_cycle c = {12, -910, -4551, 2730, 28672, 26624, 120, 3, 0, 0, 0,
-                         SWIM_LINK_MODE_REFERENCE};
+                         SWIM_LINK_MODE_REFERENCE, 3, 1, 28672, 28672};
     swim_link_frame cyc = {SWIM_LINK_CYCLE, 42, 0, {0}};
     cyc.len = swim_link_pack_cycle(&c, cyc.payload);
-    const uint8_t cyc_bytes[] = {0xA5, 0x03, 0x2A, 0x16, 0x0C, 0x00, 0x72, 0xFC, 0x39, 0xEE,
+    const uint8_t cyc_bytes[] = {0xA5, 0x03, 0x2A, 0x1C, 0x0C, 0x00, 0x72, 0xFC, 0x39, 0xEE,
                                  0xAA, 0x0A, 0x00, 0x70, 0x00, 0x68, 0x78, 0x00, 0x03, 0x00,
-                                 0x00, 0x00, 0x00, 0x00, 0x00, 0x01, 0x7B, 0x04};
+                                 0x00, 0x00, 0x00, 0x00, 0x00, 0x01, 0x03, 0x01, 0x00, 0x70,
+                                 0x00, 0x70, 0xCB, 0x2C};
     assert_int_equal(swim_link_encode(&cyc, b), sizeof cyc_bytes);
     assert_memory_equal(b, cyc_bytes, sizeof cyc_bytes);
     swim_link_frame ack = {SWIM_LINK_ACK, 43, 2, {SWIM_LINK_STOP, 8}};
@@ -117,7 +119,7 @@ static void payloads_round_trip(void **state)
     (void)state;
     swim_link_hello h = {2, SWIM_LINK_RESET_BROWNOUT | SWIM_LINK_RESET_EXTERNAL, 100,
                          SWIM_LINK_HELLO_AUTOSTART, 1520, 1980, 1000, 2040, 1500,
-                         {1, 2, 3, 4, 5, 6, 7, 255}, 10}, h2;
+                         {1, 2, 3, 4, 5, 6, 7, 255}, 10, -1234}, h2;
     swim_link_frame f = {SWIM_LINK_HELLO, 1, 0, {0}};
     f.len = swim_link_pack_hello(&h, f.payload);
     assert_int_equal(f.len, SWIM_LINK_HELLO_LEN);
@@ -135,13 +137,21 @@ static void payloads_round_trip(void **state)
     assert_int_equal(h2.link_timeout_ms, h.link_timeout_ms);
     assert_memory_equal(h2.identity, h.identity, 8);
     assert_int_equal(h2.grace_ticks, h.grace_ticks);
+    assert_int_equal(h2.amplitude, h.amplitude);
     f.len--;
     assert_int_equal(swim_link_unpack_hello(&f, &h2), 0);
     swim_link_cycle c = {65535, -32768, -1, 32767, 1, -2, 65535, 4, 5, 6, 255,
-                         SWIM_LINK_MODE_GAIT}, c2;
+                         SWIM_LINK_MODE_GAIT, 254, 7, -3, 32767}, c2;
     f.type = SWIM_LINK_CYCLE;
     f.len = swim_link_pack_cycle(&c, f.payload);
+    assert_int_equal(f.len, SWIM_LINK_CYCLE_MAX_LEN); /* it began with another gait */
+    assert_int_equal(swim_link_unpack_cycle(&f, &c2), 1);
+    assert_memory_equal(&c, &c2, sizeof c);
+    c.begun1 = c.omega1; /* one that began with its own: the short form, the gait given back */
+    c.begun2 = c.omega2;
+    f.len = swim_link_pack_cycle(&c, f.payload);
     assert_int_equal(f.len, SWIM_LINK_CYCLE_LEN);
+    memset(&c2, 0, sizeof c2);
     assert_int_equal(swim_link_unpack_cycle(&f, &c2), 1);
     assert_memory_equal(&c, &c2, sizeof c);
     f.type = SWIM_LINK_HELLO; /* not a CYCLE */

@@ -99,7 +99,7 @@ static void says(rig *r, double t, uint8_t type, const uint8_t *payload, uint8_t
 static void says_hello(rig *r, double t, uint8_t version, uint8_t flags, uint8_t len)
 {
     swim_link_hello h = {version, SWIM_LINK_RESET_EXTERNAL, 50, flags, 1500, 2000, 950, 2050,
-                         2000, {0}, 5};
+                         2000, {0}, 5, 5461};
     swim_identity_to_bytes(swim_identity_make(ID_ROBOT, ID_TABLE), h.identity);
     uint8_t p[SWIM_LINK_MAX_PAYLOAD];
     swim_link_pack_hello(&h, p);
@@ -111,7 +111,7 @@ static void says_hello(rig *r, double t, uint8_t version, uint8_t flags, uint8_t
 static void says_cycle(rig *r, double t, uint16_t cycle, uint8_t late, uint16_t accepted)
 {
     swim_link_cycle c = {cycle, 0, -10, 10, 20480, 20480, accepted, 0, 0, 0, late,
-                         SWIM_LINK_MODE_GAIT};
+                         SWIM_LINK_MODE_GAIT, 0, 0, 20480, 20480};
     uint8_t p[SWIM_LINK_MAX_PAYLOAD];
     says(r, t, SWIM_LINK_CYCLE, p, swim_link_pack_cycle(&c, p));
 }
@@ -160,6 +160,7 @@ static void a_hello_answer_is_not_progress(void **state)
     /* the last cycle at 2.26, its gait's 1.26 s and the 1 s margin */
     assert_near(t, 2.26 + 1.2566 + 1.0, 0.1 + 1e-9);
     assert_non_null(strstr(r.out.failure, "no cycle reported by the board for"));
+    swim_board_session_free(&r.s);
 }
 
 /* Damaged frames may have been CYCLEs: they hold the watch off (a noisy
@@ -177,6 +178,7 @@ static void damaged_frames_may_be_cycles(void **state)
             swim_board_session_receive(&r.s, t, junk[i]);
     assert_true(isnan(watch_until(&r, 1.0, 8.0, 1)));
     assert_near(watch_until(&r, 8.0, 20, 1), 7.5 + 2.0 + 1.0, 0.1 + 1e-9);
+    swim_board_session_free(&r.s);
 }
 
 /* An idle board's STATUS while it swims: stopped by its link timeout (or a
@@ -200,6 +202,7 @@ static void an_idle_board_has_stopped(void **state)
     assert_near(watch_until(&r, 3.3, 5, 0), 3.3, 1e-9);
     assert_int_equal(r.out.reason, SWIM_STOP_LINK_LOST);
     assert_non_null(strstr(r.out.failure, "stopped by itself (its link timeout"));
+    swim_board_session_free(&r.s);
 }
 
 /* Only the host in control holds the board's link timeout off: a KEEP
@@ -232,6 +235,7 @@ static void the_host_in_control_keeps_the_link(void **state)
         swim_board_session_stream(&r.s, t, NULL, NAN, NAN);
     assert_int_equal(r.board.sent[SWIM_LINK_KEEP], 0);
     assert_true(r.board.sent[SWIM_LINK_REF] >= 19 && r.board.sent[SWIM_LINK_REF] <= 21);
+    swim_board_session_free(&r.s);
 }
 
 /* STOP until acknowledged: a repeat every stop_every, each with a seq of
@@ -268,6 +272,7 @@ static void stop_is_repeated_until_acknowledged(void **state)
     assert_int_equal(r.board.sent[SWIM_LINK_STOP], 10);
     swim_board_session_stop_finish(&r.s);
     assert_non_null(strstr(r.board.warning, "did not acknowledge STOP in 1 s"));
+    swim_board_session_free(&r.s);
 }
 
 /* A board that restarts while it swims is idle: told its course again at
@@ -289,6 +294,7 @@ static void a_restarted_board_is_told_its_course_again(void **state)
     /* a HELLO answered is no restart */
     says_hello(&r, 3.5, SWIM_LINK_VERSION, SWIM_LINK_HELLO_ANSWER, SWIM_LINK_HELLO_LEN);
     assert_int_equal(r.board.restarts, 1);
+    swim_board_session_free(&r.s);
 }
 
 /* A program of another link version, or whose HELLO is of another
@@ -300,14 +306,15 @@ static void another_version_is_refused(void **state)
     rig_init(&r, 0);
     says_hello(&r, 0.6, 2, 0, SWIM_LINK_HELLO_LEN);
     assert_int_equal(r.out.refused, 1);
-    assert_non_null(strstr(r.out.failure, "the board speaks link v2, the host v3"));
+    assert_non_null(strstr(r.out.failure, "the board speaks link v2, the host v4"));
     rig_init(&r, 0);
     says_hello(&r, 0.6, SWIM_LINK_VERSION, 0, SWIM_LINK_HELLO_LEN - 1);
     assert_int_equal(r.out.refused, 1);
-    assert_non_null(strstr(r.out.failure, "HELLO has 22 bytes where link v3's has 23"));
+    assert_non_null(strstr(r.out.failure, "HELLO has 24 bytes where link v4's has 25"));
     rig_init(&r, 0);
     says_hello(&r, 0.6, SWIM_LINK_VERSION, 0, SWIM_LINK_HELLO_LEN);
     assert_int_equal(r.out.st, SWIM_OK);
+    swim_board_session_free(&r.s);
 }
 
 /* What the board could not hear (asks sent while it was in its bootloader)
@@ -329,6 +336,7 @@ static void the_board_counts_what_it_could_hear(void **state)
     assert_near(to_board, 0, 1e-12);
     says_cycle(&r, 3.4, 2, 4, 1); /* 10 more late: 260, its count wrapped */
     assert_int_equal(swim_host_link_board_late(&r.s.link), 260);
+    swim_board_session_free(&r.s);
 }
 
 int main(void)
