@@ -20,7 +20,11 @@ static const char *const help =
     "FIT.ini has [robot] and [servo] as a scenario (the start values and the\n"
     "fixed ones), optionally [sim], and [fit]:\n"
     "  free = KEY KEY ...          robot keys to fit (default lift_coeff\n"
-    "                              drag_coeff inertia_total), and time_offset\n"
+    "                              drag_coeff inertia_total); max_rate (the\n"
+    "                              servo's, also servo_rate), phi_offset,\n"
+    "                              current_x, current_y; start_pose (each\n"
+    "                              experiment's start: start_x_1, start_y_1,\n"
+    "                              start_heading_1, ...); and time_offset\n"
     "                              (the tracker's clock, one for every\n"
     "                              experiment) or time_offset_each (one each:\n"
     "                              time_offset_1, _2, ...)\n"
@@ -28,17 +32,23 @@ static const char *const help =
     "                              a time offset's -0.5 0.5 s)\n"
     "  time_offset = 0             s: the pose stamped t was taken at gait time\n"
     "                              t + time_offset (a clock behind the servo's:\n"
-    "                              > 0); fixed, or the start of the free ones\n"
+    "                              > 0; stamps taken on arrival: < 0); fixed, or\n"
+    "                              the start of the free ones\n"
     "  experiment = SCEN.ini DATA.csv   repeatable, at least one; paths relative\n"
     "                              to FIT.ini. SCEN.ini gives [gait], [initial] and\n"
-    "                              [disturbance] current_x, current_y; DATA.csv a\n"
-    "                              header naming t,x,y[,theta] and one row a sample\n"
-    "                              (s, m, rad; an empty cell is a missing sample)\n"
+    "                              [disturbance] current_x, current_y, and a\n"
+    "                              board's [record] (servo.csv: its pulses, which\n"
+    "                              drive the model through the servo model);\n"
+    "                              DATA.csv a header naming t,x,y[,theta][,phi]\n"
+    "                              and one row a sample (s, m, rad; an empty cell\n"
+    "                              is a missing sample; t < 0: at rest at the start;\n"
+    "                              a phi column drives the model's phi)\n"
     "  position_sigma = 0.002      m, the tracker's noise: the weights\n"
     "  heading_sigma_deg = 1\n"
     "  starts = 4, stages = 3, max_iterations = 100, seed = 1, fd_step = 1e-4\n\n"
     "Writes to OUTDIR (default out/fit):\n"
     "  robot.ini   a [robot] section with every key, the fitted ones estimated\n"
+    "              (NOT TRUSTED on its first line when the model misfits)\n"
     "  fit.json    parameters (value, stderr, initial, bound), correlation,\n"
     "              residual_rms, evaluations, converged, time_s, warnings\n"
     "  fit.svg     the table of estimates, the chi-square and the warnings;\n"
@@ -128,9 +138,12 @@ static swim_status predictions(const swim_fit_config *cfg, const swim_fit_result
         model[e] = malloc(sizeof **model * (size_t)cfg->exp[e].track.n);
         if (!model[e])
             return SWIM_ERR_NOMEM;
-        swim_status st = swim_fit_predict(&r->robot, cfg->servo.amplitude, &cfg->set.sim,
-                                          &cfg->exp[e], swim_fit_result_offset(&cfg->set, r, e),
-                                          model[e]);
+        swim_fit_extras ex;
+        swim_fit_result_extras(&cfg->set, r, &ex);
+        swim_pose start = swim_fit_start_with(&cfg->set, r->value, &cfg->exp[e].start, e);
+        swim_status st = swim_fit_predict_with(&r->robot, cfg->servo.amplitude, &cfg->set.sim,
+                                               &ex, &cfg->exp[e], &start,
+                                               swim_fit_result_offset(&cfg->set, r, e), model[e]);
         if (st != SWIM_OK)
             return st;
     }

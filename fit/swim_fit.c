@@ -28,6 +28,7 @@ void swim_fit_settings_default(swim_fit_settings *s)
     swim_sim_settings_default(&s->sim);
     s->sim.rtol = 1e-10;
     s->sim.atol = 1e-12;
+    s->extras = (swim_fit_extras){5.8, 0, NAN, NAN}; /* NAN: each experiment's current */
 }
 
 #define F(f) offsetof(swim_fit_settings, f)
@@ -59,6 +60,7 @@ swim_status swim_fit_settings_validate(const swim_fit_settings *s, const char **
 void swim_fit_set_offset(swim_fit_settings *s, int j, int e, double lo, double hi)
 {
     s->key[j] = NULL;
+    s->kind[j] = SWIM_FIT_PARAM_TIME;
     s->offset_of[j] = e;
     if (e < 0)
         snprintf(s->offset_name[j], sizeof s->offset_name[j], "time_offset");
@@ -148,7 +150,7 @@ static swim_status check_start(const swim_fit_problem *p, const swim_robot *robo
 {
     const swim_fit_settings *set = p->set;
     for (int j = 0; j < set->n_free; j++) {
-        double v = set->key[j] ? swim_key_get(set->key[j], robot) : set->time_offset;
+        double v = swim_fit_start_value(set, robot, j);
         if (!set->key[j] && set->offset_of[j] >= p->n_exp) {
             snprintf(msg, size, "%s: there are %d experiments", swim_fit_name(set, j), p->n_exp);
             return SWIM_ERR_INVALID;

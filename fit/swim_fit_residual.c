@@ -32,8 +32,8 @@ swim_status swim_fit_problem_init(swim_fit_problem *p, const swim_robot *base, d
             swim_fit_problem_free(p);
             return SWIM_ERR_NOMEM;
         }
-        for (long k = 0; k < tr->n; k++)
-            p->times[e][k] = tr->point[k].t;
+        for (long k = 0; k < tr->n; k++) /* a pose before the start: the robot at rest */
+            p->times[e][k] = fmax(0, tr->point[k].t);
     }
     p->n_res = p->offset[n_exp];
     return SWIM_OK;
@@ -74,9 +74,28 @@ void swim_fit_robot_at(const swim_fit_problem *p, const double *u, swim_robot *r
     *r = *p->base;
     for (int j = 0; j < p->set->n_free; j++) {
         const swim_key *k = p->set->key[j];
-        if (k)
+        if (k && !swim_fit_is_extra(p->set, j))
             *(double *)((char *)r + k->offset) = swim_fit_value(p, j, u[j]) * k->to_si;
     }
+}
+
+void swim_fit_extras_at(const swim_fit_problem *p, const double *u, swim_fit_extras *x)
+{
+    *x = p->set->extras;
+    for (int j = 0; j < p->set->n_free; j++)
+        if (swim_fit_is_extra(p->set, j)) {
+            const swim_key *k = p->set->key[j];
+            *(double *)((char *)x + k->offset) = swim_fit_value(p, j, u[j]) * k->to_si;
+        }
+}
+
+/* Experiment e's start at the point u. */
+static swim_pose start_at(const swim_fit_problem *p, const double *u, int e)
+{
+    double v[SWIM_FIT_MAX_FREE];
+    for (int j = 0; j < p->set->n_free; j++)
+        v[j] = swim_fit_value(p, j, u[j]);
+    return swim_fit_start_with(p->set, v, &p->exp[e].start, e);
 }
 
 double swim_fit_offset_at(const swim_fit_problem *p, const double *u, int e)
@@ -93,10 +112,10 @@ double swim_fit_offset_at(const swim_fit_problem *p, const double *u, int e)
  * out of memory. */
 static double *offset_times(const swim_fit_experiment *x, double offset)
 {
-    double end = swim_gait_duration(&x->gait);
+    double end = swim_fit_experiment_duration(x);
     double *t = malloc(sizeof(double) * (size_t)(x->track.n > 0 ? x->track.n : 1));
     for (long k = 0; t && k < x->track.n; k++) {
-        double v = x->track.point[k].t + offset;
+        double v = x->track.point[k].t + offset; /* before the start: at rest there */
         t[k] = v < 0 ? 0 : v > end ? end : v;
     }
     return t;
@@ -132,14 +151,44 @@ static int past_limit(void *user, const swim_cycle *cy)
     return cy->t_end > m->limit;
 }
 
+/* The model's phi as the experiment says it moved: the tracker's, the
+ * board's pulses through the servo model, or the gait's lobes. */
+static swim_status drive_phi(swim_sim *sim, const swim_fit_experiment *x, const double *times,
+                             const swim_fit_extras *ex, double limit, swim_observer *obs)
+{
+    if (!x->track.n_phi && !x->n_pulse)
+        return swim_sim_gait(sim, &x->gait, obs);
+    double end = fmin(swim_fit_experiment_duration(x), limit);
+    swim_status st;
+    if (x->track.n_phi) {
+        double *phi = malloc(sizeof(double) * (size_t)x->track.n);
+        if (!phi)
+            return SWIM_ERR_NOMEM;
+        for (long k = 0; k < x->track.n; k++)
+            phi[k] = x->track.point[k].has_phi ? x->track.point[k].phi : NAN;
+        st = swim_sim_follow_measured(sim, times, phi, x->track.n, ex->phi_offset, end, obs);
+        free(phi);
+    } else {
+        st = swim_servo_model_replay(sim, ex->max_rate, x->max_width, x->pulse, x->n_pulse, end,
+                                     obs);
+    }
+    if (st == SWIM_OK && obs->on_sample) { /* the instants at the very end */
+        swim_sample s;
+        swim_sim_sample_now(sim, &s);
+        obs->on_sample(obs->user, &s);
+    }
+    return st;
+}
+
 static swim_status swim_along_track(const swim_robot *r, double amplitude,
-                                    const swim_sim_settings *sim_set,
-                                    const swim_fit_experiment *x, const double *times,
-                                    double limit, sample_sink at, void *user, long *matched)
+                                    const swim_sim_settings *sim_set, const swim_fit_extras *ex,
+                                    const swim_fit_experiment *x, const swim_pose *start,
+                                    const double *times, double limit, sample_sink at,
+                                    void *user, long *matched)
 {
     swim_sim_settings set = *sim_set;
-    set.current_x = x->current_x;
-    set.current_y = x->current_y;
+    set.current_x = isfinite(ex->current_x) ? ex->current_x : x->current_x;
+    set.current_y = isfinite(ex->current_y) ? ex->current_y : x->current_y;
     set.sample_dt = 0;
     double *own = NULL;
     if (!times) {
@@ -147,16 +196,16 @@ static swim_status swim_along_track(const swim_robot *r, double amplitude,
         if (!own)
             return SWIM_ERR_NOMEM;
         for (long k = 0; k < x->track.n; k++)
-            own[k] = x->track.point[k].t;
+            own[k] = fmax(0, x->track.point[k].t); /* before the start: at rest there */
         times = own;
     }
     matcher m = {&x->track, times, limit, 0, at, user};
     swim_sim sim;
-    swim_status st = swim_sim_init(&sim, r, amplitude, &set, x->start);
+    swim_status st = swim_sim_init(&sim, r, amplitude, &set, *start);
     if (st == SWIM_OK) {
         swim_sim_sample_at(&sim, times, x->track.n);
         swim_observer obs = {match, past_limit, &m, NULL};
-        st = swim_sim_gait(&sim, &x->gait, &obs);
+        st = drive_phi(&sim, x, times, ex, limit, &obs);
     }
     swim_sim_free(&sim);
     free(own);
@@ -192,8 +241,8 @@ static void fail_all(double *res, size_t n)
 /* One experiment's residuals (3 per sample) for robot r, its track
  * stamped offset s from the gait's clock; nonzero when the model could not
  * swim it. */
-static int experiment_residuals(const swim_fit_problem *p, const swim_robot *r, double offset,
-                                int e, double *res)
+static int experiment_residuals(const swim_fit_problem *p, const swim_robot *r,
+                                const swim_fit_extras *ex, const double *u, int e, double *res)
 {
     const swim_fit_experiment *x = &p->exp[e];
     size_t n = 3 * (size_t)x->track.n;
@@ -204,14 +253,16 @@ static int experiment_residuals(const swim_fit_problem *p, const swim_robot *r, 
         fail_all(res, n);
         return 1;
     }
-    double end = swim_gait_duration(&x->gait);
+    double end = swim_fit_experiment_duration(x);
     double limit = p->limit_fraction * end + swim_track_end_slack(end);
     weigher w = {p->set, &x->track, limit, res};
+    double offset = swim_fit_offset_at(p, u, e);
+    swim_pose start = start_at(p, u, e);
     long matched;
     double *shifted = offset != 0 ? offset_times(x, offset) : NULL;
     swim_status st = offset != 0 && !shifted
                          ? SWIM_ERR_NOMEM
-                         : swim_along_track(r, p->amplitude, &p->set->sim, x,
+                         : swim_along_track(r, p->amplitude, &p->set->sim, ex, x, &start,
                                             shifted ? shifted : p->times[e], limit, weigh, &w,
                                             &matched);
     free(shifted);
@@ -227,10 +278,12 @@ void swim_fit_residuals(swim_fit_problem *p, const double *u, double *res, int *
 {
     swim_robot r;
     swim_fit_robot_at(p, u, &r);
+    swim_fit_extras ex;
+    swim_fit_extras_at(p, u, &ex);
     int bad = 0;
 #pragma omp parallel for schedule(dynamic) reduction(+ : bad)
     for (int e = 0; e < p->n_exp; e++)
-        bad += experiment_residuals(p, &r, swim_fit_offset_at(p, u, e), e, res + p->offset[e]);
+        bad += experiment_residuals(p, &r, &ex, u, e, res + p->offset[e]);
     if (bad)
         fail_all(res, p->n_res);
     p->evaluations++;
@@ -246,8 +299,8 @@ static int jacobian_block(const swim_fit_problem *p, const double *u, int e, int
                           double *minus, gsl_matrix *J)
 {
     size_t n = 3 * (size_t)p->exp[e].track.n;
-    if (!p->set->key[j] && !swim_fit_offset_of(p->set, j, e)) {
-        for (size_t i = 0; i < n; i++) /* another experiment's clock */
+    if (!swim_fit_acts_on(p->set, j, e)) {
+        for (size_t i = 0; i < n; i++) /* another experiment's clock or start */
             gsl_matrix_set(J, p->offset[e] + i, (size_t)j, 0.0);
         return 0;
     }
@@ -255,18 +308,22 @@ static int jacobian_block(const swim_fit_problem *p, const double *u, int e, int
     double up[SWIM_FIT_MAX_FREE];
     memcpy(up, u, sizeof(double) * (size_t)p->set->n_free);
     swim_robot r;
+    swim_fit_extras ex;
     up[j] = u[j] + h;
     swim_fit_robot_at(p, up, &r);
-    int bad_plus = experiment_residuals(p, &r, swim_fit_offset_at(p, up, e), e, plus);
+    swim_fit_extras_at(p, up, &ex);
+    int bad_plus = experiment_residuals(p, &r, &ex, up, e, plus);
     up[j] = u[j] - h;
     swim_fit_robot_at(p, up, &r);
-    int bad_minus = experiment_residuals(p, &r, swim_fit_offset_at(p, up, e), e, minus);
+    swim_fit_extras_at(p, up, &ex);
+    int bad_minus = experiment_residuals(p, &r, &ex, up, e, minus);
     double *centre = NULL;
     if (bad_plus != bad_minus) {
         /* one side only: against the point itself */
         centre = bad_plus ? plus : minus;
         swim_fit_robot_at(p, u, &r);
-        experiment_residuals(p, &r, swim_fit_offset_at(p, u, e), e, centre);
+        swim_fit_extras_at(p, u, &ex);
+        experiment_residuals(p, &r, &ex, u, e, centre);
     }
     for (size_t i = 0; i < n; i++) {
         double d = 0;
@@ -304,7 +361,7 @@ void swim_fit_jacobian(swim_fit_problem *p, const double *u, gsl_matrix *J)
             }
             int b = jacobian_block(p, u, e, j, buf, buf + most, J);
             bad += b;
-            runs += p->set->key[j] || swim_fit_offset_of(p->set, j, e) ? 2 + (b == 1) : 0;
+            runs += swim_fit_acts_on(p->set, j, e) ? 2 + (b == 1) : 0;
         }
         free(buf);
     }
@@ -321,12 +378,30 @@ swim_status swim_fit_predict(const swim_robot *robot, double amplitude,
                              const swim_sim_settings *sim_set, const swim_fit_experiment *exp,
                              double offset, swim_sample *out)
 {
+    swim_fit_extras ex = {5.8, 0, NAN, NAN};
+    return swim_fit_predict_with(robot, amplitude, sim_set, &ex, exp, &exp->start, offset, out);
+}
+
+void swim_fit_result_extras(const swim_fit_settings *s, const swim_fit_result *r,
+                            swim_fit_extras *out)
+{
+    *out = s->extras;
+    for (int j = 0; j < s->n_free; j++)
+        if (swim_fit_is_extra(s, j))
+            *(double *)((char *)out + s->key[j]->offset) = r->value[j] * s->key[j]->to_si;
+}
+
+swim_status swim_fit_predict_with(const swim_robot *robot, double amplitude,
+                                  const swim_sim_settings *sim_set, const swim_fit_extras *ex,
+                                  const swim_fit_experiment *exp, const swim_pose *start,
+                                  double offset, swim_sample *out)
+{
     long matched = 0;
     double *shifted = offset != 0 ? offset_times(exp, offset) : NULL;
     if (offset != 0 && !shifted)
         return SWIM_ERR_NOMEM;
-    swim_status st = swim_along_track(robot, amplitude, sim_set, exp, shifted, INFINITY, keep, out,
-                                      &matched);
+    swim_status st = swim_along_track(robot, amplitude, sim_set, ex, exp, start, shifted,
+                                      INFINITY, keep, out, &matched);
     free(shifted);
     if (st == SWIM_OK && matched < exp->track.n)
         st = SWIM_ERR_INVALID; /* a track longer than its gait */

@@ -191,9 +191,61 @@ static void worst_channel(const swim_fit_problem *p, const swim_fit_result *r, i
         }
 }
 
-static void check_goodness(const swim_fit_problem *p, swim_fit_result *r)
+/* The share of a heading residual's variance at the gait's frequency
+ * (the rocking: a least-squares sinusoid at the mean cycle rate). */
+static double share_at_gait(const swim_fit_problem *p, int e, const double *res)
 {
-    if (r->dof > 0 && r->p_value < MISFIT_P) {
+    const swim_fit_experiment *x = &p->exp[e];
+    double period = swim_fit_experiment_duration(x) / fmax(1, (double)swim_gait_total_cycles(&x->gait));
+    double w = 2 * M_PI / period, scc = 0, sss = 0, scs = 0, sc = 0, ss = 0, all = 0;
+    for (long k = 0; k < x->track.n; k++) {
+        double v = res[3 * k + 2], c = cos(w * x->track.point[k].t), s = sin(w * x->track.point[k].t);
+        if (!x->track.point[k].has_theta)
+            continue;
+        scc += c * c, sss += s * s, scs += c * s, sc += c * v, ss += s * v, all += v * v;
+    }
+    double det = scc * sss - scs * scs;
+    if (!(det > 0) || !(all > 0))
+        return 0;
+    double a = (sc * sss - ss * scs) / det, b = (ss * scc - sc * scs) / det;
+    return (a * sc + b * ss) / all;
+}
+
+/* The position residual's growth: its RMS over the last third of the
+ * track against the first third. */
+static double position_growth(const swim_fit_problem *p, int e, const double *res)
+{
+    long n = p->exp[e].track.n;
+    double first = 0, last = 0;
+    for (long k = 0; k < n / 3; k++) {
+        first += res[3 * k] * res[3 * k] + res[3 * k + 1] * res[3 * k + 1];
+        long q = n - 1 - k;
+        last += res[3 * q] * res[3 * q] + res[3 * q + 1] * res[3 * q + 1];
+    }
+    return first > 0 ? sqrt(last / first) : 0;
+}
+
+/* What the residuals' shape points to, for the misfit's warning. */
+static void likely_cause(const swim_fit_problem *p, const double *res, int e, int heading,
+                         char *cause, size_t size)
+{
+    const double *mine = res + p->offset[e];
+    if (heading && share_at_gait(p, e, mine) > 0.3)
+        snprintf(cause, size, "the heading misses at the gait's frequency: the actuator (free "
+                 "max_rate, the servo's; or track phi, the inner body)");
+    else if (!heading && position_growth(p, e, mine) > 2)
+        snprintf(cause, size, "the positions drift apart along the track: drag_coeff or "
+                 "lift_coeff held wrong, or a current the experiment does not declare (free "
+                 "current_x current_y)");
+    else
+        snprintf(cause, size, "an understated sigma, a tracker's clock offset (free "
+                 "time_offset) or a model error (docs/calibration.md)");
+}
+
+static void check_goodness(const swim_fit_problem *p, const double *res, swim_fit_result *r)
+{
+    r->misfit = r->dof > 0 && r->p_value < MISFIT_P;
+    if (r->misfit) {
         int e, h;
         worst_channel(p, r, &e, &h);
         const swim_fit_channel *c = h ? &r->exp_heading[e] : &r->exp_position[e];
@@ -205,12 +257,11 @@ static void check_goodness(const swim_fit_problem *p, swim_fit_result *r)
         if (pinned >= 0)
             snprintf(cause, sizeof cause, "%s, held at its bound, may be why",
                      swim_fit_name(p->set, pinned));
+        else if (white)
+            snprintf(cause, sizeof cause, "its residuals are white: is the tracker's sigma "
+                     "understated ([fit] position_sigma, heading_sigma_deg)?");
         else
-            snprintf(cause, sizeof cause, "%s",
-                     white ? "its residuals are white: is the tracker's sigma understated ([fit] "
-                             "position_sigma, heading_sigma_deg)?"
-                           : "an understated sigma, a tracker's clock offset (free time_offset) "
-                             "or a model error (docs/calibration.md)");
+            likely_cause(p, res, e, h, cause, sizeof cause);
         warn(r, "the model does not explain the data: chi-square %.6g for %ld degrees of freedom "
                 "(reduced %.3g, p = %.2g); worst: %s's %s, %.3g x its sigma RMS; %s",
              r->chi2, r->dof, r->chi2_reduced, r->p_value, p->exp[e].name,
@@ -235,6 +286,29 @@ static void check_goodness(const swim_fit_problem *p, swim_fit_result *r)
                 "clock error (free time_offset), or a tracker that smooths its poses, not white "
                 "noise",
              list);
+}
+
+/* Records the model cannot swim exactly: cycles whose report was lost or
+ * whose pulses came late, named; cycles that changed gait in their grace
+ * where no record of the pulses says how. */
+static void check_records(const swim_fit_problem *p, swim_fit_result *r)
+{
+    for (int e = 0; e < p->n_exp; e++) {
+        const swim_fit_experiment *x = &p->exp[e];
+        r->n_inexact += x->n_inexact;
+        if (x->n_inexact) {
+            char list[200] = "";
+            for (long k = 0; k < x->n_inexact && strlen(list) < sizeof list - 16; k++)
+                snprintf(list + strlen(list), sizeof list - strlen(list), "%s%ld", k ? " " : "",
+                         x->inexact[k]);
+            warn(r, "%s: the record does not say exactly what the servo did in %ld cycles (a "
+                    "report lost, or pulses late): %s%s; the fit swims them roughly",
+                 x->name, x->n_inexact, list, x->n_inexact > 30 ? " ..." : "");
+        }
+        if (!x->n_pulse && !x->track.n_phi && x->switched)
+            warn(r, "%s: %ld cycles changed gait in their first ticks and no record of the "
+                    "pulses says how: the fit swims them as ideal lobes", x->name, x->switched);
+    }
 }
 
 /* ---- the covariance ---------------------------------------------------- */
@@ -289,6 +363,8 @@ static void covariance(const int *active, size_t ma, const double *scale, const 
         int a = active[i];
         double var = cov[i][i] * r->chi2_reduced / (scale[a] * scale[a]);
         r->stderr_[a] = !undetermined[i] && isfinite(var) ? sqrt(var) : NAN;
+        double raw = cov[i][i] / (scale[a] * scale[a]);
+        r->stderr_unscaled[a] = !undetermined[i] && isfinite(raw) ? sqrt(raw) : NAN;
         for (size_t j = 0; j < ma; j++) {
             int bj = active[j];
             r->correlation[a][bj] = i == j ? 1.0
@@ -372,6 +448,7 @@ swim_status swim_fit_statistics(const swim_fit_problem *p, const double *u, cons
         svd_free(&b);
     }
     check_weak(p, r);
-    check_goodness(p, r);
+    check_goodness(p, res, r);
+    check_records(p, r);
     return SWIM_OK;
 }

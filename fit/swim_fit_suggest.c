@@ -118,7 +118,10 @@ static swim_status score_gait_track(const design *d, const swim_robot *fitted,
     /* the candidate is experiment 0 of its own problem: the shared offset,
      * no other experiment's (swim_fit_suggest moved those off it) */
     double offset = swim_fit_result_offset(d->set, d->r, 0);
-    swim_status st = own ? swim_fit_predict(fitted, amplitude, &d->set->sim, x, offset, own)
+    swim_fit_extras ex;
+    swim_fit_result_extras(d->set, d->r, &ex);
+    swim_status st = own ? swim_fit_predict_with(fitted, amplitude, &d->set->sim, &ex, x,
+                                                 &x->start, offset, own)
                          : SWIM_ERR_NOMEM;
     for (long k = 0; st == SWIM_OK && k < n; k++) {
         x->track.point[k].x = own[k].x;
@@ -230,8 +233,8 @@ swim_status swim_fit_suggest(const swim_robot *fitted, const swim_servo *servo,
                                 "hold the keys its warning names, then ask again");
         return SWIM_ERR_INVALID;
     }
-    /* a new experiment has its own clock: it tells nothing of the
-     * others' offsets, only of one all experiments share */
+    /* a new experiment has its own clock and start: it tells nothing of
+     * the others' offsets and starts, only of an offset all share */
     swim_fit_settings s = *set;
     for (int j = 0; j < s.n_free; j++)
         if (!s.key[j] && s.offset_of[j] >= 0)

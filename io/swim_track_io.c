@@ -9,8 +9,8 @@
 #include "swim_checked.h"
 #include "swim_number.h"
 
-enum { COL_T, COL_X, COL_Y, COL_THETA, NCOL };
-static const char *const col_name[NCOL] = {"t", "x", "y", "theta"};
+enum { COL_T, COL_X, COL_Y, COL_THETA, COL_PHI, NCOL };
+static const char *const col_name[NCOL] = {"t", "x", "y", "theta", "phi"};
 
 /* Splits line at commas in place, each cell without its blanks; the
  * number of cells (at most max; more: max + 1). */
@@ -42,7 +42,7 @@ static swim_status read_header(const char *name, int line, char *text, int *wher
     char *cell[NCOL + 1];
     int n = split(text, cell, NCOL);
     if (n > NCOL)
-        return swim_error_at(err, name, line, "more than %d columns (known: t, x, y, theta)", NCOL);
+        return swim_error_at(err, name, line, "more than %d columns (known: t, x, y, theta, phi)", NCOL);
     for (int c = 0; c < NCOL; c++)
         where[c] = -1;
     for (int i = 0; i < n; i++) {
@@ -50,7 +50,7 @@ static swim_status read_header(const char *name, int line, char *text, int *wher
         while (c < NCOL && strcmp(cell[i], col_name[c]) != 0)
             c++;
         if (c == NCOL)
-            return swim_error_at(err, name, line, "unknown column '%.40s' (known: t, x, y, theta)",
+            return swim_error_at(err, name, line, "unknown column '%.40s' (known: t, x, y, theta, phi)",
                                  cell[i]);
         if (where[c] >= 0)
             return swim_error_at(err, name, line, "column '%s' given twice", col_name[c]);
@@ -59,7 +59,7 @@ static swim_status read_header(const char *name, int line, char *text, int *wher
     for (int c = COL_T; c <= COL_Y; c++)
         if (where[c] < 0)
             return swim_error_at(err, name, line,
-                                 "no column '%s' (the header names t, x, y and optionally theta)",
+                                 "no column '%s' (the header names t, x, y and optionally theta, phi)",
                                  col_name[c]);
     *n_cells = n;
     return SWIM_OK;
@@ -100,12 +100,17 @@ static swim_status read_row(const char *name, int line, char *text, const int *w
     if (st == SWIM_OK && where[COL_THETA] >= 0)
         st = read_cell(name, line, cell[where[COL_THETA]], "theta", &pt->theta, &pt->has_theta,
                        err);
+    pt->has_phi = 0;
+    pt->phi = 0;
+    if (st == SWIM_OK && where[COL_PHI] >= 0)
+        st = read_cell(name, line, cell[where[COL_PHI]], "phi", &pt->phi, &pt->has_phi, err);
     if (st != SWIM_OK)
         return st;
     if (!has_t)
         return swim_error_at(err, name, line, "t is missing (every row needs its time)");
-    if (pt->t < 0)
-        return swim_error_at(err, name, line, "t = %g s is before the start of the gait", pt->t);
+    if (pt->t < -SWIM_TRACK_REST_MAX) /* before 0: the robot at rest at its start pose */
+        return swim_error_at(err, name, line, "t = %g s is more than %g s before the start of "
+                             "the gait (the robot at rest)", pt->t, SWIM_TRACK_REST_MAX);
     if (prev && !(pt->t > prev->t))
         return swim_error_at(err, name, line, "t = %.9g s does not increase (the row before: %.9g s)",
                              pt->t, prev->t);
@@ -162,11 +167,11 @@ swim_status swim_track_parse(const char *name, const char *text, size_t size, do
         st = read_row(name, line, ln, where, n_cells, t_end, end_what,
                       out->n ? &out->point[out->n - 1] : NULL, &out->point[out->n], err);
         if (st == SWIM_OK)
-            out->n++;
+            out->n_phi += out->point[out->n++].has_phi;
     }
     free(copy);
     if (st == SWIM_OK && !have_header)
-        st = swim_error_at(err, name, line, "no header line (t,x,y and optionally theta)");
+        st = swim_error_at(err, name, line, "no header line (t,x,y and optionally theta, phi)");
     else if (st == SWIM_OK && out->n == 0)
         st = swim_error_at(err, name, line, "no samples after the header");
     if (st != SWIM_OK)

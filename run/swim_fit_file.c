@@ -9,6 +9,8 @@
 #include <stdlib.h>
 #include <string.h>
 
+#include "swim_number.h"
+#include "swim_pulses_io.h"
 #include "swim_scenario.h"
 #include "swim_track_io.h"
 
@@ -20,6 +22,7 @@ typedef struct {
     const swim_ini_entry *free_line;
     int offset_slot;                /* the time offset's free key, -1: none */
     int offset_each;                /* time_offset_each: one per experiment */
+    int start_pose;                 /* start_pose: each experiment's start corrected */
     const swim_ini_entry *bound_line[SWIM_FIT_MAX_FREE];
     const swim_ini_entry *exp_line[SWIM_FIT_MAX_EXPERIMENTS];
     swim_scenario *sc;
@@ -67,12 +70,22 @@ static swim_status free_keys(reader *r, const swim_ini_entry *e)
                                 SWIM_FIT_OFFSET_BOUND);
             continue;
         }
+        if (strcmp(tok, "start_pose") == 0) {
+            if (r->start_pose)
+                return bad(r, e, "start_pose named twice");
+            r->start_pose = 1;
+            continue;
+        }
         const swim_key *k = swim_key_find(&swim_robot_keys, tok);
+        if (!k) /* servo_rate: another name for the servo's max_rate */
+            k = swim_key_find(&swim_fit_extra_keys,
+                              strcmp(tok, "servo_rate") == 0 ? "max_rate" : tok);
         if (!k || k->kind != SWIM_KEY_REAL) {
-            char known[600] = "";
+            char known[600] = "", extra[200] = "";
             swim_keys_list(&swim_robot_keys, known, sizeof known);
-            return bad(r, e, "'%s' is not a numeric robot key nor time_offset, time_offset_each "
-                             "(known: %s)", tok, known);
+            swim_keys_list(&swim_fit_extra_keys, extra, sizeof extra);
+            return bad(r, e, "'%s' is not a numeric robot key, one of %s, nor time_offset, "
+                             "time_offset_each, start_pose (robot keys: %s)", tok, extra, known);
         }
         for (int j = 0; j < set->n_free; j++)
             if (set->key[j] == k)
@@ -84,7 +97,7 @@ static swim_status free_keys(reader *r, const swim_ini_entry *e)
         set->hi[set->n_free] = k->max;
         set->n_free++;
     }
-    if (set->n_free == 0)
+    if (set->n_free == 0 && !r->start_pose)
         return bad(r, e, "names no key");
     r->free_line = e;
     return SWIM_OK;
@@ -104,7 +117,8 @@ static swim_status bound_key(reader *r, const swim_ini_entry *e)
     if (!(lo < hi))
         return bad(r, e, "LO %g is not below HI %g", lo, hi);
     for (int j = 0; j < set->n_free; j++) {
-        if (all_offsets ? set->key[j] != NULL : strcmp(swim_fit_name(set, j), key) != 0)
+        if (all_offsets ? set->key[j] || set->kind[j] != SWIM_FIT_PARAM_TIME
+                        : strcmp(swim_fit_name(set, j), key) != 0)
             continue;
         const swim_key *k = set->key[j];
         if (r->bound_line[j]) {
@@ -234,6 +248,15 @@ static swim_status sort_entries(reader *r)
         if (st != SWIM_OK)
             return st;
     }
+    if (r->start_pose) { /* three a experiment: x, y and heading, after the others */
+        swim_fit_settings *set = &r->cfg->set;
+        if (set->n_free + 3 * r->cfg->n_exp > SWIM_FIT_MAX_FREE)
+            return bad(r, r->free_line, "start_pose for %d experiments makes more than %d free "
+                                        "keys", r->cfg->n_exp, SWIM_FIT_MAX_FREE);
+        for (int x = 0; x < r->cfg->n_exp; x++)
+            for (int kind = SWIM_FIT_PARAM_START_X; kind <= SWIM_FIT_PARAM_START_HEADING; kind++)
+                swim_fit_set_start(set, set->n_free++, x, kind);
+    }
     for (size_t i = 0; i < ini->count; i++)
         if (strcmp(ini->entry[i].section, "fit") == 0 && strcmp(ini->entry[i].key, "bound") == 0) {
             swim_status st = bound_key(r, &ini->entry[i]);
@@ -272,6 +295,7 @@ static const struct {
     {"plant", 1, "the robot is the fit file's: an experiment gives only [gait], [initial] and "
                  "[disturbance] current_x, current_y"},
     {"sim", 1, "the integrator is the fit file's [sim]"},
+    {"record", 0, NULL},
 };
 static const swim_names experiment_section_names = SWIM_NAMES(experiment_sections);
 
@@ -299,6 +323,104 @@ static swim_status check_experiment_entries(reader *r, const swim_ini *x)
     return SWIM_OK;
 }
 
+/* [record]: what the board told the servo (swim drive, swim run with a
+ * board), read here: the scenario reader has no such section. */
+static const char *const record_numbers[] = {"duration", "max_width_us", "cycles", "switched",
+                                             "lost", "pulses_late", "tracker_latency",
+                                             "clock_rate"};
+
+/* A path given relative to the folder of the file that names it. */
+static void beside(const char *file, const char *path, char *out, size_t size)
+{
+    const char *slash = strrchr(file, '/');
+    if (path[0] == '/' || !slash)
+        snprintf(out, size, "%s", path);
+    else
+        snprintf(out, size, "%.*s/%s", (int)(slash - file), file, path);
+}
+
+static swim_status inexact_list(reader *r, const swim_ini_entry *e, int i)
+{
+    swim_fit_experiment *ex = &r->cfg->exp[i];
+    char copy[SWIM_INI_MAX_LINE + 1], *save = NULL;
+    snprintf(copy, sizeof copy, "%s", e->value);
+    long *list = malloc(sizeof *list * (strlen(copy) / 2 + 1));
+    if (!list)
+        return bad(r, e, "out of memory");
+    r->cfg->own_inexact[i] = list;
+    for (char *tok = strtok_r(copy, " \t", &save); tok; tok = strtok_r(NULL, " \t", &save)) {
+        long v;
+        if (!swim_parse_int(tok, 1, 1000000000, &v))
+            return bad(r, e, "'%s' is not a cycle's number (1, 2, ...)", tok);
+        list[ex->n_inexact++] = v;
+    }
+    ex->inexact = list;
+    return SWIM_OK;
+}
+
+static swim_status record_entry(reader *r, const swim_ini_entry *e, int i, double *num)
+{
+    swim_fit_config *cfg = r->cfg;
+    if (strcmp(e->key, "pulses") == 0) {
+        char path[SWIM_FIT_PATH];
+        beside(cfg->scenario[i], e->value, path, sizeof path);
+        memcpy(cfg->pulses[i], path, sizeof path);
+        return SWIM_OK;
+    }
+    if (strcmp(e->key, "inexact") == 0)
+        return inexact_list(r, e, i);
+    for (size_t k = 0; k < sizeof record_numbers / sizeof *record_numbers; k++)
+        if (strcmp(e->key, record_numbers[k]) == 0) {
+            if (!swim_parse_double(e->value, &num[k]) || num[k] < 0)
+                return bad(r, e, "'%s' is not a number >= 0", e->value);
+            return SWIM_OK;
+        }
+    return bad(r, e, "unknown key (known: pulses, inexact, duration, max_width_us, cycles, "
+                     "switched, lost, pulses_late, tracker_latency, clock_rate)");
+}
+
+/* The experiment's [record] entries out of x (the rest stays for the
+ * scenario reader), its pulses read. */
+static swim_status take_record(reader *r, swim_ini *x, int i)
+{
+    swim_fit_experiment *ex = &r->cfg->exp[i];
+    double num[8] = {0, 0, 0, 0, 0, 0, NAN, 1};
+    size_t kept = 0;
+    swim_status st = SWIM_OK;
+    const swim_ini_entry *first = NULL;
+    for (size_t k = 0; k < x->count && st == SWIM_OK; k++) {
+        if (strcmp(x->entry[k].section, "record") != 0) {
+            x->entry[kept++] = x->entry[k];
+            continue;
+        }
+        first = first ? first : &x->entry[k];
+        st = record_entry(r, &x->entry[k], i, num);
+    }
+    x->count = kept; /* the entries' strings are the ini's own, freed with it */
+    if (st != SWIM_OK || !first)
+        return st;
+    if (!r->cfg->pulses[i][0])
+        return bad(r, first, "a [record] names its pulses (pulses = servo.csv)");
+    if (!(num[0] > 0) || !(num[1] > 0))
+        return bad(r, first, "a [record] gives its duration and max_width_us");
+    long n;
+    st = swim_pulses_read(r->cfg->pulses[i], &r->cfg->own_pulse[i], &n, r->err);
+    if (st == SWIM_ERR_IO) {
+        char why[SWIM_ERR_MSG];
+        snprintf(why, sizeof why, "%s", r->err->msg);
+        st = bad(r, first, "%s", why);
+    }
+    if (st != SWIM_OK)
+        return st;
+    ex->pulse = r->cfg->own_pulse[i];
+    ex->n_pulse = n;
+    ex->duration = num[0];
+    ex->max_width = num[1] * 1e-6;
+    ex->switched = (long)num[3];
+    ex->latency = num[6];
+    return SWIM_OK;
+}
+
 /* FIT.ini's robot, servo and integrator entries with the experiment's,
  * through the scenario reader. */
 static swim_status load_experiment(reader *r, int i)
@@ -314,6 +436,9 @@ static swim_status load_experiment(reader *r, int i)
     }
     if (st == SWIM_OK)
         st = check_experiment_entries(r, &x);
+    cfg->exp[i].latency = NAN;
+    if (st == SWIM_OK)
+        st = take_record(r, &x, i);
     swim_ini merged = {0};
     if (st == SWIM_OK) {
         merged.entry = malloc(sizeof *merged.entry * (r->own.count + x.count + 1));
@@ -337,7 +462,7 @@ static swim_status load_experiment(reader *r, int i)
         ex->start = r->sc->initial;
         ex->current_x = r->sc->sim.current_x;
         ex->current_y = r->sc->sim.current_y;
-        st = swim_track_read(cfg->data[i], swim_gait_duration(&ex->gait), cfg->scenario[i],
+        st = swim_track_read(cfg->data[i], swim_fit_experiment_duration(ex), cfg->scenario[i],
                              &ex->track, r->err);
         if (st == SWIM_ERR_IO) {
             char why[SWIM_ERR_MSG];
@@ -350,6 +475,11 @@ static swim_status load_experiment(reader *r, int i)
                      "%s: the robot would swim %.3g m/s (over a second, in the median): are the "
                      "positions in mm or cm? DATA.csv holds metres",
                      cfg->data[i], v);
+        double w = st == SWIM_OK ? swim_track_typical_turn_rate(&ex->track) : NAN;
+        if (w > SWIM_TRACK_TURN_RATE_LIMIT)
+            st = bad(r, r->exp_line[i],
+                     "%s: theta would turn %.3g rad/s (over 0.1 s, in the median): is it in "
+                     "degrees? DATA.csv holds radians", cfg->data[i], w);
     }
     free(merged.entry);
     swim_ini_free(&x);
@@ -366,13 +496,18 @@ static swim_status take_robot(reader *r)
     double rtol = set->sim.rtol, atol = set->sim.atol;
     set->sim = r->sc->sim;
     set->sim.current_x = set->sim.current_y = 0; /* each experiment's own */
+    set->extras.max_rate = cfg->servo.max_rate;
+    if (swim_fit_frees_current(set)) { /* from the first experiment's, the same water */
+        set->extras.current_x = cfg->exp[0].current_x;
+        set->extras.current_y = cfg->exp[0].current_y;
+    }
     /* finite differences need a tighter integrator than a swim does */
     if (!swim_ini_last(&r->own, "sim", "rtol"))
         set->sim.rtol = rtol;
     if (!swim_ini_last(&r->own, "sim", "atol"))
         set->sim.atol = atol;
     for (int j = 0; j < set->n_free; j++) {
-        double v = set->key[j] ? swim_key_get(set->key[j], &cfg->robot) : set->time_offset;
+        double v = swim_fit_start_value(set, &cfg->robot, j);
         const char *name = swim_fit_name(set, j);
         if (!(v > set->lo[j] && v < set->hi[j]))
             return bad(r, r->bound_line[j] ? r->bound_line[j] : r->free_line,
@@ -423,7 +558,7 @@ swim_status swim_fit_config_load(const char *path, const char *const *overrides,
     swim_status st = swim_ini_read_file(&ini, path, err);
     for (int i = 0; st == SWIM_OK && i < n_overrides; i++)
         st = swim_ini_override(&ini, overrides[i], swim_fit_key_repeatable, err);
-    reader r = {cfg, &ini, err, {0}, NULL, -1, 0, {0}, {0}, NULL};
+    reader r = {.cfg = cfg, .ini = &ini, .err = err, .offset_slot = -1};
     if (st == SWIM_OK)
         st = read_all(&r);
     free(r.own.entry);
@@ -436,6 +571,11 @@ swim_status swim_fit_config_load(const char *path, const char *const *overrides,
 
 void swim_fit_config_free(swim_fit_config *cfg)
 {
-    for (int i = 0; i < SWIM_FIT_MAX_EXPERIMENTS; i++)
+    for (int i = 0; i < SWIM_FIT_MAX_EXPERIMENTS; i++) {
         swim_track_free(&cfg->exp[i].track);
+        free(cfg->own_pulse[i]);
+        free(cfg->own_inexact[i]);
+        cfg->own_pulse[i] = NULL;
+        cfg->own_inexact[i] = NULL;
+    }
 }

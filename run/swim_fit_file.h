@@ -24,6 +24,9 @@ typedef struct {
     swim_fit_experiment exp[SWIM_FIT_MAX_EXPERIMENTS];
     char scenario[SWIM_FIT_MAX_EXPERIMENTS][SWIM_FIT_PATH]; /* as given, for reports */
     char data[SWIM_FIT_MAX_EXPERIMENTS][SWIM_FIT_PATH];
+    char pulses[SWIM_FIT_MAX_EXPERIMENTS][SWIM_FIT_PATH];  /* [record] pulses ("": none) */
+    swim_servo_pulse *own_pulse[SWIM_FIT_MAX_EXPERIMENTS];
+    long *own_inexact[SWIM_FIT_MAX_EXPERIMENTS];
 } swim_fit_config;
 
 /* Reads FIT.ini with its overrides ("section.key=value"), every

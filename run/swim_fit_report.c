@@ -16,35 +16,57 @@ static int free_index(const swim_fit_config *cfg, const swim_key *k)
     return -1;
 }
 
+/* A fitted key's comment line: its error, and whether it can be trusted. */
+static void fitted_comment(FILE *f, const swim_fit_result *r, int j)
+{
+    const char *doubt = r->misfit ? "; NOT TRUSTED: the model does not explain the data" : "";
+    if (isfinite(r->stderr_[j]))
+        fprintf(f, "; fitted: standard error %.3g, scaled by the misfit (start %.10g)%s\n",
+                r->stderr_[j], r->initial[j], doubt);
+    else
+        fprintf(f, "; fitted: standard error not determined (see fit.json warnings; start "
+                   "%.10g)%s\n", r->initial[j], doubt);
+}
+
 void swim_fit_write_robot(FILE *f, const swim_fit_config *cfg, const swim_fit_result *r)
 {
+    const swim_fit_settings *set = &cfg->set;
+    if (r->misfit)
+        fprintf(f, "; NOT TRUSTED: the model does not explain the data (reduced chi-square "
+                   "%.3g, p = %.2g): see fit.json's warnings before using this robot\n",
+                r->chi2_reduced, r->p_value);
     fprintf(f, "; The robot fitted by swim fit %s from %s (details: fit.json).\n"
                "; Every key is here, so no preset is needed: paste this section into a\n"
                "; scenario, or give the fitted keys as overrides:\n;  ",
             swim_version(), cfg->path);
-    for (int j = 0; j < cfg->set.n_free; j++)
-        if (cfg->set.key[j])
-            fprintf(f, " -s robot.%s=%.10g", cfg->set.key[j]->key, r->value[j]);
+    for (int j = 0; j < set->n_free; j++)
+        if (set->key[j] && !swim_fit_is_extra(set, j))
+            fprintf(f, " -s robot.%s=%.10g", set->key[j]->key, r->value[j]);
+        else if (set->key[j] && strcmp(set->key[j]->key, "max_rate") == 0)
+            fprintf(f, " -s servo.max_rate=%.10g", r->value[j]);
     fputc('\n', f);
-    for (int j = 0; j < cfg->set.n_free; j++)
-        if (!cfg->set.key[j]) /* the tracker's, not the robot's */
+    for (int j = 0; j < set->n_free; j++)
+        if (!set->key[j]) /* the tracker's, not the robot's */
             fprintf(f, "; the tracker's clock: %s = %.6g s +- %.3g (the pose stamped t was taken "
                        "at gait time t + %s)\n",
-                    cfg->set.offset_name[j], r->value[j], r->stderr_[j], cfg->set.offset_name[j]);
+                    set->offset_name[j], r->value[j], r->stderr_[j], set->offset_name[j]);
+        else if (swim_fit_is_extra(set, j) && strcmp(set->key[j]->key, "max_rate") != 0)
+            fprintf(f, "; the experiments': %s = %.6g %s +- %.3g (not the robot's)\n",
+                    set->key[j]->key, r->value[j], set->key[j]->unit, r->stderr_[j]);
     fputs("[robot]\n", f);
     for (size_t i = 0; i < swim_robot_keys.count; i++) {
         const swim_key *k = &swim_robot_keys.key[i];
         int j = free_index(cfg, k);
-        if (j >= 0) {
-            if (isfinite(r->stderr_[j]))
-                fprintf(f, "; fitted: standard error %.3g (start %.10g)\n", r->stderr_[j],
-                        r->initial[j]);
-            else
-                fprintf(f, "; fitted: standard error not determined (see fit.json warnings; "
-                           "start %.10g)\n", r->initial[j]);
-        }
+        if (j >= 0)
+            fitted_comment(f, r, j);
         fprintf(f, "%s = %.10g\n", k->key, swim_key_get(k, &r->robot));
     }
+    for (int j = 0; j < set->n_free; j++)
+        if (swim_fit_is_extra(set, j) && strcmp(set->key[j]->key, "max_rate") == 0) {
+            fputs("[servo]\n", f);
+            fitted_comment(f, r, j);
+            fprintf(f, "max_rate = %.10g\n", r->value[j]);
+        }
 }
 
 static cJSON *rms_object(double position_m, double heading_deg)
@@ -74,6 +96,10 @@ static void add_parameters(cJSON *o, const swim_fit_config *cfg, const swim_fit_
             cJSON_AddNumberToObject(p, "stderr", r->stderr_[j]);
         else
             cJSON_AddNullToObject(p, "stderr");
+        if (isfinite(r->stderr_unscaled[j]))
+            cJSON_AddNumberToObject(p, "stderr_unscaled", r->stderr_unscaled[j]);
+        else
+            cJSON_AddNullToObject(p, "stderr_unscaled");
         cJSON_AddNumberToObject(p, "initial", r->initial[j]);
         double b[2] = {cfg->set.lo[j], cfg->set.hi[j]};
         cJSON_AddItemToObject(p, "bound", cJSON_CreateDoubleArray(b, 2));
@@ -147,6 +173,8 @@ swim_status swim_fit_write_json(FILE *f, const char *path, const swim_fit_config
     add_number_or_null(o, "chi2_reduced", r->chi2_reduced);
     cJSON_AddNumberToObject(o, "degrees_of_freedom", (double)r->dof);
     add_number_or_null(o, "p_value", r->p_value);
+    cJSON_AddBoolToObject(o, "misfit", r->misfit);
+    cJSON_AddNumberToObject(o, "inexact_cycles", (double)r->n_inexact);
     cJSON_AddNumberToObject(o, "observations", (double)r->n_obs);
     cJSON_AddNumberToObject(o, "singular_value_ratio", r->singular_ratio);
     cJSON_AddNumberToObject(o, "evaluations", (double)r->evaluations);

@@ -38,6 +38,8 @@ double swim_fit_coordinate(const swim_fit_problem *p, int j, double value);
 double swim_fit_slope(const swim_fit_problem *p, int j, double u);
 /* The robot at the point u (the fixed keys from the start robot). */
 void swim_fit_robot_at(const swim_fit_problem *p, const double *u, swim_robot *r);
+/* The extras at the point u (the fixed ones from the settings). */
+void swim_fit_extras_at(const swim_fit_problem *p, const double *u, swim_fit_extras *x);
 /* Experiment e's time offset at the point u. */
 double swim_fit_offset_at(const swim_fit_problem *p, const double *u, int e);
 

@@ -75,6 +75,36 @@ if [ -f "$j" ]; then
         'BEGIN { exit !(f <= 1.15 * t) }' && ok || bad "the board steers worse than 1.15 x its table"
 fi
 
+# ---- the record of the servo: the board in the loop is an experiment ----
+# swim run with kind = firmware writes what the board told its servo
+# (servo.csv, replayed from its CYCLEs); swim fit swims the full model
+# through the servo model on it and finds the robot the board swam, the
+# paper's, from a robot 15 % off: two paths (simavr's pins, the replay)
+# that must agree. Without the record (ideal lobes) the same fit misses.
+rm -rf "$D/rec" "$D/rec-fit" "$D/rec-ideal"
+timeout 120 "$SWIM" run scenarios/square.ini -s controller.kind=firmware -s controller.firmware="$ELF" \
+    -d "$D/rec" >"$D/rec.log" 2>&1 && [ -s "$D/rec/servo.csv" ] &&
+    grep -q '^pulses = servo.csv$' "$D/rec/experiment.ini" && grep -q '^lost = 0$' "$D/rec/experiment.ini" &&
+    ok || bad "swim run with kind = firmware wrote no record of the servo"
+# the damaged link's run: its lost reports are named in its record
+if grep -q '^lost = [1-9]' "$D/sq-fw/experiment.ini"; then
+    grep -q '^inexact = [0-9]' "$D/sq-fw/experiment.ini" && ok || bad "lost reports, no inexact cycles named"
+else
+    ok
+fi
+printf '[robot]\npreset = paper\nlift_coeff = 1.38\ndrag_coeff = 0.85\n[fit]\nfree = lift_coeff drag_coeff time_offset\nexperiment = rec/experiment.ini rec/track.csv\n' >"$D/rec-fit.ini"
+"$SWIM" fit "$D/rec-fit.ini" -d "$D/rec-fit" >"$D/rec-fit.log" 2>&1 &&
+    awk -v l="$(field "$D/rec-fit/fit.json" value)" 'BEGIN { exit !(l > 1.194 && l < 1.206) }' &&
+    ! grep -q "does not explain" "$D/rec-fit.log" && ok ||
+    { bad "the fit of the board's record did not find lift_coeff 1.2:"; grep -E '^  |warning' "$D/rec-fit.log" >&2; }
+grep -v '^\[record\]\|^pulses\|^duration\|^max_width\|^cycles\|^switched\|^lost\|^pulses_late\|^tracker_latency\|^clock_rate\|^inexact' \
+    "$D/rec/experiment.ini" >"$D/rec/ideal.ini"
+sed 's|rec/experiment.ini|rec/ideal.ini|' "$D/rec-fit.ini" >"$D/rec-ideal.ini"
+"$SWIM" fit "$D/rec-ideal.ini" -d "$D/rec-ideal" >"$D/rec-ideal.log" 2>&1 &&
+    awk -v a="$(sed -n 's/.*chi-square \([0-9.e+-]*\))$/\1/p' "$D/rec-fit.log")" \
+        -v b="$(sed -n 's/.*chi-square \([0-9.e+-]*\))$/\1/p' "$D/rec-ideal.log")" 'BEGIN { exit !(b > 100 * a) }' &&
+    ok || bad "ideal lobes fitted the board's swim as well as its record"
+
 # the same under AddressSanitizer and UndefinedBehaviorSanitizer (the host
 # side; libsimavr itself is not instrumented)
 if [ -n "${SWIM_SAN:-}" ]; then
@@ -114,8 +144,8 @@ impostor STALE 1 link_lost "repeats (it sends the same seq again and again)"
 impostor HELLOONLY 1 link_lost "no cycle reported by the board for"
 awk -v t="$(field "$D/imp-HELLOONLY/summary.json" time_s)" 'BEGIN { exit !(t > 6.8 && t < 7.8) }' &&
     ok || bad "HELLOONLY caught at t = $(field "$D/imp-HELLOONLY/summary.json" time_s) s"
-impostor OLDLINK 1 failed "the board speaks link v2, the host v3"
-impostor SHORTHELLO 1 failed "HELLO has 22 bytes where link v3's has 23"
+impostor OLDLINK 1 failed "the board speaks link v2, the host v4"
+impostor SHORTHELLO 1 failed "HELLO has 24 bytes where link v4's has 25"
 impostor WIDE 1 servo_out_of_range "a servo pulse of 500 us"
 impostor LIAR 1 servo_out_of_range "a servo pulse of 600 us at t = 2.0[0-9] s commands phi = -81.0 deg"
 impostor HARDOVER 1 servo_mismatch "the servo does not do the gait"
@@ -154,7 +184,7 @@ refused attiny85 "$D/chip-attiny85.elf" "architecture avr25"
 refused atmega168 "$D/chip-atmega168.elf" "built for the atmega168, not the ATmega328P"
 avr-gcc -mmcu=atmega328p -Os "$D/chip.c" -o "$D/chip-noid.elf"
 refused noid "$D/chip-noid.elf" "keeps no swim_identity"
-refused oldelf "$PWD/$D/impostor-OLDELF.elf" "speaks link v2; this swimctl speaks v3: build it again with make firmware SCENARIO=scenarios/square.ini"
+refused oldelf "$PWD/$D/impostor-OLDELF.elf" "speaks link v2; this swimctl speaks v4: build it again with make firmware SCENARIO=scenarios/square.ini"
 # a program for another robot, or with another table, names both identities
 sh scripts/build-firmware.sh "$SWIM" scenarios/light_drag.ini "$D/other" >"$D/other.log" 2>&1 ||
     bad "the other robot's program did not build"

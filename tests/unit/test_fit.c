@@ -145,7 +145,7 @@ static void samples_at_instants_are_the_grids(void **state)
     swim_fit_experiment e = {0};
     e.gait = g;
     swim_track_point pts[2] = {{.t = 1.0, .has_x = 1}, {.t = swim_gait_duration(&g), .has_x = 1}};
-    e.track = (swim_track){pts, 2};
+    e.track = (swim_track){pts, 2, 0};
     swim_sample out[2];
     assert_int_equal(swim_fit_predict(&r, A45, &s, &e, 0, out), SWIM_OK);
     assert_near(out[1].t, swim_gait_duration(&g), 1e-12);
@@ -681,7 +681,7 @@ static void a_tracks_speed_is_its_median(void **state)
         pts[k] = (swim_track_point){.t = k / 30.0, .x = 0.05 * k / 30.0, .y = 0.001 * (k % 2),
                                     .has_x = 1, .has_y = 1};
     pts[150].has_y = 0; /* a missing cell is passed over */
-    swim_track t = {pts, N};
+    swim_track t = {pts, N, 0};
     assert_near(swim_track_typical_speed(&t), 0.05, 0.002);
     for (int k = 0; k < N; k++)
         pts[k].x *= 1000, pts[k].y *= 1000;
