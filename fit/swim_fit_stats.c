@@ -191,17 +191,34 @@ static void worst_channel(const swim_fit_problem *p, const swim_fit_result *r, i
         }
 }
 
-/* The share of a heading residual's variance at the gait's frequency
- * (the rocking: a least-squares sinusoid at the mean cycle rate). */
+/* The phase (0..2 pi) of the gait's cycle at t: its segments' cycles,
+ * stretched onto the experiment's length (a board's lobes are whole
+ * ticks, so its cycles drift from the ideal ones'). */
+static double cycle_phase(const swim_fit_experiment *x, double t)
+{
+    double ideal = swim_gait_duration(&x->gait), len = swim_fit_experiment_duration(x);
+    double s = len > 0 ? t * ideal / len : t, at = 0;
+    for (int g = 0; g < x->gait.n_segments; g++) {
+        const swim_segment *seg = &x->gait.segment[g];
+        double period = swim_gait_period(seg->omega1, seg->omega2);
+        if (s < at + seg->cycles * period || g == x->gait.n_segments - 1)
+            return 2 * M_PI * fmod(fmax(0, s - at) / period, 1.0);
+        at += seg->cycles * period;
+    }
+    return 0;
+}
+
+/* The share of a heading residual's variance at the gait's cycle (a
+ * least-squares sinusoid in each cycle's phase: the rocking). */
 static double share_at_gait(const swim_fit_problem *p, int e, const double *res)
 {
     const swim_fit_experiment *x = &p->exp[e];
-    double period = swim_fit_experiment_duration(x) / fmax(1, (double)swim_gait_total_cycles(&x->gait));
-    double w = 2 * M_PI / period, scc = 0, sss = 0, scs = 0, sc = 0, ss = 0, all = 0;
+    double scc = 0, sss = 0, scs = 0, sc = 0, ss = 0, all = 0;
     for (long k = 0; k < x->track.n; k++) {
-        double v = res[3 * k + 2], c = cos(w * x->track.point[k].t), s = sin(w * x->track.point[k].t);
         if (!x->track.point[k].has_theta)
             continue;
+        double ph = cycle_phase(x, x->track.point[k].t), v = res[3 * k + 2];
+        double c = cos(ph), s = sin(ph);
         scc += c * c, sss += s * s, scs += c * s, sc += c * v, ss += s * v, all += v * v;
     }
     double det = scc * sss - scs * scs;
@@ -211,18 +228,28 @@ static double share_at_gait(const swim_fit_problem *p, int e, const double *res)
     return (a * sc + b * ss) / all;
 }
 
-/* The position residual's growth: its RMS over the last third of the
- * track against the first third. */
-static double position_growth(const swim_fit_problem *p, int e, const double *res)
+/* The share of the position residuals' variance that a straight line in
+ * time explains, x and y each their own: a drift, which a current or a
+ * drag held wrong makes. */
+static double drift_share(const swim_fit_problem *p, int e, const double *res)
 {
-    long n = p->exp[e].track.n;
-    double first = 0, last = 0;
-    for (long k = 0; k < n / 3; k++) {
-        first += res[3 * k] * res[3 * k] + res[3 * k + 1] * res[3 * k + 1];
-        long q = n - 1 - k;
-        last += res[3 * q] * res[3 * q] + res[3 * q + 1] * res[3 * q + 1];
+    const swim_track *tr = &p->exp[e].track;
+    double explained = 0, all = 0;
+    for (int c = 0; c < 2; c++) {
+        double n = 0, st = 0, sv = 0, stt = 0, stv = 0, svv = 0;
+        for (long k = 0; k < tr->n; k++) {
+            if (!(c ? tr->point[k].has_y : tr->point[k].has_x))
+                continue;
+            double t = tr->point[k].t, v = res[3 * k + c];
+            n++, st += t, sv += v, stt += t * t, stv += t * v, svv += v * v;
+        }
+        double var_t = stt - st * st / n, cov = stv - st * sv / n, var_v = svv - sv * sv / n;
+        if (n > 2 && var_t > 0) {
+            explained += cov * cov / var_t;
+            all += var_v;
+        }
     }
-    return first > 0 ? sqrt(last / first) : 0;
+    return all > 0 ? explained / all : 0;
 }
 
 /* What the residuals' shape points to, for the misfit's warning. */
@@ -230,13 +257,14 @@ static void likely_cause(const swim_fit_problem *p, const double *res, int e, in
                          char *cause, size_t size)
 {
     const double *mine = res + p->offset[e];
-    if (heading && share_at_gait(p, e, mine) > 0.3)
+    (void)heading; /* the heading's shape is asked first, whichever channel is worst */
+    if (share_at_gait(p, e, mine) > 0.25)
         snprintf(cause, size, "the heading misses at the gait's frequency: the actuator (free "
                  "max_rate, the servo's; or track phi, the inner body)");
-    else if (!heading && position_growth(p, e, mine) > 2)
-        snprintf(cause, size, "the positions drift apart along the track: drag_coeff or "
-                 "lift_coeff held wrong, or a current the experiment does not declare (free "
-                 "current_x current_y)");
+    else if (drift_share(p, e, mine) > 0.5)
+        snprintf(cause, size, "the positions drift apart along the track: a current the "
+                 "experiment does not declare (free current_x current_y), or drag_coeff or "
+                 "lift_coeff held wrong");
     else
         snprintf(cause, size, "an understated sigma, a tracker's clock offset (free "
                  "time_offset) or a model error (docs/calibration.md)");

@@ -176,36 +176,45 @@ static int run_generator(const swim_link_hello *h, const cycle_plan *p, long n,
     return 1;
 }
 
-/* The owner's clock from the reports' arrivals: its rate by least squares
- * over a long enough record (a resonator is 0.1 % off, and an Uno's timer
- * counts TOP + 1), its offset by the least delayed report. */
+/* The least delayed report among the cycles whose sending falls in
+ * [from, to) (board seconds): its delay over x and its x. 0: none. */
+static int least_delayed(const swim_servo_record *r, const cycle_plan *p, long n,
+                         const double *cycle_end, double from, double to, double *d, double *at)
+{
+    int any = 0;
+    for (long k = 0; k < n; k++) {
+        double x = cycle_end[k] - 1.0 / r->hello.tick_hz; /* its tick's start */
+        if (isfinite(p[k].sent) && x >= from && x < to && (!any || p[k].sent - x < *d)) {
+            *d = p[k].sent - x;
+            *at = x;
+            any = 1;
+        }
+    }
+    return any;
+}
+
+/* The owner's clock from the reports' arrivals: a report is late, never
+ * early, so the clock is the line under them. Its rate from the least
+ * delayed report of the first third and of the last (a resonator is 0.1 %
+ * off, and an Uno's timer counts TOP + 1; a stalled report, 100 ms late,
+ * would tilt a least-squares line), its offset from the least delayed of
+ * all. */
 static void fit_clock(const swim_servo_record *r, const cycle_plan *p, long n,
                       swim_servo_replay *out)
 {
-    double sx = 0, sy = 0, sxx = 0, sxy = 0, lo = INFINITY, hi = -INFINITY;
-    long m = 0;
-    for (long k = 0; k < n; k++)
-        if (isfinite(p[k].sent)) {
-            double x = out->cycle_end[k] - 1.0 / r->hello.tick_hz; /* its tick's start */
-            sx += x;
-            sy += p[k].sent;
-            sxx += x * x;
-            sxy += x * p[k].sent;
-            lo = fmin(lo, x);
-            hi = fmax(hi, x);
-            m++;
-        }
+    const double *end = out->cycle_end;
+    double span = end[n - 1], d0 = 0, x0 = 0, d1 = 0, x1 = 0;
     out->rate = 1;
-    if (m >= 10 && hi - lo > 20) {
-        double rate = (m * sxy - sx * sy) / (m * sxx - sx * sx);
+    if (n >= 10 && span > 20 && least_delayed(r, p, n, end, 0, span / 3, &d0, &x0) &&
+        least_delayed(r, p, n, end, 2 * span / 3, span, &d1, &x1) && x1 > x0) {
+        double rate = 1 + (d1 - d0) / (x1 - x0);
         if (fabs(rate - 1) < 0.01) /* a resonator's error, not a clock of another speed */
             out->rate = rate;
     }
     double start = INFINITY;
     for (long k = 0; k < n; k++)
         if (isfinite(p[k].sent))
-            start = fmin(start, p[k].sent -
-                                    out->rate * (out->cycle_end[k] - 1.0 / r->hello.tick_hz));
+            start = fmin(start, p[k].sent - out->rate * (end[k] - 1.0 / r->hello.tick_hz));
     out->start_at = start;
 }
 

@@ -29,6 +29,10 @@ TMP=$(mktemp)
     echo
     sh bench/drive.sh bin/swim
     echo
+    echo "## From a drive to a fitted robot (bench/road.sh)"
+    echo
+    sh bench/road.sh bin/swim
+    echo
     echo "## The whole job: swim run"
     echo
     export SWIM_CACHE_DIR=build/bench/cache

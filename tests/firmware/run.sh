@@ -105,6 +105,36 @@ sed 's|rec/experiment.ini|rec/ideal.ini|' "$D/rec-fit.ini" >"$D/rec-ideal.ini"
         -v b="$(sed -n 's/.*chi-square \([0-9.e+-]*\))$/\1/p' "$D/rec-ideal.log")" 'BEGIN { exit !(b > 100 * a) }' &&
     ok || bad "ideal lobes fitted the board's swim as well as its record"
 
+# a current the experiment does not declare: robot.ini says NOT TRUSTED,
+# and freed, the fit finds it
+rm -rf "$D/cur" "$D/cur-fit" "$D/cur-free" "$D/slow" "$D/slow-fit"
+timeout 120 "$SWIM" run scenarios/square.ini -s controller.kind=firmware -s controller.firmware="$ELF" \
+    -s disturbance.current_x=0.01 -d "$D/cur" >"$D/cur.log" 2>&1 && ok || bad "the square in a current failed"
+printf '[robot]\npreset = paper\n[fit]\nfree = lift_coeff drag_coeff time_offset\nexperiment = cur/experiment.ini cur/track.csv\n' >"$D/cur-fit.ini"
+"$SWIM" fit "$D/cur-fit.ini" -d "$D/cur-fit" >"$D/cur-fit.log" 2>&1
+grep -q "does not explain the data" "$D/cur-fit.log" && head -1 "$D/cur-fit/robot.ini" | grep -q "^; NOT TRUSTED" &&
+    [ "$(grep -c "NOT TRUSTED" "$D/cur-fit/robot.ini")" -eq 3 ] &&
+    grep -q '"misfit":[[:space:]]*true' "$D/cur-fit/fit.json" && grep -q '"stderr_unscaled"' "$D/cur-fit/fit.json" &&
+    ok || { bad "a misfit's robot.ini did not say NOT TRUSTED:"; head -3 "$D/cur-fit/robot.ini" >&2; }
+# a servo slower than [servo] says (4.8 rad/s, not 5.8): the misfit points
+# to the actuator, and max_rate freed, from the datasheet's, finds its rate
+timeout 120 "$SWIM" run scenarios/square.ini -s controller.kind=firmware -s controller.firmware="$ELF" \
+    -s faults.servo_max_rate=4.8 -d "$D/slow" >"$D/slow.log" 2>&1 && ok || bad "the square with a slow servo failed"
+printf '[robot]\npreset = paper\n[fit]\nfree = lift_coeff drag_coeff time_offset\nexperiment = slow/experiment.ini slow/track.csv\n' >"$D/slow-fit.ini"
+"$SWIM" fit "$D/slow-fit.ini" -d "$D/slow-fit" >"$D/slow-fit.log" 2>&1
+grep -q "does not explain the data.*the heading misses at the gait's frequency: the actuator (free max_rate" \
+    "$D/slow-fit.log" && ok || { bad "a slow servo's misfit did not point to the actuator:"; grep warning "$D/slow-fit.log" >&2; }
+sed 's/^free = .*/free = lift_coeff drag_coeff time_offset max_rate/' "$D/slow-fit.ini" >"$D/slow-free.ini"
+"$SWIM" fit "$D/slow-free.ini" -d "$D/slow-free" >"$D/slow-free.log" 2>&1 &&
+    awk -v r="$(sed -n '/"max_rate"/,/}/p' "$D/slow-free/fit.json" | sed -n 's/^[[:space:]]*"value":[[:space:]]*\([^,]*\),*$/\1/p')" \
+        'BEGIN { exit !(r > 4.79 && r < 4.81) }' && ok ||
+    { bad "the slow servo's rate was not found:"; grep -E '^  |warning' "$D/slow-free.log" >&2; }
+sed 's/^free = .*/free = lift_coeff drag_coeff time_offset current_x current_y/' "$D/cur-fit.ini" >"$D/cur-free.ini"
+"$SWIM" fit "$D/cur-free.ini" -d "$D/cur-free" >"$D/cur-free.log" 2>&1 &&
+    awk -v c="$(sed -n '/"current_x"/,/}/p' "$D/cur-free/fit.json" | sed -n 's/^[[:space:]]*"value":[[:space:]]*\([^,]*\),*$/\1/p')" \
+        'BEGIN { exit !(c > 0.0099 && c < 0.0101) }' && ! grep -q "does not explain" "$D/cur-free.log" && ok ||
+    { bad "the freed current was not found:"; grep -E '^  |warning' "$D/cur-free.log" >&2; }
+
 # the same under AddressSanitizer and UndefinedBehaviorSanitizer (the host
 # side; libsimavr itself is not instrumented)
 if [ -n "${SWIM_SAN:-}" ]; then

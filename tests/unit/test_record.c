@@ -15,7 +15,7 @@
 #include "swim_servo_record.h"
 
 #define AMPLITUDE 8192 /* 45 deg */
-#define TICKS 400
+#define TICKS 1500 /* 30 s: long enough for the clock's rate */
 
 static const swim_link_hello hello = {SWIM_LINK_VERSION, SWIM_LINK_RESET_POWER, 50, 0, 1500,
                                       2000, 950, 2050, 2000, {0}, 5, AMPLITUDE};
@@ -135,7 +135,9 @@ static void what_the_replay_cannot_know_is_named(void **state)
     assert_int_equal(p.inexact[2], SWIM_REPLAY_LOST);
     assert_int_equal(p.inexact[3], SWIM_REPLAY_LOST);
     assert_int_equal(p.inexact[4], SWIM_REPLAY_MISSED);
-    assert_int_equal(p.inexact[0] | p.inexact[1] | p.inexact[5], 0);
+    assert_int_equal(p.inexact[0] | p.inexact[1], 0);
+    for (long k = 5; k < p.cycles; k++) /* missed counts once, in the cycle it grew */
+        assert_int_equal(p.inexact[k], 0);
     swim_servo_replay_free(&p);
     /* a record without its HELLO cannot be replayed */
     swim_servo_record bare;
@@ -148,11 +150,45 @@ static void what_the_replay_cannot_know_is_named(void **state)
     free(board);
 }
 
+/* A board whose clock runs 0.05 % slow against the host's (a resonator),
+ * some reports stalled 0.1 s on the way: the clock is the line under the
+ * reports, its rate and offset found through the stalls. */
+static void the_clock_is_the_line_under_the_reports(void **state)
+{
+    (void)state;
+    swim_servo_record rec, host;
+    swim_servo_record_init(&rec, 57600);
+    swim_servo_record_init(&host, 57600);
+    swim_servo_record_hello(&rec, &hello);
+    swim_servo_record_hello(&host, &hello);
+    pulses *board = malloc(sizeof *board);
+    assert_non_null(board);
+    swim_board(&rec, board);
+    assert_true(rec.n > 30);
+    const double rate = 1.0005, offset = 0.25;
+    for (long k = 0; k < rec.n; k++) {
+        double late = k % 7 == 3 ? 0.1 : 0;
+        swim_servo_record_cycle(&host, &rec.cycle[k].report,
+                                offset + rate * rec.cycle[k].first + late,
+                                offset + rate * rec.cycle[k].arrived + late);
+    }
+    swim_servo_replay p;
+    assert_int_equal(swim_servo_record_replay(&host, &p), SWIM_OK);
+    assert_true(fabs(p.rate - rate) < 1e-9);
+    assert_true(fabs(p.start_at - (offset + rate * 0.0004)) < 1e-6); /* a byte's time, scaled */
+    assert_true(fabs(p.pulse[p.n - 1].t - rate * board->t[p.n - 1]) < 1e-9);
+    swim_servo_replay_free(&p);
+    swim_servo_record_free(&host);
+    swim_servo_record_free(&rec);
+    free(board);
+}
+
 int main(void)
 {
     const struct CMUnitTest tests[] = {
         cmocka_unit_test(the_replay_is_the_board_pulse_for_pulse),
         cmocka_unit_test(what_the_replay_cannot_know_is_named),
+        cmocka_unit_test(the_clock_is_the_line_under_the_reports),
     };
     return cmocka_run_group_tests(tests, NULL, NULL);
 }
