@@ -137,7 +137,7 @@ static int32_t pulse_us(const swim_link_hello *h, int16_t phi)
 
 /* The generator through the planned cycles: a pulse a tick, in board
  * seconds from the first cycle's start. */
-static int run_generator(const swim_link_hello *h, const cycle_plan *p, long n,
+static int run_generator(const swim_link_hello *h, const cycle_plan *p, long n, long budget,
                          swim_servo_replay *out)
 {
     const double T = 1.0 / h->tick_hz;
@@ -150,6 +150,8 @@ static int run_generator(const swim_link_hello *h, const cycle_plan *p, long n,
     int switched = 0;
     long ended = 0;
     for (long j = 0; ended < n; j++) {
+        if (j > budget)
+            return -1;
         const cycle_plan *c = &p[ended];
         if (fw.started && !switched && (c->begun1 != c->omega1 || c->begun2 != c->omega2) &&
             fw.cycle_ticks == c->switched) {
@@ -218,21 +220,59 @@ static void fit_clock(const swim_servo_record *r, const cycle_plan *p, long n,
     out->start_at = start;
 }
 
+/* Before any pulse is made: a cycle that claims more than 10 missed
+ * periods, or a gait of no speed, is not what this runtime reports. */
+static int plausible(const swim_servo_record *r)
+{
+    uint8_t missed = r->cycle[0].report.missed;
+    for (long k = 0; k < r->n; k++) {
+        const swim_link_cycle *c = &r->cycle[k].report;
+        if ((uint8_t)(c->missed - missed) > 10 || c->begun1 < 1 || c->begun2 < 1 ||
+            c->omega1 < 1 || c->omega2 < 1)
+            return 0;
+        missed = c->missed;
+    }
+    return 1;
+}
+
+/* The ticks the replay may take: the time the reports took to come, with
+ * a minute to spare, and a tenth (a replay longer than that is of reports
+ * that do not tell the truth). */
+static long tick_budget(const swim_servo_record *r)
+{
+    double took = r->cycle[r->n - 1].arrived - r->cycle[0].arrived;
+    return (long)((fmax(0, took) + 60) * 1.1 * r->hello.tick_hz);
+}
+
 swim_status swim_servo_record_replay(const swim_servo_record *r, swim_servo_replay *out)
 {
     memset(out, 0, sizeof *out);
-    if (!r->have_hello || r->n == 0 || r->hello.tick_hz != SWIM_FW_TICK_HZ)
+    out->why = !r->have_hello ? "the board said no HELLO"
+               : r->n == 0    ? "the board reported no cycle"
+               : r->hello.tick_hz != SWIM_FW_TICK_HZ
+                   ? "the board ticks at a rate this swimctl's runtime was not built for"
+                   : NULL;
+    if (out->why)
         return SWIM_ERR_INVALID;
     if (r->oom)
         return SWIM_ERR_NOMEM;
+    if (!plausible(r)) {
+        out->why = "its reports do not replay: a cycle with more than 10 pulses missed, or a "
+                   "gait of no speed (a board whose runtime is not this swimctl's)";
+        return SWIM_ERR_INVALID;
+    }
     long n = 0;
     cycle_plan *p = plan_cycles(r, out, &n);
     if (p)
         out->cycle_end = malloc(sizeof *out->cycle_end * (size_t)n);
-    if (!p || !out->cycle_end || !run_generator(&r->hello, p, n, out)) {
+    int made = p && out->cycle_end ? run_generator(&r->hello, p, n, tick_budget(r), out) : 0;
+    if (made <= 0) {
         free(p);
         swim_servo_replay_free(out);
-        return SWIM_ERR_NOMEM;
+        out->why = made < 0 ? "its reports do not replay: their cycles would last longer than "
+                              "they took to come (a board whose runtime is not this swimctl's)"
+                            : NULL;
+        return made < 0 ? SWIM_ERR_INVALID : SWIM_ERR_NOMEM;
     }
     out->cycles = n;
     out->t_end = out->cycle_end[n - 1];

@@ -54,11 +54,15 @@ typedef struct {
     long lost;                  /* cycles whose report was lost */
     long missed;                /* pulses that came a period late */
     int restarted;              /* the board restarted: the replay ends there */
+    const char *why;            /* why there is none, when the replay failed */
 } swim_servo_replay;
 
 /* The pulses of the record's cycles, from the first reported one (the
  * board's first from idle) to the last before a restart.
- * SWIM_ERR_INVALID when there is no HELLO or no cycle, SWIM_ERR_NOMEM. */
+ * SWIM_ERR_INVALID (out->why says which) when there is no HELLO or no
+ * cycle, a tick rate this runtime was not built for, or reports whose
+ * replay does not last as long as they took to come (a board that says
+ * what its runtime does not do); SWIM_ERR_NOMEM. */
 swim_status swim_servo_record_replay(const swim_servo_record *r, swim_servo_replay *out);
 void swim_servo_replay_free(swim_servo_replay *p);
 

@@ -245,9 +245,11 @@ static void write_experiment(swim_session *s)
         swim_drive_log_write_servo(s->out[SWIM_OUT_SERVO].f, &replay);
     else
         fprintf(s->out[SWIM_OUT_SERVO].f, "# no record of the servo: %s\nt,width_us,phi\n",
-                st == SWIM_ERR_NOMEM ? "out of memory"
-                : rec->n == 0 ? "the board reported no cycle"
-                              : "the board ticks at a rate this swimctl cannot replay");
+                st == SWIM_ERR_NOMEM ? "out of memory" : replay.why);
+    if (!x.replay && !s->o.quiet)
+        swim_voice_say(&s->o.voice, SWIM_SAY_WARNING, "no record of the servo in "
+                       "experiment.ini: %s; swim fit swims ideal lobes",
+                       st == SWIM_ERR_NOMEM ? "out of memory" : replay.why);
     if (!s->o.quiet && x.replay && (replay.lost || replay.missed))
         swim_voice_say(&s->o.voice, SWIM_SAY_NOTE, "note: experiment.ini: %ld cycles' reports "
                        "lost and %ld pulses late: swim fit swims those cycles only roughly",

@@ -8,6 +8,7 @@
 #include <stddef.h>
 #include <stdint.h>
 #include <stdlib.h>
+#include <string.h>
 
 #include <cmocka.h>
 
@@ -139,6 +140,25 @@ static void what_the_replay_cannot_know_is_named(void **state)
     for (long k = 5; k < p.cycles; k++) /* missed counts once, in the cycle it grew */
         assert_int_equal(p.inexact[k], 0);
     swim_servo_replay_free(&p);
+    /* reports this runtime does not make: 200 periods missed in a cycle, a
+     * gait whose cycles would last longer than the reports took to come */
+    swim_servo_record odd;
+    for (int kind = 0; kind < 2; kind++) {
+        swim_servo_record_init(&odd, 57600);
+        swim_servo_record_hello(&odd, &hello);
+        for (long k = 0; k < rec.n; k++) {
+            swim_link_cycle c = rec.cycle[k].report;
+            if (k == 2 && kind == 0)
+                c.missed = 200;
+            if (k == 2 && kind == 1)
+                c.omega1 = c.begun1 = 1;
+            swim_servo_record_cycle(&odd, &c, rec.cycle[k].first, rec.cycle[k].arrived);
+        }
+        assert_int_equal(swim_servo_record_replay(&odd, &p), SWIM_ERR_INVALID);
+        assert_non_null(strstr(p.why, "do not replay"));
+        assert_null(p.pulse);
+        swim_servo_record_free(&odd);
+    }
     /* a record without its HELLO cannot be replayed */
     swim_servo_record bare;
     swim_servo_record_init(&bare, 57600);
