@@ -178,45 +178,50 @@ static int run_generator(const swim_link_hello *h, const cycle_plan *p, long n, 
     return 1;
 }
 
-/* The least delayed report among the cycles whose sending falls in
- * [from, to) (board seconds): its delay over x and its x. 0: none. */
-static int least_delayed(const swim_servo_record *r, const cycle_plan *p, long n,
-                         const double *cycle_end, double from, double to, double *d, double *at)
-{
-    int any = 0;
-    for (long k = 0; k < n; k++) {
-        double x = cycle_end[k] - 1.0 / r->hello.tick_hz; /* its tick's start */
-        if (isfinite(p[k].sent) && x >= from && x < to && (!any || p[k].sent - x < *d)) {
-            *d = p[k].sent - x;
-            *at = x;
-            any = 1;
-        }
-    }
-    return any;
-}
-
 /* The owner's clock from the reports' arrivals: a report is late, never
- * early, so the clock is the line under them. Its rate from the least
- * delayed report of the first third and of the last (a resonator is 0.1 %
- * off, and an Uno's timer counts TOP + 1; a stalled report, 100 ms late,
- * would tilt a least-squares line), its offset from the least delayed of
- * all. */
+ * early, so the clock is a line under them all, the one closest to them
+ * (least total delay): an edge of their lower convex hull, as a linear
+ * programme's optimum is a vertex. A resonator is 0.1 % off and an Uno's
+ * timer counts TOP + 1; a least-squares line would be tilted by one
+ * stalled report. */
 static void fit_clock(const swim_servo_record *r, const cycle_plan *p, long n,
                       swim_servo_replay *out)
 {
-    const double *end = out->cycle_end;
-    double span = end[n - 1], d0 = 0, x0 = 0, d1 = 0, x1 = 0;
+    const double tick = 1.0 / r->hello.tick_hz, *end = out->cycle_end;
+    long *hull = malloc(sizeof *hull * (size_t)n), h = 0;
     out->rate = 1;
-    if (n >= 10 && span > 20 && least_delayed(r, p, n, end, 0, span / 3, &d0, &x0) &&
-        least_delayed(r, p, n, end, 2 * span / 3, span, &d1, &x1) && x1 > x0) {
-        double rate = 1 + (d1 - d0) / (x1 - x0);
-        if (fabs(rate - 1) < 0.01) /* a resonator's error, not a clock of another speed */
-            out->rate = rate;
+    for (long k = 0; hull && k < n; k++) { /* the lower hull, x increasing */
+        if (!isfinite(p[k].sent))
+            continue;
+        while (h >= 2) {
+            long a = hull[h - 2], b = hull[h - 1];
+            double cross = (end[b] - end[a]) * (p[k].sent - p[a].sent) -
+                           (p[b].sent - p[a].sent) * (end[k] - end[a]);
+            if (cross > 0)
+                break;
+            h--;
+        }
+        hull[h++] = k;
     }
+    double best = INFINITY;
+    for (long e = 0; n >= 10 && end[n - 1] > 20 && e + 1 < h; e++) {
+        long a = hull[e], b = hull[e + 1];
+        double rate = (p[b].sent - p[a].sent) / (end[b] - end[a]), sum = 0;
+        if (!(fabs(rate - 1) < 0.01)) /* a resonator's error, not another clock's speed */
+            continue;
+        for (long k = 0; k < n; k++)
+            if (isfinite(p[k].sent))
+                sum += p[k].sent - (p[a].sent + rate * (end[k] - end[a]));
+        if (sum < best) {
+            best = sum;
+            out->rate = rate;
+        }
+    }
+    free(hull);
     double start = INFINITY;
     for (long k = 0; k < n; k++)
         if (isfinite(p[k].sent))
-            start = fmin(start, p[k].sent - out->rate * (end[k] - 1.0 / r->hello.tick_hz));
+            start = fmin(start, p[k].sent - out->rate * (end[k] - tick));
     out->start_at = start;
 }
 

@@ -34,8 +34,16 @@ typedef struct {
     void (*heard)(void *user, uint8_t byte);        /* a byte its UART took (may be NULL) */
     void (*pulse)(void *user, double t);            /* a servo period began (may be NULL) */
     void (*cycle_end)(void *user, const swim_board_cycle *c); /* (may be NULL) */
+    /* the model at the instant swim_board_sample_at asked for, before it
+     * swims past it (may be NULL) */
+    void (*sample)(void *user, double t);
     void *user;
 } swim_board_listener;
+
+/* The listener's sample at board time t: the model stops there once on
+ * its way (a tracker sees the robot at its instant, not at the next pin
+ * event after it). INFINITY: none. */
+void swim_board_sample_at(swim_board *b, double t);
 
 /* What the core has counted, as it goes (a copy, taken when asked). */
 typedef struct {

@@ -130,6 +130,7 @@ swim_board *swim_board_new(const swim_sitl_config *cfg, swim_plant_outcome *out,
     b->min_us = cfg->min_us;
     b->max_us = cfg->max_us;
     b->centred_since = b->cycle_t0 = -1;
+    b->sample_at = INFINITY;
     b->lobe_len[0] = b->lobe_len[1] = 1; /* until the first lobes are measured */
     b->cmd_low = INFINITY;
     b->cmd_high = -INFINITY;
@@ -201,6 +202,11 @@ void swim_board_pose(const swim_board *b, double *x, double *y, double *theta)
     *x = st[SWIM_S_X];
     *y = st[SWIM_S_Y];
     *theta = st[SWIM_S_THETA];
+}
+
+void swim_board_sample_at(swim_board *b, double t)
+{
+    b->sample_at = t;
 }
 
 double swim_board_phi(const swim_board *b)

@@ -116,7 +116,7 @@ static void cycle_end(void *user, const swim_board_cycle *c)
 
 swim_board_listener swim_board_host_listener(swim_board_host *h)
 {
-    return (swim_board_listener){byte_out, NULL, pulse, cycle_end, h};
+    return (swim_board_listener){byte_out, NULL, pulse, cycle_end, NULL, h};
 }
 
 void swim_board_host_attach(swim_board_host *h, swim_board *b)

@@ -11,6 +11,14 @@
 
 void swim_board_swim_to(swim_board *b, double t)
 {
+    while (b->out->st == SWIM_OK && b->sample_at <= t) { /* the listener's sample on the way */
+        double s = b->sample_at;
+        b->sample_at = INFINITY;
+        if (s > b->servo.t)
+            b->out->st = swim_servo_model_advance(&b->servo, &b->sim, s, &b->cfg.model.observer);
+        if (b->out->st == SWIM_OK && b->listener.sample)
+            b->listener.sample(b->listener.user, s); /* it may ask for the next */
+    }
     if (b->out->st == SWIM_OK)
         b->out->st = swim_servo_model_advance(&b->servo, &b->sim, t, &b->cfg.model.observer);
 }

@@ -57,6 +57,10 @@ typedef struct {
     double t_boot;          /* tank time of board time 0 */
     swim_rng rng;
     double next_sample;
+    struct {
+        double t, x, y, theta, phi;
+    } seen[64];                         /* poses the board's model stopped for (tank time) */
+    unsigned n_seen;
     queued_pose queue[POSE_QUEUE];
     long q_head, q_tail;
     swim_link_decoder sniff;/* what the drive sends, for its STOP */
@@ -223,12 +227,14 @@ static void cycle_end(void *user, const swim_board_cycle *c)
     k->cycle_ended = 1;
 }
 
+static void board_sample(void *user, double t);
+
 static void begin_session(tank *k, double now)
 {
     swim_tank_result *o = k->out;
     swim_board_free(k->b);
     memset(&k->board_out, 0, sizeof k->board_out);
-    swim_board_listener l = {to_drive, board_heard, NULL, cycle_end, k};
+    swim_board_listener l = {to_drive, board_heard, NULL, cycle_end, board_sample, k};
     k->b = swim_board_new(&k->cfg->board, &k->board_out, &l);
     if (!k->b)
         swim_outcome_fail(&k->board_out, SWIM_STOP_FAILED, "out of memory for the board");
@@ -257,7 +263,12 @@ static swim_status boot(tank *k, double now)
     if (!k->booted) { /* on USB, powered already: the port's opening pulls its reset pin */
         k->booted = 1;
         k->t_boot = now;
-        return swim_board_power(k->b, k->cfg->start, 1);
+        swim_status st = swim_board_power(k->b, k->cfg->start, 1);
+        double first = k->next_sample; /* the tracker's instants from here on */
+        while (first < now)
+            first += 1 / k->cfg->tracker.rate_hz;
+        swim_board_sample_at(k->b, first - k->t_boot);
+        return st;
     }
     swim_board_reset(k->b);
     return SWIM_OK;
@@ -297,9 +308,31 @@ static swim_status run_board(tank *k, double now)
 
 /* ---- the tracker ---------------------------------------------------------- */
 
+/* The board's model at a pose's instant, kept for the tracker, and the
+ * next instant asked for. */
+static void board_sample(void *user, double t)
+{
+    tank *k = user;
+    unsigned q = k->n_seen++ % 64;
+    k->seen[q].t = t + k->t_boot;
+    swim_board_pose(k->b, &k->seen[q].x, &k->seen[q].y, &k->seen[q].theta);
+    k->seen[q].phi = swim_board_phi(k->b);
+    swim_board_sample_at(k->b, t + 1 / k->cfg->tracker.rate_hz);
+}
+
 /* The model's pose at tank time t (at rest before the board starts). */
 static void true_pose(tank *k, double t, double *x, double *y, double *theta, double *phi)
 {
+    for (unsigned i = 0; i < 64 && i < k->n_seen; i++) { /* the model stopped there for it */
+        unsigned q = (k->n_seen - 1 - i) % 64;
+        if (fabs(k->seen[q].t - t) < 1e-9) {
+            *x = k->seen[q].x;
+            *y = k->seen[q].y;
+            *theta = swim_wrap_angle(k->seen[q].theta);
+            *phi = k->seen[q].phi;
+            return;
+        }
+    }
     if (!k->booted) {
         *x = k->cfg->start.x;
         *y = k->cfg->start.y;

@@ -43,6 +43,7 @@ struct swim_board {
                                      * no cycle running) */
     long pulse_cycles;              /* cycles ended, as the pulses show, since the board booted */
     double boundary_at;
+    double sample_at;           /* s: the listener's next sample (INFINITY: none) */
     /* the wire: the link's damage, each way */
     swim_rng damage;
     swim_link_pipe to_board, to_host;

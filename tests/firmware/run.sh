@@ -118,13 +118,15 @@ grep -q "does not explain the data" "$D/cur-fit.log" && head -1 "$D/cur-fit/robo
     ok || { bad "a misfit's robot.ini did not say NOT TRUSTED:"; head -3 "$D/cur-fit/robot.ini" >&2; }
 # a servo slower than [servo] says (4.8 rad/s, not 5.8): the misfit points
 # to the actuator, and max_rate freed, from the datasheet's, finds its rate
+# (with the robot's keys free too the fit may stop in another minimum:
+# lift 1.42, max_rate 3.9 from the paper's start)
 timeout 120 "$SWIM" run scenarios/square.ini -s controller.kind=firmware -s controller.firmware="$ELF" \
     -s faults.servo_max_rate=4.8 -d "$D/slow" >"$D/slow.log" 2>&1 && ok || bad "the square with a slow servo failed"
 printf '[robot]\npreset = paper\n[fit]\nfree = lift_coeff drag_coeff time_offset\nexperiment = slow/experiment.ini slow/track.csv\n' >"$D/slow-fit.ini"
 "$SWIM" fit "$D/slow-fit.ini" -d "$D/slow-fit" >"$D/slow-fit.log" 2>&1
 grep -q "does not explain the data.*the heading misses at the gait's frequency: the actuator (free max_rate" \
     "$D/slow-fit.log" && ok || { bad "a slow servo's misfit did not point to the actuator:"; grep warning "$D/slow-fit.log" >&2; }
-sed 's/^free = .*/free = lift_coeff drag_coeff time_offset max_rate/' "$D/slow-fit.ini" >"$D/slow-free.ini"
+sed 's/^free = .*/free = time_offset max_rate/' "$D/slow-fit.ini" >"$D/slow-free.ini"
 "$SWIM" fit "$D/slow-free.ini" -d "$D/slow-free" >"$D/slow-free.log" 2>&1 &&
     awk -v r="$(sed -n '/"max_rate"/,/}/p' "$D/slow-free/fit.json" | sed -n 's/^[[:space:]]*"value":[[:space:]]*\([^,]*\),*$/\1/p')" \
         'BEGIN { exit !(r > 4.79 && r < 4.81) }' && ok ||
