@@ -253,11 +253,11 @@ static double drift_share(const swim_fit_problem *p, int e, const double *res)
 }
 
 /* What the residuals' shape points to, for the misfit's warning. */
-static void likely_cause(const swim_fit_problem *p, const double *res, int e, int heading,
+static void likely_cause(const swim_fit_problem *p, const double *res, int e,
                          char *cause, size_t size)
 {
     const double *mine = res + p->offset[e];
-    (void)heading; /* the heading's shape is asked first, whichever channel is worst */
+    /* the heading's shape first, whichever channel misfits most */
     if (share_at_gait(p, e, mine) > 0.25)
         snprintf(cause, size, "the heading misses at the gait's frequency: the actuator (free "
                  "max_rate, the servo's; or track phi, the inner body)");
@@ -289,7 +289,7 @@ static void check_goodness(const swim_fit_problem *p, const double *res, swim_fi
             snprintf(cause, sizeof cause, "its residuals are white: is the tracker's sigma "
                      "understated ([fit] position_sigma, heading_sigma_deg)?");
         else
-            likely_cause(p, res, e, h, cause, sizeof cause);
+            likely_cause(p, res, e, cause, sizeof cause);
         warn(r, "the model does not explain the data: chi-square %.6g for %ld degrees of freedom "
                 "(reduced %.3g, p = %.2g); worst: %s's %s, %.3g x its sigma RMS; %s",
              r->chi2, r->dof, r->chi2_reduced, r->p_value, p->exp[e].name,

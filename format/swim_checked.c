@@ -270,3 +270,16 @@ swim_status swim_header_number(const char *name, const swim_header_kv *kv, int n
     return SWIM_OK;
 }
 
+
+swim_status swim_text_copy(const char *name, const char *text, size_t size, char **copy,
+                           swim_error *err)
+{
+    *copy = NULL;
+    if (memchr(text, '\0', size))
+        return swim_error_at(err, name, 0, "NUL byte in the file");
+    if (!(*copy = malloc(size + 1)))
+        return swim_error_at(err, name, 0, "out of memory");
+    memcpy(*copy, text, size);
+    (*copy)[size] = '\0';
+    return SWIM_OK;
+}

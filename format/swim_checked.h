@@ -48,6 +48,12 @@ typedef struct {
  * them). */
 char *swim_next_line(char **cursor);
 
+/* A text file's bytes as a string of its own to walk with swim_next_line
+ * (*copy, the caller frees it): SWIM_ERR_INVALID for a NUL byte in it,
+ * SWIM_ERR_NOMEM; err names the file (line 0). */
+swim_status swim_text_copy(const char *name, const char *text, size_t size, char **copy,
+                           swim_error *err);
+
 /* Parses "# key = value"; 0 when the line is not of that form. */
 int swim_header_parse(const char *line, swim_header_kv *kv);
 

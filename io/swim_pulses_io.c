@@ -45,13 +45,10 @@ swim_status swim_pulses_parse(const char *name, const char *text, size_t size,
 {
     *out = NULL;
     *n = 0;
-    if (memchr(text, '\0', size))
-        return swim_error_at(err, name, 0, "NUL byte in the file");
-    char *copy = malloc(size + 1);
-    if (!copy)
-        return swim_error_at(err, name, 0, "out of memory");
-    memcpy(copy, text, size);
-    copy[size] = '\0';
+    char *copy;
+    swim_status st0 = swim_text_copy(name, text, size, &copy, err);
+    if (st0 != SWIM_OK)
+        return st0;
     char *cursor = copy, *ln;
     int line = 0, have_header = 0;
     long cap = 0;

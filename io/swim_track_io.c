@@ -135,13 +135,10 @@ swim_status swim_track_parse(const char *name, const char *text, size_t size, do
                              const char *end_what, swim_track *out, swim_error *err)
 {
     memset(out, 0, sizeof *out);
-    if (memchr(text, '\0', size))
-        return swim_error_at(err, name, 0, "NUL byte in the file");
-    char *copy = malloc(size + 1);
-    if (!copy)
-        return swim_error_at(err, name, 0, "out of memory");
-    memcpy(copy, text, size);
-    copy[size] = '\0';
+    char *copy;
+    swim_status st0 = swim_text_copy(name, text, size, &copy, err);
+    if (st0 != SWIM_OK)
+        return st0;
     /* a spreadsheet's byte order mark is no part of the first name */
     char *cursor = strncmp(copy, "\xEF\xBB\xBF", 3) == 0 ? copy + 3 : copy, *ln;
     int line = 0, have_header = 0, where[NCOL], n_cells = 0;
