@@ -93,7 +93,8 @@ void swim_board_set_sensor_error(swim_board *b, double error);
 
 /* Board time, s (AVR cycles at 16 MHz). */
 double swim_board_now(const swim_board *b);
-/* The model swum to t under the servo, and where it is. */
+/* The model swum to t under the servo, and where it is; never past the
+ * board's own time (a pulse the board has yet to send would be skipped). */
 void swim_board_advance_plant(swim_board *b, double t);
 void swim_board_pose(const swim_board *b, double *x, double *y, double *theta);
 /* The inner body's angle to the outer now (the servo's), rad. */

@@ -192,7 +192,7 @@ double swim_board_now(const swim_board *b)
 
 void swim_board_advance_plant(swim_board *b, double t)
 {
-    swim_board_swim_to(b, t);
+    swim_board_swim_to(b, b->avr ? fmin(t, swim_board_time(b)) : t);
 }
 
 void swim_board_pose(const swim_board *b, double *x, double *y, double *theta)

@@ -369,6 +369,10 @@ static void tracker(tank *k, double now)
                 k->out->tracker_lost_s = s->lost_at;
             continue;
         }
+        /* the board run to the pose's instant first: the model swum past
+         * a pulse the board has yet to send would skip it */
+        if (k->booted)
+            run_board(k, t);
         true_pose(k, t, &x, &y, &th, &phi);
         x += s->noise * swim_rng_gaussian(&k->rng);
         y += s->noise * swim_rng_gaussian(&k->rng);

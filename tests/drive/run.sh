@@ -160,6 +160,22 @@ timeout 300 "$SWIM" fit "$D/ahead/FIT.ini" -d "$D/ahead/fit" >"$D/ahead/fit.log"
         'BEGIN { exit !(l > 1.0 && l < 1.4) }' && ok ||
     bad "swim fit on the drive's logs: $(tail -1 "$D/ahead/fit.log")"
 
+# the record is the tank's plant, pulse for pulse, even when the tank's
+# poses come faster than its loop (1000 a second, noise-free): with the
+# truth held, the replayed pulses swim the tracked path to a millimetre
+# (a tank that swam its model to a pose's instant before its board sent
+# that instant's pulse skipped pulses: 5 to 15 mm)
+SPEED=10
+TANK_SC=$SQ DRIVE_SC=$SQ pair fast $FENCE -s drive.decide=ahead -s run.max_time=30 -- \
+    -s tracker.rate_hz=1000 -s tracker.phi=true -s run.max_time=30
+SPEED=5
+printf '[robot]\npreset = paper\n[fit]\nfree = time_offset\nexperiment = drive/experiment.ini drive/track.csv\nposition_sigma = 0.001\nheading_sigma_deg = 0.1\n' \
+    >"$D/fast/FIT.ini"
+timeout 300 "$SWIM" fit "$D/fast/FIT.ini" -d "$D/fast/fit" >"$D/fast/fit.log" 2>&1 &&
+    awk -v r="$(sed -n 's/^residual rms: position \([0-9.e+-]*\) m.*/\1/p' "$D/fast/fit.log")" \
+        'BEGIN { exit !(r != "" && r < 0.001) }' && ok ||
+    bad "the record against the tank's own poses at 1000 Hz: $(grep -h 'residual rms' "$D/fast/fit.log") ($code)"
+
 # kind = table in gait mode: the host swims the very table the board holds
 # (its identity checked against the board's), and decides each gait by it
 pair table -s controller.kind=table -s controller.table="$D/uno/swim_table.h"
