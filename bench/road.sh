@@ -8,7 +8,8 @@
 # (the board's pulses replayed). For each speed and decide: every run's
 # four keys, their errors, how many runs have the truth within 2 standard
 # errors, the misfit warnings; and the same fit with the truth held
-# (reduced chi-square), and on swim run with kind = firmware. Figures, not
+# (reduced chi-square); the same with a tracked phi (30 and 100 Hz, exact
+# and 0.2 deg noisy), and on swim run with kind = firmware. Figures, not
 # tests: make test asserts none of them.
 # Usage: bench/road.sh [SWIM] [RUNS]
 set -u
@@ -25,19 +26,21 @@ TRUTH="1.44 1.2 0.0032 0.7421"
 KEYS="lift_coeff drag_coeff inertia_total inertia_ratio"
 n=0
 
-# drive NAME SPEED DECIDE SEED: one swim of the tank, its experiment in $D/NAME/drive
+# drive NAME SPEED DECIDE SEED [TANK ARGS]: one swim of the tank, its experiment in $D/NAME/drive
 drive() {
+    name=$1 speed=$2 decide=$3 seed=$4
+    shift 4
     n=$((n + 1))
     port=$((31000 + ($$ + n * 41) % 20000))
-    out="$D/$1"
+    out="$D/$name"
     mkdir -p "$out"
     timeout 900 "$SWIM" tank scenarios/mismatch.ini -s controller.firmware="$ELF" \
-        -s tracker.noise=0.002 -s tracker.noise_deg=1 -s disturbance.seed="$4" \
-        --link "$out/link" --tracker udp://127.0.0.1:$port --speed "$2" -d "$out/tank" --once \
+        -s tracker.noise=0.002 -s tracker.noise_deg=1 -s disturbance.seed="$seed" "$@" \
+        --link "$out/link" --tracker udp://127.0.0.1:$port --speed "$speed" -d "$out/tank" --once \
         >/dev/null 2>"$out/tank.err" &
     for i in $(seq 100); do [ -L "$out/link" ] && break; sleep 0.05; done
     timeout 900 "$SWIM" drive scenarios/mismatch.ini -q -s link.port="$out/link" \
-        -s tracker.source=udp://127.0.0.1:$port -s drive.time_scale="$2" -s drive.decide="$3" \
+        -s tracker.source=udp://127.0.0.1:$port -s drive.time_scale="$speed" -s drive.decide="$decide" \
         -s tank.x_min=-5 -s tank.x_max=5 -s tank.y_min=-5 -s tank.y_max=5 -d "$out/drive" \
         >/dev/null 2>"$out/drive.err"
     wait
@@ -62,17 +65,19 @@ row() { # NAME DIR: one run's line
     fit "$dir" "$KEYS time_offset start_pose"
     v=$(values "$dir/fit/fit.json")
     misfit=$(grep -c "does not explain" "$dir/fit.log")
+    noisy=$(grep -c "tracked phi is .* noisy" "$dir/fit.log")
     fit "$dir/held" "time_offset start_pose" \
         "lift_coeff = 1.44\\ndrag_coeff = 1.2\\ninertia_total = 3.2e-3\\n" 2>/dev/null
     chi=$(sed -n 's/.*reduced chi-square \([0-9.e+-]*\)).*/\1/p' "$dir/held/fit.log")
-    echo "$v" | awk -v name="$1" -v truth="$TRUTH" -v misfit="$misfit" -v chi="$chi" '{
+    echo "$v" | awk -v name="$1" -v truth="$TRUTH" -v misfit="$misfit" -v noisy="$noisy" -v chi="$chi" '{
         split(truth, t, " "); line = sprintf("| %s |", name); inside = 0
         for (i = 1; i <= 4; i++) {
             val = $(2 * i - 1); se = $(2 * i); err = 100 * (val - t[i]) / t[i]
             line = line sprintf(" %.4g (%+.1f %%, %.1f se) |", val, err, (val - t[i]) / se)
             inside += (val - t[i]) ^ 2 <= 4 * se * se
         }
-        printf "%s %d/4 | %s | %s |\n", line, inside, misfit ? "yes" : "no", chi }'
+        printf "%s %d/4 | %s%s | %s |\n", line, inside, misfit ? "yes" : "no",
+            noisy ? " (phi too noisy: warned)" : "", chi }'
 }
 
 echo "The road on the virtual tank: mismatch's plant, fitted from the paper preset"
@@ -91,6 +96,21 @@ for speed in 5 1; do
             mkdir -p "$dir/held"
             cp "$dir/experiment.ini" "$dir/track.csv" "$dir/servo.csv" "$dir/held/"
             row "$speed x, $decide, run $r" "$dir"
+        done
+    done
+done
+# a tracked phi (the tank's [tracker] phi = true): the fit swims the
+# servo's path between its samples, corrected to them
+for rate in 30 100; do
+    for noise in 0 0.2; do
+        for r in 1 2; do
+            name="phi-$rate-$noise-$r"
+            drive "$name" 5 ahead "$r" -s tracker.phi=true -s tracker.rate_hz="$rate" \
+                -s tracker.noise_phi_deg="$noise"
+            dir="$D/$name/drive"
+            mkdir -p "$dir/held"
+            cp "$dir/experiment.ini" "$dir/track.csv" "$dir/servo.csv" "$dir/held/"
+            row "5 x, phi at $rate Hz, $noise deg noisy, run $r" "$dir"
         done
     done
 done

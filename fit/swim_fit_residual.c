@@ -166,7 +166,11 @@ static swim_status drive_phi(swim_sim *sim, const swim_fit_experiment *x, const 
             return SWIM_ERR_NOMEM;
         for (long k = 0; k < x->track.n; k++)
             phi[k] = x->track.point[k].has_phi ? x->track.point[k].phi : NAN;
-        st = swim_sim_follow_measured(sim, times, phi, x->track.n, ex->phi_offset, end, obs);
+        if (x->n_pulse)
+            st = swim_sim_follow_shaped(sim, ex->max_rate, x->max_width, x->pulse, x->n_pulse,
+                                        times, phi, x->track.n, ex->phi_offset, end, obs);
+        else
+            st = swim_sim_follow_measured(sim, times, phi, x->track.n, ex->phi_offset, end, obs);
         free(phi);
     } else {
         st = swim_servo_model_replay(sim, ex->max_rate, x->max_width, x->pulse, x->n_pulse, end,

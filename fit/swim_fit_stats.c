@@ -10,9 +10,11 @@
 #include <math.h>
 #include <stdarg.h>
 #include <stdio.h>
+#include <stdlib.h>
 #include <string.h>
 
 #include "swim_fit_problem.h"
+#include "swim_servo_model.h"
 
 /* Below this ratio of the smallest to the largest singular value the data
  * see some combination of keys about a thousand times less than the best
@@ -30,6 +32,10 @@
 #define MIN_PAIRS 20
 /* residuals far below their sigma (an exact track) say nothing of it */
 #define LAG1_MIN_CHI2 0.01
+/* s: a tracked phi so noisy that its correction to the record's servo
+ * needs knots further apart than this no longer follows the gait, and
+ * moved the fitted lift by up to 5 % on the virtual tank (docs/calibration.md) */
+#define PHI_KNOTS_LIMIT 0.25
 
 __attribute__((format(printf, 2, 3)))
 static void warn(swim_fit_result *r, const char *fmt, ...)
@@ -316,9 +322,33 @@ static void check_goodness(const swim_fit_problem *p, const double *res, swim_fi
              list);
 }
 
+/* How far apart a tracked phi's noise puts the knots of its correction to
+ * the record's servo path (s), and that noise (rad): NAN without both. */
+static double tracked_phi_knots(const swim_fit_problem *p, const swim_fit_experiment *x,
+                                double *noise)
+{
+    *noise = NAN;
+    if (!x->n_pulse || !x->track.n_phi)
+        return NAN;
+    double *t = malloc(sizeof(double) * (size_t)x->track.n), *phi = malloc(sizeof(double) * (size_t)x->track.n);
+    double h = NAN;
+    if (t && phi) {
+        for (long k = 0; k < x->track.n; k++) {
+            t[k] = x->track.point[k].t;
+            phi[k] = x->track.point[k].has_phi ? x->track.point[k].phi : NAN;
+        }
+        h = swim_phi_knot_spacing(p->set->extras.max_rate, x->max_width, x->pulse, x->n_pulse,
+                                  t, phi, x->track.n, noise);
+    }
+    free(t);
+    free(phi);
+    return h;
+}
+
 /* Records the model cannot swim exactly: cycles whose report was lost or
  * whose pulses came late, named; cycles that changed gait in their grace
- * where no record of the pulses says how. */
+ * where no record of the pulses says how; a tracked phi too noisy to
+ * steer the model by. */
 static void check_records(const swim_fit_problem *p, swim_fit_result *r)
 {
     for (int e = 0; e < p->n_exp; e++) {
@@ -333,6 +363,13 @@ static void check_records(const swim_fit_problem *p, swim_fit_result *r)
                     "report lost, or pulses late): %s%s; the fit swims them roughly",
                  x->name, x->n_inexact, list, x->n_inexact > 30 ? " ..." : "");
         }
+        double noise, knots = tracked_phi_knots(p, x, &noise);
+        if (knots > PHI_KNOTS_LIMIT)
+            warn(r, "%s: its tracked phi is %.2f deg noisy about the record's servo, so the "
+                    "model follows it only %.2g s at a time, too slowly for the gait: the fit "
+                    "may be a few %% off; without the phi column the record alone drives the "
+                    "model",
+                 x->name, noise * 180 / M_PI, knots);
         if (!x->n_pulse && !x->track.n_phi && x->switched)
             warn(r, "%s: %ld cycles changed gait in their first ticks and no record of the "
                     "pulses says how: the fit swims them as ideal lobes", x->name, x->switched);

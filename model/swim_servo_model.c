@@ -1,8 +1,7 @@
 /* The servo model: straight moves between pulses, each a breakpoint; a
- * recorded pulse train or a measured phi through it. */
+ * recorded pulse train through it. */
 #include "swim_servo_model.h"
 
-#include <gsl/gsl_interp.h>
 #include <math.h>
 #include <stdlib.h>
 
@@ -48,8 +47,10 @@ static void take_command(swim_servo_model *s)
     s->fall_at = -1;
 }
 
-swim_status swim_servo_model_advance(swim_servo_model *s, swim_sim *sim, double t,
-                                     const swim_observer *obs)
+/* Each straight move of the servo, from phi0 at rate (rad/s) up to t_end. */
+typedef swim_status (*servo_move)(void *user, double t_end, double phi0, double rate);
+
+static swim_status walk(swim_servo_model *s, double t, servo_move move, void *user)
 {
     swim_status st = SWIM_OK;
     while (st == SWIM_OK && s->t < t) {
@@ -60,14 +61,14 @@ swim_status swim_servo_model_advance(swim_servo_model *s, swim_sim *sim, double 
         double reach = s->t + fabs(gap) / rate, end = fmin(until, reach);
         double r = gap > 0 ? rate : -rate;
         if (end > s->t + TINY) {
-            st = swim_sim_follow(sim, end, s->phi, r, obs);
+            st = move(user, end, s->phi, r);
             s->phi = end >= reach ? s->target : s->phi + r * (end - s->t);
             s->t = end;
         } else if (end >= reach) { /* there already, to round-off */
             s->phi = s->target;
         }
         if (st == SWIM_OK && until > s->t + TINY) { /* on the command: hold */
-            st = swim_sim_follow(sim, until, s->phi, 0, obs);
+            st = move(user, until, s->phi, 0);
             s->t = until;
         } else if (until > s->t) {
             s->t = until; /* a sliver below the integrator's resolution */
@@ -78,67 +79,87 @@ swim_status swim_servo_model_advance(swim_servo_model *s, swim_sim *sim, double 
     return st;
 }
 
-swim_status swim_servo_model_replay(swim_sim *sim, double max_rate, double max_width,
-                                    const swim_servo_pulse *pulse, long n, double t_end,
-                                    const swim_observer *obs)
+typedef struct {
+    swim_sim *sim;
+    const swim_observer *obs;
+} sim_mover;
+
+static swim_status move_sim(void *user, double t_end, double phi0, double rate)
+{
+    const sim_mover *m = user;
+    return swim_sim_follow(m->sim, t_end, phi0, rate, m->obs);
+}
+
+swim_status swim_servo_model_advance(swim_servo_model *s, swim_sim *sim, double t,
+                                     const swim_observer *obs)
+{
+    sim_mover m = {sim, obs};
+    return walk(s, t, move_sim, &m);
+}
+
+static swim_status walk_pulses(double max_rate, double max_width, const swim_servo_pulse *pulse,
+                               long n, double t_end, servo_move move, void *user)
 {
     swim_servo_model s;
     swim_servo_model_init(&s, max_rate, max_width);
     swim_status st = SWIM_OK;
     for (long k = 0; k < n && st == SWIM_OK && pulse[k].t < t_end; k++) {
-        st = swim_servo_model_advance(&s, sim, pulse[k].t, obs);
+        st = walk(&s, pulse[k].t, move, user);
         swim_servo_model_period(&s, pulse[k].t);
         swim_servo_model_pulse(&s, pulse[k].t, pulse[k].width, pulse[k].command);
     }
-    return st == SWIM_OK ? swim_servo_model_advance(&s, sim, t_end, obs) : st;
+    return st == SWIM_OK ? walk(&s, t_end, move, user) : st;
 }
 
-/* A measured phi between its samples: Steffen's monotone cubic through
- * them (no overshoot between two samples, its slope continuous), swum as
- * straight moves of at most FOLLOW_STEP: a phi_dot that only jumps at the
- * samples would flip the flaps where the robot did not. */
-#define FOLLOW_STEP 0.002 /* s: a lobe's curve off its chords by under 1e-4 rad */
-
-swim_status swim_sim_follow_measured(swim_sim *sim, const double *t, const double *phi,
-                                     long n, double offset, double t_end,
-                                     const swim_observer *obs)
+swim_status swim_servo_model_replay(swim_sim *sim, double max_rate, double max_width,
+                                    const swim_servo_pulse *pulse, long n, double t_end,
+                                    const swim_observer *obs)
 {
-    /* the robot at rest at t = 0 is the first knot: phi = 0 there */
-    double *kt = malloc(sizeof(double) * (size_t)(n + 1)), *kp = malloc(sizeof(double) * (size_t)(n + 1));
-    if (!kt || !kp) {
-        free(kt);
-        free(kp);
-        return SWIM_ERR_NOMEM;
+    sim_mover m = {sim, obs};
+    return walk_pulses(max_rate, max_width, pulse, n, t_end, move_sim, &m);
+}
+
+static swim_status add_corner(swim_servo_path *c, double t, double phi)
+{
+    if (c->n == c->cap) {
+        long cap = c->cap ? 2 * c->cap : 1024;
+        double *nt = realloc(c->t, sizeof(double) * (size_t)cap);
+        if (nt)
+            c->t = nt;
+        double *np = nt ? realloc(c->phi, sizeof(double) * (size_t)cap) : NULL;
+        if (!np)
+            return SWIM_ERR_NOMEM;
+        c->phi = np;
+        c->cap = cap;
     }
-    long m = 0;
-    kt[m] = 0;
-    kp[m++] = 0;
-    for (long k = 0; k < n; k++)
-        if (isfinite(phi[k]) && t[k] > kt[m - 1] + TINY) {
-            kt[m] = t[k];
-            kp[m++] = phi[k] + offset;
-        }
-    gsl_interp *in = m >= 3 ? gsl_interp_alloc(gsl_interp_steffen, (size_t)m) : NULL;
-    gsl_interp_accel *acc = in ? gsl_interp_accel_alloc() : NULL;
-    if (in && acc)
-        gsl_interp_init(in, kt, kp, (size_t)m);
-    swim_status st = (m >= 3 && !(in && acc)) ? SWIM_ERR_NOMEM : SWIM_OK;
-    double t0 = 0, phi0 = 0, last = kt[m - 1];
-    while (st == SWIM_OK && t0 < t_end - TINY) {
-        double t1 = fmin(t_end, t0 + FOLLOW_STEP), p1;
-        if (t1 >= last)
-            p1 = kp[m - 1]; /* held after the last sample */
-        else if (in)
-            p1 = gsl_interp_eval(in, kt, kp, t1, acc);
-        else
-            p1 = kp[0] + (kp[1] - kp[0]) * t1 / kt[1];
-        st = swim_sim_follow(sim, t1, phi0, (p1 - phi0) / (t1 - t0), obs);
-        t0 = t1;
-        phi0 = p1;
-    }
-    gsl_interp_accel_free(acc);
-    gsl_interp_free(in);
-    free(kt);
-    free(kp);
+    c->t[c->n] = t;
+    c->phi[c->n++] = phi;
+    return SWIM_OK;
+}
+
+static swim_status move_corner(void *user, double t_end, double phi0, double rate)
+{
+    swim_servo_path *c = user;
+    double t0 = c->t[c->n - 1];
+    return add_corner(c, t_end, phi0 + rate * (t_end - t0));
+}
+
+swim_status swim_servo_model_path(double max_rate, double max_width,
+                                  const swim_servo_pulse *pulse, long n, double t_end,
+                                  swim_servo_path *path)
+{
+    *path = (swim_servo_path){0};
+    swim_status st = add_corner(path, 0, 0);
+    if (st == SWIM_OK)
+        st = walk_pulses(max_rate, max_width, pulse, n, t_end, move_corner, path);
+    if (st != SWIM_OK)
+        swim_servo_path_free(path);
     return st;
+}
+
+void swim_servo_path_free(swim_servo_path *path)
+{
+    free(path->t);
+    free(path->phi);
+    *path = (swim_servo_path){0};
 }

@@ -51,11 +51,42 @@ swim_status swim_servo_model_replay(swim_sim *sim, double max_rate, double max_w
                                     const swim_servo_pulse *pulse, long n, double t_end,
                                     const swim_observer *obs);
 
+/* The servo's path: phi straight between its corners (t increasing, from
+ * rest at t = 0). */
+typedef struct {
+    double *t, *phi;
+    long n, cap;
+} swim_servo_path;
+
+/* The pulse train's path through the servo model up to t_end. */
+swim_status swim_servo_model_path(double max_rate, double max_width,
+                                  const swim_servo_pulse *pulse, long n, double t_end,
+                                  swim_servo_path *path);
+void swim_servo_path_free(swim_servo_path *path);
+
 /* phi measured at the instants t (increasing, NAN cells skipped), plus
  * offset, swum up to t_end along a monotone cubic through them from
  * phi = 0 at rest at t = 0, held after the last. */
 swim_status swim_sim_follow_measured(swim_sim *sim, const double *t, const double *phi,
                                      long n, double offset, double t_end,
                                      const swim_observer *obs);
+
+/* The same measured phi with the servo's path between its samples: the
+ * pulse train through the servo model, plus a slow correction fitted to
+ * where the samples say phi was. The samples set phi; the servo's corners
+ * (phi_dot's jumps at each pulse, which no curve through 30 to 200 samples
+ * a second finds) shape it between them. */
+swim_status swim_sim_follow_shaped(swim_sim *sim, double max_rate, double max_width,
+                                   const swim_servo_pulse *pulse, long n_pulse, const double *t,
+                                   const double *phi, long n, double offset, double t_end,
+                                   const swim_observer *obs);
+
+/* How far apart swim_sim_follow_shaped puts its correction's knots for
+ * these samples (s; NAN with under 10), and their noise (rad: the robust
+ * spread of their second differences about the servo's path, as white
+ * noise would give it). */
+double swim_phi_knot_spacing(double max_rate, double max_width, const swim_servo_pulse *pulse,
+                             long n_pulse, const double *t, const double *phi, long n,
+                             double *noise);
 
 #endif

@@ -175,6 +175,26 @@ timeout 300 "$SWIM" fit "$D/fast/FIT.ini" -d "$D/fast/fit" >"$D/fast/fit.log" 2>
     awk -v r="$(sed -n 's/^residual rms: position \([0-9.e+-]*\) m.*/\1/p' "$D/fast/fit.log")" \
         'BEGIN { exit !(r != "" && r < 0.001) }' && ok ||
     bad "the record against the tank's own poses at 1000 Hz: $(grep -h 'residual rms' "$D/fast/fit.log") ($code)"
+# the drive recorded the tank's phi, and swim fit swims it (the servo's
+# path between the samples), from a lift 8 % off, back to the paper's 1.2
+head -2 "$D/fast/drive/track.csv" | tail -1 | grep -q '^t,x,y,theta,phi$' && ok ||
+    bad "the drive's track has no phi column: $(head -2 "$D/fast/drive/track.csv" | tail -1)"
+printf '[robot]\npreset = paper\nlift_coeff = 1.3\n[fit]\nfree = lift_coeff time_offset\nexperiment = drive/experiment.ini drive/track.csv\nposition_sigma = 0.001\nheading_sigma_deg = 0.1\n' \
+    >"$D/fast/PHI.ini"
+timeout 300 "$SWIM" fit "$D/fast/PHI.ini" -d "$D/fast/phi" >"$D/fast/phi.log" 2>&1 &&
+    awk -v l="$(sed -n 's/^lift_coeff = \([0-9.e+-]*\).*/\1/p' "$D/fast/phi/robot.ini" | head -1)" \
+        'BEGIN { exit !(l > 1.194 && l < 1.206) }' && ! grep -q "noisy about" "$D/fast/phi.log" && ok ||
+    bad "the fit on the tracked phi: $(grep -h '^  lift\|warning' "$D/fast/phi.log")"
+# the same phi at 100 Hz and 0.5 deg noisy: the fit says the record alone
+# would do better (its correction's knots 0.8 s apart)
+awk -F, 'BEGIN { srand(5) } /^#/ || /^t,/ { print; next } NR % 10 != 0 { next }
+    { u = rand(); v = rand(); n = sqrt(-2 * log(u + 1e-12)) * cos(6.2831853 * v)
+      printf "%s,%s,%s,%s,%.6f\n", $1, $2, $3, $4, $5 + 0.5 * 0.0174533 * n }' \
+    "$D/fast/drive/track.csv" >"$D/fast/drive/noisy.csv"
+sed 's|drive/track.csv|drive/noisy.csv|' "$D/fast/PHI.ini" >"$D/fast/NOISY.ini"
+timeout 300 "$SWIM" fit "$D/fast/NOISY.ini" -d "$D/fast/noisy" >"$D/fast/noisy.log" 2>&1 &&
+    grep -q "its tracked phi is 0.[45][0-9] deg noisy about the record's servo" "$D/fast/noisy.log" && ok ||
+    bad "a noisy tracked phi was not named: $(grep -h warning "$D/fast/noisy.log")"
 
 # kind = table in gait mode: the host swims the very table the board holds
 # (its identity checked against the board's), and decides each gait by it
