@@ -330,6 +330,8 @@ static swim_status fit_run(const swim_robot *robot, double amplitude, const swim
             res->initial[j] = swim_fit_value(&p, j, u0[j]);
         }
         st = swim_fit_statistics(&p, u, b.J, b.res, res);
+        if (st == SWIM_OK)
+            swim_fit_explain_misfit(&p, u, b.J, b.res, res);
         if (!res->converged && res->n_warnings < SWIM_FIT_MAX_WARNINGS)
             snprintf(res->warning[res->n_warnings++], sizeof res->warning[0],
                      "the best start stopped at max_iterations = %d without meeting the tolerances",

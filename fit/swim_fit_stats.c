@@ -266,7 +266,8 @@ static void likely_cause(const swim_fit_problem *p, const double *res, int e,
     /* the heading's shape first, whichever channel misfits most */
     if (share_at_gait(p, e, mine) > 0.25)
         snprintf(cause, size, "the heading misses at the gait's frequency: the actuator (free "
-                 "max_rate, the servo's; or track phi, the inner body)");
+                 "max_rate, the servo's; or track phi, the inner body), or a key that sizes the "
+                 "rocking held wrong (drag_coeff, inertia_total)");
     else if (drift_share(p, e, mine) > 0.5)
         snprintf(cause, size, "the positions drift apart along the track: a current the "
                  "experiment does not declare (free current_x current_y), or drag_coeff or "

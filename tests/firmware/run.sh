@@ -126,6 +126,17 @@ printf '[robot]\npreset = paper\n[fit]\nfree = lift_coeff drag_coeff time_offset
 "$SWIM" fit "$D/slow-fit.ini" -d "$D/slow-fit" >"$D/slow-fit.log" 2>&1
 grep -q "does not explain the data.*the heading misses at the gait's frequency: the actuator (free max_rate" \
     "$D/slow-fit.log" && ok || { bad "a slow servo's misfit did not point to the actuator:"; grep warning "$D/slow-fit.log" >&2; }
+# the score test: the held keys whose freeing would remove most of the
+# chi-square to first order (for a slow servo a current does nearly as well)
+grep -q "freeing \(.* or \)*max_rate\( or .*\)* would remove most of the chi-square" "$D/slow-fit.log" &&
+    grep -q "freeing current_x current_y would remove most" "$D/cur-fit.log" && ok ||
+    { bad "the score test did not name max_rate and the current:"; grep -h freeing "$D/slow-fit.log" "$D/cur-fit.log" >&2; }
+# a drag held 30 % low: the shape alone cannot tell (the heading misses at
+# the gait's frequency too); the score test names drag_coeff
+printf '[robot]\npreset = paper\ndrag_coeff = 0.7\n[fit]\nfree = time_offset\nexperiment = rec/experiment.ini rec/track.csv\n' >"$D/drag-fit.ini"
+"$SWIM" fit "$D/drag-fit.ini" -d "$D/drag-fit" >"$D/drag-fit.log" 2>&1
+grep -q "freeing drag_coeff would remove most of the chi-square" "$D/drag-fit.log" && ok ||
+    { bad "a drag held low was not named:"; grep warning "$D/drag-fit.log" >&2; }
 sed 's/^free = .*/free = time_offset max_rate/' "$D/slow-fit.ini" >"$D/slow-free.ini"
 "$SWIM" fit "$D/slow-free.ini" -d "$D/slow-free" >"$D/slow-free.log" 2>&1 &&
     awk -v r="$(sed -n '/"max_rate"/,/}/p' "$D/slow-free/fit.json" | sed -n 's/^[[:space:]]*"value":[[:space:]]*\([^,]*\),*$/\1/p')" \
