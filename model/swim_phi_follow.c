@@ -103,11 +103,11 @@ static double noise_of(const double *c, long m)
  * marker's drift, a clock's offset) is slow beside that. The knots are as
  * far apart as the samples' noise needs for each to be within KNOT_NOISE
  * (a straight-line spline's knot has about 4 sigma^2 / samples of
- * variance): measured on the virtual tank, knots noisier than 2.5 mrad
- * moved the fitted lift by 3 to 12 %. */
+ * variance): measured on the virtual tank, knots 2 mrad noisy moved the
+ * fitted lift by 2 to 4 % with a misfit, 4 mrad by 12 %. */
 #define MIN_KNOT_SPACING 0.1 /* s: a lobe's offset of 30 mrad followed to 2 mrad */
 #define MAX_KNOT_SPACING 5.0 /* s: beyond, the record alone is as good */
-#define KNOT_NOISE 2e-3      /* rad */
+#define KNOT_NOISE 1e-3      /* rad */
 #define REST_WEIGHT 10.0  /* the robot at rest at t = 0: the correction is 0 there */
 #define GAP_WEIGHT 1e-3   /* neighbouring knots alike: a knot with no sample has a value */
 
