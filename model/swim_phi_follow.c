@@ -59,15 +59,22 @@ swim_status swim_sim_follow_measured(swim_sim *sim, const double *t, const doubl
     return st;
 }
 
-/* phi where the corners' straight pieces put it at t (held past the last). */
+/* v at x, straight between the points (t increasing, held past the last);
+ * *at walks on with x increasing. */
+static double straight_between(const double *t, const double *v, long n, long *at, double x)
+{
+    while (*at + 1 < n && t[*at + 1] <= x)
+        (*at)++;
+    if (*at + 1 >= n)
+        return v[n - 1];
+    double f = (x - t[*at]) / (t[*at + 1] - t[*at]);
+    return v[*at] + f * (v[*at + 1] - v[*at]);
+}
+
+/* phi where the servo's path puts it at t. */
 static double on_path(const swim_servo_path *c, long *at, double t)
 {
-    while (*at + 1 < c->n && c->t[*at + 1] <= t)
-        (*at)++;
-    if (*at + 1 >= c->n)
-        return c->phi[c->n - 1];
-    double f = (t - c->t[*at]) / (c->t[*at + 1] - c->t[*at]);
-    return c->phi[*at] + f * (c->phi[*at + 1] - c->phi[*at]);
+    return straight_between(c->t, c->phi, c->n, at, t);
 }
 
 static int by_value(const void *a, const void *b)
@@ -176,15 +183,10 @@ static swim_status fit_knots(const double *t, const double *c, long m, knots *k)
     return st;
 }
 
-/* The correction at t, straight between knots (held past the last). */
+/* The correction at t, straight between knots. */
 static double correction(const knots *k, long *at, double t)
 {
-    while (*at + 1 < k->n && k->t[*at + 1] <= t)
-        (*at)++;
-    if (*at + 1 >= k->n)
-        return k->c[k->n - 1];
-    double f = (t - k->t[*at]) / (k->t[*at + 1] - k->t[*at]);
-    return k->c[*at] + f * (k->c[*at + 1] - k->c[*at]);
+    return straight_between(k->t, k->c, k->n, at, t);
 }
 
 /* Swims the servo's path plus the correction, straight between every
