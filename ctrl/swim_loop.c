@@ -17,12 +17,14 @@ void swim_loop_settings_default(swim_loop_settings *s)
 
 #define LOOP(f) offsetof(swim_loop_settings, f)
 static const swim_key run_keys[] = {
-    SWIM_KEY_R("max_time", LOOP(max_time), 1.0, 1e-3, 1e6, 0, "s", "s of simulated time at most"),
+    SWIM_KEY_R("max_time", LOOP(max_time), 1.0, 1e-3, 1e6, 0, "s",
+               "no cycle starts at or after it (the last ends within a cycle of it)"),
     SWIM_KEY_I("hold_cycles", LOOP(hold_cycles), 0, 1000000, "cycles", "cycles swum after the course"),
     SWIM_KEY_R("progress_window", LOOP(progress_window), 1.0, 0, 1e6, 0,
-               "s", "s without progress towards the waypoint before the run stops (0: never)"),
+               "s", "s without progress towards the waypoint (its circle or finish line) before "
+               "the run stops (0: never)"),
     SWIM_KEY_R("progress_min", LOOP(progress_min), 1.0, 0, 1e3, 0,
-               "m", "m closer to the waypoint that count as progress"),
+               "m", "m closer to reaching the waypoint that count as progress"),
 };
 const swim_key_table swim_run_keys = SWIM_KEY_TABLE(run_keys);
 
@@ -227,7 +229,7 @@ swim_status swim_loop_run(const swim_loop_config *cfg, swim_plant *plant, swim_c
         double t = swim_plant_time(plant);
         if (t >= s->max_time)
             break;
-        if (!L.done && swim_loop_stalled(&L.progress, s, &L.goal, L.target, t, out)) {
+        if (!L.done && swim_loop_stalled(&L.progress, s, &L.goal, L.target, L.x, L.y, t, out)) {
             out->stop = SWIM_STOP_NO_PROGRESS;
             break;
         }

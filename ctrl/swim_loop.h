@@ -115,15 +115,20 @@ void swim_loop_tally_cycle(swim_loop_tally *t, const swim_loop_cycle *rec, swim_
 /* The RMS figures into out. */
 void swim_loop_tally_finish(const swim_loop_tally *t, swim_loop_result *out);
 
-/* Progress towards the waypoint aimed at: the closest it has come, and
- * when it last came progress_min closer. Start with {-1, INFINITY, 0}. */
+/* Progress towards the waypoint aimed at: the least it has had to go to
+ * reach it (swim_goal_to_go), and when that last fell by progress_min.
+ * Start with {-1, INFINITY, 0}. */
 typedef struct {
     int target;
     double best, since;
 } swim_loop_progress;
 
+/* How far the robot at (x, y) has to go to reach the goal's waypoint:
+ * to its acceptance circle or to its finish line (the normal to the leg
+ * through it), whichever is nearer, 0 when there. */
+double swim_goal_to_go(const swim_goal *g, double x, double y);
 /* 1 when the run has made no progress for [run] progress_window. */
 int swim_loop_stalled(swim_loop_progress *p, const swim_loop_settings *s, const swim_goal *g,
-                      int target, double t, swim_loop_result *out);
+                      int target, double x, double y, double t, swim_loop_result *out);
 
 #endif

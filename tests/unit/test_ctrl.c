@@ -95,6 +95,40 @@ static void legs_switch_on_radius_or_finish_line(void **state)
     assert_near(fabs(swim_route_reference(&r, off)), M_PI, 1e-12); /* along -y */
 }
 
+/* Progress is what is left to reach the waypoint, by its circle or its
+ * finish line: a robot passing 0.5 m beside it gets 1 cm/s closer to the
+ * line where its distance to the point shrinks 0.2 cm/s and less. */
+static void progress_counts_the_finish_line(void **state)
+{
+    (void)state;
+    swim_goal g = {0};
+    g.leg = (swim_line){0, 0, 0, 1};
+    g.waypoint = (swim_point){0, 1};
+    g.accept_radius = 0.1;
+    g.distance = hypot(0.5, 0.5);
+    assert_near(swim_goal_to_go(&g, 0.5, 0.5), 0.5, 1e-12); /* the line is nearer */
+    g.distance = 0.5;
+    assert_near(swim_goal_to_go(&g, 0, 0.5), 0.4, 1e-12); /* the circle is */
+    g.distance = hypot(0.5, 0.2);
+    assert_near(swim_goal_to_go(&g, 0.5, 1.2), 0, 1e-12);   /* past the line */
+    swim_loop_settings s;
+    swim_loop_settings_default(&s);
+    s.progress_window = 10;
+    s.progress_min = 0.05;
+    swim_loop_progress pr = {-1, INFINITY, 0};
+    swim_loop_result out = {0};
+    for (double t = 0; t <= 35; t += 1) {
+        double y = 0.6 + 0.01 * t;
+        g.distance = hypot(0.5, 1 - y);
+        assert_false(swim_loop_stalled(&pr, &s, &g, 1, 0.5, y, t, &out));
+    }
+    /* still beside it, going nowhere: stalled after the window */
+    int stalled = 0;
+    for (double t = 36; t <= 50 && !stalled; t += 1)
+        stalled = swim_loop_stalled(&pr, &s, &g, 1, 0.5, 0.95, t, &out);
+    assert_true(stalled);
+}
+
 /* A leg along -y: the reference lives at +-180 deg and must wrap. */
 static void reference_wraps_around_180(void **state)
 {
@@ -1152,6 +1186,7 @@ int main(void)
         cmocka_unit_test(a_robot_decided_a_cycle_ahead_swims_the_square),
         cmocka_unit_test(line_of_sight_points_back_to_the_leg),
         cmocka_unit_test(legs_switch_on_radius_or_finish_line),
+        cmocka_unit_test(progress_counts_the_finish_line),
         cmocka_unit_test(reference_wraps_around_180),
         cmocka_unit_test(bad_routes_are_refused),
         cmocka_unit_test(min_length_is_a_certified_bound),
