@@ -45,6 +45,9 @@
 typedef struct {
     double heading;         /* measured cycle-mean heading, rad */
     double x, y;            /* position at the cycle's end, m */
+    /* in simulation, the truth ([estimator] truth takes it; NAN: unknown):
+     * the current at the cycle's end, m/s, and the heading sensor's bias, rad */
+    double true_current_x, true_current_y, true_bias;
 } swim_ctrl_measurement;
 
 typedef struct {

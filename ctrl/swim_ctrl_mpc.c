@@ -10,6 +10,7 @@
 typedef struct {
     swim_mpc *mpc;
     long rescued;
+    int oracle;     /* [estimator] truth: the plant's truth is the estimate */
 } mpc_state;
 
 static void mpc_settings_default(void *settings)
@@ -36,6 +37,7 @@ static swim_status mpc_alloc(const swim_ctrl_config *cfg, const void *settings, 
         free(s);
         return st;
     }
+    s->oracle = set->estimator.truth;
     *state = s;
     return SWIM_OK;
 }
@@ -50,6 +52,9 @@ static void mpc_reset(void *state, swim_pose start)
 static void mpc_observe(void *state, const swim_ctrl_measurement *m)
 {
     mpc_state *s = state;
+    if (s->oracle && isfinite(m->true_current_x) && isfinite(m->true_current_y))
+        swim_mpc_know(s->mpc, m->true_current_x, m->true_current_y,
+                      isfinite(m->true_bias) ? m->true_bias : 0);
     swim_mpc_observe(s->mpc, m->heading, m->x, m->y);
 }
 

@@ -27,6 +27,7 @@ void swim_estimator_settings_default(swim_estimator_settings *s)
     s->memory_cycles = 1000;
     s->change_detect = 1;
     s->change_threshold = 6;
+    s->truth = 0;
 }
 
 #define EST(f) offsetof(swim_estimator_settings, f)
@@ -54,6 +55,9 @@ static const swim_key estimator_keys[] = {
                "detect a change of the current and learn the new one at once"),
     SWIM_KEY_R("change_threshold", EST(change_threshold), 1.0, 1, 1e4, 0,
                "1", "the change detector's threshold (CUSUM of squared innovations)"),
+    SWIM_KEY_B("truth", EST(truth),
+               "simulation only, the oracle: the estimate is the plant's truth each cycle and "
+               "the map is identified for the plant's robot"),
 };
 const swim_key_table swim_estimator_keys = SWIM_KEY_TABLE(estimator_keys);
 
@@ -355,10 +359,20 @@ void swim_belief_reset(swim_belief *t, double x, double y, double heading)
     swim_estimate_neutral(&t->est);
     swim_map_start_rest(x, y, heading, &t->start);
     t->cycles = 0;
+    t->knows = 0;
     t->gait_change = 0;
     t->heading = heading;
     t->x = x;
     t->y = y;
+}
+
+void swim_belief_know(swim_belief *t, double current_x, double current_y, double heading_bias)
+{
+    swim_estimate_neutral(&t->truth);
+    t->truth.current_x = current_x;
+    t->truth.current_y = current_y;
+    t->truth.heading_bias = heading_bias;
+    t->knows = 1;
 }
 
 void swim_belief_swim(swim_belief *t, double omega1, double omega2)
@@ -386,7 +400,10 @@ void swim_belief_observe(swim_belief *t, double heading_mean, double x, double y
         x = t->x + dx;
         y = t->y + dy;
     }
-    if (t->cycles >= 1 && t->filter.set.enabled) {
+    if (t->knows) { /* the oracle: the plant's own */
+        t->est = t->truth;
+        t->knows = 0;
+    } else if (t->cycles >= 1 && t->filter.set.enabled) {
         swim_est_measurement m = {swim_wrap_angle(heading_mean - t->heading), heading_mean,
                                   x - t->x, y - t->y, seen};
         swim_estimator_update(&t->filter, &p, &m);

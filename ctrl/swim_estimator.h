@@ -61,6 +61,10 @@ typedef struct {
      * threshold the current's uncertainty is opened to its prior again */
     int change_detect;
     double change_threshold;
+    /* the oracle, in simulation only: the estimate is the plant's truth
+     * each cycle (its current, its sensor's bias, scales 1: the map is
+     * identified for the plant's robot), the gap to perfect knowledge */
+    int truth;
 } swim_estimator_settings;
 
 void swim_estimator_settings_default(swim_estimator_settings *s);
@@ -140,6 +144,8 @@ typedef struct {
     int cycles;             /* cycles observed since the reset */
     double base;            /* the map's dtheta - offset of the last cycle observed */
     double heading, x, y;   /* the last measured mean heading and position */
+    int knows;              /* truth below is the plant's, for the next observe */
+    swim_estimate truth;
 } swim_belief;
 
 void swim_belief_init(swim_belief *t, const swim_map *map, const swim_estimator_settings *s);
@@ -150,5 +156,8 @@ void swim_belief_swim(swim_belief *t, double omega1, double omega2);
 /* What was measured of it: updates the estimate (from the second cycle on)
  * and the next start. */
 void swim_belief_observe(swim_belief *t, double heading_mean, double x, double y);
+/* The oracle: the plant's truth at the cycle's end (current in m/s, the
+ * sensor's bias in rad), which the next observe takes as its estimate. */
+void swim_belief_know(swim_belief *t, double current_x, double current_y, double heading_bias);
 
 #endif

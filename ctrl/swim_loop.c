@@ -152,7 +152,7 @@ static swim_status one_cycle(loop *L, int k)
     }
     swim_plant_cycle c;
     c.x_seen = c.y_seen = c.current_x = c.current_y = NAN;
-    c.x_meas = c.y_meas = NAN;
+    c.x_meas = c.y_meas = c.sensor_bias = NAN;
     if ((st = swim_plant_advance(L->plant, &cmd, &c)) != SWIM_OK)
         return st;
     track(L, &c);
@@ -160,7 +160,8 @@ static swim_status one_cycle(loop *L, int k)
     if (isfinite(c.heading_meas))
         L->last_heading = c.heading_meas;
     if (L->ctrl) {
-        swim_ctrl_measurement m = {c.heading_meas, L->x_meas, L->y_meas};
+        swim_ctrl_measurement m = {c.heading_meas, L->x_meas, L->y_meas,
+                                   c.current_x, c.current_y, c.sensor_bias};
         swim_controller_observe(L->ctrl, &m);
     }
     swim_loop_cycle rec;

@@ -200,6 +200,11 @@ void swim_mpc_observe(swim_mpc *m, double heading_mean, double x, double y)
         swim_belief_observe(&m->belief, heading_mean, x, y);
 }
 
+void swim_mpc_know(swim_mpc *m, double current_x, double current_y, double heading_bias)
+{
+    swim_belief_know(&m->belief, current_x, current_y, heading_bias);
+}
+
 void swim_mpc_set_state(swim_mpc *m, const swim_map_start *start, double prev1, double prev2)
 {
     m->belief.start = *start;

@@ -79,6 +79,7 @@ typedef struct {
     double current_x, current_y;/* m/s, the true current at its end (NAN: not known) */
     double heading_meas;        /* rad: its measured cycle-mean heading */
     double heading_true;        /* rad: the true one (NAN when no one knows it) */
+    double sensor_bias;         /* rad: the heading sensor's bias (in simulation; NAN: unknown) */
     double heading_ref;         /* the reference it was decided on */
     double omega1, omega2;      /* the gait swum */
     const char *status;         /* a plant that decides: its word for the cycle */

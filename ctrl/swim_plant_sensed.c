@@ -90,8 +90,10 @@ static swim_status sensed_advance(void *state, const swim_plant_command *cmd,
                          : 0;
     c.pose_age = s->set.position_latency;
     swim_status st = swim_plant_advance(s->inner, &c, out);
-    if (st == SWIM_OK)
+    if (st == SWIM_OK) {
         track(s, out);
+        out->sensor_bias = s->set.heading_bias;
+    }
     return st;
 }
 

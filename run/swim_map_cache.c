@@ -35,8 +35,9 @@ static void note(const swim_map_cache_hooks *h, const char *fmt, const char *a, 
 swim_status swim_map_obtain(const swim_scenario *sc, const char *map_path,
                             const swim_map_cache_hooks *hooks, swim_map *map, swim_error *err)
 {
+    const swim_robot *robot = swim_scenario_map_robot(sc);
     if (map_path) {
-        swim_status st = swim_map_load(map_path, &sc->robot, &sc->servo, map, err);
+        swim_status st = swim_map_load(map_path, robot, &sc->servo, map, err);
         return st == SWIM_OK || st == SWIM_ERR_NOMEM ? st : SWIM_ERR_INVALID;
     }
     char dir[800], path[1024];
@@ -44,7 +45,7 @@ swim_status swim_map_obtain(const swim_scenario *sc, const char *map_path,
         swim_error_set(err, sc->path, NULL, NULL, "the map cache's folder path is too long");
         return SWIM_ERR_IO;
     }
-    uint64_t key = swim_map_params_hash(&sc->robot, sc->servo.amplitude, sc->servo.max_rate,
+    uint64_t key = swim_map_params_hash(robot, sc->servo.amplitude, sc->servo.max_rate,
                                         &sc->map_grid, &sc->steady);
     snprintf(path, sizeof path, "%s/map-%016" PRIx64 ".csv", dir, key);
     /* an entry is used only if it is a regular file of exactly these
@@ -53,13 +54,13 @@ swim_status swim_map_obtain(const swim_scenario *sc, const char *map_path,
     struct stat st_;
     int exists = lstat(path, &st_) == 0, keep_out = exists && !S_ISREG(st_.st_mode);
     if (exists) {
-        if (swim_map_load_exact(path, &sc->robot, &sc->servo, &sc->map_grid, &sc->steady, map,
+        if (swim_map_load_exact(path, robot, &sc->servo, &sc->map_grid, &sc->steady, map,
                                 err) == SWIM_OK)
             return SWIM_OK;
         note(hooks, "cached map unusable (%s); identifying again", err->msg, "");
     }
     note(hooks, "identifying the map for these parameters (cached as %s)%s", path, "");
-    swim_status st = swim_map_build(map, &sc->robot, sc->servo.amplitude, sc->servo.max_rate,
+    swim_status st = swim_map_build(map, robot, sc->servo.amplitude, sc->servo.max_rate,
                                     &sc->map_grid, &sc->steady, hooks ? hooks->progress : NULL,
                                     hooks ? hooks->user : NULL);
     if (st != SWIM_OK) {

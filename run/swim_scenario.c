@@ -22,6 +22,12 @@ const swim_ctrl_mpc_settings *swim_scenario_mpc(const swim_scenario *sc)
     return swim_scenario_ctrl_settings(sc, &swim_ctrl_mpc);
 }
 
+const swim_robot *swim_scenario_map_robot(const swim_scenario *sc)
+{
+    int oracle = sc->controller == &swim_ctrl_mpc && swim_scenario_mpc(sc)->estimator.truth;
+    return oracle ? &sc->plant : &sc->robot;
+}
+
 int swim_scenario_section_known(const char *section)
 {
     for (size_t i = 0; i < swim_scenario_n_sections; i++)

@@ -91,6 +91,9 @@ int swim_scenario_given(const swim_scenario *sc, const char *section,
 const void *swim_scenario_ctrl_settings(const swim_scenario *sc, const swim_controller_type *t);
 /* kind = mpc's (export tabulates its decisions whatever the kind). */
 const swim_ctrl_mpc_settings *swim_scenario_mpc(const swim_scenario *sc);
+/* The robot its map is identified for: [robot]'s, or the plant's for the
+ * oracle (kind = mpc with [estimator] truth = true). */
+const swim_robot *swim_scenario_map_robot(const swim_scenario *sc);
 
 /* Reads path, applies the overrides ("section.key=value") in order, checks
  * everything. On failure err holds one line naming file:line (or the -s

@@ -29,6 +29,10 @@ TMP=$(mktemp)
     echo
     sh bench/drive.sh bin/swim
     echo
+    echo "## The MPC against its oracle (bench/oracle.sh)"
+    echo
+    sh bench/oracle.sh bin/swim
+    echo
     echo "## From a drive to a fitted robot (bench/road.sh)"
     echo
     sh bench/road.sh bin/swim

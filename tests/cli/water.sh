@@ -36,6 +36,23 @@ awk -F, -v t="$t" -v cx="$cx" -v cy="$cy" -v ex="$ex" -v ey="$ey" 'NR > 1 && $t 
     awk '{ v[NR] = $1 } END { exit !(NR > 20 && v[int((NR + 1) / 2)] < 0.006) }' && ok ||
     bad "the estimate does not follow the step"
 
+# ---- the oracle: [estimator] truth = true knows the water ---------------
+# from the first cycle's end on, the estimate is the true current (the
+# step too) and the sensor's bias, with scales 1; the map is the plant's
+# robot's (mismatch: its nominal time differs from [robot]'s)
+expect 0 "$SWIM" run scenarios/current_step.ini -s estimator.truth=true \
+    -s disturbance.heading_bias_deg=3 -d "$T/oracle"
+C="$T/oracle/cycles.csv"
+bi=$(col "$C" est_heading_bias_deg) ss=$(col "$C" est_speed_scale)
+awk -F, -v cx="$cx" -v cy="$cy" -v ex="$ex" -v ey="$ey" -v bi="$bi" -v ss="$ss" 'NR > 2 {
+        if ($ex != $cx || $ey != $cy || $bi + 0 != 3 || $ss != 1) bad = 1; rows++ }
+    END { exit bad || rows < 50 }' "$C" && ok || bad "the oracle's estimate is not the truth"
+expect 0 "$SWIM" run scenarios/mismatch.ini -s estimator.truth=true -d "$T/oracle-plant"
+expect 0 "$SWIM" run scenarios/mismatch.ini -d "$T/oracle-robot"
+[ "$(grep '"nominal_time_s"' "$T/oracle-plant/summary.json")" != \
+  "$(grep '"nominal_time_s"' "$T/oracle-robot/summary.json")" ] && ok ||
+    bad "the oracle's map is not the plant's robot's"
+
 # ---- the tracker: noise, latency and lost poses as the keys say ---------
 # noise only: |measured - true| is Rayleigh, median 1.177 sigma (5 mm)
 expect 0 "$SWIM" run scenarios/square.ini -s disturbance.position_noise=0.005 -d "$T/noise"
