@@ -3,6 +3,8 @@
 
 #include <math.h>
 #include <stdio.h>
+#include <stdlib.h>
+#include <stdio.h>
 #include <string.h>
 
 #include "swim_geom.h"
@@ -76,6 +78,7 @@ void swim_estimate_neutral(swim_estimate *e)
     memset(e, 0, sizeof *e);
     e->turn_scale = 1;
     e->speed_scale = 1;
+    e->displacement_sigma = NAN;
 }
 
 static double prior_sigma(const swim_estimator_settings *s, int i)
@@ -119,6 +122,39 @@ void swim_estimator_get(const swim_estimator *e, swim_estimate *out)
         out->sigma[i] = sqrt(fmax(0, e->P[i][i]));
     out->updates = e->updates;
     out->changes = e->changes;
+    out->displacement_sigma = swim_estimator_displacement_sigma(e);
+}
+
+/* Noise measured over about NOISE_CYCLES cycles, after at least NOISE_MIN. */
+#define NOISE_CYCLES 20.0
+#define NOISE_MIN 10
+
+double swim_estimator_displacement_sigma(const swim_estimator *e)
+{
+    /* a displacement holds two positions' noise */
+    return e->diffs >= NOISE_MIN ? sqrt(2 * fmax(0, -e->lag_cov)) : NAN;
+}
+
+/* A cycle's position innovation into the measured noise: its product with
+ * the last one's. A tracker's white noise n makes r_k = n_k - n_(k-1) + the
+ * map's error, whose lag-1 covariance is -sigma_n^2 when that error is
+ * white (a robot unlike the map swum at changing gaits) and larger when
+ * it persists (a current's step): so -covariance never overstates it. */
+static void measure_noise(swim_estimator *e, const swim_est_measurement *m, const double r[3])
+{
+    if (!m->has_position) {
+        e->have_last_r = 0;
+        return;
+    }
+    if (e->have_last_r) {
+        double v = 0.5 * (r[1] * e->last_r[0] + r[2] * e->last_r[1]);
+        double a = e->diffs < NOISE_CYCLES ? 1.0 / (double)(e->diffs + 1) : 1 / NOISE_CYCLES;
+        e->lag_cov += a * (v - e->lag_cov);
+        e->diffs++;
+    }
+    e->last_r[0] = r[1];
+    e->last_r[1] = r[2];
+    e->have_last_r = 1;
 }
 
 /* Inverts the symmetric positive 3 x 3 matrix S; 0 when singular. */
@@ -207,10 +243,11 @@ static int change_detected(swim_estimator *e, const double r[3], const double S[
  * increment (this cycle's and the last one's) and in the rotation of the
  * predicted displacement (this cycle's), which correlates them. A lost
  * pose: the position rows say nothing (their residuals r zeroed). */
-static void measurement_noise(const swim_estimator_settings *s, const swim_est_prediction *p,
+static void measurement_noise(const swim_estimator *e, const swim_est_prediction *p,
                               const swim_est_measurement *m, const double turn[2], double r[3],
                               double R[3][3])
 {
+    const swim_estimator_settings *s = &e->set;
     double sp = s->position_sigma + s->transient_sigma * p->gait_change;
     double sh2 = s->heading_sigma * s->heading_sigma;
     double noise[3][3] = {
@@ -309,8 +346,9 @@ void swim_estimator_update(swim_estimator *e, const swim_est_prediction *p,
     model(e->x, p, m, h, H, turn);
     double r[3] = {swim_wrap_angle(m->heading_change - h[0]), m->dx - h[1], m->dy - h[2]};
     double R[3][3], PHt[SWIM_EST_N][3], S[3][3], Si[3][3];
-    measurement_noise(s, p, m, turn, r, R);
+    measurement_noise(e, p, m, turn, r, R);
     innovation(e, m, r, R, H, PHt, S);
+    measure_noise(e, m, r);
     if (!invert3(S, Si))
         return;
     /* after a change: the speed scale and the bias held (their rows of K

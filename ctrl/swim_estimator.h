@@ -88,6 +88,8 @@ typedef struct {
     double sigma[SWIM_EST_N];       /* their standard deviations */
     long updates;                   /* cycles that informed it */
     long changes;                   /* changes of the current the detector saw */
+    double displacement_sigma;      /* m: a displacement's noise as the filter measured it
+                                     * (NAN until 10 cycles tell) */
 } swim_estimate;
 
 /* The map taken as it is: no current, scales 1, offsets 0. */
@@ -99,12 +101,25 @@ typedef struct {
     double x[SWIM_EST_N];
     double P[SWIM_EST_N][SWIM_EST_N];
     long updates;
+    /* the tracker's noise, measured: the lag-1 covariance of the position
+     * innovations (a tracker's white noise n gives r_k = n_k - n_(k-1):
+     * -sigma_n^2; a current's step, persistent, a positive one) */
+    double last_r[2];               /* m: the last position innovation */
+    int have_last_r;
+    double lag_cov;                 /* m^2: r_k . r_(k-1) per axis, exponentially averaged */
+    long diffs;
     double cusum;                   /* the change detector's statistic */
     long changes;                   /* changes it detected */
     int current_only;               /* cycles left in which only the current is learnt */
 } swim_estimator;
 
 void swim_estimator_init(swim_estimator *e, const swim_estimator_settings *s);
+/* A displacement's noise as the filter measured it (m; NAN until 10
+ * cycles tell), from its innovations' lag-1 covariance: what a tracker
+ * noisier than position_sigma adds, or a map unlike the robot whose error
+ * alternates from cycle to cycle. It is reported, not taken: taking it
+ * slowed the learning of a robot unlike its map (light_drag 121 -> 164 mm). */
+double swim_estimator_displacement_sigma(const swim_estimator *e);
 void swim_estimator_get(const swim_estimator *e, swim_estimate *out);
 
 /* What the map predicted of one cycle, and what was measured of it. */

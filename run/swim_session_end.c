@@ -82,6 +82,24 @@ static void write_plot(FILE *f, const swim_scenario *sc, const swim_run_sink *si
     swim_plot_run(f, &rp, title);
 }
 
+/* Displacements noisier than [estimator] position_sigma says (a tracker,
+ * or a map unlike the robot): the user is told the figure. */
+static void warn_noisy_tracker(const swim_session *s)
+{
+    swim_estimate e;
+    const swim_ctrl_mpc_settings *m = swim_scenario_mpc(s->sc);
+    if (!s->run.ctrl || !swim_controller_estimate(s->run.ctrl, &e) ||
+        !(e.displacement_sigma > 2 * m->estimator.position_sigma))
+        return;
+    swim_voice_say(&s->o.voice, SWIM_SAY_WARNING,
+                   "%s: a cycle's displacement was %.0f mm noisy, where [estimator] "
+                   "position_sigma says %.0f mm: the tracker, or the map's error, is noisier "
+                   "than the scenario says; with a noisy tracker set position_sigma = %.3f "
+                   "(the change detector fires on the noise)",
+                   s->sc->path, 1000 * e.displacement_sigma, 1000 * m->estimator.position_sigma,
+                   e.displacement_sigma);
+}
+
 /* Why a run that did not complete stopped, in a few words. */
 static void why_stopped(const swim_loop_result *res, const swim_loop_settings *set,
                         const swim_controller *ctrl, char *buf, size_t size)
@@ -167,5 +185,6 @@ swim_session_end swim_session_finish(swim_session *s, double wall_s)
     char why[300];
     why_stopped(res, &s->sc->run, s->run.ctrl, why, sizeof why);
     say_done(&s->o.voice, &sum, why, s->course.planned, s->o.dir);
+    warn_noisy_tracker(s);
     return res->stop == SWIM_STOP_COMPLETED ? SWIM_SESSION_OK : SWIM_SESSION_INCOMPLETE;
 }

@@ -53,6 +53,18 @@ expect 0 "$SWIM" run scenarios/mismatch.ini -d "$T/oracle-robot"
   "$(grep '"nominal_time_s"' "$T/oracle-robot/summary.json")" ] && ok ||
     bad "the oracle's map is not the plant's robot's"
 
+# ---- a tracker noisier than position_sigma says (15 mm, 5 mm): the
+# estimator measures a displacement's noise (about sqrt(2) x 15 mm) and the
+# run says so, with the position_sigma to set
+"$SWIM" run scenarios/square.ini -s disturbance.position_noise=0.015 -d "$T/noisy" 2>"$T/noisy.err"
+S="$T/noisy/summary.json"
+grep -q "position_sigma says 5 mm: the tracker, or the map's error, is noisier" "$T/noisy.err" &&
+    awk -v s="$(sed -n 's/.*"displacement_sigma_m":[[:space:]]*\([0-9.e-]*\).*/\1/p' "$S")" \
+        'BEGIN { exit !(s > 0.015 && s < 0.03) }' && ok ||
+    bad "a noisy tracker: $(grep -h 'noisy\|completed' "$T/noisy.err" | head -2)"
+"$SWIM" run scenarios/square.ini -d "$T/quiet" 2>"$T/quiet.err"
+grep -q "position_sigma says" "$T/quiet.err" && bad "a quiet tracker called noisy" || ok
+
 # ---- the tracker: noise, latency and lost poses as the keys say ---------
 # noise only: |measured - true| is Rayleigh, median 1.177 sigma (5 mm)
 expect 0 "$SWIM" run scenarios/square.ini -s disturbance.position_noise=0.005 -d "$T/noise"

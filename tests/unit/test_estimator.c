@@ -283,6 +283,47 @@ static void its_covariance_is_honest(void **state)
         fail_msg("mean normalised error %.2f, want about 6", nees);
 }
 
+/* A tracker's white noise on positions (15 mm, where position_sigma says
+ * 5 mm): the filter measures a displacement's noise, about sqrt(2) x 15 mm
+ * (up to a third more: its own gain, which the noise pulls, adds to the
+ * innovations' negative covariance); a current that steps, persistent, is
+ * not taken for noise. */
+static double measured_noise(double tracker_sigma, double step_at, unsigned long seed)
+{
+    swim_estimator_settings es;
+    swim_estimator_settings_default(&es);
+    swim_estimator f;
+    swim_estimator_init(&f, &es);
+    swim_rng rng;
+    swim_rng_seed(&rng, seed);
+    double psi = 0, nx = 0, ny = 0;
+    for (int k = 0; k < 200; k++) {
+        swim_est_prediction p = {sin(0.3 * k) > 0 ? 0.25 : -0.25, 0.08, 0.005, 1.2, 0};
+        psi += p.increment;
+        double cx = k >= step_at ? 0.02 : 0, mx = tracker_sigma * swim_rng_gaussian(&rng),
+               my = tracker_sigma * swim_rng_gaussian(&rng);
+        swim_est_measurement m = {p.increment, psi,
+                                  -sin(psi) * p.forward + cos(psi) * p.lateral + p.period * cx +
+                                      mx - nx,
+                                  cos(psi) * p.forward + sin(psi) * p.lateral + my - ny, 1};
+        nx = mx;
+        ny = my;
+        swim_estimator_update(&f, &p, &m);
+    }
+    return swim_estimator_displacement_sigma(&f);
+}
+
+static void a_noisy_tracker_is_measured(void **state)
+{
+    (void)state;
+    double noisy = measured_noise(0.015, 1e9, 3);
+    if (!(noisy > 0.9 * sqrt(2) * 0.015 && noisy < 1.35 * sqrt(2) * 0.015))
+        fail_msg("measured %.4f m, want %.4f", noisy, sqrt(2) * 0.015);
+    double step = measured_noise(0, 100, 3);
+    if (!(step < 0.002))
+        fail_msg("a current's step measured as %.4f m of noise", step);
+}
+
 /* One wild measurement (a heading 40 deg off) moves the estimate by far
  * less than it would without the Huber weight. */
 static void a_stray_cycle_is_down_weighted(void **state)
@@ -339,6 +380,7 @@ int main(void)
         cmocka_unit_test(it_forgets_over_its_memory),
         cmocka_unit_test(its_covariance_is_honest),
         cmocka_unit_test(a_stray_cycle_is_down_weighted),
+        cmocka_unit_test(a_noisy_tracker_is_measured),
         cmocka_unit_test(settings_out_of_range_are_refused),
     };
     return cmocka_run_group_tests(tests, setup, teardown);
