@@ -410,7 +410,7 @@ static void gradient_matches_differences(void **state)
         swim_mpc *m = new_mpc(&set, NULL);
         swim_mpc_reset(m, 0.1, 0.6, 0.3);
         if (c >= 2) {
-            est = (swim_estimate){0.012, -0.02, 1.2, 0.02, 0.85, 0.07, {0}, 5, 0};
+            est = (swim_estimate){0.012, -0.02, 1.2, 0.02, 0.85, 0.07, {0}, 5, 0, NAN};
             swim_mpc_testing_set_estimate(m, &est);
         }
         swim_goal goal = c == 3 ? corner_goal(0.1, 0.6)
