@@ -48,6 +48,7 @@ typedef struct {
     /* in simulation, the truth ([estimator] truth takes it; NAN: unknown):
      * the current at the cycle's end, m/s, and the heading sensor's bias, rad */
     double true_current_x, true_current_y, true_bias;
+    double pose_age;        /* s: how old x, y are at the cycle's end (a tracker's latency) */
 } swim_ctrl_measurement;
 
 typedef struct {

@@ -55,7 +55,7 @@ static void mpc_observe(void *state, const swim_ctrl_measurement *m)
     if (s->oracle && isfinite(m->true_current_x) && isfinite(m->true_current_y))
         swim_mpc_know(s->mpc, m->true_current_x, m->true_current_y,
                       isfinite(m->true_bias) ? m->true_bias : 0);
-    swim_mpc_observe(s->mpc, m->heading, m->x, m->y);
+    swim_mpc_observe_aged(s->mpc, m->heading, m->x, m->y, m->pose_age);
 }
 
 /* The MPC's decision as the loop takes it. */

@@ -422,6 +422,12 @@ void swim_belief_swim(swim_belief *t, double omega1, double omega2)
 
 void swim_belief_observe(swim_belief *t, double heading_mean, double x, double y)
 {
+    swim_belief_observe_aged(t, heading_mean, x, y, 0);
+}
+
+void swim_belief_observe_aged(swim_belief *t, double heading_mean, double x, double y,
+                              double age)
+{
     double v[SWIM_TR_NFIELDS];
     swim_map_transient_all(t->map, t->prev1, t->prev2, t->start.h0, v, NULL, NULL, NULL);
     /* From the second cycle on (the first starts from rest, where the map's
@@ -454,6 +460,12 @@ void swim_belief_observe(swim_belief *t, double heading_mean, double x, double y
     t->start.h0 = v[SWIM_TR_HEND];
     t->start.x = x;
     t->start.y = y;
+    if (age > 0 && p.period > 0) { /* the last age s of the cycle, predicted */
+        double dx, dy, f = fmin(1, age / p.period);
+        swim_estimator_predict_displacement(&t->filter, &p, heading_mean, &dx, &dy);
+        t->start.x += f * dx;
+        t->start.y += f * dy;
+    }
     t->heading = heading_mean;
     t->x = x;
     t->y = y;

@@ -171,6 +171,12 @@ void swim_belief_swim(swim_belief *t, double omega1, double omega2);
 /* What was measured of it: updates the estimate (from the second cycle on)
  * and the next start. */
 void swim_belief_observe(swim_belief *t, double heading_mean, double x, double y);
+/* The same with x, y age s old at the cycle's end: the estimate uses the
+ * displacement between two poses of one age, and the next start is the
+ * pose brought forward over the last age s of the cycle, as the
+ * estimates predict it. */
+void swim_belief_observe_aged(swim_belief *t, double heading_mean, double x, double y,
+                              double age);
 /* The oracle: the plant's truth at the cycle's end (current in m/s, the
  * sensor's bias in rad), which the next observe takes as its estimate. */
 void swim_belief_know(swim_belief *t, double current_x, double current_y, double heading_bias);

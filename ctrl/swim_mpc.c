@@ -196,8 +196,13 @@ void swim_mpc_reset(swim_mpc *m, double x, double y, double heading)
 
 void swim_mpc_observe(swim_mpc *m, double heading_mean, double x, double y)
 {
+    swim_mpc_observe_aged(m, heading_mean, x, y, 0);
+}
+
+void swim_mpc_observe_aged(swim_mpc *m, double heading_mean, double x, double y, double age)
+{
     if (m->have_prev)
-        swim_belief_observe(&m->belief, heading_mean, x, y);
+        swim_belief_observe_aged(&m->belief, heading_mean, x, y, age);
 }
 
 void swim_mpc_know(swim_mpc *m, double current_x, double current_y, double heading_bias)

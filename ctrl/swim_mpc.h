@@ -100,6 +100,9 @@ void swim_mpc_free(swim_mpc *m);
 void swim_mpc_reset(swim_mpc *m, double x, double y, double heading);
 /* What was measured of the cycle just swum (with the gait last decided). */
 void swim_mpc_observe(swim_mpc *m, double heading_mean, double x, double y);
+/* The same with x, y age s old at the cycle's end (a tracker's latency):
+ * the next start is brought forward over that part of the cycle. */
+void swim_mpc_observe_aged(swim_mpc *m, double heading_mean, double x, double y, double age);
 /* The oracle: the next observe takes the plant's truth as its estimate. */
 void swim_mpc_know(swim_mpc *m, double current_x, double current_y, double heading_bias);
 /* Puts the MPC at a given cycle start, the gait before it being

@@ -80,6 +80,7 @@ typedef struct {
     double heading_meas;        /* rad: its measured cycle-mean heading */
     double heading_true;        /* rad: the true one (NAN when no one knows it) */
     double sensor_bias;         /* rad: the heading sensor's bias (in simulation; NAN: unknown) */
+    double pose_age;            /* s: how old x_meas, y_meas are at its end (NAN: unknown, 0) */
     double heading_ref;         /* the reference it was decided on */
     double omega1, omega2;      /* the gait swum */
     const char *status;         /* a plant that decides: its word for the cycle */

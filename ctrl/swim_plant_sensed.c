@@ -77,6 +77,7 @@ static void track(sensed *s, swim_plant_cycle *c)
         x = y = NAN;
     c->x_meas = x;
     c->y_meas = y;
+    c->pose_age = k->position_latency;
 }
 
 static swim_status sensed_advance(void *state, const swim_plant_command *cmd,

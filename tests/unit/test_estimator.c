@@ -324,6 +324,39 @@ static void a_noisy_tracker_is_measured(void **state)
         fail_msg("a current's step measured as %.4f m of noise", step);
 }
 
+/* A pose 0.3 s old: the next start is the pose brought forward by that
+ * share of the cycle's displacement as the estimates predict it (a second
+ * path: the filter's own prediction), and nothing else changes. */
+static void a_late_pose_is_brought_forward(void **state)
+{
+    (void)state;
+    swim_estimator_settings es;
+    swim_estimator_settings_default(&es);
+    swim_belief fresh, late;
+    swim_belief_init(&fresh, &map, &es);
+    swim_belief_init(&late, &map, &es);
+    swim_belief_reset(&fresh, 0, 0, 0.4);
+    swim_belief_reset(&late, 0, 0, 0.4);
+    double x = 0, y = 0, w = 7.0;
+    for (int k = 0; k < 6; k++) {
+        swim_belief_swim(&fresh, w, w);
+        swim_belief_swim(&late, w, w);
+        x += -sin(0.4) * 0.05;
+        y += cos(0.4) * 0.05;
+        swim_belief_observe(&fresh, 0.4, x, y);
+        swim_belief_observe_aged(&late, 0.4, x, y, 0.3);
+    }
+    double T = swim_gait_period(w, w), v[SWIM_TR_NFIELDS], dx, dy;
+    swim_map_transient_all(&map, w, w, fresh.start.h0, v, NULL, NULL, NULL);
+    swim_est_prediction p = {0, v[SWIM_TR_DFORWARD], v[SWIM_TR_DLATERAL], T, 0};
+    swim_estimator_predict_displacement(&fresh.filter, &p, 0.4, &dx, &dy);
+    assert_near(late.start.x - fresh.start.x, 0.3 / T * dx, 1e-6);
+    assert_near(late.start.y - fresh.start.y, 0.3 / T * dy, 1e-6);
+    assert_true(hypot(dx, dy) > 0.01);
+    assert_near(late.est.current_x, fresh.est.current_x, 1e-15);
+    assert_near(late.start.theta_start, fresh.start.theta_start, 1e-15);
+}
+
 /* One wild measurement (a heading 40 deg off) moves the estimate by far
  * less than it would without the Huber weight. */
 static void a_stray_cycle_is_down_weighted(void **state)
@@ -381,6 +414,7 @@ int main(void)
         cmocka_unit_test(its_covariance_is_honest),
         cmocka_unit_test(a_stray_cycle_is_down_weighted),
         cmocka_unit_test(a_noisy_tracker_is_measured),
+        cmocka_unit_test(a_late_pose_is_brought_forward),
         cmocka_unit_test(settings_out_of_range_are_refused),
     };
     return cmocka_run_group_tests(tests, setup, teardown);
