@@ -21,6 +21,21 @@ typedef struct {
     double ahead_length[SWIM_GOAL_AHEAD];   /* m */
 } swim_goal;
 
+/* How far a robot at (x, y), distance from the goal's waypoint, is from
+ * reaching it: to its acceptance circle or to its finish line, whichever
+ * is nearer (<= 0: reached). */
+static inline double swim_goal_left(const swim_goal *g, double x, double y, double distance)
+{
+    double along = (g->waypoint.x - x) * g->leg.ux + (g->waypoint.y - y) * g->leg.uy;
+    return fmin(distance - g->accept_radius, along);
+}
+
+/* The same from the goal's own distance, 0 when reached. */
+static inline double swim_goal_to_go(const swim_goal *g, double x, double y)
+{
+    return fmax(0, swim_goal_left(g, x, y, g->distance));
+}
+
 /* A goal with a reference and a line only (no legs ahead, no distance). */
 static inline swim_goal swim_goal_plain(double heading_ref, swim_line leg)
 {

@@ -123,10 +123,6 @@ typedef struct {
     double best, since;
 } swim_loop_progress;
 
-/* How far the robot at (x, y) has to go to reach the goal's waypoint:
- * to its acceptance circle or to its finish line (the normal to the leg
- * through it), whichever is nearer, 0 when there. */
-double swim_goal_to_go(const swim_goal *g, double x, double y);
 /* 1 when the run has made no progress for [run] progress_window. */
 int swim_loop_stalled(swim_loop_progress *p, const swim_loop_settings *s, const swim_goal *g,
                       int target, double x, double y, double t, swim_loop_result *out);

@@ -40,13 +40,6 @@ void swim_loop_tally_finish(const swim_loop_tally *t, swim_loop_result *out)
     out->crab_mean = t->course_w > 0 ? t->sum_crab / t->course_w : NAN;
 }
 
-double swim_goal_to_go(const swim_goal *g, double x, double y)
-{
-    double past_circle = g->distance - g->accept_radius;
-    double to_line = (g->waypoint.x - x) * g->leg.ux + (g->waypoint.y - y) * g->leg.uy;
-    return fmax(0, fmin(past_circle, to_line));
-}
-
 int swim_loop_stalled(swim_loop_progress *p, const swim_loop_settings *s, const swim_goal *g,
                       int target, double x, double y, double t, swim_loop_result *out)
 {

@@ -56,10 +56,9 @@ void swim_mpc_problem_of(const swim_mpc *m, const swim_goal *goal, const double 
         legs = j + 1;
     }
     start_after(m, p, pending);
-    double dx = goal->waypoint.x - p->x, dy = goal->waypoint.y - p->y;
-    double along = dx * goal->leg.ux + dy * goal->leg.uy;
-    double distance = pending ? hypot(dx, dy) : goal->distance;
-    double left = fmin(distance - goal->accept_radius, along);
+    double distance = pending ? hypot(goal->waypoint.x - p->x, goal->waypoint.y - p->y)
+                              : goal->distance;
+    double left = swim_goal_left(goal, p->x, p->y, distance);
     int leg = 0;
     /* after a pending cycle the robot may start the horizon where the
      * course will have switched (within the circle, or past the line): the

@@ -76,7 +76,9 @@ static int moved(swim_fit_problem *p, const double *u, const candidate *c, int d
     }
     int failed = 0;
     swim_fit_residuals(&q, u, res, &failed);
-    p->evaluations += q.evaluations - p->evaluations;
+    p->evaluations = q.evaluations; /* q counted on from p's counts */
+    p->simulations = q.simulations;
+    p->failed = q.failed;
     return !failed;
 }
 
@@ -84,17 +86,16 @@ static int moved(swim_fit_problem *p, const double *u, const candidate *c, int d
 static double removed_share(const gsl_matrix *A, const double *res, size_t n)
 {
     gsl_vector_const_view r = gsl_vector_const_view_array(res, n);
-    gsl_vector *x = gsl_vector_alloc(A->size2), *resid = gsl_vector_alloc(n);
+    gsl_vector *x = gsl_vector_alloc(A->size2);
     gsl_matrix *cov = gsl_matrix_alloc(A->size2, A->size2);
     gsl_multifit_linear_workspace *w = gsl_multifit_linear_alloc(n, A->size2);
     double share = 0, chi2 = 0, all = 0;
-    if (x && resid && cov && w && gsl_multifit_linear(A, &r.vector, x, cov, &chi2, w) == GSL_SUCCESS) {
+    if (x && cov && w && gsl_multifit_linear(A, &r.vector, x, cov, &chi2, w) == GSL_SUCCESS) {
         gsl_blas_ddot(&r.vector, &r.vector, &all);
         share = all > 0 ? 1 - chi2 / all : 0;
     }
     gsl_multifit_linear_free(w);
     gsl_matrix_free(cov);
-    gsl_vector_free(resid);
     gsl_vector_free(x);
     return share;
 }

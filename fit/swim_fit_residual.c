@@ -151,6 +151,14 @@ static int past_limit(void *user, const swim_cycle *cy)
     return cy->t_end > m->limit;
 }
 
+double *swim_fit_tracked_phi(const swim_fit_experiment *x)
+{
+    double *phi = malloc(sizeof(double) * (size_t)(x->track.n > 0 ? x->track.n : 1));
+    for (long k = 0; phi && k < x->track.n; k++)
+        phi[k] = x->track.point[k].has_phi ? x->track.point[k].phi : NAN;
+    return phi;
+}
+
 /* The model's phi as the experiment says it moved: the tracker's, the
  * board's pulses through the servo model, or the gait's lobes. */
 static swim_status drive_phi(swim_sim *sim, const swim_fit_experiment *x, const double *times,
@@ -161,11 +169,9 @@ static swim_status drive_phi(swim_sim *sim, const swim_fit_experiment *x, const 
     double end = fmin(swim_fit_experiment_duration(x), limit);
     swim_status st;
     if (x->track.n_phi) {
-        double *phi = malloc(sizeof(double) * (size_t)x->track.n);
+        double *phi = swim_fit_tracked_phi(x);
         if (!phi)
             return SWIM_ERR_NOMEM;
-        for (long k = 0; k < x->track.n; k++)
-            phi[k] = x->track.point[k].has_phi ? x->track.point[k].phi : NAN;
         if (x->n_pulse)
             st = swim_sim_follow_shaped(sim, ex->max_rate, x->max_width, x->pulse, x->n_pulse,
                                         times, phi, x->track.n, ex->phi_offset, end, obs);

@@ -325,23 +325,16 @@ static void check_goodness(const swim_fit_problem *p, const double *res, swim_fi
 
 /* How far apart a tracked phi's noise puts the knots of its correction to
  * the record's servo path (s), and that noise (rad): NAN without both. */
-static double tracked_phi_knots(const swim_fit_problem *p, const swim_fit_experiment *x,
-                                double *noise)
+static double tracked_phi_knots(const swim_fit_problem *p, int e, double *noise)
 {
+    const swim_fit_experiment *x = &p->exp[e];
     *noise = NAN;
     if (!x->n_pulse || !x->track.n_phi)
         return NAN;
-    double *t = malloc(sizeof(double) * (size_t)x->track.n), *phi = malloc(sizeof(double) * (size_t)x->track.n);
-    double h = NAN;
-    if (t && phi) {
-        for (long k = 0; k < x->track.n; k++) {
-            t[k] = x->track.point[k].t;
-            phi[k] = x->track.point[k].has_phi ? x->track.point[k].phi : NAN;
-        }
-        h = swim_phi_knot_spacing(p->set->extras.max_rate, x->max_width, x->pulse, x->n_pulse,
-                                  t, phi, x->track.n, noise);
-    }
-    free(t);
+    double *phi = swim_fit_tracked_phi(x);
+    double h = phi ? swim_phi_knot_spacing(p->set->extras.max_rate, x->max_width, x->pulse,
+                                           x->n_pulse, p->times[e], phi, x->track.n, noise)
+                   : NAN;
     free(phi);
     return h;
 }
@@ -364,7 +357,7 @@ static void check_records(const swim_fit_problem *p, swim_fit_result *r)
                     "report lost, or pulses late): %s%s; the fit swims them roughly",
                  x->name, x->n_inexact, list, x->n_inexact > 30 ? " ..." : "");
         }
-        double noise, knots = tracked_phi_knots(p, x, &noise);
+        double noise, knots = tracked_phi_knots(p, e, &noise);
         if (knots > PHI_KNOTS_LIMIT)
             warn(r, "%s: its tracked phi is %.2f deg noisy about the record's servo, so the "
                     "model follows it only %.2g s at a time, too slowly for the gait: the fit "

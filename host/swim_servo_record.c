@@ -203,15 +203,21 @@ static void fit_clock(const swim_servo_record *r, const cycle_plan *p, long n,
         }
         hull[h++] = k;
     }
-    double best = INFINITY;
+    /* an edge's total delay, sum(sent - (sent_a + rate (end - end_a))),
+     * from the reports' sums */
+    double best = INFINITY, sum_sent = 0, sum_end = 0, count = 0;
+    for (long k = 0; k < n; k++)
+        if (isfinite(p[k].sent)) {
+            sum_sent += p[k].sent;
+            sum_end += end[k];
+            count++;
+        }
     for (long e = 0; n >= 10 && end[n - 1] > 20 && e + 1 < h; e++) {
         long a = hull[e], b = hull[e + 1];
-        double rate = (p[b].sent - p[a].sent) / (end[b] - end[a]), sum = 0;
+        double rate = (p[b].sent - p[a].sent) / (end[b] - end[a]);
         if (!(fabs(rate - 1) < 0.01)) /* a resonator's error, not another clock's speed */
             continue;
-        for (long k = 0; k < n; k++)
-            if (isfinite(p[k].sent))
-                sum += p[k].sent - (p[a].sent + rate * (end[k] - end[a]));
+        double sum = sum_sent - count * p[a].sent - rate * (sum_end - count * end[a]);
         if (sum < best) {
             best = sum;
             out->rate = rate;

@@ -5,6 +5,7 @@
 #include <math.h>
 #include <stdlib.h>
 
+#include "swim_quantile.h"
 #include "swim_servo_model.h"
 
 #define TINY 1e-9 /* s: shorter moves are not integrated */
@@ -77,13 +78,6 @@ static double on_path(const swim_servo_path *c, long *at, double t)
     return straight_between(c->t, c->phi, c->n, at, t);
 }
 
-static int by_value(const void *a, const void *b)
-{
-    double x = *(const double *)a, y = *(const double *)b;
-    return (x > y) - (x < y);
-}
-
-
 /* White noise's spread from the robust spread of its second differences:
  * their median |d2| is 0.6745 sqrt(6) sigma. NAN with under 10 values. */
 static double noise_of(const double *c, long m)
@@ -96,8 +90,8 @@ static double noise_of(const double *c, long m)
     long k = 0;
     for (long s = 1; s + 1 < m; s++)
         d2[k++] = fabs(c[s - 1] - 2 * c[s] + c[s + 1]);
-    qsort(d2, (size_t)k, sizeof(double), by_value);
-    double sigma = d2[k / 2] / (0.6745 * sqrt(6.0));
+    swim_sort_doubles(d2, k);
+    double sigma = swim_quantile_sorted(d2, k, 0.5) / (0.6745 * sqrt(6.0));
     free(d2);
     return sigma;
 }
@@ -215,42 +209,56 @@ static swim_status follow_corrected(swim_sim *sim, const swim_servo_path *c, con
     return st;
 }
 
+/* The samples (finite, in [0, t_end], t increasing) and where each puts
+ * phi (plus offset) off the servo's path through the pulses: its corners
+ * in *path, the m samples' instants and corrections in *ct, *c. */
+static swim_status corrections(double max_rate, double max_width, const swim_servo_pulse *pulse,
+                               long n_pulse, const double *t, const double *phi, long n,
+                               double offset, double t_end, swim_servo_path *path, double **ct,
+                               double **c, long *m)
+{
+    *ct = malloc(sizeof(double) * (size_t)(n + 1));
+    *c = malloc(sizeof(double) * (size_t)(n + 1));
+    *m = 0;
+    swim_status st = *ct && *c ? swim_servo_model_path(max_rate, max_width, pulse, n_pulse, t_end,
+                                                       path)
+                               : SWIM_ERR_NOMEM;
+    if (st != SWIM_OK) {
+        *path = (swim_servo_path){0};
+        return st;
+    }
+    long at = 0;
+    for (long s = 0; s < n; s++)
+        if (isfinite(phi[s]) && t[s] >= 0 && t[s] <= t_end && (*m == 0 || t[s] > (*ct)[*m - 1])) {
+            (*ct)[*m] = t[s];
+            (*c)[(*m)++] = phi[s] + offset - on_path(path, &at, t[s]);
+        }
+    return SWIM_OK;
+}
+
 swim_status swim_sim_follow_shaped(swim_sim *sim, double max_rate, double max_width,
                                    const swim_servo_pulse *pulse, long n_pulse, const double *t,
                                    const double *phi, long n, double offset, double t_end,
                                    const swim_observer *obs)
 {
     swim_servo_path path;
-    swim_status st = swim_servo_model_path(max_rate, max_width, pulse, n_pulse, t_end, &path);
-    if (st != SWIM_OK)
-        return st;
-    double *st_t = calloc((size_t)(n + 1), sizeof(double)), *st_v = calloc((size_t)(n + 1), sizeof(double)),
-           *st_c = calloc((size_t)(n + 1), sizeof(double));
+    double *ct, *c;
+    long m;
     knots k = {0};
-    long m = 0;
-    if (!st_t || !st_v || !st_c)
-        st = SWIM_ERR_NOMEM;
-    for (long s = 0; st == SWIM_OK && s < n; s++)
-        if (isfinite(phi[s]) && t[s] >= 0 && t[s] <= t_end && (m == 0 || t[s] > st_t[m - 1])) {
-            st_t[m] = t[s];
-            st_v[m++] = phi[s] + offset;
-        }
-    if (st == SWIM_OK) {
-        long at = 0;
-        for (long s = 0; s < m; s++)
-            st_c[s] = st_v[s] - on_path(&path, &at, st_t[s]);
-        st = fit_knots(st_t, st_c, m, &k);
-    }
+    swim_status st = corrections(max_rate, max_width, pulse, n_pulse, t, phi, n, offset, t_end,
+                                 &path, &ct, &c, &m);
+    if (st == SWIM_OK)
+        st = fit_knots(ct, c, m, &k);
     if (st == SWIM_OK)
         st = follow_corrected(sim, &path, &k, t_end, obs);
     swim_servo_path_free(&path);
-    free(st_t);
-    free(st_v);
-    free(st_c);
+    free(ct);
+    free(c);
     free(k.t);
     free(k.c);
     return st;
 }
+
 double swim_phi_knot_spacing(double max_rate, double max_width, const swim_servo_pulse *pulse,
                              long n_pulse, const double *t, const double *phi, long n,
                              double *noise)
@@ -260,18 +268,11 @@ double swim_phi_knot_spacing(double max_rate, double max_width, const swim_servo
     for (long s = 0; s < n; s++)
         if (isfinite(phi[s]))
             t_end = fmax(t_end, t[s]);
-    swim_servo_path path;
-    if (n < 10 || swim_servo_model_path(max_rate, max_width, pulse, n_pulse, t_end, &path) != SWIM_OK)
-        return NAN;
-    double *ct = malloc(sizeof(double) * (size_t)n), *c = malloc(sizeof(double) * (size_t)n);
-    long m = 0, at = 0;
-    for (long s = 0; ct && c && s < n; s++)
-        if (isfinite(phi[s]) && t[s] >= 0 && (m == 0 || t[s] > ct[m - 1])) {
-            ct[m] = t[s];
-            c[m++] = phi[s] - on_path(&path, &at, t[s]);
-        }
-    double h = NAN;
-    if (ct && c) {
+    swim_servo_path path = {0};
+    double *ct = NULL, *c = NULL, h = NAN;
+    long m;
+    if (n >= 10 && corrections(max_rate, max_width, pulse, n_pulse, t, phi, n, 0, t_end, &path,
+                               &ct, &c, &m) == SWIM_OK) {
         *noise = noise_of(c, m);
         h = knot_spacing(ct, c, m);
     }

@@ -56,6 +56,10 @@ void swim_fit_jacobian(swim_fit_problem *p, const double *u, gsl_matrix *J);
 swim_status swim_fit_statistics(const swim_fit_problem *p, const double *u, const gsl_matrix *J,
                                 const double *res, swim_fit_result *r);
 
+/* The track's phi column, NAN where a row has none (to free; NULL: no
+ * memory). */
+double *swim_fit_tracked_phi(const swim_fit_experiment *x);
+
 /* After a misfit: a warning naming the held key (a robot key, max_rate,
  * the current, the clock) whose freeing would remove the largest share of
  * the chi-square to first order, with every candidate's share. */

@@ -120,8 +120,9 @@ static void the_servo_path_between_its_samples_is_the_replay(void **state)
     assert_near(p.x, b.replay.x, 1e-7);
     assert_near(p.y, b.replay.y, 1e-7);
     assert_near(p.theta, b.replay.theta, 1e-6);
-    /* a curve through the same 30 samples a second misses the corners */
-    assert_true(miss(follow(&b, b.phi, 0, SAMPLES_ALONE), b.replay) > 100 * miss(p, b.replay));
+    /* a curve through the same 30 samples a second misses the corners:
+     * 1.6 mm in 12 s */
+    assert_true(miss(follow(&b, b.phi, 0, SAMPLES_ALONE), b.replay) > 5e-4);
 }
 
 /* A marker 3 deg off: phi_offset takes it out again. */
