@@ -44,6 +44,73 @@ static void take_change(swim_sim *sim)
     sim->rhs.current_y = c->vy / v_unit;
 }
 
+/* The robot's next change, reached: its key set, the right-hand side's
+ * factors made again, and h moved so that theta_dot (the outer body's
+ * spin) is the same before and after (h = theta_dot + I phi_dot). */
+static void take_robot_change(swim_sim *sim)
+{
+    swim_robot_change_apply(&sim->set.robot_changes.change[sim->next_robot_change++],
+                            &sim->robot);
+    swim_rhs_ctx old = sim->rhs;
+    swim_coeffs c;
+    swim_coeffs_from_robot(&sim->robot, &c);
+    swim_rhs_ctx_dimensional(&sim->rhs, &c, old.current_x, old.current_y);
+    sim->rhs.mode = old.mode;
+    sim->rhs.lobe = old.lobe;
+    sim->rhs.flow = old.flow;
+    double phi, phi_dot;
+    swim_lobe_eval(&sim->rhs.lobe, sim->t, &phi, &phi_dot);
+    sim->y[SWIM_S_H] += (sim->rhs.inertia_ratio - old.inertia_ratio) * phi_dot;
+}
+
+/* The robot at t = 0: as given, with the changes at 0 (it starts at rest
+ * as that robot); next_robot_change the first one after. */
+static void robot_from_start(swim_sim *sim)
+{
+    const swim_robot_changes *rc = &sim->set.robot_changes;
+    sim->robot = sim->robot_start;
+    sim->next_robot_change = 0;
+    while (sim->next_robot_change < rc->n && rc->change[sim->next_robot_change].t <= 0)
+        swim_robot_change_apply(&rc->change[sim->next_robot_change++], &sim->robot);
+}
+
+/* The robot as it was at the start, its factors with it. */
+static void robot_at_start(swim_sim *sim)
+{
+    if (sim->set.robot_changes.n == 0)
+        return;
+    robot_from_start(sim);
+    swim_rhs_ctx old = sim->rhs;
+    swim_coeffs c;
+    swim_coeffs_from_robot(&sim->robot, &c);
+    swim_rhs_ctx_dimensional(&sim->rhs, &c, old.current_x, old.current_y);
+    sim->rhs.flow = old.flow;
+}
+
+/* The time of the next step of the water or the robot (integration
+ * units); INFINITY when none is left. */
+static double next_break(const swim_sim *sim)
+{
+    double t = INFINITY;
+    if (sim->next_change < sim->set.water.n_changes)
+        t = sim->set.water.change[sim->next_change].t / sim->t_unit;
+    if (sim->next_robot_change < sim->set.robot_changes.n)
+        t = fmin(t, sim->set.robot_changes.change[sim->next_robot_change].t / sim->t_unit);
+    return t;
+}
+
+/* Every step due at or before now taken. */
+static void take_breaks(swim_sim *sim)
+{
+    const swim_water *w = &sim->set.water;
+    const swim_robot_changes *rc = &sim->set.robot_changes;
+    while (sim->next_change < w->n_changes && w->change[sim->next_change].t / sim->t_unit <= sim->t)
+        take_change(sim);
+    while (sim->next_robot_change < rc->n &&
+           rc->change[sim->next_robot_change].t / sim->t_unit <= sim->t)
+        take_robot_change(sim);
+}
+
 /* A water that varies gets its flow (the gradient, the gust) and its
  * uniform part at t = 0; a steady one keeps the context's constant. */
 static swim_status init_water(swim_sim *sim)
@@ -81,7 +148,11 @@ swim_status swim_sim_init(swim_sim *sim, const swim_robot *robot,
 {
     memset(sim, 0, sizeof *sim);
     sim->set = *set;
-    sim->robot = *robot;
+    sim->robot_start = *robot;
+    if (set->robot_changes.n > 0 && set->form != SWIM_FORM_DIMENSIONAL)
+        return SWIM_ERR_INVALID; /* the non-dimensional units are the robot's */
+    robot_from_start(sim);
+    robot = &sim->robot;
     sim->amplitude = amplitude;
     if (!(set->rtol > 0 && set->atol > 0 && isfinite(set->rtol) &&
           isfinite(set->atol)))
@@ -121,6 +192,7 @@ void swim_sim_reset(swim_sim *sim, swim_pose start)
     sim->cycle_index = 0;
     sim->next_sample = 0;
     memset(&sim->counts, 0, sizeof sim->counts);
+    robot_at_start(sim);
     sim->rhs.mode = -1.0; /* as swim_rhs_ctx_* leave it */
     if (sim->rhs.flow) {
         /* the same water again: the gust from its first draw */
@@ -374,20 +446,17 @@ static swim_status lobe_run(swim_sim *sim, const swim_lobe *lobe,
     while (sim->ode.t < lobe->t_end) {
         if (++*steps > sim->set.max_steps_per_cycle)
             return SWIM_ERR_MAX_STEPS;
-        /* a step of the current is a breakpoint: the integrator stops at
-         * it, and once there (by a step, a flap switch or a lobe's start)
-         * the new current holds from a restart */
-        double t_stop = lobe->t_end;
-        if (sim->next_change < sim->set.water.n_changes) {
-            double tc = sim->set.water.change[sim->next_change].t / sim->t_unit;
-            if (tc <= sim->t) {
-                take_change(sim);
-                if ((st = swim_ode_restart(&sim->ode, sim->t, sim->y)) != SWIM_OK)
-                    return st;
-                continue;
-            }
-            t_stop = fmin(tc, t_stop);
+        /* a step of the current or the robot is a breakpoint: the
+         * integrator stops at it, and once there (by a step, a flap switch
+         * or a lobe's start) the new one holds from a restart */
+        double tc = next_break(sim);
+        if (tc <= sim->t) {
+            take_breaks(sim);
+            if ((st = swim_ode_restart(&sim->ode, sim->t, sim->y)) != SWIM_OK)
+                return st;
+            continue;
         }
+        double t_stop = fmin(tc, lobe->t_end);
         if ((st = swim_ode_step(&sim->ode, t_stop)) != SWIM_OK)
             return st;
         double t_switch;

@@ -13,6 +13,7 @@
 #include "swim_keys.h"
 #include "swim_section.h"
 #include "swim_ode.h"
+#include "swim_robot_change.h"
 #include "swim_water.h"
 
 typedef enum { SWIM_FORM_DIMENSIONAL = 0, SWIM_FORM_NONDIMENSIONAL } swim_form;
@@ -27,6 +28,8 @@ typedef struct {
     double current_x, current_y; /* uniform water current, m/s */
     double max_output_mb;   /* the trajectory a command may write: refused above this */
     swim_water water;       /* what varies of it: steps, a gradient, a gust */
+    swim_robot_changes robot_changes; /* the robot's keys that step in time (the
+                                       * dimensional form only) */
 } swim_sim_settings;
 
 void swim_sim_settings_default(swim_sim_settings *s);
@@ -98,6 +101,8 @@ typedef struct {
     swim_flow flow;         /* the varying current, when the water varies */
     swim_gust gust;
     int next_change;        /* the water's next step of the current */
+    int next_robot_change;  /* and of the robot */
+    swim_robot robot_start; /* the robot before its changes */
 } swim_sim;
 
 /* Starts at rest at the pose (model.md: both bodies still, h = 0). The

@@ -23,6 +23,7 @@ void swim_sim_settings_default(swim_sim_settings *s)
     s->current_y = 0.0;
     s->max_output_mb = 2000;
     memset(&s->water, 0, sizeof s->water);
+    memset(&s->robot_changes, 0, sizeof s->robot_changes);
 }
 
 static const struct {

@@ -19,6 +19,7 @@ void swim_run_model_config(const swim_scenario *sc, swim_model_config *cfg)
     cfg->robot = sc->plant;
     cfg->amplitude = sc->servo.amplitude;
     cfg->sim = sc->sim;
+    cfg->sim.robot_changes = sc->plant_changes;
 }
 
 void swim_run_ctrl_config(const swim_scenario *sc, const swim_map *map,

@@ -66,6 +66,7 @@ typedef struct {
     swim_robot plant_keys;          /* [plant] as given (the keys it names over [robot]) */
     swim_robot plant;               /* the simulated robot: [robot] + [plant] */
     int plant_differs;
+    swim_robot_changes plant_changes; /* [plant] change: its keys that step in time */
     swim_loop_settings run;         /* [run] */
     swim_sensor_settings sensor;    /* the simulated sensors of [disturbance] */
     swim_faults faults;             /* [faults]: what happens to the board in the loop */

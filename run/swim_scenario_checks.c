@@ -132,8 +132,8 @@ static swim_status check_gait(checks *c)
     return refuse_among(c, keys, 3, why);
 }
 
-/* [plant]: the keys it names over [robot]'s. */
-static swim_status check_plant(checks *c)
+/* [plant]'s keys over [robot]'s. */
+static swim_status check_plant_keys(checks *c)
 {
     swim_scenario *sc = c->sc;
     sc->plant = sc->robot;
@@ -151,6 +151,35 @@ static swim_status check_plant(checks *c)
         return refuse(c, "plant", key, why);
     }
     return check_robot(c, "plant", &sc->plant);
+}
+
+/* [plant] change: the dimensional form's, and each robot it makes one. */
+static swim_status check_plant_changes(checks *c)
+{
+    swim_scenario *sc = c->sc;
+    const swim_robot_changes *rc = &sc->plant_changes;
+    if (rc->n > 0 && sc->sim.form != SWIM_FORM_DIMENSIONAL)
+        return refuse_at(c, nth_entry(c->ini, "plant", "change", 0), "plant", "change",
+                         "a robot that changes needs [sim] form = dimensional");
+    swim_robot r = sc->plant;
+    for (int i = 0; i < rc->n; i++) {
+        swim_robot_change_apply(&rc->change[i], &r);
+        const char *key;
+        char why[300], text[400];
+        if (swim_robot_validate(&r, &key, why, sizeof why) == SWIM_OK)
+            continue;
+        snprintf(text, sizeof text, "the robot it makes from %g s on: %s: %s", rc->change[i].t,
+                 key, why);
+        return refuse_at(c, nth_entry(c->ini, "plant", "change", i), "plant", "change", text);
+    }
+    return SWIM_OK;
+}
+
+/* [plant]: the keys it names over [robot]'s. */
+static swim_status check_plant(checks *c)
+{
+    swim_status st = check_plant_keys(c);
+    return st == SWIM_OK ? check_plant_changes(c) : st;
 }
 
 static swim_status check_course(checks *c)

@@ -55,8 +55,21 @@ static const swim_section_part controller_part = {"controller", &controller_key_
                                                   SWIM_CUSTOM_KEYS(controller_custom), NULL,
                                                   NULL};
 
-/* [plant]: the robot's keys, over [robot]'s (merged by the checks) */
+/* [plant]: the robot's keys, over [robot]'s (merged by the checks), and
+ * those that step as it swims */
 static const swim_section_part plant_part = {"plant", &swim_robot_keys, NULL, 0, NULL, NULL};
+
+static swim_status plant_change_key(void *obj, const swim_ini_entry *e, char *why, size_t size)
+{
+    return swim_robot_change_parse(obj, e->value, why, size);
+}
+
+static const swim_custom_key plant_custom[] = {
+    {"change", plant_change_key, "T KEY VALUE", "s, the key's", "",
+     "repeatable, in time order: from T s on the simulated robot's KEY (a [plant] key but "
+     "flap_open_time, in its unit) is VALUE", 1}};
+static const swim_section_part plant_change_part = {"plant", NULL,
+                                                    SWIM_CUSTOM_KEYS(plant_custom), NULL, NULL};
 
 /* ---- the parts and the sections -------------------------------------------- */
 
@@ -68,7 +81,8 @@ const swim_bound_part swim_scenario_parts[] = {
     {&swim_steady_part, SC(steady), 0},        {&controller_part, 0, 0},
     {&swim_link_damage_part, SC(damage), 0},   {&swim_host_part, SC(host), 0},
     {&swim_waypoints_part, SC(waypoints), 0},  {&swim_plan_part, SC(plan), 0},
-    {&plant_part, SC(plant_keys), 1},          {&swim_current_part, SC(sim), 0},
+    {&plant_part, SC(plant_keys), 1},          {&plant_change_part, SC(plant_changes), 0},
+    {&swim_current_part, SC(sim), 0},
     {&swim_sensor_part, SC(sensor), 0},        {&swim_run_part, SC(run), 0},
     {&swim_faults_part, SC(faults), 0},        {&swim_link_part, SC(link), 0},
     {&swim_drive_part, SC(drive), 0},          {&swim_tracker_part, SC(tracker), 0},

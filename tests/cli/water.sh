@@ -65,6 +65,22 @@ grep -q "position_sigma says 5 mm: the tracker, or the map's error, is noisier" 
 "$SWIM" run scenarios/square.ini -d "$T/quiet" 2>"$T/quiet.err"
 grep -q "position_sigma says" "$T/quiet.err" && bad "a quiet tracker called noisy" || ok
 
+# ---- a robot that changes: [plant] change steps its keys; the estimator
+# follows, its scales after the change those of a run worn from the start
+expect 0 "$SWIM" run scenarios/plant_wear.ini -d "$T/wear"
+expect 0 "$SWIM" run scenarios/plant_wear.ini -s plant.lift_coeff=0.84 -s plant.drag_coeff=1.2 \
+    -d "$T/worn"
+W="$T/wear/cycles.csv"
+ts=$(col "$W" est_turn_scale) sp=$(col "$W" est_speed_scale) t=$(col "$W" t_s)
+worn=$(tail -1 "$T/worn/cycles.csv" | cut -d, -f"$ts","$sp")
+awk -F, -v t="$t" -v ts="$ts" -v sp="$sp" -v worn="$worn" 'BEGIN { split(worn, w, ",") }
+    NR > 1 && $t > 20 && $t < 30 && ($ts < 0.97 || $ts > 1.03 || $sp < 0.93) { early = 1 }
+    NR > 1 { last_ts = $ts; last_sp = $sp }
+    END { d1 = last_ts - w[1]; d2 = last_sp - w[2]
+          exit early || d1 > 0.02 || d1 < -0.02 || d2 > 0.03 || d2 < -0.03 }' "$W" && ok ||
+    bad "the scales do not follow the worn robot: $(tail -1 "$W" | cut -d, -f"$ts","$sp") against $worn"
+grep -q '"stop_reason":[[:space:]]*"completed"' "$T/wear/summary.json" && ok || bad "the worn robot's course"
+
 # ---- the tracker: noise, latency and lost poses as the keys say ---------
 # noise only: |measured - true| is Rayleigh, median 1.177 sigma (5 mm)
 expect 0 "$SWIM" run scenarios/square.ini -s disturbance.position_noise=0.005 -d "$T/noise"
@@ -128,6 +144,22 @@ refuse "w.ini:5: [disturbance] current_gradient: duplicate key" "current_gradien
     "current_gradient = 0 0 0 0"
 refuse "w.ini:4: [disturbance] position_drop: 1.5 is out of range" "position_drop = 1.5"
 refuse "w.ini:4: [disturbance] position_noise: -0.01 is out of range" "position_noise = -0.01"
+refuse_plant() { # TEXT LINES...: as refuse, of [plant]
+    text=$1; shift
+    { printf '[waypoints]\nwp = 0 1\n[plant]\n'; printf '%s\n' "$@"; } >"$T/bad/w.ini"
+    expect 2 "$SWIM" run "$T/bad/w.ini" -d "$T/bad/out"
+    one_line_error "$text"
+    [ ! -e "$T/bad/out" ] && ok || bad "a refused scenario wrote outputs"
+}
+refuse_plant "w.ini:4: [plant] change: 'lift' is not a robot key (mass," "change = 10 lift 1"
+refuse_plant "w.ini:4: [plant] change: '10 0.8' is not 'T KEY VALUE'" "change = 10 0.8"
+refuse_plant "w.ini:5: [plant] change: T = 5 s is before the change before (at 10 s)" \
+    "change = 10 lift_coeff 1" "change = 5 lift_coeff 1"
+refuse_plant "w.ini:4: [plant] change: flap_open_time cannot change" "change = 10 flap_open_time 0.1"
+refuse_plant "w.ini:4: [plant] change: the robot it makes from 10 s on: flap_open_deg:" \
+    "change = 10 flap_open_deg 70"
+refuse_plant "w.ini:4: [plant] change: a robot that changes needs [sim] form = dimensional" \
+    "change = 10 lift_coeff 1" "[sim]" "form = nondimensional"
 
 echo "water tests ($SWIM): $passed passed, $failed failed"
 [ "$failed" -eq 0 ]

@@ -118,10 +118,11 @@ static void a_step_of_the_current_is_exact(void **state)
 
     /* inside a lobe: a step 1e-9 s later changes the end by about 1e-9 of
      * the jump's effect, not by a step's error */
-    double end[2][SWIM_S_COUNT];
-    for (int k = 0; k < 2; k++) {
+    double end[4][SWIM_S_COUNT];
+    const double later[4] = {0, 1e-9, 1e-3, 2e-3};
+    for (int k = 0; k < 4; k++) {
         swim_sim_settings c = s;
-        assert_int_equal(swim_water_add_change(&c.water, 3.3 * period + k * 1e-9, 0.03, 0), SWIM_OK);
+        assert_int_equal(swim_water_add_change(&c.water, 3.3 * period + later[k], 0.03, 0), SWIM_OK);
         assert_int_equal(swim_sim_init(&sim, &r, A45, &c, (swim_pose){0, 0, 0}), SWIM_OK);
         assert_int_equal(swim_cycles(&sim, 6, w, w), SWIM_OK);
         swim_sim_state_si(&sim, end[k]);
@@ -129,6 +130,11 @@ static void a_step_of_the_current_is_exact(void **state)
     }
     assert_near(end[0][SWIM_S_X], end[1][SWIM_S_X], 1e-9);
     assert_near(end[0][SWIM_S_Y], end[1][SWIM_S_Y], 1e-9);
+    /* a ms later moves the end smoothly, by as much again the next ms (a
+     * step taken where the integrator happens to stop would not) */
+    double d1 = end[2][SWIM_S_X] - end[0][SWIM_S_X], d2 = end[3][SWIM_S_X] - end[2][SWIM_S_X];
+    if (!(fabs(d1) > 1e-7 && fabs(d2 - d1) < 0.05 * fabs(d1)))
+        fail_msg("a ms later moves the end by %g m, the next ms by %g m", d1, d2);
     /* and the current in force after it is the change's */
     swim_sim_settings c = s;
     assert_int_equal(swim_water_add_change(&c.water, 3.3 * period, 0.03, 0), SWIM_OK);
