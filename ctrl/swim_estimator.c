@@ -1,10 +1,10 @@
-/* The current, plant and sensor estimator (an EKF) and the belief that feeds it. */
+/* The current, plant and sensor estimator (an EKF); the belief that feeds
+ * it is swim_belief.c. */
 #include "swim_estimator.h"
 
 #include <math.h>
 #include <stdio.h>
 #include <stdlib.h>
-#include <stdio.h>
 #include <string.h>
 
 #include "swim_geom.h"
@@ -29,6 +29,7 @@ void swim_estimator_settings_default(swim_estimator_settings *s)
     s->memory_cycles = 1000;
     s->change_detect = 1;
     s->change_threshold = 6;
+    s->start_probe = 1;
     s->truth = 0;
 }
 
@@ -57,6 +58,9 @@ static const swim_key estimator_keys[] = {
                "detect a change of the current and learn the new one at once"),
     SWIM_KEY_R("change_threshold", EST(change_threshold), 1.0, 1, 1e4, 0,
                "1", "the change detector's threshold (CUSUM of squared innovations)"),
+    SWIM_KEY_R("start_probe", EST(start_probe), 1.0, 0.2, 1, 0, "share",
+               "kind = mpc: the run's second cycle at this share of the rates decided, to tell "
+               "a current along the way from the speed scale (1: none)"),
     SWIM_KEY_B("truth", EST(truth),
                "simulation only, the oracle: the estimate is the plant's truth each cycle and "
                "the map is identified for the plant's robot"),
@@ -380,94 +384,64 @@ void swim_estimator_update(swim_estimator *e, const swim_est_prediction *p,
     e->updates++;
 }
 
-/* ---- the belief -------------------------------------------------------- */
-
-void swim_belief_init(swim_belief *t, const swim_map *map, const swim_estimator_settings *s)
+swim_status swim_estimator_update_iterated(swim_estimator *e, const double z[3],
+                                           const double R[3][3], const int *held,
+                                           swim_est_model f, void *ctx, int iterations)
 {
-    memset(t, 0, sizeof *t);
-    t->map = map;
-    swim_estimator_init(&t->filter, s);
-    swim_belief_reset(t, 0, 0, 0);
-}
-
-void swim_belief_reset(swim_belief *t, double x, double y, double heading)
-{
-    swim_estimator_settings set = t->filter.set; /* init clears the filter, settings too */
-    swim_estimator_init(&t->filter, &set);
-    swim_estimate_neutral(&t->est);
-    swim_map_start_rest(x, y, heading, &t->start);
-    t->cycles = 0;
-    t->knows = 0;
-    t->gait_change = 0;
-    t->heading = heading;
-    t->x = x;
-    t->y = y;
-}
-
-void swim_belief_know(swim_belief *t, double current_x, double current_y, double heading_bias)
-{
-    swim_estimate_neutral(&t->truth);
-    t->truth.current_x = current_x;
-    t->truth.current_y = current_y;
-    t->truth.heading_bias = heading_bias;
-    t->knows = 1;
-}
-
-void swim_belief_swim(swim_belief *t, double omega1, double omega2)
-{
-    t->gait_change = t->cycles ? hypot(omega1 - t->prev1, omega2 - t->prev2) : 0;
-    t->prev1 = omega1;
-    t->prev2 = omega2;
-}
-
-void swim_belief_observe(swim_belief *t, double heading_mean, double x, double y)
-{
-    swim_belief_observe_aged(t, heading_mean, x, y, 0);
-}
-
-void swim_belief_observe_aged(swim_belief *t, double heading_mean, double x, double y,
-                              double age)
-{
-    double v[SWIM_TR_NFIELDS];
-    swim_map_transient_all(t->map, t->prev1, t->prev2, t->start.h0, v, NULL, NULL, NULL);
-    /* From the second cycle on (the first starts from rest, where the map's
-     * displacement is far off): the map's change of cycle-mean heading from
-     * the cycle before is its dtheta - offset there plus the offset here. */
-    swim_est_prediction p = {t->base + v[SWIM_TR_OFFSET], v[SWIM_TR_DFORWARD],
-                             v[SWIM_TR_DLATERAL], swim_gait_period(t->prev1, t->prev2),
-                             t->gait_change};
-    int seen = isfinite(x) && isfinite(y);
-    if (!seen) {
-        /* the tracker lost the pose: where the estimates say the robot is */
-        double dx, dy;
-        swim_estimator_predict_displacement(&t->filter, &p, heading_mean, &dx, &dy);
-        x = t->x + dx;
-        y = t->y + dy;
+    const int n = SWIM_EST_N;
+    swim_estimator prior = *e; /* a failure leaves the filter as it was */
+    for (int i = 0; i < n; i++) {
+        double sg = prior_sigma(&e->set, i);
+        e->P[i][i] += sg * sg / e->set.memory_cycles;
     }
-    if (t->knows) { /* the oracle: the plant's own */
-        t->est = t->truth;
-        t->knows = 0;
-    } else if (t->cycles >= 1 && t->filter.set.enabled) {
-        swim_est_measurement m = {swim_wrap_angle(heading_mean - t->heading), heading_mean,
-                                  x - t->x, y - t->y, seen};
-        swim_estimator_update(&t->filter, &p, &m);
-        swim_estimator_get(&t->filter, &t->est);
+    double x[SWIM_EST_N], K[SWIM_EST_N][3], H[3][SWIM_EST_N], Rm[3][3];
+    memcpy(x, e->x, sizeof x);
+    memcpy(Rm, R, sizeof Rm);
+    for (int it = 0; it < iterations; it++) {
+        double h[3], r[3], PHt[SWIM_EST_N][3], S[3][3], Si[3][3];
+        swim_status st = f(ctx, x, h, H);
+        if (st == SWIM_OK) {
+            /* r = z - h(x_i) - H (x_0 - x_i): the innovation about the prior */
+            for (int a = 0; a < 3; a++) {
+                r[a] = a == 0 ? swim_wrap_angle(z[0] - h[0]) : z[a] - h[a];
+                for (int k = 0; k < n; k++)
+                    r[a] -= H[a][k] * (e->x[k] - x[k]);
+            }
+            for (int i = 0; i < n; i++)
+                for (int a = 0; a < 3; a++) {
+                    double v = 0;
+                    for (int k = 0; k < n; k++)
+                        v += e->P[i][k] * H[a][k];
+                    PHt[i][a] = v;
+                }
+            innovation_cov(Rm, H, PHt, S);
+            if (!invert3(S, Si))
+                st = SWIM_ERR_INVALID;
+        }
+        if (st != SWIM_OK) {
+            *e = prior;
+            return st;
+        }
+        for (int i = 0; i < n; i++) {
+            int learn = !(held && held[i]);
+            x[i] = e->x[i];
+            for (int a = 0; a < 3; a++) {
+                K[i][a] = learn ? PHt[i][0] * Si[0][a] + PHt[i][1] * Si[1][a] +
+                                      PHt[i][2] * Si[2][a]
+                                : 0;
+                x[i] += K[i][a] * r[a];
+            }
+        }
+        clamp_state(x);
     }
-    /* the next start, through the map with the estimates */
-    const swim_estimate *e = &t->est;
-    t->base = v[SWIM_TR_DTHETA] - v[SWIM_TR_OFFSET];
-    t->start.theta_start = heading_mean + e->turn_scale * t->base + e->turn_offset;
-    t->start.h0 = v[SWIM_TR_HEND];
-    t->start.x = x;
-    t->start.y = y;
-    if (age > 0 && p.period > 0) { /* the last age s of the cycle, predicted */
-        double dx, dy, f = fmin(1, age / p.period);
-        swim_estimator_predict_displacement(&t->filter, &p, heading_mean, &dx, &dy);
-        t->start.x += f * dx;
-        t->start.y += f * dy;
-    }
-    t->heading = heading_mean;
-    t->x = x;
-    t->y = y;
-    t->cycles++;
+    /* Joseph's form at the last linearisation: the gain with held rows is
+     * not the optimal one */
+    double P[SWIM_EST_N][SWIM_EST_N];
+    joseph_update(e, K, H, Rm, P);
+    for (int i = 0; i < n; i++)
+        for (int j = 0; j < n; j++)
+            e->P[i][j] = 0.5 * (P[i][j] + P[j][i]);
+    memcpy(e->x, x, sizeof x);
+    e->updates++;
+    return SWIM_OK;
 }

@@ -47,6 +47,7 @@
 #include "swim_keys.h"
 #include "swim_section.h"
 #include "swim_map.h"
+#include "swim_rest_cycle.h"
 
 typedef struct {
     int enabled;
@@ -61,6 +62,9 @@ typedef struct {
      * threshold the current's uncertainty is opened to its prior again */
     int change_detect;
     double change_threshold;
+    /* the run's second cycle swum at this share of the rates decided (1:
+     * as decided), a probe of the current along the way (the MPC's) */
+    double start_probe;
     /* the oracle, in simulation only: the estimate is the plant's truth
      * each cycle (its current, its sensor's bias, scales 1: the map is
      * identified for the plant's robot), the gap to perfect knowledge */
@@ -144,6 +148,21 @@ void swim_estimator_predict_displacement(const swim_estimator *e, const swim_est
 void swim_estimator_update(swim_estimator *e, const swim_est_prediction *p,
                            const swim_est_measurement *m);
 
+/* A measurement z (a heading, rad, then a displacement, m) whose model
+ * the caller evaluates: h(x) and its Jacobian H at the parameters x. An
+ * iterated EKF: each of the iterations linearises at the estimate so
+ * far, for a model far from linear in x (the first cycles from rest:
+ * swim_rest_cycle.h). R is the measurement's noise covariance (a row that
+ * says nothing: a large variance); the parameters held (1 in held, or
+ * NULL for none) are not learnt, their uncertainty only counted (a
+ * Schmidt "consider" filter); a failure of the model leaves the filter as
+ * it was. */
+typedef swim_status (*swim_est_model)(void *ctx, const double *x, double h[3],
+                                      double H[3][SWIM_EST_N]);
+swim_status swim_estimator_update_iterated(swim_estimator *e, const double z[3],
+                                           const double R[3][3], const int *held,
+                                           swim_est_model model, void *ctx, int iterations);
+
 /* ---- the belief: the map's view of the robot, corrected every cycle ---- */
 
 /* What a controller on the map knows at a cycle start (in the frame of the
@@ -160,6 +179,9 @@ typedef struct {
     double base;            /* the map's dtheta - offset of the last cycle observed */
     double heading, x, y;   /* the last measured mean heading and position */
     int knows;              /* truth below is the plant's, for the next observe */
+    int from_rest;          /* cycles from rest measured through the full model */
+    double rest_heading;    /* the heading at rest */
+    double rest1[SWIM_REST_CYCLES], rest2[SWIM_REST_CYCLES]; /* the gaits of the first cycles */
     swim_estimate truth;
 } swim_belief;
 

@@ -1087,7 +1087,11 @@ static void closed_loop_holds_heading(void **state)
     swim_loop_result mn = hold(&swim_ctrl_mpc, 2, &rm), pn = hold(&swim_ctrl_pid, 2, &rp);
     assert_true(mn.completed);
     assert_true(mn.heading_rms <= pn.heading_rms);
-    assert_true(mn.heading_rms < 3 * DEG);
+    /* 2.80 deg before the first cycles from rest; over 12 seeds of a line
+     * with this noise the mean is 2.57 deg before, 2.83 after: the current
+     * known sooner, a noisier heading than heading_sigma says moves the
+     * bias more */
+    assert_true(mn.heading_rms < 3.2 * DEG);
 }
 
 /* The watch over a board: a servo that does not rock the robot as the

@@ -4,6 +4,7 @@
 #include "support.h"
 
 #include <stdlib.h>
+#include <string.h>
 
 #include "swim_estimator.h"
 #include "swim_rng.h"
@@ -138,7 +139,7 @@ static void noise_does_not_make_it_diverge(void **state)
     assert_true(hypot(e.current_x - w.current_x, e.current_y - w.current_y) < 0.005);
     assert_near(e.speed_scale, 1.0, 0.1);
     assert_near(e.turn_scale, 1.0, 0.1);
-    assert_int_equal(e.updates, 499);
+    assert_int_equal(e.updates, 500); /* the first cycle, from rest, too */
 }
 
 /* Feeds the filter its own measurement model with these parameters and no
@@ -326,7 +327,7 @@ static void a_noisy_tracker_is_measured(void **state)
 
 /* A pose 0.3 s old: the next start is the pose brought forward by that
  * share of the cycle's displacement as the estimates predict it (a second
- * path: the filter's own prediction), and nothing else changes. */
+ * path: the filter's own prediction); a pose of no age is the start. */
 static void a_late_pose_is_brought_forward(void **state)
 {
     (void)state;
@@ -347,14 +348,178 @@ static void a_late_pose_is_brought_forward(void **state)
         swim_belief_observe_aged(&late, 0.4, x, y, 0.3);
     }
     double T = swim_gait_period(w, w), v[SWIM_TR_NFIELDS], dx, dy;
-    swim_map_transient_all(&map, w, w, fresh.start.h0, v, NULL, NULL, NULL);
+    swim_map_transient_all(&map, w, w, late.start.h0, v, NULL, NULL, NULL);
     swim_est_prediction p = {0, v[SWIM_TR_DFORWARD], v[SWIM_TR_DLATERAL], T, 0};
-    swim_estimator_predict_displacement(&fresh.filter, &p, 0.4, &dx, &dy);
-    assert_near(late.start.x - fresh.start.x, 0.3 / T * dx, 1e-6);
-    assert_near(late.start.y - fresh.start.y, 0.3 / T * dy, 1e-6);
+    swim_estimator_predict_displacement(&late.filter, &p, 0.4, &dx, &dy);
+    assert_near(late.start.x - x, 0.3 / T * dx, 1e-12);
+    assert_near(late.start.y - y, 0.3 / T * dy, 1e-12);
     assert_true(hypot(dx, dy) > 0.01);
-    assert_near(late.est.current_x, fresh.est.current_x, 1e-15);
-    assert_near(late.start.theta_start, fresh.start.theta_start, 1e-15);
+    assert_true(fresh.start.x == x && fresh.start.y == y);
+}
+
+/* The first cycles, from rest, through the full model: a current across
+ * the start heading is known after the first cycle (within 12 % of 20
+ * mm/s or of 45, where the share a robot at rest takes up differs and the
+ * filter linearises again; the speed scale held at 1), and after a second
+ * cycle of another
+ * period a current along the heading too (within 3 mm/s: a current adds
+ * in proportion to the period, the robot's own stroke does not); the map
+ * alone, fed the same cycles, is far off. */
+static void the_first_cycles_know_the_water(void **state)
+{
+    (void)state;
+    const double w[2] = {7, 4},
+                 currents[4][2] = {{0.02, 0}, {0, 0.02}, {0, -0.02}, {-0.045, 0}};
+    for (int q = 0; q < 4; q++) {
+        swim_sim_settings ss;
+        swim_sim_settings_default(&ss);
+        ss.sample_dt = 0;
+        ss.current_x = currents[q][0];
+        ss.current_y = currents[q][1];
+        swim_sim sim;
+        assert_int_equal(swim_sim_init(&sim, &paper, A45, &ss, (swim_pose){0, 0, 0}), SWIM_OK);
+        swim_estimator_settings es;
+        swim_estimator_settings_default(&es);
+        swim_belief t;
+        swim_belief_init(&t, &map, &es);
+        swim_belief_reset(&t, 0, 0, 0);
+        for (int k = 0; k < 2; k++) {
+            swim_belief_swim(&t, w[k], w[k]);
+            swim_cycle c;
+            assert_int_equal(swim_sim_cycle(&sim, w[k], w[k], NULL, &c), SWIM_OK);
+            swim_belief_observe(&t, c.theta_mean, c.state_end[SWIM_S_X], c.state_end[SWIM_S_Y]);
+            if (k == 0) {
+                assert_true(t.est.speed_scale == 1);
+                /* the prior's pull is about 7 % (a cycle from rest tells the
+                 * current to about 8 mm/s, the prior 30): 12 % for a linearisation
+                 * short of the root */
+                if ((q == 0 || q == 3) &&
+                    !(fabs(t.est.current_x - currents[q][0]) < 0.12 * fabs(currents[q][0])))
+                    fail_msg("%g across after one cycle: %g m/s", currents[q][0],
+                             t.est.current_x);
+            }
+        }
+        double miss = hypot(t.est.current_x - currents[q][0], t.est.current_y - currents[q][1]);
+        if (!(miss < 0.003))
+            fail_msg("current (%g, %g) after two cycles: (%g, %g)", currents[q][0],
+                     currents[q][1], t.est.current_x, t.est.current_y);
+        swim_sim_free(&sim);
+    }
+}
+
+/* The iterated update of a linear model is the Kalman filter's, per
+ * parameter in closed form (each measured alone, through its own row):
+ * x = P h z / (h^2 P + r^2), P' = P r^2 / (h^2 P + r^2), with P the prior
+ * grown by its random walk; iterating changes nothing; a held parameter
+ * keeps its value and its variance. */
+static swim_status linear_rows(void *ctx, const double *x, double h[3], double H[3][SWIM_EST_N])
+{
+    (void)ctx;
+    memset(H, 0, sizeof(double) * 3 * SWIM_EST_N);
+    H[0][SWIM_EST_TURN_OFFSET] = 1;
+    H[1][SWIM_EST_CX] = 2;
+    H[2][SWIM_EST_CY] = 3;
+    h[0] = x[SWIM_EST_TURN_OFFSET];
+    h[1] = 2 * x[SWIM_EST_CX];
+    h[2] = 3 * x[SWIM_EST_CY];
+    return SWIM_OK;
+}
+
+static void the_iterated_update_is_kalmans_when_linear(void **state)
+{
+    (void)state;
+    swim_estimator_settings es;
+    swim_estimator_settings_default(&es);
+    const double z[3] = {0.01, 0.05, -0.02}, r = 0.004;
+    const double R[3][3] = {{r * r, 0, 0}, {0, r * r, 0}, {0, 0, r * r}};
+    const double gain[3] = {1, 2, 3};
+    const int which[3] = {SWIM_EST_TURN_OFFSET, SWIM_EST_CX, SWIM_EST_CY};
+    const double prior[3] = {es.turn_offset_sigma, es.current_sigma, es.current_sigma};
+    for (int iterations = 1; iterations <= 3; iterations += 2) {
+        swim_estimator f;
+        swim_estimator_init(&f, &es);
+        int held[SWIM_EST_N] = {0};
+        held[SWIM_EST_TURN_OFFSET] = 1;
+        assert_int_equal(swim_estimator_update_iterated(&f, z, R, held, linear_rows, NULL,
+                                                        iterations), SWIM_OK);
+        for (int a = 0; a < 3; a++) {
+            double P = prior[a] * prior[a] * (1 + 1 / es.memory_cycles), g = gain[a];
+            int i = which[a];
+            if (held[i]) {
+                assert_true(f.x[i] == 0);
+                assert_near(f.P[i][i], P, 1e-15);
+                continue;
+            }
+            assert_near(f.x[i], P * g * z[a] / (g * g * P + r * r), 1e-12);
+            assert_near(f.P[i][i], P * r * r / (g * g * P + r * r), 1e-15);
+        }
+        assert_int_equal(f.updates, 1);
+    }
+}
+
+/* The first cycles' prediction is the full model's run from rest: the
+ * second cycle's displacement between poses 0.3 s old is the one a plain
+ * run samples at those instants, and without age its cycle ends'. */
+typedef struct {
+    double x[2], y[2];
+    int n;
+} two_samples;
+
+static void keep_two(void *user, const swim_sample *s)
+{
+    two_samples *p = user;
+    if (p->n < 2) {
+        p->x[p->n] = s->x;
+        p->y[p->n] = s->y;
+        p->n++;
+    }
+}
+
+static void the_rest_cycles_are_the_full_models(void **state)
+{
+    (void)state;
+    swim_sim_settings ss;
+    swim_sim_settings_default(&ss);
+    ss.sample_dt = 0;
+    ss.current_x = 0.01;
+    ss.current_y = -0.02;
+    const double T0 = swim_gait_period(7, 6), T1 = swim_gait_period(5.5, 5.5);
+    double times[2] = {T0 - 0.3, T0 + T1 - 0.3};
+    two_samples seen = {{0}, {0}, 0};
+    swim_observer obs = {keep_two, NULL, &seen, NULL};
+    swim_sim sim;
+    assert_int_equal(swim_sim_init(&sim, &paper, A45, &ss, (swim_pose){0, 0, 0.3}), SWIM_OK);
+    swim_sim_sample_at(&sim, times, 2);
+    swim_cycle c[2];
+    assert_int_equal(swim_sim_cycle(&sim, 7, 6, &obs, &c[0]), SWIM_OK);
+    assert_int_equal(swim_sim_cycle(&sim, 5.5, 5.5, &obs, &c[1]), SWIM_OK);
+    swim_sim_free(&sim);
+    assert_int_equal(seen.n, 2);
+    double dx, dy, hm;
+    swim_rest_cycle aged = {&map, 2, {7, 5.5}, {6, 5.5}, 0.3, 0.3};
+    assert_int_equal(swim_rest_cycle_displacement(&aged, 0.01, -0.02, &dx, &dy, &hm), SWIM_OK);
+    assert_near(dx, seen.x[1] - seen.x[0], 1e-12);
+    assert_near(dy, seen.y[1] - seen.y[0], 1e-12);
+    assert_near(hm, c[1].theta_mean, 1e-12);
+    swim_rest_cycle fresh = aged;
+    fresh.age = 0;
+    assert_int_equal(swim_rest_cycle_displacement(&fresh, 0.01, -0.02, &dx, &dy, &hm), SWIM_OK);
+    assert_near(dx, c[1].state_end[SWIM_S_X] - c[0].state_end[SWIM_S_X], 1e-12);
+    assert_near(dy, c[1].state_end[SWIM_S_Y] - c[0].state_end[SWIM_S_Y], 1e-12);
+    /* the first alone, 0.3 s old: from rest to that instant */
+    swim_rest_cycle first = {&map, 1, {7}, {6}, 0.3, 0.3};
+    assert_int_equal(swim_rest_cycle_displacement(&first, 0.01, -0.02, &dx, &dy, &hm), SWIM_OK);
+    assert_near(dx, seen.x[0], 1e-12);
+    assert_near(dy, seen.y[0], 1e-12);
+    /* a steady cycle takes a period's worth of a current; the first, from
+     * rest, about half */
+    swim_rest_cycle still = {&map, 1, {7}, {6}, 0.3, 0};
+    double rx, ry, qx, qy;
+    assert_int_equal(swim_rest_cycle_displacement(&still, 0, 0, &rx, &ry, &hm), SWIM_OK);
+    assert_int_equal(swim_rest_cycle_displacement(&still, 0.01, 0, &qx, &qy, &hm), SWIM_OK);
+    double share = (qx - rx) / (0.01 * T0);
+    if (!(share > 0.3 && share < 0.8))
+        fail_msg("the first cycle takes %g of a period's current", share);
 }
 
 /* One wild measurement (a heading 40 deg off) moves the estimate by far
@@ -415,6 +580,9 @@ int main(void)
         cmocka_unit_test(a_stray_cycle_is_down_weighted),
         cmocka_unit_test(a_noisy_tracker_is_measured),
         cmocka_unit_test(a_late_pose_is_brought_forward),
+        cmocka_unit_test(the_first_cycles_know_the_water),
+        cmocka_unit_test(the_iterated_update_is_kalmans_when_linear),
+        cmocka_unit_test(the_rest_cycles_are_the_full_models),
         cmocka_unit_test(settings_out_of_range_are_refused),
     };
     return cmocka_run_group_tests(tests, setup, teardown);
