@@ -29,7 +29,7 @@ void swim_estimator_settings_default(swim_estimator_settings *s)
     s->memory_cycles = 1000;
     s->change_detect = 1;
     s->change_threshold = 6;
-    s->start_probe = 1;
+    s->tune_noise = 1;
     s->truth = 0;
 }
 
@@ -58,9 +58,9 @@ static const swim_key estimator_keys[] = {
                "detect a change of the current and learn the new one at once"),
     SWIM_KEY_R("change_threshold", EST(change_threshold), 1.0, 1, 1e4, 0,
                "1", "the change detector's threshold (CUSUM of squared innovations)"),
-    SWIM_KEY_R("start_probe", EST(start_probe), 1.0, 0.2, 1, 0, "share",
-               "kind = mpc: the run's second cycle at this share of the rates decided, to tell "
-               "a current along the way from the speed scale (1: none)"),
+    SWIM_KEY_B("tune_noise", EST(tune_noise),
+               "take a measured noise over twice what position_sigma or heading_sigma_deg say "
+               "(the innovations' autocovariance)"),
     SWIM_KEY_B("truth", EST(truth),
                "simulation only, the oracle: the estimate is the plant's truth each cycle and "
                "the map is identified for the plant's robot"),
@@ -127,38 +127,49 @@ void swim_estimator_get(const swim_estimator *e, swim_estimate *out)
     out->updates = e->updates;
     out->changes = e->changes;
     out->displacement_sigma = swim_estimator_displacement_sigma(e);
+    out->heading_noise = swim_estimator_heading_noise(e);
 }
 
-/* Noise measured over about NOISE_CYCLES cycles, after at least NOISE_MIN. */
-#define NOISE_CYCLES 20.0
+/* Noise measured over about NOISE_CYCLES cycles, after at least NOISE_MIN;
+ * taken when over TUNE_FACTOR times what the scenario says. */
+#define NOISE_CYCLES 30.0
 #define NOISE_MIN 10
+#define TUNE_FACTOR 2.0
 
 double swim_estimator_displacement_sigma(const swim_estimator *e)
 {
     /* a displacement holds two positions' noise */
-    return e->diffs >= NOISE_MIN ? sqrt(2 * fmax(0, -e->lag_cov)) : NAN;
+    return e->diffs >= NOISE_MIN ? sqrt(2 * fmax(0, -(e->lag1[1] + e->lag2[1]))) : NAN;
 }
 
-/* A cycle's position innovation into the measured noise: its product with
- * the last one's. A tracker's white noise n makes r_k = n_k - n_(k-1) + the
- * map's error, whose lag-1 covariance is -sigma_n^2 when that error is
- * white (a robot unlike the map swum at changing gaits) and larger when
- * it persists (a current's step): so -covariance never overstates it. */
+double swim_estimator_heading_noise(const swim_estimator *e)
+{
+    return e->diffs >= NOISE_MIN ? sqrt(fmax(0, -(e->lag1[0] + e->lag2[0]))) : NAN;
+}
+
+/* A cycle's innovation into the measured noise: its products with the
+ * last two (a lost pose starts the chain again). */
 static void measure_noise(swim_estimator *e, const swim_est_measurement *m, const double r[3])
 {
     if (!m->has_position) {
         e->have_last_r = 0;
         return;
     }
-    if (e->have_last_r) {
-        double v = 0.5 * (r[1] * e->last_r[0] + r[2] * e->last_r[1]);
+    if (e->have_last_r == 2) {
+        const double *r1 = e->last_r[0], *r2 = e->last_r[1];
+        double v1[2] = {r[0] * r1[0], 0.5 * (r[1] * r1[1] + r[2] * r1[2])};
+        double v2[2] = {r[0] * r2[0], 0.5 * (r[1] * r2[1] + r[2] * r2[2])};
         double a = e->diffs < NOISE_CYCLES ? 1.0 / (double)(e->diffs + 1) : 1 / NOISE_CYCLES;
-        e->lag_cov += a * (v - e->lag_cov);
+        for (int i = 0; i < 2; i++) {
+            e->lag1[i] += a * (v1[i] - e->lag1[i]);
+            e->lag2[i] += a * (v2[i] - e->lag2[i]);
+        }
         e->diffs++;
     }
-    e->last_r[0] = r[1];
-    e->last_r[1] = r[2];
-    e->have_last_r = 1;
+    memcpy(e->last_r[1], e->last_r[0], sizeof e->last_r[0]);
+    memcpy(e->last_r[0], r, sizeof e->last_r[0]);
+    if (e->have_last_r < 2)
+        e->have_last_r++;
 }
 
 /* Inverts the symmetric positive 3 x 3 matrix S; 0 when singular. */
@@ -252,8 +263,19 @@ static void measurement_noise(const swim_estimator *e, const swim_est_prediction
                               double R[3][3])
 {
     const swim_estimator_settings *s = &e->set;
-    double sp = s->position_sigma + s->transient_sigma * p->gait_change;
-    double sh2 = s->heading_sigma * s->heading_sigma;
+    /* covariance matching: a noise over twice what the scenario says is
+     * taken as measured (under that, a map's error that alternates less
+     * than the test can tell would be taken too: light_drag's 11 mm) */
+    double ps = s->position_sigma, hs = s->heading_sigma;
+    if (s->tune_noise && e->diffs >= NOISE_MIN) {
+        double dm = swim_estimator_displacement_sigma(e), hm = swim_estimator_heading_noise(e);
+        if (dm > TUNE_FACTOR * ps)
+            ps = dm;
+        if (hm > TUNE_FACTOR * hs)
+            hs = hm;
+    }
+    double sp = ps + s->transient_sigma * p->gait_change;
+    double sh2 = hs * hs;
     double noise[3][3] = {
         {2 * sh2, -sh2 * turn[0], -sh2 * turn[1]},
         {-sh2 * turn[0], sp * sp + sh2 * turn[0] * turn[0], sh2 * turn[0] * turn[1]},

@@ -62,9 +62,9 @@ typedef struct {
      * threshold the current's uncertainty is opened to its prior again */
     int change_detect;
     double change_threshold;
-    /* the run's second cycle swum at this share of the rates decided (1:
-     * as decided), a probe of the current along the way (the MPC's) */
-    double start_probe;
+    /* the tracker's and the heading sensor's noise taken as the
+     * innovations show it when over twice what the two sigmas say */
+    int tune_noise;
     /* the oracle, in simulation only: the estimate is the plant's truth
      * each cycle (its current, its sensor's bias, scales 1: the map is
      * identified for the plant's robot), the gap to perfect knowledge */
@@ -94,6 +94,7 @@ typedef struct {
     long changes;                   /* changes of the current the detector saw */
     double displacement_sigma;      /* m: a displacement's noise as the filter measured it
                                      * (NAN until 10 cycles tell) */
+    double heading_noise;           /* rad: a measured heading's noise, likewise */
 } swim_estimate;
 
 /* The map taken as it is: no current, scales 1, offsets 0. */
@@ -105,13 +106,17 @@ typedef struct {
     double x[SWIM_EST_N];
     double P[SWIM_EST_N][SWIM_EST_N];
     long updates;
-    /* the tracker's noise, measured: the lag-1 covariance of the position
-     * innovations (a tracker's white noise n gives r_k = n_k - n_(k-1):
-     * -sigma_n^2; a current's step, persistent, a positive one) */
-    double last_r[2];               /* m: the last position innovation */
-    int have_last_r;
-    double lag_cov;                 /* m^2: r_k . r_(k-1) per axis, exponentially averaged */
-    long diffs;
+    /* the measurements' noise, measured: the innovations' autocovariance
+     * at lags 1 and 2 (covariance matching). A white noise n of the
+     * tracker or the heading sensor gives r_k = n_k - n_(k-1): lag 1
+     * -sigma_n^2, lag 2 none; an error of the map that alternates from
+     * cycle to cycle gives lag 1 -a^2 and lag 2 +a^2; one that persists
+     * (a current's step) positive ones: so -(lag 1 + lag 2) is the
+     * white part */
+    double last_r[2][3];            /* the last two innovations: heading (rad), x, y (m) */
+    int have_last_r;                /* of them, in a row: 0 .. 2 */
+    double lag1[2], lag2[2];        /* heading (rad^2), position (m^2, per axis): averaged */
+    long diffs;                     /* lag-2 products taken */
     double cusum;                   /* the change detector's statistic */
     long changes;                   /* changes it detected */
     int current_only;               /* cycles left in which only the current is learnt */
@@ -119,11 +124,11 @@ typedef struct {
 
 void swim_estimator_init(swim_estimator *e, const swim_estimator_settings *s);
 /* A displacement's noise as the filter measured it (m; NAN until 10
- * cycles tell), from its innovations' lag-1 covariance: what a tracker
- * noisier than position_sigma adds, or a map unlike the robot whose error
- * alternates from cycle to cycle. It is reported, not taken: taking it
- * slowed the learning of a robot unlike its map (light_drag 121 -> 164 mm). */
+ * cycles tell), and a measured heading's (rad): the white part of the
+ * innovations (what a tracker or a sensor noisier than the scenario says
+ * adds, and not a map's error that alternates or persists). */
 double swim_estimator_displacement_sigma(const swim_estimator *e);
+double swim_estimator_heading_noise(const swim_estimator *e);
 void swim_estimator_get(const swim_estimator *e, swim_estimate *out);
 
 /* What the map predicted of one cycle, and what was measured of it. */

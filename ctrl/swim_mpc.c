@@ -151,7 +151,6 @@ swim_status swim_mpc_new(const swim_map *map, const swim_turn_table *table,
     swim_estimator_settings_default(&none);
     none.enabled = 0;
     m->estimating = est && est->enabled;
-    m->probe = est ? est->start_probe : 1;
     swim_belief_init(&m->belief, map, m->estimating ? est : &none);
     m->effort_cruise = swim_gait_cycle_effort(map->amplitude, table->cruise, table->cruise);
     m->period_cruise = swim_gait_period(table->cruise, table->cruise);
@@ -191,7 +190,6 @@ void swim_mpc_free(swim_mpc *m)
 void swim_mpc_reset(swim_mpc *m, double x, double y, double heading)
 {
     swim_belief_reset(&m->belief, x, y, heading);
-    m->decisions = 0;
     m->have_prev = 0;
     m->have_warm = 0;
 }
@@ -402,14 +400,6 @@ static void decide(swim_mpc *m, const swim_goal *goal, const double *pending,
         m->have_warm = 1;
     } else {
         baseline(m, out);
-    }
-    /* the run's second cycle, the probe: slower by start_probe, so that
-     * the current, whose share grows with the period, is told from the
-     * speed scale, whose does not (the belief's second cycle from rest) */
-    if (m->decisions++ == 1 && m->estimating && m->probe < 1) {
-        out->omega1 = fmax(m->lo, m->probe * out->omega1);
-        out->omega2 = fmax(m->lo, m->probe * out->omega2);
-        m->have_warm = 0;
     }
     m->prev1 = out->omega1;
     m->prev2 = out->omega2;

@@ -82,22 +82,32 @@ static void write_plot(FILE *f, const swim_scenario *sc, const swim_run_sink *si
     swim_plot_run(f, &rp, title);
 }
 
-/* Displacements noisier than [estimator] position_sigma says (a tracker,
- * or a map unlike the robot): the user is told the figure. */
+/* Displacements or headings noisier than [estimator] position_sigma or
+ * heading_sigma_deg say (a tracker, a sensor, or a map unlike the
+ * robot): the user is told the figure and the key. */
 static void warn_noisy_tracker(const swim_session *s)
 {
     swim_estimate e;
-    const swim_ctrl_mpc_settings *m = swim_scenario_mpc(s->sc);
-    if (!s->run.ctrl || !swim_controller_estimate(s->run.ctrl, &e) ||
-        !(e.displacement_sigma > 2 * m->estimator.position_sigma))
+    const swim_estimator_settings *es = &swim_scenario_mpc(s->sc)->estimator;
+    if (!s->run.ctrl || !swim_controller_estimate(s->run.ctrl, &e))
         return;
-    swim_voice_say(&s->o.voice, SWIM_SAY_WARNING,
-                   "%s: a cycle's displacement was %.0f mm noisy, where [estimator] "
-                   "position_sigma says %.0f mm: the tracker, or the map's error, is noisier "
-                   "than the scenario says; with a noisy tracker set position_sigma = %.3f "
-                   "(the change detector fires on the noise)",
-                   s->sc->path, 1000 * e.displacement_sigma, 1000 * m->estimator.position_sigma,
-                   e.displacement_sigma);
+    const char *took = es->tune_noise ? "the estimator took the noise it measured" :
+                                        "tune_noise = false: the estimator kept the scenario's";
+    if (e.displacement_sigma > 2 * es->position_sigma)
+        swim_voice_say(&s->o.voice, SWIM_SAY_WARNING,
+                       "%s: a cycle's displacement was %.0f mm noisy, where [estimator] "
+                       "position_sigma says %.0f mm (%s): the tracker, or the map's error, is "
+                       "noisier than the scenario says; with a noisy tracker set "
+                       "position_sigma = %.3f",
+                       s->sc->path, 1000 * e.displacement_sigma, 1000 * es->position_sigma, took,
+                       e.displacement_sigma);
+    double deg = 180 / M_PI;
+    if (e.heading_noise > 2 * es->heading_sigma)
+        swim_voice_say(&s->o.voice, SWIM_SAY_WARNING,
+                       "%s: a cycle's mean heading was %.1f deg noisy, where [estimator] "
+                       "heading_sigma_deg says %.1f deg (%s): set heading_sigma_deg = %.1f",
+                       s->sc->path, deg * e.heading_noise, deg * es->heading_sigma, took,
+                       deg * e.heading_noise);
 }
 
 /* Why a run that did not complete stopped, in a few words. */

@@ -30,8 +30,6 @@ struct swim_mpc {
     swim_belief belief;            /* the start of the next cycle, the estimates */
     int estimating;
     int have_prev;                  /* a gait was swum (or set) before the next cycle */
-    long decisions;                 /* since the reset */
-    double probe;                   /* [estimator] start_probe */
     double prev1, prev2;
     double warm[SWIM_MPC_N];
     int have_warm;

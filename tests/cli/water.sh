@@ -54,16 +54,27 @@ expect 0 "$SWIM" run scenarios/mismatch.ini -d "$T/oracle-robot"
     bad "the oracle's map is not the plant's robot's"
 
 # ---- a tracker noisier than position_sigma says (15 mm, 5 mm): the
-# estimator measures a displacement's noise (about sqrt(2) x 15 mm) and the
-# run says so, with the position_sigma to set
+# estimator measures a displacement's noise (about sqrt(2) x 15 mm), takes
+# it, and the run says so, with the position_sigma to set; the change
+# detector no longer fires on the noise (12 times with tune_noise = false)
 "$SWIM" run scenarios/square.ini -s disturbance.position_noise=0.015 -d "$T/noisy" 2>"$T/noisy.err"
 S="$T/noisy/summary.json"
-grep -q "position_sigma says 5 mm: the tracker, or the map's error, is noisier" "$T/noisy.err" &&
+grep -q "position_sigma says 5 mm (the estimator took the noise it measured)" "$T/noisy.err" &&
     awk -v s="$(sed -n 's/.*"displacement_sigma_m":[[:space:]]*\([0-9.e-]*\).*/\1/p' "$S")" \
         'BEGIN { exit !(s > 0.015 && s < 0.03) }' && ok ||
     bad "a noisy tracker: $(grep -h 'noisy\|completed' "$T/noisy.err" | head -2)"
+"$SWIM" run scenarios/square.ini -s disturbance.position_noise=0.015 -s estimator.tune_noise=false \
+    -d "$T/noisy-kept" 2>"$T/noisy-kept.err"
+changes() { sed -n 's/.*"current_changes":[[:space:]]*\([0-9]*\).*/\1/p' "$1"; }
+grep -q "tune_noise = false: the estimator kept the scenario's" "$T/noisy-kept.err" &&
+    [ "$(changes "$S")" -le 5 ] && [ "$(changes "$T/noisy-kept/summary.json")" -ge 8 ] && ok ||
+    bad "the noise taken: $(changes "$S") changes, kept: $(changes "$T/noisy-kept/summary.json")"
+# a heading sensor noisier than heading_sigma_deg says (6 deg, 1)
+"$SWIM" run scenarios/square.ini -s disturbance.heading_noise_deg=6 -d "$T/hnoisy" 2>"$T/hnoisy.err"
+grep -q "heading_sigma_deg says 1.0 deg (the estimator took the noise it measured): set heading_sigma_deg = [3-7]" \
+    "$T/hnoisy.err" && ok || bad "a noisy heading: $(grep -h 'noisy' "$T/hnoisy.err" | head -1)"
 "$SWIM" run scenarios/square.ini -d "$T/quiet" 2>"$T/quiet.err"
-grep -q "position_sigma says" "$T/quiet.err" && bad "a quiet tracker called noisy" || ok
+grep -q "sigma says\|sigma_deg says" "$T/quiet.err" && bad "a quiet tracker called noisy" || ok
 
 # ---- a robot that changes: [plant] change steps its keys; the estimator
 # follows, its scales after the change those of a run worn from the start

@@ -284,45 +284,85 @@ static void its_covariance_is_honest(void **state)
         fail_msg("mean normalised error %.2f, want about 6", nees);
 }
 
-/* A tracker's white noise on positions (15 mm, where position_sigma says
- * 5 mm): the filter measures a displacement's noise, about sqrt(2) x 15 mm
- * (up to a third more: its own gain, which the noise pulls, adds to the
- * innovations' negative covariance); a current that steps, persistent, is
- * not taken for noise. */
-static double measured_noise(double tracker_sigma, double step_at, unsigned long seed)
+/* The filter fed its own model's cycles: a tracker's white noise on
+ * positions (m), a heading sensor's (rad), a map's error that alternates
+ * from cycle to cycle (m, along x), a current that steps at step_at. */
+typedef struct {
+    double tracker, heading, alternating, step_at;
+    int tune;
+} feed_noise;
+
+static swim_estimate fed(const feed_noise *w, unsigned long seed)
 {
     swim_estimator_settings es;
     swim_estimator_settings_default(&es);
+    es.tune_noise = w->tune;
     swim_estimator f;
     swim_estimator_init(&f, &es);
     swim_rng rng;
     swim_rng_seed(&rng, seed);
-    double psi = 0, nx = 0, ny = 0;
+    double psi = 0, nx = 0, ny = 0, nh = 0;
     for (int k = 0; k < 200; k++) {
         swim_est_prediction p = {sin(0.3 * k) > 0 ? 0.25 : -0.25, 0.08, 0.005, 1.2, 0};
         psi += p.increment;
-        double cx = k >= step_at ? 0.02 : 0, mx = tracker_sigma * swim_rng_gaussian(&rng),
-               my = tracker_sigma * swim_rng_gaussian(&rng);
-        swim_est_measurement m = {p.increment, psi,
+        double cx = k >= w->step_at ? 0.02 : 0, mx = w->tracker * swim_rng_gaussian(&rng),
+               my = w->tracker * swim_rng_gaussian(&rng), mh = w->heading * swim_rng_gaussian(&rng);
+        swim_est_measurement m = {p.increment + mh - nh, psi + mh,
                                   -sin(psi) * p.forward + cos(psi) * p.lateral + p.period * cx +
-                                      mx - nx,
+                                      mx - nx + (k % 2 ? w->alternating : -w->alternating),
                                   cos(psi) * p.forward + sin(psi) * p.lateral + my - ny, 1};
         nx = mx;
         ny = my;
+        nh = mh;
         swim_estimator_update(&f, &p, &m);
     }
-    return swim_estimator_displacement_sigma(&f);
+    swim_estimate e;
+    swim_estimator_get(&f, &e);
+    return e;
 }
 
+/* The noise measured from the innovations' autocovariance: a tracker's
+ * 15 mm (where position_sigma says 5) about sqrt(2) x 15 mm a
+ * displacement (up to a third more: the filter's own gain, which the
+ * noise pulls, adds to the negative covariance); a heading sensor's 4 deg
+ * (where heading_sigma says 1) about 4 deg (down to 70 %: the turn offset
+ * the filter learns from the noise takes some); neither a current that steps
+ * (persistent) nor a map's error of 10 mm that alternates cycle to cycle
+ * (lag 1 -a^2, lag 2 +a^2) is taken for noise. */
 static void a_noisy_tracker_is_measured(void **state)
 {
     (void)state;
-    double noisy = measured_noise(0.015, 1e9, 3);
-    if (!(noisy > 0.9 * sqrt(2) * 0.015 && noisy < 1.35 * sqrt(2) * 0.015))
-        fail_msg("measured %.4f m, want %.4f", noisy, sqrt(2) * 0.015);
-    double step = measured_noise(0, 100, 3);
-    if (!(step < 0.002))
-        fail_msg("a current's step measured as %.4f m of noise", step);
+    swim_estimate e = fed(&(feed_noise){0.015, 0, 0, 1e9, 1}, 3);
+    if (!(e.displacement_sigma > 0.9 * sqrt(2) * 0.015 &&
+          e.displacement_sigma < 1.35 * sqrt(2) * 0.015))
+        fail_msg("measured %.4f m, want %.4f", e.displacement_sigma, sqrt(2) * 0.015);
+    e = fed(&(feed_noise){0, 4 * DEG, 0, 1e9, 1}, 3);
+    if (!(e.heading_noise > 0.7 * 4 * DEG && e.heading_noise < 1.25 * 4 * DEG))
+        fail_msg("measured %.2f deg of heading noise, want 4", e.heading_noise / DEG);
+    e = fed(&(feed_noise){0, 0, 0, 100, 1}, 3);
+    if (!(e.displacement_sigma < 0.002))
+        fail_msg("a current's step measured as %.4f m of noise", e.displacement_sigma);
+    e = fed(&(feed_noise){0, 0, 0.010, 1e9, 1}, 3);
+    if (!(e.displacement_sigma < 0.004))
+        fail_msg("an alternating map error measured as %.4f m of noise", e.displacement_sigma);
+}
+
+/* Taken (tune_noise): the 15 mm tracker no longer sets the change
+ * detector off (a fifth of the detections or fewer in 200 cycles: most of
+ * them in the first ten, before the noise is measured), and the current
+ * is nearer the truth. */
+static void a_measured_noise_is_taken(void **state)
+{
+    (void)state;
+    for (unsigned long seed = 3; seed < 6; seed++) {
+        swim_estimate kept = fed(&(feed_noise){0.015, 0, 0, 1e9, 0}, seed);
+        swim_estimate taken = fed(&(feed_noise){0.015, 0, 0, 1e9, 1}, seed);
+        if (!(5 * taken.changes <= kept.changes && kept.changes >= 10))
+            fail_msg("seed %lu: %ld detections taken, %ld kept", seed, taken.changes,
+                     kept.changes);
+        assert_true(hypot(taken.current_x, taken.current_y) <
+                    hypot(kept.current_x, kept.current_y));
+    }
 }
 
 /* A pose 0.3 s old: the next start is the pose brought forward by that
@@ -579,6 +619,7 @@ int main(void)
         cmocka_unit_test(its_covariance_is_honest),
         cmocka_unit_test(a_stray_cycle_is_down_weighted),
         cmocka_unit_test(a_noisy_tracker_is_measured),
+        cmocka_unit_test(a_measured_noise_is_taken),
         cmocka_unit_test(a_late_pose_is_brought_forward),
         cmocka_unit_test(the_first_cycles_know_the_water),
         cmocka_unit_test(the_iterated_update_is_kalmans_when_linear),
