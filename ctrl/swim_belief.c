@@ -124,8 +124,10 @@ static void observe_from_rest(swim_belief *t, int k, double dx, double dy, doubl
     int held[SWIM_EST_N] = {0};
     held[SWIM_EST_SPEED_SCALE] = k == 0;
     if (swim_estimator_update_iterated(&t->filter, z, R, held, rest_displacement, &m, 3) ==
-        SWIM_OK)
+        SWIM_OK) {
+        swim_estimator_moved(&t->filter, dx, dy);
         swim_estimator_get(&t->filter, &t->est);
+    }
 }
 
 void swim_belief_observe(swim_belief *t, double heading_mean, double x, double y)

@@ -22,6 +22,7 @@ void swim_estimator_settings_default(swim_estimator_settings *s)
     s->position_sigma = 0.005;
     s->transient_sigma = 0.004;
     s->current_sigma = 0.03;
+    s->gradient_sigma = 0;
     s->turn_scale_sigma = 0.3;
     s->turn_offset_sigma = 2.0 * DEG;
     s->speed_scale_sigma = 0.3;
@@ -44,6 +45,9 @@ static const swim_key estimator_keys[] = {
                "m s/rad", "displacement error per rad/s of gait change, m"),
     SWIM_KEY_R("current_sigma", EST(current_sigma), 1.0, 1e-5, 5, 0,
                "m/s", "prior uncertainty of the current"),
+    SWIM_KEY_R("gradient_sigma", EST(gradient_sigma), 1.0, 0, 1, 0, "1/s",
+               "prior uncertainty of the current's gradient in space (0: the water is taken "
+               "as uniform; 0.01 for a shear or a swirl)"),
     SWIM_KEY_R("turn_scale_sigma", EST(turn_scale_sigma), 1.0, 1e-5, 5, 0,
                "1", "prior uncertainty of the turn scale"),
     SWIM_KEY_R("turn_offset_sigma_deg", EST(turn_offset_sigma), DEG, 1e-5, 90, 0,
@@ -87,9 +91,11 @@ void swim_estimate_neutral(swim_estimate *e)
 
 static double prior_sigma(const swim_estimator_settings *s, int i)
 {
-    const double sig[SWIM_EST_N] = {s->current_sigma, s->current_sigma, s->turn_scale_sigma,
-                                    s->turn_offset_sigma, s->speed_scale_sigma,
-                                    s->heading_bias_sigma};
+    const double sig[SWIM_EST_N] = {s->current_sigma,     s->current_sigma,
+                                    s->turn_scale_sigma,  s->turn_offset_sigma,
+                                    s->speed_scale_sigma, s->heading_bias_sigma,
+                                    s->gradient_sigma,    s->gradient_sigma,
+                                    s->gradient_sigma,    s->gradient_sigma};
     return sig[i];
 }
 
@@ -108,8 +114,8 @@ void swim_estimator_init(swim_estimator *e, const swim_estimator_settings *s)
 /* Where an estimate may go: beyond these the map says nothing useful. */
 static void clamp_state(double *x)
 {
-    const double lo[SWIM_EST_N] = {-1, -1, 0.2, -0.5, 0.2, -0.8};
-    const double hi[SWIM_EST_N] = {1, 1, 5, 0.5, 5, 0.8};
+    const double lo[SWIM_EST_N] = {-1, -1, 0.2, -0.5, 0.2, -0.8, -1, -1, -1, -1};
+    const double hi[SWIM_EST_N] = {1, 1, 5, 0.5, 5, 0.8, 1, 1, 1, 1};
     for (int i = 0; i < SWIM_EST_N; i++)
         x[i] = fmin(hi[i], fmax(lo[i], x[i]));
 }
@@ -122,6 +128,8 @@ void swim_estimator_get(const swim_estimator *e, swim_estimate *out)
     out->turn_offset = e->x[SWIM_EST_TURN_OFFSET];
     out->speed_scale = e->x[SWIM_EST_SPEED_SCALE];
     out->heading_bias = e->x[SWIM_EST_HEADING_BIAS];
+    for (int i = 0; i < 4; i++)
+        out->gradient[i] = e->x[SWIM_EST_GXX + i];
     for (int i = 0; i < SWIM_EST_N; i++)
         out->sigma[i] = sqrt(fmax(0, e->P[i][i]));
     out->updates = e->updates;
@@ -203,9 +211,14 @@ static void model(const double *x, const swim_est_prediction *p, const swim_est_
     h[0] = x[SWIM_EST_TURN_SCALE] * p->increment + x[SWIM_EST_TURN_OFFSET];
     H[0][SWIM_EST_TURN_SCALE] = p->increment;
     H[0][SWIM_EST_TURN_OFFSET] = 1;
-    h[1] = ks * dx + p->period * x[SWIM_EST_CX];
-    h[2] = ks * dy + p->period * x[SWIM_EST_CY];
-    H[1][SWIM_EST_CX] = H[2][SWIM_EST_CY] = p->period;
+    /* the current over the cycle: at its start, plus the gradient over
+     * half the way swum (the mean along a straight path) */
+    double hx = 0.5 * m->dx, hy = 0.5 * m->dy, T = p->period;
+    h[1] = ks * dx + T * (x[SWIM_EST_CX] + x[SWIM_EST_GXX] * hx + x[SWIM_EST_GXY] * hy);
+    h[2] = ks * dy + T * (x[SWIM_EST_CY] + x[SWIM_EST_GYX] * hx + x[SWIM_EST_GYY] * hy);
+    H[1][SWIM_EST_CX] = H[2][SWIM_EST_CY] = T;
+    H[1][SWIM_EST_GXX] = H[2][SWIM_EST_GYX] = T * hx;
+    H[1][SWIM_EST_GXY] = H[2][SWIM_EST_GYY] = T * hy;
     H[1][SWIM_EST_SPEED_SCALE] = dx;
     H[2][SWIM_EST_SPEED_SCALE] = dy;
     H[1][SWIM_EST_HEADING_BIAS] = -ks * ddx;
@@ -288,6 +301,18 @@ static void measurement_noise(const swim_estimator *e, const swim_est_prediction
     }
 }
 
+/* A change of the current: its uncertainty back to the prior, and for a
+ * while only the current learnt. */
+static void current_changed(swim_estimator *e)
+{
+    double c2 = e->set.current_sigma * e->set.current_sigma;
+    for (int i = 0; i < SWIM_EST_N; i++) /* no correlation with the old current */
+        e->P[SWIM_EST_CX][i] = e->P[i][SWIM_EST_CX] = e->P[SWIM_EST_CY][i] =
+            e->P[i][SWIM_EST_CY] = 0;
+    e->P[SWIM_EST_CX][SWIM_EST_CX] = e->P[SWIM_EST_CY][SWIM_EST_CY] = c2;
+    e->current_only = CHANGE_CYCLES;
+}
+
 /* P H^T and the innovation's covariance S; on a change of the current its
  * uncertainty back to the prior first, and this cycle's innovation the
  * first of the new current. */
@@ -308,12 +333,7 @@ static void innovation(swim_estimator *e, const swim_est_measurement *m, const d
         innovation_cov(R, H, PHt, S);
         if (again || !s->change_detect || !m->has_position || !change_detected(e, r, S))
             break;
-        double c2 = s->current_sigma * s->current_sigma;
-        for (int i = 0; i < n; i++) /* no correlation with the old current */
-            e->P[SWIM_EST_CX][i] = e->P[i][SWIM_EST_CX] = e->P[SWIM_EST_CY][i] =
-                e->P[i][SWIM_EST_CY] = 0;
-        e->P[SWIM_EST_CX][SWIM_EST_CX] = e->P[SWIM_EST_CY][SWIM_EST_CY] = c2;
-        e->current_only = CHANGE_CYCLES;
+        current_changed(e);
     }
     /* Huber: an innovation beyond 4 sigma counts as one at 4 sigma (its
      * noise scaled up by z / 4) */
@@ -377,12 +397,15 @@ void swim_estimator_update(swim_estimator *e, const swim_est_prediction *p,
     measure_noise(e, m, r);
     if (!invert3(S, Si))
         return;
-    /* after a change: the speed scale and the bias held (their rows of K
-     * zero, their covariance kept) */
+    /* after a change: the speed scale, the bias and the gradient held
+     * (their rows of K zero, their covariance kept): a step in time is
+     * not the robot, nor water that varies along the way */
     int held[SWIM_EST_N] = {0};
     if (e->current_only > 0) {
         e->current_only--;
         held[SWIM_EST_SPEED_SCALE] = held[SWIM_EST_HEADING_BIAS] = 1;
+        for (int g = SWIM_EST_GXX; g <= SWIM_EST_GYY; g++)
+            held[g] = 1;
     }
     double K[SWIM_EST_N][3];
     for (int i = 0; i < n; i++)
@@ -404,6 +427,36 @@ void swim_estimator_update(swim_estimator *e, const swim_est_prediction *p,
         for (int j = 0; j < n; j++)
             e->P[i][j] = 0.5 * (P[i][j] + P[j][i]);
     e->updates++;
+    swim_estimator_moved(e, m->dx, m->dy);
+}
+
+void swim_estimator_moved(swim_estimator *e, double dx, double dy)
+{
+    /* c' = c + G d: x' = F x, P' = F P F^T, F the identity but for the
+     * current's rows (the gradient's columns: d) */
+    const int n = SWIM_EST_N;
+    if (!(isfinite(dx) && isfinite(dy)))
+        return;
+    e->x[SWIM_EST_CX] += e->x[SWIM_EST_GXX] * dx + e->x[SWIM_EST_GXY] * dy;
+    e->x[SWIM_EST_CY] += e->x[SWIM_EST_GYX] * dx + e->x[SWIM_EST_GYY] * dy;
+    clamp_state(e->x);
+    const int rows[2] = {SWIM_EST_CX, SWIM_EST_CY}, g[2][2] = {{SWIM_EST_GXX, SWIM_EST_GXY},
+                                                              {SWIM_EST_GYX, SWIM_EST_GYY}};
+    double FP[2][SWIM_EST_N]; /* the current's rows of F P */
+    for (int a = 0; a < 2; a++)
+        for (int j = 0; j < n; j++)
+            FP[a][j] = e->P[rows[a]][j] + dx * e->P[g[a][0]][j] + dy * e->P[g[a][1]][j];
+    /* (F P F^T): the current's rows and columns from F P, the rest kept */
+    double cc[2][2];
+    for (int a = 0; a < 2; a++)
+        for (int b = 0; b < 2; b++)
+            cc[a][b] = FP[a][rows[b]] + dx * FP[a][g[b][0]] + dy * FP[a][g[b][1]];
+    for (int a = 0; a < 2; a++)
+        for (int j = 0; j < n; j++)
+            e->P[rows[a]][j] = e->P[j][rows[a]] = FP[a][j];
+    for (int a = 0; a < 2; a++)
+        for (int b = 0; b < 2; b++)
+            e->P[rows[a]][rows[b]] = cc[a][b];
 }
 
 swim_status swim_estimator_update_iterated(swim_estimator *e, const double z[3],

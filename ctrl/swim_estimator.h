@@ -55,6 +55,7 @@ typedef struct {
     double position_sigma;          /* m, of a predicted displacement */
     double transient_sigma;         /* m of displacement error per rad/s of gait change */
     double current_sigma;           /* m/s: prior uncertainty (the estimate starts at 0) */
+    double gradient_sigma;          /* 1/s: the current's gradient's (0: uniform water) */
     double turn_scale_sigma, turn_offset_sigma, speed_scale_sigma, heading_bias_sigma;
     double memory_cycles;           /* the random walks' time scale */
     /* the change detector: a CUSUM of the position innovations' squared
@@ -81,14 +82,19 @@ extern const swim_section_part swim_estimator_part;
 swim_status swim_estimator_settings_validate(const swim_estimator_settings *s,
                                              const char **bad_key, char *why, size_t why_size);
 
+/* The parameters; the current's gradient (1/s: dux/dx, dux/dy, duy/dx,
+ * duy/dy) makes the current at the robot follow it where the water varies
+ * in space (a shear, a vortex), as water and not as the robot's scales. */
 enum { SWIM_EST_CX = 0, SWIM_EST_CY, SWIM_EST_TURN_SCALE, SWIM_EST_TURN_OFFSET,
-       SWIM_EST_SPEED_SCALE, SWIM_EST_HEADING_BIAS, SWIM_EST_N };
+       SWIM_EST_SPEED_SCALE, SWIM_EST_HEADING_BIAS, SWIM_EST_GXX, SWIM_EST_GXY, SWIM_EST_GYX,
+       SWIM_EST_GYY, SWIM_EST_N };
 
 typedef struct {
     double current_x, current_y;    /* m/s */
     double turn_scale, turn_offset; /* -, rad per cycle */
     double speed_scale;
     double heading_bias;            /* rad */
+    double gradient[4];             /* 1/s: dux/dx, dux/dy, duy/dx, duy/dy */
     double sigma[SWIM_EST_N];       /* their standard deviations */
     long updates;                   /* cycles that informed it */
     long changes;                   /* changes of the current the detector saw */
@@ -152,6 +158,9 @@ void swim_estimator_predict_displacement(const swim_estimator *e, const swim_est
 
 void swim_estimator_update(swim_estimator *e, const swim_est_prediction *p,
                            const swim_est_measurement *m);
+/* The robot moved by (dx, dy) m: the current at it is now the one there,
+ * as the gradient says (the update does it for the displacement it takes). */
+void swim_estimator_moved(swim_estimator *e, double dx, double dy);
 
 /* A measurement z (a heading, rad, then a displacement, m) whose model
  * the caller evaluates: h(x) and its Jacobian H at the parameters x. An

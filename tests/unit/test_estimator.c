@@ -45,17 +45,21 @@ typedef struct {
     double heading_gain;
     double noise; /* rad */
     int cycles;
+    double gradient[4]; /* 1/s: the water's, about the origin */
 } water;
 
 /* Swims the full model `w->cycles` cycles of gait_of with the tracker
- * following; the tracker's estimate at the end. */
-static swim_estimate swim_and_estimate(const water *w, const swim_estimator_settings *es)
+ * following; the tracker's estimate at the end, and where it ended (end,
+ * may be NULL). */
+static swim_estimate swim_and_estimate_at(const water *w, const swim_estimator_settings *es,
+                                          double *end)
 {
     swim_sim_settings ss;
     swim_sim_settings_default(&ss);
     ss.sample_dt = 0;
     ss.current_x = w->current_x;
     ss.current_y = w->current_y;
+    memcpy(ss.water.gradient, w->gradient, sizeof w->gradient);
     swim_sim sim;
     swim_pose o = {0, 0, 0};
     assert_int_equal(swim_sim_init(&sim, &paper, A45, &ss, o), SWIM_OK);
@@ -74,26 +78,42 @@ static swim_estimate swim_and_estimate(const water *w, const swim_estimator_sett
         swim_belief_observe(&t, heading, c.state_end[SWIM_S_X], c.state_end[SWIM_S_Y]);
         for (int i = 0; i < SWIM_EST_N; i++)
             assert_true(isfinite(t.est.sigma[i]));
+        if (end) {
+            end[0] = c.state_end[SWIM_S_X];
+            end[1] = c.state_end[SWIM_S_Y];
+        }
     }
     swim_sim_free(&sim);
     return t.est;
 }
 
+static swim_estimate swim_and_estimate(const water *w, const swim_estimator_settings *es)
+{
+    return swim_and_estimate_at(w, es, NULL);
+}
+
 /* A current of 0.02 m/s (a third of the cruise speed), from the first
- * cycle: within 5 % after 15 cycles, each way and across. */
+ * cycle: within 5 % after 15 cycles, each way and across, with the water
+ * taken as uniform (the default); within 7 % with a gradient
+ * (gradient_sigma = 0.01: its freedom costs, 6.2 % against 2.0 % along the
+ * heading, where a gradient along the way looks like the current). */
 static void a_constant_current_is_recovered(void **state)
 {
     (void)state;
     swim_estimator_settings es;
     swim_estimator_settings_default(&es);
     double dirs[] = {0, 0.5 * M_PI, M_PI, -2.2};
-    for (int i = 0; i < 4; i++) {
-        water w = {0.02 * cos(dirs[i]), 0.02 * sin(dirs[i]), 1.0, 0, 15};
-        swim_estimate e = swim_and_estimate(&w, &es);
-        double miss = hypot(e.current_x - w.current_x, e.current_y - w.current_y);
-        if (!(miss <= 0.05 * 0.02))
-            fail_msg("current (%.4f, %.4f): estimated (%.4f, %.4f), off by %.1f %%", w.current_x,
-                     w.current_y, e.current_x, e.current_y, 100 * miss / 0.02);
+    for (int uniform = 0; uniform < 2; uniform++) {
+        es.gradient_sigma = uniform ? 0 : 0.01;
+        for (int i = 0; i < 4; i++) {
+            water w = {0.02 * cos(dirs[i]), 0.02 * sin(dirs[i]), 1.0, 0, 15, {0}};
+            swim_estimate e = swim_and_estimate(&w, &es);
+            double miss = hypot(e.current_x - w.current_x, e.current_y - w.current_y);
+            if (!(miss <= (uniform ? 0.05 : 0.07) * 0.02))
+                fail_msg("current (%.4f, %.4f): estimated (%.4f, %.4f), off by %.1f %%",
+                         w.current_x, w.current_y, e.current_x, e.current_y,
+                         100 * miss / 0.02);
+        }
     }
 }
 
@@ -107,11 +127,40 @@ static void a_turn_scale_is_recovered(void **state)
     swim_estimator_settings_default(&es);
     double gains[] = {1.1, 0.8};
     for (int i = 0; i < 2; i++) {
-        water w = {0, 0, gains[i], 0, 15};
+        water w = {0, 0, gains[i], 0, 15, {0}};
         swim_estimate e = swim_and_estimate(&w, &es);
         if (!(fabs(e.turn_scale - gains[i]) <= 0.03 * gains[i]))
             fail_msg("turn scale %.2f: estimated %.4f", gains[i], e.turn_scale);
     }
+}
+
+/* A shear (dux/dy = 0.015 1/s, the current along x growing as the robot
+ * swims up y) over 60 cycles: the current at the robot within 3 mm/s of
+ * the water's there, the gradient's dux/dy learnt to within a third, and
+ * the speed scale within 5 % of 1, where the filter without a gradient
+ * (gradient_sigma = 0, which keeps it at 0) lags the water and blames the
+ * robot more. */
+static void a_shear_is_learnt_as_water(void **state)
+{
+    (void)state;
+    swim_estimator_settings es;
+    swim_estimator_settings_default(&es);
+    es.gradient_sigma = 0.01;
+    water w = {0, 0, 1.0, 0, 60, {0, 0.015, 0, 0}};
+    double end[2];
+    swim_estimate e = swim_and_estimate_at(&w, &es, end);
+    double truth = 0.015 * end[1];
+    if (!(fabs(e.current_x - truth) < 0.003 && fabs(e.current_y) < 0.003))
+        fail_msg("current (%.4f, %.4f) at y = %.2f m, the water's (%.4f, 0)", e.current_x,
+                 e.current_y, end[1], truth);
+    if (!(fabs(e.gradient[1] - 0.015) < 0.005))
+        fail_msg("dux/dy %.4f 1/s for 0.015", e.gradient[1]);
+    assert_true(fabs(e.speed_scale - 1) < 0.05);
+    es.gradient_sigma = 0;
+    swim_estimate flat = swim_and_estimate_at(&w, &es, end);
+    for (int i = 0; i < 4; i++)
+        assert_true(flat.gradient[i] == 0);
+    assert_true(fabs(flat.current_x - truth) > fabs(e.current_x - truth));
 }
 
 /* 5 deg of heading noise over 500 cycles in a current: the estimate stays
@@ -124,16 +173,20 @@ static void noise_does_not_make_it_diverge(void **state)
     swim_estimator_settings es;
     swim_estimator_settings_default(&es);
     es.heading_sigma = 5 * DEG; /* as a user with this sensor would set it */
-    water w = {0.01, -0.01, 1.0, 5 * DEG, 500};
+    water w = {0.01, -0.01, 1.0, 5 * DEG, 500, {0}};
     swim_estimate e = swim_and_estimate(&w, &es);
     const double truth[SWIM_EST_N] = {w.current_x, w.current_y, 1, 0, 1, 0};
-    const double got[SWIM_EST_N] = {e.current_x,   e.current_y,   e.turn_scale,
-                                    e.turn_offset, e.speed_scale, e.heading_bias};
-    const double prior[SWIM_EST_N] = {es.current_sigma,    es.current_sigma,
-                                      es.turn_scale_sigma, es.turn_offset_sigma,
-                                      es.speed_scale_sigma, es.heading_bias_sigma};
+    const double got[SWIM_EST_N] = {e.current_x,    e.current_y,    e.turn_scale,
+                                    e.turn_offset,  e.speed_scale,  e.heading_bias,
+                                    e.gradient[0],  e.gradient[1],  e.gradient[2],
+                                    e.gradient[3]};
+    const double prior[SWIM_EST_N] = {es.current_sigma,     es.current_sigma,
+                                      es.turn_scale_sigma,  es.turn_offset_sigma,
+                                      es.speed_scale_sigma, es.heading_bias_sigma,
+                                      es.gradient_sigma,    es.gradient_sigma,
+                                      es.gradient_sigma,    es.gradient_sigma};
     for (int i = 0; i < SWIM_EST_N; i++) {
-        if (!(fabs(got[i] - truth[i]) <= 3 * e.sigma[i] && e.sigma[i] < 0.5 * prior[i]))
+        if (!(fabs(got[i] - truth[i]) <= 3 * e.sigma[i] && e.sigma[i] <= 0.5 * prior[i]))
             fail_msg("parameter %d: %g (sigma %g) for %g", i, got[i], e.sigma[i], truth[i]);
     }
     assert_true(hypot(e.current_x - w.current_x, e.current_y - w.current_y) < 0.005);
@@ -196,6 +249,9 @@ static void it_forgets_over_its_memory(void **state)
     (void)state;
     swim_estimator_settings es;
     swim_estimator_settings_default(&es);
+    /* the water uniform, the default: a step in time is what is tested
+     * (with a gradient, a step is partly taken for water that varies along
+     * the way: 9 % of it left after 30 cycles) */
     double before[SWIM_EST_N] = {0.01, 0, 1, 0, 1, 0}, after[SWIM_EST_N] = {-0.01, 0, 1, 0, 1, 0};
     double left[3];
     long changes[3];
@@ -222,66 +278,71 @@ static void it_forgets_over_its_memory(void **state)
 
 /* 5 deg of heading noise and 2 mm on positions, the filter told so: over
  * 300 runs of 40 cycles its errors match its own covariance (the mean of
- * e' P^-1 e is about the number of parameters, 6; measured 6.6, the
- * remainder from the increments' correlation from cycle to cycle, which
- * the filter leaves out). Without the heading noise in the rotated
+ * e' P^-1 e is about the number of parameters; measured 6.6 of 6 with the
+ * water uniform, 11.1 of 10 with its gradient, the remainder from the
+ * increments' correlation from cycle to cycle, which the filter leaves
+ * out). Without the heading noise in the rotated
  * displacement it is overconfident (27), without that noise's
  * correlation with the increment's underconfident (5.0). */
 static void its_covariance_is_honest(void **state)
 {
     (void)state;
-    swim_estimator_settings es;
-    swim_estimator_settings_default(&es);
-    es.heading_sigma = 5 * DEG;
-    es.position_sigma = 0.002;
-    es.transient_sigma = 0;
-    es.memory_cycles = 1e6;
-    const double truth[SWIM_EST_N] = {0.005, -0.003, 1.1, 0.01, 0.95, 2 * DEG};
-    swim_rng rng;
-    swim_rng_seed(&rng, 21);
-    double nees = 0;
-    const int runs = 300;
-    for (int run = 0; run < runs; run++) {
-        swim_estimator f;
-        swim_estimator_init(&f, &es);
-        double psi = 0, last = 0;
-        for (int k = 0; k < 40; k++) {
-            swim_est_prediction p = {sin(0.3 * k) > 0 ? 0.25 : -0.25, 0.08, 0.005, 1.2, 0};
-            psi += truth[SWIM_EST_TURN_SCALE] * p.increment + truth[SWIM_EST_TURN_OFFSET];
-            double seen = psi + es.heading_sigma * swim_rng_gaussian(&rng);
-            double a = psi - truth[SWIM_EST_HEADING_BIAS], ks = truth[SWIM_EST_SPEED_SCALE];
-            swim_est_measurement m = {
-                k ? seen - last : seen, seen,
-                ks * (-sin(a) * p.forward + cos(a) * p.lateral) + p.period * truth[SWIM_EST_CX] +
-                    es.position_sigma * swim_rng_gaussian(&rng),
-                ks * (cos(a) * p.forward + sin(a) * p.lateral) + p.period * truth[SWIM_EST_CY] +
-                    es.position_sigma * swim_rng_gaussian(&rng),
-                1};
-            last = seen;
-            if (k)
-                swim_estimator_update(&f, &p, &m);
-        }
-        /* e' P^-1 e by Cholesky */
-        double L[SWIM_EST_N][SWIM_EST_N] = {{0}}, e[SWIM_EST_N], z[SWIM_EST_N];
-        for (int i = 0; i < SWIM_EST_N; i++) {
-            e[i] = f.x[i] - truth[i];
-            for (int j = 0; j <= i; j++) {
-                double v = f.P[i][j];
-                for (int q = 0; q < j; q++)
-                    v -= L[i][q] * L[j][q];
-                L[i][j] = i == j ? sqrt(v) : v / L[j][j];
+    for (int grad = 0; grad < 2; grad++) {
+        swim_estimator_settings es;
+        swim_estimator_settings_default(&es);
+        es.heading_sigma = 5 * DEG;
+        es.position_sigma = 0.002;
+        es.transient_sigma = 0;
+        es.memory_cycles = 1e6;
+        es.gradient_sigma = grad ? 0.01 : 0;
+        const int n = grad ? SWIM_EST_N : SWIM_EST_GXX; /* the parameters it has */
+        const double truth[SWIM_EST_N] = {0.005, -0.003, 1.1, 0.01, 0.95, 2 * DEG};
+        swim_rng rng;
+        swim_rng_seed(&rng, 21);
+        double nees = 0;
+        const int runs = 300;
+        for (int run = 0; run < runs; run++) {
+            swim_estimator f;
+            swim_estimator_init(&f, &es);
+            double psi = 0, last = 0;
+            for (int k = 0; k < 40; k++) {
+                swim_est_prediction p = {sin(0.3 * k) > 0 ? 0.25 : -0.25, 0.08, 0.005, 1.2, 0};
+                psi += truth[SWIM_EST_TURN_SCALE] * p.increment + truth[SWIM_EST_TURN_OFFSET];
+                double seen = psi + es.heading_sigma * swim_rng_gaussian(&rng);
+                double a = psi - truth[SWIM_EST_HEADING_BIAS], ks = truth[SWIM_EST_SPEED_SCALE];
+                swim_est_measurement m = {
+                    k ? seen - last : seen, seen,
+                    ks * (-sin(a) * p.forward + cos(a) * p.lateral) +
+                        p.period * truth[SWIM_EST_CX] + es.position_sigma * swim_rng_gaussian(&rng),
+                    ks * (cos(a) * p.forward + sin(a) * p.lateral) +
+                        p.period * truth[SWIM_EST_CY] + es.position_sigma * swim_rng_gaussian(&rng),
+                    1};
+                last = seen;
+                if (k)
+                    swim_estimator_update(&f, &p, &m);
+            }
+            /* e' P^-1 e by Cholesky */
+            double L[SWIM_EST_N][SWIM_EST_N] = {{0}}, e[SWIM_EST_N], z[SWIM_EST_N];
+            for (int i = 0; i < n; i++) {
+                e[i] = f.x[i] - truth[i];
+                for (int j = 0; j <= i; j++) {
+                    double v = f.P[i][j];
+                    for (int q = 0; q < j; q++)
+                        v -= L[i][q] * L[j][q];
+                    L[i][j] = i == j ? sqrt(v) : v / L[j][j];
+                }
+            }
+            for (int i = 0; i < n; i++) {
+                z[i] = e[i];
+                for (int q = 0; q < i; q++)
+                    z[i] -= L[i][q] * z[q];
+                z[i] /= L[i][i];
+                nees += z[i] * z[i] / runs;
             }
         }
-        for (int i = 0; i < SWIM_EST_N; i++) {
-            z[i] = e[i];
-            for (int q = 0; q < i; q++)
-                z[i] -= L[i][q] * z[q];
-            z[i] /= L[i][i];
-            nees += z[i] * z[i] / runs;
-        }
+        if (!(nees > 0.92 * n && nees < 1.2 * n))
+            fail_msg("mean normalised error %.2f, want about %d", nees, n);
     }
-    if (!(nees > 5.5 && nees < 7.5))
-        fail_msg("mean normalised error %.2f, want about 6", nees);
 }
 
 /* The filter fed its own model's cycles: a tracker's white noise on
@@ -445,6 +506,50 @@ static void the_first_cycles_know_the_water(void **state)
                      currents[q][1], t.est.current_x, t.est.current_y);
         swim_sim_free(&sim);
     }
+}
+
+/* The robot moved by d: the current at it is c + G d, and the covariance
+ * F P F^T for F the identity but d in the current's gradient columns, as
+ * the full products give it. */
+static void a_move_carries_the_current_along_the_gradient(void **state)
+{
+    (void)state;
+    swim_estimator_settings es;
+    swim_estimator_settings_default(&es);
+    swim_estimator f;
+    swim_estimator_init(&f, &es);
+    const int n = SWIM_EST_N;
+    for (int i = 0; i < n; i++) /* a covariance with every correlation */
+        for (int j = 0; j < n; j++)
+            f.P[i][j] = (i == j ? 1.0 : 0.3 / (1 + abs(i - j))) * 1e-4;
+    f.x[SWIM_EST_CX] = 0.01;
+    f.x[SWIM_EST_CY] = -0.02;
+    const double G[4] = {0.01, -0.02, 0.03, 0.005}, dx = 0.04, dy = -0.03;
+    for (int i = 0; i < 4; i++)
+        f.x[SWIM_EST_GXX + i] = G[i];
+    double F[SWIM_EST_N][SWIM_EST_N] = {{0}}, FP[SWIM_EST_N][SWIM_EST_N], want[SWIM_EST_N][SWIM_EST_N];
+    for (int i = 0; i < n; i++)
+        F[i][i] = 1;
+    F[SWIM_EST_CX][SWIM_EST_GXX] = F[SWIM_EST_CY][SWIM_EST_GYX] = dx;
+    F[SWIM_EST_CX][SWIM_EST_GXY] = F[SWIM_EST_CY][SWIM_EST_GYY] = dy;
+    for (int i = 0; i < n; i++)
+        for (int j = 0; j < n; j++) {
+            FP[i][j] = 0;
+            for (int k = 0; k < n; k++)
+                FP[i][j] += F[i][k] * f.P[k][j];
+        }
+    for (int i = 0; i < n; i++)
+        for (int j = 0; j < n; j++) {
+            want[i][j] = 0;
+            for (int k = 0; k < n; k++)
+                want[i][j] += FP[i][k] * F[j][k];
+        }
+    swim_estimator_moved(&f, dx, dy);
+    assert_near(f.x[SWIM_EST_CX], 0.01 + G[0] * dx + G[1] * dy, 1e-15);
+    assert_near(f.x[SWIM_EST_CY], -0.02 + G[2] * dx + G[3] * dy, 1e-15);
+    for (int i = 0; i < n; i++)
+        for (int j = 0; j < n; j++)
+            assert_near(f.P[i][j], want[i][j], 1e-18);
 }
 
 /* The iterated update of a linear model is the Kalman filter's, per
@@ -613,6 +718,8 @@ int main(void)
     const struct CMUnitTest tests[] = {
         cmocka_unit_test(a_constant_current_is_recovered),
         cmocka_unit_test(a_turn_scale_is_recovered),
+        cmocka_unit_test(a_shear_is_learnt_as_water),
+        cmocka_unit_test(a_move_carries_the_current_along_the_gradient),
         cmocka_unit_test(noise_does_not_make_it_diverge),
         cmocka_unit_test(the_filter_inverts_its_model),
         cmocka_unit_test(it_forgets_over_its_memory),
