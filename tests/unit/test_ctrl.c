@@ -410,7 +410,10 @@ static void gradient_matches_differences(void **state)
         swim_mpc *m = new_mpc(&set, NULL);
         swim_mpc_reset(m, 0.1, 0.6, 0.3);
         if (c >= 2) {
-            est = (swim_estimate){0.012, -0.02, 1.2, 0.02, 0.85, 0.07, {0}, 5, 0, NAN};
+            est = (swim_estimate){.current_x = 0.012, .current_y = -0.02, .turn_scale = 1.2,
+                                  .turn_offset = 0.02, .speed_scale = 0.85,
+                                  .heading_bias = 0.07, .updates = 5,
+                                  .displacement_sigma = NAN, .heading_noise = NAN};
             swim_mpc_testing_set_estimate(m, &est);
         }
         swim_goal goal = c == 3 ? corner_goal(0.1, 0.6)
