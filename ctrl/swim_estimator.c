@@ -237,6 +237,19 @@ void swim_estimator_predict_displacement(const swim_estimator *e, const swim_est
     *dy = h[2];
 }
 
+/* PHt = P H^T. */
+static void p_ht(const double P[SWIM_EST_N][SWIM_EST_N], const double H[3][SWIM_EST_N],
+                 double PHt[SWIM_EST_N][3])
+{
+    for (int i = 0; i < SWIM_EST_N; i++)
+        for (int j = 0; j < 3; j++) {
+            double v = 0;
+            for (int k = 0; k < SWIM_EST_N; k++)
+                v += P[i][k] * H[j][k];
+            PHt[i][j] = v;
+        }
+}
+
 /* S = R + H P H^T, with PHt = P H^T. */
 static void innovation_cov(const double R[3][3], const double H[3][SWIM_EST_N],
                            const double PHt[SWIM_EST_N][3], double S[3][3])
@@ -321,15 +334,8 @@ static void innovation(swim_estimator *e, const swim_est_measurement *m, const d
                        double S[3][3])
 {
     const swim_estimator_settings *s = &e->set;
-    const int n = SWIM_EST_N;
     for (int again = 0; again < 2; again++) {
-        for (int i = 0; i < n; i++)
-            for (int j = 0; j < 3; j++) {
-                double v = 0;
-                for (int k = 0; k < n; k++)
-                    v += e->P[i][k] * H[j][k];
-                PHt[i][j] = v;
-            }
+        p_ht(e->P, H, PHt);
         innovation_cov(R, H, PHt, S);
         if (again || !s->change_detect || !m->has_position || !change_detected(e, r, S))
             break;
@@ -482,13 +488,7 @@ swim_status swim_estimator_update_iterated(swim_estimator *e, const double z[3],
                 for (int k = 0; k < n; k++)
                     r[a] -= H[a][k] * (e->x[k] - x[k]);
             }
-            for (int i = 0; i < n; i++)
-                for (int a = 0; a < 3; a++) {
-                    double v = 0;
-                    for (int k = 0; k < n; k++)
-                        v += e->P[i][k] * H[a][k];
-                    PHt[i][a] = v;
-                }
+            p_ht(e->P, H, PHt);
             innovation_cov(Rm, H, PHt, S);
             if (!invert3(S, Si))
                 st = SWIM_ERR_INVALID;

@@ -136,13 +136,14 @@ grep -q '>current (' "$T/clean/plot.svg" && bad "a course in still water draws a
 
 # ---- bad [disturbance] values: exit 2, one line naming file:line and key
 mkdir -p "$T/bad"
-refuse() { # TEXT LINES...: a scenario of the lines after the square's waypoints
-    text=$1; shift
-    { printf '[waypoints]\nwp = 0 1\n[disturbance]\n'; printf '%s\n' "$@"; } >"$T/bad/w.ini"
+refuse_in() { # SECTION TEXT LINES...: a scenario of the lines in SECTION after a waypoint
+    section=$1 text=$2; shift 2
+    { printf '[waypoints]\nwp = 0 1\n[%s]\n' "$section"; printf '%s\n' "$@"; } >"$T/bad/w.ini"
     expect 2 "$SWIM" run "$T/bad/w.ini" -d "$T/bad/out"
     one_line_error "$text"
     [ ! -e "$T/bad/out" ] && ok || bad "a refused scenario wrote outputs"
 }
+refuse() { refuse_in disturbance "$@"; }
 refuse "w.ini:4: [disturbance] current_change: '5 0.1' is not 'T VX VY'" "current_change = 5 0.1"
 refuse "w.ini:5: [disturbance] current_change: T = 5 s is not after the change before (at 10 s)" \
     "current_change = 10 0.01 0" "current_change = 5 0 0"
@@ -155,13 +156,7 @@ refuse "w.ini:5: [disturbance] current_gradient: duplicate key" "current_gradien
     "current_gradient = 0 0 0 0"
 refuse "w.ini:4: [disturbance] position_drop: 1.5 is out of range" "position_drop = 1.5"
 refuse "w.ini:4: [disturbance] position_noise: -0.01 is out of range" "position_noise = -0.01"
-refuse_plant() { # TEXT LINES...: as refuse, of [plant]
-    text=$1; shift
-    { printf '[waypoints]\nwp = 0 1\n[plant]\n'; printf '%s\n' "$@"; } >"$T/bad/w.ini"
-    expect 2 "$SWIM" run "$T/bad/w.ini" -d "$T/bad/out"
-    one_line_error "$text"
-    [ ! -e "$T/bad/out" ] && ok || bad "a refused scenario wrote outputs"
-}
+refuse_plant() { refuse_in plant "$@"; }
 refuse_plant "w.ini:4: [plant] change: 'lift' is not a robot key (mass," "change = 10 lift 1"
 refuse_plant "w.ini:4: [plant] change: '10 0.8' is not 'T KEY VALUE'" "change = 10 0.8"
 refuse_plant "w.ini:5: [plant] change: T = 5 s is before the change before (at 10 s)" \
