@@ -89,7 +89,49 @@ static swim_status rest_displacement(void *ctx, const double *x, double h[3],
 /* Cycle k (0 or 1) of the run, from rest: its displacement a measurement
  * of the current through the full model (three linearisations: the share
  * of the current a robot at rest takes up depends on the current). */
-static void observe_from_rest(swim_belief *t, int k, double dx, double dy, double age)
+/* The first cycle's mean heading, as the sensor's bias says it. */
+static swim_status rest_heading_model(void *ctx, const double *x, double h[3],
+                                      double H[3][SWIM_EST_N])
+{
+    (void)ctx;
+    memset(H, 0, sizeof(double) * 3 * SWIM_EST_N);
+    h[0] = x[SWIM_EST_HEADING_BIAS];
+    h[1] = h[2] = 0;
+    H[0][SWIM_EST_HEADING_BIAS] = 1;
+    return SWIM_OK;
+}
+
+/* The first cycle's mean heading off the model's by over REST_BIAS_SIGMAS
+ * heading_sigma: the sensor's bias, when the robot went where the map's
+ * robot goes in still water (within REST_AGREE position_sigma) and not
+ * where its stroke turned by that much would have taken it (a robot
+ * unlike its map that turns otherwise is told by where it went). A
+ * smaller difference is left to the regular cycles, so that one noisy
+ * heading does not become a lasting bias; in a current the test cannot
+ * tell, and is not made. The pose at rest is the robot's. */
+#define REST_AGREE 2.0
+#define REST_BIAS_SIGMAS 3.0
+
+static void bias_from_rest(swim_belief *t, const rest_model *m, double heading_mean,
+                           double model_heading, double dx, double dy)
+{
+    const swim_estimator_settings *s = &t->filter.set;
+    double off = swim_wrap_angle(heading_mean - model_heading);
+    if (!(fabs(off) > REST_BIAS_SIGMAS * s->heading_sigma))
+        return;
+    double c = cos(off), sn = sin(off);
+    double as_map = hypot(dx - m->still[0], dy - m->still[1]);
+    double turned = hypot(dx - (c * m->still[0] - sn * m->still[1]),
+                          dy - (sn * m->still[0] + c * m->still[1]));
+    if (!(as_map < REST_AGREE * s->position_sigma && as_map < turned))
+        return;
+    const double z[3] = {off, 0, 0};
+    const double R[3][3] = {{s->heading_sigma * s->heading_sigma, 0, 0}, {0, 1, 0}, {0, 0, 1}};
+    swim_estimator_update_iterated(&t->filter, z, R, NULL, rest_heading_model, NULL, 1);
+}
+
+static void observe_from_rest(swim_belief *t, int k, double heading_mean, double dx, double dy,
+                              double age)
 {
     rest_model m = {{t->map, k + 1, {0}, {0}, t->rest_heading, age}, {0, 0}};
     t->rest1[k] = t->prev1;
@@ -123,11 +165,13 @@ static void observe_from_rest(swim_belief *t, int k, double dx, double dy, doubl
                       {0, (sa2 - sc2) * ux * uy, sa2 * uy * uy + sc2 * ux * ux}};
     int held[SWIM_EST_N] = {0};
     held[SWIM_EST_SPEED_SCALE] = k == 0;
-    if (swim_estimator_update_iterated(&t->filter, z, R, held, rest_displacement, &m, 3) ==
-        SWIM_OK) {
-        swim_estimator_moved(&t->filter, dx, dy);
-        swim_estimator_get(&t->filter, &t->est);
-    }
+    if (swim_estimator_update_iterated(&t->filter, z, R, held, rest_displacement, &m, 3) !=
+        SWIM_OK)
+        return;
+    if (k == 0)
+        bias_from_rest(t, &m, heading_mean, hm, dx, dy);
+    swim_estimator_moved(&t->filter, dx, dy);
+    swim_estimator_get(&t->filter, &t->est);
 }
 
 void swim_belief_observe(swim_belief *t, double heading_mean, double x, double y)
@@ -159,7 +203,7 @@ void swim_belief_observe_aged(swim_belief *t, double heading_mean, double x, dou
         t->knows = 0;
     } else if (t->cycles < SWIM_REST_CYCLES && t->filter.set.enabled && seen &&
                t->from_rest == t->cycles) {
-        observe_from_rest(t, t->cycles, x - t->x, y - t->y, age);
+        observe_from_rest(t, t->cycles, heading_mean, x - t->x, y - t->y, age);
         t->from_rest++;
     } else if (t->cycles >= 1 && t->filter.set.enabled) {
         swim_est_measurement m = {swim_wrap_angle(heading_mean - t->heading), heading_mean,

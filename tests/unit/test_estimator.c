@@ -552,6 +552,52 @@ static void a_move_carries_the_current_along_the_gradient(void **state)
             assert_near(f.P[i][j], want[i][j], 1e-18);
 }
 
+/* The first cycle's mean heading against the model's, from a pose at rest
+ * that is the robot's: a sensor 10 deg off is told at once (the bias
+ * within 1 deg of it: heading_sigma 1 deg against a prior of 5); the
+ * robot of mismatch_strong, whose lagged flaps turn its first cycle 8 deg
+ * otherwise, is told by where it went and leaves the bias at 0; so does a
+ * difference of 2 deg, under three heading_sigma. */
+static swim_estimate first_cycle(const swim_robot *plant, double heading_error)
+{
+    swim_sim_settings ss;
+    swim_sim_settings_default(&ss);
+    ss.sample_dt = 0;
+    swim_sim sim;
+    assert_int_equal(swim_sim_init(&sim, plant, A45, &ss, (swim_pose){0, 0, 0}), SWIM_OK);
+    swim_estimator_settings es;
+    swim_estimator_settings_default(&es);
+    swim_belief t;
+    swim_belief_init(&t, &map, &es);
+    swim_belief_reset(&t, 0, 0, 0);
+    swim_belief_swim(&t, 6, 6);
+    swim_cycle c;
+    assert_int_equal(swim_sim_cycle(&sim, 6, 6, NULL, &c), SWIM_OK);
+    swim_belief_observe(&t, c.theta_mean + heading_error, c.state_end[SWIM_S_X],
+                        c.state_end[SWIM_S_Y]);
+    swim_sim_free(&sim);
+    return t.est;
+}
+
+static void the_first_cycle_tells_a_sensor_bias(void **state)
+{
+    (void)state;
+    swim_estimate e = first_cycle(&paper, 10 * DEG);
+    if (!(fabs(e.heading_bias - 10 * DEG) < 1 * DEG))
+        fail_msg("a 10 deg bias after one cycle: %.2f deg", e.heading_bias / DEG);
+    swim_robot lagged = paper;
+    lagged.lift_coeff = 1.56;
+    lagged.drag_coeff = 1.3;
+    lagged.inertia_ratio = 0.9647;
+    lagged.mass = 1.339;
+    lagged.flap_open_time = 0.2;
+    e = first_cycle(&lagged, 0);
+    if (!(e.heading_bias == 0))
+        fail_msg("a robot that turns otherwise taken for a %.2f deg bias", e.heading_bias / DEG);
+    e = first_cycle(&paper, 2 * DEG);
+    assert_true(e.heading_bias == 0);
+}
+
 /* The iterated update of a linear model is the Kalman filter's, per
  * parameter in closed form (each measured alone, through its own row):
  * x = P h z / (h^2 P + r^2), P' = P r^2 / (h^2 P + r^2), with P the prior
@@ -729,6 +775,7 @@ int main(void)
         cmocka_unit_test(a_measured_noise_is_taken),
         cmocka_unit_test(a_late_pose_is_brought_forward),
         cmocka_unit_test(the_first_cycles_know_the_water),
+        cmocka_unit_test(the_first_cycle_tells_a_sensor_bias),
         cmocka_unit_test(the_iterated_update_is_kalmans_when_linear),
         cmocka_unit_test(the_rest_cycles_are_the_full_models),
         cmocka_unit_test(settings_out_of_range_are_refused),
