@@ -56,6 +56,8 @@ void swim_belief_swim(swim_belief *t, double omega1, double omega2)
 typedef struct {
     swim_rest_cycle rc;
     double still[2];        /* m: the displacement in still water */
+    double turn;            /* rad: the robot's own stroke turned by its measured heading's
+                             * difference from the model's (less the bias) */
 } rest_model;
 
 /* m/s: the step of the current for the Jacobian's differences */
@@ -77,11 +79,15 @@ static swim_status rest_displacement(void *ctx, const double *x, double h[3],
     }
     memset(H, 0, sizeof(double) * 3 * SWIM_EST_N);
     h[0] = 0;
+    /* the stroke along the heading the robot had; the current's share as
+     * the model swam it */
+    double c = cos(m->turn), s = sin(m->turn);
+    const double stroke[2] = {c * m->still[0] - s * m->still[1], s * m->still[0] + c * m->still[1]};
     for (int a = 0; a < 2; a++) {
-        h[a + 1] = d[0][a] + (x[SWIM_EST_SPEED_SCALE] - 1) * m->still[a];
+        h[a + 1] = x[SWIM_EST_SPEED_SCALE] * stroke[a] + d[0][a] - m->still[a];
         H[a + 1][SWIM_EST_CX] = (d[1][a] - d[0][a]) / REST_DC;
         H[a + 1][SWIM_EST_CY] = (d[2][a] - d[0][a]) / REST_DC;
-        H[a + 1][SWIM_EST_SPEED_SCALE] = m->still[a];
+        H[a + 1][SWIM_EST_SPEED_SCALE] = stroke[a];
     }
     return SWIM_OK;
 }
@@ -133,7 +139,7 @@ static void bias_from_rest(swim_belief *t, const rest_model *m, double heading_m
 static void observe_from_rest(swim_belief *t, int k, double heading_mean, double dx, double dy,
                               double age)
 {
-    rest_model m = {{t->map, k + 1, {0}, {0}, t->rest_heading, age}, {0, 0}};
+    rest_model m = {{t->map, k + 1, {0}, {0}, t->rest_heading, age}, {0, 0}, 0};
     t->rest1[k] = t->prev1;
     t->rest2[k] = t->prev2;
     for (int i = 0; i <= k; i++) {
@@ -147,6 +153,13 @@ static void observe_from_rest(swim_belief *t, int k, double heading_mean, double
     double len = hypot(m.still[0], m.still[1]);
     if (!(len > 0))
         return;
+    if (k == 0)
+        bias_from_rest(t, &m, heading_mean, hm, dx, dy);
+    /* a robot that turned otherwise than the model by more than its
+     * sensor's noise swam its stroke along the heading it had */
+    double turn = swim_wrap_angle(heading_mean - t->filter.x[SWIM_EST_HEADING_BIAS] - hm);
+    if (fabs(turn) > REST_BIAS_SIGMAS * t->filter.set.heading_sigma)
+        m.turn = turn;
     const swim_estimator_settings *s = &t->filter.set;
     const double z[3] = {0, dx, dy};
     /* The first cycle: across the way it swims the robot's own
@@ -168,8 +181,6 @@ static void observe_from_rest(swim_belief *t, int k, double heading_mean, double
     if (swim_estimator_update_iterated(&t->filter, z, R, held, rest_displacement, &m, 3) !=
         SWIM_OK)
         return;
-    if (k == 0)
-        bias_from_rest(t, &m, heading_mean, hm, dx, dy);
     swim_estimator_moved(&t->filter, dx, dy);
     swim_estimator_get(&t->filter, &t->est);
 }

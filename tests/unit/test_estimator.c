@@ -556,8 +556,9 @@ static void a_move_carries_the_current_along_the_gradient(void **state)
  * that is the robot's: a sensor 10 deg off is told at once (the bias
  * within 1 deg of it: heading_sigma 1 deg against a prior of 5); the
  * robot of mismatch_strong, whose lagged flaps turn its first cycle 8 deg
- * otherwise, is told by where it went and leaves the bias at 0; so does a
- * difference of 2 deg, under three heading_sigma. */
+ * otherwise, is told by where it went, leaves the bias at 0 and its
+ * stroke is taken along the heading it had; a difference of 2 deg, under
+ * three heading_sigma, leaves the bias at 0. */
 static swim_estimate first_cycle(const swim_robot *plant, double heading_error)
 {
     swim_sim_settings ss;
@@ -594,6 +595,11 @@ static void the_first_cycle_tells_a_sensor_bias(void **state)
     e = first_cycle(&lagged, 0);
     if (!(e.heading_bias == 0))
         fail_msg("a robot that turns otherwise taken for a %.2f deg bias", e.heading_bias / DEG);
+    /* and its stroke is taken along the heading it had, not for a current
+     * across (8 mm/s along the model's heading) */
+    if (!(hypot(e.current_x, e.current_y) < 0.003))
+        fail_msg("a robot that turns otherwise taken for a current of (%.4f, %.4f) m/s",
+                 e.current_x, e.current_y);
     e = first_cycle(&paper, 2 * DEG);
     assert_true(e.heading_bias == 0);
 }
