@@ -144,8 +144,13 @@ static void predict_cycle(const swim_mpc *m, const swim_mpc_problem *p, const do
     double ht = ps->th + e->turn_scale * v[SWIM_TR_OFFSET] - e->heading_bias;
     double f = v[SWIM_TR_DFORWARD], l = v[SWIM_TR_DLATERAL], ks = e->speed_scale;
     double sn = sin(ht), cs = cos(ht), T = swim_gait_period(w1, w2);
-    double x1 = ps->x + ks * (-sn * f + cs * l) + T * e->current_x;
-    double y1 = ps->y + ks * (cs * f + sn * l) + T * e->current_y;
+    /* the current at the cycle's start: the estimate's, moved along its
+     * gradient from where the horizon starts */
+    const double *G = e->gradient;
+    double rx = ps->x - m->belief.start.x, ry = ps->y - m->belief.start.y;
+    double cx = e->current_x + G[0] * rx + G[1] * ry, cy = e->current_y + G[2] * rx + G[3] * ry;
+    double x1 = ps->x + ks * (-sn * f + cs * l) + T * cx;
+    double y1 = ps->y + ks * (cs * f + sn * l) + T * cy;
     const swim_line *line = &p->line[p->leg_of[k]];
     double err = swim_wrap_angle(ht - p->ref[p->leg_of[k]]), slope;
     double cross = swim_cross_track(line, x1, y1);
@@ -159,10 +164,10 @@ static void predict_cycle(const swim_mpc *m, const swim_mpc_problem *p, const do
         double dht = ps->dth[q] + e->turn_scale * dvar[SWIM_TR_OFFSET];
         double df = dvar[SWIM_TR_DFORWARD], dl = dvar[SWIM_TR_DLATERAL];
         double dT = own1 * (-M_PI / (w1 * w1)) + own2 * (-M_PI / (w2 * w2));
-        double dx1 = ps->dx[q] + ks * ((-cs * f - sn * l) * dht - sn * df + cs * dl) +
-                     dT * e->current_x;
-        double dy1 = ps->dy[q] + ks * ((-sn * f + cs * l) * dht + cs * df + sn * dl) +
-                     dT * e->current_y;
+        double dx1 = ps->dx[q] + ks * ((-cs * f - sn * l) * dht - sn * df + cs * dl) + dT * cx +
+                     T * (G[0] * ps->dx[q] + G[1] * ps->dy[q]);
+        double dy1 = ps->dy[q] + ks * ((-sn * f + cs * l) * dht + cs * df + sn * dl) + dT * cy +
+                     T * (G[2] * ps->dx[q] + G[3] * ps->dy[q]);
         double dc = -dx1 * line->uy + dy1 * line->ux;
         grad[q] += 2 * s->w_heading * err * dht + s->w_cross * slope * dc;
         ps->dth[q] += e->turn_scale * dvar[SWIM_TR_DTHETA];

@@ -394,8 +394,9 @@ static swim_goal corner_goal(double x, double y)
     return g;
 }
 
-/* Exact for the interpolant: neutral and non-neutral estimates, the
- * legs ahead, the cross-track cost quadratic and saturated. */
+/* Exact for the interpolant: neutral and non-neutral estimates (the
+ * current's gradient too), the legs ahead, the cross-track cost quadratic
+ * and saturated. */
 static void gradient_matches_differences(void **state)
 {
     (void)state;
@@ -413,6 +414,7 @@ static void gradient_matches_differences(void **state)
             est = (swim_estimate){.current_x = 0.012, .current_y = -0.02, .turn_scale = 1.2,
                                   .turn_offset = 0.02, .speed_scale = 0.85,
                                   .heading_bias = 0.07, .updates = 5,
+                                  .gradient = {0.01, -0.02, 0.015, 0.005},
                                   .displacement_sigma = NAN, .heading_noise = NAN};
             swim_mpc_testing_set_estimate(m, &est);
         }
