@@ -68,4 +68,20 @@ static inline void swim_from_heading_frame(double heading, double forward, doubl
     *dy = c * forward + s * lateral;
 }
 
+/* The noise on a position (m, per axis) from n >= 2 poses of a robot at
+ * rest: their scatter about their mean, both axes pooled. */
+static inline double swim_rest_scatter(const double *x, const double *y, long n)
+{
+    if (n < 2)
+        return NAN;
+    double mx = 0, my = 0, ss = 0;
+    for (long k = 0; k < n; k++) {
+        mx += x[k] / (double)n;
+        my += y[k] / (double)n;
+    }
+    for (long k = 0; k < n; k++)
+        ss += (x[k] - mx) * (x[k] - mx) + (y[k] - my) * (y[k] - my);
+    return sqrt(ss / (2.0 * (double)(n - 1)));
+}
+
 #endif

@@ -129,7 +129,7 @@ static void bias_from_rest(swim_belief *t, const rest_model *m, double heading_m
     double as_map = hypot(dx - m->still[0], dy - m->still[1]);
     double turned = hypot(dx - (c * m->still[0] - sn * m->still[1]),
                           dy - (sn * m->still[0] + c * m->still[1]));
-    if (!(as_map < REST_AGREE * s->position_sigma && as_map < turned))
+    if (!(as_map < REST_AGREE * swim_estimator_position_sigma(&t->filter) && as_map < turned))
         return;
     const double z[3] = {off, 0, 0};
     const double R[3][3] = {{s->heading_sigma * s->heading_sigma, 0, 0}, {0, 1, 0}, {0, 0, 1}};
@@ -160,7 +160,6 @@ static void observe_from_rest(swim_belief *t, int k, double heading_mean, double
     double turn = swim_wrap_angle(heading_mean - t->filter.x[SWIM_EST_HEADING_BIAS] - hm);
     if (fabs(turn) > REST_BIAS_SIGMAS * t->filter.set.heading_sigma)
         m.turn = turn;
-    const swim_estimator_settings *s = &t->filter.set;
     const double z[3] = {0, dx, dy};
     /* The first cycle: across the way it swims the robot's own
      * displacement is small and known, and that part measures the
@@ -171,8 +170,9 @@ static void observe_from_rest(swim_belief *t, int k, double heading_mean, double
      * period differs from the first's: a current adds in proportion to the
      * period, the robot's own stroke does not) tells the two apart. */
     double ux = m.still[0] / len, uy = m.still[1] / len;
-    double along = k == 0 ? REST_ALONG_SIGMA : s->position_sigma;
-    double sa2 = along * along, sc2 = s->position_sigma * s->position_sigma;
+    double ps = swim_estimator_position_sigma(&t->filter);
+    double along = k == 0 ? REST_ALONG_SIGMA : ps;
+    double sa2 = along * along, sc2 = ps * ps;
     double R[3][3] = {{1, 0, 0},
                       {0, sa2 * ux * ux + sc2 * uy * uy, (sa2 - sc2) * ux * uy},
                       {0, (sa2 - sc2) * ux * uy, sa2 * uy * uy + sc2 * ux * ux}};

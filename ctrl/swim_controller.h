@@ -49,6 +49,7 @@ typedef struct {
      * the current at the cycle's end, m/s, and the heading sensor's bias, rad */
     double true_current_x, true_current_y, true_bias;
     double pose_age;        /* s: how old x, y are at the cycle's end (a tracker's latency) */
+    double pose_noise;      /* m: the tracker's noise measured at rest (0 or NAN: not known) */
 } swim_ctrl_measurement;
 
 typedef struct {

@@ -52,6 +52,8 @@ static void mpc_reset(void *state, swim_pose start)
 static void mpc_observe(void *state, const swim_ctrl_measurement *m)
 {
     mpc_state *s = state;
+    if (m->pose_noise > 0)
+        swim_mpc_tracker_noise(s->mpc, m->pose_noise);
     if (s->oracle && isfinite(m->true_current_x) && isfinite(m->true_current_y))
         swim_mpc_know(s->mpc, m->true_current_x, m->true_current_y,
                       isfinite(m->true_bias) ? m->true_bias : 0);
@@ -114,6 +116,7 @@ static void report_estimate(swim_report *r, const swim_estimate *e)
     swim_report_number(r, "current_changes", (double)e->changes);
     swim_report_number(r, "displacement_sigma_m", e->displacement_sigma);
     swim_report_number(r, "heading_noise_deg", e->heading_noise * 180 / M_PI);
+    swim_report_number(r, "tracker_noise_at_rest_m", e->rest_noise);
     swim_report_end(r);
 }
 

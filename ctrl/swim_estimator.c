@@ -86,7 +86,7 @@ void swim_estimate_neutral(swim_estimate *e)
     memset(e, 0, sizeof *e);
     e->turn_scale = 1;
     e->speed_scale = 1;
-    e->displacement_sigma = NAN;
+    e->displacement_sigma = e->heading_noise = e->rest_noise = NAN;
 }
 
 static double prior_sigma(const swim_estimator_settings *s, int i)
@@ -136,6 +136,7 @@ void swim_estimator_get(const swim_estimator *e, swim_estimate *out)
     out->changes = e->changes;
     out->displacement_sigma = swim_estimator_displacement_sigma(e);
     out->heading_noise = swim_estimator_heading_noise(e);
+    out->rest_noise = e->rest_noise > 0 ? e->rest_noise : NAN;
 }
 
 /* Noise measured over about NOISE_CYCLES cycles, after at least NOISE_MIN;
@@ -153,6 +154,29 @@ double swim_estimator_displacement_sigma(const swim_estimator *e)
 double swim_estimator_heading_noise(const swim_estimator *e)
 {
     return e->diffs >= NOISE_MIN ? sqrt(fmax(0, -(e->lag1[0] + e->lag2[0]))) : NAN;
+}
+
+void swim_estimator_tracker_noise(swim_estimator *e, double sigma)
+{
+    if (sigma > 0 && isfinite(sigma))
+        e->rest_noise = sigma;
+}
+
+double swim_estimator_position_sigma(const swim_estimator *e)
+{
+    /* covariance matching: a noise over twice what the scenario says is
+     * taken as measured (under that, a map's error that alternates less
+     * than the test can tell would be taken too: light_drag's 11 mm); the
+     * tracker's at rest, a displacement's sqrt 2 times it, from the start */
+    const swim_estimator_settings *s = &e->set;
+    double ps = s->position_sigma;
+    if (!s->tune_noise)
+        return ps;
+    double rest = sqrt(2) * e->rest_noise;
+    if (rest > TUNE_FACTOR * ps)
+        ps = rest;
+    double dm = e->diffs >= NOISE_MIN ? swim_estimator_displacement_sigma(e) : 0;
+    return dm > TUNE_FACTOR * ps ? dm : ps;
 }
 
 /* A cycle's innovation into the measured noise: its products with the
@@ -289,14 +313,9 @@ static void measurement_noise(const swim_estimator *e, const swim_est_prediction
                               double R[3][3])
 {
     const swim_estimator_settings *s = &e->set;
-    /* covariance matching: a noise over twice what the scenario says is
-     * taken as measured (under that, a map's error that alternates less
-     * than the test can tell would be taken too: light_drag's 11 mm) */
-    double ps = s->position_sigma, hs = s->heading_sigma;
+    double ps = swim_estimator_position_sigma(e), hs = s->heading_sigma;
     if (s->tune_noise && e->diffs >= NOISE_MIN) {
-        double dm = swim_estimator_displacement_sigma(e), hm = swim_estimator_heading_noise(e);
-        if (dm > TUNE_FACTOR * ps)
-            ps = dm;
+        double hm = swim_estimator_heading_noise(e);
         if (hm > TUNE_FACTOR * hs)
             hs = hm;
     }

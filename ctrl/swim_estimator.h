@@ -101,6 +101,8 @@ typedef struct {
     double displacement_sigma;      /* m: a displacement's noise as the filter measured it
                                      * (NAN until 10 cycles tell) */
     double heading_noise;           /* rad: a measured heading's noise, likewise */
+    double rest_noise;              /* m: the tracker's noise on a position measured at rest
+                                     * (NAN: not told) */
 } swim_estimate;
 
 /* The map taken as it is: no current, scales 1, offsets 0. */
@@ -124,6 +126,7 @@ typedef struct {
     double lag1[2], lag2[2];        /* heading (rad^2), position (m^2, per axis): averaged */
     long diffs;                     /* lag-2 products taken */
     double cusum;                   /* the change detector's statistic */
+    double rest_noise;              /* m: the tracker's noise measured at rest (0: not told) */
     long changes;                   /* changes it detected */
     int current_only;               /* cycles left in which only the current is learnt */
 } swim_estimator;
@@ -158,6 +161,14 @@ void swim_estimator_predict_displacement(const swim_estimator *e, const swim_est
 
 void swim_estimator_update(swim_estimator *e, const swim_est_prediction *p,
                            const swim_est_measurement *m);
+/* The tracker's noise on a position (m) as measured with the robot at
+ * rest before the run: with tune_noise, a displacement's (sqrt 2 times
+ * it) is taken from the first cycle on when over twice position_sigma,
+ * as the innovations' measure is after ten cycles. */
+void swim_estimator_tracker_noise(swim_estimator *e, double sigma);
+/* A displacement's noise the filter uses now (m, before the change of
+ * gait's part): position_sigma, or the tracker's as measured. */
+double swim_estimator_position_sigma(const swim_estimator *e);
 /* The robot moved by (dx, dy) m: the current at it is now the one there,
  * as the gradient says (the update does it for the displacement it takes). */
 void swim_estimator_moved(swim_estimator *e, double dx, double dy);

@@ -152,7 +152,7 @@ static swim_status one_cycle(loop *L, int k)
     }
     swim_plant_cycle c;
     c.x_seen = c.y_seen = c.current_x = c.current_y = NAN;
-    c.x_meas = c.y_meas = c.sensor_bias = c.pose_age = NAN;
+    c.x_meas = c.y_meas = c.sensor_bias = c.pose_age = c.pose_noise = NAN;
     if ((st = swim_plant_advance(L->plant, &cmd, &c)) != SWIM_OK)
         return st;
     track(L, &c);
@@ -161,8 +161,8 @@ static swim_status one_cycle(loop *L, int k)
         L->last_heading = c.heading_meas;
     if (L->ctrl) {
         double age = isfinite(c.pose_age) ? c.pose_age : 0;
-        swim_ctrl_measurement m = {c.heading_meas, L->x_meas, L->y_meas,
-                                   c.current_x, c.current_y, c.sensor_bias, age};
+        swim_ctrl_measurement m = {c.heading_meas, L->x_meas,    L->y_meas,    c.current_x,
+                                   c.current_y,    c.sensor_bias, age, c.pose_noise};
         swim_controller_observe(L->ctrl, &m);
     }
     swim_loop_cycle rec;

@@ -205,6 +205,11 @@ void swim_mpc_observe_aged(swim_mpc *m, double heading_mean, double x, double y,
         swim_belief_observe_aged(&m->belief, heading_mean, x, y, age);
 }
 
+void swim_mpc_tracker_noise(swim_mpc *m, double sigma)
+{
+    swim_estimator_tracker_noise(&m->belief.filter, sigma);
+}
+
 void swim_mpc_know(swim_mpc *m, double current_x, double current_y, double heading_bias)
 {
     swim_belief_know(&m->belief, current_x, current_y, heading_bias);

@@ -105,6 +105,10 @@ void swim_mpc_observe(swim_mpc *m, double heading_mean, double x, double y);
 void swim_mpc_observe_aged(swim_mpc *m, double heading_mean, double x, double y, double age);
 /* The oracle: the next observe takes the plant's truth as its estimate. */
 void swim_mpc_know(swim_mpc *m, double current_x, double current_y, double heading_bias);
+/* The tracker's noise on a position (m) as measured with the robot at
+ * rest: the estimator's floor on a displacement's noise from the first
+ * cycle on (swim_estimator_tracker_noise). */
+void swim_mpc_tracker_noise(swim_mpc *m, double sigma);
 /* Puts the MPC at a given cycle start, the gait before it being
  * (prev1, prev2): for tabulating its decisions. */
 void swim_mpc_set_state(swim_mpc *m, const swim_map_start *start, double prev1, double prev2);

@@ -81,6 +81,8 @@ typedef struct {
     double heading_true;        /* rad: the true one (NAN when no one knows it) */
     double sensor_bias;         /* rad: the heading sensor's bias (in simulation; NAN: unknown) */
     double pose_age;            /* s: how old x_meas, y_meas are at its end (NAN: unknown, 0) */
+    double pose_noise;          /* m: the tracker's noise on a position as measured while the
+                                 * robot was at rest before the run (0 or NAN: not known) */
     double heading_ref;         /* the reference it was decided on */
     double omega1, omega2;      /* the gait swum */
     const char *status;         /* a plant that decides: its word for the cycle */

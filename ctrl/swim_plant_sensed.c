@@ -4,6 +4,7 @@
 #include <math.h>
 #include <stdlib.h>
 
+#include "swim_geom.h"
 #include "swim_rng.h"
 
 #define DEG (M_PI / 180)
@@ -39,7 +40,27 @@ typedef struct {
     swim_sensor_settings set;
     swim_rng heading_rng, tracker_rng;
     double x_end, y_end, t_end;     /* the true end of the last cycle */
+    int cycles;
 } sensed;
+
+/* The poses a live drive gathers while the robot waits at rest (a second,
+ * at 30 Hz), drawn from a generator of their own so that the run's draws
+ * are as they were: the tracker's noise as the drive measures it. */
+#define REST_POSES 30
+
+static double noise_at_rest(const sensed *s)
+{
+    if (!(s->set.position_noise > 0))
+        return NAN;
+    swim_rng rng;
+    swim_rng_seed(&rng, (uint64_t)s->set.seed ^ 0x3c6ef372fe94f82bULL);
+    double x[REST_POSES], y[REST_POSES];
+    for (int k = 0; k < REST_POSES; k++) {
+        x[k] = s->set.position_noise * swim_rng_gaussian(&rng);
+        y[k] = s->set.position_noise * swim_rng_gaussian(&rng);
+    }
+    return swim_rest_scatter(x, y, REST_POSES);
+}
 
 static swim_status sensed_start(void *state, swim_pose start)
 {
@@ -49,6 +70,7 @@ static swim_status sensed_start(void *state, swim_pose start)
     s->x_end = start.x;
     s->y_end = start.y;
     s->t_end = 0;
+    s->cycles = 0;
     return swim_plant_start(s->inner, start);
 }
 
@@ -94,6 +116,7 @@ static swim_status sensed_advance(void *state, const swim_plant_command *cmd,
     if (st == SWIM_OK) {
         track(s, out);
         out->sensor_bias = s->set.heading_bias;
+        out->pose_noise = s->cycles++ ? NAN : noise_at_rest(s);
     }
     return st;
 }

@@ -208,6 +208,7 @@ swim_status swim_live_connect(const swim_live_config *cfg, swim_plant **out,
     swim_pose_feed_rest(r->feed, START_WINDOW, &rest);
     const swim_pose_sample *p = &rest;
     f->start_has_theta = !isnan(p->theta);
+    f->rest_noise = swim_pose_feed_rest_noise(r->feed, START_WINDOW);
     f->start = (swim_pose){p->x, p->y, f->start_has_theta ? swim_wrap_angle(p->theta)
                                                             : cfg->start_heading};
     *found = *f;
@@ -351,12 +352,15 @@ static void measure(swim_live_robot *r, const swim_plant_command *cmd, swim_plan
     *out = (swim_plant_cycle){.cycles = weight, .t = r->report_at - r->t0, .x = x, .y = y,
                               .x_seen = NAN, .y_seen = NAN, .x_meas = x, .y_meas = y,
                               .current_x = NAN, .current_y = NAN,
+                              /* the first cycle's tells the estimator the tracker's noise */
+                              .pose_noise = r->measured ? NAN : r->found.rest_noise,
                               .heading_meas = heading, .heading_true = heading,
                               .heading_ref = cmd->heading_ref,
                               .omega1 = swim_table_omega_of_q15(r->report.omega1),
                               .omega2 = swim_table_omega_of_q15(r->report.omega2),
                               .status = r->cfg.drive.mode == SWIM_DRIVE_GAIT ? "robot" : "board"};
     r->expect = (uint16_t)(r->report.cycle + 1);
+    r->measured = 1;
     r->last_boundary = r->report_at;
     r->fresh = 0;
 }

@@ -66,6 +66,8 @@ typedef struct {
     const char *backend, *backend_why, *description;
     swim_pose start;                    /* where the tracker has the robot, at rest */
     int start_has_theta;
+    double rest_noise;                  /* m: the tracker's noise on a position, at rest (NAN:
+                                         * fewer than two poses) */
     swim_decide_timing decide;          /* gait mode: at_start or ahead, as chosen */
     const char *decide_why;             /* why, when decide = auto chose ("" otherwise) */
 } swim_live_found;

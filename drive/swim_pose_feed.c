@@ -501,6 +501,24 @@ void swim_pose_feed_rest(const swim_pose_feed *f, double window, swim_pose_sampl
         out->theta = swim_wrap_angle(last->theta + st / (double)mt);
 }
 
+double swim_pose_feed_rest_noise(const swim_pose_feed *f, double window)
+{
+    long n = kept(f), m = 0;
+    if (n < 2)
+        return NAN;
+    double *x = malloc(2 * (size_t)n * sizeof *x);
+    if (!x)
+        return NAN;
+    double *y = x + n, t_last = at(f, n - 1)->t;
+    for (long k = n - 1; k >= 0 && at(f, k)->t >= t_last - window; k--, m++) {
+        x[m] = at(f, k)->x;
+        y[m] = at(f, k)->y;
+    }
+    double sigma = swim_rest_scatter(x, y, m);
+    free(x);
+    return sigma;
+}
+
 /* The i-th smallest age, to its millisecond bin's middle. */
 static double age_nth(const void *user, long i)
 {

@@ -51,6 +51,10 @@ int swim_pose_feed_take(swim_pose_feed *f, double now);
 
 /* The last pose (NULL before the first). */
 const swim_pose_sample *swim_pose_feed_last(const swim_pose_feed *f);
+/* The tracker's noise on a position (m) from the poses of the last
+ * window s, the robot at rest: their scatter about their mean (NAN with
+ * fewer than two). */
+double swim_pose_feed_rest_noise(const swim_pose_feed *f, double window);
 /* The position at time t, interpolated between the poses around it, or
  * the last one's moved on at its speed when t is after it (by at most
  * reach s); 0 when no pose serves. */

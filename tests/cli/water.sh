@@ -67,8 +67,13 @@ grep -q "position_sigma says 5 mm (the estimator took the noise it measured)" "$
     -d "$T/noisy-kept" 2>"$T/noisy-kept.err"
 changes() { sed -n 's/.*"current_changes":[[:space:]]*\([0-9]*\).*/\1/p' "$1"; }
 grep -q "tune_noise = false: the estimator kept the scenario's" "$T/noisy-kept.err" &&
-    [ "$(changes "$S")" -le 5 ] && [ "$(changes "$T/noisy-kept/summary.json")" -ge 8 ] && ok ||
+    [ "$(changes "$S")" -le 1 ] && [ "$(changes "$T/noisy-kept/summary.json")" -ge 8 ] && ok ||
     bad "the noise taken: $(changes "$S") changes, kept: $(changes "$T/noisy-kept/summary.json")"
+# the simulated tracker tells its noise as a drive measures it at rest,
+# and the estimator takes it from the first cycle
+awk -v n="$(sed -n 's/.*"tracker_noise_at_rest_m":[[:space:]]*\([0-9.e-]*\).*/\1/p' "$S")" \
+    'BEGIN { exit !(n > 0.0105 && n < 0.0195) }' && ok ||
+    bad "the tracker's noise at rest: $(grep -o '"tracker_noise_at_rest_m": [^,]*' "$S")"
 # a heading sensor noisier than heading_sigma_deg says (6 deg, 1)
 "$SWIM" run scenarios/square.ini -s disturbance.heading_noise_deg=6 -d "$T/hnoisy" 2>"$T/hnoisy.err"
 grep -q "heading_sigma_deg says 1.0 deg (the estimator took the noise it measured): set heading_sigma_deg = [3-7]" \

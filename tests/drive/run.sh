@@ -145,6 +145,15 @@ grep -q '^\[initial\]' "$D/gait/drive/experiment.ini" &&
     [ "$(head -2 "$D/gait/drive/track.csv" | tail -1)" = "t,x,y,theta" ] &&
     [ "$(wc -l <"$D/gait/drive/track.csv")" -gt 1500 ] && ok || bad "experiment.ini or track.csv"
 
+# a tracker 10 mm noisy: the drive measures its noise on the poses at rest
+# before the run (about 30), and the estimator is told it on the first
+# cycle (a displacement's, sqrt 2 x 10 mm, is over twice position_sigma)
+pair restnoise -- -s tracker.noise=0.01
+s=$(s_of restnoise)
+[ "$code" -eq 0 ] && awk -v n="$(field tracker_noise_at_rest_m "$s")" \
+    'BEGIN { exit !(n > 0.007 && n < 0.013) }' && ok ||
+    bad "the tracker's noise at rest: $(field tracker_noise_at_rest_m "$s") m, exit $code: $(tail -1 "$D/restnoise/drive.err")"
+
 # a cycle ahead: an exact record, which swim fit takes as its experiment
 # (the paper's lift, 1.2, back within 17 %: the servo's 50 Hz steps and
 # rate limit against the smooth gait the model swims)

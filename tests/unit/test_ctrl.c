@@ -1058,6 +1058,42 @@ static void solver_failing_every_cycle_falls_back(void **state)
     assert_true(r.heading_rms < 5 * DEG);
 }
 
+/* The simulated tracker tells its noise as a live drive measures it on
+ * the poses at rest before the run (30 of them): on the first cycle only,
+ * within 30 % of position_noise; a noise-free tracker tells nothing. */
+static void the_simulated_tracker_tells_its_noise_at_rest(void **state)
+{
+    (void)state;
+    for (int noisy = 0; noisy < 2; noisy++) {
+        swim_model_config mc = {0};
+        mc.robot = paper;
+        mc.amplitude = A45;
+        swim_sim_settings_default(&mc.sim);
+        mc.sim.sample_dt = 0;
+        swim_plant *model, *plant;
+        swim_sensor_settings sensor;
+        swim_sensor_settings_default(&sensor);
+        sensor.position_noise = noisy ? 0.01 : 0;
+        sensor.seed = 5;
+        assert_int_equal(swim_plant_model_new(&mc, &model), SWIM_OK);
+        assert_int_equal(swim_plant_sensed_new(model, &sensor, &plant), SWIM_OK);
+        assert_int_equal(swim_plant_start(plant, (swim_pose){0, 0, 0}), SWIM_OK);
+        for (int k = 0; k < 3; k++) {
+            swim_plant_command cmd = {.omega1 = 5, .omega2 = 5};
+            swim_plant_cycle c;
+            c.pose_noise = NAN;
+            assert_int_equal(swim_plant_advance(plant, &cmd, &c), SWIM_OK);
+            if (noisy && k == 0) {
+                if (!(c.pose_noise > 0.007 && c.pose_noise < 0.013))
+                    fail_msg("the tracker's noise at rest: %g m for 0.01", c.pose_noise);
+            } else {
+                assert_true(isnan(c.pose_noise));
+            }
+        }
+        swim_plant_free(plant);
+    }
+}
+
 /* The issue's straight-hold target (1 deg RMS after 5 cycles) with margin,
  * MPC at least as good as PID, both with and without a noisy sensor; open
  * loop keeps the start-up offset. The MPC reports its solve times (a
@@ -1217,6 +1253,7 @@ int main(void)
         cmocka_unit_test(the_watch_names_servo_and_sensor),
         cmocka_unit_test(open_follows_its_schedule),
         cmocka_unit_test(closed_loop_holds_heading),
+        cmocka_unit_test(the_simulated_tracker_tells_its_noise_at_rest),
         cmocka_unit_test(solver_failing_every_cycle_falls_back),
     };
     return cmocka_run_group_tests(tests, setup, teardown);

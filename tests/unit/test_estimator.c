@@ -351,6 +351,7 @@ static void its_covariance_is_honest(void **state)
 typedef struct {
     double tracker, heading, alternating, step_at;
     int tune;
+    double told;    /* m: the tracker's noise as measured at rest (0: not told) */
 } feed_noise;
 
 static swim_estimate fed(const feed_noise *w, unsigned long seed)
@@ -360,6 +361,7 @@ static swim_estimate fed(const feed_noise *w, unsigned long seed)
     es.tune_noise = w->tune;
     swim_estimator f;
     swim_estimator_init(&f, &es);
+    swim_estimator_tracker_noise(&f, w->told);
     swim_rng rng;
     swim_rng_seed(&rng, seed);
     double psi = 0, nx = 0, ny = 0, nh = 0;
@@ -393,19 +395,51 @@ static swim_estimate fed(const feed_noise *w, unsigned long seed)
 static void a_noisy_tracker_is_measured(void **state)
 {
     (void)state;
-    swim_estimate e = fed(&(feed_noise){0.015, 0, 0, 1e9, 1}, 3);
+    swim_estimate e = fed(&(feed_noise){0.015, 0, 0, 1e9, 1, 0}, 3);
     if (!(e.displacement_sigma > 0.9 * sqrt(2) * 0.015 &&
           e.displacement_sigma < 1.35 * sqrt(2) * 0.015))
         fail_msg("measured %.4f m, want %.4f", e.displacement_sigma, sqrt(2) * 0.015);
-    e = fed(&(feed_noise){0, 4 * DEG, 0, 1e9, 1}, 3);
+    e = fed(&(feed_noise){0, 4 * DEG, 0, 1e9, 1, 0}, 3);
     if (!(e.heading_noise > 0.7 * 4 * DEG && e.heading_noise < 1.25 * 4 * DEG))
         fail_msg("measured %.2f deg of heading noise, want 4", e.heading_noise / DEG);
-    e = fed(&(feed_noise){0, 0, 0, 100, 1}, 3);
+    e = fed(&(feed_noise){0, 0, 0, 100, 1, 0}, 3);
     if (!(e.displacement_sigma < 0.002))
         fail_msg("a current's step measured as %.4f m of noise", e.displacement_sigma);
-    e = fed(&(feed_noise){0, 0, 0.010, 1e9, 1}, 3);
+    e = fed(&(feed_noise){0, 0, 0.010, 1e9, 1, 0}, 3);
     if (!(e.displacement_sigma < 0.004))
         fail_msg("an alternating map error measured as %.4f m of noise", e.displacement_sigma);
+}
+
+/* The tracker's noise measured at rest (a live drive's poses before the
+ * run): a displacement's, sqrt 2 x 15 mm, taken from the first cycle, so
+ * that the 15 mm tracker sets the change detector off fewer times than
+ * the innovations' measure alone, which lets the first ten cycles through
+ * (2 to 6 in 200 cycles, the detector's own false alarms at that noise,
+ * against 8 to 17); told 3 mm, under twice position_sigma, it changes
+ * nothing. */
+static void a_noise_told_at_rest_is_taken_at_once(void **state)
+{
+    (void)state;
+    swim_estimator_settings es;
+    swim_estimator_settings_default(&es);
+    swim_estimator f;
+    swim_estimator_init(&f, &es);
+    swim_estimator_tracker_noise(&f, 0.003);
+    assert_true(swim_estimator_position_sigma(&f) == es.position_sigma);
+    swim_estimator_tracker_noise(&f, 0.015);
+    assert_near(swim_estimator_position_sigma(&f), sqrt(2) * 0.015, 1e-15);
+    es.tune_noise = 0;
+    swim_estimator_init(&f, &es);
+    swim_estimator_tracker_noise(&f, 0.015);
+    assert_true(swim_estimator_position_sigma(&f) == es.position_sigma);
+    for (unsigned long seed = 3; seed < 6; seed++) {
+        swim_estimate told = fed(&(feed_noise){0.015, 0, 0, 1e9, 1, 0.015}, seed);
+        swim_estimate measured = fed(&(feed_noise){0.015, 0, 0, 1e9, 1, 0}, seed);
+        if (!(told.changes <= 6 && measured.changes > told.changes))
+            fail_msg("seed %lu: %ld detections told, %ld measured", seed, told.changes,
+                     measured.changes);
+        assert_near(told.rest_noise, 0.015, 1e-15);
+    }
 }
 
 /* Taken (tune_noise): the 15 mm tracker no longer sets the change
@@ -416,8 +450,8 @@ static void a_measured_noise_is_taken(void **state)
 {
     (void)state;
     for (unsigned long seed = 3; seed < 6; seed++) {
-        swim_estimate kept = fed(&(feed_noise){0.015, 0, 0, 1e9, 0}, seed);
-        swim_estimate taken = fed(&(feed_noise){0.015, 0, 0, 1e9, 1}, seed);
+        swim_estimate kept = fed(&(feed_noise){0.015, 0, 0, 1e9, 0, 0}, seed);
+        swim_estimate taken = fed(&(feed_noise){0.015, 0, 0, 1e9, 1, 0}, seed);
         if (!(5 * taken.changes <= kept.changes && kept.changes >= 10))
             fail_msg("seed %lu: %ld detections taken, %ld kept", seed, taken.changes,
                      kept.changes);
@@ -779,6 +813,7 @@ int main(void)
         cmocka_unit_test(a_stray_cycle_is_down_weighted),
         cmocka_unit_test(a_noisy_tracker_is_measured),
         cmocka_unit_test(a_measured_noise_is_taken),
+        cmocka_unit_test(a_noise_told_at_rest_is_taken_at_once),
         cmocka_unit_test(a_late_pose_is_brought_forward),
         cmocka_unit_test(the_first_cycles_know_the_water),
         cmocka_unit_test(the_first_cycle_tells_a_sensor_bias),
