@@ -49,16 +49,22 @@ void swim_belief_swim(swim_belief *t, double omega1, double omega2)
 }
 
 /* The first cycles' model: where the full model swims from rest in the
- * estimated current, the speed scale on the still-water part (the heading
- * row says nothing: a heading sensor's bias and a robot that turns unlike
- * its map look alike in one cycle, and one noisy heading would become a
- * lasting bias). */
+ * estimated current, the speed scale on the still-water stroke (its
+ * heading row says nothing; the bias has its own test, bias_from_rest). */
 typedef struct {
     swim_rest_cycle rc;
     double still[2];        /* m: the displacement in still water */
     double turn;            /* rad: the robot's own stroke turned by its measured heading's
                              * difference from the model's (less the bias) */
 } rest_model;
+
+/* v turned by a (rad). */
+static void turned(const double v[2], double a, double out[2])
+{
+    double c = cos(a), s = sin(a);
+    out[0] = c * v[0] - s * v[1];
+    out[1] = s * v[0] + c * v[1];
+}
 
 /* m/s: the step of the current for the Jacobian's differences */
 #define REST_DC 1e-3
@@ -81,8 +87,8 @@ static swim_status rest_displacement(void *ctx, const double *x, double h[3],
     h[0] = 0;
     /* the stroke along the heading the robot had; the current's share as
      * the model swam it */
-    double c = cos(m->turn), s = sin(m->turn);
-    const double stroke[2] = {c * m->still[0] - s * m->still[1], s * m->still[0] + c * m->still[1]};
+    double stroke[2];
+    turned(m->still, m->turn, stroke);
     for (int a = 0; a < 2; a++) {
         h[a + 1] = x[SWIM_EST_SPEED_SCALE] * stroke[a] + d[0][a] - m->still[a];
         H[a + 1][SWIM_EST_CX] = (d[1][a] - d[0][a]) / REST_DC;
@@ -92,9 +98,6 @@ static swim_status rest_displacement(void *ctx, const double *x, double h[3],
     return SWIM_OK;
 }
 
-/* Cycle k (0 or 1) of the run, from rest: its displacement a measurement
- * of the current through the full model (three linearisations: the share
- * of the current a robot at rest takes up depends on the current). */
 /* The first cycle's mean heading, as the sensor's bias says it. */
 static swim_status rest_heading_model(void *ctx, const double *x, double h[3],
                                       double H[3][SWIM_EST_N])
@@ -125,17 +128,20 @@ static void bias_from_rest(swim_belief *t, const rest_model *m, double heading_m
     double off = swim_wrap_angle(heading_mean - model_heading);
     if (!(fabs(off) > REST_BIAS_SIGMAS * s->heading_sigma))
         return;
-    double c = cos(off), sn = sin(off);
+    double stroke[2];
+    turned(m->still, off, stroke);
     double as_map = hypot(dx - m->still[0], dy - m->still[1]);
-    double turned = hypot(dx - (c * m->still[0] - sn * m->still[1]),
-                          dy - (sn * m->still[0] + c * m->still[1]));
-    if (!(as_map < REST_AGREE * swim_estimator_position_sigma(&t->filter) && as_map < turned))
+    double as_turned = hypot(dx - stroke[0], dy - stroke[1]);
+    if (!(as_map < REST_AGREE * swim_estimator_position_sigma(&t->filter) && as_map < as_turned))
         return;
     const double z[3] = {off, 0, 0};
     const double R[3][3] = {{s->heading_sigma * s->heading_sigma, 0, 0}, {0, 1, 0}, {0, 0, 1}};
     swim_estimator_update_iterated(&t->filter, z, R, NULL, rest_heading_model, NULL, 1);
 }
 
+/* Cycle k (0 or 1) of the run, from rest: its displacement a measurement
+ * of the current through the full model (three linearisations: the share
+ * of the current a robot at rest takes up depends on the current). */
 static void observe_from_rest(swim_belief *t, int k, double heading_mean, double dx, double dy,
                               double age)
 {

@@ -55,8 +55,10 @@ void swim_robot_change_apply(const swim_robot_change *c, swim_robot *r)
     *(double *)((char *)r + c->key->offset) = c->value;
 }
 
-void swim_robot_changed_at(const swim_robot_changes *c, double t, swim_robot *r)
+int swim_robot_changed_at(const swim_robot_changes *c, double t, swim_robot *r)
 {
-    for (int i = 0; i < c->n && c->change[i].t <= t; i++)
+    int i = 0;
+    for (; i < c->n && c->change[i].t <= t; i++)
         swim_robot_change_apply(&c->change[i], r);
+    return i;
 }

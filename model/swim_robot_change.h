@@ -30,8 +30,9 @@ typedef struct {
 swim_status swim_robot_change_parse(swim_robot_changes *c, const char *text, char *why,
                                     size_t why_size);
 
-/* The robot with every change up to and including time t applied. */
-void swim_robot_changed_at(const swim_robot_changes *c, double t, swim_robot *r);
+/* The robot with every change up to and including time t applied; how
+ * many those are. */
+int swim_robot_changed_at(const swim_robot_changes *c, double t, swim_robot *r);
 
 /* The change's value into the robot. */
 void swim_robot_change_apply(const swim_robot_change *c, swim_robot *r);

@@ -44,13 +44,10 @@ static void take_change(swim_sim *sim)
     sim->rhs.current_y = c->vy / v_unit;
 }
 
-/* The robot's next change, reached: its key set, the right-hand side's
- * factors made again, and h moved so that theta_dot (the outer body's
- * spin) is the same before and after (h = theta_dot + I phi_dot). */
-static void take_robot_change(swim_sim *sim)
+/* The right-hand side's factors made again for sim->robot (the
+ * dimensional form's), its flap mode, lobe, current and flow kept. */
+static void remake_factors(swim_sim *sim)
 {
-    swim_robot_change_apply(&sim->set.robot_changes.change[sim->next_robot_change++],
-                            &sim->robot);
     swim_rhs_ctx old = sim->rhs;
     swim_coeffs c;
     swim_coeffs_from_robot(&sim->robot, &c);
@@ -58,20 +55,27 @@ static void take_robot_change(swim_sim *sim)
     sim->rhs.mode = old.mode;
     sim->rhs.lobe = old.lobe;
     sim->rhs.flow = old.flow;
-    double phi, phi_dot;
+}
+
+/* The robot's next change, reached: its key set, the factors made again,
+ * and h moved so that theta_dot (the outer body's spin) is the same
+ * before and after (h = theta_dot + I phi_dot). */
+static void take_robot_change(swim_sim *sim)
+{
+    swim_robot_change_apply(&sim->set.robot_changes.change[sim->next_robot_change++],
+                            &sim->robot);
+    double inertia_ratio = sim->rhs.inertia_ratio, phi, phi_dot;
+    remake_factors(sim);
     swim_lobe_eval(&sim->rhs.lobe, sim->t, &phi, &phi_dot);
-    sim->y[SWIM_S_H] += (sim->rhs.inertia_ratio - old.inertia_ratio) * phi_dot;
+    sim->y[SWIM_S_H] += (sim->rhs.inertia_ratio - inertia_ratio) * phi_dot;
 }
 
 /* The robot at t = 0: as given, with the changes at 0 (it starts at rest
  * as that robot); next_robot_change the first one after. */
 static void robot_from_start(swim_sim *sim)
 {
-    const swim_robot_changes *rc = &sim->set.robot_changes;
     sim->robot = sim->robot_start;
-    sim->next_robot_change = 0;
-    while (sim->next_robot_change < rc->n && rc->change[sim->next_robot_change].t <= 0)
-        swim_robot_change_apply(&rc->change[sim->next_robot_change++], &sim->robot);
+    sim->next_robot_change = swim_robot_changed_at(&sim->set.robot_changes, 0, &sim->robot);
 }
 
 /* The robot as it was at the start, its factors with it. */
@@ -80,11 +84,7 @@ static void robot_at_start(swim_sim *sim)
     if (sim->set.robot_changes.n == 0)
         return;
     robot_from_start(sim);
-    swim_rhs_ctx old = sim->rhs;
-    swim_coeffs c;
-    swim_coeffs_from_robot(&sim->robot, &c);
-    swim_rhs_ctx_dimensional(&sim->rhs, &c, old.current_x, old.current_y);
-    sim->rhs.flow = old.flow;
+    remake_factors(sim);
 }
 
 /* The time of the next step of the water or the robot (integration

@@ -32,6 +32,15 @@ swim_status test_swim(const swim_robot *r, double amplitude,
                       const swim_sim_settings *s, double w1, double w2, int n,
                       swim_cycle *last, swim_cycle *prev);
 
+/* Swims n cycles of (w1, w2) on from where sim is. */
+swim_status test_cycles(swim_sim *sim, int n, double w1, double w2);
+
+/* "By hand": a new simulation of robot r in the settings s, started from
+ * from's state, time and cycle count, swum n cycles of (w1, w2); its end
+ * state (SI) into end. */
+swim_status test_swim_on(const swim_robot *r, double amplitude, const swim_sim_settings *s,
+                         const swim_sim *from, int n, double w1, double w2, double *end);
+
 /* The paper robot's map at A = 45 deg and the 5.8 rad/s servo, on a
  * points x points grid with h0_points transient nodes (and the robot). */
 swim_status test_paper_map(swim_robot *paper, int points, int h0_points, swim_map *map);

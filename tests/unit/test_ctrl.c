@@ -913,6 +913,21 @@ static void loop_plants_fail_and_decide(void **state)
     assert_int_equal(rows.rows, 0);
 }
 
+/* The paper robot's full model (no samples) seen through the simulated
+ * sensors. */
+static swim_plant *sensed_paper(const swim_sensor_settings *sensor)
+{
+    swim_model_config mc = {0};
+    mc.robot = paper;
+    mc.amplitude = A45;
+    swim_sim_settings_default(&mc.sim);
+    mc.sim.sample_dt = 0;
+    swim_plant *model, *plant;
+    assert_int_equal(swim_plant_model_new(&mc, &model), SWIM_OK);
+    assert_int_equal(swim_plant_sensed_new(model, sensor, &plant), SWIM_OK);
+    return plant;
+}
+
 static swim_loop_result hold_with(const swim_controller_type *kind, double noise_deg,
                                   int force_stop, swim_report *report)
 {
@@ -935,18 +950,11 @@ static swim_loop_result hold_with(const swim_controller_type *kind, double noise
                                          sizeof why), SWIM_OK);
     if (force_stop)
         swim_ctrl_mpc_testing_stop_after(ctrl, force_stop);
-    swim_model_config mc = {0};
-    mc.robot = paper;
-    mc.amplitude = A45;
-    swim_sim_settings_default(&mc.sim);
-    mc.sim.sample_dt = 0;
-    swim_plant *model, *plant;
     swim_sensor_settings sensor;
     swim_sensor_settings_default(&sensor);
     sensor.heading_noise = noise_deg * DEG;
     sensor.seed = 11;
-    assert_int_equal(swim_plant_model_new(&mc, &model), SWIM_OK);
-    assert_int_equal(swim_plant_sensed_new(model, &sensor, &plant), SWIM_OK);
+    swim_plant *plant = sensed_paper(&sensor);
     swim_loop_config s = {0};
     swim_loop_settings_default(&s.set);
     s.set.max_time = 100;
@@ -1065,18 +1073,11 @@ static void the_simulated_tracker_tells_its_noise_at_rest(void **state)
 {
     (void)state;
     for (int noisy = 0; noisy < 2; noisy++) {
-        swim_model_config mc = {0};
-        mc.robot = paper;
-        mc.amplitude = A45;
-        swim_sim_settings_default(&mc.sim);
-        mc.sim.sample_dt = 0;
-        swim_plant *model, *plant;
         swim_sensor_settings sensor;
         swim_sensor_settings_default(&sensor);
         sensor.position_noise = noisy ? 0.01 : 0;
         sensor.seed = 5;
-        assert_int_equal(swim_plant_model_new(&mc, &model), SWIM_OK);
-        assert_int_equal(swim_plant_sensed_new(model, &sensor, &plant), SWIM_OK);
+        swim_plant *plant = sensed_paper(&sensor);
         assert_int_equal(swim_plant_start(plant, (swim_pose){0, 0, 0}), SWIM_OK);
         for (int k = 0; k < 3; k++) {
             swim_plant_command cmd = {.omega1 = 5, .omega2 = 5};

@@ -13,16 +13,6 @@
 
 #define A45 (45 * DEG)
 
-static swim_status cycles(swim_sim *sim, int n, double w1, double w2)
-{
-    for (int k = 0; k < n; k++) {
-        swim_status st = swim_sim_cycle(sim, w1, w2, NULL, NULL);
-        if (st != SWIM_OK)
-            return st;
-    }
-    return SWIM_OK;
-}
-
 static void add(swim_sim_settings *s, const char *text)
 {
     char why[300];
@@ -45,7 +35,7 @@ static void a_step_at_a_cycle_end_is_the_new_robot_from_there(void **state)
     add(&a, text);
     swim_sim sim;
     assert_int_equal(swim_sim_init(&sim, &r, A45, &a, (swim_pose){0, 0, 0}), SWIM_OK);
-    assert_int_equal(cycles(&sim, 8, w1, w2), SWIM_OK);
+    assert_int_equal(test_cycles(&sim, 8, w1, w2), SWIM_OK);
     double with_step[SWIM_S_COUNT];
     swim_sim_state_si(&sim, with_step);
     swim_sim_free(&sim);
@@ -53,27 +43,19 @@ static void a_step_at_a_cycle_end_is_the_new_robot_from_there(void **state)
     swim_robot worn = r;
     worn.lift_coeff = 0.8;
     worn.drag_coeff = 1.3;
-    swim_sim first, second;
+    swim_sim first;
     assert_int_equal(swim_sim_init(&first, &r, A45, &s, (swim_pose){0, 0, 0}), SWIM_OK);
-    assert_int_equal(cycles(&first, 4, w1, w2), SWIM_OK);
-    double mid[SWIM_S_COUNT];
-    swim_sim_state_si(&first, mid);
-    assert_int_equal(swim_sim_init(&second, &worn, A45, &s, (swim_pose){0, 0, 0}), SWIM_OK);
-    swim_sim_set_state_si(&second, mid);
-    second.t = first.t;
-    second.cycle_index = first.cycle_index;
-    assert_int_equal(cycles(&second, 4, w1, w2), SWIM_OK);
+    assert_int_equal(test_cycles(&first, 4, w1, w2), SWIM_OK);
     double by_hand[SWIM_S_COUNT];
-    swim_sim_state_si(&second, by_hand);
+    assert_int_equal(test_swim_on(&worn, A45, &s, &first, 4, w1, w2, by_hand), SWIM_OK);
     for (int i = 0; i < SWIM_S_COUNT; i++)
         assert_near(with_step[i], by_hand[i], 1e-9 * (1 + fabs(by_hand[i])));
     /* and the old robot on would be somewhere else */
-    assert_int_equal(cycles(&first, 4, w1, w2), SWIM_OK);
+    assert_int_equal(test_cycles(&first, 4, w1, w2), SWIM_OK);
     double unchanged[SWIM_S_COUNT];
     swim_sim_state_si(&first, unchanged);
     assert_true(fabs(unchanged[SWIM_S_Y] - by_hand[SWIM_S_Y]) > 1e-3);
     swim_sim_free(&first);
-    swim_sim_free(&second);
 }
 
 static void a_step_inside_a_lobe_is_a_breakpoint(void **state)
@@ -92,7 +74,7 @@ static void a_step_inside_a_lobe_is_a_breakpoint(void **state)
         add(&c, text);
         swim_sim sim;
         assert_int_equal(swim_sim_init(&sim, &r, A45, &c, (swim_pose){0, 0, 0}), SWIM_OK);
-        assert_int_equal(cycles(&sim, 6, w, w), SWIM_OK);
+        assert_int_equal(test_cycles(&sim, 6, w, w), SWIM_OK);
         swim_sim_state_si(&sim, end[k]);
         swim_sim_free(&sim);
     }
@@ -169,7 +151,7 @@ static void a_reset_swims_the_first_robot_again(void **state)
     for (int k = 0; k < 2; k++) {
         if (k)
             swim_sim_reset(&sim, (swim_pose){0, 0, 0});
-        assert_int_equal(cycles(&sim, 6, 5, 5), SWIM_OK);
+        assert_int_equal(test_cycles(&sim, 6, 5, 5), SWIM_OK);
         swim_sim_state_si(&sim, end[k]);
     }
     assert_true(memcmp(end[0], end[1], sizeof end[0]) == 0);
@@ -187,7 +169,7 @@ static void a_reset_swims_the_first_robot_again(void **state)
     for (int k = 0; k < 4; k++) {
         assert_int_equal(swim_sim_init(&sim, robots[k], A45, sets[k], (swim_pose){0, 0, 0}),
                          SWIM_OK);
-        assert_int_equal(cycles(&sim, 5, 4, 6), SWIM_OK);
+        assert_int_equal(test_cycles(&sim, 5, 4, 6), SWIM_OK);
         swim_sim_state_si(&sim, ends[k]);
         swim_sim_free(&sim);
     }

@@ -62,16 +62,6 @@ static void the_gust_has_its_variance_and_correlation_time(void **state)
     swim_gust_free(&h);
 }
 
-static swim_status swim_cycles(swim_sim *sim, int n, double w1, double w2)
-{
-    for (int k = 0; k < n; k++) {
-        swim_status st = swim_sim_cycle(sim, w1, w2, NULL, NULL);
-        if (st != SWIM_OK)
-            return st;
-    }
-    return SWIM_OK;
-}
-
 /* A step of the current at a cycle's end is the run swum to there in the
  * old current and on from that state in the new; a step inside a lobe is
  * a breakpoint: the run is the same as one whose integrator was stopped
@@ -90,7 +80,7 @@ static void a_step_of_the_current_is_exact(void **state)
     assert_int_equal(swim_water_add_change(&a.water, 4 * period, -0.02, 0.015), SWIM_OK);
     swim_sim sim;
     assert_int_equal(swim_sim_init(&sim, &r, A45, &a, (swim_pose){0, 0, 0}), SWIM_OK);
-    assert_int_equal(swim_cycles(&sim, 8, w, w), SWIM_OK);
+    assert_int_equal(test_cycles(&sim, 8, w, w), SWIM_OK);
     double with_step[SWIM_S_COUNT];
     swim_sim_state_si(&sim, with_step);
     swim_sim_free(&sim);
@@ -99,22 +89,14 @@ static void a_step_of_the_current_is_exact(void **state)
     b1.current_x = 0.01;
     b2.current_x = -0.02;
     b2.current_y = 0.015;
-    swim_sim first, second;
+    swim_sim first;
     assert_int_equal(swim_sim_init(&first, &r, A45, &b1, (swim_pose){0, 0, 0}), SWIM_OK);
-    assert_int_equal(swim_cycles(&first, 4, w, w), SWIM_OK);
-    double mid[SWIM_S_COUNT];
-    swim_sim_state_si(&first, mid);
-    assert_int_equal(swim_sim_init(&second, &r, A45, &b2, (swim_pose){0, 0, 0}), SWIM_OK);
-    swim_sim_set_state_si(&second, mid);
-    second.t = first.t;
-    second.cycle_index = first.cycle_index;
-    assert_int_equal(swim_cycles(&second, 4, w, w), SWIM_OK);
+    assert_int_equal(test_cycles(&first, 4, w, w), SWIM_OK);
     double by_hand[SWIM_S_COUNT];
-    swim_sim_state_si(&second, by_hand);
+    assert_int_equal(test_swim_on(&r, A45, &b2, &first, 4, w, w, by_hand), SWIM_OK);
     for (int i = 0; i < SWIM_S_COUNT; i++)
         assert_near(with_step[i], by_hand[i], 1e-9 * (1 + fabs(by_hand[i])));
     swim_sim_free(&first);
-    swim_sim_free(&second);
 
     /* inside a lobe: a step 1e-9 s later changes the end by about 1e-9 of
      * the jump's effect, not by a step's error */
@@ -124,7 +106,7 @@ static void a_step_of_the_current_is_exact(void **state)
         swim_sim_settings c = s;
         assert_int_equal(swim_water_add_change(&c.water, 3.3 * period + later[k], 0.03, 0), SWIM_OK);
         assert_int_equal(swim_sim_init(&sim, &r, A45, &c, (swim_pose){0, 0, 0}), SWIM_OK);
-        assert_int_equal(swim_cycles(&sim, 6, w, w), SWIM_OK);
+        assert_int_equal(test_cycles(&sim, 6, w, w), SWIM_OK);
         swim_sim_state_si(&sim, end[k]);
         swim_sim_free(&sim);
     }
@@ -142,7 +124,7 @@ static void a_step_of_the_current_is_exact(void **state)
     double cx, cy;
     swim_sim_current_at(&sim, 0, 0, &cx, &cy);
     assert_true(cx == 0 && cy == 0);
-    assert_int_equal(swim_cycles(&sim, 4, w, w), SWIM_OK);
+    assert_int_equal(test_cycles(&sim, 4, w, w), SWIM_OK);
     swim_sim_current_at(&sim, 0, 0, &cx, &cy);
     assert_true(cx == 0.03 && cy == 0);
     swim_sim_free(&sim);
@@ -165,7 +147,7 @@ static void a_change_after_the_end_changes_nothing(void **state)
     for (int k = 0; k < 2; k++) {
         swim_sim sim;
         assert_int_equal(swim_sim_init(&sim, &r, A45, set[k], (swim_pose){0.1, 0.2, 0.3}), SWIM_OK);
-        assert_int_equal(swim_cycles(&sim, 5, 4, 6), SWIM_OK);
+        assert_int_equal(test_cycles(&sim, 5, 4, 6), SWIM_OK);
         swim_sim_state_si(&sim, end[k]);
         swim_sim_free(&sim);
     }
