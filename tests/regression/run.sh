@@ -13,6 +13,11 @@
 #   open loop           final x, y, theta within 1e-6 (m, rad)
 # Runs are deterministic: NLopt's time budget is off (max_time_ms = 0), the
 # map's identification does not depend on the thread count.
+# A course with noise (a noisy, lossy tracker or sensor, a gust) has a
+# second mpc row, NAME@8seeds: the mean over its disturbance seeds 1 to 8
+# (the fewest waypoints reached, the largest heading error; completed only
+# if all 8 were), since one seed's figures move by a fifth when a change
+# only shifts which noise the robot meets.
 set -u
 SWIM=$1
 MODE=${2:-compare}
@@ -65,6 +70,35 @@ for f in scenarios/*.ini; do
             failures=$((failures + 1))
         fi
     fi
+done
+# the noisy courses over 8 seeds
+for f in scenarios/*.ini; do
+    s=$(basename "$f" .ini)
+    grep -q '^\[waypoints\]\|^\[plan\]' "$f" || continue
+    grep -q '^\(position_noise\|heading_noise_deg\|position_drop\|current_turbulence\)[[:space:]]*=' "$f" || continue
+    rows="$D/$s-seeds.csv"
+    : >"$rows"
+    for seed in 1 2 3 4 5 6 7 8; do
+        out="$D/$s-mpc-seed$seed"
+        rm -rf "$out"
+        "$SWIM" run "$f" -s controller.kind=mpc -s disturbance.seed=$seed \
+            -s controller.max_time_ms=0 -d "$out" >"$out.log" 2>&1
+        code=$?
+        if [ "$code" -eq 0 ] || [ "$code" -eq 3 ]; then
+            j="$out/summary.json"
+            echo "$(field "$j" waypoints_reached),$(field "$j" heading_error_rms_deg),$(field "$j" heading_error_max_deg),$(field "$j" crosstrack_rms_m),$(field "$j" time_s),$(field "$j" stop_reason)" >>"$rows"
+        else
+            echo "regression: $s mpc seed $seed failed:" >&2; tail -1 "$out.log" >&2
+            failures=$((failures + 1))
+        fi
+    done
+    [ "$(wc -l <"$rows")" -eq 8 ] || continue
+    awk -F, -v s="$s" '
+        NR == 1 || $1 < wp { wp = $1 }
+        NR == 1 || $3 > hmax { hmax = $3 }
+        { h += $2; x += $4; t += $5; if ($6 != "completed" && stop == "") stop = $6 }
+        END { printf "%s@8seeds,mpc,%d,%.17g,%.17g,%.17g,%.17g,%s\n", s, wp, h / NR, hmax, x / NR, t / NR, stop == "" ? "completed" : stop }' \
+        "$rows" >>"$RESULTS.tmp"
 done
 mv "$RESULTS.tmp" "$RESULTS"
 if [ "$MODE" = update ] && [ "$failures" -gt 0 ]; then
