@@ -12,8 +12,6 @@
 #define DEG (M_PI / 180)
 /* cycles after a detected change in which only the water is learnt */
 #define CHANGE_CYCLES 12
-/* the CUSUM counts what a cycle's d2 (mean 2) has beyond this */
-#define CUSUM_SLACK 3
 
 void swim_estimator_settings_default(swim_estimator_settings *s)
 {
@@ -29,7 +27,7 @@ void swim_estimator_settings_default(swim_estimator_settings *s)
     s->heading_bias_sigma = 5.0 * DEG;
     s->memory_cycles = 1000;
     s->change_detect = 1;
-    s->change_threshold = 6;
+    s->change_threshold = 8;
     s->tune_noise = 1;
     s->truth = 0;
 }
@@ -61,7 +59,8 @@ static const swim_key estimator_keys[] = {
     SWIM_KEY_B("change_detect", EST(change_detect),
                "detect a change of the current and learn the new one at once"),
     SWIM_KEY_R("change_threshold", EST(change_threshold), 1.0, 1, 1e4, 0,
-               "1", "the change detector's threshold (CUSUM of squared innovations)"),
+               "1", "the change detector's threshold (a chi-square of 2 degrees of freedom: "
+               "the last cycles' position innovations summed)"),
     SWIM_KEY_B("tune_noise", EST(tune_noise),
                "take a measured noise over twice what position_sigma or heading_sigma_deg say "
                "(the innovations' autocovariance)"),
@@ -287,21 +286,57 @@ static void innovation_cov(const double R[3][3], const double H[3][SWIM_EST_N],
         }
 }
 
-/* The CUSUM of the position innovation's squared Mahalanobis length d2
- * (chi-square of 2 degrees of freedom: mean 2), less a slack of 2: 1 when
- * it passes the threshold (and it starts again). */
-static int change_detected(swim_estimator *e, const double r[3], const double S[3][3])
+/* Whether each cycle of the window's first n pushed the way their sum
+ * does by more than its own standard deviation: a step of the current
+ * adds to every innovation the same way, while a stray pose enters one
+ * displacement and leaves the next (r_k = n_k - n_(k-1)), so that a
+ * window with it holds one cycle that does and one that does not. */
+static int every_cycle_agrees(const swim_estimator *e, int n, const double sum[2])
 {
-    double det = S[1][1] * S[2][2] - S[1][2] * S[2][1];
-    if (!(det > 0))
+    double len = hypot(sum[0], sum[1]);
+    if (!(len > 0))
         return 0;
-    double d2 = (S[2][2] * r[1] * r[1] - 2 * S[1][2] * r[1] * r[2] + S[1][1] * r[2] * r[2]) / det;
-    e->cusum = fmax(0, e->cusum + d2 - CUSUM_SLACK);
-    if (e->cusum < e->set.change_threshold)
-        return 0;
-    e->cusum = 0;
-    e->changes++;
+    double u[2] = {sum[0] / len, sum[1] / len};
+    for (int i = 0; i < n; i++) {
+        const struct swim_est_past *w = &e->window[i];
+        if (!w->m.has_position)
+            continue;
+        double along = w->r[0] * u[0] + w->r[1] * u[1];
+        double var = w->S[0] * u[0] * u[0] + 2 * w->S[1] * u[0] * u[1] + w->S[2] * u[1] * u[1];
+        if (!(along > sqrt(var)))
+            return 0;
+    }
     return 1;
+}
+
+/* A step of the current in the mean of the position innovations (a
+ * generalised likelihood ratio): the sum of the last n of them (2 to the
+ * window) against the sum of their covariances, a chi-square of 2 degrees
+ * of freedom without a change, and each of them the sum's way. Returns the
+ * n most likely to hold the change when its statistic passes the
+ * threshold, else 0. */
+static int change_onset(const swim_estimator *e)
+{
+    double sum[5] = {0}, best = e->set.change_threshold;
+    int onset = 0, seen = 0;
+    for (int n = 0; n < e->window_n; n++) {
+        const struct swim_est_past *w = &e->window[n];
+        if (!w->m.has_position)
+            continue;
+        const double v[5] = {w->r[0], w->r[1], w->S[0], w->S[1], w->S[2]};
+        for (int a = 0; a < 5; a++)
+            sum[a] += v[a];
+        double det = sum[2] * sum[4] - sum[3] * sum[3];
+        if (++seen < 2 || !(det > 0))
+            continue;
+        double g = (sum[4] * sum[0] * sum[0] - 2 * sum[3] * sum[0] * sum[1] +
+                    sum[2] * sum[1] * sum[1]) / det;
+        if (g > best && every_cycle_agrees(e, n + 1, sum)) {
+            best = g;
+            onset = n + 1;
+        }
+    }
+    return onset;
 }
 
 /* The measurement noise. The heading's noise enters twice: in the
@@ -345,23 +380,11 @@ static void current_changed(swim_estimator *e)
     e->current_only = CHANGE_CYCLES;
 }
 
-/* P H^T and the innovation's covariance S; on a change of the current its
- * uncertainty back to the prior first, and this cycle's innovation the
- * first of the new current. */
-static void innovation(swim_estimator *e, const swim_est_measurement *m, const double r[3],
-                       double R[3][3], double H[3][SWIM_EST_N], double PHt[SWIM_EST_N][3],
-                       double S[3][3])
+/* Huber: an innovation beyond 4 sigma counts as one at 4 sigma (its
+ * noise scaled up by z / 4); S again with that noise. */
+static void down_weight(const double r[3], double R[3][3], const double H[3][SWIM_EST_N],
+                        const double PHt[SWIM_EST_N][3], double S[3][3])
 {
-    const swim_estimator_settings *s = &e->set;
-    for (int again = 0; again < 2; again++) {
-        p_ht(e->P, H, PHt);
-        innovation_cov(R, H, PHt, S);
-        if (again || !s->change_detect || !m->has_position || !change_detected(e, r, S))
-            break;
-        current_changed(e);
-    }
-    /* Huber: an innovation beyond 4 sigma counts as one at 4 sigma (its
-     * noise scaled up by z / 4) */
     double w[3];
     for (int a = 0; a < 3; a++) {
         double z = fabs(r[a]) / sqrt(S[a][a]);
@@ -403,11 +426,54 @@ static void joseph_update(const swim_estimator *e, double K[SWIM_EST_N][3],
         }
 }
 
-void swim_estimator_update(swim_estimator *e, const swim_est_prediction *p,
-                           const swim_est_measurement *m)
+/* A cycle whose pose was lost keeps its rows of the Jacobian (and its
+ * model's variance: the change of gait's part) for the next one seen,
+ * whose displacement from the predicted pose holds its error as well; the
+ * cycle seen takes them and starts again. */
+static void take_unseen(swim_estimator *e, const swim_est_prediction *p,
+                        const swim_est_measurement *m, double H[3][SWIM_EST_N], double R[3][3])
+{
+    if (!m->has_position) {
+        double t = e->set.transient_sigma * p->gait_change;
+        for (int a = 0; a < 2; a++)
+            for (int k = 0; k < SWIM_EST_N; k++)
+                e->unseen_H[a][k] += H[1 + a][k];
+        e->unseen_var += t * t;
+        return;
+    }
+    for (int a = 0; a < 2; a++) {
+        for (int k = 0; k < SWIM_EST_N; k++)
+            H[1 + a][k] += e->unseen_H[a][k];
+        R[1 + a][1 + a] += e->unseen_var;
+    }
+    memset(e->unseen_H, 0, sizeof e->unseen_H);
+    e->unseen_var = 0;
+}
+
+/* How a cycle is taken: a new one, one taken again after a change was
+ * found in it, or the newest taken again (its noise measured once). */
+enum { TAKE_NEW, TAKE_AGAIN, TAKE_NEWEST };
+
+static void rewind_to_change(swim_estimator *e, int onset);
+
+static void take_cycle(swim_estimator *e, const swim_est_prediction *p,
+                       const swim_est_measurement *m, int how)
 {
     const swim_estimator_settings *s = &e->set;
     const int n = SWIM_EST_N;
+    if (how == TAKE_NEW) {
+        memmove(&e->window[1], &e->window[0], sizeof e->window[0] * (SWIM_EST_WINDOW - 1));
+        struct swim_est_past *w = &e->window[0];
+        memcpy(w->x, e->x, sizeof w->x);
+        memcpy(w->P, e->P, sizeof w->P);
+        memcpy(w->unseen_H, e->unseen_H, sizeof w->unseen_H);
+        w->unseen_var = e->unseen_var;
+        w->current_only = e->current_only;
+        w->p = *p;
+        w->m = *m;
+        if (e->window_n < SWIM_EST_WINDOW)
+            e->window_n++;
+    }
     /* the random walks: each variance grows by its prior over memory_cycles */
     for (int i = 0; i < n; i++) {
         double sg = prior_sigma(s, i);
@@ -418,8 +484,29 @@ void swim_estimator_update(swim_estimator *e, const swim_est_prediction *p,
     double r[3] = {swim_wrap_angle(m->heading_change - h[0]), m->dx - h[1], m->dy - h[2]};
     double R[3][3], PHt[SWIM_EST_N][3], S[3][3], Si[3][3];
     measurement_noise(e, p, m, turn, r, R);
-    innovation(e, m, r, R, H, PHt, S);
-    measure_noise(e, m, r);
+    take_unseen(e, p, m, H, R);
+    p_ht(e->P, H, PHt);
+    innovation_cov(R, H, PHt, S);
+    /* with the noise tuned, no change is looked for before it is measured
+     * (or told at rest): a noisier tracker than position_sigma says would
+     * be a change every cycle, whose opened current then hides the noise */
+    int noise_known = !s->tune_noise || e->diffs >= NOISE_MIN || e->rest_noise > 0;
+    if (how == TAKE_NEW && s->change_detect && m->has_position && noise_known) {
+        struct swim_est_past *w = &e->window[0];
+        w->r[0] = r[1];
+        w->r[1] = r[2];
+        w->S[0] = S[1][1];
+        w->S[1] = S[1][2];
+        w->S[2] = S[2][2];
+        int onset = change_onset(e);
+        if (onset) {
+            rewind_to_change(e, onset);
+            return;
+        }
+    }
+    down_weight(r, R, H, PHt, S);
+    if (how != TAKE_AGAIN)
+        measure_noise(e, m, r);
     if (!invert3(S, Si))
         return;
     /* after a change: the speed scale, the bias and the gradient held
@@ -451,8 +538,37 @@ void swim_estimator_update(swim_estimator *e, const swim_est_prediction *p,
     for (int i = 0; i < n; i++)
         for (int j = 0; j < n; j++)
             e->P[i][j] = 0.5 * (P[i][j] + P[j][i]);
-    e->updates++;
+    if (how != TAKE_AGAIN)
+        e->updates++;
     swim_estimator_moved(e, m->dx, m->dy);
+}
+
+/* A change of the current found in the last onset cycles: the filter back
+ * to where it was before them, the current's uncertainty opened, and the
+ * cycles taken again, so that what they showed goes to the water and not
+ * to the robot's scales and bias (as it did while the change was not yet
+ * seen); 12 cycles more with only the current learnt. */
+static void rewind_to_change(swim_estimator *e, int onset)
+{
+    struct swim_est_past w[SWIM_EST_WINDOW];
+    memcpy(w, e->window, sizeof w);
+    const struct swim_est_past *from = &w[onset - 1];
+    memcpy(e->x, from->x, sizeof e->x);
+    memcpy(e->P, from->P, sizeof e->P);
+    memcpy(e->unseen_H, from->unseen_H, sizeof e->unseen_H);
+    e->unseen_var = from->unseen_var;
+    e->window_n = 0;
+    e->changes++;
+    current_changed(e);
+    for (int i = onset - 1; i >= 0; i--)
+        take_cycle(e, &w[i].p, &w[i].m, i ? TAKE_AGAIN : TAKE_NEWEST);
+    e->current_only = CHANGE_CYCLES;
+}
+
+void swim_estimator_update(swim_estimator *e, const swim_est_prediction *p,
+                           const swim_est_measurement *m)
+{
+    take_cycle(e, p, m, TAKE_NEW);
 }
 
 void swim_estimator_moved(swim_estimator *e, double dx, double dy)
@@ -490,6 +606,7 @@ swim_status swim_estimator_update_iterated(swim_estimator *e, const double z[3],
 {
     const int n = SWIM_EST_N;
     swim_estimator prior = *e; /* a failure leaves the filter as it was */
+    e->window_n = 0;          /* a change is looked for in the cycles after */
     for (int i = 0; i < n; i++) {
         double sg = prior_sigma(&e->set, i);
         e->P[i][i] += sg * sg / e->set.memory_cycles;

@@ -31,11 +31,14 @@
  * down-weighted (Huber), so a stray cycle cannot throw the estimate off.
  *
  * A current that changes (a pump switched, a jet entered) is a run of
- * innovations too large for the random walk: a CUSUM of their squared
- * Mahalanobis length detects it and opens the current's uncertainty to its
- * prior again, so that the next cycles learn the new current at once
- * while a steady current keeps its long memory. A cycle whose pose the
- * tracker lost updates the heading parameters only.
+ * innovations too large for the random walk, all the same way: their sum
+ * over the last cycles (a generalised likelihood ratio) detects it; the
+ * filter goes back to the cycle before it began, opens the current's
+ * uncertainty to its prior and takes those cycles again, so that they
+ * teach the water and not the robot's scales, while a steady current
+ * keeps its long memory. A cycle whose pose the tracker lost updates the
+ * heading parameters only, and the next one seen, whose displacement is
+ * from where the lost ones were predicted to end, carries their error.
  *
  * Heading bias and a current across the heading look alike on a straight
  * line at one gait; turns and gait changes tell them apart, and until
@@ -58,9 +61,10 @@ typedef struct {
     double gradient_sigma;          /* 1/s: the current's gradient's (0: uniform water) */
     double turn_scale_sigma, turn_offset_sigma, speed_scale_sigma, heading_bias_sigma;
     double memory_cycles;           /* the random walks' time scale */
-    /* the change detector: a CUSUM of the position innovations' squared
-     * Mahalanobis length (less its mean, 2, and a slack); beyond the
-     * threshold the current's uncertainty is opened to its prior again */
+    /* the change detector: the last cycles' position innovations summed,
+     * against their covariances summed (a chi-square of 2 degrees of
+     * freedom); beyond the threshold the current's uncertainty is opened
+     * to its prior again from the cycle where the change began */
     int change_detect;
     double change_threshold;
     /* the tracker's and the heading sensor's noise taken as the
@@ -85,6 +89,9 @@ swim_status swim_estimator_settings_validate(const swim_estimator_settings *s,
 /* The parameters; the current's gradient (1/s: dux/dx, dux/dy, duy/dx,
  * duy/dy) makes the current at the robot follow it where the water varies
  * in space (a shear, a vortex), as water and not as the robot's scales. */
+/* cycles the change detector looks back */
+enum { SWIM_EST_WINDOW = 4 };
+
 enum { SWIM_EST_CX = 0, SWIM_EST_CY, SWIM_EST_TURN_SCALE, SWIM_EST_TURN_OFFSET,
        SWIM_EST_SPEED_SCALE, SWIM_EST_HEADING_BIAS, SWIM_EST_GXX, SWIM_EST_GXY, SWIM_EST_GYX,
        SWIM_EST_GYY, SWIM_EST_N };
@@ -108,6 +115,21 @@ typedef struct {
 /* The map taken as it is: no current, scales 1, offsets 0. */
 void swim_estimate_neutral(swim_estimate *e);
 
+/* What the map predicted of one cycle, and what was measured of it. */
+typedef struct {
+    double increment;       /* the map's change of cycle-mean heading from the cycle before */
+    double forward, lateral;/* the map's displacement in the frame of the cycle-mean heading */
+    double period;          /* s */
+    double gait_change;     /* rad/s: |gait - gait of the cycle before| */
+} swim_est_prediction;
+
+typedef struct {
+    double heading_change;  /* measured cycle-mean heading minus the one before, wrapped */
+    double heading;         /* measured cycle-mean heading */
+    double dx, dy;          /* measured displacement over the cycle */
+    int has_position;       /* 0: the tracker lost the pose (dx, dy say nothing) */
+} swim_est_measurement;
+
 /* The filter alone: its state and the last estimate. */
 typedef struct {
     swim_estimator_settings set;
@@ -125,7 +147,23 @@ typedef struct {
     int have_last_r;                /* of them, in a row: 0 .. 2 */
     double lag1[2], lag2[2];        /* heading (rad^2), position (m^2, per axis): averaged */
     long diffs;                     /* lag-2 products taken */
-    double cusum;                   /* the change detector's statistic */
+    /* the change detector's window, newest first: each of the last cycles
+     * as the filter took it, so that a change found can be taken back to
+     * where it began */
+    struct swim_est_past {
+        double x[SWIM_EST_N], P[SWIM_EST_N][SWIM_EST_N]; /* before the cycle */
+        double unseen_H[2][SWIM_EST_N], unseen_var;
+        int current_only;
+        swim_est_prediction p;
+        swim_est_measurement m;
+        double r[2], S[3];  /* its position innovation (m) and covariance (xx, xy, yy) */
+    } window[SWIM_EST_WINDOW];
+    int window_n;
+    /* the cycles whose pose the tracker lost since the last one seen: the
+     * next displacement measured is from where they were predicted to
+     * end, so it holds their error too (their rows of the Jacobian, m per
+     * parameter, and their model's variance, m^2) */
+    double unseen_H[2][SWIM_EST_N], unseen_var;
     double rest_noise;              /* m: the tracker's noise measured at rest (0: not told) */
     long changes;                   /* changes it detected */
     int current_only;               /* cycles left in which only the current is learnt */
@@ -139,21 +177,6 @@ void swim_estimator_init(swim_estimator *e, const swim_estimator_settings *s);
 double swim_estimator_displacement_sigma(const swim_estimator *e);
 double swim_estimator_heading_noise(const swim_estimator *e);
 void swim_estimator_get(const swim_estimator *e, swim_estimate *out);
-
-/* What the map predicted of one cycle, and what was measured of it. */
-typedef struct {
-    double increment;       /* the map's change of cycle-mean heading from the cycle before */
-    double forward, lateral;/* the map's displacement in the frame of the cycle-mean heading */
-    double period;          /* s */
-    double gait_change;     /* rad/s: |gait - gait of the cycle before| */
-} swim_est_prediction;
-
-typedef struct {
-    double heading_change;  /* measured cycle-mean heading minus the one before, wrapped */
-    double heading;         /* measured cycle-mean heading */
-    double dx, dy;          /* measured displacement over the cycle */
-    int has_position;       /* 0: the tracker lost the pose (dx, dy say nothing) */
-} swim_est_measurement;
 
 /* What the filter predicts of a cycle's displacement with its estimates. */
 void swim_estimator_predict_displacement(const swim_estimator *e, const swim_est_prediction *p,

@@ -276,6 +276,85 @@ static void it_forgets_over_its_memory(void **state)
     assert_int_equal(changes[0] + changes[1], 0);
 }
 
+/* A current that steps across: the cycles before the detector sees it
+ * (two here) would teach the robot's scales and the bias (taken as they
+ * came, the speed scale 0.970 and the bias -0.06 deg); once it sees it,
+ * the filter takes them again from before the step, as the water's alone,
+ * and the current is within 1 mm/s of the new one. */
+static void a_change_found_is_taken_back_to_its_start(void **state)
+{
+    (void)state;
+    swim_estimator_settings es;
+    swim_estimator_settings_default(&es);
+    double before[SWIM_EST_N] = {0.01, 0, 1, 0, 1, 0}, after[SWIM_EST_N] = {0.01, 0.02, 1, 0, 1, 0};
+    swim_estimator f;
+    swim_estimator_init(&f, &es);
+    double psi = 0;
+    feed(&f, before, 0, 300, &psi);
+    swim_estimate e0, e;
+    swim_estimator_get(&f, &e0);
+    long k = 300;
+    for (; k < 310 && f.changes == e0.changes; k++)
+        feed(&f, after, (int)k, (int)k + 1, &psi);
+    swim_estimator_get(&f, &e);
+    assert_int_equal(e.changes, e0.changes + 1);
+    assert_true(k - 300 <= 3);
+    assert_near(e.speed_scale, 1, 1e-3);
+    assert_near(e.heading_bias, 0, 0.01 * DEG);
+    assert_near(e.current_y, 0.02, 1e-3);
+}
+
+/* One pose 40 mm off (8 position_sigma): it enters one displacement and
+ * leaves the next, so it is no change of the water (the two innovations
+ * do not push the same way) and the current stays within 1 mm/s. */
+static void a_stray_pose_is_no_change(void **state)
+{
+    (void)state;
+    swim_estimator_settings es;
+    swim_estimator_settings_default(&es);
+    double truth[SWIM_EST_N] = {0.01, 0, 1, 0, 1, 0};
+    swim_estimator f;
+    swim_estimator_init(&f, &es);
+    double psi = 0;
+    feed(&f, truth, 0, 300, &psi);
+    long changes = f.changes;
+    for (int k = 300; k < 304; k++) {
+        swim_est_prediction p = {0, 0.08, 0, 1.2, 0};
+        double stray = k == 300 ? 0.04 : k == 301 ? -0.04 : 0;
+        swim_est_measurement m = {0, psi, -sin(psi) * p.forward + p.period * truth[SWIM_EST_CX] + stray,
+                                  cos(psi) * p.forward, 1};
+        swim_estimator_update(&f, &p, &m);
+    }
+    assert_int_equal(f.changes, changes);
+    swim_estimate e;
+    swim_estimator_get(&f, &e);
+    assert_near(e.current_x, truth[SWIM_EST_CX], 1e-3);
+}
+
+/* Three poses lost, then one seen: its displacement, from where the lost
+ * cycles were predicted to end, holds their drift too (4 cycles of 20
+ * mm/s from a filter that knows no current), and the current learnt from
+ * it is the water's, 20 mm/s (taken as one cycle's drift, 4 times it). */
+static void lost_poses_drift_into_the_next_seen(void **state)
+{
+    (void)state;
+    swim_estimator_settings es;
+    swim_estimator_settings_default(&es);
+    swim_estimator f;
+    swim_estimator_init(&f, &es);
+    swim_est_prediction p = {0, 0.08, 0, 1.2, 0};
+    double drift = 0;
+    for (int k = 0; k < 4; k++) {
+        drift += p.period * 0.02;
+        swim_est_measurement m = {0, 0, k < 3 ? 0 : drift, k < 3 ? 0 : p.forward, k == 3};
+        swim_estimator_update(&f, &p, &m);
+    }
+    swim_estimate e;
+    swim_estimator_get(&f, &e);
+    assert_near(e.current_x, 0.02, 1e-3);
+    assert_near(e.current_y, 0, 1e-3);
+}
+
 /* 5 deg of heading noise and 2 mm on positions, the filter told so: over
  * 300 runs of 40 cycles its errors match its own covariance (the mean of
  * e' P^-1 e is about the number of parameters; measured 6.6 of 6 with the
@@ -352,6 +431,7 @@ typedef struct {
     double tracker, heading, alternating, step_at;
     int tune;
     double told;    /* m: the tracker's noise as measured at rest (0: not told) */
+    int cycles;     /* 0: 200 */
 } feed_noise;
 
 static swim_estimate fed(const feed_noise *w, unsigned long seed)
@@ -365,7 +445,7 @@ static swim_estimate fed(const feed_noise *w, unsigned long seed)
     swim_rng rng;
     swim_rng_seed(&rng, seed);
     double psi = 0, nx = 0, ny = 0, nh = 0;
-    for (int k = 0; k < 200; k++) {
+    for (int k = 0; k < (w->cycles ? w->cycles : 200); k++) {
         swim_est_prediction p = {sin(0.3 * k) > 0 ? 0.25 : -0.25, 0.08, 0.005, 1.2, 0};
         psi += p.increment;
         double cx = k >= w->step_at ? 0.02 : 0, mx = w->tracker * swim_rng_gaussian(&rng),
@@ -395,28 +475,27 @@ static swim_estimate fed(const feed_noise *w, unsigned long seed)
 static void a_noisy_tracker_is_measured(void **state)
 {
     (void)state;
-    swim_estimate e = fed(&(feed_noise){0.015, 0, 0, 1e9, 1, 0}, 3);
+    swim_estimate e = fed(&(feed_noise){0.015, 0, 0, 1e9, 1, 0, 0}, 3);
     if (!(e.displacement_sigma > 0.9 * sqrt(2) * 0.015 &&
           e.displacement_sigma < 1.35 * sqrt(2) * 0.015))
         fail_msg("measured %.4f m, want %.4f", e.displacement_sigma, sqrt(2) * 0.015);
-    e = fed(&(feed_noise){0, 4 * DEG, 0, 1e9, 1, 0}, 3);
+    e = fed(&(feed_noise){0, 4 * DEG, 0, 1e9, 1, 0, 0}, 3);
     if (!(e.heading_noise > 0.7 * 4 * DEG && e.heading_noise < 1.25 * 4 * DEG))
         fail_msg("measured %.2f deg of heading noise, want 4", e.heading_noise / DEG);
-    e = fed(&(feed_noise){0, 0, 0, 100, 1, 0}, 3);
+    e = fed(&(feed_noise){0, 0, 0, 100, 1, 0, 0}, 3);
     if (!(e.displacement_sigma < 0.002))
         fail_msg("a current's step measured as %.4f m of noise", e.displacement_sigma);
-    e = fed(&(feed_noise){0, 0, 0.010, 1e9, 1, 0}, 3);
+    e = fed(&(feed_noise){0, 0, 0.010, 1e9, 1, 0, 0}, 3);
     if (!(e.displacement_sigma < 0.004))
         fail_msg("an alternating map error measured as %.4f m of noise", e.displacement_sigma);
 }
 
 /* The tracker's noise measured at rest (a live drive's poses before the
  * run): a displacement's, sqrt 2 x 15 mm, taken from the first cycle, so
- * that the 15 mm tracker sets the change detector off fewer times than
- * the innovations' measure alone, which lets the first ten cycles through
- * (2 to 6 in 200 cycles, the detector's own false alarms at that noise,
- * against 8 to 17); told 3 mm, under twice position_sigma, it changes
- * nothing. */
+ * that the first ten cycles in a 20 mm/s current, before the innovations
+ * tell the noise, weigh the 15 mm poses as they are: the current after
+ * them 2.5 mm/s off in the mean of 20 seeds, against 6.3 mm/s told
+ * nothing; told 3 mm, under twice position_sigma, it changes nothing. */
 static void a_noise_told_at_rest_is_taken_at_once(void **state)
 {
     (void)state;
@@ -432,14 +511,16 @@ static void a_noise_told_at_rest_is_taken_at_once(void **state)
     swim_estimator_init(&f, &es);
     swim_estimator_tracker_noise(&f, 0.015);
     assert_true(swim_estimator_position_sigma(&f) == es.position_sigma);
-    for (unsigned long seed = 3; seed < 6; seed++) {
-        swim_estimate told = fed(&(feed_noise){0.015, 0, 0, 1e9, 1, 0.015}, seed);
-        swim_estimate measured = fed(&(feed_noise){0.015, 0, 0, 1e9, 1, 0}, seed);
-        if (!(told.changes <= 6 && measured.changes > told.changes))
-            fail_msg("seed %lu: %ld detections told, %ld measured", seed, told.changes,
-                     measured.changes);
+    double et = 0, em = 0;
+    for (unsigned long seed = 3; seed < 23; seed++) {
+        swim_estimate told = fed(&(feed_noise){0.015, 0, 0, 0, 1, 0.015, 10}, seed);
+        swim_estimate measured = fed(&(feed_noise){0.015, 0, 0, 0, 1, 0, 10}, seed);
+        et += hypot(told.current_x - 0.02, told.current_y) / 20;
+        em += hypot(measured.current_x - 0.02, measured.current_y) / 20;
         assert_near(told.rest_noise, 0.015, 1e-15);
     }
+    if (!(et < 0.004 && 2 * et < em))
+        fail_msg("current after 10 cycles %.4f m/s off told, %.4f measured", et, em);
 }
 
 /* Taken (tune_noise): the 15 mm tracker no longer sets the change
@@ -450,8 +531,8 @@ static void a_measured_noise_is_taken(void **state)
 {
     (void)state;
     for (unsigned long seed = 3; seed < 6; seed++) {
-        swim_estimate kept = fed(&(feed_noise){0.015, 0, 0, 1e9, 0, 0}, seed);
-        swim_estimate taken = fed(&(feed_noise){0.015, 0, 0, 1e9, 1, 0}, seed);
+        swim_estimate kept = fed(&(feed_noise){0.015, 0, 0, 1e9, 0, 0, 0}, seed);
+        swim_estimate taken = fed(&(feed_noise){0.015, 0, 0, 1e9, 1, 0, 0}, seed);
         if (!(5 * taken.changes <= kept.changes && kept.changes >= 10))
             fail_msg("seed %lu: %ld detections taken, %ld kept", seed, taken.changes,
                      kept.changes);
@@ -809,6 +890,9 @@ int main(void)
         cmocka_unit_test(noise_does_not_make_it_diverge),
         cmocka_unit_test(the_filter_inverts_its_model),
         cmocka_unit_test(it_forgets_over_its_memory),
+        cmocka_unit_test(a_change_found_is_taken_back_to_its_start),
+        cmocka_unit_test(a_stray_pose_is_no_change),
+        cmocka_unit_test(lost_poses_drift_into_the_next_seen),
         cmocka_unit_test(its_covariance_is_honest),
         cmocka_unit_test(a_stray_cycle_is_down_weighted),
         cmocka_unit_test(a_noisy_tracker_is_measured),
