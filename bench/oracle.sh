@@ -4,8 +4,8 @@
 # [estimator] truth = true (the estimate the plant's truth each cycle, the
 # map the plant's robot's): the cross-track and time of each, and their
 # ratios (and, for the courses with a noisy tracker, both again with a
-# clean one). What the estimator costs against perfect knowledge; figures,
-# not tests.
+# clean one; for the courses with noise, the means over eight seeds). What
+# the estimator costs against perfect knowledge; figures, not tests.
 # Usage: bench/oracle.sh [SWIM]
 set -u
 SWIM=${1:-bin/swim}
@@ -55,4 +55,31 @@ for sc in scenarios/*.ini; do
         -v ta="$(field time_s "$a")" -v tb="$(field time_s "$b")" 'BEGIN {
         printf "| %s | %.1f | %.1f | %.2f | %.1f | %.1f | %.2f |\n", n, 1000 * ca, 1000 * cb,
             (cb > 0 ? ca / cb : 0), ta, tb, (tb > 0 ? ta / tb : 0) }'
+done
+
+# The courses with noise over disturbance seeds 1 to 8 (the means): one
+# seed's figures move by a fifth with which noise the robot meets.
+echo
+echo "| course, seeds 1 to 8 | MPC cross-track (mm) | oracle (mm) | ratio | MPC time (s) | oracle (s) | ratio |"
+echo "|---|---|---|---|---|---|---|"
+for sc in scenarios/*.ini; do
+    name=$(basename "$sc" .ini)
+    grep -q '^\[waypoints\]\|^\[plan\]' "$sc" || continue
+    grep -q '^\(position_noise\|heading_noise_deg\|position_drop\|current_turbulence\)[[:space:]]*=' "$sc" ||
+        continue
+    rows=$D/$name-seeds.txt
+    : >"$rows"
+    for seed in 1 2 3 4 5 6 7 8; do
+        "$SWIM" run "$sc" -s controller.kind=mpc -s disturbance.seed=$seed -d "$D/$name-s$seed" \
+            >"$D/$name-s$seed.log" 2>&1
+        "$SWIM" run "$sc" -s controller.kind=mpc -s estimator.truth=true -s disturbance.seed=$seed \
+            -d "$D/$name-s$seed-oracle" >"$D/$name-s$seed-oracle.log" 2>&1
+        a=$D/$name-s$seed/summary.json b=$D/$name-s$seed-oracle/summary.json
+        [ -s "$a" ] && [ -s "$b" ] || continue
+        echo "$(field crosstrack_rms_m "$a") $(field crosstrack_rms_m "$b") $(field time_s "$a") $(field time_s "$b")" >>"$rows"
+    done
+    awk -v n="$name" '{ ca += $1; cb += $2; ta += $3; tb += $4 }
+        END { if (NR != 8) { printf "| %s | (%d of 8 ran) |||||| \n", n, NR; exit }
+              printf "| %s | %.1f | %.1f | %.2f | %.1f | %.1f | %.2f |\n", n, 1000 * ca / 8, 1000 * cb / 8,
+                  (cb > 0 ? ca / cb : 0), ta / 8, tb / 8, (tb > 0 ? ta / tb : 0) }' "$rows"
 done
