@@ -97,19 +97,19 @@ static int mpc_estimate(const void *state, swim_estimate *out)
  * of cycles.csv. */
 static void report_estimate(swim_report *r, const swim_estimate *e)
 {
-    static const char *const names[SWIM_EST_N] = {
+    static const char *const names[SWIM_EST_NP] = {
         "current_x",   "current_y",        "turn_scale",   "turn_offset_deg",
         "speed_scale", "heading_bias_deg", "gradient_xx",  "gradient_xy",
         "gradient_yx", "gradient_yy"};
-    const double deg = 180 / M_PI, scale[SWIM_EST_N] = {1, 1, 1, deg, 1, deg, 1, 1, 1, 1};
-    const double value[SWIM_EST_N] = {
+    const double deg = 180 / M_PI, scale[SWIM_EST_NP] = {1, 1, 1, deg, 1, deg, 1, 1, 1, 1};
+    const double value[SWIM_EST_NP] = {
         e->current_x,   e->current_y,     e->turn_scale,  e->turn_offset,  e->speed_scale,
         e->heading_bias, e->gradient[0],  e->gradient[1], e->gradient[2],  e->gradient[3]};
     swim_report_begin(r, "estimate");
-    for (int i = 0; i < SWIM_EST_N; i++)
+    for (int i = 0; i < SWIM_EST_NP; i++)
         swim_report_number(r, names[i], value[i] * scale[i]);
     swim_report_begin(r, "sigma");
-    for (int i = 0; i < SWIM_EST_N; i++)
+    for (int i = 0; i < SWIM_EST_NP; i++)
         swim_report_number(r, names[i], e->sigma[i] * scale[i]);
     swim_report_end(r);
     swim_report_number(r, "updates", (double)e->updates);

@@ -94,7 +94,8 @@ static double prior_sigma(const swim_estimator_settings *s, int i)
                                     s->turn_scale_sigma,  s->turn_offset_sigma,
                                     s->speed_scale_sigma, s->heading_bias_sigma,
                                     s->gradient_sigma,    s->gradient_sigma,
-                                    s->gradient_sigma,    s->gradient_sigma};
+                                    s->gradient_sigma,    s->gradient_sigma,
+                                    0, 0, 0, 0}; /* the poses' errors: set as they come */
     return sig[i];
 }
 
@@ -113,8 +114,8 @@ void swim_estimator_init(swim_estimator *e, const swim_estimator_settings *s)
 /* Where an estimate may go: beyond these the map says nothing useful. */
 static void clamp_state(double *x)
 {
-    const double lo[SWIM_EST_N] = {-1, -1, 0.2, -0.5, 0.2, -0.8, -1, -1, -1, -1};
-    const double hi[SWIM_EST_N] = {1, 1, 5, 0.5, 5, 0.8, 1, 1, 1, 1};
+    const double lo[SWIM_EST_N] = {-1, -1, 0.2, -0.5, 0.2, -0.8, -1, -1, -1, -1, -1, -1, -1, -1};
+    const double hi[SWIM_EST_N] = {1, 1, 5, 0.5, 5, 0.8, 1, 1, 1, 1, 1, 1, 1, 1};
     for (int i = 0; i < SWIM_EST_N; i++)
         x[i] = fmin(hi[i], fmax(lo[i], x[i]));
 }
@@ -143,6 +144,10 @@ void swim_estimator_get(const swim_estimator *e, swim_estimate *out)
 #define NOISE_CYCLES 30.0
 #define NOISE_MIN 10
 #define TUNE_FACTOR 2.0
+/* with the tracker's noise carried by the state, the white part of a
+ * displacement's (the map's own error) at least this share of
+ * position_sigma */
+#define WHITE_FLOOR 0.5
 
 double swim_estimator_displacement_sigma(const swim_estimator *e)
 {
@@ -339,6 +344,8 @@ static int change_onset(const swim_estimator *e)
     return onset;
 }
 
+static double pose_noise(const swim_estimator *e);
+
 /* The measurement noise. The heading's noise enters twice: in the
  * increment (this cycle's and the last one's) and in the rotation of the
  * predicted displacement (this cycle's), which correlates them. A lost
@@ -348,7 +355,13 @@ static void measurement_noise(const swim_estimator *e, const swim_est_prediction
                               double R[3][3])
 {
     const swim_estimator_settings *s = &e->set;
-    double ps = swim_estimator_position_sigma(e), hs = s->heading_sigma;
+    /* the tracker's part carried by the state, the rest white */
+    /* a known tracker's noise is carried by the state, as the poses'; what
+     * position_sigma says beyond it (at least a share: the map's own
+     * error) stays white */
+    double pn = pose_noise(e), ps = s->position_sigma, hs = s->heading_sigma;
+    if (pn > 0)
+        ps = sqrt(fmax(ps * ps - 2 * pn * pn, WHITE_FLOOR * WHITE_FLOOR * ps * ps));
     if (s->tune_noise && e->diffs >= NOISE_MIN) {
         double hm = swim_estimator_heading_noise(e);
         if (hm > TUNE_FACTOR * hs)
@@ -450,6 +463,71 @@ static void take_unseen(swim_estimator *e, const swim_est_prediction *p,
     e->unseen_var = 0;
 }
 
+/* The tracker's noise on one pose (m) that the state carries, with
+ * tune_noise: as measured at rest (the poses' own scatter, whatever its
+ * size), or a displacement's measured from the innovations when taken
+ * (over twice position_sigma), which is two poses'; 0: none known, a
+ * displacement's noise all white. */
+static double pose_noise(const swim_estimator *e)
+{
+    if (!e->set.tune_noise)
+        return 0;
+    if (e->rest_noise > 0)
+        return e->rest_noise;
+    double ps = swim_estimator_position_sigma(e);
+    return ps > e->set.position_sigma ? ps / sqrt(2) : 0;
+}
+
+/* A pose seen: the last one's error is now this one's was, and this one's
+ * a new unknown of the tracker's noise, known to no other estimate. */
+static void next_pose(swim_estimator *e)
+{
+    const int n = SWIM_EST_N, a[2] = {SWIM_EST_LAST_X, SWIM_EST_LAST_Y},
+              b[2] = {SWIM_EST_POSE_X, SWIM_EST_POSE_Y};
+    for (int i = 0; i < 2; i++) {
+        e->x[a[i]] = e->x[b[i]];
+        for (int j = 0; j < n; j++)
+            e->P[a[i]][j] = e->P[b[i]][j];
+    }
+    for (int i = 0; i < 2; i++)
+        for (int j = 0; j < n; j++)
+            e->P[j][a[i]] = e->P[a[i]][j];
+    for (int i = 0; i < 2; i++) {
+        e->P[a[i]][a[0]] = e->P[b[i]][b[0]];
+        e->P[a[i]][a[1]] = e->P[b[i]][b[1]];
+    }
+    double s = pose_noise(e);
+    for (int i = 0; i < 2; i++) {
+        e->x[b[i]] = 0;
+        for (int j = 0; j < n; j++)
+            e->P[b[i]][j] = e->P[j][b[i]] = 0;
+        e->P[b[i]][b[i]] = s * s;
+        if (!e->poses_seen) /* the first: the pose before it as unknown */
+            e->P[a[i]][a[i]] = s * s;
+    }
+    e->poses_seen = 1;
+}
+
+/* The tracker's noise taken from the innovations, ten cycles in: the
+ * robot's scales and the bias learnt so far were learnt from poses
+ * weighed as if far better than they are, so they start again from their
+ * prior (the current, which the first cycles' larger steps tell, is kept). */
+static void noise_now_known(swim_estimator *e)
+{
+    const int again[] = {SWIM_EST_TURN_SCALE, SWIM_EST_TURN_OFFSET, SWIM_EST_SPEED_SCALE,
+                         SWIM_EST_HEADING_BIAS};
+    swim_estimator fresh;
+    swim_estimator_init(&fresh, &e->set);
+    for (size_t a = 0; a < sizeof again / sizeof again[0]; a++) {
+        int i = again[a];
+        e->x[i] = fresh.x[i];
+        for (int j = 0; j < SWIM_EST_N; j++)
+            e->P[i][j] = e->P[j][i] = 0;
+        e->P[i][i] = fresh.P[i][i];
+    }
+    e->noise_taken = 1;
+}
+
 /* How a cycle is taken: a new one, one taken again after a change was
  * found in it, or the newest taken again (its noise measured once). */
 enum { TAKE_NEW, TAKE_AGAIN, TAKE_NEWEST };
@@ -479,12 +557,23 @@ static void take_cycle(swim_estimator *e, const swim_est_prediction *p,
         double sg = prior_sigma(s, i);
         e->P[i][i] += sg * sg / s->memory_cycles;
     }
+    if (m->has_position)
+        next_pose(e);
+    if (!e->noise_taken && pose_noise(e) > 0 && e->rest_noise <= 0)
+        noise_now_known(e);
     double h[3], H[3][SWIM_EST_N], turn[2];
     model(e->x, p, m, h, H, turn);
     double r[3] = {swim_wrap_angle(m->heading_change - h[0]), m->dx - h[1], m->dy - h[2]};
+    const double r_model[3] = {r[0], r[1], r[2]}; /* the noise is measured on these */
     double R[3][3], PHt[SWIM_EST_N][3], S[3][3], Si[3][3];
     measurement_noise(e, p, m, turn, r, R);
     take_unseen(e, p, m, H, R);
+    if (m->has_position) { /* a displacement: this pose's error less the last one's */
+        r[1] -= e->x[SWIM_EST_POSE_X] - e->x[SWIM_EST_LAST_X];
+        r[2] -= e->x[SWIM_EST_POSE_Y] - e->x[SWIM_EST_LAST_Y];
+        H[1][SWIM_EST_POSE_X] = H[2][SWIM_EST_POSE_Y] = 1;
+        H[1][SWIM_EST_LAST_X] = H[2][SWIM_EST_LAST_Y] = -1;
+    }
     p_ht(e->P, H, PHt);
     innovation_cov(R, H, PHt, S);
     /* with the noise tuned, no change is looked for before it is measured
@@ -506,7 +595,7 @@ static void take_cycle(swim_estimator *e, const swim_est_prediction *p,
     }
     down_weight(r, R, H, PHt, S);
     if (how != TAKE_AGAIN)
-        measure_noise(e, m, r);
+        measure_noise(e, m, r_model);
     if (!invert3(S, Si))
         return;
     /* after a change: the speed scale, the bias and the gradient held

@@ -86,15 +86,20 @@ extern const swim_section_part swim_estimator_part;
 swim_status swim_estimator_settings_validate(const swim_estimator_settings *s,
                                              const char **bad_key, char *why, size_t why_size);
 
-/* The parameters; the current's gradient (1/s: dux/dx, dux/dy, duy/dx,
- * duy/dy) makes the current at the robot follow it where the water varies
- * in space (a shear, a vortex), as water and not as the robot's scales. */
 /* cycles the change detector looks back */
 enum { SWIM_EST_WINDOW = 4 };
 
+/* The parameters (SWIM_EST_NP of them); the current's gradient (1/s:
+ * dux/dx, dux/dy, duy/dx, duy/dy) makes the current at the robot follow it
+ * where the water varies in space (a shear, a vortex), as water and not as
+ * the robot's scales. Then the state's last four: the tracker's error on
+ * the last pose seen and on this one (m), which a displacement holds as
+ * their difference, so that a pose's error counted in one displacement
+ * is taken back in the next and not learnt as water. */
 enum { SWIM_EST_CX = 0, SWIM_EST_CY, SWIM_EST_TURN_SCALE, SWIM_EST_TURN_OFFSET,
        SWIM_EST_SPEED_SCALE, SWIM_EST_HEADING_BIAS, SWIM_EST_GXX, SWIM_EST_GXY, SWIM_EST_GYX,
-       SWIM_EST_GYY, SWIM_EST_N };
+       SWIM_EST_GYY, SWIM_EST_NP, SWIM_EST_LAST_X = SWIM_EST_NP, SWIM_EST_LAST_Y,
+       SWIM_EST_POSE_X, SWIM_EST_POSE_Y, SWIM_EST_N };
 
 typedef struct {
     double current_x, current_y;    /* m/s */
@@ -164,6 +169,8 @@ typedef struct {
      * end, so it holds their error too (their rows of the Jacobian, m per
      * parameter, and their model's variance, m^2) */
     double unseen_H[2][SWIM_EST_N], unseen_var;
+    int poses_seen;                 /* 1 once a displacement was taken */
+    int noise_taken;                /* 1 once the innovations' measured noise was */
     double rest_noise;              /* m: the tracker's noise measured at rest (0: not told) */
     long changes;                   /* changes it detected */
     int current_only;               /* cycles left in which only the current is learnt */

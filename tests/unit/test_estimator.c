@@ -355,18 +355,25 @@ static void lost_poses_drift_into_the_next_seen(void **state)
     assert_near(e.current_y, 0, 1e-3);
 }
 
-/* 5 deg of heading noise and 2 mm on positions, the filter told so: over
+/* 5 deg of heading noise and 2 mm on positions, the filter told so (and
+ * its change detector, which opens the covariance on purpose, off): over
  * 300 runs of 40 cycles its errors match its own covariance (the mean of
- * e' P^-1 e is about the number of parameters; measured 6.6 of 6 with the
- * water uniform, 11.1 of 10 with its gradient, the remainder from the
+ * e' P^-1 e is about the number of parameters; measured 6.7 of 6 with the
+ * water uniform, 10.9 of 10 with its gradient, the remainder from the
  * increments' correlation from cycle to cycle, which the filter leaves
  * out). Without the heading noise in the rotated
  * displacement it is overconfident (27), without that noise's
- * correlation with the increment's underconfident (5.0). */
+ * correlation with the increment's underconfident (5.0). With a tracker
+ * of 3 mm on each pose (told at rest, as a drive measures it) and 1 mm of
+ * white noise on each displacement, which the filter carries as the
+ * poses' errors: 7.0 of 6; taken as white noise of the same size it is
+ * underconfident (3.0: a sum of displacements holds only its two ends'
+ * errors), and 5.2 when the last pose's error is left out. */
 static void its_covariance_is_honest(void **state)
 {
     (void)state;
-    for (int grad = 0; grad < 2; grad++) {
+    for (int variant = 0; variant < 3; variant++) {
+        int grad = variant == 1, poses = variant == 2;
         swim_estimator_settings es;
         swim_estimator_settings_default(&es);
         es.heading_sigma = 5 * DEG;
@@ -374,7 +381,10 @@ static void its_covariance_is_honest(void **state)
         es.transient_sigma = 0;
         es.memory_cycles = 1e6;
         es.gradient_sigma = grad ? 0.01 : 0;
-        const int n = grad ? SWIM_EST_N : SWIM_EST_GXX; /* the parameters it has */
+        es.tune_noise = poses; /* the noise is as told: nothing to measure */
+        es.change_detect = 0; /* which opens the covariance on purpose */
+        const double pose = poses ? 0.003 : 0, white = poses ? 0.001 : es.position_sigma;
+        const int n = grad ? SWIM_EST_NP : SWIM_EST_GXX; /* the parameters it has */
         const double truth[SWIM_EST_N] = {0.005, -0.003, 1.1, 0.01, 0.95, 2 * DEG};
         swim_rng rng;
         swim_rng_seed(&rng, 21);
@@ -383,19 +393,24 @@ static void its_covariance_is_honest(void **state)
         for (int run = 0; run < runs; run++) {
             swim_estimator f;
             swim_estimator_init(&f, &es);
-            double psi = 0, last = 0;
+            if (poses)
+                swim_estimator_tracker_noise(&f, pose);
+            double psi = 0, last = 0, nx = 0, ny = 0;
             for (int k = 0; k < 40; k++) {
                 swim_est_prediction p = {sin(0.3 * k) > 0 ? 0.25 : -0.25, 0.08, 0.005, 1.2, 0};
                 psi += truth[SWIM_EST_TURN_SCALE] * p.increment + truth[SWIM_EST_TURN_OFFSET];
                 double seen = psi + es.heading_sigma * swim_rng_gaussian(&rng);
                 double a = psi - truth[SWIM_EST_HEADING_BIAS], ks = truth[SWIM_EST_SPEED_SCALE];
+                double mx = pose * swim_rng_gaussian(&rng), my = pose * swim_rng_gaussian(&rng);
                 swim_est_measurement m = {
                     k ? seen - last : seen, seen,
-                    ks * (-sin(a) * p.forward + cos(a) * p.lateral) +
-                        p.period * truth[SWIM_EST_CX] + es.position_sigma * swim_rng_gaussian(&rng),
-                    ks * (cos(a) * p.forward + sin(a) * p.lateral) +
-                        p.period * truth[SWIM_EST_CY] + es.position_sigma * swim_rng_gaussian(&rng),
+                    ks * (-sin(a) * p.forward + cos(a) * p.lateral) + p.period * truth[SWIM_EST_CX] +
+                        white * swim_rng_gaussian(&rng) + mx - nx,
+                    ks * (cos(a) * p.forward + sin(a) * p.lateral) + p.period * truth[SWIM_EST_CY] +
+                        white * swim_rng_gaussian(&rng) + my - ny,
                     1};
+                nx = mx;
+                ny = my;
                 last = seen;
                 if (k)
                     swim_estimator_update(&f, &p, &m);
@@ -420,7 +435,7 @@ static void its_covariance_is_honest(void **state)
             }
         }
         if (!(nees > 0.92 * n && nees < 1.2 * n))
-            fail_msg("mean normalised error %.2f, want about %d", nees, n);
+            fail_msg("variant %d: mean normalised error %.2f, want about %d", variant, nees, n);
     }
 }
 
@@ -494,8 +509,10 @@ static void a_noisy_tracker_is_measured(void **state)
  * run): a displacement's, sqrt 2 x 15 mm, taken from the first cycle, so
  * that the first ten cycles in a 20 mm/s current, before the innovations
  * tell the noise, weigh the 15 mm poses as they are: the current after
- * them 2.5 mm/s off in the mean of 20 seeds, against 6.3 mm/s told
- * nothing; told 3 mm, under twice position_sigma, it changes nothing. */
+ * them 3.0 mm/s off in the mean of 20 seeds, against 6.3 mm/s told
+ * nothing; told 3 mm, under twice position_sigma, a displacement's noise
+ * stays position_sigma (of which the state then carries the 3 mm, as the
+ * poses' errors). */
 static void a_noise_told_at_rest_is_taken_at_once(void **state)
 {
     (void)state;
@@ -524,9 +541,11 @@ static void a_noise_told_at_rest_is_taken_at_once(void **state)
 }
 
 /* Taken (tune_noise): the 15 mm tracker no longer sets the change
- * detector off (a fifth of the detections or fewer in 200 cycles: most of
- * them in the first ten, before the noise is measured), and the current
- * is nearer the truth. */
+ * detector off (a fifth of the detections or fewer in 200 cycles; none in
+ * the first ten, before the noise is measured; without the robot's
+ * scales started again once it is, learnt until then from poses weighed
+ * as far better than they are, 18 of 57 on seed 4), and the current is
+ * nearer the truth. */
 static void a_measured_noise_is_taken(void **state)
 {
     (void)state;
