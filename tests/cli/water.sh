@@ -55,8 +55,10 @@ expect 0 "$SWIM" run scenarios/mismatch.ini -d "$T/oracle-robot"
 
 # ---- a tracker noisier than position_sigma says (15 mm, 5 mm): the
 # estimator measures a displacement's noise (about sqrt(2) x 15 mm), takes
-# it, and the run says so, with the position_sigma to set; the change
-# detector no longer fires on the noise (12 times with tune_noise = false)
+# it, and the run says so, with the position_sigma to set; taken, the
+# square swims in 8.5 mm with no change of the water seen (kept,
+# tune_noise = false: 21.7 mm and 2 changes; 12 with the detector that
+# summed squared innovations)
 "$SWIM" run scenarios/square.ini -s disturbance.position_noise=0.015 -d "$T/noisy" 2>"$T/noisy.err"
 S="$T/noisy/summary.json"
 grep -q "position_sigma says 5 mm (the estimator took the noise it measured)" "$T/noisy.err" &&
@@ -66,9 +68,11 @@ grep -q "position_sigma says 5 mm (the estimator took the noise it measured)" "$
 "$SWIM" run scenarios/square.ini -s disturbance.position_noise=0.015 -s estimator.tune_noise=false \
     -d "$T/noisy-kept" 2>"$T/noisy-kept.err"
 changes() { sed -n 's/.*"current_changes":[[:space:]]*\([0-9]*\).*/\1/p' "$1"; }
+xt() { sed -n 's/.*"crosstrack_rms_m":[[:space:]]*\([0-9.e-]*\).*/\1/p' "$1"; }
 grep -q "tune_noise = false: the estimator kept the scenario's" "$T/noisy-kept.err" &&
-    [ "$(changes "$S")" -le 1 ] && [ "$(changes "$T/noisy-kept/summary.json")" -ge 8 ] && ok ||
-    bad "the noise taken: $(changes "$S") changes, kept: $(changes "$T/noisy-kept/summary.json")"
+    [ "$(changes "$S")" -le 1 ] &&
+    awk -v a="$(xt "$S")" -v b="$(xt "$T/noisy-kept/summary.json")" 'BEGIN { exit !(2 * a < b) }' &&
+    ok || bad "the noise taken: $(changes "$S") changes, $(xt "$S") m; kept: $(xt "$T/noisy-kept/summary.json") m"
 # the simulated tracker tells its noise as a drive measures it at rest,
 # and the estimator takes it from the first cycle
 awk -v n="$(sed -n 's/.*"tracker_noise_at_rest_m":[[:space:]]*\([0-9.e-]*\).*/\1/p' "$S")" \
