@@ -516,14 +516,13 @@ static void noise_now_known(swim_estimator *e)
 {
     const int again[] = {SWIM_EST_TURN_SCALE, SWIM_EST_TURN_OFFSET, SWIM_EST_SPEED_SCALE,
                          SWIM_EST_HEADING_BIAS};
-    swim_estimator fresh;
-    swim_estimator_init(&fresh, &e->set);
     for (size_t a = 0; a < sizeof again / sizeof again[0]; a++) {
         int i = again[a];
-        e->x[i] = fresh.x[i];
+        double sg = prior_sigma(&e->set, i);
+        e->x[i] = i == SWIM_EST_TURN_SCALE || i == SWIM_EST_SPEED_SCALE ? 1 : 0;
         for (int j = 0; j < SWIM_EST_N; j++)
             e->P[i][j] = e->P[j][i] = 0;
-        e->P[i][i] = fresh.P[i][i];
+        e->P[i][i] = sg * sg;
     }
     e->noise_taken = 1;
 }
@@ -546,7 +545,6 @@ static void take_cycle(swim_estimator *e, const swim_est_prediction *p,
         memcpy(w->P, e->P, sizeof w->P);
         memcpy(w->unseen_H, e->unseen_H, sizeof w->unseen_H);
         w->unseen_var = e->unseen_var;
-        w->current_only = e->current_only;
         w->p = *p;
         w->m = *m;
         if (e->window_n < SWIM_EST_WINDOW)

@@ -158,7 +158,6 @@ typedef struct {
     struct swim_est_past {
         double x[SWIM_EST_N], P[SWIM_EST_N][SWIM_EST_N]; /* before the cycle */
         double unseen_H[2][SWIM_EST_N], unseen_var;
-        int current_only;
         swim_est_prediction p;
         swim_est_measurement m;
         double r[2], S[3];  /* its position innovation (m) and covariance (xx, xy, yy) */
