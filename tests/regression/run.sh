@@ -30,6 +30,21 @@ echo "scenario,kind,waypoints_reached,heading_error_rms_deg,heading_error_max_de
 
 field() { sed -n "s/.*\"$2\":[[:space:]]*\"*\([^,\"]*\)\"*,*/\1/p" "$1" | head -1; }
 
+# One closed-loop run into the folder $1 (the rest: swim run's arguments):
+# its figures, waypoints_reached to stop_reason, on stdout; 1 when it did
+# not run (exit 0: completed; 3: swum but not completed, as current120
+# stops on purpose), its log's last line then in $1.log.
+swum() {
+    out=$1
+    shift
+    rm -rf "$out"
+    "$SWIM" run "$@" -s controller.max_time_ms=0 -d "$out" >"$out.log" 2>&1
+    code=$?
+    [ "$code" -eq 0 ] || [ "$code" -eq 3 ] || return 1
+    j="$out/summary.json"
+    echo "$(field "$j" waypoints_reached),$(field "$j" heading_error_rms_deg),$(field "$j" heading_error_max_deg),$(field "$j" crosstrack_rms_m),$(field "$j" time_s),$(field "$j" stop_reason)"
+}
+
 
 # A run that fails writes no row: it is counted here and fails the suite
 # (the comparison below also names every baseline row without a result).
@@ -46,18 +61,12 @@ for f in scenarios/*.ini; do
             failures=$((failures + 1))
         fi
         for k in mpc pid table firmware; do
-            out="$D/$s-$k"
-            rm -rf "$out"
-            "$SWIM" run "$f" -s controller.kind=$k -s controller.table="$PWD/$D/$s-table.h" \
-                -s controller.firmware="$PWD/$D/$s-fw/swim_uno.elf" \
-                -s controller.max_time_ms=0 -d "$out" >"$out.log" 2>&1
-            code=$?
-            # 0: completed; 3: swum but not completed (current120 stops on purpose)
-            if [ "$code" -eq 0 ] || [ "$code" -eq 3 ]; then
-                j="$out/summary.json"
-                echo "$s,$k,$(field "$j" waypoints_reached),$(field "$j" heading_error_rms_deg),$(field "$j" heading_error_max_deg),$(field "$j" crosstrack_rms_m),$(field "$j" time_s),$(field "$j" stop_reason)" >>"$RESULTS.tmp"
+            if row=$(swum "$D/$s-$k" "$f" -s controller.kind=$k \
+                -s controller.table="$PWD/$D/$s-table.h" \
+                -s controller.firmware="$PWD/$D/$s-fw/swim_uno.elf"); then
+                echo "$s,$k,$row" >>"$RESULTS.tmp"
             else
-                echo "regression: $s $k failed:" >&2; tail -1 "$out.log" >&2
+                echo "regression: $s $k failed:" >&2; tail -1 "$D/$s-$k.log" >&2
                 failures=$((failures + 1))
             fi
         done
@@ -80,13 +89,8 @@ for f in scenarios/*.ini; do
     : >"$rows"
     for seed in 1 2 3 4 5 6 7 8; do
         out="$D/$s-mpc-seed$seed"
-        rm -rf "$out"
-        "$SWIM" run "$f" -s controller.kind=mpc -s disturbance.seed=$seed \
-            -s controller.max_time_ms=0 -d "$out" >"$out.log" 2>&1
-        code=$?
-        if [ "$code" -eq 0 ] || [ "$code" -eq 3 ]; then
-            j="$out/summary.json"
-            echo "$(field "$j" waypoints_reached),$(field "$j" heading_error_rms_deg),$(field "$j" heading_error_max_deg),$(field "$j" crosstrack_rms_m),$(field "$j" time_s),$(field "$j" stop_reason)" >>"$rows"
+        if row=$(swum "$out" "$f" -s controller.kind=mpc -s disturbance.seed=$seed); then
+            echo "$row" >>"$rows"
         else
             echo "regression: $s mpc seed $seed failed:" >&2; tail -1 "$out.log" >&2
             failures=$((failures + 1))
