@@ -533,37 +533,36 @@ enum { TAKE_NEW, TAKE_AGAIN, TAKE_NEWEST };
 
 static void rewind_to_change(swim_estimator *e, int onset);
 
-static void take_cycle(swim_estimator *e, const swim_est_prediction *p,
-                       const swim_est_measurement *m, int how)
+/* The cycle about to be taken, as the filter is before it, kept in the
+ * change detector's window. */
+static void remember(swim_estimator *e, const swim_est_prediction *p, const swim_est_measurement *m)
 {
-    const swim_estimator_settings *s = &e->set;
-    const int n = SWIM_EST_N;
-    if (how == TAKE_NEW) {
-        memmove(&e->window[1], &e->window[0], sizeof e->window[0] * (SWIM_EST_WINDOW - 1));
-        struct swim_est_past *w = &e->window[0];
-        memcpy(w->x, e->x, sizeof w->x);
-        memcpy(w->P, e->P, sizeof w->P);
-        memcpy(w->unseen_H, e->unseen_H, sizeof w->unseen_H);
-        w->unseen_var = e->unseen_var;
-        w->p = *p;
-        w->m = *m;
-        if (e->window_n < SWIM_EST_WINDOW)
-            e->window_n++;
-    }
-    /* the random walks: each variance grows by its prior over memory_cycles */
-    for (int i = 0; i < n; i++) {
-        double sg = prior_sigma(s, i);
-        e->P[i][i] += sg * sg / s->memory_cycles;
-    }
-    if (m->has_position)
-        next_pose(e);
-    if (!e->noise_taken && pose_noise(e) > 0 && e->rest_noise <= 0)
-        noise_now_known(e);
-    double h[3], H[3][SWIM_EST_N], turn[2];
+    memmove(&e->window[1], &e->window[0], sizeof e->window[0] * (SWIM_EST_WINDOW - 1));
+    struct swim_est_past *w = &e->window[0];
+    memcpy(w->x, e->x, sizeof w->x);
+    memcpy(w->P, e->P, sizeof w->P);
+    memcpy(w->unseen_H, e->unseen_H, sizeof w->unseen_H);
+    w->unseen_var = e->unseen_var;
+    w->p = *p;
+    w->m = *m;
+    if (e->window_n < SWIM_EST_WINDOW)
+        e->window_n++;
+}
+
+/* The cycle's innovation r, its noise R and Jacobian H (with the lost
+ * cycles' rows and the poses' errors), P H^T and S; r_model the
+ * innovation of the model alone, on which the noise is measured. */
+static void innovation_of(swim_estimator *e, const swim_est_prediction *p,
+                          const swim_est_measurement *m, double r[3], double r_model[3],
+                          double R[3][3], double H[3][SWIM_EST_N], double PHt[SWIM_EST_N][3],
+                          double S[3][3])
+{
+    double h[3], turn[2];
     model(e->x, p, m, h, H, turn);
-    double r[3] = {swim_wrap_angle(m->heading_change - h[0]), m->dx - h[1], m->dy - h[2]};
-    const double r_model[3] = {r[0], r[1], r[2]}; /* the noise is measured on these */
-    double R[3][3], PHt[SWIM_EST_N][3], S[3][3], Si[3][3];
+    r[0] = swim_wrap_angle(m->heading_change - h[0]);
+    r[1] = m->dx - h[1];
+    r[2] = m->dy - h[2];
+    memcpy(r_model, r, 3 * sizeof r[0]);
     measurement_noise(e, p, m, turn, r, R);
     take_unseen(e, p, m, H, R);
     if (m->has_position) { /* a displacement: this pose's error less the last one's */
@@ -574,31 +573,42 @@ static void take_cycle(swim_estimator *e, const swim_est_prediction *p,
     }
     p_ht(e->P, H, PHt);
     innovation_cov(R, H, PHt, S);
-    /* with the noise tuned, no change is looked for before it is measured
-     * (or told at rest): a noisier tracker than position_sigma says would
-     * be a change every cycle, whose opened current then hides the noise */
+}
+
+/* The newest cycle's position innovation into the window, and the onset
+ * of a change it completes (0: none). With the noise tuned, no change is
+ * looked for before it is measured (or told at rest): a noisier tracker
+ * than position_sigma says would be a change every cycle, whose opened
+ * current then hides the noise. */
+static int change_found(swim_estimator *e, const swim_est_measurement *m, const double r[3],
+                        const double S[3][3])
+{
+    const swim_estimator_settings *s = &e->set;
     int noise_known = !s->tune_noise || e->diffs >= NOISE_MIN || e->rest_noise > 0;
-    if (how == TAKE_NEW && s->change_detect && m->has_position && noise_known) {
-        struct swim_est_past *w = &e->window[0];
-        w->r[0] = r[1];
-        w->r[1] = r[2];
-        w->S[0] = S[1][1];
-        w->S[1] = S[1][2];
-        w->S[2] = S[2][2];
-        int onset = change_onset(e);
-        if (onset) {
-            rewind_to_change(e, onset);
-            return;
-        }
-    }
-    down_weight(r, R, H, PHt, S);
-    if (how != TAKE_AGAIN)
-        measure_noise(e, m, r_model);
+    if (!(s->change_detect && m->has_position && noise_known))
+        return 0;
+    struct swim_est_past *w = &e->window[0];
+    w->r[0] = r[1];
+    w->r[1] = r[2];
+    w->S[0] = S[1][1];
+    w->S[1] = S[1][2];
+    w->S[2] = S[2][2];
+    return change_onset(e);
+}
+
+/* The Kalman update with innovation r: the gain (after a change, the
+ * speed scale, the bias and the gradient held: their rows of K zero,
+ * their covariance kept, since a step in time is not the robot, nor water
+ * that varies along the way), the estimate and its covariance; 0 when S
+ * is singular and nothing was learnt. */
+static int apply_gain(swim_estimator *e, const double r[3], double R[3][3],
+                       double H[3][SWIM_EST_N], const double PHt[SWIM_EST_N][3],
+                       const double S[3][3])
+{
+    const int n = SWIM_EST_N;
+    double Si[3][3];
     if (!invert3(S, Si))
-        return;
-    /* after a change: the speed scale, the bias and the gradient held
-     * (their rows of K zero, their covariance kept): a step in time is
-     * not the robot, nor water that varies along the way */
+        return 0;
     int held[SWIM_EST_N] = {0};
     if (e->current_only > 0) {
         e->current_only--;
@@ -625,6 +635,36 @@ static void take_cycle(swim_estimator *e, const swim_est_prediction *p,
     for (int i = 0; i < n; i++)
         for (int j = 0; j < n; j++)
             e->P[i][j] = 0.5 * (P[i][j] + P[j][i]);
+    return 1;
+}
+
+static void take_cycle(swim_estimator *e, const swim_est_prediction *p,
+                       const swim_est_measurement *m, int how)
+{
+    const swim_estimator_settings *s = &e->set;
+    if (how == TAKE_NEW)
+        remember(e, p, m);
+    /* the random walks: each variance grows by its prior over memory_cycles */
+    for (int i = 0; i < SWIM_EST_N; i++) {
+        double sg = prior_sigma(s, i);
+        e->P[i][i] += sg * sg / s->memory_cycles;
+    }
+    if (m->has_position)
+        next_pose(e);
+    if (!e->noise_taken && pose_noise(e) > 0 && e->rest_noise <= 0)
+        noise_now_known(e);
+    double r[3], r_model[3], R[3][3], H[3][SWIM_EST_N], PHt[SWIM_EST_N][3], S[3][3];
+    innovation_of(e, p, m, r, r_model, R, H, PHt, S);
+    int onset = how == TAKE_NEW ? change_found(e, m, r, S) : 0;
+    if (onset) {
+        rewind_to_change(e, onset);
+        return;
+    }
+    down_weight(r, R, H, PHt, S);
+    if (how != TAKE_AGAIN)
+        measure_noise(e, m, r_model);
+    if (!apply_gain(e, r, R, H, PHt, S))
+        return;
     if (how != TAKE_AGAIN)
         e->updates++;
     swim_estimator_moved(e, m->dx, m->dy);
