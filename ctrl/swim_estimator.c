@@ -7,6 +7,7 @@
 #include <stdlib.h>
 #include <string.h>
 
+#include "swim_est_noise.h"
 #include "swim_geom.h"
 
 #define DEG (M_PI / 180)
@@ -139,74 +140,10 @@ void swim_estimator_get(const swim_estimator *e, swim_estimate *out)
     out->rest_noise = e->rest_noise > 0 ? e->rest_noise : NAN;
 }
 
-/* Noise measured over about NOISE_CYCLES cycles, after at least NOISE_MIN;
- * taken when over TUNE_FACTOR times what the scenario says. */
-#define NOISE_CYCLES 30.0
-#define NOISE_MIN 10
-#define TUNE_FACTOR 2.0
 /* with the tracker's noise carried by the state, the white part of a
  * displacement's (the map's own error) at least this share of
  * position_sigma */
 #define WHITE_FLOOR 0.5
-
-double swim_estimator_displacement_sigma(const swim_estimator *e)
-{
-    /* a displacement holds two positions' noise */
-    return e->diffs >= NOISE_MIN ? sqrt(2 * fmax(0, -(e->lag1[1] + e->lag2[1]))) : NAN;
-}
-
-double swim_estimator_heading_noise(const swim_estimator *e)
-{
-    return e->diffs >= NOISE_MIN ? sqrt(fmax(0, -(e->lag1[0] + e->lag2[0]))) : NAN;
-}
-
-void swim_estimator_tracker_noise(swim_estimator *e, double sigma)
-{
-    if (sigma > 0 && isfinite(sigma))
-        e->rest_noise = sigma;
-}
-
-double swim_estimator_position_sigma(const swim_estimator *e)
-{
-    /* covariance matching: a noise over twice what the scenario says is
-     * taken as measured (under that, a map's error that alternates less
-     * than the test can tell would be taken too: light_drag's 11 mm); the
-     * tracker's at rest, a displacement's sqrt 2 times it, from the start */
-    const swim_estimator_settings *s = &e->set;
-    double ps = s->position_sigma;
-    if (!s->tune_noise)
-        return ps;
-    double rest = sqrt(2) * e->rest_noise;
-    if (rest > TUNE_FACTOR * ps)
-        ps = rest;
-    double dm = e->diffs >= NOISE_MIN ? swim_estimator_displacement_sigma(e) : 0;
-    return dm > TUNE_FACTOR * ps ? dm : ps;
-}
-
-/* A cycle's innovation into the measured noise: its products with the
- * last two (a lost pose starts the chain again). */
-static void measure_noise(swim_estimator *e, const swim_est_measurement *m, const double r[3])
-{
-    if (!m->has_position) {
-        e->have_last_r = 0;
-        return;
-    }
-    if (e->have_last_r == 2) {
-        const double *r1 = e->last_r[0], *r2 = e->last_r[1];
-        double v1[2] = {r[0] * r1[0], 0.5 * (r[1] * r1[1] + r[2] * r1[2])};
-        double v2[2] = {r[0] * r2[0], 0.5 * (r[1] * r2[1] + r[2] * r2[2])};
-        double a = e->diffs < NOISE_CYCLES ? 1.0 / (double)(e->diffs + 1) : 1 / NOISE_CYCLES;
-        for (int i = 0; i < 2; i++) {
-            e->lag1[i] += a * (v1[i] - e->lag1[i]);
-            e->lag2[i] += a * (v2[i] - e->lag2[i]);
-        }
-        e->diffs++;
-    }
-    memcpy(e->last_r[1], e->last_r[0], sizeof e->last_r[0]);
-    memcpy(e->last_r[0], r, sizeof e->last_r[0]);
-    if (e->have_last_r < 2)
-        e->have_last_r++;
-}
 
 /* Inverts the symmetric positive 3 x 3 matrix S; 0 when singular. */
 static int invert3(const double S[3][3], double inv[3][3])
@@ -344,8 +281,6 @@ static int change_onset(const swim_estimator *e)
     return onset;
 }
 
-static double pose_noise(const swim_estimator *e);
-
 /* The measurement noise. The heading's noise enters twice: in the
  * increment (this cycle's and the last one's) and in the rotation of the
  * predicted displacement (this cycle's), which correlates them. A lost
@@ -355,18 +290,12 @@ static void measurement_noise(const swim_estimator *e, const swim_est_prediction
                               double R[3][3])
 {
     const swim_estimator_settings *s = &e->set;
-    /* the tracker's part carried by the state, the rest white */
     /* a known tracker's noise is carried by the state, as the poses'; what
      * position_sigma says beyond it (at least a share: the map's own
      * error) stays white */
-    double pn = pose_noise(e), ps = s->position_sigma, hs = s->heading_sigma;
+    double pn = swim_est_pose_noise(e), ps = s->position_sigma, hs = swim_est_heading_sigma(e);
     if (pn > 0)
         ps = sqrt(fmax(ps * ps - 2 * pn * pn, WHITE_FLOOR * WHITE_FLOOR * ps * ps));
-    if (s->tune_noise && e->diffs >= NOISE_MIN) {
-        double hm = swim_estimator_heading_noise(e);
-        if (hm > TUNE_FACTOR * hs)
-            hs = hm;
-    }
     double sp = ps + s->transient_sigma * p->gait_change;
     double sh2 = hs * hs;
     double noise[3][3] = {
@@ -463,21 +392,6 @@ static void take_unseen(swim_estimator *e, const swim_est_prediction *p,
     e->unseen_var = 0;
 }
 
-/* The tracker's noise on one pose (m) that the state carries, with
- * tune_noise: as measured at rest (the poses' own scatter, whatever its
- * size), or a displacement's measured from the innovations when taken
- * (over twice position_sigma), which is two poses'; 0: none known, a
- * displacement's noise all white. */
-static double pose_noise(const swim_estimator *e)
-{
-    if (!e->set.tune_noise)
-        return 0;
-    if (e->rest_noise > 0)
-        return e->rest_noise;
-    double ps = swim_estimator_position_sigma(e);
-    return ps > e->set.position_sigma ? ps / sqrt(2) : 0;
-}
-
 /* A pose seen: the last one's error is now this one's was, and this one's
  * a new unknown of the tracker's noise, known to no other estimate. */
 static void next_pose(swim_estimator *e)
@@ -496,7 +410,7 @@ static void next_pose(swim_estimator *e)
         e->P[a[i]][a[0]] = e->P[b[i]][b[0]];
         e->P[a[i]][a[1]] = e->P[b[i]][b[1]];
     }
-    double s = pose_noise(e);
+    double s = swim_est_pose_noise(e);
     for (int i = 0; i < 2; i++) {
         e->x[b[i]] = 0;
         for (int j = 0; j < n; j++)
@@ -584,8 +498,7 @@ static int change_found(swim_estimator *e, const swim_est_measurement *m, const 
                         const double S[3][3])
 {
     const swim_estimator_settings *s = &e->set;
-    int noise_known = !s->tune_noise || e->diffs >= NOISE_MIN || e->rest_noise > 0;
-    if (!(s->change_detect && m->has_position && noise_known))
+    if (!(s->change_detect && m->has_position && swim_est_noise_known(e)))
         return 0;
     struct swim_est_past *w = &e->window[0];
     w->r[0] = r[1];
@@ -651,7 +564,7 @@ static void take_cycle(swim_estimator *e, const swim_est_prediction *p,
     }
     if (m->has_position)
         next_pose(e);
-    if (!e->noise_taken && pose_noise(e) > 0 && e->rest_noise <= 0)
+    if (!e->noise_taken && swim_est_pose_noise(e) > 0 && e->rest_noise <= 0)
         noise_now_known(e);
     double r[3], r_model[3], R[3][3], H[3][SWIM_EST_N], PHt[SWIM_EST_N][3], S[3][3];
     innovation_of(e, p, m, r, r_model, R, H, PHt, S);
@@ -662,7 +575,7 @@ static void take_cycle(swim_estimator *e, const swim_est_prediction *p,
     }
     down_weight(r, R, H, PHt, S);
     if (how != TAKE_AGAIN)
-        measure_noise(e, m, r_model);
+        swim_est_measure_noise(e, m, r_model);
     if (!apply_gain(e, r, R, H, PHt, S))
         return;
     if (how != TAKE_AGAIN)
