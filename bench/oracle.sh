@@ -6,6 +6,8 @@
 # ratios (and, for the courses with a noisy tracker, both again with a
 # clean one; for the courses with noise, the means over eight seeds). What
 # the estimator costs against perfect knowledge; figures, not tests.
+# NLopt's time budget is off (max_time_ms = 0), as in the regression tests,
+# so the figures do not depend on the machine.
 # Usage: bench/oracle.sh [SWIM]
 set -u
 SWIM=${1:-bin/swim}
@@ -20,9 +22,10 @@ for sc in scenarios/*.ini; do
     name=$(basename "$sc" .ini)
     grep -q '^\[waypoints\]\|^\[plan\]' "$sc" || continue
     grep -q '^kind *= *\(pid\|open\|table\|firmware\)' "$sc" && continue
-    "$SWIM" run "$sc" -s controller.kind=mpc -d "$D/$name" >"$D/$name.log" 2>&1
-    "$SWIM" run "$sc" -s controller.kind=mpc -s estimator.truth=true -d "$D/$name-oracle" \
-        >"$D/$name-oracle.log" 2>&1
+    "$SWIM" run "$sc" -s controller.kind=mpc -s controller.max_time_ms=0 -d "$D/$name" \
+        >"$D/$name.log" 2>&1
+    "$SWIM" run "$sc" -s controller.kind=mpc -s controller.max_time_ms=0 -s estimator.truth=true \
+        -d "$D/$name-oracle" >"$D/$name-oracle.log" 2>&1
     a=$D/$name/summary.json b=$D/$name-oracle/summary.json
     [ -s "$a" ] && [ -s "$b" ] || { echo "| $name | (did not run) |||||| "; continue; }
     awk -v n="$name" -v ca="$(field crosstrack_rms_m "$a")" -v cb="$(field crosstrack_rms_m "$b")" \
@@ -45,9 +48,10 @@ for sc in scenarios/*.ini; do
     grep -q '^\[waypoints\]\|^\[plan\]' "$sc" || continue
     grep -q '^position_\(noise\|latency\|drop\)' "$sc" || continue
     # shellcheck disable=SC2086
-    "$SWIM" run "$sc" -s controller.kind=mpc $clean -d "$D/$name-clean" >"$D/$name-clean.log" 2>&1
+    "$SWIM" run "$sc" -s controller.kind=mpc -s controller.max_time_ms=0 $clean \
+        -d "$D/$name-clean" >"$D/$name-clean.log" 2>&1
     # shellcheck disable=SC2086
-    "$SWIM" run "$sc" -s controller.kind=mpc -s estimator.truth=true $clean \
+    "$SWIM" run "$sc" -s controller.kind=mpc -s controller.max_time_ms=0 -s estimator.truth=true $clean \
         -d "$D/$name-clean-oracle" >"$D/$name-clean-oracle.log" 2>&1
     a=$D/$name-clean/summary.json b=$D/$name-clean-oracle/summary.json
     [ -s "$a" ] && [ -s "$b" ] || { echo "| $name | (did not run) |||||| "; continue; }
@@ -70,9 +74,9 @@ for sc in scenarios/*.ini; do
     rows=$D/$name-seeds.txt
     : >"$rows"
     for seed in 1 2 3 4 5 6 7 8; do
-        "$SWIM" run "$sc" -s controller.kind=mpc -s disturbance.seed=$seed -d "$D/$name-s$seed" \
+        "$SWIM" run "$sc" -s controller.kind=mpc -s controller.max_time_ms=0 -s disturbance.seed=$seed -d "$D/$name-s$seed" \
             >"$D/$name-s$seed.log" 2>&1
-        "$SWIM" run "$sc" -s controller.kind=mpc -s estimator.truth=true -s disturbance.seed=$seed \
+        "$SWIM" run "$sc" -s controller.kind=mpc -s controller.max_time_ms=0 -s estimator.truth=true -s disturbance.seed=$seed \
             -d "$D/$name-s$seed-oracle" >"$D/$name-s$seed-oracle.log" 2>&1
         a=$D/$name-s$seed/summary.json b=$D/$name-s$seed-oracle/summary.json
         [ -s "$a" ] && [ -s "$b" ] || continue
