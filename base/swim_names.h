@@ -31,7 +31,17 @@ long swim_names_index(const swim_names *t, const char *name);
 long swim_names_index_of(const swim_names *t, const void *entry);
 /* The names as "a, b or c". */
 void swim_names_list(const swim_names *t, char *buf, size_t size);
-/* The entry called name; NULL with why = "'name' is not a, b or c". */
+/* The entry called name; NULL with why = "'name' is not a, b or c", and
+ * "(did you mean b?)" when name is near one of them. */
 const void *swim_names_parse(const swim_names *t, const char *name, char *why, size_t size);
+
+/* Of the words in list (separated by commas, spaces or "or"), the one a
+ * typo of word would most likely have been: the nearest by edit distance
+ * (an insertion, a deletion, a substitution or two neighbours swapped
+ * counting one), when within a third of its length, at least 1 and at
+ * most 3. Copied to out; 0 (out empty) when none is that near. */
+int swim_nearest_word(const char *word, const char *list, char *out, size_t size);
+/* " (did you mean W?)" for that word, or "" when there is none. */
+void swim_did_you_mean(const char *word, const char *list, char *out, size_t size);
 
 #endif

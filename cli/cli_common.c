@@ -168,6 +168,34 @@ int swim_cli_bad_option(const char *cmd, char **argv, int next)
                           argv[next - 1], cmd);
 }
 
+/* -s section.key without "=value": the value that followed it, if one
+ * did, read as the scenario file would otherwise be. */
+static int override_without_value(const char *cmd, int argc, char **argv, const char *key)
+{
+    if (optind < argc && argv[optind][0] != '-' && !strstr(argv[optind], ".ini"))
+        return swim_cli_error(cmd, SWIM_EXIT_USAGE, "-s %s %s: an override is one word, "
+                              "section.key=value: write -s %s=%s", key, argv[optind], key,
+                              argv[optind]);
+    return swim_cli_error(cmd, SWIM_EXIT_USAGE, "-s %s: no '=': an override is "
+                          "section.key=value", key);
+}
+
+/* A bad option; -o where this command writes into a folder (-d), or -d
+ * where it writes one file (-o), says so. */
+static int bad_option_here(const char *cmd, char **argv, int next, const char *shortopts)
+{
+    const char *opt = argv[next - 1];
+    int o = strcmp(opt, "-o") == 0 || strncmp(opt, "--output", 8) == 0;
+    int d = strcmp(opt, "-d") == 0 || strncmp(opt, "--dir", 5) == 0;
+    if (o && strstr(shortopts, "d:") && !strstr(shortopts, "o:"))
+        return swim_cli_error(cmd, SWIM_EXIT_USAGE, "bad option '%s': swim %s writes its outputs "
+                              "into a folder, -d DIR (see swim %s --help)", opt, cmd, cmd);
+    if (d && strstr(shortopts, "o:") && !strstr(shortopts, "d:"))
+        return swim_cli_error(cmd, SWIM_EXIT_USAGE, "bad option '%s': swim %s writes one file, "
+                              "-o FILE (see swim %s --help)", opt, cmd, cmd);
+    return swim_cli_bad_option(cmd, argv, next);
+}
+
 /* The text option opt of the list, or NULL. */
 static const swim_cli_text *text_option(const swim_cli_text *texts, int opt)
 {
@@ -189,13 +217,15 @@ int swim_cli_parse(const char *cmd, int argc, char **argv, const char *shortopts
         const swim_cli_text *t = text_option(texts, c);
         if (t)
             *t->value = optarg;
+        else if (c == 's' && in && !strchr(optarg, '='))
+            return override_without_value(cmd, argc, argv, optarg);
         else if (c == 's' && in)
             rc = swim_cli_add_override(cmd, in, optarg) ? SWIM_EXIT_OK : SWIM_EXIT_USAGE;
         else if (c == 'h') {
             fputs(help, stdout);
             return -1;
         } else if (c == '?' || c == ':' || !own)
-            return swim_cli_bad_option(cmd, argv, optind);
+            return bad_option_here(cmd, argv, optind, shortopts);
         else
             rc = own(user, c, optarg);
         if (rc != SWIM_EXIT_OK)

@@ -4,6 +4,7 @@
 #include <string.h>
 
 #include "cli_common.h"
+#include "swim_names.h"
 #include "swim_version.h"
 
 typedef struct {
@@ -54,6 +55,18 @@ static int finish(int rc)
     return rc;
 }
 
+/* A command not known, with the one it most likely was. */
+static int unknown_command(const char *name)
+{
+    char names[400] = "", hint[100];
+    for (size_t i = 0; i < sizeof commands / sizeof commands[0]; i++)
+        snprintf(names + strlen(names), sizeof names - strlen(names), "%s%s", i ? ", " : "",
+                 commands[i].name);
+    swim_did_you_mean(name, names, hint, sizeof hint);
+    fprintf(stderr, "swim: unknown command '%s'%s (see swim --help)\n", name, hint);
+    return SWIM_EXIT_USAGE;
+}
+
 int main(int argc, char **argv)
 {
     swim_outfile_guard();
@@ -76,8 +89,7 @@ int main(int argc, char **argv)
                 char *args[] = {argv[2], "--help", NULL};
                 return finish(commands[i].run(2, args));
             }
-        fprintf(stderr, "swim: unknown command '%s' (see swim --help)\n", argv[2]);
-        return SWIM_EXIT_USAGE;
+        return unknown_command(argv[2]);
     }
     if (strcmp(argv[1], "--help") == 0 || strcmp(argv[1], "-h") == 0 ||
         strcmp(argv[1], "help") == 0) {
@@ -87,6 +99,5 @@ int main(int argc, char **argv)
     for (size_t i = 0; i < sizeof commands / sizeof commands[0]; i++)
         if (strcmp(argv[1], commands[i].name) == 0)
             return finish(commands[i].run(argc - 1, argv + 1));
-    fprintf(stderr, "swim: unknown command '%s' (see swim --help)\n", argv[1]);
-    return SWIM_EXIT_USAGE;
+    return unknown_command(argv[1]);
 }

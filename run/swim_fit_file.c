@@ -9,6 +9,7 @@
 #include <stdlib.h>
 #include <string.h>
 
+#include "swim_names.h"
 #include "swim_number.h"
 #include "swim_pulses_io.h"
 #include "swim_scenario.h"
@@ -169,9 +170,10 @@ static swim_status fit_entry(reader *r, const swim_ini_entry *e, const swim_ini_
         const swim_key *k = swim_key_find(&swim_fit_keys, e->key);
         size_t slot = k ? (size_t)(k - swim_fit_keys.key) : swim_fit_keys.count;
         if (!k && strcmp(e->key, "free") != 0) {
-            char known[400] = "free, bound, experiment, ";
+            char known[400] = "free, bound, experiment, ", hint[100];
             swim_keys_list(&swim_fit_keys, known, sizeof known);
-            return bad(r, e, "unknown key (known: %s)", known);
+            swim_did_you_mean(e->key, known, hint, sizeof hint);
+            return bad(r, e, "unknown key%s (known: %s)", hint, known);
         }
         if (seen[slot]) {
             char first[SWIM_ORIGIN_MAX];
@@ -375,8 +377,11 @@ static swim_status record_entry(reader *r, const swim_ini_entry *e, int i, doubl
                 return bad(r, e, "'%s' is not a number >= 0", e->value);
             return SWIM_OK;
         }
-    return bad(r, e, "unknown key (known: pulses, inexact, duration, max_width_us, cycles, "
-                     "switched, lost, pulses_late, tracker_latency, clock_rate)");
+    static const char known[] = "pulses, inexact, duration, max_width_us, cycles, switched, "
+                                "lost, pulses_late, tracker_latency, clock_rate";
+    char hint[100];
+    swim_did_you_mean(e->key, known, hint, sizeof hint);
+    return bad(r, e, "unknown key%s (known: %s)", hint, known);
 }
 
 /* The experiment's [record] entries out of x (the rest stays for the

@@ -10,6 +10,7 @@
 #include <string.h>
 
 #include "swim_checked.h"
+#include "swim_names.h"
 #include "swim_scenario_parts.h"
 
 const void *swim_scenario_ctrl_settings(const swim_scenario *sc, const swim_controller_type *t)
@@ -106,9 +107,10 @@ static swim_status apply_entry(swim_scenario *sc, const swim_scenario_section *s
     swim_status st = SWIM_OK;
     if (s->kinds && kinds_key(sc, e, err, &st))
         return st;
-    char known[800], why[900];
+    char known[800], why[1000], hint[100];
     known_keys(s, known, sizeof known);
-    snprintf(why, sizeof why, "unknown key (known: %s)", known);
+    swim_did_you_mean(e->key, known, hint, sizeof hint);
+    snprintf(why, sizeof why, "unknown key%s (known: %s)", hint, known);
     return bad_at(err, e, why);
 }
 
@@ -202,8 +204,11 @@ swim_status swim_scenario_from_ini(const swim_ini *ini, swim_scenario *sc, swim_
             for (size_t k = 0; k < swim_scenario_n_sections; k++)
                 snprintf(known + strlen(known), sizeof known - strlen(known), "%s%s",
                          k ? ", " : "", swim_scenario_sections[k].name);
+            char hint[100];
             swim_ini_where(e, where, sizeof where);
-            swim_error_set(err, where, e->section, NULL, "unknown section (known: %s)", known);
+            swim_did_you_mean(e->section, known, hint, sizeof hint);
+            swim_error_set(err, where, e->section, NULL, "unknown section%s (known: %s)", hint,
+                           known);
             return SWIM_ERR_INVALID;
         }
         if ((st = apply_entry(sc, s, e, err)) != SWIM_OK)

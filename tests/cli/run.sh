@@ -54,7 +54,30 @@ printf '[robot]\nmass = 1\n[wind]\nspeed = 3\n' >"$T/sec.ini"
 expect 2 "$SWIM" simulate "$T/sec.ini"
 one_line_error "sec.ini:4: [wind]: unknown section"
 expect 2 "$SWIM" simulate scenarios/paper_fig3.ini -s robot.mas=1
-one_line_error "-s robot.mas: [robot] mas: unknown key"
+one_line_error "-s robot.mas: [robot] mas: unknown key (did you mean mass?)"
+# a typo is named with the key, section, command or name it most likely was
+expect 2 "$SWIM" run scenarios/square.ini -s waypoints.aceptance_radius=0.1
+one_line_error "unknown key (did you mean acceptance_radius?)"
+expect 2 "$SWIM" run scenarios/square.ini -s waypiont.wp=1
+one_line_error "[waypiont]: unknown section (did you mean waypoints?)"
+expect 2 "$SWIM" rnu scenarios/square.ini
+one_line_error "unknown command 'rnu' (did you mean run?)"
+expect 2 "$SWIM" run scenarios/square.ini -s controller.kind=mcp
+one_line_error "'mcp' is not open, pid, mpc, table or firmware (did you mean mpc?)"
+# too far from every key to guess: the keys only
+expect 2 "$SWIM" simulate scenarios/paper_fig3.ini -s robot.frobnicate=1
+one_line_error "[robot] frobnicate: unknown key (known:"
+# -s section.key value, without "=": named, with the word to write
+expect 2 "$SWIM" run scenarios/square.ini -s controller.kind pid
+one_line_error "-s controller.kind pid: an override is one word, section.key=value: write -s controller.kind=pid"
+expect 2 "$SWIM" run -s controller.kind scenarios/square.ini
+one_line_error "-s controller.kind: no '=': an override is section.key=value"
+# an option another command has: the one this command has instead
+expect 2 "$SWIM" run scenarios/square.ini -o "$T/run.csv"
+one_line_error "bad option '-o': swim run writes its outputs into a folder, -d DIR"
+[ ! -e "$T/run.csv" ] && ok || bad "run -o wrote a file"
+expect 2 "$SWIM" simulate scenarios/paper_fig3.ini -d "$T/simdir"
+one_line_error "bad option '-d': swim simulate writes one file, -o FILE"
 expect 2 "$SWIM" simulate scenarios/paper_fig3.ini -s gait.omega1=9
 one_line_error "[gait] omega1: servo rate"
 expect 2 "$SWIM" simulate "$T/missing.ini"

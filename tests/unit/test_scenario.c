@@ -116,7 +116,7 @@ static const bad_case bad_cases[] = {
     {"[robot]\nlift_coeff = -0.1\n", "t.ini:2: [robot] lift_coeff: -0.1 is out of range"},
     {"[robot]\nflap_open_time = -1\n", "t.ini:2: [robot] flap_open_time: -1 is out of range"},
     {"[robot]\npreset = lab\n", "t.ini:2: [robot] preset: unknown preset 'lab'"},
-    {"[robot]\nmasss = 1\n", "t.ini:2: [robot] masss: unknown key (known: preset, mass,"},
+    {"[robot]\nmasss = 1\n", "t.ini:2: [robot] masss: unknown key (did you mean mass?) (known: preset, mass,"},
     {"[robto]\nmass = 1\n", "t.ini:2: [robto]: unknown section"},
     {"[robot]\nmass = 1\nmass = 2\n", "t.ini:3: [robot] mass: duplicate key (first given at t.ini:2)"},
     {"[robot]\nmass 1.0\n", "t.ini:2: malformed line"},
@@ -156,7 +156,7 @@ static const bad_case bad_cases[] = {
     {"[waypoints]\nacceptance_radius = -1\n", "t.ini:2: [waypoints] acceptance_radius: -1 is out of range"},
     {"[waypoints]\nradius = 1\n", "t.ini:2: [waypoints] radius: unknown key"},
     {"[controller]\nkind = lqr\n", "t.ini:2: [controller] kind: 'lqr' is not open, pid, mpc, table or firmware"},
-    {"[controller]\nkp = 1\nhorizen = 3\n", "t.ini:3: [controller] horizen: unknown key (known: table, firmware, kind, link_corruption, reference_hz, kp, ki, kd, algorithm, horizon,"},
+    {"[controller]\nkp = 1\nhorizen = 3\n", "t.ini:3: [controller] horizen: unknown key (did you mean horizon?) (known: table, firmware, kind, link_corruption, reference_hz, kp, ki, kd, algorithm, horizon,"},
     {"[estimator]\nmemory_cycles = 0\n", "t.ini:2: [estimator] memory_cycles: 0 is out of range"},
     {"[estimator]\nmemory = 3\n", "t.ini:2: [estimator] memory: unknown key (known: enabled, heading_sigma_deg,"},
     {"[controller]\nlink_corruption = 0.6\n", "t.ini:2: [controller] link_corruption: 0.6 is out of range"},
@@ -430,6 +430,39 @@ static void name_tables_find_list_and_parse(void **state)
     assert_null(swim_names_parse(&b, "four", why, sizeof why));
     assert_string_equal(why, "'four' is not three or one");
     assert_ptr_equal(swim_names_parse(&a, "one", why, sizeof why), &named[0]);
+    assert_null(swim_names_parse(&a, "tow", why, sizeof why));
+    assert_string_equal(why, "'tow' is not one, two or three (did you mean two?)");
+}
+
+/* A typo's likely word: an insertion, a deletion, a substitution and two
+ * neighbours swapped count one each; within a third of the word's length
+ * (at least 1, at most 3); the nearest, the first of equals; "or" of a
+ * list is no word; too far, none. */
+static void a_typo_names_the_word_it_likely_was(void **state)
+{
+    (void)state;
+    const char *keys = "wp, acceptance_radius, lookahead, integral_gain";
+    char w[64];
+    assert_true(swim_nearest_word("aceptance_radius", keys, w, sizeof w));
+    assert_string_equal(w, "acceptance_radius");
+    assert_true(swim_nearest_word("lookahaed", keys, w, sizeof w)); /* a swap */
+    assert_string_equal(w, "lookahead");
+    assert_true(swim_nearest_word("pmc", "open, pid, mpc, table or firmware", w, sizeof w));
+    assert_string_equal(w, "mpc");
+    assert_true(swim_nearest_word("integral_gian_x", keys, w, sizeof w)); /* 3 of 15 */
+    assert_string_equal(w, "integral_gain");
+    assert_false(swim_nearest_word("integral_gainxxxx", keys, w, sizeof w)); /* 4: over 3 */
+    assert_false(swim_nearest_word("frobnicate", keys, w, sizeof w));
+    assert_string_equal(w, "");
+    assert_false(swim_nearest_word("rk5", "rk8pd or dopri5", w, sizeof w)); /* 3 of 3 */
+    assert_false(swim_nearest_word("ox", "a or b", w, sizeof w)); /* "or" is no word */
+    assert_true(swim_nearest_word("tw", "to, two", w, sizeof w)); /* the first of equals */
+    assert_string_equal(w, "to");
+    char hint[80];
+    swim_did_you_mean("mas", "mass, radius", hint, sizeof hint);
+    assert_string_equal(hint, " (did you mean mass?)");
+    swim_did_you_mean("zzz", "mass, radius", hint, sizeof hint);
+    assert_string_equal(hint, "");
 }
 
 /* The key reference against the reader: every key it lists with a
@@ -496,6 +529,7 @@ int main(void)
         cmocka_unit_test(closed_loop_sections),
         cmocka_unit_test(number_parsing_is_strict),
         cmocka_unit_test(name_tables_find_list_and_parse),
+        cmocka_unit_test(a_typo_names_the_word_it_likely_was),
         cmocka_unit_test(the_key_reference_is_what_the_reader_reads),
     };
     return cmocka_run_group_tests(tests, NULL, NULL);
