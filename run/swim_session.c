@@ -263,6 +263,28 @@ static void write_experiment(swim_session *s)
         swim_servo_replay_free(&replay);
 }
 
+/* Water faster than the robot swims, or a course it could not swim in ten
+ * times [run] max_time even at its top speed: most likely a unit mistaken
+ * (a current in cm/s, waypoints in cm), said before the swim. */
+static void warn_beyond_robot(const swim_session *s)
+{
+    const swim_scenario *sc = s->sc;
+    const swim_sim_settings *w = &sc->sim;
+    double top = s->turns->top_speed, c = hypot(w->current_x, w->current_y);
+    for (int i = 0; i < w->water.n_changes; i++)
+        c = fmax(c, hypot(w->water.change[i].vx, w->water.change[i].vy));
+    if (!s->live && top > 0 && c > top) /* a live robot's water is the tank's */
+        swim_voice_say(&s->o.voice, SWIM_SAY_WARNING, "[disturbance] a current of %.3g m/s is "
+                       "%.3g times the robot's top speed, %.3g m/s: no course against it can be "
+                       "swum (the current is in m/s: 2 cm/s is 0.02)", c, c / top, top);
+    double lb = s->result.lower_bound_time, max = sc->run.max_time;
+    if (!s->course.planned && isfinite(lb) && max > 0 && lb > 10 * max)
+        swim_voice_say(&s->o.voice, SWIM_SAY_WARNING, "[waypoints] the course is %.4g m long: "
+                       "even at its top speed (%.3g m/s) the robot needs %.4g s, over [run] "
+                       "max_time (%.4g s); wp are in m", swim_route_length(&s->course.route), top,
+                       lb, max);
+}
+
 /* The outputs open and the course laid from the start (a live robot's:
  * where the tracker has it). */
 static swim_session_end lay_course(swim_session *s)
@@ -287,6 +309,8 @@ static swim_session_end lay_course(swim_session *s)
         swim_outfiles_abort(s->out, s->n_out);
         return integration_failed(s, st);
     }
+    if (!s->o.quiet)
+        warn_beyond_robot(s);
     return SWIM_SESSION_OK;
 }
 

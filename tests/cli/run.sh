@@ -67,6 +67,18 @@ one_line_error "'mcp' is not open, pid, mpc, table or firmware (did you mean mpc
 # too far from every key to guess: the keys only
 expect 2 "$SWIM" simulate scenarios/paper_fig3.ini -s robot.frobnicate=1
 one_line_error "[robot] frobnicate: unknown key (known:"
+# water faster than the robot, a course too long for max_time: said
+# before the swim, with the unit most likely mistaken
+"$SWIM" run scenarios/square.ini -s disturbance.current_x=2 -s run.max_time=30 -d "$T/fast" \
+    2>"$T/fast.err" >/dev/null
+grep -q "warning: \[disturbance\] a current of 2 m/s is 34.6 times the robot's top speed, 0.0579 m/s: no course against it can be swum (the current is in m/s: 2 cm/s is 0.02)" "$T/fast.err" &&
+    ok || bad "no warning of a current beyond the robot: $(head -2 "$T/fast.err")"
+"$SWIM" run scenarios/square.ini -s "waypoints.wp=1000 0" -s run.max_time=30 -d "$T/far" \
+    2>"$T/far.err" >/dev/null
+grep -q "warning: \[waypoints\] the course is 1000 m long: even at its top speed (0.0579 m/s) the robot needs 1.646e+04 s, over \[run\] max_time (30 s); wp are in m" "$T/far.err" &&
+    ok || bad "no warning of a course beyond max_time: $(head -2 "$T/far.err")"
+"$SWIM" run scenarios/square.ini -d "$T/calm" 2>"$T/calm.err" >/dev/null
+! grep -q "top speed" "$T/calm.err" && ok || bad "a course within reach warned: $(cat "$T/calm.err")"
 # -s section.key value, without "=": named, with the word to write
 expect 2 "$SWIM" run scenarios/square.ini -s controller.kind pid
 one_line_error "-s controller.kind pid: an override is one word, section.key=value: write -s controller.kind=pid"
@@ -165,7 +177,9 @@ one_line_error ": max_time: [run] max_time 3 s reached, 0/1 waypoints"
 # against a current faster than the robot: no progress, said early, exit 3
 expect 3 "$SWIM" run "$T/short.ini" -s disturbance.current_y=-0.08 -s run.progress_window=20 -d "$T/runswept"
 grep -q '"stop_reason":[[:space:]]*"no_progress"' "$T/runswept/summary.json" && ok || bad "swept run's stop_reason"
-one_line_error ": no_progress: "
+# two lines: the warning before the swim, the stop after it
+[ "$(wc -l <"$T/err")" -eq 2 ] && grep -q "a current of 0.08 m/s is 1.38 times the robot's top speed" "$T/err" &&
+    grep -q ": no_progress: " "$T/err" && ok || { bad "swept run's lines:"; cat "$T/err" >&2; }
 awk -F, 'END {if ($2 > 25) exit 1}' "$T/runswept/cycles.csv" && ok || bad "no_progress said late"
 # a following current and a faster plant beat the nominal time, never the
 # lower bound
