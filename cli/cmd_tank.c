@@ -103,13 +103,15 @@ static int configure(const char *cmd, const swim_scenario *sc, const tank_args *
         return swim_cli_error(cmd, SWIM_EXIT_USAGE, "--link PATH and --tracker udp://HOST:PORT "
                               "are both needed (see swim tank --help)");
     swim_tracker_settings ts;
-    char why[300];
+    char why[300] = "";
     swim_tracker_settings_default(&ts);
-    if (!swim_tracker_source_parse(a->tracker, &ts, why, sizeof why) ||
-        ts.kind != SWIM_SOURCE_UDP)
-        return swim_cli_error(cmd, SWIM_EXIT_USAGE, "--tracker: %s",
-                              ts.kind == SWIM_SOURCE_UDP || !why[0] ? why
-                                                                     : "must be udp://HOST:PORT");
+    if (!swim_tracker_source_parse(a->tracker, &ts, why, sizeof why))
+        return swim_cli_error(cmd, SWIM_EXIT_USAGE, "--tracker: %s", why);
+    if (ts.kind != SWIM_SOURCE_UDP) /* a path or -: the drive's, not the tank's */
+        return swim_cli_error(cmd, SWIM_EXIT_USAGE, "--tracker: '%s' is not udp://HOST:PORT "
+                              "(the tank sends its poses over UDP%s%s)", a->tracker,
+                              strchr(a->tracker, ':') ? ": write udp://" : "",
+                              strchr(a->tracker, ':') ? a->tracker : "");
     double speed = 1;
     if (a->speed && (!swim_parse_double(a->speed, &speed) || !(speed >= 0.1 && speed <= 1000)))
         return swim_cli_error(cmd, SWIM_EXIT_USAGE, "--speed: '%s' is not a number in 0.1..1000",

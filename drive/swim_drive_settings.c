@@ -170,15 +170,17 @@ int swim_tracker_source_parse(const char *text, swim_tracker_settings *s, char *
         long port = 0;
         if (!colon || (size_t)(colon - hp) >= sizeof host ||
             !swim_parse_int(colon + 1, 1, 65535, &port)) {
-            snprintf(why, size, "'%s' is not udp://HOST:PORT (an IPv4 address, a port in "
-                     "1..65535)", text);
+            snprintf(why, size, "'%s' is not udp://HOST:PORT (HOST an IPv4 address or "
+                     "localhost, PORT in 1..65535)", text);
             return 0;
         }
         memcpy(host, hp, (size_t)(colon - hp));
         host[colon - hp] = '\0';
+        if (strcmp(host, "localhost") == 0) /* this machine, as the tests' 127.0.0.1 */
+            snprintf(host, sizeof host, "127.0.0.1");
         if (inet_pton(AF_INET, host, &a) != 1) {
-            snprintf(why, size, "'%s': '%s' is not an IPv4 address (such as 127.0.0.1)", text,
-                     host);
+            snprintf(why, size, "'%s': '%s' is not an IPv4 address (such as 127.0.0.1) or "
+                     "localhost", text, host);
             return 0;
         }
         s->kind = SWIM_SOURCE_UDP;

@@ -502,10 +502,22 @@ grep -q "warning: \[tracker\] noise, latency: the virtual tank's (swim tank); sw
 timeout 30 "$SWIM" drive $SQ -s tracker.source=udp://127.0.0.1:9 -d "$D/bad1" >/dev/null 2>"$D/bad1.err"
 [ $? -eq 2 ] && [ "$(wc -l <"$D/bad1.err")" -eq 1 ] && grep -q "\[link\] port: is not given" "$D/bad1.err" &&
     [ ! -e "$D/bad1" ] && ok || bad "no port: $(cat "$D/bad1.err")"
-timeout 30 "$SWIM" drive $SQ -s link.port=/dev/null -s tracker.source=udp://localhost:9 -d "$D/bad2" \
+timeout 30 "$SWIM" drive $SQ -s link.port=/dev/null -s tracker.source=udp://tracker.lab:9 -d "$D/bad2" \
     >/dev/null 2>"$D/bad2.err"
-[ $? -eq 2 ] && grep -q "'localhost' is not an IPv4 address" "$D/bad2.err" && ok ||
-    bad "a host name as the source: $(cat "$D/bad2.err")"
+[ $? -eq 2 ] && grep -q "'tracker.lab' is not an IPv4 address (such as 127.0.0.1) or localhost" "$D/bad2.err" &&
+    ok || bad "a host name as the source: $(cat "$D/bad2.err")"
+# localhost is this machine: taken as 127.0.0.1 (the drive goes on to the port)
+timeout 30 "$SWIM" drive $SQ -s link.port=/dev/null -s tracker.source=udp://localhost:9 $FENCE \
+    -d "$D/bad2b" >/dev/null 2>"$D/bad2b.err"
+! grep -q "localhost" "$D/bad2b.err" && grep -q "/dev/null: not a serial port" "$D/bad2b.err" && ok ||
+    bad "localhost as the source: $(cat "$D/bad2b.err")"
+# the tank's --tracker: what was given and what is wanted
+"$SWIM" tank $SQ --link "$D/nolink" --tracker 127.0.0.1:9000 2>"$D/tk1.err"
+[ $? -eq 2 ] && grep -q "^swim tank: --tracker: '127.0.0.1:9000' is not udp://HOST:PORT (the tank sends its poses over UDP: write udp://127.0.0.1:9000)$" "$D/tk1.err" &&
+    ok || bad "the tank's --tracker without udp://: $(cat "$D/tk1.err")"
+"$SWIM" tank $SQ --link "$D/nolink" --tracker udp://localhost 2>"$D/tk2.err"
+[ $? -eq 2 ] && grep -q "'udp://localhost' is not udp://HOST:PORT (HOST an IPv4 address or localhost, PORT in 1..65535)" "$D/tk2.err" &&
+    ok || bad "the tank's --tracker without a port: $(cat "$D/tk2.err")"
 # shellcheck disable=SC2086
 timeout 30 "$SWIM" drive $SQ -s link.port=/dev/null -s tracker.source=udp://127.0.0.1:9 $FENCE -d "$D/bad3" \
     >/dev/null 2>"$D/bad3.err"
