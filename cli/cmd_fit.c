@@ -113,10 +113,11 @@ static void on_progress(void *user, int start, int starts, int stage, int stages
 static void say_result(const swim_fit_config *cfg, const swim_fit_result *r, double t,
                        const char *dir, int suggest)
 {
-    fprintf(stderr, "fit: %d experiments, %ld values, %s after %d iterations (best of %d "
-                    "starts), %.3g s\n",
-            cfg->n_exp, r->n_obs, r->converged ? "converged" : "NOT converged", r->iterations,
-            cfg->set.starts, t);
+    fprintf(stderr, "fit: %d experiment%s, %ld values, %s after %d iteration%s (best of %d "
+                    "start%s), %.3g s\n",
+            cfg->n_exp, cfg->n_exp == 1 ? "" : "s", r->n_obs,
+            r->converged ? "converged" : "NOT converged", r->iterations,
+            r->iterations == 1 ? "" : "s", cfg->set.starts, cfg->set.starts == 1 ? "" : "s", t);
     for (int j = 0; j < cfg->set.n_free; j++)
         fprintf(stderr, "  %-18s %.6g +- %.3g (start %.6g)\n", swim_fit_name(&cfg->set, j), r->value[j],
                 r->stderr_[j], r->initial[j]);

@@ -178,6 +178,7 @@ printf '[gait]\nomega1 = 5.0\nomega2 = 5.0\ncycles = 3\n' >"$T/weak/short.ini"
 printf '[robot]\npreset = paper\ninertia_ratio = 0.7\n[fit]\nexperiment = short.ini short.csv\nposition_sigma = 0.01\n' \
     >"$T/weak/fit.ini"
 expect 0 "$SWIM" fit "$T/weak/fit.ini" -d "$T/weak/out"
+grep -q "^fit: 1 experiment, [0-9]* values, " "$T/err" && ok || bad "one experiment: $(head -1 "$T/err")"
 warned "$T/weak/out/fit.json" "the data determine inertia_total only weakly" && ok ||
     bad "weak data: $(grep -A3 '"warnings"' "$T/weak/out/fit.json")"
 # ... and the example, well seen, warns of none
