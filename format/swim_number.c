@@ -4,6 +4,7 @@
 #include <ctype.h>
 #include <errno.h>
 #include <math.h>
+#include <stdio.h>
 #include <stdlib.h>
 #include <string.h>
 
@@ -139,4 +140,23 @@ int swim_parse_int_pair(const char *s, char sep, long min, long max, long *a, lo
     memcpy(first, s, (size_t)(at - s));
     first[at - s] = '\0';
     return swim_parse_int(first, min, max, a) && swim_parse_int(at + 1, min, max, b);
+}
+
+const char *swim_format_double(double v, char *buf, size_t size)
+{
+    int p = 1;
+    for (; p < 17; p++) {
+        snprintf(buf, size, "%.*g", p, v);
+        if (!isfinite(v) || strtod(buf, NULL) == v)
+            break;
+    }
+    /* a whole part of up to 15 digits written out: 1000, not 1e+03 */
+    double a = fabs(v);
+    if (isfinite(v) && a >= 1 && a < 1e15) {
+        int whole = (int)floor(log10(a)) + 1;
+        if (whole > p)
+            p = whole;
+    }
+    snprintf(buf, size, "%.*g", p, v);
+    return buf;
 }

@@ -6,13 +6,17 @@
 #include <stdio.h>
 #include <string.h>
 
+#include "swim_number.h"
+
 void swim_params_write(FILE *f, const swim_robot *robot, double amplitude, double max_rate)
 {
+    char num[32];
     for (size_t i = 0; i < swim_robot_keys.count; i++)
-        fprintf(f, "# robot.%s = %.17g\n", swim_robot_keys.key[i].key,
-                swim_key_get(&swim_robot_keys.key[i], robot));
-    fprintf(f, "# servo.amplitude_deg = %.17g\n", amplitude * 180 / M_PI);
-    fprintf(f, "# servo.max_rate = %.17g\n", max_rate);
+        fprintf(f, "# robot.%s = %s\n", swim_robot_keys.key[i].key,
+                swim_format_double(swim_key_get(&swim_robot_keys.key[i], robot), num, sizeof num));
+    fprintf(f, "# servo.amplitude_deg = %s\n",
+            swim_format_double(amplitude * 180 / M_PI, num, sizeof num));
+    fprintf(f, "# servo.max_rate = %s\n", swim_format_double(max_rate, num, sizeof num));
 }
 
 static swim_status same(const char *name, const char *what, const swim_header_kv *kv, int n,

@@ -398,6 +398,34 @@ static void number_parsing_is_strict(void **state)
     assert_false(swim_parse_double("1e400", &v));
 }
 
+/* Numbers written in the fewest digits that read back as the same double
+ * (a whole part written out), over the values a file holds and over a
+ * spread of others, each read back by the strict reader. */
+static void numbers_are_written_in_their_shortest_exact_form(void **state)
+{
+    (void)state;
+    char b[32];
+    assert_string_equal(swim_format_double(0.044, b, sizeof b), "0.044");
+    assert_string_equal(swim_format_double(1000, b, sizeof b), "1000");
+    assert_string_equal(swim_format_double(20, b, sizeof b), "20");
+    assert_string_equal(swim_format_double(-0.7421, b, sizeof b), "-0.7421");
+    assert_string_equal(swim_format_double(0.1 + 0.2, b, sizeof b), "0.30000000000000004");
+    assert_string_equal(swim_format_double(1e-20, b, sizeof b), "1e-20");
+    assert_string_equal(swim_format_double(123456.5, b, sizeof b), "123456.5");
+    assert_string_equal(swim_format_double(0, b, sizeof b), "0");
+    double x = 0.37;
+    for (int i = 0; i < 2000; i++) {
+        x = 3.9 * x * (1 - x); /* a spread of doubles with every digit used */
+        double vals[3] = {x, x * 1e-7, (x - 0.5) * 1e9};
+        for (int k = 0; k < 3; k++) {
+            double back;
+            swim_format_double(vals[k], b, sizeof b);
+            if (!swim_parse_double(b, &back) || back != vals[k])
+                fail_msg("%.17g written as %s", vals[k], b);
+        }
+    }
+}
+
 /* The one name-table helper, on a table of structs and on a
  * NULL-terminated table of pointers to them. */
 typedef struct {
@@ -528,6 +556,7 @@ int main(void)
         cmocka_unit_test(paths_and_places),
         cmocka_unit_test(closed_loop_sections),
         cmocka_unit_test(number_parsing_is_strict),
+        cmocka_unit_test(numbers_are_written_in_their_shortest_exact_form),
         cmocka_unit_test(name_tables_find_list_and_parse),
         cmocka_unit_test(a_typo_names_the_word_it_likely_was),
         cmocka_unit_test(the_key_reference_is_what_the_reader_reads),
