@@ -86,7 +86,7 @@ all: bin/swim
 
 help:
 	@echo "make all               build bin/swim (what make alone does)"
-	@echo "make demo              install missing packages, build, swim the square waypoint scenario"
+	@echo "make demo              install missing packages, build, swim the square waypoint scenario, build its Uno program for swim tank"
 	@echo "make test              install missing packages, build, run every test below"
 	@echo "make unit-tests        the CMocka tests, plain and under ASan+UBSan"
 	@echo "make tsan-tests        the unit tests and a map identification under ThreadSanitizer"
@@ -99,7 +99,7 @@ help:
 	@echo "make fuzz-short        10 s of each libFuzzer harness"
 	@echo "make fuzz              FUZZ_TIME s (default 120) of each"
 	@echo "make valgrind          the unit tests and every command under memcheck"
-	@echo "make firmware          the Arduino Uno program (SCENARIO=path.ini, TICK_HZ=100) and the Cortex-M4 objects, with their sizes"
+	@echo "make firmware          the Arduino Uno program (SCENARIO=path.ini, TICK_HZ=100), kept for its robot in build/firmware/robot-ID/, and the Cortex-M4 objects, with their sizes"
 	@echo "make figures           reproduce the paper's figures into out/figures"
 	@echo "make bench             benchmarks (figures only, never a pass/fail)"
 	@echo "make compare           the scenarios with mpc, pid and open; the courses with mpc (estimator on, off) and pid"
@@ -256,6 +256,9 @@ demo: build/deps.stamp
 	@$(MAKE) --no-print-directory bin/swim
 	./bin/swim run scenarios/square.ini -d $(DEMO_OUT)
 	@echo "demo: outputs in $(DEMO_OUT)/ (trajectory.csv, cycles.csv, summary.json, plot.svg)"
+	@sh scripts/build-firmware.sh ./bin/swim scenarios/square.ini build/firmware/demo \
+	    >build/firmware-demo.log 2>&1 || { cat build/firmware-demo.log >&2; exit 1; }
+	@sh scripts/keep-firmware.sh ./bin/swim scenarios/square.ini build/firmware/demo
 
 clean:
 	rm -rf build bin out
@@ -317,6 +320,7 @@ TICK_HZ ?= 50
 firmware: build/deps.stamp build/fw-deps.stamp bin/swim
 	@mkdir -p $(FW_OUT)
 	@AVR_FLAGS="$(AVR_FLAGS)" TICK_HZ=$(TICK_HZ) sh scripts/build-firmware.sh ./bin/swim $(SCENARIO) $(FW_OUT)
+	@sh scripts/keep-firmware.sh ./bin/swim $(SCENARIO) $(FW_OUT)
 	@avr-gcc $(AVR_FLAGS) -Wl,--gc-sections -Ifirmware -I$(FW_OUT) -DWITH_RUNTIME $(FW_SRC) \
 	    firmware/examples/size_probe.c -o $(FW_OUT)/probe_with.elf
 	@avr-gcc $(AVR_FLAGS) -Wl,--gc-sections -Ifirmware -I$(FW_OUT) firmware/examples/size_probe.c \

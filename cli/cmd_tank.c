@@ -5,9 +5,12 @@
 #include <stdio.h>
 #include <stdlib.h>
 #include <string.h>
+#include <unistd.h>
 
 #include "cli_common.h"
+#include "swim_identity.h"
 #include "swim_live.h"
+#include "swim_runner.h"
 #include "swim_summary.h"
 #include "swim_tank_truth.h"
 
@@ -17,15 +20,17 @@ static const char *const help =
     "A virtual tank for testing swim drive without hardware: it makes a\n"
     "pseudo-terminal and a symlink to it at PATH (point the drive's [link] port\n"
     "there), runs the scenario's Uno program ([controller] firmware, the ELF a\n"
-    "user flashes) in simavr with its UART on that terminal, moves the full\n"
-    "model (the scenario's plant, current and heading sensor) by the board's\n"
-    "pulses, and sends the robot's poses over UDP to the tracker address as\n"
-    "t,x,y,theta lines stamped with the Unix time of their capture, at\n"
-    "[tracker] rate_hz with its noise (m), noise_deg, latency (s) and drop\n"
-    "(share), falling silent at lost_at (s). The link between them goes\n"
-    "through [faults]: link_cut_at, link_burst_at, link_delay, acks_lost (board\n"
-    "times, from its start). It refuses a program made for another robot\n"
-    "(exit 2, with the command that builds the right one).\n\n"
+    "user flashes; without it the one make firmware keeps for the scenario's\n"
+    "robot, build/firmware/robot-ID/swim_uno.elf) in simavr with its UART on\n"
+    "that terminal, moves the full model (the scenario's plant, current and\n"
+    "heading sensor) by the board's pulses, and sends the robot's poses over\n"
+    "UDP to the tracker address as t,x,y,theta lines stamped with the Unix\n"
+    "time of their capture, at [tracker] rate_hz with its noise (m),\n"
+    "noise_deg, latency (s) and drop (share), falling silent at lost_at (s).\n"
+    "The link between them goes through [faults]: link_cut_at, link_burst_at,\n"
+    "link_delay, acks_lost (board times, from its start). It refuses a\n"
+    "program made for another robot (exit 2, with the command that builds\n"
+    "the right one).\n\n"
     "It serves one drive after another until SIGINT or SIGTERM (--once: the\n"
     "first only). Each opening of the port is a session: the robot at rest at\n"
     "[initial], the board reset (as an Uno on USB is) and started 0.5 s later,\n"
@@ -186,9 +191,38 @@ static void session_done(void *user, const swim_tank_result *r)
             k->sc->waypoints.n, k->a->dir);
 }
 
+/* No [controller] firmware: the program make firmware (and make demo)
+ * keeps for the scenario's robot, build/firmware/robot-ID/swim_uno.elf,
+ * when it is there; else the line that says where it looked and what
+ * builds it. */
+static int default_program(const char *cmd, swim_scenario *sc)
+{
+    if (sc->firmware_path[0])
+        return SWIM_EXIT_OK;
+    uint64_t id;
+    int check_table;
+    swim_error err;
+    if (swim_runner_identity(sc, &id, &check_table, &err) != SWIM_OK)
+        return swim_cli_error(cmd, SWIM_EXIT_USAGE, "%s", err.msg);
+    char path[80];
+    snprintf(path, sizeof path, "build/firmware/robot-%08x/swim_uno.elf",
+             (unsigned)swim_identity_robot_part(id));
+    if (access(path, R_OK) != 0)
+        return swim_cli_error(cmd, SWIM_EXIT_USAGE, "%s: [controller] firmware is not given, and "
+                              "this robot's Uno program is not in %s: build it with make "
+                              "firmware SCENARIO=%s (or give -s controller.firmware=PATH)",
+                              sc->path, path, sc->path);
+    snprintf(sc->firmware_path, sizeof sc->firmware_path, "%s", path);
+    snprintf(sc->firmware_where, sizeof sc->firmware_where, "%s", path);
+    return SWIM_EXIT_OK;
+}
+
 static int run_tank(const char *cmd, swim_scenario *sc, void *user)
 {
     const tank_args *a = user;
+    int found = default_program(cmd, sc);
+    if (found != SWIM_EXIT_OK)
+        return found;
     tank_run *k = calloc(1, sizeof *k);
     if (!k)
         return swim_cli_error(cmd, SWIM_EXIT_RUN, "out of memory");

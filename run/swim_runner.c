@@ -190,8 +190,14 @@ static swim_status make_robot(const swim_scenario *sc, const swim_ctrl_config *c
     c.longest_cycle = 2 * M_PI / cc->map->grid.omega_min;
     swim_live_found found;
     char why[600];
-    if ((st = swim_live_connect(&c, out, &found, why, sizeof why)) != SWIM_OK)
-        swim_error_text(err, "%s", st == SWIM_ERR_NOMEM ? "out of memory" : why);
+    if ((st = swim_live_connect(&c, out, &found, why, sizeof why)) != SWIM_OK) {
+        if (st == SWIM_ERR_INVALID && strstr(why, "was made for")) /* its identity: the fix */
+            swim_error_text(err, "%s: build this scenario's program with make firmware "
+                            "SCENARIO=%s and flash it (the virtual tank, swim tank %s, runs the "
+                            "one make firmware keeps for its robot)", why, sc->path, sc->path);
+        else
+            swim_error_text(err, "%s", st == SWIM_ERR_NOMEM ? "out of memory" : why);
+    }
     return st;
 }
 

@@ -281,8 +281,13 @@ s=$(s_of maxtime)
 # a board made for another robot: refused, both identities named, nothing written
 TANK_SC=scenarios/light_drag.ini TANK_ELF=$OTHER KILL_TANK=1 pair other
 [ "$code" -eq 2 ] && [ ! -e "$D/other/drive" ] &&
-    grep -q "the board says it was made for robot [0-9a-f]*, table [0-9a-f]*; the scenario's is robot [0-9a-f]*" \
+    grep -q "the board says it was made for robot [0-9a-f]*, table [0-9a-f]*; the scenario's is robot [0-9a-f]*: build this scenario's program with make firmware SCENARIO=$CO and flash it" \
         "$D/other/drive.err" && ok || bad "another robot's board: exit $code, $(tail -1 "$D/other/drive.err")"
+# the tank without [controller] firmware: the program kept for its robot,
+# or the line that says where it looked and what builds it
+"$SWIM" tank scenarios/light_drag.ini --link "$D/nolink2" --tracker udp://127.0.0.1:9 2>"$D/tkelf.err"
+[ $? -eq 2 ] && grep -q "scenarios/light_drag.ini: \[controller\] firmware is not given, and this robot's Uno program is not in build/firmware/robot-[0-9a-f]*/swim_uno.elf: build it with make firmware SCENARIO=scenarios/light_drag.ini" "$D/tkelf.err" &&
+    ok || bad "the tank with no program: $(cat "$D/tkelf.err")"
 # boards of another link version: refused (exit 2), named
 TANK_ELF=$D/impostor-OLDLINK.elf KILL_TANK=1 pair oldlink
 [ "$code" -eq 2 ] && grep -q "the board speaks link v2, the host v4" "$D/oldlink/drive.err" && ok ||
