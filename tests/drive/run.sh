@@ -288,6 +288,19 @@ TANK_SC=scenarios/light_drag.ini TANK_ELF=$OTHER KILL_TANK=1 pair other
 "$SWIM" tank scenarios/light_drag.ini --link "$D/nolink2" --tracker udp://127.0.0.1:9 2>"$D/tkelf.err"
 [ $? -eq 2 ] && grep -q "scenarios/light_drag.ini: \[controller\] firmware is not given, and this robot's Uno program is not in build/firmware/robot-[0-9a-f]*/swim_uno.elf: build it with make firmware SCENARIO=scenarios/light_drag.ini" "$D/tkelf.err" &&
     ok || bad "the tank with no program: $(cat "$D/tkelf.err")"
+# ... and kept (as make firmware keeps it), the tank runs it: its port appears
+kept=build/firmware/robot-$("$SWIM" identity scenarios/light_drag.ini 2>/dev/null | cut -c1-8)
+sh scripts/keep-firmware.sh "$SWIM" scenarios/light_drag.ini "$D/other" >/dev/null &&
+    cmp -s "$kept/swim_uno.elf" "$OTHER" && ! ls "$kept" | grep -q tmp && ok ||
+    bad "keep-firmware did not keep the program in $kept"
+timeout 20 "$SWIM" tank scenarios/light_drag.ini --link "$D/keptlink" --tracker udp://127.0.0.1:9 \
+    >/dev/null 2>"$D/tkkept.err" &
+tk=$!
+i=0
+while [ ! -e "$D/keptlink" ] && [ $i -lt 100 ]; do sleep 0.1; i=$((i + 1)); done
+[ -e "$D/keptlink" ] && ok || bad "the tank did not run the kept program: $(cat "$D/tkkept.err")"
+kill "$tk" 2>/dev/null; wait "$tk" 2>/dev/null
+rm -rf "$kept"
 # boards of another link version: refused (exit 2), named
 TANK_ELF=$D/impostor-OLDLINK.elf KILL_TANK=1 pair oldlink
 [ "$code" -eq 2 ] && grep -q "the board speaks link v2, the host v4" "$D/oldlink/drive.err" && ok ||
