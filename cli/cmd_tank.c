@@ -99,8 +99,34 @@ static int parse(int argc, char **argv, swim_cli_input *in, tank_args *a)
     return swim_cli_parse("tank", argc, argv, "s:d:h", opts, help, texts, own_option, a, in);
 }
 
+/* No [controller] firmware: the program make firmware (and make demo)
+ * keeps for the scenario's robot, build/firmware/robot-ID/swim_uno.elf,
+ * when it is there; else the line that says where it looked and what
+ * builds it. */
+static int default_program(const char *cmd, swim_scenario *sc)
+{
+    if (sc->firmware_path[0])
+        return SWIM_EXIT_OK;
+    uint64_t id;
+    int check_table;
+    swim_error err;
+    if (swim_runner_identity(sc, &id, &check_table, &err) != SWIM_OK)
+        return swim_cli_error(cmd, SWIM_EXIT_USAGE, "%s", err.msg);
+    char path[80];
+    snprintf(path, sizeof path, "build/firmware/robot-%08x/swim_uno.elf",
+             (unsigned)swim_identity_robot_part(id));
+    if (access(path, R_OK) != 0)
+        return swim_cli_error(cmd, SWIM_EXIT_USAGE, "%s: [controller] firmware is not given, and "
+                              "this robot's Uno program is not in %s: build it with make "
+                              "firmware SCENARIO=%s (or give -s controller.firmware=PATH)",
+                              sc->path, path, sc->path);
+    snprintf(sc->firmware_path, sizeof sc->firmware_path, "%s", path);
+    snprintf(sc->firmware_where, sizeof sc->firmware_where, "%s", path);
+    return SWIM_EXIT_OK;
+}
+
 /* The options into the tank's configuration. */
-static int configure(const char *cmd, const swim_scenario *sc, const tank_args *a,
+static int configure(const char *cmd, swim_scenario *sc, const tank_args *a,
                      swim_tank_config *c)
 {
     swim_error err;
@@ -121,6 +147,9 @@ static int configure(const char *cmd, const swim_scenario *sc, const tank_args *
     if (a->speed && (!swim_parse_double(a->speed, &speed) || !(speed >= 0.1 && speed <= 1000)))
         return swim_cli_error(cmd, SWIM_EXIT_USAGE, "--speed: '%s' is not a number in 0.1..1000",
                               a->speed);
+    int found = default_program(cmd, sc);
+    if (found != SWIM_EXIT_OK)
+        return found;
     if (swim_run_tank_config(sc, c, &err) != SWIM_OK)
         return swim_cli_error(cmd, SWIM_EXIT_USAGE, "%s", err.msg);
     c->link_path = a->link;
@@ -191,38 +220,9 @@ static void session_done(void *user, const swim_tank_result *r)
             k->sc->waypoints.n, k->a->dir);
 }
 
-/* No [controller] firmware: the program make firmware (and make demo)
- * keeps for the scenario's robot, build/firmware/robot-ID/swim_uno.elf,
- * when it is there; else the line that says where it looked and what
- * builds it. */
-static int default_program(const char *cmd, swim_scenario *sc)
-{
-    if (sc->firmware_path[0])
-        return SWIM_EXIT_OK;
-    uint64_t id;
-    int check_table;
-    swim_error err;
-    if (swim_runner_identity(sc, &id, &check_table, &err) != SWIM_OK)
-        return swim_cli_error(cmd, SWIM_EXIT_USAGE, "%s", err.msg);
-    char path[80];
-    snprintf(path, sizeof path, "build/firmware/robot-%08x/swim_uno.elf",
-             (unsigned)swim_identity_robot_part(id));
-    if (access(path, R_OK) != 0)
-        return swim_cli_error(cmd, SWIM_EXIT_USAGE, "%s: [controller] firmware is not given, and "
-                              "this robot's Uno program is not in %s: build it with make "
-                              "firmware SCENARIO=%s (or give -s controller.firmware=PATH)",
-                              sc->path, path, sc->path);
-    snprintf(sc->firmware_path, sizeof sc->firmware_path, "%s", path);
-    snprintf(sc->firmware_where, sizeof sc->firmware_where, "%s", path);
-    return SWIM_EXIT_OK;
-}
-
 static int run_tank(const char *cmd, swim_scenario *sc, void *user)
 {
     const tank_args *a = user;
-    int found = default_program(cmd, sc);
-    if (found != SWIM_EXIT_OK)
-        return found;
     tank_run *k = calloc(1, sizeof *k);
     if (!k)
         return swim_cli_error(cmd, SWIM_EXIT_RUN, "out of memory");
