@@ -16,16 +16,22 @@ rm -rf "$D"
 mkdir -p "$D"
 export SWIM_CACHE_DIR=build/bench/oracle-cache
 field() { sed -n "s/^[[:space:]]*\"$1\":[[:space:]]*\"*\([^,\"]*\)\"*,*$/\1/p" "$2" | head -1; }
+# pair SCENARIO OUT [ARGS...]: the MPC into OUT and its oracle into OUT-oracle
+pair() {
+    sc=$1 out=$2
+    shift 2
+    "$SWIM" run "$sc" -s controller.kind=mpc -s controller.max_time_ms=0 "$@" -d "$out" \
+        >"$out.log" 2>&1
+    "$SWIM" run "$sc" -s controller.kind=mpc -s controller.max_time_ms=0 -s estimator.truth=true \
+        "$@" -d "$out-oracle" >"$out-oracle.log" 2>&1
+}
 echo "| course | MPC cross-track (mm) | oracle (mm) | ratio | MPC time (s) | oracle (s) | ratio |"
 echo "|---|---|---|---|---|---|---|"
 for sc in scenarios/*.ini; do
     name=$(basename "$sc" .ini)
     grep -q '^\[waypoints\]\|^\[plan\]' "$sc" || continue
     grep -q '^kind *= *\(pid\|open\|table\|firmware\)' "$sc" && continue
-    "$SWIM" run "$sc" -s controller.kind=mpc -s controller.max_time_ms=0 -d "$D/$name" \
-        >"$D/$name.log" 2>&1
-    "$SWIM" run "$sc" -s controller.kind=mpc -s controller.max_time_ms=0 -s estimator.truth=true \
-        -d "$D/$name-oracle" >"$D/$name-oracle.log" 2>&1
+    pair "$sc" "$D/$name"
     a=$D/$name/summary.json b=$D/$name-oracle/summary.json
     [ -s "$a" ] && [ -s "$b" ] || { echo "| $name | (did not run) |||||| "; continue; }
     awk -v n="$name" -v ca="$(field crosstrack_rms_m "$a")" -v cb="$(field crosstrack_rms_m "$b")" \
@@ -48,11 +54,7 @@ for sc in scenarios/*.ini; do
     grep -q '^\[waypoints\]\|^\[plan\]' "$sc" || continue
     grep -q '^position_\(noise\|latency\|drop\)' "$sc" || continue
     # shellcheck disable=SC2086
-    "$SWIM" run "$sc" -s controller.kind=mpc -s controller.max_time_ms=0 $clean \
-        -d "$D/$name-clean" >"$D/$name-clean.log" 2>&1
-    # shellcheck disable=SC2086
-    "$SWIM" run "$sc" -s controller.kind=mpc -s controller.max_time_ms=0 -s estimator.truth=true $clean \
-        -d "$D/$name-clean-oracle" >"$D/$name-clean-oracle.log" 2>&1
+    pair "$sc" "$D/$name-clean" $clean
     a=$D/$name-clean/summary.json b=$D/$name-clean-oracle/summary.json
     [ -s "$a" ] && [ -s "$b" ] || { echo "| $name | (did not run) |||||| "; continue; }
     awk -v n="$name" -v ca="$(field crosstrack_rms_m "$a")" -v cb="$(field crosstrack_rms_m "$b")" \
@@ -74,10 +76,7 @@ for sc in scenarios/*.ini; do
     rows=$D/$name-seeds.txt
     : >"$rows"
     for seed in 1 2 3 4 5 6 7 8; do
-        "$SWIM" run "$sc" -s controller.kind=mpc -s controller.max_time_ms=0 -s disturbance.seed=$seed -d "$D/$name-s$seed" \
-            >"$D/$name-s$seed.log" 2>&1
-        "$SWIM" run "$sc" -s controller.kind=mpc -s controller.max_time_ms=0 -s estimator.truth=true -s disturbance.seed=$seed \
-            -d "$D/$name-s$seed-oracle" >"$D/$name-s$seed-oracle.log" 2>&1
+        pair "$sc" "$D/$name-s$seed" -s disturbance.seed=$seed
         a=$D/$name-s$seed/summary.json b=$D/$name-s$seed-oracle/summary.json
         [ -s "$a" ] && [ -s "$b" ] || continue
         echo "$(field crosstrack_rms_m "$a") $(field crosstrack_rms_m "$b") $(field time_s "$a") $(field time_s "$b")" >>"$rows"

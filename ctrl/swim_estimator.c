@@ -112,6 +112,16 @@ void swim_estimator_init(swim_estimator *e, const swim_estimator_settings *s)
     }
 }
 
+/* The random walks: each variance grows by its prior over memory_cycles,
+ * so old cycles are forgotten. */
+static void random_walk(swim_estimator *e)
+{
+    for (int i = 0; i < SWIM_EST_N; i++) {
+        double sg = prior_sigma(&e->set, i);
+        e->P[i][i] += sg * sg / e->set.memory_cycles;
+    }
+}
+
 /* Where an estimate may go: beyond these the map says nothing useful. */
 static void clamp_state(double *x)
 {
@@ -554,14 +564,9 @@ static int apply_gain(swim_estimator *e, const double r[3], double R[3][3],
 static void take_cycle(swim_estimator *e, const swim_est_prediction *p,
                        const swim_est_measurement *m, int how)
 {
-    const swim_estimator_settings *s = &e->set;
     if (how == TAKE_NEW)
         remember(e, p, m);
-    /* the random walks: each variance grows by its prior over memory_cycles */
-    for (int i = 0; i < SWIM_EST_N; i++) {
-        double sg = prior_sigma(s, i);
-        e->P[i][i] += sg * sg / s->memory_cycles;
-    }
+    random_walk(e);
     if (m->has_position)
         next_pose(e);
     if (!e->noise_taken && swim_est_pose_noise(e) > 0 && e->rest_noise <= 0)
@@ -647,10 +652,7 @@ swim_status swim_estimator_update_iterated(swim_estimator *e, const double z[3],
     const int n = SWIM_EST_N;
     swim_estimator prior = *e; /* a failure leaves the filter as it was */
     e->window_n = 0;          /* a change is looked for in the cycles after */
-    for (int i = 0; i < n; i++) {
-        double sg = prior_sigma(&e->set, i);
-        e->P[i][i] += sg * sg / e->set.memory_cycles;
-    }
+    random_walk(e);
     double x[SWIM_EST_N], K[SWIM_EST_N][3], H[3][SWIM_EST_N], Rm[3][3];
     memcpy(x, e->x, sizeof x);
     memcpy(Rm, R, sizeof Rm);
