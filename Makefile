@@ -10,7 +10,7 @@ OMP     := -fopenmp
 DEB_PKGS := pkg-config libinih-dev libcmocka-dev libnlopt-dev libcjson-dev libgsl-dev clang \
             libclang-rt-14-dev libomp-dev valgrind \
             gcc-avr avr-libc binutils-avr simavr libsimavr-dev libelf-dev libserialport-dev parallel \
-            help2man
+            help2man libpng-dev librsvg2-bin
 # only for `make firmware`: the Cortex-M4 build
 FW_PKGS  := gcc-arm-none-eabi libnewlib-arm-none-eabi
 
@@ -195,7 +195,8 @@ TSAN_TESTS := $(addprefix $(V_tsan)/tests/,$(TEST_NAMES))
 TEST_JOBS ?= 2
 test: build/deps.stamp
 	@$(MAKE) --no-print-directory -j$(TEST_JOBS) --output-sync=target valgrind unit-tests \
-	    tsan-tests cli-tests hostile-tests firmware-tests drive-tests regression-tests fuzz-short
+	    tsan-tests cli-tests hostile-tests firmware-tests drive-tests regression-tests fuzz-short \
+	    plot-tests
 
 # The unit tests and a map identification (OpenMP on 2 threads) under TSan.
 tsan-tests: $(TSAN_TESTS) $(V_tsan)/bin/swim
@@ -205,6 +206,15 @@ tsan-tests: $(TSAN_TESTS) $(V_tsan)/bin/swim
 	@$(TSAN_ENV) $(V_tsan)/bin/swim identify $(V_tsan)/identify.ini -o $(V_tsan)/map.csv 2>$(V_tsan)/identify.log || \
 	    { cat $(V_tsan)/identify.log >&2; exit 1; }
 	@echo "tsan: unit tests and map identification on 2 threads, no data race"
+
+# the figures as PNG, their marks counted (tests/plots)
+PNG_COUNT := $(V_plain)/tests/png_count
+$(PNG_COUNT): tests/plots/png_count.c | build/deps.stamp
+	@mkdir -p $(dir $@)
+	$(Q)$(CC) $(STD) $(WARN) $(OPT) -o $@ $< $$(pkg-config --cflags --libs libpng)
+
+plot-tests: bin/swim $(PNG_COUNT)
+	@sh tests/plots/run.sh bin/swim $(PNG_COUNT)
 
 regression-tests: bin/swim
 	@sh tests/regression/run.sh bin/swim

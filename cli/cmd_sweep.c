@@ -126,6 +126,23 @@ static int write_csv(FILE *f, const point *pts, int n)
     return ferror(f) ? -1 : 0;
 }
 
+/* The swept key with its unit, as its table gives it: the plot's x axis. */
+static void key_with_unit(const char *param, char *buf, size_t size)
+{
+    char section[64];
+    const char *dot = strchr(param, '.');
+    snprintf(buf, size, "%s", param);
+    if (!dot || (size_t)(dot - param) >= sizeof section)
+        return;
+    snprintf(section, sizeof section, "%.*s", (int)(dot - param), param);
+    swim_key_doc docs[256];
+    int n = swim_scenario_key_docs(section, docs, 256);
+    for (int i = 0; i < n; i++)
+        if (strcmp(docs[i].key, dot + 1) == 0 && docs[i].unit[0])
+            snprintf(buf, size, "%s (%s)", param,
+                     strcmp(docs[i].unit, "1") == 0 ? "dimensionless" : docs[i].unit);
+}
+
 static int write_svg(FILE *f, const char *param, const point *pts, int n)
 {
     double *buf = malloc(sizeof(double) * n * 6);
@@ -145,7 +162,9 @@ static int write_svg(FILE *f, const char *param, const point *pts, int n)
     };
     char title[1200];
     snprintf(title, sizeof title, "swim sweep %s", param);
-    swim_plot_sweep(f, title, param, buf, n, series, labels, 5);
+    char xlabel[300];
+    key_with_unit(param, xlabel, sizeof xlabel);
+    swim_plot_sweep(f, title, xlabel, buf, n, series, labels, 5);
     free(buf);
     return 0;
 }

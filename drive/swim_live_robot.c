@@ -348,6 +348,10 @@ static void measure(swim_live_robot *r, const swim_plant_command *cmd, swim_plan
     if (r->cfg.drive.heading == SWIM_HEADING_TRACKER &&
         swim_pose_feed_mean_heading(r->feed, r->last_boundary, r->report_at, &mean))
         heading = mean;
+    /* unwrapped: a 180 deg leg does not jump between -179 and 179 */
+    if (r->measured)
+        heading = r->last_heading + swim_wrap_angle(heading - r->last_heading);
+    r->last_heading = heading;
     int weight = (uint16_t)(r->report.cycle - r->expect) + 1;
     *out = (swim_plant_cycle){.cycles = weight, .t = r->report_at - r->t0, .x = x, .y = y,
                               .x_seen = NAN, .y_seen = NAN, .x_meas = x, .y_meas = y,

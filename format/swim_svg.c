@@ -123,17 +123,40 @@ void swim_svg_polyline(swim_svg *s, const swim_svg_axes *a, const double *x,
                        const double *y, int n, int stride, const char *color,
                        double width, const char *dash)
 {
-    if (n < 1)
-        return;
-    fprintf(s->f, "<polyline fill=\"none\" stroke=\"%s\" stroke-width=\"%g\"%s%s%s "
-                  "points=\"", color, width, dash ? " stroke-dasharray=\"" : "",
-            dash ? dash : "", dash ? "\"" : "");
+    /* a point not finite breaks the line: a gap is not joined across */
+    int open = 0;
     for (int i = 0; i < n; i++) {
         long k = (long)i * stride;
-        if (isfinite(x[k]) && isfinite(y[k]))
-            fprintf(s->f, "%.1f,%.1f ", map_x(a, x[k]), map_y(a, y[k]));
+        if (!isfinite(x[k]) || !isfinite(y[k])) {
+            if (open)
+                fputs("\"/>\n", s->f);
+            open = 0;
+            continue;
+        }
+        if (!open)
+            fprintf(s->f, "<polyline fill=\"none\" stroke=\"%s\" stroke-width=\"%g\"%s%s%s "
+                          "points=\"", color, width, dash ? " stroke-dasharray=\"" : "",
+                    dash ? dash : "", dash ? "\"" : "");
+        open = 1;
+        fprintf(s->f, "%.1f,%.1f ", map_x(a, x[k]), map_y(a, y[k]));
     }
-    fputs("\"/>\n", s->f);
+    if (open)
+        fputs("\"/>\n", s->f);
+}
+
+void swim_svg_point(const swim_svg_axes *a, double x, double y, double *px, double *py)
+{
+    *px = map_x(a, x);
+    *py = map_y(a, y);
+}
+
+void swim_svg_cross(swim_svg *s, const swim_svg_axes *a, double x, double y, double r,
+                    const char *color)
+{
+    double X = map_x(a, x), Y = map_y(a, y);
+    fprintf(s->f, "<path d=\"M%.1f,%.1f L%.1f,%.1f M%.1f,%.1f L%.1f,%.1f\" stroke=\"%s\" "
+                  "stroke-width=\"2.5\" fill=\"none\"/>\n",
+            X - r, Y - r, X + r, Y + r, X - r, Y + r, X + r, Y - r, color);
 }
 
 void swim_svg_arrow(swim_svg *s, const swim_svg_axes *a, double x, double y,
@@ -215,6 +238,22 @@ void swim_svg_legend_marker(swim_svg *s, double px, double py, const char *color
     fprintf(s->f, "<circle cx=\"%.1f\" cy=\"%.1f\" r=\"4\" fill=\"%s\"/>\n", px + 9, py,
             color);
     swim_svg_text(s, px + 22, py + 4, "start", 11, "#222", label);
+}
+
+void swim_svg_legend_cross(swim_svg *s, double px, double py, const char *color,
+                           const char *label)
+{
+    swim_svg_axes unit = {px + 9, py, 1, 1, 0, 1, -1, 0};
+    swim_svg_cross(s, &unit, 0, 0, 4, color);
+    swim_svg_text(s, px + 22, py + 4, "start", 11, "#222", label);
+}
+
+void swim_svg_legend_arrow(swim_svg *s, double px, double py, double length_px,
+                           const char *color, const char *label)
+{
+    swim_svg_axes unit = {px, py, 1, 1, 0, 1, -1, 0};
+    swim_svg_arrow(s, &unit, 0, 0, 0, length_px, color);
+    swim_svg_text(s, px + length_px + 4, py + 4, "start", 11, "#222", label);
 }
 
 void swim_svg_legend(swim_svg *s, double px, double py, const char *color,

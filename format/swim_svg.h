@@ -27,10 +27,16 @@ swim_svg_axes swim_svg_panel(swim_svg *s, double px, double py, double pw,
                              double ymax, const char *xlabel,
                              const char *ylabel, int equal_aspect);
 
-/* Points (x[i*stride], y[i*stride]), i < n. */
+/* Points (x[i*stride], y[i*stride]), i < n; a point not finite breaks
+ * the line there. */
 void swim_svg_polyline(swim_svg *s, const swim_svg_axes *a, const double *x,
                        const double *y, int n, int stride, const char *color,
                        double width, const char *dash);
+/* A data point's pixel. */
+void swim_svg_point(const swim_svg_axes *a, double x, double y, double *px, double *py);
+/* An x of half-width r px (a mark on the path). */
+void swim_svg_cross(swim_svg *s, const swim_svg_axes *a, double x, double y, double r,
+                    const char *color);
 void swim_svg_arrow(swim_svg *s, const swim_svg_axes *a, double x, double y,
                     double angle, double length_px, const char *color);
 void swim_svg_marker(swim_svg *s, const swim_svg_axes *a, double x, double y,
@@ -52,6 +58,11 @@ void swim_svg_label(swim_svg *s, double px, double py, double size, const char *
 /* A legend entry for a dot. */
 void swim_svg_legend_marker(swim_svg *s, double px, double py, const char *color,
                             const char *label);
+/* Legend entries for a cross, and for an arrow of length_px (a scale's key). */
+void swim_svg_legend_cross(swim_svg *s, double px, double py, const char *color,
+                           const char *label);
+void swim_svg_legend_arrow(swim_svg *s, double px, double py, double length_px,
+                           const char *color, const char *label);
 /* A legend entry: a short line and its label, at pixel (px, py). */
 void swim_svg_legend(swim_svg *s, double px, double py, const char *color,
                      const char *dash, const char *label);

@@ -124,6 +124,7 @@ int swim_route_update(swim_route *r, swim_point p)
         int past = (p.x - b.x) * dx + (p.y - b.y) * dy > 0;
         if (to_b > r->set.acceptance_radius && !past)
             break;
+        r->passed_at[r->leg - 1] = p;
         r->leg++;
         r->integral = 0;
         passed++;

@@ -33,6 +33,7 @@ typedef struct {
     double integral;                    /* integral-LOS state, m */
     int integral_held;                  /* 1: the integral stays 0 (swim_route_hold_integral) */
     double miss[SWIM_ROUTE_MAX];        /* closest approach to each waypoint while aimed at */
+    swim_point passed_at[SWIM_ROUTE_MAX]; /* where the robot was when it passed each one */
 } swim_route;
 
 void swim_route_settings_default(swim_route_settings *s);

@@ -24,8 +24,36 @@ static double uniform(swim_rng *r, double lo, double hi)
     return lo + (hi - lo) * swim_rng_uniform(r);
 }
 
-/* The water's changes, from the variant's second stream. */
-static void draw_water(unsigned long campaign_seed, int index, double top_speed, swim_variant *v)
+/* The largest s in [0, 1] for which the current c + s G p at every p of
+ * the course (start, waypoints), widened by SWIM_VARIANT_MARGIN each way,
+ * stays within cap (|c| <= cap). The current's size is convex in p, so its
+ * largest on the course's hull is at one of those corners. */
+static double gradient_within(const swim_variant *v, swim_point start, const double G[4],
+                              double cx, double cy, double cap)
+{
+    double s = 1;
+    for (int i = -1; i < v->n_wp; i++) {
+        swim_point p = i < 0 ? start : v->wp[i];
+        for (int corner = 0; corner < 4; corner++) {
+            double px = p.x + (corner & 1 ? SWIM_VARIANT_MARGIN : -SWIM_VARIANT_MARGIN),
+                   py = p.y + (corner & 2 ? SWIM_VARIANT_MARGIN : -SWIM_VARIANT_MARGIN);
+            double dx = G[0] * px + G[1] * py, dy = G[2] * px + G[3] * py;
+            double a = dx * dx + dy * dy, b = cx * dx + cy * dy, c = cx * cx + cy * cy - cap * cap;
+            if (!(a > 0))
+                continue;
+            /* |c + s d| = cap at the positive root of a s^2 + 2 b s + c */
+            double root = (-b + sqrt(fmax(0, b * b - a * c))) / a;
+            s = fmin(s, fmax(0, root));
+        }
+    }
+    return s;
+}
+
+/* The water's changes, from the variant's second stream; a gradient
+ * scaled so that the local current stays within the promised share of
+ * the top speed on the whole course. */
+static void draw_water(unsigned long campaign_seed, int index, swim_point start, double top_speed,
+                       swim_variant *v)
 {
     swim_rng r;
     swim_rng_seed(&r, ((uint64_t)campaign_seed * 0x9e3779b97f4a7c15ULL + (uint64_t)index + 1) ^
@@ -39,7 +67,8 @@ static void draw_water(unsigned long campaign_seed, int index, double top_speed,
         return; /* steady */
     int step = u < 0.45 || u >= 0.9, gust = u >= 0.7;
     if (step) {
-        double c = uniform(&r, 0, 0.3 * top_speed), dir = uniform(&r, -M_PI, M_PI);
+        double c = uniform(&r, 0, SWIM_VARIANT_CURRENT_SHARE * top_speed),
+               dir = uniform(&r, -M_PI, M_PI);
         swim_water_add_change(w, uniform(&r, 10, 60), c * cos(dir), c * sin(dir));
     }
     if (u >= 0.45 && u < 0.7) {
@@ -56,6 +85,10 @@ static void draw_water(unsigned long campaign_seed, int index, double top_speed,
             w->gradient[2] = g * cy * nx;
             w->gradient[3] = g * cy * ny;
         }
+        double s = gradient_within(v, start, w->gradient, v->current_x, v->current_y,
+                                   SWIM_VARIANT_CURRENT_SHARE * top_speed);
+        for (int j = 0; j < 4; j++)
+            w->gradient[j] *= s;
     }
     if (gust) {
         w->gust_sigma = uniform(&r, 0, 0.1 * top_speed);
@@ -86,7 +119,7 @@ void swim_variant_draw(unsigned long campaign_seed, int index, swim_point start,
         p.y += uy * len;
         v->wp[i] = p;
     }
-    double c = uniform(&r, 0, 0.3 * top_speed), dir = uniform(&r, -M_PI, M_PI);
+    double c = uniform(&r, 0, SWIM_VARIANT_CURRENT_SHARE * top_speed), dir = uniform(&r, -M_PI, M_PI);
     v->current_x = c * cos(dir);
     v->current_y = c * sin(dir);
     v->lift_scale = uniform(&r, 0.75, 1.25);
@@ -94,7 +127,7 @@ void swim_variant_draw(unsigned long campaign_seed, int index, swim_point start,
     v->inertia_scale = uniform(&r, 0.75, 1.25);
     v->flap_open_time = uniform(&r, 0, 0.2);
     v->heading_noise = uniform(&r, 0, 3) * M_PI / 180;
-    draw_water(campaign_seed, index, top_speed, v);
+    draw_water(campaign_seed, index, start, top_speed, v);
 }
 
 void swim_campaign_write_row(FILE *f, const swim_campaign_row *r)

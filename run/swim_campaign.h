@@ -26,13 +26,20 @@ typedef struct {
     swim_water water;                   /* how the current changes */
 } swim_variant;
 
+/* The share of the top speed a variant's current keeps within (with its
+ * gradient, everywhere within SWIM_VARIANT_MARGIN m of its course's hull). */
+#define SWIM_VARIANT_CURRENT_SHARE 0.3
+#define SWIM_VARIANT_MARGIN 0.25
+
 /* Draws variant `index`: 4 to 6 waypoints (legs 0.4 to 1.2 m, turns up to
  * 150 deg), a current up to 30 % of top_speed in any direction, lift, drag
  * and inertia of the plant scaled by 0.75 to 1.25, flaps opening in up to
  * 0.2 s, heading noise up to 3 deg; and, from a stream of its own (so the
  * rest is what it always was), water that changes: steady in a quarter of
  * the variants, else a step at 10 to 60 s to another current up to 30 %
- * of top_speed, a gradient (a shear or a vortex of up to 0.02 1/s), a gust
+ * of top_speed, a gradient (a shear or a vortex of up to 0.02 1/s, scaled
+ * down where the current it adds would pass 30 % of top_speed on the
+ * course), a gust
  * (up to 10 % of top_speed, 3 to 15 s), or a step and a gust. */
 void swim_variant_draw(unsigned long campaign_seed, int index, swim_point start,
                        double top_speed, swim_variant *v);

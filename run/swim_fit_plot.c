@@ -71,8 +71,19 @@ static void range2(const double *a, int na, const double *b, int nb, double *lo,
     *hi = h1 > h2 ? h1 : h2;
 }
 
-static const char *const meas = "#888888", *fit = "#1f5fbf", *res_x = "#c8322d",
+static const char *const meas = "#555555", *fit = "#1f5fbf", *res_x = "#c8322d",
                          *res_y = "#2a9d3a", *band = "#f2b134";
+
+/* The measured points as dots (about most of them, of radius r px), over
+ * the model's line. */
+static void dots(swim_svg *svg, const swim_svg_axes *a, const double *x, const double *y, int n,
+                 int most, double r)
+{
+    int every = n / most > 0 ? n / most : 1;
+    for (int i = 0; i < n; i += every)
+        if (isfinite(x[i]) && isfinite(y[i]))
+            swim_svg_marker(svg, a, x[i], y[i], r, meas, 1);
+}
 
 static void row(swim_svg *svg, double top, const char *name, const char *data, const series *s,
                 double pos_sigma_mm, double head_sigma_deg)
@@ -87,15 +98,15 @@ static void row(swim_svg *svg, double top, const char *name, const char *data, c
     swim_svg_text(svg, 190, top + 34, "middle", 12, "#222", "path");
     swim_svg_axes a = swim_svg_panel(svg, 70, top + 40, 240, 190, x0, x1, y0, y1, "x (m)",
                                      "y (m)", 1);
-    swim_svg_polyline(svg, &a, s->mx, s->my, s->n_pos, 1, meas, 2.4, NULL);
-    swim_svg_polyline(svg, &a, s->fpx, s->fpy, s->n_all, 1, fit, 1.2, NULL);
+    swim_svg_polyline(svg, &a, s->fpx, s->fpy, s->n_all, 1, fit, 1.4, NULL);
+    dots(svg, &a, s->mx, s->my, s->n_pos, 50, 1.6);
     double h0, h1;
     range2(s->fh, s->n_all, s->mth, s->n_th, &h0, &h1);
     swim_svg_text(svg, 505, top + 34, "middle", 12, "#222", "heading");
     swim_svg_axes b = swim_svg_panel(svg, 380, top + 40, 250, 190, t0, t1, h0, h1, "t (s)",
                                      "theta (deg)", 0);
-    swim_svg_polyline(svg, &b, s->fth, s->mth, s->n_th, 1, meas, 2.4, NULL);
-    swim_svg_polyline(svg, &b, s->ft, s->fh, s->n_all, 1, fit, 1.2, NULL);
+    swim_svg_polyline(svg, &b, s->ft, s->fh, s->n_all, 1, fit, 1.4, NULL);
+    dots(svg, &b, s->fth, s->mth, s->n_th, 150, 2);
     /* the residual panels reach at least two sigma, so that the band and
      * the residuals' size against it show */
     double r0, r1;
@@ -125,9 +136,10 @@ static void row(swim_svg *svg, double top, const char *name, const char *data, c
     } else {
         swim_svg_text(svg, 1135, top + 135, "middle", 12, "#888", "no theta column");
     }
-    swim_svg_legend(svg, 80, ly, meas, NULL, "measured");
+    swim_svg_legend_marker(svg, 80, ly, meas, "measured");
     swim_svg_legend(svg, 190, ly, fit, NULL, "fitted model");
-    swim_svg_legend(svg, 390, ly, meas, NULL, "measured");
+    if (s->n_th > 0)
+        swim_svg_legend_marker(svg, 390, ly, meas, "measured");
     swim_svg_legend(svg, 500, ly, fit, NULL, "fitted model");
     swim_svg_legend(svg, 710, ly, res_x, NULL, "x");
     swim_svg_legend(svg, 760, ly, res_y, NULL, "y");

@@ -56,6 +56,8 @@ void swim_run_sink_sample(void *user, const swim_sample *s)
     else
         swim_csv_trajectory_row(k->traj->f, s);
     swim_trace_add(k->trace, s);
+    if (k->board->any && !k->tracked)
+        swim_board_trace_servo(k->board, s->t, s->phi);
 }
 
 /* A number, or an empty cell for one not known. */
@@ -121,6 +123,10 @@ int swim_run_sink_cycle(void *user, const swim_loop_cycle *c)
     k->col[SWIM_COL_CX][k->n] = c->current_x;
     k->col[SWIM_COL_CY][k->n] = c->current_y;
     k->col[SWIM_COL_CROSS][k->n] = c->cross;
+    k->col[SWIM_COL_EST_CX][k->n] = c->estimating ? e->current_x : NAN;
+    k->col[SWIM_COL_EST_CY][k->n] = c->estimating ? e->current_y : NAN;
     k->n++;
+    if (k->board->any)
+        swim_board_trace_cycle(k->board, c->t, c->omega1, c->omega2);
     return 0;
 }

@@ -14,7 +14,8 @@
 
 /* The per-cycle columns the plot needs. */
 enum { SWIM_COL_T, SWIM_COL_HEADING, SWIM_COL_REF, SWIM_COL_W1, SWIM_COL_W2, SWIM_COL_MEAS,
-       SWIM_COL_X, SWIM_COL_Y, SWIM_COL_CX, SWIM_COL_CY, SWIM_COL_CROSS, SWIM_NCOL };
+       SWIM_COL_X, SWIM_COL_Y, SWIM_COL_CX, SWIM_COL_CY, SWIM_COL_CROSS,
+       SWIM_COL_EST_CX, SWIM_COL_EST_CY, SWIM_NCOL };
 
 /* cycles.csv's columns: the unit in each name (docs/outputs.md). */
 #define SWIM_CYCLES_COLUMNS                                                                   \

@@ -51,18 +51,49 @@ static void summarise(const swim_session *s, const run_reports *rep, double t_wa
     sum->max_rss_kb = getrusage(RUSAGE_SELF, &ru) == 0 ? ru.ru_maxrss : -1;
 }
 
-static void write_plot(FILE *f, const swim_scenario *sc, const swim_run_sink *sink,
-                       const char *cmd, const char *controller)
+/* The title's result: how the run ended, in a few words. */
+static void plot_result(const swim_run_summary *sum, int planned, char *buf, size_t size)
 {
-    double wx[SWIM_ROUTE_MAX], wy[SWIM_ROUTE_MAX];
+    snprintf(buf, size, "%s, %d/%d %s in %.1f s, cross-track RMS %.0f mm, heading error RMS %.1f deg",
+             sum->completed ? "completed" : sum->stop_reason,
+             planned ? sum->plan_steps_done : sum->waypoints_reached,
+             planned ? sum->plan_steps_total : sum->waypoints_total,
+             planned ? "steps" : "waypoints", sum->time_s, 1000 * sum->crosstrack_rms_m,
+             sum->heading_error_rms_deg);
+}
+
+static void write_plot(FILE *f, const swim_session *s, const swim_run_summary *sum)
+{
+    const swim_scenario *sc = s->sc;
+    const swim_run_sink *sink = &s->sink;
+    const swim_route *route = &s->course.route;
+    int planned = s->course.planned;
+    double wx[SWIM_ROUTE_MAX], wy[SWIM_ROUTE_MAX], lx[SWIM_ROUTE_MAX + 1], ly[SWIM_ROUTE_MAX + 1],
+        rx[SWIM_ROUTE_MAX], ry[SWIM_ROUTE_MAX];
     for (int i = 0; i < sc->waypoints.n; i++) {
         wx[i] = sc->waypoints.point[i].x;
         wy[i] = sc->waypoints.point[i].y;
+    }
+    int n_leg = planned ? 0 : route->n + 1, n_reached = planned ? 0 : swim_route_reached(route);
+    for (int i = 0; i < n_leg; i++) {
+        lx[i] = route->wp[i].x;
+        ly[i] = route->wp[i].y;
+    }
+    for (int i = 0; i < n_reached; i++) {
+        rx[i] = route->passed_at[i].x;
+        ry[i] = route->passed_at[i].y;
     }
     swim_run_plot rp = {.trace = sink->trace,
                         .wp_x = wx,
                         .wp_y = wy,
                         .n_wp = sc->waypoints.n,
+                        .leg_x = lx,
+                        .leg_y = ly,
+                        .n_leg = n_leg,
+                        .reached_x = rx,
+                        .reached_y = ry,
+                        .n_reached = n_reached,
+                        .tracked = sink->tracked,
                         .acceptance_radius = sc->waypoints.settings.acceptance_radius,
                         .t = sink->col[SWIM_COL_T],
                         .heading = sink->col[SWIM_COL_HEADING],
@@ -74,11 +105,15 @@ static void write_plot(FILE *f, const swim_scenario *sc, const swim_run_sink *si
                         .y = sink->col[SWIM_COL_Y],
                         .current_x = sink->col[SWIM_COL_CX],
                         .current_y = sink->col[SWIM_COL_CY],
+                        .est_current_x = sink->col[SWIM_COL_EST_CX],
+                        .est_current_y = sink->col[SWIM_COL_EST_CY],
                         .cross = sink->col[SWIM_COL_CROSS],
                         .n_cycles = sink->n,
                         .board = sink->board};
-    char title[1200];
-    snprintf(title, sizeof title, "swim %s %s (%s)", cmd, sc->path, controller);
+    char title[1600], result[300];
+    plot_result(sum, planned, result, sizeof result);
+    snprintf(title, sizeof title, "swim %s %s (%s): %s", s->o.cmd, sc->path, sum->controller,
+             result);
     swim_plot_run(f, &rp, title);
 }
 
@@ -175,7 +210,7 @@ swim_session_end swim_session_finish(swim_session *s, double wall_s)
     swim_plant_report(s->run.plant, &rep.plant);
     swim_run_summary sum;
     summarise(s, &rep, wall_s, &sum);
-    write_plot(s->out[SWIM_OUT_PLOT].f, s->sc, &s->sink, s->o.cmd, sum.controller);
+    write_plot(s->out[SWIM_OUT_PLOT].f, s, &sum);
     swim_outfile *all[SWIM_OUT_MAX];
     for (int i = 0; i < s->n_out; i++)
         all[i] = &s->out[i];

@@ -27,6 +27,7 @@ typedef struct {
     swim_link_cycle report;         /* its last CYCLE, and when its cycle ended */
     int fresh;
     int measured;                   /* a cycle was measured (the first tells the tracker's noise) */
+    double last_heading;            /* the last cycle's, unwrapped (cycles.csv's branch) */
     double report_at;
     uint16_t expect;                /* the count of the cycle awaited */
     double last_boundary;           /* the clock at the last boundary (the start, first) */

@@ -191,7 +191,7 @@ static void variants_draw_water_that_changes(void **state)
 {
     (void)state;
     const double top = 0.06;
-    int steady = 0, step = 0, gradient = 0, gust = 0;
+    int steady = 0, step = 0, gradient = 0, gust = 0, capped = 0;
     for (int i = 0; i < 400; i++) {
         swim_variant v, again;
         swim_variant_draw(9, i, (swim_point){0, 0}, top, &v);
@@ -214,12 +214,28 @@ static void variants_draw_water_that_changes(void **state)
         }
         if (w->gust_sigma > 0)
             assert_true(w->gust_sigma <= 0.1 * top && w->gust_tau >= 3 && w->gust_tau <= 15);
+        /* the local current, with the gradient, within 30 % of the top
+         * speed everywhere near the course (sampled along its legs) */
+        double worst = 0;
+        for (int j = 0; g && j < v.n_wp; j++) {
+            swim_point a = j ? v.wp[j - 1] : (swim_point){0, 0}, b = v.wp[j];
+            for (int k = 0; k <= 20; k++)
+                for (int side = 0; side < 9; side++) {
+                    double px = a.x + (b.x - a.x) * k / 20 + 0.25 * (side % 3 - 1),
+                           py = a.y + (b.y - a.y) * k / 20 + 0.25 * (side / 3 - 1);
+                    worst = fmax(worst, hypot(v.current_x + w->gradient[0] * px + w->gradient[1] * py,
+                                              v.current_y + w->gradient[2] * px + w->gradient[3] * py));
+                }
+        }
+        assert_true(worst <= 0.3 * top + 1e-12);
+        capped += worst > 0.3 * top - 1e-6;
         assert_true(w->seed == v.seed);
     }
     assert_true(steady > 70 && steady < 130);
     assert_true(step > 90 && step < 150);
     assert_true(gradient > 70 && gradient < 130);
     assert_true(gust > 90 && gust < 150);
+    assert_true(capped > 10); /* the cap is met, not only missed */
 }
 
 int main(void)
