@@ -231,8 +231,8 @@ firmware-tests: bin/swim $(V_san)/bin/swim
 	@SWIM_SAN=$(V_san)/bin/swim sh tests/firmware/run.sh bin/swim build/firmware-test
 
 # swim drive against swim tank: two processes, a pseudo-terminal, UDP on 127.0.0.1
-drive-tests: bin/swim $(V_san)/bin/swim
-	@SWIM_SAN=$(V_san)/bin/swim sh tests/drive/run.sh bin/swim build/drive-test
+drive-tests: bin/swim $(V_san)/bin/swim $(PNG_COUNT)
+	@SWIM_SAN=$(V_san)/bin/swim PNG_COUNT=$(PNG_COUNT) sh tests/drive/run.sh bin/swim build/drive-test
 
 unit-tests: $(PLAIN_TESTS) $(SAN_TESTS)
 	@sh tests/run-unit.sh $(PLAIN_TESTS) $(SAN_TESTS)

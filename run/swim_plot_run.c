@@ -14,8 +14,8 @@
 #define DEG (180 / M_PI)
 #define CURRENT_COLOR "#138a8a"
 #define CURRENT_Y_COLOR "#e08a00"
-#define EST_X_COLOR "#62c2c2"
-#define EST_Y_COLOR "#f0b45a"
+#define EST_X_COLOR "#2c7fb8"
+#define EST_Y_COLOR "#a6611a"
 #define REACHED_COLOR "#d6279a"
 #define LEG_COLOR "#b07cc6"
 #define SERVO_COLOR "#2a9d3a"
@@ -61,7 +61,8 @@ static void current_arrows(swim_svg *s, const swim_svg_axes *a, const swim_run_p
             top = fmax(top, hypot(cx[k], cy[k]));
     if (!(top > 1e-6))
         return;
-    double key = round_down(top), px_per = 40 / top; /* the strongest: 40 px */
+    /* the strongest 40 px, but a current of a few mm/s stays short */
+    double ref = fmax(top, 0.02), key = round_down(ref), px_per = 40 / ref;
     int every = m / 20 > 0 ? m / 20 : 1;
     for (int k = 0; k < m; k += every) {
         double c = hypot(cx[k], cy[k]);

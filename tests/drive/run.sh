@@ -22,6 +22,8 @@ mkdir -p "$D"
 passed=0 failed=0
 ok() { passed=$((passed + 1)); }
 bad() { failed=$((failed + 1)); echo "FAIL: $*" >&2; }
+PNG_COUNT=${PNG_COUNT:-build/plain/tests/png_count}
+. tests/plots/lib.sh
 field() { sed -n "s/^[[:space:]]*\"$1\":[[:space:]]*\"*\([^,\"]*\)\"*,*$/\1/p" "$2" | head -1; }
 export SWIM_CACHE_DIR="$D/cache"
 SQ=scenarios/square.ini
@@ -112,6 +114,16 @@ t_of() { echo "$D/$1/tank/summary.json"; }
 "$SWIM" run $SQ -d "$D/run-mpc" >"$D/run-mpc.log" 2>&1 && ok || bad "swim run (mpc) failed"
 "$SWIM" run $SQ -s controller.kind=firmware -s controller.firmware="$ELF" -d "$D/run-fw" \
     >"$D/run-fw.log" 2>&1 && ok || bad "swim run (firmware) failed"
+# the board's row as a user sees it: the phi its pulses commanded against
+# the servo's over its hardest turn, its heading less the truth, and no
+# legend for frames that were never rejected or lost
+P=$D/run-fw/plot.svg
+render "$P" && ok || bad "rsvg-convert: $(cat "$P.render.err")"
+mark "$P.png" 70 830 530 1030 6a3d9a 300 "the board's phi commanded"
+mark "$P.png" 70 830 530 1030 2a9d3a 150 "the servo's phi"
+mark "$P.png" 640 830 1070 940 1f5fbf 100 "the board's heading less the truth"
+grep -q '>3 cycles to the hardest turn (omega1 ' "$P" && grep -q '>board - true (deg)<' "$P" &&
+    ! grep -q 'frame rejected\|frame lost' "$P" && ok || bad "the board's row: its labels and legends"
 mpc_cross=$(field crosstrack_rms_m "$D/run-mpc/summary.json")
 mpc_time=$(field time_s "$D/run-mpc/summary.json")
 fw_cross=$(field crosstrack_rms_m "$D/run-fw/summary.json")
@@ -139,6 +151,13 @@ awk -v c="$gait_cross" -v m="$mpc_cross" -v tt="$(field time_s "$t")" -v tm="$mp
     -v w="$(field waypoints_reached "$t")" -v n="$(field cycles "$t")" -v nd="$(field cycles "$s")" \
     'BEGIN { exit !(w == 4 && c > 0 && c <= 3 * m && tt > 0.9 * tm && tt < 1.25 * tm && n == nd) }' &&
     ok || bad "gait mode truth: cross-track $gait_cross (swim run $mpc_cross), time $(field time_s "$t") ($mpc_time), $(field cycles "$t") cycles"
+# a tracked heading is drawn as such, and cycles.csv's is unwrapped (the
+# square's last leg at 270 deg, not jumping between -179 and 179)
+grep -q '>cycle-mean heading (tracked)<' "$D/gait/drive/plot.svg" && ok ||
+    bad "the drive's plot calls its tracked heading true"
+awk -F, 'NR > 2 { d = $5 - last; if (d > 90 || d < -90) jump = 1 } NR > 1 { last = $5; if ($5 > 200) far = 1 }
+     END { exit jump || !far }' "$D/gait/drive/cycles.csv" && ok ||
+    bad "the drive's heading_true_deg is not unwrapped"
 # the logs are a swim fit experiment: the gaits the board reported, the poses to the last cycle
 grep -q '^\[initial\]' "$D/gait/drive/experiment.ini" &&
     [ "$(grep -c '^segment = ' "$D/gait/drive/experiment.ini")" -ge 5 ] &&

@@ -35,9 +35,9 @@ mark "$P.png" 70 50 530 660 138a8a 150 "the current's arrows"
 mark "$P.png" 70 50 530 660 c8322d 100 "the heading's arrows"
 # the water row: true and estimated, both axes
 mark "$P.png" 70 810 1070 960 138a8a 300 "the true current x"
-mark "$P.png" 70 810 1070 960 62c2c2 150 "the estimated current x"
+mark "$P.png" 70 810 1070 960 2c7fb8 150 "the estimated current x"
 mark "$P.png" 70 810 1070 960 e08a00 300 "the true current y"
-mark "$P.png" 70 810 1070 960 f0b45a 150 "the estimated current y"
+mark "$P.png" 70 810 1070 960 a6611a 150 "the estimated current y"
 # the right panels
 mark "$P.png" 640 60 1070 190 c8322d 200 "the heading"
 mark "$P.png" 640 375 1070 470 2a9d3a 150 "the cross-track"

@@ -238,6 +238,41 @@ static void variants_draw_water_that_changes(void **state)
     assert_true(capped > 10); /* the cap is met, not only missed */
 }
 
+/* The campaign's plot: one lost variant does not set the axis (it is
+ * drawn on the edge and counted), and a failed one is a cross. */
+static void the_plot_clips_outliers_and_marks_failures(void **state)
+{
+    (void)state;
+    swim_campaign_row rows[60];
+    for (int i = 0; i < 60; i++) {
+        int kind = i % 3, v = i / 3;
+        rows[i] = (swim_campaign_row){.variant = v, .kind = kind, .completed = 1,
+                                      .stop = SWIM_STOP_COMPLETED, .waypoints_reached = 4,
+                                      .waypoints_total = 4, .crosstrack_rms_m = 0.02 + 0.001 * v,
+                                      .time_s = 80 + v, .nominal_time_s = 70};
+    }
+    rows[0].crosstrack_rms_m = 0.510; /* mpc's variant 0 lost its way */
+    rows[4].completed = 0;            /* pid's variant 1 gave up */
+    rows[4].stop = SWIM_STOP_NO_PROGRESS;
+    char *text = NULL;
+    size_t size = 0;
+    FILE *f = open_memstream(&text, &size);
+    assert_non_null(f);
+    assert_int_equal(swim_campaign_plot(f, rows, 60, "t"), SWIM_OK);
+    fclose(f);
+    assert_non_null(strstr(text, ">1 above, up to 510<"));
+    assert_non_null(strstr(text, "(1 cross-track, 0 time)"));
+    assert_non_null(strstr(text, ">a variant not completed (1)<"));
+    /* the axis ends near the rest: no tick label of 100 mm or more */
+    assert_null(strstr(text, ">100<"));
+    assert_null(strstr(text, ">500<"));
+    int crosses = 0;
+    for (const char *p = text; (p = strstr(p, "stroke=\"#c8322d\" stroke-width=\"2.5\"")); p++)
+        crosses++;
+    assert_int_equal(crosses, 2); /* the failed variant and the legend's */
+    free(text);
+}
+
 int main(void)
 {
     const struct CMUnitTest tests[] = {
@@ -245,6 +280,7 @@ int main(void)
         cmocka_unit_test(forged_shards_are_refused),
         cmocka_unit_test(the_config_sees_text_and_overrides),
         cmocka_unit_test(variants_draw_water_that_changes),
+        cmocka_unit_test(the_plot_clips_outliers_and_marks_failures),
     };
     return cmocka_run_group_tests(tests, setup, teardown);
 }
