@@ -8,8 +8,12 @@ SWIM=${SWIM:-bin/swim}
 OUT=${1:-out/courses}
 mkdir -p "$OUT"
 field() { sed -n "s/.*\"$2\":[[:space:]]*\"*\([^,\"]*\)\"*,*/\1/p" "$1" | head -1; }
-# a course with a current or a plant unlike the model
-disturbed() { grep -q '^current_[xy][[:space:]]*=\|^\[plant\]' "$1"; }
+# a course with a current (steady, stepped, sheared, swirling, gusting), a
+# plant unlike the model, or a sensor or tracker that is noisy, biased, late
+# or lossy
+disturbed() {
+    grep -q '^\(current_[xy]\|current_change\|current_gradient\|current_turbulence\|heading_noise_deg\|heading_bias_deg\|position_noise\|position_latency\|position_drop\)[[:space:]]*=\|^\[plant\]' "$1"
+}
 
 ROWS="$OUT/rows.txt"
 : >"$ROWS"
@@ -53,7 +57,7 @@ awk '
     END {
         for (i = 0; i < n; i++) for (j = i + 1; j < n; j++) if (r[j] < r[i]) { t = r[i]; r[i] = r[j]; r[j] = t }
         med = n % 2 ? r[(n - 1) / 2] : (r[n / 2 - 1] + r[n / 2]) / 2
-        printf "\n- cross-track mpc / pid, median over the %d courses with a current or a mismatch: %.2f\n", n, med
+        printf "\n- cross-track mpc / pid, median over the %d disturbed courses: %.2f\n", n, med
         printf "- courses pid completes and mpc does not:%s\n", incomplete ? incomplete : " none"
         printf "- courses where mpc is more than 5 mm worse than pid in cross-track:%s\n", worse ? worse : " none"
         printf "- courses where mpc takes more than 1.02 x pid'"'"'s time:%s\n", slower ? slower : " none"
