@@ -95,6 +95,8 @@ help:
 	@echo "make firmware-tests    the firmware on the ATmega328P in simavr"
 	@echo "make drive-tests       swim drive against swim tank (a pseudo-terminal, UDP on 127.0.0.1)"
 	@echo "make regression-tests  heading error against tests/regression/baseline.csv"
+	@echo "make plot-tests        every figure rendered to PNG, its marks counted (rsvg-convert)"
+	@echo "make doc-tests         every command of the README and docs/*.md, as written"
 	@echo "make regress-update    rewrite that baseline (only in a commit meant to move it)"
 	@echo "make fuzz-short        10 s of each libFuzzer harness"
 	@echo "make fuzz              FUZZ_TIME s (default 120) of each"
@@ -196,7 +198,7 @@ TEST_JOBS ?= 2
 test: build/deps.stamp
 	@$(MAKE) --no-print-directory -j$(TEST_JOBS) --output-sync=target valgrind unit-tests \
 	    tsan-tests cli-tests hostile-tests firmware-tests drive-tests regression-tests fuzz-short \
-	    plot-tests
+	    plot-tests doc-tests
 
 # The unit tests and a map identification (OpenMP on 2 threads) under TSan.
 tsan-tests: $(TSAN_TESTS) $(V_tsan)/bin/swim
@@ -215,6 +217,10 @@ $(PNG_COUNT): tests/plots/png_count.c | build/deps.stamp
 
 plot-tests: bin/swim $(PNG_COUNT)
 	@sh tests/plots/run.sh bin/swim $(PNG_COUNT)
+
+# every command of the README and docs/*.md, as written, in a scratch copy
+doc-tests: bin/swim build/fw-deps.stamp
+	@sh tests/doc-examples.sh build/doc-examples
 
 regression-tests: bin/swim
 	@sh tests/regression/run.sh bin/swim
