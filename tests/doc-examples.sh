@@ -19,11 +19,18 @@
 # takes a lock first, so that two test runs on one machine take turns.
 # Usage: tests/doc-examples.sh SCRATCH [DOC...]   (default README.md docs/*.md)
 set -u
-S=$1
+[ $# -ge 1 ] || { echo "usage: tests/doc-examples.sh SCRATCH [DOC...]" >&2; exit 2; }
+# the scratch is emptied: only one this runner made, or an empty folder
+if [ -d "$1" ] && [ -n "$(ls -A "$1")" ] && [ ! -d "$1/.doc-examples" ]; then
+    echo "doc-examples: $1 is not empty and not a scratch of mine; not touching it" >&2
+    exit 2
+fi
+rm -rf "$1"
+mkdir -p "$1"
+S=$(cd "$1" && pwd)
 shift
 [ $# -gt 0 ] || set -- README.md docs/*.md
 ROOT=$(pwd)
-rm -rf "$S"
 B=$S/.doc-examples
 mkdir -p "$S/path" "$B"
 # the tracked files, times kept, and the build as it is (hard links: the

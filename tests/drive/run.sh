@@ -155,6 +155,15 @@ awk -v c="$gait_cross" -v m="$mpc_cross" -v tt="$(field time_s "$t")" -v tm="$mp
 # square's last leg at 270 deg, not jumping between -179 and 179)
 grep -q '>cycle-mean heading (tracked)<' "$D/gait/drive/plot.svg" && ok ||
     bad "the drive's plot calls its tracked heading true"
+# and its picture: the tracked path against the course, the waypoints
+# reached, the current it estimated (there is no truth to draw)
+P=$D/gait/drive/plot.svg
+render "$P" && ok || bad "rsvg-convert: $(cat "$P.render.err")"
+mark "$P.png" 70 50 530 660 1f5fbf 500 "the drive's path"
+mark "$P.png" 70 50 530 660 b07cc6 40 "the drive's course legs"
+mark "$P.png" 70 50 530 660 d6279a 60 "the drive's waypoints reached"
+mark "$P.png" 70 810 1070 960 2c7fb8 150 "the drive's estimated current"
+no_mark "$P.png" 70 810 1070 960 138a8a "a true current the drive does not know"
 awk -F, 'NR > 2 { d = $5 - last; if (d > 90 || d < -90) jump = 1 } NR > 1 { last = $5; if ($5 > 200) far = 1 }
      END { exit jump || !far }' "$D/gait/drive/cycles.csv" && ok ||
     bad "the drive's heading_true_deg is not unwrapped"
