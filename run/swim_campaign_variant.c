@@ -6,6 +6,7 @@
 #include <string.h>
 
 #include "swim_campaign.h"
+#include "swim_number.h"
 
 /* What the variant sets, so the scenario's own lines for it go. */
 static const struct {
@@ -81,6 +82,16 @@ static void kept_lines(FILE *f, const char *text, const char *const *overrides, 
     }
 }
 
+/* key = the n values, each in its shortest form that reads back the same. */
+static void put(FILE *f, const char *key, const double *v, int n)
+{
+    char buf[32];
+    fprintf(f, "%s =", key);
+    for (int i = 0; i < n; i++)
+        fprintf(f, " %s", swim_format_double(v[i], buf, sizeof buf));
+    fputc('\n', f);
+}
+
 void swim_variant_write_scenario(FILE *f, const char *scenario_text, const char *const *overrides,
                                  int n_overrides, const swim_scenario *sc, const swim_variant *v,
                                  double nominal, const char *origin)
@@ -104,23 +115,25 @@ void swim_variant_write_scenario(FILE *f, const char *scenario_text, const char 
     }
     fputs("\n; ---- the variant ----\n[waypoints]\n", f);
     for (int i = 0; i < v->n_wp; i++)
-        fprintf(f, "wp = %.17g %.17g\n", v->wp[i].x, v->wp[i].y);
-    fprintf(f, "[plant]\nlift_coeff = %.17g\ndrag_coeff = %.17g\ninertia_total = %.17g\n"
-               "flap_open_time = %.17g\n",
-            sc->plant.lift_coeff * v->lift_scale, sc->plant.drag_coeff * v->drag_scale,
-            sc->plant.inertia_total * v->inertia_scale, v->flap_open_time);
-    fprintf(f, "[disturbance]\ncurrent_x = %.17g\ncurrent_y = %.17g\nheading_noise_deg = %.17g\n"
-               "heading_bias_deg = 0\nseed = %lu\n",
-            v->current_x, v->current_y, v->heading_noise * 180 / M_PI, v->seed);
+        put(f, "wp", (double[]){v->wp[i].x, v->wp[i].y}, 2);
+    fputs("[plant]\n", f);
+    put(f, "lift_coeff", (double[]){sc->plant.lift_coeff * v->lift_scale}, 1);
+    put(f, "drag_coeff", (double[]){sc->plant.drag_coeff * v->drag_scale}, 1);
+    put(f, "inertia_total", (double[]){sc->plant.inertia_total * v->inertia_scale}, 1);
+    put(f, "flap_open_time", (double[]){v->flap_open_time}, 1);
+    fputs("[disturbance]\n", f);
+    put(f, "current_x", (double[]){v->current_x}, 1);
+    put(f, "current_y", (double[]){v->current_y}, 1);
+    put(f, "heading_noise_deg", (double[]){v->heading_noise * 180 / M_PI}, 1);
+    fprintf(f, "heading_bias_deg = 0\nseed = %lu\n", v->seed);
     const swim_water *w = &v->water;
     for (int i = 0; i < w->n_changes; i++)
-        fprintf(f, "current_change = %.17g %.17g %.17g\n", w->change[i].t, w->change[i].vx,
-                w->change[i].vy);
+        put(f, "current_change", (double[]){w->change[i].t, w->change[i].vx, w->change[i].vy}, 3);
     if (w->gradient[0] != 0 || w->gradient[1] != 0 || w->gradient[2] != 0 || w->gradient[3] != 0)
-        fprintf(f, "current_gradient = %.17g %.17g %.17g %.17g\n", w->gradient[0], w->gradient[1],
-                w->gradient[2], w->gradient[3]);
+        put(f, "current_gradient", w->gradient, 4);
     if (w->gust_sigma > 0)
-        fprintf(f, "current_turbulence = %.17g %.17g\n", w->gust_sigma, w->gust_tau);
-    fprintf(f, "[run]\nmax_time = %.17g\nhold_cycles = 0\n[controller]\nmax_time_ms = 0\n",
-            3 * nominal + 60);
+        put(f, "current_turbulence", (double[]){w->gust_sigma, w->gust_tau}, 2);
+    fputs("[run]\n", f);
+    put(f, "max_time", (double[]){3 * nominal + 60}, 1);
+    fputs("hold_cycles = 0\n[controller]\nmax_time_ms = 0\n", f);
 }

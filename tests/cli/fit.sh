@@ -53,8 +53,11 @@ for k in correlation residual_rms evaluations time_s experiments; do
     grep -q "\"$k\":" "$J" && ok || bad "fit.json lacks $k"
 done
 grep -q '^fit: start 4/4, stage 3/3' "$T/err" && ok || bad "a progress line per start and stage"
-tail -1 "$T/fit/fit.svg" | grep -q '</svg>' && [ "$(grep -c '<polyline' "$T/fit/fit.svg")" -ge 18 ] &&
-    ok || bad "fit.svg: 3 experiments of 6 lines or more"
+# each experiment: the model's path and theta, and three residual lines;
+# the measured path and theta as dots
+tail -1 "$T/fit/fit.svg" | grep -q '</svg>' && [ "$(grep -c '<polyline' "$T/fit/fit.svg")" -ge 15 ] &&
+    [ "$(grep -c 'fill="#555555"/>' "$T/fit/fit.svg")" -ge 300 ] &&
+    ok || bad "fit.svg: 3 experiments of 5 lines and 100 dots or more"
 ls "$T/fit" | grep -q tmp && bad "temporaries left" || ok
 # robot.ini: every key, usable as it is
 [ "$(grep -c '^[a-z_]* = ' "$T/fit/robot.ini")" -eq 14 ] && ok || bad "robot.ini has every robot key"
