@@ -19,6 +19,8 @@
 # takes a lock first, so that two test runs on one machine take turns.
 # Usage: tests/doc-examples.sh SCRATCH [DOC...]   (default README.md docs/*.md)
 set -u
+# as a user runs them: their own cache, nothing of the test run's
+unset SWIM_CACHE_DIR
 [ $# -ge 1 ] || { echo "usage: tests/doc-examples.sh SCRATCH [DOC...]" >&2; exit 2; }
 # the scratch is emptied: only one this runner made, or an empty folder
 if [ -d "$1" ] && [ -n "$(ls -A "$1")" ] && [ ! -d "$1/.doc-examples" ]; then
@@ -33,20 +35,20 @@ shift
 ROOT=$(pwd)
 B=$S/.doc-examples
 mkdir -p "$S/path" "$B"
-# the tracked files, times kept, and the build as it is (hard links: the
-# objects stay up to date; the firmware folders copied, since their
-# compilers write in place)
+# the tracked files, times kept, and the build's objects and programs (hard
+# links, so they stay up to date), as after a fresh clone's first make: no
+# firmware and no cached map, which the documents' commands make
+# themselves
 git ls-files -z | (cd "$ROOT" && xargs -0 cp -p --parents -t "$S") 2>/dev/null ||
     { echo "doc-examples: cannot copy the repository into $S" >&2; exit 1; }
 cp -pR bin "$S/"
 mkdir -p "$S/build"
 for b in build/*; do
     case $b in
-    build/firmware* | build/docs | build/doc-examples) ;;
+    build/firmware* | build/docs | build/doc-examples | build/cache | build/*-test | build/regression) ;;
     *) cp -al "$b" "$S/build/" ;;
     esac
 done
-[ -d build/firmware ] && cp -pR build/firmware "$S/build/"
 ln -s "$S/bin/swim" "$S/path/swim"
 cat >"$S/path/sbatch" <<'EOF'
 #!/bin/sh

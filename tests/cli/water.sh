@@ -140,8 +140,9 @@ expect 0 "$SWIM" run scenarios/current_gust.ini -d "$T/g2"
 same "$T/g1/cycles.csv" "$T/g2/cycles.csv" && ok || bad "the gust is not reproducible"
 expect 0 "$SWIM" run scenarios/current_gust.ini -s disturbance.seed=8 -d "$T/g3"
 same "$T/g1/cycles.csv" "$T/g3/cycles.csv" && bad "another seed, the same gust" || ok
-grep -q '>current (0.01 m/s: 6 px)<' "$T/g1/plot.svg" && ok || bad "plot.svg does not draw the current"
-grep -q '>current (' "$T/clean/plot.svg" && bad "a course in still water draws a current" || ok
+grep -q ' m/s: the current<' "$T/g1/plot.svg" && grep -q '>current (mm/s)<' "$T/g1/plot.svg" && ok ||
+    bad "plot.svg does not draw the current"
+grep -q 'm/s: the current' "$T/clean/plot.svg" && bad "a course in still water draws a current" || ok
 
 # ---- bad [disturbance] values: exit 2, one line naming file:line and key
 mkdir -p "$T/bad"
