@@ -20,7 +20,7 @@
 # Usage: tests/doc-examples.sh SCRATCH [DOC...]   (default README.md docs/*.md)
 set -u
 # as a user runs them: their own cache, nothing of the test run's
-unset SWIM_CACHE_DIR
+unset SWIM_CACHE_DIR MAKEFLAGS MFLAGS MAKELEVEL
 [ $# -ge 1 ] || { echo "usage: tests/doc-examples.sh SCRATCH [DOC...]" >&2; exit 2; }
 # the scratch is emptied: only one this runner made, or an empty folder
 if [ -d "$1" ] && [ -n "$(ls -A "$1")" ] && [ ! -d "$1/.doc-examples" ]; then
