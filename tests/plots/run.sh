@@ -57,6 +57,7 @@ expect 0 "$SWIM" run "$T/laps.ini" -d "$T/laps"
 P=$T/laps/plot.svg
 render "$P" && ok || bad "rsvg-convert: $(cat "$P.render.err")"
 has "$P" ">heading (deg, wrapped)<"
+has "$P" ">1, 5<"   # a waypoint visited twice is numbered for both visits
 mark "$P.png" 640 60 1070 190 c8322d 200 "the wrapped heading"
 has "$T/vortex/plot.svg" ">heading (deg)<"
 # wrapped, no tick beyond +-200 deg; unwrapped, cycles.csv keeps going on
