@@ -244,14 +244,14 @@ unit-tests: $(PLAIN_TESTS) $(SAN_TESTS)
 	@sh tests/run-unit.sh $(PLAIN_TESTS) $(SAN_TESTS)
 
 cli-tests: bin/swim $(V_san)/bin/swim bin/tracker
-	@sh tests/cli/run.sh bin/swim
-	@sh tests/cli/run.sh $(V_san)/bin/swim
+	+@sh tests/cli/run.sh bin/swim
+	+@sh tests/cli/run.sh $(V_san)/bin/swim
 	@sh tests/cli/fit.sh bin/swim bin/tracker road
 	@sh tests/cli/fit.sh $(V_san)/bin/swim bin/tracker
 	@sh tests/cli/water.sh bin/swim
 	@sh tests/cli/cluster.sh bin/swim
-	@sh tests/docs.sh build/docs bin/swim
-	@sh tests/layers.sh $(V_plain)
+	+@sh tests/docs.sh build/docs bin/swim
+	+@sh tests/layers.sh $(V_plain)
 
 # ---- installation ---------------------------------------------------------
 # The man page is made from the help texts (help2man, among DEB_PKGS: the

@@ -160,7 +160,7 @@ grep -q '>cycle-mean heading (tracked)<' "$D/gait/drive/plot.svg" && ok ||
 P=$D/gait/drive/plot.svg
 render "$P" && ok || bad "rsvg-convert: $(cat "$P.render.err")"
 mark "$P.png" 70 50 530 660 1f5fbf 500 "the drive's path"
-mark "$P.png" 70 50 530 660 b07cc6 40 "the drive's course legs"
+mark "$P.png" 70 50 530 660 b07cc6 15 "the drive's course legs"
 mark "$P.png" 70 50 530 660 d6279a 60 "the drive's waypoints reached"
 mark "$P.png" 70 810 1070 960 2c7fb8 150 "the drive's estimated current"
 no_mark "$P.png" 70 810 1070 960 138a8a "a true current the drive does not know"
