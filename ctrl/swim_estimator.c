@@ -27,6 +27,7 @@ void swim_estimator_settings_default(swim_estimator_settings *s)
     s->speed_scale_sigma = 0.3;
     s->heading_bias_sigma = 5.0 * DEG;
     s->memory_cycles = 1000;
+    s->current_memory_cycles = 0;
     s->change_detect = 1;
     s->change_threshold = 8;
     s->tune_noise = 1;
@@ -57,6 +58,9 @@ static const swim_key estimator_keys[] = {
                "deg", "prior uncertainty of the heading bias"),
     SWIM_KEY_R("memory_cycles", EST(memory_cycles), 1.0, 1, 1e6, 0,
                "cycles", "cycles over which the estimate forgets"),
+    SWIM_KEY_R("current_memory_cycles", EST(current_memory_cycles), 1.0, 0, 1e6, 0, "cycles",
+               "cycles over which the current's estimate forgets (0: memory_cycles; about 30 "
+               "for water that gusts or turns in time, which also quiets the change detector)"),
     SWIM_KEY_B("change_detect", EST(change_detect),
                "detect a change of the current and learn the new one at once"),
     SWIM_KEY_R("change_threshold", EST(change_threshold), 1.0, 1, 1e4, 0,
@@ -117,8 +121,10 @@ void swim_estimator_init(swim_estimator *e, const swim_estimator_settings *s)
 static void random_walk(swim_estimator *e)
 {
     for (int i = 0; i < SWIM_EST_N; i++) {
-        double sg = prior_sigma(&e->set, i);
-        e->P[i][i] += sg * sg / e->set.memory_cycles;
+        double sg = prior_sigma(&e->set, i), mem = e->set.memory_cycles;
+        if ((i == SWIM_EST_CX || i == SWIM_EST_CY) && e->set.current_memory_cycles > 0)
+            mem = e->set.current_memory_cycles;
+        e->P[i][i] += sg * sg / mem;
     }
 }
 

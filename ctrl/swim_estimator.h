@@ -61,6 +61,8 @@ typedef struct {
     double gradient_sigma;          /* 1/s: the current's gradient's (0: uniform water) */
     double turn_scale_sigma, turn_offset_sigma, speed_scale_sigma, heading_bias_sigma;
     double memory_cycles;           /* the random walks' time scale */
+    double current_memory_cycles;   /* the current's own, when > 0 (water that gusts
+                                     * or turns in time: about 30) */
     /* the change detector: the last cycles' position innovations summed,
      * against their covariances summed (a chi-square of 2 degrees of
      * freedom); beyond the threshold the current's uncertainty is opened
@@ -79,7 +81,8 @@ typedef struct {
 void swim_estimator_settings_default(swim_estimator_settings *s);
 /* [estimator]: enabled, heading_sigma_deg, position_sigma, transient_sigma,
  * current_sigma, turn_scale_sigma, turn_offset_sigma_deg, speed_scale_sigma,
- * heading_bias_sigma_deg, memory_cycles, change_detect, change_threshold. */
+ * heading_bias_sigma_deg, memory_cycles, current_memory_cycles, change_detect,
+ * change_threshold. */
 extern const swim_key_table swim_estimator_keys;
 /* Its section part, [estimator] (a kind's settings part). */
 extern const swim_section_part swim_estimator_part;

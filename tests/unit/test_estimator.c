@@ -276,6 +276,41 @@ static void it_forgets_over_its_memory(void **state)
     assert_int_equal(changes[0] + changes[1], 0);
 }
 
+/* Water that gusts (a current swinging over 40 cycles, 8 mm/s): a
+ * current that forgets over 30 cycles follows it within half the error of
+ * the default's 1000, and the robot's scales keep their own memory; 0 is
+ * the default's memory, to the bit. */
+static void a_gusty_current_has_its_own_memory(void **state)
+{
+    (void)state;
+    double err[3];
+    swim_estimate last[3];
+    for (int i = 0; i < 3; i++) {
+        swim_estimator_settings es;
+        swim_estimator_settings_default(&es);
+        es.change_detect = 0;
+        es.current_memory_cycles = i == 0 ? 0 : i == 1 ? es.memory_cycles : 30;
+        swim_estimator f;
+        swim_estimator_init(&f, &es);
+        double psi = 0, sum = 0;
+        int n = 0;
+        for (int k = 0; k < 300; k++) {
+            double truth[SWIM_EST_N] = {0.008 * sin(2 * M_PI * k / 40),
+                                        0.008 * cos(2 * M_PI * k / 40), 1.1, 0, 1, 0};
+            feed(&f, truth, k, k + 1, &psi);
+            swim_estimator_get(&f, &last[i]);
+            if (k >= 100) {
+                sum += pow(last[i].current_x - truth[SWIM_EST_CX], 2);
+                n++;
+            }
+        }
+        err[i] = sqrt(sum / n);
+    }
+    assert_memory_equal(&last[0], &last[1], sizeof last[0]);
+    assert_true(err[2] < 0.5 * err[0]);
+    assert_near(last[2].turn_scale, 1.1, 0.02);
+}
+
 /* A current that steps across: the cycles before the detector sees it
  * (two here) would teach the robot's scales and the bias (taken as they
  * came, the speed scale 0.970 and the bias -0.06 deg); once it sees it,
@@ -909,6 +944,7 @@ int main(void)
         cmocka_unit_test(noise_does_not_make_it_diverge),
         cmocka_unit_test(the_filter_inverts_its_model),
         cmocka_unit_test(it_forgets_over_its_memory),
+        cmocka_unit_test(a_gusty_current_has_its_own_memory),
         cmocka_unit_test(a_change_found_is_taken_back_to_its_start),
         cmocka_unit_test(a_stray_pose_is_no_change),
         cmocka_unit_test(lost_poses_drift_into_the_next_seen),
