@@ -45,6 +45,51 @@ static void beyond(swim_svg *s, double X, double Y, const char *color)
             X - 4, Y + 3, X + 4, Y + 3, color);
 }
 
+/* Kind k's column: its m dots (sorted) below top, those above it drawn on
+ * the edge and counted, the 10 to 90 % line and the median; the count
+ * beyond the axis. */
+static int column(swim_svg *s, const swim_svg_axes *a, int k, const dot *c, int m, double top,
+                  double *scratch)
+{
+    int above = 0;
+    /* the failed last, on top */
+    for (int pass = 0; pass < 2; pass++) {
+        for (int i = 0; i < m; i++) {
+            if (c[i].failed != pass)
+                continue;
+            /* spread across the column by rank, so equal values do not hide */
+            double x = k + 0.3 * ((i + 0.5) / m - 0.5), X, Y;
+            const char *color = c[i].failed ? FAILED_COLOR : colors[k];
+            if (c[i].v > top) {
+                swim_svg_point(a, x, top, &X, &Y);
+                beyond(s, X, Y + 6, color);
+                above++;
+            } else if (c[i].failed) {
+                swim_svg_cross(s, a, x, c[i].v, 3.5, FAILED_COLOR);
+            } else {
+                swim_svg_marker(s, a, x, c[i].v, 2.2, color, 0);
+            }
+        }
+    }
+    if (above > 0) {
+        char note[80];
+        snprintf(note, sizeof note, "%d above, up to %.3g", above, c[m - 1].v);
+        double X, Y;
+        swim_svg_point(a, k, top, &X, &Y);
+        swim_svg_text(s, X, Y + 24, "middle", 10, "#222", note);
+    }
+    double xs[2] = {k, k},
+           ys[2] = {at(c, m, 0.1, scratch), fmin(at(c, m, 0.9, scratch), top)};
+    swim_svg_polyline(s, a, xs, ys, 2, 1, "#222", 1.5, NULL);
+    double med = at(c, m, 0.5, scratch);
+    double mx[2] = {k - 0.25, k + 0.25}, my[2] = {med, med};
+    swim_svg_polyline(s, a, mx, my, 2, 1, "#222", 3, NULL);
+    double X = a->px + (k + 0.5) / DRAWN * a->pw;
+    swim_svg_text(s, X, a->py + a->ph + 16, "middle", 12, colors[k],
+                  swim_campaign_kind(k)->name);
+    return above;
+}
+
 /* One panel: column k holds kind k's dots (n[k] of them, sorted here);
  * the number drawn beyond the axis into *clipped. */
 static void panel(swim_svg *s, double px, double py, dot *d[SWIM_CAMPAIGN_KINDS],
@@ -69,47 +114,9 @@ static void panel(swim_svg *s, double px, double py, dot *d[SWIM_CAMPAIGN_KINDS]
     swim_svg_axes a = swim_svg_panel(s, px, py, 440, 420, -0.5, DRAWN - 0.5, lo - pad, hi + pad,
                                      NULL, ylabel, 0);
     *clipped = 0;
-    for (int k = 0; k < DRAWN; k++) {
-        if (n[k] == 0)
-            continue;
-        int above = 0;
-        /* the failed last, on top */
-        for (int pass = 0; pass < 2; pass++) {
-            for (int i = 0; i < n[k]; i++) {
-                if (d[k][i].failed != pass)
-                    continue;
-                /* spread across the column by rank, so equal values do not hide */
-                double x = k + 0.3 * ((i + 0.5) / n[k] - 0.5), X, Y;
-                const char *color = d[k][i].failed ? FAILED_COLOR : colors[k];
-                if (d[k][i].v > hi + pad) {
-                    swim_svg_point(&a, x, hi + pad, &X, &Y);
-                    beyond(s, X, Y + 6, color);
-                    above++;
-                } else if (d[k][i].failed) {
-                    swim_svg_cross(s, &a, x, d[k][i].v, 3.5, FAILED_COLOR);
-                } else {
-                    swim_svg_marker(s, &a, x, d[k][i].v, 2.2, color, 0);
-                }
-            }
-        }
-        if (above > 0) {
-            char note[80];
-            snprintf(note, sizeof note, "%d above, up to %.3g", above, d[k][n[k] - 1].v);
-            double X, Y;
-            swim_svg_point(&a, k, hi + pad, &X, &Y);
-            swim_svg_text(s, X, Y + 24, "middle", 10, "#222", note);
-        }
-        *clipped += above;
-        double xs[2] = {k, k},
-               ys[2] = {at(d[k], n[k], 0.1, scratch), fmin(at(d[k], n[k], 0.9, scratch), hi + pad)};
-        swim_svg_polyline(s, &a, xs, ys, 2, 1, "#222", 1.5, NULL);
-        double med = at(d[k], n[k], 0.5, scratch);
-        double mx[2] = {k - 0.25, k + 0.25}, my[2] = {med, med};
-        swim_svg_polyline(s, &a, mx, my, 2, 1, "#222", 3, NULL);
-        double X = a.px + (k + 0.5) / DRAWN * a.pw;
-        swim_svg_text(s, X, a.py + a.ph + 16, "middle", 12, colors[k],
-                      swim_campaign_kind(k)->name);
-    }
+    for (int k = 0; k < DRAWN; k++)
+        if (n[k] > 0)
+            *clipped += column(s, &a, k, d[k], n[k], hi + pad, scratch);
 }
 
 swim_status swim_campaign_plot(FILE *f, const swim_campaign_row *rows, int n, const char *title)

@@ -75,6 +75,28 @@ static void current_arrows(swim_svg *s, const swim_svg_axes *a, const swim_run_p
     swim_svg_legend_arrow(s, 300, 744, px_per * key, CURRENT_COLOR, label);
 }
 
+/* The waypoints' numbers, drawn last, over the path; a spot visited twice
+ * gets both ("1, 5"). */
+static void waypoint_numbers(swim_svg *s, const swim_svg_axes *a, const swim_run_plot *p)
+{
+    for (int i = 0; i < p->n_wp; i++) {
+        int first = 1;
+        for (int j = 0; j < i && first; j++)
+            first = !(p->wp_x[j] == p->wp_x[i] && p->wp_y[j] == p->wp_y[i]);
+        if (!first)
+            continue;
+        char label[64];
+        size_t used = 0;
+        for (int k = i; k < p->n_wp && used + 8 < sizeof label; k++)
+            if (p->wp_x[k] == p->wp_x[i] && p->wp_y[k] == p->wp_y[i])
+                used += (size_t)snprintf(label + used, sizeof label - used, "%s%d",
+                                         used ? ", " : "", k + 1);
+        double px, py;
+        swim_svg_point(a, p->wp_x[i], p->wp_y[i], &px, &py);
+        swim_svg_label(s, px + 7, py - 7, 12, "#a05a00", label);
+    }
+}
+
 /* The left panel: the course's legs and waypoints, the path (x, y: n
  * points), where each waypoint was passed, the cycle-mean headings, the
  * start and end, the current. */
@@ -107,24 +129,7 @@ static void path_panel(swim_svg *s, const swim_run_plot *p, double *x, double *y
     }
     for (int i = 0; i < p->n_reached; i++)
         swim_svg_cross(s, &a, p->reached_x[i], p->reached_y[i], 5, REACHED_COLOR);
-    /* the waypoints' numbers last, over the path; a spot visited twice
-     * gets both ("1, 5") */
-    for (int i = 0; i < p->n_wp; i++) {
-        int first = 1;
-        for (int j = 0; j < i && first; j++)
-            first = !(p->wp_x[j] == p->wp_x[i] && p->wp_y[j] == p->wp_y[i]);
-        if (!first)
-            continue;
-        char label[64];
-        size_t used = 0;
-        for (int k = i; k < p->n_wp && used + 8 < sizeof label; k++)
-            if (p->wp_x[k] == p->wp_x[i] && p->wp_y[k] == p->wp_y[i])
-                used += (size_t)snprintf(label + used, sizeof label - used, "%s%d",
-                                         used ? ", " : "", k + 1);
-        double px, py;
-        swim_svg_point(&a, p->wp_x[i], p->wp_y[i], &px, &py);
-        swim_svg_label(s, px + 7, py - 7, 12, "#a05a00", label);
-    }
+    waypoint_numbers(s, &a, p);
     swim_svg_legend(s, 70, 708, "#1f5fbf", NULL, "path");
     swim_svg_legend(s, 140, 708, "#c8322d", NULL, "cycle-mean heading");
     swim_svg_legend_marker(s, 290, 708, "#2a9d3a", "start");
