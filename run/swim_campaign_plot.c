@@ -30,12 +30,12 @@ static int by_value(const void *a, const void *b)
     return (x > y) - (x < y);
 }
 
-/* The value at quantile p of n dots sorted (v: room for n). */
-static double at(const dot *d, int n, double p, double *v)
+/* The values of n dots (sorted) into v, for their quantiles. */
+static const double *values_of(const dot *d, int n, double *v)
 {
     for (int i = 0; i < n; i++)
         v[i] = d[i].v;
-    return swim_quantile_sorted(v, n, p);
+    return v;
 }
 
 /* A triangle pointing up at pixel (X, Y): a dot beyond the axis. */
@@ -78,10 +78,11 @@ static int column(swim_svg *s, const swim_svg_axes *a, int k, const dot *c, int 
         swim_svg_point(a, k, top, &X, &Y);
         swim_svg_text(s, X, Y + 24, "middle", 10, "#222", note);
     }
+    const double *v = values_of(c, m, scratch);
     double xs[2] = {k, k},
-           ys[2] = {at(c, m, 0.1, scratch), fmin(at(c, m, 0.9, scratch), top)};
+           ys[2] = {swim_quantile_sorted(v, m, 0.1), fmin(swim_quantile_sorted(v, m, 0.9), top)};
     swim_svg_polyline(s, a, xs, ys, 2, 1, "#222", 1.5, NULL);
-    double med = at(c, m, 0.5, scratch);
+    double med = swim_quantile_sorted(v, m, 0.5);
     double mx[2] = {k - 0.25, k + 0.25}, my[2] = {med, med};
     swim_svg_polyline(s, a, mx, my, 2, 1, "#222", 3, NULL);
     double X = a->px + (k + 0.5) / DRAWN * a->pw;
@@ -101,7 +102,8 @@ static void panel(swim_svg *s, double px, double py, dot *d[SWIM_CAMPAIGN_KINDS]
         if (n[k] == 0)
             continue;
         qsort(d[k], (size_t)n[k], sizeof(dot), by_value);
-        double q1 = at(d[k], n[k], 0.25, scratch), q3 = at(d[k], n[k], 0.75, scratch);
+        const double *v = values_of(d[k], n[k], scratch);
+        double q1 = swim_quantile_sorted(v, n[k], 0.25), q3 = swim_quantile_sorted(v, n[k], 0.75);
         fence = fmax(fence, q3 + 3 * (q3 - q1));
         lo = fmin(lo, d[k][0].v);
         hi = fmax(hi, d[k][n[k] - 1].v);

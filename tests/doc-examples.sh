@@ -81,14 +81,21 @@ awk -v out="$B" '
             nb++
             f = sprintf("%s/block-%03d", out, nb)
             printf "%s", body > (f ".sh"); close(f ".sh")
+            close(f ".output")
             printf "%s:%d\n", fname, first > (f ".where"); close(f ".where")
             if (marked != "") { printf "%s\n", marked > (f ".skip"); close(f ".skip") }
             collect = f
         }
-        nl = 0; body = ""; joining = 0; marked = ""
+        nl = 0; body = ""; joining = 0; marked = ""; prompted = 0
     }
     function take(line,    l) {
         l = line; sub(/^[ \t]+/, "", l)
+        # after a `$ command`, the lines that are not commands are what it prints
+        if (prompted && !joining && !command(l) && nl > 0) {
+            printf "%s\n", l > (out sprintf("/block-%03d", nb + 1) ".output")
+            return
+        }
+        if (l ~ /^\$ /) prompted = 1
         if (joining || command(l)) {
             if (nl == 0) first = FNR
             sub(/^\$ /, "", l)
@@ -171,6 +178,17 @@ for sh in "$B"/block-*.sh; do
     if (cd "$S" && PATH="$S/path:$PATH" timeout 300 $run) >"$b.log" 2>&1; then
         passed=$((passed + $(commands "$sh")))
         tally run "$(commands "$sh")"
+        # what a `$` block shows it prints is what it printed, word for word
+        # but for times in microseconds (the machine's)
+        if [ -s "$b.output" ]; then
+            mask() { tr -s ' \n' '  ' | sed 's/[0-9.]* us/N us/g; s/ *$//'; }
+            if [ "$(mask <"$b.output")" != "$(grep -v '^swim .*: cycle ' "$b.log" | mask)" ]; then
+                failed=$((failed + 1))
+                tally failed 1
+                echo "FAIL: $where: the document shows another output than the command prints:" >&2
+                sed 's/^/    /' "$b.output" >&2
+            fi
+        fi
         # the figures the document shows after it are what it printed
         if [ -s "$b.table" ] && grep -qF -- "$(head -1 "$b.table")" "$b.log"; then
             while IFS= read -r row; do
