@@ -86,3 +86,33 @@ for sc in scenarios/*.ini; do
               printf "| %s | %.1f | %.1f | %.2f | %.1f | %.1f | %.2f |\n", n, 1000 * ca / 8, 1000 * cb / 8,
                   (cb > 0 ? ca / cb : 0), ta / 8, tb / 8, (tb > 0 ? ta / tb : 0) }' "$rows"
 done
+
+# The courses whose current steps, over seeds 1 to 8: the MPC as it is,
+# told the cycle of each step ([estimator] told_changes: a change detector
+# that never waits), and the oracle. What is left between the told MPC and
+# the oracle is learning the new current's size from the poses, which no
+# detector can shorten.
+echo
+echo "| course, seeds 1 to 8 | MPC cross-track (mm) | told the steps (mm) | oracle (mm) | told / oracle | MPC time (s) | told (s) |"
+echo "|---|---|---|---|---|---|---|"
+for sc in scenarios/*.ini; do
+    name=$(basename "$sc" .ini)
+    grep -q '^\[waypoints\]\|^\[plan\]' "$sc" || continue
+    grep -q '^current_change[[:space:]]*=' "$sc" || continue
+    rows=$D/$name-told.txt
+    : >"$rows"
+    for seed in 1 2 3 4 5 6 7 8; do
+        a=$D/$name-s$seed/summary.json b=$D/$name-s$seed-oracle/summary.json
+        [ -s "$a" ] && [ -s "$b" ] || pair "$sc" "$D/$name-s$seed" -s disturbance.seed=$seed
+        "$SWIM" run "$sc" -s controller.kind=mpc -s controller.max_time_ms=0 \
+            -s estimator.told_changes=true -s disturbance.seed=$seed -d "$D/$name-s$seed-told" \
+            >"$D/$name-s$seed-told.log" 2>&1
+        c=$D/$name-s$seed-told/summary.json
+        [ -s "$a" ] && [ -s "$b" ] && [ -s "$c" ] || continue
+        echo "$(field crosstrack_rms_m "$a") $(field crosstrack_rms_m "$c") $(field crosstrack_rms_m "$b") $(field time_s "$a") $(field time_s "$c")" >>"$rows"
+    done
+    awk -v n="$name" '{ ca += $1; cc += $2; cb += $3; ta += $4; tc += $5 }
+        END { if (NR != 8) { printf "| %s | (%d of 8 ran) |||||| \n", n, NR; exit }
+              printf "| %s | %.1f | %.1f | %.1f | %.2f | %.1f | %.1f |\n", n, 1000 * ca / 8,
+                  1000 * cc / 8, 1000 * cb / 8, (cb > 0 ? cc / cb : 0), ta / 8, tc / 8 }' "$rows"
+done

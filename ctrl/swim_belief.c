@@ -26,6 +26,8 @@ void swim_belief_reset(swim_belief *t, double x, double y, double heading)
     t->from_rest = 0;
     t->rest_heading = heading;
     t->knows = 0;
+    t->told = 0;
+    t->told_x = t->told_y = NAN;
     t->gait_change = 0;
     t->heading = heading;
     t->x = x;
@@ -39,6 +41,14 @@ void swim_belief_know(swim_belief *t, double current_x, double current_y, double
     t->truth.current_y = current_y;
     t->truth.heading_bias = heading_bias;
     t->knows = 1;
+}
+
+void swim_belief_tell_current(swim_belief *t, double current_x, double current_y)
+{
+    if (isfinite(t->told_x) && (current_x != t->told_x || current_y != t->told_y))
+        t->told = 1;
+    t->told_x = current_x;
+    t->told_y = current_y;
 }
 
 void swim_belief_swim(swim_belief *t, double omega1, double omega2)
@@ -225,6 +235,9 @@ void swim_belief_observe_aged(swim_belief *t, double heading_mean, double x, dou
     } else if (t->cycles >= 1 && t->filter.set.enabled) {
         swim_est_measurement m = {swim_wrap_angle(heading_mean - t->heading), heading_mean,
                                   x - t->x, y - t->y, seen};
+        if (t->told)
+            swim_estimator_current_changed(&t->filter);
+        t->told = 0;
         swim_estimator_update(&t->filter, &p, &m);
         swim_estimator_get(&t->filter, &t->est);
     }

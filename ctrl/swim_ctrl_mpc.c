@@ -11,6 +11,7 @@ typedef struct {
     swim_mpc *mpc;
     long rescued;
     int oracle;     /* [estimator] truth: the plant's truth is the estimate */
+    int told;       /* [estimator] told_changes: the current's steps are told */
 } mpc_state;
 
 static void mpc_settings_default(void *settings)
@@ -38,6 +39,7 @@ static swim_status mpc_alloc(const swim_ctrl_config *cfg, const void *settings, 
         return st;
     }
     s->oracle = set->estimator.truth;
+    s->told = set->estimator.told_changes;
     *state = s;
     return SWIM_OK;
 }
@@ -57,6 +59,8 @@ static void mpc_observe(void *state, const swim_ctrl_measurement *m)
     if (s->oracle && isfinite(m->true_current_x) && isfinite(m->true_current_y))
         swim_mpc_know(s->mpc, m->true_current_x, m->true_current_y,
                       isfinite(m->true_bias) ? m->true_bias : 0);
+    if (s->told && isfinite(m->true_current_x) && isfinite(m->true_current_y))
+        swim_mpc_tell_current(s->mpc, m->true_current_x, m->true_current_y);
     swim_mpc_observe_aged(s->mpc, m->heading, m->x, m->y, m->pose_age);
 }
 

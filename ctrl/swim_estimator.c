@@ -32,6 +32,7 @@ void swim_estimator_settings_default(swim_estimator_settings *s)
     s->change_threshold = 8;
     s->tune_noise = 1;
     s->truth = 0;
+    s->told_changes = 0;
 }
 
 #define EST(f) offsetof(swim_estimator_settings, f)
@@ -72,6 +73,9 @@ static const swim_key estimator_keys[] = {
     SWIM_KEY_B("truth", EST(truth),
                "simulation only, the oracle: the estimate is the plant's truth each cycle and "
                "the map is identified for the plant's robot"),
+    SWIM_KEY_B("told_changes", EST(told_changes),
+               "simulation only: the estimator is told the cycle the plant's current steps "
+               "in and opens its uncertainty there (a change detector's best; bench/oracle.sh)"),
 };
 const swim_key_table swim_estimator_keys = SWIM_KEY_TABLE(estimator_keys);
 
@@ -336,6 +340,12 @@ static void current_changed(swim_estimator *e)
             e->P[i][SWIM_EST_CY] = 0;
     e->P[SWIM_EST_CX][SWIM_EST_CX] = e->P[SWIM_EST_CY][SWIM_EST_CY] = c2;
     e->current_only = CHANGE_CYCLES;
+}
+
+void swim_estimator_current_changed(swim_estimator *e)
+{
+    e->changes++;
+    current_changed(e);
 }
 
 /* Huber: an innovation beyond 4 sigma counts as one at 4 sigma (its

@@ -76,6 +76,10 @@ typedef struct {
      * each cycle (its current, its sensor's bias, scales 1: the map is
      * identified for the plant's robot), the gap to perfect knowledge */
     int truth;
+    /* in simulation only: told when the plant's current steps, the filter
+     * opens the current's uncertainty at that cycle, as a detector that
+     * never waits would (what a change detector could at best gain) */
+    int told_changes;
 } swim_estimator_settings;
 
 void swim_estimator_settings_default(swim_estimator_settings *s);
@@ -193,6 +197,9 @@ void swim_estimator_predict_displacement(const swim_estimator *e, const swim_est
 
 void swim_estimator_update(swim_estimator *e, const swim_est_prediction *p,
                            const swim_est_measurement *m);
+/* The current changed (told, not detected): its uncertainty back to the
+ * prior and, for a few cycles, only the water learnt. */
+void swim_estimator_current_changed(swim_estimator *e);
 /* The tracker's noise on a position (m) as measured with the robot at
  * rest before the run: with tune_noise, a displacement's (sqrt 2 times
  * it) is taken from the first cycle on when over twice position_sigma,
@@ -236,6 +243,8 @@ typedef struct {
     double base;            /* the map's dtheta - offset of the last cycle observed */
     double heading, x, y;   /* the last measured mean heading and position */
     int knows;              /* truth below is the plant's, for the next observe */
+    int told;               /* the plant's current stepped: the next observe opens it */
+    double told_x, told_y;  /* m/s: the true current last told (NAN: none yet) */
     int from_rest;          /* cycles from rest measured through the full model */
     double rest_heading;    /* the heading at rest */
     double rest1[SWIM_REST_CYCLES], rest2[SWIM_REST_CYCLES]; /* the gaits of the first cycles */
@@ -259,5 +268,8 @@ void swim_belief_observe_aged(swim_belief *t, double heading_mean, double x, dou
 /* The oracle: the plant's truth at the cycle's end (current in m/s, the
  * sensor's bias in rad), which the next observe takes as its estimate. */
 void swim_belief_know(swim_belief *t, double current_x, double current_y, double heading_bias);
+/* told_changes: the plant's current at the cycle's end; when it differs
+ * from the one told before, the next observe opens the current. */
+void swim_belief_tell_current(swim_belief *t, double current_x, double current_y);
 
 #endif

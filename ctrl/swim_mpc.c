@@ -215,6 +215,11 @@ void swim_mpc_know(swim_mpc *m, double current_x, double current_y, double headi
     swim_belief_know(&m->belief, current_x, current_y, heading_bias);
 }
 
+void swim_mpc_tell_current(swim_mpc *m, double current_x, double current_y)
+{
+    swim_belief_tell_current(&m->belief, current_x, current_y);
+}
+
 void swim_mpc_set_state(swim_mpc *m, const swim_map_start *start, double prev1, double prev2)
 {
     m->belief.start = *start;

@@ -103,6 +103,8 @@ void swim_mpc_observe(swim_mpc *m, double heading_mean, double x, double y);
 /* The same with x, y age s old at the cycle's end (a tracker's latency):
  * the next start is brought forward over that part of the cycle. */
 void swim_mpc_observe_aged(swim_mpc *m, double heading_mean, double x, double y, double age);
+/* [estimator] told_changes: the plant's current at the cycle's end. */
+void swim_mpc_tell_current(swim_mpc *m, double current_x, double current_y);
 /* The oracle: the next observe takes the plant's truth as its estimate. */
 void swim_mpc_know(swim_mpc *m, double current_x, double current_y, double heading_bias);
 /* The tracker's noise on a position (m) as measured with the robot at

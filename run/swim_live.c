@@ -18,7 +18,7 @@ static void warn_simulation_keys(const swim_scenario *sc, const swim_voice *voic
         const char *key;
     } sim[] = {{"disturbance", NULL, NULL}, {"plant", NULL, NULL}, {"faults", NULL, NULL},
                {"tracker", &swim_tank_tracker_keys, NULL}, {"controller", NULL, "link_corruption"},
-               {"estimator", NULL, "truth"}};
+               {"estimator", NULL, "truth"}, {"estimator", NULL, "told_changes"}};
     char all[1200] = "", some[600];
     for (size_t i = 0; i < sizeof sim / sizeof sim[0]; i++)
         if (swim_scenario_given(sc, sim[i].section, sim[i].keys, sim[i].key, some, sizeof some))

@@ -36,6 +36,24 @@ awk -F, -v t="$t" -v cx="$cx" -v cy="$cy" -v ex="$ex" -v ey="$ey" 'NR > 1 && $t 
     awk '{ v[NR] = $1 } END { exit !(NR > 20 && v[int((NR + 1) / 2)] < 0.006) }' && ok ||
     bad "the estimate does not follow the step"
 
+# ---- told the step ([estimator] told_changes), the detector off: the
+# current opened at the step's cycle, once, and from the third cycle after
+# it the estimate within 8 mm/s (median 5); untold, with the detector
+# off, it is still 13 mm/s off
+err_after_step() {
+    awk -F, -v t="$t" -v cx="$cx" -v cy="$cy" -v ex="$ex" -v ey="$ey" '
+        NR > 1 && $t >= 33 && $t < 41 { print sqrt(($ex - $cx) ^ 2 + ($ey - $cy) ^ 2) }' "$1" |
+        sort -g | awk '{ v[NR] = $1 } END { print (NR > 4 ? v[int((NR + 1) / 2)] : 1) }'
+}
+expect 0 "$SWIM" run scenarios/current_step.ini -s estimator.change_detect=false \
+    -s estimator.told_changes=true -d "$T/told"
+expect 0 "$SWIM" run scenarios/current_step.ini -s estimator.change_detect=false -d "$T/untold"
+grep -q '"current_changes":[[:space:]]*1,' "$T/told/summary.json" &&
+    grep -q '"current_changes":[[:space:]]*0,' "$T/untold/summary.json" &&
+    awk -v a="$(err_after_step "$T/told/cycles.csv")" -v b="$(err_after_step "$T/untold/cycles.csv")" \
+        'BEGIN { exit !(a < 0.008 && b > 0.010) }' && ok ||
+    bad "told_changes does not open the current at the step ($(err_after_step "$T/told/cycles.csv") m/s)"
+
 # ---- the oracle: [estimator] truth = true knows the water ---------------
 # from the first cycle's end on, the estimate is the true current (the
 # step too) and the sensor's bias, with scales 1; the map is the plant's
