@@ -19,6 +19,9 @@ typedef struct {
     int n_ahead;            /* legs that follow */
     swim_line ahead[SWIM_GOAL_AHEAD];       /* each from its start, along it */
     double ahead_length[SWIM_GOAL_AHEAD];   /* m */
+    /* m/s through the water the course asks for (a fleet's robot keeping
+     * its slot); 0: the cruise gait's, as fast as the robot swims */
+    double speed;
 } swim_goal;
 
 /* How far a robot at (x, y), distance from the goal's waypoint, is from
@@ -39,7 +42,7 @@ static inline double swim_goal_to_go(const swim_goal *g, double x, double y)
 /* A goal with a reference and a line only (no legs ahead, no distance). */
 static inline swim_goal swim_goal_plain(double heading_ref, swim_line leg)
 {
-    swim_goal g = {heading_ref, leg, {0, 0}, 0, NAN, 0, {{0, 0, 0, 1}}, {0}};
+    swim_goal g = {heading_ref, leg, {0, 0}, 0, NAN, 0, {{0, 0, 0, 1}}, {0}, 0};
     return g;
 }
 

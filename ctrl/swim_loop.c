@@ -199,44 +199,89 @@ static void finish(loop *L, swim_status st)
     swim_loop_tally_finish(&L->tally, out);
 }
 
+struct swim_loop {
+    loop L;
+    int k;
+    swim_status st;
+    int over;
+};
+
+swim_loop *swim_loop_begin(const swim_loop_config *cfg, swim_plant *plant, swim_controller *ctrl,
+                           const swim_course *course, swim_loop_result *out)
+{
+    memset(out, 0, sizeof *out);
+    swim_loop *run = calloc(1, sizeof *run);
+    if (!run)
+        return NULL;
+    loop *L = &run->L;
+    *L = (loop){.cfg = cfg, .plant = plant, .ctrl = ctrl, .course = course, .out = out};
+    L->progress = (swim_loop_progress){-1, INFINITY, 0};
+    L->guide = (swim_plant_guide){guide_reference, L};
+    L->x = cfg->start.x;
+    L->y = cfg->start.y;
+    L->measured = NAN; /* no cycle swum yet */
+    L->last_heading = cfg->start.theta;
+    L->hold_left = cfg->set.hold_cycles;
+    L->goal = swim_goal_plain(cfg->start.theta, swim_line_along(L->x, L->y, cfg->start.theta));
+    if (ctrl)
+        swim_controller_reset(ctrl, cfg->start);
+    run->st = (ctrl != NULL) == !swim_plant_type_of(plant)->decides
+                  ? swim_plant_start(plant, cfg->start)
+                  : SWIM_ERR_INVALID;
+    out->stop = SWIM_STOP_MAX_TIME;
+    run->over = run->st != SWIM_OK;
+    return run;
+}
+
+int swim_loop_step(swim_loop *run)
+{
+    loop *L = &run->L;
+    const swim_loop_settings *s = &L->cfg->set;
+    swim_loop_result *out = L->out;
+    if (run->over)
+        return 0;
+    int was_done = L->done;
+    next_goal(L);
+    if (L->done && !was_done)
+        out->completed = 1;
+    if (L->done && L->hold_left-- <= 0) {
+        out->stop = SWIM_STOP_COMPLETED;
+        return run->over = 1, 0;
+    }
+    double t = swim_plant_time(L->plant);
+    if (t >= s->max_time)
+        return run->over = 1, 0;
+    if (!L->done && swim_loop_stalled(&L->progress, s, &L->goal, L->target, L->x, L->y, t, out)) {
+        out->stop = SWIM_STOP_NO_PROGRESS;
+        return run->over = 1, 0;
+    }
+    run->st = one_cycle(L, run->k++);
+    run->over = run->st != SWIM_OK;
+    return !run->over;
+}
+
+double swim_loop_time(const swim_loop *run)
+{
+    return swim_plant_time(run->L.plant);
+}
+
+swim_status swim_loop_end(swim_loop *run)
+{
+    swim_status st = run->st;
+    finish(&run->L, st);
+    free(run);
+    return st;
+}
+
 swim_status swim_loop_run(const swim_loop_config *cfg, swim_plant *plant, swim_controller *ctrl,
                           const swim_course *course, swim_loop_result *out)
 {
-    const swim_loop_settings *s = &cfg->set;
-    memset(out, 0, sizeof *out);
-    loop L = {.cfg = cfg, .plant = plant, .ctrl = ctrl, .course = course, .out = out};
-    L.progress = (swim_loop_progress){-1, INFINITY, 0};
-    L.guide = (swim_plant_guide){guide_reference, &L};
-    L.x = cfg->start.x;
-    L.y = cfg->start.y;
-    L.measured = NAN; /* no cycle swum yet */
-    L.last_heading = cfg->start.theta;
-    L.hold_left = s->hold_cycles;
-    L.goal = swim_goal_plain(cfg->start.theta, swim_line_along(L.x, L.y, cfg->start.theta));
-    if (ctrl)
-        swim_controller_reset(ctrl, cfg->start);
-    swim_status st = (ctrl != NULL) == !swim_plant_type_of(plant)->decides
-                         ? swim_plant_start(plant, cfg->start)
-                         : SWIM_ERR_INVALID;
-    out->stop = SWIM_STOP_MAX_TIME;
-    for (int k = 0; st == SWIM_OK; k++) {
-        int was_done = L.done;
-        next_goal(&L);
-        if (L.done && !was_done)
-            out->completed = 1;
-        if (L.done && L.hold_left-- <= 0) {
-            out->stop = SWIM_STOP_COMPLETED;
-            break;
-        }
-        double t = swim_plant_time(plant);
-        if (t >= s->max_time)
-            break;
-        if (!L.done && swim_loop_stalled(&L.progress, s, &L.goal, L.target, L.x, L.y, t, out)) {
-            out->stop = SWIM_STOP_NO_PROGRESS;
-            break;
-        }
-        st = one_cycle(&L, k);
+    swim_loop *run = swim_loop_begin(cfg, plant, ctrl, course, out);
+    if (!run) {
+        out->status = SWIM_ERR_NOMEM;
+        return SWIM_ERR_NOMEM;
     }
-    finish(&L, st);
-    return st;
+    while (swim_loop_step(run))
+        ;
+    return swim_loop_end(run);
 }

@@ -101,6 +101,19 @@ typedef struct {
 swim_status swim_loop_run(const swim_loop_config *cfg, swim_plant *plant, swim_controller *ctrl,
                           const swim_course *course, swim_loop_result *out);
 
+/* The same a cycle at a time, for several robots swum together (a fleet):
+ * begin starts the plant and the controller (NULL: out of memory); step
+ * swims one cycle and returns 0 once the run is over (completed, max_time,
+ * no progress, a failure); time is the plant's, at the next cycle's
+ * start; end stops the plant, fills *out, frees the run and returns what
+ * swim_loop_run would. */
+typedef struct swim_loop swim_loop;
+swim_loop *swim_loop_begin(const swim_loop_config *cfg, swim_plant *plant, swim_controller *ctrl,
+                           const swim_course *course, swim_loop_result *out);
+int swim_loop_step(swim_loop *run);
+double swim_loop_time(const swim_loop *run);
+swim_status swim_loop_end(swim_loop *run);
+
 /* ---- what the loop sums up ---------------------------------------------- */
 
 typedef struct {

@@ -281,7 +281,7 @@ static int candidate(const swim_mpc *m, int f, int c, double *u)
     }
     if ((f == 1 && c > 0) || c >= N)
         return 0;
-    double cruise = m->table->cruise;
+    double cruise = m->prob.cruise;
     for (int q = 0; q < n; q++) {
         int k = q / 2, first = (q & 1) == 0;
         u[q] = f == 1 || k > c ? cruise : (first != (f == 3) ? m->hi : m->lo);

@@ -29,6 +29,31 @@ static double with_crab(double r, const swim_estimate *e, double v)
  * anticipating the swing costs cross-track on the leg it leaves (measured
  * on out_and_back: 32 -> 34 mm). */
 
+static double straight_speed(const swim_map *map, double w)
+{
+    return swim_map_eval(map, SWIM_MAP_DFORWARD, w, w, NULL, NULL) /
+           swim_map_eval(map, SWIM_MAP_PERIOD, w, w, NULL, NULL);
+}
+
+/* Bisection: the map's straight speed rises with the frequency up to the
+ * cruise gait (the fastest). */
+double swim_mpc_straight_gait(const swim_mpc *m, double speed)
+{
+    double lo = m->lo, hi = m->table->cruise;
+    if (speed <= straight_speed(m->map, lo))
+        return lo;
+    if (speed >= straight_speed(m->map, hi))
+        return hi;
+    for (int i = 0; i < 40 && hi - lo > 1e-6; i++) {
+        double mid = 0.5 * (lo + hi);
+        if (straight_speed(m->map, mid) < speed)
+            lo = mid;
+        else
+            hi = mid;
+    }
+    return 0.5 * (lo + hi);
+}
+
 static double over_ground(const swim_estimate *e, const swim_line *l, double v)
 {
     return v + e->current_x * l->ux + e->current_y * l->uy;
@@ -43,7 +68,15 @@ void swim_mpc_problem_of(const swim_mpc *m, const swim_goal *goal, const double 
                          swim_mpc_problem *p)
 {
     const swim_estimate *e = &m->belief.est;
-    double v = e->speed_scale * m->table->top_speed, period = m->period_cruise;
+    double v = e->speed_scale * m->table->top_speed;
+    p->cruise = m->table->cruise;
+    p->w_time = m->set.w_time;
+    if (goal->speed > 0 && goal->speed < v) {
+        p->w_time = 0; /* a quicker cycle is not the aim */
+        p->cruise = swim_mpc_straight_gait(m, goal->speed / e->speed_scale);
+        v = goal->speed;
+    }
+    double period = p->period = swim_gait_period(p->cruise, p->cruise);
     p->ref[0] = with_crab(goal->heading_ref, e, v);
     p->line[0] = goal->leg;
     int legs = 1;
@@ -102,31 +135,31 @@ struct path_state {
 
 /* The terms of cycle k that do not depend on the prediction: leaving the
  * cruise gait, changing gait, effort, time (and their gradient). */
-static double gait_terms(const swim_mpc *m, const double *u, int k, double p1, double p2,
-                         double *grad)
+static double gait_terms(const swim_mpc *m, const swim_mpc_problem *p, const double *u, int k,
+                         double p1, double p2, double *grad)
 {
     const swim_mpc_settings *s = &m->set;
-    double cruise = m->table->cruise, c2 = cruise * cruise;
+    double cruise = p->cruise, c2 = cruise * cruise;
     double w1 = u[2 * k], w2 = u[2 * k + 1];
     double a1 = w1 - cruise, a2 = w2 - cruise, b1 = w1 - p1, b2 = w2 - p2;
     double eff = swim_gait_cycle_effort(m->map->amplitude, w1, w2) / m->effort_cruise;
-    double per = swim_gait_period(w1, w2) / m->period_cruise;
+    double per = swim_gait_period(w1, w2) / p->period;
     if (grad) {
         /* d effort / d omega: the same for both omegas and every cycle */
         double de = swim_gait_cycle_effort(m->map->amplitude, 1, 0) / m->effort_cruise;
-        double dp1 = -M_PI / (w1 * w1) / m->period_cruise;
-        double dp2 = -M_PI / (w2 * w2) / m->period_cruise;
+        double dp1 = -M_PI / (w1 * w1) / p->period;
+        double dp2 = -M_PI / (w2 * w2) / p->period;
         grad[2 * k] += 2 * s->w_cruise * a1 / c2 + 2 * s->w_change * b1 / c2 +
-                       s->w_effort * de + s->w_time * dp1;
+                       s->w_effort * de + p->w_time * dp1;
         grad[2 * k + 1] += 2 * s->w_cruise * a2 / c2 + 2 * s->w_change * b2 / c2 +
-                           s->w_effort * de + s->w_time * dp2;
+                           s->w_effort * de + p->w_time * dp2;
         if (k > 0) { /* the change term also pulls on the cycle before */
             grad[2 * k - 2] -= 2 * s->w_change * b1 / c2;
             grad[2 * k - 1] -= 2 * s->w_change * b2 / c2;
         }
     }
     return s->w_cruise * (a1 * a1 + a2 * a2) / c2 + s->w_change * (b1 * b1 + b2 * b2) / c2 +
-           s->w_effort * eff + s->w_time * per;
+           s->w_effort * eff + p->w_time * per;
 }
 
 /* One predicted cycle from ps with gait (w1, w2) = u[2k..2k+1]: its
@@ -224,7 +257,7 @@ double swim_mpc_problem_cost(const swim_mpc *m, const swim_mpc_problem *p, const
         memset(grad, 0, sizeof(double) * n);
     for (int k = 0; k < N; k++) {
         predict_cycle(m, p, u, k, &ps, &J, grad);
-        J += gait_terms(m, u, k, p1, p2, grad);
+        J += gait_terms(m, p, u, k, p1, p2, grad);
         p1 = u[2 * k];
         p2 = u[2 * k + 1];
     }

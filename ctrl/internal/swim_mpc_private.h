@@ -18,6 +18,10 @@ typedef struct {
      * a pending cycle (a gait already committed to) predicted on the map */
     double th, h0, x, y;
     double p1, p2;          /* the gait before the horizon */
+    /* the straight gait the cost leaves and its period: the cruise gait's,
+     * or the slower one of the goal's speed */
+    double cruise, period;
+    double w_time;          /* the time term's weight: none when a speed is asked */
 } swim_mpc_problem;
 
 struct swim_mpc {
@@ -46,6 +50,10 @@ struct swim_mpc {
 
 /* Sets up the problem of a goal: references with the crab, lines, preview;
  * the horizon after the pending gait (pending NULL: none). */
+/* The straight gait (omega, omega) that swims at speed m/s through still
+ * water on the map (the slowest there is, or the cruise gait, beyond its
+ * range). */
+double swim_mpc_straight_gait(const swim_mpc *m, double speed);
 void swim_mpc_problem_of(const swim_mpc *m, const swim_goal *goal, const double *pending,
                          swim_mpc_problem *p);
 double swim_mpc_problem_cost(const swim_mpc *m, const swim_mpc_problem *p, const double *u,

@@ -336,6 +336,46 @@ static void mpc_on_the_map(swim_mpc *m, double ref, swim_line leg, int cycles,
     }
 }
 
+/* A goal that asks for a speed: the MPC swims a straight gait that slow
+ * (on the map, within 4 %), and without one the cruise gait as before.
+ * Over 12 cycles along +y the robot covers its speed's worth. */
+static void a_speed_asked_is_swum(void **state)
+{
+    (void)state;
+    swim_mpc_settings set;
+    quiet_settings(&set);
+    for (int half = 0; half < 2; half++) {
+        swim_mpc *m = new_mpc(&set, NULL);
+        swim_line leg = {0, 0, 0, 1};
+        swim_map_start s;
+        swim_map_start_rest(0, 0, 0, &s);
+        swim_mpc_reset(m, 0, 0, 0);
+        swim_goal goal = swim_goal_plain(0, leg);
+        goal.speed = half ? 0.5 * table.top_speed : 0;
+        swim_mpc_decision d;
+        double t = 0, y0 = 0, t0 = 0;
+        for (int k = 0; k < 12; k++) {
+            assert_int_equal(swim_mpc_decide(m, &goal, &d), SWIM_OK);
+            if (k == 2) {
+                y0 = s.y;
+                t0 = t;
+            }
+            double hm;
+            t += swim_gait_period(d.omega1, d.omega2);
+            swim_map_step(&map, &s, d.omega1, d.omega2, &hm, &s);
+            swim_mpc_observe(m, hm, s.x, s.y);
+        }
+        double w = 0.5 * (d.omega1 + d.omega2);
+        double v = swim_map_eval(&map, SWIM_MAP_DFORWARD, w, w, NULL, NULL) /
+                   swim_map_eval(&map, SWIM_MAP_PERIOD, w, w, NULL, NULL);
+        double want = half ? 0.5 * table.top_speed : table.top_speed;
+        if (!(fabs(v / want - 1) < 0.04 && fabs((s.y - y0) / (t - t0) / want - 1) < 0.06))
+            fail_msg("asked %g m/s: the gait's %g, swum %g", want, v, (s.y - y0) / (t - t0));
+        assert_true(fabs(d.omega1 - d.omega2) < 0.05 * w);
+        swim_mpc_free(m);
+    }
+}
+
 static void no_error_swims_straight_and_fast(void **state)
 {
     (void)state;
@@ -1229,6 +1269,7 @@ int main(void)
 {
     const struct CMUnitTest tests[] = {
         cmocka_unit_test(headings_follow_the_model_convention),
+        cmocka_unit_test(a_speed_asked_is_swum),
         cmocka_unit_test(a_robot_decided_a_cycle_ahead_swims_the_square),
         cmocka_unit_test(line_of_sight_points_back_to_the_leg),
         cmocka_unit_test(legs_switch_on_radius_or_finish_line),
