@@ -224,11 +224,13 @@ doc-tests: bin/swim build/fw-deps.stamp
 
 regression-tests: bin/swim
 	@sh tests/regression/run.sh bin/swim
+	@sh tests/regression/fleet.sh bin/swim
 
 # Rewrite the regression baseline: only after a change meant to move the
 # figures (tests/README.md).
 regress-update: bin/swim
 	@sh tests/regression/run.sh bin/swim update
+	@sh tests/regression/fleet.sh bin/swim update
 
 hostile-tests: bin/swim
 	@sh tests/hostile/run.sh bin/swim

@@ -30,6 +30,7 @@ echo "|---|---|---|---|---|---|---|"
 for sc in scenarios/*.ini; do
     name=$(basename "$sc" .ini)
     grep -q '^\[waypoints\]\|^\[plan\]' "$sc" || continue
+    grep -q '^\[fleet\]' "$sc" && continue # swim fleet's
     grep -q '^kind *= *\(pid\|open\|table\|firmware\)' "$sc" && continue
     pair "$sc" "$D/$name"
     a=$D/$name/summary.json b=$D/$name-oracle/summary.json
@@ -52,6 +53,7 @@ clean="-s disturbance.position_noise=0 -s disturbance.position_latency=0 -s dist
 for sc in scenarios/*.ini; do
     name=$(basename "$sc" .ini)
     grep -q '^\[waypoints\]\|^\[plan\]' "$sc" || continue
+    grep -q '^\[fleet\]' "$sc" && continue # swim fleet's
     grep -q '^position_\(noise\|latency\|drop\)' "$sc" || continue
     # shellcheck disable=SC2086
     pair "$sc" "$D/$name-clean" $clean
@@ -71,6 +73,7 @@ echo "|---|---|---|---|---|---|---|"
 for sc in scenarios/*.ini; do
     name=$(basename "$sc" .ini)
     grep -q '^\[waypoints\]\|^\[plan\]' "$sc" || continue
+    grep -q '^\[fleet\]' "$sc" && continue # swim fleet's
     grep -q '^\(position_noise\|heading_noise_deg\|position_drop\|current_turbulence\)[[:space:]]*=' "$sc" ||
         continue
     rows=$D/$name-seeds.txt
@@ -98,6 +101,7 @@ echo "|---|---|---|---|---|---|---|"
 for sc in scenarios/*.ini; do
     name=$(basename "$sc" .ini)
     grep -q '^\[waypoints\]\|^\[plan\]' "$sc" || continue
+    grep -q '^\[fleet\]' "$sc" && continue # swim fleet's
     grep -q '^current_change[[:space:]]*=' "$sc" || continue
     rows=$D/$name-told.txt
     : >"$rows"

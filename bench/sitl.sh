@@ -24,6 +24,7 @@ echo "| scenario | table (deg) | firmware / table | reference at 50 Hz | 100 Hz 
 echo "|---|---|---|---|---|---|---|---|"
 for f in scenarios/*.ini; do
     grep -q '^\[waypoints\]' "$f" || continue
+    grep -q '^\[fleet\]' "$f" && continue # swim fleet's
     s=$(basename "$f" .ini)
     if ! sh scripts/build-firmware.sh "$SWIM" "$f" "$D/$s-uno" >"$D/$s-uno.log" 2>&1; then
         echo "| $s | the firmware did not build | | | | | | |"

@@ -119,6 +119,7 @@ int swim_cmd_simulate(int argc, char **argv);
 int swim_cmd_sweep(int argc, char **argv);
 int swim_cmd_identify(int argc, char **argv);
 int swim_cmd_run(int argc, char **argv);
+int swim_cmd_fleet(int argc, char **argv);
 int swim_cmd_export(int argc, char **argv);
 int swim_cmd_campaign(int argc, char **argv);
 int swim_cmd_campaign_merge(int argc, char **argv);

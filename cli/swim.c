@@ -18,6 +18,7 @@ static const command commands[] = {
     {"sweep", swim_cmd_sweep, "vary one scenario key and tabulate gait figures"},
     {"identify", swim_cmd_identify, "the cycle-averaged map of every gait, from the full model"},
     {"run", swim_cmd_run, "a waypoint scenario in closed loop against the full model"},
+    {"fleet", swim_cmd_fleet, "several robots in one tank: formations, spacing, the current field"},
     {"export", swim_cmd_export, "the controller table for the firmware (C header and CSV)"},
     {"campaign", swim_cmd_campaign, "robustness over randomised variants, every controller"},
     {"campaign-merge", swim_cmd_campaign_merge, "join the shards of a campaign"},

@@ -141,6 +141,15 @@ int swim_controller_estimate(const swim_controller *c, swim_estimate *out)
     return c->type->estimate ? c->type->estimate(c->state, out) : 0;
 }
 
+int swim_controller_share_water(swim_controller *c, double current_x, double current_y,
+                                double sigma)
+{
+    if (!c->type->share_water)
+        return 0;
+    c->type->share_water(c->state, current_x, current_y, sigma);
+    return 1;
+}
+
 void swim_controller_report(const swim_controller *c, swim_report *r)
 {
     if (c->type->solves && c->n_solve) {

@@ -96,6 +96,10 @@ typedef struct swim_controller_type {
     swim_status (*decide_after)(void *state, const swim_goal *goal, double pending1,
                                 double pending2, swim_ctrl_decision *out); /* may be NULL */
     int (*estimate)(const void *state, swim_estimate *out);    /* NULL: it does not estimate */
+    /* (optional) what other robots measured of the current here (m/s, and
+     * its standard deviation per axis): a kind that estimates the water
+     * takes it where its own estimate is far less sure (a fleet) */
+    void (*share_water)(void *state, double current_x, double current_y, double sigma);
     void (*report)(const void *state, swim_report *r);         /* NULL: nothing to say */
     void (*free)(void *state);
 } swim_controller_type;
@@ -158,6 +162,10 @@ swim_status swim_controller_decide_after(swim_controller *c, const swim_goal *go
                                          swim_ctrl_decision *out);
 /* 1 and *out when the kind estimates; else 0. */
 int swim_controller_estimate(const swim_controller *c, swim_estimate *out);
+/* The fleet's current here, for a kind with share_water (others ignore
+ * it); 1 when the kind took it. */
+int swim_controller_share_water(swim_controller *c, double current_x, double current_y,
+                                double sigma);
 /* The kind's figures (and, for a kind that solves, solve_us_median and
  * solve_us_max) appended to r. */
 void swim_controller_report(const swim_controller *c, swim_report *r);

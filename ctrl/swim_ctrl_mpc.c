@@ -64,6 +64,13 @@ static void mpc_observe(void *state, const swim_ctrl_measurement *m)
     swim_mpc_observe_aged(s->mpc, m->heading, m->x, m->y, m->pose_age);
 }
 
+static void mpc_share_water(void *state, double current_x, double current_y, double sigma)
+{
+    mpc_state *s = state;
+    if (!s->oracle)
+        swim_mpc_share_current(s->mpc, current_x, current_y, sigma);
+}
+
 /* The MPC's decision as the loop takes it. */
 static swim_status taken(mpc_state *s, swim_status st, const swim_mpc_decision *d,
                          swim_ctrl_decision *out)
@@ -171,6 +178,7 @@ const swim_controller_type swim_ctrl_mpc = {
     .decide = mpc_decide,
     .decide_after = mpc_decide_after,
     .estimate = mpc_estimate,
+    .share_water = mpc_share_water,
     .report = mpc_report,
     .free = mpc_free,
 };

@@ -342,6 +342,21 @@ static void current_changed(swim_estimator *e)
     e->current_only = CHANGE_CYCLES;
 }
 
+int swim_estimator_share_current(swim_estimator *e, double current_x, double current_y,
+                                 double sigma)
+{
+    double own = sqrt(fmax(e->P[SWIM_EST_CX][SWIM_EST_CX], e->P[SWIM_EST_CY][SWIM_EST_CY]));
+    if (!(isfinite(current_x) && isfinite(current_y) && sigma > 0 && own > 2 * sigma))
+        return 0;
+    for (int i = 0; i < SWIM_EST_N; i++)
+        e->P[SWIM_EST_CX][i] = e->P[i][SWIM_EST_CX] = e->P[SWIM_EST_CY][i] =
+            e->P[i][SWIM_EST_CY] = 0;
+    e->x[SWIM_EST_CX] = current_x;
+    e->x[SWIM_EST_CY] = current_y;
+    e->P[SWIM_EST_CX][SWIM_EST_CX] = e->P[SWIM_EST_CY][SWIM_EST_CY] = sigma * sigma;
+    return 1;
+}
+
 void swim_estimator_current_changed(swim_estimator *e)
 {
     e->changes++;

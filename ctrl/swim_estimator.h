@@ -197,6 +197,11 @@ void swim_estimator_predict_displacement(const swim_estimator *e, const swim_est
 
 void swim_estimator_update(swim_estimator *e, const swim_est_prediction *p,
                            const swim_est_measurement *m);
+/* Another's measure of the current (m/s, standard deviation per axis):
+ * taken, its correlations with the rest dropped, when the filter's own
+ * standard deviation is over twice sigma; 1 when taken. */
+int swim_estimator_share_current(swim_estimator *e, double current_x, double current_y,
+                                 double sigma);
 /* The current changed (told, not detected): its uncertainty back to the
  * prior and, for a few cycles, only the water learnt. */
 void swim_estimator_current_changed(swim_estimator *e);

@@ -260,6 +260,14 @@ int swim_loop_step(swim_loop *run)
     return !run->over;
 }
 
+void swim_loop_halt(swim_loop *run, swim_stop_reason why)
+{
+    if (run->over)
+        return;
+    run->L.out->stop = why;
+    run->over = 1;
+}
+
 double swim_loop_time(const swim_loop *run)
 {
     return swim_plant_time(run->L.plant);

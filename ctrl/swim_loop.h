@@ -111,6 +111,9 @@ typedef struct swim_loop swim_loop;
 swim_loop *swim_loop_begin(const swim_loop_config *cfg, swim_plant *plant, swim_controller *ctrl,
                            const swim_course *course, swim_loop_result *out);
 int swim_loop_step(swim_loop *run);
+/* The run over before its next cycle, for the reason given (a fleet that
+ * stops every robot when one stops); what was swum is kept. */
+void swim_loop_halt(swim_loop *run, swim_stop_reason why);
 double swim_loop_time(const swim_loop *run);
 swim_status swim_loop_end(swim_loop *run);
 

@@ -13,7 +13,8 @@ static const struct {
 } stop_names[] = {{"completed"},      {"max_time"},     {"no_progress"},
                   {"failed"},         {"link_lost"},    {"servo_mismatch"},
                   {"servo_out_of_range"}, {"sensor_fault"}, {"tracker_lost"},
-                  {"out_of_bounds"},  {"interrupted"}, {"tracker_implausible"}};
+                  {"out_of_bounds"},  {"interrupted"}, {"tracker_implausible"},
+                  {"fleet_stopped"}};
 const swim_names swim_stop_reasons = SWIM_NAMES(stop_names);
 
 const char *swim_stop_reason_name(swim_stop_reason r)

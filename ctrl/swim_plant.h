@@ -40,6 +40,8 @@ typedef enum {
     SWIM_STOP_OUT_OF_BOUNDS,        /* a live robot: outside the tank's geofence */
     SWIM_STOP_INTERRUPTED,          /* a live robot: the user stopped it (a signal) */
     SWIM_STOP_TRACKER_IMPLAUSIBLE,  /* a live robot: poses it cannot have swum (units, a jump) */
+    SWIM_STOP_FLEET,                /* a fleet's robot: the fleet stopped (a contact, or
+                                     * another robot's stop) */
 } swim_stop_reason;
 
 /* The reasons by name, in the enum's order. */

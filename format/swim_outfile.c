@@ -15,7 +15,7 @@
 
 /* The temporaries that exist now, for the signal handler: plain arrays,
  * written with the signals blocked, read by the handler. */
-#define LIVE_MAX 16
+#define LIVE_MAX 600 /* a fleet of 128 robots: four outputs each, and the fleet's own */
 static char live_path[LIVE_MAX][SWIM_OUTFILE_PATH + 16];
 static volatile sig_atomic_t live_used[LIVE_MAX];
 

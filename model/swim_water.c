@@ -11,6 +11,26 @@ int swim_water_varies(const swim_water *w)
            w->gradient[1] != 0 || w->gradient[2] != 0 || w->gradient[3] != 0;
 }
 
+void swim_water_at(const swim_water *w, double base_x, double base_y, const swim_gust *g,
+                   double t, double x, double y, double *cx, double *cy)
+{
+    double ux = base_x, uy = base_y;
+    for (int i = 0; i < w->n_changes && w->change[i].t <= t; i++) {
+        ux = w->change[i].vx;
+        uy = w->change[i].vy;
+    }
+    ux += w->gradient[0] * x + w->gradient[1] * y;
+    uy += w->gradient[2] * x + w->gradient[3] * y;
+    if (g && g->n > 0) {
+        double gx, gy;
+        swim_gust_at(g, t, &gx, &gy);
+        ux += gx;
+        uy += gy;
+    }
+    *cx = ux;
+    *cy = uy;
+}
+
 swim_status swim_water_add_change(swim_water *w, double t, double vx, double vy)
 {
     if (w->n_changes == SWIM_WATER_MAX_CHANGES ||

@@ -60,6 +60,13 @@ swim_status swim_gust_cover(swim_gust *g, double t_end);
 /* The gust at t (s) within what is covered (the last node beyond it). */
 void swim_gust_at(const swim_gust *g, double t, double *gx, double *gy);
 
+/* The current at (x, y) m at t s, m/s: the uniform part in force then
+ * (base_x, base_y before the first change), the gradient's and the gust's
+ * (g covered to t; NULL: none). What the plant swims in, for a caller
+ * that compares an estimate with it (a fleet's field). */
+void swim_water_at(const swim_water *w, double base_x, double base_y, const swim_gust *g,
+                   double t, double x, double y, double *cx, double *cy);
+
 /* A change to add in time order; SWIM_ERR_INVALID when the table is
  * full or t is not after the last change's. */
 swim_status swim_water_add_change(swim_water *w, double t, double vx, double vy);

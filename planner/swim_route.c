@@ -1,8 +1,10 @@
 /* Waypoints and line-of-sight guidance: legs, switching, the reference heading. */
 #include "swim_route.h"
 
+#include <ctype.h>
 #include <math.h>
 #include <stdio.h>
+#include <string.h>
 
 #include "swim_number.h"
 
@@ -192,6 +194,7 @@ static void waypoints_default(void *obj)
     swim_waypoints *w = obj;
     swim_route_settings_default(&w->settings);
     w->n = 0;
+    w->n_named = 0;
 }
 
 static swim_status waypoints_ok(const void *obj, const char **bad_key, char *why, size_t size)
@@ -200,11 +203,65 @@ static swim_status waypoints_ok(const void *obj, const char **bad_key, char *why
                                         size);
 }
 
+/* A name: letters, digits, '_' and '-', starting with a letter. */
+static int is_name(const char *s, size_t n)
+{
+    if (n == 0 || n >= SWIM_NAME_MAX || !isalpha((unsigned char)s[0]))
+        return 0;
+    for (size_t i = 0; i < n; i++)
+        if (!isalnum((unsigned char)s[i]) && s[i] != '_' && s[i] != '-')
+            return 0;
+    return 1;
+}
+
+/* After x y: an optional formation name and an optional hold=T (s). */
+static swim_status wp_extras(swim_waypoints *w, const char *rest, char *why, size_t size)
+{
+    int k = w->n;
+    w->formation[k][0] = '\0';
+    w->hold[k] = 0;
+    while (*rest) {
+        while (*rest == ' ' || *rest == '\t')
+            rest++;
+        size_t n = strcspn(rest, " \t");
+        if (n == 0)
+            break;
+        if (strncmp(rest, "hold=", 5) == 0) {
+            char num[64];
+            double t;
+            snprintf(num, sizeof num, "%.*s", (int)(n - 5 < 63 ? n - 5 : 63), rest + 5);
+            if (!swim_parse_double(num, &t) || !(t >= 0 && t <= 1e6)) {
+                snprintf(why, size, "hold=%s is not a time in [0, 1e6] s", num);
+                return SWIM_ERR_INVALID;
+            }
+            w->hold[k] = t;
+        } else if (is_name(rest, n) && !w->formation[k][0]) {
+            snprintf(w->formation[k], SWIM_NAME_MAX, "%.*s", (int)n, rest);
+        } else {
+            snprintf(why, size, "'%.*s' is neither a formation's name (letters, digits, _ and -; "
+                     "one) nor hold=T", (int)(n < 60 ? n : 60), rest);
+            return SWIM_ERR_INVALID;
+        }
+        rest += n;
+    }
+    w->n_named += w->formation[k][0] || w->hold[k] > 0;
+    return SWIM_OK;
+}
+
 static swim_status wp_key(void *obj, const swim_ini_entry *e, char *why, size_t size)
 {
     swim_waypoints *w = obj;
     double v[2];
-    if (swim_parse_doubles(e->value, ' ', v, 2) != 2) {
+    /* the two numbers, then what a fleet's waypoint may add */
+    char head[128];
+    const char *p = e->value;
+    for (int f = 0; f < 2; f++) {
+        while (*p == ' ' || *p == '\t')
+            p++;
+        p += strcspn(p, " \t");
+    }
+    snprintf(head, sizeof head, "%.*s", (int)(p - e->value < 127 ? p - e->value : 127), e->value);
+    if (swim_parse_doubles(head, ' ', v, 2) != 2) {
         snprintf(why, size, "'%s' is not 'x y' (two finite numbers, m)", e->value);
         return SWIM_ERR_INVALID;
     }
@@ -216,12 +273,16 @@ static swim_status wp_key(void *obj, const swim_ini_entry *e, char *why, size_t 
         snprintf(why, size, "more than %d waypoints", SWIM_ROUTE_MAX);
         return SWIM_ERR_INVALID;
     }
+    if (wp_extras(w, p, why, size) != SWIM_OK)
+        return SWIM_ERR_INVALID;
     w->point[w->n++] = (swim_point){v[0], v[1]};
     return SWIM_OK;
 }
 
 static const swim_custom_key waypoint_custom[] = {
-    {"wp", wp_key, "X Y", "m", "", "repeatable, in order: a waypoint", 1}};
+    {"wp", wp_key, "X Y [NAME] [hold=T]", "m, s", "",
+     "repeatable, in order: a waypoint; a fleet's (swim fleet) may name the formation taken "
+     "from it on and a time to hold station there", 1}};
 
 /* the route's keys serve: its settings are the first field */
 _Static_assert(offsetof(swim_waypoints, settings) == 0, "the route keys' offsets");

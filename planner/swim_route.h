@@ -42,12 +42,20 @@ extern const swim_key_table swim_route_keys;
 swim_status swim_route_settings_validate(const swim_route_settings *s, const char **bad_key,
                                          char *why, size_t why_size);
 
+#define SWIM_NAME_MAX 32
+
 /* [waypoints] as a scenario gives them: the route's settings and the
- * waypoints, in order (the scenario's part: wp = X Y, repeatable). */
+ * waypoints, in order (the scenario's part: wp = X Y [NAME] [hold=T],
+ * repeatable). A fleet's waypoint may name the formation it is taken in
+ * from there on and a time to hold station there (swim fleet); a single
+ * robot's course has neither. */
 typedef struct {
     swim_route_settings settings;
     swim_point point[SWIM_ROUTE_MAX];
+    char formation[SWIM_ROUTE_MAX][SWIM_NAME_MAX]; /* "": the one before */
+    double hold[SWIM_ROUTE_MAX];                   /* s; 0: none */
     int n;
+    int n_named;            /* waypoints with a formation or a hold */
 } swim_waypoints;
 extern const swim_section_part swim_waypoints_part;
 

@@ -41,6 +41,8 @@ int swim_scenario_key_repeatable(const char *section, const char *key)
 {
     const swim_key *k;
     const swim_custom_key *c;
+    if (swim_formation_section(section))
+        section = swim_formation_part.section;
     for (size_t i = 0; i < swim_scenario_n_parts; i++) {
         const swim_section_part *p = swim_scenario_parts[i].part;
         if (strcmp(p->section, section) == 0 && swim_section_find(p, key, &k, &c))
@@ -184,6 +186,8 @@ static void note_given(swim_scenario *sc, const swim_ini_entry *e)
 
 static const swim_scenario_section *section_of(const char *name)
 {
+    if (swim_formation_section(name))
+        name = swim_formation_part.section;
     for (size_t i = 0; i < swim_scenario_n_sections; i++)
         if (strcmp(name, swim_scenario_sections[i].name) == 0)
             return &swim_scenario_sections[i];
@@ -211,8 +215,13 @@ swim_status swim_scenario_from_ini(const swim_ini *ini, swim_scenario *sc, swim_
                            known);
             return SWIM_ERR_INVALID;
         }
-        if ((st = apply_entry(sc, s, e, err)) != SWIM_OK)
+        if (swim_formation_section(e->section)) { /* its section names the formation */
+            char why[300];
+            if (swim_formation_entry(&sc->fleet, e, why, sizeof why) != SWIM_OK)
+                return bad_at(err, e, why);
+        } else if ((st = apply_entry(sc, s, e, err)) != SWIM_OK) {
             return st;
+        }
         note_given(sc, e);
     }
     return swim_scenario_check(sc, ini, err);

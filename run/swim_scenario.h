@@ -17,6 +17,7 @@
 #include "swim_board_session.h"
 #include "swim_drive_settings.h"
 #include "swim_faults.h"
+#include "swim_formation.h"
 #include "swim_ini.h"
 #include "swim_loop.h"
 #include "swim_number.h"
@@ -77,6 +78,9 @@ typedef struct {
     swim_tracker_settings tracker;  /* [tracker]: the drive's */
     swim_tank_tracker tank_tracker; /* [tracker]: the virtual tank's */
     swim_tank_settings tank;        /* [tank]: the geofence */
+
+    /* a fleet (swim fleet): [fleet] and every [formation NAME] */
+    swim_fleet_settings fleet;
 
     /* the keys the file and the overrides gave, "section.key", each once */
     char given[SWIM_SCENARIO_GIVEN][48];

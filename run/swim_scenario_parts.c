@@ -87,6 +87,7 @@ const swim_bound_part swim_scenario_parts[] = {
     {&swim_faults_part, SC(faults), 0},        {&swim_link_part, SC(link), 0},
     {&swim_drive_part, SC(drive), 0},          {&swim_tracker_part, SC(tracker), 0},
     {&swim_tank_tracker_part, SC(tank_tracker), 0}, {&swim_tank_part, SC(tank), 0},
+    {&swim_fleet_part, SC(fleet), 0},          {&swim_formation_part, SC(fleet), 0},
 };
 const size_t swim_scenario_n_parts = sizeof swim_scenario_parts / sizeof swim_scenario_parts[0];
 
@@ -94,7 +95,8 @@ const swim_scenario_section swim_scenario_sections[] = {
     {"robot", 0},    {"servo", 0},     {"gait", 0},        {"sim", 0},       {"initial", 0},
     {"map", 0},      {"controller", 1}, {"waypoints", 0},  {"plan", 0},      {"plant", 0},
     {"disturbance", 0}, {"run", 0},    {"estimator", 1},   {"faults", 0},    {"link", 0},
-    {"drive", 0},    {"tracker", 0},   {"tank", 0},
+    {"drive", 0},    {"tracker", 0},   {"tank", 0},         {"fleet", 0},
+    {"formation NAME", 0},
 };
 const size_t swim_scenario_n_sections =
     sizeof swim_scenario_sections / sizeof swim_scenario_sections[0];

@@ -87,6 +87,9 @@ static swim_session_end check_first(swim_session *s)
                                                  SWIM_OUT_MAX, &s->o.voice, &err);
         return st == SWIM_OK ? SWIM_SESSION_OK : failed_with(s, st, &err);
     }
+    if (!s->o.course && (s->sc->fleet.n > 0 || s->sc->waypoints.n_named > 0))
+        return ended(s, SWIM_SESSION_REFUSED, "%s: a fleet's scenario ([fleet] robots, a "
+                     "waypoint's formation or hold) is swum by swim fleet", s->sc->path);
     if (s->sc->waypoints.n < 1 && s->sc->plan.n < 1)
         return ended(s, SWIM_SESSION_REFUSED, "%s: [waypoints] needs at least one 'wp = x y' "
                      "line (or give a [plan] of steps)", s->sc->path);
@@ -101,6 +104,9 @@ static swim_session_end make_parts(swim_session *s)
         s->map = g->map;
         s->turns = g->turns;
         s->table = g->table;
+        s->wall0 = wall_clock();
+        if (s->o.dir && !(s->have_sink = swim_run_sink_make(&s->sink, &s->o.voice, s->live)))
+            return ended(s, SWIM_SESSION_ERROR, "out of memory");
         return SWIM_SESSION_OK;
     }
     swim_error err;
@@ -302,6 +308,8 @@ static swim_session_end lay_course(swim_session *s)
     if (found)
         sc->initial = found->start;
     swim_status st = course_of(sc, &s->course);
+    if (s->o.course)
+        s->course.course = *s->o.course;
     if (st == SWIM_OK)
         st = swim_run_time_figures(sc, s->course.planned ? NULL : &s->course.route, s->turns,
                                    &s->result.nominal_time, &s->result.lower_bound_time);
@@ -314,7 +322,7 @@ static swim_session_end lay_course(swim_session *s)
     return SWIM_SESSION_OK;
 }
 
-swim_session_end swim_session_swim(swim_session *s)
+swim_session_end swim_session_begin(swim_session *s)
 {
     if (s->o.dry_run || s->swum)
         return ended(s, SWIM_SESSION_ERROR, "a session swims once, and a dry run never");
@@ -322,12 +330,62 @@ swim_session_end swim_session_swim(swim_session *s)
     swim_session_end end = lay_course(s);
     if (end != SWIM_SESSION_OK)
         return end;
-    swim_loop_config cfg;
-    swim_run_loop_config(s->sc, &cfg);
-    cfg.on_cycle = session_cycle;
-    cfg.user = s;
+    swim_run_loop_config(s->sc, &s->loop_cfg);
+    s->loop_cfg.on_cycle = session_cycle;
+    s->loop_cfg.user = s;
+    s->loop = swim_loop_begin(&s->loop_cfg, s->run.plant, s->run.ctrl, &s->course.course,
+                              &s->result.loop);
+    if (!s->loop) {
+        swim_outfiles_abort(s->out, s->n_out);
+        s->n_out = 0;
+        return ended(s, SWIM_SESSION_ERROR, "out of memory");
+    }
+    return SWIM_SESSION_OK;
+}
+
+int swim_session_step(swim_session *s)
+{
+    return s->loop && swim_loop_step(s->loop);
+}
+
+void swim_session_halt(swim_session *s, swim_stop_reason why)
+{
+    if (s->loop)
+        swim_loop_halt(s->loop, why);
+}
+
+double swim_session_time(const swim_session *s)
+{
+    return s->loop ? swim_loop_time(s->loop) : INFINITY;
+}
+
+void swim_session_parts_of(const swim_session *s, swim_session_parts *out)
+{
+    *out = (swim_session_parts){s->map, s->turns, s->table};
+}
+
+swim_controller *swim_session_controller(swim_session *s)
+{
+    return s->run.ctrl;
+}
+
+swim_session_end swim_session_swim(swim_session *s)
+{
+    swim_session_end end = swim_session_begin(s);
+    if (end != SWIM_SESSION_OK)
+        return end;
+    while (swim_session_step(s))
+        ;
+    return swim_session_finish_swim(s);
+}
+
+swim_session_end swim_session_finish_swim(swim_session *s)
+{
+    if (!s->loop)
+        return ended(s, SWIM_SESSION_ERROR, "a session finishes a swim it began");
     swim_loop_result *res = &s->result.loop;
-    swim_status st = swim_loop_run(&cfg, s->run.plant, s->run.ctrl, &s->course.course, res);
+    swim_status st = swim_loop_end(s->loop);
+    s->loop = NULL;
     s->result.waypoints_reached = s->course.planned ? 0 : swim_route_reached(&s->course.route);
     if (!s->n_out)
         return end_of(res);
@@ -375,6 +433,8 @@ void swim_session_free(swim_session *s)
 {
     if (!s)
         return;
+    if (s->loop) /* begun and not finished: the plant stopped */
+        swim_loop_end(s->loop);
     swim_runner_free(&s->run);
     swim_outfiles_abort(s->out, s->n_out);
     if (s->have_sink)

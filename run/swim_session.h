@@ -53,6 +53,9 @@ typedef struct {
     int quiet;                  /* a live robot: no line a cycle, no note on its experiment */
     const volatile sig_atomic_t *interrupted; /* a live robot's stop (may be NULL) */
     swim_voice voice;
+    /* a fleet's robot: the course the fleet gives it (NULL: the scenario's
+     * waypoints or plan; a scenario with a fleet is refused without one) */
+    const swim_course *course;
     /* a caller's own view of every cycle, after the outputs' (may be NULL) */
     int (*on_cycle)(void *user, const swim_loop_cycle *c);
     void *user;
@@ -68,6 +71,23 @@ swim_session_end swim_session_open(swim_scenario *sc, const swim_session_options
 
 /* The swim and its outputs. */
 swim_session_end swim_session_swim(swim_session *s);
+
+/* The same a cycle at a time, for robots swum together: begin lays the
+ * course and starts the loop (an end other than SWIM_SESSION_OK: nothing
+ * to step, the session is over); step swims one cycle, 0 once the run is
+ * over; time is the plant's at the next cycle's start; finish is the rest
+ * of swim_session_swim (the outputs). */
+swim_session_end swim_session_begin(swim_session *s);
+int swim_session_step(swim_session *s);
+/* The swim over before its next cycle (swim_loop_halt). */
+void swim_session_halt(swim_session *s, swim_stop_reason why);
+double swim_session_time(const swim_session *s);
+swim_session_end swim_session_finish_swim(swim_session *s);
+/* The parts it made or was given, for the next session to borrow (they
+ * live as long as this session). */
+void swim_session_parts_of(const swim_session *s, swim_session_parts *out);
+/* The controller (NULL when the plant decides), for a fleet's sharing. */
+swim_controller *swim_session_controller(swim_session *s);
 
 /* The line that says why it ended as it did ("" after a completion). */
 const char *swim_session_why(const swim_session *s);

@@ -22,6 +22,7 @@ echo "|---|---|---|---|---|---|"
 for f in scenarios/*.ini; do
     s=$(basename "$f" .ini)
     grep -q '^\[waypoints\]' "$f" || continue
+    grep -q '^\[fleet\]' "$f" && continue # swim fleet's
     line=""
     for v in mpc noest pid; do
         d="$OUT/$s-$v"

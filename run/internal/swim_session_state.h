@@ -47,6 +47,8 @@ struct swim_session {
     swim_session_result result;
     double wall0;
     int swum;
+    swim_loop *loop;                    /* begun, not yet finished */
+    swim_loop_config loop_cfg;
     swim_error why;
 };
 

@@ -51,6 +51,7 @@ swum() {
 failures=0
 for f in scenarios/*.ini; do
     s=$(basename "$f" .ini)
+    grep -q '^\[fleet\]' "$f" && continue # tests/regression/fleet.sh's
     if grep -q '^\[waypoints\]\|^\[plan\]' "$f"; then
         # kind = table runs the scenario's own table (its robot, its map)
         # the table, and the Uno program built with it (scripts/build-firmware.sh)
@@ -84,6 +85,7 @@ done
 for f in scenarios/*.ini; do
     s=$(basename "$f" .ini)
     grep -q '^\[waypoints\]\|^\[plan\]' "$f" || continue
+    grep -q '^\[fleet\]' "$f" && continue
     grep -q '^\(position_noise\|heading_noise_deg\|position_drop\|current_turbulence\)[[:space:]]*=' "$f" || continue
     rows="$D/$s-seeds.csv"
     : >"$rows"

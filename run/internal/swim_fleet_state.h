@@ -1,0 +1,66 @@
+/* A fleet's run, shared by its files: the robots and the stepping
+ * (swim_fleet.c), the tallies from the plants' truth (swim_fleet_tally.c),
+ * the outputs (swim_fleet_out.c). */
+#ifndef SWIM_FLEET_STATE_H
+#define SWIM_FLEET_STATE_H
+
+#include "swim_fleet.h"
+#include "swim_fleet_guide.h"
+#include "swim_water_field.h"
+
+typedef struct {
+    double t, x, y;         /* a cycle's end, the truth */
+} swim_fleet_point;
+
+typedef struct swim_fleet_run swim_fleet_run;
+
+typedef struct {
+    swim_fleet_run *F;
+    int i;
+    swim_scenario *sc;
+    swim_session *s;
+    swim_course course;
+    char dir[1100];             /* its outputs' folder */
+    int begun, active;
+    swim_fleet_point *path;     /* every cycle's end */
+    long n_path, cap_path;
+    double x, y;                /* the truth at the last cycle's end (the start at first) */
+    double next_sample;         /* s: the next estimate given to the field */
+    double slot_sum2, lateral_sum2;
+    long slot_n;
+} swim_fleet_robot;
+
+struct swim_fleet_run {
+    const swim_fleet_options *o;
+    swim_scenario *sc0;
+    int n;
+    swim_fleet_robot *r;
+    swim_fleet_guide *guide;
+    swim_water_field field;
+    int field_ready;
+    double next_fit;
+    double sep, contact;        /* m: kept, and two radii */
+    int stop, oom;
+    double form_sum2, station_sum2, field_sum2;
+    long form_n, station_n, field_n;
+    swim_fleet_result *res;
+    /* the outputs' figures */
+    double *sep_t, *sep_d;      /* the least distance over time */
+    long n_sep;
+};
+
+/* The least separation over time and the contacts, from the robots'
+ * paths; SWIM_ERR_NOMEM. */
+swim_status swim_fleet_tally_separation(swim_fleet_run *F);
+/* The field against the true water on the grid at the end (NAN when not
+ * known) into res; each grid point to fn when given. */
+typedef void (*swim_fleet_grid_fn)(void *user, double x, double y, double cx, double cy,
+                                   double tx, double ty, double sigma);
+double swim_fleet_field_grid(const swim_fleet_run *F, swim_fleet_grid_fn fn, void *user);
+/* The tank's extent: every robot's path, widened a little. */
+void swim_fleet_extent(const swim_fleet_run *F, double *x0, double *x1, double *y0, double *y1);
+
+/* summary.json, current_field.csv and plot.svg in dir, all or none. */
+swim_status swim_fleet_write(swim_fleet_run *F, const char *dir, swim_error *err);
+
+#endif

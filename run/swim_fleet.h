@@ -1,0 +1,55 @@
+/* A fleet in one tank (swim fleet): N robots, each its own scenario (the
+ * fleet's file with the robot's start pose and its plant's keys), its own
+ * plant and controller, swum together in one water a cycle at a time (the
+ * robot whose next cycle starts first swims it), on the courses the
+ * fleet's guide gives them (planner/swim_fleet_guide.h). The robots'
+ * estimates of the current, where they were, are fitted into the fleet's
+ * field (model/swim_water_field.h), which is shared back with each
+ * robot's controller where its own estimate is far less sure.
+ *
+ * What the fleet swam is tallied from the plants' truth: the least
+ * distance between two robots (their cycle ends, between them in a
+ * straight line, sampled every 0.1 s), contacts (centres closer than two
+ * [robot] radius), each robot's distance from its slot (while a formation
+ * is held, and on station), and the field against the true water (at the
+ * robots, after field_memory, and on a grid over the tank at the end). */
+#ifndef SWIM_FLEET_H
+#define SWIM_FLEET_H
+
+#include <signal.h>
+
+#include "swim_session.h"
+
+typedef struct {
+    const char *dir;            /* the outputs' folder (robot1 .. robotN in it); NULL: none */
+    const char *map_path;       /* NULL: the cached map */
+    const volatile sig_atomic_t *interrupted;
+    swim_voice voice;
+} swim_fleet_options;
+
+typedef struct {
+    int n;
+    int completed;              /* the fleet's course: every waypoint, hold and settling */
+    int stopped_on_contact;
+    double time_s;
+    double separation_m;        /* the separation kept, as resolved */
+    double min_separation_m;
+    int contacts;
+    double formation_error_rms_m, station_error_rms_m;
+    double field_rms_robots_m_s, field_rms_grid_m_s; /* NAN: no fit, or not simulated */
+    int changes;                /* formation changes */
+    double wall_s;
+    /* each robot's */
+    double crosstrack_rms_m[SWIM_FLEET_MAX], slot_rms_m[SWIM_FLEET_MAX];
+    char stop[SWIM_FLEET_MAX][24];
+} swim_fleet_result;
+
+/* Loads path with the overrides, swims the fleet, writes its outputs
+ * (each robot's swim run files in DIR/robotK, the fleet's summary.json,
+ * current_field.csv and plot.svg in DIR). On an end other than
+ * SWIM_SESSION_OK, why holds the one line. */
+swim_session_end swim_fleet_swim(const char *path, const char *const *overrides,
+                                 int n_overrides, const swim_fleet_options *o,
+                                 swim_fleet_result *out, char *why, size_t why_size);
+
+#endif
