@@ -6,7 +6,6 @@
 #include <stdlib.h>
 #include <string.h>
 
-#include "swim_assign.h"
 
 #define HORIZON_S 6.0       /* how far ahead a collision is looked for */
 #define MARGIN 1.05         /* the separation kept with this margin */
@@ -123,19 +122,12 @@ static void assign(swim_fleet_guide *g, int k)
     g->reach = 0;
     for (int j = 0; j < n; j++)
         g->reach = fmax(g->reach, hypot(fm->slot[j].x, fm->slot[j].y));
-    double *cost = calloc((size_t)n * (size_t)n, sizeof *cost);
     int to[SWIM_FLEET_MAX];
-    for (int i = 0; cost && i < n; i++)
-        for (int j = 0; j < n; j++) {
-            double dx = fm->slot[j].x - g->from[i].x, dy = fm->slot[j].y - g->from[i].y;
-            cost[(long)i * n + j] = dx * dx + dy * dy;
-        }
-    if (cost && swim_assign(cost, n, to) == SWIM_OK)
+    if (swim_formation_assign(g->from, fm->slot, n, to) == SWIM_OK)
         memcpy(g->slot_of, to, sizeof(int) * (size_t)n);
     else /* out of memory: in order, as a last resort */
         for (int i = 0; i < n; i++)
             g->slot_of[i] = i;
-    free(cost);
     for (int i = 0; i < n; i++) {
         swim_point b = fm->slot[g->slot_of[i]];
         longest = fmax(longest, hypot(b.x - g->from[i].x, b.y - g->from[i].y));

@@ -8,6 +8,7 @@
 #include <stdlib.h>
 #include <string.h>
 
+#include "swim_assign.h"
 #include "swim_number.h"
 
 void swim_fleet_settings_default(swim_fleet_settings *f)
@@ -93,8 +94,8 @@ static swim_status plant_key(void *obj, const swim_ini_entry *e, char *why, size
     }
     swim_fleet_plant_key *p = &f->plant[f->n_plant++];
     p->robot = (int)robot - 1;
-    snprintf(p->key, sizeof p->key, "%s", key);
-    snprintf(p->value, sizeof p->value, "%s", value);
+    snprintf(p->key, sizeof p->key, "%.47s", key); /* lengths checked above */
+    snprintf(p->value, sizeof p->value, "%.63s", value);
     swim_ini_where(e, p->where, sizeof p->where);
     return SWIM_OK;
 }
@@ -182,6 +183,22 @@ swim_status swim_formation_entry(swim_fleet_settings *f, const swim_ini_entry *e
         return SWIM_ERR_INVALID;
     }
     return slot_key(f, e, why, size);
+}
+
+swim_status swim_formation_assign(const swim_point *from, const swim_point *slot, int n,
+                                  int *to)
+{
+    double *cost = calloc((size_t)n * (size_t)n, sizeof *cost);
+    if (!cost)
+        return SWIM_ERR_NOMEM;
+    for (int i = 0; i < n; i++)
+        for (int j = 0; j < n; j++) {
+            double dx = slot[j].x - from[i].x, dy = slot[j].y - from[i].y;
+            cost[(long)i * n + j] = dx * dx + dy * dy;
+        }
+    swim_status st = swim_assign(cost, n, to);
+    free(cost);
+    return st;
 }
 
 swim_point swim_formation_place(swim_point ref, double heading, swim_point slot)

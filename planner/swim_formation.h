@@ -67,6 +67,16 @@ swim_status swim_formation_entry(swim_fleet_settings *f, const swim_ini_entry *e
                                  size_t size);
 const swim_formation *swim_formation_find(const swim_fleet_settings *f, const char *name);
 
+/* Robots at from[i] to slots slot[j] (n of each, one frame): to[i] the
+ * slot of robot i, the assignment of least total squared distance
+ * (swim_assign.h). Squared, not plain: moved together along straight
+ * lines, robots so assigned never come closer than their starts' and
+ * slots' least spacing over the square root of 2 (Turpin, Michael and
+ * Kumar, CAPT, 2014), which the least total distance does not promise.
+ * SWIM_ERR_NOMEM. */
+swim_status swim_formation_assign(const swim_point *from, const swim_point *slot, int n,
+                                  int *to);
+
 /* The tank position of a slot of a formation whose reference point is at
  * ref, heading `heading` (rad). */
 swim_point swim_formation_place(swim_point ref, double heading, swim_point slot);
