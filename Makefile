@@ -251,6 +251,8 @@ cli-tests: bin/swim $(V_san)/bin/swim bin/tracker
 	@sh tests/cli/fit.sh bin/swim bin/tracker road
 	@sh tests/cli/fit.sh $(V_san)/bin/swim bin/tracker
 	@sh tests/cli/water.sh bin/swim
+	@sh tests/cli/fleet.sh bin/swim
+	@sh tests/cli/fleet.sh $(V_san)/bin/swim quick
 	@sh tests/cli/cluster.sh bin/swim
 	+@sh tests/docs.sh build/docs bin/swim
 	+@sh tests/layers.sh $(V_plain)

@@ -49,11 +49,11 @@ static int parse_options(int argc, char **argv, swim_cli_input *in, fleet_args *
     return swim_cli_parse("fleet", argc, argv, "s:d:h", opts, help, texts, NULL, NULL, in);
 }
 
-/* The figure, or "-" when not known. */
-static const char *mm(double v, char *buf, size_t size)
+/* The figure in mm (or mm/s, unit), or "-" when not known. */
+static const char *mm(double v, const char *unit, char *buf, size_t size)
 {
     if (isfinite(v))
-        snprintf(buf, size, "%.1f mm", 1000 * v);
+        snprintf(buf, size, "%.1f %s", 1000 * v, unit);
     else
         snprintf(buf, size, "-");
     return buf;
@@ -63,12 +63,13 @@ static void say_result(const char *path, const swim_fleet_result *r, const char 
 {
     char a[32], b[32], c[32], d[32];
     printf("%s: %s, %d robots in %.1f s; least separation %s (kept %.3g m), %d contact%s%s; "
-           "formation error RMS %s, station %s; current field RMS %s/s; outputs in %s\n",
+           "formation error RMS %s, station %s; current field RMS %s; outputs in %s\n",
            path, r->completed ? "completed" : "not completed", r->n, r->time_s,
-           mm(r->min_separation_m, a, sizeof a), r->separation_m, r->contacts,
+           mm(r->min_separation_m, "mm", a, sizeof a), r->separation_m, r->contacts,
            r->contacts == 1 ? "" : "s", r->stopped_on_contact ? " (stopped on contact)" : "",
-           mm(r->formation_error_rms_m, b, sizeof b), mm(r->station_error_rms_m, c, sizeof c),
-           mm(r->field_rms_robots_m_s, d, sizeof d), dir);
+           mm(r->formation_error_rms_m, "mm", b, sizeof b),
+           mm(r->station_error_rms_m, "mm", c, sizeof c),
+           mm(r->field_rms_robots_m_s, "mm/s", d, sizeof d), dir);
 }
 
 int swim_cmd_fleet(int argc, char **argv)

@@ -61,6 +61,7 @@ static swim_status robot_key(void *obj, const swim_ini_entry *e, char *why, size
     }
     f->x[f->n] = v[0];
     f->y[f->n] = v[1];
+    f->line[f->n] = e->line;
     f->heading[f->n++] = v[2] * M_PI / 180;
     return SWIM_OK;
 }
@@ -158,6 +159,7 @@ static swim_status slot_key(void *obj, const swim_ini_entry *e, char *why, size_
         fm = &f->formation[f->n_formations++];
         snprintf(fm->name, sizeof fm->name, "%.*s", (int)len, name);
         fm->n = 0;
+        fm->line = e->line;
     }
     if (fm->n >= SWIM_FLEET_MAX) {
         snprintf(why, size, "more than %d slots", SWIM_FLEET_MAX);
@@ -208,31 +210,39 @@ swim_point swim_formation_place(swim_point ref, double heading, swim_point slot)
     return (swim_point){ref.x + slot.x * c - slot.y * s, ref.y + slot.x * s + slot.y * c};
 }
 
-swim_status swim_fleet_check(const swim_fleet_settings *f, const swim_waypoints *w,
-                             double separation, int *waypoint, char *why, size_t size)
+static swim_status at_place(swim_fleet_place *at, const char *section, const char *key,
+                            int line)
 {
-    *waypoint = 0;
+    snprintf(at->section, sizeof at->section, "%s", section);
+    at->key = key;
+    at->line = line;
+    return SWIM_ERR_INVALID;
+}
+
+swim_status swim_fleet_check(const swim_fleet_settings *f, const swim_waypoints *w,
+                             double separation, swim_fleet_place *at, char *why, size_t size)
+{
+    at_place(at, "fleet", "robot", 0);
     if (f->n < 1) {
-        snprintf(why, size, "a fleet has robots: [fleet] robot = X Y THETA_DEG, one a robot");
+        snprintf(why, size, "a fleet has robots: robot = X Y THETA_DEG, one line a robot");
         return SWIM_ERR_INVALID;
     }
     for (int i = 0; i < f->n_plant; i++)
         if (f->plant[i].robot >= f->n) {
-            snprintf(why, size, "%s: plant names robot %d of %d", f->plant[i].where,
-                     f->plant[i].robot + 1, f->n);
-            return SWIM_ERR_INVALID;
+            snprintf(why, size, "names robot %d of %d", f->plant[i].robot + 1, f->n);
+            /* plant's line is in its where */
+            return at_place(at, "fleet", "plant", -1 - i);
         }
     if (w->n < 1) {
-        snprintf(why, size, "a fleet's waypoints are its formation's path: [waypoints] "
-                 "wp = X Y NAME, the first with a formation");
-        return SWIM_ERR_INVALID;
+        snprintf(why, size, "a fleet's waypoints are its formation's path: wp = X Y NAME, the "
+                 "first with a formation");
+        return at_place(at, "waypoints", "wp", 0);
     }
     for (int k = 0; k < w->n; k++) {
         const char *name = w->formation[k];
         if (k == 0 && !name[0]) {
-            *waypoint = 1;
             snprintf(why, size, "the first waypoint names the fleet's formation (wp = X Y NAME)");
-            return SWIM_ERR_INVALID;
+            return at_place(at, "waypoints", "wp", w->line[k]);
         }
         if (!name[0])
             continue;
@@ -242,34 +252,33 @@ swim_status swim_fleet_check(const swim_fleet_settings *f, const swim_waypoints 
             for (int i = 0; i < f->n_formations; i++)
                 snprintf(known + strlen(known), sizeof known - strlen(known), "%s%s",
                          i ? ", " : "", f->formation[i].name);
-            *waypoint = k + 1;
             snprintf(why, size, "no [formation %s] (known: %s)", name, known[0] ? known : "none");
-            return SWIM_ERR_INVALID;
+            return at_place(at, "waypoints", "wp", w->line[k]);
         }
+        char section[SWIM_NAME_MAX + 16];
+        snprintf(section, sizeof section, "formation %s", name);
         if (fm->n != f->n) {
-            *waypoint = k + 1;
-            snprintf(why, size, "[formation %s] has %d slots for %d robots", name, fm->n, f->n);
-            return SWIM_ERR_INVALID;
+            snprintf(why, size, "%d slots for %d robots", fm->n, f->n);
+            return at_place(at, section, "slot", fm->line);
         }
         for (int a = 0; a < fm->n; a++)
-            for (int b = a + 1; b < fm->n; b++)
-                if (hypot(fm->slot[a].x - fm->slot[b].x, fm->slot[a].y - fm->slot[b].y) <
-                    separation) {
-                    *waypoint = k + 1;
-                    snprintf(why, size, "[formation %s]'s slots %d and %d are %.3g m apart, "
-                             "under the separation %.3g m", name, a + 1, b + 1,
-                             hypot(fm->slot[a].x - fm->slot[b].x, fm->slot[a].y - fm->slot[b].y),
-                             separation);
-                    return SWIM_ERR_INVALID;
+            for (int b = a + 1; b < fm->n; b++) {
+                double d = hypot(fm->slot[a].x - fm->slot[b].x, fm->slot[a].y - fm->slot[b].y);
+                if (d < separation) {
+                    snprintf(why, size, "slots %d and %d are %.3g m apart, under the "
+                             "separation %.3g m", a + 1, b + 1, d, separation);
+                    return at_place(at, section, "slot", fm->line);
                 }
+            }
     }
     for (int a = 0; a < f->n; a++)
-        for (int b = a + 1; b < f->n; b++)
-            if (hypot(f->x[a] - f->x[b], f->y[a] - f->y[b]) < separation) {
+        for (int b = a + 1; b < f->n; b++) {
+            double d = hypot(f->x[a] - f->x[b], f->y[a] - f->y[b]);
+            if (d < separation) {
                 snprintf(why, size, "robots %d and %d start %.3g m apart, under the separation "
-                         "%.3g m", a + 1, b + 1, hypot(f->x[a] - f->x[b], f->y[a] - f->y[b]),
-                         separation);
-                return SWIM_ERR_INVALID;
+                         "%.3g m", a + 1, b + 1, d, separation);
+                return at_place(at, "fleet", "robot", f->line[b]);
             }
+        }
     return SWIM_OK;
 }

@@ -25,6 +25,7 @@ typedef struct {
     char name[SWIM_NAME_MAX];
     int n;
     swim_point slot[SWIM_FLEET_MAX];   /* m: right of the heading, along it */
+    int line;                           /* of its first slot in the file (0: an override) */
 } swim_formation;
 
 /* One key of one robot's plant over [plant] (0-based robot). */
@@ -38,6 +39,7 @@ typedef struct {
 typedef struct {
     int n;                              /* robots */
     double x[SWIM_FLEET_MAX], y[SWIM_FLEET_MAX], heading[SWIM_FLEET_MAX]; /* m, rad */
+    int line[SWIM_FLEET_MAX];           /* each robot's in the file (0: an override) */
     double separation;                  /* m between centres kept; 0: three [robot] radius */
     int stop_on_contact;
     double speed;                       /* m/s over ground of the reference point; 0: half
@@ -84,8 +86,14 @@ swim_point swim_formation_place(swim_point ref, double heading, swim_point slot)
 /* The fleet against its waypoints: every waypoint's formation is one of
  * [formation NAME]'s with a slot for every robot, the first waypoint names
  * one, and no two robots start closer than the separation.
- * SWIM_ERR_INVALID with why, and the waypoint (1-based) it is about or 0. */
+ * SWIM_ERR_INVALID with why, and where it is: the section and key, and
+ * the line in the file (0: none, or an override). */
+typedef struct {
+    char section[SWIM_NAME_MAX + 16];
+    const char *key;
+    int line;
+} swim_fleet_place;
 swim_status swim_fleet_check(const swim_fleet_settings *f, const swim_waypoints *w,
-                             double separation, int *waypoint, char *why, size_t size);
+                             double separation, swim_fleet_place *at, char *why, size_t size);
 
 #endif

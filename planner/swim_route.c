@@ -275,6 +275,7 @@ static swim_status wp_key(void *obj, const swim_ini_entry *e, char *why, size_t 
     }
     if (wp_extras(w, p, why, size) != SWIM_OK)
         return SWIM_ERR_INVALID;
+    w->line[w->n] = e->line;
     w->point[w->n++] = (swim_point){v[0], v[1]};
     return SWIM_OK;
 }

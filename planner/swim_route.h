@@ -54,6 +54,7 @@ typedef struct {
     swim_point point[SWIM_ROUTE_MAX];
     char formation[SWIM_ROUTE_MAX][SWIM_NAME_MAX]; /* "": the one before */
     double hold[SWIM_ROUTE_MAX];                   /* s; 0: none */
+    int line[SWIM_ROUTE_MAX];                      /* in the file (0: an override) */
     int n;
     int n_named;            /* waypoints with a formation or a hold */
 } swim_waypoints;

@@ -187,9 +187,13 @@ static swim_session_end robot_scenario(swim_fleet_run *F, const char *path,
     free(ov);
     free(own);
     if (st != SWIM_OK) {
-        if (where) /* a [fleet] plant key the model refused */
+        if (where) { /* a [fleet] plant key the model refused: named at its line */
+            const char *msg = err.msg;
+            if (strncmp(msg, "-s ", 3) == 0 && strstr(msg, ": "))
+                msg = strstr(msg, ": ") + 2; /* the override it was made into */
             return refuse(why, size, SWIM_SESSION_REFUSED, "%s: [fleet] plant (robot %d): %s",
-                          where, i + 1, err.msg);
+                          where, i + 1, msg);
+        }
         return refuse(why, size, st == SWIM_ERR_NOMEM ? SWIM_SESSION_ERROR
                                                       : SWIM_SESSION_REFUSED,
                       "%s", err.msg);
@@ -328,13 +332,16 @@ static swim_session_end check_fleet(swim_fleet_run *F, const char *path, char *w
                       "the loop are swum one at a time by swim run", path, sc->kind->name);
     F->sep = sc->fleet.separation > 0 ? sc->fleet.separation : 3 * sc->robot.radius;
     F->contact = 2 * sc->robot.radius;
-    int wp;
+    swim_fleet_place at;
     char w[400];
-    if (swim_fleet_check(&sc->fleet, &sc->waypoints, F->sep, &wp, w, sizeof w) != SWIM_OK) {
-        if (wp)
-            return refuse(why, size, SWIM_SESSION_REFUSED, "%s: [waypoints] wp (waypoint %d): %s",
-                          path, wp, w);
-        return refuse(why, size, SWIM_SESSION_REFUSED, "%s: [fleet] %s", path, w);
+    if (swim_fleet_check(&sc->fleet, &sc->waypoints, F->sep, &at, w, sizeof w) != SWIM_OK) {
+        char where[SWIM_ORIGIN_MAX];
+        if (at.line < 0) /* a plant key's: its own file:line */
+            snprintf(where, sizeof where, "%s", sc->fleet.plant[-1 - at.line].where);
+        else
+            swim_ini_place(path, at.line, where, sizeof where);
+        return refuse(why, size, SWIM_SESSION_REFUSED, "%s: [%s] %s: %s", where, at.section,
+                      at.key, w);
     }
     if (F->sep < F->contact)
         return refuse(why, size, SWIM_SESSION_REFUSED, "%s: [fleet] separation: %.3g m is under "

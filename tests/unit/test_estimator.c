@@ -239,6 +239,31 @@ static void the_filter_inverts_its_model(void **state)
     assert_int_equal(e.updates, 120);
 }
 
+/* Another's measure of the current (a fleet's field): taken by a filter
+ * far less sure of its own (at the start), with its sigma; ignored by one
+ * that knows better (after 120 cycles of the truth). */
+static void a_fleets_current_is_taken_where_it_knows_better(void **state)
+{
+    (void)state;
+    swim_estimator_settings es;
+    swim_estimator_settings_default(&es);
+    swim_estimator f;
+    swim_estimator_init(&f, &es);
+    assert_true(swim_estimator_share_current(&f, 0.011, -0.004, 0.002));
+    swim_estimate e;
+    swim_estimator_get(&f, &e);
+    assert_near(e.current_x, 0.011, 0);
+    assert_near(e.current_y, -0.004, 0);
+    assert_near(e.sigma[SWIM_EST_CX], 0.002, 1e-15);
+    const double truth[SWIM_EST_N] = {0.012, -0.007, 1.15, 0.01, 0.9, 4 * DEG};
+    double psi = 0;
+    feed(&f, truth, 0, 120, &psi);
+    assert_false(swim_estimator_share_current(&f, 0.03, 0.03, 0.002));
+    swim_estimator_get(&f, &e);
+    assert_near(e.current_x, truth[SWIM_EST_CX], 1e-4);
+    assert_false(swim_estimator_share_current(&f, NAN, 0, 1e-6));
+}
+
 /* A current that turns round after 300 cycles. Without the change
  * detector, with the default memory the estimate follows within 30 more
  * (to 5 % of the jump), and a filter that hardly forgets (a memory of 1e6
@@ -945,6 +970,7 @@ int main(void)
         cmocka_unit_test(the_filter_inverts_its_model),
         cmocka_unit_test(it_forgets_over_its_memory),
         cmocka_unit_test(a_gusty_current_has_its_own_memory),
+        cmocka_unit_test(a_fleets_current_is_taken_where_it_knows_better),
         cmocka_unit_test(a_change_found_is_taken_back_to_its_start),
         cmocka_unit_test(a_stray_pose_is_no_change),
         cmocka_unit_test(lost_poses_drift_into_the_next_seen),

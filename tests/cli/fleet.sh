@@ -1,0 +1,154 @@
+#!/bin/sh
+# swim fleet through its command line: the station course's outputs and
+# figures (its targets: no contact, separation kept, station error under
+# 3 cm, the field within 3 mm/s of the shear), the same run twice alike,
+# a contact counted and stop_on_contact ending the run, and bad fleets
+# refused with one line naming file:line, section and key, nothing
+# written. With "quick" (the sanitized build): the outputs and the
+# refusals on a short course only.
+# Usage: tests/cli/fleet.sh path/to/swim [quick]
+set -u
+SWIM=$1
+QUICK=${2:-}
+. tests/cli/lib.sh
+export SWIM_CACHE_DIR=${SWIM_CACHE_DIR:-build/cache}
+field() { sed -n "s/^[[:space:]]*\"$2\":[[:space:]]*\"*\([^,\"]*\)\"*,*$/\1/p" "$1" | head -1; }
+
+# ---- a course, its outputs ----------------------------------------------------
+if [ -z "$QUICK" ]; then
+    COURSE=scenarios/fleet_station.ini
+    set --
+else # two robots, 40 s
+    COURSE=$T/pair.ini
+    cat >"$COURSE" <<'INI'
+[robot]
+preset = paper
+[fleet]
+robot = -0.2 0 0
+robot = 0.2 0 0
+field_memory = 20
+[formation pair]
+slot = -0.2 0
+slot = 0.2 0
+[waypoints]
+wp = 0 0.6 pair hold=10
+[disturbance]
+current_x = 0.01
+current_gradient = 0 0.01 0 0
+[run]
+max_time = 200
+INI
+fi
+expect 0 "$SWIM" fleet "$COURSE" -s controller.max_time_ms=0 -d "$T/f"
+S="$T/f/summary.json"
+n=$(field "$S" robots_n)
+grep -q "^$COURSE: completed, $n robots in [0-9.]* s; least separation [0-9.]* mm (kept 0.24 m), 0 contacts; formation error RMS [0-9.]* mm, station [0-9.]* mm; current field RMS [0-9.]* mm/s; outputs in $T/f$" "$T/out" &&
+    ok || bad "the fleet's line: $(cat "$T/out")"
+for k in $(seq 1 "$n"); do
+    for f in cycles.csv trajectory.csv summary.json plot.svg; do
+        [ -s "$T/f/robot$k/$f" ] || { bad "robot $k has no $f"; continue; }
+        ok
+    done
+done
+[ "$(ls "$T/f/robot$((n + 1))" 2>/dev/null)" = "" ] && ok || bad "a robot too many"
+for f in summary.json current_field.csv plot.svg; do [ -s "$T/f/$f" ] && ok || bad "no $f"; done
+awk -v c="$(field "$S" completed)" -v k="$(field "$S" contacts)" -v m="$(field "$S" min_separation_m)" \
+    -v s="$(field "$S" station_error_rms_m)" -v fe="$(field "$S" formation_error_rms_m)" \
+    -v w="$(field "$S" current_field_rms_m_s)" -v sep="$(field "$S" separation_m)" \
+    -v quick="$QUICK" 'BEGIN { exit !(c == "true" && k == 0 && m >= sep &&
+        (quick != "" || (s < 0.03 && fe < 0.05 && w < 0.003))) }' &&
+    ok || bad "the targets: $(tr -d '\n\t' <"$S" | cut -c1-600)"
+# the field's grid: its columns, finite numbers, a standard deviation
+head -1 "$T/f/current_field.csv" | grep -qx "x_m,y_m,vx_m_s,vy_m_s,true_vx_m_s,true_vy_m_s,sigma_m_s" &&
+    awk -F, 'NR > 1 { rows++; for (i = 1; i <= 7; i++) if ($i !~ /^-?[0-9]/) bad = 1; if (!($7 > 0)) bad = 1 }
+        END { exit bad || rows < 10 }' "$T/f/current_field.csv" && ok || bad "current_field.csv"
+# each robot's summary says how it ended
+grep -q '"stop_reason":[[:space:]]*"completed"' "$T/f/robot1/summary.json" && ok ||
+    bad "robot 1's summary: $(grep stop_reason "$T/f/robot1/summary.json")"
+# the same run again: the same fleet, to the bit (but its wall time)
+expect 0 "$SWIM" fleet "$COURSE" -s controller.max_time_ms=0 -d "$T/g"
+for f in summary.json robot1/summary.json; do
+    # what the machine measures is masked
+    mask='/wall_s\|solve_us\|max_rss\|"version"/d'
+    sed "$mask" "$T/g/$f" >"$T/g.cmp"
+    if sed "$mask" "$T/f/$f" | cmp -s - "$T/g.cmp"; then
+        ok
+    else
+        bad "two runs of one fleet differ in $f"
+    fi
+done
+
+# ---- a contact: two robots swum open loop into each other ----------------------
+cat >"$T/crash.ini" <<'INI'
+[robot]
+preset = paper
+[fleet]
+robot = -0.5 0 -90
+robot = 0.5 0 90
+separation = 0.3
+[formation pair]
+slot = -0.5 0
+slot = 0.5 0
+[waypoints]
+wp = 0 1 pair
+[controller]
+kind = open
+[run]
+max_time = 60
+INI
+expect 3 "$SWIM" fleet "$T/crash.ini" -d "$T/crash"
+awk -v k="$(field "$T/crash/summary.json" contacts)" -v m="$(field "$T/crash/summary.json" min_separation_m)" \
+    'BEGIN { exit !(k == 1 && m < 0.16) }' && ok ||
+    bad "the crash: contacts $(field "$T/crash/summary.json" contacts), least $(field "$T/crash/summary.json" min_separation_m)"
+expect 3 "$SWIM" fleet "$T/crash.ini" -s fleet.stop_on_contact=true -d "$T/stop"
+grep -q "(stopped on contact)" "$T/out" &&
+    grep -q '"stopped_on_contact":[[:space:]]*true' "$T/stop/summary.json" &&
+    grep -q '"stop_reason":[[:space:]]*"fleet_stopped"' "$T/stop/robot1/summary.json" &&
+    awk -v a="$(field "$T/stop/summary.json" time_s)" -v b="$(field "$T/crash/summary.json" time_s)" \
+        'BEGIN { exit !(a < b - 10) }' && ok || bad "stop_on_contact: $(cat "$T/out")"
+
+# ---- refused: one line, file:line, section and key; nothing written --------------
+# refuse NAME 'TEXT' SED: the course edited by SED refused with TEXT
+refuse() {
+    name=$1 text=$2
+    shift 2
+    sed "$@" scenarios/fleet_station.ini >"$T/$name.ini"
+    expect 2 "$SWIM" fleet "$T/$name.ini" -d "$T/$name-out"
+    one_line_error "$text"
+    [ ! -e "$T/$name-out" ] && ok || bad "$name: wrote $T/$name-out"
+}
+refuse robot2 "$T/robot2.ini:8: [fleet] robot: '-0.25 -0.25' is not 'x y theta_deg'" \
+    -e 's/^robot = -0.25 -0.25 0$/robot = -0.25 -0.25/'
+refuse close "$T/close.ini:10: [fleet] robot: robots 2 and 3 start 0.0707 m apart" \
+    -e 's/^robot = -0.25 0.25 0$/robot = 0.2 -0.2 0/'
+refuse slots "$T/slots.ini:14: [formation square] slot: 3 slots for 4 robots" -e '/^slot = 0.25 0.25$/d'
+refuse unknown "$T/unknown.ini:20: [waypoints] wp: no [formation diamond] (known: square)" \
+    -e 's/^wp = 0 1 square hold=60$/wp = 0 1 diamond hold=60/'
+refuse first "$T/first.ini:20: [waypoints] wp: the first waypoint names the fleet's formation" \
+    -e 's/^wp = 0 1 square hold=60$/wp = 0 1/'
+refuse hold "$T/hold.ini:20: [waypoints] wp: hold=soon is not a time" \
+    -e 's/^wp = 0 1 square hold=60$/wp = 0 1 square hold=soon/'
+refuse key "$T/key.ini:8: [fleet] robots: unknown key" -e 's/^robot = -0.25 -0.25 0$/robots = -0.25 -0.25 0/'
+refuse fkey "$T/fkey.ini:16: [formation square] spot: unknown key (known: slot)" \
+    -e 's/^slot = -0.25 0.25$/spot = -0.25 0.25/'
+refuse sep "[fleet] separation: 0.1 m is under two [robot] radius (0.16 m)" \
+    -e 's/^\[fleet\]$/[fleet]\nseparation = 0.1/'
+refuse pidx "$T/pidx.ini:8: [fleet] plant: names robot 7 of 4" \
+    -e 's/^\[fleet\]$/[fleet]\nplant = 7 mass 1.2/'
+refuse pkey "$T/pkey.ini:8: [fleet] plant (robot 2): [plant] heft: unknown key" \
+    -e 's/^\[fleet\]$/[fleet]\nplant = 2 heft 1.2/'
+refuse pval "$T/pval.ini:8: [fleet] plant (robot 1): [plant] mass: -1 is out of range" \
+    -e 's/^\[fleet\]$/[fleet]\nplant = 1 mass -1/'
+refuse board "[controller] kind = firmware: swim fleet swims the model's robots" \
+    -e 's/^\[robot\]$/[controller]\nkind = firmware\n[robot]/'
+# a fleet's file is not a single robot's course
+expect 2 "$SWIM" run scenarios/fleet_station.ini -d "$T/single"
+one_line_error "scenarios/fleet_station.ini: a fleet's scenario ([fleet] robots, a waypoint's formation or hold) is swum by swim fleet"
+# an existing output is left as it was by a refusal
+mkdir -p "$T/keep" && echo old >"$T/keep/summary.json"
+expect 2 "$SWIM" fleet "$T/robot2.ini" -d "$T/keep"
+[ "$(cat "$T/keep/summary.json")" = old ] && [ "$(ls "$T/keep")" = summary.json ] && ok ||
+    bad "a refusal changed an existing output"
+
+echo "fleet tests ($SWIM${QUICK:+, quick}): $passed passed, $failed failed"
+[ "$failed" -eq 0 ]
