@@ -7,6 +7,7 @@
 #include <stdio.h>
 #include <stdlib.h>
 #include <string.h>
+#include <time.h>
 
 #include "swim_controller.h"
 
@@ -392,10 +393,18 @@ static swim_session_end finish_robots(swim_fleet_run *F, char *why, size_t size)
     return worst;
 }
 
+static double wall_clock(void)
+{
+    struct timespec ts;
+    clock_gettime(CLOCK_MONOTONIC, &ts);
+    return ts.tv_sec + 1e-9 * ts.tv_nsec;
+}
+
 swim_session_end swim_fleet_swim(const char *path, const char *const *overrides,
                                  int n_overrides, const swim_fleet_options *o,
                                  swim_fleet_result *out, char *why, size_t why_size)
 {
+    double wall0 = wall_clock();
     swim_fleet_run F = {.o = o, .res = out};
     memset(out, 0, sizeof *out);
     why[0] = '\0';
@@ -450,6 +459,7 @@ swim_session_end swim_fleet_swim(const char *path, const char *const *overrides,
         out->field_rms_robots_m_s = F.field_n ? sqrt(F.field_sum2 / F.field_n) : NAN;
         out->field_rms_grid_m_s = swim_fleet_field_grid(&F, NULL, NULL);
     }
+    out->wall_s = wall_clock() - wall0; /* the outputs' writing aside */
     if ((end == SWIM_SESSION_OK || end == SWIM_SESSION_FAILED) && o->dir &&
         swim_fleet_write(&F, o->dir, &err) != SWIM_OK)
         end = refuse(why, why_size, SWIM_SESSION_ERROR, "%s", err.msg);

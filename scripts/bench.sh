@@ -33,6 +33,10 @@ TMP=$(mktemp)
     echo
     sh bench/oracle.sh bin/swim
     echo
+    echo "## A fleet's cost against its size (bench/fleet.sh)"
+    echo
+    sh bench/fleet.sh bin/swim
+    echo
     echo "## From a drive to a fitted robot (bench/road.sh)"
     echo
     sh bench/road.sh bin/swim
