@@ -22,6 +22,11 @@ typedef struct {
     /* m/s through the water the course asks for (a fleet's robot keeping
      * its slot); 0: the cruise gait's, as fast as the robot swims */
     double speed;
+    /* 1: heading_ref is already the heading through the water that makes
+     * the course good in the current (a fleet's robot, whose course is
+     * ill-defined when it is nearly still over ground): the controller
+     * adds no crab of its own */
+    int crabbed;
 } swim_goal;
 
 /* How far a robot at (x, y), distance from the goal's waypoint, is from
@@ -42,7 +47,7 @@ static inline double swim_goal_to_go(const swim_goal *g, double x, double y)
 /* A goal with a reference and a line only (no legs ahead, no distance). */
 static inline swim_goal swim_goal_plain(double heading_ref, swim_line leg)
 {
-    swim_goal g = {heading_ref, leg, {0, 0}, 0, NAN, 0, {{0, 0, 0, 1}}, {0}, 0};
+    swim_goal g = {heading_ref, leg, {0, 0}, 0, NAN, 0, {{0, 0, 0, 1}}, {0}, 0, 0};
     return g;
 }
 

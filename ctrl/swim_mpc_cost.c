@@ -77,7 +77,7 @@ void swim_mpc_problem_of(const swim_mpc *m, const swim_goal *goal, const double 
         v = goal->speed;
     }
     double period = p->period = swim_gait_period(p->cruise, p->cruise);
-    p->ref[0] = with_crab(goal->heading_ref, e, v);
+    p->ref[0] = goal->crabbed ? goal->heading_ref : with_crab(goal->heading_ref, e, v);
     p->line[0] = goal->leg;
     int legs = 1;
     for (int j = 1; m->set.preview && isfinite(goal->distance) && j <= goal->n_ahead; j++) {

@@ -303,6 +303,8 @@ static void advance(swim_fleet_guide *g, double t)
 
 /* ---- the neighbours --------------------------------------------------------- */
 
+static void wanted(const swim_fleet_guide *g, int i, double t, double *vx_out, double *vy_out);
+
 static unsigned cell_hash(long cx, long cy, unsigned mask)
 {
     return (unsigned)((unsigned long)cx * 73856093UL ^ (unsigned long)cy * 19349663UL) & mask;
@@ -371,8 +373,9 @@ static void neighbours_of(swim_fleet_guide *g, int i, double t, swim_point at, n
                     continue;
                 nb->px[nb->n] = p.x - at.x;
                 nb->py[nb->n] = p.y - at.y;
-                nb->vx[nb->n] = g->moved[j] ? g->vx[j] : 0;
-                nb->vy[nb->n] = g->moved[j] ? g->vy[j] : 0;
+                /* what the neighbour wants: the formation is every robot's
+                 * plan, free of the tracker's noise */
+                wanted(g, j, t, &nb->vx[nb->n], &nb->vy[nb->n]);
                 nb->n++;
             }
 }
@@ -388,7 +391,7 @@ static double candidate_cost(const swim_fleet_guide *g, const neighbours *nb, do
         double rx = 2 * vx - ox - nb->vx[k], ry = 2 * vy - oy - nb->vy[k];
         double tc = time_to_within(nb->px[k], nb->py[k], rx, ry, r);
         if (tc < HORIZON_S)
-            J += 0.3 * (HORIZON_S / fmax(tc, 0.05) - 1);
+            J += 1.0 * (HORIZON_S / fmax(tc, 0.05) - 1);
     }
     return J;
 }
@@ -403,7 +406,7 @@ static void avoid(swim_fleet_guide *g, int i, double t, swim_point at, double cx
     neighbours_of(g, i, t, at, &nb);
     if (nb.n == 0)
         return;
-    double wx = *vx, wy = *vy, ox = g->moved[i] ? g->vx[i] : 0, oy = g->moved[i] ? g->vy[i] : 0;
+    double wx = *vx, wy = *vy, ox = wx, oy = wy;
     double best = candidate_cost(g, &nb, wx, wy, wx, wy, ox, oy), bx = wx, by = wy;
     double top = g->sp.top;
     for (int a = 0; a < 24; a++)
@@ -421,16 +424,12 @@ static void avoid(swim_fleet_guide *g, int i, double t, swim_point at, double cx
     *vy = by;
 }
 
-int swim_fleet_guide_goal(swim_fleet_guide *g, int i, double t, double current_x,
-                          double current_y, swim_goal *goal, int *target)
+/* The velocity over ground robot i wants at t, where it is taken to be:
+ * its slot's velocity (the reference's, the formation's turn, its way to
+ * a new formation) and its gap over pursuit_time. */
+static void wanted(const swim_fleet_guide *g, int i, double t, double *vx_out, double *vy_out)
 {
-    advance(g, t);
-    if (g->done)
-        return 1;
-    double cx = isfinite(current_x) ? current_x : 0, cy = isfinite(current_y) ? current_y : 0;
     swim_point at = robot_at(g, i, t), slot = swim_fleet_guide_slot(g, i, NULL);
-    /* the slot's velocity: the reference's, the formation's turn, and its
-     * way to a new formation */
     double rx = slot.x - g->ref.x, ry = slot.y - g->ref.y;
     double vx = g->vref_x - g->psi_dot * ry, vy = g->vref_y + g->psi_dot * rx;
     if (morphed(g) < 1) {
@@ -445,15 +444,29 @@ int swim_fleet_guide_goal(swim_fleet_guide *g, int i, double t, double current_x
         px *= most / pull;
         py *= most / pull;
     }
-    vx += px;
-    vy += py;
+    *vx_out = vx + px;
+    *vy_out = vy + py;
+}
+
+int swim_fleet_guide_goal(swim_fleet_guide *g, int i, double t, double current_x,
+                          double current_y, swim_goal *goal, int *target)
+{
+    advance(g, t);
+    if (g->done)
+        return 1;
+    double cx = isfinite(current_x) ? current_x : 0, cy = isfinite(current_y) ? current_y : 0;
+    swim_point at = robot_at(g, i, t), slot = swim_fleet_guide_slot(g, i, NULL);
+    double ex = slot.x - at.x, ey = slot.y - at.y, vx, vy;
+    wanted(g, i, t, &vx, &vy);
     avoid(g, i, t, at, cx, cy, &vx, &vy);
-    /* through the water, within what the robot can swim */
+    /* through the water, within what the robot can swim: its heading
+     * there is the reference (a course nearly still over ground says
+     * nothing of where to point, the water does), the line the course's */
     double wx = vx - cx, wy = vy - cy, w = hypot(wx, wy);
-    double course = hypot(vx, vy) > 1e-4 ? swim_heading_of(vx, vy)
-                    : w > 1e-6          ? swim_heading_of(wx, wy)
-                                        : swim_heading_of(ex, ey);
-    *goal = swim_goal_plain(course, swim_line_along(at.x, at.y, course));
+    double heading = w > 1e-6 ? swim_heading_of(wx, wy) : swim_heading_of(ex, ey);
+    double course = hypot(vx, vy) > 2e-3 ? swim_heading_of(vx, vy) : heading;
+    *goal = swim_goal_plain(heading, swim_line_along(at.x, at.y, course));
+    goal->crabbed = 1;
     goal->speed = w >= g->sp.top ? 0 : fmax(g->sp.slowest, w);
     *target = g->leg - 1 < g->w->n ? g->leg - 1 : g->w->n - 1;
     return 0;

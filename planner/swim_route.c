@@ -169,6 +169,7 @@ void swim_route_goal(swim_route *r, swim_point p, swim_goal *goal)
     goal->distance = hypot(p.x - b.x, p.y - b.y);
     goal->n_ahead = 0;
     goal->speed = 0; /* the cruise gait */
+    goal->crabbed = 0;
     for (int leg = r->leg + 1; !swim_route_done(r) && leg <= r->n && goal->n_ahead < SWIM_GOAL_AHEAD;
          leg++) {
         swim_point from = r->wp[leg - 1], to = r->wp[leg];

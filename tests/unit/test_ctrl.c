@@ -376,6 +376,44 @@ static void a_speed_asked_is_swum(void **state)
     }
 }
 
+/* A goal whose heading is already the heading through the water (a
+ * fleet's, crabbed = 1) is swum as given: in an estimated 2 cm/s current
+ * across, asked 30 deg at 4 cm/s to hold a course along +y, the robot
+ * holds 30 deg; crabbing it again would turn it some 30 deg further. */
+static void a_crabbed_goal_is_not_crabbed_again(void **state)
+{
+    (void)state;
+    swim_mpc_settings set;
+    quiet_settings(&set);
+    swim_estimator_settings es;
+    swim_estimator_settings_default(&es);
+    es.enabled = 0; /* the estimate set below holds */
+    swim_mpc *m = new_mpc(&set, &es);
+    swim_estimate e;
+    swim_estimate_neutral(&e);
+    e.current_x = 0.02;
+    double h = swim_heading_of(-0.02, sqrt(0.04 * 0.04 - 0.02 * 0.02));
+    swim_map_start s;
+    swim_map_start_rest(0, 0, h, &s);
+    swim_mpc_reset(m, 0, 0, h);
+    swim_mpc_testing_set_estimate(m, &e);
+    double hm = h, sum = 0;
+    for (int k = 0; k < 14; k++) {
+        swim_goal goal = swim_goal_plain(h, (swim_line){s.x, s.y, 0, 1});
+        goal.crabbed = 1;
+        goal.speed = 0.04;
+        swim_mpc_decision d;
+        assert_int_equal(swim_mpc_decide(m, &goal, &d), SWIM_OK);
+        swim_map_step(&map, &s, d.omega1, d.omega2, &hm, &s);
+        swim_mpc_observe(m, hm, s.x, s.y);
+        if (k >= 6)
+            sum += hm / 8;
+    }
+    if (!(fabs(sum - h) < 3 * DEG))
+        fail_msg("asked %.1f deg, swum %.1f deg", h / DEG, sum / DEG);
+    swim_mpc_free(m);
+}
+
 static void no_error_swims_straight_and_fast(void **state)
 {
     (void)state;
@@ -1270,6 +1308,7 @@ int main(void)
     const struct CMUnitTest tests[] = {
         cmocka_unit_test(headings_follow_the_model_convention),
         cmocka_unit_test(a_speed_asked_is_swum),
+        cmocka_unit_test(a_crabbed_goal_is_not_crabbed_again),
         cmocka_unit_test(a_robot_decided_a_cycle_ahead_swims_the_square),
         cmocka_unit_test(line_of_sight_points_back_to_the_leg),
         cmocka_unit_test(legs_switch_on_radius_or_finish_line),

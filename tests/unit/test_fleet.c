@@ -261,7 +261,8 @@ static void robots_in_their_slots_swim_at_the_formations_speed(void **state)
 }
 
 /* In a current across the path, a robot on its slot is asked for the
- * velocity through the water that holds its course: |v - c|. */
+ * velocity through the water that holds its course: v - c, its heading
+ * (crabbed already) and its speed; the line is the course's. */
 static void the_current_is_in_the_speed_asked(void **state)
 {
     (void)state;
@@ -274,7 +275,10 @@ static void the_current_is_in_the_speed_asked(void **state)
         swim_fleet_guide_seen(g, 1, k, 0.25, 0.03 * k);
         swim_fleet_guide_goal(g, 0, k, 0.02, 0, &goal, &target);
     }
-    assert_near(goal.heading_ref, 0, 1e-9); /* the course over ground: the MPC crabs */
+    assert_near(goal.heading_ref, swim_heading_of(-0.02, 0.03), 1e-9);
+    assert_true(goal.crabbed);
+    assert_near(goal.leg.ux, 0, 1e-12);
+    assert_near(goal.leg.uy, 1, 1e-12);
     assert_near(goal.speed, hypot(0.03, 0.02), 1e-9);
     swim_fleet_guide_free(g);
 }
@@ -309,36 +313,38 @@ static void a_hold_keeps_the_reference_on_station(void **state)
     swim_fleet_guide_free(g);
 }
 
-/* Two robots head on, 1 m apart, each wanting the other's place: the
- * velocities the guide gives them would not bring them within the
- * separation for the next 6 s (straight on, they would meet in 8 s). */
-static void robots_head_on_are_turned_aside(void **state)
+/* A robot swept past its neighbour (tracked at 0.6 m, its slot at -0.25,
+ * the neighbour at 0.25 in its own): the way back runs through the
+ * neighbour, so the guide turns them aside, each taking half; the
+ * velocities they are given would not bring the two within the
+ * separation for the next 6 s (the straight way back would, in 3 s). */
+static void a_robot_in_the_way_is_passed_aside(void **state)
 {
     (void)state;
     two_abreast(0);
-    fleet.formation[0].slot[0] = (swim_point){0.5, 0};
-    fleet.formation[0].slot[1] = (swim_point){-0.5, 0};
-    fleet.x[0] = -0.5, fleet.x[1] = 0.5;
     wps.point[0] = (swim_point){0, 0};
     swim_fleet_guide *g = swim_fleet_guide_new(&fleet, &wps, 0.24, 0.03, speeds);
-    /* the robots know they swim towards each other */
-    swim_fleet_guide_seen(g, 0, 0, -0.54, 0);
-    swim_fleet_guide_seen(g, 1, 0, 0.54, 0);
-    swim_fleet_guide_seen(g, 0, 1, -0.5, 0);
-    swim_fleet_guide_seen(g, 1, 1, 0.5, 0);
+    swim_fleet_guide_seen(g, 0, 0, -0.25, 0);
+    swim_fleet_guide_seen(g, 1, 0, 0.25, 0);
+    swim_fleet_guide_seen(g, 0, 1, 0.6, 0.01);
+    swim_fleet_guide_seen(g, 1, 1, 0.25, 0);
     swim_goal ga, gb;
     int target;
-    swim_fleet_guide_goal(g, 0, 1, 0, 0, &ga, &target);
-    swim_fleet_guide_goal(g, 1, 1, 0, 0, &gb, &target);
-    double ax, ay, bx, by;
-    double va = ga.speed > 0 ? ga.speed : speeds.top, vb = gb.speed > 0 ? gb.speed : speeds.top;
+    assert_int_equal(swim_fleet_guide_goal(g, 0, 1, 0, 0, &ga, &target), 0);
+    assert_int_equal(swim_fleet_guide_goal(g, 1, 1, 0, 0, &gb, &target), 0);
+    double va = ga.speed > 0 ? ga.speed : speeds.top, ax, ay;
+    double vb = gb.speed > 0 ? gb.speed : speeds.top, bx, by;
     swim_heading_dir(ga.heading_ref, &ax, &ay);
     swim_heading_dir(gb.heading_ref, &bx, &by);
-    double least = INFINITY;
-    for (double t = 0; t <= 6; t += 0.05)
-        least = fmin(least, hypot(1 + (vb * bx - va * ax) * t, (vb * by - va * ay) * t));
+    double least = INFINITY, straight = INFINITY;
+    for (double t = 0; t <= 6; t += 0.05) {
+        least = fmin(least, hypot(0.6 + (va * ax - vb * bx) * t - 0.25,
+                                  0.01 + (va * ay - vb * by) * t));
+        straight = fmin(straight, hypot(0.6 - 0.036 * t - 0.25, 0.01));
+    }
+    assert_true(straight < 0.24);
     if (!(least >= 0.24))
-        fail_msg("head on: they come within %g m", least);
+        fail_msg("passing: they come within %g m", least);
     swim_fleet_guide_free(g);
 }
 
@@ -396,7 +402,7 @@ int main(void)
         cmocka_unit_test(robots_in_their_slots_swim_at_the_formations_speed),
         cmocka_unit_test(the_current_is_in_the_speed_asked),
         cmocka_unit_test(a_hold_keeps_the_reference_on_station),
-        cmocka_unit_test(robots_head_on_are_turned_aside),
+        cmocka_unit_test(a_robot_in_the_way_is_passed_aside),
         cmocka_unit_test(a_fleet_waypoint_names_its_formation_and_hold),
     };
     return cmocka_run_group_tests(tests, NULL, NULL);
