@@ -162,6 +162,12 @@ void swim_svg_cross(swim_svg *s, const swim_svg_axes *a, double x, double y, dou
 void swim_svg_arrow(swim_svg *s, const swim_svg_axes *a, double x, double y,
                     double angle, double len, const char *color)
 {
+    swim_svg_arrow_wide(s, a, x, y, angle, len, color, 1.3);
+}
+
+void swim_svg_arrow_wide(swim_svg *s, const swim_svg_axes *a, double x, double y,
+                         double angle, double len, const char *color, double width)
+{
     double X = map_x(a, x), Y = map_y(a, y);
     /* screen y points down */
     double dx = cos(angle) * len, dy = -sin(angle) * len;
@@ -169,9 +175,9 @@ void swim_svg_arrow(swim_svg *s, const swim_svg_axes *a, double x, double y,
     double hx = -dx * 0.3, hy = -dy * 0.3;
     fprintf(s->f,
             "<path d=\"M%.1f,%.1f L%.1f,%.1f M%.1f,%.1f L%.1f,%.1f M%.1f,%.1f "
-            "L%.1f,%.1f\" stroke=\"%s\" stroke-width=\"1.3\" fill=\"none\"/>\n",
+            "L%.1f,%.1f\" stroke=\"%s\" stroke-width=\"%.2g\" fill=\"none\"/>\n",
             X, Y, X2, Y2, X2, Y2, X2 + hx * 0.94 - hy * 0.5, Y2 + hy * 0.94 + hx * 0.5,
-            X2, Y2, X2 + hx * 0.94 + hy * 0.5, Y2 + hy * 0.94 - hx * 0.5, color);
+            X2, Y2, X2 + hx * 0.94 + hy * 0.5, Y2 + hy * 0.94 - hx * 0.5, color, width);
 }
 
 void swim_svg_marker(swim_svg *s, const swim_svg_axes *a, double x, double y,

@@ -39,6 +39,10 @@ void swim_svg_cross(swim_svg *s, const swim_svg_axes *a, double x, double y, dou
                     const char *color);
 void swim_svg_arrow(swim_svg *s, const swim_svg_axes *a, double x, double y,
                     double angle, double length_px, const char *color);
+/* The same with its stroke width (px): a wide one under a thin one shows
+ * both where they agree (a true field and its estimate). */
+void swim_svg_arrow_wide(swim_svg *s, const swim_svg_axes *a, double x, double y,
+                         double angle, double length_px, const char *color, double width);
 void swim_svg_marker(swim_svg *s, const swim_svg_axes *a, double x, double y,
                      double radius_px, const char *color, int filled);
 void swim_svg_circle_data(swim_svg *s, const swim_svg_axes *a, double x,

@@ -145,8 +145,8 @@ static void draw_separation(swim_svg *s, const swim_fleet_run *F, double px, dou
     swim_svg_axes a = swim_svg_panel(s, px, py, pw, ph, 0, fmax(t1, 1), 0, top, "t (s)",
                                      "least separation (m)", 0);
     double tx[2] = {0, fmax(t1, 1)}, sy[2] = {F->sep, F->sep}, cy[2] = {F->contact, F->contact};
-    swim_svg_polyline(s, &a, tx, sy, 2, 1, "#2a9d3a", 1, "5,3");
-    swim_svg_polyline(s, &a, tx, cy, 2, 1, "#d62728", 1, "5,3");
+    swim_svg_polyline(s, &a, tx, sy, 2, 1, "#2a9d3a", 2, "5,3");
+    swim_svg_polyline(s, &a, tx, cy, 2, 1, "#d62728", 2, "5,3");
     double *d = malloc(sizeof *d * (size_t)(F->n_sep ? F->n_sep : 1));
     if (d) {
         for (long k = 0; k < F->n_sep; k++)
@@ -172,7 +172,7 @@ static void field_arrows(void *user, double x, double y, double cx, double cy, d
     arrows *w = user;
     double lt = hypot(tx, ty) * w->scale, le = hypot(cx, cy) * w->scale;
     if (lt > 0.5)
-        swim_svg_arrow(w->s, w->a, x, y, atan2(ty, tx), lt, "#999999");
+        swim_svg_arrow_wide(w->s, w->a, x, y, atan2(ty, tx), lt, "#bbbbbb", 4);
     if (le > 0.5)
         swim_svg_arrow(w->s, w->a, x, y, atan2(cy, cx), le, "#e08a00");
 }
@@ -207,7 +207,7 @@ static void draw_field(swim_svg *s, const swim_fleet_run *F, double px, double p
     swim_fleet_field_grid(F, field_arrows, &w);
     char key[96];
     snprintf(key, sizeof key, "%.3g m/s: the true current", fmax(m.most, 0.005));
-    swim_svg_legend_arrow(s, px + 10, py + 14, 0.9 * h * ppm, "#999999", key);
+    swim_svg_legend_arrow(s, px + 10, py + 14, 0.9 * h * ppm, "#bbbbbb", key);
     swim_svg_legend_arrow(s, px + 10, py + 28, 0.9 * h * ppm, "#e08a00",
                           "the fleet's estimate");
 }
@@ -224,9 +224,13 @@ static void write_plot(const swim_fleet_run *F, FILE *f)
     swim_svg_begin(&s, f, 1100, 620, title);
     double x0, x1, y0, y1;
     swim_fleet_extent(F, &x0, &x1, &y0, &y1);
+    y1 += 0.12 * (y1 - y0); /* room for the legend above the paths */
     swim_svg_axes tank = swim_svg_panel(&s, 60, 40, 560, 540, x0, x1, y0, y1, "x (m)",
                                         "y (m)", 1);
     draw_tank(&s, F, &tank);
+    swim_svg_legend(&s, 70, 54, "#b07cc6", "6,4", "the formation's reference point, waypoint to waypoint");
+    swim_svg_legend_marker(&s, 70, 68, "#b07cc6", "each formation's slots where it is taken (the separation)");
+    swim_svg_legend(&s, 70, 82, "#1f5fbf", NULL, "each robot's path, from its start (open) to its end");
     draw_separation(&s, F, 690, 40, 380, 230);
     draw_field(&s, F, 690, 330, 380, 250);
     swim_svg_end(&s);

@@ -97,5 +97,21 @@ render "$T/c.svg" && ok || bad "rsvg-convert: campaign"
 for c in 1f5fbf 2a9d3a e08a00; do mark "$T/c.svg.png" 80 60 520 480 $c 12 "the campaign's column #$c"; done
 has "$T/c.svg" ">a variant not completed (0)<"
 
+# ---- a fleet: its paths and slots, its separations, its field ----------------
+expect 0 "$SWIM" fleet scenarios/fleet_station.ini -d "$T/fleet"
+P=$T/fleet/plot.svg
+render "$P" && ok || bad "rsvg-convert: $(cat "$P.render.err")"
+has "$P" "4 robots, completed in "
+has "$P" ">1 square<"
+for hue in 1f5fbf e08a00 2a9d3a d6279a; do # the tank: each robot's path
+    mark "$P.png" 60 90 620 580 "$hue" 150 "robot #$hue's path"
+done
+mark "$P.png" 60 90 620 580 b07cc6 100 "the slots and the reference's path"
+mark "$P.png" 690 90 1070 270 1f5fbf 150 "the least separation over time"
+mark "$P.png" 690 90 1070 270 2a9d3a 60 "the separation kept"
+mark "$P.png" 690 90 1070 270 d62728 60 "the contact line"
+mark "$P.png" 690 370 1070 580 e08a00 100 "the estimated field's arrows"
+mark "$P.png" 690 370 1070 580 bbbbbb 100 "the true field's arrows"
+
 echo "plots: $passed passed, $failed failed"
 [ "$failed" -eq 0 ]
