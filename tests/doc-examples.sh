@@ -73,7 +73,7 @@ awk -v out="$B" '
         if (n == 0) return 0
         w = a[1]
         if (w == "swim" || w == "bin/swim")
-            return a[2] ~ /^(simulate|sweep|identify|run|export|campaign|campaign-merge|fit|drive|tank|identity|help|--version|--help)$/
+            return a[2] ~ /^(simulate|sweep|identify|run|fleet|export|campaign|campaign-merge|fit|drive|tank|identity|help|--version|--help)$/
         return w ~ /^(make|printf|awk|sbatch|parallel|sh|\{)$/
     }
     function flush() {
