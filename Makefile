@@ -241,6 +241,7 @@ firmware-tests: bin/swim $(V_san)/bin/swim
 # swim drive against swim tank: two processes, a pseudo-terminal, UDP on 127.0.0.1
 drive-tests: bin/swim $(V_san)/bin/swim $(PNG_COUNT)
 	@SWIM_SAN=$(V_san)/bin/swim PNG_COUNT=$(PNG_COUNT) sh tests/drive/run.sh bin/swim build/drive-test
+	@sh tests/drive/fleet.sh bin/swim build/drive-test-fleet
 
 unit-tests: $(PLAIN_TESTS) $(SAN_TESTS)
 	@sh tests/run-unit.sh $(PLAIN_TESTS) $(SAN_TESTS)

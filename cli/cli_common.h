@@ -5,6 +5,7 @@
 
 #include <stdio.h>
 
+#include "swim_fleet.h"
 #include "swim_outfile.h"
 #include "swim_scenario.h"
 #include "swim_session.h"
@@ -120,6 +121,8 @@ int swim_cmd_sweep(int argc, char **argv);
 int swim_cmd_identify(int argc, char **argv);
 int swim_cmd_run(int argc, char **argv);
 int swim_cmd_fleet(int argc, char **argv);
+/* The one line a fleet's end says (swim fleet, a fleet's swim drive). */
+void swim_cli_fleet_line(const char *path, const swim_fleet_result *r, const char *dir);
 int swim_cmd_export(int argc, char **argv);
 int swim_cmd_campaign(int argc, char **argv);
 int swim_cmd_campaign_merge(int argc, char **argv);

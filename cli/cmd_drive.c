@@ -63,6 +63,7 @@ static const char *const help =
 typedef struct {
     const char *dir, *map_path;
     int dry_run, quiet;
+    const swim_cli_input *in;
 } drive_args;
 
 static volatile sig_atomic_t stop_signal;
@@ -168,9 +169,37 @@ static int dry_run(const char *cmd, const swim_scenario *sc, swim_plant *robot,
 /* With the scenario loaded: the session's parts (what can be checked
  * before the port opens first, the robot found and checked last), then
  * the swim or the dry run. */
+/* A fleet: every robot on its [fleet] port, one tracker for all. */
+static int drive_fleet(const char *cmd, const drive_args *a)
+{
+    swim_fleet_options o = {.dir = a->dir, .map_path = a->map_path, .interrupted = &stop_signal,
+                            .voice = swim_cli_voice(cmd), .live = 1, .dry_run = a->dry_run};
+    swim_fleet_result *r = malloc(sizeof *r);
+    if (!r)
+        return swim_cli_error(cmd, SWIM_EXIT_RUN, "out of memory");
+    char why[1200];
+    swim_session_end end = swim_fleet_swim(a->in->scenario, a->in->overrides,
+                                           a->in->n_overrides, &o, r, why, sizeof why);
+    int rc;
+    if (end == SWIM_SESSION_OK || end == SWIM_SESSION_INCOMPLETE) {
+        if (!a->dry_run)
+            swim_cli_fleet_line(a->in->scenario, r, a->dir);
+        rc = end == SWIM_SESSION_OK ? SWIM_EXIT_OK : SWIM_EXIT_INCOMPLETE;
+    } else {
+        rc = swim_cli_error(cmd, end == SWIM_SESSION_REFUSED ? SWIM_EXIT_USAGE : SWIM_EXIT_RUN,
+                            "%s", why);
+    }
+    free(r);
+    if (stop_signal && rc != 128 + (int)stop_signal)
+        rc = 128 + (int)stop_signal;
+    return rc;
+}
+
 static int drive(const char *cmd, swim_scenario *sc, void *user)
 {
     const drive_args *a = user;
+    if (sc->fleet.n > 0)
+        return drive_fleet(cmd, a);
     swim_session_options o = {.cmd = cmd, .plant = "robot", .dir = a->dir,
                               .map_path = a->map_path, .dry_run = a->dry_run, .quiet = a->quiet,
                               .interrupted = &stop_signal, .voice = swim_cli_voice(cmd)};
@@ -199,7 +228,7 @@ int swim_cmd_drive(int argc, char **argv)
 {
     const char *cmd = "drive";
     swim_cli_input in = {0};
-    drive_args a = {"out/drive", NULL, 0, 0};
+    drive_args a = {"out/drive", NULL, 0, 0, &in};
     int rc = parse(argc, argv, &in, &a);
     if (rc != SWIM_EXIT_OK)
         return rc < 0 ? SWIM_EXIT_OK : rc;

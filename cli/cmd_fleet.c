@@ -59,7 +59,7 @@ static const char *mm(double v, const char *unit, char *buf, size_t size)
     return buf;
 }
 
-static void say_result(const char *path, const swim_fleet_result *r, const char *dir)
+void swim_cli_fleet_line(const char *path, const swim_fleet_result *r, const char *dir)
 {
     char a[32], b[32], c[32], d[32];
     printf("%s: %s, %d robots in %.1f s; least separation %s (kept %.3g m), %d contact%s%s; "
@@ -90,7 +90,7 @@ int swim_cmd_fleet(int argc, char **argv)
     switch (end) {
     case SWIM_SESSION_OK:
     case SWIM_SESSION_INCOMPLETE:
-        say_result(in.scenario, r, a.dir);
+        swim_cli_fleet_line(in.scenario, r, a.dir);
         rc = end == SWIM_SESSION_OK ? SWIM_EXIT_OK : SWIM_EXIT_INCOMPLETE;
         break;
     case SWIM_SESSION_REFUSED:

@@ -1,10 +1,12 @@
 /* swim tank: a virtual tank for swim drive, with its truth. */
+#include <errno.h>
 #include <getopt.h>
 #include <math.h>
 #include <signal.h>
 #include <stdio.h>
 #include <stdlib.h>
 #include <string.h>
+#include <sys/wait.h>
 #include <unistd.h>
 
 #include "cli_common.h"
@@ -58,6 +60,8 @@ static const char *const help =
 typedef struct {
     const char *link, *tracker, *dir, *speed;
     int once;
+    const swim_cli_input *in;
+    const char *tracker_id;     /* a fleet's robot: its id first on each line */
 } tank_args;
 
 static volatile sig_atomic_t interrupted;
@@ -157,6 +161,8 @@ static int configure(const char *cmd, swim_scenario *sc, const tank_args *a,
     c->port = ts.port;
     c->speed = speed;
     c->interrupted = &interrupted;
+    if (a->tracker_id)
+        snprintf(c->tracker_id, sizeof c->tracker_id, "%s", a->tracker_id);
     return SWIM_EXIT_OK;
 }
 
@@ -220,9 +226,110 @@ static void session_done(void *user, const swim_tank_result *r)
             k->sc->waypoints.n, k->a->dir);
 }
 
+static int run_tank(const char *cmd, swim_scenario *sc, void *user);
+
+/* A fleet: a tank a robot, each in a process of its own (its board in a
+ * simavr of its own, on its [fleet] port), all sending to the one
+ * tracker address, each line its robot's [tracker] id first; a signal to
+ * this one is every robot's. */
+static pid_t children[SWIM_FLEET_MAX];
+static int n_children;
+
+static void stop_children(int sig)
+{
+    (void)sig;
+    interrupted = 1;
+    for (int k = 0; k < n_children; k++)
+        kill(children[k], SIGTERM);
+}
+
+static int tank_fleet(const char *cmd, const swim_scenario *sc, const tank_args *a)
+{
+    if (a->link)
+        return swim_cli_error(cmd, SWIM_EXIT_USAGE, "--link: a fleet's boards are on its [fleet] "
+                              "port paths (one a robot), not one --link");
+    char ids[SWIM_FLEET_MAX][32];
+    int n = 0;
+    for (const char *p = sc->tracker.ids; *p && n < SWIM_FLEET_MAX;) {
+        while (*p == ' ' || *p == '\t')
+            p++;
+        size_t len = strcspn(p, " \t");
+        if (!len)
+            break;
+        snprintf(ids[n++], sizeof ids[0], "%.*s", (int)(len < 31 ? len : 31), p);
+        p += len;
+    }
+    if (!sc->tracker.ids[0])
+        for (; n < sc->fleet.n; n++)
+            snprintf(ids[n], sizeof ids[0], "%d", n + 1);
+    if (n != sc->fleet.n)
+        return swim_cli_error(cmd, SWIM_EXIT_USAGE, "%s: [tracker] ids: %d ids for %d robots",
+                              sc->path, n, sc->fleet.n);
+    for (int k = 0; k < sc->fleet.n; k++)
+        if (!sc->fleet.port[k][0])
+            return swim_cli_error(cmd, SWIM_EXIT_USAGE, "%s: [fleet] port: robot %d has no "
+                                  "port (port = %d PATH)", sc->path, k + 1, k + 1);
+    struct sigaction sa = {0};
+    sa.sa_handler = stop_children;
+    sigaction(SIGINT, &sa, NULL);
+    sigaction(SIGTERM, &sa, NULL);
+    sigaction(SIGHUP, &sa, NULL);
+    fflush(NULL);
+    for (int k = 0; k < sc->fleet.n; k++) {
+        pid_t pid = fork();
+        if (pid < 0) {
+            stop_children(0);
+            break;
+        }
+        if (pid == 0) { /* robot k's tank */
+            signal(SIGINT, SIG_DFL);
+            signal(SIGTERM, SIG_DFL);
+            signal(SIGHUP, SIG_DFL);
+            swim_scenario *own = malloc(sizeof *own);
+            char why[1200], dir[1100];
+            if (!own)
+                _exit(SWIM_EXIT_RUN);
+            swim_session_end end = swim_fleet_robot_scenario(a->in->scenario, a->in->overrides,
+                                                             a->in->n_overrides, sc, k, 1, own,
+                                                             why, sizeof why);
+            if (end != SWIM_SESSION_OK)
+                _exit(swim_cli_error(cmd, SWIM_EXIT_USAGE, "%s", why));
+            snprintf(dir, sizeof dir, "%s/robot%d", a->dir, k + 1);
+            tank_args mine = *a;
+            mine.link = sc->fleet.port[k];
+            mine.dir = dir;
+            mine.tracker_id = ids[k];
+            int rc = run_tank(cmd, own, &mine);
+            fflush(NULL);
+            _exit(rc);
+        }
+        children[n_children++] = pid;
+    }
+    int worst = SWIM_EXIT_OK;
+    for (int left = n_children; left > 0; left--) {
+        int status;
+        pid_t pid;
+        while ((pid = wait(&status)) < 0 && errno == EINTR)
+            ;
+        if (pid < 0)
+            break;
+        int rc = WIFEXITED(status) ? WEXITSTATUS(status) : SWIM_EXIT_RUN;
+        /* a robot's tank that could not begin: the fleet's cannot (one that
+         * died later is a board that died: the others play on) */
+        if (rc == SWIM_EXIT_USAGE && !interrupted)
+            stop_children(0);
+        if (rc == SWIM_EXIT_USAGE || (rc != SWIM_EXIT_OK && worst != SWIM_EXIT_USAGE &&
+                                      (worst == SWIM_EXIT_OK || rc == SWIM_EXIT_RUN)))
+            worst = rc;
+    }
+    return worst;
+}
+
 static int run_tank(const char *cmd, swim_scenario *sc, void *user)
 {
     const tank_args *a = user;
+    if (sc->fleet.n > 0 && !a->tracker_id)
+        return tank_fleet(cmd, sc, a);
     tank_run *k = calloc(1, sizeof *k);
     if (!k)
         return swim_cli_error(cmd, SWIM_EXIT_RUN, "out of memory");
@@ -268,7 +375,7 @@ int swim_cmd_tank(int argc, char **argv)
 {
     const char *cmd = "tank";
     swim_cli_input in = {0};
-    tank_args a = {NULL, NULL, "out/tank", NULL, 0};
+    tank_args a = {NULL, NULL, "out/tank", NULL, 0, &in, NULL};
     int rc = parse(argc, argv, &in, &a);
     if (rc != SWIM_EXIT_OK)
         return rc < 0 ? SWIM_EXIT_OK : rc;

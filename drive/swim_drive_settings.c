@@ -2,6 +2,7 @@
 #include "swim_drive_settings.h"
 
 #include <arpa/inet.h>
+#include <ctype.h>
 #include <math.h>
 #include <stdio.h>
 #include <stdlib.h>
@@ -207,7 +208,8 @@ void swim_tracker_source_text(const swim_tracker_settings *s, char *buf, size_t 
     switch (s->kind) {
     case SWIM_SOURCE_UDP: snprintf(buf, size, "udp://%s:%d", s->host, s->port); break;
     case SWIM_SOURCE_STDIN: snprintf(buf, size, "-"); break;
-    case SWIM_SOURCE_PATH: snprintf(buf, size, "%s", s->path); break;
+    case SWIM_SOURCE_PATH:
+    case SWIM_SOURCE_FD: snprintf(buf, size, "%s", s->path); break;
     default: snprintf(buf, size, "(none)"); break;
     }
 }
@@ -248,12 +250,50 @@ static swim_status source_key(void *obj, const swim_ini_entry *e, char *why, siz
     return swim_tracker_source_parse(text, obj, why, size) ? SWIM_OK : SWIM_ERR_INVALID;
 }
 
+/* ids = ID...: names of letters, digits, '_' and '-', each once */
+static swim_status ids_key(void *obj, const swim_ini_entry *e, char *why, size_t size)
+{
+    swim_tracker_settings *s = obj;
+    const char *p = e->value;
+    int n = 0;
+    char seen[128][32];
+    while (*p) {
+        while (*p == ' ' || *p == '\t')
+            p++;
+        size_t len = strcspn(p, " \t");
+        if (!len)
+            break;
+        int ok = len < 32 && n < 128;
+        for (size_t i = 0; ok && i < len; i++)
+            ok = isalnum((unsigned char)p[i]) || p[i] == '_' || p[i] == '-';
+        for (int k = 0; ok && k < n; k++)
+            ok = !(strlen(seen[k]) == len && strncmp(seen[k], p, len) == 0);
+        if (!ok) {
+            snprintf(why, size, "'%.*s' is not a new tracker id (letters, digits, _ and -, under "
+                     "32, each once, 128 at most)", (int)(len < 40 ? len : 40), p);
+            return SWIM_ERR_INVALID;
+        }
+        snprintf(seen[n++], 32, "%.*s", (int)len, p);
+        p += len;
+    }
+    if (n == 0 || strlen(e->value) >= sizeof s->ids) {
+        snprintf(why, size, "give each robot's tracker id, in the robots' order (at most %zu "
+                 "characters)", sizeof s->ids - 1);
+        return SWIM_ERR_INVALID;
+    }
+    snprintf(s->ids, sizeof s->ids, "%s", e->value);
+    return SWIM_OK;
+}
+
 static const swim_custom_key link_custom[] = {
     {"port", port_key, "path", "", "", "swim drive: the serial device (/dev/ttyACM0) or "
      "pseudo-terminal", 0}};
 static const swim_custom_key tracker_custom[] = {
     {"source", source_key, "udp://127.0.0.1:PORT, a path or -", "", "",
-     "swim drive: where the tracker's poses come from", 0}};
+     "swim drive: where the tracker's poses come from", 0},
+    {"ids", ids_key, "ID...", "", "1 2 ...",
+     "swim drive with a [fleet]: each robot's tracker id, in the robots' order (a fleet's "
+     "datagrams are 'id,t,x,y[,theta]')", 0}};
 
 const swim_section_part swim_link_part = {"link", &swim_link_keys, SWIM_CUSTOM_KEYS(link_custom),
                                           link_defaults, link_ok};

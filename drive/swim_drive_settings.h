@@ -38,7 +38,11 @@ typedef struct {
                                  * poses are older than half the grace */
 } swim_drive_settings;
 
-typedef enum { SWIM_SOURCE_NONE = 0, SWIM_SOURCE_UDP, SWIM_SOURCE_PATH, SWIM_SOURCE_STDIN } swim_source_kind;
+/* SWIM_SOURCE_FD: a descriptor the caller holds (a fleet's robot, whose
+ * poses come from one tracker shared by all: swim_tracker_demux.h); not a
+ * scenario's */
+typedef enum { SWIM_SOURCE_NONE = 0, SWIM_SOURCE_UDP, SWIM_SOURCE_PATH, SWIM_SOURCE_STDIN,
+               SWIM_SOURCE_FD } swim_source_kind;
 typedef enum { SWIM_UNITS_M = 0, SWIM_UNITS_MM } swim_length_units;
 typedef enum { SWIM_CLOCK_UNIX = 0, SWIM_CLOCK_TRACKER } swim_tracker_clock;
 
@@ -48,7 +52,8 @@ typedef struct {
                                  * replay), or - (standard input) */
     char host[64];
     int port;
-    char path[SWIM_PATH_MAX];
+    char path[SWIM_PATH_MAX];   /* SWIM_SOURCE_FD: what it is, for messages */
+    int fd;                     /* SWIM_SOURCE_FD: the descriptor, lines as they come */
     swim_length_units units;    /* of x and y: m or mm */
     double origin_x, origin_y;  /* m: the tracker's origin in the tank's frame */
     double rotation;            /* rad: from the tank's x axis to the tracker's */
@@ -58,6 +63,8 @@ typedef struct {
                                  * (its top speed is 0.06) */
     double max_turn_rate;       /* rad/s: and a theta that turns faster: 600 deg/s (the body's
                                  * rocking peaks near 200) */
+    char ids[512];              /* a fleet's: each robot's tracker id, in the robots' order
+                                 * ("": 1, 2, ...) */
 } swim_tracker_settings;
 
 /* [tank]: the geofence (infinite by default) */

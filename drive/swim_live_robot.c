@@ -1,6 +1,7 @@
 /* The live robot as a plant: connecting (the tracker, the port, HELLO, the
  * first pose), each cycle in gait or reference mode, STOP, and its report. */
 #include <math.h>
+#include <pthread.h>
 #include <signal.h>
 #include <stdio.h>
 #include <stdlib.h>
@@ -18,24 +19,48 @@ static void robot_stop(void *state);
 
 /* ---- a crash stops the robot ------------------------------------------------ */
 
-/* The port of the robot connected now, and three STOPs for it, each with a
- * seq of its own, encoded ahead: a signal handler may only write(). */
-static volatile sig_atomic_t crash_fd = -1;
+/* The ports of the robots connected now (a fleet has several), and
+ * three STOPs, each with a seq of its own, encoded ahead: a signal
+ * handler may only write(). A slot is taken and given back under a lock
+ * (a fleet connects its robots in turn and frees them from their
+ * threads); the handler reads the slots without it. */
+#define CRASH_PORTS 128
+static volatile sig_atomic_t crash_fd[CRASH_PORTS];
+static volatile sig_atomic_t crash_used[CRASH_PORTS];
 static uint8_t crash_stops[3 * 6];
+static pthread_mutex_t crash_lock = PTHREAD_MUTEX_INITIALIZER;
 
 static void arm_crash_stop(int fd, uint8_t seq)
 {
+    pthread_mutex_lock(&crash_lock);
     for (int i = 0; i < 3; i++) {
         swim_link_frame f = {SWIM_LINK_STOP, (uint8_t)(seq + i), 0, {0}};
         swim_link_encode(&f, crash_stops + 6 * i);
     }
-    crash_fd = fd;
+    for (int k = 0; k < CRASH_PORTS; k++)
+        if (!crash_used[k]) {
+            crash_fd[k] = fd;
+            crash_used[k] = 1;
+            break;
+        }
+    pthread_mutex_unlock(&crash_lock);
+}
+
+static void disarm_crash_stop(int fd)
+{
+    pthread_mutex_lock(&crash_lock);
+    for (int k = 0; k < CRASH_PORTS; k++)
+        if (crash_used[k] && crash_fd[k] == fd)
+            crash_used[k] = 0;
+    pthread_mutex_unlock(&crash_lock);
 }
 
 static void on_crash(int sig)
 {
-    if (crash_fd >= 0 && write(crash_fd, crash_stops, sizeof crash_stops) < 0)
-        crash_fd = -1; /* nothing more to do: the board stops by its link timeout */
+    for (int k = 0; k < CRASH_PORTS; k++) /* nothing more to do for a port that fails: its
+                                           * board stops by its link timeout */
+        if (crash_used[k] && write(crash_fd[k], crash_stops, sizeof crash_stops) < 0)
+            crash_used[k] = 0;
     signal(sig, SIG_DFL);
     raise(sig);
 }
@@ -251,6 +276,8 @@ static swim_status robot_start(void *state, swim_pose start)
     (void)start; /* where the tracker has it */
     swim_live_robot *r = state;
     double now = swim_clock_now(&r->clock);
+    /* what came while the rest of a fleet connected */
+    swim_pose_feed_take(r->feed, now);
     const swim_pose_sample *p = swim_pose_feed_last(r->feed);
     r->t0 = r->last_boundary = now;
     r->expect = 1;
@@ -511,7 +538,8 @@ static void robot_free(void *state)
         robot_stop(r);
     else if (r->port && !r->session.stopping && r->session.link.frames_received)
         stop_quietly(r);
-    crash_fd = -1;
+    if (r->port)
+        disarm_crash_stop(swim_serial_fd(r->port));
     swim_serial_close(r->port);
     swim_pose_feed_close(r->feed);
     swim_board_session_free(&r->session);

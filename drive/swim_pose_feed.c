@@ -316,7 +316,13 @@ swim_status swim_pose_feed_open(const swim_tracker_settings *s, const swim_clock
     if (hooks)
         f->hooks = *hooks;
     f->fd = -1;
-    swim_status st = s->kind == SWIM_SOURCE_UDP ? open_udp(f, why, size) : open_path(f, why, size);
+    swim_status st = SWIM_OK;
+    if (s->kind == SWIM_SOURCE_FD) { /* the caller's: lines as they come, not ours to close */
+        f->fd = s->fd;
+        f->kind = LIVE_STREAM;
+    } else {
+        st = s->kind == SWIM_SOURCE_UDP ? open_udp(f, why, size) : open_path(f, why, size);
+    }
     if (st != SWIM_OK) {
         swim_pose_feed_close(f);
         return st;

@@ -101,7 +101,37 @@ static swim_status plant_key(void *obj, const swim_ini_entry *e, char *why, size
     return SWIM_OK;
 }
 
+/* port = INDEX PATH: the path as a [link] port is (relative to the file) */
+static swim_status port_key(void *obj, const swim_ini_entry *e, char *why, size_t size)
+{
+    swim_fleet_settings *f = obj;
+    char idx[32], extra[8];
+    char path[SWIM_FLEET_PORT_MAX + 8];
+    int n = sscanf(e->value, "%31s %167s %7s", idx, path, extra);
+    char *end;
+    long robot = n >= 1 ? strtol(idx, &end, 10) : 0;
+    if (n != 2 || *end || robot < 1 || robot > SWIM_FLEET_MAX) {
+        snprintf(why, size, "'%s' is not 'index path' (a robot from 1 to %d, its serial port)",
+                 e->value, SWIM_FLEET_MAX);
+        return SWIM_ERR_INVALID;
+    }
+    char full[SWIM_FLEET_PORT_MAX];
+    if (swim_ini_path(e, path, full, sizeof full) != 0) {
+        snprintf(why, size, "the path must be 1..%d characters", SWIM_FLEET_PORT_MAX - 1);
+        return SWIM_ERR_INVALID;
+    }
+    if (f->port[robot - 1][0]) {
+        snprintf(why, size, "robot %ld's port is given twice", robot);
+        return SWIM_ERR_INVALID;
+    }
+    snprintf(f->port[robot - 1], SWIM_FLEET_PORT_MAX, "%s", full);
+    f->port_line[robot - 1] = e->line;
+    return SWIM_OK;
+}
+
 static const swim_custom_key fleet_custom[] = {
+    {"port", port_key, "INDEX PATH", "", "",
+     "repeatable, swim drive and swim tank: robot INDEX (from 1)'s serial port", 1},
     {"robot", robot_key, "X Y THETA_DEG", "m, deg", "",
      "repeatable: a robot of the fleet, at its start pose", 1},
     {"plant", plant_key, "INDEX KEY VALUE", "", "",

@@ -20,6 +20,7 @@
 #define SWIM_FLEET_MAX 128
 #define SWIM_FORMATIONS_MAX 8
 #define SWIM_FLEET_PLANT_MAX 64
+#define SWIM_FLEET_PORT_MAX 160
 
 typedef struct {
     char name[SWIM_NAME_MAX];
@@ -51,6 +52,9 @@ typedef struct {
     double field_spacing;               /* m between the field's grid points */
     int n_plant;
     swim_fleet_plant_key plant[SWIM_FLEET_PLANT_MAX];
+    /* swim drive: each robot's serial port (0-based robot; "" when not given) */
+    char port[SWIM_FLEET_MAX][SWIM_FLEET_PORT_MAX];
+    int port_line[SWIM_FLEET_MAX];
     int n_formations;
     swim_formation formation[SWIM_FORMATIONS_MAX];
 } swim_fleet_settings;

@@ -50,11 +50,21 @@ static void tally_slot(swim_fleet_run *F, swim_fleet_robot *R)
     }
 }
 
+static int next_locked(swim_fleet_robot *R, double x, double y, swim_goal *goal, int *target);
+
 static int robot_next(void *user, double x, double y, double heading, swim_goal *goal,
                       int *target)
 {
     (void)heading;
     swim_fleet_robot *R = user;
+    pthread_mutex_lock(&R->F->lock);
+    int done = next_locked(R, x, y, goal, target);
+    pthread_mutex_unlock(&R->F->lock);
+    return done;
+}
+
+static int next_locked(swim_fleet_robot *R, double x, double y, swim_goal *goal, int *target)
+{
     swim_fleet_run *F = R->F;
     double t = swim_session_time(R->s);
     swim_fleet_guide_seen(F->guide, R->i, t, x, y);
@@ -125,9 +135,19 @@ static void contact_check(swim_fleet_run *F, const swim_fleet_robot *R)
         }
 }
 
+static int cycle_locked(swim_fleet_robot *R, const swim_loop_cycle *c);
+
 static int robot_cycle(void *user, const swim_loop_cycle *c)
 {
     swim_fleet_robot *R = user;
+    pthread_mutex_lock(&R->F->lock);
+    int stop = cycle_locked(R, c);
+    pthread_mutex_unlock(&R->F->lock);
+    return stop;
+}
+
+static int cycle_locked(swim_fleet_robot *R, const swim_loop_cycle *c)
+{
     swim_fleet_run *F = R->F;
     if (R->n_path == R->cap_path) {
         long cap = R->cap_path ? 2 * R->cap_path : 256;
@@ -153,16 +173,16 @@ static int robot_cycle(void *user, const swim_loop_cycle *c)
 
 /* Robot i's scenario: the fleet's file, its overrides, then the robot's
  * start and its plant's keys. */
-static swim_session_end robot_scenario(swim_fleet_run *F, const char *path,
-                                       const char *const *overrides, int n_overrides, int i,
-                                       char *why, size_t size)
+swim_session_end swim_fleet_robot_scenario(const char *path, const char *const *overrides,
+                                           int n_overrides, const swim_scenario *fleet, int i,
+                                           int with_port, swim_scenario *sc, char *why,
+                                           size_t size)
 {
-    const swim_fleet_settings *f = &F->sc0->fleet;
-    int n = n_overrides + 3 + f->n_plant;
+    const swim_fleet_settings *f = &fleet->fleet;
+    int n = n_overrides + 4 + f->n_plant;
     const char **ov = malloc(sizeof *ov * (size_t)n);
     char (*own)[200] = malloc(sizeof *own * (size_t)(3 + f->n_plant));
-    swim_scenario *sc = F->r[i].sc = malloc(sizeof *sc);
-    if (!ov || !own || !sc) {
+    if (!ov || !own) {
         free(ov);
         free(own);
         return refuse(why, size, SWIM_SESSION_ERROR, "out of memory");
@@ -176,6 +196,11 @@ static swim_session_end robot_scenario(swim_fleet_run *F, const char *path,
     ov[k++] = own[m++];
     snprintf(own[m], sizeof own[m], "initial.heading_deg=%.17g", f->heading[i] * 180 / M_PI);
     ov[k++] = own[m++];
+    char port[SWIM_FLEET_PORT_MAX + 16];
+    if (with_port) {
+        snprintf(port, sizeof port, "link.port=%s", f->port[i]);
+        ov[k++] = port;
+    }
     const char *where = NULL;
     for (int p = 0; p < f->n_plant; p++)
         if (f->plant[p].robot == i) {
@@ -200,8 +225,22 @@ static swim_session_end robot_scenario(swim_fleet_run *F, const char *path,
                       "%s", err.msg);
     }
     /* one water, each robot its own tracker's and sensor's noise */
-    sc->sensor.seed = (F->sc0->sensor.seed + 7919L * i) % 2147483647L;
+    sc->sensor.seed = (fleet->sensor.seed + 7919L * i) % 2147483647L;
     return SWIM_SESSION_OK;
+}
+
+static swim_session_end robot_scenario(swim_fleet_run *F, const char *path,
+                                       const char *const *overrides, int n_overrides, int i,
+                                       char *why, size_t size)
+{
+    swim_scenario *sc = F->r[i].sc = malloc(sizeof *sc);
+    if (!sc)
+        return refuse(why, size, SWIM_SESSION_ERROR, "out of memory");
+    swim_session_end end = swim_fleet_robot_scenario(path, overrides, n_overrides, F->sc0, i,
+                                                     F->o->live, sc, why, size);
+    if (end == SWIM_SESSION_OK && F->o->live) /* its poses: the fleet's one tracker's */
+        sc->tracker = F->feeds[i];
+    return end;
 }
 
 /* A robot's voice: the fleet's, without the robot's own line at its end
@@ -230,19 +269,105 @@ static swim_session_end open_robots(swim_fleet_run *F, const char *path,
         if (F->o->dir)
             snprintf(R->dir, sizeof R->dir, "%s/robot%d", F->o->dir, i + 1);
         R->course = (swim_course){robot_next, R, NULL, NULL};
-        swim_session_options so = {.cmd = "fleet", .dir = F->o->dir ? R->dir : NULL,
+        swim_session_options so = {.cmd = F->o->live ? "drive" : "fleet",
+                                   .plant = F->o->live ? "robot" : NULL,
+                                   .dir = F->o->dir ? R->dir : NULL,
                                    .map_path = F->o->map_path, .given = i ? &parts : NULL,
-                                   .voice = F->o->voice, .course = &R->course,
-                                   .on_cycle = robot_cycle, .user = R};
+                                   .dry_run = F->o->dry_run, .quiet = F->o->live,
+                                   .interrupted = &F->halt, .voice = F->o->voice,
+                                   .course = &R->course, .on_cycle = robot_cycle, .user = R};
         so.voice.say = i ? NULL : robot_say; /* one robot's warnings are every robot's */
         so.voice.user = (void *)&F->o->voice;
         end = swim_session_open(R->sc, &so, &R->s);
+        if (end != SWIM_SESSION_OK && F->n > 1)
+            return refuse(why, size, end, "robot %d: %s", i + 1, swim_session_why(R->s));
         if (end != SWIM_SESSION_OK)
             return refuse(why, size, end, "%s", swim_session_why(R->s));
         if (i == 0)
             swim_session_parts_of(R->s, &parts);
     }
     return SWIM_SESSION_OK;
+}
+
+/* ---- live: the one tracker, a dry run --------------------------------------------- */
+
+/* Each robot's tracker id ([tracker] ids, or 1, 2, ...), then the tracker's
+ * socket and a pipe a robot. */
+static swim_session_end open_tracker(swim_fleet_run *F, const char *path, char *why,
+                                     size_t size)
+{
+    const swim_tracker_settings *t = &F->sc0->tracker;
+    char(*ids)[SWIM_DEMUX_ID_MAX] = calloc((size_t)F->n, sizeof *ids);
+    F->feeds = calloc((size_t)F->n, sizeof *F->feeds);
+    if (!ids || !F->feeds) {
+        free(ids);
+        return refuse(why, size, SWIM_SESSION_ERROR, "out of memory");
+    }
+    int n = 0;
+    if (t->ids[0]) {
+        for (const char *p = t->ids; *p;) {
+            while (*p == ' ' || *p == '\t')
+                p++;
+            size_t len = strcspn(p, " \t");
+            if (!len)
+                break;
+            if (n < F->n)
+                snprintf(ids[n], SWIM_DEMUX_ID_MAX, "%.*s", (int)len, p);
+            n++;
+            p += len;
+        }
+    } else {
+        for (; n < F->n; n++)
+            snprintf(ids[n], SWIM_DEMUX_ID_MAX, "%d", n + 1);
+    }
+    if (n != F->n) {
+        free(ids);
+        return refuse(why, size, SWIM_SESSION_REFUSED, "%s: [tracker] ids: %d ids for %d robots "
+                      "(one a robot, in the order of [fleet] robot)", path, n, F->n);
+    }
+    for (int i = 0; i < F->n; i++)
+        if (!F->sc0->fleet.port[i][0]) {
+            free(ids);
+            return refuse(why, size, SWIM_SESSION_REFUSED, "%s: [fleet] port: robot %d has no "
+                          "serial port (port = %d PATH)", path, i + 1, i + 1);
+        }
+    char w[600];
+    swim_status st = swim_tracker_demux_open(t, (const char(*)[SWIM_DEMUX_ID_MAX])ids, F->n,
+                                             F->feeds, &F->demux, w, sizeof w);
+    free(ids);
+    if (st != SWIM_OK)
+        return refuse(why, size, st == SWIM_ERR_INVALID ? SWIM_SESSION_REFUSED
+                                                         : SWIM_SESSION_ERROR, "%s: %s", path, w);
+    return SWIM_SESSION_OK;
+}
+
+/* --dry-run: every robot connected, what was found, the tracker's lines
+ * by robot over two seconds; nothing moved. */
+static void say_found(swim_fleet_run *F)
+{
+    const swim_voice *v = &F->o->voice;
+    for (int i = 0; i < F->n; i++) {
+        const swim_live_found *f = swim_session_found(F->r[i].s);
+        if (!f)
+            continue;
+        swim_voice_say(v, SWIM_SAY_NOTE, "robot %d on %s: its board speaks link v%u, stops %u ms "
+                       "after the host falls silent; the tracker has it at (%.3f, %.3f) m, "
+                       "heading %.1f deg", i + 1, F->sc0->fleet.port[i], f->hello.version,
+                       f->hello.link_timeout_ms, f->start.x, f->start.y,
+                       f->start.theta * 180 / M_PI);
+    }
+    struct timespec two = {2, 0};
+    nanosleep(&two, NULL);
+    swim_demux_stats s;
+    swim_tracker_demux_stats(F->demux, &s);
+    char per[800] = "";
+    for (int i = 0; i < F->n && strlen(per) < sizeof per - 40; i++)
+        snprintf(per + strlen(per), sizeof per - strlen(per), "%s%ld", i ? ", " : "",
+                 s.per_robot[i]);
+    swim_voice_say(v, SWIM_SAY_NOTE, "the tracker: %ld lines, by robot %s; %ld of no robot's id%s%s%s",
+                   s.lines, per, s.unknown, s.unknown ? " (the first: '" : "",
+                   s.first_unknown, s.unknown ? "')" : "");
+    swim_voice_say(v, SWIM_SAY_NOTE, "dry run: nothing was moved");
 }
 
 /* ---- the stepping ------------------------------------------------------------ */
@@ -302,6 +427,65 @@ static void swim_all(swim_fleet_run *F)
             swim_session_halt(F->r[i].s, SWIM_STOP_FLEET);
 }
 
+/* ---- live: a thread a robot ------------------------------------------------------ */
+
+typedef struct {
+    swim_fleet_run *F;
+    pthread_cond_t done;
+    int n_done;
+} live_watch;
+
+static live_watch watch;
+
+static void *robot_thread(void *arg)
+{
+    swim_fleet_robot *R = arg;
+    swim_fleet_run *F = R->F;
+    swim_session_end end = swim_session_swim(R->s);
+    pthread_mutex_lock(&F->lock);
+    R->end = end;
+    R->finished = 1;
+    if (!swim_session_result_of(R->s)->loop.completed)
+        F->halt = 1; /* a robot that stopped for any reason stops them all */
+    watch.n_done++;
+    pthread_cond_signal(&watch.done);
+    pthread_mutex_unlock(&F->lock);
+    return NULL;
+}
+
+/* Every robot swum at once; the user's stop, or any robot's, stops all. */
+static void swim_live(swim_fleet_run *F)
+{
+    watch = (live_watch){F, PTHREAD_COND_INITIALIZER, 0};
+    int started = 0;
+    for (int i = 0; i < F->n; i++) {
+        F->r[i].begun = 1;
+        if (pthread_create(&F->r[i].thread, NULL, robot_thread, &F->r[i]) != 0) {
+            F->r[i].begun = 0;
+            F->halt = 1;
+            break;
+        }
+        started++;
+    }
+    pthread_mutex_lock(&F->lock);
+    while (watch.n_done < started) {
+        struct timespec ts;
+        clock_gettime(CLOCK_REALTIME, &ts);
+        ts.tv_nsec += 50000000L;
+        if (ts.tv_nsec >= 1000000000L) {
+            ts.tv_sec++;
+            ts.tv_nsec -= 1000000000L;
+        }
+        pthread_cond_timedwait(&watch.done, &F->lock, &ts);
+        if (F->o->interrupted && *F->o->interrupted)
+            F->halt = 1;
+    }
+    pthread_mutex_unlock(&F->lock);
+    for (int i = 0; i < started; i++)
+        pthread_join(F->r[i].thread, NULL);
+    pthread_cond_destroy(&watch.done);
+}
+
 /* ---- the whole --------------------------------------------------------------- */
 
 static void free_run(swim_fleet_run *F)
@@ -317,6 +501,9 @@ static void free_run(swim_fleet_run *F)
     free(F->sep_t);
     free(F->sep_d);
     free(F->sc0);
+    swim_tracker_demux_close(F->demux);
+    free(F->feeds);
+    pthread_mutex_destroy(&F->lock);
 }
 
 /* The fleet's own checks, the separation resolved. */
@@ -371,7 +558,7 @@ static swim_session_end finish_robots(swim_fleet_run *F, char *why, size_t size)
         swim_fleet_robot *R = &F->r[i];
         if (!R->begun)
             continue;
-        swim_session_end end = swim_session_finish_swim(R->s);
+        swim_session_end end = R->finished ? R->end : swim_session_finish_swim(R->s);
         const swim_session_result *r = swim_session_result_of(R->s);
         res->completed &= r->loop.completed;
         res->time_s = fmax(res->time_s, r->loop.time);
@@ -406,6 +593,7 @@ swim_session_end swim_fleet_swim(const char *path, const char *const *overrides,
 {
     double wall0 = wall_clock();
     swim_fleet_run F = {.o = o, .res = out};
+    pthread_mutex_init(&F.lock, NULL);
     memset(out, 0, sizeof *out);
     why[0] = '\0';
     swim_error err;
@@ -423,6 +611,8 @@ swim_session_end swim_fleet_swim(const char *path, const char *const *overrides,
     out->separation_m = F.sep;
     if (end == SWIM_SESSION_OK && !(F.r = calloc((size_t)F.n, sizeof *F.r)))
         end = refuse(why, why_size, SWIM_SESSION_ERROR, "out of memory");
+    if (end == SWIM_SESSION_OK && o->live)
+        end = open_tracker(&F, path, why, why_size);
     if (end == SWIM_SESSION_OK)
         end = open_robots(&F, path, overrides, n_overrides, why, why_size);
     if (end == SWIM_SESSION_OK) {
@@ -439,14 +629,22 @@ swim_session_end swim_fleet_swim(const char *path, const char *const *overrides,
         if (!F.guide)
             end = refuse(why, why_size, SWIM_SESSION_ERROR, "out of memory");
     }
-    for (int i = 0; end == SWIM_SESSION_OK && i < F.n; i++) {
+    if (end == SWIM_SESSION_OK && o->dry_run) {
+        say_found(&F);
+        free_run(&F);
+        return SWIM_SESSION_OK;
+    }
+    for (int i = 0; !o->live && end == SWIM_SESSION_OK && i < F.n; i++) {
         end = swim_session_begin(F.r[i].s);
         F.r[i].begun = F.r[i].active = end == SWIM_SESSION_OK;
         if (end != SWIM_SESSION_OK)
             snprintf(why, why_size, "%s", swim_session_why(F.r[i].s));
     }
     if (end == SWIM_SESSION_OK) {
-        swim_all(&F);
+        if (o->live)
+            swim_live(&F);
+        else
+            swim_all(&F);
         end = finish_robots(&F, why, why_size);
         if (F.oom)
             end = refuse(why, why_size, SWIM_SESSION_ERROR, "out of memory recording the fleet");

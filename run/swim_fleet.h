@@ -23,8 +23,15 @@
 typedef struct {
     const char *dir;            /* the outputs' folder (robot1 .. robotN in it); NULL: none */
     const char *map_path;       /* NULL: the cached map */
-    const volatile sig_atomic_t *interrupted;
+    const volatile sig_atomic_t *interrupted;   /* the user's stop (may be NULL) */
     swim_voice voice;
+    /* swim drive: the robots live, each on its [fleet] port, their poses
+     * from one tracker ([tracker] source, each line its [tracker] ids
+     * first), each robot swum in a thread of its own (a real robot cannot
+     * wait for another's turn), the first to stop for any reason but the
+     * course's end stopping them all */
+    int live;
+    int dry_run;                /* live: connect every robot, say what was found, move none */
 } swim_fleet_options;
 
 typedef struct {
@@ -43,6 +50,14 @@ typedef struct {
     double crosstrack_rms_m[SWIM_FLEET_MAX], slot_rms_m[SWIM_FLEET_MAX];
     char stop[SWIM_FLEET_MAX][24];
 } swim_fleet_result;
+
+/* Robot i's scenario (0-based): the fleet's file with its overrides,
+ * then the robot's start, its [fleet] port (with_port) and plant keys,
+ * and its sensor's seed; a plant key refused is named at its line. */
+swim_session_end swim_fleet_robot_scenario(const char *path, const char *const *overrides,
+                                           int n_overrides, const swim_scenario *fleet, int i,
+                                           int with_port, swim_scenario *sc, char *why,
+                                           size_t size);
 
 /* Loads path with the overrides, swims the fleet, writes its outputs
  * (each robot's swim run files in DIR/robotK, the fleet's summary.json,

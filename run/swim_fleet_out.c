@@ -206,6 +206,11 @@ static void draw_field(swim_svg *s, const swim_fleet_run *F, double px, double p
     arrows w = {s, &a, m.most > 0 ? 0.9 * h * ppm / fmax(m.most, 0.005) : 0};
     swim_fleet_field_grid(F, field_arrows, &w);
     char key[96];
+    if (F->o->live) { /* a real tank's water is known only by the estimate */
+        snprintf(key, sizeof key, "%.3g m/s: the fleet's estimate", fmax(m.most, 0.005));
+        swim_svg_legend_arrow(s, px + 10, py + 14, 0.9 * h * ppm, "#e08a00", key);
+        return;
+    }
     snprintf(key, sizeof key, "%.3g m/s: the true current", fmax(m.most, 0.005));
     swim_svg_legend_arrow(s, px + 10, py + 14, 0.9 * h * ppm, "#bbbbbb", key);
     swim_svg_legend_arrow(s, px + 10, py + 28, 0.9 * h * ppm, "#e08a00",

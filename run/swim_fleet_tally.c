@@ -192,8 +192,11 @@ double swim_fleet_field_grid(const swim_fleet_run *F, swim_fleet_grid_fn fn, voi
         for (double y = y0; y <= y1 + 1e-9; y += h) {
             double cx, cy, s, tx, ty;
             swim_water_field_at(&F->field, x, y, &cx, &cy, &s);
-            swim_water_at(&w->water, w->current_x, w->current_y, gust ? &g : NULL,
-                          F->res->time_s, x, y, &tx, &ty);
+            if (F->o->live) /* the tank's water is not known */
+                tx = ty = NAN;
+            else
+                swim_water_at(&w->water, w->current_x, w->current_y, gust ? &g : NULL,
+                              F->res->time_s, x, y, &tx, &ty);
             sum += (cx - tx) * (cx - tx) + (cy - ty) * (cy - ty);
             n++;
             if (fn)

@@ -32,7 +32,7 @@ const swim_names swim_tank_ends = SWIM_NAMES(end_names);
 
 typedef struct {
     double send_at;         /* tank time */
-    char line[96];
+    char line[144];
 } queued_pose;
 
 /* The tank's clock runs from its start; a session's from the opening of
@@ -384,13 +384,17 @@ static void tracker(tank *k, double now)
         }
         queued_pose *q = &k->queue[k->q_tail++ % POSE_QUEUE];
         q->send_at = t + s->latency;
+        /* a fleet's tracker says whose pose it is first */
+        const char *id = k->cfg->tracker_id, *comma = id[0] ? "," : "";
         if (s->send_theta && s->send_phi) /* phi is relative: no frame turns it */
-            snprintf(q->line, sizeof q->line, "%.6f,%.6f,%.6f,%.6f,%.6f\n", unix_of(k, t), x, y, th,
-                     phi + s->noise_phi_deg * swim_rng_gaussian(&k->rng));
+            snprintf(q->line, sizeof q->line, "%s%s%.6f,%.6f,%.6f,%.6f,%.6f\n", id, comma,
+                     unix_of(k, t), x, y, th, phi + s->noise_phi_deg * swim_rng_gaussian(&k->rng));
         else if (s->send_theta)
-            snprintf(q->line, sizeof q->line, "%.6f,%.6f,%.6f,%.6f\n", unix_of(k, t), x, y, th);
+            snprintf(q->line, sizeof q->line, "%s%s%.6f,%.6f,%.6f,%.6f\n", id, comma,
+                     unix_of(k, t), x, y, th);
         else
-            snprintf(q->line, sizeof q->line, "%.6f,%.6f,%.6f\n", unix_of(k, t), x, y);
+            snprintf(q->line, sizeof q->line, "%s%s%.6f,%.6f,%.6f\n", id, comma, unix_of(k, t), x,
+                     y);
     }
     for (; k->q_head < k->q_tail && k->queue[k->q_head % POSE_QUEUE].send_at <= now; k->q_head++) {
         const char *line = k->queue[k->q_head % POSE_QUEUE].line;

@@ -40,6 +40,7 @@ typedef struct {
     long seed;
     swim_pose start;
     int once;                       /* end with the first session */
+    char tracker_id[32];            /* a fleet's: each line starts "ID," ("": none) */
     void (*on_ready)(void *user);   /* the port and the tracker are there (may be NULL) */
     void (*on_session)(void *user); /* a session begins (may be NULL) */
     void (*on_cycle)(void *user, const swim_plant_cycle *c);   /* each true cycle (may be NULL) */

@@ -4,8 +4,11 @@
 #ifndef SWIM_FLEET_STATE_H
 #define SWIM_FLEET_STATE_H
 
+#include <pthread.h>
+
 #include "swim_fleet.h"
 #include "swim_fleet_guide.h"
+#include "swim_tracker_demux.h"
 #include "swim_water_field.h"
 
 typedef struct {
@@ -22,6 +25,9 @@ typedef struct {
     swim_course course;
     char dir[1100];             /* its outputs' folder */
     int begun, active;
+    int finished;               /* live: its thread swam and finished it */
+    swim_session_end end;       /* live: how */
+    pthread_t thread;
     swim_fleet_point *path;     /* every cycle's end */
     long n_path, cap_path;
     double x, y;                /* the truth at the last cycle's end (the start at first) */
@@ -41,6 +47,11 @@ struct swim_fleet_run {
     double next_fit;
     double sep, contact;        /* m: kept, and two radii */
     int stop, oom;
+    /* live */
+    pthread_mutex_t lock;       /* the guide, the field and the tallies, between threads */
+    volatile sig_atomic_t halt; /* every robot's stop: one stopped, or the user */
+    swim_tracker_demux *demux;
+    swim_tracker_settings *feeds; /* each robot's poses, from the demux */
     double form_sum2, station_sum2, field_sum2;
     long form_n, station_n, field_n;
     swim_fleet_result *res;
