@@ -291,9 +291,9 @@ static const swim_custom_key link_custom[] = {
 static const swim_custom_key tracker_custom[] = {
     {"source", source_key, "udp://127.0.0.1:PORT, a path or -", "", "",
      "swim drive: where the tracker's poses come from", 0},
-    {"ids", ids_key, "ID...", "", "1 2 ...",
-     "swim drive with a [fleet]: each robot's tracker id, in the robots' order (a fleet's "
-     "datagrams are 'id,t,x,y[,theta]')", 0}};
+    {"ids", ids_key, "ID...", "", "",
+     "swim drive and swim tank with a [fleet]: each robot's tracker id, in the robots' order "
+     "(default 1, 2, ...; a fleet's datagrams are 'id,t,x,y[,theta]')", 0}};
 
 const swim_section_part swim_link_part = {"link", &swim_link_keys, SWIM_CUSTOM_KEYS(link_custom),
                                           link_defaults, link_ok};

@@ -215,8 +215,10 @@ static int is_name(const char *s, size_t n)
     return 1;
 }
 
-/* After x y: an optional formation name and an optional hold=T (s). */
-static swim_status wp_extras(swim_waypoints *w, const char *rest, char *why, size_t size)
+/* After x y: an optional formation name and an optional hold=T (s);
+ * value is the whole, for the message. */
+static swim_status wp_extras(swim_waypoints *w, const char *value, const char *rest, char *why,
+                             size_t size)
 {
     int k = w->n;
     w->formation[k][0] = '\0';
@@ -239,8 +241,9 @@ static swim_status wp_extras(swim_waypoints *w, const char *rest, char *why, siz
         } else if (is_name(rest, n) && !w->formation[k][0]) {
             snprintf(w->formation[k], SWIM_NAME_MAX, "%.*s", (int)n, rest);
         } else {
-            snprintf(why, size, "'%.*s' is neither a formation's name (letters, digits, _ and -; "
-                     "one) nor hold=T", (int)(n < 60 ? n : 60), rest);
+            snprintf(why, size, "'%.80s' is not 'x y' (two finite numbers, m), nor a fleet's "
+                     "'x y NAME hold=T': '%.*s' is neither a formation's name (letters, digits, "
+                     "_ and -; one) nor hold=T", value, (int)(n < 60 ? n : 60), rest);
             return SWIM_ERR_INVALID;
         }
         rest += n;
@@ -274,7 +277,7 @@ static swim_status wp_key(void *obj, const swim_ini_entry *e, char *why, size_t 
         snprintf(why, size, "more than %d waypoints", SWIM_ROUTE_MAX);
         return SWIM_ERR_INVALID;
     }
-    if (wp_extras(w, p, why, size) != SWIM_OK)
+    if (wp_extras(w, e->value, p, why, size) != SWIM_OK)
         return SWIM_ERR_INVALID;
     w->line[w->n] = e->line;
     w->point[w->n++] = (swim_point){v[0], v[1]};
