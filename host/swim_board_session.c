@@ -155,6 +155,12 @@ void swim_board_session_take_control(swim_board_session *s, double now)
 {
     s->swimming = 1;
     s->control_at = s->cycle_since = s->last_control = now;
+    /* a board waiting for the host says nothing, and that is no dead link:
+     * its silence counts from here (a fleet's first robots wait while the
+     * others connect) */
+    swim_host_link *l = &s->link;
+    l->last_byte = fmax(l->last_byte, now);
+    l->last_new = fmax(l->last_new, now);
 }
 
 void swim_board_session_send_reference(swim_board_session *s, double now, double heading_ref)

@@ -205,6 +205,26 @@ static void an_idle_board_has_stopped(void **state)
     swim_board_session_free(&r.s);
 }
 
+/* A board connected, then left waiting while a fleet's other robots
+ * connect (10 s with no byte from it): its silence counts from when the
+ * host takes control, so it swims; silent after that, it is link_lost
+ * link_silence later. */
+static void a_board_left_waiting_is_not_lost(void **state)
+{
+    (void)state;
+    rig r;
+    rig_init(&r, 0);
+    says_hello(&r, 0.1, SWIM_LINK_VERSION, 0, SWIM_LINK_HELLO_LEN);
+    swim_board_session_take_control(&r.s, 10.0);
+    swim_board_session_send_gait(&r.s, 10.0, 5, 5, 1);
+    assert_true(isnan(watch_until(&r, 10.0, 11.2, 0)));
+    says_cycle(&r, 11.26, 1, 0, 1);
+    double t = watch_until(&r, 11.3, 30, 0);
+    assert_int_equal(r.out.reason, SWIM_STOP_LINK_LOST);
+    assert_true(t > 11.3 && t < 11.26 + r.s.link.set.link_silence + 2.3);
+    swim_board_session_free(&r.s);
+}
+
 /* Only the host in control holds the board's link timeout off: a KEEP
  * when nothing else went for keep_every, none while REFs flow, none before
  * control is taken or once STOP has begun. */
@@ -346,6 +366,7 @@ int main(void)
         cmocka_unit_test(damaged_frames_may_be_cycles),
         cmocka_unit_test(an_idle_board_has_stopped),
         cmocka_unit_test(the_host_in_control_keeps_the_link),
+        cmocka_unit_test(a_board_left_waiting_is_not_lost),
         cmocka_unit_test(stop_is_repeated_until_acknowledged),
         cmocka_unit_test(a_restarted_board_is_told_its_course_again),
         cmocka_unit_test(another_version_is_refused),
