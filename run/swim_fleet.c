@@ -514,10 +514,12 @@ static swim_session_end check_fleet(swim_fleet_run *F, const char *path, char *w
     if (sc->fleet.n < 1)
         return refuse(why, size, SWIM_SESSION_REFUSED, "%s: [fleet] has no robot (robot = X Y "
                       "THETA_DEG, one line a robot)", path);
-    if (!sc->controller)
-        return refuse(why, size, SWIM_SESSION_REFUSED, "%s: [controller] kind = %s: swim fleet "
-                      "swims the model's robots (kind = mpc, pid, open or table); boards in "
-                      "the loop are swum one at a time by swim run", path, sc->kind->name);
+    if (!sc->controller) /* boards in the loop: each its Uno program in simavr */
+        swim_voice_say(&F->o->voice, SWIM_SAY_WARNING, "[controller] kind = firmware: each "
+                       "robot's board steers the heading the fleet gives it at its table's "
+                       "speed, with no estimate of the current: it cannot slow down to hold its "
+                       "slot, so the formation is loose (kind = mpc, or swim drive in gait "
+                       "mode, is how a fleet keeps it)");
     F->sep = sc->fleet.separation > 0 ? sc->fleet.separation : 3 * sc->robot.radius;
     F->contact = 2 * sc->robot.radius;
     swim_fleet_place at;

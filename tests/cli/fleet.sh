@@ -139,8 +139,6 @@ refuse pkey "$T/pkey.ini:8: [fleet] plant (robot 2): [plant] heft: unknown key" 
     -e 's/^\[fleet\]$/[fleet]\nplant = 2 heft 1.2/'
 refuse pval "$T/pval.ini:8: [fleet] plant (robot 1): [plant] mass: -1 is out of range" \
     -e 's/^\[fleet\]$/[fleet]\nplant = 1 mass -1/'
-refuse board "[controller] kind = firmware: swim fleet swims the model's robots" \
-    -e 's/^\[robot\]$/[controller]\nkind = firmware\n[robot]/'
 # a fleet's file is not a single robot's course
 expect 2 "$SWIM" run scenarios/fleet_station.ini -d "$T/single"
 one_line_error "scenarios/fleet_station.ini: a fleet's scenario ([fleet] robots, a waypoint's formation or hold) is swum by swim fleet"

@@ -96,6 +96,18 @@ awk -v live="$(field formation_error_rms_m "$S")" -v sim="$(field formation_erro
 awk -F, 'NR > 1 && $5 != "nan" { bad = 1 } END { exit bad }' "$D/pair/drive/current_field.csv" && ok ||
     bad "a drive's current_field.csv claims a true current"
 
+# ---- swim fleet with the boards in the loop (kind = firmware): each robot's
+# program in a simavr of its own, completing the pair; the warning that
+# the boards keep the formation loosely
+"$SWIM" fleet "$D/pair/pair.ini" -s controller.kind=firmware -d "$D/pair/boards" \
+    >"$D/pair/boards.out" 2>"$D/pair/boards.err"
+code=$?
+[ "$code" -eq 0 ] && [ "$(field completed "$D/pair/boards/summary.json")" = true ] &&
+    [ "$(field plant "$D/pair/boards/robot1/summary.json")" = board ] &&
+    [ "$(field plant "$D/pair/boards/robot2/summary.json")" = board ] &&
+    grep -q "kind = firmware: each robot's board steers the heading" "$D/pair/boards.err" && ok ||
+    bad "a fleet of boards: exit $code: $(tail -1 "$D/pair/boards.err")"
+
 # ---- robot 2's board dies: both stop (exit 1, as a link lost is for one robot) ----
 course dies
 tank dies
