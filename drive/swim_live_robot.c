@@ -242,6 +242,24 @@ swim_status swim_live_connect(const swim_live_config *cfg, swim_plant **out,
     return SWIM_OK;
 }
 
+void swim_live_rest_again(swim_plant *plant)
+{
+    const swim_plant_type *t = swim_plant_type_of(plant);
+    if (t != &swim_plant_live && t != &swim_plant_live_ahead && t != &swim_plant_live_board)
+        return;
+    swim_live_robot *r = swim_plant_state(plant, t);
+    swim_pose_feed_take(r->feed, swim_clock_now(&r->clock));
+    if (!swim_pose_feed_last(r->feed))
+        return;
+    swim_pose_sample rest;
+    swim_pose_feed_rest(r->feed, START_WINDOW, &rest);
+    swim_live_found *f = &r->found;
+    f->start.x = rest.x;
+    f->start.y = rest.y;
+    if (f->start_has_theta && !isnan(rest.theta))
+        f->start.theta = swim_wrap_angle(rest.theta);
+}
+
 const swim_live_found *swim_live_found_of(const swim_plant *plant)
 {
     const swim_plant_type *t = swim_plant_type_of(plant);

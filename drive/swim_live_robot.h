@@ -84,6 +84,11 @@ typedef struct {
 swim_status swim_live_connect(const swim_live_config *cfg, swim_plant **out,
                                swim_live_found *found, char *why, size_t why_size);
 
+/* The start measured again, as connecting did, from the last second of
+ * poses: for a fleet's robot that waited while the others connected (the
+ * water may have moved it since). A no-op for any other plant. */
+void swim_live_rest_again(swim_plant *plant);
+
 /* What connecting found, for a plant swim_live_connect made (NULL for
  * any other plant). */
 const swim_live_found *swim_live_found_of(const swim_plant *plant);

@@ -304,6 +304,8 @@ static swim_session_end lay_course(swim_session *s)
     }
     if (s->have_sink)
         swim_run_sink_begin(&s->sink, &s->out[SWIM_OUT_TRAJ], &s->out[SWIM_OUT_CYCLES]);
+    if (s->live && s->o.course) /* a fleet's robot may have waited for the others */
+        swim_live_rest_again(s->run.plant);
     const swim_live_found *found = swim_session_found(s);
     if (found)
         sc->initial = found->start;

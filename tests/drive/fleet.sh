@@ -29,8 +29,10 @@ ELF=$(cd "$D/uno" && pwd)/swim_uno.elf
 n_port=0
 next_port() { n_port=$((n_port + 1)); PORT=$((40000 + ($$ * 13 + n_port * 97) % 20000)); }
 
-# course NAME: two robots 0.4 m apart, a pair formation 0.5 m up, each
-# robot's port in OUTDIR/NAME, the tracker on a port of its own
+# course NAME: two robots 0.4 m apart, a pair formation 0.5 m up in a
+# 1.5 cm/s current across (the tank's water: robot 1 drifts in it while
+# robot 2 connects), each robot's port in OUTDIR/NAME, the tracker on a
+# port of its own
 course() {
     mkdir -p "$D/$1"
     next_port
@@ -47,6 +49,8 @@ slot = -0.2 0
 slot = 0.2 0
 [waypoints]
 wp = 0 0.5 pair
+[disturbance]
+current_x = 0.015
 [controller]
 firmware = $ELF
 [tracker]
@@ -96,6 +100,32 @@ awk -v live="$(field formation_error_rms_m "$S")" -v sim="$(field formation_erro
 awk -F, 'NR > 1 && $5 != "nan" { bad = 1 } END { exit bad }' "$D/pair/drive/current_field.csv" && ok ||
     bad "a drive's current_field.csv claims a true current"
 
+# ---- four robots in the current: the first connected waits for three
+# more, drifting; its start is measured again when it swims, so the tank
+# keeps within 1.5 x the simulation's formation error (taken at its
+# connection, 3 x)
+course four
+sed -i 's/^robot = -0.2 0 0$/robot = -0.2 0 0\nrobot = -0.2 -0.4 0\nrobot = 0.2 -0.4 0/;
+        s/^port = 2 \(.*\)r2$/port = 2 \1r2\nport = 3 \1r3\nport = 4 \1r4/;
+        s/^slot = 0.2 0$/slot = 0.2 0\nslot = -0.2 -0.4\nslot = 0.2 -0.4/' "$D/four/pair.ini"
+timeout 200 "$SWIM" tank "$D/four/pair.ini" --tracker udp://127.0.0.1:$PORT --speed $SPEED \
+    --once -d "$D/four/tank" >"$D/four/tank.out" 2>"$D/four/tank.err" &
+tank_pid=$!
+for i in $(seq 100); do [ -L "$D/four/r4" ] && break; sleep 0.05; done
+timeout 150 "$SWIM" drive "$D/four/pair.ini" -d "$D/four/drive" >"$D/four/drive.out" 2>"$D/four/drive.err"
+code=$?
+wait $tank_pid
+"$SWIM" fleet "$D/four/pair.ini" -d "$D/four/sim" >/dev/null 2>&1
+awk -v c="$code" -v live="$(field formation_error_rms_m "$D/four/drive/summary.json")" \
+    -v sim="$(field formation_error_rms_m "$D/four/sim/summary.json")" \
+    'BEGIN { exit !(c == 0 && live > 0 && sim > 0 && live <= 1.5 * sim) }' && ok ||
+    bad "four on the tank: exit $code, formation error $(field formation_error_rms_m "$D/four/drive/summary.json") against the simulation's $(field formation_error_rms_m "$D/four/sim/summary.json")"
+# robot 1's current after its first cycle: within 12 mm/s of the water's
+# 15 (about 9 off: its last second at rest averaged while it drifts; from
+# its start at connection, about 19)
+awk -F, 'NR == 2 { e = $15 - 0.015; exit !(e < 0.012 && e > -0.012) }' "$D/four/drive/robot1/cycles.csv" &&
+    ok || bad "robot 1's first current estimate: $(awk -F, 'NR == 2 { print $15 }' "$D/four/drive/robot1/cycles.csv") m/s"
+
 # ---- swim fleet with the boards in the loop (kind = firmware): each robot's
 # program in a simavr of its own, completing the pair; the warning that
 # the boards keep the formation loosely
@@ -138,7 +168,8 @@ timeout 60 "$SWIM" drive "$D/ids/pair.ini" -s "tracker.ids=1 7" -d "$D/ids/drive
 code=$?
 kill -TERM $tank_pid 2>/dev/null
 wait $tank_pid
-[ "$code" -ne 0 ] && [ "$(wc -l <"$D/ids/drive.err")" -eq 1 ] && grep -q "robot 2" "$D/ids/drive.err" &&
+[ "$code" -ne 0 ] && [ "$(grep -vc "warning" "$D/ids/drive.err")" -eq 1 ] &&
+    grep -v warning "$D/ids/drive.err" | grep -q "robot 2: no pose from the tracker" &&
     [ ! -e "$D/ids/drive/summary.json" ] && ok || bad "ids 1 7: exit $code: $(cat "$D/ids/drive.err")"
 for k in 1 2; do
     [ "$(field cycles "$D/ids/tank/robot$k/summary.json")" = 0 ] && ok ||
