@@ -252,7 +252,7 @@ void swim_live_rest_again(swim_plant *plant)
     if (!swim_pose_feed_last(r->feed))
         return;
     swim_pose_sample rest;
-    swim_pose_feed_rest(r->feed, START_WINDOW, &rest);
+    swim_pose_feed_drifting(r->feed, START_WINDOW, &rest);
     swim_live_found *f = &r->found;
     f->start.x = rest.x;
     f->start.y = rest.y;

@@ -84,9 +84,10 @@ typedef struct {
 swim_status swim_live_connect(const swim_live_config *cfg, swim_plant **out,
                                swim_live_found *found, char *why, size_t why_size);
 
-/* The start measured again, as connecting did, from the last second of
- * poses: for a fleet's robot that waited while the others connected (the
- * water may have moved it since). A no-op for any other plant. */
+/* The start measured again from the last second of poses, where a line
+ * through them is now: for a fleet's robot that waited while the others
+ * connected (the water may have moved it, and may move it still). A no-op
+ * for any other plant. */
 void swim_live_rest_again(swim_plant *plant);
 
 /* What connecting found, for a plant swim_live_connect made (NULL for

@@ -507,6 +507,27 @@ void swim_pose_feed_rest(const swim_pose_feed *f, double window, swim_pose_sampl
         out->theta = swim_wrap_angle(last->theta + st / (double)mt);
 }
 
+void swim_pose_feed_drifting(const swim_pose_feed *f, double window, swim_pose_sample *out)
+{
+    swim_pose_feed_rest(f, window, out); /* theta, and the means' fallback */
+    long n = kept(f);
+    const swim_pose_sample *last = at(f, n - 1);
+    double st = 0, sx = 0, sy = 0, stt = 0, stx = 0, sty = 0;
+    long m = 0;
+    for (long k = n - 1; k >= 0 && at(f, k)->t >= last->t - window; k--) {
+        const swim_pose_sample *p = at(f, k);
+        double t = p->t - last->t;
+        st += t, sx += p->x, sy += p->y, stt += t * t, stx += t * p->x, sty += t * p->y;
+        m++;
+    }
+    double d = m * stt - st * st;
+    if (m < 3 || !(d > 0))
+        return;
+    /* the least-squares line's value at the last pose's time (t = 0) */
+    out->x = (sx * stt - st * stx) / d;
+    out->y = (sy * stt - st * sty) / d;
+}
+
 double swim_pose_feed_rest_noise(const swim_pose_feed *f, double window)
 {
     long n = kept(f), m = 0;

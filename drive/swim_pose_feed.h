@@ -64,6 +64,11 @@ int swim_pose_feed_position(const swim_pose_feed *f, double t, double reach, dou
  * time less window, on) have it in the mean: the tracker's noise averaged
  * away (a start heading 1 deg off is 17 mm off a metre on). Needs a pose. */
 void swim_pose_feed_rest(const swim_pose_feed *f, double window, swim_pose_sample *out);
+/* The same for a robot that may be drifting (a fleet's, waiting in the
+ * water while the others connect): the position of a straight line
+ * fitted to the window's poses, at the last one's time, where the mean
+ * would lag half the window behind. */
+void swim_pose_feed_drifting(const swim_pose_feed *f, double window, swim_pose_sample *out);
 /* The time-weighted mean of theta over [t0, t1] (unwrapped); 0 when the
  * tracker gives no theta or no pose falls there. */
 int swim_pose_feed_mean_heading(const swim_pose_feed *f, double t0, double t1, double *mean);

@@ -20,6 +20,7 @@
 #include "swim_identity.h"
 #include "swim_pose_feed.h"
 #include "swim_serial.h"
+#include "swim_tracker_demux.h"
 
 static void the_line_format_is_datas(void **state)
 {
@@ -151,6 +152,40 @@ static void the_poses_say_how_fast_it_moves(void **state)
     unlink(path);
 }
 
+/* A robot drifting at 2 cm/s under 3 mm of noise: the rest pose (the
+ * mean) lags half the second behind it, the drifting one (a line's end)
+ * is where it is now, within the noise. */
+static void a_drifting_robot_is_where_it_is_now(void **state)
+{
+    (void)state;
+    char path[] = "/tmp/swim-test-driftXXXXXX";
+    int fd = mkstemp(path);
+    assert_true(fd >= 0);
+    FILE *out = fdopen(fd, "w");
+    for (int k = 0; k <= 60; k++) { /* 2 s at 30 Hz */
+        double t = k / 30.0, n = 0.003 * ((k * 7919) % 13 - 6) / 6.0;
+        fprintf(out, "%.6f,%.6f,%.6f,0\n", t, 0.5 + 0.02 * t + n, 1.0 - n);
+    }
+    fclose(out);
+    swim_tracker_settings s;
+    swim_tracker_settings_default(&s);
+    char why[300];
+    assert_int_equal(swim_tracker_source_parse(path, &s, why, sizeof why), 1);
+    swim_clock clock;
+    swim_clock_start(&clock, 1);
+    swim_pose_feed *f;
+    assert_int_equal(swim_pose_feed_open(&s, &clock, NULL, &f, why, sizeof why), SWIM_OK);
+    swim_pose_feed_take(f, 3.0);
+    swim_pose_sample rest, now;
+    swim_pose_feed_rest(f, 1.0, &rest);
+    swim_pose_feed_drifting(f, 1.0, &now);
+    assert_near(rest.x, 0.5 + 0.02 * 1.5, 0.002);   /* half a second behind */
+    assert_near(now.x, 0.5 + 0.02 * 2.0, 0.002);    /* where it is */
+    assert_near(now.y, 1.0, 0.002);
+    swim_pose_feed_close(f);
+    unlink(path);
+}
+
 /* A cycle's mean heading from a theta that crosses +-180 deg: the mean of
  * the unwrapped angle, wrapped once. */
 static void the_mean_heading_crosses_180(void **state)
@@ -210,6 +245,58 @@ static void send_to(int port, const char *text)
     assert_true(sendto(s, text, strlen(text), 0, (struct sockaddr *)&a, sizeof a) ==
                 (ssize_t)strlen(text));
     close(s);
+}
+
+/* A fleet's one tracker on 127.0.0.1: each line to its robot's feed by
+ * the id it starts with (ids a and b), a line of no robot's id counted and
+ * kept, and the port refused to a second listener. */
+static void one_tracker_serves_a_fleet_by_id(void **state)
+{
+    (void)state;
+    swim_tracker_settings s, each[2];
+    swim_tracker_settings_default(&s);
+    char src[64], why[300];
+    int port = free_port();
+    snprintf(src, sizeof src, "udp://127.0.0.1:%d", port);
+    assert_int_equal(swim_tracker_source_parse(src, &s, why, sizeof why), 1);
+    const char ids[2][SWIM_DEMUX_ID_MAX] = {"a", "b"};
+    swim_tracker_demux *d;
+    assert_int_equal(swim_tracker_demux_open(&s, ids, 2, each, &d, why, sizeof why), SWIM_OK);
+    swim_tracker_demux *again;
+    assert_int_equal(swim_tracker_demux_open(&s, ids, 2, each, &again, why, sizeof why),
+                     SWIM_ERR_INVALID);
+    s.clock = SWIM_CLOCK_TRACKER;
+    each[0].clock = each[1].clock = SWIM_CLOCK_TRACKER;
+    swim_clock clock;
+    swim_clock_start(&clock, 1);
+    swim_pose_feed *fa, *fb;
+    assert_int_equal(swim_pose_feed_open(&each[0], &clock, NULL, &fa, why, sizeof why), SWIM_OK);
+    assert_int_equal(swim_pose_feed_open(&each[1], &clock, NULL, &fb, why, sizeof why), SWIM_OK);
+    send_to(port, "a,1.0,0.1,0.2\nb,1.0,0.7,0.8\nc,1.0,9,9");
+    send_to(port, "b,1.1,0.71,0.81");
+    for (int k = 0; k < 100; k++) { /* bounded: 5 s */
+        swim_pose_feed_take(fa, swim_clock_now(&clock));
+        swim_pose_feed_take(fb, swim_clock_now(&clock));
+        swim_pose_stats sb;
+        swim_pose_feed_stats(fb, &sb);
+        if (swim_pose_feed_last(fa) && sb.poses == 2)
+            break;
+        poll(NULL, 0, 50);
+    }
+    assert_non_null(swim_pose_feed_last(fa));
+    assert_near(swim_pose_feed_last(fa)->x, 0.1, 1e-12);
+    assert_near(swim_pose_feed_last(fb)->x, 0.71, 1e-12);
+    swim_pose_stats sa;
+    swim_pose_feed_stats(fa, &sa);
+    assert_int_equal(sa.poses, 1);
+    swim_demux_stats ds;
+    swim_tracker_demux_stats(d, &ds);
+    assert_int_equal(ds.lines, 4);
+    assert_int_equal(ds.unknown, 1);
+    assert_string_equal(ds.first_unknown, "c,1.0,9,9");
+    swim_pose_feed_close(fa);
+    swim_pose_feed_close(fb);
+    swim_tracker_demux_close(d);
 }
 
 /* Datagrams on 127.0.0.1 stamped with Unix time: their ages are their
@@ -517,6 +604,8 @@ int main(void)
         cmocka_unit_test(a_replay_lands_on_the_tanks_frame),
         cmocka_unit_test(the_mean_heading_crosses_180),
         cmocka_unit_test(the_poses_say_how_fast_it_moves),
+        cmocka_unit_test(a_drifting_robot_is_where_it_is_now),
+        cmocka_unit_test(one_tracker_serves_a_fleet_by_id),
         cmocka_unit_test(udp_poses_carry_their_age),
         cmocka_unit_test(backward_poses_are_dropped),
         cmocka_unit_test(a_pseudo_terminal_is_a_serial_port),
