@@ -115,6 +115,19 @@ static void a_replay_lands_on_the_tanks_frame(void **state)
  * second (a robot at 0.05 m/s, noise of 5 mm, and a marker that jumps
  * 0.3 m), the turn rate over the last 0.1 s (a rocking of 3 deg at
  * 1 Hz, and the same in degrees read as radians). */
+/* The track written at path, replayed on a clock started now. */
+static swim_pose_feed *replay_feed(const char *path, swim_clock *clock)
+{
+    swim_tracker_settings s;
+    swim_tracker_settings_default(&s);
+    char why[300];
+    assert_int_equal(swim_tracker_source_parse(path, &s, why, sizeof why), 1);
+    swim_clock_start(clock, 1);
+    swim_pose_feed *f;
+    assert_int_equal(swim_pose_feed_open(&s, clock, NULL, &f, why, sizeof why), SWIM_OK);
+    return f;
+}
+
 static void the_poses_say_how_fast_it_moves(void **state)
 {
     (void)state;
@@ -129,14 +142,8 @@ static void the_poses_say_how_fast_it_moves(void **state)
     }
     fprintf(out, "3.0333,0.45,0,0\n"); /* the marker jumps */
     fclose(out);
-    swim_tracker_settings s;
-    swim_tracker_settings_default(&s);
-    char why[300];
-    assert_int_equal(swim_tracker_source_parse(path, &s, why, sizeof why), 1);
     swim_clock clock;
-    swim_clock_start(&clock, 1);
-    swim_pose_feed *f;
-    assert_int_equal(swim_pose_feed_open(&s, &clock, NULL, &f, why, sizeof why), SWIM_OK);
+    swim_pose_feed *f = replay_feed(path, &clock);
     double speed, turn;
     swim_pose_feed_take(f, 1.0);
     assert_int_equal(swim_pose_feed_motion(f, 0.5, 0.1, &speed, &turn), 1);
@@ -167,14 +174,8 @@ static void a_drifting_robot_is_where_it_is_now(void **state)
         fprintf(out, "%.6f,%.6f,%.6f,0\n", t, 0.5 + 0.02 * t + n, 1.0 - n);
     }
     fclose(out);
-    swim_tracker_settings s;
-    swim_tracker_settings_default(&s);
-    char why[300];
-    assert_int_equal(swim_tracker_source_parse(path, &s, why, sizeof why), 1);
     swim_clock clock;
-    swim_clock_start(&clock, 1);
-    swim_pose_feed *f;
-    assert_int_equal(swim_pose_feed_open(&s, &clock, NULL, &f, why, sizeof why), SWIM_OK);
+    swim_pose_feed *f = replay_feed(path, &clock);
     swim_pose_feed_take(f, 3.0);
     swim_pose_sample rest, now;
     swim_pose_feed_rest(f, 1.0, &rest);
