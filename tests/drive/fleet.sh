@@ -2,8 +2,8 @@
 # A fleet on the virtual tank, both sides for real: swim tank plays one
 # board a robot (each its Uno program in simavr, on its [fleet] port) and
 # one tracker address that all their poses go to, each line its robot's id
-# first; swim drive swims them together. What a lab meets: two robots
-# complete the pair course (within 1.5 x the simulated formation error), a
+# first; swim drive swims them together. What a lab meets: four robots in
+# a current complete (within 1.5 x the simulated formation error), a
 # board that dies stops them all (the other robot stopped and its board
 # told STOP), a tracker whose ids do not match is refused before anything
 # moves, SIGINT stops them all. Every run is bounded by timeout; no
@@ -29,7 +29,7 @@ ELF=$(cd "$D/uno" && pwd)/swim_uno.elf
 n_port=0
 next_port() { n_port=$((n_port + 1)); PORT=$((40000 + ($$ * 13 + n_port * 97) % 20000)); }
 
-# course NAME: two robots 0.4 m apart, a pair formation 0.5 m up in a
+# course NAME: two robots 0.4 m apart, a pair formation 0.4 m up in a
 # 1.5 cm/s current across (the tank's water: robot 1 drifts in it while
 # robot 2 connects), each robot's port in OUTDIR/NAME, the tracker on a
 # port of its own
@@ -48,7 +48,7 @@ port = 2 $D/$1/r2
 slot = -0.2 0
 slot = 0.2 0
 [waypoints]
-wp = 0 0.5 pair
+wp = 0 0.4 pair
 [disturbance]
 current_x = 0.015
 [controller]
@@ -77,33 +77,10 @@ tank() {
     for i in $(seq 100); do [ -L "$D/$name/r1" ] && [ -L "$D/$name/r2" ] && break; sleep 0.05; done
 }
 
-# ---- the pair completes, as it does in simulation ---------------------------------
-course pair
-tank pair
-timeout 150 "$SWIM" drive "$D/pair/pair.ini" -d "$D/pair/drive" >"$D/pair/drive.out" 2>"$D/pair/drive.err"
-code=$?
-wait $tank_pid
-S=$D/pair/drive/summary.json
-[ "$code" -eq 0 ] && [ "$(field completed "$S")" = true ] && [ "$(field contacts "$S")" = 0 ] && ok ||
-    bad "the pair on the tank: exit $code: $(tail -2 "$D/pair/drive.err") $(cat "$D/pair/drive.out")"
-for k in 1 2; do
-    [ "$(field stop_reason "$D/pair/drive/robot$k/summary.json")" = completed ] &&
-        [ "$(field ended "$D/pair/tank/robot$k/summary.json")" = stop_received ] && ok ||
-        bad "robot $k: drive $(field stop_reason "$D/pair/drive/robot$k/summary.json"), tank $(field ended "$D/pair/tank/robot$k/summary.json")"
-done
-grep -q "completed, 2 robots in " "$D/pair/drive.out" && ok || bad "the drive's line: $(cat "$D/pair/drive.out")"
-"$SWIM" fleet "$D/pair/pair.ini" -d "$D/pair/sim" >/dev/null 2>&1
-awk -v live="$(field formation_error_rms_m "$S")" -v sim="$(field formation_error_rms_m "$D/pair/sim/summary.json")" \
-    'BEGIN { exit !(live > 0 && sim > 0 && live <= 1.5 * sim) }' && ok ||
-    bad "the tank's formation error $(field formation_error_rms_m "$S") against the simulation's $(field formation_error_rms_m "$D/pair/sim/summary.json")"
-# the field has no truth on a real tank
-awk -F, 'NR > 1 && $5 != "nan" { bad = 1 } END { exit bad }' "$D/pair/drive/current_field.csv" && ok ||
-    bad "a drive's current_field.csv claims a true current"
-
-# ---- four robots in the current: the first connected waits for three
-# more, drifting; its start is measured again when it swims, so the tank
-# keeps within 1.5 x the simulation's formation error (taken at its
-# connection, 3 x)
+# ---- four robots in the current complete, as they do in simulation: the
+# first connected waits for three more, drifting; its start is measured
+# again when it swims, so the tank keeps within 1.5 x the simulation's
+# formation error, every robot completed, every board told STOP
 course four
 sed -i 's/^robot = -0.2 0 0$/robot = -0.2 0 0\nrobot = -0.2 -0.4 0\nrobot = 0.2 -0.4 0/;
         s/^port = 2 \(.*\)r2$/port = 2 \1r2\nport = 3 \1r3\nport = 4 \1r4/;
@@ -120,6 +97,15 @@ awk -v c="$code" -v live="$(field formation_error_rms_m "$D/four/drive/summary.j
     -v sim="$(field formation_error_rms_m "$D/four/sim/summary.json")" \
     'BEGIN { exit !(c == 0 && live > 0 && sim > 0 && live <= 1.5 * sim) }' && ok ||
     bad "four on the tank: exit $code, formation error $(field formation_error_rms_m "$D/four/drive/summary.json") against the simulation's $(field formation_error_rms_m "$D/four/sim/summary.json")"
+for k in 1 2 3 4; do
+    [ "$(field stop_reason "$D/four/drive/robot$k/summary.json")" = completed ] &&
+        [ "$(field ended "$D/four/tank/robot$k/summary.json")" = stop_received ] && ok ||
+        bad "robot $k: drive $(field stop_reason "$D/four/drive/robot$k/summary.json"), tank $(field ended "$D/four/tank/robot$k/summary.json")"
+done
+grep -q "completed, 4 robots in " "$D/four/drive.out" && ok || bad "the drive's line: $(cat "$D/four/drive.out")"
+# the field has no truth on a real tank
+awk -F, 'NR > 1 && $5 != "nan" { bad = 1 } END { exit bad }' "$D/four/drive/current_field.csv" && ok ||
+    bad "a drive's current_field.csv claims a true current"
 # robot 1's current after its first cycle: within 12 mm/s of the water's
 # 15 (about 9 off: its last second at rest averaged while it drifts; from
 # its start at connection, about 19)
@@ -129,6 +115,7 @@ awk -F, 'NR == 2 { e = $15 - 0.015; exit !(e < 0.012 && e > -0.012) }' "$D/four/
 # ---- swim fleet with the boards in the loop (kind = firmware): each robot's
 # program in a simavr of its own, completing the pair; the warning that
 # the boards keep the formation loosely
+course pair
 "$SWIM" fleet "$D/pair/pair.ini" -s controller.kind=firmware -d "$D/pair/boards" \
     >"$D/pair/boards.out" 2>"$D/pair/boards.err"
 code=$?
@@ -143,7 +130,7 @@ course dies
 tank dies
 timeout 150 "$SWIM" drive "$D/dies/pair.ini" -d "$D/dies/drive" >"$D/dies/drive.out" 2>"$D/dies/drive.err" &
 drive_pid=$!
-sleep 4
+sleep 3
 # the second of the tank's robots (timeout, swim tank, a process a robot):
 # its board's process killed outright
 victim=$(pgrep -P "$(pgrep -P $tank_pid | head -1)" | sed -n 2p)
@@ -185,7 +172,7 @@ course sigint
 tank sigint
 "$SWIM" drive "$D/sigint/pair.ini" -d "$D/sigint/drive" >"$D/sigint/drive.out" 2>"$D/sigint/drive.err" &
 drive_pid=$!
-sleep 4
+sleep 3
 kill -INT $drive_pid
 wait $drive_pid
 code=$?
