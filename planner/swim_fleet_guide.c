@@ -207,10 +207,14 @@ void swim_fleet_guide_seen(swim_fleet_guide *g, int i, double t, double x, doubl
     g->t_seen[i] = t;
 }
 
-/* 1 when every robot is within half the separation of its slot. */
+/* 1 when every robot, seen since the transition began, is within half
+ * the separation of its slot (at the start, before any robot has swum a
+ * cycle, the fleet is not yet in formation: it is where it was put). */
 static int settled(const swim_fleet_guide *g)
 {
     for (int i = 0; i < g->n; i++) {
+        if (!(g->t_seen[i] > g->transition_since))
+            return 0;
         swim_point s = swim_fleet_guide_slot(g, i, NULL), p = robot_at(g, i, g->t);
         if (hypot(s.x - p.x, s.y - p.y) > 0.5 * g->sep)
             return 0;

@@ -37,6 +37,10 @@ TMP=$(mktemp)
     echo
     sh bench/fleet.sh bin/swim
     echo
+    echo "## The fleets on the virtual tank (bench/fleet_tank.sh)"
+    echo
+    sh bench/fleet_tank.sh bin/swim
+    echo
     echo "## From a drive to a fitted robot (bench/road.sh)"
     echo
     sh bench/road.sh bin/swim

@@ -260,6 +260,32 @@ static void robots_in_their_slots_swim_at_the_formations_speed(void **state)
     swim_fleet_guide_free(g);
 }
 
+/* The start is a transition until every robot has been seen swimming in
+ * its slot: a fleet just put in the water, in its slots, is not yet a
+ * formation held (a live fleet's first robot decides before the others
+ * have swum; it must not count their first cycles' drift as held). */
+static void the_start_is_held_only_once_swum(void **state)
+{
+    (void)state;
+    two_abreast(0);
+    swim_fleet_guide *g = swim_fleet_guide_new(&fleet, &wps, 0.24, 0.03, speeds);
+    swim_goal goal;
+    int target;
+    swim_fleet_state st;
+    swim_fleet_guide_goal(g, 0, 0.01, 0, 0, &goal, &target); /* robot 1 decides at once */
+    swim_fleet_guide_state(g, &st);
+    assert_true(st.transition);
+    swim_fleet_guide_seen(g, 0, 1.2, -0.25, 0.036); /* one has swum a cycle */
+    swim_fleet_guide_goal(g, 0, 1.2, 0, 0, &goal, &target);
+    swim_fleet_guide_state(g, &st);
+    assert_true(st.transition);
+    swim_fleet_guide_seen(g, 1, 1.3, 0.25, 0.039); /* both, in their slots */
+    swim_fleet_guide_goal(g, 1, 1.3, 0, 0, &goal, &target);
+    swim_fleet_guide_state(g, &st);
+    assert_false(st.transition);
+    swim_fleet_guide_free(g);
+}
+
 /* In a current across the path, a robot on its slot is asked for the
  * velocity through the water that holds its course: v - c, its heading
  * (crabbed already) and its speed; the line is the course's. */
@@ -401,6 +427,7 @@ int main(void)
         cmocka_unit_test(a_line_of_robots_reads_no_gradient_across_it),
         cmocka_unit_test(robots_in_their_slots_swim_at_the_formations_speed),
         cmocka_unit_test(the_current_is_in_the_speed_asked),
+        cmocka_unit_test(the_start_is_held_only_once_swum),
         cmocka_unit_test(a_hold_keeps_the_reference_on_station),
         cmocka_unit_test(a_robot_in_the_way_is_passed_aside),
         cmocka_unit_test(a_fleet_waypoint_names_its_formation_and_hold),
