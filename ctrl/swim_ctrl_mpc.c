@@ -125,6 +125,7 @@ static void report_estimate(swim_report *r, const swim_estimate *e)
     swim_report_end(r);
     swim_report_number(r, "updates", (double)e->updates);
     swim_report_number(r, "current_changes", (double)e->changes);
+    swim_report_number(r, "current_shared", (double)e->shared);
     swim_report_number(r, "displacement_sigma_m", e->displacement_sigma);
     swim_report_number(r, "heading_noise_deg", e->heading_noise * 180 / M_PI);
     swim_report_number(r, "tracker_noise_at_rest_m", e->rest_noise);

@@ -155,6 +155,7 @@ void swim_estimator_get(const swim_estimator *e, swim_estimate *out)
         out->sigma[i] = sqrt(fmax(0, e->P[i][i]));
     out->updates = e->updates;
     out->changes = e->changes;
+    out->shared = e->shared;
     out->displacement_sigma = swim_estimator_displacement_sigma(e);
     out->heading_noise = swim_estimator_heading_noise(e);
     out->rest_noise = e->rest_noise > 0 ? e->rest_noise : NAN;
@@ -354,6 +355,7 @@ int swim_estimator_share_current(swim_estimator *e, double current_x, double cur
     e->x[SWIM_EST_CX] = current_x;
     e->x[SWIM_EST_CY] = current_y;
     e->P[SWIM_EST_CX][SWIM_EST_CX] = e->P[SWIM_EST_CY][SWIM_EST_CY] = sigma * sigma;
+    e->shared++;
     return 1;
 }
 

@@ -117,6 +117,7 @@ typedef struct {
     double sigma[SWIM_EST_N];       /* their standard deviations */
     long updates;                   /* cycles that informed it */
     long changes;                   /* changes of the current the detector saw */
+    long shared;                    /* a fleet's measures of the current it took */
     double displacement_sigma;      /* m: a displacement's noise as the filter measured it
                                      * (NAN until 10 cycles tell) */
     double heading_noise;           /* rad: a measured heading's noise, likewise */
@@ -179,6 +180,7 @@ typedef struct {
     int noise_taken;                /* 1 once the innovations' measured noise was */
     double rest_noise;              /* m: the tracker's noise measured at rest (0: not told) */
     long changes;                   /* changes it detected */
+    long shared;                    /* others' measures of the current it took */
     int current_only;               /* cycles left in which only the current is learnt */
 } swim_estimator;
 

@@ -112,6 +112,18 @@ swim_status swim_water_field_fit(swim_water_field *f, double t)
     return st;
 }
 
+void swim_water_field_forget_before(swim_water_field *f, double t)
+{
+    long k = 0;
+    for (long i = 0; i < f->n; i++)
+        if (f->s[i].t >= t)
+            f->s[k++] = f->s[i];
+    f->n = k;
+    f->fitted = 0;
+    f->used = 0;
+}
+
+
 void swim_water_field_at(const swim_water_field *f, double x, double y, double *cx, double *cy,
                          double *sigma)
 {

@@ -47,6 +47,12 @@ swim_status swim_water_field_add(swim_water_field *f, const swim_field_sample *s
  * SWIM_ERR_NONFINITE (GSL found no fit), the last fit kept. Without samples the field is
  * still unknown (swim_water_field_at's sigma INFINITY). */
 swim_status swim_water_field_fit(swim_water_field *f, double t);
+/* The water changed for the whole fleet (most robots saw a step): the
+ * samples before t are forgotten, and the field is unknown until the
+ * next fit takes new ones. */
+void swim_water_field_forget_before(swim_water_field *f, double t);
+
+
 /* The field at (x, y): the current (m/s) and its standard deviation per
  * axis (INFINITY before a fit). */
 void swim_water_field_at(const swim_water_field *f, double x, double y, double *cx, double *cy,

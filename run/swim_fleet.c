@@ -91,6 +91,23 @@ static int next_locked(swim_fleet_robot *R, double x, double y, swim_goal *goal,
 
 static void field_sample(swim_fleet_run *F, swim_fleet_robot *R, const swim_loop_cycle *c)
 {
+    if (c->estimating && c->estimate.changes > R->changes_seen) {
+        R->changes_seen = c->estimate.changes;
+        R->changed_at = c->t;
+        /* most of the fleet saw it within 10 s: the water changed, and
+         * what the field knew is the old water */
+        int saw = 0;
+        double first = c->t;
+        for (int j = 0; j < F->n; j++)
+            if (F->r[j].changed_at >= c->t - 10) {
+                saw++;
+                first = fmin(first, F->r[j].changed_at);
+            }
+        if (2 * saw >= F->n) {
+            swim_water_field_forget_before(&F->field, first);
+            F->field_ready = 0;
+        }
+    }
     if (!c->estimating || c->t < R->next_sample || !isfinite(c->x_meas) ||
         !isfinite(c->y_meas))
         return;
@@ -263,6 +280,7 @@ static swim_session_end open_robots(swim_fleet_run *F, const char *path,
         R->i = i;
         R->x = F->sc0->fleet.x[i];
         R->y = F->sc0->fleet.y[i];
+        R->changed_at = -INFINITY;
         swim_session_end end = robot_scenario(F, path, overrides, n_overrides, i, why, size);
         if (end != SWIM_SESSION_OK)
             return end;

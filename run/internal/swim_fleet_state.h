@@ -32,6 +32,8 @@ typedef struct {
     long n_path, cap_path;
     double x, y;                /* the truth at the last cycle's end (the start at first) */
     double next_sample;         /* s: the next estimate given to the field */
+    long changes_seen;          /* the changes of the current its estimator saw */
+    double changed_at;          /* s: the last of them (-INFINITY: none) */
     double slot_sum2, lateral_sum2;
     long slot_n;
 } swim_fleet_robot;

@@ -78,6 +78,28 @@ for f in summary.json robot1/summary.json; do
     fi
 done
 
+# ---- the fleet's field shared, and a step of the water -----------------------------
+if [ -z "$QUICK" ]; then
+    # each robot took the fleet's current where its own was far less sure
+    for k in 1 2 3 4; do
+        [ "$(field "$T/f/robot$k/summary.json" current_shared)" -gt 0 ] 2>/dev/null && ok ||
+            bad "robot $k never took the fleet's current"
+    done
+    # the water steps at 40 s: each robot sees it once, and the field
+    # forgets the old water once most of the fleet saw it (when it did not,
+    # it shared the old water back to robots that had seen the new: 9 to 17
+    # detections each, the field 11 mm/s off)
+    expect 0 "$SWIM" fleet scenarios/fleet_station.ini -s controller.max_time_ms=0 \
+        -s "disturbance.current_change=40 0.02 0.01" -d "$T/step"
+    for k in 1 2 3 4; do
+        [ "$(field "$T/step/robot$k/summary.json" current_changes)" -le 2 ] 2>/dev/null && ok ||
+            bad "the step: robot $k saw $(field "$T/step/robot$k/summary.json" current_changes) changes"
+    done
+    awk -v w="$(field "$T/step/summary.json" current_field_rms_m_s)" \
+        -v s="$(field "$T/step/summary.json" station_error_rms_m)" 'BEGIN { exit !(w < 0.003 && s < 0.03) }' &&
+        ok || bad "the step: field $(field "$T/step/summary.json" current_field_rms_m_s), station $(field "$T/step/summary.json" station_error_rms_m)"
+fi
+
 # ---- a contact: two robots swum open loop into each other ----------------------
 cat >"$T/crash.ini" <<'INI'
 [robot]

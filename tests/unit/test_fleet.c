@@ -169,6 +169,16 @@ static void the_field_recovers_a_shear(void **state)
     swim_water_field_at(&f, 0, 1, &sx, &sy, &ss);
     assert_near(sx, 0.03, 1e-3);
     assert_int_equal((int)f.used, 4);
+    /* the water changed for the fleet: the samples before 100 s forgotten,
+     * the field unknown until the next fit, which has only the new */
+    swim_field_sample late = {110, 0, 1, 0.04, 0, 0.001};
+    swim_water_field_add(&f, &late);
+    swim_water_field_forget_before(&f, 100);
+    assert_int_equal((int)f.n, 5);
+    swim_water_field_at(&f, 0, 1, &sx, &sy, &ss);
+    assert_true(isinf(ss));
+    assert_int_equal(swim_water_field_fit(&f, 130), SWIM_OK);
+    assert_int_equal((int)f.used, 5);
     swim_field_sample nan_sample = {0, NAN, 0, 0, 0, 0.001};
     assert_int_equal(swim_water_field_add(&f, &nan_sample), SWIM_ERR_INVALID);
     swim_water_field_free(&f);
