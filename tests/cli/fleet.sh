@@ -100,6 +100,17 @@ if [ -z "$QUICK" ]; then
         ok || bad "the step: field $(field "$T/step/summary.json" current_field_rms_m_s), station $(field "$T/step/summary.json" station_error_rms_m)"
 fi
 
+# ---- an unequal fleet: robot 2's plant has less lift; its first cycle (decided
+# before any robot has moved) differs from the equal fleet's, robot 1's does not
+if [ -z "$QUICK" ]; then
+    expect 0 "$SWIM" fleet scenarios/fleet_station.ini -s controller.max_time_ms=0 \
+        -s "fleet.plant=2 lift_coeff 0.9" -d "$T/unequal"
+    first() { sed -n 2p "$1" | cut -d, -f3,4; }
+    [ "$(first "$T/unequal/robot1/cycles.csv")" = "$(first "$T/f/robot1/cycles.csv")" ] &&
+        [ "$(first "$T/unequal/robot2/cycles.csv")" != "$(first "$T/f/robot2/cycles.csv")" ] && ok ||
+        bad "an unequal fleet: robot 1 $(first "$T/unequal/robot1/cycles.csv"), robot 2 $(first "$T/unequal/robot2/cycles.csv")"
+fi
+
 # ---- a contact: two robots swum open loop into each other ----------------------
 cat >"$T/crash.ini" <<'INI'
 [robot]
