@@ -248,20 +248,8 @@ static int tank_fleet(const char *cmd, const swim_scenario *sc, const tank_args 
     if (a->link)
         return swim_cli_error(cmd, SWIM_EXIT_USAGE, "--link: a fleet's boards are on its [fleet] "
                               "port paths (one a robot), not one --link");
-    char ids[SWIM_FLEET_MAX][32];
-    int n = 0;
-    for (const char *p = sc->tracker.ids; *p && n < SWIM_FLEET_MAX;) {
-        while (*p == ' ' || *p == '\t')
-            p++;
-        size_t len = strcspn(p, " \t");
-        if (!len)
-            break;
-        snprintf(ids[n++], sizeof ids[0], "%.*s", (int)(len < 31 ? len : 31), p);
-        p += len;
-    }
-    if (!sc->tracker.ids[0])
-        for (; n < sc->fleet.n; n++)
-            snprintf(ids[n], sizeof ids[0], "%d", n + 1);
+    char ids[SWIM_FLEET_MAX][SWIM_TRACKER_ID_MAX];
+    int n = swim_tracker_ids_of(&sc->tracker, sc->fleet.n, ids, SWIM_FLEET_MAX);
     if (n != sc->fleet.n)
         return swim_cli_error(cmd, SWIM_EXIT_USAGE, "%s: [tracker] ids: %d ids for %d robots",
                               sc->path, n, sc->fleet.n);

@@ -331,15 +331,21 @@ static void measurement_noise(const swim_estimator *e, const swim_est_prediction
     }
 }
 
+/* The current's uncertainty set to variance per axis, with no
+ * correlation with the rest (what was known of it is gone). */
+static void reset_current(swim_estimator *e, double variance)
+{
+    for (int i = 0; i < SWIM_EST_N; i++)
+        e->P[SWIM_EST_CX][i] = e->P[i][SWIM_EST_CX] = e->P[SWIM_EST_CY][i] =
+            e->P[i][SWIM_EST_CY] = 0;
+    e->P[SWIM_EST_CX][SWIM_EST_CX] = e->P[SWIM_EST_CY][SWIM_EST_CY] = variance;
+}
+
 /* A change of the current: its uncertainty back to the prior, and for a
  * while only the current learnt. */
 static void current_changed(swim_estimator *e)
 {
-    double c2 = e->set.current_sigma * e->set.current_sigma;
-    for (int i = 0; i < SWIM_EST_N; i++) /* no correlation with the old current */
-        e->P[SWIM_EST_CX][i] = e->P[i][SWIM_EST_CX] = e->P[SWIM_EST_CY][i] =
-            e->P[i][SWIM_EST_CY] = 0;
-    e->P[SWIM_EST_CX][SWIM_EST_CX] = e->P[SWIM_EST_CY][SWIM_EST_CY] = c2;
+    reset_current(e, e->set.current_sigma * e->set.current_sigma);
     e->current_only = CHANGE_CYCLES;
 }
 
@@ -349,12 +355,9 @@ int swim_estimator_share_current(swim_estimator *e, double current_x, double cur
     double own = sqrt(fmax(e->P[SWIM_EST_CX][SWIM_EST_CX], e->P[SWIM_EST_CY][SWIM_EST_CY]));
     if (!(isfinite(current_x) && isfinite(current_y) && sigma > 0 && own > 2 * sigma))
         return 0;
-    for (int i = 0; i < SWIM_EST_N; i++)
-        e->P[SWIM_EST_CX][i] = e->P[i][SWIM_EST_CX] = e->P[SWIM_EST_CY][i] =
-            e->P[i][SWIM_EST_CY] = 0;
+    reset_current(e, sigma * sigma);
     e->x[SWIM_EST_CX] = current_x;
     e->x[SWIM_EST_CY] = current_y;
-    e->P[SWIM_EST_CX][SWIM_EST_CX] = e->P[SWIM_EST_CY][SWIM_EST_CY] = sigma * sigma;
     e->shared++;
     return 1;
 }

@@ -29,24 +29,18 @@ static double with_crab(double r, const swim_estimate *e, double v)
  * anticipating the swing costs cross-track on the leg it leaves (measured
  * on out_and_back: 32 -> 34 mm). */
 
-static double straight_speed(const swim_map *map, double w)
-{
-    return swim_map_eval(map, SWIM_MAP_DFORWARD, w, w, NULL, NULL) /
-           swim_map_eval(map, SWIM_MAP_PERIOD, w, w, NULL, NULL);
-}
-
 /* Bisection: the map's straight speed rises with the frequency up to the
  * cruise gait (the fastest). */
 double swim_mpc_straight_gait(const swim_mpc *m, double speed)
 {
     double lo = m->lo, hi = m->table->cruise;
-    if (speed <= straight_speed(m->map, lo))
+    if (speed <= swim_map_straight_speed(m->map, lo))
         return lo;
-    if (speed >= straight_speed(m->map, hi))
+    if (speed >= swim_map_straight_speed(m->map, hi))
         return hi;
     for (int i = 0; i < 40 && hi - lo > 1e-6; i++) {
         double mid = 0.5 * (lo + hi);
-        if (straight_speed(m->map, mid) < speed)
+        if (swim_map_straight_speed(m->map, mid) < speed)
             lo = mid;
         else
             hi = mid;

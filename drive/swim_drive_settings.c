@@ -250,31 +250,53 @@ static swim_status source_key(void *obj, const swim_ini_entry *e, char *why, siz
     return swim_tracker_source_parse(text, obj, why, size) ? SWIM_OK : SWIM_ERR_INVALID;
 }
 
+/* The next word of a list at *p (its length in *len, 0 at the end). */
+static const char *next_word(const char **p, size_t *len)
+{
+    while (**p == ' ' || **p == '\t')
+        (*p)++;
+    const char *w = *p;
+    *len = strcspn(w, " \t");
+    *p += *len;
+    return w;
+}
+
+int swim_tracker_ids_of(const swim_tracker_settings *s, int n,
+                        char (*ids)[SWIM_TRACKER_ID_MAX], int max)
+{
+    if (!s->ids[0]) {
+        for (int k = 0; k < n && k < max; k++)
+            snprintf(ids[k], SWIM_TRACKER_ID_MAX, "%d", k + 1);
+        return n;
+    }
+    int count = 0;
+    size_t len;
+    for (const char *p = s->ids, *w; (w = next_word(&p, &len)), len; count++)
+        if (count < max)
+            snprintf(ids[count], SWIM_TRACKER_ID_MAX, "%.*s", (int)len, w);
+    return count;
+}
+
 /* ids = ID...: names of letters, digits, '_' and '-', each once */
 static swim_status ids_key(void *obj, const swim_ini_entry *e, char *why, size_t size)
 {
     swim_tracker_settings *s = obj;
-    const char *p = e->value;
+    const char *p = e->value, *w;
     int n = 0;
-    char seen[128][32];
-    while (*p) {
-        while (*p == ' ' || *p == '\t')
-            p++;
-        size_t len = strcspn(p, " \t");
-        if (!len)
-            break;
-        int ok = len < 32 && n < 128;
+    size_t len;
+    char seen[128][SWIM_TRACKER_ID_MAX];
+    while ((w = next_word(&p, &len)), len) {
+        int ok = len < SWIM_TRACKER_ID_MAX && n < 128;
         for (size_t i = 0; ok && i < len; i++)
-            ok = isalnum((unsigned char)p[i]) || p[i] == '_' || p[i] == '-';
+            ok = isalnum((unsigned char)w[i]) || w[i] == '_' || w[i] == '-';
         for (int k = 0; ok && k < n; k++)
-            ok = !(strlen(seen[k]) == len && strncmp(seen[k], p, len) == 0);
+            ok = !(strlen(seen[k]) == len && strncmp(seen[k], w, len) == 0);
         if (!ok) {
             snprintf(why, size, "'%.*s' is not a new tracker id (letters, digits, _ and -, under "
-                     "32, each once, 128 at most)", (int)(len < 40 ? len : 40), p);
+                     "32, each once, 128 at most)", (int)(len < 40 ? len : 40), w);
             return SWIM_ERR_INVALID;
         }
-        snprintf(seen[n++], 32, "%.*s", (int)len, p);
-        p += len;
+        snprintf(seen[n++], SWIM_TRACKER_ID_MAX, "%.*s", (int)len, w);
     }
     if (n == 0 || strlen(e->value) >= sizeof s->ids) {
         snprintf(why, size, "give each robot's tracker id, in the robots' order (at most %zu "

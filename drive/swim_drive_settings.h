@@ -99,6 +99,13 @@ swim_status swim_tank_settings_validate(const swim_tank_settings *s, const char 
  * in 1..65535), "-", or a path (kept as given); 0 and why when malformed. */
 int swim_tracker_source_parse(const char *text, swim_tracker_settings *s, char *why,
                               size_t why_size);
+/* A fleet's tracker ids, in the robots' order: [tracker] ids, or 1, 2,
+ * ... n when it gives none; into ids[0..max), and their count (which may
+ * not be n: the caller says so). */
+#define SWIM_TRACKER_ID_MAX 32
+int swim_tracker_ids_of(const swim_tracker_settings *s, int n,
+                        char (*ids)[SWIM_TRACKER_ID_MAX], int max);
+
 /* The source as a user gave it, for messages. */
 void swim_tracker_source_text(const swim_tracker_settings *s, char *buf, size_t size);
 

@@ -15,7 +15,7 @@
 #include "swim_status.h"
 
 #define SWIM_DEMUX_MAX 128
-#define SWIM_DEMUX_ID_MAX 32
+#define SWIM_DEMUX_ID_MAX SWIM_TRACKER_ID_MAX
 
 typedef struct swim_tracker_demux swim_tracker_demux;
 

@@ -131,6 +131,9 @@ int swim_map_converged_count(const swim_map *map);
  * its gradient (either pointer may be NULL). */
 double swim_map_eval(const swim_map *map, swim_map_field f, double omega1,
                      double omega2, double *d_omega1, double *d_omega2);
+/* The speed of the straight gait (omega, omega), m/s: its steady
+ * cycle's forward displacement over its period. */
+double swim_map_straight_speed(const swim_map *map, double omega);
 
 /* Is the gait inside the grid and within the servo rate limit? */
 int swim_map_admissible(const swim_map *map, double omega1, double omega2);

@@ -19,6 +19,12 @@ double swim_map_eval(const swim_map *map, swim_map_field f, double omega1,
                               clamp(omega2, lo, hi), d1, d2);
 }
 
+double swim_map_straight_speed(const swim_map *map, double omega)
+{
+    return swim_map_eval(map, SWIM_MAP_DFORWARD, omega, omega, NULL, NULL) /
+           swim_map_eval(map, SWIM_MAP_PERIOD, omega, omega, NULL, NULL);
+}
+
 int swim_map_admissible(const swim_map *map, double w1, double w2)
 {
     double lo = map->grid.omega_min, hi = map->grid.omega_max;

@@ -321,23 +321,7 @@ static swim_session_end open_tracker(swim_fleet_run *F, const char *path, char *
         free(ids);
         return refuse(why, size, SWIM_SESSION_ERROR, "out of memory");
     }
-    int n = 0;
-    if (t->ids[0]) {
-        for (const char *p = t->ids; *p;) {
-            while (*p == ' ' || *p == '\t')
-                p++;
-            size_t len = strcspn(p, " \t");
-            if (!len)
-                break;
-            if (n < F->n)
-                snprintf(ids[n], SWIM_DEMUX_ID_MAX, "%.*s", (int)len, p);
-            n++;
-            p += len;
-        }
-    } else {
-        for (; n < F->n; n++)
-            snprintf(ids[n], SWIM_DEMUX_ID_MAX, "%d", n + 1);
-    }
+    int n = swim_tracker_ids_of(t, F->n, ids, F->n);
     if (n != F->n) {
         free(ids);
         return refuse(why, size, SWIM_SESSION_REFUSED, "%s: [tracker] ids: %d ids for %d robots "
@@ -447,14 +431,6 @@ static void swim_all(swim_fleet_run *F)
 
 /* ---- live: a thread a robot ------------------------------------------------------ */
 
-typedef struct {
-    swim_fleet_run *F;
-    pthread_cond_t done;
-    int n_done;
-} live_watch;
-
-static live_watch watch;
-
 static void *robot_thread(void *arg)
 {
     swim_fleet_robot *R = arg;
@@ -465,8 +441,8 @@ static void *robot_thread(void *arg)
     R->finished = 1;
     if (!swim_session_result_of(R->s)->loop.completed)
         F->halt = 1; /* a robot that stopped for any reason stops them all */
-    watch.n_done++;
-    pthread_cond_signal(&watch.done);
+    F->n_done++;
+    pthread_cond_signal(&F->done);
     pthread_mutex_unlock(&F->lock);
     return NULL;
 }
@@ -474,7 +450,8 @@ static void *robot_thread(void *arg)
 /* Every robot swum at once; the user's stop, or any robot's, stops all. */
 static void swim_live(swim_fleet_run *F)
 {
-    watch = (live_watch){F, PTHREAD_COND_INITIALIZER, 0};
+    pthread_cond_init(&F->done, NULL);
+    F->n_done = 0;
     int started = 0;
     for (int i = 0; i < F->n; i++) {
         F->r[i].begun = 1;
@@ -486,7 +463,7 @@ static void swim_live(swim_fleet_run *F)
         started++;
     }
     pthread_mutex_lock(&F->lock);
-    while (watch.n_done < started) {
+    while (F->n_done < started) {
         struct timespec ts;
         clock_gettime(CLOCK_REALTIME, &ts);
         ts.tv_nsec += 50000000L;
@@ -494,14 +471,14 @@ static void swim_live(swim_fleet_run *F)
             ts.tv_sec++;
             ts.tv_nsec -= 1000000000L;
         }
-        pthread_cond_timedwait(&watch.done, &F->lock, &ts);
+        pthread_cond_timedwait(&F->done, &F->lock, &ts);
         if (F->o->interrupted && *F->o->interrupted)
             F->halt = 1;
     }
     pthread_mutex_unlock(&F->lock);
     for (int i = 0; i < started; i++)
         pthread_join(F->r[i].thread, NULL);
-    pthread_cond_destroy(&watch.done);
+    pthread_cond_destroy(&F->done);
 }
 
 /* ---- the whole --------------------------------------------------------------- */
@@ -518,6 +495,7 @@ static void free_run(swim_fleet_run *F)
     swim_water_field_free(&F->field);
     free(F->sep_t);
     free(F->sep_d);
+    free(F->grid);
     free(F->sc0);
     swim_tracker_demux_close(F->demux);
     free(F->feeds);
@@ -562,9 +540,7 @@ static swim_fleet_speeds speeds_of(const swim_session *s)
 {
     swim_session_parts p;
     swim_session_parts_of(s, &p);
-    double lo = p.map->grid.omega_min;
-    double slow = swim_map_eval(p.map, SWIM_MAP_DFORWARD, lo, lo, NULL, NULL) /
-                  swim_map_eval(p.map, SWIM_MAP_PERIOD, lo, lo, NULL, NULL);
+    double slow = swim_map_straight_speed(p.map, p.map->grid.omega_min);
     return (swim_fleet_speeds){p.turns->top_speed, fmax(0, slow)};
 }
 
@@ -675,7 +651,8 @@ swim_session_end swim_fleet_swim(const char *path, const char *const *overrides,
         out->formation_error_rms_m = F.form_n ? sqrt(F.form_sum2 / F.form_n) : NAN;
         out->station_error_rms_m = F.station_n ? sqrt(F.station_sum2 / F.station_n) : NAN;
         out->field_rms_robots_m_s = F.field_n ? sqrt(F.field_sum2 / F.field_n) : NAN;
-        out->field_rms_grid_m_s = swim_fleet_field_grid(&F, NULL, NULL);
+        if (swim_fleet_make_grid(&F) != SWIM_OK)
+            end = refuse(why, why_size, SWIM_SESSION_ERROR, "out of memory");
     }
     out->wall_s = wall_clock() - wall0; /* the outputs' writing aside */
     if ((end == SWIM_SESSION_OK || end == SWIM_SESSION_FAILED) && o->dir &&

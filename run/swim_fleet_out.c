@@ -62,16 +62,14 @@ static swim_status write_summary(const swim_fleet_run *F, swim_outfile *of, swim
     return swim_json_emit(of->f, o, of->path, err); /* o is freed */
 }
 
-static void field_row(void *user, double x, double y, double cx, double cy, double tx,
-                      double ty, double sigma)
-{
-    fprintf(user, "%.4f,%.4f,%.6g,%.6g,%.6g,%.6g,%.6g\n", x, y, cx, cy, tx, ty, sigma);
-}
-
 static void write_field(const swim_fleet_run *F, FILE *f)
 {
     fprintf(f, "x_m,y_m,vx_m_s,vy_m_s,true_vx_m_s,true_vy_m_s,sigma_m_s\n");
-    swim_fleet_field_grid(F, field_row, f);
+    for (long k = 0; k < F->n_grid; k++) {
+        const swim_fleet_grid_point *q = &F->grid[k];
+        fprintf(f, "%.4f,%.4f,%.6g,%.6g,%.6g,%.6g,%.6g\n", q->x, q->y, q->cx, q->cy, q->tx,
+                q->ty, q->sigma);
+    }
 }
 
 /* ---- the plot ---------------------------------------------------------------- */
@@ -159,36 +157,6 @@ static void draw_separation(swim_svg *s, const swim_fleet_run *F, double px, dou
     swim_svg_legend(s, px + 10, py + 42, "#d62728", "5,3", "contact (two radii)");
 }
 
-typedef struct {
-    swim_svg *s;
-    const swim_svg_axes *a;
-    double scale;           /* px per m/s */
-} arrows;
-
-static void field_arrows(void *user, double x, double y, double cx, double cy, double tx,
-                         double ty, double sigma)
-{
-    (void)sigma;
-    arrows *w = user;
-    double lt = hypot(tx, ty) * w->scale, le = hypot(cx, cy) * w->scale;
-    if (lt > 0.5)
-        swim_svg_arrow_wide(w->s, w->a, x, y, atan2(ty, tx), lt, "#bbbbbb", 4);
-    if (le > 0.5)
-        swim_svg_arrow(w->s, w->a, x, y, atan2(cy, cx), le, "#e08a00");
-}
-
-typedef struct {
-    double most;
-} strongest;
-
-static void field_max(void *user, double x, double y, double cx, double cy, double tx,
-                      double ty, double sigma)
-{
-    (void)x, (void)y, (void)sigma;
-    strongest *m = user;
-    m->most = fmax(m->most, fmax(hypot(cx, cy), hypot(tx, ty)));
-}
-
 static void draw_field(swim_svg *s, const swim_fleet_run *F, double px, double py, double pw,
                        double ph)
 {
@@ -200,18 +168,28 @@ static void draw_field(swim_svg *s, const swim_fleet_run *F, double px, double p
                       "no field: no robot estimated the current");
         return;
     }
-    strongest m = {0};
-    swim_fleet_field_grid(F, field_max, &m);
-    double h = F->sc0->fleet.field_spacing, ppm = a.pw / (a.xmax - a.xmin);
-    arrows w = {s, &a, m.most > 0 ? 0.9 * h * ppm / fmax(m.most, 0.005) : 0};
-    swim_fleet_field_grid(F, field_arrows, &w);
+    double most = 0; /* the strongest current, true or estimated (fmax skips NAN) */
+    for (long k = 0; k < F->n_grid; k++) {
+        const swim_fleet_grid_point *q = &F->grid[k];
+        most = fmax(most, fmax(hypot(q->cx, q->cy), hypot(q->tx, q->ty)));
+    }
+    most = fmax(most, 0.005);
+    double h = F->grid_h, ppm = a.pw / (a.xmax - a.xmin), scale = 0.9 * h * ppm / most;
+    for (long k = 0; k < F->n_grid; k++) {
+        const swim_fleet_grid_point *q = &F->grid[k];
+        double lt = hypot(q->tx, q->ty) * scale, le = hypot(q->cx, q->cy) * scale;
+        if (lt > 0.5) /* the truth wide under the estimate, both seen where they agree */
+            swim_svg_arrow_wide(s, &a, q->x, q->y, atan2(q->ty, q->tx), lt, "#bbbbbb", 4);
+        if (le > 0.5)
+            swim_svg_arrow(s, &a, q->x, q->y, atan2(q->cy, q->cx), le, "#e08a00");
+    }
     char key[96];
     if (F->o->live) { /* a real tank's water is known only by the estimate */
-        snprintf(key, sizeof key, "%.3g m/s: the fleet's estimate", fmax(m.most, 0.005));
+        snprintf(key, sizeof key, "%.3g m/s: the fleet's estimate", most);
         swim_svg_legend_arrow(s, px + 10, py + 14, 0.9 * h * ppm, "#e08a00", key);
         return;
     }
-    snprintf(key, sizeof key, "%.3g m/s: the true current", fmax(m.most, 0.005));
+    snprintf(key, sizeof key, "%.3g m/s: the true current", most);
     swim_svg_legend_arrow(s, px + 10, py + 14, 0.9 * h * ppm, "#bbbbbb", key);
     swim_svg_legend_arrow(s, px + 10, py + 28, 0.9 * h * ppm, "#e08a00",
                           "the fleet's estimate");
@@ -221,8 +199,10 @@ static void write_plot(const swim_fleet_run *F, FILE *f)
 {
     const swim_fleet_result *r = F->res;
     char title[1400];
+    const char *name = strrchr(F->sc0->path, '/'); /* a long path would run off the figure */
+    name = name ? name + 1 : F->sc0->path;
     snprintf(title, sizeof title, "%.1100s: %d robots, %s in %.1f s; least separation %.3f m, "
-             "%d contacts; formation error RMS %.3f m", F->sc0->path, F->n,
+             "%d contacts; formation error RMS %.3f m", name, F->n,
              r->completed ? "completed" : "not completed", r->time_s, r->min_separation_m,
              r->contacts, r->formation_error_rms_m);
     swim_svg s;

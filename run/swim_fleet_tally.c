@@ -174,34 +174,38 @@ void swim_fleet_extent(const swim_fleet_run *F, double *x0, double *x1, double *
     *x0 -= pad, *x1 += pad, *y0 -= pad, *y1 += pad;
 }
 
-double swim_fleet_field_grid(const swim_fleet_run *F, swim_fleet_grid_fn fn, void *user)
+swim_status swim_fleet_make_grid(swim_fleet_run *F)
 {
+    F->res->field_rms_grid_m_s = NAN;
     if (!F->field.fitted)
-        return NAN;
+        return SWIM_OK;
     double x0, x1, y0, y1, h = F->sc0->fleet.field_spacing;
     swim_fleet_extent(F, &x0, &x1, &y0, &y1);
     while (((x1 - x0) / h + 1) * ((y1 - y0) / h + 1) > GRID_MAX)
         h *= 2;
+    long nx = (long)floor((x1 - x0) / h + 1e-9) + 1, ny = (long)floor((y1 - y0) / h + 1e-9) + 1;
+    if (!(F->grid = malloc(sizeof *F->grid * (size_t)(nx * ny))))
+        return SWIM_ERR_NOMEM;
+    F->grid_h = h;
     const swim_sim_settings *w = &F->sc0->sim;
     swim_gust g;
     int gust = swim_gust_init(&g, &w->water) == SWIM_OK &&
                swim_gust_cover(&g, F->res->time_s + 1) == SWIM_OK;
     double sum = 0;
-    long n = 0;
-    for (double x = x0; x <= x1 + 1e-9; x += h)
-        for (double y = y0; y <= y1 + 1e-9; y += h) {
-            double cx, cy, s, tx, ty;
-            swim_water_field_at(&F->field, x, y, &cx, &cy, &s);
+    for (long i = 0; i < nx; i++)
+        for (long j = 0; j < ny; j++) {
+            swim_fleet_grid_point *q = &F->grid[F->n_grid++];
+            q->x = x0 + i * h;
+            q->y = y0 + j * h;
+            swim_water_field_at(&F->field, q->x, q->y, &q->cx, &q->cy, &q->sigma);
             if (F->o->live) /* the tank's water is not known */
-                tx = ty = NAN;
+                q->tx = q->ty = NAN;
             else
                 swim_water_at(&w->water, w->current_x, w->current_y, gust ? &g : NULL,
-                              F->res->time_s, x, y, &tx, &ty);
-            sum += (cx - tx) * (cx - tx) + (cy - ty) * (cy - ty);
-            n++;
-            if (fn)
-                fn(user, x, y, cx, cy, tx, ty, s);
+                              F->res->time_s, q->x, q->y, &q->tx, &q->ty);
+            sum += (q->cx - q->tx) * (q->cx - q->tx) + (q->cy - q->ty) * (q->cy - q->ty);
         }
     swim_gust_free(&g);
-    return n ? sqrt(sum / n) : NAN;
+    F->res->field_rms_grid_m_s = sqrt(sum / F->n_grid);
+    return SWIM_OK;
 }

@@ -17,6 +17,12 @@ typedef struct {
 
 typedef struct swim_fleet_run swim_fleet_run;
 
+/* A point of the field's grid: the estimate, the truth (NAN live), the
+ * estimate's sigma per axis. */
+typedef struct {
+    double x, y, cx, cy, tx, ty, sigma;
+} swim_fleet_grid_point;
+
 typedef struct {
     swim_fleet_run *F;
     int i;
@@ -52,6 +58,8 @@ struct swim_fleet_run {
     /* live */
     pthread_mutex_t lock;       /* the guide, the field and the tallies, between threads */
     volatile sig_atomic_t halt; /* every robot's stop: one stopped, or the user */
+    pthread_cond_t done;        /* a robot's thread ended (n_done of them, under lock) */
+    int n_done;
     swim_tracker_demux *demux;
     swim_tracker_settings *feeds; /* each robot's poses, from the demux */
     double form_sum2, station_sum2, field_sum2;
@@ -60,16 +68,19 @@ struct swim_fleet_run {
     /* the outputs' figures */
     double *sep_t, *sep_d;      /* the least distance over time */
     long n_sep;
+    swim_fleet_grid_point *grid; /* the field over the tank at the end */
+    long n_grid;
+    double grid_h;              /* m between its points */
 };
 
 /* The least separation over time and the contacts, from the robots'
  * paths; SWIM_ERR_NOMEM. */
 swim_status swim_fleet_tally_separation(swim_fleet_run *F);
-/* The field against the true water on the grid at the end (NAN when not
- * known) into res; each grid point to fn when given. */
-typedef void (*swim_fleet_grid_fn)(void *user, double x, double y, double cx, double cy,
-                                   double tx, double ty, double sigma);
-double swim_fleet_field_grid(const swim_fleet_run *F, swim_fleet_grid_fn fn, void *user);
+/* The field and the true water on a grid over the tank at the end, once
+ * (its spacing field_spacing, or wider for a large tank), and their RMS
+ * difference into res (NAN when not known; no grid without a fit);
+ * SWIM_ERR_NOMEM. */
+swim_status swim_fleet_make_grid(swim_fleet_run *F);
 /* The tank's extent: every robot's path, widened a little. */
 void swim_fleet_extent(const swim_fleet_run *F, double *x0, double *x1, double *y0, double *y1);
 
