@@ -309,7 +309,7 @@ build/bench-deps.stamp: scripts/ensure-deps.sh Makefile
 	@touch $@
 
 bench: build/deps.stamp build/bench-deps.stamp build/fw-deps.stamp
-	@$(MAKE) --no-print-directory $(BENCH_BINS) bin/swim
+	@$(MAKE) --no-print-directory $(BENCH_BINS) bin/swim bin/tracker
 	@sh scripts/bench.sh $(BENCH_BINS)
 
 # ---- closed-loop comparison tables of the README ----------------------------

@@ -120,3 +120,39 @@ for sc in scenarios/*.ini; do
               printf "| %s | %.1f | %.1f | %.1f | %.2f | %.1f | %.1f |\n", n, 1000 * ca / 8,
                   1000 * cc / 8, 1000 * cb / 8, (cb > 0 ? cc / cb : 0), ta / 8, tc / 8 }' "$rows"
 done
+
+# The courses in a steady current and no noise, deterministic, again with
+# the current 3 % and 1.5 % weaker and stronger: a corner's turn can start a
+# cycle earlier or later for a few mm/s of difference in the estimate, so
+# one course's ratio can be a knife's edge; the mean over the five says
+# what the estimator costs there.
+echo
+echo "| course, current x 0.97 to 1.03 | MPC cross-track (mm) | oracle (mm) | ratio | the course's own ratio | ratios of the five |"
+echo "|---|---|---|---|---|---|"
+for sc in scenarios/*.ini; do
+    name=$(basename "$sc" .ini)
+    grep -q '^\[waypoints\]\|^\[plan\]' "$sc" || continue
+    grep -q '^\[fleet\]' "$sc" && continue # swim fleet's
+    grep -q '^kind *= *\(pid\|open\|table\|firmware\)' "$sc" && continue
+    grep -q '^current_[xy][[:space:]]*=' "$sc" || continue
+    grep -q '^\(position_noise\|position_latency\|position_drop\|heading_noise_deg\|current_turbulence\|current_change\|current_gradient\)' "$sc" &&
+        continue
+    cx=$(sed -n 's/^current_x[[:space:]]*=[[:space:]]*\([^[:space:];]*\).*/\1/p' "$sc" | head -1)
+    cy=$(sed -n 's/^current_y[[:space:]]*=[[:space:]]*\([^[:space:];]*\).*/\1/p' "$sc" | head -1)
+    rows=$D/$name-around.txt
+    : >"$rows"
+    for f in 0.97 0.985 1 1.015 1.03; do
+        args=$(awk -v f="$f" -v x="${cx:-0}" -v y="${cy:-0}" 'BEGIN {
+            printf "-s disturbance.current_x=%.10g -s disturbance.current_y=%.10g", f * x, f * y }')
+        # shellcheck disable=SC2086
+        pair "$sc" "$D/$name-c$f" $args
+        a=$D/$name-c$f/summary.json b=$D/$name-c$f-oracle/summary.json
+        [ -s "$a" ] && [ -s "$b" ] || continue
+        echo "$f $(field crosstrack_rms_m "$a") $(field crosstrack_rms_m "$b")" >>"$rows"
+    done
+    awk -v n="$name" '{ ca += $2; cb += $3; r[NR] = ($3 > 0 ? $2 / $3 : 0); if ($1 == 1) own = r[NR] }
+        END { if (NR != 5) { printf "| %s | (%d of 5 ran) ||||| \n", n, NR; exit }
+              s = sprintf("%.2f", r[1]); for (i = 2; i <= 5; i++) s = s sprintf(", %.2f", r[i])
+              printf "| %s | %.1f | %.1f | %.2f | %.2f | %s |\n", n, 1000 * ca / 5, 1000 * cb / 5,
+                  (cb > 0 ? ca / cb : 0), own, s }' "$rows"
+done

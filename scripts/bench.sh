@@ -33,6 +33,10 @@ TMP=$(mktemp)
     echo
     sh bench/oracle.sh bin/swim
     echo
+    echo "## The robots unlike their map, fitted (bench/oracle_fitted.sh)"
+    echo
+    sh bench/oracle_fitted.sh bin/swim bin/tracker
+    echo
     echo "## A fleet's cost against its size (bench/fleet.sh)"
     echo
     sh bench/fleet.sh bin/swim
