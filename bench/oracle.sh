@@ -15,6 +15,9 @@ D=build/bench/oracle
 rm -rf "$D"
 mkdir -p "$D"
 export SWIM_CACHE_DIR=build/bench/oracle-cache
+# course SCENARIO: one robot's course in closed loop (waypoints or a plan;
+# a fleet's is swim fleet's)
+course() { grep -q '^\[waypoints\]\|^\[plan\]' "$1" && ! grep -q '^\[fleet\]' "$1"; }
 field() { sed -n "s/^[[:space:]]*\"$1\":[[:space:]]*\"*\([^,\"]*\)\"*,*$/\1/p" "$2" | head -1; }
 # pair SCENARIO OUT [ARGS...]: the MPC into OUT and its oracle into OUT-oracle
 pair() {
@@ -29,8 +32,7 @@ echo "| course | MPC cross-track (mm) | oracle (mm) | ratio | MPC time (s) | ora
 echo "|---|---|---|---|---|---|---|"
 for sc in scenarios/*.ini; do
     name=$(basename "$sc" .ini)
-    grep -q '^\[waypoints\]\|^\[plan\]' "$sc" || continue
-    grep -q '^\[fleet\]' "$sc" && continue # swim fleet's
+    course "$sc" || continue
     grep -q '^kind *= *\(pid\|open\|table\|firmware\)' "$sc" && continue
     pair "$sc" "$D/$name"
     a=$D/$name/summary.json b=$D/$name-oracle/summary.json
@@ -52,8 +54,7 @@ echo "|---|---|---|---|---|---|---|"
 clean="-s disturbance.position_noise=0 -s disturbance.position_latency=0 -s disturbance.position_drop=0"
 for sc in scenarios/*.ini; do
     name=$(basename "$sc" .ini)
-    grep -q '^\[waypoints\]\|^\[plan\]' "$sc" || continue
-    grep -q '^\[fleet\]' "$sc" && continue # swim fleet's
+    course "$sc" || continue
     grep -q '^position_\(noise\|latency\|drop\)' "$sc" || continue
     # shellcheck disable=SC2086
     pair "$sc" "$D/$name-clean" $clean
@@ -72,8 +73,7 @@ echo "| course, seeds 1 to 8 | MPC cross-track (mm) | oracle (mm) | ratio | MPC 
 echo "|---|---|---|---|---|---|---|"
 for sc in scenarios/*.ini; do
     name=$(basename "$sc" .ini)
-    grep -q '^\[waypoints\]\|^\[plan\]' "$sc" || continue
-    grep -q '^\[fleet\]' "$sc" && continue # swim fleet's
+    course "$sc" || continue
     grep -q '^\(position_noise\|heading_noise_deg\|position_drop\|current_turbulence\)[[:space:]]*=' "$sc" ||
         continue
     rows=$D/$name-seeds.txt
@@ -100,8 +100,7 @@ echo "| course, seeds 1 to 8 | MPC cross-track (mm) | told the steps (mm) | orac
 echo "|---|---|---|---|---|---|---|"
 for sc in scenarios/*.ini; do
     name=$(basename "$sc" .ini)
-    grep -q '^\[waypoints\]\|^\[plan\]' "$sc" || continue
-    grep -q '^\[fleet\]' "$sc" && continue # swim fleet's
+    course "$sc" || continue
     grep -q '^current_change[[:space:]]*=' "$sc" || continue
     rows=$D/$name-told.txt
     : >"$rows"
@@ -131,8 +130,7 @@ echo "| course, current x 0.97 to 1.03 | MPC cross-track (mm) | oracle (mm) | ra
 echo "|---|---|---|---|---|---|"
 for sc in scenarios/*.ini; do
     name=$(basename "$sc" .ini)
-    grep -q '^\[waypoints\]\|^\[plan\]' "$sc" || continue
-    grep -q '^\[fleet\]' "$sc" && continue # swim fleet's
+    course "$sc" || continue
     grep -q '^kind *= *\(pid\|open\|table\|firmware\)' "$sc" && continue
     grep -q '^current_[xy][[:space:]]*=' "$sc" || continue
     grep -q '^\(position_noise\|position_latency\|position_drop\|heading_noise_deg\|current_turbulence\|current_change\|current_gradient\)' "$sc" &&

@@ -19,6 +19,9 @@ rm -rf "$D"
 mkdir -p "$D"
 export SWIM_CACHE_DIR=build/bench/oracle-cache
 FREE="lift_coeff drag_coeff inertia_total inertia_ratio flap_open_time"
+# course SCENARIO: one robot's course in closed loop (waypoints or a plan;
+# a fleet's is swim fleet's)
+course() { grep -q '^\[waypoints\]\|^\[plan\]' "$1" && ! grep -q '^\[fleet\]' "$1"; }
 field() { sed -n "s/^[[:space:]]*\"$1\":[[:space:]]*\"*\([^,\"]*\)\"*,*$/\1/p" "$2" | head -1; }
 # section FILE NAME: the key = value lines of [NAME]
 section() { awk -v s="[$2]" '/^\[/ { in_s = $0 == s; next } in_s && /=/ && !/^[;#]/' "$1"; }
@@ -32,8 +35,7 @@ echo "| course | MPC on [robot] (mm) | MPC on the fitted robot (mm) | oracle (mm
 echo "|---|---|---|---|---|---|---|"
 for sc in scenarios/*.ini; do
     name=$(basename "$sc" .ini)
-    grep -q '^\[waypoints\]\|^\[plan\]' "$sc" || continue
-    grep -q '^\[fleet\]' "$sc" && continue
+    course "$sc" || continue
     plant=$(section "$sc" plant | grep -v '^change[[:space:]]*=' | tr -d ' \t')
     [ -n "$plant" ] || continue
     dir=$D/$name
