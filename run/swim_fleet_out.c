@@ -160,8 +160,10 @@ static void draw_separation(swim_svg *s, const swim_fleet_run *F, double px, dou
 static void draw_field(swim_svg *s, const swim_fleet_run *F, double px, double py, double pw,
                        double ph)
 {
-    double x0, x1, y0, y1;
+    double x0, x1, y0, y1, pad = 0.5 * F->grid_h; /* the edge's arrows whole */
     swim_fleet_extent(F, &x0, &x1, &y0, &y1);
+    x0 -= pad, x1 += pad, y0 -= pad, y1 += pad;
+    y1 += 0.18 * (y1 - y0); /* room for the legend's two lines above the arrows */
     swim_svg_axes a = swim_svg_panel(s, px, py, pw, ph, x0, x1, y0, y1, "x (m)", "y (m)", 1);
     if (!F->field.fitted) {
         swim_svg_text(s, px + pw / 2, py + ph / 2, "middle", 12, "#555555",

@@ -5,8 +5,9 @@
 # current's arrows with their key in m/s, the current estimated against
 # the true one, a heading that would run away wrapped, the result in the
 # title; simulate's legend, the sweep's units, fit.svg's measured dots on
-# top of the model, the campaign's columns. The board's row is checked by
-# tests/drive, where its program is built.
+# top of the model, the campaign's columns, the fleet's panels; and the
+# docs' figures (docs/img) byte for byte what their commands draw. The
+# board's row is checked by tests/drive, where its program is built.
 # Usage: tests/plots/run.sh path/to/swim path/to/png_count
 set -u
 SWIM=$1
@@ -98,7 +99,7 @@ for c in 1f5fbf 2a9d3a e08a00; do mark "$T/c.svg.png" 80 60 520 480 $c 12 "the c
 has "$T/c.svg" ">a variant not completed (0)<"
 
 # ---- a fleet: its paths and slots, its separations, its field ----------------
-expect 0 "$SWIM" fleet scenarios/fleet_station.ini -d "$T/fleet"
+expect 0 "$SWIM" fleet scenarios/fleet_station.ini -s controller.max_time_ms=0 -d "$T/fleet"
 P=$T/fleet/plot.svg
 render "$P" && ok || bad "rsvg-convert: $(cat "$P.render.err")"
 has "$P" "4 robots, completed in "
@@ -112,6 +113,13 @@ mark "$P.png" 690 90 1070 270 2a9d3a 60 "the separation kept"
 mark "$P.png" 690 90 1070 270 d62728 60 "the contact line"
 mark "$P.png" 690 370 1070 580 e08a00 100 "the estimated field's arrows"
 mark "$P.png" 690 370 1070 580 bbbbbb 100 "the true field's arrows"
+
+# ---- the docs' figures are what these commands draw (NLopt's budget off) ----
+cmp -s "$P" docs/img/fleet-station.svg && ok ||
+    bad "docs/img/fleet-station.svg is not what swim fleet scenarios/fleet_station.ini -s controller.max_time_ms=0 draws: copy $P there"
+expect 0 "$SWIM" run scenarios/square.ini -s controller.max_time_ms=0 -d "$T/square"
+cmp -s "$T/square/plot.svg" docs/img/square-mpc.svg && ok ||
+    bad "docs/img/square-mpc.svg is not what swim run scenarios/square.ini -s controller.max_time_ms=0 draws: copy $T/square/plot.svg there"
 
 echo "plots: $passed passed, $failed failed"
 [ "$failed" -eq 0 ]
