@@ -17,7 +17,7 @@ D=build/bench/drive
 rm -rf "$D"
 mkdir -p "$D"
 export SWIM_CACHE_DIR=build/bench/drive-cache
-field() { sed -n "s/^[[:space:]]*\"$1\":[[:space:]]*\"*\([^,\"]*\)\"*,*$/\1/p" "$2" | head -1; }
+. scripts/json-field.sh
 median() { sort -g | awk '{ v[NR] = $1 } END { print NR % 2 ? v[(NR + 1) / 2] : (v[NR / 2] + v[NR / 2 + 1]) / 2 }'; }
 n=0
 
@@ -45,7 +45,7 @@ one() {
         -s tank.x_min=-5 -s tank.x_max=5 -s tank.y_min=-5 -s tank.y_max=5 \
         $dargs >/dev/null 2>"$out/drive.err"
     wait
-    field crosstrack_rms_m "$out/tank/summary.json"
+    json_field crosstrack_rms_m "$out/tank/summary.json"
 }
 
 echo "True cross-track RMS on the virtual tank at 10 x real time, median of $RUNS runs, over swim run's"
@@ -57,7 +57,7 @@ for s in square current25 mismatch_weak; do
         { echo "| $s | the firmware did not build | | | |"; continue; }
     ELF=$PWD/$D/uno-$s/swim_uno.elf
     "$SWIM" run "scenarios/$s.ini" -d "$D/run-$s" >/dev/null 2>&1
-    m=$(field crosstrack_rms_m "$D/run-$s/summary.json")
+    m=$(json_field crosstrack_rms_m "$D/run-$s/summary.json")
     runs=""
     for r in $(seq "$RUNS"); do runs="$runs $(one "$s-gait-$r" "scenarios/$s.ini" 10)"; done
     g=$(echo "$runs" | tr ' ' '\n' | grep . | median)
@@ -71,7 +71,7 @@ ELF=$PWD/$D/uno-square/swim_uno.elf
 echo
 "$SWIM" run scenarios/square.ini -s controller.kind=firmware -s controller.firmware="$ELF" \
     -d "$D/run-square-fw" >/dev/null 2>&1
-f=$(field crosstrack_rms_m "$D/run-square-fw/summary.json")
+f=$(json_field crosstrack_rms_m "$D/run-square-fw/summary.json")
 runs=""
 for r in $(seq 3); do runs="$runs $(one "square-ref-$r" scenarios/square.ini 10 -s drive.mode=reference)"; done
 g=$(echo "$runs" | tr ' ' '\n' | grep . | median)
@@ -84,9 +84,9 @@ g=$(echo "$runs" | tr ' ' '\n' | grep . | median)
 awk -v c="${square_gait:-0}" -v g="$g" 'BEGIN { printf "- 30 %% of the poses dropped, 150 ms late (decide = auto goes a cycle ahead): %.2f mm against the clean %.2f mm: %.2f x (median of 3)\n", 1000 * g, 1000 * c, (c > 0 ? g / c : 0) }'
 c=$(one square-1x scenarios/square.ini 1)
 j="$D/square-1x/drive/summary.json"
-awk -v c="$c" -v u="$(field cpu_share "$j")" -v d="$(field deadline_misses "$j")" \
-    -v m="$(field min "$j")" 'BEGIN { printf "- the square at 1 x real time: %.2f mm, %d deadline misses (the least margin %.3f s), the drive used %.2f %% of a core\n", 1000 * c, d, m, 100 * u }'
+awk -v c="$c" -v u="$(json_field cpu_share "$j")" -v d="$(json_field deadline_misses "$j")" \
+    -v m="$(json_field min "$j")" 'BEGIN { printf "- the square at 1 x real time: %.2f mm, %d deadline misses (the least margin %.3f s), the drive used %.2f %% of a core\n", 1000 * c, d, m, 100 * u }'
 for r in 1 2 3; do
     j="$D/square-gait-$r/drive/summary.json"
-    [ -f "$j" ] && echo "- the square at 10 x, run $r: $(field deadline_misses "$j") deadline misses, the drive used $(awk -v u="$(field cpu_share "$j")" 'BEGIN { printf "%.2f", 100 * u }') % of a core"
+    [ -f "$j" ] && echo "- the square at 10 x, run $r: $(json_field deadline_misses "$j") deadline misses, the drive used $(awk -v u="$(json_field cpu_share "$j")" 'BEGIN { printf "%.2f", 100 * u }') % of a core"
 done

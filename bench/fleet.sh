@@ -11,7 +11,7 @@ D=build/bench/fleet
 rm -rf "$D"
 mkdir -p "$D"
 export SWIM_CACHE_DIR=build/bench/fleet-cache
-field() { sed -n "s/^[[:space:]]*\"$1\":[[:space:]]*\"*\([^,\"]*\)\"*,*$/\1/p" "$2" | head -1; }
+. scripts/json-field.sh
 # course N: the fleet of N robots
 course() {
     awk -v n="$1" 'BEGIN {
@@ -31,9 +31,9 @@ for n in 1 3 10 30 100; do
     "$SWIM" fleet "$D/n$n.ini" -s controller.max_time_ms=0 -d "$D/n$n" >"$D/n$n.log" 2>&1
     j=$D/n$n/summary.json
     [ -s "$j" ] || { echo "| $n | (did not run: $(tail -1 "$D/n$n.log")) |||||||"; continue; }
-    awk -v n="$n" -v t="$(field time_s "$j")" -v w="$(field wall_s "$j")" \
-        -v m="$(field min_separation_m "$j")" -v k="$(field contacts "$j")" \
-        -v f="$(field formation_error_rms_m "$j")" 'BEGIN {
+    awk -v n="$n" -v t="$(json_field time_s "$j")" -v w="$(json_field wall_s "$j")" \
+        -v m="$(json_field min_separation_m "$j")" -v k="$(json_field contacts "$j")" \
+        -v f="$(json_field formation_error_rms_m "$j")" 'BEGIN {
         printf "| %d | %.1f | %.2f | %.0f | %.3f | %s | %d | %.1f |\n", n, t, w, t / w,
             1000 * w / (n * t), m == "null" ? "-" : sprintf("%.3f", m), k, 1000 * f }'
 done

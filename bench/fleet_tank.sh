@@ -9,7 +9,7 @@ set -u
 SWIM=${1:-bin/swim}
 D=$(mkdir -p build/bench/fleet-tank && cd build/bench/fleet-tank && pwd)
 export SWIM_CACHE_DIR=build/bench/fleet-cache
-field() { sed -n "s/^[[:space:]]*\"$1\":[[:space:]]*\"*\([^,\"]*\)\"*,*$/\1/p" "$2" | head -1; }
+. scripts/json-field.sh
 sh scripts/build-firmware.sh "$SWIM" scenarios/square.ini "$D/uno" >"$D/uno.log" 2>&1 ||
     { echo "(the Uno program did not build: $D/uno.log)"; exit 0; }
 echo "| fleet | tank: formation error RMS (mm) | swim fleet (mm) | ratio | tank: station (mm) | swim fleet (mm) |"
@@ -33,8 +33,8 @@ for sc in scenarios/fleet_*.ini; do
     "$SWIM" fleet "$D/$name.ini" -d "$D/$name-sim" >"$D/$name-sim.log" 2>&1
     a=$D/$name-drive/summary.json b=$D/$name-sim/summary.json
     [ -s "$a" ] && [ -s "$b" ] || { echo "| $name | (did not run: $(tail -1 "$D/$name-drive.log")) ||||| "; continue; }
-    awk -v n="$name" -v fa="$(field formation_error_rms_m "$a")" -v fb="$(field formation_error_rms_m "$b")" \
-        -v sa="$(field station_error_rms_m "$a")" -v sb="$(field station_error_rms_m "$b")" 'BEGIN {
+    awk -v n="$name" -v fa="$(json_field formation_error_rms_m "$a")" -v fb="$(json_field formation_error_rms_m "$b")" \
+        -v sa="$(json_field station_error_rms_m "$a")" -v sb="$(json_field station_error_rms_m "$b")" 'BEGIN {
         st = sa == "null" ? "-" : sprintf("%.1f", 1000 * sa); sm = sb == "null" ? "-" : sprintf("%.1f", 1000 * sb)
         printf "| %s | %.1f | %.1f | %.2f | %s | %s |\n", n, 1000 * fa, 1000 * fb, (fb > 0 ? fa / fb : 0), st, sm }'
 done

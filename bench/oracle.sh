@@ -18,7 +18,7 @@ export SWIM_CACHE_DIR=build/bench/oracle-cache
 # course SCENARIO: one robot's course in closed loop (waypoints or a plan;
 # a fleet's is swim fleet's)
 course() { grep -q '^\[waypoints\]\|^\[plan\]' "$1" && ! grep -q '^\[fleet\]' "$1"; }
-field() { sed -n "s/^[[:space:]]*\"$1\":[[:space:]]*\"*\([^,\"]*\)\"*,*$/\1/p" "$2" | head -1; }
+. scripts/json-field.sh
 # pair SCENARIO OUT [ARGS...]: the MPC into OUT and its oracle into OUT-oracle
 pair() {
     sc=$1 out=$2
@@ -37,9 +37,9 @@ for sc in scenarios/*.ini; do
     pair "$sc" "$D/$name"
     a=$D/$name/summary.json b=$D/$name-oracle/summary.json
     [ -s "$a" ] && [ -s "$b" ] || { echo "| $name | (did not run) |||||| "; continue; }
-    awk -v n="$name" -v ca="$(field crosstrack_rms_m "$a")" -v cb="$(field crosstrack_rms_m "$b")" \
-        -v ta="$(field time_s "$a")" -v tb="$(field time_s "$b")" \
-        -v oka="$(field stop_reason "$a")" -v okb="$(field stop_reason "$b")" 'BEGIN {
+    awk -v n="$name" -v ca="$(json_field crosstrack_rms_m "$a")" -v cb="$(json_field crosstrack_rms_m "$b")" \
+        -v ta="$(json_field time_s "$a")" -v tb="$(json_field time_s "$b")" \
+        -v oka="$(json_field stop_reason "$a")" -v okb="$(json_field stop_reason "$b")" 'BEGIN {
         fa = oka == "completed" ? "" : " (" oka ")"; fb = okb == "completed" ? "" : " (" okb ")"
         printf "| %s | %.1f%s | %.1f%s | %.2f | %.1f | %.1f | %.2f |\n", n, 1000 * ca, fa,
             1000 * cb, fb, (cb > 0 ? ca / cb : 0), ta, tb, (tb > 0 ? ta / tb : 0) }'
@@ -60,8 +60,8 @@ for sc in scenarios/*.ini; do
     pair "$sc" "$D/$name-clean" $clean
     a=$D/$name-clean/summary.json b=$D/$name-clean-oracle/summary.json
     [ -s "$a" ] && [ -s "$b" ] || { echo "| $name | (did not run) |||||| "; continue; }
-    awk -v n="$name" -v ca="$(field crosstrack_rms_m "$a")" -v cb="$(field crosstrack_rms_m "$b")" \
-        -v ta="$(field time_s "$a")" -v tb="$(field time_s "$b")" 'BEGIN {
+    awk -v n="$name" -v ca="$(json_field crosstrack_rms_m "$a")" -v cb="$(json_field crosstrack_rms_m "$b")" \
+        -v ta="$(json_field time_s "$a")" -v tb="$(json_field time_s "$b")" 'BEGIN {
         printf "| %s | %.1f | %.1f | %.2f | %.1f | %.1f | %.2f |\n", n, 1000 * ca, 1000 * cb,
             (cb > 0 ? ca / cb : 0), ta, tb, (tb > 0 ? ta / tb : 0) }'
 done
@@ -82,7 +82,7 @@ for sc in scenarios/*.ini; do
         pair "$sc" "$D/$name-s$seed" -s disturbance.seed=$seed
         a=$D/$name-s$seed/summary.json b=$D/$name-s$seed-oracle/summary.json
         [ -s "$a" ] && [ -s "$b" ] || continue
-        echo "$(field crosstrack_rms_m "$a") $(field crosstrack_rms_m "$b") $(field time_s "$a") $(field time_s "$b")" >>"$rows"
+        echo "$(json_field crosstrack_rms_m "$a") $(json_field crosstrack_rms_m "$b") $(json_field time_s "$a") $(json_field time_s "$b")" >>"$rows"
     done
     awk -v n="$name" '{ ca += $1; cb += $2; ta += $3; tb += $4 }
         END { if (NR != 8) { printf "| %s | (%d of 8 ran) |||||| \n", n, NR; exit }
@@ -112,7 +112,7 @@ for sc in scenarios/*.ini; do
             >"$D/$name-s$seed-told.log" 2>&1
         c=$D/$name-s$seed-told/summary.json
         [ -s "$a" ] && [ -s "$b" ] && [ -s "$c" ] || continue
-        echo "$(field crosstrack_rms_m "$a") $(field crosstrack_rms_m "$c") $(field crosstrack_rms_m "$b") $(field time_s "$a") $(field time_s "$c")" >>"$rows"
+        echo "$(json_field crosstrack_rms_m "$a") $(json_field crosstrack_rms_m "$c") $(json_field crosstrack_rms_m "$b") $(json_field time_s "$a") $(json_field time_s "$c")" >>"$rows"
     done
     awk -v n="$name" '{ ca += $1; cc += $2; cb += $3; ta += $4; tc += $5 }
         END { if (NR != 8) { printf "| %s | (%d of 8 ran) |||||| \n", n, NR; exit }
@@ -146,7 +146,7 @@ for sc in scenarios/*.ini; do
         pair "$sc" "$D/$name-c$f" $args
         a=$D/$name-c$f/summary.json b=$D/$name-c$f-oracle/summary.json
         [ -s "$a" ] && [ -s "$b" ] || continue
-        echo "$f $(field crosstrack_rms_m "$a") $(field crosstrack_rms_m "$b")" >>"$rows"
+        echo "$f $(json_field crosstrack_rms_m "$a") $(json_field crosstrack_rms_m "$b")" >>"$rows"
     done
     awk -v n="$name" '{ ca += $2; cb += $3; r[NR] = ($3 > 0 ? $2 / $3 : 0); if ($1 == 1) own = r[NR] }
         END { if (NR != 5) { printf "| %s | (%d of 5 ran) ||||| \n", n, NR; exit }

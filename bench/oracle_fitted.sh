@@ -22,7 +22,7 @@ FREE="lift_coeff drag_coeff inertia_total inertia_ratio flap_open_time"
 # course SCENARIO: one robot's course in closed loop (waypoints or a plan;
 # a fleet's is swim fleet's)
 course() { grep -q '^\[waypoints\]\|^\[plan\]' "$1" && ! grep -q '^\[fleet\]' "$1"; }
-field() { sed -n "s/^[[:space:]]*\"$1\":[[:space:]]*\"*\([^,\"]*\)\"*,*$/\1/p" "$2" | head -1; }
+. scripts/json-field.sh
 # section FILE NAME: the key = value lines of [NAME]
 section() { awk -v s="[$2]" '/^\[/ { in_s = $0 == s; next } in_s && /=/ && !/^[;#]/' "$1"; }
 mpc() { # SCENARIO OUT ARGS...
@@ -76,8 +76,8 @@ for sc in scenarios/*.ini; do
     [ -s "$a" ] && [ -s "$b" ] && [ -s "$c" ] || { echo "| $name | (did not run) |||||| "; continue; }
     chi=$(sed -n 's/.*reduced chi-square \([0-9.e+-]*\).*/\1/p' "$dir/fit.log" | tail -1)
     warn=$(grep -c '^warning:' "$dir/fit.log")
-    awk -v n="$name" -v ca="$(field crosstrack_rms_m "$a")" -v cb="$(field crosstrack_rms_m "$b")" \
-        -v cc="$(field crosstrack_rms_m "$c")" -v chi="$chi" -v w="$warn" 'BEGIN {
+    awk -v n="$name" -v ca="$(json_field crosstrack_rms_m "$a")" -v cb="$(json_field crosstrack_rms_m "$b")" \
+        -v cc="$(json_field crosstrack_rms_m "$c")" -v chi="$chi" -v w="$warn" 'BEGIN {
         printf "| %s | %.1f | %.1f | %.1f | %.2f | %s | %d |\n", n, 1000 * ca, 1000 * cb,
             1000 * cc, (cc > 0 ? cb / cc : 0), chi, w }'
 done

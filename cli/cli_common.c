@@ -110,7 +110,7 @@ swim_voice swim_cli_voice(const char *cmd)
     return (swim_voice){say, isatty(2) ? swim_cli_progress : NULL, (void *)cmd};
 }
 
-int swim_cli_session_exit(const char *cmd, swim_session_end end, const swim_session *s)
+int swim_cli_end_exit(const char *cmd, swim_session_end end, const char *why)
 {
     switch (end) {
     case SWIM_SESSION_OK:
@@ -118,10 +118,15 @@ int swim_cli_session_exit(const char *cmd, swim_session_end end, const swim_sess
     case SWIM_SESSION_INCOMPLETE:
         return SWIM_EXIT_INCOMPLETE;
     case SWIM_SESSION_REFUSED:
-        return swim_cli_error(cmd, SWIM_EXIT_USAGE, "%s", swim_session_why(s));
+        return swim_cli_error(cmd, SWIM_EXIT_USAGE, "%s", why);
     default:
-        return swim_cli_error(cmd, SWIM_EXIT_RUN, "%s", swim_session_why(s));
+        return swim_cli_error(cmd, SWIM_EXIT_RUN, "%s", why);
     }
+}
+
+int swim_cli_session_exit(const char *cmd, swim_session_end end, const swim_session *s)
+{
+    return swim_cli_end_exit(cmd, end, swim_session_why(s));
 }
 
 int swim_cli_run_failed(const char *cmd, swim_status st, double t)

@@ -111,6 +111,8 @@ swim_voice swim_cli_voice(const char *cmd);
 /* A session's end as the command's exit code (0 completed, 3 not, 1
  * failed, 2 refused), with its error line for the last three but 3. */
 int swim_cli_session_exit(const char *cmd, swim_session_end end, const swim_session *s);
+/* The same for an end told by why (a fleet's). */
+int swim_cli_end_exit(const char *cmd, swim_session_end end, const char *why);
 
 /* Human-readable integration failure with the time it happened. */
 int swim_cli_run_failed(const char *cmd, swim_status st, double t);
@@ -121,8 +123,9 @@ int swim_cmd_sweep(int argc, char **argv);
 int swim_cmd_identify(int argc, char **argv);
 int swim_cmd_run(int argc, char **argv);
 int swim_cmd_fleet(int argc, char **argv);
-/* The one line a fleet's end says (swim fleet, a fleet's swim drive). */
-void swim_cli_fleet_line(const char *path, const swim_fleet_result *r, const char *dir);
+/* A fleet swum (swim fleet, or a fleet's swim drive with o->live): its
+ * one line at the end (not for a dry run), and the exit code. */
+int swim_cli_fleet(const char *cmd, const swim_cli_input *in, const swim_fleet_options *o);
 int swim_cmd_export(int argc, char **argv);
 int swim_cmd_campaign(int argc, char **argv);
 int swim_cmd_campaign_merge(int argc, char **argv);

@@ -166,35 +166,18 @@ static int dry_run(const char *cmd, const swim_scenario *sc, swim_plant *robot,
     return SWIM_EXIT_OK;
 }
 
-/* With the scenario loaded: the session's parts (what can be checked
- * before the port opens first, the robot found and checked last), then
- * the swim or the dry run. */
 /* A fleet: every robot on its [fleet] port, one tracker for all. */
 static int drive_fleet(const char *cmd, const drive_args *a)
 {
     swim_fleet_options o = {.dir = a->dir, .map_path = a->map_path, .interrupted = &stop_signal,
                             .voice = swim_cli_voice(cmd), .live = 1, .dry_run = a->dry_run};
-    swim_fleet_result *r = malloc(sizeof *r);
-    if (!r)
-        return swim_cli_error(cmd, SWIM_EXIT_RUN, "out of memory");
-    char why[1200];
-    swim_session_end end = swim_fleet_swim(a->in->scenario, a->in->overrides,
-                                           a->in->n_overrides, &o, r, why, sizeof why);
-    int rc;
-    if (end == SWIM_SESSION_OK || end == SWIM_SESSION_INCOMPLETE) {
-        if (!a->dry_run)
-            swim_cli_fleet_line(a->in->scenario, r, a->dir);
-        rc = end == SWIM_SESSION_OK ? SWIM_EXIT_OK : SWIM_EXIT_INCOMPLETE;
-    } else {
-        rc = swim_cli_error(cmd, end == SWIM_SESSION_REFUSED ? SWIM_EXIT_USAGE : SWIM_EXIT_RUN,
-                            "%s", why);
-    }
-    free(r);
-    if (stop_signal && rc != 128 + (int)stop_signal)
-        rc = 128 + (int)stop_signal;
-    return rc;
+    int rc = swim_cli_fleet(cmd, a->in, &o);
+    return stop_signal ? 128 + (int)stop_signal : rc;
 }
 
+/* With the scenario loaded: the session's parts (what can be checked
+ * before the port opens first, the robot found and checked last), then
+ * the swim or the dry run. */
 static int drive(const char *cmd, swim_scenario *sc, void *user)
 {
     const drive_args *a = user;

@@ -15,8 +15,9 @@ static const char *const help =
     "[waypoints] are the path of the formation's reference point; each wp\n"
     "may name the [formation NAME] the fleet takes from there on (the first\n"
     "must) and hold=T, a time to hold station there. Robots are assigned to\n"
-    "slots by the least total distance (Hungarian) at every change, and keep\n"
-    "[fleet] separation between centres (reciprocal velocity obstacles).\n"
+    "slots by the least total squared distance (Hungarian) at every change,\n"
+    "and keep [fleet] separation between centres (reciprocal velocity\n"
+    "obstacles on the neighbours' wanted velocities).\n"
     "Writes to OUTDIR (default out/fleet):\n"
     "  robot1/ ...       each robot's swim run files (cycles.csv, summary.json, ...)\n"
     "  summary.json      completed, time_s, min_separation_m, contacts,\n"
@@ -59,7 +60,7 @@ static const char *mm(double v, const char *unit, char *buf, size_t size)
     return buf;
 }
 
-void swim_cli_fleet_line(const char *path, const swim_fleet_result *r, const char *dir)
+static void fleet_line(const char *path, const swim_fleet_result *r, const char *dir)
 {
     char a[32], b[32], c[32], d[32];
     printf("%s: %s, %d robots in %.1f s; least separation %s (kept %.3g m), %d contact%s%s; "
@@ -72,6 +73,20 @@ void swim_cli_fleet_line(const char *path, const swim_fleet_result *r, const cha
            mm(r->field_rms_robots_m_s, "mm/s", d, sizeof d), dir);
 }
 
+int swim_cli_fleet(const char *cmd, const swim_cli_input *in, const swim_fleet_options *o)
+{
+    swim_fleet_result *r = malloc(sizeof *r);
+    if (!r)
+        return swim_cli_error(cmd, SWIM_EXIT_RUN, "out of memory");
+    char why[1200];
+    swim_session_end end = swim_fleet_swim(in->scenario, in->overrides, in->n_overrides, o, r,
+                                           why, sizeof why);
+    if ((end == SWIM_SESSION_OK || end == SWIM_SESSION_INCOMPLETE) && !o->dry_run)
+        fleet_line(in->scenario, r, o->dir);
+    free(r);
+    return swim_cli_end_exit(cmd, end, why);
+}
+
 int swim_cmd_fleet(int argc, char **argv)
 {
     const char *cmd = "fleet";
@@ -81,24 +96,5 @@ int swim_cmd_fleet(int argc, char **argv)
     if (rc != SWIM_EXIT_OK)
         return rc < 0 ? SWIM_EXIT_OK : rc;
     swim_fleet_options o = {.dir = a.dir, .map_path = a.map_path, .voice = swim_cli_voice(cmd)};
-    swim_fleet_result *r = malloc(sizeof *r);
-    if (!r)
-        return swim_cli_error(cmd, SWIM_EXIT_RUN, "out of memory");
-    char why[1200];
-    swim_session_end end = swim_fleet_swim(in.scenario, in.overrides, in.n_overrides, &o, r,
-                                           why, sizeof why);
-    switch (end) {
-    case SWIM_SESSION_OK:
-    case SWIM_SESSION_INCOMPLETE:
-        swim_cli_fleet_line(in.scenario, r, a.dir);
-        rc = end == SWIM_SESSION_OK ? SWIM_EXIT_OK : SWIM_EXIT_INCOMPLETE;
-        break;
-    case SWIM_SESSION_REFUSED:
-        rc = swim_cli_error(cmd, SWIM_EXIT_USAGE, "%s", why);
-        break;
-    default:
-        rc = swim_cli_error(cmd, SWIM_EXIT_RUN, "%s", why);
-    }
-    free(r);
-    return rc;
+    return swim_cli_fleet(cmd, &in, &o);
 }

@@ -248,15 +248,9 @@ static int tank_fleet(const char *cmd, const swim_scenario *sc, const tank_args 
     if (a->link)
         return swim_cli_error(cmd, SWIM_EXIT_USAGE, "--link: a fleet's boards are on its [fleet] "
                               "port paths (one a robot), not one --link");
-    char ids[SWIM_FLEET_MAX][SWIM_TRACKER_ID_MAX];
-    int n = swim_tracker_ids_of(&sc->tracker, sc->fleet.n, ids, SWIM_FLEET_MAX);
-    if (n != sc->fleet.n)
-        return swim_cli_error(cmd, SWIM_EXIT_USAGE, "%s: [tracker] ids: %d ids for %d robots",
-                              sc->path, n, sc->fleet.n);
-    for (int k = 0; k < sc->fleet.n; k++)
-        if (!sc->fleet.port[k][0])
-            return swim_cli_error(cmd, SWIM_EXIT_USAGE, "%s: [fleet] port: robot %d has no "
-                                  "port (port = %d PATH)", sc->path, k + 1, k + 1);
+    char ids[SWIM_FLEET_MAX][SWIM_TRACKER_ID_MAX], refused[1200];
+    if (swim_fleet_live_robots(sc, sc->path, ids, refused, sizeof refused) != SWIM_SESSION_OK)
+        return swim_cli_error(cmd, SWIM_EXIT_USAGE, "%s", refused);
     struct sigaction sa = {0};
     sa.sa_handler = stop_children;
     sigaction(SIGINT, &sa, NULL);

@@ -144,10 +144,8 @@ int swim_controller_estimate(const swim_controller *c, swim_estimate *out)
 int swim_controller_share_water(swim_controller *c, double current_x, double current_y,
                                 double sigma)
 {
-    if (!c->type->share_water)
-        return 0;
-    c->type->share_water(c->state, current_x, current_y, sigma);
-    return 1;
+    return c->type->share_water ? c->type->share_water(c->state, current_x, current_y, sigma)
+                                : 0;
 }
 
 void swim_controller_report(const swim_controller *c, swim_report *r)

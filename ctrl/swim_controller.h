@@ -98,8 +98,9 @@ typedef struct swim_controller_type {
     int (*estimate)(const void *state, swim_estimate *out);    /* NULL: it does not estimate */
     /* (optional) what other robots measured of the current here (m/s, and
      * its standard deviation per axis): a kind that estimates the water
-     * takes it where its own estimate is far less sure (a fleet) */
-    void (*share_water)(void *state, double current_x, double current_y, double sigma);
+     * takes it where its own estimate is far less sure (a fleet); 1 when
+     * it took it */
+    int (*share_water)(void *state, double current_x, double current_y, double sigma);
     void (*report)(const void *state, swim_report *r);         /* NULL: nothing to say */
     void (*free)(void *state);
 } swim_controller_type;

@@ -64,11 +64,10 @@ static void mpc_observe(void *state, const swim_ctrl_measurement *m)
     swim_mpc_observe_aged(s->mpc, m->heading, m->x, m->y, m->pose_age);
 }
 
-static void mpc_share_water(void *state, double current_x, double current_y, double sigma)
+static int mpc_share_water(void *state, double current_x, double current_y, double sigma)
 {
     mpc_state *s = state;
-    if (!s->oracle)
-        swim_mpc_share_current(s->mpc, current_x, current_y, sigma);
+    return !s->oracle && swim_mpc_share_current(s->mpc, current_x, current_y, sigma);
 }
 
 /* The MPC's decision as the loop takes it. */

@@ -233,6 +233,13 @@ swim_loop *swim_loop_begin(const swim_loop_config *cfg, swim_plant *plant, swim_
     return run;
 }
 
+/* The run ends before this cycle: 0, as swim_loop_step returns then. */
+static int over(swim_loop *run)
+{
+    run->over = 1;
+    return 0;
+}
+
 int swim_loop_step(swim_loop *run)
 {
     loop *L = &run->L;
@@ -246,14 +253,14 @@ int swim_loop_step(swim_loop *run)
         out->completed = 1;
     if (L->done && L->hold_left-- <= 0) {
         out->stop = SWIM_STOP_COMPLETED;
-        return run->over = 1, 0;
+        return over(run);
     }
     double t = swim_plant_time(L->plant);
     if (t >= s->max_time)
-        return run->over = 1, 0;
+        return over(run);
     if (!L->done && swim_loop_stalled(&L->progress, s, &L->goal, L->target, L->x, L->y, t, out)) {
         out->stop = SWIM_STOP_NO_PROGRESS;
-        return run->over = 1, 0;
+        return over(run);
     }
     run->st = one_cycle(L, run->k++);
     run->over = run->st != SWIM_OK;

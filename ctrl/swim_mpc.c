@@ -215,11 +215,13 @@ void swim_mpc_know(swim_mpc *m, double current_x, double current_y, double headi
     swim_belief_know(&m->belief, current_x, current_y, heading_bias);
 }
 
-void swim_mpc_share_current(swim_mpc *m, double current_x, double current_y, double sigma)
+int swim_mpc_share_current(swim_mpc *m, double current_x, double current_y, double sigma)
 {
-    if (m->belief.filter.set.enabled &&
-        swim_estimator_share_current(&m->belief.filter, current_x, current_y, sigma))
-        swim_estimator_get(&m->belief.filter, &m->belief.est);
+    if (!(m->belief.filter.set.enabled &&
+          swim_estimator_share_current(&m->belief.filter, current_x, current_y, sigma)))
+        return 0;
+    swim_estimator_get(&m->belief.filter, &m->belief.est);
+    return 1;
 }
 
 void swim_mpc_tell_current(swim_mpc *m, double current_x, double current_y)

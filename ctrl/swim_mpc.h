@@ -105,8 +105,8 @@ void swim_mpc_observe(swim_mpc *m, double heading_mean, double x, double y);
 void swim_mpc_observe_aged(swim_mpc *m, double heading_mean, double x, double y, double age);
 /* Another's measure of the current here (a fleet's field, m/s, and its
  * standard deviation per axis): taken when the estimator's own is over
- * twice as uncertain. */
-void swim_mpc_share_current(swim_mpc *m, double current_x, double current_y, double sigma);
+ * twice as uncertain; 1 when taken. */
+int swim_mpc_share_current(swim_mpc *m, double current_x, double current_y, double sigma);
 /* [estimator] told_changes: the plant's current at the cycle's end. */
 void swim_mpc_tell_current(swim_mpc *m, double current_x, double current_y);
 /* The oracle: the next observe takes the plant's truth as its estimate. */

@@ -189,22 +189,34 @@ static void datagram(swim_pose_feed *f, char *buf, size_t n, double now)
     }
 }
 
-static swim_status open_udp(swim_pose_feed *f, char *why, size_t size)
+swim_status swim_tracker_listen(const swim_tracker_settings *s, int *fd, char *why,
+                                size_t size)
 {
     /* no SO_REUSEADDR: a second drive on the same tracker port is refused,
      * not handed half of the poses */
-    f->fd = socket(AF_INET, SOCK_DGRAM | SOCK_NONBLOCK | SOCK_CLOEXEC, 0);
+    *fd = socket(AF_INET, SOCK_DGRAM | SOCK_NONBLOCK | SOCK_CLOEXEC, 0);
     struct sockaddr_in a = {0};
     a.sin_family = AF_INET;
-    a.sin_port = htons((uint16_t)f->set.port);
-    inet_pton(AF_INET, f->set.host, &a.sin_addr);
-    if (f->fd < 0 || bind(f->fd, (struct sockaddr *)&a, sizeof a) != 0) {
+    a.sin_port = htons((uint16_t)s->port);
+    inet_pton(AF_INET, s->host, &a.sin_addr);
+    if (*fd < 0 || bind(*fd, (struct sockaddr *)&a, sizeof a) != 0) {
         int in_use = errno == EADDRINUSE;
-        snprintf(why, size, "[tracker] source udp://%s:%d: cannot listen there: %s%s",
-                 f->set.host, f->set.port, strerror(errno),
+        snprintf(why, size, "[tracker] source udp://%s:%d: cannot listen there: %s%s", s->host,
+                 s->port, strerror(errno),
                  in_use ? " (another swim drive, or the tracker's own program, has it)" : "");
+        if (*fd >= 0)
+            close(*fd);
+        *fd = -1;
         return in_use ? SWIM_ERR_INVALID : SWIM_ERR_IO;
     }
+    return SWIM_OK;
+}
+
+static swim_status open_udp(swim_pose_feed *f, char *why, size_t size)
+{
+    swim_status st = swim_tracker_listen(&f->set, &f->fd, why, size);
+    if (st != SWIM_OK)
+        return st;
     f->kind = LIVE_UDP;
     f->own_fd = 1;
     return SWIM_OK;

@@ -98,5 +98,10 @@ int swim_pose_feed_motion(const swim_pose_feed *f, double window, double turn_wi
  * a line to skip (empty, a comment, the header), -1 for one that is not a
  * pose. */
 int swim_pose_line_parse(const char *line, double v[5], int *n);
+/* The tracker's UDP port (s's host and port) bound, non-blocking, into
+ * *fd; refused (SWIM_ERR_INVALID, *fd -1) when another has it, with why
+ * saying so, else SWIM_ERR_IO. */
+swim_status swim_tracker_listen(const swim_tracker_settings *s, int *fd, char *why,
+                                size_t size);
 
 #endif

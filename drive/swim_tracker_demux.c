@@ -1,10 +1,8 @@
 /* A fleet's one tracker, its lines handed on by id (swim_tracker_demux.h). */
 #include "swim_tracker_demux.h"
 
-#include <arpa/inet.h>
 #include <errno.h>
 #include <fcntl.h>
-#include <netinet/in.h>
 #include <poll.h>
 #include <pthread.h>
 #include <stdatomic.h>
@@ -13,6 +11,8 @@
 #include <string.h>
 #include <sys/socket.h>
 #include <unistd.h>
+
+#include "swim_pose_feed.h"
 
 struct swim_tracker_demux {
     int sock;
@@ -103,19 +103,10 @@ swim_status swim_tracker_demux_open(const swim_tracker_settings *source,
     pthread_mutex_init(&d->lock, NULL);
     for (int k = 0; k < n; k++)
         d->write_fd[k] = d->read_fd[k] = -1;
-    /* no SO_REUSEADDR: a second drive on the tracker's port is refused */
-    d->sock = socket(AF_INET, SOCK_DGRAM | SOCK_CLOEXEC, 0);
-    struct sockaddr_in a = {0};
-    a.sin_family = AF_INET;
-    a.sin_port = htons((uint16_t)source->port);
-    inet_pton(AF_INET, source->host, &a.sin_addr);
-    if (d->sock < 0 || bind(d->sock, (struct sockaddr *)&a, sizeof a) != 0) {
-        int in_use = errno == EADDRINUSE;
-        snprintf(why, size, "[tracker] source udp://%s:%d: cannot listen there: %s%s",
-                 source->host, source->port, strerror(errno),
-                 in_use ? " (another swim drive, or the tracker's own program, has it)" : "");
+    swim_status st = swim_tracker_listen(source, &d->sock, why, size);
+    if (st != SWIM_OK) {
         swim_tracker_demux_close(d);
-        return in_use ? SWIM_ERR_INVALID : SWIM_ERR_IO;
+        return st;
     }
     for (int k = 0; k < n; k++) {
         int p[2] = {-1, -1};

@@ -43,29 +43,6 @@ enum {
 /* What the right-hand side needs besides the state: the lobe of phi in
  * force, the flap mode, the water current. Both forms share it; in the
  * non-dimensional form times, lengths and velocities are scaled. */
-/* The part of the current that varies in space or time (swim_water.h), in
- * integration units: NULL in the context for the uniform, steady current. */
-typedef struct {
-    double gradient[4];     /* dux/dx, dux/dy, duy/dx, duy/dy */
-    const swim_gust *gust;  /* NULL: none */
-    double t_unit, v_unit;  /* the gust's nodes are SI */
-} swim_flow;
-
-/* The part of the current at time t and position (x, y) that varies
- * (integration units), added to (cx, cy). */
-static inline void swim_flow_add(const swim_flow *f, double t, double x, double y, double *cx,
-                                 double *cy)
-{
-    *cx += f->gradient[0] * x + f->gradient[1] * y;
-    *cy += f->gradient[2] * x + f->gradient[3] * y;
-    if (f->gust) {
-        double gx, gy;
-        swim_gust_at(f->gust, t * f->t_unit, &gx, &gy);
-        *cx += gx / f->v_unit;
-        *cy += gy / f->v_unit;
-    }
-}
-
 typedef struct {
     swim_lobe lobe;
     double mode;            /* s: +1 or -1 */

@@ -19,14 +19,9 @@ void swim_water_at(const swim_water *w, double base_x, double base_y, const swim
         ux = w->change[i].vx;
         uy = w->change[i].vy;
     }
-    ux += w->gradient[0] * x + w->gradient[1] * y;
-    uy += w->gradient[2] * x + w->gradient[3] * y;
-    if (g && g->n > 0) {
-        double gx, gy;
-        swim_gust_at(g, t, &gx, &gy);
-        ux += gx;
-        uy += gy;
-    }
+    swim_flow f = {{w->gradient[0], w->gradient[1], w->gradient[2], w->gradient[3]},
+                   g && g->n > 0 ? g : NULL, 1, 1};
+    swim_flow_add(&f, t, x, y, &ux, &uy);
     *cx = ux;
     *cy = uy;
 }

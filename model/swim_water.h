@@ -60,6 +60,31 @@ swim_status swim_gust_cover(swim_gust *g, double t_end);
 /* The gust at t (s) within what is covered (the last node beyond it). */
 void swim_gust_at(const swim_gust *g, double t, double *gx, double *gy);
 
+/* The part of the current that varies in space or time (swim_water
+ * above), in the units of whoever swims in it (the model's integration
+ * units, or SI with t_unit = v_unit = 1): NULL in the right-hand side's
+ * context for the uniform, steady current. */
+typedef struct {
+    double gradient[4];     /* dux/dx, dux/dy, duy/dx, duy/dy */
+    const swim_gust *gust;  /* NULL: none */
+    double t_unit, v_unit;  /* the gust's nodes are SI */
+} swim_flow;
+
+/* The part of the current at time t and position (x, y) that varies
+ * (integration units), added to (cx, cy). */
+static inline void swim_flow_add(const swim_flow *f, double t, double x, double y, double *cx,
+                                 double *cy)
+{
+    *cx += f->gradient[0] * x + f->gradient[1] * y;
+    *cy += f->gradient[2] * x + f->gradient[3] * y;
+    if (f->gust) {
+        double gx, gy;
+        swim_gust_at(f->gust, t * f->t_unit, &gx, &gy);
+        *cx += gx / f->v_unit;
+        *cy += gy / f->v_unit;
+    }
+}
+
 /* The current at (x, y) m at t s, m/s: the uniform part in force then
  * (base_x, base_y before the first change), the gradient's and the gust's
  * (g covered to t; NULL: none). What the plant swims in, for a caller

@@ -123,7 +123,6 @@ void swim_water_field_forget_before(swim_water_field *f, double t)
     f->used = 0;
 }
 
-
 void swim_water_field_at(const swim_water_field *f, double x, double y, double *cx, double *cy,
                          double *sigma)
 {

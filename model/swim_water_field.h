@@ -52,7 +52,6 @@ swim_status swim_water_field_fit(swim_water_field *f, double t);
  * next fit takes new ones. */
 void swim_water_field_forget_before(swim_water_field *f, double t);
 
-
 /* The field at (x, y): the current (m/s) and its standard deviation per
  * axis (INFINITY before a fit). */
 void swim_water_field_at(const swim_water_field *f, double x, double y, double *cx, double *cy,

@@ -6,6 +6,7 @@
 #include <stdlib.h>
 #include <string.h>
 
+#include "swim_cells.h"
 
 #define HORIZON_S 6.0       /* how far ahead a collision is looked for */
 #define MARGIN 1.05         /* the separation kept with this margin */
@@ -43,10 +44,11 @@ struct swim_fleet_guide {
     double x[SWIM_FLEET_MAX], y[SWIM_FLEET_MAX], t_seen[SWIM_FLEET_MAX];
     double vx[SWIM_FLEET_MAX], vy[SWIM_FLEET_MAX];
     int moved[SWIM_FLEET_MAX];      /* a velocity is known */
-    /* the neighbours' cells */
+    /* the neighbours' cells, of the robots where they were taken to be */
+    swim_cells cells;
     int head[4 * SWIM_FLEET_MAX], next[SWIM_FLEET_MAX];
     long cell_x[SWIM_FLEET_MAX], cell_y[SWIM_FLEET_MAX];
-    double cell, grid_t;
+    double grid_t;
     int have_grid;
 };
 
@@ -176,7 +178,9 @@ swim_fleet_guide *swim_fleet_guide_new(const swim_fleet_settings *f, const swim_
     g->formation = formation_index(g, w->formation[0]);
     assign(g, g->formation);
     g->changes = 0;
-    g->cell = separation * MARGIN + 2 * speeds.top * HORIZON_S;
+    g->cells = (swim_cells){separation * MARGIN + 2 * speeds.top * HORIZON_S,
+                            swim_cells_buckets(g->n) - 1, g->head, g->next, g->cell_x,
+                            g->cell_y, 0};
     return g;
 }
 
@@ -309,32 +313,15 @@ static void advance(swim_fleet_guide *g, double t)
 
 static void wanted(const swim_fleet_guide *g, int i, double t, double *vx_out, double *vy_out);
 
-static unsigned cell_hash(long cx, long cy, unsigned mask)
-{
-    return (unsigned)((unsigned long)cx * 73856093UL ^ (unsigned long)cy * 19349663UL) & mask;
-}
-
-static unsigned grid_mask(const swim_fleet_guide *g)
-{
-    unsigned size = 4;
-    while (size < 2u * (unsigned)g->n && size < 4u * SWIM_FLEET_MAX)
-        size *= 2;
-    return size - 1;
-}
-
 static void build_grid(swim_fleet_guide *g, double t)
 {
-    unsigned mask = grid_mask(g);
-    for (unsigned k = 0; k <= mask; k++)
-        g->head[k] = -1;
+    double x[SWIM_FLEET_MAX], y[SWIM_FLEET_MAX];
     for (int i = 0; i < g->n; i++) {
         swim_point p = robot_at(g, i, t);
-        g->cell_x[i] = (long)floor(p.x / g->cell);
-        g->cell_y[i] = (long)floor(p.y / g->cell);
-        unsigned h = cell_hash(g->cell_x[i], g->cell_y[i], mask);
-        g->next[i] = g->head[h];
-        g->head[h] = i;
+        x[i] = p.x;
+        y[i] = p.y;
     }
+    swim_cells_fill(&g->cells, x, y, g->n);
     g->grid_t = t;
     g->have_grid = 1;
 }
@@ -364,24 +351,21 @@ static void neighbours_of(swim_fleet_guide *g, int i, double t, swim_point at, n
 {
     if (!g->have_grid || t - g->grid_t > GRID_EVERY_S)
         build_grid(g, t);
-    unsigned mask = grid_mask(g);
-    long cx = (long)floor(at.x / g->cell), cy = (long)floor(at.y / g->cell);
+    int near[SWIM_FLEET_MAX];
+    int n = swim_cells_near(&g->cells, at.x, at.y, near, g->n);
     nb->n = 0;
-    for (long ox = -1; ox <= 1; ox++)
-        for (long oy = -1; oy <= 1; oy++)
-            for (int j = g->head[cell_hash(cx + ox, cy + oy, mask)]; j >= 0; j = g->next[j]) {
-                if (j == i || g->cell_x[j] != cx + ox || g->cell_y[j] != cy + oy)
-                    continue;
-                swim_point p = robot_at(g, j, t);
-                if (hypot(p.x - at.x, p.y - at.y) > g->cell)
-                    continue;
-                nb->px[nb->n] = p.x - at.x;
-                nb->py[nb->n] = p.y - at.y;
-                /* what the neighbour wants: the formation is every robot's
-                 * plan, free of the tracker's noise */
-                wanted(g, j, t, &nb->vx[nb->n], &nb->vy[nb->n]);
-                nb->n++;
-            }
+    for (int k = 0; k < n; k++) {
+        int j = near[k];
+        swim_point p = robot_at(g, j, t);
+        if (j == i || hypot(p.x - at.x, p.y - at.y) > g->cells.cell)
+            continue;
+        nb->px[nb->n] = p.x - at.x;
+        nb->py[nb->n] = p.y - at.y;
+        /* what the neighbour wants: the formation is every robot's plan,
+         * free of the tracker's noise */
+        wanted(g, j, t, &nb->vx[nb->n], &nb->vy[nb->n]);
+        nb->n++;
+    }
 }
 
 /* A candidate velocity's cost: its distance from the wanted one, and the

@@ -2,7 +2,6 @@
  * formation's slots placed in the tank. */
 #include "swim_formation.h"
 
-#include <ctype.h>
 #include <math.h>
 #include <stdio.h>
 #include <stdlib.h>
@@ -164,10 +163,7 @@ static swim_status slot_key(void *obj, const swim_ini_entry *e, char *why, size_
     size_t len = strlen(name);
     while (len && name[len - 1] == ' ')
         len--;
-    int ok = len > 0 && len < SWIM_NAME_MAX && isalpha((unsigned char)name[0]);
-    for (size_t i = 0; ok && i < len; i++)
-        ok = isalnum((unsigned char)name[i]) || name[i] == '_' || name[i] == '-';
-    if (!ok) {
+    if (!swim_route_is_name(name, len)) {
         snprintf(why, size, "'%.*s' is not a formation's name (a letter, then letters, digits, "
                  "_ and -; under %d)", (int)(len < 60 ? len : 60), name, SWIM_NAME_MAX);
         return SWIM_ERR_INVALID;

@@ -204,8 +204,7 @@ static swim_status waypoints_ok(const void *obj, const char **bad_key, char *why
                                         size);
 }
 
-/* A name: letters, digits, '_' and '-', starting with a letter. */
-static int is_name(const char *s, size_t n)
+int swim_route_is_name(const char *s, size_t n)
 {
     if (n == 0 || n >= SWIM_NAME_MAX || !isalpha((unsigned char)s[0]))
         return 0;
@@ -238,7 +237,7 @@ static swim_status wp_extras(swim_waypoints *w, const char *value, const char *r
                 return SWIM_ERR_INVALID;
             }
             w->hold[k] = t;
-        } else if (is_name(rest, n) && !w->formation[k][0]) {
+        } else if (swim_route_is_name(rest, n) && !w->formation[k][0]) {
             snprintf(w->formation[k], SWIM_NAME_MAX, "%.*s", (int)n, rest);
         } else {
             snprintf(why, size, "'%.80s' is not 'x y' (two finite numbers, m), nor a fleet's "

@@ -43,6 +43,9 @@ swim_status swim_route_settings_validate(const swim_route_settings *s, const cha
                                          char *why, size_t why_size);
 
 #define SWIM_NAME_MAX 32
+/* 1 when the n characters at s are a name a waypoint or a formation may
+ * have: a letter, then letters, digits, '_' and '-', under SWIM_NAME_MAX. */
+int swim_route_is_name(const char *s, size_t n);
 
 /* [waypoints] as a scenario gives them: the route's settings and the
  * waypoints, in order (the scenario's part: wp = X Y [NAME] [hold=T],

@@ -309,6 +309,21 @@ static swim_session_end open_robots(swim_fleet_run *F, const char *path,
 
 /* ---- live: the one tracker, a dry run --------------------------------------------- */
 
+swim_session_end swim_fleet_live_robots(const swim_scenario *sc, const char *path,
+                                        char (*ids)[SWIM_TRACKER_ID_MAX], char *why,
+                                        size_t size)
+{
+    int n = sc->fleet.n, got = swim_tracker_ids_of(&sc->tracker, n, ids, n);
+    if (got != n)
+        return refuse(why, size, SWIM_SESSION_REFUSED, "%s: [tracker] ids: %d ids for %d robots "
+                      "(one a robot, in the order of [fleet] robot)", path, got, n);
+    for (int i = 0; i < n; i++)
+        if (!sc->fleet.port[i][0])
+            return refuse(why, size, SWIM_SESSION_REFUSED, "%s: [fleet] port: robot %d has no "
+                          "serial port (port = %d PATH)", path, i + 1, i + 1);
+    return SWIM_SESSION_OK;
+}
+
 /* Each robot's tracker id ([tracker] ids, or 1, 2, ...), then the tracker's
  * socket and a pipe a robot. */
 static swim_session_end open_tracker(swim_fleet_run *F, const char *path, char *why,
@@ -321,18 +336,11 @@ static swim_session_end open_tracker(swim_fleet_run *F, const char *path, char *
         free(ids);
         return refuse(why, size, SWIM_SESSION_ERROR, "out of memory");
     }
-    int n = swim_tracker_ids_of(t, F->n, ids, F->n);
-    if (n != F->n) {
+    swim_session_end end = swim_fleet_live_robots(F->sc0, path, ids, why, size);
+    if (end != SWIM_SESSION_OK) {
         free(ids);
-        return refuse(why, size, SWIM_SESSION_REFUSED, "%s: [tracker] ids: %d ids for %d robots "
-                      "(one a robot, in the order of [fleet] robot)", path, n, F->n);
+        return end;
     }
-    for (int i = 0; i < F->n; i++)
-        if (!F->sc0->fleet.port[i][0]) {
-            free(ids);
-            return refuse(why, size, SWIM_SESSION_REFUSED, "%s: [fleet] port: robot %d has no "
-                          "serial port (port = %d PATH)", path, i + 1, i + 1);
-        }
     char w[600];
     swim_status st = swim_tracker_demux_open(t, (const char(*)[SWIM_DEMUX_ID_MAX])ids, F->n,
                                              F->feeds, &F->demux, w, sizeof w);
@@ -561,10 +569,8 @@ static swim_session_end finish_robots(swim_fleet_run *F, char *why, size_t size)
         snprintf(res->stop[i], sizeof res->stop[i], "%s", swim_stop_reason_name(r->loop.stop));
         res->slot_rms_m[i] = R->slot_n ? sqrt(R->slot_sum2 / R->slot_n) : NAN;
         res->crosstrack_rms_m[i] = R->slot_n ? sqrt(R->lateral_sum2 / R->slot_n) : NAN;
-        if (end == SWIM_SESSION_ERROR || end == SWIM_SESSION_REFUSED) {
-            worst = end;
-            snprintf(why, size, "robot %d: %s", i + 1, swim_session_why(R->s));
-        } else if (end == SWIM_SESSION_FAILED && worst != SWIM_SESSION_ERROR) {
+        if (end == SWIM_SESSION_ERROR || end == SWIM_SESSION_REFUSED ||
+            (end == SWIM_SESSION_FAILED && worst != SWIM_SESSION_ERROR)) {
             worst = end;
             snprintf(why, size, "robot %d: %s", i + 1, swim_session_why(R->s));
         }

@@ -51,6 +51,13 @@ typedef struct {
     char stop[SWIM_FLEET_MAX][24];
 } swim_fleet_result;
 
+/* A live fleet's robots each with a tracker id (ids: [tracker] ids, or
+ * 1, 2, ...) and a [fleet] port; SWIM_SESSION_REFUSED, saying why (path:
+ * the scenario's), when not. */
+swim_session_end swim_fleet_live_robots(const swim_scenario *sc, const char *path,
+                                        char (*ids)[SWIM_TRACKER_ID_MAX], char *why,
+                                        size_t size);
+
 /* Robot i's scenario (0-based): the fleet's file with its overrides,
  * then the robot's start, its [fleet] port (with_port) and plant keys,
  * and its sensor's seed; a plant key refused is named at its line. */

@@ -6,6 +6,8 @@
 #include <stdlib.h>
 #include <string.h>
 
+#include "swim_cells.h"
+
 #define SAMPLE_S 0.1
 #define GRID_MAX 10000      /* points of the field's grid at most */
 #define ALL_PAIRS_UP_TO 16  /* robots; beyond, neighbours by cells */
@@ -39,53 +41,26 @@ static void where_at(const swim_fleet_robot *R, double t, long *k, double *x, do
     *y = y0 + f * (b->y - y0);
 }
 
-typedef struct {
-    int n;
-    const double *x, *y;
-    double cell;
-    int *head, *next;
-    long *cx, *cy;
-    unsigned mask;
-} cells;
-
-static unsigned hash_of(long cx, long cy, unsigned mask)
-{
-    return (unsigned)((unsigned long)cx * 73856093UL ^ (unsigned long)cy * 19349663UL) & mask;
-}
-
-static void cells_fill(cells *c)
-{
-    for (unsigned k = 0; k <= c->mask; k++)
-        c->head[k] = -1;
-    for (int i = 0; i < c->n; i++) {
-        c->cx[i] = (long)floor(c->x[i] / c->cell);
-        c->cy[i] = (long)floor(c->y[i] / c->cell);
-        unsigned h = hash_of(c->cx[i], c->cy[i], c->mask);
-        c->next[i] = c->head[h];
-        c->head[h] = i;
-    }
-}
-
-/* Every pair closer than the cell to fn (all pairs for a few robots). */
-static void close_pairs(const cells *c, void (*fn)(void *, int, int, double), void *user)
+/* Every pair closer than the cell to fn (all pairs for a few robots);
+ * near: room for n indices. */
+static void close_pairs(const swim_cells *c, const double *x, const double *y, int *near,
+                        void (*fn)(void *, int, int, double), void *user)
 {
     if (c->n <= ALL_PAIRS_UP_TO) {
         for (int i = 0; i < c->n; i++)
             for (int j = i + 1; j < c->n; j++)
-                fn(user, i, j, hypot(c->x[i] - c->x[j], c->y[i] - c->y[j]));
+                fn(user, i, j, hypot(x[i] - x[j], y[i] - y[j]));
         return;
     }
-    for (int i = 0; i < c->n; i++)
-        for (long ox = -1; ox <= 1; ox++)
-            for (long oy = -1; oy <= 1; oy++)
-                for (int j = c->head[hash_of(c->cx[i] + ox, c->cy[i] + oy, c->mask)]; j >= 0;
-                     j = c->next[j]) {
-                    if (j <= i || c->cx[j] != c->cx[i] + ox || c->cy[j] != c->cy[i] + oy)
-                        continue;
-                    double d = hypot(c->x[i] - c->x[j], c->y[i] - c->y[j]);
-                    if (d < c->cell)
-                        fn(user, i, j, d);
-                }
+    for (int i = 0; i < c->n; i++) {
+        int m = swim_cells_near(c, x[i], y[i], near, c->n);
+        for (int k = 0; k < m; k++) {
+            int j = near[k];
+            double d = j > i ? hypot(x[i] - x[j], y[i] - y[j]) : INFINITY;
+            if (d < c->cell)
+                fn(user, i, j, d);
+        }
+    }
 }
 
 typedef struct {
@@ -116,31 +91,30 @@ swim_status swim_fleet_tally_separation(swim_fleet_run *F)
         if (F->r[i].n_path)
             t_end = fmax(t_end, F->r[i].path[F->r[i].n_path - 1].t);
     long steps = (long)floor(t_end / SAMPLE_S) + 1;
-    unsigned size = 4;
-    while (size < 2u * (unsigned)n)
-        size *= 2;
+    unsigned size = swim_cells_buckets(n);
     double *x = malloc(sizeof *x * (size_t)n), *y = malloc(sizeof *y * (size_t)n);
     long *k = calloc((size_t)n, sizeof *k), *cx = malloc(sizeof *cx * (size_t)n),
          *cy = malloc(sizeof *cy * (size_t)n);
-    int *head = malloc(sizeof *head * size), *next = malloc(sizeof *next * (size_t)n);
+    int *head = malloc(sizeof *head * size), *next = malloc(sizeof *next * (size_t)n),
+        *near = malloc(sizeof *near * (size_t)n);
     unsigned char *a = calloc((size_t)n * (size_t)n, 1), *b = calloc((size_t)n * (size_t)n, 1);
     F->sep_t = malloc(sizeof *F->sep_t * (size_t)steps);
     F->sep_d = malloc(sizeof *F->sep_d * (size_t)steps);
     swim_status st = SWIM_ERR_NOMEM;
-    if (x && y && k && cx && cy && head && next && a && b && F->sep_t && F->sep_d) {
+    if (x && y && k && cx && cy && head && next && near && a && b && F->sep_t && F->sep_d) {
         /* a cell of 1 m: a least distance beyond it is no concern, and
          * reported as the cell when no pair is closer */
-        cells c = {n, x, y, 1.0, head, next, cx, cy, size - 1};
+        swim_cells c = {1.0, size - 1, head, next, cx, cy, 0};
         pair_tally p = {INFINITY, n, a, b, F->contact, 0};
         double least = INFINITY;
         for (long s = 0; s < steps; s++) {
             double t = s * SAMPLE_S;
             for (int i = 0; i < n; i++)
                 where_at(&F->r[i], t, &k[i], &x[i], &y[i]);
-            cells_fill(&c);
+            swim_cells_fill(&c, x, y, n);
             memset(p.touching, 0, (size_t)n * (size_t)n);
             p.least = n > ALL_PAIRS_UP_TO ? c.cell : INFINITY;
-            close_pairs(&c, tally_pair, &p);
+            close_pairs(&c, x, y, near, tally_pair, &p);
             unsigned char *tmp = p.was;
             p.was = p.touching;
             p.touching = tmp;
@@ -153,7 +127,8 @@ swim_status swim_fleet_tally_separation(swim_fleet_run *F)
         F->res->contacts = p.contacts;
         st = SWIM_OK;
     }
-    free(x), free(y), free(k), free(cx), free(cy), free(head), free(next), free(a), free(b);
+    free(x), free(y), free(k), free(cx), free(cy), free(head), free(next), free(near), free(a),
+        free(b);
     return st;
 }
 

@@ -105,24 +105,25 @@ static swim_session_end make_parts(swim_session *s)
         s->turns = g->turns;
         s->table = g->table;
         s->wall0 = wall_clock();
-        if (s->o.dir && !(s->have_sink = swim_run_sink_make(&s->sink, &s->o.voice, s->live)))
-            return ended(s, SWIM_SESSION_ERROR, "out of memory");
-        return SWIM_SESSION_OK;
+    } else {
+        swim_error err;
+        swim_status st = swim_run_load_table(s->sc, &s->own_table, &err);
+        if (st != SWIM_OK)
+            return failed_with(s, st, &err);
+        s->table = s->own_table;
+        s->wall0 = wall_clock();
+        swim_session_end end = obtain_map(s);
+        if (end != SWIM_SESSION_OK)
+            return end;
     }
-    swim_error err;
-    swim_status st = swim_run_load_table(s->sc, &s->own_table, &err);
-    if (st != SWIM_OK)
-        return failed_with(s, st, &err);
-    s->table = s->own_table;
-    s->wall0 = wall_clock();
-    swim_session_end end = obtain_map(s);
-    if (end != SWIM_SESSION_OK)
-        return end;
     if (s->o.dir && !(s->have_sink = swim_run_sink_make(&s->sink, &s->o.voice, s->live)))
         return ended(s, SWIM_SESSION_ERROR, "out of memory");
-    if ((st = swim_turn_table_build(&s->own_turns, s->map)) != SWIM_OK)
-        return integration_failed(s, st);
-    s->turns = &s->own_turns;
+    if (!g) {
+        swim_status st = swim_turn_table_build(&s->own_turns, s->map);
+        if (st != SWIM_OK)
+            return integration_failed(s, st);
+        s->turns = &s->own_turns;
+    }
     return SWIM_SESSION_OK;
 }
 

@@ -48,12 +48,12 @@ struct swim_mpc {
     nlopt_result end_with;          /* test hook: the result every run ends with (0: its own) */
 };
 
-/* Sets up the problem of a goal: references with the crab, lines, preview;
- * the horizon after the pending gait (pending NULL: none). */
 /* The straight gait (omega, omega) that swims at speed m/s through still
  * water on the map (the slowest there is, or the cruise gait, beyond its
  * range). */
 double swim_mpc_straight_gait(const swim_mpc *m, double speed);
+/* Sets up the problem of a goal: references with the crab, lines, preview;
+ * the horizon after the pending gait (pending NULL: none). */
 void swim_mpc_problem_of(const swim_mpc *m, const swim_goal *goal, const double *pending,
                          swim_mpc_problem *p);
 double swim_mpc_problem_cost(const swim_mpc *m, const swim_mpc_problem *p, const double *u,

@@ -12,7 +12,7 @@ SWIM=$1
 QUICK=${2:-}
 . tests/cli/lib.sh
 export SWIM_CACHE_DIR=${SWIM_CACHE_DIR:-build/cache}
-field() { sed -n "s/^[[:space:]]*\"$2\":[[:space:]]*\"*\([^,\"]*\)\"*,*$/\1/p" "$1" | head -1; }
+. scripts/json-field.sh
 
 # ---- a course, its outputs ----------------------------------------------------
 if [ -z "$QUICK" ]; then
@@ -41,7 +41,7 @@ INI
 fi
 expect 0 "$SWIM" fleet "$COURSE" -s controller.max_time_ms=0 -d "$T/f"
 S="$T/f/summary.json"
-n=$(field "$S" robots_n)
+n=$(json_field robots_n "$S")
 grep -q "^$COURSE: completed, $n robots in [0-9.]* s; least separation [0-9.]* mm (kept 0.24 m), 0 contacts; formation error RMS [0-9.]* mm, station [0-9.]* mm; current field RMS [0-9.]* mm/s; outputs in $T/f$" "$T/out" &&
     ok || bad "the fleet's line: $(cat "$T/out")"
 for k in $(seq 1 "$n"); do
@@ -52,9 +52,9 @@ for k in $(seq 1 "$n"); do
 done
 [ "$(ls "$T/f/robot$((n + 1))" 2>/dev/null)" = "" ] && ok || bad "a robot too many"
 for f in summary.json current_field.csv plot.svg; do [ -s "$T/f/$f" ] && ok || bad "no $f"; done
-awk -v c="$(field "$S" completed)" -v k="$(field "$S" contacts)" -v m="$(field "$S" min_separation_m)" \
-    -v s="$(field "$S" station_error_rms_m)" -v fe="$(field "$S" formation_error_rms_m)" \
-    -v w="$(field "$S" current_field_rms_m_s)" -v sep="$(field "$S" separation_m)" \
+awk -v c="$(json_field completed "$S")" -v k="$(json_field contacts "$S")" -v m="$(json_field min_separation_m "$S")" \
+    -v s="$(json_field station_error_rms_m "$S")" -v fe="$(json_field formation_error_rms_m "$S")" \
+    -v w="$(json_field current_field_rms_m_s "$S")" -v sep="$(json_field separation_m "$S")" \
     -v quick="$QUICK" 'BEGIN { exit !(c == "true" && k == 0 && m >= sep &&
         (quick != "" || (s < 0.03 && fe < 0.05 && w < 0.003))) }' &&
     ok || bad "the targets: $(tr -d '\n\t' <"$S" | cut -c1-600)"
@@ -82,7 +82,7 @@ done
 if [ -z "$QUICK" ]; then
     # each robot took the fleet's current where its own was far less sure
     for k in 1 2 3 4; do
-        [ "$(field "$T/f/robot$k/summary.json" current_shared)" -gt 0 ] 2>/dev/null && ok ||
+        [ "$(json_field current_shared "$T/f/robot$k/summary.json")" -gt 0 ] 2>/dev/null && ok ||
             bad "robot $k never took the fleet's current"
     done
     # the water steps at 40 s: each robot sees it once, and the field
@@ -92,12 +92,12 @@ if [ -z "$QUICK" ]; then
     expect 0 "$SWIM" fleet scenarios/fleet_station.ini -s controller.max_time_ms=0 \
         -s "disturbance.current_change=40 0.02 0.01" -d "$T/step"
     for k in 1 2 3 4; do
-        [ "$(field "$T/step/robot$k/summary.json" current_changes)" -le 2 ] 2>/dev/null && ok ||
-            bad "the step: robot $k saw $(field "$T/step/robot$k/summary.json" current_changes) changes"
+        [ "$(json_field current_changes "$T/step/robot$k/summary.json")" -le 2 ] 2>/dev/null && ok ||
+            bad "the step: robot $k saw $(json_field current_changes "$T/step/robot$k/summary.json") changes"
     done
-    awk -v w="$(field "$T/step/summary.json" current_field_rms_m_s)" \
-        -v s="$(field "$T/step/summary.json" station_error_rms_m)" 'BEGIN { exit !(w < 0.003 && s < 0.03) }' &&
-        ok || bad "the step: field $(field "$T/step/summary.json" current_field_rms_m_s), station $(field "$T/step/summary.json" station_error_rms_m)"
+    awk -v w="$(json_field current_field_rms_m_s "$T/step/summary.json")" \
+        -v s="$(json_field station_error_rms_m "$T/step/summary.json")" 'BEGIN { exit !(w < 0.003 && s < 0.03) }' &&
+        ok || bad "the step: field $(json_field current_field_rms_m_s "$T/step/summary.json"), station $(json_field station_error_rms_m "$T/step/summary.json")"
 fi
 
 # ---- an unequal fleet: robot 2's plant has less lift; its first cycle (decided
@@ -130,14 +130,14 @@ kind = open
 max_time = 60
 INI
 expect 3 "$SWIM" fleet "$T/crash.ini" -d "$T/crash"
-awk -v k="$(field "$T/crash/summary.json" contacts)" -v m="$(field "$T/crash/summary.json" min_separation_m)" \
+awk -v k="$(json_field contacts "$T/crash/summary.json")" -v m="$(json_field min_separation_m "$T/crash/summary.json")" \
     'BEGIN { exit !(k == 1 && m < 0.16) }' && ok ||
-    bad "the crash: contacts $(field "$T/crash/summary.json" contacts), least $(field "$T/crash/summary.json" min_separation_m)"
+    bad "the crash: contacts $(json_field contacts "$T/crash/summary.json"), least $(json_field min_separation_m "$T/crash/summary.json")"
 expect 3 "$SWIM" fleet "$T/crash.ini" -s fleet.stop_on_contact=true -d "$T/stop"
 grep -q "(stopped on contact)" "$T/out" &&
     grep -q '"stopped_on_contact":[[:space:]]*true' "$T/stop/summary.json" &&
     grep -q '"stop_reason":[[:space:]]*"fleet_stopped"' "$T/stop/robot1/summary.json" &&
-    awk -v a="$(field "$T/stop/summary.json" time_s)" -v b="$(field "$T/crash/summary.json" time_s)" \
+    awk -v a="$(json_field time_s "$T/stop/summary.json")" -v b="$(json_field time_s "$T/crash/summary.json")" \
         'BEGIN { exit !(a < b - 10) }' && ok || bad "stop_on_contact: $(cat "$T/out")"
 
 # ---- refused: one line, file:line, section and key; nothing written --------------

@@ -18,7 +18,7 @@ D=$(cd "$D" && pwd) # the scenario's ports are read relative to its folder
 passed=0 failed=0
 ok() { passed=$((passed + 1)); }
 bad() { failed=$((failed + 1)); echo "FAIL: $*" >&2; }
-field() { sed -n "s/^[[:space:]]*\"$1\":[[:space:]]*\"*\([^,\"]*\)\"*,*$/\1/p" "$2" | head -1; }
+. scripts/json-field.sh
 export SWIM_CACHE_DIR="$D/cache"
 SPEED=5
 sh scripts/build-firmware.sh "$SWIM" scenarios/square.ini "$D/uno" >"$D/uno.log" 2>&1 && ok ||
@@ -93,14 +93,14 @@ timeout 150 "$SWIM" drive "$D/four/pair.ini" -d "$D/four/drive" >"$D/four/drive.
 code=$?
 wait $tank_pid
 "$SWIM" fleet "$D/four/pair.ini" -d "$D/four/sim" >/dev/null 2>&1
-awk -v c="$code" -v live="$(field formation_error_rms_m "$D/four/drive/summary.json")" \
-    -v sim="$(field formation_error_rms_m "$D/four/sim/summary.json")" \
+awk -v c="$code" -v live="$(json_field formation_error_rms_m "$D/four/drive/summary.json")" \
+    -v sim="$(json_field formation_error_rms_m "$D/four/sim/summary.json")" \
     'BEGIN { exit !(c == 0 && live > 0 && sim > 0 && live <= 1.5 * sim) }' && ok ||
-    bad "four on the tank: exit $code, formation error $(field formation_error_rms_m "$D/four/drive/summary.json") against the simulation's $(field formation_error_rms_m "$D/four/sim/summary.json")"
+    bad "four on the tank: exit $code, formation error $(json_field formation_error_rms_m "$D/four/drive/summary.json") against the simulation's $(json_field formation_error_rms_m "$D/four/sim/summary.json")"
 for k in 1 2 3 4; do
-    [ "$(field stop_reason "$D/four/drive/robot$k/summary.json")" = completed ] &&
-        [ "$(field ended "$D/four/tank/robot$k/summary.json")" = stop_received ] && ok ||
-        bad "robot $k: drive $(field stop_reason "$D/four/drive/robot$k/summary.json"), tank $(field ended "$D/four/tank/robot$k/summary.json")"
+    [ "$(json_field stop_reason "$D/four/drive/robot$k/summary.json")" = completed ] &&
+        [ "$(json_field ended "$D/four/tank/robot$k/summary.json")" = stop_received ] && ok ||
+        bad "robot $k: drive $(json_field stop_reason "$D/four/drive/robot$k/summary.json"), tank $(json_field ended "$D/four/tank/robot$k/summary.json")"
 done
 grep -q "completed, 4 robots in " "$D/four/drive.out" && ok || bad "the drive's line: $(cat "$D/four/drive.out")"
 # the field has no truth on a real tank
@@ -119,9 +119,9 @@ course pair
 "$SWIM" fleet "$D/pair/pair.ini" -s controller.kind=firmware -d "$D/pair/boards" \
     >"$D/pair/boards.out" 2>"$D/pair/boards.err"
 code=$?
-[ "$code" -eq 0 ] && [ "$(field completed "$D/pair/boards/summary.json")" = true ] &&
-    [ "$(field plant "$D/pair/boards/robot1/summary.json")" = board ] &&
-    [ "$(field plant "$D/pair/boards/robot2/summary.json")" = board ] &&
+[ "$code" -eq 0 ] && [ "$(json_field completed "$D/pair/boards/summary.json")" = true ] &&
+    [ "$(json_field plant "$D/pair/boards/robot1/summary.json")" = board ] &&
+    [ "$(json_field plant "$D/pair/boards/robot2/summary.json")" = board ] &&
     grep -q "kind = firmware: each robot's board steers the heading" "$D/pair/boards.err" && ok ||
     bad "a fleet of boards: exit $code: $(tail -1 "$D/pair/boards.err")"
 
@@ -140,12 +140,12 @@ code=$?
 kill -TERM $tank_pid 2>/dev/null
 wait $tank_pid
 S=$D/dies/drive/summary.json
-r1=$(field stop_reason "$D/dies/drive/robot1/summary.json")
-r2=$(field stop_reason "$D/dies/drive/robot2/summary.json")
-[ "$code" -eq 1 ] && [ "$(field completed "$S")" = false ] && [ "$r1" = interrupted ] &&
+r1=$(json_field stop_reason "$D/dies/drive/robot1/summary.json")
+r2=$(json_field stop_reason "$D/dies/drive/robot2/summary.json")
+[ "$code" -eq 1 ] && [ "$(json_field completed "$S")" = false ] && [ "$r1" = interrupted ] &&
     [ "$r2" = link_lost ] && ok || bad "a board that dies: exit $code, robot 1 $r1, robot 2 $r2"
-[ "$(field ended "$D/dies/tank/robot1/summary.json")" = stop_received ] && ok ||
-    bad "robot 1's board was not told STOP: $(field ended "$D/dies/tank/robot1/summary.json")"
+[ "$(json_field ended "$D/dies/tank/robot1/summary.json")" = stop_received ] && ok ||
+    bad "robot 1's board was not told STOP: $(json_field ended "$D/dies/tank/robot1/summary.json")"
 
 # ---- a tracker whose ids are not the robots': refused, nothing moved -------------------
 course ids
@@ -159,8 +159,8 @@ wait $tank_pid
     grep -v warning "$D/ids/drive.err" | grep -q "robot 2: no pose from the tracker" &&
     [ ! -e "$D/ids/drive/summary.json" ] && ok || bad "ids 1 7: exit $code: $(cat "$D/ids/drive.err")"
 for k in 1 2; do
-    [ "$(field cycles "$D/ids/tank/robot$k/summary.json")" = 0 ] && ok ||
-        bad "ids 1 7: robot $k swam $(field cycles "$D/ids/tank/robot$k/summary.json") cycles"
+    [ "$(json_field cycles "$D/ids/tank/robot$k/summary.json")" = 0 ] && ok ||
+        bad "ids 1 7: robot $k swam $(json_field cycles "$D/ids/tank/robot$k/summary.json") cycles"
 done
 timeout 60 "$SWIM" drive "$D/ids/pair.ini" -s "tracker.ids=1 2 3" -d "$D/ids/three" \
     >"$D/ids/three.out" 2>"$D/ids/three.err"
@@ -179,9 +179,9 @@ code=$?
 wait $tank_pid
 [ "$code" -eq 130 ] && ok || bad "SIGINT: exit $code: $(tail -1 "$D/sigint/drive.err")"
 for k in 1 2; do
-    [ "$(field stop_reason "$D/sigint/drive/robot$k/summary.json")" = interrupted ] &&
-        [ "$(field ended "$D/sigint/tank/robot$k/summary.json")" = stop_received ] && ok ||
-        bad "SIGINT: robot $k $(field stop_reason "$D/sigint/drive/robot$k/summary.json"), its board $(field ended "$D/sigint/tank/robot$k/summary.json")"
+    [ "$(json_field stop_reason "$D/sigint/drive/robot$k/summary.json")" = interrupted ] &&
+        [ "$(json_field ended "$D/sigint/tank/robot$k/summary.json")" = stop_received ] && ok ||
+        bad "SIGINT: robot $k $(json_field stop_reason "$D/sigint/drive/robot$k/summary.json"), its board $(json_field ended "$D/sigint/tank/robot$k/summary.json")"
 done
 
 echo "fleet drive tests ($SWIM): $passed passed, $failed failed"

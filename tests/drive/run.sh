@@ -24,7 +24,7 @@ ok() { passed=$((passed + 1)); }
 bad() { failed=$((failed + 1)); echo "FAIL: $*" >&2; }
 PNG_COUNT=${PNG_COUNT:-build/plain/tests/png_count}
 . tests/plots/lib.sh
-field() { sed -n "s/^[[:space:]]*\"$1\":[[:space:]]*\"*\([^,\"]*\)\"*,*$/\1/p" "$2" | head -1; }
+. scripts/json-field.sh
 export SWIM_CACHE_DIR="$D/cache"
 SQ=scenarios/square.ini
 CO=tests/drive/course.ini
@@ -124,21 +124,21 @@ mark "$P.png" 70 830 530 1030 2a9d3a 150 "the servo's phi"
 mark "$P.png" 640 830 1070 940 1f5fbf 100 "the board's heading less the truth"
 grep -q '>3 cycles to the hardest turn (omega1 ' "$P" && grep -q '>board - true (deg)<' "$P" &&
     ! grep -q 'frame rejected\|frame lost' "$P" && ok || bad "the board's row: its labels and legends"
-mpc_cross=$(field crosstrack_rms_m "$D/run-mpc/summary.json")
-mpc_time=$(field time_s "$D/run-mpc/summary.json")
-fw_cross=$(field crosstrack_rms_m "$D/run-fw/summary.json")
+mpc_cross=$(json_field crosstrack_rms_m "$D/run-mpc/summary.json")
+mpc_time=$(json_field time_s "$D/run-mpc/summary.json")
+fw_cross=$(json_field crosstrack_rms_m "$D/run-fw/summary.json")
 
 # gait mode: the host's MPC decides each gait (auto: as its cycle starts)
 TANK_SC=$SQ DRIVE_SC=$SQ pair gait $FENCE
 s=$(s_of gait) t=$(t_of gait)
-[ "$code" -eq 0 ] && [ "$(field stop_reason "$s")" = completed ] && json_ok "$s" && ok ||
+[ "$code" -eq 0 ] && [ "$(json_field stop_reason "$s")" = completed ] && json_ok "$s" && ok ||
     bad "gait mode: drive exit $code, $(tail -1 "$D/gait/drive.err")"
-[ "$tank_code" -eq 0 ] && [ "$(field ended "$t")" = stop_received ] &&
-    [ "$(field stop_acknowledged "$s")" = 1 ] && [ "$(field decide "$s")" = at_start ] && ok ||
-    bad "gait mode: the tank ended $(field ended "$t") ($tank_code), ack $(field stop_acknowledged "$s")"
+[ "$tank_code" -eq 0 ] && [ "$(json_field ended "$t")" = stop_received ] &&
+    [ "$(json_field stop_acknowledged "$s")" = 1 ] && [ "$(json_field decide "$s")" = at_start ] && ok ||
+    bad "gait mode: the tank ended $(json_field ended "$t") ($tank_code), ack $(json_field stop_acknowledged "$s")"
 # the host's deadline misses are the board's own count, whatever the machine's load
-[ "$(field deadline_misses "$s")" = "$(field late_gaits "$s")" ] && ok ||
-    bad "gait mode: $(field deadline_misses "$s") misses, the board counted $(field late_gaits "$s")"
+[ "$(json_field deadline_misses "$s")" = "$(json_field late_gaits "$s")" ] && ok ||
+    bad "gait mode: $(json_field deadline_misses "$s") misses, the board counted $(json_field late_gaits "$s")"
 # a clean run warns of no lost frames (the asks before the board's boot
 # are not the board's to count)
 ! grep -q "the link lost" "$D/gait/drive.err" && ok ||
@@ -146,11 +146,11 @@ s=$(s_of gait) t=$(t_of gait)
 # the truth: every waypoint, swum as long as swim run swims it, the
 # cross-track a few times swim run's at most (a cycle's waypoint switch
 # early or late makes it bimodal, docs/driving.md)
-gait_cross=$(field crosstrack_rms_m "$t")
-awk -v c="$gait_cross" -v m="$mpc_cross" -v tt="$(field time_s "$t")" -v tm="$mpc_time" \
-    -v w="$(field waypoints_reached "$t")" -v n="$(field cycles "$t")" -v nd="$(field cycles "$s")" \
+gait_cross=$(json_field crosstrack_rms_m "$t")
+awk -v c="$gait_cross" -v m="$mpc_cross" -v tt="$(json_field time_s "$t")" -v tm="$mpc_time" \
+    -v w="$(json_field waypoints_reached "$t")" -v n="$(json_field cycles "$t")" -v nd="$(json_field cycles "$s")" \
     'BEGIN { exit !(w == 4 && c > 0 && c <= 3 * m && tt > 0.9 * tm && tt < 1.25 * tm && n == nd) }' &&
-    ok || bad "gait mode truth: cross-track $gait_cross (swim run $mpc_cross), time $(field time_s "$t") ($mpc_time), $(field cycles "$t") cycles"
+    ok || bad "gait mode truth: cross-track $gait_cross (swim run $mpc_cross), time $(json_field time_s "$t") ($mpc_time), $(json_field cycles "$t") cycles"
 # a tracked heading is drawn as such, and cycles.csv's is unwrapped (the
 # square's last leg at 270 deg, not jumping between -179 and 179)
 grep -q '>cycle-mean heading (tracked)<' "$D/gait/drive/plot.svg" && ok ||
@@ -178,18 +178,18 @@ grep -q '^\[initial\]' "$D/gait/drive/experiment.ini" &&
 # cycle (a displacement's, sqrt 2 x 10 mm, is over twice position_sigma)
 pair restnoise -- -s tracker.noise=0.01
 s=$(s_of restnoise)
-[ "$code" -eq 0 ] && awk -v n="$(field tracker_noise_at_rest_m "$s")" \
+[ "$code" -eq 0 ] && awk -v n="$(json_field tracker_noise_at_rest_m "$s")" \
     'BEGIN { exit !(n > 0.007 && n < 0.013) }' && ok ||
-    bad "the tracker's noise at rest: $(field tracker_noise_at_rest_m "$s") m, exit $code: $(tail -1 "$D/restnoise/drive.err")"
+    bad "the tracker's noise at rest: $(json_field tracker_noise_at_rest_m "$s") m, exit $code: $(tail -1 "$D/restnoise/drive.err")"
 
 # a cycle ahead: an exact record, which swim fit takes as its experiment
 # (the paper's lift, 1.2, back within 17 %: the servo's 50 Hz steps and
 # rate limit against the smooth gait the model swims)
 TANK_SC=$SQ DRIVE_SC=$SQ pair ahead $FENCE -s drive.decide=ahead
 s=$(s_of ahead)
-[ "$code" -eq 0 ] && [ "$(field decide "$s")" = ahead ] &&
+[ "$code" -eq 0 ] && [ "$(json_field decide "$s")" = ahead ] &&
     ! grep -q "began with the gait before" "$D/ahead/drive/experiment.ini" && ok ||
-    bad "decide = ahead: exit $code, $(field decide "$s"): $(tail -1 "$D/ahead/drive.err")"
+    bad "decide = ahead: exit $code, $(json_field decide "$s"): $(tail -1 "$D/ahead/drive.err")"
 printf '[robot]\npreset = paper\n[fit]\nfree = lift_coeff\nexperiment = drive/experiment.ini drive/track.csv\nposition_sigma = 0.002\nheading_sigma_deg = 2\n' \
     >"$D/ahead/FIT.ini"
 timeout 300 "$SWIM" fit "$D/ahead/FIT.ini" -d "$D/ahead/fit" >"$D/ahead/fit.log" 2>&1 &&
@@ -237,35 +237,35 @@ timeout 300 "$SWIM" fit "$D/fast/NOISY.ini" -d "$D/fast/noisy" >"$D/fast/noisy.l
 # (its identity checked against the board's), and decides each gait by it
 pair table -s controller.kind=table -s controller.table="$D/uno/swim_table.h"
 s=$(s_of table)
-[ "$code" -eq 0 ] && [ "$(field stop_reason "$s")" = completed ] &&
-    [ "$(field controller "$s")" = table ] && [ "$(field mode "$s")" = gait ] && ok ||
+[ "$code" -eq 0 ] && [ "$(json_field stop_reason "$s")" = completed ] &&
+    [ "$(json_field controller "$s")" = table ] && [ "$(json_field mode "$s")" = gait ] && ok ||
     bad "kind = table in gait mode: exit $code, $(tail -1 "$D/table/drive.err")"
 
 # reference mode: the board's table steers to the host's line of sight
 # (bounded, not the target: bench/drive.sh measures the median, 1.07 x)
 TANK_SC=$SQ DRIVE_SC=$SQ pair reference $FENCE -s drive.mode=reference
 s=$(s_of reference) t=$(t_of reference)
-[ "$code" -eq 0 ] && [ "$(field mode "$s")" = reference ] && ok ||
+[ "$code" -eq 0 ] && [ "$(json_field mode "$s")" = reference ] && ok ||
     bad "reference mode: drive exit $code, $(tail -1 "$D/reference/drive.err")"
-awk -v c="$(field crosstrack_rms_m "$t")" -v f="$fw_cross" -v w="$(field waypoints_reached "$t")" \
+awk -v c="$(json_field crosstrack_rms_m "$t")" -v f="$fw_cross" -v w="$(json_field waypoints_reached "$t")" \
     'BEGIN { exit !(w == 4 && c > 0 && c <= 6 * f) }' && ok ||
-    bad "reference mode truth: cross-track $(field crosstrack_rms_m "$t") (kind = firmware $fw_cross)"
+    bad "reference mode truth: cross-track $(json_field crosstrack_rms_m "$t") (kind = firmware $fw_cross)"
 
 # ---- every way a drive ends sends STOP ----------------------------------
 stopped() { # name: the tank heard a STOP and the board centred its servo
     t=$(t_of "$1")
-    [ "$(field ended "$t")" = stop_received ] && [ "$(field stops_received "$t")" -ge 1 ]
+    [ "$(json_field ended "$t")" = stop_received ] && [ "$(json_field stops_received "$t")" -ge 1 ]
 }
 
 # the tracker falls silent at 8 s: STOP within its timeout and a little
 TRACKER_TIMEOUT=0.5 pair lost -- -s tracker.lost_at=8
 s=$(s_of lost) t=$(t_of lost)
-[ "$code" -eq 1 ] && [ "$(field stop_reason "$s")" = tracker_lost ] && stopped lost &&
+[ "$code" -eq 1 ] && [ "$(json_field stop_reason "$s")" = tracker_lost ] && stopped lost &&
     grep -q "no pose from the tracker for 0.5" "$D/lost/drive.err" && ok ||
-    bad "tracker loss: exit $code, $(field stop_reason "$s"): $(tail -1 "$D/lost/drive.err")"
-awk -v r="$(field stop_received_s "$t")" -v c="$(field servo_centred_s "$t")" \
+    bad "tracker loss: exit $code, $(json_field stop_reason "$s"): $(tail -1 "$D/lost/drive.err")"
+awk -v r="$(json_field stop_received_s "$t")" -v c="$(json_field servo_centred_s "$t")" \
     'BEGIN { exit !(r > 8 && r - 8 <= 0.5 + 1.5 && c >= r && c - r < 0.2) }' && ok ||
-    bad "tracker loss: STOP at $(field stop_received_s "$t") s, centred at $(field servo_centred_s "$t") s (lost at 8)"
+    bad "tracker loss: STOP at $(json_field stop_received_s "$t") s, centred at $(json_field servo_centred_s "$t") s (lost at 8)"
 [ -s "$D/lost/drive/cycles.csv" ] && [ -s "$D/lost/drive/track.csv" ] && ok ||
     bad "tracker loss: the outputs so far are missing"
 
@@ -274,26 +274,26 @@ for sig in INT:130 TERM:143 HUP:129 QUIT:131; do
     n=${sig%:*} want=${sig#*:}
     SIGNAL=$n pair "sig$n"
     s=$(s_of "sig$n")
-    [ "$code" -eq "$want" ] && [ "$(field stop_reason "$s")" = interrupted ] && json_ok "$s" &&
-        stopped "sig$n" && [ "$(field stop_acknowledged "$s")" = 1 ] && ok ||
-        bad "SIG$n: exit $code (want $want), $(field stop_reason "$s"), tank $(field ended "$(t_of "sig$n")"): $(tail -1 "$D/sig$n/drive.err")"
+    [ "$code" -eq "$want" ] && [ "$(json_field stop_reason "$s")" = interrupted ] && json_ok "$s" &&
+        stopped "sig$n" && [ "$(json_field stop_acknowledged "$s")" = 1 ] && ok ||
+        bad "SIG$n: exit $code (want $want), $(json_field stop_reason "$s"), tank $(json_field ended "$(t_of "sig$n")"): $(tail -1 "$D/sig$n/drive.err")"
 done
 # SIGINT: the servo centred within 0.5 s of the wall after the signal
-awk -v s="$(field interrupted_unix_s "$(s_of sigINT)")" -v c="$(field servo_centred_unix_s "$(t_of sigINT)")" \
+awk -v s="$(json_field interrupted_unix_s "$(s_of sigINT)")" -v c="$(json_field servo_centred_unix_s "$(t_of sigINT)")" \
     'BEGIN { exit !(s > 0 && c >= s && c - s <= 0.5) }' && ok ||
-    bad "SIGINT: centred $(field servo_centred_unix_s "$(t_of sigINT)") vs signal $(field interrupted_unix_s "$(s_of sigINT)")"
+    bad "SIGINT: centred $(json_field servo_centred_unix_s "$(t_of sigINT)") vs signal $(json_field interrupted_unix_s "$(s_of sigINT)")"
 # a crash (a failed assertion: SIGABRT) writes STOP to the port on its way down
 SIGNAL=ABRT pair crash 2>/dev/null # (the shell's "Aborted")
 [ "$code" -eq 134 ] && stopped crash && ok ||
-    bad "a crash: exit $code, the tank $(field ended "$(t_of crash)"), $(field stops_received "$(t_of crash)") STOPs"
+    bad "a crash: exit $code, the tank $(json_field ended "$(t_of crash)"), $(json_field stops_received "$(t_of crash)") STOPs"
 # a drive killed outright cannot: the board stops by itself, and the tank
 # says it heard no STOP (null, "never")
 SIGNAL=KILL pair killed 2>/dev/null
 t=$(t_of killed)
-[ "$code" -eq 137 ] && [ "$(field ended "$t")" = drive_gone ] &&
+[ "$code" -eq 137 ] && [ "$(json_field ended "$t")" = drive_gone ] &&
     grep -q '"stop_received_s":[[:space:]]*null' "$t" && grep -q '"servo_centred_s":[[:space:]]*null' "$t" &&
     grep -q "stop received never" "$D/killed/tank.err" && json_ok "$t" && ok ||
-    bad "a killed drive: the tank $(field ended "$t"), $(grep stop_received_s "$t"): $(tail -1 "$D/killed/tank.err")"
+    bad "a killed drive: the tank $(json_field ended "$t"), $(grep stop_received_s "$t"): $(tail -1 "$D/killed/tank.err")"
 # SIGINT while the board has not said HELLO: 130, not a fault's 1
 SIGNAL=INT SIGNAL_AFTER=1 TANK_ELF=$D/impostor-MUTE.elf KILL_TANK=1 pair hello-int -s link.hello_wait=30
 [ "$code" -eq 130 ] && grep -q "interrupted" "$D/hello-int/drive.err" && ok ||
@@ -301,9 +301,9 @@ SIGNAL=INT SIGNAL_AFTER=1 TANK_ELF=$D/impostor-MUTE.elf KILL_TANK=1 pair hello-i
 # max_time: the drive ends by itself, the cycle running then cut 2 s later at most
 DRIVE_SC=$SQ TANK_SC=$SQ pair maxtime $FENCE -s run.max_time=6
 s=$(s_of maxtime)
-[ "$code" -eq 3 ] && [ "$(field stop_reason "$s")" = max_time ] && stopped maxtime &&
-    awk -v t="$(field time_s "$s")" 'BEGIN { exit !(t >= 6 && t <= 8) }' && ok ||
-    bad "max_time 6: exit $code, $(field stop_reason "$s") at $(field time_s "$s") s"
+[ "$code" -eq 3 ] && [ "$(json_field stop_reason "$s")" = max_time ] && stopped maxtime &&
+    awk -v t="$(json_field time_s "$s")" 'BEGIN { exit !(t >= 6 && t <= 8) }' && ok ||
+    bad "max_time 6: exit $code, $(json_field stop_reason "$s") at $(json_field time_s "$s") s"
 
 # ---- hostile boards and links ---------------------------------------------
 # a board made for another robot: refused, both identities named, nothing written
@@ -339,33 +339,33 @@ TANK_ELF=$D/impostor-SHORTHELLO.elf KILL_TANK=1 pair shorthello
 # a board that answers HELLO and swims no cycle: link_lost long before max_time
 TANK_ELF=$D/impostor-HELLOONLY.elf KILL_TANK=1 pair helloonly
 s=$(s_of helloonly)
-[ "$code" -eq 1 ] && [ "$(field stop_reason "$s")" = link_lost ] &&
+[ "$code" -eq 1 ] && [ "$(json_field stop_reason "$s")" = link_lost ] &&
     grep -q "no cycle reported by the board" "$D/helloonly/drive.err" &&
-    awk -v t="$(field time_s "$s")" 'BEGIN { exit !(t < 15) }' && stopped helloonly && ok ||
-    bad "a board that only says HELLO: exit $code, $(field stop_reason "$s") at $(field time_s "$s") s: $(tail -1 "$D/helloonly/drive.err")"
+    awk -v t="$(json_field time_s "$s")" 'BEGIN { exit !(t < 15) }' && stopped helloonly && ok ||
+    bad "a board that only says HELLO: exit $code, $(json_field stop_reason "$s") at $(json_field time_s "$s") s: $(tail -1 "$D/helloonly/drive.err")"
 # the link toward the board drops out for 2.2 s: the board stops by itself
 # at its 2 s timeout and says so; the drive ends link_lost, its STOP heard
 # once the link is back
 { cat $CO; printf '[faults]\nlink_cut_at = 5 2.2\nlink_cut = to_board\n'; } >"$D/dropout.ini"
 TANK_SC=$D/dropout.ini pair dropout
 s=$(s_of dropout)
-[ "$code" -eq 1 ] && [ "$(field stop_reason "$s")" = link_lost ] &&
+[ "$code" -eq 1 ] && [ "$(json_field stop_reason "$s")" = link_lost ] &&
     grep -q "the board says it stopped by itself (its link timeout" "$D/dropout/drive.err" &&
-    [ "$(field stop_acknowledged "$s")" = 1 ] && awk -v t="$(field time_s "$s")" 'BEGIN { exit !(t < 10) }' &&
-    ok || bad "a dropout toward the board: exit $code, $(field stop_reason "$s") at $(field time_s "$s") s: $(tail -1 "$D/dropout/drive.err")"
+    [ "$(json_field stop_acknowledged "$s")" = 1 ] && awk -v t="$(json_field time_s "$s")" 'BEGIN { exit !(t < 10) }' &&
+    ok || bad "a dropout toward the board: exit $code, $(json_field stop_reason "$s") at $(json_field time_s "$s") s: $(tail -1 "$D/dropout/drive.err")"
 # the board's first ACK lost on the way: STOP is sent again, and acknowledged
 pair acklost -- -s faults.acks_lost=1
 s=$(s_of acklost) t=$(t_of acklost)
-[ "$code" -eq 0 ] && [ "$(field stop_acknowledged "$s")" = 1 ] && [ "$(field stops_received "$t")" -ge 2 ] &&
-    ok || bad "the first ACK lost: exit $code, ack $(field stop_acknowledged "$s"), $(field stops_received "$t") STOPs"
+[ "$code" -eq 0 ] && [ "$(json_field stop_acknowledged "$s")" = 1 ] && [ "$(json_field stops_received "$t")" -ge 2 ] &&
+    ok || bad "the first ACK lost: exit $code, ack $(json_field stop_acknowledged "$s"), $(json_field stops_received "$t") STOPs"
 # a slow radio (0.15 s each way, over the board's 0.1 s grace) with each
 # gait decided as its cycle starts: every gait late, and the host's count
 # of misses is the board's
 pair late -s drive.decide=at_start -- -s faults.link_delay=0.15
 s=$(s_of late)
-awk -v m="$(field deadline_misses "$s")" -v l="$(field late_gaits "$s")" -v n="$(field cycles "$s")" \
+awk -v m="$(json_field deadline_misses "$s")" -v l="$(json_field late_gaits "$s")" -v n="$(json_field cycles "$s")" \
     'BEGIN { exit !(m == l && m >= n / 2 && n > 5) }' && { [ "$code" -eq 0 ] || [ "$code" -eq 3 ]; } && ok ||
-    bad "a slow radio: exit $code, $(field deadline_misses "$s") misses, the board $(field late_gaits "$s") late, $(field cycles "$s") cycles"
+    bad "a slow radio: exit $code, $(json_field deadline_misses "$s") misses, the board $(json_field late_gaits "$s") late, $(json_field cycles "$s") cycles"
 
 # ---- poses checked before they are believed --------------------------------
 # no fence: refused before the port is opened (the tank sees no drive)
@@ -382,23 +382,23 @@ KILL_TANK=1 pair dfile -d "$D/afile"
 F="-s tracker.units=mm -s tracker.rotation_deg=30 -s tracker.origin_x=0.4 -s tracker.origin_y=-0.2"
 # shellcheck disable=SC2086
 pair frame $F -- $F
-[ "$code" -eq 0 ] && [ "$(field waypoints_reached "$(t_of frame)")" = 2 ] && ok ||
+[ "$code" -eq 0 ] && [ "$(json_field waypoints_reached "$(t_of frame)")" = 2 ] && ok ||
     bad "a frame set right by the keys: exit $code, $(tail -1 "$D/frame/drive.err")"
 # ... and without them the robot is 250 m away, outside the fence: nothing moves
 # shellcheck disable=SC2086
 pair noframe -- $F
-[ "$code" -eq 1 ] && [ "$(field stop_reason "$(s_of noframe)")" = out_of_bounds ] &&
+[ "$code" -eq 1 ] && [ "$(json_field stop_reason "$(s_of noframe)")" = out_of_bounds ] &&
     grep -q "outside the tank's fence.*nothing was moved" "$D/noframe/drive.err" &&
-    [ "$(field cycles "$(t_of noframe)")" = 0 ] && stopped noframe && ok ||
+    [ "$(json_field cycles "$(t_of noframe)")" = 0 ] && stopped noframe && ok ||
     bad "a frame not set right: exit $code, $(tail -1 "$D/noframe/drive.err")"
 # mm read as m (the robot starts at the origin, where both agree): stopped
 # as soon as it swims, within 2 s
 pair mm -- -s tracker.units=mm
 s=$(s_of mm)
-[ "$code" -eq 1 ] && [ "$(field stop_reason "$s")" = tracker_implausible ] && stopped mm &&
+[ "$code" -eq 1 ] && [ "$(json_field stop_reason "$s")" = tracker_implausible ] && stopped mm &&
     grep -q "a tracker in mm read as m" "$D/mm/drive.err" &&
-    awk -v t="$(field time_s "$s")" 'BEGIN { exit !(t <= 2) }' && ok ||
-    bad "mm read as m: exit $code, $(field stop_reason "$s") at $(field time_s "$s") s: $(tail -1 "$D/mm/drive.err")"
+    awk -v t="$(json_field time_s "$s")" 'BEGIN { exit !(t <= 2) }' && ok ||
+    bad "mm read as m: exit $code, $(json_field stop_reason "$s") at $(json_field time_s "$s") s: $(tail -1 "$D/mm/drive.err")"
 # stamps that cannot be Unix time, from a tracker of its own: named at the
 # start with the key that fixes it (the tank's poses go elsewhere)
 fake_tracker() { # port, stamp (since: s since it began; ahead: Unix + 1 s), seconds
@@ -438,9 +438,9 @@ BAD_PORT=$((PORT + 1))
 (inject $BAD_PORT) &
 TANK_TO=$BAD_PORT SOURCE=udp://127.0.0.1:$BAD_PORT pair badlines
 s=$(s_of badlines)
-[ "$code" -eq 0 ] && json_ok "$s" && [ "$(field bad_lines "$s")" = 3 ] &&
-    [ "$(field out_of_order "$s")" = 1 ] && ok ||
-    bad "bad tracker lines: exit $code, $(field bad_lines "$s") bad, $(field out_of_order "$s") out of order; $(cat "$D/json.err" 2>/dev/null | tail -1)"
+[ "$code" -eq 0 ] && json_ok "$s" && [ "$(json_field bad_lines "$s")" = 3 ] &&
+    [ "$(json_field out_of_order "$s")" = 1 ] && ok ||
+    bad "bad tracker lines: exit $code, $(json_field bad_lines "$s") bad, $(json_field out_of_order "$s") out of order; $(cat "$D/json.err" 2>/dev/null | tail -1)"
 # (the bytes that are not text kept as escapes: \xff in the file, \\xff in its JSON)
 grep -q '"first_bad_line":[[:space:]]*"\\\\xff\\\\xfe,0"' "$s" && ok || bad "first_bad_line: $(grep first_bad "$s")"
 # two drives on one tracker port: the second is refused before it opens its port
@@ -456,7 +456,7 @@ code=$?
 wait $first
 wait $tank_pid
 [ "$code" -eq 2 ] && grep -q "Address already in use (another swim drive" "$out/second.err" &&
-    [ "$(field port_opens "$out/tank/summary.json")" = 1 ] && ok ||
+    [ "$(json_field port_opens "$out/tank/summary.json")" = 1 ] && ok ||
     bad "two drives, one tracker port: exit $code: $(cat "$out/second.err")"
 
 # a dry run without a fence says so; nothing moves
@@ -464,7 +464,7 @@ DRIVE_SC=$SQ pair dry --dry-run
 [ "$code" -eq 0 ] && [ ! -e "$D/dry/drive" ] &&
     grep -q "speaks link v4, ticks at 50 Hz, started by its reset pin" "$D/dry/drive.err" &&
     grep -q "no fence: a swim would be refused" "$D/dry/drive.err" &&
-    grep -q "dry run: nothing was moved" "$D/dry/drive.err" && [ "$(field cycles "$(t_of dry)")" = 0 ] && ok ||
+    grep -q "dry run: nothing was moved" "$D/dry/drive.err" && [ "$(json_field cycles "$(t_of dry)")" = 0 ] && ok ||
     bad "dry run: exit $code: $(cat "$D/dry/drive.err")"
 awk -v r="$(sed -n 's/.*): \([0-9.]*\) poses a second.*/\1/p' "$D/dry/drive.err")" \
     'BEGIN { exit !(r > 27 && r < 33) }' && ok || bad "dry run: the tracker's rate"
@@ -479,9 +479,9 @@ s=$(s_of simkeys)
 # a slow, lossy tracker (30 % dropped, 150 ms late): a cycle ahead, completed
 pair slow -- -s tracker.drop=0.3 -s tracker.latency=0.15
 s=$(s_of slow)
-[ "$code" -eq 0 ] && [ "$(field decide "$s")" = ahead ] &&
-    awk -v l="$(field latency_p50_s "$s")" 'BEGIN { exit !(l > 0.14 && l < 0.2) }' && ok ||
-    bad "slow tracker: exit $code, decide $(field decide "$s"), latency $(field latency_p50_s "$s")"
+[ "$code" -eq 0 ] && [ "$(json_field decide "$s")" = ahead ] &&
+    awk -v l="$(json_field latency_p50_s "$s")" 'BEGIN { exit !(l > 0.14 && l < 0.2) }' && ok ||
+    bad "slow tracker: exit $code, decide $(json_field decide "$s"), latency $(json_field latency_p50_s "$s")"
 
 # ---- the tank: a fixture a lab reuses ---------------------------------------
 # one tank, two sessions (a dry run, then the swim), each from the start
@@ -496,10 +496,10 @@ kill -TERM $tank_pid
 wait $tank_pid
 tank_code=$?
 t="$D/serve/tank/summary.json"
-[ "$code" -eq 0 ] && [ "$tank_code" -eq 0 ] && [ "$(field session "$t")" = 2 ] &&
-    [ "$(field ended "$t")" = stop_received ] && [ "$(field waypoints_reached "$t")" = 2 ] &&
+[ "$code" -eq 0 ] && [ "$tank_code" -eq 0 ] && [ "$(json_field session "$t")" = 2 ] &&
+    [ "$(json_field ended "$t")" = stop_received ] && [ "$(json_field waypoints_reached "$t")" = 2 ] &&
     grep -q "session 1 stop_received" "$D/serve/tank.err" && ok ||
-    bad "a tank serving two sessions: drive $code, tank $tank_code, session $(field session "$t") $(field ended "$t"): $(tail -1 "$D/serve/tank.err")"
+    bad "a tank serving two sessions: drive $code, tank $tank_code, session $(json_field session "$t") $(json_field ended "$t"): $(tail -1 "$D/serve/tank.err")"
 # it removes only the link it made: another tank's, made since, stays
 TANK_SERVE=1 start_tank "$D/own"
 a=$tank_pid

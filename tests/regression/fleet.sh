@@ -19,7 +19,7 @@ export SWIM_CACHE_DIR=build/regression/cache
 RESULTS="$D/results.csv"
 COLS="scenario,completed,contacts,min_separation_m,formation_error_rms_m,station_error_rms_m,current_field_rms_m_s,time_s"
 echo "$COLS" >"$RESULTS.tmp"
-field() { sed -n "s/^[[:space:]]*\"$2\":[[:space:]]*\"*\([^,\"]*\)\"*,*$/\1/p" "$1" | head -1; }
+. scripts/json-field.sh
 failures=0
 for f in scenarios/*.ini; do
     grep -q '^\[fleet\]' "$f" || continue
@@ -36,7 +36,7 @@ for f in scenarios/*.ini; do
     row="$s"
     for k in completed contacts min_separation_m formation_error_rms_m station_error_rms_m \
              current_field_rms_m_s time_s; do
-        v=$(field "$j" "$k")
+        v=$(json_field "$k" "$j")
         [ "$v" = null ] && v=nan
         row="$row,$v"
     done

@@ -1,6 +1,7 @@
 /* A fleet's parts with known answers: the assignment against every
  * permutation, the CAPT spacing of straight-line moves, a formation's
- * placement, the fitted current field against a known one, the guide's
+ * placement, the cells' neighbours against every pair, the fitted
+ * current field against a known one, the guide's
  * reference, holds and spacing, and a fleet waypoint's keys. */
 #include "support.h"
 
@@ -9,11 +10,54 @@
 #include <string.h>
 
 #include "swim_assign.h"
+#include "swim_cells.h"
 #include "swim_fleet_guide.h"
 #include "swim_formation.h"
 #include "swim_rng.h"
 #include "swim_route.h"
 #include "swim_water_field.h"
+
+/* ---- the cells ------------------------------------------------------------- */
+
+/* 300 points over 6 m x 4 m, negative coordinates too, in cells of 0.5 m
+ * and only 4 buckets as well as enough (every bucket shared by many
+ * cells): around each of 200 places, every point within a cell's side is
+ * found, each once, and none from outside the nine cells. */
+static void the_cells_find_every_near_point(void **state)
+{
+    (void)state;
+    enum { N = 300 };
+    double x[N], y[N];
+    int head[1024], next[N], near[N];
+    long cx[N], cy[N];
+    swim_rng rng;
+    swim_rng_seed(&rng, 11);
+    for (int i = 0; i < N; i++) {
+        x[i] = -3 + 6 * swim_rng_uniform(&rng);
+        y[i] = -1 + 4 * swim_rng_uniform(&rng);
+    }
+    const unsigned masks[] = {3, swim_cells_buckets(N) - 1};
+    assert_int_equal(swim_cells_buckets(N), 1024);
+    for (int m = 0; m < 2; m++) {
+        swim_cells c = {0.5, masks[m], head, next, cx, cy, 0};
+        swim_cells_fill(&c, x, y, N);
+        for (int q = 0; q < 200; q++) {
+            double px = -3.5 + 7 * swim_rng_uniform(&rng), py = -1.5 + 5 * swim_rng_uniform(&rng);
+            int n = swim_cells_near(&c, px, py, near, N), seen[N] = {0};
+            for (int k = 0; k < n; k++) {
+                int j = near[k];
+                seen[j]++;
+                assert_true(fabs(floor(x[j] / 0.5) - floor(px / 0.5)) <= 1 &&
+                            fabs(floor(y[j] / 0.5) - floor(py / 0.5)) <= 1);
+            }
+            for (int j = 0; j < N; j++) {
+                assert_true(seen[j] <= 1);
+                if (hypot(x[j] - px, y[j] - py) < 0.5)
+                    assert_int_equal(seen[j], 1);
+            }
+        }
+    }
+}
 
 /* ---- the assignment ------------------------------------------------------- */
 
@@ -430,6 +474,7 @@ static void a_fleet_waypoint_names_its_formation_and_hold(void **state)
 int main(void)
 {
     const struct CMUnitTest tests[] = {
+        cmocka_unit_test(the_cells_find_every_near_point),
         cmocka_unit_test(the_assignment_is_the_least_of_all_permutations),
         cmocka_unit_test(straight_moves_keep_their_spacing),
         cmocka_unit_test(a_slot_is_placed_right_of_and_along_the_heading),
